@@ -1,0 +1,219 @@
+//! The command-line grammar.
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+
+#[derive(Parser, Debug)]
+#[command(name = "backlash", version, about = "Gear rattle: the non-linear torsional vibration of a gear pair with backlash", long_about = None)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Option<Command>,
+    /// Open the interactive view without mouse capture.
+    #[arg(long, global = true)]
+    pub no_mouse: bool,
+    /// Theme of the interactive view (name or TOML file).
+    #[arg(long, global = true)]
+    pub theme: Option<String>,
+    /// Preset the interactive view opens on.
+    #[arg(long)]
+    pub preset: Option<String>,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// The trajectory (t, d, v) from an initial state.
+    Time(TimeArgs),
+    /// The steady state at one frequency.
+    Steady(SteadyArgs),
+    /// A frequency response: steady states swept up, down or both.
+    Sweep(SweepArgs),
+    /// Every method side by side at one frequency, each against the exact method.
+    Compare(CompareArgs),
+    /// The Poincare section (the state once an excitation period) after the transient.
+    Poincare(PoincareArgs),
+    /// The bifurcation diagram: Poincare samples of the steady motion at each frequency.
+    Bifurcation(BifurcationArgs),
+    /// The presets, one line each.
+    Presets,
+    /// The methods and their settings (`--opt KEY=VALUE`).
+    Methods,
+    /// Print one frame of the interactive view as text.
+    Render(RenderArgs),
+}
+
+#[derive(Args, Debug, Clone)]
+pub struct ModelArgs {
+    /// A built-in preset name, a preset in the user folder, or a TOML file.
+    #[arg(long)]
+    pub preset: Option<String>,
+    /// Set a parameter: inertia (I), stiffness (K), damping (C), stiffness_ratio (alpha),
+    /// half_backlash (b), mean_force (Fm), amplitude (Fp, first harmonic), omega.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
+    /// An excitation harmonic Fp_j sin(j w t + phi_j); repeatable, replaces the preset's list.
+    #[arg(long = "harmonic", value_name = "J:AMP:PHASE")]
+    pub harmonic: Vec<String>,
+    /// The excitation frequency w (short for --set omega=W).
+    #[arg(long)]
+    pub omega: Option<String>,
+}
+
+#[derive(Args, Debug, Clone)]
+pub struct MethodArgs {
+    /// exact, integration, perturbation, ritz or hbm.
+    #[arg(long, default_value = "exact")]
+    pub method: String,
+    /// A setting of the chosen method (see `backlash methods`).
+    #[arg(long = "opt", value_name = "KEY=VALUE")]
+    pub opt: Vec<String>,
+}
+
+#[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Format {
+    Csv,
+    Json,
+    Table,
+}
+
+#[derive(Args, Debug)]
+pub struct TimeArgs {
+    #[command(flatten)]
+    pub model: ModelArgs,
+    #[command(flatten)]
+    pub method: MethodArgs,
+    /// Initial state d,v at t = 0 (rest by default).
+    #[arg(long, value_name = "D,V")]
+    pub initial: Option<String>,
+    /// End time.
+    #[arg(long, conflicts_with = "periods")]
+    pub t_end: Option<f64>,
+    /// End time in excitation periods (default 20).
+    #[arg(long)]
+    pub periods: Option<f64>,
+    /// Samples per excitation period when --at is not given.
+    #[arg(long, default_value_t = 64)]
+    pub samples_per_period: usize,
+    /// Exactly these times instead of even samples.
+    #[arg(long, value_name = "T1,T2,...", value_delimiter = ',')]
+    pub at: Vec<f64>,
+    #[arg(long, value_enum, default_value = "csv")]
+    pub format: Format,
+    /// Write to this file (atomically) instead of standard output.
+    #[arg(long)]
+    pub output: Option<String>,
+}
+
+#[derive(Args, Debug)]
+pub struct SteadyArgs {
+    #[command(flatten)]
+    pub model: ModelArgs,
+    #[command(flatten)]
+    pub method: MethodArgs,
+    #[arg(long, value_name = "D,V")]
+    pub initial: Option<String>,
+    /// Start from a grid of initial states and report every attractor reached.
+    #[arg(long)]
+    pub all: bool,
+    /// Grid size per axis for --all.
+    #[arg(long, default_value_t = 12)]
+    pub grid: usize,
+    #[arg(long, value_enum, default_value = "json")]
+    pub format: Format,
+    #[arg(long)]
+    pub output: Option<String>,
+}
+
+#[derive(Args, Debug)]
+pub struct SweepArgs {
+    #[command(flatten)]
+    pub model: ModelArgs,
+    #[command(flatten)]
+    pub method: MethodArgs,
+    #[arg(long)]
+    pub from: f64,
+    #[arg(long)]
+    pub to: f64,
+    #[arg(long, default_value_t = 100)]
+    pub points: usize,
+    /// up, down or both.
+    #[arg(long, default_value = "both")]
+    pub direction: String,
+    #[arg(long, value_name = "D,V")]
+    pub initial: Option<String>,
+    #[arg(long, value_enum, default_value = "csv")]
+    pub format: Format,
+    #[arg(long)]
+    pub output: Option<String>,
+}
+
+#[derive(Args, Debug)]
+pub struct CompareArgs {
+    #[command(flatten)]
+    pub model: ModelArgs,
+    #[arg(long, value_name = "D,V")]
+    pub initial: Option<String>,
+    #[arg(long, value_enum, default_value = "table")]
+    pub format: Format,
+}
+
+#[derive(Args, Debug)]
+pub struct PoincareArgs {
+    #[command(flatten)]
+    pub model: ModelArgs,
+    #[command(flatten)]
+    pub method: MethodArgs,
+    #[arg(long, value_name = "D,V")]
+    pub initial: Option<String>,
+    /// Poincare points to print after the transient.
+    #[arg(long, default_value_t = 200)]
+    pub periods: usize,
+    /// Periods skipped as transient.
+    #[arg(long, default_value_t = 500)]
+    pub transient: usize,
+    #[arg(long, value_enum, default_value = "csv")]
+    pub format: Format,
+    #[arg(long)]
+    pub output: Option<String>,
+}
+
+#[derive(Args, Debug)]
+pub struct BifurcationArgs {
+    #[command(flatten)]
+    pub model: ModelArgs,
+    #[arg(long)]
+    pub from: f64,
+    #[arg(long)]
+    pub to: f64,
+    #[arg(long, default_value_t = 200)]
+    pub points: usize,
+    /// Poincare samples per frequency.
+    #[arg(long, default_value_t = 100)]
+    pub periods: usize,
+    /// Periods skipped as transient at each frequency.
+    #[arg(long, default_value_t = 300)]
+    pub transient: usize,
+    #[arg(long, default_value = "both")]
+    pub direction: String,
+    #[arg(long, value_name = "D,V")]
+    pub initial: Option<String>,
+    #[arg(long, value_enum, default_value = "csv")]
+    pub format: Format,
+    #[arg(long)]
+    pub output: Option<String>,
+}
+
+#[derive(Args, Debug)]
+pub struct RenderArgs {
+    #[arg(long)]
+    pub preset: Option<String>,
+    #[arg(long, default_value = "exact")]
+    pub method: String,
+    /// main, compare, help or presets.
+    #[arg(long, default_value = "main")]
+    pub view: String,
+    /// Frame size WxH.
+    #[arg(long, default_value = "120x40")]
+    pub size: String,
+    /// Keep colours and styles as ANSI escape codes.
+    #[arg(long)]
+    pub ansi: bool,
+}

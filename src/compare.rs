@@ -1,0 +1,97 @@
+//! Every method side by side at one frequency, each against the exact method (the seed's
+//! comparison of its four methods, plus harmonic balance).
+
+use crate::control::Control;
+use crate::methods::{self, Method};
+use crate::model::Model;
+use crate::steady::{Start, SteadyState};
+use rayon::prelude::*;
+use serde::Serialize;
+use std::time::Instant;
+
+/// A method's result minus the exact method's.
+#[derive(Debug, Clone, Copy, Serialize, PartialEq)]
+pub struct Difference {
+    pub amplitude: f64,
+    pub max: f64,
+    pub min: f64,
+    pub mean: f64,
+    pub h1: f64,
+    pub h2: f64,
+    pub h3: f64,
+}
+
+impl Difference {
+    pub fn between(a: &SteadyState, exact: &SteadyState) -> Self {
+        let h = |s: &SteadyState, k: usize| s.harmonics.get(k).map_or(0.0, |l| l.amplitude);
+        Difference {
+            amplitude: a.amplitude - exact.amplitude,
+            max: a.max - exact.max,
+            min: a.min - exact.min,
+            mean: a.mean - exact.mean,
+            h1: h(a, 0) - h(exact, 0),
+            h2: h(a, 1) - h(exact, 1),
+            h3: h(a, 2) - h(exact, 2),
+        }
+    }
+}
+
+/// One method's entry in a comparison.
+#[derive(Debug, Clone, Serialize)]
+pub struct Comparison {
+    pub method: String,
+    pub title: String,
+    /// The steady state, or the error that stopped the method.
+    #[serde(serialize_with = "serialize_result")]
+    pub steady: Result<SteadyState, String>,
+    pub difference: Option<Difference>,
+    pub seconds: f64,
+}
+
+fn serialize_result<S: serde::Serializer>(r: &Result<SteadyState, String>, s: S) -> Result<S::Ok, S::Error> {
+    match r {
+        Ok(state) => state.serialize(s),
+        Err(e) => {
+            use serde::ser::SerializeMap;
+            let mut map = s.serialize_map(Some(1))?;
+            map.serialize_entry("error", e)?;
+            map.end()
+        }
+    }
+}
+
+/// Runs each method (in parallel) at `model.omega` from `start`.
+pub fn compare(model: &Model, start: &Start, chosen: &[Box<dyn Method>], control: &Control) -> Vec<Comparison> {
+    let mut out: Vec<Comparison> = chosen
+        .par_iter()
+        .map(|method| {
+            let clock = Instant::now();
+            let steady = method.steady(model, start, control).map_err(|e| e.to_string());
+            let title = methods::info(method.name()).map(|i| i.title).unwrap_or("");
+            Comparison {
+                method: method.name().to_string(),
+                title: title.to_string(),
+                steady,
+                difference: None,
+                seconds: clock.elapsed().as_secs_f64(),
+            }
+        })
+        .collect();
+    let exact = out.iter().find(|c| c.method == "exact").and_then(|c| c.steady.as_ref().ok()).cloned();
+    if let Some(exact) = exact {
+        for c in &mut out {
+            if let Ok(s) = &c.steady {
+                c.difference = Some(Difference::between(s, &exact));
+            }
+        }
+    }
+    out
+}
+
+/// Every registered method with default settings.
+pub fn all_methods() -> Vec<Box<dyn Method>> {
+    methods::METHODS
+        .iter()
+        .filter_map(|info| methods::default_settings(info.name).and_then(|s| methods::build(&s)).ok())
+        .collect()
+}

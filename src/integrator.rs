@@ -1,0 +1,338 @@
+//! Step-wise time integration (the seed's Simulink method, sec. 6) done as a good integrator
+//! does it: adaptive Dormand-Prince 5(4) with dense output, zero-crossing location at
+//! |d| = b and a restart in the new stage at each crossing.
+//!
+//! Written by hand on purpose: the Rust ODE crates were checked and found wanting (one has
+//! wrong tableau nodes for time-dependent right-hand sides, another locates events to only
+//! ~1e-4). It shares no code with the exact solver, so the two check each other. The 2x2
+//! variational equations ride along when a state transition matrix is asked for.
+
+use crate::error::{Error, Result};
+use crate::flow::{Flow, FlowResult};
+use crate::model::{Model, Stage, State};
+
+/// Tolerances and limits of the integrator.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Tolerances {
+    pub relative: f64,
+    pub absolute: f64,
+    pub max_steps: usize,
+}
+
+impl Default for Tolerances {
+    fn default() -> Self {
+        Tolerances { relative: 1e-10, absolute: 1e-12, max_steps: 20_000_000 }
+    }
+}
+
+// Dormand & Prince (1980) coefficients, with Hairer's dense output (dopri5).
+const C2: f64 = 1.0 / 5.0;
+const C3: f64 = 3.0 / 10.0;
+const C4: f64 = 4.0 / 5.0;
+const C5: f64 = 8.0 / 9.0;
+const A21: f64 = 1.0 / 5.0;
+const A31: f64 = 3.0 / 40.0;
+const A32: f64 = 9.0 / 40.0;
+const A41: f64 = 44.0 / 45.0;
+const A42: f64 = -56.0 / 15.0;
+const A43: f64 = 32.0 / 9.0;
+const A51: f64 = 19372.0 / 6561.0;
+const A52: f64 = -25360.0 / 2187.0;
+const A53: f64 = 64448.0 / 6561.0;
+const A54: f64 = -212.0 / 729.0;
+const A61: f64 = 9017.0 / 3168.0;
+const A62: f64 = -355.0 / 33.0;
+const A63: f64 = 46732.0 / 5247.0;
+const A64: f64 = 49.0 / 176.0;
+const A65: f64 = -5103.0 / 18656.0;
+const A71: f64 = 35.0 / 384.0;
+const A73: f64 = 500.0 / 1113.0;
+const A74: f64 = 125.0 / 192.0;
+const A75: f64 = -2187.0 / 6784.0;
+const A76: f64 = 11.0 / 84.0;
+const E1: f64 = 71.0 / 57600.0;
+const E3: f64 = -71.0 / 16695.0;
+const E4: f64 = 71.0 / 1920.0;
+const E5: f64 = -17253.0 / 339200.0;
+const E6: f64 = 22.0 / 525.0;
+const E7: f64 = -1.0 / 40.0;
+const D1: f64 = -12715105075.0 / 11282082432.0;
+const D3: f64 = 87487479700.0 / 32700410799.0;
+const D4: f64 = -10690763975.0 / 1880347072.0;
+const D5: f64 = 701980252875.0 / 199316789632.0;
+const D6: f64 = -1453857185.0 / 822651844.0;
+const D7: f64 = 69997945.0 / 29380423.0;
+
+/// State with the variational matrix: d, v, then Phi row-major.
+type Vector = [f64; 6];
+
+/// The time integrator for one model.
+#[derive(Debug, Clone)]
+pub struct Integrator {
+    model: Model,
+    tolerances: Tolerances,
+}
+
+/// One accepted step with what dense output needs.
+struct Step {
+    t: f64,
+    h: f64,
+    rcont: [Vector; 5],
+}
+
+impl Step {
+    fn at(&self, t: f64) -> Vector {
+        let theta = (t - self.t) / self.h;
+        let theta1 = 1.0 - theta;
+        let r = &self.rcont;
+        std::array::from_fn(|i| {
+            r[0][i] + theta * (r[1][i] + theta1 * (r[2][i] + theta * (r[3][i] + theta1 * r[4][i])))
+        })
+    }
+}
+
+impl Integrator {
+    pub fn new(model: &Model, tolerances: Tolerances) -> Self {
+        Integrator { model: model.clone(), tolerances }
+    }
+
+    /// The right-hand side with the stage held fixed, so it is smooth inside a step.
+    fn rhs(&self, stage: Stage, dims: usize, t: f64, y: &Vector) -> Vector {
+        let m = &self.model;
+        let c = m.damping_per_inertia();
+        let k = m.stiffness_per_inertia();
+        let (slope, offset) = match stage {
+            Stage::Clearance => (m.stiffness_ratio, 0.0),
+            Stage::Drive => (1.0, -(1.0 - m.stiffness_ratio) * m.half_backlash),
+            Stage::Back => (1.0, (1.0 - m.stiffness_ratio) * m.half_backlash),
+        };
+        let ks = k * slope;
+        let mut out = [0.0; 6];
+        out[0] = y[1];
+        out[1] = m.force(t) - c * y[1] - k * (slope * y[0] + offset);
+        if dims == 6 {
+            // d/dt Phi = [[0, 1], [-ks, -c]] Phi
+            out[2] = y[4];
+            out[3] = y[5];
+            out[4] = -ks * y[2] - c * y[4];
+            out[5] = -ks * y[3] - c * y[5];
+        }
+        out
+    }
+
+    /// One Dormand-Prince step; returns the new vector, the error estimate and the stages.
+    fn try_step(&self, stage: Stage, dims: usize, t: f64, y: &Vector, k1: &Vector, h: f64) -> (Vector, Vector, [Vector; 7]) {
+        let comb = |terms: &[(f64, &Vector)]| -> Vector {
+            std::array::from_fn(|i| y[i] + h * terms.iter().map(|(a, k)| a * k[i]).sum::<f64>())
+        };
+        let k2 = self.rhs(stage, dims, t + C2 * h, &comb(&[(A21, k1)]));
+        let k3 = self.rhs(stage, dims, t + C3 * h, &comb(&[(A31, k1), (A32, &k2)]));
+        let k4 = self.rhs(stage, dims, t + C4 * h, &comb(&[(A41, k1), (A42, &k2), (A43, &k3)]));
+        let k5 = self.rhs(stage, dims, t + C5 * h, &comb(&[(A51, k1), (A52, &k2), (A53, &k3), (A54, &k4)]));
+        let k6 = self.rhs(stage, dims, t + h, &comb(&[(A61, k1), (A62, &k2), (A63, &k3), (A64, &k4), (A65, &k5)]));
+        let y_new = comb(&[(A71, k1), (A73, &k3), (A74, &k4), (A75, &k5), (A76, &k6)]);
+        let k7 = self.rhs(stage, dims, t + h, &y_new);
+        let err: Vector = std::array::from_fn(|i| {
+            h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i])
+        });
+        (y_new, err, [*k1, k2, k3, k4, k5, k6, k7])
+    }
+
+    fn error_norm(&self, dims: usize, y0: &Vector, y1: &Vector, err: &Vector) -> f64 {
+        let tol = &self.tolerances;
+        let sum: f64 = (0..dims)
+            .map(|i| {
+                let scale = tol.absolute + tol.relative * y0[i].abs().max(y1[i].abs());
+                (err[i] / scale).powi(2)
+            })
+            .sum();
+        (sum / dims as f64).sqrt()
+    }
+
+    /// Inside-positive distance to the stage's boundaries, and its rate.
+    fn gaps(&self, stage: Stage, y: &Vector) -> [(f64, f64); 2] {
+        let b = self.model.half_backlash;
+        let none = (f64::INFINITY, 0.0);
+        if b == 0.0 {
+            return [none, none];
+        }
+        match stage {
+            Stage::Clearance => [(b - y[0], -y[1]), (y[0] + b, y[1])],
+            Stage::Drive => [(y[0] - b, y[1]), none],
+            Stage::Back => [(-b - y[0], -y[1]), none],
+        }
+    }
+
+    /// Locates the first exit inside an accepted step from the dense output, then refines
+    /// it with true Runge-Kutta steps from the step start (secant), so the crossing time is
+    /// as accurate as the step itself.
+    fn locate_exit(&self, stage: Stage, dims: usize, step: &Step, k1: &Vector, y0: &Vector, y1: &Vector) -> Option<(f64, Vector)> {
+        let start = self.gaps(stage, y0);
+        let end = self.gaps(stage, y1);
+        let mut first: Option<f64> = None;
+        for which in 0..2 {
+            if start[which].0.is_infinite() {
+                continue;
+            }
+            let q = |t: f64| self.gaps(stage, &step.at(t))[which];
+            let t0 = step.t;
+            let t1 = step.t + step.h;
+            let mut right = None;
+            if end[which].0 < 0.0 {
+                right = Some(t1);
+            } else if start[which].1 < 0.0 && end[which].1 > 0.0 {
+                // Minimum of the gap inside the step (a grazing touch): bisect on its rate.
+                let (mut a, mut b) = (t0, t1);
+                for _ in 0..60 {
+                    let m = 0.5 * (a + b);
+                    if q(m).1 < 0.0 { a = m } else { b = m }
+                }
+                if q(0.5 * (a + b)).0 < 0.0 {
+                    right = Some(0.5 * (a + b));
+                }
+            }
+            if let Some(mut b) = right {
+                let mut a = t0;
+                if start[which].0 <= 0.0 {
+                    // Starting on the boundary: the root at the start is not an exit.
+                    a = t0 + 1e-9 * step.h;
+                }
+                for _ in 0..60 {
+                    let m = 0.5 * (a + b);
+                    if q(m).0 < 0.0 { b = m } else { a = m }
+                }
+                let guess = 0.5 * (a + b);
+                first = Some(first.map_or(guess, |f: f64| f.min(guess)));
+            }
+        }
+        let guess = first?;
+        // Secant on the gap of a real RK step of length (t* - t0), started from y0.
+        let value = |t: f64| -> (f64, Vector) {
+            let h = t - step.t;
+            let (y, _, _) = self.try_step(stage, dims, step.t, y0, k1, h);
+            let g = self.gaps(stage, &y);
+            (g[0].0.min(g[1].0), y)
+        };
+        let mut ta = guess;
+        let (mut ga, mut ya) = value(ta);
+        let mut tb = (guess + 1e-7 * step.h).min(step.t + step.h);
+        let (mut gb, mut yb) = value(tb);
+        for _ in 0..8 {
+            if gb == ga || ga == 0.0 {
+                break;
+            }
+            let tc = tb - gb * (tb - ta) / (gb - ga);
+            if !tc.is_finite() || tc <= step.t || tc > step.t + step.h {
+                break;
+            }
+            let (gc, yc) = value(tc);
+            ta = tb;
+            ga = gb;
+            ya = yb;
+            tb = tc;
+            gb = gc;
+            yb = yc;
+            if (tb - ta).abs() < 1e-15 * tb.abs().max(1.0) {
+                break;
+            }
+        }
+        let _ = (ga, ya);
+        Some((tb, yb))
+    }
+}
+
+impl Flow for Integrator {
+    fn run(&self, t0: f64, z0: State, t1: f64, times: &[f64], jacobian: bool) -> Result<FlowResult> {
+        if !(t1 >= t0) || !z0.iter().all(|x| x.is_finite()) {
+            return Err(Error::Solver(format!("bad interval [{t0}, {t1}] or state {z0:?}")));
+        }
+        let dims = if jacobian { 6 } else { 2 };
+        let b = self.model.half_backlash;
+        let mut t = t0;
+        let mut y: Vector = [z0[0], z0[1], 1.0, 0.0, 0.0, 1.0];
+        let mut stage = self.model.stage_at(t, z0);
+        let mut k1 = self.rhs(stage, dims, t, &y);
+        let mut h = (0.05 / self.model.fastest_frequency()).min(t1 - t0).max(1e-12);
+        let mut samples = Vec::with_capacity(times.len());
+        let mut next_sample = 0;
+        let mut crossings = 0;
+        let mut steps = 0;
+        while next_sample < times.len() && times[next_sample] <= t0 {
+            samples.push(z0);
+            next_sample += 1;
+        }
+        while t < t1 {
+            steps += 1;
+            if steps > self.tolerances.max_steps {
+                return Err(Error::Solver(format!(
+                    "more than {} steps before t = {t}: raise max_steps or the tolerances",
+                    self.tolerances.max_steps
+                )));
+            }
+            let last = t + h >= t1;
+            let h_try = if last { t1 - t } else { h };
+            let (y_new, err, k) = self.try_step(stage, dims, t, &y, &k1, h_try);
+            let norm = self.error_norm(dims, &y, &y_new, &err);
+            if !norm.is_finite() {
+                return Err(Error::Solver(format!("the solution left the finite numbers at t = {t}")));
+            }
+            if norm > 1.0 {
+                h = h_try * (0.9 * norm.powf(-0.2)).max(0.2);
+                if h < 1e-14 * t.abs().max(1.0) {
+                    return Err(Error::Solver(format!("step size underflow at t = {t}")));
+                }
+                continue;
+            }
+            let rcont = dense(&y, &y_new, &k, h_try);
+            let step = Step { t, h: h_try, rcont };
+            let exit = self.locate_exit(stage, dims, &step, &k1, &y, &y_new);
+            let (t_end, mut y_end) = match exit {
+                Some((tc, yc)) => (tc, yc),
+                None => (if last { t1 } else { t + h_try }, y_new),
+            };
+            while next_sample < times.len() && times[next_sample] <= t_end {
+                let v = step.at(times[next_sample]);
+                samples.push([v[0], v[1]]);
+                next_sample += 1;
+            }
+            let factor = if norm == 0.0 { 5.0 } else { (0.9 * norm.powf(-0.2)).clamp(0.2, 5.0) };
+            if exit.is_some() {
+                y_end[0] = if y_end[0] > 0.0 { b } else { -b };
+                stage = self.model.stage_at(t_end, [y_end[0], y_end[1]]);
+                crossings += 1;
+                t = t_end;
+                y = y_end;
+                k1 = self.rhs(stage, dims, t, &y);
+            } else {
+                t = t_end;
+                y = y_end;
+                k1 = k[6];
+                if last {
+                    break;
+                }
+                h = h_try * factor;
+            }
+        }
+        while next_sample < times.len() {
+            samples.push([y[0], y[1]]);
+            next_sample += 1;
+        }
+        Ok(FlowResult {
+            end: [y[0], y[1]],
+            jacobian: jacobian.then_some([[y[2], y[3]], [y[4], y[5]]]),
+            samples,
+            crossings,
+        })
+    }
+}
+
+fn dense(y0: &Vector, y1: &Vector, k: &[Vector; 7], h: f64) -> [Vector; 5] {
+    let r1 = *y0;
+    let r2: Vector = std::array::from_fn(|i| y1[i] - y0[i]);
+    let r3: Vector = std::array::from_fn(|i| h * k[0][i] - r2[i]);
+    let r4: Vector = std::array::from_fn(|i| r2[i] - h * k[6][i] - r3[i]);
+    let r5: Vector = std::array::from_fn(|i| {
+        h * (D1 * k[0][i] + D3 * k[2][i] + D4 * k[3][i] + D5 * k[4][i] + D6 * k[5][i] + D7 * k[6][i])
+    });
+    [r1, r2, r3, r4, r5]
+}

@@ -1,0 +1,39 @@
+//! The `backlash` binary: the interactive terminal view and the headless command line.
+
+mod cli;
+mod tui;
+
+use clap::Parser;
+use cli::args::Cli;
+use std::io::IsTerminal;
+
+fn main() {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            use clap::error::ErrorKind;
+            if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand) {
+                e.exit();
+            }
+            // One clear line, not a usage dump.
+            let text = e.render().to_string();
+            let first = text.lines().next().unwrap_or("error: bad arguments").trim();
+            eprintln!("{first} (see `backlash --help`)");
+            std::process::exit(2);
+        }
+    };
+    let result = match cli.command {
+        Some(command) => cli::run(command),
+        None => {
+            if std::io::stdout().is_terminal() && std::io::stdin().is_terminal() {
+                tui::run_interactive(cli.preset.as_deref(), cli.theme.as_deref(), !cli.no_mouse)
+            } else {
+                Err("the interactive view needs a terminal; for scripts use `backlash render` (one frame as text) or the commands time, steady, sweep, compare, poincare, bifurcation (see `backlash --help`)".into())
+            }
+        }
+    };
+    if let Err(message) = result {
+        eprintln!("error: {message}");
+        std::process::exit(1);
+    }
+}

@@ -1,0 +1,97 @@
+//! The five solution methods behind one interface. The sweep, the compare view, the command
+//! line and the TUI use [`Method`] without knowing which method runs. A new method is one new
+//! file here and one line in [`METHODS`].
+
+pub mod exact;
+pub mod hbm;
+pub mod integration;
+pub mod perturbation;
+pub mod ritz;
+pub mod settings;
+mod time_domain;
+
+use crate::control::Control;
+use crate::error::{Error, Result};
+use crate::model::{Model, State};
+use crate::steady::{Start, SteadyState};
+use crate::sweep::{FrequencyResponse, SweepPoint, SweepRequest};
+pub use settings::{Kind, Settings, Spec, Value};
+
+/// What a method can tell, so views it cannot give say so instead of drawing nothing.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Capabilities {
+    /// Solves the initial value problem (a transient), not only the periodic steady state.
+    pub transient: bool,
+    /// Knows the stability (Floquet multipliers) of the orbits it finds.
+    pub stability: bool,
+    /// Resolves every harmonic of the response, not only the main ones.
+    pub full_spectrum: bool,
+}
+
+/// One solution method.
+pub trait Method: Send + Sync {
+    /// The registry name, e.g. `exact`.
+    fn name(&self) -> &'static str;
+
+    fn capabilities(&self) -> Capabilities;
+
+    /// The trajectory from `initial` at t = 0, at `times` (ascending, >= 0). Methods without a
+    /// transient return their periodic steady-state approximation.
+    fn time_response(&self, model: &Model, initial: State, times: &[f64], control: &Control) -> Result<Vec<State>>;
+
+    /// The steady state at `model.omega`.
+    fn steady(&self, model: &Model, start: &Start, control: &Control) -> Result<SteadyState>;
+
+    /// The method's own frequency response (continuation, closed form) where it has one;
+    /// `None` means the generic sweep of [`crate::sweep::sweep`] applies.
+    fn frequency_response(
+        &self,
+        _model: &Model,
+        _request: &SweepRequest,
+        _initial: State,
+        _control: &Control,
+        _sink: &(dyn Fn(&SweepPoint) + Sync),
+    ) -> Option<Result<FrequencyResponse>> {
+        None
+    }
+}
+
+/// A registry entry: how to describe, configure and build a method.
+pub struct MethodInfo {
+    pub name: &'static str,
+    pub title: &'static str,
+    pub summary: &'static str,
+    pub specs: fn() -> Vec<Spec>,
+    pub build: fn(&Settings) -> Result<Box<dyn Method>>,
+}
+
+/// Every method, in the order the TUI and `compare` show them.
+pub const METHODS: &[MethodInfo] = &[exact::INFO, integration::INFO];
+
+/// The registry entry for `name`.
+pub fn info(name: &str) -> Result<&'static MethodInfo> {
+    METHODS.iter().find(|m| m.name == name).ok_or_else(|| {
+        let names: Vec<&str> = METHODS.iter().map(|m| m.name).collect();
+        Error::Input(format!("unknown method `{name}`; valid: {}", names.join(", ")))
+    })
+}
+
+/// Default settings of a method.
+pub fn default_settings(name: &str) -> Result<Settings> {
+    let info = info(name)?;
+    Ok(Settings::new(info.name, (info.specs)()))
+}
+
+/// Builds a method from its settings.
+pub fn build(settings: &Settings) -> Result<Box<dyn Method>> {
+    (info(settings.method)?.build)(settings)
+}
+
+/// Builds a method by name with `KEY=VALUE` options applied.
+pub fn build_with(name: &str, options: &[(String, String)]) -> Result<Box<dyn Method>> {
+    let mut settings = default_settings(name)?;
+    for (key, value) in options {
+        settings.set(key, value)?;
+    }
+    build(&settings)
+}

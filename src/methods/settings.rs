@@ -1,0 +1,220 @@
+//! A method's own settings: declared once as specs, set from `--opt KEY=VALUE` or the TUI.
+
+use crate::error::{Error, Result};
+
+/// What values a setting takes.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Kind {
+    /// A real number in [min, max]; `log` for sliders that move by factors.
+    Float { min: f64, max: f64, log: bool },
+    /// An integer in [min, max].
+    Int { min: i64, max: i64 },
+    /// One of the listed words.
+    Choice(&'static [&'static str]),
+    /// A comma-separated list of integers each in [min, max], e.g. `1,3,5` or `0-9`.
+    IntList { min: i64, max: i64 },
+}
+
+/// A setting's value.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Value {
+    Float(f64),
+    Int(i64),
+    Choice(String),
+    IntList(Vec<i64>),
+}
+
+impl std::fmt::Display for Value {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Value::Float(x) => write!(f, "{x}"),
+            Value::Int(x) => write!(f, "{x}"),
+            Value::Choice(s) => write!(f, "{s}"),
+            Value::IntList(v) => {
+                let parts: Vec<String> = v.iter().map(|x| x.to_string()).collect();
+                write!(f, "{}", parts.join(","))
+            }
+        }
+    }
+}
+
+/// One declared setting.
+#[derive(Debug, Clone)]
+pub struct Spec {
+    pub key: &'static str,
+    pub description: &'static str,
+    pub kind: Kind,
+    pub default: Value,
+}
+
+/// The settings of one method: its specs and current values.
+#[derive(Debug, Clone)]
+pub struct Settings {
+    pub method: &'static str,
+    pub specs: Vec<Spec>,
+    pub values: Vec<Value>,
+}
+
+impl Settings {
+    pub fn new(method: &'static str, specs: Vec<Spec>) -> Self {
+        let values = specs.iter().map(|s| s.default.clone()).collect();
+        Settings { method, specs, values }
+    }
+
+    fn index(&self, key: &str) -> Result<usize> {
+        self.specs.iter().position(|s| s.key == key).ok_or_else(|| {
+            let keys: Vec<&str> = self.specs.iter().map(|s| s.key).collect();
+            Error::Input(if keys.is_empty() {
+                format!("method `{}` has no settings (got `{key}`)", self.method)
+            } else {
+                format!("unknown setting `{key}` for method `{}`; valid: {}", self.method, keys.join(", "))
+            })
+        })
+    }
+
+    /// Parses and checks `text` for `key`; the error lists what is allowed.
+    pub fn set(&mut self, key: &str, text: &str) -> Result<()> {
+        let i = self.index(key)?;
+        let value = parse(&self.specs[i], text.trim()).map_err(|why| {
+            Error::Input(format!("setting `{key}` of `{}`: {why}", self.method))
+        })?;
+        self.values[i] = value;
+        Ok(())
+    }
+
+    /// Sets an already typed value, with the same range checks.
+    pub fn set_value(&mut self, key: &str, value: Value) -> Result<()> {
+        let text = value.to_string();
+        self.set(key, &text)
+    }
+
+    pub fn get(&self, key: &str) -> &Value {
+        let i = self.specs.iter().position(|s| s.key == key).expect("method reads its own keys");
+        &self.values[i]
+    }
+
+    pub fn float(&self, key: &str) -> f64 {
+        match self.get(key) {
+            Value::Float(x) => *x,
+            Value::Int(x) => *x as f64,
+            other => panic!("setting {key} is not a number: {other:?}"),
+        }
+    }
+
+    pub fn int(&self, key: &str) -> i64 {
+        match self.get(key) {
+            Value::Int(x) => *x,
+            other => panic!("setting {key} is not an integer: {other:?}"),
+        }
+    }
+
+    pub fn choice(&self, key: &str) -> &str {
+        match self.get(key) {
+            Value::Choice(s) => s,
+            other => panic!("setting {key} is not a choice: {other:?}"),
+        }
+    }
+
+    pub fn int_list(&self, key: &str) -> &[i64] {
+        match self.get(key) {
+            Value::IntList(v) => v,
+            other => panic!("setting {key} is not a list: {other:?}"),
+        }
+    }
+
+    /// One line per setting: key, allowed values, default, description (for --help).
+    pub fn describe(&self) -> Vec<String> {
+        self.specs.iter().map(|s| format!("{}={} ({}; {})", s.key, s.default, allowed(&s.kind), s.description)).collect()
+    }
+}
+
+/// What a kind allows, in words.
+pub fn allowed(kind: &Kind) -> String {
+    match kind {
+        Kind::Float { min, max, .. } => format!("a number from {min} to {max}"),
+        Kind::Int { min, max } => format!("an integer from {min} to {max}"),
+        Kind::Choice(words) => format!("one of {}", words.join(", ")),
+        Kind::IntList { min, max } => format!("a list like 1,3,5 or 0-9 of integers from {min} to {max}"),
+    }
+}
+
+fn parse(spec: &Spec, text: &str) -> std::result::Result<Value, String> {
+    let range = || allowed(&spec.kind);
+    match &spec.kind {
+        Kind::Float { min, max, .. } => {
+            let x: f64 = text.parse().map_err(|_| format!("`{text}` is not a number; allowed {}", range()))?;
+            if x.is_finite() && x >= *min && x <= *max {
+                Ok(Value::Float(x))
+            } else {
+                Err(format!("{x} is out of range; allowed {}", range()))
+            }
+        }
+        Kind::Int { min, max } => {
+            let x: i64 = text.parse().map_err(|_| format!("`{text}` is not an integer; allowed {}", range()))?;
+            if x >= *min && x <= *max {
+                Ok(Value::Int(x))
+            } else {
+                Err(format!("{x} is out of range; allowed {}", range()))
+            }
+        }
+        Kind::Choice(words) => words
+            .iter()
+            .find(|w| w.eq_ignore_ascii_case(text))
+            .map(|w| Value::Choice(w.to_string()))
+            .ok_or_else(|| format!("`{text}` is not allowed; {}", range())),
+        Kind::IntList { min, max } => {
+            let mut out = Vec::new();
+            for part in text.split(',').map(str::trim).filter(|p| !p.is_empty()) {
+                let bad = || format!("`{part}` is not an integer or a range a-b; allowed {}", range());
+                let (lo, hi) = match part.split_once('-') {
+                    Some((a, b)) => (a.trim().parse::<i64>().map_err(|_| bad())?, b.trim().parse::<i64>().map_err(|_| bad())?),
+                    None => {
+                        let x = part.parse::<i64>().map_err(|_| bad())?;
+                        (x, x)
+                    }
+                };
+                if lo < *min || hi > *max || lo > hi {
+                    return Err(format!("`{part}` is out of range; allowed {}", range()));
+                }
+                out.extend(lo..=hi);
+            }
+            out.sort_unstable();
+            out.dedup();
+            if out.is_empty() {
+                return Err(format!("the list is empty; allowed {}", range()));
+            }
+            Ok(Value::IntList(out))
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sample() -> Settings {
+        Settings::new(
+            "demo",
+            vec![
+                Spec { key: "rtol", description: "", kind: Kind::Float { min: 1e-14, max: 1e-2, log: true }, default: Value::Float(1e-10) },
+                Spec { key: "force", description: "", kind: Kind::Choice(&["exact", "poly3"]), default: Value::Choice("exact".into()) },
+                Spec { key: "harmonics", description: "", kind: Kind::IntList { min: 0, max: 40 }, default: Value::IntList(vec![1]) },
+            ],
+        )
+    }
+
+    #[test]
+    fn parses_and_rejects_with_the_allowed_values() {
+        let mut s = sample();
+        s.set("rtol", "1e-9").unwrap();
+        assert_eq!(s.float("rtol"), 1e-9);
+        s.set("harmonics", "0-3,5").unwrap();
+        assert_eq!(s.int_list("harmonics"), &[0, 1, 2, 3, 5]);
+        let e = s.set("force", "poly7").unwrap_err().to_string();
+        assert!(e.contains("exact, poly3"), "{e}");
+        let e = s.set("nope", "1").unwrap_err().to_string();
+        assert!(e.contains("valid: rtol, force, harmonics"), "{e}");
+        assert!(s.set("rtol", "1").is_err());
+        assert!(s.set("harmonics", "41").is_err());
+    }
+}

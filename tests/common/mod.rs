@@ -1,0 +1,64 @@
+//! Helpers shared by the integration tests.
+#![allow(dead_code)]
+
+use backlash::{Harmonic, Model};
+use serde_json::Value;
+
+pub struct Case {
+    pub name: String,
+    pub model: Model,
+    pub initial: [f64; 2],
+    pub transient: Vec<[f64; 3]>,
+    pub steady: Value,
+}
+
+/// The reference cases copied from `../shared/reference/cases.json` (computed by an
+/// independent 8th-order integrator at rtol 1e-12).
+pub fn reference_cases() -> Vec<Case> {
+    let text = include_str!("../data/reference_cases.json");
+    let all: serde_json::Map<String, Value> = serde_json::from_str(text).unwrap();
+    all.into_iter()
+        .map(|(name, case)| {
+            let p = &case["params"];
+            let f = |k: &str| p[k].as_f64().unwrap();
+            let harmonics = p["harmonics"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|h| Harmonic { order: h[0].as_u64().unwrap() as u32, amplitude: h[1].as_f64().unwrap(), phase: h[2].as_f64().unwrap() })
+                .collect();
+            let model = Model {
+                inertia: f("I"),
+                stiffness: f("K"),
+                damping: f("C"),
+                stiffness_ratio: f("alpha"),
+                half_backlash: f("b"),
+                mean_force: f("Fm"),
+                harmonics,
+                omega: f("omega"),
+            };
+            let initial = [case["initial"][0].as_f64().unwrap(), case["initial"][1].as_f64().unwrap()];
+            let transient = case["transient"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|r| [r[0].as_f64().unwrap(), r[1].as_f64().unwrap(), r[2].as_f64().unwrap()])
+                .collect();
+            Case { name, model, initial, transient, steady: case["steady"].clone() }
+        })
+        .collect()
+}
+
+/// Seed Table 1 with the given half backlash.
+pub fn table1(half_backlash: f64, omega: f64) -> Model {
+    Model {
+        inertia: 1.0,
+        stiffness: 1.0,
+        damping: 0.05,
+        stiffness_ratio: 0.25,
+        half_backlash,
+        mean_force: 0.005,
+        harmonics: vec![Harmonic { order: 1, amplitude: 0.03, phase: 0.0 }],
+        omega,
+    }
+}
