@@ -12,7 +12,13 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 /// The state once an excitation period (t = n T) after `transient` periods, `count` points.
-pub fn poincare_section(model: &Model, initial: State, transient: usize, count: usize, control: &Control) -> Result<Vec<State>> {
+pub fn poincare_section(
+    model: &Model,
+    initial: State,
+    transient: usize,
+    count: usize,
+    control: &Control,
+) -> Result<Vec<State>> {
     model.validate()?;
     let flow = ExactFlow::new(model);
     let period = model.period();
@@ -71,12 +77,19 @@ pub fn bifurcation_diagram(
                 let mut z = initial;
                 let mut cols = Vec::with_capacity(omegas.len());
                 for (i, &omega) in omegas.iter().enumerate() {
-                    let here = Model { omega, ..model.clone() };
+                    let here = Model {
+                        omega,
+                        ..model.clone()
+                    };
                     // The first frequency of a chunk starts cold: a longer transient.
                     let skip = if i == 0 { 3 * transient } else { transient };
                     let points = poincare_section(&here, z, skip, samples, control)?;
                     z = *points.last().unwrap_or(&z);
-                    cols.push(BifurcationColumn { omega, direction, points });
+                    cols.push(BifurcationColumn {
+                        omega,
+                        direction,
+                        points,
+                    });
                     control.advance(1);
                 }
                 Ok(cols)
@@ -99,12 +112,19 @@ pub struct Attractor {
 
 /// Starts `method` from a grid of initial states (in parallel) over the box the motion can
 /// reach, and groups the steady states reached into distinct attractors.
-pub fn coexisting_attractors(method: &dyn Method, model: &Model, grid: usize, control: &Control) -> Result<Vec<Attractor>> {
+pub fn coexisting_attractors(
+    method: &dyn Method,
+    model: &Model,
+    grid: usize,
+    control: &Control,
+) -> Result<Vec<Attractor>> {
     model.validate()?;
     let grid = grid.clamp(2, 64);
     // A box a few times the size of the motion from rest, and never smaller than the clearance.
     let probe = method.steady(model, &Start::default(), control)?;
-    let reach_d = (2.0 * probe.amplitude + probe.mean.abs()).max(2.0 * model.half_backlash).max(1e-3);
+    let reach_d = (2.0 * probe.amplitude + probe.mean.abs())
+        .max(2.0 * model.half_backlash)
+        .max(1e-3);
     let reach_v = reach_d * model.omega.max(model.outer_natural_frequency());
     let starts: Vec<State> = (0..grid * grid)
         .map(|k| {
@@ -116,7 +136,16 @@ pub fn coexisting_attractors(method: &dyn Method, model: &Model, grid: usize, co
         .collect();
     let results: Vec<Result<SteadyState>> = starts
         .par_iter()
-        .map(|&z| method.steady(model, &Start { state: z, ..Start::default() }, control))
+        .map(|&z| {
+            method.steady(
+                model,
+                &Start {
+                    state: z,
+                    ..Start::default()
+                },
+                control,
+            )
+        })
         .collect();
     let mut groups: Vec<(SteadyState, usize)> = Vec::new();
     for r in results {
@@ -133,7 +162,13 @@ pub fn coexisting_attractors(method: &dyn Method, model: &Model, grid: usize, co
         }
     }
     let total = (grid * grid) as f64;
-    let mut out: Vec<Attractor> = groups.into_iter().map(|(steady, n)| Attractor { steady, share: n as f64 / total }).collect();
+    let mut out: Vec<Attractor> = groups
+        .into_iter()
+        .map(|(steady, n)| Attractor {
+            steady,
+            share: n as f64 / total,
+        })
+        .collect();
     out.sort_by(|a, b| b.share.total_cmp(&a.share));
     Ok(out)
 }

@@ -48,7 +48,10 @@ pub struct Comparison {
     pub seconds: f64,
 }
 
-fn serialize_result<S: serde::Serializer>(r: &Result<SteadyState, String>, s: S) -> Result<S::Ok, S::Error> {
+fn serialize_result<S: serde::Serializer>(
+    r: &Result<SteadyState, String>,
+    s: S,
+) -> Result<S::Ok, S::Error> {
     match r {
         Ok(state) => state.serialize(s),
         Err(e) => {
@@ -61,12 +64,19 @@ fn serialize_result<S: serde::Serializer>(r: &Result<SteadyState, String>, s: S)
 }
 
 /// Runs each method (in parallel) at `model.omega` from `start`.
-pub fn compare(model: &Model, start: &Start, chosen: &[Box<dyn Method>], control: &Control) -> Vec<Comparison> {
+pub fn compare(
+    model: &Model,
+    start: &Start,
+    chosen: &[Box<dyn Method>],
+    control: &Control,
+) -> Vec<Comparison> {
     let mut out: Vec<Comparison> = chosen
         .par_iter()
         .map(|method| {
             let clock = Instant::now();
-            let steady = method.steady(model, start, control).map_err(|e| e.to_string());
+            let steady = method
+                .steady(model, start, control)
+                .map_err(|e| e.to_string());
             let title = methods::info(method.name()).map(|i| i.title).unwrap_or("");
             Comparison {
                 method: method.name().to_string(),
@@ -77,7 +87,11 @@ pub fn compare(model: &Model, start: &Start, chosen: &[Box<dyn Method>], control
             }
         })
         .collect();
-    let exact = out.iter().find(|c| c.method == "exact").and_then(|c| c.steady.as_ref().ok()).cloned();
+    let exact = out
+        .iter()
+        .find(|c| c.method == "exact")
+        .and_then(|c| c.steady.as_ref().ok())
+        .cloned();
     if let Some(exact) = exact {
         for c in &mut out {
             if let Ok(s) = &c.steady {
@@ -92,6 +106,10 @@ pub fn compare(model: &Model, start: &Start, chosen: &[Box<dyn Method>], control
 pub fn all_methods() -> Vec<Box<dyn Method>> {
     methods::METHODS
         .iter()
-        .filter_map(|info| methods::default_settings(info.name).and_then(|s| methods::build(&s)).ok())
+        .filter_map(|info| {
+            methods::default_settings(info.name)
+                .and_then(|s| methods::build(&s))
+                .ok()
+        })
         .collect()
 }

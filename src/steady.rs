@@ -90,7 +90,12 @@ pub struct SearchSettings {
 
 impl Default for SearchSettings {
     fn default() -> Self {
-        SearchSettings { max_periods: 4000, tolerance: 1e-11, max_multiple: 8, lyapunov: true }
+        SearchSettings {
+            max_periods: 4000,
+            tolerance: 1e-11,
+            max_multiple: 8,
+            lyapunov: true,
+        }
     }
 }
 
@@ -100,7 +105,13 @@ fn spectral_radius(m: &Mat2) -> f64 {
 }
 
 /// Newton on P^m(z) = z with the monodromy matrix; returns the orbit's state and monodromy.
-fn shoot(flow: &dyn Flow, period: f64, multiple: u32, mut z: State, tolerance: f64) -> Option<(State, Mat2)> {
+fn shoot(
+    flow: &dyn Flow,
+    period: f64,
+    multiple: u32,
+    mut z: State,
+    tolerance: f64,
+) -> Option<(State, Mat2)> {
     let span = period * multiple as f64;
     let mut residual_norm = f64::INFINITY;
     for _ in 0..25 {
@@ -185,7 +196,15 @@ pub fn find_steady(
                     if accept(&mp) {
                         // A fixed point of P^m may repeat sooner: report the minimal period.
                         let (minimal, monodromy) = minimal_period(flow, period, zp, m as u32, mp)?;
-                        return measure_periodic(flow, model, method, zp, minimal, Some(monodromy), settings);
+                        return measure_periodic(
+                            flow,
+                            model,
+                            method,
+                            zp,
+                            minimal,
+                            Some(monodromy),
+                            settings,
+                        );
                     }
                 }
             }
@@ -196,7 +215,13 @@ pub fn find_steady(
 }
 
 /// The smallest divisor p of m with P^p(z) = z, and the monodromy over p periods.
-fn minimal_period(flow: &dyn Flow, period: f64, z: State, multiple: u32, monodromy: Mat2) -> Result<(u32, Mat2)> {
+fn minimal_period(
+    flow: &dyn Flow,
+    period: f64,
+    z: State,
+    multiple: u32,
+    monodromy: Mat2,
+) -> Result<(u32, Mat2)> {
     let scale = 1.0 + z[0].hypot(z[1]);
     for p in (1..multiple).filter(|p| multiple % p == 0) {
         let run = flow.run(0.0, z, period * p as f64, &[], true)?;
@@ -258,7 +283,13 @@ fn measure_aperiodic(
 
 /// The largest Lyapunov exponent over `periods` excitation periods from z, from the tangent
 /// map renormalised every period.
-pub fn lyapunov_exponent(flow: &dyn Flow, model: &Model, mut z: State, periods: usize, control: &Control) -> Result<f64> {
+pub fn lyapunov_exponent(
+    flow: &dyn Flow,
+    model: &Model,
+    mut z: State,
+    periods: usize,
+    control: &Control,
+) -> Result<f64> {
     let period = model.period();
     let mut tangent = [1.0, 1.0];
     let mut sum = 0.0;
@@ -266,7 +297,10 @@ pub fn lyapunov_exponent(flow: &dyn Flow, model: &Model, mut z: State, periods: 
         control.check()?;
         let run = flow.run(0.0, z, period, &[], true)?;
         let m = run.jacobian.expect("asked for the jacobian");
-        let next = [m[0][0] * tangent[0] + m[0][1] * tangent[1], m[1][0] * tangent[0] + m[1][1] * tangent[1]];
+        let next = [
+            m[0][0] * tangent[0] + m[0][1] * tangent[1],
+            m[1][0] * tangent[0] + m[1][1] * tangent[1],
+        ];
         let norm = next[0].hypot(next[1]);
         if !(norm > 0.0 && norm.is_finite()) {
             return Err(Error::Solver("the tangent map degenerated".into()));
@@ -279,7 +313,13 @@ pub fn lyapunov_exponent(flow: &dyn Flow, model: &Model, mut z: State, periods: 
 }
 
 /// Samples `periods` excitation periods from z and measures them.
-fn measure_window(flow: &dyn Flow, model: &Model, method: &str, z: State, periods: u32) -> Result<SteadyState> {
+fn measure_window(
+    flow: &dyn Flow,
+    model: &Model,
+    method: &str,
+    z: State,
+    periods: u32,
+) -> Result<SteadyState> {
     let period = model.period();
     let n = SAMPLES_PER_PERIOD * periods as usize;
     let dt = period * periods as f64 / n as f64;
@@ -287,7 +327,9 @@ fn measure_window(flow: &dyn Flow, model: &Model, method: &str, z: State, period
     let run = flow.run(0.0, z, period * periods as f64, &times, false)?;
     let refine = |t_lo: f64, z_lo: State, t_hi: f64, t: f64| -> State {
         let _ = t_hi;
-        flow.run(t_lo, z_lo, t, &[], false).map(|r| r.end).unwrap_or(z_lo)
+        flow.run(t_lo, z_lo, t, &[], false)
+            .map(|r| r.end)
+            .unwrap_or(z_lo)
     };
     let mut state = measure_samples(model, method, &run.samples, dt, periods, &refine);
     state.final_state = z;
@@ -310,9 +352,16 @@ pub fn measure_samples(
     let mean = d.iter().sum::<f64>() / n as f64;
     let rms = (d.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / n as f64).sqrt();
     let extreme = |sign: f64| -> f64 {
-        let (i, _) = d.iter().enumerate().fold((0, f64::NEG_INFINITY), |best, (i, &x)| {
-            if sign * x > best.1 { (i, sign * x) } else { best }
-        });
+        let (i, _) = d
+            .iter()
+            .enumerate()
+            .fold((0, f64::NEG_INFINITY), |best, (i, &x)| {
+                if sign * x > best.1 {
+                    (i, sign * x)
+                } else {
+                    best
+                }
+            });
         // The extremum lies where d' changes sign between the neighbouring samples.
         let lo = (i + n - 1) % n;
         let t_lo = if i == 0 { -dt } else { (i - 1) as f64 * dt };
@@ -324,13 +373,21 @@ pub fn measure_samples(
         }
         for _ in 0..60 {
             let m = 0.5 * (a + b);
-            if velocity(m) > 0.0 { a = m } else { b = m }
+            if velocity(m) > 0.0 {
+                a = m
+            } else {
+                b = m
+            }
             if b - a < 1e-15 * (1.0 + a.abs()) {
                 break;
             }
         }
         let refined = state_at(t_lo, z_lo, t_hi, 0.5 * (a + b))[0];
-        if sign * refined >= sign * d[i] { refined } else { d[i] }
+        if sign * refined >= sign * d[i] {
+            refined
+        } else {
+            d[i]
+        }
     };
     let max = extreme(1.0);
     let min = extreme(-1.0);
@@ -346,8 +403,19 @@ pub fn measure_samples(
         }
     };
     let p = periods as usize;
-    let harmonics = (1..=HARMONICS_REPORTED).map(|k| line(k * p, k as f64)).collect();
-    let subharmonic_half = if p % 2 == 0 { line(p / 2, 0.5) } else { Line { order: 0.5, frequency: 0.5 * model.omega, amplitude: 0.0, phase: 0.0 } };
+    let harmonics = (1..=HARMONICS_REPORTED)
+        .map(|k| line(k * p, k as f64))
+        .collect();
+    let subharmonic_half = if p % 2 == 0 {
+        line(p / 2, 0.5)
+    } else {
+        Line {
+            order: 0.5,
+            frequency: 0.5 * model.omega,
+            amplitude: 0.0,
+            phase: 0.0,
+        }
+    };
     SteadyState {
         method: method.to_string(),
         omega: model.omega,
@@ -364,7 +432,10 @@ pub fn measure_samples(
         lyapunov_exponent: None,
         final_state: samples.first().copied().unwrap_or([0.0, 0.0]),
         details: serde_json::Map::new(),
-        orbit: Orbit { dt, states: samples.to_vec() },
+        orbit: Orbit {
+            dt,
+            states: samples.to_vec(),
+        },
         warm_start: None,
     }
 }

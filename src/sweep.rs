@@ -40,7 +40,9 @@ impl std::str::FromStr for Directions {
             "up" => Ok(Directions::Up),
             "down" => Ok(Directions::Down),
             "both" => Ok(Directions::Both),
-            other => Err(Error::Input(format!("unknown direction `{other}`; valid: up, down, both"))),
+            other => Err(Error::Input(format!(
+                "unknown direction `{other}`; valid: up, down, both"
+            ))),
         }
     }
 }
@@ -58,10 +60,16 @@ impl SweepRequest {
     pub fn validate(&self) -> Result<()> {
         let ok = self.from.is_finite() && self.to.is_finite() && self.from > 0.0 && self.to > 0.0;
         if !ok {
-            return Err(Error::Input(format!("sweep range {}..{} must be positive and finite", self.from, self.to)));
+            return Err(Error::Input(format!(
+                "sweep range {}..{} must be positive and finite",
+                self.from, self.to
+            )));
         }
         if self.points < 1 || self.points > 1_000_000 {
-            return Err(Error::Input(format!("sweep points {} must be from 1 to 1000000", self.points)));
+            return Err(Error::Input(format!(
+                "sweep points {} must be from 1 to 1000000",
+                self.points
+            )));
         }
         Ok(())
     }
@@ -72,7 +80,9 @@ impl SweepRequest {
         if self.points == 1 {
             return vec![lo];
         }
-        (0..self.points).map(|i| lo + (hi - lo) * i as f64 / (self.points - 1) as f64).collect()
+        (0..self.points)
+            .map(|i| lo + (hi - lo) * i as f64 / (self.points - 1) as f64)
+            .collect()
     }
 }
 
@@ -164,7 +174,11 @@ pub fn sweep(
 ) -> Result<FrequencyResponse> {
     let grid = request.grid();
     let one_way = |direction: Direction| -> Result<Vec<SweepPoint>> {
-        let mut start = Start { state: initial, warm: None, continued: false };
+        let mut start = Start {
+            state: initial,
+            warm: None,
+            continued: false,
+        };
         let mut rows = Vec::with_capacity(grid.len());
         let order: Box<dyn Iterator<Item = &f64>> = match direction {
             Direction::Up => Box::new(grid.iter()),
@@ -172,13 +186,20 @@ pub fn sweep(
         };
         for &omega in order {
             control.check()?;
-            let here = Model { omega, ..model.clone() };
+            let here = Model {
+                omega,
+                ..model.clone()
+            };
             let state = method.steady(&here, &start, control)?;
             let row = SweepPoint::from_steady(&state, direction);
             sink(&row);
             rows.push(row);
             control.advance(1);
-            start = Start { state: state.final_state, warm: state.warm_start, continued: true };
+            start = Start {
+                state: state.final_state,
+                warm: state.warm_start,
+                continued: true,
+            };
         }
         Ok(rows)
     };
@@ -199,5 +220,8 @@ pub fn sweep(
             all
         }
     };
-    Ok(FrequencyResponse { points, bifurcations: Vec::new() })
+    Ok(FrequencyResponse {
+        points,
+        bifurcations: Vec::new(),
+    })
 }

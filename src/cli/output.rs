@@ -22,7 +22,13 @@ fn pretty(value: &serde_json::Value) -> String {
     s
 }
 
-pub fn trajectory(method: &str, omega: f64, times: &[f64], states: &[State], format: Format) -> String {
+pub fn trajectory(
+    method: &str,
+    omega: f64,
+    times: &[f64],
+    states: &[State],
+    format: Format,
+) -> String {
     match format {
         Format::Json => pretty(&json!({
             "method": method,
@@ -45,10 +51,21 @@ pub fn steady(state: &SteadyState, format: Format) -> String {
     match format {
         Format::Json | Format::Table => pretty(&serde_json::to_value(state).unwrap_or_default()),
         Format::Csv => {
-            let mut head = vec!["method", "omega", "period", "max", "min", "mean", "amplitude", "rms", "stable", "lyapunov_exponent"]
-                .into_iter()
-                .map(String::from)
-                .collect::<Vec<_>>();
+            let mut head = vec![
+                "method",
+                "omega",
+                "period",
+                "max",
+                "min",
+                "mean",
+                "amplitude",
+                "rms",
+                "stable",
+                "lyapunov_exponent",
+            ]
+            .into_iter()
+            .map(String::from)
+            .collect::<Vec<_>>();
             let mut row = vec![
                 state.method.clone(),
                 num(state.omega),
@@ -76,7 +93,8 @@ pub fn sweep(response: &FrequencyResponse, format: Format) -> String {
     match format {
         Format::Json => pretty(&serde_json::to_value(response).unwrap_or_default()),
         Format::Csv | Format::Table => {
-            let mut out = String::from("omega,direction,amplitude,max,min,mean,rms,h1,h2,h3,period,stable\n");
+            let mut out =
+                String::from("omega,direction,amplitude,max,min,mean,rms,h1,h2,h3,period,stable\n");
             for p in &response.points {
                 out.push_str(&format!(
                     "{},{},{},{},{},{},{},{},{},{},{},{}\n",
@@ -97,7 +115,10 @@ pub fn sweep(response: &FrequencyResponse, format: Format) -> String {
             if !response.bifurcations.is_empty() {
                 out.push_str("# bifurcations: kind,omega,amplitude\n");
                 for b in &response.bifurcations {
-                    let kind = serde_json::to_value(b.kind).ok().and_then(|v| v.as_str().map(String::from)).unwrap_or_default();
+                    let kind = serde_json::to_value(b.kind)
+                        .ok()
+                        .and_then(|v| v.as_str().map(String::from))
+                        .unwrap_or_default();
                     out.push_str(&format!("# {kind},{},{}\n", num(b.omega), num(b.amplitude)));
                 }
             }
@@ -119,7 +140,9 @@ pub fn comparison(model: &Model, rows: &[Comparison], format: Format) -> String 
                 match &c.steady {
                     Ok(s) => {
                         let h = |k: usize| s.harmonics.get(k).map_or(0.0, |l| l.amplitude);
-                        let (da, dh) = c.difference.map_or((f64::NAN, f64::NAN), |d| (d.amplitude, d.h1));
+                        let (da, dh) = c
+                            .difference
+                            .map_or((f64::NAN, f64::NAN), |d| (d.amplitude, d.h1));
                         out.push_str(&format!(
                             "{:<13} {:>11.6} {:>11.6} {:>11.6} {:>11.3e} {:>11.3e} {:>11.3e} {:>10.2e} {:>10.2e} {:>9.2}\n",
                             c.method, s.amplitude, s.max, s.min, h(0), h(1), h(2), da, dh, c.seconds * 1e3
@@ -160,7 +183,13 @@ pub fn bifurcation(columns: &[BifurcationColumn], format: Format) -> String {
             let mut out = String::from("omega,direction,d,v\n");
             for c in columns {
                 for p in &c.points {
-                    out.push_str(&format!("{},{},{},{}\n", num(c.omega), c.direction.as_str(), num(p[0]), num(p[1])));
+                    out.push_str(&format!(
+                        "{},{},{},{}\n",
+                        num(c.omega),
+                        c.direction.as_str(),
+                        num(p[0]),
+                        num(p[1])
+                    ));
                 }
             }
             out

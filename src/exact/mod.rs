@@ -70,7 +70,8 @@ impl ExactFlow {
             let acc = segment.dynamics.acceleration(segment.start + tau, z);
             (side * (unit * b - z[0]), -side * z[1], -side * acc)
         };
-        let step = (std::f64::consts::TAU / segment.dynamics.fastest / STEPS_PER_PERIOD).min(horizon);
+        let step =
+            (std::f64::consts::TAU / segment.dynamics.fastest / STEPS_PER_PERIOD).min(horizon);
         let mut left = 0.0;
         let mut at_left: Vec<(f64, f64, f64)> = (0..bounds.len()).map(|i| gap(0.0, i)).collect();
         loop {
@@ -82,7 +83,15 @@ impl ExactFlow {
                     Some(self.bracketed_exit(&gap, i, left, q_left, right))
                 } else if dq_left < 0.0 && dq_right > 0.0 {
                     // A minimum of q inside: a grazing touch crosses if it dips below zero.
-                    let turn = refine_root(|t| { let g = gap(t, i); (g.1, g.2) }, left, dq_left, right);
+                    let turn = refine_root(
+                        |t| {
+                            let g = gap(t, i);
+                            (g.1, g.2)
+                        },
+                        left,
+                        dq_left,
+                        right,
+                    );
                     let q_turn = gap(turn, i).0;
                     (q_turn < 0.0).then(|| self.bracketed_exit(&gap, i, left, q_left, turn))
                 } else {
@@ -130,14 +139,31 @@ impl ExactFlow {
                 return probe;
             }
         }
-        refine_root(|t| { let g = gap(t, which); (g.0, g.1) }, left, q_left, right)
+        refine_root(
+            |t| {
+                let g = gap(t, which);
+                (g.0, g.1)
+            },
+            left,
+            q_left,
+            right,
+        )
     }
 }
 
 impl Flow for ExactFlow {
-    fn run(&self, t0: f64, z0: State, t1: f64, times: &[f64], jacobian: bool) -> Result<FlowResult> {
-        if !(t1 >= t0) || !z0.iter().all(|x| x.is_finite()) {
-            return Err(Error::Solver(format!("bad interval [{t0}, {t1}] or state {z0:?}")));
+    fn run(
+        &self,
+        t0: f64,
+        z0: State,
+        t1: f64,
+        times: &[f64],
+        jacobian: bool,
+    ) -> Result<FlowResult> {
+        if t1.is_nan() || t0.is_nan() || t1 < t0 || !z0.iter().all(|x| x.is_finite()) {
+            return Err(Error::Solver(format!(
+                "bad interval [{t0}, {t1}] or state {z0:?}"
+            )));
         }
         let b = self.model.half_backlash;
         let mut t = t0;
@@ -185,8 +211,15 @@ impl Flow for ExactFlow {
             next_sample += 1;
         }
         if !z.iter().all(|x| x.is_finite()) {
-            return Err(Error::Solver(format!("the solution left the finite numbers by t = {t1}")));
+            return Err(Error::Solver(format!(
+                "the solution left the finite numbers by t = {t1}"
+            )));
         }
-        Ok(FlowResult { end: z, jacobian: jacobian.then_some(transition), samples, crossings })
+        Ok(FlowResult {
+            end: z,
+            jacobian: jacobian.then_some(transition),
+            samples,
+            crossings,
+        })
     }
 }

@@ -12,8 +12,14 @@ pub type Mat2 = [[f64; 2]; 2];
 
 pub fn mat_mul(a: &Mat2, b: &Mat2) -> Mat2 {
     [
-        [a[0][0] * b[0][0] + a[0][1] * b[1][0], a[0][0] * b[0][1] + a[0][1] * b[1][1]],
-        [a[1][0] * b[0][0] + a[1][1] * b[1][0], a[1][0] * b[0][1] + a[1][1] * b[1][1]],
+        [
+            a[0][0] * b[0][0] + a[0][1] * b[1][0],
+            a[0][0] * b[0][1] + a[0][1] * b[1][1],
+        ],
+        [
+            a[1][0] * b[0][0] + a[1][1] * b[1][0],
+            a[1][0] * b[0][1] + a[1][1] * b[1][1],
+        ],
     ]
 }
 
@@ -65,14 +71,21 @@ impl StageDynamics {
                 let norm = real * real + imag * imag;
                 let scale = stiffness + frequency * frequency;
                 let response = if norm.sqrt() <= 1e-13 * scale {
-                    Response::Secular { gain: -h.amplitude / (2.0 * frequency) }
+                    Response::Secular {
+                        gain: -h.amplitude / (2.0 * frequency),
+                    }
                 } else {
                     Response::Steady {
                         re: h.amplitude * real / norm,
                         im: -h.amplitude * imag / norm,
                     }
                 };
-                Drive { frequency, amplitude: h.amplitude, phase: h.phase, response }
+                Drive {
+                    frequency,
+                    amplitude: h.amplitude,
+                    phase: h.phase,
+                    response,
+                }
             })
             .collect();
         let discriminant = damping * damping / 4.0 - stiffness;
@@ -100,7 +113,10 @@ impl StageDynamics {
             let drift = self.constant_force / self.damping;
             (drift * tau, drift)
         } else {
-            (0.5 * self.constant_force * tau * tau, self.constant_force * tau)
+            (
+                0.5 * self.constant_force * tau * tau,
+                self.constant_force * tau,
+            )
         };
         for drive in &self.drives {
             let (sin, cos) = (drive.frequency * t + drive.phase).sin_cos();
@@ -138,7 +154,10 @@ impl StageDynamics {
             // sinh(x)/x by its series: the exponential form cancels near critical damping.
             let x2 = (self.root * tau).powi(2);
             let decay = (-half_c * tau).exp();
-            (decay * (1.0 + x2 / 2.0 + x2 * x2 / 24.0), decay * tau * (1.0 + x2 / 6.0 + x2 * x2 / 120.0))
+            (
+                decay * (1.0 + x2 / 2.0 + x2 * x2 / 24.0),
+                decay * tau * (1.0 + x2 / 6.0 + x2 * x2 / 120.0),
+            )
         } else {
             // e^{-c tau/2} cosh and sinh written with decaying exponentials only (no overflow).
             let slow = ((self.root - half_c) * tau).exp();
@@ -163,7 +182,11 @@ pub struct Segment<'a> {
 impl<'a> Segment<'a> {
     pub fn new(dynamics: &'a StageDynamics, start: f64, state: State) -> Self {
         let p = dynamics.particular(start, 0.0);
-        Segment { dynamics, start, homogeneous: [state[0] - p[0], state[1] - p[1]] }
+        Segment {
+            dynamics,
+            start,
+            homogeneous: [state[0] - p[0], state[1] - p[1]],
+        }
     }
 
     /// The state tau after the segment began.
@@ -191,7 +214,11 @@ mod tests {
         let (a, b, c) = (seg.state(tau - h), seg.state(tau), seg.state(tau + h));
         let dd = (a[0] - 2.0 * b[0] + c[0]) / (h * h);
         let dv = (c[0] - a[0]) / (2.0 * h);
-        assert!((dv - b[1]).abs() < 1e-6 * (1.0 + b[1].abs()), "velocity {dv} vs {}", b[1]);
+        assert!(
+            (dv - b[1]).abs() < 1e-6 * (1.0 + b[1].abs()),
+            "velocity {dv} vs {}",
+            b[1]
+        );
         (dd - dynamics.acceleration(0.3 + tau, b)).abs()
     }
 
@@ -199,8 +226,16 @@ mod tests {
     fn every_damping_case_solves_its_ode() {
         let base = Model {
             harmonics: vec![
-                Harmonic { order: 1, amplitude: 0.3, phase: 0.2 },
-                Harmonic { order: 3, amplitude: 0.1, phase: -1.0 },
+                Harmonic {
+                    order: 1,
+                    amplitude: 0.3,
+                    phase: 0.2,
+                },
+                Harmonic {
+                    order: 3,
+                    amplitude: 0.1,
+                    phase: -1.0,
+                },
             ],
             ..Model::default()
         };
@@ -215,11 +250,19 @@ mod tests {
             (0.0, 1.0, 1.0),
         ];
         for (damping, ratio, omega) in cases {
-            let model = Model { damping, stiffness_ratio: ratio, omega, ..base.clone() };
+            let model = Model {
+                damping,
+                stiffness_ratio: ratio,
+                omega,
+                ..base.clone()
+            };
             for stage in [Stage::Clearance, Stage::Drive, Stage::Back] {
                 for tau in [0.0001 + 1e-3, 0.7, 5.0] {
                     let r = residual(&model, stage, [0.2, -0.1], tau);
-                    assert!(r < 2e-5, "c={damping} a={ratio} {stage:?} tau={tau}: residual {r}");
+                    assert!(
+                        r < 2e-5,
+                        "c={damping} a={ratio} {stage:?} tau={tau}: residual {r}"
+                    );
                 }
                 let dynamics = StageDynamics::new(&model, stage);
                 let seg = Segment::new(&dynamics, 0.3, [0.2, -0.1]);
@@ -231,7 +274,10 @@ mod tests {
 
     #[test]
     fn propagator_determinant_is_liouville() {
-        let model = Model { damping: 0.7, ..Model::default() };
+        let model = Model {
+            damping: 0.7,
+            ..Model::default()
+        };
         let dynamics = StageDynamics::new(&model, Stage::Clearance);
         let phi = dynamics.propagator(2.5);
         let det = phi[0][0] * phi[1][1] - phi[0][1] * phi[1][0];

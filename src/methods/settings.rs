@@ -58,7 +58,11 @@ pub struct Settings {
 impl Settings {
     pub fn new(method: &'static str, specs: Vec<Spec>) -> Self {
         let values = specs.iter().map(|s| s.default.clone()).collect();
-        Settings { method, specs, values }
+        Settings {
+            method,
+            specs,
+            values,
+        }
     }
 
     fn index(&self, key: &str) -> Result<usize> {
@@ -67,7 +71,11 @@ impl Settings {
             Error::Input(if keys.is_empty() {
                 format!("method `{}` has no settings (got `{key}`)", self.method)
             } else {
-                format!("unknown setting `{key}` for method `{}`; valid: {}", self.method, keys.join(", "))
+                format!(
+                    "unknown setting `{key}` for method `{}`; valid: {}",
+                    self.method,
+                    keys.join(", ")
+                )
             })
         })
     }
@@ -75,9 +83,8 @@ impl Settings {
     /// Parses and checks `text` for `key`; the error lists what is allowed.
     pub fn set(&mut self, key: &str, text: &str) -> Result<()> {
         let i = self.index(key)?;
-        let value = parse(&self.specs[i], text.trim()).map_err(|why| {
-            Error::Input(format!("setting `{key}` of `{}`: {why}", self.method))
-        })?;
+        let value = parse(&self.specs[i], text.trim())
+            .map_err(|why| Error::Input(format!("setting `{key}` of `{}`: {why}", self.method)))?;
         self.values[i] = value;
         Ok(())
     }
@@ -89,7 +96,11 @@ impl Settings {
     }
 
     pub fn get(&self, key: &str) -> &Value {
-        let i = self.specs.iter().position(|s| s.key == key).expect("method reads its own keys");
+        let i = self
+            .specs
+            .iter()
+            .position(|s| s.key == key)
+            .expect("method reads its own keys");
         &self.values[i]
     }
 
@@ -124,7 +135,18 @@ impl Settings {
 
     /// One line per setting: key, allowed values, default, description (for --help).
     pub fn describe(&self) -> Vec<String> {
-        self.specs.iter().map(|s| format!("{}={} ({}; {})", s.key, s.default, allowed(&s.kind), s.description)).collect()
+        self.specs
+            .iter()
+            .map(|s| {
+                format!(
+                    "{}={} ({}; {})",
+                    s.key,
+                    s.default,
+                    allowed(&s.kind),
+                    s.description
+                )
+            })
+            .collect()
     }
 }
 
@@ -134,7 +156,9 @@ pub fn allowed(kind: &Kind) -> String {
         Kind::Float { min, max, .. } => format!("a number from {min} to {max}"),
         Kind::Int { min, max } => format!("an integer from {min} to {max}"),
         Kind::Choice(words) => format!("one of {}", words.join(", ")),
-        Kind::IntList { min, max } => format!("a list like 1,3,5 or 0-9 of integers from {min} to {max}"),
+        Kind::IntList { min, max } => {
+            format!("a list like 1,3,5 or 0-9 of integers from {min} to {max}")
+        }
     }
 }
 
@@ -142,7 +166,9 @@ fn parse(spec: &Spec, text: &str) -> std::result::Result<Value, String> {
     let range = || allowed(&spec.kind);
     match &spec.kind {
         Kind::Float { min, max, .. } => {
-            let x: f64 = text.parse().map_err(|_| format!("`{text}` is not a number; allowed {}", range()))?;
+            let x: f64 = text
+                .parse()
+                .map_err(|_| format!("`{text}` is not a number; allowed {}", range()))?;
             if x.is_finite() && x >= *min && x <= *max {
                 Ok(Value::Float(x))
             } else {
@@ -150,7 +176,9 @@ fn parse(spec: &Spec, text: &str) -> std::result::Result<Value, String> {
             }
         }
         Kind::Int { min, max } => {
-            let x: i64 = text.parse().map_err(|_| format!("`{text}` is not an integer; allowed {}", range()))?;
+            let x: i64 = text
+                .parse()
+                .map_err(|_| format!("`{text}` is not an integer; allowed {}", range()))?;
             if x >= *min && x <= *max {
                 Ok(Value::Int(x))
             } else {
@@ -165,9 +193,17 @@ fn parse(spec: &Spec, text: &str) -> std::result::Result<Value, String> {
         Kind::IntList { min, max } => {
             let mut out = Vec::new();
             for part in text.split(',').map(str::trim).filter(|p| !p.is_empty()) {
-                let bad = || format!("`{part}` is not an integer or a range a-b; allowed {}", range());
+                let bad = || {
+                    format!(
+                        "`{part}` is not an integer or a range a-b; allowed {}",
+                        range()
+                    )
+                };
                 let (lo, hi) = match part.split_once('-') {
-                    Some((a, b)) => (a.trim().parse::<i64>().map_err(|_| bad())?, b.trim().parse::<i64>().map_err(|_| bad())?),
+                    Some((a, b)) => (
+                        a.trim().parse::<i64>().map_err(|_| bad())?,
+                        b.trim().parse::<i64>().map_err(|_| bad())?,
+                    ),
                     None => {
                         let x = part.parse::<i64>().map_err(|_| bad())?;
                         (x, x)
@@ -196,9 +232,28 @@ mod tests {
         Settings::new(
             "demo",
             vec![
-                Spec { key: "rtol", description: "", kind: Kind::Float { min: 1e-14, max: 1e-2, log: true }, default: Value::Float(1e-10) },
-                Spec { key: "force", description: "", kind: Kind::Choice(&["exact", "poly3"]), default: Value::Choice("exact".into()) },
-                Spec { key: "harmonics", description: "", kind: Kind::IntList { min: 0, max: 40 }, default: Value::IntList(vec![1]) },
+                Spec {
+                    key: "rtol",
+                    description: "",
+                    kind: Kind::Float {
+                        min: 1e-14,
+                        max: 1e-2,
+                        log: true,
+                    },
+                    default: Value::Float(1e-10),
+                },
+                Spec {
+                    key: "force",
+                    description: "",
+                    kind: Kind::Choice(&["exact", "poly3"]),
+                    default: Value::Choice("exact".into()),
+                },
+                Spec {
+                    key: "harmonics",
+                    description: "",
+                    kind: Kind::IntList { min: 0, max: 40 },
+                    default: Value::IntList(vec![1]),
+                },
             ],
         )
     }

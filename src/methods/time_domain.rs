@@ -10,9 +10,31 @@ use crate::steady::SearchSettings;
 
 pub fn search_specs() -> Vec<Spec> {
     vec![
-        Spec { key: "max_periods", description: "excitation periods run forward at most to reach the steady state", kind: Kind::Int { min: 1, max: 1_000_000 }, default: Value::Int(4000) },
-        Spec { key: "tolerance", description: "relative tolerance of the periodic state (Newton shooting)", kind: Kind::Float { min: 1e-14, max: 1e-3, log: true }, default: Value::Float(1e-11) },
-        Spec { key: "max_multiple", description: "longest response period looked for, in excitation periods", kind: Kind::Int { min: 1, max: 32 }, default: Value::Int(8) },
+        Spec {
+            key: "max_periods",
+            description: "excitation periods run forward at most to reach the steady state",
+            kind: Kind::Int {
+                min: 1,
+                max: 1_000_000,
+            },
+            default: Value::Int(4000),
+        },
+        Spec {
+            key: "tolerance",
+            description: "relative tolerance of the periodic state (Newton shooting)",
+            kind: Kind::Float {
+                min: 1e-14,
+                max: 1e-3,
+                log: true,
+            },
+            default: Value::Float(1e-11),
+        },
+        Spec {
+            key: "max_multiple",
+            description: "longest response period looked for, in excitation periods",
+            kind: Kind::Int { min: 1, max: 32 },
+            default: Value::Int(8),
+        },
     ]
 }
 
@@ -26,7 +48,13 @@ pub fn search_settings(settings: &Settings) -> SearchSettings {
 }
 
 /// Runs `flow` over `times` in chunks of a few periods, checking for cancellation between.
-pub fn sampled_run(flow: &dyn Flow, model: &Model, initial: State, times: &[f64], control: &Control) -> Result<Vec<State>> {
+pub fn sampled_run(
+    flow: &dyn Flow,
+    model: &Model,
+    initial: State,
+    times: &[f64],
+    control: &Control,
+) -> Result<Vec<State>> {
     let chunk = 20.0 * model.period();
     let mut out = Vec::with_capacity(times.len());
     let (mut t, mut z) = (0.0, initial);

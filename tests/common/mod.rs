@@ -25,7 +25,11 @@ pub fn reference_cases() -> Vec<Case> {
                 .as_array()
                 .unwrap()
                 .iter()
-                .map(|h| Harmonic { order: h[0].as_u64().unwrap() as u32, amplitude: h[1].as_f64().unwrap(), phase: h[2].as_f64().unwrap() })
+                .map(|h| Harmonic {
+                    order: h[0].as_u64().unwrap() as u32,
+                    amplitude: h[1].as_f64().unwrap(),
+                    phase: h[2].as_f64().unwrap(),
+                })
                 .collect();
             let model = Model {
                 inertia: f("I"),
@@ -37,14 +41,29 @@ pub fn reference_cases() -> Vec<Case> {
                 harmonics,
                 omega: f("omega"),
             };
-            let initial = [case["initial"][0].as_f64().unwrap(), case["initial"][1].as_f64().unwrap()];
+            let initial = [
+                case["initial"][0].as_f64().unwrap(),
+                case["initial"][1].as_f64().unwrap(),
+            ];
             let transient = case["transient"]
                 .as_array()
                 .unwrap()
                 .iter()
-                .map(|r| [r[0].as_f64().unwrap(), r[1].as_f64().unwrap(), r[2].as_f64().unwrap()])
+                .map(|r| {
+                    [
+                        r[0].as_f64().unwrap(),
+                        r[1].as_f64().unwrap(),
+                        r[2].as_f64().unwrap(),
+                    ]
+                })
                 .collect();
-            Case { name, model, initial, transient, steady: case["steady"].clone() }
+            Case {
+                name,
+                model,
+                initial,
+                transient,
+                steady: case["steady"].clone(),
+            }
         })
         .collect()
 }
@@ -58,7 +77,11 @@ pub fn table1(half_backlash: f64, omega: f64) -> Model {
         stiffness_ratio: 0.25,
         half_backlash,
         mean_force: 0.005,
-        harmonics: vec![Harmonic { order: 1, amplitude: 0.03, phase: 0.0 }],
+        harmonics: vec![Harmonic {
+            order: 1,
+            amplitude: 0.03,
+            phase: 0.0,
+        }],
         omega,
     }
 }

@@ -1,0 +1,119 @@
+//! Frequency sweeps: hysteresis and jumps of Table 1 with b = 0.1.
+
+mod common;
+
+use backlash::methods::build_with;
+use backlash::sweep::{frequency_response, Direction, Directions, SweepRequest};
+use backlash::Control;
+
+/// The frequency between the two points where the amplitude changes by more than `factor`.
+fn jumps(points: &[(f64, f64)], factor: f64) -> Vec<f64> {
+    points
+        .windows(2)
+        .filter(|w| (w[1].1 / w[0].1).max(w[0].1 / w[1].1) > factor)
+        .map(|w| 0.5 * (w[0].0 + w[1].0))
+        .collect()
+}
+
+#[test]
+fn table1_b01_jumps_down_going_up_and_up_well_below_going_down() {
+    let model = common::table1(0.1, 0.8);
+    let method = build_with("exact", &[]).unwrap();
+    let request = SweepRequest {
+        from: 0.6,
+        to: 1.1,
+        points: 101,
+        directions: Directions::Both,
+    };
+    let response = frequency_response(
+        method.as_ref(),
+        &model,
+        &request,
+        [0.0, 0.0],
+        &Control::new(),
+        &|_| {},
+    )
+    .unwrap();
+    let pick = |d: Direction| -> Vec<(f64, f64)> {
+        response
+            .points
+            .iter()
+            .filter(|p| p.direction == d)
+            .map(|p| (p.omega, p.amplitude))
+            .collect()
+    };
+    let up = pick(Direction::Up);
+    let down = pick(Direction::Down);
+    assert_eq!(up.len(), 101);
+    assert_eq!(down.len(), 101);
+    let up_jumps = jumps(&up, 3.0);
+    let down_jumps = jumps(&down, 2.0);
+    assert_eq!(up_jumps.len(), 1, "up: {up_jumps:?}");
+    assert_eq!(down_jumps.len(), 1, "down: {down_jumps:?}");
+    assert!(
+        (up_jumps[0] - 0.93).abs() < 0.01,
+        "up jump at {}",
+        up_jumps[0]
+    );
+    assert!(down_jumps[0] < 0.85, "down jump at {}", down_jumps[0]);
+    // Between the jumps the two sweeps sit on different branches.
+    let at = |v: &[(f64, f64)], w: f64| v.iter().find(|p| (p.0 - w).abs() < 1e-9).unwrap().1;
+    assert!(at(&up, 0.8) > 3.0 * at(&down, 0.8));
+    // Every point is a stable periodic orbit, the way a rig would show it.
+    assert!(response.points.iter().all(|p| p.stable == Some(true)));
+}
+
+#[test]
+fn sweeps_can_be_cancelled() {
+    let model = common::table1(0.1, 0.8);
+    let method = build_with("exact", &[]).unwrap();
+    let control = Control::new();
+    control.cancel();
+    let request = SweepRequest {
+        from: 0.6,
+        to: 1.1,
+        points: 50,
+        directions: Directions::Both,
+    };
+    let r = frequency_response(
+        method.as_ref(),
+        &model,
+        &request,
+        [0.0, 0.0],
+        &control,
+        &|_| {},
+    );
+    assert_eq!(r.unwrap_err(), backlash::Error::Cancelled);
+}
+
+#[test]
+fn integration_sweep_agrees_with_exact() {
+    let model = common::table1(0.1, 0.8);
+    let request = SweepRequest {
+        from: 0.6,
+        to: 1.1,
+        points: 21,
+        directions: Directions::Up,
+    };
+    let run = |name: &str| {
+        frequency_response(
+            build_with(name, &[]).unwrap().as_ref(),
+            &model,
+            &request,
+            [0.0, 0.0],
+            &Control::new(),
+            &|_| {},
+        )
+        .unwrap()
+    };
+    let (a, b) = (run("exact"), run("integration"));
+    for (x, y) in a.points.iter().zip(&b.points) {
+        assert!(
+            (x.amplitude - y.amplitude).abs() < 1e-6,
+            "w={}: {} vs {}",
+            x.omega,
+            x.amplitude,
+            y.amplitude
+        );
+    }
+}
