@@ -11,77 +11,50 @@ fn table1_b01() -> Model {
     preset::load("table1_b01").unwrap().model
 }
 
-fn sweep(
-    c: &mut Criterion,
-    name: &str,
-    method: &str,
-    options: &[(&str, &str)],
-    request: SweepRequest,
-) {
+fn sweep(c: &mut Criterion, name: &str, method: &str, options: &[(&str, &str)], request: SweepRequest) {
     let model = table1_b01();
-    let options: Vec<(String, String)> = options
-        .iter()
-        .map(|(k, v)| (k.to_string(), v.to_string()))
-        .collect();
+    let options: Vec<(String, String)> = options.iter().map(|(k, v)| (k.to_string(), v.to_string())).collect();
     let method = build_with(method, &options).unwrap();
     c.bench_function(name, |b| {
         b.iter(|| {
-            let r = frequency_response(
-                method.as_ref(),
-                &model,
-                &request,
-                [0.0, 0.0],
-                &Control::new(),
-                &|_| {},
-            )
-            .unwrap();
+            let r =
+                frequency_response(method.as_ref(), &model, &request, [0.0, 0.0], &Control::new(), &|_| {}).unwrap();
             black_box(r.points.len())
         })
     });
 }
 
 fn exact_sweep(c: &mut Criterion) {
-    let request = SweepRequest {
-        from: 0.2,
-        to: 2.0,
-        points: 400,
-        directions: Directions::Both,
-    };
+    let request = SweepRequest { from: 0.2, to: 2.0, points: 400, directions: Directions::Both };
+    sweep(c, "exact sweep 400 points both directions (table1 b=0.1, 0.2..2.0)", "exact", &[], request);
+}
+
+fn approximate_curves(c: &mut Criterion) {
+    let ritz = SweepRequest { from: 0.2, to: 2.0, points: 200, directions: Directions::Up };
     sweep(
         c,
-        "exact sweep 400 points both directions (table1 b=0.1, 0.2..2.0)",
-        "exact",
-        &[],
-        request,
+        "ritz 200 points, harmonics 1,3,5,7,9, exact fs (table1 b=0.1)",
+        "ritz",
+        &[("harmonics", "1,3,5,7,9")],
+        ritz,
     );
+    let curve = SweepRequest { from: 0.2, to: 2.0, points: 2000, directions: Directions::Both };
+    sweep(c, "perturbation curve 2000 frequencies, both branches (table1 b=0.1)", "perturbation", &[], curve);
 }
 
 fn steady_points(c: &mut Criterion) {
-    let model = Model {
-        omega: 0.85,
-        ..table1_b01()
-    };
+    let model = Model { omega: 0.85, ..table1_b01() };
     for name in ["exact", "integration"] {
         let method = build_with(name, &[]).unwrap();
-        c.bench_function(
-            &format!("{name} steady state from rest (table1 b=0.1, w=0.85)"),
-            |b| {
-                b.iter(|| {
-                    black_box(
-                        method
-                            .steady(&model, &Start::default(), &Control::new())
-                            .unwrap()
-                            .amplitude,
-                    )
-                })
-            },
-        );
+        c.bench_function(&format!("{name} steady state from rest (table1 b=0.1, w=0.85)"), |b| {
+            b.iter(|| black_box(method.steady(&model, &Start::default(), &Control::new()).unwrap().amplitude))
+        });
     }
 }
 
 criterion_group! {
     name = benches;
     config = Criterion::default().sample_size(20);
-    targets = exact_sweep, steady_points
+    targets = exact_sweep, approximate_curves, steady_points
 }
 criterion_main!(benches);

@@ -68,8 +68,8 @@ pub fn bifurcation_diagram(
     let mut out = Vec::new();
     for &direction in directions {
         let ordered: Vec<f64> = match direction {
-            Direction::Up => grid.clone(),
             Direction::Down => grid.iter().rev().copied().collect(),
+            _ => grid.clone(),
         };
         let parts: Vec<Result<Vec<BifurcationColumn>>> = ordered
             .par_chunks(chunk)
@@ -77,19 +77,12 @@ pub fn bifurcation_diagram(
                 let mut z = initial;
                 let mut cols = Vec::with_capacity(omegas.len());
                 for (i, &omega) in omegas.iter().enumerate() {
-                    let here = Model {
-                        omega,
-                        ..model.clone()
-                    };
+                    let here = Model { omega, ..model.clone() };
                     // The first frequency of a chunk starts cold: a longer transient.
                     let skip = if i == 0 { 3 * transient } else { transient };
                     let points = poincare_section(&here, z, skip, samples, control)?;
                     z = *points.last().unwrap_or(&z);
-                    cols.push(BifurcationColumn {
-                        omega,
-                        direction,
-                        points,
-                    });
+                    cols.push(BifurcationColumn { omega, direction, points });
                     control.advance(1);
                 }
                 Ok(cols)
@@ -122,9 +115,7 @@ pub fn coexisting_attractors(
     let grid = grid.clamp(2, 64);
     // A box a few times the size of the motion from rest, and never smaller than the clearance.
     let probe = method.steady(model, &Start::default(), control)?;
-    let reach_d = (2.0 * probe.amplitude + probe.mean.abs())
-        .max(2.0 * model.half_backlash)
-        .max(1e-3);
+    let reach_d = (2.0 * probe.amplitude + probe.mean.abs()).max(2.0 * model.half_backlash).max(1e-3);
     let reach_v = reach_d * model.omega.max(model.outer_natural_frequency());
     let starts: Vec<State> = (0..grid * grid)
         .map(|k| {
@@ -134,19 +125,8 @@ pub fn coexisting_attractors(
             [u * reach_d, w * reach_v]
         })
         .collect();
-    let results: Vec<Result<SteadyState>> = starts
-        .par_iter()
-        .map(|&z| {
-            method.steady(
-                model,
-                &Start {
-                    state: z,
-                    ..Start::default()
-                },
-                control,
-            )
-        })
-        .collect();
+    let results: Vec<Result<SteadyState>> =
+        starts.par_iter().map(|&z| method.steady(model, &Start { state: z, ..Start::default() }, control)).collect();
     let mut groups: Vec<(SteadyState, usize)> = Vec::new();
     for r in results {
         let s = r?;
@@ -162,13 +142,8 @@ pub fn coexisting_attractors(
         }
     }
     let total = (grid * grid) as f64;
-    let mut out: Vec<Attractor> = groups
-        .into_iter()
-        .map(|(steady, n)| Attractor {
-            steady,
-            share: n as f64 / total,
-        })
-        .collect();
+    let mut out: Vec<Attractor> =
+        groups.into_iter().map(|(steady, n)| Attractor { steady, share: n as f64 / total }).collect();
     out.sort_by(|a, b| b.share.total_cmp(&a.share));
     Ok(out)
 }

@@ -2,6 +2,7 @@
 //! comparison of its four methods, plus harmonic balance).
 
 use crate::control::Control;
+use crate::fourier::Series;
 use crate::methods::{self, Method};
 use crate::model::Model;
 use crate::steady::{Start, SteadyState};
@@ -48,10 +49,7 @@ pub struct Comparison {
     pub seconds: f64,
 }
 
-fn serialize_result<S: serde::Serializer>(
-    r: &Result<SteadyState, String>,
-    s: S,
-) -> Result<S::Ok, S::Error> {
+fn serialize_result<S: serde::Serializer>(r: &Result<SteadyState, String>, s: S) -> Result<S::Ok, S::Error> {
     match r {
         Ok(state) => state.serialize(s),
         Err(e) => {
@@ -63,35 +61,33 @@ fn serialize_result<S: serde::Serializer>(
     }
 }
 
-/// Runs each method (in parallel) at `model.omega` from `start`.
-pub fn compare(
-    model: &Model,
-    start: &Start,
-    chosen: &[Box<dyn Method>],
-    control: &Control,
-) -> Vec<Comparison> {
+fn run_one(method: &dyn Method, model: &Model, start: &Start, control: &Control) -> Comparison {
+    let clock = Instant::now();
+    let steady = method.steady(model, start, control).map_err(|e| e.to_string());
+    let title = methods::info(method.name()).map(|i| i.title).unwrap_or("");
+    Comparison {
+        method: method.name().to_string(),
+        title: title.to_string(),
+        steady,
+        difference: None,
+        seconds: clock.elapsed().as_secs_f64(),
+    }
+}
+
+/// Runs each method at `model.omega` from `start`: the exact method first, then the others in
+/// parallel, hinted with the exact orbit so that all report the same branch.
+pub fn compare(model: &Model, start: &Start, chosen: &[Box<dyn Method>], control: &Control) -> Vec<Comparison> {
+    let exact_first = chosen.iter().find(|m| m.name() == "exact").map(|m| run_one(m.as_ref(), model, start, control));
+    let hint = exact_first.as_ref().and_then(|c| c.steady.as_ref().ok()).map(Series::from_steady);
+    let hinted = Start { hint: hint.or_else(|| start.hint.clone()), ..start.clone() };
     let mut out: Vec<Comparison> = chosen
         .par_iter()
-        .map(|method| {
-            let clock = Instant::now();
-            let steady = method
-                .steady(model, start, control)
-                .map_err(|e| e.to_string());
-            let title = methods::info(method.name()).map(|i| i.title).unwrap_or("");
-            Comparison {
-                method: method.name().to_string(),
-                title: title.to_string(),
-                steady,
-                difference: None,
-                seconds: clock.elapsed().as_secs_f64(),
-            }
+        .map(|method| match (&exact_first, method.name()) {
+            (Some(done), "exact") => done.clone(),
+            _ => run_one(method.as_ref(), model, &hinted, control),
         })
         .collect();
-    let exact = out
-        .iter()
-        .find(|c| c.method == "exact")
-        .and_then(|c| c.steady.as_ref().ok())
-        .cloned();
+    let exact = exact_first.and_then(|c| c.steady.ok());
     if let Some(exact) = exact {
         for c in &mut out {
             if let Ok(s) = &c.steady {
@@ -106,10 +102,6 @@ pub fn compare(
 pub fn all_methods() -> Vec<Box<dyn Method>> {
     methods::METHODS
         .iter()
-        .filter_map(|info| {
-            methods::default_settings(info.name)
-                .and_then(|s| methods::build(&s))
-                .ok()
-        })
+        .filter_map(|info| methods::default_settings(info.name).and_then(|s| methods::build(&s)).ok())
         .collect()
 }

@@ -6,11 +6,7 @@ use std::fmt;
 #[derive(Debug, Clone, PartialEq)]
 pub enum Error {
     /// A parameter is outside its allowed range or not finite.
-    Parameter {
-        field: String,
-        value: f64,
-        allowed: String,
-    },
+    Parameter { field: String, value: f64, allowed: String },
     /// A `KEY=VALUE` or option the user gave could not be understood.
     Input(String),
     /// A file (preset, theme) could not be read or parsed.
@@ -24,15 +20,8 @@ pub enum Error {
 impl fmt::Display for Error {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            Error::Parameter {
-                field,
-                value,
-                allowed,
-            } => {
-                write!(
-                    f,
-                    "parameter `{field}` = {value} is out of range: allowed {allowed}"
-                )
+            Error::Parameter { field, value, allowed } => {
+                write!(f, "parameter `{field}` = {value} is out of range: allowed {allowed}")
             }
             Error::Input(message) => write!(f, "{message}"),
             Error::File { path, message } => write!(f, "{path}: {message}"),

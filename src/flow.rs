@@ -22,8 +22,7 @@ pub struct FlowResult {
 pub trait Flow: Sync {
     /// Advances from (t0, z0) to t1 and samples the state at `times` (ascending, within
     /// [t0, t1]).
-    fn run(&self, t0: f64, z0: State, t1: f64, times: &[f64], jacobian: bool)
-        -> Result<FlowResult>;
+    fn run(&self, t0: f64, z0: State, t1: f64, times: &[f64], jacobian: bool) -> Result<FlowResult>;
 }
 
 /// Eigenvalues of a 2x2 matrix as (re, im) pairs, largest modulus first.
@@ -35,11 +34,7 @@ pub fn eigenvalues(m: &Mat2) -> [[f64; 2]; 2] {
         let r = disc.sqrt();
         // The larger root directly, the smaller from the product: no cancellation.
         let big = trace / 2.0 + r.copysign(trace);
-        let small = if big != 0.0 {
-            det / big
-        } else {
-            trace / 2.0 - r.copysign(trace)
-        };
+        let small = if big != 0.0 { det / big } else { trace / 2.0 - r.copysign(trace) };
         [[big, 0.0], [small, 0.0]]
     } else {
         let i = (-disc).sqrt();
@@ -73,11 +68,7 @@ pub fn refine_root(f: impl Fn(f64) -> (f64, f64), mut a: f64, mut fa: f64, mut b
         }
         let newton = x - fx / dfx;
         let (lo, hi) = if a < b { (a, b) } else { (b, a) };
-        x = if newton.is_finite()
-            && newton > lo
-            && newton < hi
-            && (newton - x).abs() < 0.5 * (hi - lo)
-        {
+        x = if newton.is_finite() && newton > lo && newton < hi && (newton - x).abs() < 0.5 * (hi - lo) {
             newton
         } else {
             0.5 * (a + b)

@@ -21,11 +21,7 @@ pub struct Tolerances {
 
 impl Default for Tolerances {
     fn default() -> Self {
-        Tolerances {
-            relative: 1e-10,
-            absolute: 1e-12,
-            max_steps: 20_000_000,
-        }
+        Tolerances { relative: 1e-10, absolute: 1e-12, max_steps: 20_000_000 }
     }
 }
 
@@ -89,18 +85,13 @@ impl Step {
         let theta = (t - self.t) / self.h;
         let theta1 = 1.0 - theta;
         let r = &self.rcont;
-        std::array::from_fn(|i| {
-            r[0][i] + theta * (r[1][i] + theta1 * (r[2][i] + theta * (r[3][i] + theta1 * r[4][i])))
-        })
+        std::array::from_fn(|i| r[0][i] + theta * (r[1][i] + theta1 * (r[2][i] + theta * (r[3][i] + theta1 * r[4][i]))))
     }
 }
 
 impl Integrator {
     pub fn new(model: &Model, tolerances: Tolerances) -> Self {
-        Integrator {
-            model: model.clone(),
-            tolerances,
-        }
+        Integrator { model: model.clone(), tolerances }
     }
 
     /// The right-hand side with the stage held fixed, so it is smooth inside a step.
@@ -142,29 +133,13 @@ impl Integrator {
         };
         let k2 = self.rhs(stage, dims, t + C2 * h, &comb(&[(A21, k1)]));
         let k3 = self.rhs(stage, dims, t + C3 * h, &comb(&[(A31, k1), (A32, &k2)]));
-        let k4 = self.rhs(
-            stage,
-            dims,
-            t + C4 * h,
-            &comb(&[(A41, k1), (A42, &k2), (A43, &k3)]),
-        );
-        let k5 = self.rhs(
-            stage,
-            dims,
-            t + C5 * h,
-            &comb(&[(A51, k1), (A52, &k2), (A53, &k3), (A54, &k4)]),
-        );
-        let k6 = self.rhs(
-            stage,
-            dims,
-            t + h,
-            &comb(&[(A61, k1), (A62, &k2), (A63, &k3), (A64, &k4), (A65, &k5)]),
-        );
+        let k4 = self.rhs(stage, dims, t + C4 * h, &comb(&[(A41, k1), (A42, &k2), (A43, &k3)]));
+        let k5 = self.rhs(stage, dims, t + C5 * h, &comb(&[(A51, k1), (A52, &k2), (A53, &k3), (A54, &k4)]));
+        let k6 = self.rhs(stage, dims, t + h, &comb(&[(A61, k1), (A62, &k2), (A63, &k3), (A64, &k4), (A65, &k5)]));
         let y_new = comb(&[(A71, k1), (A73, &k3), (A74, &k4), (A75, &k5), (A76, &k6)]);
         let k7 = self.rhs(stage, dims, t + h, &y_new);
-        let err: Vector = std::array::from_fn(|i| {
-            h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i])
-        });
+        let err: Vector =
+            std::array::from_fn(|i| h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]));
         (y_new, err, [*k1, k2, k3, k4, k5, k6, k7])
     }
 
@@ -288,18 +263,9 @@ impl Integrator {
 }
 
 impl Flow for Integrator {
-    fn run(
-        &self,
-        t0: f64,
-        z0: State,
-        t1: f64,
-        times: &[f64],
-        jacobian: bool,
-    ) -> Result<FlowResult> {
+    fn run(&self, t0: f64, z0: State, t1: f64, times: &[f64], jacobian: bool) -> Result<FlowResult> {
         if t1.is_nan() || t0.is_nan() || t1 < t0 || !z0.iter().all(|x| x.is_finite()) {
-            return Err(Error::Solver(format!(
-                "bad interval [{t0}, {t1}] or state {z0:?}"
-            )));
+            return Err(Error::Solver(format!("bad interval [{t0}, {t1}] or state {z0:?}")));
         }
         let dims = if jacobian { 6 } else { 2 };
         let b = self.model.half_backlash;
@@ -307,9 +273,7 @@ impl Flow for Integrator {
         let mut y: Vector = [z0[0], z0[1], 1.0, 0.0, 0.0, 1.0];
         let mut stage = self.model.stage_at(t, z0);
         let mut k1 = self.rhs(stage, dims, t, &y);
-        let mut h = (0.05 / self.model.fastest_frequency())
-            .min(t1 - t0)
-            .max(1e-12);
+        let mut h = (0.05 / self.model.fastest_frequency()).min(t1 - t0).max(1e-12);
         let mut samples = Vec::with_capacity(times.len());
         let mut next_sample = 0;
         let mut crossings = 0;
@@ -331,9 +295,7 @@ impl Flow for Integrator {
             let (y_new, err, k) = self.try_step(stage, dims, t, &y, &k1, h_try);
             let norm = self.error_norm(dims, &y, &y_new, &err);
             if !norm.is_finite() {
-                return Err(Error::Solver(format!(
-                    "the solution left the finite numbers at t = {t}"
-                )));
+                return Err(Error::Solver(format!("the solution left the finite numbers at t = {t}")));
             }
             if norm > 1.0 {
                 h = h_try * (0.9 * norm.powf(-0.2)).max(0.2);
@@ -354,11 +316,7 @@ impl Flow for Integrator {
                 samples.push([v[0], v[1]]);
                 next_sample += 1;
             }
-            let factor = if norm == 0.0 {
-                5.0
-            } else {
-                (0.9 * norm.powf(-0.2)).clamp(0.2, 5.0)
-            };
+            let factor = if norm == 0.0 { 5.0 } else { (0.9 * norm.powf(-0.2)).clamp(0.2, 5.0) };
             if exit.is_some() {
                 y_end[0] = if y_end[0] > 0.0 { b } else { -b };
                 stage = self.model.stage_at(t_end, [y_end[0], y_end[1]]);
@@ -395,12 +353,7 @@ fn dense(y0: &Vector, y1: &Vector, k: &[Vector; 7], h: f64) -> [Vector; 5] {
     let r3: Vector = std::array::from_fn(|i| h * k[0][i] - r2[i]);
     let r4: Vector = std::array::from_fn(|i| r2[i] - h * k[6][i] - r3[i]);
     let r5: Vector = std::array::from_fn(|i| {
-        h * (D1 * k[0][i]
-            + D3 * k[2][i]
-            + D4 * k[3][i]
-            + D5 * k[4][i]
-            + D6 * k[5][i]
-            + D7 * k[6][i])
+        h * (D1 * k[0][i] + D3 * k[2][i] + D4 * k[3][i] + D5 * k[4][i] + D6 * k[5][i] + D7 * k[6][i])
     });
     [r1, r2, r3, r4, r5]
 }

@@ -22,11 +22,8 @@ fn main() {
             }
             // One clear line, not a usage dump.
             let text = e.render().to_string();
-            let head: Vec<&str> = text
-                .lines()
-                .take_while(|l| !l.trim().is_empty() && !l.starts_with("Usage:"))
-                .map(str::trim)
-                .collect();
+            let head: Vec<&str> =
+                text.lines().take_while(|l| !l.trim().is_empty() && !l.starts_with("Usage:")).map(str::trim).collect();
             eprintln!("{} (see `backlash --help`)", head.join(" "));
             std::process::exit(2);
         }

@@ -59,11 +59,7 @@ pub const MODEL_KEYS: &[(&str, &str, &str)] = &[
     ("inertia", "I", "effective inertia, > 0"),
     ("stiffness", "K", "mesh stiffness, > 0"),
     ("damping", "C", "viscous damping, >= 0"),
-    (
-        "stiffness_ratio",
-        "alpha",
-        "inner-stage stiffness ratio, >= 0",
-    ),
+    ("stiffness_ratio", "alpha", "inner-stage stiffness ratio, >= 0"),
     ("half_backlash", "b", "half the backlash, >= 0"),
     ("mean_force", "Fm", "mean torque over inertia, finite"),
     ("amplitude", "Fp", "first harmonic's amplitude, finite"),
@@ -80,11 +76,7 @@ impl Default for Model {
             stiffness_ratio: 0.25,
             half_backlash: 1.0,
             mean_force: 0.005,
-            harmonics: vec![Harmonic {
-                order: 1,
-                amplitude: 0.03,
-                phase: 0.0,
-            }],
+            harmonics: vec![Harmonic { order: 1, amplitude: 0.03, phase: 0.0 }],
             omega: 0.8,
         }
     }
@@ -107,11 +99,7 @@ impl Model {
     ) -> Result<Model> {
         for (field, value) in [("I1", inertia_1), ("I2", inertia_2)] {
             if !(value.is_finite() && value > 0.0) {
-                return Err(Error::Parameter {
-                    field: field.into(),
-                    value,
-                    allowed: "> 0".into(),
-                });
+                return Err(Error::Parameter { field: field.into(), value, allowed: "> 0".into() });
             }
         }
         let inertia = inertia_1 * inertia_2 / (inertia_1 + inertia_2);
@@ -122,13 +110,7 @@ impl Model {
             stiffness_ratio,
             half_backlash,
             mean_force: mean_torque / inertia,
-            harmonics: torque_harmonics
-                .iter()
-                .map(|h| Harmonic {
-                    amplitude: h.amplitude / inertia_1,
-                    ..*h
-                })
-                .collect(),
+            harmonics: torque_harmonics.iter().map(|h| Harmonic { amplitude: h.amplitude / inertia_1, ..*h }).collect(),
             omega,
         };
         model.validate()?;
@@ -141,43 +123,19 @@ impl Model {
             if value.is_finite() && ok {
                 Ok(())
             } else {
-                Err(Error::Parameter {
-                    field: field.into(),
-                    value,
-                    allowed: allowed.into(),
-                })
+                Err(Error::Parameter { field: field.into(), value, allowed: allowed.into() })
             }
         };
         check("inertia", self.inertia, self.inertia > 0.0, "> 0")?;
         check("stiffness", self.stiffness, self.stiffness > 0.0, "> 0")?;
         check("damping", self.damping, self.damping >= 0.0, ">= 0")?;
-        check(
-            "stiffness_ratio",
-            self.stiffness_ratio,
-            self.stiffness_ratio >= 0.0,
-            ">= 0",
-        )?;
-        check(
-            "half_backlash",
-            self.half_backlash,
-            self.half_backlash >= 0.0,
-            ">= 0",
-        )?;
+        check("stiffness_ratio", self.stiffness_ratio, self.stiffness_ratio >= 0.0, ">= 0")?;
+        check("half_backlash", self.half_backlash, self.half_backlash >= 0.0, ">= 0")?;
         check("mean_force", self.mean_force, true, "any finite number")?;
         check("omega", self.omega, self.omega > 0.0, "> 0")?;
         for (i, h) in self.harmonics.iter().enumerate() {
-            check(
-                &format!("harmonics[{i}].amplitude"),
-                h.amplitude,
-                true,
-                "any finite number",
-            )?;
-            check(
-                &format!("harmonics[{i}].phase"),
-                h.phase,
-                true,
-                "any finite number",
-            )?;
+            check(&format!("harmonics[{i}].amplitude"), h.amplitude, true, "any finite number")?;
+            check(&format!("harmonics[{i}].phase"), h.phase, true, "any finite number")?;
             if h.order == 0 || h.order > 64 {
                 return Err(Error::Parameter {
                     field: format!("harmonics[{i}].order"),
@@ -196,14 +154,8 @@ impl Model {
             .find(|(name, symbol, _)| *name == key || *symbol == key)
             .map(|(name, _, _)| *name)
             .ok_or_else(|| {
-                let valid: Vec<String> = MODEL_KEYS
-                    .iter()
-                    .map(|(n, s, _)| format!("{n} ({s})"))
-                    .collect();
-                Error::Input(format!(
-                    "unknown parameter `{key}`; valid keys: {}",
-                    valid.join(", ")
-                ))
+                let valid: Vec<String> = MODEL_KEYS.iter().map(|(n, s, _)| format!("{n} ({s})")).collect();
+                Error::Input(format!("unknown parameter `{key}`; valid keys: {}", valid.join(", ")))
             })?;
         match canonical {
             "inertia" => self.inertia = value,
@@ -215,11 +167,7 @@ impl Model {
             "omega" => self.omega = value,
             "amplitude" => match self.harmonics.first_mut() {
                 Some(h) => h.amplitude = value,
-                None => self.harmonics.push(Harmonic {
-                    order: 1,
-                    amplitude: value,
-                    phase: 0.0,
-                }),
+                None => self.harmonics.push(Harmonic { order: 1, amplitude: value, phase: 0.0 }),
             },
             _ => unreachable!("MODEL_KEYS and this match list the same keys"),
         }
@@ -280,9 +228,7 @@ impl Model {
 
     /// d'' from the equation of motion at (t, d, d') with fs evaluated at d.
     pub fn acceleration(&self, t: f64, state: State) -> f64 {
-        self.force(t)
-            - self.damping_per_inertia() * state[1]
-            - self.stiffness_per_inertia() * self.restoring(state[0])
+        self.force(t) - self.damping_per_inertia() * state[1] - self.stiffness_per_inertia() * self.restoring(state[0])
     }
 
     /// Stage natural frequency sqrt(alpha K / I) inside the clearance.
@@ -349,11 +295,7 @@ impl Model {
         } else {
             return Stage::Clearance;
         };
-        let lean = if v != 0.0 {
-            v
-        } else {
-            self.acceleration(t, state)
-        };
+        let lean = if v != 0.0 { v } else { self.acceleration(t, state) };
         if lean * outward > 0.0 {
             if outward > 0.0 {
                 Stage::Drive
@@ -380,11 +322,7 @@ mod tests {
 
     #[test]
     fn restoring_matches_the_absolute_value_form() {
-        let model = Model {
-            stiffness_ratio: 0.3,
-            half_backlash: 0.7,
-            ..Model::default()
-        };
+        let model = Model { stiffness_ratio: 0.3, half_backlash: 0.7, ..Model::default() };
         for i in -40..=40 {
             let d = i as f64 * 0.05;
             let closed = d + (1.0 - 0.3) * ((d - 0.7_f64).abs() - (d + 0.7_f64).abs()) / 2.0;
@@ -397,11 +335,7 @@ mod tests {
         let mut model = Model::default();
         let err = model.set("K", -1.0).unwrap_err();
         assert!(err.to_string().contains("stiffness"), "{err}");
-        assert!(model
-            .set("nonsense", 1.0)
-            .unwrap_err()
-            .to_string()
-            .contains("valid keys"));
+        assert!(model.set("nonsense", 1.0).unwrap_err().to_string().contains("valid keys"));
         model.stiffness = 1.0;
         model.omega = f64::NAN;
         assert!(model.validate().is_err());
@@ -409,11 +343,7 @@ mod tests {
 
     #[test]
     fn gears_map_to_effective_values() {
-        let h = [Harmonic {
-            order: 2,
-            amplitude: 0.6,
-            phase: 0.1,
-        }];
+        let h = [Harmonic { order: 2, amplitude: 0.6, phase: 0.1 }];
         let m = Model::from_gears(2.0, 2.0, 1.0, 0.1, 0.5, 1.0, 0.05, &h, 1.0).unwrap();
         assert_eq!(m.inertia, 1.0);
         assert!((m.mean_force - 0.05).abs() < 1e-15);
@@ -422,11 +352,7 @@ mod tests {
 
     #[test]
     fn boundary_stage_follows_velocity_then_acceleration() {
-        let m = Model {
-            mean_force: 0.0,
-            harmonics: vec![],
-            ..Model::default()
-        };
+        let m = Model { mean_force: 0.0, harmonics: vec![], ..Model::default() };
         assert_eq!(m.stage_at(0.0, [1.0, 0.1]), Stage::Drive);
         assert_eq!(m.stage_at(0.0, [1.0, -0.1]), Stage::Clearance);
         // At rest on the boundary the restoring force pulls inward.

@@ -17,11 +17,7 @@ pub struct SweepRange {
 
 impl Default for SweepRange {
     fn default() -> Self {
-        SweepRange {
-            from: 0.2,
-            to: 2.0,
-            points: 200,
-        }
+        SweepRange { from: 0.2, to: 2.0, points: 200 }
     }
 }
 
@@ -55,23 +51,14 @@ pub fn parse(text: &str, origin: &str) -> Result<Preset> {
     })?;
     preset.model.validate().map_err(|e| {
         let field = match &e {
-            Error::Parameter { field, .. } => {
-                field.split(['[', '.']).next().unwrap_or("").to_string()
-            }
+            Error::Parameter { field, .. } => field.split(['[', '.']).next().unwrap_or("").to_string(),
             _ => String::new(),
         };
-        let line = line_of(text, &field)
-            .map(|l| format!("line {l}: "))
-            .unwrap_or_default();
-        Error::File {
-            path: origin.to_string(),
-            message: format!("{line}{e}"),
-        }
+        let line = line_of(text, &field).map(|l| format!("line {l}: ")).unwrap_or_default();
+        Error::File { path: origin.to_string(), message: format!("{line}{e}") }
     })?;
     if !(preset.sweep.from > 0.0 && preset.sweep.to > 0.0 && preset.sweep.points >= 2) {
-        let line = line_of(text, "from")
-            .map(|l| format!("line {l}: "))
-            .unwrap_or_default();
+        let line = line_of(text, "from").map(|l| format!("line {l}: ")).unwrap_or_default();
         return Err(Error::File {
             path: origin.to_string(),
             message: format!("{line}[sweep] needs from > 0, to > 0 and points >= 2"),
@@ -88,8 +75,7 @@ fn line_of(text: &str, key: &str) -> Option<usize> {
     text.lines()
         .position(|l| {
             let l = l.trim_start();
-            l.strip_prefix(key)
-                .is_some_and(|rest| rest.trim_start().starts_with('='))
+            l.strip_prefix(key).is_some_and(|rest| rest.trim_start().starts_with('='))
         })
         .map(|i| i + 1)
 }
@@ -98,9 +84,7 @@ fn line_of(text: &str, key: &str) -> Option<usize> {
 pub fn built_in() -> Vec<Preset> {
     BUILT_IN
         .iter()
-        .map(|(name, text)| {
-            parse(text, &format!("built-in preset {name}")).expect("built-in presets are tested")
-        })
+        .map(|(name, text)| parse(text, &format!("built-in preset {name}")).expect("built-in presets are tested"))
         .collect()
 }
 
@@ -132,22 +116,14 @@ pub fn user_presets(dir: &Path) -> Vec<UserPreset> {
         .filter(|p| p.extension().is_some_and(|x| x == "toml"))
         .collect();
     paths.sort();
-    paths
-        .into_iter()
-        .map(|path| UserPreset {
-            preset: load_file(&path),
-            path,
-        })
-        .collect()
+    paths.into_iter().map(|path| UserPreset { preset: load_file(&path), path }).collect()
 }
 
 /// Loads a preset file.
 pub fn load_file(path: &Path) -> Result<Preset> {
     let origin = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| Error::File {
-        path: origin.clone(),
-        message: e.to_string(),
-    })?;
+    let text =
+        std::fs::read_to_string(path).map_err(|e| Error::File { path: origin.clone(), message: e.to_string() })?;
     parse(&text, &origin)
 }
 
@@ -183,17 +159,11 @@ pub fn to_toml(preset: &Preset) -> Result<String> {
 /// crash never leaves a half-written file.
 pub fn write_atomic(path: &Path, contents: &str) -> Result<()> {
     let origin = path.display().to_string();
-    let io = |e: std::io::Error| Error::File {
-        path: origin.clone(),
-        message: e.to_string(),
-    };
+    let io = |e: std::io::Error| Error::File { path: origin.clone(), message: e.to_string() };
     if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
         std::fs::create_dir_all(parent).map_err(io)?;
     }
-    let file_name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
+    let file_name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
     let temp = path.with_file_name(format!(".{file_name}.{}.tmp", std::process::id()));
     {
         use std::io::Write;
@@ -229,17 +199,13 @@ mod tests {
 
     #[test]
     fn errors_name_file_line_and_field() {
-        let text = include_str!("../presets/table1_b1.toml")
-            .replace("stiffness = 1.0", "stiffness = -1.0");
+        let text = include_str!("../presets/table1_b1.toml").replace("stiffness = 1.0", "stiffness = -1.0");
         let e = parse(&text, "mine.toml").unwrap_err().to_string();
         assert!(e.starts_with("mine.toml: line 6:"), "{e}");
         assert!(e.contains("stiffness") && e.contains("> 0"), "{e}");
         let unknown = include_str!("../presets/table1_b1.toml").replace("damping =", "dampnig =");
         let e = parse(&unknown, "x.toml").unwrap_err().to_string();
-        assert!(
-            e.contains("x.toml") && e.contains("line") && e.contains("dampnig"),
-            "{e}"
-        );
+        assert!(e.contains("x.toml") && e.contains("line") && e.contains("dampnig"), "{e}");
     }
 
     #[test]

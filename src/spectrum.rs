@@ -35,8 +35,7 @@ pub fn real_fft(samples: &[f64]) -> Vec<realfft::num_complex::Complex<f64>> {
         let plan = planner.borrow_mut().plan_fft_forward(samples.len());
         let mut input = samples.to_vec();
         let mut output = plan.make_output_vec();
-        plan.process(&mut input, &mut output)
-            .expect("buffer lengths come from the plan");
+        plan.process(&mut input, &mut output).expect("buffer lengths come from the plan");
         output
     })
 }
@@ -49,9 +48,7 @@ pub fn spectrum(samples: &[f64], dt: f64, window: Window) -> Spectrum {
     }
     let weights: Vec<f64> = match window {
         Window::Rectangular => vec![1.0; n],
-        Window::Hann => (0..n)
-            .map(|i| 0.5 - 0.5 * (std::f64::consts::TAU * i as f64 / n as f64).cos())
-            .collect(),
+        Window::Hann => (0..n).map(|i| 0.5 - 0.5 * (std::f64::consts::TAU * i as f64 / n as f64).cos()).collect(),
     };
     let gain: f64 = weights.iter().sum();
     let windowed: Vec<f64> = samples.iter().zip(&weights).map(|(x, w)| x * w).collect();
@@ -59,11 +56,7 @@ pub fn spectrum(samples: &[f64], dt: f64, window: Window) -> Spectrum {
     let resolution = std::f64::consts::TAU / (n as f64 * dt);
     let mut out = Spectrum::default();
     for (k, value) in bins.iter().enumerate() {
-        let one_sided = if k == 0 || (n % 2 == 0 && k == n / 2) {
-            1.0
-        } else {
-            2.0
-        };
+        let one_sided = if k == 0 || (n % 2 == 0 && k == n / 2) { 1.0 } else { 2.0 };
         out.frequencies.push(k as f64 * resolution);
         out.amplitudes.push(one_sided * value.norm() / gain);
         out.phases.push(value.im.atan2(value.re));
@@ -80,9 +73,7 @@ mod tests {
         let n = 512;
         let dt = 0.01;
         let w = std::f64::consts::TAU * 8.0 / (n as f64 * dt);
-        let x: Vec<f64> = (0..n)
-            .map(|i| 0.3 + 1.7 * (w * i as f64 * dt + 0.4).cos())
-            .collect();
+        let x: Vec<f64> = (0..n).map(|i| 0.3 + 1.7 * (w * i as f64 * dt + 0.4).cos()).collect();
         let s = spectrum(&x, dt, Window::Rectangular);
         assert!((s.amplitudes[0] - 0.3).abs() < 1e-12);
         assert!((s.amplitudes[8] - 1.7).abs() < 1e-12);

@@ -73,6 +73,10 @@ pub struct Start {
     /// may start from it at once. Otherwise the motion is run until it settles first, so the
     /// attractor found is the one this initial state reaches.
     pub continued: bool,
+    /// A nearby orbit in any method's terms (a Fourier series in excitation time), for the
+    /// frequency-domain methods to start from: `compare` passes the exact solution so every
+    /// method reports the same branch of a multi-valued response.
+    pub hint: Option<crate::fourier::Series>,
 }
 
 /// Settings of the steady-state search for time-domain methods.
@@ -90,12 +94,7 @@ pub struct SearchSettings {
 
 impl Default for SearchSettings {
     fn default() -> Self {
-        SearchSettings {
-            max_periods: 4000,
-            tolerance: 1e-11,
-            max_multiple: 8,
-            lyapunov: true,
-        }
+        SearchSettings { max_periods: 4000, tolerance: 1e-11, max_multiple: 8, lyapunov: true }
     }
 }
 
@@ -105,13 +104,7 @@ fn spectral_radius(m: &Mat2) -> f64 {
 }
 
 /// Newton on P^m(z) = z with the monodromy matrix; returns the orbit's state and monodromy.
-fn shoot(
-    flow: &dyn Flow,
-    period: f64,
-    multiple: u32,
-    mut z: State,
-    tolerance: f64,
-) -> Option<(State, Mat2)> {
+fn shoot(flow: &dyn Flow, period: f64, multiple: u32, mut z: State, tolerance: f64) -> Option<(State, Mat2)> {
     let span = period * multiple as f64;
     let mut residual_norm = f64::INFINITY;
     for _ in 0..25 {
@@ -133,10 +126,7 @@ fn shoot(
         if det.abs() < 1e-300 {
             return None;
         }
-        let dz = [
-            -(a[1][1] * r[0] - a[0][1] * r[1]) / det,
-            -(-a[1][0] * r[0] + a[0][0] * r[1]) / det,
-        ];
+        let dz = [-(a[1][1] * r[0] - a[0][1] * r[1]) / det, -(-a[1][0] * r[0] + a[0][0] * r[1]) / det];
         // Limit the step: the map is only piecewise smooth.
         let size = dz[0].hypot(dz[1]);
         let limit = 0.5 * scale;
@@ -196,15 +186,7 @@ pub fn find_steady(
                     if accept(&mp) {
                         // A fixed point of P^m may repeat sooner: report the minimal period.
                         let (minimal, monodromy) = minimal_period(flow, period, zp, m as u32, mp)?;
-                        return measure_periodic(
-                            flow,
-                            model,
-                            method,
-                            zp,
-                            minimal,
-                            Some(monodromy),
-                            settings,
-                        );
+                        return measure_periodic(flow, model, method, zp, minimal, Some(monodromy), settings);
                     }
                 }
             }
@@ -215,13 +197,7 @@ pub fn find_steady(
 }
 
 /// The smallest divisor p of m with P^p(z) = z, and the monodromy over p periods.
-fn minimal_period(
-    flow: &dyn Flow,
-    period: f64,
-    z: State,
-    multiple: u32,
-    monodromy: Mat2,
-) -> Result<(u32, Mat2)> {
+fn minimal_period(flow: &dyn Flow, period: f64, z: State, multiple: u32, monodromy: Mat2) -> Result<(u32, Mat2)> {
     let scale = 1.0 + z[0].hypot(z[1]);
     for p in (1..multiple).filter(|p| multiple % p == 0) {
         let run = flow.run(0.0, z, period * p as f64, &[], true)?;
@@ -297,10 +273,7 @@ pub fn lyapunov_exponent(
         control.check()?;
         let run = flow.run(0.0, z, period, &[], true)?;
         let m = run.jacobian.expect("asked for the jacobian");
-        let next = [
-            m[0][0] * tangent[0] + m[0][1] * tangent[1],
-            m[1][0] * tangent[0] + m[1][1] * tangent[1],
-        ];
+        let next = [m[0][0] * tangent[0] + m[0][1] * tangent[1], m[1][0] * tangent[0] + m[1][1] * tangent[1]];
         let norm = next[0].hypot(next[1]);
         if !(norm > 0.0 && norm.is_finite()) {
             return Err(Error::Solver("the tangent map degenerated".into()));
@@ -313,13 +286,7 @@ pub fn lyapunov_exponent(
 }
 
 /// Samples `periods` excitation periods from z and measures them.
-fn measure_window(
-    flow: &dyn Flow,
-    model: &Model,
-    method: &str,
-    z: State,
-    periods: u32,
-) -> Result<SteadyState> {
+fn measure_window(flow: &dyn Flow, model: &Model, method: &str, z: State, periods: u32) -> Result<SteadyState> {
     let period = model.period();
     let n = SAMPLES_PER_PERIOD * periods as usize;
     let dt = period * periods as f64 / n as f64;
@@ -327,9 +294,7 @@ fn measure_window(
     let run = flow.run(0.0, z, period * periods as f64, &times, false)?;
     let refine = |t_lo: f64, z_lo: State, t_hi: f64, t: f64| -> State {
         let _ = t_hi;
-        flow.run(t_lo, z_lo, t, &[], false)
-            .map(|r| r.end)
-            .unwrap_or(z_lo)
+        flow.run(t_lo, z_lo, t, &[], false).map(|r| r.end).unwrap_or(z_lo)
     };
     let mut state = measure_samples(model, method, &run.samples, dt, periods, &refine);
     state.final_state = z;
@@ -352,16 +317,17 @@ pub fn measure_samples(
     let mean = d.iter().sum::<f64>() / n as f64;
     let rms = (d.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / n as f64).sqrt();
     let extreme = |sign: f64| -> f64 {
-        let (i, _) = d
-            .iter()
-            .enumerate()
-            .fold((0, f64::NEG_INFINITY), |best, (i, &x)| {
-                if sign * x > best.1 {
-                    (i, sign * x)
-                } else {
-                    best
-                }
-            });
+        let (i, _) =
+            d.iter().enumerate().fold(
+                (0, f64::NEG_INFINITY),
+                |best, (i, &x)| {
+                    if sign * x > best.1 {
+                        (i, sign * x)
+                    } else {
+                        best
+                    }
+                },
+            );
         // The extremum lies where d' changes sign between the neighbouring samples.
         let lo = (i + n - 1) % n;
         let t_lo = if i == 0 { -dt } else { (i - 1) as f64 * dt };
@@ -403,18 +369,11 @@ pub fn measure_samples(
         }
     };
     let p = periods as usize;
-    let harmonics = (1..=HARMONICS_REPORTED)
-        .map(|k| line(k * p, k as f64))
-        .collect();
+    let harmonics = (1..=HARMONICS_REPORTED).map(|k| line(k * p, k as f64)).collect();
     let subharmonic_half = if p % 2 == 0 {
         line(p / 2, 0.5)
     } else {
-        Line {
-            order: 0.5,
-            frequency: 0.5 * model.omega,
-            amplitude: 0.0,
-            phase: 0.0,
-        }
+        Line { order: 0.5, frequency: 0.5 * model.omega, amplitude: 0.0, phase: 0.0 }
     };
     SteadyState {
         method: method.to_string(),
@@ -432,10 +391,7 @@ pub fn measure_samples(
         lyapunov_exponent: None,
         final_state: samples.first().copied().unwrap_or([0.0, 0.0]),
         details: serde_json::Map::new(),
-        orbit: Orbit {
-            dt,
-            states: samples.to_vec(),
-        },
+        orbit: Orbit { dt, states: samples.to_vec() },
         warm_start: None,
     }
 }

@@ -10,10 +10,18 @@ use crate::steady::{Start, SteadyState};
 use serde::Serialize;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "lowercase")]
+#[serde(rename_all = "snake_case")]
 pub enum Direction {
+    /// A sweep of increasing frequency.
     Up,
+    /// A sweep of decreasing frequency.
     Down,
+    /// A continuation branch (harmonic balance), in arc-length order.
+    Branch,
+    /// A closed-form branch in phase with the force (perturbation, A > 0).
+    InPhase,
+    /// A closed-form branch out of phase with the force (perturbation, A < 0).
+    OutOfPhase,
 }
 
 impl Direction {
@@ -21,6 +29,9 @@ impl Direction {
         match self {
             Direction::Up => "up",
             Direction::Down => "down",
+            Direction::Branch => "branch",
+            Direction::InPhase => "in_phase",
+            Direction::OutOfPhase => "out_of_phase",
         }
     }
 }
@@ -40,9 +51,7 @@ impl std::str::FromStr for Directions {
             "up" => Ok(Directions::Up),
             "down" => Ok(Directions::Down),
             "both" => Ok(Directions::Both),
-            other => Err(Error::Input(format!(
-                "unknown direction `{other}`; valid: up, down, both"
-            ))),
+            other => Err(Error::Input(format!("unknown direction `{other}`; valid: up, down, both"))),
         }
     }
 }
@@ -60,16 +69,10 @@ impl SweepRequest {
     pub fn validate(&self) -> Result<()> {
         let ok = self.from.is_finite() && self.to.is_finite() && self.from > 0.0 && self.to > 0.0;
         if !ok {
-            return Err(Error::Input(format!(
-                "sweep range {}..{} must be positive and finite",
-                self.from, self.to
-            )));
+            return Err(Error::Input(format!("sweep range {}..{} must be positive and finite", self.from, self.to)));
         }
         if self.points < 1 || self.points > 1_000_000 {
-            return Err(Error::Input(format!(
-                "sweep points {} must be from 1 to 1000000",
-                self.points
-            )));
+            return Err(Error::Input(format!("sweep points {} must be from 1 to 1000000", self.points)));
         }
         Ok(())
     }
@@ -80,9 +83,7 @@ impl SweepRequest {
         if self.points == 1 {
             return vec![lo];
         }
-        (0..self.points)
-            .map(|i| lo + (hi - lo) * i as f64 / (self.points - 1) as f64)
-            .collect()
+        (0..self.points).map(|i| lo + (hi - lo) * i as f64 / (self.points - 1) as f64).collect()
     }
 }
 
@@ -174,32 +175,21 @@ pub fn sweep(
 ) -> Result<FrequencyResponse> {
     let grid = request.grid();
     let one_way = |direction: Direction| -> Result<Vec<SweepPoint>> {
-        let mut start = Start {
-            state: initial,
-            warm: None,
-            continued: false,
-        };
+        let mut start = Start { state: initial, ..Start::default() };
         let mut rows = Vec::with_capacity(grid.len());
         let order: Box<dyn Iterator<Item = &f64>> = match direction {
-            Direction::Up => Box::new(grid.iter()),
             Direction::Down => Box::new(grid.iter().rev()),
+            _ => Box::new(grid.iter()),
         };
         for &omega in order {
             control.check()?;
-            let here = Model {
-                omega,
-                ..model.clone()
-            };
+            let here = Model { omega, ..model.clone() };
             let state = method.steady(&here, &start, control)?;
             let row = SweepPoint::from_steady(&state, direction);
             sink(&row);
             rows.push(row);
             control.advance(1);
-            start = Start {
-                state: state.final_state,
-                warm: state.warm_start,
-                continued: true,
-            };
+            start = Start { state: state.final_state, warm: state.warm_start, continued: true, hint: None };
         }
         Ok(rows)
     };
@@ -220,8 +210,5 @@ pub fn sweep(
             all
         }
     };
-    Ok(FrequencyResponse {
-        points,
-        bifurcations: Vec::new(),
-    })
+    Ok(FrequencyResponse { points, bifurcations: Vec::new() })
 }

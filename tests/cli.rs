@@ -17,15 +17,7 @@ fn backlash(args: &[&str]) -> (i32, String, String) {
 
 #[test]
 fn steady_json_has_the_documented_keys() {
-    let (code, out, err) = backlash(&[
-        "steady",
-        "--preset",
-        "table1_b01",
-        "--omega",
-        "0.85",
-        "--format",
-        "json",
-    ]);
+    let (code, out, err) = backlash(&["steady", "--preset", "table1_b01", "--omega", "0.85", "--format", "json"]);
     assert_eq!(code, 0, "{err}");
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     for key in [
@@ -54,17 +46,8 @@ fn steady_json_has_the_documented_keys() {
 
 #[test]
 fn time_at_gives_exactly_those_times() {
-    let (code, out, err) = backlash(&[
-        "time",
-        "--set",
-        "b=0.1",
-        "--omega",
-        "0.9",
-        "--at",
-        "0,1.5,10",
-        "--initial",
-        "0.1,0",
-    ]);
+    let (code, out, err) =
+        backlash(&["time", "--set", "b=0.1", "--omega", "0.9", "--at", "0,1.5,10", "--initial", "0.1,0"]);
     assert_eq!(code, 0, "{err}");
     let lines: Vec<&str> = out.lines().collect();
     assert_eq!(lines[0], "t,d,v");
@@ -75,23 +58,10 @@ fn time_at_gives_exactly_those_times() {
 
 #[test]
 fn sweep_prints_one_row_per_frequency_and_direction() {
-    let (code, out, err) = backlash(&[
-        "sweep",
-        "--from",
-        "0.5",
-        "--to",
-        "1.0",
-        "--points",
-        "6",
-        "--direction",
-        "both",
-    ]);
+    let (code, out, err) = backlash(&["sweep", "--from", "0.5", "--to", "1.0", "--points", "6", "--direction", "both"]);
     assert_eq!(code, 0, "{err}");
     let lines: Vec<&str> = out.lines().collect();
-    assert_eq!(
-        lines[0],
-        "omega,direction,amplitude,max,min,mean,rms,h1,h2,h3,period,stable"
-    );
+    assert_eq!(lines[0], "omega,direction,amplitude,max,min,mean,rms,h1,h2,h3,period,stable");
     assert_eq!(lines.len(), 13);
     assert_eq!(lines.iter().filter(|l| l.contains(",down,")).count(), 6);
 }
@@ -100,21 +70,12 @@ fn sweep_prints_one_row_per_frequency_and_direction() {
 fn bad_input_is_one_clear_line_and_non_zero() {
     for (args, needle) in [
         (vec!["steady", "--set", "K=-1"], "stiffness"),
-        (
-            vec!["steady", "--set", "bogus=1"],
-            "unknown parameter `bogus`",
-        ),
+        (vec!["steady", "--set", "bogus=1"], "unknown parameter `bogus`"),
         (vec!["steady", "--omega", "1.x"], "not a number"),
         (vec!["steady", "--preset", "nope"], "unknown preset `nope`"),
-        (
-            vec!["steady", "--method", "magic"],
-            "unknown method `magic`",
-        ),
+        (vec!["steady", "--method", "magic"], "unknown method `magic`"),
         (vec!["steady", "--opt", "rtol=1e-9"], "valid: max_periods"),
-        (
-            vec!["steady", "--method", "integration", "--opt", "rtol=abc"],
-            "not a number",
-        ),
+        (vec!["steady", "--method", "integration", "--opt", "rtol=abc"], "not a number"),
         (vec!["sweep", "--from", "0.5"], "--to"),
         (vec!["time", "--harmonic", "x:1"], "--harmonic"),
     ] {
@@ -131,13 +92,7 @@ fn bad_input_is_one_clear_line_and_non_zero() {
 fn presets_lists_every_built_in() {
     let (code, out, _) = backlash(&["presets"]);
     assert_eq!(code, 0);
-    for name in [
-        "table1_b1",
-        "table1_b01",
-        "free_play",
-        "linear",
-        "engine_i4",
-    ] {
+    for name in ["table1_b1", "table1_b01", "free_play", "linear", "engine_i4"] {
         assert!(out.lines().any(|l| l.starts_with(name)), "{name} missing");
     }
 }
@@ -147,8 +102,5 @@ fn no_subcommand_without_a_terminal_points_to_render() {
     let (code, out, err) = backlash(&[]);
     assert_ne!(code, 0);
     assert!(out.is_empty());
-    assert!(
-        err.contains("needs a terminal") && err.contains("render"),
-        "{err}"
-    );
+    assert!(err.contains("needs a terminal") && err.contains("render"), "{err}");
 }

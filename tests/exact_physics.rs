@@ -17,17 +17,11 @@ fn linear_closed_form(m: &Model, d0: f64, v0: f64, t: f64) -> (f64, f64) {
     let h = m.harmonics[0];
     let w = m.omega;
     let denom = (k - w * w).powi(2) + (c * w).powi(2);
-    let (a, bcos) = (
-        h.amplitude * (k - w * w) / denom,
-        -h.amplitude * c * w / denom,
-    );
+    let (a, bcos) = (h.amplitude * (k - w * w) / denom, -h.amplitude * c * w / denom);
     // particular: Fm/k + a sin(th) + bcos cos(th), th = w t + p
     let part = |t: f64| {
         let th = w * t + h.phase;
-        (
-            m.mean_force / k + a * th.sin() + bcos * th.cos(),
-            w * (a * th.cos() - bcos * th.sin()),
-        )
+        (m.mean_force / k + a * th.sin() + bcos * th.cos(), w * (a * th.cos() - bcos * th.sin()))
     };
     let (p0, q0) = part(0.0);
     let wd = (k - c * c / 4.0).sqrt();
@@ -50,11 +44,7 @@ fn linear_model() -> Model {
         stiffness_ratio: 1.0,
         half_backlash: 0.05, // many crossings, none of which may change anything
         mean_force: 0.01,
-        harmonics: vec![Harmonic {
-            order: 1,
-            amplitude: 0.2,
-            phase: 0.4,
-        }],
+        harmonics: vec![Harmonic { order: 1, amplitude: 0.2, phase: 0.4 }],
         omega: 1.1,
     }
 }
@@ -66,15 +56,10 @@ fn alpha_one_transient_is_the_linear_closed_form() {
     let control = Control::new();
     for (name, tol) in [("exact", 1e-12), ("integration", 1e-8)] {
         let method = build_with(name, &[]).unwrap();
-        let got = method
-            .time_response(&model, [0.3, -0.1], &times, &control)
-            .unwrap();
+        let got = method.time_response(&model, [0.3, -0.1], &times, &control).unwrap();
         for (t, z) in times.iter().zip(&got) {
             let (d, v) = linear_closed_form(&model, 0.3, -0.1, *t);
-            assert!(
-                (z[0] - d).abs() < tol && (z[1] - v).abs() < tol,
-                "{name} t={t}: {z:?} vs {d} {v}"
-            );
+            assert!((z[0] - d).abs() < tol && (z[1] - v).abs() < tol, "{name} t={t}: {z:?} vs {d} {v}");
         }
     }
 }
@@ -88,15 +73,9 @@ fn alpha_one_steady_state_is_the_linear_amplitude() {
     let amplitude = 0.2 / ((k - w * w).powi(2) + (c * w).powi(2)).sqrt();
     for name in ["exact", "integration"] {
         let method = build_with(name, &[]).unwrap();
-        let s = method
-            .steady(&model, &Start::default(), &Control::new())
-            .unwrap();
+        let s = method.steady(&model, &Start::default(), &Control::new()).unwrap();
         assert_eq!(s.period, Some(1));
-        assert!(
-            (s.amplitude - amplitude).abs() < 1e-9,
-            "{name}: {} vs {amplitude}",
-            s.amplitude
-        );
+        assert!((s.amplitude - amplitude).abs() < 1e-9, "{name}: {} vs {amplitude}", s.amplitude);
         assert!((s.harmonics[0].amplitude - amplitude).abs() < 1e-9);
         assert!((s.mean - model.mean_force / k).abs() < 1e-9);
         assert!((s.rms - amplitude / 2f64.sqrt()).abs() < 1e-9);
@@ -121,11 +100,7 @@ fn varied_cases() -> Vec<(Model, [f64; 2])> {
                 stiffness_ratio: 0.0,
                 half_backlash: 0.5,
                 mean_force: 0.2,
-                harmonics: vec![Harmonic {
-                    order: 1,
-                    amplitude: 0.4,
-                    phase: 0.0,
-                }],
+                harmonics: vec![Harmonic { order: 1, amplitude: 0.4, phase: 0.0 }],
                 damping: 0.2,
                 omega: 1.3,
                 ..base.clone()
@@ -133,62 +108,26 @@ fn varied_cases() -> Vec<(Model, [f64; 2])> {
             [0.0, 0.0],
         ),
         (
-            Model {
-                damping: 3.0,
-                harmonics: vec![Harmonic {
-                    order: 1,
-                    amplitude: 1.0,
-                    phase: 0.0,
-                }],
-                ..base.clone()
-            },
+            Model { damping: 3.0, harmonics: vec![Harmonic { order: 1, amplitude: 1.0, phase: 0.0 }], ..base.clone() },
             [0.5, 0.0],
         ),
         (
             Model {
                 damping: 2.0,
                 stiffness_ratio: 0.1,
-                harmonics: vec![Harmonic {
-                    order: 1,
-                    amplitude: 0.5,
-                    phase: 1.0,
-                }],
+                harmonics: vec![Harmonic { order: 1, amplitude: 0.5, phase: 1.0 }],
                 ..base.clone()
             },
             [0.0, 1.0],
         ),
-        (
-            Model {
-                damping: 0.0,
-                ..base.clone()
-            },
-            [0.05, 0.0],
-        ),
-        (
-            Model {
-                half_backlash: 0.0,
-                ..base.clone()
-            },
-            [0.1, 0.1],
-        ),
+        (Model { damping: 0.0, ..base.clone() }, [0.05, 0.0]),
+        (Model { half_backlash: 0.0, ..base.clone() }, [0.1, 0.1]),
         (
             Model {
                 harmonics: vec![
-                    Harmonic {
-                        order: 2,
-                        amplitude: 0.03,
-                        phase: 0.3,
-                    },
-                    Harmonic {
-                        order: 4,
-                        amplitude: 0.01,
-                        phase: -0.7,
-                    },
-                    Harmonic {
-                        order: 6,
-                        amplitude: 0.005,
-                        phase: 2.0,
-                    },
+                    Harmonic { order: 2, amplitude: 0.03, phase: 0.3 },
+                    Harmonic { order: 4, amplitude: 0.01, phase: -0.7 },
+                    Harmonic { order: 6, amplitude: 0.005, phase: 2.0 },
                 ],
                 omega: 0.45,
                 ..base.clone()
@@ -202,21 +141,13 @@ fn varied_cases() -> Vec<(Model, [f64; 2])> {
 fn exact_and_integration_agree_along_whole_trajectories() {
     for (i, (model, z0)) in varied_cases().into_iter().enumerate() {
         let exact = ExactFlow::new(&model);
-        let tight = Tolerances {
-            relative: 1e-12,
-            absolute: 1e-14,
-            ..Tolerances::default()
-        };
+        let tight = Tolerances { relative: 1e-12, absolute: 1e-14, ..Tolerances::default() };
         let integrator = Integrator::new(&model, tight);
         let t_end = 20.0 * model.period();
         let times: Vec<f64> = (0..=2000).map(|k| k as f64 * t_end / 2000.0).collect();
         let a = exact.run(0.0, z0, t_end, &times, false).unwrap();
         let b = integrator.run(0.0, z0, t_end, &times, false).unwrap();
-        let scale = 1.0
-            + a.samples
-                .iter()
-                .map(|z| z[0].abs().max(z[1].abs()))
-                .fold(0.0, f64::max);
+        let scale = 1.0 + a.samples.iter().map(|z| z[0].abs().max(z[1].abs())).fold(0.0, f64::max);
         let worst = a
             .samples
             .iter()
@@ -239,10 +170,7 @@ fn monodromy_matches_finite_differences_and_liouville() {
         let m = run.jacobian.unwrap();
         let det = m[0][0] * m[1][1] - m[0][1] * m[1][0];
         let liouville = (-model.damping / model.inertia * t).exp();
-        assert!(
-            (det - liouville).abs() < 1e-12 * liouville.max(1.0),
-            "case {i}: det {det} vs {liouville}"
-        );
+        assert!((det - liouville).abs() < 1e-12 * liouville.max(1.0), "case {i}: det {det} vs {liouville}");
         let h = 1e-6;
         for j in 0..2 {
             let mut plus = z;
@@ -268,21 +196,12 @@ fn liouville_holds_on_periodic_orbits() {
     let method = build_with("exact", &[]).unwrap();
     for omega in [0.4, 0.8, 1.2] {
         let model = common::table1(0.1, omega);
-        let s = method
-            .steady(&model, &Start::default(), &Control::new())
-            .unwrap();
+        let s = method.steady(&model, &Start::default(), &Control::new()).unwrap();
         let p = s.period.expect("periodic") as f64;
         let fm = s.floquet_multipliers.unwrap();
-        let product = if fm[0][1] == 0.0 {
-            fm[0][0] * fm[1][0]
-        } else {
-            fm[0][0].powi(2) + fm[0][1].powi(2)
-        };
+        let product = if fm[0][1] == 0.0 { fm[0][0] * fm[1][0] } else { fm[0][0].powi(2) + fm[0][1].powi(2) };
         let expected = (-0.05 * model.period() * p).exp();
-        assert!(
-            (product - expected).abs() < 1e-10,
-            "w={omega}: {product} vs {expected}"
-        );
+        assert!((product - expected).abs() < 1e-10, "w={omega}: {product} vs {expected}");
     }
 }
 
@@ -292,16 +211,8 @@ fn mirror_symmetry_maps_solutions_onto_solutions() {
     let model = Model {
         mean_force: 0.0,
         harmonics: vec![
-            Harmonic {
-                order: 1,
-                amplitude: 0.05,
-                phase: 0.2,
-            },
-            Harmonic {
-                order: 3,
-                amplitude: 0.02,
-                phase: 0.5,
-            },
+            Harmonic { order: 1, amplitude: 0.05, phase: 0.2 },
+            Harmonic { order: 3, amplitude: 0.02, phase: 0.5 },
         ],
         ..common::table1(0.1, 0.7)
     };
@@ -311,14 +222,9 @@ fn mirror_symmetry_maps_solutions_onto_solutions() {
     let times: Vec<f64> = (0..400).map(|k| k as f64 * 0.1).collect();
     let a = flow.run(0.0, z0, 40.0, &times, false).unwrap();
     let shifted: Vec<f64> = times.iter().map(|t| t + half).collect();
-    let b = flow
-        .run(half, [-z0[0], -z0[1]], 40.0 + half, &shifted, false)
-        .unwrap();
+    let b = flow.run(half, [-z0[0], -z0[1]], 40.0 + half, &shifted, false).unwrap();
     for (x, y) in a.samples.iter().zip(&b.samples) {
-        assert!(
-            (x[0] + y[0]).abs() < 1e-12 && (x[1] + y[1]).abs() < 1e-12,
-            "{x:?} vs {y:?}"
-        );
+        assert!((x[0] + y[0]).abs() < 1e-12 && (x[1] + y[1]).abs() < 1e-12, "{x:?} vs {y:?}");
     }
 }
 
@@ -327,32 +233,18 @@ fn a_grazing_touch_is_never_missed() {
     // Undamped free motion inside the clearance, d = A sin(w_in t): b just below A is touched
     // for about 3e-6 s per swing, far shorter than any search step.
     let amplitude = 0.8;
-    let base = Model {
-        damping: 0.0,
-        mean_force: 0.0,
-        harmonics: vec![],
-        stiffness_ratio: 0.25,
-        ..Model::default()
-    };
+    let base = Model { damping: 0.0, mean_force: 0.0, harmonics: vec![], stiffness_ratio: 0.25, ..Model::default() };
     let w_in = 0.5;
     let quarter = std::f64::consts::FRAC_PI_2 / w_in;
     for (gap, expected) in [(1e-12, 2), (-1e-12, 0)] {
-        let model = Model {
-            half_backlash: amplitude * (1.0 - gap),
-            ..base.clone()
-        };
+        let model = Model { half_backlash: amplitude * (1.0 - gap), ..base.clone() };
         let flow = ExactFlow::new(&model);
-        let run = flow
-            .run(0.0, [0.0, amplitude * w_in], 2.0 * quarter, &[], false)
-            .unwrap();
+        let run = flow.run(0.0, [0.0, amplitude * w_in], 2.0 * quarter, &[], false).unwrap();
         assert_eq!(run.crossings, expected, "gap {gap}");
     }
     // The integrator resolves a touch down to its own error (rtol 1e-10), not below.
     for (gap, expected) in [(1e-8, 2), (-1e-8, 0)] {
-        let model = Model {
-            half_backlash: amplitude * (1.0 - gap),
-            ..base.clone()
-        };
+        let model = Model { half_backlash: amplitude * (1.0 - gap), ..base.clone() };
         let integ = Integrator::new(&model, Tolerances::default())
             .run(0.0, [0.0, amplitude * w_in], 2.0 * quarter, &[], false)
             .unwrap();
@@ -368,11 +260,7 @@ fn undamped_resonance_grows_linearly() {
         stiffness_ratio: 1.0,
         mean_force: 0.0,
         omega: 1.0,
-        harmonics: vec![Harmonic {
-            order: 1,
-            amplitude: 0.1,
-            phase: 0.0,
-        }],
+        harmonics: vec![Harmonic { order: 1, amplitude: 0.1, phase: 0.0 }],
         ..Model::default()
     };
     let flow = ExactFlow::new(&model);

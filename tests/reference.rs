@@ -11,61 +11,28 @@ fn check_method(name: &str, transient_tol: f64, steady_tol: f64) {
     let control = Control::new();
     for case in common::reference_cases() {
         let times: Vec<f64> = case.transient.iter().map(|r| r[0]).collect();
-        let got = method
-            .time_response(&case.model, case.initial, &times, &control)
-            .unwrap();
+        let got = method.time_response(&case.model, case.initial, &times, &control).unwrap();
         for (row, state) in case.transient.iter().zip(&got) {
             let err = (state[0] - row[1]).abs().max((state[1] - row[2]).abs());
-            assert!(
-                err < transient_tol,
-                "{name} {}: t = {} error {err:e}",
-                case.name,
-                row[0]
-            );
+            assert!(err < transient_tol, "{name} {}: t = {} error {err:e}", case.name, row[0]);
         }
-        let start = Start {
-            state: case.initial,
-            ..Start::default()
-        };
+        let start = Start { state: case.initial, ..Start::default() };
         let steady = method.steady(&case.model, &start, &control).unwrap();
         let want = &case.steady;
         let f = |k: &str| want[k].as_f64().unwrap();
-        assert_eq!(
-            steady.period.map(u64::from),
-            want["period"].as_u64(),
-            "{name} {}",
-            case.name
-        );
-        for (key, value) in [
-            ("max", steady.max),
-            ("min", steady.min),
-            ("mean", steady.mean),
-        ] {
-            assert!(
-                (value - f(key)).abs() < steady_tol,
-                "{name} {}: {key} {value} vs {}",
-                case.name,
-                f(key)
-            );
+        assert_eq!(steady.period.map(u64::from), want["period"].as_u64(), "{name} {}", case.name);
+        for (key, value) in [("max", steady.max), ("min", steady.min), ("mean", steady.mean)] {
+            assert!((value - f(key)).abs() < steady_tol, "{name} {}: {key} {value} vs {}", case.name, f(key));
         }
         let h = want["H"].as_array().unwrap();
         assert!((steady.mean.abs() - h[0].as_f64().unwrap()).abs() < steady_tol);
         for (k, reference) in h.iter().enumerate().skip(1) {
             let got = steady.harmonics[k - 1].amplitude;
             let expected = reference.as_f64().unwrap();
-            assert!(
-                (got - expected).abs() < steady_tol,
-                "{name} {}: H{k} {got} vs {expected}",
-                case.name
-            );
+            assert!((got - expected).abs() < steady_tol, "{name} {}: H{k} {got} vs {expected}", case.name);
         }
         let sub = steady.subharmonic_half.amplitude;
-        assert!(
-            (sub - f("sub_half")).abs() < steady_tol,
-            "{name} {}: sub_half {sub} vs {}",
-            case.name,
-            f("sub_half")
-        );
+        assert!((sub - f("sub_half")).abs() < steady_tol, "{name} {}: sub_half {sub} vs {}", case.name, f("sub_half"));
     }
 }
 

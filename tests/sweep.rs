@@ -19,28 +19,10 @@ fn jumps(points: &[(f64, f64)], factor: f64) -> Vec<f64> {
 fn table1_b01_jumps_down_going_up_and_up_well_below_going_down() {
     let model = common::table1(0.1, 0.8);
     let method = build_with("exact", &[]).unwrap();
-    let request = SweepRequest {
-        from: 0.6,
-        to: 1.1,
-        points: 101,
-        directions: Directions::Both,
-    };
-    let response = frequency_response(
-        method.as_ref(),
-        &model,
-        &request,
-        [0.0, 0.0],
-        &Control::new(),
-        &|_| {},
-    )
-    .unwrap();
+    let request = SweepRequest { from: 0.6, to: 1.1, points: 101, directions: Directions::Both };
+    let response = frequency_response(method.as_ref(), &model, &request, [0.0, 0.0], &Control::new(), &|_| {}).unwrap();
     let pick = |d: Direction| -> Vec<(f64, f64)> {
-        response
-            .points
-            .iter()
-            .filter(|p| p.direction == d)
-            .map(|p| (p.omega, p.amplitude))
-            .collect()
+        response.points.iter().filter(|p| p.direction == d).map(|p| (p.omega, p.amplitude)).collect()
     };
     let up = pick(Direction::Up);
     let down = pick(Direction::Down);
@@ -50,11 +32,7 @@ fn table1_b01_jumps_down_going_up_and_up_well_below_going_down() {
     let down_jumps = jumps(&down, 2.0);
     assert_eq!(up_jumps.len(), 1, "up: {up_jumps:?}");
     assert_eq!(down_jumps.len(), 1, "down: {down_jumps:?}");
-    assert!(
-        (up_jumps[0] - 0.93).abs() < 0.01,
-        "up jump at {}",
-        up_jumps[0]
-    );
+    assert!((up_jumps[0] - 0.93).abs() < 0.01, "up jump at {}", up_jumps[0]);
     assert!(down_jumps[0] < 0.85, "down jump at {}", down_jumps[0]);
     // Between the jumps the two sweeps sit on different branches.
     let at = |v: &[(f64, f64)], w: f64| v.iter().find(|p| (p.0 - w).abs() < 1e-9).unwrap().1;
@@ -69,32 +47,15 @@ fn sweeps_can_be_cancelled() {
     let method = build_with("exact", &[]).unwrap();
     let control = Control::new();
     control.cancel();
-    let request = SweepRequest {
-        from: 0.6,
-        to: 1.1,
-        points: 50,
-        directions: Directions::Both,
-    };
-    let r = frequency_response(
-        method.as_ref(),
-        &model,
-        &request,
-        [0.0, 0.0],
-        &control,
-        &|_| {},
-    );
+    let request = SweepRequest { from: 0.6, to: 1.1, points: 50, directions: Directions::Both };
+    let r = frequency_response(method.as_ref(), &model, &request, [0.0, 0.0], &control, &|_| {});
     assert_eq!(r.unwrap_err(), backlash::Error::Cancelled);
 }
 
 #[test]
 fn integration_sweep_agrees_with_exact() {
     let model = common::table1(0.1, 0.8);
-    let request = SweepRequest {
-        from: 0.6,
-        to: 1.1,
-        points: 21,
-        directions: Directions::Up,
-    };
+    let request = SweepRequest { from: 0.6, to: 1.1, points: 21, directions: Directions::Up };
     let run = |name: &str| {
         frequency_response(
             build_with(name, &[]).unwrap().as_ref(),
@@ -108,12 +69,6 @@ fn integration_sweep_agrees_with_exact() {
     };
     let (a, b) = (run("exact"), run("integration"));
     for (x, y) in a.points.iter().zip(&b.points) {
-        assert!(
-            (x.amplitude - y.amplitude).abs() < 1e-6,
-            "w={}: {} vs {}",
-            x.omega,
-            x.amplitude,
-            y.amplitude
-        );
+        assert!((x.amplitude - y.amplitude).abs() < 1e-6, "w={}: {} vs {}", x.omega, x.amplitude, y.amplitude);
     }
 }

@@ -22,13 +22,7 @@ fn pretty(value: &serde_json::Value) -> String {
     s
 }
 
-pub fn trajectory(
-    method: &str,
-    omega: f64,
-    times: &[f64],
-    states: &[State],
-    format: Format,
-) -> String {
+pub fn trajectory(method: &str, omega: f64, times: &[f64], states: &[State], format: Format) -> String {
     match format {
         Format::Json => pretty(&json!({
             "method": method,
@@ -93,8 +87,7 @@ pub fn sweep(response: &FrequencyResponse, format: Format) -> String {
     match format {
         Format::Json => pretty(&serde_json::to_value(response).unwrap_or_default()),
         Format::Csv | Format::Table => {
-            let mut out =
-                String::from("omega,direction,amplitude,max,min,mean,rms,h1,h2,h3,period,stable\n");
+            let mut out = String::from("omega,direction,amplitude,max,min,mean,rms,h1,h2,h3,period,stable\n");
             for p in &response.points {
                 out.push_str(&format!(
                     "{},{},{},{},{},{},{},{},{},{},{},{}\n",
@@ -140,9 +133,7 @@ pub fn comparison(model: &Model, rows: &[Comparison], format: Format) -> String 
                 match &c.steady {
                     Ok(s) => {
                         let h = |k: usize| s.harmonics.get(k).map_or(0.0, |l| l.amplitude);
-                        let (da, dh) = c
-                            .difference
-                            .map_or((f64::NAN, f64::NAN), |d| (d.amplitude, d.h1));
+                        let (da, dh) = c.difference.map_or((f64::NAN, f64::NAN), |d| (d.amplitude, d.h1));
                         out.push_str(&format!(
                             "{:<13} {:>11.6} {:>11.6} {:>11.6} {:>11.3e} {:>11.3e} {:>11.3e} {:>10.2e} {:>10.2e} {:>9.2}\n",
                             c.method, s.amplitude, s.max, s.min, h(0), h(1), h(2), da, dh, c.seconds * 1e3
@@ -183,13 +174,7 @@ pub fn bifurcation(columns: &[BifurcationColumn], format: Format) -> String {
             let mut out = String::from("omega,direction,d,v\n");
             for c in columns {
                 for p in &c.points {
-                    out.push_str(&format!(
-                        "{},{},{},{}\n",
-                        num(c.omega),
-                        c.direction.as_str(),
-                        num(p[0]),
-                        num(p[1])
-                    ));
+                    out.push_str(&format!("{},{},{},{}\n", num(c.omega), c.direction.as_str(), num(p[0]), num(p[1])));
                 }
             }
             out

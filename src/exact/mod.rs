@@ -70,8 +70,7 @@ impl ExactFlow {
             let acc = segment.dynamics.acceleration(segment.start + tau, z);
             (side * (unit * b - z[0]), -side * z[1], -side * acc)
         };
-        let step =
-            (std::f64::consts::TAU / segment.dynamics.fastest / STEPS_PER_PERIOD).min(horizon);
+        let step = (std::f64::consts::TAU / segment.dynamics.fastest / STEPS_PER_PERIOD).min(horizon);
         let mut left = 0.0;
         let mut at_left: Vec<(f64, f64, f64)> = (0..bounds.len()).map(|i| gap(0.0, i)).collect();
         loop {
@@ -152,18 +151,9 @@ impl ExactFlow {
 }
 
 impl Flow for ExactFlow {
-    fn run(
-        &self,
-        t0: f64,
-        z0: State,
-        t1: f64,
-        times: &[f64],
-        jacobian: bool,
-    ) -> Result<FlowResult> {
+    fn run(&self, t0: f64, z0: State, t1: f64, times: &[f64], jacobian: bool) -> Result<FlowResult> {
         if t1.is_nan() || t0.is_nan() || t1 < t0 || !z0.iter().all(|x| x.is_finite()) {
-            return Err(Error::Solver(format!(
-                "bad interval [{t0}, {t1}] or state {z0:?}"
-            )));
+            return Err(Error::Solver(format!("bad interval [{t0}, {t1}] or state {z0:?}")));
         }
         let b = self.model.half_backlash;
         let mut t = t0;
@@ -211,15 +201,8 @@ impl Flow for ExactFlow {
             next_sample += 1;
         }
         if !z.iter().all(|x| x.is_finite()) {
-            return Err(Error::Solver(format!(
-                "the solution left the finite numbers by t = {t1}"
-            )));
+            return Err(Error::Solver(format!("the solution left the finite numbers by t = {t1}")));
         }
-        Ok(FlowResult {
-            end: z,
-            jacobian: jacobian.then_some(transition),
-            samples,
-            crossings,
-        })
+        Ok(FlowResult { end: z, jacobian: jacobian.then_some(transition), samples, crossings })
     }
 }

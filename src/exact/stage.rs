@@ -12,14 +12,8 @@ pub type Mat2 = [[f64; 2]; 2];
 
 pub fn mat_mul(a: &Mat2, b: &Mat2) -> Mat2 {
     [
-        [
-            a[0][0] * b[0][0] + a[0][1] * b[1][0],
-            a[0][0] * b[0][1] + a[0][1] * b[1][1],
-        ],
-        [
-            a[1][0] * b[0][0] + a[1][1] * b[1][0],
-            a[1][0] * b[0][1] + a[1][1] * b[1][1],
-        ],
+        [a[0][0] * b[0][0] + a[0][1] * b[1][0], a[0][0] * b[0][1] + a[0][1] * b[1][1]],
+        [a[1][0] * b[0][0] + a[1][1] * b[1][0], a[1][0] * b[0][1] + a[1][1] * b[1][1]],
     ]
 }
 
@@ -71,21 +65,11 @@ impl StageDynamics {
                 let norm = real * real + imag * imag;
                 let scale = stiffness + frequency * frequency;
                 let response = if norm.sqrt() <= 1e-13 * scale {
-                    Response::Secular {
-                        gain: -h.amplitude / (2.0 * frequency),
-                    }
+                    Response::Secular { gain: -h.amplitude / (2.0 * frequency) }
                 } else {
-                    Response::Steady {
-                        re: h.amplitude * real / norm,
-                        im: -h.amplitude * imag / norm,
-                    }
+                    Response::Steady { re: h.amplitude * real / norm, im: -h.amplitude * imag / norm }
                 };
-                Drive {
-                    frequency,
-                    amplitude: h.amplitude,
-                    phase: h.phase,
-                    response,
-                }
+                Drive { frequency, amplitude: h.amplitude, phase: h.phase, response }
             })
             .collect();
         let discriminant = damping * damping / 4.0 - stiffness;
@@ -93,16 +77,7 @@ impl StageDynamics {
         let natural = if discriminant < 0.0 { root } else { 0.0 };
         let top_drive = drives.iter().map(|d| d.frequency).fold(0.0, f64::max);
         let fastest = natural.max(top_drive).max(1e-9);
-        StageDynamics {
-            stage,
-            damping,
-            stiffness,
-            constant_force,
-            drives,
-            discriminant,
-            root,
-            fastest,
-        }
+        StageDynamics { stage, damping, stiffness, constant_force, drives, discriminant, root, fastest }
     }
 
     /// The particular solution (d_p, d_p') at absolute time t, tau after the stage began.
@@ -113,10 +88,7 @@ impl StageDynamics {
             let drift = self.constant_force / self.damping;
             (drift * tau, drift)
         } else {
-            (
-                0.5 * self.constant_force * tau * tau,
-                self.constant_force * tau,
-            )
+            (0.5 * self.constant_force * tau * tau, self.constant_force * tau)
         };
         for drive in &self.drives {
             let (sin, cos) = (drive.frequency * t + drive.phase).sin_cos();
@@ -154,20 +126,14 @@ impl StageDynamics {
             // sinh(x)/x by its series: the exponential form cancels near critical damping.
             let x2 = (self.root * tau).powi(2);
             let decay = (-half_c * tau).exp();
-            (
-                decay * (1.0 + x2 / 2.0 + x2 * x2 / 24.0),
-                decay * tau * (1.0 + x2 / 6.0 + x2 * x2 / 120.0),
-            )
+            (decay * (1.0 + x2 / 2.0 + x2 * x2 / 24.0), decay * tau * (1.0 + x2 / 6.0 + x2 * x2 / 120.0))
         } else {
             // e^{-c tau/2} cosh and sinh written with decaying exponentials only (no overflow).
             let slow = ((self.root - half_c) * tau).exp();
             let fast = (-(self.root + half_c) * tau).exp();
             (0.5 * (slow + fast), 0.5 * (slow - fast) / self.root)
         };
-        [
-            [cosine + half_c * sine, sine],
-            [-self.stiffness * sine, cosine - half_c * sine],
-        ]
+        [[cosine + half_c * sine, sine], [-self.stiffness * sine, cosine - half_c * sine]]
     }
 }
 
@@ -182,11 +148,7 @@ pub struct Segment<'a> {
 impl<'a> Segment<'a> {
     pub fn new(dynamics: &'a StageDynamics, start: f64, state: State) -> Self {
         let p = dynamics.particular(start, 0.0);
-        Segment {
-            dynamics,
-            start,
-            homogeneous: [state[0] - p[0], state[1] - p[1]],
-        }
+        Segment { dynamics, start, homogeneous: [state[0] - p[0], state[1] - p[1]] }
     }
 
     /// The state tau after the segment began.
@@ -194,10 +156,7 @@ impl<'a> Segment<'a> {
         let p = self.dynamics.particular(self.start + tau, tau);
         let phi = self.dynamics.propagator(tau);
         let h = self.homogeneous;
-        [
-            p[0] + phi[0][0] * h[0] + phi[0][1] * h[1],
-            p[1] + phi[1][0] * h[0] + phi[1][1] * h[1],
-        ]
+        [p[0] + phi[0][0] * h[0] + phi[0][1] * h[1], p[1] + phi[1][0] * h[0] + phi[1][1] * h[1]]
     }
 }
 
@@ -214,11 +173,7 @@ mod tests {
         let (a, b, c) = (seg.state(tau - h), seg.state(tau), seg.state(tau + h));
         let dd = (a[0] - 2.0 * b[0] + c[0]) / (h * h);
         let dv = (c[0] - a[0]) / (2.0 * h);
-        assert!(
-            (dv - b[1]).abs() < 1e-6 * (1.0 + b[1].abs()),
-            "velocity {dv} vs {}",
-            b[1]
-        );
+        assert!((dv - b[1]).abs() < 1e-6 * (1.0 + b[1].abs()), "velocity {dv} vs {}", b[1]);
         (dd - dynamics.acceleration(0.3 + tau, b)).abs()
     }
 
@@ -226,16 +181,8 @@ mod tests {
     fn every_damping_case_solves_its_ode() {
         let base = Model {
             harmonics: vec![
-                Harmonic {
-                    order: 1,
-                    amplitude: 0.3,
-                    phase: 0.2,
-                },
-                Harmonic {
-                    order: 3,
-                    amplitude: 0.1,
-                    phase: -1.0,
-                },
+                Harmonic { order: 1, amplitude: 0.3, phase: 0.2 },
+                Harmonic { order: 3, amplitude: 0.1, phase: -1.0 },
             ],
             ..Model::default()
         };
@@ -250,19 +197,11 @@ mod tests {
             (0.0, 1.0, 1.0),
         ];
         for (damping, ratio, omega) in cases {
-            let model = Model {
-                damping,
-                stiffness_ratio: ratio,
-                omega,
-                ..base.clone()
-            };
+            let model = Model { damping, stiffness_ratio: ratio, omega, ..base.clone() };
             for stage in [Stage::Clearance, Stage::Drive, Stage::Back] {
                 for tau in [0.0001 + 1e-3, 0.7, 5.0] {
                     let r = residual(&model, stage, [0.2, -0.1], tau);
-                    assert!(
-                        r < 2e-5,
-                        "c={damping} a={ratio} {stage:?} tau={tau}: residual {r}"
-                    );
+                    assert!(r < 2e-5, "c={damping} a={ratio} {stage:?} tau={tau}: residual {r}");
                 }
                 let dynamics = StageDynamics::new(&model, stage);
                 let seg = Segment::new(&dynamics, 0.3, [0.2, -0.1]);
@@ -274,10 +213,7 @@ mod tests {
 
     #[test]
     fn propagator_determinant_is_liouville() {
-        let model = Model {
-            damping: 0.7,
-            ..Model::default()
-        };
+        let model = Model { damping: 0.7, ..Model::default() };
         let dynamics = StageDynamics::new(&model, Stage::Clearance);
         let phi = dynamics.propagator(2.5);
         let det = phi[0][0] * phi[1][1] - phi[0][1] * phi[1][0];

@@ -22,9 +22,7 @@ fn specs() -> Vec<Spec> {
 }
 
 fn build(settings: &Settings) -> Result<Box<dyn Method>> {
-    Ok(Box::new(Exact {
-        settings: settings.clone(),
-    }))
+    Ok(Box::new(Exact { settings: settings.clone() }))
 }
 
 struct Exact {
@@ -37,20 +35,10 @@ impl Method for Exact {
     }
 
     fn capabilities(&self) -> Capabilities {
-        Capabilities {
-            transient: true,
-            stability: true,
-            full_spectrum: true,
-        }
+        Capabilities { transient: true, stability: true, full_spectrum: true }
     }
 
-    fn time_response(
-        &self,
-        model: &Model,
-        initial: State,
-        times: &[f64],
-        control: &Control,
-    ) -> Result<Vec<State>> {
+    fn time_response(&self, model: &Model, initial: State, times: &[f64], control: &Control) -> Result<Vec<State>> {
         model.validate()?;
         sampled_run(&ExactFlow::new(model), model, initial, times, control)
     }
@@ -58,13 +46,6 @@ impl Method for Exact {
     fn steady(&self, model: &Model, start: &Start, control: &Control) -> Result<SteadyState> {
         model.validate()?;
         let flow = ExactFlow::new(model);
-        find_steady(
-            &flow,
-            model,
-            INFO.name,
-            start,
-            &search_settings(&self.settings),
-            control,
-        )
+        find_steady(&flow, model, INFO.name, start, &search_settings(&self.settings), control)
     }
 }

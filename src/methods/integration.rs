@@ -23,30 +23,19 @@ fn specs() -> Vec<Spec> {
         Spec {
             key: "rtol",
             description: "relative tolerance per step",
-            kind: Kind::Float {
-                min: 1e-14,
-                max: 1e-2,
-                log: true,
-            },
+            kind: Kind::Float { min: 1e-14, max: 1e-2, log: true },
             default: Value::Float(1e-10),
         },
         Spec {
             key: "atol",
             description: "absolute tolerance per step",
-            kind: Kind::Float {
-                min: 1e-16,
-                max: 1e-2,
-                log: true,
-            },
+            kind: Kind::Float { min: 1e-16, max: 1e-2, log: true },
             default: Value::Float(1e-12),
         },
         Spec {
             key: "max_steps",
             description: "steps allowed in one run",
-            kind: Kind::Int {
-                min: 100,
-                max: 1_000_000_000,
-            },
+            kind: Kind::Int { min: 100, max: 1_000_000_000 },
             default: Value::Int(20_000_000),
         },
     ];
@@ -55,9 +44,7 @@ fn specs() -> Vec<Spec> {
 }
 
 fn build(settings: &Settings) -> Result<Box<dyn Method>> {
-    Ok(Box::new(Integration {
-        settings: settings.clone(),
-    }))
+    Ok(Box::new(Integration { settings: settings.clone() }))
 }
 
 struct Integration {
@@ -81,20 +68,10 @@ impl Method for Integration {
     }
 
     fn capabilities(&self) -> Capabilities {
-        Capabilities {
-            transient: true,
-            stability: true,
-            full_spectrum: true,
-        }
+        Capabilities { transient: true, stability: true, full_spectrum: true }
     }
 
-    fn time_response(
-        &self,
-        model: &Model,
-        initial: State,
-        times: &[f64],
-        control: &Control,
-    ) -> Result<Vec<State>> {
+    fn time_response(&self, model: &Model, initial: State, times: &[f64], control: &Control) -> Result<Vec<State>> {
         model.validate()?;
         sampled_run(&self.integrator(model), model, initial, times, control)
     }
@@ -102,13 +79,6 @@ impl Method for Integration {
     fn steady(&self, model: &Model, start: &Start, control: &Control) -> Result<SteadyState> {
         model.validate()?;
         let flow = self.integrator(model);
-        find_steady(
-            &flow,
-            model,
-            INFO.name,
-            start,
-            &search_settings(&self.settings),
-            control,
-        )
+        find_steady(&flow, model, INFO.name, start, &search_settings(&self.settings), control)
     }
 }

@@ -37,13 +37,7 @@ pub trait Method: Send + Sync {
 
     /// The trajectory from `initial` at t = 0, at `times` (ascending, >= 0). Methods without a
     /// transient return their periodic steady-state approximation.
-    fn time_response(
-        &self,
-        model: &Model,
-        initial: State,
-        times: &[f64],
-        control: &Control,
-    ) -> Result<Vec<State>>;
+    fn time_response(&self, model: &Model, initial: State, times: &[f64], control: &Control) -> Result<Vec<State>>;
 
     /// The steady state at `model.omega`.
     fn steady(&self, model: &Model, start: &Start, control: &Control) -> Result<SteadyState>;
@@ -72,16 +66,13 @@ pub struct MethodInfo {
 }
 
 /// Every method, in the order the TUI and `compare` show them.
-pub const METHODS: &[MethodInfo] = &[exact::INFO, integration::INFO];
+pub const METHODS: &[MethodInfo] = &[exact::INFO, integration::INFO, perturbation::INFO, ritz::INFO];
 
 /// The registry entry for `name`.
 pub fn info(name: &str) -> Result<&'static MethodInfo> {
     METHODS.iter().find(|m| m.name == name).ok_or_else(|| {
         let names: Vec<&str> = METHODS.iter().map(|m| m.name).collect();
-        Error::Input(format!(
-            "unknown method `{name}`; valid: {}",
-            names.join(", ")
-        ))
+        Error::Input(format!("unknown method `{name}`; valid: {}", names.join(", ")))
     })
 }
 

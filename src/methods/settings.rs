@@ -58,11 +58,7 @@ pub struct Settings {
 impl Settings {
     pub fn new(method: &'static str, specs: Vec<Spec>) -> Self {
         let values = specs.iter().map(|s| s.default.clone()).collect();
-        Settings {
-            method,
-            specs,
-            values,
-        }
+        Settings { method, specs, values }
     }
 
     fn index(&self, key: &str) -> Result<usize> {
@@ -71,11 +67,7 @@ impl Settings {
             Error::Input(if keys.is_empty() {
                 format!("method `{}` has no settings (got `{key}`)", self.method)
             } else {
-                format!(
-                    "unknown setting `{key}` for method `{}`; valid: {}",
-                    self.method,
-                    keys.join(", ")
-                )
+                format!("unknown setting `{key}` for method `{}`; valid: {}", self.method, keys.join(", "))
             })
         })
     }
@@ -96,11 +88,7 @@ impl Settings {
     }
 
     pub fn get(&self, key: &str) -> &Value {
-        let i = self
-            .specs
-            .iter()
-            .position(|s| s.key == key)
-            .expect("method reads its own keys");
+        let i = self.specs.iter().position(|s| s.key == key).expect("method reads its own keys");
         &self.values[i]
     }
 
@@ -137,15 +125,7 @@ impl Settings {
     pub fn describe(&self) -> Vec<String> {
         self.specs
             .iter()
-            .map(|s| {
-                format!(
-                    "{}={} ({}; {})",
-                    s.key,
-                    s.default,
-                    allowed(&s.kind),
-                    s.description
-                )
-            })
+            .map(|s| format!("{}={} ({}; {})", s.key, s.default, allowed(&s.kind), s.description))
             .collect()
     }
 }
@@ -166,9 +146,7 @@ fn parse(spec: &Spec, text: &str) -> std::result::Result<Value, String> {
     let range = || allowed(&spec.kind);
     match &spec.kind {
         Kind::Float { min, max, .. } => {
-            let x: f64 = text
-                .parse()
-                .map_err(|_| format!("`{text}` is not a number; allowed {}", range()))?;
+            let x: f64 = text.parse().map_err(|_| format!("`{text}` is not a number; allowed {}", range()))?;
             if x.is_finite() && x >= *min && x <= *max {
                 Ok(Value::Float(x))
             } else {
@@ -176,9 +154,7 @@ fn parse(spec: &Spec, text: &str) -> std::result::Result<Value, String> {
             }
         }
         Kind::Int { min, max } => {
-            let x: i64 = text
-                .parse()
-                .map_err(|_| format!("`{text}` is not an integer; allowed {}", range()))?;
+            let x: i64 = text.parse().map_err(|_| format!("`{text}` is not an integer; allowed {}", range()))?;
             if x >= *min && x <= *max {
                 Ok(Value::Int(x))
             } else {
@@ -193,17 +169,11 @@ fn parse(spec: &Spec, text: &str) -> std::result::Result<Value, String> {
         Kind::IntList { min, max } => {
             let mut out = Vec::new();
             for part in text.split(',').map(str::trim).filter(|p| !p.is_empty()) {
-                let bad = || {
-                    format!(
-                        "`{part}` is not an integer or a range a-b; allowed {}",
-                        range()
-                    )
-                };
+                let bad = || format!("`{part}` is not an integer or a range a-b; allowed {}", range());
                 let (lo, hi) = match part.split_once('-') {
-                    Some((a, b)) => (
-                        a.trim().parse::<i64>().map_err(|_| bad())?,
-                        b.trim().parse::<i64>().map_err(|_| bad())?,
-                    ),
+                    Some((a, b)) => {
+                        (a.trim().parse::<i64>().map_err(|_| bad())?, b.trim().parse::<i64>().map_err(|_| bad())?)
+                    }
                     None => {
                         let x = part.parse::<i64>().map_err(|_| bad())?;
                         (x, x)
@@ -235,11 +205,7 @@ mod tests {
                 Spec {
                     key: "rtol",
                     description: "",
-                    kind: Kind::Float {
-                        min: 1e-14,
-                        max: 1e-2,
-                        log: true,
-                    },
+                    kind: Kind::Float { min: 1e-14, max: 1e-2, log: true },
                     default: Value::Float(1e-10),
                 },
                 Spec {

@@ -13,20 +13,13 @@ pub fn search_specs() -> Vec<Spec> {
         Spec {
             key: "max_periods",
             description: "excitation periods run forward at most to reach the steady state",
-            kind: Kind::Int {
-                min: 1,
-                max: 1_000_000,
-            },
+            kind: Kind::Int { min: 1, max: 1_000_000 },
             default: Value::Int(4000),
         },
         Spec {
             key: "tolerance",
             description: "relative tolerance of the periodic state (Newton shooting)",
-            kind: Kind::Float {
-                min: 1e-14,
-                max: 1e-3,
-                log: true,
-            },
+            kind: Kind::Float { min: 1e-14, max: 1e-3, log: true },
             default: Value::Float(1e-11),
         },
         Spec {

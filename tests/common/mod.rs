@@ -41,29 +41,14 @@ pub fn reference_cases() -> Vec<Case> {
                 harmonics,
                 omega: f("omega"),
             };
-            let initial = [
-                case["initial"][0].as_f64().unwrap(),
-                case["initial"][1].as_f64().unwrap(),
-            ];
+            let initial = [case["initial"][0].as_f64().unwrap(), case["initial"][1].as_f64().unwrap()];
             let transient = case["transient"]
                 .as_array()
                 .unwrap()
                 .iter()
-                .map(|r| {
-                    [
-                        r[0].as_f64().unwrap(),
-                        r[1].as_f64().unwrap(),
-                        r[2].as_f64().unwrap(),
-                    ]
-                })
+                .map(|r| [r[0].as_f64().unwrap(), r[1].as_f64().unwrap(), r[2].as_f64().unwrap()])
                 .collect();
-            Case {
-                name,
-                model,
-                initial,
-                transient,
-                steady: case["steady"].clone(),
-            }
+            Case { name, model, initial, transient, steady: case["steady"].clone() }
         })
         .collect()
 }
@@ -77,11 +62,7 @@ pub fn table1(half_backlash: f64, omega: f64) -> Model {
         stiffness_ratio: 0.25,
         half_backlash,
         mean_force: 0.005,
-        harmonics: vec![Harmonic {
-            order: 1,
-            amplitude: 0.03,
-            phase: 0.0,
-        }],
+        harmonics: vec![Harmonic { order: 1, amplitude: 0.03, phase: 0.0 }],
         omega,
     }
 }

@@ -1,0 +1,122 @@
+//! Least-squares polynomial fits of the restoring function fs over [-range, range] (the
+//! seed's Figs. 3 and 4), used by the perturbation method and the polynomial Ritz variants.
+
+use crate::error::{Error, Result};
+use crate::model::Model;
+use nalgebra::{DMatrix, DVector, Matrix2, Matrix3, Vector2, Vector3};
+use serde::Serialize;
+
+/// fs(d) ~ sum_p coefficients[i] d^powers[i] (odd powers: fs is odd).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PolynomialFit {
+    pub range: f64,
+    pub powers: Vec<u32>,
+    pub coefficients: Vec<f64>,
+}
+
+impl PolynomialFit {
+    pub fn value(&self, d: f64) -> f64 {
+        self.powers.iter().zip(&self.coefficients).map(|(&p, c)| c * d.powi(p as i32)).sum()
+    }
+
+    pub fn slope(&self, d: f64) -> f64 {
+        self.powers
+            .iter()
+            .zip(&self.coefficients)
+            .filter(|(&p, _)| p > 0)
+            .map(|(&p, c)| c * p as f64 * d.powi(p as i32 - 1))
+            .sum()
+    }
+
+    /// The coefficient of d^power (0 when absent).
+    pub fn coefficient(&self, power: u32) -> f64 {
+        self.powers.iter().position(|&p| p == power).map_or(0.0, |i| self.coefficients[i])
+    }
+}
+
+/// Integral of fs(d) d^p over [0, r] in closed form (fs is piecewise linear).
+fn moment(model: &Model, r: f64, p: u32) -> f64 {
+    let a = model.stiffness_ratio;
+    let b = model.half_backlash;
+    let q = p as f64;
+    if r <= b {
+        return a * r.powf(q + 2.0) / (q + 2.0);
+    }
+    a * b.powf(q + 2.0) / (q + 2.0) + (r.powf(q + 2.0) - b.powf(q + 2.0)) / (q + 2.0)
+        - (1.0 - a) * b * (r.powf(q + 1.0) - b.powf(q + 1.0)) / (q + 1.0)
+}
+
+/// The least-squares odd polynomial of degree `order` (1, 3, 5, ...) through fs on
+/// [-range, range]. Solved in x = d / range, where the normal equations are well conditioned.
+pub fn fit_restoring(model: &Model, range: f64, order: u32) -> Result<PolynomialFit> {
+    if !(range.is_finite() && range > 0.0) || order % 2 == 0 || order > 9 {
+        return Err(Error::Input(format!("fit range {range} must be > 0 and the order odd from 1 to 9 (got {order})")));
+    }
+    let powers: Vec<u32> = (1..=order).step_by(2).collect();
+    let n = powers.len();
+    // In x: G_ij = int_{-1}^{1} x^(pi+pj) dx, rhs_i = int fs(R x) x^pi dx.
+    let gram = |i: usize, j: usize| 2.0 / (powers[i] + powers[j] + 1) as f64;
+    // int_{-1}^{1} fs(R x) x^p dx = 2 int_0^R fs(d) d^p dd / R^(p+1).
+    let rhs = |i: usize| 2.0 * moment(model, range, powers[i]) / range.powi(powers[i] as i32 + 1);
+    // Fixed-size solves for the common orders: this runs in the perturbation's inner loop.
+    let singular = || Error::Solver("singular fit".into());
+    let x: Vec<f64> = match n {
+        1 => vec![rhs(0) / gram(0, 0)],
+        2 => Matrix2::from_fn(gram)
+            .lu()
+            .solve(&Vector2::from_fn(|i, _| rhs(i)))
+            .ok_or_else(singular)?
+            .as_slice()
+            .to_vec(),
+        3 => Matrix3::from_fn(gram)
+            .lu()
+            .solve(&Vector3::from_fn(|i, _| rhs(i)))
+            .ok_or_else(singular)?
+            .as_slice()
+            .to_vec(),
+        _ => DMatrix::from_fn(n, n, gram)
+            .lu()
+            .solve(&DVector::from_fn(n, |i, _| rhs(i)))
+            .ok_or_else(singular)?
+            .as_slice()
+            .to_vec(),
+    };
+    // fs(R x) ~ sum c_x x^p, so fs(d) ~ sum c_x (d / R)^p.
+    let coefficients = powers.iter().enumerate().map(|(i, &p)| x[i] / range.powi(p as i32)).collect();
+    Ok(PolynomialFit { range, powers, coefficients })
+}
+
+/// The default fit range: a few half backlashes, so the fit sees both stages.
+pub fn default_range(model: &Model) -> f64 {
+    if model.half_backlash > 0.0 {
+        3.0 * model.half_backlash
+    } else {
+        1.0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn linear_fs_fits_exactly_and_fits_minimise_the_error() {
+        let linear = Model { stiffness_ratio: 1.0, ..Model::default() };
+        let f = fit_restoring(&linear, 2.5, 3).unwrap();
+        assert!((f.coefficient(1) - 1.0).abs() < 1e-12 && f.coefficient(3).abs() < 1e-12);
+        let model = Model { stiffness_ratio: 0.25, half_backlash: 1.0, ..Model::default() };
+        let f = fit_restoring(&model, 3.0, 3).unwrap();
+        // Perturbing a coefficient can only raise the integrated squared error.
+        let err = |c1: f64, c3: f64| -> f64 {
+            (0..=6000)
+                .map(|i| -3.0 + 6.0 * i as f64 / 6000.0)
+                .map(|d| (model.restoring(d) - c1 * d - c3 * d * d * d).powi(2))
+                .sum()
+        };
+        let best = err(f.coefficient(1), f.coefficient(3));
+        for (dc1, dc3) in [(1e-3, 0.0), (-1e-3, 0.0), (0.0, 1e-4), (0.0, -1e-4)] {
+            assert!(err(f.coefficient(1) + dc1, f.coefficient(3) + dc3) > best);
+        }
+        assert!(f.coefficient(3) > 0.0, "a stiffening fit");
+    }
+}
