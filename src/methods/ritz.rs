@@ -257,7 +257,7 @@ impl Ritz {
     }
 
     /// The trial coefficients nearest a hinted orbit.
-    fn from_hint(&self, hint: &Series) -> DVector<f64> {
+    fn guess_from_hint(&self, hint: &Series) -> DVector<f64> {
         let mut p = DVector::zeros(1 + 2 * self.orders.len());
         p[0] = hint.mean;
         for (j, &k) in self.orders.iter().enumerate() {
@@ -275,7 +275,7 @@ impl Ritz {
         // A sweep's previous solution, else a hinted orbit, else the linear response.
         let guess = match (&start.warm, &start.hint) {
             (Some(w), _) if w.len() == problem.params.len() => DVector::from_column_slice(w),
-            (_, Some(h)) if (h.base - model.omega).abs() <= 1e-12 * model.omega => self.from_hint(h),
+            (_, Some(h)) if (h.base - model.omega).abs() <= 1e-12 * model.omega => self.guess_from_hint(h),
             _ => self.linear_guess(model)?,
         };
         let (params, evaluations) = if self.minimizer == "nelder-mead" {
