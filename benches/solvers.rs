@@ -42,6 +42,24 @@ fn approximate_curves(c: &mut Criterion) {
     sweep(c, "perturbation curve 2000 frequencies, both branches (table1 b=0.1)", "perturbation", &[], curve);
 }
 
+fn harmonic_balance_and_bifurcations(c: &mut Criterion) {
+    let request = SweepRequest { from: 0.2, to: 2.0, points: 100, directions: Directions::Up };
+    sweep(c, "hbm continuation H=25 with stability, 0.2..2.0 (table1 b=0.1)", "hbm", &[("harmonics", "25")], request);
+    let model = table1_b01();
+    let grid = SweepRequest { from: 0.2, to: 2.0, points: 200, directions: Directions::Both };
+    c.bench_function(
+        "bifurcation diagram 200 frequencies x 100 Poincare samples, both directions (table1 b=0.1)",
+        |b| {
+            b.iter(|| {
+                let columns =
+                    backlash::analysis::bifurcation_diagram(&model, &grid, [0.0, 0.0], 300, 100, &Control::new())
+                        .unwrap();
+                black_box(columns.len())
+            })
+        },
+    );
+}
+
 fn steady_points(c: &mut Criterion) {
     let model = Model { omega: 0.85, ..table1_b01() };
     for name in ["exact", "integration"] {
@@ -55,6 +73,6 @@ fn steady_points(c: &mut Criterion) {
 criterion_group! {
     name = benches;
     config = Criterion::default().sample_size(20);
-    targets = exact_sweep, approximate_curves, steady_points
+    targets = exact_sweep, approximate_curves, harmonic_balance_and_bifurcations, steady_points
 }
 criterion_main!(benches);

@@ -90,17 +90,11 @@ impl Series {
     }
 }
 
-/// A sweep row straight from a period-1 series in excitation time (no sampling window).
-pub fn sweep_point(
-    series: &Series,
-    omega: f64,
-    direction: Direction,
-    period: Option<u32>,
-    stable: Option<bool>,
-) -> SweepPoint {
+/// A sweep row straight from a series whose base is w / `nu` (no sampling window).
+pub fn sweep_point(series: &Series, omega: f64, direction: Direction, nu: u32, stable: Option<bool>) -> SweepPoint {
     let (max, min) = series.extrema();
     let line = |k: u32| {
-        let (s, c) = series.coefficients(k);
+        let (s, c) = series.coefficients(k * nu);
         s.hypot(c)
     };
     let rms = (series.sine.iter().chain(&series.cosine).map(|x| x * x).sum::<f64>() / 2.0).sqrt();
@@ -115,7 +109,7 @@ pub fn sweep_point(
         h1: line(1),
         h2: line(2),
         h3: line(3),
-        period,
+        period: Some(nu),
         stable,
     }
 }

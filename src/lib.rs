@@ -12,6 +12,7 @@ pub mod exact;
 pub mod fit;
 pub mod flow;
 pub mod fourier;
+pub mod hbm;
 pub mod integrator;
 pub mod methods;
 pub mod model;

@@ -88,13 +88,32 @@ pub struct SearchSettings {
     pub tolerance: f64,
     /// Largest response period looked for, in excitation periods.
     pub max_multiple: u32,
-    /// Compute the largest Lyapunov exponent (costs a tangent run for non-periodic motion).
-    pub lyapunov: bool,
+    /// How the largest Lyapunov exponent is found.
+    pub lyapunov: Lyapunov,
+    /// Excitation periods of a tangent-map run.
+    pub lyapunov_periods: usize,
+}
+
+/// How `find_steady` reports the largest Lyapunov exponent.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Lyapunov {
+    /// Periodic orbits from their Floquet multipliers, other motion by a tangent-map run.
+    Floquet,
+    /// Always by a tangent-map run (an independent check on periodic orbits).
+    Tangent,
+    /// Not computed.
+    Off,
 }
 
 impl Default for SearchSettings {
     fn default() -> Self {
-        SearchSettings { max_periods: 4000, tolerance: 1e-11, max_multiple: 8, lyapunov: true }
+        SearchSettings {
+            max_periods: 4000,
+            tolerance: 1e-11,
+            max_multiple: 8,
+            lyapunov: Lyapunov::Floquet,
+            lyapunov_periods: 1000,
+        }
     }
 }
 
@@ -235,9 +254,12 @@ fn measure_periodic(
         state.floquet_multipliers = Some(e.to_vec());
         let radius = spectral_radius(&m);
         state.stable = Some(radius < 1.0);
-        if settings.lyapunov {
+        if settings.lyapunov == Lyapunov::Floquet {
             state.lyapunov_exponent = Some(radius.ln() / (model.period() * multiple as f64));
         }
+    }
+    if settings.lyapunov == Lyapunov::Tangent {
+        state.lyapunov_exponent = Some(lyapunov_exponent(flow, model, z, settings.lyapunov_periods, &Control::new())?);
     }
     Ok(state)
 }
@@ -251,8 +273,8 @@ fn measure_aperiodic(
     control: &Control,
 ) -> Result<SteadyState> {
     let mut state = measure_window(flow, model, method, z, 64)?;
-    if settings.lyapunov {
-        state.lyapunov_exponent = Some(lyapunov_exponent(flow, model, z, 400, control)?);
+    if settings.lyapunov != Lyapunov::Off {
+        state.lyapunov_exponent = Some(lyapunov_exponent(flow, model, z, settings.lyapunov_periods, control)?);
     }
     Ok(state)
 }

@@ -1,1 +1,267 @@
-//! placeholder
+//! `--method hbm`: multi-term harmonic balance with pseudo-arc-length continuation and
+//! stability (the seed's reference, Kim, Rook & Singh 2005), see [`crate::hbm`]. Stability
+//! comes from the Floquet multipliers of the monodromy matrix that the exact solver computes
+//! from the orbit's state.
+
+use super::settings::{Kind, Settings, Spec, Value};
+use super::{Capabilities, Method, MethodInfo};
+use crate::control::Control;
+use crate::error::{Error, Result};
+use crate::exact::ExactFlow;
+use crate::flow::{eigenvalues, Flow, Mat2};
+use crate::fourier::{steady_from_series, sweep_point, Series};
+use crate::hbm::continuation::{trace, BranchPoint, Course, Hooks, Located, StepSettings};
+use crate::hbm::Balance;
+use crate::model::{Model, State};
+use crate::spectrum::real_fft;
+use crate::steady::{Start, SteadyState};
+use crate::sweep::{Bifurcation, BifurcationKind, Direction, Directions, FrequencyResponse, SweepPoint, SweepRequest};
+use nalgebra::DVector;
+use serde_json::json;
+
+pub const INFO: MethodInfo = MethodInfo {
+    name: "hbm",
+    title: "Harmonic balance",
+    summary:
+        "multi-term harmonic balance (AFT), arc-length continuation, Floquet stability, folds and period doublings",
+    specs,
+    build,
+};
+
+fn specs() -> Vec<Spec> {
+    vec![
+        Spec {
+            key: "harmonics",
+            description: "harmonics H of the base frequency w / nu",
+            kind: Kind::Int { min: 1, max: 256 },
+            default: Value::Int(25),
+        },
+        Spec {
+            key: "nu",
+            description: "base frequency w / nu: 1 period-1, 2 and 3 sub-harmonic",
+            kind: Kind::Int { min: 1, max: 8 },
+            default: Value::Int(1),
+        },
+        Spec {
+            key: "samples",
+            description: "time samples N of the AFT (a power of two > 4H; 0 = 8H)",
+            kind: Kind::Int { min: 0, max: 65536 },
+            default: Value::Int(0),
+        },
+        Spec {
+            key: "tolerance",
+            description: "Newton tolerance on the balance residual",
+            kind: Kind::Float { min: 1e-15, max: 1e-3, log: true },
+            default: Value::Float(1e-11),
+        },
+        Spec {
+            key: "step",
+            description: "first arc-length step (0 = 1% of the range)",
+            kind: Kind::Float { min: 0.0, max: 10.0, log: false },
+            default: Value::Float(0.0),
+        },
+        Spec {
+            key: "step_max",
+            description: "largest arc-length step (0 = 2% of the range)",
+            kind: Kind::Float { min: 0.0, max: 10.0, log: false },
+            default: Value::Float(0.0),
+        },
+        Spec {
+            key: "max_points",
+            description: "branch points at most",
+            kind: Kind::Int { min: 10, max: 1_000_000 },
+            default: Value::Int(20_000),
+        },
+    ]
+}
+
+fn build(settings: &Settings) -> Result<Box<dyn Method>> {
+    Ok(Box::new(Hbm {
+        harmonics: settings.int("harmonics") as usize,
+        nu: settings.int("nu") as u32,
+        samples: settings.int("samples") as usize,
+        tolerance: settings.float("tolerance"),
+        step: settings.float("step"),
+        step_max: settings.float("step_max"),
+        max_points: settings.int("max_points") as usize,
+    }))
+}
+
+struct Hbm {
+    harmonics: usize,
+    nu: u32,
+    samples: usize,
+    tolerance: f64,
+    step: f64,
+    step_max: f64,
+    max_points: usize,
+}
+
+/// Folds closer than `tolerance` in w along the branch are one turn and its truncation wiggles
+/// (a non-smooth force makes the truncated branch zigzag by ~1e-4 near a fold): an odd run is
+/// one fold (its middle one), an even run none.
+fn merge_wiggles(located: Vec<Located>, tolerance: f64) -> Vec<Located> {
+    let mut out: Vec<Located> = Vec::new();
+    let mut run: Vec<Located> = Vec::new();
+    let flush = |run: &mut Vec<Located>, out: &mut Vec<Located>| {
+        if run.len() % 2 == 1 {
+            out.push(run.swap_remove(run.len() / 2));
+        }
+        run.clear();
+    };
+    for l in located {
+        if l.kind != BifurcationKind::Fold {
+            flush(&mut run, &mut out);
+            out.push(l);
+            continue;
+        }
+        if run.last().is_some_and(|last| (last.point.omega - l.point.omega).abs() > tolerance) {
+            flush(&mut run, &mut out);
+        }
+        run.push(l);
+    }
+    flush(&mut run, &mut out);
+    out
+}
+
+/// The Fourier series of a measured orbit at base w / nu, from its samples.
+fn orbit_series(state: &SteadyState, nu: u32, harmonics: usize) -> Series {
+    let d: Vec<f64> = state.orbit.states.iter().map(|z| z[0]).collect();
+    let n = d.len().max(1);
+    let window = (n as f64 * state.orbit.dt * state.omega / std::f64::consts::TAU).round() as usize;
+    let bins = real_fft(&d);
+    let mut series =
+        Series { base: state.omega / nu as f64, mean: state.mean, orders: vec![], sine: vec![], cosine: vec![] };
+    for k in 1..=harmonics {
+        // Frequency k w / nu is bin k window / nu.
+        if (k * window) % nu as usize != 0 {
+            continue;
+        }
+        let Some(bin) = bins.get(k * window / nu as usize) else { break };
+        series.orders.push(k as u32);
+        series.cosine.push(2.0 * bin.re / n as f64);
+        series.sine.push(-2.0 * bin.im / n as f64);
+    }
+    series
+}
+
+impl Hbm {
+    fn balance(&self, model: &Model) -> Result<Balance> {
+        let samples = if self.samples == 0 { 8 * self.harmonics } else { self.samples };
+        Balance::new(model, self.harmonics, self.nu, samples)
+    }
+
+    /// The monodromy over nu periods of the exact flow from the orbit's state at t = 0.
+    fn monodromy(&self, model: &Model, series: &Series) -> Option<Mat2> {
+        let here = Model { omega: series.base * self.nu as f64, ..model.clone() };
+        let flow = ExactFlow::new(&here);
+        flow.run(0.0, series.state(0.0), here.period() * self.nu as f64, &[], true).ok()?.jacobian
+    }
+
+    /// A first guess at w: the exact steady state reached from `initial`, in Fourier terms.
+    fn guess(&self, balance: &Balance, model: &Model, initial: State, control: &Control) -> Result<DVector<f64>> {
+        let exact = super::build_with("exact", &[])?;
+        let s = exact.steady(model, &Start { state: initial, ..Start::default() }, control)?;
+        Ok(balance.unknowns_from(&orbit_series(&s, self.nu, self.harmonics), model.omega))
+    }
+
+    fn solution(&self, model: &Model, start: &Start, control: &Control) -> Result<(Balance, DVector<f64>, usize)> {
+        let mut balance = self.balance(model)?;
+        let guess = match (&start.warm, &start.hint) {
+            (Some(w), _) if w.len() == balance.unknowns() => DVector::from_column_slice(w),
+            (_, Some(h)) => balance.unknowns_from(h, model.omega),
+            _ => self.guess(&balance, model, start.state, control)?,
+        };
+        let (x, iterations) = balance.solve(guess, model.omega, self.tolerance, 50)?;
+        Ok((balance, x, iterations))
+    }
+}
+
+impl Method for Hbm {
+    fn name(&self) -> &'static str {
+        INFO.name
+    }
+
+    fn capabilities(&self) -> Capabilities {
+        Capabilities { transient: false, stability: true, full_spectrum: true }
+    }
+
+    fn time_response(&self, model: &Model, initial: State, times: &[f64], control: &Control) -> Result<Vec<State>> {
+        let (balance, x, _) = self.solution(model, &Start { state: initial, ..Start::default() }, control)?;
+        let series = balance.series(&x, model.omega);
+        Ok(times.iter().map(|&t| series.state(t)).collect())
+    }
+
+    fn steady(&self, model: &Model, start: &Start, control: &Control) -> Result<SteadyState> {
+        let (mut balance, x, iterations) = self.solution(model, start, control)?;
+        let series = balance.series(&x, model.omega);
+        let mut state = steady_from_series(model, INFO.name, &series, self.nu);
+        if let Some(m) = self.monodromy(model, &series) {
+            let e = eigenvalues(&m);
+            let radius = e[0][0].hypot(e[0][1]);
+            state.floquet_multipliers = Some(e.to_vec());
+            state.stable = Some(radius < 1.0);
+            state.lyapunov_exponent = Some(radius.ln() / (model.period() * self.nu as f64));
+        }
+        let (r, _) = balance.evaluate(&x, model.omega, false);
+        state.warm_start = Some(x.as_slice().to_vec());
+        state.details.insert("harmonics".into(), json!(self.harmonics));
+        state.details.insert("nu".into(), json!(self.nu));
+        state.details.insert("samples".into(), json!(balance.samples));
+        state.details.insert("residual".into(), json!(r.amax()));
+        state.details.insert("newton_iterations".into(), json!(iterations));
+        Ok(state)
+    }
+
+    /// The continuation branch over the range, with stability and bifurcations.
+    fn frequency_response(
+        &self,
+        model: &Model,
+        request: &SweepRequest,
+        initial: State,
+        control: &Control,
+        sink: &(dyn Fn(&SweepPoint) + Sync),
+    ) -> Option<Result<FrequencyResponse>> {
+        let run = || -> Result<FrequencyResponse> {
+            let (lo, hi) = (request.from.min(request.to), request.from.max(request.to));
+            let upward = request.directions != Directions::Down;
+            let omega0 = if upward { lo } else { hi };
+            let here = Model { omega: omega0, ..model.clone() };
+            let mut balance = self.balance(&here)?;
+            let guess = self.guess(&balance, &here, initial, control)?;
+            let (x0, _) = balance.solve(guess, omega0, self.tolerance, 50)?;
+            let span = hi - lo;
+            let settings = StepSettings {
+                initial: if self.step > 0.0 { self.step } else { 0.01 * span },
+                min: 1e-9 * span.max(1e-6),
+                max: if self.step_max > 0.0 { self.step_max } else { 0.02 * span },
+                tolerance: self.tolerance,
+                max_points: self.max_points,
+            };
+            let nu = self.nu;
+            let shared = Balance::new(&here, self.harmonics, nu, balance.samples)?;
+            let monodromy = |x: &DVector<f64>, omega: f64| self.monodromy(model, &shared.series(x, omega));
+            let mut points = Vec::new();
+            let mut on_point = |p: &BranchPoint| {
+                let row = sweep_point(&shared.series(&p.x, p.omega), p.omega, Direction::Branch, nu, p.stable());
+                sink(&row);
+                points.push(row);
+            };
+            let mut hooks = Hooks { monodromy: &monodromy, on_point: &mut on_point };
+            let course = Course { start: omega0, upward, lo, hi };
+            let (_, located) = trace(&mut balance, x0, course, &settings, control, &mut hooks)?;
+            let bifurcations = merge_wiggles(located, 1e-3 * span)
+                .into_iter()
+                .map(|l| {
+                    let (max, min) = shared.series(&l.point.x, l.point.omega).extrema();
+                    Bifurcation { kind: l.kind, omega: l.point.omega, amplitude: 0.5 * (max - min) }
+                })
+                .collect();
+            Ok(FrequencyResponse { points, bifurcations })
+        };
+        Some(run().map_err(|e| match e {
+            Error::Cancelled => Error::Cancelled,
+            other => Error::Solver(format!("harmonic balance: {other}")),
+        }))
+    }
+}

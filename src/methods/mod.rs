@@ -66,7 +66,7 @@ pub struct MethodInfo {
 }
 
 /// Every method, in the order the TUI and `compare` show them.
-pub const METHODS: &[MethodInfo] = &[exact::INFO, integration::INFO, perturbation::INFO, ritz::INFO];
+pub const METHODS: &[MethodInfo] = &[exact::INFO, integration::INFO, perturbation::INFO, ritz::INFO, hbm::INFO];
 
 /// The registry entry for `name`.
 pub fn info(name: &str) -> Result<&'static MethodInfo> {

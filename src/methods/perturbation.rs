@@ -317,7 +317,7 @@ impl Method for Perturbation {
                 for a in problem.amplitudes_in(&table, problem.order_j as f64 * omega) {
                     let s = problem.series(a, omega)?;
                     let direction = if a > 0.0 { Direction::InPhase } else { Direction::OutOfPhase };
-                    let point = sweep_point(&s, omega, direction, Some(1), None);
+                    let point = sweep_point(&s, omega, direction, 1, None);
                     sink(&point);
                     points.push(point);
                 }

@@ -6,28 +6,41 @@ use crate::control::Control;
 use crate::error::Result;
 use crate::flow::Flow;
 use crate::model::{Model, State};
-use crate::steady::SearchSettings;
+use crate::steady::{Lyapunov, SearchSettings};
 
 pub fn search_specs() -> Vec<Spec> {
+    let spec = |key, description, kind, default| Spec { key, description, kind, default };
     vec![
-        Spec {
-            key: "max_periods",
-            description: "excitation periods run forward at most to reach the steady state",
-            kind: Kind::Int { min: 1, max: 1_000_000 },
-            default: Value::Int(4000),
-        },
-        Spec {
-            key: "tolerance",
-            description: "relative tolerance of the periodic state (Newton shooting)",
-            kind: Kind::Float { min: 1e-14, max: 1e-3, log: true },
-            default: Value::Float(1e-11),
-        },
-        Spec {
-            key: "max_multiple",
-            description: "longest response period looked for, in excitation periods",
-            kind: Kind::Int { min: 1, max: 32 },
-            default: Value::Int(8),
-        },
+        spec(
+            "max_periods",
+            "excitation periods run forward at most to reach the steady state",
+            Kind::Int { min: 1, max: 1_000_000 },
+            Value::Int(4000),
+        ),
+        spec(
+            "tolerance",
+            "relative tolerance of the periodic state (Newton shooting)",
+            Kind::Float { min: 1e-14, max: 1e-3, log: true },
+            Value::Float(1e-11),
+        ),
+        spec(
+            "max_multiple",
+            "longest response period looked for, in excitation periods",
+            Kind::Int { min: 1, max: 32 },
+            Value::Int(8),
+        ),
+        spec(
+            "lyapunov",
+            "largest Lyapunov exponent: from the Floquet multipliers where periodic, always by the tangent map, or off",
+            Kind::Choice(&["floquet", "tangent", "off"]),
+            Value::Choice("floquet".into()),
+        ),
+        spec(
+            "lyapunov_periods",
+            "excitation periods of a tangent-map run",
+            Kind::Int { min: 10, max: 10_000_000 },
+            Value::Int(1000),
+        ),
     ]
 }
 
@@ -36,7 +49,12 @@ pub fn search_settings(settings: &Settings) -> SearchSettings {
         max_periods: settings.int("max_periods") as usize,
         tolerance: settings.float("tolerance"),
         max_multiple: settings.int("max_multiple") as u32,
-        lyapunov: true,
+        lyapunov: match settings.choice("lyapunov") {
+            "tangent" => Lyapunov::Tangent,
+            "off" => Lyapunov::Off,
+            _ => Lyapunov::Floquet,
+        },
+        lyapunov_periods: settings.int("lyapunov_periods") as usize,
     }
 }
 

@@ -1,0 +1,239 @@
+//! Pseudo-arc-length continuation of harmonic balance solutions in w: tangent predictor,
+//! Newton corrector on the augmented system, adaptive step, folds (the w-component of the
+//! tangent changes sign) and period doublings (det(M + I) changes sign) located by bisection
+//! on the step along the branch.
+
+use super::Balance;
+use crate::control::Control;
+use crate::error::{Error, Result};
+use crate::flow::Mat2;
+use crate::sweep::BifurcationKind;
+use nalgebra::{DMatrix, DVector};
+
+/// Where the continuation runs: from `start`, first towards increasing w when `upward`, while
+/// w stays in [lo, hi].
+#[derive(Debug, Clone, Copy)]
+pub struct Course {
+    pub start: f64,
+    pub upward: bool,
+    pub lo: f64,
+    pub hi: f64,
+}
+
+/// Step control of the continuation.
+#[derive(Debug, Clone, Copy)]
+pub struct StepSettings {
+    pub initial: f64,
+    pub min: f64,
+    pub max: f64,
+    pub tolerance: f64,
+    pub max_points: usize,
+}
+
+/// One solution on the branch.
+#[derive(Debug, Clone)]
+pub struct BranchPoint {
+    pub omega: f64,
+    pub x: DVector<f64>,
+    pub monodromy: Option<Mat2>,
+}
+
+impl BranchPoint {
+    pub fn stable(&self) -> Option<bool> {
+        self.monodromy.map(|m| spectral_radius(&m) < 1.0)
+    }
+}
+
+fn spectral_radius(m: &Mat2) -> f64 {
+    let e = crate::flow::eigenvalues(m);
+    e[0][0].hypot(e[0][1])
+}
+
+/// det(M + I): changes sign where a multiplier crosses -1.
+fn doubling_test(m: &Mat2) -> f64 {
+    (m[0][0] + 1.0) * (m[1][1] + 1.0) - m[0][1] * m[1][0]
+}
+
+/// A located bifurcation: its kind and the branch point there.
+#[derive(Debug, Clone)]
+pub struct Located {
+    pub kind: BifurcationKind,
+    pub point: BranchPoint,
+}
+
+/// Everything the continuation needs from outside: the monodromy of an orbit (from the exact
+/// solver) and a sink for streamed points.
+pub struct Hooks<'a> {
+    pub monodromy: &'a dyn Fn(&DVector<f64>, f64) -> Option<Mat2>,
+    pub on_point: &'a mut dyn FnMut(&BranchPoint),
+}
+
+struct State {
+    y: DVector<f64>,
+    tangent: DVector<f64>,
+}
+
+fn split(y: &DVector<f64>) -> (DVector<f64>, f64) {
+    let n = y.len() - 1;
+    (y.rows(0, n).into_owned(), y[n])
+}
+
+/// The augmented matrix [[R_x, R_w], [row]].
+fn augmented(jac: &DMatrix<f64>, dw: &DVector<f64>, row: &DVector<f64>) -> DMatrix<f64> {
+    let n = jac.nrows();
+    let mut a = DMatrix::zeros(n + 1, n + 1);
+    a.view_mut((0, 0), (n, n)).copy_from(jac);
+    a.view_mut((0, n), (n, 1)).copy_from(dw);
+    a.row_mut(n).copy_from(&row.transpose());
+    a
+}
+
+/// The unit tangent at y, oriented along `previous`.
+fn tangent(balance: &mut Balance, y: &DVector<f64>, previous: &DVector<f64>) -> Result<DVector<f64>> {
+    let (x, omega) = split(y);
+    let (_, jw) = balance.evaluate(&x, omega, true);
+    let (jac, dw) = jw.expect("asked for the jacobian");
+    let mut rhs = DVector::zeros(y.len());
+    rhs[y.len() - 1] = 1.0;
+    let z = augmented(&jac, &dw, previous)
+        .lu()
+        .solve(&rhs)
+        .ok_or_else(|| Error::Solver(format!("no tangent at w = {omega}")))?;
+    let t = z.normalize();
+    Ok(if t.dot(previous) < 0.0 { -t } else { t })
+}
+
+/// Newton on R = 0 with t . (y - predicted) = 0.
+fn correct(
+    balance: &mut Balance,
+    predicted: &DVector<f64>,
+    direction: &DVector<f64>,
+    tolerance: f64,
+) -> Option<(DVector<f64>, usize)> {
+    let mut y = predicted.clone();
+    for iteration in 0..12 {
+        let (x, omega) = split(&y);
+        let (r, jw) = balance.evaluate(&x, omega, true);
+        let scale = 1.0 + x.amax();
+        if r.amax() <= tolerance * scale && iteration > 0 {
+            return Some((y, iteration));
+        }
+        let (jac, dw) = jw?;
+        let mut rhs = DVector::zeros(y.len());
+        rhs.rows_mut(0, r.len()).copy_from(&(-&r));
+        rhs[y.len() - 1] = -direction.dot(&(&y - predicted));
+        let step = augmented(&jac, &dw, direction).lu().solve(&rhs)?;
+        y += &step;
+        if !y.iter().all(|v| v.is_finite()) || step.amax() > 1e3 * scale {
+            return None;
+        }
+    }
+    None
+}
+
+/// Follows the branch from x0 along `course`. Returns the points and the bifurcations located between them.
+pub fn trace(
+    balance: &mut Balance,
+    x0: DVector<f64>,
+    course: Course,
+    settings: &StepSettings,
+    control: &Control,
+    hooks: &mut Hooks,
+) -> Result<(Vec<BranchPoint>, Vec<Located>)> {
+    let Course { start: omega0, upward, lo, hi } = course;
+    let n = x0.len();
+    let mut y = DVector::zeros(n + 1);
+    y.rows_mut(0, n).copy_from(&x0);
+    y[n] = omega0;
+    let mut seed = DVector::zeros(n + 1);
+    seed[n] = if upward { 1.0 } else { -1.0 };
+    let mut state = State { tangent: tangent(balance, &y, &seed)?, y };
+    let point_at = |y: &DVector<f64>| -> BranchPoint {
+        let (x, omega) = split(y);
+        BranchPoint { monodromy: (hooks.monodromy)(&x, omega), omega, x }
+    };
+    let mut first = point_at(&state.y);
+    let mut points = vec![first.clone()];
+    (hooks.on_point)(&first);
+    let mut found = Vec::new();
+    let mut step = settings.initial;
+    let span = (hi - lo).max(1e-12);
+    control.set_total(1000);
+    while points.len() < settings.max_points {
+        control.check()?;
+        let predicted = &state.y + &state.tangent * step;
+        let Some((y_new, iterations)) = correct(balance, &predicted, &state.tangent, settings.tolerance) else {
+            step *= 0.5;
+            if step < settings.min {
+                return Err(Error::Solver(format!("continuation stalled at w = {:.6}", state.y[n])));
+            }
+            continue;
+        };
+        let t_new = tangent(balance, &y_new, &state.tangent)?;
+        let point = point_at(&y_new);
+        // Folds: the w-component of the tangent turns.
+        if t_new[n] * state.tangent[n] < 0.0 {
+            let at = locate(balance, &state, step, settings.tolerance, |_, t| t[n] * state.tangent[n] < 0.0);
+            found.push(Located { kind: BifurcationKind::Fold, point: point_at(&at) });
+        }
+        // Period doublings: a multiplier crosses -1.
+        if let (Some(a), Some(b)) = (first.monodromy, point.monodromy) {
+            if doubling_test(&a) * doubling_test(&b) < 0.0 {
+                let sign = doubling_test(&a);
+                let at = locate(balance, &state, step, settings.tolerance, |y, _| {
+                    let (x, omega) = split(y);
+                    (hooks.monodromy)(&x, omega).is_some_and(|m| doubling_test(&m) * sign < 0.0)
+                });
+                found.push(Located { kind: BifurcationKind::PeriodDoubling, point: point_at(&at) });
+            }
+        }
+        step = if iterations <= 2 {
+            (step * 1.6).min(settings.max)
+        } else if iterations >= 5 {
+            (step * 0.6).max(settings.min)
+        } else {
+            step
+        };
+        state = State { y: y_new, tangent: t_new };
+        let omega = state.y[n];
+        if omega < lo || omega > hi {
+            break;
+        }
+        (hooks.on_point)(&point);
+        let covered = if upward { omega - lo } else { hi - omega };
+        let (done, _) = control.progress();
+        let now = ((covered / span).clamp(0.0, 1.0) * 1000.0) as usize;
+        control.advance(now.saturating_sub(done));
+        first = point.clone();
+        points.push(point);
+    }
+    Ok((points, found))
+}
+
+/// Bisection on the step from `state` for the first place where `crossed` holds.
+fn locate(
+    balance: &mut Balance,
+    state: &State,
+    step: f64,
+    tolerance: f64,
+    crossed: impl Fn(&DVector<f64>, &DVector<f64>) -> bool,
+) -> DVector<f64> {
+    let (mut a, mut b) = (0.0, step);
+    let mut best = state.y.clone();
+    for _ in 0..40 {
+        let mid = 0.5 * (a + b);
+        let predicted = &state.y + &state.tangent * mid;
+        let Some((y, _)) = correct(balance, &predicted, &state.tangent, tolerance) else { break };
+        let Ok(t) = tangent(balance, &y, &state.tangent) else { break };
+        if crossed(&y, &t) {
+            b = mid;
+        } else {
+            a = mid;
+        }
+        best = y;
+        if b - a < 1e-10 * step.max(1e-12) {
+            break;
+        }
+    }
+    best
+}

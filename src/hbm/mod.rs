@@ -1,0 +1,262 @@
+//! Multi-term harmonic balance (Kim, Rook & Singh 2005): the mean and H cosine/sine pairs of
+//! the base frequency W = w / nu, the restoring force by alternating frequency-time (inverse
+//! real FFT to N samples, fs there, forward FFT back), and the Jacobian through the same
+//! transform: the Fourier coefficients of fs'(d(t)) give every entry of dF/dx.
+
+pub mod continuation;
+
+use crate::error::{Error, Result};
+use crate::fourier::Series;
+use crate::model::Model;
+use nalgebra::{DMatrix, DVector};
+use realfft::num_complex::Complex;
+use realfft::{ComplexToReal, RealFftPlanner, RealToComplex};
+use std::sync::Arc;
+
+/// The balance equations of one model at one harmonic count, with FFT plans and scratch
+/// buffers made once and reused.
+pub struct Balance {
+    pub harmonics: usize,
+    pub nu: u32,
+    pub samples: usize,
+    damping: f64,
+    stiffness: f64,
+    model: Model,
+    /// Forcing coefficients per unknown (mean, then cos/sin of k W).
+    forcing: DVector<f64>,
+    inverse: Arc<dyn ComplexToReal<f64>>,
+    forward: Arc<dyn RealToComplex<f64>>,
+    spectrum: Vec<Complex<f64>>,
+    time: Vec<f64>,
+    scratch_c2r: Vec<Complex<f64>>,
+    scratch_r2c: Vec<Complex<f64>>,
+}
+
+/// dR/dx and dR/dw.
+pub type Derivatives = (DMatrix<f64>, DVector<f64>);
+
+/// Index of the cosine coefficient of harmonic k (k >= 1); the sine follows it.
+fn cos_index(k: usize) -> usize {
+    2 * k - 1
+}
+
+impl Balance {
+    pub fn new(model: &Model, harmonics: usize, nu: u32, samples: usize) -> Result<Self> {
+        model.validate()?;
+        if harmonics == 0 || nu == 0 {
+            return Err(Error::Input("harmonic balance needs harmonics >= 1 and nu >= 1".into()));
+        }
+        // The Jacobian needs the coefficients of fs'(d) up to 2H: N > 4H.
+        let samples = samples.max(4 * harmonics + 4).next_power_of_two();
+        let mut planner = RealFftPlanner::<f64>::new();
+        let inverse = planner.plan_fft_inverse(samples);
+        let forward = planner.plan_fft_forward(samples);
+        let n = 2 * harmonics + 1;
+        let mut forcing = DVector::zeros(n);
+        forcing[0] = model.mean_force;
+        for h in &model.harmonics {
+            // Fp sin(j w t + phi) = Fp sin(phi) cos(j nu W t) + Fp cos(phi) sin(j nu W t)
+            let k = h.order as usize * nu as usize;
+            if k <= harmonics {
+                forcing[cos_index(k)] += h.amplitude * h.phase.sin();
+                forcing[cos_index(k) + 1] += h.amplitude * h.phase.cos();
+            }
+        }
+        Ok(Balance {
+            harmonics,
+            nu,
+            samples,
+            damping: model.damping_per_inertia(),
+            stiffness: model.stiffness_per_inertia(),
+            model: model.clone(),
+            forcing,
+            scratch_c2r: inverse.make_scratch_vec(),
+            scratch_r2c: forward.make_scratch_vec(),
+            spectrum: inverse.make_input_vec(),
+            time: inverse.make_output_vec(),
+            inverse,
+            forward,
+        })
+    }
+
+    pub fn unknowns(&self) -> usize {
+        2 * self.harmonics + 1
+    }
+
+    /// d at the N samples of one base period.
+    fn fill_time(&mut self, x: &DVector<f64>) {
+        self.spectrum.iter_mut().for_each(|c| *c = Complex::new(0.0, 0.0));
+        self.spectrum[0] = Complex::new(x[0], 0.0);
+        for k in 1..=self.harmonics {
+            let (a, b) = (x[cos_index(k)], x[cos_index(k) + 1]);
+            self.spectrum[k] = Complex::new(a / 2.0, -b / 2.0);
+        }
+        self.inverse
+            .process_with_scratch(&mut self.spectrum, &mut self.time, &mut self.scratch_c2r)
+            .expect("buffers come from the plan");
+    }
+
+    /// Fourier coefficients (mean, cos_l, sin_l for l = 1..=top) of the samples in `time`.
+    fn coefficients(&mut self, top: usize) -> (f64, Vec<f64>, Vec<f64>) {
+        self.forward
+            .process_with_scratch(&mut self.time, &mut self.spectrum, &mut self.scratch_r2c)
+            .expect("buffers come from the plan");
+        let n = self.samples as f64;
+        let cos = (0..=top).map(|l| 2.0 * self.spectrum[l].re / n).collect();
+        let sin = (0..=top).map(|l| -2.0 * self.spectrum[l].im / n).collect();
+        (self.spectrum[0].re / n, cos, sin)
+    }
+
+    /// The residual R(x, w) and, when asked, dR/dx and dR/dw.
+    pub fn evaluate(&mut self, x: &DVector<f64>, omega: f64, jacobian: bool) -> (DVector<f64>, Option<Derivatives>) {
+        let h = self.harmonics;
+        let n = self.unknowns();
+        let base = omega / self.nu as f64;
+        self.fill_time(x);
+        let d: Vec<f64> = self.time.clone();
+        // Nonlinear force in time, back to coefficients.
+        for (slot, &di) in self.time.iter_mut().zip(&d) {
+            *slot = self.stiffness * self.model.restoring(di);
+        }
+        let (f0, fc, fs) = self.coefficients(h);
+        let mut r = DVector::zeros(n);
+        r[0] = f0 - self.forcing[0];
+        for k in 1..=h {
+            let kw = k as f64 * base;
+            let (a, b) = (x[cos_index(k)], x[cos_index(k) + 1]);
+            r[cos_index(k)] = -kw * kw * a + self.damping * kw * b + fc[k] - self.forcing[cos_index(k)];
+            r[cos_index(k) + 1] = -kw * kw * b - self.damping * kw * a + fs[k] - self.forcing[cos_index(k) + 1];
+        }
+        if !jacobian {
+            return (r, None);
+        }
+        // g = K/I fs'(d): its coefficients up to 2H give dF/dx.
+        for (slot, &di) in self.time.iter_mut().zip(&d) {
+            *slot = self.stiffness * self.model.restoring_slope(di);
+        }
+        let (g0, gc, gs) = self.coefficients(2 * h);
+        // (1/N) sum g cos(l t) and (1/N) sum g sin(l t) for any integer l.
+        let ch = |l: i64| if l == 0 { g0 } else { gc[l.unsigned_abs() as usize] / 2.0 };
+        let sh = |l: i64| if l == 0 { 0.0 } else { l.signum() as f64 * gs[l.unsigned_abs() as usize] / 2.0 };
+        let mut jac = DMatrix::zeros(n, n);
+        jac[(0, 0)] = ch(0);
+        for m in 1..=h as i64 {
+            let (cm, sm) = (cos_index(m as usize), cos_index(m as usize) + 1);
+            jac[(0, cm)] = ch(m);
+            jac[(0, sm)] = sh(m);
+        }
+        for k in 1..=h as i64 {
+            let (ck, sk) = (cos_index(k as usize), cos_index(k as usize) + 1);
+            jac[(ck, 0)] = 2.0 * ch(k);
+            jac[(sk, 0)] = 2.0 * sh(k);
+            for m in 1..=h as i64 {
+                let (cm, sm) = (cos_index(m as usize), cos_index(m as usize) + 1);
+                jac[(ck, cm)] = ch(k - m) + ch(k + m);
+                jac[(ck, sm)] = sh(m + k) + sh(m - k);
+                jac[(sk, cm)] = sh(k + m) + sh(k - m);
+                jac[(sk, sm)] = ch(k - m) - ch(k + m);
+            }
+            let kw = k as f64 * base;
+            jac[(ck, ck)] -= kw * kw;
+            jac[(sk, sk)] -= kw * kw;
+            jac[(ck, sk)] += self.damping * kw;
+            jac[(sk, ck)] -= self.damping * kw;
+        }
+        // dR/dw through W = w / nu.
+        let mut dw = DVector::zeros(n);
+        for k in 1..=h {
+            let kk = k as f64 / self.nu as f64;
+            let (a, b) = (x[cos_index(k)], x[cos_index(k) + 1]);
+            dw[cos_index(k)] = -2.0 * kk * kk * omega * a + self.damping * kk * b;
+            dw[cos_index(k) + 1] = -2.0 * kk * kk * omega * b - self.damping * kk * a;
+        }
+        (r, Some((jac, dw)))
+    }
+
+    /// Newton on R(x, w) = 0 at fixed w; Err says why it failed.
+    pub fn solve(
+        &mut self,
+        mut x: DVector<f64>,
+        omega: f64,
+        tolerance: f64,
+        max_iterations: usize,
+    ) -> Result<(DVector<f64>, usize)> {
+        for iteration in 0..max_iterations {
+            let (r, jw) = self.evaluate(&x, omega, true);
+            let scale = 1.0 + x.amax();
+            if r.amax() <= tolerance * scale {
+                return Ok((x, iteration));
+            }
+            let (jac, _) = jw.expect("asked for the jacobian");
+            let step =
+                jac.lu().solve(&(-&r)).ok_or_else(|| Error::Solver(format!("singular Jacobian at w = {omega}")))?;
+            x += step;
+            if !x.iter().all(|v| v.is_finite()) {
+                return Err(Error::Solver(format!("Newton diverged at w = {omega}")));
+            }
+        }
+        let (r, _) = self.evaluate(&x, omega, false);
+        Err(Error::Solver(format!(
+            "Newton did not converge in {max_iterations} iterations at w = {omega} (residual {:.2e})",
+            r.amax()
+        )))
+    }
+
+    /// The unknowns as a series in time (base w / nu).
+    pub fn series(&self, x: &DVector<f64>, omega: f64) -> Series {
+        let orders: Vec<u32> = (1..=self.harmonics as u32).collect();
+        Series {
+            base: omega / self.nu as f64,
+            mean: x[0],
+            sine: (1..=self.harmonics).map(|k| x[cos_index(k) + 1]).collect(),
+            cosine: (1..=self.harmonics).map(|k| x[cos_index(k)]).collect(),
+            orders,
+        }
+    }
+
+    /// Unknowns from any series whose base is w / nu times an integer (harmonics beyond H drop).
+    pub fn unknowns_from(&self, series: &Series, omega: f64) -> DVector<f64> {
+        let mut x = DVector::zeros(self.unknowns());
+        x[0] = series.mean;
+        let ratio = series.base / (omega / self.nu as f64);
+        for ((&k, &s), &c) in series.orders.iter().zip(&series.sine).zip(&series.cosine) {
+            let kk = (k as f64 * ratio).round() as usize;
+            if kk >= 1 && kk <= self.harmonics && ((k as f64 * ratio) - kk as f64).abs() < 1e-9 {
+                x[cos_index(kk)] = c;
+                x[cos_index(kk) + 1] = s;
+            }
+        }
+        x
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn jacobian_matches_finite_differences() {
+        let model = Model { half_backlash: 0.1, omega: 0.9, ..Model::default() };
+        let mut balance = Balance::new(&model, 6, 1, 64).unwrap();
+        let mut x =
+            DVector::from_fn(balance.unknowns(), |i, _| 0.05 / (1.0 + i as f64) * if i % 3 == 0 { -1.0 } else { 1.0 });
+        x[1] = 0.3;
+        let (r0, jw) = balance.evaluate(&x, 0.9, true);
+        let (jac, dw) = jw.unwrap();
+        let h = 1e-7;
+        for j in 0..balance.unknowns() {
+            let mut xp = x.clone();
+            xp[j] += h;
+            let (rp, _) = balance.evaluate(&xp, 0.9, false);
+            for i in 0..balance.unknowns() {
+                let fd = (rp[i] - r0[i]) / h;
+                // Samples near |d| = b switch slope under the step: a loose but real check.
+                assert!((fd - jac[(i, j)]).abs() < 2e-2, "J[{i},{j}] = {} vs fd {fd}", jac[(i, j)]);
+            }
+        }
+        let (rp, _) = balance.evaluate(&x, 0.9 + h, false);
+        for i in 0..balance.unknowns() {
+            assert!(((rp[i] - r0[i]) / h - dw[i]).abs() < 1e-5);
+        }
+    }
+}

@@ -1,0 +1,180 @@
+//! Harmonic balance against closed forms and the exact method; continuation, folds and
+//! stability.
+
+mod common;
+
+use backlash::fourier::Series;
+use backlash::methods::build_with;
+use backlash::sweep::{frequency_response, BifurcationKind, Direction, Directions, FrequencyResponse, SweepRequest};
+use backlash::{Control, Harmonic, Model, Start};
+
+fn opts(pairs: &[(&str, &str)]) -> Vec<(String, String)> {
+    pairs.iter().map(|(k, v)| (k.to_string(), v.to_string())).collect()
+}
+
+fn branch(model: &Model, from: f64, to: f64, harmonics: &str) -> FrequencyResponse {
+    let method = build_with("hbm", &opts(&[("harmonics", harmonics)])).unwrap();
+    let request = SweepRequest { from, to, points: 100, directions: Directions::Up };
+    frequency_response(method.as_ref(), model, &request, [0.0, 0.0], &Control::new(), &|_| {}).unwrap()
+}
+
+#[test]
+fn linear_case_is_exact_with_one_harmonic() {
+    let model = Model {
+        stiffness_ratio: 1.0,
+        harmonics: vec![Harmonic { order: 1, amplitude: 0.03, phase: 0.7 }],
+        ..common::table1(0.1, 0.9)
+    };
+    let s = build_with("hbm", &opts(&[("harmonics", "1")]))
+        .unwrap()
+        .steady(&model, &Start::default(), &Control::new())
+        .unwrap();
+    let (c, k, w): (f64, f64, f64) = (0.05, 1.0, 0.9);
+    let amplitude = 0.03 / ((k - w * w) * (k - w * w) + (c * w) * (c * w)).sqrt();
+    assert!((s.harmonics[0].amplitude - amplitude).abs() < 1e-13, "{} vs {amplitude}", s.harmonics[0].amplitude);
+    assert!((s.mean - 0.005).abs() < 1e-14);
+    assert_eq!(s.stable, Some(true));
+}
+
+#[test]
+fn convergence_in_harmonics_towards_the_exact_orbit() {
+    let model = common::table1(0.1, 0.7);
+    let exact = build_with("exact", &[]).unwrap().steady(&model, &Start::default(), &Control::new()).unwrap();
+    let mut errors = Vec::new();
+    for h in ["5", "10", "25", "50", "200"] {
+        let s = build_with("hbm", &opts(&[("harmonics", h)]))
+            .unwrap()
+            .steady(&model, &Start::default(), &Control::new())
+            .unwrap();
+        let mut e = (s.amplitude - exact.amplitude).abs().max((s.mean - exact.mean).abs());
+        for k in 0..3 {
+            e = e.max((s.harmonics[k].amplitude - exact.harmonics[k].amplitude).abs());
+        }
+        errors.push(e);
+    }
+    eprintln!("hbm error against exact at w = 0.7 for H = 5, 10, 25, 50, 200: {errors:?}");
+    assert!(errors[0] > errors[2] && errors[2] > errors[4], "{errors:?}");
+    assert!(errors[2] < 1e-5, "H = 25 within 1e-5: {errors:?}");
+    assert!(errors[4] < 1e-7, "{errors:?}");
+}
+
+#[test]
+fn stable_branch_points_agree_with_the_exact_steady_state() {
+    let model = common::table1(0.1, 0.8);
+    let curve = branch(&model, 0.2, 2.0, "50");
+    let exact = build_with("exact", &[]).unwrap();
+    let hbm = build_with("hbm", &opts(&[("harmonics", "50")])).unwrap();
+    // (w, initial state): the upper branch at 0.9 is reached from (0.3, 0).
+    for (target, initial) in
+        [(0.45, [0.0, 0.0]), (0.7, [0.0, 0.0]), (0.9, [0.3, 0.0]), (0.9, [0.0, 0.0]), (1.5, [0.0, 0.0])]
+    {
+        // The branch point just past the target on the stable branch the exact orbit is on.
+        let here = Model { omega: target, ..model.clone() };
+        let e = exact.steady(&here, &Start { state: initial, ..Start::default() }, &Control::new()).unwrap();
+        assert_eq!(e.period, Some(1));
+        let p = curve
+            .points
+            .windows(2)
+            .filter(|w| w[0].stable == Some(true) && (w[0].omega - target) * (w[1].omega - target) <= 0.0)
+            .map(|w| &w[0])
+            .min_by(|a, b| (a.amplitude - e.amplitude).abs().total_cmp(&(b.amplitude - e.amplitude).abs()))
+            .expect("a stable branch point at the target");
+        let at_point = Model { omega: p.omega, ..model.clone() };
+        let e = exact
+            .steady(&at_point, &Start { state: e.final_state, continued: true, ..Start::default() }, &Control::new())
+            .unwrap();
+        let h = hbm
+            .steady(&at_point, &Start { hint: Some(Series::from_steady(&e)), ..Start::default() }, &Control::new())
+            .unwrap();
+        assert!((h.amplitude - p.amplitude).abs() < 1e-9, "w = {}: the branch row is the steady state", p.omega);
+        assert_eq!(h.stable, Some(true));
+        for (a, b, what) in [
+            (h.amplitude, e.amplitude, "amplitude"),
+            (h.harmonics[0].amplitude, e.harmonics[0].amplitude, "h1"),
+            (h.harmonics[1].amplitude, e.harmonics[1].amplitude, "h2"),
+            (h.harmonics[2].amplitude, e.harmonics[2].amplitude, "h3"),
+        ] {
+            assert!((a - b).abs() < 1e-5, "w = {}: {what} {a} vs exact {b}", p.omega);
+        }
+    }
+}
+
+#[test]
+fn folds_match_the_jumps_of_the_exact_sweeps_and_the_middle_branch_is_unstable() {
+    let model = common::table1(0.1, 0.8);
+    let curve = branch(&model, 0.6, 1.1, "25");
+    let folds: Vec<f64> =
+        curve.bifurcations.iter().filter(|b| b.kind == BifurcationKind::Fold).map(|b| b.omega).collect();
+    assert_eq!(folds.len(), 2, "{:?}", curve.bifurcations);
+    let (upper, lower) = (folds[0].max(folds[1]), folds[0].min(folds[1]));
+    // The exact sweeps on a 0.005 grid.
+    let exact = build_with("exact", &[]).unwrap();
+    let request = SweepRequest { from: 0.6, to: 1.1, points: 101, directions: Directions::Both };
+    let sweep = frequency_response(exact.as_ref(), &model, &request, [0.0, 0.0], &Control::new(), &|_| {}).unwrap();
+    let jump = |d: Direction| -> f64 {
+        let pts: Vec<_> = sweep.points.iter().filter(|p| p.direction == d).collect();
+        let w = pts.windows(2).max_by(|a, b| {
+            let ra = (a[1].amplitude / a[0].amplitude).max(a[0].amplitude / a[1].amplitude);
+            let rb = (b[1].amplitude / b[0].amplitude).max(b[0].amplitude / b[1].amplitude);
+            ra.total_cmp(&rb)
+        });
+        let w = w.unwrap();
+        0.5 * (w[0].omega + w[1].omega)
+    };
+    let step = 0.005;
+    assert!((upper - jump(Direction::Up)).abs() <= step, "upper fold {upper} vs up-sweep jump {}", jump(Direction::Up));
+    assert!(
+        (lower - jump(Direction::Down)).abs() <= step,
+        "lower fold {lower} vs down-sweep jump {}",
+        jump(Direction::Down)
+    );
+    // Between the folds in arc order: the middle branch, unstable throughout.
+    let order: Vec<_> = curve.points.iter().collect();
+    let first = order.iter().position(|p| p.stable == Some(false)).expect("an unstable stretch");
+    let last = order.iter().rposition(|p| p.stable == Some(false)).unwrap();
+    let middle = &order[first..=last];
+    assert!(middle.iter().all(|p| p.stable == Some(false)), "one unstable stretch");
+    assert!(middle.iter().all(|p| p.omega > lower - 1e-3 && p.omega < upper + 1e-3));
+    assert!(middle.len() >= 5);
+}
+
+#[test]
+fn sub_harmonic_branch_with_nu_two() {
+    // Table 1 with b = 0.1 near w = 0.31 responds at period 2 (a period doubling of the
+    // super-harmonic resonance).
+    let model = common::table1(0.1, 0.31);
+    let exact = build_with("exact", &[]).unwrap().steady(&model, &Start::default(), &Control::new()).unwrap();
+    assert_eq!(exact.period, Some(2));
+    // The sub-harmonic amplitude grows like the root of the distance to the period doubling, so
+    // it needs many harmonics: H = 200 of w / 2.
+    let s = build_with("hbm", &opts(&[("nu", "2"), ("harmonics", "200")]))
+        .unwrap()
+        .steady(&model, &Start::default(), &Control::new())
+        .unwrap();
+    assert_eq!(s.period, Some(2));
+    assert!(s.subharmonic_half.amplitude > 1e-3);
+    assert!(
+        (s.subharmonic_half.amplitude - exact.subharmonic_half.amplitude).abs() < 1e-5,
+        "{} vs {}",
+        s.subharmonic_half.amplitude,
+        exact.subharmonic_half.amplitude
+    );
+    assert_eq!(s.stable, Some(true));
+}
+
+#[test]
+fn period_doublings_are_located_on_the_branch() {
+    let model = common::table1(0.1, 0.3);
+    let curve = branch(&model, 0.25, 0.4, "25");
+    let pd: Vec<f64> =
+        curve.bifurcations.iter().filter(|b| b.kind == BifurcationKind::PeriodDoubling).map(|b| b.omega).collect();
+    assert_eq!(pd.len(), 2, "{:?}", curve.bifurcations);
+    // The exact method finds period 2 between them and period 1 outside.
+    let exact = build_with("exact", &[]).unwrap();
+    let period_at =
+        |w: f64| exact.steady(&Model { omega: w, ..model.clone() }, &Start::default(), &Control::new()).unwrap().period;
+    let (a, b) = (pd[0].min(pd[1]), pd[0].max(pd[1]));
+    assert_eq!(period_at(0.5 * (a + b)), Some(2));
+    assert_eq!(period_at(a - 0.01), Some(1));
+    assert_eq!(period_at(b + 0.01), Some(1));
+}
