@@ -43,12 +43,23 @@ const BUILT_IN: &[(&str, &str)] = &[
 
 pub const DEFAULT_PRESET: &str = "table1_b1";
 
+/// A TOML error as one line: `line L, column C: what`.
+pub fn toml_error(text: &str, error: &toml::de::Error) -> String {
+    match error.span() {
+        Some(span) => {
+            let before = &text[..span.start.min(text.len())];
+            let line = before.matches('\n').count() + 1;
+            let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+            format!("line {line}, column {column}: {}", error.message().trim())
+        }
+        None => error.message().trim().to_string(),
+    }
+}
+
 /// Parses preset text; `origin` (a path or `built-in NAME`) prefixes every error.
 pub fn parse(text: &str, origin: &str) -> Result<Preset> {
-    let preset: Preset = toml::from_str(text).map_err(|e| Error::File {
-        path: origin.to_string(),
-        message: e.to_string().trim_end().replace('\n', " | "),
-    })?;
+    let preset: Preset =
+        toml::from_str(text).map_err(|e| Error::File { path: origin.to_string(), message: toml_error(text, &e) })?;
     preset.model.validate().map_err(|e| {
         let field = match &e {
             Error::Parameter { field, .. } => field.split(['[', '.']).next().unwrap_or("").to_string(),

@@ -8,10 +8,10 @@ pub struct Cli {
     #[command(subcommand)]
     pub command: Option<Command>,
     /// Open the interactive view without mouse capture.
-    #[arg(long, global = true)]
+    #[arg(long)]
     pub no_mouse: bool,
     /// Theme of the interactive view (name or TOML file).
-    #[arg(long, global = true)]
+    #[arg(long)]
     pub theme: Option<String>,
     /// Preset the interactive view opens on.
     #[arg(long)]
@@ -216,4 +216,7 @@ pub struct RenderArgs {
     /// Keep colours and styles as ANSI escape codes.
     #[arg(long)]
     pub ansi: bool,
+    /// Theme name or TOML file.
+    #[arg(long)]
+    pub theme: Option<String>,
 }

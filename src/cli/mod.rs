@@ -213,6 +213,10 @@ pub fn run(command: Command) -> CliResult<()> {
             }
             emit(&text, &None)
         }
-        Command::Render(a) => crate::tui::render_command(&a),
+        Command::Render(a) => {
+            let frame =
+                crate::tui::render_frame(a.preset.as_deref(), &a.method, &a.view, &a.size, a.theme.as_deref(), a.ansi)?;
+            emit(&frame, &None)
+        }
     }
 }

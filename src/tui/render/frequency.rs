@@ -1,0 +1,133 @@
+//! The frequency response: up and down sweeps, or the continuation branch with its unstable
+//! parts drawn apart and its folds marked, and a cursor at the current w.
+
+use super::super::app::App;
+use super::axes::{extent, held_axes, ticks_for};
+use super::{panel, placeholder};
+use backlash::sweep::{BifurcationKind, Direction, SweepPoint};
+use ratatui::layout::{Constraint, Rect};
+use ratatui::symbols::Marker;
+use ratatui::text::Span;
+use ratatui::widgets::{Axis, Chart, Dataset, GraphType, LegendPosition};
+use ratatui::Frame;
+
+/// Points of one stability.
+type Run = (Option<bool>, Vec<(f64, f64)>);
+
+/// One line or scatter of the chart: name, colour, marker, kind, points.
+type Curve = (String, ratatui::style::Color, Marker, GraphType, Vec<(f64, f64)>);
+
+/// Runs of consecutive points with the same stability, for separate line datasets.
+fn runs(points: &[&SweepPoint]) -> Vec<Run> {
+    let mut out: Vec<Run> = Vec::new();
+    for p in points {
+        match out.last_mut() {
+            Some((stable, run)) if *stable == p.stable => run.push((p.omega, p.amplitude)),
+            _ => {
+                // Start the new run at the last point of the previous one, so the line is unbroken.
+                let mut run = out.last().and_then(|(_, r)| r.last().copied()).into_iter().collect::<Vec<_>>();
+                run.push((p.omega, p.amplitude));
+                out.push((p.stable, run));
+            }
+        }
+    }
+    out
+}
+
+pub fn draw(frame: &mut Frame, app: &App, area: Rect) {
+    let theme = app.theme();
+    if app.sweep_points.is_empty() {
+        let why = if app.status.computing { "sweeping…" } else { "no sweep yet" };
+        return placeholder(frame, app, area, " Frequency response ", why);
+    }
+    let pick = |d: Direction| -> Vec<&SweepPoint> { app.sweep_points.iter().filter(|p| p.direction == d).collect() };
+    let mut series: Vec<Curve> = Vec::new();
+    let line = |pts: &[&SweepPoint]| pts.iter().map(|p| (p.omega, p.amplitude)).collect::<Vec<_>>();
+    let up = pick(Direction::Up);
+    let down = pick(Direction::Down);
+    if !up.is_empty() {
+        series.push(("up".into(), theme.up, Marker::Braille, GraphType::Line, line(&up)));
+    }
+    if !down.is_empty() {
+        series.push(("down".into(), theme.down, Marker::Braille, GraphType::Line, line(&down)));
+    }
+    let branch = pick(Direction::Branch);
+    let mut named = (false, false);
+    for (stable, run) in runs(&branch) {
+        let (name, color, marker) = match stable {
+            Some(false) => (if named.1 { "" } else { "unstable" }, theme.unstable, Marker::Dot),
+            _ => (if named.0 { "" } else { "stable" }, theme.up, Marker::Braille),
+        };
+        if stable == Some(false) {
+            named.1 = true;
+        } else {
+            named.0 = true;
+        }
+        series.push((name.into(), color, marker, GraphType::Line, run));
+    }
+    for (d, name, color) in
+        [(Direction::InPhase, "in phase", theme.up), (Direction::OutOfPhase, "out of phase", theme.down)]
+    {
+        let pts = pick(d);
+        if !pts.is_empty() {
+            series.push((name.into(), color, Marker::Braille, GraphType::Scatter, line(&pts)));
+        }
+    }
+    let marks: Vec<(f64, f64)> =
+        app.response.iter().flat_map(|r| r.bifurcations.iter().map(|b| (b.omega, b.amplitude))).collect();
+    let (x, y) = extent(series.iter().flat_map(|s| s.4.iter().copied()));
+    let x = (x.0.min(app.sweep.from), x.1.max(app.sweep.to));
+    let y = (0.0f64.min(y.0), y.1);
+    let ((xb, xl), (yb, yl)) = held_axes(app, "frequency", x, y, ticks_for(area.width, area.height));
+    let cursor = [(app.model.omega, yb[0]), (app.model.omega, yb[1])];
+    let mut datasets: Vec<Dataset> = series
+        .iter()
+        .map(|(name, color, marker, kind, data)| {
+            let d = Dataset::default().marker(*marker).graph_type(*kind).style(theme.fg(*color)).data(data);
+            if name.is_empty() {
+                d
+            } else {
+                d.name(name.clone())
+            }
+        })
+        .collect();
+    if !marks.is_empty() {
+        datasets.push(
+            Dataset::default()
+                .marker(Marker::Block)
+                .graph_type(GraphType::Scatter)
+                .style(theme.fg(theme.warning))
+                .data(&marks)
+                .name("fold / doubling"),
+        );
+    }
+    datasets.push(
+        Dataset::default()
+            .marker(Marker::Braille)
+            .graph_type(GraphType::Line)
+            .style(theme.fg(theme.cursor))
+            .data(&cursor)
+            .name(format!("ω = {}", super::super::sliders::format_number(app.model.omega))),
+    );
+    let progress = match app.status.progress {
+        Some((done, total)) if app.status.computing && total > 0 => format!(" · {done}/{total}"),
+        _ if app.status.computing => " · …".into(),
+        _ => String::new(),
+    };
+    let folds =
+        app.response.as_ref().map_or(0, |r| r.bifurcations.iter().filter(|b| b.kind == BifurcationKind::Fold).count());
+    let fold_note = if folds > 0 { format!(" · {folds} folds") } else { String::new() };
+    let chart = Chart::new(datasets)
+        .block(panel(app, format!(" Frequency response (d max-min)/2{fold_note}{progress} ")))
+        .x_axis(
+            Axis::default()
+                .title(Span::styled("ω [rad/s]", theme.fg(theme.muted)))
+                .bounds(xb)
+                .labels(xl)
+                .style(theme.fg(theme.muted)),
+        )
+        .y_axis(Axis::default().bounds(yb).labels(yl).style(theme.fg(theme.muted)))
+        .legend_position(Some(LegendPosition::TopRight))
+        .hidden_legend_constraints((Constraint::Ratio(1, 2), Constraint::Ratio(2, 3)));
+    frame.render_widget(chart, area);
+}

@@ -1,0 +1,200 @@
+//! Drawing: one file per panel. Everything here reads the `App` and draws; nothing changes it
+//! except the remembered chart scales and the panel geometry the mouse needs.
+
+mod axes;
+mod compare;
+mod frequency;
+mod params;
+mod phase;
+mod popups;
+mod spectrum;
+mod status;
+mod time;
+
+use super::app::{App, View};
+use ratatui::buffer::Buffer;
+use ratatui::layout::{Constraint, Direction, Layout, Rect};
+use ratatui::style::{Modifier, Style};
+use ratatui::text::{Line, Span};
+use ratatui::widgets::{Block, Paragraph, Tabs, Wrap};
+use ratatui::Frame;
+
+/// The smallest terminal the full view fits in.
+pub const MIN_WIDTH: u16 = 60;
+pub const MIN_HEIGHT: u16 = 20;
+
+pub fn draw(frame: &mut Frame, app: &App) {
+    let area = frame.area();
+    let theme = app.theme();
+    frame.buffer_mut().set_style(area, theme.base());
+    if area.width < MIN_WIDTH || area.height < MIN_HEIGHT {
+        let text = vec![
+            Line::from(Span::styled("backlash", theme.title())),
+            Line::from(format!(
+                "The terminal is {}x{}; the view needs at least {MIN_WIDTH}x{MIN_HEIGHT}.",
+                area.width, area.height
+            )),
+            Line::from("Enlarge the window, or press q to quit."),
+        ];
+        frame.render_widget(Paragraph::new(text).wrap(Wrap { trim: true }).style(theme.base()), area);
+        return;
+    }
+    let rows = Layout::default()
+        .direction(Direction::Vertical)
+        .constraints([Constraint::Length(1), Constraint::Min(10), Constraint::Length(1), Constraint::Length(1)])
+        .split(area);
+    draw_tabs(frame, app, rows[0]);
+    let panel_width = if area.width >= 120 {
+        44
+    } else if area.width >= 90 {
+        38
+    } else {
+        32
+    };
+    let body = Layout::default()
+        .direction(Direction::Horizontal)
+        .constraints([Constraint::Length(panel_width), Constraint::Min(20)])
+        .split(rows[1]);
+    params::draw(frame, app, body[0]);
+    match app.view {
+        View::Main => draw_main(frame, app, body[1]),
+        View::Compare => compare::draw(frame, app, body[1]),
+    }
+    status::draw_status(frame, app, rows[2]);
+    status::draw_footer(frame, app, rows[3]);
+    if let Some(error) = &app.status.error {
+        popups::draw_error(frame, app, body[1], error);
+    }
+    popups::draw(frame, app, area);
+}
+
+fn draw_tabs(frame: &mut Frame, app: &App, area: Rect) {
+    let theme = app.theme();
+    let titles: Vec<Line> =
+        backlash::METHODS.iter().enumerate().map(|(i, m)| Line::from(format!("{} {}", i + 1, m.title))).collect();
+    let tabs = Tabs::new(titles)
+        .select(app.method)
+        .style(theme.fg(theme.muted))
+        .highlight_style(theme.selected())
+        .divider(Span::styled("│", theme.fg(theme.border)));
+    let view = match app.view {
+        View::Main => "main",
+        View::Compare => "compare (c)",
+    };
+    let right = format!(" {} · {} · theme {} ", app.preset.name, view, theme.name);
+    let width = (right.chars().count() as u16).min(area.width / 2);
+    let split = Layout::default()
+        .direction(Direction::Horizontal)
+        .constraints([Constraint::Min(10), Constraint::Length(width)])
+        .split(area);
+    frame.render_widget(tabs, split[0]);
+    frame.render_widget(
+        Paragraph::new(right).style(theme.fg(theme.muted)).alignment(ratatui::layout::Alignment::Right),
+        split[1],
+    );
+}
+
+fn draw_main(frame: &mut Frame, app: &App, area: Rect) {
+    let rows = Layout::default()
+        .direction(Direction::Vertical)
+        .constraints([Constraint::Percentage(50), Constraint::Percentage(50)])
+        .split(area);
+    let top = Layout::default()
+        .direction(Direction::Horizontal)
+        .constraints([Constraint::Percentage(58), Constraint::Percentage(42)])
+        .split(rows[0]);
+    let bottom = Layout::default()
+        .direction(Direction::Horizontal)
+        .constraints([Constraint::Percentage(58), Constraint::Percentage(42)])
+        .split(rows[1]);
+    time::draw(frame, app, top[0]);
+    spectrum::draw(frame, app, top[1]);
+    frequency::draw(frame, app, bottom[0]);
+    phase::draw(frame, app, bottom[1]);
+}
+
+/// A bordered block with the theme's colours and a title.
+pub fn panel<'a>(app: &App, title: impl Into<Line<'a>>) -> Block<'a> {
+    let theme = app.theme();
+    Block::bordered().border_style(theme.fg(theme.border)).title(title.into().style(theme.title())).style(theme.base())
+}
+
+/// A panel's body when there is nothing to draw: why.
+pub fn placeholder(frame: &mut Frame, app: &App, area: Rect, title: &str, why: &str) {
+    let theme = app.theme();
+    let why = if app.status.computing || app.status.error.is_none() { why } else { "no result: see the error" };
+    frame.render_widget(
+        Paragraph::new(why.to_string())
+            .wrap(Wrap { trim: true })
+            .style(theme.fg(theme.muted))
+            .block(panel(app, title.to_string())),
+        area,
+    );
+}
+
+/// The buffer as plain text, one line per row.
+pub fn buffer_text(buffer: &Buffer) -> String {
+    let area = buffer.area;
+    let mut out = String::new();
+    for y in 0..area.height {
+        let mut line = String::new();
+        for x in 0..area.width {
+            line.push_str(buffer[(x, y)].symbol());
+        }
+        out.push_str(line.trim_end());
+        out.push('\n');
+    }
+    out
+}
+
+/// The buffer with ANSI escape codes for colours and styles.
+pub fn buffer_ansi(buffer: &Buffer) -> String {
+    use ratatui::style::Color;
+    fn sgr(color: Color, foreground: bool) -> String {
+        let (base, bright, ext) = if foreground { (30, 90, 38) } else { (40, 100, 48) };
+        match color {
+            Color::Reset => format!("{}", if foreground { 39 } else { 49 }),
+            Color::Black => format!("{base}"),
+            Color::Red => format!("{}", base + 1),
+            Color::Green => format!("{}", base + 2),
+            Color::Yellow => format!("{}", base + 3),
+            Color::Blue => format!("{}", base + 4),
+            Color::Magenta => format!("{}", base + 5),
+            Color::Cyan => format!("{}", base + 6),
+            Color::Gray => format!("{}", base + 7),
+            Color::DarkGray => format!("{bright}"),
+            Color::LightRed => format!("{}", bright + 1),
+            Color::LightGreen => format!("{}", bright + 2),
+            Color::LightYellow => format!("{}", bright + 3),
+            Color::LightBlue => format!("{}", bright + 4),
+            Color::LightMagenta => format!("{}", bright + 5),
+            Color::LightCyan => format!("{}", bright + 6),
+            Color::White => format!("{}", bright + 7),
+            Color::Indexed(i) => format!("{ext};5;{i}"),
+            Color::Rgb(r, g, b) => format!("{ext};2;{r};{g};{b}"),
+        }
+    }
+    let area = buffer.area;
+    let mut out = String::new();
+    for y in 0..area.height {
+        let mut last: Option<Style> = None;
+        for x in 0..area.width {
+            let cell = &buffer[(x, y)];
+            let style = cell.style();
+            if last != Some(style) {
+                let mut codes = vec!["0".to_string(), sgr(cell.fg, true), sgr(cell.bg, false)];
+                if cell.modifier.contains(Modifier::BOLD) {
+                    codes.push("1".into());
+                }
+                if cell.modifier.contains(Modifier::REVERSED) {
+                    codes.push("7".into());
+                }
+                out.push_str(&format!("\x1b[{}m", codes.join(";")));
+                last = Some(style);
+            }
+            out.push_str(cell.symbol());
+        }
+        out.push_str("\x1b[0m\n");
+    }
+    out
+}

@@ -1,0 +1,79 @@
+//! The parameter panel: one row per slider with its symbol, name, value and a bar.
+
+use super::super::app::App;
+use super::super::sliders::{self, Scale};
+use super::panel;
+use ratatui::layout::Rect;
+use ratatui::style::Modifier;
+use ratatui::text::{Line, Span};
+use ratatui::widgets::Paragraph;
+use ratatui::Frame;
+
+/// The columns of a row's bar: the last third of the row, at least 6 wide.
+pub fn bar_columns(rows: Rect) -> (u16, u16) {
+    let width = (rows.width / 3).max(6).min(rows.width);
+    (rows.x + rows.width - width, width)
+}
+
+pub fn draw(frame: &mut Frame, app: &App, area: Rect) {
+    let theme = app.theme();
+    let block = panel(app, format!(" Parameters · {} ", backlash::METHODS[app.method].title));
+    let inner = block.inner(area);
+    frame.render_widget(block, area);
+    let height = inner.height as usize;
+    // Keep the focused row in view.
+    let mut scroll = app.panel_scroll.get();
+    if app.focus < scroll {
+        scroll = app.focus;
+    } else if app.focus >= scroll + height {
+        scroll = app.focus + 1 - height;
+    }
+    scroll = scroll.min(app.sliders.len().saturating_sub(height));
+    app.panel_scroll.set(scroll);
+    app.panel_rows.set(inner);
+    let (bar_start, bar_width) = bar_columns(inner);
+    let text_width = (bar_start - inner.x).saturating_sub(1) as usize;
+    let settings = app.method_settings();
+    let mut lines = Vec::new();
+    for (i, slider) in app.sliders.iter().enumerate().skip(scroll).take(height) {
+        let focused = i == app.focus;
+        let value = sliders::text(slider, &app.model, &app.sweep, settings);
+        let symbol_width = 5;
+        let value_width = value.chars().count().max(6);
+        let name_width = text_width.saturating_sub(symbol_width + value_width + 1);
+        let name: String = slider.name.chars().take(name_width).collect();
+        let left = format!("{:<symbol_width$}{:<name_width$} {:>value_width$}", slider.symbol, name, value);
+        let left: String = left.chars().take(text_width).collect();
+        let bar = match slider.scale {
+            Scale::Choice(_) | Scale::List => format!("{:^w$}", "⏎ edit ←→", w = bar_width as usize),
+            _ => {
+                let f = sliders::number(slider, &app.model, &app.sweep, settings)
+                    .map(|v| sliders::fraction(slider, v))
+                    .unwrap_or(0.0);
+                let filled = ((bar_width as f64 - 1.0) * f).round() as usize;
+                let mut s: String = "━".repeat(filled);
+                s.push('●');
+                s.push_str(&"─".repeat((bar_width as usize).saturating_sub(filled + 1)));
+                s
+            }
+        };
+        let section_style = match slider.section {
+            "method" => theme.fg(theme.ok),
+            "sweep" => theme.fg(theme.down),
+            "excitation" => theme.fg(theme.warning),
+            _ => theme.fg(theme.foreground),
+        };
+        let row_style = if focused { theme.selected() } else { section_style };
+        let bar_style = if focused { theme.selected() } else { theme.fg(theme.muted) };
+        let mut spans = vec![
+            Span::styled(format!("{left:<text_width$}"), row_style),
+            Span::styled(" ", row_style),
+            Span::styled(bar, bar_style),
+        ];
+        if focused {
+            spans[0].style = spans[0].style.add_modifier(Modifier::BOLD);
+        }
+        lines.push(Line::from(spans));
+    }
+    frame.render_widget(Paragraph::new(lines).style(theme.base()), inner);
+}

@@ -1,0 +1,77 @@
+//! The time response d(t) with the clearance band |d| <= b marked.
+
+use super::super::app::App;
+use super::axes::{extent, held_axes, ticks_for};
+use super::{panel, placeholder};
+use ratatui::layout::Rect;
+use ratatui::symbols::Marker;
+use ratatui::text::Span;
+use ratatui::widgets::{Axis, Chart, Dataset, GraphType};
+use ratatui::Frame;
+
+pub fn draw(frame: &mut Frame, app: &App, area: Rect) {
+    let Some(main) = &app.main else {
+        return placeholder(frame, app, area, " Time response ", "computing…");
+    };
+    let theme = app.theme();
+    let points: Vec<(f64, f64)> = main.times.iter().zip(&main.states).map(|(t, s)| (*t, s[0])).collect();
+    let b = app.model.half_backlash;
+    let (x, mut y) = extent(points.iter().copied());
+    // Show the band when it is near the motion.
+    if b > 0.0 && b < 3.0 * y.1.abs().max(y.0.abs()) {
+        y = (y.0.min(-b), y.1.max(b));
+    }
+    let ticks = ticks_for(area.width, area.height);
+    let ((xb, xl), (yb, yl)) = held_axes(app, "time", x, y, ticks);
+    let band_top = [(xb[0], b), (xb[1], b)];
+    let band_bottom = [(xb[0], -b), (xb[1], -b)];
+    let mut datasets = vec![];
+    if b > 0.0 {
+        datasets.push(
+            Dataset::default()
+                .marker(Marker::Braille)
+                .graph_type(GraphType::Line)
+                .style(theme.fg(theme.band))
+                .data(&band_top)
+                .name("|d| = b"),
+        );
+        datasets.push(
+            Dataset::default()
+                .marker(Marker::Braille)
+                .graph_type(GraphType::Line)
+                .style(theme.fg(theme.band))
+                .data(&band_bottom),
+        );
+    }
+    datasets.push(
+        Dataset::default()
+            .marker(Marker::Braille)
+            .graph_type(GraphType::Line)
+            .style(theme.fg(theme.series_color(app.method)))
+            .data(&points)
+            .name(main.method.clone()),
+    );
+    let kind = if main.transient { "from rest" } else { "periodic approximation, no transient" };
+    let chart = Chart::new(datasets)
+        .block(panel(app, format!(" Time response d(t) · {kind} ")))
+        .x_axis(
+            Axis::default()
+                .title(Span::styled("t [s]", theme.fg(theme.muted)))
+                .bounds(xb)
+                .labels(xl)
+                .style(theme.fg(theme.muted)),
+        )
+        .y_axis(
+            Axis::default()
+                .title(Span::styled("d [rad]", theme.fg(theme.muted)))
+                .bounds(yb)
+                .labels(yl)
+                .style(theme.fg(theme.muted)),
+        )
+        .legend_position(Some(ratatui::widgets::LegendPosition::TopRight))
+        .hidden_legend_constraints((
+            ratatui::layout::Constraint::Ratio(1, 2),
+            ratatui::layout::Constraint::Ratio(1, 3),
+        ));
+    frame.render_widget(chart, area);
+}
