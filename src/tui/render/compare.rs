@@ -127,7 +127,7 @@ pub fn draw(frame: &mut Frame, app: &App, area: Rect) {
         .y_axis(Axis::default().bounds([0.0, 8.0]).labels(ylabels).style(theme.fg(theme.muted)));
     frame.render_widget(chart, top[1]);
     // The table: harmonics h2, h3 only where there is room.
-    let wide = parts[1].width >= 78;
+    let wide = parts[1].width >= 75;
     let mut head = vec!["method", "ampl.", "Δ exact", "h1"];
     if wide {
         head.extend(["h2", "h3"]);

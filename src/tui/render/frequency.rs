@@ -76,7 +76,7 @@ pub fn draw(frame: &mut Frame, app: &App, area: Rect) {
     let marks: Vec<(f64, f64)> =
         app.response.iter().flat_map(|r| r.bifurcations.iter().map(|b| (b.omega, b.amplitude))).collect();
     let (x, y) = extent(series.iter().flat_map(|s| s.4.iter().copied()));
-    let x = (x.0.min(app.sweep.from), x.1.max(app.sweep.to));
+    let x = (x.0.min(app.sweep.from).min(app.model.omega), x.1.max(app.sweep.to).max(app.model.omega));
     let y = (0.0f64.min(y.0), y.1);
     let ((xb, xl), (yb, yl)) = held_axes(app, "frequency", x, y, ticks_for(area.width, area.height));
     let cursor = [(app.model.omega, yb[0]), (app.model.omega, yb[1])];
@@ -118,7 +118,7 @@ pub fn draw(frame: &mut Frame, app: &App, area: Rect) {
         app.response.as_ref().map_or(0, |r| r.bifurcations.iter().filter(|b| b.kind == BifurcationKind::Fold).count());
     let fold_note = if folds > 0 { format!(" · {folds} folds") } else { String::new() };
     let chart = Chart::new(datasets)
-        .block(panel(app, format!(" Frequency response (d max-min)/2{fold_note}{progress} ")))
+        .block(panel(app, format!(" Frequency response{fold_note}{progress} ")))
         .x_axis(
             Axis::default()
                 .title(Span::styled("ω [rad/s]", theme.fg(theme.muted)))

@@ -12,7 +12,7 @@ pub const KEYS: &[(&str, &str)] = &[
     ("↑ ↓  k j", "select a parameter (PgUp PgDn Home End jump)"),
     ("← →  h l", "change it; Shift, Alt or Ctrl (or H L) for coarse steps"),
     ("⏎  =", "type a value (the range is checked)"),
-    ("1 … 5  Tab", "choose the method: exact, integration, perturbation, Ritz, harmonic balance"),
+    ("1 … 5  Tab", "method: exact, integration, perturbation, Ritz, harmonic balance"),
     ("c", "compare view: every method side by side / back"),
     ("p", "preset picker (built-in and your own)"),
     ("s", "save the parameters as a preset"),
@@ -22,7 +22,7 @@ pub const KEYS: &[(&str, &str)] = &[
     ("e", "export time response, spectrum and sweep as CSV"),
     ("?", "this help"),
     ("q  Esc", "quit (Esc closes a popup first); Ctrl-C always quits"),
-    ("mouse", "click a parameter, drag its bar, scroll over it (--no-mouse turns capture off)"),
+    ("mouse", "click a parameter, drag its bar, scroll over it (--no-mouse: off)"),
 ];
 
 fn centered(area: Rect, width: u16, height: u16) -> Rect {

@@ -51,9 +51,9 @@ pub fn draw(frame: &mut Frame, app: &App, area: Rect) {
             .data(&points)
             .name(main.method.clone()),
     );
-    let kind = if main.transient { "from rest" } else { "periodic approximation, no transient" };
+    let kind = if main.transient { "from rest" } else { "periodic approx., no transient" };
     let chart = Chart::new(datasets)
-        .block(panel(app, format!(" Time response d(t) · {kind} ")))
+        .block(panel(app, format!(" d(t) {kind} ")))
         .x_axis(
             Axis::default()
                 .title(Span::styled("t [s]", theme.fg(theme.muted)))
