@@ -33,7 +33,7 @@ fn specs() -> Vec<Spec> {
         Spec {
             key: "harmonics",
             description: "harmonics H of the base frequency w / nu",
-            kind: Kind::Int { min: 1, max: 256 },
+            kind: Kind::Int { min: 1, max: 1024 },
             default: Value::Int(25),
         },
         Spec {

@@ -58,7 +58,7 @@ fn specs() -> Vec<Spec> {
             key: "samples",
             description: "quadrature points per period (raised for polynomials to integrate J exactly)",
             kind: Kind::Int { min: 16, max: 65536 },
-            default: Value::Int(1024),
+            default: Value::Int(2048),
         },
         Spec {
             key: "max_evaluations",

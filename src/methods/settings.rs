@@ -27,7 +27,7 @@ pub enum Value {
 impl std::fmt::Display for Value {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
-            Value::Float(x) => write!(f, "{x}"),
+            Value::Float(x) => write!(f, "{x:?}"),
             Value::Int(x) => write!(f, "{x}"),
             Value::Choice(s) => write!(f, "{s}"),
             Value::IntList(v) => {
@@ -133,7 +133,7 @@ impl Settings {
 /// What a kind allows, in words.
 pub fn allowed(kind: &Kind) -> String {
     match kind {
-        Kind::Float { min, max, .. } => format!("a number from {min} to {max}"),
+        Kind::Float { min, max, .. } => format!("a number from {min:?} to {max:?}"),
         Kind::Int { min, max } => format!("an integer from {min} to {max}"),
         Kind::Choice(words) => format!("one of {}", words.join(", ")),
         Kind::IntList { min, max } => {

@@ -577,11 +577,9 @@ impl App {
         }
     }
 
-    /// A press or drag on the bar (the right half of the row) sets the value by position.
+    /// A press or drag on the bar (the last third of the row) sets the value by position.
     fn drag_to(&mut self, column: u16) {
-        let area = self.panel_rows.get();
-        let bar_start = area.x + area.width / 2;
-        let bar_width = (area.width - area.width / 2).max(1);
+        let (bar_start, bar_width) = super::render::params_bar_columns(self.panel_rows.get());
         if column < bar_start {
             return;
         }

@@ -303,9 +303,32 @@ fn few_bytes_are_written_per_slider_step() {
 fn render_command_prints_a_frame() {
     let text = super::render_frame(Some("table1_b1"), "exact", "main", "100x30", Some("dark"), false).unwrap();
     assert_eq!(text.lines().count(), 30);
-    assert!(text.contains("Time response"));
+    assert!(text.contains("d(t) from rest"));
     let ansi = super::render_frame(Some("table1_b1"), "exact", "help", "100x30", Some("dark"), true).unwrap();
     assert!(ansi.contains("\u{1b}["));
     assert!(super::render_frame(None, "magic", "main", "100x30", None, false).unwrap_err().contains("unknown method"));
     assert!(super::render_frame(None, "exact", "main", "100by30", None, false).unwrap_err().contains("WxH"));
+}
+
+#[test]
+fn mouse_clicks_focus_scrolls_and_drags_change_values() {
+    use ratatui::crossterm::event::{MouseButton, MouseEvent, MouseEventKind};
+    let mut a = app("table1_b1");
+    settle(&mut a);
+    frame(&a, 120, 40); // lays out the panel the mouse reads
+    let rows = a.panel_rows.get();
+    let mouse = |kind, column, row| MouseEvent { kind, column, row, modifiers: KeyModifiers::NONE };
+    let b_row = a.sliders.iter().position(|s| s.symbol == "b").unwrap() as u16;
+    a.on_mouse(mouse(MouseEventKind::Down(MouseButton::Left), rows.x + 1, rows.y + b_row));
+    a.on_mouse(mouse(MouseEventKind::Up(MouseButton::Left), rows.x + 1, rows.y + b_row));
+    assert_eq!(a.sliders[a.focus].symbol, "b", "a click focuses the row");
+    assert_eq!(a.model.half_backlash, 1.0, "a click on the name does not move the value");
+    a.on_mouse(mouse(MouseEventKind::ScrollUp, rows.x + 1, rows.y + b_row));
+    assert!((a.model.half_backlash - 1.005).abs() < 1e-12);
+    // Dragging to the right end of the bar sets the maximum.
+    let (bar_start, bar_width) = super::render::params_bar_columns(rows);
+    a.on_mouse(mouse(MouseEventKind::Down(MouseButton::Left), bar_start, rows.y + b_row));
+    assert_eq!(a.model.half_backlash, 0.0);
+    a.on_mouse(mouse(MouseEventKind::Drag(MouseButton::Left), bar_start + bar_width - 1, rows.y + b_row));
+    assert_eq!(a.model.half_backlash, 10.0);
 }

@@ -20,6 +20,8 @@ use ratatui::widgets::{Block, Paragraph, Tabs, Wrap};
 use ratatui::Frame;
 
 /// The smallest terminal the full view fits in.
+pub use params::bar_columns as params_bar_columns;
+
 pub const MIN_WIDTH: u16 = 60;
 pub const MIN_HEIGHT: u16 = 20;
 
