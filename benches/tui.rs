@@ -2,7 +2,7 @@
 //! a slider step to the frame with the new exact result, and a key plus a frame while the
 //! worker sweeps. Bytes written per slider step are printed once.
 
-#[allow(dead_code)]
+#[allow(dead_code, unused_imports)]
 #[path = "../src/tui/mod.rs"]
 mod tui;
 
