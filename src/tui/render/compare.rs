@@ -139,7 +139,17 @@ pub fn draw(frame: &mut Frame, app: &App, area: Rect) {
         .enumerate()
         .map(|(i, c)| match &c.steady {
             Ok(s) => {
-                let h = |k: usize| s.harmonics.get(k).map_or(String::new(), |l| format!("{:.1e}", l.amplitude));
+                // Lines below round-off of the main one read as ~0.
+                let main = s.harmonics.first().map_or(0.0, |l| l.amplitude);
+                let h = |k: usize| {
+                    s.harmonics.get(k).map_or(String::new(), |l| {
+                        if l.amplitude < 1e-12 * main {
+                            "~0".into()
+                        } else {
+                            format!("{:.1e}", l.amplitude)
+                        }
+                    })
+                };
                 let delta = c.difference.map_or(String::new(), |d| format!("{:+.1e}", d.amplitude));
                 let mut cells = vec![
                     Cell::from(Span::styled(c.method.clone(), theme.fg(theme.series_color(i)))),
