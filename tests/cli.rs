@@ -104,3 +104,19 @@ fn no_subcommand_without_a_terminal_points_to_render() {
     assert!(out.is_empty());
     assert!(err.contains("needs a terminal") && err.contains("render"), "{err}");
 }
+
+#[test]
+fn spectrum_lines_are_the_steady_harmonics() {
+    let (code, out, err) = backlash(&["spectrum", "--preset", "table1_b01", "--omega", "0.7", "--format", "json"]);
+    assert_eq!(code, 0, "{err}");
+    let s: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let (_, steady, _) = backlash(&["steady", "--preset", "table1_b01", "--omega", "0.7"]);
+    let steady: serde_json::Value = serde_json::from_str(&steady).unwrap();
+    let freq = s["frequency"].as_array().unwrap();
+    let amp = s["amplitude"].as_array().unwrap();
+    for k in 1..=3 {
+        let i = freq.iter().position(|f| (f.as_f64().unwrap() - 0.7 * k as f64).abs() < 1e-9).unwrap();
+        let want = steady["harmonics"][k - 1]["amplitude"].as_f64().unwrap();
+        assert!((amp[i].as_f64().unwrap() - want).abs() < 1e-12, "h{k}");
+    }
+}

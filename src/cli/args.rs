@@ -24,6 +24,8 @@ pub enum Command {
     Time(TimeArgs),
     /// The steady state at one frequency.
     Steady(SteadyArgs),
+    /// The spectrum of the steady state (frequency, amplitude, phase), as the paper's Figs. 7 and 13.
+    Spectrum(SpectrumArgs),
     /// A frequency response: steady states swept up, down or both.
     Sweep(SweepArgs),
     /// Every method side by side at one frequency, each against the exact method.
@@ -117,6 +119,23 @@ pub struct SteadyArgs {
     #[arg(long, default_value_t = 12)]
     pub grid: usize,
     #[arg(long, value_enum, default_value = "json")]
+    pub format: Format,
+    #[arg(long)]
+    pub output: Option<String>,
+}
+
+#[derive(Args, Debug)]
+pub struct SpectrumArgs {
+    #[command(flatten)]
+    pub model: ModelArgs,
+    #[command(flatten)]
+    pub method: MethodArgs,
+    #[arg(long, value_name = "D,V")]
+    pub initial: Option<String>,
+    /// Highest frequency printed, in multiples of w.
+    #[arg(long, default_value_t = 10.0)]
+    pub up_to: f64,
+    #[arg(long, value_enum, default_value = "csv")]
     pub format: Format,
     #[arg(long)]
     pub output: Option<String>,

@@ -8,6 +8,7 @@ use backlash::analysis;
 use backlash::compare::{all_methods, compare};
 use backlash::methods::{self, Method};
 use backlash::preset::{self, Preset};
+use backlash::spectrum::{spectrum, Window};
 use backlash::sweep::{frequency_response, Directions, SweepRequest};
 use backlash::{Control, Harmonic, Start, State};
 
@@ -140,6 +141,18 @@ pub fn run(command: Command) -> CliResult<()> {
             let start = Start { state: parse_state(&a.initial)?, ..Start::default() };
             let state = method.steady(&preset.model, &start, &control).map_err(|e| e.to_string())?;
             emit(&output::steady(&state, a.format), &a.output)
+        }
+        Command::Spectrum(a) => {
+            let preset = build_preset(&a.model)?;
+            let method = build_method(&a.method)?;
+            let start = Start { state: parse_state(&a.initial)?, ..Start::default() };
+            let state = method.steady(&preset.model, &start, &control).map_err(|e| e.to_string())?;
+            let d: Vec<f64> = state.orbit.states.iter().map(|z| z[0]).collect();
+            // Whole periods: exact lines for periodic motion; Hann where none was found.
+            let window = if state.period.is_some() { Window::Rectangular } else { Window::Hann };
+            let s = spectrum(&d, state.orbit.dt, window);
+            let limit = a.up_to * preset.model.omega * (1.0 + 1e-9);
+            emit(&output::spectrum(method.name(), preset.model.omega, &s, limit, a.format), &a.output)
         }
         Command::Sweep(a) => {
             let preset = build_preset(&a.model)?;

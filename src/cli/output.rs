@@ -3,6 +3,7 @@
 use super::args::Format;
 use backlash::analysis::{Attractor, BifurcationColumn};
 use backlash::compare::Comparison;
+use backlash::spectrum::Spectrum;
 use backlash::sweep::FrequencyResponse;
 use backlash::{Model, State, SteadyState};
 use serde_json::json;
@@ -79,6 +80,27 @@ pub fn steady(state: &SteadyState, format: Format) -> String {
             head.push("h_half".into());
             row.push(num(state.subharmonic_half.amplitude));
             format!("{}\n{}\n", head.join(","), row.join(","))
+        }
+    }
+}
+
+pub fn spectrum(method: &str, omega: f64, s: &Spectrum, limit: f64, format: Format) -> String {
+    let rows: Vec<usize> = (0..s.frequencies.len()).filter(|&i| s.frequencies[i] <= limit).collect();
+    match format {
+        Format::Json => pretty(&json!({
+            "method": method,
+            "omega": omega,
+            "frequency": rows.iter().map(|&i| s.frequencies[i]).collect::<Vec<_>>(),
+            "amplitude": rows.iter().map(|&i| s.amplitudes[i]).collect::<Vec<_>>(),
+            "phase": rows.iter().map(|&i| s.phases[i]).collect::<Vec<_>>(),
+        })),
+        _ => {
+            let mut out = String::from("frequency,order,amplitude,phase\n");
+            for i in rows {
+                let f = s.frequencies[i];
+                out.push_str(&format!("{},{},{},{}\n", num(f), num(f / omega), num(s.amplitudes[i]), num(s.phases[i])));
+            }
+            out
         }
     }
 }

@@ -18,8 +18,31 @@ pub fn bar_columns(rows: Rect) -> (u16, u16) {
 pub fn draw(frame: &mut Frame, app: &App, area: Rect) {
     let theme = app.theme();
     let block = panel(app, format!(" Parameters · {} ", backlash::METHODS[app.method].title));
-    let inner = block.inner(area);
+    let full = block.inner(area);
     frame.render_widget(block, area);
+    // The last row tells the focused slider's range and steps.
+    let inner = Rect { height: full.height.saturating_sub(1), ..full };
+    let hint_area = Rect { y: full.y + full.height.saturating_sub(1), height: full.height.min(1), ..full };
+    if let Some(s) = app.sliders.get(app.focus) {
+        let range = match &s.scale {
+            Scale::Linear { step } => format!(
+                "{} .. {} · step {}",
+                sliders::format_number(s.min),
+                sliders::format_number(s.max),
+                sliders::format_number(*step)
+            ),
+            Scale::Log => {
+                format!("{} .. {} · ×1.12 steps", sliders::format_number(s.min), sliders::format_number(s.max))
+            }
+            Scale::Integer => {
+                format!("{} .. {} · integer", sliders::format_number(s.min), sliders::format_number(s.max))
+            }
+            Scale::Choice(words) => words.join(" | "),
+            Scale::List => format!("a list like 1,3,5 or 0-9 ({} .. {})", s.min, s.max),
+        };
+        let hint = format!("{} {}: {range}", s.symbol, s.name);
+        frame.render_widget(Paragraph::new(hint).style(theme.fg(theme.muted)), hint_area);
+    }
     let height = inner.height as usize;
     // Keep the focused row in view.
     let mut scroll = app.panel_scroll.get();
