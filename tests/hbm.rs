@@ -178,3 +178,31 @@ fn period_doublings_are_located_on_the_branch() {
     assert_eq!(period_at(a - 0.01), Some(1));
     assert_eq!(period_at(b + 0.01), Some(1));
 }
+
+#[test]
+fn the_doubled_branch_starts_at_a_period_doubling_and_matches_the_exact_period_two_orbits() {
+    let model = common::table1(0.1, 0.3);
+    let curve = branch(&model, 0.2, 2.0, "25");
+    let doubled: Vec<_> = curve.points.iter().filter(|p| p.period == Some(2)).collect();
+    assert!(doubled.len() >= 10, "{} period-2 points", doubled.len());
+    let pd: Vec<f64> =
+        curve.bifurcations.iter().filter(|b| b.kind == BifurcationKind::PeriodDoubling).map(|b| b.omega).collect();
+    let (a, b) = (pd[0].min(pd[1]), pd[0].max(pd[1]));
+    assert!(
+        doubled.iter().all(|p| p.omega > a - 2e-3 && p.omega < b + 2e-3),
+        "the doubled branch lies between the doublings"
+    );
+    let exact = build_with("exact", &[]).unwrap();
+    for p in doubled.iter().filter(|p| p.stable == Some(true)).step_by(3) {
+        let e = exact.steady(&Model { omega: p.omega, ..model.clone() }, &Start::default(), &Control::new()).unwrap();
+        assert_eq!(e.period, Some(2), "w = {}", p.omega);
+        assert!((p.amplitude - e.amplitude).abs() < 1e-4, "w = {}: {} vs exact {}", p.omega, p.amplitude, e.amplitude);
+    }
+    // No spurious turning point at the doublings.
+    assert_eq!(
+        curve.bifurcations.iter().filter(|b| b.kind == BifurcationKind::Fold).count(),
+        2,
+        "{:?}",
+        curve.bifurcations
+    );
+}

@@ -66,6 +66,8 @@ pub struct Located {
 pub struct Hooks<'a> {
     pub monodromy: &'a dyn Fn(&DVector<f64>, f64) -> Option<Mat2>,
     pub on_point: &'a mut dyn FnMut(&BranchPoint),
+    /// Ends the branch before a point for which it holds (e.g. a sub-harmonic that vanished).
+    pub stop: Option<&'a dyn Fn(&BranchPoint) -> bool>,
 }
 
 struct State {
@@ -196,7 +198,7 @@ pub fn trace(
         };
         state = State { y: y_new, tangent: t_new };
         let omega = state.y[n];
-        if omega < lo || omega > hi {
+        if omega < lo || omega > hi || hooks.stop.is_some_and(|stop| stop(&point)) {
             break;
         }
         (hooks.on_point)(&point);

@@ -72,11 +72,18 @@ fn specs() -> Vec<Spec> {
             kind: Kind::Int { min: 10, max: 1_000_000 },
             default: Value::Int(20_000),
         },
+        Spec {
+            key: "subharmonics",
+            description: "at each period doubling, start and follow the branch of twice the period",
+            kind: Kind::Choice(&["on", "off"]),
+            default: Value::Choice("on".into()),
+        },
     ]
 }
 
 fn build(settings: &Settings) -> Result<Box<dyn Method>> {
     Ok(Box::new(Hbm {
+        subharmonics: settings.choice("subharmonics") == "on",
         harmonics: settings.int("harmonics") as usize,
         nu: settings.int("nu") as u32,
         samples: settings.int("samples") as usize,
@@ -87,7 +94,10 @@ fn build(settings: &Settings) -> Result<Box<dyn Method>> {
     }))
 }
 
+#[derive(Clone, Copy)]
 struct Hbm {
+    /// Start the nu -> 2 nu branch at each period doubling of a continuation.
+    subharmonics: bool,
     harmonics: usize,
     nu: u32,
     samples: usize,
@@ -97,25 +107,32 @@ struct Hbm {
     max_points: usize,
 }
 
+/// A located bifurcation with its orbit.
+#[derive(Clone)]
+struct Found {
+    located: Located,
+    series: Series,
+}
+
 /// Folds closer than `tolerance` in w along the branch are one turn and its truncation wiggles
 /// (a non-smooth force makes the truncated branch zigzag by ~1e-4 near a fold): an odd run is
 /// one fold (its middle one), an even run none.
-fn merge_wiggles(located: Vec<Located>, tolerance: f64) -> Vec<Located> {
-    let mut out: Vec<Located> = Vec::new();
-    let mut run: Vec<Located> = Vec::new();
-    let flush = |run: &mut Vec<Located>, out: &mut Vec<Located>| {
+fn merge_wiggles(located: Vec<Found>, tolerance: f64) -> Vec<Found> {
+    let mut out: Vec<Found> = Vec::new();
+    let mut run: Vec<Found> = Vec::new();
+    let flush = |run: &mut Vec<Found>, out: &mut Vec<Found>| {
         if run.len() % 2 == 1 {
             out.push(run.swap_remove(run.len() / 2));
         }
         run.clear();
     };
     for l in located {
-        if l.kind != BifurcationKind::Fold {
+        if l.located.kind != BifurcationKind::Fold {
             flush(&mut run, &mut out);
             out.push(l);
             continue;
         }
-        if run.last().is_some_and(|last| (last.point.omega - l.point.omega).abs() > tolerance) {
+        if run.last().is_some_and(|last| (last.located.point.omega - l.located.point.omega).abs() > tolerance) {
             flush(&mut run, &mut out);
         }
         run.push(l);
@@ -163,6 +180,130 @@ impl Hbm {
         let exact = super::build_with("exact", &[])?;
         let s = exact.steady(model, &Start { state: initial, ..Start::default() }, control)?;
         Ok(balance.unknowns_from(&orbit_series(&s, self.nu, self.harmonics), model.omega))
+    }
+
+    fn step_settings(&self, span: f64) -> StepSettings {
+        StepSettings {
+            initial: if self.step > 0.0 { self.step } else { 0.01 * span },
+            min: 1e-9 * span.max(1e-6),
+            max: if self.step_max > 0.0 { self.step_max } else { 0.02 * span },
+            tolerance: self.tolerance,
+            max_points: self.max_points,
+        }
+    }
+
+    /// Traces one branch from x0 along `course`, streaming its rows; `stop` may end it early.
+    fn branch(
+        &self,
+        model: &Model,
+        x0: DVector<f64>,
+        course: Course,
+        control: &Control,
+        sink: &(dyn Fn(&SweepPoint) + Sync),
+        stop: Option<&dyn Fn(&Series) -> bool>,
+    ) -> Result<(Vec<SweepPoint>, Vec<Found>)> {
+        let here = Model { omega: course.start, ..model.clone() };
+        let mut balance = self.balance(&here)?;
+        let shared = self.balance(&here)?;
+        let monodromy = |x: &DVector<f64>, omega: f64| self.monodromy(model, &shared.series(x, omega));
+        let mut points = Vec::new();
+        let mut on_point = |p: &BranchPoint| {
+            let row = sweep_point(&shared.series(&p.x, p.omega), p.omega, Direction::Branch, self.nu, p.stable());
+            sink(&row);
+            points.push(row);
+        };
+        let ends = |p: &BranchPoint| stop.is_some_and(|stop| stop(&shared.series(&p.x, p.omega)));
+        let mut hooks = Hooks { monodromy: &monodromy, on_point: &mut on_point, stop: Some(&ends) };
+        let settings = self.step_settings(course.hi - course.lo);
+        let (_, located) = trace(&mut balance, x0, course, &settings, control, &mut hooks)?;
+        let found = located
+            .into_iter()
+            .map(|l| Found { series: shared.series(&l.point.x, l.point.omega), located: l })
+            .collect();
+        Ok((points, found))
+    }
+
+    /// The branch of twice the period born at a period doubling: the exact solver settles on
+    /// the doubled orbit just past it, harmonic balance with 2 nu converges from there, and the
+    /// branch is followed both ways until its sub-harmonic part vanishes (where it rejoins).
+    fn doubled_branch(
+        &self,
+        model: &Model,
+        pd: &Found,
+        (lo, hi): (f64, f64),
+        control: &Control,
+        sink: &(dyn Fn(&SweepPoint) + Sync),
+    ) -> Result<Option<(Vec<SweepPoint>, Vec<Found>)>> {
+        // Sub-harmonic windows are narrow: small steps on the doubled branch.
+        let span = hi - lo;
+        let doubled = Hbm {
+            nu: 2 * self.nu,
+            harmonics: 2 * self.harmonics,
+            subharmonics: false,
+            step: 2e-4 * span,
+            step_max: 2e-3 * span,
+            ..*self
+        };
+        let z = pd.series.state(0.0);
+        let nudge = 1e-3 * (z[0].abs() + model.half_backlash).max(1e-9);
+        let exact = super::build_with("exact", &[])?;
+        // Sub-harmonic part: the odd harmonics of w / (2 nu).
+        let odd_share = |s: &Series| {
+            let (mut odd, mut all) = (0.0, 0.0);
+            for ((&k, a), b) in s.orders.iter().zip(&s.sine).zip(&s.cosine) {
+                let e = a * a + b * b;
+                all += e;
+                if k % 2 == 1 {
+                    odd += e;
+                }
+            }
+            (odd / all.max(1e-300)).sqrt()
+        };
+        for side in [1.0, -1.0] {
+            let omega = pd.located.point.omega + side * 1e-3 * (hi - lo);
+            if omega <= lo || omega >= hi {
+                continue;
+            }
+            let here = Model { omega, ..model.clone() };
+            let start = Start { state: [z[0] + nudge, z[1]], ..Start::default() };
+            let Ok(s) = exact.steady(&here, &start, control) else { continue };
+            if s.period != Some(doubled.nu) {
+                continue;
+            }
+            let mut balance = doubled.balance(&here)?;
+            let guess = balance.unknowns_from(&orbit_series(&s, doubled.nu, doubled.harmonics), omega);
+            let Ok((x0, _)) = balance.solve(guess, omega, self.tolerance, 50) else { continue };
+            if odd_share(&balance.series(&x0, omega)) < 1e-3 {
+                continue;
+            }
+            // Stop before the pitchfork at the far doubling: past it the path runs onto the same
+            // orbit shifted by one period (odd harmonics negated).
+            let stop = |s: &Series| odd_share(s) < 1e-2;
+            let quiet = |_: &SweepPoint| {};
+            let down_course = Course { start: omega, upward: false, lo, hi };
+            let (mut rows, mut found) = doubled.branch(model, x0.clone(), down_course, control, &quiet, Some(&stop))?;
+            let (up, more) = doubled.branch(
+                model,
+                x0,
+                Course { start: omega, upward: true, lo, hi },
+                control,
+                &quiet,
+                Some(&stop),
+            )?;
+            rows.reverse();
+            rows.extend(up.into_iter().skip(1));
+            found.extend(more);
+            rows.iter().for_each(sink);
+            // A turn at a doubling is that pitchfork, not a fold.
+            let near_doubling = |f: &Found| {
+                f.located.kind == BifurcationKind::Fold
+                    && (rows.first().is_some_and(|r| (r.omega - f.located.point.omega).abs() < 2e-3 * span)
+                        || rows.last().is_some_and(|r| (r.omega - f.located.point.omega).abs() < 2e-3 * span))
+            };
+            found.retain(|f| !near_doubling(f));
+            return Ok(Some((rows, found)));
+        }
+        Ok(None)
     }
 
     fn solution(&self, model: &Model, start: &Start, control: &Control) -> Result<(Balance, DVector<f64>, usize)> {
@@ -213,7 +354,8 @@ impl Method for Hbm {
         Ok(state)
     }
 
-    /// The continuation branch over the range, with stability and bifurcations.
+    /// The continuation branch over the range, with stability and bifurcations; the branches
+    /// of twice the period are started at the period doublings.
     fn frequency_response(
         &self,
         model: &Model,
@@ -230,31 +372,33 @@ impl Method for Hbm {
             let mut balance = self.balance(&here)?;
             let guess = self.guess(&balance, &here, initial, control)?;
             let (x0, _) = balance.solve(guess, omega0, self.tolerance, 50)?;
-            let span = hi - lo;
-            let settings = StepSettings {
-                initial: if self.step > 0.0 { self.step } else { 0.01 * span },
-                min: 1e-9 * span.max(1e-6),
-                max: if self.step_max > 0.0 { self.step_max } else { 0.02 * span },
-                tolerance: self.tolerance,
-                max_points: self.max_points,
-            };
-            let nu = self.nu;
-            let shared = Balance::new(&here, self.harmonics, nu, balance.samples)?;
-            let monodromy = |x: &DVector<f64>, omega: f64| self.monodromy(model, &shared.series(x, omega));
-            let mut points = Vec::new();
-            let mut on_point = |p: &BranchPoint| {
-                let row = sweep_point(&shared.series(&p.x, p.omega), p.omega, Direction::Branch, nu, p.stable());
-                sink(&row);
-                points.push(row);
-            };
-            let mut hooks = Hooks { monodromy: &monodromy, on_point: &mut on_point };
             let course = Course { start: omega0, upward, lo, hi };
-            let (_, located) = trace(&mut balance, x0, course, &settings, control, &mut hooks)?;
-            let bifurcations = merge_wiggles(located, 1e-3 * span)
+            let (mut points, located) = self.branch(model, x0, course, control, sink, None)?;
+            let mut located = merge_wiggles(located, 1e-3 * (hi - lo));
+            if self.subharmonics {
+                let doublings: Vec<Found> =
+                    located.iter().filter(|l| l.located.kind == BifurcationKind::PeriodDoubling).cloned().collect();
+                let mut covered: Vec<(f64, f64)> = Vec::new();
+                for pd in doublings {
+                    let w = pd.located.point.omega;
+                    if covered.iter().any(|(a, b)| w >= a - 1e-3 * (hi - lo) && w <= b + 1e-3 * (hi - lo)) {
+                        continue;
+                    }
+                    if let Some((rows, found)) = self.doubled_branch(model, &pd, (lo, hi), control, sink)? {
+                        let (a, b) = rows
+                            .iter()
+                            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), r| (a.min(r.omega), b.max(r.omega)));
+                        covered.push((a, b));
+                        points.extend(rows);
+                        located.extend(merge_wiggles(found, 1e-3 * (hi - lo)));
+                    }
+                }
+            }
+            let bifurcations = located
                 .into_iter()
                 .map(|l| {
-                    let (max, min) = shared.series(&l.point.x, l.point.omega).extrema();
-                    Bifurcation { kind: l.kind, omega: l.point.omega, amplitude: 0.5 * (max - min) }
+                    let (max, min) = l.series.extrema();
+                    Bifurcation { kind: l.located.kind, omega: l.located.point.omega, amplitude: 0.5 * (max - min) }
                 })
                 .collect();
             Ok(FrequencyResponse { points, bifurcations })

@@ -11,8 +11,8 @@ use ratatui::text::Span;
 use ratatui::widgets::{Axis, Chart, Dataset, GraphType, LegendPosition};
 use ratatui::Frame;
 
-/// Points of one stability.
-type Run = (Option<bool>, Vec<(f64, f64)>);
+/// Points of one stability and period.
+type Run = ((Option<bool>, Option<u32>), Vec<(f64, f64)>);
 
 /// One line or scatter of the chart: name, colour, marker, kind, points.
 type Curve = (String, ratatui::style::Color, Marker, GraphType, Vec<(f64, f64)>);
@@ -21,13 +21,16 @@ type Curve = (String, ratatui::style::Color, Marker, GraphType, Vec<(f64, f64)>)
 fn runs(points: &[&SweepPoint]) -> Vec<Run> {
     let mut out: Vec<Run> = Vec::new();
     for p in points {
+        let key = (p.stable, p.period);
         match out.last_mut() {
-            Some((stable, run)) if *stable == p.stable => run.push((p.omega, p.amplitude)),
-            _ => {
-                // Start the new run at the last point of the previous one, so the line is unbroken.
-                let mut run = out.last().and_then(|(_, r)| r.last().copied()).into_iter().collect::<Vec<_>>();
+            Some((k, run)) if *k == key => run.push((p.omega, p.amplitude)),
+            last => {
+                // A change of stability starts at the previous run's last point, so the line is
+                // unbroken; a new period is a separate branch.
+                let joined = last.filter(|(k, _)| k.1 == p.period).and_then(|(_, r)| r.last().copied());
+                let mut run: Vec<(f64, f64)> = joined.into_iter().collect();
                 run.push((p.omega, p.amplitude));
-                out.push((p.stable, run));
+                out.push((key, run));
             }
         }
     }
@@ -52,18 +55,21 @@ pub fn draw(frame: &mut Frame, app: &App, area: Rect) {
         series.push(("down".into(), theme.down, Marker::Braille, GraphType::Line, line(&down)));
     }
     let branch = pick(Direction::Branch);
-    let mut named = (false, false);
-    for (stable, run) in runs(&branch) {
-        let (name, color, marker) = match stable {
-            Some(false) => (if named.1 { "" } else { "unstable" }, theme.unstable, Marker::Dot),
-            _ => (if named.0 { "" } else { "stable" }, theme.up, Marker::Braille),
+    let mut named = (false, false, false);
+    for ((stable, period), run) in runs(&branch) {
+        let (name, color, marker) = match (stable, period) {
+            (_, Some(p)) if p > 1 => {
+                (if named.2 { String::new() } else { format!("period {p}") }, theme.down, Marker::Braille)
+            }
+            (Some(false), _) => (if named.1 { String::new() } else { "unstable".into() }, theme.unstable, Marker::Dot),
+            _ => (if named.0 { String::new() } else { "stable".into() }, theme.up, Marker::Braille),
         };
-        if stable == Some(false) {
-            named.1 = true;
-        } else {
-            named.0 = true;
+        match (stable, period) {
+            (_, Some(p)) if p > 1 => named.2 = true,
+            (Some(false), _) => named.1 = true,
+            _ => named.0 = true,
         }
-        series.push((name.into(), color, marker, GraphType::Line, run));
+        series.push((name, color, marker, GraphType::Line, run));
     }
     for (d, name, color) in
         [(Direction::InPhase, "in phase", theme.up), (Direction::OutOfPhase, "out of phase", theme.down)]
