@@ -79,7 +79,8 @@ fn help_popup() {
 
 #[test]
 fn preset_picker_lists_broken_files_with_their_error() {
-    let dir = std::env::temp_dir().join(format!("backlash-picker-{}", std::process::id()));
+    // A fixed-width name: the row is cut at a width that depends on the path length.
+    let dir = std::env::temp_dir().join(format!("backlash-picker-{:010}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     std::fs::write(dir.join("broken.toml"), "name = \"x\"\ndescription = \"y\"\n[model]\ninertia = -1.0\n").unwrap();
     let mut a = app("table1_b1");
