@@ -72,7 +72,12 @@ impl ExactFlow {
         };
         let step = (std::f64::consts::TAU / segment.dynamics.fastest / STEPS_PER_PERIOD).min(horizon);
         let mut left = 0.0;
-        let mut at_left: Vec<(f64, f64, f64)> = (0..bounds.len()).map(|i| gap(0.0, i)).collect();
+        // At most two boundaries: a fixed array keeps the hot loop free of allocation.
+        let mut at_left = [(0.0, 0.0, 0.0); 2];
+        for (i, slot) in at_left.iter_mut().enumerate().take(bounds.len()) {
+            *slot = gap(0.0, i);
+        }
+        let at_left = &mut at_left[..bounds.len()];
         loop {
             let right = (left + step).min(horizon);
             let mut best: Option<f64> = None;

@@ -49,6 +49,8 @@ pub struct MainResult {
     pub states: Vec<State>,
     /// True when `states` is a transient from rest; false for a periodic approximation.
     pub transient: bool,
+    /// The method resolves every harmonic, not only the main ones.
+    pub full_spectrum: bool,
     pub steady: SteadyState,
     pub spectrum: Spectrum,
     pub poincare: Vec<State>,
@@ -95,6 +97,7 @@ pub fn main_result(model: &Model, settings: &Settings, control: &Control) -> bac
         times,
         states,
         transient: capabilities.transient,
+        full_spectrum: capabilities.full_spectrum,
         steady,
         spectrum,
         poincare,

@@ -44,12 +44,7 @@ pub fn draw(frame: &mut Frame, app: &App, area: Rect) {
         .graph_type(GraphType::Bar)
         .style(theme.fg(theme.series_color(app.method)))
         .data(&shifted)];
-    let note =
-        if backlash::methods::build(app.method_settings()).map(|m| m.capabilities().full_spectrum).unwrap_or(true) {
-            String::new()
-        } else {
-            " · main components only".to_string()
-        };
+    let note = if main.full_spectrum { "" } else { " · main components only" };
     let sub = main.steady.subharmonic_half.amplitude;
     let half = if sub > 1e-9 * main.steady.harmonics[0].amplitude.max(1e-300) {
         format!(" · ω/2 {}", super::super::sliders::format_number(sub))
