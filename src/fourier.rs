@@ -121,7 +121,7 @@ pub fn steady_from_series(model: &Model, method: &str, series: &Series, period: 
     let n = SAMPLES_PER_PERIOD * window as usize;
     let dt = model.period() * window as f64 / n as f64;
     let samples: Vec<State> = (0..n).map(|i| series.state(i as f64 * dt)).collect();
-    let at = |_: f64, _: State, _: f64, t: f64| series.state(t);
+    let at = |_: f64, _: State, t: f64| series.state(t);
     let mut s = measure_samples(model, method, &samples, dt, window, &at);
     s.period = Some(period);
     s.final_state = series.state(0.0);

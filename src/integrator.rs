@@ -235,7 +235,7 @@ impl Integrator {
             (g[0].0.min(g[1].0), y)
         };
         let mut ta = guess;
-        let (mut ga, mut ya) = value(ta);
+        let mut ga = value(ta).0;
         let mut tb = (guess + 1e-7 * step.h).min(step.t + step.h);
         let (mut gb, mut yb) = value(tb);
         for _ in 0..8 {
@@ -249,7 +249,6 @@ impl Integrator {
             let (gc, yc) = value(tc);
             ta = tb;
             ga = gb;
-            ya = yb;
             tb = tc;
             gb = gc;
             yb = yc;
@@ -257,7 +256,6 @@ impl Integrator {
                 break;
             }
         }
-        let _ = (ga, ya);
         Some((tb, yb))
     }
 }

@@ -314,8 +314,7 @@ fn measure_window(flow: &dyn Flow, model: &Model, method: &str, z: State, period
     let dt = period * periods as f64 / n as f64;
     let times: Vec<f64> = (0..n).map(|i| i as f64 * dt).collect();
     let run = flow.run(0.0, z, period * periods as f64, &times, false)?;
-    let refine = |t_lo: f64, z_lo: State, t_hi: f64, t: f64| -> State {
-        let _ = t_hi;
+    let refine = |t_lo: f64, z_lo: State, t: f64| -> State {
         flow.run(t_lo, z_lo, t, &[], false).map(|r| r.end).unwrap_or(z_lo)
     };
     let mut state = measure_samples(model, method, &run.samples, dt, periods, &refine);
@@ -324,7 +323,7 @@ fn measure_window(flow: &dyn Flow, model: &Model, method: &str, z: State, period
 }
 
 /// Measures evenly spaced samples covering `periods` whole excitation periods. `state_at`
-/// gives the state at t from the sample state z_lo at t_lo (t_lo <= t <= t_hi), to locate
+/// gives the state at t from the sample state z_lo at t_lo (t_lo <= t), to locate
 /// the extrema exactly where d' = 0.
 pub fn measure_samples(
     model: &Model,
@@ -332,7 +331,7 @@ pub fn measure_samples(
     samples: &[State],
     dt: f64,
     periods: u32,
-    state_at: &dyn Fn(f64, State, f64, f64) -> State,
+    state_at: &dyn Fn(f64, State, f64) -> State,
 ) -> SteadyState {
     let n = samples.len();
     let d: Vec<f64> = samples.iter().map(|s| s[0]).collect();
@@ -354,7 +353,7 @@ pub fn measure_samples(
         let lo = (i + n - 1) % n;
         let t_lo = if i == 0 { -dt } else { (i - 1) as f64 * dt };
         let (z_lo, t_hi) = (samples[lo], t_lo + 2.0 * dt);
-        let velocity = |t: f64| sign * state_at(t_lo, z_lo, t_hi, t)[1];
+        let velocity = |t: f64| sign * state_at(t_lo, z_lo, t)[1];
         let (mut a, mut b) = (t_lo, t_hi);
         if !(velocity(a) > 0.0 && velocity(b) < 0.0) {
             return d[i];
@@ -370,7 +369,7 @@ pub fn measure_samples(
                 break;
             }
         }
-        let refined = state_at(t_lo, z_lo, t_hi, 0.5 * (a + b))[0];
+        let refined = state_at(t_lo, z_lo, 0.5 * (a + b))[0];
         if sign * refined >= sign * d[i] {
             refined
         } else {

@@ -28,6 +28,8 @@ pub struct Balance {
     forward: Arc<dyn RealToComplex<f64>>,
     spectrum: Vec<Complex<f64>>,
     time: Vec<f64>,
+    /// d at the samples, kept while `time` is reused for fs and fs'.
+    displacement: Vec<f64>,
     scratch_c2r: Vec<Complex<f64>>,
     scratch_r2c: Vec<Complex<f64>>,
 }
@@ -74,6 +76,7 @@ impl Balance {
             scratch_r2c: forward.make_scratch_vec(),
             spectrum: inverse.make_input_vec(),
             time: inverse.make_output_vec(),
+            displacement: vec![0.0; samples],
             inverse,
             forward,
         })
@@ -113,9 +116,9 @@ impl Balance {
         let n = self.unknowns();
         let base = omega / self.nu as f64;
         self.fill_time(x);
-        let d: Vec<f64> = self.time.clone();
+        self.displacement.copy_from_slice(&self.time);
         // Nonlinear force in time, back to coefficients.
-        for (slot, &di) in self.time.iter_mut().zip(&d) {
+        for (slot, &di) in self.time.iter_mut().zip(&self.displacement) {
             *slot = self.stiffness * self.model.restoring(di);
         }
         let (f0, fc, fs) = self.coefficients(h);
@@ -131,7 +134,7 @@ impl Balance {
             return (r, None);
         }
         // g = K/I fs'(d): its coefficients up to 2H give dF/dx.
-        for (slot, &di) in self.time.iter_mut().zip(&d) {
+        for (slot, &di) in self.time.iter_mut().zip(&self.displacement) {
             *slot = self.stiffness * self.model.restoring_slope(di);
         }
         let (g0, gc, gs) = self.coefficients(2 * h);
