@@ -2,13 +2,14 @@
 
 use backlash::methods::build_with;
 use backlash::preset;
-use backlash::sweep::{frequency_response, Directions, SweepRequest};
+use backlash::response::{Directions, SweepRequest};
+use backlash::sweep::frequency_response;
 use backlash::{Control, Model, Start};
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
 
 fn table1_b01() -> Model {
-    preset::load("table1_b01").unwrap().model
+    preset::load("table1_b01", None).unwrap().model
 }
 
 fn sweep(c: &mut Criterion, name: &str, method: &str, options: &[(&str, &str)], request: SweepRequest) {

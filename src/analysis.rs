@@ -6,8 +6,8 @@ use crate::exact::ExactFlow;
 use crate::flow::Flow;
 use crate::methods::Method;
 use crate::model::{Model, State};
-use crate::steady::{Start, SteadyState};
-use crate::sweep::{Direction, Directions, SweepRequest};
+use crate::response::{Direction, SweepRequest};
+use crate::solution::{Start, SteadyState};
 use rayon::prelude::*;
 use serde::Serialize;
 
@@ -58,18 +58,14 @@ pub fn bifurcation_diagram(
     request.validate()?;
     model.validate()?;
     let grid = request.grid();
-    let directions: &[Direction] = match request.directions {
-        Directions::Up => &[Direction::Up],
-        Directions::Down => &[Direction::Down],
-        Directions::Both => &[Direction::Up, Direction::Down],
-    };
+    let directions = request.directions.list();
     let chunk = grid.len().div_ceil(4 * rayon::current_num_threads()).max(1);
     control.set_total(grid.len() * directions.len());
     let mut out = Vec::new();
     for &direction in directions {
         let ordered: Vec<f64> = match direction {
             Direction::Down => grid.iter().rev().copied().collect(),
-            _ => grid.clone(),
+            Direction::Up => grid.clone(),
         };
         let parts: Vec<Result<Vec<BifurcationColumn>>> = ordered
             .par_chunks(chunk)

@@ -1,11 +1,12 @@
-//! Every method side by side at one frequency, each against the exact method (the seed's
+//! Every method side by side at one frequency, each against the exact method (the paper's
 //! comparison of its four methods, plus harmonic balance).
 
 use crate::control::Control;
+use crate::error::Result;
 use crate::fourier::Series;
 use crate::methods::{self, Method};
 use crate::model::Model;
-use crate::steady::{Start, SteadyState};
+use crate::solution::{Start, SteadyState};
 use rayon::prelude::*;
 use serde::Serialize;
 use std::time::Instant;
@@ -42,14 +43,17 @@ impl Difference {
 pub struct Comparison {
     pub method: String,
     pub title: String,
-    /// The steady state, or the error that stopped the method.
+    /// The steady state, or the error that stopped the method (or its build).
     #[serde(serialize_with = "serialize_result")]
-    pub steady: Result<SteadyState, String>,
+    pub steady: std::result::Result<SteadyState, String>,
     pub difference: Option<Difference>,
     pub seconds: f64,
 }
 
-fn serialize_result<S: serde::Serializer>(r: &Result<SteadyState, String>, s: S) -> Result<S::Ok, S::Error> {
+fn serialize_result<S: serde::Serializer>(
+    r: &std::result::Result<SteadyState, String>,
+    s: S,
+) -> std::result::Result<S::Ok, S::Error> {
     match r {
         Ok(state) => state.serialize(s),
         Err(e) => {
@@ -61,13 +65,28 @@ fn serialize_result<S: serde::Serializer>(r: &Result<SteadyState, String>, s: S)
     }
 }
 
-fn run_one(method: &dyn Method, model: &Model, start: &Start, control: &Control) -> Comparison {
+/// A method to compare: built, or the error its build stopped with (reported as its row).
+pub type Candidate = (&'static str, Result<Box<dyn Method>>);
+
+fn title(name: &str) -> String {
+    methods::info(name).map(|i| i.title).unwrap_or("").to_string()
+}
+
+fn run_one(
+    name: &'static str,
+    method: &Result<Box<dyn Method>>,
+    model: &Model,
+    start: &Start,
+    control: &Control,
+) -> Comparison {
     let clock = Instant::now();
-    let steady = method.steady(model, start, control).map_err(|e| e.to_string());
-    let title = methods::info(method.name()).map(|i| i.title).unwrap_or("");
+    let steady = match method {
+        Ok(m) => m.steady(model, start, control).map_err(|e| e.to_string()),
+        Err(e) => Err(format!("cannot build: {e}")),
+    };
     Comparison {
-        method: method.name().to_string(),
-        title: title.to_string(),
+        method: name.to_string(),
+        title: title(name),
         steady,
         difference: None,
         seconds: clock.elapsed().as_secs_f64(),
@@ -76,15 +95,16 @@ fn run_one(method: &dyn Method, model: &Model, start: &Start, control: &Control)
 
 /// Runs each method at `model.omega` from `start`: the exact method first, then the others in
 /// parallel, hinted with the exact orbit so that all report the same branch.
-pub fn compare(model: &Model, start: &Start, chosen: &[Box<dyn Method>], control: &Control) -> Vec<Comparison> {
-    let exact_first = chosen.iter().find(|m| m.name() == "exact").map(|m| run_one(m.as_ref(), model, start, control));
+pub fn compare(model: &Model, start: &Start, chosen: &[Candidate], control: &Control) -> Vec<Comparison> {
+    let exact_first =
+        chosen.iter().find(|(name, _)| *name == "exact").map(|(name, m)| run_one(name, m, model, start, control));
     let hint = exact_first.as_ref().and_then(|c| c.steady.as_ref().ok()).map(Series::from_steady);
     let hinted = Start { hint: hint.or_else(|| start.hint.clone()), ..start.clone() };
     let mut out: Vec<Comparison> = chosen
         .par_iter()
-        .map(|method| match (&exact_first, method.name()) {
+        .map(|(name, method)| match (&exact_first, *name) {
             (Some(done), "exact") => done.clone(),
-            _ => run_one(method.as_ref(), model, &hinted, control),
+            _ => run_one(name, method, model, &hinted, control),
         })
         .collect();
     let exact = exact_first.and_then(|c| c.steady.ok());
@@ -98,10 +118,15 @@ pub fn compare(model: &Model, start: &Start, chosen: &[Box<dyn Method>], control
     out
 }
 
-/// Every registered method with default settings.
-pub fn all_methods() -> Vec<Box<dyn Method>> {
+/// Every registered method with these settings (one per method, in registry order).
+pub fn candidates(settings: &[methods::Settings]) -> Vec<Candidate> {
+    settings.iter().filter_map(|s| methods::info(s.method).ok().map(|info| (info.name, methods::build(s)))).collect()
+}
+
+/// Every registered method with its default settings.
+pub fn all_methods() -> Vec<Candidate> {
     methods::METHODS
         .iter()
-        .filter_map(|info| methods::default_settings(info.name).and_then(|s| methods::build(&s)).ok())
+        .map(|info| (info.name, methods::default_settings(info.name).and_then(|s| methods::build(&s))))
         .collect()
 }

@@ -1,36 +1,67 @@
-//! One error type for the library: every message says what is wrong and where.
+//! One error type for the library: every message says what is wrong and where. Messages are
+//! complete on their own (one line); the io and TOML errors they came from stay reachable as
+//! sources.
 
-use std::fmt;
+use std::path::PathBuf;
 
 /// Errors from parameters, presets, themes, settings and solvers.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum Error {
     /// A parameter is outside its allowed range or not finite.
+    #[error("parameter `{field}` = {value:?} is out of range: allowed {allowed}")]
     Parameter { field: String, value: f64, allowed: String },
-    /// A `KEY=VALUE` or option the user gave could not be understood.
+    /// A `KEY=VALUE`, option or argument could not be understood, or means nothing.
+    #[error("{0}")]
     Input(String),
-    /// A file (preset, theme) could not be read or parsed.
-    File { path: String, message: String },
+    /// A file could not be read or written.
+    #[error("{}: {source}", path.display())]
+    Io {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+    /// A TOML file (preset, theme) could not be parsed.
+    #[error("{origin}: line {line}, column {column}: {message}")]
+    Toml {
+        /// The file's path, or `built-in preset NAME`.
+        origin: String,
+        line: usize,
+        column: usize,
+        message: String,
+        #[source]
+        source: Box<toml::de::Error>,
+    },
+    /// A file parsed but one of its values is refused.
+    #[error("{origin}: {}{source}", line.map(|l| format!("line {l}: ")).unwrap_or_default())]
+    Invalid {
+        origin: String,
+        /// The 1-based line of the offending field, where it could be found.
+        line: Option<usize>,
+        #[source]
+        source: Box<Error>,
+    },
+    /// A method cannot answer for this model or request (outside its validity, or a feature it
+    /// does not take): it says so instead of returning a number.
+    #[error("{method}: {reason}")]
+    Unsupported { method: String, reason: String },
     /// A solver could not produce the requested result.
+    #[error("solver failed: {0}")]
     Solver(String),
     /// The computation was cancelled.
+    #[error("cancelled")]
     Cancelled,
 }
 
-impl fmt::Display for Error {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            Error::Parameter { field, value, allowed } => {
-                write!(f, "parameter `{field}` = {value} is out of range: allowed {allowed}")
-            }
-            Error::Input(message) => write!(f, "{message}"),
-            Error::File { path, message } => write!(f, "{path}: {message}"),
-            Error::Solver(message) => write!(f, "solver failed: {message}"),
-            Error::Cancelled => write!(f, "cancelled"),
-        }
+impl Error {
+    /// An io error on `path`.
+    pub fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
+        Error::Io { path: path.into(), source }
+    }
+
+    pub fn is_cancelled(&self) -> bool {
+        matches!(self, Error::Cancelled)
     }
 }
-
-impl std::error::Error for Error {}
 
 pub type Result<T> = std::result::Result<T, Error>;

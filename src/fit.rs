@@ -1,5 +1,5 @@
 //! Least-squares polynomial fits of the restoring function fs over [-range, range] (the
-//! seed's Figs. 3 and 4), used by the perturbation method and the polynomial Ritz variants.
+//! paper's Figs. 3 and 4), used by the perturbation method and the polynomial Ritz variants.
 
 use crate::error::{Error, Result};
 use crate::model::Model;
@@ -49,7 +49,7 @@ fn moment(model: &Model, r: f64, p: u32) -> f64 {
 /// The least-squares odd polynomial of degree `order` (1, 3, 5, ...) through fs on
 /// [-range, range]. Solved in x = d / range, where the normal equations are well conditioned.
 pub fn fit_restoring(model: &Model, range: f64, order: u32) -> Result<PolynomialFit> {
-    if !(range.is_finite() && range > 0.0) || order % 2 == 0 || order > 9 {
+    if !(range.is_finite() && range > 0.0) || order.is_multiple_of(2) || order > 9 {
         return Err(Error::Input(format!("fit range {range} must be > 0 and the order odd from 1 to 9 (got {order})")));
     }
     let powers: Vec<u32> = (1..=order).step_by(2).collect();

@@ -1,4 +1,4 @@
-//! Step-wise time integration (the seed's Simulink method, sec. 6) done as a good integrator
+//! Step-wise time integration (the paper's Simulink method, sec. 6) done as a good integrator
 //! does it: adaptive Dormand-Prince 5(4) with dense output, zero-crossing location at
 //! |d| = b and a restart in the new stage at each crossing.
 //!

@@ -1,8 +1,23 @@
 //! `backlash`: the non-linear torsional vibration of a gear pair with backlash.
 //!
 //! The library holds the model, the five solution methods behind one interface
-//! ([`methods::Method`]), steady states, spectra and frequency sweeps. It has no terminal
-//! code: the command line and the TUI in the binary sit on top of it.
+//! ([`methods::Method`]), steady states, spectra, frequency sweeps and their analysis. It has
+//! no terminal code: the command line and the interactive view in the binary sit on top of it.
+//!
+//! The modules form layers, each importing only the ones before it (a test checks it):
+//! `error`, `control`, `linalg`, `spectrum`, `model`; then `flow`, `exact`, `integrator`,
+//! `fit`, `fourier`; then the solution types `solution` and `response`; then `hbm` and
+//! `methods`; then `sweep`, `compare`, `analysis`; and `preset`.
+//!
+//! ```
+//! use backlash::{methods, Control, Model, Start};
+//! let model = Model { half_backlash: 0.1, omega: 0.7, ..Model::default() };
+//! for info in methods::METHODS {
+//!     let method = methods::build_with(info.name, &[]).unwrap();
+//!     let steady = method.steady(&model, &Start::default(), &Control::new()).unwrap();
+//!     assert!(steady.amplitude > 0.0, "{}", info.name);
+//! }
+//! ```
 
 pub mod analysis;
 pub mod compare;
@@ -14,15 +29,17 @@ pub mod flow;
 pub mod fourier;
 pub mod hbm;
 pub mod integrator;
+pub mod linalg;
 pub mod methods;
 pub mod model;
 pub mod preset;
+pub mod response;
+pub mod solution;
 pub mod spectrum;
-pub mod steady;
 pub mod sweep;
 
 pub use control::Control;
 pub use error::{Error, Result};
 pub use methods::{Method, METHODS};
 pub use model::{Harmonic, Model, Stage, State};
-pub use steady::{Start, SteadyState};
+pub use solution::{Start, SteadyState};

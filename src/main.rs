@@ -1,11 +1,28 @@
 //! The `backlash` binary: the interactive terminal view and the headless command line.
 
 mod cli;
+mod files;
 mod tui;
 
 use clap::Parser;
 use cli::args::Cli;
 use std::io::IsTerminal;
+
+/// An error and its causes as one line, each cause once (library messages already carry
+/// their io or TOML cause).
+pub fn one_line(error: &anyhow::Error) -> String {
+    let mut text = String::new();
+    for cause in error.chain() {
+        let part = cause.to_string();
+        if !text.contains(part.trim()) {
+            if !text.is_empty() {
+                text.push_str(": ");
+            }
+            text.push_str(part.trim());
+        }
+    }
+    text.replace('\n', " ")
+}
 
 fn main() {
     let cli = match Cli::try_parse() {
@@ -34,12 +51,12 @@ fn main() {
             if std::io::stdout().is_terminal() && std::io::stdin().is_terminal() {
                 tui::run_interactive(cli.preset.as_deref(), cli.theme.as_deref(), !cli.no_mouse)
             } else {
-                Err("the interactive view needs a terminal; for scripts use `backlash render` (one frame as text) or the commands time, steady, sweep, compare, poincare, bifurcation (see `backlash --help`)".into())
+                Err(anyhow::anyhow!("the interactive view needs a terminal; for scripts use `backlash render` (one frame as text) or the commands time, steady, sweep, compare, poincare, bifurcation (see `backlash --help`)"))
             }
         }
     };
-    if let Err(message) = result {
-        eprintln!("error: {message}");
+    if let Err(error) = result {
+        eprintln!("error: {}", one_line(&error));
         std::process::exit(1);
     }
 }

@@ -1,11 +1,11 @@
-//! The gear-pair model with backlash (seed eqs. 1-10):
+//! The gear-pair model with backlash (Farshidianfar et al. 2008, eqs. 1-10):
 //!
 //! `I d'' + C d' + K fs(d) = I (Fm + sum_j Fp_j sin(j w t + phi_j))`, divided through by I.
 
 use crate::error::{Error, Result};
 use serde::{Deserialize, Serialize};
 
-/// One engine-order harmonic of the excitation: `Fp_j sin(j w t + phi_j)` (seed eq. 3-4).
+/// One engine-order harmonic of the excitation: `Fp_j sin(j w t + phi_j)` (eqs. 3-4).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Harmonic {
@@ -54,20 +54,150 @@ pub enum Stage {
 /// The state (d, d') of the relative coordinate.
 pub type State = [f64; 2];
 
-/// Keys accepted by [`Model::set`], each with the paper's symbol as an alias.
-pub const MODEL_KEYS: &[(&str, &str, &str)] = &[
-    ("inertia", "I", "effective inertia, > 0"),
-    ("stiffness", "K", "mesh stiffness, > 0"),
-    ("damping", "C", "viscous damping, >= 0"),
-    ("stiffness_ratio", "alpha", "inner-stage stiffness ratio, >= 0"),
-    ("half_backlash", "b", "half the backlash, >= 0"),
-    ("mean_force", "Fm", "mean torque over inertia, finite"),
-    ("amplitude", "Fp", "first harmonic's amplitude, finite"),
-    ("omega", "w", "excitation frequency, > 0"),
+/// What values a parameter may take.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Allowed {
+    /// Finite and > 0.
+    Positive,
+    /// Finite and >= 0.
+    NonNegative,
+    /// Any finite number.
+    Finite,
+}
+
+impl Allowed {
+    pub fn admits(self, value: f64) -> bool {
+        value.is_finite()
+            && match self {
+                Allowed::Positive => value > 0.0,
+                Allowed::NonNegative => value >= 0.0,
+                Allowed::Finite => true,
+            }
+    }
+
+    pub fn describe(self) -> &'static str {
+        match self {
+            Allowed::Positive => "> 0",
+            Allowed::NonNegative => ">= 0",
+            Allowed::Finite => "any finite number",
+        }
+    }
+}
+
+/// One scalar parameter of the model, as `--set`, presets and the view's sliders know it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Parameter {
+    /// The `--set` key and preset field.
+    pub key: &'static str,
+    /// The paper's symbol, accepted as an alias.
+    pub symbol: &'static str,
+    /// A short name for narrow views.
+    pub short: &'static str,
+    pub description: &'static str,
+    pub allowed: Allowed,
+    /// A range that covers the usual cases (the view's slider range).
+    pub typical: (f64, f64),
+    /// The parameter is best moved by factors (a log slider).
+    pub logarithmic: bool,
+    /// A fine step at which it is usually explored (linear parameters).
+    pub step: f64,
+}
+
+/// Every scalar parameter, in the order the view lists them. [`Model::set`] and
+/// [`Model::get`] take these keys (or the symbols).
+pub const PARAMETERS: &[Parameter] = &[
+    Parameter {
+        key: "inertia",
+        symbol: "I",
+        short: "inertia",
+        description: "effective inertia I1 I2 / (I1 + I2)",
+        allowed: Allowed::Positive,
+        typical: (1e-3, 1e3),
+        logarithmic: true,
+        step: 0.0,
+    },
+    Parameter {
+        key: "stiffness",
+        symbol: "K",
+        short: "stiffness",
+        description: "mesh stiffness of tooth contact",
+        allowed: Allowed::Positive,
+        typical: (1e-3, 1e3),
+        logarithmic: true,
+        step: 0.0,
+    },
+    Parameter {
+        key: "damping",
+        symbol: "C",
+        short: "damping",
+        description: "viscous mesh damping",
+        allowed: Allowed::NonNegative,
+        typical: (0.0, 10.0),
+        logarithmic: false,
+        step: 0.005,
+    },
+    Parameter {
+        key: "stiffness_ratio",
+        symbol: "alpha",
+        short: "stiffness ratio",
+        description: "inner-stage stiffness as a fraction of K (1 linear, 0 free play)",
+        allowed: Allowed::NonNegative,
+        typical: (0.0, 4.0),
+        logarithmic: false,
+        step: 0.01,
+    },
+    Parameter {
+        key: "half_backlash",
+        symbol: "b",
+        short: "half backlash",
+        description: "half the backlash: the clearance is |d| <= b",
+        allowed: Allowed::NonNegative,
+        typical: (0.0, 10.0),
+        logarithmic: false,
+        step: 0.005,
+    },
+    Parameter {
+        key: "mean_force",
+        symbol: "Fm",
+        short: "mean force",
+        description: "mean torque over inertia",
+        allowed: Allowed::Finite,
+        typical: (-1.0, 1.0),
+        logarithmic: false,
+        step: 0.001,
+    },
+    Parameter {
+        key: "amplitude",
+        symbol: "Fp",
+        short: "amplitude",
+        description: "the first excitation harmonic's amplitude",
+        allowed: Allowed::Finite,
+        typical: (-10.0, 10.0),
+        logarithmic: false,
+        step: 0.001,
+    },
+    Parameter {
+        key: "omega",
+        symbol: "w",
+        short: "frequency",
+        description: "excitation frequency in rad/s",
+        allowed: Allowed::Positive,
+        typical: (0.01, 10.0),
+        logarithmic: false,
+        step: 0.005,
+    },
 ];
 
+/// The parameter named by `key` (its key or the paper's symbol).
+pub fn parameter(key: &str) -> Result<&'static Parameter> {
+    PARAMETERS.iter().find(|p| p.key == key || p.symbol == key).ok_or_else(|| {
+        let valid: Vec<String> = PARAMETERS.iter().map(|p| format!("{} ({})", p.key, p.symbol)).collect();
+        Error::Input(format!("unknown parameter `{key}`; valid keys: {}", valid.join(", ")))
+    })
+}
+
 impl Default for Model {
-    /// Seed Table 1 with b = 1 (see `presets/table1_b1.toml`).
+    /// The paper's Table 1 with b = 1 (see `presets/table1_b1.toml`).
     fn default() -> Self {
         Model {
             inertia: 1.0,
@@ -83,7 +213,7 @@ impl Default for Model {
 }
 
 impl Model {
-    /// The effective model from the two gear inertias (seed eqs. 1-4):
+    /// The effective model from the two gear inertias (eqs. 1-4):
     /// I = I1 I2 / (I1 + I2), Fm = Tm / I, Fp_j = Tp_j / I1.
     #[allow(clippy::too_many_arguments)]
     pub fn from_gears(
@@ -126,13 +256,10 @@ impl Model {
                 Err(Error::Parameter { field: field.into(), value, allowed: allowed.into() })
             }
         };
-        check("inertia", self.inertia, self.inertia > 0.0, "> 0")?;
-        check("stiffness", self.stiffness, self.stiffness > 0.0, "> 0")?;
-        check("damping", self.damping, self.damping >= 0.0, ">= 0")?;
-        check("stiffness_ratio", self.stiffness_ratio, self.stiffness_ratio >= 0.0, ">= 0")?;
-        check("half_backlash", self.half_backlash, self.half_backlash >= 0.0, ">= 0")?;
-        check("mean_force", self.mean_force, true, "any finite number")?;
-        check("omega", self.omega, self.omega > 0.0, "> 0")?;
+        for p in PARAMETERS.iter().filter(|p| p.key != "amplitude") {
+            let value = self.get(p.key)?;
+            check(p.key, value, p.allowed.admits(value), p.allowed.describe())?;
+        }
         for (i, h) in self.harmonics.iter().enumerate() {
             check(&format!("harmonics[{i}].amplitude"), h.amplitude, true, "any finite number")?;
             check(&format!("harmonics[{i}].phase"), h.phase, true, "any finite number")?;
@@ -147,31 +274,56 @@ impl Model {
         Ok(())
     }
 
-    /// Sets one parameter by name or by the paper's symbol (`--set KEY=VALUE`).
+    /// Sets one parameter by key or by the paper's symbol (`--set KEY=VALUE`). The value is
+    /// checked first: a refused value leaves the model as it was.
+    ///
+    /// ```
+    /// use backlash::Model;
+    /// let mut model = Model::default();
+    /// model.set("b", 0.1).unwrap();
+    /// assert_eq!(model.get("half_backlash").unwrap(), 0.1);
+    /// assert!(model.set("damping", -1.0).is_err());
+    /// assert_eq!(model.damping, 0.05, "unchanged after a refused value");
+    /// ```
     pub fn set(&mut self, key: &str, value: f64) -> Result<()> {
-        let canonical = MODEL_KEYS
-            .iter()
-            .find(|(name, symbol, _)| *name == key || *symbol == key)
-            .map(|(name, _, _)| *name)
-            .ok_or_else(|| {
-                let valid: Vec<String> = MODEL_KEYS.iter().map(|(n, s, _)| format!("{n} ({s})")).collect();
-                Error::Input(format!("unknown parameter `{key}`; valid keys: {}", valid.join(", ")))
-            })?;
-        match canonical {
-            "inertia" => self.inertia = value,
-            "stiffness" => self.stiffness = value,
-            "damping" => self.damping = value,
-            "stiffness_ratio" => self.stiffness_ratio = value,
-            "half_backlash" => self.half_backlash = value,
-            "mean_force" => self.mean_force = value,
-            "omega" => self.omega = value,
-            "amplitude" => match self.harmonics.first_mut() {
-                Some(h) => h.amplitude = value,
-                None => self.harmonics.push(Harmonic { order: 1, amplitude: value, phase: 0.0 }),
-            },
-            _ => unreachable!("MODEL_KEYS and this match list the same keys"),
+        let p = parameter(key)?;
+        if !p.allowed.admits(value) {
+            return Err(Error::Parameter { field: p.key.into(), value, allowed: p.allowed.describe().into() });
         }
-        self.validate()
+        let mut next = self.clone();
+        match p.key {
+            "inertia" => next.inertia = value,
+            "stiffness" => next.stiffness = value,
+            "damping" => next.damping = value,
+            "stiffness_ratio" => next.stiffness_ratio = value,
+            "half_backlash" => next.half_backlash = value,
+            "mean_force" => next.mean_force = value,
+            "omega" => next.omega = value,
+            "amplitude" => match next.harmonics.first_mut() {
+                Some(h) => h.amplitude = value,
+                None => next.harmonics.push(Harmonic { order: 1, amplitude: value, phase: 0.0 }),
+            },
+            other => return Err(Error::Input(format!("parameter `{other}` has no setter"))),
+        }
+        next.validate()?;
+        *self = next;
+        Ok(())
+    }
+
+    /// Reads one parameter by the keys [`Model::set`] takes.
+    pub fn get(&self, key: &str) -> Result<f64> {
+        let p = parameter(key)?;
+        Ok(match p.key {
+            "inertia" => self.inertia,
+            "stiffness" => self.stiffness,
+            "damping" => self.damping,
+            "stiffness_ratio" => self.stiffness_ratio,
+            "half_backlash" => self.half_backlash,
+            "mean_force" => self.mean_force,
+            "omega" => self.omega,
+            "amplitude" => self.harmonics.first().map_or(0.0, |h| h.amplitude),
+            other => return Err(Error::Input(format!("parameter `{other}` has no getter"))),
+        })
     }
 
     /// C / I.
@@ -194,7 +346,7 @@ impl Model {
         self.stiffness_ratio == 1.0 || self.half_backlash == 0.0
     }
 
-    /// The piecewise-linear restoring function fs(d) (seed eq. 9).
+    /// The piecewise-linear restoring function fs(d) (eq. 9).
     pub fn restoring(&self, d: f64) -> f64 {
         let b = self.half_backlash;
         let a = self.stiffness_ratio;

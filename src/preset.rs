@@ -1,10 +1,30 @@
-//! Preset cases: `presets/*.toml` compiled in, plus the user's own files. Errors name the
-//! file, the line and the field; saving is atomic (temporary file, then rename).
+//! Preset cases: `presets/*.toml` compiled in, plus the user's own files (the binary says where
+//! the user's folder is). Errors name the file, the line and the field.
 
 use crate::error::{Error, Result};
 use crate::model::Model;
 use serde::{Deserialize, Serialize};
+use std::io::Read;
 use std::path::{Path, PathBuf};
+
+/// Preset and theme files are read up to this size: a path such as /dev/zero is refused, not
+/// read until memory runs out.
+pub const MAX_FILE_BYTES: u64 = 1 << 20;
+
+/// Reads a small text file (a preset or a theme), refusing one larger than [`MAX_FILE_BYTES`].
+pub fn read_text(path: &Path) -> Result<String> {
+    let file = std::fs::File::open(path).map_err(|e| Error::io(path, e))?;
+    let mut text = String::new();
+    file.take(MAX_FILE_BYTES + 1).read_to_string(&mut text).map_err(|e| Error::io(path, e))?;
+    if text.len() as u64 > MAX_FILE_BYTES {
+        return Err(Error::Input(format!(
+            "{}: larger than {} bytes; a preset or theme file is a few lines of TOML",
+            path.display(),
+            MAX_FILE_BYTES
+        )));
+    }
+    Ok(text)
+}
 
 /// The sweep range a preset suggests.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -43,43 +63,56 @@ const BUILT_IN: &[(&str, &str)] = &[
 
 pub const DEFAULT_PRESET: &str = "table1_b1";
 
-/// A TOML error as one line: `line L, column C: what`.
-pub fn toml_error(text: &str, error: &toml::de::Error) -> String {
+/// Where in `text` a TOML error points: (line, column), 1-based.
+fn position(text: &str, error: &toml::de::Error) -> (usize, usize) {
     match error.span() {
         Some(span) => {
             let before = &text[..span.start.min(text.len())];
             let line = before.matches('\n').count() + 1;
             let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
-            format!("line {line}, column {column}: {}", error.message().trim())
+            (line, column)
         }
-        None => error.message().trim().to_string(),
+        None => (1, 1),
     }
 }
 
-/// Parses preset text; `origin` (a path or `built-in NAME`) prefixes every error.
+/// Parses TOML text into `T`; the error names `origin`, the line, the column and what is wrong.
+pub fn from_toml<T: serde::de::DeserializeOwned>(text: &str, origin: &str) -> Result<T> {
+    toml::from_str(text).map_err(|e| {
+        let (line, column) = position(text, &e);
+        Error::Toml {
+            origin: origin.to_string(),
+            line,
+            column,
+            message: e.message().trim().to_string(),
+            source: Box::new(e),
+        }
+    })
+}
+
+/// Parses preset text; `origin` (a path or `built-in preset NAME`) prefixes every error.
 pub fn parse(text: &str, origin: &str) -> Result<Preset> {
-    let preset: Preset =
-        toml::from_str(text).map_err(|e| Error::File { path: origin.to_string(), message: toml_error(text, &e) })?;
+    let preset: Preset = from_toml(text, origin)?;
     preset.model.validate().map_err(|e| {
         let field = match &e {
             Error::Parameter { field, .. } => field.split(['[', '.']).next().unwrap_or("").to_string(),
             _ => String::new(),
         };
-        let line = line_of(text, &field).map(|l| format!("line {l}: ")).unwrap_or_default();
-        Error::File { path: origin.to_string(), message: format!("{line}{e}") }
+        Error::Invalid { origin: origin.to_string(), line: line_of(text, &field), source: Box::new(e) }
     })?;
-    if !(preset.sweep.from > 0.0 && preset.sweep.to > 0.0 && preset.sweep.points >= 2) {
-        let line = line_of(text, "from").map(|l| format!("line {l}: ")).unwrap_or_default();
-        return Err(Error::File {
-            path: origin.to_string(),
-            message: format!("{line}[sweep] needs from > 0, to > 0 and points >= 2"),
+    let sweep = preset.sweep;
+    if !(sweep.from.is_finite() && sweep.to.is_finite() && sweep.from > 0.0 && sweep.to > 0.0 && sweep.points >= 2) {
+        return Err(Error::Invalid {
+            origin: origin.to_string(),
+            line: line_of(text, "from"),
+            source: Box::new(Error::Input("[sweep] needs from > 0, to > 0 and points >= 2".into())),
         });
     }
     Ok(preset)
 }
 
 /// The 1-based line where `key = ...` is first set.
-fn line_of(text: &str, key: &str) -> Option<usize> {
+pub fn line_of(text: &str, key: &str) -> Option<usize> {
     if key.is_empty() {
         return None;
     }
@@ -93,24 +126,17 @@ fn line_of(text: &str, key: &str) -> Option<usize> {
 
 /// All compiled-in presets.
 pub fn built_in() -> Vec<Preset> {
-    BUILT_IN
-        .iter()
-        .map(|(name, text)| parse(text, &format!("built-in preset {name}")).expect("built-in presets are tested"))
-        .collect()
+    // A test parses every one of them, so this cannot fail for a released build.
+    BUILT_IN.iter().filter_map(|(name, text)| parse(text, &format!("built-in preset {name}")).ok()).collect()
 }
 
-/// The user's preset folder: `$XDG_CONFIG_HOME/backlash/presets`, else
-/// `~/.config/backlash/presets`.
-pub fn user_dir() -> Option<PathBuf> {
-    let base = std::env::var_os("XDG_CONFIG_HOME")
-        .filter(|v| !v.is_empty())
-        .map(PathBuf::from)
-        .or_else(|| std::env::var_os("HOME").map(|h| PathBuf::from(h).join(".config")))?;
-    Some(base.join("backlash").join("presets"))
+/// The names of the compiled-in presets.
+pub fn built_in_names() -> Vec<&'static str> {
+    BUILT_IN.iter().map(|(name, _)| *name).collect()
 }
 
 /// A preset file in the user's folder, loaded or with the error that stopped it.
-#[derive(Debug, Clone)]
+#[derive(Debug)]
 pub struct UserPreset {
     pub path: PathBuf,
     pub preset: Result<Preset>,
@@ -132,14 +158,19 @@ pub fn user_presets(dir: &Path) -> Vec<UserPreset> {
 
 /// Loads a preset file.
 pub fn load_file(path: &Path) -> Result<Preset> {
-    let origin = path.display().to_string();
-    let text =
-        std::fs::read_to_string(path).map_err(|e| Error::File { path: origin.clone(), message: e.to_string() })?;
-    parse(&text, &origin)
+    parse(&read_text(path)?, &path.display().to_string())
 }
 
-/// A preset by built-in name, by name in the user's folder, or by file path.
-pub fn load(name_or_path: &str) -> Result<Preset> {
+/// A preset by name in the user's folder (which overrides a built-in of the same name), by
+/// built-in name, or by file path.
+pub fn load(name_or_path: &str, user_dir: Option<&Path>) -> Result<Preset> {
+    let is_name = !name_or_path.is_empty() && name_or_path.chars().all(|c| c.is_alphanumeric() || c == '_' || c == '-');
+    if let Some(dir) = user_dir.filter(|_| is_name) {
+        let candidate = dir.join(format!("{name_or_path}.toml"));
+        if candidate.is_file() {
+            return load_file(&candidate);
+        }
+    }
     if let Some(p) = built_in().into_iter().find(|p| p.name == name_or_path) {
         return Ok(p);
     }
@@ -147,51 +178,17 @@ pub fn load(name_or_path: &str) -> Result<Preset> {
     if path.exists() {
         return load_file(path);
     }
-    if let Some(dir) = user_dir() {
-        let candidate = dir.join(format!("{name_or_path}.toml"));
-        if candidate.exists() {
-            return load_file(&candidate);
-        }
-    }
-    let names: Vec<String> = built_in().into_iter().map(|p| p.name).collect();
     Err(Error::Input(format!(
         "unknown preset `{name_or_path}`: not a built-in ({}), a file, or a file in {}",
-        names.join(", "),
-        user_dir().map_or("the user folder".into(), |d| d.display().to_string())
+        built_in_names().join(", "),
+        user_dir.map_or("the user folder".into(), |d| d.display().to_string())
     )))
 }
 
 /// The preset as TOML text.
 pub fn to_toml(preset: &Preset) -> Result<String> {
-    toml::to_string_pretty(preset).map_err(|e| Error::Input(format!("cannot write preset: {e}")))
-}
-
-/// Writes `contents` to `path` atomically: a temporary file beside it, then a rename, so a
-/// crash never leaves a half-written file.
-pub fn write_atomic(path: &Path, contents: &str) -> Result<()> {
-    let origin = path.display().to_string();
-    let io = |e: std::io::Error| Error::File { path: origin.clone(), message: e.to_string() };
-    if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
-        std::fs::create_dir_all(parent).map_err(io)?;
-    }
-    let file_name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-    let temp = path.with_file_name(format!(".{file_name}.{}.tmp", std::process::id()));
-    {
-        use std::io::Write;
-        let mut f = std::fs::File::create(&temp).map_err(io)?;
-        f.write_all(contents.as_bytes()).map_err(io)?;
-        f.sync_all().map_err(io)?;
-    }
-    std::fs::rename(&temp, path).map_err(|e| {
-        let _ = std::fs::remove_file(&temp);
-        io(e)
-    })
-}
-
-/// Saves a preset as TOML at `path`, atomically.
-pub fn save(preset: &Preset, path: &Path) -> Result<()> {
     preset.model.validate()?;
-    write_atomic(path, &to_toml(preset)?)
+    toml::to_string_pretty(preset).map_err(|e| Error::Input(format!("cannot write preset: {e}")))
 }
 
 #[cfg(test)]
@@ -200,6 +197,9 @@ mod tests {
 
     #[test]
     fn built_ins_parse_and_the_default_is_first() {
+        for (name, text) in BUILT_IN {
+            parse(text, name).unwrap();
+        }
         let all = built_in();
         assert_eq!(all.len(), BUILT_IN.len());
         assert_eq!(all[0].name, DEFAULT_PRESET);
@@ -213,6 +213,7 @@ mod tests {
         let text = include_str!("../presets/table1_b1.toml").replace("stiffness = 1.0", "stiffness = -1.0");
         let e = parse(&text, "mine.toml").unwrap_err().to_string();
         assert!(e.starts_with("mine.toml: line 6:"), "{e}");
+        assert!(text.len() < MAX_FILE_BYTES as usize);
         assert!(e.contains("stiffness") && e.contains("> 0"), "{e}");
         let unknown = include_str!("../presets/table1_b1.toml").replace("damping =", "dampnig =");
         let e = parse(&unknown, "x.toml").unwrap_err().to_string();
@@ -220,13 +221,15 @@ mod tests {
     }
 
     #[test]
-    fn save_round_trips_atomically() {
+    fn written_presets_read_back_and_user_files_are_listed() {
         let dir = std::env::temp_dir().join(format!("backlash-preset-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
         let path = dir.join("mine.toml");
         let mut p = built_in().remove(1);
         p.name = "mine".into();
-        save(&p, &path).unwrap();
+        std::fs::write(&path, to_toml(&p).unwrap()).unwrap();
         assert_eq!(load_file(&path).unwrap(), p);
+        assert_eq!(load("mine", Some(&dir)).unwrap(), p);
         let listed = user_presets(&dir);
         assert_eq!(listed.len(), 1);
         std::fs::write(dir.join("broken.toml"), "name = 3").unwrap();

@@ -1,4 +1,4 @@
-//! Amplitude-correct one-sided spectra of sampled responses (the seed's Figs. 7 and 13).
+//! Amplitude-correct one-sided spectra of sampled responses (the paper's Figs. 7 and 13).
 
 use realfft::RealFftPlanner;
 use serde::Serialize;
@@ -56,7 +56,7 @@ pub fn spectrum(samples: &[f64], dt: f64, window: Window) -> Spectrum {
     let resolution = std::f64::consts::TAU / (n as f64 * dt);
     let mut out = Spectrum::default();
     for (k, value) in bins.iter().enumerate() {
-        let one_sided = if k == 0 || (n % 2 == 0 && k == n / 2) { 1.0 } else { 2.0 };
+        let one_sided = if k == 0 || (n.is_multiple_of(2) && k == n / 2) { 1.0 } else { 2.0 };
         out.frequencies.push(k as f64 * resolution);
         out.amplitudes.push(one_sided * value.norm() / gain);
         out.phases.push(value.im.atan2(value.re));

@@ -241,13 +241,13 @@ fn settings_errors_list_the_valid_values() {
 
 #[test]
 fn the_perturbation_curve_rows_match_its_steady_states() {
-    use backlash::sweep::{frequency_response, Direction, Directions, SweepRequest};
+    use backlash::response::{Curve, Directions, SweepRequest};
+    use backlash::sweep::frequency_response;
     let model = common::table1(0.1, 0.8);
     let method = build_with("perturbation", &opts(&[("branch", "out_of_phase")])).unwrap();
     let request = SweepRequest { from: 0.9, to: 1.3, points: 9, directions: Directions::Both };
     let curve = frequency_response(method.as_ref(), &model, &request, [0.0, 0.0], &Control::new(), &|_| {}).unwrap();
-    let row =
-        curve.points.iter().find(|p| p.direction == Direction::OutOfPhase && (p.omega - 1.2).abs() < 1e-12).unwrap();
+    let row = curve.points.iter().find(|p| p.curve == Curve::OutOfPhase && (p.omega - 1.2).abs() < 1e-12).unwrap();
     let here = Model { omega: 1.2, ..model.clone() };
     let s = method.steady(&here, &Start::default(), &Control::new()).unwrap();
     for (a, b) in [
@@ -259,5 +259,5 @@ fn the_perturbation_curve_rows_match_its_steady_states() {
     ] {
         assert!((a - b).abs() < 1e-12, "{a} vs {b}");
     }
-    assert!(curve.points.iter().any(|p| p.direction == Direction::InPhase));
+    assert!(curve.points.iter().any(|p| p.curve == Curve::InPhase));
 }

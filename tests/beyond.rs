@@ -6,7 +6,7 @@ mod common;
 use backlash::analysis::{bifurcation_diagram, coexisting_attractors, poincare_section};
 use backlash::methods::build_with;
 use backlash::preset;
-use backlash::sweep::{Directions, SweepRequest};
+use backlash::response::{Directions, SweepRequest};
 use backlash::{Control, Model, Start};
 
 fn opts(pairs: &[(&str, &str)]) -> Vec<(String, String)> {
@@ -32,7 +32,7 @@ fn periodic_lyapunov_exponent_from_the_tangent_map_matches_floquet() {
 
 #[test]
 fn free_play_with_light_damping_is_chaotic() {
-    let model = Model { omega: 1.0, ..preset::load("free_play").unwrap().model };
+    let model = Model { omega: 1.0, ..preset::load("free_play", None).unwrap().model };
     let run = |periods: &str| {
         build_with("exact", &opts(&[("lyapunov_periods", periods)]))
             .unwrap()

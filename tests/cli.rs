@@ -73,7 +73,7 @@ fn bad_input_is_one_clear_line_and_non_zero() {
         (vec!["steady", "--set", "bogus=1"], "unknown parameter `bogus`"),
         (vec!["steady", "--omega", "1.x"], "not a number"),
         (vec!["steady", "--preset", "nope"], "unknown preset `nope`"),
-        (vec!["steady", "--method", "magic"], "unknown method `magic`"),
+        (vec!["steady", "--method", "magic"], "invalid value 'magic' for '--method"),
         (vec!["steady", "--opt", "rtol=1e-9"], "valid: max_periods"),
         (vec!["steady", "--method", "integration", "--opt", "rtol=abc"], "not a number"),
         (vec!["sweep", "--from", "0.5"], "--to"),
@@ -119,4 +119,125 @@ fn spectrum_lines_are_the_steady_harmonics() {
         let want = steady["harmonics"][k - 1]["amplitude"].as_f64().unwrap();
         assert!((amp[i].as_f64().unwrap() - want).abs() < 1e-12, "h{k}");
     }
+}
+
+#[test]
+fn compare_prints_every_method_as_a_table_json_or_csv() {
+    let base = ["compare", "--preset", "table1_b01", "--omega", "0.7"];
+    let (code, table, err) = backlash(&base);
+    assert_eq!(code, 0, "{err}");
+    for name in ["exact", "integration", "perturbation", "ritz", "hbm"] {
+        assert!(table.lines().any(|l| l.starts_with(name)), "{name} missing:\n{table}");
+    }
+    let (code, json, err) = backlash(&[&base[..], &["--format", "json"]].concat());
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+    let rows = v["methods"].as_array().unwrap();
+    assert_eq!(rows.len(), 5);
+    let exact = rows.iter().find(|r| r["method"] == "exact").unwrap();
+    assert_eq!(exact["difference"]["amplitude"], 0.0);
+    let (code, csv, err) = backlash(&[&base[..], &["--format", "csv"]].concat());
+    assert_eq!(code, 0, "{err}");
+    let lines: Vec<&str> = csv.lines().collect();
+    assert!(lines[0].starts_with("method,omega,period,amplitude"), "{}", lines[0]);
+    assert_eq!(lines.len(), 6);
+    let columns = lines[0].split(',').count();
+    assert!(lines.iter().all(|l| l.split(',').count() == columns), "{csv}");
+    // The CSV and JSON agree on the numbers.
+    let hbm_csv: Vec<&str> = lines.iter().find(|l| l.starts_with("hbm,")).unwrap().split(',').collect();
+    let hbm = rows.iter().find(|r| r["method"] == "hbm").unwrap();
+    assert_eq!(hbm_csv[3].parse::<f64>().unwrap(), hbm["steady"]["amplitude"].as_f64().unwrap());
+}
+
+#[test]
+fn every_printing_command_takes_output() {
+    let dir = std::env::temp_dir().join(format!("backlash-cli-out-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let cases: Vec<(&str, Vec<&str>)> = vec![
+        ("time.csv", vec!["time", "--periods", "2"]),
+        ("steady.json", vec!["steady"]),
+        ("spectrum.csv", vec!["spectrum"]),
+        ("sweep.csv", vec!["sweep", "--from", "0.5", "--to", "0.6", "--points", "3"]),
+        ("compare.txt", vec!["compare"]),
+        ("poincare.csv", vec!["poincare", "--periods", "3", "--transient", "10"]),
+        ("bifurcation.csv", vec!["bifurcation", "--from", "0.5", "--to", "0.6", "--points", "3", "--periods", "2"]),
+        ("presets.txt", vec!["presets"]),
+        ("methods.txt", vec!["methods"]),
+        ("render.txt", vec!["render", "--size", "80x24"]),
+    ];
+    for (file, mut args) in cases {
+        let path = dir.join(file);
+        let path_text = path.display().to_string();
+        args.extend(["--output", path_text.as_str()]);
+        let (code, out, err) = backlash(&args);
+        assert_eq!(code, 0, "{args:?}: {err}");
+        assert!(out.is_empty(), "{args:?} printed to stdout");
+        let written = std::fs::read_to_string(&path).unwrap();
+        assert!(written.lines().count() >= 2, "{args:?}: {written}");
+    }
+    let leftovers: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .filter(|e| e.file_name().to_string_lossy().ends_with(".tmp"))
+        .collect();
+    assert!(leftovers.is_empty(), "temporary files left: {leftovers:?}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn poincare_points_of_a_period_one_orbit_repeat() {
+    let (code, out, err) =
+        backlash(&["poincare", "--preset", "table1_b01", "--omega", "0.7", "--periods", "4", "--transient", "400"]);
+    assert_eq!(code, 0, "{err}");
+    let lines: Vec<&str> = out.lines().collect();
+    assert_eq!(lines[0], "n,d,v");
+    assert_eq!(lines.len(), 5);
+    let d: Vec<f64> = lines[1..].iter().map(|l| l.split(',').nth(1).unwrap().parse().unwrap()).collect();
+    assert!(d.windows(2).all(|w| (w[0] - w[1]).abs() < 1e-9), "{d:?}");
+    let (code, _, err) = backlash(&["poincare", "--method", "ritz"]);
+    assert_ne!(code, 0);
+    assert!(err.contains("exact solver"), "{err}");
+}
+
+#[test]
+fn bifurcation_prints_samples_per_frequency_and_direction() {
+    let (code, out, err) = backlash(&[
+        "bifurcation",
+        "--preset",
+        "table1_b01",
+        "--from",
+        "0.29",
+        "--to",
+        "0.33",
+        "--points",
+        "3",
+        "--periods",
+        "4",
+        "--transient",
+        "300",
+        "--direction",
+        "up",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let columns = v.as_array().unwrap();
+    assert_eq!(columns.len(), 3);
+    assert!(columns.iter().all(|c| c["direction"] == "up" && c["points"].as_array().unwrap().len() == 4));
+    // At w = 0.31 the response has period 2: the samples alternate between two points.
+    let mid = columns[1]["points"].as_array().unwrap();
+    let d = |i: usize| mid[i][0].as_f64().unwrap();
+    assert!((d(0) - d(2)).abs() < 1e-8 && (d(0) - d(1)).abs() > 1e-4, "{mid:?}");
+}
+
+#[test]
+fn methods_lists_every_setting_with_its_range() {
+    let (code, out, err) = backlash(&["methods"]);
+    assert_eq!(code, 0, "{err}");
+    for name in ["exact", "integration", "perturbation", "ritz", "hbm"] {
+        assert!(out.lines().any(|l| l.starts_with(&format!("{name} - "))), "{name} missing");
+    }
+    assert!(out.contains("--opt force=exact (one of exact, poly1, poly3, poly5;"), "{out}");
+    assert!(out.contains("--opt harmonics=25 (an integer from 1 to 1024;"), "{out}");
 }

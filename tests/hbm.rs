@@ -5,7 +5,8 @@ mod common;
 
 use backlash::fourier::Series;
 use backlash::methods::build_with;
-use backlash::sweep::{frequency_response, BifurcationKind, Direction, Directions, FrequencyResponse, SweepRequest};
+use backlash::response::{BifurcationKind, Curve, Directions, FrequencyResponse, SweepRequest};
+use backlash::sweep::frequency_response;
 use backlash::{Control, Harmonic, Model, Start};
 
 fn opts(pairs: &[(&str, &str)]) -> Vec<(String, String)> {
@@ -111,8 +112,8 @@ fn folds_match_the_jumps_of_the_exact_sweeps_and_the_middle_branch_is_unstable()
     let exact = build_with("exact", &[]).unwrap();
     let request = SweepRequest { from: 0.6, to: 1.1, points: 101, directions: Directions::Both };
     let sweep = frequency_response(exact.as_ref(), &model, &request, [0.0, 0.0], &Control::new(), &|_| {}).unwrap();
-    let jump = |d: Direction| -> f64 {
-        let pts: Vec<_> = sweep.points.iter().filter(|p| p.direction == d).collect();
+    let jump = |d: Curve| -> f64 {
+        let pts: Vec<_> = sweep.points.iter().filter(|p| p.curve == d).collect();
         let w = pts.windows(2).max_by(|a, b| {
             let ra = (a[1].amplitude / a[0].amplitude).max(a[0].amplitude / a[1].amplitude);
             let rb = (b[1].amplitude / b[0].amplitude).max(b[0].amplitude / b[1].amplitude);
@@ -122,12 +123,8 @@ fn folds_match_the_jumps_of_the_exact_sweeps_and_the_middle_branch_is_unstable()
         0.5 * (w[0].omega + w[1].omega)
     };
     let step = 0.005;
-    assert!((upper - jump(Direction::Up)).abs() <= step, "upper fold {upper} vs up-sweep jump {}", jump(Direction::Up));
-    assert!(
-        (lower - jump(Direction::Down)).abs() <= step,
-        "lower fold {lower} vs down-sweep jump {}",
-        jump(Direction::Down)
-    );
+    assert!((upper - jump(Curve::UP)).abs() <= step, "upper fold {upper} vs up-sweep jump {}", jump(Curve::UP));
+    assert!((lower - jump(Curve::DOWN)).abs() <= step, "lower fold {lower} vs down-sweep jump {}", jump(Curve::DOWN));
     // Between the folds in arc order: the middle branch, unstable throughout.
     let order: Vec<_> = curve.points.iter().collect();
     let first = order.iter().position(|p| p.stable == Some(false)).expect("an unstable stretch");

@@ -3,7 +3,8 @@
 mod common;
 
 use backlash::methods::build_with;
-use backlash::sweep::{frequency_response, Direction, Directions, SweepRequest};
+use backlash::response::{Curve, Directions, SweepRequest};
+use backlash::sweep::frequency_response;
 use backlash::Control;
 
 /// The frequency between the two points where the amplitude changes by more than `factor`.
@@ -21,11 +22,11 @@ fn table1_b01_jumps_down_going_up_and_up_well_below_going_down() {
     let method = build_with("exact", &[]).unwrap();
     let request = SweepRequest { from: 0.6, to: 1.1, points: 101, directions: Directions::Both };
     let response = frequency_response(method.as_ref(), &model, &request, [0.0, 0.0], &Control::new(), &|_| {}).unwrap();
-    let pick = |d: Direction| -> Vec<(f64, f64)> {
-        response.points.iter().filter(|p| p.direction == d).map(|p| (p.omega, p.amplitude)).collect()
+    let pick = |d: Curve| -> Vec<(f64, f64)> {
+        response.points.iter().filter(|p| p.curve == d).map(|p| (p.omega, p.amplitude)).collect()
     };
-    let up = pick(Direction::Up);
-    let down = pick(Direction::Down);
+    let up = pick(Curve::UP);
+    let down = pick(Curve::DOWN);
     assert_eq!(up.len(), 101);
     assert_eq!(down.len(), 101);
     let up_jumps = jumps(&up, 3.0);
@@ -41,15 +42,27 @@ fn table1_b01_jumps_down_going_up_and_up_well_below_going_down() {
     assert!(response.points.iter().all(|p| p.stable == Some(true)));
 }
 
+/// Cancelled mid-sweep, every method stops within one point (or one continuation step) of
+/// the cancel, and says so.
 #[test]
-fn sweeps_can_be_cancelled() {
+fn sweeps_stop_within_one_point_of_a_cancel() {
+    use std::sync::atomic::{AtomicUsize, Ordering};
     let model = common::table1(0.1, 0.8);
-    let method = build_with("exact", &[]).unwrap();
-    let control = Control::new();
-    control.cancel();
-    let request = SweepRequest { from: 0.6, to: 1.1, points: 50, directions: Directions::Both };
-    let r = frequency_response(method.as_ref(), &model, &request, [0.0, 0.0], &control, &|_| {});
-    assert_eq!(r.unwrap_err(), backlash::Error::Cancelled);
+    for name in ["exact", "integration", "ritz", "perturbation", "hbm"] {
+        let method = build_with(name, &[]).unwrap();
+        let control = Control::new();
+        let seen = AtomicUsize::new(0);
+        let request = SweepRequest { from: 0.6, to: 1.1, points: 400, directions: Directions::Up };
+        let sink = |_: &backlash::response::SweepPoint| {
+            if seen.fetch_add(1, Ordering::SeqCst) + 1 == 5 {
+                control.cancel();
+            }
+        };
+        let r = frequency_response(method.as_ref(), &model, &request, [0.0, 0.0], &control, &sink);
+        assert!(r.unwrap_err().is_cancelled(), "{name}");
+        let n = seen.load(Ordering::SeqCst);
+        assert!((5..=6).contains(&n), "{name}: {n} points after a cancel at the fifth");
+    }
 }
 
 #[test]

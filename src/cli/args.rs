@@ -1,6 +1,12 @@
 //! The command-line grammar.
 
+use clap::builder::PossibleValuesParser;
 use clap::{Args, Parser, Subcommand, ValueEnum};
+
+/// The registered methods, for `--method`'s parser and help.
+fn method_names() -> PossibleValuesParser {
+    PossibleValuesParser::new(backlash::METHODS.iter().map(|m| m.name))
+}
 
 #[derive(Parser, Debug)]
 #[command(name = "backlash", version, about = "Gear rattle: the non-linear torsional vibration of a gear pair with backlash", long_about = None)]
@@ -35,11 +41,36 @@ pub enum Command {
     /// The bifurcation diagram: Poincare samples of the steady motion at each frequency.
     Bifurcation(BifurcationArgs),
     /// The presets, one line each.
-    Presets,
+    Presets(ListArgs),
     /// The methods and their settings (`--opt KEY=VALUE`).
-    Methods,
+    Methods(ListArgs),
     /// Print one frame of the interactive view as text.
     Render(RenderArgs),
+    /// Times the interactive view's own work (for `cargo bench --bench tui`).
+    #[command(hide = true)]
+    MeasureView(MeasureArgs),
+}
+
+/// What `measure-view` times.
+#[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Measured {
+    /// Drawing a full frame.
+    Draw,
+    /// A slider step to the frame with the new exact result.
+    Step,
+    /// A key and a frame on the UI thread while the worker sweeps.
+    Busy,
+    /// Bytes written for the first frame and per slider step.
+    Bytes,
+}
+
+#[derive(Args, Debug)]
+pub struct MeasureArgs {
+    #[arg(value_enum)]
+    pub what: Measured,
+    /// How many times; the total time in nanoseconds is printed.
+    #[arg(long, default_value_t = 100)]
+    pub iterations: u64,
 }
 
 #[derive(Args, Debug, Clone)]
@@ -49,20 +80,20 @@ pub struct ModelArgs {
     pub preset: Option<String>,
     /// Set a parameter: inertia (I), stiffness (K), damping (C), stiffness_ratio (alpha),
     /// half_backlash (b), mean_force (Fm), amplitude (Fp, first harmonic), omega.
-    #[arg(long = "set", value_name = "KEY=VALUE")]
+    #[arg(long = "set", value_name = "KEY=VALUE", allow_hyphen_values = true)]
     pub set: Vec<String>,
     /// An excitation harmonic Fp_j sin(j w t + phi_j); repeatable, replaces the preset's list.
-    #[arg(long = "harmonic", value_name = "J:AMP:PHASE")]
+    #[arg(long = "harmonic", value_name = "J:AMP:PHASE", allow_hyphen_values = true)]
     pub harmonic: Vec<String>,
     /// The excitation frequency w (short for --set omega=W).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub omega: Option<String>,
 }
 
 #[derive(Args, Debug, Clone)]
 pub struct MethodArgs {
-    /// exact, integration, perturbation, ritz or hbm.
-    #[arg(long, default_value = "exact")]
+    /// The solution method.
+    #[arg(long, default_value = "exact", value_parser = method_names())]
     pub method: String,
     /// A setting of the chosen method (see `backlash methods`).
     #[arg(long = "opt", value_name = "KEY=VALUE")]
@@ -73,7 +104,44 @@ pub struct MethodArgs {
 pub enum Format {
     Csv,
     Json,
+    /// Aligned columns for reading (`compare`); elsewhere the same as csv.
     Table,
+}
+
+/// Which sweeps to run.
+#[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DirectionArg {
+    Up,
+    Down,
+    Both,
+}
+
+impl From<DirectionArg> for backlash::response::Directions {
+    fn from(d: DirectionArg) -> Self {
+        match d {
+            DirectionArg::Up => Self::Up,
+            DirectionArg::Down => Self::Down,
+            DirectionArg::Both => Self::Both,
+        }
+    }
+}
+
+/// Which frame `render` prints.
+#[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ViewArg {
+    Main,
+    Compare,
+    Help,
+    Presets,
+}
+
+/// Where results go.
+#[derive(Args, Debug, Clone)]
+pub struct OutputArgs {
+    /// Write to this file instead of standard output (`-`): a regular file is replaced
+    /// atomically, a device or FIFO is written in place.
+    #[arg(long, value_name = "FILE")]
+    pub output: Option<String>,
 }
 
 #[derive(Args, Debug)]
@@ -83,10 +151,10 @@ pub struct TimeArgs {
     #[command(flatten)]
     pub method: MethodArgs,
     /// Initial state d,v at t = 0 (rest by default).
-    #[arg(long, value_name = "D,V")]
+    #[arg(long, value_name = "D,V", allow_hyphen_values = true)]
     pub initial: Option<String>,
     /// End time.
-    #[arg(long, conflicts_with = "periods")]
+    #[arg(long, conflicts_with = "periods", allow_hyphen_values = true)]
     pub t_end: Option<f64>,
     /// End time in excitation periods (default 20).
     #[arg(long)]
@@ -95,13 +163,12 @@ pub struct TimeArgs {
     #[arg(long, default_value_t = 64)]
     pub samples_per_period: usize,
     /// Exactly these times instead of even samples.
-    #[arg(long, value_name = "T1,T2,...", value_delimiter = ',')]
+    #[arg(long, value_name = "T1,T2,...", value_delimiter = ',', allow_hyphen_values = true)]
     pub at: Vec<f64>,
     #[arg(long, value_enum, default_value = "csv")]
     pub format: Format,
-    /// Write to this file (atomically) instead of standard output.
-    #[arg(long)]
-    pub output: Option<String>,
+    #[command(flatten)]
+    pub output: OutputArgs,
 }
 
 #[derive(Args, Debug)]
@@ -110,7 +177,7 @@ pub struct SteadyArgs {
     pub model: ModelArgs,
     #[command(flatten)]
     pub method: MethodArgs,
-    #[arg(long, value_name = "D,V")]
+    #[arg(long, value_name = "D,V", allow_hyphen_values = true)]
     pub initial: Option<String>,
     /// Start from a grid of initial states and report every attractor reached.
     #[arg(long)]
@@ -120,8 +187,8 @@ pub struct SteadyArgs {
     pub grid: usize,
     #[arg(long, value_enum, default_value = "json")]
     pub format: Format,
-    #[arg(long)]
-    pub output: Option<String>,
+    #[command(flatten)]
+    pub output: OutputArgs,
 }
 
 #[derive(Args, Debug)]
@@ -130,15 +197,15 @@ pub struct SpectrumArgs {
     pub model: ModelArgs,
     #[command(flatten)]
     pub method: MethodArgs,
-    #[arg(long, value_name = "D,V")]
+    #[arg(long, value_name = "D,V", allow_hyphen_values = true)]
     pub initial: Option<String>,
     /// Highest frequency printed, in multiples of w.
-    #[arg(long, default_value_t = 10.0)]
+    #[arg(long, default_value_t = 10.0, allow_hyphen_values = true)]
     pub up_to: f64,
     #[arg(long, value_enum, default_value = "csv")]
     pub format: Format,
-    #[arg(long)]
-    pub output: Option<String>,
+    #[command(flatten)]
+    pub output: OutputArgs,
 }
 
 #[derive(Args, Debug)]
@@ -147,31 +214,34 @@ pub struct SweepArgs {
     pub model: ModelArgs,
     #[command(flatten)]
     pub method: MethodArgs,
-    #[arg(long)]
+    /// The first frequency of the range.
+    #[arg(long, allow_hyphen_values = true)]
     pub from: f64,
-    #[arg(long)]
+    /// The last frequency of the range.
+    #[arg(long, allow_hyphen_values = true)]
     pub to: f64,
     #[arg(long, default_value_t = 100)]
     pub points: usize,
-    /// up, down or both.
-    #[arg(long, default_value = "both")]
-    pub direction: String,
-    #[arg(long, value_name = "D,V")]
+    #[arg(long, value_enum, default_value = "both")]
+    pub direction: DirectionArg,
+    #[arg(long, value_name = "D,V", allow_hyphen_values = true)]
     pub initial: Option<String>,
     #[arg(long, value_enum, default_value = "csv")]
     pub format: Format,
-    #[arg(long)]
-    pub output: Option<String>,
+    #[command(flatten)]
+    pub output: OutputArgs,
 }
 
 #[derive(Args, Debug)]
 pub struct CompareArgs {
     #[command(flatten)]
     pub model: ModelArgs,
-    #[arg(long, value_name = "D,V")]
+    #[arg(long, value_name = "D,V", allow_hyphen_values = true)]
     pub initial: Option<String>,
     #[arg(long, value_enum, default_value = "table")]
     pub format: Format,
+    #[command(flatten)]
+    pub output: OutputArgs,
 }
 
 #[derive(Args, Debug)]
@@ -180,7 +250,7 @@ pub struct PoincareArgs {
     pub model: ModelArgs,
     #[command(flatten)]
     pub method: MethodArgs,
-    #[arg(long, value_name = "D,V")]
+    #[arg(long, value_name = "D,V", allow_hyphen_values = true)]
     pub initial: Option<String>,
     /// Poincare points to print after the transient.
     #[arg(long, default_value_t = 200)]
@@ -190,17 +260,19 @@ pub struct PoincareArgs {
     pub transient: usize,
     #[arg(long, value_enum, default_value = "csv")]
     pub format: Format,
-    #[arg(long)]
-    pub output: Option<String>,
+    #[command(flatten)]
+    pub output: OutputArgs,
 }
 
 #[derive(Args, Debug)]
 pub struct BifurcationArgs {
     #[command(flatten)]
     pub model: ModelArgs,
-    #[arg(long)]
+    /// The first frequency of the range.
+    #[arg(long, allow_hyphen_values = true)]
     pub from: f64,
-    #[arg(long)]
+    /// The last frequency of the range.
+    #[arg(long, allow_hyphen_values = true)]
     pub to: f64,
     #[arg(long, default_value_t = 200)]
     pub points: usize,
@@ -210,25 +282,24 @@ pub struct BifurcationArgs {
     /// Periods skipped as transient at each frequency.
     #[arg(long, default_value_t = 300)]
     pub transient: usize,
-    #[arg(long, default_value = "both")]
-    pub direction: String,
-    #[arg(long, value_name = "D,V")]
+    #[arg(long, value_enum, default_value = "both")]
+    pub direction: DirectionArg,
+    #[arg(long, value_name = "D,V", allow_hyphen_values = true)]
     pub initial: Option<String>,
     #[arg(long, value_enum, default_value = "csv")]
     pub format: Format,
-    #[arg(long)]
-    pub output: Option<String>,
+    #[command(flatten)]
+    pub output: OutputArgs,
 }
 
 #[derive(Args, Debug)]
 pub struct RenderArgs {
     #[arg(long)]
     pub preset: Option<String>,
-    #[arg(long, default_value = "exact")]
+    #[arg(long, default_value = "exact", value_parser = method_names())]
     pub method: String,
-    /// main, compare, help or presets.
-    #[arg(long, default_value = "main")]
-    pub view: String,
+    #[arg(long, value_enum, default_value = "main")]
+    pub view: ViewArg,
     /// Frame size WxH.
     #[arg(long, default_value = "120x40")]
     pub size: String,
@@ -238,4 +309,13 @@ pub struct RenderArgs {
     /// Theme name or TOML file.
     #[arg(long)]
     pub theme: Option<String>,
+    #[command(flatten)]
+    pub output: OutputArgs,
+}
+
+/// A listing (presets, methods).
+#[derive(Args, Debug)]
+pub struct ListArgs {
+    #[command(flatten)]
+    pub output: OutputArgs,
 }

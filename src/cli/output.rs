@@ -3,8 +3,8 @@
 use super::args::Format;
 use backlash::analysis::{Attractor, BifurcationColumn};
 use backlash::compare::Comparison;
+use backlash::response::FrequencyResponse;
 use backlash::spectrum::Spectrum;
-use backlash::sweep::FrequencyResponse;
 use backlash::{Model, State, SteadyState};
 use serde_json::json;
 
@@ -114,7 +114,7 @@ pub fn sweep(response: &FrequencyResponse, format: Format) -> String {
                 out.push_str(&format!(
                     "{},{},{},{},{},{},{},{},{},{},{},{}\n",
                     num(p.omega),
-                    p.direction.as_str(),
+                    p.curve.as_str(),
                     num(p.amplitude),
                     num(p.max),
                     num(p.min),
@@ -130,11 +130,7 @@ pub fn sweep(response: &FrequencyResponse, format: Format) -> String {
             if !response.bifurcations.is_empty() {
                 out.push_str("# bifurcations: kind,omega,amplitude\n");
                 for b in &response.bifurcations {
-                    let kind = serde_json::to_value(b.kind)
-                        .ok()
-                        .and_then(|v| v.as_str().map(String::from))
-                        .unwrap_or_default();
-                    out.push_str(&format!("# {kind},{},{}\n", num(b.omega), num(b.amplitude)));
+                    out.push_str(&format!("# {},{},{}\n", b.kind.as_str(), num(b.omega), num(b.amplitude)));
                 }
             }
             out
@@ -144,7 +140,46 @@ pub fn sweep(response: &FrequencyResponse, format: Format) -> String {
 
 pub fn comparison(model: &Model, rows: &[Comparison], format: Format) -> String {
     match format {
-        Format::Json | Format::Csv => pretty(&json!({ "omega": model.omega, "methods": rows })),
+        Format::Json => pretty(&json!({ "omega": model.omega, "methods": rows })),
+        Format::Csv => {
+            let mut out = String::from(
+                "method,omega,period,amplitude,max,min,mean,h1,h2,h3,stable,d_amplitude,d_h1,seconds,error\n",
+            );
+            for c in rows {
+                match &c.steady {
+                    Ok(s) => {
+                        let h = |k: usize| s.harmonics.get(k).map_or(String::new(), |l| num(l.amplitude));
+                        let (da, dh) =
+                            c.difference.map_or((String::new(), String::new()), |d| (num(d.amplitude), num(d.h1)));
+                        out.push_str(&format!(
+                            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},\n",
+                            c.method,
+                            num(model.omega),
+                            opt(s.period),
+                            num(s.amplitude),
+                            num(s.max),
+                            num(s.min),
+                            num(s.mean),
+                            h(0),
+                            h(1),
+                            h(2),
+                            opt(s.stable),
+                            da,
+                            dh,
+                            num(c.seconds)
+                        ));
+                    }
+                    Err(e) => out.push_str(&format!(
+                        "{},{},,,,,,,,,,,,{},\"{}\"\n",
+                        c.method,
+                        num(model.omega),
+                        num(c.seconds),
+                        e.replace('"', "'")
+                    )),
+                }
+            }
+            out
+        }
         Format::Table => {
             let mut out = format!("w = {}  (difference = method - exact)\n", model.omega);
             out.push_str(&format!(

@@ -1,4 +1,4 @@
-//! The exact piecewise solution (the seed's "discretization", sec. 3): the closed form inside
+//! The exact piecewise solution (the paper's "discretization", sec. 3): the closed form inside
 //! each stage, the exact time at which |d| = b is crossed, and a restart in the next stage.
 //! The state transition matrix is the product of the stage propagators: fs is continuous,
 //! so the crossings add no jump (the saltation matrix is the identity).
@@ -6,7 +6,8 @@
 pub mod stage;
 
 use crate::error::{Error, Result};
-use crate::flow::{mat_mul, refine_root, Flow, FlowResult, IDENTITY};
+use crate::flow::{Flow, FlowResult};
+use crate::linalg::{mat_mul, IDENTITY};
 use crate::model::{Model, Stage, State};
 use stage::{Segment, StageDynamics};
 
@@ -210,4 +211,34 @@ impl Flow for ExactFlow {
         }
         Ok(FlowResult { end: z, jacobian: jacobian.then_some(transition), samples, crossings })
     }
+}
+
+/// Safeguarded Newton on a bracket [a, b] where f changes sign; f returns (f, f').
+/// Converges to machine precision; returns the end of the final bracket on b's side of the
+/// root, so the state there has crossed.
+fn refine_root(f: impl Fn(f64) -> (f64, f64), mut a: f64, mut fa: f64, mut b: f64) -> f64 {
+    let mut x = 0.5 * (a + b);
+    for _ in 0..200 {
+        let (fx, dfx) = f(x);
+        if fx == 0.0 {
+            return x;
+        }
+        if (fx > 0.0) == (fa > 0.0) {
+            a = x;
+            fa = fx;
+        } else {
+            b = x;
+        }
+        if (b - a).abs() <= 4.0 * f64::EPSILON * a.abs().max(b.abs()) + 1e-300 {
+            return b;
+        }
+        let newton = x - fx / dfx;
+        let (lo, hi) = if a < b { (a, b) } else { (b, a) };
+        x = if newton.is_finite() && newton > lo && newton < hi && (newton - x).abs() < 0.5 * (hi - lo) {
+            newton
+        } else {
+            0.5 * (a + b)
+        };
+    }
+    b
 }

@@ -5,19 +5,8 @@
 //! propagator of the homogeneous part. Every case is closed-form: under-, critically and
 //! over-damped, k_s = 0 (free flight), C = 0 and undamped resonance (a secular particular part).
 
+use crate::linalg::Mat2;
 use crate::model::{Model, Stage, State};
-
-/// A 2x2 matrix, row-major.
-pub type Mat2 = [[f64; 2]; 2];
-
-pub fn mat_mul(a: &Mat2, b: &Mat2) -> Mat2 {
-    [
-        [a[0][0] * b[0][0] + a[0][1] * b[1][0], a[0][0] * b[0][1] + a[0][1] * b[1][1]],
-        [a[1][0] * b[0][0] + a[1][1] * b[1][0], a[1][0] * b[0][1] + a[1][1] * b[1][1]],
-    ]
-}
-
-pub const IDENTITY: Mat2 = [[1.0, 0.0], [0.0, 1.0]];
 
 #[derive(Debug, Clone, Copy)]
 enum Response {

@@ -6,8 +6,8 @@
 use super::Balance;
 use crate::control::Control;
 use crate::error::{Error, Result};
-use crate::flow::Mat2;
-use crate::sweep::BifurcationKind;
+use crate::linalg::{spectral_radius, Mat2};
+use crate::response::BifurcationKind;
 use nalgebra::{DMatrix, DVector};
 
 /// Where the continuation runs: from `start`, first towards increasing w when `upward`, while
@@ -20,14 +20,60 @@ pub struct Course {
     pub hi: f64,
 }
 
-/// Step control of the continuation.
-#[derive(Debug, Clone, Copy)]
-pub struct StepSettings {
+/// Every knob of the continuation and of its Newton solvers, documented once.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContinuationSettings {
+    /// The first arc-length step.
     pub initial: f64,
+    /// The smallest step: a corrector that fails below it has stalled.
     pub min: f64,
+    /// The largest step.
     pub max: f64,
+    /// Newton's residual criterion, relative to 1 + max |x|.
     pub tolerance: f64,
+    /// Branch points at most.
     pub max_points: usize,
+    /// Newton iterations of one corrector at most.
+    pub corrector_iterations: usize,
+    /// A Newton step longer than this times 1 + max |x| has diverged.
+    pub divergence: f64,
+    /// A corrector that converged within this many iterations grows the next step by `grow`.
+    pub fast_iterations: usize,
+    pub grow: f64,
+    /// A corrector that needed at least this many iterations shrinks the next step by `shrink`.
+    pub slow_iterations: usize,
+    pub shrink: f64,
+    /// A failed corrector retries with its step times `retry`.
+    pub retry: f64,
+    /// Bisection steps locating a fold or a period doubling at most, and the fraction of the
+    /// step at which the bisection stops.
+    pub locate_iterations: usize,
+    pub locate_width: f64,
+    /// Newton iterations at fixed w (the first point, a branch switch) at most.
+    pub newton_iterations: usize,
+}
+
+impl ContinuationSettings {
+    /// The defaults for a range of width `span` in w: first step 1% of it, largest 2%.
+    pub fn for_span(span: f64) -> Self {
+        ContinuationSettings {
+            initial: 0.01 * span,
+            min: 1e-9 * span.max(1e-6),
+            max: 0.02 * span,
+            tolerance: 1e-11,
+            max_points: 20_000,
+            corrector_iterations: 12,
+            divergence: 1e3,
+            fast_iterations: 2,
+            grow: 1.6,
+            slow_iterations: 5,
+            shrink: 0.6,
+            retry: 0.5,
+            locate_iterations: 40,
+            locate_width: 1e-10,
+            newton_iterations: 50,
+        }
+    }
 }
 
 /// One solution on the branch.
@@ -42,11 +88,6 @@ impl BranchPoint {
     pub fn stable(&self) -> Option<bool> {
         self.monodromy.map(|m| spectral_radius(&m) < 1.0)
     }
-}
-
-fn spectral_radius(m: &Mat2) -> f64 {
-    let e = crate::flow::eigenvalues(m);
-    e[0][0].hypot(e[0][1])
 }
 
 /// det(M + I): changes sign where a multiplier crosses -1.
@@ -110,14 +151,14 @@ fn correct(
     balance: &mut Balance,
     predicted: &DVector<f64>,
     direction: &DVector<f64>,
-    tolerance: f64,
+    settings: &ContinuationSettings,
 ) -> Option<(DVector<f64>, usize)> {
     let mut y = predicted.clone();
-    for iteration in 0..12 {
+    for iteration in 0..settings.corrector_iterations {
         let (x, omega) = split(&y);
         let (r, jw) = balance.evaluate(&x, omega, true);
         let scale = 1.0 + x.amax();
-        if r.amax() <= tolerance * scale && iteration > 0 {
+        if r.amax() <= settings.tolerance * scale && iteration > 0 {
             return Some((y, iteration));
         }
         let (jac, dw) = jw?;
@@ -126,7 +167,7 @@ fn correct(
         rhs[y.len() - 1] = -direction.dot(&(&y - predicted));
         let step = augmented(&jac, &dw, direction).lu().solve(&rhs)?;
         y += &step;
-        if !y.iter().all(|v| v.is_finite()) || step.amax() > 1e3 * scale {
+        if !y.iter().all(|v| v.is_finite()) || step.amax() > settings.divergence * scale {
             return None;
         }
     }
@@ -138,7 +179,7 @@ pub fn trace(
     balance: &mut Balance,
     x0: DVector<f64>,
     course: Course,
-    settings: &StepSettings,
+    settings: &ContinuationSettings,
     control: &Control,
     hooks: &mut Hooks,
 ) -> Result<(Vec<BranchPoint>, Vec<Located>)> {
@@ -164,8 +205,8 @@ pub fn trace(
     while points.len() < settings.max_points {
         control.check()?;
         let predicted = &state.y + &state.tangent * step;
-        let Some((y_new, iterations)) = correct(balance, &predicted, &state.tangent, settings.tolerance) else {
-            step *= 0.5;
+        let Some((y_new, iterations)) = correct(balance, &predicted, &state.tangent, settings) else {
+            step *= settings.retry;
             if step < settings.min {
                 return Err(Error::Solver(format!("continuation stalled at w = {:.6}", state.y[n])));
             }
@@ -175,24 +216,24 @@ pub fn trace(
         let point = point_at(&y_new);
         // Folds: the w-component of the tangent turns.
         if t_new[n] * state.tangent[n] < 0.0 {
-            let at = locate(balance, &state, step, settings.tolerance, |_, t| t[n] * state.tangent[n] < 0.0);
+            let at = locate(balance, &state, step, settings, |_, t| t[n] * state.tangent[n] < 0.0);
             found.push(Located { kind: BifurcationKind::Fold, point: point_at(&at) });
         }
         // Period doublings: a multiplier crosses -1.
         if let (Some(a), Some(b)) = (first.monodromy, point.monodromy) {
             if doubling_test(&a) * doubling_test(&b) < 0.0 {
                 let sign = doubling_test(&a);
-                let at = locate(balance, &state, step, settings.tolerance, |y, _| {
+                let at = locate(balance, &state, step, settings, |y, _| {
                     let (x, omega) = split(y);
                     (hooks.monodromy)(&x, omega).is_some_and(|m| doubling_test(&m) * sign < 0.0)
                 });
                 found.push(Located { kind: BifurcationKind::PeriodDoubling, point: point_at(&at) });
             }
         }
-        step = if iterations <= 2 {
-            (step * 1.6).min(settings.max)
-        } else if iterations >= 5 {
-            (step * 0.6).max(settings.min)
+        step = if iterations <= settings.fast_iterations {
+            (step * settings.grow).min(settings.max)
+        } else if iterations >= settings.slow_iterations {
+            (step * settings.shrink).max(settings.min)
         } else {
             step
         };
@@ -217,15 +258,15 @@ fn locate(
     balance: &mut Balance,
     state: &State,
     step: f64,
-    tolerance: f64,
+    settings: &ContinuationSettings,
     crossed: impl Fn(&DVector<f64>, &DVector<f64>) -> bool,
 ) -> DVector<f64> {
     let (mut a, mut b) = (0.0, step);
     let mut best = state.y.clone();
-    for _ in 0..40 {
+    for _ in 0..settings.locate_iterations {
         let mid = 0.5 * (a + b);
         let predicted = &state.y + &state.tangent * mid;
-        let Some((y, _)) = correct(balance, &predicted, &state.tangent, tolerance) else { break };
+        let Some((y, _)) = correct(balance, &predicted, &state.tangent, settings) else { break };
         let Ok(t) = tangent(balance, &y, &state.tangent) else { break };
         if crossed(&y, &t) {
             b = mid;
@@ -233,7 +274,7 @@ fn locate(
             a = mid;
         }
         best = y;
-        if b - a < 1e-10 * step.max(1e-12) {
+        if b - a < settings.locate_width * step.max(1e-12) {
             break;
         }
     }

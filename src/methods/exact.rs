@@ -1,18 +1,18 @@
-//! `--method exact`: the exact piecewise solution (seed sec. 3), see [`crate::exact`].
+//! `--method exact`: the exact piecewise solution (the paper's discretization, sec. 3), see
+//! [`crate::exact`].
 
 use super::settings::{Settings, Spec};
-use super::time_domain::{sampled_run, search_settings, search_specs};
-use super::{Capabilities, Method, MethodInfo};
-use crate::control::Control;
+use super::time_domain::{search_settings, search_specs, FlowBuilder, TimeDomain};
+use super::{Method, MethodInfo};
 use crate::error::Result;
 use crate::exact::ExactFlow;
-use crate::model::{Model, State};
-use crate::steady::{find_steady, Start, SteadyState};
+use crate::model::Model;
 
 pub const INFO: MethodInfo = MethodInfo {
     name: "exact",
     title: "Exact piecewise",
-    summary: "closed form in each stage, exact crossing times (the seed's discretization)",
+    short: "Exact",
+    summary: "closed form in each stage, exact crossing times (the paper's discretization)",
     specs,
     build,
 };
@@ -21,31 +21,16 @@ fn specs() -> Vec<Spec> {
     search_specs()
 }
 
+/// The exact flow needs nothing beyond the model.
+pub struct Closed;
+
+impl FlowBuilder for Closed {
+    type Flow = ExactFlow;
+    fn flow(&self, model: &Model) -> Result<ExactFlow> {
+        Ok(ExactFlow::new(model))
+    }
+}
+
 fn build(settings: &Settings) -> Result<Box<dyn Method>> {
-    Ok(Box::new(Exact { settings: settings.clone() }))
-}
-
-struct Exact {
-    settings: Settings,
-}
-
-impl Method for Exact {
-    fn name(&self) -> &'static str {
-        INFO.name
-    }
-
-    fn capabilities(&self) -> Capabilities {
-        Capabilities { transient: true, stability: true, full_spectrum: true }
-    }
-
-    fn time_response(&self, model: &Model, initial: State, times: &[f64], control: &Control) -> Result<Vec<State>> {
-        model.validate()?;
-        sampled_run(&ExactFlow::new(model), model, initial, times, control)
-    }
-
-    fn steady(&self, model: &Model, start: &Start, control: &Control) -> Result<SteadyState> {
-        model.validate()?;
-        let flow = ExactFlow::new(model);
-        find_steady(&flow, model, INFO.name, start, &search_settings(&self.settings), control)
-    }
+    Ok(Box::new(TimeDomain { name: INFO.name, builder: Closed, search: search_settings(settings)? }))
 }

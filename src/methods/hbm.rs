@@ -1,5 +1,5 @@
 //! `--method hbm`: multi-term harmonic balance with pseudo-arc-length continuation and
-//! stability (the seed's reference, Kim, Rook & Singh 2005), see [`crate::hbm`]. Stability
+//! stability (the paper's reference, Kim, Rook & Singh 2005), see [`crate::hbm`]. Stability
 //! comes from the Floquet multipliers of the monodromy matrix that the exact solver computes
 //! from the orbit's state.
 
@@ -8,25 +8,35 @@ use super::{Capabilities, Method, MethodInfo};
 use crate::control::Control;
 use crate::error::{Error, Result};
 use crate::exact::ExactFlow;
-use crate::flow::{eigenvalues, Flow, Mat2};
-use crate::fourier::{steady_from_series, sweep_point, Series};
-use crate::hbm::continuation::{trace, BranchPoint, Course, Hooks, Located, StepSettings};
+use crate::flow::Flow;
+use crate::fourier::Series;
+use crate::hbm::continuation::{trace, BranchPoint, ContinuationSettings, Course, Hooks, Located};
 use crate::hbm::Balance;
+use crate::linalg::{eigenvalues, spectral_radius, Mat2};
 use crate::model::{Model, State};
+use crate::response::{Bifurcation, BifurcationKind, Curve, Directions, FrequencyResponse, SweepPoint, SweepRequest};
+use crate::solution::{steady_from_series, Start, SteadyState};
 use crate::spectrum::real_fft;
-use crate::steady::{Start, SteadyState};
-use crate::sweep::{Bifurcation, BifurcationKind, Direction, Directions, FrequencyResponse, SweepPoint, SweepRequest};
 use nalgebra::DVector;
 use serde_json::json;
 
 pub const INFO: MethodInfo = MethodInfo {
     name: "hbm",
     title: "Harmonic balance",
+    short: "HBM",
     summary:
         "multi-term harmonic balance (AFT), arc-length continuation, Floquet stability, folds and period doublings",
     specs,
     build,
 };
+
+crate::choice! {
+    /// Whether the branch of twice the period is started at each period doubling.
+    pub enum Toggle {
+        On => "on",
+        Off => "off",
+    }
+}
 
 fn specs() -> Vec<Spec> {
     vec![
@@ -75,7 +85,7 @@ fn specs() -> Vec<Spec> {
         Spec {
             key: "subharmonics",
             description: "at each period doubling, start and follow the branch of twice the period",
-            kind: Kind::Choice(&["on", "off"]),
+            kind: Kind::choice::<Toggle>(),
             default: Value::Choice("on".into()),
         },
     ]
@@ -83,17 +93,18 @@ fn specs() -> Vec<Spec> {
 
 fn build(settings: &Settings) -> Result<Box<dyn Method>> {
     Ok(Box::new(Hbm {
-        subharmonics: settings.choice("subharmonics") == "on",
-        harmonics: settings.int("harmonics") as usize,
-        nu: settings.int("nu") as u32,
-        samples: settings.int("samples") as usize,
-        tolerance: settings.float("tolerance"),
-        step: settings.float("step"),
-        step_max: settings.float("step_max"),
-        max_points: settings.int("max_points") as usize,
+        subharmonics: settings.choice::<Toggle>("subharmonics")? == Toggle::On,
+        harmonics: settings.count("harmonics")?,
+        nu: settings.count("nu")? as u32,
+        samples: settings.count("samples")?,
+        tolerance: settings.float("tolerance")?,
+        step: settings.float("step")?,
+        step_max: settings.float("step_max")?,
+        max_points: settings.count("max_points")?,
     }))
 }
 
+/// The harmonic balance method's typed configuration.
 #[derive(Clone, Copy)]
 struct Hbm {
     /// Start the nu -> 2 nu branch at each period doubling of a continuation.
@@ -102,6 +113,7 @@ struct Hbm {
     nu: u32,
     samples: usize,
     tolerance: f64,
+    /// First and largest arc-length steps; 0 = the defaults of [`ContinuationSettings`].
     step: f64,
     step_max: f64,
     max_points: usize,
@@ -151,7 +163,7 @@ fn orbit_series(state: &SteadyState, nu: u32, harmonics: usize) -> Series {
         Series { base: state.omega / nu as f64, mean: state.mean, orders: vec![], sine: vec![], cosine: vec![] };
     for k in 1..=harmonics {
         // Frequency k w / nu is bin k window / nu.
-        if (k * window) % nu as usize != 0 {
+        if !(k * window).is_multiple_of(nu as usize) {
             continue;
         }
         let Some(bin) = bins.get(k * window / nu as usize) else { break };
@@ -182,14 +194,20 @@ impl Hbm {
         Ok(balance.unknowns_from(&orbit_series(&s, self.nu, self.harmonics), model.omega))
     }
 
-    fn step_settings(&self, span: f64) -> StepSettings {
-        StepSettings {
-            initial: if self.step > 0.0 { self.step } else { 0.01 * span },
-            min: 1e-9 * span.max(1e-6),
-            max: if self.step_max > 0.0 { self.step_max } else { 0.02 * span },
+    fn continuation(&self, span: f64) -> ContinuationSettings {
+        let defaults = ContinuationSettings::for_span(span);
+        ContinuationSettings {
+            initial: if self.step > 0.0 { self.step } else { defaults.initial },
+            max: if self.step_max > 0.0 { self.step_max } else { defaults.max },
             tolerance: self.tolerance,
             max_points: self.max_points,
+            ..defaults
         }
+    }
+
+    /// Newton iterations at one fixed frequency.
+    fn newton_iterations(&self) -> usize {
+        ContinuationSettings::for_span(1.0).newton_iterations
     }
 
     /// Traces one branch from x0 along `course`, streaming its rows; `stop` may end it early.
@@ -208,13 +226,14 @@ impl Hbm {
         let monodromy = |x: &DVector<f64>, omega: f64| self.monodromy(model, &shared.series(x, omega));
         let mut points = Vec::new();
         let mut on_point = |p: &BranchPoint| {
-            let row = sweep_point(&shared.series(&p.x, p.omega), p.omega, Direction::Branch, self.nu, p.stable());
+            let row =
+                SweepPoint::from_series(&shared.series(&p.x, p.omega), p.omega, Curve::Branch, self.nu, p.stable());
             sink(&row);
             points.push(row);
         };
         let ends = |p: &BranchPoint| stop.is_some_and(|stop| stop(&shared.series(&p.x, p.omega)));
         let mut hooks = Hooks { monodromy: &monodromy, on_point: &mut on_point, stop: Some(&ends) };
-        let settings = self.step_settings(course.hi - course.lo);
+        let settings = self.continuation(course.hi - course.lo);
         let (_, located) = trace(&mut balance, x0, course, &settings, control, &mut hooks)?;
         let found = located
             .into_iter()
@@ -272,7 +291,7 @@ impl Hbm {
             }
             let mut balance = doubled.balance(&here)?;
             let guess = balance.unknowns_from(&orbit_series(&s, doubled.nu, doubled.harmonics), omega);
-            let Ok((x0, _)) = balance.solve(guess, omega, self.tolerance, 50) else { continue };
+            let Ok((x0, _)) = balance.solve(guess, omega, self.tolerance, self.newton_iterations()) else { continue };
             if odd_share(&balance.series(&x0, omega)) < 1e-3 {
                 continue;
             }
@@ -313,7 +332,7 @@ impl Hbm {
             (_, Some(h)) => balance.unknowns_from(h, model.omega),
             _ => self.guess(&balance, model, start.state, control)?,
         };
-        let (x, iterations) = balance.solve(guess, model.omega, self.tolerance, 50)?;
+        let (x, iterations) = balance.solve(guess, model.omega, self.tolerance, self.newton_iterations())?;
         Ok((balance, x, iterations))
     }
 }
@@ -338,9 +357,8 @@ impl Method for Hbm {
         let series = balance.series(&x, model.omega);
         let mut state = steady_from_series(model, INFO.name, &series, self.nu);
         if let Some(m) = self.monodromy(model, &series) {
-            let e = eigenvalues(&m);
-            let radius = e[0][0].hypot(e[0][1]);
-            state.floquet_multipliers = Some(e.to_vec());
+            let radius = spectral_radius(&m);
+            state.floquet_multipliers = Some(eigenvalues(&m).to_vec());
             state.stable = Some(radius < 1.0);
             state.lyapunov_exponent = Some(radius.ln() / (model.period() * self.nu as f64));
         }
@@ -371,7 +389,7 @@ impl Method for Hbm {
             let here = Model { omega: omega0, ..model.clone() };
             let mut balance = self.balance(&here)?;
             let guess = self.guess(&balance, &here, initial, control)?;
-            let (x0, _) = balance.solve(guess, omega0, self.tolerance, 50)?;
+            let (x0, _) = balance.solve(guess, omega0, self.tolerance, self.newton_iterations())?;
             let course = Course { start: omega0, upward, lo, hi };
             let (mut points, located) = self.branch(model, x0, course, control, sink, None)?;
             let mut located = merge_wiggles(located, 1e-3 * (hi - lo));

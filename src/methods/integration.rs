@@ -1,19 +1,18 @@
 //! `--method integration`: adaptive Dormand-Prince time integration with zero-crossing
-//! location (the seed's Simulink method, sec. 6), see [`crate::integrator`].
+//! location (the paper's Simulink method, sec. 6), see [`crate::integrator`].
 
 use super::settings::{Kind, Settings, Spec, Value};
-use super::time_domain::{sampled_run, search_settings, search_specs};
-use super::{Capabilities, Method, MethodInfo};
-use crate::control::Control;
+use super::time_domain::{search_settings, search_specs, FlowBuilder, TimeDomain};
+use super::{Method, MethodInfo};
 use crate::error::Result;
 use crate::integrator::{Integrator, Tolerances};
-use crate::model::{Model, State};
-use crate::steady::{find_steady, Start, SteadyState};
+use crate::model::Model;
 
 pub const INFO: MethodInfo = MethodInfo {
     name: "integration",
     title: "Time integration",
-    summary: "adaptive Dormand-Prince 5(4) with zero-crossing location (the seed's Simulink model)",
+    short: "Integr.",
+    summary: "adaptive Dormand-Prince 5(4) with zero-crossing location (the paper's Simulink model)",
     specs,
     build,
 };
@@ -43,42 +42,21 @@ fn specs() -> Vec<Spec> {
     specs
 }
 
+/// The integrator with its tolerances.
+pub struct Adaptive(Tolerances);
+
+impl FlowBuilder for Adaptive {
+    type Flow = Integrator;
+    fn flow(&self, model: &Model) -> Result<Integrator> {
+        Ok(Integrator::new(model, self.0))
+    }
+}
+
 fn build(settings: &Settings) -> Result<Box<dyn Method>> {
-    Ok(Box::new(Integration { settings: settings.clone() }))
-}
-
-struct Integration {
-    settings: Settings,
-}
-
-impl Integration {
-    fn integrator(&self, model: &Model) -> Integrator {
-        let tolerances = Tolerances {
-            relative: self.settings.float("rtol"),
-            absolute: self.settings.float("atol"),
-            max_steps: self.settings.int("max_steps") as usize,
-        };
-        Integrator::new(model, tolerances)
-    }
-}
-
-impl Method for Integration {
-    fn name(&self) -> &'static str {
-        INFO.name
-    }
-
-    fn capabilities(&self) -> Capabilities {
-        Capabilities { transient: true, stability: true, full_spectrum: true }
-    }
-
-    fn time_response(&self, model: &Model, initial: State, times: &[f64], control: &Control) -> Result<Vec<State>> {
-        model.validate()?;
-        sampled_run(&self.integrator(model), model, initial, times, control)
-    }
-
-    fn steady(&self, model: &Model, start: &Start, control: &Control) -> Result<SteadyState> {
-        model.validate()?;
-        let flow = self.integrator(model);
-        find_steady(&flow, model, INFO.name, start, &search_settings(&self.settings), control)
-    }
+    let tolerances = Tolerances {
+        relative: settings.float("rtol")?,
+        absolute: settings.float("atol")?,
+        max_steps: settings.count("max_steps")?,
+    };
+    Ok(Box::new(TimeDomain { name: INFO.name, builder: Adaptive(tolerances), search: search_settings(settings)? }))
 }

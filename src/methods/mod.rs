@@ -1,5 +1,5 @@
 //! The five solution methods behind one interface. The sweep, the compare view, the command
-//! line and the TUI use [`Method`] without knowing which method runs. A new method is one new
+//! line and the view use [`Method`] without knowing which method runs. A new method is one new
 //! file here and one line in [`METHODS`].
 
 pub mod exact;
@@ -8,14 +8,15 @@ pub mod integration;
 pub mod perturbation;
 pub mod ritz;
 pub mod settings;
-mod time_domain;
+pub mod shooting;
+pub mod time_domain;
 
 use crate::control::Control;
 use crate::error::{Error, Result};
 use crate::model::{Model, State};
-use crate::steady::{Start, SteadyState};
-use crate::sweep::{FrequencyResponse, SweepPoint, SweepRequest};
-pub use settings::{Kind, Settings, Spec, Value};
+use crate::response::{FrequencyResponse, SweepPoint, SweepRequest};
+use crate::solution::{Start, SteadyState};
+pub use settings::{Choice, Kind, Settings, Spec, Value};
 
 /// What a method can tell, so views it cannot give say so instead of drawing nothing.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -39,7 +40,18 @@ pub trait Method: Send + Sync {
     /// transient return their periodic steady-state approximation.
     fn time_response(&self, model: &Model, initial: State, times: &[f64], control: &Control) -> Result<Vec<State>>;
 
-    /// The steady state at `model.omega`.
+    /// The steady state at `model.omega`, reached from `start`.
+    ///
+    /// ```
+    /// use backlash::{methods, Control, Model, Start};
+    /// // The paper's Table 1 with b = 0.1 at w = 0.85, from rest.
+    /// let model = Model { half_backlash: 0.1, omega: 0.85, ..Model::default() };
+    /// let exact = methods::build_with("exact", &[]).unwrap();
+    /// let steady = exact.steady(&model, &Start::default(), &Control::new()).unwrap();
+    /// assert_eq!(steady.period, Some(1));
+    /// assert!((steady.amplitude - 0.0632).abs() < 1e-3);
+    /// assert_eq!(steady.stable, Some(true));
+    /// ```
     fn steady(&self, model: &Model, start: &Start, control: &Control) -> Result<SteadyState>;
 
     /// The method's own frequency response (continuation, closed form) where it has one;
@@ -60,12 +72,15 @@ pub trait Method: Send + Sync {
 pub struct MethodInfo {
     pub name: &'static str,
     pub title: &'static str,
+    /// The title in a few letters, for narrow views.
+    pub short: &'static str,
     pub summary: &'static str,
     pub specs: fn() -> Vec<Spec>,
+    /// Turns the settings into the method's typed configuration, once.
     pub build: fn(&Settings) -> Result<Box<dyn Method>>,
 }
 
-/// Every method, in the order the TUI and `compare` show them.
+/// Every method, in the order the view and `compare` show them.
 pub const METHODS: &[MethodInfo] = &[exact::INFO, integration::INFO, perturbation::INFO, ritz::INFO, hbm::INFO];
 
 /// The registry entry for `name`.
@@ -87,11 +102,43 @@ pub fn build(settings: &Settings) -> Result<Box<dyn Method>> {
     (info(settings.method)?.build)(settings)
 }
 
-/// Builds a method by name with `KEY=VALUE` options applied.
+/// Builds a method by name with `KEY=VALUE` options applied (the command line's `--opt`).
+///
+/// ```
+/// use backlash::methods::build_with;
+/// let hbm = build_with("hbm", &[("harmonics".into(), "50".into())]).unwrap();
+/// assert_eq!(hbm.name(), "hbm");
+/// let bad = build_with("ritz", &[("force".into(), "poly7".into())]);
+/// assert!(bad.err().unwrap().to_string().contains("exact, poly1, poly3, poly5"));
+/// ```
 pub fn build_with(name: &str, options: &[(String, String)]) -> Result<Box<dyn Method>> {
     let mut settings = default_settings(name)?;
     for (key, value) in options {
         settings.set(key, value)?;
     }
     build(&settings)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every method builds with its defaults and with every word of every choice: a word a
+    /// spec lists that the method's enum does not take fails here.
+    #[test]
+    fn every_method_builds_with_every_choice() {
+        for info in METHODS {
+            let defaults = default_settings(info.name).unwrap();
+            build(&defaults).unwrap_or_else(|e| panic!("{}: {e}", info.name));
+            for spec in &defaults.specs {
+                if let Kind::Choice(words) = spec.kind {
+                    for word in words {
+                        let mut s = defaults.clone();
+                        s.set(spec.key, word).unwrap();
+                        build(&s).unwrap_or_else(|e| panic!("{} {}={word}: {e}", info.name, spec.key));
+                    }
+                }
+            }
+        }
+    }
 }

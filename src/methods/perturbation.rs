@@ -1,13 +1,14 @@
-//! `--method perturbation`: second-order Lindstedt-Poincare (seed sec. 4) on
+//! `--method perturbation`: second-order Lindstedt-Poincare (the paper's sec. 4) on
 //! d'' + w0^2 d + eps d^3 = Fm + Fp cos(w t), where (K/I) fs(d) is replaced by its
 //! least-squares cubic w0^2 d + eps d^3 over the fit range: by default the solution's own
-//! amplitude |A| (w0 and eps then follow A), or a fixed range as in the seed's Fig. 3b. Damping is neglected, as in the seed.
+//! amplitude |A| (w0 and eps then follow A), or a fixed range as in the paper's Fig. 3b.
+//! Damping is neglected, as in the paper.
 //!
 //! Derived afresh (the extracted formulas are garbled), with the forcing scaled as eps^2 and
 //! A = d(0) the maximum displacement of the generating solution A cos(w t):
 //!   w  = w0 + eps w1 + eps^2 w2,   w1 = 3 A^2 / (8 w0),
 //!   w2 = w1 A^2 / (32 w0^2) - 3 A^4 / (128 w0^3) - w1^2 / (2 w0) - Fpo / (2 w0 A),  Fpo = Fp / eps^2
-//! (w^2 in the seed's w2 is w0^2 to this order; free Duffing: -21/256 eps^2 A^4 / w0^3), and
+//! (w^2 in the paper's w2 is w0^2 to this order; free Duffing: -21/256 eps^2 A^4 / w0^3), and
 //!   d = A cos + eps A^3/(32 w^2) (cos 3 - cos) + eps^2 A^5/(1024 w^4) (cos 5 - cos)
 //!       + (Fm / w^2)(1 - cos)          (the cos 3 term of d2 cancels exactly)
 //! with the phase of the dominant excitation harmonic. First order drops the eps^2 A^4 terms of
@@ -18,21 +19,34 @@ use super::{Capabilities, Method, MethodInfo};
 use crate::control::Control;
 use crate::error::{Error, Result};
 use crate::fit::{default_range, fit_restoring, PolynomialFit};
-use crate::fourier::{steady_from_series, sweep_point, Series};
+use crate::fourier::Series;
 use crate::model::{Model, State};
-use crate::steady::{Start, SteadyState};
-use crate::sweep::{Direction, FrequencyResponse, SweepPoint, SweepRequest};
+use crate::response::{Curve, FrequencyResponse, SweepPoint, SweepRequest};
+use crate::solution::{steady_from_series, Start, SteadyState};
 use serde_json::json;
 
 pub const INFO: MethodInfo = MethodInfo {
     name: "perturbation",
     title: "Perturbation",
+    short: "Perturb.",
     summary: "Lindstedt-Poincare to second order on the least-squares cubic of fs; undamped",
     specs,
     build,
 };
 
-const NOTE: &str = "damping neglected (Lindstedt-Poincare on the undamped cubic, as in the seed)";
+const NOTE: &str = "damping neglected (Lindstedt-Poincare on the undamped cubic, as in the paper)";
+
+crate::choice! {
+    /// Which solution the method reports at a frequency where there are several.
+    pub enum Branch {
+        /// The one nearest the last solution (a sweep), else the smallest |A|.
+        Auto => "auto",
+        /// A > 0.
+        InPhase => "in_phase",
+        /// A < 0.
+        OutOfPhase => "out_of_phase",
+    }
+}
 
 fn specs() -> Vec<Spec> {
     vec![
@@ -51,7 +65,7 @@ fn specs() -> Vec<Spec> {
         Spec {
             key: "branch",
             description: "which solution at a frequency: nearest to the last (auto), or a branch",
-            kind: Kind::Choice(&["auto", "in_phase", "out_of_phase"]),
+            kind: Kind::choice::<Branch>(),
             default: Value::Choice("auto".into()),
         },
     ]
@@ -59,16 +73,17 @@ fn specs() -> Vec<Spec> {
 
 fn build(settings: &Settings) -> Result<Box<dyn Method>> {
     Ok(Box::new(Perturbation {
-        order: settings.int("order") as u32,
-        fit_range: settings.float("fit_range"),
-        branch: settings.choice("branch").to_string(),
+        order: settings.count("order")? as u32,
+        fit_range: settings.float("fit_range")?,
+        branch: settings.choice("branch")?,
     }))
 }
 
+/// The perturbation method's typed configuration.
 struct Perturbation {
     order: u32,
     fit_range: f64,
-    branch: String,
+    branch: Branch,
 }
 
 /// The second-order Lindstedt-Poincare solution of d'' + w0^2 d + eps d^3 = Fm + Fp cos(w t).
@@ -136,7 +151,7 @@ struct Problem {
 impl Problem {
     fn new(model: &Model, fit_range: f64, second_order: bool) -> Result<Self> {
         model.validate()?;
-        // The dominant harmonic drives the expansion (the seed has one).
+        // The dominant harmonic drives the expansion (the paper has one).
         let main = model.harmonics.iter().copied().max_by(|a, b| a.amplitude.abs().total_cmp(&b.amplitude.abs()));
         let (order_j, phase, force) = main.map_or((1, 0.0, 0.0), |h| (h.order, h.phase, h.amplitude));
         if force == 0.0 {
@@ -229,10 +244,10 @@ impl Problem {
 
 impl Perturbation {
     fn pick(&self, roots: &[f64], previous: Option<f64>) -> Option<f64> {
-        let allowed = roots.iter().copied().filter(|a| match self.branch.as_str() {
-            "in_phase" => *a > 0.0,
-            "out_of_phase" => *a < 0.0,
-            _ => true,
+        let allowed = roots.iter().copied().filter(|a| match self.branch {
+            Branch::InPhase => *a > 0.0,
+            Branch::OutOfPhase => *a < 0.0,
+            Branch::Auto => true,
         });
         match previous {
             Some(p) => allowed.min_by(|x, y| (x - p).abs().total_cmp(&(y - p).abs())),
@@ -316,8 +331,8 @@ impl Method for Perturbation {
                 control.check()?;
                 for a in problem.amplitudes_in(&table, problem.order_j as f64 * omega) {
                     let s = problem.series(a, omega)?;
-                    let direction = if a > 0.0 { Direction::InPhase } else { Direction::OutOfPhase };
-                    let point = sweep_point(&s, omega, direction, 1, None);
+                    let curve = if a > 0.0 { Curve::InPhase } else { Curve::OutOfPhase };
+                    let point = SweepPoint::from_series(&s, omega, curve, 1, None);
                     sink(&point);
                     points.push(point);
                 }

@@ -1,21 +1,21 @@
-//! `--method ritz`: the Ritz method (seed sec. 5). The trial function
+//! `--method ritz`: the Ritz method (the paper's sec. 5). The trial function
 //! d(t) = a0 + sum_k (a_k sin k w t + b_k cos k w t) over a chosen set of harmonics minimises
 //! J = integral over one period of E^2, E = d'' + (C/I) d' + (K/I) fs(d) - F(t).
 //!
-//! fs is either exact (J by quadrature on a fine uniform grid) or, as in the seed, a
+//! fs is either exact (J by quadrature on a fine uniform grid) or, as in the paper, a
 //! least-squares polynomial of order 1, 3 or 5, for which the uniform grid with more than
 //! 2 p H points integrates J exactly (E is then a trigonometric polynomial). J is a sum of
 //! squares, so Levenberg-Marquardt (the `levenberg-marquardt` crate, a MINPACK port) is the
-//! default; the seed's simplex search is `minimizer=nelder-mead` (argmin).
+//! default; the paper's simplex search is `minimizer=nelder-mead` (argmin).
 
-use super::settings::{Kind, Settings, Spec, Value};
+use super::settings::{Choice, Kind, Settings, Spec, Value};
 use super::{Capabilities, Method, MethodInfo};
 use crate::control::Control;
 use crate::error::{Error, Result};
 use crate::fit::{default_range, fit_restoring, PolynomialFit};
-use crate::fourier::{steady_from_series, Series};
+use crate::fourier::Series;
 use crate::model::{Model, State};
-use crate::steady::{Start, SteadyState};
+use crate::solution::{steady_from_series, Start, SteadyState};
 use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt};
 use nalgebra::{storage::Owned, DMatrix, DVector, Dyn};
 use serde_json::json;
@@ -23,23 +23,46 @@ use serde_json::json;
 pub const INFO: MethodInfo = MethodInfo {
     name: "ritz",
     title: "Ritz",
-    summary: "least-squares residual of a harmonic trial function, exact fs or the seed's polynomial fits",
+    short: "Ritz",
+    summary: "least-squares residual of a harmonic trial function, exact fs or the paper's polynomial fits",
     specs,
     build,
 };
+
+crate::choice! {
+    /// The restoring force in the residual.
+    pub enum Force {
+        /// fs itself, J by quadrature.
+        Exact => "exact",
+        /// The paper's least-squares polynomials of fs (Figs. 3, 4).
+        Poly1 => "poly1",
+        Poly3 => "poly3",
+        Poly5 => "poly5",
+    }
+}
+
+crate::choice! {
+    /// How J is minimised.
+    pub enum Minimizer {
+        LevenbergMarquardt => "levenberg-marquardt",
+        /// The paper's simplex search.
+        NelderMead => "nelder-mead",
+    }
+}
 
 fn specs() -> Vec<Spec> {
     vec![
         Spec {
             key: "harmonics",
-            description: "harmonics k of the trial function (the mean is always in); the seed: 1,3 / 1,3,5 / 1,3,5,7,9",
+            description:
+                "harmonics k of the trial function (the mean is always in); the paper: 1,3 / 1,3,5 / 1,3,5,7,9",
             kind: Kind::IntList { min: 0, max: 64 },
             default: Value::IntList((0..=9).collect()),
         },
         Spec {
             key: "force",
-            description: "restoring force: exact fs by quadrature, or the seed's least-squares polynomial",
-            kind: Kind::Choice(&["exact", "poly1", "poly3", "poly5"]),
+            description: "restoring force: exact fs by quadrature, or the paper's least-squares polynomial",
+            kind: Kind::choice::<Force>(),
             default: Value::Choice("exact".into()),
         },
         Spec {
@@ -50,8 +73,8 @@ fn specs() -> Vec<Spec> {
         },
         Spec {
             key: "minimizer",
-            description: "Levenberg-Marquardt (fast) or the seed's Nelder-Mead simplex",
-            kind: Kind::Choice(&["levenberg-marquardt", "nelder-mead"]),
+            description: "Levenberg-Marquardt (fast) or the paper's Nelder-Mead simplex",
+            kind: Kind::choice::<Minimizer>(),
             default: Value::Choice("levenberg-marquardt".into()),
         },
         Spec {
@@ -70,25 +93,26 @@ fn specs() -> Vec<Spec> {
 }
 
 fn build(settings: &Settings) -> Result<Box<dyn Method>> {
-    let orders: Vec<u32> = settings.int_list("harmonics").iter().filter(|&&k| k > 0).map(|&k| k as u32).collect();
+    let orders: Vec<u32> = settings.int_list("harmonics")?.iter().filter(|&&k| k > 0).map(|&k| k as u32).collect();
     if orders.is_empty() {
         return Err(Error::Input("setting `harmonics` of `ritz`: give at least one harmonic k >= 1".into()));
     }
     Ok(Box::new(Ritz {
         orders,
-        force: settings.choice("force").to_string(),
-        fit_range: settings.float("fit_range"),
-        minimizer: settings.choice("minimizer").to_string(),
-        samples: settings.int("samples") as usize,
-        max_evaluations: settings.int("max_evaluations") as usize,
+        force: settings.choice("force")?,
+        fit_range: settings.float("fit_range")?,
+        minimizer: settings.choice("minimizer")?,
+        samples: settings.count("samples")?,
+        max_evaluations: settings.count("max_evaluations")?,
     }))
 }
 
+/// The Ritz method's typed configuration.
 struct Ritz {
     orders: Vec<u32>,
-    force: String,
+    force: Force,
     fit_range: f64,
-    minimizer: String,
+    minimizer: Minimizer,
     samples: usize,
     max_evaluations: usize,
 }
@@ -224,11 +248,11 @@ impl argmin::core::CostFunction for SimplexCost<'_> {
 
 impl Ritz {
     fn polynomial(&self, model: &Model) -> Result<Option<PolynomialFit>> {
-        let order = match self.force.as_str() {
-            "poly1" => 1,
-            "poly3" => 3,
-            "poly5" => 5,
-            _ => return Ok(None),
+        let order = match self.force {
+            Force::Poly1 => 1,
+            Force::Poly3 => 3,
+            Force::Poly5 => 5,
+            Force::Exact => return Ok(None),
         };
         let range = if self.fit_range > 0.0 { self.fit_range } else { default_range(model) };
         fit_restoring(model, range, order).map(Some)
@@ -278,7 +302,7 @@ impl Ritz {
             (_, Some(h)) if (h.base - model.omega).abs() <= 1e-12 * model.omega => self.guess_from_hint(h),
             _ => self.linear_guess(model)?,
         };
-        let (params, evaluations) = if self.minimizer == "nelder-mead" {
+        let (params, evaluations) = if self.minimizer == Minimizer::NelderMead {
             let n = guess.len();
             let scale = guess.iter().fold(0.0f64, |m, x| m.max(x.abs())).max(1e-3 * default_range(model));
             let mut simplex = vec![guess.as_slice().to_vec()];
@@ -334,8 +358,8 @@ impl Method for Ritz {
         state.warm_start = Some(params.as_slice().to_vec());
         let residual = problem.cost(&params);
         state.details.insert("residual_j".into(), json!(residual));
-        state.details.insert("force".into(), json!(self.force));
-        state.details.insert("minimizer".into(), json!(self.minimizer));
+        state.details.insert("force".into(), json!(self.force.word()));
+        state.details.insert("minimizer".into(), json!(self.minimizer.word()));
         state.details.insert("evaluations".into(), json!(evaluations));
         state.details.insert("harmonics".into(), json!(self.orders));
         state.details.insert("coefficients".into(), json!({ "mean": s.mean, "sine": s.sine, "cosine": s.cosine }));

@@ -1,6 +1,53 @@
-//! A method's own settings: declared once as specs, set from `--opt KEY=VALUE` or the TUI.
+//! A method's own settings: declared once as specs, set from `--opt KEY=VALUE` or the view,
+//! and turned into each method's typed configuration once, when the method is built.
 
 use crate::error::{Error, Result};
+use std::str::FromStr;
+
+/// A setting that takes one of a fixed set of words: an enum whose `FromStr` error lists
+/// the valid words. Declare one with [`choice!`](crate::choice).
+pub trait Choice: FromStr<Err = Error> + Copy + 'static {
+    /// The valid words, in the order the view cycles them.
+    const WORDS: &'static [&'static str];
+    fn word(self) -> &'static str;
+}
+
+/// Declares an enum of words with [`Choice`], `FromStr` and `Display`:
+/// `choice! { pub enum Force { Exact => "exact", Poly1 => "poly1" } }`.
+#[macro_export]
+macro_rules! choice {
+    ($(#[$meta:meta])* $vis:vis enum $name:ident { $($(#[$vmeta:meta])* $variant:ident => $word:literal),+ $(,)? }) => {
+        $(#[$meta])*
+        #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+        $vis enum $name { $($(#[$vmeta])* $variant),+ }
+
+        impl $crate::methods::settings::Choice for $name {
+            const WORDS: &'static [&'static str] = &[$($word),+];
+            fn word(self) -> &'static str {
+                match self { $($name::$variant => $word),+ }
+            }
+        }
+
+        impl std::str::FromStr for $name {
+            type Err = $crate::Error;
+            fn from_str(s: &str) -> $crate::Result<Self> {
+                match s {
+                    $($word => Ok($name::$variant),)+
+                    other => Err($crate::Error::Input(format!(
+                        "`{other}` is not one of {}",
+                        <Self as $crate::methods::settings::Choice>::WORDS.join(", ")
+                    ))),
+                }
+            }
+        }
+
+        impl std::fmt::Display for $name {
+            fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str($crate::methods::settings::Choice::word(*self))
+            }
+        }
+    };
+}
 
 /// What values a setting takes.
 #[derive(Debug, Clone, PartialEq)]
@@ -13,6 +60,13 @@ pub enum Kind {
     Choice(&'static [&'static str]),
     /// A comma-separated list of integers each in [min, max], e.g. `1,3,5` or `0-9`.
     IntList { min: i64, max: i64 },
+}
+
+impl Kind {
+    /// The words of a [`Choice`] enum.
+    pub fn choice<T: Choice>() -> Kind {
+        Kind::Choice(T::WORDS)
+    }
 }
 
 /// A setting's value.
@@ -87,37 +141,51 @@ impl Settings {
         self.set(key, &text)
     }
 
-    pub fn get(&self, key: &str) -> &Value {
-        let i = self.specs.iter().position(|s| s.key == key).expect("method reads its own keys");
-        &self.values[i]
+    /// The value of `key`.
+    pub fn get(&self, key: &str) -> Result<&Value> {
+        Ok(&self.values[self.index(key)?])
     }
 
-    pub fn float(&self, key: &str) -> f64 {
-        match self.get(key) {
-            Value::Float(x) => *x,
-            Value::Int(x) => *x as f64,
-            other => panic!("setting {key} is not a number: {other:?}"),
+    fn mismatch(&self, key: &str, wanted: &str, got: &Value) -> Error {
+        Error::Input(format!("setting `{key}` of `{}` is {got:?}, not {wanted}", self.method))
+    }
+
+    /// A number (an integer setting reads as its value).
+    pub fn float(&self, key: &str) -> Result<f64> {
+        match self.get(key)? {
+            Value::Float(x) => Ok(*x),
+            Value::Int(x) => Ok(*x as f64),
+            other => Err(self.mismatch(key, "a number", other)),
         }
     }
 
-    pub fn int(&self, key: &str) -> i64 {
-        match self.get(key) {
-            Value::Int(x) => *x,
-            other => panic!("setting {key} is not an integer: {other:?}"),
+    pub fn int(&self, key: &str) -> Result<i64> {
+        match self.get(key)? {
+            Value::Int(x) => Ok(*x),
+            other => Err(self.mismatch(key, "an integer", other)),
         }
     }
 
-    pub fn choice(&self, key: &str) -> &str {
-        match self.get(key) {
-            Value::Choice(s) => s,
-            other => panic!("setting {key} is not a choice: {other:?}"),
+    /// A non-negative integer as a count.
+    pub fn count(&self, key: &str) -> Result<usize> {
+        let x = self.int(key)?;
+        usize::try_from(x).map_err(|_| Error::Input(format!("setting `{key}` of `{}` = {x} is negative", self.method)))
+    }
+
+    /// A choice as its typed enum; the error lists the valid words.
+    pub fn choice<T: Choice>(&self, key: &str) -> Result<T> {
+        match self.get(key)? {
+            Value::Choice(word) => {
+                word.parse().map_err(|e: Error| Error::Input(format!("setting `{key}` of `{}`: {e}", self.method)))
+            }
+            other => Err(self.mismatch(key, "a choice", other)),
         }
     }
 
-    pub fn int_list(&self, key: &str) -> &[i64] {
-        match self.get(key) {
-            Value::IntList(v) => v,
-            other => panic!("setting {key} is not a list: {other:?}"),
+    pub fn int_list(&self, key: &str) -> Result<&[i64]> {
+        match self.get(key)? {
+            Value::IntList(v) => Ok(v),
+            other => Err(self.mismatch(key, "a list of integers", other)),
         }
     }
 
@@ -168,7 +236,10 @@ fn parse(spec: &Spec, text: &str) -> std::result::Result<Value, String> {
             .ok_or_else(|| format!("`{text}` is not allowed; {}", range())),
         Kind::IntList { min, max } => {
             let mut out = Vec::new();
-            for part in text.split(',').map(str::trim).filter(|p| !p.is_empty()) {
+            for part in text.split(',').map(str::trim) {
+                if part.is_empty() {
+                    return Err(format!("`{text}` has an empty element; allowed {}", range()));
+                }
                 let bad = || format!("`{part}` is not an integer or a range a-b; allowed {}", range());
                 let (lo, hi) = match part.split_once('-') {
                     Some((a, b)) => {
@@ -228,9 +299,11 @@ mod tests {
     fn parses_and_rejects_with_the_allowed_values() {
         let mut s = sample();
         s.set("rtol", "1e-9").unwrap();
-        assert_eq!(s.float("rtol"), 1e-9);
+        assert_eq!(s.float("rtol").unwrap(), 1e-9);
         s.set("harmonics", "0-3,5").unwrap();
-        assert_eq!(s.int_list("harmonics"), &[0, 1, 2, 3, 5]);
+        assert_eq!(s.int_list("harmonics").unwrap(), &[0, 1, 2, 3, 5]);
+        assert!(s.set("harmonics", "1,,3").unwrap_err().to_string().contains("empty element"));
+        assert!(s.int("force").is_err(), "a mismatch is an error, not a panic");
         let e = s.set("force", "poly7").unwrap_err().to_string();
         assert!(e.contains("exact, poly3"), "{e}");
         let e = s.set("nope", "1").unwrap_err().to_string();

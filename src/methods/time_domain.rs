@@ -1,12 +1,49 @@
-//! What the two time-domain methods (exact, integration) share: the steady-state search
-//! settings and running a flow with cancellation checks.
+//! The two time-domain methods (exact, integration) as one generic method over the [`Flow`]
+//! they run: the steady-state search settings, running the flow with cancellation checks, and
+//! the [`Method`] implementation itself.
 
 use super::settings::{Kind, Settings, Spec, Value};
+use super::shooting::{find_steady, Lyapunov, SearchSettings};
+use super::{Capabilities, Method};
 use crate::control::Control;
 use crate::error::Result;
 use crate::flow::Flow;
 use crate::model::{Model, State};
-use crate::steady::{Lyapunov, SearchSettings};
+use crate::solution::{Start, SteadyState};
+
+/// Makes the flow of one model: the only thing a time-domain method adds.
+pub trait FlowBuilder: Send + Sync + 'static {
+    type Flow: Flow;
+    fn flow(&self, model: &Model) -> Result<Self::Flow>;
+}
+
+/// A time-domain method: a flow, Newton shooting for the steady state, and the transient.
+pub struct TimeDomain<B: FlowBuilder> {
+    pub name: &'static str,
+    pub builder: B,
+    pub search: SearchSettings,
+}
+
+impl<B: FlowBuilder> Method for TimeDomain<B> {
+    fn name(&self) -> &'static str {
+        self.name
+    }
+
+    fn capabilities(&self) -> Capabilities {
+        Capabilities { transient: true, stability: true, full_spectrum: true }
+    }
+
+    fn time_response(&self, model: &Model, initial: State, times: &[f64], control: &Control) -> Result<Vec<State>> {
+        model.validate()?;
+        sampled_run(&self.builder.flow(model)?, model, initial, times, control)
+    }
+
+    fn steady(&self, model: &Model, start: &Start, control: &Control) -> Result<SteadyState> {
+        model.validate()?;
+        let flow = self.builder.flow(model)?;
+        find_steady(&flow, model, self.name, start, &self.search, control)
+    }
+}
 
 pub fn search_specs() -> Vec<Spec> {
     let spec = |key, description, kind, default| Spec { key, description, kind, default };
@@ -32,7 +69,7 @@ pub fn search_specs() -> Vec<Spec> {
         spec(
             "lyapunov",
             "largest Lyapunov exponent: from the Floquet multipliers where periodic, always by the tangent map, or off",
-            Kind::Choice(&["floquet", "tangent", "off"]),
+            Kind::choice::<Lyapunov>(),
             Value::Choice("floquet".into()),
         ),
         spec(
@@ -44,18 +81,16 @@ pub fn search_specs() -> Vec<Spec> {
     ]
 }
 
-pub fn search_settings(settings: &Settings) -> SearchSettings {
-    SearchSettings {
-        max_periods: settings.int("max_periods") as usize,
-        tolerance: settings.float("tolerance"),
-        max_multiple: settings.int("max_multiple") as u32,
-        lyapunov: match settings.choice("lyapunov") {
-            "tangent" => Lyapunov::Tangent,
-            "off" => Lyapunov::Off,
-            _ => Lyapunov::Floquet,
-        },
-        lyapunov_periods: settings.int("lyapunov_periods") as usize,
-    }
+/// The typed search settings from a method's settings.
+pub fn search_settings(settings: &Settings) -> Result<SearchSettings> {
+    Ok(SearchSettings {
+        max_periods: settings.count("max_periods")?,
+        tolerance: settings.float("tolerance")?,
+        max_multiple: settings.count("max_multiple")? as u32,
+        lyapunov: settings.choice("lyapunov")?,
+        lyapunov_periods: settings.count("lyapunov_periods")?,
+        ..SearchSettings::default()
+    })
 }
 
 /// Runs `flow` over `times` in chunks of a few periods, checking for cancellation between.

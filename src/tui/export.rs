@@ -1,17 +1,18 @@
 //! `e`: the current data as CSV files (written atomically) in the export folder.
 
 use super::app::App;
-use backlash::preset::write_atomic;
+use crate::files::write_atomic;
+use anyhow::Result;
 
 /// Writes the time response, spectrum and sweep shown now; returns the file paths.
-pub fn export(app: &App) -> Result<Vec<String>, String> {
-    let Some(main) = &app.main else { return Err("nothing to export yet".into()) };
+pub fn export(app: &App) -> Result<Vec<String>> {
+    let Some(main) = app.main_result() else { anyhow::bail!("nothing to export yet") };
     let stamp = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map(|d| d.as_secs()).unwrap_or(0);
     let stem = format!("backlash-{}-{stamp}", main.method);
     let mut files = Vec::new();
-    let mut write = |suffix: &str, text: String| -> Result<(), String> {
-        let path = app.export_dir.join(format!("{stem}-{suffix}.csv"));
-        write_atomic(&path, &text).map_err(|e| e.to_string())?;
+    let mut write = |suffix: &str, text: String| -> Result<()> {
+        let path = app.export_dir().join(format!("{stem}-{suffix}.csv"));
+        write_atomic(&path, text.as_bytes())?;
         files.push(path.display().to_string());
         Ok(())
     };
@@ -25,14 +26,14 @@ pub fn export(app: &App) -> Result<Vec<String>, String> {
         spectrum.push_str(&format!("{f:?},{a:?},{p:?}\n"));
     }
     write("spectrum", spectrum)?;
-    if !app.sweep_points.is_empty() {
+    if !app.sweep_points().is_empty() {
         let mut sweep = String::from("omega,direction,amplitude,max,min,mean,rms,h1,h2,h3,period,stable\n");
-        for p in &app.sweep_points {
+        for p in app.sweep_points() {
             let opt = |x: Option<String>| x.unwrap_or_default();
             sweep.push_str(&format!(
                 "{:?},{},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{},{}\n",
                 p.omega,
-                p.direction.as_str(),
+                p.curve.as_str(),
                 p.amplitude,
                 p.max,
                 p.min,

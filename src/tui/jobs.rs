@@ -3,11 +3,12 @@
 //! the UI drops every message whose generation is not current.
 
 use backlash::analysis::poincare_section;
-use backlash::compare::{compare, Comparison};
+use backlash::compare::{candidates, compare, Comparison};
 use backlash::methods::{self, Settings};
 use backlash::preset::SweepRange;
+use backlash::response::{Directions, FrequencyResponse, SweepPoint, SweepRequest};
 use backlash::spectrum::{spectrum, Spectrum, Window};
-use backlash::sweep::{frequency_response, Directions, FrequencyResponse, SweepPoint, SweepRequest};
+use backlash::sweep::frequency_response;
 use backlash::{Control, Model, Start, State, SteadyState};
 use std::sync::mpsc::{channel, Sender};
 use std::time::{Duration, Instant};
@@ -113,7 +114,7 @@ pub fn run(job: &Job, control: &Control, sink: &(dyn Fn(Msg) + Sync)) {
         JobKind::Main => {
             match main_result(&job.model, settings, control) {
                 Ok(result) => send(Payload::Main(Box::new(result))),
-                Err(backlash::Error::Cancelled) => return,
+                Err(e) if e.is_cancelled() => return,
                 Err(e) => send(Payload::Failed(e.to_string())),
             }
             let request = SweepRequest {
@@ -134,13 +135,13 @@ pub fn run(job: &Job, control: &Control, sink: &(dyn Fn(Msg) + Sync)) {
             };
             match frequency_response(method.as_ref(), &job.model, &request, [0.0, 0.0], control, &point) {
                 Ok(response) => send(Payload::Sweep(response)),
-                Err(backlash::Error::Cancelled) => {}
+                Err(e) if e.is_cancelled() => {}
                 Err(e) => send(Payload::Failed(format!("sweep: {e}"))),
             }
         }
         JobKind::Compare => {
-            let chosen: Vec<_> = job.settings.iter().filter_map(|s| methods::build(s).ok()).collect();
-            let rows = compare(&job.model, &Start::default(), &chosen, control);
+            // A method that does not build is a row with its error, not dropped.
+            let rows = compare(&job.model, &Start::default(), &candidates(&job.settings), control);
             if !control.is_cancelled() {
                 send(Payload::Compare(rows));
             }
@@ -156,24 +157,21 @@ pub struct Worker {
 
 impl Worker {
     /// Starts the worker; its messages go through `deliver` (into the UI's event channel).
-    pub fn spawn(deliver: impl Fn(Msg) + Send + Sync + 'static) -> Worker {
+    pub fn spawn(deliver: impl Fn(Msg) + Send + Sync + 'static) -> std::io::Result<Worker> {
         let (jobs, queue) = channel::<(Job, Control)>();
-        std::thread::Builder::new()
-            .name("backlash-worker".into())
-            .spawn(move || {
-                while let Ok(mut next) = queue.recv() {
-                    // Only the latest request matters.
-                    while let Ok(newer) = queue.try_recv() {
-                        next = newer;
-                    }
-                    let (job, control) = next;
-                    if !control.is_cancelled() {
-                        run(&job, &control, &deliver);
-                    }
+        std::thread::Builder::new().name("backlash-worker".into()).spawn(move || {
+            while let Ok(mut next) = queue.recv() {
+                // Only the latest request matters.
+                while let Ok(newer) = queue.try_recv() {
+                    next = newer;
                 }
-            })
-            .expect("the worker thread starts");
-        Worker { jobs, running: None }
+                let (job, control) = next;
+                if !control.is_cancelled() {
+                    run(&job, &control, &deliver);
+                }
+            }
+        })?;
+        Ok(Worker { jobs, running: None })
     }
 
     /// Cancels what runs and queues `job`.

@@ -1,6 +1,7 @@
 //! The parameter panel's sliders: what each one changes, its range and its steps.
 
 use backlash::methods::{Kind, Settings, Value};
+use backlash::model::{Parameter, PARAMETERS};
 use backlash::preset::SweepRange;
 use backlash::Model;
 
@@ -63,31 +64,30 @@ impl Slider {
     }
 }
 
-/// The sliders for a model, a sweep range and the selected method's settings.
+/// The symbol the view shows for a parameter (Greek where the paper writes Greek).
+pub fn display_symbol(symbol: &str) -> &str {
+    match symbol {
+        "alpha" => "α",
+        "w" => "ω",
+        other => other,
+    }
+}
+
+/// The sliders for a model, a sweep range and the selected method's settings. The model's
+/// rows come from the model's own parameter list.
 pub fn build(model: &Model, settings: &Settings) -> Vec<Slider> {
     use Scale::*;
-    let mut out = vec![
-        Slider::number("model", "inertia", "I", Target::Model("inertia"), (1e-3, 1e3), Log),
-        Slider::number("model", "stiffness", "K", Target::Model("stiffness"), (1e-3, 1e3), Log),
-        Slider::number("model", "damping", "C", Target::Model("damping"), (0.0, 10.0), Linear { step: 0.005 }),
-        Slider::number(
-            "model",
-            "stiffness ratio",
-            "α",
-            Target::Model("stiffness_ratio"),
-            (0.0, 4.0),
-            Linear { step: 0.01 },
-        ),
-        Slider::number(
-            "model",
-            "half backlash",
-            "b",
-            Target::Model("half_backlash"),
-            (0.0, 10.0),
-            Linear { step: 0.005 },
-        ),
-        Slider::number("model", "mean force", "Fm", Target::Model("mean_force"), (-1.0, 1.0), Linear { step: 0.001 }),
-    ];
+    let from_parameter = |section: &'static str, p: &Parameter| {
+        let (min, max) = p.typical;
+        let scale = if p.logarithmic { Log } else { Linear { step: p.step } };
+        Slider::number(section, p.short, display_symbol(p.symbol), Target::Model(p.key), (min, max), scale)
+    };
+    // The first harmonic's amplitude has its own row among the harmonics; w goes with them.
+    let mut out: Vec<Slider> = PARAMETERS
+        .iter()
+        .filter(|p| p.key != "amplitude" && p.key != "omega")
+        .map(|p| from_parameter("model", p))
+        .collect();
     for (i, h) in model.harmonics.iter().enumerate() {
         out.push(Slider::number(
             "excitation",
@@ -106,14 +106,9 @@ pub fn build(model: &Model, settings: &Settings) -> Vec<Slider> {
             Linear { step: 0.05 },
         ));
     }
-    out.push(Slider::number(
-        "excitation",
-        "frequency",
-        "ω",
-        Target::Model("omega"),
-        (0.01, 10.0),
-        Linear { step: 0.005 },
-    ));
+    if let Some(p) = PARAMETERS.iter().find(|p| p.key == "omega") {
+        out.push(from_parameter("excitation", p));
+    }
     out.push(Slider::number("sweep", "sweep from", "ω0", Target::SweepFrom, (0.01, 10.0), Linear { step: 0.05 }));
     out.push(Slider::number("sweep", "sweep to", "ω1", Target::SweepTo, (0.01, 10.0), Linear { step: 0.05 }));
     out.push(Slider::number("sweep", "sweep points", "N", Target::SweepPoints, (2.0, 5000.0), Integer));
@@ -141,22 +136,13 @@ pub fn build(model: &Model, settings: &Settings) -> Vec<Slider> {
 /// The current value of a slider as a number, where it has one.
 pub fn number(slider: &Slider, model: &Model, sweep: &SweepRange, settings: &Settings) -> Option<f64> {
     Some(match &slider.target {
-        Target::Model(key) => match *key {
-            "inertia" => model.inertia,
-            "stiffness" => model.stiffness,
-            "damping" => model.damping,
-            "stiffness_ratio" => model.stiffness_ratio,
-            "half_backlash" => model.half_backlash,
-            "mean_force" => model.mean_force,
-            "omega" => model.omega,
-            _ => return None,
-        },
+        Target::Model(key) => model.get(key).ok()?,
         Target::HarmonicAmplitude(i) => model.harmonics.get(*i)?.amplitude,
         Target::HarmonicPhase(i) => model.harmonics.get(*i)?.phase,
         Target::SweepFrom => sweep.from,
         Target::SweepTo => sweep.to,
         Target::SweepPoints => sweep.points as f64,
-        Target::Setting(key) => match settings.get(key) {
+        Target::Setting(key) => match settings.get(key).ok()? {
             Value::Float(x) => *x,
             Value::Int(x) => *x as f64,
             _ => return None,
@@ -168,7 +154,7 @@ pub fn number(slider: &Slider, model: &Model, sweep: &SweepRange, settings: &Set
 pub fn text(slider: &Slider, model: &Model, sweep: &SweepRange, settings: &Settings) -> String {
     if let Target::Setting(key) = &slider.target {
         if !slider.numeric() {
-            return settings.get(key).to_string();
+            return settings.get(key).map(|v| v.to_string()).unwrap_or_default();
         }
     }
     match number(slider, model, sweep, settings) {

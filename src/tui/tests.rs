@@ -1,47 +1,69 @@
 //! Snapshot tests of each view (ratatui TestBackend + insta) and tests that drive the app
 //! with key events.
 
-use super::app::{App, Popup, View};
+use super::app::{App, Popup, Setup, View};
 use super::jobs::{Msg, Payload};
+use super::render::Screen;
 use super::{compute_now, render, theme};
-use backlash::preset;
+use backlash::preset::{self, SweepRange};
 use ratatui::backend::TestBackend;
 use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
 use ratatui::Terminal;
+use std::path::PathBuf;
 use std::time::Duration;
 
-/// An app on a preset with the built-in themes only, no user folders: the same everywhere.
-fn app(preset_name: &str) -> App {
+/// An app on a preset with the built-in themes only and fixed folders: the same everywhere.
+fn app_in(preset_name: &str, user_presets: PathBuf, export_dir: PathBuf) -> App {
     let (themes, _) = theme::load_all(None);
-    let mut app = App::new(preset::load(preset_name).unwrap(), themes, 0);
-    app.user_presets = Some("/home/user/.config/backlash/presets".into());
+    let mut app = App::new(Setup {
+        preset: preset::load(preset_name, None).unwrap(),
+        themes,
+        theme: 0,
+        user_presets: Some(user_presets),
+        export_dir,
+    });
+    // A short sweep keeps the tests fast; the charts look the same.
+    let sweep = *app.sweep();
+    app.set_sweep(SweepRange { points: 40, ..sweep });
     app
+}
+
+fn app(preset_name: &str) -> App {
+    app_in(preset_name, "/home/user/.config/backlash/presets".into(), std::env::temp_dir())
 }
 
 /// Computes, then blanks the timings so frames do not depend on the machine's speed.
 fn settle(app: &mut App) {
     compute_now(app);
-    if let Some((_, took)) = &mut app.status.ran {
-        *took = Duration::ZERO;
-    }
-    if let Some(rows) = &mut app.compare {
-        rows.iter_mut().for_each(|r| r.seconds = 0.0);
-    }
+    app.blank_timings();
+}
+
+fn frame_with(app: &App, screen: &mut Screen, width: u16, height: u16) -> String {
+    let mut terminal = Terminal::new(TestBackend::new(width, height)).unwrap();
+    terminal.draw(|f| render::draw(f, app, screen)).unwrap();
+    render::buffer_text(terminal.backend().buffer())
 }
 
 fn frame(app: &App, width: u16, height: u16) -> String {
-    let mut terminal = Terminal::new(TestBackend::new(width, height)).unwrap();
-    terminal.draw(|f| render::draw(f, app)).unwrap();
-    render::buffer_text(terminal.backend().buffer())
+    frame_with(app, &mut Screen::default(), width, height)
 }
 
 fn press(app: &mut App, code: KeyCode) {
     app.on_key(KeyEvent::new(code, KeyModifiers::NONE));
 }
 
+fn type_text(app: &mut App, text: &str) {
+    for _ in 0..20 {
+        press(app, KeyCode::Backspace);
+    }
+    for c in text.chars() {
+        press(app, KeyCode::Char(c));
+    }
+}
+
 fn focus_on(app: &mut App, symbol: &str) {
-    let target = app.sliders.iter().position(|s| s.symbol == symbol).unwrap();
-    while app.focus != target {
+    let target = app.sliders().iter().position(|s| s.symbol == symbol).unwrap();
+    while app.focus() != target {
         press(app, KeyCode::Down);
     }
 }
@@ -60,21 +82,26 @@ fn main_view_for_each_method() {
 fn compare_view() {
     let mut a = app("table1_b01");
     press(&mut a, KeyCode::Char('c'));
-    assert_eq!(a.view, View::Compare);
+    assert_eq!(a.view(), View::Compare);
     settle(&mut a);
     insta::assert_snapshot!("compare", frame(&a, 120, 40));
 }
 
 #[test]
-fn help_popup() {
+fn help_popup_lists_the_keymap_and_esc_never_quits() {
     let mut a = app("table1_b1");
     settle(&mut a);
     press(&mut a, KeyCode::Char('?'));
-    assert_eq!(a.popup, Some(Popup::Help));
-    insta::assert_snapshot!("help", frame(&a, 100, 30));
+    assert_eq!(a.popup(), Some(&Popup::Help));
+    let text = frame(&a, 100, 30);
+    for b in super::keymap::MAIN {
+        assert!(text.contains(b.words), "help lacks `{}`", b.words);
+    }
+    insta::assert_snapshot!("help", text);
     press(&mut a, KeyCode::Esc);
-    assert_eq!(a.popup, None);
-    assert!(!a.quit, "Esc closes the popup first");
+    assert_eq!(a.popup(), None);
+    press(&mut a, KeyCode::Esc);
+    assert!(!a.quitting(), "Esc with nothing open does not quit");
 }
 
 #[test]
@@ -83,8 +110,7 @@ fn preset_picker_lists_broken_files_with_their_error() {
     let dir = std::env::temp_dir().join(format!("backlash-picker-{:010}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     std::fs::write(dir.join("broken.toml"), "name = \"x\"\ndescription = \"y\"\n[model]\ninertia = -1.0\n").unwrap();
-    let mut a = app("table1_b1");
-    a.user_presets = Some(dir.clone());
+    let mut a = app_in("table1_b1", dir.clone(), std::env::temp_dir());
     settle(&mut a);
     press(&mut a, KeyCode::Char('p'));
     let text = frame(&a, 120, 40).replace(&dir.display().to_string(), "<dir>");
@@ -93,9 +119,9 @@ fn preset_picker_lists_broken_files_with_their_error() {
     // Loading a built-in from the picker.
     press(&mut a, KeyCode::Down);
     press(&mut a, KeyCode::Enter);
-    assert_eq!(a.preset.name, "table1_b01");
-    assert_eq!(a.model.half_backlash, 0.1);
-    assert!(a.pending);
+    assert_eq!(a.preset().name, "table1_b01");
+    assert_eq!(a.model().half_backlash, 0.1);
+    assert!(a.pending());
 }
 
 #[test]
@@ -104,17 +130,15 @@ fn an_error_is_shown_not_swallowed() {
     a.select_method(2); // perturbation needs an excitation
     focus_on(&mut a, "Fp1");
     press(&mut a, KeyCode::Enter);
-    for _ in 0..10 {
-        press(&mut a, KeyCode::Backspace);
-    }
-    for c in "0".chars() {
-        press(&mut a, KeyCode::Char(c));
-    }
+    type_text(&mut a, "0");
     press(&mut a, KeyCode::Enter);
-    assert_eq!(a.model.harmonics[0].amplitude, 0.0);
+    assert_eq!(a.model().harmonics[0].amplitude, 0.0);
     settle(&mut a);
-    assert!(a.status.error.as_deref().unwrap_or("").contains("needs an excitation"));
+    assert!(a.status().error.as_deref().unwrap_or("").contains("needs an excitation"));
     insta::assert_snapshot!("error", frame(&a, 100, 30));
+    press(&mut a, KeyCode::Esc);
+    assert!(a.status().error.is_none(), "Esc closes the error box");
+    assert!(!a.quitting());
 }
 
 #[test]
@@ -128,13 +152,13 @@ fn tiny_terminal_says_so() {
 fn keys_change_a_slider_and_the_frame_follows() {
     let mut a = app("table1_b1");
     settle(&mut a);
-    assert!(!a.pending);
+    assert!(!a.pending());
     focus_on(&mut a, "b");
     press(&mut a, KeyCode::Right);
-    assert!((a.model.half_backlash - 1.005).abs() < 1e-12);
+    assert!((a.model().half_backlash - 1.005).abs() < 1e-12);
     a.on_key(KeyEvent::new(KeyCode::Left, KeyModifiers::SHIFT));
-    assert!((a.model.half_backlash - 0.955).abs() < 1e-12, "coarse step is 10 steps");
-    assert!(a.pending, "a change asks for a new computation");
+    assert!((a.model().half_backlash - 0.955).abs() < 1e-12, "coarse step is 10 steps");
+    assert!(a.pending(), "a change asks for a new computation");
     settle(&mut a);
     let text = frame(&a, 120, 40);
     assert!(text.lines().any(|l| l.contains("half backlash") && l.contains("0.955")), "{text}");
@@ -145,50 +169,42 @@ fn typed_values_are_range_checked() {
     let mut a = app("table1_b1");
     focus_on(&mut a, "α");
     press(&mut a, KeyCode::Enter);
-    assert!(matches!(a.popup, Some(Popup::Input { .. })));
-    for _ in 0..10 {
-        press(&mut a, KeyCode::Backspace);
-    }
-    for c in "99".chars() {
-        press(&mut a, KeyCode::Char(c));
-    }
+    assert!(matches!(a.popup(), Some(Popup::Input { .. })));
+    type_text(&mut a, "99");
     press(&mut a, KeyCode::Enter);
-    assert_eq!(a.model.stiffness_ratio, 0.25, "out of range: not applied");
-    assert!(a.status.message.as_deref().unwrap().contains("within"));
+    assert_eq!(a.model().stiffness_ratio, 0.25, "out of range: not applied");
+    assert!(a.status().message.as_deref().unwrap().contains("within"));
     press(&mut a, KeyCode::Enter);
-    for _ in 0..10 {
-        press(&mut a, KeyCode::Backspace);
-    }
-    for c in "0.5".chars() {
-        press(&mut a, KeyCode::Char(c));
-    }
+    type_text(&mut a, "0.5");
     press(&mut a, KeyCode::Enter);
-    assert_eq!(a.model.stiffness_ratio, 0.5);
+    assert_eq!(a.model().stiffness_ratio, 0.5);
     // Steps past the end stop at the end, with a message.
     focus_on(&mut a, "C");
     for _ in 0..30 {
         press(&mut a, KeyCode::Left);
     }
-    assert_eq!(a.model.damping, 0.0);
-    assert!(a.status.message.is_some());
+    assert_eq!(a.model().damping, 0.0);
+    assert!(a.status().message.is_some());
 }
 
 #[test]
 fn method_keys_switch_method_and_its_settings() {
     let mut a = app("table1_b1");
     press(&mut a, KeyCode::Char('4'));
-    assert_eq!(a.method, 3);
-    assert!(a.sliders.iter().any(|s| s.name == "minimizer"));
+    assert_eq!(a.method(), 3);
+    assert!(a.sliders().iter().any(|s| s.name == "minimizer"));
     focus_on(&mut a, "·");
-    while a.sliders[a.focus].name != "force" {
+    while a.sliders()[a.focus()].name != "force" {
         press(&mut a, KeyCode::Down);
     }
     press(&mut a, KeyCode::Right);
-    assert_eq!(a.method_settings().choice("force"), "poly1");
+    assert_eq!(a.method_settings().get("force").unwrap().to_string(), "poly1");
     press(&mut a, KeyCode::Tab);
-    assert_eq!(a.method, 4);
+    assert_eq!(a.method(), 4);
+    a.on_key(KeyEvent::new(KeyCode::BackTab, KeyModifiers::SHIFT));
+    assert_eq!(a.method(), 3);
     let text = frame(&a, 120, 40);
-    assert!(text.contains("Parameters · Harmonic balance"));
+    assert!(text.contains("Parameters · Ritz"));
 }
 
 #[test]
@@ -202,11 +218,11 @@ fn theme_key_cycles_and_quit_keys_quit() {
     }
     assert_eq!(a.theme().name, first, "five themes cycle back");
     press(&mut a, KeyCode::Char('q'));
-    assert!(a.quit);
+    assert!(a.quitting());
     let mut b = app("table1_b1");
     press(&mut b, KeyCode::Char('?'));
     b.on_key(KeyEvent::new(KeyCode::Char('c'), KeyModifiers::CONTROL));
-    assert!(b.quit, "Ctrl-C quits even from a popup");
+    assert!(b.quitting(), "Ctrl-C quits even from a popup");
 }
 
 #[test]
@@ -219,45 +235,56 @@ fn a_stale_result_is_dropped() {
     assert!(new.generation > old.generation);
     let stale = Msg { generation: old.generation, payload: Payload::Failed("old".into()), elapsed: Duration::ZERO };
     assert!(!a.on_message(stale));
-    assert!(a.status.error.is_none(), "a result for old parameters is never shown");
+    assert!(a.status().error.is_none(), "a result for old parameters is never shown");
     let current = Msg { generation: new.generation, payload: Payload::Failed("new".into()), elapsed: Duration::ZERO };
     assert!(a.on_message(current));
-    assert_eq!(a.status.error.as_deref(), Some("new"));
+    assert_eq!(a.status().error.as_deref(), Some("new"));
 }
 
+/// The worker itself, without the app's filter: a new job cancels the running one, which
+/// never completes, and nothing of the old job arrives once the new one has begun.
 #[test]
-fn the_worker_delivers_the_latest_request_only() {
+fn the_worker_cancels_a_running_job_for_the_latest() {
     use std::sync::mpsc::channel;
     let (tx, rx) = channel();
     let tx = std::sync::Mutex::new(tx);
     let mut worker = super::jobs::Worker::spawn(move |m| {
         let _ = tx.lock().unwrap().send(m);
-    });
+    })
+    .unwrap();
     let mut a = app("table1_b01");
+    a.select_method(1); // integration: a long sweep
+    a.set_sweep(SweepRange { from: 0.6, to: 1.1, points: 3000 });
     let first = a.job();
-    worker.submit(first);
-    focus_on(&mut a, "ω");
-    press(&mut a, KeyCode::Right);
-    let second = a.job();
-    let latest = second.generation;
-    worker.submit(second);
-    // Apply everything until the sweep of the latest request is in.
+    worker.submit(first.clone());
+    // Wait until the first job is under way (its main result is in), then supersede it.
     loop {
         let m = rx.recv_timeout(Duration::from_secs(60)).expect("the worker answers");
-        let done = m.generation == latest && matches!(m.payload, Payload::Sweep(_));
-        a.on_message(m);
-        if done {
+        if m.generation == first.generation && matches!(m.payload, Payload::Main(_)) {
             break;
         }
     }
-    assert!(
-        (a.main.as_ref().unwrap().steady.omega - a.model.omega).abs() < 1e-15,
-        "the shown result is for the current w"
-    );
-    assert!(a
-        .sweep_points
-        .iter()
-        .all(|p| p.direction == backlash::sweep::Direction::Up || p.direction == backlash::sweep::Direction::Down));
+    a.set_sweep(SweepRange { from: 0.6, to: 1.1, points: 10 });
+    let second = a.job();
+    worker.submit(second.clone());
+    let mut second_started = false;
+    loop {
+        let m = rx.recv_timeout(Duration::from_secs(60)).expect("the worker answers");
+        if m.generation == first.generation {
+            assert!(!second_started, "a message of the old job after the new one began");
+            assert!(!matches!(m.payload, Payload::Sweep(_)), "the old sweep ran to its end: not cancelled");
+            continue;
+        }
+        assert_eq!(m.generation, second.generation);
+        second_started = true;
+        if let Payload::Main(result) = &m.payload {
+            assert_eq!(result.steady.omega, second.model.omega);
+        }
+        if let Payload::Sweep(response) = m.payload {
+            assert_eq!(response.points.len(), 20, "the new job's own sweep, both ways");
+            break;
+        }
+    }
 }
 
 /// A writer that counts the bytes the terminal backend sends.
@@ -289,26 +316,52 @@ fn few_bytes_are_written_per_slider_step() {
         TerminalOptions { viewport: Viewport::Fixed(size) },
     )
     .unwrap();
-    terminal.draw(|f| render::draw(f, &a)).unwrap();
+    let mut screen = Screen::default();
+    terminal.draw(|f| render::draw(f, &a, &mut screen)).unwrap();
     let full = counter.0.swap(0, Ordering::Relaxed);
     focus_on(&mut a, "ω");
     press(&mut a, KeyCode::Right);
     settle(&mut a);
-    terminal.draw(|f| render::draw(f, &a)).unwrap();
+    terminal.draw(|f| render::draw(f, &a, &mut screen)).unwrap();
     let step = counter.0.load(Ordering::Relaxed);
     eprintln!("bytes: first full frame {full}, one slider step {step}");
-    assert!(step < full, "only changed cells are written: {step} vs {full}");
+    // Only changed cells are written: the curves and a few numbers, not the frame.
+    assert!(step * 4 < full, "a step wrote {step} bytes of a {full}-byte frame");
 }
 
 #[test]
 fn render_command_prints_a_frame() {
-    let text = super::render_frame(Some("table1_b1"), "exact", "main", "100x30", Some("dark"), false).unwrap();
+    use super::RenderView;
+    let text =
+        super::render_frame(Some("table1_b1"), "exact", RenderView::Main, "100x30", Some("dark"), false).unwrap();
     assert_eq!(text.lines().count(), 30);
     assert!(text.contains("d(t) from rest"));
-    let ansi = super::render_frame(Some("table1_b1"), "exact", "help", "100x30", Some("dark"), true).unwrap();
+    let ansi = super::render_frame(Some("table1_b1"), "exact", RenderView::Help, "100x30", Some("dark"), true).unwrap();
     assert!(ansi.contains("\u{1b}["));
-    assert!(super::render_frame(None, "magic", "main", "100x30", None, false).unwrap_err().contains("unknown method"));
-    assert!(super::render_frame(None, "exact", "main", "100by30", None, false).unwrap_err().contains("WxH"));
+    let err = |r: anyhow::Result<String>| crate::one_line(&r.unwrap_err());
+    assert!(err(super::render_frame(None, "magic", RenderView::Main, "100x30", None, false)).contains("unknown method"));
+    assert!(err(super::render_frame(None, "exact", RenderView::Main, "100by30", None, false)).contains("WxH"));
+}
+
+#[test]
+fn export_writes_the_shown_data_as_csv() {
+    let dir = std::env::temp_dir().join(format!("backlash-export-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut a = app_in("table1_b01", dir.join("presets"), dir.clone());
+    settle(&mut a);
+    press(&mut a, KeyCode::Char('e'));
+    let message = a.status().message.clone().unwrap_or_default();
+    assert!(message.starts_with("exported "), "{message:?} {:?}", a.status().error);
+    let mut names: Vec<String> =
+        std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+    names.sort();
+    assert_eq!(names.len(), 3, "{names:?}");
+    for (name, header) in names.iter().zip(["frequency,amplitude", "omega,direction", "t,d,v"]) {
+        let text = std::fs::read_to_string(dir.join(name)).unwrap();
+        assert!(text.starts_with(header), "{name}: {}", &text[..40.min(text.len())]);
+        assert!(text.lines().count() > 10, "{name}");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
@@ -316,20 +369,21 @@ fn mouse_clicks_focus_scrolls_and_drags_change_values() {
     use ratatui::crossterm::event::{MouseButton, MouseEvent, MouseEventKind};
     let mut a = app("table1_b1");
     settle(&mut a);
-    frame(&a, 120, 40); // lays out the panel the mouse reads
-    let rows = a.panel_rows.get();
+    let mut screen = Screen::default();
+    frame_with(&a, &mut screen, 120, 40); // lays out the panel the mouse reads
+    let rows = screen.panel_rows;
     let mouse = |kind, column, row| MouseEvent { kind, column, row, modifiers: KeyModifiers::NONE };
-    let b_row = a.sliders.iter().position(|s| s.symbol == "b").unwrap() as u16;
-    a.on_mouse(mouse(MouseEventKind::Down(MouseButton::Left), rows.x + 1, rows.y + b_row));
-    a.on_mouse(mouse(MouseEventKind::Up(MouseButton::Left), rows.x + 1, rows.y + b_row));
-    assert_eq!(a.sliders[a.focus].symbol, "b", "a click focuses the row");
-    assert_eq!(a.model.half_backlash, 1.0, "a click on the name does not move the value");
-    a.on_mouse(mouse(MouseEventKind::ScrollUp, rows.x + 1, rows.y + b_row));
-    assert!((a.model.half_backlash - 1.005).abs() < 1e-12);
+    let b_row = a.sliders().iter().position(|s| s.symbol == "b").unwrap() as u16;
+    a.on_mouse(mouse(MouseEventKind::Down(MouseButton::Left), rows.x + 1, rows.y + b_row), &screen);
+    a.on_mouse(mouse(MouseEventKind::Up(MouseButton::Left), rows.x + 1, rows.y + b_row), &screen);
+    assert_eq!(a.sliders()[a.focus()].symbol, "b", "a click focuses the row");
+    assert_eq!(a.model().half_backlash, 1.0, "a click on the name does not move the value");
+    a.on_mouse(mouse(MouseEventKind::ScrollUp, rows.x + 1, rows.y + b_row), &screen);
+    assert!((a.model().half_backlash - 1.005).abs() < 1e-12);
     // Dragging to the right end of the bar sets the maximum.
     let (bar_start, bar_width) = super::render::params_bar_columns(rows);
-    a.on_mouse(mouse(MouseEventKind::Down(MouseButton::Left), bar_start, rows.y + b_row));
-    assert_eq!(a.model.half_backlash, 0.0);
-    a.on_mouse(mouse(MouseEventKind::Drag(MouseButton::Left), bar_start + bar_width - 1, rows.y + b_row));
-    assert_eq!(a.model.half_backlash, 10.0);
+    a.on_mouse(mouse(MouseEventKind::Down(MouseButton::Left), bar_start, rows.y + b_row), &screen);
+    assert_eq!(a.model().half_backlash, 0.0);
+    a.on_mouse(mouse(MouseEventKind::Drag(MouseButton::Left), bar_start + bar_width - 1, rows.y + b_row), &screen);
+    assert_eq!(a.model().half_backlash, 10.0);
 }

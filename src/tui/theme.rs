@@ -1,6 +1,7 @@
 //! Colour themes: `themes/*.toml` compiled in, overridable by files of the same name in the
 //! user's folder; `mono` when NO_COLOR is set.
 
+use backlash::preset::{from_toml, line_of, read_text};
 use backlash::{Error, Result};
 use ratatui::style::{Color, Modifier, Style};
 use serde::Deserialize;
@@ -95,64 +96,55 @@ impl Theme {
     }
 }
 
-fn color(field: &str, text: &str, origin: &str) -> Result<Color> {
-    Color::from_str(text.trim()).map_err(|_| Error::File {
-        path: origin.to_string(),
-        message: format!("colors.{field} = \"{text}\" is not a colour: use a name (red, lightblue), #rrggbb, an index 0-255 or reset"),
-    })
+/// A refused value of a theme file, with the line it is on.
+fn invalid(text: &str, origin: &str, key: &str, message: String) -> Error {
+    Error::Invalid { origin: origin.to_string(), line: line_of(text, key), source: Box::new(Error::Input(message)) }
 }
 
 /// Parses theme text; `origin` names the file in errors.
 pub fn parse(text: &str, origin: &str) -> Result<Theme> {
-    let file: ThemeFile = toml::from_str(text)
-        .map_err(|e| Error::File { path: origin.to_string(), message: backlash::preset::toml_error(text, &e) })?;
+    let file: ThemeFile = from_toml(text, origin)?;
+    let color = |field: &str, value: &str| -> Result<Color> {
+        Color::from_str(value.trim()).map_err(|_| {
+            let key = field.split('[').next().unwrap_or(field);
+            invalid(text, origin, key, format!(
+                "colors.{field} = \"{value}\" is not a colour: use a name (red, lightblue), #rrggbb, an index 0-255 or reset"
+            ))
+        })
+    };
     let c = &file.colors;
     if c.series.is_empty() {
-        return Err(Error::File {
-            path: origin.to_string(),
-            message: "colors.series needs at least one colour".into(),
-        });
+        return Err(invalid(text, origin, "series", "colors.series needs at least one colour".into()));
     }
     let all_reset = [&c.foreground, &c.accent, &c.up, &c.down].iter().all(|s| s.trim() == "reset");
     Ok(Theme {
         name: file.name.clone(),
         description: file.description.clone(),
-        background: color("background", &c.background, origin)?,
-        foreground: color("foreground", &c.foreground, origin)?,
-        muted: color("muted", &c.muted, origin)?,
-        border: color("border", &c.border, origin)?,
-        accent: color("accent", &c.accent, origin)?,
-        selection: color("selection", &c.selection, origin)?,
-        error: color("error", &c.error, origin)?,
-        warning: color("warning", &c.warning, origin)?,
-        ok: color("ok", &c.ok, origin)?,
-        band: color("band", &c.band, origin)?,
-        up: color("up", &c.up, origin)?,
-        down: color("down", &c.down, origin)?,
-        unstable: color("unstable", &c.unstable, origin)?,
-        cursor: color("cursor", &c.cursor, origin)?,
-        series: c
-            .series
-            .iter()
-            .enumerate()
-            .map(|(i, s)| color(&format!("series[{i}]"), s, origin))
-            .collect::<Result<_>>()?,
+        background: color("background", &c.background)?,
+        foreground: color("foreground", &c.foreground)?,
+        muted: color("muted", &c.muted)?,
+        border: color("border", &c.border)?,
+        accent: color("accent", &c.accent)?,
+        selection: color("selection", &c.selection)?,
+        error: color("error", &c.error)?,
+        warning: color("warning", &c.warning)?,
+        ok: color("ok", &c.ok)?,
+        band: color("band", &c.band)?,
+        up: color("up", &c.up)?,
+        down: color("down", &c.down)?,
+        unstable: color("unstable", &c.unstable)?,
+        cursor: color("cursor", &c.cursor)?,
+        series: c.series.iter().enumerate().map(|(i, s)| color(&format!("series[{i}]"), s)).collect::<Result<_>>()?,
         monochrome: all_reset,
     })
-}
-
-/// The user's theme folder: `$XDG_CONFIG_HOME/backlash/themes`, else `~/.config/backlash/themes`.
-pub fn user_dir() -> Option<PathBuf> {
-    backlash::preset::user_dir().and_then(|p| p.parent().map(|d| d.join("themes")))
 }
 
 /// Built-in themes with user files merged in (same name replaces), and the errors of user
 /// files that could not be read.
 pub fn load_all(dir: Option<&Path>) -> (Vec<Theme>, Vec<String>) {
-    let mut themes: Vec<Theme> = BUILT_IN
-        .iter()
-        .map(|(name, text)| parse(text, &format!("built-in theme {name}")).expect("built-in themes are tested"))
-        .collect();
+    // A test parses every built-in theme, so none is skipped in a released build.
+    let mut themes: Vec<Theme> =
+        BUILT_IN.iter().filter_map(|(name, text)| parse(text, &format!("built-in theme {name}")).ok()).collect();
     let mut errors = Vec::new();
     if let Some(entries) = dir.and_then(|d| std::fs::read_dir(d).ok()) {
         let mut paths: Vec<PathBuf> = entries
@@ -162,10 +154,7 @@ pub fn load_all(dir: Option<&Path>) -> (Vec<Theme>, Vec<String>) {
         paths.sort();
         for path in paths {
             let origin = path.display().to_string();
-            match std::fs::read_to_string(&path)
-                .map_err(|e| Error::File { path: origin.clone(), message: e.to_string() })
-                .and_then(|t| parse(&t, &origin))
-            {
+            match read_text(&path).and_then(|t| parse(&t, &origin)) {
                 Ok(theme) => match themes.iter_mut().find(|t| t.name == theme.name) {
                     Some(slot) => *slot = theme,
                     None => themes.push(theme),
@@ -197,6 +186,9 @@ mod tests {
 
     #[test]
     fn built_ins_parse_and_mono_is_monochrome() {
+        for (name, text) in BUILT_IN {
+            parse(text, name).unwrap();
+        }
         let (themes, errors) = load_all(None);
         assert!(errors.is_empty());
         assert_eq!(themes.len(), 5);
@@ -211,6 +203,7 @@ mod tests {
         let bad = include_str!("../../themes/dark.toml").replace("\"#89b4fa\"", "\"notacolour\"");
         let e = parse(&bad, "my.toml").unwrap_err().to_string();
         assert!(e.contains("my.toml") && e.contains("colors.accent") && e.contains("notacolour"), "{e}");
+        assert!(e.contains("line 9"), "{e}");
         let unknown = include_str!("../../themes/dark.toml").replace("muted =", "mutted =");
         let e = parse(&unknown, "my.toml").unwrap_err().to_string();
         assert!(e.contains("line") && e.contains("mutted"), "{e}");

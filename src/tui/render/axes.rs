@@ -3,6 +3,7 @@
 
 use super::super::app::App;
 use super::super::sliders::format_number;
+use super::Screen;
 
 /// A step of 1, 2 or 5 times a power of ten near `raw`.
 fn nice_step(raw: f64) -> f64 {
@@ -51,14 +52,15 @@ pub fn nice_axis(lo: f64, hi: f64, max_ticks: usize) -> ([f64; 2], Vec<String>) 
 /// The axes of chart `name`: computed from the data, or the held ones while scales are held.
 pub fn held_axes(
     app: &App,
+    screen: &mut Screen,
     name: &'static str,
     x: (f64, f64),
     y: (f64, f64),
     ticks: (usize, usize),
 ) -> (AxisSpec, AxisSpec) {
     let fresh = (nice_axis(x.0, x.1, ticks.0), nice_axis(y.0, y.1, ticks.1));
-    let mut held = app.held.borrow_mut();
-    if app.hold_scale {
+    let held = &mut screen.held;
+    if app.hold_scale() {
         if let Some((xb, yb)) = held.get(name) {
             let relabel = |b: [f64; 2], n: usize| -> ([f64; 2], Vec<String>) {
                 let n = n.max(2);

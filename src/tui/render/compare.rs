@@ -4,8 +4,8 @@
 use super::super::app::App;
 use super::super::sliders::format_number;
 use super::axes::{extent, held_axes, ticks_for};
-use super::{panel, placeholder};
-use ratatui::layout::{Constraint, Direction, Layout, Rect};
+use super::{panel, placeholder, Screen};
+use ratatui::layout::{Constraint, Layout, Rect};
 use ratatui::symbols::Marker;
 use ratatui::text::Span;
 use ratatui::widgets::{Axis, Cell, Chart, Dataset, GraphType, LegendPosition, Row, Table};
@@ -23,20 +23,15 @@ fn markers(app: &App, i: usize) -> Marker {
     }
 }
 
-pub fn draw(frame: &mut Frame, app: &App, area: Rect) {
-    let Some(rows) = &app.compare else {
+pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
+    let Some(rows) = app.comparison() else {
         return placeholder(frame, app, area, " Compare ", "computing every method…");
     };
     let theme = app.theme();
-    let parts = Layout::default()
-        .direction(Direction::Vertical)
-        .constraints([Constraint::Percentage(60), Constraint::Min(8)])
-        .split(area);
-    let top = Layout::default()
-        .direction(Direction::Horizontal)
-        .constraints([Constraint::Percentage(60), Constraint::Percentage(40)])
-        .split(parts[0]);
-    let period = app.model.period();
+    let [charts, table_area] = Layout::vertical([Constraint::Percentage(60), Constraint::Min(8)]).areas(area);
+    let [orbits_area, harmonics_area] =
+        Layout::horizontal([Constraint::Percentage(60), Constraint::Percentage(40)]).areas(charts);
+    let period = app.model().period();
     // Two excitation periods of each orbit.
     let orbits: Vec<Labelled> = rows
         .iter()
@@ -55,7 +50,8 @@ pub fn draw(frame: &mut Frame, app: &App, area: Rect) {
         })
         .collect();
     let (x, y) = extent(orbits.iter().flat_map(|o| o.2.iter().copied()));
-    let ((xb, xl), (yb, yl)) = held_axes(app, "compare", x, y, ticks_for(top[0].width, top[0].height));
+    let ((xb, xl), (yb, yl)) =
+        held_axes(app, screen, "compare", x, y, ticks_for(orbits_area.width, orbits_area.height));
     let datasets: Vec<Dataset> = orbits
         .iter()
         .map(|(name, i, pts)| {
@@ -79,7 +75,7 @@ pub fn draw(frame: &mut Frame, app: &App, area: Rect) {
         .y_axis(Axis::default().bounds(yb).labels(yl).style(theme.fg(theme.muted)))
         .legend_position(Some(LegendPosition::TopRight))
         .hidden_legend_constraints((Constraint::Ratio(1, 1), Constraint::Ratio(1, 1)));
-    frame.render_widget(chart, top[0]);
+    frame.render_widget(chart, orbits_area);
     // Harmonics 1..8 in decades, one marker series per method.
     let lines: Vec<Labelled> = rows
         .iter()
@@ -125,9 +121,9 @@ pub fn draw(frame: &mut Frame, app: &App, area: Rect) {
                 .style(theme.fg(theme.muted)),
         )
         .y_axis(Axis::default().bounds([0.0, 8.0]).labels(ylabels).style(theme.fg(theme.muted)));
-    frame.render_widget(chart, top[1]);
+    frame.render_widget(chart, harmonics_area);
     // The table: harmonics h2, h3 only where there is room.
-    let wide = parts[1].width >= 75;
+    let wide = table_area.width >= 75;
     let mut head = vec!["method", "ampl.", "Δ exact", "h1"];
     if wide {
         head.extend(["h2", "h3"]);
@@ -182,8 +178,8 @@ pub fn draw(frame: &mut Frame, app: &App, area: Rect) {
         .header(header)
         .block(panel(
             app,
-            format!(" All methods at ω = {} (perturbation neglects damping) ", format_number(app.model.omega)),
+            format!(" All methods at ω = {} (perturbation neglects damping) ", format_number(app.model().omega)),
         ))
         .style(theme.base());
-    frame.render_widget(table, parts[1]);
+    frame.render_widget(table, table_area);
 }

@@ -3,8 +3,8 @@
 
 use super::super::app::App;
 use super::axes::{extent, held_axes, ticks_for};
-use super::{panel, placeholder};
-use backlash::sweep::{BifurcationKind, Direction, SweepPoint};
+use super::{panel, placeholder, Screen};
+use backlash::response::{BifurcationKind, Curve, SweepPoint};
 use ratatui::layout::{Constraint, Rect};
 use ratatui::symbols::Marker;
 use ratatui::text::Span;
@@ -15,7 +15,7 @@ use ratatui::Frame;
 type Run = ((Option<bool>, Option<u32>), Vec<(f64, f64)>);
 
 /// One line or scatter of the chart: name, colour, marker, kind, points.
-type Curve = (String, ratatui::style::Color, Marker, GraphType, Vec<(f64, f64)>);
+type Trace = (String, ratatui::style::Color, Marker, GraphType, Vec<(f64, f64)>);
 
 /// Runs of consecutive points with the same stability, for separate line datasets.
 fn runs(points: &[&SweepPoint]) -> Vec<Run> {
@@ -37,24 +37,24 @@ fn runs(points: &[&SweepPoint]) -> Vec<Run> {
     out
 }
 
-pub fn draw(frame: &mut Frame, app: &App, area: Rect) {
+pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
     let theme = app.theme();
-    if app.sweep_points.is_empty() {
-        let why = if app.status.computing { "sweeping…" } else { "no sweep yet" };
+    if app.sweep_points().is_empty() {
+        let why = if app.status().computing { "sweeping…" } else { "no sweep yet" };
         return placeholder(frame, app, area, " Frequency response ", why);
     }
-    let pick = |d: Direction| -> Vec<&SweepPoint> { app.sweep_points.iter().filter(|p| p.direction == d).collect() };
-    let mut series: Vec<Curve> = Vec::new();
+    let pick = |c: Curve| -> Vec<&SweepPoint> { app.sweep_points().iter().filter(|p| p.curve == c).collect() };
+    let mut series: Vec<Trace> = Vec::new();
     let line = |pts: &[&SweepPoint]| pts.iter().map(|p| (p.omega, p.amplitude)).collect::<Vec<_>>();
-    let up = pick(Direction::Up);
-    let down = pick(Direction::Down);
+    let up = pick(Curve::UP);
+    let down = pick(Curve::DOWN);
     if !up.is_empty() {
         series.push(("up".into(), theme.up, Marker::Braille, GraphType::Line, line(&up)));
     }
     if !down.is_empty() {
         series.push(("down".into(), theme.down, Marker::Braille, GraphType::Line, line(&down)));
     }
-    let branch = pick(Direction::Branch);
+    let branch = pick(Curve::Branch);
     let mut named = (false, false, false);
     for ((stable, period), run) in runs(&branch) {
         let (name, color, marker) = match (stable, period) {
@@ -71,21 +71,19 @@ pub fn draw(frame: &mut Frame, app: &App, area: Rect) {
         }
         series.push((name, color, marker, GraphType::Line, run));
     }
-    for (d, name, color) in
-        [(Direction::InPhase, "in phase", theme.up), (Direction::OutOfPhase, "out of phase", theme.down)]
-    {
+    for (d, name, color) in [(Curve::InPhase, "in phase", theme.up), (Curve::OutOfPhase, "out of phase", theme.down)] {
         let pts = pick(d);
         if !pts.is_empty() {
             series.push((name.into(), color, Marker::Braille, GraphType::Scatter, line(&pts)));
         }
     }
     let marks: Vec<(f64, f64)> =
-        app.response.iter().flat_map(|r| r.bifurcations.iter().map(|b| (b.omega, b.amplitude))).collect();
+        app.response().iter().flat_map(|r| r.bifurcations.iter().map(|b| (b.omega, b.amplitude))).collect();
     let (x, y) = extent(series.iter().flat_map(|s| s.4.iter().copied()));
-    let x = (x.0.min(app.sweep.from).min(app.model.omega), x.1.max(app.sweep.to).max(app.model.omega));
+    let x = (x.0.min(app.sweep().from).min(app.model().omega), x.1.max(app.sweep().to).max(app.model().omega));
     let y = (0.0f64.min(y.0), y.1);
-    let ((xb, xl), (yb, yl)) = held_axes(app, "frequency", x, y, ticks_for(area.width, area.height));
-    let cursor = [(app.model.omega, yb[0]), (app.model.omega, yb[1])];
+    let ((xb, xl), (yb, yl)) = held_axes(app, screen, "frequency", x, y, ticks_for(area.width, area.height));
+    let cursor = [(app.model().omega, yb[0]), (app.model().omega, yb[1])];
     let mut datasets: Vec<Dataset> = series
         .iter()
         .map(|(name, color, marker, kind, data)| {
@@ -113,15 +111,14 @@ pub fn draw(frame: &mut Frame, app: &App, area: Rect) {
             .graph_type(GraphType::Line)
             .style(theme.fg(theme.cursor))
             .data(&cursor)
-            .name(format!("ω = {}", super::super::sliders::format_number(app.model.omega))),
+            .name(format!("ω = {}", super::super::sliders::format_number(app.model().omega))),
     );
-    let progress = match app.status.progress {
-        Some((done, total)) if app.status.computing && total > 0 => format!(" · {done}/{total}"),
-        _ if app.status.computing => " · …".into(),
+    let progress = match app.status().progress {
+        Some((done, total)) if app.status().computing && total > 0 => format!(" · {done}/{total}"),
+        _ if app.status().computing => " · …".into(),
         _ => String::new(),
     };
-    let folds =
-        app.response.as_ref().map_or(0, |r| r.bifurcations.iter().filter(|b| b.kind == BifurcationKind::Fold).count());
+    let folds = app.response().map_or(0, |r| r.bifurcations.iter().filter(|b| b.kind == BifurcationKind::Fold).count());
     let fold_note = if folds > 0 { format!(" · {folds} folds") } else { String::new() };
     let chart = Chart::new(datasets)
         .block(panel(app, format!(" Frequency response{fold_note}{progress} ")))

@@ -1,5 +1,6 @@
-//! Drawing: one file per panel. Everything here reads the `App` and draws; nothing changes it
-//! except the remembered chart scales and the panel geometry the mouse needs.
+//! Drawing: one file per panel. Everything here reads the `App` and draws; what a frame
+//! remembers for the next one (scroll, the panel's rectangle for the mouse, held scales) is
+//! the `Screen`, passed in as `&mut`.
 
 mod axes;
 mod compare;
@@ -13,22 +14,40 @@ mod time;
 
 use super::app::{App, View};
 use ratatui::buffer::Buffer;
-use ratatui::layout::{Constraint, Direction, Layout, Rect};
+use ratatui::layout::{Constraint, Layout, Rect};
 use ratatui::style::{Modifier, Style};
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Block, Paragraph, Tabs, Wrap};
 use ratatui::Frame;
+use std::collections::HashMap;
 
-/// The smallest terminal the full view fits in.
 pub use params::bar_columns as params_bar_columns;
 
+/// The smallest terminal the full view fits in.
 pub const MIN_WIDTH: u16 = 60;
 pub const MIN_HEIGHT: u16 = 20;
 
-pub fn draw(frame: &mut Frame, app: &App) {
+/// What drawing keeps from one frame to the next.
+#[derive(Debug, Clone, Default)]
+pub struct Screen {
+    /// Where the parameter rows were drawn (for the mouse).
+    pub panel_rows: Rect,
+    /// The first parameter row shown.
+    pub panel_scroll: usize,
+    /// Chart scales held while sliders move: chart name to (x bounds, y bounds).
+    pub held: HashMap<&'static str, ([f64; 2], [f64; 2])>,
+    /// The app's scale epoch the held scales belong to.
+    pub held_epoch: u64,
+}
+
+pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen) {
     let area = frame.area();
     let theme = app.theme();
     frame.buffer_mut().set_style(area, theme.base());
+    if screen.held_epoch != app.scale_epoch() || !app.hold_scale() {
+        screen.held.clear();
+        screen.held_epoch = app.scale_epoch();
+    }
     if area.width < MIN_WIDTH || area.height < MIN_HEIGHT {
         let text = vec![
             Line::from(Span::styled("backlash", theme.title())),
@@ -41,11 +60,10 @@ pub fn draw(frame: &mut Frame, app: &App) {
         frame.render_widget(Paragraph::new(text).wrap(Wrap { trim: true }).style(theme.base()), area);
         return;
     }
-    let rows = Layout::default()
-        .direction(Direction::Vertical)
-        .constraints([Constraint::Length(1), Constraint::Min(10), Constraint::Length(1), Constraint::Length(1)])
-        .split(area);
-    draw_tabs(frame, app, rows[0]);
+    let [tabs, body, status_line, footer] =
+        Layout::vertical([Constraint::Length(1), Constraint::Min(10), Constraint::Length(1), Constraint::Length(1)])
+            .areas(area);
+    draw_tabs(frame, app, tabs);
     let panel_width = if area.width >= 120 {
         44
     } else if area.width >= 90 {
@@ -53,19 +71,16 @@ pub fn draw(frame: &mut Frame, app: &App) {
     } else {
         32
     };
-    let body = Layout::default()
-        .direction(Direction::Horizontal)
-        .constraints([Constraint::Length(panel_width), Constraint::Min(20)])
-        .split(rows[1]);
-    params::draw(frame, app, body[0]);
-    match app.view {
-        View::Main => draw_main(frame, app, body[1]),
-        View::Compare => compare::draw(frame, app, body[1]),
+    let [panel_area, charts] = Layout::horizontal([Constraint::Length(panel_width), Constraint::Min(20)]).areas(body);
+    params::draw(frame, app, screen, panel_area);
+    match app.view() {
+        View::Main => draw_main(frame, app, screen, charts),
+        View::Compare => compare::draw(frame, app, screen, charts),
     }
-    status::draw_status(frame, app, rows[2]);
-    status::draw_footer(frame, app, rows[3]);
-    if let Some(error) = &app.status.error {
-        popups::draw_error(frame, app, body[1], error);
+    status::draw_status(frame, app, status_line);
+    status::draw_footer(frame, app, footer);
+    if let Some(error) = &app.status().error {
+        popups::draw_error(frame, app, charts, error);
     }
     popups::draw(frame, app, area);
 }
@@ -75,44 +90,33 @@ fn draw_tabs(frame: &mut Frame, app: &App, area: Rect) {
     let titles: Vec<Line> =
         backlash::METHODS.iter().enumerate().map(|(i, m)| Line::from(format!("{} {}", i + 1, m.title))).collect();
     let tabs = Tabs::new(titles)
-        .select(app.method)
+        .select(app.method())
         .style(theme.fg(theme.muted))
         .highlight_style(theme.selected())
         .divider(Span::styled("│", theme.fg(theme.border)));
-    let view = match app.view {
+    let view = match app.view() {
         View::Main => "main",
         View::Compare => "compare (c)",
     };
-    let right = format!(" {} · {} · theme {} ", app.preset.name, view, theme.name);
+    let right = format!(" {} · {} · theme {} ", app.preset().name, view, theme.name);
     let width = (right.chars().count() as u16).min(area.width / 2);
-    let split = Layout::default()
-        .direction(Direction::Horizontal)
-        .constraints([Constraint::Min(10), Constraint::Length(width)])
-        .split(area);
-    frame.render_widget(tabs, split[0]);
+    let [left, right_area] = Layout::horizontal([Constraint::Min(10), Constraint::Length(width)]).areas(area);
+    frame.render_widget(tabs, left);
     frame.render_widget(
         Paragraph::new(right).style(theme.fg(theme.muted)).alignment(ratatui::layout::Alignment::Right),
-        split[1],
+        right_area,
     );
 }
 
-fn draw_main(frame: &mut Frame, app: &App, area: Rect) {
-    let rows = Layout::default()
-        .direction(Direction::Vertical)
-        .constraints([Constraint::Percentage(50), Constraint::Percentage(50)])
-        .split(area);
-    let top = Layout::default()
-        .direction(Direction::Horizontal)
-        .constraints([Constraint::Percentage(58), Constraint::Percentage(42)])
-        .split(rows[0]);
-    let bottom = Layout::default()
-        .direction(Direction::Horizontal)
-        .constraints([Constraint::Percentage(58), Constraint::Percentage(42)])
-        .split(rows[1]);
-    time::draw(frame, app, top[0]);
-    spectrum::draw(frame, app, top[1]);
-    frequency::draw(frame, app, bottom[0]);
-    phase::draw(frame, app, bottom[1]);
+fn draw_main(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
+    let [top, bottom] = Layout::vertical([Constraint::Percentage(50), Constraint::Percentage(50)]).areas(area);
+    let columns = [Constraint::Percentage(58), Constraint::Percentage(42)];
+    let [time_area, spectrum_area] = Layout::horizontal(columns).areas(top);
+    let [frequency_area, phase_area] = Layout::horizontal(columns).areas(bottom);
+    time::draw(frame, app, screen, time_area);
+    spectrum::draw(frame, app, spectrum_area);
+    frequency::draw(frame, app, screen, frequency_area);
+    phase::draw(frame, app, screen, phase_area);
 }
 
 /// A bordered block with the theme's colours and a title.
@@ -124,7 +128,7 @@ pub fn panel<'a>(app: &App, title: impl Into<Line<'a>>) -> Block<'a> {
 /// A panel's body when there is nothing to draw: why.
 pub fn placeholder(frame: &mut Frame, app: &App, area: Rect, title: &str, why: &str) {
     let theme = app.theme();
-    let why = if app.status.computing || app.status.error.is_none() { why } else { "no result: see the error" };
+    let why = if app.status().computing || app.status().error.is_none() { why } else { "no result: see the error" };
     frame.render_widget(
         Paragraph::new(why.to_string())
             .wrap(Wrap { trim: true })

@@ -2,7 +2,7 @@
 
 use super::super::app::App;
 use super::super::sliders::{self, Scale};
-use super::panel;
+use super::{panel, Screen};
 use ratatui::layout::Rect;
 use ratatui::style::Modifier;
 use ratatui::text::{Line, Span};
@@ -15,15 +15,15 @@ pub fn bar_columns(rows: Rect) -> (u16, u16) {
     (rows.x + rows.width - width, width)
 }
 
-pub fn draw(frame: &mut Frame, app: &App, area: Rect) {
+pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
     let theme = app.theme();
-    let block = panel(app, format!(" Parameters · {} ", backlash::METHODS[app.method].title));
+    let block = panel(app, format!(" Parameters · {} ", backlash::METHODS[app.method()].title));
     let full = block.inner(area);
     frame.render_widget(block, area);
     // The last row tells the focused slider's range and steps.
     let inner = Rect { height: full.height.saturating_sub(1), ..full };
     let hint_area = Rect { y: full.y + full.height.saturating_sub(1), height: full.height.min(1), ..full };
-    if let Some(s) = app.sliders.get(app.focus) {
+    if let Some(s) = app.sliders().get(app.focus()) {
         let range = match &s.scale {
             Scale::Linear { step } => format!(
                 "{} .. {} · step {}",
@@ -45,22 +45,22 @@ pub fn draw(frame: &mut Frame, app: &App, area: Rect) {
     }
     let height = inner.height as usize;
     // Keep the focused row in view.
-    let mut scroll = app.panel_scroll.get();
-    if app.focus < scroll {
-        scroll = app.focus;
-    } else if app.focus >= scroll + height {
-        scroll = app.focus + 1 - height;
+    let mut scroll = screen.panel_scroll;
+    if app.focus() < scroll {
+        scroll = app.focus();
+    } else if app.focus() >= scroll + height {
+        scroll = app.focus() + 1 - height;
     }
-    scroll = scroll.min(app.sliders.len().saturating_sub(height));
-    app.panel_scroll.set(scroll);
-    app.panel_rows.set(inner);
+    scroll = scroll.min(app.sliders().len().saturating_sub(height));
+    screen.panel_scroll = scroll;
+    screen.panel_rows = inner;
     let (bar_start, bar_width) = bar_columns(inner);
     let text_width = (bar_start - inner.x).saturating_sub(1) as usize;
     let settings = app.method_settings();
     let mut lines = Vec::new();
-    for (i, slider) in app.sliders.iter().enumerate().skip(scroll).take(height) {
-        let focused = i == app.focus;
-        let value = sliders::text(slider, &app.model, &app.sweep, settings);
+    for (i, slider) in app.sliders().iter().enumerate().skip(scroll).take(height) {
+        let focused = i == app.focus();
+        let value = sliders::text(slider, app.model(), app.sweep(), settings);
         let symbol_width = 5;
         let value_width = value.chars().count().max(6);
         let name_width = text_width.saturating_sub(symbol_width + value_width + 1);
@@ -70,7 +70,7 @@ pub fn draw(frame: &mut Frame, app: &App, area: Rect) {
         let bar = match slider.scale {
             Scale::Choice(_) | Scale::List => format!("{:^w$}", "⏎ edit ←→", w = bar_width as usize),
             _ => {
-                let f = sliders::number(slider, &app.model, &app.sweep, settings)
+                let f = sliders::number(slider, app.model(), app.sweep(), settings)
                     .map(|v| sliders::fraction(slider, v))
                     .unwrap_or(0.0);
                 let filled = ((bar_width as f64 - 1.0) * f).round() as usize;

@@ -2,23 +2,23 @@
 
 use super::super::app::App;
 use super::axes::{extent, held_axes, ticks_for};
-use super::{panel, placeholder};
+use super::{panel, placeholder, Screen};
 use ratatui::layout::Rect;
 use ratatui::symbols::Marker;
 use ratatui::text::Span;
 use ratatui::widgets::{Axis, Chart, Dataset, GraphType};
 use ratatui::Frame;
 
-pub fn draw(frame: &mut Frame, app: &App, area: Rect) {
-    let Some(main) = &app.main else {
+pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
+    let Some(main) = app.main_result() else {
         return placeholder(frame, app, area, " Phase plane ", "computing…");
     };
     let theme = app.theme();
     let orbit: Vec<(f64, f64)> = main.steady.orbit.states.iter().map(|s| (s[0], s[1])).collect();
     let poincare: Vec<(f64, f64)> = main.poincare.iter().map(|s| (s[0], s[1])).collect();
     let (x, y) = extent(orbit.iter().chain(&poincare).copied());
-    let ((xb, xl), (yb, yl)) = held_axes(app, "phase", x, y, ticks_for(area.width, area.height));
-    let b = app.model.half_backlash;
+    let ((xb, xl), (yb, yl)) = held_axes(app, screen, "phase", x, y, ticks_for(area.width, area.height));
+    let b = app.model().half_backlash;
     let walls = [[(b, yb[0]), (b, yb[1])], [(-b, yb[0]), (-b, yb[1])]];
     let mut datasets = Vec::new();
     for wall in &walls {
@@ -37,7 +37,7 @@ pub fn draw(frame: &mut Frame, app: &App, area: Rect) {
         Dataset::default()
             .marker(Marker::Braille)
             .graph_type(kind)
-            .style(theme.fg(theme.series_color(app.method)))
+            .style(theme.fg(theme.series_color(app.method())))
             .data(&orbit),
     );
     datasets.push(

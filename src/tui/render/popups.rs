@@ -2,28 +2,10 @@
 
 use super::super::app::{App, Popup};
 use super::panel;
-use ratatui::layout::{Constraint, Direction, Layout, Rect};
+use ratatui::layout::Rect;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Clear, List, ListItem, ListState, Paragraph, Wrap};
 use ratatui::Frame;
-
-/// Every key, for the help popup.
-pub const KEYS: &[(&str, &str)] = &[
-    ("↑ ↓  k j", "select a parameter (PgUp PgDn Home End jump)"),
-    ("← →  h l", "change it; Shift, Alt or Ctrl (or H L) for coarse steps"),
-    ("⏎  =", "type a value (the range is checked)"),
-    ("1 … 5  Tab", "method: exact, integration, perturbation, Ritz, harmonic balance"),
-    ("c", "compare view: every method side by side / back"),
-    ("p", "preset picker (built-in and your own)"),
-    ("s", "save the parameters as a preset"),
-    ("r", "reset to the loaded preset"),
-    ("t", "next colour theme"),
-    ("a", "hold the chart scales while sliders move / autoscale"),
-    ("e", "export time response, spectrum and sweep as CSV"),
-    ("?", "this help"),
-    ("q  Esc", "quit (Esc closes a popup first); Ctrl-C always quits"),
-    ("mouse", "click a parameter, drag its bar, scroll over it (--no-mouse: off)"),
-];
 
 fn centered(area: Rect, width: u16, height: u16) -> Rect {
     let w = width.min(area.width);
@@ -33,22 +15,23 @@ fn centered(area: Rect, width: u16, height: u16) -> Rect {
 
 pub fn draw(frame: &mut Frame, app: &App, area: Rect) {
     let theme = app.theme();
-    match &app.popup {
+    match app.popup() {
         None => {}
         Some(Popup::Help) => {
-            let rect = centered(area, 84, KEYS.len() as u16 + 6);
+            let keys = crate::tui::keymap::MAIN;
+            let rect = centered(area, 84, keys.len() as u16 + 6);
             frame.render_widget(Clear, rect);
-            let mut lines: Vec<Line> = KEYS
+            let mut lines: Vec<Line> = keys
                 .iter()
-                .map(|(k, what)| {
+                .map(|b| {
                     Line::from(vec![
-                        Span::styled(format!(" {k:<12}"), theme.title()),
-                        Span::styled(what.to_string(), theme.fg(theme.foreground)),
+                        Span::styled(format!(" {:<12}", b.keys), theme.title()),
+                        Span::styled(b.words.to_string(), theme.fg(theme.foreground)),
                     ])
                 })
                 .collect();
             lines.push(Line::from(""));
-            let folder = app.user_presets.as_ref().map_or("(no user folder)".into(), |d| d.display().to_string());
+            let folder = app.user_presets().map_or("(no user folder)".into(), |d| d.display().to_string());
             lines.push(Line::from(Span::styled(format!(" presets: {folder}"), theme.fg(theme.muted))));
             lines.push(Line::from(Span::styled(
                 " themes: the themes folder beside it; NO_COLOR picks mono",
@@ -60,11 +43,11 @@ pub fn draw(frame: &mut Frame, app: &App, area: Rect) {
             let rect = centered(
                 area,
                 area.width.saturating_sub(10).min(110),
-                (app.picker.len() as u16 * 2 + 4).min(area.height - 2),
+                (app.picker().len() as u16 * 2 + 4).min(area.height - 2),
             );
             frame.render_widget(Clear, rect);
             let items: Vec<ListItem> = app
-                .picker
+                .picker()
                 .iter()
                 .map(|e| {
                     let second = match &e.error {
@@ -80,10 +63,10 @@ pub fn draw(frame: &mut Frame, app: &App, area: Rect) {
             frame.render_stateful_widget(list, rect, &mut state);
         }
         Some(Popup::Input { text }) | Some(Popup::SaveAs { text }) => {
-            let title = match &app.popup {
+            let title = match app.popup() {
                 Some(Popup::SaveAs { .. }) => " Save preset as (name) ".to_string(),
                 _ => {
-                    let s = &app.sliders[app.focus];
+                    let s = &app.sliders()[app.focus()];
                     let range = if s.numeric() {
                         format!(
                             " {} .. {}",
@@ -105,16 +88,15 @@ pub fn draw(frame: &mut Frame, app: &App, area: Rect) {
 
 /// A computation error over the charts (not modal: the keys still work).
 pub fn draw_error(frame: &mut Frame, app: &App, area: Rect, error: &str) {
-    if app.popup.is_some() {
+    if app.popup().is_some() {
         return;
     }
     let theme = app.theme();
     let rect = centered(area, 70.min(area.width), 6);
-    let parts = Layout::default().direction(Direction::Vertical).constraints([Constraint::Min(1)]).split(rect);
-    frame.render_widget(Clear, parts[0]);
+    frame.render_widget(Clear, rect);
     let block = panel(app, Span::styled(" error ", theme.fg(theme.error))).border_style(theme.fg(theme.error));
     frame.render_widget(
         Paragraph::new(error.to_string()).wrap(Wrap { trim: true }).style(theme.fg(theme.error)).block(block),
-        parts[0],
+        rect,
     );
 }

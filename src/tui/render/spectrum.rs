@@ -12,11 +12,11 @@ use ratatui::Frame;
 const DECADES: f64 = 8.0;
 
 pub fn draw(frame: &mut Frame, app: &App, area: Rect) {
-    let Some(main) = &app.main else {
+    let Some(main) = app.main_result() else {
         return placeholder(frame, app, area, " Spectrum ", "computing…");
     };
     let theme = app.theme();
-    let w = app.model.omega;
+    let w = app.model().omega;
     let s = &main.spectrum;
     // Harmonics 0..=K of w on the x axis: labels land on each k w.
     let top_order = if area.width >= 60 { 8.0 } else { 5.0 };
@@ -42,7 +42,7 @@ pub fn draw(frame: &mut Frame, app: &App, area: Rect) {
     let datasets = vec![Dataset::default()
         .marker(Marker::Braille)
         .graph_type(GraphType::Bar)
-        .style(theme.fg(theme.series_color(app.method)))
+        .style(theme.fg(theme.series_color(app.method())))
         .data(&shifted)];
     let note = if main.full_spectrum { "" } else { " · main components only" };
     let sub = main.steady.subharmonic_half.amplitude;

@@ -2,27 +2,27 @@
 
 use super::super::app::App;
 use super::axes::{extent, held_axes, ticks_for};
-use super::{panel, placeholder};
+use super::{panel, placeholder, Screen};
 use ratatui::layout::Rect;
 use ratatui::symbols::Marker;
 use ratatui::text::Span;
 use ratatui::widgets::{Axis, Chart, Dataset, GraphType};
 use ratatui::Frame;
 
-pub fn draw(frame: &mut Frame, app: &App, area: Rect) {
-    let Some(main) = &app.main else {
+pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
+    let Some(main) = app.main_result() else {
         return placeholder(frame, app, area, " Time response ", "computing…");
     };
     let theme = app.theme();
     let points: Vec<(f64, f64)> = main.times.iter().zip(&main.states).map(|(t, s)| (*t, s[0])).collect();
-    let b = app.model.half_backlash;
+    let b = app.model().half_backlash;
     let (x, mut y) = extent(points.iter().copied());
     // Show the band when it is near the motion.
     if b > 0.0 && b < 3.0 * y.1.abs().max(y.0.abs()) {
         y = (y.0.min(-b), y.1.max(b));
     }
     let ticks = ticks_for(area.width, area.height);
-    let ((xb, xl), (yb, yl)) = held_axes(app, "time", x, y, ticks);
+    let ((xb, xl), (yb, yl)) = held_axes(app, screen, "time", x, y, ticks);
     let band_top = [(xb[0], b), (xb[1], b)];
     let band_bottom = [(xb[0], -b), (xb[1], -b)];
     let mut datasets = vec![];
@@ -47,7 +47,7 @@ pub fn draw(frame: &mut Frame, app: &App, area: Rect) {
         Dataset::default()
             .marker(Marker::Braille)
             .graph_type(GraphType::Line)
-            .style(theme.fg(theme.series_color(app.method)))
+            .style(theme.fg(theme.series_color(app.method())))
             .data(&points)
             .name(main.method.clone()),
     );

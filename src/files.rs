@@ -1,0 +1,141 @@
+//! The user's files: where presets and themes live, and writing outputs without ever leaving
+//! a half-written or replaced file behind.
+
+use anyhow::{Context, Result};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// `$XDG_CONFIG_HOME/backlash/SUB`, else `~/.config/backlash/SUB` (SUB is `presets` or `themes`).
+pub fn user_dir(sub: &str) -> Option<PathBuf> {
+    let base = std::env::var_os("XDG_CONFIG_HOME")
+        .filter(|v| !v.is_empty())
+        .map(PathBuf::from)
+        .or_else(|| std::env::var_os("HOME").filter(|h| !h.is_empty()).map(|h| PathBuf::from(h).join(".config")))?;
+    Some(base.join("backlash").join(sub))
+}
+
+/// Writes `contents` to `path`. A regular file (or a new one) is written atomically: a
+/// temporary file beside it, then a rename, and the temporary file is removed if anything
+/// fails. A device, a FIFO or a symlink's target is written in place, never replaced.
+pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<()> {
+    let mut out = Destination::create(path)?;
+    out.write_all(contents).with_context(|| format!("cannot write {}", path.display()))?;
+    out.commit()
+}
+
+/// Where an output goes: standard output, a file written in place, or a temporary file that
+/// becomes the target on `commit` (and is removed when dropped uncommitted).
+pub enum Destination {
+    Stdout(std::io::Stdout),
+    InPlace { path: PathBuf, file: std::fs::File },
+    Atomic { path: PathBuf, temp: PathBuf, file: Option<std::io::BufWriter<std::fs::File>> },
+}
+
+impl Destination {
+    /// `-` is standard output.
+    pub fn open(path: Option<&str>) -> Result<Destination> {
+        match path {
+            None | Some("-") => Ok(Destination::Stdout(std::io::stdout())),
+            Some(p) => Destination::create(Path::new(p)),
+        }
+    }
+
+    pub fn create(path: &Path) -> Result<Destination> {
+        let shown = path.display().to_string();
+        if shown.ends_with('/') {
+            anyhow::bail!("cannot write {shown}: the name ends in `/`, which names a folder, not a file");
+        }
+        match std::fs::symlink_metadata(path) {
+            Ok(meta) if meta.file_type().is_symlink() || !meta.is_file() => {
+                if std::fs::metadata(path).is_ok_and(|m| m.is_dir()) {
+                    anyhow::bail!("cannot write {shown}: it is a folder");
+                }
+                // A device, a FIFO, or a link (followed): written where it is.
+                let file = std::fs::OpenOptions::new()
+                    .write(true)
+                    .truncate(true)
+                    .open(path)
+                    .with_context(|| format!("cannot open {shown} for writing"))?;
+                return Ok(Destination::InPlace { path: path.to_path_buf(), file });
+            }
+            Ok(meta) if meta.permissions().readonly() => {
+                anyhow::bail!("cannot write {shown}: the file is read-only");
+            }
+            _ => {}
+        }
+        let parent = match path.parent().filter(|p| !p.as_os_str().is_empty()) {
+            Some(p) => p.to_path_buf(),
+            None => PathBuf::from("."),
+        };
+        if !parent.is_dir() {
+            if parent.exists() {
+                anyhow::bail!("cannot write {shown}: {} is not a folder", parent.display());
+            }
+            std::fs::create_dir_all(&parent)
+                .with_context(|| format!("cannot create the folder {}", parent.display()))?;
+        }
+        let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+        let temp = parent.join(format!(".{name}.{}.tmp", std::process::id()));
+        let file = std::fs::File::create(&temp)
+            .with_context(|| format!("cannot write {shown}: no new file can be made in {}", parent.display()))?;
+        Ok(Destination::Atomic { path: path.to_path_buf(), temp, file: Some(std::io::BufWriter::new(file)) })
+    }
+
+    /// Finishes the output: flushes it, and moves an atomic file into place.
+    pub fn commit(mut self) -> Result<()> {
+        match &mut self {
+            Destination::Stdout(out) => {
+                // A closed pipe (`| head`) is not an error worth a message.
+                let _ = out.flush();
+                Ok(())
+            }
+            Destination::InPlace { path, file } => {
+                file.flush().with_context(|| format!("cannot write {}", path.display()))
+            }
+            Destination::Atomic { path, temp, file } => {
+                let Some(writer) = file.take() else { return Ok(()) };
+                let done = (|| -> std::io::Result<()> {
+                    let inner = writer.into_inner().map_err(|e| e.into_error())?;
+                    inner.sync_all()?;
+                    drop(inner);
+                    std::fs::rename(&*temp, &*path)
+                })();
+                if done.is_err() {
+                    let _ = std::fs::remove_file(&*temp);
+                }
+                done.with_context(|| format!("cannot write {}", path.display()))
+            }
+        }
+    }
+}
+
+impl Write for Destination {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        match self {
+            // A closed pipe ends the output quietly.
+            Destination::Stdout(out) => Ok(out.write(buf).unwrap_or(buf.len())),
+            Destination::InPlace { file, .. } => file.write(buf),
+            Destination::Atomic { file, .. } => file.as_mut().map_or(Ok(buf.len()), |f| f.write(buf)),
+        }
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        match self {
+            Destination::Stdout(out) => {
+                let _ = out.flush();
+                Ok(())
+            }
+            Destination::InPlace { file, .. } => file.flush(),
+            Destination::Atomic { file, .. } => file.as_mut().map_or(Ok(()), |f| f.flush()),
+        }
+    }
+}
+
+impl Drop for Destination {
+    fn drop(&mut self) {
+        // Not committed: the temporary file goes, the target is untouched.
+        if let Destination::Atomic { temp, file: Some(_), .. } = self {
+            let _ = std::fs::remove_file(&*temp);
+        }
+    }
+}

@@ -1,0 +1,220 @@
+//! Frequency responses: the request (range, points, directions), the rows, the curves they
+//! belong to, and the bifurcations a method located.
+
+use crate::error::{Error, Result};
+use crate::fourier::Series;
+use crate::solution::SteadyState;
+use serde::Serialize;
+
+/// The direction of a sweep: each step starts from the state the previous one ended in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Direction {
+    /// Increasing frequency.
+    Up,
+    /// Decreasing frequency.
+    Down,
+}
+
+impl Direction {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Direction::Up => "up",
+            Direction::Down => "down",
+        }
+    }
+}
+
+/// Which sweeps to run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Directions {
+    Up,
+    Down,
+    Both,
+}
+
+impl Directions {
+    /// The sweeps in the order they are reported.
+    pub fn list(self) -> &'static [Direction] {
+        match self {
+            Directions::Up => &[Direction::Up],
+            Directions::Down => &[Direction::Down],
+            Directions::Both => &[Direction::Up, Direction::Down],
+        }
+    }
+}
+
+impl std::str::FromStr for Directions {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Self> {
+        match s {
+            "up" => Ok(Directions::Up),
+            "down" => Ok(Directions::Down),
+            "both" => Ok(Directions::Both),
+            other => Err(Error::Input(format!("unknown direction `{other}`; valid: up, down, both"))),
+        }
+    }
+}
+
+/// The curve a row of a frequency response belongs to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Curve {
+    /// A sweep (time-domain methods, Ritz).
+    Sweep(Direction),
+    /// A continuation branch (harmonic balance), in arc-length order.
+    Branch,
+    /// A closed-form branch in phase with the force (perturbation, A > 0).
+    InPhase,
+    /// A closed-form branch out of phase with the force (perturbation, A < 0).
+    OutOfPhase,
+}
+
+impl Curve {
+    pub const UP: Curve = Curve::Sweep(Direction::Up);
+    pub const DOWN: Curve = Curve::Sweep(Direction::Down);
+
+    /// The word in CSV rows and JSON (`direction`): up, down, branch, in_phase, out_of_phase.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Curve::Sweep(Direction::Up) => "up",
+            Curve::Sweep(Direction::Down) => "down",
+            Curve::Branch => "branch",
+            Curve::InPhase => "in_phase",
+            Curve::OutOfPhase => "out_of_phase",
+        }
+    }
+}
+
+fn serialize_curve<S: serde::Serializer>(curve: &Curve, s: S) -> std::result::Result<S::Ok, S::Error> {
+    s.serialize_str(curve.as_str())
+}
+
+/// A sweep over [from, to] with `points` frequencies.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SweepRequest {
+    pub from: f64,
+    pub to: f64,
+    pub points: usize,
+    pub directions: Directions,
+}
+
+impl SweepRequest {
+    pub fn validate(&self) -> Result<()> {
+        let ok = self.from.is_finite() && self.to.is_finite() && self.from > 0.0 && self.to > 0.0;
+        if !ok {
+            return Err(Error::Input(format!(
+                "sweep range {:?}..{:?} must be positive and finite",
+                self.from, self.to
+            )));
+        }
+        if self.points < 1 || self.points > 1_000_000 {
+            return Err(Error::Input(format!("sweep points {} must be from 1 to 1000000", self.points)));
+        }
+        Ok(())
+    }
+
+    /// The frequencies in increasing order.
+    pub fn grid(&self) -> Vec<f64> {
+        let (lo, hi) = (self.from.min(self.to), self.from.max(self.to));
+        if self.points == 1 {
+            return vec![lo];
+        }
+        (0..self.points).map(|i| lo + (hi - lo) * i as f64 / (self.points - 1) as f64).collect()
+    }
+}
+
+/// One row of a frequency response.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SweepPoint {
+    pub omega: f64,
+    /// The curve of the row, written `direction` in CSV and JSON.
+    #[serde(rename = "direction", serialize_with = "serialize_curve")]
+    pub curve: Curve,
+    pub amplitude: f64,
+    pub max: f64,
+    pub min: f64,
+    pub mean: f64,
+    pub rms: f64,
+    pub h1: f64,
+    pub h2: f64,
+    pub h3: f64,
+    pub period: Option<u32>,
+    pub stable: Option<bool>,
+}
+
+impl SweepPoint {
+    pub fn from_steady(state: &SteadyState, curve: Curve) -> Self {
+        let h = |k: usize| state.harmonics.get(k).map_or(0.0, |l| l.amplitude);
+        SweepPoint {
+            omega: state.omega,
+            curve,
+            amplitude: state.amplitude,
+            max: state.max,
+            min: state.min,
+            mean: state.mean,
+            rms: state.rms,
+            h1: h(0),
+            h2: h(1),
+            h3: h(2),
+            period: state.period,
+            stable: state.stable,
+        }
+    }
+
+    /// A row straight from a series whose base is w / `nu` (no sampling window).
+    pub fn from_series(series: &Series, omega: f64, curve: Curve, nu: u32, stable: Option<bool>) -> Self {
+        let (max, min) = series.extrema();
+        let line = |k: u32| {
+            let (s, c) = series.coefficients(k * nu);
+            s.hypot(c)
+        };
+        let rms = (series.sine.iter().chain(&series.cosine).map(|x| x * x).sum::<f64>() / 2.0).sqrt();
+        SweepPoint {
+            omega,
+            curve,
+            amplitude: 0.5 * (max - min),
+            max,
+            min,
+            mean: series.mean,
+            rms,
+            h1: line(1),
+            h2: line(2),
+            h3: line(3),
+            period: Some(nu),
+            stable,
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum BifurcationKind {
+    /// A Floquet multiplier crosses +1: a turning point of the branch (a jump of a sweep).
+    Fold,
+    /// A Floquet multiplier crosses -1: a period-2 branch starts.
+    PeriodDoubling,
+}
+
+impl BifurcationKind {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            BifurcationKind::Fold => "fold",
+            BifurcationKind::PeriodDoubling => "period_doubling",
+        }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Bifurcation {
+    pub kind: BifurcationKind,
+    pub omega: f64,
+    pub amplitude: f64,
+}
+
+/// A frequency response: the rows, and the bifurcations a method located.
+#[derive(Debug, Clone, Default, Serialize)]
+pub struct FrequencyResponse {
+    pub points: Vec<SweepPoint>,
+    pub bifurcations: Vec<Bifurcation>,
+}

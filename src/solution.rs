@@ -1,0 +1,204 @@
+//! What every method reports at one frequency: the steady state, measured over whole periods
+//! of the response, and where a steady-state search begins.
+
+use crate::fourier::Series;
+use crate::model::{Model, State};
+use crate::spectrum::real_fft;
+use serde::Serialize;
+
+/// Samples per excitation period used for the measurements.
+pub const SAMPLES_PER_PERIOD: usize = 512;
+/// Harmonics k w reported, k = 1..=HARMONICS_REPORTED.
+pub const HARMONICS_REPORTED: usize = 10;
+
+/// Amplitude and phase of one spectral line: `amplitude cos(frequency t + phase)`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Line {
+    /// Multiple of w (0.5 for the sub-harmonic w / 2).
+    pub order: f64,
+    pub frequency: f64,
+    pub amplitude: f64,
+    pub phase: f64,
+}
+
+/// The steady state at one frequency, measured over whole periods of the response.
+#[derive(Debug, Clone, Serialize)]
+pub struct SteadyState {
+    pub method: String,
+    pub omega: f64,
+    /// The response period in excitation periods, or None (quasi-periodic, chaotic, not found).
+    pub period: Option<u32>,
+    pub max: f64,
+    pub min: f64,
+    pub mean: f64,
+    /// (max - min) / 2.
+    pub amplitude: f64,
+    /// RMS of d - mean.
+    pub rms: f64,
+    pub harmonics: Vec<Line>,
+    pub subharmonic_half: Line,
+    /// Floquet multipliers as [re, im], where the method knows them.
+    pub floquet_multipliers: Option<Vec<[f64; 2]>>,
+    pub stable: Option<bool>,
+    /// The largest Lyapunov exponent, where the method computes it.
+    pub lyapunov_exponent: Option<f64>,
+    /// The state (d, d') on the orbit at the start of the measured window, a time t = 0
+    /// modulo the excitation period: the orbit's Poincare point. A sweep continues from it,
+    /// and running the method's flow from it reproduces the window.
+    pub final_state: State,
+    /// What a method knows beyond the common fields (fitted coefficients, residuals, notes).
+    pub details: serde_json::Map<String, serde_json::Value>,
+    /// One measured window: times and states, for plots.
+    #[serde(skip)]
+    pub orbit: Orbit,
+    /// A method's own representation to continue from at the next frequency.
+    #[serde(skip)]
+    pub warm_start: Option<Vec<f64>>,
+}
+
+/// Samples of d and d' over the measured window, evenly spaced from t = 0.
+#[derive(Debug, Clone, Default)]
+pub struct Orbit {
+    pub dt: f64,
+    pub states: Vec<State>,
+}
+
+/// Where a steady-state search begins: a state at t = 0, and a method's warm start.
+#[derive(Debug, Clone, Default)]
+pub struct Start {
+    pub state: State,
+    pub warm: Option<Vec<f64>>,
+    /// The state is already on (or next to) an attractor, as in a sweep's next step: Newton
+    /// may start from it at once. Otherwise the motion is run until it settles first, so the
+    /// attractor found is the one this initial state reaches.
+    pub continued: bool,
+    /// A nearby orbit in any method's terms (a Fourier series in excitation time), for the
+    /// frequency-domain methods to start from: `compare` passes the exact solution so every
+    /// method reports the same branch of a multi-valued response.
+    pub hint: Option<Series>,
+}
+
+/// Measures evenly spaced samples covering `periods` whole excitation periods. `state_at`
+/// gives the state at t from the sample state z_lo at t_lo (t_lo <= t), to locate
+/// the extrema exactly where d' = 0.
+pub fn measure_samples(
+    model: &Model,
+    method: &str,
+    samples: &[State],
+    dt: f64,
+    periods: u32,
+    state_at: &dyn Fn(f64, State, f64) -> State,
+) -> SteadyState {
+    let n = samples.len();
+    let d: Vec<f64> = samples.iter().map(|s| s[0]).collect();
+    let mean = d.iter().sum::<f64>() / n as f64;
+    let rms = (d.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / n as f64).sqrt();
+    let extreme = |sign: f64| -> f64 {
+        let (i, _) =
+            d.iter().enumerate().fold(
+                (0, f64::NEG_INFINITY),
+                |best, (i, &x)| {
+                    if sign * x > best.1 {
+                        (i, sign * x)
+                    } else {
+                        best
+                    }
+                },
+            );
+        // The extremum lies where d' changes sign between the neighbouring samples.
+        let lo = (i + n - 1) % n;
+        let t_lo = if i == 0 { -dt } else { (i - 1) as f64 * dt };
+        let (z_lo, t_hi) = (samples[lo], t_lo + 2.0 * dt);
+        let velocity = |t: f64| sign * state_at(t_lo, z_lo, t)[1];
+        let (mut a, mut b) = (t_lo, t_hi);
+        if !(velocity(a) > 0.0 && velocity(b) < 0.0) {
+            return d[i];
+        }
+        for _ in 0..60 {
+            let m = 0.5 * (a + b);
+            if velocity(m) > 0.0 {
+                a = m
+            } else {
+                b = m
+            }
+            if b - a < 1e-15 * (1.0 + a.abs()) {
+                break;
+            }
+        }
+        let refined = state_at(t_lo, z_lo, 0.5 * (a + b))[0];
+        if sign * refined >= sign * d[i] {
+            refined
+        } else {
+            d[i]
+        }
+    };
+    let max = extreme(1.0);
+    let min = extreme(-1.0);
+    let bins = real_fft(&d);
+    let line = |bin: usize, order: f64| -> Line {
+        let value = bins.get(bin).copied().unwrap_or_default();
+        let scale = if bin == 0 { 1.0 } else { 2.0 };
+        Line {
+            order,
+            frequency: order * model.omega,
+            amplitude: scale * value.norm() / n as f64,
+            phase: value.im.atan2(value.re),
+        }
+    };
+    let p = periods as usize;
+    let harmonics = (1..=HARMONICS_REPORTED).map(|k| line(k * p, k as f64)).collect();
+    let subharmonic_half = if p.is_multiple_of(2) {
+        line(p / 2, 0.5)
+    } else {
+        Line { order: 0.5, frequency: 0.5 * model.omega, amplitude: 0.0, phase: 0.0 }
+    };
+    SteadyState {
+        method: method.to_string(),
+        omega: model.omega,
+        period: None,
+        max,
+        min,
+        mean,
+        amplitude: 0.5 * (max - min),
+        rms,
+        harmonics,
+        subharmonic_half,
+        floquet_multipliers: None,
+        stable: None,
+        lyapunov_exponent: None,
+        final_state: samples.first().copied().unwrap_or([0.0, 0.0]),
+        details: serde_json::Map::new(),
+        orbit: Orbit { dt, states: samples.to_vec() },
+        warm_start: None,
+    }
+}
+
+/// Measures a series over `periods` excitation periods (its period in excitation periods,
+/// doubled when odd so that w / 2 is a line).
+pub fn steady_from_series(model: &Model, method: &str, series: &Series, period: u32) -> SteadyState {
+    let window = if period.is_multiple_of(2) { period } else { 2 * period };
+    let n = SAMPLES_PER_PERIOD * window as usize;
+    let dt = model.period() * window as f64 / n as f64;
+    let samples: Vec<State> = (0..n).map(|i| series.state(i as f64 * dt)).collect();
+    let at = |_: f64, _: State, t: f64| series.state(t);
+    let mut s = measure_samples(model, method, &samples, dt, window, &at);
+    s.period = Some(period);
+    s.final_state = series.state(0.0);
+    s
+}
+
+impl Series {
+    /// The measured mean and harmonics k w of a steady state, as a series in excitation time.
+    pub fn from_steady(state: &SteadyState) -> Series {
+        let mut series =
+            Series { base: state.omega, mean: state.mean, orders: Vec::new(), sine: Vec::new(), cosine: Vec::new() };
+        for line in &state.harmonics {
+            // amplitude cos(k w t + phase) = A cos(phase) cos(k w t) - A sin(phase) sin(k w t)
+            let (s, c) = line.phase.sin_cos();
+            series.orders.push(line.order as u32);
+            series.cosine.push(line.amplitude * c);
+            series.sine.push(-line.amplitude * s);
+        }
+        series
+    }
+}

@@ -1,0 +1,283 @@
+//! Every key of the view, once: a table of (keys, action, words) per context. The handler
+//! looks keys up here, and the help popup, the footer and the README's key table are made
+//! from the same tables (a test compares the README with them), so they cannot drift.
+
+use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
+
+/// What a key does.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Action {
+    /// Select the parameter above or below (or the entry of a list).
+    Select,
+    /// Five parameters up or down.
+    Page,
+    /// The first or the last parameter.
+    Jump,
+    /// Change the selected parameter by one step.
+    Step,
+    /// Change it by a coarse step.
+    StepCoarse,
+    Type,
+    /// Select the method of this digit (1-based).
+    Method,
+    /// The next or previous method.
+    CycleMethod,
+    Compare,
+    Presets,
+    Save,
+    Reset,
+    Theme,
+    HoldScales,
+    Export,
+    Help,
+    Quit,
+    /// Close the popup (or error box) that is open.
+    Close,
+    /// Take the typed text or the highlighted entry.
+    Accept,
+    /// Delete the last typed character.
+    Erase,
+}
+
+/// How a binding recognises a key event.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Trigger {
+    /// The key with no Shift, Alt or Ctrl.
+    Plain(KeyCode),
+    /// The key with Shift, Alt or Ctrl.
+    Modified(KeyCode),
+    /// A character, whatever Shift says (Shift is how it was typed).
+    Char(char),
+    /// Any digit 1-9.
+    Digit,
+    /// Ctrl and a letter.
+    Ctrl(char),
+    /// The key with any modifiers (BackTab comes with Shift).
+    Any(KeyCode),
+}
+
+impl Trigger {
+    fn matches(self, key: &KeyEvent) -> bool {
+        let modified = key.modifiers.intersects(KeyModifiers::SHIFT | KeyModifiers::ALT | KeyModifiers::CONTROL);
+        let ctrl_or_alt = key.modifiers.intersects(KeyModifiers::ALT | KeyModifiers::CONTROL);
+        match self {
+            Trigger::Plain(code) => key.code == code && !modified,
+            Trigger::Modified(code) => key.code == code && modified,
+            Trigger::Char(c) => key.code == KeyCode::Char(c) && !ctrl_or_alt,
+            Trigger::Digit => matches!(key.code, KeyCode::Char('1'..='9')) && !ctrl_or_alt,
+            Trigger::Ctrl(c) => key.code == KeyCode::Char(c) && key.modifiers.contains(KeyModifiers::CONTROL),
+            Trigger::Any(code) => key.code == code,
+        }
+    }
+}
+
+/// One row of a keymap.
+#[derive(Debug, Clone, Copy)]
+pub struct Binding {
+    pub triggers: &'static [Trigger],
+    pub action: Action,
+    /// The keys as the help shows them.
+    pub keys: &'static str,
+    /// What the keys do, in words.
+    pub words: &'static str,
+    /// The footer's short hint (keys, words), where the binding has one.
+    pub hint: Option<(&'static str, &'static str)>,
+}
+
+use Trigger::*;
+
+const fn bind(
+    triggers: &'static [Trigger],
+    action: Action,
+    keys: &'static str,
+    words: &'static str,
+    hint: Option<(&'static str, &'static str)>,
+) -> Binding {
+    Binding { triggers, action, keys, words, hint }
+}
+
+/// The main and compare views.
+pub const MAIN: &[Binding] = &[
+    bind(
+        &[Plain(KeyCode::Up), Plain(KeyCode::Down), Char('k'), Char('j')],
+        Action::Select,
+        "↑ ↓ k j",
+        "select a parameter",
+        Some(("↑↓", "select")),
+    ),
+    bind(
+        &[Plain(KeyCode::PageUp), Plain(KeyCode::PageDown)],
+        Action::Page,
+        "PgUp PgDn",
+        "five parameters up or down",
+        None,
+    ),
+    bind(
+        &[Plain(KeyCode::Home), Plain(KeyCode::End)],
+        Action::Jump,
+        "Home End",
+        "the first or the last parameter",
+        None,
+    ),
+    bind(
+        &[Plain(KeyCode::Left), Plain(KeyCode::Right), Char('h'), Char('l')],
+        Action::Step,
+        "← → h l",
+        "change the selected parameter",
+        Some(("←→", "change")),
+    ),
+    bind(
+        &[Modified(KeyCode::Left), Modified(KeyCode::Right), Char('H'), Char('L')],
+        Action::StepCoarse,
+        "⇧← ⇧→ H L",
+        "change it by coarse steps (Alt or Ctrl with an arrow too)",
+        Some(("⇧", "coarse")),
+    ),
+    bind(
+        &[Plain(KeyCode::Enter), Char('=')],
+        Action::Type,
+        "⏎ =",
+        "type a value (checked against its range)",
+        Some(("⏎", "type")),
+    ),
+    bind(
+        &[Digit],
+        Action::Method,
+        "1-5",
+        "method: exact, integration, perturbation, Ritz, harmonic balance",
+        Some(("1-5", "method")),
+    ),
+    bind(
+        &[Plain(KeyCode::Tab), Any(KeyCode::BackTab)],
+        Action::CycleMethod,
+        "Tab ⇧Tab",
+        "the next or the previous method",
+        None,
+    ),
+    bind(
+        &[Char('c')],
+        Action::Compare,
+        "c",
+        "compare view: every method side by side, and back",
+        Some(("c", "compare")),
+    ),
+    bind(
+        &[Char('p')],
+        Action::Presets,
+        "p",
+        "preset picker (the built-in presets and your own)",
+        Some(("p", "presets")),
+    ),
+    bind(&[Char('s')], Action::Save, "s", "save the parameters as a preset (written atomically)", None),
+    bind(&[Char('r')], Action::Reset, "r", "reset to the loaded preset", None),
+    bind(&[Char('t')], Action::Theme, "t", "next colour theme", Some(("t", "theme"))),
+    bind(&[Char('a')], Action::HoldScales, "a", "hold the chart scales while sliders move, or autoscale", None),
+    bind(
+        &[Char('e')],
+        Action::Export,
+        "e",
+        "export the time response, spectrum and sweep as CSV files",
+        Some(("e", "export")),
+    ),
+    bind(&[Char('?')], Action::Help, "?", "help: every key", Some(("?", "help"))),
+    bind(&[Char('q')], Action::Quit, "q", "quit", Some(("q", "quit"))),
+    bind(&[Plain(KeyCode::Esc)], Action::Close, "Esc", "close a popup or an error box (never quits)", None),
+    bind(&[Ctrl('c')], Action::Quit, "Ctrl-C", "quit, from anywhere", None),
+];
+
+/// The help popup.
+pub const HELP: &[Binding] = &[
+    bind(&[Ctrl('c')], Action::Quit, "Ctrl-C", "quit", None),
+    bind(
+        &[Plain(KeyCode::Esc), Char('?'), Char('q'), Plain(KeyCode::Enter)],
+        Action::Close,
+        "Esc ? q ⏎",
+        "close help",
+        Some(("esc", "close help")),
+    ),
+];
+
+/// The preset picker.
+pub const PICKER: &[Binding] = &[
+    bind(&[Ctrl('c')], Action::Quit, "Ctrl-C", "quit", None),
+    bind(
+        &[Plain(KeyCode::Up), Plain(KeyCode::Down), Char('k'), Char('j')],
+        Action::Select,
+        "↑ ↓ k j",
+        "choose a preset",
+        Some(("↑↓", "choose")),
+    ),
+    bind(&[Plain(KeyCode::Enter)], Action::Accept, "⏎", "load the preset", Some(("⏎", "load"))),
+    bind(
+        &[Plain(KeyCode::Esc), Char('q'), Char('p')],
+        Action::Close,
+        "Esc q p",
+        "close the picker",
+        Some(("esc", "close")),
+    ),
+];
+
+/// Typing a value or a name.
+pub const INPUT: &[Binding] = &[
+    bind(&[Ctrl('c')], Action::Quit, "Ctrl-C", "quit", None),
+    bind(&[Plain(KeyCode::Enter)], Action::Accept, "⏎", "apply", Some(("⏎", "apply"))),
+    bind(&[Plain(KeyCode::Esc)], Action::Close, "Esc", "cancel", Some(("esc", "cancel"))),
+    bind(&[Plain(KeyCode::Backspace)], Action::Erase, "⌫", "delete a character", None),
+];
+
+/// True for the trigger of a pair that moves forward: down, right, PgDn, End, Tab.
+pub fn forward(trigger: Trigger) -> bool {
+    matches!(
+        trigger,
+        Plain(KeyCode::Down | KeyCode::Right | KeyCode::PageDown | KeyCode::End | KeyCode::Tab)
+            | Modified(KeyCode::Right)
+            | Char('j' | 'l' | 'L')
+    )
+}
+
+/// The binding `key` triggers in `map`, and the trigger that matched.
+pub fn lookup(map: &'static [Binding], key: &KeyEvent) -> Option<(&'static Binding, Trigger)> {
+    map.iter().find_map(|b| b.triggers.iter().find(|t| t.matches(key)).map(|t| (b, *t)))
+}
+
+/// The README's key table (markdown), made from the main keymap.
+#[cfg(test)]
+pub fn markdown_table() -> String {
+    let mut out = String::from("| key | what |\n| --- | --- |\n");
+    for b in MAIN {
+        out.push_str(&format!("| {} | {} |\n", b.keys, b.words));
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_readme_key_table_is_the_keymap() {
+        let readme = include_str!("../../README.md");
+        let table = markdown_table();
+        assert!(readme.contains(&table), "README.md must hold this key table (from src/tui/keymap.rs):\n{table}");
+    }
+
+    #[test]
+    fn every_trigger_reaches_its_own_binding() {
+        for map in [MAIN, HELP, PICKER, INPUT] {
+            for b in map {
+                for t in b.triggers {
+                    let key = match *t {
+                        Plain(code) => KeyEvent::new(code, KeyModifiers::NONE),
+                        Modified(code) => KeyEvent::new(code, KeyModifiers::SHIFT),
+                        Char(c) => KeyEvent::new(KeyCode::Char(c), KeyModifiers::NONE),
+                        Digit => KeyEvent::new(KeyCode::Char('3'), KeyModifiers::NONE),
+                        Ctrl(c) => KeyEvent::new(KeyCode::Char(c), KeyModifiers::CONTROL),
+                        Any(code) => KeyEvent::new(code, KeyModifiers::SHIFT),
+                    };
+                    let (found, _) = lookup(map, &key).unwrap();
+                    assert_eq!(found.action, b.action, "{} is shadowed", b.keys);
+                }
+            }
+        }
+    }
+}

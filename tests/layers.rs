@@ -1,0 +1,137 @@
+//! The library's modules form layers: the graph of `crate::` imports between the top-level
+//! modules of `src/` (the binary's `cli` and `tui` excluded) has no cycle. A new cycle fails
+//! here with the modules that form it.
+
+use std::collections::{BTreeMap, BTreeSet};
+use std::path::{Path, PathBuf};
+
+/// The library's top-level modules, as declared in lib.rs.
+fn modules(src: &Path) -> Vec<String> {
+    let lib = std::fs::read_to_string(src.join("lib.rs")).unwrap();
+    lib.lines()
+        .filter_map(|l| l.trim().strip_prefix("pub mod ").or_else(|| l.trim().strip_prefix("mod ")))
+        .map(|m| m.trim_end_matches(';').to_string())
+        .collect()
+}
+
+fn files(path: &Path, out: &mut Vec<PathBuf>) {
+    if path.is_dir() {
+        for entry in std::fs::read_dir(path).unwrap() {
+            files(&entry.unwrap().path(), out);
+        }
+    } else if path.extension().is_some_and(|e| e == "rs") {
+        out.push(path.to_path_buf());
+    }
+}
+
+/// Every `crate::NAME` in code (comments skipped), as module names.
+fn references(text: &str, known: &[String]) -> BTreeSet<String> {
+    let mut out = BTreeSet::new();
+    for line in text.lines() {
+        let code = line.split("//").next().unwrap_or("");
+        let mut rest = code;
+        while let Some(i) = rest.find("crate::") {
+            rest = &rest[i + "crate::".len()..];
+            let name: String = rest.chars().take_while(|c| c.is_alphanumeric() || *c == '_').collect();
+            if known.contains(&name) {
+                out.insert(name);
+            }
+        }
+        // `use crate::{a, b::c}` groups.
+        if let Some(group) = code.split("use crate::{").nth(1) {
+            for part in group.split([',', '}']) {
+                let name = part.trim().split("::").next().unwrap_or("").trim();
+                if known.iter().any(|k| k == name) {
+                    out.insert(name.to_string());
+                }
+            }
+        }
+    }
+    out
+}
+
+#[test]
+fn library_modules_import_each_other_without_cycles() {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let known = modules(&src);
+    assert!(known.len() > 10, "{known:?}");
+    let mut graph: BTreeMap<String, BTreeSet<String>> = BTreeMap::new();
+    for module in &known {
+        let mut paths = Vec::new();
+        let file = src.join(format!("{module}.rs"));
+        if file.exists() {
+            paths.push(file);
+        }
+        files(&src.join(module), &mut paths);
+        let mut uses = BTreeSet::new();
+        for p in paths {
+            uses.extend(references(&std::fs::read_to_string(p).unwrap(), &known));
+        }
+        uses.remove(module);
+        graph.insert(module.clone(), uses);
+    }
+    // Depth-first search; a back edge is a cycle.
+    fn visit(
+        node: &str,
+        graph: &BTreeMap<String, BTreeSet<String>>,
+        state: &mut BTreeMap<String, u8>,
+        path: &mut Vec<String>,
+    ) -> Option<Vec<String>> {
+        state.insert(node.to_string(), 1);
+        path.push(node.to_string());
+        for next in &graph[node] {
+            match state.get(next.as_str()).copied().unwrap_or(0) {
+                1 => {
+                    let start = path.iter().position(|p| p == next).unwrap();
+                    let mut cycle = path[start..].to_vec();
+                    cycle.push(next.clone());
+                    return Some(cycle);
+                }
+                0 => {
+                    if let Some(c) = visit(next, graph, state, path) {
+                        return Some(c);
+                    }
+                }
+                _ => {}
+            }
+        }
+        path.pop();
+        state.insert(node.to_string(), 2);
+        None
+    }
+    let mut state = BTreeMap::new();
+    for node in graph.keys() {
+        if state.get(node.as_str()).copied().unwrap_or(0) == 0 {
+            if let Some(cycle) = visit(node, &graph, &mut state, &mut Vec::new()) {
+                panic!("modules import each other in a circle: {}", cycle.join(" -> "));
+            }
+        }
+    }
+    // The layers the design names: the model imports none of the others, methods none of
+    // the modules above them.
+    let model_uses: Vec<_> = graph["model"].iter().filter(|m| !["error"].contains(&m.as_str())).collect();
+    assert!(model_uses.is_empty(), "model imports {model_uses:?}");
+    for above in ["sweep", "compare", "analysis"] {
+        assert!(!graph["methods"].contains(above), "methods imports {above}");
+    }
+}
+
+/// The library has no terminal code: no ratatui, crossterm or clap outside the binary.
+#[test]
+fn the_library_has_no_terminal_code() {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    for module in modules(&src) {
+        let mut paths = Vec::new();
+        let file = src.join(format!("{module}.rs"));
+        if file.exists() {
+            paths.push(file);
+        }
+        files(&src.join(&module), &mut paths);
+        for p in paths {
+            let text = std::fs::read_to_string(&p).unwrap();
+            for word in ["ratatui", "crossterm", "clap::", "anyhow"] {
+                assert!(!text.contains(word), "{} uses {word}", p.display());
+            }
+        }
+    }
+}
