@@ -4,7 +4,7 @@
 //! from the orbit's state.
 
 use super::settings::{Kind, Settings, Spec, Value};
-use super::{Capabilities, Method, MethodInfo};
+use super::{Capabilities, Method, MethodInfo, SeriesTrajectory, Trajectory};
 use crate::control::Control;
 use crate::error::{Error, Result};
 use crate::exact::ExactFlow;
@@ -346,10 +346,9 @@ impl Method for Hbm {
         Capabilities { transient: false, stability: true, full_spectrum: true }
     }
 
-    fn time_response(&self, model: &Model, initial: State, times: &[f64], control: &Control) -> Result<Vec<State>> {
+    fn trajectory(&self, model: &Model, initial: State, control: &Control) -> Result<Box<dyn Trajectory>> {
         let (balance, x, _) = self.solution(model, &Start { state: initial, ..Start::default() }, control)?;
-        let series = balance.series(&x, model.omega);
-        Ok(times.iter().map(|&t| series.state(t)).collect())
+        Ok(Box::new(SeriesTrajectory(balance.series(&x, model.omega))))
     }
 
     fn steady(&self, model: &Model, start: &Start, control: &Control) -> Result<SteadyState> {

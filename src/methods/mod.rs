@@ -13,6 +13,7 @@ pub mod time_domain;
 
 use crate::control::Control;
 use crate::error::{Error, Result};
+use crate::fourier::Series;
 use crate::model::{Model, State};
 use crate::response::{FrequencyResponse, SweepPoint, SweepRequest};
 use crate::solution::{Start, SteadyState};
@@ -29,6 +30,23 @@ pub struct Capabilities {
     pub full_spectrum: bool,
 }
 
+/// A trajectory advanced piece by piece, so a long time response streams instead of being
+/// held whole.
+pub trait Trajectory: Send {
+    /// The states at `times`: ascending, none before the last time of the previous call.
+    fn advance(&mut self, times: &[f64], control: &Control) -> Result<Vec<State>>;
+}
+
+/// The trajectory of a periodic approximation: its series evaluated at any time.
+pub struct SeriesTrajectory(pub Series);
+
+impl Trajectory for SeriesTrajectory {
+    fn advance(&mut self, times: &[f64], control: &Control) -> Result<Vec<State>> {
+        control.check()?;
+        Ok(times.iter().map(|&t| self.0.state(t)).collect())
+    }
+}
+
 /// One solution method.
 pub trait Method: Send + Sync {
     /// The registry name, e.g. `exact`.
@@ -36,9 +54,14 @@ pub trait Method: Send + Sync {
 
     fn capabilities(&self) -> Capabilities;
 
-    /// The trajectory from `initial` at t = 0, at `times` (ascending, >= 0). Methods without a
-    /// transient return their periodic steady-state approximation.
-    fn time_response(&self, model: &Model, initial: State, times: &[f64], control: &Control) -> Result<Vec<State>>;
+    /// The trajectory from `initial` at t = 0. Methods without a transient give their periodic
+    /// steady-state approximation.
+    fn trajectory(&self, model: &Model, initial: State, control: &Control) -> Result<Box<dyn Trajectory>>;
+
+    /// The trajectory from `initial` at t = 0, at `times` (ascending, >= 0).
+    fn time_response(&self, model: &Model, initial: State, times: &[f64], control: &Control) -> Result<Vec<State>> {
+        self.trajectory(model, initial, control)?.advance(times, control)
+    }
 
     /// The steady state at `model.omega`, reached from `start`.
     ///

@@ -15,7 +15,7 @@
 //! w2 and the cos 5 term.
 
 use super::settings::{Kind, Settings, Spec, Value};
-use super::{Capabilities, Method, MethodInfo};
+use super::{Capabilities, Method, MethodInfo, SeriesTrajectory, Trajectory};
 use crate::control::Control;
 use crate::error::{Error, Result};
 use crate::fit::{default_range, fit_restoring, PolynomialFit};
@@ -274,10 +274,9 @@ impl Method for Perturbation {
         Capabilities { transient: false, stability: false, full_spectrum: false }
     }
 
-    fn time_response(&self, model: &Model, _initial: State, times: &[f64], _control: &Control) -> Result<Vec<State>> {
+    fn trajectory(&self, model: &Model, _initial: State, _control: &Control) -> Result<Box<dyn Trajectory>> {
         let (problem, a) = self.solve(model, None)?;
-        let s = problem.series(a, model.omega)?;
-        Ok(times.iter().map(|&t| s.state(t)).collect())
+        Ok(Box::new(SeriesTrajectory(problem.series(a, model.omega)?)))
     }
 
     fn steady(&self, model: &Model, start: &Start, _control: &Control) -> Result<SteadyState> {

@@ -9,7 +9,7 @@
 //! default; the paper's simplex search is `minimizer=nelder-mead` (argmin).
 
 use super::settings::{Choice, Kind, Settings, Spec, Value};
-use super::{Capabilities, Method, MethodInfo};
+use super::{Capabilities, Method, MethodInfo, SeriesTrajectory, Trajectory};
 use crate::control::Control;
 use crate::error::{Error, Result};
 use crate::fit::{default_range, fit_restoring, PolynomialFit};
@@ -345,10 +345,9 @@ impl Method for Ritz {
         Capabilities { transient: false, stability: false, full_spectrum: false }
     }
 
-    fn time_response(&self, model: &Model, _initial: State, times: &[f64], control: &Control) -> Result<Vec<State>> {
+    fn trajectory(&self, model: &Model, _initial: State, control: &Control) -> Result<Box<dyn Trajectory>> {
         let (problem, params, _) = self.solve(model, &Start::default(), control)?;
-        let s = series(&problem, &params);
-        Ok(times.iter().map(|&t| s.state(t)).collect())
+        Ok(Box::new(SeriesTrajectory(series(&problem, &params))))
     }
 
     fn steady(&self, model: &Model, start: &Start, control: &Control) -> Result<SteadyState> {

@@ -4,7 +4,7 @@
 
 use super::settings::{Kind, Settings, Spec, Value};
 use super::shooting::{find_steady, Lyapunov, SearchSettings};
-use super::{Capabilities, Method};
+use super::{Capabilities, Method, Trajectory};
 use crate::control::Control;
 use crate::error::Result;
 use crate::flow::Flow;
@@ -13,7 +13,7 @@ use crate::solution::{Start, SteadyState};
 
 /// Makes the flow of one model: the only thing a time-domain method adds.
 pub trait FlowBuilder: Send + Sync + 'static {
-    type Flow: Flow;
+    type Flow: Flow + Send + 'static;
     fn flow(&self, model: &Model) -> Result<Self::Flow>;
 }
 
@@ -33,9 +33,11 @@ impl<B: FlowBuilder> Method for TimeDomain<B> {
         Capabilities { transient: true, stability: true, full_spectrum: true }
     }
 
-    fn time_response(&self, model: &Model, initial: State, times: &[f64], control: &Control) -> Result<Vec<State>> {
+    fn trajectory(&self, model: &Model, initial: State, control: &Control) -> Result<Box<dyn Trajectory>> {
         model.validate()?;
-        sampled_run(&self.builder.flow(model)?, model, initial, times, control)
+        control.check()?;
+        let flow = self.builder.flow(model)?;
+        Ok(Box::new(FlowTrajectory { flow, chunk: 20.0 * model.period(), t: 0.0, z: initial }))
     }
 
     fn steady(&self, model: &Model, start: &Start, control: &Control) -> Result<SteadyState> {
@@ -93,27 +95,29 @@ pub fn search_settings(settings: &Settings) -> Result<SearchSettings> {
     })
 }
 
-/// Runs `flow` over `times` in chunks of a few periods, checking for cancellation between.
-pub fn sampled_run(
-    flow: &dyn Flow,
-    model: &Model,
-    initial: State,
-    times: &[f64],
-    control: &Control,
-) -> Result<Vec<State>> {
-    let chunk = 20.0 * model.period();
-    let mut out = Vec::with_capacity(times.len());
-    let (mut t, mut z) = (0.0, initial);
-    let mut i = 0;
-    while i < times.len() {
-        control.check()?;
-        let end = (t + chunk).max(times[i]);
-        let j = i + times[i..].iter().take_while(|&&x| x <= end).count();
-        let run = flow.run(t, z, end, &times[i..j], false)?;
-        out.extend(run.samples);
-        t = end;
-        z = run.end;
-        i = j;
+/// A flow's trajectory, run in chunks of a few periods with cancellation checks between.
+struct FlowTrajectory<F: Flow> {
+    flow: F,
+    /// Time run at most between two cancellation checks.
+    chunk: f64,
+    t: f64,
+    z: State,
+}
+
+impl<F: Flow + Send> Trajectory for FlowTrajectory<F> {
+    fn advance(&mut self, times: &[f64], control: &Control) -> Result<Vec<State>> {
+        let mut out = Vec::with_capacity(times.len());
+        let mut i = 0;
+        while i < times.len() {
+            control.check()?;
+            let end = (self.t + self.chunk).min(times[times.len() - 1]).max(times[i]);
+            let j = i + times[i..].iter().take_while(|&&x| x <= end).count();
+            let run = self.flow.run(self.t, self.z, end, &times[i..j], false)?;
+            out.extend(run.samples);
+            self.t = end;
+            self.z = run.end;
+            i = j;
+        }
+        Ok(out)
     }
-    Ok(out)
 }
