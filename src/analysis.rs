@@ -2,8 +2,6 @@
 
 use crate::control::Control;
 use crate::error::Result;
-use crate::exact::ExactFlow;
-use crate::flow::Flow;
 use crate::methods::Method;
 use crate::model::{Model, State};
 use crate::response::{Direction, SweepRequest};
@@ -20,7 +18,7 @@ pub fn poincare_section(
     control: &Control,
 ) -> Result<Vec<State>> {
     model.validate()?;
-    let flow = ExactFlow::new(model);
+    let flow = crate::methods::reference_flow(model)?;
     let period = model.period();
     let mut z = initial;
     for _ in 0..transient {
@@ -111,7 +109,9 @@ pub fn coexisting_attractors(
     let grid = grid.clamp(2, 64);
     // A box a few times the size of the motion from rest, and never smaller than the clearance.
     let probe = method.steady(model, &Start::default(), control)?;
-    let reach_d = (2.0 * probe.amplitude + probe.mean.abs()).max(2.0 * model.half_backlash).max(1e-3);
+    let clearance = model.drive_clearance.max(model.back_clearance);
+    let reach_d =
+        (2.0 * probe.amplitude + probe.mean.abs()).max(2.0 * clearance).max(1e-3 * model.displacement_scale());
     let reach_v = reach_d * model.omega.max(model.outer_natural_frequency());
     let starts: Vec<State> = (0..grid * grid)
         .map(|k| {

@@ -34,18 +34,6 @@ impl PolynomialFit {
     }
 }
 
-/// Integral of fs(d) d^p over [0, r] in closed form (fs is piecewise linear).
-fn moment(model: &Model, r: f64, p: u32) -> f64 {
-    let a = model.stiffness_ratio;
-    let b = model.half_backlash;
-    let q = p as f64;
-    if r <= b {
-        return a * r.powf(q + 2.0) / (q + 2.0);
-    }
-    a * b.powf(q + 2.0) / (q + 2.0) + (r.powf(q + 2.0) - b.powf(q + 2.0)) / (q + 2.0)
-        - (1.0 - a) * b * (r.powf(q + 1.0) - b.powf(q + 1.0)) / (q + 1.0)
-}
-
 /// The least-squares odd polynomial of degree `order` (1, 3, 5, ...) through fs on
 /// [-range, range]. Solved in x = d / range, where the normal equations are well conditioned.
 pub fn fit_restoring(model: &Model, range: f64, order: u32) -> Result<PolynomialFit> {
@@ -56,8 +44,10 @@ pub fn fit_restoring(model: &Model, range: f64, order: u32) -> Result<Polynomial
     let n = powers.len();
     // In x: G_ij = int_{-1}^{1} x^(pi+pj) dx, rhs_i = int fs(R x) x^pi dx.
     let gram = |i: usize, j: usize| 2.0 / (powers[i] + powers[j] + 1) as f64;
-    // int_{-1}^{1} fs(R x) x^p dx = 2 int_0^R fs(d) d^p dd / R^(p+1).
-    let rhs = |i: usize| 2.0 * moment(model, range, powers[i]) / range.powi(powers[i] as i32 + 1);
+    // int_{-1}^{1} fs(R x) x^p dx = int_{-R}^{R} fs(d) d^p dd / R^(p+1), in closed form.
+    let fs = model.restoring_function();
+    let rhs =
+        |i: usize| (fs.moment(range, powers[i]) - fs.moment(-range, powers[i])) / range.powi(powers[i] as i32 + 1);
     // Fixed-size solves for the common orders: this runs in the perturbation's inner loop.
     let singular = || Error::Solver("singular fit".into());
     let x: Vec<f64> = match n {
@@ -86,12 +76,14 @@ pub fn fit_restoring(model: &Model, range: f64, order: u32) -> Result<Polynomial
     Ok(PolynomialFit { range, powers, coefficients })
 }
 
-/// The default fit range: a few half backlashes, so the fit sees both stages.
+/// The default fit range: a few clearances, so the fit sees both stages (the problem's own
+/// displacement scale where there is no clearance).
 pub fn default_range(model: &Model) -> f64 {
-    if model.half_backlash > 0.0 {
-        3.0 * model.half_backlash
+    let b = model.drive_clearance.max(model.back_clearance);
+    if b > 0.0 {
+        3.0 * b
     } else {
-        1.0
+        3.0 * model.displacement_scale()
     }
 }
 
@@ -104,7 +96,7 @@ mod tests {
         let linear = Model { stiffness_ratio: 1.0, ..Model::default() };
         let f = fit_restoring(&linear, 2.5, 3).unwrap();
         assert!((f.coefficient(1) - 1.0).abs() < 1e-12 && f.coefficient(3).abs() < 1e-12);
-        let model = Model { stiffness_ratio: 0.25, half_backlash: 1.0, ..Model::default() };
+        let model = Model { stiffness_ratio: 0.25, ..Model::default() }.with_half_backlash(1.0);
         let f = fit_restoring(&model, 3.0, 3).unwrap();
         // Perturbing a coefficient can only raise the integrated squared error.
         let err = |c1: f64, c3: f64| -> f64 {

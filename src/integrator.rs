@@ -1,6 +1,8 @@
 //! Step-wise time integration (the paper's Simulink method, sec. 6) done as a good integrator
-//! does it: adaptive Dormand-Prince 5(4) with dense output, zero-crossing location at
-//! |d| = b and a restart in the new stage at each crossing.
+//! does it: adaptive Dormand-Prince 5(4) with dense output, zero-crossing location where
+//! u = d - e(t) meets a breakpoint of fs, a restart in the new stage at each crossing, and
+//! steps that end on the switching times of a rectangular mesh stiffness. A Fourier-series
+//! k(t) is smooth and needs no events.
 //!
 //! Written by hand on purpose: the Rust ODE crates were checked and found wanting (one has
 //! wrong tableau nodes for time-dependent right-hand sides, another locates events to only
@@ -9,12 +11,15 @@
 
 use crate::error::{Error, Result};
 use crate::flow::{Flow, FlowResult};
-use crate::model::{Model, Stage, State};
+use crate::model::{MeshClock, MeshStiffness, Model, Restoring, State};
 
 /// Tolerances and limits of the integrator.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Tolerances {
     pub relative: f64,
+    /// Absolute tolerance relative to the problem's own scale: d is held to
+    /// `absolute * Model::displacement_scale()`, d' to that times the fastest frequency, so
+    /// scaling d, b and the forces together scales every answer.
     pub absolute: f64,
     pub max_steps: usize,
 }
@@ -71,6 +76,19 @@ type Vector = [f64; 6];
 pub struct Integrator {
     model: Model,
     tolerances: Tolerances,
+    fs: Restoring,
+    /// The switching times of a rectangular k(t).
+    clock: Option<MeshClock>,
+    /// Absolute error scales of d and d'.
+    scales: [f64; 2],
+}
+
+/// Which linear piece of fs a step is in, and the mesh stiffness it holds (a rectangular k(t)
+/// is constant between switches; None evaluates k(t)).
+#[derive(Debug, Clone, Copy)]
+struct Piece {
+    region: usize,
+    held: Option<f64>,
 }
 
 /// One accepted step with what dense output needs.
@@ -91,23 +109,56 @@ impl Step {
 
 impl Integrator {
     pub fn new(model: &Model, tolerances: Tolerances) -> Self {
-        Integrator { model: model.clone(), tolerances }
+        let clock = matches!(model.mesh, MeshStiffness::Rectangular { .. })
+            .then(|| MeshClock { period: model.mesh_period(), duty: model.mesh.duty() });
+        let scale = model.displacement_scale();
+        Integrator {
+            model: model.clone(),
+            tolerances,
+            fs: model.restoring_function(),
+            clock,
+            scales: [scale, scale * model.fastest_frequency()],
+        }
     }
 
-    /// The right-hand side with the stage held fixed, so it is smooth inside a step.
-    fn rhs(&self, stage: Stage, dims: usize, t: f64, y: &Vector) -> Vector {
+    /// The piece a motion at (t, y) moves into, with the stiffness it holds until `until`;
+    /// `on_knot` names the knot a crossing has just landed on (u may differ from it by
+    /// round-off).
+    fn piece_at(&self, t: f64, y: &Vector, on_knot: Option<usize>) -> (Piece, f64) {
+        let (held, until) = match self.clock {
+            Some(clock) => {
+                let (phase, next) = clock.phase_after(t);
+                let (double, single) = self.model.mesh.levels();
+                (Some(if phase == crate::model::MeshPhase::Double { double } else { single }), next)
+            }
+            None => (None, f64::INFINITY),
+        };
+        let [e, de, dde] = self.model.transmission_error_at(t);
+        let u = y[0] - e;
+        let mut region = on_knot.unwrap_or_else(|| self.fs.region(u));
+        if on_knot.is_some() || self.fs.knots.contains(&u) {
+            // On a knot: by the rate of u, then by its second derivative (fs is continuous).
+            let rate = y[1] - de;
+            let lean = if rate != 0.0 { rate } else { self.rhs(Piece { region, held }, 2, t, y)[1] - dde };
+            if lean > 0.0 {
+                region += 1;
+            }
+        }
+        (Piece { region, held }, until)
+    }
+
+    /// The right-hand side with the piece held fixed, so it is smooth inside a step.
+    fn rhs(&self, piece: Piece, dims: usize, t: f64, y: &Vector) -> Vector {
         let m = &self.model;
         let c = m.damping_per_inertia();
-        let k = m.stiffness_per_inertia();
-        let (slope, offset) = match stage {
-            Stage::Clearance => (m.stiffness_ratio, 0.0),
-            Stage::Drive => (1.0, -(1.0 - m.stiffness_ratio) * m.half_backlash),
-            Stage::Back => (1.0, (1.0 - m.stiffness_ratio) * m.half_backlash),
-        };
+        let k = m.stiffness_per_inertia() * piece.held.unwrap_or_else(|| m.mesh_stiffness(t));
+        let slope = self.fs.slopes[piece.region];
+        let offset = self.fs.offsets[piece.region];
+        let e = if m.transmission_error.is_empty() { 0.0 } else { m.transmission_error_at(t)[0] };
         let ks = k * slope;
         let mut out = [0.0; 6];
         out[0] = y[1];
-        out[1] = m.force(t) - c * y[1] - k * (slope * y[0] + offset);
+        out[1] = m.force(t) - c * y[1] - k * (slope * (y[0] - e) + offset);
         if dims == 6 {
             // d/dt Phi = [[0, 1], [-ks, -c]] Phi
             out[2] = y[4];
@@ -121,7 +172,7 @@ impl Integrator {
     /// One Dormand-Prince step; returns the new vector, the error estimate and the stages.
     fn try_step(
         &self,
-        stage: Stage,
+        piece: Piece,
         dims: usize,
         t: f64,
         y: &Vector,
@@ -131,13 +182,13 @@ impl Integrator {
         let comb = |terms: &[(f64, &Vector)]| -> Vector {
             std::array::from_fn(|i| y[i] + h * terms.iter().map(|(a, k)| a * k[i]).sum::<f64>())
         };
-        let k2 = self.rhs(stage, dims, t + C2 * h, &comb(&[(A21, k1)]));
-        let k3 = self.rhs(stage, dims, t + C3 * h, &comb(&[(A31, k1), (A32, &k2)]));
-        let k4 = self.rhs(stage, dims, t + C4 * h, &comb(&[(A41, k1), (A42, &k2), (A43, &k3)]));
-        let k5 = self.rhs(stage, dims, t + C5 * h, &comb(&[(A51, k1), (A52, &k2), (A53, &k3), (A54, &k4)]));
-        let k6 = self.rhs(stage, dims, t + h, &comb(&[(A61, k1), (A62, &k2), (A63, &k3), (A64, &k4), (A65, &k5)]));
+        let k2 = self.rhs(piece, dims, t + C2 * h, &comb(&[(A21, k1)]));
+        let k3 = self.rhs(piece, dims, t + C3 * h, &comb(&[(A31, k1), (A32, &k2)]));
+        let k4 = self.rhs(piece, dims, t + C4 * h, &comb(&[(A41, k1), (A42, &k2), (A43, &k3)]));
+        let k5 = self.rhs(piece, dims, t + C5 * h, &comb(&[(A51, k1), (A52, &k2), (A53, &k3), (A54, &k4)]));
+        let k6 = self.rhs(piece, dims, t + h, &comb(&[(A61, k1), (A62, &k2), (A63, &k3), (A64, &k4), (A65, &k5)]));
         let y_new = comb(&[(A71, k1), (A73, &k3), (A74, &k4), (A75, &k5), (A76, &k6)]);
-        let k7 = self.rhs(stage, dims, t + h, &y_new);
+        let k7 = self.rhs(piece, dims, t + h, &y_new);
         let err: Vector =
             std::array::from_fn(|i| h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]));
         (y_new, err, [*k1, k2, k3, k4, k5, k6, k7])
@@ -147,25 +198,23 @@ impl Integrator {
         let tol = &self.tolerances;
         let sum: f64 = (0..dims)
             .map(|i| {
-                let scale = tol.absolute + tol.relative * y0[i].abs().max(y1[i].abs());
+                // d and d' against the problem's scale; the variational part is scale-free.
+                let absolute = tol.absolute * if i < 2 { self.scales[i] } else { 1.0 };
+                let scale = absolute + tol.relative * y0[i].abs().max(y1[i].abs());
                 (err[i] / scale).powi(2)
             })
             .sum();
         (sum / dims as f64).sqrt()
     }
 
-    /// Inside-positive distance to the stage's boundaries, and its rate.
-    fn gaps(&self, stage: Stage, y: &Vector) -> [(f64, f64); 2] {
-        let b = self.model.half_backlash;
+    /// Inside-positive distance of u = d - e(t) to the piece's knots, and its rate.
+    fn gaps(&self, piece: Piece, t: f64, y: &Vector) -> [(f64, f64); 2] {
         let none = (f64::INFINITY, 0.0);
-        if b == 0.0 {
-            return [none, none];
-        }
-        match stage {
-            Stage::Clearance => [(b - y[0], -y[1]), (y[0] + b, y[1])],
-            Stage::Drive => [(y[0] - b, y[1]), none],
-            Stage::Back => [(-b - y[0], -y[1]), none],
-        }
+        let (lo, hi) = self.fs.bounds(piece.region);
+        let [e, de, _] =
+            if self.model.transmission_error.is_empty() { [0.0; 3] } else { self.model.transmission_error_at(t) };
+        let (u, du) = (y[0] - e, y[1] - de);
+        [if lo.is_finite() { (u - lo, du) } else { none }, if hi.is_finite() { (hi - u, -du) } else { none }]
     }
 
     /// Locates the first exit inside an accepted step from the dense output, then refines
@@ -173,21 +222,21 @@ impl Integrator {
     /// as accurate as the step itself.
     fn locate_exit(
         &self,
-        stage: Stage,
+        piece: Piece,
         dims: usize,
         step: &Step,
         k1: &Vector,
         y0: &Vector,
         y1: &Vector,
     ) -> Option<(f64, Vector)> {
-        let start = self.gaps(stage, y0);
-        let end = self.gaps(stage, y1);
+        let start = self.gaps(piece, step.t, y0);
+        let end = self.gaps(piece, step.t + step.h, y1);
         let mut first: Option<f64> = None;
         for which in 0..2 {
             if start[which].0.is_infinite() {
                 continue;
             }
-            let q = |t: f64| self.gaps(stage, &step.at(t))[which];
+            let q = |t: f64| self.gaps(piece, t, &step.at(t))[which];
             let t0 = step.t;
             let t1 = step.t + step.h;
             let mut right = None;
@@ -230,8 +279,8 @@ impl Integrator {
         // Secant on the gap of a real RK step of length (t* - t0), started from y0.
         let value = |t: f64| -> (f64, Vector) {
             let h = t - step.t;
-            let (y, _, _) = self.try_step(stage, dims, step.t, y0, k1, h);
-            let g = self.gaps(stage, &y);
+            let (y, _, _) = self.try_step(piece, dims, step.t, y0, k1, h);
+            let g = self.gaps(piece, t, &y);
             (g[0].0.min(g[1].0), y)
         };
         let mut ta = guess;
@@ -266,11 +315,10 @@ impl Flow for Integrator {
             return Err(Error::Solver(format!("bad interval [{t0}, {t1}] or state {z0:?}")));
         }
         let dims = if jacobian { 6 } else { 2 };
-        let b = self.model.half_backlash;
         let mut t = t0;
         let mut y: Vector = [z0[0], z0[1], 1.0, 0.0, 0.0, 1.0];
-        let mut stage = self.model.stage_at(t, z0);
-        let mut k1 = self.rhs(stage, dims, t, &y);
+        let (mut piece, mut switch) = self.piece_at(t, &y, None);
+        let mut k1 = self.rhs(piece, dims, t, &y);
         let mut h = (0.05 / self.model.fastest_frequency()).min(t1 - t0).max(1e-12);
         let mut samples = Vec::with_capacity(times.len());
         let mut next_sample = 0;
@@ -288,9 +336,11 @@ impl Flow for Integrator {
                     self.tolerances.max_steps
                 )));
             }
-            let last = t + h >= t1;
-            let h_try = if last { t1 - t } else { h };
-            let (y_new, err, k) = self.try_step(stage, dims, t, &y, &k1, h_try);
+            // Steps end on t1 and on the mesh's switching times.
+            let until = t1.min(switch);
+            let last = t + h >= until;
+            let h_try = if last { until - t } else { h };
+            let (y_new, err, k) = self.try_step(piece, dims, t, &y, &k1, h_try);
             let norm = self.error_norm(dims, &y, &y_new, &err);
             if !norm.is_finite() {
                 return Err(Error::Solver(format!("the solution left the finite numbers at t = {t}")));
@@ -304,10 +354,10 @@ impl Flow for Integrator {
             }
             let rcont = dense(&y, &y_new, &k, h_try);
             let step = Step { t, h: h_try, rcont };
-            let exit = self.locate_exit(stage, dims, &step, &k1, &y, &y_new);
+            let exit = self.locate_exit(piece, dims, &step, &k1, &y, &y_new);
             let (t_end, mut y_end) = match exit {
                 Some((tc, yc)) => (tc, yc),
-                None => (if last { t1 } else { t + h_try }, y_new),
+                None => (if last { until } else { t + h_try }, y_new),
             };
             while next_sample < times.len() && times[next_sample] <= t_end {
                 let v = step.at(times[next_sample]);
@@ -316,18 +366,35 @@ impl Flow for Integrator {
             }
             let factor = if norm == 0.0 { 5.0 } else { (0.9 * norm.powf(-0.2)).clamp(0.2, 5.0) };
             if exit.is_some() {
-                y_end[0] = if y_end[0] > 0.0 { b } else { -b };
-                stage = self.model.stage_at(t_end, [y_end[0], y_end[1]]);
+                // Land on the knot that was crossed.
+                let e = if self.model.transmission_error.is_empty() {
+                    0.0
+                } else {
+                    self.model.transmission_error_at(t_end)[0]
+                };
+                let (lo, hi) = self.fs.bounds(piece.region);
+                let u = y_end[0] - e;
+                let (knot, index) =
+                    if (u - hi).abs() <= (u - lo).abs() { (hi, piece.region) } else { (lo, piece.region - 1) };
+                y_end[0] = knot + e;
                 crossings += 1;
                 t = t_end;
                 y = y_end;
-                k1 = self.rhs(stage, dims, t, &y);
+                (piece, switch) = self.piece_at(t, &y, Some(index));
+                k1 = self.rhs(piece, dims, t, &y);
             } else {
                 t = t_end;
                 y = y_end;
-                k1 = k[6];
-                if last {
+                if last && until >= t1 {
                     break;
+                }
+                if last {
+                    // A mesh switch: same state, the next stiffness.
+                    t = switch;
+                    (piece, switch) = self.piece_at(t, &y, None);
+                    k1 = self.rhs(piece, dims, t, &y);
+                } else {
+                    k1 = k[6];
                 }
                 h = h_try * factor;
             }

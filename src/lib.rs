@@ -11,7 +11,7 @@
 //!
 //! ```
 //! use backlash::{methods, Control, Model, Start};
-//! let model = Model { half_backlash: 0.1, omega: 0.7, ..Model::default() };
+//! let model = Model { omega: 0.7, ..Model::default() }.with_half_backlash(0.1);
 //! for info in methods::METHODS {
 //!     let method = methods::build_with(info.name, &[]).unwrap();
 //!     let steady = method.steady(&model, &Start::default(), &Control::new()).unwrap();
@@ -41,5 +41,5 @@ pub mod sweep;
 pub use control::Control;
 pub use error::{Error, Result};
 pub use methods::{Method, METHODS};
-pub use model::{Harmonic, Model, Stage, State};
+pub use model::{Harmonic, Model, State};
 pub use solution::{Start, SteadyState};

@@ -78,16 +78,16 @@ pub struct Start {
     pub hint: Option<Series>,
 }
 
-/// Measures evenly spaced samples covering `periods` whole excitation periods. `state_at`
-/// gives the state at t from the sample state z_lo at t_lo (t_lo <= t), to locate
-/// the extrema exactly where d' = 0.
+/// Measures evenly spaced samples covering `periods` whole excitation periods. `motion`
+/// gives (d, d', d'') at t from the sample state z_lo at t_lo (t_lo <= t), to locate the
+/// extrema exactly where d' = 0.
 pub fn measure_samples(
     model: &Model,
     method: &str,
     samples: &[State],
     dt: f64,
     periods: u32,
-    state_at: &dyn Fn(f64, State, f64) -> State,
+    motion: &dyn Fn(f64, State, f64) -> [f64; 3],
 ) -> SteadyState {
     let n = samples.len();
     let d: Vec<f64> = samples.iter().map(|s| s[0]).collect();
@@ -105,32 +105,48 @@ pub fn measure_samples(
                     }
                 },
             );
-        // The extremum lies where d' changes sign between the neighbouring samples.
+        // The extremum lies where d' changes sign between the neighbouring samples:
+        // safeguarded Newton on d' (its rate d'' comes with it), bisecting where Newton leaves
+        // the bracket.
         let lo = (i + n - 1) % n;
         let t_lo = if i == 0 { -dt } else { (i - 1) as f64 * dt };
-        let (z_lo, t_hi) = (samples[lo], t_lo + 2.0 * dt);
-        let velocity = |t: f64| sign * state_at(t_lo, z_lo, t)[1];
-        let (mut a, mut b) = (t_lo, t_hi);
-        if !(velocity(a) > 0.0 && velocity(b) < 0.0) {
+        let z_lo = samples[lo];
+        let velocity = |t: f64| {
+            let m = motion(t_lo, z_lo, t);
+            (sign * m[1], sign * m[2], m[0])
+        };
+        let (mut a, mut b) = (t_lo, t_lo + 2.0 * dt);
+        if !(velocity(a).0 > 0.0 && velocity(b).0 < 0.0) {
             return d[i];
         }
-        for _ in 0..60 {
-            let m = 0.5 * (a + b);
-            if velocity(m) > 0.0 {
-                a = m
-            } else {
-                b = m
+        let mut t = t_lo + dt;
+        let mut best = d[i];
+        for _ in 0..40 {
+            let (v, acc, x) = velocity(t);
+            if sign * x > sign * best {
+                best = x;
             }
-            if b - a < 1e-15 * (1.0 + a.abs()) {
+            if v == 0.0 {
                 break;
             }
+            if v > 0.0 {
+                a = t;
+            } else {
+                b = t;
+            }
+            let newton = t - v / acc;
+            let next = if newton.is_finite() && newton > a && newton < b { newton } else { 0.5 * (a + b) };
+            if (next - t).abs() <= 1e-15 * (1.0 + t.abs()) || b - a <= 1e-15 * (1.0 + a.abs()) {
+                t = next;
+                let x = velocity(t).2;
+                if sign * x > sign * best {
+                    best = x;
+                }
+                break;
+            }
+            t = next;
         }
-        let refined = state_at(t_lo, z_lo, 0.5 * (a + b))[0];
-        if sign * refined >= sign * d[i] {
-            refined
-        } else {
-            d[i]
-        }
+        best
     };
     let max = extreme(1.0);
     let min = extreme(-1.0);
@@ -180,7 +196,7 @@ pub fn steady_from_series(model: &Model, method: &str, series: &Series, period: 
     let n = SAMPLES_PER_PERIOD * window as usize;
     let dt = model.period() * window as f64 / n as f64;
     let samples: Vec<State> = (0..n).map(|i| series.state(i as f64 * dt)).collect();
-    let at = |_: f64, _: State, t: f64| series.state(t);
+    let at = |_: f64, _: State, t: f64| series.eval(t);
     let mut s = measure_samples(model, method, &samples, dt, window, &at);
     s.period = Some(period);
     s.final_state = series.state(0.0);

@@ -42,11 +42,12 @@ fn linear_model() -> Model {
         stiffness: 3.0,
         damping: 0.2,
         stiffness_ratio: 1.0,
-        half_backlash: 0.05, // many crossings, none of which may change anything
         mean_force: 0.01,
         harmonics: vec![Harmonic { order: 1, amplitude: 0.2, phase: 0.4 }],
         omega: 1.1,
+        ..Model::default()
     }
+    .with_half_backlash(0.05) // many crossings, none of which may change anything
 }
 
 #[test]
@@ -98,7 +99,8 @@ fn varied_cases() -> Vec<(Model, [f64; 2])> {
         (
             Model {
                 stiffness_ratio: 0.0,
-                half_backlash: 0.5,
+                drive_clearance: 0.5,
+                back_clearance: 0.5,
                 mean_force: 0.2,
                 harmonics: vec![Harmonic { order: 1, amplitude: 0.4, phase: 0.0 }],
                 damping: 0.2,
@@ -121,7 +123,7 @@ fn varied_cases() -> Vec<(Model, [f64; 2])> {
             [0.0, 1.0],
         ),
         (Model { damping: 0.0, ..base.clone() }, [0.05, 0.0]),
-        (Model { half_backlash: 0.0, ..base.clone() }, [0.1, 0.1]),
+        (base.clone().with_half_backlash(0.0), [0.1, 0.1]),
         (
             Model {
                 harmonics: vec![
@@ -140,7 +142,7 @@ fn varied_cases() -> Vec<(Model, [f64; 2])> {
 #[test]
 fn exact_and_integration_agree_along_whole_trajectories() {
     for (i, (model, z0)) in varied_cases().into_iter().enumerate() {
-        let exact = ExactFlow::new(&model);
+        let exact = ExactFlow::new(&model).unwrap();
         let tight = Tolerances { relative: 1e-12, absolute: 1e-14, ..Tolerances::default() };
         let integrator = Integrator::new(&model, tight);
         let t_end = 20.0 * model.period();
@@ -162,7 +164,7 @@ fn exact_and_integration_agree_along_whole_trajectories() {
 #[test]
 fn monodromy_matches_finite_differences_and_liouville() {
     for (i, (model, z0)) in varied_cases().into_iter().enumerate() {
-        let flow = ExactFlow::new(&model);
+        let flow = ExactFlow::new(&model).unwrap();
         let t = model.period();
         // Start from a point after the transient where the motion crosses stages.
         let z = flow.run(0.0, z0, 10.0 * t, &[], false).unwrap().end;
@@ -216,7 +218,7 @@ fn mirror_symmetry_maps_solutions_onto_solutions() {
         ],
         ..common::table1(0.1, 0.7)
     };
-    let flow = ExactFlow::new(&model);
+    let flow = ExactFlow::new(&model).unwrap();
     let half = model.period() / 2.0;
     let z0 = [0.13, -0.02];
     let times: Vec<f64> = (0..400).map(|k| k as f64 * 0.1).collect();
@@ -237,14 +239,14 @@ fn a_grazing_touch_is_never_missed() {
     let w_in = 0.5;
     let quarter = std::f64::consts::FRAC_PI_2 / w_in;
     for (gap, expected) in [(1e-12, 2), (-1e-12, 0)] {
-        let model = Model { half_backlash: amplitude * (1.0 - gap), ..base.clone() };
-        let flow = ExactFlow::new(&model);
+        let model = base.clone().with_half_backlash(amplitude * (1.0 - gap));
+        let flow = ExactFlow::new(&model).unwrap();
         let run = flow.run(0.0, [0.0, amplitude * w_in], 2.0 * quarter, &[], false).unwrap();
         assert_eq!(run.crossings, expected, "gap {gap}");
     }
     // The integrator resolves a touch down to its own error (rtol 1e-10), not below.
     for (gap, expected) in [(1e-8, 2), (-1e-8, 0)] {
-        let model = Model { half_backlash: amplitude * (1.0 - gap), ..base.clone() };
+        let model = base.clone().with_half_backlash(amplitude * (1.0 - gap));
         let integ = Integrator::new(&model, Tolerances::default())
             .run(0.0, [0.0, amplitude * w_in], 2.0 * quarter, &[], false)
             .unwrap();
@@ -263,7 +265,7 @@ fn undamped_resonance_grows_linearly() {
         harmonics: vec![Harmonic { order: 1, amplitude: 0.1, phase: 0.0 }],
         ..Model::default()
     };
-    let flow = ExactFlow::new(&model);
+    let flow = ExactFlow::new(&model).unwrap();
     let times: Vec<f64> = (0..50).map(|k| k as f64 * 1.3).collect();
     let run = flow.run(0.0, [0.0, 0.0], 70.0, &times, false).unwrap();
     for (t, z) in times.iter().zip(&run.samples) {

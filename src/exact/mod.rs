@@ -1,104 +1,216 @@
-//! The exact piecewise solution (the paper's "discretization", sec. 3): the closed form inside
-//! each stage, the exact time at which |d| = b is crossed, and a restart in the next stage.
-//! The state transition matrix is the product of the stage propagators: fs is continuous,
-//! so the crossings add no jump (the saltation matrix is the identity).
+//! The exact piecewise solution (the paper's "discretization", sec. 3), for every continuous
+//! piecewise-linear fs: the closed form inside each linear piece, the exact time at which
+//! u = d - e(t) crosses a breakpoint of fs (a moving boundary where e(t) is not zero), the
+//! switching times of a rectangular mesh stiffness as events in time, and a restart in the
+//! next piece. The state transition matrix is the product of the piece propagators: fs is
+//! continuous and the mesh switches at fixed times, so no event adds a jump (every saltation
+//! matrix is the identity).
 
 pub mod stage;
 
 use crate::error::{Error, Result};
 use crate::flow::{Flow, FlowResult};
 use crate::linalg::{mat_mul, IDENTITY};
-use crate::model::{Model, Stage, State};
-use stage::{Segment, StageDynamics};
+use crate::model::{MeshClock, MeshPhase, MeshStiffness, Model, Restoring, State};
+use stage::{wave_sum, waves, Segment, StageDynamics, Stepper, Wave};
 
 /// More crossings than this in one run means chattering: reported, never looped forever.
 const MAX_CROSSINGS: usize = 50_000_000;
 
-/// Search steps per period of the fastest oscillation: small enough that no interval holds two
-/// extrema of d, so a grazing touch shows as a sign change of d'.
-const STEPS_PER_PERIOD: f64 = 16.0;
+/// Samples in a row before a stepper takes over from closed-form evaluation.
+const STEPPED_SAMPLES: usize = 4;
 
 /// The exact solver for one model.
 #[derive(Debug, Clone)]
 pub struct ExactFlow {
-    model: Model,
-    back: StageDynamics,
-    clearance: StageDynamics,
-    drive: StageDynamics,
+    fs: Restoring,
+    /// The pieces: region r in mesh phase p is `pieces[r * phases + p]`.
+    pieces: Vec<StageDynamics>,
+    phases: usize,
+    clock: Option<MeshClock>,
+    waves: Vec<Wave>,
+}
+
+/// One boundary of the region a segment is in: a knot of fs, and which side is inside.
+#[derive(Debug, Clone, Copy)]
+struct Boundary {
+    knot: f64,
+    /// +1 when the region lies below the knot, -1 when above.
+    side: f64,
 }
 
 impl ExactFlow {
-    pub fn new(model: &Model) -> Self {
-        ExactFlow {
-            model: model.clone(),
-            back: StageDynamics::new(model, Stage::Back),
-            clearance: StageDynamics::new(model, Stage::Clearance),
-            drive: StageDynamics::new(model, Stage::Drive),
+    /// The exact solver; a Fourier-series mesh stiffness has no closed form in a piece and is
+    /// refused.
+    pub fn new(model: &Model) -> Result<Self> {
+        model.validate()?;
+        let fs = model.restoring_function();
+        let waves = waves(model, &model.transmission_error);
+        let (levels, clock): (Vec<f64>, Option<MeshClock>) = match &model.mesh {
+            MeshStiffness::Constant => (vec![1.0], None),
+            MeshStiffness::Rectangular { .. } => {
+                let (double, single) = model.mesh.levels();
+                (vec![double, single], Some(MeshClock { period: model.mesh_period(), duty: model.mesh.duty() }))
+            }
+            MeshStiffness::Fourier(_) => {
+                return Err(Error::Unsupported {
+                    method: "exact".into(),
+                    reason: "a Fourier-series mesh stiffness has no closed form in a stage; use a rectangular k(t) (contact_ratio, mesh_stiffness_ratio) or the methods integration, hbm or ritz".into(),
+                })
+            }
+        };
+        let mut pieces = Vec::with_capacity(fs.slopes.len() * levels.len());
+        for region in 0..fs.slopes.len() {
+            for &k in &levels {
+                pieces.push(StageDynamics::new(model, region, fs.slopes[region], fs.offsets[region], k, &waves));
+            }
+        }
+        Ok(ExactFlow { fs, pieces, phases: levels.len(), clock, waves })
+    }
+
+    fn piece(&self, region: usize, phase: MeshPhase) -> &StageDynamics {
+        let p = if self.phases == 2 && phase == MeshPhase::Single { 1 } else { 0 };
+        &self.pieces[region * self.phases + p]
+    }
+
+    /// The mesh phase just after t and when it next switches.
+    fn mesh_at(&self, t: f64) -> (MeshPhase, f64) {
+        self.clock.map_or((MeshPhase::Double, f64::INFINITY), |c| c.phase_after(t))
+    }
+
+    /// The region a motion at (t, d, d') moves into: by position of u = d - e, then on a
+    /// knot by the rate of u, then by its second derivative (fs is continuous, so d'' is the
+    /// same on both sides).
+    pub fn region_at(&self, t: f64, state: State, phase: MeshPhase) -> usize {
+        let [e, _, _] = wave_sum(&self.waves, t);
+        let u = state[0] - e;
+        let region = self.fs.region(u);
+        if !self.fs.knots.contains(&u) {
+            return region;
+        }
+        self.region_from_knot(t, state, phase, region)
+    }
+
+    /// The region a motion on knot `knot` (at u = knots[knot], where d - e may differ from it
+    /// by round-off) moves into: above it when u is rising, else below.
+    fn region_from_knot(&self, t: f64, state: State, phase: MeshPhase, knot: usize) -> usize {
+        let [_, de, dde] = wave_sum(&self.waves, t);
+        let region = knot;
+        let rate = state[1] - de;
+        let lean = if rate != 0.0 { rate } else { self.piece(region, phase).acceleration(t, state) - dde };
+        if lean > 0.0 {
+            region + 1
+        } else {
+            region
         }
     }
 
-    fn dynamics(&self, stage: Stage) -> &StageDynamics {
-        match stage {
-            Stage::Back => &self.back,
-            Stage::Clearance => &self.clearance,
-            Stage::Drive => &self.drive,
+    fn boundaries(&self, region: usize) -> ([Boundary; 2], usize) {
+        let (lo, hi) = self.fs.bounds(region);
+        let mut out = [Boundary { knot: 0.0, side: 0.0 }; 2];
+        let mut n = 0;
+        if lo.is_finite() {
+            out[n] = Boundary { knot: lo, side: -1.0 };
+            n += 1;
         }
+        if hi.is_finite() {
+            out[n] = Boundary { knot: hi, side: 1.0 };
+            n += 1;
+        }
+        (out, n)
     }
 
-    /// The boundaries of a stage as (position, +1 for an upper bound / -1 for a lower one).
-    fn boundaries(&self, stage: Stage) -> &'static [(f64, f64)] {
-        if self.model.half_backlash == 0.0 {
-            return &[];
-        }
-        match stage {
-            Stage::Back => &[(-1.0, 1.0)],
-            Stage::Clearance => &[(-1.0, -1.0), (1.0, 1.0)],
-            Stage::Drive => &[(1.0, -1.0)],
-        }
+    /// The gap to a boundary (positive inside) and its first two rates, in closed form.
+    fn gap_exact(&self, segment: &Segment, boundary: Boundary, tau: f64) -> (f64, f64, f64) {
+        let t = segment.start + tau;
+        let z = segment.state(tau);
+        let acc = segment.dynamics.acceleration(t, z);
+        let [e, de, dde] = wave_sum(&self.waves, t);
+        let s = boundary.side;
+        (s * (boundary.knot - (z[0] - e)), -s * (z[1] - de), -s * (acc - dde))
     }
 
-    /// The first tau in (0, horizon] at which the segment leaves its stage, if any.
+    /// The first tau in (0, horizon] at which the segment leaves its region, if any.
     fn find_exit(&self, segment: &Segment, horizon: f64) -> Option<f64> {
-        let bounds = self.boundaries(segment.dynamics.stage);
-        if bounds.is_empty() {
+        let (bounds, n) = self.boundaries(segment.dynamics.region);
+        let bounds = &bounds[..n];
+        if bounds.is_empty() || horizon <= 0.0 {
             return None;
         }
-        let b = self.model.half_backlash;
-        // q > 0 inside; q' and q'' follow from the state and the stage acceleration.
-        let gap = |tau: f64, which: usize| -> (f64, f64, f64) {
-            let (unit, side) = bounds[which];
-            let z = segment.state(tau);
-            let acc = segment.dynamics.acceleration(segment.start + tau, z);
-            (side * (unit * b - z[0]), -side * z[1], -side * acc)
-        };
-        let step = (std::f64::consts::TAU / segment.dynamics.fastest / STEPS_PER_PERIOD).min(horizon);
-        let mut left = 0.0;
-        // At most two boundaries: a fixed array keeps the hot loop free of allocation.
-        let mut at_left = [(0.0, 0.0, 0.0); 2];
-        for (i, slot) in at_left.iter_mut().enumerate().take(bounds.len()) {
-            *slot = gap(0.0, i);
+        let wave_reach: f64 = self.waves.iter().map(|w| w.amplitude.abs()).sum();
+        let wave_speed: f64 = self.waves.iter().map(|w| w.amplitude.abs() * w.frequency).sum();
+        // The whole segment at once: if u = d - e cannot reach a knot, there is no exit.
+        let envelope = segment.envelope();
+        if let Some((centre, reach)) = envelope.reach {
+            let reach = reach + wave_reach;
+            let margin = 1e-9 * (centre.abs() + reach);
+            if bounds.iter().all(|b| b.side * (b.knot - centre) > reach + margin) {
+                return None;
+            }
         }
-        let at_left = &mut at_left[..bounds.len()];
+        let speed = envelope.speed.map(|speed| speed + wave_speed);
+        let step = segment.dynamics.step.min(horizon);
+        let mut stepper = Stepper::new(segment, &self.waves, 0.0, step);
+        let gaps = |stepper: &Stepper| -> [(f64, f64); 2] {
+            let [d, v, _] = stepper.motion();
+            let [e, de, _] = stepper.wave();
+            let mut out = [(f64::INFINITY, 0.0); 2];
+            for (slot, b) in out.iter_mut().zip(bounds) {
+                *slot = (b.side * (b.knot - (d - e)), -b.side * (v - de));
+            }
+            out
+        };
+        let mut left = 0.0;
+        let mut at_left = gaps(&stepper);
         loop {
-            let right = (left + step).min(horizon);
+            // Where the gap cannot close within several steps (it closes no faster than the
+            // speed bound), jump ahead in one closed-form evaluation.
+            if let Some(speed) = speed {
+                let nearest = at_left.iter().take(bounds.len()).map(|g| g.0).fold(f64::INFINITY, f64::min);
+                let safe = nearest / speed.max(1e-300);
+                let skip = (safe / step).floor();
+                if skip >= 3.0 {
+                    let target = left + (skip - 1.0) * step;
+                    if target >= horizon {
+                        return None;
+                    }
+                    left = target;
+                    stepper.seed(left);
+                    at_left = gaps(&stepper);
+                }
+            }
+            let right = left + step;
+            let at_right: [(f64, f64); 2] = if right >= horizon {
+                let mut out = [(f64::INFINITY, 0.0); 2];
+                for (slot, b) in out.iter_mut().zip(bounds) {
+                    let g = self.gap_exact(segment, *b, horizon);
+                    *slot = (g.0, g.1);
+                }
+                out
+            } else {
+                stepper.advance();
+                gaps(&stepper)
+            };
+            let right = right.min(horizon);
             let mut best: Option<f64> = None;
-            for (i, &(q_left, dq_left, _)) in at_left.iter().enumerate() {
-                let (q_right, dq_right, _) = gap(right, i);
+            for (i, b) in bounds.iter().enumerate() {
+                let (q_left, dq_left) = at_left[i];
+                let (q_right, dq_right) = at_right[i];
                 let root = if q_right < 0.0 {
-                    Some(self.bracketed_exit(&gap, i, left, q_left, right))
+                    Some(self.bracketed_exit(segment, *b, left, q_left, right))
                 } else if dq_left < 0.0 && dq_right > 0.0 {
-                    // A minimum of q inside: a grazing touch crosses if it dips below zero.
+                    // A minimum of the gap inside: a grazing touch crosses if it dips below zero.
                     let turn = refine_root(
                         |t| {
-                            let g = gap(t, i);
+                            let g = self.gap_exact(segment, *b, t);
                             (g.1, g.2)
                         },
                         left,
                         dq_left,
                         right,
                     );
-                    let q_turn = gap(turn, i).0;
-                    (q_turn < 0.0).then(|| self.bracketed_exit(&gap, i, left, q_left, turn))
+                    let q_turn = self.gap_exact(segment, *b, turn).0;
+                    (q_turn < 0.0).then(|| self.bracketed_exit(segment, *b, left, q_left, turn))
                 } else {
                     None
                 };
@@ -113,27 +225,18 @@ impl ExactFlow {
                 return None;
             }
             left = right;
-            for (i, slot) in at_left.iter_mut().enumerate() {
-                *slot = gap(left, i);
-            }
+            at_left = at_right;
         }
     }
 
     /// The crossing inside [left, right] where q(left) >= 0 > q(right).
-    fn bracketed_exit(
-        &self,
-        gap: &impl Fn(f64, usize) -> (f64, f64, f64),
-        which: usize,
-        mut left: f64,
-        mut q_left: f64,
-        right: f64,
-    ) -> f64 {
+    fn bracketed_exit(&self, segment: &Segment, boundary: Boundary, mut left: f64, mut q_left: f64, right: f64) -> f64 {
         if q_left <= 0.0 {
             // Starting on the boundary: move the left end inside, off the root at the start.
             let mut probe = right;
             for _ in 0..80 {
                 probe = left + 0.5 * (probe - left);
-                let q = gap(probe, which).0;
+                let q = self.gap_exact(segment, boundary, probe).0;
                 if q > 0.0 {
                     q_left = q;
                     left = probe;
@@ -146,13 +249,36 @@ impl ExactFlow {
         }
         refine_root(
             |t| {
-                let g = gap(t, which);
+                let g = self.gap_exact(segment, boundary, t);
                 (g.0, g.1)
             },
             left,
             q_left,
             right,
         )
+    }
+
+    /// Samples `times` (within [t, t + span]) of a segment: a stepper for rows of evenly
+    /// spaced times, the closed form otherwise.
+    fn sample(&self, segment: &Segment, times: &[f64], out: &mut Vec<State>) {
+        let t0 = segment.start;
+        let evenly = times.len() >= STEPPED_SAMPLES && {
+            let dt = times[1] - times[0];
+            dt > 0.0 && times.windows(2).all(|w| ((w[1] - w[0]) - dt).abs() <= 1e-9 * dt)
+        };
+        if !evenly {
+            out.extend(times.iter().map(|&t| segment.state((t - t0).max(0.0))));
+            return;
+        }
+        let dt = times[1] - times[0];
+        let mut stepper = Stepper::new(segment, &self.waves, (times[0] - t0).max(0.0), dt);
+        for (k, _) in times.iter().enumerate() {
+            if k > 0 {
+                stepper.advance();
+            }
+            let [d, v, _] = stepper.motion();
+            out.push([d, v]);
+        }
     }
 }
 
@@ -161,43 +287,55 @@ impl Flow for ExactFlow {
         if t1.is_nan() || t0.is_nan() || t1 < t0 || !z0.iter().all(|x| x.is_finite()) {
             return Err(Error::Solver(format!("bad interval [{t0}, {t1}] or state {z0:?}")));
         }
-        let b = self.model.half_backlash;
         let mut t = t0;
         let mut z = z0;
-        let mut stage = self.model.stage_at(t, z);
+        let (mut phase, mut next_switch) = self.mesh_at(t);
+        let mut region = self.region_at(t, z, phase);
         let mut transition = IDENTITY;
         let mut samples = Vec::with_capacity(times.len());
         let mut next_sample = 0;
         let mut crossings = 0;
         loop {
-            let dynamics = self.dynamics(stage);
+            let dynamics = self.piece(region, phase);
             let segment = Segment::new(dynamics, t, z);
-            let exit = self.find_exit(&segment, t1 - t);
-            let span = exit.unwrap_or(t1 - t);
+            let until = t1.min(next_switch);
+            let exit = self.find_exit(&segment, until - t);
+            let span = exit.unwrap_or(until - t);
+            let first = next_sample;
             while next_sample < times.len() && times[next_sample] <= t + span {
-                samples.push(segment.state((times[next_sample] - t).max(0.0)));
                 next_sample += 1;
             }
+            self.sample(&segment, &times[first..next_sample], &mut samples);
             if jacobian {
                 transition = mat_mul(&dynamics.propagator(span), &transition);
             }
             z = segment.state(span);
             match exit {
-                None => {
-                    t = t1;
-                    break;
-                }
                 Some(_) => {
                     t += span;
-                    // Land exactly on the boundary the motion crossed.
-                    z[0] = if z[0] > 0.0 { b } else { -b };
-                    stage = self.model.stage_at(t, z);
+                    // Land exactly on the knot the motion crossed, and leave it by its lean.
+                    let [e, _, _] = wave_sum(&self.waves, t);
+                    let (lo, hi) = self.fs.bounds(region);
+                    let u = z[0] - e;
+                    let (knot, index) = if (u - hi).abs() <= (u - lo).abs() { (hi, region) } else { (lo, region - 1) };
+                    z[0] = knot + e;
+                    region = self.region_from_knot(t, z, phase, index);
                     crossings += 1;
                     if crossings > MAX_CROSSINGS {
                         return Err(Error::Solver(format!(
-                            "more than {MAX_CROSSINGS} crossings of |d| = b before t = {t}: chattering"
+                            "more than {MAX_CROSSINGS} crossings of a clearance boundary before t = {t}: chattering"
                         )));
                     }
+                }
+                None if until >= t1 => {
+                    t = t1;
+                    break;
+                }
+                None => {
+                    // The mesh switches: same state, the other stiffness.
+                    t = next_switch;
+                    (phase, next_switch) = self.mesh_at(t);
+                    region = self.region_at(t, z, phase);
                 }
             }
         }

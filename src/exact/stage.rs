@@ -1,101 +1,174 @@
-//! The closed-form solution inside one stage, where the equation is linear:
-//! `d'' + c d' + k_s d = f_s + sum_j Fp_j sin(W_j t + phi_j)`.
+//! The closed-form solution inside one linear piece: a region of fs and a phase of the mesh
+//! stiffness, where the equation is `d'' + c d' + k_s d = f_s + sum_j A_j sin(W_j t + phi_j)`
+//! (the excitation harmonics, and the transmission error entering as k_s e(t)).
 //!
 //! z(t_s + tau) = z_p(t_s + tau, tau) + Phi(tau) (z(t_s) - z_p(t_s, 0)), with Phi the 2x2
 //! propagator of the homogeneous part. Every case is closed-form: under-, critically and
-//! over-damped, k_s = 0 (free flight), C = 0 and undamped resonance (a secular particular part).
+//! over-damped, k_s = 0 (free flight), C = 0 and undamped resonance (a secular particular
+//! part). A [`Stepper`] advances the same closed form by a fixed step with one 2x2 product
+//! and one rotation per harmonic, so a search or a row of samples calls no sin, cos or exp.
 
-use crate::linalg::Mat2;
-use crate::model::{Model, Stage, State};
+use crate::linalg::{mat_vec, Mat2};
+use crate::model::{CosineTerm, Model, State};
+
+/// Search steps per period of the fastest oscillation: small enough that no interval holds two
+/// extrema of the gap, so a grazing touch shows as a sign change of its rate.
+pub const STEPS_PER_PERIOD: f64 = 16.0;
+
+/// Steps a stepper takes before it re-seeds from the closed form (bounds round-off growth).
+const RESEED: u32 = 64;
 
 #[derive(Debug, Clone, Copy)]
 enum Response {
     /// d_p = re sin(theta) + im cos(theta).
     Steady { re: f64, im: f64 },
-    /// Undamped resonance, W^2 = k_s: d_p = -(Fp / 2W) tau cos(theta).
+    /// Undamped resonance, W^2 = k_s: d_p = gain tau cos(theta).
     Secular { gain: f64 },
 }
 
+/// A sinusoidal forcing term `amplitude sin(frequency t + phase)` with its particular response.
 #[derive(Debug, Clone, Copy)]
-struct Drive {
-    frequency: f64,
-    amplitude: f64,
-    phase: f64,
+pub struct Drive {
+    pub frequency: f64,
+    pub amplitude: f64,
+    pub phase: f64,
     response: Response,
 }
 
-/// The linear dynamics of one stage, with its particular solution precomputed.
+/// One term of e(t) = sum amplitude cos(frequency t + phase), with absolute frequency.
+#[derive(Debug, Clone, Copy)]
+pub struct Wave {
+    pub frequency: f64,
+    pub amplitude: f64,
+    pub phase: f64,
+}
+
+/// The transmission-error terms of a model at absolute frequencies.
+pub fn waves(model: &Model, terms: &[CosineTerm]) -> Vec<Wave> {
+    terms
+        .iter()
+        .filter(|t| t.amplitude != 0.0)
+        .map(|t| Wave { frequency: t.order as f64 * model.mesh_frequency(), amplitude: t.amplitude, phase: t.phase })
+        .collect()
+}
+
+/// e, e', e'' at absolute time t.
+pub fn wave_sum(waves: &[Wave], t: f64) -> [f64; 3] {
+    let mut out = [0.0; 3];
+    for w in waves {
+        let (s, c) = (w.frequency * t + w.phase).sin_cos();
+        out[0] += w.amplitude * c;
+        out[1] -= w.amplitude * w.frequency * s;
+        out[2] -= w.amplitude * w.frequency * w.frequency * c;
+    }
+    out
+}
+
+/// The linear dynamics of one piece, with its particular solution and its search step
+/// precomputed.
 #[derive(Debug, Clone)]
 pub struct StageDynamics {
-    pub stage: Stage,
+    /// The region of fs this piece belongs to.
+    pub region: usize,
     damping: f64,
     stiffness: f64,
     constant_force: f64,
     drives: Vec<Drive>,
-    /// c^2/4 - k_s: negative for under-damped stages.
+    /// c^2/4 - k_s: negative for under-damped pieces.
     discriminant: f64,
     root: f64,
-    /// The fastest oscillation of d in this stage (rad/s), to size the crossing search.
+    /// The fastest oscillation of the gap in this piece (rad/s), to size the search.
     pub fastest: f64,
+    /// The search step, its propagator and each drive's and wave's rotation over it.
+    pub step: f64,
+    step_propagator: Mat2,
+    drive_turns: Vec<[f64; 2]>,
+    wave_turns: Vec<[f64; 2]>,
 }
 
 impl StageDynamics {
-    pub fn new(model: &Model, stage: Stage) -> Self {
-        let (stiffness, constant_force) = model.stage_coefficients(stage);
+    /// The piece of `region` with fs slope `slope` and offset `offset` (relative to K) under
+    /// mesh stiffness `k`.
+    pub fn new(model: &Model, region: usize, slope: f64, offset: f64, k: f64, waves: &[Wave]) -> Self {
+        let k_over_i = model.stiffness_per_inertia() * k;
+        let stiffness = k_over_i * slope;
+        let constant_force = model.mean_force - k_over_i * offset;
         let damping = model.damping_per_inertia();
-        let drives: Vec<Drive> = model
+        let mut forcing: Vec<(f64, f64, f64)> = model
             .harmonics
             .iter()
             .filter(|h| h.amplitude != 0.0)
-            .map(|h| {
-                let frequency = h.order as f64 * model.omega;
+            .map(|h| (h.order as f64 * model.omega, h.amplitude, h.phase))
+            .collect();
+        if stiffness != 0.0 {
+            // k_s e(t): cos(x) = sin(x + pi/2).
+            forcing.extend(
+                waves.iter().map(|w| (w.frequency, stiffness * w.amplitude, w.phase + std::f64::consts::FRAC_PI_2)),
+            );
+        }
+        let drives: Vec<Drive> = forcing
+            .into_iter()
+            .map(|(frequency, amplitude, phase)| {
                 let real = stiffness - frequency * frequency;
                 let imag = damping * frequency;
                 let norm = real * real + imag * imag;
                 let scale = stiffness + frequency * frequency;
                 let response = if norm.sqrt() <= 1e-13 * scale {
-                    Response::Secular { gain: -h.amplitude / (2.0 * frequency) }
+                    Response::Secular { gain: -amplitude / (2.0 * frequency) }
                 } else {
-                    Response::Steady { re: h.amplitude * real / norm, im: -h.amplitude * imag / norm }
+                    Response::Steady { re: amplitude * real / norm, im: -amplitude * imag / norm }
                 };
-                Drive { frequency, amplitude: h.amplitude, phase: h.phase, response }
+                Drive { frequency, amplitude, phase, response }
             })
             .collect();
         let discriminant = damping * damping / 4.0 - stiffness;
         let root = discriminant.abs().sqrt();
         let natural = if discriminant < 0.0 { root } else { 0.0 };
         let top_drive = drives.iter().map(|d| d.frequency).fold(0.0, f64::max);
-        let fastest = natural.max(top_drive).max(1e-9);
-        StageDynamics { stage, damping, stiffness, constant_force, drives, discriminant, root, fastest }
+        let top_wave = waves.iter().map(|w| w.frequency).fold(0.0, f64::max);
+        let fastest = natural.max(top_drive).max(top_wave).max(1e-9);
+        let step = std::f64::consts::TAU / fastest / STEPS_PER_PERIOD;
+        let mut dynamics = StageDynamics {
+            region,
+            damping,
+            stiffness,
+            constant_force,
+            drive_turns: drives.iter().map(|d| turn(d.frequency * step)).collect(),
+            wave_turns: waves.iter().map(|w| turn(w.frequency * step)).collect(),
+            drives,
+            discriminant,
+            root,
+            fastest,
+            step,
+            step_propagator: [[1.0, 0.0], [0.0, 1.0]],
+        };
+        dynamics.step_propagator = dynamics.propagator(step);
+        dynamics
     }
 
-    /// The particular solution (d_p, d_p') at absolute time t, tau after the stage began.
+    /// The particular solution (d_p, d_p') at absolute time t, tau after the piece began.
     pub fn particular(&self, t: f64, tau: f64) -> State {
-        let (mut d, mut v) = if self.stiffness > 0.0 {
-            (self.constant_force / self.stiffness, 0.0)
-        } else if self.damping > 0.0 {
-            let drift = self.constant_force / self.damping;
-            (drift * tau, drift)
-        } else {
-            (0.5 * self.constant_force * tau * tau, self.constant_force * tau)
-        };
+        let mut z = self.particular_base(tau);
         for drive in &self.drives {
             let (sin, cos) = (drive.frequency * t + drive.phase).sin_cos();
-            match drive.response {
-                Response::Steady { re, im } => {
-                    d += re * sin + im * cos;
-                    v += drive.frequency * (re * cos - im * sin);
-                }
-                Response::Secular { gain } => {
-                    d += gain * tau * cos;
-                    v += gain * (cos - drive.frequency * tau * sin);
-                }
-            }
+            add_drive(drive, sin, cos, tau, &mut z);
         }
-        [d, v]
+        z
     }
 
-    /// d'' in this stage at absolute time t.
+    /// The constant-force part of the particular solution tau into the piece.
+    fn particular_base(&self, tau: f64) -> State {
+        if self.stiffness > 0.0 {
+            [self.constant_force / self.stiffness, 0.0]
+        } else if self.damping > 0.0 {
+            let drift = self.constant_force / self.damping;
+            [drift * tau, drift]
+        } else {
+            [0.5 * self.constant_force * tau * tau, self.constant_force * tau]
+        }
+    }
+
+    /// d'' in this piece at absolute time t.
     pub fn acceleration(&self, t: f64, state: State) -> f64 {
         let mut force = self.constant_force;
         for drive in &self.drives {
@@ -124,9 +197,64 @@ impl StageDynamics {
         };
         [[cosine + half_c * sine, sine], [-self.stiffness * sine, cosine - half_c * sine]]
     }
+
+    /// What bounds the motion over the whole piece from a homogeneous start: the steady
+    /// drives' amplitudes plus the homogeneous part, whose energy never grows (c >= 0).
+    fn envelope(&self, homogeneous: State) -> Envelope {
+        let (mut reach, mut speed) = (0.0, 0.0);
+        for drive in &self.drives {
+            match drive.response {
+                Response::Steady { re, im } => {
+                    let amplitude = re.hypot(im);
+                    reach += amplitude;
+                    speed += amplitude * drive.frequency;
+                }
+                // Undamped resonance grows without bound.
+                Response::Secular { .. } => return Envelope::default(),
+            }
+        }
+        let [d, v] = homogeneous;
+        if self.stiffness > 0.0 {
+            let energy = v * v + self.stiffness * d * d;
+            Envelope {
+                reach: Some((self.constant_force / self.stiffness, reach + (energy / self.stiffness).sqrt())),
+                speed: Some(speed + energy.sqrt()),
+            }
+        } else if self.damping > 0.0 {
+            // Free flight: d drifts, but d' = drift + v e^{-c tau} + the drives stays bounded.
+            Envelope { reach: None, speed: Some(speed + (self.constant_force / self.damping).abs() + v.abs()) }
+        } else {
+            Envelope::default()
+        }
+    }
 }
 
-/// One stretch of motion inside a stage: the dynamics, when it began and its homogeneous part.
+/// Bounds on a piece's motion, where it has them: d within centre +- reach, |d'| below speed.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Envelope {
+    pub reach: Option<(f64, f64)>,
+    pub speed: Option<f64>,
+}
+
+fn turn(angle: f64) -> [f64; 2] {
+    let (s, c) = angle.sin_cos();
+    [s, c]
+}
+
+fn add_drive(drive: &Drive, sin: f64, cos: f64, tau: f64, z: &mut State) {
+    match drive.response {
+        Response::Steady { re, im } => {
+            z[0] += re * sin + im * cos;
+            z[1] += drive.frequency * (re * cos - im * sin);
+        }
+        Response::Secular { gain } => {
+            z[0] += gain * tau * cos;
+            z[1] += gain * (cos - drive.frequency * tau * sin);
+        }
+    }
+}
+
+/// One stretch of motion inside a piece: the dynamics, when it began and its homogeneous part.
 #[derive(Debug, Clone, Copy)]
 pub struct Segment<'a> {
     pub dynamics: &'a StageDynamics,
@@ -144,8 +272,118 @@ impl<'a> Segment<'a> {
     pub fn state(&self, tau: f64) -> State {
         let p = self.dynamics.particular(self.start + tau, tau);
         let phi = self.dynamics.propagator(tau);
-        let h = self.homogeneous;
-        [p[0] + phi[0][0] * h[0] + phi[0][1] * h[1], p[1] + phi[1][0] * h[0] + phi[1][1] * h[1]]
+        let h = mat_vec(&phi, self.homogeneous);
+        [p[0] + h[0], p[1] + h[1]]
+    }
+
+    /// What bounds d and d' for the whole segment.
+    pub fn envelope(&self) -> Envelope {
+        self.dynamics.envelope(self.homogeneous)
+    }
+}
+
+/// The state, its acceleration and e, e', e'' along a segment at fixed steps, without
+/// transcendental calls: the homogeneous part moves by a fixed propagator, each harmonic by a
+/// fixed rotation. Re-seeded from the closed form every few dozen steps.
+pub struct Stepper<'s, 'a> {
+    segment: &'s Segment<'a>,
+    waves: &'s [Wave],
+    pub tau: f64,
+    step: f64,
+    propagator: Mat2,
+    homogeneous: State,
+    /// (sin, cos) of each drive's and each wave's phase now.
+    phasors: Vec<[f64; 2]>,
+    turns: Vec<[f64; 2]>,
+    since_seed: u32,
+}
+
+impl<'s, 'a> Stepper<'s, 'a> {
+    /// A stepper at tau0 with step h; `cached` gives the propagator and rotations for h when
+    /// h is the piece's own search step.
+    pub fn new(segment: &'s Segment<'a>, waves: &'s [Wave], tau0: f64, step: f64) -> Self {
+        let d = segment.dynamics;
+        let (propagator, turns) = if step == d.step {
+            (d.step_propagator, d.drive_turns.iter().chain(&d.wave_turns).copied().collect::<Vec<_>>())
+        } else {
+            (
+                d.propagator(step),
+                d.drives
+                    .iter()
+                    .map(|x| turn(x.frequency * step))
+                    .chain(waves.iter().map(|w| turn(w.frequency * step)))
+                    .collect(),
+            )
+        };
+        let mut stepper = Stepper {
+            segment,
+            waves,
+            tau: tau0,
+            step,
+            propagator,
+            homogeneous: [0.0; 2],
+            phasors: Vec::with_capacity(turns.len()),
+            turns,
+            since_seed: 0,
+        };
+        stepper.seed(tau0);
+        stepper
+    }
+
+    /// Puts the stepper at tau from the closed form.
+    pub fn seed(&mut self, tau: f64) {
+        let s = self.segment;
+        let t = s.start + tau;
+        self.tau = tau;
+        self.homogeneous = mat_vec(&s.dynamics.propagator(tau), s.homogeneous);
+        self.phasors.clear();
+        for x in &s.dynamics.drives {
+            self.phasors.push(turn(x.frequency * t + x.phase));
+        }
+        for w in self.waves {
+            self.phasors.push(turn(w.frequency * t + w.phase));
+        }
+        self.since_seed = 0;
+    }
+
+    /// One step on.
+    pub fn advance(&mut self) {
+        self.since_seed += 1;
+        if self.since_seed >= RESEED {
+            self.seed(self.tau + self.step);
+            return;
+        }
+        self.tau += self.step;
+        self.homogeneous = mat_vec(&self.propagator, self.homogeneous);
+        for (p, r) in self.phasors.iter_mut().zip(&self.turns) {
+            // sin(a + b), cos(a + b).
+            *p = [p[0] * r[1] + p[1] * r[0], p[1] * r[1] - p[0] * r[0]];
+        }
+    }
+
+    /// (d, d', d'') here.
+    pub fn motion(&self) -> [f64; 3] {
+        let d = self.segment.dynamics;
+        let mut z = d.particular_base(self.tau);
+        let mut force = d.constant_force;
+        for (drive, p) in d.drives.iter().zip(&self.phasors) {
+            add_drive(drive, p[0], p[1], self.tau, &mut z);
+            force += drive.amplitude * p[0];
+        }
+        let (pos, vel) = (z[0] + self.homogeneous[0], z[1] + self.homogeneous[1]);
+        [pos, vel, force - d.damping * vel - d.stiffness * pos]
+    }
+
+    /// e, e', e'' here.
+    pub fn wave(&self) -> [f64; 3] {
+        let mut out = [0.0; 3];
+        let offset = self.segment.dynamics.drives.len();
+        for (w, p) in self.waves.iter().zip(&self.phasors[offset..]) {
+            out[0] += w.amplitude * p[1];
+            out[1] -= w.amplitude * w.frequency * p[0];
+            out[2] -= w.amplitude * w.frequency * w.frequency * p[1];
+        }
+        out
     }
 }
 
@@ -154,9 +392,13 @@ mod tests {
     use super::*;
     use crate::model::Harmonic;
 
-    fn residual(model: &Model, stage: Stage, z0: State, tau: f64) -> f64 {
+    fn piece(model: &Model, slope: f64, offset: f64) -> StageDynamics {
+        StageDynamics::new(model, 0, slope, offset, 1.0, &[])
+    }
+
+    fn residual(model: &Model, slope: f64, z0: State, tau: f64) -> f64 {
         // Check the ODE by central differences of the closed form.
-        let dynamics = StageDynamics::new(model, stage);
+        let dynamics = piece(model, slope, 0.1);
         let seg = Segment::new(&dynamics, 0.3, z0);
         let h = 1e-4;
         let (a, b, c) = (seg.state(tau - h), seg.state(tau), seg.state(tau + h));
@@ -185,27 +427,64 @@ mod tests {
             (0.0, 0.0, 0.8),
             (0.0, 1.0, 1.0),
         ];
-        for (damping, ratio, omega) in cases {
-            let model = Model { damping, stiffness_ratio: ratio, omega, ..base.clone() };
-            for stage in [Stage::Clearance, Stage::Drive, Stage::Back] {
-                for tau in [0.0001 + 1e-3, 0.7, 5.0] {
-                    let r = residual(&model, stage, [0.2, -0.1], tau);
-                    assert!(r < 2e-5, "c={damping} a={ratio} {stage:?} tau={tau}: residual {r}");
-                }
-                let dynamics = StageDynamics::new(&model, stage);
-                let seg = Segment::new(&dynamics, 0.3, [0.2, -0.1]);
-                let s0 = seg.state(0.0);
-                assert!((s0[0] - 0.2).abs() < 1e-14 && (s0[1] + 0.1).abs() < 1e-14);
+        for (damping, slope, omega) in cases {
+            let model = Model { damping, omega, ..base.clone() };
+            for tau in [0.0001 + 1e-3, 0.7, 5.0] {
+                let r = residual(&model, slope, [0.2, -0.1], tau);
+                assert!(r < 2e-5, "c={damping} slope={slope} tau={tau}: residual {r}");
             }
+            let dynamics = piece(&model, slope, 0.1);
+            let seg = Segment::new(&dynamics, 0.3, [0.2, -0.1]);
+            let s0 = seg.state(0.0);
+            assert!((s0[0] - 0.2).abs() < 1e-14 && (s0[1] + 0.1).abs() < 1e-14);
         }
     }
 
     #[test]
     fn propagator_determinant_is_liouville() {
         let model = Model { damping: 0.7, ..Model::default() };
-        let dynamics = StageDynamics::new(&model, Stage::Clearance);
-        let phi = dynamics.propagator(2.5);
+        let phi = piece(&model, 0.25, 0.0).propagator(2.5);
         let det = phi[0][0] * phi[1][1] - phi[0][1] * phi[1][0];
         assert!((det - (-0.7f64 * 2.5).exp()).abs() < 1e-14);
+    }
+
+    #[test]
+    fn the_stepper_follows_the_closed_form_and_the_envelope_holds() {
+        let model = Model {
+            harmonics: vec![
+                Harmonic { order: 1, amplitude: 0.3, phase: 0.2 },
+                Harmonic { order: 5, amplitude: 0.1, phase: 1.0 },
+            ],
+            transmission_error: vec![CosineTerm { order: 2, amplitude: 0.02, phase: 0.4 }],
+            ..Model::default()
+        };
+        let waves = waves(&model, &model.transmission_error);
+        for (damping, slope) in [(0.05, 1.0), (3.0, 1.0), (0.0, 0.25), (0.4, 0.0)] {
+            let model = Model { damping, ..model.clone() };
+            let dynamics = StageDynamics::new(&model, 0, slope, 0.05, 1.3, &waves);
+            let seg = Segment::new(&dynamics, 1.7, [0.3, -0.2]);
+            let mut stepper = Stepper::new(&seg, &waves, 0.2, dynamics.step);
+            let envelope = seg.envelope();
+            for k in 0..300 {
+                let tau = stepper.tau;
+                let want = seg.state(tau);
+                let got = stepper.motion();
+                let e = wave_sum(&waves, seg.start + tau);
+                assert!(
+                    (got[0] - want[0]).abs() < 1e-12 && (got[1] - want[1]).abs() < 1e-12,
+                    "step {k}: {got:?} vs {want:?}"
+                );
+                assert!((got[2] - dynamics.acceleration(seg.start + tau, want)).abs() < 1e-11);
+                let w = stepper.wave();
+                assert!((w[0] - e[0]).abs() < 1e-14 && (w[1] - e[1]).abs() < 1e-13 && (w[2] - e[2]).abs() < 1e-12);
+                if let Some((centre, reach)) = envelope.reach {
+                    assert!((want[0] - centre).abs() <= reach);
+                }
+                if let Some(speed) = envelope.speed {
+                    assert!(want[1].abs() <= speed, "{} > {speed}", want[1]);
+                }
+                stepper.advance();
+            }
+        }
     }
 }

@@ -7,7 +7,7 @@ pub mod continuation;
 
 use crate::error::{Error, Result};
 use crate::fourier::Series;
-use crate::model::Model;
+use crate::model::{Model, Restoring};
 use nalgebra::{DMatrix, DVector};
 use realfft::num_complex::Complex;
 use realfft::{ComplexToReal, RealFftPlanner, RealToComplex};
@@ -20,8 +20,11 @@ pub struct Balance {
     pub nu: u32,
     pub samples: usize,
     damping: f64,
-    stiffness: f64,
-    model: Model,
+    /// fs compiled into its linear pieces.
+    fs: Restoring,
+    /// (K/I) k(t) at each sample, and e(t) there: both depend on the sample's phase only.
+    stiffness_at: Vec<f64>,
+    shift_at: Vec<f64>,
     /// Forcing coefficients per unknown (mean, then cos/sin of k W).
     forcing: DVector<f64>,
     inverse: Arc<dyn ComplexToReal<f64>>,
@@ -69,8 +72,20 @@ impl Balance {
             nu,
             samples,
             damping: model.damping_per_inertia(),
-            stiffness: model.stiffness_per_inertia(),
-            model: model.clone(),
+            fs: model.restoring_function(),
+            // Sample i of one base period nu T is at excitation phase 2 pi nu i / N.
+            stiffness_at: (0..samples)
+                .map(|i| {
+                    let theta = std::f64::consts::TAU * (nu as f64) * i as f64 / samples as f64;
+                    model.stiffness_per_inertia() * model.mesh_stiffness_at_phase(theta)
+                })
+                .collect(),
+            shift_at: (0..samples)
+                .map(|i| {
+                    let theta = std::f64::consts::TAU * (nu as f64) * i as f64 / samples as f64;
+                    model.transmission_error_at_phase(theta)
+                })
+                .collect(),
             forcing,
             scratch_c2r: inverse.make_scratch_vec(),
             scratch_r2c: forward.make_scratch_vec(),
@@ -117,9 +132,9 @@ impl Balance {
         let base = omega / self.nu as f64;
         self.fill_time(x);
         self.displacement.copy_from_slice(&self.time);
-        // Nonlinear force in time, back to coefficients.
-        for (slot, &di) in self.time.iter_mut().zip(&self.displacement) {
-            *slot = self.stiffness * self.model.restoring(di);
+        // Nonlinear force (K/I) k(t) fs(d - e(t)) in time, back to coefficients.
+        for (i, (slot, &di)) in self.time.iter_mut().zip(&self.displacement).enumerate() {
+            *slot = self.stiffness_at[i] * self.fs.value(di - self.shift_at[i]);
         }
         let (f0, fc, fs) = self.coefficients(h);
         let mut r = DVector::zeros(n);
@@ -133,9 +148,9 @@ impl Balance {
         if !jacobian {
             return (r, None);
         }
-        // g = K/I fs'(d): its coefficients up to 2H give dF/dx.
-        for (slot, &di) in self.time.iter_mut().zip(&self.displacement) {
-            *slot = self.stiffness * self.model.restoring_slope(di);
+        // g = (K/I) k(t) fs'(d - e(t)): its coefficients up to 2H give dF/dx.
+        for (i, (slot, &di)) in self.time.iter_mut().zip(&self.displacement).enumerate() {
+            *slot = self.stiffness_at[i] * self.fs.slope(di - self.shift_at[i]);
         }
         let (g0, gc, gs) = self.coefficients(2 * h);
         // (1/N) sum g cos(l t) and (1/N) sum g sin(l t) for any integer l.
@@ -239,7 +254,7 @@ mod tests {
 
     #[test]
     fn jacobian_matches_finite_differences() {
-        let model = Model { half_backlash: 0.1, omega: 0.9, ..Model::default() };
+        let model = Model { omega: 0.9, ..Model::default() }.with_half_backlash(0.1);
         let mut balance = Balance::new(&model, 6, 1, 64).unwrap();
         let mut x =
             DVector::from_fn(balance.unknowns(), |i, _| 0.05 / (1.0 + i as f64) * if i % 3 == 0 { -1.0 } else { 1.0 });

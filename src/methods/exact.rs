@@ -27,7 +27,7 @@ pub struct Closed;
 impl FlowBuilder for Closed {
     type Flow = ExactFlow;
     fn flow(&self, model: &Model) -> Result<ExactFlow> {
-        Ok(ExactFlow::new(model))
+        ExactFlow::new(model)
     }
 }
 

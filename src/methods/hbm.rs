@@ -7,8 +7,6 @@ use super::settings::{Kind, Settings, Spec, Value};
 use super::{Capabilities, Method, MethodInfo, SeriesTrajectory, Trajectory};
 use crate::control::Control;
 use crate::error::{Error, Result};
-use crate::exact::ExactFlow;
-use crate::flow::Flow;
 use crate::fourier::Series;
 use crate::hbm::continuation::{trace, BranchPoint, ContinuationSettings, Course, Hooks, Located};
 use crate::hbm::Balance;
@@ -180,16 +178,17 @@ impl Hbm {
         Balance::new(model, self.harmonics, self.nu, samples)
     }
 
-    /// The monodromy over nu periods of the exact flow from the orbit's state at t = 0.
+    /// The monodromy over nu periods from the orbit's state at t = 0, of the exact flow (the
+    /// integrator where the exact solver cannot take the model).
     fn monodromy(&self, model: &Model, series: &Series) -> Option<Mat2> {
         let here = Model { omega: series.base * self.nu as f64, ..model.clone() };
-        let flow = ExactFlow::new(&here);
-        flow.run(0.0, series.state(0.0), here.period() * self.nu as f64, &[], true).ok()?.jacobian
+        let flow = super::reference_flow(&here).ok()?;
+        flow.transition(0.0, series.state(0.0), here.period() * self.nu as f64).ok().map(|(_, m)| m)
     }
 
     /// A first guess at w: the exact steady state reached from `initial`, in Fourier terms.
     fn guess(&self, balance: &Balance, model: &Model, initial: State, control: &Control) -> Result<DVector<f64>> {
-        let exact = super::build_with("exact", &[])?;
+        let exact = super::reference_method(model)?;
         let s = exact.steady(model, &Start { state: initial, ..Start::default() }, control)?;
         Ok(balance.unknowns_from(&orbit_series(&s, self.nu, self.harmonics), model.omega))
     }
@@ -264,8 +263,8 @@ impl Hbm {
             ..*self
         };
         let z = pd.series.state(0.0);
-        let nudge = 1e-3 * (z[0].abs() + model.half_backlash).max(1e-9);
-        let exact = super::build_with("exact", &[])?;
+        let nudge = 1e-3 * (z[0].abs() + model.displacement_scale());
+        let exact = super::reference_method(model)?;
         // Sub-harmonic part: the odd harmonics of w / (2 nu).
         let odd_share = |s: &Series| {
             let (mut odd, mut all) = (0.0, 0.0);

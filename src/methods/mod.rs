@@ -68,7 +68,7 @@ pub trait Method: Send + Sync {
     /// ```
     /// use backlash::{methods, Control, Model, Start};
     /// // The paper's Table 1 with b = 0.1 at w = 0.85, from rest.
-    /// let model = Model { half_backlash: 0.1, omega: 0.85, ..Model::default() };
+    /// let model = Model { omega: 0.85, ..Model::default() }.with_half_backlash(0.1);
     /// let exact = methods::build_with("exact", &[]).unwrap();
     /// let steady = exact.steady(&model, &Start::default(), &Control::new()).unwrap();
     /// assert_eq!(steady.period, Some(1));
@@ -123,6 +123,30 @@ pub fn default_settings(name: &str) -> Result<Settings> {
 /// Builds a method from its settings.
 pub fn build(settings: &Settings) -> Result<Box<dyn Method>> {
     (info(settings.method)?.build)(settings)
+}
+
+/// The flow that gives the monodromy and the reference orbit of a model: the exact solver,
+/// or the integrator at tight tolerances where the exact solver cannot take the model (a
+/// Fourier-series mesh stiffness).
+pub fn reference_flow(model: &Model) -> Result<Box<dyn crate::flow::Flow + Send>> {
+    match crate::exact::ExactFlow::new(model) {
+        Ok(flow) => Ok(Box::new(flow)),
+        Err(Error::Unsupported { .. }) => {
+            let tight = crate::integrator::Tolerances { relative: 1e-12, absolute: 1e-14, ..Default::default() };
+            Ok(Box::new(crate::integrator::Integrator::new(model, tight)))
+        }
+        Err(e) => Err(e),
+    }
+}
+
+/// The time-domain method for a model's reference steady state: `exact`, or `integration`
+/// at tight tolerances where the exact solver cannot take the model.
+pub fn reference_method(model: &Model) -> Result<Box<dyn Method>> {
+    if crate::exact::ExactFlow::new(model).is_ok() {
+        build_with("exact", &[])
+    } else {
+        build_with("integration", &[("rtol".into(), "1e-12".into()), ("atol".into(), "1e-14".into())])
+    }
 }
 
 /// Builds a method by name with `KEY=VALUE` options applied (the command line's `--opt`).

@@ -20,7 +20,7 @@ use crate::control::Control;
 use crate::error::{Error, Result};
 use crate::fit::{default_range, fit_restoring, PolynomialFit};
 use crate::fourier::Series;
-use crate::model::{Model, State};
+use crate::model::{MeshStiffness, Model, State};
 use crate::response::{Curve, FrequencyResponse, SweepPoint, SweepRequest};
 use crate::solution::{steady_from_series, Start, SteadyState};
 use serde_json::json;
@@ -151,6 +151,13 @@ struct Problem {
 impl Problem {
     fn new(model: &Model, fit_range: f64, second_order: bool) -> Result<Self> {
         model.validate()?;
+        // The expansion is of an odd cubic restoring force with constant coefficients.
+        if !(model.is_symmetric() && model.mesh == MeshStiffness::Constant && model.transmission_error.is_empty()) {
+            return Err(Error::Unsupported {
+                method: INFO.name.into(),
+                reason: "needs a symmetric fs and constant stiffness (equal clearances, mirrored stages, no mesh-stiffness variation, no transmission error)".into(),
+            });
+        }
         // The dominant harmonic drives the expansion (the paper has one).
         let main = model.harmonics.iter().copied().max_by(|a, b| a.amplitude.abs().total_cmp(&b.amplitude.abs()));
         let (order_j, phase, force) = main.map_or((1, 0.0, 0.0), |h| (h.order, h.phase, h.amplitude));

@@ -260,8 +260,14 @@ fn measure_window(flow: &dyn Flow, model: &Model, method: &str, z: State, period
     let dt = period * periods as f64 / n as f64;
     let times: Vec<f64> = (0..n).map(|i| i as f64 * dt).collect();
     let run = flow.run(0.0, z, period * periods as f64, &times, false)?;
-    let refine = |t_lo: f64, z_lo: State, t: f64| -> State {
-        flow.run(t_lo, z_lo, t, &[], false).map(|r| r.end).unwrap_or(z_lo)
+    let fs = model.restoring_function();
+    let refine = |t_lo: f64, z_lo: State, t: f64| -> [f64; 3] {
+        let z = flow.run(t_lo, z_lo, t, &[], false).map(|r| r.end).unwrap_or(z_lo);
+        let e = model.transmission_error_at(t)[0];
+        let acceleration = model.force(t)
+            - model.damping_per_inertia() * z[1]
+            - model.stiffness_per_inertia() * model.mesh_stiffness(t) * fs.value(z[0] - e);
+        [z[0], z[1], acceleration]
     };
     let mut state = measure_samples(model, method, &run.samples, dt, periods, &refine);
     state.final_state = z;

@@ -120,7 +120,7 @@ fn preset_picker_lists_broken_files_with_their_error() {
     press(&mut a, KeyCode::Down);
     press(&mut a, KeyCode::Enter);
     assert_eq!(a.preset().name, "table1_b01");
-    assert_eq!(a.model().half_backlash, 0.1);
+    assert_eq!(a.model().drive_clearance, 0.1);
     assert!(a.pending());
 }
 
@@ -155,9 +155,9 @@ fn keys_change_a_slider_and_the_frame_follows() {
     assert!(!a.pending());
     focus_on(&mut a, "b");
     press(&mut a, KeyCode::Right);
-    assert!((a.model().half_backlash - 1.005).abs() < 1e-12);
+    assert!((a.model().drive_clearance - 1.005).abs() < 1e-12);
     a.on_key(KeyEvent::new(KeyCode::Left, KeyModifiers::SHIFT));
-    assert!((a.model().half_backlash - 0.955).abs() < 1e-12, "coarse step is 10 steps");
+    assert!((a.model().drive_clearance - 0.955).abs() < 1e-12, "coarse step is 10 steps");
     assert!(a.pending(), "a change asks for a new computation");
     settle(&mut a);
     let text = frame(&a, 120, 40);
@@ -377,13 +377,13 @@ fn mouse_clicks_focus_scrolls_and_drags_change_values() {
     a.on_mouse(mouse(MouseEventKind::Down(MouseButton::Left), rows.x + 1, rows.y + b_row), &screen);
     a.on_mouse(mouse(MouseEventKind::Up(MouseButton::Left), rows.x + 1, rows.y + b_row), &screen);
     assert_eq!(a.sliders()[a.focus()].symbol, "b", "a click focuses the row");
-    assert_eq!(a.model().half_backlash, 1.0, "a click on the name does not move the value");
+    assert_eq!(a.model().drive_clearance, 1.0, "a click on the name does not move the value");
     a.on_mouse(mouse(MouseEventKind::ScrollUp, rows.x + 1, rows.y + b_row), &screen);
-    assert!((a.model().half_backlash - 1.005).abs() < 1e-12);
+    assert!((a.model().drive_clearance - 1.005).abs() < 1e-12);
     // Dragging to the right end of the bar sets the maximum.
     let (bar_start, bar_width) = super::render::params_bar_columns(rows);
     a.on_mouse(mouse(MouseEventKind::Down(MouseButton::Left), bar_start, rows.y + b_row), &screen);
-    assert_eq!(a.model().half_backlash, 0.0);
+    assert_eq!(a.model().drive_clearance, 0.0);
     a.on_mouse(mouse(MouseEventKind::Drag(MouseButton::Left), bar_start + bar_width - 1, rows.y + b_row), &screen);
-    assert_eq!(a.model().half_backlash, 10.0);
+    assert_eq!(a.model().drive_clearance, 10.0);
 }

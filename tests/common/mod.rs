@@ -36,10 +36,12 @@ pub fn reference_cases() -> Vec<Case> {
                 stiffness: f("K"),
                 damping: f("C"),
                 stiffness_ratio: f("alpha"),
-                half_backlash: f("b"),
+                drive_clearance: f("b"),
+                back_clearance: f("b"),
                 mean_force: f("Fm"),
                 harmonics,
                 omega: f("omega"),
+                ..Model::default()
             };
             let initial = [case["initial"][0].as_f64().unwrap(), case["initial"][1].as_f64().unwrap()];
             let transient = case["transient"]
@@ -60,9 +62,10 @@ pub fn table1(half_backlash: f64, omega: f64) -> Model {
         stiffness: 1.0,
         damping: 0.05,
         stiffness_ratio: 0.25,
-        half_backlash,
         mean_force: 0.005,
         harmonics: vec![Harmonic { order: 1, amplitude: 0.03, phase: 0.0 }],
         omega,
+        ..Model::default()
     }
+    .with_half_backlash(half_backlash)
 }

@@ -18,11 +18,11 @@ pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
     let poincare: Vec<(f64, f64)> = main.poincare.iter().map(|s| (s[0], s[1])).collect();
     let (x, y) = extent(orbit.iter().chain(&poincare).copied());
     let ((xb, xl), (yb, yl)) = held_axes(app, screen, "phase", x, y, ticks_for(area.width, area.height));
-    let b = app.model().half_backlash;
-    let walls = [[(b, yb[0]), (b, yb[1])], [(-b, yb[0]), (-b, yb[1])]];
+    let (b_plus, b_minus) = (app.model().drive_clearance, app.model().back_clearance);
+    let walls = [[(b_plus, yb[0]), (b_plus, yb[1])], [(-b_minus, yb[0]), (-b_minus, yb[1])]];
     let mut datasets = Vec::new();
     for wall in &walls {
-        if b > 0.0 && wall[0].0 > xb[0] && wall[0].0 < xb[1] {
+        if b_plus + b_minus > 0.0 && wall[0].0 > xb[0] && wall[0].0 < xb[1] {
             datasets.push(
                 Dataset::default()
                     .marker(Marker::Braille)

@@ -15,16 +15,17 @@ pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
     };
     let theme = app.theme();
     let points: Vec<(f64, f64)> = main.times.iter().zip(&main.states).map(|(t, s)| (*t, s[0])).collect();
-    let b = app.model().half_backlash;
+    let (b_plus, b_minus) = (app.model().drive_clearance, app.model().back_clearance);
     let (x, mut y) = extent(points.iter().copied());
     // Show the band when it is near the motion.
+    let b = b_plus.max(b_minus);
     if b > 0.0 && b < 3.0 * y.1.abs().max(y.0.abs()) {
-        y = (y.0.min(-b), y.1.max(b));
+        y = (y.0.min(-b_minus), y.1.max(b_plus));
     }
     let ticks = ticks_for(area.width, area.height);
     let ((xb, xl), (yb, yl)) = held_axes(app, screen, "time", x, y, ticks);
-    let band_top = [(xb[0], b), (xb[1], b)];
-    let band_bottom = [(xb[0], -b), (xb[1], -b)];
+    let band_top = [(xb[0], b_plus), (xb[1], b_plus)];
+    let band_bottom = [(xb[0], -b_minus), (xb[1], -b_minus)];
     let mut datasets = vec![];
     if b > 0.0 {
         datasets.push(

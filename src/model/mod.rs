@@ -1,0 +1,809 @@
+//! The gear-pair model with backlash (Farshidianfar et al. 2008, eqs. 1-10), generalised as
+//! the paper formulates it before its eq. 10 and as Kahraman & Singh (JSV 142, 1990) solve it:
+//!
+//! `d'' + (C/I) d' + (K/I) k(t) fs(d - e(t)) = Fm + sum_j Fp_j sin(j w t + phi_j)`
+//!
+//! with fs continuous and piecewise linear (asymmetric clearance, further contact stages),
+//! a mesh stiffness k(t) and a static transmission error e(t), both of mesh period T / z.
+//! Eq. 10 is the special case k = 1, e = 0 and one symmetric clearance.
+
+mod file;
+mod mesh;
+mod restoring;
+
+use crate::error::{Error, Result};
+pub use mesh::{cosine_series, CosineTerm, MeshClock, MeshPhase, MeshStiffness};
+pub use restoring::{Restoring, Zone};
+use serde::{Deserialize, Serialize};
+
+/// One engine-order harmonic of the excitation: `Fp_j sin(j w t + phi_j)` (eqs. 3-4).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Harmonic {
+    /// j, the engine order (a positive integer multiple of w).
+    pub order: u32,
+    /// Fp_j, the effective amplitude (torque over inertia).
+    pub amplitude: f64,
+    /// phi_j, the phase in radians.
+    #[serde(default)]
+    pub phase: f64,
+}
+
+/// A side of the clearance.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Side {
+    /// u > b+: the driving flanks in contact.
+    Drive,
+    /// u < -b-: the back flanks in contact.
+    Back,
+}
+
+/// A further contact stage (a clutch damper's spring sets): beyond |u| = `at` on `side`, fs
+/// has slope `stiffness` (relative to K).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ContactStage {
+    pub side: Side,
+    /// Where the stage begins, measured from 0 (beyond that side's clearance).
+    pub at: f64,
+    pub stiffness: f64,
+}
+
+/// The parameters of the single-DOF relative-displacement equation.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "file::ModelFile", into = "file::ModelFile")]
+pub struct Model {
+    /// I, the effective torsional inertia I1 I2 / (I1 + I2).
+    pub inertia: f64,
+    /// K, the mesh stiffness of first contact (the outer stage).
+    pub stiffness: f64,
+    /// C, the viscous mesh damping.
+    pub damping: f64,
+    /// alpha, the inner-stage stiffness as a fraction of K (1 = linear, 0 = free play).
+    pub stiffness_ratio: f64,
+    /// b+, the clearance on the drive side: contact when d - e > b+.
+    pub drive_clearance: f64,
+    /// b-, the clearance on the back side: contact when d - e < -b-.
+    pub back_clearance: f64,
+    /// Further contact stages beyond the clearances.
+    pub stages: Vec<ContactStage>,
+    /// Fm, the effective mean torque Tm / I.
+    pub mean_force: f64,
+    /// The excitation harmonics.
+    pub harmonics: Vec<Harmonic>,
+    /// w, the excitation (firing) frequency in rad/s.
+    pub omega: f64,
+    /// z, mesh cycles per excitation period.
+    pub mesh_order: u32,
+    /// k(t).
+    pub mesh: MeshStiffness,
+    /// e(t) = sum_n e_n cos(n z w t + psi_n), in the units of d.
+    pub transmission_error: Vec<CosineTerm>,
+}
+
+/// The state (d, d') of the relative coordinate.
+pub type State = [f64; 2];
+
+/// What values a parameter may take.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Allowed {
+    /// Finite and > 0.
+    Positive,
+    /// Finite and >= 0.
+    NonNegative,
+    /// Any finite number.
+    Finite,
+    /// Strictly between the two.
+    Between(f64, f64),
+    /// An integer in the closed range.
+    Count(f64, f64),
+}
+
+impl Allowed {
+    pub fn admits(self, value: f64) -> bool {
+        value.is_finite()
+            && match self {
+                Allowed::Positive => value > 0.0,
+                Allowed::NonNegative => value >= 0.0,
+                Allowed::Finite => true,
+                Allowed::Between(lo, hi) => value > lo && value < hi,
+                Allowed::Count(lo, hi) => value.fract() == 0.0 && value >= lo && value <= hi,
+            }
+    }
+
+    pub fn describe(self) -> String {
+        match self {
+            Allowed::Positive => "> 0".into(),
+            Allowed::NonNegative => ">= 0".into(),
+            Allowed::Finite => "any finite number".into(),
+            Allowed::Between(lo, hi) => format!("strictly between {lo} and {hi}"),
+            Allowed::Count(lo, hi) => format!("an integer from {lo} to {hi}"),
+        }
+    }
+}
+
+/// One scalar parameter of the model, as `--set`, presets and the view's sliders know it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Parameter {
+    /// The `--set` key and preset field.
+    pub key: &'static str,
+    /// The paper's symbol, accepted as an alias.
+    pub symbol: &'static str,
+    /// A short name for narrow views.
+    pub short: &'static str,
+    pub description: &'static str,
+    pub allowed: Allowed,
+    /// A range that covers the usual cases (the view's slider range).
+    pub typical: (f64, f64),
+    /// The parameter is best moved by factors (a log slider).
+    pub logarithmic: bool,
+    /// A fine step at which it is usually explored (linear parameters).
+    pub step: f64,
+}
+
+/// Every scalar parameter, in the order the view lists them. [`Model::set`] and
+/// [`Model::get`] take these keys (or the symbols).
+pub const PARAMETERS: &[Parameter] = &[
+    Parameter {
+        key: "inertia",
+        symbol: "I",
+        short: "inertia",
+        description: "effective inertia I1 I2 / (I1 + I2)",
+        allowed: Allowed::Positive,
+        typical: (1e-3, 1e3),
+        logarithmic: true,
+        step: 0.0,
+    },
+    Parameter {
+        key: "stiffness",
+        symbol: "K",
+        short: "stiffness",
+        description: "mesh stiffness of tooth contact",
+        allowed: Allowed::Positive,
+        typical: (1e-3, 1e3),
+        logarithmic: true,
+        step: 0.0,
+    },
+    Parameter {
+        key: "damping",
+        symbol: "C",
+        short: "damping",
+        description: "viscous mesh damping",
+        allowed: Allowed::NonNegative,
+        typical: (0.0, 10.0),
+        logarithmic: false,
+        step: 0.005,
+    },
+    Parameter {
+        key: "stiffness_ratio",
+        symbol: "alpha",
+        short: "stiffness ratio",
+        description: "inner-stage stiffness as a fraction of K (1 linear, 0 free play)",
+        allowed: Allowed::NonNegative,
+        typical: (0.0, 4.0),
+        logarithmic: false,
+        step: 0.01,
+    },
+    Parameter {
+        key: "half_backlash",
+        symbol: "b",
+        short: "half backlash",
+        description: "half the backlash, both clearances at once: -b <= d - e <= b",
+        allowed: Allowed::NonNegative,
+        typical: (0.0, 10.0),
+        logarithmic: false,
+        step: 0.005,
+    },
+    Parameter {
+        key: "drive_clearance",
+        symbol: "b+",
+        short: "drive clear.",
+        description: "the clearance on the drive side: contact when d - e > b+",
+        allowed: Allowed::NonNegative,
+        typical: (0.0, 10.0),
+        logarithmic: false,
+        step: 0.005,
+    },
+    Parameter {
+        key: "back_clearance",
+        symbol: "b-",
+        short: "back clear.",
+        description: "the clearance on the back side: contact when d - e < -b-",
+        allowed: Allowed::NonNegative,
+        typical: (0.0, 10.0),
+        logarithmic: false,
+        step: 0.005,
+    },
+    Parameter {
+        key: "mean_force",
+        symbol: "Fm",
+        short: "mean force",
+        description: "mean torque over inertia",
+        allowed: Allowed::Finite,
+        typical: (-1.0, 1.0),
+        logarithmic: false,
+        step: 0.001,
+    },
+    Parameter {
+        key: "amplitude",
+        symbol: "Fp",
+        short: "amplitude",
+        description: "the first excitation harmonic's amplitude",
+        allowed: Allowed::Finite,
+        typical: (-10.0, 10.0),
+        logarithmic: false,
+        step: 0.001,
+    },
+    Parameter {
+        key: "omega",
+        symbol: "w",
+        short: "frequency",
+        description: "excitation frequency in rad/s",
+        allowed: Allowed::Positive,
+        typical: (0.01, 10.0),
+        logarithmic: false,
+        step: 0.005,
+    },
+    Parameter {
+        key: "mesh_order",
+        symbol: "z",
+        short: "mesh order",
+        description: "mesh cycles per excitation period (the period of k(t) and e(t) is T / z)",
+        allowed: Allowed::Count(1.0, MAX_MESH_ORDER as f64),
+        typical: (1.0, 100.0),
+        logarithmic: false,
+        step: 1.0,
+    },
+    Parameter {
+        key: "contact_ratio",
+        symbol: "eps",
+        short: "contact ratio",
+        description: "rectangular k(t): the contact ratio, double contact for eps - 1 of each mesh period",
+        allowed: Allowed::Between(1.0, 2.0),
+        typical: (1.01, 1.99),
+        logarithmic: false,
+        step: 0.01,
+    },
+    Parameter {
+        key: "mesh_stiffness_ratio",
+        symbol: "r",
+        short: "double/single",
+        description: "rectangular k(t): the double- over the single-contact stiffness",
+        allowed: Allowed::Positive,
+        typical: (0.1, 10.0),
+        logarithmic: true,
+        step: 0.0,
+    },
+];
+
+/// The largest mesh order z.
+pub const MAX_MESH_ORDER: u32 = 1000;
+/// The largest order of an excitation, mesh-stiffness or transmission-error harmonic.
+pub const MAX_ORDER: u32 = 64;
+/// Further contact stages on one side at most.
+pub const MAX_STAGES: usize = 8;
+/// The contact ratio a rectangular k(t) gets when only its stiffness ratio is set.
+pub const DEFAULT_CONTACT_RATIO: f64 = 1.5;
+
+/// The parameter named by `key` (its key or the paper's symbol).
+pub fn parameter(key: &str) -> Result<&'static Parameter> {
+    PARAMETERS.iter().find(|p| p.key == key || p.symbol == key).ok_or_else(|| {
+        let valid: Vec<String> = PARAMETERS.iter().map(|p| format!("{} ({})", p.key, p.symbol)).collect();
+        Error::Input(format!("unknown parameter `{key}`; valid keys: {}", valid.join(", ")))
+    })
+}
+
+impl Default for Model {
+    /// The paper's Table 1 with b = 1 (see `presets/table1_b1.toml`).
+    fn default() -> Self {
+        Model {
+            inertia: 1.0,
+            stiffness: 1.0,
+            damping: 0.05,
+            stiffness_ratio: 0.25,
+            drive_clearance: 1.0,
+            back_clearance: 1.0,
+            stages: Vec::new(),
+            mean_force: 0.005,
+            harmonics: vec![Harmonic { order: 1, amplitude: 0.03, phase: 0.0 }],
+            omega: 0.8,
+            mesh_order: 1,
+            mesh: MeshStiffness::Constant,
+            transmission_error: Vec::new(),
+        }
+    }
+}
+
+impl Model {
+    /// The effective model from the two gear inertias (eqs. 1-4):
+    /// I = I1 I2 / (I1 + I2), Fm = Tm / I, Fp_j = Tp_j / I1.
+    #[allow(clippy::too_many_arguments)]
+    pub fn from_gears(
+        inertia_1: f64,
+        inertia_2: f64,
+        stiffness: f64,
+        damping: f64,
+        stiffness_ratio: f64,
+        half_backlash: f64,
+        mean_torque: f64,
+        torque_harmonics: &[Harmonic],
+        omega: f64,
+    ) -> Result<Model> {
+        for (field, value) in [("I1", inertia_1), ("I2", inertia_2)] {
+            if !(value.is_finite() && value > 0.0) {
+                return Err(Error::Parameter { field: field.into(), value, allowed: "> 0".into() });
+            }
+        }
+        let inertia = inertia_1 * inertia_2 / (inertia_1 + inertia_2);
+        let model = Model {
+            inertia,
+            stiffness,
+            damping,
+            stiffness_ratio,
+            mean_force: mean_torque / inertia,
+            harmonics: torque_harmonics.iter().map(|h| Harmonic { amplitude: h.amplitude / inertia_1, ..*h }).collect(),
+            omega,
+            ..Model::default()
+        }
+        .with_half_backlash(half_backlash);
+        model.validate()?;
+        Ok(model)
+    }
+
+    /// The same model with both clearances set to `b`.
+    pub fn with_half_backlash(self, b: f64) -> Model {
+        Model { drive_clearance: b, back_clearance: b, ..self }
+    }
+
+    /// Checks every parameter; the error names the field and its allowed range.
+    pub fn validate(&self) -> Result<()> {
+        let check = |field: &str, value: f64, allowed: Allowed| -> Result<()> {
+            if allowed.admits(value) {
+                Ok(())
+            } else {
+                Err(Error::Parameter { field: field.into(), value, allowed: allowed.describe() })
+            }
+        };
+        check("inertia", self.inertia, Allowed::Positive)?;
+        check("stiffness", self.stiffness, Allowed::Positive)?;
+        check("damping", self.damping, Allowed::NonNegative)?;
+        check("stiffness_ratio", self.stiffness_ratio, Allowed::NonNegative)?;
+        check("drive_clearance", self.drive_clearance, Allowed::NonNegative)?;
+        check("back_clearance", self.back_clearance, Allowed::NonNegative)?;
+        check("mean_force", self.mean_force, Allowed::Finite)?;
+        check("omega", self.omega, Allowed::Positive)?;
+        check("mesh_order", self.mesh_order as f64, Allowed::Count(1.0, MAX_MESH_ORDER as f64))?;
+        let order = |field: String, order: u32| check(&field, order as f64, Allowed::Count(1.0, MAX_ORDER as f64));
+        for (i, h) in self.harmonics.iter().enumerate() {
+            check(&format!("harmonics[{i}].amplitude"), h.amplitude, Allowed::Finite)?;
+            check(&format!("harmonics[{i}].phase"), h.phase, Allowed::Finite)?;
+            order(format!("harmonics[{i}].order"), h.order)?;
+        }
+        for (i, e) in self.transmission_error.iter().enumerate() {
+            check(&format!("te_harmonics[{i}].amplitude"), e.amplitude, Allowed::Finite)?;
+            check(&format!("te_harmonics[{i}].phase"), e.phase, Allowed::Finite)?;
+            order(format!("te_harmonics[{i}].order"), e.order)?;
+        }
+        for side in [Side::Drive, Side::Back] {
+            let clearance = match side {
+                Side::Drive => self.drive_clearance,
+                Side::Back => self.back_clearance,
+            };
+            let mut ats: Vec<(usize, &ContactStage)> =
+                self.stages.iter().enumerate().filter(|(_, s)| s.side == side).collect();
+            if ats.len() > MAX_STAGES {
+                return Err(Error::Input(format!(
+                    "stages: {} on the {side:?} side; at most {MAX_STAGES} a side",
+                    ats.len()
+                )));
+            }
+            ats.sort_by(|a, b| a.1.at.total_cmp(&b.1.at));
+            let mut previous = clearance;
+            for (i, stage) in ats {
+                check(&format!("stages[{i}].stiffness"), stage.stiffness, Allowed::NonNegative)?;
+                if !(stage.at.is_finite() && stage.at > previous) {
+                    return Err(Error::Parameter {
+                        field: format!("stages[{i}].at"),
+                        value: stage.at,
+                        allowed: format!(
+                            "beyond the {} clearance and any nearer stage (> {previous:?})",
+                            if side == Side::Drive { "drive" } else { "back" }
+                        ),
+                    });
+                }
+                previous = stage.at;
+            }
+        }
+        match &self.mesh {
+            MeshStiffness::Constant => {}
+            MeshStiffness::Fourier(terms) => {
+                for (i, t) in terms.iter().enumerate() {
+                    check(&format!("mesh_harmonics[{i}].amplitude"), t.amplitude, Allowed::Finite)?;
+                    check(&format!("mesh_harmonics[{i}].phase"), t.phase, Allowed::Finite)?;
+                    order(format!("mesh_harmonics[{i}].order"), t.order)?;
+                }
+                let total: f64 = terms.iter().map(|t| t.amplitude.abs()).sum();
+                if total >= 1.0 {
+                    return Err(Error::Input(format!(
+                        "mesh_harmonics: the amplitudes add up to {total:?}; k(t) = 1 + sum kappa_n cos(..) stays positive only when they add up to less than 1"
+                    )));
+                }
+            }
+            MeshStiffness::Rectangular { contact_ratio, stiffness_ratio } => {
+                check("contact_ratio", *contact_ratio, Allowed::Between(1.0, 2.0))?;
+                check("mesh_stiffness_ratio", *stiffness_ratio, Allowed::Positive)?;
+            }
+        }
+        Ok(())
+    }
+
+    /// Sets one parameter by key or by the paper's symbol (`--set KEY=VALUE`). The value is
+    /// checked first: a refused value leaves the model as it was.
+    ///
+    /// ```
+    /// use backlash::Model;
+    /// let mut model = Model::default();
+    /// model.set("b", 0.1).unwrap();
+    /// assert_eq!(model.get("half_backlash").unwrap(), 0.1);
+    /// assert_eq!(model.get("b+").unwrap(), 0.1);
+    /// assert!(model.set("damping", -1.0).is_err());
+    /// assert_eq!(model.damping, 0.05, "unchanged after a refused value");
+    /// ```
+    pub fn set(&mut self, key: &str, value: f64) -> Result<()> {
+        let p = parameter(key)?;
+        if !p.allowed.admits(value) {
+            return Err(Error::Parameter { field: p.key.into(), value, allowed: p.allowed.describe() });
+        }
+        let mut next = self.clone();
+        match p.key {
+            "inertia" => next.inertia = value,
+            "stiffness" => next.stiffness = value,
+            "damping" => next.damping = value,
+            "stiffness_ratio" => next.stiffness_ratio = value,
+            "half_backlash" => {
+                next.drive_clearance = value;
+                next.back_clearance = value;
+            }
+            "drive_clearance" => next.drive_clearance = value,
+            "back_clearance" => next.back_clearance = value,
+            "mean_force" => next.mean_force = value,
+            "omega" => next.omega = value,
+            "amplitude" => match next.harmonics.first_mut() {
+                Some(h) => h.amplitude = value,
+                None => next.harmonics.push(Harmonic { order: 1, amplitude: value, phase: 0.0 }),
+            },
+            "mesh_order" => next.mesh_order = value as u32,
+            "contact_ratio" | "mesh_stiffness_ratio" => {
+                let (eps, r) = match next.mesh {
+                    MeshStiffness::Constant => (DEFAULT_CONTACT_RATIO, 1.0),
+                    MeshStiffness::Rectangular { contact_ratio, stiffness_ratio } => (contact_ratio, stiffness_ratio),
+                    MeshStiffness::Fourier(_) => {
+                        return Err(Error::Input(format!(
+                            "`{}`: the mesh stiffness is a Fourier series (mesh harmonics); a rectangular k(t) replaces it only when they are removed",
+                            p.key
+                        )))
+                    }
+                };
+                next.mesh = if p.key == "contact_ratio" {
+                    MeshStiffness::Rectangular { contact_ratio: value, stiffness_ratio: r }
+                } else {
+                    MeshStiffness::Rectangular { contact_ratio: eps, stiffness_ratio: value }
+                };
+            }
+            other => return Err(Error::Input(format!("parameter `{other}` has no setter"))),
+        }
+        next.validate()?;
+        *self = next;
+        Ok(())
+    }
+
+    /// Reads one parameter by the keys [`Model::set`] takes; a key that does not apply (the
+    /// contact ratio of a constant k, one b for an asymmetric clearance) is an error.
+    pub fn get(&self, key: &str) -> Result<f64> {
+        let p = parameter(key)?;
+        Ok(match p.key {
+            "inertia" => self.inertia,
+            "stiffness" => self.stiffness,
+            "damping" => self.damping,
+            "stiffness_ratio" => self.stiffness_ratio,
+            "half_backlash" => {
+                if self.drive_clearance != self.back_clearance {
+                    return Err(Error::Input(format!(
+                        "the clearance is asymmetric (b+ = {:?}, b- = {:?}): read drive_clearance and back_clearance",
+                        self.drive_clearance, self.back_clearance
+                    )));
+                }
+                self.drive_clearance
+            }
+            "drive_clearance" => self.drive_clearance,
+            "back_clearance" => self.back_clearance,
+            "mean_force" => self.mean_force,
+            "omega" => self.omega,
+            "amplitude" => self.harmonics.first().map_or(0.0, |h| h.amplitude),
+            "mesh_order" => self.mesh_order as f64,
+            "contact_ratio" | "mesh_stiffness_ratio" => match self.mesh {
+                MeshStiffness::Rectangular { contact_ratio, stiffness_ratio } => {
+                    if p.key == "contact_ratio" {
+                        contact_ratio
+                    } else {
+                        stiffness_ratio
+                    }
+                }
+                _ => return Err(Error::Input(format!("`{}` applies to a rectangular mesh stiffness only", p.key))),
+            },
+            other => return Err(Error::Input(format!("parameter `{other}` has no getter"))),
+        })
+    }
+
+    /// C / I.
+    pub fn damping_per_inertia(&self) -> f64 {
+        self.damping / self.inertia
+    }
+
+    /// K / I.
+    pub fn stiffness_per_inertia(&self) -> f64 {
+        self.stiffness / self.inertia
+    }
+
+    /// The excitation period T = 2 pi / w.
+    pub fn period(&self) -> f64 {
+        std::f64::consts::TAU / self.omega
+    }
+
+    /// The mesh period T / z of k(t) and e(t).
+    pub fn mesh_period(&self) -> f64 {
+        self.period() / self.mesh_order as f64
+    }
+
+    /// The mesh frequency z w.
+    pub fn mesh_frequency(&self) -> f64 {
+        self.mesh_order as f64 * self.omega
+    }
+
+    /// True where the restoring force is linear: one slope everywhere.
+    pub fn is_linear(&self) -> bool {
+        let fs = self.restoring_function();
+        fs.slopes.iter().all(|&s| s == fs.slopes[0])
+    }
+
+    /// True for the paper's eq. 10: one symmetric clearance, k = 1 and e = 0.
+    pub fn is_classic(&self) -> bool {
+        self.is_symmetric() && self.mesh == MeshStiffness::Constant && self.transmission_error.is_empty()
+    }
+
+    /// fs is odd: equal clearances and mirrored stages.
+    pub fn is_symmetric(&self) -> bool {
+        let fs = self.restoring_function();
+        let n = fs.knots.len();
+        (0..n).all(|i| fs.knots[i] == -fs.knots[n - 1 - i]) && (0..=n).all(|i| fs.slopes[i] == fs.slopes[n - i])
+    }
+
+    /// fs compiled into its linear regions.
+    pub fn restoring_function(&self) -> Restoring {
+        Restoring::new(self)
+    }
+
+    /// The restoring function fs(u), u = d - e (eq. 9 and its generalisation). Solvers in
+    /// loops compile [`Model::restoring_function`] once instead.
+    pub fn restoring(&self, u: f64) -> f64 {
+        if self.stages.is_empty() {
+            // No allocation for the common case of one clearance.
+            let a = self.stiffness_ratio;
+            let (bp, bm) = (self.drive_clearance, self.back_clearance);
+            return if u > bp {
+                u - (1.0 - a) * bp
+            } else if u < -bm {
+                u + (1.0 - a) * bm
+            } else {
+                a * u
+            };
+        }
+        self.restoring_function().value(u)
+    }
+
+    /// The slope of fs at u (a step function).
+    pub fn restoring_slope(&self, u: f64) -> f64 {
+        if self.stages.is_empty() {
+            return if u > self.drive_clearance || u < -self.back_clearance { 1.0 } else { self.stiffness_ratio };
+        }
+        self.restoring_function().slope(u)
+    }
+
+    /// The excitation F(t) = Fm + sum_j Fp_j sin(j w t + phi_j).
+    pub fn force(&self, t: f64) -> f64 {
+        self.mean_force
+            + self
+                .harmonics
+                .iter()
+                .map(|h| h.amplitude * (h.order as f64 * self.omega * t + h.phase).sin())
+                .sum::<f64>()
+    }
+
+    /// The mesh stiffness k(t) relative to K.
+    pub fn mesh_stiffness(&self, t: f64) -> f64 {
+        match &self.mesh {
+            MeshStiffness::Constant => 1.0,
+            MeshStiffness::Fourier(terms) => 1.0 + cosine_series(terms, self.mesh_frequency(), t)[0],
+            MeshStiffness::Rectangular { .. } => {
+                let clock = MeshClock { period: self.mesh_period(), duty: self.mesh.duty() };
+                let (double, single) = self.mesh.levels();
+                match clock.phase_after(t).0 {
+                    MeshPhase::Double => double,
+                    MeshPhase::Single => single,
+                }
+            }
+        }
+    }
+
+    /// k at excitation phase theta = w t (a sample of one excitation period does not depend
+    /// on w at a fixed phase).
+    pub fn mesh_stiffness_at_phase(&self, theta: f64) -> f64 {
+        match &self.mesh {
+            MeshStiffness::Constant => 1.0,
+            MeshStiffness::Fourier(terms) => 1.0 + cosine_series(terms, self.mesh_order as f64, theta)[0],
+            MeshStiffness::Rectangular { .. } => {
+                let cycles = self.mesh_order as f64 * theta / std::f64::consts::TAU;
+                let (double, single) = self.mesh.levels();
+                if cycles - cycles.floor() < self.mesh.duty() {
+                    double
+                } else {
+                    single
+                }
+            }
+        }
+    }
+
+    /// e at excitation phase theta = w t.
+    pub fn transmission_error_at_phase(&self, theta: f64) -> f64 {
+        cosine_series(&self.transmission_error, self.mesh_order as f64, theta)[0]
+    }
+
+    /// The static transmission error e(t) with e' and e''.
+    pub fn transmission_error_at(&self, t: f64) -> [f64; 3] {
+        cosine_series(&self.transmission_error, self.mesh_frequency(), t)
+    }
+
+    /// d'' from the equation of motion at (t, d, d').
+    pub fn acceleration(&self, t: f64, state: State) -> f64 {
+        let e = self.transmission_error_at(t)[0];
+        self.force(t)
+            - self.damping_per_inertia() * state[1]
+            - self.stiffness_per_inertia() * self.mesh_stiffness(t) * self.restoring(state[0] - e)
+    }
+
+    /// Stage natural frequency sqrt(alpha K / I) inside the clearance.
+    pub fn inner_natural_frequency(&self) -> f64 {
+        (self.stiffness_ratio * self.stiffness_per_inertia()).sqrt()
+    }
+
+    /// Stage natural frequency sqrt(K / I) in tooth contact.
+    pub fn outer_natural_frequency(&self) -> f64 {
+        self.stiffness_per_inertia().sqrt()
+    }
+
+    /// C / (2 sqrt(alpha K I)); infinite where alpha = 0 and C > 0.
+    pub fn inner_damping_ratio(&self) -> f64 {
+        let root = (self.stiffness_ratio * self.stiffness * self.inertia).sqrt();
+        if root == 0.0 {
+            if self.damping == 0.0 {
+                0.0
+            } else {
+                f64::INFINITY
+            }
+        } else {
+            self.damping / (2.0 * root)
+        }
+    }
+
+    /// C / (2 sqrt(K I)).
+    pub fn outer_damping_ratio(&self) -> f64 {
+        self.damping / (2.0 * (self.stiffness * self.inertia).sqrt())
+    }
+
+    /// The problem's own displacement scale: the largest of the clearances, the stage
+    /// breakpoints, the static deflections under the mean and harmonic forces and the
+    /// transmission error. Homogeneous of degree one in (d, b, forces), so tolerances taken
+    /// relative to it make every answer scale with the problem.
+    pub fn displacement_scale(&self) -> f64 {
+        let k = self.stiffness_per_inertia();
+        let forcing: f64 = self.harmonics.iter().map(|h| h.amplitude.abs()).sum();
+        let error: f64 = self.transmission_error.iter().map(|e| e.amplitude.abs()).sum();
+        let stages = self.stages.iter().map(|s| s.at).fold(0.0, f64::max);
+        let scale = self
+            .drive_clearance
+            .max(self.back_clearance)
+            .max(stages)
+            .max(self.mean_force.abs() / k)
+            .max(forcing / k)
+            .max(error);
+        if scale > 0.0 && scale.is_finite() {
+            scale
+        } else {
+            1.0
+        }
+    }
+
+    /// The highest angular frequency in the problem, to size search and sampling steps: the
+    /// stiffest stage, the excitation, the mesh and its harmonics, the damping rate.
+    pub fn fastest_frequency(&self) -> f64 {
+        let fs = self.restoring_function();
+        let steepest = fs.slopes.iter().copied().fold(0.0, f64::max);
+        let natural = (self.stiffness_per_inertia() * steepest * self.mesh.maximum()).sqrt();
+        let excitation = self.harmonics.iter().map(|h| h.order).max().unwrap_or(1) as f64 * self.omega;
+        let mesh_orders = match &self.mesh {
+            MeshStiffness::Fourier(terms) => terms.iter().map(|t| t.order).max().unwrap_or(0),
+            MeshStiffness::Rectangular { .. } => 1,
+            MeshStiffness::Constant => 0,
+        };
+        let te_orders = self.transmission_error.iter().map(|t| t.order).max().unwrap_or(0);
+        let mesh = mesh_orders.max(te_orders) as f64 * self.mesh_frequency();
+        natural.max(excitation).max(mesh).max(self.damping_per_inertia()).max(1e-12)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn validation_names_the_field() {
+        let mut model = Model::default();
+        let err = model.set("K", -1.0).unwrap_err();
+        assert!(err.to_string().contains("stiffness"), "{err}");
+        assert!(model.set("nonsense", 1.0).unwrap_err().to_string().contains("valid keys"));
+        model.stiffness = 1.0;
+        model.omega = f64::NAN;
+        assert!(model.validate().is_err());
+    }
+
+    #[test]
+    fn gears_map_to_effective_values() {
+        let h = [Harmonic { order: 2, amplitude: 0.6, phase: 0.1 }];
+        let m = Model::from_gears(2.0, 2.0, 1.0, 0.1, 0.5, 1.0, 0.05, &h, 1.0).unwrap();
+        assert_eq!(m.inertia, 1.0);
+        assert!((m.mean_force - 0.05).abs() < 1e-15);
+        assert!((m.harmonics[0].amplitude - 0.3).abs() < 1e-15);
+    }
+
+    #[test]
+    fn keys_set_and_get_the_generalised_model() {
+        let mut m = Model::default();
+        m.set("b+", 0.2).unwrap();
+        assert!(m.get("b").is_err(), "asymmetric: no single b");
+        assert_eq!((m.get("drive_clearance").unwrap(), m.get("b-").unwrap()), (0.2, 1.0));
+        m.set("b", 0.3).unwrap();
+        assert_eq!((m.drive_clearance, m.back_clearance), (0.3, 0.3));
+        assert!(m.get("eps").is_err());
+        m.set("eps", 1.6).unwrap();
+        m.set("r", 1.5).unwrap();
+        assert_eq!(m.mesh, MeshStiffness::Rectangular { contact_ratio: 1.6, stiffness_ratio: 1.5 });
+        for bad in [1.0, 2.0, 0.5] {
+            let e = m.set("contact_ratio", bad).unwrap_err().to_string();
+            assert!(e.contains("strictly between 1 and 2"), "{e}");
+        }
+        assert!(m.set("z", 2.5).unwrap_err().to_string().contains("integer"));
+        m.set("z", 3.0).unwrap();
+        assert_eq!(m.mesh_order, 3);
+        // A stage inside its clearance means nothing.
+        let bad = Model { stages: vec![ContactStage { side: Side::Drive, at: 0.1, stiffness: 2.0 }], ..m.clone() };
+        assert!(bad.validate().unwrap_err().to_string().contains("stages[0].at"));
+    }
+
+    #[test]
+    fn the_acceleration_takes_k_and_e() {
+        let m = Model {
+            mesh: MeshStiffness::Fourier(vec![CosineTerm { order: 1, amplitude: 0.2, phase: 0.0 }]),
+            transmission_error: vec![CosineTerm { order: 2, amplitude: 0.05, phase: 0.3 }],
+            ..Model::default().with_half_backlash(0.1)
+        };
+        let t = 0.7;
+        let k = 1.0 + 0.2 * (m.omega * t).cos();
+        let e = 0.05 * (2.0 * m.omega * t + 0.3).cos();
+        let d = 0.4;
+        let fs = (d - e) - (1.0 - 0.25) * 0.1;
+        let want = m.force(t) - 0.05 * 0.2 - k * fs;
+        assert!((m.acceleration(t, [d, 0.2]) - want).abs() < 1e-15);
+        assert!(m.is_symmetric() && !m.is_classic());
+    }
+}
