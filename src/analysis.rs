@@ -1,7 +1,7 @@
 //! Beyond periodic motion: Poincare sections, bifurcation diagrams and coexisting attractors.
 
 use crate::control::Control;
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::exact::ExactFlow;
 use crate::flow::Flow;
 use crate::methods::Method;
@@ -99,16 +99,26 @@ pub struct Attractor {
     pub share: f64,
 }
 
+/// The starts per axis [`coexisting_attractors`] takes.
+pub const ATTRACTOR_GRID: std::ops::RangeInclusive<usize> = 2..=64;
+
 /// Starts `method` from a grid of initial states (in parallel) over the box the motion can
-/// reach, and groups the steady states reached into distinct attractors.
+/// reach, and groups the steady states reached into distinct attractors. `grid` starts per
+/// axis, from 2 to 64; the control's progress counts the grid^2 starts.
 pub fn coexisting_attractors(
     method: &dyn Method,
     model: &Model,
     grid: usize,
     control: &Control,
 ) -> Result<Vec<Attractor>> {
+    if !ATTRACTOR_GRID.contains(&grid) {
+        return Err(Error::Input(format!(
+            "attractor grid {grid}: allowed {} to {} starts per axis",
+            ATTRACTOR_GRID.start(),
+            ATTRACTOR_GRID.end()
+        )));
+    }
     model.validate()?;
-    let grid = grid.clamp(2, 64);
     // A box a few times the size of the motion from rest, and never smaller than the clearance.
     let probe = method.steady(model, &Start::default(), control)?;
     let reach_d = (2.0 * probe.amplitude + probe.mean.abs()).max(2.0 * model.half_backlash).max(1e-3);
@@ -121,8 +131,15 @@ pub fn coexisting_attractors(
             [u * reach_d, w * reach_v]
         })
         .collect();
-    let results: Vec<Result<SteadyState>> =
-        starts.par_iter().map(|&z| method.steady(model, &Start { state: z, ..Start::default() }, control)).collect();
+    control.set_total(starts.len());
+    let results: Vec<Result<SteadyState>> = starts
+        .par_iter()
+        .map(|&z| {
+            let reached = method.steady(model, &Start { state: z, ..Start::default() }, control);
+            control.advance(1);
+            reached
+        })
+        .collect();
     let mut groups: Vec<(SteadyState, usize)> = Vec::new();
     for r in results {
         let s = r?;

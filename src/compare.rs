@@ -94,17 +94,26 @@ fn run_one(
 }
 
 /// Runs each method at `model.omega` from `start`: the exact method first, then the others in
-/// parallel, hinted with the exact orbit so that all report the same branch.
+/// parallel, hinted with the exact orbit so that all report the same branch. The control's
+/// progress counts the methods done.
 pub fn compare(model: &Model, start: &Start, chosen: &[Candidate], control: &Control) -> Vec<Comparison> {
-    let exact_first =
-        chosen.iter().find(|(name, _)| *name == "exact").map(|(name, m)| run_one(name, m, model, start, control));
+    control.set_total(chosen.len());
+    let exact_first = chosen.iter().find(|(name, _)| *name == "exact").map(|(name, m)| {
+        let done = run_one(name, m, model, start, control);
+        control.advance(1);
+        done
+    });
     let hint = exact_first.as_ref().and_then(|c| c.steady.as_ref().ok()).map(Series::from_steady);
     let hinted = Start { hint: hint.or_else(|| start.hint.clone()), ..start.clone() };
     let mut out: Vec<Comparison> = chosen
         .par_iter()
         .map(|(name, method)| match (&exact_first, *name) {
             (Some(done), "exact") => done.clone(),
-            _ => run_one(name, method, model, &hinted, control),
+            _ => {
+                let done = run_one(name, method, model, &hinted, control);
+                control.advance(1);
+                done
+            }
         })
         .collect();
     let exact = exact_first.and_then(|c| c.steady.ok());

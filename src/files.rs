@@ -4,6 +4,29 @@
 use anyhow::{Context, Result};
 use std::io::Write;
 use std::path::{Path, PathBuf};
+use std::sync::{Mutex, MutexGuard};
+
+/// The temporary files of the outputs being written now, so that a signal that ends the
+/// program can remove them ([`remove_temporaries_and_exit`]).
+static LIVE: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+
+fn live() -> MutexGuard<'static, Vec<PathBuf>> {
+    LIVE.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
+}
+
+fn forget(live: &mut Vec<PathBuf>, temp: &Path) {
+    live.retain(|p| p != temp);
+}
+
+/// Removes every live temporary file and ends the program with `code`. The registry stays
+/// locked until the end, so no output is moved into place after its temporary file went.
+pub fn remove_temporaries_and_exit(code: i32) -> ! {
+    let live = live();
+    for temp in live.iter() {
+        let _ = std::fs::remove_file(temp);
+    }
+    std::process::exit(code)
+}
 
 /// `$XDG_CONFIG_HOME/backlash/SUB`, else `~/.config/backlash/SUB` (SUB is `presets` or `themes`).
 pub fn user_dir(sub: &str) -> Option<PathBuf> {
@@ -26,16 +49,30 @@ pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<()> {
 /// Where an output goes: standard output, a file written in place, or a temporary file that
 /// becomes the target on `commit` (and is removed when dropped uncommitted).
 pub enum Destination {
-    Stdout(std::io::Stdout),
-    InPlace { path: PathBuf, file: std::fs::File },
-    Atomic { path: PathBuf, temp: PathBuf, file: Option<std::io::BufWriter<std::fs::File>> },
+    /// `closed` once its reader went (a closed pipe, `| head`): the rest is dropped quietly.
+    Stdout {
+        out: std::io::BufWriter<std::io::Stdout>,
+        closed: bool,
+    },
+    InPlace {
+        path: PathBuf,
+        file: std::fs::File,
+    },
+    Atomic {
+        path: PathBuf,
+        temp: PathBuf,
+        file: Option<std::io::BufWriter<std::fs::File>>,
+    },
 }
 
 impl Destination {
     /// `-` is standard output.
     pub fn open(path: Option<&str>) -> Result<Destination> {
         match path {
-            None | Some("-") => Ok(Destination::Stdout(std::io::stdout())),
+            None | Some("-") => Ok(Destination::Stdout {
+                out: std::io::BufWriter::with_capacity(1 << 16, std::io::stdout()),
+                closed: false,
+            }),
             Some(p) => Destination::create(Path::new(p)),
         }
     }
@@ -76,17 +113,31 @@ impl Destination {
         }
         let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
         let temp = parent.join(format!(".{name}.{}.tmp", std::process::id()));
-        let file = std::fs::File::create(&temp)
-            .with_context(|| format!("cannot write {shown}: no new file can be made in {}", parent.display()))?;
+        // Registered before it exists, so a signal in between still removes it.
+        live().push(temp.clone());
+        let file = match std::fs::File::create(&temp) {
+            Ok(file) => file,
+            Err(e) => {
+                forget(&mut live(), &temp);
+                return Err(e)
+                    .with_context(|| format!("cannot write {shown}: no new file can be made in {}", parent.display()));
+            }
+        };
         Ok(Destination::Atomic { path: path.to_path_buf(), temp, file: Some(std::io::BufWriter::new(file)) })
+    }
+
+    /// Standard output was closed by its reader: a streaming command can stop early.
+    pub fn closed(&self) -> bool {
+        matches!(self, Destination::Stdout { closed: true, .. })
     }
 
     /// Finishes the output: flushes it, and moves an atomic file into place.
     pub fn commit(mut self) -> Result<()> {
         match &mut self {
-            Destination::Stdout(out) => {
-                // A closed pipe (`| head`) is not an error worth a message.
-                let _ = out.flush();
+            Destination::Stdout { out, closed } => {
+                if !*closed {
+                    quiet_when_closed(closed, out.flush())?;
+                }
                 Ok(())
             }
             Destination::InPlace { path, file } => {
@@ -94,39 +145,70 @@ impl Destination {
             }
             Destination::Atomic { path, temp, file } => {
                 let Some(writer) = file.take() else { return Ok(()) };
-                let done = (|| -> std::io::Result<()> {
+                let synced = (|| -> std::io::Result<()> {
                     let inner = writer.into_inner().map_err(|e| e.into_error())?;
-                    inner.sync_all()?;
-                    drop(inner);
-                    std::fs::rename(&*temp, &*path)
+                    inner.sync_all()
                 })();
+                // The rename and the registry change happen together: a signal sees the
+                // temporary file either live or already in place.
+                let mut live = live();
+                let done = synced.and_then(|()| std::fs::rename(&*temp, &*path));
                 if done.is_err() {
                     let _ = std::fs::remove_file(&*temp);
                 }
+                forget(&mut live, temp);
                 done.with_context(|| format!("cannot write {}", path.display()))
             }
         }
     }
 }
 
+/// A closed pipe (`| head`) ends standard output quietly; any other failure is an error.
+fn quiet_when_closed(closed: &mut bool, done: std::io::Result<()>) -> std::io::Result<()> {
+    match done {
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => {
+            *closed = true;
+            Ok(())
+        }
+        Err(e) => Err(std::io::Error::new(e.kind(), format!("cannot write to standard output: {e}"))),
+        Ok(()) => Ok(()),
+    }
+}
+
+/// An io error that says which output it happened to.
+fn named(path: &Path, e: std::io::Error) -> std::io::Error {
+    std::io::Error::new(e.kind(), format!("cannot write {}: {e}", path.display()))
+}
+
 impl Write for Destination {
     fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
         match self {
             // A closed pipe ends the output quietly.
-            Destination::Stdout(out) => Ok(out.write(buf).unwrap_or(buf.len())),
-            Destination::InPlace { file, .. } => file.write(buf),
-            Destination::Atomic { file, .. } => file.as_mut().map_or(Ok(buf.len()), |f| f.write(buf)),
+            Destination::Stdout { out, closed } => {
+                if !*closed {
+                    quiet_when_closed(closed, out.write_all(buf))?;
+                }
+                Ok(buf.len())
+            }
+            Destination::InPlace { path, file } => file.write(buf).map_err(|e| named(path, e)),
+            Destination::Atomic { path, file, .. } => {
+                file.as_mut().map_or(Ok(buf.len()), |f| f.write(buf)).map_err(|e| named(path, e))
+            }
         }
     }
 
     fn flush(&mut self) -> std::io::Result<()> {
         match self {
-            Destination::Stdout(out) => {
-                let _ = out.flush();
+            Destination::Stdout { out, closed } => {
+                if !*closed {
+                    quiet_when_closed(closed, out.flush())?;
+                }
                 Ok(())
             }
-            Destination::InPlace { file, .. } => file.flush(),
-            Destination::Atomic { file, .. } => file.as_mut().map_or(Ok(()), |f| f.flush()),
+            Destination::InPlace { path, file } => file.flush().map_err(|e| named(path, e)),
+            Destination::Atomic { path, file, .. } => {
+                file.as_mut().map_or(Ok(()), |f| f.flush()).map_err(|e| named(path, e))
+            }
         }
     }
 }
@@ -135,7 +217,9 @@ impl Drop for Destination {
     fn drop(&mut self) {
         // Not committed: the temporary file goes, the target is untouched.
         if let Destination::Atomic { temp, file: Some(_), .. } = self {
+            let mut live = live();
             let _ = std::fs::remove_file(&*temp);
+            forget(&mut live, temp);
         }
     }
 }

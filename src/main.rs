@@ -6,7 +6,7 @@ mod tui;
 
 use clap::Parser;
 use cli::args::Cli;
-use std::io::IsTerminal;
+use std::io::{IsTerminal, Write};
 
 /// An error and its causes as one line, each cause once (library messages already carry
 /// their io or TOML cause).
@@ -22,6 +22,24 @@ pub fn one_line(error: &anyhow::Error) -> String {
         }
     }
     text.replace('\n', " ")
+}
+
+/// SIGINT, SIGTERM and SIGHUP remove the temporary files of unfinished outputs and end the
+/// program with 128 + the signal's number (130 for SIGINT). Only for the subcommands: the
+/// interactive view reads Ctrl-C as a key and restores the terminal itself.
+fn remove_temporaries_on_signals() {
+    use signal_hook::consts::{SIGHUP, SIGINT, SIGTERM};
+    // Without a handler (it could not be installed) a signal ends the program as it would anyway.
+    let Ok(mut signals) = signal_hook::iterator::Signals::new([SIGINT, SIGTERM, SIGHUP]) else { return };
+    std::thread::spawn(move || {
+        if let Some(signal) = signals.forever().next() {
+            // Over a progress bar: clear its line first.
+            let clear = if std::io::stderr().is_terminal() { "\r\x1b[2K" } else { "" };
+            // Not eprintln: a closed stderr must not stop the clean-up.
+            let _ = writeln!(std::io::stderr(), "{clear}interrupted by signal {signal}");
+            files::remove_temporaries_and_exit(128 + signal);
+        }
+    });
 }
 
 fn main() {
@@ -46,7 +64,12 @@ fn main() {
         }
     };
     let result = match cli.command {
-        Some(command) => cli::run(command),
+        Some(command) => {
+            if !matches!(command, cli::args::Command::MeasureView(_)) {
+                remove_temporaries_on_signals();
+            }
+            cli::run(command)
+        }
         None => {
             if std::io::stdout().is_terminal() && std::io::stdin().is_terminal() {
                 tui::run_interactive(cli.preset.as_deref(), cli.theme.as_deref(), !cli.no_mouse)

@@ -78,6 +78,22 @@ fn bad_input_is_one_clear_line_and_non_zero() {
         (vec!["steady", "--method", "integration", "--opt", "rtol=abc"], "not a number"),
         (vec!["sweep", "--from", "0.5"], "--to"),
         (vec!["time", "--harmonic", "x:1"], "--harmonic"),
+        // Refused, never clamped: each names the value and what is allowed.
+        (vec!["spectrum", "--up-to", "nan"], "--up-to NaN"),
+        (vec!["spectrum", "--up-to", "-1"], "--up-to -1.0"),
+        (vec!["bifurcation", "--from", "0.5", "--to", "1", "--periods", "0"], "--periods 0"),
+        (vec!["bifurcation", "--from", "0.5", "--to", "1", "--points", "1000000"], "more than the 10^7 allowed"),
+        (vec!["poincare", "--periods", "0"], "--periods 0"),
+        (vec!["steady", "--method", "ritz", "--opt", "harmonics=1,,3"], "empty element"),
+        (vec!["steady", "--all", "--grid", "0"], "grid 0: allowed 2 to 64"),
+        (vec!["steady", "--all", "--grid", "100000"], "grid 100000: allowed 2 to 64"),
+        (vec!["steady", "--method", "hbm", "--opt", "samples=16"], "H = 25: at least 4H+4 = 104"),
+        (vec!["sweep", "--method", "hbm", "--opt", "samples=64", "--from", "0.5", "--to", "1"], "at least 4H+4"),
+        (vec!["time", "--samples-per-period", "1"], "--samples-per-period 1: allowed 2 to 100000"),
+        (vec!["time", "--samples-per-period", "100001"], "--samples-per-period 100001: allowed 2 to 100000"),
+        (vec!["time", "--periods", "1e300"], "more than the 1e15 allowed"),
+        (vec!["time", "--t-end", "nan"], "--t-end NaN"),
+        (vec!["time", "--periods", "0"], "--periods 0.0"),
     ] {
         let (code, out, err) = backlash(&args);
         assert_ne!(code, 0, "{args:?}");
@@ -240,4 +256,101 @@ fn methods_lists_every_setting_with_its_range() {
     }
     assert!(out.contains("--opt force=exact (one of exact, poly1, poly3, poly5;"), "{out}");
     assert!(out.contains("--opt harmonics=25 (an integer from 1 to 1024;"), "{out}");
+}
+
+/// Runs `args` and checks the one-line refusal names `needle` and is not clap's complaint
+/// about an option it did not expect.
+fn refused(args: &[&str], needle: &str) -> String {
+    let (code, out, err) = backlash(args);
+    assert_ne!(code, 0, "{args:?}");
+    assert!(out.is_empty(), "{args:?}: {out}");
+    assert_eq!(err.trim().lines().count(), 1, "{args:?}: {err}");
+    assert!(err.contains(needle), "{args:?}: {err}");
+    assert!(!err.contains("unexpected argument") && !err.contains("panicked"), "{args:?}: {err}");
+    err
+}
+
+#[test]
+fn negative_numbers_are_values() {
+    let (code, out, err) = backlash(&["time", "--initial", "-0.1,0", "--at", "0,1"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.lines().nth(1).unwrap().starts_with("0.0,-0.1,0.0"), "{out}");
+    refused(&["time", "--initial", "-0.1"], "--initial `-0.1`: expected D,V");
+    refused(&["steady", "--omega", "-1"], "parameter `omega` = -1.0 is out of range");
+    refused(&["time", "--at", "-1"], "--at -1.0: times must be finite and >= 0");
+    refused(&["sweep", "--from", "-1", "--to", "1"], "sweep range -1.0..1.0");
+    refused(&["bifurcation", "--from", "-1", "--to", "1"], "sweep range -1.0..1.0");
+    refused(&["time", "--harmonic", "-1:0.5:0"], "order `-1` is not a positive integer");
+    refused(&["time", "--periods", "-2"], "--periods -2.0: the end time must be finite and > 0");
+    refused(&["sweep", "--from", "0.5", "--to", "1", "--points", "-3"], "--points");
+}
+
+#[test]
+fn messages_read_well() {
+    // The value as typed, not a 330-digit decimal.
+    let err = refused(&["steady", "--set", "C=-1e-300"], "parameter `damping` = -1e-300 is out of range");
+    assert!(err.len() < 120, "{err}");
+    let dir = std::env::temp_dir().join(format!("backlash-cli-messages-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let folder = format!("{}/", dir.display());
+    refused(&["time", "--periods", "1", "--output", &folder], "names a folder, not a file");
+    refused(&["time", "--periods", "1", "--output", &dir.display().to_string()], "it is a folder");
+    let file = dir.join("plain");
+    std::fs::write(&file, "x").unwrap();
+    refused(&["time", "--periods", "1", "--output", &format!("{}/out.csv", file.display())], "is not a folder");
+    if std::path::Path::new("/proc/version").exists() {
+        refused(&["time", "--periods", "1", "--output", "/proc/version"], "/proc/version: the file is read-only");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn time_json_is_row_wise_and_agrees_with_csv() {
+    let args = ["time", "--preset", "table1_b01", "--periods", "2", "--samples-per-period", "8"];
+    let (code, json, err) = backlash(&[&args[..], &["--format", "json"]].concat());
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+    assert_eq!(v["method"], "exact");
+    assert_eq!(v["columns"], serde_json::json!(["t", "d", "v"]));
+    let rows = v["rows"].as_array().unwrap();
+    assert_eq!(rows.len(), 17);
+    let (code, csv, err) = backlash(&args);
+    assert_eq!(code, 0, "{err}");
+    for (line, row) in csv.lines().skip(1).zip(rows) {
+        let cells: Vec<f64> = line.split(',').map(|c| c.parse().unwrap()).collect();
+        let json: Vec<f64> = row.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
+        assert_eq!(cells, json);
+    }
+    // --at goes the same way, sorted.
+    let (code, json, err) = backlash(&["time", "--at", "3,1", "--format", "json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+    assert_eq!(v["rows"][0][0], 1.0);
+    assert_eq!(v["rows"][1][0], 3.0);
+}
+
+#[test]
+fn hbm_samples_are_rounded_up_to_a_power_of_two_and_reported() {
+    for (asked, used) in [("0", 256), ("104", 128), ("200", 256)] {
+        let (code, out, err) =
+            backlash(&["steady", "--method", "hbm", "--opt", &format!("samples={asked}"), "--format", "json"]);
+        assert_eq!(code, 0, "{err}");
+        let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+        assert_eq!(v["details"]["samples"], used, "samples={asked}");
+    }
+}
+
+#[test]
+fn long_commands_print_nothing_extra_without_a_terminal() {
+    for args in [
+        vec!["sweep", "--from", "0.5", "--to", "1.0", "--points", "6"],
+        vec!["steady", "--all", "--grid", "3"],
+        vec!["compare"],
+        vec!["bifurcation", "--from", "0.5", "--to", "0.6", "--points", "3", "--periods", "2"],
+    ] {
+        let (code, out, err) = backlash(&args);
+        assert_eq!(code, 0, "{args:?}: {err}");
+        assert!(!out.is_empty());
+        assert!(err.is_empty(), "{args:?}: {err}");
+    }
 }

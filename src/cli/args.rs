@@ -153,16 +153,16 @@ pub struct TimeArgs {
     /// Initial state d,v at t = 0 (rest by default).
     #[arg(long, value_name = "D,V", allow_hyphen_values = true)]
     pub initial: Option<String>,
-    /// End time.
+    /// End time (> 0).
     #[arg(long, conflicts_with = "periods", allow_hyphen_values = true)]
     pub t_end: Option<f64>,
-    /// End time in excitation periods (default 20).
-    #[arg(long)]
+    /// End time in excitation periods (> 0; default 20). Rows are written as they are computed.
+    #[arg(long, allow_hyphen_values = true)]
     pub periods: Option<f64>,
-    /// Samples per excitation period when --at is not given.
-    #[arg(long, default_value_t = 64)]
+    /// Samples per excitation period when --at is not given (2 to 100000).
+    #[arg(long, default_value_t = 64, allow_hyphen_values = true)]
     pub samples_per_period: usize,
-    /// Exactly these times instead of even samples.
+    /// Exactly these times (each >= 0) instead of even samples.
     #[arg(long, value_name = "T1,T2,...", value_delimiter = ',', allow_hyphen_values = true)]
     pub at: Vec<f64>,
     #[arg(long, value_enum, default_value = "csv")]
@@ -182,8 +182,8 @@ pub struct SteadyArgs {
     /// Start from a grid of initial states and report every attractor reached.
     #[arg(long)]
     pub all: bool,
-    /// Grid size per axis for --all.
-    #[arg(long, default_value_t = 12)]
+    /// Starts per axis for --all (2 to 64; grid x grid starts).
+    #[arg(long, default_value_t = 12, allow_hyphen_values = true)]
     pub grid: usize,
     #[arg(long, value_enum, default_value = "json")]
     pub format: Format,
@@ -199,7 +199,7 @@ pub struct SpectrumArgs {
     pub method: MethodArgs,
     #[arg(long, value_name = "D,V", allow_hyphen_values = true)]
     pub initial: Option<String>,
-    /// Highest frequency printed, in multiples of w.
+    /// Highest frequency printed, in multiples of w (a positive finite number).
     #[arg(long, default_value_t = 10.0, allow_hyphen_values = true)]
     pub up_to: f64,
     #[arg(long, value_enum, default_value = "csv")]
@@ -220,7 +220,8 @@ pub struct SweepArgs {
     /// The last frequency of the range.
     #[arg(long, allow_hyphen_values = true)]
     pub to: f64,
-    #[arg(long, default_value_t = 100)]
+    /// Frequencies in the range (1 to 1000000).
+    #[arg(long, default_value_t = 100, allow_hyphen_values = true)]
     pub points: usize,
     #[arg(long, value_enum, default_value = "both")]
     pub direction: DirectionArg,
@@ -252,11 +253,12 @@ pub struct PoincareArgs {
     pub method: MethodArgs,
     #[arg(long, value_name = "D,V", allow_hyphen_values = true)]
     pub initial: Option<String>,
-    /// Poincare points to print after the transient.
-    #[arg(long, default_value_t = 200)]
+    /// Poincare points to print after the transient (at least 1; written as they are computed,
+    /// so any count runs in flat memory).
+    #[arg(long, default_value_t = 200, allow_hyphen_values = true)]
     pub periods: usize,
     /// Periods skipped as transient.
-    #[arg(long, default_value_t = 500)]
+    #[arg(long, default_value_t = 500, allow_hyphen_values = true)]
     pub transient: usize,
     #[arg(long, value_enum, default_value = "csv")]
     pub format: Format,
@@ -274,13 +276,14 @@ pub struct BifurcationArgs {
     /// The last frequency of the range.
     #[arg(long, allow_hyphen_values = true)]
     pub to: f64,
-    #[arg(long, default_value_t = 200)]
+    /// Frequencies in the range (1 to 1000000).
+    #[arg(long, default_value_t = 200, allow_hyphen_values = true)]
     pub points: usize,
-    /// Poincare samples per frequency.
-    #[arg(long, default_value_t = 100)]
+    /// Poincare samples per frequency (at least 1; points x periods x directions at most 10^7).
+    #[arg(long, default_value_t = 100, allow_hyphen_values = true)]
     pub periods: usize,
     /// Periods skipped as transient at each frequency.
-    #[arg(long, default_value_t = 300)]
+    #[arg(long, default_value_t = 300, allow_hyphen_values = true)]
     pub transient: usize,
     #[arg(long, value_enum, default_value = "both")]
     pub direction: DirectionArg,

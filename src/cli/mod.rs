@@ -2,6 +2,7 @@
 
 pub mod args;
 mod output;
+mod progress;
 
 use crate::files::{self, Destination};
 use anyhow::{bail, Context, Result};
@@ -14,7 +15,19 @@ use backlash::response::SweepRequest;
 use backlash::spectrum::{spectrum, Window};
 use backlash::sweep::frequency_response;
 use backlash::{Control, Harmonic, Start, State};
+use progress::Progress;
+use serde_json::json;
 use std::io::Write;
+use std::ops::RangeInclusive;
+
+/// `time --samples-per-period`.
+const SAMPLES_PER_PERIOD: RangeInclusive<usize> = 2..=100_000;
+/// `time` rows at most: beyond 2^53 the sample times would no longer be exact.
+const TIME_ROWS: f64 = 1e15;
+/// `bifurcation` rows (points x periods x directions) at most: the diagram is held whole.
+const BIFURCATION_ROWS: usize = 10_000_000;
+/// Rows computed and written at a time by the streaming commands.
+const CHUNK: usize = 4096;
 
 fn number(text: &str, what: &str) -> Result<f64> {
     let x: f64 = text.trim().parse().map_err(|_| anyhow::anyhow!("{what}: `{text}` is not a number"))?;
@@ -87,10 +100,81 @@ fn build_method(args: &MethodArgs) -> Result<Box<dyn Method>> {
     Ok(methods::build_with(&args.method, &options)?)
 }
 
+/// The times `time` reports: even samples up to an end time, or the listed ones.
+enum Times {
+    Even { t_end: f64, intervals: usize },
+    Listed(Vec<f64>),
+}
+
+impl Times {
+    fn from_args(a: &args::TimeArgs, period: f64) -> Result<Times> {
+        if !a.at.is_empty() {
+            if let Some(bad) = a.at.iter().find(|x| !x.is_finite() || **x < 0.0) {
+                bail!("--at {bad:?}: times must be finite and >= 0");
+            }
+            let mut t = a.at.clone();
+            t.sort_by(f64::total_cmp);
+            return Ok(Times::Listed(t));
+        }
+        if !SAMPLES_PER_PERIOD.contains(&a.samples_per_period) {
+            bail!(
+                "--samples-per-period {}: allowed {} to {}",
+                a.samples_per_period,
+                SAMPLES_PER_PERIOD.start(),
+                SAMPLES_PER_PERIOD.end()
+            );
+        }
+        let (t_end, given) = match (a.t_end, a.periods) {
+            (Some(t), _) => (t, format!("--t-end {t:?}")),
+            (None, p) => (p.unwrap_or(20.0) * period, format!("--periods {:?}", p.unwrap_or(20.0))),
+        };
+        if !(t_end.is_finite() && t_end > 0.0) {
+            bail!("{given}: the end time must be finite and > 0");
+        }
+        let intervals = ((t_end / period) * a.samples_per_period as f64).ceil().max(1.0);
+        if intervals > TIME_ROWS {
+            bail!("{intervals:e} samples is more than the 1e15 allowed; lower --samples-per-period or the end time");
+        }
+        Ok(Times::Even { t_end, intervals: intervals as usize })
+    }
+
+    fn len(&self) -> usize {
+        match self {
+            Times::Even { intervals, .. } => intervals + 1,
+            Times::Listed(t) => t.len(),
+        }
+    }
+
+    fn slice(&self, from: usize, to: usize) -> Vec<f64> {
+        match self {
+            Times::Even { t_end, intervals } => (from..to).map(|i| t_end * i as f64 / *intervals as f64).collect(),
+            Times::Listed(t) => t[from..to].to_vec(),
+        }
+    }
+}
+
+/// Writes rows to --output as `next` computes them, a chunk at a time, until it gives none or
+/// standard output is closed. The first chunk comes before the output is opened, so a failure
+/// there leaves no output at all; a later one removes a regular file's temporary file.
+fn stream(output: &args::OutputArgs, mut rows: output::Rows, mut next: impl FnMut() -> Result<Vec<f64>>) -> Result<()> {
+    let mut chunk = next()?;
+    let mut out = Destination::open(output.output.as_deref())?;
+    rows.begin(&mut out)?;
+    while !chunk.is_empty() && !out.closed() {
+        for row in chunk.chunks(rows.width) {
+            rows.row(&mut out, row)?;
+        }
+        chunk = next()?;
+    }
+    rows.end(&mut out)?;
+    out.commit()
+}
+
 /// Writes `text` to --output (atomically for a regular file) or standard output.
 fn emit(text: &str, output: &args::OutputArgs) -> Result<()> {
     let mut out = Destination::open(output.output.as_deref())?;
-    out.write_all(text.as_bytes()).context("cannot write the output")?;
+    // The error names the output.
+    out.write_all(text.as_bytes())?;
     out.commit()
 }
 
@@ -103,33 +187,27 @@ pub fn run(command: Command) -> Result<()> {
             let model = &preset.model;
             let method = build_method(&a.method)?;
             let initial = parse_state(&a.initial)?;
-            let times: Vec<f64> = if !a.at.is_empty() {
-                let mut t = a.at.clone();
-                if t.iter().any(|x| !x.is_finite() || *x < 0.0) {
-                    bail!("--at: times must be finite and >= 0");
-                }
-                t.sort_by(f64::total_cmp);
-                t
-            } else {
-                let t_end = a.t_end.unwrap_or(a.periods.unwrap_or(20.0) * model.period());
-                if !(t_end.is_finite() && t_end > 0.0) {
-                    bail!("--t-end/--periods: end time {t_end:?} must be > 0");
-                }
-                let per = a.samples_per_period.clamp(2, 100_000);
-                let n = ((t_end / model.period()) * per as f64).ceil().max(1.0) as usize;
-                if n > 50_000_000 {
-                    bail!("{n} samples is too many; lower --samples-per-period or the end time");
-                }
-                (0..=n).map(|i| t_end * i as f64 / n as f64).collect()
-            };
-            let states = method.time_response(model, initial, &times, &control)?;
-            emit(&output::trajectory(method.name(), model.omega, &times, &states, a.format), &a.output)
+            let times = Times::from_args(&a, model.period())?;
+            let mut trajectory = method.trajectory(model, initial, &control)?;
+            let fields =
+                [("method", json!(method.name())), ("omega", json!(model.omega)), ("columns", json!(["t", "d", "v"]))];
+            let rows = output::Rows::new(a.format, &["t", "d", "v"], false, &fields, "rows");
+            let mut done = 0;
+            stream(&a.output, rows, || {
+                let end = (done + CHUNK).min(times.len());
+                let t = times.slice(done, end);
+                let states = trajectory.advance(&t, &control)?;
+                done = end;
+                Ok(t.iter().zip(&states).flat_map(|(t, z)| [*t, z[0], z[1]]).collect())
+            })
         }
         Command::Steady(a) => {
             let preset = build_preset(&a.model)?;
             let method = build_method(&a.method)?;
             if a.all {
+                let bar = Progress::start(&control, "attractors");
                 let found = analysis::coexisting_attractors(method.as_ref(), &preset.model, a.grid, &control)?;
+                bar.finish();
                 return emit(&output::attractors(&found), &a.output);
             }
             let start = Start { state: parse_state(&a.initial)?, ..Start::default() };
@@ -139,6 +217,9 @@ pub fn run(command: Command) -> Result<()> {
         Command::Spectrum(a) => {
             let preset = build_preset(&a.model)?;
             let method = build_method(&a.method)?;
+            if !(a.up_to.is_finite() && a.up_to > 0.0) {
+                bail!("--up-to {:?}: the highest frequency must be a positive finite multiple of w", a.up_to);
+            }
             let start = Start { state: parse_state(&a.initial)?, ..Start::default() };
             let state = method.steady(&preset.model, &start, &control)?;
             let d: Vec<f64> = state.orbit.states.iter().map(|z| z[0]).collect();
@@ -153,36 +234,68 @@ pub fn run(command: Command) -> Result<()> {
             let method = build_method(&a.method)?;
             let request = SweepRequest { from: a.from, to: a.to, points: a.points, directions: a.direction.into() };
             let initial = parse_state(&a.initial)?;
+            let bar = Progress::start(&control, "sweep");
             let response = frequency_response(method.as_ref(), &preset.model, &request, initial, &control, &|_| {})?;
+            bar.finish();
             emit(&output::sweep(&response, a.format), &a.output)
         }
         Command::Compare(a) => {
             let preset = build_preset(&a.model)?;
             let start = Start { state: parse_state(&a.initial)?, ..Start::default() };
+            let bar = Progress::start(&control, "compare");
             let rows = compare(&preset.model, &start, &all_methods(), &control);
+            bar.finish();
             emit(&output::comparison(&preset.model, &rows, a.format), &a.output)
         }
         Command::Poincare(a) => {
             let preset = build_preset(&a.model)?;
+            let model = &preset.model;
             if a.method.method != "exact" {
                 bail!("poincare uses the exact solver; `--method {}` is not available here", a.method.method);
             }
-            let points =
-                analysis::poincare_section(&preset.model, parse_state(&a.initial)?, a.transient, a.periods, &control)?;
-            emit(&output::poincare(preset.model.omega, &points, a.format), &a.output)
+            if a.periods == 0 {
+                bail!("--periods 0: at least 1 Poincare point is needed");
+            }
+            let fields = [("omega", json!(model.omega))];
+            let rows = output::Rows::new(a.format, &["n", "d", "v"], true, &fields, "points");
+            // Each chunk continues from the last point, with no new transient.
+            let (mut z, mut transient, mut left) = (parse_state(&a.initial)?, a.transient, a.periods);
+            stream(&a.output, rows, || {
+                let count = left.min(CHUNK);
+                if count == 0 {
+                    return Ok(Vec::new());
+                }
+                let points = analysis::poincare_section(model, z, transient, count, &control)?;
+                z = *points.last().unwrap_or(&z);
+                (transient, left) = (0, left - count);
+                Ok(points.iter().flatten().copied().collect())
+            })
         }
         Command::Bifurcation(a) => {
             let preset = build_preset(&a.model)?;
             let request = SweepRequest { from: a.from, to: a.to, points: a.points, directions: a.direction.into() };
-            let columns = analysis::bifurcation_diagram(
-                &preset.model,
-                &request,
-                parse_state(&a.initial)?,
-                a.transient,
-                a.periods,
-                &control,
-            )?;
-            emit(&output::bifurcation(&columns, a.format), &a.output)
+            request.validate()?;
+            if a.periods == 0 {
+                bail!("--periods 0: at least 1 Poincare sample per frequency is needed");
+            }
+            let directions = request.directions.list().len();
+            let rows = a.points.saturating_mul(a.periods).saturating_mul(directions);
+            if rows > BIFURCATION_ROWS {
+                bail!(
+                    "bifurcation: {} points x {} periods x {directions} directions = {rows} rows is more than the \
+                     10^7 allowed; lower --points or --periods",
+                    a.points,
+                    a.periods
+                );
+            }
+            let initial = parse_state(&a.initial)?;
+            let bar = Progress::start(&control, "bifurcation");
+            let columns =
+                analysis::bifurcation_diagram(&preset.model, &request, initial, a.transient, a.periods, &control)?;
+            bar.finish();
+            let mut out = Destination::open(a.output.output.as_deref())?;
+            output::bifurcation(&mut out, &columns, a.format)?;
+            out.commit()
         }
         Command::Presets(a) => {
             let mut text = String::new();

@@ -2,11 +2,12 @@
 
 use super::args::Format;
 use backlash::analysis::{Attractor, BifurcationColumn};
-use backlash::compare::Comparison;
+use backlash::compare::{Comparison, Difference};
 use backlash::response::FrequencyResponse;
 use backlash::spectrum::Spectrum;
-use backlash::{Model, State, SteadyState};
+use backlash::{Model, SteadyState};
 use serde_json::json;
+use std::io::Write;
 
 fn opt<T: ToString>(x: Option<T>) -> String {
     x.map_or(String::new(), |v| v.to_string())
@@ -23,22 +24,87 @@ fn pretty(value: &serde_json::Value) -> String {
     s
 }
 
-pub fn trajectory(method: &str, omega: f64, times: &[f64], states: &[State], format: Format) -> String {
-    match format {
-        Format::Json => pretty(&json!({
-            "method": method,
-            "omega": omega,
-            "t": times,
-            "d": states.iter().map(|s| s[0]).collect::<Vec<_>>(),
-            "v": states.iter().map(|s| s[1]).collect::<Vec<_>>(),
-        })),
-        Format::Csv | Format::Table => {
-            let mut out = String::from("t,d,v\n");
-            for (t, s) in times.iter().zip(states) {
-                out.push_str(&format!("{},{},{}\n", num(*t), num(s[0]), num(s[1])));
+/// A number in JSON: its shortest round-trip form, or null where it is not finite.
+fn json_num(x: f64) -> String {
+    if x.is_finite() {
+        num(x)
+    } else {
+        "null".into()
+    }
+}
+
+/// A table written row by row as it is computed: CSV lines, or one JSON object whose `key`
+/// array gets one array per row (after the `fields` given first).
+pub struct Rows {
+    json: bool,
+    /// CSV rows start with their 1-based number (the first column).
+    numbered: bool,
+    /// The values per row.
+    pub width: usize,
+    head: String,
+    count: u64,
+}
+
+impl Rows {
+    /// `columns` are the CSV header, with the row number first when `numbered`.
+    pub fn new(
+        format: Format,
+        columns: &[&str],
+        numbered: bool,
+        fields: &[(&str, serde_json::Value)],
+        key: &str,
+    ) -> Rows {
+        let json = format == Format::Json;
+        let head = if json {
+            let mut head = String::from("{\n");
+            for (name, value) in fields {
+                head.push_str(&format!("  {}: {},\n", json!(name), value));
             }
-            out
+            head.push_str(&format!("  {}: [", json!(key)));
+            head
+        } else {
+            format!("{}\n", columns.join(","))
+        };
+        Rows { json, numbered, width: columns.len() - usize::from(numbered), head, count: 0 }
+    }
+
+    pub fn begin(&self, out: &mut impl Write) -> std::io::Result<()> {
+        out.write_all(self.head.as_bytes())
+    }
+
+    /// One row of `width` values.
+    pub fn row(&mut self, out: &mut impl Write, values: &[f64]) -> std::io::Result<()> {
+        self.count += 1;
+        let mut line = String::with_capacity(24 * (values.len() + 1));
+        if self.json {
+            line.push_str(if self.count == 1 { "\n    [" } else { ",\n    [" });
+            for (i, &x) in values.iter().enumerate() {
+                if i > 0 {
+                    line.push_str(", ");
+                }
+                line.push_str(&json_num(x));
+            }
+            line.push(']');
+        } else {
+            if self.numbered {
+                line.push_str(&format!("{},", self.count));
+            }
+            for (i, &x) in values.iter().enumerate() {
+                if i > 0 {
+                    line.push(',');
+                }
+                line.push_str(&num(x));
+            }
+            line.push('\n');
         }
+        out.write_all(line.as_bytes())
+    }
+
+    pub fn end(&self, out: &mut impl Write) -> std::io::Result<()> {
+        if self.json {
+            out.write_all(if self.count == 0 { "]\n}\n" } else { "\n  ]\n}\n" }.as_bytes())?;
+        }
+        Ok(())
     }
 }
 
@@ -138,6 +204,26 @@ pub fn sweep(response: &FrequencyResponse, format: Format) -> String {
     }
 }
 
+/// `x` right-aligned in `width` columns with `decimals` decimals, in exponent form where that
+/// would be wider than the column or show a number that is not zero as zero; `n/a` for none.
+fn fixed(x: Option<f64>, width: usize, decimals: usize) -> String {
+    let Some(x) = x else { return format!("{:>width$}", "n/a") };
+    let text = format!("{x:.decimals$}");
+    let hidden = x != 0.0 && text.trim_start_matches('-').trim_matches(|c| c == '0' || c == '.').is_empty();
+    if x.is_finite() && (text.len() > width || hidden) {
+        return exponent(Some(x), width, decimals);
+    }
+    format!("{text:>width$}")
+}
+
+/// `x` right-aligned in `width` columns in exponent form, with up to `precision` decimals
+/// (fewer where the exponent needs the room); `n/a` for none.
+fn exponent(x: Option<f64>, width: usize, precision: usize) -> String {
+    let Some(x) = x else { return format!("{:>width$}", "n/a") };
+    let text = (0..=precision).rev().map(|p| format!("{x:.p$e}")).find(|t| t.len() <= width);
+    format!("{:>width$}", text.unwrap_or_else(|| format!("{x:.0e}")))
+}
+
 pub fn comparison(model: &Model, rows: &[Comparison], format: Format) -> String {
     match format {
         Format::Json => pretty(&json!({ "omega": model.omega, "methods": rows })),
@@ -181,7 +267,7 @@ pub fn comparison(model: &Model, rows: &[Comparison], format: Format) -> String 
             out
         }
         Format::Table => {
-            let mut out = format!("w = {}  (difference = method - exact)\n", model.omega);
+            let mut out = format!("w = {}  (difference = method - exact)\n", num(model.omega));
             out.push_str(&format!(
                 "{:<13} {:>11} {:>11} {:>11} {:>11} {:>11} {:>11} {:>10} {:>10} {:>9}\n",
                 "method", "amplitude", "max", "min", "h1", "h2", "h3", "d ampl.", "d h1", "ms"
@@ -189,11 +275,20 @@ pub fn comparison(model: &Model, rows: &[Comparison], format: Format) -> String 
             for c in rows {
                 match &c.steady {
                     Ok(s) => {
-                        let h = |k: usize| s.harmonics.get(k).map_or(0.0, |l| l.amplitude);
-                        let (da, dh) = c.difference.map_or((f64::NAN, f64::NAN), |d| (d.amplitude, d.h1));
+                        let h = |k: usize| exponent(s.harmonics.get(k).map(|l| l.amplitude), 11, 3);
+                        let d = |f: fn(&Difference) -> f64| exponent(c.difference.as_ref().map(f), 10, 2);
                         out.push_str(&format!(
-                            "{:<13} {:>11.6} {:>11.6} {:>11.6} {:>11.3e} {:>11.3e} {:>11.3e} {:>10.2e} {:>10.2e} {:>9.2}\n",
-                            c.method, s.amplitude, s.max, s.min, h(0), h(1), h(2), da, dh, c.seconds * 1e3
+                            "{:<13} {} {} {} {} {} {} {} {} {}\n",
+                            c.method,
+                            fixed(Some(s.amplitude), 11, 6),
+                            fixed(Some(s.max), 11, 6),
+                            fixed(Some(s.min), 11, 6),
+                            h(0),
+                            h(1),
+                            h(2),
+                            d(|d| d.amplitude),
+                            d(|d| d.h1),
+                            fixed(Some(c.seconds * 1e3), 9, 2)
                         ));
                     }
                     Err(e) => out.push_str(&format!("{:<13} error: {e}\n", c.method)),
@@ -211,34 +306,69 @@ pub fn comparison(model: &Model, rows: &[Comparison], format: Format) -> String 
     }
 }
 
-pub fn poincare(omega: f64, points: &[State], format: Format) -> String {
+/// Writes the diagram: one CSV row per sample, or the columns as JSON.
+pub fn bifurcation(out: &mut impl Write, columns: &[BifurcationColumn], format: Format) -> std::io::Result<()> {
     match format {
-        Format::Json => pretty(&json!({ "omega": omega, "points": points })),
-        _ => {
-            let mut out = String::from("n,d,v\n");
-            for (i, p) in points.iter().enumerate() {
-                out.push_str(&format!("{},{},{}\n", i + 1, num(p[0]), num(p[1])));
-            }
-            out
+        Format::Json => {
+            serde_json::to_writer_pretty(&mut *out, columns)?;
+            out.write_all(b"\n")
         }
-    }
-}
-
-pub fn bifurcation(columns: &[BifurcationColumn], format: Format) -> String {
-    match format {
-        Format::Json => pretty(&serde_json::to_value(columns).unwrap_or_default()),
         _ => {
-            let mut out = String::from("omega,direction,d,v\n");
+            out.write_all(b"omega,direction,d,v\n")?;
             for c in columns {
+                let (omega, direction) = (num(c.omega), c.direction.as_str());
                 for p in &c.points {
-                    out.push_str(&format!("{},{},{},{}\n", num(c.omega), c.direction.as_str(), num(p[0]), num(p[1])));
+                    out.write_all(format!("{omega},{direction},{},{}\n", num(p[0]), num(p[1])).as_bytes())?;
                 }
             }
-            out
+            Ok(())
         }
     }
 }
 
 pub fn attractors(found: &[Attractor]) -> String {
     pretty(&json!({ "attractors": found }))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use backlash::{methods, Control, Start};
+
+    #[test]
+    fn numbers_keep_their_column_width() {
+        assert_eq!(fixed(Some(0.0765), 11, 6), "   0.076500");
+        assert_eq!(fixed(Some(1e300), 11, 6), "1.00000e300");
+        assert_eq!(fixed(Some(-2.5e-300), 11, 6), "-2.500e-300");
+        assert_eq!(fixed(Some(0.0), 11, 6), "   0.000000");
+        assert_eq!(fixed(None, 11, 6), "        n/a");
+        assert_eq!(exponent(Some(1e-300), 10, 2), " 1.00e-300");
+        assert_eq!(exponent(Some(-1e-300), 10, 2), "-1.00e-300");
+        assert_eq!(exponent(Some(-1.5e-300), 9, 2), "-1.5e-300");
+        assert_eq!(exponent(None, 10, 2), "       n/a");
+    }
+
+    #[test]
+    fn the_compare_table_says_n_a_and_fits_huge_numbers() {
+        let model = Model::default();
+        let method = methods::build_with("perturbation", &[]).unwrap();
+        let mut steady = method.steady(&model, &Start::default(), &Control::new()).unwrap();
+        (steady.amplitude, steady.max, steady.min) = (1e300, 3e-300, -7.5e250);
+        let row = |method: &str, steady| Comparison {
+            method: method.into(),
+            title: String::new(),
+            steady,
+            difference: None,
+            seconds: 1e-3,
+        };
+        let rows = [row("exact", Err("solver failed: no orbit".into())), row("perturbation", Ok(steady))];
+        let table = comparison(&model, &rows, Format::Table);
+        let lines: Vec<&str> = table.lines().collect();
+        assert_eq!(lines[2], "exact         error: solver failed: no orbit");
+        let row = lines[3];
+        assert_eq!(row.len(), lines[1].len(), "\n{}\n{row}", lines[1]);
+        assert!(row.contains("1.00000e300") && row.contains("3.0000e-300") && row.contains("-7.5000e250"), "{row}");
+        assert_eq!(row.matches(" n/a").count(), 2, "{row}");
+        assert!(!table.contains("NaN"), "{table}");
+    }
 }

@@ -42,14 +42,28 @@ fn cos_index(k: usize) -> usize {
     2 * k - 1
 }
 
+/// The AFT samples N used for `harmonics` H when `requested` are asked for: the Jacobian needs
+/// the coefficients of fs'(d) up to 2H, so N >= 4H + 4; a count below that is refused, a count
+/// that is not a power of two is rounded up to the next one, and 0 takes the smallest allowed.
+pub fn samples_used(harmonics: usize, requested: usize) -> Result<usize> {
+    let least = 4 * harmonics + 4;
+    if requested != 0 && requested < least {
+        return Err(Error::Input(format!(
+            "harmonic balance samples = {requested} is too few for harmonics H = {harmonics}: at least 4H+4 = {least} \
+             (0 takes 8H)"
+        )));
+    }
+    Ok(requested.max(least).next_power_of_two())
+}
+
 impl Balance {
+    /// `samples` as [`samples_used`] takes them.
     pub fn new(model: &Model, harmonics: usize, nu: u32, samples: usize) -> Result<Self> {
         model.validate()?;
         if harmonics == 0 || nu == 0 {
             return Err(Error::Input("harmonic balance needs harmonics >= 1 and nu >= 1".into()));
         }
-        // The Jacobian needs the coefficients of fs'(d) up to 2H: N > 4H.
-        let samples = samples.max(4 * harmonics + 4).next_power_of_two();
+        let samples = samples_used(harmonics, samples)?;
         let mut planner = RealFftPlanner::<f64>::new();
         let inverse = planner.plan_fft_inverse(samples);
         let forward = planner.plan_fft_forward(samples);

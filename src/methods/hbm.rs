@@ -54,7 +54,7 @@ fn specs() -> Vec<Spec> {
         },
         Spec {
             key: "samples",
-            description: "time samples N of the AFT (a power of two > 4H; 0 = 8H)",
+            description: "time samples N of the AFT: 0 = 8H, else at least 4H+4, rounded up to a power of two",
             kind: Kind::Int { min: 0, max: 65536 },
             default: Value::Int(0),
         },
@@ -92,6 +92,8 @@ fn specs() -> Vec<Spec> {
 }
 
 fn build(settings: &Settings) -> Result<Box<dyn Method>> {
+    // Too few samples for the harmonics is refused here, before any work.
+    crate::hbm::samples_used(settings.count("harmonics")?, settings.count("samples")?)?;
     Ok(Box::new(Hbm {
         subharmonics: settings.choice::<Toggle>("subharmonics")? == Toggle::On,
         harmonics: settings.count("harmonics")?,
@@ -258,6 +260,8 @@ impl Hbm {
         let doubled = Hbm {
             nu: 2 * self.nu,
             harmonics: 2 * self.harmonics,
+            // Twice the harmonics need twice the samples (0 stays 8H).
+            samples: 2 * self.samples,
             subharmonics: false,
             step: 2e-4 * span,
             step_max: 2e-3 * span,

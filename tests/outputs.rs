@@ -1,0 +1,307 @@
+//! Where the command line's output goes: devices, FIFOs and symlinks written in place, regular
+//! files replaced atomically, no temporary file left by a signal or a full disk, long outputs
+//! streamed in flat memory, and a progress bar only on a terminal.
+
+use std::io::Read;
+use std::os::unix::fs::FileTypeExt;
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+const BIN: &str = env!("CARGO_BIN_EXE_backlash");
+
+fn backlash() -> Command {
+    let mut command = Command::new(BIN);
+    command.env("XDG_CONFIG_HOME", "/nonexistent-backlash-test");
+    command
+}
+
+/// A fresh empty folder for one test, removed at the end.
+struct Folder(PathBuf);
+
+impl Folder {
+    fn new(name: &str) -> Folder {
+        let dir = std::env::temp_dir().join(format!("backlash-outputs-{name}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        Folder(dir)
+    }
+
+    fn path(&self, name: &str) -> PathBuf {
+        self.0.join(name)
+    }
+
+    fn entries(&self) -> Vec<String> {
+        std::fs::read_dir(&self.0).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect()
+    }
+}
+
+impl Drop for Folder {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+fn text(path: &Path) -> String {
+    path.display().to_string()
+}
+
+fn stderr_of(out: &Output) -> String {
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+/// The peak resident memory of a running process, in bytes.
+fn peak_memory(pid: u32) -> u64 {
+    let status = std::fs::read_to_string(format!("/proc/{pid}/status")).unwrap();
+    let line = status.lines().find(|l| l.starts_with("VmHWM:")).unwrap();
+    line.split_whitespace().nth(1).unwrap().parse::<u64>().unwrap() * 1024
+}
+
+/// Waits until `ready` holds, failing the test after 20 s.
+fn wait_for(what: &str, child: &mut Child, mut ready: impl FnMut() -> bool) {
+    let deadline = Instant::now() + Duration::from_secs(20);
+    while !ready() {
+        if let Ok(Some(status)) = child.try_wait() {
+            panic!("{what}: the program ended first ({status})");
+        }
+        if Instant::now() > deadline {
+            let _ = child.kill();
+            panic!("{what}: not within 20 s");
+        }
+        std::thread::sleep(Duration::from_millis(5));
+    }
+}
+
+fn signal(pid: u32, name: &str) {
+    assert!(Command::new("kill").args([&format!("-{name}"), &pid.to_string()]).status().unwrap().success());
+}
+
+const LONG_TIME: [&str; 5] = ["time", "--periods", "200000", "--samples-per-period", "64"];
+
+#[test]
+fn a_fifo_is_written_in_place() {
+    let dir = Folder::new("fifo");
+    let fifo = dir.path("pipe");
+    assert!(Command::new("mkfifo").arg(&fifo).status().unwrap().success());
+    let (sender, read) = std::sync::mpsc::channel();
+    {
+        let fifo = fifo.clone();
+        std::thread::spawn(move || sender.send(std::fs::read_to_string(fifo).unwrap()));
+    }
+    let out = backlash().args(["time", "--periods", "2", "--output", &text(&fifo)]).output().unwrap();
+    assert!(out.status.success(), "{}", stderr_of(&out));
+    // A reader still waiting means the FIFO was never opened for writing.
+    let written = read.recv_timeout(Duration::from_secs(10)).expect("nothing was written into the FIFO");
+    assert!(written.starts_with("t,d,v\n0.0,0.0,0.0\n"), "{written}");
+    assert_eq!(written.lines().count(), 2 + 2 * 64);
+    assert!(std::fs::symlink_metadata(&fifo).unwrap().file_type().is_fifo(), "the FIFO was replaced");
+    assert_eq!(dir.entries(), ["pipe"]);
+}
+
+#[test]
+fn dev_null_stays_a_character_device() {
+    // Run as root, a rename over /dev/null would succeed: the device must be written, not replaced.
+    let out = backlash().args(["time", "--periods", "2", "--output", "/dev/null"]).output().unwrap();
+    assert!(out.status.success(), "{}", stderr_of(&out));
+    if !std::fs::symlink_metadata("/dev/null").unwrap().file_type().is_char_device() {
+        // Put the device back (as root) before failing, for the rest of the machine.
+        let _ = std::fs::remove_file("/dev/null");
+        let _ = Command::new("mknod").args(["-m", "666", "/dev/null", "c", "1", "3"]).status();
+        panic!("/dev/null was replaced by a regular file");
+    }
+    let stray: Vec<_> = std::fs::read_dir("/dev")
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .filter(|e| e.file_name().to_string_lossy().starts_with(".null."))
+        .collect();
+    assert!(stray.is_empty(), "{stray:?}");
+}
+
+#[test]
+fn a_symlink_is_followed_not_replaced() {
+    let dir = Folder::new("symlink");
+    let (target, link) = (dir.path("target.csv"), dir.path("link.csv"));
+    std::fs::write(&target, "old contents that are longer than nothing\n").unwrap();
+    std::os::unix::fs::symlink(&target, &link).unwrap();
+    let out = backlash().args(["time", "--periods", "1", "--output", &text(&link)]).output().unwrap();
+    assert!(out.status.success(), "{}", stderr_of(&out));
+    assert!(std::fs::symlink_metadata(&link).unwrap().file_type().is_symlink(), "the link was replaced");
+    let written = std::fs::read_to_string(&target).unwrap();
+    assert!(written.starts_with("t,d,v\n") && !written.contains("old"), "{written}");
+    let mut names = dir.entries();
+    names.sort();
+    assert_eq!(names, ["link.csv", "target.csv"]);
+}
+
+#[test]
+fn a_signal_removes_the_temporary_file() {
+    for (name, code) in [("INT", 130), ("TERM", 143)] {
+        let dir = Folder::new(&format!("signal-{name}"));
+        let file = dir.path("f.csv");
+        let mut child = backlash()
+            .args(LONG_TIME)
+            .args(["--output", &text(&file)])
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        let temp = dir.path(&format!(".f.csv.{}.tmp", child.id()));
+        // Rows are written as they are computed: the temporary file grows long before the end.
+        wait_for("1 MB written", &mut child, || std::fs::metadata(&temp).is_ok_and(|m| m.len() > 1 << 20));
+        let peak = peak_memory(child.id());
+        signal(child.id(), name);
+        let out = child.wait_with_output().unwrap();
+        assert_eq!(out.status.code(), Some(code), "SIG{name}: {}", stderr_of(&out));
+        assert!(stderr_of(&out).contains("interrupted"), "{}", stderr_of(&out));
+        assert!(dir.entries().is_empty(), "SIG{name} left {:?}", dir.entries());
+        assert!(peak < 64 << 20, "peak memory {peak} bytes while streaming");
+    }
+}
+
+#[test]
+fn a_full_disk_leaves_no_temporary_file() {
+    let dir = Folder::new("full");
+    let root = Command::new("id").arg("-u").output().is_ok_and(|o| String::from_utf8_lossy(&o.stdout).trim() == "0");
+    // As root a tiny tmpfs fills up; otherwise a read-only folder refuses the temporary file.
+    let mounted = root
+        && Command::new("mount")
+            .args(["-t", "tmpfs", "-o", "size=64k", "tmpfs", &text(&dir.0)])
+            .stderr(Stdio::null())
+            .status()
+            .is_ok_and(|s| s.success());
+    struct Unmount<'a>(&'a Path);
+    impl Drop for Unmount<'_> {
+        fn drop(&mut self) {
+            let _ = Command::new("umount").arg(self.0).status();
+        }
+    }
+    let _unmount = mounted.then(|| Unmount(&dir.0));
+    let needle = if mounted {
+        "No space left on device"
+    } else if !root {
+        use std::os::unix::fs::PermissionsExt;
+        std::fs::set_permissions(&dir.0, std::fs::Permissions::from_mode(0o555)).unwrap();
+        "no new file can be made"
+    } else {
+        eprintln!("skipped: root here cannot mount a tmpfs, and a read-only folder does not stop root");
+        return;
+    };
+    let file = dir.path("f.csv");
+    // About 700 kB of rows: more than the 64 KiB the tmpfs holds.
+    let out = backlash().args(["time", "--periods", "200", "--output", &text(&file)]).output().unwrap();
+    let err = stderr_of(&out);
+    assert_ne!(out.status.code(), Some(0));
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+    assert!(err.contains(needle) && err.contains("f.csv"), "{err}");
+    assert!(dir.entries().is_empty(), "left {:?}", dir.entries());
+    if !mounted {
+        use std::os::unix::fs::PermissionsExt;
+        std::fs::set_permissions(&dir.0, std::fs::Permissions::from_mode(0o755)).unwrap();
+    }
+}
+
+/// Reads at least `bytes` of a running command's standard output, then stops it.
+fn head_of_stream(args: &[&str], bytes: usize) -> (Vec<u8>, u64) {
+    let mut child = backlash().args(args).stdout(Stdio::piped()).stderr(Stdio::null()).spawn().unwrap();
+    let mut stdout = child.stdout.take().unwrap();
+    let mut head = vec![0; bytes];
+    // The pipe stays open until the peak is read: closing it would end the command.
+    let reading = std::thread::spawn(move || stdout.read_exact(&mut head).map(|()| (head, stdout)));
+    wait_for("the output", &mut child, || reading.is_finished());
+    let (head, stdout) = reading.join().unwrap().expect("the stream ended early");
+    let peak = peak_memory(child.id());
+    drop(stdout);
+    child.kill().unwrap();
+    child.wait().unwrap();
+    (head, peak)
+}
+
+#[test]
+fn time_json_streams_in_flat_memory() {
+    // Held whole, this output took 2.39 GB before its first byte.
+    let (head, peak) = head_of_stream(&[&LONG_TIME[..], &["--format", "json"]].concat(), 4 << 20);
+    let head = String::from_utf8(head).unwrap();
+    assert!(head.starts_with("{\n  \"method\": \"exact\",\n  \"omega\": 0.8,\n"), "{}", &head[..200]);
+    assert!(head.contains("\"columns\": [\"t\",\"d\",\"v\"],\n  \"rows\": [\n    [0.0, 0.0, 0.0],\n"));
+    assert!(peak < 64 << 20, "peak memory {peak} bytes");
+}
+
+#[test]
+fn poincare_with_a_huge_count_streams_instead_of_aborting() {
+    let (head, peak) = head_of_stream(&["poincare", "--periods", "100000000000", "--transient", "0"], 64 << 10);
+    let head = String::from_utf8(head).unwrap();
+    let lines: Vec<&str> = head.lines().collect();
+    assert_eq!(lines[0], "n,d,v");
+    assert!(lines[1].starts_with("1,") && lines[2].starts_with("2,"), "{head}");
+    assert!(peak < 64 << 20, "peak memory {peak} bytes");
+    // A closed pipe stops it: `| head` ends the command.
+    let out = Command::new("sh")
+        .arg("-c")
+        .arg(format!("'{BIN}' poincare --periods 100000000000 --transient 0 | head -3"))
+        .output()
+        .unwrap();
+    assert_eq!(String::from_utf8_lossy(&out.stdout).lines().count(), 3);
+}
+
+#[test]
+fn poincare_chunks_continue_without_a_new_transient() {
+    // More points than one chunk: the rows past the chunk boundary continue the same orbit.
+    let args = ["poincare", "--preset", "table1_b01", "--omega", "0.31", "--periods", "4100", "--transient", "601"];
+    let out = backlash().args(args).output().unwrap();
+    assert!(out.status.success(), "{}", stderr_of(&out));
+    let text = String::from_utf8(out.stdout).unwrap();
+    let d: Vec<f64> = text.lines().skip(1).map(|l| l.split(',').nth(1).unwrap().parse().unwrap()).collect();
+    assert_eq!(d.len(), 4100);
+    // Period 2: every point equals the one two before it, across the boundary at 4096 too.
+    assert!(d.windows(3).all(|w| (w[0] - w[2]).abs() < 1e-8), "not period 2 throughout");
+    assert!((d[4095] - d[4096]).abs() > 1e-4);
+}
+
+#[test]
+fn a_progress_bar_only_on_a_terminal() {
+    let dir = Folder::new("progress");
+    let file = dir.path("b.csv");
+    let args = ["bifurcation", "--from", "0.8", "--to", "1.2", "--points", "100", "--periods", "50"];
+    let transient = ["--transient", "600"];
+    // Not a terminal: nothing extra on stderr.
+    let out = backlash().args(args).args(transient).args(["--output", &text(&file)]).output().unwrap();
+    assert!(out.status.success(), "{}", stderr_of(&out));
+    assert!(out.stderr.is_empty(), "{}", stderr_of(&out));
+    // A terminal (a pseudo-terminal from `script`): the bar, cleared before the results.
+    let shown = format!(
+        "XDG_CONFIG_HOME=/nonexistent '{BIN}' {} {} --output '{}'",
+        args.join(" "),
+        transient.join(" "),
+        text(&file)
+    );
+    let Ok(out) = Command::new("script").args(["-qec", &shown, "/dev/null"]).stdin(Stdio::null()).output() else {
+        eprintln!("skipped: no `script` to give the command a terminal");
+        return;
+    };
+    let screen = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{screen}");
+    assert!(screen.contains("bifurcation [") && screen.contains("/200"), "{screen:?}");
+    assert!(screen.trim_end().ends_with("\x1b[2K"), "the bar was not cleared: {screen:?}");
+    assert_eq!(std::fs::read_to_string(&file).unwrap().lines().count(), 1 + 200 * 50);
+}
+
+#[test]
+fn a_failing_device_or_standard_output_is_one_line() {
+    if !Path::new("/dev/full").exists() {
+        eprintln!("skipped: no /dev/full");
+        return;
+    }
+    let full = || std::fs::OpenOptions::new().write(true).open("/dev/full").unwrap();
+    for (args, needle) in [
+        (vec!["time", "--periods", "1", "--output", "/dev/full"], "cannot write /dev/full: No space left"),
+        (vec!["steady", "--output", "/dev/full"], "cannot write /dev/full: No space left"),
+        (vec!["time", "--periods", "1"], "cannot write to standard output: No space left"),
+        (vec!["steady"], "cannot write to standard output: No space left"),
+    ] {
+        let out = backlash().args(&args).stdout(full()).output().unwrap();
+        let err = stderr_of(&out);
+        assert_eq!(out.status.code(), Some(1), "{args:?}: {err}");
+        assert_eq!(err.trim().lines().count(), 1, "{args:?}: {err}");
+        assert!(err.contains(needle) && !err.contains("standard output: cannot"), "{args:?}: {err}");
+    }
+}
