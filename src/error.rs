@@ -65,3 +65,41 @@ impl Error {
 }
 
 pub type Result<T> = std::result::Result<T, Error>;
+
+/// A number for a message: four significant digits, an exponent only when it is very large
+/// or small (like C's %.4g).
+pub fn number(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return format!("{x}");
+    }
+    let exponent = x.abs().log10().floor() as i32;
+    if (-4..6).contains(&exponent) {
+        let decimals = (3 - exponent).max(0) as usize;
+        let s = format!("{x:.decimals$}");
+        if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            s
+        }
+    } else {
+        let s = format!("{x:.3e}");
+        // 1.250e14 -> 1.25e14
+        match s.split_once('e') {
+            Some((m, e)) if m.contains('.') => format!("{}e{e}", m.trim_end_matches('0').trim_end_matches('.')),
+            _ => s,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn numbers_in_messages_read_well() {
+        assert_eq!(super::number(1.0), "1");
+        assert_eq!(super::number(1.592e14), "1.592e14");
+        assert_eq!(super::number(1.25e154), "1.25e154");
+        assert_eq!(super::number(0.85), "0.85");
+        assert_eq!(super::number(-1e-300), "-1e-300");
+        assert_eq!(super::number(12345.678), "12346");
+    }
+}

@@ -68,8 +68,56 @@ impl Series {
         (refine(imax).max(values[imax]), refine(imin).min(values[imin]))
     }
 
+    /// `count` evenly spaced states over one period of the base frequency from t = 0, and
+    /// their spacing: harmonics by rotation, one sin/cos a sample.
+    pub fn samples(&self, count: usize) -> (Vec<State>, f64) {
+        let period = std::f64::consts::TAU / self.base;
+        let dt = period / count as f64;
+        let top = self.orders.iter().copied().max().unwrap_or(0) as usize;
+        let mut powers = vec![[0.0, 1.0]; top + 1];
+        let states = (0..count)
+            .map(|i| {
+                let (s1, c1) = (self.base * i as f64 * dt).sin_cos();
+                for k in 1..=top {
+                    let [s, c] = powers[k - 1];
+                    powers[k] = [s * c1 + c * s1, c * c1 - s * s1];
+                }
+                let mut z = [self.mean, 0.0];
+                for ((&k, &a), &b) in self.orders.iter().zip(&self.sine).zip(&self.cosine) {
+                    let [s, c] = powers[k as usize];
+                    let w = k as f64 * self.base;
+                    z[0] += a * s + b * c;
+                    z[1] += w * (a * c - b * s);
+                }
+                z
+            })
+            .collect();
+        (states, dt)
+    }
+
     /// The (sine, cosine) coefficients of order k, zero when absent.
     pub fn coefficients(&self, k: u32) -> (f64, f64) {
         self.orders.iter().position(|&o| o == k).map_or((0.0, 0.0), |i| (self.sine[i], self.cosine[i]))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn samples_by_rotation_are_the_series() {
+        let s = Series {
+            base: 0.7,
+            mean: 0.1,
+            orders: vec![1, 3, 8],
+            sine: vec![0.3, -0.1, 0.02],
+            cosine: vec![0.2, 0.05, -0.01],
+        };
+        let (states, dt) = s.samples(64);
+        for (i, z) in states.iter().enumerate() {
+            let want = s.state(i as f64 * dt);
+            assert!((z[0] - want[0]).abs() < 1e-14 && (z[1] - want[1]).abs() < 1e-14);
+        }
     }
 }

@@ -6,8 +6,8 @@
 //!
 //! The modules form layers, each importing only the ones before it (a test checks it):
 //! `error`, `control`, `linalg`, `spectrum`, `model`; then `flow`, `exact`, `integrator`,
-//! `fit`, `fourier`; then the solution types `solution` and `response`; then `hbm` and
-//! `methods`; then `sweep`, `compare`, `analysis`; and `preset`.
+//! `fit`, `fourier`, `rattle`; then the solution types `solution` and `response`; then `hbm`
+//! and `methods`; then `sweep`, `compare`, `analysis`; and `preset`.
 //!
 //! ```
 //! use backlash::{methods, Control, Model, Start};
@@ -33,6 +33,7 @@ pub mod linalg;
 pub mod methods;
 pub mod model;
 pub mod preset;
+pub mod rattle;
 pub mod response;
 pub mod solution;
 pub mod spectrum;

@@ -3,7 +3,9 @@
 
 use crate::error::{Error, Result};
 use crate::fourier::Series;
-use crate::solution::SteadyState;
+use crate::model::Model;
+use crate::rattle::Rattle;
+use crate::solution::{Stability, SteadyState};
 use serde::Serialize;
 
 /// The direction of a sweep: each step starts from the state the previous one ended in.
@@ -140,7 +142,12 @@ pub struct SweepPoint {
     pub h2: f64,
     pub h3: f64,
     pub period: Option<u32>,
+    /// As in [`SteadyState::stable`]: None where unknown or neutral.
     pub stable: Option<bool>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub stability: Option<Stability>,
+    #[serde(flatten)]
+    pub rattle: Rattle,
 }
 
 impl SweepPoint {
@@ -159,12 +166,25 @@ impl SweepPoint {
             h3: h(2),
             period: state.period,
             stable: state.stable,
+            stability: state.stability,
+            rattle: state.rattle,
         }
     }
 
-    /// A row straight from a series whose base is w / `nu` (no sampling window).
-    pub fn from_series(series: &Series, omega: f64, curve: Curve, nu: u32, stable: Option<bool>) -> Self {
+    /// A row straight from a series whose base is w / `nu` (no sampling window); the rattle
+    /// measures from 256 samples of its period.
+    pub fn from_series(
+        model: &Model,
+        series: &Series,
+        omega: f64,
+        curve: Curve,
+        nu: u32,
+        stability: Option<Stability>,
+    ) -> Self {
         let (max, min) = series.extrema();
+        let here = Model { omega, ..model.clone() };
+        let (samples, dt) = series.samples(256);
+        let rattle = crate::rattle::measure(&here, &samples, dt, nu);
         let line = |k: u32| {
             let (s, c) = series.coefficients(k * nu);
             s.hypot(c)
@@ -182,7 +202,9 @@ impl SweepPoint {
             h2: line(2),
             h3: line(3),
             period: Some(nu),
-            stable,
+            stable: stability.and_then(Stability::as_stable),
+            stability,
+            rattle,
         }
     }
 }

@@ -3,6 +3,7 @@
 
 use crate::fourier::Series;
 use crate::model::{Model, State};
+use crate::rattle::Rattle;
 use crate::spectrum::real_fft;
 use serde::Serialize;
 
@@ -39,9 +40,17 @@ pub struct SteadyState {
     pub subharmonic_half: Line,
     /// Floquet multipliers as [re, im], where the method knows them.
     pub floquet_multipliers: Option<Vec<[f64; 2]>>,
+    /// True for an asymptotically stable orbit, false for an unstable one, None where the
+    /// method does not know or the orbit is neutral (see `stability`).
     pub stable: Option<bool>,
+    /// stable, neutral (undamped: multipliers on the unit circle) or unstable.
+    pub stability: Option<Stability>,
     /// The largest Lyapunov exponent, where the method computes it.
     pub lyapunov_exponent: Option<f64>,
+    /// Impacts each side per excitation period, time in the clearance, impact velocity and
+    /// regime (over the measured window; for motion with no period, an estimate).
+    #[serde(flatten)]
+    pub rattle: Rattle,
     /// The state (d, d') on the orbit at the start of the measured window, a time t = 0
     /// modulo the excitation period: the orbit's Poincare point. A sweep continues from it,
     /// and running the method's flow from it reproduces the window.
@@ -54,6 +63,69 @@ pub struct SteadyState {
     /// A method's own representation to continue from at the next frequency.
     #[serde(skip)]
     pub warm_start: Option<Vec<f64>>,
+}
+
+/// The stability of a periodic orbit from its Floquet multipliers.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Stability {
+    /// Every multiplier inside the unit circle.
+    Stable,
+    /// Undamped (C = 0): the multipliers lie on the unit circle, within round-off of the
+    /// flow; disturbances neither grow nor decay.
+    Neutral,
+    /// A multiplier outside the unit circle.
+    Unstable,
+}
+
+/// How far outside the unit circle an undamped orbit's multipliers may lie and still be
+/// neutral: the monodromy's own accuracy (the integrator's is about its tolerance).
+pub const NEUTRAL_TOLERANCE: f64 = 1e-6;
+
+impl Stability {
+    /// From the monodromy's largest multiplier modulus; undamped models have no stable
+    /// orbits (the multipliers' product is exp(-(C/I) T) = 1), only neutral or unstable ones.
+    pub fn of(spectral_radius: f64, undamped: bool) -> Stability {
+        if undamped {
+            if spectral_radius <= 1.0 + NEUTRAL_TOLERANCE {
+                Stability::Neutral
+            } else {
+                Stability::Unstable
+            }
+        } else if spectral_radius < 1.0 {
+            Stability::Stable
+        } else {
+            Stability::Unstable
+        }
+    }
+
+    /// Some(true) stable, Some(false) unstable, None neutral.
+    pub fn as_stable(self) -> Option<bool> {
+        match self {
+            Stability::Stable => Some(true),
+            Stability::Unstable => Some(false),
+            Stability::Neutral => None,
+        }
+    }
+
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Stability::Stable => "stable",
+            Stability::Neutral => "neutral",
+            Stability::Unstable => "unstable",
+        }
+    }
+}
+
+impl SteadyState {
+    /// Records the Floquet multipliers of a monodromy and the stability they mean.
+    pub fn set_monodromy(&mut self, monodromy: &crate::linalg::Mat2, undamped: bool) {
+        let radius = crate::linalg::spectral_radius(monodromy);
+        let stability = Stability::of(radius, undamped);
+        self.floquet_multipliers = Some(crate::linalg::eigenvalues(monodromy).to_vec());
+        self.stability = Some(stability);
+        self.stable = stability.as_stable();
+    }
 }
 
 /// Samples of d and d' over the measured window, evenly spaced from t = 0.
@@ -181,7 +253,9 @@ pub fn measure_samples(
         subharmonic_half,
         floquet_multipliers: None,
         stable: None,
+        stability: None,
         lyapunov_exponent: None,
+        rattle: crate::rattle::measure(model, samples, dt, periods),
         final_state: samples.first().copied().unwrap_or([0.0, 0.0]),
         details: serde_json::Map::new(),
         orbit: Orbit { dt, states: samples.to_vec() },

@@ -84,3 +84,34 @@ fn bifurcation_diagram_shows_one_point_at_period_one_and_two_at_period_two() {
     assert_eq!(distinct(&at(0.29).points), 1);
     assert_eq!(distinct(&at(0.31).points), 2);
 }
+
+#[test]
+fn chaotic_starts_are_one_attractor_with_its_lyapunov_exponent() {
+    let model = Model { omega: 1.0, ..preset::load("free_play", None).unwrap().model };
+    let method = build_with("exact", &[]).unwrap();
+    let found = coexisting_attractors(method.as_ref(), &model, 12, &Control::new()).unwrap();
+    assert_eq!(found.len(), 1, "{:?}", found.iter().map(|a| (a.steady.period, a.share)).collect::<Vec<_>>());
+    let chaos = &found[0];
+    assert_eq!(chaos.steady.period, None);
+    assert_eq!(chaos.share, 1.0);
+    assert!(chaos.steady.lyapunov_exponent.unwrap() > 0.02);
+}
+
+#[test]
+fn undamped_orbits_are_neutral_not_stable_by_round_off() {
+    use backlash::solution::Stability;
+    // Linear and undamped: every orbit is neutrally stable, multipliers on the unit circle.
+    let model = Model { damping: 0.0, stiffness_ratio: 1.0, ..common::table1(0.1, 0.7) };
+    for name in ["exact", "integration", "hbm"] {
+        let s = build_with(name, &[]).unwrap().steady(&model, &Start::default(), &Control::new()).unwrap();
+        assert_eq!(s.stability, Some(Stability::Neutral), "{name}");
+        assert_eq!(s.stable, None, "{name}: neither stable nor unstable");
+        for z in s.floquet_multipliers.unwrap() {
+            assert!((z[0].hypot(z[1]) - 1.0).abs() < 1e-6, "{name}: {z:?}");
+        }
+    }
+    // Damped: stable, not neutral.
+    let damped = common::table1(0.1, 0.7);
+    let s = build_with("exact", &[]).unwrap().steady(&damped, &Start::default(), &Control::new()).unwrap();
+    assert_eq!(s.stability, Some(Stability::Stable));
+}

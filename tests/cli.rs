@@ -61,7 +61,10 @@ fn sweep_prints_one_row_per_frequency_and_direction() {
     let (code, out, err) = backlash(&["sweep", "--from", "0.5", "--to", "1.0", "--points", "6", "--direction", "both"]);
     assert_eq!(code, 0, "{err}");
     let lines: Vec<&str> = out.lines().collect();
-    assert_eq!(lines[0], "omega,direction,amplitude,max,min,mean,rms,h1,h2,h3,period,stable");
+    assert_eq!(
+        lines[0],
+        "omega,direction,amplitude,max,min,mean,rms,h1,h2,h3,period,stable,stability,impacts_drive,impacts_back,clearance_fraction,impact_velocity_max,regime"
+    );
     assert_eq!(lines.len(), 13);
     assert_eq!(lines.iter().filter(|l| l.contains(",down,")).count(), 6);
 }

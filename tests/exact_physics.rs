@@ -273,3 +273,54 @@ fn undamped_resonance_grows_linearly() {
         assert!((z[0] - d).abs() < 1e-11, "t={t}: {} vs {d}", z[0]);
     }
 }
+
+/// The rattle measures of every method on linear orbits, against their closed forms.
+#[test]
+fn rattle_measures_of_linear_orbits_are_their_closed_forms() {
+    use backlash::rattle::Regime;
+    let base = Model {
+        stiffness_ratio: 1.0,
+        mean_force: 0.0,
+        harmonics: vec![Harmonic { order: 1, amplitude: 0.08, phase: 0.0 }],
+        ..common::table1(0.1, 0.8)
+    };
+    let k: f64 = 1.0;
+    let response = |m: &Model| {
+        let (c, w) = (m.damping, m.omega);
+        m.harmonics[0].amplitude / ((k - w * w).powi(2) + (c * w).powi(2)).sqrt()
+    };
+    for name in ["exact", "integration", "ritz", "hbm"] {
+        let method = build_with(name, &[]).unwrap();
+        // Amplitude below b: no impact, always inside.
+        let small = Model { drive_clearance: 1.0, back_clearance: 1.0, ..base.clone() };
+        assert!(response(&small) < 1.0);
+        let s = method.steady(&small, &Start::default(), &Control::new()).unwrap();
+        assert_eq!(
+            (s.rattle.impacts_drive, s.rattle.impacts_back, s.rattle.regime),
+            (0.0, 0.0, Regime::NoImpact),
+            "{name}"
+        );
+        assert!((s.rattle.clearance_fraction - 1.0).abs() < 1e-12, "{name}");
+        // A large orbit through both walls: one impact each side, at w sqrt(A^2 - b^2).
+        let s = method.steady(&base, &Start::default(), &Control::new()).unwrap();
+        let a = response(&base);
+        assert!(a > 0.2);
+        assert_eq!(
+            (s.rattle.impacts_drive, s.rattle.impacts_back, s.rattle.regime),
+            (1.0, 1.0, Regime::DoubleSided),
+            "{name}"
+        );
+        let speed = 0.8 * (a * a - 0.01).sqrt();
+        assert!(
+            (s.rattle.impact_velocity_max - speed).abs() < 1e-7,
+            "{name}: {} vs {speed}",
+            s.rattle.impact_velocity_max
+        );
+        let inside = 2.0 / std::f64::consts::PI * (0.1 / a).asin();
+        assert!(
+            (s.rattle.clearance_fraction - inside).abs() < 1e-7,
+            "{name}: {} vs {inside}",
+            s.rattle.clearance_fraction
+        );
+    }
+}

@@ -190,7 +190,12 @@ fn the_doubled_branch_starts_at_a_period_doubling_and_matches_the_exact_period_t
         "the doubled branch lies between the doublings"
     );
     let exact = build_with("exact", &[]).unwrap();
-    for p in doubled.iter().filter(|p| p.stable == Some(true)).step_by(3) {
+    // Away from the doublings by more than the truncation's shift of them (about 1e-4 in w at
+    // H = 25): there the exact orbit may already be period 1.
+    let inside = |w: f64| (w - a).abs() > 2e-4 && (w - b).abs() > 2e-4;
+    let compared: Vec<_> = doubled.iter().filter(|p| p.stable == Some(true) && inside(p.omega)).step_by(3).collect();
+    assert!(compared.len() >= 3, "{} stable period-2 points to compare", compared.len());
+    for p in compared {
         let e = exact.steady(&Model { omega: p.omega, ..model.clone() }, &Start::default(), &Control::new()).unwrap();
         assert_eq!(e.period, Some(2), "w = {}", p.omega);
         assert!((p.amplitude - e.amplitude).abs() < 1e-4, "w = {}: {} vs exact {}", p.omega, p.amplitude, e.amplitude);

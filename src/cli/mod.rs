@@ -145,6 +145,14 @@ impl Times {
         }
     }
 
+    /// The last time asked for.
+    fn end(&self) -> f64 {
+        match self {
+            Times::Even { t_end, .. } => *t_end,
+            Times::Listed(t) => t.last().copied().unwrap_or(0.0),
+        }
+    }
+
     fn slice(&self, from: usize, to: usize) -> Vec<f64> {
         match self {
             Times::Even { t_end, intervals } => (from..to).map(|i| t_end * i as f64 / *intervals as f64).collect(),
@@ -188,6 +196,9 @@ pub fn run(command: Command) -> Result<()> {
             let method = build_method(&a.method)?;
             let initial = parse_state(&a.initial)?;
             let times = Times::from_args(&a, model.period())?;
+            if method.capabilities().transient {
+                model.check_run(times.end(), "the time response")?;
+            }
             let mut trajectory = method.trajectory(model, initial, &control)?;
             let fields =
                 [("method", json!(method.name())), ("omega", json!(model.omega)), ("columns", json!(["t", "d", "v"]))];

@@ -122,7 +122,13 @@ pub fn steady(state: &SteadyState, format: Format) -> String {
                 "amplitude",
                 "rms",
                 "stable",
+                "stability",
                 "lyapunov_exponent",
+                "impacts_drive",
+                "impacts_back",
+                "clearance_fraction",
+                "impact_velocity_max",
+                "regime",
             ]
             .into_iter()
             .map(String::from)
@@ -137,7 +143,13 @@ pub fn steady(state: &SteadyState, format: Format) -> String {
                 num(state.amplitude),
                 num(state.rms),
                 opt(state.stable),
+                state.stability.map_or(String::new(), |s| s.as_str().into()),
                 state.lyapunov_exponent.map_or(String::new(), num),
+                num(state.rattle.impacts_drive),
+                num(state.rattle.impacts_back),
+                num(state.rattle.clearance_fraction),
+                num(state.rattle.impact_velocity_max),
+                state.rattle.regime.as_str().into(),
             ];
             for line in &state.harmonics {
                 head.push(format!("h{}", line.order));
@@ -171,14 +183,18 @@ pub fn spectrum(method: &str, omega: f64, s: &Spectrum, limit: f64, format: Form
     }
 }
 
+/// The header of a sweep's CSV rows.
+pub const SWEEP_HEADER: &str = "omega,direction,amplitude,max,min,mean,rms,h1,h2,h3,period,stable,stability,impacts_drive,impacts_back,clearance_fraction,impact_velocity_max,regime\n";
+
 pub fn sweep(response: &FrequencyResponse, format: Format) -> String {
     match format {
         Format::Json => pretty(&serde_json::to_value(response).unwrap_or_default()),
         Format::Csv | Format::Table => {
-            let mut out = String::from("omega,direction,amplitude,max,min,mean,rms,h1,h2,h3,period,stable\n");
+            let mut out = String::from(SWEEP_HEADER);
             for p in &response.points {
+                let r = &p.rattle;
                 out.push_str(&format!(
-                    "{},{},{},{},{},{},{},{},{},{},{},{}\n",
+                    "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
                     num(p.omega),
                     p.curve.as_str(),
                     num(p.amplitude),
@@ -190,7 +206,13 @@ pub fn sweep(response: &FrequencyResponse, format: Format) -> String {
                     num(p.h2),
                     num(p.h3),
                     opt(p.period),
-                    opt(p.stable)
+                    opt(p.stable),
+                    p.stability.map_or("", |s| s.as_str()),
+                    num(r.impacts_drive),
+                    num(r.impacts_back),
+                    num(r.clearance_fraction),
+                    num(r.impact_velocity_max),
+                    r.regime.as_str()
                 ));
             }
             if !response.bifurcations.is_empty() {

@@ -8,6 +8,7 @@ use crate::control::Control;
 use crate::error::{Error, Result};
 use crate::linalg::{spectral_radius, Mat2};
 use crate::response::BifurcationKind;
+use crate::solution::Stability;
 use nalgebra::{DMatrix, DVector};
 
 /// Where the continuation runs: from `start`, first towards increasing w when `upward`, while
@@ -54,12 +55,13 @@ pub struct ContinuationSettings {
 }
 
 impl ContinuationSettings {
-    /// The defaults for a range of width `span` in w: first step 1% of it, largest 2%.
-    pub fn for_span(span: f64) -> Self {
+    /// The defaults. Steps are in the dimensionless arc length of [`Metric`]: along w alone,
+    /// a step of 0.01 is 1% of the range.
+    pub fn defaults() -> Self {
         ContinuationSettings {
-            initial: 0.01 * span,
-            min: 1e-9 * span.max(1e-6),
-            max: 0.02 * span,
+            initial: 0.01,
+            min: 1e-9,
+            max: 0.02,
             tolerance: 1e-11,
             max_points: 20_000,
             corrector_iterations: 12,
@@ -85,8 +87,9 @@ pub struct BranchPoint {
 }
 
 impl BranchPoint {
-    pub fn stable(&self) -> Option<bool> {
-        self.monodromy.map(|m| spectral_radius(&m) < 1.0)
+    /// The stability from the monodromy (`undamped`: C = 0, at best neutral).
+    pub fn stability(&self, undamped: bool) -> Option<Stability> {
+        self.monodromy.map(|m| Stability::of(spectral_radius(&m), undamped))
     }
 }
 
@@ -111,14 +114,52 @@ pub struct Hooks<'a> {
     pub stop: Option<&'a dyn Fn(&BranchPoint) -> bool>,
 }
 
+/// A point on the branch in scaled unknowns and its unit tangent.
 struct State {
     y: DVector<f64>,
     tangent: DVector<f64>,
 }
 
-fn split(y: &DVector<f64>) -> (DVector<f64>, f64) {
-    let n = y.len() - 1;
-    (y.rows(0, n).into_owned(), y[n])
+/// The units of the arc length: x in units of `x` (the largest of the model's displacement
+/// scale and the response's amplitude so far), w in units of `w` (the range of w), so a step
+/// means the same for a model scaled in (d, b, forces), for any amplitude of the response and
+/// any range.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Metric {
+    pub x: f64,
+    pub w: f64,
+}
+
+/// The balance in scaled unknowns y = (x / metric.x, w / metric.w).
+struct Scaled<'a> {
+    balance: &'a mut Balance,
+    metric: Metric,
+}
+
+impl Scaled<'_> {
+    fn unscale(&self, y: &DVector<f64>) -> (DVector<f64>, f64) {
+        let n = y.len() - 1;
+        (y.rows(0, n) * self.metric.x, y[n] * self.metric.w)
+    }
+
+    fn scale(&self, x: &DVector<f64>, omega: f64) -> DVector<f64> {
+        let n = x.len();
+        let mut y = DVector::zeros(n + 1);
+        y.rows_mut(0, n).copy_from(&(x / self.metric.x));
+        y[n] = omega / self.metric.w;
+        y
+    }
+
+    /// R and, when asked, dR/dy = (R_x metric.x, R_w metric.w).
+    fn evaluate(&mut self, y: &DVector<f64>, jacobian: bool) -> (DVector<f64>, Option<super::Derivatives>) {
+        let (x, omega) = self.unscale(y);
+        let (r, jw) = self.balance.evaluate(&x, omega, jacobian);
+        (r, jw.map(|(jac, dw)| (jac * self.metric.x, dw * self.metric.w)))
+    }
+
+    fn residual_scale(&self, y: &DVector<f64>) -> f64 {
+        self.balance.residual_scale(&self.unscale(y).0)
+    }
 }
 
 /// The augmented matrix [[R_x, R_w], [row]].
@@ -132,10 +173,10 @@ fn augmented(jac: &DMatrix<f64>, dw: &DVector<f64>, row: &DVector<f64>) -> DMatr
 }
 
 /// The unit tangent at y, oriented along `previous`.
-fn tangent(balance: &mut Balance, y: &DVector<f64>, previous: &DVector<f64>) -> Result<DVector<f64>> {
-    let (x, omega) = split(y);
-    let (_, jw) = balance.evaluate(&x, omega, true);
-    let (jac, dw) = jw.expect("asked for the jacobian");
+fn tangent(problem: &mut Scaled, y: &DVector<f64>, previous: &DVector<f64>) -> Result<DVector<f64>> {
+    let omega = problem.unscale(y).1;
+    let (_, jw) = problem.evaluate(y, true);
+    let (jac, dw) = jw.ok_or_else(|| Error::Solver(format!("no Jacobian at w = {omega}")))?;
     let mut rhs = DVector::zeros(y.len());
     rhs[y.len() - 1] = 1.0;
     let z = augmented(&jac, &dw, previous)
@@ -148,17 +189,15 @@ fn tangent(balance: &mut Balance, y: &DVector<f64>, previous: &DVector<f64>) -> 
 
 /// Newton on R = 0 with t . (y - predicted) = 0.
 fn correct(
-    balance: &mut Balance,
+    problem: &mut Scaled,
     predicted: &DVector<f64>,
     direction: &DVector<f64>,
     settings: &ContinuationSettings,
 ) -> Option<(DVector<f64>, usize)> {
     let mut y = predicted.clone();
     for iteration in 0..settings.corrector_iterations {
-        let (x, omega) = split(&y);
-        let (r, jw) = balance.evaluate(&x, omega, true);
-        let scale = 1.0 + x.amax();
-        if r.amax() <= settings.tolerance * scale && iteration > 0 {
+        let (r, jw) = problem.evaluate(&y, true);
+        if r.amax() <= settings.tolerance * problem.residual_scale(&y) && iteration > 0 {
             return Some((y, iteration));
         }
         let (jac, dw) = jw?;
@@ -167,7 +206,8 @@ fn correct(
         rhs[y.len() - 1] = -direction.dot(&(&y - predicted));
         let step = augmented(&jac, &dw, direction).lu().solve(&rhs)?;
         y += &step;
-        if !y.iter().all(|v| v.is_finite()) || step.amax() > settings.divergence * scale {
+        // y is dimensionless: a step of many units has diverged.
+        if !y.iter().all(|v| v.is_finite()) || step.amax() > settings.divergence * (1.0 + y.amax()) {
             return None;
         }
     }
@@ -184,50 +224,82 @@ pub fn trace(
     hooks: &mut Hooks,
 ) -> Result<(Vec<BranchPoint>, Vec<Located>)> {
     let Course { start: omega0, upward, lo, hi } = course;
+    let span = hi - lo;
+    let metric =
+        Metric { x: balance.reference().max(x0.amax()), w: if span > 0.0 { span } else { omega0.abs().max(1e-300) } };
+    let newton = settings.newton_iterations;
+    let tolerance = settings.tolerance;
+    let mut problem = Scaled { balance, metric };
     let n = x0.len();
-    let mut y = DVector::zeros(n + 1);
-    y.rows_mut(0, n).copy_from(&x0);
-    y[n] = omega0;
     let mut seed = DVector::zeros(n + 1);
     seed[n] = if upward { 1.0 } else { -1.0 };
-    let mut state = State { tangent: tangent(balance, &y, &seed)?, y };
-    let point_at = |y: &DVector<f64>| -> BranchPoint {
-        let (x, omega) = split(y);
+    let y = problem.scale(&x0, omega0);
+    let mut state = State { tangent: tangent(&mut problem, &y, &seed)?, y };
+    let point_at = |problem: &Scaled, y: &DVector<f64>| -> BranchPoint {
+        let (x, omega) = problem.unscale(y);
         BranchPoint { monodromy: (hooks.monodromy)(&x, omega), omega, x }
     };
-    let mut first = point_at(&state.y);
+    let mut first = point_at(&problem, &state.y);
     let mut points = vec![first.clone()];
     (hooks.on_point)(&first);
     let mut found = Vec::new();
+    if span <= 0.0 {
+        // A range of one frequency is its one point.
+        return Ok((points, found));
+    }
     let mut step = settings.initial;
-    let span = (hi - lo).max(1e-12);
     control.set_total(1000);
-    while points.len() < settings.max_points {
+    loop {
         control.check()?;
+        if points.len() >= settings.max_points {
+            return Err(Error::Solver(format!(
+                "the branch used its {} points (max_points) by w = {:.6}, before reaching w = {}; raise max_points or step_max",
+                settings.max_points,
+                first.omega,
+                if upward { hi } else { lo }
+            )));
+        }
         let predicted = &state.y + &state.tangent * step;
-        let Some((y_new, iterations)) = correct(balance, &predicted, &state.tangent, settings) else {
+        let Some((y_new, iterations)) = correct(&mut problem, &predicted, &state.tangent, settings) else {
             step *= settings.retry;
             if step < settings.min {
-                return Err(Error::Solver(format!("continuation stalled at w = {:.6}", state.y[n])));
+                return Err(Error::Solver(format!("continuation stalled at w = {:.6}", first.omega)));
             }
             continue;
         };
-        let t_new = tangent(balance, &y_new, &state.tangent)?;
-        let point = point_at(&y_new);
+        let t_new = tangent(&mut problem, &y_new, &state.tangent)?;
+        let (x_new, omega) = problem.unscale(&y_new);
+        if omega < lo || omega > hi {
+            // Past the end of the range: the branch ends exactly on it, at fixed w, from
+            // the point interpolated between the last two.
+            let end = if omega > hi { hi } else { lo };
+            let fraction = (end - first.omega) / (omega - first.omega);
+            let guess = &first.x + (&x_new - &first.x) * fraction;
+            if let Ok((x_end, _)) = problem.balance.solve(guess, end, tolerance, newton) {
+                let last = BranchPoint { monodromy: (hooks.monodromy)(&x_end, end), omega: end, x: x_end };
+                if !hooks.stop.is_some_and(|stop| stop(&last)) {
+                    (hooks.on_point)(&last);
+                    points.push(last);
+                }
+            }
+            break;
+        }
+        let point = point_at(&problem, &y_new);
         // Folds: the w-component of the tangent turns.
         if t_new[n] * state.tangent[n] < 0.0 {
-            let at = locate(balance, &state, step, settings, |_, t| t[n] * state.tangent[n] < 0.0);
-            found.push(Located { kind: BifurcationKind::Fold, point: point_at(&at) });
+            let at = locate(&mut problem, &state, step, settings, |_, t| t[n] * state.tangent[n] < 0.0);
+            found.push(Located { kind: BifurcationKind::Fold, point: point_at(&problem, &at) });
         }
         // Period doublings: a multiplier crosses -1.
         if let (Some(a), Some(b)) = (first.monodromy, point.monodromy) {
             if doubling_test(&a) * doubling_test(&b) < 0.0 {
                 let sign = doubling_test(&a);
-                let at = locate(balance, &state, step, settings, |y, _| {
-                    let (x, omega) = split(y);
-                    (hooks.monodromy)(&x, omega).is_some_and(|m| doubling_test(&m) * sign < 0.0)
+                let metric = problem.metric;
+                let at = locate(&mut problem, &state, step, settings, |y, _| {
+                    let x = y.rows(0, n) * metric.x;
+                    (hooks.monodromy)(&x, y[n] * metric.w).is_some_and(|m| doubling_test(&m) * sign < 0.0)
                 });
-                found.push(Located { kind: BifurcationKind::PeriodDoubling, point: point_at(&at) });
+                found.push(Located { kind: BifurcationKind::PeriodDoubling, point: point_at(&problem, &at) });
             }
         }
         step = if iterations <= settings.fast_iterations {
@@ -238,8 +310,17 @@ pub fn trace(
             step
         };
         state = State { y: y_new, tangent: t_new };
-        let omega = state.y[n];
-        if omega < lo || omega > hi || hooks.stop.is_some_and(|stop| stop(&point)) {
+        // The response grew: measure x in its new amplitude, tangent along the same way.
+        let amplitude = point.x.amax();
+        if amplitude > problem.metric.x {
+            let ratio = problem.metric.x / amplitude;
+            problem.metric.x = amplitude;
+            let mut previous = state.tangent.clone();
+            previous.rows_mut(0, n).scale_mut(ratio);
+            let y = problem.scale(&point.x, point.omega);
+            state = State { tangent: tangent(&mut problem, &y, &previous.normalize())?, y };
+        }
+        if hooks.stop.is_some_and(|stop| stop(&point)) {
             break;
         }
         (hooks.on_point)(&point);
@@ -255,7 +336,7 @@ pub fn trace(
 
 /// Bisection on the step from `state` for the first place where `crossed` holds.
 fn locate(
-    balance: &mut Balance,
+    problem: &mut Scaled,
     state: &State,
     step: f64,
     settings: &ContinuationSettings,
@@ -266,8 +347,8 @@ fn locate(
     for _ in 0..settings.locate_iterations {
         let mid = 0.5 * (a + b);
         let predicted = &state.y + &state.tangent * mid;
-        let Some((y, _)) = correct(balance, &predicted, &state.tangent, settings) else { break };
-        let Ok(t) = tangent(balance, &y, &state.tangent) else { break };
+        let Some((y, _)) = correct(problem, &predicted, &state.tangent, settings) else { break };
+        let Ok(t) = tangent(problem, &y, &state.tangent) else { break };
         if crossed(&y, &t) {
             b = mid;
         } else {

@@ -20,6 +20,10 @@ pub struct Balance {
     pub nu: u32,
     pub samples: usize,
     damping: f64,
+    /// K / I and the model's displacement scale: the residual is judged against
+    /// (K / I) (scale + max |x|), the same for the model scaled in (d, b, forces).
+    stiffness: f64,
+    reference: f64,
     /// fs compiled into its linear pieces.
     fs: Restoring,
     /// (K/I) k(t) at each sample, and e(t) there: both depend on the sample's phase only.
@@ -86,6 +90,8 @@ impl Balance {
             nu,
             samples,
             damping: model.damping_per_inertia(),
+            stiffness: model.stiffness_per_inertia(),
+            reference: model.displacement_scale(),
             fs: model.restoring_function(),
             // Sample i of one base period nu T is at excitation phase 2 pi nu i / N.
             stiffness_at: (0..samples)
@@ -113,6 +119,16 @@ impl Balance {
 
     pub fn unknowns(&self) -> usize {
         2 * self.harmonics + 1
+    }
+
+    /// What a residual at x is measured against.
+    pub fn residual_scale(&self, x: &DVector<f64>) -> f64 {
+        self.stiffness * (self.reference + x.amax())
+    }
+
+    /// The model's displacement scale, the unit of x along a branch.
+    pub fn reference(&self) -> f64 {
+        self.reference
     }
 
     /// d at the N samples of one base period.
@@ -215,7 +231,7 @@ impl Balance {
     ) -> Result<(DVector<f64>, usize)> {
         for iteration in 0..max_iterations {
             let (r, jw) = self.evaluate(&x, omega, true);
-            let scale = 1.0 + x.amax();
+            let scale = self.residual_scale(&x);
             if r.amax() <= tolerance * scale {
                 return Ok((x, iteration));
             }

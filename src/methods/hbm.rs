@@ -10,7 +10,7 @@ use crate::error::{Error, Result};
 use crate::fourier::Series;
 use crate::hbm::continuation::{trace, BranchPoint, ContinuationSettings, Course, Hooks, Located};
 use crate::hbm::Balance;
-use crate::linalg::{eigenvalues, spectral_radius, Mat2};
+use crate::linalg::{spectral_radius, Mat2};
 use crate::model::{Model, State};
 use crate::response::{Bifurcation, BifurcationKind, Curve, Directions, FrequencyResponse, SweepPoint, SweepRequest};
 use crate::solution::{steady_from_series, Start, SteadyState};
@@ -27,6 +27,9 @@ pub const INFO: MethodInfo = MethodInfo {
     specs,
     build,
 };
+
+/// The most harmonics a continuation takes: its cost grows as H^3 per point.
+pub const MAX_CONTINUATION_HARMONICS: usize = 256;
 
 crate::choice! {
     /// Whether the branch of twice the period is started at each period doubling.
@@ -64,13 +67,13 @@ fn specs() -> Vec<Spec> {
         },
         Spec {
             key: "step",
-            description: "first arc-length step (0 = 1% of the range)",
+            description: "first arc-length step, dimensionless: x in units of the displacement scale, w of the range (0 = auto, 0.01)",
             kind: Kind::Float { min: 0.0, max: 10.0, log: false },
             default: Value::Float(0.0),
         },
         Spec {
             key: "step_max",
-            description: "largest arc-length step (0 = 2% of the range)",
+            description: "largest arc-length step, dimensionless like `step` (0 = auto, 0.02)",
             kind: Kind::Float { min: 0.0, max: 10.0, log: false },
             default: Value::Float(0.0),
         },
@@ -195,8 +198,8 @@ impl Hbm {
         Ok(balance.unknowns_from(&orbit_series(&s, self.nu, self.harmonics), model.omega))
     }
 
-    fn continuation(&self, span: f64) -> ContinuationSettings {
-        let defaults = ContinuationSettings::for_span(span);
+    fn continuation(&self) -> ContinuationSettings {
+        let defaults = ContinuationSettings::defaults();
         ContinuationSettings {
             initial: if self.step > 0.0 { self.step } else { defaults.initial },
             max: if self.step_max > 0.0 { self.step_max } else { defaults.max },
@@ -208,7 +211,7 @@ impl Hbm {
 
     /// Newton iterations at one fixed frequency.
     fn newton_iterations(&self) -> usize {
-        ContinuationSettings::for_span(1.0).newton_iterations
+        ContinuationSettings::defaults().newton_iterations
     }
 
     /// Traces one branch from x0 along `course`, streaming its rows; `stop` may end it early.
@@ -227,14 +230,20 @@ impl Hbm {
         let monodromy = |x: &DVector<f64>, omega: f64| self.monodromy(model, &shared.series(x, omega));
         let mut points = Vec::new();
         let mut on_point = |p: &BranchPoint| {
-            let row =
-                SweepPoint::from_series(&shared.series(&p.x, p.omega), p.omega, Curve::Branch, self.nu, p.stable());
+            let row = SweepPoint::from_series(
+                model,
+                &shared.series(&p.x, p.omega),
+                p.omega,
+                Curve::Branch,
+                self.nu,
+                p.stability(model.damping == 0.0),
+            );
             sink(&row);
             points.push(row);
         };
         let ends = |p: &BranchPoint| stop.is_some_and(|stop| stop(&shared.series(&p.x, p.omega)));
         let mut hooks = Hooks { monodromy: &monodromy, on_point: &mut on_point, stop: Some(&ends) };
-        let settings = self.continuation(course.hi - course.lo);
+        let settings = self.continuation();
         let (_, located) = trace(&mut balance, x0, course, &settings, control, &mut hooks)?;
         let found = located
             .into_iter()
@@ -262,8 +271,8 @@ impl Hbm {
             // Twice the harmonics need twice the samples (0 stays 8H).
             samples: 2 * self.samples,
             subharmonics: false,
-            step: 2e-4 * span,
-            step_max: 2e-3 * span,
+            step: 2e-4,
+            step_max: 2e-3,
             ..*self
         };
         let z = pd.series.state(0.0);
@@ -360,8 +369,7 @@ impl Method for Hbm {
         let mut state = steady_from_series(model, INFO.name, &series, self.nu);
         if let Some(m) = self.monodromy(model, &series) {
             let radius = spectral_radius(&m);
-            state.floquet_multipliers = Some(eigenvalues(&m).to_vec());
-            state.stable = Some(radius < 1.0);
+            state.set_monodromy(&m, model.damping == 0.0);
             state.lyapunov_exponent = Some(radius.ln() / (model.period() * self.nu as f64));
         }
         let (r, _) = balance.evaluate(&x, model.omega, false);
@@ -384,6 +392,13 @@ impl Method for Hbm {
         control: &Control,
         sink: &(dyn Fn(&SweepPoint) + Sync),
     ) -> Option<Result<FrequencyResponse>> {
+        if self.harmonics > MAX_CONTINUATION_HARMONICS {
+            return Some(Err(Error::Input(format!(
+                "harmonic balance: a continuation with harmonics = {} solves {} unknowns at each of hundreds of points; sweeps take harmonics <= {MAX_CONTINUATION_HARMONICS} (`steady` takes up to 1024 at one frequency)",
+                self.harmonics,
+                2 * self.harmonics + 1
+            ))));
+        }
         let run = || -> Result<FrequencyResponse> {
             let (lo, hi) = (request.from.min(request.to), request.from.max(request.to));
             let upward = request.directions != Directions::Down;

@@ -77,6 +77,11 @@ pub trait Method: Send + Sync {
     /// ```
     fn steady(&self, model: &Model, start: &Start, control: &Control) -> Result<SteadyState>;
 
+    /// The flow a time-domain method solves with (None for the frequency-domain methods).
+    fn flow(&self, _model: &Model) -> Option<Result<Box<dyn crate::flow::Flow + Send>>> {
+        None
+    }
+
     /// The method's own frequency response (continuation, closed form) where it has one;
     /// `None` means the generic sweep of [`crate::sweep::sweep`] applies.
     fn frequency_response(

@@ -137,6 +137,31 @@ impl LindstedtPoincare {
     }
 }
 
+/// How far a solution lies from the expansion's assumptions, each part relative to 1:
+/// `nonlinearity` 3 |eps| A^2 / (8 w0^2), the backbone's relative frequency shift (weak
+/// nonlinearity); `detuning` |w - w0| / (2 w0), the relative error of treating the forcing
+/// as near-resonant; `offset` |Fm / w^2| over the fit range, the mean deflection against the
+/// range fs is fitted over. Results with any part above [`VALIDITY_BOUND`] are refused.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Validity {
+    pub nonlinearity: f64,
+    pub detuning: f64,
+    pub offset: f64,
+}
+
+/// The largest part of [`Validity`] the method answers with.
+pub const VALIDITY_BOUND: f64 = 1.0;
+
+impl Validity {
+    pub fn measure(&self) -> f64 {
+        self.nonlinearity.max(self.detuning).max(self.offset)
+    }
+
+    pub fn holds(&self) -> bool {
+        self.measure() <= VALIDITY_BOUND
+    }
+}
+
 /// The perturbation problem of one model: which harmonic drives it and how fs is fitted.
 struct Problem {
     model: Model,
@@ -195,6 +220,19 @@ impl Problem {
 
     fn frequency(&self, a: f64) -> f64 {
         self.expansion(a).map_or(f64::NAN, |e| e.frequency(a))
+    }
+
+    /// How far the solution of amplitude A at excitation frequency `omega` is from what the
+    /// expansion assumes.
+    fn validity(&self, a: f64, omega: f64) -> Result<Validity> {
+        let e = self.expansion(a)?;
+        let w = self.order_j as f64 * omega;
+        let range = self.fit(a)?.range;
+        Ok(Validity {
+            nonlinearity: 3.0 * e.eps.abs() * a * a / (8.0 * e.w0 * e.w0),
+            detuning: (w - e.w0).abs() / (2.0 * e.w0),
+            offset: (self.model.mean_force / (w * w)).abs() / range,
+        })
     }
 
     /// (A, frequency(A)) on a log grid of |A| for each sign, to find roots by sign changes.
@@ -298,8 +336,22 @@ impl Method for Perturbation {
             Some(s * cp + c * sp)
         });
         let (problem, a) = self.solve(model, previous)?;
+        let validity = problem.validity(a, model.omega)?;
+        if !validity.holds() {
+            return Err(Error::Unsupported {
+                method: INFO.name.into(),
+                reason: format!(
+                    "outside its validity at w = {}: nonlinearity {}, detuning {}, offset {} (each at most {VALIDITY_BOUND})",
+                    crate::error::number(model.omega),
+                    crate::error::number(validity.nonlinearity),
+                    crate::error::number(validity.detuning),
+                    crate::error::number(validity.offset)
+                ),
+            });
+        }
         let series = problem.series(a, model.omega)?;
         let mut state = steady_from_series(model, INFO.name, &series, 1);
+        state.details.insert("validity".into(), json!(validity));
         state.warm_start = Some(vec![a]);
         let e = problem.expansion(a)?;
         let fit = problem.fit(a)?;
@@ -336,9 +388,13 @@ impl Method for Perturbation {
             for &omega in &grid {
                 control.check()?;
                 for a in problem.amplitudes_in(&table, problem.order_j as f64 * omega) {
+                    // Rows outside the expansion's validity are left out, never shown.
+                    if !problem.validity(a, omega).is_ok_and(|v| v.holds()) {
+                        continue;
+                    }
                     let s = problem.series(a, omega)?;
                     let curve = if a > 0.0 { Curve::InPhase } else { Curve::OutOfPhase };
-                    let point = SweepPoint::from_series(&s, omega, curve, 1, None);
+                    let point = SweepPoint::from_series(model, &s, omega, curve, 1, None);
                     sink(&point);
                     points.push(point);
                 }

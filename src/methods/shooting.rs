@@ -5,7 +5,7 @@
 use crate::control::Control;
 use crate::error::{Error, Result};
 use crate::flow::Flow;
-use crate::linalg::{eigenvalues, solve, spectral_radius, Mat2};
+use crate::linalg::{solve, spectral_radius, Mat2};
 use crate::model::{Model, State};
 use crate::solution::{measure_samples, Start, SteadyState, SAMPLES_PER_PERIOD};
 
@@ -60,6 +60,31 @@ impl Default for SearchSettings {
     }
 }
 
+/// States measured against the problem's own scale, so every criterion of the search is
+/// the same for the model scaled in (d, b, forces): d against the displacement scale, d'
+/// against that times w.
+#[derive(Debug, Clone, Copy)]
+struct Scales {
+    d: f64,
+    v: f64,
+}
+
+impl Scales {
+    fn of(model: &Model) -> Self {
+        let d = model.displacement_scale();
+        Scales { d, v: d * model.omega }
+    }
+
+    /// The dimensionless size of a state (or of a difference of two).
+    fn norm(&self, z: State) -> f64 {
+        (z[0] / self.d).hypot(z[1] / self.v)
+    }
+
+    fn distance(&self, a: State, b: State) -> f64 {
+        self.norm([a[0] - b[0], a[1] - b[1]])
+    }
+}
+
 /// Newton on P^m(z) = z with the monodromy matrix; returns the orbit's state and monodromy.
 fn shoot(
     flow: &dyn Flow,
@@ -67,6 +92,7 @@ fn shoot(
     multiple: u32,
     mut z: State,
     settings: &SearchSettings,
+    scales: Scales,
 ) -> Option<(State, Mat2)> {
     let span = period * multiple as f64;
     let tolerance = settings.tolerance;
@@ -74,8 +100,8 @@ fn shoot(
     for _ in 0..settings.newton_iterations {
         let (end, m) = flow.transition(0.0, z, span).ok()?;
         let r = [end[0] - z[0], end[1] - z[1]];
-        let norm = r[0].hypot(r[1]);
-        let scale = 1.0 + z[0].hypot(z[1]);
+        let norm = scales.norm(r);
+        let scale = 1.0 + scales.norm(z);
         if norm <= tolerance * scale {
             return Some((z, m));
         }
@@ -87,7 +113,7 @@ fn shoot(
         let a = [[m[0][0] - 1.0, m[0][1]], [m[1][0], m[1][1] - 1.0]];
         let dz = solve(&a, [-r[0], -r[1]])?;
         // Limit the step: the map is only piecewise smooth.
-        let size = dz[0].hypot(dz[1]);
+        let size = scales.norm(dz);
         let limit = settings.newton_step_limit * scale;
         let shrink = if size > limit { limit / size } else { 1.0 };
         z = [z[0] + shrink * dz[0], z[1] + shrink * dz[1]];
@@ -110,6 +136,12 @@ pub fn find_steady(
     let continued = start.continued;
     let start = start.state;
     let period = model.period();
+    let scales = Scales::of(model);
+    let lyapunov = if settings.lyapunov == Lyapunov::Off { 0 } else { settings.lyapunov_periods };
+    model.check_run(
+        period * (settings.max_periods + lyapunov) as f64,
+        "the steady-state search (max_periods + lyapunov_periods)",
+    )?;
     let undamped = model.damping == 0.0;
     let accept = |m: &Mat2| {
         let radius = spectral_radius(m);
@@ -117,7 +149,7 @@ pub fn find_steady(
     };
     // 1. Newton from a continued start (a sweep's previous state is usually close).
     if continued {
-        if let Some((z, m)) = shoot(flow, period, 1, start, settings) {
+        if let Some((z, m)) = shoot(flow, period, 1, start, settings, scales) {
             if accept(&m) {
                 return measure_periodic(flow, model, method, z, 1, Some(m), settings);
             }
@@ -131,20 +163,19 @@ pub fn find_steady(
         control.check()?;
         z = flow.run(0.0, z, period, &[], false)?.end;
         history.push(z);
-        let scale = 1.0 + z[0].hypot(z[1]);
+        let scale = 1.0 + scales.norm(z);
         for m in 1..=settings.max_multiple as usize {
             if n < m {
                 break;
             }
-            let back = history[n - m];
-            let gap = (z[0] - back[0]).hypot(z[1] - back[1]);
+            let gap = scales.distance(z, history[n - m]);
             if gap < settings.periodicity_gap * scale && n >= tried_at[m] {
                 // Back off geometrically so a failing shot does not repeat every period.
                 tried_at[m] = n + (n / 4).max(4);
-                if let Some((zp, mp)) = shoot(flow, period, m as u32, z, settings) {
+                if let Some((zp, mp)) = shoot(flow, period, m as u32, z, settings, scales) {
                     if accept(&mp) {
                         // A fixed point of P^m may repeat sooner: report the minimal period.
-                        let (minimal, monodromy) = minimal_period(flow, period, zp, m as u32, mp, settings)?;
+                        let (minimal, monodromy) = minimal_period(flow, period, zp, m as u32, mp, settings, scales)?;
                         return measure_periodic(flow, model, method, zp, minimal, Some(monodromy), settings);
                     }
                 }
@@ -163,11 +194,12 @@ fn minimal_period(
     multiple: u32,
     monodromy: Mat2,
     settings: &SearchSettings,
+    scales: Scales,
 ) -> Result<(u32, Mat2)> {
-    let scale = 1.0 + z[0].hypot(z[1]);
+    let scale = 1.0 + scales.norm(z);
     for p in (1..multiple).filter(|p| multiple.is_multiple_of(*p)) {
         let (end, m) = flow.transition(0.0, z, period * p as f64)?;
-        let gap = (end[0] - z[0]).hypot(end[1] - z[1]);
+        let gap = scales.distance(end, z);
         if gap < settings.minimal_period_gap * scale {
             return Ok((p, m));
         }
@@ -197,10 +229,8 @@ fn measure_periodic(
     let mut state = measure_window(flow, model, method, z, periods)?;
     state.period = Some(multiple);
     if let Some(m) = monodromy {
-        let e = eigenvalues(&m);
-        state.floquet_multipliers = Some(e.to_vec());
+        state.set_monodromy(&m, model.damping == 0.0);
         let radius = spectral_radius(&m);
-        state.stable = Some(radius < 1.0);
         if settings.lyapunov == Lyapunov::Floquet {
             state.lyapunov_exponent = Some(radius.ln() / (model.period() * multiple as f64));
         }

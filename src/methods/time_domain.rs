@@ -45,6 +45,10 @@ impl<B: FlowBuilder> Method for TimeDomain<B> {
         let flow = self.builder.flow(model)?;
         find_steady(&flow, model, self.name, start, &self.search, control)
     }
+
+    fn flow(&self, model: &Model) -> Option<Result<Box<dyn Flow + Send>>> {
+        Some(self.builder.flow(model).map(|f| Box::new(f) as Box<dyn Flow + Send>))
+    }
 }
 
 pub fn search_specs() -> Vec<Spec> {
@@ -77,7 +81,7 @@ pub fn search_specs() -> Vec<Spec> {
         spec(
             "lyapunov_periods",
             "excitation periods of a tangent-map run",
-            Kind::Int { min: 10, max: 10_000_000 },
+            Kind::Int { min: 10, max: 1_000_000 },
             Value::Int(1000),
         ),
     ]

@@ -11,7 +11,7 @@ mod file;
 mod mesh;
 mod restoring;
 
-use crate::error::{Error, Result};
+use crate::error::{number, Error, Result};
 pub use mesh::{cosine_series, CosineTerm, MeshClock, MeshPhase, MeshStiffness};
 pub use restoring::{Restoring, Zone};
 use serde::{Deserialize, Serialize};
@@ -283,6 +283,12 @@ pub const MAX_MESH_ORDER: u32 = 1000;
 pub const MAX_ORDER: u32 = 64;
 /// Further contact stages on one side at most.
 pub const MAX_STAGES: usize = 8;
+/// A time-domain run simulates at most this many oscillations of the fastest frequency
+/// (about a minute of the exact solver's work at the most).
+pub const MAX_OSCILLATIONS: f64 = 1e8;
+/// And at most this many per excitation period (an excitation far slower than the stiffest
+/// stage is quasi-static; simulate it at a higher w or with a softer stage).
+pub const MAX_OSCILLATIONS_PER_PERIOD: f64 = 1e5;
 /// The contact ratio a rectangular k(t) gets when only its stiffness ratio is set.
 pub const DEFAULT_CONTACT_RATIO: f64 = 1.5;
 
@@ -699,6 +705,36 @@ impl Model {
     /// C / (2 sqrt(K I)).
     pub fn outer_damping_ratio(&self) -> f64 {
         self.damping / (2.0 * (self.stiffness * self.inertia).sqrt())
+    }
+
+    /// Oscillations of the fastest frequency in `span` of time: what a time-domain run costs.
+    pub fn oscillations(&self, span: f64) -> f64 {
+        span * self.fastest_frequency() / std::f64::consts::TAU
+    }
+
+    /// Refuses a time-domain run over `span` that would take more than [`MAX_OSCILLATIONS`]
+    /// oscillations of the fastest frequency, or a model with more than
+    /// [`MAX_OSCILLATIONS_PER_PERIOD`] of them per excitation period, before any work starts;
+    /// `what` names the run in the message.
+    pub fn check_run(&self, span: f64, what: &str) -> Result<()> {
+        let per_period = self.oscillations(self.period());
+        if per_period.is_nan() || per_period > MAX_OSCILLATIONS_PER_PERIOD {
+            return Err(Error::Input(format!(
+                "the fastest frequency ({} rad/s) makes {} oscillations per excitation period (w = {}); at most {MAX_OSCILLATIONS_PER_PERIOD:.0e}: raise w or lower K/I or a stage stiffness",
+                number(self.fastest_frequency()),
+                number(per_period),
+                number(self.omega)
+            )));
+        }
+        let total = self.oscillations(span);
+        if total.is_nan() || total > MAX_OSCILLATIONS {
+            return Err(Error::Input(format!(
+                "{what} spans {} excitation periods, {} oscillations of the fastest frequency; at most {MAX_OSCILLATIONS:.0e} in one run",
+                number(span / self.period()),
+                number(total)
+            )));
+        }
+        Ok(())
     }
 
     /// The problem's own displacement scale: the largest of the clearances, the stage

@@ -26,7 +26,7 @@ use std::sync::Mutex;
 /// What the UI loop waits on: terminal input or a worker message.
 enum Incoming {
     Input(Event),
-    Worker(Msg),
+    Worker(Box<Msg>),
 }
 
 /// The themes, with a theme file given by path added; errors of user theme files.
@@ -115,7 +115,7 @@ fn event_loop(terminal: &mut ratatui::DefaultTerminal, app: &mut App) -> Result<
         .context("cannot start the input thread")?;
     let sender = Mutex::new(tx);
     let mut worker = Worker::spawn(move |m| {
-        let _ = sender.lock().map(|s| s.send(Incoming::Worker(m)));
+        let _ = sender.lock().map(|s| s.send(Incoming::Worker(Box::new(m))));
     })
     .context("cannot start the worker thread")?;
     let mut screen = Screen::default();
@@ -133,7 +133,7 @@ fn event_loop(terminal: &mut ratatui::DefaultTerminal, app: &mut App) -> Result<
                 Incoming::Input(Event::Mouse(m)) => app.on_mouse(m, &screen),
                 Incoming::Input(_) => {} // resize and focus: the redraw below handles them
                 Incoming::Worker(msg) => {
-                    app.on_message(msg);
+                    app.on_message(*msg);
                 }
             }
             next = rx.try_recv().ok();

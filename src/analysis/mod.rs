@@ -1,11 +1,13 @@
 //! Beyond periodic motion: Poincare sections, bifurcation diagrams and coexisting attractors.
 
+mod attractors;
+
+pub use attractors::{coexisting_attractors, Attractor, ATTRACTOR_GRID};
+
 use crate::control::Control;
-use crate::error::{Error, Result};
-use crate::methods::Method;
+use crate::error::Result;
 use crate::model::{Model, State};
 use crate::response::{Direction, SweepRequest};
-use crate::solution::{Start, SteadyState};
 use rayon::prelude::*;
 use serde::Serialize;
 
@@ -18,6 +20,7 @@ pub fn poincare_section(
     control: &Control,
 ) -> Result<Vec<State>> {
     model.validate()?;
+    model.check_run(model.period() * (transient + count) as f64, "the Poincare section (transient + periods)")?;
     let flow = crate::methods::reference_flow(model)?;
     let period = model.period();
     let mut z = initial;
@@ -57,6 +60,13 @@ pub fn bifurcation_diagram(
     model.validate()?;
     let grid = request.grid();
     let directions = request.directions.list();
+    // The costliest frequency of the grid, times every column's periods.
+    let slowest = Model { omega: grid[0], ..model.clone() };
+    let columns = (grid.len() * directions.len()) as f64;
+    slowest.check_run(
+        slowest.period() * columns * (transient + samples) as f64,
+        "the bifurcation diagram (points x (transient + periods))",
+    )?;
     let chunk = grid.len().div_ceil(4 * rayon::current_num_threads()).max(1);
     control.set_total(grid.len() * directions.len());
     let mut out = Vec::new();
@@ -86,77 +96,5 @@ pub fn bifurcation_diagram(
             out.extend(part?);
         }
     }
-    Ok(out)
-}
-
-/// One attractor reached from a grid of initial states, with its share of the starts.
-#[derive(Debug, Clone, Serialize)]
-pub struct Attractor {
-    #[serde(flatten)]
-    pub steady: SteadyState,
-    pub share: f64,
-}
-
-/// The starts per axis [`coexisting_attractors`] takes.
-pub const ATTRACTOR_GRID: std::ops::RangeInclusive<usize> = 2..=64;
-
-/// Starts `method` from a grid of initial states (in parallel) over the box the motion can
-/// reach, and groups the steady states reached into distinct attractors. `grid` starts per
-/// axis, from 2 to 64; the control's progress counts the grid^2 starts.
-pub fn coexisting_attractors(
-    method: &dyn Method,
-    model: &Model,
-    grid: usize,
-    control: &Control,
-) -> Result<Vec<Attractor>> {
-    if !ATTRACTOR_GRID.contains(&grid) {
-        return Err(Error::Input(format!(
-            "attractor grid {grid}: allowed {} to {} starts per axis",
-            ATTRACTOR_GRID.start(),
-            ATTRACTOR_GRID.end()
-        )));
-    }
-    model.validate()?;
-    // A box a few times the size of the motion from rest, and never smaller than the clearance.
-    let probe = method.steady(model, &Start::default(), control)?;
-    let clearance = model.drive_clearance.max(model.back_clearance);
-    let reach_d =
-        (2.0 * probe.amplitude + probe.mean.abs()).max(2.0 * clearance).max(1e-3 * model.displacement_scale());
-    let reach_v = reach_d * model.omega.max(model.outer_natural_frequency());
-    let starts: Vec<State> = (0..grid * grid)
-        .map(|k| {
-            let (i, j) = (k / grid, k % grid);
-            let u = -1.0 + 2.0 * i as f64 / (grid - 1) as f64;
-            let w = -1.0 + 2.0 * j as f64 / (grid - 1) as f64;
-            [u * reach_d, w * reach_v]
-        })
-        .collect();
-    control.set_total(starts.len());
-    let results: Vec<Result<SteadyState>> = starts
-        .par_iter()
-        .map(|&z| {
-            let reached = method.steady(model, &Start { state: z, ..Start::default() }, control);
-            control.advance(1);
-            reached
-        })
-        .collect();
-    let mut groups: Vec<(SteadyState, usize)> = Vec::new();
-    for r in results {
-        let s = r?;
-        let same = groups.iter_mut().find(|(g, _)| {
-            g.period == s.period
-                && (g.amplitude - s.amplitude).abs() <= 1e-6 * (1.0 + g.amplitude.abs())
-                && (g.mean - s.mean).abs() <= 1e-6 * (1.0 + g.amplitude.abs())
-                && (g.max - s.max).abs() <= 1e-6 * (1.0 + g.amplitude.abs())
-        });
-        match same {
-            Some((_, n)) => *n += 1,
-            None => groups.push((s, 1)),
-        }
-    }
-    let total = (grid * grid) as f64;
-    let mut out: Vec<Attractor> =
-        groups.into_iter().map(|(steady, n)| Attractor { steady, share: n as f64 / total }).collect();
-    out.sort_by(|a, b| b.share.total_cmp(&a.share));
     Ok(out)
 }
