@@ -31,6 +31,8 @@ fn exact_sweep(c: &mut Criterion) {
 }
 
 fn approximate_curves(c: &mut Criterion) {
+    let both = SweepRequest { from: 0.2, to: 2.0, points: 200, directions: Directions::Both };
+    sweep(c, "ritz sweep 200 points both directions, default settings (table1 b=0.1, 0.2..2.0)", "ritz", &[], both);
     let ritz = SweepRequest { from: 0.2, to: 2.0, points: 200, directions: Directions::Up };
     sweep(
         c,

@@ -2,6 +2,8 @@
 //! (perturbation, Ritz, harmonic balance) represent an orbit.
 
 use crate::model::State;
+use crate::spectrum::real_fft_plans;
+use realfft::num_complex::Complex;
 
 /// d(t) = mean + sum_i (sine[i] sin(k_i W t) + cosine[i] cos(k_i W t)), W = base frequency.
 #[derive(Debug, Clone, PartialEq)]
@@ -30,6 +32,33 @@ impl Series {
     pub fn state(&self, t: f64) -> State {
         let e = self.eval(t);
         [e[0], e[1]]
+    }
+
+    /// The states at t = i T / n, i < n, T = 2 pi / base, by two inverse real FFTs instead of
+    /// n evaluations; None when an order is n / 2 or more (it would alias).
+    pub fn sample_period(&self, n: usize) -> Option<Vec<State>> {
+        if n == 0 || self.orders.iter().any(|&k| 2 * k as usize >= n) {
+            return None;
+        }
+        let (_, inverse) = real_fft_plans(n);
+        let mut scratch = inverse.make_scratch_vec();
+        let mut spectrum = inverse.make_input_vec();
+        let mut transform = |coefficient: &dyn Fn(u32, f64, f64) -> (f64, f64), mean: f64| -> Option<Vec<f64>> {
+            spectrum.iter_mut().for_each(|x| *x = Complex::new(0.0, 0.0));
+            spectrum[0] = Complex::new(mean, 0.0);
+            for ((&k, &s), &c) in self.orders.iter().zip(&self.sine).zip(&self.cosine) {
+                // s sin + c cos = 2 Re[(c - i s) / 2 e^{i k theta}]
+                let (s, c) = coefficient(k, s, c);
+                spectrum[k as usize] += Complex::new(c / 2.0, -s / 2.0);
+            }
+            let mut out = inverse.make_output_vec();
+            inverse.process_with_scratch(&mut spectrum, &mut out, &mut scratch).ok()?;
+            Some(out)
+        };
+        let d = transform(&|_, s, c| (s, c), self.mean)?;
+        // d' = sum k W (s cos - c sin).
+        let v = transform(&|k, s, c| (-(k as f64) * self.base * c, k as f64 * self.base * s), 0.0)?;
+        Some(d.into_iter().zip(v).map(|(d, v)| [d, v]).collect())
     }
 }
 

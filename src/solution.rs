@@ -180,8 +180,33 @@ pub fn steady_from_series(model: &Model, method: &str, series: &Series, period: 
     let n = SAMPLES_PER_PERIOD * window as usize;
     let dt = model.period() * window as f64 / n as f64;
     let samples: Vec<State> = (0..n).map(|i| series.state(i as f64 * dt)).collect();
+    measure_series(model, method, series, period, window, &samples)
+}
+
+/// [`steady_from_series`] for a series of the excitation period (base w), its samples taken
+/// by FFT: the same measurement to rounding, at a fraction of the cost.
+pub fn steady_from_periodic_series(model: &Model, method: &str, series: &Series) -> SteadyState {
+    match series.sample_period(SAMPLES_PER_PERIOD) {
+        Some(one_period) if series.base == model.omega => {
+            let samples = [one_period.as_slice(), one_period.as_slice()].concat();
+            measure_series(model, method, series, 1, 2, &samples)
+        }
+        _ => steady_from_series(model, method, series, 1),
+    }
+}
+
+/// Measures `samples` of `series` evenly spaced over `window` excitation periods.
+fn measure_series(
+    model: &Model,
+    method: &str,
+    series: &Series,
+    period: u32,
+    window: u32,
+    samples: &[State],
+) -> SteadyState {
+    let dt = model.period() * window as f64 / samples.len() as f64;
     let at = |_: f64, _: State, t: f64| series.state(t);
-    let mut s = measure_samples(model, method, &samples, dt, window, &at);
+    let mut s = measure_samples(model, method, samples, dt, window, &at);
     s.period = Some(period);
     s.final_state = series.state(0.0);
     s

@@ -1,8 +1,9 @@
 //! Amplitude-correct one-sided spectra of sampled responses (the paper's Figs. 7 and 13).
 
-use realfft::RealFftPlanner;
+use realfft::{ComplexToReal, RealFftPlanner, RealToComplex};
 use serde::Serialize;
 use std::cell::RefCell;
+use std::sync::Arc;
 
 /// The window applied before the transform.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -37,6 +38,15 @@ pub fn real_fft(samples: &[f64]) -> Vec<realfft::num_complex::Complex<f64>> {
         let mut output = plan.make_output_vec();
         plan.process(&mut input, &mut output).expect("buffer lengths come from the plan");
         output
+    })
+}
+
+/// The forward and inverse real transforms of length `n`, plans cached per thread: a solver
+/// made once per frequency of a sweep plans nothing after the first.
+pub fn real_fft_plans(n: usize) -> (Arc<dyn RealToComplex<f64>>, Arc<dyn ComplexToReal<f64>>) {
+    PLANNER.with(|planner| {
+        let mut planner = planner.borrow_mut();
+        (planner.plan_fft_forward(n), planner.plan_fft_inverse(n))
     })
 }
 

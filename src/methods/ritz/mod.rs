@@ -1,0 +1,339 @@
+//! `--method ritz`: the Ritz method (the paper's sec. 5). The trial function
+//! d(t) = a0 + sum_k (a_k sin k w t + b_k cos k w t) over a chosen set of harmonics minimises
+//! J = integral over one period of E^2, E = d'' + (C/I) d' + (K/I) fs(d) - F(t).
+//!
+//! fs is either exact (J by quadrature on a fine uniform grid) or, as in the paper, a
+//! least-squares polynomial of order 1, 3 or 5, for which the uniform grid with more than
+//! 2 p H points integrates J exactly (E is then a trigonometric polynomial). J is a sum of
+//! squares: the default minimiser is Levenberg-Marquardt on normal equations built by FFTs
+//! (`spectral`, `solver`); `minimizer=minpack` is the `levenberg-marquardt` crate (a MINPACK
+//! port) on the dense Jacobian, and the paper's simplex search is `minimizer=nelder-mead`
+//! (argmin). All three minimise the same J on the same grid (`grid`).
+
+mod grid;
+mod solver;
+mod spectral;
+#[cfg(test)]
+mod tests;
+
+use super::settings::{Choice, Kind, Settings, Spec, Value};
+use super::{Capabilities, Method, MethodInfo, SeriesTrajectory, Trajectory};
+use crate::control::Control;
+use crate::error::{Error, Result};
+use crate::fit::{default_range, fit_restoring, PolynomialFit};
+use crate::fourier::Series;
+use crate::model::{Model, State};
+use crate::solution::{steady_from_periodic_series, Start, SteadyState};
+use grid::{Dense, Grid, SimplexCost};
+use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt, TerminationReason};
+use nalgebra::DVector;
+use serde_json::json;
+use solver::Termination;
+use spectral::Spectral;
+
+pub const INFO: MethodInfo = MethodInfo {
+    name: "ritz",
+    title: "Ritz",
+    short: "Ritz",
+    summary: "least-squares residual of a harmonic trial function, exact fs or the paper's polynomial fits",
+    specs,
+    build,
+};
+
+crate::choice! {
+    /// The restoring force in the residual.
+    pub enum Force {
+        /// fs itself, J by quadrature.
+        Exact => "exact",
+        /// The paper's least-squares polynomials of fs (Figs. 3, 4).
+        Poly1 => "poly1",
+        Poly3 => "poly3",
+        Poly5 => "poly5",
+    }
+}
+
+crate::choice! {
+    /// How J is minimised.
+    pub enum Minimizer {
+        /// Levenberg-Marquardt on normal equations built by FFTs.
+        LevenbergMarquardt => "levenberg-marquardt",
+        /// The `levenberg-marquardt` crate (MINPACK) on the dense Jacobian: the previous
+        /// default, kept to check the fast one against.
+        Minpack => "minpack",
+        /// The paper's simplex search.
+        NelderMead => "nelder-mead",
+    }
+}
+
+fn specs() -> Vec<Spec> {
+    vec![
+        Spec {
+            key: "harmonics",
+            description:
+                "harmonics k of the trial function (the mean is always in); the paper: 1,3 / 1,3,5 / 1,3,5,7,9",
+            kind: Kind::IntList { min: 0, max: 64 },
+            default: Value::IntList((0..=9).collect()),
+        },
+        Spec {
+            key: "force",
+            description: "restoring force: exact fs by quadrature, or the paper's least-squares polynomial",
+            kind: Kind::choice::<Force>(),
+            default: Value::Choice("exact".into()),
+        },
+        Spec {
+            key: "fit_range",
+            description: "half-width of the polynomial fit of fs; 0 = 3 b",
+            kind: Kind::Float { min: 0.0, max: 1e6, log: false },
+            default: Value::Float(0.0),
+        },
+        Spec {
+            key: "minimizer",
+            description: "Levenberg-Marquardt on FFT normal equations (fast), the same on the dense Jacobian (minpack, slow) or the paper's Nelder-Mead simplex",
+            kind: Kind::choice::<Minimizer>(),
+            default: Value::Choice("levenberg-marquardt".into()),
+        },
+        Spec {
+            key: "samples",
+            description: "quadrature points per period (raised for polynomials to integrate J exactly)",
+            kind: Kind::Int { min: 16, max: 65536 },
+            default: Value::Int(2048),
+        },
+        Spec {
+            key: "max_evaluations",
+            description: "residual evaluations allowed to the minimiser",
+            kind: Kind::Int { min: 10, max: 10_000_000 },
+            default: Value::Int(200_000),
+        },
+    ]
+}
+
+fn build(settings: &Settings) -> Result<Box<dyn Method>> {
+    let orders: Vec<u32> = settings.int_list("harmonics")?.iter().filter(|&&k| k > 0).map(|&k| k as u32).collect();
+    if orders.is_empty() {
+        return Err(Error::Input("setting `harmonics` of `ritz`: give at least one harmonic k >= 1".into()));
+    }
+    Ok(Box::new(Ritz {
+        orders,
+        force: settings.choice("force")?,
+        fit_range: settings.float("fit_range")?,
+        minimizer: settings.choice("minimizer")?,
+        samples: settings.count("samples")?,
+        max_evaluations: settings.count("max_evaluations")?,
+    }))
+}
+
+/// The Ritz method's typed configuration.
+struct Ritz {
+    orders: Vec<u32>,
+    force: Force,
+    fit_range: f64,
+    minimizer: Minimizer,
+    samples: usize,
+    max_evaluations: usize,
+}
+
+/// Where a minimiser stopped, and the cost there.
+struct Solution {
+    grid: Grid,
+    params: DVector<f64>,
+    evaluations: usize,
+    termination: Termination,
+    residual_j: f64,
+    /// The undamped Gauss-Newton step from `params`, relative.
+    gauss_newton_step: f64,
+}
+
+impl Solution {
+    /// At a smooth minimum of J: not stopped by the evaluation limit, nor on a kink of the
+    /// sampled fs, where the minimum is not one point to rounding and minimisers stop a
+    /// path-dependent distance apart.
+    fn converged(&self) -> bool {
+        !matches!(self.termination, Termination::EvaluationLimit | Termination::Other(_))
+            && self.gauss_newton_step <= STATIONARY
+    }
+}
+
+/// The relative Gauss-Newton step below which a point is a smooth minimum.
+const STATIONARY: f64 = 1e-9;
+
+impl Ritz {
+    fn polynomial(&self, model: &Model) -> Result<Option<PolynomialFit>> {
+        let order = match self.force {
+            Force::Poly1 => 1,
+            Force::Poly3 => 3,
+            Force::Poly5 => 5,
+            Force::Exact => return Ok(None),
+        };
+        let range = if self.fit_range > 0.0 { self.fit_range } else { default_range(model) };
+        fit_restoring(model, range, order).map(Some)
+    }
+
+    /// The linear steady state with the stiffness of the linear fit: a start away from folds.
+    fn linear_guess(&self, model: &Model) -> Result<DVector<f64>> {
+        let k_lin = model.stiffness_per_inertia() * fit_restoring(model, default_range(model), 1)?.coefficient(1);
+        let c = model.damping_per_inertia();
+        let mut p = DVector::zeros(1 + 2 * self.orders.len());
+        p[0] = model.mean_force / k_lin;
+        for h in &model.harmonics {
+            if let Some(j) = self.orders.iter().position(|&k| k == h.order) {
+                // Fp sin(W t + phi) -> X = Fp / (k - W^2 + i c W): d = Re X sin(.) + Im X cos(.)
+                let w = h.order as f64 * model.omega;
+                let (re, im) = (k_lin - w * w, c * w);
+                let norm = re * re + im * im;
+                let (xr, xi) = (h.amplitude * re / norm, -h.amplitude * im / norm);
+                let (s, co) = h.phase.sin_cos();
+                // xr sin(Wt + phi) + xi cos(Wt + phi) in sin(Wt), cos(Wt)
+                p[1 + 2 * j] = xr * co - xi * s;
+                p[2 + 2 * j] = xr * s + xi * co;
+            }
+        }
+        Ok(p)
+    }
+
+    /// The trial coefficients nearest a hinted orbit.
+    fn guess_from_hint(&self, hint: &Series) -> DVector<f64> {
+        let mut p = DVector::zeros(1 + 2 * self.orders.len());
+        p[0] = hint.mean;
+        for (j, &k) in self.orders.iter().enumerate() {
+            let (s, c) = hint.coefficients(k);
+            p[1 + 2 * j] = s;
+            p[2 + 2 * j] = c;
+        }
+        p
+    }
+
+    fn solve(&self, model: &Model, start: &Start, control: &Control) -> Result<Solution> {
+        model.validate()?;
+        control.check()?;
+        let grid = Grid::new(model, &self.orders, self.polynomial(model)?, self.samples);
+        // A sweep's previous solution, else a hinted orbit, else the linear response.
+        let guess = match (&start.warm, &start.hint) {
+            (Some(w), _) if w.len() == grid.unknowns() => DVector::from_column_slice(w),
+            (_, Some(h)) if (h.base - model.omega).abs() <= 1e-12 * model.omega => self.guess_from_hint(h),
+            _ => self.linear_guess(model)?,
+        };
+        match self.minimizer {
+            Minimizer::LevenbergMarquardt => {
+                let mut problem = Spectral::new(grid);
+                let found = solver::minimize(&mut problem, guess, self.max_evaluations, control)?;
+                Ok(Solution {
+                    grid: problem.grid,
+                    params: found.params,
+                    evaluations: found.evaluations,
+                    termination: found.termination,
+                    residual_j: found.cost,
+                    gauss_newton_step: found.gauss_newton_step,
+                })
+            }
+            Minimizer::Minpack => {
+                let mut problem = Dense::new(grid);
+                problem.set_params(&guess);
+                let lm = LevenbergMarquardt::new().with_patience(self.max_evaluations / (guess.len() + 1) + 1);
+                let (solved, report) = lm.minimize(problem);
+                if report.termination.was_usage_issue() || !solved.params().iter().all(|x| x.is_finite()) {
+                    return Err(Error::Solver(format!("Levenberg-Marquardt: {:?}", report.termination)));
+                }
+                let params = solved.params();
+                Ok(Solution {
+                    gauss_newton_step: solver::gauss_newton_step(&mut Spectral::new(solved.grid.clone()), &params),
+                    residual_j: solved.cost(&params),
+                    grid: solved.grid,
+                    params,
+                    evaluations: report.number_of_evaluations,
+                    termination: minpack_termination(&report.termination),
+                })
+            }
+            Minimizer::NelderMead => {
+                let problem = Dense::new(grid);
+                let n = guess.len();
+                let scale = guess.iter().fold(0.0f64, |m, x| m.max(x.abs())).max(1e-3 * default_range(model));
+                let mut simplex = vec![guess.as_slice().to_vec()];
+                for i in 0..n {
+                    let mut v = guess.as_slice().to_vec();
+                    v[i] += 0.1 * scale;
+                    simplex.push(v);
+                }
+                let solver = argmin::solver::neldermead::NelderMead::new(simplex)
+                    .with_sd_tolerance(1e-16)
+                    .map_err(|e| Error::Solver(e.to_string()))?;
+                let iterations = (self.max_evaluations / 2).max(10) as u64;
+                let result = argmin::core::Executor::new(SimplexCost(&problem), solver)
+                    .configure(|state| state.max_iters(iterations))
+                    .run()
+                    .map_err(|e| Error::Solver(format!("Nelder-Mead: {e}")))?;
+                let state = result.state();
+                let best =
+                    state.best_param.clone().ok_or_else(|| Error::Solver("Nelder-Mead found no point".into()))?;
+                let params = DVector::from_vec(best);
+                let termination =
+                    if state.iter >= iterations { Termination::EvaluationLimit } else { Termination::Reduction };
+                Ok(Solution {
+                    gauss_newton_step: solver::gauss_newton_step(&mut Spectral::new(problem.grid.clone()), &params),
+                    residual_j: problem.cost(&params),
+                    evaluations: state.iter as usize,
+                    grid: problem.grid,
+                    params,
+                    termination,
+                })
+            }
+        }
+    }
+}
+
+/// The crate's reasons in the words of [`Termination`].
+fn minpack_termination(reason: &TerminationReason) -> Termination {
+    match reason {
+        TerminationReason::ResidualsZero => Termination::ZeroResidual,
+        TerminationReason::Orthogonal => Termination::Gradient,
+        TerminationReason::Converged { xtol: true, .. } => Termination::Step,
+        TerminationReason::Converged { .. } => Termination::Reduction,
+        TerminationReason::LostPatience => Termination::EvaluationLimit,
+        TerminationReason::NoImprovementPossible(_) => Termination::Other("no improvement possible"),
+        _ => Termination::Other("stopped"),
+    }
+}
+
+impl Method for Ritz {
+    fn name(&self) -> &'static str {
+        INFO.name
+    }
+
+    fn capabilities(&self) -> Capabilities {
+        Capabilities { transient: false, stability: false, full_spectrum: false }
+    }
+
+    fn trajectory(&self, model: &Model, _initial: State, control: &Control) -> Result<Box<dyn Trajectory>> {
+        let solution = self.solve(model, &Start::default(), control)?;
+        Ok(Box::new(SeriesTrajectory(series(&solution.grid, &solution.params))))
+    }
+
+    fn steady(&self, model: &Model, start: &Start, control: &Control) -> Result<SteadyState> {
+        let solution = self.solve(model, start, control)?;
+        let s = series(&solution.grid, &solution.params);
+        let mut state = steady_from_periodic_series(model, INFO.name, &s);
+        state.warm_start = Some(solution.params.as_slice().to_vec());
+        state.details.insert("residual_j".into(), json!(solution.residual_j));
+        state.details.insert("force".into(), json!(self.force.word()));
+        state.details.insert("minimizer".into(), json!(self.minimizer.word()));
+        state.details.insert("evaluations".into(), json!(solution.evaluations));
+        state.details.insert("termination".into(), json!(solution.termination.word()));
+        state.details.insert("converged".into(), json!(solution.converged()));
+        state.details.insert("gauss_newton_step".into(), json!(solution.gauss_newton_step));
+        state.details.insert("harmonics".into(), json!(self.orders));
+        state.details.insert("coefficients".into(), json!({ "mean": s.mean, "sine": s.sine, "cosine": s.cosine }));
+        if let Some(p) = &solution.grid.polynomial {
+            state.details.insert("fit".into(), json!(p));
+        }
+        Ok(state)
+    }
+}
+
+fn series(grid: &Grid, p: &DVector<f64>) -> Series {
+    Series {
+        base: grid.omega,
+        mean: p[0],
+        orders: grid.orders.clone(),
+        sine: (0..grid.orders.len()).map(|j| p[1 + 2 * j]).collect(),
+        cosine: (0..grid.orders.len()).map(|j| p[2 + 2 * j]).collect(),
+    }
+}
