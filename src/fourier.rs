@@ -37,28 +37,34 @@ impl Series {
     /// The states at t = i T / n, i < n, T = 2 pi / base, by two inverse real FFTs instead of
     /// n evaluations; None when an order is n / 2 or more (it would alias).
     pub fn sample_period(&self, n: usize) -> Option<Vec<State>> {
+        let d = self.synthesize(n, self.mean, &|_, s, c| (s, c))?;
+        // d' = sum k W (s cos - c sin).
+        let v = self.synthesize(n, 0.0, &|k, s, c| (-(k as f64) * self.base * c, k as f64 * self.base * s))?;
+        Some(d.into_iter().zip(v).map(|(d, v)| [d, v]).collect())
+    }
+
+    /// d at t = i T / n, i < n, as [`Series::sample_period`] does.
+    pub fn sample_values(&self, n: usize) -> Option<Vec<f64>> {
+        self.synthesize(n, self.mean, &|_, s, c| (s, c))
+    }
+
+    /// The n samples over one period of `mean` + the series with each order's (sine, cosine)
+    /// coefficients mapped by `coefficient`.
+    fn synthesize(&self, n: usize, mean: f64, coefficient: &dyn Fn(u32, f64, f64) -> (f64, f64)) -> Option<Vec<f64>> {
         if n == 0 || self.orders.iter().any(|&k| 2 * k as usize >= n) {
             return None;
         }
         let (_, inverse) = real_fft_plans(n);
-        let mut scratch = inverse.make_scratch_vec();
         let mut spectrum = inverse.make_input_vec();
-        let mut transform = |coefficient: &dyn Fn(u32, f64, f64) -> (f64, f64), mean: f64| -> Option<Vec<f64>> {
-            spectrum.iter_mut().for_each(|x| *x = Complex::new(0.0, 0.0));
-            spectrum[0] = Complex::new(mean, 0.0);
-            for ((&k, &s), &c) in self.orders.iter().zip(&self.sine).zip(&self.cosine) {
-                // s sin + c cos = 2 Re[(c - i s) / 2 e^{i k theta}]
-                let (s, c) = coefficient(k, s, c);
-                spectrum[k as usize] += Complex::new(c / 2.0, -s / 2.0);
-            }
-            let mut out = inverse.make_output_vec();
-            inverse.process_with_scratch(&mut spectrum, &mut out, &mut scratch).ok()?;
-            Some(out)
-        };
-        let d = transform(&|_, s, c| (s, c), self.mean)?;
-        // d' = sum k W (s cos - c sin).
-        let v = transform(&|k, s, c| (-(k as f64) * self.base * c, k as f64 * self.base * s), 0.0)?;
-        Some(d.into_iter().zip(v).map(|(d, v)| [d, v]).collect())
+        spectrum[0] = Complex::new(mean, 0.0);
+        for ((&k, &s), &c) in self.orders.iter().zip(&self.sine).zip(&self.cosine) {
+            // s sin + c cos = 2 Re[(c - i s) / 2 e^{i k theta}]
+            let (s, c) = coefficient(k, s, c);
+            spectrum[k as usize] += Complex::new(c / 2.0, -s / 2.0);
+        }
+        let mut out = inverse.make_output_vec();
+        inverse.process_with_scratch(&mut spectrum, &mut out, &mut inverse.make_scratch_vec()).ok()?;
+        Some(out)
     }
 }
 
@@ -100,5 +106,30 @@ impl Series {
     /// The (sine, cosine) coefficients of order k, zero when absent.
     pub fn coefficients(&self, k: u32) -> (f64, f64) {
         self.orders.iter().position(|&o| o == k).map_or((0.0, 0.0), |i| (self.sine[i], self.cosine[i]))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fft_samples_are_the_series_evaluated() {
+        let series = Series {
+            base: 0.7,
+            mean: 0.02,
+            orders: vec![1, 3, 4, 9],
+            sine: vec![0.3, -0.01, 0.002, 1e-4],
+            cosine: vec![0.1, 0.02, 0.0, -3e-4],
+        };
+        let n = 64;
+        let samples = series.sample_period(n).unwrap();
+        let period = std::f64::consts::TAU / series.base;
+        for (i, s) in samples.iter().enumerate() {
+            let exact = series.state(i as f64 * period / n as f64);
+            assert!((s[0] - exact[0]).abs() < 1e-15 && (s[1] - exact[1]).abs() < 1e-15, "{i}: {s:?} vs {exact:?}");
+        }
+        // Order 9 aliases on 18 samples.
+        assert!(series.sample_period(18).is_none() && series.sample_values(19).is_some());
     }
 }

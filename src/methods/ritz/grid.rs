@@ -3,6 +3,7 @@
 //! MINPACK port and the simplex search use.
 
 use crate::fit::PolynomialFit;
+use crate::fourier::Series;
 use crate::model::Model;
 use levenberg_marquardt::LeastSquaresProblem;
 use nalgebra::{storage::Owned, DMatrix, DVector, Dyn};
@@ -40,7 +41,15 @@ impl Grid {
             weight: (period / n as f64).sqrt(),
             period,
         };
-        let forcing = (0..n).map(|i| model.force(grid.time(i))).collect();
+        // F is a series in w: one inverse FFT, unless an order would alias.
+        let series = Series {
+            base: model.omega,
+            mean: model.mean_force,
+            orders: model.harmonics.iter().map(|h| h.order).collect(),
+            sine: model.harmonics.iter().map(|h| h.amplitude * h.phase.cos()).collect(),
+            cosine: model.harmonics.iter().map(|h| h.amplitude * h.phase.sin()).collect(),
+        };
+        let forcing = series.sample_values(n).unwrap_or_else(|| (0..n).map(|i| model.force(grid.time(i))).collect());
         grid.forcing = forcing;
         grid
     }

@@ -213,70 +213,74 @@ impl Ritz {
             _ => self.linear_guess(model)?,
         };
         match self.minimizer {
-            Minimizer::LevenbergMarquardt => {
-                let mut problem = Spectral::new(grid);
-                let found = solver::minimize(&mut problem, guess, self.max_evaluations, control)?;
-                Ok(Solution {
-                    grid: problem.grid,
-                    params: found.params,
-                    evaluations: found.evaluations,
-                    termination: found.termination,
-                    residual_j: found.cost,
-                    gauss_newton_step: found.gauss_newton_step,
-                })
-            }
-            Minimizer::Minpack => {
-                let mut problem = Dense::new(grid);
-                problem.set_params(&guess);
-                let lm = LevenbergMarquardt::new().with_patience(self.max_evaluations / (guess.len() + 1) + 1);
-                let (solved, report) = lm.minimize(problem);
-                if report.termination.was_usage_issue() || !solved.params().iter().all(|x| x.is_finite()) {
-                    return Err(Error::Solver(format!("Levenberg-Marquardt: {:?}", report.termination)));
-                }
-                let params = solved.params();
-                Ok(Solution {
-                    gauss_newton_step: solver::gauss_newton_step(&mut Spectral::new(solved.grid.clone()), &params),
-                    residual_j: solved.cost(&params),
-                    grid: solved.grid,
-                    params,
-                    evaluations: report.number_of_evaluations,
-                    termination: minpack_termination(&report.termination),
-                })
-            }
-            Minimizer::NelderMead => {
-                let problem = Dense::new(grid);
-                let n = guess.len();
-                let scale = guess.iter().fold(0.0f64, |m, x| m.max(x.abs())).max(1e-3 * default_range(model));
-                let mut simplex = vec![guess.as_slice().to_vec()];
-                for i in 0..n {
-                    let mut v = guess.as_slice().to_vec();
-                    v[i] += 0.1 * scale;
-                    simplex.push(v);
-                }
-                let solver = argmin::solver::neldermead::NelderMead::new(simplex)
-                    .with_sd_tolerance(1e-16)
-                    .map_err(|e| Error::Solver(e.to_string()))?;
-                let iterations = (self.max_evaluations / 2).max(10) as u64;
-                let result = argmin::core::Executor::new(SimplexCost(&problem), solver)
-                    .configure(|state| state.max_iters(iterations))
-                    .run()
-                    .map_err(|e| Error::Solver(format!("Nelder-Mead: {e}")))?;
-                let state = result.state();
-                let best =
-                    state.best_param.clone().ok_or_else(|| Error::Solver("Nelder-Mead found no point".into()))?;
-                let params = DVector::from_vec(best);
-                let termination =
-                    if state.iter >= iterations { Termination::EvaluationLimit } else { Termination::Reduction };
-                Ok(Solution {
-                    gauss_newton_step: solver::gauss_newton_step(&mut Spectral::new(problem.grid.clone()), &params),
-                    residual_j: problem.cost(&params),
-                    evaluations: state.iter as usize,
-                    grid: problem.grid,
-                    params,
-                    termination,
-                })
-            }
+            Minimizer::LevenbergMarquardt => self.by_normal_equations(grid, guess, control),
+            Minimizer::Minpack => self.by_minpack(grid, guess),
+            Minimizer::NelderMead => self.by_simplex(grid, guess, model),
         }
+    }
+
+    fn by_normal_equations(&self, grid: Grid, guess: DVector<f64>, control: &Control) -> Result<Solution> {
+        let mut problem = Spectral::new(grid);
+        let found = solver::minimize(&mut problem, guess, self.max_evaluations, control)?;
+        Ok(Solution {
+            grid: problem.grid,
+            params: found.params,
+            evaluations: found.evaluations,
+            termination: found.termination,
+            residual_j: found.cost,
+            gauss_newton_step: found.gauss_newton_step,
+        })
+    }
+
+    fn by_minpack(&self, grid: Grid, guess: DVector<f64>) -> Result<Solution> {
+        let mut problem = Dense::new(grid);
+        problem.set_params(&guess);
+        let lm = LevenbergMarquardt::new().with_patience(self.max_evaluations / (guess.len() + 1) + 1);
+        let (solved, report) = lm.minimize(problem);
+        if report.termination.was_usage_issue() || !solved.params().iter().all(|x| x.is_finite()) {
+            return Err(Error::Solver(format!("Levenberg-Marquardt: {:?}", report.termination)));
+        }
+        let params = solved.params();
+        Ok(Solution {
+            gauss_newton_step: solver::gauss_newton_step(&mut Spectral::new(solved.grid.clone()), &params),
+            residual_j: solved.cost(&params),
+            grid: solved.grid,
+            params,
+            evaluations: report.number_of_evaluations,
+            termination: minpack_termination(&report.termination),
+        })
+    }
+
+    fn by_simplex(&self, grid: Grid, guess: DVector<f64>, model: &Model) -> Result<Solution> {
+        let problem = Dense::new(grid);
+        let n = guess.len();
+        let scale = guess.iter().fold(0.0f64, |m, x| m.max(x.abs())).max(1e-3 * default_range(model));
+        let mut simplex = vec![guess.as_slice().to_vec()];
+        for i in 0..n {
+            let mut v = guess.as_slice().to_vec();
+            v[i] += 0.1 * scale;
+            simplex.push(v);
+        }
+        let solver = argmin::solver::neldermead::NelderMead::new(simplex)
+            .with_sd_tolerance(1e-16)
+            .map_err(|e| Error::Solver(e.to_string()))?;
+        let iterations = (self.max_evaluations / 2).max(10) as u64;
+        let result = argmin::core::Executor::new(SimplexCost(&problem), solver)
+            .configure(|state| state.max_iters(iterations))
+            .run()
+            .map_err(|e| Error::Solver(format!("Nelder-Mead: {e}")))?;
+        let state = result.state();
+        let best = state.best_param.clone().ok_or_else(|| Error::Solver("Nelder-Mead found no point".into()))?;
+        let params = DVector::from_vec(best);
+        let termination = if state.iter >= iterations { Termination::EvaluationLimit } else { Termination::Reduction };
+        Ok(Solution {
+            gauss_newton_step: solver::gauss_newton_step(&mut Spectral::new(problem.grid.clone()), &params),
+            residual_j: problem.cost(&params),
+            evaluations: state.iter as usize,
+            grid: problem.grid,
+            params,
+            termination,
+        })
     }
 }
 

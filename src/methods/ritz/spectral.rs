@@ -39,8 +39,10 @@ pub(super) struct Spectral {
     slope: Vec<f64>,
     work: Vec<f64>,
     at: Option<DVector<f64>>,
-    /// M(g), M(g^2), M(g) D and the two projections B^T E, B^T (g E).
+    /// M(g), M(g^2), M(g) D for the slopes `gram_slope`, and the two projections B^T E,
+    /// B^T (g E).
     grams: [DMatrix<f64>; 3],
+    gram_slope: Option<Vec<f64>>,
     projections: [DVector<f64>; 2],
 }
 
@@ -57,9 +59,10 @@ impl Spectral {
             displacement: vec![0.0; n],
             residual: vec![0.0; n],
             slope: vec![0.0; n],
-            work: vec![1.0; n],
+            work: vec![0.0; n],
             at: None,
             grams: std::array::from_fn(|_| DMatrix::zeros(unknowns, unknowns)),
+            gram_slope: None,
             projections: std::array::from_fn(|_| DVector::zeros(unknowns)),
             linear: DMatrix::zeros(unknowns, unknowns),
             operator,
@@ -67,8 +70,8 @@ impl Spectral {
             inverse,
             grid,
         };
-        // M(1) from the transform of ones, like every other M(h).
-        spectral.transform(0);
+        // M(1) like every other M(h), from the DFT of ones: N at index 0.
+        spectral.spectra[0][0] = Complex::new(n as f64, 0.0);
         let mut gram = DMatrix::zeros(unknowns, unknowns);
         TrigSums::new(&spectral.spectra[0], &spectral.grid).gram(&mut gram);
         spectral.linear = spectral.operator.transpose() * gram * &spectral.operator;
@@ -145,14 +148,23 @@ impl LeastSquares for Spectral {
             self.cost(p);
         }
         let w2 = self.grid.weight * self.grid.weight;
-        self.work.copy_from_slice(&self.slope);
-        self.transform(0);
-        self.work.iter_mut().zip(&self.slope).for_each(|(w, &g)| *w = g * g);
-        self.transform(1);
-        let [slope, square, mixed] = &mut self.grams;
-        TrigSums::new(&self.spectra[0], &self.grid).gram(slope);
-        TrigSums::new(&self.spectra[1], &self.grid).gram(square);
-        mixed.gemm(1.0, slope, &self.operator, 0.0);
+        // The slopes often stay the same from one point to the next (no sample crossed a
+        // kink): their grams then too.
+        if self.gram_slope.as_ref() != Some(&self.slope) {
+            self.work.copy_from_slice(&self.slope);
+            self.transform(0);
+            self.work.iter_mut().zip(&self.slope).for_each(|(w, &g)| *w = g * g);
+            self.transform(1);
+            let [slope, square, mixed] = &mut self.grams;
+            TrigSums::new(&self.spectra[0], &self.grid).gram(slope);
+            TrigSums::new(&self.spectra[1], &self.grid).gram(square);
+            mixed.gemm(1.0, slope, &self.operator, 0.0);
+            match &mut self.gram_slope {
+                Some(kept) => kept.copy_from_slice(&self.slope),
+                None => self.gram_slope = Some(self.slope.clone()),
+            }
+        }
+        let [_, square, mixed] = &self.grams;
         for a in 0..jtj.nrows() {
             for b in 0..jtj.ncols() {
                 jtj[(a, b)] = w2 * (self.linear[(a, b)] + mixed[(a, b)] + mixed[(b, a)] + square[(a, b)]);

@@ -21,10 +21,6 @@ fn point(orders: &[u32]) -> DVector<f64> {
     p
 }
 
-fn largest(m: &DMatrix<f64>) -> f64 {
-    m.amax()
-}
-
 /// The spectral J^T J and J^T r equal the dense ones to rounding, also when the sums and
 /// differences of the orders pass N / 2 (the modular indices).
 #[test]
@@ -47,7 +43,7 @@ fn normal_equations_match_the_dense_jacobian() {
         let n = p.len();
         let (mut jtj, mut jtr) = (DMatrix::zeros(n, n), DVector::zeros(n));
         spectral.normal_equations(&p, &mut jtj, &mut jtr);
-        let scale = largest(&dense_jtj);
+        let scale = dense_jtj.amax();
         for a in 0..n {
             for b in 0..n {
                 let (x, y) = (jtj[(a, b)], dense_jtj[(a, b)]);
@@ -94,66 +90,5 @@ fn dense_jacobian_matches_finite_differences() {
             spectral.normal_equations(&p, &mut jtj, &mut jtr);
             assert!((slope - 2.0 * jtr[k]).abs() <= 1e-6 * jtr.amax(), "dJ/dp[{k}] = {slope} vs {}", 2.0 * jtr[k]);
         }
-    }
-}
-
-#[test]
-#[ignore]
-fn probe_line() {
-    let pa = [
-        0.027346259326955634,
-        0.126751212183466,
-        -0.01964228806881893,
-        0.02746107013078122,
-        0.05359231097079702,
-        -0.0033620100665622986,
-        0.001275849022904635,
-        -0.0035361780916330597,
-        -0.004621898911345028,
-        0.0006331415062005572,
-        -0.0015609649030876947,
-        0.0002843353067397395,
-        0.00016935459340851916,
-        -0.00011589891749968924,
-        0.00039675514067548433,
-        -5.325336914276025e-5,
-        -2.5662516536448013e-5,
-        -3.4062351965795945e-5,
-        8.293724860335456e-5,
-    ];
-    let pb = [
-        0.027354260943405335,
-        0.12669258553158935,
-        -0.019808796245576264,
-        0.02775848648482612,
-        0.053525474140063825,
-        -0.003338833327178712,
-        0.0013083635084096801,
-        -0.0035595856390629285,
-        -0.004599431522395705,
-        0.0006154999981951357,
-        -0.001576772449706602,
-        0.00028513777510686593,
-        0.0001649727221532043,
-        -0.0001104521337193633,
-        0.0003978422737727222,
-        -5.413655613781904e-5,
-        -2.545024336585713e-5,
-        -3.323924448342647e-5,
-        8.332085635734313e-5,
-    ];
-    let model = Model { omega: 0.2 + 1.8 * 19.0 / 199.0, ..crate::preset::load("table1_b01", None).unwrap().model };
-    let orders: Vec<u32> = (1..=9).collect();
-    for samples in [2048usize, 65536] {
-        let mut s = Spectral::new(Grid::new(&model, &orders, None, samples));
-        let (a, b) = (DVector::from_column_slice(&pa), DVector::from_column_slice(&pb));
-        let base = s.cost(&b);
-        let mut line = Vec::new();
-        for i in -20..=120 {
-            let t = i as f64 / 100.0;
-            let p = &b + (&a - &b) * t;
-            line.push(format!("{t:.2}:{:.3e}", s.cost(&p) / base - 1.0));
-        }
-        println!("N={samples} J(old)={base:.6e} along old->new: {}", line.join(" "));
     }
 }
