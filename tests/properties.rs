@@ -62,7 +62,14 @@ fn time_bound(model: &Model) -> Duration {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 12, failure_persistence: None, ..ProptestConfig::default() })]
+    // A fixed seed: the same cases on every run (and in CI); set PROPTEST_CASES and change the
+    // seed to explore further.
+    #![proptest_config(ProptestConfig {
+        cases: 12,
+        failure_persistence: None,
+        rng_seed: proptest::test_runner::RngSeed::Fixed(0x6ea5_2a77),
+        ..ProptestConfig::default()
+    })]
 
     #[test]
     fn every_method_answers_finitely_or_says_why(model in models()) {
