@@ -38,6 +38,10 @@ pub enum Scale {
 pub struct Slider {
     pub section: &'static str,
     pub name: String,
+    /// The name for a narrow panel (at most `NARROW` characters).
+    pub narrow: String,
+    /// A setting whose 0 means "automatic" (its description says `0 = ...`): shown `auto`.
+    pub zero_is_auto: bool,
     /// The paper's symbol.
     pub symbol: String,
     pub target: Target,
@@ -55,7 +59,26 @@ impl Slider {
         (min, max): (f64, f64),
         scale: Scale,
     ) -> Self {
-        Slider { section, name: name.to_string(), symbol: symbol.to_string(), target, min, max, scale }
+        Slider {
+            section,
+            name: name.to_string(),
+            narrow: abbreviate(name, NARROW),
+            zero_is_auto: false,
+            symbol: symbol.to_string(),
+            target,
+            min,
+            max,
+            scale,
+        }
+    }
+
+    /// The longest of its names that fits `room` (abbreviated further if none does).
+    pub fn label(&self, room: usize) -> String {
+        if self.name.chars().count() <= room {
+            self.name.clone()
+        } else {
+            abbreviate(&self.narrow, room)
+        }
     }
 
     /// True for sliders that hold a number in [min, max].
@@ -73,6 +96,43 @@ pub fn display_symbol(symbol: &str) -> &str {
     }
 }
 
+/// The longest name a narrow panel shows whole.
+pub const NARROW: usize = 11;
+
+/// Names for narrow panels where abbreviating word by word would read badly.
+fn narrow_name(key: &str) -> Option<&'static str> {
+    Some(match key {
+        "stiffness_ratio" => "stiff ratio",
+        "half_backlash" => "clearance",
+        "drive_clearance" => "drive gap",
+        "back_clearance" => "back gap",
+        "contact_ratio" => "cont. ratio",
+        "mesh_stiffness_ratio" => "dbl/single",
+        _ => return None,
+    })
+}
+
+/// `name` in at most `room` characters: its longest words shortened with a `.` one at a time
+/// (never cut without a mark).
+pub fn abbreviate(name: &str, room: usize) -> String {
+    let mut words: Vec<String> = name.split(' ').map(str::to_string).collect();
+    let length = |w: &[String]| w.iter().map(|x| x.chars().count()).sum::<usize>() + w.len().saturating_sub(1);
+    while length(&words) > room {
+        let Some((i, longest)) = words
+            .iter()
+            .enumerate()
+            .filter(|(_, w)| !w.ends_with('.') && w.chars().count() > 4)
+            .max_by_key(|(_, w)| w.chars().count())
+        else {
+            return super::render::text::ellipsize(&words.join(" "), room);
+        };
+        let excess = length(&words) - room;
+        let keep = longest.chars().count().saturating_sub(excess + 1).max(3);
+        words[i] = format!("{}.", longest.chars().take(keep).collect::<String>());
+    }
+    words.join(" ")
+}
+
 /// The sliders for a model, a sweep range and the selected method's settings. The model's
 /// rows come from the model's own parameter list.
 pub fn build(model: &Model, settings: &Settings) -> Vec<Slider> {
@@ -80,7 +140,12 @@ pub fn build(model: &Model, settings: &Settings) -> Vec<Slider> {
     let from_parameter = |section: &'static str, p: &Parameter| {
         let (min, max) = p.typical;
         let scale = if p.logarithmic { Log } else { Linear { step: p.step } };
-        Slider::number(section, p.short, display_symbol(p.symbol), Target::Model(p.key), (min, max), scale)
+        let mut slider =
+            Slider::number(section, p.short, display_symbol(p.symbol), Target::Model(p.key), (min, max), scale);
+        if let Some(narrow) = narrow_name(p.key) {
+            slider.narrow = narrow.to_string();
+        }
+        slider
     };
     // The first harmonic's amplitude has its own row among the harmonics; w goes with them.
     let mut out: Vec<Slider> = PARAMETERS
@@ -89,14 +154,16 @@ pub fn build(model: &Model, settings: &Settings) -> Vec<Slider> {
         .map(|p| from_parameter("model", p))
         .collect();
     for (i, h) in model.harmonics.iter().enumerate() {
-        out.push(Slider::number(
+        let mut amplitude = Slider::number(
             "excitation",
             &format!("amplitude {}ω", h.order),
             &format!("Fp{}", h.order),
             Target::HarmonicAmplitude(i),
             (-10.0, 10.0),
             Linear { step: 0.001 },
-        ));
+        );
+        amplitude.narrow = format!("ampl. {}ω", h.order);
+        out.push(amplitude);
         out.push(Slider::number(
             "excitation",
             &format!("phase {}ω", h.order),
@@ -111,7 +178,9 @@ pub fn build(model: &Model, settings: &Settings) -> Vec<Slider> {
     }
     out.push(Slider::number("sweep", "sweep from", "ω0", Target::SweepFrom, (0.01, 10.0), Linear { step: 0.05 }));
     out.push(Slider::number("sweep", "sweep to", "ω1", Target::SweepTo, (0.01, 10.0), Linear { step: 0.05 }));
-    out.push(Slider::number("sweep", "sweep points", "N", Target::SweepPoints, (2.0, 5000.0), Integer));
+    let mut points = Slider::number("sweep", "sweep points", "N", Target::SweepPoints, (2.0, 5000.0), Integer);
+    points.narrow = "sweep pts".into();
+    out.push(points);
     for spec in &settings.specs {
         let (min, max, scale) = match &spec.kind {
             Kind::Float { min, max, log: true } if *min > 0.0 => (*min, *max, Log),
@@ -120,17 +189,16 @@ pub fn build(model: &Model, settings: &Settings) -> Vec<Slider> {
             Kind::Choice(words) => (0.0, 0.0, Choice(words)),
             Kind::IntList { min, max } => (*min as f64, *max as f64, List),
         };
-        out.push(Slider {
-            section: "method",
-            name: spec.key.replace('_', " "),
-            symbol: "·".into(),
-            target: Target::Setting(spec.key),
-            min,
-            max,
-            scale,
-        });
+        let mut slider = Slider::number("method", &spec.key.replace('_', " "), "·", Target::Setting(spec.key), (min, max), scale);
+        slider.zero_is_auto = min <= 0.0 && zero_is_auto(spec.description);
+        out.push(slider);
     }
     out
+}
+
+/// A description that says what 0 stands for: `0 = 8H`, `(0 = 1% of the range)`.
+fn zero_is_auto(description: &str) -> bool {
+    description.starts_with("0 = ") || [" 0 = ", "(0 = "].iter().any(|p| description.contains(p))
 }
 
 /// The current value of a slider as a number, where it has one.
@@ -158,6 +226,7 @@ pub fn text(slider: &Slider, model: &Model, sweep: &SweepRange, settings: &Setti
         }
     }
     match number(slider, model, sweep, settings) {
+        Some(x) if x == 0.0 && slider.zero_is_auto => "auto".into(),
         Some(x) if slider.scale == Scale::Integer => format!("{}", x.round() as i64),
         Some(x) => format_number(x),
         None => String::new(),
@@ -241,6 +310,20 @@ mod tests {
         assert_eq!(format_number(0.8500000000000001), "0.85");
         assert_eq!(format_number(1e-10), "1.000e-10");
         assert_eq!(format_number(-0.005), "-0.005");
+    }
+
+    #[test]
+    fn narrow_names_are_whole_or_marked() {
+        assert_eq!(abbreviate("max multiple", 11), "max multip.");
+        assert_eq!(abbreviate("lyapunov periods", 11), "lyap. peri.");
+        assert_eq!(abbreviate("inertia", 11), "inertia");
+        let model = Model::default();
+        let settings = backlash::methods::default_settings("hbm").unwrap();
+        for s in build(&model, &settings) {
+            assert!(s.narrow.chars().count() <= NARROW, "{}: {}", s.name, s.narrow);
+        }
+        let auto: Vec<String> = build(&model, &settings).into_iter().filter(|s| s.zero_is_auto).map(|s| s.name).collect();
+        assert_eq!(auto, ["samples", "step", "step max"]);
     }
 
     #[test]

@@ -74,8 +74,10 @@ impl Theme {
         Style::default().fg(self.foreground).bg(self.background)
     }
 
+    /// Text in a colour on the theme's background (every cell gets it, so a light theme
+    /// never shows the terminal's own background through).
     pub fn fg(&self, color: Color) -> Style {
-        Style::default().fg(color)
+        Style::default().fg(color).bg(self.background)
     }
 
     /// The focused row or active tab.
@@ -88,7 +90,7 @@ impl Theme {
     }
 
     pub fn title(&self) -> Style {
-        Style::default().fg(self.accent).add_modifier(Modifier::BOLD)
+        self.fg(self.accent).add_modifier(Modifier::BOLD)
     }
 
     pub fn series_color(&self, i: usize) -> Color {

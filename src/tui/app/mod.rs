@@ -393,7 +393,9 @@ impl App {
                 return;
             }
         }
-        match text.trim().parse::<f64>() {
+        // `auto` is how the panel shows 0 of such a setting, so it may be typed back.
+        let number = if slider.zero_is_auto && text.trim() == "auto" { Ok(0.0) } else { text.trim().parse::<f64>() };
+        match number {
             Ok(x) if x.is_finite() => {
                 if x < slider.min || x > slider.max {
                     self.message(format!(

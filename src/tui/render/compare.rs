@@ -1,44 +1,125 @@
 //! The compare view: every method at the current parameters, their steady orbits overlaid,
-//! their harmonics side by side, and a table of differences from the exact method.
+//! their harmonics side by side, and a table of differences from the exact method. One
+//! legend above both charts tells each method's line and bar fill.
 
 use super::super::app::App;
-use super::super::sliders::format_number;
-use super::axes::{extent, held_axes, ticks_for};
-use super::{panel, placeholder, Screen};
+use super::axes::{draw_plot, extent};
+use super::number::fit;
+use super::plot::ticks::Tick;
+use super::plot::{legend_lines, Axis, LegendItem, Mark, Plot, Series};
+use super::table::{self, Cell, Column, Row};
+use super::{method_fill, method_stroke, panel, placeholder, Screen};
+use backlash::compare::Comparison;
 use ratatui::layout::{Constraint, Layout, Rect};
-use ratatui::symbols::Marker;
-use ratatui::text::Span;
-use ratatui::widgets::{Axis, Cell, Chart, Dataset, GraphType, LegendPosition, Row, Table};
 use ratatui::Frame;
 
-/// A method's points: its name, its index (for colour and marker) and the points.
-type Labelled = (String, usize, Vec<(f64, f64)>);
+/// The table's columns; the cells of `table_row` follow this order.
+pub const COLUMNS: [Column; 9] = [
+    Column { header: &["method"], drop_order: 0 },
+    Column { header: &["ampl.", "A"], drop_order: 1 },
+    Column { header: &["Δexact", "ΔA"], drop_order: 2 },
+    Column { header: &["h1"], drop_order: 3 },
+    Column { header: &["h2"], drop_order: 7 },
+    Column { header: &["h3"], drop_order: 8 },
+    Column { header: &["period", "per."], drop_order: 4 },
+    Column { header: &["stable", "st."], drop_order: 5 },
+    Column { header: &["ms"], drop_order: 6 },
+];
 
-fn markers(app: &App, i: usize) -> Marker {
-    // Without colours, methods differ by marker.
-    if app.theme().monochrome {
-        [Marker::Braille, Marker::Dot, Marker::Block, Marker::HalfBlock, Marker::Bar][i % 5]
+/// A method's name and its short title, for narrow places.
+fn names(c: &Comparison) -> Vec<String> {
+    let short = backlash::METHODS.iter().find(|m| m.name == c.method).map(|m| m.short.to_string());
+    std::iter::once(c.method.clone()).chain(short).collect()
+}
+
+fn table_row(app: &App, i: usize, c: &Comparison) -> Row {
+    let theme = app.theme();
+    let cells = c.steady.as_ref().map_err(Clone::clone).map(|s| {
+        // Lines below round-off of the main one read as ~0.
+        let main = s.harmonics.first().map_or(0.0, |l| l.amplitude);
+        let h = |k: usize| match s.harmonics.get(k) {
+            Some(l) if l.amplitude < 1e-12 * main => Cell::Text("~0".into()),
+            Some(l) => Cell::Number(l.amplitude),
+            None => Cell::Text("-".into()),
+        };
+        vec![
+            Cell::Number(s.amplitude),
+            c.difference.map_or(Cell::Text("n/a".into()), |d| Cell::Number(d.amplitude)),
+            h(0),
+            h(1),
+            h(2),
+            Cell::Text(s.period.map_or("-".into(), |p| p.to_string())),
+            Cell::Text(s.stable.map_or("n/a", |b| if b { "yes" } else { "no" }).into()),
+            Cell::Digits(c.seconds * 1e3, 2),
+        ]
+    });
+    Row { label: names(c), label_style: theme.fg(theme.series_color(i)), cells }
+}
+
+/// Each method's line sample and bar fill, with its name (short names when the full ones
+/// need more than one line).
+fn legend(app: &App, rows: &[Comparison], room: usize) -> Vec<ratatui::text::Line<'static>> {
+    let theme = app.theme();
+    let items = |short: bool| -> Vec<LegendItem> {
+        rows.iter()
+            .enumerate()
+            .map(|(i, c)| LegendItem {
+                sample: format!("{}{}", Mark::Line(method_stroke(i)).sample(), method_fill(i)),
+                color: theme.series_color(i),
+                name: names(c).pop().filter(|_| short).unwrap_or_else(|| c.method.clone()),
+            })
+            .collect()
+    };
+    let full = legend_lines(&items(false), room, theme);
+    if full.len() <= 1 {
+        full
     } else {
-        Marker::Braille
+        legend_lines(&items(true), room, theme)
     }
 }
 
 pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
     let Some(rows) = app.comparison() else {
-        return placeholder(frame, app, area, " Compare ", "computing every method…");
+        return placeholder(frame, app, area, "Compare", "computing every method…");
     };
     let theme = app.theme();
-    let [charts, table_area] = Layout::vertical([Constraint::Percentage(60), Constraint::Min(8)]).areas(area);
+    let legend = legend(app, rows, area.width as usize);
+    let errors = rows.iter().filter(|r| r.steady.is_err()).count() as u16;
+    let table_height = (3 + rows.len() as u16 + errors).min(area.height / 2);
+    let [legend_area, charts, table_area] = Layout::vertical([
+        Constraint::Length(legend.len() as u16),
+        Constraint::Min(6),
+        Constraint::Length(table_height),
+    ])
+    .areas(area);
+    for (i, line) in legend.iter().enumerate() {
+        frame.buffer_mut().set_line(legend_area.x, legend_area.y + i as u16, line, legend_area.width);
+    }
     let [orbits_area, harmonics_area] =
-        Layout::horizontal([Constraint::Percentage(60), Constraint::Percentage(40)]).areas(charts);
+        Layout::horizontal([Constraint::Percentage(55), Constraint::Percentage(45)]).areas(charts);
+    draw_orbits(frame, app, screen, rows, orbits_area);
+    draw_harmonics(frame, app, screen, rows, harmonics_area);
+    let title = [
+        fit(app.model().omega, 9).map_or("All methods".into(), |w| format!("All methods at ω = {w}")),
+        "perturbation neglects damping".to_string(),
+    ];
+    let block = panel(app, &title, table_area.width);
+    let inner = block.inner(table_area);
+    frame.render_widget(block, table_area);
+    let body: Vec<Row> = rows.iter().enumerate().map(|(i, c)| table_row(app, i, c)).collect();
+    table::draw(frame.buffer_mut(), inner, theme, &COLUMNS, &body);
+}
+
+/// Two excitation periods of each steady orbit.
+fn draw_orbits(frame: &mut Frame, app: &App, screen: &mut Screen, rows: &[Comparison], area: Rect) {
     let period = app.model().period();
-    // Two excitation periods of each orbit.
-    let orbits: Vec<Labelled> = rows
+    let theme = app.theme();
+    let series: Vec<Series> = rows
         .iter()
         .enumerate()
         .filter_map(|(i, c)| {
             let s = c.steady.as_ref().ok()?;
-            let pts = s
+            let pts: Vec<(f64, f64)> = s
                 .orbit
                 .states
                 .iter()
@@ -46,140 +127,44 @@ pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
                 .map(|(k, z)| (k as f64 * s.orbit.dt, z[0]))
                 .take_while(|(t, _)| *t <= 2.0 * period)
                 .collect();
-            Some((c.method.clone(), i, pts))
+            Some(Series::new(c.method.clone(), theme.series_color(i), Mark::Line(method_stroke(i)), pts))
         })
         .collect();
-    let (x, y) = extent(orbits.iter().flat_map(|o| o.2.iter().copied()));
-    let ((xb, xl), (yb, yl)) =
-        held_axes(app, screen, "compare", x, y, ticks_for(orbits_area.width, orbits_area.height));
-    let datasets: Vec<Dataset> = orbits
-        .iter()
-        .map(|(name, i, pts)| {
-            Dataset::default()
-                .name(name.clone())
-                .marker(markers(app, *i))
-                .graph_type(GraphType::Line)
-                .style(theme.fg(theme.series_color(*i)))
-                .data(pts)
+    let (x, y) = extent(series.iter().flat_map(|s| s.points.iter().copied()));
+    let mut plot = Plot::new("compare", vec!["Steady orbits d(t)".to_string(), "two periods".to_string()])
+        .short("Orbits")
+        .x(Axis::fit(x.0, x.1).title("t"))
+        .y(Axis::fit(y.0, y.1))
+        .legend(Vec::new());
+    plot.series = series;
+    draw_plot(frame, app, screen, plot, area);
+}
+
+/// Harmonics 1..K in decades, the methods' bars side by side at each k w.
+fn draw_harmonics(frame: &mut Frame, app: &App, screen: &mut Screen, rows: &[Comparison], area: Rect) {
+    let theme = app.theme();
+    let n = rows.len().max(1);
+    // Bars of every method and a blank per harmonic, in the data's width (borders and the
+    // decade labels off).
+    let columns = area.width.saturating_sub(7) as usize;
+    let orders = (columns / (n + 1)).clamp(1, 8);
+    let amplitudes = |c: &Comparison| -> Vec<(f64, f64)> {
+        c.steady.as_ref().map_or(Vec::new(), |s| {
+            s.harmonics.iter().take(orders).map(|l| (l.order, l.amplitude.max(1e-300).log10())).collect()
         })
-        .collect();
-    let chart = Chart::new(datasets)
-        .block(panel(app, " Steady orbits d(t), two periods "))
-        .x_axis(
-            Axis::default()
-                .title(Span::styled("t", theme.fg(theme.muted)))
-                .bounds(xb)
-                .labels(xl)
-                .style(theme.fg(theme.muted)),
-        )
-        .y_axis(Axis::default().bounds(yb).labels(yl).style(theme.fg(theme.muted)))
-        .legend_position(Some(LegendPosition::TopRight))
-        .hidden_legend_constraints((Constraint::Ratio(1, 1), Constraint::Ratio(1, 1)));
-    frame.render_widget(chart, orbits_area);
-    // Harmonics 1..8 in decades, one marker series per method.
-    let lines: Vec<Labelled> = rows
-        .iter()
-        .enumerate()
-        .filter_map(|(i, c)| {
-            let s = c.steady.as_ref().ok()?;
-            let pts = s
-                .harmonics
-                .iter()
-                .take(8)
-                .map(|l| (l.order + 0.08 * i as f64 - 0.16, l.amplitude.max(1e-300).log10()))
-                .filter(|(_, y)| *y > -9.0)
-                .collect();
-            Some((c.method.clone(), i, pts))
-        })
-        .collect();
-    let top_decade = lines.iter().flat_map(|l| l.2.iter().map(|p| p.1)).fold(-9.0, f64::max).ceil();
-    let bottom = top_decade - 8.0;
-    let shifted: Vec<(usize, Vec<(f64, f64)>)> =
-        lines.iter().map(|(_, i, pts)| (*i, pts.iter().map(|(x, y)| (*x, (y - bottom).max(0.0))).collect())).collect();
-    let datasets: Vec<Dataset> = shifted
-        .iter()
-        .map(|(i, pts)| {
-            Dataset::default()
-                .marker(if theme.monochrome { markers(app, *i) } else { Marker::Block })
-                .graph_type(GraphType::Scatter)
-                .style(theme.fg(theme.series_color(*i)))
-                .data(pts)
-        })
-        .collect();
-    let ylabels: Vec<String> = (0..=4).map(|k| format!("1e{}", (bottom + 2.0 * k as f64) as i64)).collect();
-    let chart = Chart::new(datasets)
-        .block(panel(app, " Harmonics |D_k| "))
-        .x_axis(
-            Axis::default()
-                .bounds([0.0, 8.5])
-                .labels(
-                    (0..=8)
-                        .step_by(2)
-                        .map(|k| if k == 0 { "0".to_string() } else { format!("{k}ω") })
-                        .collect::<Vec<_>>(),
-                )
-                .style(theme.fg(theme.muted)),
-        )
-        .y_axis(Axis::default().bounds([0.0, 8.0]).labels(ylabels).style(theme.fg(theme.muted)));
-    frame.render_widget(chart, harmonics_area);
-    // The table: harmonics h2, h3 only where there is room.
-    let wide = table_area.width >= 75;
-    let mut head = vec!["method", "ampl.", "Δ exact", "h1"];
-    if wide {
-        head.extend(["h2", "h3"]);
+    };
+    let top = rows.iter().flat_map(amplitudes).map(|p| p.1).fold(-9.0, f64::max).ceil() as i32;
+    let bottom = top - 8;
+    let mut plot = Plot::new("harmonics", vec!["Harmonics |D_k|".to_string(), format!("k ≤ {orders}")])
+        .short("|D_k|")
+        .x(Axis::fixed([0.5, orders as f64 + 0.5])
+            .ticks((1..=orders).map(|k| Tick { value: k as f64, label: format!("{k}ω") }).collect()))
+        .y(Axis::decades(bottom, top))
+        .legend(Vec::new());
+    for (i, c) in rows.iter().enumerate() {
+        let offset = i as i16 - (n / 2) as i16;
+        let mark = Mark::Columns { fill: method_fill(i), offset };
+        plot = plot.series(Series::new(c.method.clone(), theme.series_color(i), mark, amplitudes(c)));
     }
-    head.extend(["per.", "stable", "ms"]);
-    let header = Row::new(head).style(theme.title());
-    let body: Vec<Row> = rows
-        .iter()
-        .enumerate()
-        .map(|(i, c)| match &c.steady {
-            Ok(s) => {
-                // Lines below round-off of the main one read as ~0.
-                let main = s.harmonics.first().map_or(0.0, |l| l.amplitude);
-                let h = |k: usize| {
-                    s.harmonics.get(k).map_or(String::new(), |l| {
-                        if l.amplitude < 1e-12 * main {
-                            "~0".into()
-                        } else {
-                            format!("{:.1e}", l.amplitude)
-                        }
-                    })
-                };
-                let delta = c.difference.map_or(String::new(), |d| format!("{:+.1e}", d.amplitude));
-                let mut cells = vec![
-                    Cell::from(Span::styled(c.method.clone(), theme.fg(theme.series_color(i)))),
-                    Cell::from(format_number(s.amplitude)),
-                    Cell::from(delta),
-                    Cell::from(h(0)),
-                ];
-                if wide {
-                    cells.extend([Cell::from(h(1)), Cell::from(h(2))]);
-                }
-                cells.extend([
-                    Cell::from(s.period.map_or("-".into(), |p| p.to_string())),
-                    Cell::from(s.stable.map_or("n/a".into(), |b| if b { "yes".into() } else { "no".to_string() })),
-                    Cell::from(format!("{:.1}", c.seconds * 1e3)),
-                ]);
-                Row::new(cells)
-            }
-            Err(e) => Row::new(vec![
-                Cell::from(Span::styled(c.method.clone(), theme.fg(theme.series_color(i)))),
-                Cell::from(Span::styled(e.clone(), theme.fg(theme.error))),
-            ]),
-        })
-        .collect();
-    let mut widths = vec![Constraint::Length(12), Constraint::Length(8), Constraint::Length(8), Constraint::Length(7)];
-    if wide {
-        widths.extend([Constraint::Length(7), Constraint::Length(7)]);
-    }
-    widths.extend([Constraint::Length(4), Constraint::Length(6), Constraint::Length(6)]);
-    let table = Table::new(body, widths)
-        .header(header)
-        .block(panel(
-            app,
-            format!(" All methods at ω = {} (perturbation neglects damping) ", format_number(app.model().omega)),
-        ))
-        .style(theme.base());
-    frame.render_widget(table, table_area);
+    draw_plot(frame, app, screen, plot, area);
 }

@@ -2,20 +2,16 @@
 //! parts drawn apart and its folds marked, and a cursor at the current w.
 
 use super::super::app::App;
-use super::axes::{extent, held_axes, ticks_for};
-use super::{panel, placeholder, Screen};
+use super::axes::{draw_plot, extent, extent_within};
+use super::number::fit;
+use super::plot::{Axis, Mark, Plot, Series, Stroke};
+use super::{placeholder, Screen};
 use backlash::response::{BifurcationKind, Curve, SweepPoint};
-use ratatui::layout::{Constraint, Rect};
-use ratatui::symbols::Marker;
-use ratatui::text::Span;
-use ratatui::widgets::{Axis, Chart, Dataset, GraphType, LegendPosition};
+use ratatui::layout::Rect;
 use ratatui::Frame;
 
 /// Points of one stability and period.
 type Run = ((Option<bool>, Option<u32>), Vec<(f64, f64)>);
-
-/// One line or scatter of the chart: name, colour, marker, kind, points.
-type Trace = (String, ratatui::style::Color, Marker, GraphType, Vec<(f64, f64)>);
 
 /// Runs of consecutive points with the same stability, for separate line datasets.
 fn runs(points: &[&SweepPoint]) -> Vec<Run> {
@@ -37,100 +33,82 @@ fn runs(points: &[&SweepPoint]) -> Vec<Run> {
     out
 }
 
+/// The branch as one series per kind (stable, unstable, period p), runs broken by NaN.
+fn branch_series<'a>(app: &App, branch: &[&SweepPoint]) -> Vec<Series<'a>> {
+    let theme = app.theme();
+    let mut kinds: Vec<(String, ratatui::style::Color, Stroke, Vec<(f64, f64)>)> = Vec::new();
+    for ((stable, period), run) in runs(branch) {
+        let (name, color, stroke) = match (stable, period) {
+            (_, Some(p)) if p > 1 => (format!("period {p}"), theme.down, Stroke::DashDot),
+            (Some(false), _) => ("unstable".to_string(), theme.unstable, Stroke::Dotted),
+            _ => ("stable".to_string(), theme.up, Stroke::Solid),
+        };
+        match kinds.iter_mut().find(|k| k.0 == name) {
+            Some(k) => {
+                k.3.push((f64::NAN, f64::NAN));
+                k.3.extend(run);
+            }
+            None => kinds.push((name, color, stroke, run)),
+        }
+    }
+    kinds.into_iter().map(|(name, color, stroke, pts)| Series::new(name, color, Mark::Line(stroke), pts)).collect()
+}
+
 pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
     let theme = app.theme();
     if app.sweep_points().is_empty() {
         let why = if app.status().computing { "sweeping…" } else { "no sweep yet" };
-        return placeholder(frame, app, area, " Frequency response ", why);
+        return placeholder(frame, app, area, "Frequency response", why);
     }
     let pick = |c: Curve| -> Vec<&SweepPoint> { app.sweep_points().iter().filter(|p| p.curve == c).collect() };
-    let mut series: Vec<Trace> = Vec::new();
     let line = |pts: &[&SweepPoint]| pts.iter().map(|p| (p.omega, p.amplitude)).collect::<Vec<_>>();
-    let up = pick(Curve::UP);
-    let down = pick(Curve::DOWN);
-    if !up.is_empty() {
-        series.push(("up".into(), theme.up, Marker::Braille, GraphType::Line, line(&up)));
-    }
-    if !down.is_empty() {
-        series.push(("down".into(), theme.down, Marker::Braille, GraphType::Line, line(&down)));
-    }
-    let branch = pick(Curve::Branch);
-    let mut named = (false, false, false);
-    for ((stable, period), run) in runs(&branch) {
-        let (name, color, marker) = match (stable, period) {
-            (_, Some(p)) if p > 1 => {
-                (if named.2 { String::new() } else { format!("period {p}") }, theme.down, Marker::Braille)
-            }
-            (Some(false), _) => (if named.1 { String::new() } else { "unstable".into() }, theme.unstable, Marker::Dot),
-            _ => (if named.0 { String::new() } else { "stable".into() }, theme.up, Marker::Braille),
-        };
-        match (stable, period) {
-            (_, Some(p)) if p > 1 => named.2 = true,
-            (Some(false), _) => named.1 = true,
-            _ => named.0 = true,
-        }
-        series.push((name, color, marker, GraphType::Line, run));
-    }
-    for (d, name, color) in [(Curve::InPhase, "in phase", theme.up), (Curve::OutOfPhase, "out of phase", theme.down)] {
-        let pts = pick(d);
+    let mut series: Vec<Series> = Vec::new();
+    for (curve, name, color, stroke) in
+        [(Curve::UP, "up", theme.up, Stroke::Solid), (Curve::DOWN, "down", theme.down, Stroke::Dashed)]
+    {
+        let pts = pick(curve);
         if !pts.is_empty() {
-            series.push((name.into(), color, Marker::Braille, GraphType::Scatter, line(&pts)));
+            series.push(Series::new(name, color, Mark::Line(stroke), line(&pts)));
         }
     }
-    let marks: Vec<(f64, f64)> =
-        app.response().iter().flat_map(|r| r.bifurcations.iter().map(|b| (b.omega, b.amplitude))).collect();
-    let (x, y) = extent(series.iter().flat_map(|s| s.4.iter().copied()));
-    let x = (x.0.min(app.sweep().from).min(app.model().omega), x.1.max(app.sweep().to).max(app.model().omega));
-    let y = (0.0f64.min(y.0), y.1);
-    let ((xb, xl), (yb, yl)) = held_axes(app, screen, "frequency", x, y, ticks_for(area.width, area.height));
-    let cursor = [(app.model().omega, yb[0]), (app.model().omega, yb[1])];
-    let mut datasets: Vec<Dataset> = series
-        .iter()
-        .map(|(name, color, marker, kind, data)| {
-            let d = Dataset::default().marker(*marker).graph_type(*kind).style(theme.fg(*color)).data(data);
-            if name.is_empty() {
-                d
-            } else {
-                d.name(name.clone())
-            }
-        })
-        .collect();
-    if !marks.is_empty() {
-        datasets.push(
-            Dataset::default()
-                .marker(Marker::Block)
-                .graph_type(GraphType::Scatter)
-                .style(theme.fg(theme.warning))
-                .data(&marks)
-                .name("fold / doubling"),
-        );
+    series.extend(branch_series(app, &pick(Curve::Branch)));
+    for (curve, name, color, mark) in [
+        (Curve::InPhase, "in phase", theme.up, Mark::Dots),
+        (Curve::OutOfPhase, "out of phase", theme.down, Mark::Glyph('·')),
+    ] {
+        let pts = pick(curve);
+        if !pts.is_empty() {
+            series.push(Series::new(name, color, mark, line(&pts)));
+        }
     }
-    datasets.push(
-        Dataset::default()
-            .marker(Marker::Braille)
-            .graph_type(GraphType::Line)
-            .style(theme.fg(theme.cursor))
-            .data(&cursor)
-            .name(format!("ω = {}", super::super::sliders::format_number(app.model().omega))),
-    );
+    let bifurcations = app.response().map(|r| r.bifurcations.as_slice()).unwrap_or_default();
+    for (kind, name, glyph) in [(BifurcationKind::Fold, "fold", '◆'), (BifurcationKind::PeriodDoubling, "doubling", '▲')]
+    {
+        let marks: Vec<(f64, f64)> =
+            bifurcations.iter().filter(|b| b.kind == kind).map(|b| (b.omega, b.amplitude)).collect();
+        if !marks.is_empty() {
+            series.push(Series::new(name, theme.warning, Mark::Glyph(glyph), marks));
+        }
+    }
+    // The sweep range and w on the axis; the amplitudes shown there, from zero.
+    let omega = app.model().omega;
+    let all = || series.iter().flat_map(|s| s.points.iter().copied());
+    let (x, _) = extent(all());
+    let x = (x.0.min(app.sweep().from).min(omega), x.1.max(app.sweep().to).max(omega));
+    let y = extent_within(all(), x);
+    let cursor = fit(omega, 9).map_or("ω".to_string(), |w| format!("ω = {w}"));
+    series.push(Series::new(cursor, theme.cursor, Mark::Rule('┊'), vec![(omega, 0.0)]));
     let progress = match app.status().progress {
-        Some((done, total)) if app.status().computing && total > 0 => format!(" · {done}/{total}"),
-        _ if app.status().computing => " · …".into(),
+        Some((done, total)) if app.status().computing && total > 0 => format!("{done}/{total}"),
+        _ if app.status().computing => "…".into(),
         _ => String::new(),
     };
-    let folds = app.response().map_or(0, |r| r.bifurcations.iter().filter(|b| b.kind == BifurcationKind::Fold).count());
-    let fold_note = if folds > 0 { format!(" · {folds} folds") } else { String::new() };
-    let chart = Chart::new(datasets)
-        .block(panel(app, format!(" Frequency response{fold_note}{progress} ")))
-        .x_axis(
-            Axis::default()
-                .title(Span::styled("ω [rad/s]", theme.fg(theme.muted)))
-                .bounds(xb)
-                .labels(xl)
-                .style(theme.fg(theme.muted)),
-        )
-        .y_axis(Axis::default().bounds(yb).labels(yl).style(theme.fg(theme.muted)))
-        .legend_position(Some(LegendPosition::TopRight))
-        .hidden_legend_constraints((Constraint::Ratio(1, 2), Constraint::Ratio(2, 3)));
-    frame.render_widget(chart, area);
+    let folds = bifurcations.iter().filter(|b| b.kind == BifurcationKind::Fold).count();
+    let fold_note = if folds > 0 { format!("{folds} folds") } else { String::new() };
+    let mut plot = Plot::new("frequency", vec!["Frequency response".to_string(), progress, fold_note])
+        .short("A(ω)")
+        .x(Axis::fit(x.0, x.1).title("ω [rad/s]"))
+        .y(Axis::fit(0.0f64.min(y.0), y.1));
+    plot.series = series;
+    draw_plot(frame, app, screen, plot, area);
 }

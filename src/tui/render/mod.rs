@@ -5,11 +5,15 @@
 mod axes;
 mod compare;
 mod frequency;
+pub mod number;
 mod params;
 mod phase;
+pub mod plot;
 mod popups;
 mod spectrum;
 mod status;
+mod table;
+pub mod text;
 mod time;
 
 use super::app::{App, View};
@@ -17,7 +21,7 @@ use ratatui::buffer::Buffer;
 use ratatui::layout::{Constraint, Layout, Rect};
 use ratatui::style::{Modifier, Style};
 use ratatui::text::{Line, Span};
-use ratatui::widgets::{Block, Paragraph, Tabs, Wrap};
+use ratatui::widgets::{Block, Paragraph, Wrap};
 use ratatui::Frame;
 use std::collections::HashMap;
 
@@ -38,12 +42,15 @@ pub struct Screen {
     pub held: HashMap<&'static str, ([f64; 2], [f64; 2])>,
     /// The app's scale epoch the held scales belong to.
     pub held_epoch: u64,
+    /// Where this frame's plots put their data.
+    pub plots: Vec<plot::PlotFrame>,
 }
 
 pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen) {
     let area = frame.area();
     let theme = app.theme();
     frame.buffer_mut().set_style(area, theme.base());
+    screen.plots.clear();
     if screen.held_epoch != app.scale_epoch() || !app.hold_scale() {
         screen.held.clear();
         screen.held_epoch = app.scale_epoch();
@@ -68,8 +75,10 @@ pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen) {
         44
     } else if area.width >= 90 {
         38
-    } else {
+    } else if area.width >= 70 {
         32
+    } else {
+        28
     };
     let [panel_area, charts] = Layout::horizontal([Constraint::Length(panel_width), Constraint::Min(20)]).areas(body);
     params::draw(frame, app, screen, panel_area);
@@ -85,27 +94,39 @@ pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen) {
     popups::draw(frame, app, area);
 }
 
+/// The method tabs (full titles where they fit with the preset's name, else short ones) and
+/// on the right what is shown, as much as fits.
 fn draw_tabs(frame: &mut Frame, app: &App, area: Rect) {
     let theme = app.theme();
-    let titles: Vec<Line> =
-        backlash::METHODS.iter().enumerate().map(|(i, m)| Line::from(format!("{} {}", i + 1, m.title))).collect();
-    let tabs = Tabs::new(titles)
-        .select(app.method())
-        .style(theme.fg(theme.muted))
-        .highlight_style(theme.selected())
-        .divider(Span::styled("│", theme.fg(theme.border)));
+    let tabs = |short: bool| -> Vec<String> {
+        backlash::METHODS
+            .iter()
+            .enumerate()
+            .map(|(i, m)| format!(" {} {} ", i + 1, if short { m.short } else { m.title }))
+            .collect()
+    };
+    let tabs_width = |t: &[String]| t.iter().map(|x| text::width(x)).sum::<usize>() + t.len().saturating_sub(1);
     let view = match app.view() {
         View::Main => "main",
         View::Compare => "compare (c)",
     };
-    let right = format!(" {} · {} · theme {} ", app.preset().name, view, theme.name);
-    let width = (right.chars().count() as u16).min(area.width / 2);
-    let [left, right_area] = Layout::horizontal([Constraint::Min(10), Constraint::Length(width)]).areas(area);
-    frame.render_widget(tabs, left);
-    frame.render_widget(
-        Paragraph::new(right).style(theme.fg(theme.muted)).alignment(ratatui::layout::Alignment::Right),
-        right_area,
-    );
+    let right = [app.preset().name.clone(), view.to_string(), format!("theme {}", theme.name)];
+    let room = area.width as usize;
+    let full = tabs(false);
+    let titles = if tabs_width(&full) + 2 + text::width(&right[0]) <= room { full } else { tabs(true) };
+    let right = text::fit_parts(&right, room.saturating_sub(tabs_width(&titles) + 2));
+    let mut spans = Vec::new();
+    for (i, t) in titles.into_iter().enumerate() {
+        if i > 0 {
+            spans.push(Span::styled("│", theme.fg(theme.border)));
+        }
+        let style = if i == app.method() { theme.selected() } else { theme.fg(theme.muted) };
+        spans.push(Span::styled(t, style));
+    }
+    frame.render_widget(Paragraph::new(Line::from(spans)).style(theme.base()), area);
+    let width = text::width(&right) as u16 + 1;
+    let right_area = Rect { x: area.right().saturating_sub(width), width: width.min(area.width), ..area };
+    frame.render_widget(Paragraph::new(format!("{right} ")).style(theme.fg(theme.muted)), right_area);
 }
 
 fn draw_main(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
@@ -114,15 +135,22 @@ fn draw_main(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
     let [time_area, spectrum_area] = Layout::horizontal(columns).areas(top);
     let [frequency_area, phase_area] = Layout::horizontal(columns).areas(bottom);
     time::draw(frame, app, screen, time_area);
-    spectrum::draw(frame, app, spectrum_area);
+    spectrum::draw(frame, app, screen, spectrum_area);
     frequency::draw(frame, app, screen, frequency_area);
     phase::draw(frame, app, screen, phase_area);
 }
 
-/// A bordered block with the theme's colours and a title.
-pub fn panel<'a>(app: &App, title: impl Into<Line<'a>>) -> Block<'a> {
-    let theme = app.theme();
-    Block::bordered().border_style(theme.fg(theme.border)).title(title.into().style(theme.title())).style(theme.base())
+/// A bordered block with the theme's colours and a title of parts, as many as fit `width`.
+pub fn panel<'a, S: AsRef<str>>(app: &App, parts: &[S], width: u16) -> Block<'a> {
+    plot::panel_block(app.theme(), format!(" {} ", text::fit_parts(parts, (width as usize).saturating_sub(4))))
+}
+
+/// What tells method `i` apart without colour: its line and its bar fill.
+pub fn method_stroke(i: usize) -> plot::Stroke {
+    plot::Stroke::ALL[i % plot::Stroke::ALL.len()]
+}
+pub fn method_fill(i: usize) -> char {
+    ['█', '▓', '▒', '░', '▚'][i % 5]
 }
 
 /// A panel's body when there is nothing to draw: why.
@@ -130,10 +158,11 @@ pub fn placeholder(frame: &mut Frame, app: &App, area: Rect, title: &str, why: &
     let theme = app.theme();
     let why = if app.status().computing || app.status().error.is_none() { why } else { "no result: see the error" };
     frame.render_widget(
-        Paragraph::new(why.to_string())
-            .wrap(Wrap { trim: true })
-            .style(theme.fg(theme.muted))
-            .block(panel(app, title.to_string())),
+        Paragraph::new(why.to_string()).wrap(Wrap { trim: true }).style(theme.fg(theme.muted)).block(panel(
+            app,
+            &[title],
+            area.width,
+        )),
         area,
     );
 }

@@ -1,7 +1,9 @@
 //! The parameter panel: one row per slider with its symbol, name, value and a bar.
 
 use super::super::app::App;
-use super::super::sliders::{self, Scale};
+use super::super::sliders::{self, Scale, Slider};
+use super::number::fit;
+use super::text::{ellipsize, fit_parts, width};
 use super::{panel, Screen};
 use ratatui::layout::Rect;
 use ratatui::style::Modifier;
@@ -9,39 +11,52 @@ use ratatui::text::{Line, Span};
 use ratatui::widgets::Paragraph;
 use ratatui::Frame;
 
-/// The columns of a row's bar: the last third of the row, at least 6 wide.
+/// The columns of a row's bar: the last third of a wide row, 6 cells of a narrow one.
 pub fn bar_columns(rows: Rect) -> (u16, u16) {
-    let width = (rows.width / 3).max(6).min(rows.width);
+    let width = if rows.width >= 40 { rows.width / 3 } else { 6 }.min(rows.width);
     (rows.x + rows.width - width, width)
+}
+
+/// A number in at most `room` cells, never cut.
+fn number_text(x: f64, room: usize) -> String {
+    fit(x, room).unwrap_or_else(|| "…".into())
+}
+
+/// What the last row says of the focused slider: its range and steps, as much as fits.
+fn hint(s: &Slider, room: usize) -> String {
+    let n = |x: f64| number_text(x, 9);
+    let range = format!("{} .. {}", n(s.min), n(s.max));
+    let parts = match &s.scale {
+        Scale::Linear { step } => vec![range, format!("step {}", n(*step))],
+        Scale::Log => vec![range, "×1.12 steps".into()],
+        Scale::Integer => vec![range, "integer".into()],
+        Scale::Choice(words) => vec![words.join(" | ")],
+        Scale::List => vec![format!("a list like 1,3,5 ({range})")],
+    };
+    let auto = if s.zero_is_auto { vec!["0 = auto".to_string()] } else { Vec::new() };
+    let head = format!("{} {}", s.symbol, s.label(room.saturating_sub(width(&s.symbol) + 1)));
+    let mut all = vec![format!("{head}: {}", parts[0])];
+    all.extend(parts[1..].iter().cloned().chain(auto));
+    if width(&all[0]) > room {
+        all[0] = head;
+        all.insert(1, parts[0].clone());
+    }
+    fit_parts(&all, room)
 }
 
 pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
     let theme = app.theme();
-    let block = panel(app, format!(" Parameters · {} ", backlash::METHODS[app.method()].title));
+    let info = &backlash::METHODS[app.method()];
+    let room = area.width.saturating_sub(4) as usize;
+    let title = if 13 + width(info.title) <= room { info.title } else { info.short };
+    let block = panel(app, &[format!("Parameters · {title}")], area.width);
     let full = block.inner(area);
     frame.render_widget(block, area);
     // The last row tells the focused slider's range and steps.
     let inner = Rect { height: full.height.saturating_sub(1), ..full };
     let hint_area = Rect { y: full.y + full.height.saturating_sub(1), height: full.height.min(1), ..full };
     if let Some(s) = app.sliders().get(app.focus()) {
-        let range = match &s.scale {
-            Scale::Linear { step } => format!(
-                "{} .. {} · step {}",
-                sliders::format_number(s.min),
-                sliders::format_number(s.max),
-                sliders::format_number(*step)
-            ),
-            Scale::Log => {
-                format!("{} .. {} · ×1.12 steps", sliders::format_number(s.min), sliders::format_number(s.max))
-            }
-            Scale::Integer => {
-                format!("{} .. {} · integer", sliders::format_number(s.min), sliders::format_number(s.max))
-            }
-            Scale::Choice(words) => words.join(" | "),
-            Scale::List => format!("a list like 1,3,5 or 0-9 ({} .. {})", s.min, s.max),
-        };
-        let hint = format!("{} {}: {range}", s.symbol, s.name);
-        frame.render_widget(Paragraph::new(hint).style(theme.fg(theme.muted)), hint_area);
+        frame.render_widget(Paragraph::new(hint(s, full.width as usize)).style(theme.fg(theme.muted)), hint_area);
     }
     let height = inner.height as usize;
     // Keep the focused row in view.
@@ -56,23 +71,45 @@ pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
     screen.panel_rows = inner;
     let (bar_start, bar_width) = bar_columns(inner);
     let text_width = (bar_start - inner.x).saturating_sub(1) as usize;
+    let symbol_width = app.sliders().iter().map(|s| width(&s.symbol)).max().unwrap_or(1) + 1;
     let settings = app.method_settings();
+    let most = if text_width >= 30 { 9 } else { 7 };
+    let shown: Vec<(usize, &Slider, Option<f64>, String)> = app
+        .sliders()
+        .iter()
+        .enumerate()
+        .skip(scroll)
+        .take(height)
+        .map(|(i, slider)| {
+            let number = sliders::number(slider, app.model(), app.sweep(), settings);
+            let value = match number {
+                Some(x) if slider.numeric() && !(x == 0.0 && slider.zero_is_auto) && slider.scale != Scale::Integer => {
+                    number_text(x, most)
+                }
+                _ => sliders::text(slider, app.model(), app.sweep(), settings),
+            };
+            (i, slider, number, value)
+        })
+        .collect();
+    // Numbers line up in a column as wide as the widest shown; names get the rest.
+    let value_width = shown.iter().filter(|r| r.1.numeric()).map(|r| width(&r.3)).max().unwrap_or(1).min(most);
     let mut lines = Vec::new();
-    for (i, slider) in app.sliders().iter().enumerate().skip(scroll).take(height) {
+    for (i, slider, number, value) in shown {
         let focused = i == app.focus();
-        let value = sliders::text(slider, app.model(), app.sweep(), settings);
-        let symbol_width = 5;
-        let value_width = value.chars().count().max(6);
-        let name_width = text_width.saturating_sub(symbol_width + value_width + 1);
-        let name: String = slider.name.chars().take(name_width).collect();
-        let left = format!("{:<symbol_width$}{:<name_width$} {:>value_width$}", slider.symbol, name, value);
-        let left: String = left.chars().take(text_width).collect();
+        // Words (a choice) may take the name's room, then are cut with a mark.
+        let rest = text_width.saturating_sub(symbol_width);
+        let value = ellipsize(&value, rest);
+        let value_room = width(&value).max(value_width.min(rest));
+        let name_room = rest.saturating_sub(value_room + 1);
+        let name = if name_room >= 3 { slider.label(name_room) } else { String::new() };
+        let left = format!("{:<symbol_width$}{:<name_room$} {:>value_room$}", slider.symbol, name, value);
         let bar = match slider.scale {
-            Scale::Choice(_) | Scale::List => format!("{:^w$}", "⏎ edit ←→", w = bar_width as usize),
+            Scale::Choice(_) | Scale::List => {
+                let words = if bar_width >= 9 { "⏎ edit ←→" } else { "⏎ ←→" };
+                format!("{words:^w$}", w = bar_width as usize)
+            }
             _ => {
-                let f = sliders::number(slider, app.model(), app.sweep(), settings)
-                    .map(|v| sliders::fraction(slider, v))
-                    .unwrap_or(0.0);
+                let f = number.map(|v| sliders::fraction(slider, v)).unwrap_or(0.0);
                 let filled = ((bar_width as f64 - 1.0) * f).round() as usize;
                 let mut s: String = "━".repeat(filled);
                 s.push('●');

@@ -1,10 +1,12 @@
 //! Popups: help, the preset picker, typed input, and computation errors.
 
 use super::super::app::{App, Popup};
+use super::number::fit;
 use super::panel;
+use super::text::{ellipsize, width, wrap};
 use ratatui::layout::Rect;
 use ratatui::text::{Line, Span};
-use ratatui::widgets::{Clear, List, ListItem, ListState, Paragraph, Wrap};
+use ratatui::widgets::{Clear, List, ListItem, ListState, Paragraph};
 use ratatui::Frame;
 
 fn centered(area: Rect, width: u16, height: u16) -> Rect {
@@ -13,31 +15,44 @@ fn centered(area: Rect, width: u16, height: u16) -> Rect {
     Rect { x: area.x + (area.width - w) / 2, y: area.y + (area.height - h) / 2, width: w, height: h }
 }
 
+/// The help lines for `room` cells: keys, then their words wrapped under themselves.
+fn help_lines<'a>(app: &App, room: usize) -> Vec<Line<'a>> {
+    let theme = app.theme();
+    let keys = crate::tui::keymap::MAIN;
+    let key_width = keys.iter().map(|b| width(b.keys)).max().unwrap_or(0) + 2;
+    let mut lines = Vec::new();
+    for b in keys {
+        for (i, words) in wrap(b.words, room.saturating_sub(key_width + 1).max(8), 3).into_iter().enumerate() {
+            let keys = if i == 0 { b.keys } else { "" };
+            lines.push(Line::from(vec![
+                Span::styled(format!(" {keys:<w$}", w = key_width - 1), theme.title()),
+                Span::styled(words, theme.fg(theme.foreground)),
+            ]));
+        }
+    }
+    let folder = app.user_presets().map_or("(no user folder)".into(), |d| d.display().to_string());
+    lines.push(Line::from(""));
+    for note in [format!("presets: {folder}"), "themes: the themes folder beside it; NO_COLOR picks mono".into()] {
+        lines.push(Line::from(Span::styled(format!(" {}", ellipsize(&note, room - 1)), theme.fg(theme.muted))));
+    }
+    lines
+}
+
 pub fn draw(frame: &mut Frame, app: &App, area: Rect) {
     let theme = app.theme();
     match app.popup() {
         None => {}
         Some(Popup::Help) => {
-            let keys = crate::tui::keymap::MAIN;
-            let rect = centered(area, 84, keys.len() as u16 + 6);
+            let width = area.width.min(84);
+            let lines = help_lines(app, width.saturating_sub(2) as usize);
+            let rect = centered(area, width, lines.len() as u16 + 2);
+            // Where the screen is too short, the notes at the end go first.
+            let shown = lines.len().min(rect.height.saturating_sub(2) as usize);
             frame.render_widget(Clear, rect);
-            let mut lines: Vec<Line> = keys
-                .iter()
-                .map(|b| {
-                    Line::from(vec![
-                        Span::styled(format!(" {:<12}", b.keys), theme.title()),
-                        Span::styled(b.words.to_string(), theme.fg(theme.foreground)),
-                    ])
-                })
-                .collect();
-            lines.push(Line::from(""));
-            let folder = app.user_presets().map_or("(no user folder)".into(), |d| d.display().to_string());
-            lines.push(Line::from(Span::styled(format!(" presets: {folder}"), theme.fg(theme.muted))));
-            lines.push(Line::from(Span::styled(
-                " themes: the themes folder beside it; NO_COLOR picks mono",
-                theme.fg(theme.muted),
-            )));
-            frame.render_widget(Paragraph::new(lines).block(panel(app, " Keys ")).wrap(Wrap { trim: false }), rect);
+            frame.render_widget(
+                Paragraph::new(lines.into_iter().take(shown).collect::<Vec<_>>()).block(panel(app, &["Keys"], width)),
+                rect,
+            );
         }
         Some(Popup::Presets { selected }) => {
             let rect = centered(
@@ -45,58 +60,60 @@ pub fn draw(frame: &mut Frame, app: &App, area: Rect) {
                 area.width.saturating_sub(10).min(110),
                 (app.picker().len() as u16 * 2 + 4).min(area.height - 2),
             );
+            let room = rect.width.saturating_sub(5) as usize;
             frame.render_widget(Clear, rect);
             let items: Vec<ListItem> = app
                 .picker()
                 .iter()
                 .map(|e| {
                     let second = match &e.error {
-                        Some(err) => Line::from(Span::styled(format!("   {err}"), theme.fg(theme.error))),
-                        None => Line::from(Span::styled(format!("   {}", e.description), theme.fg(theme.muted))),
+                        Some(err) => Line::from(Span::styled(format!("   {}", ellipsize(err, room)), theme.fg(theme.error))),
+                        None => Line::from(Span::styled(
+                            format!("   {}", ellipsize(&e.description, room)),
+                            theme.fg(theme.muted),
+                        )),
                     };
-                    ListItem::new(vec![Line::from(Span::styled(format!(" {}", e.name), theme.title())), second])
+                    let name = Line::from(Span::styled(format!(" {}", ellipsize(&e.name, room)), theme.title()));
+                    ListItem::new(vec![name, second])
                 })
                 .collect();
             let mut state = ListState::default().with_selected(Some(*selected));
-            let list =
-                List::new(items).block(panel(app, " Presets · ⏎ load · esc close ")).highlight_style(theme.selected());
+            let block = panel(app, &["Presets", "⏎ load", "esc close"], rect.width);
+            let list = List::new(items).block(block).highlight_style(theme.selected());
             frame.render_stateful_widget(list, rect, &mut state);
         }
         Some(Popup::Input { text }) | Some(Popup::SaveAs { text }) => {
             let title = match app.popup() {
-                Some(Popup::SaveAs { .. }) => " Save preset as (name) ".to_string(),
+                Some(Popup::SaveAs { .. }) => vec!["Save preset as (name)".to_string()],
                 _ => {
                     let s = &app.sliders()[app.focus()];
                     let range = if s.numeric() {
-                        format!(
-                            " {} .. {}",
-                            super::super::sliders::format_number(s.min),
-                            super::super::sliders::format_number(s.max)
-                        )
+                        let n = |x: f64| fit(x, 9).unwrap_or_default();
+                        format!("{} .. {}", n(s.min), n(s.max))
                     } else {
                         String::new()
                     };
-                    format!(" {} ({}){range} ", s.name, s.symbol)
+                    vec![format!("{} ({})", s.name, s.symbol), range]
                 }
             };
             let rect = centered(area, 60, 3);
             frame.render_widget(Clear, rect);
-            frame.render_widget(Paragraph::new(format!("{text}▏")).block(panel(app, title)), rect);
+            frame.render_widget(Paragraph::new(format!("{text}▏")).block(panel(app, &title, rect.width)), rect);
         }
     }
 }
 
-/// A computation error over the charts (not modal: the keys still work).
+/// A computation error over the charts (not modal: the keys still work), wrapped whole.
 pub fn draw_error(frame: &mut Frame, app: &App, area: Rect, error: &str) {
     if app.popup().is_some() {
         return;
     }
     let theme = app.theme();
-    let rect = centered(area, 70.min(area.width), 6);
+    let width = 70.min(area.width);
+    let lines = wrap(error, width.saturating_sub(2) as usize, area.height.saturating_sub(2) as usize);
+    let rect = centered(area, width, lines.len() as u16 + 2);
     frame.render_widget(Clear, rect);
-    let block = panel(app, Span::styled(" error ", theme.fg(theme.error))).border_style(theme.fg(theme.error));
-    frame.render_widget(
-        Paragraph::new(error.to_string()).wrap(Wrap { trim: true }).style(theme.fg(theme.error)).block(block),
-        rect,
-    );
+    let block = panel(app, &["error", "esc closes"], width).border_style(theme.fg(theme.error));
+    let text: Vec<Line> = lines.into_iter().map(|l| Line::from(Span::styled(l, theme.fg(theme.error)))).collect();
+    frame.render_widget(Paragraph::new(text).style(theme.fg(theme.error)).block(block), rect);
 }

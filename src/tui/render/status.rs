@@ -1,6 +1,8 @@
 //! The status line (what ran, how long, progress, the last error) and the key footer.
 
 use super::super::app::App;
+use super::number::fit_digits;
+use super::text::{ellipsize, width};
 use ratatui::layout::Rect;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::Paragraph;
@@ -8,39 +10,60 @@ use ratatui::Frame;
 
 pub fn draw_status(frame: &mut Frame, app: &App, area: Rect) {
     let theme = app.theme();
-    let mut spans = Vec::new();
     let status = app.status();
+    let mut parts: Vec<(String, ratatui::style::Color)> = Vec::new();
     if let Some((method, took)) = &status.ran {
-        spans.push(Span::styled(format!(" {method} ran in {:.1} ms", took.as_secs_f64() * 1e3), theme.fg(theme.ok)));
+        let ms = fit_digits(took.as_secs_f64() * 1e3, 7, 2).unwrap_or_default();
+        parts.push((format!(" {method} ran in {ms} ms"), theme.ok));
     }
     if status.computing {
         let progress = match status.progress {
             Some((done, total)) if total > 0 => format!(" · sweep {done}/{total}"),
             _ => " · computing…".into(),
         };
-        spans.push(Span::styled(progress, theme.fg(theme.warning)));
+        parts.push((progress, theme.warning));
     }
     if app.hold_scale() {
-        spans.push(Span::styled(" · scales held", theme.fg(theme.accent)));
+        parts.push((" · scales held".into(), theme.accent));
     }
     if let Some(message) = &status.message {
-        spans.push(Span::styled(format!(" · {message}"), theme.fg(theme.foreground)));
+        parts.push((format!(" · {message}"), theme.foreground));
     }
     if let Some(error) = &status.error {
-        spans.push(Span::styled(format!(" · error: {error}"), theme.fg(theme.error)));
+        parts.push((format!(" · error: {error}"), theme.error));
+    }
+    // What does not fit is cut with a mark, never mid-word without one.
+    let mut room = area.width as usize;
+    let mut spans = Vec::new();
+    for (text, color) in parts {
+        if room == 0 {
+            break;
+        }
+        let shown = ellipsize(&text, room);
+        room -= width(&shown);
+        spans.push(Span::styled(shown, theme.fg(color)));
     }
     frame.render_widget(Paragraph::new(Line::from(spans)).style(theme.base()), area);
 }
 
 pub fn draw_footer(frame: &mut Frame, app: &App, area: Rect) {
     let theme = app.theme();
-    // The hints of whatever has the keys now, from its keymap.
-    let mut spans = Vec::new();
-    for b in app.keymap() {
-        if let Some((keys, words)) = b.hint {
-            spans.push(Span::styled(format!(" {keys}"), theme.title()));
-            spans.push(Span::styled(format!(" {words} "), theme.fg(theme.muted)));
+    // The hints of whatever has the keys now, from its keymap, whole ones while they fit;
+    // the last ones (help, quit) are kept first.
+    let hints: Vec<(&str, &str)> = app.keymap().iter().filter_map(|b| b.hint).collect();
+    let cost = |(keys, words): &(&str, &str)| width(keys) + width(words) + 3;
+    let mut room = area.width as usize;
+    let mut kept = vec![false; hints.len()];
+    for i in (0..hints.len()).rev().take(2).chain(0..hints.len()) {
+        if !kept[i] && cost(&hints[i]) <= room {
+            kept[i] = true;
+            room -= cost(&hints[i]);
         }
+    }
+    let mut spans = Vec::new();
+    for ((keys, words), _) in hints.iter().zip(&kept).filter(|(_, k)| **k) {
+        spans.push(Span::styled(format!(" {keys}"), theme.title()));
+        spans.push(Span::styled(format!(" {words} "), theme.fg(theme.muted)));
     }
     frame.render_widget(Paragraph::new(Line::from(spans)).style(theme.base()), area);
 }

@@ -1,0 +1,197 @@
+//! A table whose numbers are never cut: each number column is as wide as its numbers need at
+//! full precision where there is room, narrower with fewer digits where there is not, and
+//! dropped (least important first) where even one digit does not fit. A row that failed
+//! shows its error across the whole row, wrapped.
+
+use super::super::theme::Theme;
+use super::number::{fit, fit_digits, significant};
+use super::text::{ellipsize, width, wrap};
+use ratatui::buffer::Buffer;
+use ratatui::layout::Rect;
+use ratatui::style::Style;
+
+/// A cell: a number fitted to its column, or words.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Cell {
+    Number(f64),
+    /// A number worth only this many significant digits (a timing).
+    Digits(f64, usize),
+    Text(String),
+}
+
+impl Cell {
+    /// The number in `width` cells, if it is one and fits.
+    fn fit(&self, width: usize) -> Option<String> {
+        match *self {
+            Cell::Number(x) => fit(x, width),
+            Cell::Digits(x, digits) => fit_digits(x, width, digits),
+            Cell::Text(_) => None,
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy)]
+pub struct Column {
+    /// Header words, longest first: the longest that fits is shown.
+    pub header: &'static [&'static str],
+    /// Columns go in decreasing order of this when there is no room (0: never).
+    pub drop_order: u8,
+}
+
+pub struct Row {
+    /// The first cell's words, longest first.
+    pub label: Vec<String>,
+    pub label_style: Style,
+    /// The other cells, or the error that stands for them.
+    pub cells: Result<Vec<Cell>, String>,
+}
+
+/// Widest a number column grows.
+const NUMBER_WIDTH: usize = 9;
+
+/// The (least, most) width of column `i` (0 is the label column).
+fn widths(columns: &[Column], rows: &[Row], i: usize) -> Option<(usize, usize)> {
+    let header = columns[i].header;
+    let (mut least, mut most) =
+        (header.iter().map(|h| width(h)).min().unwrap_or(0), header.iter().map(|h| width(h)).max().unwrap_or(0));
+    if i == 0 {
+        for r in rows {
+            least = least.max(r.label.iter().map(|l| width(l)).min().unwrap_or(0));
+            most = most.max(r.label.iter().map(|l| width(l)).max().unwrap_or(0));
+        }
+        return Some((least, most));
+    }
+    let cells = rows.iter().filter_map(|r| r.cells.as_ref().ok()?.get(i - 1));
+    let mut need = least;
+    for cell in cells {
+        match cell {
+            Cell::Text(t) => {
+                need = need.max(width(t));
+                most = most.max(width(t));
+            }
+            number => {
+                // The narrowest width that keeps two digits (or one, where two never fit),
+                // and the width of all of them.
+                let two = |w: usize| number.fit(w).is_some_and(|t| significant(&t) >= 2);
+                let narrowest = (1..=NUMBER_WIDTH)
+                    .find(|&w| two(w))
+                    .or_else(|| (1..=NUMBER_WIDTH).find(|&w| number.fit(w).is_some()))?;
+                need = need.max(narrowest);
+                most = most.max(number.fit(NUMBER_WIDTH).map_or(narrowest, |t| width(&t)));
+            }
+        }
+    }
+    Some((need, most.max(need)))
+}
+
+/// The columns shown and their widths in `room` cells (one blank between columns).
+pub fn layout(columns: &[Column], rows: &[Row], room: usize) -> Vec<(usize, usize)> {
+    let mut shown: Vec<(usize, (usize, usize))> =
+        (0..columns.len()).filter_map(|i| widths(columns, rows, i).map(|w| (i, w))).collect();
+    let total = |s: &[(usize, (usize, usize))]| s.iter().map(|(_, (least, _))| least + 1).sum::<usize>();
+    while total(&shown) > room + 1 {
+        let Some(victim) = shown.iter().enumerate().filter(|(_, (i, _))| columns[*i].drop_order > 0).max_by_key(
+            |(_, (i, _))| columns[*i].drop_order,
+        ) else {
+            break;
+        };
+        shown.remove(victim.0);
+    }
+    // Room left goes to digits of the most important columns first, then to the label's
+    // longer words.
+    let mut spare = (room + 1).saturating_sub(total(&shown));
+    let mut order: Vec<usize> = (0..shown.len()).collect();
+    order.sort_by_key(|&k| (shown[k].0 == 0, columns[shown[k].0].drop_order));
+    let mut out: Vec<(usize, usize)> = shown.iter().map(|(i, (least, _))| (*i, *least)).collect();
+    for k in order {
+        let (_, (least, most)) = shown[k];
+        let grow = (most - least).min(spare);
+        out[k].1 += grow;
+        spare -= grow;
+    }
+    out
+}
+
+/// Draws the table in `area`.
+pub fn draw(buf: &mut Buffer, area: Rect, theme: &Theme, columns: &[Column], rows: &[Row]) {
+    let layout = layout(columns, rows, area.width as usize);
+    let mut x = area.x;
+    let starts: Vec<u16> = layout
+        .iter()
+        .map(|(_, w)| {
+            let here = x;
+            x += *w as u16 + 1;
+            here
+        })
+        .collect();
+    if area.height == 0 {
+        return;
+    }
+    for ((i, w), &start) in layout.iter().zip(&starts) {
+        let header = columns[*i].header.iter().find(|h| width(h) <= *w).unwrap_or(&"");
+        buf.set_string(start, area.y, header, theme.title());
+    }
+    let mut y = area.y + 1;
+    for row in rows {
+        if y >= area.bottom() {
+            break;
+        }
+        let label_width = layout.first().map_or(0, |(_, w)| *w);
+        let label = row.label.iter().find(|l| width(l) <= label_width).cloned();
+        let label = label.unwrap_or_else(|| ellipsize(row.label.last().map_or("", |l| l), label_width));
+        buf.set_string(area.x, y, &label, row.label_style);
+        match &row.cells {
+            Ok(cells) => {
+                for ((i, w), &start) in layout.iter().zip(&starts).skip(1) {
+                    let text = match &cells[i - 1] {
+                        Cell::Text(t) => ellipsize(t, *w),
+                        number => number.fit(*w).unwrap_or_default(),
+                    };
+                    buf.set_string(start, y, text, theme.fg(theme.foreground));
+                }
+                y += 1;
+            }
+            Err(error) => {
+                let start = starts.get(1).copied().unwrap_or(area.x + label_width as u16 + 1);
+                let room = area.right().saturating_sub(start) as usize;
+                let lines = wrap(error, room, (area.bottom() - y) as usize);
+                for line in lines {
+                    buf.set_string(start, y, line, theme.fg(theme.error));
+                    y += 1;
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const COLUMNS: [Column; 3] = [
+        Column { header: &["method"], drop_order: 0 },
+        Column { header: &["Δexact"], drop_order: 1 },
+        Column { header: &["h3"], drop_order: 2 },
+    ];
+
+    fn rows() -> Vec<Row> {
+        vec![
+            Row {
+                label: vec!["integration".into(), "Integr.".into()],
+                label_style: Style::default(),
+                cells: Ok(vec![Cell::Number(-2.2e-13), Cell::Number(1.9e-13)]),
+            },
+            Row { label: vec!["ritz".into()], label_style: Style::default(), cells: Err("solver failed".into()) },
+        ]
+    }
+
+    #[test]
+    fn columns_go_before_digits_do() {
+        assert_eq!(layout(&COLUMNS, &rows(), 40), vec![(0, 11), (1, 8), (2, 7)]);
+        // Digits before the label's long words.
+        assert_eq!(layout(&COLUMNS, &rows(), 22), vec![(0, 7), (1, 8), (2, 5)]);
+        // -2.2e-13 needs 6 cells for one digit; the label shortens first.
+        assert_eq!(layout(&COLUMNS, &rows(), 14), vec![(0, 7), (1, 6)]);
+        assert_eq!(layout(&COLUMNS, &rows(), 8), vec![(0, 8)]);
+    }
+}
