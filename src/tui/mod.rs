@@ -3,6 +3,8 @@
 
 pub mod app;
 pub mod export;
+#[cfg(test)]
+mod fixtures;
 pub mod jobs;
 pub mod keymap;
 pub mod measure;

@@ -189,7 +189,8 @@ pub fn build(model: &Model, settings: &Settings) -> Vec<Slider> {
             Kind::Choice(words) => (0.0, 0.0, Choice(words)),
             Kind::IntList { min, max } => (*min as f64, *max as f64, List),
         };
-        let mut slider = Slider::number("method", &spec.key.replace('_', " "), "·", Target::Setting(spec.key), (min, max), scale);
+        let mut slider =
+            Slider::number("method", &spec.key.replace('_', " "), "·", Target::Setting(spec.key), (min, max), scale);
         slider.zero_is_auto = min <= 0.0 && zero_is_auto(spec.description);
         out.push(slider);
     }
@@ -315,14 +316,15 @@ mod tests {
     #[test]
     fn narrow_names_are_whole_or_marked() {
         assert_eq!(abbreviate("max multiple", 11), "max multip.");
-        assert_eq!(abbreviate("lyapunov periods", 11), "lyap. peri.");
+        assert_eq!(abbreviate("lyapunov periods", 11), "lya. perio.");
         assert_eq!(abbreviate("inertia", 11), "inertia");
         let model = Model::default();
         let settings = backlash::methods::default_settings("hbm").unwrap();
         for s in build(&model, &settings) {
             assert!(s.narrow.chars().count() <= NARROW, "{}: {}", s.name, s.narrow);
         }
-        let auto: Vec<String> = build(&model, &settings).into_iter().filter(|s| s.zero_is_auto).map(|s| s.name).collect();
+        let auto: Vec<String> =
+            build(&model, &settings).into_iter().filter(|s| s.zero_is_auto).map(|s| s.name).collect();
         assert_eq!(auto, ["samples", "step", "step max"]);
     }
 

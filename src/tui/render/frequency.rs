@@ -36,22 +36,23 @@ fn runs(points: &[&SweepPoint]) -> Vec<Run> {
 /// The branch as one series per kind (stable, unstable, period p), runs broken by NaN.
 fn branch_series<'a>(app: &App, branch: &[&SweepPoint]) -> Vec<Series<'a>> {
     let theme = app.theme();
-    let mut kinds: Vec<(String, ratatui::style::Color, Stroke, Vec<(f64, f64)>)> = Vec::new();
+    let mut kinds: Vec<Series<'a>> = Vec::new();
     for ((stable, period), run) in runs(branch) {
         let (name, color, stroke) = match (stable, period) {
             (_, Some(p)) if p > 1 => (format!("period {p}"), theme.down, Stroke::DashDot),
             (Some(false), _) => ("unstable".to_string(), theme.unstable, Stroke::Dotted),
             _ => ("stable".to_string(), theme.up, Stroke::Solid),
         };
-        match kinds.iter_mut().find(|k| k.0 == name) {
+        match kinds.iter_mut().find(|k| k.name == name) {
             Some(k) => {
-                k.3.push((f64::NAN, f64::NAN));
-                k.3.extend(run);
+                let points = k.points.to_mut();
+                points.push((f64::NAN, f64::NAN));
+                points.extend(run);
             }
-            None => kinds.push((name, color, stroke, run)),
+            None => kinds.push(Series::new(name, color, Mark::Line(stroke), run)),
         }
     }
-    kinds.into_iter().map(|(name, color, stroke, pts)| Series::new(name, color, Mark::Line(stroke), pts)).collect()
+    kinds
 }
 
 pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
@@ -82,7 +83,8 @@ pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
         }
     }
     let bifurcations = app.response().map(|r| r.bifurcations.as_slice()).unwrap_or_default();
-    for (kind, name, glyph) in [(BifurcationKind::Fold, "fold", '◆'), (BifurcationKind::PeriodDoubling, "doubling", '▲')]
+    for (kind, name, glyph) in
+        [(BifurcationKind::Fold, "fold", '◆'), (BifurcationKind::PeriodDoubling, "doubling", '▲')]
     {
         let marks: Vec<(f64, f64)> =
             bifurcations.iter().filter(|b| b.kind == kind).map(|b| (b.omega, b.amplitude)).collect();

@@ -14,7 +14,13 @@ pub fn fit(x: f64, width: usize) -> Option<String> {
 /// one significant digit, so that a small value never reads as zero.
 pub fn fit_digits(x: f64, width: usize, digits: usize) -> Option<String> {
     if !x.is_finite() {
-        let word = if x.is_nan() { "nan" } else if x > 0.0 { "inf" } else { "-inf" };
+        let word = if x.is_nan() {
+            "nan"
+        } else if x > 0.0 {
+            "inf"
+        } else {
+            "-inf"
+        };
         return (word.len() <= width).then(|| word.to_string());
     }
     if x == 0.0 {

@@ -67,7 +67,9 @@ pub fn draw(frame: &mut Frame, app: &App, area: Rect) {
                 .iter()
                 .map(|e| {
                     let second = match &e.error {
-                        Some(err) => Line::from(Span::styled(format!("   {}", ellipsize(err, room)), theme.fg(theme.error))),
+                        Some(err) => {
+                            Line::from(Span::styled(format!("   {}", ellipsize(err, room)), theme.fg(theme.error)))
+                        }
                         None => Line::from(Span::styled(
                             format!("   {}", ellipsize(&e.description, room)),
                             theme.fg(theme.muted),

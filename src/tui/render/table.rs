@@ -50,7 +50,7 @@ pub struct Row {
 const NUMBER_WIDTH: usize = 9;
 
 /// The (least, most) width of column `i` (0 is the label column).
-fn widths(columns: &[Column], rows: &[Row], i: usize) -> Option<(usize, usize)> {
+fn widths(columns: &[Column], rows: &[Row], i: usize, digits: usize) -> Option<(usize, usize)> {
     let header = columns[i].header;
     let (mut least, mut most) =
         (header.iter().map(|h| width(h)).min().unwrap_or(0), header.iter().map(|h| width(h)).max().unwrap_or(0));
@@ -70,11 +70,11 @@ fn widths(columns: &[Column], rows: &[Row], i: usize) -> Option<(usize, usize)> 
                 most = most.max(width(t));
             }
             number => {
-                // The narrowest width that keeps two digits (or one, where two never fit),
-                // and the width of all of them.
-                let two = |w: usize| number.fit(w).is_some_and(|t| significant(&t) >= 2);
+                // The narrowest width that keeps `digits` digits (or one, where more never
+                // fit), and the width of all of them.
+                let enough = |w: usize| number.fit(w).is_some_and(|t| significant(&t) >= digits);
                 let narrowest = (1..=NUMBER_WIDTH)
-                    .find(|&w| two(w))
+                    .find(|&w| enough(w))
                     .or_else(|| (1..=NUMBER_WIDTH).find(|&w| number.fit(w).is_some()))?;
                 need = need.max(narrowest);
                 most = most.max(number.fit(NUMBER_WIDTH).map_or(narrowest, |t| width(&t)));
@@ -84,15 +84,31 @@ fn widths(columns: &[Column], rows: &[Row], i: usize) -> Option<(usize, usize)> 
     Some((need, most.max(need)))
 }
 
-/// The columns shown and their widths in `room` cells (one blank between columns).
+/// The columns shown and their widths in `room` cells (one blank between columns): numbers
+/// keep two digits where columns can go instead, but the three most important columns keep
+/// one digit rather than go.
 pub fn layout(columns: &[Column], rows: &[Row], room: usize) -> Vec<(usize, usize)> {
+    let two = layout_keeping(columns, rows, room, 2);
+    let one = layout_keeping(columns, rows, room, 1);
+    let important = |l: &[(usize, usize)]| l.iter().filter(|(i, _)| columns[*i].drop_order <= 2).count();
+    if important(&one) > important(&two) {
+        one
+    } else {
+        two
+    }
+}
+
+fn layout_keeping(columns: &[Column], rows: &[Row], room: usize, digits: usize) -> Vec<(usize, usize)> {
     let mut shown: Vec<(usize, (usize, usize))> =
-        (0..columns.len()).filter_map(|i| widths(columns, rows, i).map(|w| (i, w))).collect();
+        (0..columns.len()).filter_map(|i| widths(columns, rows, i, digits).map(|w| (i, w))).collect();
     let total = |s: &[(usize, (usize, usize))]| s.iter().map(|(_, (least, _))| least + 1).sum::<usize>();
     while total(&shown) > room + 1 {
-        let Some(victim) = shown.iter().enumerate().filter(|(_, (i, _))| columns[*i].drop_order > 0).max_by_key(
-            |(_, (i, _))| columns[*i].drop_order,
-        ) else {
+        let Some(victim) = shown
+            .iter()
+            .enumerate()
+            .filter(|(_, (i, _))| columns[*i].drop_order > 0)
+            .max_by_key(|(_, (i, _))| columns[*i].drop_order)
+        else {
             break;
         };
         shown.remove(victim.0);

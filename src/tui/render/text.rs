@@ -76,7 +76,10 @@ mod tests {
 
     #[test]
     fn wrapping_keeps_words_and_marks_what_is_left() {
-        assert_eq!(wrap("solver failed to converge in 40 steps", 14, 5), ["solver failed", "to converge in", "40 steps"]);
+        assert_eq!(
+            wrap("solver failed to converge in 40 steps", 14, 5),
+            ["solver failed", "to converge in", "40 steps"]
+        );
         let two = wrap("solver failed to converge in 40 steps", 14, 2);
         assert_eq!(two.len(), 2);
         assert!(two[1].ends_with('…') && two[1].chars().count() <= 14, "{two:?}");

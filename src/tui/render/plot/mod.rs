@@ -15,13 +15,13 @@ pub mod ticks;
 
 use super::super::theme::Theme;
 use super::text::{fit_parts, width};
+pub use raster::Stroke;
+use raster::{Raster, DOTS_X, DOTS_Y};
 use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;
 use ratatui::style::{Color, Style};
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Block, Widget};
-pub use raster::Stroke;
-use raster::{Raster, DOTS_X, DOTS_Y};
 use std::borrow::Cow;
 use ticks::{Room, Tick};
 
@@ -212,7 +212,15 @@ pub struct Plot<'a> {
 
 impl<'a> Plot<'a> {
     pub fn new(name: &'static str, title: Vec<String>) -> Plot<'a> {
-        Plot { name, title, short: None, x: Axis::fit(0.0, 1.0), y: Axis::fit(0.0, 1.0), series: Vec::new(), legend: None }
+        Plot {
+            name,
+            title,
+            short: None,
+            x: Axis::fit(0.0, 1.0),
+            y: Axis::fit(0.0, 1.0),
+            series: Vec::new(),
+            legend: None,
+        }
     }
     pub fn x(mut self, axis: Axis) -> Self {
         self.x = axis;
@@ -334,7 +342,15 @@ impl<'a> Plot<'a> {
         if title > 0 && last_end + 2 + title <= area.right() {
             buf.set_string(area.right() - title, axis_y + 1, &self.x.title, labels);
         }
-        Some(PlotFrame { name: self.name, data, area, x: xb, y: yb, x_decades: self.x.decades, y_decades: self.y.decades })
+        Some(PlotFrame {
+            name: self.name,
+            data,
+            area,
+            x: xb,
+            y: yb,
+            x_decades: self.x.decades,
+            y_decades: self.y.decades,
+        })
     }
 }
 

@@ -77,9 +77,8 @@ fn the_legend_is_never_over_the_data() {
         let mut plot = Plot::new("t", vec!["Steady orbits".into()]);
         plot.series = many.clone();
         let (buf, frame) = draw(&plot, w, h);
-        let text: String = (0..h)
-            .map(|y| (0..w).map(|x| buf[(x, y)].symbol().to_string()).collect::<String>() + "\n")
-            .collect();
+        let text: String =
+            (0..h).map(|y| (0..w).map(|x| buf[(x, y)].symbol().to_string()).collect::<String>() + "\n").collect();
         for name in ["exact", "hbm"] {
             let at = text.lines().position(|l| l.contains(name)).unwrap_or_else(|| panic!("{name}:\n{text}"));
             assert!((at as u16) < frame.data.y, "{w}x{h}: legend row {at} in the data:\n{text}");

@@ -50,8 +50,7 @@ impl Room {
             })
             .collect();
         spans.sort();
-        spans.iter().all(|&(start, end)| start >= lo && end <= hi)
-            && spans.windows(2).all(|w| w[1].0 > w[0].1 + 1)
+        spans.iter().all(|&(start, end)| start >= lo && end <= hi) && spans.windows(2).all(|w| w[1].0 > w[0].1 + 1)
     }
 }
 
@@ -86,7 +85,7 @@ pub fn label(v: f64, step: f64, largest: f64) -> String {
     if v.abs() < step * 1e-6 {
         return "0".into();
     }
-    if largest >= 1e5 || largest < 1e-3 {
+    if !(1e-3..1e5).contains(&largest) {
         let decimals = (v.abs().log10().floor() - step.log10().floor()).clamp(0.0, 6.0) as usize;
         return format!("{v:.decimals$e}");
     }
@@ -109,10 +108,7 @@ fn multiples(bounds: [f64; 2], step: f64) -> Vec<Tick> {
     let first = (bounds[0] / step - 1e-9).ceil() as i64;
     let last = (bounds[1] / step + 1e-9).floor() as i64;
     let largest = bounds[0].abs().max(bounds[1].abs());
-    (first..=last)
-        .map(|k| times(k as f64, step))
-        .map(|v| Tick { value: v, label: label(v, step, largest) })
-        .collect()
+    (first..=last).map(|k| times(k as f64, step)).map(|v| Tick { value: v, label: label(v, step, largest) }).collect()
 }
 
 /// Bounds and ticks. `fixed`: the bounds stay as given (held scales); otherwise they cover

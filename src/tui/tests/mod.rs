@@ -1,7 +1,11 @@
-//! Snapshot tests of each view (ratatui TestBackend + insta) and tests that drive the app
-//! with key events.
+//! Tests that drive the app with key events and the worker; the snapshots of every view
+//! (from stored results, no solver) are in `views`, what the view prints is checked against
+//! the results in `truth`.
 
-use super::app::{App, Popup, Setup, View};
+mod truth;
+mod views;
+
+use super::app::{App, Popup, Setup};
 use super::jobs::{Msg, Payload};
 use super::render::Screen;
 use super::{compute_now, render, theme};
@@ -13,7 +17,7 @@ use std::path::PathBuf;
 use std::time::Duration;
 
 /// An app on a preset with the built-in themes only and fixed folders: the same everywhere.
-fn app_in(preset_name: &str, user_presets: PathBuf, export_dir: PathBuf) -> App {
+pub fn app_in(preset_name: &str, user_presets: PathBuf, export_dir: PathBuf) -> App {
     let (themes, _) = theme::load_all(None);
     let mut app = App::new(Setup {
         preset: preset::load(preset_name, None).unwrap(),
@@ -28,7 +32,7 @@ fn app_in(preset_name: &str, user_presets: PathBuf, export_dir: PathBuf) -> App 
     app
 }
 
-fn app(preset_name: &str) -> App {
+pub fn app(preset_name: &str) -> App {
     app_in(preset_name, "/home/user/.config/backlash/presets".into(), std::env::temp_dir())
 }
 
@@ -38,21 +42,21 @@ fn settle(app: &mut App) {
     app.blank_timings();
 }
 
-fn frame_with(app: &App, screen: &mut Screen, width: u16, height: u16) -> String {
+pub fn frame_with(app: &App, screen: &mut Screen, width: u16, height: u16) -> String {
     let mut terminal = Terminal::new(TestBackend::new(width, height)).unwrap();
     terminal.draw(|f| render::draw(f, app, screen)).unwrap();
     render::buffer_text(terminal.backend().buffer())
 }
 
-fn frame(app: &App, width: u16, height: u16) -> String {
+pub fn frame(app: &App, width: u16, height: u16) -> String {
     frame_with(app, &mut Screen::default(), width, height)
 }
 
-fn press(app: &mut App, code: KeyCode) {
+pub fn press(app: &mut App, code: KeyCode) {
     app.on_key(KeyEvent::new(code, KeyModifiers::NONE));
 }
 
-fn type_text(app: &mut App, text: &str) {
+pub fn type_text(app: &mut App, text: &str) {
     for _ in 0..20 {
         press(app, KeyCode::Backspace);
     }
@@ -61,91 +65,11 @@ fn type_text(app: &mut App, text: &str) {
     }
 }
 
-fn focus_on(app: &mut App, symbol: &str) {
+pub fn focus_on(app: &mut App, symbol: &str) {
     let target = app.sliders().iter().position(|s| s.symbol == symbol).unwrap();
     while app.focus() != target {
         press(app, KeyCode::Down);
     }
-}
-
-#[test]
-fn main_view_for_each_method() {
-    for (i, name) in ["exact", "integration", "perturbation", "ritz", "hbm"].iter().enumerate() {
-        let mut a = app("table1_b01");
-        a.select_method(i);
-        settle(&mut a);
-        insta::assert_snapshot!(format!("main_{name}"), frame(&a, 120, 40));
-    }
-}
-
-#[test]
-fn compare_view() {
-    let mut a = app("table1_b01");
-    press(&mut a, KeyCode::Char('c'));
-    assert_eq!(a.view(), View::Compare);
-    settle(&mut a);
-    insta::assert_snapshot!("compare", frame(&a, 120, 40));
-}
-
-#[test]
-fn help_popup_lists_the_keymap_and_esc_never_quits() {
-    let mut a = app("table1_b1");
-    settle(&mut a);
-    press(&mut a, KeyCode::Char('?'));
-    assert_eq!(a.popup(), Some(&Popup::Help));
-    let text = frame(&a, 100, 30);
-    for b in super::keymap::MAIN {
-        assert!(text.contains(b.words), "help lacks `{}`", b.words);
-    }
-    insta::assert_snapshot!("help", text);
-    press(&mut a, KeyCode::Esc);
-    assert_eq!(a.popup(), None);
-    press(&mut a, KeyCode::Esc);
-    assert!(!a.quitting(), "Esc with nothing open does not quit");
-}
-
-#[test]
-fn preset_picker_lists_broken_files_with_their_error() {
-    // A fixed-width name: the row is cut at a width that depends on the path length.
-    let dir = std::env::temp_dir().join(format!("backlash-picker-{:010}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    std::fs::write(dir.join("broken.toml"), "name = \"x\"\ndescription = \"y\"\n[model]\ninertia = -1.0\n").unwrap();
-    let mut a = app_in("table1_b1", dir.clone(), std::env::temp_dir());
-    settle(&mut a);
-    press(&mut a, KeyCode::Char('p'));
-    let text = frame(&a, 120, 40).replace(&dir.display().to_string(), "<dir>");
-    std::fs::remove_dir_all(&dir).unwrap();
-    insta::assert_snapshot!("presets", text);
-    // Loading a built-in from the picker.
-    press(&mut a, KeyCode::Down);
-    press(&mut a, KeyCode::Enter);
-    assert_eq!(a.preset().name, "table1_b01");
-    assert_eq!(a.model().drive_clearance, 0.1);
-    assert!(a.pending());
-}
-
-#[test]
-fn an_error_is_shown_not_swallowed() {
-    let mut a = app("table1_b1");
-    a.select_method(2); // perturbation needs an excitation
-    focus_on(&mut a, "Fp1");
-    press(&mut a, KeyCode::Enter);
-    type_text(&mut a, "0");
-    press(&mut a, KeyCode::Enter);
-    assert_eq!(a.model().harmonics[0].amplitude, 0.0);
-    settle(&mut a);
-    assert!(a.status().error.as_deref().unwrap_or("").contains("needs an excitation"));
-    insta::assert_snapshot!("error", frame(&a, 100, 30));
-    press(&mut a, KeyCode::Esc);
-    assert!(a.status().error.is_none(), "Esc closes the error box");
-    assert!(!a.quitting());
-}
-
-#[test]
-fn tiny_terminal_says_so() {
-    let mut a = app("table1_b1");
-    settle(&mut a);
-    insta::assert_snapshot!("tiny", frame(&a, 40, 10));
 }
 
 #[test]
@@ -335,7 +259,7 @@ fn render_command_prints_a_frame() {
     let text =
         super::render_frame(Some("table1_b1"), "exact", RenderView::Main, "100x30", Some("dark"), false).unwrap();
     assert_eq!(text.lines().count(), 30);
-    assert!(text.contains("d(t) from rest"));
+    assert!(text.contains("d(t) · from rest"));
     let ansi = super::render_frame(Some("table1_b1"), "exact", RenderView::Help, "100x30", Some("dark"), true).unwrap();
     assert!(ansi.contains("\u{1b}["));
     let err = |r: anyhow::Result<String>| crate::one_line(&r.unwrap_err());

@@ -1,0 +1,264 @@
+//! What the view prints is true: every number read back from the frame equals its value to
+//! the printed precision, every tick label sits on its value's cell, every cell has the
+//! theme's background, and the marks differ without colour. At 60x20, 80x24, 120x40, 200x60.
+
+use super::super::app::App;
+use super::super::render::number::resolution;
+use super::super::render::plot::probe::{column_of, row_of, x_labels, y_labels};
+use super::super::render::{self, Screen};
+use super::super::sliders;
+use super::views::{computed, SCENARIOS};
+use super::{frame_with, press};
+use backlash::compare::Comparison;
+use ratatui::backend::TestBackend;
+use ratatui::buffer::Buffer;
+use ratatui::crossterm::event::KeyCode;
+use ratatui::Terminal;
+
+const SIZES: [(u16, u16); 4] = [(60, 20), (80, 24), (120, 40), (200, 60)];
+
+fn draw(app: &App, w: u16, h: u16) -> (Buffer, Screen) {
+    let mut terminal = Terminal::new(TestBackend::new(w, h)).unwrap();
+    let mut screen = Screen::default();
+    terminal.draw(|f| render::draw(f, app, &mut screen)).unwrap();
+    (terminal.backend().buffer().clone(), screen)
+}
+
+/// The frame as rows of cells, a char each.
+fn grid(buffer: &Buffer) -> Vec<Vec<char>> {
+    (0..buffer.area.height)
+        .map(|y| (0..buffer.area.width).map(|x| buffer[(x, y)].symbol().chars().next().unwrap_or(' ')).collect())
+        .collect()
+}
+
+/// `text` is a whole number equal to `value` to its last printed digit.
+fn check_number(text: &str, value: f64, what: &str) {
+    let printed: f64 = text.parse().unwrap_or_else(|_| panic!("{what}: `{text}` is not a whole number"));
+    let half = resolution(text).unwrap();
+    assert!((printed - value).abs() <= half * (1.0 + 1e-9), "{what}: `{text}` for {value:e}");
+}
+
+/// Every cell of the compare table, read under its header, against the comparison.
+fn check_table(rows: &[Comparison], cells: &[Vec<char>], size: &str) -> usize {
+    let pattern: Vec<char> = "│method".chars().collect();
+    let at = |r: &Vec<char>| r.windows(pattern.len()).position(|w| w == pattern.as_slice());
+    let Some(header_row) = cells.iter().position(|r| at(r).is_some()) else { panic!("{size}: no table header") };
+    let line = &cells[header_row];
+    let left = at(line).unwrap() + 1;
+    let right = (left..line.len()).find(|&x| line[x] == '│').unwrap();
+    // Header words and where they start.
+    let mut heads: Vec<(usize, String)> = Vec::new();
+    let mut x = left;
+    while x < right {
+        if line[x] == ' ' {
+            x += 1;
+            continue;
+        }
+        let start = x;
+        while x < right && line[x] != ' ' {
+            x += 1;
+        }
+        heads.push((start, line[start..x].iter().collect()));
+    }
+    let mut checked = 0;
+    for row in &cells[header_row + 1..] {
+        let text = |a: usize, b: usize| row[a..b].iter().collect::<String>().trim().to_string();
+        let label = text(left, heads.get(1).map_or(right, |h| h.0));
+        let Some(c) = rows
+            .iter()
+            .find(|c| label == c.method || backlash::METHODS.iter().any(|m| m.name == c.method && m.short == label))
+        else {
+            break;
+        };
+        let Ok(s) = &c.steady else { continue };
+        let main = s.harmonics[0].amplitude;
+        for (k, (start, head)) in heads.iter().enumerate().skip(1) {
+            let end = heads.get(k + 1).map_or(right, |h| h.0);
+            let cell = text(*start, end);
+            let what = format!("{size} {} {head}", c.method);
+            let value = match head.as_str() {
+                "ampl." | "A" => s.amplitude,
+                "Δexact" | "ΔA" => match c.difference {
+                    Some(d) => d.amplitude,
+                    None => continue,
+                },
+                "h1" | "h2" | "h3" => {
+                    let h = s.harmonics[head[1..].parse::<usize>().unwrap() - 1].amplitude;
+                    if cell == "~0" {
+                        assert!(h < 1e-12 * main, "{what}: ~0 for {h:e}");
+                        continue;
+                    }
+                    h
+                }
+                "ms" => c.seconds * 1e3,
+                "period" | "per." => {
+                    assert_eq!(cell, s.period.map_or("-".into(), |p| p.to_string()), "{what}");
+                    continue;
+                }
+                _ => continue,
+            };
+            check_number(&cell, value, &what);
+            checked += 1;
+        }
+    }
+    checked
+}
+
+/// Every value of the parameter panel against its slider.
+fn check_panel(app: &App, screen: &Screen, cells: &[Vec<char>], size: &str) -> usize {
+    let rows = screen.panel_rows;
+    let (bar, _) = render::params_bar_columns(rows);
+    let mut checked = 0;
+    for (k, slider) in app.sliders().iter().enumerate().skip(screen.panel_scroll).take(rows.height as usize) {
+        let row = &cells[(rows.y as usize) + k - screen.panel_scroll];
+        let text: String = row[rows.x as usize..bar as usize].iter().collect();
+        let value = text.split_whitespace().last().unwrap_or_default();
+        match sliders::number(slider, app.model(), app.sweep(), app.method_settings()) {
+            Some(x) if slider.zero_is_auto && x == 0.0 => assert_eq!(value, "auto", "{size} {}", slider.name),
+            Some(x) if slider.numeric() => {
+                check_number(value, x, &format!("{size} {}", slider.name));
+                checked += 1;
+            }
+            _ => {}
+        }
+    }
+    checked
+}
+
+#[test]
+fn numbers_are_true_to_their_printed_precision_at_every_size() {
+    for name in ["b01-compare-0.7", "b01-compare-0.85"] {
+        let a = computed(name);
+        for (w, h) in SIZES {
+            let (buffer, screen) = draw(&a, w, h);
+            let cells = grid(&buffer);
+            let size = format!("{name} {w}x{h}");
+            let table = check_table(a.comparison().unwrap(), &cells, &size);
+            assert!(table >= 5 * 3, "{size}: only {table} numbers in the table");
+            assert!(check_panel(&a, &screen, &cells, &size) >= 5, "{size}");
+            let text: String = cells.iter().map(|r| r.iter().collect::<String>() + "\n").collect();
+            let omega = text.split("ω = ").nth(1).and_then(|t| t.split_whitespace().next()).expect("ω readout");
+            check_number(omega, a.model().omega, &format!("{size} ω"));
+        }
+    }
+    // The hbm settings whose 0 means automatic, scrolled into view.
+    let mut a = computed("b01-hbm");
+    press(&mut a, KeyCode::End);
+    for (w, h) in SIZES {
+        let (buffer, screen) = draw(&a, w, h);
+        check_panel(&a, &screen, &grid(&buffer), &format!("hbm {w}x{h}"));
+        let text = frame_with(&a, &mut Screen::default(), w, h);
+        assert!(text.contains("auto"), "{w}x{h}: samples, step and step max show auto\n{text}");
+    }
+}
+
+#[test]
+fn tick_labels_sit_where_their_values_are_drawn() {
+    for name in SCENARIOS {
+        let a = computed(name);
+        for (w, h) in SIZES {
+            let (buffer, screen) = draw(&a, w, h);
+            let mut labels = 0;
+            for frame in &screen.plots {
+                let what = format!("{name} {w}x{h} {}", frame.name);
+                for (centre, v) in x_labels(&buffer, frame) {
+                    let at = column_of(frame, v);
+                    assert!((centre - at).abs() <= 1, "{what}: x label {v} centred at {centre}, drawn at {at}");
+                    labels += 1;
+                }
+                for (row, v) in y_labels(&buffer, frame) {
+                    let at = row_of(frame, v);
+                    assert!((row - at).abs() <= 1, "{what}: y label {v} on row {row}, drawn on {at}");
+                }
+            }
+            if w >= 80 && !screen.plots.is_empty() {
+                assert!(labels >= 2 * screen.plots.len(), "{name} {w}x{h}: {labels} x labels");
+            }
+        }
+    }
+}
+
+#[test]
+fn every_cell_has_the_theme_background() {
+    for theme in ["dark", "light"] {
+        for name in ["b01-hbm", "b01-compare-0.7", "b1-perturbation-unforced"] {
+            let mut a = computed(name);
+            while a.theme().name != theme {
+                press(&mut a, KeyCode::Char('t'));
+            }
+            let t = a.theme().clone();
+            for (w, h) in SIZES {
+                let (buffer, _) = draw(&a, w, h);
+                for (i, cell) in buffer.content.iter().enumerate() {
+                    let (x, y) = (i as u16 % w, i as u16 / w);
+                    assert!(
+                        cell.bg == t.background || cell.bg == t.selection,
+                        "{theme} {name} {w}x{h}: cell ({x}, {y}) `{}` has {:?}",
+                        cell.symbol(),
+                        cell.bg
+                    );
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn each_method_has_its_own_bar_without_colour() {
+    let mut a = computed("b01-compare-0.7");
+    while !a.theme().monochrome {
+        press(&mut a, KeyCode::Char('t'));
+    }
+    for (w, h) in SIZES {
+        let (buffer, screen) = draw(&a, w, h);
+        let bars = screen.plots.iter().find(|p| p.name == "harmonics").expect("the harmonics chart");
+        let d = bars.data;
+        let cells: String = (d.y..d.bottom())
+            .flat_map(|y| (d.x..d.right()).map(move |x| (x, y)))
+            .map(|p| buffer[p].symbol().to_string())
+            .collect();
+        for i in 0..5 {
+            let fill = render::method_fill(i);
+            assert!(cells.contains(fill), "{w}x{h}: no bar of method {i} ({fill})");
+        }
+    }
+}
+
+#[test]
+fn at_80x24_names_and_titles_are_whole() {
+    let a = computed("b01-exact");
+    let text = frame_with(&a, &mut Screen::default(), 80, 24);
+    let tabs = text.lines().next().unwrap();
+    for m in backlash::METHODS {
+        assert!(tabs.contains(m.short), "tab {} missing: {tabs}", m.short);
+    }
+    for title in ["Parameters · Exact piecewise", "d(t)", "Spectrum |D|", "Frequency response", "Phase plane"] {
+        assert!(text.contains(title), "title `{title}` cut:\n{text}");
+    }
+    assert!(!text.contains("stiffne ") && text.contains("stiffness"), "{text}");
+    let compare = frame_with(&computed("b01-compare-0.7"), &mut Screen::default(), 80, 24);
+    for title in ["Steady orbits d(t)", "Harmonics |D_k|", "All methods at ω = 0.7"] {
+        assert!(compare.contains(title), "title `{title}` cut:\n{compare}");
+    }
+}
+
+#[test]
+fn an_error_in_the_table_wraps_across_its_row() {
+    use super::super::jobs::{Msg, Payload};
+    let mut a = computed("b01-compare-0.7");
+    let mut rows = a.comparison().unwrap().to_vec();
+    let error = "the minimiser stopped after 200000 residual evaluations without converging";
+    rows[3].steady = Err(error.into());
+    rows[3].difference = None;
+    let generation = a.job().generation;
+    a.on_message(Msg { generation, payload: Payload::Compare(rows), elapsed: Default::default() });
+    for (w, h) in SIZES {
+        let text = frame_with(&a, &mut Screen::default(), w, h);
+        let words: Vec<&str> = text.split(['│', ' ', '\n']).filter(|t| !t.is_empty()).collect();
+        let shown: Vec<&str> = error.split(' ').filter(|word| words.contains(word)).collect();
+        // Whole words in order, the rest marked with an ellipsis.
+        let all = shown.len() == error.split(' ').count();
+        assert!(all || text.contains('…'), "{w}x{h}: {shown:?}\n{text}");
+        assert!(shown.len() >= 3, "{w}x{h}: {shown:?}\n{text}");
+    }
+}
