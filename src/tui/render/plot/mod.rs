@@ -262,7 +262,8 @@ impl<'a> Plot<'a> {
         let first = title.first().map_or(0, |t| width(t));
         let short = self.short.as_ref().map_or(first, |t| width(t));
         let beside = |w: usize| !items.is_empty() && w + legend_width + 3 <= room;
-        let on_border = beside(first) || beside(short);
+        // The short title only where a row of data is dear.
+        let on_border = beside(first) || (area.height < 16 && beside(short));
         let title_room = if on_border { room - legend_width - 3 } else { room };
         if let (Some(head), Some(s)) = (title.first_mut(), &self.short) {
             if width(head) > title_room {

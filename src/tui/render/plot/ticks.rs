@@ -34,23 +34,31 @@ impl Room {
 
     /// The ticks whose labels fit without touching (one blank between labels across, one row
     /// down), with the first and last kept where they fit.
-    fn fits(&self, bounds: [f64; 2], ticks: &[Tick]) -> bool {
+    fn span(&self, bounds: [f64; 2], t: &Tick) -> (i64, i64) {
+        let c = self.cell(bounds, t.value);
+        let len = if self.horizontal { t.label.chars().count() as i64 } else { 1 };
+        let start = c - (len - 1) / 2;
+        (start, start + len - 1)
+    }
+
+    /// The ticks whose labels fit inside the room (a label at an end may not), if the kept
+    /// ones do not touch.
+    fn keep(&self, bounds: [f64; 2], ticks: Vec<Tick>) -> Option<Vec<Tick>> {
         let (lo, hi) = if self.horizontal {
             (-(self.overhang.0 as i64), self.cells as i64 - 1 + self.overhang.1 as i64)
         } else {
             (0, self.cells as i64 - 1)
         };
-        let mut spans: Vec<(i64, i64)> = ticks
-            .iter()
-            .map(|t| {
-                let c = self.cell(bounds, t.value);
-                let len = if self.horizontal { t.label.chars().count() as i64 } else { 1 };
-                let start = c - (len - 1) / 2;
-                (start, start + len - 1)
+        let kept: Vec<Tick> = ticks
+            .into_iter()
+            .filter(|t| {
+                let (start, end) = self.span(bounds, t);
+                start >= lo && end <= hi
             })
             .collect();
+        let mut spans: Vec<(i64, i64)> = kept.iter().map(|t| self.span(bounds, t)).collect();
         spans.sort();
-        spans.iter().all(|&(start, end)| start >= lo && end <= hi) && spans.windows(2).all(|w| w[1].0 > w[0].1 + 1)
+        spans.windows(2).all(|w| w[1].0 > w[0].1 + 1).then_some(kept)
     }
 }
 
@@ -136,14 +144,14 @@ pub fn fit(lo: f64, hi: f64, fixed: bool, room: Room) -> ([f64; 2], Vec<Tick>) {
     // that stretch the data's range by a quarter at most; close bounds with one label.
     let close = |step: f64, least: usize| {
         let bounds = bounds_for(minor(step));
-        let ticks = multiples(bounds, step);
-        (ticks.len() >= least && room.fits(bounds, &ticks)).then_some((bounds, ticks))
+        let ticks = room.keep(bounds, multiples(bounds, step))?;
+        (ticks.len() >= least).then_some((bounds, ticks))
     };
     let whole = |step: f64| {
         let bounds = bounds_for(step);
-        let ticks = multiples(bounds, step);
+        let ticks = room.keep(bounds, multiples(bounds, step))?;
         let snug = bounds[1] - bounds[0] <= 1.25 * (hi - lo);
-        (snug && ticks.len() >= 2 && room.fits(bounds, &ticks)).then_some((bounds, ticks))
+        (snug && ticks.len() >= 2).then_some((bounds, ticks))
     };
     let found = steps.iter().find_map(|&s| close(s, 2)).or_else(|| steps.iter().find_map(|&s| whole(s)));
     let found = found.or_else(|| steps.iter().find_map(|&s| close(s, 1)));
@@ -156,8 +164,7 @@ pub fn thin(ticks: &[Tick], bounds: [f64; 2], room: Room) -> Vec<Tick> {
     let inside: Vec<Tick> =
         ticks.iter().filter(|t| t.value >= bounds[0] - 1e-9 && t.value <= bounds[1] + 1e-9).cloned().collect();
     for n in 1..=inside.len().max(1) {
-        let kept: Vec<Tick> = inside.iter().step_by(n).cloned().collect();
-        if room.fits(bounds, &kept) {
+        if let Some(kept) = room.keep(bounds, inside.iter().step_by(n).cloned().collect()) {
             return kept;
         }
     }
@@ -194,7 +201,7 @@ mod tests {
         for cells in [8u16, 13, 20, 37, 90] {
             let room = across(cells);
             let (b, ticks) = fit(-0.0565, 0.0965, false, room);
-            assert!(room.fits(b, &ticks), "{cells}: {ticks:?}");
+            assert_eq!(room.keep(b, ticks.clone()).as_ref(), Some(&ticks), "{cells}: {ticks:?}");
         }
     }
 }
