@@ -59,6 +59,10 @@ const BUILT_IN: &[(&str, &str)] = &[
     ("free_play", include_str!("../presets/free_play.toml")),
     ("linear", include_str!("../presets/linear.toml")),
     ("engine_i4", include_str!("../presets/engine_i4.toml")),
+    ("kahraman_singh", include_str!("../presets/kahraman_singh.toml")),
+    ("spur_mesh", include_str!("../presets/spur_mesh.toml")),
+    ("clutch_damper", include_str!("../presets/clutch_damper.toml")),
+    ("clutch_damper_asymmetric", include_str!("../presets/clutch_damper_asymmetric.toml")),
 ];
 
 pub const DEFAULT_PRESET: &str = "table1_b1";

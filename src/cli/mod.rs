@@ -10,6 +10,7 @@ use args::{Command, MethodArgs, ModelArgs, ViewArg};
 use backlash::analysis;
 use backlash::compare::{all_methods, compare};
 use backlash::methods::{self, Method};
+use backlash::model::{ContactStage, CosineTerm, MeshStiffness, Side};
 use backlash::preset::{self, Preset};
 use backlash::response::SweepRequest;
 use backlash::spectrum::{spectrum, Window};
@@ -50,6 +51,17 @@ pub fn build_preset(args: &ModelArgs) -> Result<Preset> {
     if !args.harmonic.is_empty() {
         model.harmonics = args.harmonic.iter().map(|h| parse_harmonic(h)).collect::<Result<_>>()?;
     }
+    if !args.stage.is_empty() {
+        model.stages = args.stage.iter().map(|s| parse_stage(s)).collect::<Result<_>>()?;
+    }
+    if !args.mesh_harmonic.is_empty() {
+        let terms = args.mesh_harmonic.iter().map(|t| parse_term(t, "--mesh-harmonic")).collect::<Result<_>>()?;
+        model.mesh = MeshStiffness::Fourier(terms);
+    }
+    if !args.te_harmonic.is_empty() {
+        model.transmission_error =
+            args.te_harmonic.iter().map(|t| parse_term(t, "--te-harmonic")).collect::<Result<_>>()?;
+    }
     for item in &args.set {
         let (key, value) = item.split_once('=').with_context(|| format!("--set `{item}`: expected KEY=VALUE"))?;
         let value = number(value, &format!("--set {key}"))?;
@@ -60,6 +72,34 @@ pub fn build_preset(args: &ModelArgs) -> Result<Preset> {
     }
     model.validate()?;
     Ok(preset)
+}
+
+fn parse_stage(text: &str) -> Result<ContactStage> {
+    let parts: Vec<&str> = text.split(':').map(str::trim).collect();
+    let [side, at, stiffness] = parts[..] else {
+        bail!("--stage `{text}`: expected SIDE:AT:STIFFNESS, e.g. drive:0.3:2")
+    };
+    let side = match side {
+        "drive" => Side::Drive,
+        "back" => Side::Back,
+        other => bail!("--stage `{text}`: side `{other}` is not drive or back"),
+    };
+    Ok(ContactStage { side, at: number(at, "--stage AT")?, stiffness: number(stiffness, "--stage STIFFNESS")? })
+}
+
+/// N:AMP:PHASE (the phase may be left out) of a mesh-stiffness or transmission-error term.
+fn parse_term(text: &str, flag: &str) -> Result<CosineTerm> {
+    let parts: Vec<&str> = text.split(':').collect();
+    if !(2..=3).contains(&parts.len()) {
+        bail!("{flag} `{text}`: expected N:AMP:PHASE");
+    }
+    let order: u32 = parts[0]
+        .trim()
+        .parse()
+        .map_err(|_| anyhow::anyhow!("{flag} `{text}`: order `{}` is not a positive integer", parts[0]))?;
+    let amplitude = number(parts[1], &format!("{flag} amplitude"))?;
+    let phase = if parts.len() == 3 { number(parts[2], &format!("{flag} phase"))? } else { 0.0 };
+    Ok(CosineTerm { order, amplitude, phase })
 }
 
 fn parse_harmonic(text: &str) -> Result<Harmonic> {
@@ -318,17 +358,18 @@ pub fn run(command: Command) -> Result<()> {
                 .into_iter()
                 .filter_map(|u| u.preset.ok().map(|p| p.name))
                 .collect();
+            let width = preset::built_in_names().iter().map(|n| n.len()).max().unwrap_or(12);
             for p in preset::built_in() {
                 let note = if overridden.contains(&p.name) { " (overridden by your own)" } else { "" };
-                text.push_str(&format!("{:<12} {}{note}\n", p.name, p.description));
+                text.push_str(&format!("{:<width$} {}{note}\n", p.name, p.description));
             }
             if let Some(dir) = user {
                 for user in preset::user_presets(&dir) {
                     match user.preset {
                         Ok(p) => {
-                            text.push_str(&format!("{:<12} {} ({})\n", p.name, p.description, user.path.display()))
+                            text.push_str(&format!("{:<width$} {} ({})\n", p.name, p.description, user.path.display()))
                         }
-                        Err(e) => text.push_str(&format!("{:<12} error: {e}\n", "(broken)")),
+                        Err(e) => text.push_str(&format!("{:<width$} error: {e}\n", "(broken)")),
                     }
                 }
             }

@@ -6,8 +6,8 @@
 use super::jobs::{self, MainResult, Msg, Payload};
 use super::App;
 use backlash::compare::{Comparison, Difference};
-use backlash::response::{Bifurcation, BifurcationKind, Curve, Direction, FrequencyResponse, SweepPoint};
 use backlash::rattle::{Rattle, Regime};
+use backlash::response::{Bifurcation, BifurcationKind, Curve, Direction, FrequencyResponse, SweepPoint};
 use backlash::solution::{Line, Orbit, Stability};
 use backlash::spectrum::Spectrum;
 use backlash::SteadyState;

@@ -181,23 +181,55 @@ impl Ritz {
     /// The linear steady state with the stiffness of the linear fit: a start away from folds.
     fn linear_guess(&self, model: &Model) -> Result<DVector<f64>> {
         let k_lin = model.stiffness_per_inertia() * fit_restoring(model, default_range(model), 1)?.coefficient(1);
+        Ok(self.response_about(model, model.mean_force / k_lin, k_lin))
+    }
+
+    /// The linear response about the static equilibrium fs(d) = Fm I / K with the slope
+    /// there, where that equilibrium lies in contact (beyond a clearance): with free play the
+    /// linear guess can sit inside the clearance, where J has no slope to leave it by.
+    fn contact_guess(&self, model: &Model) -> Option<DVector<f64>> {
+        let fs = model.restoring_function();
+        let target = model.mean_force / model.stiffness_per_inertia();
+        let clearance = fs.clearance()?;
+        let region = (0..fs.slopes.len()).find(|&i| {
+            let (lo, hi) = fs.bounds(i);
+            let (a, b) = (fs.slopes[i] * lo + fs.offsets[i], fs.slopes[i] * hi + fs.offsets[i]);
+            fs.slopes[i] > 0.0 && a.min(b) <= target && target <= a.max(b) || (lo.is_infinite() && hi.is_infinite())
+        })?;
+        if region == clearance {
+            return None;
+        }
+        let static_d = (target - fs.offsets[region]) / fs.slopes[region];
+        Some(self.response_about(model, static_d, model.stiffness_per_inertia() * fs.slopes[region]))
+    }
+
+    /// The linear response to the excitation with stiffness `k_lin` about the mean `mean`.
+    fn response_about(&self, model: &Model, mean: f64, k_lin: f64) -> DVector<f64> {
         let c = model.damping_per_inertia();
         let mut p = DVector::zeros(1 + 2 * self.orders.len());
-        p[0] = model.mean_force / k_lin;
-        for h in &model.harmonics {
-            if let Some(j) = self.orders.iter().position(|&k| k == h.order) {
-                // Fp sin(W t + phi) -> X = Fp / (k - W^2 + i c W): d = Re X sin(.) + Im X cos(.)
-                let w = h.order as f64 * model.omega;
+        p[0] = mean;
+        // The excitation harmonics, and the transmission error as the force k e(t) it makes in
+        // contact (cos(x) = sin(x + pi/2)), each as (order, amplitude, phase) of a sine.
+        let forcing = model.harmonics.iter().map(|h| (h.order, h.amplitude, h.phase)).chain(
+            model
+                .transmission_error
+                .iter()
+                .map(|e| (e.order * model.mesh_order, k_lin * e.amplitude, e.phase + std::f64::consts::FRAC_PI_2)),
+        );
+        for (order, amplitude, phase) in forcing {
+            if let Some(j) = self.orders.iter().position(|&k| k == order) {
+                // F sin(W t + phi) -> X = F / (k - W^2 + i c W): d = Re X sin(.) + Im X cos(.)
+                let w = order as f64 * model.omega;
                 let (re, im) = (k_lin - w * w, c * w);
                 let norm = re * re + im * im;
-                let (xr, xi) = (h.amplitude * re / norm, -h.amplitude * im / norm);
-                let (s, co) = h.phase.sin_cos();
+                let (xr, xi) = (amplitude * re / norm, -amplitude * im / norm);
+                let (s, co) = phase.sin_cos();
                 // xr sin(Wt + phi) + xi cos(Wt + phi) in sin(Wt), cos(Wt)
-                p[1 + 2 * j] = xr * co - xi * s;
-                p[2 + 2 * j] = xr * s + xi * co;
+                p[1 + 2 * j] += xr * co - xi * s;
+                p[2 + 2 * j] += xr * s + xi * co;
             }
         }
-        Ok(p)
+        p
     }
 
     /// The trial coefficients nearest a hinted orbit.
@@ -220,8 +252,19 @@ impl Ritz {
         let guess = match (&start.warm, &start.hint) {
             (Some(w), _) if w.len() == grid.unknowns() => DVector::from_column_slice(w),
             (_, Some(h)) if (h.base - model.omega).abs() <= 1e-12 * model.omega => self.guess_from_hint(h),
-            _ => self.linear_guess(model)?,
+            _ => {
+                // From nothing: the linear response, and where the static load holds the teeth
+                // in contact, the response about that contact too; the smaller J wins.
+                let first = self.minimize(grid.clone(), self.linear_guess(model)?, model, control)?;
+                let Some(contact) = self.contact_guess(model) else { return Ok(first) };
+                let second = self.minimize(grid, contact, model, control)?;
+                return Ok(if second.residual_j < first.residual_j { second } else { first });
+            }
         };
+        self.minimize(grid, guess, model, control)
+    }
+
+    fn minimize(&self, grid: Grid, guess: DVector<f64>, model: &Model, control: &Control) -> Result<Solution> {
         match self.minimizer {
             Minimizer::LevenbergMarquardt => self.by_normal_equations(grid, guess, control),
             Minimizer::Minpack => self.by_minpack(grid, guess),
