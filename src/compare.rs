@@ -139,3 +139,117 @@ pub fn all_methods() -> Vec<Candidate> {
         .map(|info| (info.name, methods::default_settings(info.name).and_then(|s| methods::build(&s))))
         .collect()
 }
+
+/// One method's frequency response over a range, against the exact method's.
+#[derive(Debug, Clone, Serialize)]
+pub struct ResponseComparison {
+    pub method: String,
+    pub title: String,
+    /// The response, or the error that stopped the method (or its build).
+    #[serde(serialize_with = "serialize_response")]
+    pub response: std::result::Result<crate::response::FrequencyResponse, String>,
+    /// The largest distance in amplitude from the exact method's sweeps over the range.
+    pub deviation: Option<f64>,
+    pub seconds: f64,
+}
+
+fn serialize_response<S: serde::Serializer>(
+    r: &std::result::Result<crate::response::FrequencyResponse, String>,
+    s: S,
+) -> std::result::Result<S::Ok, S::Error> {
+    match r {
+        Ok(response) => response.serialize(s),
+        Err(e) => {
+            use serde::ser::SerializeMap;
+            let mut map = s.serialize_map(Some(1))?;
+            map.serialize_entry("error", e)?;
+            map.end()
+        }
+    }
+}
+
+/// The amplitudes of a response's curves at w: each curve in its own order (a branch in
+/// arc-length order may pass w several times), interpolated between neighbouring points,
+/// except across a sweep's jump (where the sweep says nothing in between).
+fn amplitudes_at(response: &crate::response::FrequencyResponse, omega: f64) -> Vec<f64> {
+    use crate::response::{Curve, JUMP_RATIO};
+    let mut out = Vec::new();
+    for curve in [Curve::UP, Curve::DOWN, Curve::Branch, Curve::InPhase, Curve::OutOfPhase] {
+        let points: Vec<&crate::response::SweepPoint> = response.points.iter().filter(|p| p.curve == curve).collect();
+        for w in points.windows(2) {
+            let (lo, hi) = (w[0].omega.min(w[1].omega), w[0].omega.max(w[1].omega));
+            if !(lo <= omega && omega <= hi) || w[0].period != w[1].period {
+                continue;
+            }
+            let (a, b) = (w[0].amplitude, w[1].amplitude);
+            if matches!(curve, Curve::Sweep(_)) && a.abs().max(b.abs()) > JUMP_RATIO * a.abs().min(b.abs()) {
+                continue;
+            }
+            let span = w[1].omega - w[0].omega;
+            out.push(if span == 0.0 { a } else { a + (b - a) * (omega - w[0].omega) / span });
+        }
+    }
+    out
+}
+
+/// How far a response is from the exact method's: for each point of the exact sweeps, the
+/// nearest of the response's curves at its frequency; the largest of those distances over the
+/// exact points the response covers.
+pub fn deviation(
+    response: &crate::response::FrequencyResponse,
+    exact: &crate::response::FrequencyResponse,
+) -> Option<f64> {
+    exact
+        .points
+        .iter()
+        .filter_map(|p| {
+            amplitudes_at(response, p.omega).into_iter().map(|a| (a - p.amplitude).abs()).min_by(f64::total_cmp)
+        })
+        .max_by(f64::total_cmp)
+}
+
+/// Every method's frequency response over `request` (the exact one first), each sent to
+/// `sink` as it is done, with its deviation from the exact method.
+pub fn compare_responses(
+    model: &Model,
+    request: &crate::response::SweepRequest,
+    chosen: &[Candidate],
+    initial: crate::model::State,
+    control: &Control,
+    sink: &(dyn Fn(&ResponseComparison) + Sync),
+) -> Vec<ResponseComparison> {
+    let run = |name: &'static str, method: &Result<Box<dyn Method>>| -> ResponseComparison {
+        let clock = Instant::now();
+        let response = match method {
+            Ok(m) => crate::sweep::frequency_response(m.as_ref(), model, request, initial, control, &|_| {})
+                .map_err(|e| e.to_string()),
+            Err(e) => Err(format!("cannot build: {e}")),
+        };
+        ResponseComparison {
+            method: name.to_string(),
+            title: title(name),
+            response,
+            deviation: None,
+            seconds: clock.elapsed().as_secs_f64(),
+        }
+    };
+    let mut ordered: Vec<&Candidate> = chosen.iter().filter(|(n, _)| *n == "exact").collect();
+    ordered.extend(chosen.iter().filter(|(n, _)| *n != "exact"));
+    let mut out: Vec<ResponseComparison> = Vec::new();
+    let mut exact: Option<crate::response::FrequencyResponse> = None;
+    for (name, method) in ordered {
+        if control.is_cancelled() {
+            break;
+        }
+        let mut c = run(name, method);
+        if *name == "exact" {
+            exact = c.response.as_ref().ok().cloned();
+            c.deviation = exact.as_ref().map(|_| 0.0);
+        } else if let (Some(e), Ok(r)) = (&exact, &c.response) {
+            c.deviation = deviation(r, e);
+        }
+        sink(&c);
+        out.push(c);
+    }
+    out
+}

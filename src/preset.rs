@@ -50,6 +50,66 @@ pub struct Preset {
     pub model: Model,
     #[serde(default)]
     pub sweep: SweepRange,
+    /// The method the preset was saved with, and its settings.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub method: Option<PresetMethod>,
+}
+
+/// A method by name with its settings as `--opt KEY=VALUE` would give them:
+/// `[method]` `name = "hbm"`, `[method.settings]` `harmonics = 50`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PresetMethod {
+    pub name: String,
+    #[serde(default, skip_serializing_if = "std::collections::BTreeMap::is_empty")]
+    pub settings: std::collections::BTreeMap<String, SettingText>,
+}
+
+/// A setting's value as a preset writes it: a number, a word or a list.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum SettingText {
+    Integer(i64),
+    Number(f64),
+    Text(String),
+    List(Vec<i64>),
+}
+
+impl SettingText {
+    /// The text `Settings::set` takes.
+    pub fn text(&self) -> String {
+        match self {
+            SettingText::Integer(x) => x.to_string(),
+            SettingText::Number(x) => format!("{x:?}"),
+            SettingText::Text(s) => s.clone(),
+            SettingText::List(v) => v.iter().map(|x| x.to_string()).collect::<Vec<_>>().join(","),
+        }
+    }
+}
+
+impl PresetMethod {
+    /// The method's settings with these applied; an unknown method or setting is an error.
+    pub fn settings(&self) -> Result<crate::methods::Settings> {
+        let mut settings = crate::methods::default_settings(&self.name)?;
+        for (key, value) in &self.settings {
+            settings.set(key, &value.text())?;
+        }
+        Ok(settings)
+    }
+
+    /// The method and the settings that differ from its defaults.
+    pub fn of(settings: &crate::methods::Settings) -> PresetMethod {
+        let defaults = crate::methods::default_settings(settings.method).ok();
+        let mut out = std::collections::BTreeMap::new();
+        for (i, spec) in settings.specs.iter().enumerate() {
+            let value = &settings.values[i];
+            if defaults.as_ref().is_some_and(|d| &d.values[i] == value) {
+                continue;
+            }
+            out.insert(spec.key.to_string(), SettingText::Text(value.to_string()));
+        }
+        PresetMethod { name: settings.method.to_string(), settings: out }
+    }
 }
 
 /// The compiled-in presets; the first is the default.
@@ -104,6 +164,13 @@ pub fn parse(text: &str, origin: &str) -> Result<Preset> {
         };
         Error::Invalid { origin: origin.to_string(), line: line_of(text, &field), source: Box::new(e) }
     })?;
+    if let Some(method) = &preset.method {
+        method.settings().map_err(|e| Error::Invalid {
+            origin: origin.to_string(),
+            line: method.settings.keys().find_map(|k| line_of(text, k)).or_else(|| line_of(text, "name")),
+            source: Box::new(e),
+        })?;
+    }
     let sweep = preset.sweep;
     if !(sweep.from.is_finite() && sweep.to.is_finite() && sweep.from > 0.0 && sweep.to > 0.0 && sweep.points >= 2) {
         return Err(Error::Invalid {
@@ -236,6 +303,16 @@ mod tests {
         assert_eq!(load("mine", Some(&dir)).unwrap(), p);
         let listed = user_presets(&dir);
         assert_eq!(listed.len(), 1);
+        // A method and its settings travel with the preset.
+        let mut settings = crate::methods::default_settings("hbm").unwrap();
+        settings.set("harmonics", "50").unwrap();
+        let with = Preset { method: Some(PresetMethod::of(&settings)), ..p.clone() };
+        let text = to_toml(&with).unwrap();
+        let back = parse(&text, "mine.toml").unwrap();
+        assert_eq!(back.method.unwrap().settings().unwrap().values, settings.values);
+        let bad = text.replace("harmonics = \"50\"", "harmonics = \"5000\"");
+        let e = parse(&bad, "mine.toml").unwrap_err().to_string();
+        assert!(e.starts_with("mine.toml: line ") && e.contains("harmonics"), "{e}");
         std::fs::write(dir.join("broken.toml"), "name = 3").unwrap();
         let listed = user_presets(&dir);
         assert_eq!(listed.len(), 2);

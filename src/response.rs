@@ -240,3 +240,52 @@ pub struct FrequencyResponse {
     pub points: Vec<SweepPoint>,
     pub bifurcations: Vec<Bifurcation>,
 }
+
+/// A frequency where a response changes character: a fold or a period doubling a method
+/// located, or a jump between neighbouring points of a sweep.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Landmark {
+    pub omega: f64,
+    pub kind: LandmarkKind,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LandmarkKind {
+    Fold,
+    PeriodDoubling,
+    /// A sweep's amplitude changes by more than [`JUMP_RATIO`] between two neighbouring
+    /// frequencies: it jumped to another branch.
+    Jump,
+}
+
+/// The amplitude ratio between neighbouring sweep points that counts as a jump.
+pub const JUMP_RATIO: f64 = 1.5;
+
+impl FrequencyResponse {
+    /// Folds, period doublings and jumps, by frequency.
+    pub fn landmarks(&self) -> Vec<Landmark> {
+        let mut out: Vec<Landmark> = self
+            .bifurcations
+            .iter()
+            .map(|b| Landmark {
+                omega: b.omega,
+                kind: match b.kind {
+                    BifurcationKind::Fold => LandmarkKind::Fold,
+                    BifurcationKind::PeriodDoubling => LandmarkKind::PeriodDoubling,
+                },
+            })
+            .collect();
+        for direction in [Curve::UP, Curve::DOWN] {
+            let curve: Vec<&SweepPoint> = self.points.iter().filter(|p| p.curve == direction).collect();
+            for w in curve.windows(2) {
+                let (a, b) = (w[0].amplitude.abs(), w[1].amplitude.abs());
+                if a.max(b) > JUMP_RATIO * a.min(b) {
+                    out.push(Landmark { omega: 0.5 * (w[0].omega + w[1].omega), kind: LandmarkKind::Jump });
+                }
+            }
+        }
+        out.sort_by(|a, b| a.omega.total_cmp(&b.omega));
+        out
+    }
+}

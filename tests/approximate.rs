@@ -140,7 +140,9 @@ fn alpha_one_perturbation_is_the_near_resonance_linear_response() {
     let a = s.details["generating_amplitude"].as_f64().unwrap();
     let expected = 0.03 / (2.0 * 1.0 * (1.0 - 0.95));
     assert!((a - expected).abs() < 1e-9 * expected, "{a} vs {expected}");
-    assert!(s.floquet_multipliers.is_none() && s.stable.is_none());
+    // Its stability comes from the exact flow from the orbit's state: a linear orbit is stable.
+    assert_eq!(s.stable, Some(true));
+    assert!(s.details["stability_from"].as_str().unwrap().contains("exact flow"));
     assert!(s.details["note"].as_str().unwrap().contains("damping neglected"));
 }
 

@@ -85,3 +85,59 @@ fn integration_sweep_agrees_with_exact() {
         assert!((x.amplitude - y.amplitude).abs() < 1e-6, "w={}: {} vs {}", x.omega, x.amplitude, y.amplitude);
     }
 }
+
+#[test]
+fn landmarks_are_the_jumps_of_the_sweeps_and_the_folds_of_the_branch() {
+    use backlash::response::LandmarkKind;
+    let model = common::table1(0.1, 0.8);
+    let request = SweepRequest { from: 0.6, to: 1.1, points: 101, directions: Directions::Both };
+    let exact = frequency_response(
+        build_with("exact", &[]).unwrap().as_ref(),
+        &model,
+        &request,
+        [0.0, 0.0],
+        &Control::new(),
+        &|_| {},
+    )
+    .unwrap();
+    let jumps: Vec<f64> = exact.landmarks().iter().filter(|l| l.kind == LandmarkKind::Jump).map(|l| l.omega).collect();
+    assert_eq!(jumps.len(), 2, "{jumps:?}");
+    assert!((jumps[0] - 0.7425).abs() < 0.006 && (jumps[1] - 0.9275).abs() < 0.006, "{jumps:?}");
+    let hbm = frequency_response(
+        build_with("hbm", &[]).unwrap().as_ref(),
+        &model,
+        &request,
+        [0.0, 0.0],
+        &Control::new(),
+        &|_| {},
+    )
+    .unwrap();
+    let folds: Vec<f64> = hbm.landmarks().iter().filter(|l| l.kind == LandmarkKind::Fold).map(|l| l.omega).collect();
+    assert_eq!(folds.len(), 2, "{folds:?}");
+    // Each fold sits within one grid step of a jump.
+    for (f, j) in folds.iter().zip(&jumps) {
+        assert!((f - j).abs() < 0.006, "fold {f} vs jump {j}");
+    }
+}
+
+#[test]
+fn every_methods_response_is_compared_with_the_exact_sweeps() {
+    use backlash::compare::{candidates, compare_responses};
+    let model = common::table1(0.1, 0.8);
+    let request = SweepRequest { from: 0.6, to: 1.1, points: 41, directions: Directions::Both };
+    let settings: Vec<_> =
+        backlash::METHODS.iter().map(|m| backlash::methods::default_settings(m.name).unwrap()).collect();
+    let seen = std::sync::Mutex::new(Vec::new());
+    let rows = compare_responses(&model, &request, &candidates(&settings), [0.0, 0.0], &Control::new(), &|c| {
+        seen.lock().unwrap().push(c.method.clone())
+    });
+    assert_eq!(rows.len(), 5);
+    assert_eq!(seen.into_inner().unwrap()[0], "exact", "the exact one first, each sent as it is done");
+    let deviation = |name: &str| rows.iter().find(|r| r.method == name).unwrap().deviation.unwrap();
+    assert_eq!(deviation("exact"), 0.0);
+    assert!(deviation("integration") < 1e-6, "{}", deviation("integration"));
+    // Harmonic balance's branch passes through every point of the exact sweeps.
+    eprintln!("deviations: {:?}", rows.iter().map(|r| (r.method.clone(), r.deviation)).collect::<Vec<_>>());
+    assert!(deviation("hbm") < 1e-3, "{}", deviation("hbm"));
+    assert!(deviation("perturbation") > deviation("integration"));
+}

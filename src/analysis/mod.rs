@@ -56,6 +56,20 @@ pub fn bifurcation_diagram(
     samples: usize,
     control: &Control,
 ) -> Result<Vec<BifurcationColumn>> {
+    bifurcation_diagram_streamed(model, request, initial, transient, samples, control, &|_| {})
+}
+
+/// [`bifurcation_diagram`], each column sent to `sink` as it is done (in the order the
+/// parallel chunks finish them).
+pub fn bifurcation_diagram_streamed(
+    model: &Model,
+    request: &SweepRequest,
+    initial: State,
+    transient: usize,
+    samples: usize,
+    control: &Control,
+    sink: &(dyn Fn(&BifurcationColumn) + Sync),
+) -> Result<Vec<BifurcationColumn>> {
     request.validate()?;
     model.validate()?;
     let grid = request.grid();
@@ -86,7 +100,9 @@ pub fn bifurcation_diagram(
                     let skip = if i == 0 { 3 * transient } else { transient };
                     let points = poincare_section(&here, z, skip, samples, control)?;
                     z = *points.last().unwrap_or(&z);
-                    cols.push(BifurcationColumn { omega, direction, points });
+                    let column = BifurcationColumn { omega, direction, points };
+                    sink(&column);
+                    cols.push(column);
                     control.advance(1);
                 }
                 Ok(cols)

@@ -10,7 +10,7 @@ use crate::error::{Error, Result};
 use crate::fourier::Series;
 use crate::hbm::continuation::{trace, BranchPoint, ContinuationSettings, Course, Hooks, Located};
 use crate::hbm::Balance;
-use crate::linalg::{spectral_radius, Mat2};
+use crate::linalg::Mat2;
 use crate::model::{Model, State};
 use crate::response::{Bifurcation, BifurcationKind, Curve, Directions, FrequencyResponse, SweepPoint, SweepRequest};
 use crate::solution::{steady_from_series, Start, SteadyState};
@@ -187,8 +187,7 @@ impl Hbm {
     /// integrator where the exact solver cannot take the model).
     fn monodromy(&self, model: &Model, series: &Series) -> Option<Mat2> {
         let here = Model { omega: series.base * self.nu as f64, ..model.clone() };
-        let flow = super::reference_flow(&here).ok()?;
-        flow.transition(0.0, series.state(0.0), here.period() * self.nu as f64).ok().map(|(_, m)| m)
+        super::monodromy_of(&here, series, self.nu)
     }
 
     /// A first guess at w: the exact steady state reached from `initial`, in Fourier terms.
@@ -367,11 +366,7 @@ impl Method for Hbm {
         let (mut balance, x, iterations) = self.solution(model, start, control)?;
         let series = balance.series(&x, model.omega);
         let mut state = steady_from_series(model, INFO.name, &series, self.nu);
-        if let Some(m) = self.monodromy(model, &series) {
-            let radius = spectral_radius(&m);
-            state.set_monodromy(&m, model.damping == 0.0);
-            state.lyapunov_exponent = Some(radius.ln() / (model.period() * self.nu as f64));
-        }
+        super::judge_stability(model, &series, self.nu, &mut state);
         let (r, _) = balance.evaluate(&x, model.omega, false);
         state.warm_start = Some(x.as_slice().to_vec());
         state.details.insert("harmonics".into(), json!(self.harmonics));

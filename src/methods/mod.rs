@@ -144,6 +144,28 @@ pub fn reference_flow(model: &Model) -> Result<Box<dyn crate::flow::Flow + Send>
     }
 }
 
+/// Where a frequency-domain method's stability comes from, as its details say it.
+pub const STABILITY_FROM_FLOW: &str = "the exact flow, from the orbit's state at t = 0";
+
+/// The monodromy over `periods` excitation periods of the reference flow from a periodic
+/// approximation's state at t = 0: how the frequency-domain methods judge the stability of
+/// the orbit they found.
+pub fn monodromy_of(model: &Model, series: &Series, periods: u32) -> Option<crate::linalg::Mat2> {
+    let flow = reference_flow(model).ok()?;
+    flow.transition(0.0, series.state(0.0), model.period() * periods as f64).ok().map(|(_, m)| m)
+}
+
+/// Puts the stability of a periodic approximation (from [`monodromy_of`]) into its steady
+/// state, with its largest Lyapunov exponent and where both come from.
+pub fn judge_stability(model: &Model, series: &Series, periods: u32, state: &mut SteadyState) {
+    if let Some(m) = monodromy_of(model, series, periods) {
+        let radius = crate::linalg::spectral_radius(&m);
+        state.set_monodromy(&m, model.damping == 0.0);
+        state.lyapunov_exponent = Some(radius.ln() / (model.period() * periods as f64));
+        state.details.insert("stability_from".into(), serde_json::json!(STABILITY_FROM_FLOW));
+    }
+}
+
 /// The time-domain method for a model's reference steady state: `exact`, or `integration`
 /// at tight tolerances where the exact solver cannot take the model.
 pub fn reference_method(model: &Model) -> Result<Box<dyn Method>> {

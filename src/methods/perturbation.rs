@@ -316,7 +316,7 @@ impl Method for Perturbation {
     }
 
     fn capabilities(&self) -> Capabilities {
-        Capabilities { transient: false, stability: false, full_spectrum: false }
+        Capabilities { transient: false, stability: true, full_spectrum: false }
     }
 
     fn trajectory(&self, model: &Model, _initial: State, _control: &Control) -> Result<Box<dyn Trajectory>> {
@@ -351,6 +351,7 @@ impl Method for Perturbation {
         }
         let series = problem.series(a, model.omega)?;
         let mut state = steady_from_series(model, INFO.name, &series, 1);
+        super::judge_stability(model, &series, 1, &mut state);
         state.details.insert("validity".into(), json!(validity));
         state.warm_start = Some(vec![a]);
         let e = problem.expansion(a)?;

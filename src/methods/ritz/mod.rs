@@ -356,7 +356,7 @@ impl Method for Ritz {
     }
 
     fn capabilities(&self) -> Capabilities {
-        Capabilities { transient: false, stability: false, full_spectrum: false }
+        Capabilities { transient: false, stability: true, full_spectrum: false }
     }
 
     fn trajectory(&self, model: &Model, _initial: State, control: &Control) -> Result<Box<dyn Trajectory>> {
@@ -368,6 +368,7 @@ impl Method for Ritz {
         let solution = self.solve(model, start, control)?;
         let s = series(&solution.grid, &solution.params);
         let mut state = steady_from_periodic_series(model, INFO.name, &s);
+        super::judge_stability(model, &s, 1, &mut state);
         state.warm_start = Some(solution.params.as_slice().to_vec());
         state.details.insert("residual_j".into(), json!(solution.residual_j));
         state.details.insert("force".into(), json!(self.force.word()));

@@ -498,6 +498,8 @@ impl App {
             description: format!("saved from backlash (was {})", self.preset.name),
             model: self.model.clone(),
             sweep: self.sweep,
+            // The method and its settings go with the parameters.
+            method: Some(preset::PresetMethod::of(&self.settings[self.method])),
         };
         let written = preset::to_toml(&preset)
             .map_err(anyhow::Error::from)
