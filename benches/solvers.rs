@@ -13,7 +13,17 @@ fn table1_b01() -> Model {
 }
 
 fn sweep(c: &mut Criterion, name: &str, method: &str, options: &[(&str, &str)], request: SweepRequest) {
-    let model = table1_b01();
+    sweep_of(c, table1_b01(), name, method, options, request);
+}
+
+fn sweep_of(
+    c: &mut Criterion,
+    model: Model,
+    name: &str,
+    method: &str,
+    options: &[(&str, &str)],
+    request: SweepRequest,
+) {
     let options: Vec<(String, String)> = options.iter().map(|(k, v)| (k.to_string(), v.to_string())).collect();
     let method = build_with(method, &options).unwrap();
     c.bench_function(name, |b| {
@@ -28,6 +38,11 @@ fn sweep(c: &mut Criterion, name: &str, method: &str, options: &[(&str, &str)], 
 fn exact_sweep(c: &mut Criterion) {
     let request = SweepRequest { from: 0.2, to: 2.0, points: 400, directions: Directions::Both };
     sweep(c, "exact sweep 400 points both directions (table1 b=0.1, 0.2..2.0)", "exact", &[], request);
+    // The spur pair with a rectangular mesh stiffness and transmission error: the exact method
+    // with time events and moving boundaries, over the same 400 points.
+    let spur = preset::load("spur_mesh", None).unwrap().model;
+    let request = SweepRequest { from: 0.3, to: 3.0, points: 400, directions: Directions::Both };
+    sweep_of(c, spur, "exact sweep 400 points both directions (spur_mesh, 0.3..3.0)", "exact", &[], request);
 }
 
 fn approximate_curves(c: &mut Criterion) {

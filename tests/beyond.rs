@@ -115,3 +115,17 @@ fn undamped_orbits_are_neutral_not_stable_by_round_off() {
     let s = build_with("exact", &[]).unwrap().steady(&damped, &Start::default(), &Control::new()).unwrap();
     assert_eq!(s.stability, Some(Stability::Stable));
 }
+
+#[test]
+fn the_chaos_test_ends_the_search_on_chaos_and_keeps_periodic_orbits() {
+    let chaotic = Model { omega: 1.0, ..preset::load("free_play", None).unwrap().model };
+    let quick = build_with("exact", &opts(&[("chaos_test", "200")])).unwrap();
+    let s = quick.steady(&chaotic, &Start::default(), &Control::new()).unwrap();
+    assert_eq!(s.period, None);
+    assert!(s.lyapunov_exponent.unwrap() > 0.02);
+    // A periodic orbit is found as without the test.
+    let periodic = common::table1(0.1, 0.85);
+    let a = quick.steady(&periodic, &Start::default(), &Control::new()).unwrap();
+    let b = build_with("exact", &[]).unwrap().steady(&periodic, &Start::default(), &Control::new()).unwrap();
+    assert_eq!((a.period, a.amplitude), (b.period, b.amplitude));
+}

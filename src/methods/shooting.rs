@@ -30,6 +30,9 @@ pub struct SearchSettings {
     pub periodicity_gap: f64,
     /// A fixed point of P^m repeats after p | m periods when it returns this close.
     pub minimal_period_gap: f64,
+    /// Periods without a period after which a positive Lyapunov exponent over as many more
+    /// ends the search as chaos (0 = always run max_periods).
+    pub chaos_test: usize,
 }
 
 crate::choice! {
@@ -56,6 +59,7 @@ impl Default for SearchSettings {
             newton_step_limit: 0.5,
             periodicity_gap: 1e-4,
             minimal_period_gap: 1e-8,
+            chaos_test: 0,
         }
     }
 }
@@ -181,10 +185,22 @@ pub fn find_steady(
                 }
             }
         }
+        // Chaos ends the search early: after `chaos_test` periods without a period, a clearly
+        // positive Lyapunov exponent over as many more (periodic attractors contract).
+        if settings.chaos_test > 0 && n == settings.chaos_test && n < settings.max_periods {
+            let (exponent, end) = tangent_run(flow, model, z, settings.chaos_test, control)?;
+            if exponent * period > CHAOS_EXPONENT {
+                return measure_aperiodic(flow, model, method, end, settings, control);
+            }
+        }
     }
     // 3. No period: measure the motion as it is.
     measure_aperiodic(flow, model, method, z, settings, control)
 }
+
+/// The Lyapunov exponent per excitation period above which [`find_steady`] takes motion for
+/// chaos (a stable orbit's is negative, a neutral one's within noise of zero).
+pub const CHAOS_EXPONENT: f64 = 0.01;
 
 /// The smallest divisor p of m with P^p(z) = z, and the monodromy over p periods.
 fn minimal_period(
@@ -258,13 +274,18 @@ fn measure_aperiodic(
 
 /// The largest Lyapunov exponent over `periods` excitation periods from z, from the tangent
 /// map renormalised every period.
-pub fn lyapunov_exponent(
+pub fn lyapunov_exponent(flow: &dyn Flow, model: &Model, z: State, periods: usize, control: &Control) -> Result<f64> {
+    Ok(tangent_run(flow, model, z, periods, control)?.0)
+}
+
+/// The Lyapunov exponent over `periods` periods from z, and the state it ends in.
+fn tangent_run(
     flow: &dyn Flow,
     model: &Model,
     mut z: State,
     periods: usize,
     control: &Control,
-) -> Result<f64> {
+) -> Result<(f64, State)> {
     let period = model.period();
     let mut tangent = [1.0, 1.0];
     let mut sum = 0.0;
@@ -280,7 +301,7 @@ pub fn lyapunov_exponent(
         tangent = [next[0] / norm, next[1] / norm];
         z = end;
     }
-    Ok(sum / (periods as f64 * period))
+    Ok((sum / (periods as f64 * period), z))
 }
 
 /// Samples `periods` excitation periods from z and measures them.

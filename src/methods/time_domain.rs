@@ -84,6 +84,12 @@ pub fn search_specs() -> Vec<Spec> {
             Kind::Int { min: 10, max: 1_000_000 },
             Value::Int(1000),
         ),
+        spec(
+            "chaos_test",
+            "periods without a period after which a clearly positive Lyapunov exponent over as many more ends the search as chaos; faster through chaos, but a periodic window reached after a longer chaotic transient is then taken for chaos (0 = off: run max_periods)",
+            Kind::Int { min: 0, max: 1_000_000 },
+            Value::Int(0),
+        ),
     ]
 }
 
@@ -95,6 +101,7 @@ pub fn search_settings(settings: &Settings) -> Result<SearchSettings> {
         max_multiple: settings.count("max_multiple")? as u32,
         lyapunov: settings.choice("lyapunov")?,
         lyapunov_periods: settings.count("lyapunov_periods")?,
+        chaos_test: settings.count("chaos_test")?,
         ..SearchSettings::default()
     })
 }
