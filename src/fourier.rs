@@ -74,8 +74,8 @@ impl Series {
         let top = self.orders.iter().copied().max().unwrap_or(1).max(1) as usize;
         let n = 16 * top;
         let period = std::f64::consts::TAU / self.base;
-        let dt = period / n as f64;
-        let values: Vec<f64> = (0..n).map(|i| self.eval(i as f64 * dt)[0]).collect();
+        let (states, dt) = self.samples(n);
+        let values: Vec<f64> = states.iter().map(|z| z[0]).collect();
         let refine = |i: usize| -> f64 {
             let mut t = i as f64 * dt;
             for _ in 0..20 {
