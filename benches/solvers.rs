@@ -63,6 +63,31 @@ fn harmonic_balance_and_bifurcations(c: &mut Criterion) {
     );
 }
 
+/// The map of issue 13: 200 x 100 exact steady states, rows in parallel (target: under 4 s on
+/// two cores).
+fn parameter_map(c: &mut Criterion) {
+    use backlash::map::{self, Axis, MapSpec};
+    let model = table1_b01();
+    let method = build_with("exact", &[]).unwrap();
+    let spec =
+        MapSpec::new(Axis::new("omega", 0.2, 2.0, 200).unwrap(), Axis::new("mean_force", 0.0, 0.05, 100).unwrap());
+    let rows: Vec<usize> = (0..spec.rows()).collect();
+    let mut group = c.benchmark_group("map");
+    group.sample_size(10);
+    group.bench_function("exact map 200 omega (0.2..2) x 100 mean_force (0..0.05), table1 b=0.1", |b| {
+        b.iter(|| {
+            let mut cells = 0;
+            map::rows(&model, method.as_ref(), &spec, &rows, &Control::new(), &mut |row| {
+                cells += row.cells.len();
+                Ok(())
+            })
+            .unwrap();
+            black_box(cells)
+        })
+    });
+    group.finish();
+}
+
 fn steady_points(c: &mut Criterion) {
     let model = Model { omega: 0.85, ..table1_b01() };
     for name in ["exact", "integration"] {
@@ -76,6 +101,6 @@ fn steady_points(c: &mut Criterion) {
 criterion_group! {
     name = benches;
     config = Criterion::default().sample_size(20);
-    targets = exact_sweep, approximate_curves, harmonic_balance_and_bifurcations, steady_points
+    targets = exact_sweep, approximate_curves, harmonic_balance_and_bifurcations, parameter_map, steady_points
 }
 criterion_main!(benches);

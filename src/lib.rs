@@ -7,7 +7,7 @@
 //! The modules form layers, each importing only the ones before it (a test checks it):
 //! `error`, `control`, `linalg`, `spectrum`, `model`; then `flow`, `exact`, `integrator`,
 //! `fit`, `fourier`, `rattle`; then the solution types `solution` and `response`; then `hbm`
-//! and `methods`; then `sweep`, `compare`, `analysis`; and `preset`.
+//! and `methods`; then `sweep`, `compare`, `analysis`, `map`; and `preset`.
 //!
 //! ```
 //! use backlash::{methods, Control, Model, Start};
@@ -30,6 +30,7 @@ pub mod fourier;
 pub mod hbm;
 pub mod integrator;
 pub mod linalg;
+pub mod map;
 pub mod methods;
 pub mod model;
 pub mod preset;

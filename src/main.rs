@@ -2,6 +2,7 @@
 
 mod cli;
 mod files;
+mod plot;
 mod tui;
 
 use clap::Parser;

@@ -267,11 +267,13 @@ fn a_progress_bar_only_on_a_terminal() {
     let out = backlash().args(args).args(transient).args(["--output", &text(&file)]).output().unwrap();
     assert!(out.status.success(), "{}", stderr_of(&out));
     assert!(out.stderr.is_empty(), "{}", stderr_of(&out));
-    // A terminal (a pseudo-terminal from `script`): the bar, cleared before the results.
+    // A terminal (a pseudo-terminal from `script`): the bar, cleared before the results. The
+    // bar appears after its first tenth of a second: a run long enough to draw it.
+    let long = ["--preset", "table1_b01", "--transient", "6000"];
     let shown = format!(
         "XDG_CONFIG_HOME=/nonexistent '{BIN}' {} {} --output '{}'",
         args.join(" "),
-        transient.join(" "),
+        long.join(" "),
         text(&file)
     );
     let Ok(out) = Command::new("script").args(["-qec", &shown, "/dev/null"]).stdin(Stdio::null()).output() else {

@@ -40,6 +40,14 @@ pub enum Command {
     Poincare(PoincareArgs),
     /// The bifurcation diagram: Poincare samples of the steady motion at each frequency.
     Bifurcation(BifurcationArgs),
+    /// A parameter map: the steady state over a grid of two parameters, one sweep along x per
+    /// y value; rows in parallel, or a shard of them (--shard K/N) for a cluster.
+    Map(MapArgs),
+    /// Joins the shards of a map into the file one run would have written, refusing shards of
+    /// different maps and naming missing rows.
+    Merge(MergeArgs),
+    /// The paper's figures (and a regime map) as SVG or PNG files, with an index.md.
+    Figures(FiguresArgs),
     /// The presets, one line each.
     Presets(ListArgs),
     /// The methods and their settings (`--opt KEY=VALUE`).
@@ -144,6 +152,104 @@ pub struct OutputArgs {
     pub output: Option<String>,
 }
 
+/// A figure of the results.
+#[derive(Args, Debug, Clone)]
+pub struct PlotArgs {
+    /// Draw a figure to FILE.svg or FILE.png (written atomically); the data is then written
+    /// only where --output says.
+    #[arg(long, value_name = "FILE")]
+    pub plot: Option<String>,
+    /// The figure's size in pixels (100 to 10000 each way).
+    #[arg(long, value_name = "WxH", default_value = "1000x700")]
+    pub plot_size: String,
+}
+
+/// Along x, each row's sweep direction.
+#[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RowDirection {
+    Up,
+    Down,
+}
+
+#[derive(Args, Debug)]
+pub struct MapArgs {
+    #[command(flatten)]
+    pub model: ModelArgs,
+    #[command(flatten)]
+    pub method: MethodArgs,
+    /// The x axis: a --set key (omega, mean_force, damping, ...), the range and the points
+    /// (1 to 1000000), e.g. omega:0.2:2:200. Each row is a sweep along x.
+    #[arg(long, value_name = "KEY:FROM:TO:POINTS", allow_hyphen_values = true)]
+    pub x: String,
+    /// The y axis, one row per value, e.g. mean_force:0:0.05:100.
+    #[arg(long, value_name = "KEY:FROM:TO:POINTS", allow_hyphen_values = true)]
+    pub y: String,
+    /// The direction of each row's sweep along x.
+    #[arg(long, value_enum, default_value = "up")]
+    pub direction: RowDirection,
+    /// The columns, comma-separated (default: all of amplitude, max, min, mean, rms, h1, h2,
+    /// h3, period, stable, stability, impacts_drive, impacts_back, clearance_fraction,
+    /// impact_velocity_max, regime).
+    #[arg(long, value_name = "M1,M2,...")]
+    pub measure: Option<String>,
+    /// The state d,v at t = 0 each row starts from (rest by default).
+    #[arg(long, value_name = "D,V", allow_hyphen_values = true)]
+    pub initial: Option<String>,
+    /// Only shard K of N (1 <= K <= N): rows K-1, K-1+N, ... (for a cluster; `merge` joins them).
+    #[arg(long, value_name = "K/N")]
+    pub shard: Option<String>,
+    /// The measure the figure colours beside the regime map (default amplitude).
+    #[arg(long, value_name = "MEASURE")]
+    pub plot_measure: Option<String>,
+    /// Check the arguments and print the map's size and the shard's rows, computing nothing
+    /// (as a cluster script does before it queues the shards).
+    #[arg(long)]
+    pub check: bool,
+    #[command(flatten)]
+    pub output: OutputArgs,
+    #[command(flatten)]
+    pub plot: PlotArgs,
+}
+
+#[derive(Args, Debug)]
+pub struct MergeArgs {
+    /// The shard files written by `map --shard K/N`, in any order.
+    #[arg(required = true, value_name = "SHARD")]
+    pub shards: Vec<String>,
+    /// The measure the figure colours beside the regime map (default amplitude).
+    #[arg(long, value_name = "MEASURE")]
+    pub plot_measure: Option<String>,
+    #[command(flatten)]
+    pub output: OutputArgs,
+    #[command(flatten)]
+    pub plot: PlotArgs,
+}
+
+/// The file type of `figures`.
+#[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FigureFormat {
+    Svg,
+    Png,
+}
+
+#[derive(Args, Debug)]
+pub struct FiguresArgs {
+    /// The folder the figures and index.md go to (made if missing).
+    #[arg(long, value_name = "DIR")]
+    pub output: String,
+    #[arg(long, value_enum, default_value = "svg")]
+    pub format: FigureFormat,
+    /// Each figure's size in pixels (100 to 10000 each way).
+    #[arg(long, value_name = "WxH", default_value = "1000x700")]
+    pub size: String,
+    /// Frequencies of each frequency response (2 to 100000).
+    #[arg(long, default_value_t = 200, allow_hyphen_values = true)]
+    pub points: usize,
+    /// The regime map's grid, XxY cells (each 2 to 1000).
+    #[arg(long, value_name = "XxY", default_value = "120x60")]
+    pub map_size: String,
+}
+
 #[derive(Args, Debug)]
 pub struct TimeArgs {
     #[command(flatten)]
@@ -169,6 +275,8 @@ pub struct TimeArgs {
     pub format: Format,
     #[command(flatten)]
     pub output: OutputArgs,
+    #[command(flatten)]
+    pub plot: PlotArgs,
 }
 
 #[derive(Args, Debug)]
@@ -206,6 +314,8 @@ pub struct SpectrumArgs {
     pub format: Format,
     #[command(flatten)]
     pub output: OutputArgs,
+    #[command(flatten)]
+    pub plot: PlotArgs,
 }
 
 #[derive(Args, Debug)]
@@ -231,6 +341,8 @@ pub struct SweepArgs {
     pub format: Format,
     #[command(flatten)]
     pub output: OutputArgs,
+    #[command(flatten)]
+    pub plot: PlotArgs,
 }
 
 #[derive(Args, Debug)]
@@ -243,6 +355,8 @@ pub struct CompareArgs {
     pub format: Format,
     #[command(flatten)]
     pub output: OutputArgs,
+    #[command(flatten)]
+    pub plot: PlotArgs,
 }
 
 #[derive(Args, Debug)]
@@ -264,6 +378,8 @@ pub struct PoincareArgs {
     pub format: Format,
     #[command(flatten)]
     pub output: OutputArgs,
+    #[command(flatten)]
+    pub plot: PlotArgs,
 }
 
 #[derive(Args, Debug)]
@@ -293,6 +409,8 @@ pub struct BifurcationArgs {
     pub format: Format,
     #[command(flatten)]
     pub output: OutputArgs,
+    #[command(flatten)]
+    pub plot: PlotArgs,
 }
 
 #[derive(Args, Debug)]

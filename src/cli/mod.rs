@@ -1,10 +1,12 @@
 //! The headless command line: the same library calls the view makes.
 
 pub mod args;
+mod map;
 mod output;
 mod progress;
 
 use crate::files::{self, Destination};
+use crate::plot::{self, Target};
 use anyhow::{bail, Context, Result};
 use args::{Command, MethodArgs, ModelArgs, ViewArg};
 use backlash::analysis;
@@ -28,6 +30,8 @@ const TIME_ROWS: f64 = 1e15;
 const BIFURCATION_ROWS: usize = 10_000_000;
 /// Rows computed and written at a time by the streaming commands.
 const CHUNK: usize = 4096;
+/// Samples a figure of `time` or `poincare` takes at most (they are held for drawing).
+const PLOT_SAMPLES: usize = 2_000_000;
 
 fn number(text: &str, what: &str) -> Result<f64> {
     let x: f64 = text.trim().parse().map_err(|_| anyhow::anyhow!("{what}: `{text}` is not a number"))?;
@@ -186,16 +190,43 @@ fn emit(text: &str, output: &args::OutputArgs) -> Result<()> {
     out.commit()
 }
 
+/// With --plot the data is written only where --output says; then the figure.
+fn emit_and_plot(
+    text: impl FnOnce() -> String,
+    output: &args::OutputArgs,
+    plot: Option<(Target, plot::Figure)>,
+) -> Result<()> {
+    match plot {
+        None => emit(&text(), output),
+        Some((target, figure)) => {
+            if output.output.is_some() {
+                emit(&text(), output)?;
+            }
+            target.save(&figure)
+        }
+    }
+}
+
+/// A figure of a streaming command holds its samples: refused beyond [`PLOT_SAMPLES`].
+fn check_plot_samples(target: &Option<Target>, samples: usize, lower: &str) -> Result<()> {
+    if target.is_some() && samples > PLOT_SAMPLES {
+        bail!("--plot: {samples} samples are more than the {PLOT_SAMPLES} a figure takes; lower {lower}");
+    }
+    Ok(())
+}
+
 /// Runs one subcommand.
 pub fn run(command: Command) -> Result<()> {
     let control = Control::new();
     match command {
         Command::Time(a) => {
+            let target = Target::from_args(&a.plot)?;
             let preset = build_preset(&a.model)?;
             let model = &preset.model;
             let method = build_method(&a.method)?;
             let initial = parse_state(&a.initial)?;
             let times = Times::from_args(&a, model.period())?;
+            check_plot_samples(&target, times.len(), "--periods, --t-end or --samples-per-period")?;
             if method.capabilities().transient {
                 model.check_run(times.end(), "the time response")?;
             }
@@ -203,6 +234,15 @@ pub fn run(command: Command) -> Result<()> {
             let fields =
                 [("method", json!(method.name())), ("omega", json!(model.omega)), ("columns", json!(["t", "d", "v"]))];
             let rows = output::Rows::new(a.format, &["t", "d", "v"], false, &fields, "rows");
+            if let Some(target) = target {
+                let t = times.slice(0, times.len());
+                let states = trajectory.advance(&t, &control)?;
+                if a.output.output.is_some() {
+                    let mut all = Some(t.iter().zip(&states).flat_map(|(t, z)| [*t, z[0], z[1]]).collect());
+                    stream(&a.output, rows, || Ok(all.take().unwrap_or_default()))?;
+                }
+                return target.save(&plot::results::time(model, method.name(), &t, &states));
+            }
             let mut done = 0;
             stream(&a.output, rows, || {
                 let end = (done + CHUNK).min(times.len());
@@ -226,6 +266,7 @@ pub fn run(command: Command) -> Result<()> {
             emit(&output::steady(&state, a.format), &a.output)
         }
         Command::Spectrum(a) => {
+            let target = Target::from_args(&a.plot)?;
             let preset = build_preset(&a.model)?;
             let method = build_method(&a.method)?;
             if !(a.up_to.is_finite() && a.up_to > 0.0) {
@@ -238,9 +279,12 @@ pub fn run(command: Command) -> Result<()> {
             let window = if state.period.is_some() { Window::Rectangular } else { Window::Hann };
             let s = spectrum(&d, state.orbit.dt, window);
             let limit = a.up_to * preset.model.omega * (1.0 + 1e-9);
-            emit(&output::spectrum(method.name(), preset.model.omega, &s, limit, a.format), &a.output)
+            let omega = preset.model.omega;
+            let figure = target.map(|t| (t, plot::results::spectrum(method.name(), omega, &s, limit)));
+            emit_and_plot(|| output::spectrum(method.name(), omega, &s, limit, a.format), &a.output, figure)
         }
         Command::Sweep(a) => {
+            let target = Target::from_args(&a.plot)?;
             let preset = build_preset(&a.model)?;
             let method = build_method(&a.method)?;
             let request = SweepRequest { from: a.from, to: a.to, points: a.points, directions: a.direction.into() };
@@ -248,17 +292,21 @@ pub fn run(command: Command) -> Result<()> {
             let bar = Progress::start(&control, "sweep");
             let response = frequency_response(method.as_ref(), &preset.model, &request, initial, &control, &|_| {})?;
             bar.finish();
-            emit(&output::sweep(&response, a.format), &a.output)
+            let figure = target.map(|t| (t, plot::results::sweep(method.name(), &response)));
+            emit_and_plot(|| output::sweep(&response, a.format), &a.output, figure)
         }
         Command::Compare(a) => {
+            let target = Target::from_args(&a.plot)?;
             let preset = build_preset(&a.model)?;
             let start = Start { state: parse_state(&a.initial)?, ..Start::default() };
             let bar = Progress::start(&control, "compare");
             let rows = compare(&preset.model, &start, &all_methods(), &control);
             bar.finish();
-            emit(&output::comparison(&preset.model, &rows, a.format), &a.output)
+            let figure = target.map(|t| (t, plot::results::compare(&preset.model, &rows)));
+            emit_and_plot(|| output::comparison(&preset.model, &rows, a.format), &a.output, figure)
         }
         Command::Poincare(a) => {
+            let target = Target::from_args(&a.plot)?;
             let preset = build_preset(&a.model)?;
             let model = &preset.model;
             if a.method.method != "exact" {
@@ -267,8 +315,18 @@ pub fn run(command: Command) -> Result<()> {
             if a.periods == 0 {
                 bail!("--periods 0: at least 1 Poincare point is needed");
             }
+            check_plot_samples(&target, a.periods, "--periods")?;
             let fields = [("omega", json!(model.omega))];
             let rows = output::Rows::new(a.format, &["n", "d", "v"], true, &fields, "points");
+            if let Some(target) = target {
+                let points =
+                    analysis::poincare_section(model, parse_state(&a.initial)?, a.transient, a.periods, &control)?;
+                if a.output.output.is_some() {
+                    let mut all = Some(points.iter().flatten().copied().collect());
+                    stream(&a.output, rows, || Ok(all.take().unwrap_or_default()))?;
+                }
+                return target.save(&plot::results::poincare(model.omega, &points));
+            }
             // Each chunk continues from the last point, with no new transient.
             let (mut z, mut transient, mut left) = (parse_state(&a.initial)?, a.transient, a.periods);
             stream(&a.output, rows, || {
@@ -283,6 +341,7 @@ pub fn run(command: Command) -> Result<()> {
             })
         }
         Command::Bifurcation(a) => {
+            let target = Target::from_args(&a.plot)?;
             let preset = build_preset(&a.model)?;
             let request = SweepRequest { from: a.from, to: a.to, points: a.points, directions: a.direction.into() };
             request.validate()?;
@@ -304,10 +363,16 @@ pub fn run(command: Command) -> Result<()> {
             let columns =
                 analysis::bifurcation_diagram(&preset.model, &request, initial, a.transient, a.periods, &control)?;
             bar.finish();
-            let mut out = Destination::open(a.output.output.as_deref())?;
-            output::bifurcation(&mut out, &columns, a.format)?;
-            out.commit()
+            if target.is_none() || a.output.output.is_some() {
+                let mut out = Destination::open(a.output.output.as_deref())?;
+                output::bifurcation(&mut out, &columns, a.format)?;
+                out.commit()?;
+            }
+            target.map_or(Ok(()), |t| t.save(&plot::results::bifurcation(&columns)))
         }
+        Command::Map(a) => map::run_map(a, &control),
+        Command::Merge(a) => map::run_merge(a),
+        Command::Figures(a) => plot::paper::run(&a),
         Command::Presets(a) => {
             let mut text = String::new();
             let user = files::user_dir("presets");

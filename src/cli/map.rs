@@ -1,0 +1,541 @@
+//! `map` and `merge`: a parameter map as CSV whose `#` header says what it is a map of, and
+//! the shards of a map joined into the very file one run would have written.
+//!
+//! The file: the header lines (`# key: value`, then the model as TOML), the column names
+//! `row,x,y,<measures>,error`, and one line per cell, rows in increasing y and cells in
+//! increasing x. Numbers are in their shortest round-trip form, so a cell's text depends
+//! only on its row's computation and shards merge byte for byte.
+
+use super::args::{MapArgs, MergeArgs, MethodArgs, RowDirection};
+use super::progress::Progress;
+use super::{build_preset, number, parse_state};
+use crate::files::Destination;
+use crate::plot::{self, Target};
+use anyhow::{bail, Context, Result};
+use backlash::map::{self, Axis, MapCell, MapRow, MapSpec, Measure, Shard};
+use backlash::methods::{self, Settings};
+use backlash::preset::{self, Preset, SweepRange};
+use backlash::response::Direction;
+use backlash::{Control, Error};
+use std::io::{BufRead, IsTerminal, Write};
+
+const FIRST: &str = "# backlash map";
+const MODEL: &str = "# model (TOML):";
+const MODEL_LINE: &str = "#   ";
+
+/// `KEY:FROM:TO:POINTS`; `what` names the option.
+fn parse_axis(text: &str, what: &str) -> Result<Axis> {
+    let parts: Vec<&str> = text.split(':').collect();
+    let [key, from, to, points] = parts[..] else {
+        bail!("{what} `{text}`: expected KEY:FROM:TO:POINTS (as omega:0.2:2:200)");
+    };
+    let points: usize = points
+        .trim()
+        .parse()
+        .map_err(|_| anyhow::anyhow!("{what} `{text}`: points `{points}` is not a whole number"))?;
+    let axis =
+        Axis::new(key.trim(), number(from, &format!("{what} from"))?, number(to, &format!("{what} to"))?, points)?;
+    Ok(axis)
+}
+
+fn axis_text(a: &Axis) -> String {
+    format!("{}:{:?}:{:?}:{}", a.key, a.from, a.to, a.points)
+}
+
+/// The measures of `--measure`, all by default.
+fn parse_measures(text: Option<&str>) -> Result<Vec<Measure>> {
+    let Some(text) = text else { return Ok(Measure::ALL.to_vec()) };
+    let mut out = Vec::new();
+    for name in text.split(',') {
+        let m = Measure::parse(name).map_err(|e| anyhow::anyhow!("--measure: {e}"))?;
+        if out.contains(&m) {
+            bail!("--measure: `{}` is given twice", m.name());
+        }
+        out.push(m);
+    }
+    Ok(out)
+}
+
+/// The method's settings, every one written out (defaults too), so that shards run with the
+/// same settings spelled differently still merge.
+fn method_settings(args: &MethodArgs) -> Result<Settings> {
+    let mut settings = methods::default_settings(&args.method)?;
+    for o in &args.opt {
+        let (k, v) = o.split_once('=').with_context(|| format!("--opt `{o}`: expected KEY=VALUE"))?;
+        settings.set(k.trim(), v.trim())?;
+    }
+    Ok(settings)
+}
+
+/// What a map file is a map of.
+#[derive(Debug, Clone)]
+struct Header {
+    /// (key, value) in order; the shard is kept apart.
+    fields: Vec<(String, String)>,
+    shard: Shard,
+    model: Vec<String>,
+}
+
+impl Header {
+    fn new(spec: &MapSpec, settings: &Settings, measures: &[Measure], shard: Shard, preset: &Preset) -> Result<Header> {
+        let written: Vec<String> =
+            settings.specs.iter().zip(&settings.values).map(|(s, v)| format!("{}={v}", s.key)).collect();
+        let names: Vec<&str> = measures.iter().map(|m| m.name()).collect();
+        let fields = vec![
+            ("x", axis_text(&spec.x)),
+            ("y", axis_text(&spec.y)),
+            ("direction", spec.direction.as_str().to_string()),
+            ("initial", format!("{:?},{:?}", spec.initial[0], spec.initial[1])),
+            ("method", settings.method.to_string()),
+            ("settings", written.join(" ")),
+            ("measures", names.join(",")),
+        ];
+        // The sweep range of the preset is no part of the map.
+        let model = Preset { sweep: SweepRange::default(), ..preset.clone() };
+        Ok(Header {
+            fields: fields.into_iter().map(|(k, v)| (k.to_string(), v)).collect(),
+            shard,
+            // Blank lines dropped: each header line has text.
+            model: preset::to_toml(&model)?.lines().filter(|l| !l.trim().is_empty()).map(str::to_string).collect(),
+        })
+    }
+
+    fn text(&self) -> String {
+        let mut out = format!("{FIRST}\n");
+        for (k, v) in &self.fields {
+            out.push_str(&format!("# {k}: {v}\n"));
+        }
+        out.push_str(&format!("# shard: {}\n{MODEL}\n", self.shard));
+        for line in &self.model {
+            out.push_str(&format!("{MODEL_LINE}{line}\n"));
+        }
+        out
+    }
+
+    fn field(&self, key: &str) -> Result<&str> {
+        self.fields.iter().find(|(k, _)| k == key).map(|(_, v)| v.as_str()).with_context(|| format!("no `{key}` line"))
+    }
+
+    fn axis(&self, key: &str) -> Result<Axis> {
+        parse_axis(self.field(key)?, key)
+    }
+
+    fn measures(&self) -> Result<Vec<Measure>> {
+        parse_measures(Some(self.field("measures")?))
+    }
+
+    /// Reads the header and the column line from `lines`; `origin` names the file.
+    fn read(lines: &mut impl Iterator<Item = std::io::Result<String>>, origin: &str) -> Result<(Header, String)> {
+        let mut next = || -> Result<String> {
+            lines
+                .next()
+                .transpose()
+                .with_context(|| format!("cannot read {origin}"))?
+                .with_context(|| format!("{origin}: ends inside its header"))
+        };
+        if next()? != FIRST {
+            bail!("{origin}: not a map written by `backlash map` (its first line is not `{FIRST}`)");
+        }
+        let (mut fields, mut shard, mut model) = (Vec::new(), None, Vec::new());
+        loop {
+            let line = next()?;
+            if line == MODEL {
+                continue;
+            }
+            if let Some(toml) = line.strip_prefix(MODEL_LINE) {
+                model.push(toml.to_string());
+            } else if let Some((k, v)) = line.strip_prefix("# ").and_then(|l| l.split_once(": ")) {
+                if k == "shard" {
+                    shard = Some(Shard::parse(v).map_err(|e| anyhow::anyhow!("{origin}: {e}"))?);
+                } else {
+                    fields.push((k.to_string(), v.to_string()));
+                }
+            } else if line.starts_with('#') {
+                bail!("{origin}: the header line `{line}` is not `# key: value`");
+            } else {
+                let shard = shard.with_context(|| format!("{origin}: the header has no `# shard: K/N` line"))?;
+                return Ok((Header { fields, shard, model }, line));
+            }
+        }
+    }
+
+    /// What differs between this header (of the file `mine`) and `other`'s, in words; None
+    /// where they are of the same map.
+    fn difference(&self, mine: &str, other: &Header, theirs: &str) -> Option<String> {
+        let count = self.fields.len().max(other.fields.len());
+        let field =
+            |h: &Header, i: usize| h.fields.get(i).map_or("(no line)".to_string(), |(k, v)| format!("`{k}: {v}`"));
+        if let Some(i) = (0..count).find(|&i| self.fields.get(i) != other.fields.get(i)) {
+            return Some(format!("{} in {mine}, {} in {theirs}", field(self, i), field(other, i)));
+        }
+        let count = self.model.len().max(other.model.len());
+        (0..count).find(|&i| self.model.get(i) != other.model.get(i)).map(|i| {
+            let line = |m: &[String]| m.get(i).map_or("(no line)".to_string(), |l| format!("`{l}`"));
+            format!("the model has {} in {mine}, {} in {theirs}", line(&self.model), line(&other.model))
+        })
+    }
+}
+
+/// A CSV field: the text, quoted where it holds a comma or a quote.
+fn quoted(text: &str) -> String {
+    if text.contains([',', '"', '\n']) {
+        format!("\"{}\"", text.replace('"', "'").replace('\n', " "))
+    } else {
+        text.to_string()
+    }
+}
+
+fn measure_text(m: Measure, cell: &MapCell) -> String {
+    let Ok(p) = &cell.steady else { return String::new() };
+    match m {
+        Measure::Period => p.period.map_or(String::new(), |x| x.to_string()),
+        Measure::Stable => p.stable.map_or(String::new(), |x| x.to_string()),
+        Measure::Stability => p.stability.map_or(String::new(), |s| s.as_str().to_string()),
+        Measure::Regime => p.rattle.regime.as_str().to_string(),
+        _ => m.value(p).map_or(String::new(), |v| format!("{v:?}")),
+    }
+}
+
+/// The text of a measure back as the number [`Measure::value`] gives.
+fn measure_value(m: Measure, text: &str) -> Option<f64> {
+    match (m, text) {
+        (_, "") => None,
+        (Measure::Stable, t) => Some(f64::from(u8::from(t == "true"))),
+        (Measure::Stability, t) => ["stable", "neutral", "unstable"].iter().position(|w| *w == t).map(|i| i as f64),
+        (Measure::Regime, t) => {
+            ["no_impact", "single_sided", "double_sided"].iter().position(|w| *w == t).map(|i| i as f64)
+        }
+        (_, t) => t.parse().ok(),
+    }
+}
+
+fn columns(measures: &[Measure]) -> String {
+    let names: Vec<&str> = measures.iter().map(|m| m.name()).collect();
+    format!("row,x,y,{},error", names.join(","))
+}
+
+/// A row's lines.
+fn row_text(row: &MapRow, measures: &[Measure]) -> String {
+    let mut out = String::new();
+    for cell in &row.cells {
+        out.push_str(&format!("{},{:?},{:?}", row.index, cell.x, row.y));
+        for &m in measures {
+            out.push(',');
+            out.push_str(&measure_text(m, cell));
+        }
+        out.push(',');
+        if let Err(e) = &cell.steady {
+            out.push_str(&quoted(e));
+        }
+        out.push('\n');
+    }
+    out
+}
+
+/// The measure a figure colours beside the regime: `--plot-measure`, which must be one of
+/// the map's, else the amplitude or the first numeric measure.
+fn heat_measure(measures: &[Measure], chosen: Option<&str>) -> Result<Option<Measure>> {
+    let Some(name) = chosen else {
+        let numeric = || measures.iter().copied().find(|m| !m.is_categorical());
+        return Ok(measures.iter().copied().find(|m| *m == Measure::Amplitude).or_else(numeric));
+    };
+    let m = Measure::parse(name).map_err(|e| anyhow::anyhow!("--plot-measure: {e}"))?;
+    if !measures.contains(&m) {
+        let names: Vec<&str> = measures.iter().map(|m| m.name()).collect();
+        bail!("--plot-measure {name}: the map has no such column (it has {})", names.join(","));
+    }
+    Ok(Some(m))
+}
+
+/// The figure of a map from its header and cell lines (missing cells stay empty).
+fn figure(header: &Header, lines: &str, chosen: Option<&str>) -> Result<plot::Figure> {
+    let (x, y) = (header.axis("x")?, header.axis("y")?);
+    let measures = header.measures()?;
+    let heat = heat_measure(&measures, chosen)?;
+    let regime = measures.iter().position(|m| *m == Measure::Regime);
+    let heat_column = heat.and_then(|h| measures.iter().position(|m| *m == h));
+    let cells = x.points * y.points;
+    let (mut regimes, mut values) = (vec![None; cells], vec![None; cells]);
+    let xs = x.values();
+    for line in lines.lines() {
+        let fields: Vec<&str> = line.splitn(measures.len() + 4, ',').collect();
+        let (Some(row), Some(at)) =
+            (fields.first().and_then(|r| r.parse::<usize>().ok()), fields.get(1).and_then(|v| v.parse::<f64>().ok()))
+        else {
+            continue;
+        };
+        let Some(column) = xs.iter().position(|v| *v == at) else { continue };
+        let cell = row * x.points + column;
+        if cell >= cells {
+            continue;
+        }
+        let text = |i: usize| fields.get(3 + i).copied().unwrap_or("");
+        if let Some(i) = regime {
+            regimes[cell] = measure_value(Measure::Regime, text(i));
+        }
+        if let (Some(i), Some(m)) = (heat_column, heat) {
+            values[cell] = measure_value(m, text(i));
+        }
+    }
+    if regime.is_none() && heat.is_none() {
+        bail!("--plot: the map has neither the regime nor a numeric measure to colour");
+    }
+    let method = header.field("method")?;
+    let title = format!("Map of the steady state ({method}, rows swept {} along x)", header.field("direction")?);
+    Ok(plot::results::map(title, (x.key, y.key), (xs, y.values()), regime.map(|_| regimes), heat.map(|m| (m, values))))
+}
+
+/// Cells a figure of a map takes at most (a heat map of more is not readable anyway).
+const PLOT_CELLS: usize = 4_000_000;
+
+fn check_plot_size(target: &Option<Target>, cells: usize) -> Result<()> {
+    if target.is_some() && cells > PLOT_CELLS {
+        bail!("--plot: the map has {cells} cells, more than the {PLOT_CELLS} a figure takes; plot a coarser map");
+    }
+    Ok(())
+}
+
+pub fn run_map(a: MapArgs, control: &Control) -> Result<()> {
+    let target = Target::from_args(&a.plot)?;
+    let preset = build_preset(&a.model)?;
+    let settings = method_settings(&a.method)?;
+    let method = methods::build(&settings)?;
+    let direction = match a.direction {
+        RowDirection::Up => Direction::Up,
+        RowDirection::Down => Direction::Down,
+    };
+    let spec = MapSpec {
+        x: parse_axis(&a.x, "--x")?,
+        y: parse_axis(&a.y, "--y")?,
+        direction,
+        initial: parse_state(&a.initial)?,
+    };
+    spec.validate(&preset.model)?;
+    let measures = parse_measures(a.measure.as_deref())?;
+    let shard = a.shard.as_deref().map(Shard::parse).transpose()?.unwrap_or(Shard::WHOLE);
+    let rows = shard.rows(spec.rows())?;
+    check_plot_size(&target, spec.x.points * spec.y.points)?;
+    let header = Header::new(&spec, &settings, &measures, shard, &preset)?;
+    heat_measure(&measures, a.plot_measure.as_deref())?;
+    if a.check {
+        let (nx, ny) = (spec.x.points, spec.y.points);
+        let text = format!("map {nx} x {ny} = {} cells; shard {shard}: rows {}\n", nx * ny, some_rows(&rows));
+        return super::emit(&text, &a.output);
+    }
+    // With --plot the data goes only where --output says.
+    let mut out = match (&target, &a.output.output) {
+        (Some(_), None) => None,
+        (_, path) => Some(Destination::open(path.as_deref())?),
+    };
+    let on_terminal = a.output.output.is_none() && out.is_some() && std::io::stdout().is_terminal();
+    let bar = (!on_terminal).then(|| Progress::start(control, "map"));
+    if let Some(out) = &mut out {
+        out.write_all(header.text().as_bytes())?;
+        out.write_all(format!("{}\n", columns(&measures)).as_bytes())?;
+    }
+    let (mut kept, mut failure) = (String::new(), None);
+    let done = map::rows(&preset.model, method.as_ref(), &spec, &rows, control, &mut |row| {
+        let text = row_text(&row, &measures);
+        if let Some(out) = &mut out {
+            if let Err(e) = out.write_all(text.as_bytes()) {
+                failure = Some(e);
+                return Err(Error::Cancelled);
+            }
+            if out.closed() {
+                return Err(Error::Cancelled);
+            }
+        }
+        if target.is_some() {
+            kept.push_str(&text);
+        }
+        Ok(())
+    });
+    if let Some(bar) = bar {
+        bar.finish();
+    }
+    if let Some(e) = failure {
+        return Err(e.into());
+    }
+    let closed = out.as_ref().is_some_and(Destination::closed);
+    match done {
+        Err(Error::Cancelled) if closed => {}
+        other => other?,
+    }
+    if let Some(out) = out {
+        out.commit()?;
+    }
+    if let Some(target) = target {
+        target.save(&figure(&header, &kept, a.plot_measure.as_deref())?)?;
+    }
+    Ok(())
+}
+
+/// One shard file as read by the first pass of `merge`.
+struct Part {
+    path: String,
+    header: Header,
+    columns: String,
+    /// Its rows, and how many of them are complete.
+    rows: Vec<usize>,
+    complete: usize,
+}
+
+fn open(path: &str) -> Result<impl Iterator<Item = std::io::Result<String>>> {
+    let file = std::fs::File::open(path).with_context(|| format!("cannot read {path}"))?;
+    Ok(std::io::BufReader::new(file).lines())
+}
+
+/// Reads a shard's header and checks that its lines are its rows, each whole, in order.
+fn read_part(path: &str) -> Result<Part> {
+    let mut lines = open(path)?;
+    let (header, columns) = Header::read(&mut lines, path)?;
+    let (x, y) = (header.axis("x")?, header.axis("y")?);
+    let rows = header.shard.rows(y.points).map_err(|e| anyhow::anyhow!("{path}: {e}"))?;
+    let width = columns.split(',').count();
+    let mut cells = 0usize;
+    for (n, line) in lines.enumerate() {
+        let line = line.with_context(|| format!("cannot read {path}"))?;
+        let at = n / x.points;
+        let row: Option<usize> = line.split(',').next().and_then(|r| r.parse().ok());
+        let expected = rows.get(at).copied();
+        if row.is_none() || row != expected || line.splitn(width, ',').count() != width {
+            let wanted = expected.map_or("no more rows".to_string(), |r| format!("row {r}"));
+            bail!("{path}: line `{line}` is not a cell of {wanted} of shard {} (the file is damaged)", header.shard);
+        }
+        cells += 1;
+    }
+    Ok(Part { path: path.to_string(), header, columns, complete: cells / x.points, rows })
+}
+
+/// Rows in words: the first few and how many.
+fn some_rows(rows: &[usize]) -> String {
+    let shown: Vec<String> = rows.iter().take(8).map(|r| r.to_string()).collect();
+    let more = if rows.len() > 8 { ", ..." } else { "" };
+    let plural = if rows.len() == 1 { "" } else { "s" };
+    format!("{}{more} ({} row{plural})", shown.join(", "), rows.len())
+}
+
+pub fn run_merge(a: MergeArgs) -> Result<()> {
+    let target = Target::from_args(&a.plot)?;
+    let parts: Vec<Part> = a.shards.iter().map(|p| read_part(p)).collect::<Result<_>>()?;
+    let first = &parts[0];
+    let count = first.header.shard.count;
+    for p in &parts[1..] {
+        if let Some(what) = first.header.difference(&first.path, &p.header, &p.path) {
+            bail!("{} and {} are shards of different maps: {what}", first.path, p.path);
+        }
+        if p.header.shard.count != count {
+            bail!(
+                "{} is shard {} and {} shard {}: the shard counts differ",
+                first.path,
+                first.header.shard,
+                p.path,
+                p.header.shard
+            );
+        }
+    }
+    let mut by_index: Vec<Option<&Part>> = vec![None; count];
+    for p in &parts {
+        let slot = &mut by_index[p.header.shard.index - 1];
+        if let Some(other) = slot {
+            bail!("shard {} is given twice: {} and {}", p.header.shard, other.path, p.path);
+        }
+        *slot = Some(p);
+    }
+    let mut missing = Vec::new();
+    let mut why = Vec::new();
+    let y = first.header.axis("y")?;
+    for (i, slot) in by_index.iter().enumerate() {
+        match slot {
+            None => {
+                let rows = Shard { index: i + 1, count }.rows(y.points)?;
+                why.push(format!("shard {}/{count} is not given", i + 1));
+                missing.extend(rows);
+            }
+            Some(p) if p.complete < p.rows.len() => {
+                why.push(format!(
+                    "{} (shard {}) ends after {} of its {} rows",
+                    p.path,
+                    p.header.shard,
+                    p.complete,
+                    p.rows.len()
+                ));
+                missing.extend(&p.rows[p.complete..]);
+            }
+            Some(_) => {}
+        }
+    }
+    if !missing.is_empty() {
+        missing.sort_unstable();
+        bail!("rows missing: {}: {}", some_rows(&missing), why.join("; "));
+    }
+    let x = first.header.axis("x")?;
+    check_plot_size(&target, x.points * y.points)?;
+    let whole = Header { shard: Shard::WHOLE, ..first.header.clone() };
+    let mut out = match (&target, &a.output.output) {
+        (Some(_), None) => None,
+        (_, path) => Some(Destination::open(path.as_deref())?),
+    };
+    let mut readers = Vec::new();
+    for p in by_index.iter().flatten() {
+        let mut lines = open(&p.path)?;
+        Header::read(&mut lines, &p.path)?;
+        readers.push(lines);
+    }
+    let mut kept = String::new();
+    if let Some(out) = &mut out {
+        out.write_all(format!("{}{}\n", whole.text(), first.columns).as_bytes())?;
+    }
+    // Rows go round the shards: row r is in shard r mod N.
+    for r in 0..y.points {
+        for _ in 0..x.points {
+            let line = readers[r % count].next().transpose()?.with_context(|| {
+                format!("{} changed while merging", by_index[r % count].map_or("", |p| p.path.as_str()))
+            })?;
+            if let Some(out) = &mut out {
+                out.write_all(line.as_bytes())?;
+                out.write_all(b"\n")?;
+            }
+            if target.is_some() {
+                kept.push_str(&line);
+                kept.push('\n');
+            }
+        }
+        if out.as_ref().is_some_and(Destination::closed) {
+            break;
+        }
+    }
+    if let Some(out) = out {
+        out.commit()?;
+    }
+    if let Some(target) = target {
+        target.save(&figure(&whole, &kept, a.plot_measure.as_deref())?)?;
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use backlash::{methods::build_with, Control, Model};
+
+    /// What a cell's text says reads back as the number the library gives, for the
+    /// figure of a merged map.
+    #[test]
+    fn cell_texts_read_back_as_their_values() {
+        let model = Model::default().with_half_backlash(0.1);
+        let spec = MapSpec::new(Axis::new("omega", 0.6, 1.0, 3).unwrap(), Axis::new("Fm", 0.0, 0.02, 2).unwrap());
+        let method = build_with("exact", &[]).unwrap();
+        let row = map::row(&model, method.as_ref(), &spec, 1, &Control::new()).unwrap();
+        for cell in &row.cells {
+            let point = cell.steady.as_ref().unwrap();
+            for m in Measure::ALL {
+                assert_eq!(measure_value(m, &measure_text(m, cell)), m.value(point), "{}", m.name());
+            }
+        }
+        let failed = MapCell { x: 1.0, steady: Err("solver failed: no orbit, \"here\"".into()) };
+        let text = row_text(&MapRow { index: 0, y: 0.5, cells: vec![failed] }, &[Measure::Amplitude]);
+        assert_eq!(text, "0,1.0,0.5,,\"solver failed: no orbit, 'here'\"\n");
+        assert_eq!(parse_axis("Fm:-0.01:0.01:5", "--y").unwrap(), Axis::new("mean_force", -0.01, 0.01, 5).unwrap());
+    }
+}

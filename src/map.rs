@@ -1,0 +1,528 @@
+//! Parameter maps: the steady state over a grid of two model parameters, x and y. Each row
+//! (one y value) is a sweep along x, every step continued from the state the previous one
+//! ended in (as a frequency sweep is, so a row shows the jumps a rig would). A row depends on
+//! its own inputs only, so rows can run in any order, in parallel or on different machines
+//! ([`Shard`]), and give the same numbers.
+//!
+//! ```
+//! use backlash::map::{self, Axis, MapSpec};
+//! use backlash::{methods, Control, Model};
+//! let model = Model::default().with_half_backlash(0.1);
+//! let spec = MapSpec::new(Axis::new("omega", 0.6, 1.0, 3)?, Axis::new("Fm", 0.0, 0.01, 2)?);
+//! spec.validate(&model)?;
+//! let exact = methods::build_with("exact", &[])?;
+//! let row = map::row(&model, exact.as_ref(), &spec, 1, &Control::new())?;
+//! assert_eq!((row.y, row.cells.len()), (0.01, 3));
+//! assert!(row.cells.iter().all(|c| c.steady.is_ok()));
+//! # Ok::<(), backlash::Error>(())
+//! ```
+
+use crate::control::Control;
+use crate::error::{number, Error, Result};
+use crate::methods::Method;
+use crate::model::{parameter, Model, State};
+use crate::rattle::Regime;
+use crate::response::{Curve, Direction, SweepPoint};
+use crate::solution::{Stability, Start};
+use std::collections::BTreeMap;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::mpsc;
+
+/// Points on one axis at most (as a sweep).
+pub const MAX_AXIS_POINTS: usize = 1_000_000;
+
+/// One axis of a map: a model parameter (a key of [`crate::model::PARAMETERS`]) at `points`
+/// evenly spaced values from `from` to `to`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Axis {
+    /// The parameter's key (a symbol given to [`Axis::new`] becomes its key).
+    pub key: &'static str,
+    pub from: f64,
+    pub to: f64,
+    pub points: usize,
+}
+
+impl Axis {
+    /// An axis over the parameter `key` (its key or the paper's symbol).
+    pub fn new(key: &str, from: f64, to: f64, points: usize) -> Result<Axis> {
+        Ok(Axis { key: parameter(key)?.key, from, to, points })
+    }
+
+    /// The values in increasing order, spaced as a sweep's frequencies are.
+    pub fn values(&self) -> Vec<f64> {
+        if self.points == 1 {
+            return vec![self.from];
+        }
+        (0..self.points).map(|i| self.from + (self.to - self.from) * i as f64 / (self.points - 1) as f64).collect()
+    }
+
+    /// The range and count on their own; `name` (x or y) starts the message.
+    fn check(&self, name: &str) -> Result<()> {
+        let shown = format!("map {name} axis {}:{}:{}:{}", self.key, self.from, self.to, self.points);
+        if !(1..=MAX_AXIS_POINTS).contains(&self.points) {
+            return Err(Error::Input(format!("{shown}: points must be from 1 to {MAX_AXIS_POINTS}")));
+        }
+        if !(self.from.is_finite() && self.to.is_finite()) {
+            return Err(Error::Input(format!("{shown}: the range must be finite")));
+        }
+        let ordered = if self.points == 1 { self.from == self.to } else { self.from < self.to };
+        if !ordered {
+            return Err(Error::Input(format!(
+                "{shown}: from must be less than to (equal for one point); the sweep direction along x is its own setting"
+            )));
+        }
+        Ok(())
+    }
+}
+
+/// What a map computes: the two axes, the direction of each row's sweep along x, and the state
+/// at t = 0 each row starts from.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MapSpec {
+    pub x: Axis,
+    pub y: Axis,
+    pub direction: Direction,
+    pub initial: State,
+}
+
+impl MapSpec {
+    /// Rows swept up along x from rest.
+    pub fn new(x: Axis, y: Axis) -> MapSpec {
+        MapSpec { x, y, direction: Direction::Up, initial: [0.0, 0.0] }
+    }
+
+    /// The number of rows (y values).
+    pub fn rows(&self) -> usize {
+        self.y.points
+    }
+
+    /// Checks everything before any work: each axis, that the two are different parameters,
+    /// that every value of each is allowed for `model`, and the corners of the grid together.
+    /// The error is one line naming the axis, the value and what is allowed.
+    pub fn validate(&self, model: &Model) -> Result<()> {
+        model.validate()?;
+        self.x.check("x")?;
+        self.y.check("y")?;
+        let both =
+            |a: &str, b: &str| [a, b].contains(&"half_backlash") && [a, b].iter().any(|k| k.ends_with("_clearance"));
+        if self.x.key == self.y.key || both(self.x.key, self.y.key) {
+            return Err(Error::Input(format!(
+                "map: x ({}) and y ({}) set the same parameter; a map needs two different ones",
+                self.x.key, self.y.key
+            )));
+        }
+        if !self.initial.iter().all(|v| v.is_finite()) {
+            return Err(Error::Input(format!("map initial state {:?} must be finite", self.initial)));
+        }
+        for (name, axis) in [("x", &self.x), ("y", &self.y)] {
+            // Integer parameters need every value checked; the others are intervals.
+            let values = if parameter(axis.key)?.step == 1.0 { axis.values() } else { vec![axis.from, axis.to] };
+            for v in values {
+                model
+                    .clone()
+                    .set(axis.key, v)
+                    .map_err(|e| Error::Input(format!("map {name} axis {}: the value {}: {e}", axis.key, number(v))))?;
+            }
+        }
+        for x in [self.x.from, self.x.to] {
+            for y in [self.y.from, self.y.to] {
+                self.cell_model(model, x, y).map_err(|e| {
+                    Error::Input(format!(
+                        "map: the cell {} = {}, {} = {}: {e}",
+                        self.x.key,
+                        number(x),
+                        self.y.key,
+                        number(y)
+                    ))
+                })?;
+            }
+        }
+        Ok(())
+    }
+
+    /// The model of one cell: y set first, then x.
+    fn cell_model(&self, model: &Model, x: f64, y: f64) -> Result<Model> {
+        let mut here = model.clone();
+        here.set(self.y.key, y)?;
+        here.set(self.x.key, x)?;
+        Ok(here)
+    }
+}
+
+/// One cell: the x value and the steady state there, or the solver's error.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MapCell {
+    pub x: f64,
+    /// The steady state, or why the method found none (the sweep goes on from the initial
+    /// state after a failed cell).
+    pub steady: std::result::Result<SweepPoint, String>,
+}
+
+/// One row of a map: the y value and its cells in increasing x, whatever the direction.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MapRow {
+    /// The row's place on the y axis, 0-based.
+    pub index: usize,
+    pub y: f64,
+    pub cells: Vec<MapCell>,
+}
+
+/// The row `index` of the map: a sweep along x at the y value of that index, started from
+/// `spec.initial` and continued cell to cell. The control's progress advances one per cell.
+pub fn row(model: &Model, method: &dyn Method, spec: &MapSpec, index: usize, control: &Control) -> Result<MapRow> {
+    if index >= spec.rows() {
+        return Err(Error::Input(format!(
+            "map row {index}: the map has {} rows (0 to {})",
+            spec.rows(),
+            spec.rows() - 1
+        )));
+    }
+    let y = spec.y.values()[index];
+    let xs = spec.x.values();
+    let order: Vec<usize> = match spec.direction {
+        Direction::Up => (0..xs.len()).collect(),
+        Direction::Down => (0..xs.len()).rev().collect(),
+    };
+    let cold = || Start { state: spec.initial, ..Start::default() };
+    let mut start = cold();
+    let mut cells: Vec<Option<MapCell>> = vec![None; xs.len()];
+    for i in order {
+        control.check()?;
+        let here = spec.cell_model(model, xs[i], y)?;
+        let steady = match method.steady(&here, &start, control) {
+            Ok(state) => {
+                let point = SweepPoint::from_steady(&state, Curve::Sweep(spec.direction));
+                start = Start { state: state.final_state, warm: state.warm_start, continued: true, hint: None };
+                Ok(point)
+            }
+            Err(Error::Cancelled) => return Err(Error::Cancelled),
+            Err(e) => {
+                start = cold();
+                Err(e.to_string())
+            }
+        };
+        cells[i] = Some(MapCell { x: xs[i], steady });
+        control.advance(1);
+    }
+    Ok(MapRow { index, y, cells: cells.into_iter().flatten().collect() })
+}
+
+/// Computes the rows `indices` in parallel on rayon's pool and hands them to `sink` in the
+/// order of `indices`, on the calling thread, as soon as each and those before it are done
+/// (rows are taken in that order, so at most about one row per thread waits). The first error
+/// (a row's or the sink's) stops the work after the rows being computed; a sink that wants to
+/// stop quietly returns [`Error::Cancelled`]. Sets the control's total to the cells to do.
+/// Call it from a thread outside rayon's pool (the command line's main thread, a view's
+/// worker thread).
+pub fn rows(
+    model: &Model,
+    method: &dyn Method,
+    spec: &MapSpec,
+    indices: &[usize],
+    control: &Control,
+    sink: &mut dyn FnMut(MapRow) -> Result<()>,
+) -> Result<()> {
+    spec.validate(model)?;
+    if let Some(bad) = indices.iter().find(|&&i| i >= spec.rows()) {
+        return Err(Error::Input(format!("map row {bad}: the map has {} rows", spec.rows())));
+    }
+    control.set_total(indices.len() * spec.x.points);
+    let next = AtomicUsize::new(0);
+    let stop = AtomicBool::new(false);
+    let (send, receive) = mpsc::channel::<(usize, Result<MapRow>)>();
+    let workers = rayon::current_num_threads().min(indices.len()).max(1);
+    rayon::in_place_scope(|scope| {
+        for _ in 0..workers {
+            let send = send.clone();
+            let (next, stop) = (&next, &stop);
+            scope.spawn(move |_| loop {
+                let at = next.fetch_add(1, Ordering::Relaxed);
+                if at >= indices.len() || stop.load(Ordering::Relaxed) {
+                    break;
+                }
+                let done = row(model, method, spec, indices[at], control);
+                if send.send((at, done)).is_err() {
+                    break;
+                }
+            });
+        }
+        drop(send);
+        // Finished rows wait here until every row before them has gone to the sink.
+        let mut waiting = BTreeMap::new();
+        let mut wanted = 0;
+        let mut outcome = Ok(());
+        for (at, done) in receive {
+            waiting.insert(at, done);
+            while let Some(done) = waiting.remove(&wanted) {
+                wanted += 1;
+                if let Err(e) = done.and_then(&mut *sink) {
+                    stop.store(true, Ordering::Relaxed);
+                    outcome = Err(e);
+                    break;
+                }
+            }
+            if outcome.is_err() {
+                break;
+            }
+        }
+        outcome
+    })
+}
+
+/// Which rows a shard of a map holds: shard `index` of `count` (1-based, as in `3/8`) takes
+/// every `count`-th row starting from row `index - 1`, so the shards of a map cost about the
+/// same.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Shard {
+    pub index: usize,
+    pub count: usize,
+}
+
+impl Shard {
+    /// The whole map as one shard.
+    pub const WHOLE: Shard = Shard { index: 1, count: 1 };
+
+    /// `K/N`, 1 <= K <= N.
+    pub fn parse(text: &str) -> Result<Shard> {
+        let bad = || Error::Input(format!("shard `{text}`: expected K/N with 1 <= K <= N (as 3/8)"));
+        let (k, n) = text.split_once('/').ok_or_else(bad)?;
+        let (index, count) = (k.trim().parse().map_err(|_| bad())?, n.trim().parse().map_err(|_| bad())?);
+        let shard = Shard { index, count };
+        if !(1..=count).contains(&index) {
+            return Err(bad());
+        }
+        Ok(shard)
+    }
+
+    /// The rows of this shard in a map of `rows` rows; a shard with none is refused.
+    pub fn rows(self, rows: usize) -> Result<Vec<usize>> {
+        if self.count > rows {
+            return Err(Error::Input(format!(
+                "shard {self}: the map has {rows} rows, so at most {rows} shards; shard {} would hold none",
+                self.count
+            )));
+        }
+        Ok((self.index - 1..rows).step_by(self.count).collect())
+    }
+}
+
+impl std::fmt::Display for Shard {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}/{}", self.index, self.count)
+    }
+}
+
+/// A quantity a map shows in each cell.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Measure {
+    Amplitude,
+    Max,
+    Min,
+    Mean,
+    Rms,
+    H1,
+    H2,
+    H3,
+    Period,
+    Stable,
+    Stability,
+    ImpactsDrive,
+    ImpactsBack,
+    ClearanceFraction,
+    ImpactVelocityMax,
+    Regime,
+}
+
+impl Measure {
+    /// Every measure, in the order of a sweep's columns.
+    pub const ALL: [Measure; 16] = [
+        Measure::Amplitude,
+        Measure::Max,
+        Measure::Min,
+        Measure::Mean,
+        Measure::Rms,
+        Measure::H1,
+        Measure::H2,
+        Measure::H3,
+        Measure::Period,
+        Measure::Stable,
+        Measure::Stability,
+        Measure::ImpactsDrive,
+        Measure::ImpactsBack,
+        Measure::ClearanceFraction,
+        Measure::ImpactVelocityMax,
+        Measure::Regime,
+    ];
+
+    /// The column name, as in a sweep's CSV.
+    pub fn name(self) -> &'static str {
+        match self {
+            Measure::Amplitude => "amplitude",
+            Measure::Max => "max",
+            Measure::Min => "min",
+            Measure::Mean => "mean",
+            Measure::Rms => "rms",
+            Measure::H1 => "h1",
+            Measure::H2 => "h2",
+            Measure::H3 => "h3",
+            Measure::Period => "period",
+            Measure::Stable => "stable",
+            Measure::Stability => "stability",
+            Measure::ImpactsDrive => "impacts_drive",
+            Measure::ImpactsBack => "impacts_back",
+            Measure::ClearanceFraction => "clearance_fraction",
+            Measure::ImpactVelocityMax => "impact_velocity_max",
+            Measure::Regime => "regime",
+        }
+    }
+
+    /// A measure by its column name.
+    pub fn parse(name: &str) -> Result<Measure> {
+        Measure::ALL.into_iter().find(|m| m.name() == name.trim()).ok_or_else(|| {
+            let names: Vec<&str> = Measure::ALL.iter().map(|m| m.name()).collect();
+            Error::Input(format!("unknown measure `{name}`; valid: {}", names.join(", ")))
+        })
+    }
+
+    /// The measure as a number, for colouring: period in excitation periods, stable 1 or 0,
+    /// stability and regime by [`stability_code`] and [`regime_code`]; None where unknown.
+    pub fn value(self, p: &SweepPoint) -> Option<f64> {
+        let r = &p.rattle;
+        Some(match self {
+            Measure::Amplitude => p.amplitude,
+            Measure::Max => p.max,
+            Measure::Min => p.min,
+            Measure::Mean => p.mean,
+            Measure::Rms => p.rms,
+            Measure::H1 => p.h1,
+            Measure::H2 => p.h2,
+            Measure::H3 => p.h3,
+            Measure::Period => p.period? as f64,
+            Measure::Stable => f64::from(u8::from(p.stable?)),
+            Measure::Stability => stability_code(p.stability?),
+            Measure::ImpactsDrive => r.impacts_drive,
+            Measure::ImpactsBack => r.impacts_back,
+            Measure::ClearanceFraction => r.clearance_fraction,
+            Measure::ImpactVelocityMax => r.impact_velocity_max,
+            Measure::Regime => regime_code(r.regime),
+        })
+    }
+
+    /// True for the measures that take a few words rather than a scale of numbers.
+    pub fn is_categorical(self) -> bool {
+        matches!(self, Measure::Stable | Measure::Stability | Measure::Regime)
+    }
+}
+
+/// no_impact 0, single_sided 1, double_sided 2.
+pub fn regime_code(regime: Regime) -> f64 {
+    match regime {
+        Regime::NoImpact => 0.0,
+        Regime::SingleSided => 1.0,
+        Regime::DoubleSided => 2.0,
+    }
+}
+
+/// stable 0, neutral 1, unstable 2.
+pub fn stability_code(stability: Stability) -> f64 {
+    match stability {
+        Stability::Stable => 0.0,
+        Stability::Neutral => 1.0,
+        Stability::Unstable => 2.0,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::methods::build_with;
+
+    fn spec() -> MapSpec {
+        MapSpec::new(Axis::new("omega", 0.5, 1.0, 4).unwrap(), Axis::new("Fm", 0.0, 0.02, 3).unwrap())
+    }
+
+    #[test]
+    fn bad_inputs_are_refused_with_what_is_allowed() {
+        let model = Model::default();
+        let cases: Vec<(MapSpec, &str)> = vec![
+            (MapSpec { x: Axis { points: 0, ..spec().x }, ..spec() }, "points must be from 1 to 1000000"),
+            (MapSpec { x: Axis { from: 1.0, to: 0.5, ..spec().x }, ..spec() }, "from must be less than to"),
+            (MapSpec { y: Axis { to: f64::NAN, ..spec().y }, ..spec() }, "finite"),
+            (MapSpec { x: Axis { from: -0.5, ..spec().x }, ..spec() }, "`omega` = -0.5 is out of range: allowed > 0"),
+            (
+                MapSpec { y: Axis::new("b", 0.0, 1.0, 2).unwrap(), x: Axis::new("b+", 0.1, 1.0, 2).unwrap(), ..spec() },
+                "the same parameter",
+            ),
+            (MapSpec { y: Axis::new("z", 1.0, 2.0, 3).unwrap(), ..spec() }, "an integer"),
+            (MapSpec { initial: [f64::INFINITY, 0.0], ..spec() }, "initial state"),
+        ];
+        for (bad, needle) in cases {
+            let e = bad.validate(&model).unwrap_err().to_string();
+            assert!(e.contains(needle) && !e.contains('\n'), "{needle}: {e}");
+        }
+        assert!(Axis::new("nonsense", 0.0, 1.0, 2).unwrap_err().to_string().contains("valid keys"));
+        spec().validate(&model).unwrap();
+    }
+
+    #[test]
+    fn shards_cover_every_row_once() {
+        let mut seen = vec![0; 10];
+        for k in 1..=3 {
+            for r in (Shard { index: k, count: 3 }).rows(10).unwrap() {
+                seen[r] += 1;
+            }
+        }
+        assert!(seen.iter().all(|&n| n == 1), "{seen:?}");
+        assert_eq!(Shard::parse("2/3").unwrap(), Shard { index: 2, count: 3 });
+        for bad in ["0/3", "4/3", "1", "a/b", "1/0"] {
+            assert!(Shard::parse(bad).is_err(), "{bad}");
+        }
+        assert!(Shard { index: 1, count: 11 }.rows(10).unwrap_err().to_string().contains("at most 10 shards"));
+    }
+
+    /// A row along omega is the up sweep at that y, to the bit; rows come out in the order
+    /// asked whatever order they finish in.
+    #[test]
+    fn a_row_is_a_sweep_and_rows_come_in_order() {
+        let model = Model::default().with_half_backlash(0.1);
+        let method = build_with("exact", &[]).unwrap();
+        let spec = spec();
+        let one = row(&model, method.as_ref(), &spec, 2, &Control::new()).unwrap();
+        let here = Model { mean_force: 0.02, ..model.clone() };
+        let request = crate::response::SweepRequest {
+            from: 0.5,
+            to: 1.0,
+            points: 4,
+            directions: crate::response::Directions::Up,
+        };
+        let swept =
+            crate::sweep::sweep(method.as_ref(), &here, &request, [0.0, 0.0], &Control::new(), &|_| {}).unwrap();
+        let cells: Vec<SweepPoint> = one.cells.iter().map(|c| c.steady.clone().unwrap()).collect();
+        assert_eq!(cells, swept.points);
+        let mut got = Vec::new();
+        let control = Control::new();
+        rows(&model, method.as_ref(), &spec, &[2, 0, 1], &control, &mut |r| {
+            got.push(r);
+            Ok(())
+        })
+        .unwrap();
+        assert_eq!(got.iter().map(|r| r.index).collect::<Vec<_>>(), [2, 0, 1]);
+        assert_eq!(got[0], one);
+        assert_eq!(control.progress(), (12, 12));
+        // A sink that stops ends the work with its error.
+        let e = rows(&model, method.as_ref(), &spec, &[0, 1, 2], &Control::new(), &mut |_| Err(Error::Cancelled));
+        assert!(e.unwrap_err().is_cancelled());
+    }
+
+    #[test]
+    fn down_rows_keep_cells_in_increasing_x() {
+        let model = Model::default().with_half_backlash(0.1);
+        let method = build_with("exact", &[]).unwrap();
+        let spec = MapSpec { direction: Direction::Down, ..spec() };
+        let r = row(&model, method.as_ref(), &spec, 0, &Control::new()).unwrap();
+        let xs: Vec<f64> = r.cells.iter().map(|c| c.x).collect();
+        assert_eq!(xs, spec.x.values());
+        assert!(r.cells.iter().all(|c| c.steady.as_ref().unwrap().curve == Curve::DOWN));
+        assert!(row(&model, method.as_ref(), &spec, 3, &Control::new()).is_err());
+    }
+}

@@ -1,0 +1,201 @@
+//! Parameter maps from the command line: the header, shards run as separate processes that
+//! merge into the very bytes one run writes, and merges refused with what differs or is
+//! missing.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+const BIN: &str = env!("CARGO_BIN_EXE_backlash");
+/// A small map: 8 frequencies x 5 mean forces of the strongly non-linear case.
+const MAP: [&str; 6] = ["--preset", "table1_b01", "--x", "omega:0.5:1.2:8", "--y", "mean_force:0:0.04:5"];
+
+fn run(args: &[&str], threads: &str) -> (i32, String, String) {
+    let out = Command::new(BIN)
+        .args(args)
+        .env("XDG_CONFIG_HOME", "/nonexistent-backlash-test")
+        .env("RAYON_NUM_THREADS", threads)
+        .output()
+        .unwrap();
+    let text = |b: &[u8]| String::from_utf8_lossy(b).into_owned();
+    (out.status.code().unwrap_or(-1), text(&out.stdout), text(&out.stderr))
+}
+
+fn ok(args: &[&str]) -> String {
+    let (code, out, err) = run(args, "2");
+    assert_eq!(code, 0, "{args:?}: {err}");
+    out
+}
+
+struct Folder(PathBuf);
+
+impl Folder {
+    fn new(name: &str) -> Folder {
+        let dir = std::env::temp_dir().join(format!("backlash-maps-{name}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        Folder(dir)
+    }
+
+    fn path(&self, name: &str) -> String {
+        self.0.join(name).display().to_string()
+    }
+}
+
+impl Drop for Folder {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+/// `map` on [`MAP`] with `extra` arguments.
+fn with(extra: &[&str]) -> Vec<String> {
+    ["map"].iter().chain(&MAP).chain(extra).map(|s| s.to_string()).collect()
+}
+
+fn refs(v: &[String]) -> Vec<&str> {
+    v.iter().map(String::as_str).collect()
+}
+
+#[test]
+fn the_header_says_what_the_map_is_of() {
+    let out = ok(&refs(&with(&["--measure", "amplitude,period,regime", "--direction", "down"])));
+    let lines: Vec<&str> = out.lines().collect();
+    assert_eq!(lines[0], "# backlash map");
+    for line in [
+        "# x: omega:0.5:1.2:8",
+        "# y: mean_force:0.0:0.04:5",
+        "# direction: down",
+        "# method: exact",
+        "# measures: amplitude,period,regime",
+        "# shard: 1/1",
+        "#   half_backlash = 0.1",
+    ] {
+        assert!(lines.contains(&line), "no `{line}` in\n{out}");
+    }
+    assert!(lines.iter().any(|l| l.starts_with("# settings: max_periods=")), "{out}");
+    let at = lines.iter().position(|l| !l.starts_with('#')).unwrap();
+    assert_eq!(lines[at], "row,x,y,amplitude,period,regime,error");
+    let cells = &lines[at + 1..];
+    assert_eq!(cells.len(), 40);
+    // Rows in increasing y, cells in increasing x, every cell a steady state with a regime.
+    for (n, line) in cells.iter().enumerate() {
+        let f: Vec<&str> = line.split(',').collect();
+        assert_eq!(f.len(), 7, "{line}");
+        assert_eq!(f[0], (n / 8).to_string(), "{line}");
+        let x: f64 = f[1].parse().unwrap();
+        assert!((x - (0.5 + 0.1 * (n % 8) as f64)).abs() < 1e-12, "{line}");
+        assert!(["no_impact", "single_sided", "double_sided"].contains(&f[5]), "{line}");
+        assert!(f[6].is_empty(), "{line}");
+    }
+    // The regime changes over the map: it is measured, not a constant.
+    let regimes: std::collections::HashSet<&str> = cells.iter().map(|l| l.split(',').nth(5).unwrap()).collect();
+    assert!(regimes.len() >= 2, "{regimes:?}");
+}
+
+/// Shards in separate processes, on one thread or two, merge in any order into the bytes of
+/// one run; the merged file says it is the whole map.
+#[test]
+fn shards_merge_byte_for_byte_into_one_run() {
+    let dir = Folder::new("merge");
+    let (full, merged) = (dir.path("full.csv"), dir.path("merged.csv"));
+    let (code, _, err) = run(&refs(&with(&["--output", &full])), "2");
+    assert_eq!(code, 0, "{err}");
+    let mut shards = Vec::new();
+    for k in 1..=3 {
+        let path = dir.path(&format!("shard{k}.csv"));
+        let shard = format!("{k}/3");
+        let threads = if k == 2 { "1" } else { "2" };
+        let (code, _, err) = run(&refs(&with(&["--shard", &shard, "--output", &path])), threads);
+        assert_eq!(code, 0, "{err}");
+        shards.push(path);
+    }
+    let (code, _, err) = run(&["merge", &shards[2], &shards[0], &shards[1], "--output", &merged], "2");
+    assert_eq!(code, 0, "{err}");
+    let (a, b) = (std::fs::read(&full).unwrap(), std::fs::read(&merged).unwrap());
+    assert!(a == b, "the merged map differs from the one run");
+    // A shard holds its own rows only: shard 2/3 of 5 rows has rows 1 and 4.
+    let second = std::fs::read_to_string(&shards[1]).unwrap();
+    let rows: std::collections::BTreeSet<&str> = second
+        .lines()
+        .filter(|l| !l.starts_with('#') && !l.starts_with("row"))
+        .map(|l| l.split(',').next().unwrap())
+        .collect();
+    assert_eq!(rows.into_iter().collect::<Vec<_>>(), ["1", "4"]);
+    assert!(second.contains("# shard: 2/3"));
+    // Standard output gets the same bytes as a file.
+    assert_eq!(ok(&refs(&with(&[]))).as_bytes(), &a[..]);
+}
+
+#[test]
+fn merges_of_different_maps_or_missing_rows_are_refused() {
+    let dir = Folder::new("refuse");
+    let shard = |name: &str, extra: &[&str]| -> String {
+        let path = dir.path(name);
+        let (code, _, err) = run(&refs(&with(&[extra, &["--output", &path]].concat())), "2");
+        assert_eq!(code, 0, "{err}");
+        path
+    };
+    let one = shard("one.csv", &["--shard", "1/2"]);
+    let two = shard("two.csv", &["--shard", "2/2"]);
+    let damped = shard("damped.csv", &["--shard", "2/2", "--set", "C=0.06"]);
+    let hbm = shard("hbm.csv", &["--shard", "2/2", "--method", "hbm", "--measure", "amplitude"]);
+    let third = shard("third.csv", &["--shard", "2/3"]);
+    let cut = dir.path("cut.csv");
+    let text = std::fs::read_to_string(&two).unwrap();
+    let keep = text.lines().count() - 4;
+    std::fs::write(&cut, text.lines().take(keep).map(|l| format!("{l}\n")).collect::<String>()).unwrap();
+    for (args, needles) in [
+        (vec![&one, &damped], vec!["different maps", "`damping = 0.05` in", "`damping = 0.06` in"]),
+        (vec![&one, &hbm], vec!["different maps", "`method: exact`", "`method: hbm`"]),
+        (vec![&one, &third], vec!["shard 1/2", "shard 2/3", "counts differ"]),
+        (vec![&one, &one], vec!["shard 1/2 is given twice"]),
+        (vec![&one], vec!["rows missing: 1, 3 (2 rows)", "shard 2/2 is not given"]),
+        (vec![&one, &cut], vec!["rows missing: 3 (1 row)", "ends after 1 of its 2 rows"]),
+    ] {
+        let out = dir.path("out.csv");
+        let mut full: Vec<&str> = vec!["merge"];
+        full.extend(args.iter().map(|s| s.as_str()));
+        full.extend(["--output", &out]);
+        let (code, stdout, err) = run(&full, "2");
+        assert_ne!(code, 0, "{full:?}");
+        assert!(stdout.is_empty() && err.trim().lines().count() == 1, "{full:?}: {err}");
+        for needle in needles {
+            assert!(err.contains(needle), "{full:?}: no `{needle}` in {err}");
+        }
+        assert!(!std::path::Path::new(&out).exists(), "{full:?} left an output");
+    }
+    let (code, _, err) = run(&["merge", &dir.path("nothing.csv")], "2");
+    assert_ne!(code, 0);
+    assert!(err.contains("cannot read") && err.contains("nothing.csv"), "{err}");
+}
+
+#[test]
+fn bad_map_input_is_one_line_before_any_work() {
+    for (extra, needle) in [
+        (vec!["--x", "omega:2:1:8"], "from must be less than to"),
+        (vec!["--x", "omega:0:1:8"], "`omega` = 0.0 is out of range: allowed > 0"),
+        (vec!["--x", "omega:0.5:1:0"], "points must be from 1 to 1000000"),
+        (vec!["--x", "omega:0.5:1"], "expected KEY:FROM:TO:POINTS"),
+        (vec!["--y", "omega:0.5:1:3"], "set the same parameter"),
+        (vec!["--y", "nope:0:1:3"], "unknown parameter `nope`"),
+        (vec!["--shard", "4/3"], "expected K/N"),
+        (vec!["--shard", "6/6"], "at most 5 shards"),
+        (vec!["--measure", "amplitude,amplitude"], "given twice"),
+        (vec!["--plot", "map.jpg"], "must end in .svg or .png"),
+        (vec!["--plot", "map.png", "--measure", "regime", "--plot-measure", "rms"], "no such column"),
+    ] {
+        let mut args = with(&[]);
+        for pair in extra.chunks(2) {
+            match args.iter().position(|a| a == pair[0]) {
+                Some(i) => args[i + 1] = pair[1].to_string(),
+                None => args.extend(pair.iter().map(|s| s.to_string())),
+            }
+        }
+        let full = args;
+        let (code, out, err) = run(&refs(&full), "2");
+        assert_ne!(code, 0, "{full:?}");
+        assert!(out.is_empty(), "{full:?}: {out}");
+        assert_eq!(err.trim().lines().count(), 1, "{full:?}: {err}");
+        assert!(err.contains(needle), "{full:?}: {err}");
+    }
+}
