@@ -26,7 +26,7 @@ use crate::response::{Curve, Direction, SweepPoint};
 use crate::solution::{Stability, Start};
 use std::collections::BTreeMap;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
-use std::sync::mpsc;
+use std::sync::Mutex;
 
 /// Points on one axis at most (as a sweep).
 pub const MAX_AXIS_POINTS: usize = 1_000_000;
@@ -207,20 +207,49 @@ pub fn row(model: &Model, method: &dyn Method, spec: &MapSpec, index: usize, con
     Ok(MapRow { index, y, cells: cells.into_iter().flatten().collect() })
 }
 
+/// Rows done but not yet handed on, and the sink they go to in order.
+struct InOrder<'s> {
+    waiting: BTreeMap<usize, MapRow>,
+    /// The place in `indices` of the next row for the sink.
+    wanted: usize,
+    sink: &'s mut (dyn FnMut(MapRow) -> Result<()> + Send),
+    /// The earliest failure: its place and error.
+    failure: Option<(usize, Error)>,
+}
+
+impl InOrder<'_> {
+    fn fail(&mut self, at: usize, e: Error) {
+        if self.failure.as_ref().is_none_or(|(first, _)| at < *first) {
+            self.failure = Some((at, e));
+        }
+    }
+
+    /// Hands on every row that is next in order, up to a failure.
+    fn deliver(&mut self, stop: &AtomicBool) {
+        while self.failure.as_ref().is_none_or(|(first, _)| self.wanted < *first) {
+            let Some(row) = self.waiting.remove(&self.wanted) else { break };
+            self.wanted += 1;
+            if let Err(e) = (self.sink)(row) {
+                stop.store(true, Ordering::Relaxed);
+                self.fail(self.wanted - 1, e);
+            }
+        }
+    }
+}
+
 /// Computes the rows `indices` in parallel on rayon's pool and hands them to `sink` in the
-/// order of `indices`, on the calling thread, as soon as each and those before it are done
-/// (rows are taken in that order, so at most about one row per thread waits). The first error
-/// (a row's or the sink's) stops the work after the rows being computed; a sink that wants to
-/// stop quietly returns [`Error::Cancelled`]. Sets the control's total to the cells to do.
-/// Call it from a thread outside rayon's pool (the command line's main thread, a view's
-/// worker thread).
+/// order of `indices`, as soon as each and those before it are done (rows are taken in that
+/// order, so about one row per thread waits at most). The sink runs on the pool's threads,
+/// one call at a time. The first error (a row's, or the sink's) stops the work after the rows
+/// being computed, and the rows before it still go to the sink; a sink that wants to stop
+/// quietly returns [`Error::Cancelled`]. Sets the control's total to the cells to do.
 pub fn rows(
     model: &Model,
     method: &dyn Method,
     spec: &MapSpec,
     indices: &[usize],
     control: &Control,
-    sink: &mut dyn FnMut(MapRow) -> Result<()>,
+    sink: &mut (dyn FnMut(MapRow) -> Result<()> + Send),
 ) -> Result<()> {
     spec.validate(model)?;
     if let Some(bad) = indices.iter().find(|&&i| i >= spec.rows()) {
@@ -229,44 +258,37 @@ pub fn rows(
     control.set_total(indices.len() * spec.x.points);
     let next = AtomicUsize::new(0);
     let stop = AtomicBool::new(false);
-    let (send, receive) = mpsc::channel::<(usize, Result<MapRow>)>();
+    let state = Mutex::new(InOrder { waiting: BTreeMap::new(), wanted: 0, sink, failure: None });
+    let lock = || state.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
     let workers = rayon::current_num_threads().min(indices.len()).max(1);
-    rayon::in_place_scope(|scope| {
+    // A scope, not a channel to this thread: called from a pool thread (a parallel caller),
+    // the thread works on the rows while it waits.
+    rayon::scope(|scope| {
         for _ in 0..workers {
-            let send = send.clone();
-            let (next, stop) = (&next, &stop);
-            scope.spawn(move |_| loop {
+            scope.spawn(|_| loop {
                 let at = next.fetch_add(1, Ordering::Relaxed);
                 if at >= indices.len() || stop.load(Ordering::Relaxed) {
                     break;
                 }
                 let done = row(model, method, spec, indices[at], control);
-                if send.send((at, done)).is_err() {
-                    break;
+                let mut state = lock();
+                match done {
+                    Ok(r) => {
+                        state.waiting.insert(at, r);
+                    }
+                    Err(e) => {
+                        stop.store(true, Ordering::Relaxed);
+                        state.fail(at, e);
+                    }
                 }
+                state.deliver(&stop);
             });
         }
-        drop(send);
-        // Finished rows wait here until every row before them has gone to the sink.
-        let mut waiting = BTreeMap::new();
-        let mut wanted = 0;
-        let mut outcome = Ok(());
-        for (at, done) in receive {
-            waiting.insert(at, done);
-            while let Some(done) = waiting.remove(&wanted) {
-                wanted += 1;
-                if let Err(e) = done.and_then(&mut *sink) {
-                    stop.store(true, Ordering::Relaxed);
-                    outcome = Err(e);
-                    break;
-                }
-            }
-            if outcome.is_err() {
-                break;
-            }
-        }
-        outcome
-    })
+    });
+    match state.into_inner().unwrap_or_else(|poisoned| poisoned.into_inner()).failure {
+        Some((_, e)) => Err(e),
+        None => Ok(()),
+    }
 }
 
 /// Which rows a shard of a map holds: shard `index` of `count` (1-based, as in `3/8`) takes
@@ -509,9 +531,29 @@ mod tests {
         assert_eq!(got.iter().map(|r| r.index).collect::<Vec<_>>(), [2, 0, 1]);
         assert_eq!(got[0], one);
         assert_eq!(control.progress(), (12, 12));
-        // A sink that stops ends the work with its error.
-        let e = rows(&model, method.as_ref(), &spec, &[0, 1, 2], &Control::new(), &mut |_| Err(Error::Cancelled));
+        // A sink that stops ends the work with its error, after the rows before it.
+        let mut seen = Vec::new();
+        let e = rows(&model, method.as_ref(), &spec, &[0, 1, 2], &Control::new(), &mut |r| {
+            seen.push(r.index);
+            if seen.len() == 2 {
+                Err(Error::Cancelled)
+            } else {
+                Ok(())
+            }
+        });
         assert!(e.unwrap_err().is_cancelled());
+        assert_eq!(seen, [0, 1]);
+        // From a pool thread of a pool of one, as a parallel caller would: no deadlock.
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
+        let mut count = 0;
+        pool.install(|| {
+            rows(&model, method.as_ref(), &spec, &[0, 1, 2], &Control::new(), &mut |_| {
+                count += 1;
+                Ok(())
+            })
+        })
+        .unwrap();
+        assert_eq!(count, 3);
     }
 
     #[test]

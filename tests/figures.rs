@@ -2,36 +2,13 @@
 //! legend, PNG of the asked size with the curves drawn, and `figures` writing every file its
 //! index lists.
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+mod common;
 
-const BIN: &str = env!("CARGO_BIN_EXE_backlash");
+use common::Folder;
+use std::path::Path;
 
 fn run(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(BIN).args(args).env("XDG_CONFIG_HOME", "/nonexistent-backlash-test").output().unwrap();
-    let text = |b: &[u8]| String::from_utf8_lossy(b).into_owned();
-    (out.status.code().unwrap_or(-1), text(&out.stdout), text(&out.stderr))
-}
-
-struct Folder(PathBuf);
-
-impl Folder {
-    fn new(name: &str) -> Folder {
-        let dir = std::env::temp_dir().join(format!("backlash-figures-{name}-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(&dir).unwrap();
-        Folder(dir)
-    }
-
-    fn path(&self, name: &str) -> String {
-        self.0.join(name).display().to_string()
-    }
-}
-
-impl Drop for Folder {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
+    common::run_with_threads(args, "2")
 }
 
 /// Every text of an SVG file (it must parse as XML).
@@ -65,7 +42,7 @@ fn curve_pixels(rgb: &[u8]) -> usize {
 /// Each command's --plot, as SVG and as PNG: the data is not printed without --output.
 #[test]
 fn every_command_plots_svg_and_png() {
-    let dir = Folder::new("commands");
+    let dir = Folder::new("figures-commands");
     let cases: Vec<(&str, Vec<&str>, &str)> = vec![
         ("time", vec!["time", "--preset", "table1_b01", "--periods", "5"], "time t (s)"),
         ("spectrum", vec!["spectrum", "--preset", "table1_b01", "--omega", "0.7"], "frequency (rad/s)"),
@@ -141,7 +118,7 @@ fn every_command_plots_svg_and_png() {
 
 #[test]
 fn the_axes_name_their_units_and_the_legend_its_curves() {
-    let dir = Folder::new("labels");
+    let dir = Folder::new("figures-labels");
     let svg = dir.path("sweep.svg");
     let (code, _, err) =
         run(&["sweep", "--preset", "table1_b01", "--from", "0.6", "--to", "1.1", "--points", "8", "--plot", &svg]);
@@ -156,7 +133,7 @@ fn the_axes_name_their_units_and_the_legend_its_curves() {
 
 #[test]
 fn figures_writes_every_file_its_index_lists() {
-    let dir = Folder::new("paper");
+    let dir = Folder::new("figures-paper");
     let out = dir.path("figs");
     let (code, stdout, err) =
         run(&["figures", "--output", &out, "--points", "12", "--map-size", "6x4", "--size", "600x400"]);

@@ -2,49 +2,16 @@
 //! merge into the very bytes one run writes, and merges refused with what differs or is
 //! missing.
 
-use std::path::PathBuf;
-use std::process::Command;
+mod common;
 
-const BIN: &str = env!("CARGO_BIN_EXE_backlash");
+use common::{run_with_threads as run, Folder};
 /// A small map: 8 frequencies x 5 mean forces of the strongly non-linear case.
 const MAP: [&str; 6] = ["--preset", "table1_b01", "--x", "omega:0.5:1.2:8", "--y", "mean_force:0:0.04:5"];
-
-fn run(args: &[&str], threads: &str) -> (i32, String, String) {
-    let out = Command::new(BIN)
-        .args(args)
-        .env("XDG_CONFIG_HOME", "/nonexistent-backlash-test")
-        .env("RAYON_NUM_THREADS", threads)
-        .output()
-        .unwrap();
-    let text = |b: &[u8]| String::from_utf8_lossy(b).into_owned();
-    (out.status.code().unwrap_or(-1), text(&out.stdout), text(&out.stderr))
-}
 
 fn ok(args: &[&str]) -> String {
     let (code, out, err) = run(args, "2");
     assert_eq!(code, 0, "{args:?}: {err}");
     out
-}
-
-struct Folder(PathBuf);
-
-impl Folder {
-    fn new(name: &str) -> Folder {
-        let dir = std::env::temp_dir().join(format!("backlash-maps-{name}-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(&dir).unwrap();
-        Folder(dir)
-    }
-
-    fn path(&self, name: &str) -> String {
-        self.0.join(name).display().to_string()
-    }
-}
-
-impl Drop for Folder {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
 }
 
 /// `map` on [`MAP`] with `extra` arguments.
@@ -96,7 +63,7 @@ fn the_header_says_what_the_map_is_of() {
 /// one run; the merged file says it is the whole map.
 #[test]
 fn shards_merge_byte_for_byte_into_one_run() {
-    let dir = Folder::new("merge");
+    let dir = Folder::new("maps-merge");
     let (full, merged) = (dir.path("full.csv"), dir.path("merged.csv"));
     let (code, _, err) = run(&refs(&with(&["--output", &full])), "2");
     assert_eq!(code, 0, "{err}");
@@ -128,7 +95,7 @@ fn shards_merge_byte_for_byte_into_one_run() {
 
 #[test]
 fn merges_of_different_maps_or_missing_rows_are_refused() {
-    let dir = Folder::new("refuse");
+    let dir = Folder::new("maps-refuse");
     let shard = |name: &str, extra: &[&str]| -> String {
         let path = dir.path(name);
         let (code, _, err) = run(&refs(&with(&[extra, &["--output", &path]].concat())), "2");

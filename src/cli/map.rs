@@ -296,7 +296,7 @@ fn check_plot_size(target: &Option<Target>, cells: usize) -> Result<()> {
 }
 
 pub fn run_map(a: MapArgs, control: &Control) -> Result<()> {
-    let target = Target::from_args(&a.plot)?;
+    let target = Target::new(a.plot.plot.as_deref(), &a.plot.plot_size)?;
     let preset = build_preset(&a.model)?;
     let settings = method_settings(&a.method)?;
     let method = methods::build(&settings)?;
@@ -416,7 +416,7 @@ fn some_rows(rows: &[usize]) -> String {
 }
 
 pub fn run_merge(a: MergeArgs) -> Result<()> {
-    let target = Target::from_args(&a.plot)?;
+    let target = Target::new(a.plot.plot.as_deref(), &a.plot.plot_size)?;
     let parts: Vec<Part> = a.shards.iter().map(|p| read_part(p)).collect::<Result<_>>()?;
     let first = &parts[0];
     let count = first.header.shard.count;

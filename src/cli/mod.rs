@@ -220,7 +220,7 @@ pub fn run(command: Command) -> Result<()> {
     let control = Control::new();
     match command {
         Command::Time(a) => {
-            let target = Target::from_args(&a.plot)?;
+            let target = Target::new(a.plot.plot.as_deref(), &a.plot.plot_size)?;
             let preset = build_preset(&a.model)?;
             let model = &preset.model;
             let method = build_method(&a.method)?;
@@ -266,7 +266,7 @@ pub fn run(command: Command) -> Result<()> {
             emit(&output::steady(&state, a.format), &a.output)
         }
         Command::Spectrum(a) => {
-            let target = Target::from_args(&a.plot)?;
+            let target = Target::new(a.plot.plot.as_deref(), &a.plot.plot_size)?;
             let preset = build_preset(&a.model)?;
             let method = build_method(&a.method)?;
             if !(a.up_to.is_finite() && a.up_to > 0.0) {
@@ -284,7 +284,7 @@ pub fn run(command: Command) -> Result<()> {
             emit_and_plot(|| output::spectrum(method.name(), omega, &s, limit, a.format), &a.output, figure)
         }
         Command::Sweep(a) => {
-            let target = Target::from_args(&a.plot)?;
+            let target = Target::new(a.plot.plot.as_deref(), &a.plot.plot_size)?;
             let preset = build_preset(&a.model)?;
             let method = build_method(&a.method)?;
             let request = SweepRequest { from: a.from, to: a.to, points: a.points, directions: a.direction.into() };
@@ -296,7 +296,7 @@ pub fn run(command: Command) -> Result<()> {
             emit_and_plot(|| output::sweep(&response, a.format), &a.output, figure)
         }
         Command::Compare(a) => {
-            let target = Target::from_args(&a.plot)?;
+            let target = Target::new(a.plot.plot.as_deref(), &a.plot.plot_size)?;
             let preset = build_preset(&a.model)?;
             let start = Start { state: parse_state(&a.initial)?, ..Start::default() };
             let bar = Progress::start(&control, "compare");
@@ -306,7 +306,7 @@ pub fn run(command: Command) -> Result<()> {
             emit_and_plot(|| output::comparison(&preset.model, &rows, a.format), &a.output, figure)
         }
         Command::Poincare(a) => {
-            let target = Target::from_args(&a.plot)?;
+            let target = Target::new(a.plot.plot.as_deref(), &a.plot.plot_size)?;
             let preset = build_preset(&a.model)?;
             let model = &preset.model;
             if a.method.method != "exact" {
@@ -341,7 +341,7 @@ pub fn run(command: Command) -> Result<()> {
             })
         }
         Command::Bifurcation(a) => {
-            let target = Target::from_args(&a.plot)?;
+            let target = Target::new(a.plot.plot.as_deref(), &a.plot.plot_size)?;
             let preset = build_preset(&a.model)?;
             let request = SweepRequest { from: a.from, to: a.to, points: a.points, directions: a.direction.into() };
             request.validate()?;

@@ -118,12 +118,12 @@ pub fn tick(x: f64) -> String {
     backlash::error::number(x)
 }
 
-/// A decade's label on a logarithmic axis.
+/// A decade's label on a logarithmic axis (ticks between decades have none).
 fn decade(v: f64) -> String {
     if (v - v.round()).abs() < 1e-6 {
         format!("1e{}", v.round())
     } else {
-        tick(10f64.powf(v))
+        String::new()
     }
 }
 
@@ -317,8 +317,11 @@ impl Chart {
             .build_cartesian_2d(x_range.0..x_range.1, y_range.0..y_range.1)?;
         let log = self.log_y;
         let y_format = move |v: &f64| if log { decade(*v) } else { tick(*v) };
+        // A log axis asks for about one label a decade, so that they fall on whole decades.
+        let y_labels = if log { ((y_range.1 - y_range.0).ceil() as usize + 1).clamp(2, 12) } else { 10 };
         chart
             .configure_mesh()
+            .y_labels(y_labels)
             .x_desc(&self.x_label)
             .y_desc(&self.y_label)
             .label_style((FAMILY, scale.text))

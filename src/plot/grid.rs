@@ -94,7 +94,7 @@ impl MapFigure {
             key_entries(&key, &entries, &scale)?;
         }
         if let (Some((label, values)), Some(area)) = (&self.heat, areas.next()) {
-            let (map, bar) = area.split_horizontally(area.dim_in_pixel().0 * 78 / 100);
+            let (map, bar) = area.split_horizontally(area.dim_in_pixel().0 * 74 / 100);
             let finite = values.iter().flatten().filter(|v| v.is_finite());
             let (lo, hi) = finite.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
             let (lo, hi) = if lo.is_finite() { (lo, if hi > lo { hi } else { lo + 1.0 }) } else { (0.0, 1.0) };
@@ -178,7 +178,7 @@ where
         .margin_top(scale.text * 3)
         .margin_bottom(scale.text * 4)
         .margin_left(scale.text / 2)
-        .right_y_label_area_size(scale.text * 5)
+        .right_y_label_area_size(scale.text * 6)
         .build_cartesian_2d(0.0..1.0, lo..hi)?;
     chart
         .configure_mesh()

@@ -96,16 +96,16 @@ pub fn parse_size(text: &str, what: &str) -> Result<(u32, u32)> {
 }
 
 impl Target {
-    /// From `--plot FILE` and `--plot-size WxH`; None without --plot.
-    pub fn from_args(args: &crate::cli::args::PlotArgs) -> Result<Option<Target>> {
-        let Some(path) = &args.plot else { return Ok(None) };
+    /// From `--plot FILE` and `--plot-size WxH`; None without a file.
+    pub fn new(plot: Option<&str>, size: &str) -> Result<Option<Target>> {
+        let Some(path) = plot else { return Ok(None) };
         let extension = Path::new(path).extension().map(|e| e.to_string_lossy().to_lowercase());
         let file_type = match extension.as_deref() {
             Some("svg") => FileType::Svg,
             Some("png") => FileType::Png,
             _ => bail!("--plot {path}: the name must end in .svg or .png, which says the file type"),
         };
-        Ok(Some(Target { path: path.clone(), file_type, size: parse_size(&args.plot_size, "--plot-size")? }))
+        Ok(Some(Target { path: path.to_string(), file_type, size: parse_size(size, "--plot-size")? }))
     }
 
     /// Draws `figure` and writes it atomically.

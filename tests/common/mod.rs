@@ -69,3 +69,39 @@ pub fn table1(half_backlash: f64, omega: f64) -> Model {
     }
     .with_half_backlash(half_backlash)
 }
+
+/// Runs the program with `args` (no user folder; `threads` rayon threads): exit code,
+/// standard output, standard error.
+pub fn run_with_threads(args: &[&str], threads: &str) -> (i32, String, String) {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_backlash"))
+        .args(args)
+        .env("XDG_CONFIG_HOME", "/nonexistent-backlash-test")
+        .env("RAYON_NUM_THREADS", threads)
+        .output()
+        .unwrap();
+    let text = |b: &[u8]| String::from_utf8_lossy(b).into_owned();
+    (out.status.code().unwrap_or(-1), text(&out.stdout), text(&out.stderr))
+}
+
+/// A fresh empty folder for one test, removed at the end.
+pub struct Folder(pub std::path::PathBuf);
+
+impl Folder {
+    pub fn new(name: &str) -> Folder {
+        let dir = std::env::temp_dir().join(format!("backlash-{name}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        Folder(dir)
+    }
+
+    /// A file in the folder, as an argument.
+    pub fn path(&self, name: &str) -> String {
+        self.0.join(name).display().to_string()
+    }
+}
+
+impl Drop for Folder {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
