@@ -54,6 +54,9 @@ fn the_header_says_what_the_map_is_of() {
         assert!(["no_impact", "single_sided", "double_sided"].contains(&f[5]), "{line}");
         assert!(f[6].is_empty(), "{line}");
     }
+    // --check computes nothing and says what a shard holds.
+    let plan = ok(&refs(&with(&["--shard", "2/3", "--check"])));
+    assert_eq!(plan, "map 8 x 5 = 40 cells; shard 2/3: rows 1, 4 (2 rows)\n");
     // The regime changes over the map: it is measured, not a constant.
     let regimes: std::collections::HashSet<&str> = cells.iter().map(|l| l.split(',').nth(5).unwrap()).collect();
     assert!(regimes.len() >= 2, "{regimes:?}");
@@ -76,8 +79,11 @@ fn shards_merge_byte_for_byte_into_one_run() {
         assert_eq!(code, 0, "{err}");
         shards.push(path);
     }
-    let (code, _, err) = run(&["merge", &shards[2], &shards[0], &shards[1], "--output", &merged], "2");
+    let figure = dir.path("merged.png");
+    let (code, _, err) =
+        run(&["merge", &shards[2], &shards[0], &shards[1], "--output", &merged, "--plot", &figure], "2");
     assert_eq!(code, 0, "{err}");
+    assert!(std::fs::read(&figure).unwrap().starts_with(b"\x89PNG"), "the merged map's figure");
     let (a, b) = (std::fs::read(&full).unwrap(), std::fs::read(&merged).unwrap());
     assert!(a == b, "the merged map differs from the one run");
     // A shard holds its own rows only: shard 2/3 of 5 rows has rows 1 and 4.
@@ -111,6 +117,11 @@ fn merges_of_different_maps_or_missing_rows_are_refused() {
     let text = std::fs::read_to_string(&two).unwrap();
     let keep = text.lines().count() - 4;
     std::fs::write(&cut, text.lines().take(keep).map(|l| format!("{l}\n")).collect::<String>()).unwrap();
+    let damaged = dir.path("damaged.csv");
+    let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
+    let last = lines.len() - 1;
+    lines[last] = lines[last].replacen("3,", "9,", 1);
+    std::fs::write(&damaged, lines.join("\n") + "\n").unwrap();
     for (args, needles) in [
         (vec![&one, &damped], vec!["different maps", "`damping = 0.05` in", "`damping = 0.06` in"]),
         (vec![&one, &hbm], vec!["different maps", "`method: exact`", "`method: hbm`"]),
@@ -118,6 +129,7 @@ fn merges_of_different_maps_or_missing_rows_are_refused() {
         (vec![&one, &one], vec!["shard 1/2 is given twice"]),
         (vec![&one], vec!["rows missing: 1, 3 (2 rows)", "shard 2/2 is not given"]),
         (vec![&one, &cut], vec!["rows missing: 3 (1 row)", "ends after 1 of its 2 rows"]),
+        (vec![&one, &damaged], vec!["the line `9,1.2,", "is not a cell of row 3 of shard 2/2"]),
     ] {
         let out = dir.path("out.csv");
         let mut full: Vec<&str> = vec!["merge"];

@@ -6,7 +6,7 @@
 //! increasing x. Numbers are in their shortest round-trip form, so a cell's text depends
 //! only on its row's computation and shards merge byte for byte.
 
-use super::args::{MapArgs, MergeArgs, MethodArgs, RowDirection};
+use super::args::{MapArgs, MergeArgs, MethodArgs, OutputArgs, RowDirection};
 use super::progress::Progress;
 use super::{build_preset, number, parse_state};
 use crate::files::Destination;
@@ -232,57 +232,62 @@ fn row_text(row: &MapRow, measures: &[Measure]) -> String {
     out
 }
 
-/// The measure a figure colours beside the regime: `--plot-measure`, which must be one of
-/// the map's, else the amplitude or the first numeric measure.
-fn heat_measure(measures: &[Measure], chosen: Option<&str>) -> Result<Option<Measure>> {
-    let Some(name) = chosen else {
-        let numeric = || measures.iter().copied().find(|m| !m.is_categorical());
-        return Ok(measures.iter().copied().find(|m| *m == Measure::Amplitude).or_else(numeric));
+/// What a map's figure colours: the regime where it was measured, and beside it
+/// `--plot-measure` (one of the map's), else the amplitude or the first numeric measure.
+fn figure_measures(measures: &[Measure], chosen: Option<&str>) -> Result<(bool, Option<Measure>)> {
+    let regime = measures.contains(&Measure::Regime);
+    let heat = match chosen {
+        None => {
+            let numeric = || measures.iter().copied().find(|m| !m.is_categorical());
+            measures.iter().copied().find(|m| *m == Measure::Amplitude).or_else(numeric)
+        }
+        Some(name) => {
+            let m = Measure::parse(name).map_err(|e| anyhow::anyhow!("--plot-measure: {e}"))?;
+            if !measures.contains(&m) {
+                let names: Vec<&str> = measures.iter().map(|m| m.name()).collect();
+                bail!("--plot-measure {name}: the map has no such column (it has {})", names.join(","));
+            }
+            Some(m)
+        }
     };
-    let m = Measure::parse(name).map_err(|e| anyhow::anyhow!("--plot-measure: {e}"))?;
-    if !measures.contains(&m) {
-        let names: Vec<&str> = measures.iter().map(|m| m.name()).collect();
-        bail!("--plot-measure {name}: the map has no such column (it has {})", names.join(","));
+    if !regime && heat.is_none() {
+        bail!("--plot: the map has neither the regime nor a numeric measure to colour");
     }
-    Ok(Some(m))
+    Ok((regime, heat))
 }
 
 /// The figure of a map from its header and cell lines (missing cells stay empty).
 fn figure(header: &Header, lines: &str, chosen: Option<&str>) -> Result<plot::Figure> {
     let (x, y) = (header.axis("x")?, header.axis("y")?);
     let measures = header.measures()?;
-    let heat = heat_measure(&measures, chosen)?;
-    let regime = measures.iter().position(|m| *m == Measure::Regime);
-    let heat_column = heat.and_then(|h| measures.iter().position(|m| *m == h));
+    let (regime, heat) = figure_measures(&measures, chosen)?;
+    let column_of = |m: Measure| measures.iter().position(|c| *c == m);
     let cells = x.points * y.points;
     let (mut regimes, mut values) = (vec![None; cells], vec![None; cells]);
-    let xs = x.values();
+    let step = if x.points > 1 { (x.to - x.from) / (x.points - 1) as f64 } else { 1.0 };
     for line in lines.lines() {
         let fields: Vec<&str> = line.splitn(measures.len() + 4, ',').collect();
-        let (Some(row), Some(at)) =
-            (fields.first().and_then(|r| r.parse::<usize>().ok()), fields.get(1).and_then(|v| v.parse::<f64>().ok()))
-        else {
-            continue;
-        };
-        let Some(column) = xs.iter().position(|v| *v == at) else { continue };
-        let cell = row * x.points + column;
+        let row = fields.first().and_then(|r| r.parse::<usize>().ok());
+        let at = fields.get(1).and_then(|v| v.parse::<f64>().ok());
+        // The cell's column from its x: the grid's values are from + step i.
+        let column = at.map(|v| ((v - x.from) / step).round()).filter(|c| *c >= 0.0 && *c < x.points as f64);
+        let (Some(row), Some(column)) = (row, column) else { continue };
+        let cell = row * x.points + column as usize;
         if cell >= cells {
             continue;
         }
-        let text = |i: usize| fields.get(3 + i).copied().unwrap_or("");
-        if let Some(i) = regime {
-            regimes[cell] = measure_value(Measure::Regime, text(i));
+        let text = |m: Measure| column_of(m).and_then(|i| fields.get(3 + i)).copied().unwrap_or("");
+        if regime {
+            regimes[cell] = measure_value(Measure::Regime, text(Measure::Regime));
         }
-        if let (Some(i), Some(m)) = (heat_column, heat) {
-            values[cell] = measure_value(m, text(i));
+        if let Some(m) = heat {
+            values[cell] = measure_value(m, text(m));
         }
-    }
-    if regime.is_none() && heat.is_none() {
-        bail!("--plot: the map has neither the regime nor a numeric measure to colour");
     }
     let method = header.field("method")?;
     let title = format!("Map of the steady state ({method}, rows swept {} along x)", header.field("direction")?);
-    Ok(plot::results::map(title, (x.key, y.key), (xs, y.values()), regime.map(|_| regimes), heat.map(|m| (m, values))))
+    let grid = (x.values(), y.values());
+    Ok(plot::results::map(title, (x.key, y.key), grid, regime.then_some(regimes), heat.map(|m| (m, values))))
 }
 
 /// Cells a figure of a map takes at most (a heat map of more is not readable anyway).
@@ -295,8 +300,16 @@ fn check_plot_size(target: &Option<Target>, cells: usize) -> Result<()> {
     Ok(())
 }
 
+/// Where the data goes: with --plot only where --output says (None without it).
+fn data_output(target: &Option<Target>, output: &OutputArgs) -> Result<Option<Destination>> {
+    match (target, &output.output) {
+        (Some(_), None) => Ok(None),
+        (_, path) => Ok(Some(Destination::open(path.as_deref())?)),
+    }
+}
+
 pub fn run_map(a: MapArgs, control: &Control) -> Result<()> {
-    let target = Target::new(a.plot.plot.as_deref(), &a.plot.plot_size)?;
+    let target = super::figure_target(&a.plot)?;
     let preset = build_preset(&a.model)?;
     let settings = method_settings(&a.method)?;
     let method = methods::build(&settings)?;
@@ -316,17 +329,15 @@ pub fn run_map(a: MapArgs, control: &Control) -> Result<()> {
     let rows = shard.rows(spec.rows())?;
     check_plot_size(&target, spec.x.points * spec.y.points)?;
     let header = Header::new(&spec, &settings, &measures, shard, &preset)?;
-    heat_measure(&measures, a.plot_measure.as_deref())?;
+    if target.is_some() {
+        figure_measures(&measures, a.plot_measure.as_deref())?;
+    }
     if a.check {
         let (nx, ny) = (spec.x.points, spec.y.points);
         let text = format!("map {nx} x {ny} = {} cells; shard {shard}: rows {}\n", nx * ny, some_rows(&rows));
         return super::emit(&text, &a.output);
     }
-    // With --plot the data goes only where --output says.
-    let mut out = match (&target, &a.output.output) {
-        (Some(_), None) => None,
-        (_, path) => Some(Destination::open(path.as_deref())?),
-    };
+    let mut out = data_output(&target, &a.output)?;
     let on_terminal = a.output.output.is_none() && out.is_some() && std::io::stdout().is_terminal();
     let bar = (!on_terminal).then(|| Progress::start(control, "map"));
     if let Some(out) = &mut out {
@@ -400,7 +411,12 @@ fn read_part(path: &str) -> Result<Part> {
         let expected = rows.get(at).copied();
         if row.is_none() || row != expected || line.splitn(width, ',').count() != width {
             let wanted = expected.map_or("no more rows".to_string(), |r| format!("row {r}"));
-            bail!("{path}: line `{line}` is not a cell of {wanted} of shard {} (the file is damaged)", header.shard);
+            let shown: String = line.chars().take(60).collect();
+            let more = if shown.len() < line.len() { "..." } else { "" };
+            bail!(
+                "{path}: the line `{shown}{more}` is not a cell of {wanted} of shard {} (the file is damaged)",
+                header.shard
+            );
         }
         cells += 1;
     }
@@ -416,9 +432,12 @@ fn some_rows(rows: &[usize]) -> String {
 }
 
 pub fn run_merge(a: MergeArgs) -> Result<()> {
-    let target = Target::new(a.plot.plot.as_deref(), &a.plot.plot_size)?;
+    let target = super::figure_target(&a.plot)?;
     let parts: Vec<Part> = a.shards.iter().map(|p| read_part(p)).collect::<Result<_>>()?;
     let first = &parts[0];
+    if target.is_some() {
+        figure_measures(&first.header.measures()?, a.plot_measure.as_deref())?;
+    }
     let count = first.header.shard.count;
     for p in &parts[1..] {
         if let Some(what) = first.header.difference(&first.path, &p.header, &p.path) {
@@ -472,10 +491,7 @@ pub fn run_merge(a: MergeArgs) -> Result<()> {
     let x = first.header.axis("x")?;
     check_plot_size(&target, x.points * y.points)?;
     let whole = Header { shard: Shard::WHOLE, ..first.header.clone() };
-    let mut out = match (&target, &a.output.output) {
-        (Some(_), None) => None,
-        (_, path) => Some(Destination::open(path.as_deref())?),
-    };
+    let mut out = data_output(&target, &a.output)?;
     let mut readers = Vec::new();
     for p in by_index.iter().flatten() {
         let mut lines = open(&p.path)?;

@@ -207,6 +207,17 @@ fn emit_and_plot(
     }
 }
 
+/// Where --plot draws, checked before any work.
+fn figure_target(plot: &args::PlotArgs) -> Result<Option<Target>> {
+    Target::new(plot.plot.as_deref(), &plot.plot_size)
+}
+
+/// Writes rows already computed (`values`, row after row) where --output says.
+fn stream_computed(output: &args::OutputArgs, rows: output::Rows, values: Vec<f64>) -> Result<()> {
+    let mut all = Some(values);
+    stream(output, rows, || Ok(all.take().unwrap_or_default()))
+}
+
 /// A figure of a streaming command holds its samples: refused beyond [`PLOT_SAMPLES`].
 fn check_plot_samples(target: &Option<Target>, samples: usize, lower: &str) -> Result<()> {
     if target.is_some() && samples > PLOT_SAMPLES {
@@ -220,7 +231,7 @@ pub fn run(command: Command) -> Result<()> {
     let control = Control::new();
     match command {
         Command::Time(a) => {
-            let target = Target::new(a.plot.plot.as_deref(), &a.plot.plot_size)?;
+            let target = figure_target(&a.plot)?;
             let preset = build_preset(&a.model)?;
             let model = &preset.model;
             let method = build_method(&a.method)?;
@@ -238,8 +249,11 @@ pub fn run(command: Command) -> Result<()> {
                 let t = times.slice(0, times.len());
                 let states = trajectory.advance(&t, &control)?;
                 if a.output.output.is_some() {
-                    let mut all = Some(t.iter().zip(&states).flat_map(|(t, z)| [*t, z[0], z[1]]).collect());
-                    stream(&a.output, rows, || Ok(all.take().unwrap_or_default()))?;
+                    stream_computed(
+                        &a.output,
+                        rows,
+                        t.iter().zip(&states).flat_map(|(t, z)| [*t, z[0], z[1]]).collect(),
+                    )?;
                 }
                 return target.save(&plot::results::time(model, method.name(), &t, &states));
             }
@@ -266,7 +280,7 @@ pub fn run(command: Command) -> Result<()> {
             emit(&output::steady(&state, a.format), &a.output)
         }
         Command::Spectrum(a) => {
-            let target = Target::new(a.plot.plot.as_deref(), &a.plot.plot_size)?;
+            let target = figure_target(&a.plot)?;
             let preset = build_preset(&a.model)?;
             let method = build_method(&a.method)?;
             if !(a.up_to.is_finite() && a.up_to > 0.0) {
@@ -284,7 +298,7 @@ pub fn run(command: Command) -> Result<()> {
             emit_and_plot(|| output::spectrum(method.name(), omega, &s, limit, a.format), &a.output, figure)
         }
         Command::Sweep(a) => {
-            let target = Target::new(a.plot.plot.as_deref(), &a.plot.plot_size)?;
+            let target = figure_target(&a.plot)?;
             let preset = build_preset(&a.model)?;
             let method = build_method(&a.method)?;
             let request = SweepRequest { from: a.from, to: a.to, points: a.points, directions: a.direction.into() };
@@ -296,7 +310,7 @@ pub fn run(command: Command) -> Result<()> {
             emit_and_plot(|| output::sweep(&response, a.format), &a.output, figure)
         }
         Command::Compare(a) => {
-            let target = Target::new(a.plot.plot.as_deref(), &a.plot.plot_size)?;
+            let target = figure_target(&a.plot)?;
             let preset = build_preset(&a.model)?;
             let start = Start { state: parse_state(&a.initial)?, ..Start::default() };
             let bar = Progress::start(&control, "compare");
@@ -306,7 +320,7 @@ pub fn run(command: Command) -> Result<()> {
             emit_and_plot(|| output::comparison(&preset.model, &rows, a.format), &a.output, figure)
         }
         Command::Poincare(a) => {
-            let target = Target::new(a.plot.plot.as_deref(), &a.plot.plot_size)?;
+            let target = figure_target(&a.plot)?;
             let preset = build_preset(&a.model)?;
             let model = &preset.model;
             if a.method.method != "exact" {
@@ -322,8 +336,7 @@ pub fn run(command: Command) -> Result<()> {
                 let points =
                     analysis::poincare_section(model, parse_state(&a.initial)?, a.transient, a.periods, &control)?;
                 if a.output.output.is_some() {
-                    let mut all = Some(points.iter().flatten().copied().collect());
-                    stream(&a.output, rows, || Ok(all.take().unwrap_or_default()))?;
+                    stream_computed(&a.output, rows, points.iter().flatten().copied().collect())?;
                 }
                 return target.save(&plot::results::poincare(model.omega, &points));
             }
@@ -341,7 +354,7 @@ pub fn run(command: Command) -> Result<()> {
             })
         }
         Command::Bifurcation(a) => {
-            let target = Target::new(a.plot.plot.as_deref(), &a.plot.plot_size)?;
+            let target = figure_target(&a.plot)?;
             let preset = build_preset(&a.model)?;
             let request = SweepRequest { from: a.from, to: a.to, points: a.points, directions: a.direction.into() };
             request.validate()?;
