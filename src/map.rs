@@ -169,13 +169,11 @@ pub struct MapRow {
 
 /// The row `index` of the map: a sweep along x at the y value of that index, started from
 /// `spec.initial` and continued cell to cell. The control's progress advances one per cell.
+/// Check the spec once with [`MapSpec::validate`] first (a cell whose model is refused ends
+/// the row with that error).
 pub fn row(model: &Model, method: &dyn Method, spec: &MapSpec, index: usize, control: &Control) -> Result<MapRow> {
     if index >= spec.rows() {
-        return Err(Error::Input(format!(
-            "map row {index}: the map has {} rows (0 to {})",
-            spec.rows(),
-            spec.rows() - 1
-        )));
+        return Err(Error::Input(format!("map row {index}: the map has {} rows, numbered from 0", spec.rows())));
     }
     let y = spec.y.values()[index];
     let xs = spec.x.values();
