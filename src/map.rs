@@ -58,7 +58,7 @@ impl Axis {
 
     /// The range and count on their own; `name` (x or y) starts the message.
     fn check(&self, name: &str) -> Result<()> {
-        let shown = format!("map {name} axis {}:{}:{}:{}", self.key, self.from, self.to, self.points);
+        let shown = format!("map {name} axis {}={}:{}:{}", self.key, self.from, self.to, self.points);
         if !(1..=MAX_AXIS_POINTS).contains(&self.points) {
             return Err(Error::Input(format!("{shown}: points must be from 1 to {MAX_AXIS_POINTS}")));
         }
@@ -346,6 +346,7 @@ pub enum Measure {
     Period,
     Stable,
     Stability,
+    Lyapunov,
     ImpactsDrive,
     ImpactsBack,
     ClearanceFraction,
@@ -354,8 +355,11 @@ pub enum Measure {
 }
 
 impl Measure {
+    /// What a map shows unless told otherwise.
+    pub const DEFAULT: [Measure; 3] = [Measure::Amplitude, Measure::Period, Measure::Regime];
+
     /// Every measure, in the order of a sweep's columns.
-    pub const ALL: [Measure; 16] = [
+    pub const ALL: [Measure; 17] = [
         Measure::Amplitude,
         Measure::Max,
         Measure::Min,
@@ -367,6 +371,7 @@ impl Measure {
         Measure::Period,
         Measure::Stable,
         Measure::Stability,
+        Measure::Lyapunov,
         Measure::ImpactsDrive,
         Measure::ImpactsBack,
         Measure::ClearanceFraction,
@@ -388,6 +393,7 @@ impl Measure {
             Measure::Period => "period",
             Measure::Stable => "stable",
             Measure::Stability => "stability",
+            Measure::Lyapunov => "lyapunov",
             Measure::ImpactsDrive => "impacts_drive",
             Measure::ImpactsBack => "impacts_back",
             Measure::ClearanceFraction => "clearance_fraction",
@@ -420,6 +426,7 @@ impl Measure {
             Measure::Period => p.period? as f64,
             Measure::Stable => f64::from(u8::from(p.stable?)),
             Measure::Stability => stability_code(p.stability?),
+            Measure::Lyapunov => p.lyapunov?,
             Measure::ImpactsDrive => r.impacts_drive,
             Measure::ImpactsBack => r.impacts_back,
             Measure::ClearanceFraction => r.clearance_fraction,

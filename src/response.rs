@@ -146,6 +146,10 @@ pub struct SweepPoint {
     pub stable: Option<bool>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub stability: Option<Stability>,
+    /// The largest Lyapunov exponent (1/s) where the method measured it: from the Floquet
+    /// multipliers of a periodic orbit, from the flow of an aperiodic one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub lyapunov: Option<f64>,
     #[serde(flatten)]
     pub rattle: Rattle,
 }
@@ -167,6 +171,7 @@ impl SweepPoint {
             period: state.period,
             stable: state.stable,
             stability: state.stability,
+            lyapunov: state.lyapunov_exponent,
             rattle: state.rattle,
         }
     }
@@ -204,6 +209,7 @@ impl SweepPoint {
             period: Some(nu),
             stable: stability.and_then(Stability::as_stable),
             stability,
+            lyapunov: None,
             rattle,
         }
     }

@@ -6,7 +6,7 @@ mod common;
 
 use common::{run_with_threads as run, Folder};
 /// A small map: 8 frequencies x 5 mean forces of the strongly non-linear case.
-const MAP: [&str; 6] = ["--preset", "table1_b01", "--x", "omega:0.5:1.2:8", "--y", "mean_force:0:0.04:5"];
+const MAP: [&str; 6] = ["--preset", "table1_b01", "--x", "omega=0.5:1.2:8", "--y", "mean_force=0:0.04:5"];
 
 fn ok(args: &[&str]) -> String {
     let (code, out, err) = run(args, "2");
@@ -29,8 +29,8 @@ fn the_header_says_what_the_map_is_of() {
     let lines: Vec<&str> = out.lines().collect();
     assert_eq!(lines[0], "# backlash map");
     for line in [
-        "# x: omega:0.5:1.2:8",
-        "# y: mean_force:0.0:0.04:5",
+        "# x: omega=0.5:1.2:8",
+        "# y: mean_force=0.0:0.04:5",
         "# direction: down",
         "# method: exact",
         "# measures: amplitude,period,regime",
@@ -151,11 +151,11 @@ fn merges_of_different_maps_or_missing_rows_are_refused() {
 #[test]
 fn bad_map_input_is_one_line_before_any_work() {
     for (extra, needle) in [
-        (vec!["--x", "omega:2:1:8"], "from must be less than to"),
-        (vec!["--x", "omega:0:1:8"], "`omega` = 0.0 is out of range: allowed > 0"),
-        (vec!["--x", "omega:0.5:1:0"], "points must be from 1 to 1000000"),
-        (vec!["--x", "omega:0.5:1"], "expected KEY:FROM:TO:POINTS"),
-        (vec!["--y", "omega:0.5:1:3"], "set the same parameter"),
+        (vec!["--x", "omega=2:1:8"], "from must be less than to"),
+        (vec!["--x", "omega=0:1:8"], "`omega` = 0.0 is out of range: allowed > 0"),
+        (vec!["--x", "omega=0.5:1:0"], "points must be from 1 to 1000000"),
+        (vec!["--x", "omega:0.5:1"], "expected KEY=FROM:TO:POINTS"),
+        (vec!["--y", "omega=0.5:1:3"], "set the same parameter"),
         (vec!["--y", "nope:0:1:3"], "unknown parameter `nope`"),
         (vec!["--shard", "4/3"], "expected K/N"),
         (vec!["--shard", "6/6"], "at most 5 shards"),
@@ -177,4 +177,44 @@ fn bad_map_input_is_one_line_before_any_work() {
         assert_eq!(err.trim().lines().count(), 1, "{full:?}: {err}");
         assert!(err.contains(needle), "{full:?}: {err}");
     }
+}
+
+/// `--format json` says what the CSV says, typed, keys in the columns' order; shards are
+/// refused as JSON and their merge as JSON is the JSON of one run.
+#[test]
+fn a_map_as_json_is_its_csv_typed() {
+    let measures = "amplitude,period,stable,lyapunov,regime";
+    let json = ok(&refs(&with(&["--measure", measures, "--format", "json"])));
+    let csv = ok(&refs(&with(&["--measure", measures])));
+    let doc: serde_json::Value = serde_json::from_str(&json).unwrap();
+    assert_eq!(doc["map"]["x"], "omega=0.5:1.2:8");
+    assert_eq!(doc["map"]["shard"], "1/1");
+    assert_eq!(doc["model"]["model"]["half_backlash"], 0.1);
+    let cells = doc["cells"].as_array().unwrap();
+    let lines: Vec<&str> = csv.lines().filter(|l| !l.starts_with('#') && !l.starts_with("row")).collect();
+    assert_eq!(cells.len(), lines.len());
+    for (cell, line) in cells.iter().zip(&lines) {
+        let f: Vec<&str> = line.split(',').collect();
+        assert_eq!(cell["row"].as_u64().unwrap().to_string(), f[0]);
+        assert_eq!(cell["x"].as_f64().unwrap(), f[1].parse::<f64>().unwrap());
+        assert_eq!(cell["amplitude"].as_f64().unwrap(), f[3].parse::<f64>().unwrap());
+        assert_eq!(cell["period"].as_u64().unwrap().to_string(), f[4]);
+        assert_eq!(cell["stable"].as_bool().unwrap().to_string(), f[5]);
+        // A damped periodic orbit's exponent is negative: -c/2m here at most.
+        assert!(cell["lyapunov"].as_f64().unwrap() < 0.0, "{cell}");
+        assert_eq!(cell["regime"], f[7]);
+        assert!(cell["error"].is_null());
+    }
+    assert!(json.contains("\n    {\"row\": 0, \"x\": 0.5, \"y\": 0.0, \"amplitude\": "), "{json}");
+    let (code, _, err) = run(&refs(&with(&["--shard", "1/2", "--format", "json"])), "2");
+    assert!(code != 0 && err.contains("--shard writes CSV"), "{err}");
+    let dir = Folder::new("maps-json");
+    let shards: Vec<String> = (1..=2)
+        .map(|k| {
+            let path = dir.path(&format!("s{k}.csv"));
+            ok(&refs(&with(&["--measure", measures, "--shard", &format!("{k}/2"), "--output", &path])));
+            path
+        })
+        .collect();
+    assert_eq!(ok(&["merge", &shards[1], &shards[0], "--format", "json"]), json);
 }

@@ -5,7 +5,7 @@
 #
 #   sbatch --array=1-N scripts/slurm/map.sbatch OUT MAP-ARGUMENTS...
 #   e.g. sbatch --array=1-8 scripts/slurm/map.sbatch runs/fm --preset table1_b01 \
-#            --x omega:0.2:2:400 --y mean_force:0:0.05:200
+#            --x omega=0.2:2:400 --y mean_force=0:0.05:200
 #
 # BACKLASH is the program (default: backlash on PATH). submit.sh submits this and the merge.
 #SBATCH --job-name=backlash-map

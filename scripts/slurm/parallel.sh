@@ -3,7 +3,7 @@
 # the shards (xargs -P where parallel is missing), then they are merged and drawn.
 #
 #   scripts/slurm/parallel.sh N OUT MAP-ARGUMENTS...
-#   e.g. scripts/slurm/parallel.sh 4 runs/fm --preset table1_b01 --x omega:0.2:2:200 --y mean_force:0:0.05:100
+#   e.g. scripts/slurm/parallel.sh 4 runs/fm --preset table1_b01 --x omega=0.2:2:200 --y mean_force=0:0.05:100
 #
 # JOBS shards run at once (default 1, since each shard already uses every core; with
 # PARALLEL_OPTIONS="--sshloginfile hosts" GNU parallel spreads them over machines that have

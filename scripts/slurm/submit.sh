@@ -3,7 +3,7 @@
 # every shard has succeeded. Prints the two job ids.
 #
 #   scripts/slurm/submit.sh N OUT MAP-ARGUMENTS...
-#   e.g. scripts/slurm/submit.sh 8 runs/fm --preset table1_b01 --x omega:0.2:2:400 --y mean_force:0:0.05:200
+#   e.g. scripts/slurm/submit.sh 8 runs/fm --preset table1_b01 --x omega=0.2:2:400 --y mean_force=0:0.05:200
 #
 # Extra sbatch options (partition, account, time) go in SBATCH_OPTIONS.
 set -euo pipefail

@@ -90,7 +90,7 @@ for _ in $(seq 30); do
 done
 [ "$state" = idle ] || { echo "try-local.sh: the node is '$state', not idle, after 30 s (see $work/slurmd.log)" >&2; exit 1; }
 
-map=(--preset table1_b01 --x omega:0.5:1.2:8 --y mean_force:0:0.04:5)
+map=(--preset table1_b01 --x omega=0.5:1.2:8 --y mean_force=0:0.04:5)
 out=$work/out
 SBATCH_OPTIONS="--chdir=$work --cpus-per-task=1" "$here/submit.sh" 3 "$out" "${map[@]}"
 for _ in $(seq 120); do

@@ -192,18 +192,18 @@ pub struct MapArgs {
     #[command(flatten)]
     pub method: MethodArgs,
     /// The x axis: a --set key (omega, mean_force, damping, ...), the range and the points
-    /// (1 to 1000000), e.g. omega:0.2:2:200. Each row is a sweep along x.
-    #[arg(long, value_name = "KEY:FROM:TO:POINTS", allow_hyphen_values = true)]
+    /// (1 to 1000000), e.g. omega=0.2:2:200. Each row is a sweep along x.
+    #[arg(long, value_name = "KEY=FROM:TO:POINTS", allow_hyphen_values = true)]
     pub x: String,
-    /// The y axis, one row per value, e.g. mean_force:0:0.05:100.
-    #[arg(long, value_name = "KEY:FROM:TO:POINTS", allow_hyphen_values = true)]
+    /// The y axis, one row per value, e.g. mean_force=0:0.05:100.
+    #[arg(long, value_name = "KEY=FROM:TO:POINTS", allow_hyphen_values = true)]
     pub y: String,
     /// The direction of each row's sweep along x.
     #[arg(long, value_enum, default_value = "up")]
     pub direction: RowDirection,
-    /// The columns, comma-separated (default: all of amplitude, max, min, mean, rms, h1, h2,
-    /// h3, period, stable, stability, impacts_drive, impacts_back, clearance_fraction,
-    /// impact_velocity_max, regime).
+    /// The columns, comma-separated, of amplitude, max, min, mean, rms, h1, h2, h3, period,
+    /// stable, stability, lyapunov, impacts_drive, impacts_back, clearance_fraction,
+    /// impact_velocity_max, regime (default amplitude,period,regime).
     #[arg(long, value_name = "M1,M2,...")]
     pub measure: Option<String>,
     /// The state d,v at t = 0 each row starts from (rest by default).
@@ -219,6 +219,9 @@ pub struct MapArgs {
     /// (as a cluster script does before it queues the shards).
     #[arg(long)]
     pub check: bool,
+    /// csv (with its `#` header; shards are always csv) or json (table is csv here).
+    #[arg(long, value_enum, default_value = "csv")]
+    pub format: Format,
     #[command(flatten)]
     pub output: OutputArgs,
     #[command(flatten)]
@@ -233,6 +236,9 @@ pub struct MergeArgs {
     /// The measure the figure colours beside the regime map (default amplitude).
     #[arg(long, value_name = "MEASURE")]
     pub plot_measure: Option<String>,
+    /// csv (the file one run writes) or json (table is csv here).
+    #[arg(long, value_enum, default_value = "csv")]
+    pub format: Format,
     #[command(flatten)]
     pub output: OutputArgs,
     #[command(flatten)]

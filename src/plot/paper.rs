@@ -194,7 +194,7 @@ fn entries(points: usize, (nx, ny): (usize, usize)) -> Vec<Entry> {
             let here = Model { omega: SPECTRUM_OMEGA, ..c.case.clone() };
             Ok(results::compare(&here, &compare(&here, &Start::default(), &all_methods(), &Control::new())))
         })),
-        e("regime_map", "Regime map", &format!("The rattle regime (no impact, single- or double-sided impacts) and the amplitude over ω and the mean force, {nx} x {ny} exact steady states, each row swept up in ω."), format!("backlash map --preset table1_b01 --x omega:0.2:2:{nx} --y mean_force:{}:{}:{ny} --measure amplitude,regime", MAP_FORCE.0, MAP_FORCE.1), Box::new(regime_map)),
+        e("regime_map", "Regime map", &format!("The rattle regime (no impact, single- or double-sided impacts) and the amplitude over ω and the mean force, {nx} x {ny} exact steady states, each row swept up in ω."), format!("backlash map --preset table1_b01 --x omega=0.2:2:{nx} --y mean_force={}:{}:{ny} --measure amplitude,regime", MAP_FORCE.0, MAP_FORCE.1), Box::new(regime_map)),
     ]
 }
 

@@ -213,6 +213,7 @@ impl PointF {
             period: self.period,
             stable: self.stable,
             stability: self.stability.as_deref().and_then(stability),
+            lyapunov: None,
             rattle: self.rattle.rattle(),
         }
     }

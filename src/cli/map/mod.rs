@@ -6,28 +6,31 @@
 //! increasing x. Numbers are in their shortest round-trip form, so a cell's text depends
 //! only on its row's computation and shards merge byte for byte.
 
-use super::args::{MapArgs, MergeArgs, MethodArgs, OutputArgs, RowDirection};
+mod cells;
+mod header;
+
+use super::args::{Format, MapArgs, MergeArgs, MethodArgs, OutputArgs, RowDirection};
 use super::progress::Progress;
 use super::{build_preset, number, parse_state};
 use crate::files::Destination;
 use crate::plot::{self, Target};
 use anyhow::{bail, Context, Result};
-use backlash::map::{self, Axis, MapCell, MapRow, MapSpec, Measure, Shard};
+use backlash::map::{self, Axis, MapSpec, Measure, Shard};
 use backlash::methods::{self, Settings};
-use backlash::preset::{self, Preset, SweepRange};
 use backlash::response::Direction;
 use backlash::{Control, Error};
+use cells::{columns as columns_of, measure_value, row_text, JsonCells};
+use header::Header;
 use std::io::{BufRead, IsTerminal, Write};
 
-const FIRST: &str = "# backlash map";
-const MODEL: &str = "# model (TOML):";
-const MODEL_LINE: &str = "#   ";
-
-/// `KEY:FROM:TO:POINTS`; `what` names the option.
+/// `KEY=FROM:TO:POINTS` (or `KEY:FROM:TO:POINTS`); `what` names the option.
 fn parse_axis(text: &str, what: &str) -> Result<Axis> {
-    let parts: Vec<&str> = text.split(':').collect();
+    let parts: Vec<&str> = match text.split_once('=') {
+        Some((key, range)) => std::iter::once(key).chain(range.split(':')).collect(),
+        None => text.split(':').collect(),
+    };
     let [key, from, to, points] = parts[..] else {
-        bail!("{what} `{text}`: expected KEY:FROM:TO:POINTS (as omega:0.2:2:200)");
+        bail!("{what} `{text}`: expected KEY=FROM:TO:POINTS (as omega=0.2:2:200)");
     };
     let points: usize = points
         .trim()
@@ -39,12 +42,12 @@ fn parse_axis(text: &str, what: &str) -> Result<Axis> {
 }
 
 fn axis_text(a: &Axis) -> String {
-    format!("{}:{:?}:{:?}:{}", a.key, a.from, a.to, a.points)
+    format!("{}={:?}:{:?}:{}", a.key, a.from, a.to, a.points)
 }
 
-/// The measures of `--measure`, all by default.
+/// The measures of `--measure`; amplitude, period and regime by default.
 fn parse_measures(text: Option<&str>) -> Result<Vec<Measure>> {
-    let Some(text) = text else { return Ok(Measure::ALL.to_vec()) };
+    let Some(text) = text else { return Ok(Measure::DEFAULT.to_vec()) };
     let mut out = Vec::new();
     for name in text.split(',') {
         let m = Measure::parse(name).map_err(|e| anyhow::anyhow!("--measure: {e}"))?;
@@ -65,171 +68,6 @@ fn method_settings(args: &MethodArgs) -> Result<Settings> {
         settings.set(k.trim(), v.trim())?;
     }
     Ok(settings)
-}
-
-/// What a map file is a map of.
-#[derive(Debug, Clone)]
-struct Header {
-    /// (key, value) in order; the shard is kept apart.
-    fields: Vec<(String, String)>,
-    shard: Shard,
-    model: Vec<String>,
-}
-
-impl Header {
-    fn new(spec: &MapSpec, settings: &Settings, measures: &[Measure], shard: Shard, preset: &Preset) -> Result<Header> {
-        let written: Vec<String> =
-            settings.specs.iter().zip(&settings.values).map(|(s, v)| format!("{}={v}", s.key)).collect();
-        let names: Vec<&str> = measures.iter().map(|m| m.name()).collect();
-        let fields = vec![
-            ("x", axis_text(&spec.x)),
-            ("y", axis_text(&spec.y)),
-            ("direction", spec.direction.as_str().to_string()),
-            ("initial", format!("{:?},{:?}", spec.initial[0], spec.initial[1])),
-            ("method", settings.method.to_string()),
-            ("settings", written.join(" ")),
-            ("measures", names.join(",")),
-        ];
-        // The sweep range of the preset is no part of the map.
-        let model = Preset { sweep: SweepRange::default(), ..preset.clone() };
-        Ok(Header {
-            fields: fields.into_iter().map(|(k, v)| (k.to_string(), v)).collect(),
-            shard,
-            // Blank lines dropped: each header line has text.
-            model: preset::to_toml(&model)?.lines().filter(|l| !l.trim().is_empty()).map(str::to_string).collect(),
-        })
-    }
-
-    fn text(&self) -> String {
-        let mut out = format!("{FIRST}\n");
-        for (k, v) in &self.fields {
-            out.push_str(&format!("# {k}: {v}\n"));
-        }
-        out.push_str(&format!("# shard: {}\n{MODEL}\n", self.shard));
-        for line in &self.model {
-            out.push_str(&format!("{MODEL_LINE}{line}\n"));
-        }
-        out
-    }
-
-    fn field(&self, key: &str) -> Result<&str> {
-        self.fields.iter().find(|(k, _)| k == key).map(|(_, v)| v.as_str()).with_context(|| format!("no `{key}` line"))
-    }
-
-    fn axis(&self, key: &str) -> Result<Axis> {
-        parse_axis(self.field(key)?, key)
-    }
-
-    fn measures(&self) -> Result<Vec<Measure>> {
-        parse_measures(Some(self.field("measures")?))
-    }
-
-    /// Reads the header and the column line from `lines`; `origin` names the file.
-    fn read(lines: &mut impl Iterator<Item = std::io::Result<String>>, origin: &str) -> Result<(Header, String)> {
-        let mut next = || -> Result<String> {
-            lines
-                .next()
-                .transpose()
-                .with_context(|| format!("cannot read {origin}"))?
-                .with_context(|| format!("{origin}: ends inside its header"))
-        };
-        if next()? != FIRST {
-            bail!("{origin}: not a map written by `backlash map` (its first line is not `{FIRST}`)");
-        }
-        let (mut fields, mut shard, mut model) = (Vec::new(), None, Vec::new());
-        loop {
-            let line = next()?;
-            if line == MODEL {
-                continue;
-            }
-            if let Some(toml) = line.strip_prefix(MODEL_LINE) {
-                model.push(toml.to_string());
-            } else if let Some((k, v)) = line.strip_prefix("# ").and_then(|l| l.split_once(": ")) {
-                if k == "shard" {
-                    shard = Some(Shard::parse(v).map_err(|e| anyhow::anyhow!("{origin}: {e}"))?);
-                } else {
-                    fields.push((k.to_string(), v.to_string()));
-                }
-            } else if line.starts_with('#') {
-                bail!("{origin}: the header line `{line}` is not `# key: value`");
-            } else {
-                let shard = shard.with_context(|| format!("{origin}: the header has no `# shard: K/N` line"))?;
-                return Ok((Header { fields, shard, model }, line));
-            }
-        }
-    }
-
-    /// What differs between this header (of the file `mine`) and `other`'s, in words; None
-    /// where they are of the same map.
-    fn difference(&self, mine: &str, other: &Header, theirs: &str) -> Option<String> {
-        let count = self.fields.len().max(other.fields.len());
-        let field =
-            |h: &Header, i: usize| h.fields.get(i).map_or("(no line)".to_string(), |(k, v)| format!("`{k}: {v}`"));
-        if let Some(i) = (0..count).find(|&i| self.fields.get(i) != other.fields.get(i)) {
-            return Some(format!("{} in {mine}, {} in {theirs}", field(self, i), field(other, i)));
-        }
-        let count = self.model.len().max(other.model.len());
-        (0..count).find(|&i| self.model.get(i) != other.model.get(i)).map(|i| {
-            let line = |m: &[String]| m.get(i).map_or("(no line)".to_string(), |l| format!("`{l}`"));
-            format!("the model has {} in {mine}, {} in {theirs}", line(&self.model), line(&other.model))
-        })
-    }
-}
-
-/// A CSV field: the text, quoted where it holds a comma or a quote.
-fn quoted(text: &str) -> String {
-    if text.contains([',', '"', '\n']) {
-        format!("\"{}\"", text.replace('"', "'").replace('\n', " "))
-    } else {
-        text.to_string()
-    }
-}
-
-fn measure_text(m: Measure, cell: &MapCell) -> String {
-    let Ok(p) = &cell.steady else { return String::new() };
-    match m {
-        Measure::Period => p.period.map_or(String::new(), |x| x.to_string()),
-        Measure::Stable => p.stable.map_or(String::new(), |x| x.to_string()),
-        Measure::Stability => p.stability.map_or(String::new(), |s| s.as_str().to_string()),
-        Measure::Regime => p.rattle.regime.as_str().to_string(),
-        _ => m.value(p).map_or(String::new(), |v| format!("{v:?}")),
-    }
-}
-
-/// The text of a measure back as the number [`Measure::value`] gives.
-fn measure_value(m: Measure, text: &str) -> Option<f64> {
-    match (m, text) {
-        (_, "") => None,
-        (Measure::Stable, t) => Some(f64::from(u8::from(t == "true"))),
-        (Measure::Stability, t) => ["stable", "neutral", "unstable"].iter().position(|w| *w == t).map(|i| i as f64),
-        (Measure::Regime, t) => {
-            ["no_impact", "single_sided", "double_sided"].iter().position(|w| *w == t).map(|i| i as f64)
-        }
-        (_, t) => t.parse().ok(),
-    }
-}
-
-fn columns(measures: &[Measure]) -> String {
-    let names: Vec<&str> = measures.iter().map(|m| m.name()).collect();
-    format!("row,x,y,{},error", names.join(","))
-}
-
-/// A row's lines.
-fn row_text(row: &MapRow, measures: &[Measure]) -> String {
-    let mut out = String::new();
-    for cell in &row.cells {
-        out.push_str(&format!("{},{:?},{:?}", row.index, cell.x, row.y));
-        for &m in measures {
-            out.push(',');
-            out.push_str(&measure_text(m, cell));
-        }
-        out.push(',');
-        if let Err(e) = &cell.steady {
-            out.push_str(&quoted(e));
-        }
-        out.push('\n');
-    }
-    out
 }
 
 /// What a map's figure colours: the regime where it was measured, and beside it
@@ -326,6 +164,9 @@ pub fn run_map(a: MapArgs, control: &Control) -> Result<()> {
     spec.validate(&preset.model)?;
     let measures = parse_measures(a.measure.as_deref())?;
     let shard = a.shard.as_deref().map(Shard::parse).transpose()?.unwrap_or(Shard::WHOLE);
+    if shard != Shard::WHOLE && a.format == Format::Json {
+        bail!("--shard writes CSV, the format `merge` reads; `merge --format json` writes the joined map as JSON");
+    }
     let rows = shard.rows(spec.rows())?;
     check_plot_size(&target, spec.x.points * spec.y.points)?;
     let header = Header::new(&spec, &settings, &measures, shard, &preset)?;
@@ -340,15 +181,12 @@ pub fn run_map(a: MapArgs, control: &Control) -> Result<()> {
     let mut out = data_output(&target, &a.output)?;
     let on_terminal = a.output.output.is_none() && out.is_some() && std::io::stdout().is_terminal();
     let bar = (!on_terminal).then(|| Progress::start(control, "map"));
-    if let Some(out) = &mut out {
-        out.write_all(header.text().as_bytes())?;
-        out.write_all(format!("{}\n", columns(&measures)).as_bytes())?;
-    }
+    let mut cells = out.as_mut().map(|out| Cells::begin(a.format, &header, &measures, out)).transpose()?;
     let (mut kept, mut failure) = (String::new(), None);
     let done = map::rows(&preset.model, method.as_ref(), &spec, &rows, control, &mut |row| {
         let text = row_text(&row, &measures);
-        if let Some(out) = &mut out {
-            if let Err(e) = out.write_all(text.as_bytes()) {
+        if let (Some(out), Some(cells)) = (&mut out, &mut cells) {
+            if let Err(e) = cells.lines(&text, &measures, out) {
                 failure = Some(e);
                 return Err(Error::Cancelled);
             }
@@ -365,14 +203,17 @@ pub fn run_map(a: MapArgs, control: &Control) -> Result<()> {
         bar.finish();
     }
     if let Some(e) = failure {
-        return Err(e.into());
+        return Err(e);
     }
     let closed = out.as_ref().is_some_and(Destination::closed);
     match done {
         Err(Error::Cancelled) if closed => {}
         other => other?,
     }
-    if let Some(out) = out {
+    if let (Some(mut out), Some(cells)) = (out, cells) {
+        if !closed {
+            cells.end(&mut out)?;
+        }
         out.commit()?;
     }
     if let Some(target) = target {
@@ -381,11 +222,43 @@ pub fn run_map(a: MapArgs, control: &Control) -> Result<()> {
     Ok(())
 }
 
+/// How the cells go out: as their CSV lines after the header, or as one JSON document made
+/// from those lines (so both say the same).
+enum Cells {
+    Csv,
+    Json(JsonCells),
+}
+
+impl Cells {
+    fn begin(format: Format, header: &Header, measures: &[Measure], out: &mut Destination) -> Result<Cells> {
+        if format == Format::Json {
+            let mut fields = header.fields.clone();
+            fields.push(("shard".into(), header.shard.to_string()));
+            return Ok(Cells::Json(JsonCells::begin(&fields, &header.model.join("\n"), out)?));
+        }
+        out.write_all(format!("{}{}\n", header.text(), columns_of(measures)).as_bytes())?;
+        Ok(Cells::Csv)
+    }
+
+    fn lines(&mut self, text: &str, measures: &[Measure], out: &mut Destination) -> Result<()> {
+        match self {
+            Cells::Csv => Ok(out.write_all(text.as_bytes())?),
+            Cells::Json(json) => json.cells(text, measures, out),
+        }
+    }
+
+    fn end(self, out: &mut Destination) -> Result<()> {
+        if let Cells::Json(json) = self {
+            json.end(out)?;
+        }
+        Ok(())
+    }
+}
+
 /// One shard file as read by the first pass of `merge`.
 struct Part {
     path: String,
     header: Header,
-    columns: String,
     /// Its rows, and how many of them are complete.
     rows: Vec<usize>,
     complete: usize,
@@ -402,6 +275,10 @@ fn read_part(path: &str) -> Result<Part> {
     let (header, columns) = Header::read(&mut lines, path)?;
     let (x, y) = (header.axis("x")?, header.axis("y")?);
     let rows = header.shard.rows(y.points).map_err(|e| anyhow::anyhow!("{path}: {e}"))?;
+    let expected = columns_of(&header.measures()?);
+    if columns != expected {
+        bail!("{path}: the column line `{columns}` is not `{expected}` of its measures (the file is damaged)");
+    }
     let width = columns.split(',').count();
     let mut cells = 0usize;
     for (n, line) in lines.enumerate() {
@@ -420,7 +297,7 @@ fn read_part(path: &str) -> Result<Part> {
         }
         cells += 1;
     }
-    Ok(Part { path: path.to_string(), header, columns, complete: cells / x.points, rows })
+    Ok(Part { path: path.to_string(), header, complete: cells / x.points, rows })
 }
 
 /// Rows in words: the first few and how many.
@@ -498,30 +375,33 @@ pub fn run_merge(a: MergeArgs) -> Result<()> {
         Header::read(&mut lines, &p.path)?;
         readers.push(lines);
     }
+    let measures = whole.measures()?;
+    let mut cells = out.as_mut().map(|out| Cells::begin(a.format, &whole, &measures, out)).transpose()?;
     let mut kept = String::new();
-    if let Some(out) = &mut out {
-        out.write_all(format!("{}{}\n", whole.text(), first.columns).as_bytes())?;
-    }
     // Rows go round the shards: row r is in shard r mod N.
     for r in 0..y.points {
+        let mut text = String::new();
         for _ in 0..x.points {
             let line = readers[r % count].next().transpose()?.with_context(|| {
                 format!("{} changed while merging", by_index[r % count].map_or("", |p| p.path.as_str()))
             })?;
-            if let Some(out) = &mut out {
-                out.write_all(line.as_bytes())?;
-                out.write_all(b"\n")?;
-            }
-            if target.is_some() {
-                kept.push_str(&line);
-                kept.push('\n');
-            }
+            text.push_str(&line);
+            text.push('\n');
+        }
+        if let (Some(out), Some(cells)) = (&mut out, &mut cells) {
+            cells.lines(&text, &measures, out)?;
+        }
+        if target.is_some() {
+            kept.push_str(&text);
         }
         if out.as_ref().is_some_and(Destination::closed) {
             break;
         }
     }
-    if let Some(out) = out {
+    if let (Some(mut out), Some(cells)) = (out, cells) {
+        if !out.closed() {
+            cells.end(&mut out)?;
+        }
         out.commit()?;
     }
     if let Some(target) = target {
@@ -532,7 +412,9 @@ pub fn run_merge(a: MergeArgs) -> Result<()> {
 
 #[cfg(test)]
 mod tests {
+    use super::cells::measure_text;
     use super::*;
+    use backlash::map::{MapCell, MapRow};
     use backlash::{methods::build_with, Control, Model};
 
     /// What a cell's text says reads back as the number the library gives, for the
@@ -553,5 +435,6 @@ mod tests {
         let text = row_text(&MapRow { index: 0, y: 0.5, cells: vec![failed] }, &[Measure::Amplitude]);
         assert_eq!(text, "0,1.0,0.5,,\"solver failed: no orbit, 'here'\"\n");
         assert_eq!(parse_axis("Fm:-0.01:0.01:5", "--y").unwrap(), Axis::new("mean_force", -0.01, 0.01, 5).unwrap());
+        assert_eq!(parse_axis("Fm=-0.01:0.01:5", "--y").unwrap(), Axis::new("mean_force", -0.01, 0.01, 5).unwrap());
     }
 }
