@@ -2,7 +2,7 @@
 //! paper's Figs. 3 and 4), used by the perturbation method and the polynomial Ritz variants.
 
 use crate::error::{Error, Result};
-use crate::model::Model;
+use crate::model::{Model, Restoring};
 use nalgebra::{DMatrix, DVector, Matrix2, Matrix3, Vector2, Vector3};
 use serde::Serialize;
 
@@ -37,6 +37,29 @@ impl PolynomialFit {
 /// The least-squares odd polynomial of degree `order` (1, 3, 5, ...) through fs on
 /// [-range, range]. Solved in x = d / range, where the normal equations are well conditioned.
 pub fn fit_restoring(model: &Model, range: f64, order: u32) -> Result<PolynomialFit> {
+    fit_function(&model.restoring_function(), range, order)
+}
+
+/// The cubic fit's coefficients of d and d^3, as [`fit_function`] of order 3 gives them but
+/// without allocating: the perturbation method's root search calls it thousands of times.
+pub fn cubic_coefficients(fs: &Restoring, range: f64) -> Result<[f64; 2]> {
+    if !(range.is_finite() && range > 0.0) {
+        return Err(Error::Input(format!("fit range {range} must be > 0")));
+    }
+    const POWERS: [u32; 2] = [1, 3];
+    let gram = |i: usize, j: usize| 2.0 / (POWERS[i] + POWERS[j] + 1) as f64;
+    let rhs =
+        |i: usize| (fs.moment(range, POWERS[i]) - fs.moment(-range, POWERS[i])) / range.powi(POWERS[i] as i32 + 1);
+    let x = Matrix2::from_fn(gram)
+        .lu()
+        .solve(&Vector2::from_fn(|i, _| rhs(i)))
+        .ok_or_else(|| Error::Solver("singular fit".into()))?;
+    Ok([x[0] / range, x[1] / range.powi(3)])
+}
+
+/// [`fit_restoring`] of a restoring function already built (the perturbation method fits
+/// at every step of its root search).
+pub fn fit_function(fs: &Restoring, range: f64, order: u32) -> Result<PolynomialFit> {
     if !(range.is_finite() && range > 0.0) || order.is_multiple_of(2) || order > 9 {
         return Err(Error::Input(format!("fit range {range} must be > 0 and the order odd from 1 to 9 (got {order})")));
     }
@@ -45,7 +68,6 @@ pub fn fit_restoring(model: &Model, range: f64, order: u32) -> Result<Polynomial
     // In x: G_ij = int_{-1}^{1} x^(pi+pj) dx, rhs_i = int fs(R x) x^pi dx.
     let gram = |i: usize, j: usize| 2.0 / (powers[i] + powers[j] + 1) as f64;
     // int_{-1}^{1} fs(R x) x^p dx = int_{-R}^{R} fs(d) d^p dd / R^(p+1), in closed form.
-    let fs = model.restoring_function();
     let rhs =
         |i: usize| (fs.moment(range, powers[i]) - fs.moment(-range, powers[i])) / range.powi(powers[i] as i32 + 1);
     // Fixed-size solves for the common orders: this runs in the perturbation's inner loop.
@@ -90,6 +112,18 @@ pub fn default_range(model: &Model) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The allocation-free cubic fit is the general one of order 3.
+    #[test]
+    fn cubic_coefficients_are_the_cubic_fit() {
+        let model = Model::default().with_half_backlash(0.1);
+        let fs = model.restoring_function();
+        for range in [0.05, 0.3, 2.0, 40.0] {
+            let f = fit_restoring(&model, range, 3).unwrap();
+            assert_eq!(cubic_coefficients(&fs, range).unwrap(), [f.coefficient(1), f.coefficient(3)], "{range}");
+        }
+        assert!(cubic_coefficients(&fs, 0.0).is_err());
+    }
 
     #[test]
     fn linear_fs_fits_exactly_and_fits_minimise_the_error() {

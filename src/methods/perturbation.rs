@@ -18,9 +18,9 @@ use super::settings::{Kind, Settings, Spec, Value};
 use super::{Capabilities, Method, MethodInfo, SeriesTrajectory, Trajectory};
 use crate::control::Control;
 use crate::error::{Error, Result};
-use crate::fit::{default_range, fit_restoring, PolynomialFit};
+use crate::fit::{cubic_coefficients, default_range, fit_function, fit_restoring, PolynomialFit};
 use crate::fourier::Series;
-use crate::model::{MeshStiffness, Model, State};
+use crate::model::{MeshStiffness, Model, Restoring, State};
 use crate::response::{Curve, FrequencyResponse, SweepPoint, SweepRequest};
 use crate::solution::{steady_from_series, Start, SteadyState};
 use serde_json::json;
@@ -165,6 +165,8 @@ impl Validity {
 /// The perturbation problem of one model: which harmonic drives it and how fs is fitted.
 struct Problem {
     model: Model,
+    /// fs of the model, built once for the many fits of the root search.
+    restoring: Restoring,
     /// A fixed fit range, or None: fit over the solution's own amplitude |A|.
     fixed_range: Option<f64>,
     order_j: u32,
@@ -192,18 +194,31 @@ impl Problem {
             ));
         }
         let fixed_range = (fit_range > 0.0).then_some(fit_range);
-        Ok(Problem { model: model.clone(), fixed_range, order_j, phase, force, second_order })
+        Ok(Problem {
+            model: model.clone(),
+            restoring: model.restoring_function(),
+            fixed_range,
+            order_j,
+            phase,
+            force,
+            second_order,
+        })
+    }
+
+    /// The range fs is fitted over for the amplitude A.
+    fn range(&self, a: f64) -> f64 {
+        let floor = 1e-9 * default_range(&self.model);
+        self.fixed_range.unwrap_or(a.abs().max(floor))
     }
 
     fn fit(&self, a: f64) -> Result<PolynomialFit> {
-        let floor = 1e-9 * default_range(&self.model);
-        fit_restoring(&self.model, self.fixed_range.unwrap_or(a.abs().max(floor)), 3)
+        fit_function(&self.restoring, self.range(a), 3)
     }
 
     fn expansion(&self, a: f64) -> Result<LindstedtPoincare> {
-        let fit = self.fit(a)?;
+        let [linear, cubic] = cubic_coefficients(&self.restoring, self.range(a))?;
         let k = self.model.stiffness_per_inertia();
-        let w0_sq = k * fit.coefficient(1);
+        let w0_sq = k * linear;
         if w0_sq.is_nan() || w0_sq <= 0.0 {
             return Err(Error::Solver(format!(
                 "the cubic fit has no linear stiffness (w0^2 = {w0_sq}); set fit_range"
@@ -211,7 +226,7 @@ impl Problem {
         }
         Ok(LindstedtPoincare {
             w0: w0_sq.sqrt(),
-            eps: k * fit.coefficient(3),
+            eps: k * cubic,
             force: self.force,
             mean_force: self.model.mean_force,
             second_order: self.second_order,
@@ -227,7 +242,7 @@ impl Problem {
     fn validity(&self, a: f64, omega: f64) -> Result<Validity> {
         let e = self.expansion(a)?;
         let w = self.order_j as f64 * omega;
-        let range = self.fit(a)?.range;
+        let range = self.range(a);
         Ok(Validity {
             nonlinearity: 3.0 * e.eps.abs() * a * a / (8.0 * e.w0 * e.w0),
             detuning: (w - e.w0).abs() / (2.0 * e.w0),
