@@ -145,6 +145,14 @@ impl From<DirectionArg> for backlash::response::Directions {
 pub enum ViewArg {
     Main,
     Compare,
+    /// The attractor finder's list at the preset's w.
+    Attractors,
+    /// The Poincare section from --initial.
+    Poincare,
+    /// The bifurcation diagram over the sweep range.
+    Bifurcation,
+    /// The gear pair: fs(d) with its fits, k(t) and e(t).
+    Gear,
     Help,
     Presets,
 }
@@ -317,6 +325,9 @@ pub struct RenderArgs {
     pub method: String,
     #[arg(long, value_enum, default_value = "main")]
     pub view: ViewArg,
+    /// The initial state (d0, v0) the view starts from (default rest).
+    #[arg(long, value_name = "D,V", allow_hyphen_values = true)]
+    pub initial: Option<String>,
     /// Frame size WxH.
     #[arg(long, default_value = "120x40")]
     pub size: String,

@@ -386,14 +386,26 @@ pub fn run(command: Command) -> Result<()> {
             emit(&text, &a.output)
         }
         Command::Render(a) => {
+            use crate::tui::RenderView;
             let view = match a.view {
-                ViewArg::Main => crate::tui::RenderView::Main,
-                ViewArg::Compare => crate::tui::RenderView::Compare,
-                ViewArg::Help => crate::tui::RenderView::Help,
-                ViewArg::Presets => crate::tui::RenderView::Presets,
+                ViewArg::Main => RenderView::Main,
+                ViewArg::Compare => RenderView::Compare,
+                ViewArg::Attractors => RenderView::Attractors,
+                ViewArg::Poincare => RenderView::Poincare,
+                ViewArg::Bifurcation => RenderView::Bifurcation,
+                ViewArg::Gear => RenderView::Gear,
+                ViewArg::Help => RenderView::Help,
+                ViewArg::Presets => RenderView::Presets,
             };
-            let frame =
-                crate::tui::render_frame(a.preset.as_deref(), &a.method, view, &a.size, a.theme.as_deref(), a.ansi)?;
+            let frame = crate::tui::render_frame(&crate::tui::RenderRequest {
+                preset: a.preset.as_deref(),
+                method: &a.method,
+                view,
+                initial: parse_state(&a.initial)?,
+                size: &a.size,
+                theme: a.theme.as_deref(),
+                ansi: a.ansi,
+            })?;
             emit(&frame, &a.output)
         }
         Command::MeasureView(a) => {

@@ -1,52 +1,170 @@
-//! `e`: the current data as CSV files (written atomically) in the export folder.
+//! `e`: what the view shows as CSV files (written atomically) in the export folder, each
+//! headed by `#` lines that say what made it: the version, the method and its settings, the
+//! initial state, and the parameters as a preset (the header without its `# ` is a preset
+//! file). The compare view writes every method's response and the table.
 
-use super::app::App;
+use super::app::{App, View};
 use crate::files::write_atomic;
 use anyhow::Result;
+use backlash::response::SweepPoint;
+use std::fmt::Write;
 
-/// Writes the time response, spectrum and sweep shown now; returns the file paths.
-pub fn export(app: &App) -> Result<Vec<String>> {
-    let Some(main) = app.main_result() else { anyhow::bail!("nothing to export yet") };
-    let stamp = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map(|d| d.as_secs()).unwrap_or(0);
-    let stem = format!("backlash-{}-{stamp}", main.method);
-    let mut files = Vec::new();
-    let mut write = |suffix: &str, text: String| -> Result<()> {
-        let path = app.export_dir().join(format!("{stem}-{suffix}.csv"));
-        write_atomic(&path, text.as_bytes())?;
-        files.push(path.display().to_string());
-        Ok(())
-    };
-    let mut time = String::from("t,d,v\n");
-    for (t, s) in main.times.iter().zip(&main.states) {
-        time.push_str(&format!("{t:?},{:?},{:?}\n", s[0], s[1]));
+/// What made an export, as `#` lines.
+pub fn header(app: &App) -> String {
+    let settings = app.method_settings();
+    let values: Vec<String> =
+        settings.specs.iter().zip(&settings.values).map(|(spec, v)| format!("{}={v}", spec.key)).collect();
+    let [d0, v0] = app.initial();
+    let mut out = format!("# backlash {}\n", env!("CARGO_PKG_VERSION"));
+    let _ = writeln!(out, "# method {}: {}", settings.method, values.join(" "));
+    let _ = writeln!(out, "# initial state d0 = {d0:?}, v0 = {v0:?}");
+    let _ = writeln!(out, "# the parameters, as a preset:");
+    let preset = backlash::preset::to_toml(&app.as_preset(&app.preset().name)).unwrap_or_default();
+    for line in preset.lines() {
+        let _ = writeln!(out, "# {line}");
     }
-    write("time", time)?;
-    let mut spectrum = String::from("frequency,amplitude,phase\n");
-    for ((f, a), p) in main.spectrum.frequencies.iter().zip(&main.spectrum.amplitudes).zip(&main.spectrum.phases) {
-        spectrum.push_str(&format!("{f:?},{a:?},{p:?}\n"));
+    out
+}
+
+fn sweep_csv(points: &[SweepPoint]) -> String {
+    let mut out = String::from(
+        "omega,direction,amplitude,max,min,mean,rms,h1,h2,h3,period,stable,impacts_drive,impacts_back,clearance_fraction,impact_velocity_max,regime\n",
+    );
+    let opt = |x: Option<String>| x.unwrap_or_default();
+    for p in points {
+        let r = &p.rattle;
+        let _ = writeln!(
+            out,
+            "{:?},{},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{},{},{:?},{:?},{:?},{:?},{}",
+            p.omega,
+            p.curve.as_str(),
+            p.amplitude,
+            p.max,
+            p.min,
+            p.mean,
+            p.rms,
+            p.h1,
+            p.h2,
+            p.h3,
+            opt(p.period.map(|x| x.to_string())),
+            opt(p.stable.map(|x| x.to_string())),
+            r.impacts_drive,
+            r.impacts_back,
+            r.clearance_fraction,
+            r.impact_velocity_max,
+            r.regime.as_str()
+        );
     }
-    write("spectrum", spectrum)?;
-    if !app.sweep_points().is_empty() {
-        let mut sweep = String::from("omega,direction,amplitude,max,min,mean,rms,h1,h2,h3,period,stable\n");
-        for p in app.sweep_points() {
-            let opt = |x: Option<String>| x.unwrap_or_default();
-            sweep.push_str(&format!(
-                "{:?},{},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{},{}\n",
-                p.omega,
-                p.curve.as_str(),
-                p.amplitude,
-                p.max,
-                p.min,
-                p.mean,
-                p.rms,
-                p.h1,
-                p.h2,
-                p.h3,
-                opt(p.period.map(|x| x.to_string())),
-                opt(p.stable.map(|x| x.to_string()))
-            ));
+    out
+}
+
+/// The files for the view shown: name suffix and CSV body.
+fn files(app: &App) -> Result<Vec<(String, String)>> {
+    let mut out = Vec::new();
+    match app.view() {
+        View::Compare => {
+            let Some(rows) = app.comparison() else { anyhow::bail!("nothing to export yet") };
+            let mut table = String::from("method,amplitude,difference,sweep_deviation,h1,h2,h3,period,stable,error\n");
+            for (i, c) in rows.iter().enumerate() {
+                let deviation =
+                    app.curve_entry(i).and_then(|e| e.deviation).map_or(String::new(), |d| format!("{d:?}"));
+                match &c.steady {
+                    Ok(s) => {
+                        let h = |k: usize| s.harmonics.get(k).map_or(String::new(), |l| format!("{:?}", l.amplitude));
+                        let _ = writeln!(
+                            table,
+                            "{},{:?},{},{deviation},{},{},{},{},{},",
+                            c.method,
+                            s.amplitude,
+                            c.difference.map_or(String::new(), |d| format!("{:?}", d.amplitude)),
+                            h(0),
+                            h(1),
+                            h(2),
+                            s.period.map_or(String::new(), |p| p.to_string()),
+                            s.stable.map_or(String::new(), |b| b.to_string()),
+                        );
+                    }
+                    Err(e) => {
+                        let _ = writeln!(table, "{},,,,,,,,,\"{}\"", c.method, e.replace('"', "'"));
+                    }
+                }
+                if let Some(Ok(response)) = app.curve_entry(i).map(|e| &e.result.response) {
+                    out.push((format!("sweep-{}", c.method), sweep_csv(&response.points)));
+                }
+            }
+            out.push(("compare".into(), table));
         }
-        write("sweep", sweep)?;
+        View::Poincare => {
+            let Some((points, _)) = app.section() else { anyhow::bail!("nothing to export yet") };
+            let mut text = String::from("d,v\n");
+            for p in points {
+                let _ = writeln!(text, "{:?},{:?}", p[0], p[1]);
+            }
+            out.push(("poincare".into(), text));
+        }
+        View::Bifurcation => {
+            let Some((columns, _)) = app.diagram() else { anyhow::bail!("nothing to export yet") };
+            let mut text = String::from("omega,direction,d,v\n");
+            for c in columns {
+                for p in &c.points {
+                    let _ = writeln!(text, "{:?},{},{:?},{:?}", c.omega, c.direction.as_str(), p[0], p[1]);
+                }
+            }
+            out.push(("bifurcation".into(), text));
+        }
+        View::Main | View::Gear => {
+            let Some(main) = app.main_result() else { anyhow::bail!("nothing to export yet") };
+            let mut time = String::from("t,d,v\n");
+            for (t, s) in main.times.iter().zip(&main.states) {
+                let _ = writeln!(time, "{t:?},{:?},{:?}", s[0], s[1]);
+            }
+            out.push(("time".into(), time));
+            let s = &main.spectrum;
+            let mut spectrum = String::from("frequency,amplitude,phase\n");
+            for ((f, a), p) in s.frequencies.iter().zip(&s.amplitudes).zip(&s.phases) {
+                let _ = writeln!(spectrum, "{f:?},{a:?},{p:?}");
+            }
+            out.push(("spectrum".into(), spectrum));
+            if let Some(curve) = app.curve().filter(|c| !c.points.is_empty()) {
+                out.push(("sweep".into(), sweep_csv(curve.points)));
+            }
+        }
     }
-    Ok(files)
+    if let Some(found) = app.attractors() {
+        let mut text =
+            String::from("amplitude,period,stability,multiplier_max,lyapunov_exponent,share,start_d,start_v\n");
+        for a in found {
+            let s = &a.steady;
+            let multiplier =
+                s.floquet_multipliers.as_ref().map(|m| m.iter().map(|z| z[0].hypot(z[1])).fold(0.0, f64::max));
+            let _ = writeln!(
+                text,
+                "{:?},{},{},{},{},{:?},{:?},{:?}",
+                s.amplitude,
+                s.period.map_or(String::new(), |p| p.to_string()),
+                s.stability.map_or("", |x| x.as_str()),
+                multiplier.map_or(String::new(), |m| format!("{m:?}")),
+                s.lyapunov_exponent.map_or(String::new(), |l| format!("{l:?}")),
+                a.share,
+                a.start[0],
+                a.start[1]
+            );
+        }
+        out.push(("attractors".into(), text));
+    }
+    Ok(out)
+}
+
+/// Writes what the view shows; returns the file paths.
+pub fn export(app: &App) -> Result<Vec<String>> {
+    let stamp = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map(|d| d.as_secs()).unwrap_or(0);
+    let stem = format!("backlash-{}-{stamp}", app.method_settings().method);
+    let head = header(app);
+    let mut written = Vec::new();
+    for (suffix, body) in files(app)? {
+        let path = app.export_dir().join(format!("{stem}-{suffix}.csv"));
+        write_atomic(&path, format!("{head}{body}").as_bytes())?;
+        written.push(path.display().to_string());
+    }
+    Ok(written)
 }

@@ -23,6 +23,19 @@ pub enum Action {
     /// The next or previous method.
     CycleMethod,
     Compare,
+    /// The Poincare view, the bifurcation diagram, the gear pair (each toggles with main).
+    Poincare,
+    Bifurcation,
+    Gear,
+    /// Open the attractor finder.
+    Attractors,
+    /// Move w to the next or previous fold or jump.
+    Landmark,
+    /// Start from rest.
+    Rest,
+    /// Add an item to the focused list, or remove the focused item.
+    AddItem,
+    RemoveItem,
     Presets,
     Save,
     Reset,
@@ -155,11 +168,61 @@ pub const MAIN: &[Binding] = &[
         None,
     ),
     bind(
+        &[Char('f')],
+        Action::Attractors,
+        "f",
+        "find the coexisting attractors at this ω (a grid of starts); ⏎ on one shows it",
+        Some(("f", "attractors")),
+    ),
+    bind(
+        &[Char(']'), Char('[')],
+        Action::Landmark,
+        "] [",
+        "move ω to the next or previous fold or jump of the frequency response",
+        Some(("][", "fold")),
+    ),
+    bind(&[Char('0')], Action::Rest, "0", "start from rest again (d0 = v0 = 0)", None),
+    bind(
+        &[Char('+')],
+        Action::AddItem,
+        "+",
+        "add a harmonic, stage or k(t), e(t) term to the selected list (typed as on the command line)",
+        None,
+    ),
+    bind(
+        &[Char('-'), Plain(KeyCode::Delete)],
+        Action::RemoveItem,
+        "- Del",
+        "remove the selected harmonic, stage or term",
+        None,
+    ),
+    bind(
         &[Char('c')],
         Action::Compare,
         "c",
-        "compare view: every method side by side, and back",
+        "compare view: every method at ω and over the sweep range, and back",
         Some(("c", "compare")),
+    ),
+    bind(
+        &[Char('x')],
+        Action::Poincare,
+        "x",
+        "Poincaré section of the exact flow from (d0, v0), and back",
+        Some(("x", "Poincaré")),
+    ),
+    bind(
+        &[Char('b')],
+        Action::Bifurcation,
+        "b",
+        "bifurcation diagram over the sweep range, and back",
+        Some(("b", "bifurcation")),
+    ),
+    bind(
+        &[Char('g')],
+        Action::Gear,
+        "g",
+        "the gear pair: fs(u) with its polynomial fits, k(t) and e(t), and back",
+        None,
     ),
     bind(
         &[Char('p')],
@@ -168,7 +231,13 @@ pub const MAIN: &[Binding] = &[
         "preset picker (the built-in presets and your own)",
         Some(("p", "presets")),
     ),
-    bind(&[Char('s')], Action::Save, "s", "save the parameters as a preset (written atomically)", None),
+    bind(
+        &[Char('s')],
+        Action::Save,
+        "s",
+        "save the parameters, method and settings as a preset (asks before overwriting)",
+        None,
+    ),
     bind(&[Char('r')], Action::Reset, "r", "reset to the loaded preset", None),
     bind(&[Char('t')], Action::Theme, "t", "next colour theme", Some(("t", "theme"))),
     bind(&[Char('a')], Action::HoldScales, "a", "hold the chart scales while sliders move, or autoscale", None),
@@ -176,7 +245,7 @@ pub const MAIN: &[Binding] = &[
         &[Char('e')],
         Action::Export,
         "e",
-        "export the time response, spectrum and sweep as CSV files",
+        "export what the view shows as CSV files, headed by what made them",
         Some(("e", "export")),
     ),
     bind(&[Char('?')], Action::Help, "?", "help: every key", Some(("?", "help"))),
@@ -188,6 +257,14 @@ pub const MAIN: &[Binding] = &[
 /// The help popup.
 pub const HELP: &[Binding] = &[
     bind(&[Ctrl('c')], Action::Quit, "Ctrl-C", "quit", None),
+    bind(
+        &[Plain(KeyCode::Up), Plain(KeyCode::Down), Char('k'), Char('j')],
+        Action::Select,
+        "↑ ↓ k j",
+        "scroll",
+        Some(("↑↓", "scroll")),
+    ),
+    bind(&[Plain(KeyCode::PageUp), Plain(KeyCode::PageDown)], Action::Page, "PgUp PgDn", "scroll a page", None),
     bind(
         &[Plain(KeyCode::Esc), Char('?'), Char('q'), Plain(KeyCode::Enter)],
         Action::Close,
@@ -217,6 +294,33 @@ pub const PICKER: &[Binding] = &[
     ),
 ];
 
+/// The attractor finder.
+pub const ATTRACTORS: &[Binding] = &[
+    bind(&[Ctrl('c')], Action::Quit, "Ctrl-C", "quit", None),
+    bind(
+        &[Plain(KeyCode::Up), Plain(KeyCode::Down), Char('k'), Char('j')],
+        Action::Select,
+        "↑ ↓ k j",
+        "choose an attractor",
+        Some(("↑↓", "choose")),
+    ),
+    bind(&[Plain(KeyCode::Enter)], Action::Accept, "⏎", "show it (start in its basin)", Some(("⏎", "show it"))),
+    bind(
+        &[Plain(KeyCode::Esc), Char('q'), Char('f')],
+        Action::Close,
+        "Esc q f",
+        "close (stops a search under way)",
+        Some(("esc", "close")),
+    ),
+];
+
+/// A question: overwrite the preset?
+pub const CONFIRM: &[Binding] = &[
+    bind(&[Ctrl('c')], Action::Quit, "Ctrl-C", "quit", None),
+    bind(&[Char('y'), Plain(KeyCode::Enter)], Action::Accept, "y ⏎", "yes, overwrite", Some(("y", "overwrite"))),
+    bind(&[Char('n'), Plain(KeyCode::Esc)], Action::Close, "n Esc", "no, keep the file", Some(("n", "keep it"))),
+];
+
 /// Typing a value or a name.
 pub const INPUT: &[Binding] = &[
     bind(&[Ctrl('c')], Action::Quit, "Ctrl-C", "quit", None),
@@ -231,7 +335,7 @@ pub fn forward(trigger: Trigger) -> bool {
         trigger,
         Plain(KeyCode::Down | KeyCode::Right | KeyCode::PageDown | KeyCode::End | KeyCode::Tab)
             | Modified(KeyCode::Right)
-            | Char('j' | 'l' | 'L')
+            | Char('j' | 'l' | 'L' | ']')
     )
 }
 
@@ -263,7 +367,7 @@ mod tests {
 
     #[test]
     fn every_trigger_reaches_its_own_binding() {
-        for map in [MAIN, HELP, PICKER, INPUT] {
+        for map in [MAIN, HELP, PICKER, ATTRACTORS, CONFIRM, INPUT] {
             for b in map {
                 for t in b.triggers {
                     let key = match *t {

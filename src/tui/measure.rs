@@ -3,7 +3,7 @@
 //! step to the frame with the new result, a key while the worker sweeps, bytes per step.
 
 use super::app::{App, Setup};
-use super::jobs::{self, Msg, Payload, Worker};
+use super::jobs::Lanes;
 use super::render::{self, Screen};
 use super::theme;
 use crate::cli::args::Measured;
@@ -67,24 +67,19 @@ pub fn measure(what: Measured, iterations: u64) -> Result<String> {
             for i in 0..iterations {
                 // Up and down so w stays near its preset value.
                 app.on_key(key(if i % 2 == 0 { KeyCode::Right } else { KeyCode::Left }));
-                let job = app.job();
-                let result = jobs::main_result(&job.model, &job.settings[job.selected], &backlash::Control::new())?;
-                app.on_message(Msg {
-                    generation: job.generation,
-                    payload: Payload::Main(Box::new(result)),
-                    elapsed: Default::default(),
-                });
+                // A step of w asks the point lane only: the sweep does not depend on w.
+                super::compute_now(&mut app);
                 terminal.draw(|f| render::draw(f, &app, &mut screen))?;
             }
         }
         Measured::Busy => {
-            let mut worker = Worker::spawn(|_| {})?;
+            let mut lanes = Lanes::spawn(|_| {})?;
             app.select_method(1);
             app.set_sweep(SweepRange { points: 2000, ..*app.sweep() });
             for i in 0..iterations {
                 app.on_key(key(if i % 2 == 0 { KeyCode::Right } else { KeyCode::Left }));
-                if app.pending() {
-                    worker.submit(app.job());
+                for job in app.jobs() {
+                    lanes.submit(job);
                 }
                 terminal.draw(|f| render::draw(f, &app, &mut screen))?;
             }

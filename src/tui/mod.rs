@@ -16,7 +16,7 @@ pub mod theme;
 
 use anyhow::{Context, Result};
 use app::{App, Setup, View};
-use jobs::{Msg, Worker};
+use jobs::{Lanes, Msg};
 use ratatui::backend::TestBackend;
 use ratatui::crossterm::event::{self, DisableMouseCapture, EnableMouseCapture, Event};
 use ratatui::crossterm::execute;
@@ -25,10 +25,11 @@ use render::Screen;
 use std::sync::mpsc::channel;
 use std::sync::Mutex;
 
-/// What the UI loop waits on: terminal input or a worker message.
+/// What the UI loop waits on: terminal input, a worker message, or a signal to end.
 enum Incoming {
     Input(Event),
     Worker(Box<Msg>),
+    Signal(i32),
 }
 
 /// The themes, with a theme file given by path added; errors of user theme files.
@@ -64,17 +65,26 @@ pub fn build_app(preset_name: Option<&str>, theme_name: Option<&str>) -> Result<
     Ok(app)
 }
 
-/// Runs a job to completion on this thread and applies its messages (for `render` and tests).
+/// Runs every job the app needs to completion on this thread, applying their messages (for
+/// `render` and tests).
 pub fn compute_now(app: &mut App) {
-    let job = app.job();
-    let messages = Mutex::new(Vec::new());
-    jobs::run(&job, &backlash::Control::new(), &|m| {
-        if let Ok(mut list) = messages.lock() {
-            list.push(m);
+    // A result can ask for more (none do today); a few rounds at most.
+    for _ in 0..4 {
+        let jobs = app.jobs();
+        if jobs.is_empty() {
+            break;
         }
-    });
-    for m in messages.into_inner().unwrap_or_default() {
-        app.on_message(m);
+        for job in jobs {
+            let messages = Mutex::new(Vec::new());
+            jobs::run(&job, &backlash::Control::new(), &|m| {
+                if let Ok(mut list) = messages.lock() {
+                    list.push(m);
+                }
+            });
+            for m in messages.into_inner().unwrap_or_default() {
+                app.on_message(m);
+            }
+        }
     }
 }
 
@@ -88,22 +98,46 @@ pub fn run_interactive(preset_name: Option<&str>, theme_name: Option<&str>, mous
         }
         previous(info);
     }));
+    let (tx, rx) = channel::<Incoming>();
+    // SIGTERM, SIGHUP (and a SIGINT from outside: Ctrl-C is a key here) end the loop, which
+    // restores the terminal as q does.
+    use signal_hook::consts::{SIGHUP, SIGINT, SIGTERM};
+    let mut signals = signal_hook::iterator::Signals::new([SIGTERM, SIGHUP, SIGINT]).context("cannot watch signals")?;
+    let on_signal = tx.clone();
+    std::thread::Builder::new()
+        .name("backlash-signals".into())
+        .spawn(move || {
+            if let Some(signal) = signals.forever().next() {
+                let _ = on_signal.send(Incoming::Signal(signal));
+            }
+        })
+        .context("cannot start the signal thread")?;
     let mut terminal = ratatui::try_init().context("cannot open the terminal")?;
-    let result = (|| -> Result<()> {
+    let result = (|| -> Result<Option<i32>> {
         if mouse {
             execute!(std::io::stdout(), EnableMouseCapture).context("cannot capture the mouse")?;
         }
-        event_loop(&mut terminal, &mut app)
+        event_loop(&mut terminal, &mut app, tx, rx)
     })();
     if mouse {
         let _ = execute!(std::io::stdout(), DisableMouseCapture);
     }
     ratatui::restore();
-    result
+    match result {
+        // Ended by a signal: the exit status says which, as for the commands.
+        Ok(Some(signal)) => crate::files::remove_temporaries_and_exit(128 + signal),
+        Ok(None) => Ok(()),
+        Err(e) => Err(e),
+    }
 }
 
-fn event_loop(terminal: &mut ratatui::DefaultTerminal, app: &mut App) -> Result<()> {
-    let (tx, rx) = channel::<Incoming>();
+/// The UI loop; Some(signal) when a signal ended it.
+fn event_loop(
+    terminal: &mut ratatui::DefaultTerminal,
+    app: &mut App,
+    tx: std::sync::mpsc::Sender<Incoming>,
+    rx: std::sync::mpsc::Receiver<Incoming>,
+) -> Result<Option<i32>> {
     let input = tx.clone();
     std::thread::Builder::new()
         .name("backlash-input".into())
@@ -115,15 +149,15 @@ fn event_loop(terminal: &mut ratatui::DefaultTerminal, app: &mut App) -> Result<
             }
         })
         .context("cannot start the input thread")?;
-    let sender = Mutex::new(tx);
-    let mut worker = Worker::spawn(move |m| {
+    let sender = std::sync::Arc::new(Mutex::new(tx));
+    let mut lanes = Lanes::spawn(move |m| {
         let _ = sender.lock().map(|s| s.send(Incoming::Worker(Box::new(m))));
     })
-    .context("cannot start the worker thread")?;
+    .context("cannot start the worker threads")?;
     let mut screen = Screen::default();
     loop {
-        if app.pending() {
-            worker.submit(app.job());
+        for job in app.jobs() {
+            lanes.submit(job);
         }
         terminal.draw(|f| render::draw(f, app, &mut screen)).context("cannot draw")?;
         // Block until something happens; then take everything queued before drawing again.
@@ -137,6 +171,7 @@ fn event_loop(terminal: &mut ratatui::DefaultTerminal, app: &mut App) -> Result<
                 Incoming::Worker(msg) => {
                     app.on_message(*msg);
                 }
+                Incoming::Signal(signal) => return Ok(Some(signal)),
             }
             next = rx.try_recv().ok();
         }
@@ -144,7 +179,7 @@ fn event_loop(terminal: &mut ratatui::DefaultTerminal, app: &mut App) -> Result<
             break;
         }
     }
-    Ok(())
+    Ok(None)
 }
 
 /// The frame `backlash render` prints.
@@ -152,19 +187,29 @@ fn event_loop(terminal: &mut ratatui::DefaultTerminal, app: &mut App) -> Result<
 pub enum RenderView {
     Main,
     Compare,
+    Attractors,
+    Poincare,
+    Bifurcation,
+    Gear,
     Help,
     Presets,
 }
 
+/// What `backlash render` draws: the preset, method, view and start, and how.
+#[derive(Debug, Clone, Copy)]
+pub struct RenderRequest<'a> {
+    pub preset: Option<&'a str>,
+    pub method: &'a str,
+    pub view: RenderView,
+    pub initial: backlash::State,
+    pub size: &'a str,
+    pub theme: Option<&'a str>,
+    pub ansi: bool,
+}
+
 /// `backlash render`: one frame as text, computed on this thread.
-pub fn render_frame(
-    preset_name: Option<&str>,
-    method: &str,
-    view: RenderView,
-    size: &str,
-    theme_name: Option<&str>,
-    ansi: bool,
-) -> Result<String> {
+pub fn render_frame(request: &RenderRequest) -> Result<String> {
+    let RenderRequest { preset: preset_name, method, view, initial, size, theme: theme_name, ansi } = *request;
     let (w, h) = size
         .split_once(['x', 'X'])
         .and_then(|(w, h)| Some((w.trim().parse::<u16>().ok()?, h.trim().parse::<u16>().ok()?)))
@@ -176,9 +221,14 @@ pub fn render_frame(
         format!("unknown method `{method}`; valid: {}", names.join(", "))
     })?;
     app.select_method(index);
+    app.set_initial(initial);
     match view {
         RenderView::Main => {}
         RenderView::Compare => app.set_view(View::Compare),
+        RenderView::Attractors => app.find_attractors(),
+        RenderView::Poincare => app.set_view(View::Poincare),
+        RenderView::Bifurcation => app.set_view(View::Bifurcation),
+        RenderView::Gear => app.set_view(View::Gear),
         RenderView::Help => app.open_help(),
         RenderView::Presets => app.open_presets(),
     }

@@ -1,19 +1,20 @@
-//! What keys and the mouse do: keys are looked up in the keymap of the context that has the
-//! focus (the main view, or the popup that is open), so help and footer list what is handled.
+//! What keys do: keys are looked up in the keymap of the context that has the focus (the
+//! main view, or the popup that is open), so help and footer list what is handled.
 
 use super::{App, Popup, View};
 use crate::tui::keymap::{self, Action, Trigger};
-use crate::tui::render::Screen;
-use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyEventKind, MouseButton, MouseEvent, MouseEventKind};
+use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyEventKind};
 
 impl App {
     /// The keymap of whatever has the keys now.
     pub fn keymap(&self) -> &'static [keymap::Binding] {
         match &self.popup {
             None => keymap::MAIN,
-            Some(Popup::Help) => keymap::HELP,
+            Some(Popup::Help { .. }) => keymap::HELP,
             Some(Popup::Presets { .. }) => keymap::PICKER,
-            Some(Popup::Input { .. }) | Some(Popup::SaveAs { .. }) => keymap::INPUT,
+            Some(Popup::Attractors { .. }) => keymap::ATTRACTORS,
+            Some(Popup::Overwrite { .. }) => keymap::CONFIRM,
+            Some(Popup::Input { .. } | Popup::SaveAs { .. } | Popup::Add { .. }) => keymap::INPUT,
         }
     }
 
@@ -31,6 +32,11 @@ impl App {
             }
             Some(popup) => self.popup_key(popup, found.map(|(b, t)| (b.action, t)), &key),
         }
+    }
+
+    /// Toggles between a view and the main one.
+    fn toggle_view(&mut self, view: View) {
+        self.view = if self.view == view { View::Main } else { view };
     }
 
     fn main_action(&mut self, action: Action, trigger: Trigger, key: &KeyEvent) {
@@ -55,14 +61,14 @@ impl App {
             Action::Jump => self.focus = if sign > 0 { last } else { 0 },
             Action::Step => self.adjust(sign),
             Action::StepCoarse => self.adjust(10 * sign),
-            Action::Type => {
-                let current = self
-                    .sliders
-                    .get(self.focus)
-                    .map(|s| crate::tui::sliders::text(s, &self.model, &self.sweep, &self.settings[self.method]))
-                    .unwrap_or_default();
-                self.popup = Some(Popup::Input { text: current });
-            }
+            Action::Type => match self.sliders.get(self.focus).map(|s| s.target.group()) {
+                Some(Some((group, None))) => self.popup = Some(Popup::Add { group, text: String::new() }),
+                Some(_) => {
+                    let current = crate::tui::sliders::text(&self.sliders[self.focus], &self.values());
+                    self.popup = Some(Popup::Input { text: current });
+                }
+                None => {}
+            },
             Action::Method => {
                 if let KeyCode::Char(c) = key.code {
                     self.select_method((c as usize).saturating_sub('1' as usize));
@@ -72,10 +78,18 @@ impl App {
                 let n = self.settings.len();
                 self.select_method((self.method + if sign > 0 { 1 } else { n - 1 }) % n)
             }
-            Action::Compare => {
-                let next = if self.view == View::Main { View::Compare } else { View::Main };
-                self.set_view(next);
+            Action::Compare => self.toggle_view(View::Compare),
+            Action::Poincare => self.toggle_view(View::Poincare),
+            Action::Bifurcation => self.toggle_view(View::Bifurcation),
+            Action::Gear => self.toggle_view(View::Gear),
+            Action::Attractors => self.find_attractors(),
+            Action::Landmark => self.jump_to_landmark(sign),
+            Action::Rest => {
+                self.initial = [0.0, 0.0];
+                self.message("starting from rest");
             }
+            Action::AddItem => self.ask_item(),
+            Action::RemoveItem => self.remove_item(),
             Action::Presets => self.open_presets(),
             Action::Save => self.popup = Some(Popup::SaveAs { text: String::new() }),
             Action::Reset => {
@@ -96,10 +110,36 @@ impl App {
                 Ok(files) => self.message(format!("exported {}", files.join(", "))),
                 Err(e) => self.status.error = Some(crate::one_line(&e)),
             },
-            Action::Help => self.popup = Some(Popup::Help),
+            Action::Help => self.open_help(),
             // Esc with no popup open: an error box closes, nothing quits.
             Action::Close => self.status.error = None,
             Action::Accept | Action::Erase => {}
+        }
+    }
+
+    /// `]` and `[`: w to the nearest fold, doubling or jump of the response above or below it.
+    fn jump_to_landmark(&mut self, sign: i32) {
+        let w = self.model.omega;
+        let marks = self.landmarks();
+        let next = if sign > 0 {
+            marks.iter().find(|m| m.omega > w * (1.0 + 1e-9))
+        } else {
+            marks.iter().rev().find(|m| m.omega < w * (1.0 - 1e-9))
+        };
+        match next.copied() {
+            Some(mark) => {
+                self.edit_model(|m| m.set("omega", mark.omega).map_err(|e| e.to_string()));
+                let word = match mark.kind {
+                    backlash::response::LandmarkKind::Fold => "fold",
+                    backlash::response::LandmarkKind::PeriodDoubling => "period doubling",
+                    backlash::response::LandmarkKind::Jump => "jump",
+                };
+                self.message(format!("ω = {} ({word})", crate::tui::sliders::format_number(mark.omega)));
+            }
+            None if self.curve().is_some_and(|c| c.response.is_some()) => {
+                self.message(if sign > 0 { "no fold or jump above this ω" } else { "no fold or jump below this ω" })
+            }
+            None => self.message("the frequency response is not complete yet"),
         }
     }
 
@@ -108,21 +148,28 @@ impl App {
             self.quit = true;
             return;
         }
-        match popup {
-            Popup::Help => {
-                if let Some((Action::Close, _)) = action {
-                    self.popup = None;
-                }
+        let choose = |selected: usize, trigger: Trigger, count: usize| {
+            if keymap::forward(trigger) {
+                (selected + 1).min(count.saturating_sub(1))
+            } else {
+                selected.saturating_sub(1)
             }
+        };
+        match popup {
+            Popup::Help { scroll } => match action {
+                Some((Action::Close, _)) => self.popup = None,
+                // Drawing stops at the last page; a line a key is about the most it scrolls.
+                Some((Action::Select | Action::Page, trigger)) => {
+                    let step = if matches!(action, Some((Action::Page, _))) { 10 } else { 1 };
+                    let scroll = if keymap::forward(trigger) { scroll + step } else { scroll.saturating_sub(step) };
+                    self.popup = Some(Popup::Help { scroll: scroll.min(keymap::MAIN.len()) });
+                }
+                _ => {}
+            },
             Popup::Presets { selected } => match action {
                 Some((Action::Close, _)) => self.popup = None,
                 Some((Action::Select, trigger)) => {
-                    let selected = if keymap::forward(trigger) {
-                        (selected + 1).min(self.picker.len().saturating_sub(1))
-                    } else {
-                        selected.saturating_sub(1)
-                    };
-                    self.popup = Some(Popup::Presets { selected });
+                    self.popup = Some(Popup::Presets { selected: choose(selected, trigger, self.picker.len()) })
                 }
                 Some((Action::Accept, _)) => {
                     if let Some(entry) = self.picker.get(selected).cloned() {
@@ -141,17 +188,59 @@ impl App {
                 }
                 _ => {}
             },
-            Popup::Input { mut text } | Popup::SaveAs { mut text } => {
-                let saving = matches!(self.popup, Some(Popup::SaveAs { .. }));
-                let wrap = |text: String| if saving { Popup::SaveAs { text } } else { Popup::Input { text } };
+            Popup::Attractors { selected } => match action {
+                Some((Action::Close, _)) => {
+                    self.popup = None;
+                    if self.busy(crate::tui::jobs::Lane::Attractors) {
+                        self.stop_attractors();
+                        self.message("attractor search stopped");
+                    }
+                }
+                Some((Action::Select, trigger)) => {
+                    let count = self.attractors().map_or(0, <[_]>::len);
+                    self.popup = Some(Popup::Attractors { selected: choose(selected, trigger, count) });
+                }
+                Some((Action::Accept, _)) => {
+                    if let Some(a) = self.attractors().and_then(|list| list.get(selected)) {
+                        let (start, amplitude) = (a.start, a.steady.amplitude);
+                        self.initial = start;
+                        self.popup = None;
+                        self.message(format!(
+                            "starting in the basin of the attractor of amplitude {} at ({}, {})",
+                            crate::tui::sliders::format_number(amplitude),
+                            crate::tui::sliders::format_number(start[0]),
+                            crate::tui::sliders::format_number(start[1])
+                        ));
+                    }
+                }
+                _ => {}
+            },
+            Popup::Overwrite { name } => match action {
+                Some((Action::Accept, _)) => {
+                    self.popup = None;
+                    self.write_preset(&name);
+                }
+                Some((Action::Close, _)) => {
+                    self.popup = None;
+                    self.message(format!("{name} kept as it was"));
+                }
+                _ => {}
+            },
+            Popup::Input { mut text } | Popup::SaveAs { mut text } | Popup::Add { mut text, .. } => {
+                let open = self.popup.clone();
+                let wrap = |text: String| match &open {
+                    Some(Popup::SaveAs { .. }) => Popup::SaveAs { text },
+                    Some(Popup::Add { group, .. }) => Popup::Add { group: *group, text },
+                    _ => Popup::Input { text },
+                };
                 match action.map(|(a, _)| a) {
                     Some(Action::Close) => self.popup = None,
                     Some(Action::Accept) => {
                         self.popup = None;
-                        if saving {
-                            self.save_as(&text);
-                        } else {
-                            self.apply_text(&text);
+                        match open {
+                            Some(Popup::SaveAs { .. }) => self.save_as(&text),
+                            Some(Popup::Add { group, .. }) => self.add_item(group, &text),
+                            _ => self.apply_text(&text),
                         }
                     }
                     Some(Action::Erase) => {
@@ -168,55 +257,6 @@ impl App {
                     }
                 }
             }
-        }
-    }
-
-    /// The slider under a screen row of the parameter panel, if any.
-    fn slider_at(&self, screen: &Screen, row: u16) -> Option<usize> {
-        let area = screen.panel_rows;
-        if row < area.y || row >= area.y + area.height {
-            return None;
-        }
-        let index = screen.panel_scroll + (row - area.y) as usize;
-        (index < self.sliders.len()).then_some(index)
-    }
-
-    pub fn on_mouse(&mut self, mouse: MouseEvent, screen: &Screen) {
-        if self.popup.is_some() {
-            return;
-        }
-        let area = screen.panel_rows;
-        let inside = mouse.column >= area.x && mouse.column < area.x + area.width;
-        match mouse.kind {
-            MouseEventKind::Down(MouseButton::Left) if inside => {
-                if let Some(i) = self.slider_at(screen, mouse.row) {
-                    self.focus = i;
-                    self.dragging = true;
-                    self.drag_to(screen, mouse.column);
-                }
-            }
-            MouseEventKind::Drag(MouseButton::Left) if self.dragging => self.drag_to(screen, mouse.column),
-            MouseEventKind::Up(_) => self.dragging = false,
-            MouseEventKind::ScrollUp | MouseEventKind::ScrollDown if inside => {
-                if let Some(i) = self.slider_at(screen, mouse.row) {
-                    self.focus = i;
-                    self.adjust(if mouse.kind == MouseEventKind::ScrollUp { 1 } else { -1 });
-                }
-            }
-            _ => {}
-        }
-    }
-
-    /// A press or drag on the bar (the last third of the row) sets the value by position.
-    fn drag_to(&mut self, screen: &Screen, column: u16) {
-        let (bar_start, bar_width) = crate::tui::render::params_bar_columns(screen.panel_rows);
-        if column < bar_start {
-            return;
-        }
-        let Some(slider) = self.sliders.get(self.focus).cloned() else { return };
-        if slider.numeric() {
-            let fraction = (column - bar_start) as f64 / (bar_width.saturating_sub(1)).max(1) as f64;
-            self.set_number(self.focus, crate::tui::sliders::at_fraction(&slider, fraction));
         }
     }
 }

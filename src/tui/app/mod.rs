@@ -1,23 +1,59 @@
-//! The application state. No drawing and no solving: parameter changes raise `pending`, and
-//! the loop turns that into a job for the worker. Keys and the mouse are in `input`.
+//! The application state. No drawing and no solving: what the view needs is asked of the
+//! lanes by `jobs` (in `results`), keyed by the inputs. Keys are in `input`, the mouse in
+//! `mouse`, slider and list edits in `edit`.
 
+mod edit;
 mod input;
+mod mouse;
+mod results;
 
-use super::jobs::{Job, JobKind, MainResult, Msg, Payload};
-use super::sliders::{self, Scale, Slider, Target};
+pub use results::Results;
+
+use super::jobs::Lane;
+use super::sliders::{self, Group, Slider, Values};
 use super::theme::Theme;
-use backlash::compare::Comparison;
-use backlash::methods::{self, Settings, Value, METHODS};
+use backlash::methods::{self, Settings, METHODS};
 use backlash::preset::{self, Preset, SweepRange, UserPreset};
-use backlash::response::{FrequencyResponse, SweepPoint};
-use backlash::Model;
+use backlash::{Model, State};
 use std::path::PathBuf;
 use std::time::Duration;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum View {
+    /// Time response, spectrum, frequency response and phase plane of the selected method.
     Main,
+    /// Every method side by side, at w and over the sweep range.
     Compare,
+    /// The Poincare section of the exact flow from the initial state.
+    Poincare,
+    /// The bifurcation diagram over the sweep range.
+    Bifurcation,
+    /// The gear pair itself: fs(d) with its fits, k(t) and e(t).
+    Gear,
+}
+
+impl View {
+    /// The name where room is short.
+    pub fn short(self) -> &'static str {
+        match self {
+            View::Main => "main",
+            View::Compare => "compare",
+            View::Poincare => "Poincaré",
+            View::Bifurcation => "bifurc.",
+            View::Gear => "gear",
+        }
+    }
+
+    /// The name in the tab row, with the key that toggles it.
+    pub fn title(self) -> &'static str {
+        match self {
+            View::Main => "main",
+            View::Compare => "compare (c)",
+            View::Poincare => "Poincaré (x)",
+            View::Bifurcation => "bifurcation (b)",
+            View::Gear => "gear pair (g)",
+        }
+    }
 }
 
 /// An entry of the preset picker: a preset, or a user file that failed with its error.
@@ -31,7 +67,10 @@ pub struct PickerEntry {
 
 #[derive(Debug, Clone, PartialEq)]
 pub enum Popup {
-    Help,
+    /// Every key; the first line shown.
+    Help {
+        scroll: usize,
+    },
     Presets {
         selected: usize,
     },
@@ -43,16 +82,29 @@ pub enum Popup {
     SaveAs {
         text: String,
     },
+    /// A preset of this name exists: overwrite it?
+    Overwrite {
+        name: String,
+    },
+    /// Typing an item to add to a group (a harmonic, a stage, a term).
+    Add {
+        group: Group,
+        text: String,
+    },
+    /// The attractor finder: its progress, then the attractors found.
+    Attractors {
+        selected: usize,
+    },
 }
 
 /// What the status line says.
 #[derive(Debug, Clone, Default)]
 pub struct Status {
     pub ran: Option<(String, Duration)>,
-    pub progress: Option<(usize, usize)>,
     pub error: Option<String>,
+    /// The lane whose work failed (its next result clears the error).
+    pub error_lane: Option<Lane>,
     pub message: Option<String>,
-    pub computing: bool,
 }
 
 /// Where things start: the preset, the themes, and the user's folders.
@@ -72,6 +124,10 @@ pub struct App {
     sweep: SweepRange,
     settings: Vec<Settings>,
     method: usize,
+    /// (d0, v0): where the time response and the steady-state search start.
+    initial: State,
+    /// The clearance is edited as b+ and b- apart.
+    asymmetric: bool,
     sliders: Vec<Slider>,
     focus: usize,
     view: View,
@@ -82,18 +138,14 @@ pub struct App {
     hold_scale: bool,
     /// Raised when held scales must be forgotten (a new preset).
     scale_epoch: u64,
-    generation: u64,
-    main: Option<MainResult>,
-    sweep_points: Vec<SweepPoint>,
-    response: Option<FrequencyResponse>,
-    compare: Option<Vec<Comparison>>,
+    results: Results,
     status: Status,
     picker: Vec<PickerEntry>,
     quit: bool,
-    pending: bool,
     user_presets: Option<PathBuf>,
     export_dir: PathBuf,
-    dragging: bool,
+    /// A mouse drag on a slider's bar, or on a chart's frequency axis.
+    dragging: Option<mouse::Drag>,
 }
 
 impl App {
@@ -102,10 +154,12 @@ impl App {
         let mut app = App {
             model: setup.preset.model.clone(),
             sweep: setup.preset.sweep,
-            preset: setup.preset,
+            preset: setup.preset.clone(),
             sliders: Vec::new(),
             settings,
             method: 0,
+            initial: [0.0, 0.0],
+            asymmetric: false,
             focus: 0,
             view: View::Main,
             popup: None,
@@ -113,20 +167,16 @@ impl App {
             theme: setup.theme,
             hold_scale: false,
             scale_epoch: 0,
-            generation: 0,
-            main: None,
-            sweep_points: Vec::new(),
-            response: None,
-            compare: None,
+            results: Results::default(),
             status: Status::default(),
             picker: Vec::new(),
             quit: false,
-            pending: true,
             user_presets: setup.user_presets,
             export_dir: setup.export_dir,
-            dragging: false,
+            dragging: None,
         };
-        app.rebuild_sliders();
+        app.load_preset(setup.preset);
+        app.status.message = None;
         app
     }
 
@@ -150,8 +200,21 @@ impl App {
     pub fn method_settings(&self) -> &Settings {
         &self.settings[self.method]
     }
+    pub fn initial(&self) -> State {
+        self.initial
+    }
     pub fn sliders(&self) -> &[Slider] {
         &self.sliders
+    }
+    /// What the sliders read.
+    pub fn values(&self) -> Values<'_> {
+        Values {
+            model: &self.model,
+            sweep: &self.sweep,
+            settings: &self.settings[self.method],
+            initial: self.initial,
+            asymmetric: self.asymmetric,
+        }
     }
     pub fn focus(&self) -> usize {
         self.focus
@@ -167,18 +230,6 @@ impl App {
     }
     pub fn scale_epoch(&self) -> u64 {
         self.scale_epoch
-    }
-    pub fn main_result(&self) -> Option<&MainResult> {
-        self.main.as_ref()
-    }
-    pub fn sweep_points(&self) -> &[SweepPoint] {
-        &self.sweep_points
-    }
-    pub fn response(&self) -> Option<&FrequencyResponse> {
-        self.response.as_ref()
-    }
-    pub fn comparison(&self) -> Option<&[Comparison]> {
-        self.compare.as_deref()
     }
     pub fn status(&self) -> &Status {
         &self.status
@@ -196,17 +247,15 @@ impl App {
     pub fn quitting(&self) -> bool {
         self.quit
     }
-    /// Parameters changed since the last job.
-    pub fn pending(&self) -> bool {
-        self.pending
-    }
 
     /// Replaces the sweep range (as its three sliders would).
     pub fn set_sweep(&mut self, sweep: SweepRange) {
-        if sweep != self.sweep {
-            self.sweep = sweep;
-            self.changed();
-        }
+        self.sweep = sweep;
+    }
+
+    /// Starts the next computations from (d0, v0).
+    pub fn set_initial(&mut self, initial: State) {
+        self.initial = initial;
     }
 
     /// A message for the status line.
@@ -220,228 +269,62 @@ impl App {
         if let Some((_, took)) = &mut self.status.ran {
             *took = Duration::ZERO;
         }
-        if let Some(rows) = &mut self.compare {
-            rows.iter_mut().for_each(|r| r.seconds = 0.0);
-        }
+        self.results.blank_timings();
     }
 
     fn rebuild_sliders(&mut self) {
-        self.sliders = sliders::build(&self.model, &self.settings[self.method]);
+        let focused = self.sliders.get(self.focus).map(|s| s.target.clone());
+        self.sliders = sliders::build(&self.values());
+        // The focus stays on what it was on, where that row is still there.
+        if let Some(i) = focused.and_then(|t| self.sliders.iter().position(|s| s.target == t)) {
+            self.focus = i;
+        }
         self.focus = self.focus.min(self.sliders.len().saturating_sub(1));
-    }
-
-    /// The job for the current parameters, with a new generation: older results become stale.
-    pub fn job(&mut self) -> Job {
-        self.generation += 1;
-        self.pending = false;
-        self.status.computing = true;
-        self.status.progress = None;
-        self.sweep_points.clear();
-        self.response = None;
-        let kind = if self.view == View::Compare { JobKind::Compare } else { JobKind::Main };
-        Job {
-            generation: self.generation,
-            kind,
-            model: self.model.clone(),
-            settings: self.settings.clone(),
-            selected: self.method,
-            sweep: self.sweep,
-        }
-    }
-
-    /// Applies a worker message; false (and nothing changes) when it is stale.
-    pub fn on_message(&mut self, msg: Msg) -> bool {
-        if msg.generation != self.generation {
-            return false;
-        }
-        match msg.payload {
-            Payload::Main(result) => {
-                self.status.ran = Some((result.method.clone(), msg.elapsed));
-                self.status.error = None;
-                self.main = Some(*result);
-            }
-            Payload::SweepPoint(p) => self.sweep_points.push(p),
-            Payload::Progress(done, total) => self.status.progress = Some((done, total)),
-            Payload::Sweep(r) => {
-                self.response = Some(r);
-                self.status.computing = false;
-                self.status.progress = None;
-            }
-            Payload::Compare(rows) => {
-                self.status.ran = Some(("all methods".into(), msg.elapsed));
-                self.compare = Some(rows);
-                self.status.computing = false;
-            }
-            Payload::Failed(e) => {
-                self.status.error = Some(e);
-                self.status.computing = false;
-            }
-        }
-        true
-    }
-
-    fn changed(&mut self) {
-        self.pending = true;
     }
 
     fn message(&mut self, text: impl Into<String>) {
         self.status.message = Some(text.into());
     }
 
-    /// Sets the focused slider's value, enforcing its range with a message.
-    fn set_number(&mut self, index: usize, value: f64) {
-        let slider = self.sliders[index].clone();
-        let clamped = value.clamp(slider.min, slider.max);
-        if clamped != value {
-            self.message(format!(
-                "{} ({}) stays within {} .. {}",
-                slider.name,
-                slider.symbol,
-                sliders::format_number(slider.min),
-                sliders::format_number(slider.max)
-            ));
-        }
-        let result = match &slider.target {
-            Target::Model(key) => self.model.set(key, clamped),
-            Target::HarmonicAmplitude(i) => {
-                self.model.harmonics[*i].amplitude = clamped;
-                Ok(())
-            }
-            Target::HarmonicPhase(i) => {
-                self.model.harmonics[*i].phase = clamped;
-                Ok(())
-            }
-            Target::SweepFrom => {
-                self.sweep.from = clamped.min(self.sweep.to - 0.01).max(slider.min);
-                Ok(())
-            }
-            Target::SweepTo => {
-                self.sweep.to = clamped.max(self.sweep.from + 0.01).min(slider.max);
-                Ok(())
-            }
-            Target::SweepPoints => {
-                self.sweep.points = clamped.round() as usize;
-                Ok(())
-            }
-            Target::Setting(key) => {
-                let v = if slider.scale == Scale::Integer {
-                    Value::Int(clamped.round() as i64)
-                } else {
-                    Value::Float(clamped)
-                };
-                self.settings[self.method].set_value(key, v)
-            }
-        };
-        match result {
-            Ok(()) => self.changed(),
-            Err(e) => self.message(e.to_string()),
-        }
-    }
-
-    /// Moves the focused slider by `steps` (10 = coarse).
-    fn adjust(&mut self, steps: i32) {
-        let Some(slider) = self.sliders.get(self.focus).cloned() else { return };
-        match &slider.scale {
-            Scale::Choice(words) => {
-                if let Target::Setting(key) = slider.target {
-                    let current = self.settings[self.method].get(key).map(|v| v.to_string()).unwrap_or_default();
-                    let i = words.iter().position(|w| *w == current).unwrap_or(0) as i32;
-                    let next = words[(i + steps.signum()).rem_euclid(words.len() as i32) as usize];
-                    if self.settings[self.method].set(key, next).is_ok() {
-                        self.changed();
-                    }
-                }
-            }
-            Scale::List => {
-                if let Target::Setting(key) = slider.target {
-                    let Ok(Value::IntList(list)) = self.settings[self.method].get(key).cloned() else { return };
-                    let mut list = list;
-                    let stride = if list.len() >= 2 { list[list.len() - 1] - list[list.len() - 2] } else { 1 };
-                    if steps > 0 {
-                        let next = list.last().copied().unwrap_or(0) + stride.max(1);
-                        if next as f64 <= slider.max {
-                            list.push(next);
-                        }
-                    } else if list.len() > 1 {
-                        list.pop();
-                    }
-                    let text: Vec<String> = list.iter().map(|x| x.to_string()).collect();
-                    match self.settings[self.method].set(key, &text.join(",")) {
-                        Ok(()) => self.changed(),
-                        Err(e) => self.message(e.to_string()),
-                    }
-                }
-            }
-            _ => {
-                let current =
-                    sliders::number(&slider, &self.model, &self.sweep, &self.settings[self.method]).unwrap_or(0.0);
-                let next = sliders::stepped(&slider, current, steps);
-                self.set_number(self.focus, next);
-            }
-        }
-    }
-
-    /// Applies typed text to the focused slider.
-    fn apply_text(&mut self, text: &str) {
-        let Some(slider) = self.sliders.get(self.focus).cloned() else { return };
-        if let Target::Setting(key) = slider.target {
-            if !slider.numeric() {
-                match self.settings[self.method].set(key, text) {
-                    Ok(()) => self.changed(),
-                    Err(e) => self.message(e.to_string()),
-                }
-                return;
-            }
-        }
-        // `auto` is how the panel shows 0 of such a setting, so it may be typed back.
-        let number = if slider.zero_is_auto && text.trim() == "auto" { Ok(0.0) } else { text.trim().parse::<f64>() };
-        match number {
-            Ok(x) if x.is_finite() => {
-                if x < slider.min || x > slider.max {
-                    self.message(format!(
-                        "{} must be within {} .. {}; {} was not applied",
-                        slider.symbol,
-                        sliders::format_number(slider.min),
-                        sliders::format_number(slider.max),
-                        text.trim()
-                    ));
-                } else {
-                    self.set_number(self.focus, x);
-                }
-            }
-            _ => self.message(format!("`{}` is not a number", text.trim())),
-        }
-    }
-
     pub fn select_method(&mut self, index: usize) {
         if index < self.settings.len() && index != self.method {
             self.method = index;
-            self.main = None;
             self.rebuild_sliders();
-            self.changed();
         }
     }
 
     pub fn set_view(&mut self, view: View) {
-        if view != self.view {
-            self.view = view;
-            self.changed();
-        }
+        self.view = view;
     }
 
     /// Opens the help popup (also `backlash render --view help`).
     pub fn open_help(&mut self) {
-        self.popup = Some(Popup::Help);
+        self.popup = Some(Popup::Help { scroll: 0 });
     }
 
+    /// The parameters, sweep and (where it has one) the method of a preset; rest as the start.
     pub fn load_preset(&mut self, preset: Preset) {
         self.model = preset.model.clone();
         self.sweep = preset.sweep;
-        self.message(format!("loaded preset {}", preset.name));
+        self.initial = [0.0, 0.0];
+        self.asymmetric = self.model.drive_clearance != self.model.back_clearance;
+        let mut note = String::new();
+        if let Some(saved) = &preset.method {
+            match saved.settings() {
+                Ok(settings) => {
+                    if let Some(i) = self.settings.iter().position(|s| s.method == settings.method) {
+                        self.settings[i] = settings;
+                        self.method = i;
+                        note = format!(" with {}", saved.name);
+                    }
+                }
+                Err(e) => note = format!(" (its method is not used: {e})"),
+            }
+        }
+        self.message(format!("loaded preset {}{note}", preset.name));
         self.preset = preset;
         self.rebuild_sliders();
         self.scale_epoch += 1;
-        self.changed();
     }
 
     /// Opens the preset picker over the built-in and the user's presets; a user preset with a
@@ -482,26 +365,42 @@ impl App {
         self.popup = Some(Popup::Presets { selected: 0 });
     }
 
-    fn save_as(&mut self, name: &str) {
+    /// The file a preset name is saved to, or why it cannot be.
+    fn preset_path(&self, name: &str) -> Result<PathBuf, String> {
         let name = name.trim();
         if name.is_empty() || !name.chars().all(|c| c.is_alphanumeric() || c == '_' || c == '-') {
-            self.message("a preset name is letters, digits, _ and - only");
-            return;
+            return Err("a preset name is letters, digits, _ and - only".into());
         }
-        let Some(dir) = &self.user_presets else {
-            self.message("no user folder (set HOME or XDG_CONFIG_HOME)");
-            return;
-        };
-        let path = dir.join(format!("{name}.toml"));
-        let preset = Preset {
+        let Some(dir) = &self.user_presets else { return Err("no user folder (set HOME or XDG_CONFIG_HOME)".into()) };
+        Ok(dir.join(format!("{name}.toml")))
+    }
+
+    /// The current parameters, sweep, method and settings as a preset.
+    pub fn as_preset(&self, name: &str) -> Preset {
+        Preset {
             name: name.to_string(),
             description: format!("saved from backlash (was {})", self.preset.name),
             model: self.model.clone(),
             sweep: self.sweep,
-            // The method and its settings go with the parameters.
             method: Some(preset::PresetMethod::of(&self.settings[self.method])),
+        }
+    }
+
+    /// `s` then a name: saves, or asks first where the file exists.
+    fn save_as(&mut self, name: &str) {
+        match self.preset_path(name) {
+            Err(e) => self.message(e),
+            Ok(path) if path.exists() => self.popup = Some(Popup::Overwrite { name: name.trim().to_string() }),
+            Ok(_) => self.write_preset(name),
+        }
+    }
+
+    fn write_preset(&mut self, name: &str) {
+        let path = match self.preset_path(name) {
+            Ok(p) => p,
+            Err(e) => return self.message(e),
         };
-        let written = preset::to_toml(&preset)
+        let written = preset::to_toml(&self.as_preset(name.trim()))
             .map_err(anyhow::Error::from)
             .and_then(|text| crate::files::write_atomic(&path, text.as_bytes()));
         match written {

@@ -1,29 +1,34 @@
 //! The compare view: every method at the current parameters, their steady orbits overlaid,
-//! their harmonics side by side, and a table of differences from the exact method. One
-//! legend above both charts tells each method's line and bar fill.
+//! their harmonics side by side, their frequency responses over the sweep range, and a table
+//! of differences from the exact method (at w, and the largest over the range). One legend
+//! above the charts tells each method's line and bar fill; a method that does not apply to
+//! the model says why in its row.
 
 use super::super::app::App;
+use super::super::jobs::Lane;
 use super::axes::{draw_plot, extent};
 use super::number::fit;
 use super::plot::ticks::Tick;
 use super::plot::{legend_lines, Axis, LegendItem, Mark, Plot, Series};
 use super::table::{self, Cell, Column, Row};
+use super::text::wrap;
 use super::{method_fill, method_stroke, panel, placeholder, Screen};
 use backlash::compare::Comparison;
 use ratatui::layout::{Constraint, Layout, Rect};
 use ratatui::Frame;
 
 /// The table's columns; the cells of `table_row` follow this order.
-pub const COLUMNS: [Column; 9] = [
+pub const COLUMNS: [Column; 10] = [
     Column { header: &["method"], drop_order: 0 },
     Column { header: &["ampl.", "A"], drop_order: 1 },
     Column { header: &["Δexact", "ΔA"], drop_order: 2 },
-    Column { header: &["h1"], drop_order: 3 },
-    Column { header: &["h2"], drop_order: 7 },
-    Column { header: &["h3"], drop_order: 8 },
-    Column { header: &["period", "per."], drop_order: 4 },
-    Column { header: &["stable", "st."], drop_order: 5 },
-    Column { header: &["ms"], drop_order: 6 },
+    Column { header: &["Δsweep", "Δsw"], drop_order: 3 },
+    Column { header: &["h1"], drop_order: 4 },
+    Column { header: &["h2"], drop_order: 8 },
+    Column { header: &["h3"], drop_order: 9 },
+    Column { header: &["period", "per."], drop_order: 5 },
+    Column { header: &["stable", "st."], drop_order: 6 },
+    Column { header: &["ms"], drop_order: 7 },
 ];
 
 /// A method's name and its short title, for narrow places.
@@ -32,8 +37,22 @@ fn names(c: &Comparison) -> Vec<String> {
     std::iter::once(c.method.clone()).chain(short).collect()
 }
 
-fn table_row(app: &App, i: usize, c: &Comparison) -> Row {
+/// The largest distance of method i's response from the exact one's, as a cell.
+fn deviation_cell(app: &App, i: usize) -> Cell {
+    match app.curve_entry(i) {
+        Some(e) => match (&e.result.response, e.deviation) {
+            (Ok(_), Some(d)) => Cell::Number(d),
+            (Ok(_), None) => Cell::Text("n/a".into()),
+            (Err(_), _) => Cell::Text("failed".into()),
+        },
+        None if app.busy(Lane::Curve) => Cell::Text("…".into()),
+        None => Cell::Text("-".into()),
+    }
+}
+
+fn table_row(app: &App, c: &Comparison) -> Row {
     let theme = app.theme();
+    let i = backlash::METHODS.iter().position(|m| m.name == c.method).unwrap_or(0);
     let cells = c.steady.as_ref().map_err(Clone::clone).map(|s| {
         // Lines below round-off of the main one read as ~0.
         let main = s.harmonics.first().map_or(0.0, |l| l.amplitude);
@@ -45,6 +64,7 @@ fn table_row(app: &App, i: usize, c: &Comparison) -> Row {
         vec![
             Cell::Number(s.amplitude),
             c.difference.map_or(Cell::Text("n/a".into()), |d| Cell::Number(d.amplitude)),
+            deviation_cell(app, i),
             h(0),
             h(1),
             h(2),
@@ -57,16 +77,19 @@ fn table_row(app: &App, i: usize, c: &Comparison) -> Row {
 }
 
 /// Each method's line sample and bar fill, with its name (short names when the full ones
-/// need more than one line).
+/// need more than one line); `n/a` where the method does not apply.
 fn legend(app: &App, rows: &[Comparison], room: usize) -> Vec<ratatui::text::Line<'static>> {
     let theme = app.theme();
     let items = |short: bool| -> Vec<LegendItem> {
         rows.iter()
             .enumerate()
-            .map(|(i, c)| LegendItem {
-                sample: format!("{}{}", Mark::Line(method_stroke(i)).sample(), method_fill(i)),
-                color: theme.series_color(i),
-                name: names(c).pop().filter(|_| short).unwrap_or_else(|| c.method.clone()),
+            .map(|(i, c)| {
+                let name = names(c).pop().filter(|_| short).unwrap_or_else(|| c.method.clone());
+                LegendItem {
+                    sample: format!("{}{}", Mark::Line(method_stroke(i)).sample(), method_fill(i)),
+                    color: theme.series_color(i),
+                    name: if c.steady.is_err() { format!("{name} n/a") } else { name },
+                }
             })
             .collect()
     };
@@ -84,8 +107,10 @@ pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
     };
     let theme = app.theme();
     let legend = legend(app, rows, area.width as usize);
-    let errors = rows.iter().filter(|r| r.steady.is_err()).count() as u16;
-    let table_height = (3 + rows.len() as u16 + errors).min(area.height / 2);
+    // A row that failed takes the lines its reason wraps to.
+    let room = (area.width as usize).saturating_sub(14);
+    let errors: usize = rows.iter().filter_map(|r| r.steady.as_ref().err()).map(|e| wrap(e, room, 4).len() - 1).sum();
+    let table_height = (3 + (rows.len() + errors) as u16).min(area.height / 2);
     let [legend_area, charts, table_area] = Layout::vertical([
         Constraint::Length(legend.len() as u16),
         Constraint::Min(6),
@@ -95,18 +120,31 @@ pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
     for (i, line) in legend.iter().enumerate() {
         frame.buffer_mut().set_line(legend_area.x, legend_area.y + i as u16, line, legend_area.width);
     }
-    let [orbits_area, harmonics_area] =
-        Layout::horizontal([Constraint::Percentage(55), Constraint::Percentage(45)]).areas(charts);
-    draw_orbits(frame, app, screen, rows, orbits_area);
-    draw_harmonics(frame, app, screen, rows, harmonics_area);
+    let halves = [Constraint::Percentage(55), Constraint::Percentage(45)];
+    if charts.height >= 16 {
+        // Orbits and harmonics at w above, the responses over the range below.
+        let [top, bottom] = Layout::vertical([Constraint::Percentage(50), Constraint::Percentage(50)]).areas(charts);
+        let [orbits_area, harmonics_area] = Layout::horizontal(halves).areas(top);
+        draw_orbits(frame, app, screen, rows, orbits_area);
+        draw_harmonics(frame, app, screen, rows, harmonics_area);
+        super::responses::draw(frame, app, screen, bottom);
+    } else {
+        // Short: the responses take the orbits' place.
+        let [responses_area, harmonics_area] = Layout::horizontal(halves).areas(charts);
+        super::responses::draw(frame, app, screen, responses_area);
+        draw_harmonics(frame, app, screen, rows, harmonics_area);
+    }
+    let updating = if app.comparison_is_current() { "" } else { "updating…" };
     let title = [
         fit(app.model().omega, 9).map_or("All methods".into(), |w| format!("All methods at ω = {w}")),
+        updating.to_string(),
+        "Δsweep: largest |ΔA| over the sweep".to_string(),
         "perturbation neglects damping".to_string(),
     ];
     let block = panel(app, &title, table_area.width);
     let inner = block.inner(table_area);
     frame.render_widget(block, table_area);
-    let body: Vec<Row> = rows.iter().enumerate().map(|(i, c)| table_row(app, i, c)).collect();
+    let body: Vec<Row> = rows.iter().map(|c| table_row(app, c)).collect();
     table::draw(frame.buffer_mut(), inner, theme, &COLUMNS, &body);
 }
 

@@ -1,7 +1,9 @@
 //! The frequency response: up and down sweeps, or the continuation branch with its unstable
-//! parts drawn apart and its folds marked, and a cursor at the current w.
+//! parts drawn apart and its folds marked, a cursor at the current w, and the attractors the
+//! finder found there.
 
 use super::super::app::App;
+use super::super::jobs::Lane;
 use super::axes::{draw_plot, extent, extent_within};
 use super::number::fit;
 use super::plot::{Axis, Mark, Plot, Series, Stroke};
@@ -55,13 +57,44 @@ fn branch_series<'a>(app: &App, branch: &[&SweepPoint]) -> Vec<Series<'a>> {
     kinds
 }
 
+/// The attractors found at the current w, marked by kind: stable, unstable or neutral
+/// orbits, and motion with no period.
+pub fn attractor_series<'a>(app: &App) -> Vec<Series<'a>> {
+    let theme = app.theme();
+    let Some(found) = app.attractors() else { return Vec::new() };
+    let w = app.model().omega;
+    let mut out = Vec::new();
+    for (name, glyph, pick) in [
+        (
+            "attractor",
+            '●',
+            (|s: &backlash::SteadyState| s.period.is_some() && s.stable == Some(true)) as fn(&_) -> bool,
+        ),
+        ("unstable", '○', |s| s.period.is_some() && s.stable == Some(false)),
+        ("neutral", '◎', |s| s.period.is_some() && s.stable.is_none()),
+        ("chaos", '✱', |s| s.period.is_none()),
+    ] {
+        let marks: Vec<(f64, f64)> =
+            found.iter().filter(|a| pick(&a.steady)).map(|a| (w, a.steady.amplitude)).collect();
+        if !marks.is_empty() {
+            out.push(Series::new(name, theme.accent, Mark::Glyph(glyph), marks));
+        }
+    }
+    out
+}
+
 pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
     let theme = app.theme();
-    if app.sweep_points().is_empty() {
-        let why = if app.status().computing { "sweeping…" } else { "no sweep yet" };
+    let shown = app.curve();
+    if let Some(error) = shown.and_then(|c| c.error) {
+        return placeholder(frame, app, area, "Frequency response", &format!("no frequency response: {error}"));
+    }
+    let points = shown.map_or(&[][..], |c| c.points);
+    if points.is_empty() {
+        let why = if app.busy(Lane::Curve) { "sweeping…" } else { "no sweep yet" };
         return placeholder(frame, app, area, "Frequency response", why);
     }
-    let pick = |c: Curve| -> Vec<&SweepPoint> { app.sweep_points().iter().filter(|p| p.curve == c).collect() };
+    let pick = |c: Curve| -> Vec<&SweepPoint> { points.iter().filter(|p| p.curve == c).collect() };
     let line = |pts: &[&SweepPoint]| pts.iter().map(|p| (p.omega, p.amplitude)).collect::<Vec<_>>();
     let mut series: Vec<Series> = Vec::new();
     for (curve, name, color, stroke) in
@@ -82,7 +115,7 @@ pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
             series.push(Series::new(name, color, mark, line(&pts)));
         }
     }
-    let bifurcations = app.response().map(|r| r.bifurcations.as_slice()).unwrap_or_default();
+    let bifurcations = shown.and_then(|c| c.response).map(|r| r.bifurcations.as_slice()).unwrap_or_default();
     for (kind, name, glyph) in
         [(BifurcationKind::Fold, "fold", '◆'), (BifurcationKind::PeriodDoubling, "doubling", '▲')]
     {
@@ -98,11 +131,14 @@ pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
     let (x, _) = extent(all());
     let x = (x.0.min(app.sweep().from).min(omega), x.1.max(app.sweep().to).max(omega));
     let y = extent_within(all(), x);
+    let attractors = attractor_series(app);
+    let y = extent(attractors.iter().flat_map(|s| s.points.iter().copied()).chain([(0.0, y.0), (0.0, y.1)])).1;
+    series.extend(attractors);
     let cursor = fit(omega, 9).map_or("ω".to_string(), |w| format!("ω = {w}"));
     series.push(Series::new(cursor, theme.cursor, Mark::Rule('┊'), vec![(omega, 0.0)]));
-    let progress = match app.status().progress {
-        Some((done, total)) if app.status().computing && total > 0 => format!("{done}/{total}"),
-        _ if app.status().computing => "…".into(),
+    let progress = match app.progress(Lane::Curve) {
+        Some((done, total)) if total > 0 => format!("{done}/{total}"),
+        _ if app.busy(Lane::Curve) => "…".into(),
         _ => String::new(),
     };
     let folds = bifurcations.iter().filter(|b| b.kind == BifurcationKind::Fold).count();

@@ -2,17 +2,23 @@
 //! remembers for the next one (scroll, the panel's rectangle for the mouse, held scales) is
 //! the `Screen`, passed in as `&mut`.
 
+mod attractors;
 mod axes;
+mod bifurcation;
 mod compare;
 mod frequency;
+mod gear;
 pub mod number;
 mod params;
 mod phase;
 pub mod plot;
+mod poincare;
 mod popups;
+pub mod readout;
+mod responses;
 mod spectrum;
 mod status;
-mod table;
+pub mod table;
 pub mod text;
 mod time;
 
@@ -44,6 +50,10 @@ pub struct Screen {
     pub held_epoch: u64,
     /// Where this frame's plots put their data.
     pub plots: Vec<plot::PlotFrame>,
+    /// Where each method's tab was drawn.
+    pub tabs: Vec<(Rect, usize)>,
+    /// Where the readout's lines were drawn.
+    pub readout: Rect,
 }
 
 pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen) {
@@ -51,6 +61,7 @@ pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen) {
     let theme = app.theme();
     frame.buffer_mut().set_style(area, theme.base());
     screen.plots.clear();
+    screen.tabs.clear();
     if screen.held_epoch != app.scale_epoch() || !app.hold_scale() {
         screen.held.clear();
         screen.held_epoch = app.scale_epoch();
@@ -70,7 +81,7 @@ pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen) {
     let [tabs, body, status_line, footer] =
         Layout::vertical([Constraint::Length(1), Constraint::Min(10), Constraint::Length(1), Constraint::Length(1)])
             .areas(area);
-    draw_tabs(frame, app, tabs);
+    draw_tabs(frame, app, screen, tabs);
     let panel_width = if area.width >= 120 {
         44
     } else if area.width >= 90 {
@@ -80,11 +91,20 @@ pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen) {
     } else {
         28
     };
-    let [panel_area, charts] = Layout::horizontal([Constraint::Length(panel_width), Constraint::Min(20)]).areas(body);
+    let [left, charts] = Layout::horizontal([Constraint::Length(panel_width), Constraint::Min(20)]).areas(body);
+    // The readout under the parameters: its lines, at most a third of a short column.
+    let wanted = readout::height(app, left.width);
+    let most = if body.height >= 30 { body.height / 2 } else { body.height / 3 };
+    let [panel_area, readout_area] =
+        Layout::vertical([Constraint::Min(6), Constraint::Length(wanted.min(most))]).areas(left);
     params::draw(frame, app, screen, panel_area);
+    readout::draw(frame, app, screen, readout_area);
     match app.view() {
         View::Main => draw_main(frame, app, screen, charts),
         View::Compare => compare::draw(frame, app, screen, charts),
+        View::Poincare => poincare::draw(frame, app, screen, charts),
+        View::Bifurcation => bifurcation::draw(frame, app, screen, charts),
+        View::Gear => gear::draw(frame, app, screen, charts),
     }
     status::draw_status(frame, app, status_line);
     status::draw_footer(frame, app, footer);
@@ -96,7 +116,7 @@ pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen) {
 
 /// The method tabs (full titles where they fit with the preset's name, else short ones) and
 /// on the right what is shown, as much as fits.
-fn draw_tabs(frame: &mut Frame, app: &App, area: Rect) {
+fn draw_tabs(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
     let theme = app.theme();
     let tabs = |short: bool| -> Vec<String> {
         backlash::METHODS
@@ -106,21 +126,33 @@ fn draw_tabs(frame: &mut Frame, app: &App, area: Rect) {
             .collect()
     };
     let tabs_width = |t: &[String]| t.iter().map(|x| text::width(x)).sum::<usize>() + t.len().saturating_sub(1);
-    let view = match app.view() {
-        View::Main => "main",
-        View::Compare => "compare (c)",
-    };
-    let right = [app.preset().name.clone(), view.to_string(), format!("theme {}", theme.name)];
+    let preset = app.preset().name.clone();
     let room = area.width as usize;
     let full = tabs(false);
-    let titles = if tabs_width(&full) + 2 + text::width(&right[0]) <= room { full } else { tabs(true) };
-    let right = text::fit_parts(&right, room.saturating_sub(tabs_width(&titles) + 2));
+    let titles = if tabs_width(&full) + 2 + text::width(&preset) <= room { full } else { tabs(true) };
+    // The view before the theme: its full name, else its short one.
+    let room_right = room.saturating_sub(tabs_width(&titles) + 2);
+    let view = app.view();
+    let right = [
+        [preset.clone(), view.title().into(), format!("theme {}", theme.name)],
+        [preset.clone(), view.title().into(), String::new()],
+        [preset, view.short().into(), String::new()],
+    ]
+    .iter()
+    .map(|parts| (text::fit_parts(parts, room_right), parts[1].clone()))
+    .find(|(fitted, view)| fitted.contains(view.as_str()))
+    .map_or_else(|| text::fit_parts(&[app.preset().name.as_str()], room_right), |(fitted, _)| fitted);
     let mut spans = Vec::new();
+    let mut x = area.x;
     for (i, t) in titles.into_iter().enumerate() {
         if i > 0 {
             spans.push(Span::styled("│", theme.fg(theme.border)));
+            x += 1;
         }
         let style = if i == app.method() { theme.selected() } else { theme.fg(theme.muted) };
+        let w = text::width(&t) as u16;
+        screen.tabs.push((Rect { x, width: w, ..area }, i));
+        x += w;
         spans.push(Span::styled(t, style));
     }
     frame.render_widget(Paragraph::new(Line::from(spans)).style(theme.base()), area);
@@ -156,7 +188,7 @@ pub fn method_fill(i: usize) -> char {
 /// A panel's body when there is nothing to draw: why.
 pub fn placeholder(frame: &mut Frame, app: &App, area: Rect, title: &str, why: &str) {
     let theme = app.theme();
-    let why = if app.status().computing || app.status().error.is_none() { why } else { "no result: see the error" };
+    let why = if app.computing() || app.status().error.is_none() { why } else { "no result: see the error" };
     frame.render_widget(
         Paragraph::new(why.to_string()).wrap(Wrap { trim: true }).style(theme.fg(theme.muted)).block(panel(
             app,

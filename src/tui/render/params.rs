@@ -32,8 +32,15 @@ fn hint(s: &Slider, room: usize) -> String {
         Scale::Integer => vec![range, "integer".into()],
         Scale::Choice(words) => vec![words.join(" | ")],
         Scale::List => vec![format!("a list like 1,3,5 ({range})")],
+        Scale::Add => {
+            let group = s.target.group().map(|(g, _)| g);
+            return fit_parts(&[format!("⏎ or + adds: {}", group.map_or("", |g| g.syntax()))], room);
+        }
     };
-    let auto = if s.zero_is_auto { vec!["0 = auto".to_string()] } else { Vec::new() };
+    let mut auto = if s.zero_is_auto { vec!["0 = auto".to_string()] } else { Vec::new() };
+    if matches!(s.target.group(), Some((_, Some(_)))) {
+        auto.push("- removes".into());
+    }
     let head = format!("{} {}", s.symbol, s.label(room.saturating_sub(width(&s.symbol) + 1)));
     let mut all = vec![format!("{head}: {}", parts[0])];
     all.extend(parts[1..].iter().cloned().chain(auto));
@@ -72,7 +79,7 @@ pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
     let (bar_start, bar_width) = bar_columns(inner);
     let text_width = (bar_start - inner.x).saturating_sub(1) as usize;
     let symbol_width = app.sliders().iter().map(|s| width(&s.symbol)).max().unwrap_or(1) + 1;
-    let settings = app.method_settings();
+    let values = app.values();
     let most = if text_width >= 30 { 9 } else { 7 };
     let shown: Vec<(usize, &Slider, Option<f64>, String)> = app
         .sliders()
@@ -81,12 +88,12 @@ pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
         .skip(scroll)
         .take(height)
         .map(|(i, slider)| {
-            let number = sliders::number(slider, app.model(), app.sweep(), settings);
+            let number = sliders::number(slider, &values);
             let value = match number {
                 Some(x) if slider.numeric() && !(x == 0.0 && slider.zero_is_auto) && slider.scale != Scale::Integer => {
                     number_text(x, most)
                 }
-                _ => sliders::text(slider, app.model(), app.sweep(), settings),
+                _ => sliders::text(slider, &values),
             };
             (i, slider, number, value)
         })
@@ -108,8 +115,9 @@ pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
                 let words = if bar_width >= 9 { "⏎ edit ←→" } else { "⏎ ←→" };
                 format!("{words:^w$}", w = bar_width as usize)
             }
+            Scale::Add => format!("{:^w$}", "⏎ add", w = bar_width as usize),
             _ => {
-                let f = number.map(|v| sliders::fraction(slider, v)).unwrap_or(0.0);
+                let f = number.map(|v| sliders::bar_fraction(slider, &values, v)).unwrap_or(0.0);
                 let filled = ((bar_width as f64 - 1.0) * f).round() as usize;
                 let mut s: String = "━".repeat(filled);
                 s.push('●');
@@ -121,6 +129,8 @@ pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
             "method" => theme.fg(theme.ok),
             "sweep" => theme.fg(theme.down),
             "excitation" => theme.fg(theme.warning),
+            "initial" => theme.fg(theme.accent),
+            "stages" | "mesh" => theme.fg(theme.up),
             _ => theme.fg(theme.foreground),
         };
         let row_style = if focused { theme.selected() } else { section_style };

@@ -7,6 +7,20 @@ use super::{placeholder, Screen};
 use ratatui::layout::Rect;
 use ratatui::Frame;
 
+/// The walls d = b+ and d = -b- where they cross the shown range: one dotted series, clipped.
+pub fn walls<'a>(app: &App, x: (f64, f64), y: (f64, f64)) -> Option<Series<'a>> {
+    let (b_plus, b_minus) = (app.model().drive_clearance, app.model().back_clearance);
+    let span = (y.1 - y.0).max(1e-300) * 10.0;
+    let mut walls = Vec::new();
+    for wall in [b_plus, -b_minus] {
+        if b_plus + b_minus > 0.0 && wall > x.0 && wall < x.1 {
+            walls.extend([(wall, y.0 - span), (wall, y.1 + span), (f64::NAN, f64::NAN)]);
+        }
+    }
+    let theme = app.theme();
+    (!walls.is_empty()).then(|| Series::new("|d| = b", theme.band, Mark::Line(Stroke::Dotted), walls))
+}
+
 pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
     let Some(main) = app.main_result() else {
         return placeholder(frame, app, area, "Phase plane", "computing…");
@@ -15,7 +29,6 @@ pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
     let orbit: Vec<(f64, f64)> = main.steady.orbit.states.iter().map(|s| (s[0], s[1])).collect();
     let poincare: Vec<(f64, f64)> = main.poincare.iter().map(|s| (s[0], s[1])).collect();
     let (x, y) = extent(orbit.iter().chain(&poincare).copied());
-    let (b_plus, b_minus) = (app.model().drive_clearance, app.model().back_clearance);
     let period = match main.steady.period {
         Some(p) => format!("period {p}"),
         None => "no period found".to_string(),
@@ -25,24 +38,26 @@ pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
         Some(false) => "unstable",
         None => "",
     };
-    let mut plot = Plot::new("phase", vec!["Phase plane d, d'".to_string(), period, stability.to_string()])
-        .short("Phase plane")
-        .x(Axis::fit(x.0, x.1).title("d"))
-        .y(Axis::fit(y.0, y.1));
-    // The walls |d| = b where they cross the orbit's range: one dotted series, clipped.
-    let span = (y.1 - y.0).max(1e-300) * 10.0;
-    let mut walls = Vec::new();
-    for wall in [b_plus, -b_minus] {
-        if b_plus + b_minus > 0.0 && wall > x.0 && wall < x.1 {
-            walls.extend([(wall, y.0 - span), (wall, y.1 + span), (f64::NAN, f64::NAN)]);
-        }
+    // A frequency-domain method's stability is the exact flow's: it says so.
+    let flow =
+        if main.steady.details.contains_key("stability_from") && !stability.is_empty() { " (exact flow)" } else { "" };
+    let updating = if app.main_is_current() { "" } else { "updating…" };
+    let mut plot = Plot::new(
+        "phase",
+        vec!["Phase plane d, d'".to_string(), period, format!("{stability}{flow}"), updating.to_string()],
+    )
+    .short("Phase plane")
+    .x(Axis::fit(x.0, x.1).title("d"))
+    .y(Axis::fit(y.0, y.1));
+    if let Some(w) = walls(app, x, y) {
+        plot = plot.series(w);
     }
-    if !walls.is_empty() {
-        plot = plot.series(Series::new("|d| = b", theme.band, Mark::Line(Stroke::Dotted), walls));
+    let periodic = main.steady.period.is_some();
+    let mark = if periodic { Mark::Line(Stroke::Solid) } else { Mark::Dots };
+    plot = plot.series(Series::new(main.method.clone(), theme.series_color(app.method()), mark, orbit));
+    // A periodic orbit's few Poincare points as marks; a chaotic set's are the Poincare view's.
+    if periodic {
+        plot = plot.series(Series::new("Poincaré", theme.cursor, Mark::Glyph('■'), poincare));
     }
-    let mark = if main.steady.period.is_none() { Mark::Dots } else { Mark::Line(Stroke::Solid) };
-    plot = plot
-        .series(Series::new(main.method.clone(), theme.series_color(app.method()), mark, orbit))
-        .series(Series::new("Poincaré", theme.cursor, Mark::Glyph('■'), poincare));
     draw_plot(frame, app, screen, plot, area);
 }

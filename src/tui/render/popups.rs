@@ -42,17 +42,21 @@ pub fn draw(frame: &mut Frame, app: &App, area: Rect) {
     let theme = app.theme();
     match app.popup() {
         None => {}
-        Some(Popup::Help) => {
+        Some(Popup::Help { scroll }) => {
             let width = area.width.min(84);
             let lines = help_lines(app, width.saturating_sub(2) as usize);
             let rect = centered(area, width, lines.len() as u16 + 2);
-            // Where the screen is too short, the notes at the end go first.
+            // Where the screen is too short, the list scrolls (↑ ↓) and the title says so.
             let shown = lines.len().min(rect.height.saturating_sub(2) as usize);
+            let first = (*scroll).min(lines.len() - shown);
+            let more = if shown < lines.len() {
+                format!("{}-{} of {} · ↑↓ scroll", first + 1, first + shown, lines.len())
+            } else {
+                String::new()
+            };
             frame.render_widget(Clear, rect);
-            frame.render_widget(
-                Paragraph::new(lines.into_iter().take(shown).collect::<Vec<_>>()).block(panel(app, &["Keys"], width)),
-                rect,
-            );
+            let visible: Vec<Line> = lines.into_iter().skip(first).take(shown).collect();
+            frame.render_widget(Paragraph::new(visible).block(panel(app, &["Keys".to_string(), more], width)), rect);
         }
         Some(Popup::Presets { selected }) => {
             let rect = centered(
@@ -84,9 +88,20 @@ pub fn draw(frame: &mut Frame, app: &App, area: Rect) {
             let list = List::new(items).block(block).highlight_style(theme.selected());
             frame.render_stateful_widget(list, rect, &mut state);
         }
-        Some(Popup::Input { text }) | Some(Popup::SaveAs { text }) => {
+        Some(Popup::Attractors { selected }) => super::attractors::draw(frame, app, area, *selected),
+        Some(Popup::Overwrite { name }) => {
+            let rect = centered(area, 60, 4);
+            frame.render_widget(Clear, rect);
+            let text = vec![
+                Line::from(format!("{}.toml exists in your presets.", ellipsize(name, 40))),
+                Line::from("Overwrite it?  y yes  ·  n no"),
+            ];
+            frame.render_widget(Paragraph::new(text).block(panel(app, &["Overwrite?"], rect.width)), rect);
+        }
+        Some(Popup::Input { text }) | Some(Popup::SaveAs { text }) | Some(Popup::Add { text, .. }) => {
             let title = match app.popup() {
                 Some(Popup::SaveAs { .. }) => vec!["Save preset as (name)".to_string()],
+                Some(Popup::Add { group, .. }) => vec![format!("Add {}", group.noun())],
                 _ => {
                     let s = &app.sliders()[app.focus()];
                     let range = if s.numeric() {
@@ -98,9 +113,18 @@ pub fn draw(frame: &mut Frame, app: &App, area: Rect) {
                     vec![format!("{} ({})", s.name, s.symbol), range]
                 }
             };
-            let rect = centered(area, 60, 3);
+            // Adding an item: how to type it, under the text.
+            let hint = match app.popup() {
+                Some(Popup::Add { group, .. }) => Some(format!("type {}", group.syntax())),
+                _ => None,
+            };
+            let rect = centered(area, 60, 3 + u16::from(hint.is_some()));
             frame.render_widget(Clear, rect);
-            frame.render_widget(Paragraph::new(format!("{text}▏")).block(panel(app, &title, rect.width)), rect);
+            let mut lines = vec![Line::from(format!("{text}▏"))];
+            if let Some(hint) = hint {
+                lines.push(Line::from(Span::styled(ellipsize(&hint, 58), theme.fg(theme.muted))));
+            }
+            frame.render_widget(Paragraph::new(lines).block(panel(app, &title, rect.width)), rect);
         }
     }
 }

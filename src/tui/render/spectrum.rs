@@ -19,8 +19,13 @@ pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
     let theme = app.theme();
     let w = app.model().omega;
     let s = &main.spectrum;
-    // Harmonics 0..=K of w on the x axis, labelled at each k w.
-    let top_order = if area.width >= 40 { 8 } else { 5 };
+    // Harmonics 0..=K of w on the x axis, labelled at each k w, past the highest order
+    // that drives the motion (an excitation harmonic, or the mesh's e(t) terms).
+    let model = app.model();
+    let driven = model.harmonics.iter().map(|h| h.order).max().unwrap_or(1);
+    let mesh = model.transmission_error.iter().map(|t| t.order * model.mesh_order).max().unwrap_or(0);
+    let base = if area.width >= 40 { 8 } else { 5 };
+    let top_order = (base as u32).max(driven.max(mesh) + 1) as usize;
     let biggest = s.amplitudes.iter().skip(1).cloned().fold(1e-300, f64::max).log10().ceil() as i32;
     let floor = biggest - DECADES;
     let bars: Vec<(f64, f64)> = s

@@ -1,6 +1,7 @@
 //! The status line (what ran, how long, progress, the last error) and the key footer.
 
 use super::super::app::App;
+use super::super::jobs::Lane;
 use super::number::fit_digits;
 use super::text::{ellipsize, width};
 use ratatui::layout::Rect;
@@ -16,12 +17,23 @@ pub fn draw_status(frame: &mut Frame, app: &App, area: Rect) {
         let ms = fit_digits(took.as_secs_f64() * 1e3, 7, 2).unwrap_or_default();
         parts.push((format!(" {method} ran in {ms} ms"), theme.ok));
     }
-    if status.computing {
-        let progress = match status.progress {
-            Some((done, total)) if total > 0 => format!(" · sweep {done}/{total}"),
-            _ => " · computing…".into(),
-        };
-        parts.push((progress, theme.warning));
+    // What each busy lane does, and how far it is.
+    for (lane, word) in
+        [(Lane::Point, "computing"), (Lane::Curve, "sweep"), (Lane::Map, "map"), (Lane::Attractors, "attractors")]
+    {
+        if app.busy(lane) {
+            let word = match (lane, app.view()) {
+                (Lane::Curve, super::super::app::View::Compare) => "sweeps",
+                (Lane::Map, super::super::app::View::Poincare) => "section",
+                (Lane::Map, _) => "diagram",
+                _ => word,
+            };
+            let progress = match app.progress(lane) {
+                Some((done, total)) if total > 0 && lane != Lane::Point => format!(" · {word} {done}/{total}"),
+                _ => format!(" · {word}…"),
+            };
+            parts.push((progress, theme.warning));
+        }
     }
     if app.hold_scale() {
         parts.push((" · scales held".into(), theme.accent));

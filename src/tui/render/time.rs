@@ -2,6 +2,7 @@
 
 use super::super::app::App;
 use super::axes::{draw_plot, extent};
+use super::number::fit;
 use super::plot::{Axis, Mark, Plot, Series, Stroke};
 use super::{placeholder, Screen};
 use ratatui::layout::Rect;
@@ -21,8 +22,17 @@ pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
     if band_shown {
         y = (y.0.min(-b_minus), y.1.max(b_plus));
     }
-    let kind = if main.transient { "from rest" } else { "periodic approx., no transient" };
-    let mut plot = Plot::new("time", vec!["d(t)".to_string(), kind.to_string()])
+    let [d0, v0] = app.initial();
+    let kind = match (main.transient, d0 == 0.0 && v0 == 0.0) {
+        (false, _) => "periodic approx., no transient".to_string(),
+        (true, true) => "from rest".to_string(),
+        (true, false) => {
+            let n = |x: f64| fit(x, 7).unwrap_or_else(|| "…".into());
+            format!("from ({}, {})", n(d0), n(v0))
+        }
+    };
+    let updating = if app.main_is_current() { "" } else { "updating…" };
+    let mut plot = Plot::new("time", vec!["d(t)".to_string(), kind, updating.to_string()])
         .x(Axis::fit(x.0, x.1).title("t [s]"))
         .y(Axis::fit(y.0, y.1));
     if band_shown {

@@ -2,11 +2,12 @@
 //! (from stored results, no solver) are in `views`, what the view prints is checked against
 //! the results in `truth`.
 
+mod instrument;
 mod truth;
 mod views;
 
 use super::app::{App, Popup, Setup};
-use super::jobs::{Msg, Payload};
+use super::jobs::{Lane, Msg, Payload};
 use super::render::Screen;
 use super::{compute_now, render, theme};
 use backlash::preset::{self, SweepRange};
@@ -76,13 +77,13 @@ pub fn focus_on(app: &mut App, symbol: &str) {
 fn keys_change_a_slider_and_the_frame_follows() {
     let mut a = app("table1_b1");
     settle(&mut a);
-    assert!(!a.pending());
+    assert!(a.needs().is_empty());
     focus_on(&mut a, "b");
     press(&mut a, KeyCode::Right);
     assert!((a.model().drive_clearance - 1.005).abs() < 1e-12);
     a.on_key(KeyEvent::new(KeyCode::Left, KeyModifiers::SHIFT));
     assert!((a.model().drive_clearance - 0.955).abs() < 1e-12, "coarse step is 10 steps");
-    assert!(a.pending(), "a change asks for a new computation");
+    assert_eq!(a.needs(), [Lane::Point, Lane::Curve], "a change of b asks for the point and the sweep");
     settle(&mut a);
     let text = frame(&a, 120, 40);
     assert!(text.lines().any(|l| l.contains("half backlash") && l.contains("0.955")), "{text}");
@@ -152,16 +153,22 @@ fn theme_key_cycles_and_quit_keys_quit() {
 #[test]
 fn a_stale_result_is_dropped() {
     let mut a = app("table1_b1");
-    let old = a.job();
+    let old = a.jobs();
+    let point = |jobs: &[super::jobs::Job]| jobs.iter().find(|j| j.lane == Lane::Point).unwrap().ticket;
     focus_on(&mut a, "ω");
     press(&mut a, KeyCode::Right);
-    let new = a.job();
-    assert!(new.generation > old.generation);
-    let stale = Msg { generation: old.generation, payload: Payload::Failed("old".into()), elapsed: Duration::ZERO };
-    assert!(!a.on_message(stale));
+    let new = a.jobs();
+    assert_eq!(new.len(), 1, "a step of w asks the point lane only: {new:?}");
+    assert!(point(&new) > point(&old));
+    let message = |ticket, text: &str| Msg {
+        lane: Lane::Point,
+        ticket,
+        payload: Payload::Failed(text.into()),
+        elapsed: Duration::ZERO,
+    };
+    assert!(!a.on_message(message(point(&old), "old")));
     assert!(a.status().error.is_none(), "a result for old parameters is never shown");
-    let current = Msg { generation: new.generation, payload: Payload::Failed("new".into()), elapsed: Duration::ZERO };
-    assert!(a.on_message(current));
+    assert!(a.on_message(message(point(&new), "new")));
     assert_eq!(a.status().error.as_deref(), Some("new"));
 }
 
@@ -169,43 +176,46 @@ fn a_stale_result_is_dropped() {
 /// never completes, and nothing of the old job arrives once the new one has begun.
 #[test]
 fn the_worker_cancels_a_running_job_for_the_latest() {
+    use super::jobs::{CurveKey, Job, Request, Worker};
     use std::sync::mpsc::channel;
     let (tx, rx) = channel();
     let tx = std::sync::Mutex::new(tx);
-    let mut worker = super::jobs::Worker::spawn(move |m| {
+    let mut worker = Worker::spawn("test", move |m| {
         let _ = tx.lock().unwrap().send(m);
     })
     .unwrap();
-    let mut a = app("table1_b01");
-    a.select_method(1); // integration: a long sweep
-    a.set_sweep(SweepRange { from: 0.6, to: 1.1, points: 3000 });
-    let first = a.job();
-    worker.submit(first.clone());
-    // Wait until the first job is under way (its main result is in), then supersede it.
+    let a = app("table1_b01");
+    let settings = backlash::methods::default_settings("integration").unwrap();
+    let job = |ticket, points| Job {
+        lane: Lane::Curve,
+        ticket,
+        request: Some(Request::Response(CurveKey::new(
+            a.model(),
+            &settings,
+            SweepRange { from: 0.6, to: 1.1, points },
+        ))),
+    };
+    worker.submit(job(1, 3000));
+    // Wait until the first job is under way (its first points are in), then supersede it.
     loop {
         let m = rx.recv_timeout(Duration::from_secs(60)).expect("the worker answers");
-        if m.generation == first.generation && matches!(m.payload, Payload::Main(_)) {
+        if m.ticket == 1 && matches!(m.payload, Payload::SweepPoint(_)) {
             break;
         }
     }
-    a.set_sweep(SweepRange { from: 0.6, to: 1.1, points: 10 });
-    let second = a.job();
-    worker.submit(second.clone());
+    worker.submit(job(2, 10));
     let mut second_started = false;
     loop {
         let m = rx.recv_timeout(Duration::from_secs(60)).expect("the worker answers");
-        if m.generation == first.generation {
+        if m.ticket == 1 {
             assert!(!second_started, "a message of the old job after the new one began");
-            assert!(!matches!(m.payload, Payload::Sweep(_)), "the old sweep ran to its end: not cancelled");
+            assert!(!matches!(m.payload, Payload::Response(..)), "the old sweep ran to its end: not cancelled");
             continue;
         }
-        assert_eq!(m.generation, second.generation);
+        assert_eq!(m.ticket, 2);
         second_started = true;
-        if let Payload::Main(result) = &m.payload {
-            assert_eq!(result.steady.omega, second.model.omega);
-        }
-        if let Payload::Sweep(response) = m.payload {
-            assert_eq!(response.points.len(), 20, "the new job's own sweep, both ways");
+        if let Payload::Response(_, result) = m.payload {
+            assert_eq!(result.response.unwrap().points.len(), 20, "the new job's own sweep, both ways");
             break;
         }
     }
@@ -255,16 +265,28 @@ fn few_bytes_are_written_per_slider_step() {
 
 #[test]
 fn render_command_prints_a_frame() {
-    use super::RenderView;
-    let text =
-        super::render_frame(Some("table1_b1"), "exact", RenderView::Main, "100x30", Some("dark"), false).unwrap();
+    use super::{render_frame, RenderRequest, RenderView};
+    let base = RenderRequest {
+        preset: Some("table1_b1"),
+        method: "exact",
+        view: RenderView::Main,
+        initial: [0.0, 0.0],
+        size: "100x30",
+        theme: Some("dark"),
+        ansi: false,
+    };
+    let text = render_frame(&base).unwrap();
     assert_eq!(text.lines().count(), 30);
     assert!(text.contains("d(t) · from rest"));
-    let ansi = super::render_frame(Some("table1_b1"), "exact", RenderView::Help, "100x30", Some("dark"), true).unwrap();
+    let ansi = render_frame(&RenderRequest { view: RenderView::Help, ansi: true, ..base }).unwrap();
     assert!(ansi.contains("\u{1b}["));
+    // The initial state and the Poincare view, headless.
+    let section = RenderRequest { preset: Some("free_play"), view: RenderView::Poincare, initial: [0.05, 0.0], ..base };
+    let text = render_frame(&RenderRequest { size: "160x40", ..section }).unwrap();
+    assert!(text.contains("Poincaré section") && text.contains("4000 points"), "{text}");
     let err = |r: anyhow::Result<String>| crate::one_line(&r.unwrap_err());
-    assert!(err(super::render_frame(None, "magic", RenderView::Main, "100x30", None, false)).contains("unknown method"));
-    assert!(err(super::render_frame(None, "exact", RenderView::Main, "100by30", None, false)).contains("WxH"));
+    assert!(err(render_frame(&RenderRequest { method: "magic", ..base })).contains("unknown method"));
+    assert!(err(render_frame(&RenderRequest { size: "100by30", ..base })).contains("WxH"));
 }
 
 #[test]
@@ -282,8 +304,14 @@ fn export_writes_the_shown_data_as_csv() {
     assert_eq!(names.len(), 3, "{names:?}");
     for (name, header) in names.iter().zip(["frequency,amplitude", "omega,direction", "t,d,v"]) {
         let text = std::fs::read_to_string(dir.join(name)).unwrap();
-        assert!(text.starts_with(header), "{name}: {}", &text[..40.min(text.len())]);
-        assert!(text.lines().count() > 10, "{name}");
+        // What made it, then the data.
+        assert!(text.starts_with("# backlash "), "{name}: {}", &text[..40.min(text.len())]);
+        for part in ["# method exact:", "# initial state d0 = 0.0, v0 = 0.0", "# half_backlash = 0.1", "# [sweep]"] {
+            assert!(text.contains(part), "{name} lacks {part}:\n{text}");
+        }
+        let data: Vec<&str> = text.lines().filter(|l| !l.starts_with('#')).collect();
+        assert!(data[0].starts_with(header), "{name}: {}", data[0]);
+        assert!(data.len() > 10, "{name}");
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }

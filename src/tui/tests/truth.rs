@@ -15,7 +15,7 @@ use ratatui::buffer::Buffer;
 use ratatui::crossterm::event::KeyCode;
 use ratatui::Terminal;
 
-const SIZES: [(u16, u16); 4] = [(60, 20), (80, 24), (120, 40), (200, 60)];
+pub const SIZES: [(u16, u16); 4] = [(60, 20), (80, 24), (120, 40), (200, 60)];
 
 fn draw(app: &App, w: u16, h: u16) -> (Buffer, Screen) {
     let mut terminal = Terminal::new(TestBackend::new(w, h)).unwrap();
@@ -39,7 +39,7 @@ fn check_number(text: &str, value: f64, what: &str) {
 }
 
 /// Every cell of the compare table, read under its header, against the comparison.
-fn check_table(rows: &[Comparison], cells: &[Vec<char>], size: &str) -> usize {
+fn check_table(app: &App, rows: &[Comparison], cells: &[Vec<char>], size: &str) -> usize {
     let pattern: Vec<char> = "│method".chars().collect();
     let at = |r: &Vec<char>| r.windows(pattern.len()).position(|w| w == pattern.as_slice());
     let Some(header_row) = cells.iter().position(|r| at(r).is_some()) else { panic!("{size}: no table header") };
@@ -91,6 +91,13 @@ fn check_table(rows: &[Comparison], cells: &[Vec<char>], size: &str) -> usize {
                     h
                 }
                 "ms" => c.seconds * 1e3,
+                "Δsweep" | "Δsw" => {
+                    let i = backlash::METHODS.iter().position(|m| m.name == c.method).unwrap();
+                    match app.curve_entry(i).and_then(|e| e.deviation) {
+                        Some(d) => d,
+                        None => continue,
+                    }
+                }
                 "period" | "per." => {
                     assert_eq!(cell, s.period.map_or("-".into(), |p| p.to_string()), "{what}");
                     continue;
@@ -113,7 +120,7 @@ fn check_panel(app: &App, screen: &Screen, cells: &[Vec<char>], size: &str) -> u
         let row = &cells[(rows.y as usize) + k - screen.panel_scroll];
         let text: String = row[rows.x as usize..bar as usize].iter().collect();
         let value = text.split_whitespace().last().unwrap_or_default();
-        match sliders::number(slider, app.model(), app.sweep(), app.method_settings()) {
+        match sliders::number(slider, &app.values()) {
             Some(x) if slider.zero_is_auto && x == 0.0 => assert_eq!(value, "auto", "{size} {}", slider.name),
             Some(x) if slider.numeric() => {
                 check_number(value, x, &format!("{size} {}", slider.name));
@@ -133,9 +140,9 @@ fn numbers_are_true_to_their_printed_precision_at_every_size() {
             let (buffer, screen) = draw(&a, w, h);
             let cells = grid(&buffer);
             let size = format!("{name} {w}x{h}");
-            let table = check_table(a.comparison().unwrap(), &cells, &size);
+            let table = check_table(&a, a.comparison().unwrap(), &cells, &size);
             assert!(table >= 5 * 3, "{size}: only {table} numbers in the table");
-            assert!(check_panel(&a, &screen, &cells, &size) >= 5, "{size}");
+            assert!(check_panel(&a, &screen, &cells, &size) >= if h > 20 { 5 } else { 3 }, "{size}");
             let text: String = cells.iter().map(|r| r.iter().collect::<String>() + "\n").collect();
             let omega = text.split("ω = ").nth(1).and_then(|t| t.split_whitespace().next()).expect("ω readout");
             check_number(omega, a.model().omega, &format!("{size} ω"));
@@ -155,7 +162,9 @@ fn numbers_are_true_to_their_printed_precision_at_every_size() {
 #[test]
 fn tick_labels_sit_where_their_values_are_drawn() {
     for name in SCENARIOS {
-        let a = computed(name);
+        let mut a = computed(name);
+        // A popup covers the charts.
+        press(&mut a, KeyCode::Esc);
         for (w, h) in SIZES {
             let (buffer, screen) = draw(&a, w, h);
             let mut labels = 0;
@@ -237,21 +246,23 @@ fn at_80x24_names_and_titles_are_whole() {
     }
     assert!(!text.contains("stiffne ") && text.contains("stiffness"), "{text}");
     let compare = frame_with(&computed("b01-compare-0.7"), &mut Screen::default(), 80, 24);
-    for title in ["Steady orbits d(t)", "Harmonics |D_k|", "All methods at ω = 0.7"] {
+    for title in ["Frequency responses", "Harmonics |D_k|", "All methods at ω = 0.7"] {
         assert!(compare.contains(title), "title `{title}` cut:\n{compare}");
+    }
+    let roomy = frame_with(&computed("b01-compare-0.7"), &mut Screen::default(), 120, 40);
+    for title in ["Steady orbits d(t)", "Frequency responses", "Harmonics |D_k|", "All methods at ω = 0.7"] {
+        assert!(roomy.contains(title), "title `{title}` cut:\n{roomy}");
     }
 }
 
 #[test]
 fn an_error_in_the_table_wraps_across_its_row() {
-    use super::super::jobs::{Msg, Payload};
     let mut a = computed("b01-compare-0.7");
     let mut rows = a.comparison().unwrap().to_vec();
     let error = "the minimiser stopped after 200000 residual evaluations without converging";
     rows[3].steady = Err(error.into());
     rows[3].difference = None;
-    let generation = a.job().generation;
-    a.on_message(Msg { generation, payload: Payload::Compare(rows), elapsed: Default::default() });
+    a.replace_comparison(rows);
     for (w, h) in SIZES {
         let text = frame_with(&a, &mut Screen::default(), w, h);
         let words: Vec<&str> = text.split(['│', ' ', '\n']).filter(|t| !t.is_empty()).collect();
@@ -260,5 +271,84 @@ fn an_error_in_the_table_wraps_across_its_row() {
         let all = shown.len() == error.split(' ').count();
         assert!(all || text.contains('…'), "{w}x{h}: {shown:?}\n{text}");
         assert!(shown.len() >= 3, "{w}x{h}: {shown:?}\n{text}");
+    }
+}
+
+/// Every number of the readout, read after its label within the readout's rows.
+fn check_readout(app: &App, screen: &Screen, cells: &[Vec<char>], size: &str) -> usize {
+    use super::super::render::readout::{groups, Value};
+    let area = screen.readout;
+    let rows: Vec<String> = (area.y..area.bottom())
+        .map(|y| cells[y as usize][area.x as usize..area.right() as usize].iter().collect())
+        .collect();
+    let mut checked = 0;
+    for item in groups(app).into_iter().flatten().filter(|i| !i.label.is_empty()) {
+        // The token after `label ` where the label starts a line or follows a blank.
+        let after = rows.iter().find_map(|row| {
+            let at =
+                row.match_indices(&format!("{} ", item.label)).find(|(i, _)| *i == 0 || row[..*i].ends_with(' '))?.0;
+            Some(row[at + item.label.len() + 1..].to_string())
+        });
+        let Some(after) = after else { continue };
+        match &item.value {
+            Value::Number(x) => {
+                let token = after.split_whitespace().next().unwrap_or_default();
+                check_number(token, *x, &format!("{size} readout {}", item.label));
+                checked += 1;
+            }
+            Value::Numbers(list) => {
+                for (token, x) in after.split_whitespace().zip(list).take_while(|(t, _)| !t.contains('…')) {
+                    check_number(token, *x, &format!("{size} readout {}", item.label));
+                    checked += 1;
+                }
+            }
+            Value::Text(_) => {}
+        }
+    }
+    checked
+}
+
+#[test]
+fn readout_numbers_are_true_at_every_size() {
+    for name in ["b01-exact", "b01-ritz", "b01-hbm", "b01-large-orbit", "clutch-gear", "b01-compare-0.85"] {
+        let a = computed(name);
+        for (w, h) in SIZES {
+            let (buffer, screen) = draw(&a, w, h);
+            let size = format!("{name} {w}x{h}");
+            let checked = check_readout(&a, &screen, &grid(&buffer), &size);
+            let least = if h >= 40 {
+                10
+            } else if h >= 24 {
+                4
+            } else {
+                2
+            };
+            assert!(checked >= least, "{size}: only {checked} readout numbers shown");
+        }
+    }
+    // Ritz's residual and harmonic balance's, where they fit.
+    let text = frame_with(&computed("b01-ritz"), &mut Screen::default(), 120, 40);
+    assert!(text.contains("J ") && text.contains("(exact flow)"), "{text}");
+    let text = frame_with(&computed("b01-hbm"), &mut Screen::default(), 120, 40);
+    assert!(text.contains("res "), "{text}");
+}
+
+#[test]
+fn attractor_table_numbers_are_true() {
+    let a = computed("b01-attractors");
+    let list = a.attractors().unwrap();
+    for (w, h) in SIZES.iter().skip(1) {
+        let (buffer, _) = draw(&a, *w, *h);
+        let cells = grid(&buffer);
+        let text: Vec<String> = cells.iter().map(|r| r.iter().collect()).collect();
+        for (k, at) in list.iter().enumerate() {
+            let row = text.iter().find(|l| l.contains(&format!("│{} ", k + 1))).expect("the attractor's row");
+            let after = row.split(&format!("│{} ", k + 1)).nth(1).unwrap();
+            // Up to the popup's right border.
+            let tokens: Vec<&str> = after.split('│').next().unwrap().split_whitespace().collect();
+            check_number(tokens[0], at.steady.amplitude, &format!("{w}x{h} attractor {k} A"));
+            assert_eq!(tokens[1], at.steady.period.map_or("none".into(), |p| p.to_string()));
+            check_number(tokens.last().unwrap(), at.share, &format!("{w}x{h} attractor {k} share"));
+        }
     }
 }

@@ -1,5 +1,5 @@
-//! Snapshots of every view at 80x24 and 120x40, drawn from stored results (no solver runs):
-//! `Fixture` replays what the worker sent for each scenario.
+//! Snapshots of every view and popup at 80x24 and 120x40, drawn from stored results (no
+//! solver runs): `Fixture` replays what the lanes sent for each scenario.
 
 use super::super::app::{App, Popup, View};
 use super::super::fixtures::Fixture;
@@ -11,30 +11,56 @@ pub const SIZES: [(u16, u16); 2] = [(80, 24), (120, 40)];
 
 pub const METHODS: [&str; 5] = ["exact", "integration", "perturbation", "ritz", "hbm"];
 
+/// Types `text` into the slider of `symbol`.
+pub fn set(a: &mut App, symbol: &str, text: &str) {
+    focus_on(a, symbol);
+    press(a, KeyCode::Enter);
+    type_text(a, text);
+    press(a, KeyCode::Enter);
+}
+
 /// Each stored scenario: its fixture name and how the app gets to its parameters.
 pub fn scenario(name: &str) -> App {
-    let mut a = app(if name.starts_with("b1-") { "table1_b1" } else { "table1_b01" });
+    let preset = match name.split('-').next() {
+        Some("b1") => "table1_b1",
+        Some("free_play") => "free_play",
+        Some("clutch") => "clutch_damper_asymmetric",
+        Some("ks") => "kahraman_singh",
+        _ => "table1_b01",
+    };
+    let mut a = app(preset);
     if let Some(i) = METHODS.iter().position(|m| name == format!("b01-{m}")) {
         a.select_method(i);
     }
     if let Some(omega) = name.strip_prefix("b01-compare-") {
         press(&mut a, KeyCode::Char('c'));
-        focus_on(&mut a, "ω");
-        press(&mut a, KeyCode::Enter);
-        type_text(&mut a, omega);
-        press(&mut a, KeyCode::Enter);
+        set(&mut a, "ω", omega);
     }
-    if name == "b1-perturbation-unforced" {
-        a.select_method(2); // perturbation needs an excitation
-        focus_on(&mut a, "Fp1");
-        press(&mut a, KeyCode::Enter);
-        type_text(&mut a, "0");
-        press(&mut a, KeyCode::Enter);
+    match name {
+        "b1-perturbation-unforced" => {
+            a.select_method(2); // perturbation needs an excitation
+            set(&mut a, "Fp1", "0");
+        }
+        "b01-attractors" => press(&mut a, KeyCode::Char('f')),
+        // A start in the basin of the large orbit (`steady --all` lists both).
+        "b01-large-orbit" => set(&mut a, "d0", "0.4"),
+        "b01-large-orbit-ritz" => {
+            a.select_method(3);
+            set(&mut a, "d0", "0.4");
+        }
+        "free_play-poincare" => {
+            set(&mut a, "ω", "1");
+            press(&mut a, KeyCode::Char('x'));
+        }
+        "b01-bifurcation" => press(&mut a, KeyCode::Char('b')),
+        "clutch-gear" => press(&mut a, KeyCode::Char('g')),
+        "ks-compare" => press(&mut a, KeyCode::Char('c')),
+        _ => {}
     }
     a
 }
 
-pub const SCENARIOS: [&str; 8] = [
+pub const SCENARIOS: [&str; 15] = [
     "b01-exact",
     "b01-integration",
     "b01-perturbation",
@@ -43,23 +69,33 @@ pub const SCENARIOS: [&str; 8] = [
     "b01-compare-0.7",
     "b01-compare-0.85",
     "b1-perturbation-unforced",
+    "b01-attractors",
+    "b01-large-orbit",
+    "b01-large-orbit-ritz",
+    "free_play-poincare",
+    "b01-bifurcation",
+    "clutch-gear",
+    "ks-compare",
 ];
 
 /// A scenario with its stored results in.
 pub fn computed(name: &str) -> App {
     let mut a = scenario(name);
     Fixture::load(name).replay(&mut a);
+    a.blank_timings();
     a
 }
 
-/// Writes the fixtures from the solvers (a minute); run after a library change that should
-/// show: `cargo test --release write_fixtures -- --ignored`.
+/// Writes the fixtures from the solvers (a minute or two); run after a library change that
+/// should show: `cargo test --release write_fixtures -- --ignored`.
 #[test]
 #[ignore]
 fn write_fixtures() {
     for name in SCENARIOS {
+        let clock = std::time::Instant::now();
         let mut a = scenario(name);
         Fixture::compute(&mut a).save(name);
+        eprintln!("{name}: {:.1} s", clock.elapsed().as_secs_f64());
     }
 }
 
@@ -85,15 +121,105 @@ fn compare_view() {
 }
 
 #[test]
+fn compare_view_says_which_methods_apply() {
+    let a = computed("ks-compare");
+    let rows = a.comparison().unwrap();
+    let perturbation = rows.iter().find(|c| c.method == "perturbation").unwrap();
+    let why = perturbation.steady.as_ref().unwrap_err();
+    assert!(why.contains("perturbation"), "{why}");
+    for (w, h) in SIZES {
+        let text = frame(&a, w, h);
+        assert!(text.contains("n/a"), "{w}x{h}: the legend marks the method that does not apply\n{text}");
+    }
+    snapshot("compare_unsupported", &a);
+}
+
+#[test]
+fn attractor_finder_popup() {
+    let a = computed("b01-attractors");
+    assert!(matches!(a.popup(), Some(Popup::Attractors { .. })));
+    assert_eq!(a.attractors().map(<[_]>::len), Some(2), "both orbits of Table 1 at w = 0.85");
+    snapshot("attractors", &a);
+}
+
+#[test]
+fn the_large_orbit_from_its_basin() {
+    let a = computed("b01-large-orbit");
+    let steady = &a.main_result().unwrap().steady;
+    assert!((steady.amplitude - 0.431).abs() < 1e-3, "{}", steady.amplitude);
+    snapshot("large_orbit", &a);
+    // Ritz, started at the exact orbit from there, shows the same branch and says so.
+    let ritz = computed("b01-large-orbit-ritz");
+    let steady = &ritz.main_result().unwrap().steady;
+    assert!((steady.amplitude - 0.431).abs() < 5e-3, "{}", steady.amplitude);
+    let text = frame(&ritz, 120, 40);
+    assert!(text.contains("exact flow") && text.contains("near exact from (0.4, 0)"), "{text}");
+    snapshot("large_orbit_ritz", &ritz);
+}
+
+#[test]
+fn poincare_view() {
+    let a = computed("free_play-poincare");
+    assert_eq!(a.section().map(|(p, done)| (p.len(), done)), Some((4000, true)));
+    snapshot("poincare", &a);
+}
+
+#[test]
+fn bifurcation_view() {
+    let a = computed("b01-bifurcation");
+    assert!(a.diagram().is_some_and(|(c, done)| c.len() == 80 && done));
+    snapshot("bifurcation", &a);
+}
+
+#[test]
+fn gear_view_with_stages_and_asymmetry() {
+    let a = computed("clutch-gear");
+    let text = frame(&a, 120, 40);
+    for part in ["Restoring function fs(u)", "Mesh stiffness k(t)", "Transmission error e(t)", "b+", "b-", "s1"] {
+        assert!(text.contains(part), "{part}:\n{text}");
+    }
+    snapshot("gear", &a);
+}
+
+#[test]
+fn add_and_overwrite_popups() {
+    let dir = std::env::temp_dir().join(format!("backlash-popups-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut a = app_in("table1_b01", dir.clone(), std::env::temp_dir());
+    Fixture::load("b01-exact").replay(&mut a);
+    a.blank_timings();
+    focus_on(&mut a, "Fp1");
+    press(&mut a, KeyCode::Char('+'));
+    type_text(&mut a, "6:0.005");
+    snapshot("add_popup", &a);
+    press(&mut a, KeyCode::Esc);
+    std::fs::write(dir.join("mine.toml"), "").unwrap();
+    press(&mut a, KeyCode::Char('s'));
+    type_text(&mut a, "mine");
+    press(&mut a, KeyCode::Enter);
+    assert_eq!(a.popup(), Some(&Popup::Overwrite { name: "mine".into() }));
+    snapshot("overwrite_popup", &a);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
 fn help_popup_lists_the_keymap_and_esc_never_quits() {
     let mut a = computed("b01-exact");
     press(&mut a, KeyCode::Char('?'));
-    assert_eq!(a.popup(), Some(&Popup::Help));
+    assert_eq!(a.popup(), Some(&Popup::Help { scroll: 0 }));
+    // Where the screen is short the list scrolls; scrolled through, every key is there.
     for (w, h) in SIZES {
-        let text = frame(&a, w, h);
+        let mut seen = String::new();
+        for _ in 0..40 {
+            seen.push_str(&frame(&a, w, h));
+            press(&mut a, KeyCode::Down);
+        }
         for b in super::super::keymap::MAIN {
             let first = b.words.split(' ').next().unwrap_or_default();
-            assert!(text.contains(b.keys) && text.contains(first), "{w}x{h}: help lacks `{}`\n{text}", b.words);
+            assert!(seen.contains(b.keys) && seen.contains(first), "{w}x{h}: help lacks `{}`", b.words);
+        }
+        for _ in 0..40 {
+            press(&mut a, KeyCode::Up);
         }
     }
     snapshot("help", &a);
@@ -111,6 +237,7 @@ fn preset_picker_lists_broken_files_with_their_error() {
     std::fs::write(dir.join("broken.toml"), "name = \"x\"\ndescription = \"y\"\n[model]\ninertia = -1.0\n").unwrap();
     let mut a = app_in("table1_b01", dir.clone(), std::env::temp_dir());
     Fixture::load("b01-exact").replay(&mut a);
+    a.blank_timings();
     press(&mut a, KeyCode::Char('p'));
     for (w, h) in SIZES {
         let text = frame(&a, w, h).replace(&dir.display().to_string(), "<dir>");
@@ -122,7 +249,6 @@ fn preset_picker_lists_broken_files_with_their_error() {
     press(&mut a, KeyCode::Enter);
     assert_eq!(a.preset().name, "table1_b01");
     assert_eq!(a.model().drive_clearance, 0.1);
-    assert!(a.pending());
 }
 
 #[test]

@@ -140,6 +140,15 @@ pub struct PlotFrame {
     pub y_decades: bool,
 }
 
+impl PlotFrame {
+    /// The x value at the middle of a column of the data (the raster's mapping inverted).
+    pub fn x_at(&self, column: u16) -> f64 {
+        let dots = (self.data.width as i64 * raster::DOTS_X) as f64;
+        let t = (raster::DOTS_X as f64 * column as f64 + 0.5) / (dots - 1.0).max(1.0);
+        self.x[0] + t * (self.x[1] - self.x[0])
+    }
+}
+
 /// One legend entry: the mark's sample in the series' colour, and the name.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LegendItem {

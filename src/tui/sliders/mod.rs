@@ -1,9 +1,14 @@
-//! The parameter panel's sliders: what each one changes, its range and its steps.
+//! The parameter panel's sliders: what each one changes, its range and its steps. The rows
+//! for a model are built in `build`.
 
-use backlash::methods::{Kind, Settings, Value};
-use backlash::model::{Parameter, PARAMETERS};
+mod build;
+
+pub use build::build;
+
+use backlash::methods::{Settings, Value};
+use backlash::model::MeshStiffness;
 use backlash::preset::SweepRange;
-use backlash::Model;
+use backlash::{Model, State};
 
 /// What a slider changes.
 #[derive(Debug, Clone, PartialEq)]
@@ -12,11 +17,88 @@ pub enum Target {
     Model(&'static str),
     HarmonicAmplitude(usize),
     HarmonicPhase(usize),
+    /// Where stage i (of `Model::stages`) begins, and its stiffness.
+    StageAt(usize),
+    StageStiffness(usize),
+    /// Term i of a Fourier mesh stiffness.
+    MeshAmplitude(usize),
+    MeshPhase(usize),
+    /// Term i of the transmission error.
+    ErrorAmplitude(usize),
+    ErrorPhase(usize),
+    /// d0 (0) or v0 (1) of the initial state.
+    Initial(usize),
+    /// One clearance b, or b+ and b- apart.
+    Clearance,
+    /// Constant, Fourier or rectangular k(t).
+    MeshKind,
+    /// The row that adds an item to a group.
+    Add(Group),
     SweepFrom,
     SweepTo,
     SweepPoints,
     /// A setting of the selected method.
     Setting(&'static str),
+}
+
+/// The lists of the model whose items are added and removed in the view.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Group {
+    Excitation,
+    Stages,
+    Mesh,
+    Error,
+}
+
+impl Group {
+    /// What is typed to add an item, as the command line writes it.
+    pub fn syntax(self) -> &'static str {
+        match self {
+            Group::Excitation => "ORDER:AMPLITUDE[:PHASE], e.g. 6:0.005:-1.1",
+            Group::Stages => "SIDE:AT:STIFFNESS, e.g. drive:8:3",
+            Group::Mesh => "ORDER:AMPLITUDE[:PHASE], e.g. 1:0.2",
+            Group::Error => "ORDER:AMPLITUDE[:PHASE], e.g. 1:0.25",
+        }
+    }
+
+    /// The item, with its article.
+    pub fn noun(self) -> &'static str {
+        match self {
+            Group::Excitation => "an excitation harmonic",
+            Group::Stages => "a contact stage",
+            Group::Mesh => "a mesh-stiffness term",
+            Group::Error => "a transmission-error term",
+        }
+    }
+}
+
+impl Target {
+    /// The group a row belongs to, and its item (None for the group's add row).
+    pub fn group(&self) -> Option<(Group, Option<usize>)> {
+        Some(match *self {
+            Target::HarmonicAmplitude(i) | Target::HarmonicPhase(i) => (Group::Excitation, Some(i)),
+            Target::StageAt(i) | Target::StageStiffness(i) => (Group::Stages, Some(i)),
+            Target::MeshAmplitude(i) | Target::MeshPhase(i) => (Group::Mesh, Some(i)),
+            Target::ErrorAmplitude(i) | Target::ErrorPhase(i) => (Group::Error, Some(i)),
+            Target::Add(group) => (group, None),
+            _ => return None,
+        })
+    }
+}
+
+/// The words of the clearance and mesh-stiffness choices.
+pub const CLEARANCE_WORDS: &[&str] = &["symmetric", "asymmetric"];
+pub const MESH_WORDS: &[&str] = &["constant", "fourier", "rectangular"];
+
+/// What the sliders read: the model, the sweep, the method's settings and the view's own state.
+#[derive(Debug, Clone, Copy)]
+pub struct Values<'a> {
+    pub model: &'a Model,
+    pub sweep: &'a SweepRange,
+    pub settings: &'a Settings,
+    pub initial: State,
+    /// The clearance is shown as b+ and b- apart.
+    pub asymmetric: bool,
 }
 
 /// How a slider's value moves.
@@ -32,6 +114,8 @@ pub enum Scale {
     Choice(&'static [&'static str]),
     /// A list of integers (typed; the arrows extend or shorten it).
     List,
+    /// No value: Enter adds an item to the row's group.
+    Add,
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -51,7 +135,7 @@ pub struct Slider {
 }
 
 impl Slider {
-    fn number(
+    pub(super) fn number(
         section: &'static str,
         name: &str,
         symbol: &str,
@@ -133,100 +217,63 @@ pub fn abbreviate(name: &str, room: usize) -> String {
     words.join(" ")
 }
 
-/// The sliders for a model, a sweep range and the selected method's settings. The model's
-/// rows come from the model's own parameter list.
-pub fn build(model: &Model, settings: &Settings) -> Vec<Slider> {
-    use Scale::*;
-    let from_parameter = |section: &'static str, p: &Parameter| {
-        let (min, max) = p.typical;
-        let scale = if p.logarithmic { Log } else { Linear { step: p.step } };
-        let mut slider =
-            Slider::number(section, p.short, display_symbol(p.symbol), Target::Model(p.key), (min, max), scale);
-        if let Some(narrow) = narrow_name(p.key) {
-            slider.narrow = narrow.to_string();
-        }
-        slider
-    };
-    // The first harmonic's amplitude has its own row among the harmonics; w goes with them.
-    let mut out: Vec<Slider> = PARAMETERS
-        .iter()
-        .filter(|p| p.key != "amplitude" && p.key != "omega")
-        .map(|p| from_parameter("model", p))
-        .collect();
-    for (i, h) in model.harmonics.iter().enumerate() {
-        let mut amplitude = Slider::number(
-            "excitation",
-            &format!("amplitude {}ω", h.order),
-            &format!("Fp{}", h.order),
-            Target::HarmonicAmplitude(i),
-            (-10.0, 10.0),
-            Linear { step: 0.001 },
-        );
-        amplitude.narrow = format!("ampl. {}ω", h.order);
-        out.push(amplitude);
-        out.push(Slider::number(
-            "excitation",
-            &format!("phase {}ω", h.order),
-            &format!("φ{}", h.order),
-            Target::HarmonicPhase(i),
-            (-std::f64::consts::PI, std::f64::consts::PI),
-            Linear { step: 0.05 },
-        ));
-    }
-    if let Some(p) = PARAMETERS.iter().find(|p| p.key == "omega") {
-        out.push(from_parameter("excitation", p));
-    }
-    out.push(Slider::number("sweep", "sweep from", "ω0", Target::SweepFrom, (0.01, 10.0), Linear { step: 0.05 }));
-    out.push(Slider::number("sweep", "sweep to", "ω1", Target::SweepTo, (0.01, 10.0), Linear { step: 0.05 }));
-    let mut points = Slider::number("sweep", "sweep points", "N", Target::SweepPoints, (2.0, 5000.0), Integer);
-    points.narrow = "sweep pts".into();
-    out.push(points);
-    for spec in &settings.specs {
-        let (min, max, scale) = match &spec.kind {
-            Kind::Float { min, max, log: true } if *min > 0.0 => (*min, *max, Log),
-            Kind::Float { min, max, .. } => (*min, *max, Linear { step: (max - min).min(1.0) / 1000.0 }),
-            Kind::Int { min, max } => (*min as f64, *max as f64, Integer),
-            Kind::Choice(words) => (0.0, 0.0, Choice(words)),
-            Kind::IntList { min, max } => (*min as f64, *max as f64, List),
-        };
-        let mut slider =
-            Slider::number("method", &spec.key.replace('_', " "), "·", Target::Setting(spec.key), (min, max), scale);
-        slider.zero_is_auto = min <= 0.0 && zero_is_auto(spec.description);
-        out.push(slider);
-    }
-    out
-}
-
-/// A description that says what 0 stands for: `0 = 8H`, `(0 = 1% of the range)`.
-fn zero_is_auto(description: &str) -> bool {
-    description.starts_with("0 = ") || [" 0 = ", "(0 = "].iter().any(|p| description.contains(p))
-}
-
 /// The current value of a slider as a number, where it has one.
-pub fn number(slider: &Slider, model: &Model, sweep: &SweepRange, settings: &Settings) -> Option<f64> {
+pub fn number(slider: &Slider, v: &Values) -> Option<f64> {
+    let model = v.model;
+    let term = |terms: &[backlash::model::CosineTerm], i: usize, amplitude: bool| {
+        terms.get(i).map(|t| if amplitude { t.amplitude } else { t.phase })
+    };
+    let mesh: &[backlash::model::CosineTerm] = match &model.mesh {
+        MeshStiffness::Fourier(terms) => terms,
+        _ => &[],
+    };
     Some(match &slider.target {
         Target::Model(key) => model.get(key).ok()?,
         Target::HarmonicAmplitude(i) => model.harmonics.get(*i)?.amplitude,
         Target::HarmonicPhase(i) => model.harmonics.get(*i)?.phase,
-        Target::SweepFrom => sweep.from,
-        Target::SweepTo => sweep.to,
-        Target::SweepPoints => sweep.points as f64,
-        Target::Setting(key) => match settings.get(key).ok()? {
+        Target::StageAt(i) => model.stages.get(*i)?.at,
+        Target::StageStiffness(i) => model.stages.get(*i)?.stiffness,
+        Target::MeshAmplitude(i) => term(mesh, *i, true)?,
+        Target::MeshPhase(i) => term(mesh, *i, false)?,
+        Target::ErrorAmplitude(i) => term(&model.transmission_error, *i, true)?,
+        Target::ErrorPhase(i) => term(&model.transmission_error, *i, false)?,
+        Target::Initial(k) => v.initial[*k],
+        Target::SweepFrom => v.sweep.from,
+        Target::SweepTo => v.sweep.to,
+        Target::SweepPoints => v.sweep.points as f64,
+        Target::Setting(key) => match v.settings.get(key).ok()? {
             Value::Float(x) => *x,
             Value::Int(x) => *x as f64,
             _ => return None,
         },
+        Target::Clearance | Target::MeshKind | Target::Add(_) => return None,
+    })
+}
+
+/// The word a choice row shows.
+pub fn choice(slider: &Slider, v: &Values) -> Option<String> {
+    Some(match &slider.target {
+        Target::Setting(key) => v.settings.get(key).ok()?.to_string(),
+        Target::Clearance => CLEARANCE_WORDS[usize::from(v.asymmetric)].to_string(),
+        Target::MeshKind => MESH_WORDS[match v.model.mesh {
+            MeshStiffness::Constant => 0,
+            MeshStiffness::Fourier(_) => 1,
+            MeshStiffness::Rectangular { .. } => 2,
+        }]
+        .to_string(),
+        _ => return None,
     })
 }
 
 /// The value as text, as the panel shows it.
-pub fn text(slider: &Slider, model: &Model, sweep: &SweepRange, settings: &Settings) -> String {
-    if let Target::Setting(key) = &slider.target {
-        if !slider.numeric() {
-            return settings.get(key).map(|v| v.to_string()).unwrap_or_default();
-        }
+pub fn text(slider: &Slider, v: &Values) -> String {
+    if slider.scale == Scale::Add {
+        return String::new();
     }
-    match number(slider, model, sweep, settings) {
+    if !slider.numeric() {
+        return choice(slider, v).unwrap_or_default();
+    }
+    match number(slider, v) {
         Some(x) if x == 0.0 && slider.zero_is_auto => "auto".into(),
         Some(x) if slider.scale == Scale::Integer => format!("{}", x.round() as i64),
         Some(x) => format_number(x),
@@ -300,6 +347,27 @@ pub fn fraction(slider: &Slider, value: f64) -> f64 {
     }
 }
 
+/// The range a slider's bar spans: its own, but the sweep range for w, so the bar (and a
+/// drag along it) is where the frequency response is drawn.
+fn bar_range(slider: &Slider, v: &Values) -> Slider {
+    let mut bar = slider.clone();
+    if slider.target == Target::Model("omega") {
+        let (lo, hi) = (v.sweep.from.min(v.sweep.to), v.sweep.from.max(v.sweep.to));
+        (bar.min, bar.max, bar.scale) = (lo, hi, Scale::Linear { step: 0.0 });
+    }
+    bar
+}
+
+/// Where a value sits along the slider's bar, 0..1.
+pub fn bar_fraction(slider: &Slider, v: &Values, value: f64) -> f64 {
+    fraction(&bar_range(slider, v), value)
+}
+
+/// The value at a fraction 0..1 of the slider's bar.
+pub fn bar_value(slider: &Slider, v: &Values, f: f64) -> f64 {
+    at_fraction(&bar_range(slider, v), f)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -318,13 +386,20 @@ mod tests {
         assert_eq!(abbreviate("max multiple", 11), "max multip.");
         assert_eq!(abbreviate("lyapunov periods", 11), "lya. perio.");
         assert_eq!(abbreviate("inertia", 11), "inertia");
-        let model = Model::default();
         let settings = backlash::methods::default_settings("hbm").unwrap();
-        for s in build(&model, &settings) {
-            assert!(s.narrow.chars().count() <= NARROW, "{}: {}", s.name, s.narrow);
+        let sweep = SweepRange::default();
+        for preset in backlash::preset::built_in() {
+            for asymmetric in [false, true] {
+                let v =
+                    Values { model: &preset.model, sweep: &sweep, settings: &settings, initial: [0.0; 2], asymmetric };
+                for s in build(&v) {
+                    assert!(s.narrow.chars().count() <= NARROW, "{}: {}: {}", preset.name, s.name, s.narrow);
+                }
+            }
         }
-        let auto: Vec<String> =
-            build(&model, &settings).into_iter().filter(|s| s.zero_is_auto).map(|s| s.name).collect();
+        let model = Model::default();
+        let v = Values { model: &model, sweep: &sweep, settings: &settings, initial: [0.0; 2], asymmetric: false };
+        let auto: Vec<String> = build(&v).into_iter().filter(|s| s.zero_is_auto).map(|s| s.name).collect();
         assert_eq!(auto, ["samples", "step", "step max"]);
     }
 

@@ -1,0 +1,452 @@
+//! What the lanes are asked and what they sent back. Each lane is asked for what the view
+//! needs now (`wanted`), unless a result for exactly those inputs is held: a change of w
+//! leaves the frequency responses' keys alone, a key that changes nothing asks nothing, and
+//! switching back to a method finds its response in the cache. Results are stored under the
+//! key they came with, so one for other inputs is never taken for the current one.
+
+use super::{App, Popup, View};
+use crate::tui::jobs::{
+    AttractorKey, CompareKey, CurveKey, CurveResult, DiagramKey, Job, Lane, MainResult, MethodConfig, Msg, Payload,
+    PointKey, Request, SectionKey, ATTRACTOR_GRID,
+};
+use backlash::analysis::{Attractor, BifurcationColumn};
+use backlash::compare::{deviation, Comparison};
+use backlash::response::{FrequencyResponse, Landmark, SweepPoint};
+use backlash::State;
+use std::collections::VecDeque;
+
+/// The last results for a few keys, oldest dropped first.
+#[derive(Debug, Clone)]
+pub struct Cache<K, V> {
+    entries: VecDeque<(K, V)>,
+    capacity: usize,
+}
+
+impl<K: PartialEq, V> Cache<K, V> {
+    pub fn new(capacity: usize) -> Self {
+        Cache { entries: VecDeque::new(), capacity }
+    }
+    pub fn get(&self, key: &K) -> Option<&V> {
+        self.entries.iter().find(|(k, _)| k == key).map(|(_, v)| v)
+    }
+    pub fn insert(&mut self, key: K, value: V) {
+        self.entries.retain(|(k, _)| *k != key);
+        if self.entries.len() >= self.capacity {
+            self.entries.pop_front();
+        }
+        self.entries.push_back((key, value));
+    }
+    pub fn iter_mut(&mut self) -> impl Iterator<Item = &mut (K, V)> {
+        self.entries.iter_mut()
+    }
+}
+
+/// A method's frequency response and its largest distance from the exact method's.
+#[derive(Debug, Clone)]
+pub struct CurveEntry {
+    pub result: CurveResult,
+    pub deviation: Option<f64>,
+}
+
+/// The frequency response the view shows: whole, or the points of the sweep under way.
+#[derive(Debug, Clone, Copy)]
+pub struct CurveShown<'a> {
+    pub points: &'a [SweepPoint],
+    pub response: Option<&'a FrequencyResponse>,
+    pub error: Option<&'a str>,
+}
+
+#[derive(Debug, Clone, Default)]
+struct LaneState {
+    ticket: u64,
+    /// What the lane was last asked for (held already, or submitted).
+    request: Option<Request>,
+    busy: bool,
+    progress: Option<(usize, usize)>,
+}
+
+/// Every result held, and each lane's state.
+#[derive(Debug, Clone)]
+pub struct Results {
+    lanes: [LaneState; 4],
+    mains: Cache<PointKey, MainResult>,
+    last_main: Option<PointKey>,
+    compares: Cache<CompareKey, Vec<Comparison>>,
+    last_compare: Option<CompareKey>,
+    curves: Cache<CurveKey, CurveEntry>,
+    /// The points of the sweep the curve lane runs.
+    streamed: Option<(CurveKey, Vec<SweepPoint>)>,
+    attractors: Option<(AttractorKey, Vec<Attractor>)>,
+    /// The search asked for with `f` (for the parameters of then).
+    attractor_request: Option<AttractorKey>,
+    /// Points so far, and whether complete.
+    section: Option<(SectionKey, Vec<State>, bool)>,
+    diagram: Option<(DiagramKey, Vec<BifurcationColumn>, bool)>,
+}
+
+impl Default for Results {
+    fn default() -> Self {
+        Results {
+            lanes: Default::default(),
+            mains: Cache::new(16),
+            last_main: None,
+            compares: Cache::new(8),
+            last_compare: None,
+            curves: Cache::new(40),
+            streamed: None,
+            attractors: None,
+            attractor_request: None,
+            section: None,
+            diagram: None,
+        }
+    }
+}
+
+impl Results {
+    #[cfg(test)]
+    pub fn blank_timings(&mut self) {
+        for (_, rows) in self.compares.iter_mut() {
+            rows.iter_mut().for_each(|r| r.seconds = 0.0);
+        }
+    }
+
+    /// Stores a response and its deviation from the exact one over the same range (the exact
+    /// one's own arrival updates the others').
+    fn insert_curve(&mut self, key: CurveKey, result: CurveResult) {
+        let same_range = |a: &CurveKey, b: &CurveKey| a.model == b.model && a.sweep == b.sweep;
+        if key.method.name() == "exact" {
+            if let Ok(exact) = &result.response {
+                for (k, entry) in self.curves.iter_mut() {
+                    if same_range(k, &key) && k.method.name() != "exact" {
+                        entry.deviation = entry.result.response.as_ref().ok().and_then(|r| deviation(r, exact));
+                    }
+                }
+            }
+            let deviation = result.response.as_ref().ok().map(|_| 0.0);
+            return self.curves.insert(key, CurveEntry { result, deviation });
+        }
+        let exact = self
+            .curves
+            .entries
+            .iter()
+            .rev()
+            .find(|(k, e)| same_range(k, &key) && k.method.name() == "exact" && e.result.response.is_ok());
+        let deviation = match (exact, &result.response) {
+            (Some((_, e)), Ok(r)) => e.result.response.as_ref().ok().and_then(|x| deviation(r, x)),
+            _ => None,
+        };
+        self.curves.insert(key, CurveEntry { result, deviation });
+    }
+}
+
+impl App {
+    // The inputs of each result, now.
+
+    fn config(&self, i: usize) -> MethodConfig {
+        MethodConfig(self.settings[i].clone())
+    }
+    pub fn point_key(&self) -> PointKey {
+        PointKey { model: self.model.clone(), method: self.config(self.method), initial: self.initial }
+    }
+    fn compare_key(&self) -> CompareKey {
+        CompareKey {
+            model: self.model.clone(),
+            methods: (0..self.settings.len()).map(|i| self.config(i)).collect(),
+            initial: self.initial,
+        }
+    }
+    pub fn curve_key(&self, method: usize) -> CurveKey {
+        CurveKey::new(&self.model, &self.settings[method], self.sweep)
+    }
+    fn attractor_key(&self) -> AttractorKey {
+        AttractorKey { model: self.model.clone(), method: self.config(self.method), grid: ATTRACTOR_GRID }
+    }
+    fn section_key(&self) -> SectionKey {
+        SectionKey { model: self.model.clone(), initial: self.initial }
+    }
+    fn diagram_key(&self) -> DiagramKey {
+        DiagramKey {
+            model: backlash::Model { omega: 1.0, ..self.model.clone() },
+            sweep: self.sweep,
+            initial: self.initial,
+        }
+    }
+
+    /// What the view needs of a lane now.
+    fn wanted(&self, lane: Lane) -> Option<Request> {
+        match lane {
+            Lane::Point if self.view == View::Compare => Some(Request::Compare(self.compare_key())),
+            Lane::Point => Some(Request::Main(self.point_key())),
+            Lane::Curve if self.view == View::Compare => {
+                Some(Request::Responses((0..self.settings.len()).map(|i| self.curve_key(i)).collect()))
+            }
+            Lane::Curve => Some(Request::Response(self.curve_key(self.method))),
+            Lane::Map => match self.view {
+                View::Poincare => Some(Request::Section(self.section_key())),
+                View::Bifurcation => Some(Request::Diagram(self.diagram_key())),
+                _ => None,
+            },
+            Lane::Attractors => {
+                let key = self.attractor_key();
+                (self.results.attractor_request.as_ref() == Some(&key)).then_some(Request::Attractors(key))
+            }
+        }
+    }
+
+    /// A result for exactly this request is held.
+    fn held(&self, request: &Request) -> bool {
+        let r = &self.results;
+        match request {
+            Request::Main(k) => r.mains.get(k).is_some(),
+            Request::Compare(k) => r.compares.get(k).is_some(),
+            Request::Response(k) => r.curves.get(k).is_some(),
+            Request::Responses(keys) => keys.iter().all(|k| r.curves.get(k).is_some()),
+            Request::Attractors(k) => r.attractors.as_ref().is_some_and(|(a, _)| a == k),
+            Request::Section(k) => r.section.as_ref().is_some_and(|(s, _, done)| s == k && *done),
+            Request::Diagram(k) => r.diagram.as_ref().is_some_and(|(d, _, done)| d == k && *done),
+        }
+    }
+
+    /// Replaces the comparison at the current inputs (tests of what the table draws).
+    #[cfg(test)]
+    pub fn replace_comparison(&mut self, rows: Vec<Comparison>) {
+        let key = self.compare_key();
+        self.results.compares.insert(key, rows);
+    }
+
+    /// The lanes that `jobs` would ask for work now (without asking).
+    #[cfg(test)]
+    pub fn needs(&self) -> Vec<Lane> {
+        Lane::ALL
+            .into_iter()
+            .filter(|l| {
+                let want = self.wanted(*l);
+                want != self.results.lanes[l.index()].request && want.is_some_and(|r| !self.held(&r))
+            })
+            .collect()
+    }
+
+    /// The jobs for the lanes whose needs changed: a request for what is not held, or a stop
+    /// for a lane whose work is no longer needed. Nothing when nothing changed.
+    pub fn jobs(&mut self) -> Vec<Job> {
+        let mut out = Vec::new();
+        for lane in Lane::ALL {
+            let want = self.wanted(lane);
+            let i = lane.index();
+            if want == self.results.lanes[i].request {
+                continue;
+            }
+            let need = want.clone().filter(|r| !self.held(r)).map(|r| match r {
+                // Only the responses not held.
+                Request::Responses(keys) => {
+                    Request::Responses(keys.into_iter().filter(|k| self.results.curves.get(k).is_none()).collect())
+                }
+                other => other,
+            });
+            let results = &mut self.results;
+            let state = &mut results.lanes[i];
+            state.request = want;
+            if need.is_none() && !state.busy {
+                continue;
+            }
+            state.ticket += 1;
+            state.busy = need.is_some();
+            state.progress = None;
+            match &need {
+                Some(Request::Response(k)) => results.streamed = Some((k.clone(), Vec::new())),
+                Some(Request::Section(k)) => results.section = Some((k.clone(), Vec::new(), false)),
+                Some(Request::Diagram(k)) => results.diagram = Some((k.clone(), Vec::new(), false)),
+                _ => {}
+            }
+            out.push(Job { lane, ticket: state.ticket, request: need });
+        }
+        out
+    }
+
+    /// Applies a worker message; false (and nothing changes) when it is for an older ticket.
+    pub fn on_message(&mut self, msg: Msg) -> bool {
+        let i = msg.lane.index();
+        if msg.ticket != self.results.lanes[i].ticket {
+            return false;
+        }
+        let mut finished = true;
+        let r = &mut self.results;
+        match msg.payload {
+            Payload::Main(key, result) => {
+                self.status.ran = Some((result.method.clone(), msg.elapsed));
+                r.mains.insert(key.clone(), *result);
+                r.last_main = Some(key);
+            }
+            Payload::Compare(key, rows) => {
+                self.status.ran = Some(("all methods".into(), msg.elapsed));
+                r.compares.insert(key.clone(), rows);
+                r.last_compare = Some(key);
+            }
+            Payload::SweepPoint(p) => {
+                finished = false;
+                if let Some((_, points)) = &mut r.streamed {
+                    points.push(p);
+                }
+            }
+            Payload::Response(key, result) => {
+                r.insert_curve(key, *result);
+                if let Some(Request::Responses(keys)) = &r.lanes[i].request {
+                    finished = keys.iter().all(|k| r.curves.get(k).is_some());
+                }
+            }
+            Payload::Attractors(key, list) => {
+                r.attractors = Some((key, list));
+                if let Some(Popup::Attractors { selected }) = &mut self.popup {
+                    *selected = 0;
+                }
+            }
+            Payload::SectionPoints(points) => {
+                finished = false;
+                if let Some((_, all, _)) = &mut r.section {
+                    all.extend(points);
+                }
+            }
+            Payload::DiagramColumn(column) => {
+                finished = false;
+                if let Some((_, all, _)) = &mut r.diagram {
+                    all.push(column);
+                }
+            }
+            Payload::Done => {
+                if let Some((_, _, done)) = &mut r.section {
+                    *done |= msg.lane == Lane::Map;
+                }
+                if let Some((_, _, done)) = &mut r.diagram {
+                    *done |= msg.lane == Lane::Map;
+                }
+            }
+            Payload::Progress(done, total) => {
+                finished = false;
+                r.lanes[i].progress = Some((done, total));
+            }
+            Payload::Failed(e) => {
+                self.status.error = Some(e);
+                self.status.error_lane = Some(msg.lane);
+                self.results.lanes[i].busy = false;
+                return true;
+            }
+        }
+        if finished {
+            self.results.lanes[i].busy = false;
+            if self.status.error_lane == Some(msg.lane) {
+                self.status.error = None;
+                self.status.error_lane = None;
+            }
+        }
+        true
+    }
+
+    /// Asks for the attractor search at the current parameters.
+    pub fn find_attractors(&mut self) {
+        self.results.attractor_request = Some(self.attractor_key());
+        self.popup = Some(Popup::Attractors { selected: 0 });
+    }
+
+    /// Stops the attractor search (its results, where complete, stay).
+    pub(super) fn stop_attractors(&mut self) {
+        self.results.attractor_request = None;
+    }
+
+    // What the drawing reads.
+
+    /// A lane is at work, and how far it is.
+    pub fn busy(&self, lane: Lane) -> bool {
+        self.results.lanes[lane.index()].busy
+    }
+    pub fn progress(&self, lane: Lane) -> Option<(usize, usize)> {
+        self.results.lanes[lane.index()].progress.filter(|_| self.busy(lane))
+    }
+    pub fn computing(&self) -> bool {
+        Lane::ALL.iter().any(|l| self.busy(*l))
+    }
+
+    /// The selected method's result for the current inputs, or while the lane computes that,
+    /// the last one of the same method (see `main_is_current`).
+    pub fn main_result(&self) -> Option<&MainResult> {
+        let key = self.point_key();
+        self.results.mains.get(&key).or_else(|| {
+            let last = self.results.last_main.as_ref().filter(|k| k.method.name() == key.method.name())?;
+            self.busy(Lane::Point).then(|| self.results.mains.get(last)).flatten()
+        })
+    }
+    pub fn main_is_current(&self) -> bool {
+        self.results.mains.get(&self.point_key()).is_some()
+    }
+
+    /// Every method at the current inputs, or the last comparison while the lane computes.
+    pub fn comparison(&self) -> Option<&[Comparison]> {
+        let now = self.results.compares.get(&self.compare_key());
+        let last = || self.results.last_compare.as_ref().and_then(|k| self.results.compares.get(k));
+        now.or_else(|| self.busy(Lane::Point).then(last).flatten()).map(Vec::as_slice)
+    }
+    pub fn comparison_is_current(&self) -> bool {
+        self.results.compares.get(&self.compare_key()).is_some()
+    }
+
+    /// The steady state the readout tells: the main result's, or in the compare view the
+    /// selected method's row.
+    pub fn shown_steady(&self) -> Option<Result<&backlash::SteadyState, &str>> {
+        if self.view == View::Compare {
+            let rows = self.comparison()?;
+            let name = self.settings[self.method].method;
+            return rows.iter().find(|c| c.method == name).map(|c| c.steady.as_ref().map_err(String::as_str));
+        }
+        self.main_result().map(|m| Ok(&m.steady))
+    }
+
+    /// The selected method's frequency response for the current inputs, whole or in progress.
+    pub fn curve(&self) -> Option<CurveShown<'_>> {
+        self.curve_of(self.method)
+    }
+
+    /// A method's frequency response for the current inputs.
+    pub fn curve_of(&self, method: usize) -> Option<CurveShown<'_>> {
+        let key = self.curve_key(method);
+        if let Some(entry) = self.results.curves.get(&key) {
+            return Some(match &entry.result.response {
+                Ok(r) => CurveShown { points: &r.points, response: Some(r), error: None },
+                Err(e) => CurveShown { points: &[], response: None, error: Some(e) },
+            });
+        }
+        let (k, points) = self.results.streamed.as_ref()?;
+        (*k == key && self.busy(Lane::Curve)).then_some(CurveShown { points, response: None, error: None })
+    }
+
+    /// A method's whole response entry for the current inputs (the compare view).
+    pub fn curve_entry(&self, method: usize) -> Option<&CurveEntry> {
+        self.results.curves.get(&self.curve_key(method))
+    }
+
+    /// Folds, doublings and jumps of the selected method's complete response.
+    pub fn landmarks(&self) -> Vec<Landmark> {
+        self.curve().and_then(|c| c.response).map(FrequencyResponse::landmarks).unwrap_or_default()
+    }
+
+    /// The attractors found at the current parameters.
+    pub fn attractors(&self) -> Option<&[Attractor]> {
+        let (key, list) = self.results.attractors.as_ref()?;
+        (*key == self.attractor_key()).then_some(list.as_slice())
+    }
+    /// The search was asked for at other parameters than the current ones.
+    pub fn attractors_outdated(&self) -> bool {
+        self.results.attractor_request.as_ref().is_some_and(|k| *k != self.attractor_key())
+            || self.results.attractors.as_ref().is_some_and(|(k, _)| *k != self.attractor_key())
+    }
+
+    /// The Poincare section from the initial state: its points so far, and whether complete.
+    pub fn section(&self) -> Option<(&[State], bool)> {
+        let (key, points, done) = self.results.section.as_ref()?;
+        (*key == self.section_key()).then_some((points.as_slice(), *done))
+    }
+
+    /// The bifurcation diagram's columns so far, and whether complete.
+    pub fn diagram(&self) -> Option<(&[BifurcationColumn], bool)> {
+        let (key, columns, done) = self.results.diagram.as_ref()?;
+        (*key == self.diagram_key()).then_some((columns.as_slice(), *done))
+    }
+}

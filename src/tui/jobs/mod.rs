@@ -1,0 +1,259 @@
+//! Work off the UI thread, in lanes that never wait for each other: the point result at the
+//! current parameters, the frequency responses, the Poincare section or bifurcation diagram,
+//! and the attractor search. Each request names the inputs it is computed from (its key, sent
+//! back with every result), so a result is stored under what made it and never shown for
+//! other parameters. Within a lane the latest request wins: it cancels the running one
+//! (cooperatively, through its `Control`) and supersedes any queued one; the UI drops
+//! messages of a lane's older tickets.
+
+mod run;
+
+pub use run::{run, Solution};
+
+use backlash::analysis::{Attractor, BifurcationColumn};
+use backlash::compare::Comparison;
+use backlash::methods::Settings;
+use backlash::preset::SweepRange;
+use backlash::response::{FrequencyResponse, SweepPoint};
+use backlash::spectrum::Spectrum;
+use backlash::{Control, Model, State, SteadyState};
+use std::sync::mpsc::{channel, Sender};
+use std::time::Duration;
+
+/// Excitation periods shown in the time response from the initial state (about two decay
+/// times of Table 1) and of a periodic approximation.
+pub const TIME_PERIODS: f64 = 12.0;
+pub const PERIODIC_PERIODS: f64 = 3.0;
+/// Samples per excitation period of the time response.
+pub const TIME_SAMPLES: usize = 40;
+/// Poincare points shown in the phase plane.
+pub const POINCARE_POINTS: usize = 100;
+/// The Poincare view: periods skipped, then points, sent in chunks as they are done.
+pub const SECTION_TRANSIENT: usize = 200;
+pub const SECTION_POINTS: usize = 4000;
+pub const SECTION_CHUNK: usize = 250;
+/// The bifurcation diagram: periods skipped at each frequency, and samples kept.
+pub const DIAGRAM_TRANSIENT: usize = 100;
+pub const DIAGRAM_SAMPLES: usize = 30;
+/// Starts per axis of the attractor search (as `steady --all`).
+pub const ATTRACTOR_GRID: usize = 12;
+
+/// A lane of work: one worker thread each.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Lane {
+    /// The selected method (or every method) at the current parameters.
+    Point,
+    /// Frequency responses over the sweep range.
+    Curve,
+    /// The Poincare section or the bifurcation diagram.
+    Map,
+    /// The coexisting attractors at the current parameters.
+    Attractors,
+}
+
+impl Lane {
+    pub const ALL: [Lane; 4] = [Lane::Point, Lane::Curve, Lane::Map, Lane::Attractors];
+
+    pub fn index(self) -> usize {
+        self as usize
+    }
+}
+
+/// A method with its settings, compared by their values.
+#[derive(Debug, Clone)]
+pub struct MethodConfig(pub Settings);
+
+impl PartialEq for MethodConfig {
+    fn eq(&self, other: &Self) -> bool {
+        self.0.method == other.0.method && self.0.values == other.0.values
+    }
+}
+
+impl MethodConfig {
+    pub fn name(&self) -> &'static str {
+        self.0.method
+    }
+}
+
+/// What a point result depends on.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PointKey {
+    pub model: Model,
+    pub method: MethodConfig,
+    pub initial: State,
+}
+
+/// What the compare table depends on: every method at the current parameters.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CompareKey {
+    pub model: Model,
+    pub methods: Vec<MethodConfig>,
+    pub initial: State,
+}
+
+/// What a frequency response depends on; not w (its model has w = 1) nor the initial state
+/// (a sweep starts from rest).
+#[derive(Debug, Clone, PartialEq)]
+pub struct CurveKey {
+    pub model: Model,
+    pub method: MethodConfig,
+    pub sweep: SweepRange,
+}
+
+impl CurveKey {
+    pub fn new(model: &Model, method: &Settings, sweep: SweepRange) -> CurveKey {
+        CurveKey { model: Model { omega: 1.0, ..model.clone() }, method: MethodConfig(method.clone()), sweep }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct AttractorKey {
+    pub model: Model,
+    pub method: MethodConfig,
+    pub grid: usize,
+}
+
+/// The Poincare section of the exact flow from the initial state.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SectionKey {
+    pub model: Model,
+    pub initial: State,
+}
+
+/// The bifurcation diagram over the sweep range (w = 1 in its model).
+#[derive(Debug, Clone, PartialEq)]
+pub struct DiagramKey {
+    pub model: Model,
+    pub sweep: SweepRange,
+    pub initial: State,
+}
+
+/// One request to a lane.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Request {
+    Main(PointKey),
+    Compare(CompareKey),
+    Response(CurveKey),
+    /// Several methods' responses, computed in this order (the exact method's first).
+    Responses(Vec<CurveKey>),
+    Attractors(AttractorKey),
+    Section(SectionKey),
+    Diagram(DiagramKey),
+}
+
+/// What a lane is asked: a request, or (None) to stop what it runs.
+#[derive(Debug, Clone)]
+pub struct Job {
+    pub lane: Lane,
+    pub ticket: u64,
+    pub request: Option<Request>,
+}
+
+/// What the main view shows for one method at one set of parameters.
+#[derive(Debug, Clone)]
+pub struct MainResult {
+    pub method: String,
+    pub times: Vec<f64>,
+    pub states: Vec<State>,
+    /// True when `states` is a transient from the initial state; false for a periodic
+    /// approximation.
+    pub transient: bool,
+    /// The method resolves every harmonic, not only the main ones.
+    pub full_spectrum: bool,
+    pub steady: SteadyState,
+    pub spectrum: Spectrum,
+    pub poincare: Vec<State>,
+    /// Which solution `steady` is.
+    pub solution: Solution,
+}
+
+/// A method's frequency response, or why it has none.
+#[derive(Debug, Clone)]
+pub struct CurveResult {
+    pub response: Result<FrequencyResponse, String>,
+}
+
+#[derive(Debug, Clone)]
+pub enum Payload {
+    Main(PointKey, Box<MainResult>),
+    Compare(CompareKey, Vec<Comparison>),
+    /// A point of the running sweep.
+    SweepPoint(SweepPoint),
+    Response(CurveKey, Box<CurveResult>),
+    Attractors(AttractorKey, Vec<Attractor>),
+    /// More points of the running Poincare section.
+    SectionPoints(Vec<State>),
+    /// A column of the running bifurcation diagram.
+    DiagramColumn(BifurcationColumn),
+    /// A streamed job (section, diagram) is complete.
+    Done,
+    /// Steps done of the lane's work: (done, total).
+    Progress(usize, usize),
+    Failed(String),
+}
+
+#[derive(Debug, Clone)]
+pub struct Msg {
+    pub lane: Lane,
+    pub ticket: u64,
+    pub payload: Payload,
+    pub elapsed: Duration,
+}
+
+/// One lane's worker thread and the handle the UI submits to.
+pub struct Worker {
+    jobs: Sender<(Job, Control)>,
+    running: Option<Control>,
+}
+
+impl Worker {
+    /// Starts a worker; its messages go through `deliver` (into the UI's event channel).
+    pub fn spawn(name: &str, deliver: impl Fn(Msg) + Send + Sync + 'static) -> std::io::Result<Worker> {
+        let (jobs, queue) = channel::<(Job, Control)>();
+        std::thread::Builder::new().name(format!("backlash-{name}")).spawn(move || {
+            while let Ok(mut next) = queue.recv() {
+                // Only the latest request matters.
+                while let Ok(newer) = queue.try_recv() {
+                    next = newer;
+                }
+                let (job, control) = next;
+                if !control.is_cancelled() {
+                    run(&job, &control, &deliver);
+                }
+            }
+        })?;
+        Ok(Worker { jobs, running: None })
+    }
+
+    /// Cancels what runs and queues `job` (a job without a request only cancels).
+    pub fn submit(&mut self, job: Job) {
+        if let Some(previous) = self.running.take() {
+            previous.cancel();
+        }
+        if job.request.is_some() {
+            let control = Control::new();
+            self.running = Some(control.clone());
+            let _ = self.jobs.send((job, control));
+        }
+    }
+}
+
+/// A worker per lane.
+pub struct Lanes {
+    workers: Vec<Worker>,
+}
+
+impl Lanes {
+    pub fn spawn(deliver: impl Fn(Msg) + Clone + Send + Sync + 'static) -> std::io::Result<Lanes> {
+        let names = ["point", "curve", "map", "attractors"];
+        let workers = Lane::ALL
+            .iter()
+            .map(|lane| Worker::spawn(names[lane.index()], deliver.clone()))
+            .collect::<std::io::Result<_>>()?;
+        Ok(Lanes { workers })
+    }
+
+    pub fn submit(&mut self, job: Job) {
+        self.workers[job.lane.index()].submit(job);
+    }
+}

@@ -1,0 +1,211 @@
+//! What each request computes: the same library calls as the command line.
+
+use super::*;
+use backlash::analysis::{bifurcation_diagram_streamed, coexisting_attractors, poincare_section};
+use backlash::compare::{candidates, compare};
+use backlash::fourier::Series;
+use backlash::methods;
+use backlash::response::{Directions, SweepRequest};
+use backlash::spectrum::{spectrum, Window};
+use backlash::sweep::frequency_response;
+use backlash::Start;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Instant;
+
+/// Which solution a steady state is: what the view says beside it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Solution {
+    /// A time-domain method's motion from the initial state, after its transient.
+    FromStart,
+    /// A frequency-domain method's orbit, started from the exact orbit the initial state
+    /// reaches (so that every method shows the same branch of a multi-valued response).
+    NearReference,
+    /// A frequency-domain method's own first guess (the reference orbit was not found).
+    OwnGuess,
+}
+
+/// The main result of a method from `initial`, without the sweep.
+pub(crate) fn main_result(
+    model: &Model,
+    settings: &Settings,
+    initial: State,
+    control: &Control,
+) -> backlash::Result<MainResult> {
+    let method = methods::build(settings)?;
+    let capabilities = method.capabilities();
+    let start = Start { state: initial, ..Start::default() };
+    let (steady, solution, times, states) = if capabilities.transient {
+        let n = (TIME_PERIODS * TIME_SAMPLES as f64) as usize;
+        let t_end = TIME_PERIODS * model.period();
+        let times: Vec<f64> = (0..=n).map(|i| t_end * i as f64 / n as f64).collect();
+        let steady = method.steady(model, &start, control)?;
+        let states = method.time_response(model, initial, &times, control)?;
+        (steady, Solution::FromStart, times, states)
+    } else {
+        // The orbit the exact flow reaches from the initial state tells the branch.
+        let reference = methods::reference_method(model).and_then(|m| m.steady(model, &start, control));
+        if reference.as_ref().is_err_and(backlash::Error::is_cancelled) {
+            return Err(backlash::Error::Cancelled);
+        }
+        let hinted = reference.ok().map(|r| Start { hint: Some(Series::from_steady(&r)), ..start.clone() });
+        let (steady, solution) = match hinted.map(|h| method.steady(model, &h, control)) {
+            Some(Ok(s)) => (s, Solution::NearReference),
+            Some(Err(e)) if e.is_cancelled() => return Err(e),
+            _ => (method.steady(model, &start, control)?, Solution::OwnGuess),
+        };
+        // Its own orbit repeated: what a periodic approximation says of d(t).
+        let window = steady.orbit.states.len().max(1);
+        let n = ((PERIODIC_PERIODS / steady.period.unwrap_or(1) as f64) * window as f64) as usize;
+        let times = (0..=n).map(|k| k as f64 * steady.orbit.dt).collect();
+        let states = (0..=n).filter_map(|k| steady.orbit.states.get(k % window).copied()).collect();
+        (steady, solution, times, states)
+    };
+    let d: Vec<f64> = steady.orbit.states.iter().map(|s| s[0]).collect();
+    let window = if steady.period.is_some() { Window::Rectangular } else { Window::Hann };
+    let spectrum = spectrum(&d, steady.orbit.dt, window);
+    let poincare = if capabilities.transient {
+        poincare_section(model, steady.final_state, 0, POINCARE_POINTS, control)?
+    } else {
+        vec![steady.final_state]
+    };
+    Ok(MainResult {
+        method: method.name().to_string(),
+        times,
+        states,
+        transient: capabilities.transient,
+        full_spectrum: capabilities.full_spectrum,
+        steady,
+        spectrum,
+        poincare,
+        solution,
+    })
+}
+
+/// The sweep request of a range, both ways.
+fn sweep_request(sweep: &SweepRange) -> SweepRequest {
+    SweepRequest { from: sweep.from, to: sweep.to, points: sweep.points, directions: Directions::Both }
+}
+
+/// One method's frequency response over the key's range, its points sent as they come.
+fn response(key: &CurveKey, control: &Control, point: &(dyn Fn(&SweepPoint) + Sync)) -> CurveResult {
+    let response = methods::build(&key.method.0)
+        .and_then(|m| {
+            frequency_response(m.as_ref(), &key.model, &sweep_request(&key.sweep), [0.0, 0.0], control, point)
+        })
+        .map_err(|e| e.to_string());
+    CurveResult { response }
+}
+
+/// Runs `work` while a ticker sends the control's progress every 100 ms.
+fn with_progress<T>(control: &Control, send: &(dyn Fn(Payload) + Sync), work: impl FnOnce() -> T) -> T {
+    let done = AtomicBool::new(false);
+    std::thread::scope(|scope| {
+        scope.spawn(|| {
+            while !done.load(Ordering::Relaxed) {
+                std::thread::sleep(Duration::from_millis(100));
+                let (d, t) = control.progress();
+                if t > 0 && !done.load(Ordering::Relaxed) {
+                    send(Payload::Progress(d, t));
+                }
+            }
+        });
+        let out = work();
+        done.store(true, Ordering::Relaxed);
+        out
+    })
+}
+
+/// Runs a job, sending its results to `sink` as they come.
+pub fn run(job: &Job, control: &Control, sink: &(dyn Fn(Msg) + Sync)) {
+    let Some(request) = &job.request else { return };
+    let clock = Instant::now();
+    let send = |payload: Payload| {
+        if !control.is_cancelled() {
+            sink(Msg { lane: job.lane, ticket: job.ticket, payload, elapsed: clock.elapsed() })
+        }
+    };
+    let failed = |e: backlash::Error, what: &str| {
+        if !e.is_cancelled() {
+            send(Payload::Failed(format!("{what}{e}")));
+        }
+    };
+    match request {
+        Request::Main(key) => match main_result(&key.model, &key.method.0, key.initial, control) {
+            Ok(result) => send(Payload::Main(key.clone(), Box::new(result))),
+            Err(e) => failed(e, ""),
+        },
+        Request::Compare(key) => {
+            let settings: Vec<Settings> = key.methods.iter().map(|m| m.0.clone()).collect();
+            let start = Start { state: key.initial, ..Start::default() };
+            // A method that does not apply is a row with its reason, not dropped.
+            let rows = compare(&key.model, &start, &candidates(&settings), control);
+            send(Payload::Compare(key.clone(), rows));
+        }
+        Request::Response(key) => {
+            let point = |p: &SweepPoint| {
+                send(Payload::SweepPoint(p.clone()));
+                let (done, total) = control.progress();
+                send(Payload::Progress(done, total));
+            };
+            let result = response(key, control, &point);
+            if !control.is_cancelled() {
+                send(Payload::Response(key.clone(), Box::new(result)));
+            }
+        }
+        Request::Responses(keys) => {
+            for key in keys {
+                let result = with_progress(control, &send, || response(key, control, &|_| {}));
+                if control.is_cancelled() {
+                    return;
+                }
+                send(Payload::Response(key.clone(), Box::new(result)));
+            }
+        }
+        Request::Attractors(key) => {
+            let found = methods::build(&key.method.0).and_then(|method| {
+                with_progress(control, &send, || coexisting_attractors(method.as_ref(), &key.model, key.grid, control))
+            });
+            match found {
+                Ok(list) => send(Payload::Attractors(key.clone(), list)),
+                Err(e) => failed(e, "attractors: "),
+            }
+        }
+        Request::Section(key) => {
+            let (mut z, mut skip, mut done) = (key.initial, SECTION_TRANSIENT, 0);
+            while done < SECTION_POINTS {
+                let count = SECTION_CHUNK.min(SECTION_POINTS - done);
+                match poincare_section(&key.model, z, skip, count, control) {
+                    Ok(points) => {
+                        z = points.last().copied().unwrap_or(z);
+                        done += points.len();
+                        send(Payload::SectionPoints(points));
+                        send(Payload::Progress(done, SECTION_POINTS));
+                    }
+                    Err(e) => return failed(e, "Poincaré section: "),
+                }
+                skip = 0;
+            }
+            send(Payload::Done);
+        }
+        Request::Diagram(key) => {
+            let column = |c: &BifurcationColumn| {
+                send(Payload::DiagramColumn(c.clone()));
+                let (done, total) = control.progress();
+                send(Payload::Progress(done, total));
+            };
+            let diagram = bifurcation_diagram_streamed(
+                &key.model,
+                &sweep_request(&key.sweep),
+                key.initial,
+                DIAGRAM_TRANSIENT,
+                DIAGRAM_SAMPLES,
+                control,
+                &column,
+            );
+            match diagram {
+                Ok(_) => send(Payload::Done),
+                Err(e) => failed(e, "bifurcation diagram: "),
+            }
+        }
+    }
+}

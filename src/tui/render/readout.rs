@@ -1,0 +1,237 @@
+//! The readout: the numbers of what is shown, under the parameters. The steady state's
+//! amplitude, extremes and mean, its period and stability (and where that comes from), the
+//! largest Floquet multiplier, the Lyapunov exponent, the residuals of Ritz and harmonic
+//! balance, the rattle measures, the folds and jumps of the frequency response, and which
+//! solution it is.
+
+use super::super::app::{App, View};
+use super::super::jobs::{Lane, Solution};
+use super::number::fit;
+use super::text::{ellipsize, width};
+use super::{panel, Screen};
+use backlash::rattle::Regime;
+use backlash::response::LandmarkKind;
+use backlash::solution::Stability;
+use ratatui::layout::Rect;
+use ratatui::text::{Line, Span};
+use ratatui::widgets::Paragraph;
+use ratatui::Frame;
+
+/// What an entry shows after its label.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Value {
+    Number(f64),
+    Numbers(Vec<f64>),
+    /// Words, longest first: the longest that fits is shown.
+    Text(Vec<String>),
+}
+
+/// One entry: `label value`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Item {
+    pub label: &'static str,
+    pub value: Value,
+}
+
+/// Widest a number of the readout is.
+const NUMBER: usize = 8;
+
+fn number(label: &'static str, x: f64) -> Item {
+    Item { label, value: Value::Number(x) }
+}
+
+fn text(label: &'static str, words: &[&str]) -> Item {
+    Item { label, value: Value::Text(words.iter().map(|w| w.to_string()).collect()) }
+}
+
+fn pair(d: f64, v: f64) -> String {
+    let n = |x: f64| fit(x, 7).unwrap_or_else(|| "…".into());
+    format!("({}, {})", n(d), n(v))
+}
+
+/// The entries in groups, most important first (the last are dropped where there is no
+/// room): each group's entries share lines.
+pub fn groups(app: &App) -> Vec<Vec<Item>> {
+    let mut out = match app.shown_steady() {
+        Some(Ok(s)) => steady_groups(app, s),
+        Some(Err(e)) => vec![vec![Item { label: "", value: Value::Text(vec![e.to_string()]) }]],
+        None => {
+            let why = if app.busy(Lane::Point) { "computing…" } else { "no result" };
+            vec![vec![text("", &[why])]]
+        }
+    };
+    // The folds and jumps of the selected method's frequency response.
+    let marks = app.landmarks();
+    let complete = app.curve().is_some_and(|c| c.response.is_some());
+    let mut curve = Vec::new();
+    for (label, kind) in
+        [("folds", LandmarkKind::Fold), ("jumps", LandmarkKind::Jump), ("doublings", LandmarkKind::PeriodDoubling)]
+    {
+        let mut list: Vec<f64> = marks.iter().filter(|m| m.kind == kind).map(|m| m.omega).collect();
+        // Both sweeps jump at the same step: once.
+        list.dedup();
+        if !complete {
+            curve.push(text(label, &["pending"]));
+        } else if !list.is_empty() || kind != LandmarkKind::PeriodDoubling {
+            curve.push(Item { label, value: Value::Numbers(list) });
+        }
+    }
+    out.insert(out.len().min(4), curve);
+    out
+}
+
+fn steady_groups(app: &App, s: &backlash::SteadyState) -> Vec<Vec<Item>> {
+    let stability = match s.stability {
+        Some(Stability::Stable) => "stable",
+        Some(Stability::Neutral) => "neutral",
+        Some(Stability::Unstable) => "unstable",
+        None if s.period.is_none() && s.lyapunov_exponent.is_some_and(|l| l > 0.0) => "chaotic (λ > 0)",
+        None if s.period.is_none() => "no period found",
+        None => "stability not known",
+    };
+    let period = s.period.map_or("none".to_string(), |p| p.to_string());
+    // A frequency-domain method's stability is the exact flow's, from its orbit's state.
+    let words = if s.details.contains_key("stability_from") {
+        vec![
+            format!("{stability}, stability from the exact flow"),
+            format!("{stability} (exact flow)"),
+            stability.into(),
+        ]
+    } else {
+        vec![stability.to_string()]
+    };
+    let mut out = vec![vec![
+        number("A", s.amplitude),
+        Item { label: "period", value: Value::Text(vec![period]) },
+        Item { label: "", value: Value::Text(words) },
+    ]];
+    let mut dynamics = Vec::new();
+    if let Some(m) = &s.floquet_multipliers {
+        dynamics.push(number("|μ|", m.iter().map(|z| z[0].hypot(z[1])).fold(0.0, f64::max)));
+    }
+    if let Some(l) = s.lyapunov_exponent {
+        dynamics.push(number("λ", l));
+    }
+    let detail = |key: &str| s.details.get(key).and_then(serde_json::Value::as_f64);
+    if let Some(j) = detail("residual_j") {
+        dynamics.push(number("J", j));
+    }
+    if s.method == "hbm" {
+        if let Some(r) = detail("residual") {
+            dynamics.push(number("res", r));
+        }
+    }
+    if !dynamics.is_empty() {
+        out.push(dynamics);
+    }
+    let r = &s.rattle;
+    let regime = match r.regime {
+        Regime::NoImpact => "no impact",
+        Regime::SingleSided => "single-sided",
+        Regime::DoubleSided => "double-sided",
+    };
+    out.push(vec![
+        text("rattle", &[regime]),
+        number("imp+", r.impacts_drive),
+        number("imp-", r.impacts_back),
+        number("in gap", r.clearance_fraction),
+        number("v imp", r.impact_velocity_max),
+    ]);
+    out.push(vec![number("max", s.max), number("min", s.min), number("mean", s.mean)]);
+    if app.view() != View::Compare {
+        if let Some(main) = app.main_result() {
+            let from = pair(app.initial()[0], app.initial()[1]);
+            let words: Vec<String> = match main.solution {
+                Solution::FromStart => vec![format!("from {from}, after its transient"), format!("from {from}")],
+                Solution::NearReference => {
+                    vec![format!("started at the exact orbit from {from}"), format!("near exact from {from}")]
+                }
+                Solution::OwnGuess => vec!["its own first guess (no exact orbit)".into(), "own guess".into()],
+            };
+            out.push(vec![Item { label: "solution", value: Value::Text(words) }]);
+        }
+    }
+    out
+}
+
+/// An entry as text in at most `room` cells.
+fn entry(item: &Item, room: usize) -> String {
+    let head = if item.label.is_empty() { String::new() } else { format!("{} ", item.label) };
+    let rest = room.saturating_sub(width(&head));
+    let value = match &item.value {
+        Value::Number(x) => fit(*x, NUMBER.min(rest)).unwrap_or_else(|| "…".into()),
+        Value::Numbers(list) if list.is_empty() => "none".into(),
+        Value::Numbers(list) => {
+            let mut out = String::new();
+            for x in list {
+                let next = fit(*x, 6).unwrap_or_default();
+                if width(&out) + width(&next) + 2 > rest {
+                    out.push('…');
+                    break;
+                }
+                if !out.is_empty() {
+                    out.push(' ');
+                }
+                out.push_str(&next);
+            }
+            out
+        }
+        Value::Text(words) => words
+            .iter()
+            .find(|w| width(w) <= rest)
+            .cloned()
+            .unwrap_or_else(|| ellipsize(words.last().map_or("", |w| w), rest)),
+    };
+    format!("{head}{value}")
+}
+
+/// The readout's lines in `room` cells: each group's entries side by side while they fit,
+/// its numbers padded alike so that wrapped lines line up.
+pub fn lines(app: &App, room: usize) -> Vec<String> {
+    let mut out = Vec::new();
+    for group in groups(app) {
+        let numbers = group.iter().filter(|i| matches!(i.value, Value::Number(_)));
+        let cell = numbers.map(|i| width(&entry(i, room))).max().unwrap_or(0);
+        let mut line = String::new();
+        for item in &group {
+            let left = if line.is_empty() { room } else { room.saturating_sub(width(&line) + 2) };
+            let mut text = entry(item, left.max(1));
+            // Words that only fit a line of their own go on one.
+            if !line.is_empty() && (width(&text) > left || text.ends_with('…')) {
+                out.push(std::mem::take(&mut line).trim_end().to_string());
+                text = entry(item, room);
+            }
+            if matches!(item.value, Value::Number(_)) {
+                text = format!("{text:<cell$}");
+            }
+            if !line.is_empty() {
+                line.push_str("  ");
+            }
+            line.push_str(&text);
+        }
+        out.push(line.trim_end().to_string());
+    }
+    out
+}
+
+/// Rows the readout wants in a column of `width` cells (borders included).
+pub fn height(app: &App, width: u16) -> u16 {
+    lines(app, width.saturating_sub(2) as usize).len() as u16 + 2
+}
+
+pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
+    let theme = app.theme();
+    let current = if app.view() == View::Compare { app.comparison_is_current() } else { app.main_is_current() };
+    let status = if current { "" } else { "updating…" };
+    let method = backlash::METHODS[app.method()].short;
+    let block = panel(app, &["Readout", method, status], area.width);
+    let inner = block.inner(area);
+    frame.render_widget(block, area);
+    screen.readout = inner;
+    let text: Vec<Line> = lines(app, inner.width as usize)
+        .into_iter()
+        .take(inner.height as usize)
+        .map(|l| Line::from(Span::styled(l, theme.fg(theme.foreground))))
+        .collect();
+    frame.render_widget(Paragraph::new(text).style(theme.base()), inner);
+}
