@@ -9,14 +9,20 @@ use anyhow::Result;
 use backlash::response::SweepPoint;
 use std::fmt::Write;
 
-/// What made an export, as `#` lines.
+/// What made an export, as `#` lines: in the compare view every method's settings.
 pub fn header(app: &App) -> String {
-    let settings = app.method_settings();
-    let values: Vec<String> =
-        settings.specs.iter().zip(&settings.values).map(|(spec, v)| format!("{}={v}", spec.key)).collect();
+    let line = |settings: &backlash::methods::Settings| {
+        let values: Vec<String> =
+            settings.specs.iter().zip(&settings.values).map(|(spec, v)| format!("{}={v}", spec.key)).collect();
+        format!("# method {}: {}\n", settings.method, values.join(" "))
+    };
     let [d0, v0] = app.initial();
     let mut out = format!("# backlash {}\n", env!("CARGO_PKG_VERSION"));
-    let _ = writeln!(out, "# method {}: {}", settings.method, values.join(" "));
+    if app.view() == View::Compare {
+        (0..backlash::METHODS.len()).for_each(|i| out.push_str(&line(app.settings_of(i))));
+    } else {
+        out.push_str(&line(app.method_settings()));
+    }
     let _ = writeln!(out, "# initial state d0 = {d0:?}, v0 = {v0:?}");
     let _ = writeln!(out, "# the parameters, as a preset:");
     let preset = backlash::preset::to_toml(&app.as_preset(&app.preset().name)).unwrap_or_default();

@@ -200,6 +200,10 @@ impl App {
     pub fn method_settings(&self) -> &Settings {
         &self.settings[self.method]
     }
+    /// The settings of method i (registry order).
+    pub fn settings_of(&self, i: usize) -> &Settings {
+        &self.settings[i]
+    }
     pub fn initial(&self) -> State {
         self.initial
     }
@@ -406,6 +410,14 @@ impl App {
         match written {
             Ok(()) => self.message(format!("saved {}", path.display())),
             Err(e) => self.status.error = Some(crate::one_line(&e)),
+        }
+    }
+
+    /// The theme of this name, where there is one (tests and `render`).
+    #[cfg(test)]
+    pub fn set_theme(&mut self, name: &str) {
+        if let Some(i) = self.themes.iter().position(|t| t.name == name) {
+            self.theme = i;
         }
     }
 

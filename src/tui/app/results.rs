@@ -252,6 +252,9 @@ impl App {
             state.ticket += 1;
             state.busy = need.is_some();
             state.progress = None;
+            if lane == Lane::Curve {
+                results.streamed = None;
+            }
             match &need {
                 Some(Request::Response(k)) => results.streamed = Some((k.clone(), Vec::new())),
                 Some(Request::Section(k)) => results.section = Some((k.clone(), Vec::new(), false)),

@@ -86,8 +86,27 @@ pub fn build(v: &Values) -> Vec<Slider> {
     } else {
         out.extend(from_parameter("model", "half_backlash"));
     }
-    out.push(choice("model", "clearance", "b±", Target::Clearance, CLEARANCE_WORDS));
     out.extend(from_parameter("model", "mean_force"));
+    // The first harmonic's amplitude has its own row among the harmonics; w goes with them.
+    for (i, h) in model.harmonics.iter().enumerate() {
+        let j = h.order;
+        term_rows(
+            &mut out,
+            "excitation",
+            (&format!("{j}ω"), &format!("{j}ω")),
+            (&format!("Fp{j}"), &format!("φ{j}")),
+            (Target::HarmonicAmplitude(i), Target::HarmonicPhase(i)),
+            (-10.0, 10.0),
+            0.001,
+        );
+    }
+    out.push(add_row("excitation", Group::Excitation, "add a harmonic"));
+    out.extend(from_parameter("excitation", "omega"));
+    for (k, (name, symbol)) in [("initial d", "d0"), ("initial d'", "v0")].into_iter().enumerate() {
+        out.push(Slider::number("initial", name, symbol, Target::Initial(k), (-10.0, 10.0), Linear { step: 0.005 }));
+    }
+    // The gear pair beyond eq. 10: the clearance's symmetry, the stages, k(t), e(t) and z.
+    out.push(choice("stages", "clearance", "b±", Target::Clearance, CLEARANCE_WORDS));
     // Contact stages beyond the clearances.
     for (i, stage) in model.stages.iter().enumerate() {
         let side = if stage.side == Side::Drive { "drive" } else { "back" };
@@ -154,24 +173,6 @@ pub fn build(v: &Values) -> Vec<Slider> {
     out.push(add_row("mesh", Group::Error, "add an e(t) term"));
     if model.mesh != MeshStiffness::Constant || !model.transmission_error.is_empty() {
         out.extend(from_parameter("mesh", "mesh_order"));
-    }
-    // The first harmonic's amplitude has its own row among the harmonics; w goes with them.
-    for (i, h) in model.harmonics.iter().enumerate() {
-        let j = h.order;
-        term_rows(
-            &mut out,
-            "excitation",
-            (&format!("{j}ω"), &format!("{j}ω")),
-            (&format!("Fp{j}"), &format!("φ{j}")),
-            (Target::HarmonicAmplitude(i), Target::HarmonicPhase(i)),
-            (-10.0, 10.0),
-            0.001,
-        );
-    }
-    out.push(add_row("excitation", Group::Excitation, "add a harmonic"));
-    out.extend(from_parameter("excitation", "omega"));
-    for (k, (name, symbol)) in [("initial d", "d0"), ("initial d'", "v0")].into_iter().enumerate() {
-        out.push(Slider::number("initial", name, symbol, Target::Initial(k), (-10.0, 10.0), Linear { step: 0.005 }));
     }
     out.push(Slider::number("sweep", "sweep from", "ω0", Target::SweepFrom, (0.01, 10.0), Linear { step: 0.05 }));
     out.push(Slider::number("sweep", "sweep to", "ω1", Target::SweepTo, (0.01, 10.0), Linear { step: 0.05 }));

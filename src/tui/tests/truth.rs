@@ -190,11 +190,17 @@ fn tick_labels_sit_where_their_values_are_drawn() {
 #[test]
 fn every_cell_has_the_theme_background() {
     for theme in ["dark", "light"] {
-        for name in ["b01-hbm", "b01-compare-0.7", "b1-perturbation-unforced"] {
+        for name in [
+            "b01-hbm",
+            "b01-compare-0.7",
+            "b1-perturbation-unforced",
+            "b01-attractors",
+            "free_play-poincare",
+            "b01-bifurcation",
+            "clutch-gear",
+        ] {
             let mut a = computed(name);
-            while a.theme().name != theme {
-                press(&mut a, KeyCode::Char('t'));
-            }
+            a.set_theme(theme);
             let t = a.theme().clone();
             for (w, h) in SIZES {
                 let (buffer, _) = draw(&a, w, h);
