@@ -16,7 +16,6 @@ use backlash::methods::{self, Settings, METHODS};
 use backlash::preset::{self, Preset, SweepRange, UserPreset};
 use backlash::{Model, State};
 use std::path::PathBuf;
-use std::time::Duration;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum View {
@@ -100,7 +99,6 @@ pub enum Popup {
 /// What the status line says.
 #[derive(Debug, Clone, Default)]
 pub struct Status {
-    pub ran: Option<(String, Duration)>,
     pub error: Option<String>,
     /// The lane whose work failed (its next result clears the error).
     pub error_lane: Option<Lane>,
@@ -270,9 +268,6 @@ impl App {
     /// Timings blanked, so frames do not depend on the machine's speed (snapshots).
     #[cfg(test)]
     pub fn blank_timings(&mut self) {
-        if let Some((_, took)) = &mut self.status.ran {
-            *took = Duration::ZERO;
-        }
         self.results.blank_timings();
     }
 

@@ -14,6 +14,7 @@ use backlash::compare::{deviation, Comparison};
 use backlash::response::{FrequencyResponse, Landmark, SweepPoint};
 use backlash::State;
 use std::collections::VecDeque;
+use std::time::Duration;
 
 /// The last results for a few keys, oldest dropped first.
 #[derive(Debug, Clone)]
@@ -69,9 +70,10 @@ struct LaneState {
 #[derive(Debug, Clone)]
 pub struct Results {
     lanes: [LaneState; 4],
-    mains: Cache<PointKey, MainResult>,
+    /// Point results, each with how long it took.
+    mains: Cache<PointKey, (MainResult, Duration)>,
     last_main: Option<PointKey>,
-    compares: Cache<CompareKey, Vec<Comparison>>,
+    compares: Cache<CompareKey, (Vec<Comparison>, Duration)>,
     last_compare: Option<CompareKey>,
     curves: Cache<CurveKey, CurveEntry>,
     /// The points of the sweep the curve lane runs.
@@ -105,8 +107,12 @@ impl Default for Results {
 impl Results {
     #[cfg(test)]
     pub fn blank_timings(&mut self) {
-        for (_, rows) in self.compares.iter_mut() {
+        for (_, (rows, took)) in self.compares.iter_mut() {
             rows.iter_mut().for_each(|r| r.seconds = 0.0);
+            *took = Duration::ZERO;
+        }
+        for (_, (_, took)) in self.mains.iter_mut() {
+            *took = Duration::ZERO;
         }
     }
 
@@ -211,7 +217,7 @@ impl App {
     #[cfg(test)]
     pub fn replace_comparison(&mut self, rows: Vec<Comparison>) {
         let key = self.compare_key();
-        self.results.compares.insert(key, rows);
+        self.results.compares.insert(key, (rows, Duration::ZERO));
     }
 
     /// The lanes that `jobs` would ask for work now (without asking).
@@ -276,13 +282,11 @@ impl App {
         let r = &mut self.results;
         match msg.payload {
             Payload::Main(key, result) => {
-                self.status.ran = Some((result.method.clone(), msg.elapsed));
-                r.mains.insert(key.clone(), *result);
+                r.mains.insert(key.clone(), (*result, msg.elapsed));
                 r.last_main = Some(key);
             }
             Payload::Compare(key, rows) => {
-                self.status.ran = Some(("all methods".into(), msg.elapsed));
-                r.compares.insert(key.clone(), rows);
+                r.compares.insert(key.clone(), (rows, msg.elapsed));
                 r.last_compare = Some(key);
             }
             Payload::SweepPoint(p) => {
@@ -372,10 +376,21 @@ impl App {
     /// the last one of the same method (see `main_is_current`).
     pub fn main_result(&self) -> Option<&MainResult> {
         let key = self.point_key();
-        self.results.mains.get(&key).or_else(|| {
+        let held = self.results.mains.get(&key).or_else(|| {
             let last = self.results.last_main.as_ref().filter(|k| k.method.name() == key.method.name())?;
             self.busy(Lane::Point).then(|| self.results.mains.get(last)).flatten()
-        })
+        });
+        held.map(|(r, _)| r)
+    }
+
+    /// What the result shown took to compute: (what, how long), for the current inputs only.
+    pub fn ran(&self) -> Option<(String, Duration)> {
+        if self.view == View::Compare {
+            let (_, took) = self.results.compares.get(&self.compare_key())?;
+            return Some(("all methods".into(), *took));
+        }
+        let (main, took) = self.results.mains.get(&self.point_key())?;
+        Some((main.method.clone(), *took))
     }
     pub fn main_is_current(&self) -> bool {
         self.results.mains.get(&self.point_key()).is_some()
@@ -385,7 +400,7 @@ impl App {
     pub fn comparison(&self) -> Option<&[Comparison]> {
         let now = self.results.compares.get(&self.compare_key());
         let last = || self.results.last_compare.as_ref().and_then(|k| self.results.compares.get(k));
-        now.or_else(|| self.busy(Lane::Point).then(last).flatten()).map(Vec::as_slice)
+        now.or_else(|| self.busy(Lane::Point).then(last).flatten()).map(|(rows, _)| rows.as_slice())
     }
     pub fn comparison_is_current(&self) -> bool {
         self.results.compares.get(&self.compare_key()).is_some()

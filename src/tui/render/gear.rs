@@ -106,7 +106,7 @@ fn draw_periodic(
     app: &App,
     screen: &mut Screen,
     area: Rect,
-    (name, title, note): (&'static str, &str, String),
+    (name, title, short, note): (&'static str, &str, &str, String),
     f: &dyn Fn(f64) -> f64,
 ) {
     let theme = app.theme();
@@ -115,6 +115,7 @@ fn draw_periodic(
         (0..=SAMPLES).map(|i| period * i as f64 / SAMPLES as f64).map(|t| (t, f(t))).collect();
     let (x, y) = extent(points.iter().copied());
     let plot = Plot::new(name, vec![title.to_string(), note, "one period".into()])
+        .short(short)
         .x(Axis::fit(x.0, x.1).title("t"))
         .y(Axis::fit(y.0.min(0.0), y.1.max(0.0)))
         .series(Series::new("", theme.series_color(1), Mark::Line(Stroke::Solid), points));
@@ -135,9 +136,9 @@ pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
         }
     };
     let z = format!("z = {}", model.mesh_order);
-    draw_periodic(frame, app, screen, top, ("mesh", "Mesh stiffness k(t)", kind), &|t| model.mesh_stiffness(t));
+    draw_periodic(frame, app, screen, top, ("mesh", "Mesh stiffness k(t)", "k(t)", kind), &|t| model.mesh_stiffness(t));
     let note = if model.transmission_error.is_empty() { "none".to_string() } else { z };
-    draw_periodic(frame, app, screen, bottom, ("error", "Transmission error e(t)", note), &|t| {
+    draw_periodic(frame, app, screen, bottom, ("error", "Transmission error e(t)", "e(t)", note), &|t| {
         model.transmission_error_at(t)[0]
     });
 }

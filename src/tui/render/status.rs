@@ -13,7 +13,7 @@ pub fn draw_status(frame: &mut Frame, app: &App, area: Rect) {
     let theme = app.theme();
     let status = app.status();
     let mut parts: Vec<(String, ratatui::style::Color)> = Vec::new();
-    if let Some((method, took)) = &status.ran {
+    if let Some((method, took)) = &app.ran() {
         let ms = fit_digits(took.as_secs_f64() * 1e3, 7, 2).unwrap_or_default();
         parts.push((format!(" {method} ran in {ms} ms"), theme.ok));
     }

@@ -148,7 +148,7 @@ pub fn draw(buf: &mut Buffer, area: Rect, theme: &Theme, columns: &[Column], row
         buf.set_string(start, area.y, header, theme.title());
     }
     let mut y = area.y + 1;
-    for row in rows {
+    for (k, row) in rows.iter().enumerate() {
         if y >= area.bottom() {
             break;
         }
@@ -170,7 +170,9 @@ pub fn draw(buf: &mut Buffer, area: Rect, theme: &Theme, columns: &[Column], row
             Err(error) => {
                 let start = starts.get(1).copied().unwrap_or(area.x + label_width as u16 + 1);
                 let room = area.right().saturating_sub(start) as usize;
-                let lines = wrap(error, room, (area.bottom() - y) as usize);
+                // The rows after it keep a line each.
+                let later = (rows.len() - k - 1) as u16;
+                let lines = wrap(error, room, area.bottom().saturating_sub(y + later).max(1) as usize);
                 for line in lines {
                     buf.set_string(start, y, line, theme.fg(theme.error));
                     y += 1;
