@@ -169,7 +169,9 @@ fn draw_orbits(frame: &mut Frame, app: &App, screen: &mut Screen, rows: &[Compar
         })
         .collect();
     let (x, y) = extent(series.iter().flat_map(|s| s.points.iter().copied()));
-    let mut plot = Plot::new("compare", vec!["Steady orbits d(t)".to_string(), "two periods".to_string()])
+    let updating = if app.comparison_is_current() { "" } else { "updating…" };
+    let title = vec!["Steady orbits d(t)".to_string(), updating.into(), "two periods".to_string()];
+    let mut plot = Plot::new("compare", title)
         .short("Orbits")
         .x(Axis::fit(x.0, x.1).title("t"))
         .y(Axis::fit(y.0, y.1))

@@ -61,22 +61,32 @@ pub fn groups(app: &App) -> Vec<Vec<Item>> {
         }
     };
     // The folds and jumps of the selected method's frequency response.
-    let marks = app.landmarks();
-    let complete = app.curve().is_some_and(|c| c.response.is_some());
-    let mut curve = Vec::new();
-    for (label, kind) in
-        [("folds", LandmarkKind::Fold), ("jumps", LandmarkKind::Jump), ("doublings", LandmarkKind::PeriodDoubling)]
-    {
-        let mut list: Vec<f64> = marks.iter().filter(|m| m.kind == kind).map(|m| m.omega).collect();
-        // Both sweeps jump at the same step: once.
-        list.dedup();
-        if !complete {
-            curve.push(text(label, &["pending"]));
-        } else if !list.is_empty() || kind != LandmarkKind::PeriodDoubling {
-            curve.push(Item { label, value: Value::Numbers(list) });
+    let shown = app.curve();
+    let curve = match (shown.and_then(|c| c.response), shown.and_then(|c| c.error)) {
+        (Some(_), _) => {
+            let marks = app.landmarks();
+            let mut curve = Vec::new();
+            for (label, kind) in [
+                ("folds", LandmarkKind::Fold),
+                ("jumps", LandmarkKind::Jump),
+                ("doublings", LandmarkKind::PeriodDoubling),
+            ] {
+                let mut list: Vec<f64> = marks.iter().filter(|m| m.kind == kind).map(|m| m.omega).collect();
+                // Both sweeps jump at the same step: once.
+                list.dedup();
+                if !list.is_empty() || kind != LandmarkKind::PeriodDoubling {
+                    curve.push(Item { label, value: Value::Numbers(list) });
+                }
+            }
+            curve
         }
+        (None, Some(_)) => vec![text("", &["no frequency response (see its chart)"])],
+        (None, None) if app.busy(Lane::Curve) => vec![text("folds, jumps", &["after the sweep"])],
+        (None, None) => Vec::new(),
+    };
+    if !curve.is_empty() {
+        out.insert(out.len().min(4), curve);
     }
-    out.insert(out.len().min(4), curve);
     out
 }
 

@@ -45,7 +45,8 @@ pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
     } else {
         String::new()
     };
-    let plot = Plot::new("spectrum", vec!["Spectrum |D|".to_string(), half, note.to_string()])
+    let updating = if app.main_is_current() { "" } else { "updating…" };
+    let plot = Plot::new("spectrum", vec!["Spectrum |D|".to_string(), updating.into(), half, note.to_string()])
         .short("|D|")
         .x(Axis::fixed([0.0, top_order as f64 + 0.5]).ticks(orders))
         .y(Axis::decades(floor, biggest))

@@ -20,8 +20,14 @@ fn work_is_asked_only_when_needed() {
     focus_on(&mut a, "ω");
     press(&mut a, KeyCode::Right);
     assert_eq!(a.needs(), [Lane::Point]);
+    // While the lane works, the last result stays, marked as not current.
+    let _ = a.jobs();
+    assert!(!a.main_is_current() && a.main_result().is_some());
+    let text = frame(&a, 120, 40);
+    assert!(text.contains("updating…"), "{text}");
     press(&mut a, KeyCode::Left);
-    assert!(a.needs().is_empty(), "back where it was: held");
+    let _ = a.jobs();
+    assert!(a.needs().is_empty() && a.main_is_current(), "back where it was: held");
     // A step at a bound changes nothing and asks nothing.
     focus_on(&mut a, "C");
     for _ in 0..12 {
