@@ -40,11 +40,10 @@ pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
         .collect();
     let note = if main.full_spectrum { "" } else { "main components only" };
     let sub = main.steady.subharmonic_half.amplitude;
-    let half = if sub > 1e-9 * main.steady.harmonics[0].amplitude.max(1e-300) {
-        fit(sub, 9).map_or(String::new(), |t| format!("ω/2 {t}"))
-    } else {
-        String::new()
-    };
+    // Against the largest line: with the excitation at 2w and up, the w line is round-off too.
+    let largest = main.steady.harmonics.iter().map(|l| l.amplitude).fold(1e-300, f64::max);
+    let half =
+        if sub > 1e-9 * largest { fit(sub, 9).map_or(String::new(), |t| format!("ω/2 {t}")) } else { String::new() };
     let updating = if app.main_is_current() { "" } else { "updating…" };
     let plot = Plot::new("spectrum", vec!["Spectrum |D|".to_string(), updating.into(), half, note.to_string()])
         .short("|D|")
