@@ -19,8 +19,13 @@ pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
     let theme = app.theme();
     let w = app.model().omega;
     let s = &main.spectrum;
-    // Harmonics 0..=K of w on the x axis, labelled at each k w.
-    let top_order = if area.width >= 40 { 8 } else { 5 };
+    // Harmonics 0..=K of w on the x axis, labelled at each k w, past the highest order
+    // that drives the motion (an excitation harmonic, or the mesh's e(t) terms).
+    let model = app.model();
+    let driven = model.harmonics.iter().map(|h| h.order).max().unwrap_or(1);
+    let mesh = model.transmission_error.iter().map(|t| t.order * model.mesh_order).max().unwrap_or(0);
+    let base = if area.width >= 40 { 8 } else { 5 };
+    let top_order = (base as u32).max(driven.max(mesh) + 1) as usize;
     let biggest = s.amplitudes.iter().skip(1).cloned().fold(1e-300, f64::max).log10().ceil() as i32;
     let floor = biggest - DECADES;
     let bars: Vec<(f64, f64)> = s
@@ -35,12 +40,12 @@ pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
         .collect();
     let note = if main.full_spectrum { "" } else { "main components only" };
     let sub = main.steady.subharmonic_half.amplitude;
-    let half = if sub > 1e-9 * main.steady.harmonics[0].amplitude.max(1e-300) {
-        fit(sub, 9).map_or(String::new(), |t| format!("ω/2 {t}"))
-    } else {
-        String::new()
-    };
-    let plot = Plot::new("spectrum", vec!["Spectrum |D|".to_string(), half, note.to_string()])
+    // Against the largest line: with the excitation at 2w and up, the w line is round-off too.
+    let largest = main.steady.harmonics.iter().map(|l| l.amplitude).fold(1e-300, f64::max);
+    let half =
+        if sub > 1e-9 * largest { fit(sub, 9).map_or(String::new(), |t| format!("ω/2 {t}")) } else { String::new() };
+    let updating = if app.main_is_current() { "" } else { "updating…" };
+    let plot = Plot::new("spectrum", vec!["Spectrum |D|".to_string(), updating.into(), half, note.to_string()])
         .short("|D|")
         .x(Axis::fixed([0.0, top_order as f64 + 0.5]).ticks(orders))
         .y(Axis::decades(floor, biggest))
