@@ -48,12 +48,41 @@ impl Axis {
         Ok(Axis { key: parameter(key)?.key, from, to, points })
     }
 
+    /// `KEY=FROM:TO:POINTS` (or `KEY:FROM:TO:POINTS`), as `--x omega=0.2:2:200` is written.
+    pub fn parse(text: &str) -> Result<Axis> {
+        let parts: Vec<&str> = match text.split_once('=') {
+            Some((key, range)) => std::iter::once(key).chain(range.split(':')).collect(),
+            None => text.split(':').collect(),
+        };
+        let [key, from, to, points] = parts[..] else {
+            return Err(Error::Input(format!("`{text}`: expected KEY=FROM:TO:POINTS (as omega=0.2:2:200)")));
+        };
+        let value = |what: &str, v: &str| {
+            v.trim().parse::<f64>().map_err(|_| Error::Input(format!("`{text}`: {what} `{v}` is not a number")))
+        };
+        let points = points
+            .trim()
+            .parse()
+            .map_err(|_| Error::Input(format!("`{text}`: points `{points}` is not a whole number")))?;
+        Axis::new(key.trim(), value("from", from)?, value("to", to)?, points)
+    }
+
     /// The values in increasing order, spaced as a sweep's frequencies are.
     pub fn values(&self) -> Vec<f64> {
         if self.points == 1 {
             return vec![self.from];
         }
         (0..self.points).map(|i| self.from + (self.to - self.from) * i as f64 / (self.points - 1) as f64).collect()
+    }
+
+    /// The place of the value nearest `v` (the ends for values beyond them).
+    pub fn nearest(&self, v: f64) -> usize {
+        let steps = (self.points.max(2) - 1) as f64;
+        let t = if self.to != self.from { (v - self.from) / (self.to - self.from) } else { 0.0 };
+        if t.is_nan() {
+            return 0;
+        }
+        ((t * steps).round().max(0.0) as usize).min(self.points.max(1) - 1)
     }
 
     /// The range and count on their own; `name` (x or y) starts the message.
@@ -72,6 +101,14 @@ impl Axis {
             )));
         }
         Ok(())
+    }
+}
+
+/// `KEY=FROM:TO:POINTS` with the numbers in their shortest round-trip form (what
+/// [`Axis::parse`] reads back to the same axis).
+impl std::fmt::Display for Axis {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}={:?}:{:?}:{}", self.key, self.from, self.to, self.points)
     }
 }
 

@@ -161,6 +161,8 @@ pub enum ViewArg {
     Bifurcation,
     /// The gear pair: fs(d) with its fits, k(t) and e(t).
     Gear,
+    /// The parameter map over w and the mean force (60 x 30 cells).
+    Map,
     Help,
     Presets,
 }

@@ -1,7 +1,7 @@
 //! The headless command line: the same library calls the view makes.
 
 pub mod args;
-mod map;
+pub mod map;
 mod output;
 mod progress;
 
@@ -472,6 +472,7 @@ pub fn run(command: Command) -> Result<()> {
                 ViewArg::Poincare => RenderView::Poincare,
                 ViewArg::Bifurcation => RenderView::Bifurcation,
                 ViewArg::Gear => RenderView::Gear,
+                ViewArg::Map => RenderView::Map,
                 ViewArg::Help => RenderView::Help,
                 ViewArg::Presets => RenderView::Presets,
             };

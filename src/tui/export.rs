@@ -118,6 +118,24 @@ fn files(app: &App) -> Result<Vec<(String, String)>> {
             }
             out.push(("bifurcation".into(), text));
         }
+        View::Map => {
+            let Some(rows) = app.map_rows().filter(|r| !r.is_empty()) else { anyhow::bail!("nothing to export yet") };
+            let mut text = String::new();
+            if let Some(map) = app.map_view() {
+                let (x, y, direction) = (&map.spec.x, &map.spec.y, map.spec.direction.as_str());
+                let _ = writeln!(text, "# map: x {x} y {y} direction {direction}");
+            }
+            if !app.map_complete() {
+                let _ = writeln!(
+                    text,
+                    "# incomplete: {} of {} rows",
+                    rows.len(),
+                    app.map_view().map_or(0, |m| m.spec.rows())
+                );
+            }
+            text.push_str(&crate::cli::map::cells_csv(rows, &backlash::map::Measure::ALL));
+            out.push(("map".into(), text));
+        }
         View::Main | View::Gear => {
             let Some(main) = app.main_result() else { anyhow::bail!("nothing to export yet") };
             let mut time = String::from("t,d,v\n");

@@ -7,7 +7,9 @@ mod mirror;
 
 use super::jobs::{self, CurveResult, Job, Lane, Msg, Payload, Request};
 use super::App;
-use mirror::{compare_f, comparison, main_f, main_result, states, AttractorF, ColumnF, CompareF, MainF, ResponseF};
+use mirror::{
+    compare_f, comparison, main_f, main_result, states, AttractorF, ColumnF, CompareF, MainF, MapRowF, ResponseF,
+};
 use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
 use std::time::Duration;
@@ -21,6 +23,7 @@ enum PayloadF {
     Attractors(Vec<AttractorF>),
     Section(Vec<[f64; 2]>),
     Diagram(Vec<ColumnF>),
+    Map(Vec<MapRowF>),
     Failed(usize, String),
 }
 
@@ -34,7 +37,7 @@ impl Fixture {
     /// diagram as one message).
     pub fn record(messages: &[Msg]) -> Fixture {
         let mut out = Vec::new();
-        let (mut section, mut diagram) = (Vec::new(), Vec::new());
+        let (mut section, mut diagram, mut map) = (Vec::new(), Vec::new(), Vec::new());
         for m in messages {
             let ms = mirror::r(m.elapsed.as_secs_f64() * 1e3);
             match &m.payload {
@@ -48,8 +51,12 @@ impl Fixture {
                 }
                 Payload::SectionPoints(points) => section.extend(states(points)),
                 Payload::DiagramColumn(c) => diagram.push(ColumnF::of(c)),
+                Payload::MapRow(row) => map.push(MapRowF::of(row)),
                 Payload::Done if m.lane == Lane::Map && !section.is_empty() => {
                     out.push((PayloadF::Section(std::mem::take(&mut section)), ms))
+                }
+                Payload::Done if m.lane == Lane::Map && !map.is_empty() => {
+                    out.push((PayloadF::Map(std::mem::take(&mut map)), ms))
                 }
                 Payload::Done if m.lane == Lane::Map => out.push((PayloadF::Diagram(std::mem::take(&mut diagram)), ms)),
                 Payload::Failed(e) => out.push((PayloadF::Failed(m.lane.index(), e.clone()), ms)),
@@ -69,7 +76,7 @@ impl Fixture {
                 PayloadF::Main(_) | PayloadF::Compare(_) => Lane::Point,
                 PayloadF::Response(_) => Lane::Curve,
                 PayloadF::Attractors(_) => Lane::Attractors,
-                PayloadF::Section(_) | PayloadF::Diagram(_) => Lane::Map,
+                PayloadF::Section(_) | PayloadF::Diagram(_) | PayloadF::Map(_) => Lane::Map,
                 PayloadF::Failed(lane, _) => Lane::ALL[*lane],
             };
             // A result the app holds already has no job: nothing to replay.
@@ -100,6 +107,12 @@ impl Fixture {
                 (PayloadF::Diagram(columns), Request::Diagram(_)) => {
                     for c in columns {
                         send(Payload::DiagramColumn(c.column()));
+                    }
+                    send(Payload::Done);
+                }
+                (PayloadF::Map(rows), Request::ParameterMap(_)) => {
+                    for row in rows {
+                        send(Payload::MapRow(row.row()));
                     }
                     send(Payload::Done);
                 }

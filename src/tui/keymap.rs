@@ -29,6 +29,13 @@ pub enum Action {
     Gear,
     /// Open the attractor finder.
     Attractors,
+    /// The parameter map view, and back.
+    MapView,
+    /// Move the map's cursor a cell, or five.
+    MoveCursor,
+    MoveCursorFar,
+    /// The next or previous measure of the map.
+    Measure,
     /// Move w to the next or previous fold or jump.
     Landmark,
     /// Start from rest.
@@ -50,6 +57,8 @@ pub enum Action {
     Accept,
     /// Delete the last typed character.
     Erase,
+    /// Delete all the typed text.
+    EraseAll,
 }
 
 /// How a binding recognises a key event.
@@ -218,6 +227,13 @@ pub const MAIN: &[Binding] = &[
         Some(("b", "bifurcation")),
     ),
     bind(
+        &[Char('m')],
+        Action::MapView,
+        "m",
+        "map: the steady state over ω and the selected parameter (rattle regime, amplitude, ...), and back",
+        Some(("m", "map")),
+    ),
+    bind(
         &[Char('g')],
         Action::Gear,
         "g",
@@ -251,6 +267,79 @@ pub const MAIN: &[Binding] = &[
     bind(&[Char('?')], Action::Help, "?", "help: every key", Some(("?", "help"))),
     bind(&[Char('q')], Action::Quit, "q", "quit", Some(("q", "quit"))),
     bind(&[Plain(KeyCode::Esc)], Action::Close, "Esc", "close a popup or an error box (never quits)", None),
+    bind(&[Ctrl('c')], Action::Quit, "Ctrl-C", "quit, from anywhere", None),
+];
+
+/// The map view: the cursor has the arrows.
+pub const MAP: &[Binding] = &[
+    bind(
+        &[
+            Plain(KeyCode::Up),
+            Plain(KeyCode::Down),
+            Plain(KeyCode::Left),
+            Plain(KeyCode::Right),
+            Char('k'),
+            Char('j'),
+            Char('h'),
+            Char('l'),
+        ],
+        Action::MoveCursor,
+        "← → ↑ ↓ h l k j",
+        "move the cursor a cell",
+        Some(("←→↑↓", "cursor")),
+    ),
+    bind(
+        &[
+            Modified(KeyCode::Up),
+            Modified(KeyCode::Down),
+            Modified(KeyCode::Left),
+            Modified(KeyCode::Right),
+            Char('K'),
+            Char('J'),
+            Char('H'),
+            Char('L'),
+        ],
+        Action::MoveCursorFar,
+        "⇧ arrows, H L K J",
+        "move it five cells",
+        None,
+    ),
+    bind(
+        &[Plain(KeyCode::Enter)],
+        Action::Accept,
+        "⏎",
+        "the main view at the cursor's cell (ω and the map's parameter set to its values)",
+        Some(("⏎", "go there")),
+    ),
+    bind(&[Char('v'), Char('V')], Action::Measure, "v V", "the next or previous measure", Some(("v", "measure"))),
+    bind(
+        &[Char('=')],
+        Action::Type,
+        "=",
+        "type the axes, x then y, as on the command line (omega=0.2:2:60 mean_force=0:0.02:30)",
+        Some(("=", "axes")),
+    ),
+    bind(&[Digit], Action::Method, "1-5", "method (the map is computed with it)", None),
+    bind(
+        &[Plain(KeyCode::Tab), Any(KeyCode::BackTab)],
+        Action::CycleMethod,
+        "Tab ⇧Tab",
+        "the next or previous method",
+        None,
+    ),
+    bind(&[Char('p')], Action::Presets, "p", "preset picker", None),
+    bind(&[Char('t')], Action::Theme, "t", "next colour theme", None),
+    bind(&[Char('e')], Action::Export, "e", "export the map as CSV: every measure of every cell", None),
+    bind(&[Char('?')], Action::Help, "?", "help: every key", Some(("?", "help"))),
+    bind(&[Char('m')], Action::MapView, "m", "back to the main view", None),
+    bind(
+        &[Plain(KeyCode::Esc)],
+        Action::Close,
+        "Esc",
+        "stop a map under way (its rows stay), else back to the main view",
+        Some(("esc", "stop/back")),
+    ),
+    bind(&[Char('q')], Action::Quit, "q", "quit", Some(("q", "quit"))),
     bind(&[Ctrl('c')], Action::Quit, "Ctrl-C", "quit, from anywhere", None),
 ];
 
@@ -327,6 +416,7 @@ pub const INPUT: &[Binding] = &[
     bind(&[Plain(KeyCode::Enter)], Action::Accept, "⏎", "apply", Some(("⏎", "apply"))),
     bind(&[Plain(KeyCode::Esc)], Action::Close, "Esc", "cancel", Some(("esc", "cancel"))),
     bind(&[Plain(KeyCode::Backspace)], Action::Erase, "⌫", "delete a character", None),
+    bind(&[Ctrl('u')], Action::EraseAll, "Ctrl-U", "delete the whole line", None),
 ];
 
 /// True for the trigger of a pair that moves forward: down, right, PgDn, End, Tab.
@@ -335,7 +425,7 @@ pub fn forward(trigger: Trigger) -> bool {
         trigger,
         Plain(KeyCode::Down | KeyCode::Right | KeyCode::PageDown | KeyCode::End | KeyCode::Tab)
             | Modified(KeyCode::Right)
-            | Char('j' | 'l' | 'L' | ']')
+            | Char('j' | 'l' | 'L' | ']' | 'v')
     )
 }
 
@@ -344,11 +434,11 @@ pub fn lookup(map: &'static [Binding], key: &KeyEvent) -> Option<(&'static Bindi
     map.iter().find_map(|b| b.triggers.iter().find(|t| t.matches(key)).map(|t| (b, *t)))
 }
 
-/// The README's key table (markdown), made from the main keymap.
+/// A README key table (markdown), made from a keymap.
 #[cfg(test)]
-pub fn markdown_table() -> String {
+pub fn markdown_table(keys: &[Binding]) -> String {
     let mut out = String::from("| key | what |\n| --- | --- |\n");
-    for b in MAIN {
+    for b in keys {
         out.push_str(&format!("| {} | {} |\n", b.keys, b.words));
     }
     out
@@ -361,13 +451,15 @@ mod tests {
     #[test]
     fn the_readme_key_table_is_the_keymap() {
         let readme = include_str!("../../README.md");
-        let table = markdown_table();
-        assert!(readme.contains(&table), "README.md must hold this key table (from src/tui/keymap.rs):\n{table}");
+        for (name, keys) in [("MAIN", MAIN), ("MAP", MAP)] {
+            let table = markdown_table(keys);
+            assert!(readme.contains(&table), "README.md must hold this key table (keymap::{name}):\n{table}");
+        }
     }
 
     #[test]
     fn every_trigger_reaches_its_own_binding() {
-        for map in [MAIN, HELP, PICKER, ATTRACTORS, CONFIRM, INPUT] {
+        for map in [MAIN, MAP, HELP, PICKER, ATTRACTORS, CONFIRM, INPUT] {
             for b in map {
                 for t in b.triggers {
                     let key = match *t {

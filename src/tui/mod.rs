@@ -191,6 +191,7 @@ pub enum RenderView {
     Poincare,
     Bifurcation,
     Gear,
+    Map,
     Help,
     Presets,
 }
@@ -229,6 +230,7 @@ pub fn render_frame(request: &RenderRequest) -> Result<String> {
         RenderView::Poincare => app.set_view(View::Poincare),
         RenderView::Bifurcation => app.set_view(View::Bifurcation),
         RenderView::Gear => app.set_view(View::Gear),
+        RenderView::Map => app.set_view(View::Map),
         RenderView::Help => app.open_help(),
         RenderView::Presets => app.open_presets(),
     }

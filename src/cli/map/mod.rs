@@ -11,7 +11,7 @@ mod header;
 
 use super::args::{Format, MapArgs, MergeArgs, MethodArgs, OutputArgs, RowDirection};
 use super::progress::Progress;
-use super::{build_preset, number, parse_state};
+use super::{build_preset, parse_state};
 use crate::files::Destination;
 use crate::plot::{self, Target};
 use anyhow::{bail, Context, Result};
@@ -25,24 +25,21 @@ use std::io::{BufRead, IsTerminal, Write};
 
 /// `KEY=FROM:TO:POINTS` (or `KEY:FROM:TO:POINTS`); `what` names the option.
 fn parse_axis(text: &str, what: &str) -> Result<Axis> {
-    let parts: Vec<&str> = match text.split_once('=') {
-        Some((key, range)) => std::iter::once(key).chain(range.split(':')).collect(),
-        None => text.split(':').collect(),
-    };
-    let [key, from, to, points] = parts[..] else {
-        bail!("{what} `{text}`: expected KEY=FROM:TO:POINTS (as omega=0.2:2:200)");
-    };
-    let points: usize = points
-        .trim()
-        .parse()
-        .map_err(|_| anyhow::anyhow!("{what} `{text}`: points `{points}` is not a whole number"))?;
-    let axis =
-        Axis::new(key.trim(), number(from, &format!("{what} from"))?, number(to, &format!("{what} to"))?, points)?;
-    Ok(axis)
+    Axis::parse(text).map_err(|e| anyhow::anyhow!("{what} {e}"))
 }
 
 fn axis_text(a: &Axis) -> String {
-    format!("{}={:?}:{:?}:{}", a.key, a.from, a.to, a.points)
+    a.to_string()
+}
+
+/// A map's cells as the CSV `map` writes (the column line, then one line per cell), for the
+/// view's export.
+pub fn cells_csv(rows: &[map::MapRow], measures: &[Measure]) -> String {
+    let mut out = format!("{}\n", columns_of(measures));
+    for row in rows {
+        out.push_str(&row_text(row, measures));
+    }
+    out
 }
 
 /// The measures of `--measure`; amplitude, period and regime by default.

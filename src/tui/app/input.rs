@@ -3,18 +3,29 @@
 
 use super::{App, Popup, View};
 use crate::tui::keymap::{self, Action, Trigger};
-use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyEventKind};
+use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyEventKind, KeyModifiers};
 
 impl App {
     /// The keymap of whatever has the keys now.
+    /// The keys of the view under any popup (the help lists them).
+    pub fn view_keymap(&self) -> &'static [keymap::Binding] {
+        if self.view == View::Map {
+            keymap::MAP
+        } else {
+            keymap::MAIN
+        }
+    }
+
     pub fn keymap(&self) -> &'static [keymap::Binding] {
         match &self.popup {
-            None => keymap::MAIN,
+            None => self.view_keymap(),
             Some(Popup::Help { .. }) => keymap::HELP,
             Some(Popup::Presets { .. }) => keymap::PICKER,
             Some(Popup::Attractors { .. }) => keymap::ATTRACTORS,
             Some(Popup::Overwrite { .. }) => keymap::CONFIRM,
-            Some(Popup::Input { .. } | Popup::SaveAs { .. } | Popup::Add { .. }) => keymap::INPUT,
+            Some(Popup::Input { .. } | Popup::SaveAs { .. } | Popup::Add { .. } | Popup::MapAxes { .. }) => {
+                keymap::INPUT
+            }
         }
     }
 
@@ -26,8 +37,12 @@ impl App {
         match self.popup.clone() {
             None => {
                 self.status.message = None;
-                if let Some((binding, trigger)) = found {
-                    self.main_action(binding.action, trigger, &key);
+                match found {
+                    Some((binding, trigger)) if self.view == View::Map => {
+                        self.map_action(binding.action, trigger, &key)
+                    }
+                    Some((binding, trigger)) => self.main_action(binding.action, trigger, &key),
+                    None => {}
                 }
             }
             Some(popup) => self.popup_key(popup, found.map(|(b, t)| (b.action, t)), &key),
@@ -82,6 +97,7 @@ impl App {
             Action::Poincare => self.toggle_view(View::Poincare),
             Action::Bifurcation => self.toggle_view(View::Bifurcation),
             Action::Gear => self.toggle_view(View::Gear),
+            Action::MapView => self.toggle_map(),
             Action::Attractors => self.find_attractors(),
             Action::Landmark => self.jump_to_landmark(sign),
             Action::Rest => {
@@ -113,7 +129,39 @@ impl App {
             Action::Help => self.open_help(),
             // Esc with no popup open: an error box closes, nothing quits.
             Action::Close => self.status.error = None,
-            Action::Accept | Action::Erase => {}
+            Action::Accept
+            | Action::Erase
+            | Action::EraseAll
+            | Action::MoveCursor
+            | Action::MoveCursorFar
+            | Action::Measure => {}
+        }
+    }
+
+    /// The map view's keys: the cursor, the measure, the axes; the rest as in the main view.
+    fn map_action(&mut self, action: Action, trigger: Trigger, key: &KeyEvent) {
+        let step = |far: bool| if far { 5 } else { 1 };
+        match action {
+            Action::MoveCursor | Action::MoveCursorFar => {
+                let n = step(action == Action::MoveCursorFar);
+                let (dx, dy) = match key.code {
+                    KeyCode::Left | KeyCode::Char('h' | 'H') => (-n, 0),
+                    KeyCode::Right | KeyCode::Char('l' | 'L') => (n, 0),
+                    // Up is towards larger y, as the map is drawn.
+                    KeyCode::Up | KeyCode::Char('k' | 'K') => (0, n),
+                    _ => (0, -n),
+                };
+                self.move_cursor(dx, dy);
+            }
+            Action::Measure => self.cycle_measure(if keymap::forward(trigger) { 1 } else { -1 }),
+            Action::Accept => self.go_to_cell(),
+            Action::Type => self.ask_axes(),
+            Action::Close => {
+                if self.status.error.take().is_none() {
+                    self.close_map();
+                }
+            }
+            other => self.main_action(other, trigger, key),
         }
     }
 
@@ -162,7 +210,7 @@ impl App {
                 Some((Action::Select | Action::Page, trigger)) => {
                     let step = if matches!(action, Some((Action::Page, _))) { 10 } else { 1 };
                     let scroll = if keymap::forward(trigger) { scroll + step } else { scroll.saturating_sub(step) };
-                    self.popup = Some(Popup::Help { scroll: scroll.min(keymap::MAIN.len()) });
+                    self.popup = Some(Popup::Help { scroll: scroll.min(self.view_keymap().len()) });
                 }
                 _ => {}
             },
@@ -226,11 +274,15 @@ impl App {
                 }
                 _ => {}
             },
-            Popup::Input { mut text } | Popup::SaveAs { mut text } | Popup::Add { mut text, .. } => {
+            Popup::Input { mut text }
+            | Popup::SaveAs { mut text }
+            | Popup::Add { mut text, .. }
+            | Popup::MapAxes { mut text } => {
                 let open = self.popup.clone();
                 let wrap = |text: String| match &open {
                     Some(Popup::SaveAs { .. }) => Popup::SaveAs { text },
                     Some(Popup::Add { group, .. }) => Popup::Add { group: *group, text },
+                    Some(Popup::MapAxes { .. }) => Popup::MapAxes { text },
                     _ => Popup::Input { text },
                 };
                 match action.map(|(a, _)| a) {
@@ -240,6 +292,7 @@ impl App {
                         match open {
                             Some(Popup::SaveAs { .. }) => self.save_as(&text),
                             Some(Popup::Add { group, .. }) => self.add_item(group, &text),
+                            Some(Popup::MapAxes { .. }) => self.set_axes(&text),
                             _ => self.apply_text(&text),
                         }
                     }
@@ -247,9 +300,12 @@ impl App {
                         text.pop();
                         self.popup = Some(wrap(text));
                     }
+                    Some(Action::EraseAll) => self.popup = Some(wrap(String::new())),
+                    // Ctrl and Alt chords are not text.
+                    _ if key.modifiers.intersects(KeyModifiers::CONTROL | KeyModifiers::ALT) => {}
                     _ => {
                         if let KeyCode::Char(c) = key.code {
-                            if !c.is_control() && text.len() < 64 {
+                            if !c.is_control() && text.len() < 96 {
                                 text.push(c);
                                 self.popup = Some(wrap(text));
                             }

@@ -4,9 +4,11 @@
 
 mod edit;
 mod input;
+mod map;
 mod mouse;
 mod results;
 
+pub use map::MapView;
 pub use results::Results;
 
 use super::jobs::Lane;
@@ -29,6 +31,8 @@ pub enum View {
     Bifurcation,
     /// The gear pair itself: fs(d) with its fits, k(t) and e(t).
     Gear,
+    /// The steady state over w and a second parameter, as a heat map.
+    Map,
 }
 
 impl View {
@@ -40,6 +44,7 @@ impl View {
             View::Poincare => "Poincaré",
             View::Bifurcation => "bifurc.",
             View::Gear => "gear",
+            View::Map => "map",
         }
     }
 
@@ -51,6 +56,7 @@ impl View {
             View::Poincare => "Poincaré (x)",
             View::Bifurcation => "bifurcation (b)",
             View::Gear => "gear pair (g)",
+            View::Map => "map (m)",
         }
     }
 }
@@ -93,6 +99,10 @@ pub enum Popup {
     /// The attractor finder: its progress, then the attractors found.
     Attractors {
         selected: usize,
+    },
+    /// Typing the map's two axes.
+    MapAxes {
+        text: String,
     },
 }
 
@@ -144,6 +154,8 @@ pub struct App {
     export_dir: PathBuf,
     /// A mouse drag on a slider's bar, or on a chart's frequency axis.
     dragging: Option<mouse::Drag>,
+    /// The parameter map, once its view was opened (for the loaded preset).
+    map: Option<MapView>,
 }
 
 impl App {
@@ -172,6 +184,7 @@ impl App {
             user_presets: setup.user_presets,
             export_dir: setup.export_dir,
             dragging: None,
+            map: None,
         };
         app.load_preset(setup.preset);
         app.status.message = None;
@@ -242,6 +255,11 @@ impl App {
     pub fn user_presets(&self) -> Option<&PathBuf> {
         self.user_presets.as_ref()
     }
+    #[cfg(test)]
+    pub fn set_export_dir(&mut self, dir: PathBuf) {
+        self.export_dir = dir;
+    }
+
     pub fn export_dir(&self) -> &PathBuf {
         &self.export_dir
     }
@@ -293,6 +311,9 @@ impl App {
     }
 
     pub fn set_view(&mut self, view: View) {
+        if view == View::Map && self.map.is_none() {
+            self.map = Some(self.new_map());
+        }
         self.view = view;
     }
 
@@ -324,6 +345,8 @@ impl App {
         self.preset = preset;
         self.rebuild_sliders();
         self.scale_epoch += 1;
+        // A map of the new parameters' own ranges.
+        self.map = (self.view == View::Map).then(|| self.new_map());
     }
 
     /// Opens the preset picker over the built-in and the user's presets; a user preset with a

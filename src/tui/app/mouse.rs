@@ -1,7 +1,7 @@
 //! The mouse: a click on a method tab selects it, on a parameter row focuses it, on its bar
 //! (or a drag along it) sets the value by position, the wheel steps it; a click or drag on a
 //! chart whose x axis is w (the frequency response, the compare view's responses, the
-//! bifurcation diagram) sets w there.
+//! bifurcation diagram) sets w there; on the map it moves the cursor.
 
 use super::App;
 use crate::tui::render::Screen;
@@ -15,6 +15,8 @@ pub enum Drag {
     Slider,
     /// The chart of this name (its x axis is w).
     Chart(&'static str),
+    /// The map's cursor.
+    Map,
 }
 
 /// Charts whose x axis is w.
@@ -56,11 +58,15 @@ impl App {
                 {
                     self.dragging = Some(Drag::Chart(plot.name));
                     self.drag_chart(screen, plot.name, column);
+                } else if screen.plots.iter().any(|p| p.name == "map" && inside(p.data, column, row)) {
+                    self.dragging = Some(Drag::Map);
+                    self.drag_map(screen, column, row);
                 }
             }
             MouseEventKind::Drag(MouseButton::Left) => match self.dragging {
                 Some(Drag::Slider) => self.drag_slider(screen, column),
                 Some(Drag::Chart(name)) => self.drag_chart(screen, name, column),
+                Some(Drag::Map) => self.drag_map(screen, column, row),
                 None => {}
             },
             MouseEventKind::Up(_) => self.dragging = None,
@@ -87,6 +93,16 @@ impl App {
             let value = sliders::bar_value(&slider, &self.values(), fraction);
             self.set_number(self.focus, value);
         }
+    }
+
+    /// The map's cursor to the grid point nearest the cell under the mouse.
+    fn drag_map(&mut self, screen: &Screen, column: u16, row: u16) {
+        let Some(plot) = screen.plots.iter().find(|p| p.name == "map") else { return };
+        let Some(spec) = self.map.as_ref().map(|m| m.spec.clone()) else { return };
+        let column = column.clamp(plot.data.x, plot.data.right().saturating_sub(1)) - plot.data.x;
+        let row = row.clamp(plot.data.y, plot.data.bottom().saturating_sub(1)) - plot.data.y;
+        let dot = 4.0 * row as f64 + 1.5;
+        self.place_cursor(spec.x.nearest(plot.x_at(column)), spec.y.nearest(plot.y_at_dot(dot)));
     }
 
     /// w at a column of a chart whose x axis is w.

@@ -6,11 +6,12 @@
 
 use super::{App, Popup, View};
 use crate::tui::jobs::{
-    AttractorKey, CompareKey, CurveKey, CurveResult, DiagramKey, Job, Lane, MainResult, MethodConfig, Msg, Payload,
-    PointKey, Request, SectionKey, ATTRACTOR_GRID,
+    AttractorKey, CompareKey, CurveKey, CurveResult, DiagramKey, Job, Lane, MainResult, MapKey, MethodConfig, Msg,
+    Payload, PointKey, Request, SectionKey, ATTRACTOR_GRID,
 };
 use backlash::analysis::{Attractor, BifurcationColumn};
 use backlash::compare::{deviation, Comparison};
+use backlash::map::MapRow;
 use backlash::response::{FrequencyResponse, Landmark, SweepPoint};
 use backlash::State;
 use std::collections::VecDeque;
@@ -84,6 +85,10 @@ pub struct Results {
     /// Points so far, and whether complete.
     section: Option<(SectionKey, Vec<State>, bool)>,
     diagram: Option<(DiagramKey, Vec<BifurcationColumn>, bool)>,
+    /// The map under way (or stopped): its rows so far.
+    map: Option<(MapKey, Vec<MapRow>)>,
+    /// Whole maps.
+    maps: Cache<MapKey, Vec<MapRow>>,
 }
 
 impl Default for Results {
@@ -100,6 +105,8 @@ impl Default for Results {
             attractor_request: None,
             section: None,
             diagram: None,
+            map: None,
+            maps: Cache::new(4),
         }
     }
 }
@@ -190,6 +197,11 @@ impl App {
             Lane::Map => match self.view {
                 View::Poincare => Some(Request::Section(self.section_key())),
                 View::Bifurcation => Some(Request::Diagram(self.diagram_key())),
+                View::Map => {
+                    let key = self.map_key()?;
+                    let stopped = self.map.as_ref().is_some_and(|m| m.stopped.as_ref() == Some(&key));
+                    (!stopped).then_some(Request::ParameterMap(key))
+                }
                 _ => None,
             },
             Lane::Attractors => {
@@ -210,6 +222,7 @@ impl App {
             Request::Attractors(k) => r.attractors.as_ref().is_some_and(|(a, _)| a == k),
             Request::Section(k) => r.section.as_ref().is_some_and(|(s, _, done)| s == k && *done),
             Request::Diagram(k) => r.diagram.as_ref().is_some_and(|(d, _, done)| d == k && *done),
+            Request::ParameterMap(k) => r.maps.get(k).is_some(),
         }
     }
 
@@ -265,6 +278,7 @@ impl App {
                 Some(Request::Response(k)) => results.streamed = Some((k.clone(), Vec::new())),
                 Some(Request::Section(k)) => results.section = Some((k.clone(), Vec::new(), false)),
                 Some(Request::Diagram(k)) => results.diagram = Some((k.clone(), Vec::new(), false)),
+                Some(Request::ParameterMap(k)) => results.map = Some((k.clone(), Vec::new())),
                 _ => {}
             }
             out.push(Job { lane, ticket: state.ticket, request: need });
@@ -319,12 +333,29 @@ impl App {
                     all.push(column);
                 }
             }
-            Payload::Done => {
-                if let Some((_, _, done)) = &mut r.section {
-                    *done |= msg.lane == Lane::Map;
+            // The end of what the lane was asked for (its ticket is the latest).
+            Payload::Done => match &r.lanes[i].request {
+                Some(Request::Section(k)) => {
+                    if let Some((key, _, done)) = &mut r.section {
+                        *done |= key == k;
+                    }
                 }
-                if let Some((_, _, done)) = &mut r.diagram {
-                    *done |= msg.lane == Lane::Map;
+                Some(Request::Diagram(k)) => {
+                    if let Some((key, _, done)) = &mut r.diagram {
+                        *done |= key == k;
+                    }
+                }
+                Some(Request::ParameterMap(k)) => {
+                    if let Some((key, rows)) = r.map.take_if(|(key, _)| key == k) {
+                        r.maps.insert(key, rows);
+                    }
+                }
+                _ => {}
+            },
+            Payload::MapRow(row) => {
+                finished = false;
+                if let Some((_, rows)) = &mut r.map {
+                    rows.push(row);
                 }
             }
             Payload::Progress(done, total) => {
@@ -460,6 +491,21 @@ impl App {
     pub fn section(&self) -> Option<(&[State], bool)> {
         let (key, points, done) = self.results.section.as_ref()?;
         (*key == self.section_key()).then_some((points.as_slice(), *done))
+    }
+
+    /// The map's rows for the current inputs: whole, or so far (while computing or stopped).
+    pub fn map_rows(&self) -> Option<&[MapRow]> {
+        let key = self.map_key()?;
+        if let Some(rows) = self.results.maps.get(&key) {
+            return Some(rows);
+        }
+        let (k, rows) = self.results.map.as_ref()?;
+        (*k == key).then_some(rows.as_slice())
+    }
+
+    /// The map for the current inputs is whole.
+    pub fn map_complete(&self) -> bool {
+        self.map_key().is_some_and(|k| self.results.maps.get(&k).is_some())
     }
 
     /// The bifurcation diagram's columns so far, and whether complete.

@@ -4,7 +4,8 @@
 //! back with every result), so a result is stored under what made it and never shown for
 //! other parameters. Within a lane the latest request wins: it cancels the running one
 //! (cooperatively, through its `Control`) and supersedes any queued one; the UI drops
-//! messages of a lane's older tickets.
+//! messages of a lane's older tickets. The parameter map shares the lane of the Poincare
+//! section and the bifurcation diagram (one of the three views is open at a time).
 
 mod run;
 
@@ -12,6 +13,7 @@ pub use run::{run, Solution};
 
 use backlash::analysis::{Attractor, BifurcationColumn};
 use backlash::compare::Comparison;
+use backlash::map::{MapRow, MapSpec};
 use backlash::methods::Settings;
 use backlash::preset::SweepRange;
 use backlash::response::{FrequencyResponse, SweepPoint};
@@ -45,7 +47,7 @@ pub enum Lane {
     Point,
     /// Frequency responses over the sweep range.
     Curve,
-    /// The Poincare section or the bifurcation diagram.
+    /// The Poincare section, the bifurcation diagram or the parameter map.
     Map,
     /// The coexisting attractors at the current parameters.
     Attractors,
@@ -128,6 +130,25 @@ pub struct DiagramKey {
     pub initial: State,
 }
 
+/// A parameter map of a method; its model has the map's two parameters at their first
+/// values (the map does not depend on them, so moving w or the cursor keeps it).
+#[derive(Debug, Clone, PartialEq)]
+pub struct MapKey {
+    pub model: Model,
+    pub method: MethodConfig,
+    pub spec: MapSpec,
+}
+
+impl MapKey {
+    pub fn new(model: &Model, method: &Settings, spec: &MapSpec) -> MapKey {
+        let mut model = model.clone();
+        // Values the spec checks on its own; a refused one leaves the key as it was.
+        let _ = model.set(spec.x.key, spec.x.from);
+        let _ = model.set(spec.y.key, spec.y.from);
+        MapKey { model, method: MethodConfig(method.clone()), spec: spec.clone() }
+    }
+}
+
 /// One request to a lane.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Request {
@@ -139,6 +160,7 @@ pub enum Request {
     Attractors(AttractorKey),
     Section(SectionKey),
     Diagram(DiagramKey),
+    ParameterMap(MapKey),
 }
 
 /// What a lane is asked: a request, or (None) to stop what it runs.
@@ -185,6 +207,8 @@ pub enum Payload {
     SectionPoints(Vec<State>),
     /// A column of the running bifurcation diagram.
     DiagramColumn(BifurcationColumn),
+    /// A row of the running parameter map (rows come in order).
+    MapRow(MapRow),
     /// A streamed job (section, diagram) is complete.
     Done,
     /// Steps done of the lane's work: (done, total).

@@ -4,6 +4,7 @@ use super::*;
 use backlash::analysis::{bifurcation_diagram_streamed, coexisting_attractors, poincare_section};
 use backlash::compare::{candidates, compare};
 use backlash::fourier::Series;
+use backlash::map::{self, MapRow};
 use backlash::methods;
 use backlash::response::{Directions, SweepRequest};
 use backlash::spectrum::{spectrum, Window};
@@ -186,6 +187,21 @@ pub fn run(job: &Job, control: &Control, sink: &(dyn Fn(Msg) + Sync)) {
                 skip = 0;
             }
             send(Payload::Done);
+        }
+        Request::ParameterMap(key) => {
+            let rows: Vec<usize> = (0..key.spec.rows()).collect();
+            let mut row = |r: MapRow| {
+                send(Payload::MapRow(r));
+                let (done, total) = control.progress();
+                send(Payload::Progress(done, total));
+                Ok(())
+            };
+            let map = methods::build(&key.method.0)
+                .and_then(|method| map::rows(&key.model, method.as_ref(), &key.spec, &rows, control, &mut row));
+            match map {
+                Ok(()) => send(Payload::Done),
+                Err(e) => failed(e, "map: "),
+            }
         }
         Request::Diagram(key) => {
             let column = |c: &BifurcationColumn| {

@@ -8,6 +8,8 @@ mod bifurcation;
 mod compare;
 mod frequency;
 mod gear;
+pub mod heat;
+mod map;
 pub mod number;
 mod params;
 mod phase;
@@ -105,6 +107,7 @@ pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen) {
         View::Poincare => poincare::draw(frame, app, screen, charts),
         View::Bifurcation => bifurcation::draw(frame, app, screen, charts),
         View::Gear => gear::draw(frame, app, screen, charts),
+        View::Map => map::draw(frame, app, screen, charts),
     }
     status::draw_status(frame, app, status_line);
     status::draw_footer(frame, app, footer);

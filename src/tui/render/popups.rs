@@ -18,7 +18,7 @@ fn centered(area: Rect, width: u16, height: u16) -> Rect {
 /// The help lines for `room` cells: keys, then their words wrapped under themselves.
 fn help_lines<'a>(app: &App, room: usize) -> Vec<Line<'a>> {
     let theme = app.theme();
-    let keys = crate::tui::keymap::MAIN;
+    let keys = app.view_keymap();
     let key_width = keys.iter().map(|b| width(b.keys)).max().unwrap_or(0) + 2;
     let mut lines = Vec::new();
     for b in keys {
@@ -36,6 +36,15 @@ fn help_lines<'a>(app: &App, room: usize) -> Vec<Line<'a>> {
         lines.push(Line::from(Span::styled(format!(" {}", ellipsize(&note, room - 1)), theme.fg(theme.muted))));
     }
     lines
+}
+
+/// The help's title: whose keys it lists.
+fn keys_title(app: &App) -> &'static str {
+    if app.view() == super::super::app::View::Map {
+        "Keys · map view"
+    } else {
+        "Keys"
+    }
 }
 
 pub fn draw(frame: &mut Frame, app: &App, area: Rect) {
@@ -56,7 +65,10 @@ pub fn draw(frame: &mut Frame, app: &App, area: Rect) {
             };
             frame.render_widget(Clear, rect);
             let visible: Vec<Line> = lines.into_iter().skip(first).take(shown).collect();
-            frame.render_widget(Paragraph::new(visible).block(panel(app, &["Keys".to_string(), more], width)), rect);
+            frame.render_widget(
+                Paragraph::new(visible).block(panel(app, &[keys_title(app).to_string(), more], width)),
+                rect,
+            );
         }
         Some(Popup::Presets { selected }) => {
             let rect = centered(
@@ -98,9 +110,13 @@ pub fn draw(frame: &mut Frame, app: &App, area: Rect) {
             ];
             frame.render_widget(Paragraph::new(text).block(panel(app, &["Overwrite?"], rect.width)), rect);
         }
-        Some(Popup::Input { text }) | Some(Popup::SaveAs { text }) | Some(Popup::Add { text, .. }) => {
+        Some(Popup::Input { text })
+        | Some(Popup::SaveAs { text })
+        | Some(Popup::Add { text, .. })
+        | Some(Popup::MapAxes { text }) => {
             let title = match app.popup() {
                 Some(Popup::SaveAs { .. }) => vec!["Save preset as (name)".to_string()],
+                Some(Popup::MapAxes { .. }) => vec!["Map axes: x then y".to_string()],
                 Some(Popup::Add { group, .. }) => vec![format!("Add {}", group.noun())],
                 _ => {
                     let s = &app.sliders()[app.focus()];
@@ -116,11 +132,20 @@ pub fn draw(frame: &mut Frame, app: &App, area: Rect) {
             // Adding an item: how to type it, under the text.
             let hint = match app.popup() {
                 Some(Popup::Add { group, .. }) => Some(format!("type {}", group.syntax())),
+                Some(Popup::MapAxes { .. }) => Some("each KEY=FROM:TO:POINTS, as map --x and --y take them".into()),
                 _ => None,
             };
             let rect = centered(area, 60, 3 + u16::from(hint.is_some()));
             frame.render_widget(Clear, rect);
-            let mut lines = vec![Line::from(format!("{text}▏"))];
+            // A text wider than the box shows its end, where the typing is.
+            let room = rect.width.saturating_sub(3) as usize;
+            let chars: Vec<char> = text.chars().collect();
+            let shown = if chars.len() > room {
+                format!("…{}", chars[chars.len() + 1 - room..].iter().collect::<String>())
+            } else {
+                text.clone()
+            };
+            let mut lines = vec![Line::from(format!("{shown}▏"))];
             if let Some(hint) = hint {
                 lines.push(Line::from(Span::styled(ellipsize(&hint, 58), theme.fg(theme.muted))));
             }

@@ -25,6 +25,7 @@ pub fn draw_status(frame: &mut Frame, app: &App, area: Rect) {
             let word = match (lane, app.view()) {
                 (Lane::Curve, super::super::app::View::Compare) => "sweeps",
                 (Lane::Map, super::super::app::View::Poincare) => "section",
+                (Lane::Map, super::super::app::View::Map) => "map cells",
                 (Lane::Map, _) => "diagram",
                 _ => word,
             };

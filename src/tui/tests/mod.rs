@@ -3,6 +3,7 @@
 //! the results in `truth`.
 
 mod instrument;
+mod map;
 mod truth;
 mod views;
 

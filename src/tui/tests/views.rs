@@ -55,12 +55,24 @@ pub fn scenario(name: &str) -> App {
         "b01-bifurcation" => press(&mut a, KeyCode::Char('b')),
         "clutch-gear" => press(&mut a, KeyCode::Char('g')),
         "ks-compare" => press(&mut a, KeyCode::Char('c')),
+        // The rattle map over w and the mean force, on a grid small enough to store.
+        "free_play-map" => {
+            focus_on(&mut a, "Fm");
+            press(&mut a, KeyCode::Char('m'));
+            press(&mut a, KeyCode::Char('='));
+            a.on_key(ratatui::crossterm::event::KeyEvent::new(
+                KeyCode::Char('u'),
+                ratatui::crossterm::event::KeyModifiers::CONTROL,
+            ));
+            type_text(&mut a, "omega=0.3:2:36 mean_force=0:0.01:16");
+            press(&mut a, KeyCode::Enter);
+        }
         _ => {}
     }
     a
 }
 
-pub const SCENARIOS: [&str; 15] = [
+pub const SCENARIOS: [&str; 16] = [
     "b01-exact",
     "b01-integration",
     "b01-perturbation",
@@ -76,6 +88,7 @@ pub const SCENARIOS: [&str; 15] = [
     "b01-bifurcation",
     "clutch-gear",
     "ks-compare",
+    "free_play-map",
 ];
 
 /// A scenario with its stored results in.
@@ -87,11 +100,15 @@ pub fn computed(name: &str) -> App {
 }
 
 /// Writes the fixtures from the solvers (a minute or two); run after a library change that
-/// should show: `cargo test --release write_fixtures -- --ignored`.
+/// should show: `cargo test --release write_fixtures -- --ignored` (`FIXTURES=free_play-map`
+/// for one).
 #[test]
 #[ignore]
 fn write_fixtures() {
-    for name in SCENARIOS {
+    // FIXTURES=a,b writes only those.
+    let only = std::env::var("FIXTURES").ok();
+    let wanted = |name: &str| only.as_deref().is_none_or(|o| o.split(',').any(|w| w == name));
+    for name in SCENARIOS.into_iter().filter(|n| wanted(n)) {
         let clock = std::time::Instant::now();
         let mut a = scenario(name);
         Fixture::compute(&mut a).save(name);

@@ -147,6 +147,13 @@ impl PlotFrame {
         let t = (raster::DOTS_X as f64 * column as f64 + 0.5) / (dots - 1.0).max(1.0);
         self.x[0] + t * (self.x[1] - self.x[0])
     }
+
+    /// The y value at a dot of the data counted from its top (fractional: 1.5 is the middle
+    /// of the first row).
+    pub fn y_at_dot(&self, dot: f64) -> f64 {
+        let dots = (self.data.height as i64 * raster::DOTS_Y) as f64;
+        self.y[1] - dot / (dots - 1.0).max(1.0) * (self.y[1] - self.y[0])
+    }
 }
 
 /// One legend entry: the mark's sample in the series' colour, and the name.

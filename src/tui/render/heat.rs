@@ -1,0 +1,178 @@
+//! How a map cell is painted: a category (regime, stability, period) or a level of a
+//! continuous measure, as a colour for half-block cells, and as a glyph where colours are
+//! few or none (NO_COLOR, the 16-colour theme), so the map reads without colour too.
+
+use super::super::theme::Theme;
+use backlash::map::{MapCell, Measure};
+use backlash::rattle::Regime;
+use backlash::solution::Stability;
+use ratatui::style::Color;
+
+/// What one cell of the map shows.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Paint {
+    /// Not computed (yet).
+    Empty,
+    /// The method found no steady state there.
+    Failed,
+    /// No value of this measure (no Lyapunov exponent measured, say).
+    Missing,
+    Category(usize),
+    /// A level of a continuous measure, 0 to LEVELS - 1.
+    Level(usize),
+}
+
+/// Colour levels of a continuous measure, and glyph levels where colour is not used.
+pub const LEVELS: usize = 8;
+const GLYPHS: [char; 5] = ['·', '░', '▒', '▓', '█'];
+
+/// Stops of the viridis colour map (perceptually even, readable in grey and by most colour
+/// vision deficiencies), at LEVELS even steps.
+const VIRIDIS: [(u8, u8, u8); LEVELS] = [
+    (68, 1, 84),
+    (70, 50, 127),
+    (54, 92, 141),
+    (39, 127, 142),
+    (31, 161, 135),
+    (74, 194, 109),
+    (159, 218, 58),
+    (253, 231, 37),
+];
+
+/// The categories of a categorical measure: their names and glyphs.
+pub fn categories(measure: Measure) -> &'static [(&'static str, char)] {
+    match measure {
+        Measure::Regime => &[("no impact", '·'), ("single-sided", '▒'), ("double-sided", '█')],
+        Measure::Stability => &[("stable", '·'), ("neutral", '○'), ("unstable", '×')],
+        Measure::Stable => &[("unstable", '×'), ("stable", '·')],
+        Measure::Period => &[("1", '1'), ("2", '2'), ("3", '3'), ("4", '4'), ("≥5", '5'), ("no period", '*')],
+        _ => &[],
+    }
+}
+
+/// How a theme draws a map.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Style {
+    /// Two cells a character, as colours ('▀' over its background): themes with 256 colours
+    /// or more.
+    HalfBlocks,
+    /// One cell a character, as a glyph (coloured where the theme has colours).
+    Glyphs,
+}
+
+pub fn style(theme: &Theme) -> Style {
+    let rich = |c: Color| matches!(c, Color::Rgb(..) | Color::Indexed(_));
+    if !theme.monochrome && theme.series.iter().copied().all(rich) {
+        Style::HalfBlocks
+    } else {
+        Style::Glyphs
+    }
+}
+
+/// The paint of a cell under `measure`, levels spread over `range`.
+pub fn paint(measure: Measure, cell: Option<&MapCell>, range: (f64, f64)) -> Paint {
+    let Some(cell) = cell else { return Paint::Empty };
+    let Ok(point) = &cell.steady else { return Paint::Failed };
+    let category = match measure {
+        Measure::Regime => Some(match point.rattle.regime {
+            Regime::NoImpact => 0,
+            Regime::SingleSided => 1,
+            Regime::DoubleSided => 2,
+        }),
+        Measure::Stability => match point.stability {
+            Some(Stability::Stable) => Some(0),
+            Some(Stability::Neutral) => Some(1),
+            Some(Stability::Unstable) => Some(2),
+            None => return Paint::Missing,
+        },
+        Measure::Stable => match point.stable {
+            Some(s) => Some(usize::from(s)),
+            None => return Paint::Missing,
+        },
+        Measure::Period => Some(point.period.map_or(5, |p| (p as usize).clamp(1, 5) - 1)),
+        _ => None,
+    };
+    if let Some(c) = category {
+        return Paint::Category(c);
+    }
+    match measure.value(point).filter(|v| v.is_finite()) {
+        Some(v) => Paint::Level(level(v, range)),
+        None => Paint::Missing,
+    }
+}
+
+/// The level of `v` in `range` (the top level holds the maximum).
+pub fn level(v: f64, (lo, hi): (f64, f64)) -> usize {
+    if hi <= lo {
+        return LEVELS / 2;
+    }
+    (((v - lo) / (hi - lo) * LEVELS as f64).floor().max(0.0) as usize).min(LEVELS - 1)
+}
+
+/// The colour of a paint in this theme.
+pub fn color(paint: Paint, measure: Measure, theme: &Theme) -> Color {
+    if theme.monochrome {
+        return Color::Reset;
+    }
+    match paint {
+        Paint::Empty => theme.background,
+        Paint::Failed | Paint::Missing => theme.muted,
+        Paint::Category(c) => match measure {
+            Measure::Period if c < 5 => theme.series_color(c),
+            Measure::Period => theme.error,
+            Measure::Stable => [theme.error, theme.ok][c.min(1)],
+            _ => [theme.ok, theme.warning, theme.error][c.min(2)],
+        },
+        Paint::Level(l) => ramp(l, theme),
+    }
+}
+
+/// Level `l` of the colour ramp in the theme's kind of colour.
+fn ramp(l: usize, theme: &Theme) -> Color {
+    let (r, g, b) = VIRIDIS[l.min(LEVELS - 1)];
+    match theme.series.first() {
+        Some(Color::Rgb(..)) => Color::Rgb(r, g, b),
+        Some(Color::Indexed(_)) => {
+            // The nearest colour of xterm's 6x6x6 cube.
+            let six = |c: u8| ((c as f64 / 255.0 * 5.0).round() as u8).min(5);
+            Color::Indexed(16 + 36 * six(r) + 6 * six(g) + six(b))
+        }
+        // Sixteen colours: cold to warm, with the glyphs telling the levels too.
+        _ => {
+            [Color::Blue, Color::Blue, Color::Cyan, Color::Cyan, Color::Green, Color::Green, Color::Yellow, Color::Red]
+                [l.min(LEVELS - 1)]
+        }
+    }
+}
+
+/// The glyph of a paint (the glyph style, and the key).
+pub fn glyph(paint: Paint, measure: Measure) -> char {
+    match paint {
+        Paint::Empty => ' ',
+        Paint::Failed => '?',
+        Paint::Missing => '-',
+        Paint::Category(c) => categories(measure).get(c).map_or('?', |(_, g)| *g),
+        Paint::Level(l) => GLYPHS[l * GLYPHS.len() / LEVELS],
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn levels_cover_the_range_and_glyphs_rise_with_them() {
+        assert_eq!(level(0.0, (0.0, 1.0)), 0);
+        assert_eq!(level(1.0, (0.0, 1.0)), LEVELS - 1);
+        assert_eq!(level(0.5, (0.0, 1.0)), LEVELS / 2);
+        let glyphs: Vec<char> = (0..LEVELS).map(|l| glyph(Paint::Level(l), Measure::Amplitude)).collect();
+        let rank = |c: &char| GLYPHS.iter().position(|g| g == c).unwrap();
+        assert!(glyphs.windows(2).all(|w| rank(&w[0]) <= rank(&w[1])), "{glyphs:?}");
+        assert_eq!((glyphs[0], glyphs[LEVELS - 1]), ('·', '█'));
+        // Each category its own glyph.
+        for m in [Measure::Regime, Measure::Stability, Measure::Period] {
+            let g: std::collections::HashSet<char> = categories(m).iter().map(|(_, g)| *g).collect();
+            assert_eq!(g.len(), categories(m).len(), "{}", m.name());
+        }
+    }
+}

@@ -1,0 +1,358 @@
+//! The parameter map view: its snapshots, that each grid point is painted as its row says,
+//! and the keys (open, cursor, measure, axes, stop, go to a cell) and the mouse.
+
+use super::super::app::{App, View};
+use super::super::render::heat;
+use super::super::render::plot::probe::{column_of, row_of};
+use super::super::render::{self, Screen};
+use super::views::{computed, SIZES};
+use super::{app, focus_on, frame, frame_with, press, settle, type_text};
+use backlash::map::Measure;
+use ratatui::backend::TestBackend;
+use ratatui::buffer::Buffer;
+use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
+use ratatui::Terminal;
+
+fn draw(app: &App, w: u16, h: u16) -> (Buffer, Screen) {
+    let mut terminal = Terminal::new(TestBackend::new(w, h)).unwrap();
+    let mut screen = Screen::default();
+    terminal.draw(|f| render::draw(f, app, &mut screen)).unwrap();
+    (terminal.backend().buffer().clone(), screen)
+}
+
+#[test]
+fn map_view_snapshots() {
+    let mut a = computed("free_play-map");
+    assert_eq!(a.view(), View::Map);
+    assert!(a.map_complete(), "the fixture holds the whole map");
+    for (w, h) in SIZES {
+        insta::assert_snapshot!(format!("map_{w}x{h}"), frame(&a, w, h));
+    }
+    // Without colour the cells are glyphs: the snapshot shows the regimes.
+    a.set_theme("mono");
+    for (w, h) in SIZES {
+        insta::assert_snapshot!(format!("map_mono_{w}x{h}"), frame(&a, w, h));
+    }
+    press(&mut a, KeyCode::Char('v'));
+    insta::assert_snapshot!("map_amplitude_mono_120x40", frame(&a, 120, 40));
+}
+
+/// Every grid point's own cell shows its paint: the colour of its half with half blocks, its
+/// glyph without colour; read back against the rows, not the drawing code's lookup.
+#[test]
+fn each_grid_point_is_painted_as_its_row_says() {
+    let mut a = computed("free_play-map");
+    let spec = a.map_view().unwrap().spec.clone();
+    for theme in ["dark", "xterm256", "mono", "ansi16"] {
+        a.set_theme(theme);
+        let t = a.theme().clone();
+        for measure in [Measure::Regime, Measure::Amplitude, Measure::Period] {
+            while a.map_view().unwrap().measure != measure {
+                press(&mut a, KeyCode::Char('v'));
+            }
+            let rows = a.map_rows().unwrap().to_vec();
+            let values: Vec<f64> = rows
+                .iter()
+                .flat_map(|r| &r.cells)
+                .filter_map(|c| c.steady.as_ref().ok().and_then(|p| measure.value(p)))
+                .collect();
+            let range = values.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| (l.min(*v), h.max(*v)));
+            for (w, h) in [(120, 40), (200, 60)] {
+                let (buffer, screen) = draw(&a, w, h);
+                let plot = screen.plots.iter().find(|p| p.name == "map").unwrap();
+                let cursor = a.map_view().unwrap().cursor;
+                let mut checked = 0;
+                for row in &rows {
+                    for (ix, cell) in row.cells.iter().enumerate() {
+                        if (ix, row.index) == cursor {
+                            continue;
+                        }
+                        let paint = heat::paint(measure, Some(cell), range);
+                        let (col, dot_row) = (column_of(plot, cell.x), row_of(plot, row.y));
+                        let at = &buffer[(col as u16, dot_row as u16)];
+                        if at.symbol() == "+" {
+                            continue; // the main view's parameters
+                        }
+                        let what = format!("{theme} {} {w}x{h} ({}, {})", measure.name(), cell.x, row.y);
+                        match heat::style(&t) {
+                            heat::Style::HalfBlocks => {
+                                // The dot's half of the cell.
+                                let dot = (1.0 - (row.y - plot.y[0]) / (plot.y[1] - plot.y[0]))
+                                    * (plot.data.height as f64 * 4.0 - 1.0);
+                                let upper = (dot.round() as i64).rem_euclid(4) < 2;
+                                let shown = if upper { at.fg } else { at.bg };
+                                assert_eq!(at.symbol(), "▀", "{what}");
+                                assert_eq!(shown, heat::color(paint, measure, &t), "{what}: {paint:?}");
+                            }
+                            heat::Style::Glyphs => {
+                                let glyph = heat::glyph(paint, measure).to_string();
+                                assert_eq!(at.symbol(), glyph, "{what}: {paint:?}");
+                            }
+                        }
+                        checked += 1;
+                    }
+                }
+                assert!(checked + 2 >= spec.x.points * spec.y.points, "{theme} {w}x{h}: {checked} checked");
+            }
+        }
+    }
+}
+
+#[test]
+fn the_map_shows_each_regime_and_says_what_the_cursor_holds() {
+    let a = computed("free_play-map");
+    let rows = a.map_rows().unwrap();
+    let regimes: std::collections::HashSet<_> =
+        rows.iter().flat_map(|r| &r.cells).filter_map(|c| c.steady.as_ref().ok()).map(|p| p.rattle.regime).collect();
+    assert_eq!(regimes.len(), 3, "free play rattles on one side, both, and not at all: {regimes:?}");
+    let (w, y) = a.cursor_values().unwrap();
+    let cell = a.map_cell(a.map_view().unwrap().cursor.0, a.map_view().unwrap().cursor.1).unwrap();
+    let point = cell.steady.as_ref().unwrap();
+    for (width, height) in SIZES {
+        let text = frame(&a, width, height);
+        let line = text.lines().find(|l| l.contains("ω = ")).unwrap_or_else(|| panic!("{width}x{height}\n{text}"));
+        let number = |v: f64| render::number::fit(v, 9).unwrap();
+        assert!(line.contains(&format!("ω = {}", number(w))), "{line}");
+        assert!(line.contains(&format!("Fm = {}", number(y))), "{line}");
+        if width >= 120 {
+            assert!(line.contains(&point.rattle.regime.as_str().replace('_', "-")), "{line}");
+            assert!(line.contains(&format!("amplitude {}", number(point.amplitude))), "{line}");
+        }
+        for name in ["no impact", "single-sided", "double-sided"] {
+            assert!(text.contains(name), "{width}x{height}: the key names {name}\n{text}");
+        }
+    }
+}
+
+/// Outside the map's data every cell keeps the theme's background.
+#[test]
+fn around_the_map_cells_have_the_theme_background() {
+    for theme in ["dark", "light"] {
+        let mut a = computed("free_play-map");
+        a.set_theme(theme);
+        let t = a.theme().clone();
+        for (w, h) in super::truth::SIZES {
+            let (buffer, screen) = draw(&a, w, h);
+            let data = screen.plots.iter().find(|p| p.name == "map").map(|p| p.data).unwrap_or_default();
+            for (i, cell) in buffer.content.iter().enumerate() {
+                let (x, y) = (i as u16 % w, i as u16 / w);
+                if data.contains(ratatui::layout::Position { x, y }) {
+                    continue;
+                }
+                // The key's swatches are the map's colours, on the background.
+                let swatch = cell.symbol() == "█" && cell.bg == t.background;
+                assert!(
+                    swatch || cell.bg == t.background || cell.bg == t.selection,
+                    "{theme} {w}x{h}: ({x}, {y}) `{}` {:?}",
+                    cell.symbol(),
+                    cell.bg
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn m_opens_a_map_over_w_and_the_selected_parameter() {
+    let mut a = app("free_play");
+    settle(&mut a);
+    focus_on(&mut a, "C");
+    press(&mut a, KeyCode::Char('m'));
+    assert_eq!(a.view(), View::Map);
+    let view = a.map_view().unwrap();
+    assert_eq!((view.spec.x.key, view.spec.y.key), ("omega", "damping"));
+    assert_eq!((view.spec.x.from, view.spec.x.to), (a.sweep().from, a.sweep().to));
+    assert_eq!((view.spec.y.from, view.spec.y.to), (0.0, 2.0 * a.model().damping), "0 to twice the value");
+    press(&mut a, KeyCode::Char('m'));
+    assert_eq!(a.view(), View::Main, "m goes back");
+
+    // alpha = 0 in free play: no span around it, so the mean force; the same for inertia,
+    // which only moves the natural frequency.
+    let mut b = app("free_play");
+    settle(&mut b);
+    focus_on(&mut b, "α");
+    press(&mut b, KeyCode::Char('m'));
+    assert_eq!(b.map_view().unwrap().spec.y.key, "mean_force");
+    press(&mut b, KeyCode::Char('m'));
+    let mut b = app("free_play");
+    settle(&mut b);
+    focus_on(&mut b, "I");
+    press(&mut b, KeyCode::Char('m'));
+    let view = b.map_view().unwrap();
+    assert_eq!(view.spec.y.key, "mean_force", "inertia only moves the natural frequency");
+    assert_eq!((view.spec.y.from, view.spec.y.to), (0.0, 2.0 * b.model().mean_force));
+    // The cursor starts at the grid point nearest the current parameters.
+    let (w, y) = b.cursor_values().unwrap();
+    let (dw, dy) = (view.spec.x.to - view.spec.x.from, view.spec.y.to - view.spec.y.from);
+    assert!((w - b.model().omega).abs() <= 0.5 * dw / (view.spec.x.points - 1) as f64 + 1e-12);
+    assert!((y - b.model().mean_force).abs() <= 0.5 * dy / (view.spec.y.points - 1) as f64 + 1e-12);
+}
+
+#[test]
+fn the_cursor_moves_clamps_and_enter_takes_the_main_view_there() {
+    let mut a = computed("free_play-map");
+    let points = (a.map_view().unwrap().spec.x.points, a.map_view().unwrap().spec.y.points);
+    for _ in 0..100 {
+        press(&mut a, KeyCode::Left);
+        press(&mut a, KeyCode::Down);
+    }
+    assert_eq!(a.map_view().unwrap().cursor, (0, 0), "stops at the corner");
+    press(&mut a, KeyCode::Right);
+    press(&mut a, KeyCode::Char('k'));
+    assert_eq!(a.map_view().unwrap().cursor, (1, 1), "up is larger y");
+    press(&mut a, KeyCode::Char('L'));
+    assert_eq!(a.map_view().unwrap().cursor, (6, 1), "shift moves five");
+    for _ in 0..20 {
+        press(&mut a, KeyCode::Char('K'));
+        press(&mut a, KeyCode::Char('L'));
+    }
+    assert_eq!(a.map_view().unwrap().cursor, (points.0 - 1, points.1 - 1));
+    for _ in 0..4 {
+        press(&mut a, KeyCode::Char('h'));
+        press(&mut a, KeyCode::Char('j'));
+    }
+    let (w, y) = a.cursor_values().unwrap();
+    let key = a.map_key();
+    press(&mut a, KeyCode::Enter);
+    assert_eq!(a.view(), View::Main);
+    assert_eq!((a.model().omega, a.model().mean_force), (w, y));
+    // The map's own key does not hold w or the y parameter: going there keeps it.
+    assert_eq!(a.map_key(), key);
+    press(&mut a, KeyCode::Char('m'));
+    assert!(a.map_complete() && a.needs().iter().all(|l| *l != super::super::jobs::Lane::Map), "no recompute");
+    // Another parameter is another map.
+    press(&mut a, KeyCode::Char('m'));
+    focus_on(&mut a, "C");
+    press(&mut a, KeyCode::Right);
+    assert_ne!(a.map_key(), key);
+    assert!(!a.map_complete());
+}
+
+#[test]
+fn v_cycles_the_measure_and_the_title_follows() {
+    let mut a = computed("free_play-map");
+    assert_eq!(a.map_view().unwrap().measure, Measure::Regime);
+    press(&mut a, KeyCode::Char('v'));
+    assert_eq!(a.map_view().unwrap().measure, Measure::Amplitude);
+    assert!(frame(&a, 120, 40).contains("amplitude over ω and Fm"));
+    press(&mut a, KeyCode::Char('V'));
+    press(&mut a, KeyCode::Char('V'));
+    assert_eq!(a.map_view().unwrap().measure, Measure::Mean, "back past the first to the last");
+}
+
+#[test]
+fn typed_axes_replace_the_map_or_are_refused_with_the_reason() {
+    let mut a = computed("free_play-map");
+    let before = a.map_view().unwrap().spec.clone();
+    let ctrl_u = KeyEvent::new(KeyCode::Char('u'), KeyModifiers::CONTROL);
+    for (text, why) in [
+        ("omega=0.3:2:36", "two axes"),
+        ("omega=0.3:2:36 mean_force=0:0.01", "KEY=FROM:TO:POINTS"),
+        ("omega=0.3:2:36 damping=-1:1:5", "damping"),
+        ("omega=0.3:2:36 bogus=0:1:5", "unknown parameter"),
+    ] {
+        press(&mut a, KeyCode::Char('='));
+        a.on_key(ctrl_u);
+        type_text(&mut a, text);
+        press(&mut a, KeyCode::Enter);
+        let message = a.status().message.clone().unwrap_or_default();
+        assert!(message.starts_with("map axes kept") && message.contains(why), "{text}: {message}");
+        assert_eq!(a.map_view().unwrap().spec, before, "{text}");
+    }
+    press(&mut a, KeyCode::Char('='));
+    a.on_key(ctrl_u);
+    type_text(&mut a, "omega=0.5:1.5:11 damping=0.01:0.1:4");
+    press(&mut a, KeyCode::Enter);
+    let spec = &a.map_view().unwrap().spec;
+    assert_eq!((spec.y.key, spec.y.points, spec.x.points), ("damping", 4, 11));
+    assert!(!a.map_complete());
+}
+
+#[test]
+fn esc_stops_the_map_and_keeps_its_rows() {
+    let mut a = app("free_play");
+    settle(&mut a);
+    press(&mut a, KeyCode::Char('m'));
+    let jobs = a.jobs();
+    let job = jobs.iter().find(|j| j.lane == super::super::jobs::Lane::Map).unwrap();
+    assert!(a.busy(super::super::jobs::Lane::Map));
+    // One row arrives, then Esc.
+    let key = a.map_key().unwrap();
+    let row = backlash::map::row(
+        &key.model,
+        backlash::methods::build(&key.method.0).unwrap().as_ref(),
+        &key.spec,
+        0,
+        &backlash::Control::new(),
+    )
+    .unwrap();
+    let msg = |payload| super::super::jobs::Msg {
+        lane: super::super::jobs::Lane::Map,
+        ticket: job.ticket,
+        payload,
+        elapsed: std::time::Duration::ZERO,
+    };
+    a.on_message(msg(super::super::jobs::Payload::MapRow(row)));
+    press(&mut a, KeyCode::Esc);
+    assert_eq!(a.view(), View::Map, "the first Esc stops");
+    let stop = a.jobs();
+    assert!(stop.iter().any(|j| j.lane == super::super::jobs::Lane::Map && j.request.is_none()), "a stop is sent");
+    assert!(!a.busy(super::super::jobs::Lane::Map));
+    assert_eq!(a.map_rows().map(<[_]>::len), Some(1), "the row so far stays");
+    assert!(frame(&a, 120, 40).contains("stopped at"));
+    press(&mut a, KeyCode::Esc);
+    assert_eq!(a.view(), View::Main, "the second goes back");
+    press(&mut a, KeyCode::Char('m'));
+    assert!(a.needs().contains(&super::super::jobs::Lane::Map), "m runs it again");
+}
+
+#[test]
+fn a_click_on_the_map_moves_the_cursor_there() {
+    use ratatui::crossterm::event::{MouseButton, MouseEvent, MouseEventKind};
+    let mut a = computed("free_play-map");
+    let mut screen = Screen::default();
+    frame_with(&a, &mut screen, 120, 40);
+    let plot = screen.plots.iter().find(|p| p.name == "map").unwrap().clone();
+    let spec = a.map_view().unwrap().spec.clone();
+    let mouse = |kind, column, row| MouseEvent { kind, column, row, modifiers: KeyModifiers::NONE };
+    // The top right corner of the data is the last grid point.
+    a.on_mouse(mouse(MouseEventKind::Down(MouseButton::Left), plot.data.right() - 1, plot.data.y), &screen);
+    assert_eq!(a.map_view().unwrap().cursor, (spec.x.points - 1, spec.y.points - 1));
+    let target = (spec.x.values()[10], spec.y.values()[3]);
+    let (col, row) = (column_of(&plot, target.0), row_of(&plot, target.1));
+    a.on_mouse(mouse(MouseEventKind::Drag(MouseButton::Left), col as u16, row as u16), &screen);
+    assert_eq!(a.map_view().unwrap().cursor, (10, 3));
+    a.on_mouse(mouse(MouseEventKind::Up(MouseButton::Left), 0, 0), &screen);
+}
+
+#[test]
+fn the_map_exports_as_csv_with_its_axes() {
+    let dir = std::env::temp_dir().join(format!("backlash-map-export-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut a = computed("free_play-map");
+    a.set_export_dir(dir.clone());
+    press(&mut a, KeyCode::Char('e'));
+    let message = a.status().message.clone().unwrap_or_default();
+    assert!(message.starts_with("exported "), "{message:?} {:?}", a.status().error);
+    let name =
+        std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().path()).find(|p| p.to_string_lossy().contains("map"));
+    let text = std::fs::read_to_string(name.expect("a map file")).unwrap();
+    let axes = "# map: x omega=0.3:2.0:36 y mean_force=0.0:0.01:16 direction up";
+    assert!(text.contains(axes), "{}", &text[..400.min(text.len())]);
+    assert!(!text.contains("# incomplete"));
+    let data: Vec<&str> = text.lines().filter(|l| !l.starts_with('#')).collect();
+    assert!(data[0].starts_with("row,x,y,amplitude,"), "{}", data[0]);
+    assert_eq!(data.len(), 1 + 36 * 16);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// The map mode of the key map lists what the map does, and the main help shows `m`.
+#[test]
+fn the_footer_names_the_map_keys() {
+    let a = computed("free_play-map");
+    let text = frame(&a, 120, 40);
+    let footer = text.lines().last().unwrap();
+    for hint in ["cursor", "go there", "measure", "axes"] {
+        assert!(footer.contains(hint), "{footer}");
+    }
+}
