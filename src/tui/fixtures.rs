@@ -110,7 +110,7 @@ impl Fixture {
                     }
                     send(Payload::Done);
                 }
-                (PayloadF::Map(rows), Request::ParameterMap(_)) => {
+                (PayloadF::Map(rows), Request::ParameterMap(..)) => {
                     for row in rows {
                         send(Payload::MapRow(row.row()));
                     }

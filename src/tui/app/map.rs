@@ -199,7 +199,11 @@ impl App {
                 next.cursor = self.cell_near(&next.spec);
                 self.map = Some(next);
             }
-            Err(e) => self.message(format!("map axes kept: {e}")),
+            // The whole reason, in the error box: a status line would cut the allowed range.
+            Err(e) => {
+                self.status.error = Some(format!("map axes kept: {e}"));
+                self.status.error_lane = None;
+            }
         }
     }
 
@@ -210,7 +214,7 @@ impl App {
             if let Some(map) = &mut self.map {
                 map.stopped = key;
             }
-            self.message("map stopped: m twice runs it again");
+            self.message("map stopped: m twice goes on from here");
         } else {
             self.view = View::Main;
         }

@@ -197,18 +197,25 @@ impl App {
             Lane::Map => match self.view {
                 View::Poincare => Some(Request::Section(self.section_key())),
                 View::Bifurcation => Some(Request::Diagram(self.diagram_key())),
-                View::Map => {
-                    let key = self.map_key()?;
-                    let stopped = self.map.as_ref().is_some_and(|m| m.stopped.as_ref() == Some(&key));
-                    (!stopped).then_some(Request::ParameterMap(key))
+                View::Map => self.map_request(),
+                // A map under way for the current inputs goes on behind the other views.
+                _ => {
+                    self.map_request().filter(|_| self.results.map.as_ref().map(|(k, _)| k) == self.map_key().as_ref())
                 }
-                _ => None,
             },
             Lane::Attractors => {
                 let key = self.attractor_key();
                 (self.results.attractor_request.as_ref() == Some(&key)).then_some(Request::Attractors(key))
             }
         }
+    }
+
+    /// The whole map for the current inputs, unless it was stopped.
+    fn map_request(&self) -> Option<Request> {
+        let key = self.map_key()?;
+        let stopped = self.map.as_ref().is_some_and(|m| m.stopped.as_ref() == Some(&key));
+        let rows = (0..key.spec.rows()).collect();
+        (!stopped).then_some(Request::ParameterMap(key, rows))
     }
 
     /// A result for exactly this request is held.
@@ -222,7 +229,7 @@ impl App {
             Request::Attractors(k) => r.attractors.as_ref().is_some_and(|(a, _)| a == k),
             Request::Section(k) => r.section.as_ref().is_some_and(|(s, _, done)| s == k && *done),
             Request::Diagram(k) => r.diagram.as_ref().is_some_and(|(d, _, done)| d == k && *done),
-            Request::ParameterMap(k) => r.maps.get(k).is_some(),
+            Request::ParameterMap(k, _) => r.maps.get(k).is_some(),
         }
     }
 
@@ -260,6 +267,14 @@ impl App {
                 Request::Responses(keys) => {
                     Request::Responses(keys.into_iter().filter(|k| self.results.curves.get(k).is_none()).collect())
                 }
+                // Only the map's rows not held.
+                Request::ParameterMap(key, rows) => {
+                    let held: Vec<usize> = match &self.results.map {
+                        Some((k, held)) if *k == key => held.iter().map(|r| r.index).collect(),
+                        _ => Vec::new(),
+                    };
+                    Request::ParameterMap(key, rows.into_iter().filter(|i| !held.contains(i)).collect())
+                }
                 other => other,
             });
             let results = &mut self.results;
@@ -278,7 +293,10 @@ impl App {
                 Some(Request::Response(k)) => results.streamed = Some((k.clone(), Vec::new())),
                 Some(Request::Section(k)) => results.section = Some((k.clone(), Vec::new(), false)),
                 Some(Request::Diagram(k)) => results.diagram = Some((k.clone(), Vec::new(), false)),
-                Some(Request::ParameterMap(k)) => results.map = Some((k.clone(), Vec::new())),
+                // A map goes on with the rows held for its inputs.
+                Some(Request::ParameterMap(k, _)) if results.map.as_ref().is_none_or(|(key, _)| key != k) => {
+                    results.map = Some((k.clone(), Vec::new()))
+                }
                 _ => {}
             }
             out.push(Job { lane, ticket: state.ticket, request: need });
@@ -345,7 +363,7 @@ impl App {
                         *done |= key == k;
                     }
                 }
-                Some(Request::ParameterMap(k)) => {
+                Some(Request::ParameterMap(k, _)) => {
                     if let Some((key, rows)) = r.map.take_if(|(key, _)| key == k) {
                         r.maps.insert(key, rows);
                     }
@@ -354,8 +372,12 @@ impl App {
             },
             Payload::MapRow(row) => {
                 finished = false;
+                // In row order, whatever order the runs came in.
                 if let Some((_, rows)) = &mut r.map {
-                    rows.push(row);
+                    match rows.binary_search_by_key(&row.index, |r| r.index) {
+                        Ok(at) => rows[at] = row,
+                        Err(at) => rows.insert(at, row),
+                    }
                 }
             }
             Payload::Progress(done, total) => {
@@ -395,6 +417,10 @@ impl App {
     /// A lane is at work, and how far it is.
     pub fn busy(&self, lane: Lane) -> bool {
         self.results.lanes[lane.index()].busy
+    }
+    /// What a lane was last asked for.
+    pub fn lane_request(&self, lane: Lane) -> Option<&Request> {
+        self.results.lanes[lane.index()].request.as_ref()
     }
     pub fn progress(&self, lane: Lane) -> Option<(usize, usize)> {
         self.results.lanes[lane.index()].progress.filter(|_| self.busy(lane))

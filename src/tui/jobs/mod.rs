@@ -160,7 +160,9 @@ pub enum Request {
     Attractors(AttractorKey),
     Section(SectionKey),
     Diagram(DiagramKey),
-    ParameterMap(MapKey),
+    /// A map and the rows to compute (all of them as the view asks; the job leaves out the
+    /// rows already held, so a stopped map goes on where it stopped).
+    ParameterMap(MapKey, Vec<usize>),
 }
 
 /// What a lane is asked: a request, or (None) to stop what it runs.

@@ -188,16 +188,17 @@ pub fn run(job: &Job, control: &Control, sink: &(dyn Fn(Msg) + Sync)) {
             }
             send(Payload::Done);
         }
-        Request::ParameterMap(key) => {
-            let rows: Vec<usize> = (0..key.spec.rows()).collect();
+        Request::ParameterMap(key, rows) => {
+            // Progress counts the cells held already, as the view's title does.
+            let held = (key.spec.rows() - rows.len().min(key.spec.rows())) * key.spec.x.points;
             let mut row = |r: MapRow| {
                 send(Payload::MapRow(r));
                 let (done, total) = control.progress();
-                send(Payload::Progress(done, total));
+                send(Payload::Progress(held + done, held + total));
                 Ok(())
             };
             let map = methods::build(&key.method.0)
-                .and_then(|method| map::rows(&key.model, method.as_ref(), &key.spec, &rows, control, &mut row));
+                .and_then(|method| map::rows(&key.model, method.as_ref(), &key.spec, rows, control, &mut row));
             match map {
                 Ok(()) => send(Payload::Done),
                 Err(e) => failed(e, "map: "),

@@ -39,13 +39,22 @@ const VIRIDIS: [(u8, u8, u8); LEVELS] = [
     (253, 231, 37),
 ];
 
-/// The categories of a categorical measure: their names and glyphs.
-pub fn categories(measure: Measure) -> &'static [(&'static str, char)] {
+/// The categories of a categorical measure: their names, short names and glyphs.
+pub fn categories(measure: Measure) -> &'static [(&'static str, &'static str, char)] {
     match measure {
-        Measure::Regime => &[("no impact", '·'), ("single-sided", '▒'), ("double-sided", '█')],
-        Measure::Stability => &[("stable", '·'), ("neutral", '○'), ("unstable", '×')],
-        Measure::Stable => &[("unstable", '×'), ("stable", '·')],
-        Measure::Period => &[("1", '1'), ("2", '2'), ("3", '3'), ("4", '4'), ("≥5", '5'), ("no period", '*')],
+        Measure::Regime => {
+            &[("no impact", "none", '·'), ("single-sided", "1-sided", '▒'), ("double-sided", "2-sided", '█')]
+        }
+        Measure::Stability => &[("stable", "stable", '·'), ("neutral", "neutral", '○'), ("unstable", "unst.", '×')],
+        Measure::Stable => &[("unstable", "unst.", '×'), ("stable", "stable", '·')],
+        Measure::Period => &[
+            ("1", "1", '1'),
+            ("2", "2", '2'),
+            ("3", "3", '3'),
+            ("4", "4", '4'),
+            ("≥5", "≥5", '5'),
+            ("no period", "none", '*'),
+        ],
         _ => &[],
     }
 }
@@ -101,6 +110,19 @@ pub fn paint(measure: Measure, cell: Option<&MapCell>, range: (f64, f64)) -> Pai
     }
 }
 
+/// How much a paint says, for the cell that holds several points: data over no data, and
+/// among data the most rattle, the least stability, the longest period, the highest level.
+pub fn rank(paint: Paint, measure: Measure) -> (u8, usize) {
+    match paint {
+        Paint::Empty => (0, 0),
+        Paint::Missing => (1, 0),
+        Paint::Failed => (2, 0),
+        // Unstable (0) says more than stable (1).
+        Paint::Category(c) if measure == Measure::Stable => (3, 1 - c.min(1)),
+        Paint::Category(c) | Paint::Level(c) => (3, c),
+    }
+}
+
 /// The level of `v` in `range` (the top level holds the maximum).
 pub fn level(v: f64, (lo, hi): (f64, f64)) -> usize {
     if hi <= lo {
@@ -116,7 +138,8 @@ pub fn color(paint: Paint, measure: Measure, theme: &Theme) -> Color {
     }
     match paint {
         Paint::Empty => theme.background,
-        Paint::Failed | Paint::Missing => theme.muted,
+        Paint::Failed => theme.foreground,
+        Paint::Missing => theme.muted,
         Paint::Category(c) => match measure {
             Measure::Period if c < 5 => theme.series_color(c),
             Measure::Period => theme.error,
@@ -151,7 +174,7 @@ pub fn glyph(paint: Paint, measure: Measure) -> char {
         Paint::Empty => ' ',
         Paint::Failed => '?',
         Paint::Missing => '-',
-        Paint::Category(c) => categories(measure).get(c).map_or('?', |(_, g)| *g),
+        Paint::Category(c) => categories(measure).get(c).map_or('?', |(_, _, g)| *g),
         Paint::Level(l) => GLYPHS[l * GLYPHS.len() / LEVELS],
     }
 }
@@ -171,7 +194,7 @@ mod tests {
         assert_eq!((glyphs[0], glyphs[LEVELS - 1]), ('·', '█'));
         // Each category its own glyph.
         for m in [Measure::Regime, Measure::Stability, Measure::Period] {
-            let g: std::collections::HashSet<char> = categories(m).iter().map(|(_, g)| *g).collect();
+            let g: std::collections::HashSet<char> = categories(m).iter().map(|(_, _, g)| *g).collect();
             assert_eq!(g.len(), categories(m).len(), "{}", m.name());
         }
     }

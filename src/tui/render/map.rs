@@ -11,7 +11,7 @@ use super::number::fit;
 use super::plot::{Axis, Plot, PlotFrame};
 use super::text::ellipsize;
 use super::{placeholder, Screen};
-use backlash::map::{MapCell, MapRow, Measure};
+use backlash::map::{MapRow, Measure};
 use backlash::model::parameter;
 use backlash::solution::Stability;
 use ratatui::buffer::Buffer;
@@ -55,7 +55,7 @@ pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
         return placeholder(frame, app, area, TITLE, "the window is too small for the map");
     };
     let range = measure_range(view.measure, rows);
-    let grid = Grid { view, rows, range };
+    let grid = Grid::new(view, rows, range);
     let style = heat::style(theme);
     let buf = frame.buffer_mut();
     grid.fill(buf, &drawn, theme, style);
@@ -80,41 +80,111 @@ fn measure_range(measure: Measure, rows: &[MapRow]) -> (f64, f64) {
     }
 }
 
+/// Parts of the plot's data along one axis (columns, rows or half rows) and the value
+/// mapping: the raster's, so a point sits in the part where a dot of its value is drawn.
+#[derive(Clone, Copy)]
+struct Along {
+    bounds: [f64; 2],
+    parts: u16,
+    dots_per_part: f64,
+    /// Larger values in earlier parts (down the screen).
+    flipped: bool,
+}
+
+impl Along {
+    fn columns(frame: &PlotFrame) -> Along {
+        Along { bounds: frame.x, parts: frame.data.width, dots_per_part: 2.0, flipped: false }
+    }
+
+    /// Rows, or half rows for `halves` = 2.
+    fn rows(frame: &PlotFrame, halves: u16) -> Along {
+        Along { bounds: frame.y, parts: frame.data.height * halves, dots_per_part: 4.0 / halves as f64, flipped: true }
+    }
+
+    fn part(&self, v: f64) -> Option<usize> {
+        let [lo, hi] = self.bounds;
+        let t = if hi != lo { (v - lo) / (hi - lo) } else { 0.0 };
+        let t = if self.flipped { 1.0 - t } else { t };
+        let dots = self.parts as f64 * self.dots_per_part;
+        let part = ((t * (dots - 1.0)).round() / self.dots_per_part).floor();
+        (part >= 0.0 && part < self.parts as f64).then_some(part as usize)
+    }
+}
+
 /// The map's cells as the view reads them.
 struct Grid<'a> {
     view: &'a MapView,
-    rows: &'a [MapRow],
+    /// The rows by their index (None where not computed yet).
+    rows: Vec<Option<&'a MapRow>>,
     range: (f64, f64),
 }
 
-impl Grid<'_> {
-    fn cell(&self, column: usize, row: usize) -> Option<&MapCell> {
-        self.rows.iter().find(|r| r.index == row)?.cells.get(column)
+impl<'a> Grid<'a> {
+    fn new(view: &'a MapView, rows: &'a [MapRow], range: (f64, f64)) -> Self {
+        let mut by_index = vec![None; view.spec.y.points];
+        for r in rows {
+            if let Some(slot) = by_index.get_mut(r.index) {
+                *slot = Some(r);
+            }
+        }
+        Grid { view, rows: by_index, range }
     }
 
     fn paint_at(&self, column: usize, row: usize) -> Paint {
-        heat::paint(self.view.measure, self.cell(column, row), self.range)
+        let cell = self.rows.get(row).copied().flatten().and_then(|r| r.cells.get(column));
+        heat::paint(self.view.measure, cell, self.range)
     }
 
-    /// Paints every cell of the data from the grid point nearest its centre: two points a
-    /// cell (its halves) with half blocks, one with glyphs.
+    /// The grid indices along an axis that each part of the screen holds (a part: a column,
+    /// or half a row or a row down the screen), by the plot's own mapping; a part that holds
+    /// none takes the point nearest its middle (`nearest` takes a dot).
+    fn parts(values: &[f64], at: Along, nearest: impl Fn(f64) -> usize) -> Vec<Vec<usize>> {
+        let mut out = vec![Vec::new(); at.parts as usize];
+        for (i, v) in values.iter().enumerate() {
+            if let Some(part) = at.part(*v) {
+                out[part].push(i);
+            }
+        }
+        for (p, held) in out.iter_mut().enumerate() {
+            if held.is_empty() {
+                held.push(nearest((p as f64 + 0.5) * at.dots_per_part - 0.5));
+            }
+        }
+        out
+    }
+
+    /// The paint of the points a part of the screen holds: the most severe (the most rattle,
+    /// the highest level), so that a narrow region is never lost to a small window.
+    fn paint_of(&self, xs: &[usize], ys: &[usize]) -> Paint {
+        let measure = self.view.measure;
+        let all = xs.iter().flat_map(|&i| ys.iter().map(move |&j| (i, j)));
+        all.map(|(i, j)| self.paint_at(i, j)).max_by_key(|p| heat::rank(*p, measure)).unwrap_or(Paint::Empty)
+    }
+
+    /// Paints every cell of the data: two parts a cell (its halves) with half blocks, one
+    /// with glyphs.
     fn fill(&self, buf: &mut Buffer, frame: &PlotFrame, theme: &Theme, style: heat::Style) {
         let (x, y) = (&self.view.spec.x, &self.view.spec.y);
         let measure = self.view.measure;
-        for col in 0..frame.data.width {
-            let ix = x.nearest(frame.x_at(col));
+        let halves = match style {
+            heat::Style::HalfBlocks => 2,
+            heat::Style::Glyphs => 1,
+        };
+        let columns = Self::parts(&x.values(), Along::columns(frame), |dot| x.nearest(frame.x_at_dot(dot)));
+        let rows = Self::parts(&y.values(), Along::rows(frame, halves), |dot| y.nearest(frame.y_at_dot(dot)));
+        for (col, xs) in columns.iter().enumerate() {
             for row in 0..frame.data.height {
-                let top = 4.0 * row as f64;
-                let cell = &mut buf[(frame.data.x + col, frame.data.y + row)];
+                let cell = &mut buf[(frame.data.x + col as u16, frame.data.y + row)];
+                let r = row as usize * halves as usize;
                 match style {
                     heat::Style::HalfBlocks => {
-                        let upper = self.paint_at(ix, y.nearest(frame.y_at_dot(top + 0.5)));
-                        let lower = self.paint_at(ix, y.nearest(frame.y_at_dot(top + 2.5)));
+                        let upper = self.paint_of(xs, &rows[r]);
+                        let lower = self.paint_of(xs, &rows[r + 1]);
                         let (fg, bg) = (heat::color(upper, measure, theme), heat::color(lower, measure, theme));
                         cell.set_char('▀').set_style(Style::default().fg(fg).bg(bg));
                     }
                     heat::Style::Glyphs => {
-                        let paint = self.paint_at(ix, y.nearest(frame.y_at_dot(top + 1.5)));
+                        let paint = self.paint_of(xs, &rows[r]);
                         let fg = heat::color(paint, measure, theme);
                         cell.set_char(heat::glyph(paint, measure)).set_style(theme.fg(fg));
                     }
@@ -130,15 +200,9 @@ impl Grid<'_> {
     }
 
     fn screen_cell_of(&self, frame: &PlotFrame, x: f64, y: f64) -> Option<(u16, u16)> {
-        let along = |v: f64, [lo, hi]: [f64; 2], cells: u16, per: f64, flipped: bool| {
-            let t = if hi != lo { (v - lo) / (hi - lo) } else { 0.0 };
-            let t = if flipped { 1.0 - t } else { t };
-            let dot = (t * (cells as f64 * per - 1.0)).round();
-            (dot >= 0.0 && dot < cells as f64 * per).then(|| (dot / per).floor() as u16)
-        };
-        let col = along(x, frame.x, frame.data.width, 2.0, false)?;
-        let row = along(y, frame.y, frame.data.height, 4.0, true)?;
-        Some((frame.data.x + col, frame.data.y + row))
+        let col = Along::columns(frame).part(x)?;
+        let row = Along::rows(frame, 1).part(y)?;
+        Some((frame.data.x + col as u16, frame.data.y + row as u16))
     }
 
     /// The cursor (◆) and the main view's parameters (+) where they are not the cursor's.
@@ -159,8 +223,9 @@ impl Grid<'_> {
     }
 }
 
-/// The key: each category's glyph and name, or the scale's ends around its levels; whole
-/// items while they fit, never one cut.
+/// The key: each category's glyph and name (short names where the full ones do not fit),
+/// or the scale's ends around its levels; then the marks while they fit, whole, and `…`
+/// where some did not.
 fn key_line(measure: Measure, (lo, hi): (f64, f64), theme: &Theme, style: heat::Style, room: usize) -> Line<'static> {
     let muted = theme.fg(theme.muted);
     let swatch = |paint: Paint| -> Span<'static> {
@@ -171,41 +236,59 @@ fn key_line(measure: Measure, (lo, hi): (f64, f64), theme: &Theme, style: heat::
         }
     };
     let word = |text: String| Span::styled(text, muted);
-    let mut items: Vec<Vec<Span>> = Vec::new();
+    let width = |item: &[Span]| item.iter().map(|s| super::text::width(&s.content)).sum::<usize>() + 2;
     let categories = heat::categories(measure);
-    if !categories.is_empty() {
-        for (i, (name, _)) in categories.iter().enumerate() {
-            items.push(vec![swatch(Paint::Category(i)), word(format!(" {name}"))]);
+    let named = |short: bool| -> Vec<Vec<Span<'static>>> {
+        let items = categories.iter().enumerate();
+        items
+            .map(|(i, (name, brief, _))| {
+                vec![swatch(Paint::Category(i)), word(format!(" {}", if short { brief } else { name }))]
+            })
+            .collect()
+    };
+    let mark = |paint: Paint, name: &str| vec![swatch(paint), word(format!(" {name}"))];
+    let mut marks = vec![mark(Paint::Failed, "no steady state"), mark(Paint::Missing, "not measured")];
+    let mut items: Vec<Vec<Span>> = if !categories.is_empty() {
+        // Full names where they fit with the mark of a cell without a steady state.
+        let full = named(false);
+        if full.iter().chain(&marks[..1]).map(|i| width(i)).sum::<usize>() < room {
+            full
+        } else {
+            marks[0] = mark(Paint::Failed, "failed");
+            named(true)
         }
     } else if lo > hi || !lo.is_finite() || (lo == 0.0 && hi == 0.0) {
-        items.push(vec![word(format!("{}: no values yet", measure.name()))]);
+        vec![vec![word(format!("{}: no values yet", measure.name()))]]
     } else {
         let (a, b) = (fit(lo, 9).unwrap_or_default(), fit(hi, 9).unwrap_or_default());
         let mut scale = vec![word(format!("{} {a} ", measure.name()))];
         scale.extend((0..heat::LEVELS).map(|l| swatch(Paint::Level(l))));
         scale.push(word(format!(" {b}")));
-        items.push(scale);
-    }
-    for (paint, name) in [(Paint::Failed, "no steady state"), (Paint::Missing, "not measured")] {
-        items.push(vec![swatch(paint), word(format!(" {name}"))]);
-    }
+        vec![scale]
+    };
+    items.extend(marks);
     items.push(vec![word("◆ cursor".into())]);
     items.push(vec![word("+ now".into())]);
     let mut spans = vec![word(" ".into())];
     let mut used = 1;
-    for item in items {
-        let w: usize = item.iter().map(|s| super::text::width(&s.content)).sum();
-        if used + w > room {
+    let count = items.len();
+    for (i, item) in items.into_iter().enumerate() {
+        let w = width(&item);
+        // The last item needs no room for the `…` after it.
+        let reserve = if i + 1 < count { 1 } else { 0 };
+        if used + w + reserve > room {
+            spans.push(word("…".into()));
             break;
         }
-        used += w + 2;
+        used += w;
         spans.extend(item);
         spans.push(word("  ".into()));
     }
     Line::from(spans)
 }
 
-/// What the cursor's cell holds.
+/// What the cursor's cell holds: the measure shown first, then the regime, amplitude,
+/// period and stability.
 fn cursor_text(app: &App, view: &MapView) -> String {
     let Some((x, y)) = app.cursor_values() else { return String::new() };
     let number = |v: f64| fit(v, 9).unwrap_or_else(|| "?".into());
@@ -217,23 +300,24 @@ fn cursor_text(app: &App, view: &MapView) -> String {
         Ok(p) => p,
         Err(e) => return format!("{at}no steady state: {e}"),
     };
-    let mut parts = vec![point.rattle.regime.as_str().replace('_', "-")];
-    parts.push(format!("amplitude {}", number(point.amplitude)));
-    parts.push(point.period.map_or("no period".into(), |p| format!("period {p}T")));
-    if let Some(s) = point.stability {
-        parts.push(
-            match s {
-                Stability::Stable => "stable",
-                Stability::Neutral => "neutral",
-                Stability::Unstable => "unstable",
-            }
-            .into(),
-        );
-    }
-    let shown = [Measure::Regime, Measure::Amplitude, Measure::Period, Measure::Stability, Measure::Stable];
-    if !shown.contains(&view.measure) {
-        let value = view.measure.value(point).map_or("not measured".into(), number);
-        parts.push(format!("{} {value}", view.measure.name()));
-    }
-    format!("{at}{}", parts.join(", "))
+    let stability = point.stability.map(|s| match s {
+        Stability::Stable => "stable",
+        Stability::Neutral => "neutral",
+        Stability::Unstable => "unstable",
+    });
+    let parts = [
+        (Measure::Regime, Some(point.rattle.regime.as_str().replace('_', "-"))),
+        (Measure::Amplitude, Some(format!("amplitude {}", number(point.amplitude)))),
+        (Measure::Period, Some(point.period.map_or("no period".into(), |p| format!("period {p}T")))),
+        (Measure::Stability, stability.map(String::from)),
+    ];
+    let shown = view.measure;
+    let first = match parts.iter().find(|(m, _)| *m == shown || (shown == Measure::Stable && *m == Measure::Stability))
+    {
+        Some((_, text)) => text.clone(),
+        None => Some(format!("{} {}", shown.name(), shown.value(point).map_or("not measured".into(), number))),
+    };
+    let rest = parts.iter().filter(|(m, _)| *m != shown && !(shown == Measure::Stable && *m == Measure::Stability));
+    let all: Vec<String> = first.into_iter().chain(rest.filter_map(|(_, t)| t.clone())).collect();
+    format!("{at}{}", all.join(", "))
 }

@@ -1,7 +1,7 @@
 //! The status line (what ran, how long, progress, the last error) and the key footer.
 
 use super::super::app::App;
-use super::super::jobs::Lane;
+use super::super::jobs::{Lane, Request};
 use super::number::fit_digits;
 use super::text::{ellipsize, width};
 use ratatui::layout::Rect;
@@ -22,11 +22,11 @@ pub fn draw_status(frame: &mut Frame, app: &App, area: Rect) {
         [(Lane::Point, "computing"), (Lane::Curve, "sweep"), (Lane::Map, "map"), (Lane::Attractors, "attractors")]
     {
         if app.busy(lane) {
-            let word = match (lane, app.view()) {
-                (Lane::Curve, super::super::app::View::Compare) => "sweeps",
-                (Lane::Map, super::super::app::View::Poincare) => "section",
-                (Lane::Map, super::super::app::View::Map) => "map cells",
-                (Lane::Map, _) => "diagram",
+            let word = match app.lane_request(lane) {
+                Some(Request::Responses(_)) => "sweeps",
+                Some(Request::Section(_)) => "section",
+                Some(Request::Diagram(_)) => "diagram",
+                Some(Request::ParameterMap(..)) => "map cells",
                 _ => word,
             };
             let progress = match app.progress(lane) {

@@ -118,7 +118,10 @@ fn the_map_shows_each_regime_and_says_what_the_cursor_holds() {
             assert!(line.contains(&point.rattle.regime.as_str().replace('_', "-")), "{line}");
             assert!(line.contains(&format!("amplitude {}", number(point.amplitude))), "{line}");
         }
-        for name in ["no impact", "single-sided", "double-sided"] {
+        // Whole names where they fit, short ones else; never a cut one.
+        let names =
+            if width >= 120 { ["no impact", "single-sided", "double-sided"] } else { ["none", "1-sided", "2-sided"] };
+        for name in names {
             assert!(text.contains(name), "{width}x{height}: the key names {name}\n{text}");
         }
     }
@@ -255,8 +258,10 @@ fn typed_axes_replace_the_map_or_are_refused_with_the_reason() {
         a.on_key(ctrl_u);
         type_text(&mut a, text);
         press(&mut a, KeyCode::Enter);
-        let message = a.status().message.clone().unwrap_or_default();
+        let message = a.status().error.clone().unwrap_or_default();
         assert!(message.starts_with("map axes kept") && message.contains(why), "{text}: {message}");
+        press(&mut a, KeyCode::Esc);
+        assert!(a.status().error.is_none(), "Esc closes the error box");
         assert_eq!(a.map_view().unwrap().spec, before, "{text}");
     }
     press(&mut a, KeyCode::Char('='));
@@ -303,7 +308,84 @@ fn esc_stops_the_map_and_keeps_its_rows() {
     press(&mut a, KeyCode::Esc);
     assert_eq!(a.view(), View::Main, "the second goes back");
     press(&mut a, KeyCode::Char('m'));
-    assert!(a.needs().contains(&super::super::jobs::Lane::Map), "m runs it again");
+    // m goes on where it stopped: the rows held are not asked again.
+    let jobs = a.jobs();
+    let job = jobs.iter().find(|j| j.lane == super::super::jobs::Lane::Map).unwrap();
+    let Some(super::super::jobs::Request::ParameterMap(_, rows)) = &job.request else { panic!("{:?}", job.request) };
+    assert_eq!(rows.len(), key.spec.rows() - 1);
+    assert!(!rows.contains(&0));
+    assert_eq!(a.map_rows().map(<[_]>::len), Some(1));
+}
+
+#[test]
+fn a_map_under_way_goes_on_behind_the_main_view() {
+    use super::super::jobs::Lane;
+    let mut a = app("free_play");
+    settle(&mut a);
+    press(&mut a, KeyCode::Char('m'));
+    let first = a.jobs();
+    assert!(first.iter().any(|j| j.lane == Lane::Map && j.request.is_some()));
+    press(&mut a, KeyCode::Char('m'));
+    assert_eq!(a.view(), View::Main);
+    assert!(a.jobs().iter().all(|j| j.lane != Lane::Map), "leaving the view neither stops nor restarts it");
+    assert!(a.busy(Lane::Map));
+    // Another model is another map: the old one stops, its rows kept for coming back.
+    focus_on(&mut a, "C");
+    press(&mut a, KeyCode::Right);
+    assert!(a.jobs().iter().any(|j| j.lane == Lane::Map && j.request.is_none()), "stopped");
+    // The main view's own w does not touch the map.
+    press(&mut a, KeyCode::Left);
+    focus_on(&mut a, "ω");
+    press(&mut a, KeyCode::Right);
+    assert!(a.jobs().iter().any(|j| j.lane == Lane::Map && j.request.is_some()), "back to the first map's inputs");
+}
+
+/// Where the window has fewer cells than the map has points, a cell shows the most severe
+/// of its points: no regime of the map is lost, at any size.
+#[test]
+fn a_small_window_loses_no_regime() {
+    let mut a = computed("free_play-map");
+    for _ in 0..100 {
+        press(&mut a, KeyCode::Left);
+        press(&mut a, KeyCode::Down);
+    }
+    let rows = a.map_rows().unwrap().to_vec();
+    for theme in ["mono", "dark"] {
+        a.set_theme(theme);
+        let t = a.theme().clone();
+        for (w, h) in super::truth::SIZES {
+            let (buffer, screen) = draw(&a, w, h);
+            let plot = screen.plots.iter().find(|p| p.name == "map").unwrap();
+            assert!(plot.data.width as usize * 2 >= 24, "{w}x{h}");
+            for row in &rows {
+                for cell in &row.cells {
+                    let paint = heat::paint(Measure::Regime, Some(cell), (0.0, 0.0));
+                    let (col, dot_row) = (column_of(plot, cell.x) as u16, row_of(plot, row.y) as u16);
+                    let at = &buffer[(col, dot_row)];
+                    if matches!(at.symbol(), "◆" | "+") {
+                        continue;
+                    }
+                    // The screen cell shows this point's regime or a more severe one.
+                    let shown = match heat::style(&t) {
+                        heat::Style::Glyphs => heat::categories(Measure::Regime)
+                            .iter()
+                            .position(|(_, _, g)| at.symbol() == g.to_string())
+                            .unwrap_or_else(|| panic!("{w}x{h}: `{}`", at.symbol())),
+                        heat::Style::HalfBlocks => {
+                            let dot = (1.0 - (row.y - plot.y[0]) / (plot.y[1] - plot.y[0]))
+                                * (plot.data.height as f64 * 4.0 - 1.0);
+                            let color = if (dot.round() as i64).rem_euclid(4) < 2 { at.fg } else { at.bg };
+                            (0..3)
+                                .find(|c| heat::color(heat::Paint::Category(*c), Measure::Regime, &t) == color)
+                                .unwrap()
+                        }
+                    };
+                    let heat::Paint::Category(own) = paint else { panic!("{paint:?}") };
+                    assert!(shown >= own, "{theme} {w}x{h} ({}, {}): {own} shown as {shown}", cell.x, row.y);
+                }
+            }
+        }
+    }
 }
 
 #[test]

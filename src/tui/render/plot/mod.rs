@@ -143,9 +143,13 @@ pub struct PlotFrame {
 impl PlotFrame {
     /// The x value at the middle of a column of the data (the raster's mapping inverted).
     pub fn x_at(&self, column: u16) -> f64 {
+        self.x_at_dot(raster::DOTS_X as f64 * column as f64 + 0.5)
+    }
+
+    /// The x value at a dot of the data counted from its left (fractional).
+    pub fn x_at_dot(&self, dot: f64) -> f64 {
         let dots = (self.data.width as i64 * raster::DOTS_X) as f64;
-        let t = (raster::DOTS_X as f64 * column as f64 + 0.5) / (dots - 1.0).max(1.0);
-        self.x[0] + t * (self.x[1] - self.x[0])
+        self.x[0] + dot / (dots - 1.0).max(1.0) * (self.x[1] - self.x[0])
     }
 
     /// The y value at a dot of the data counted from its top (fractional: 1.5 is the middle
