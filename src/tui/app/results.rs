@@ -463,13 +463,28 @@ impl App {
         self.results.compares.get(&self.compare_key()).is_some()
     }
 
+    /// What the readout shows is for the current inputs.
+    pub fn shown_is_current(&self) -> bool {
+        self.main_is_current() || (self.view == View::Compare && self.comparison_is_current())
+    }
+
     /// The steady state the readout tells: the main result's, or in the compare view the
     /// selected method's row.
     pub fn shown_steady(&self) -> Option<Result<&backlash::SteadyState, &str>> {
         if self.view == View::Compare {
-            let rows = self.comparison()?;
             let name = self.settings[self.method].method;
-            return rows.iter().find(|c| c.method == name).map(|c| c.steady.as_ref().map_err(String::as_str));
+            fn row<'a>(rows: &'a [Comparison], name: &str) -> Option<Result<&'a backlash::SteadyState, &'a str>> {
+                rows.iter().find(|c| c.method == name).map(|c| c.steady.as_ref().map_err(String::as_str))
+            }
+            // The comparison at these inputs; while it computes, the main view's result at
+            // them (the same orbit), else the last comparison.
+            if let Some((rows, _)) = self.results.compares.get(&self.compare_key()) {
+                return row(rows, name);
+            }
+            if let Some((main, _)) = self.results.mains.get(&self.point_key()) {
+                return Some(Ok(&main.steady));
+            }
+            return self.comparison().and_then(|rows| row(rows, name));
         }
         self.main_result().map(|m| Ok(&m.steady))
     }

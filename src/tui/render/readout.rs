@@ -231,7 +231,7 @@ pub fn height(app: &App, width: u16) -> u16 {
 
 pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
     let theme = app.theme();
-    let current = if app.view() == View::Compare { app.comparison_is_current() } else { app.main_is_current() };
+    let current = app.shown_is_current();
     let status = if current { "" } else { "updating…" };
     let method = backlash::METHODS[app.method()].short;
     let block = panel(app, &["Readout", method, status], area.width);

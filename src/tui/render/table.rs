@@ -148,13 +148,20 @@ pub fn draw(buf: &mut Buffer, area: Rect, theme: &Theme, columns: &[Column], row
         buf.set_string(start, area.y, header, theme.title());
     }
     let mut y = area.y + 1;
+    // One form of the labels for every row (all full names, or all short ones): the first
+    // whose every label fits.
+    let label_width = layout.first().map_or(0, |(_, w)| *w);
+    let forms = rows.iter().map(|r| r.label.len()).max().unwrap_or(1);
+    fn form_of(r: &Row, k: usize) -> &str {
+        r.label.get(k.min(r.label.len().saturating_sub(1))).map_or("", |l| l.as_str())
+    }
+    let form = (0..forms).find(|&k| rows.iter().all(|r| width(form_of(r, k)) <= label_width)).unwrap_or(forms - 1);
     for (k, row) in rows.iter().enumerate() {
         if y >= area.bottom() {
             break;
         }
-        let label_width = layout.first().map_or(0, |(_, w)| *w);
-        let label = row.label.iter().find(|l| width(l) <= label_width).cloned();
-        let label = label.unwrap_or_else(|| ellipsize(row.label.last().map_or("", |l| l), label_width));
+        let label = Some(form_of(row, form)).filter(|l| width(l) <= label_width).map(str::to_string);
+        let label = label.unwrap_or_else(|| ellipsize(form_of(row, form), label_width));
         buf.set_string(area.x, y, &label, row.label_style);
         match &row.cells {
             Ok(cells) => {

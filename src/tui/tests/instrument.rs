@@ -315,3 +315,18 @@ fn a_fixture_replays_only_into_its_own_jobs() {
     let stored = a.main_result().unwrap().steady.omega;
     assert_eq!(stored, 0.85, "it is the stored one: computed at 0.85");
 }
+
+/// Opening the compare view at inputs the main view has computed keeps the readout: the
+/// selected method's orbit there is the one the comparison will show.
+#[test]
+fn the_readout_keeps_the_main_result_while_the_comparison_computes() {
+    let mut a = computed("b01-exact");
+    let amplitude = a.main_result().unwrap().steady.amplitude;
+    press(&mut a, KeyCode::Char('c'));
+    assert!(!a.comparison_is_current(), "the comparison is still to compute");
+    let shown = a.shown_steady().unwrap().unwrap();
+    assert_eq!(shown.amplitude, amplitude);
+    assert!(a.shown_is_current());
+    let text = frame(&a, 120, 40);
+    assert!(!text.contains("updating…") && text.contains("Readout · Exact ─"), "{text}");
+}

@@ -280,7 +280,7 @@ fn an_error_in_the_table_wraps_across_its_row() {
         assert!(all || text.contains('…'), "{w}x{h}: {shown:?}\n{text}");
         // Where the table is short, one line (every method keeps its row).
         assert!(shown.len() >= if h > 20 { 3 } else { 1 }, "{w}x{h}: {shown:?}\n{text}");
-        for m in [["exact", "exact"], ["integration", "Integr."], ["perturbation", "Perturb."], ["hbm", "HBM"]] {
+        for m in [["exact", "Exact"], ["integration", "Integr."], ["perturbation", "Perturb."], ["hbm", "HBM"]] {
             let row = m.iter().any(|name| text.contains(&format!("│{name} ")));
             assert!(row, "{w}x{h}: the row of {} is gone\n{text}", m[0]);
         }
