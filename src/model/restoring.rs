@@ -90,6 +90,12 @@ impl Restoring {
         self.slopes[self.region(u)]
     }
 
+    /// fs(u) and its slope, from one region lookup (Ritz evaluates both at every sample).
+    pub fn value_and_slope(&self, u: f64) -> (f64, f64) {
+        let i = self.region(u);
+        (self.slopes[i] * u + self.offsets[i], self.slopes[i])
+    }
+
     /// The region index of the clearance, where there is one.
     pub fn clearance(&self) -> Option<usize> {
         self.zones.iter().position(|z| *z == Zone::Clearance)
@@ -146,6 +152,11 @@ mod tests {
             assert!((fs.value(d) - closed).abs() < 1e-15, "d = {d}");
         }
         assert_eq!(fs.clearance(), Some(1));
+        // Value and slope together are the two apart, on the knots too.
+        for d in [-2.0, -0.7, -0.3, 0.0, 0.7, 0.70001, 3.0] {
+            assert_eq!(fs.value_and_slope(d), (fs.value(d), fs.slope(d)), "d = {d}");
+        }
+        assert_eq!(fs.value_and_slope(0.0).1, 0.3);
     }
 
     #[test]

@@ -266,7 +266,13 @@ pub const MAIN: &[Binding] = &[
     ),
     bind(&[Char('?')], Action::Help, "?", "help: every key", Some(("?", "help"))),
     bind(&[Char('q')], Action::Quit, "q", "quit", Some(("q", "quit"))),
-    bind(&[Plain(KeyCode::Esc)], Action::Close, "Esc", "close a popup or an error box (never quits)", None),
+    bind(
+        &[Plain(KeyCode::Esc)],
+        Action::Close,
+        "Esc",
+        "close a popup or an error box, else stop a map under way behind the view (never quits)",
+        None,
+    ),
     bind(&[Ctrl('c')], Action::Quit, "Ctrl-C", "quit, from anywhere", None),
 ];
 

@@ -84,7 +84,7 @@ impl Grid {
         let u = d - self.shift_at[sample];
         let (value, slope) = match &self.polynomial {
             Some(p) => (p.value(u), p.slope(u)),
-            None => (self.fs.value(u), self.fs.slope(u)),
+            None => self.fs.value_and_slope(u),
         };
         let k = self.stiffness_at[sample];
         (k * value, k * slope)

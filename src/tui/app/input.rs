@@ -127,8 +127,13 @@ impl App {
                 Err(e) => self.status.error = Some(crate::one_line(&e)),
             },
             Action::Help => self.open_help(),
-            // Esc with no popup open: an error box closes, nothing quits.
-            Action::Close => self.status.error = None,
+            // Esc with no popup open: an error box closes, else a map under way behind the
+            // view stops; nothing quits.
+            Action::Close => {
+                if self.status.error.take().is_none() {
+                    self.stop_map();
+                }
+            }
             Action::Accept
             | Action::Erase
             | Action::EraseAll

@@ -209,15 +209,23 @@ impl App {
 
     /// Esc: stops a map under way (its rows so far stay), else back to the main view.
     pub(super) fn close_map(&mut self) {
-        if self.busy(crate::tui::jobs::Lane::Map) {
+        if !self.stop_map() {
+            self.view = View::Main;
+        }
+    }
+
+    /// Stops the map under way, if one is (in its view or behind another); true if it did.
+    pub(super) fn stop_map(&mut self) -> bool {
+        use crate::tui::jobs::{Lane, Request};
+        let running = self.busy(Lane::Map) && matches!(self.lane_request(Lane::Map), Some(Request::ParameterMap(..)));
+        if running {
             let key = self.map_key();
             if let Some(map) = &mut self.map {
                 map.stopped = key;
             }
-            self.message("map stopped: m twice goes on from here");
-        } else {
-            self.view = View::Main;
+            self.message("map stopped: its rows stay, and m (twice in its view) goes on from there");
         }
+        running
     }
 
     /// The cell of the map at (column, row), where computed.

@@ -338,6 +338,11 @@ fn a_map_under_way_goes_on_behind_the_main_view() {
     focus_on(&mut a, "ω");
     press(&mut a, KeyCode::Right);
     assert!(a.jobs().iter().any(|j| j.lane == Lane::Map && j.request.is_some()), "back to the first map's inputs");
+    // Esc stops it from the main view too.
+    press(&mut a, KeyCode::Esc);
+    assert!(a.jobs().iter().any(|j| j.lane == Lane::Map && j.request.is_none()), "stopped by Esc");
+    assert_eq!(a.view(), View::Main);
+    assert!(a.status().message.as_deref().unwrap_or("").starts_with("map stopped"));
 }
 
 /// Where the window has fewer cells than the map has points, a cell shows the most severe
