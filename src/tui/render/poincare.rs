@@ -37,10 +37,17 @@ pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
     let omega = fit(app.model().omega, 9).map_or(String::new(), |w| format!("ω = {w}"));
     let mut plot = Plot::new(
         "section",
-        vec![title.to_string(), omega, count, format!("after {SECTION_TRANSIENT} periods"), flow_name(app).to_string()],
+        vec![
+            title.to_string(),
+            omega,
+            count,
+            "d' over d at t = nT".to_string(),
+            format!("after {SECTION_TRANSIENT} periods"),
+            flow_name(app).to_string(),
+        ],
     )
     .short("Poincaré")
-    .x(Axis::fit(x.0, x.1).title("d at t = nT"))
+    .x(Axis::fit(x.0, x.1).title("d"))
     .y(Axis::fit(y.0, y.1));
     if let Some(w) = walls(app, x, y) {
         plot = plot.series(w);
