@@ -291,7 +291,7 @@ pub const MAP: &[Binding] = &[
         ],
         Action::MoveCursor,
         "← → ↑ ↓ h l k j",
-        "move the cursor a cell",
+        "move the cursor to the next point of the map",
         Some(("←→↑↓", "cursor")),
     ),
     bind(
@@ -307,7 +307,7 @@ pub const MAP: &[Binding] = &[
         ],
         Action::MoveCursorFar,
         "⇧ arrows, H L K J",
-        "move it five cells",
+        "move it five points",
         None,
     ),
     bind(

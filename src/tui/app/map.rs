@@ -14,6 +14,11 @@ use backlash::Model;
 pub const MAP_COLUMNS: usize = 60;
 pub const MAP_ROWS: usize = 30;
 
+/// The most points an axis and cells a map the view takes (each frame reads every point it
+/// draws; `backlash map` takes more).
+pub const MAP_MOST_POINTS: usize = 1000;
+pub const MAP_MOST_CELLS: usize = 250_000;
+
 /// The measures `v` steps through, the rattle regime first.
 pub const MAP_MEASURES: [Measure; 14] = [
     Measure::Regime,
@@ -105,9 +110,13 @@ impl App {
         };
         let x = Axis::new("omega", self.sweep.from.min(self.sweep.to), self.sweep.from.max(self.sweep.to), MAP_COLUMNS)
             .expect("omega is a parameter");
+        // An axis the map can take (an integer parameter's 30 values between 1 and 8 are
+        // not whole numbers, say), else the mean force.
+        let valid = |y: &Axis| MapSpec::new(x.clone(), y.clone()).validate(&self.model).is_ok();
         let y = selected
             .and_then(|key| y_axis(&self.model, key, MAP_ROWS))
-            .or_else(|| y_axis(&self.model, "mean_force", MAP_ROWS))
+            .filter(valid)
+            .or_else(|| y_axis(&self.model, "mean_force", MAP_ROWS).filter(valid))
             .unwrap_or_else(|| {
                 // No mean force to span: up to the excitation's amplitude.
                 let top = self.model.harmonics.iter().map(|h| h.amplitude.abs()).fold(0.0, f64::max);
@@ -163,6 +172,14 @@ impl App {
         let Some((x, y)) = self.cursor_values() else { return };
         let (xk, yk) = (map.spec.x.key, map.spec.y.key);
         let set = |m: &mut Model| m.set(yk, y).and_then(|()| m.set(xk, x)).map_err(|e| e.to_string());
+        // Refused values (inside the corners the map checked, a model that does not hold)
+        // say why, and the view stays.
+        let mut next = self.model.clone();
+        if let Err(e) = set(&mut next).and_then(|()| next.validate().map_err(|e| e.to_string())) {
+            self.status.error = Some(format!("the cell cannot be taken: {e}"));
+            self.status.error_lane = None;
+            return;
+        }
         self.edit_model(set);
         self.rebuild_sliders();
         self.view = View::Main;
@@ -192,6 +209,16 @@ impl App {
             [x, y] => Axis::parse(x).and_then(|x| Ok((x, Axis::parse(y)?))),
             _ => Err(backlash::Error::Input(format!("type two axes, x then y, as `{}`", map.axes_text()))),
         };
+        let parsed = parsed.and_then(|(x, y)| {
+            if x.points.max(y.points) > MAP_MOST_POINTS || x.points * y.points > MAP_MOST_CELLS {
+                return Err(backlash::Error::Input(format!(
+                    "{} x {} points: the view's map takes at most {MAP_MOST_POINTS} an axis and \
+                     {MAP_MOST_CELLS} cells (`backlash map` takes more)",
+                    x.points, y.points
+                )));
+            }
+            Ok((x, y))
+        });
         let spec = parsed.map(|(x, y)| MapSpec { x, y, ..map.spec.clone() });
         match spec.and_then(|spec| spec.validate(&self.model).map(|()| spec)) {
             Ok(spec) => {

@@ -38,6 +38,11 @@ impl<K: PartialEq, V> Cache<K, V> {
         }
         self.entries.push_back((key, value));
     }
+    /// Takes the value of `key` out.
+    pub fn take(&mut self, key: &K) -> Option<V> {
+        let at = self.entries.iter().position(|(k, _)| k == key)?;
+        self.entries.remove(at).map(|(_, v)| v)
+    }
     pub fn iter_mut(&mut self) -> impl Iterator<Item = &mut (K, V)> {
         self.entries.iter_mut()
     }
@@ -89,6 +94,8 @@ pub struct Results {
     map: Option<(MapKey, Vec<MapRow>)>,
     /// Whole maps.
     maps: Cache<MapKey, Vec<MapRow>>,
+    /// Maps stopped or left unfinished, with their rows so far.
+    partial_maps: Cache<MapKey, Vec<MapRow>>,
 }
 
 impl Default for Results {
@@ -107,6 +114,7 @@ impl Default for Results {
             diagram: None,
             map: None,
             maps: Cache::new(4),
+            partial_maps: Cache::new(4),
         }
     }
 }
@@ -269,10 +277,8 @@ impl App {
                 }
                 // Only the map's rows not held.
                 Request::ParameterMap(key, rows) => {
-                    let held: Vec<usize> = match &self.results.map {
-                        Some((k, held)) if *k == key => held.iter().map(|r| r.index).collect(),
-                        _ => Vec::new(),
-                    };
+                    let held: std::collections::HashSet<usize> =
+                        self.partial_map(&key).unwrap_or_default().iter().map(|r| r.index).collect();
                     Request::ParameterMap(key, rows.into_iter().filter(|i| !held.contains(i)).collect())
                 }
                 other => other,
@@ -293,9 +299,14 @@ impl App {
                 Some(Request::Response(k)) => results.streamed = Some((k.clone(), Vec::new())),
                 Some(Request::Section(k)) => results.section = Some((k.clone(), Vec::new(), false)),
                 Some(Request::Diagram(k)) => results.diagram = Some((k.clone(), Vec::new(), false)),
-                // A map goes on with the rows held for its inputs.
+                // A map goes on with the rows held for its inputs; the one it replaces keeps
+                // its rows for coming back.
                 Some(Request::ParameterMap(k, _)) if results.map.as_ref().is_none_or(|(key, _)| key != k) => {
-                    results.map = Some((k.clone(), Vec::new()))
+                    if let Some((old, rows)) = results.map.take().filter(|(_, rows)| !rows.is_empty()) {
+                        results.partial_maps.insert(old, rows);
+                    }
+                    let rows = results.partial_maps.take(k).unwrap_or_default();
+                    results.map = Some((k.clone(), rows))
                 }
                 _ => {}
             }
@@ -540,8 +551,15 @@ impl App {
         if let Some(rows) = self.results.maps.get(&key) {
             return Some(rows);
         }
-        let (k, rows) = self.results.map.as_ref()?;
-        (*k == key).then_some(rows.as_slice())
+        self.partial_map(&key)
+    }
+
+    /// The rows so far of an unfinished map: the one under way, or one left.
+    fn partial_map(&self, key: &MapKey) -> Option<&[MapRow]> {
+        match &self.results.map {
+            Some((k, rows)) if k == key => Some(rows),
+            _ => self.results.partial_maps.get(key).map(Vec::as_slice),
+        }
     }
 
     /// The map for the current inputs is whole.

@@ -110,13 +110,14 @@ pub fn paint(measure: Measure, cell: Option<&MapCell>, range: (f64, f64)) -> Pai
     }
 }
 
-/// How much a paint says, for the cell that holds several points: data over no data, and
-/// among data the most rattle, the least stability, the longest period, the highest level.
+/// How much a paint says, for the cell that holds several points: a failure over any data
+/// (a band of failures stays in sight), data over no data, and among data the most rattle,
+/// the least stability, the longest period, the highest level.
 pub fn rank(paint: Paint, measure: Measure) -> (u8, usize) {
     match paint {
         Paint::Empty => (0, 0),
         Paint::Missing => (1, 0),
-        Paint::Failed => (2, 0),
+        Paint::Failed => (4, 0),
         // Unstable (0) says more than stable (1).
         Paint::Category(c) if measure == Measure::Stable => (3, 1 - c.min(1)),
         Paint::Category(c) | Paint::Level(c) => (3, c),
@@ -192,6 +193,13 @@ mod tests {
         let rank = |c: &char| GLYPHS.iter().position(|g| g == c).unwrap();
         assert!(glyphs.windows(2).all(|w| rank(&w[0]) <= rank(&w[1])), "{glyphs:?}");
         assert_eq!((glyphs[0], glyphs[LEVELS - 1]), ('·', '█'));
+        // A failure outranks any data; the most rattle and an unstable orbit outrank the rest.
+        let rank = |p: Paint, m: Measure| super::rank(p, m);
+        assert!(rank(Paint::Failed, Measure::Regime) > rank(Paint::Category(2), Measure::Regime));
+        assert!(rank(Paint::Category(2), Measure::Regime) > rank(Paint::Category(0), Measure::Regime));
+        assert!(rank(Paint::Category(0), Measure::Stable) > rank(Paint::Category(1), Measure::Stable));
+        assert!(rank(Paint::Level(0), Measure::Amplitude) > rank(Paint::Missing, Measure::Amplitude));
+        assert!(rank(Paint::Missing, Measure::Amplitude) > rank(Paint::Empty, Measure::Amplitude));
         // Each category its own glyph.
         for m in [Measure::Regime, Measure::Stability, Measure::Period] {
             let g: std::collections::HashSet<char> = categories(m).iter().map(|(_, _, g)| *g).collect();

@@ -157,7 +157,9 @@ impl<'a> Grid<'a> {
     /// the highest level), so that a narrow region is never lost to a small window.
     fn paint_of(&self, xs: &[usize], ys: &[usize]) -> Paint {
         let measure = self.view.measure;
-        let all = xs.iter().flat_map(|&i| ys.iter().map(move |&j| (i, j)));
+        // Rows not computed yet are empty whatever their cells.
+        let computed = ys.iter().filter(|&&j| self.rows.get(j).is_some_and(Option::is_some));
+        let all = computed.flat_map(|&j| xs.iter().map(move |&i| (i, j)));
         all.map(|(i, j)| self.paint_at(i, j)).max_by_key(|p| heat::rank(*p, measure)).unwrap_or(Paint::Empty)
     }
 

@@ -317,6 +317,63 @@ fn esc_stops_the_map_and_keeps_its_rows() {
     assert_eq!(a.map_rows().map(<[_]>::len), Some(1));
 }
 
+/// A stopped map keeps its rows while another method's map runs, and shows them on coming
+/// back.
+#[test]
+fn a_stopped_map_keeps_its_rows_across_a_method_change() {
+    use super::super::jobs::{Lane, Msg, Payload, Request};
+    let mut a = app("free_play");
+    settle(&mut a);
+    press(&mut a, KeyCode::Char('m'));
+    let jobs = a.jobs();
+    let job = jobs.iter().find(|j| j.lane == Lane::Map).unwrap();
+    let key = a.map_key().unwrap();
+    let method = backlash::methods::build(&key.method.0).unwrap();
+    let row = backlash::map::row(&key.model, method.as_ref(), &key.spec, 0, &backlash::Control::new()).unwrap();
+    a.on_message(Msg {
+        lane: Lane::Map,
+        ticket: job.ticket,
+        payload: Payload::MapRow(row),
+        elapsed: Default::default(),
+    });
+    press(&mut a, KeyCode::Esc);
+    a.jobs();
+    press(&mut a, KeyCode::Char('2'));
+    assert!(a.jobs().iter().any(|j| j.lane == Lane::Map && j.request.is_some()), "the other method's map runs");
+    assert_eq!(a.map_rows().map(<[_]>::len), Some(0));
+    press(&mut a, KeyCode::Char('1'));
+    assert_eq!(a.map_rows().map(<[_]>::len), Some(1), "the first map's row is kept");
+    assert!(frame(&a, 120, 40).contains("stopped at 60/1800 cells"));
+    // Going on asks only the rows it lacks.
+    press(&mut a, KeyCode::Char('m'));
+    press(&mut a, KeyCode::Char('m'));
+    let jobs = a.jobs();
+    let job = jobs.iter().find(|j| j.lane == Lane::Map).unwrap();
+    let Some(Request::ParameterMap(_, rows)) = &job.request else { panic!("{:?}", job.request) };
+    assert_eq!(rows.len(), key.spec.rows() - 1);
+}
+
+#[test]
+fn a_map_the_view_cannot_take_falls_back_or_is_refused() {
+    // The mesh order z is a whole number: 30 rows between 1 and 8 are not, so the mean force.
+    let mut a = app("spur_mesh");
+    settle(&mut a);
+    focus_on(&mut a, "z");
+    press(&mut a, KeyCode::Char('m'));
+    let view = a.map_view().unwrap();
+    assert_ne!(view.spec.y.key, "mesh_order");
+    assert!(view.spec.validate(a.model()).is_ok());
+    // Axes too big to draw are refused with the reason, the old map kept.
+    let before = view.spec.clone();
+    press(&mut a, KeyCode::Char('='));
+    a.on_key(KeyEvent::new(KeyCode::Char('u'), KeyModifiers::CONTROL));
+    type_text(&mut a, "omega=0.3:3:100000 mean_force=0:0.2:10");
+    press(&mut a, KeyCode::Enter);
+    let error = a.status().error.clone().unwrap_or_default();
+    assert!(error.contains("at most 1000"), "{error}");
+    assert_eq!(a.map_view().unwrap().spec, before);
+}
+
 #[test]
 fn a_map_under_way_goes_on_behind_the_main_view() {
     use super::super::jobs::Lane;
