@@ -2,6 +2,7 @@
 //! and the keys (open, cursor, measure, axes, stop, go to a cell) and the mouse.
 
 use super::super::app::{App, View};
+use super::super::jobs::{Lane, MapKey, Msg, Payload, Request};
 use super::super::render::heat;
 use super::super::render::plot::probe::{column_of, row_of};
 use super::super::render::{self, Screen};
@@ -222,7 +223,7 @@ fn the_cursor_moves_clamps_and_enter_takes_the_main_view_there() {
     // The map's own key does not hold w or the y parameter: going there keeps it.
     assert_eq!(a.map_key(), key);
     press(&mut a, KeyCode::Char('m'));
-    assert!(a.map_complete() && a.needs().iter().all(|l| *l != super::super::jobs::Lane::Map), "no recompute");
+    assert!(a.map_complete() && a.needs().iter().all(|l| *l != Lane::Map), "no recompute");
     // Another parameter is another map.
     press(&mut a, KeyCode::Char('m'));
     focus_on(&mut a, "C");
@@ -273,60 +274,14 @@ fn typed_axes_replace_the_map_or_are_refused_with_the_reason() {
     assert!(!a.map_complete());
 }
 
-#[test]
-fn esc_stops_the_map_and_keeps_its_rows() {
-    let mut a = app("free_play");
-    settle(&mut a);
-    press(&mut a, KeyCode::Char('m'));
-    let jobs = a.jobs();
-    let job = jobs.iter().find(|j| j.lane == super::super::jobs::Lane::Map).unwrap();
-    assert!(a.busy(super::super::jobs::Lane::Map));
-    // One row arrives, then Esc.
-    let key = a.map_key().unwrap();
-    let row = backlash::map::row(
-        &key.model,
-        backlash::methods::build(&key.method.0).unwrap().as_ref(),
-        &key.spec,
-        0,
-        &backlash::Control::new(),
-    )
-    .unwrap();
-    let msg = |payload| super::super::jobs::Msg {
-        lane: super::super::jobs::Lane::Map,
-        ticket: job.ticket,
-        payload,
-        elapsed: std::time::Duration::ZERO,
-    };
-    a.on_message(msg(super::super::jobs::Payload::MapRow(row)));
-    press(&mut a, KeyCode::Esc);
-    assert_eq!(a.view(), View::Map, "the first Esc stops");
-    let stop = a.jobs();
-    assert!(stop.iter().any(|j| j.lane == super::super::jobs::Lane::Map && j.request.is_none()), "a stop is sent");
-    assert!(!a.busy(super::super::jobs::Lane::Map));
-    assert_eq!(a.map_rows().map(<[_]>::len), Some(1), "the row so far stays");
-    assert!(frame(&a, 120, 40).contains("stopped at"));
-    press(&mut a, KeyCode::Esc);
-    assert_eq!(a.view(), View::Main, "the second goes back");
-    press(&mut a, KeyCode::Char('m'));
-    // m goes on where it stopped: the rows held are not asked again.
-    let jobs = a.jobs();
-    let job = jobs.iter().find(|j| j.lane == super::super::jobs::Lane::Map).unwrap();
-    let Some(super::super::jobs::Request::ParameterMap(_, rows)) = &job.request else { panic!("{:?}", job.request) };
-    assert_eq!(rows.len(), key.spec.rows() - 1);
-    assert!(!rows.contains(&0));
-    assert_eq!(a.map_rows().map(<[_]>::len), Some(1));
-}
-
-/// A stopped map keeps its rows while another method's map runs, and shows them on coming
-/// back.
-#[test]
-fn a_stopped_map_keeps_its_rows_across_a_method_change() {
-    use super::super::jobs::{Lane, Msg, Payload, Request};
+/// Opens the map on free_play and hands it its first row, as the lane would; the map's key.
+fn map_with_its_first_row() -> (App, MapKey) {
     let mut a = app("free_play");
     settle(&mut a);
     press(&mut a, KeyCode::Char('m'));
     let jobs = a.jobs();
     let job = jobs.iter().find(|j| j.lane == Lane::Map).unwrap();
+    assert!(a.busy(Lane::Map));
     let key = a.map_key().unwrap();
     let method = backlash::methods::build(&key.method.0).unwrap();
     let row = backlash::map::row(&key.model, method.as_ref(), &key.spec, 0, &backlash::Control::new()).unwrap();
@@ -336,6 +291,42 @@ fn a_stopped_map_keeps_its_rows_across_a_method_change() {
         payload: Payload::MapRow(row),
         elapsed: Default::default(),
     });
+    (a, key)
+}
+
+/// The rows the map lane's new job asks for.
+fn rows_asked(a: &mut App) -> Vec<usize> {
+    let jobs = a.jobs();
+    let job = jobs.iter().find(|j| j.lane == Lane::Map).unwrap();
+    let Some(Request::ParameterMap(_, rows)) = &job.request else { panic!("{:?}", job.request) };
+    rows.clone()
+}
+
+#[test]
+fn esc_stops_the_map_and_keeps_its_rows() {
+    let (mut a, key) = map_with_its_first_row();
+    press(&mut a, KeyCode::Esc);
+    assert_eq!(a.view(), View::Map, "the first Esc stops");
+    let stop = a.jobs();
+    assert!(stop.iter().any(|j| j.lane == Lane::Map && j.request.is_none()), "a stop is sent");
+    assert!(!a.busy(Lane::Map));
+    assert_eq!(a.map_rows().map(<[_]>::len), Some(1), "the row so far stays");
+    assert!(frame(&a, 120, 40).contains("stopped at"));
+    press(&mut a, KeyCode::Esc);
+    assert_eq!(a.view(), View::Main, "the second goes back");
+    press(&mut a, KeyCode::Char('m'));
+    // m goes on where it stopped: the rows held are not asked again.
+    let rows = rows_asked(&mut a);
+    assert_eq!(rows.len(), key.spec.rows() - 1);
+    assert!(!rows.contains(&0));
+    assert_eq!(a.map_rows().map(<[_]>::len), Some(1));
+}
+
+/// A stopped map keeps its rows while another method's map runs, and shows them on coming
+/// back.
+#[test]
+fn a_stopped_map_keeps_its_rows_across_a_method_change() {
+    let (mut a, key) = map_with_its_first_row();
     press(&mut a, KeyCode::Esc);
     a.jobs();
     press(&mut a, KeyCode::Char('2'));
@@ -347,10 +338,7 @@ fn a_stopped_map_keeps_its_rows_across_a_method_change() {
     // Going on asks only the rows it lacks.
     press(&mut a, KeyCode::Char('m'));
     press(&mut a, KeyCode::Char('m'));
-    let jobs = a.jobs();
-    let job = jobs.iter().find(|j| j.lane == Lane::Map).unwrap();
-    let Some(Request::ParameterMap(_, rows)) = &job.request else { panic!("{:?}", job.request) };
-    assert_eq!(rows.len(), key.spec.rows() - 1);
+    assert_eq!(rows_asked(&mut a).len(), key.spec.rows() - 1);
 }
 
 #[test]
@@ -376,7 +364,6 @@ fn a_map_the_view_cannot_take_falls_back_or_is_refused() {
 
 #[test]
 fn a_map_under_way_goes_on_behind_the_main_view() {
-    use super::super::jobs::Lane;
     let mut a = app("free_play");
     settle(&mut a);
     press(&mut a, KeyCode::Char('m'));
