@@ -63,7 +63,7 @@ pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
     screen.plots.push(drawn);
     let key = key_line(view.measure, range, theme, style, key_area.width as usize);
     frame.buffer_mut().set_line(key_area.x, key_area.y, &key, key_area.width);
-    let info = ellipsize(&cursor_text(app, view), cursor_area.width as usize);
+    let info = cursor_line(app, view, cursor_area.width as usize);
     frame.buffer_mut().set_string(cursor_area.x, cursor_area.y, info, theme.fg(theme.foreground));
 }
 
@@ -263,7 +263,11 @@ fn key_line(measure: Measure, (lo, hi): (f64, f64), theme: &Theme, style: heat::
         vec![vec![word(format!("{}: no values yet", measure.name()))]]
     } else {
         let (a, b) = (fit(lo, 9).unwrap_or_default(), fit(hi, 9).unwrap_or_default());
-        let mut scale = vec![word(format!("{} {a} ", measure.name()))];
+        // The measure's name where it fits (the title names it too).
+        let name = format!("{} ", measure.name());
+        let named =
+            super::text::width(&name) + super::text::width(&a) + super::text::width(&b) + heat::LEVELS + 4 <= room;
+        let mut scale = vec![word(format!("{}{a} ", if named { name.as_str() } else { "" }))];
         scale.extend((0..heat::LEVELS).map(|l| swatch(Paint::Level(l))));
         scale.push(word(format!(" {b}")));
         vec![scale]
@@ -291,16 +295,42 @@ fn key_line(measure: Measure, (lo, hi): (f64, f64), theme: &Theme, style: heat::
 
 /// What the cursor's cell holds: the measure shown first, then the regime, amplitude,
 /// period and stability.
-fn cursor_text(app: &App, view: &MapView) -> String {
-    let Some((x, y)) = app.cursor_values() else { return String::new() };
-    let number = |v: f64| fit(v, 9).unwrap_or_else(|| "?".into());
-    let at = format!(" {} = {}, {} = {}: ", symbol(view.spec.x.key), number(x), symbol(view.spec.y.key), number(y));
+/// The cursor's point and what its cell holds, in whole parts: the form (full digits, or
+/// the compact `ω 0.81 Fm 0.0052: 2-sided`) that shows more of them, the full one on a tie.
+fn cursor_line(app: &App, view: &MapView, room: usize) -> String {
+    let join = |(at, parts): &(String, Vec<String>), most: usize| format!("{at}{}", parts[..most].join(", "));
+    let most = |form: &(String, Vec<String>)| {
+        (1..=form.1.len()).rev().find(|&n| super::text::width(&join(form, n)) <= room).unwrap_or(0)
+    };
+    let (full, compact) = (cursor_parts(app, view, false), cursor_parts(app, view, true));
+    let (n_full, n_compact) = (most(&full), most(&compact));
+    if n_full >= n_compact && n_full > 0 {
+        join(&full, n_full)
+    } else if n_compact > 0 {
+        join(&compact, n_compact)
+    } else {
+        ellipsize(&join(&compact, compact.1.len().min(1)), room)
+    }
+}
+
+/// The cursor's point (`ω = 0.81, Fm = 0.0052: `), and what its cell holds, the measure
+/// shown first.
+fn cursor_parts(app: &App, view: &MapView, compact: bool) -> (String, Vec<String>) {
+    let Some((x, y)) = app.cursor_values() else { return (String::new(), Vec::new()) };
+    let digits = if compact { 6 } else { 9 };
+    let number = |v: f64| fit(v, digits).unwrap_or_else(|| "?".into());
+    let (sx, sy) = (symbol(view.spec.x.key), symbol(view.spec.y.key));
+    let at = if compact {
+        format!(" {sx} {} {sy} {}: ", number(x), number(y))
+    } else {
+        format!(" {sx} = {}, {sy} = {}: ", number(x), number(y))
+    };
     let Some(cell) = app.map_cell(view.cursor.0, view.cursor.1) else {
-        return format!("{at}not computed yet");
+        return (at, vec!["not computed yet".into()]);
     };
     let point = match &cell.steady {
         Ok(p) => p,
-        Err(e) => return format!("{at}no steady state: {e}"),
+        Err(e) => return (at, vec![format!("no steady state: {e}")]),
     };
     let stability = point.stability.map(|s| match s {
         Stability::Stable => "stable",
@@ -314,12 +344,11 @@ fn cursor_text(app: &App, view: &MapView) -> String {
         (Measure::Stability, stability.map(String::from)),
     ];
     let shown = view.measure;
-    let first = match parts.iter().find(|(m, _)| *m == shown || (shown == Measure::Stable && *m == Measure::Stability))
-    {
+    let is_shown = |m: Measure| m == shown || (shown == Measure::Stable && m == Measure::Stability);
+    let first = match parts.iter().find(|(m, _)| is_shown(*m)) {
         Some((_, text)) => text.clone(),
         None => Some(format!("{} {}", shown.name(), shown.value(point).map_or("not measured".into(), number))),
     };
-    let rest = parts.iter().filter(|(m, _)| *m != shown && !(shown == Measure::Stable && *m == Measure::Stability));
-    let all: Vec<String> = first.into_iter().chain(rest.filter_map(|(_, t)| t.clone())).collect();
-    format!("{at}{}", all.join(", "))
+    let rest = parts.iter().filter(|(m, _)| !is_shown(*m)).filter_map(|(_, t)| t.clone());
+    (at, first.into_iter().chain(rest).collect())
 }

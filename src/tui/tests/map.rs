@@ -111,13 +111,19 @@ fn the_map_shows_each_regime_and_says_what_the_cursor_holds() {
     let point = cell.steady.as_ref().unwrap();
     for (width, height) in SIZES {
         let text = frame(&a, width, height);
-        let line = text.lines().find(|l| l.contains("ω = ")).unwrap_or_else(|| panic!("{width}x{height}\n{text}"));
-        let number = |v: f64| render::number::fit(v, 9).unwrap();
-        assert!(line.contains(&format!("ω = {}", number(w))), "{line}");
-        assert!(line.contains(&format!("Fm = {}", number(y))), "{line}");
+        // Full digits, or fewer where that shows more of the cell: every part whole, never cut.
+        let forms = [(9, " = ", ", "), (6, " ", " ")];
+        let found = forms.iter().find_map(|&(digits, eq, between)| {
+            let number = |v: f64| render::number::fit(v, digits).unwrap();
+            let at = format!("ω{eq}{}{between}Fm{eq}{}: ", number(w), number(y));
+            let line = text.lines().find(|l| l.contains(&at))?;
+            Some((line.to_string(), number(point.amplitude)))
+        });
+        let (line, amplitude) = found.unwrap_or_else(|| panic!("{width}x{height}: no cursor line\n{text}"));
+        assert!(line.contains(&point.rattle.regime.as_str().replace('_', "-")), "{line}");
+        assert!(!line.contains('…'), "{line}");
         if width >= 120 {
-            assert!(line.contains(&point.rattle.regime.as_str().replace('_', "-")), "{line}");
-            assert!(line.contains(&format!("amplitude {}", number(point.amplitude))), "{line}");
+            assert!(line.contains(&format!("amplitude {amplitude}")), "{line}");
         }
         // Whole names where they fit, short ones else; never a cut one.
         let names =
