@@ -50,12 +50,13 @@ pub struct Comparison {
     pub seconds: f64,
 }
 
-fn serialize_result<S: serde::Serializer>(
-    r: &std::result::Result<SteadyState, String>,
+/// A result as its value, or `{"error": ...}`.
+fn serialize_result<T: Serialize, S: serde::Serializer>(
+    r: &std::result::Result<T, String>,
     s: S,
 ) -> std::result::Result<S::Ok, S::Error> {
     match r {
-        Ok(state) => state.serialize(s),
+        Ok(value) => value.serialize(s),
         Err(e) => {
             use serde::ser::SerializeMap;
             let mut map = s.serialize_map(Some(1))?;
@@ -146,26 +147,11 @@ pub struct ResponseComparison {
     pub method: String,
     pub title: String,
     /// The response, or the error that stopped the method (or its build).
-    #[serde(serialize_with = "serialize_response")]
+    #[serde(serialize_with = "serialize_result")]
     pub response: std::result::Result<crate::response::FrequencyResponse, String>,
     /// The largest distance in amplitude from the exact method's sweeps over the range.
     pub deviation: Option<f64>,
     pub seconds: f64,
-}
-
-fn serialize_response<S: serde::Serializer>(
-    r: &std::result::Result<crate::response::FrequencyResponse, String>,
-    s: S,
-) -> std::result::Result<S::Ok, S::Error> {
-    match r {
-        Ok(response) => response.serialize(s),
-        Err(e) => {
-            use serde::ser::SerializeMap;
-            let mut map = s.serialize_map(Some(1))?;
-            map.serialize_entry("error", e)?;
-            map.end()
-        }
-    }
 }
 
 /// The amplitudes of a response's curves at w: each curve in its own order (a branch in

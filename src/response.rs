@@ -295,3 +295,26 @@ impl FrequencyResponse {
         out
     }
 }
+
+/// Points (w, amplitude) of a curve with one stability and period.
+pub type Run = ((Option<bool>, Option<u32>), Vec<(f64, f64)>);
+
+/// Consecutive points of one curve with the same stability and period, for drawing apart.
+/// A change of stability starts at the previous run's last point, so a branch is unbroken;
+/// a new period is a separate branch.
+pub fn stability_runs(points: &[&SweepPoint]) -> Vec<Run> {
+    let mut out: Vec<Run> = Vec::new();
+    for p in points {
+        let key = (p.stable, p.period);
+        match out.last_mut() {
+            Some((k, run)) if *k == key => run.push((p.omega, p.amplitude)),
+            last => {
+                let joined = last.filter(|(k, _)| k.1 == p.period).and_then(|(_, r)| r.last().copied());
+                let mut run: Vec<(f64, f64)> = joined.into_iter().collect();
+                run.push((p.omega, p.amplitude));
+                out.push((key, run));
+            }
+        }
+    }
+    out
+}

@@ -7,6 +7,12 @@ use backlash::response::{Curve, Directions, SweepRequest};
 use backlash::sweep::frequency_response;
 use backlash::Control;
 
+/// A method's frequency response with its default settings, from rest.
+fn response_of(name: &str, model: &backlash::Model, request: &SweepRequest) -> backlash::response::FrequencyResponse {
+    let method = build_with(name, &[]).unwrap();
+    frequency_response(method.as_ref(), model, request, [0.0, 0.0], &Control::new(), &|_| {}).unwrap()
+}
+
 /// The frequency between the two points where the amplitude changes by more than `factor`.
 fn jumps(points: &[(f64, f64)], factor: f64) -> Vec<f64> {
     points
@@ -19,9 +25,8 @@ fn jumps(points: &[(f64, f64)], factor: f64) -> Vec<f64> {
 #[test]
 fn table1_b01_jumps_down_going_up_and_up_well_below_going_down() {
     let model = common::table1(0.1, 0.8);
-    let method = build_with("exact", &[]).unwrap();
     let request = SweepRequest { from: 0.6, to: 1.1, points: 101, directions: Directions::Both };
-    let response = frequency_response(method.as_ref(), &model, &request, [0.0, 0.0], &Control::new(), &|_| {}).unwrap();
+    let response = response_of("exact", &model, &request);
     let pick = |d: Curve| -> Vec<(f64, f64)> {
         response.points.iter().filter(|p| p.curve == d).map(|p| (p.omega, p.amplitude)).collect()
     };
@@ -69,18 +74,7 @@ fn sweeps_stop_within_one_point_of_a_cancel() {
 fn integration_sweep_agrees_with_exact() {
     let model = common::table1(0.1, 0.8);
     let request = SweepRequest { from: 0.6, to: 1.1, points: 21, directions: Directions::Up };
-    let run = |name: &str| {
-        frequency_response(
-            build_with(name, &[]).unwrap().as_ref(),
-            &model,
-            &request,
-            [0.0, 0.0],
-            &Control::new(),
-            &|_| {},
-        )
-        .unwrap()
-    };
-    let (a, b) = (run("exact"), run("integration"));
+    let (a, b) = (response_of("exact", &model, &request), response_of("integration", &model, &request));
     for (x, y) in a.points.iter().zip(&b.points) {
         assert!((x.amplitude - y.amplitude).abs() < 1e-6, "w={}: {} vs {}", x.omega, x.amplitude, y.amplitude);
     }
@@ -91,27 +85,11 @@ fn landmarks_are_the_jumps_of_the_sweeps_and_the_folds_of_the_branch() {
     use backlash::response::LandmarkKind;
     let model = common::table1(0.1, 0.8);
     let request = SweepRequest { from: 0.6, to: 1.1, points: 101, directions: Directions::Both };
-    let exact = frequency_response(
-        build_with("exact", &[]).unwrap().as_ref(),
-        &model,
-        &request,
-        [0.0, 0.0],
-        &Control::new(),
-        &|_| {},
-    )
-    .unwrap();
+    let exact = response_of("exact", &model, &request);
     let jumps: Vec<f64> = exact.landmarks().iter().filter(|l| l.kind == LandmarkKind::Jump).map(|l| l.omega).collect();
     assert_eq!(jumps.len(), 2, "{jumps:?}");
     assert!((jumps[0] - 0.7425).abs() < 0.006 && (jumps[1] - 0.9275).abs() < 0.006, "{jumps:?}");
-    let hbm = frequency_response(
-        build_with("hbm", &[]).unwrap().as_ref(),
-        &model,
-        &request,
-        [0.0, 0.0],
-        &Control::new(),
-        &|_| {},
-    )
-    .unwrap();
+    let hbm = response_of("hbm", &model, &request);
     let folds: Vec<f64> = hbm.landmarks().iter().filter(|l| l.kind == LandmarkKind::Fold).map(|l| l.omega).collect();
     assert_eq!(folds.len(), 2, "{folds:?}");
     // Each fold sits within one grid step of a jump.

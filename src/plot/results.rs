@@ -5,7 +5,7 @@ use super::{parameter_label, Chart, Figure, Kind, MapFigure, Marker, Series, Str
 use backlash::analysis::BifurcationColumn;
 use backlash::compare::Comparison;
 use backlash::map::Measure;
-use backlash::response::{BifurcationKind, Curve, Direction, FrequencyResponse, SweepPoint};
+use backlash::response::{stability_runs, BifurcationKind, Curve, Direction, FrequencyResponse, SweepPoint};
 use backlash::spectrum::Spectrum;
 use backlash::{Model, State};
 use plotters::style::RGBColor;
@@ -87,28 +87,6 @@ pub fn spectrum(method: &str, omega: f64, s: &Spectrum, limit: f64) -> Figure {
     })
 }
 
-/// Points (w, amplitude) of one stability and period.
-type Run = ((Option<bool>, Option<u32>), Vec<(f64, f64)>);
-
-/// Consecutive points of one curve with the same stability and period, joined where only
-/// the stability changes, so a branch is unbroken.
-fn runs(points: &[&SweepPoint]) -> Vec<Run> {
-    let mut out: Vec<Run> = Vec::new();
-    for p in points {
-        let key = (p.stable, p.period);
-        match out.last_mut() {
-            Some((k, run)) if *k == key => run.push((p.omega, p.amplitude)),
-            last => {
-                let joined = last.filter(|(k, _)| k.1 == p.period).and_then(|(_, r)| r.last().copied());
-                let mut run: Vec<(f64, f64)> = joined.into_iter().collect();
-                run.push((p.omega, p.amplitude));
-                out.push((key, run));
-            }
-        }
-    }
-    out
-}
-
 /// The curves of a frequency response: sweeps up (solid) and down (dashed), a continuation
 /// branch stable (solid), unstable (dotted) or of a longer period (long dashes), closed-form
 /// branches as markers, and the folds and period doublings located. `who` names the method
@@ -137,7 +115,7 @@ pub fn response_series(response: &FrequencyResponse, who: &str, colour: usize) -
         }
     }
     let mut named = std::collections::HashSet::new();
-    for ((stable, period), run) in runs(&pick(Curve::Branch)) {
+    for ((stable, period), run) in stability_runs(&pick(Curve::Branch)) {
         let (what, stroke, color) = match (stable, period) {
             (_, Some(p)) if p > 1 => (format!("period {p}"), Stroke::LongDash, PALETTE[2]),
             (Some(false), _) => ("unstable".to_string(), Stroke::Dotted, PALETTE[3]),

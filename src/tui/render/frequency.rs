@@ -8,38 +8,15 @@ use super::axes::{draw_plot, extent, extent_within};
 use super::number::fit;
 use super::plot::{Axis, Mark, Plot, Series, Stroke};
 use super::{placeholder, Screen};
-use backlash::response::{BifurcationKind, Curve, SweepPoint};
+use backlash::response::{stability_runs, BifurcationKind, Curve, SweepPoint};
 use ratatui::layout::Rect;
 use ratatui::Frame;
-
-/// Points of one stability and period.
-type Run = ((Option<bool>, Option<u32>), Vec<(f64, f64)>);
-
-/// Runs of consecutive points with the same stability, for separate line datasets.
-fn runs(points: &[&SweepPoint]) -> Vec<Run> {
-    let mut out: Vec<Run> = Vec::new();
-    for p in points {
-        let key = (p.stable, p.period);
-        match out.last_mut() {
-            Some((k, run)) if *k == key => run.push((p.omega, p.amplitude)),
-            last => {
-                // A change of stability starts at the previous run's last point, so the line is
-                // unbroken; a new period is a separate branch.
-                let joined = last.filter(|(k, _)| k.1 == p.period).and_then(|(_, r)| r.last().copied());
-                let mut run: Vec<(f64, f64)> = joined.into_iter().collect();
-                run.push((p.omega, p.amplitude));
-                out.push((key, run));
-            }
-        }
-    }
-    out
-}
 
 /// The branch as one series per kind (stable, unstable, period p), runs broken by NaN.
 fn branch_series<'a>(app: &App, branch: &[&SweepPoint]) -> Vec<Series<'a>> {
     let theme = app.theme();
     let mut kinds: Vec<Series<'a>> = Vec::new();
-    for ((stable, period), run) in runs(branch) {
+    for ((stable, period), run) in stability_runs(branch) {
         let (name, color, stroke) = match (stable, period) {
             (_, Some(p)) if p > 1 => (format!("period {p}"), theme.down, Stroke::DashDot),
             (Some(false), _) => ("unstable".to_string(), theme.unstable, Stroke::Dotted),

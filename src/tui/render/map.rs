@@ -8,7 +8,7 @@ use super::super::sliders::display_symbol;
 use super::super::theme::Theme;
 use super::heat::{self, Paint};
 use super::number::fit;
-use super::plot::{Axis, Plot, PlotFrame};
+use super::plot::{Axis, Mapping, Plot, PlotFrame};
 use super::text::ellipsize;
 use super::{placeholder, Screen};
 use backlash::map::{MapRow, Measure};
@@ -84,30 +84,29 @@ fn measure_range(measure: Measure, rows: &[MapRow]) -> (f64, f64) {
 /// mapping: the raster's, so a point sits in the part where a dot of its value is drawn.
 #[derive(Clone, Copy)]
 struct Along {
-    bounds: [f64; 2],
-    parts: u16,
-    dots_per_part: f64,
-    /// Larger values in earlier parts (down the screen).
-    flipped: bool,
+    mapping: Mapping,
+    /// Dots a part.
+    per: i64,
+    parts: usize,
 }
 
 impl Along {
     fn columns(frame: &PlotFrame) -> Along {
-        Along { bounds: frame.x, parts: frame.data.width, dots_per_part: 2.0, flipped: false }
+        Along { mapping: frame.x_mapping(), per: 2, parts: frame.data.width as usize }
     }
 
     /// Rows, or half rows for `halves` = 2.
     fn rows(frame: &PlotFrame, halves: u16) -> Along {
-        Along { bounds: frame.y, parts: frame.data.height * halves, dots_per_part: 4.0 / halves as f64, flipped: true }
+        Along { mapping: frame.y_mapping(), per: 4 / halves as i64, parts: (frame.data.height * halves) as usize }
     }
 
     fn part(&self, v: f64) -> Option<usize> {
-        let [lo, hi] = self.bounds;
-        let t = if hi != lo { (v - lo) / (hi - lo) } else { 0.0 };
-        let t = if self.flipped { 1.0 - t } else { t };
-        let dots = self.parts as f64 * self.dots_per_part;
-        let part = ((t * (dots - 1.0)).round() / self.dots_per_part).floor();
-        (part >= 0.0 && part < self.parts as f64).then_some(part as usize)
+        let dot = self.mapping.dot(v);
+        if !dot.is_finite() {
+            return None;
+        }
+        let part = self.mapping.cell(v, self.per);
+        usize::try_from(part).ok().filter(|p| *p < self.parts)
     }
 }
 
@@ -139,7 +138,7 @@ impl<'a> Grid<'a> {
     /// or half a row or a row down the screen), by the plot's own mapping; a part that holds
     /// none takes the point nearest its middle (`nearest` takes a dot).
     fn parts(values: &[f64], at: Along, nearest: impl Fn(f64) -> usize) -> Vec<Vec<usize>> {
-        let mut out = vec![Vec::new(); at.parts as usize];
+        let mut out = vec![Vec::new(); at.parts];
         for (i, v) in values.iter().enumerate() {
             if let Some(part) = at.part(*v) {
                 out[part].push(i);
@@ -147,7 +146,7 @@ impl<'a> Grid<'a> {
         }
         for (p, held) in out.iter_mut().enumerate() {
             if held.is_empty() {
-                held.push(nearest((p as f64 + 0.5) * at.dots_per_part - 0.5));
+                held.push(nearest((p as f64 + 0.5) * at.per as f64 - 0.5));
             }
         }
         out

@@ -5,6 +5,7 @@ use super::super::app::{App, View};
 use super::super::jobs::{Lane, MapKey, Msg, Payload, Request};
 use super::super::render::heat;
 use super::super::render::plot::probe::{column_of, row_of};
+use super::super::render::plot::PlotFrame;
 use super::super::render::{self, Screen};
 use super::views::{computed, SIZES};
 use super::{app, focus_on, frame, frame_with, press, settle, type_text};
@@ -19,6 +20,17 @@ fn draw(app: &App, w: u16, h: u16) -> (Buffer, Screen) {
     let mut screen = Screen::default();
     terminal.draw(|f| render::draw(f, app, &mut screen)).unwrap();
     (terminal.backend().buffer().clone(), screen)
+}
+
+/// The colour of the half of a half-block cell that y's dot falls in (its upper half holds
+/// dots 0 and 1 of the four, by the plot's mapping).
+fn half_color(plot: &PlotFrame, y: f64, at: &ratatui::buffer::Cell) -> ratatui::style::Color {
+    let dot = (1.0 - (y - plot.y[0]) / (plot.y[1] - plot.y[0])) * (plot.data.height as f64 * 4.0 - 1.0);
+    if (dot.round() as i64).rem_euclid(4) < 2 {
+        at.fg
+    } else {
+        at.bg
+    }
 }
 
 #[test]
@@ -78,10 +90,7 @@ fn each_grid_point_is_painted_as_its_row_says() {
                         match heat::style(&t) {
                             heat::Style::HalfBlocks => {
                                 // The dot's half of the cell.
-                                let dot = (1.0 - (row.y - plot.y[0]) / (plot.y[1] - plot.y[0]))
-                                    * (plot.data.height as f64 * 4.0 - 1.0);
-                                let upper = (dot.round() as i64).rem_euclid(4) < 2;
-                                let shown = if upper { at.fg } else { at.bg };
+                                let shown = half_color(plot, row.y, at);
                                 assert_eq!(at.symbol(), "▀", "{what}");
                                 assert_eq!(shown, heat::color(paint, measure, &t), "{what}: {paint:?}");
                             }
@@ -427,9 +436,7 @@ fn a_small_window_loses_no_regime() {
                             .position(|(_, _, g)| at.symbol() == g.to_string())
                             .unwrap_or_else(|| panic!("{w}x{h}: `{}`", at.symbol())),
                         heat::Style::HalfBlocks => {
-                            let dot = (1.0 - (row.y - plot.y[0]) / (plot.y[1] - plot.y[0]))
-                                * (plot.data.height as f64 * 4.0 - 1.0);
-                            let color = if (dot.round() as i64).rem_euclid(4) < 2 { at.fg } else { at.bg };
+                            let color = half_color(plot, row.y, at);
                             (0..3)
                                 .find(|c| heat::color(heat::Paint::Category(*c), Measure::Regime, &t) == color)
                                 .unwrap()

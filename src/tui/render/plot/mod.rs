@@ -15,7 +15,7 @@ pub mod ticks;
 
 use super::super::theme::Theme;
 use super::text::{fit_parts, width};
-pub use raster::Stroke;
+pub use raster::{Mapping, Stroke};
 use raster::{Raster, DOTS_X, DOTS_Y};
 use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;
@@ -150,6 +150,16 @@ impl PlotFrame {
     pub fn x_at_dot(&self, dot: f64) -> f64 {
         let dots = (self.data.width as i64 * raster::DOTS_X) as f64;
         self.x[0] + dot / (dots - 1.0).max(1.0) * (self.x[1] - self.x[0])
+    }
+
+    /// The raster's mapping of x values to dots across the data.
+    pub fn x_mapping(&self) -> Mapping {
+        Mapping { lo: self.x[0], hi: self.x[1], dots: self.data.width as i64 * DOTS_X, flipped: false }
+    }
+
+    /// The raster's mapping of y values to dots down the data.
+    pub fn y_mapping(&self) -> Mapping {
+        Mapping { lo: self.y[0], hi: self.y[1], dots: self.data.height as i64 * DOTS_Y, flipped: true }
     }
 
     /// The y value at a dot of the data counted from its top (fractional: 1.5 is the middle
