@@ -1,0 +1,134 @@
+//! What a map shows in each cell: the measures of a steady state, as numbers for colouring
+//! and columns.
+
+use crate::error::{Error, Result};
+use crate::rattle::Regime;
+use crate::response::SweepPoint;
+use crate::solution::Stability;
+
+/// A quantity a map shows in each cell.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Measure {
+    Amplitude,
+    Max,
+    Min,
+    Mean,
+    Rms,
+    H1,
+    H2,
+    H3,
+    Period,
+    Stable,
+    Stability,
+    Lyapunov,
+    ImpactsDrive,
+    ImpactsBack,
+    ClearanceFraction,
+    ImpactVelocityMax,
+    Regime,
+}
+
+impl Measure {
+    /// What a map shows unless told otherwise.
+    pub const DEFAULT: [Measure; 3] = [Measure::Amplitude, Measure::Period, Measure::Regime];
+
+    /// Every measure, in the order of a sweep's columns.
+    pub const ALL: [Measure; 17] = [
+        Measure::Amplitude,
+        Measure::Max,
+        Measure::Min,
+        Measure::Mean,
+        Measure::Rms,
+        Measure::H1,
+        Measure::H2,
+        Measure::H3,
+        Measure::Period,
+        Measure::Stable,
+        Measure::Stability,
+        Measure::Lyapunov,
+        Measure::ImpactsDrive,
+        Measure::ImpactsBack,
+        Measure::ClearanceFraction,
+        Measure::ImpactVelocityMax,
+        Measure::Regime,
+    ];
+
+    /// The column name, as in a sweep's CSV.
+    pub fn name(self) -> &'static str {
+        match self {
+            Measure::Amplitude => "amplitude",
+            Measure::Max => "max",
+            Measure::Min => "min",
+            Measure::Mean => "mean",
+            Measure::Rms => "rms",
+            Measure::H1 => "h1",
+            Measure::H2 => "h2",
+            Measure::H3 => "h3",
+            Measure::Period => "period",
+            Measure::Stable => "stable",
+            Measure::Stability => "stability",
+            Measure::Lyapunov => "lyapunov",
+            Measure::ImpactsDrive => "impacts_drive",
+            Measure::ImpactsBack => "impacts_back",
+            Measure::ClearanceFraction => "clearance_fraction",
+            Measure::ImpactVelocityMax => "impact_velocity_max",
+            Measure::Regime => "regime",
+        }
+    }
+
+    /// A measure by its column name.
+    pub fn parse(name: &str) -> Result<Measure> {
+        Measure::ALL.into_iter().find(|m| m.name() == name.trim()).ok_or_else(|| {
+            let names: Vec<&str> = Measure::ALL.iter().map(|m| m.name()).collect();
+            Error::Input(format!("unknown measure `{name}`; valid: {}", names.join(", ")))
+        })
+    }
+
+    /// The measure as a number, for colouring: period in excitation periods, stable 1 or 0,
+    /// stability and regime by [`stability_code`] and [`regime_code`]; None where unknown.
+    pub fn value(self, p: &SweepPoint) -> Option<f64> {
+        let r = &p.rattle;
+        Some(match self {
+            Measure::Amplitude => p.amplitude,
+            Measure::Max => p.max,
+            Measure::Min => p.min,
+            Measure::Mean => p.mean,
+            Measure::Rms => p.rms,
+            Measure::H1 => p.h1,
+            Measure::H2 => p.h2,
+            Measure::H3 => p.h3,
+            Measure::Period => p.period? as f64,
+            Measure::Stable => f64::from(u8::from(p.stable?)),
+            Measure::Stability => stability_code(p.stability?),
+            Measure::Lyapunov => p.lyapunov?,
+            Measure::ImpactsDrive => r.impacts_drive,
+            Measure::ImpactsBack => r.impacts_back,
+            Measure::ClearanceFraction => r.clearance_fraction,
+            Measure::ImpactVelocityMax => r.impact_velocity_max,
+            Measure::Regime => regime_code(r.regime),
+        })
+    }
+
+    /// True for the measures that take a few words rather than a scale of numbers.
+    pub fn is_categorical(self) -> bool {
+        matches!(self, Measure::Stable | Measure::Stability | Measure::Regime)
+    }
+}
+
+/// no_impact 0, single_sided 1, double_sided 2.
+pub fn regime_code(regime: Regime) -> f64 {
+    match regime {
+        Regime::NoImpact => 0.0,
+        Regime::SingleSided => 1.0,
+        Regime::DoubleSided => 2.0,
+    }
+}
+
+/// stable 0, neutral 1, unstable 2.
+pub fn stability_code(stability: Stability) -> f64 {
+    match stability {
+        Stability::Stable => 0.0,
+        Stability::Neutral => 1.0,
+        Stability::Unstable => 2.0,
+    }
+}
