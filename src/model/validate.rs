@@ -1,0 +1,89 @@
+//! Checking a model: every parameter in its allowed range, and the parts consistent with each
+//! other.
+
+use super::{Allowed, ContactStage, MeshStiffness, Model, Side, MAX_MESH_ORDER, MAX_ORDER, MAX_STAGES};
+use crate::error::{Error, Result};
+
+impl Model {
+    /// Checks every parameter; the error names the field and its allowed range.
+    pub fn validate(&self) -> Result<()> {
+        let check = |field: &str, value: f64, allowed: Allowed| -> Result<()> {
+            if allowed.admits(value) {
+                Ok(())
+            } else {
+                Err(Error::Parameter { field: field.into(), value, allowed: allowed.describe() })
+            }
+        };
+        check("inertia", self.inertia, Allowed::Positive)?;
+        check("stiffness", self.stiffness, Allowed::Positive)?;
+        check("damping", self.damping, Allowed::NonNegative)?;
+        check("stiffness_ratio", self.stiffness_ratio, Allowed::NonNegative)?;
+        check("drive_clearance", self.drive_clearance, Allowed::NonNegative)?;
+        check("back_clearance", self.back_clearance, Allowed::NonNegative)?;
+        check("mean_force", self.mean_force, Allowed::Finite)?;
+        check("omega", self.omega, Allowed::Positive)?;
+        check("mesh_order", self.mesh_order as f64, Allowed::Count(1.0, MAX_MESH_ORDER as f64))?;
+        let order = |field: String, order: u32| check(&field, order as f64, Allowed::Count(1.0, MAX_ORDER as f64));
+        for (i, h) in self.harmonics.iter().enumerate() {
+            check(&format!("harmonics[{i}].amplitude"), h.amplitude, Allowed::Finite)?;
+            check(&format!("harmonics[{i}].phase"), h.phase, Allowed::Finite)?;
+            order(format!("harmonics[{i}].order"), h.order)?;
+        }
+        for (i, e) in self.transmission_error.iter().enumerate() {
+            check(&format!("te_harmonics[{i}].amplitude"), e.amplitude, Allowed::Finite)?;
+            check(&format!("te_harmonics[{i}].phase"), e.phase, Allowed::Finite)?;
+            order(format!("te_harmonics[{i}].order"), e.order)?;
+        }
+        for side in [Side::Drive, Side::Back] {
+            let clearance = match side {
+                Side::Drive => self.drive_clearance,
+                Side::Back => self.back_clearance,
+            };
+            let mut ats: Vec<(usize, &ContactStage)> =
+                self.stages.iter().enumerate().filter(|(_, s)| s.side == side).collect();
+            if ats.len() > MAX_STAGES {
+                return Err(Error::Input(format!(
+                    "stages: {} on the {side:?} side; at most {MAX_STAGES} a side",
+                    ats.len()
+                )));
+            }
+            ats.sort_by(|a, b| a.1.at.total_cmp(&b.1.at));
+            let mut previous = clearance;
+            for (i, stage) in ats {
+                check(&format!("stages[{i}].stiffness"), stage.stiffness, Allowed::NonNegative)?;
+                if !(stage.at.is_finite() && stage.at > previous) {
+                    return Err(Error::Parameter {
+                        field: format!("stages[{i}].at"),
+                        value: stage.at,
+                        allowed: format!(
+                            "beyond the {} clearance and any nearer stage (> {previous:?})",
+                            if side == Side::Drive { "drive" } else { "back" }
+                        ),
+                    });
+                }
+                previous = stage.at;
+            }
+        }
+        match &self.mesh {
+            MeshStiffness::Constant => {}
+            MeshStiffness::Fourier(terms) => {
+                for (i, t) in terms.iter().enumerate() {
+                    check(&format!("mesh_harmonics[{i}].amplitude"), t.amplitude, Allowed::Finite)?;
+                    check(&format!("mesh_harmonics[{i}].phase"), t.phase, Allowed::Finite)?;
+                    order(format!("mesh_harmonics[{i}].order"), t.order)?;
+                }
+                let total: f64 = terms.iter().map(|t| t.amplitude.abs()).sum();
+                if total >= 1.0 {
+                    return Err(Error::Input(format!(
+                        "mesh_harmonics: the amplitudes add up to {total:?}; k(t) = 1 + sum kappa_n cos(..) stays positive only when they add up to less than 1"
+                    )));
+                }
+            }
+            MeshStiffness::Rectangular { contact_ratio, stiffness_ratio } => {
+                check("contact_ratio", *contact_ratio, Allowed::Between(1.0, 2.0))?;
+                check("mesh_stiffness_ratio", *stiffness_ratio, Allowed::Positive)?;
+            }
+        }
+        Ok(())
+    }
+}
