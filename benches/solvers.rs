@@ -113,9 +113,37 @@ fn steady_points(c: &mut Criterion) {
     }
 }
 
+/// The exact check of one answer (Newton shooting on the exact period map from its state,
+/// the orbit measured): what it adds to each point of an approximate method's sweep.
+fn exact_checks(c: &mut Criterion) {
+    use backlash::periodic::{check, Answer, CheckSettings};
+    for (preset_name, omega, method) in
+        [("table1_b01", 0.85, "ritz"), ("table1_b01", 0.85, "hbm"), ("clutch_damper", 0.8, "hbm")]
+    {
+        let model = Model { omega, ..preset::load(preset_name, None).unwrap().model };
+        let answer = build_with(method, &[]).unwrap().steady(&model, &Start::default(), &Control::new()).unwrap();
+        let answer = Answer::of_steady(&answer);
+        c.bench_function(&format!("exact check of one {method} answer ({preset_name}, w={omega})"), |b| {
+            b.iter(|| black_box(check(&model, &answer, &CheckSettings::default(), &Control::new()).unwrap().verdict))
+        });
+    }
+    let clutch = preset::load("clutch_damper", None).unwrap().model;
+    let request = SweepRequest { from: 0.1, to: 2.5, points: 200, directions: Directions::Up };
+    let mut group = c.benchmark_group("checked continuation");
+    group.sample_size(10);
+    let hbm = build_with("hbm", &[]).unwrap();
+    group.bench_function("hbm continuation H=25 over clutch_damper 0.1..2.5, every point checked", |b| {
+        b.iter(|| {
+            let r = frequency_response(hbm.as_ref(), &clutch, &request, [0.0, 0.0], &Control::new(), &|_| {}).unwrap();
+            black_box(r.points.len())
+        })
+    });
+    group.finish();
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default().sample_size(20);
-    targets = exact_sweep, approximate_curves, harmonic_balance_and_bifurcations, parameter_map, steady_points
+    targets = exact_sweep, approximate_curves, harmonic_balance_and_bifurcations, parameter_map, steady_points, exact_checks
 }
 criterion_main!(benches);

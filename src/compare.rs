@@ -6,9 +6,11 @@ use crate::error::Result;
 use crate::fourier::Series;
 use crate::methods::{self, Method};
 use crate::model::Model;
+use crate::response::{Curve, FrequencyResponse, SweepPoint, JUMP_RATIO};
+use crate::solution::Verdict;
 use crate::solution::{Start, SteadyState};
 use rayon::prelude::*;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::time::Instant;
 
 /// A method's result minus the exact method's.
@@ -148,50 +150,82 @@ pub struct ResponseComparison {
     pub title: String,
     /// The response, or the error that stopped the method (or its build).
     #[serde(serialize_with = "serialize_result")]
-    pub response: std::result::Result<crate::response::FrequencyResponse, String>,
-    /// The largest distance in amplitude from the exact method's sweeps over the range.
-    pub deviation: Option<f64>,
+    pub response: std::result::Result<FrequencyResponse, String>,
+    /// How the response agrees with the exact flow, where both exist.
+    pub agreement: Option<Agreement>,
     pub seconds: f64,
 }
 
-/// The amplitudes of a response's curves at w: each curve in its own order (a branch in
-/// arc-length order may pass w several times), interpolated between neighbouring points,
-/// except across a sweep's jump (where the sweep says nothing in between).
-fn amplitudes_at(response: &crate::response::FrequencyResponse, omega: f64) -> Vec<f64> {
-    use crate::response::{Curve, JUMP_RATIO};
-    let mut out = Vec::new();
-    for curve in [Curve::UP, Curve::DOWN, Curve::Branch, Curve::InPhase, Curve::OutOfPhase] {
-        let points: Vec<&crate::response::SweepPoint> = response.points.iter().filter(|p| p.curve == curve).collect();
+/// How a method's frequency response agrees with the exact flow's orbits, in amplitude.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Agreement {
+    /// The largest |dA| from a periodic point of the exact sweeps to the method's nearest
+    /// verified value at its frequency; a point no verified curve of the method reaches counts
+    /// with its whole amplitude.
+    pub missed: f64,
+    /// The largest |dA| from a verified point of the method to the nearest exact orbit at its
+    /// frequency: the exact sweeps' and the one its exact check found. None without verified
+    /// points.
+    pub extra: Option<f64>,
+    /// The method's points that no exact orbit is near (verdict `none`).
+    pub non_orbits: usize,
+    /// The method's points with verdict `orbit`.
+    pub verified: usize,
+}
+
+/// Two frequencies of one grid: equal to rounding.
+fn same_omega(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 1e-9 * a.abs().max(b.abs())
+}
+
+/// The amplitudes of a response's verified points at w: rows at w itself, and along sweeps and
+/// branches the values between neighbouring verified rows of one period (not across a sweep's
+/// jump, where it says nothing in between). The closed-form curves of perturbation hold
+/// several roots at one w, so only their own rows count.
+fn verified_amplitudes_at(response: &FrequencyResponse, omega: f64) -> Vec<f64> {
+    let verified = |p: &&SweepPoint| p.verdict() == Some(Verdict::Orbit);
+    let mut out: Vec<f64> =
+        response.points.iter().filter(verified).filter(|p| same_omega(p.omega, omega)).map(|p| p.amplitude).collect();
+    for curve in [Curve::UP, Curve::DOWN, Curve::Branch] {
+        let points: Vec<&SweepPoint> = response.points.iter().filter(|p| p.curve == curve).collect();
         for w in points.windows(2) {
             let (lo, hi) = (w[0].omega.min(w[1].omega), w[0].omega.max(w[1].omega));
-            if !(lo <= omega && omega <= hi) || w[0].period != w[1].period {
+            if !(lo < omega && omega < hi) || w[0].period != w[1].period || !w.iter().all(verified) {
                 continue;
             }
             let (a, b) = (w[0].amplitude, w[1].amplitude);
             if matches!(curve, Curve::Sweep(_)) && a.abs().max(b.abs()) > JUMP_RATIO * a.abs().min(b.abs()) {
                 continue;
             }
-            let span = w[1].omega - w[0].omega;
-            out.push(if span == 0.0 { a } else { a + (b - a) * (omega - w[0].omega) / span });
+            out.push(a + (b - a) * (omega - w[0].omega) / (w[1].omega - w[0].omega));
         }
     }
     out
 }
 
-/// How far a response is from the exact method's: for each point of the exact sweeps, the
-/// nearest of the response's curves at its frequency; the largest of those distances over the
-/// exact points the response covers.
-pub fn deviation(
-    response: &crate::response::FrequencyResponse,
-    exact: &crate::response::FrequencyResponse,
-) -> Option<f64> {
-    exact
+/// How `response` agrees with the exact method's `exact` response over the same range.
+pub fn agreement(response: &FrequencyResponse, exact: &FrequencyResponse) -> Agreement {
+    let nearest = |values: Vec<f64>, a: f64| values.into_iter().map(|v| (v - a).abs()).min_by(f64::total_cmp);
+    let missed = exact
         .points
         .iter()
-        .filter_map(|p| {
-            amplitudes_at(response, p.omega).into_iter().map(|a| (a - p.amplitude).abs()).min_by(f64::total_cmp)
+        .filter(|p| p.period.is_some() && p.verdict() != Some(Verdict::None))
+        .map(|p| nearest(verified_amplitudes_at(response, p.omega), p.amplitude).unwrap_or(p.amplitude.abs()))
+        .fold(0.0, f64::max);
+    let verified: Vec<&SweepPoint> = response.points.iter().filter(|p| p.verdict() == Some(Verdict::Orbit)).collect();
+    let extra = verified
+        .iter()
+        .filter_map(|q| {
+            let mut orbits = verified_amplitudes_at(exact, q.omega);
+            // The orbit the check found, where the check ran on the exact flow (a time-domain
+            // method's own orbit is no independent evidence).
+            let check = q.exact_check.as_ref().filter(|c| c.flow == "exact");
+            orbits.extend(check.and_then(|c| c.nearest.as_ref()).map(|o| o.amplitude));
+            nearest(orbits, q.amplitude)
         })
-        .max_by(f64::total_cmp)
+        .max_by(f64::total_cmp);
+    let non_orbits = response.points.iter().filter(|p| p.verdict() == Some(Verdict::None)).count();
+    Agreement { missed, extra, non_orbits, verified: verified.len() }
 }
 
 /// Every method's frequency response over `request` (the exact one first), each sent to
@@ -215,7 +249,7 @@ pub fn compare_responses(
             method: name.to_string(),
             title: title(name),
             response,
-            deviation: None,
+            agreement: None,
             seconds: clock.elapsed().as_secs_f64(),
         }
     };
@@ -230,9 +264,9 @@ pub fn compare_responses(
         let mut c = run(name, method);
         if *name == "exact" {
             exact = c.response.as_ref().ok().cloned();
-            c.deviation = exact.as_ref().map(|_| 0.0);
-        } else if let (Some(e), Ok(r)) = (&exact, &c.response) {
-            c.deviation = deviation(r, e);
+        }
+        if let (Some(e), Ok(r)) = (&exact, &c.response) {
+            c.agreement = Some(agreement(r, e));
         }
         sink(&c);
         out.push(c);

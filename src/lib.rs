@@ -6,16 +6,21 @@
 //!
 //! The modules form layers, each importing only the ones before it (a test checks it):
 //! `error`, `control`, `linalg`, `spectrum`, `model`; then `flow`, `exact`, `integrator`,
-//! `fit`, `fourier`, `rattle`; then the solution types `solution` and `response`; then `hbm`
-//! and `methods`; then `sweep`, `compare`, `analysis`, `map`; and `preset`.
+//! `fit`, `fourier`, `rattle`; then the solution types `solution` and `response`; then
+//! `periodic` (Newton shooting on the exact period map, the exact check); then `hbm` and
+//! `methods`; then `sweep`, `compare`, `analysis`, `map`; and `preset`.
 //!
 //! ```
-//! use backlash::{methods, Control, Model, Start};
+//! use backlash::{methods, solution::Verdict, Control, Model, Start};
 //! let model = Model { omega: 0.7, ..Model::default() }.with_half_backlash(0.1);
 //! for info in methods::METHODS {
 //!     let method = methods::build_with(info.name, &[]).unwrap();
-//!     let steady = method.steady(&model, &Start::default(), &Control::new()).unwrap();
-//!     assert!(steady.amplitude > 0.0, "{}", info.name);
+//!     match method.steady(&model, &Start::default(), &Control::new()) {
+//!         // Every answer is held against the exact flow before it is called an orbit.
+//!         Ok(steady) => assert_eq!(steady.exact_check.unwrap().verdict, Verdict::Orbit, "{}", info.name),
+//!         // The paper's perturbation result is a near-resonance expansion: no orbit here.
+//!         Err(e) => assert!(info.name == "perturbation" && e.to_string().contains("no exact orbit near")),
+//!     }
 //! }
 //! ```
 
@@ -33,6 +38,7 @@ pub mod linalg;
 pub mod map;
 pub mod methods;
 pub mod model;
+pub mod periodic;
 pub mod preset;
 pub mod rattle;
 pub mod response;

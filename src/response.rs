@@ -3,9 +3,9 @@
 
 use crate::error::{Error, Result};
 use crate::fourier::Series;
-use crate::model::Model;
+use crate::model::{Model, State};
 use crate::rattle::Rattle;
-use crate::solution::{Stability, SteadyState};
+use crate::solution::{ExactCheck, Stability, SteadyState, Verdict};
 use serde::Serialize;
 
 /// The direction of a sweep: each step starts from the state the previous one ended in.
@@ -152,9 +152,98 @@ pub struct SweepPoint {
     pub lyapunov: Option<f64>,
     #[serde(flatten)]
     pub rattle: Rattle,
+    /// The state (d, d') on the answer at t = 0: where its orbit is checked from, and where a
+    /// run of the exact flow starts to reproduce it.
+    pub state: State,
+    /// The answer checked against the exact flow (None only before the check ran).
+    pub exact_check: Option<ExactCheck>,
+    /// Ritz's residual J of the row, and whether its minimiser converged (Ritz rows only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub residual_j: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub converged: Option<bool>,
+}
+
+/// The columns of a frequency response's CSV rows, in order ([`SweepPoint::csv_fields`]).
+pub const SWEEP_COLUMNS: [&str; 25] = [
+    "omega",
+    "direction",
+    "amplitude",
+    "max",
+    "min",
+    "mean",
+    "rms",
+    "h1",
+    "h2",
+    "h3",
+    "period",
+    "stable",
+    "stability",
+    "impacts_drive",
+    "impacts_back",
+    "clearance_fraction",
+    "impact_velocity_max",
+    "regime",
+    "closure",
+    "verdict",
+    "distance",
+    "d0",
+    "v0",
+    "residual_j",
+    "converged",
+];
+
+/// A number in CSV: its shortest round-trip form.
+fn csv_number(x: f64) -> String {
+    format!("{x:?}")
 }
 
 impl SweepPoint {
+    /// The row's values under [`SWEEP_COLUMNS`]: numbers in their shortest round-trip form,
+    /// empty where a value does not exist (no period, no stability, no check, not Ritz).
+    pub fn csv_fields(&self) -> [String; 25] {
+        let opt = |x: Option<String>| x.unwrap_or_default();
+        let r = &self.rattle;
+        let check = self.exact_check.as_ref();
+        [
+            csv_number(self.omega),
+            self.curve.as_str().into(),
+            csv_number(self.amplitude),
+            csv_number(self.max),
+            csv_number(self.min),
+            csv_number(self.mean),
+            csv_number(self.rms),
+            csv_number(self.h1),
+            csv_number(self.h2),
+            csv_number(self.h3),
+            opt(self.period.map(|x| x.to_string())),
+            opt(self.stable.map(|x| x.to_string())),
+            opt(self.stability.map(|x| x.as_str().into())),
+            csv_number(r.impacts_drive),
+            csv_number(r.impacts_back),
+            csv_number(r.clearance_fraction),
+            csv_number(r.impact_velocity_max),
+            r.regime.as_str().into(),
+            opt(check.and_then(|c| c.closure).map(csv_number)),
+            opt(check.map(|c| c.verdict.as_str().into())),
+            opt(check.and_then(|c| c.distance).map(|d| csv_number(d.largest()))),
+            csv_number(self.state[0]),
+            csv_number(self.state[1]),
+            opt(self.residual_j.map(csv_number)),
+            opt(self.converged.map(|x| x.to_string())),
+        ]
+    }
+
+    /// The verdict of the row's exact check, where it ran.
+    pub fn verdict(&self) -> Option<Verdict> {
+        self.exact_check.as_ref().map(|c| c.verdict)
+    }
+
+    /// False for a row the exact check found no orbit near: never drawn or joined as a curve.
+    pub fn is_orbit_or_unchecked(&self) -> bool {
+        self.verdict() != Some(Verdict::None)
+    }
+
     pub fn from_steady(state: &SteadyState, curve: Curve) -> Self {
         let h = |k: usize| state.harmonics.get(k).map_or(0.0, |l| l.amplitude);
         SweepPoint {
@@ -173,6 +262,10 @@ impl SweepPoint {
             stability: state.stability,
             lyapunov: state.lyapunov_exponent,
             rattle: state.rattle,
+            state: state.final_state,
+            exact_check: state.exact_check.clone(),
+            residual_j: state.details.get("residual_j").and_then(|v| v.as_f64()),
+            converged: state.details.get("converged").and_then(|v| v.as_bool()),
         }
     }
 
@@ -211,6 +304,10 @@ impl SweepPoint {
             stability,
             lyapunov: None,
             rattle,
+            state: series.state(0.0),
+            exact_check: None,
+            residual_j: None,
+            converged: None,
         }
     }
 }
@@ -301,20 +398,39 @@ pub type Run = ((Option<bool>, Option<u32>), Vec<(f64, f64)>);
 
 /// Consecutive points of one curve with the same stability and period, for drawing apart.
 /// A change of stability starts at the previous run's last point, so a branch is unbroken;
-/// a new period is a separate branch.
+/// a new period is a separate branch. Points the exact check found no orbit near are left
+/// out and break the curve: they are never joined (see [`non_orbits`]).
 pub fn stability_runs(points: &[&SweepPoint]) -> Vec<Run> {
     let mut out: Vec<Run> = Vec::new();
+    let mut broken = false;
     for p in points {
+        if !p.is_orbit_or_unchecked() {
+            broken = true;
+            continue;
+        }
         let key = (p.stable, p.period);
         match out.last_mut() {
-            Some((k, run)) if *k == key => run.push((p.omega, p.amplitude)),
+            Some((k, run)) if *k == key && !broken => run.push((p.omega, p.amplitude)),
             last => {
-                let joined = last.filter(|(k, _)| k.1 == p.period).and_then(|(_, r)| r.last().copied());
+                let joined = last.filter(|(k, _)| k.1 == p.period && !broken).and_then(|(_, r)| r.last().copied());
                 let mut run: Vec<(f64, f64)> = joined.into_iter().collect();
                 run.push((p.omega, p.amplitude));
                 out.push((key, run));
             }
         }
+        broken = false;
     }
     out
+}
+
+/// Consecutive points of one curve with no point between them that the exact check found no
+/// orbit near: the pieces a sweep is drawn as.
+pub fn orbit_segments<'a>(points: &[&'a SweepPoint]) -> Vec<Vec<&'a SweepPoint>> {
+    points.split(|p| !p.is_orbit_or_unchecked()).filter(|s| !s.is_empty()).map(<[_]>::to_vec).collect()
+}
+
+/// The points (w, amplitude) that the exact check found no orbit near: drawn as marks of
+/// their own (`✗`), never as part of a curve.
+pub fn non_orbits(points: &[SweepPoint]) -> Vec<(f64, f64)> {
+    points.iter().filter(|p| !p.is_orbit_or_unchecked()).map(|p| (p.omega, p.amplitude)).collect()
 }

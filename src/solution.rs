@@ -5,7 +5,7 @@ use crate::fourier::Series;
 use crate::model::{Model, State};
 use crate::rattle::Rattle;
 use crate::spectrum::real_fft;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// Samples per excitation period used for the measurements.
 pub const SAMPLES_PER_PERIOD: usize = 512;
@@ -55,6 +55,9 @@ pub struct SteadyState {
     /// modulo the excitation period: the orbit's Poincare point. A sweep continues from it,
     /// and running the method's flow from it reproduces the window.
     pub final_state: State,
+    /// The answer checked against the exact flow: whether an exact periodic orbit is near
+    /// it (None only for a state built by hand, never for a method's answer).
+    pub exact_check: Option<ExactCheck>,
     /// What a method knows beyond the common fields (fitted coefficients, residuals, notes).
     pub details: serde_json::Map<String, serde_json::Value>,
     /// One measured window: times and states, for plots.
@@ -66,7 +69,7 @@ pub struct SteadyState {
 }
 
 /// The stability of a periodic orbit from its Floquet multipliers.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Stability {
     /// Every multiplier inside the unit circle.
@@ -125,6 +128,92 @@ impl SteadyState {
         self.floquet_multipliers = Some(crate::linalg::eigenvalues(monodromy).to_vec());
         self.stability = Some(stability);
         self.stable = stability.as_stable();
+    }
+}
+
+/// What the exact flow says of an answer: an orbit, or none near it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Verdict {
+    /// An exact periodic orbit lies within the check's tolerance of the answer.
+    Orbit,
+    /// No exact periodic orbit near the answer: it is no orbit of the system.
+    None,
+    /// The answer claims no period (chaotic or quasi-periodic motion of the flow itself):
+    /// there is no orbit to check.
+    Aperiodic,
+}
+
+impl Verdict {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Verdict::Orbit => "orbit",
+            Verdict::None => "none",
+            Verdict::Aperiodic => "aperiodic",
+        }
+    }
+}
+
+/// The exact periodic orbit a check found by Newton shooting from the answer's state.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct NearestOrbit {
+    /// Its period in excitation periods (minimal: a fixed point of P^n may repeat sooner).
+    pub period: u32,
+    /// Its state (d, d') at t = 0.
+    pub state: State,
+    pub amplitude: f64,
+    pub max: f64,
+    pub min: f64,
+    pub mean: f64,
+    /// The amplitude of its line at the excitation frequency w.
+    pub h1: f64,
+    pub stability: Stability,
+    /// The Floquet multipliers of its monodromy over `period` periods, as [re, im].
+    pub floquet_multipliers: Vec<[f64; 2]>,
+}
+
+/// How far an answer is from its nearest exact orbit, each part relative to that orbit's
+/// amplitude (the displacement scale where the orbit stands still).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Distance {
+    pub amplitude: f64,
+    pub mean: f64,
+}
+
+impl Distance {
+    /// The larger part: what the verdict's tolerance is held against.
+    pub fn largest(&self) -> f64 {
+        self.amplitude.max(self.mean)
+    }
+}
+
+/// An answer checked against the exact piecewise flow.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ExactCheck {
+    pub verdict: Verdict,
+    /// |P(x0) - x0| of the exact period map over the answer's own period from its own state
+    /// x0 at t = 0, relative to the displacement scale (d' against that scale times w); None
+    /// for an aperiodic answer.
+    pub closure: Option<f64>,
+    /// The exact orbit found by Newton shooting from x0, or None where Newton failed.
+    pub nearest: Option<NearestOrbit>,
+    /// How far the answer is from `nearest`.
+    pub distance: Option<Distance>,
+    /// The answer's line at the excitation frequency over the energy bound I Fp / (C j w)
+    /// that every periodic orbit obeys where the bound holds (one harmonic of order j,
+    /// constant mesh stiffness, no transmission error, C > 0); None elsewhere.
+    pub energy_ratio: Option<f64>,
+    /// The flow the check ran: `exact`, or `integration` (relative tolerance 1e-12) where the
+    /// exact solver cannot take the model.
+    pub flow: String,
+    /// Why the verdict is `none`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub reason: Option<String>,
+}
+
+impl ExactCheck {
+    pub fn is_orbit(&self) -> bool {
+        self.verdict == Verdict::Orbit
     }
 }
 
@@ -257,6 +346,7 @@ pub fn measure_samples(
         lyapunov_exponent: None,
         rattle: crate::rattle::measure(model, samples, dt, periods),
         final_state: samples.first().copied().unwrap_or([0.0, 0.0]),
+        exact_check: None,
         details: serde_json::Map::new(),
         orbit: Orbit { dt, states: samples.to_vec() },
         warm_start: None,

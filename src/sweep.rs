@@ -3,11 +3,14 @@
 //! down sweeps run in parallel.
 
 use crate::control::Control;
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::methods::Method;
 use crate::model::{Model, State};
+use crate::periodic::check_point;
 use crate::response::{Curve, Direction, Directions, FrequencyResponse, SweepPoint, SweepRequest};
 use crate::solution::Start;
+use std::collections::HashMap;
+use std::sync::Mutex;
 
 /// The frequency response of `method`: its own where it has one, else the generic sweep.
 pub fn frequency_response(
@@ -20,10 +23,101 @@ pub fn frequency_response(
 ) -> Result<FrequencyResponse> {
     request.validate()?;
     model.validate()?;
-    if let Some(own) = method.frequency_response(model, request, initial, control, sink) {
-        return own;
+    // Rows of a method's own response (closed form, continuation) are checked against the
+    // exact flow here, before anyone sees them, in batches on the thread pool; a sweep's come
+    // checked from `steady`.
+    let checker = Checker { model, settings: method.check_settings(), control, sink, state: Mutex::default() };
+    let checking_sink = |p: &SweepPoint| checker.take(p);
+    let Some(own) = method.frequency_response(model, request, initial, control, &checking_sink) else {
+        return sweep(method, model, request, initial, control, sink);
+    };
+    checker.flush();
+    let state = checker.state.into_inner().unwrap_or_else(|e| e.into_inner());
+    if let Some(e) = state.failure {
+        return Err(e);
     }
-    sweep(method, model, request, initial, control, sink)
+    let mut response = own?;
+    let mut streamed: HashMap<RowKey, Vec<SweepPoint>> = HashMap::new();
+    for row in state.done {
+        streamed.entry(row_key(&row)).or_default().push(row);
+    }
+    // Rows the method returned but never streamed are checked now, in the method's order.
+    for p in &mut response.points {
+        match streamed.get_mut(&row_key(p)).and_then(Vec::pop) {
+            Some(row) => *p = row,
+            None => check_point(model, p, &checker.settings, control)?,
+        }
+    }
+    Ok(response)
+}
+
+/// Rows checked at a time: enough to keep the pool busy, few enough to stream promptly.
+const CHECK_BATCH: usize = 32;
+
+/// Checks the rows a method streams, in batches in parallel, and hands them on in order.
+struct Checker<'a> {
+    model: &'a Model,
+    settings: crate::periodic::CheckSettings,
+    control: &'a Control,
+    sink: &'a (dyn Fn(&SweepPoint) + Sync),
+    state: Mutex<CheckerState>,
+}
+
+#[derive(Default)]
+struct CheckerState {
+    pending: Vec<SweepPoint>,
+    done: Vec<SweepPoint>,
+    failure: Option<Error>,
+}
+
+impl Checker<'_> {
+    fn take(&self, p: &SweepPoint) {
+        let mut state = self.state.lock().unwrap_or_else(|e| e.into_inner());
+        state.pending.push(p.clone());
+        if state.pending.len() >= CHECK_BATCH {
+            self.check_pending(&mut state);
+        }
+    }
+
+    fn flush(&self) {
+        let mut state = self.state.lock().unwrap_or_else(|e| e.into_inner());
+        self.check_pending(&mut state);
+    }
+
+    fn check_pending(&self, state: &mut CheckerState) {
+        use rayon::prelude::*;
+        let mut batch = std::mem::take(&mut state.pending);
+        let results: Vec<Result<()>> = batch
+            .par_iter_mut()
+            .map(|row| match row.exact_check {
+                Some(_) => Ok(()),
+                None => check_point(self.model, row, &self.settings, self.control),
+            })
+            .collect();
+        for (row, result) in batch.into_iter().zip(results) {
+            // A cancel seen while handing rows on stops the rest of the batch too.
+            if self.control.is_cancelled() {
+                state.failure.get_or_insert(Error::Cancelled);
+                break;
+            }
+            match result {
+                Ok(()) => {
+                    (self.sink)(&row);
+                    state.done.push(row);
+                }
+                Err(e) => {
+                    state.failure.get_or_insert(e);
+                }
+            }
+        }
+    }
+}
+
+/// A row of a response by its curve, frequency and amplitude to the bit.
+type RowKey = (Curve, u64, u64);
+
+fn row_key(p: &SweepPoint) -> RowKey {
+    (p.curve, p.omega.to_bits(), p.amplitude.to_bits())
 }
 
 /// The generic sweep: steady states continued from one frequency to the next.

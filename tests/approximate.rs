@@ -132,18 +132,29 @@ fn small_eps_agrees_with_the_cubic_equation_to_third_order() {
 
 #[test]
 fn alpha_one_perturbation_is_the_near_resonance_linear_response() {
+    // Light damping: the undamped near-resonance expansion lies within the check's 5 % of the
+    // exact orbit (A = Fp / sqrt((1 - w^2)^2 + (C w)^2) = 0.3073 against 0.3).
     let model =
-        Model { stiffness_ratio: 1.0, damping: 0.05, mean_force: 0.0, omega: 0.95, ..common::table1(1.0, 0.95) };
+        Model { stiffness_ratio: 1.0, damping: 0.005, mean_force: 0.0, omega: 0.95, ..common::table1(1.0, 0.95) };
     let method = build_with("perturbation", &[]).unwrap();
     let s = method.steady(&model, &Start::default(), &Control::new()).unwrap();
     assert!(s.details["eps"].as_f64().unwrap().abs() < 1e-12);
     let a = s.details["generating_amplitude"].as_f64().unwrap();
     let expected = 0.03 / (2.0 * 1.0 * (1.0 - 0.95));
     assert!((a - expected).abs() < 1e-9 * expected, "{a} vs {expected}");
-    // Its stability comes from the exact flow from the orbit's state: a linear orbit is stable.
+    let check = s.exact_check.as_ref().unwrap();
+    let nearest = check.nearest.as_ref().unwrap();
+    let linear = 0.03 / ((1.0 - 0.95f64 * 0.95).powi(2) + (0.005f64 * 0.95).powi(2)).sqrt();
+    assert!((nearest.amplitude - linear).abs() < 1e-9 * linear, "{} vs {linear}", nearest.amplitude);
+    // Its stability is the exact orbit's: a linear orbit is stable.
     assert_eq!(s.stable, Some(true));
-    assert!(s.details["stability_from"].as_str().unwrap().contains("exact flow"));
+    assert!(s.details["stability_from"].as_str().unwrap().contains("exact orbit"));
     assert!(s.details["note"].as_str().unwrap().contains("damping neglected"));
+    // Ten times the damping puts the exact orbit 8 % below the expansion: refused, in one line.
+    let damped = Model { damping: 0.05, ..model };
+    let e = method.steady(&damped, &Start::default(), &Control::new()).unwrap_err().to_string();
+    assert!(e.starts_with("perturbation: no exact orbit near its answer at w = 0.95"), "{e}");
+    assert!(e.contains("amplitude 0.2766") && !e.contains('\n'), "{e}");
 }
 
 #[test]
@@ -244,22 +255,40 @@ fn settings_errors_list_the_valid_values() {
 #[test]
 fn the_perturbation_curve_rows_match_its_steady_states() {
     use backlash::response::{Curve, Directions, SweepRequest};
+    use backlash::solution::Verdict;
     use backlash::sweep::frequency_response;
     let model = common::table1(0.1, 0.8);
     let method = build_with("perturbation", &opts(&[("branch", "out_of_phase")])).unwrap();
-    let request = SweepRequest { from: 0.9, to: 1.3, points: 9, directions: Directions::Both };
+    let request = SweepRequest { from: 0.85, to: 0.87, points: 5, directions: Directions::Both };
     let curve = frequency_response(method.as_ref(), &model, &request, [0.0, 0.0], &Control::new(), &|_| {}).unwrap();
-    let row = curve.points.iter().find(|p| p.curve == Curve::OutOfPhase && (p.omega - 1.2).abs() < 1e-12).unwrap();
-    let here = Model { omega: 1.2, ..model.clone() };
-    let s = method.steady(&here, &Start::default(), &Control::new()).unwrap();
-    for (a, b) in [
-        (row.max, s.max),
-        (row.min, s.min),
-        (row.mean, s.mean),
-        (row.h1, s.harmonics[0].amplitude),
-        (row.h3, s.harmonics[2].amplitude),
-    ] {
-        assert!((a - b).abs() < 1e-12, "{a} vs {b}");
+    let verified: Vec<_> = curve.points.iter().filter(|p| p.verdict() == Some(Verdict::Orbit)).collect();
+    assert!(!verified.is_empty() && verified.len() < curve.points.len(), "{}", verified.len());
+    for row in &curve.points {
+        let here = Model { omega: row.omega, ..model.clone() };
+        // The root next to the row's amplitude, on its side.
+        let sign = if row.curve == Curve::InPhase { 1.0 } else { -1.0 };
+        let start = Start { warm: Some(vec![sign * row.amplitude]), ..Start::default() };
+        let branch = if row.curve == Curve::InPhase { "in_phase" } else { "out_of_phase" };
+        let on_branch = build_with("perturbation", &opts(&[("branch", branch)])).unwrap();
+        match on_branch.steady(&here, &start, &Control::new()) {
+            Ok(s) => {
+                assert_eq!(row.verdict(), Some(Verdict::Orbit), "w = {}: the steady state is verified", row.omega);
+                for (a, b) in [
+                    (row.max, s.max),
+                    (row.min, s.min),
+                    (row.mean, s.mean),
+                    (row.h1, s.harmonics[0].amplitude),
+                    (row.h3, s.harmonics[2].amplitude),
+                ] {
+                    assert!((a - b).abs() < 1e-12, "{a} vs {b}");
+                }
+                assert_eq!(row.stability, s.stability);
+            }
+            Err(e) => {
+                assert_eq!(row.verdict(), Some(Verdict::None), "w = {}: {e}", row.omega);
+                assert!(e.to_string().contains("no exact orbit near its answer"), "{e}");
+            }
+        }
     }
     assert!(curve.points.iter().any(|p| p.curve == Curve::InPhase));
 }

@@ -63,8 +63,10 @@ fn sweep_prints_one_row_per_frequency_and_direction() {
     let lines: Vec<&str> = out.lines().collect();
     assert_eq!(
         lines[0],
-        "omega,direction,amplitude,max,min,mean,rms,h1,h2,h3,period,stable,stability,impacts_drive,impacts_back,clearance_fraction,impact_velocity_max,regime"
+        "omega,direction,amplitude,max,min,mean,rms,h1,h2,h3,period,stable,stability,impacts_drive,impacts_back,clearance_fraction,impact_velocity_max,regime,closure,verdict,distance,d0,v0,residual_j,converged"
     );
+    // The exact method's rows are its own orbits, checked.
+    assert!(lines[1..].iter().all(|l| l.split(',').nth(19) == Some("orbit")), "{out}");
     assert_eq!(lines.len(), 13);
     assert_eq!(lines.iter().filter(|l| l.contains(",down,")).count(), 6);
 }
@@ -140,6 +142,20 @@ fn spectrum_lines_are_the_steady_harmonics() {
     }
 }
 
+/// A CSV line's fields, commas inside double quotes kept.
+fn fields(line: &str) -> Vec<String> {
+    let mut out = vec![String::new()];
+    let mut quoted = false;
+    for c in line.chars() {
+        match c {
+            '"' => quoted = !quoted,
+            ',' if !quoted => out.push(String::new()),
+            _ => out.last_mut().unwrap().push(c),
+        }
+    }
+    out
+}
+
 #[test]
 fn compare_prints_every_method_as_a_table_json_or_csv() {
     let base = ["compare", "--preset", "table1_b01", "--omega", "0.7"];
@@ -160,10 +176,10 @@ fn compare_prints_every_method_as_a_table_json_or_csv() {
     let lines: Vec<&str> = csv.lines().collect();
     assert!(lines[0].starts_with("method,omega,period,amplitude"), "{}", lines[0]);
     assert_eq!(lines.len(), 6);
-    let columns = lines[0].split(',').count();
-    assert!(lines.iter().all(|l| l.split(',').count() == columns), "{csv}");
+    let columns = fields(lines[0]).len();
+    assert!(lines.iter().all(|l| fields(l).len() == columns), "{csv}");
     // The CSV and JSON agree on the numbers.
-    let hbm_csv: Vec<&str> = lines.iter().find(|l| l.starts_with("hbm,")).unwrap().split(',').collect();
+    let hbm_csv: Vec<String> = fields(lines.iter().find(|l| l.starts_with("hbm,")).unwrap());
     let hbm = rows.iter().find(|r| r["method"] == "hbm").unwrap();
     assert_eq!(hbm_csv[3].parse::<f64>().unwrap(), hbm["steady"]["amplitude"].as_f64().unwrap());
 }

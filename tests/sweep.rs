@@ -111,11 +111,25 @@ fn every_methods_response_is_compared_with_the_exact_sweeps() {
     });
     assert_eq!(rows.len(), 5);
     assert_eq!(seen.into_inner().unwrap()[0], "exact", "the exact one first, each sent as it is done");
-    let deviation = |name: &str| rows.iter().find(|r| r.method == name).unwrap().deviation.unwrap();
-    assert_eq!(deviation("exact"), 0.0);
-    assert!(deviation("integration") < 1e-6, "{}", deviation("integration"));
-    // Harmonic balance's branch passes through every point of the exact sweeps.
-    eprintln!("deviations: {:?}", rows.iter().map(|r| (r.method.clone(), r.deviation)).collect::<Vec<_>>());
-    assert!(deviation("hbm") < 1e-3, "{}", deviation("hbm"));
-    assert!(deviation("perturbation") > deviation("integration"));
+    let agreement = |name: &str| rows.iter().find(|r| r.method == name).unwrap().agreement.unwrap();
+    eprintln!("agreements: {:?}", rows.iter().map(|r| (r.method.clone(), r.agreement)).collect::<Vec<_>>());
+    let exact = agreement("exact");
+    assert_eq!((exact.missed, exact.extra, exact.non_orbits), (0.0, Some(0.0), 0));
+    // Integration lands on the exact orbits at every frequency, and every one of its points is
+    // verified.
+    let integration = agreement("integration");
+    assert!(integration.missed < 1e-8 && integration.extra.unwrap() < 1e-8, "{integration:?}");
+    assert_eq!((integration.non_orbits, integration.verified), (0, 82));
+    // Harmonic balance's branch passes through every point of the exact sweeps; its 25
+    // harmonics put the upper fold a little past the exact one (w = 0.9277 with A = 0.62 has
+    // no exact orbit), and it is off by at most 0.2 % of that amplitude near the fold.
+    let hbm = agreement("hbm");
+    assert!(hbm.missed < 1e-3 && hbm.extra.unwrap() < 2e-3 * 0.62, "{hbm:?}");
+    assert!(hbm.non_orbits <= 2, "{hbm:?}");
+    // Perturbation and Ritz have points no exact orbit is near, and never count them.
+    for name in ["perturbation", "ritz"] {
+        let a = agreement(name);
+        assert!(a.non_orbits > 0 && a.extra.unwrap() < 0.05 * 0.5, "{name}: {a:?}");
+        assert!(a.missed > integration.missed, "{name}: {a:?}");
+    }
 }

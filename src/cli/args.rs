@@ -381,6 +381,19 @@ pub struct CompareArgs {
     pub model: ModelArgs,
     #[arg(long, value_name = "D,V", allow_hyphen_values = true)]
     pub initial: Option<String>,
+    /// Compare over a range from this frequency (with --to or --points; a missing end, or both,
+    /// from the preset's sweep range): every method's frequency response against the exact
+    /// one's, as missed, extra and non_orbits.
+    #[arg(long, allow_hyphen_values = true)]
+    pub from: Option<f64>,
+    /// The last frequency of the range.
+    #[arg(long, allow_hyphen_values = true)]
+    pub to: Option<f64>,
+    /// Frequencies in the range (1 to 1000000; the preset's where not given).
+    #[arg(long, allow_hyphen_values = true)]
+    pub points: Option<usize>,
+    #[arg(long, value_enum, default_value = "both")]
+    pub direction: DirectionArg,
     #[arg(long, value_enum, default_value = "table")]
     pub format: Format,
     #[command(flatten)]

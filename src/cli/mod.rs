@@ -10,7 +10,7 @@ use crate::plot::{self, Target};
 use anyhow::{bail, Context, Result};
 use args::{Command, MethodArgs, ModelArgs, ViewArg};
 use backlash::analysis;
-use backlash::compare::{all_methods, compare};
+use backlash::compare::{all_methods, compare, compare_responses};
 use backlash::methods::{self, Method};
 use backlash::model::{ContactStage, CosineTerm, MeshStiffness, Side};
 use backlash::preset::{self, Preset};
@@ -348,6 +348,25 @@ pub fn run(command: Command) -> Result<()> {
             bar.finish();
             let figure = target.map(|t| (t, plot::results::sweep(method.name(), &response)));
             emit_and_plot(|| output::sweep(&response, a.format), &a.output, figure)
+        }
+        Command::Compare(a) if a.from.is_some() || a.to.is_some() || a.points.is_some() => {
+            let target = figure_target(&a.plot)?;
+            let preset = build_preset(&a.model)?;
+            let range = preset.sweep;
+            let request = SweepRequest {
+                from: a.from.unwrap_or(range.from),
+                to: a.to.unwrap_or(range.to),
+                points: a.points.unwrap_or(range.points),
+                directions: a.direction.into(),
+            };
+            request.validate()?;
+            let initial = parse_state(&a.initial)?;
+            let bar = Progress::start(&control, "compare");
+            let rows = compare_responses(&preset.model, &request, &all_methods(), initial, &control, &|_| {});
+            bar.finish();
+            control.check()?;
+            let figure = target.map(|t| (t, plot::results::compare_responses(&rows)));
+            emit_and_plot(|| output::response_comparison(&request, &rows, a.format), &a.output, figure)
         }
         Command::Compare(a) => {
             let target = figure_target(&a.plot)?;

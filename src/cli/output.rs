@@ -2,8 +2,8 @@
 
 use super::args::Format;
 use backlash::analysis::{Attractor, BifurcationColumn};
-use backlash::compare::{Comparison, Difference};
-use backlash::response::FrequencyResponse;
+use backlash::compare::{Comparison, Difference, ResponseComparison};
+use backlash::response::{FrequencyResponse, SweepRequest, SWEEP_COLUMNS};
 use backlash::spectrum::Spectrum;
 use backlash::{Model, SteadyState};
 use serde_json::json;
@@ -112,6 +112,7 @@ pub fn steady(state: &SteadyState, format: Format) -> String {
     match format {
         Format::Json | Format::Table => pretty(&serde_json::to_value(state).unwrap_or_default()),
         Format::Csv => {
+            let check = state.exact_check.as_ref();
             let mut head = vec![
                 "method",
                 "omega",
@@ -129,6 +130,9 @@ pub fn steady(state: &SteadyState, format: Format) -> String {
                 "clearance_fraction",
                 "impact_velocity_max",
                 "regime",
+                "closure",
+                "verdict",
+                "distance",
             ]
             .into_iter()
             .map(String::from)
@@ -150,6 +154,9 @@ pub fn steady(state: &SteadyState, format: Format) -> String {
                 num(state.rattle.clearance_fraction),
                 num(state.rattle.impact_velocity_max),
                 state.rattle.regime.as_str().into(),
+                check.and_then(|c| c.closure).map_or(String::new(), num),
+                check.map_or(String::new(), |c| c.verdict.as_str().into()),
+                check.and_then(|c| c.distance).map_or(String::new(), |d| num(d.largest())),
             ];
             for line in &state.harmonics {
                 head.push(format!("h{}", line.order));
@@ -183,37 +190,15 @@ pub fn spectrum(method: &str, omega: f64, s: &Spectrum, limit: f64, format: Form
     }
 }
 
-/// The header of a sweep's CSV rows.
-pub const SWEEP_HEADER: &str = "omega,direction,amplitude,max,min,mean,rms,h1,h2,h3,period,stable,stability,impacts_drive,impacts_back,clearance_fraction,impact_velocity_max,regime\n";
-
 pub fn sweep(response: &FrequencyResponse, format: Format) -> String {
     match format {
         Format::Json => pretty(&serde_json::to_value(response).unwrap_or_default()),
         Format::Csv | Format::Table => {
-            let mut out = String::from(SWEEP_HEADER);
+            let mut out = SWEEP_COLUMNS.join(",");
+            out.push('\n');
             for p in &response.points {
-                let r = &p.rattle;
-                out.push_str(&format!(
-                    "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
-                    num(p.omega),
-                    p.curve.as_str(),
-                    num(p.amplitude),
-                    num(p.max),
-                    num(p.min),
-                    num(p.mean),
-                    num(p.rms),
-                    num(p.h1),
-                    num(p.h2),
-                    num(p.h3),
-                    opt(p.period),
-                    opt(p.stable),
-                    p.stability.map_or("", |s| s.as_str()),
-                    num(r.impacts_drive),
-                    num(r.impacts_back),
-                    num(r.clearance_fraction),
-                    num(r.impact_velocity_max),
-                    r.regime.as_str()
-                ));
+                out.push_str(&p.csv_fields().join(","));
+                out.push('\n');
             }
             if !response.bifurcations.is_empty() {
                 out.push_str("# bifurcations: kind,omega,amplitude\n");
@@ -251,7 +236,7 @@ pub fn comparison(model: &Model, rows: &[Comparison], format: Format) -> String 
         Format::Json => pretty(&json!({ "omega": model.omega, "methods": rows })),
         Format::Csv => {
             let mut out = String::from(
-                "method,omega,period,amplitude,max,min,mean,h1,h2,h3,stable,d_amplitude,d_h1,seconds,error\n",
+                "method,omega,period,amplitude,max,min,mean,h1,h2,h3,stable,d_amplitude,d_h1,verdict,closure,distance,seconds,error\n",
             );
             for c in rows {
                 match &c.steady {
@@ -259,8 +244,9 @@ pub fn comparison(model: &Model, rows: &[Comparison], format: Format) -> String 
                         let h = |k: usize| s.harmonics.get(k).map_or(String::new(), |l| num(l.amplitude));
                         let (da, dh) =
                             c.difference.map_or((String::new(), String::new()), |d| (num(d.amplitude), num(d.h1)));
+                        let check = s.exact_check.as_ref();
                         out.push_str(&format!(
-                            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},\n",
+                            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},\n",
                             c.method,
                             num(model.omega),
                             opt(s.period),
@@ -274,11 +260,14 @@ pub fn comparison(model: &Model, rows: &[Comparison], format: Format) -> String 
                             opt(s.stable),
                             da,
                             dh,
+                            check.map_or("", |c| c.verdict.as_str()),
+                            check.and_then(|c| c.closure).map_or(String::new(), num),
+                            check.and_then(|c| c.distance).map_or(String::new(), |d| num(d.largest())),
                             num(c.seconds)
                         ));
                     }
                     Err(e) => out.push_str(&format!(
-                        "{},{},,,,,,,,,,,,{},\"{}\"\n",
+                        "{},{},,,,,,,,,,,,,,,{},\"{}\"\n",
                         c.method,
                         num(model.omega),
                         num(c.seconds),
@@ -321,6 +310,72 @@ pub fn comparison(model: &Model, rows: &[Comparison], format: Format) -> String 
                     if let Some(note) = s.details.get("note").and_then(|n| n.as_str()) {
                         out.push_str(&format!("note ({}): {note}\n", c.method));
                     }
+                }
+            }
+            out
+        }
+    }
+}
+
+/// Every method's frequency response over a range against the exact one: missed, extra and
+/// non-orbits per method (JSON also carries each response).
+pub fn response_comparison(request: &SweepRequest, rows: &[ResponseComparison], format: Format) -> String {
+    let agreement = |c: &ResponseComparison| c.agreement;
+    match format {
+        Format::Json => pretty(&json!({
+            "from": request.from,
+            "to": request.to,
+            "points": request.points,
+            "methods": rows,
+        })),
+        Format::Csv => {
+            let mut out = String::from("method,missed,extra,non_orbits,verified,rows,seconds,error\n");
+            for c in rows {
+                let a = agreement(c);
+                let count = c.response.as_ref().map_or(String::new(), |r| r.points.len().to_string());
+                out.push_str(&format!(
+                    "{},{},{},{},{},{count},{},{}\n",
+                    c.method,
+                    a.map_or(String::new(), |a| num(a.missed)),
+                    a.and_then(|a| a.extra).map_or(String::new(), num),
+                    a.map_or(String::new(), |a| a.non_orbits.to_string()),
+                    a.map_or(String::new(), |a| a.verified.to_string()),
+                    num(c.seconds),
+                    c.response.as_ref().err().map_or(String::new(), |e| format!("\"{}\"", e.replace('"', "'")))
+                ));
+            }
+            out
+        }
+        Format::Table => {
+            let mut out = format!(
+                "w = {} to {}, {} points  (missed: largest |dA| from an exact point to the method's nearest verified \
+                 one; extra: from a verified point to the nearest exact orbit; non-orbits: points no exact orbit is near)\n",
+                num(request.from),
+                num(request.to),
+                request.points
+            );
+            out.push_str(&format!(
+                "{:<13} {:>11} {:>11} {:>10} {:>9} {:>7} {:>9}\n",
+                "method", "missed", "extra", "non-orbits", "verified", "rows", "ms"
+            ));
+            for c in rows {
+                match (&c.response, agreement(c)) {
+                    (Ok(r), Some(a)) => out.push_str(&format!(
+                        "{:<13} {} {} {:>10} {:>9} {:>7} {}\n",
+                        c.method,
+                        exponent(Some(a.missed), 11, 3),
+                        exponent(a.extra, 11, 3),
+                        a.non_orbits,
+                        a.verified,
+                        r.points.len(),
+                        fixed(Some(c.seconds * 1e3), 9, 1)
+                    )),
+                    (Ok(r), None) => out.push_str(&format!(
+                        "{:<13} no exact response to hold it against ({} rows)\n",
+                        c.method,
+                        r.points.len()
+                    )),
+                    (Err(e), _) => out.push_str(&format!("{:<13} error: {e}\n", c.method)),
                 }
             }
             out
@@ -373,7 +428,7 @@ mod tests {
     #[test]
     fn the_compare_table_says_n_a_and_fits_huge_numbers() {
         let model = Model::default();
-        let method = methods::build_with("perturbation", &[]).unwrap();
+        let method = methods::build_with("exact", &[]).unwrap();
         let mut steady = method.steady(&model, &Start::default(), &Control::new()).unwrap();
         (steady.amplitude, steady.max, steady.min) = (1e300, 3e-300, -7.5e250);
         let row = |method: &str, steady| Comparison {

@@ -89,6 +89,7 @@ fn specs() -> Vec<Spec> {
             kind: Kind::choice::<Toggle>(),
             default: Value::Choice("on".into()),
         },
+        super::check_tolerance_spec(),
     ]
 }
 
@@ -104,6 +105,7 @@ fn build(settings: &Settings) -> Result<Box<dyn Method>> {
         step: settings.float("step")?,
         step_max: settings.float("step_max")?,
         max_points: settings.count("max_points")?,
+        check: crate::periodic::CheckSettings { tolerance: settings.float("check_tolerance")? },
     }))
 }
 
@@ -120,6 +122,7 @@ struct Hbm {
     step: f64,
     step_max: f64,
     max_points: usize,
+    check: crate::periodic::CheckSettings,
 }
 
 /// A located bifurcation with its orbit.
@@ -362,11 +365,15 @@ impl Method for Hbm {
         Ok(Box::new(SeriesTrajectory(balance.series(&x, model.omega))))
     }
 
+    fn check_settings(&self) -> crate::periodic::CheckSettings {
+        self.check
+    }
+
     fn steady(&self, model: &Model, start: &Start, control: &Control) -> Result<SteadyState> {
         let (mut balance, x, iterations) = self.solution(model, start, control)?;
         let series = balance.series(&x, model.omega);
         let mut state = steady_from_series(model, INFO.name, &series, self.nu);
-        super::judge_stability(model, &series, self.nu, &mut state);
+        crate::periodic::check_steady(model, &mut state, &self.check, control)?;
         let (r, _) = balance.evaluate(&x, model.omega, false);
         state.warm_start = Some(x.as_slice().to_vec());
         state.details.insert("harmonics".into(), json!(self.harmonics));

@@ -19,6 +19,16 @@ use crate::response::{FrequencyResponse, SweepPoint, SweepRequest};
 use crate::solution::{Start, SteadyState};
 pub use settings::{Choice, Kind, Settings, Spec, Value};
 
+/// The `check_tolerance` setting of the methods whose answers are approximations.
+pub fn check_tolerance_spec() -> Spec {
+    Spec {
+        key: "check_tolerance",
+        description: "largest distance (relative to the orbit's amplitude) of an answer from the exact orbit Newton shooting finds from its state, for the verdict `orbit`",
+        kind: Kind::Float { min: 1e-9, max: 1.0, log: true },
+        default: Value::Float(crate::periodic::DEFAULT_CHECK_TOLERANCE),
+    }
+}
+
 /// What a method can tell, so views it cannot give say so instead of drawing nothing.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Capabilities {
@@ -82,6 +92,11 @@ pub trait Method: Send + Sync {
         None
     }
 
+    /// How strictly the method's answers are held against the exact flow (`check_tolerance`).
+    fn check_settings(&self) -> crate::periodic::CheckSettings {
+        crate::periodic::CheckSettings::default()
+    }
+
     /// The method's own frequency response (continuation, closed form) where it has one;
     /// `None` means the generic sweep of [`crate::sweep::sweep`] applies.
     fn frequency_response(
@@ -134,36 +149,14 @@ pub fn build(settings: &Settings) -> Result<Box<dyn Method>> {
 /// or the integrator at tight tolerances where the exact solver cannot take the model (a
 /// Fourier-series mesh stiffness).
 pub fn reference_flow(model: &Model) -> Result<Box<dyn crate::flow::Flow + Send>> {
-    match crate::exact::ExactFlow::new(model) {
-        Ok(flow) => Ok(Box::new(flow)),
-        Err(Error::Unsupported { .. }) => {
-            let tight = crate::integrator::Tolerances { relative: 1e-12, absolute: 1e-14, ..Default::default() };
-            Ok(Box::new(crate::integrator::Integrator::new(model, tight)))
-        }
-        Err(e) => Err(e),
-    }
+    crate::periodic::reference_flow(model).map(|(flow, _)| flow)
 }
 
-/// Where a frequency-domain method's stability comes from, as its details say it.
-pub const STABILITY_FROM_FLOW: &str = "the exact flow, from the orbit's state at t = 0";
-
 /// The monodromy over `periods` excitation periods of the reference flow from a periodic
-/// approximation's state at t = 0: how the frequency-domain methods judge the stability of
-/// the orbit they found.
+/// approximation's state at t = 0 (harmonic balance locates its bifurcations with it).
 pub fn monodromy_of(model: &Model, series: &Series, periods: u32) -> Option<crate::linalg::Mat2> {
     let flow = reference_flow(model).ok()?;
     flow.transition(0.0, series.state(0.0), model.period() * periods as f64).ok().map(|(_, m)| m)
-}
-
-/// Puts the stability of a periodic approximation (from [`monodromy_of`]) into its steady
-/// state, with its largest Lyapunov exponent and where both come from.
-pub fn judge_stability(model: &Model, series: &Series, periods: u32, state: &mut SteadyState) {
-    if let Some(m) = monodromy_of(model, series, periods) {
-        let radius = crate::linalg::spectral_radius(&m);
-        state.set_monodromy(&m, model.damping == 0.0);
-        state.lyapunov_exponent = Some(radius.ln() / (model.period() * periods as f64));
-        state.details.insert("stability_from".into(), serde_json::json!(STABILITY_FROM_FLOW));
-    }
 }
 
 /// The time-domain method for a model's reference steady state: `exact`, or `integration`

@@ -21,6 +21,7 @@ use crate::error::{Error, Result};
 use crate::fit::{cubic_coefficients, default_range, fit_function, fit_restoring, PolynomialFit};
 use crate::fourier::Series;
 use crate::model::{MeshStiffness, Model, Restoring, State};
+use crate::periodic::{check_steady, CheckSettings};
 use crate::response::{Curve, FrequencyResponse, SweepPoint, SweepRequest};
 use crate::solution::{steady_from_series, Start, SteadyState};
 use serde_json::json;
@@ -68,6 +69,7 @@ fn specs() -> Vec<Spec> {
             kind: Kind::choice::<Branch>(),
             default: Value::Choice("auto".into()),
         },
+        super::check_tolerance_spec(),
     ]
 }
 
@@ -76,6 +78,7 @@ fn build(settings: &Settings) -> Result<Box<dyn Method>> {
         order: settings.count("order")? as u32,
         fit_range: settings.float("fit_range")?,
         branch: settings.choice("branch")?,
+        check: CheckSettings { tolerance: settings.float("check_tolerance")? },
     }))
 }
 
@@ -84,6 +87,7 @@ struct Perturbation {
     order: u32,
     fit_range: f64,
     branch: Branch,
+    check: CheckSettings,
 }
 
 /// The second-order Lindstedt-Poincare solution of d'' + w0^2 d + eps d^3 = Fm + Fp cos(w t).
@@ -339,7 +343,11 @@ impl Method for Perturbation {
         Ok(Box::new(SeriesTrajectory(problem.series(a, model.omega)?)))
     }
 
-    fn steady(&self, model: &Model, start: &Start, _control: &Control) -> Result<SteadyState> {
+    fn check_settings(&self) -> CheckSettings {
+        self.check
+    }
+
+    fn steady(&self, model: &Model, start: &Start, control: &Control) -> Result<SteadyState> {
         // A sweep's previous amplitude, else the hinted orbit's first harmonic projected on the
         // force (its sign tells the branch).
         let previous = start.warm.as_ref().and_then(|w| w.first().copied()).or_else(|| {
@@ -352,21 +360,20 @@ impl Method for Perturbation {
         });
         let (problem, a) = self.solve(model, previous)?;
         let validity = problem.validity(a, model.omega)?;
-        if !validity.holds() {
+        let series = problem.series(a, model.omega)?;
+        let mut state = steady_from_series(model, INFO.name, &series, 1);
+        check_steady(model, &mut state, &self.check, control)?;
+        if let Some(refused) = state.exact_check.as_ref().filter(|c| !c.is_orbit()) {
             return Err(Error::Unsupported {
                 method: INFO.name.into(),
                 reason: format!(
-                    "outside its validity at w = {}: nonlinearity {}, detuning {}, offset {} (each at most {VALIDITY_BOUND})",
+                    "no exact orbit near its answer at w = {} (amplitude {}): {}",
                     crate::error::number(model.omega),
-                    crate::error::number(validity.nonlinearity),
-                    crate::error::number(validity.detuning),
-                    crate::error::number(validity.offset)
+                    crate::error::number(state.amplitude),
+                    refused.reason.as_deref().unwrap_or("verdict none")
                 ),
             });
         }
-        let series = problem.series(a, model.omega)?;
-        let mut state = steady_from_series(model, INFO.name, &series, 1);
-        super::judge_stability(model, &series, 1, &mut state);
         state.details.insert("validity".into(), json!(validity));
         state.warm_start = Some(vec![a]);
         let e = problem.expansion(a)?;
@@ -404,10 +411,6 @@ impl Method for Perturbation {
             for &omega in &grid {
                 control.check()?;
                 for a in problem.amplitudes_in(&table, problem.order_j as f64 * omega) {
-                    // Rows outside the expansion's validity are left out, never shown.
-                    if !problem.validity(a, omega).is_ok_and(|v| v.holds()) {
-                        continue;
-                    }
                     let s = problem.series(a, omega)?;
                     let curve = if a > 0.0 { Curve::InPhase } else { Curve::OutOfPhase };
                     let point = SweepPoint::from_series(model, &s, omega, curve, 1, None);

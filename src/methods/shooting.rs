@@ -5,9 +5,10 @@
 use crate::control::Control;
 use crate::error::{Error, Result};
 use crate::flow::Flow;
-use crate::linalg::{solve, spectral_radius, Mat2};
+use crate::linalg::{spectral_radius, Mat2};
 use crate::model::{Model, State};
-use crate::solution::{measure_samples, Start, SteadyState, SAMPLES_PER_PERIOD};
+use crate::periodic::{measure_window, own_check, NewtonSettings, Scales};
+use crate::solution::{Start, SteadyState};
 
 /// Settings of the steady-state search for time-domain methods.
 #[derive(Debug, Clone, Copy)]
@@ -64,68 +65,22 @@ impl Default for SearchSettings {
     }
 }
 
-/// States measured against the problem's own scale, so every criterion of the search is
-/// the same for the model scaled in (d, b, forces): d against the displacement scale, d'
-/// against that times w.
-#[derive(Debug, Clone, Copy)]
-struct Scales {
-    d: f64,
-    v: f64,
-}
-
-impl Scales {
-    fn of(model: &Model) -> Self {
-        let d = model.displacement_scale();
-        Scales { d, v: d * model.omega }
-    }
-
-    /// The dimensionless size of a state (or of a difference of two).
-    fn norm(&self, z: State) -> f64 {
-        (z[0] / self.d).hypot(z[1] / self.v)
-    }
-
-    fn distance(&self, a: State, b: State) -> f64 {
-        self.norm([a[0] - b[0], a[1] - b[1]])
-    }
-}
-
-/// Newton on P^m(z) = z with the monodromy matrix; returns the orbit's state and monodromy.
+/// Newton on P^m(z) = z with the monodromy matrix ([`crate::periodic::newton`]); returns the
+/// orbit's state and monodromy.
 fn shoot(
     flow: &dyn Flow,
     period: f64,
     multiple: u32,
-    mut z: State,
+    z: State,
     settings: &SearchSettings,
     scales: Scales,
 ) -> Option<(State, Mat2)> {
-    let span = period * multiple as f64;
-    let tolerance = settings.tolerance;
-    let mut residual_norm = f64::INFINITY;
-    for _ in 0..settings.newton_iterations {
-        let (end, m) = flow.transition(0.0, z, span).ok()?;
-        let r = [end[0] - z[0], end[1] - z[1]];
-        let norm = scales.norm(r);
-        let scale = 1.0 + scales.norm(z);
-        if norm <= tolerance * scale {
-            return Some((z, m));
-        }
-        if norm > 2.0 * residual_norm && residual_norm.is_finite() {
-            return None; // diverging: the orbit is elsewhere
-        }
-        residual_norm = norm;
-        // Solve (M - I) dz = -r.
-        let a = [[m[0][0] - 1.0, m[0][1]], [m[1][0], m[1][1] - 1.0]];
-        let dz = solve(&a, [-r[0], -r[1]])?;
-        // Limit the step: the map is only piecewise smooth.
-        let size = scales.norm(dz);
-        let limit = settings.newton_step_limit * scale;
-        let shrink = if size > limit { limit / size } else { 1.0 };
-        z = [z[0] + shrink * dz[0], z[1] + shrink * dz[1]];
-        if !z.iter().all(|x| x.is_finite()) {
-            return None;
-        }
-    }
-    None
+    let newton = NewtonSettings {
+        tolerance: settings.tolerance,
+        iterations: settings.newton_iterations,
+        step_limit: settings.newton_step_limit,
+    };
+    crate::periodic::newton(flow, period * multiple as f64, z, scales, &newton).ok().map(|f| (f.state, f.monodromy))
 }
 
 /// The steady state of a time-domain method from `start`.
@@ -212,15 +167,7 @@ fn minimal_period(
     settings: &SearchSettings,
     scales: Scales,
 ) -> Result<(u32, Mat2)> {
-    let scale = 1.0 + scales.norm(z);
-    for p in (1..multiple).filter(|p| multiple.is_multiple_of(*p)) {
-        let (end, m) = flow.transition(0.0, z, period * p as f64)?;
-        let gap = scales.distance(end, z);
-        if gap < settings.minimal_period_gap * scale {
-            return Ok((p, m));
-        }
-    }
-    Ok((multiple, monodromy))
+    crate::periodic::minimal_period(flow, period, z, multiple, monodromy, settings.minimal_period_gap, scales)
 }
 
 /// The window measured for a period-m orbit: whole periods, even so that w/2 is a line.
@@ -242,8 +189,10 @@ fn measure_periodic(
     settings: &SearchSettings,
 ) -> Result<SteadyState> {
     let periods = window_periods(multiple);
-    let mut state = measure_window(flow, model, method, z, periods)?;
+    let closing = model.period() * multiple as f64;
+    let (mut state, image) = measure_window(flow, model, method, z, periods, Some(closing))?;
     state.period = Some(multiple);
+    state.exact_check = Some(own_check(model, method, &state, image, monodromy.as_ref()));
     if let Some(m) = monodromy {
         state.set_monodromy(&m, model.damping == 0.0);
         let radius = spectral_radius(&m);
@@ -265,7 +214,8 @@ fn measure_aperiodic(
     settings: &SearchSettings,
     control: &Control,
 ) -> Result<SteadyState> {
-    let mut state = measure_window(flow, model, method, z, 64)?;
+    let (mut state, _) = measure_window(flow, model, method, z, 64, None)?;
+    state.exact_check = Some(own_check(model, method, &state, None, None));
     if settings.lyapunov != Lyapunov::Off {
         state.lyapunov_exponent = Some(lyapunov_exponent(flow, model, z, settings.lyapunov_periods, control)?);
     }
@@ -302,25 +252,4 @@ fn tangent_run(
         z = end;
     }
     Ok((sum / (periods as f64 * period), z))
-}
-
-/// Samples `periods` excitation periods from z and measures them.
-fn measure_window(flow: &dyn Flow, model: &Model, method: &str, z: State, periods: u32) -> Result<SteadyState> {
-    let period = model.period();
-    let n = SAMPLES_PER_PERIOD * periods as usize;
-    let dt = period * periods as f64 / n as f64;
-    let times: Vec<f64> = (0..n).map(|i| i as f64 * dt).collect();
-    let run = flow.run(0.0, z, period * periods as f64, &times, false)?;
-    let fs = model.restoring_function();
-    let refine = |t_lo: f64, z_lo: State, t: f64| -> [f64; 3] {
-        let z = flow.run(t_lo, z_lo, t, &[], false).map(|r| r.end).unwrap_or(z_lo);
-        let e = model.transmission_error_at(t)[0];
-        let acceleration = model.force(t)
-            - model.damping_per_inertia() * z[1]
-            - model.stiffness_per_inertia() * model.mesh_stiffness(t) * fs.value(z[0] - e);
-        [z[0], z[1], acceleration]
-    };
-    let mut state = measure_samples(model, method, &run.samples, dt, periods, &refine);
-    state.final_state = z;
-    Ok(state)
 }

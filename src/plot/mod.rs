@@ -38,7 +38,25 @@ pub enum Figure {
     Map(MapFigure),
 }
 
+/// The legend words of a series of points no exact orbit is near.
+pub const NON_ORBIT_WORDS: &str = "no exact orbit near";
+
 impl Figure {
+    /// The legend entries of its points that no exact orbit is near, for the figure's notes.
+    pub fn non_orbit_notes(&self) -> Vec<String> {
+        let charts: Vec<&Chart> = match self {
+            Figure::Chart(c) => vec![c],
+            Figure::Panels(cs) | Figure::Rows(cs) => cs.iter().collect(),
+            Figure::Map(_) => Vec::new(),
+        };
+        charts
+            .iter()
+            .flat_map(|c| &c.series)
+            .filter(|s| s.name.contains(NON_ORBIT_WORDS))
+            .map(|s| s.name.clone())
+            .collect()
+    }
+
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<()>
     where
         DB::ErrorType: 'static,

@@ -114,13 +114,29 @@ fn times(model: &Model, method: &str) -> Result<Figure> {
     Ok(Figure::Rows(charts))
 }
 
-/// Figs. 7, 8 and 13: the spectrum of the steady state.
+/// Figs. 7, 8 and 13: the spectrum of the steady state. The paper's perturbation result at
+/// w = 0.7 is no orbit of the system (the exact check finds none within its tolerance): Fig. 8
+/// still shows its spectrum, as the paper does, from its series over two periods, and says so.
 fn steady_spectrum(model: &Model, method: &str) -> Result<Figure> {
     let here = Model { omega: SPECTRUM_OMEGA, ..model.clone() };
-    let state = build_with(method, &[])?.steady(&here, &Start::default(), &Control::new())?;
-    let d: Vec<f64> = state.orbit.states.iter().map(|z| z[0]).collect();
-    let window = if state.period.is_some() { Window::Rectangular } else { Window::Hann };
-    Ok(results::spectrum(method, SPECTRUM_OMEGA, &spectrum(&d, state.orbit.dt, window), 6.0 * SPECTRUM_OMEGA))
+    let solver = build_with(method, &[])?;
+    let (d, dt, window, who) = match solver.steady(&here, &Start::default(), &Control::new()) {
+        Ok(state) => {
+            let d: Vec<f64> = state.orbit.states.iter().map(|z| z[0]).collect();
+            let window = if state.period.is_some() { Window::Rectangular } else { Window::Hann };
+            (d, state.orbit.dt, window, method.to_string())
+        }
+        Err(backlash::Error::Unsupported { reason, .. }) if !solver.capabilities().transient => {
+            let n = 2 * backlash::solution::SAMPLES_PER_PERIOD;
+            let dt = 2.0 * here.period() / n as f64;
+            let times: Vec<f64> = (0..n).map(|i| i as f64 * dt).collect();
+            let states = solver.time_response(&here, [0.0, 0.0], &times, &Control::new())?;
+            let verdict = reason.split(':').next().unwrap_or("no exact orbit near its answer").to_string();
+            (states.iter().map(|z| z[0]).collect(), dt, Window::Rectangular, format!("{method}; {verdict}"))
+        }
+        Err(e) => return Err(e.into()),
+    };
+    Ok(results::spectrum(&who, SPECTRUM_OMEGA, &spectrum(&d, dt, window), 6.0 * SPECTRUM_OMEGA))
 }
 
 /// Figs. 9-11 and 14: a method's frequency response over the exact sweeps.
@@ -183,7 +199,7 @@ fn entries(points: usize, (nx, ny): (usize, usize)) -> Vec<Entry> {
         e("fig04_linear_fit", "Fig. 4: the linear fit of fs", "fs and its least-squares straight line: the equivalent linear system of Fig. 11.", "backlash steady --preset table1_b1 --method ritz --opt force=poly1".into(), Box::new(|c| restoring(&c.table1_b1, &[1], "Fig. 4: fs and its linear fit"))),
         e("fig06_time_exact", "Fig. 6: time responses, exact method", "d(t) from rest at ω = 0.5, 0.8 and 1.2 rad/s by the exact stage-by-stage solution; the dashed lines are the contact boundaries ±b.", format!("backlash time --preset table1_b01 --omega 0.8 --t-end {TIME_END}"), Box::new(|c| times(&c.case, "exact"))),
         e("fig07_spectrum_exact", "Fig. 7: spectrum, exact method", "The one-sided spectrum of the steady state at ω = 0.7 rad/s in decades: the harmonics k ω (circles) that the exact method resolves.", "backlash spectrum --preset table1_b01 --omega 0.7 --up-to 6".into(), Box::new(|c| steady_spectrum(&c.case, "exact"))),
-        e("fig08_spectrum_perturbation", "Fig. 8: spectrum, perturbation method", "The same spectrum by second-order Lindstedt-Poincaré: only the first, third and fifth harmonics, as the paper says.", "backlash spectrum --preset table1_b01 --omega 0.7 --up-to 6 --method perturbation".into(), Box::new(|c| steady_spectrum(&c.case, "perturbation"))),
+        e("fig08_spectrum_perturbation", "Fig. 8: spectrum, perturbation method", "The same spectrum by second-order Lindstedt-Poincaré: only the first, third and fifth harmonics, as the paper says. At ω = 0.7 this answer is no orbit of the system (the exact check finds the nearest exact orbit 10 % away in its mean and amplitude), and the title says so.", "backlash spectrum --preset table1_b01 --omega 0.7 --up-to 6 --method perturbation".into(), Box::new(|c| steady_spectrum(&c.case, "perturbation"))),
         e("fig09_ritz_poly5", "Fig. 9: Ritz with the fifth-order fit", "The Ritz frequency response with fs replaced by its fifth-order fit (colours), over the exact up and down sweeps (grey).", sweep("ritz", " --opt force=poly5"), Box::new(|c| against_exact(c, "ritz", &[("force", "poly5")], "Fig. 9: Ritz (fifth-order fit of fs) against the exact method"))),
         e("fig10_ritz_poly3", "Fig. 10: Ritz with the third-order fit", "As Fig. 9 with the cubic fit.", sweep("ritz", " --opt force=poly3"), Box::new(|c| against_exact(c, "ritz", &[("force", "poly3")], "Fig. 10: Ritz (third-order fit of fs) against the exact method"))),
         e("fig11_ritz_linear", "Fig. 11: the equivalent linear system", "As Fig. 9 with the linear fit: the equivalent linear system misses the hardening and the jumps.", sweep("ritz", " --opt force=poly1"), Box::new(|c| against_exact(c, "ritz", &[("force", "poly1")], "Fig. 11: Ritz (linear fit of fs) against the exact method"))),
@@ -229,12 +245,17 @@ pub fn run(a: &FiguresArgs) -> Result<()> {
     let context = Shared { case, table1_b1: model("table1_b1")?, points: a.points, map_size, exact };
     let entries = entries(a.points, map_size);
     let ext = file_type.extension();
-    // Each figure is computed and drawn on its own; the first error stops the set.
-    entries.par_iter().try_for_each(|e| -> Result<()> {
-        let figure = (e.make)(&context).with_context(|| format!("figure {}", e.stem))?;
-        let bytes = super::render(&figure, file_type, size)?;
-        crate::files::write_atomic(&dir.join(format!("{}.{ext}", e.stem)), &bytes)
-    })?;
+    // Each figure is computed and drawn on its own; the first error stops the set. Its points
+    // that no exact orbit is near go in its notes.
+    let notes: Vec<Vec<String>> = entries
+        .par_iter()
+        .map(|e| -> Result<Vec<String>> {
+            let figure = (e.make)(&context).with_context(|| format!("figure {}", e.stem))?;
+            let bytes = super::render(&figure, file_type, size)?;
+            crate::files::write_atomic(&dir.join(format!("{}.{ext}", e.stem)), &bytes)?;
+            Ok(figure.non_orbit_notes())
+        })
+        .collect::<Result<_>>()?;
     let mut index =
         format!(
         "# Figures\n\nMade by `backlash figures --output {} --format {ext} --size {}x{} --points {} --map-size {}x{}` \
@@ -243,9 +264,14 @@ pub fn run(a: &FiguresArgs) -> Result<()> {
          command under it.\n",
         a.output, size.0, size.1, a.points, map_size.0, map_size.1, env!("CARGO_PKG_VERSION")
     );
-    for e in &entries {
+    for (e, notes) in entries.iter().zip(&notes) {
+        let notes = if notes.is_empty() {
+            String::new()
+        } else {
+            format!("\n\nNot orbits of the system, by the exact check: {}.", notes.join("; "))
+        };
         index.push_str(&format!(
-            "\n## {}\n\n![{}]({}.{ext})\n\n{}\n\nData: `{}`\n",
+            "\n## {}\n\n![{}]({}.{ext})\n\n{}{notes}\n\nData: `{}`\n",
             e.heading, e.heading, e.stem, e.caption, e.command
         ));
     }

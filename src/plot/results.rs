@@ -3,9 +3,11 @@
 
 use super::{parameter_label, Chart, Figure, Kind, MapFigure, Marker, Series, Stroke, PALETTE};
 use backlash::analysis::BifurcationColumn;
-use backlash::compare::Comparison;
+use backlash::compare::{Comparison, ResponseComparison};
 use backlash::map::Measure;
-use backlash::response::{stability_runs, BifurcationKind, Curve, Direction, FrequencyResponse, SweepPoint};
+use backlash::response::{
+    non_orbits, orbit_segments, stability_runs, BifurcationKind, Curve, Direction, FrequencyResponse, SweepPoint,
+};
 use backlash::spectrum::Spectrum;
 use backlash::{Model, State};
 use plotters::style::RGBColor;
@@ -101,10 +103,16 @@ pub fn response_series(response: &FrequencyResponse, who: &str, colour: usize) -
         if points.is_empty() {
             continue;
         }
-        let line = points.iter().map(|p| (p.omega, p.amplitude)).collect();
-        out.push(Series::new(format!("{who}, sweep {}", direction.as_str()), color, Kind::Line(stroke), line));
-        let unstable: Vec<(f64, f64)> =
-            points.iter().filter(|p| p.stable == Some(false)).map(|p| (p.omega, p.amplitude)).collect();
+        for (i, segment) in orbit_segments(&points).iter().enumerate() {
+            let line = segment.iter().map(|p| (p.omega, p.amplitude)).collect();
+            let name = if i == 0 { format!("{who}, sweep {}", direction.as_str()) } else { String::new() };
+            out.push(Series::new(name, color, Kind::Line(stroke), line));
+        }
+        let unstable: Vec<(f64, f64)> = points
+            .iter()
+            .filter(|p| p.stable == Some(false) && p.is_orbit_or_unchecked())
+            .map(|p| (p.omega, p.amplitude))
+            .collect();
         if !unstable.is_empty() {
             out.push(Series::new(
                 format!("{who}, unstable ({})", direction.as_str()),
@@ -129,10 +137,17 @@ pub fn response_series(response: &FrequencyResponse, who: &str, colour: usize) -
         (Curve::InPhase, "in phase (A > 0)", Marker::Circle, first),
         (Curve::OutOfPhase, "out of phase (A < 0)", Marker::Triangle, second),
     ] {
-        let points: Vec<(f64, f64)> = pick(curve).iter().map(|p| (p.omega, p.amplitude)).collect();
+        let points: Vec<(f64, f64)> =
+            pick(curve).iter().filter(|p| p.is_orbit_or_unchecked()).map(|p| (p.omega, p.amplitude)).collect();
         if !points.is_empty() {
             out.push(Series::new(format!("{who}, {name}"), color, Kind::Dots(marker), points));
         }
+    }
+    let none = non_orbits(&response.points);
+    if !none.is_empty() {
+        let plural = if none.len() == 1 { "point" } else { "points" };
+        let name = format!("{who}, {} ({} {plural}, crosses)", super::NON_ORBIT_WORDS, none.len());
+        out.push(Series::new(name, GREY, Kind::Points(Marker::Cross), none));
     }
     for (kind, name, marker, color) in [
         (BifurcationKind::Fold, "fold", Marker::Triangle, BLACK),
@@ -201,6 +216,34 @@ pub fn compare(model: &Model, rows: &[Comparison]) -> Figure {
             ..Chart::default()
         },
     ])
+}
+
+/// Every method's frequency response over one range, overlaid, with how each agrees with the
+/// exact one in its legend.
+pub fn compare_responses(rows: &[ResponseComparison]) -> Figure {
+    let mut series = Vec::new();
+    let mut failed = Vec::new();
+    for (i, c) in rows.iter().enumerate() {
+        let Ok(response) = &c.response else {
+            failed.push(c.method.as_str());
+            continue;
+        };
+        let who = match c.agreement.filter(|_| c.method != "exact") {
+            Some(a) => {
+                format!("{} (missed {}, extra {})", c.method, number(a.missed), a.extra.map_or("-".into(), number))
+            }
+            None => c.method.clone(),
+        };
+        series.extend(response_series(response, &who, 2 * i));
+    }
+    let note = if failed.is_empty() { String::new() } else { format!(" (no result: {})", failed.join(", ")) };
+    Figure::Chart(Chart {
+        title: format!("Frequency responses of every method{note}"),
+        x_label: OMEGA.into(),
+        y_label: AMPLITUDE.into(),
+        series,
+        ..Chart::default()
+    })
 }
 
 /// The Poincare points (d, d') once an excitation period.

@@ -33,33 +33,11 @@ pub fn header(app: &App) -> String {
 }
 
 fn sweep_csv(points: &[SweepPoint]) -> String {
-    let mut out = String::from(
-        "omega,direction,amplitude,max,min,mean,rms,h1,h2,h3,period,stable,impacts_drive,impacts_back,clearance_fraction,impact_velocity_max,regime\n",
-    );
-    let opt = |x: Option<String>| x.unwrap_or_default();
+    let mut out = backlash::response::SWEEP_COLUMNS.join(",");
+    out.push('\n');
     for p in points {
-        let r = &p.rattle;
-        let _ = writeln!(
-            out,
-            "{:?},{},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{},{},{:?},{:?},{:?},{:?},{}",
-            p.omega,
-            p.curve.as_str(),
-            p.amplitude,
-            p.max,
-            p.min,
-            p.mean,
-            p.rms,
-            p.h1,
-            p.h2,
-            p.h3,
-            opt(p.period.map(|x| x.to_string())),
-            opt(p.stable.map(|x| x.to_string())),
-            r.impacts_drive,
-            r.impacts_back,
-            r.clearance_fraction,
-            r.impact_velocity_max,
-            r.regime.as_str()
-        );
+        out.push_str(&p.csv_fields().join(","));
+        out.push('\n');
     }
     out
 }
@@ -70,16 +48,18 @@ fn files(app: &App) -> Result<Vec<(String, String)>> {
     match app.view() {
         View::Compare => {
             let Some(rows) = app.comparison() else { anyhow::bail!("nothing to export yet") };
-            let mut table = String::from("method,amplitude,difference,sweep_deviation,h1,h2,h3,period,stable,error\n");
+            let mut table =
+                String::from("method,amplitude,difference,missed,extra,non_orbits,h1,h2,h3,period,stable,error\n");
             for (i, c) in rows.iter().enumerate() {
-                let deviation =
-                    app.curve_entry(i).and_then(|e| e.deviation).map_or(String::new(), |d| format!("{d:?}"));
+                let agreement = app.curve_entry(i).and_then(|e| e.agreement).map_or(",,".into(), |a| {
+                    format!("{:?},{},{}", a.missed, a.extra.map_or(String::new(), |x| format!("{x:?}")), a.non_orbits)
+                });
                 match &c.steady {
                     Ok(s) => {
                         let h = |k: usize| s.harmonics.get(k).map_or(String::new(), |l| format!("{:?}", l.amplitude));
                         let _ = writeln!(
                             table,
-                            "{},{:?},{},{deviation},{},{},{},{},{},",
+                            "{},{:?},{},{agreement},{},{},{},{},{},",
                             c.method,
                             s.amplitude,
                             c.difference.map_or(String::new(), |d| format!("{:?}", d.amplitude)),
@@ -91,7 +71,7 @@ fn files(app: &App) -> Result<Vec<(String, String)>> {
                         );
                     }
                     Err(e) => {
-                        let _ = writeln!(table, "{},,,,,,,,,\"{}\"", c.method, e.replace('"', "'"));
+                        let _ = writeln!(table, "{},,,,,,,,,,,\"{}\"", c.method, e.replace('"', "'"));
                     }
                 }
                 if let Some(Ok(response)) = app.curve_entry(i).map(|e| &e.result.response) {

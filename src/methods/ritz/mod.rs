@@ -104,6 +104,7 @@ fn specs() -> Vec<Spec> {
             kind: Kind::Int { min: 10, max: 10_000_000 },
             default: Value::Int(200_000),
         },
+        super::check_tolerance_spec(),
     ]
 }
 
@@ -119,6 +120,7 @@ fn build(settings: &Settings) -> Result<Box<dyn Method>> {
         minimizer: settings.choice("minimizer")?,
         samples: settings.count("samples")?,
         max_evaluations: settings.count("max_evaluations")?,
+        check: crate::periodic::CheckSettings { tolerance: settings.float("check_tolerance")? },
     }))
 }
 
@@ -130,6 +132,7 @@ struct Ritz {
     minimizer: Minimizer,
     samples: usize,
     max_evaluations: usize,
+    check: crate::periodic::CheckSettings,
 }
 
 /// Where a minimiser stopped, and the cost there.
@@ -364,11 +367,15 @@ impl Method for Ritz {
         Ok(Box::new(SeriesTrajectory(series(&solution.grid, &solution.params))))
     }
 
+    fn check_settings(&self) -> crate::periodic::CheckSettings {
+        self.check
+    }
+
     fn steady(&self, model: &Model, start: &Start, control: &Control) -> Result<SteadyState> {
         let solution = self.solve(model, start, control)?;
         let s = series(&solution.grid, &solution.params);
         let mut state = steady_from_periodic_series(model, INFO.name, &s);
-        super::judge_stability(model, &s, 1, &mut state);
+        crate::periodic::check_steady(model, &mut state, &self.check, control)?;
         state.warm_start = Some(solution.params.as_slice().to_vec());
         state.details.insert("residual_j".into(), json!(solution.residual_j));
         state.details.insert("force".into(), json!(self.force.word()));

@@ -10,7 +10,7 @@ use crate::tui::jobs::{
     Payload, PointKey, Request, SectionKey, ATTRACTOR_GRID,
 };
 use backlash::analysis::{Attractor, BifurcationColumn};
-use backlash::compare::{deviation, Comparison};
+use backlash::compare::{agreement, Agreement, Comparison};
 use backlash::map::MapRow;
 use backlash::response::{FrequencyResponse, Landmark, SweepPoint};
 use backlash::State;
@@ -48,11 +48,11 @@ impl<K: PartialEq, V> Cache<K, V> {
     }
 }
 
-/// A method's frequency response and its largest distance from the exact method's.
+/// A method's frequency response and how it agrees with the exact method's.
 #[derive(Debug, Clone)]
 pub struct CurveEntry {
     pub result: CurveResult,
-    pub deviation: Option<f64>,
+    pub agreement: Option<Agreement>,
 }
 
 /// The frequency response the view shows: whole, or the points of the sweep under way.
@@ -131,7 +131,7 @@ impl Results {
         }
     }
 
-    /// Stores a response and its deviation from the exact one over the same range (the exact
+    /// Stores a response and its agreement with the exact one over the same range (the exact
     /// one's own arrival updates the others').
     fn insert_curve(&mut self, key: CurveKey, result: CurveResult) {
         let same_range = |a: &CurveKey, b: &CurveKey| a.model == b.model && a.sweep == b.sweep;
@@ -139,12 +139,12 @@ impl Results {
             if let Ok(exact) = &result.response {
                 for (k, entry) in self.curves.iter_mut() {
                     if same_range(k, &key) && k.method.name() != "exact" {
-                        entry.deviation = entry.result.response.as_ref().ok().and_then(|r| deviation(r, exact));
+                        entry.agreement = entry.result.response.as_ref().ok().map(|r| agreement(r, exact));
                     }
                 }
             }
-            let deviation = result.response.as_ref().ok().map(|_| 0.0);
-            return self.curves.insert(key, CurveEntry { result, deviation });
+            let agreement = result.response.as_ref().ok().map(|r| agreement(r, r));
+            return self.curves.insert(key, CurveEntry { result, agreement });
         }
         let exact = self
             .curves
@@ -152,11 +152,11 @@ impl Results {
             .iter()
             .rev()
             .find(|(k, e)| same_range(k, &key) && k.method.name() == "exact" && e.result.response.is_ok());
-        let deviation = match (exact, &result.response) {
-            (Some((_, e)), Ok(r)) => e.result.response.as_ref().ok().and_then(|x| deviation(r, x)),
+        let agreement = match (exact, &result.response) {
+            (Some((_, e)), Ok(r)) => e.result.response.as_ref().ok().map(|x| agreement(r, x)),
             _ => None,
         };
-        self.curves.insert(key, CurveEntry { result, deviation });
+        self.curves.insert(key, CurveEntry { result, agreement });
     }
 }
 

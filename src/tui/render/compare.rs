@@ -18,17 +18,19 @@ use ratatui::layout::{Constraint, Layout, Rect};
 use ratatui::Frame;
 
 /// The table's columns; the cells of `table_row` follow this order.
-pub const COLUMNS: [Column; 10] = [
+pub const COLUMNS: [Column; 12] = [
     Column { header: &["method"], drop_order: 0 },
     Column { header: &["ampl.", "A"], drop_order: 1 },
     Column { header: &["Δexact", "ΔA"], drop_order: 2 },
-    Column { header: &["Δsweep", "Δsw"], drop_order: 3 },
-    Column { header: &["h1"], drop_order: 4 },
-    Column { header: &["h2"], drop_order: 8 },
-    Column { header: &["h3"], drop_order: 9 },
-    Column { header: &["period", "per."], drop_order: 5 },
-    Column { header: &["stable", "st."], drop_order: 6 },
-    Column { header: &["ms"], drop_order: 7 },
+    Column { header: &["missed", "miss"], drop_order: 3 },
+    Column { header: &["extra", "xtra"], drop_order: 4 },
+    Column { header: &["non-orbits", "none"], drop_order: 5 },
+    Column { header: &["h1"], drop_order: 6 },
+    Column { header: &["h2"], drop_order: 10 },
+    Column { header: &["h3"], drop_order: 11 },
+    Column { header: &["period", "per."], drop_order: 7 },
+    Column { header: &["stable", "st."], drop_order: 8 },
+    Column { header: &["ms"], drop_order: 9 },
 ];
 
 /// A method's name and its short title, for narrow places.
@@ -37,16 +39,22 @@ fn names(c: &Comparison) -> Vec<String> {
     std::iter::once(c.method.clone()).chain(short).collect()
 }
 
-/// The largest distance of method i's response from the exact one's, as a cell.
-fn deviation_cell(app: &App, i: usize) -> Cell {
+/// How method i's response agrees with the exact one's over the range: missed, extra and
+/// non-orbits, as cells.
+fn agreement_cells(app: &App, i: usize) -> [Cell; 3] {
+    let all = |text: &str| [Cell::Text(text.into()), Cell::Text(text.into()), Cell::Text(text.into())];
     match app.curve_entry(i) {
-        Some(e) => match (&e.result.response, e.deviation) {
-            (Ok(_), Some(d)) => Cell::Number(d),
-            (Ok(_), None) => Cell::Text("n/a".into()),
-            (Err(_), _) => Cell::Text("failed".into()),
+        Some(e) => match (&e.result.response, e.agreement) {
+            (Ok(_), Some(a)) => [
+                Cell::Number(a.missed),
+                a.extra.map_or(Cell::Text("-".into()), Cell::Number),
+                Cell::Text(a.non_orbits.to_string()),
+            ],
+            (Ok(_), None) => all("n/a"),
+            (Err(_), _) => all("failed"),
         },
-        None if app.busy(Lane::Curve) => Cell::Text("…".into()),
-        None => Cell::Text("-".into()),
+        None if app.busy(Lane::Curve) => all("…"),
+        None => all("-"),
     }
 }
 
@@ -61,10 +69,13 @@ fn table_row(app: &App, c: &Comparison) -> Row {
             Some(l) => Cell::Number(l.amplitude),
             None => Cell::Text("-".into()),
         };
+        let [missed, extra, non_orbits] = agreement_cells(app, i);
         vec![
             Cell::Number(s.amplitude),
             c.difference.map_or(Cell::Text("n/a".into()), |d| Cell::Number(d.amplitude)),
-            deviation_cell(app, i),
+            missed,
+            extra,
+            non_orbits,
             h(0),
             h(1),
             h(2),

@@ -34,6 +34,22 @@ fn branch_series<'a>(app: &App, branch: &[&SweepPoint]) -> Vec<Series<'a>> {
     kinds
 }
 
+/// (w, amplitude) along a curve, broken (by NaN) at the points the exact check found no
+/// orbit near: those are never joined.
+pub fn curve_points(points: &[&SweepPoint]) -> Vec<(f64, f64)> {
+    points
+        .iter()
+        .map(|p| if p.is_orbit_or_unchecked() { (p.omega, p.amplitude) } else { (f64::NAN, f64::NAN) })
+        .collect()
+}
+
+/// The points no exact orbit is near, as `✗` with their count, in the unstable colour.
+pub fn non_orbit_series<'a>(app: &App, points: &[SweepPoint]) -> Option<Series<'a>> {
+    let marks = backlash::response::non_orbits(points);
+    (!marks.is_empty())
+        .then(|| Series::new(format!("no orbit ({})", marks.len()), app.theme().unstable, Mark::Glyph('✗'), marks))
+}
+
 /// The attractors found at the current w, marked by kind: stable, unstable or neutral
 /// orbits, and motion with no period.
 pub fn attractor_series<'a>(app: &App) -> Vec<Series<'a>> {
@@ -72,7 +88,7 @@ pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
         return placeholder(frame, app, area, "Frequency response", why);
     }
     let pick = |c: Curve| -> Vec<&SweepPoint> { points.iter().filter(|p| p.curve == c).collect() };
-    let line = |pts: &[&SweepPoint]| pts.iter().map(|p| (p.omega, p.amplitude)).collect::<Vec<_>>();
+    let line = |pts: &[&SweepPoint]| curve_points(pts);
     let mut series: Vec<Series> = Vec::new();
     for (curve, name, color, stroke) in
         [(Curve::UP, "up", theme.up, Stroke::Solid), (Curve::DOWN, "down", theme.down, Stroke::Dashed)]
@@ -102,12 +118,14 @@ pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
             series.push(Series::new(name, theme.warning, Mark::Glyph(glyph), marks));
         }
     }
-    // The sweep range and w on the axis; the amplitudes shown there, from zero.
+    // The sweep range and w on the axis; the amplitudes of the orbits shown there, from zero
+    // (points no exact orbit is near do not stretch the scale).
     let omega = app.model().omega;
     let all = || series.iter().flat_map(|s| s.points.iter().copied());
     let (x, _) = extent(all());
     let x = (x.0.min(app.sweep().from).min(omega), x.1.max(app.sweep().to).max(omega));
     let y = extent_within(all(), x);
+    series.extend(non_orbit_series(app, points));
     let attractors = attractor_series(app);
     let y = extent(attractors.iter().flat_map(|s| s.points.iter().copied()).chain([(0.0, y.0), (0.0, y.1)])).1;
     series.extend(attractors);

@@ -11,7 +11,7 @@ use super::text::{ellipsize, width};
 use super::{panel, Screen};
 use backlash::rattle::Regime;
 use backlash::response::LandmarkKind;
-use backlash::solution::Stability;
+use backlash::solution::{Stability, Verdict};
 use ratatui::layout::Rect;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::Paragraph;
@@ -90,8 +90,24 @@ pub fn groups(app: &App) -> Vec<Vec<Item>> {
     out
 }
 
+/// A relative distance in percent with two significant digits ("0.31%", "12%").
+fn percent(d: f64) -> String {
+    let p = 100.0 * d;
+    if p < 0.01 {
+        "<0.01%".into()
+    } else if p >= 10.0 {
+        format!("{p:.0}%")
+    } else if p >= 1.0 {
+        format!("{p:.1}%")
+    } else {
+        format!("{}%", backlash::error::number(p))
+    }
+}
+
 fn steady_groups(app: &App, s: &backlash::SteadyState) -> Vec<Vec<Item>> {
+    let none = s.exact_check.as_ref().is_some_and(|c| c.verdict == Verdict::None);
     let stability = match s.stability {
+        None if none => "no exact orbit near",
         Some(Stability::Stable) => "stable",
         Some(Stability::Neutral) => "neutral",
         Some(Stability::Unstable) => "unstable",
@@ -100,13 +116,20 @@ fn steady_groups(app: &App, s: &backlash::SteadyState) -> Vec<Vec<Item>> {
         None => "stability not known",
     };
     let period = s.period.map_or("none".to_string(), |p| p.to_string());
-    // A frequency-domain method's stability is the exact flow's, from its orbit's state.
+    // A frequency-domain method's stability is the exact orbit's its check found, and the
+    // check says how far the answer is from it.
+    let distance = s.exact_check.as_ref().and_then(|c| c.distance).map(|d| d.largest());
     let words = if s.details.contains_key("stability_from") {
+        let off = distance.map_or(String::new(), |d| format!(" {} off", percent(d)));
         vec![
-            format!("{stability}, stability from the exact flow"),
-            format!("{stability} (exact flow)"),
+            format!("{stability}, exact orbit{off}"),
+            format!("{stability} (exact,{off})"),
+            format!("{stability} (exact)"),
             stability.into(),
         ]
+    } else if none {
+        let off = distance.map_or("Newton found none".to_string(), |d| format!("nearest {} off", percent(d)));
+        vec![format!("{stability}: {off}"), stability.into(), "no orbit".into()]
     } else {
         vec![stability.to_string()]
     };

@@ -8,16 +8,17 @@ use super::axes::{draw_plot, extent, extent_within};
 use super::number::fit;
 use super::plot::{Axis, Mark, Plot, Series};
 use super::{method_stroke, Screen};
-use backlash::response::{Curve, FrequencyResponse};
+use backlash::response::{Curve, FrequencyResponse, SweepPoint};
 use ratatui::layout::Rect;
 use ratatui::Frame;
 
-/// A response's curves as one polyline each, broken by NaN between them.
+/// A response's curves as one polyline each, broken by NaN between them and at every point
+/// the exact check found no orbit near (never drawn as part of a curve).
 pub fn polylines(response: &FrequencyResponse) -> Vec<(f64, f64)> {
     let mut out = Vec::new();
     for curve in [Curve::UP, Curve::DOWN, Curve::Branch, Curve::InPhase, Curve::OutOfPhase] {
-        let points: Vec<(f64, f64)> =
-            response.points.iter().filter(|p| p.curve == curve).map(|p| (p.omega, p.amplitude)).collect();
+        let on_curve: Vec<&SweepPoint> = response.points.iter().filter(|p| p.curve == curve).collect();
+        let points = super::frequency::curve_points(&on_curve);
         if !points.is_empty() {
             if !out.is_empty() {
                 out.push((f64::NAN, f64::NAN));

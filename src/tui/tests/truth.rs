@@ -68,6 +68,10 @@ fn check_table(app: &App, rows: &[Comparison], cells: &[Vec<char>], size: &str) 
             .iter()
             .find(|c| label == c.method || backlash::METHODS.iter().any(|m| m.name == c.method && m.short == label))
         else {
+            // A refusal's message wraps onto rows of its own, under no label.
+            if label.is_empty() && row[left..right].iter().any(|c| *c != ' ') {
+                continue;
+            }
             break;
         };
         let Ok(s) = &c.steady else { continue };
@@ -91,9 +95,10 @@ fn check_table(app: &App, rows: &[Comparison], cells: &[Vec<char>], size: &str) 
                     h
                 }
                 "ms" => c.seconds * 1e3,
-                "Δsweep" | "Δsw" => {
+                "missed" | "miss" | "extra" | "xtra" => {
                     let i = backlash::METHODS.iter().position(|m| m.name == c.method).unwrap();
-                    match app.curve_entry(i).and_then(|e| e.deviation) {
+                    let Some(a) = app.curve_entry(i).and_then(|e| e.agreement) else { continue };
+                    match if head.starts_with('m') { Some(a.missed) } else { a.extra } {
                         Some(d) => d,
                         None => continue,
                     }
@@ -142,8 +147,11 @@ fn numbers_are_true_to_their_printed_precision_at_every_size() {
             let (buffer, screen) = draw(&a, w, h);
             let cells = grid(&buffer);
             let size = format!("{name} {w}x{h}");
-            let table = check_table(&a, a.comparison().unwrap(), &cells, &size);
-            assert!(table >= 5 * 3, "{size}: only {table} numbers in the table");
+            let rows = a.comparison().unwrap();
+            let answered = rows.iter().filter(|c| c.steady.is_ok()).count();
+            assert!(answered >= 4, "{size}: {answered} methods answered");
+            let table = check_table(&a, rows, &cells, &size);
+            assert!(table >= answered * 3, "{size}: only {table} numbers in the table");
             assert!(check_panel(&a, &screen, &cells, &size) >= if h > 20 { 5 } else { 3 }, "{size}");
             let text: String = cells.iter().map(|r| r.iter().collect::<String>() + "\n").collect();
             let omega = text.split("ω = ").nth(1).and_then(|t| t.split_whitespace().next()).expect("ω readout");
@@ -234,9 +242,12 @@ fn each_method_has_its_own_bar_without_colour() {
             .flat_map(|y| (d.x..d.right()).map(move |x| (x, y)))
             .map(|p| buffer[p].symbol().to_string())
             .collect();
-        for i in 0..5 {
+        // Every method that answered (perturbation finds no exact orbit near its answer here).
+        let rows = a.comparison().unwrap();
+        assert!(rows.iter().filter(|c| c.steady.is_ok()).count() >= 4);
+        for (i, c) in rows.iter().enumerate() {
             let fill = render::method_fill(i);
-            assert!(cells.contains(fill), "{w}x{h}: no bar of method {i} ({fill})");
+            assert_eq!(cells.contains(fill), c.steady.is_ok(), "{w}x{h}: the bar of method {i} ({fill})");
         }
     }
 }
@@ -341,7 +352,7 @@ fn readout_numbers_are_true_at_every_size() {
     }
     // Ritz's residual and harmonic balance's, where they fit.
     let text = frame_with(&computed("b01-ritz"), &mut Screen::default(), 120, 40);
-    assert!(text.contains("J ") && text.contains("(exact flow)"), "{text}");
+    assert!(text.contains("J ") && text.contains("stable (exact"), "{text}");
     let text = frame_with(&computed("b01-hbm"), &mut Screen::default(), 120, 40);
     assert!(text.contains("res "), "{text}");
 }

@@ -170,7 +170,7 @@ fn the_large_orbit_from_its_basin() {
     let steady = &ritz.main_result().unwrap().steady;
     assert!((steady.amplitude - 0.431).abs() < 5e-3, "{}", steady.amplitude);
     let text = frame(&ritz, 120, 40);
-    assert!(text.contains("exact flow") && text.contains("near exact from (0.4, 0)"), "{text}");
+    assert!(text.contains("stable (exact") && text.contains("near exact from (0.4, 0)"), "{text}");
     snapshot("large_orbit_ritz", &ritz);
 }
 
