@@ -8,7 +8,7 @@
 //! `error`, `control`, `linalg`, `spectrum`, `model`; then `flow`, `exact`, `integrator`,
 //! `fit`, `fourier`, `rattle`; then the solution types `solution` and `response`; then
 //! `periodic` (Newton shooting on the exact period map, the exact check); then `hbm` and
-//! `methods`; then `sweep`, `compare`, `analysis`, `map`; and `preset`.
+//! `methods`; then `continuation` (exact branches, their events, the events' curves); then `sweep`, `compare`, `analysis`, `map`; and `preset`.
 //!
 //! ```
 //! use backlash::{methods, solution::Verdict, Control, Model, Start};
@@ -26,6 +26,7 @@
 
 pub mod analysis;
 pub mod compare;
+pub mod continuation;
 pub mod control;
 pub mod error;
 pub mod exact;

@@ -43,6 +43,14 @@ pub enum Command {
     /// A parameter map: the steady state over a grid of two parameters, one sweep along x per
     /// y value; rows in parallel, or a shard of them (--shard K/N) for a cluster.
     Map(MapArgs),
+    /// Follows one periodic orbit of the exact flow in one parameter, through folds onto its
+    /// unstable parts, with every fold, period doubling and grazing located on its own
+    /// condition.
+    Branch(BranchArgs),
+    /// Continues one event (fold, period_doubling, grazing_drive, grazing_back,
+    /// stage_boundary) in two parameters: the curves where it happens, such as the rattle
+    /// thresholds.
+    Boundary(BoundaryArgs),
     /// Joins the shards of a map into the file one run would have written, refusing shards of
     /// different maps and naming missing rows.
     Merge(MergeArgs),
@@ -367,6 +375,61 @@ pub struct SweepArgs {
     pub direction: DirectionArg,
     #[arg(long, value_name = "D,V", allow_hyphen_values = true)]
     pub initial: Option<String>,
+    #[arg(long, value_enum, default_value = "csv")]
+    pub format: Format,
+    #[command(flatten)]
+    pub output: OutputArgs,
+    #[command(flatten)]
+    pub plot: PlotArgs,
+}
+
+#[derive(Args, Debug)]
+pub struct BranchArgs {
+    #[command(flatten)]
+    pub model: ModelArgs,
+    /// The parameter and its range, KEY=FROM:TO (any --set key; omega over the preset's sweep
+    /// range by default). The branch starts at FROM from the steady state the initial state
+    /// reaches there.
+    #[arg(long, value_name = "KEY=FROM:TO", allow_hyphen_values = true)]
+    pub param: Option<String>,
+    #[arg(long, value_name = "D,V", allow_hyphen_values = true)]
+    pub initial: Option<String>,
+    /// Branch points at most (2 to 1000000).
+    #[arg(long, default_value_t = 20_000, allow_hyphen_values = true)]
+    pub max_points: usize,
+    /// A step knob: step, step_min, step_max (dimensionless arc lengths), follow_doubling
+    /// (on, off: follow the orbit of twice the period from each period doubling), samples.
+    #[arg(long = "opt", value_name = "KEY=VALUE")]
+    pub opt: Vec<String>,
+    #[arg(long, value_enum, default_value = "csv")]
+    pub format: Format,
+    #[command(flatten)]
+    pub output: OutputArgs,
+    #[command(flatten)]
+    pub plot: PlotArgs,
+}
+
+#[derive(Args, Debug)]
+pub struct BoundaryArgs {
+    #[command(flatten)]
+    pub model: ModelArgs,
+    /// The event: fold, period_doubling, grazing_drive, grazing_back, stage_boundary.
+    #[arg(long)]
+    pub event: String,
+    /// The window's first parameter, KEY=FROM:TO.
+    #[arg(long, value_name = "KEY=FROM:TO", allow_hyphen_values = true)]
+    pub x: String,
+    /// The window's second parameter, KEY=FROM:TO.
+    #[arg(long, value_name = "KEY=FROM:TO", allow_hyphen_values = true)]
+    pub y: String,
+    #[arg(long, value_name = "D,V", allow_hyphen_values = true)]
+    pub initial: Option<String>,
+    /// Points per curve at most (2 to 1000000).
+    #[arg(long, default_value_t = 2000, allow_hyphen_values = true)]
+    pub points: usize,
+    /// A step knob, as for `branch`.
+    #[arg(long = "opt", value_name = "KEY=VALUE")]
+    pub opt: Vec<String>,
     #[arg(long, value_enum, default_value = "csv")]
     pub format: Format,
     #[command(flatten)]

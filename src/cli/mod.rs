@@ -1,6 +1,7 @@
 //! The headless command line: the same library calls the view makes.
 
 pub mod args;
+mod continuation;
 pub mod map;
 mod output;
 mod progress;
@@ -442,6 +443,8 @@ pub fn run(command: Command) -> Result<()> {
             }
             target.map_or(Ok(()), |t| t.save(&plot::results::bifurcation(&columns)))
         }
+        Command::Branch(a) => continuation::run_branch(&a, &control),
+        Command::Boundary(a) => continuation::run_boundary(&a, &control),
         Command::Map(a) => map::run_map(a, &control),
         Command::Merge(a) => map::run_merge(a),
         Command::Figures(a) => plot::paper::run(&a),

@@ -20,6 +20,12 @@ const MAX_CROSSINGS: usize = 50_000_000;
 /// Samples in a row before a stepper takes over from closed-form evaluation.
 const STEPPED_SAMPLES: usize = 4;
 
+/// The rounding of u = d - e near a knot: how far apart two values of u at that knot can be
+/// by round-off alone.
+fn rounding(knot: f64, wave: f64) -> f64 {
+    16.0 * f64::EPSILON * (knot.abs() + wave.abs())
+}
+
 /// The exact solver for one model.
 #[derive(Debug, Clone)]
 pub struct ExactFlow {
@@ -94,10 +100,15 @@ impl ExactFlow {
     /// The region a motion on knot `knot` (at u = knots[knot], where d - e may differ from it
     /// by round-off) moves into: above it when u is rising, else below.
     fn region_from_knot(&self, t: f64, state: State, phase: MeshPhase, knot: usize) -> usize {
-        let [_, de, dde] = wave_sum(&self.waves, t);
+        let [e, de, dde] = wave_sum(&self.waves, t);
         let region = knot;
         let rate = state[1] - de;
-        let lean = if rate != 0.0 { rate } else { self.piece(region, phase).acceleration(t, state) - dde };
+        let acceleration = self.piece(region, phase).acceleration(t, state) - dde;
+        // A rate turned back by the acceleration before u moves past the knot's rounding is a
+        // touch, not a crossing: its excursion rate^2 / (2 |u''|) would be noise.
+        let excursion = rate * rate / (2.0 * acceleration.abs());
+        let turned_back = rate * acceleration < 0.0 && excursion <= rounding(self.fs.knots[knot], e);
+        let lean = if rate != 0.0 && !turned_back { rate } else { acceleration };
         if lean > 0.0 {
             region + 1
         } else {
@@ -196,7 +207,9 @@ impl ExactFlow {
             for (i, b) in bounds.iter().enumerate() {
                 let (q_left, dq_left) = at_left[i];
                 let (q_right, dq_right) = at_right[i];
-                let root = if q_right < 0.0 {
+                // A dip below the knot within the rounding of u is no crossing.
+                let noise = rounding(b.knot, wave_reach);
+                let root = if q_right < -noise {
                     Some(self.bracketed_exit(segment, *b, left, q_left, right))
                 } else if dq_left < 0.0 && dq_right > 0.0 {
                     // A minimum of the gap inside: a grazing touch crosses if it dips below zero.
@@ -210,7 +223,7 @@ impl ExactFlow {
                         right,
                     );
                     let q_turn = self.gap_exact(segment, *b, turn).0;
-                    (q_turn < 0.0).then(|| self.bracketed_exit(segment, *b, left, q_left, turn))
+                    (q_turn < -noise).then(|| self.bracketed_exit(segment, *b, left, q_left, turn))
                 } else {
                     None
                 };

@@ -4,6 +4,7 @@
 //! is written atomically.
 
 mod chart;
+pub mod continuation;
 mod grid;
 pub mod paper;
 pub mod results;

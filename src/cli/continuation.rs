@@ -1,0 +1,144 @@
+//! `branch` and `boundary`: the exact orbits continued in one parameter with their events,
+//! and the events continued in two.
+
+use super::args::{BoundaryArgs, BranchArgs, Format};
+use super::{build_preset, emit_and_plot, figure_target, parse_state, progress::Progress};
+use crate::plot;
+use anyhow::Result;
+use backlash::continuation::{boundary, branch, Branch, ContinuationSettings, EventKind, Parameter};
+use backlash::response::SWEEP_COLUMNS;
+use backlash::Control;
+
+fn settings(options: &[String], max_points: usize) -> Result<ContinuationSettings> {
+    let mut s = ContinuationSettings { max_points, ..ContinuationSettings::default() };
+    if !(2..=1_000_000).contains(&max_points) {
+        anyhow::bail!("--max-points {max_points}: allowed 2 to 1000000");
+    }
+    for option in options {
+        let (key, value) =
+            option.split_once('=').ok_or_else(|| anyhow::anyhow!("--opt {option}: expected KEY=VALUE"))?;
+        s.set(key, value)?;
+    }
+    Ok(s)
+}
+
+fn number(x: f64) -> String {
+    format!("{x:?}")
+}
+
+/// The branch as CSV: the parameter under its key, the branch's number, a sweep's columns and
+/// the multipliers; then the events and the ends as `#` lines.
+fn branch_csv(b: &Branch) -> String {
+    let mut out = format!("{},branch,{},mu1_re,mu1_im,mu2_re,mu2_im\n", b.key, SWEEP_COLUMNS.join(","));
+    for r in &b.rows {
+        let mu = r.multipliers;
+        out.push_str(&format!(
+            "{},{},{},{},{},{},{}\n",
+            number(r.parameter),
+            r.branch,
+            r.point.csv_fields().join(","),
+            number(mu[0][0]),
+            number(mu[0][1]),
+            number(mu[1][0]),
+            number(mu[1][1])
+        ));
+    }
+    out.push_str(&format!("# events: kind,{},amplitude,period,stability,regime,knot,time\n", b.key));
+    for e in &b.events {
+        let p = &e.orbit.point;
+        out.push_str(&format!(
+            "# {},{},{},{},{},{},{},{}\n",
+            e.kind.as_str(),
+            number(e.parameter),
+            number(p.amplitude),
+            p.period.map_or(String::new(), |n| n.to_string()),
+            p.stability.map_or("", |s| s.as_str()),
+            p.rattle.regime.as_str(),
+            e.knot.map_or(String::new(), number),
+            e.time.map_or(String::new(), number)
+        ));
+    }
+    for end in &b.ends {
+        out.push_str(&format!("# end: {end}\n"));
+    }
+    out
+}
+
+pub fn run_branch(a: &BranchArgs, control: &Control) -> Result<()> {
+    let target = figure_target(&a.plot)?;
+    let preset = build_preset(&a.model)?;
+    let model = &preset.model;
+    let parameter = match &a.param {
+        Some(text) => Parameter::parse(text, model)?,
+        None => Parameter::new("omega", preset.sweep.from, preset.sweep.to, model)?,
+    };
+    let settings = settings(&a.opt, a.max_points)?;
+    let initial = parse_state(&a.initial)?;
+    let bar = Progress::start(control, "branch");
+    let found = branch(model, &parameter, initial, &settings, control, &|_| {})?;
+    bar.finish();
+    let figure = target.map(|t| (t, plot::continuation::branch(&found)));
+    emit_and_plot(
+        || match a.format {
+            Format::Json => {
+                let mut s = serde_json::to_string_pretty(&found).unwrap_or_default();
+                s.push('\n');
+                s
+            }
+            _ => branch_csv(&found),
+        },
+        &a.output,
+        figure,
+    )
+}
+
+pub fn run_boundary(a: &BoundaryArgs, control: &Control) -> Result<()> {
+    let target = figure_target(&a.plot)?;
+    let preset = build_preset(&a.model)?;
+    let model = &preset.model;
+    let kind = EventKind::parse(&a.event)?;
+    let (x, y) = (Parameter::parse(&a.x, model)?, Parameter::parse(&a.y, model)?);
+    let settings = settings(&a.opt, a.points)?;
+    let initial = parse_state(&a.initial)?;
+    let bar = Progress::start(control, "boundary");
+    let found = boundary(model, kind, &x, &y, initial, &settings, control)?;
+    bar.finish();
+    let figure = target.map(|t| (t, plot::continuation::boundary(&found, (&x, &y))));
+    emit_and_plot(
+        || match a.format {
+            Format::Json => {
+                let mut s = serde_json::to_string_pretty(&found).unwrap_or_default();
+                s.push('\n');
+                s
+            }
+            _ => {
+                let mut out =
+                    format!("curve,event,knot,{},{},amplitude,period,regime,d0,v0,time\n", found.x_key, found.y_key);
+                for (i, c) in found.curves.iter().enumerate() {
+                    for p in &c.points {
+                        out.push_str(&format!(
+                            "{i},{},{},{},{},{},{},{},{},{},{}\n",
+                            c.event.as_str(),
+                            c.knot.map_or(String::new(), number),
+                            number(p.x),
+                            number(p.y),
+                            number(p.amplitude),
+                            p.period,
+                            p.regime.as_str(),
+                            number(p.state[0]),
+                            number(p.state[1]),
+                            p.time.map_or(String::new(), number)
+                        ));
+                    }
+                }
+                for (i, c) in found.curves.iter().enumerate() {
+                    out.push_str(&format!("# curve {i}: ends {:?} and {:?}\n", c.ends[0], c.ends[1]));
+                }
+                out.push_str(&format!("# seeds: {} events on the seeding branches\n", found.seeds));
+                out
+            }
+        },
+        &a.output,
+        figure,
+    )
+}

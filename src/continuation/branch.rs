@@ -1,0 +1,547 @@
+//! `branch`: pseudo-arclength continuation of a fixed point of the exact period map P^n(z; p)
+//! in one parameter, from the steady state an initial state reaches at the range's start,
+//! through folds onto the unstable parts and back, to the range's other end (or its start,
+//! where the branch turns back). Along it every fold, period doubling and grazing is located
+//! on its own condition; at a period doubling the branch of twice the period can be followed.
+
+use super::locate::{Condition, EventSystem, Units};
+use super::orbit::{crossings, measure, BranchRow, Extremum};
+use super::{knots, ContinuationSettings, Event, EventKind, Family, Parameter};
+use crate::control::Control;
+use crate::error::{Error, Result};
+use crate::linalg::{determinant, eigenvalues, Mat2};
+use crate::methods::shooting::{find_steady, SearchSettings};
+use crate::model::{Model, State};
+use crate::solution::Start;
+use nalgebra::{Matrix3, Vector3};
+use serde::Serialize;
+
+/// A branch: its rows in arc-length order (the doubled branches after the main one), the
+/// events located along it, and why each followed branch ended.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Branch {
+    /// The parameter's key.
+    pub key: String,
+    pub rows: Vec<BranchRow>,
+    pub events: Vec<Event>,
+    /// One line per branch followed: where and why it ended.
+    pub ends: Vec<String>,
+}
+
+/// One accepted point of the continuation with what the event tests need.
+#[derive(Debug, Clone)]
+struct Point {
+    /// Dimensionless (z0, z1, p).
+    x: Vector3<f64>,
+    tangent: Vector3<f64>,
+    monodromy: Mat2,
+    extrema: Vec<Extremum>,
+    row: BranchRow,
+}
+
+/// The continuation of one family in one parameter.
+struct Follower<'a, 'f> {
+    family: &'a Family<'f>,
+    parameter: &'a Parameter,
+    settings: &'a ContinuationSettings,
+    units: Units,
+    knots: Vec<(f64, EventKind)>,
+    /// The branch's number in the output.
+    index: usize,
+    /// For a branch of twice the period, the family of the period it came from: it ends where
+    /// its orbit closes after half its period again (where it rejoins).
+    half: Option<Family<'f>>,
+}
+
+impl Follower<'_, '_> {
+    fn state(&self, x: &Vector3<f64>) -> (State, f64) {
+        ([x[0] * self.units.d, x[1] * self.units.v], x[2] * self.units.parameters[0])
+    }
+
+    /// F(x) = P^n(z; p) - z (dimensionless) and its Jacobian [dF/dz | dF/dp], with M.
+    fn evaluate(&self, x: &Vector3<f64>) -> Result<(Vector3<f64>, Matrix3<f64>, Mat2)> {
+        let (z, p) = self.state(x);
+        let (end, m) = self.family.map(z, &[p])?;
+        let step = self.family.parameter_step(&[p], 0, self.units.parameters[0])?;
+        let dp = self.family.parameter_derivative(z, &[p], 0, end, step)?;
+        let (d, v, s) = (self.units.d, self.units.v, self.units.parameters[0]);
+        let f = Vector3::new((end[0] - z[0]) / d, (end[1] - z[1]) / v, 0.0);
+        // S^-1 (M - I) S with S = diag(d, v), and dP/dp in the same units times the span.
+        let j = Matrix3::new(
+            m[0][0] - 1.0,
+            m[0][1] * v / d,
+            dp[0] * s / d,
+            m[1][0] * d / v,
+            m[1][1] - 1.0,
+            dp[1] * s / v,
+            0.0,
+            0.0,
+            0.0,
+        );
+        Ok((f, j, m))
+    }
+
+    /// The unit null vector of the two rows of J, turned to agree with `along`.
+    fn tangent(j: &Matrix3<f64>, along: &Vector3<f64>) -> Option<Vector3<f64>> {
+        let t = j.row(0).transpose().cross(&j.row(1).transpose());
+        let norm = t.norm();
+        if !(norm.is_finite() && norm > 0.0) {
+            return None;
+        }
+        let t = t / norm;
+        Some(if t.dot(along) < 0.0 { -t } else { t })
+    }
+
+    /// Newton onto the branch from `guess`, on the hyperplane t . (x - predicted) = 0 (or at
+    /// fixed p where `fixed_p`); the solution, its tangent and monodromy, and iterations.
+    fn correct(
+        &self,
+        guess: Vector3<f64>,
+        hyperplane: (&Vector3<f64>, &Vector3<f64>),
+        fixed_p: bool,
+    ) -> Option<(Vector3<f64>, Vector3<f64>, Mat2, usize)> {
+        let (t, predicted) = hyperplane;
+        let mut x = guess;
+        for iteration in 0..self.settings.iterations {
+            let (f, mut j, m) = self.evaluate(&x).ok()?;
+            let scale = 1.0 + x[0].hypot(x[1]);
+            let residual = f[0].hypot(f[1]);
+            let along = if fixed_p { x[2] - predicted[2] } else { t.dot(&(x - predicted)) };
+            if residual <= self.settings.tolerance * scale && along.abs() <= 1e-12 {
+                let tangent = Self::tangent(&j, t)?;
+                return Some((x, tangent, m, iteration));
+            }
+            let last = if fixed_p { Vector3::new(0.0, 0.0, 1.0) } else { *t };
+            j.set_row(2, &last.transpose());
+            let rhs = Vector3::new(-f[0], -f[1], -along);
+            let dx = j.lu().solve(&rhs)?;
+            let size = dx.amax();
+            if !size.is_finite() {
+                return None;
+            }
+            // The map is only piecewise smooth: steps of at most 0.2 in these units.
+            x += if size > 0.2 { dx * (0.2 / size) } else { dx };
+        }
+        None
+    }
+
+    fn point(&self, x: Vector3<f64>, tangent: Vector3<f64>, monodromy: Mat2) -> Result<Point> {
+        let (z, p) = self.state(&x);
+        let (mut row, extrema) = measure(self.family, self.parameter, &[p], z, &monodromy, self.settings.samples)?;
+        row.branch = self.index;
+        Ok(Point { x, tangent, monodromy, extrema, row })
+    }
+
+    /// The point on the branch at arc length s past `a` (between two accepted points).
+    fn between(&self, a: &Point, s: f64) -> Option<Point> {
+        let predicted = a.x + a.tangent * s;
+        let (x, t, m, _) = self.correct(predicted, (&a.tangent, &predicted), false)?;
+        self.point(x, t, m).ok()
+    }
+
+    /// The events' test functions between two accepted points: which changed.
+    fn changes(&self, a: &Point, b: &Point) -> Vec<Condition> {
+        let mut out = Vec::new();
+        if a.tangent[2] * b.tangent[2] < 0.0 {
+            out.push(Condition::Fold);
+        }
+        if doubling_test(&a.monodromy) * doubling_test(&b.monodromy) < 0.0 {
+            out.push(Condition::Doubling);
+        }
+        for &(knot, _) in &self.knots {
+            if crossings(&a.extrema, knot) != crossings(&b.extrema, knot) {
+                out.push(Condition::Grazing(knot));
+            }
+        }
+        out
+    }
+
+    /// Where the condition holds between a and b: Newton on the event's own condition from the
+    /// interpolated point, checked to lie between them; else bisection along the branch on
+    /// the condition's test until the bracket is below 1e-13 of arc length.
+    fn locate(&self, condition: Condition, a: &Point, b: &Point) -> Option<Event> {
+        let system = EventSystem { family: self.family, condition, units: self.units.clone() };
+        let test = |p: &Point| -> f64 {
+            match condition {
+                Condition::Fold => p.tangent[2],
+                Condition::Doubling => doubling_test(&p.monodromy),
+                Condition::Grazing(k) => {
+                    if crossings(&p.extrema, k) == crossings(&a.extrema, k) {
+                        -0.5
+                    } else {
+                        0.5
+                    }
+                }
+            }
+        };
+        let (ta, tb) = (test(a), test(b));
+        let fraction = if (ta - tb).abs() > 0.0 && !matches!(condition, Condition::Grazing(_)) {
+            (ta / (ta - tb)).clamp(0.0, 1.0)
+        } else {
+            grazing_fraction(condition, a, b)
+        };
+        let guess = a.x + (b.x - a.x) * fraction;
+        let time = match condition {
+            Condition::Grazing(k) => Some(nearest_extremum(a, b, k, fraction)?.time),
+            _ => None,
+        };
+        let (z0, p0) = self.state(&guess);
+        let x0 = system.join(z0, &[p0], time);
+        let (lo, hi) = (a.x[2].min(b.x[2]), a.x[2].max(b.x[2]));
+        let slack = 1e-9 + 0.05 * (hi - lo);
+        let newton = system.newton(&x0, None, 1e-11, 30).ok().filter(|x| x[2] >= lo - slack && x[2] <= hi + slack);
+        let (x, time) = match newton {
+            Some(x) => {
+                let (z, p, t) = system.split(&x);
+                (Vector3::new(z[0] / self.units.d, z[1] / self.units.v, p[0] / self.units.parameters[0]), t)
+            }
+            None => {
+                // Bisection along the branch on the test's sign.
+                let (mut lo_s, mut hi_s) = (0.0, (b.x - a.x).norm());
+                let mut best = b.clone();
+                while hi_s - lo_s > 1e-13 {
+                    let mid = 0.5 * (lo_s + hi_s);
+                    let p = self.between(a, mid)?;
+                    if test(&p) * ta > 0.0 {
+                        lo_s = mid;
+                    } else {
+                        hi_s = mid;
+                        best = p;
+                    }
+                }
+                let time = match condition {
+                    Condition::Grazing(k) => {
+                        best.extrema.iter().min_by(|x, y| (x.u - k).abs().total_cmp(&(y.u - k).abs())).map(|e| e.time)
+                    }
+                    _ => None,
+                };
+                (best.x, time)
+            }
+        };
+        let (z, p) = self.state(&x);
+        let (_, m) = self.family.map(z, &[p]).ok()?;
+        let (mut row, _) = measure(self.family, self.parameter, &[p], z, &m, self.settings.samples).ok()?;
+        row.branch = self.index;
+        let (kind, knot) = match condition {
+            Condition::Fold => (EventKind::Fold, None),
+            Condition::Doubling => (EventKind::PeriodDoubling, None),
+            Condition::Grazing(k) => {
+                (self.knots.iter().find(|(v, _)| *v == k).map_or(EventKind::StageBoundary, |(_, kind)| *kind), Some(k))
+            }
+        };
+        Some(Event { kind, parameter: p, orbit: row, knot, time })
+    }
+
+    /// The end of the branch where it leaves the range between a and b: the orbit at the
+    /// range's edge, found at fixed p.
+    fn edge(&self, a: &Point, b: &Point, edge: f64) -> Option<Point> {
+        let target = edge / self.units.parameters[0];
+        let f = ((target - a.x[2]) / (b.x[2] - a.x[2])).clamp(0.0, 1.0);
+        let mut guess = a.x + (b.x - a.x) * f;
+        guess[2] = target;
+        let (x, t, m, _) = self.correct(guess, (&b.tangent, &guess), true)?;
+        self.point(x, t, m).ok()
+    }
+
+    /// Follows the branch from `start` along `tangent`, sending each row; events go to
+    /// `events`. Returns why it ended.
+    fn follow(
+        &self,
+        start: Point,
+        rows: &mut Vec<BranchRow>,
+        events: &mut Vec<Event>,
+        control: &Control,
+        sink: &dyn Fn(&BranchRow),
+    ) -> Result<(String, Vec<Event>)> {
+        let s = self.settings;
+        let mut doublings = Vec::new();
+        let mut h = s.step;
+        let mut here = start;
+        sink(&here.row);
+        rows.push(here.row.clone());
+        let (first, first_tangent) = (here.x, here.tangent);
+        let began = here.row.parameter;
+        let mut travelled = 0.0;
+        loop {
+            control.check()?;
+            if rows.len() >= s.max_points {
+                return Ok((
+                    format!("used up its {} points at {} = {}", s.max_points, self.parameter.key, here.row.parameter),
+                    doublings,
+                ));
+            }
+            let predicted = here.x + here.tangent * h;
+            let next = self.correct(predicted, (&here.tangent, &predicted), false);
+            let accepted = next.filter(|(_, t, _, _)| t.dot(&here.tangent).clamp(-1.0, 1.0).acos() <= s.max_turn);
+            let Some((x, tangent, m, iterations)) = accepted else {
+                h *= 0.5;
+                if h < s.step_min {
+                    return Ok((
+                        format!(
+                            "stalled at {} = {} (the step fell below {}; the orbit may graze a breakpoint there)",
+                            self.parameter.key, here.row.parameter, s.step_min
+                        ),
+                        doublings,
+                    ));
+                }
+                continue;
+            };
+            let next = self.point(x, tangent, m)?;
+            for condition in self.changes(&here, &next) {
+                let Some(event) = self.locate(condition, &here, &next) else { continue };
+                if !self.parameter.contains(event.parameter) {
+                    continue;
+                }
+                // Neighbouring intervals can locate the same event.
+                let same = |e: &Event| {
+                    e.kind == event.kind
+                        && e.knot == event.knot
+                        && (e.parameter - event.parameter).abs() <= 1e-9 * self.parameter.span()
+                        && self.family.scales.distance(e.orbit.point.state, event.orbit.point.state) <= 1e-6
+                };
+                if events.iter().any(same) {
+                    continue;
+                }
+                if event.kind == EventKind::PeriodDoubling {
+                    doublings.push(event.clone());
+                }
+                events.push(event);
+            }
+            // Leaving the range: the last row sits on its edge.
+            let p_next = next.row.parameter;
+            if !self.parameter.contains(p_next) {
+                let lo = self.parameter.from.min(self.parameter.to);
+                let edge = if p_next < lo { lo } else { self.parameter.from.max(self.parameter.to) };
+                if let Some(end) = self.edge(&here, &next, edge) {
+                    sink(&end.row);
+                    rows.push(end.row);
+                }
+                let back = (edge - began).abs() <= 1e-9 * self.parameter.span();
+                let which = if back { TURNED_BACK } else { "reached the range's other end" };
+                return Ok((format!("{which}, {} = {edge}", self.parameter.key), doublings));
+            }
+            travelled += (next.x - here.x).norm();
+            // A branch of twice the period rejoins the one it came from at a doubling.
+            if let Some(half) = &self.half {
+                let (z, p) = self.state(&next.x);
+                let gap = half.image(z, &[p]).map_or(f64::INFINITY, |e| half.scales.distance(e, z));
+                if gap < 1e-7 * (1.0 + half.scales.norm(z)) {
+                    return Ok((
+                        format!("rejoined the period-{} branch at {} = {p}", half.multiple, self.parameter.key),
+                        doublings,
+                    ));
+                }
+            }
+            sink(&next.row);
+            rows.push(next.row.clone());
+            // Back where it began: a closed branch (an isola), once round.
+            let home = (next.x - first).norm();
+            if travelled > 10.0 * s.step_max && home < 0.5 * h && next.tangent.dot(&first_tangent) > 0.9 {
+                return Ok((format!("closed on itself at {} = {}", self.parameter.key, next.row.parameter), doublings));
+            }
+            here = next;
+            if iterations <= 3 {
+                h = (h * 1.4).min(s.step_max);
+            }
+            // Near a breakpoint of fs, shorter steps: two grazings within one step are missed.
+            let closest = self
+                .knots
+                .iter()
+                .flat_map(|(k, _)| here.extrema.iter().map(move |e| (e.u - k).abs()))
+                .fold(f64::INFINITY, f64::min);
+            h = h.min((2.0 * closest / self.units.d).max(0.2 * s.step_max));
+        }
+    }
+}
+
+/// det(M + I): its sign changes where a multiplier crosses -1.
+fn doubling_test(m: &Mat2) -> f64 {
+    determinant(&[[m[0][0] + 1.0, m[0][1]], [m[1][0], m[1][1] + 1.0]])
+}
+
+/// The extremum of u nearest the knot at a or b (interpolated in time at `fraction`).
+fn nearest_extremum(a: &Point, b: &Point, knot: f64, fraction: f64) -> Option<Extremum> {
+    let near = |p: &Point| p.extrema.iter().copied().min_by(|x, y| (x.u - knot).abs().total_cmp(&(y.u - knot).abs()));
+    match (near(a), near(b)) {
+        (Some(x), Some(y)) if (x.time - y.time).abs() < 0.25 * a.row.point.omega.recip() * std::f64::consts::TAU => {
+            Some(Extremum { time: x.time + (y.time - x.time) * fraction, ..x })
+        }
+        (Some(x), Some(y)) => Some(if (x.u - knot).abs() < (y.u - knot).abs() { x } else { y }),
+        (x, y) => x.or(y),
+    }
+}
+
+/// Where between a and b the extremum nearest the knot passes through it (linear in its value).
+fn grazing_fraction(condition: Condition, a: &Point, b: &Point) -> f64 {
+    let Condition::Grazing(knot) = condition else { return 0.5 };
+    let near = |p: &Point| p.extrema.iter().map(|e| e.u).min_by(|x, y| (x - knot).abs().total_cmp(&(y - knot).abs()));
+    match (near(a), near(b)) {
+        (Some(ua), Some(ub)) if ua != ub => ((knot - ua) / (ub - ua)).clamp(0.0, 1.0),
+        _ => 0.5,
+    }
+}
+
+/// Where a branch is started: an orbit of P^n at a parameter value, and how the first point
+/// is put on the branch.
+struct Seed {
+    multiple: u32,
+    state: State,
+    parameter: f64,
+    along: Along,
+}
+
+/// How a branch's first point is found.
+enum Along {
+    /// Newton at fixed p, then along the parameter in this direction (an end of the range).
+    Parameter(f64),
+    /// Across a period doubling along the eigenvector of its multiplier -1.
+    Across(Vector3<f64>),
+}
+
+/// The steady state `initial` reaches at `value`: periodic, or the one-line reason.
+fn steady_at(
+    model: &Model,
+    parameter: &Parameter,
+    value: f64,
+    initial: State,
+    control: &Control,
+) -> Result<(u32, State)> {
+    let here = parameter.model(model, value)?;
+    let steady = find_steady(
+        &crate::exact::ExactFlow::new(&here)?,
+        &here,
+        "exact",
+        &Start { state: initial, ..Start::default() },
+        &SearchSettings::default(),
+        control,
+    )?;
+    steady.period.map(|n| (n, steady.final_state)).ok_or_else(|| {
+        Error::Input(format!(
+            "the initial state ({}, {}) reaches no periodic orbit at {} = {value}: it settles on motion with no period{}; start elsewhere (--initial) or at another {}",
+            initial[0],
+            initial[1],
+            parameter.key,
+            steady.lyapunov_exponent.map_or(String::new(), |l| format!(" (Lyapunov exponent {})", crate::error::number(l))),
+            parameter.key
+        ))
+    })
+}
+
+/// The branch of `parameter` through the steady state `initial` reaches at its start. Where
+/// that branch turns back to the start, the branch through the steady state reached at the
+/// far end is followed too (back toward the start), so the range is covered where the
+/// initial state's orbits reach it.
+pub fn branch(
+    model: &Model,
+    parameter: &Parameter,
+    initial: State,
+    settings: &ContinuationSettings,
+    control: &Control,
+    sink: &dyn Fn(&BranchRow),
+) -> Result<Branch> {
+    crate::exact::ExactFlow::new(model)?;
+    let (n, z) = steady_at(model, parameter, parameter.from, initial, control)?;
+    let mut rows: Vec<BranchRow> = Vec::new();
+    let mut events = Vec::new();
+    let mut ends = Vec::new();
+    let direction = (parameter.to - parameter.from).signum();
+    let mut todo = vec![Seed { multiple: n, state: z, parameter: parameter.from, along: Along::Parameter(direction) }];
+    let mut followed = 0;
+    while let Some(seed) = todo.pop() {
+        let (multiple, p) = (seed.multiple, seed.parameter);
+        let family = Family::new(model, &[&parameter.key], multiple);
+        let units = Units::of(&family, &[parameter.span()]);
+        let half = matches!(seed.along, Along::Across(_)).then(|| Family::new(model, &[&parameter.key], multiple / 2));
+        let follower =
+            Follower { family: &family, parameter, settings, units, knots: knots(model), index: followed, half };
+        let x = Vector3::new(
+            seed.state[0] / follower.units.d,
+            seed.state[1] / follower.units.v,
+            p / follower.units.parameters[0],
+        );
+        let start = match seed.along {
+            Along::Parameter(sign) => follower.correct(x, (&Vector3::new(0.0, 0.0, sign), &x), true),
+            Along::Across(t) => {
+                let predicted = x + t * settings.step;
+                follower.correct(predicted, (&t, &predicted), false)
+            }
+        };
+        let Some((x, tangent, m, _)) = start else {
+            ends.push(format!("could not start the period-{multiple} branch at {} = {p}", parameter.key));
+            continue;
+        };
+        if let Some(half) = &follower.half {
+            // The doubled orbit must not be the period-n one it came from.
+            let (zs, ps) = follower.state(&x);
+            let gap = half.image(zs, &[ps]).map(|e| half.scales.distance(e, zs)).unwrap_or(0.0);
+            if gap < 1e-6 {
+                ends.push(format!("no orbit of period {multiple} next to the doubling at {} = {p}", parameter.key));
+                continue;
+            }
+        }
+        let first = follower.point(x, tangent, m)?;
+        // A start on a branch already followed adds nothing.
+        let (zs, ps) = follower.state(&x);
+        let known = rows.iter().any(|r| {
+            r.point.period == Some(multiple)
+                && (r.parameter - ps).abs() <= 1e-9 * parameter.span()
+                && follower.family.scales.distance(r.point.state, zs) <= 1e-6
+        });
+        if known {
+            ends.push(format!("the orbit at {} = {p} lies on the branch already followed", parameter.key));
+            continue;
+        }
+        let (why, doublings) = follower.follow(first, &mut rows, &mut events, control, sink)?;
+        let turned_back = why.starts_with(TURNED_BACK);
+        ends.push(format!("period-{multiple} branch: {why}"));
+        followed += 1;
+        if settings.follow_doubling && followed < 8 {
+            for pd in doublings {
+                let m = follower.family.map(pd.orbit.point.state, &[pd.parameter])?.1;
+                if let Some(v) = eigenvector(&m, -1.0) {
+                    let (d, w) = (follower.units.d, follower.units.v);
+                    let t = Vector3::new(v[0] / d, v[1] / w, 0.0).normalize();
+                    todo.push(Seed {
+                        multiple: 2 * multiple,
+                        state: pd.orbit.point.state,
+                        parameter: pd.parameter,
+                        along: Along::Across(t),
+                    });
+                }
+            }
+        }
+        // The first branch went back to the start: the far end's own orbit, followed back.
+        if followed == 1 && turned_back {
+            match steady_at(model, parameter, parameter.to, initial, control) {
+                Ok((n, z)) => todo.push(Seed {
+                    multiple: n,
+                    state: z,
+                    parameter: parameter.to,
+                    along: Along::Parameter(-direction),
+                }),
+                Err(e) => ends.push(format!("nothing followed from the range's end: {e}")),
+            }
+        }
+    }
+    events.sort_by(|a, b| a.parameter.total_cmp(&b.parameter));
+    Ok(Branch { key: parameter.key.clone(), rows, events, ends })
+}
+
+/// How an end says the branch went back to where it began.
+const TURNED_BACK: &str = "turned back to where it started";
+
+/// The eigenvector of M for the real eigenvalue nearest `target`.
+fn eigenvector(m: &Mat2, target: f64) -> Option<[f64; 2]> {
+    let e = eigenvalues(m);
+    let lambda = e
+        .iter()
+        .filter(|z| z[1] == 0.0)
+        .map(|z| z[0])
+        .min_by(|a, b| (a - target).abs().total_cmp(&(b - target).abs()))?;
+    // (M - lambda I) v = 0: v from the row with the larger entries.
+    let rows = [[m[0][0] - lambda, m[0][1]], [m[1][0], m[1][1] - lambda]];
+    let r = if rows[0][0].hypot(rows[0][1]) >= rows[1][0].hypot(rows[1][1]) { rows[0] } else { rows[1] };
+    let v = [-r[1], r[0]];
+    let norm = v[0].hypot(v[1]);
+    (norm > 0.0).then(|| [v[0] / norm, v[1] / norm])
+}

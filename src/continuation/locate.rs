@@ -1,0 +1,209 @@
+//! The events' own conditions, as residuals in dimensionless unknowns, and a Newton solver on
+//! them with a finite-difference Jacobian: square systems locate an event along a branch;
+//! one unknown more and an arc-length constraint continue it as a curve in two parameters.
+//!
+//! Unknowns: the state z at t = 0 (d in units of the displacement scale, d' of that times w),
+//! the parameters (each in units of its range) and, for a grazing, the time of the touch t_g
+//! (in units of the base model's excitation period). The conditions:
+//! - every event: P^n(z; p) - z = 0, the orbit closes;
+//! - fold: det(M - I) = 0, a multiplier at +1; period doubling: det(M + I) = 0, one at -1
+//!   (a determinant is unchanged by the diagonal scaling, so both are dimensionless);
+//! - grazing of the breakpoint k: u(t_g) = k and u'(t_g) = 0, u = d - e(t).
+
+use super::orbit::relative_motion;
+use super::Family;
+use crate::error::{Error, Result};
+use crate::flow::Flow;
+use crate::linalg::determinant;
+use nalgebra::{DMatrix, DVector};
+
+/// The condition that defines an event.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Condition {
+    Fold,
+    Doubling,
+    /// A grazing of this breakpoint of fs.
+    Grazing(f64),
+}
+
+/// The units the unknowns are measured in.
+#[derive(Debug, Clone)]
+pub struct Units {
+    pub d: f64,
+    pub v: f64,
+    /// One per parameter: its range's width.
+    pub parameters: Vec<f64>,
+    /// The excitation period of the base model: the unit of t_g.
+    pub period: f64,
+}
+
+impl Units {
+    pub fn of(family: &Family, spans: &[f64]) -> Units {
+        Units { d: family.scales.d, v: family.scales.v, parameters: spans.to_vec(), period: family.base.period() }
+    }
+}
+
+/// The system of one event in one or two parameters.
+pub struct EventSystem<'a, 'f> {
+    pub family: &'a Family<'f>,
+    pub condition: Condition,
+    pub units: Units,
+}
+
+impl EventSystem<'_, '_> {
+    /// Unknowns: z (2), the parameters, t_g for a grazing.
+    pub fn unknowns(&self) -> usize {
+        2 + self.units.parameters.len() + usize::from(matches!(self.condition, Condition::Grazing(_)))
+    }
+
+    /// Equations: closure (2) and the condition (1, or 2 for a grazing).
+    pub fn equations(&self) -> usize {
+        2 + if matches!(self.condition, Condition::Grazing(_)) { 2 } else { 1 }
+    }
+
+    /// Unknowns in their own units from dimensionless x: (z, parameters, t_g).
+    pub fn split(&self, x: &[f64]) -> ([f64; 2], Vec<f64>, Option<f64>) {
+        let u = &self.units;
+        let np = u.parameters.len();
+        let z = [x[0] * u.d, x[1] * u.v];
+        let p: Vec<f64> = (0..np).map(|i| x[2 + i] * u.parameters[i]).collect();
+        let t = matches!(self.condition, Condition::Grazing(_)).then(|| x[2 + np] * u.period);
+        (z, p, t)
+    }
+
+    /// Dimensionless x from (z, parameters, t_g).
+    pub fn join(&self, z: [f64; 2], p: &[f64], t: Option<f64>) -> Vec<f64> {
+        let u = &self.units;
+        let mut x = vec![z[0] / u.d, z[1] / u.v];
+        x.extend(p.iter().zip(&u.parameters).map(|(v, s)| v / s));
+        if let Some(t) = t {
+            x.push(t / u.period);
+        }
+        x
+    }
+
+    pub fn residual(&self, x: &[f64]) -> Result<Vec<f64>> {
+        let (z, p, t) = self.split(x);
+        let (model, flow) = self.family.flow(&p)?;
+        let span = self.family.span(&model);
+        let (end, m) = flow.transition(0.0, z, span)?;
+        let mut r = vec![(end[0] - z[0]) / self.units.d, (end[1] - z[1]) / self.units.v];
+        match self.condition {
+            Condition::Fold => r.push(determinant(&[[m[0][0] - 1.0, m[0][1]], [m[1][0], m[1][1] - 1.0]])),
+            Condition::Doubling => r.push(determinant(&[[m[0][0] + 1.0, m[0][1]], [m[1][0], m[1][1] + 1.0]])),
+            Condition::Grazing(knot) => {
+                // The orbit is periodic: the touch's time counts modulo its period.
+                let t = t.unwrap_or(0.0).rem_euclid(span);
+                let fs = model.restoring_function();
+                let [u, du, _] = relative_motion(&flow, &model, &fs, 0.0, z, t);
+                r.push((u - knot) / self.units.d);
+                r.push(du / self.units.v);
+            }
+        }
+        if r.iter().all(|v| v.is_finite()) {
+            Ok(r)
+        } else {
+            Err(Error::Solver("the event's residual is not finite".into()))
+        }
+    }
+
+    /// The Jacobian of the residual at x by one-sided differences (the residual at x given).
+    pub fn jacobian(&self, x: &[f64], r: &[f64]) -> Result<DMatrix<f64>> {
+        let (m, k) = (self.equations(), self.unknowns());
+        let mut j = DMatrix::zeros(m, k);
+        for c in 0..k {
+            let mut step = 1e-7 * x[c].abs().max(1.0);
+            let mut moved = x.to_vec();
+            moved[c] += step;
+            let shifted = match self.residual(&moved) {
+                Ok(v) => v,
+                Err(_) => {
+                    // The other side, where a parameter sits at the end of its allowed range.
+                    step = -step;
+                    moved[c] = x[c] + step;
+                    self.residual(&moved)?
+                }
+            };
+            for row in 0..m {
+                j[(row, c)] = (shifted[row] - r[row]) / step;
+            }
+        }
+        Ok(j)
+    }
+
+    /// Newton from x0. Square systems solve the event alone; with `constraint` (the tangent
+    /// t and the predicted point x_p) the system has one unknown more and t . (x - x_p) = 0
+    /// closes it. Converges where the residual is below `tolerance` and the step below 1e-12.
+    pub fn newton(
+        &self,
+        x0: &[f64],
+        constraint: Option<(&[f64], &[f64])>,
+        tolerance: f64,
+        iterations: usize,
+    ) -> Result<Vec<f64>> {
+        let mut x = x0.to_vec();
+        for _ in 0..iterations {
+            let r = self.residual(&x)?;
+            let mut j = self.jacobian(&x, &r)?;
+            let mut rhs = DVector::from_iterator(r.len(), r.iter().map(|v| -v));
+            if let Some((t, p)) = constraint {
+                let n = x.len();
+                let rows = j.nrows();
+                j = j.insert_row(rows, 0.0);
+                let last = j.nrows() - 1;
+                for c in 0..n {
+                    j[(last, c)] = t[c];
+                }
+                let along: f64 = (0..n).map(|c| t[c] * (x[c] - p[c])).sum();
+                let len = rhs.len();
+                rhs = rhs.insert_row(len, -along);
+            }
+            let dx = j.lu().solve(&rhs).ok_or_else(|| Error::Solver("singular event system".into()))?;
+            let size = dx.amax();
+            if !size.is_finite() {
+                return Err(Error::Solver("the event's Newton step is not finite".into()));
+            }
+            // The map is only piecewise smooth: no step longer than 0.2 in these units.
+            let shrink = if size > 0.2 { 0.2 / size } else { 1.0 };
+            for (xi, d) in x.iter_mut().zip(dx.iter()) {
+                *xi += shrink * d;
+            }
+            let norm = r.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+            if norm <= tolerance && size <= 1e-12 * (1.0 + x.iter().fold(0.0f64, |a, v| a.max(v.abs()))) {
+                return Ok(x);
+            }
+            if shrink == 1.0 && size <= 1e-13 {
+                return Ok(x);
+            }
+        }
+        let r = self.residual(&x)?;
+        let norm = r.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        if norm <= tolerance {
+            Ok(x)
+        } else {
+            Err(Error::Solver(format!("the event's Newton iteration did not converge (residual {norm:.3e})")))
+        }
+    }
+
+    /// The unit tangent of the solution curve at x (one unknown more than equations), turned
+    /// to agree with `previous`.
+    pub fn tangent(&self, x: &[f64], previous: &[f64]) -> Result<Vec<f64>> {
+        let r = self.residual(x)?;
+        let j = self.jacobian(x, &r)?;
+        let n = x.len();
+        let rows = j.nrows();
+        let mut a = j.insert_row(rows, 0.0);
+        let last = a.nrows() - 1;
+        for c in 0..n {
+            a[(last, c)] = previous[c];
+        }
+        let mut rhs = DVector::zeros(a.nrows());
+        rhs[last] = 1.0;
+        let t = a.lu().solve(&rhs).ok_or_else(|| Error::Solver("the curve has no tangent here".into()))?;
+        let norm = t.norm();
+        if !(norm.is_finite() && norm > 0.0) {
+            return Err(Error::Solver("the curve has no tangent here".into()));
+        }
+        Ok(t.iter().map(|v| v / norm).collect())
+    }
+}
