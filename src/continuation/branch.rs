@@ -37,7 +37,14 @@ struct Point {
     monodromy: Mat2,
     extrema: Vec<Extremum>,
     row: BranchRow,
+    /// On a branch of twice the period: P^(n/2)(z) - z (dimensionless), the orbit's part of
+    /// the longer period. It shrinks to nothing where the branch rejoins the shorter one.
+    half_gap: Option<[f64; 2]>,
 }
+
+/// Below this part of the longer period an orbit is too near the doubling it came from for
+/// its multipliers to tell a fold or a doubling (they all sit at +1 there).
+const NEAR_DOUBLING: f64 = 1e-4;
 
 /// The continuation of one family in one parameter.
 struct Follower<'a, 'f> {
@@ -51,6 +58,8 @@ struct Follower<'a, 'f> {
     /// For a branch of twice the period, the family of the period it came from: it ends where
     /// its orbit closes after half its period again (where it rejoins).
     half: Option<Family<'f>>,
+    /// Where a branch of twice the period rejoined the shorter one, once it has.
+    rejoined: std::cell::Cell<Option<f64>>,
 }
 
 impl Follower<'_, '_> {
@@ -129,7 +138,14 @@ impl Follower<'_, '_> {
         let (z, p) = self.state(&x);
         let (mut row, extrema) = measure(self.family, self.parameter, &[p], z, &monodromy, self.settings.samples)?;
         row.branch = self.index;
-        Ok(Point { x, tangent, monodromy, extrema, row })
+        let half_gap = match &self.half {
+            Some(half) => {
+                let e = half.image(z, &[p])?;
+                Some([(e[0] - z[0]) / self.units.d, (e[1] - z[1]) / self.units.v])
+            }
+            None => None,
+        };
+        Ok(Point { x, tangent, monodromy, extrema, row, half_gap })
     }
 
     /// The point on the branch at arc length s past `a` (between two accepted points).
@@ -142,11 +158,14 @@ impl Follower<'_, '_> {
     /// The events' test functions between two accepted points: which changed.
     fn changes(&self, a: &Point, b: &Point) -> Vec<Condition> {
         let mut out = Vec::new();
-        if a.tangent[2] * b.tangent[2] < 0.0 {
-            out.push(Condition::Fold);
-        }
-        if doubling_test(&a.monodromy) * doubling_test(&b.monodromy) < 0.0 {
-            out.push(Condition::Doubling);
+        let far = |p: &Point| p.half_gap.is_none_or(|g| g[0].hypot(g[1]) > NEAR_DOUBLING);
+        if far(a) && far(b) {
+            if a.tangent[2] * b.tangent[2] < 0.0 {
+                out.push(Condition::Fold);
+            }
+            if doubling_test(&a.monodromy) * doubling_test(&b.monodromy) < 0.0 {
+                out.push(Condition::Doubling);
+            }
         }
         for &(knot, _) in &self.knots {
             if crossings(&a.extrema, knot) != crossings(&b.extrema, knot) {
@@ -293,12 +312,7 @@ impl Follower<'_, '_> {
                     continue;
                 }
                 // Neighbouring intervals can locate the same event.
-                let same = |e: &Event| {
-                    e.kind == event.kind
-                        && e.knot == event.knot
-                        && (e.parameter - event.parameter).abs() <= 1e-9 * self.parameter.span()
-                        && self.family.scales.distance(e.orbit.point.state, event.orbit.point.state) <= 1e-6
-                };
+                let same = |e: &Event| same_event(e, &event, self.parameter.span());
                 if events.iter().any(same) {
                     continue;
                 }
@@ -321,13 +335,17 @@ impl Follower<'_, '_> {
                 return Ok((format!("{which}, {} = {edge}", self.parameter.key), doublings));
             }
             travelled += (next.x - here.x).norm();
-            // A branch of twice the period rejoins the one it came from at a doubling.
-            if let Some(half) = &self.half {
-                let (z, p) = self.state(&next.x);
-                let gap = half.image(z, &[p]).map_or(f64::INFINITY, |e| half.scales.distance(e, z));
-                if gap < 1e-7 * (1.0 + half.scales.norm(z)) {
+            // A branch of twice the period rejoins the one it came from at a doubling: its part
+            // of the longer period vanishes there and turns round (past it lies the same orbit
+            // shifted by half its period).
+            if let (Some(g), Some(h), Some(half)) = (next.half_gap, here.half_gap, &self.half) {
+                if g[0] * h[0] + g[1] * h[1] < 0.0 || g[0].hypot(g[1]) < 1e-9 {
+                    self.rejoined.set(Some(here.row.parameter));
                     return Ok((
-                        format!("rejoined the period-{} branch at {} = {p}", half.multiple, self.parameter.key),
+                        format!(
+                            "rejoined the period-{} branch at {} = {}",
+                            half.multiple, self.parameter.key, here.row.parameter
+                        ),
                         doublings,
                     ));
                 }
@@ -352,6 +370,17 @@ impl Follower<'_, '_> {
             h = h.min((2.0 * closest / self.units.d).max(0.2 * s.step_max));
         }
     }
+}
+
+/// Two events that are one: the same kind and breakpoint at one parameter value on one orbit
+/// (its amplitude tells an orbit from its copy shifted by whole periods, which is the same).
+fn same_event(a: &Event, b: &Event, span: f64) -> bool {
+    let (x, y) = (a.orbit.point.amplitude, b.orbit.point.amplitude);
+    a.kind == b.kind
+        && a.knot == b.knot
+        && a.orbit.point.period == b.orbit.point.period
+        && (a.parameter - b.parameter).abs() <= 1e-8 * span
+        && (x - y).abs() <= 1e-6 * x.abs().max(y.abs())
 }
 
 /// det(M + I): its sign changes where a multiplier crosses -1.
@@ -447,13 +476,26 @@ pub fn branch(
     let direction = (parameter.to - parameter.from).signum();
     let mut todo = vec![Seed { multiple: n, state: z, parameter: parameter.from, along: Along::Parameter(direction) }];
     let mut followed = 0;
+    let mut seeded: Vec<Event> = Vec::new();
     while let Some(seed) = todo.pop() {
+        if followed >= MAX_BRANCHES {
+            ends.push(format!("stopped after {MAX_BRANCHES} branches"));
+            break;
+        }
         let (multiple, p) = (seed.multiple, seed.parameter);
         let family = Family::new(model, &[&parameter.key], multiple);
         let units = Units::of(&family, &[parameter.span()]);
         let half = matches!(seed.along, Along::Across(_)).then(|| Family::new(model, &[&parameter.key], multiple / 2));
-        let follower =
-            Follower { family: &family, parameter, settings, units, knots: knots(model), index: followed, half };
+        let follower = Follower {
+            family: &family,
+            parameter,
+            settings,
+            units,
+            knots: knots(model),
+            index: followed,
+            half,
+            rejoined: std::cell::Cell::new(None),
+        };
         let x = Vector3::new(
             seed.state[0] / follower.units.d,
             seed.state[1] / follower.units.v,
@@ -461,15 +503,25 @@ pub fn branch(
         );
         let start = match seed.along {
             Along::Parameter(sign) => follower.correct(x, (&Vector3::new(0.0, 0.0, sign), &x), true),
-            Along::Across(t) => {
-                let predicted = x + t * settings.step;
-                follower.correct(predicted, (&t, &predicted), false)
-            }
+            // Off the doubling along its eigenvector, nearer where a small bubble needs it.
+            Along::Across(t) => [1.0, 0.25, 0.0625, 0.015625].into_iter().find_map(|f| {
+                let predicted = x + t * (f * settings.step);
+                let found = follower.correct(predicted, (&t, &predicted), false)?;
+                let (zs, ps) = follower.state(&found.0);
+                let half = Family::new(model, &[&parameter.key], multiple / 2);
+                let gap = half.image(zs, &[ps]).map(|e| half.scales.distance(e, zs)).unwrap_or(0.0);
+                (gap >= 1e-6).then_some(found)
+            }),
         };
-        let Some((x, tangent, m, _)) = start else {
+        let Some((x_start, mut tangent, m, _)) = start else {
             ends.push(format!("could not start the period-{multiple} branch at {} = {p}", parameter.key));
             continue;
         };
+        // Across a doubling the branch leads away from the orbit it came from.
+        if matches!(seed.along, Along::Across(_)) && tangent.dot(&(x_start - x)) < 0.0 {
+            tangent = -tangent;
+        }
+        let x = x_start;
         if let Some(half) = &follower.half {
             // The doubled orbit must not be the period-n one it came from.
             let (zs, ps) = follower.state(&x);
@@ -493,10 +545,20 @@ pub fn branch(
         }
         let (why, doublings) = follower.follow(first, &mut rows, &mut events, control, sink)?;
         let turned_back = why.starts_with(TURNED_BACK);
+        // The doubling it rejoined at leads onto this same branch: not followed again.
+        if let Some(at) = follower.rejoined.get() {
+            let near = |q: f64| (q - at).abs() <= 1e-3 * parameter.span();
+            todo.retain(|t| !(t.multiple == multiple && matches!(t.along, Along::Across(_)) && near(t.parameter)));
+        }
         ends.push(format!("period-{multiple} branch: {why}"));
         followed += 1;
-        if settings.follow_doubling && followed < 8 {
+        if settings.follow_doubling && multiple < MAX_DOUBLED_FROM {
             for pd in doublings {
+                // Each doubling once, whichever copy of the orbit it was found on.
+                if seeded.iter().any(|e| same_event(e, &pd, parameter.span())) {
+                    continue;
+                }
+                seeded.push(pd.clone());
                 let m = follower.family.map(pd.orbit.point.state, &[pd.parameter])?.1;
                 if let Some(v) = eigenvector(&m, -1.0) {
                     let (d, w) = (follower.units.d, follower.units.v);
@@ -526,6 +588,13 @@ pub fn branch(
     events.sort_by(|a, b| a.parameter.total_cmp(&b.parameter));
     Ok(Branch { key: parameter.key.clone(), rows, events, ends })
 }
+
+/// Branches followed at most (the first, the far end's, and those of twice the period).
+const MAX_BRANCHES: usize = 16;
+
+/// Doublings are followed from branches of shorter periods than this: a cascade toward chaos
+/// would go on for ever, its periods doubling.
+const MAX_DOUBLED_FROM: u32 = 4;
 
 /// How an end says the branch went back to where it began.
 const TURNED_BACK: &str = "turned back to where it started";
