@@ -208,3 +208,123 @@ fn the_doubled_branch_starts_at_a_period_doubling_and_matches_the_exact_period_t
         curve.bifurcations
     );
 }
+
+// Issue 17 and 21: Newton that finds the solvable points, at every scale; one-line failures.
+
+use backlash::exact::ExactFlow;
+use backlash::flow::Flow;
+use backlash::linalg::{eigenvalues, Mat2};
+use backlash::State;
+
+fn preset(name: &str) -> Model {
+    backlash::preset::load(name, None).unwrap().model
+}
+
+/// The exact periodic orbit over `periods` excitation periods next to z0 (Newton on the exact
+/// period map with its monodromy): its state at t = 0, its monodromy, its amplitude, and the
+/// closure |P(z0) - z0| of z0 itself, relative to the model's displacement scale.
+fn exact_orbit_near(model: &Model, z0: State, periods: u32) -> Option<(State, Mat2, f64, f64)> {
+    let flow = ExactFlow::new(model).ok()?;
+    let period = model.period() * periods as f64;
+    let scale = model.displacement_scale();
+    let gap = |z: State, end: State| (end[0] - z[0]).hypot((end[1] - z[1]) / model.omega) / scale;
+    let closure = gap(z0, flow.transition(0.0, z0, period).ok()?.0);
+    let mut z = z0;
+    let mut converged = false;
+    for _ in 0..40 {
+        let (end, m) = flow.transition(0.0, z, period).ok()?;
+        if gap(z, end) < 1e-12 {
+            converged = true;
+            break;
+        }
+        // (M - I) dz = z - P(z)
+        let (a, b, c, d) = (m[0][0] - 1.0, m[0][1], m[1][0], m[1][1] - 1.0);
+        let det = a * d - b * c;
+        let (r0, r1) = (z[0] - end[0], z[1] - end[1]);
+        z = [z[0] + (d * r0 - b * r1) / det, z[1] + (a * r1 - c * r0) / det];
+    }
+    if !converged {
+        return None;
+    }
+    let (_, monodromy) = flow.transition(0.0, z, period).ok()?;
+    let times: Vec<f64> = (0..4000).map(|i| period * i as f64 / 4000.0).collect();
+    let d: Vec<f64> = flow.run(0.0, z, period, &times, false).ok()?.samples.iter().map(|s| s[0]).collect();
+    let (max, min) = d.iter().fold((f64::MIN, f64::MAX), |(a, b), &x| (a.max(x), b.min(x)));
+    Some((z, monodromy, 0.5 * (max - min), closure))
+}
+
+fn radius(m: &Mat2) -> f64 {
+    let e = eigenvalues(m);
+    e[0][0].hypot(e[0][1])
+}
+
+fn scaled(model: &Model, lambda: f64) -> Model {
+    let mut m = model.clone();
+    m.drive_clearance *= lambda;
+    m.back_clearance *= lambda;
+    m.mean_force *= lambda;
+    m.harmonics.iter_mut().for_each(|h| h.amplitude *= lambda);
+    m.transmission_error.iter_mut().for_each(|e| e.amplitude *= lambda);
+    m.stages.iter_mut().for_each(|s| s.at *= lambda);
+    m
+}
+
+/// Harmonic balance at w on Kahraman & Singh at every scale: where the exact motion is chaotic
+/// (no guess from it), the unstable period-1 orbit that the exact flow has there.
+fn solvable_at_every_scale(omega: f64) {
+    let model = Model { omega, ..preset("kahraman_singh") };
+    let hbm = build_with("hbm", &[]).unwrap();
+    let base = hbm.steady(&model, &Start::default(), &Control::new()).unwrap();
+    for lambda in [1e-9, 1e6] {
+        let s = hbm.steady(&scaled(&model, lambda), &Start::default(), &Control::new()).unwrap();
+        for (a, b) in [
+            (s.amplitude, base.amplitude),
+            (s.mean, base.mean),
+            (s.harmonics[0].amplitude, base.harmonics[0].amplitude),
+        ] {
+            assert!((a / lambda - b).abs() < 1e-8 * base.amplitude, "w = {omega} at scale {lambda:e}: {a:e} vs {b:e}");
+        }
+        assert_eq!(s.stable, base.stable);
+    }
+    let (_, monodromy, amplitude, closure) =
+        exact_orbit_near(&model, base.final_state, 1).expect("an exact orbit next to it");
+    eprintln!(
+        "kahraman_singh w = {omega}: hbm amplitude {} (stable {:?}), exact orbit next to it {amplitude} (radius {}), closure {closure:.1e}",
+        base.amplitude,
+        base.stable,
+        radius(&monodromy)
+    );
+    assert!(closure < 1e-4, "w = {omega}: the exact flow from the orbit's state closes to {closure:e}");
+    assert!(
+        (amplitude - base.amplitude).abs() < 1e-4 * amplitude,
+        "w = {omega}: {} vs exact {amplitude}",
+        base.amplitude
+    );
+    assert_eq!(base.stable, Some(radius(&monodromy) < 1.0), "w = {omega}");
+}
+
+#[test]
+fn harmonic_balance_solves_kahraman_singh_at_1_3447() {
+    solvable_at_every_scale(1.3447);
+}
+
+#[test]
+fn harmonic_balance_gives_one_answer_at_every_scale_at_1_5() {
+    solvable_at_every_scale(1.5);
+}
+
+#[test]
+fn a_failure_says_solver_failed_and_harmonic_balance_once() {
+    // Undamped and linear at its resonance: no periodic orbit, so nothing to converge to.
+    let model = Model { damping: 0.0, ..preset("linear") };
+    let method = build_with("hbm", &[]).unwrap();
+    let request = SweepRequest { from: 1.0, to: 1.2, points: 10, directions: Directions::Up };
+    let sweep = frequency_response(method.as_ref(), &model, &request, [0.0, 0.0], &Control::new(), &|_| {});
+    let steady = method.steady(&Model { omega: 1.0, ..model.clone() }, &Start::default(), &Control::new());
+    for error in [sweep.unwrap_err(), steady.unwrap_err()] {
+        let text = error.to_string();
+        assert!(text.starts_with("solver failed: harmonic balance: no solution at w = 1"), "{text}");
+        assert_eq!(text.matches("solver failed").count(), 1, "{text}");
+        assert_eq!(text.matches("harmonic balance").count(), 1, "{text}");
+    }
+}

@@ -275,7 +275,7 @@ pub fn trace(
             let end = if omega > hi { hi } else { lo };
             let fraction = (end - first.omega) / (omega - first.omega);
             let guess = &first.x + (&x_new - &first.x) * fraction;
-            if let Ok((x_end, _)) = problem.balance.solve(guess, end, tolerance, newton) {
+            if let Ok((x_end, _)) = problem.balance.refine(guess, end, tolerance, newton) {
                 let last = BranchPoint { monodromy: (hooks.monodromy)(&x_end, end), omega: end, x: x_end };
                 if !hooks.stop.is_some_and(|stop| stop(&last)) {
                     (hooks.on_point)(&last);

@@ -4,6 +4,9 @@
 //! transform: the Fourier coefficients of fs'(d(t)) give every entry of dF/dx.
 
 pub mod continuation;
+mod newton;
+
+pub use newton::message;
 
 use crate::error::{Error, Result};
 use crate::fourier::Series;
@@ -26,6 +29,9 @@ pub struct Balance {
     reference: f64,
     /// fs compiled into its linear pieces.
     fs: Restoring,
+    /// fs(u) = u + offset in first contact on the drive and on the back side:
+    /// -(1 - alpha) b+ and (1 - alpha) b-.
+    contact_offsets: [f64; 2],
     /// (K/I) k(t) at each sample, and e(t) there: both depend on the sample's phase only.
     stiffness_at: Vec<f64>,
     shift_at: Vec<f64>,
@@ -93,6 +99,10 @@ impl Balance {
             stiffness: model.stiffness_per_inertia(),
             reference: model.displacement_scale(),
             fs: model.restoring_function(),
+            contact_offsets: [
+                -(1.0 - model.stiffness_ratio) * model.drive_clearance,
+                (1.0 - model.stiffness_ratio) * model.back_clearance,
+            ],
             // Sample i of one base period nu T is at excitation phase 2 pi nu i / N.
             stiffness_at: (0..samples)
                 .map(|i| {
@@ -219,35 +229,6 @@ impl Balance {
             dw[cos_index(k) + 1] = -2.0 * kk * kk * omega * b - self.damping * kk * a;
         }
         (r, Some((jac, dw)))
-    }
-
-    /// Newton on R(x, w) = 0 at fixed w; Err says why it failed.
-    pub fn solve(
-        &mut self,
-        mut x: DVector<f64>,
-        omega: f64,
-        tolerance: f64,
-        max_iterations: usize,
-    ) -> Result<(DVector<f64>, usize)> {
-        for iteration in 0..max_iterations {
-            let (r, jw) = self.evaluate(&x, omega, true);
-            let scale = self.residual_scale(&x);
-            if r.amax() <= tolerance * scale {
-                return Ok((x, iteration));
-            }
-            let (jac, _) = jw.expect("asked for the jacobian");
-            let step =
-                jac.lu().solve(&(-&r)).ok_or_else(|| Error::Solver(format!("singular Jacobian at w = {omega}")))?;
-            x += step;
-            if !x.iter().all(|v| v.is_finite()) {
-                return Err(Error::Solver(format!("Newton diverged at w = {omega}")));
-            }
-        }
-        let (r, _) = self.evaluate(&x, omega, false);
-        Err(Error::Solver(format!(
-            "Newton did not converge in {max_iterations} iterations at w = {omega} (residual {:.2e})",
-            r.amax()
-        )))
     }
 
     /// The unknowns as a series in time (base w / nu).

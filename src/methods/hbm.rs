@@ -9,7 +9,7 @@ use crate::control::Control;
 use crate::error::{Error, Result};
 use crate::fourier::Series;
 use crate::hbm::continuation::{trace, BranchPoint, ContinuationSettings, Course, Hooks, Located};
-use crate::hbm::Balance;
+use crate::hbm::{message, Balance};
 use crate::linalg::Mat2;
 use crate::model::{Model, State};
 use crate::response::{Bifurcation, BifurcationKind, Curve, Directions, FrequencyResponse, SweepPoint, SweepRequest};
@@ -156,6 +156,15 @@ fn merge_wiggles(located: Vec<Found>, tolerance: f64) -> Vec<Found> {
     out
 }
 
+/// A solver's error named as harmonic balance's, its kind's prefix once ("solver failed:
+/// harmonic balance: ..."); other errors say where they come from themselves.
+fn named(error: Error) -> Error {
+    match error {
+        Error::Solver(m) => Error::Solver(format!("harmonic balance: {m}")),
+        other => other,
+    }
+}
+
 /// The Fourier series of a measured orbit at base w / nu, from its samples.
 fn orbit_series(state: &SteadyState, nu: u32, harmonics: usize) -> Series {
     let d: Vec<f64> = state.orbit.states.iter().map(|z| z[0]).collect();
@@ -190,11 +199,52 @@ impl Hbm {
         super::monodromy_of(&here, series, self.nu)
     }
 
-    /// A first guess at w: the exact steady state reached from `initial`, in Fourier terms.
-    fn guess(&self, balance: &Balance, model: &Model, initial: State, control: &Control) -> Result<DVector<f64>> {
+    /// The solution at w from the exact steady state reached from `initial`: its Fourier
+    /// terms are the guess where that motion is periodic. Where it has no period (chaos) its
+    /// samples are one arbitrary stretch of it, different at every scale of the model by
+    /// rounding: the contact guess goes first there, that stretch only after it. With
+    /// `contact_first` (any orbit will do, as for a restart of the continuation) the contact
+    /// guess goes first always, and the exact motion is not asked for where it converges.
+    fn first_solution(
+        &self,
+        balance: &mut Balance,
+        model: &Model,
+        initial: State,
+        contact_first: bool,
+        control: &Control,
+    ) -> Result<(DVector<f64>, usize)> {
+        let (omega, tolerance, iterations) = (model.omega, self.tolerance, self.newton_iterations());
+        let mut from_contact = None;
+        if contact_first {
+            let contact = balance.contact_guess(omega);
+            match balance.refine(contact, omega, tolerance, iterations) {
+                Ok(found) => return Ok(found),
+                Err(e) => from_contact = Some(e),
+            }
+        }
         let exact = super::reference_method(model)?;
         let s = exact.steady(model, &Start { state: initial, ..Start::default() }, control)?;
-        Ok(balance.unknowns_from(&orbit_series(&s, self.nu, self.harmonics), model.omega))
+        let measured = balance.unknowns_from(&orbit_series(&s, self.nu, self.harmonics), omega);
+        if s.period.is_some() && from_contact.is_none() {
+            return balance.solve(measured, omega, tolerance, iterations);
+        }
+        let from_contact = match from_contact {
+            Some(e) => e,
+            None => {
+                let contact = balance.contact_guess(omega);
+                match balance.refine(contact, omega, tolerance, iterations) {
+                    Ok(found) => return Ok(found),
+                    Err(e) => e,
+                }
+            }
+        };
+        balance.refine(measured, omega, tolerance, iterations).map_err(|from_motion| {
+            Error::Solver(format!(
+                "no solution at w = {omega}: from the contact guess, {}; from the exact motion, {}",
+                message(&from_contact),
+                message(&from_motion)
+            ))
+        })
     }
 
     fn continuation(&self) -> ContinuationSettings {
@@ -302,7 +352,7 @@ impl Hbm {
             }
             let mut balance = doubled.balance(&here)?;
             let guess = balance.unknowns_from(&orbit_series(&s, doubled.nu, doubled.harmonics), omega);
-            let Ok((x0, _)) = balance.solve(guess, omega, self.tolerance, self.newton_iterations()) else { continue };
+            let Ok((x0, _)) = balance.refine(guess, omega, self.tolerance, self.newton_iterations()) else { continue };
             if odd_share(&balance.series(&x0, omega)) < 1e-3 {
                 continue;
             }
@@ -336,12 +386,20 @@ impl Hbm {
         Ok(None)
     }
 
+    /// The solution at model.omega from `start`; a solver's error says it is harmonic balance's.
     fn solution(&self, model: &Model, start: &Start, control: &Control) -> Result<(Balance, DVector<f64>, usize)> {
+        self.solution_here(model, start, control).map_err(named)
+    }
+
+    fn solution_here(&self, model: &Model, start: &Start, control: &Control) -> Result<(Balance, DVector<f64>, usize)> {
         let mut balance = self.balance(model)?;
         let guess = match (&start.warm, &start.hint) {
             (Some(w), _) if w.len() == balance.unknowns() => DVector::from_column_slice(w),
             (_, Some(h)) => balance.unknowns_from(h, model.omega),
-            _ => self.guess(&balance, model, start.state, control)?,
+            _ => {
+                let (x, iterations) = self.first_solution(&mut balance, model, start.state, false, control)?;
+                return Ok((balance, x, iterations));
+            }
         };
         let (x, iterations) = balance.solve(guess, model.omega, self.tolerance, self.newton_iterations())?;
         Ok((balance, x, iterations))
@@ -400,8 +458,7 @@ impl Method for Hbm {
             let omega0 = if upward { lo } else { hi };
             let here = Model { omega: omega0, ..model.clone() };
             let mut balance = self.balance(&here)?;
-            let guess = self.guess(&balance, &here, initial, control)?;
-            let (x0, _) = balance.solve(guess, omega0, self.tolerance, self.newton_iterations())?;
+            let (x0, _) = self.first_solution(&mut balance, &here, initial, false, control)?;
             let course = Course { start: omega0, upward, lo, hi };
             let (mut points, located) = self.branch(model, x0, course, control, sink, None)?;
             let mut located = merge_wiggles(located, 1e-3 * (hi - lo));
@@ -433,9 +490,6 @@ impl Method for Hbm {
                 .collect();
             Ok(FrequencyResponse { points, bifurcations })
         };
-        Some(run().map_err(|e| match e {
-            Error::Cancelled => Error::Cancelled,
-            other => Error::Solver(format!("harmonic balance: {other}")),
-        }))
+        Some(run().map_err(named))
     }
 }
