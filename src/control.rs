@@ -2,14 +2,17 @@
 
 use crate::error::{Error, Result};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
-use std::sync::Arc;
+use std::sync::{Arc, Mutex};
 
-/// A cancel flag and a progress counter; clones share them.
+/// A cancel flag, a progress counter and notes; clones share them.
 #[derive(Debug, Clone, Default)]
 pub struct Control {
     cancelled: Arc<AtomicBool>,
     done: Arc<AtomicUsize>,
     total: Arc<AtomicUsize>,
+    /// What a computation that did answer wants said beside its answer (a part of a range it
+    /// could not cover, and why), one line each.
+    notes: Arc<Mutex<Vec<String>>>,
 }
 
 impl Control {
@@ -42,6 +45,16 @@ impl Control {
 
     pub fn advance(&self, steps: usize) {
         self.done.fetch_add(steps, Ordering::Relaxed);
+    }
+
+    /// Adds a note to say beside the answer.
+    pub fn note(&self, text: impl Into<String>) {
+        self.notes.lock().unwrap_or_else(|e| e.into_inner()).push(text.into());
+    }
+
+    /// The notes so far, in the order they came.
+    pub fn notes(&self) -> Vec<String> {
+        self.notes.lock().unwrap_or_else(|e| e.into_inner()).clone()
     }
 
     /// (done, total) units of work.

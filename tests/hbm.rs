@@ -328,3 +328,122 @@ fn a_failure_says_solver_failed_and_harmonic_balance_once() {
         assert_eq!(text.matches("harmonic balance").count(), 1, "{text}");
     }
 }
+
+// Issue 17 and 21: a branch covers the range asked for, or says which part it leaves and why.
+
+use backlash::response::SweepPoint;
+
+fn sweep_with(model: &Model, from: f64, to: f64, options: &[(&str, &str)], control: &Control) -> FrequencyResponse {
+    let method = build_with("hbm", &opts(options)).unwrap();
+    let request = SweepRequest { from, to, points: 100, directions: Directions::Up };
+    frequency_response(method.as_ref(), model, &request, [0.0, 0.0], control, &|_| {}).unwrap()
+}
+
+/// The rows of `period` in order, and the pairs of neighbours that bracket `w`.
+fn crossings(points: &[SweepPoint], period: u32, w: f64) -> Vec<(SweepPoint, SweepPoint)> {
+    let rows: Vec<&SweepPoint> = points.iter().filter(|p| p.period == Some(period)).collect();
+    rows.windows(2)
+        .filter(|p| (p[0].omega - w) * (p[1].omega - w) <= 0.0 && p[0].omega != p[1].omega)
+        .map(|p| (p[0].clone(), p[1].clone()))
+        .collect()
+}
+
+/// A row's measure interpolated at w between two neighbours.
+fn at(pair: &(SweepPoint, SweepPoint), w: f64, measure: impl Fn(&SweepPoint) -> f64) -> f64 {
+    let (a, b) = pair;
+    let s = (w - a.omega) / (b.omega - a.omega);
+    measure(a) + s * (measure(b) - measure(a))
+}
+
+#[test]
+fn a_branch_that_turns_back_to_its_start_is_taken_up_from_the_far_end() {
+    // free_play from 0.3: the branch through the orbit there turns at a fold at w = 0.4586
+    // and runs back to 0.3; the range beyond is another branch, reached from the far end.
+    let (from, to) = (0.3, 0.7);
+    let control = Control::new();
+    let curve = sweep_with(&preset("free_play"), from, to, &[("subharmonics", "off")], &control);
+    assert!(control.notes().is_empty(), "{:?}", control.notes());
+    let mut w = from;
+    while w <= to {
+        assert!(!crossings(&curve.points, 1, w).is_empty(), "no period-1 branch through w = {w}");
+        w += 0.005;
+    }
+    // Beyond the fold, where the first branch never went, its stable stretch is the exact
+    // steady state that a sweep down from the far end finds.
+    let exact = build_with("exact", &[]).unwrap();
+    let request = SweepRequest { from: 0.46, to, points: 13, directions: Directions::Down };
+    let sweep =
+        frequency_response(exact.as_ref(), &preset("free_play"), &request, [0.0, 0.0], &control, &|_| {}).unwrap();
+    let (mut compared, mut worst) = (0, 0.0f64);
+    for e in sweep.points.iter().filter(|p| p.period == Some(1) && p.stable == Some(true)) {
+        let nearest = crossings(&curve.points, 1, e.omega)
+            .iter()
+            .filter(|p| p.0.stable == Some(true) && p.1.stable == Some(true))
+            .map(|p| at(p, e.omega, |r| r.amplitude))
+            .min_by(|a, b| (a - e.amplitude).abs().total_cmp(&(b - e.amplitude).abs()))
+            .unwrap_or_else(|| panic!("a stable branch through w = {}", e.omega));
+        assert!(
+            (nearest - e.amplitude).abs() < 5e-4 * e.amplitude,
+            "w = {}: branch {nearest} vs exact {}",
+            e.omega,
+            e.amplitude
+        );
+        worst = worst.max((nearest - e.amplitude).abs() / e.amplitude);
+        compared += 1;
+    }
+    eprintln!("free_play 0.46-0.7: {compared} stable exact points, branch within {worst:.1e} (relative)");
+    assert!(compared >= 10, "{compared} exact points compared");
+}
+
+#[test]
+fn a_branch_climbing_a_pole_ends_with_the_reason_and_the_rest_is_covered() {
+    // A rectangular mesh stiffness, parametrically excited: the periodic response has poles
+    // near w = 0.4781 and 0.5010, where a Floquet multiplier is +1.
+    let mut model = preset("linear");
+    for (key, value) in [("b", 0.075518), ("Fp", 0.222423), ("eps", 1.534193), ("r", 2.45045), ("z", 1.0)] {
+        model.set(key, value).unwrap();
+    }
+    let (from, to) = (0.244475, 0.603901);
+    let control = Control::new();
+    let curve = sweep_with(&model, from, to, &[("harmonics", "10")], &control);
+    let notes = control.notes();
+    assert_eq!(notes.len(), 2, "{notes:?}");
+    for (note, pole) in notes.iter().zip([0.4791, 0.5017]) {
+        assert!(note.contains("grows without bound"), "{note}");
+        // The gap it names is narrow and at the pole.
+        let numbers: Vec<f64> =
+            note.split(|c: char| !(c.is_ascii_digit() || c == '.')).filter_map(|s| s.parse().ok()).collect();
+        let (a, b) = (numbers[0], numbers[1]);
+        assert!(a < b && b - a < 1e-3 * (to - from) && (a - pole).abs() < 1e-3, "{note}");
+        // The exact flow has a real multiplier crossing +1 next to it: above 1 on one side
+        // (inside the parametric resonance), all inside the unit circle on the other. The
+        // model is linear in d, so its monodromy does not depend on the state.
+        let multipliers = |w: f64| {
+            let here = Model { omega: w, ..model.clone() };
+            eigenvalues(&ExactFlow::new(&here).unwrap().transition(0.0, [0.0, 0.0], here.period()).unwrap().1)
+        };
+        let (below, above) = (multipliers(a - 5e-3), multipliers(b + 5e-3));
+        eprintln!("pole gap [{a}, {b}]: exact multipliers {below:?} at w - 0.005, {above:?} at w + 0.005");
+        let (inside, outside) = if below[0][0].hypot(below[0][1]) > 1.0 { (below, above) } else { (above, below) };
+        assert!(inside[0][1] == 0.0 && inside[0][0] > 1.0, "near [{a}, {b}]: {inside:?}");
+        assert!(outside[0][0].hypot(outside[0][1]) < 1.0, "near [{a}, {b}]: {outside:?}");
+    }
+    let mut w = from;
+    while w <= to {
+        let in_gap = [0.4791, 0.5017].iter().any(|p| (w - p).abs() < 2e-3);
+        assert!(in_gap || !crossings(&curve.points, 1, w).is_empty(), "no branch through w = {w}");
+        w += 0.002;
+    }
+}
+
+#[test]
+fn the_command_line_says_what_a_sweep_left_uncovered() {
+    let args = "sweep --preset linear --set b=0.075518 --set Fp=0.222423 --set eps=1.534193 --set r=2.45045 --set z=1 \
+                --method hbm --opt harmonics=10 --from 0.47 --to 0.49";
+    let (code, out, err) = common::run_with_threads(&args.split_whitespace().collect::<Vec<_>>(), "1");
+    assert_eq!(code, 0, "{err}");
+    assert!(out.lines().count() > 50, "{out}");
+    let notes: Vec<&str> = err.lines().filter(|l| l.starts_with("note: harmonic balance: w from 0.479")).collect();
+    assert_eq!(notes.len(), 1, "{err}");
+    assert!(notes[0].contains("grows without bound"), "{err}");
+}

@@ -346,6 +346,7 @@ pub fn run(command: Command) -> Result<()> {
             let bar = Progress::start(&control, "sweep");
             let response = frequency_response(method.as_ref(), &preset.model, &request, initial, &control, &|_| {})?;
             bar.finish();
+            control.notes().iter().for_each(|n| eprintln!("note: {n}"));
             let figure = target.map(|t| (t, plot::results::sweep(method.name(), &response)));
             emit_and_plot(|| output::sweep(&response, a.format), &a.output, figure)
         }

@@ -110,8 +110,73 @@ pub struct Located {
 pub struct Hooks<'a> {
     pub monodromy: &'a dyn Fn(&DVector<f64>, f64) -> Option<Mat2>,
     pub on_point: &'a mut dyn FnMut(&BranchPoint),
-    /// Ends the branch before a point for which it holds (e.g. a sub-harmonic that vanished).
-    pub stop: Option<&'a dyn Fn(&BranchPoint) -> bool>,
+    /// Ends the branch before a new point (the second argument) for which it holds, given the
+    /// last point of the branch (the first): e.g. a sub-harmonic that vanished.
+    pub stop: Option<Stop<'a>>,
+}
+
+/// A test on the last point of a branch and the next that ends it before the next.
+pub type Stop<'a> = &'a dyn Fn(&BranchPoint, &BranchPoint) -> bool;
+
+/// A branch runs off to unbounded amplitude once its amplitude passes this many times the
+/// largest response damping allows ([`Balance::damped_amplification`] times the model's
+/// displacement scale or the first point's amplitude). With a constant mesh stiffness the
+/// energy balance bounds every periodic orbit below that (A1 <= I Fp / (C w)); with a varying
+/// one only a Floquet multiplier near +1 (the edge of a parametric resonance, where the
+/// periodic response has a pole in w) lets a branch climb so far.
+pub const UNBOUNDED: f64 = 10.0;
+
+/// A branch that moved less than STILL_DISTANCE (in the arc length of [`Metric`]) over
+/// STILL_POINTS points, or turned back STILL_REVERSALS steps in a row, has stopped moving.
+const STILL_POINTS: usize = 50;
+const STILL_DISTANCE: f64 = 1e-5;
+const STILL_REVERSALS: usize = 3;
+
+/// Why a branch ended.
+#[derive(Debug, Clone, PartialEq)]
+pub enum End {
+    /// It left the range: its last point lies on this edge (or, where the balance could not
+    /// be solved exactly there, just short of it).
+    Edge(f64),
+    /// The stop hook ended it.
+    Stopped,
+    /// The corrector failed at every step down to the smallest one, or the branch stopped
+    /// moving (see [`STILL_POINTS`]), after the point at w.
+    Stalled(f64),
+    /// It used its `max_points` by w.
+    MaxPoints { omega: f64, max_points: usize },
+    /// Its amplitude passed [`UNBOUNDED`] times the largest damped response: it climbs a pole
+    /// of the periodic response in w, with the spectral radius of the monodromy there.
+    Unbounded { omega: f64, amplitude: f64, radius: Option<f64> },
+}
+
+impl End {
+    /// Where the branch ended and why, in words; None where it ended as asked (on an edge,
+    /// or by the stop hook).
+    pub fn reason(&self) -> Option<String> {
+        match self {
+            End::Edge(_) | End::Stopped => None,
+            End::Stalled(omega) => Some(format!(
+                "the continuation stalled at w = {omega:.6} (no corrector converged down to the smallest step, or the branch went back and forth)"
+            )),
+            End::MaxPoints { omega, max_points } => Some(format!(
+                "the branch used its {max_points} points (max_points) by w = {omega:.6}; raise max_points or step_max"
+            )),
+            End::Unbounded { omega, amplitude, radius } => Some(format!(
+                "the response grows without bound at w = {omega:.6} (the branch climbs past amplitude {amplitude:.3e}, {UNBOUNDED} times the largest damped response{}: a Floquet multiplier at +1, as at the edge of a parametric resonance)",
+                radius.map(|r| format!(", spectral radius {r:.6}")).unwrap_or_default()
+            )),
+        }
+    }
+}
+
+/// A traced branch: its points in arc-length order, the bifurcations located on it, and why
+/// it ended.
+#[derive(Debug, Clone)]
+pub struct Trace {
+    pub points: Vec<BranchPoint>,
+    pub found: Vec<Located>,
+    pub end: End,
 }
 
 /// A point on the branch in scaled unknowns and its unit tangent.
@@ -214,7 +279,8 @@ fn correct(
     None
 }
 
-/// Follows the branch from x0 along `course`. Returns the points and the bifurcations located between them.
+/// Follows the branch from x0 along `course` until it leaves the range or ends otherwise
+/// (see [`End`]). Err only where it cannot start, or on cancel.
 pub fn trace(
     balance: &mut Balance,
     x0: DVector<f64>,
@@ -222,13 +288,14 @@ pub fn trace(
     settings: &ContinuationSettings,
     control: &Control,
     hooks: &mut Hooks,
-) -> Result<(Vec<BranchPoint>, Vec<Located>)> {
+) -> Result<Trace> {
     let Course { start: omega0, upward, lo, hi } = course;
     let span = hi - lo;
     let metric =
         Metric { x: balance.reference().max(x0.amax()), w: if span > 0.0 { span } else { omega0.abs().max(1e-300) } };
     let newton = settings.newton_iterations;
     let tolerance = settings.tolerance;
+    let bounded = UNBOUNDED * balance.reference().max(x0.amax());
     let mut problem = Scaled { balance, metric };
     let n = x0.len();
     let mut seed = DVector::zeros(n + 1);
@@ -245,29 +312,28 @@ pub fn trace(
     let mut found = Vec::new();
     if span <= 0.0 {
         // A range of one frequency is its one point.
-        return Ok((points, found));
+        return Ok(Trace { points, found, end: End::Edge(omega0) });
     }
     let mut step = settings.initial;
+    let mut checkpoint = state.y.clone();
+    let (mut previous, mut reversals): (Option<DVector<f64>>, usize) = (None, 0);
     control.set_total(1000);
-    loop {
+    let end = loop {
         control.check()?;
         if points.len() >= settings.max_points {
-            return Err(Error::Solver(format!(
-                "the branch used its {} points (max_points) by w = {:.6}, before reaching w = {}; raise max_points or step_max",
-                settings.max_points,
-                first.omega,
-                if upward { hi } else { lo }
-            )));
+            break End::MaxPoints { omega: first.omega, max_points: settings.max_points };
         }
         let predicted = &state.y + &state.tangent * step;
-        let Some((y_new, iterations)) = correct(&mut problem, &predicted, &state.tangent, settings) else {
+        let corrected = correct(&mut problem, &predicted, &state.tangent, settings);
+        let Some((y_new, t_new, iterations)) =
+            corrected.and_then(|(y, it)| tangent(&mut problem, &y, &state.tangent).ok().map(|t| (y, t, it)))
+        else {
             step *= settings.retry;
             if step < settings.min {
-                return Err(Error::Solver(format!("continuation stalled at w = {:.6}", first.omega)));
+                break End::Stalled(first.omega);
             }
             continue;
         };
-        let t_new = tangent(&mut problem, &y_new, &state.tangent)?;
         let (x_new, omega) = problem.unscale(&y_new);
         if omega < lo || omega > hi {
             // Past the end of the range: the branch ends exactly on it, at fixed w, from
@@ -277,12 +343,13 @@ pub fn trace(
             let guess = &first.x + (&x_new - &first.x) * fraction;
             if let Ok((x_end, _)) = problem.balance.refine(guess, end, tolerance, newton) {
                 let last = BranchPoint { monodromy: (hooks.monodromy)(&x_end, end), omega: end, x: x_end };
-                if !hooks.stop.is_some_and(|stop| stop(&last)) {
-                    (hooks.on_point)(&last);
-                    points.push(last);
+                if hooks.stop.is_some_and(|stop| stop(&first, &last)) {
+                    break End::Stopped;
                 }
+                (hooks.on_point)(&last);
+                points.push(last);
             }
-            break;
+            break End::Edge(end);
         }
         let point = point_at(&problem, &y_new);
         // Folds: the w-component of the tangent turns.
@@ -309,19 +376,45 @@ pub fn trace(
         } else {
             step
         };
+        // A branch that goes back and forth (at a corner of the piecewise-smooth branch
+        // sharper than a right angle the corrector lands behind the corner at every other
+        // step), or moves on only by the smallest steps, has stopped moving.
+        let secant = &y_new - &state.y;
+        reversals =
+            if previous.as_ref().is_some_and(|p: &DVector<f64>| p.dot(&secant) < 0.0) { reversals + 1 } else { 0 };
+        if reversals >= STILL_REVERSALS {
+            break End::Stalled(first.omega);
+        }
+        previous = Some(secant);
+        if points.len() % STILL_POINTS == 0 {
+            if (&y_new - &checkpoint).norm() < STILL_DISTANCE {
+                break End::Stalled(first.omega);
+            }
+            checkpoint = y_new.clone();
+        }
         state = State { y: y_new, tangent: t_new };
         // The response grew: measure x in its new amplitude, tangent along the same way.
         let amplitude = point.x.amax();
+        if amplitude > bounded * problem.balance.damped_amplification(point.omega) {
+            // Far past every damped response: a pole in w, which arc length in units of the
+            // amplitude would climb a fixed share at a time for ever.
+            let radius = point.monodromy.map(|m| spectral_radius(&m));
+            break End::Unbounded { omega: point.omega, amplitude, radius };
+        }
         if amplitude > problem.metric.x {
             let ratio = problem.metric.x / amplitude;
             problem.metric.x = amplitude;
+            previous = None;
             let mut previous = state.tangent.clone();
             previous.rows_mut(0, n).scale_mut(ratio);
             let y = problem.scale(&point.x, point.omega);
-            state = State { tangent: tangent(&mut problem, &y, &previous.normalize())?, y };
+            let Ok(t) = tangent(&mut problem, &y, &previous.normalize()) else {
+                break End::Stalled(first.omega);
+            };
+            state = State { tangent: t, y };
         }
-        if hooks.stop.is_some_and(|stop| stop(&point)) {
-            break;
+        if hooks.stop.is_some_and(|stop| stop(&first, &point)) {
+            break End::Stopped;
         }
         (hooks.on_point)(&point);
         let covered = if upward { omega - lo } else { hi - omega };
@@ -330,8 +423,8 @@ pub fn trace(
         control.advance(now.saturating_sub(done));
         first = point.clone();
         points.push(point);
-    }
-    Ok((points, found))
+    };
+    Ok(Trace { points, found, end })
 }
 
 /// Bisection on the step from `state` for the first place where `crossed` holds.

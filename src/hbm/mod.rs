@@ -4,6 +4,7 @@
 //! transform: the Fourier coefficients of fs'(d(t)) give every entry of dF/dx.
 
 pub mod continuation;
+pub mod coverage;
 mod newton;
 
 pub use newton::message;
@@ -139,6 +140,16 @@ impl Balance {
     /// The model's displacement scale, the unit of x along a branch.
     pub fn reference(&self) -> f64 {
         self.reference
+    }
+
+    /// How far damping lets a linear resonance near w amplify the static response:
+    /// (K/I) / ((C/I) w), at least 1; 1 without damping, where nothing bounds a resonance.
+    pub fn damped_amplification(&self, omega: f64) -> f64 {
+        if self.damping > 0.0 && omega > 0.0 {
+            (self.stiffness / (self.damping * omega)).max(1.0)
+        } else {
+            1.0
+        }
     }
 
     /// d at the N samples of one base period.

@@ -8,7 +8,8 @@ use super::{Capabilities, Method, MethodInfo, SeriesTrajectory, Trajectory};
 use crate::control::Control;
 use crate::error::{Error, Result};
 use crate::fourier::Series;
-use crate::hbm::continuation::{trace, BranchPoint, ContinuationSettings, Course, Hooks, Located};
+use crate::hbm::continuation::{trace, BranchPoint, ContinuationSettings, Course, End, Hooks, Stop};
+use crate::hbm::coverage::{interval, merge_wiggles, odd_share, uncovered, Doubled, Found, Traced};
 use crate::hbm::{message, Balance};
 use crate::linalg::Mat2;
 use crate::model::{Model, State};
@@ -122,40 +123,6 @@ struct Hbm {
     max_points: usize,
 }
 
-/// A located bifurcation with its orbit.
-#[derive(Clone)]
-struct Found {
-    located: Located,
-    series: Series,
-}
-
-/// Folds closer than `tolerance` in w along the branch are one turn and its truncation wiggles
-/// (a non-smooth force makes the truncated branch zigzag by ~1e-4 near a fold): an odd run is
-/// one fold (its middle one), an even run none.
-fn merge_wiggles(located: Vec<Found>, tolerance: f64) -> Vec<Found> {
-    let mut out: Vec<Found> = Vec::new();
-    let mut run: Vec<Found> = Vec::new();
-    let flush = |run: &mut Vec<Found>, out: &mut Vec<Found>| {
-        if run.len() % 2 == 1 {
-            out.push(run.swap_remove(run.len() / 2));
-        }
-        run.clear();
-    };
-    for l in located {
-        if l.located.kind != BifurcationKind::Fold {
-            flush(&mut run, &mut out);
-            out.push(l);
-            continue;
-        }
-        if run.last().is_some_and(|last| (last.located.point.omega - l.located.point.omega).abs() > tolerance) {
-            flush(&mut run, &mut out);
-        }
-        run.push(l);
-    }
-    flush(&mut run, &mut out);
-    out
-}
-
 /// A solver's error named as harmonic balance's, its kind's prefix once ("solver failed:
 /// harmonic balance: ..."); other errors say where they come from themselves.
 fn named(error: Error) -> Error {
@@ -186,6 +153,12 @@ fn orbit_series(state: &SteadyState, nu: u32, harmonics: usize) -> Series {
     series
 }
 
+/// Restarts of the continuation at most, to cover what the first branch left of the range.
+const RESTARTS: usize = 4;
+/// Gaps narrower than this share of the range are said, not restarted in; gaps between two
+/// branches climbing poles, narrower than POLE_GAP (one pole climbed from both sides).
+const RESTART_GAP: f64 = 1e-3;
+const POLE_GAP: f64 = 1e-2;
 impl Hbm {
     fn balance(&self, model: &Model) -> Result<Balance> {
         let samples = if self.samples == 0 { 8 * self.harmonics } else { self.samples };
@@ -263,7 +236,8 @@ impl Hbm {
         ContinuationSettings::defaults().newton_iterations
     }
 
-    /// Traces one branch from x0 along `course`, streaming its rows; `stop` may end it early.
+    /// Traces one branch from x0 along `course`, streaming its rows; `stop` (given the last
+    /// orbit and the next) may end it early.
     fn branch(
         &self,
         model: &Model,
@@ -271,14 +245,16 @@ impl Hbm {
         course: Course,
         control: &Control,
         sink: &(dyn Fn(&SweepPoint) + Sync),
-        stop: Option<&dyn Fn(&Series) -> bool>,
-    ) -> Result<(Vec<SweepPoint>, Vec<Found>)> {
+        stop: Option<Stop>,
+    ) -> Result<Traced> {
         let here = Model { omega: course.start, ..model.clone() };
         let mut balance = self.balance(&here)?;
         let shared = self.balance(&here)?;
         let monodromy = |x: &DVector<f64>, omega: f64| self.monodromy(model, &shared.series(x, omega));
-        let mut points = Vec::new();
+        let mut rows = Vec::new();
+        let mut path = Vec::new();
         let mut on_point = |p: &BranchPoint| {
+            path.push((p.omega, p.x.clone()));
             let row = SweepPoint::from_series(
                 model,
                 &shared.series(&p.x, p.omega),
@@ -288,17 +264,56 @@ impl Hbm {
                 p.stability(model.damping == 0.0),
             );
             sink(&row);
-            points.push(row);
+            rows.push(row);
         };
-        let ends = |p: &BranchPoint| stop.is_some_and(|stop| stop(&shared.series(&p.x, p.omega)));
-        let mut hooks = Hooks { monodromy: &monodromy, on_point: &mut on_point, stop: Some(&ends) };
+        let mut hooks = Hooks { monodromy: &monodromy, on_point: &mut on_point, stop };
         let settings = self.continuation();
-        let (_, located) = trace(&mut balance, x0, course, &settings, control, &mut hooks)?;
-        let found = located
+        let traced = trace(&mut balance, x0, course, &settings, control, &mut hooks)?;
+        let found = traced
+            .found
             .into_iter()
             .map(|l| Found { series: shared.series(&l.point.x, l.point.omega), located: l })
             .collect();
-        Ok((points, found))
+        Ok(Traced { rows, path, found, ends: vec![traced.end] })
+    }
+
+    /// A branch of the excitation period through the orbit at `omega` that the exact solver
+    /// settles on from `initial`, traced from there towards increasing w when `upward` (both
+    /// ways when None, the rows then in one arc from its low end). A `restart` of the
+    /// continuation starts from any orbit there (the contact guess first) and ends where
+    /// `restart` holds (on an earlier branch).
+    #[allow(clippy::too_many_arguments)]
+    fn branch_from(
+        &self,
+        model: &Model,
+        omega: f64,
+        upward: Option<bool>,
+        (lo, hi): (f64, f64),
+        initial: State,
+        control: &Control,
+        sink: &(dyn Fn(&SweepPoint) + Sync),
+        restart: Option<Stop>,
+    ) -> Result<Traced> {
+        let here = Model { omega, ..model.clone() };
+        let mut balance = self.balance(&here)?;
+        let (x0, _) = self.first_solution(&mut balance, &here, initial, restart.is_some(), control)?;
+        let stop = restart;
+        let course = |upward: bool| Course { start: omega, upward, lo, hi };
+        match upward {
+            Some(upward) => self.branch(model, x0, course(upward), control, sink, stop),
+            None => {
+                let quiet = |_: &SweepPoint| {};
+                let mut down = self.branch(model, x0.clone(), course(false), control, &quiet, stop)?;
+                let up = self.branch(model, x0, course(true), control, &quiet, stop)?;
+                down.reverse();
+                down.rows.extend(up.rows.into_iter().skip(1));
+                down.path.extend(up.path.into_iter().skip(1));
+                down.found.extend(up.found);
+                down.ends.extend(up.ends);
+                down.rows.iter().for_each(sink);
+                Ok(down)
+            }
+        }
     }
 
     /// The branch of twice the period born at a period doubling: the exact solver settles on
@@ -311,7 +326,7 @@ impl Hbm {
         (lo, hi): (f64, f64),
         control: &Control,
         sink: &(dyn Fn(&SweepPoint) + Sync),
-    ) -> Result<Option<(Vec<SweepPoint>, Vec<Found>)>> {
+    ) -> Result<Option<Doubled>> {
         // Sub-harmonic windows are narrow: small steps on the doubled branch.
         let span = hi - lo;
         let doubled = Hbm {
@@ -327,18 +342,6 @@ impl Hbm {
         let z = pd.series.state(0.0);
         let nudge = 1e-3 * (z[0].abs() + model.displacement_scale());
         let exact = super::reference_method(model)?;
-        // Sub-harmonic part: the odd harmonics of w / (2 nu).
-        let odd_share = |s: &Series| {
-            let (mut odd, mut all) = (0.0, 0.0);
-            for ((&k, a), b) in s.orders.iter().zip(&s.sine).zip(&s.cosine) {
-                let e = a * a + b * b;
-                all += e;
-                if k % 2 == 1 {
-                    odd += e;
-                }
-            }
-            (odd / all.max(1e-300)).sqrt()
-        };
         for side in [1.0, -1.0] {
             let omega = pd.located.point.omega + side * 1e-3 * (hi - lo);
             if omega <= lo || omega >= hi {
@@ -358,21 +361,28 @@ impl Hbm {
             }
             // Stop before the pitchfork at the far doubling: past it the path runs onto the same
             // orbit shifted by one period (odd harmonics negated).
-            let stop = |s: &Series| odd_share(s) < 1e-2;
+            let stop = |_: &BranchPoint, b: &BranchPoint| odd_share(&balance.series(&b.x, b.omega)) < 1e-2;
             let quiet = |_: &SweepPoint| {};
             let down_course = Course { start: omega, upward: false, lo, hi };
-            let (mut rows, mut found) = doubled.branch(model, x0.clone(), down_course, control, &quiet, Some(&stop))?;
-            let (up, more) = doubled.branch(
-                model,
-                x0,
-                Course { start: omega, upward: true, lo, hi },
-                control,
-                &quiet,
-                Some(&stop),
-            )?;
+            let down = doubled.branch(model, x0.clone(), down_course, control, &quiet, Some(&stop))?;
+            let up_course = Course { start: omega, upward: true, lo, hi };
+            let up = doubled.branch(model, x0, up_course, control, &quiet, Some(&stop))?;
+            let ends: Vec<String> = down
+                .ends
+                .iter()
+                .chain(&up.ends)
+                .filter_map(End::reason)
+                .map(|r| {
+                    format!(
+                        "the branch of twice the period from the period doubling at w = {:.6} ends early: {r}",
+                        pd.located.point.omega
+                    )
+                })
+                .collect();
+            let (mut rows, mut found) = (down.rows, down.found);
             rows.reverse();
-            rows.extend(up.into_iter().skip(1));
-            found.extend(more);
+            rows.extend(up.rows.into_iter().skip(1));
+            found.extend(up.found);
             rows.iter().for_each(sink);
             // A turn at a doubling is that pitchfork, not a fold.
             let near_doubling = |f: &Found| {
@@ -381,9 +391,105 @@ impl Hbm {
                         || rows.last().is_some_and(|r| (r.omega - f.located.point.omega).abs() < 2e-3 * span))
             };
             found.retain(|f| !near_doubling(f));
-            return Ok(Some((rows, found)));
+            return Ok(Some(Doubled { rows, found, notes: ends }));
         }
         Ok(None)
+    }
+
+    /// Branches of the excitation period that cover [lo, hi]: the first from the low end
+    /// (the high end unless `upward`) through the orbit the exact solver settles on from
+    /// `initial`; where it turns back to its start or ends short of the far end, restarts
+    /// from the far end or inside what is left, each ending where it meets an earlier branch.
+    /// With them, a note for every part of the range still uncovered, saying why.
+    fn cover(
+        &self,
+        model: &Model,
+        (lo, hi): (f64, f64),
+        upward: bool,
+        initial: State,
+        control: &Control,
+        sink: &(dyn Fn(&SweepPoint) + Sync),
+    ) -> Result<(Vec<Traced>, Vec<String>)> {
+        let span = hi - lo;
+        let reference = model.displacement_scale();
+        let start = if upward { lo } else { hi };
+        let mut branches =
+            vec![self.branch_from(model, start, Some(upward), (lo, hi), initial, control, sink, None)?];
+        let mut failed: Vec<((f64, f64), String)> = Vec::new();
+        // What ended a branch inside the gap (a, b) (an end's own w lies past its last row).
+        let ends_in = |branches: &[Traced], (a, b): (f64, f64)| -> Vec<End> {
+            let inside = |w: f64| w >= a - 1e-9 * span && w <= b + 1e-9 * span;
+            branches
+                .iter()
+                .flat_map(|t| &t.ends)
+                .filter(|e| match e {
+                    End::Stalled(w) | End::MaxPoints { omega: w, .. } | End::Unbounded { omega: w, .. } => inside(*w),
+                    _ => false,
+                })
+                .cloned()
+                .collect()
+        };
+        // A gap between two climbs of one pole is the pole itself: no restart there unless it
+        // is wide (two poles).
+        let worth = |branches: &[Traced], (a, b): (f64, f64)| {
+            let ends = ends_in(branches, (a, b));
+            let pole = ends.len() >= 2 && ends.iter().all(|e| matches!(e, End::Unbounded { .. }));
+            b - a > if pole { POLE_GAP } else { RESTART_GAP } * span
+        };
+        for _ in 0..RESTARTS {
+            let covered: Vec<(f64, f64)> = branches.iter().map(Traced::covers).collect();
+            let Some(gap) = uncovered(lo, hi, &covered)
+                .into_iter()
+                .find(|&g| worth(&branches, g) && !failed.iter().any(|(f, _)| *f == g))
+            else {
+                break;
+            };
+            let (omega, way) = if gap.1 >= hi {
+                (hi, Some(false))
+            } else if gap.0 <= lo {
+                (lo, Some(true))
+            } else {
+                (0.5 * (gap.0 + gap.1), None)
+            };
+            let earlier = &branches;
+            let on_earlier = |_: &BranchPoint, p: &BranchPoint| {
+                let unit = reference.max(p.x.amax());
+                earlier.iter().any(|b| b.holds(p.omega, &p.x, span, unit))
+            };
+            let quiet = |_: &SweepPoint| {};
+            match self.branch_from(model, omega, way, (lo, hi), initial, control, &quiet, Some(&on_earlier)) {
+                Ok(mut next) => {
+                    // Rows in one line with the previous branch where they can: its end
+                    // nearer in w first.
+                    let last = branches.last().and_then(|b| b.rows.last()).map_or(omega, |r| r.omega);
+                    let edge = |r: Option<&SweepPoint>| r.map_or(omega, |r| r.omega);
+                    if (edge(next.rows.last()) - last).abs() < (edge(next.rows.first()) - last).abs() {
+                        next.reverse();
+                    }
+                    next.rows.iter().for_each(sink);
+                    branches.push(next);
+                }
+                Err(Error::Cancelled) => return Err(Error::Cancelled),
+                Err(e) => failed.push((gap, format!("no branch could start at w = {omega:.6} ({})", message(&e)))),
+            }
+        }
+        let covered: Vec<(f64, f64)> = branches.iter().map(Traced::covers).collect();
+        let notes = uncovered(lo, hi, &covered)
+            .into_iter()
+            .map(|(a, b)| {
+                let mut why: Vec<String> = ends_in(&branches, (a, b)).iter().filter_map(End::reason).collect();
+                why.extend(failed.iter().filter(|(g, _)| g.0 < b && g.1 > a).map(|(_, m)| m.clone()));
+                if why.is_empty() {
+                    why.push(if worth(&branches, (a, b)) {
+                        format!("no branch reaches into it within {RESTARTS} restarts")
+                    } else {
+                        "no branch reaches into it, and it is narrower than a restart is worth".into()
+                    });
+                }
+                format!("w from {} not covered: {}", interval(a, b), why.join("; "))
+            })
+            .collect();
+        Ok((branches, notes))
     }
 
     /// The solution at model.omega from `start`; a solver's error says it is harmonic balance's.
@@ -454,30 +560,34 @@ impl Method for Hbm {
         }
         let run = || -> Result<FrequencyResponse> {
             let (lo, hi) = (request.from.min(request.to), request.from.max(request.to));
+            let span = hi - lo;
             let upward = request.directions != Directions::Down;
-            let omega0 = if upward { lo } else { hi };
-            let here = Model { omega: omega0, ..model.clone() };
-            let mut balance = self.balance(&here)?;
-            let (x0, _) = self.first_solution(&mut balance, &here, initial, false, control)?;
-            let course = Course { start: omega0, upward, lo, hi };
-            let (mut points, located) = self.branch(model, x0, course, control, sink, None)?;
-            let mut located = merge_wiggles(located, 1e-3 * (hi - lo));
+            let (branches, mut notes) = self.cover(model, (lo, hi), upward, initial, control, sink)?;
+            let mut points: Vec<SweepPoint> = Vec::new();
+            let mut located: Vec<Found> = Vec::new();
+            for t in branches {
+                points.extend(t.rows);
+                located.extend(merge_wiggles(t.found, 1e-3 * span));
+            }
             if self.subharmonics {
                 let doublings: Vec<Found> =
                     located.iter().filter(|l| l.located.kind == BifurcationKind::PeriodDoubling).cloned().collect();
                 let mut covered: Vec<(f64, f64)> = Vec::new();
                 for pd in doublings {
                     let w = pd.located.point.omega;
-                    if covered.iter().any(|(a, b)| w >= a - 1e-3 * (hi - lo) && w <= b + 1e-3 * (hi - lo)) {
+                    if covered.iter().any(|(a, b)| w >= a - 1e-3 * span && w <= b + 1e-3 * span) {
                         continue;
                     }
-                    if let Some((rows, found)) = self.doubled_branch(model, &pd, (lo, hi), control, sink)? {
+                    if let Some(Doubled { rows, found, notes: ends }) =
+                        self.doubled_branch(model, &pd, (lo, hi), control, sink)?
+                    {
                         let (a, b) = rows
                             .iter()
                             .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), r| (a.min(r.omega), b.max(r.omega)));
                         covered.push((a, b));
                         points.extend(rows);
-                        located.extend(merge_wiggles(found, 1e-3 * (hi - lo)));
+                        located.extend(merge_wiggles(found, 1e-3 * span));
+                        notes.extend(ends);
                     }
                 }
             }
@@ -488,6 +598,7 @@ impl Method for Hbm {
                     Bifurcation { kind: l.located.kind, omega: l.located.point.omega, amplitude: 0.5 * (max - min) }
                 })
                 .collect();
+            notes.into_iter().for_each(|n| control.note(format!("harmonic balance: {n}")));
             Ok(FrequencyResponse { points, bifurcations })
         };
         Some(run().map_err(named))
