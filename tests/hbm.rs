@@ -447,3 +447,63 @@ fn the_command_line_says_what_a_sweep_left_uncovered() {
     assert_eq!(notes.len(), 1, "{err}");
     assert!(notes[0].contains("grows without bound"), "{err}");
 }
+
+// Issue 17: a branch of twice the period once, bifurcations once.
+
+use std::sync::OnceLock;
+
+/// Kahraman & Singh at 0.65-1.9 with 10 harmonics: the branch of twice the period born at
+/// w = 0.70 runs to the period doubling at w = 1.82 and used to come back along its shift by
+/// one excitation period.
+fn kahraman_singh_doubled() -> &'static FrequencyResponse {
+    static CURVE: OnceLock<FrequencyResponse> = OnceLock::new();
+    CURVE.get_or_init(|| sweep_with(&preset("kahraman_singh"), 0.65, 1.9, &[("harmonics", "10")], &Control::new()))
+}
+
+#[test]
+fn a_branch_of_twice_the_period_is_traced_once() {
+    let curve = kahraman_singh_doubled();
+    for w in [1.0, 1.2, 1.5, 1.7] {
+        let passes = crossings(&curve.points, 2, w);
+        assert!(!passes.is_empty(), "a period-2 branch through w = {w}");
+        // Its shift by one period has the same amplitude, mean and h1: two passes alike in
+        // all three are the same orbits twice.
+        for (i, a) in passes.iter().enumerate() {
+            for b in &passes[..i] {
+                let alike = [|p: &SweepPoint| p.amplitude, |p: &SweepPoint| p.mean, |p: &SweepPoint| p.h1]
+                    .iter()
+                    .all(|m| (at(a, w, m) - at(b, w, m)).abs() < 1e-4 * at(a, w, |p| p.amplitude));
+                assert!(!alike, "w = {w}: the period-2 branch passes twice at amplitude {}", at(a, w, |p| p.amplitude));
+            }
+        }
+    }
+    // The stable part next to the period doubling at 1.82 is the exact period-2 orbit.
+    let model = preset("kahraman_singh");
+    let pass =
+        crossings(&curve.points, 2, 1.78).into_iter().find(|p| p.0.stable == Some(true)).expect("stable at 1.78");
+    let e = build_with("exact", &[])
+        .unwrap()
+        .steady(&Model { omega: 1.78, ..model }, &Start::default(), &Control::new())
+        .unwrap();
+    assert_eq!(e.period, Some(2));
+    let a = at(&pass, 1.78, |p| p.amplitude);
+    eprintln!("kahraman_singh period 2 at w = 1.78: branch {a} vs exact {} (H = 10)", e.amplitude);
+    assert!((a - e.amplitude).abs() < 2e-3 * e.amplitude, "branch {a} vs exact {}", e.amplitude);
+}
+
+#[test]
+fn bifurcations_are_listed_once_each() {
+    let curve = kahraman_singh_doubled();
+    let b = &curve.bifurcations;
+    for (i, x) in b.iter().enumerate() {
+        for y in &b[..i] {
+            let same = x.kind == y.kind
+                && (x.omega - y.omega).abs() < 1e-4
+                && (x.amplitude - y.amplitude).abs() < 1e-3 * x.amplitude;
+            assert!(!same, "listed twice: {x:?} and {y:?}");
+        }
+    }
+    // The turn of the doubled branch near w = 0.786 (Kahraman & Singh's fold) is still there.
+    let folds = b.iter().filter(|x| x.kind == BifurcationKind::Fold && (x.omega - 0.786).abs() < 0.01).count();
+    assert_eq!(folds, 1, "{b:?}");
+}

@@ -1,10 +1,11 @@
 //! Branches as the continuation leaves them: what they cover of a range of w and what they
-//! leave out, whether a point lies on one already, and the sub-harmonic part of an orbit of
-//! twice the period.
+//! leave out, whether a point lies on one already, their bifurcations once each, and the
+//! sub-harmonic part of an orbit of twice the period (how a doubled branch is told from its
+//! shift by one excitation period).
 
 use super::continuation::{End, Located};
 use crate::fourier::Series;
-use crate::response::{BifurcationKind, SweepPoint};
+use crate::response::{Bifurcation, BifurcationKind, SweepPoint};
 use nalgebra::DVector;
 
 /// A located bifurcation with its orbit.
@@ -65,6 +66,24 @@ pub struct Doubled {
     pub rows: Vec<SweepPoint>,
     pub found: Vec<Found>,
     pub notes: Vec<String>,
+}
+
+/// Bifurcations once each: the same kind at the same w and amplitude (to a share `close`
+/// of the range and of the amplitude) found twice, on two branches or on the two halves of a
+/// symmetric one, is one.
+pub fn once_each(all: Vec<Bifurcation>, span: f64, scale: f64, close: f64) -> Vec<Bifurcation> {
+    let mut out: Vec<Bifurcation> = Vec::new();
+    for b in all {
+        let seen = out.iter().any(|o| {
+            o.kind == b.kind
+                && (o.omega - b.omega).abs() <= close * span
+                && (o.amplitude - b.amplitude).abs() <= close * (o.amplitude.abs().max(b.amplitude.abs()) + scale)
+        });
+        if !seen {
+            out.push(b);
+        }
+    }
+    out
 }
 
 /// Folds closer than `tolerance` in w along the branch are one turn and its truncation wiggles
@@ -144,6 +163,15 @@ pub fn odd_share(series: &Series) -> f64 {
     (odd / all.max(1e-300)).sqrt()
 }
 
+/// Whether the sub-harmonic part turned over between two neighbouring points of a doubled
+/// branch: it passed through zero, where the branch meets the orbit of the excitation period
+/// (a period doubling, a pitchfork in these unknowns). Past it the path runs on along the
+/// same orbits shifted by one excitation period.
+pub fn odd_part_reversed(previous: &Series, next: &Series) -> bool {
+    let (a, b) = (odd_part(previous), odd_part(next));
+    a.iter().zip(&b).map(|(x, y)| x * y).sum::<f64>() <= 0.0
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -156,5 +184,21 @@ mod tests {
         assert_eq!(uncovered(0.0, 1.0, &[(0.2, 0.5), (0.3, 1.0)]), vec![(0.0, 0.2)]);
         assert_eq!(uncovered(0.0, 1.0, &[(f64::INFINITY, f64::NEG_INFINITY), (0.5, 1.0)]), vec![(0.0, 0.5)]);
         assert_eq!(uncovered(0.0, 1.0, &[]), vec![(0.0, 1.0)]);
+    }
+
+    #[test]
+    fn a_shift_by_one_period_reverses_the_odd_part() {
+        let s = Series {
+            base: 0.5,
+            mean: 0.1,
+            orders: vec![1, 2, 3],
+            sine: vec![0.3, 0.2, 0.1],
+            cosine: vec![0.1, 0.0, -0.2],
+        };
+        // t -> t + T (T = 2 pi / w, half the base period): odd orders change sign.
+        let shifted = Series { sine: vec![-0.3, 0.2, -0.1], cosine: vec![-0.1, 0.0, 0.2], ..s.clone() };
+        assert!(odd_part_reversed(&s, &shifted));
+        assert!(!odd_part_reversed(&s, &s));
+        assert!((odd_share(&s) - odd_share(&shifted)).abs() < 1e-15);
     }
 }

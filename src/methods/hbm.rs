@@ -9,7 +9,9 @@ use crate::control::Control;
 use crate::error::{Error, Result};
 use crate::fourier::Series;
 use crate::hbm::continuation::{trace, BranchPoint, ContinuationSettings, Course, End, Hooks, Stop};
-use crate::hbm::coverage::{interval, merge_wiggles, odd_share, uncovered, Doubled, Found, Traced};
+use crate::hbm::coverage::{
+    interval, merge_wiggles, odd_part_reversed, odd_share, once_each, uncovered, Doubled, Found, Traced,
+};
 use crate::hbm::{message, Balance};
 use crate::linalg::Mat2;
 use crate::model::{Model, State};
@@ -356,12 +358,18 @@ impl Hbm {
             let mut balance = doubled.balance(&here)?;
             let guess = balance.unknowns_from(&orbit_series(&s, doubled.nu, doubled.harmonics), omega);
             let Ok((x0, _)) = balance.refine(guess, omega, self.tolerance, self.newton_iterations()) else { continue };
-            if odd_share(&balance.series(&x0, omega)) < 1e-3 {
+            // No more sub-harmonic than where the branch would stop at once.
+            if odd_share(&balance.series(&x0, omega)) < 1e-2 {
                 continue;
             }
-            // Stop before the pitchfork at the far doubling: past it the path runs onto the same
-            // orbit shifted by one period (odd harmonics negated).
-            let stop = |_: &BranchPoint, b: &BranchPoint| odd_share(&balance.series(&b.x, b.omega)) < 1e-2;
+            // Stop before the pitchfork at the far doubling, where the sub-harmonic part
+            // passes through zero: past it the path runs onto the same orbits shifted by one
+            // period (odd harmonics negated), the branch a second time.
+            let series = |p: &BranchPoint| balance.series(&p.x, p.omega);
+            let stop = |a: &BranchPoint, b: &BranchPoint| {
+                let (a, b) = (series(a), series(b));
+                odd_share(&b) < 1e-2 || odd_part_reversed(&a, &b)
+            };
             let quiet = |_: &SweepPoint| {};
             let down_course = Course { start: omega, upward: false, lo, hi };
             let down = doubled.branch(model, x0.clone(), down_course, control, &quiet, Some(&stop))?;
@@ -562,6 +570,7 @@ impl Method for Hbm {
             let (lo, hi) = (request.from.min(request.to), request.from.max(request.to));
             let span = hi - lo;
             let upward = request.directions != Directions::Down;
+            let reference = model.displacement_scale();
             let (branches, mut notes) = self.cover(model, (lo, hi), upward, initial, control, sink)?;
             let mut points: Vec<SweepPoint> = Vec::new();
             let mut located: Vec<Found> = Vec::new();
@@ -599,7 +608,7 @@ impl Method for Hbm {
                 })
                 .collect();
             notes.into_iter().for_each(|n| control.note(format!("harmonic balance: {n}")));
-            Ok(FrequencyResponse { points, bifurcations })
+            Ok(FrequencyResponse { points, bifurcations: once_each(bifurcations, span, reference, 1e-4) })
         };
         Some(run().map_err(named))
     }
