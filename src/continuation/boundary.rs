@@ -67,6 +67,16 @@ pub struct Boundary {
     pub seeds: usize,
 }
 
+/// An event a seeding branch found: where a curve is started.
+struct Seed {
+    multiple: u32,
+    state: State,
+    x: f64,
+    y: f64,
+    knot: Option<f64>,
+    time: Option<f64>,
+}
+
 /// Branches per axis that seed the curves.
 const SEED_BRANCHES: usize = 3;
 
@@ -219,7 +229,7 @@ pub fn boundary(
     condition(kind, Some(0.0))?;
     crate::exact::ExactFlow::new(model)?;
     // Seeds: the events of this kind along x at a few y, and along y at a few x.
-    let mut seeds: Vec<(u32, State, f64, f64, Option<f64>, Option<f64>)> = Vec::new();
+    let mut seeds: Vec<Seed> = Vec::new();
     let quiet = |_: &super::BranchRow| {};
     for (along, across) in [(x, y), (y, x)] {
         for i in 0..SEED_BRANCHES {
@@ -231,13 +241,14 @@ pub fn boundary(
             };
             for e in found.events.iter().filter(|e| e.kind == kind) {
                 let (px, py) = if std::ptr::eq(along, x) { (e.parameter, value) } else { (value, e.parameter) };
-                seeds.push((e.orbit.point.period.unwrap_or(1), e.orbit.point.state, px, py, e.knot, e.time));
+                let multiple = e.orbit.point.period.unwrap_or(1);
+                seeds.push(Seed { multiple, state: e.orbit.point.state, x: px, y: py, knot: e.knot, time: e.time });
             }
         }
     }
     let found = seeds.len();
     let mut curves: Vec<(Vec<Vec<f64>>, Curve)> = Vec::new();
-    for (multiple, z, px, py, knot, time) in seeds {
+    for Seed { multiple, state: z, x: px, y: py, knot, time } in seeds {
         control.check()?;
         let family = Family::new(model, &[&x.key, &y.key], multiple);
         let units = Units::of(&family, &[x.span(), y.span()]);
@@ -272,4 +283,38 @@ pub fn boundary(
         curves: curves.into_iter().map(|(_, c)| c).collect(),
         seeds: found,
     })
+}
+
+/// The rattle thresholds of a window: the curves of every grazing (drive side, back side, and
+/// each further stage's breakpoint where the model has stages) and of the folds. A kind whose
+/// continuation fails is left out with why, in `skipped`.
+pub fn thresholds(
+    model: &Model,
+    x: &Parameter,
+    y: &Parameter,
+    initial: State,
+    settings: &ContinuationSettings,
+    control: &Control,
+) -> Result<Thresholds> {
+    let mut kinds = vec![EventKind::GrazingDrive, EventKind::GrazingBack, EventKind::Fold];
+    if !model.stages.is_empty() {
+        kinds.push(EventKind::StageBoundary);
+    }
+    let mut out = Thresholds { boundaries: Vec::new(), skipped: Vec::new() };
+    for kind in kinds {
+        control.check()?;
+        match boundary(model, kind, x, y, initial, settings, control) {
+            Ok(b) => out.boundaries.push(b),
+            Err(Error::Cancelled) => return Err(Error::Cancelled),
+            Err(e) => out.skipped.push(format!("{}: {e}", kind.as_str())),
+        }
+    }
+    Ok(out)
+}
+
+/// The curves [`thresholds`] found, one boundary per event kind.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Thresholds {
+    pub boundaries: Vec<Boundary>,
+    pub skipped: Vec<String>,
 }

@@ -11,7 +11,7 @@ pub mod branch;
 mod locate;
 mod orbit;
 
-pub use boundary::{boundary, Curve, CurveEnd, CurvePoint};
+pub use boundary::{boundary, thresholds, Boundary, Curve, CurveEnd, CurvePoint, Thresholds};
 pub use branch::{branch, Branch};
 pub use orbit::BranchRow;
 
@@ -308,14 +308,14 @@ pub fn knots(model: &Model) -> Vec<(f64, EventKind)> {
     fs.knots
         .iter()
         .enumerate()
-        .filter_map(|(i, &k)| {
+        .map(|(i, &k)| {
             let (below, above) = (fs.zones[i], fs.zones[i + 1]);
             let kind = match (below, above) {
                 (Zone::Clearance, Zone::Drive) if clearance => EventKind::GrazingDrive,
                 (Zone::Back, Zone::Clearance) if clearance => EventKind::GrazingBack,
                 _ => EventKind::StageBoundary,
             };
-            Some((k, kind))
+            (k, kind)
         })
         .collect()
 }

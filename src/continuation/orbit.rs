@@ -52,13 +52,13 @@ pub fn extrema(flow: &ExactFlow, model: &Model, states: &[State], dt: f64) -> Ve
     let n = states.len();
     let rate = |i: usize| states[i % n][1] - model.transmission_error_at((i % n) as f64 * dt)[1];
     let mut out = Vec::new();
-    for i in 0..n {
+    for (i, &z0) in states.iter().enumerate() {
         let (a, b) = (rate(i), rate(i + 1));
         if !(a > 0.0 && b <= 0.0 || a < 0.0 && b >= 0.0) {
             continue;
         }
         let sign = if a > 0.0 { 1.0 } else { -1.0 };
-        let (t0, z0) = (i as f64 * dt, states[i]);
+        let t0 = i as f64 * dt;
         // Safeguarded Newton on u' over the bracket [t0, t0 + dt].
         let (mut lo, mut hi) = (t0, t0 + dt);
         let mut t = t0 + dt * a / (a - b);

@@ -6,6 +6,9 @@ use backlash::continuation::boundary::Boundary;
 use backlash::continuation::{Branch, EventKind, Parameter};
 use backlash::solution::Stability;
 
+/// Consecutive rows of one stability: (parameter, amplitude) points.
+type StabilityRun = (Option<Stability>, Vec<(f64, f64)>);
+
 /// An event's legend word, mark and colour.
 fn event_style(kind: EventKind) -> (&'static str, Marker, usize) {
     match kind {
@@ -27,7 +30,7 @@ pub fn branch(b: &Branch) -> Figure {
     for index in 0..branches {
         let rows: Vec<_> = b.rows.iter().filter(|r| r.branch == index).collect();
         // Runs of one stability, each starting at the previous run's last point.
-        let mut runs: Vec<(Option<Stability>, Vec<(f64, f64)>)> = Vec::new();
+        let mut runs: Vec<StabilityRun> = Vec::new();
         for r in rows {
             let p = (r.parameter, r.point.amplitude);
             match runs.last_mut() {

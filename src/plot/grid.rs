@@ -5,6 +5,7 @@ use super::chart::{tick, Scale};
 use super::FAMILY;
 use anyhow::Result;
 use plotters::coord::Shift;
+use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 
 /// The regimes' colours and names, by code (backlash::map::regime_code).
@@ -51,7 +52,15 @@ pub struct MapFigure {
     pub regime: Option<Vec<Option<f64>>>,
     /// A measure's label and value in each cell.
     pub heat: Option<(String, Vec<Option<f64>>)>,
+    /// Curves drawn over every panel (the rattle thresholds): a name and the points of each
+    /// line, lines of one name drawn alike.
+    pub curves: Vec<(String, Vec<(f64, f64)>)>,
 }
+
+/// The line style of the i-th kind of curve over a map: colours that stand out of both the
+/// regime colours and viridis, and a dash pattern of their own.
+const CURVE_STYLES: [(RGBColor, u32); 4] =
+    [(RGBColor(255, 255, 255), 0), (RGBColor(0, 0, 0), 6), (RGBColor(230, 30, 140), 3), (RGBColor(255, 140, 0), 10)];
 
 /// The edges of cells centred on `values`.
 fn edges(values: &[f64]) -> Vec<f64> {
@@ -79,6 +88,15 @@ impl MapFigure {
         let (w, h) = root.dim_in_pixel();
         let scale = Scale::of(w, h);
         let root = root.titled(&self.title, (FAMILY, scale.title))?;
+        // The curves' key in a strip of its own under the panels: it hides no cell.
+        let root = if self.curves.is_empty() {
+            root
+        } else {
+            let (h_root, _) = (root.dim_in_pixel().1, ());
+            let (top, strip) = root.split_vertically(h_root.saturating_sub(3 * scale.text));
+            self.curve_key(&strip, &scale)?;
+            top
+        };
         let panels = usize::from(self.regime.is_some()) + usize::from(self.heat.is_some());
         let areas = root.split_evenly((1, panels.max(1)));
         let mut areas = areas.iter();
@@ -140,6 +158,61 @@ impl MapFigure {
             let value = values.get(j * nx + i).copied().flatten();
             Rectangle::new([(xe[i], ye[j]), (xe[i + 1], ye[j + 1])], colour(value).filled())
         }))?;
+        let names = self.curve_names();
+        for (name, points) in &self.curves {
+            let k = names.iter().position(|n| n == name).unwrap_or(0);
+            let (color, dash) = CURVE_STYLES[k % CURVE_STYLES.len()];
+            let style = color.stroke_width(scale.line);
+            let inside: Vec<(f64, f64)> =
+                points.iter().copied().filter(|p| p.0.is_finite() && p.1.is_finite()).collect();
+            if dash == 0 {
+                chart.draw_series(std::iter::once(PathElement::new(inside, style)))?;
+            } else {
+                let size = dash * scale.line;
+                chart.draw_series(std::iter::once(DashedPathElement::new(inside, size, size, style)))?;
+            }
+        }
+        Ok(())
+    }
+
+    /// The names of the curves in the order they are styled.
+    fn curve_names(&self) -> Vec<&str> {
+        let mut names: Vec<&str> = Vec::new();
+        for (name, _) in &self.curves {
+            if !names.contains(&name.as_str()) {
+                names.push(name);
+            }
+        }
+        names
+    }
+
+    /// One entry a curve kind, side by side: a sample of its line and its name.
+    fn curve_key<DB: DrawingBackend>(&self, strip: &DrawingArea<DB, Shift>, scale: &Scale) -> Result<()>
+    where
+        DB::ErrorType: 'static,
+    {
+        let s = scale.text as i32;
+        let mut x = 2 * s;
+        let y = s;
+        strip.draw(&Text::new("thresholds:", (x, y - s / 2), (FAMILY, scale.text).into_font()))?;
+        x += 7 * s;
+        for (k, name) in self.curve_names().iter().enumerate() {
+            let (color, dash) = CURVE_STYLES[k % CURVE_STYLES.len()];
+            // A grey backdrop so white and black lines both show.
+            strip.draw(&Rectangle::new(
+                [(x - s / 4, y - s / 2), (x + 3 * s + s / 4, y + s / 2)],
+                RGBColor(150, 150, 150).filled(),
+            ))?;
+            let style = color.stroke_width(scale.line.max(2));
+            let line = vec![(x, y), (x + 3 * s, y)];
+            if dash == 0 {
+                strip.draw(&PathElement::new(line, style))?;
+            } else {
+                strip.draw(&DashedPathElement::new(line, dash * scale.line, dash * scale.line, style))?;
+            }
+            strip.draw(&Text::new(name.to_string(), (x + 4 * s, y - s / 2), (FAMILY, scale.text).into_font()))?;
+            x += 5 * s + (name.len() as i32) * s * 6 / 10;
+        }
         Ok(())
     }
 }

@@ -8,6 +8,7 @@ use super::{results, Chart, Figure, FileType, Kind, Marker, Series, Stroke, PALE
 use crate::cli::args::{FigureFormat, FiguresArgs};
 use anyhow::{bail, Context as _, Result};
 use backlash::compare::{all_methods, compare};
+use backlash::continuation::{thresholds, ContinuationSettings, Parameter};
 use backlash::fit::{default_range, fit_restoring};
 use backlash::map::{self, Axis, MapSpec, Measure};
 use backlash::methods::build_with;
@@ -172,13 +173,17 @@ fn regime_map(c: &Shared) -> Result<Figure> {
         }
         Ok(())
     })?;
-    let title = "Rattle regimes of the steady state (exact, rows swept up in ω)".to_string();
+    let title = "Rattle regimes of the steady state (exact, rows swept up in ω) and their thresholds".to_string();
+    let x = Parameter::new("omega", RANGE.0, RANGE.1, &c.case)?;
+    let y = Parameter::new("mean_force", MAP_FORCE.0, MAP_FORCE.1, &c.case)?;
+    let curves = thresholds(&c.case, &x, &y, [0.0, 0.0], &ContinuationSettings::default(), &Control::new())?;
     Ok(results::map(
         title,
         ("omega", "mean_force"),
         (spec.x.values(), spec.y.values()),
         Some(regime),
         Some((Measure::Amplitude, amplitude)),
+        Some(&curves),
     ))
 }
 

@@ -300,7 +300,19 @@ pub fn map(
     grid: (Vec<f64>, Vec<f64>),
     regime: Option<Vec<Option<f64>>>,
     heat: Option<(Measure, Vec<Option<f64>>)>,
+    thresholds: Option<&backlash::continuation::Thresholds>,
 ) -> Figure {
+    let curves = thresholds
+        .map(|t| {
+            t.boundaries
+                .iter()
+                .flat_map(|b| {
+                    let name = b.event.as_str().replace('_', " ");
+                    b.curves.iter().map(move |c| (name.clone(), c.points.iter().map(|p| (p.x, p.y)).collect()))
+                })
+                .collect()
+        })
+        .unwrap_or_default();
     Figure::Map(MapFigure {
         title,
         x_label: parameter_label(axes.0),
@@ -309,5 +321,6 @@ pub fn map(
         ys: grid.1,
         regime,
         heat: heat.map(|(m, v)| (format!("{} ({})", m.name(), measure_unit(m)), v)),
+        curves,
     })
 }

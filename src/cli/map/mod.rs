@@ -92,7 +92,12 @@ fn figure_measures(measures: &[Measure], chosen: Option<&str>) -> Result<(bool, 
 }
 
 /// The figure of a map from its header and cell lines (missing cells stay empty).
-fn figure(header: &Header, lines: &str, chosen: Option<&str>) -> Result<plot::Figure> {
+fn figure(
+    header: &Header,
+    lines: &str,
+    chosen: Option<&str>,
+    thresholds: Option<&backlash::continuation::Thresholds>,
+) -> Result<plot::Figure> {
     let (x, y) = (header.axis("x")?, header.axis("y")?);
     let measures = header.measures()?;
     let (regime, heat) = figure_measures(&measures, chosen)?;
@@ -122,7 +127,14 @@ fn figure(header: &Header, lines: &str, chosen: Option<&str>) -> Result<plot::Fi
     let method = header.field("method")?;
     let title = format!("Map of the steady state ({method}, rows swept {} along x)", header.field("direction")?);
     let grid = (x.values(), y.values());
-    Ok(plot::results::map(title, (x.key, y.key), grid, regime.then_some(regimes), heat.map(|m| (m, values))))
+    Ok(plot::results::map(
+        title,
+        (x.key, y.key),
+        grid,
+        regime.then_some(regimes),
+        heat.map(|m| (m, values)),
+        thresholds,
+    ))
 }
 
 /// Cells a figure of a map takes at most (a heat map of more is not readable anyway).
@@ -214,9 +226,38 @@ pub fn run_map(a: MapArgs, control: &Control) -> Result<()> {
         out.commit()?;
     }
     if let Some(target) = target {
-        target.save(&figure(&header, &kept, a.plot_measure.as_deref())?)?;
+        let thresholds = thresholds(&preset.model, &spec, control)?;
+        target.save(&figure(&header, &kept, a.plot_measure.as_deref(), thresholds.as_ref())?)?;
     }
     Ok(())
+}
+
+/// The rattle thresholds of the map's window (grazing and fold curves of the exact orbits) for
+/// its figure; none, with a note on standard error, where the window or the model cannot take
+/// them (an integer axis, a Fourier-series k(t)).
+fn thresholds(
+    model: &backlash::Model,
+    spec: &MapSpec,
+    control: &Control,
+) -> Result<Option<backlash::continuation::Thresholds>> {
+    use backlash::continuation::{thresholds, ContinuationSettings, Parameter};
+    let axis = |a: &backlash::map::Axis| Parameter::new(a.key, a.from, a.to, model);
+    let found = axis(&spec.x)
+        .and_then(|x| Ok((x, axis(&spec.y)?)))
+        .and_then(|(x, y)| thresholds(model, &x, &y, spec.initial, &ContinuationSettings::default(), control));
+    match found {
+        Ok(t) => {
+            for why in &t.skipped {
+                eprintln!("note: map figure: no {why}");
+            }
+            Ok(Some(t))
+        }
+        Err(Error::Cancelled) => Err(Error::Cancelled.into()),
+        Err(e) => {
+            eprintln!("note: map figure: no rattle thresholds drawn: {e}");
+            Ok(None)
+        }
+    }
 }
 
 /// How the cells go out: as their CSV lines after the header, or as one JSON document made
@@ -402,7 +443,7 @@ pub fn run_merge(a: MergeArgs) -> Result<()> {
         out.commit()?;
     }
     if let Some(target) = target {
-        target.save(&figure(&whole, &kept, a.plot_measure.as_deref())?)?;
+        target.save(&figure(&whole, &kept, a.plot_measure.as_deref(), None)?)?;
     }
     Ok(())
 }
