@@ -208,6 +208,7 @@ fn ritz_with_exact_fs_converges_to_the_exact_orbit_as_harmonics_are_added() {
     assert!(errors[4] < 1e-5, "{errors:?}");
 }
 
+#[cfg(feature = "simplex")]
 #[test]
 fn polynomial_ritz_finds_the_main_component_not_the_further_ones() {
     let model = common::table1(0.1, 0.7);
@@ -230,6 +231,7 @@ fn polynomial_ritz_finds_the_main_component_not_the_further_ones() {
     }
 }
 
+#[cfg(feature = "simplex")]
 #[test]
 fn nelder_mead_and_levenberg_marquardt_find_the_same_minimum() {
     let model = common::table1(0.1, 0.7);

@@ -1,4 +1,5 @@
 //! The command line as scripts use it.
+#![cfg(feature = "cli")]
 
 use std::process::Command;
 

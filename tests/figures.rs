@@ -1,6 +1,7 @@
 //! Figures: `--plot` on every command that has one, SVG that parses with its axis labels and
 //! legend, PNG of the asked size with the curves drawn, and `figures` writing every file its
 //! index lists.
+#![cfg(feature = "cli")]
 
 mod common;
 

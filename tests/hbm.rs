@@ -436,6 +436,7 @@ fn a_branch_climbing_a_pole_ends_with_the_reason_and_the_rest_is_covered() {
     }
 }
 
+#[cfg(feature = "cli")]
 #[test]
 fn the_command_line_says_what_a_sweep_left_uncovered() {
     let args = "sweep --preset linear --set b=0.075518 --set Fp=0.222423 --set eps=1.534193 --set r=2.45045 --set z=1 \

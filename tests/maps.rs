@@ -1,6 +1,7 @@
 //! Parameter maps from the command line: the header, shards run as separate processes that
 //! merge into the very bytes one run writes, and merges refused with what differs or is
 //! missing.
+#![cfg(feature = "cli")]
 
 mod common;
 

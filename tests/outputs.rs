@@ -1,6 +1,7 @@
 //! Where the command line's output goes: devices, FIFOs and symlinks written in place, regular
 //! files replaced atomically, no temporary file left by a signal or a full disk, long outputs
 //! streamed in flat memory, and a progress bar only on a terminal.
+#![cfg(feature = "cli")]
 
 use std::io::Read;
 use std::os::unix::fs::FileTypeExt;

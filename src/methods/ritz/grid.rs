@@ -196,8 +196,10 @@ impl LeastSquaresProblem<f64, Dyn, Dyn> for Dense {
 }
 
 /// The simplex search's cost.
+#[cfg(feature = "simplex")]
 pub(super) struct SimplexCost<'a>(pub &'a Dense);
 
+#[cfg(feature = "simplex")]
 impl argmin::core::CostFunction for SimplexCost<'_> {
     type Param = Vec<f64>;
     type Output = f64;

@@ -24,7 +24,9 @@ use crate::fit::{default_range, fit_restoring, PolynomialFit};
 use crate::fourier::Series;
 use crate::model::{Model, State};
 use crate::solution::{steady_from_periodic_series, Start, SteadyState};
-use grid::{Dense, Grid, SimplexCost};
+#[cfg(feature = "simplex")]
+use grid::SimplexCost;
+use grid::{Dense, Grid};
 use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt, TerminationReason};
 use nalgebra::DVector;
 use serde_json::json;
@@ -307,6 +309,16 @@ impl Ritz {
         })
     }
 
+    /// Without the `simplex` feature (argmin) there is no Nelder-Mead: said, never replaced.
+    #[cfg(not(feature = "simplex"))]
+    fn by_simplex(&self, _grid: Grid, _guess: DVector<f64>, _model: &Model) -> Result<Solution> {
+        Err(Error::Unsupported {
+            method: INFO.name.into(),
+            reason: "minimizer=nelder-mead needs the library's `simplex` feature (argmin)".into(),
+        })
+    }
+
+    #[cfg(feature = "simplex")]
     fn by_simplex(&self, grid: Grid, guess: DVector<f64>, model: &Model) -> Result<Solution> {
         let problem = Dense::new(grid);
         let n = guess.len();
