@@ -6,7 +6,7 @@ use crate::model::{Model, Restoring};
 use nalgebra::{DMatrix, DVector, Matrix2, Matrix3, Vector2, Vector3};
 use serde::Serialize;
 
-/// fs(d) ~ sum_p coefficients[i] d^powers[i] (odd powers: fs is odd).
+/// fs(d) ~ sum_p coefficients\[i\] d^powers\[i\] (odd powers: fs is odd).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct PolynomialFit {
     pub range: f64,

@@ -5,7 +5,7 @@ use crate::model::State;
 use crate::spectrum::real_fft_plans;
 use realfft::num_complex::Complex;
 
-/// d(t) = mean + sum_i (sine[i] sin(k_i W t) + cosine[i] cos(k_i W t)), W = base frequency.
+/// d(t) = mean + sum_i (sine\[i\] sin(k_i W t) + cosine\[i\] cos(k_i W t)), W = base frequency.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Series {
     pub base: f64,

@@ -82,7 +82,7 @@ fn bad_input_is_one_clear_line_and_non_zero() {
         (vec!["steady", "--method", "magic"], "invalid value 'magic' for '--method"),
         (vec!["steady", "--opt", "rtol=1e-9"], "valid: max_periods"),
         (vec!["steady", "--method", "integration", "--opt", "rtol=abc"], "not a number"),
-        (vec!["sweep", "--from", "0.5"], "--to"),
+        (vec!["sweep", "--points", "0"], "sweep points 0 must be from 1"),
         (vec!["time", "--harmonic", "x:1"], "--harmonic"),
         // Refused, never clamped: each names the value and what is allowed.
         (vec!["spectrum", "--up-to", "nan"], "--up-to NaN"),

@@ -194,3 +194,15 @@ fn bad_input_is_refused_in_one_line() {
         .to_string();
     assert!(e.contains("reaches no periodic orbit at omega = 0.3") && e.contains("Lyapunov"), "{e}");
 }
+
+/// At a low mean force the orbit touches the back knot with a rate within the rounding of u:
+/// the exact stepping must cross there, not return to the same instant (it looped for minutes).
+#[test]
+fn a_branch_through_a_touch_at_the_rounding_reaches_its_end() {
+    let mut model = preset::load("table1_b01", None).unwrap().model;
+    model.set("mean_force", 0.01).unwrap();
+    let b = follow(&model, "omega", 0.2, 2.0);
+    let last = b.rows.last().unwrap().parameter;
+    assert!((last - 2.0).abs() < 1e-9 || b.rows.iter().any(|r| (r.parameter - 2.0).abs() < 1e-9), "{:?}", b.ends);
+    assert!(b.ends.iter().all(|e| !e.contains("stalled")), "{:?}", b.ends);
+}

@@ -362,15 +362,15 @@ pub struct SweepArgs {
     pub model: ModelArgs,
     #[command(flatten)]
     pub method: MethodArgs,
-    /// The first frequency of the range.
+    /// The first frequency of the range (the preset's sweep range where not given).
     #[arg(long, allow_hyphen_values = true)]
-    pub from: f64,
-    /// The last frequency of the range.
+    pub from: Option<f64>,
+    /// The last frequency of the range (the preset's where not given).
     #[arg(long, allow_hyphen_values = true)]
-    pub to: f64,
-    /// Frequencies in the range (1 to 1000000).
-    #[arg(long, default_value_t = 100, allow_hyphen_values = true)]
-    pub points: usize,
+    pub to: Option<f64>,
+    /// Frequencies in the range (1 to 1000000; the preset's where not given).
+    #[arg(long, allow_hyphen_values = true)]
+    pub points: Option<usize>,
     #[arg(long, value_enum, default_value = "both")]
     pub direction: DirectionArg,
     #[arg(long, value_name = "D,V", allow_hyphen_values = true)]
@@ -492,15 +492,15 @@ pub struct PoincareArgs {
 pub struct BifurcationArgs {
     #[command(flatten)]
     pub model: ModelArgs,
-    /// The first frequency of the range.
+    /// The first frequency of the range (the preset's sweep range where not given).
     #[arg(long, allow_hyphen_values = true)]
-    pub from: f64,
-    /// The last frequency of the range.
+    pub from: Option<f64>,
+    /// The last frequency of the range (the preset's where not given).
     #[arg(long, allow_hyphen_values = true)]
-    pub to: f64,
-    /// Frequencies in the range (1 to 1000000).
-    #[arg(long, default_value_t = 200, allow_hyphen_values = true)]
-    pub points: usize,
+    pub to: Option<f64>,
+    /// Frequencies in the range (1 to 1000000; the preset's where not given).
+    #[arg(long, allow_hyphen_values = true)]
+    pub points: Option<usize>,
     /// Poincare samples per frequency (at least 1; points x periods x directions at most 10^7).
     #[arg(long, default_value_t = 100, allow_hyphen_values = true)]
     pub periods: usize,

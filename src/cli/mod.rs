@@ -13,12 +13,12 @@ use args::{Command, MethodArgs, ModelArgs, ViewArg};
 use backlash::analysis;
 use backlash::compare::{all_methods, compare, compare_responses};
 use backlash::methods::{self, Method};
-use backlash::model::{ContactStage, CosineTerm, MeshStiffness, Side};
+use backlash::model::MeshStiffness;
 use backlash::preset::{self, Preset};
 use backlash::response::SweepRequest;
 use backlash::spectrum::{spectrum, Window};
 use backlash::sweep::frequency_response;
-use backlash::{Control, Harmonic, Start, State};
+use backlash::{Control, Start, State};
 use progress::Progress;
 use serde_json::json;
 use std::io::Write;
@@ -54,82 +54,56 @@ pub fn build_preset(args: &ModelArgs) -> Result<Preset> {
     let mut preset = load_preset(args.preset.as_deref())?;
     let model = &mut preset.model;
     if !args.harmonic.is_empty() {
-        model.harmonics = args.harmonic.iter().map(|h| parse_harmonic(h)).collect::<Result<_>>()?;
+        model.harmonics = args.harmonic.iter().map(|h| item(h, "--harmonic")).collect::<Result<_>>()?;
     }
     if !args.stage.is_empty() {
-        model.stages = args.stage.iter().map(|s| parse_stage(s)).collect::<Result<_>>()?;
+        model.stages = args.stage.iter().map(|s| item(s, "--stage")).collect::<Result<_>>()?;
     }
     if !args.mesh_harmonic.is_empty() {
-        let terms = args.mesh_harmonic.iter().map(|t| parse_term(t, "--mesh-harmonic")).collect::<Result<_>>()?;
+        let terms = args.mesh_harmonic.iter().map(|t| item(t, "--mesh-harmonic")).collect::<Result<_>>()?;
         model.mesh = MeshStiffness::Fourier(terms);
     }
     if !args.te_harmonic.is_empty() {
-        model.transmission_error =
-            args.te_harmonic.iter().map(|t| parse_term(t, "--te-harmonic")).collect::<Result<_>>()?;
+        model.transmission_error = args.te_harmonic.iter().map(|t| item(t, "--te-harmonic")).collect::<Result<_>>()?;
     }
+    // Every flag first, the model checked once after them all: their order never changes
+    // what a valid model means, and each wrong field is named.
+    let mut wrong: Vec<String> = Vec::new();
     for item in &args.set {
         let (key, value) = item.split_once('=').with_context(|| format!("--set `{item}`: expected KEY=VALUE"))?;
         let value = number(value, &format!("--set {key}"))?;
-        model.set(key.trim(), value)?;
+        if let Err(e) = model.assign(key.trim(), value) {
+            wrong.push(e.to_string());
+        }
     }
     if let Some(w) = &args.omega {
-        model.set("omega", number(w, "--omega")?)?;
+        if let Err(e) = model.assign("omega", number(w, "--omega")?) {
+            wrong.push(e.to_string());
+        }
     }
-    model.validate()?;
+    if wrong.is_empty() {
+        model.validate()?;
+    } else {
+        wrong.extend(model.problems().iter().map(|e| e.to_string()));
+        wrong.dedup();
+        match wrong.len() {
+            1 => bail!("{}", wrong[0]),
+            n => bail!("the model has {n} problems: {}", wrong.join("; ")),
+        }
+    }
     Ok(preset)
 }
 
-fn parse_stage(text: &str) -> Result<ContactStage> {
-    let parts: Vec<&str> = text.split(':').map(str::trim).collect();
-    let [side, at, stiffness] = parts[..] else {
-        bail!("--stage `{text}`: expected SIDE:AT:STIFFNESS, e.g. drive:0.3:2")
-    };
-    let side = match side {
-        "drive" => Side::Drive,
-        "back" => Side::Back,
-        other => bail!("--stage `{text}`: side `{other}` is not drive or back"),
-    };
-    Ok(ContactStage { side, at: number(at, "--stage AT")?, stiffness: number(stiffness, "--stage STIFFNESS")? })
-}
-
-/// N:AMP:PHASE (the phase may be left out) of a mesh-stiffness or transmission-error term.
-fn parse_term(text: &str, flag: &str) -> Result<CosineTerm> {
-    let parts: Vec<&str> = text.split(':').collect();
-    if !(2..=3).contains(&parts.len()) {
-        bail!("{flag} `{text}`: expected N:AMP:PHASE");
-    }
-    let order: u32 = parts[0]
-        .trim()
-        .parse()
-        .map_err(|_| anyhow::anyhow!("{flag} `{text}`: order `{}` is not a positive integer", parts[0]))?;
-    let amplitude = number(parts[1], &format!("{flag} amplitude"))?;
-    let phase = if parts.len() == 3 { number(parts[2], &format!("{flag} phase"))? } else { 0.0 };
-    Ok(CosineTerm { order, amplitude, phase })
-}
-
-fn parse_harmonic(text: &str) -> Result<Harmonic> {
-    let parts: Vec<&str> = text.split(':').collect();
-    if !(2..=3).contains(&parts.len()) {
-        bail!("--harmonic `{text}`: expected J:AMP:PHASE");
-    }
-    let order: u32 = parts[0]
-        .trim()
-        .parse()
-        .map_err(|_| anyhow::anyhow!("--harmonic `{text}`: order `{}` is not a positive integer", parts[0]))?;
-    let amplitude = number(parts[1], "--harmonic amplitude")?;
-    let phase = if parts.len() == 3 { number(parts[2], "--harmonic phase")? } else { 0.0 };
-    Ok(Harmonic { order, amplitude, phase })
+/// An item of the model's lists from its flag, the flag named in the error.
+fn item<T: std::str::FromStr<Err = backlash::Error>>(text: &str, flag: &str) -> Result<T> {
+    text.parse::<T>().map_err(|e| anyhow::anyhow!("{flag} {e}"))
 }
 
 pub fn parse_state(text: &Option<String>) -> Result<State> {
-    let Some(text) = text else {
-        return Ok([0.0, 0.0]);
-    };
-    let parts: Vec<&str> = text.split(',').collect();
-    if parts.len() != 2 {
-        bail!("--initial `{text}`: expected D,V");
+    match text {
+        None => Ok([0.0, 0.0]),
+        Some(text) => backlash::model::parse_state(text).map_err(|e| anyhow::anyhow!("--initial {e}")),
     }
-    Ok([number(parts[0], "--initial d")?, number(parts[1], "--initial v")?])
 }
 
 fn build_method(args: &MethodArgs) -> Result<Box<dyn Method>> {
@@ -267,6 +241,23 @@ fn check_plot_samples(target: &Option<Target>, samples: usize, lower: &str) -> R
     Ok(())
 }
 
+/// A range of frequencies: the ends and points given, the preset's sweep range for the rest.
+fn preset_range(
+    preset: &Preset,
+    from: Option<f64>,
+    to: Option<f64>,
+    points: Option<usize>,
+    directions: backlash::response::Directions,
+) -> SweepRequest {
+    let range = preset.sweep;
+    SweepRequest {
+        from: from.unwrap_or(range.from),
+        to: to.unwrap_or(range.to),
+        points: points.unwrap_or(range.points),
+        directions,
+    }
+}
+
 /// Runs one subcommand.
 pub fn run(command: Command) -> Result<()> {
     let control = Control::new();
@@ -342,7 +333,7 @@ pub fn run(command: Command) -> Result<()> {
             let target = figure_target(&a.plot)?;
             let preset = build_preset(&a.model)?;
             let method = build_method(&a.method)?;
-            let request = SweepRequest { from: a.from, to: a.to, points: a.points, directions: a.direction.into() };
+            let request = preset_range(&preset, a.from, a.to, a.points, a.direction.into());
             let initial = parse_state(&a.initial)?;
             let bar = Progress::start(&control, "sweep");
             let response = frequency_response(method.as_ref(), &preset.model, &request, initial, &control, &|_| {})?;
@@ -354,13 +345,7 @@ pub fn run(command: Command) -> Result<()> {
         Command::Compare(a) if a.from.is_some() || a.to.is_some() || a.points.is_some() => {
             let target = figure_target(&a.plot)?;
             let preset = build_preset(&a.model)?;
-            let range = preset.sweep;
-            let request = SweepRequest {
-                from: a.from.unwrap_or(range.from),
-                to: a.to.unwrap_or(range.to),
-                points: a.points.unwrap_or(range.points),
-                directions: a.direction.into(),
-            };
+            let request = preset_range(&preset, a.from, a.to, a.points, a.direction.into());
             request.validate()?;
             let initial = parse_state(&a.initial)?;
             let bar = Progress::start(&control, "compare");
@@ -417,18 +402,18 @@ pub fn run(command: Command) -> Result<()> {
         Command::Bifurcation(a) => {
             let target = figure_target(&a.plot)?;
             let preset = build_preset(&a.model)?;
-            let request = SweepRequest { from: a.from, to: a.to, points: a.points, directions: a.direction.into() };
+            let request = preset_range(&preset, a.from, a.to, a.points, a.direction.into());
             request.validate()?;
             if a.periods == 0 {
                 bail!("--periods 0: at least 1 Poincare sample per frequency is needed");
             }
             let directions = request.directions.list().len();
-            let rows = a.points.saturating_mul(a.periods).saturating_mul(directions);
+            let rows = request.points.saturating_mul(a.periods).saturating_mul(directions);
             if rows > BIFURCATION_ROWS {
                 bail!(
                     "bifurcation: {} points x {} periods x {directions} directions = {rows} rows is more than the \
                      10^7 allowed; lower --points or --periods",
-                    a.points,
+                    request.points,
                     a.periods
                 );
             }

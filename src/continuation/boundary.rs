@@ -1,6 +1,6 @@
 //! `boundary`: an event continued in two parameters. Each curve point is an orbit of the
 //! exact flow that satisfies the event's condition (closure and det(M -/+ I) = 0, or closure and
-//! a touch u(t_g) = k, u'(t_g) = 0), solved by Newton in (state, [t_g,] x, y) and stepped by
+//! a touch u(t_g) = k, u'(t_g) = 0), solved by Newton in (state, \[t_g,\] x, y) and stepped by
 //! arc length. Seeds come from branches along x at a few y and along y at a few x; each curve
 //! is followed both ways to the window's edges, a cusp, or where its event stops making sense.
 

@@ -1,8 +1,8 @@
 //! Continuation of the exact orbits: periodic orbits of the exact piecewise flow followed in
-//! one parameter through folds onto their unstable parts ([`branch`]), the events along them
+//! one parameter through folds onto their unstable parts ([`branch()`]), the events along them
 //! located on their own conditions (folds, period doublings, grazings of the clearance and
 //! the stage boundaries), and those events continued in two parameters as curves
-//! ([`boundary`]): the rattle thresholds. Everything shoots on the exact period map with its
+//! ([`boundary()`]): the rattle thresholds. Everything shoots on the exact period map with its
 //! exact monodromy (the problem, [`Family`], apart from the algorithms and their step knobs,
 //! [`ContinuationSettings`]).
 

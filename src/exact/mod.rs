@@ -308,6 +308,7 @@ impl Flow for ExactFlow {
         let mut samples = Vec::with_capacity(times.len());
         let mut next_sample = 0;
         let mut crossings = 0;
+        let mut stalled_at = f64::NAN;
         loop {
             let dynamics = self.piece(region, phase);
             let segment = Segment::new(dynamics, t, z);
@@ -332,7 +333,14 @@ impl Flow for ExactFlow {
                     let u = z[0] - e;
                     let (knot, index) = if (u - hi).abs() <= (u - lo).abs() { (hi, region) } else { (lo, region - 1) };
                     z[0] = knot + e;
+                    let before = region;
                     region = self.region_from_knot(t, z, phase, index);
+                    if region == before && t == stalled_at {
+                        // Back in the region it could not stay in, at the same instant: the
+                        // touch rule and the exit search disagree by a rounding. Cross.
+                        region = if region == index { index + 1 } else { index };
+                    }
+                    stalled_at = t;
                     crossings += 1;
                     if crossings > MAX_CROSSINGS {
                         return Err(Error::Solver(format!(

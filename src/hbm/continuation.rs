@@ -141,7 +141,7 @@ pub enum End {
     /// The stop hook ended it.
     Stopped,
     /// The corrector failed at every step down to the smallest one, or the branch stopped
-    /// moving (see [`STILL_POINTS`]), after the point at w.
+    /// moving (see `STILL_POINTS`), after the point at w.
     Stalled(f64),
     /// It used its `max_points` by w.
     MaxPoints { omega: f64, max_points: usize },

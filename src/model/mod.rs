@@ -11,6 +11,7 @@ mod file;
 mod mesh;
 mod parameters;
 mod restoring;
+mod syntax;
 mod validate;
 
 use crate::error::{number, Error, Result};
@@ -21,6 +22,7 @@ pub use parameters::{
 };
 pub use restoring::{Restoring, Zone};
 use serde::{Deserialize, Serialize};
+pub use syntax::parse_state;
 
 /// One engine-order harmonic of the excitation: `Fp_j sin(j w t + phi_j)` (eqs. 3-4).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -166,6 +168,18 @@ impl Model {
     /// assert_eq!(model.damping, 0.05, "unchanged after a refused value");
     /// ```
     pub fn set(&mut self, key: &str, value: f64) -> Result<()> {
+        let mut next = self.clone();
+        next.assign(key, value)?;
+        next.validate()?;
+        *self = next;
+        Ok(())
+    }
+
+    /// Sets one parameter as [`Model::set`] does, checking the value against its own range
+    /// only: the model as a whole is checked once its every change is made (the command
+    /// line applies a preset, then each flag, then [`Model::validate`], so the order of the
+    /// flags never changes what a valid model means).
+    pub fn assign(&mut self, key: &str, value: f64) -> Result<()> {
         let p = parameter(key)?;
         if !p.allowed.admits(value) {
             return Err(Error::Parameter { field: p.key.into(), value, allowed: p.allowed.describe() });
@@ -208,7 +222,6 @@ impl Model {
             }
             other => return Err(Error::Input(format!("parameter `{other}` has no setter"))),
         }
-        next.validate()?;
         *self = next;
         Ok(())
     }

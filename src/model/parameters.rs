@@ -60,8 +60,8 @@ pub struct Parameter {
     pub step: f64,
 }
 
-/// Every scalar parameter, in the order the view lists them. [`Model::set`] and
-/// [`Model::get`] take these keys (or the symbols).
+/// Every scalar parameter, in the order the view lists them. [`Model::set`](crate::Model::set) and
+/// [`Model::get`](crate::Model::get) take these keys (or the symbols).
 pub const PARAMETERS: &[Parameter] = &[
     Parameter {
         key: "inertia",

@@ -17,7 +17,7 @@ pub enum Zone {
 }
 
 /// fs compiled into regions: region i lies between `knots[i - 1]` and `knots[i]` and has
-/// fs(u) = slopes[i] u + offsets[i]. fs(0) = 0 and fs is continuous at every knot.
+/// fs(u) = slopes\[i\] u + offsets\[i\]. fs(0) = 0 and fs is continuous at every knot.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Restoring {
     /// The breakpoints of u, ascending.

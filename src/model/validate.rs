@@ -5,14 +5,42 @@ use super::{Allowed, ContactStage, MeshStiffness, Model, Side, MAX_MESH_ORDER, M
 use crate::error::{Error, Result};
 
 impl Model {
-    /// Checks every parameter; the error names the field and its allowed range.
+    /// Checks every parameter; the error names the field and its allowed range, or, where
+    /// several are wrong, each of them.
     pub fn validate(&self) -> Result<()> {
-        let check = |field: &str, value: f64, allowed: Allowed| -> Result<()> {
-            if allowed.admits(value) {
-                Ok(())
-            } else {
-                Err(Error::Parameter { field: field.into(), value, allowed: allowed.describe() })
+        let mut problems = self.problems();
+        match problems.len() {
+            0 => Ok(()),
+            1 => Err(problems.remove(0)),
+            n => {
+                let each: Vec<String> = problems.iter().map(|e| e.to_string()).collect();
+                Err(Error::Input(format!("the model has {n} problems: {}", each.join("; "))))
             }
+        }
+    }
+
+    /// Every field that is wrong, each as its own error.
+    pub fn problems(&self) -> Vec<Error> {
+        let mut out = Vec::new();
+        if let Err(e) = self.check_fields(&mut out) {
+            out.push(e);
+        }
+        out
+    }
+
+    /// Checks each field, pushing what is wrong; an error that makes the rest meaningless
+    /// (too many stages) is returned.
+    fn check_fields(&self, out: &mut Vec<Error>) -> Result<()> {
+        let problems = std::cell::RefCell::new(Vec::new());
+        let check = |field: &str, value: f64, allowed: Allowed| -> Result<()> {
+            if !allowed.admits(value) {
+                problems.borrow_mut().push(Error::Parameter {
+                    field: field.into(),
+                    value,
+                    allowed: allowed.describe(),
+                });
+            }
+            Ok(())
         };
         check("inertia", self.inertia, Allowed::Positive)?;
         check("stiffness", self.stiffness, Allowed::Positive)?;
@@ -52,7 +80,7 @@ impl Model {
             for (i, stage) in ats {
                 check(&format!("stages[{i}].stiffness"), stage.stiffness, Allowed::NonNegative)?;
                 if !(stage.at.is_finite() && stage.at > previous) {
-                    return Err(Error::Parameter {
+                    problems.borrow_mut().push(Error::Parameter {
                         field: format!("stages[{i}].at"),
                         value: stage.at,
                         allowed: format!(
@@ -74,7 +102,7 @@ impl Model {
                 }
                 let total: f64 = terms.iter().map(|t| t.amplitude.abs()).sum();
                 if total >= 1.0 {
-                    return Err(Error::Input(format!(
+                    problems.borrow_mut().push(Error::Input(format!(
                         "mesh_harmonics: the amplitudes add up to {total:?}; k(t) = 1 + sum kappa_n cos(..) stays positive only when they add up to less than 1"
                     )));
                 }
@@ -84,6 +112,7 @@ impl Model {
                 check("mesh_stiffness_ratio", *stiffness_ratio, Allowed::Positive)?;
             }
         }
+        out.extend(problems.into_inner());
         Ok(())
     }
 }

@@ -74,7 +74,9 @@ pub fn table1(half_backlash: f64, omega: f64) -> Model {
 /// standard output, standard error.
 pub fn run_with_threads(args: &[&str], threads: &str) -> (i32, String, String) {
     // Only the tests of the command line run it; the library's tests build without it.
-    let binary = option_env!("CARGO_BIN_EXE_backlash").expect("the binary (features cli, tui, plot)");
+    let Some(binary) = option_env!("CARGO_BIN_EXE_backlash") else {
+        panic!("the binary needs the features cli, tui and plot");
+    };
     let out = std::process::Command::new(binary)
         .args(args)
         .env("XDG_CONFIG_HOME", "/nonexistent-backlash-test")
