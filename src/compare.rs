@@ -14,7 +14,7 @@ use serde::{Deserialize, Serialize};
 use std::time::Instant;
 
 /// A method's result minus the exact method's.
-#[derive(Debug, Clone, Copy, Serialize, PartialEq)]
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq)]
 pub struct Difference {
     pub amplitude: f64,
     pub max: f64,
@@ -41,7 +41,7 @@ impl Difference {
 }
 
 /// One method's entry in a comparison.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Comparison {
     pub method: String,
     pub title: String,
@@ -144,7 +144,7 @@ pub fn all_methods() -> Vec<Candidate> {
 }
 
 /// One method's frequency response over a range, against the exact method's.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct ResponseComparison {
     pub method: String,
     pub title: String,

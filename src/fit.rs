@@ -4,10 +4,10 @@
 use crate::error::{Error, Result};
 use crate::model::{Model, Restoring};
 use nalgebra::{DMatrix, DVector, Matrix2, Matrix3, Vector2, Vector3};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// fs(d) ~ sum_p coefficients\[i\] d^powers\[i\] (odd powers: fs is odd).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct PolynomialFit {
     pub range: f64,
     pub powers: Vec<u32>,

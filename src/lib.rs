@@ -32,6 +32,7 @@ pub mod error;
 pub mod exact;
 pub mod fit;
 pub mod flow;
+pub mod format;
 pub mod fourier;
 pub mod hbm;
 pub mod integrator;

@@ -5,10 +5,10 @@
 //! tooth separation and re-impact on the drive side) or double-sided (back-side impacts too).
 
 use crate::model::{Model, State};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// The rattle regime of a steady orbit.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Regime {
     /// No impact: always in contact, or always inside the clearance.
@@ -30,7 +30,7 @@ impl Regime {
 }
 
 /// The rattle measures of an orbit.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Rattle {
     /// Entries into drive-side contact per excitation period.
     pub impacts_drive: f64,
@@ -41,6 +41,16 @@ pub struct Rattle {
     /// The largest |u'| at an entry into contact (0 without impacts).
     pub impact_velocity_max: f64,
     pub regime: Regime,
+    /// The largest u = d - e(t) (the dynamic transmission error of Kahraman & Singh), where
+    /// e is not zero; absent otherwise (u = d).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub u_max: Option<f64>,
+    /// The smallest u, where e is not zero.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub u_min: Option<f64>,
+    /// (u_max - u_min) / 2, where e is not zero.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub u_amplitude: Option<f64>,
 }
 
 impl Default for Rattle {
@@ -51,6 +61,9 @@ impl Default for Rattle {
             clearance_fraction: 0.0,
             impact_velocity_max: 0.0,
             regime: Regime::NoImpact,
+            u_max: None,
+            u_min: None,
+            u_amplitude: None,
         }
     }
 }
@@ -96,6 +109,17 @@ fn crossing(u0: f64, du0: f64, u1: f64, du1: f64, dt: f64, level: f64) -> (f64, 
 /// The rattle measures of evenly spaced samples (d, d') `dt` apart covering `periods` whole
 /// excitation periods of a periodic motion from t = 0 (the last sample wraps to the first).
 pub fn measure(model: &Model, samples: &[State], dt: f64, periods: u32) -> Rattle {
+    let mut rattle = impacts(model, samples, dt, periods);
+    if !model.transmission_error.is_empty() && !samples.is_empty() {
+        let u = samples.iter().enumerate().map(|(i, z)| z[0] - model.transmission_error_at(i as f64 * dt)[0]);
+        let (lo, hi) = u.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| (lo.min(x), hi.max(x)));
+        (rattle.u_max, rattle.u_min, rattle.u_amplitude) = (Some(hi), Some(lo), Some(0.5 * (hi - lo)));
+    }
+    rattle
+}
+
+/// The measures of contact, without u's extent.
+fn impacts(model: &Model, samples: &[State], dt: f64, periods: u32) -> Rattle {
     let (b_plus, b_minus) = (model.drive_clearance, model.back_clearance);
     let n = samples.len();
     if n < 2 || b_plus + b_minus <= 0.0 {
@@ -171,6 +195,7 @@ pub fn measure(model: &Model, samples: &[State], dt: f64, periods: u32) -> Rattl
         clearance_fraction: ((whole as f64 + parts) / n as f64).clamp(0.0, 1.0),
         impact_velocity_max: fastest,
         regime,
+        ..Rattle::default()
     }
 }
 

@@ -6,10 +6,10 @@ use crate::fourier::Series;
 use crate::model::{Model, State};
 use crate::rattle::Rattle;
 use crate::solution::{ExactCheck, Stability, SteadyState, Verdict};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// The direction of a sweep: each step starts from the state the previous one ended in.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Direction {
     /// Increasing frequency.
@@ -59,7 +59,7 @@ impl std::str::FromStr for Directions {
 }
 
 /// The curve a row of a frequency response belongs to.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Curve {
     /// A sweep (time-domain methods, Ritz).
@@ -127,7 +127,7 @@ impl SweepRequest {
 }
 
 /// One row of a frequency response.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SweepPoint {
     pub omega: f64,
     /// The curve of the row, written `direction` in CSV and JSON.
@@ -165,7 +165,7 @@ pub struct SweepPoint {
 }
 
 /// The columns of a frequency response's CSV rows, in order ([`SweepPoint::csv_fields`]).
-pub const SWEEP_COLUMNS: [&str; 25] = [
+pub const SWEEP_COLUMNS: [&str; 28] = [
     "omega",
     "direction",
     "amplitude",
@@ -191,6 +191,9 @@ pub const SWEEP_COLUMNS: [&str; 25] = [
     "v0",
     "residual_j",
     "converged",
+    "u_amplitude",
+    "u_max",
+    "u_min",
 ];
 
 /// A number in CSV: its shortest round-trip form.
@@ -201,7 +204,7 @@ fn csv_number(x: f64) -> String {
 impl SweepPoint {
     /// The row's values under [`SWEEP_COLUMNS`]: numbers in their shortest round-trip form,
     /// empty where a value does not exist (no period, no stability, no check, not Ritz).
-    pub fn csv_fields(&self) -> [String; 25] {
+    pub fn csv_fields(&self) -> [String; 28] {
         let opt = |x: Option<String>| x.unwrap_or_default();
         let r = &self.rattle;
         let check = self.exact_check.as_ref();
@@ -231,6 +234,9 @@ impl SweepPoint {
             csv_number(self.state[1]),
             opt(self.residual_j.map(csv_number)),
             opt(self.converged.map(|x| x.to_string())),
+            opt(r.u_amplitude.map(csv_number)),
+            opt(r.u_max.map(csv_number)),
+            opt(r.u_min.map(csv_number)),
         ]
     }
 
@@ -312,7 +318,7 @@ impl SweepPoint {
     }
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum BifurcationKind {
     /// A Floquet multiplier crosses +1: a turning point of the branch (a jump of a sweep).
@@ -330,7 +336,7 @@ impl BifurcationKind {
     }
 }
 
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Bifurcation {
     pub kind: BifurcationKind,
     pub omega: f64,
@@ -338,7 +344,7 @@ pub struct Bifurcation {
 }
 
 /// A frequency response: the rows, and the bifurcations a method located.
-#[derive(Debug, Clone, Default, Serialize)]
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
 pub struct FrequencyResponse {
     pub points: Vec<SweepPoint>,
     pub bifurcations: Vec<Bifurcation>,
@@ -346,13 +352,13 @@ pub struct FrequencyResponse {
 
 /// A frequency where a response changes character: a fold or a period doubling a method
 /// located, or a jump between neighbouring points of a sweep.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Landmark {
     pub omega: f64,
     pub kind: LandmarkKind,
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum LandmarkKind {
     Fold,

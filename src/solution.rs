@@ -13,7 +13,7 @@ pub const SAMPLES_PER_PERIOD: usize = 512;
 pub const HARMONICS_REPORTED: usize = 10;
 
 /// Amplitude and phase of one spectral line: `amplitude cos(frequency t + phase)`.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Line {
     /// Multiple of w (0.5 for the sub-harmonic w / 2).
     pub order: f64,
@@ -23,7 +23,7 @@ pub struct Line {
 }
 
 /// The steady state at one frequency, measured over whole periods of the response.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct SteadyState {
     pub method: String,
     pub omega: f64,

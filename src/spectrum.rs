@@ -1,12 +1,12 @@
 //! Amplitude-correct one-sided spectra of sampled responses (the paper's Figs. 7 and 13).
 
 use realfft::{ComplexToReal, RealFftPlanner, RealToComplex};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::cell::RefCell;
 use std::sync::Arc;
 
 /// The window applied before the transform.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Window {
     /// No window: exact for a periodic signal sampled over whole periods.
@@ -16,7 +16,7 @@ pub enum Window {
 }
 
 /// A one-sided amplitude spectrum.
-#[derive(Debug, Clone, Default, Serialize)]
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
 pub struct Spectrum {
     /// Angular frequency of each line (rad/s).
     pub frequencies: Vec<f64>,

@@ -45,12 +45,19 @@ fn steady_json_has_the_documented_keys() {
     assert_eq!(v["floquet_multipliers"].as_array().unwrap().len(), 2);
 }
 
+/// The lines of a CSV of `kind` after its format line, which must be this build's.
+fn csv_table<'a>(out: &'a str, kind: &str) -> Vec<&'a str> {
+    let mut lines = out.lines();
+    assert_eq!(lines.next(), Some(format!("# backlash.{kind}/1").as_str()), "{out}");
+    lines.collect()
+}
+
 #[test]
 fn time_at_gives_exactly_those_times() {
     let (code, out, err) =
         backlash(&["time", "--set", "b=0.1", "--omega", "0.9", "--at", "0,1.5,10", "--initial", "0.1,0"]);
     assert_eq!(code, 0, "{err}");
-    let lines: Vec<&str> = out.lines().collect();
+    let lines = csv_table(&out, "time");
     assert_eq!(lines[0], "t,d,v");
     assert_eq!(lines.len(), 4);
     assert!(lines[1].starts_with("0.0,0.1,0.0"), "{}", lines[1]);
@@ -61,7 +68,7 @@ fn time_at_gives_exactly_those_times() {
 fn sweep_prints_one_row_per_frequency_and_direction() {
     let (code, out, err) = backlash(&["sweep", "--from", "0.5", "--to", "1.0", "--points", "6", "--direction", "both"]);
     assert_eq!(code, 0, "{err}");
-    let lines: Vec<&str> = out.lines().collect();
+    let lines = csv_table(&out, "sweep");
     assert_eq!(
         lines[0],
         "omega,direction,amplitude,max,min,mean,rms,h1,h2,h3,period,stable,stability,impacts_drive,impacts_back,clearance_fraction,impact_velocity_max,regime,closure,verdict,distance,d0,v0,residual_j,converged"
@@ -134,12 +141,14 @@ fn spectrum_lines_are_the_steady_harmonics() {
     let s: serde_json::Value = serde_json::from_str(&out).unwrap();
     let (_, steady, _) = backlash(&["steady", "--preset", "table1_b01", "--omega", "0.7"]);
     let steady: serde_json::Value = serde_json::from_str(&steady).unwrap();
-    let freq = s["frequency"].as_array().unwrap();
-    let amp = s["amplitude"].as_array().unwrap();
+    assert_eq!(s["format"], "backlash.spectrum/1");
+    assert_eq!(s["columns"], serde_json::json!(["frequency", "order", "amplitude", "phase"]));
+    let rows = s["rows"].as_array().unwrap();
+    let at = |row: &serde_json::Value, i: usize| row[i].as_f64().unwrap();
     for k in 1..=3 {
-        let i = freq.iter().position(|f| (f.as_f64().unwrap() - 0.7 * k as f64).abs() < 1e-9).unwrap();
+        let row = rows.iter().find(|r| (at(r, 0) - 0.7 * k as f64).abs() < 1e-9).unwrap();
         let want = steady["harmonics"][k - 1]["amplitude"].as_f64().unwrap();
-        assert!((amp[i].as_f64().unwrap() - want).abs() < 1e-12, "h{k}");
+        assert!((at(row, 2) - want).abs() < 1e-12, "h{k}");
     }
 }
 
@@ -174,7 +183,7 @@ fn compare_prints_every_method_as_a_table_json_or_csv() {
     assert_eq!(exact["difference"]["amplitude"], 0.0);
     let (code, csv, err) = backlash(&[&base[..], &["--format", "csv"]].concat());
     assert_eq!(code, 0, "{err}");
-    let lines: Vec<&str> = csv.lines().collect();
+    let lines = csv_table(&csv, "compare");
     assert!(lines[0].starts_with("method,omega,period,amplitude"), "{}", lines[0]);
     assert_eq!(lines.len(), 6);
     let columns = fields(lines[0]).len();
@@ -225,7 +234,7 @@ fn poincare_points_of_a_period_one_orbit_repeat() {
     let (code, out, err) =
         backlash(&["poincare", "--preset", "table1_b01", "--omega", "0.7", "--periods", "4", "--transient", "400"]);
     assert_eq!(code, 0, "{err}");
-    let lines: Vec<&str> = out.lines().collect();
+    let lines = csv_table(&out, "poincare");
     assert_eq!(lines[0], "n,d,v");
     assert_eq!(lines.len(), 5);
     let d: Vec<f64> = lines[1..].iter().map(|l| l.split(',').nth(1).unwrap().parse().unwrap()).collect();
@@ -258,12 +267,15 @@ fn bifurcation_prints_samples_per_frequency_and_direction() {
     ]);
     assert_eq!(code, 0, "{err}");
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
-    let columns = v.as_array().unwrap();
-    assert_eq!(columns.len(), 3);
-    assert!(columns.iter().all(|c| c["direction"] == "up" && c["points"].as_array().unwrap().len() == 4));
+    assert_eq!(v["format"], "backlash.bifurcation/1");
+    assert_eq!(v["columns"], serde_json::json!(["omega", "direction", "d", "v"]));
+    let rows = v["rows"].as_array().unwrap();
+    assert_eq!(rows.len(), 12);
+    assert!(rows.iter().all(|r| r[1] == "up"));
     // At w = 0.31 the response has period 2: the samples alternate between two points.
-    let mid = columns[1]["points"].as_array().unwrap();
-    let d = |i: usize| mid[i][0].as_f64().unwrap();
+    let mid: Vec<&serde_json::Value> = rows.iter().filter(|r| (r[0].as_f64().unwrap() - 0.31).abs() < 1e-12).collect();
+    assert_eq!(mid.len(), 4);
+    let d = |i: usize| mid[i][2].as_f64().unwrap();
     assert!((d(0) - d(2)).abs() < 1e-8 && (d(0) - d(1)).abs() > 1e-4, "{mid:?}");
 }
 
@@ -294,7 +306,7 @@ fn refused(args: &[&str], needle: &str) -> String {
 fn negative_numbers_are_values() {
     let (code, out, err) = backlash(&["time", "--initial", "-0.1,0", "--at", "0,1"]);
     assert_eq!(code, 0, "{err}");
-    assert!(out.lines().nth(1).unwrap().starts_with("0.0,-0.1,0.0"), "{out}");
+    assert!(csv_table(&out, "time")[1].starts_with("0.0,-0.1,0.0"), "{out}");
     refused(&["time", "--initial", "-0.1"], "--initial `-0.1`: expected D,V");
     refused(&["steady", "--omega", "-1"], "parameter `omega` = -1.0 is out of range");
     refused(&["time", "--at", "-1"], "--at -1.0: times must be finite and >= 0");
@@ -336,7 +348,7 @@ fn time_json_is_row_wise_and_agrees_with_csv() {
     assert_eq!(rows.len(), 17);
     let (code, csv, err) = backlash(&args);
     assert_eq!(code, 0, "{err}");
-    for (line, row) in csv.lines().skip(1).zip(rows) {
+    for (line, row) in csv_table(&csv, "time").iter().skip(1).zip(rows) {
         let cells: Vec<f64> = line.split(',').map(|c| c.parse().unwrap()).collect();
         let json: Vec<f64> = row.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
         assert_eq!(cells, json);

@@ -93,29 +93,27 @@ fn a_fifo_is_written_in_place() {
     assert!(out.status.success(), "{}", stderr_of(&out));
     // A reader still waiting means the FIFO was never opened for writing.
     let written = read.recv_timeout(Duration::from_secs(10)).expect("nothing was written into the FIFO");
-    assert!(written.starts_with("t,d,v\n0.0,0.0,0.0\n"), "{written}");
-    assert_eq!(written.lines().count(), 2 + 2 * 64);
+    assert!(written.starts_with("# backlash.time/1\nt,d,v\n0.0,0.0,0.0\n"), "{written}");
+    assert_eq!(written.lines().count(), 3 + 2 * 64);
     assert!(std::fs::symlink_metadata(&fifo).unwrap().file_type().is_fifo(), "the FIFO was replaced");
     assert_eq!(dir.entries(), ["pipe"]);
 }
 
 #[test]
-fn dev_null_stays_a_character_device() {
-    // Run as root, a rename over /dev/null would succeed: the device must be written, not replaced.
-    let out = backlash().args(["time", "--periods", "2", "--output", "/dev/null"]).output().unwrap();
-    assert!(out.status.success(), "{}", stderr_of(&out));
-    if !std::fs::symlink_metadata("/dev/null").unwrap().file_type().is_char_device() {
-        // Put the device back (as root) before failing, for the rest of the machine.
-        let _ = std::fs::remove_file("/dev/null");
-        let _ = Command::new("mknod").args(["-m", "666", "/dev/null", "c", "1", "3"]).status();
-        panic!("/dev/null was replaced by a regular file");
+fn a_character_device_stays_a_device() {
+    // A rename over a device would succeed as root: the device must be written, not replaced.
+    // A private null device in the test's own folder, never the machine's /dev/null.
+    let dir = Folder::new("device");
+    let device = dir.path("null");
+    let made = Command::new("mknod").args(["-m", "666", &text(&device), "c", "1", "3"]).stderr(Stdio::null()).status();
+    if !made.is_ok_and(|s| s.success()) {
+        eprintln!("skipped: no private device can be made here (not root); the FIFO case covers writing in place");
+        return;
     }
-    let stray: Vec<_> = std::fs::read_dir("/dev")
-        .unwrap()
-        .filter_map(|e| e.ok())
-        .filter(|e| e.file_name().to_string_lossy().starts_with(".null."))
-        .collect();
-    assert!(stray.is_empty(), "{stray:?}");
+    let out = backlash().args(["time", "--periods", "2", "--output", &text(&device)]).output().unwrap();
+    assert!(out.status.success(), "{}", stderr_of(&out));
+    assert!(std::fs::symlink_metadata(&device).unwrap().file_type().is_char_device(), "the device was replaced");
+    assert_eq!(dir.entries(), ["null"], "a temporary file was left beside the device");
 }
 
 #[test]
@@ -128,7 +126,7 @@ fn a_symlink_is_followed_not_replaced() {
     assert!(out.status.success(), "{}", stderr_of(&out));
     assert!(std::fs::symlink_metadata(&link).unwrap().file_type().is_symlink(), "the link was replaced");
     let written = std::fs::read_to_string(&target).unwrap();
-    assert!(written.starts_with("t,d,v\n") && !written.contains("old"), "{written}");
+    assert!(written.starts_with("# backlash.time/1\nt,d,v\n") && !written.contains("old"), "{written}");
     let mut names = dir.entries();
     names.sort();
     assert_eq!(names, ["link.csv", "target.csv"]);
@@ -161,6 +159,11 @@ fn a_signal_removes_the_temporary_file() {
 
 #[test]
 fn a_full_disk_leaves_no_temporary_file() {
+    // Mounting a filesystem changes the machine: only where asked (CI sets it).
+    if std::env::var_os("BACKLASH_TEST_FULL_DISK").is_none() {
+        eprintln!("skipped: set BACKLASH_TEST_FULL_DISK=1 to fill a small tmpfs (as root)");
+        return;
+    }
     let dir = Folder::new("full");
     let root = Command::new("id").arg("-u").output().is_ok_and(|o| String::from_utf8_lossy(&o.stdout).trim() == "0");
     // As root a tiny tmpfs fills up; otherwise a read-only folder refuses the temporary file.
@@ -222,7 +225,9 @@ fn time_json_streams_in_flat_memory() {
     // Held whole, this output took 2.39 GB before its first byte.
     let (head, peak) = head_of_stream(&[&LONG_TIME[..], &["--format", "json"]].concat(), 4 << 20);
     let head = String::from_utf8(head).unwrap();
-    assert!(head.starts_with("{\n  \"method\": \"exact\",\n  \"omega\": 0.8,\n"), "{}", &head[..200]);
+    let start = "{\n  \"format\": \"backlash.time/1\",\n  \"program\": \"backlash ";
+    assert!(head.starts_with(start), "{}", &head[..200]);
+    assert!(head.contains("\",\n  \"method\": \"exact\",\n  \"omega\": 0.8,\n"), "{}", &head[..200]);
     assert!(head.contains("\"columns\": [\"t\",\"d\",\"v\"],\n  \"rows\": [\n    [0.0, 0.0, 0.0],\n"));
     assert!(peak < 64 << 20, "peak memory {peak} bytes");
 }
@@ -232,16 +237,16 @@ fn poincare_with_a_huge_count_streams_instead_of_aborting() {
     let (head, peak) = head_of_stream(&["poincare", "--periods", "100000000000", "--transient", "0"], 64 << 10);
     let head = String::from_utf8(head).unwrap();
     let lines: Vec<&str> = head.lines().collect();
-    assert_eq!(lines[0], "n,d,v");
-    assert!(lines[1].starts_with("1,") && lines[2].starts_with("2,"), "{head}");
+    assert_eq!(lines[..2], ["# backlash.poincare/1", "n,d,v"]);
+    assert!(lines[2].starts_with("1,") && lines[3].starts_with("2,"), "{head}");
     assert!(peak < 64 << 20, "peak memory {peak} bytes");
     // A closed pipe stops it: `| head` ends the command.
     let out = Command::new("sh")
         .arg("-c")
-        .arg(format!("'{BIN}' poincare --periods 100000000000 --transient 0 | head -3"))
+        .arg(format!("'{BIN}' poincare --periods 100000000000 --transient 0 | head -4"))
         .output()
         .unwrap();
-    assert_eq!(String::from_utf8_lossy(&out.stdout).lines().count(), 3);
+    assert_eq!(String::from_utf8_lossy(&out.stdout).lines().count(), 4);
 }
 
 #[test]
@@ -251,7 +256,7 @@ fn poincare_chunks_continue_without_a_new_transient() {
     let out = backlash().args(args).output().unwrap();
     assert!(out.status.success(), "{}", stderr_of(&out));
     let text = String::from_utf8(out.stdout).unwrap();
-    let d: Vec<f64> = text.lines().skip(1).map(|l| l.split(',').nth(1).unwrap().parse().unwrap()).collect();
+    let d: Vec<f64> = text.lines().skip(2).map(|l| l.split(',').nth(1).unwrap().parse().unwrap()).collect();
     assert_eq!(d.len(), 4100);
     // Period 2: every point equals the one two before it, across the boundary at 4096 too.
     assert!(d.windows(3).all(|w| (w[0] - w[2]).abs() < 1e-8), "not period 2 throughout");
@@ -277,7 +282,9 @@ fn a_progress_bar_only_on_a_terminal() {
         long.join(" "),
         text(&file)
     );
-    let Ok(out) = Command::new("script").args(["-qec", &shown, "/dev/null"]).stdin(Stdio::null()).output() else {
+    let typescript = dir.path("typescript");
+    let Ok(out) = Command::new("script").args(["-qec", &shown, &text(&typescript)]).stdin(Stdio::null()).output()
+    else {
         eprintln!("skipped: no `script` to give the command a terminal");
         return;
     };
@@ -285,7 +292,7 @@ fn a_progress_bar_only_on_a_terminal() {
     assert!(out.status.success(), "{screen}");
     assert!(screen.contains("bifurcation [") && screen.contains("/200"), "{screen:?}");
     assert!(screen.trim_end().ends_with("\x1b[2K"), "the bar was not cleared: {screen:?}");
-    assert_eq!(std::fs::read_to_string(&file).unwrap().lines().count(), 1 + 200 * 50);
+    assert_eq!(std::fs::read_to_string(&file).unwrap().lines().count(), 2 + 200 * 50);
 }
 
 #[test]

@@ -13,11 +13,11 @@ use crate::methods::{self, Method};
 use crate::model::{Model, State};
 use crate::solution::{Start, SteadyState};
 use rayon::prelude::*;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::collections::HashSet;
 
 /// One attractor reached from a grid of initial states, with its share of the starts.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Attractor {
     #[serde(flatten)]
     pub steady: SteadyState,

@@ -9,7 +9,7 @@ use crate::error::Result;
 use crate::model::{Model, State};
 use crate::response::{Direction, SweepRequest};
 use rayon::prelude::*;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// The state once an excitation period (t = n T) after `transient` periods, `count` points.
 pub fn poincare_section(
@@ -38,7 +38,7 @@ pub fn poincare_section(
 }
 
 /// The Poincare samples of the steady motion at one frequency of a bifurcation diagram.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct BifurcationColumn {
     pub omega: f64,
     pub direction: Direction,

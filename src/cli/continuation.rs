@@ -6,6 +6,7 @@ use super::{build_preset, emit_and_plot, figure_target, parse_state, progress::P
 use crate::plot;
 use anyhow::Result;
 use backlash::continuation::{boundary, branch, Branch, ContinuationSettings, EventKind, Parameter};
+use backlash::format::{to_json, Kind};
 use backlash::response::SWEEP_COLUMNS;
 use backlash::Control;
 
@@ -29,7 +30,8 @@ fn number(x: f64) -> String {
 /// The branch as CSV: the parameter under its key, the branch's number, a sweep's columns and
 /// the multipliers; then the events and the ends as `#` lines.
 fn branch_csv(b: &Branch) -> String {
-    let mut out = format!("{},branch,{},mu1_re,mu1_im,mu2_re,mu2_im\n", b.key, SWEEP_COLUMNS.join(","));
+    let mut out = Kind::Branch.csv_line()
+        + &format!("{},branch,{},mu1_re,mu1_im,mu2_re,mu2_im\n", b.key, SWEEP_COLUMNS.join(","));
     for r in &b.rows {
         let mu = r.multipliers;
         out.push_str(&format!(
@@ -80,11 +82,7 @@ pub fn run_branch(a: &BranchArgs, control: &Control) -> Result<()> {
     let figure = target.map(|t| (t, plot::continuation::branch(&found)));
     emit_and_plot(
         || match a.format {
-            Format::Json => {
-                let mut s = serde_json::to_string_pretty(&found).unwrap_or_default();
-                s.push('\n');
-                s
-            }
+            Format::Json => to_json(Kind::Branch, &found),
             _ => branch_csv(&found),
         },
         &a.output,
@@ -106,14 +104,10 @@ pub fn run_boundary(a: &BoundaryArgs, control: &Control) -> Result<()> {
     let figure = target.map(|t| (t, plot::continuation::boundary(&found, (&x, &y))));
     emit_and_plot(
         || match a.format {
-            Format::Json => {
-                let mut s = serde_json::to_string_pretty(&found).unwrap_or_default();
-                s.push('\n');
-                s
-            }
+            Format::Json => to_json(Kind::Boundary, &found),
             _ => {
-                let mut out =
-                    format!("curve,event,knot,{},{},amplitude,period,regime,d0,v0,time\n", found.x_key, found.y_key);
+                let mut out = Kind::Boundary.csv_line()
+                    + &format!("curve,event,knot,{},{},amplitude,period,regime,d0,v0,time\n", found.x_key, found.y_key);
                 for (i, c) in found.curves.iter().enumerate() {
                     for p in &c.points {
                         out.push_str(&format!(

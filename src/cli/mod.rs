@@ -12,6 +12,7 @@ use anyhow::{bail, Context, Result};
 use args::{Command, MethodArgs, ModelArgs, ViewArg};
 use backlash::analysis;
 use backlash::compare::{all_methods, compare, compare_responses};
+use backlash::format::Kind;
 use backlash::methods::{self, Method};
 use backlash::model::MeshStiffness;
 use backlash::preset::{self, Preset};
@@ -274,18 +275,23 @@ pub fn run(command: Command) -> Result<()> {
                 model.check_run(times.end(), "the time response")?;
             }
             let mut trajectory = method.trajectory(model, initial, &control)?;
-            let fields =
-                [("method", json!(method.name())), ("omega", json!(model.omega)), ("columns", json!(["t", "d", "v"]))];
-            let rows = output::Rows::new(a.format, &["t", "d", "v"], false, &fields, "rows");
+            let fields = [("method", json!(method.name())), ("omega", json!(model.omega))];
+            // Where e(t) is not zero, u = d - e too: contact is at u = b+ or -b-.
+            let relative = !model.transmission_error.is_empty();
+            let columns: &[&str] = if relative { &["t", "d", "v", "u"] } else { &["t", "d", "v"] };
+            let rows = output::Rows::new(Kind::Time, a.format, columns, false, &fields, "rows");
+            let row = |t: &f64, z: &backlash::State| {
+                let mut r = vec![*t, z[0], z[1]];
+                if relative {
+                    r.push(z[0] - model.transmission_error_at(*t)[0]);
+                }
+                r
+            };
             if let Some(target) = target {
                 let t = times.slice(0, times.len());
                 let states = trajectory.advance(&t, &control)?;
                 if a.output.output.is_some() {
-                    stream_computed(
-                        &a.output,
-                        rows,
-                        t.iter().zip(&states).flat_map(|(t, z)| [*t, z[0], z[1]]).collect(),
-                    )?;
+                    stream_computed(&a.output, rows, t.iter().zip(&states).flat_map(|(t, z)| row(t, z)).collect())?;
                 }
                 return target.save(&plot::results::time(model, method.name(), &t, &states));
             }
@@ -295,7 +301,7 @@ pub fn run(command: Command) -> Result<()> {
                 let t = times.slice(done, end);
                 let states = trajectory.advance(&t, &control)?;
                 done = end;
-                Ok(t.iter().zip(&states).flat_map(|(t, z)| [*t, z[0], z[1]]).collect())
+                Ok(t.iter().zip(&states).flat_map(|(t, z)| row(t, z)).collect())
             })
         }
         Command::Steady(a) => {
@@ -305,7 +311,7 @@ pub fn run(command: Command) -> Result<()> {
                 let bar = Progress::start(&control, "attractors");
                 let found = analysis::coexisting_attractors(method.as_ref(), &preset.model, a.grid, &control)?;
                 bar.finish();
-                return emit(&output::attractors(&found), &a.output);
+                return emit(&output::attractors(&found, a.format), &a.output);
             }
             let start = Start { state: parse_state(&a.initial)?, ..Start::default() };
             let state = method.steady(&preset.model, &start, &control)?;
@@ -377,7 +383,7 @@ pub fn run(command: Command) -> Result<()> {
             }
             check_plot_samples(&target, a.periods, "--periods")?;
             let fields = [("omega", json!(model.omega))];
-            let rows = output::Rows::new(a.format, &["n", "d", "v"], true, &fields, "points");
+            let rows = output::Rows::new(Kind::Poincare, a.format, &["n", "d", "v"], true, &fields, "rows");
             if let Some(target) = target {
                 let points =
                     analysis::poincare_section(model, parse_state(&a.initial)?, a.transient, a.periods, &control)?;

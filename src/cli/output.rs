@@ -3,6 +3,7 @@
 use super::args::Format;
 use backlash::analysis::{Attractor, BifurcationColumn};
 use backlash::compare::{Comparison, Difference, ResponseComparison};
+use backlash::format::{to_json, Kind, PROGRAM};
 use backlash::response::{FrequencyResponse, SweepRequest, SWEEP_COLUMNS};
 use backlash::spectrum::Spectrum;
 use backlash::{Model, SteadyState};
@@ -16,12 +17,6 @@ fn opt<T: ToString>(x: Option<T>) -> String {
 /// Shortest round-trip form, with an exponent for very small or large numbers.
 fn num(x: f64) -> String {
     format!("{x:?}")
-}
-
-fn pretty(value: &serde_json::Value) -> String {
-    let mut s = serde_json::to_string_pretty(value).unwrap_or_default();
-    s.push('\n');
-    s
 }
 
 /// A number in JSON: its shortest round-trip form, or null where it is not finite.
@@ -48,6 +43,7 @@ pub struct Rows {
 impl Rows {
     /// `columns` are the CSV header, with the row number first when `numbered`.
     pub fn new(
+        kind: Kind,
         format: Format,
         columns: &[&str],
         numbered: bool,
@@ -56,14 +52,15 @@ impl Rows {
     ) -> Rows {
         let json = format == Format::Json;
         let head = if json {
-            let mut head = String::from("{\n");
+            let mut head = format!("{{\n  \"format\": {},\n  \"program\": {},\n", json!(kind.tag()), json!(PROGRAM));
             for (name, value) in fields {
                 head.push_str(&format!("  {}: {},\n", json!(name), value));
             }
-            head.push_str(&format!("  {}: [", json!(key)));
+            let names: Vec<&str> = columns.iter().copied().filter(|c| !numbered || *c != columns[0]).collect();
+            head.push_str(&format!("  \"columns\": {},\n  {}: [", json!(names), json!(key)));
             head
         } else {
-            format!("{}\n", columns.join(","))
+            format!("{}{}\n", kind.csv_line(), columns.join(","))
         };
         Rows { json, numbered, width: columns.len() - usize::from(numbered), head, count: 0 }
     }
@@ -110,8 +107,8 @@ impl Rows {
 
 pub fn steady(state: &SteadyState, format: Format) -> String {
     match format {
-        Format::Json | Format::Table => pretty(&serde_json::to_value(state).unwrap_or_default()),
-        Format::Csv => {
+        Format::Json => to_json(Kind::Steady, state),
+        Format::Csv | Format::Table => {
             let check = state.exact_check.as_ref();
             let mut head = vec![
                 "method",
@@ -133,6 +130,9 @@ pub fn steady(state: &SteadyState, format: Format) -> String {
                 "closure",
                 "verdict",
                 "distance",
+                "u_amplitude",
+                "u_max",
+                "u_min",
             ]
             .into_iter()
             .map(String::from)
@@ -157,6 +157,9 @@ pub fn steady(state: &SteadyState, format: Format) -> String {
                 check.and_then(|c| c.closure).map_or(String::new(), num),
                 check.map_or(String::new(), |c| c.verdict.as_str().into()),
                 check.and_then(|c| c.distance).map_or(String::new(), |d| num(d.largest())),
+                opt(state.rattle.u_amplitude),
+                opt(state.rattle.u_max),
+                opt(state.rattle.u_min),
             ];
             for line in &state.harmonics {
                 head.push(format!("h{}", line.order));
@@ -164,7 +167,17 @@ pub fn steady(state: &SteadyState, format: Format) -> String {
             }
             head.push("h_half".into());
             row.push(num(state.subharmonic_half.amplitude));
-            format!("{}\n{}\n", head.join(","), row.join(","))
+            if format == Format::Table {
+                // One quantity a line, for reading.
+                let width = head.iter().map(|h| h.len()).max().unwrap_or(0);
+                let lines: Vec<String> = head
+                    .iter()
+                    .zip(&row)
+                    .map(|(h, v)| format!("{h:<width$}  {}", if v.is_empty() { "n/a" } else { v }))
+                    .collect();
+                return format!("{}\n", lines.join("\n"));
+            }
+            format!("{}{}\n{}\n", Kind::Steady.csv_line(), head.join(","), row.join(","))
         }
     }
 }
@@ -172,15 +185,20 @@ pub fn steady(state: &SteadyState, format: Format) -> String {
 pub fn spectrum(method: &str, omega: f64, s: &Spectrum, limit: f64, format: Format) -> String {
     let rows: Vec<usize> = (0..s.frequencies.len()).filter(|&i| s.frequencies[i] <= limit).collect();
     match format {
-        Format::Json => pretty(&json!({
-            "method": method,
-            "omega": omega,
-            "frequency": rows.iter().map(|&i| s.frequencies[i]).collect::<Vec<_>>(),
-            "amplitude": rows.iter().map(|&i| s.amplitudes[i]).collect::<Vec<_>>(),
-            "phase": rows.iter().map(|&i| s.phases[i]).collect::<Vec<_>>(),
-        })),
+        Format::Json => to_json(
+            Kind::Spectrum,
+            &json!({
+                "method": method,
+                "omega": omega,
+                "columns": ["frequency", "order", "amplitude", "phase"],
+                "rows": rows
+                    .iter()
+                    .map(|&i| [s.frequencies[i], s.frequencies[i] / omega, s.amplitudes[i], s.phases[i]])
+                    .collect::<Vec<_>>(),
+            }),
+        ),
         _ => {
-            let mut out = String::from("frequency,order,amplitude,phase\n");
+            let mut out = format!("{}frequency,order,amplitude,phase\n", Kind::Spectrum.csv_line());
             for i in rows {
                 let f = s.frequencies[i];
                 out.push_str(&format!("{},{},{},{}\n", num(f), num(f / omega), num(s.amplitudes[i]), num(s.phases[i])));
@@ -192,9 +210,9 @@ pub fn spectrum(method: &str, omega: f64, s: &Spectrum, limit: f64, format: Form
 
 pub fn sweep(response: &FrequencyResponse, format: Format) -> String {
     match format {
-        Format::Json => pretty(&serde_json::to_value(response).unwrap_or_default()),
+        Format::Json => to_json(Kind::Sweep, response),
         Format::Csv | Format::Table => {
-            let mut out = SWEEP_COLUMNS.join(",");
+            let mut out = Kind::Sweep.csv_line() + &SWEEP_COLUMNS.join(",");
             out.push('\n');
             for p in &response.points {
                 out.push_str(&p.csv_fields().join(","));
@@ -233,10 +251,11 @@ fn exponent(x: Option<f64>, width: usize, precision: usize) -> String {
 
 pub fn comparison(model: &Model, rows: &[Comparison], format: Format) -> String {
     match format {
-        Format::Json => pretty(&json!({ "omega": model.omega, "methods": rows })),
+        Format::Json => to_json(Kind::Compare, &json!({ "omega": model.omega, "methods": rows })),
         Format::Csv => {
-            let mut out = String::from(
-                "method,omega,period,amplitude,max,min,mean,h1,h2,h3,stable,d_amplitude,d_h1,verdict,closure,distance,seconds,error\n",
+            let mut out = Kind::Compare.csv_line()
+                + concat!(
+                "method,omega,period,amplitude,max,min,mean,h1,h2,h3,stable,d_amplitude,d_h1,verdict,closure,distance,seconds,error\n"
             );
             for c in rows {
                 match &c.steady {
@@ -322,14 +341,18 @@ pub fn comparison(model: &Model, rows: &[Comparison], format: Format) -> String 
 pub fn response_comparison(request: &SweepRequest, rows: &[ResponseComparison], format: Format) -> String {
     let agreement = |c: &ResponseComparison| c.agreement;
     match format {
-        Format::Json => pretty(&json!({
-            "from": request.from,
-            "to": request.to,
-            "points": request.points,
-            "methods": rows,
-        })),
+        Format::Json => to_json(
+            Kind::CompareResponses,
+            &json!({
+                "from": request.from,
+                "to": request.to,
+                "points": request.points,
+                "methods": rows,
+            }),
+        ),
         Format::Csv => {
-            let mut out = String::from("method,missed,extra,non_orbits,verified,rows,seconds,error\n");
+            let mut out =
+                Kind::CompareResponses.csv_line() + ("method,missed,extra,non_orbits,verified,rows,seconds,error\n");
             for c in rows {
                 let a = agreement(c);
                 let count = c.response.as_ref().map_or(String::new(), |r| r.points.len().to_string());
@@ -387,10 +410,16 @@ pub fn response_comparison(request: &SweepRequest, rows: &[ResponseComparison], 
 pub fn bifurcation(out: &mut impl Write, columns: &[BifurcationColumn], format: Format) -> std::io::Result<()> {
     match format {
         Format::Json => {
-            serde_json::to_writer_pretty(&mut *out, columns)?;
-            out.write_all(b"\n")
+            // The table shape of every row format: one row per Poincare sample.
+            let rows: Vec<serde_json::Value> = columns
+                .iter()
+                .flat_map(|c| c.points.iter().map(move |p| json!([c.omega, c.direction.as_str(), p[0], p[1]])))
+                .collect();
+            let body = json!({ "columns": ["omega", "direction", "d", "v"], "rows": rows });
+            out.write_all(to_json(Kind::Bifurcation, &body).as_bytes())
         }
         _ => {
+            out.write_all(Kind::Bifurcation.csv_line().as_bytes())?;
             out.write_all(b"omega,direction,d,v\n")?;
             for c in columns {
                 let (omega, direction) = (num(c.omega), c.direction.as_str());
@@ -403,8 +432,32 @@ pub fn bifurcation(out: &mut impl Write, columns: &[BifurcationColumn], format: 
     }
 }
 
-pub fn attractors(found: &[Attractor]) -> String {
-    pretty(&json!({ "attractors": found }))
+pub fn attractors(found: &[Attractor], format: Format) -> String {
+    match format {
+        Format::Json => to_json(Kind::Attractors, &json!({ "attractors": found })),
+        Format::Csv | Format::Table => {
+            let mut out =
+                Kind::Attractors.csv_line() + "share,period,amplitude,max,min,mean,stability,regime,verdict,d0,v0\n";
+            for a in found {
+                let s = &a.steady;
+                out.push_str(&format!(
+                    "{},{},{},{},{},{},{},{},{},{},{}\n",
+                    num(a.share),
+                    opt(s.period),
+                    num(s.amplitude),
+                    num(s.max),
+                    num(s.min),
+                    num(s.mean),
+                    s.stability.map_or("", |s| s.as_str()),
+                    s.rattle.regime.as_str(),
+                    s.exact_check.as_ref().map_or("", |c| c.verdict.as_str()),
+                    num(a.start[0]),
+                    num(a.start[1])
+                ));
+            }
+            out
+        }
+    }
 }
 
 #[cfg(test)]

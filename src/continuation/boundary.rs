@@ -11,10 +11,10 @@ use crate::control::Control;
 use crate::error::{Error, Result};
 use crate::model::{Model, State};
 use crate::rattle::Regime;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// One point of an event's curve: the two parameters and the orbit there.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct CurvePoint {
     pub x: f64,
     pub y: f64,
@@ -29,7 +29,7 @@ pub struct CurvePoint {
 }
 
 /// Why a curve ends, at each of its two ends.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum CurveEnd {
     /// It leaves the window (the last point sits on its edge).
@@ -45,7 +45,7 @@ pub enum CurveEnd {
 }
 
 /// One curve of an event.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Curve {
     pub event: EventKind,
     /// The breakpoint of fs a grazing curve touches.
@@ -57,7 +57,7 @@ pub struct Curve {
 }
 
 /// The curves of one event in a window of two parameters.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Boundary {
     pub event: EventKind,
     pub x_key: String,
@@ -313,7 +313,7 @@ pub fn thresholds(
 }
 
 /// The curves [`thresholds`] found, one boundary per event kind.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Thresholds {
     pub boundaries: Vec<Boundary>,
     pub skipped: Vec<String>,

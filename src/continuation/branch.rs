@@ -14,11 +14,11 @@ use crate::methods::shooting::{find_steady, SearchSettings};
 use crate::model::{Model, State};
 use crate::solution::Start;
 use nalgebra::{Matrix3, Vector3};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// A branch: its rows in arc-length order (the doubled branches after the main one), the
 /// events located along it, and why each followed branch ended.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Branch {
     /// The parameter's key.
     pub key: String,

@@ -21,7 +21,7 @@ use crate::flow::Flow;
 use crate::linalg::Mat2;
 use crate::model::{Model, State, Zone};
 use crate::periodic::Scales;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// What an event along a branch is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, serde::Deserialize)]
@@ -79,7 +79,7 @@ impl EventKind {
 }
 
 /// An event located along a branch: where, and the orbit there.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Event {
     pub kind: EventKind,
     /// The parameter's value, located on the event's own condition.

@@ -10,11 +10,11 @@ use crate::linalg::{eigenvalues, spectral_radius, Mat2};
 use crate::model::{Model, Restoring, State};
 use crate::periodic::{measure_sampled, own_check};
 use crate::response::{Curve, SweepPoint};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// One orbit of a branch: the parameter's value, the orbit's rows as a sweep gives them (its
 /// state at t = 0 among them) and its Floquet multipliers.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct BranchRow {
     pub parameter: f64,
     /// Which branch the row is on: 0 the one followed from the start, then each branch of

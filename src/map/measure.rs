@@ -26,6 +26,10 @@ pub enum Measure {
     ClearanceFraction,
     ImpactVelocityMax,
     Regime,
+    /// (u_max - u_min) / 2 of u = d - e(t), where e is not zero.
+    UAmplitude,
+    UMax,
+    UMin,
 }
 
 impl Measure {
@@ -33,7 +37,7 @@ impl Measure {
     pub const DEFAULT: [Measure; 3] = [Measure::Amplitude, Measure::Period, Measure::Regime];
 
     /// Every measure, in the order of a sweep's columns.
-    pub const ALL: [Measure; 17] = [
+    pub const ALL: [Measure; 20] = [
         Measure::Amplitude,
         Measure::Max,
         Measure::Min,
@@ -51,6 +55,9 @@ impl Measure {
         Measure::ClearanceFraction,
         Measure::ImpactVelocityMax,
         Measure::Regime,
+        Measure::UAmplitude,
+        Measure::UMax,
+        Measure::UMin,
     ];
 
     /// The column name, as in a sweep's CSV.
@@ -73,6 +80,9 @@ impl Measure {
             Measure::ClearanceFraction => "clearance_fraction",
             Measure::ImpactVelocityMax => "impact_velocity_max",
             Measure::Regime => "regime",
+            Measure::UAmplitude => "u_amplitude",
+            Measure::UMax => "u_max",
+            Measure::UMin => "u_min",
         }
     }
 
@@ -106,6 +116,9 @@ impl Measure {
             Measure::ClearanceFraction => r.clearance_fraction,
             Measure::ImpactVelocityMax => r.impact_velocity_max,
             Measure::Regime => regime_code(r.regime),
+            Measure::UAmplitude => r.u_amplitude?,
+            Measure::UMax => r.u_max?,
+            Measure::UMin => r.u_min?,
         })
     }
 

@@ -146,7 +146,7 @@ impl LindstedtPoincare {
 /// nonlinearity); `detuning` |w - w0| / (2 w0), the relative error of treating the forcing
 /// as near-resonant; `offset` |Fm / w^2| over the fit range, the mean deflection against the
 /// range fs is fitted over. Results with any part above [`VALIDITY_BOUND`] are refused.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Validity {
     pub nonlinearity: f64,
     pub detuning: f64,

@@ -1,0 +1,193 @@
+//! Versioned documents. Every JSON document the program writes is an object whose first keys
+//! are `format` (`backlash.<kind>/<N>`) and `program` (`backlash <version>`); every CSV starts
+//! with the comment line `# backlash.<kind>/<N>`. N rises with any change that breaks a
+//! reader (docs/FORMATS.md, CHANGELOG.md); [`read`] takes a document of this build's N or
+//! older of the same kind, and says which it got otherwise.
+
+use crate::error::{Error, Result};
+use serde::de::DeserializeOwned;
+use serde::{Deserialize, Serialize};
+
+/// The program that writes a document: `backlash <version>`.
+pub const PROGRAM: &str = concat!("backlash ", env!("CARGO_PKG_VERSION"));
+
+/// What a document holds; each kind has its own version.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[non_exhaustive]
+pub enum Kind {
+    /// One steady state (`steady`).
+    Steady,
+    /// The coexisting attractors (`steady --all`).
+    Attractors,
+    /// A time response (`time`), a table.
+    Time,
+    /// An amplitude spectrum (`spectrum`), a table.
+    Spectrum,
+    /// A frequency response (`sweep`).
+    Sweep,
+    /// Every method at one frequency (`compare`).
+    Compare,
+    /// Every method's frequency response against the exact one (`compare --from/--to`).
+    CompareResponses,
+    /// A Poincare section (`poincare`), a table.
+    Poincare,
+    /// A bifurcation diagram (`bifurcation`), a table.
+    Bifurcation,
+    /// An exact branch with its events (`branch`).
+    Branch,
+    /// Event curves in two parameters (`boundary`).
+    Boundary,
+    /// A map of measures over two parameters and its shards (`map`, `merge`), a table.
+    Map,
+}
+
+impl Kind {
+    /// Every kind, in the order docs/FORMATS.md lists them.
+    pub const ALL: [Kind; 12] = [
+        Kind::Steady,
+        Kind::Attractors,
+        Kind::Time,
+        Kind::Spectrum,
+        Kind::Sweep,
+        Kind::Compare,
+        Kind::CompareResponses,
+        Kind::Poincare,
+        Kind::Bifurcation,
+        Kind::Branch,
+        Kind::Boundary,
+        Kind::Map,
+    ];
+
+    /// The kind's name in `backlash.<name>/<N>`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Kind::Steady => "steady",
+            Kind::Attractors => "attractors",
+            Kind::Time => "time",
+            Kind::Spectrum => "spectrum",
+            Kind::Sweep => "sweep",
+            Kind::Compare => "compare",
+            Kind::CompareResponses => "compare_responses",
+            Kind::Poincare => "poincare",
+            Kind::Bifurcation => "bifurcation",
+            Kind::Branch => "branch",
+            Kind::Boundary => "boundary",
+            Kind::Map => "map",
+        }
+    }
+
+    /// The version this build writes.
+    pub fn version(self) -> u32 {
+        1
+    }
+
+    /// `backlash.<name>/<N>`.
+    pub fn tag(self) -> String {
+        format!("backlash.{}/{}", self.as_str(), self.version())
+    }
+
+    /// The first line of a CSV of this kind, with its newline.
+    pub fn csv_line(self) -> String {
+        format!("# {}\n", self.tag())
+    }
+
+    /// Checks a `backlash.<name>/<N>` tag: this kind, a version this build reads.
+    pub fn accepts(self, tag: &str) -> Result<()> {
+        let expected = self.tag();
+        let rest = tag.strip_prefix("backlash.").and_then(|r| r.split_once('/'));
+        let Some((name, version)) = rest else {
+            return Err(Error::Input(format!("format `{tag}` is not a backlash format (expected {expected})")));
+        };
+        if name != self.as_str() {
+            return Err(Error::Input(format!("format `{tag}` is not {expected}")));
+        }
+        match version.parse::<u32>() {
+            Ok(n) if (1..=self.version()).contains(&n) => Ok(()),
+            Ok(n) if n > self.version() => {
+                Err(Error::Input(format!("format `{tag}` is newer than this build reads ({expected}, {PROGRAM})")))
+            }
+            _ => Err(Error::Input(format!("format `{tag}`: `{version}` is not a version"))),
+        }
+    }
+}
+
+/// A document: its format and program, then the body's own fields.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct Document<T> {
+    /// `backlash.<kind>/<N>`.
+    pub format: String,
+    /// The program that wrote it.
+    pub program: String,
+    /// What the document holds, its fields beside the two above.
+    #[serde(flatten)]
+    pub body: T,
+}
+
+impl<T> Document<T> {
+    /// A document of `kind` written by this build.
+    pub fn new(kind: Kind, body: T) -> Document<T> {
+        Document { format: kind.tag(), program: PROGRAM.to_string(), body }
+    }
+}
+
+/// The JSON text of a document of `kind` holding `body` (pretty, with a final newline).
+pub fn to_json<T: Serialize>(kind: Kind, body: &T) -> String {
+    let mut text = serde_json::to_string_pretty(&Document::new(kind, body)).unwrap_or_default();
+    text.push('\n');
+    text
+}
+
+/// Reads a JSON document of `kind` as the CLI writes it: its format checked first.
+pub fn read<T: DeserializeOwned>(kind: Kind, text: &str) -> Result<T> {
+    #[derive(Deserialize)]
+    struct Head {
+        format: Option<String>,
+    }
+    let head: Head = serde_json::from_str(text).map_err(|e| Error::Input(format!("not a JSON document: {e}")))?;
+    let Some(tag) = head.format else {
+        return Err(Error::Input(format!("the document has no `format` (expected {})", kind.tag())));
+    };
+    kind.accepts(&tag)?;
+    let document: Document<T> = serde_json::from_str(text).map_err(|e| Error::Input(format!("{tag}: {e}")))?;
+    Ok(document.body)
+}
+
+/// Checks the first line of a CSV of `kind`.
+pub fn check_csv(kind: Kind, text: &str) -> Result<()> {
+    let first = text.lines().next().unwrap_or("");
+    let Some(tag) = first.strip_prefix("# ") else {
+        return Err(Error::Input(format!("the first line is not `# {}`", kind.tag())));
+    };
+    kind.accepts(tag.trim())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tags_are_checked_by_kind_and_version() {
+        assert!(Kind::Sweep.accepts("backlash.sweep/1").is_ok());
+        let newer = Kind::Sweep.accepts("backlash.sweep/2").unwrap_err().to_string();
+        assert!(newer.contains("newer than this build reads"), "{newer}");
+        assert!(Kind::Sweep.accepts("backlash.time/1").unwrap_err().to_string().contains("is not backlash.sweep/1"));
+        assert!(Kind::Sweep.accepts("other/1").is_err());
+        assert!(Kind::Sweep.accepts("backlash.sweep/x").is_err());
+        assert!(Kind::Sweep.accepts("backlash.sweep/0").is_err());
+        let names: std::collections::HashSet<_> = Kind::ALL.iter().map(|k| k.as_str()).collect();
+        assert_eq!(names.len(), Kind::ALL.len());
+    }
+
+    #[test]
+    fn a_document_reads_back_its_body() {
+        let text = to_json(Kind::Steady, &serde_json::json!({"omega": 0.5}));
+        assert!(text.starts_with("{\n  \"format\": \"backlash.steady/1\",\n  \"program\": \"backlash "), "{text}");
+        let body: serde_json::Value = read(Kind::Steady, &text).unwrap();
+        assert_eq!(body["omega"], 0.5);
+        assert!(read::<serde_json::Value>(Kind::Sweep, &text).is_err());
+        assert!(read::<serde_json::Value>(Kind::Steady, "{\"omega\": 1}")
+            .unwrap_err()
+            .to_string()
+            .contains("no `format`"));
+    }
+}
