@@ -46,10 +46,22 @@ pub struct Comparison {
     pub method: String,
     pub title: String,
     /// The steady state, or the error that stopped the method (or its build).
-    #[serde(serialize_with = "serialize_result")]
+    #[serde(serialize_with = "serialize_result", deserialize_with = "deserialize_result")]
     pub steady: std::result::Result<SteadyState, String>,
     pub difference: Option<Difference>,
     pub seconds: f64,
+}
+
+/// `{"error": ...}` as the error, anything else as the value.
+fn deserialize_result<'de, T: serde::de::DeserializeOwned, D: serde::Deserializer<'de>>(
+    d: D,
+) -> std::result::Result<std::result::Result<T, String>, D::Error> {
+    let value = serde_json::Value::deserialize(d)?;
+    let error = value.as_object().filter(|m| m.len() == 1).and_then(|m| m.get("error")).and_then(|e| e.as_str());
+    if let Some(e) = error {
+        return Ok(Err(e.to_string()));
+    }
+    T::deserialize(value).map(Ok).map_err(serde::de::Error::custom)
 }
 
 /// A result as its value, or `{"error": ...}`.
@@ -149,7 +161,7 @@ pub struct ResponseComparison {
     pub method: String,
     pub title: String,
     /// The response, or the error that stopped the method (or its build).
-    #[serde(serialize_with = "serialize_result")]
+    #[serde(serialize_with = "serialize_result", deserialize_with = "deserialize_result")]
     pub response: std::result::Result<FrequencyResponse, String>,
     /// How the response agrees with the exact flow, where both exist.
     pub agreement: Option<Agreement>,

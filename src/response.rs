@@ -92,6 +92,14 @@ fn serialize_curve<S: serde::Serializer>(curve: &Curve, s: S) -> std::result::Re
     s.serialize_str(curve.as_str())
 }
 
+fn deserialize_curve<'de, D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Curve, D::Error> {
+    let word = String::deserialize(d)?;
+    [Curve::UP, Curve::DOWN, Curve::Branch, Curve::InPhase, Curve::OutOfPhase]
+        .into_iter()
+        .find(|c| c.as_str() == word)
+        .ok_or_else(|| serde::de::Error::custom(format!("unknown direction `{word}`")))
+}
+
 /// A sweep over [from, to] with `points` frequencies.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SweepRequest {
@@ -131,7 +139,7 @@ impl SweepRequest {
 pub struct SweepPoint {
     pub omega: f64,
     /// The curve of the row, written `direction` in CSV and JSON.
-    #[serde(rename = "direction", serialize_with = "serialize_curve")]
+    #[serde(rename = "direction", serialize_with = "serialize_curve", deserialize_with = "deserialize_curve")]
     pub curve: Curve,
     pub amplitude: f64,
     pub max: f64,

@@ -2,6 +2,7 @@
 //! line and the view use [`Method`] without knowing which method runs. A new method is one new
 //! file here and one line in [`METHODS`].
 
+pub mod config;
 pub mod exact;
 pub mod hbm;
 pub mod integration;

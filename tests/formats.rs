@@ -1,0 +1,143 @@
+//! docs/FORMATS.md against real output: every kind's JSON has the documented fields and no
+//! others, its CSV the documented header, and the library reads the JSON back.
+#![cfg(feature = "cli")]
+
+mod common;
+
+use backlash::compare::{Comparison, ResponseComparison};
+use backlash::continuation::Branch;
+use backlash::format::{check_csv, read, Kind};
+use backlash::response::FrequencyResponse;
+use backlash::SteadyState;
+use std::collections::{BTreeSet, HashMap};
+
+const FORMATS: &str = include_str!("../docs/FORMATS.md");
+
+/// One kind's section: its fields (those that may be absent apart) and CSV columns.
+#[derive(Default, Debug)]
+struct Section {
+    fields: BTreeSet<String>,
+    optional: BTreeSet<String>,
+    csv: Option<String>,
+}
+
+fn sections() -> HashMap<String, Section> {
+    let mut out: HashMap<String, Section> = HashMap::new();
+    let mut current = None;
+    for line in FORMATS.lines() {
+        if let Some(tag) = line.strip_prefix("### ") {
+            current = Some(tag.trim().to_string());
+            out.entry(tag.trim().to_string()).or_default();
+            continue;
+        }
+        let Some(section) = current.as_ref().and_then(|c| out.get_mut(c)) else { continue };
+        if let Some(rest) = line.strip_prefix("| `") {
+            let name = rest.split('`').next().unwrap().to_string();
+            if line.rsplit('|').nth(1).is_some_and(|last| last.contains("absent")) {
+                section.optional.insert(name.clone());
+            }
+            section.fields.insert(name);
+        } else if let Some(rest) = line.strip_prefix("CSV columns: `") {
+            section.csv = Some(rest.split('`').next().unwrap().to_string());
+        }
+    }
+    out
+}
+
+/// Runs a command in JSON and in CSV, checks both against the section of `kind`, and returns
+/// the JSON.
+fn check(kind: Kind, args: &[&str]) -> String {
+    let all = sections();
+    let section = all.get(&kind.tag()).unwrap_or_else(|| panic!("docs/FORMATS.md has no section {}", kind.tag()));
+    let (code, json, err) = common::run_with_threads(&[args, &["--format", "json"]].concat(), "2");
+    assert_eq!(code, 0, "{args:?}: {err}");
+    let value: serde_json::Value = serde_json::from_str(&json).unwrap();
+    let object = value.as_object().unwrap();
+    let keys: Vec<&String> = object.keys().collect();
+    assert_eq!(keys[..2], ["format", "program"], "{args:?}");
+    assert_eq!(object["format"], kind.tag().as_str());
+    for key in &keys {
+        assert!(section.fields.contains(*key), "{}: `{key}` is not in docs/FORMATS.md", kind.tag());
+    }
+    for field in section.fields.difference(&section.optional) {
+        assert!(object.contains_key(field), "{}: documented `{field}` is missing", kind.tag());
+    }
+    let (code, csv, err) = common::run_with_threads(&[args, &["--format", "csv"]].concat(), "2");
+    assert_eq!(code, 0, "{args:?}: {err}");
+    check_csv(kind, &csv).unwrap();
+    let header = csv.lines().find(|l| !l.starts_with('#')).unwrap();
+    let documented = section.csv.as_deref().unwrap_or_else(|| panic!("{}: no CSV columns documented", kind.tag()));
+    let fixed = documented.split('<').next().unwrap();
+    assert!(
+        header.starts_with(fixed.trim_end_matches(',')) || fixed.is_empty(),
+        "{}:\n{header}\n{documented}",
+        kind.tag()
+    );
+    json
+}
+
+#[test]
+fn results_read_back_into_the_library() {
+    let steady = check(Kind::Steady, &["steady", "--preset", "kahraman_singh"]);
+    let state: SteadyState = read(Kind::Steady, &steady).unwrap();
+    assert!(state.rattle.u_amplitude.is_some() && state.exact_check.is_some());
+    let sweep = check(Kind::Sweep, &["sweep", "--method", "ritz", "--points", "3"]);
+    let response: FrequencyResponse = read(Kind::Sweep, &sweep).unwrap();
+    assert_eq!(response.points.len(), 6);
+    assert!(response.points.iter().all(|p| p.residual_j.is_some()));
+    let compare = check(Kind::Compare, &["compare"]);
+    #[derive(serde::Deserialize)]
+    struct Methods<T> {
+        methods: Vec<T>,
+    }
+    let rows: Methods<Comparison> = read(Kind::Compare, &compare).unwrap();
+    assert_eq!(rows.methods.len(), 5);
+    let responses = check(Kind::CompareResponses, &["compare", "--from", "0.6", "--to", "1", "--points", "3"]);
+    let rows: Methods<ResponseComparison> = read(Kind::CompareResponses, &responses).unwrap();
+    assert!(rows.methods.iter().any(|m| m.method == "exact" && m.response.is_ok()));
+    let branch = check(Kind::Branch, &["branch", "--preset", "table1_b01", "--param", "omega=0.7:0.8"]);
+    let found: Branch = read(Kind::Branch, &branch).unwrap();
+    assert!(!found.rows.is_empty() && found.key == "omega");
+    let curves = check(
+        Kind::Boundary,
+        &[
+            "boundary",
+            "--preset",
+            "table1_b01",
+            "--event",
+            "grazing_drive",
+            "--x",
+            "omega=0.6:1.1",
+            "--y",
+            "mean_force=0:0.05",
+        ],
+    );
+    let found: backlash::continuation::Boundary = read(Kind::Boundary, &curves).unwrap();
+    assert!(!found.curves.is_empty());
+}
+
+#[test]
+fn tables_have_one_shape() {
+    for (kind, args) in [
+        (Kind::Time, &["time", "--preset", "kahraman_singh", "--periods", "0.1"][..]),
+        (Kind::Spectrum, &["spectrum"][..]),
+        (Kind::Poincare, &["poincare", "--periods", "2"][..]),
+        (Kind::Bifurcation, &["bifurcation", "--from", "0.5", "--to", "1", "--points", "2", "--periods", "2"][..]),
+    ] {
+        let json = check(kind, args);
+        let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+        let width = v["columns"].as_array().unwrap().len();
+        let rows = v["rows"].as_array().unwrap();
+        assert!(!rows.is_empty() && rows.iter().all(|r| r.as_array().unwrap().len() == width), "{}", kind.tag());
+    }
+    let attractors = check(Kind::Attractors, &["steady", "--all", "--grid", "2"]);
+    assert!(attractors.contains("\"share\""));
+}
+
+#[test]
+fn every_kind_is_documented() {
+    let all = sections();
+    for kind in Kind::ALL {
+        assert!(all.contains_key(&kind.tag()), "docs/FORMATS.md has no section {}", kind.tag());
+    }
+}
