@@ -223,3 +223,10 @@ impl Drop for Destination {
         }
     }
 }
+
+/// A preset by name, with the user's folder consulted (the command line and the view share it).
+pub fn load_preset(name: Option<&str>) -> anyhow::Result<backlash::preset::Preset> {
+    use backlash::preset;
+    let dir = user_dir("presets");
+    Ok(preset::load(name.unwrap_or(preset::DEFAULT_PRESET), dir.as_deref())?)
+}

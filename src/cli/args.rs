@@ -67,18 +67,7 @@ pub enum Command {
     MeasureView(MeasureArgs),
 }
 
-/// What `measure-view` times.
-#[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Measured {
-    /// Drawing a full frame.
-    Draw,
-    /// A slider step to the frame with the new exact result.
-    Step,
-    /// A key and a frame on the UI thread while the worker sweeps.
-    Busy,
-    /// Bytes written for the first frame and per slider step.
-    Bytes,
-}
+pub use crate::tui::measure::Measured;
 
 #[derive(Args, Debug)]
 pub struct MeasureArgs {
@@ -263,30 +252,7 @@ pub struct MergeArgs {
     pub plot: PlotArgs,
 }
 
-/// The file type of `figures`.
-#[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
-pub enum FigureFormat {
-    Svg,
-    Png,
-}
-
-#[derive(Args, Debug)]
-pub struct FiguresArgs {
-    /// The folder the figures and index.md go to (made if missing).
-    #[arg(long, value_name = "DIR")]
-    pub output: String,
-    #[arg(long, value_enum, default_value = "svg")]
-    pub format: FigureFormat,
-    /// Each figure's size in pixels (100 to 10000 each way).
-    #[arg(long, value_name = "WxH", default_value = "1000x700")]
-    pub size: String,
-    /// Frequencies of each frequency response (2 to 100000).
-    #[arg(long, default_value_t = 200, allow_hyphen_values = true)]
-    pub points: usize,
-    /// The regime map's grid, XxY cells (each 2 to 1000).
-    #[arg(long, value_name = "XxY", default_value = "120x60")]
-    pub map_size: String,
-}
+pub use crate::plot::paper::FiguresArgs;
 
 #[derive(Args, Debug)]
 pub struct TimeArgs {

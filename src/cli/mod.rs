@@ -44,11 +44,7 @@ fn number(text: &str, what: &str) -> Result<f64> {
     Ok(x)
 }
 
-/// A preset by name, with the user's folder consulted.
-pub fn load_preset(name: Option<&str>) -> Result<Preset> {
-    let dir = files::user_dir("presets");
-    Ok(preset::load(name.unwrap_or(preset::DEFAULT_PRESET), dir.as_deref())?)
-}
+pub use crate::files::load_preset;
 
 /// The preset with --harmonic, --set and --omega applied, in that order.
 pub fn build_preset(args: &ModelArgs) -> Result<Preset> {

@@ -298,7 +298,14 @@ impl Chart {
         DB::ErrorType: 'static,
     {
         let (w, h) = area.dim_in_pixel();
-        let scale = Scale::of(w, h);
+        self.draw_scaled(area, Scale::of(w, h))
+    }
+
+    /// Draws with the text and line sizes given.
+    pub fn draw_scaled<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>, scale: Scale) -> Result<()>
+    where
+        DB::ErrorType: 'static,
+    {
         let floor = self.floor();
         let placed: Vec<Vec<(f64, f64)>> = self.series.iter().map(|s| self.placed(s, floor)).collect();
         // Levels and stems do not set the x range.

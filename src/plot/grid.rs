@@ -118,7 +118,7 @@ impl MapFigure {
             let (lo, hi) = if lo.is_finite() { (lo, if hi > lo { hi } else { lo + 1.0 }) } else { (0.0, 1.0) };
             let colour = |v: Option<f64>| v.filter(|v| v.is_finite()).map_or(EMPTY, |v| viridis((v - lo) / (hi - lo)));
             self.cells(&map, label, values, &colour, &scale)?;
-            colour_bar(&bar, label, (lo, hi), &scale)?;
+            colour_bar(&bar, (lo, hi), &scale)?;
         }
         Ok(())
     }
@@ -237,13 +237,9 @@ where
     Ok(())
 }
 
-/// A vertical colour bar over [lo, hi] with its ticks and label.
-fn colour_bar<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
-    label: &str,
-    (lo, hi): (f64, f64),
-    scale: &Scale,
-) -> Result<()>
+/// A vertical colour bar over \[lo, hi\] with its ticks; the panel's title names its quantity
+/// (a rotated label beside the ticks was cut at the figure's edge).
+fn colour_bar<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, (lo, hi): (f64, f64), scale: &Scale) -> Result<()>
 where
     DB::ErrorType: 'static,
 {
@@ -257,7 +253,6 @@ where
         .configure_mesh()
         .disable_mesh()
         .disable_x_axis()
-        .y_desc(label)
         .label_style((FAMILY, scale.text))
         .axis_desc_style((FAMILY, scale.text))
         .y_label_formatter(&|v| tick(*v))

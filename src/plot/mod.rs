@@ -69,7 +69,16 @@ impl Figure {
                 let n = charts.len().max(1);
                 let layout = if matches!(self, Figure::Rows(_)) { (n, 1) } else { (1, n) };
                 let areas = root.split_evenly(layout);
-                charts.iter().zip(&areas).try_for_each(|(c, a)| c.draw(a))
+                // Text is read at the figure's size: a third of a figure must not get a third
+                // of its text (Fig. 6's rows had 9 px text at 1000 x 700).
+                let (w, h) = root.dim_in_pixel();
+                let whole = chart::Scale::of(w, h);
+                charts.iter().zip(&areas).try_for_each(|(c, a)| {
+                    let (pw, ph) = a.dim_in_pixel();
+                    let own = chart::Scale::of(pw, ph);
+                    let text = (whole.text * 3 / 4).max(own.text);
+                    c.draw_scaled(a, chart::Scale { text, title: text * 13 / 10, ..own })
+                })
             }
             Figure::Map(m) => m.draw(root),
         }
@@ -191,9 +200,12 @@ pub fn parameter_unit(key: &str) -> &'static str {
     }
 }
 
-/// A parameter's axis label: its description's first words, symbol and unit.
+/// A parameter's axis label: the quantity's name, its symbol and unit (`mean force Fm
+/// (rad/s²)`), never the internal key.
 pub fn parameter_label(key: &str) -> String {
-    let symbol = backlash::model::parameter(key).map(|p| p.symbol).unwrap_or("");
+    let info = backlash::model::parameter(key).ok();
+    let name = info.map_or_else(|| key.replace('_', " "), |p| p.short.to_string());
+    let symbol = info.map_or("", |p| p.symbol);
     let symbol = if symbol == "w" { "ω" } else { symbol };
-    format!("{key} {symbol} ({})", parameter_unit(key))
+    format!("{name} {symbol} ({})", parameter_unit(key))
 }

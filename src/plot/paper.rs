@@ -5,7 +5,6 @@
 //! shows and how to get its data.
 
 use super::{results, Chart, Figure, FileType, Kind, Marker, Series, Stroke, PALETTE};
-use crate::cli::args::{FigureFormat, FiguresArgs};
 use anyhow::{bail, Context as _, Result};
 use backlash::compare::{all_methods, compare};
 use backlash::continuation::{thresholds, ContinuationSettings, Parameter};
@@ -19,6 +18,31 @@ use backlash::sweep::frequency_response;
 use backlash::{Control, Model, Start};
 use rayon::prelude::*;
 use std::path::Path;
+
+/// The file type of `figures`.
+#[derive(clap::ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FigureFormat {
+    Svg,
+    Png,
+}
+
+#[derive(clap::Args, Debug)]
+pub struct FiguresArgs {
+    /// The folder the figures and index.md go to (made if missing).
+    #[arg(long, value_name = "DIR")]
+    pub output: String,
+    #[arg(long, value_enum, default_value = "svg")]
+    pub format: FigureFormat,
+    /// Each figure's size in pixels (100 to 10000 each way).
+    #[arg(long, value_name = "WxH", default_value = "1000x700")]
+    pub size: String,
+    /// Frequencies of each frequency response (2 to 100000).
+    #[arg(long, default_value_t = 200, allow_hyphen_values = true)]
+    pub points: usize,
+    /// The regime map's grid, XxY cells (each 2 to 1000).
+    #[arg(long, value_name = "XxY", default_value = "120x60")]
+    pub map_size: String,
+}
 
 /// Frequencies of the frequency responses.
 const RANGE: (f64, f64) = (0.2, 2.0);

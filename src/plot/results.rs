@@ -123,6 +123,8 @@ pub fn response_series(response: &FrequencyResponse, who: &str, colour: usize) -
         }
     }
     let mut named = std::collections::HashSet::new();
+    // Drawn last, over the bifurcation marks where they start.
+    let mut doubled = Vec::new();
     for ((stable, period), run) in stability_runs(&pick(Curve::Branch)) {
         let (what, stroke, color) = match (stable, period) {
             (_, Some(p)) if p > 1 => (format!("period {p}"), Stroke::LongDash, PALETTE[2]),
@@ -131,6 +133,13 @@ pub fn response_series(response: &FrequencyResponse, who: &str, colour: usize) -
             (Some(true), _) => ("stable".to_string(), Stroke::Solid, first),
         };
         let name = if named.insert(what.clone()) { format!("{who}, {what}") } else { String::new() };
+        if period.is_some_and(|p| p > 1) {
+            // A branch of twice the period is often short (a doubling and back): its points
+            // marked too, so the legend's entry is never a curve no one can see.
+            doubled.push(Series::new(String::new(), color, Kind::Line(stroke), run.clone()));
+            doubled.push(Series::new(name, color, Kind::Dots(Marker::Circle), run));
+            continue;
+        }
         out.push(Series::new(name, color, Kind::Line(stroke), run));
     }
     for (curve, name, marker, color) in [
@@ -159,6 +168,7 @@ pub fn response_series(response: &FrequencyResponse, who: &str, colour: usize) -
             out.push(Series::new(format!("{who}, {name}"), color, Kind::Points(marker), marks));
         }
     }
+    out.extend(doubled);
     out
 }
 

@@ -6,7 +6,6 @@ use super::app::{App, Setup};
 use super::jobs::Lanes;
 use super::render::{self, Screen};
 use super::theme;
-use crate::cli::args::Measured;
 use anyhow::Result;
 use backlash::preset::SweepRange;
 use ratatui::backend::{CrosstermBackend, TestBackend};
@@ -16,6 +15,19 @@ use ratatui::{Terminal, TerminalOptions, Viewport};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Arc;
 use std::time::Instant;
+
+/// What `measure-view` times.
+#[derive(clap::ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Measured {
+    /// Drawing a full frame.
+    Draw,
+    /// A slider step to the frame with the new exact result.
+    Step,
+    /// A key and a frame on the UI thread while the worker sweeps.
+    Busy,
+    /// Bytes written for the first frame and per slider step.
+    Bytes,
+}
 
 /// Table 1 with b = 0.1, computed, with w focused.
 fn app() -> Result<App> {

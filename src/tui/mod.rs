@@ -48,7 +48,7 @@ fn themes(theme_name: Option<&str>) -> Result<(Vec<theme::Theme>, Option<String>
 
 /// An app on a preset and theme (a theme name or a TOML file), NO_COLOR respected.
 pub fn build_app(preset_name: Option<&str>, theme_name: Option<&str>) -> Result<App> {
-    let preset = crate::cli::load_preset(preset_name)?;
+    let preset = crate::files::load_preset(preset_name)?;
     let (themes, requested, errors) = themes(theme_name)?;
     let no_color = std::env::var_os("NO_COLOR").is_some_and(|v| !v.is_empty());
     let theme = theme::initial_index(&themes, requested.as_deref(), no_color).map_err(anyhow::Error::msg)?;
