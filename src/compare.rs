@@ -16,16 +16,24 @@ use std::time::Instant;
 /// A method's result minus the exact method's.
 #[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq)]
 pub struct Difference {
+    /// The difference in amplitude (max - min) / 2.
     pub amplitude: f64,
+    /// The difference in the largest d.
     pub max: f64,
+    /// The difference in the smallest d.
     pub min: f64,
+    /// The difference in the mean of d.
     pub mean: f64,
+    /// The difference in the amplitude of the line at w.
     pub h1: f64,
+    /// The difference in the amplitude of the line at 2 w.
     pub h2: f64,
+    /// The difference in the amplitude of the line at 3 w.
     pub h3: f64,
 }
 
 impl Difference {
+    /// `a` minus `exact`, field by field (a missing harmonic counts as 0).
     pub fn between(a: &SteadyState, exact: &SteadyState) -> Self {
         let h = |s: &SteadyState, k: usize| s.harmonics.get(k).map_or(0.0, |l| l.amplitude);
         Difference {
@@ -43,12 +51,16 @@ impl Difference {
 /// One method's entry in a comparison.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Comparison {
+    /// The method's registry name.
     pub method: String,
+    /// The method's title, for display.
     pub title: String,
     /// The steady state, or the error that stopped the method (or its build).
     #[serde(serialize_with = "serialize_result", deserialize_with = "deserialize_result")]
     pub steady: std::result::Result<SteadyState, String>,
+    /// The steady state minus the exact method's; None where either failed.
     pub difference: Option<Difference>,
+    /// Wall-clock time the method took, in seconds.
     pub seconds: f64,
 }
 
@@ -158,13 +170,16 @@ pub fn all_methods() -> Vec<Candidate> {
 /// One method's frequency response over a range, against the exact method's.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct ResponseComparison {
+    /// The method's registry name.
     pub method: String,
+    /// The method's title, for display.
     pub title: String,
     /// The response, or the error that stopped the method (or its build).
     #[serde(serialize_with = "serialize_result", deserialize_with = "deserialize_result")]
     pub response: std::result::Result<FrequencyResponse, String>,
     /// How the response agrees with the exact flow, where both exist.
     pub agreement: Option<Agreement>,
+    /// Wall-clock time the response took, in seconds.
     pub seconds: f64,
 }
 

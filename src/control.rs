@@ -16,6 +16,7 @@ pub struct Control {
 }
 
 impl Control {
+    /// A fresh control: not cancelled, no progress, no notes.
     pub fn new() -> Self {
         Self::default()
     }
@@ -25,6 +26,7 @@ impl Control {
         self.cancelled.store(true, Ordering::Relaxed);
     }
 
+    /// True once [`Control::cancel`] was called on it or a clone.
     pub fn is_cancelled(&self) -> bool {
         self.cancelled.load(Ordering::Relaxed)
     }
@@ -38,11 +40,13 @@ impl Control {
         }
     }
 
+    /// Sets the number of steps the computation will take, and resets the count done to 0.
     pub fn set_total(&self, total: usize) {
         self.total.store(total, Ordering::Relaxed);
         self.done.store(0, Ordering::Relaxed);
     }
 
+    /// Counts `steps` more steps done.
     pub fn advance(&self, steps: usize) {
         self.done.fetch_add(steps, Ordering::Relaxed);
     }

@@ -10,14 +10,23 @@ use std::path::PathBuf;
 pub enum Error {
     /// A parameter is outside its allowed range or not finite.
     #[error("parameter `{field}` = {value:?} is out of range: allowed {allowed}")]
-    Parameter { field: String, value: f64, allowed: String },
+    Parameter {
+        /// The parameter's key or symbol.
+        field: String,
+        /// The value refused.
+        value: f64,
+        /// What the parameter admits, in words (`> 0`, `strictly between 1 and 2`).
+        allowed: String,
+    },
     /// A `KEY=VALUE`, option or argument could not be understood, or means nothing.
     #[error("{0}")]
     Input(String),
     /// A file could not be read or written.
     #[error("{}: {source}", path.display())]
     Io {
+        /// The file's path.
         path: PathBuf,
+        /// The io error.
         #[source]
         source: std::io::Error,
     },
@@ -26,25 +35,36 @@ pub enum Error {
     Toml {
         /// The file's path, or `built-in preset NAME`.
         origin: String,
+        /// The 1-based line of the error.
         line: usize,
+        /// The 1-based column of the error.
         column: usize,
+        /// The parser's message.
         message: String,
+        /// The parser's error.
         #[source]
         source: Box<toml::de::Error>,
     },
     /// A file parsed but one of its values is refused.
     #[error("{origin}: {}{source}", line.map(|l| format!("line {l}: ")).unwrap_or_default())]
     Invalid {
+        /// The file's path, or `built-in preset NAME`.
         origin: String,
         /// The 1-based line of the offending field, where it could be found.
         line: Option<usize>,
+        /// Why the value is refused.
         #[source]
         source: Box<Error>,
     },
     /// A method cannot answer for this model or request (outside its validity, or a feature it
     /// does not take): it says so instead of returning a number.
     #[error("{method}: {reason}")]
-    Unsupported { method: String, reason: String },
+    Unsupported {
+        /// The method's registry name.
+        method: String,
+        /// Why it cannot answer.
+        reason: String,
+    },
     /// A solver could not produce the requested result.
     #[error("solver failed: {0}")]
     Solver(String),
@@ -59,11 +79,13 @@ impl Error {
         Error::Io { path: path.into(), source }
     }
 
+    /// True for [`Error::Cancelled`].
     pub fn is_cancelled(&self) -> bool {
         matches!(self, Error::Cancelled)
     }
 }
 
+/// The library's result type.
 pub type Result<T> = std::result::Result<T, Error>;
 
 /// A number for a message: four significant digits, an exponent only when it is very large

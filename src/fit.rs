@@ -9,16 +9,21 @@ use serde::{Deserialize, Serialize};
 /// fs(d) ~ sum_p coefficients\[i\] d^powers\[i\] (odd powers: fs is odd).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct PolynomialFit {
+    /// The half-width of the fitted interval \[-range, range\].
     pub range: f64,
+    /// The powers of d, odd and ascending.
     pub powers: Vec<u32>,
+    /// The coefficient of each power.
     pub coefficients: Vec<f64>,
 }
 
 impl PolynomialFit {
+    /// The fitted fs at d.
     pub fn value(&self, d: f64) -> f64 {
         self.powers.iter().zip(&self.coefficients).map(|(&p, c)| c * d.powi(p as i32)).sum()
     }
 
+    /// The fitted fs' at d.
     pub fn slope(&self, d: f64) -> f64 {
         self.powers
             .iter()

@@ -8,10 +8,15 @@ use realfft::num_complex::Complex;
 /// d(t) = mean + sum_i (sine\[i\] sin(k_i W t) + cosine\[i\] cos(k_i W t)), W = base frequency.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Series {
+    /// W, the base frequency in rad/s (w / nu for an orbit of nu excitation periods).
     pub base: f64,
+    /// The constant term.
     pub mean: f64,
+    /// k_i, the multiples of W present.
     pub orders: Vec<u32>,
+    /// The sine coefficient of each order.
     pub sine: Vec<f64>,
+    /// The cosine coefficient of each order.
     pub cosine: Vec<f64>,
 }
 
@@ -29,6 +34,7 @@ impl Series {
         out
     }
 
+    /// (d, d') at t.
     pub fn state(&self, t: f64) -> State {
         let e = self.eval(t);
         [e[0], e[1]]

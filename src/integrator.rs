@@ -16,11 +16,13 @@ use crate::model::{MeshClock, MeshStiffness, Model, Restoring, State};
 /// Tolerances and limits of the integrator.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Tolerances {
+    /// Relative tolerance of each step.
     pub relative: f64,
     /// Absolute tolerance relative to the problem's own scale: d is held to
     /// `absolute * Model::displacement_scale()`, d' to that times the fastest frequency, so
     /// scaling d, b and the forces together scales every answer.
     pub absolute: f64,
+    /// The most steps a run may take before it fails.
     pub max_steps: usize,
 }
 
@@ -108,6 +110,7 @@ impl Step {
 }
 
 impl Integrator {
+    /// An integrator of `model`'s equation with these tolerances.
     pub fn new(model: &Model, tolerances: Tolerances) -> Self {
         let clock = matches!(model.mesh, MeshStiffness::Rectangular { .. })
             .then(|| MeshClock { period: model.mesh_period(), duty: model.mesh.duty() });

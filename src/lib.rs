@@ -1,4 +1,4 @@
-#![warn(missing_docs)]
+#![deny(missing_docs)]
 //! `backlash`: the non-linear torsional vibration of a gear pair with backlash.
 //!
 //! The library holds the model, the five solution methods behind one interface

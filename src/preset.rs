@@ -30,8 +30,11 @@ pub fn read_text(path: &Path) -> Result<String> {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SweepRange {
+    /// The sweep's first frequency w, in rad/s.
     pub from: f64,
+    /// The sweep's last frequency w, in rad/s.
     pub to: f64,
+    /// The number of frequencies, ends included.
     pub points: usize,
 }
 
@@ -45,9 +48,13 @@ impl Default for SweepRange {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Preset {
+    /// The preset's name, as `--preset` takes it.
     pub name: String,
+    /// One line on what the preset models.
     pub description: String,
+    /// The model's parameters.
     pub model: Model,
+    /// The sweep range it suggests.
     #[serde(default)]
     pub sweep: SweepRange,
     /// The method the preset was saved with, and its settings.
@@ -60,7 +67,9 @@ pub struct Preset {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PresetMethod {
+    /// The method's registry name.
     pub name: String,
+    /// The method's settings by key, as `--opt KEY=VALUE` would set them.
     #[serde(default, skip_serializing_if = "std::collections::BTreeMap::is_empty")]
     pub settings: std::collections::BTreeMap<String, SettingText>,
 }
@@ -69,9 +78,13 @@ pub struct PresetMethod {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(untagged)]
 pub enum SettingText {
+    /// An integer.
     Integer(i64),
+    /// A real number.
     Number(f64),
+    /// A word.
     Text(String),
+    /// A list of integers.
     List(Vec<i64>),
 }
 
@@ -125,6 +138,7 @@ const BUILT_IN: &[(&str, &str)] = &[
     ("clutch_damper_asymmetric", include_str!("../presets/clutch_damper_asymmetric.toml")),
 ];
 
+/// The built-in preset used when none is named.
 pub const DEFAULT_PRESET: &str = "table1_b1";
 
 /// Where in `text` a TOML error points: (line, column), 1-based.
@@ -209,7 +223,9 @@ pub fn built_in_names() -> Vec<&'static str> {
 /// A preset file in the user's folder, loaded or with the error that stopped it.
 #[derive(Debug)]
 pub struct UserPreset {
+    /// The file's path.
     pub path: PathBuf,
+    /// The preset, or the error that stopped it loading.
     pub preset: Result<Preset>,
 }
 

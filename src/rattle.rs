@@ -20,6 +20,7 @@ pub enum Regime {
 }
 
 impl Regime {
+    /// The word in JSON and CSV: `no_impact`, `single_sided` or `double_sided`.
     pub fn as_str(self) -> &'static str {
         match self {
             Regime::NoImpact => "no_impact",
@@ -40,6 +41,7 @@ pub struct Rattle {
     pub clearance_fraction: f64,
     /// The largest |u'| at an entry into contact (0 without impacts).
     pub impact_velocity_max: f64,
+    /// The rattle regime over the measured window.
     pub regime: Regime,
     /// The largest u = d - e(t) (the dynamic transmission error of Kahraman & Singh), where
     /// e is not zero; absent otherwise (u = d).

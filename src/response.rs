@@ -19,6 +19,7 @@ pub enum Direction {
 }
 
 impl Direction {
+    /// The word in JSON and CSV: `up` or `down`.
     pub fn as_str(self) -> &'static str {
         match self {
             Direction::Up => "up",
@@ -30,8 +31,11 @@ impl Direction {
 /// Which sweeps to run.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Directions {
+    /// A sweep up in frequency.
     Up,
+    /// A sweep down in frequency.
     Down,
+    /// A sweep up, then one down.
     Both,
 }
 
@@ -73,7 +77,9 @@ pub enum Curve {
 }
 
 impl Curve {
+    /// The curve of a sweep up.
     pub const UP: Curve = Curve::Sweep(Direction::Up);
+    /// The curve of a sweep down.
     pub const DOWN: Curve = Curve::Sweep(Direction::Down);
 
     /// The word in CSV rows and JSON (`direction`): up, down, branch, in_phase, out_of_phase.
@@ -103,13 +109,18 @@ fn deserialize_curve<'de, D: serde::Deserializer<'de>>(d: D) -> std::result::Res
 /// A sweep over [from, to] with `points` frequencies.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SweepRequest {
+    /// The first frequency w, in rad/s.
     pub from: f64,
+    /// The last frequency w, in rad/s.
     pub to: f64,
+    /// The number of frequencies, ends included.
     pub points: usize,
+    /// Which sweeps to run.
     pub directions: Directions,
 }
 
 impl SweepRequest {
+    /// Fails unless both ends are positive and finite and the points from 1 to 1000000.
     pub fn validate(&self) -> Result<()> {
         let ok = self.from.is_finite() && self.to.is_finite() && self.from > 0.0 && self.to > 0.0;
         if !ok {
@@ -137,27 +148,39 @@ impl SweepRequest {
 /// One row of a frequency response.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SweepPoint {
+    /// The excitation frequency w, in rad/s.
     pub omega: f64,
     /// The curve of the row, written `direction` in CSV and JSON.
     #[serde(rename = "direction", serialize_with = "serialize_curve", deserialize_with = "deserialize_curve")]
     pub curve: Curve,
+    /// The amplitude (max - min) / 2 of d.
     pub amplitude: f64,
+    /// The largest displacement d.
     pub max: f64,
+    /// The smallest displacement d.
     pub min: f64,
+    /// The mean displacement d.
     pub mean: f64,
+    /// The RMS of d - mean.
     pub rms: f64,
+    /// The amplitude of the line at w.
     pub h1: f64,
+    /// The amplitude of the line at 2 w.
     pub h2: f64,
+    /// The amplitude of the line at 3 w.
     pub h3: f64,
+    /// The response period in excitation periods, or None (quasi-periodic, chaotic, not found).
     pub period: Option<u32>,
     /// As in [`SteadyState::stable`]: None where unknown or neutral.
     pub stable: Option<bool>,
+    /// Stable, neutral or unstable, where the method knows.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub stability: Option<Stability>,
     /// The largest Lyapunov exponent (1/s) where the method measured it: from the Floquet
     /// multipliers of a periodic orbit, from the flow of an aperiodic one.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub lyapunov: Option<f64>,
+    /// The rattle measures.
     #[serde(flatten)]
     pub rattle: Rattle,
     /// The state (d, d') on the answer at t = 0: where its orbit is checked from, and where a
@@ -168,6 +191,7 @@ pub struct SweepPoint {
     /// Ritz's residual J of the row, and whether its minimiser converged (Ritz rows only).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub residual_j: Option<f64>,
+    /// Whether Ritz's minimiser converged (Ritz rows only).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub converged: Option<bool>,
 }
@@ -258,6 +282,7 @@ impl SweepPoint {
         self.verdict() != Some(Verdict::None)
     }
 
+    /// The row of a steady state on `curve`.
     pub fn from_steady(state: &SteadyState, curve: Curve) -> Self {
         let h = |k: usize| state.harmonics.get(k).map_or(0.0, |l| l.amplitude);
         SweepPoint {
@@ -326,6 +351,7 @@ impl SweepPoint {
     }
 }
 
+/// The kind of a bifurcation a method located on a branch.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum BifurcationKind {
@@ -336,6 +362,7 @@ pub enum BifurcationKind {
 }
 
 impl BifurcationKind {
+    /// The word in JSON and CSV: `fold` or `period_doubling`.
     pub fn as_str(self) -> &'static str {
         match self {
             BifurcationKind::Fold => "fold",
@@ -344,17 +371,23 @@ impl BifurcationKind {
     }
 }
 
+/// A bifurcation a method located: where, and its kind.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Bifurcation {
+    /// Fold or period doubling.
     pub kind: BifurcationKind,
+    /// The frequency w, in rad/s.
     pub omega: f64,
+    /// The amplitude (max - min) / 2 of d there.
     pub amplitude: f64,
 }
 
 /// A frequency response: the rows, and the bifurcations a method located.
 #[derive(Debug, Clone, Default, Serialize, Deserialize)]
 pub struct FrequencyResponse {
+    /// The rows, in the order computed.
     pub points: Vec<SweepPoint>,
+    /// The bifurcations located.
     pub bifurcations: Vec<Bifurcation>,
 }
 
@@ -362,14 +395,19 @@ pub struct FrequencyResponse {
 /// located, or a jump between neighbouring points of a sweep.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Landmark {
+    /// The frequency w, in rad/s.
     pub omega: f64,
+    /// What happens there.
     pub kind: LandmarkKind,
 }
 
+/// What a [`Landmark`] marks.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum LandmarkKind {
+    /// A fold a method located.
     Fold,
+    /// A period doubling a method located.
     PeriodDoubling,
     /// A sweep's amplitude changes by more than [`JUMP_RATIO`] between two neighbouring
     /// frequencies: it jumped to another branch.

@@ -17,26 +17,36 @@ pub const HARMONICS_REPORTED: usize = 10;
 pub struct Line {
     /// Multiple of w (0.5 for the sub-harmonic w / 2).
     pub order: f64,
+    /// The line's frequency, order times w, in rad/s.
     pub frequency: f64,
+    /// The line's amplitude, in the units of d.
     pub amplitude: f64,
+    /// The line's phase, in radians.
     pub phase: f64,
 }
 
 /// The steady state at one frequency, measured over whole periods of the response.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct SteadyState {
+    /// The registry name of the method that found it.
     pub method: String,
+    /// The excitation frequency w, in rad/s.
     pub omega: f64,
     /// The response period in excitation periods, or None (quasi-periodic, chaotic, not found).
     pub period: Option<u32>,
+    /// The largest displacement d over the window.
     pub max: f64,
+    /// The smallest displacement d over the window.
     pub min: f64,
+    /// The mean displacement d over the window.
     pub mean: f64,
     /// (max - min) / 2.
     pub amplitude: f64,
     /// RMS of d - mean.
     pub rms: f64,
+    /// The lines at k w, k = 1..=[`HARMONICS_REPORTED`].
     pub harmonics: Vec<Line>,
+    /// The sub-harmonic line at w / 2.
     pub subharmonic_half: Line,
     /// Floquet multipliers as [re, im], where the method knows them.
     pub floquet_multipliers: Option<Vec<[f64; 2]>>,
@@ -111,6 +121,7 @@ impl Stability {
         }
     }
 
+    /// The word in JSON and CSV: `stable`, `neutral` or `unstable`.
     pub fn as_str(self) -> &'static str {
         match self {
             Stability::Stable => "stable",
@@ -145,6 +156,7 @@ pub enum Verdict {
 }
 
 impl Verdict {
+    /// The word in JSON and CSV: `orbit`, `none` or `aperiodic`.
     pub fn as_str(self) -> &'static str {
         match self {
             Verdict::Orbit => "orbit",
@@ -161,12 +173,17 @@ pub struct NearestOrbit {
     pub period: u32,
     /// Its state (d, d') at t = 0.
     pub state: State,
+    /// Its amplitude (max - min) / 2.
     pub amplitude: f64,
+    /// Its largest displacement d.
     pub max: f64,
+    /// Its smallest displacement d.
     pub min: f64,
+    /// Its mean displacement d.
     pub mean: f64,
     /// The amplitude of its line at the excitation frequency w.
     pub h1: f64,
+    /// Its stability from its Floquet multipliers.
     pub stability: Stability,
     /// The Floquet multipliers of its monodromy over `period` periods, as [re, im].
     pub floquet_multipliers: Vec<[f64; 2]>,
@@ -176,7 +193,9 @@ pub struct NearestOrbit {
 /// amplitude (the displacement scale where the orbit stands still).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Distance {
+    /// The difference in amplitude.
     pub amplitude: f64,
+    /// The difference in mean displacement.
     pub mean: f64,
 }
 
@@ -190,6 +209,7 @@ impl Distance {
 /// An answer checked against the exact piecewise flow.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ExactCheck {
+    /// What the exact flow says of the answer.
     pub verdict: Verdict,
     /// |P(x0) - x0| of the exact period map over the answer's own period from its own state
     /// x0 at t = 0, relative to the displacement scale (d' against that scale times w); None
@@ -212,6 +232,7 @@ pub struct ExactCheck {
 }
 
 impl ExactCheck {
+    /// True if an exact orbit lies near the answer.
     pub fn is_orbit(&self) -> bool {
         self.verdict == Verdict::Orbit
     }
@@ -220,14 +241,18 @@ impl ExactCheck {
 /// Samples of d and d' over the measured window, evenly spaced from t = 0.
 #[derive(Debug, Clone, Default)]
 pub struct Orbit {
+    /// The time between samples, in seconds.
     pub dt: f64,
+    /// The states (d, d') at t = i dt.
     pub states: Vec<State>,
 }
 
 /// Where a steady-state search begins: a state at t = 0, and a method's warm start.
 #[derive(Debug, Clone, Default)]
 pub struct Start {
+    /// The state (d, d') at t = 0 to start from.
     pub state: State,
+    /// A method's own representation to start from (see [`SteadyState::warm_start`]).
     pub warm: Option<Vec<f64>>,
     /// The state is already on (or next to) an attractor, as in a sweep's next step: Newton
     /// may start from it at once. Otherwise the motion is run until it settles first, so the

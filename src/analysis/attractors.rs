@@ -19,8 +19,10 @@ use std::collections::HashSet;
 /// One attractor reached from a grid of initial states, with its share of the starts.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Attractor {
+    /// The steady state the starts settle on.
     #[serde(flatten)]
     pub steady: SteadyState,
+    /// The fraction of the grid's starts that reach it, in \[0, 1\].
     pub share: f64,
     /// Its Poincare points (t = 0 mod T): the orbit's points, or a sample of a chaotic set.
     #[serde(skip)]

@@ -40,8 +40,11 @@ pub fn poincare_section(
 /// The Poincare samples of the steady motion at one frequency of a bifurcation diagram.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct BifurcationColumn {
+    /// The excitation frequency w of the column.
     pub omega: f64,
+    /// The sweep direction the column was continued in.
     pub direction: Direction,
+    /// The Poincare samples (d, d') at t = 0 mod T, after the transient.
     pub points: Vec<State>,
 }
 

@@ -16,12 +16,17 @@ use serde::{Deserialize, Serialize};
 /// One point of an event's curve: the two parameters and the orbit there.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct CurvePoint {
+    /// The first parameter's value.
     pub x: f64,
+    /// The second parameter's value.
     pub y: f64,
     /// The orbit's state at t = 0.
     pub state: State,
+    /// The orbit's amplitude (max - min) / 2 of d.
     pub amplitude: f64,
+    /// The orbit's period in excitation periods.
     pub period: u32,
+    /// The orbit's rattle regime.
     pub regime: Regime,
     /// When the orbit touches the breakpoint (grazings only).
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -47,10 +52,12 @@ pub enum CurveEnd {
 /// One curve of an event.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Curve {
+    /// The event the curve follows.
     pub event: EventKind,
     /// The breakpoint of fs a grazing curve touches.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub knot: Option<f64>,
+    /// The curve's points in the order traced.
     pub points: Vec<CurvePoint>,
     /// How each end came about: the first point's end, then the last's.
     pub ends: [CurveEnd; 2],
@@ -59,9 +66,13 @@ pub struct Curve {
 /// The curves of one event in a window of two parameters.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Boundary {
+    /// The event whose curves these are.
     pub event: EventKind,
+    /// The key of the first (x) parameter.
     pub x_key: String,
+    /// The key of the second (y) parameter.
     pub y_key: String,
+    /// The event's curves in the window.
     pub curves: Vec<Curve>,
     /// The events the seeding branches found, before those on a traced curve were dropped.
     pub seeds: usize,
@@ -315,6 +326,8 @@ pub fn thresholds(
 /// The curves [`thresholds`] found, one boundary per event kind.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Thresholds {
+    /// One boundary per event kind that could be traced.
     pub boundaries: Vec<Boundary>,
+    /// The event kinds left out, each with why (`KIND: error`).
     pub skipped: Vec<String>,
 }

@@ -22,7 +22,9 @@ use serde::{Deserialize, Serialize};
 pub struct Branch {
     /// The parameter's key.
     pub key: String,
+    /// The rows in arc-length order, the doubled branches after the main one.
     pub rows: Vec<BranchRow>,
+    /// The events located along the branch.
     pub events: Vec<Event>,
     /// One line per branch followed: where and why it ended.
     pub ends: Vec<String>,

@@ -46,6 +46,7 @@ pub enum EventKind {
 }
 
 impl EventKind {
+    /// The word in JSON and CSV: `fold`, `period_doubling`, `neimark_sacker`, ...
     pub fn as_str(self) -> &'static str {
         match self {
             EventKind::Fold => "fold",
@@ -81,6 +82,7 @@ impl EventKind {
 /// An event located along a branch: where, and the orbit there.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Event {
+    /// What happens at the event.
     pub kind: EventKind,
     /// The parameter's value, located on the event's own condition.
     pub parameter: f64,
@@ -89,6 +91,7 @@ pub struct Event {
     /// The breakpoint of fs a grazing touches, and when (0 <= t < n T).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub knot: Option<f64>,
+    /// When a grazing orbit touches its breakpoint, 0 <= t < n T (grazings only).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub time: Option<f64>,
 }
@@ -183,7 +186,9 @@ impl ContinuationSettings {
 pub struct Parameter {
     /// The key as given (`omega`, `Fm`, `damping`, ...).
     pub key: String,
+    /// The value the continuation starts from.
     pub from: f64,
+    /// The value the continuation ends at.
     pub to: f64,
 }
 
@@ -198,6 +203,9 @@ impl Parameter {
         Parameter::new(key.trim(), number(from)?, number(to)?, model)
     }
 
+    /// The range `from..to` of `key`, checked as [`Parameter::parse`] checks it.
+    /// Fails for a key that is unknown or a whole number (`mesh_order`, `z`), or an empty or
+    /// non-finite range, or ends the parameter cannot take.
     pub fn new(key: &str, from: f64, to: f64, model: &Model) -> Result<Parameter> {
         if key == "mesh_order" || key == "z" {
             return Err(Error::Input(format!("`{key}` is a whole number of mesh cycles: it cannot be continued")));
@@ -224,6 +232,7 @@ impl Parameter {
         (self.to - self.from).abs()
     }
 
+    /// True if `value` lies in the range, ends included, whichever way it runs.
     pub fn contains(&self, value: f64) -> bool {
         let (lo, hi) = (self.from.min(self.to), self.from.max(self.to));
         value >= lo && value <= hi
@@ -233,14 +242,18 @@ impl Parameter {
 /// The problem: the exact period map of the models a parameter (or two) sweeps out, and a
 /// multiple n of the excitation period: P^n(z; p).
 pub struct Family<'a> {
+    /// The model the parameters are set on.
     pub base: &'a Model,
+    /// The keys of the parameters moved, one per value passed to [`Family::model`].
     pub keys: Vec<String>,
+    /// n, the multiple of the excitation period the map runs over.
     pub multiple: u32,
     /// The scales states are measured in, fixed by the base model.
     pub scales: Scales,
 }
 
 impl<'a> Family<'a> {
+    /// The family of `base` over `keys`, for P^n with n = `multiple`.
     pub fn new(base: &'a Model, keys: &[&str], multiple: u32) -> Family<'a> {
         Family { base, keys: keys.iter().map(|k| k.to_string()).collect(), multiple, scales: Scales::of(base) }
     }

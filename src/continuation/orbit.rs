@@ -16,10 +16,12 @@ use serde::{Deserialize, Serialize};
 /// state at t = 0 among them) and its Floquet multipliers.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct BranchRow {
+    /// The continued parameter's value.
     pub parameter: f64,
     /// Which branch the row is on: 0 the one followed from the start, then each branch of
     /// twice the period followed from a doubling, in order.
     pub branch: usize,
+    /// The orbit's measures as a sweep row.
     #[serde(flatten)]
     pub point: SweepPoint,
     /// The multipliers of the monodromy over the orbit's period, as [re, im].

@@ -29,8 +29,11 @@ enum Response {
 /// A sinusoidal forcing term `amplitude sin(frequency t + phase)` with its particular response.
 #[derive(Debug, Clone, Copy)]
 pub struct Drive {
+    /// The forcing's frequency, in rad/s.
     pub frequency: f64,
+    /// The forcing's amplitude (a force over inertia).
     pub amplitude: f64,
+    /// The forcing's phase, in radians.
     pub phase: f64,
     response: Response,
 }
@@ -38,8 +41,11 @@ pub struct Drive {
 /// One term of e(t) = sum amplitude cos(frequency t + phase), with absolute frequency.
 #[derive(Debug, Clone, Copy)]
 pub struct Wave {
+    /// The term's absolute frequency n z w, in rad/s.
     pub frequency: f64,
+    /// The term's amplitude, in the units of d.
     pub amplitude: f64,
+    /// The term's phase, in radians.
     pub phase: f64,
 }
 
@@ -232,7 +238,9 @@ impl StageDynamics {
 /// Bounds on a piece's motion, where it has them: d within centre +- reach, |d'| below speed.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Envelope {
+    /// (centre, reach): d stays within centre +- reach; None where d is unbounded (free flight).
     pub reach: Option<(f64, f64)>,
+    /// A bound on |d'|, where there is one.
     pub speed: Option<f64>,
 }
 
@@ -257,12 +265,15 @@ fn add_drive(drive: &Drive, sin: f64, cos: f64, tau: f64, z: &mut State) {
 /// One stretch of motion inside a piece: the dynamics, when it began and its homogeneous part.
 #[derive(Debug, Clone, Copy)]
 pub struct Segment<'a> {
+    /// The piece's dynamics the segment moves under.
     pub dynamics: &'a StageDynamics,
+    /// The time the segment began.
     pub start: f64,
     homogeneous: State,
 }
 
 impl<'a> Segment<'a> {
+    /// The segment of `dynamics` that begins at time `start` in `state`.
     pub fn new(dynamics: &'a StageDynamics, start: f64, state: State) -> Self {
         let p = dynamics.particular(start, 0.0);
         Segment { dynamics, start, homogeneous: [state[0] - p[0], state[1] - p[1]] }
@@ -288,6 +299,7 @@ impl<'a> Segment<'a> {
 pub struct Stepper<'s, 'a> {
     segment: &'s Segment<'a>,
     waves: &'s [Wave],
+    /// The time since the segment began, at the current step.
     pub tau: f64,
     step: f64,
     propagator: Mat2,

@@ -15,9 +15,13 @@ use nalgebra::{DMatrix, DVector};
 /// w stays in [lo, hi].
 #[derive(Debug, Clone, Copy)]
 pub struct Course {
+    /// The frequency w the branch starts at.
     pub start: f64,
+    /// True to go first towards increasing w.
     pub upward: bool,
+    /// The lowest w the branch may reach.
     pub lo: f64,
+    /// The highest w the branch may reach.
     pub hi: f64,
 }
 
@@ -40,15 +44,18 @@ pub struct ContinuationSettings {
     pub divergence: f64,
     /// A corrector that converged within this many iterations grows the next step by `grow`.
     pub fast_iterations: usize,
+    /// The factor a fast corrector grows the next step by.
     pub grow: f64,
     /// A corrector that needed at least this many iterations shrinks the next step by `shrink`.
     pub slow_iterations: usize,
+    /// The factor a slow corrector shrinks the next step by.
     pub shrink: f64,
     /// A failed corrector retries with its step times `retry`.
     pub retry: f64,
     /// Bisection steps locating a fold or a period doubling at most, and the fraction of the
     /// step at which the bisection stops.
     pub locate_iterations: usize,
+    /// The fraction of the step at which a bisection stops.
     pub locate_width: f64,
     /// Newton iterations at fixed w (the first point, a branch switch) at most.
     pub newton_iterations: usize,
@@ -81,8 +88,11 @@ impl ContinuationSettings {
 /// One solution on the branch.
 #[derive(Debug, Clone)]
 pub struct BranchPoint {
+    /// The frequency w of the point.
     pub omega: f64,
+    /// The balance's unknowns there: the mean, then the cosine and sine coefficient of each harmonic.
     pub x: DVector<f64>,
+    /// The monodromy of the orbit from the exact solver, where it could be computed.
     pub monodromy: Option<Mat2>,
 }
 
@@ -101,14 +111,18 @@ fn doubling_test(m: &Mat2) -> f64 {
 /// A located bifurcation: its kind and the branch point there.
 #[derive(Debug, Clone)]
 pub struct Located {
+    /// Fold or period doubling.
     pub kind: BifurcationKind,
+    /// The branch point at the bifurcation.
     pub point: BranchPoint,
 }
 
 /// Everything the continuation needs from outside: the monodromy of an orbit (from the exact
 /// solver) and a sink for streamed points.
 pub struct Hooks<'a> {
+    /// The monodromy of the orbit with unknowns x at w, or None where it cannot be computed.
     pub monodromy: &'a dyn Fn(&DVector<f64>, f64) -> Option<Mat2>,
+    /// Called with each accepted point, as it is found.
     pub on_point: &'a mut dyn FnMut(&BranchPoint),
     /// Ends the branch before a new point (the second argument) for which it holds, given the
     /// last point of the branch (the first): e.g. a sub-harmonic that vanished.
@@ -144,10 +158,22 @@ pub enum End {
     /// moving (see `STILL_POINTS`), after the point at w.
     Stalled(f64),
     /// It used its `max_points` by w.
-    MaxPoints { omega: f64, max_points: usize },
+    MaxPoints {
+        /// The frequency w of the last point.
+        omega: f64,
+        /// The points it was allowed.
+        max_points: usize,
+    },
     /// Its amplitude passed [`UNBOUNDED`] times the largest damped response: it climbs a pole
     /// of the periodic response in w, with the spectral radius of the monodromy there.
-    Unbounded { omega: f64, amplitude: f64, radius: Option<f64> },
+    Unbounded {
+        /// The frequency w where it passed the bound.
+        omega: f64,
+        /// Its amplitude there.
+        amplitude: f64,
+        /// The spectral radius of the monodromy there, where it could be computed.
+        radius: Option<f64>,
+    },
 }
 
 impl End {
@@ -174,8 +200,11 @@ impl End {
 /// it ended.
 #[derive(Debug, Clone)]
 pub struct Trace {
+    /// The points in arc-length order.
     pub points: Vec<BranchPoint>,
+    /// The bifurcations located on the branch.
     pub found: Vec<Located>,
+    /// Why the branch ended.
     pub end: End,
 }
 
@@ -191,7 +220,9 @@ struct State {
 /// any range.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Metric {
+    /// The unit of x: the larger of the displacement scale and the amplitude so far.
     pub x: f64,
+    /// The unit of w: the width of the range.
     pub w: f64,
 }
 

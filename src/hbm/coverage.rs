@@ -11,7 +11,9 @@ use nalgebra::DVector;
 /// A located bifurcation with its orbit.
 #[derive(Clone)]
 pub struct Found {
+    /// Where the bifurcation is and its kind.
     pub located: Located,
+    /// The orbit at the bifurcation.
     pub series: Series,
 }
 
@@ -22,9 +24,13 @@ pub const SAME_BRANCH: f64 = 5e-3;
 /// One traced branch: its rows and their unknowns (w, x) in arc-length order, the
 /// bifurcations on it, and how each of its one or two ends came about.
 pub struct Traced {
+    /// The branch's rows in arc-length order.
     pub rows: Vec<SweepPoint>,
+    /// The unknowns (w, x) of each row, in the same order.
     pub path: Vec<(f64, DVector<f64>)>,
+    /// The bifurcations located on the branch.
     pub found: Vec<Found>,
+    /// How each of its ends came about.
     pub ends: Vec<End>,
 }
 
@@ -40,6 +46,7 @@ impl Traced {
         span
     }
 
+    /// Reverses the arc-length order of its rows and path.
     pub fn reverse(&mut self) {
         self.rows.reverse();
         self.path.reverse();
@@ -63,8 +70,11 @@ impl Traced {
 /// A branch of twice the period: its rows, its bifurcations, and notes on how it ended where
 /// that was not where it rejoins.
 pub struct Doubled {
+    /// The doubled branch's rows.
     pub rows: Vec<SweepPoint>,
+    /// The bifurcations located on it.
     pub found: Vec<Found>,
+    /// How it ended, where that was not where it rejoins.
     pub notes: Vec<String>,
 }
 

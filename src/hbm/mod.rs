@@ -20,8 +20,11 @@ use std::sync::Arc;
 /// The balance equations of one model at one harmonic count, with FFT plans and scratch
 /// buffers made once and reused.
 pub struct Balance {
+    /// H, the number of harmonics of the base frequency W = w / nu.
     pub harmonics: usize,
+    /// nu, the period in excitation periods (the base frequency is w / nu).
     pub nu: u32,
+    /// N, the time samples per period for the FFT (a power of two, at least 4H + 4).
     pub samples: usize,
     damping: f64,
     /// K / I and the model's displacement scale: the residual is judged against
@@ -128,6 +131,7 @@ impl Balance {
         })
     }
 
+    /// The number of unknowns, 2H + 1: the mean and a cosine and sine per harmonic.
     pub fn unknowns(&self) -> usize {
         2 * self.harmonics + 1
     }

@@ -9,26 +9,45 @@ use crate::solution::Stability;
 /// A quantity a map shows in each cell.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Measure {
+    /// Half the peak-to-peak displacement, (max - min) / 2.
     Amplitude,
+    /// The largest displacement d.
     Max,
+    /// The smallest displacement d.
     Min,
+    /// The mean displacement d.
     Mean,
+    /// The RMS of d - mean.
     Rms,
+    /// The amplitude of the line at w.
     H1,
+    /// The amplitude of the line at 2 w.
     H2,
+    /// The amplitude of the line at 3 w.
     H3,
+    /// The response period in excitation periods.
     Period,
+    /// Stable (1) or not (0).
     Stable,
+    /// Stable, neutral or unstable, by [`stability_code`].
     Stability,
+    /// The largest Lyapunov exponent.
     Lyapunov,
+    /// Drive-side impacts per excitation period.
     ImpactsDrive,
+    /// Back-side impacts per excitation period.
     ImpactsBack,
+    /// The fraction of time inside the clearance.
     ClearanceFraction,
+    /// The largest impact velocity |u'|.
     ImpactVelocityMax,
+    /// The rattle regime, by [`regime_code`].
     Regime,
     /// (u_max - u_min) / 2 of u = d - e(t), where e is not zero.
     UAmplitude,
+    /// The largest u = d - e(t), where e is not zero.
     UMax,
+    /// The smallest u = d - e(t), where e is not zero.
     UMin,
 }
 

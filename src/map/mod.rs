@@ -39,8 +39,11 @@ pub const MAX_AXIS_POINTS: usize = 1_000_000;
 pub struct Axis {
     /// The parameter's key (a symbol given to [`Axis::new`] becomes its key).
     pub key: &'static str,
+    /// The first value.
     pub from: f64,
+    /// The last value.
     pub to: f64,
+    /// The number of values, ends included.
     pub points: usize,
 }
 
@@ -118,9 +121,13 @@ impl std::fmt::Display for Axis {
 /// at t = 0 each row starts from.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MapSpec {
+    /// The horizontal axis, swept along each row.
     pub x: Axis,
+    /// The vertical axis, one row per value.
     pub y: Axis,
+    /// The direction of each row's sweep along x.
     pub direction: Direction,
+    /// The state (d, d') at t = 0 each row starts from.
     pub initial: State,
 }
 
@@ -191,6 +198,7 @@ impl MapSpec {
 /// One cell: the x value and the steady state there, or the solver's error.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MapCell {
+    /// The cell's x value.
     pub x: f64,
     /// The steady state, or why the method found none (the sweep goes on from the initial
     /// state after a failed cell).
@@ -202,7 +210,9 @@ pub struct MapCell {
 pub struct MapRow {
     /// The row's place on the y axis, 0-based.
     pub index: usize,
+    /// The row's y value.
     pub y: f64,
+    /// The row's cells in increasing x.
     pub cells: Vec<MapCell>,
 }
 
@@ -333,7 +343,9 @@ pub fn rows(
 /// same.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Shard {
+    /// The shard's number, 1-based.
     pub index: usize,
+    /// The number of shards.
     pub count: usize,
 }
 

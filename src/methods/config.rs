@@ -101,6 +101,7 @@ impl SearchConfig {
 /// The exact piecewise solution (the paper's "discretization").
 #[derive(Debug, Clone, PartialEq)]
 pub struct ExactConfig {
+    /// How the steady state is looked for.
     pub search: SearchConfig,
 }
 
@@ -123,6 +124,7 @@ pub struct IntegrationConfig {
     pub atol: f64,
     /// Steps allowed in one run.
     pub max_steps: usize,
+    /// How the steady state is looked for.
     pub search: SearchConfig,
 }
 
@@ -189,6 +191,7 @@ pub struct RitzConfig {
     pub force: Force,
     /// Half-width of the polynomial fit of fs; 0: 3 b.
     pub fit_range: f64,
+    /// How J is minimised.
     pub minimizer: Minimizer,
     /// Quadrature points per period.
     pub samples: usize,

@@ -8,6 +8,7 @@ use crate::error::Result;
 use crate::exact::ExactFlow;
 use crate::model::Model;
 
+/// The registry entry of the exact piecewise method.
 pub const INFO: MethodInfo = MethodInfo {
     name: "exact",
     title: "Exact piecewise",

@@ -21,6 +21,7 @@ use crate::spectrum::real_fft;
 use nalgebra::DVector;
 use serde_json::json;
 
+/// The registry entry of the harmonic-balance method.
 pub const INFO: MethodInfo = MethodInfo {
     name: "hbm",
     title: "Harmonic balance",
@@ -37,7 +38,9 @@ pub const MAX_CONTINUATION_HARMONICS: usize = 256;
 crate::choice! {
     /// Whether the branch of twice the period is started at each period doubling.
     pub enum Toggle {
+        /// Start it.
         On => "on",
+        /// Do not.
         Off => "off",
     }
 }

@@ -8,6 +8,7 @@ use crate::error::Result;
 use crate::integrator::{Integrator, Tolerances};
 use crate::model::Model;
 
+/// The registry entry of the time-integration method.
 pub const INFO: MethodInfo = MethodInfo {
     name: "integration",
     title: "Time integration",

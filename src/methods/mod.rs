@@ -63,6 +63,7 @@ pub trait Method: Send + Sync {
     /// The registry name, e.g. `exact`.
     fn name(&self) -> &'static str;
 
+    /// What the method can do beyond a steady state.
     fn capabilities(&self) -> Capabilities;
 
     /// The trajectory from `initial` at t = 0. Methods without a transient give their periodic
@@ -114,11 +115,15 @@ pub trait Method: Send + Sync {
 
 /// A registry entry: how to describe, configure and build a method.
 pub struct MethodInfo {
+    /// The registry name, e.g. `exact`, as `--method` takes it.
     pub name: &'static str,
+    /// The method's title, for display.
     pub title: &'static str,
     /// The title in a few letters, for narrow views.
     pub short: &'static str,
+    /// One line on what the method does.
     pub summary: &'static str,
+    /// The method's settings, at their defaults.
     pub specs: fn() -> Vec<Spec>,
     /// Turns the settings into the method's typed configuration, once.
     pub build: fn(&Settings) -> Result<Box<dyn Method>>,

@@ -26,6 +26,7 @@ use crate::response::{Curve, FrequencyResponse, SweepPoint, SweepRequest};
 use crate::solution::{steady_from_series, Start, SteadyState};
 use serde_json::json;
 
+/// The registry entry of the perturbation method.
 pub const INFO: MethodInfo = MethodInfo {
     name: "perturbation",
     title: "Perturbation",
@@ -93,10 +94,15 @@ struct Perturbation {
 /// The second-order Lindstedt-Poincare solution of d'' + w0^2 d + eps d^3 = Fm + Fp cos(w t).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LindstedtPoincare {
+    /// w0, the natural frequency of the linear term of the least-squares cubic of (K/I) fs.
     pub w0: f64,
+    /// eps, the cubic coefficient of that fit.
     pub eps: f64,
+    /// Fp, the amplitude of the driving harmonic.
     pub force: f64,
+    /// Fm, the mean force.
     pub mean_force: f64,
+    /// True to keep the second-order terms of the expansion, false for first order only.
     pub second_order: bool,
 }
 
@@ -148,8 +154,11 @@ impl LindstedtPoincare {
 /// range fs is fitted over. Results with any part above [`VALIDITY_BOUND`] are refused.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Validity {
+    /// 3 |eps| A^2 / (8 w0^2): the backbone's relative frequency shift.
     pub nonlinearity: f64,
+    /// |w - w0| / (2 w0): the relative detuning from resonance.
     pub detuning: f64,
+    /// |Fm / w^2| over the fit range: the mean deflection against the fitted range.
     pub offset: f64,
 }
 
@@ -157,10 +166,12 @@ pub struct Validity {
 pub const VALIDITY_BOUND: f64 = 1.0;
 
 impl Validity {
+    /// The largest part, held against [`VALIDITY_BOUND`].
     pub fn measure(&self) -> f64 {
         self.nonlinearity.max(self.detuning).max(self.offset)
     }
 
+    /// True when no part exceeds [`VALIDITY_BOUND`].
     pub fn holds(&self) -> bool {
         self.measure() <= VALIDITY_BOUND
     }

@@ -9,6 +9,7 @@ use std::str::FromStr;
 pub trait Choice: FromStr<Err = Error> + Copy + 'static {
     /// The valid words, in the order the view cycles them.
     const WORDS: &'static [&'static str];
+    /// The word of this value.
     fn word(self) -> &'static str;
 }
 
@@ -53,13 +54,30 @@ macro_rules! choice {
 #[derive(Debug, Clone, PartialEq)]
 pub enum Kind {
     /// A real number in [min, max]; `log` for sliders that move by factors.
-    Float { min: f64, max: f64, log: bool },
+    Float {
+        /// The smallest value.
+        min: f64,
+        /// The largest value.
+        max: f64,
+        /// The slider moves by factors.
+        log: bool,
+    },
     /// An integer in [min, max].
-    Int { min: i64, max: i64 },
+    Int {
+        /// The smallest value.
+        min: i64,
+        /// The largest value.
+        max: i64,
+    },
     /// One of the listed words.
     Choice(&'static [&'static str]),
     /// A comma-separated list of integers each in [min, max], e.g. `1,3,5` or `0-9`.
-    IntList { min: i64, max: i64 },
+    IntList {
+        /// The smallest value of an entry.
+        min: i64,
+        /// The largest value of an entry.
+        max: i64,
+    },
 }
 
 impl Kind {
@@ -72,9 +90,13 @@ impl Kind {
 /// A setting's value.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Value {
+    /// A real number.
     Float(f64),
+    /// An integer.
     Int(i64),
+    /// One of a choice's words.
     Choice(String),
+    /// A list of integers.
     IntList(Vec<i64>),
 }
 
@@ -95,21 +117,29 @@ impl std::fmt::Display for Value {
 /// One declared setting.
 #[derive(Debug, Clone)]
 pub struct Spec {
+    /// The `--opt` key.
     pub key: &'static str,
+    /// What the setting controls, for help and the view.
     pub description: &'static str,
+    /// What values it takes.
     pub kind: Kind,
+    /// Its value unless set.
     pub default: Value,
 }
 
 /// The settings of one method: its specs and current values.
 #[derive(Debug, Clone)]
 pub struct Settings {
+    /// The registry name of the method the settings belong to.
     pub method: &'static str,
+    /// The declared settings, in order.
     pub specs: Vec<Spec>,
+    /// The current value of each spec, in the same order.
     pub values: Vec<Value>,
 }
 
 impl Settings {
+    /// The settings of `method` at the specs' defaults.
     pub fn new(method: &'static str, specs: Vec<Spec>) -> Self {
         let values = specs.iter().map(|s| s.default.clone()).collect();
         Settings { method, specs, values }
@@ -159,6 +189,7 @@ impl Settings {
         }
     }
 
+    /// An integer; fails for any other kind of value or an unknown key.
     pub fn int(&self, key: &str) -> Result<i64> {
         match self.get(key)? {
             Value::Int(x) => Ok(*x),
@@ -182,6 +213,7 @@ impl Settings {
         }
     }
 
+    /// A list of integers; fails for any other kind of value or an unknown key.
     pub fn int_list(&self, key: &str) -> Result<&[i64]> {
         match self.get(key)? {
             Value::IntList(v) => Ok(v),

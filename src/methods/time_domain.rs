@@ -13,14 +13,19 @@ use crate::solution::{Start, SteadyState};
 
 /// Makes the flow of one model: the only thing a time-domain method adds.
 pub trait FlowBuilder: Send + Sync + 'static {
+    /// The flow the builder makes.
     type Flow: Flow + Send + 'static;
+    /// The flow of `model`; fails where the flow cannot take the model.
     fn flow(&self, model: &Model) -> Result<Self::Flow>;
 }
 
 /// A time-domain method: a flow, Newton shooting for the steady state, and the transient.
 pub struct TimeDomain<B: FlowBuilder> {
+    /// The method's registry name.
     pub name: &'static str,
+    /// Makes the flow of each model.
     pub builder: B,
+    /// How the steady state is looked for.
     pub search: SearchSettings,
 }
 
@@ -51,6 +56,7 @@ impl<B: FlowBuilder> Method for TimeDomain<B> {
     }
 }
 
+/// The settings every time-domain method shares: the steady-state search's.
 pub fn search_specs() -> Vec<Spec> {
     let spec = |key, description, kind, default| Spec { key, description, kind, default };
     vec![

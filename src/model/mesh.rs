@@ -9,7 +9,9 @@ use serde::{Deserialize, Serialize};
 pub struct CosineTerm {
     /// n, the multiple of the mesh frequency z w.
     pub order: u32,
+    /// The term's amplitude.
     pub amplitude: f64,
+    /// The term's phase, in radians.
     #[serde(default)]
     pub phase: f64,
 }
@@ -37,6 +39,7 @@ pub enum MeshStiffness {
 pub enum MeshPhase {
     /// Two tooth pairs in contact (or a constant k).
     Double,
+    /// One tooth pair in contact.
     Single,
 }
 
@@ -89,7 +92,9 @@ impl MeshStiffness {
 /// on [(n + duty) Tm, (n + 1) Tm).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MeshClock {
+    /// Tm, the mesh period T / z.
     pub period: f64,
+    /// The fraction of each mesh period in double contact, eps - 1.
     pub duty: f64,
 }
 

@@ -52,9 +52,11 @@ pub enum Side {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ContactStage {
+    /// The side of the clearance the stage is on.
     pub side: Side,
     /// Where the stage begins, measured from 0 (beyond that side's clearance).
     pub at: f64,
+    /// The stage's slope of fs, relative to K.
     pub stiffness: f64,
 }
 

@@ -19,6 +19,7 @@ pub enum Allowed {
 }
 
 impl Allowed {
+    /// True if `value` is finite and allowed.
     pub fn admits(self, value: f64) -> bool {
         value.is_finite()
             && match self {
@@ -30,6 +31,7 @@ impl Allowed {
             }
     }
 
+    /// What is allowed, in words, for messages (`> 0`, `an integer from 1 to 8`).
     pub fn describe(self) -> String {
         match self {
             Allowed::Positive => "> 0".into(),
@@ -50,7 +52,9 @@ pub struct Parameter {
     pub symbol: &'static str,
     /// A short name for narrow views.
     pub short: &'static str,
+    /// One line on what the parameter is.
     pub description: &'static str,
+    /// The values it takes.
     pub allowed: Allowed,
     /// A range that covers the usual cases (the view's slider range).
     pub typical: (f64, f64),

@@ -24,12 +24,14 @@ pub struct Restoring {
     pub knots: Vec<f64>,
     /// Each region's slope relative to K: one more than the knots.
     pub slopes: Vec<f64>,
+    /// Each region's offset: fs(u) = slope u + offset there.
     pub offsets: Vec<f64>,
     /// Each region's zone.
     pub zones: Vec<Zone>,
 }
 
 impl Restoring {
+    /// fs of `model` (its clearances and further stages) compiled into regions.
     pub fn new(model: &Model) -> Restoring {
         let mut drive: Vec<(f64, f64)> =
             model.stages.iter().filter(|s| s.side == Side::Drive).map(|s| (s.at, s.stiffness)).collect();
@@ -81,11 +83,13 @@ impl Restoring {
         self.knots.iter().take_while(|&&k| u > k).count()
     }
 
+    /// fs(u), relative to K.
     pub fn value(&self, u: f64) -> f64 {
         let i = self.region(u);
         self.slopes[i] * u + self.offsets[i]
     }
 
+    /// fs'(u): the slope of the region holding u.
     pub fn slope(&self, u: f64) -> f64 {
         self.slopes[self.region(u)]
     }

@@ -37,13 +37,16 @@ pub struct Answer {
     pub state: State,
     /// Its period in excitation periods; None for an answer with no period.
     pub period: Option<u32>,
+    /// Its amplitude (max - min) / 2.
     pub amplitude: f64,
+    /// Its mean displacement.
     pub mean: f64,
     /// The amplitudes of its lines at w, 2 w and 3 w.
     pub lines: [f64; 3],
 }
 
 impl Answer {
+    /// What a check needs of a steady state.
     pub fn of_steady(s: &SteadyState) -> Answer {
         Answer {
             state: s.final_state,
@@ -54,6 +57,7 @@ impl Answer {
         }
     }
 
+    /// What a check needs of a sweep row.
     pub fn of_point(p: &SweepPoint) -> Answer {
         Answer { state: p.state, period: p.period, amplitude: p.amplitude, mean: p.mean, lines: [p.h1, p.h2, p.h3] }
     }

@@ -18,11 +18,14 @@ use crate::solution::{measure_samples, SteadyState, SAMPLES_PER_PERIOD};
 /// model scaled in (d, b, forces): d against the displacement scale, d' against that times w.
 #[derive(Debug, Clone, Copy)]
 pub struct Scales {
+    /// The displacement scale d is measured against.
     pub d: f64,
+    /// The velocity scale d' is measured against: the displacement scale times w.
     pub v: f64,
 }
 
 impl Scales {
+    /// The scales of `model`.
     pub fn of(model: &Model) -> Self {
         let d = model.displacement_scale();
         Scales { d, v: d * model.omega }
@@ -33,6 +36,7 @@ impl Scales {
         (z[0] / self.d).hypot(z[1] / self.v)
     }
 
+    /// The dimensionless distance between two states.
     pub fn distance(&self, a: State, b: State) -> f64 {
         self.norm([a[0] - b[0], a[1] - b[1]])
     }
@@ -72,12 +76,14 @@ impl Default for NewtonSettings {
 /// A fixed point of P^n found by [`newton`].
 #[derive(Debug, Clone, Copy)]
 pub struct FixedPoint {
+    /// The fixed point z = P^n(z), at t = 0.
     pub state: State,
     /// dP^n/dz at the fixed point.
     pub monodromy: Mat2,
     /// The residual at the start, |P^n(z0) - z0| in [`Scales`] units: how far z0 was from
     /// closing.
     pub first_residual: f64,
+    /// The Newton iterations taken.
     pub iterations: usize,
 }
 

@@ -33,6 +33,7 @@ use serde_json::json;
 use solver::Termination;
 use spectral::Spectral;
 
+/// The registry entry of the Ritz method.
 pub const INFO: MethodInfo = MethodInfo {
     name: "ritz",
     title: "Ritz",
@@ -47,9 +48,11 @@ crate::choice! {
     pub enum Force {
         /// fs itself, J by quadrature.
         Exact => "exact",
-        /// The paper's least-squares polynomials of fs (Figs. 3, 4).
+        /// The paper's least-squares polynomial of fs of order 1 (Figs. 3, 4).
         Poly1 => "poly1",
+        /// The least-squares polynomial of order 3.
         Poly3 => "poly3",
+        /// The least-squares polynomial of order 5.
         Poly5 => "poly5",
     }
 }
