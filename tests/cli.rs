@@ -71,7 +71,7 @@ fn sweep_prints_one_row_per_frequency_and_direction() {
     let lines = csv_table(&out, "sweep");
     assert_eq!(
         lines[0],
-        "omega,direction,amplitude,max,min,mean,rms,h1,h2,h3,period,stable,stability,impacts_drive,impacts_back,clearance_fraction,impact_velocity_max,regime,closure,verdict,distance,d0,v0,residual_j,converged"
+        "omega,direction,amplitude,max,min,mean,rms,h1,h2,h3,period,stable,stability,impacts_drive,impacts_back,clearance_fraction,impact_velocity_max,regime,closure,verdict,distance,d0,v0,residual_j,converged,u_amplitude,u_max,u_min"
     );
     // The exact method's rows are its own orbits, checked.
     assert!(lines[1..].iter().all(|l| l.split(',').nth(19) == Some("orbit")), "{out}");

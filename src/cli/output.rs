@@ -254,9 +254,7 @@ pub fn comparison(model: &Model, rows: &[Comparison], format: Format) -> String 
         Format::Json => to_json(Kind::Compare, &json!({ "omega": model.omega, "methods": rows })),
         Format::Csv => {
             let mut out = Kind::Compare.csv_line()
-                + concat!(
-                "method,omega,period,amplitude,max,min,mean,h1,h2,h3,stable,d_amplitude,d_h1,verdict,closure,distance,seconds,error\n"
-            );
+                + "method,omega,period,amplitude,max,min,mean,h1,h2,h3,stable,d_amplitude,d_h1,verdict,closure,distance,seconds,error\n";
             for c in rows {
                 match &c.steady {
                     Ok(s) => {
