@@ -5,6 +5,10 @@ use crate::error::Result;
 use crate::linalg::Mat2;
 use crate::model::State;
 
+/// How a flow's error begins when its numbers overflowed (a response growing without bound
+/// within one run), so callers can say so.
+pub const NOT_FINITE: &str = "the solution left the finite numbers";
+
 /// What one run of a flow returns.
 #[derive(Debug, Clone, Default)]
 pub struct FlowResult {

@@ -343,7 +343,7 @@ impl Flow for Integrator {
             let (y_new, err, k) = self.try_step(piece, dims, t, &y, &k1, h_try);
             let norm = self.error_norm(dims, &y, &y_new, &err);
             if !norm.is_finite() {
-                return Err(Error::Solver(format!("the solution left the finite numbers at t = {t}")));
+                return Err(Error::Solver(format!("{} at t = {t}", crate::flow::NOT_FINITE)));
             }
             if norm > 1.0 {
                 h = h_try * (0.9 * norm.powf(-0.2)).max(0.2);

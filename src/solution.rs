@@ -164,7 +164,13 @@ pub fn measure_samples(
     let n = samples.len();
     let d: Vec<f64> = samples.iter().map(|s| s[0]).collect();
     let mean = d.iter().sum::<f64>() / n as f64;
-    let rms = (d.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / n as f64).sqrt();
+    // Scaled before squaring, so an orbit near the largest numbers has a finite rms.
+    let spread = d.iter().map(|x| (x - mean).abs()).fold(0.0, f64::max);
+    let rms = if spread > 0.0 && spread.is_finite() {
+        spread * (d.iter().map(|x| ((x - mean) / spread).powi(2)).sum::<f64>() / n as f64).sqrt()
+    } else {
+        spread
+    };
     let extreme = |sign: f64| -> f64 {
         let (i, _) =
             d.iter().enumerate().fold(

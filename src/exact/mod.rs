@@ -37,6 +37,13 @@ struct Boundary {
     knot: f64,
     /// +1 when the region lies below the knot, -1 when above.
     side: f64,
+    /// The knot's index in `fs.knots`.
+    index: usize,
+    /// Added to the gap: the rounding of d on the knot a segment starts on, so that noise at
+    /// the level of |d| eps is never taken for a crossing back (a clearance far below the
+    /// state's own rounding, as with b = 1e-35 beside forces of 0.03 or |d| = 1e80 beside
+    /// b = 1, otherwise chatters on the knot without advancing in time).
+    shift: f64,
 }
 
 impl ExactFlow {
@@ -91,6 +98,12 @@ impl ExactFlow {
         self.region_from_knot(t, state, phase, region)
     }
 
+    /// The knot u = d - e lies on exactly, if any.
+    fn knot_at(&self, t: f64, state: State) -> Option<usize> {
+        let u = state[0] - wave_sum(&self.waves, t)[0];
+        self.fs.knots.iter().position(|&k| k == u)
+    }
+
     /// The region a motion on knot `knot` (at u = knots[knot], where d - e may differ from it
     /// by round-off) moves into: above it when u is rising, else below.
     fn region_from_knot(&self, t: f64, state: State, phase: MeshPhase, knot: usize) -> usize {
@@ -105,16 +118,19 @@ impl ExactFlow {
         }
     }
 
-    fn boundaries(&self, region: usize) -> ([Boundary; 2], usize) {
+    /// The boundaries of a region; the one with index `start_knot` (the knot a segment starts
+    /// on) carries the rounding `noise` as its shift.
+    fn boundaries(&self, region: usize, start_knot: Option<usize>, noise: f64) -> ([Boundary; 2], usize) {
         let (lo, hi) = self.fs.bounds(region);
-        let mut out = [Boundary { knot: 0.0, side: 0.0 }; 2];
+        let mut out = [Boundary { knot: 0.0, side: 0.0, index: 0, shift: 0.0 }; 2];
         let mut n = 0;
+        let shift = |index: usize| if start_knot == Some(index) { noise } else { 0.0 };
         if lo.is_finite() {
-            out[n] = Boundary { knot: lo, side: -1.0 };
+            out[n] = Boundary { knot: lo, side: -1.0, index: region - 1, shift: shift(region - 1) };
             n += 1;
         }
         if hi.is_finite() {
-            out[n] = Boundary { knot: hi, side: 1.0 };
+            out[n] = Boundary { knot: hi, side: 1.0, index: region, shift: shift(region) };
             n += 1;
         }
         (out, n)
@@ -127,12 +143,14 @@ impl ExactFlow {
         let acc = segment.dynamics.acceleration(t, z);
         let [e, de, dde] = wave_sum(&self.waves, t);
         let s = boundary.side;
-        (s * (boundary.knot - (z[0] - e)), -s * (z[1] - de), -s * (acc - dde))
+        (s * (boundary.knot - (z[0] - e)) + boundary.shift, -s * (z[1] - de), -s * (acc - dde))
     }
 
-    /// The first tau in (0, horizon] at which the segment leaves its region, if any.
-    fn find_exit(&self, segment: &Segment, horizon: f64) -> Option<f64> {
-        let (bounds, n) = self.boundaries(segment.dynamics.region);
+    /// The first tau in (0, horizon] at which the segment leaves its region, if any, and the
+    /// index of the knot it leaves through. `start_knot` is the knot the segment starts on.
+    fn find_exit(&self, segment: &Segment, horizon: f64, start_knot: Option<usize>) -> Option<(f64, usize)> {
+        let e0 = wave_sum(&self.waves, segment.start)[0];
+        let (bounds, n) = self.boundaries(segment.dynamics.region, start_knot, segment.rounding(e0));
         let bounds = &bounds[..n];
         if bounds.is_empty() || horizon <= 0.0 {
             return None;
@@ -156,7 +174,7 @@ impl ExactFlow {
             let [e, de, _] = stepper.wave();
             let mut out = [(f64::INFINITY, 0.0); 2];
             for (slot, b) in out.iter_mut().zip(bounds) {
-                *slot = (b.side * (b.knot - (d - e)), -b.side * (v - de));
+                *slot = (b.side * (b.knot - (d - e)) + b.shift, -b.side * (v - de));
             }
             out
         };
@@ -192,7 +210,7 @@ impl ExactFlow {
                 gaps(&stepper)
             };
             let right = right.min(horizon);
-            let mut best: Option<f64> = None;
+            let mut best: Option<(f64, usize)> = None;
             for (i, b) in bounds.iter().enumerate() {
                 let (q_left, dq_left) = at_left[i];
                 let (q_right, dq_right) = at_right[i];
@@ -215,7 +233,9 @@ impl ExactFlow {
                     None
                 };
                 if let Some(r) = root {
-                    best = Some(best.map_or(r, |x: f64| x.min(r)));
+                    if best.is_none_or(|(x, _)| r < x) {
+                        best = Some((r, b.index));
+                    }
                 }
             }
             if best.is_some() {
@@ -291,6 +311,7 @@ impl Flow for ExactFlow {
         let mut z = z0;
         let (mut phase, mut next_switch) = self.mesh_at(t);
         let mut region = self.region_at(t, z, phase);
+        let mut start_knot = self.knot_at(t, z);
         let mut transition = IDENTITY;
         let mut samples = Vec::with_capacity(times.len());
         let mut next_sample = 0;
@@ -299,8 +320,8 @@ impl Flow for ExactFlow {
             let dynamics = self.piece(region, phase);
             let segment = Segment::new(dynamics, t, z);
             let until = t1.min(next_switch);
-            let exit = self.find_exit(&segment, until - t);
-            let span = exit.unwrap_or(until - t);
+            let exit = self.find_exit(&segment, until - t, start_knot);
+            let span = exit.map_or(until - t, |(span, _)| span);
             let first = next_sample;
             while next_sample < times.len() && times[next_sample] <= t + span {
                 next_sample += 1;
@@ -311,15 +332,13 @@ impl Flow for ExactFlow {
             }
             z = segment.state(span);
             match exit {
-                Some(_) => {
+                Some((_, index)) => {
                     t += span;
                     // Land exactly on the knot the motion crossed, and leave it by its lean.
                     let [e, _, _] = wave_sum(&self.waves, t);
-                    let (lo, hi) = self.fs.bounds(region);
-                    let u = z[0] - e;
-                    let (knot, index) = if (u - hi).abs() <= (u - lo).abs() { (hi, region) } else { (lo, region - 1) };
-                    z[0] = knot + e;
+                    z[0] = self.fs.knots[index] + e;
                     region = self.region_from_knot(t, z, phase, index);
+                    start_knot = Some(index);
                     crossings += 1;
                     if crossings > MAX_CROSSINGS {
                         return Err(Error::Solver(format!(
@@ -336,6 +355,7 @@ impl Flow for ExactFlow {
                     t = next_switch;
                     (phase, next_switch) = self.mesh_at(t);
                     region = self.region_at(t, z, phase);
+                    start_knot = self.knot_at(t, z);
                 }
             }
         }
@@ -345,7 +365,7 @@ impl Flow for ExactFlow {
             next_sample += 1;
         }
         if !z.iter().all(|x| x.is_finite()) {
-            return Err(Error::Solver(format!("the solution left the finite numbers by t = {t1}")));
+            return Err(Error::Solver(format!("{} by t = {t1}", crate::flow::NOT_FINITE)));
         }
         Ok(FlowResult { end: z, jacobian: jacobian.then_some(transition), samples, crossings })
     }

@@ -276,6 +276,22 @@ impl<'a> Segment<'a> {
         [p[0] + h[0], p[1] + h[1]]
     }
 
+    /// How finely d is resolved near the start: the rounding of the particular and
+    /// homogeneous parts it is the sum of, and of e (`wave`) it is compared with.
+    pub fn rounding(&self, wave: f64) -> f64 {
+        let p = self.dynamics.particular(self.start, 0.0);
+        let drives: f64 = self
+            .dynamics
+            .drives
+            .iter()
+            .map(|d| match d.response {
+                Response::Steady { re, im } => re.abs() + im.abs(),
+                Response::Secular { .. } => 0.0,
+            })
+            .sum();
+        32.0 * f64::EPSILON * (p[0].abs() + self.homogeneous[0].abs() + drives + wave.abs())
+    }
+
     /// What bounds d and d' for the whole segment.
     pub fn envelope(&self) -> Envelope {
         self.dynamics.envelope(self.homogeneous)

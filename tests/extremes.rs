@@ -1,0 +1,57 @@
+//! States and models far from the problem's own scale: a clearance below the rounding of d
+//! (b = 1e-35 beside forces of 0.03, |d| = 1e80 or forces of 1e40 beside b = 1, e = 1e300)
+//! once made the exact stepping chatter on a knot without advancing; they finish, with the
+//! answer of the model without that clearance.
+
+use backlash::exact::ExactFlow;
+use backlash::flow::Flow;
+use backlash::model::CosineTerm;
+use backlash::{methods, Control, Model, Start};
+use std::time::{Duration, Instant};
+
+/// Generous: catches the old hangs (minutes), never a slow machine.
+const HANG: Duration = Duration::from_secs(10);
+
+/// The closed form of d'' + c d' + k d = 0 from (d0, 0): what the default model is from
+/// |d| = 1e80, where the clearance and the forces are below the rounding of d.
+fn damped(model: &Model, d0: f64, t: f64) -> f64 {
+    let (c, k) = (model.damping_per_inertia(), model.stiffness_per_inertia());
+    let wd = (k - c * c / 4.0).sqrt();
+    d0 * (-c * t / 2.0).exp() * ((wd * t).cos() + c / (2.0 * wd) * (wd * t).sin())
+}
+
+#[test]
+fn huge_states_and_tiny_clearances_step_on() {
+    let model = Model::default();
+    let flow = ExactFlow::new(&model).unwrap();
+    let clock = Instant::now();
+    for t in [0.3, 7.0, 50.0] {
+        let end = flow.run(0.0, [1e80, 0.0], t, &[], false).unwrap().end;
+        let want = damped(&model, 1e80, t);
+        assert!((end[0] - want).abs() < 1e-9 * 1e80, "t {t}: {} vs {want}", end[0]);
+    }
+    let exact = methods::build_with("exact", &[]).unwrap();
+    let control = Control::new();
+    let settled = exact.steady(&model, &Start { state: [1e80, 0.0], ..Start::default() }, &control).unwrap();
+    let rest = exact.steady(&model, &Start::default(), &control).unwrap();
+    assert!((settled.amplitude - rest.amplitude).abs() < 1e-9 * rest.amplitude);
+    // A clearance below the rounding of d is no clearance: b = 1e-35 is b = 0.
+    let tiny = exact.steady(&model.clone().with_half_backlash(1e-35), &Start::default(), &control).unwrap();
+    let none = exact.steady(&model.clone().with_half_backlash(0.0), &Start::default(), &control).unwrap();
+    assert!((tiny.amplitude - none.amplitude).abs() < 1e-9 * none.amplitude, "{} {}", tiny.amplitude, none.amplitude);
+    // Forces of 1e40 beside b = 1, and a transmission error of 1e300: the linear answer, scaled.
+    let mut loud = model.clone();
+    loud.set("Fp", 1e40).unwrap();
+    loud.set("Fm", 0.0).unwrap();
+    let mut quiet = model.clone().with_half_backlash(0.0);
+    quiet.set("Fm", 0.0).unwrap();
+    let loud = exact.steady(&loud, &Start::default(), &control).unwrap();
+    let quiet = exact.steady(&quiet, &Start::default(), &control).unwrap();
+    let ratio = 1e40 / 0.03;
+    assert!((loud.amplitude - ratio * quiet.amplitude).abs() < 1e-9 * loud.amplitude);
+    let error =
+        Model { transmission_error: vec![CosineTerm { order: 1, amplitude: 1e300, phase: 0.0 }], ..model.clone() };
+    let s = exact.steady(&error, &Start::default(), &control).unwrap();
+    assert!(s.rms.is_finite() && s.amplitude > 1e299 && s.amplitude.is_finite(), "{s:?}");
+    assert!(clock.elapsed() < HANG);
+}
