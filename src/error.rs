@@ -45,6 +45,10 @@ pub enum Error {
     /// does not take): it says so instead of returning a number.
     #[error("{method}: {reason}")]
     Unsupported { method: String, reason: String },
+    /// The response grows without bound (a parametric instability of a stage, an undamped
+    /// resonance): the cause, the multiplier where known, and how far it grew by when.
+    #[error("unbounded response ({0})")]
+    Unbounded(String),
     /// A solver could not produce the requested result.
     #[error("solver failed: {0}")]
     Solver(String),
@@ -61,6 +65,10 @@ impl Error {
 
     pub fn is_cancelled(&self) -> bool {
         matches!(self, Error::Cancelled)
+    }
+
+    pub fn is_unbounded(&self) -> bool {
+        matches!(self, Error::Unbounded(_))
     }
 }
 

@@ -6,7 +6,7 @@
 //!
 //! The modules form layers, each importing only the ones before it (a test checks it):
 //! `error`, `control`, `linalg`, `spectrum`, `model`; then `flow`, `exact`, `integrator`,
-//! `fit`, `fourier`, `rattle`; then the solution types `solution` and `response`; then `hbm`
+//! `fit`, `fourier`, `growth`, `rattle`; then the solution types `solution` and `response`; then `hbm`
 //! and `methods`; then `sweep`, `compare`, `analysis`, `map`; and `preset`.
 //!
 //! ```
@@ -27,6 +27,7 @@ pub mod exact;
 pub mod fit;
 pub mod flow;
 pub mod fourier;
+pub mod growth;
 pub mod hbm;
 pub mod integrator;
 pub mod linalg;

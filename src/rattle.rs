@@ -17,6 +17,9 @@ pub enum Regime {
     SingleSided,
     /// Impacts on both sides.
     DoubleSided,
+    /// No steady motion: the response grows without bound (a parametric instability), so it
+    /// has no rattle measures either.
+    Unbounded,
 }
 
 impl Regime {
@@ -25,6 +28,7 @@ impl Regime {
             Regime::NoImpact => "no_impact",
             Regime::SingleSided => "single_sided",
             Regime::DoubleSided => "double_sided",
+            Regime::Unbounded => "unbounded",
         }
     }
 }

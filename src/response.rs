@@ -176,6 +176,43 @@ impl SweepPoint {
         }
     }
 
+    /// The row of a response that grows without bound ([`crate::Error::Unbounded`]): regime
+    /// `unbounded`, no period, no stability, every measure not a number (empty in CSV, null
+    /// in JSON), and the growth rate as the Lyapunov exponent where a stage's multiplier gives
+    /// it.
+    pub fn unbounded(model: &Model, curve: Curve) -> Self {
+        let lyapunov = crate::growth::stage_multiplier(model).filter(|m| m.modulus > 1.0).map(|m| m.exponent(model));
+        let nan = f64::NAN;
+        SweepPoint {
+            omega: model.omega,
+            curve,
+            amplitude: nan,
+            max: nan,
+            min: nan,
+            mean: nan,
+            rms: nan,
+            h1: nan,
+            h2: nan,
+            h3: nan,
+            period: None,
+            stable: None,
+            stability: None,
+            lyapunov,
+            rattle: Rattle {
+                impacts_drive: nan,
+                impacts_back: nan,
+                clearance_fraction: nan,
+                impact_velocity_max: nan,
+                regime: crate::rattle::Regime::Unbounded,
+            },
+        }
+    }
+
+    /// True for the row of an unbounded response.
+    pub fn is_unbounded(&self) -> bool {
+        self.rattle.regime == crate::rattle::Regime::Unbounded
+    }
+
     /// A row straight from a series whose base is w / `nu` (no sampling window); the rattle
     /// measures from 256 samples of its period.
     pub fn from_series(

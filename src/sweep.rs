@@ -46,12 +46,22 @@ pub fn sweep(
         for &omega in order {
             control.check()?;
             let here = Model { omega, ..model.clone() };
-            let state = method.steady(&here, &start, control)?;
-            let row = SweepPoint::from_steady(&state, Curve::Sweep(direction));
+            // An unbounded response is a row of its own; the sweep goes on from the initial state.
+            let row = match method.steady(&here, &start, control) {
+                Ok(state) => {
+                    let row = SweepPoint::from_steady(&state, Curve::Sweep(direction));
+                    start = Start { state: state.final_state, warm: state.warm_start, continued: true, hint: None };
+                    row
+                }
+                Err(e) if e.is_unbounded() => {
+                    start = Start { state: initial, ..Start::default() };
+                    SweepPoint::unbounded(&here, Curve::Sweep(direction))
+                }
+                Err(e) => return Err(e),
+            };
             sink(&row);
             rows.push(row);
             control.advance(1);
-            start = Start { state: state.final_state, warm: state.warm_start, continued: true, hint: None };
         }
         Ok(rows)
     };

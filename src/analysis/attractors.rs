@@ -128,9 +128,11 @@ fn capture(
     let mut approach: Vec<Option<f64>> = vec![None; known.len()];
     // The last CHAOS_CAPTURE periods, in or out of each chaotic set.
     let mut history: Vec<std::collections::VecDeque<bool>> = vec![Default::default(); known.len()];
-    for _ in 0..CAPTURE_PERIODS {
+    let growth = crate::growth::Growth::new(model, start);
+    for n in 1..=CAPTURE_PERIODS {
         control.check()?;
-        z = flow.run(0.0, z, period, &[], false)?.end;
+        z = flow.run(0.0, z, period, &[], false).map_err(|e| growth.explain(model, e, n as f64 * period))?.end;
+        growth.check(model, z, n as f64 * period)?;
         for (i, k) in known.iter().enumerate() {
             match &k.signature {
                 Signature::Periodic(points) => {
@@ -163,10 +165,12 @@ fn poincare_points(flow: &dyn Flow, model: &Model, steady: &SteadyState, control
     let count = steady.period.map_or(CHAOS_SAMPLE, |m| m as usize);
     let mut z = steady.final_state;
     let mut out = Vec::with_capacity(count);
-    for _ in 0..count {
+    let growth = crate::growth::Growth::new(model, z);
+    for n in 1..=count {
         control.check()?;
         out.push(z);
-        z = flow.run(0.0, z, period, &[], false)?.end;
+        z = flow.run(0.0, z, period, &[], false).map_err(|e| growth.explain(model, e, n as f64 * period))?.end;
+        growth.check(model, z, n as f64 * period)?;
     }
     Ok(out)
 }

@@ -23,15 +23,21 @@ pub fn poincare_section(
     model.check_run(model.period() * (transient + count) as f64, "the Poincare section (transient + periods)")?;
     let flow = crate::methods::reference_flow(model)?;
     let period = model.period();
+    let growth = crate::growth::Growth::new(model, initial);
     let mut z = initial;
-    for _ in 0..transient {
+    let step = |n: usize, z: State| -> Result<State> {
         control.check()?;
-        z = flow.run(0.0, z, period, &[], false)?.end;
+        let t = n as f64 * period;
+        let end = flow.run(0.0, z, period, &[], false).map_err(|e| growth.explain(model, e, t))?.end;
+        growth.check(model, end, t + period)?;
+        Ok(end)
+    };
+    for n in 0..transient {
+        z = step(n, z)?;
     }
     let mut points = Vec::with_capacity(count);
-    for _ in 0..count {
-        control.check()?;
-        z = flow.run(0.0, z, period, &[], false)?.end;
+    for n in 0..count {
+        z = step(transient + n, z)?;
         points.push(z);
     }
     Ok(points)

@@ -191,6 +191,8 @@ pub fn sweep(response: &FrequencyResponse, format: Format) -> String {
         Format::Json => pretty(&serde_json::to_value(response).unwrap_or_default()),
         Format::Csv | Format::Table => {
             let mut out = String::from(SWEEP_HEADER);
+            // An unbounded row's measures are no numbers: empty fields, as in a map.
+            let num = |x: f64| if x.is_finite() { num(x) } else { String::new() };
             for p in &response.points {
                 let r = &p.rattle;
                 out.push_str(&format!(

@@ -85,7 +85,8 @@ impl Measure {
     }
 
     /// The measure as a number, for colouring: period in excitation periods, stable 1 or 0,
-    /// stability and regime by [`stability_code`] and [`regime_code`]; None where unknown.
+    /// stability and regime by [`stability_code`] and [`regime_code`]; None where unknown or
+    /// not a number (the measures of an unbounded response).
     pub fn value(self, p: &SweepPoint) -> Option<f64> {
         let r = &p.rattle;
         Some(match self {
@@ -107,6 +108,7 @@ impl Measure {
             Measure::ImpactVelocityMax => r.impact_velocity_max,
             Measure::Regime => regime_code(r.regime),
         })
+        .filter(|v| v.is_finite())
     }
 
     /// True for the measures that take a few words rather than a scale of numbers.
@@ -115,12 +117,13 @@ impl Measure {
     }
 }
 
-/// no_impact 0, single_sided 1, double_sided 2.
+/// no_impact 0, single_sided 1, double_sided 2, unbounded 3.
 pub fn regime_code(regime: Regime) -> f64 {
     match regime {
         Regime::NoImpact => 0.0,
         Regime::SingleSided => 1.0,
         Regime::DoubleSided => 2.0,
+        Regime::Unbounded => 3.0,
     }
 }
 

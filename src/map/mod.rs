@@ -233,6 +233,11 @@ pub fn row(model: &Model, method: &dyn Method, spec: &MapSpec, index: usize, con
                 Ok(point)
             }
             Err(Error::Cancelled) => return Err(Error::Cancelled),
+            // Its own regime: drawn and keyed as such, and the row goes on from the start.
+            Err(e) if e.is_unbounded() => {
+                start = cold();
+                Ok(SweepPoint::unbounded(&here, Curve::Sweep(spec.direction)))
+            }
             Err(e) => {
                 start = cold();
                 Err(e.to_string())

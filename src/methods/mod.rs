@@ -166,6 +166,41 @@ pub fn judge_stability(model: &Model, series: &Series, periods: u32, state: &mut
     }
 }
 
+/// Refuses a periodic approximation that never leaves a stage whose k(t) pumps energy in (a
+/// Floquet multiplier outside the unit circle) where the reference flow from it grows
+/// without bound: the response there is unbounded, and the orbit is no answer. An orbit that
+/// coexists with a bounded attractor is kept (its stability says unstable).
+pub fn refuse_unbounded(model: &Model, state: &SteadyState, control: &Control) -> Result<()> {
+    let Some(stage) = crate::growth::confined(model, &state.orbit.states, state.orbit.dt) else { return Ok(()) };
+    if stage.modulus <= 1.0 {
+        return Ok(());
+    }
+    let flow = reference_flow(model)?;
+    let period = model.period();
+    let scale = model.displacement_scale();
+    // Long enough for rounding to grow to the bound at this multiplier, and a margin.
+    let periods = (2.0 * (1e30f64).ln() / stage.modulus.ln()).ceil().min(4000.0) as usize;
+    // Off the orbit by a little on either side, so the motion leaves it along its unstable
+    // direction: unbounded only where both sides grow without bound.
+    let mut last = None;
+    for side in [1.0, -1.0] {
+        let mut z = [state.final_state[0] + side * 1e-9 * scale, state.final_state[1]];
+        let growth = crate::growth::Growth::new(model, z);
+        let escaped = (1..=periods).try_for_each(|n| -> Result<()> {
+            control.check()?;
+            let t = n as f64 * period;
+            z = flow.run(0.0, z, period, &[], false).map_err(|e| growth.explain(model, e, t))?.end;
+            growth.check(model, z, t)
+        });
+        match escaped {
+            Err(e) if e.is_unbounded() => last = Some(e),
+            Err(Error::Cancelled) => return Err(Error::Cancelled),
+            _ => return Ok(()),
+        }
+    }
+    last.map_or(Ok(()), Err)
+}
+
 /// The time-domain method for a model's reference steady state: `exact`, or `integration`
 /// at tight tolerances where the exact solver cannot take the model.
 pub fn reference_method(model: &Model) -> Result<Box<dyn Method>> {

@@ -5,6 +5,7 @@
 use crate::control::Control;
 use crate::error::{Error, Result};
 use crate::flow::Flow;
+use crate::growth::Growth;
 use crate::linalg::{solve, spectral_radius, Mat2};
 use crate::model::{Model, State};
 use crate::solution::{measure_samples, Start, SteadyState, SAMPLES_PER_PERIOD};
@@ -159,13 +160,16 @@ pub fn find_steady(
             }
         }
     }
-    // 2. Run forward; shoot whenever the Poincare points look periodic.
+    // 2. Run forward; shoot whenever the Poincare points look periodic. A state beyond the
+    // growth bound ends the search: the response is unbounded.
+    let growth = Growth::new(model, start);
     let mut history: Vec<State> = vec![start];
     let mut z = start;
     let mut tried_at = vec![0usize; settings.max_multiple as usize + 1];
     for n in 1..=settings.max_periods {
         control.check()?;
-        z = flow.run(0.0, z, period, &[], false)?.end;
+        z = flow.run(0.0, z, period, &[], false).map_err(|e| growth.explain(model, e, n as f64 * period))?.end;
+        growth.check(model, z, n as f64 * period)?;
         history.push(z);
         let scale = 1.0 + scales.norm(z);
         for m in 1..=settings.max_multiple as usize {
@@ -289,9 +293,11 @@ fn tangent_run(
     let period = model.period();
     let mut tangent = [1.0, 1.0];
     let mut sum = 0.0;
-    for _ in 0..periods {
+    let growth = Growth::new(model, z);
+    for n in 1..=periods {
         control.check()?;
-        let (end, m) = flow.transition(0.0, z, period)?;
+        let (end, m) = flow.transition(0.0, z, period).map_err(|e| growth.explain(model, e, n as f64 * period))?;
+        growth.check(model, end, n as f64 * period)?;
         let next = [m[0][0] * tangent[0] + m[0][1] * tangent[1], m[1][0] * tangent[0] + m[1][1] * tangent[1]];
         let norm = next[0].hypot(next[1]);
         if !(norm > 0.0 && norm.is_finite()) {
@@ -310,7 +316,12 @@ fn measure_window(flow: &dyn Flow, model: &Model, method: &str, z: State, period
     let n = SAMPLES_PER_PERIOD * periods as usize;
     let dt = period * periods as f64 / n as f64;
     let times: Vec<f64> = (0..n).map(|i| i as f64 * dt).collect();
-    let run = flow.run(0.0, z, period * periods as f64, &times, false)?;
+    let growth = Growth::new(model, z);
+    let span = period * periods as f64;
+    let run = flow.run(0.0, z, span, &times, false).map_err(|e| growth.explain(model, e, span))?;
+    for (i, &s) in run.samples.iter().enumerate() {
+        growth.check(model, s, times[i])?;
+    }
     let fs = model.restoring_function();
     let refine = |t_lo: f64, z_lo: State, t: f64| -> [f64; 3] {
         let z = flow.run(t_lo, z_lo, t, &[], false).map(|r| r.end).unwrap_or(z_lo);

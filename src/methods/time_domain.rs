@@ -37,7 +37,15 @@ impl<B: FlowBuilder> Method for TimeDomain<B> {
         model.validate()?;
         control.check()?;
         let flow = self.builder.flow(model)?;
-        Ok(Box::new(FlowTrajectory { flow, chunk: 20.0 * model.period(), t: 0.0, z: initial }))
+        let growth = crate::growth::Growth::new(model, initial);
+        Ok(Box::new(FlowTrajectory {
+            flow,
+            chunk: 4.0 * model.period(),
+            t: 0.0,
+            z: initial,
+            model: model.clone(),
+            growth,
+        }))
     }
 
     fn steady(&self, model: &Model, start: &Start, control: &Control) -> Result<SteadyState> {
@@ -113,6 +121,9 @@ struct FlowTrajectory<F: Flow> {
     chunk: f64,
     t: f64,
     z: State,
+    model: Model,
+    /// A response growing without bound ends the trajectory with that error.
+    growth: crate::growth::Growth,
 }
 
 impl<F: Flow + Send> Trajectory for FlowTrajectory<F> {
@@ -123,7 +134,14 @@ impl<F: Flow + Send> Trajectory for FlowTrajectory<F> {
             control.check()?;
             let end = (self.t + self.chunk).min(times[times.len() - 1]).max(times[i]);
             let j = i + times[i..].iter().take_while(|&&x| x <= end).count();
-            let run = self.flow.run(self.t, self.z, end, &times[i..j], false)?;
+            let run = self
+                .flow
+                .run(self.t, self.z, end, &times[i..j], false)
+                .map_err(|e| self.growth.explain(&self.model, e, self.t))?;
+            for (k, &z) in run.samples.iter().enumerate() {
+                self.growth.check(&self.model, z, times[i + k])?;
+            }
+            self.growth.check(&self.model, run.end, end)?;
             out.extend(run.samples);
             self.t = end;
             self.z = run.end;

@@ -8,10 +8,11 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 /// The regimes' colours and names, by code (backlash::map::regime_code).
-const REGIMES: [(RGBColor, &str); 3] = [
+const REGIMES: [(RGBColor, &str); 4] = [
     (RGBColor(86, 180, 233), "no impact"),
     (RGBColor(230, 159, 0), "single-sided impacts"),
     (RGBColor(170, 30, 30), "double-sided impacts"),
+    (RGBColor(20, 20, 20), "unbounded (parametric instability)"),
 ];
 /// Cells without a value (no steady state found there).
 const EMPTY: RGBColor = RGBColor(205, 205, 205);

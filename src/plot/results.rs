@@ -101,8 +101,12 @@ pub fn response_series(response: &FrequencyResponse, who: &str, colour: usize) -
         if points.is_empty() {
             continue;
         }
-        let line = points.iter().map(|p| (p.omega, p.amplitude)).collect();
-        out.push(Series::new(format!("{who}, sweep {}", direction.as_str()), color, Kind::Line(stroke), line));
+        // Unbounded rows break the line: each bounded stretch is drawn on its own.
+        let mut name = format!("{who}, sweep {}", direction.as_str());
+        for stretch in points.split(|p| p.is_unbounded()).filter(|s| !s.is_empty()) {
+            let line = stretch.iter().map(|p| (p.omega, p.amplitude)).collect();
+            out.push(Series::new(std::mem::take(&mut name), color, Kind::Line(stroke), line));
+        }
         let unstable: Vec<(f64, f64)> =
             points.iter().filter(|p| p.stable == Some(false)).map(|p| (p.omega, p.amplitude)).collect();
         if !unstable.is_empty() {
@@ -113,6 +117,18 @@ pub fn response_series(response: &FrequencyResponse, who: &str, colour: usize) -
                 unstable,
             ));
         }
+    }
+    // Unbounded rows as crosses along the top of the bounded ones' range.
+    let unbounded: Vec<f64> = response.points.iter().filter(|p| p.is_unbounded()).map(|p| p.omega).collect();
+    if !unbounded.is_empty() {
+        let top = response.points.iter().map(|p| p.amplitude).filter(|a| a.is_finite()).fold(0.0, f64::max);
+        let top = if top > 0.0 { top } else { 1.0 };
+        out.push(Series::new(
+            format!("{who}, unbounded (grows without limit)"),
+            BLACK,
+            Kind::Points(Marker::Cross),
+            unbounded.into_iter().map(|w| (w, top)).collect(),
+        ));
     }
     let mut named = std::collections::HashSet::new();
     for ((stable, period), run) in stability_runs(&pick(Curve::Branch)) {

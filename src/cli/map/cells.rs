@@ -19,7 +19,8 @@ pub fn measure_text(m: Measure, cell: &MapCell) -> String {
         Measure::Stable => p.stable.map_or(String::new(), |x| x.to_string()),
         Measure::Stability => p.stability.map_or(String::new(), |s| s.as_str().to_string()),
         Measure::Regime => p.rattle.regime.as_str().to_string(),
-        _ => m.value(p).map_or(String::new(), |v| format!("{v:?}")),
+        // Not a number (an unbounded cell's measures): empty, as a measure it does not have.
+        _ => m.value(p).filter(|v| v.is_finite()).map_or(String::new(), |v| format!("{v:?}")),
     }
 }
 
@@ -30,7 +31,7 @@ pub fn measure_value(m: Measure, text: &str) -> Option<f64> {
         (Measure::Stable, t) => Some(f64::from(u8::from(t == "true"))),
         (Measure::Stability, t) => ["stable", "neutral", "unstable"].iter().position(|w| *w == t).map(|i| i as f64),
         (Measure::Regime, t) => {
-            ["no_impact", "single_sided", "double_sided"].iter().position(|w| *w == t).map(|i| i as f64)
+            ["no_impact", "single_sided", "double_sided", "unbounded"].iter().position(|w| *w == t).map(|i| i as f64)
         }
         (_, t) => t.parse().ok(),
     }

@@ -369,6 +369,9 @@ impl Method for Ritz {
         let s = series(&solution.grid, &solution.params);
         let mut state = steady_from_periodic_series(model, INFO.name, &s);
         super::judge_stability(model, &s, 1, &mut state);
+        if state.stable == Some(false) {
+            super::refuse_unbounded(model, &state, control)?;
+        }
         state.warm_start = Some(solution.params.as_slice().to_vec());
         state.details.insert("residual_j".into(), json!(solution.residual_j));
         state.details.insert("force".into(), json!(self.force.word()));

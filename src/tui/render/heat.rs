@@ -15,6 +15,8 @@ pub enum Paint {
     Empty,
     /// The method found no steady state there.
     Failed,
+    /// The response grows without bound there (regime `unbounded`), whatever the measure.
+    Unbounded,
     /// No value of this measure (no Lyapunov exponent measured, say).
     Missing,
     Category(usize),
@@ -82,11 +84,15 @@ pub fn style(theme: &Theme) -> Style {
 pub fn paint(measure: Measure, cell: Option<&MapCell>, range: (f64, f64)) -> Paint {
     let Some(cell) = cell else { return Paint::Empty };
     let Ok(point) = &cell.steady else { return Paint::Failed };
+    if point.is_unbounded() {
+        return Paint::Unbounded;
+    }
     let category = match measure {
         Measure::Regime => Some(match point.rattle.regime {
             Regime::NoImpact => 0,
             Regime::SingleSided => 1,
             Regime::DoubleSided => 2,
+            Regime::Unbounded => return Paint::Unbounded,
         }),
         Measure::Stability => match point.stability {
             Some(Stability::Stable) => Some(0),
@@ -118,6 +124,7 @@ pub fn rank(paint: Paint, measure: Measure) -> (u8, usize) {
         Paint::Empty => (0, 0),
         Paint::Missing => (1, 0),
         Paint::Failed => (4, 0),
+        Paint::Unbounded => (4, 1),
         // Unstable (0) says more than stable (1).
         Paint::Category(c) if measure == Measure::Stable => (3, 1 - c.min(1)),
         Paint::Category(c) | Paint::Level(c) => (3, c),
@@ -140,6 +147,7 @@ pub fn color(paint: Paint, measure: Measure, theme: &Theme) -> Color {
     match paint {
         Paint::Empty => theme.background,
         Paint::Failed => theme.foreground,
+        Paint::Unbounded => theme.accent,
         Paint::Missing => theme.muted,
         Paint::Category(c) => match measure {
             Measure::Period if c < 5 => theme.series_color(c),
@@ -174,6 +182,7 @@ pub fn glyph(paint: Paint, measure: Measure) -> char {
     match paint {
         Paint::Empty => ' ',
         Paint::Failed => '?',
+        Paint::Unbounded => '∞',
         Paint::Missing => '-',
         Paint::Category(c) => categories(measure).get(c).map_or('?', |(_, _, g)| *g),
         Paint::Level(l) => GLYPHS[l * GLYPHS.len() / LEVELS],
@@ -196,6 +205,7 @@ mod tests {
         // A failure outranks any data; the most rattle and an unstable orbit outrank the rest.
         let rank = |p: Paint, m: Measure| super::rank(p, m);
         assert!(rank(Paint::Failed, Measure::Regime) > rank(Paint::Category(2), Measure::Regime));
+        assert!(rank(Paint::Unbounded, Measure::Amplitude) > rank(Paint::Failed, Measure::Amplitude));
         assert!(rank(Paint::Category(2), Measure::Regime) > rank(Paint::Category(0), Measure::Regime));
         assert!(rank(Paint::Category(0), Measure::Stable) > rank(Paint::Category(1), Measure::Stable));
         assert!(rank(Paint::Level(0), Measure::Amplitude) > rank(Paint::Missing, Measure::Amplitude));

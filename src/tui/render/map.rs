@@ -61,7 +61,8 @@ pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
     grid.fill(buf, &drawn, theme, style);
     grid.mark(buf, &drawn, app, theme);
     screen.plots.push(drawn);
-    let key = key_line(view.measure, range, theme, style, key_area.width as usize);
+    let unbounded = rows.iter().flat_map(|r| &r.cells).any(|c| c.steady.as_ref().is_ok_and(|p| p.is_unbounded()));
+    let key = key_line(view.measure, range, unbounded, theme, style, key_area.width as usize);
     frame.buffer_mut().set_line(key_area.x, key_area.y, &key, key_area.width);
     let info = cursor_line(app, view, cursor_area.width as usize);
     frame.buffer_mut().set_string(cursor_area.x, cursor_area.y, info, theme.fg(theme.foreground));
@@ -227,7 +228,14 @@ impl<'a> Grid<'a> {
 /// The key: each category's glyph and name (short names where the full ones do not fit),
 /// or the scale's ends around its levels; then the marks while they fit, whole, and `…`
 /// where some did not.
-fn key_line(measure: Measure, (lo, hi): (f64, f64), theme: &Theme, style: heat::Style, room: usize) -> Line<'static> {
+fn key_line(
+    measure: Measure,
+    (lo, hi): (f64, f64),
+    unbounded: bool,
+    theme: &Theme,
+    style: heat::Style,
+    room: usize,
+) -> Line<'static> {
     let muted = theme.fg(theme.muted);
     let swatch = |paint: Paint| -> Span<'static> {
         let color = heat::color(paint, measure, theme);
@@ -249,6 +257,10 @@ fn key_line(measure: Measure, (lo, hi): (f64, f64), theme: &Theme, style: heat::
     };
     let mark = |paint: Paint, name: &str| vec![swatch(paint), word(format!(" {name}"))];
     let mut marks = vec![mark(Paint::Failed, "no steady state"), mark(Paint::Missing, "not measured")];
+    if unbounded {
+        // Where the map holds one: before the other marks, so it stays in sight.
+        marks.insert(1, mark(Paint::Unbounded, "unbounded"));
+    }
     let mut items: Vec<Vec<Span>> = if !categories.is_empty() {
         // Full names where they fit with the mark of a cell without a steady state.
         let full = named(false);

@@ -139,6 +139,7 @@ fn steady_groups(app: &App, s: &backlash::SteadyState) -> Vec<Vec<Item>> {
         Regime::NoImpact => "no impact",
         Regime::SingleSided => "single-sided",
         Regime::DoubleSided => "double-sided",
+        Regime::Unbounded => "unbounded",
     };
     out.push(vec![
         text("rattle", &[regime]),
