@@ -68,6 +68,10 @@ const D5: f64 = 701980252875.0 / 199316789632.0;
 const D6: f64 = -1453857185.0 / 822651844.0;
 const D7: f64 = 69997945.0 / 29380423.0;
 
+/// Parts per period of the fastest oscillation in which a step's dense output is searched for
+/// crossings (the exact solver's search steps are as fine).
+const PARTS_PER_PERIOD: f64 = 16.0;
+
 /// State with the variational matrix: d, v, then Phi row-major.
 type Vector = [f64; 6];
 
@@ -81,6 +85,8 @@ pub struct Integrator {
     clock: Option<MeshClock>,
     /// Absolute error scales of d and d'.
     scales: [f64; 2],
+    /// The fastest frequency of the problem (rad/s), to size the crossing search.
+    fastest: f64,
 }
 
 /// Which linear piece of fs a step is in, and the mesh stiffness it holds (a rectangular k(t)
@@ -112,12 +118,14 @@ impl Integrator {
         let clock = matches!(model.mesh, MeshStiffness::Rectangular { .. })
             .then(|| MeshClock { period: model.mesh_period(), duty: model.mesh.duty() });
         let scale = model.displacement_scale();
+        let fastest = model.fastest_frequency();
         Integrator {
             model: model.clone(),
             tolerances,
             fs: model.restoring_function(),
             clock,
-            scales: [scale, scale * model.fastest_frequency()],
+            scales: [scale, scale * fastest],
+            fastest,
         }
     }
 
@@ -217,6 +225,53 @@ impl Integrator {
         [if lo.is_finite() { (u - lo, du) } else { none }, if hi.is_finite() { (hi - u, -du) } else { none }]
     }
 
+    /// The exit through one knot inside a part [t0, t1] of a step, from the gap q and its rate
+    /// at the ends: a sign change of q, or a minimum inside (the rate from - to +) that dips
+    /// below zero (a grazing touch). `first` marks the step's first part, which may start on
+    /// the knot.
+    fn part_exit(
+        &self,
+        q: &dyn Fn(f64) -> (f64, f64),
+        (t0, g0): (f64, (f64, f64)),
+        (t1, g1): (f64, (f64, f64)),
+        first: bool,
+        h: f64,
+    ) -> Option<f64> {
+        let mut right = None;
+        if g1.0 < 0.0 {
+            right = Some(t1);
+        } else if g0.1 < 0.0 && g1.1 > 0.0 {
+            // Minimum of the gap inside the part (a grazing touch): bisect on its rate.
+            let (mut a, mut b) = (t0, t1);
+            for _ in 0..60 {
+                let m = 0.5 * (a + b);
+                if q(m).1 < 0.0 {
+                    a = m
+                } else {
+                    b = m
+                }
+            }
+            if q(0.5 * (a + b)).0 < 0.0 {
+                right = Some(0.5 * (a + b));
+            }
+        }
+        let mut b = right?;
+        let mut a = t0;
+        if first && g0.0 <= 0.0 {
+            // Starting on the boundary: the root at the start is not an exit.
+            a = t0 + 1e-9 * h;
+        }
+        for _ in 0..60 {
+            let m = 0.5 * (a + b);
+            if q(m).0 < 0.0 {
+                b = m
+            } else {
+                a = m
+            }
+        }
+        Some(0.5 * (a + b))
+    }
+
     /// Locates the first exit inside an accepted step from the dense output, then refines
     /// it with true Runge-Kutta steps from the step start (secant), so the crossing time is
     /// as accurate as the step itself.
@@ -231,48 +286,27 @@ impl Integrator {
     ) -> Option<(f64, Vector)> {
         let start = self.gaps(piece, step.t, y0);
         let end = self.gaps(piece, step.t + step.h, y1);
+        // The dense output checked in parts short against the fastest oscillation (of u = d - e
+        // too), so no part holds two extrema of a gap: a step that a smooth d makes long (free
+        // flight, d'' = 0, beside a fast e) cannot jump over a grazing touch. Most steps are
+        // one part.
+        let parts =
+            ((step.h * self.fastest * PARTS_PER_PERIOD / std::f64::consts::TAU).ceil() as usize).clamp(1, 100_000);
         let mut first: Option<f64> = None;
         for which in 0..2 {
             if start[which].0.is_infinite() {
                 continue;
             }
             let q = |t: f64| self.gaps(piece, t, &step.at(t))[which];
-            let t0 = step.t;
-            let t1 = step.t + step.h;
-            let mut right = None;
-            if end[which].0 < 0.0 {
-                right = Some(t1);
-            } else if start[which].1 < 0.0 && end[which].1 > 0.0 {
-                // Minimum of the gap inside the step (a grazing touch): bisect on its rate.
-                let (mut a, mut b) = (t0, t1);
-                for _ in 0..60 {
-                    let m = 0.5 * (a + b);
-                    if q(m).1 < 0.0 {
-                        a = m
-                    } else {
-                        b = m
-                    }
+            let (mut t0, mut g0) = (step.t, start[which]);
+            for k in 1..=parts {
+                let t1 = if k == parts { step.t + step.h } else { step.t + step.h * k as f64 / parts as f64 };
+                let g1 = if k == parts { end[which] } else { q(t1) };
+                if let Some(root) = self.part_exit(&q, (t0, g0), (t1, g1), k == 1, step.h) {
+                    first = Some(first.map_or(root, |f: f64| f.min(root)));
+                    break;
                 }
-                if q(0.5 * (a + b)).0 < 0.0 {
-                    right = Some(0.5 * (a + b));
-                }
-            }
-            if let Some(mut b) = right {
-                let mut a = t0;
-                if start[which].0 <= 0.0 {
-                    // Starting on the boundary: the root at the start is not an exit.
-                    a = t0 + 1e-9 * step.h;
-                }
-                for _ in 0..60 {
-                    let m = 0.5 * (a + b);
-                    if q(m).0 < 0.0 {
-                        b = m
-                    } else {
-                        a = m
-                    }
-                }
-                let guess = 0.5 * (a + b);
-                first = Some(first.map_or(guess, |f: f64| f.min(guess)));
+                (t0, g0) = (t1, g1);
             }
         }
         let guess = first?;
@@ -284,11 +318,11 @@ impl Integrator {
             (g[0].0.min(g[1].0), y)
         };
         let mut ta = guess;
-        let mut ga = value(ta).0;
+        let (mut ga, mut ya) = value(ta);
         let mut tb = (guess + 1e-7 * step.h).min(step.t + step.h);
         let (mut gb, mut yb) = value(tb);
         for _ in 0..8 {
-            if gb == ga || ga == 0.0 {
+            if gb == ga || ga == 0.0 || gb == 0.0 {
                 break;
             }
             let tc = tb - gb * (tb - ta) / (gb - ga);
@@ -296,20 +330,27 @@ impl Integrator {
                 break;
             }
             let (gc, yc) = value(tc);
-            ta = tb;
-            ga = gb;
-            tb = tc;
-            gb = gc;
-            yb = yc;
+            (ta, ga, ya) = (tb, gb, yb);
+            (tb, gb, yb) = (tc, gc, yc);
             if (tb - ta).abs() < 1e-15 * tb.abs().max(1.0) {
                 break;
             }
         }
-        Some((tb, yb))
+        // The nearer of the last two to the knot (the guess itself where the secant could not
+        // improve on it: a guess exactly on the knot once returned the probe 1e-7 h after it,
+        // a state 2e-9 off the knot at a grazing entry).
+        Some(if ga.abs() < gb.abs() { (ta, ya) } else { (tb, yb) })
     }
 }
 
 impl Flow for Integrator {
+    /// The error of adaptive steps adds up over the oscillations of a run: a Newton iteration
+    /// on the period map cannot go below about a tenth of the relative tolerance per
+    /// oscillation (w = 5e-5 with K/I = 1 is 2e4 oscillations a period).
+    fn accuracy(&self, span: f64) -> f64 {
+        0.1 * self.tolerances.relative * self.model.oscillations(span)
+    }
+
     fn run(&self, t0: f64, z0: State, t1: f64, times: &[f64], jacobian: bool) -> Result<FlowResult> {
         if t1.is_nan() || t0.is_nan() || t1 < t0 || !z0.iter().all(|x| x.is_finite()) {
             return Err(Error::Solver(format!("bad interval [{t0}, {t1}] or state {z0:?}")));
@@ -319,7 +360,7 @@ impl Flow for Integrator {
         let mut y: Vector = [z0[0], z0[1], 1.0, 0.0, 0.0, 1.0];
         let (mut piece, mut switch) = self.piece_at(t, &y, None);
         let mut k1 = self.rhs(piece, dims, t, &y);
-        let mut h = (0.05 / self.model.fastest_frequency()).min(t1 - t0).max(1e-12);
+        let mut h = (0.05 / self.fastest).min(t1 - t0).max(1e-12);
         let mut samples = Vec::with_capacity(times.len());
         let mut next_sample = 0;
         let mut crossings = 0;

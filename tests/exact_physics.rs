@@ -324,3 +324,39 @@ fn rattle_measures_of_linear_orbits_are_their_closed_forms() {
         );
     }
 }
+
+/// Free flight inside the clearance (alpha = 0, no force, C = 0: d'' = 0) beside a fast
+/// transmission error that carries u = d - e past b+ by 1e-4 at each of its minima: the
+/// integrator's steps grow to most of a mesh period, so one step can hold a maximum and a
+/// minimum of the gap with rates of one sign at its ends; each touch must still be found and
+/// located (a probe 1e-7 h past a crossing once came back as the crossing: 2e-9 off in d).
+#[test]
+fn the_integrator_finds_and_locates_grazing_touches_inside_long_steps() {
+    use backlash::model::CosineTerm;
+    let model = Model {
+        damping: 0.0,
+        stiffness_ratio: 0.0,
+        mean_force: 0.0,
+        harmonics: vec![],
+        mesh_order: 5,
+        transmission_error: vec![CosineTerm { order: 1, amplitude: 0.1001, phase: 0.0 }],
+        omega: 1.0,
+        ..Model::default()
+    };
+    let start = [0.9, 0.0];
+    let span = 20.0 * model.mesh_period();
+    let exact = ExactFlow::new(&model).unwrap().run(0.0, start, span, &[], false).unwrap();
+    // Independently: the first touch gives d' = -(0.2002 sin(th) - 0.2 th) / 5, cos(th) = 0.1/0.1001,
+    // to about 1e-4 of itself (d moves a little during the touch).
+    let first = ExactFlow::new(&model).unwrap().run(0.0, start, model.mesh_period(), &[], false).unwrap();
+    let th = (0.1f64 / 0.1001).acos();
+    let kick = -(0.2002 * th.sin() - 0.2 * th) / 5.0;
+    assert!((first.end[1] - kick).abs() < 1e-4 * kick.abs(), "{} vs {kick}", first.end[1]);
+    assert!(exact.crossings >= 20, "{}", exact.crossings);
+    for rtol in [1e-10, 1e-4] {
+        let tolerances = Tolerances { relative: rtol, absolute: rtol, ..Default::default() };
+        let run = Integrator::new(&model, tolerances).run(0.0, start, span, &[], false).unwrap();
+        assert_eq!(run.crossings, exact.crossings, "rtol {rtol}");
+        assert!((run.end[0] - exact.end[0]).abs() < 1e-11, "rtol {rtol}: {:?} vs {:?}", run.end, exact.end);
+    }
+}

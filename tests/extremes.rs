@@ -55,3 +55,28 @@ fn huge_states_and_tiny_clearances_step_on() {
     assert!(s.rms.is_finite() && s.amplitude > 1e299 && s.amplitude.is_finite(), "{s:?}");
     assert!(clock.elapsed() < HANG);
 }
+
+/// A slow excitation (10000 oscillations of the stage a period at w = 1e-4, 20000 at 5e-5):
+/// the integrator's period map is accurate to about a tenth of rtol per oscillation, so Newton
+/// is held to that (it once retried a tolerance of 1e-11 it could not reach for minutes); the
+/// monodromy exp(-(C/I) T) is below the smallest double at w = 5e-5, and the Floquet exponent
+/// comes out as -C/(2I) (once -inf), from a product rescaled in pieces.
+#[test]
+fn slow_excitations_finish_with_finite_exponents() {
+    let control = Control::new();
+    let clock = Instant::now();
+    let integration = methods::build_with("integration", &[]).unwrap();
+    let exact = methods::build_with("exact", &[]).unwrap();
+    let slow = Model { omega: 1e-4, ..Model::default() };
+    let s = integration.steady(&slow, &Start::default(), &control).unwrap();
+    let e = exact.steady(&slow, &Start::default(), &control).unwrap();
+    assert_eq!(s.period, Some(1));
+    assert!((s.amplitude - e.amplitude).abs() < 1e-6 * e.amplitude, "{} vs {}", s.amplitude, e.amplitude);
+    assert!((s.lyapunov_exponent.unwrap() + 0.025).abs() < 1e-3, "{:?}", s.lyapunov_exponent);
+    let slower = Model { omega: 5e-5, ..Model::default() };
+    for name in ["exact", "ritz"] {
+        let s = methods::build_with(name, &[]).unwrap().steady(&slower, &Start::default(), &control).unwrap();
+        assert!((s.lyapunov_exponent.unwrap() + 0.025).abs() < 1e-9, "{name}: {:?}", s.lyapunov_exponent);
+    }
+    assert!(clock.elapsed() < HANG);
+}

@@ -161,7 +161,16 @@ pub fn judge_stability(model: &Model, series: &Series, periods: u32, state: &mut
     if let Some(m) = monodromy_of(model, series, periods) {
         let radius = crate::linalg::spectral_radius(&m);
         state.set_monodromy(&m, model.damping == 0.0);
-        state.lyapunov_exponent = Some(radius.ln() / (model.period() * periods as f64));
+        let span = model.period() * periods as f64;
+        let mut exponent = radius.ln() / span;
+        if radius.is_nan() || radius <= shooting::SMALL_RADIUS {
+            // Damped below what one product resolves: the product in pieces.
+            let pieces = crate::flow::pieces_for(model.damping_per_inertia(), span);
+            exponent = reference_flow(model)
+                .and_then(|f| crate::flow::log_spectral_radius(f.as_ref(), 0.0, series.state(0.0), span, pieces))
+                .map_or(exponent, |l| l / span);
+        }
+        state.lyapunov_exponent = Some(exponent);
         state.details.insert("stability_from".into(), serde_json::json!(STABILITY_FROM_FLOW));
     }
 }

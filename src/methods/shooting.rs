@@ -100,7 +100,8 @@ fn shoot(
     scales: Scales,
 ) -> Option<(State, Mat2)> {
     let span = period * multiple as f64;
-    let tolerance = settings.tolerance;
+    // No tighter than the flow can be over the span.
+    let tolerance = settings.tolerance.max(flow.accuracy(span));
     let mut residual_norm = f64::INFINITY;
     for _ in 0..settings.newton_iterations {
         let (end, m) = flow.transition(0.0, z, span).ok()?;
@@ -202,6 +203,10 @@ pub fn find_steady(
     measure_aperiodic(flow, model, method, z, settings, control)
 }
 
+/// A monodromy's spectral radius below which its Floquet exponent is taken from a product in
+/// pieces ([`crate::flow::log_spectral_radius`]) instead.
+pub const SMALL_RADIUS: f64 = 1e-6;
+
 /// The Lyapunov exponent per excitation period above which [`find_steady`] takes motion for
 /// chaos (a stable orbit's is negative, a neutral one's within noise of zero).
 pub const CHAOS_EXPONENT: f64 = 0.01;
@@ -220,7 +225,8 @@ fn minimal_period(
     for p in (1..multiple).filter(|p| multiple.is_multiple_of(*p)) {
         let (end, m) = flow.transition(0.0, z, period * p as f64)?;
         let gap = scales.distance(end, z);
-        if gap < settings.minimal_period_gap * scale {
+        let floor = settings.minimal_period_gap.max(10.0 * flow.accuracy(period * multiple as f64));
+        if gap < floor * scale {
             return Ok((p, m));
         }
     }
@@ -252,7 +258,15 @@ fn measure_periodic(
         state.set_monodromy(&m, model.damping == 0.0);
         let radius = spectral_radius(&m);
         if settings.lyapunov == Lyapunov::Floquet {
-            state.lyapunov_exponent = Some(radius.ln() / (model.period() * multiple as f64));
+            let span = model.period() * multiple as f64;
+            let mut exponent = radius.ln() / span;
+            if radius.is_nan() || radius <= SMALL_RADIUS {
+                // Damped below what one product resolves (the integrator's variational part
+                // is held to its absolute tolerance; exp(-(C/I) T) may underflow): in pieces.
+                let pieces = crate::flow::pieces_for(model.damping_per_inertia(), span);
+                exponent = crate::flow::log_spectral_radius(flow, 0.0, z, span, pieces)? / span;
+            }
+            state.lyapunov_exponent = Some(exponent);
         }
     }
     if settings.lyapunov == Lyapunov::Tangent {
