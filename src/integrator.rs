@@ -155,6 +155,13 @@ impl Integrator {
         (Piece { region, held }, until)
     }
 
+    /// The knot u = d - e lies on exactly, if any.
+    fn knot_at(&self, t: f64, y: &Vector) -> Option<usize> {
+        let e = if self.model.transmission_error.is_empty() { 0.0 } else { self.model.transmission_error_at(t)[0] };
+        let u = y[0] - e;
+        self.fs.knots.iter().position(|&k| k == u)
+    }
+
     /// The right-hand side with the piece held fixed, so it is smooth inside a step.
     fn rhs(&self, piece: Piece, dims: usize, t: f64, y: &Vector) -> Vector {
         let m = &self.model;
@@ -275,6 +282,7 @@ impl Integrator {
     /// Locates the first exit inside an accepted step from the dense output, then refines
     /// it with true Runge-Kutta steps from the step start (secant), so the crossing time is
     /// as accurate as the step itself.
+    #[allow(clippy::too_many_arguments)]
     fn locate_exit(
         &self,
         piece: Piece,
@@ -283,39 +291,52 @@ impl Integrator {
         k1: &Vector,
         y0: &Vector,
         y1: &Vector,
-    ) -> Option<(f64, Vector)> {
-        let start = self.gaps(piece, step.t, y0);
-        let end = self.gaps(piece, step.t + step.h, y1);
+        start_knot: Option<usize>,
+    ) -> Option<(f64, Vector, usize)> {
+        // The knot the piece started on is left only past the rounding of d there: a
+        // clearance far below |d| eps (b = 1e-290 beside d = 1e-96) is crossed in no time
+        // instead of chattering on its knots.
+        let e0 =
+            if self.model.transmission_error.is_empty() { 0.0 } else { self.model.transmission_error_at(step.t)[0] };
+        let noise = 32.0 * f64::EPSILON * (y0[0].abs() + e0.abs());
+        let knots = [piece.region.checked_sub(1), Some(piece.region)];
+        let shift: [f64; 2] =
+            std::array::from_fn(|i| if knots[i].is_some() && knots[i] == start_knot { noise } else { 0.0 });
+        let shifted = |g: [(f64, f64); 2]| [(g[0].0 + shift[0], g[0].1), (g[1].0 + shift[1], g[1].1)];
+        let start = shifted(self.gaps(piece, step.t, y0));
+        let end = shifted(self.gaps(piece, step.t + step.h, y1));
         // The dense output checked in parts short against the fastest oscillation (of u = d - e
         // too), so no part holds two extrema of a gap: a step that a smooth d makes long (free
         // flight, d'' = 0, beside a fast e) cannot jump over a grazing touch. Most steps are
         // one part.
         let parts =
             ((step.h * self.fastest * PARTS_PER_PERIOD / std::f64::consts::TAU).ceil() as usize).clamp(1, 100_000);
-        let mut first: Option<f64> = None;
+        let mut first: Option<(f64, usize)> = None;
         for which in 0..2 {
             if start[which].0.is_infinite() {
                 continue;
             }
-            let q = |t: f64| self.gaps(piece, t, &step.at(t))[which];
+            let q = |t: f64| shifted(self.gaps(piece, t, &step.at(t)))[which];
             let (mut t0, mut g0) = (step.t, start[which]);
             for k in 1..=parts {
                 let t1 = if k == parts { step.t + step.h } else { step.t + step.h * k as f64 / parts as f64 };
                 let g1 = if k == parts { end[which] } else { q(t1) };
                 if let Some(root) = self.part_exit(&q, (t0, g0), (t1, g1), k == 1, step.h) {
-                    first = Some(first.map_or(root, |f: f64| f.min(root)));
+                    if first.is_none_or(|(f, _)| root < f) {
+                        first = Some((root, which));
+                    }
                     break;
                 }
                 (t0, g0) = (t1, g1);
             }
         }
-        let guess = first?;
+        let (guess, which) = first?;
+        let index = if which == 0 { piece.region - 1 } else { piece.region };
         // Secant on the gap of a real RK step of length (t* - t0), started from y0.
         let value = |t: f64| -> (f64, Vector) {
             let h = t - step.t;
             let (y, _, _) = self.try_step(piece, dims, step.t, y0, k1, h);
-            let g = self.gaps(piece, t, &y);
-            (g[0].0.min(g[1].0), y)
+            (shifted(self.gaps(piece, t, &y))[which].0, y)
         };
         let mut ta = guess;
         let (mut ga, mut ya) = value(ta);
@@ -339,7 +360,8 @@ impl Integrator {
         // The nearer of the last two to the knot (the guess itself where the secant could not
         // improve on it: a guess exactly on the knot once returned the probe 1e-7 h after it,
         // a state 2e-9 off the knot at a grazing entry).
-        Some(if ga.abs() < gb.abs() { (ta, ya) } else { (tb, yb) })
+        let (t, y) = if ga.abs() < gb.abs() { (ta, ya) } else { (tb, yb) };
+        Some((t, y, index))
     }
 }
 
@@ -359,8 +381,9 @@ impl Flow for Integrator {
         let mut t = t0;
         let mut y: Vector = [z0[0], z0[1], 1.0, 0.0, 0.0, 1.0];
         let (mut piece, mut switch) = self.piece_at(t, &y, None);
+        let mut start_knot = self.knot_at(t, &y);
         let mut k1 = self.rhs(piece, dims, t, &y);
-        let mut h = (0.05 / self.fastest).min(t1 - t0).max(1e-12);
+        let mut h = (0.05 / self.fastest).min(t1 - t0).max(f64::MIN_POSITIVE);
         let mut samples = Vec::with_capacity(times.len());
         let mut next_sample = 0;
         let mut crossings = 0;
@@ -388,16 +411,17 @@ impl Flow for Integrator {
             }
             if norm > 1.0 {
                 h = h_try * (0.9 * norm.powf(-0.2)).max(0.2);
-                if h < 1e-14 * t.abs().max(1.0) {
+                // Relative to the time and the problem's own time scale.
+                if h < 1e-14 * t.abs().max(1.0 / self.fastest) {
                     return Err(Error::Solver(format!("step size underflow at t = {t}")));
                 }
                 continue;
             }
             let rcont = dense(&y, &y_new, &k, h_try);
             let step = Step { t, h: h_try, rcont };
-            let exit = self.locate_exit(piece, dims, &step, &k1, &y, &y_new);
+            let exit = self.locate_exit(piece, dims, &step, &k1, &y, &y_new, start_knot);
             let (t_end, mut y_end) = match exit {
-                Some((tc, yc)) => (tc, yc),
+                Some((tc, yc, _)) => (tc, yc),
                 None => (if last { until } else { t + h_try }, y_new),
             };
             while next_sample < times.len() && times[next_sample] <= t_end {
@@ -406,18 +430,15 @@ impl Flow for Integrator {
                 next_sample += 1;
             }
             let factor = if norm == 0.0 { 5.0 } else { (0.9 * norm.powf(-0.2)).clamp(0.2, 5.0) };
-            if exit.is_some() {
+            if let Some((_, _, index)) = exit {
                 // Land on the knot that was crossed.
                 let e = if self.model.transmission_error.is_empty() {
                     0.0
                 } else {
                     self.model.transmission_error_at(t_end)[0]
                 };
-                let (lo, hi) = self.fs.bounds(piece.region);
-                let u = y_end[0] - e;
-                let (knot, index) =
-                    if (u - hi).abs() <= (u - lo).abs() { (hi, piece.region) } else { (lo, piece.region - 1) };
-                y_end[0] = knot + e;
+                y_end[0] = self.fs.knots[index] + e;
+                start_knot = Some(index);
                 crossings += 1;
                 t = t_end;
                 y = y_end;
@@ -433,6 +454,7 @@ impl Flow for Integrator {
                     // A mesh switch: same state, the next stiffness.
                     t = switch;
                     (piece, switch) = self.piece_at(t, &y, None);
+                    start_knot = self.knot_at(t, &y);
                     k1 = self.rhs(piece, dims, t, &y);
                 } else {
                     k1 = k[6];

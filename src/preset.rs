@@ -285,7 +285,7 @@ mod tests {
         let e = parse(&text, "mine.toml").unwrap_err().to_string();
         assert!(e.starts_with("mine.toml: line 6:"), "{e}");
         assert!(text.len() < MAX_FILE_BYTES as usize);
-        assert!(e.contains("stiffness") && e.contains("> 0"), "{e}");
+        assert!(e.contains("stiffness") && e.contains("from 1e-30 to 1e30"), "{e}");
         let unknown = include_str!("../presets/table1_b1.toml").replace("damping =", "dampnig =");
         let e = parse(&unknown, "x.toml").unwrap_err().to_string();
         assert!(e.contains("x.toml") && e.contains("line") && e.contains("dampnig"), "{e}");

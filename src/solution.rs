@@ -214,7 +214,7 @@ pub fn measure_samples(
             }
             let newton = t - v / acc;
             let next = if newton.is_finite() && newton > a && newton < b { newton } else { 0.5 * (a + b) };
-            if (next - t).abs() <= 1e-15 * (1.0 + t.abs()) || b - a <= 1e-15 * (1.0 + a.abs()) {
+            if (next - t).abs() <= 1e-15 * (dt + t.abs()) || b - a <= 1e-15 * (dt + a.abs()) {
                 t = next;
                 let x = velocity(t).2;
                 if sign * x > sign * best {

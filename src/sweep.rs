@@ -20,6 +20,7 @@ pub fn frequency_response(
 ) -> Result<FrequencyResponse> {
     request.validate()?;
     model.validate()?;
+    model.check_state(initial, "the initial state")?;
     if let Some(own) = method.frequency_response(model, request, initial, control, sink) {
         return own;
     }

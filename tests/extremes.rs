@@ -1,7 +1,8 @@
 //! States and models far from the problem's own scale: a clearance below the rounding of d
-//! (b = 1e-35 beside forces of 0.03, |d| = 1e80 or forces of 1e40 beside b = 1, e = 1e300)
+//! (b = 1e-35 beside forces of 0.03, |d| = 1e80 or forces of 1e40 beside b = 1, e = 1e100)
 //! once made the exact stepping chatter on a knot without advancing; they finish, with the
-//! answer of the model without that clearance.
+//! answer of the model without that clearance. Beyond the documented ranges (sizes 1e100,
+//! rates 1e-30 to 1e30) values are refused; inside them the time scale is free.
 
 use backlash::exact::ExactFlow;
 use backlash::flow::Flow;
@@ -39,7 +40,7 @@ fn huge_states_and_tiny_clearances_step_on() {
     let tiny = exact.steady(&model.clone().with_half_backlash(1e-35), &Start::default(), &control).unwrap();
     let none = exact.steady(&model.clone().with_half_backlash(0.0), &Start::default(), &control).unwrap();
     assert!((tiny.amplitude - none.amplitude).abs() < 1e-9 * none.amplitude, "{} {}", tiny.amplitude, none.amplitude);
-    // Forces of 1e40 beside b = 1, and a transmission error of 1e300: the linear answer, scaled.
+    // Forces of 1e40 beside b = 1, and a transmission error of 1e100: the linear answer, scaled.
     let mut loud = model.clone();
     loud.set("Fp", 1e40).unwrap();
     loud.set("Fm", 0.0).unwrap();
@@ -50,9 +51,14 @@ fn huge_states_and_tiny_clearances_step_on() {
     let ratio = 1e40 / 0.03;
     assert!((loud.amplitude - ratio * quiet.amplitude).abs() < 1e-9 * loud.amplitude);
     let error =
-        Model { transmission_error: vec![CosineTerm { order: 1, amplitude: 1e300, phase: 0.0 }], ..model.clone() };
-    let s = exact.steady(&error, &Start::default(), &control).unwrap();
-    assert!(s.rms.is_finite() && s.amplitude > 1e299 && s.amplitude.is_finite(), "{s:?}");
+        |amplitude| Model { transmission_error: vec![CosineTerm { order: 1, amplitude, phase: 0.0 }], ..model.clone() };
+    let s = exact.steady(&error(1e100), &Start::default(), &control).unwrap();
+    assert!(s.rms.is_finite() && s.amplitude > 1e99 && s.amplitude.is_finite(), "{s:?}");
+    // Beyond the documented range (1e100): refused, saying so.
+    let e = exact.steady(&error(1e300), &Start::default(), &control).unwrap_err().to_string();
+    assert!(e.contains("te_harmonics[0].amplitude") && e.contains("from -1e100 to 1e100"), "{e}");
+    let e = exact.steady(&model, &Start { state: [1e101, 0.0], ..Start::default() }, &control).unwrap_err();
+    assert!(e.to_string().contains("from -1e100 to 1e100"), "{e}");
     assert!(clock.elapsed() < HANG);
 }
 
@@ -79,4 +85,30 @@ fn slow_excitations_finish_with_finite_exponents() {
         assert!((s.lyapunov_exponent.unwrap() + 0.025).abs() < 1e-9, "{name}: {:?}", s.lyapunov_exponent);
     }
     assert!(clock.elapsed() < HANG);
+}
+
+/// The model scaled in time (rates by mu, forces per inertia by mu^2): the same motion in
+/// d. Absolute floors on step sizes (1e-12 s, 1e-14 s, a 1e-9 rad/s search frequency) once
+/// refused or failed it at mu = 1e-20 and 1e20.
+#[test]
+fn a_model_scaled_in_time_moves_the_same() {
+    let control = Control::new();
+    let base = Model::default().with_half_backlash(0.1);
+    for name in ["exact", "integration"] {
+        let method = methods::build_with(name, &[]).unwrap();
+        let reference = method.steady(&base, &Start::default(), &control).unwrap();
+        for mu in [1e-20, 1e20] {
+            // K/I by mu^2 and C/I by mu, each parameter inside its range.
+            let mut m = base.clone();
+            m.stiffness *= mu;
+            m.inertia /= mu;
+            m.omega *= mu;
+            m.mean_force *= mu * mu;
+            m.harmonics.iter_mut().for_each(|h| h.amplitude *= mu * mu);
+            let s = method.steady(&m, &Start::default(), &control).unwrap_or_else(|e| panic!("{name} mu {mu}: {e}"));
+            assert_eq!(s.period, reference.period, "{name} mu {mu}");
+            let error = (s.amplitude - reference.amplitude).abs() / reference.amplitude;
+            assert!(error < 1e-8, "{name} mu {mu}: {} vs {}", s.amplitude, reference.amplitude);
+        }
+    }
 }

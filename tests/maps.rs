@@ -152,7 +152,7 @@ fn merges_of_different_maps_or_missing_rows_are_refused() {
 fn bad_map_input_is_one_line_before_any_work() {
     for (extra, needle) in [
         (vec!["--x", "omega=2:1:8"], "from must be less than to"),
-        (vec!["--x", "omega=0:1:8"], "`omega` = 0.0 is out of range: allowed > 0"),
+        (vec!["--x", "omega=0:1:8"], "`omega` = 0.0 is out of range: allowed from 1e-30 to 1e30"),
         (vec!["--x", "omega=0.5:1:0"], "points must be from 1 to 1000000"),
         (vec!["--x", "omega:0.5:1"], "expected KEY=FROM:TO:POINTS"),
         (vec!["--y", "omega=0.5:1:3"], "set the same parameter"),

@@ -20,6 +20,7 @@ pub fn poincare_section(
     control: &Control,
 ) -> Result<Vec<State>> {
     model.validate()?;
+    model.check_state(initial, "the initial state")?;
     model.check_run(model.period() * (transient + count) as f64, "the Poincare section (transient + periods)")?;
     let flow = crate::methods::reference_flow(model)?;
     let period = model.period();

@@ -89,7 +89,10 @@ pub struct ModelArgs {
     /// Set a parameter: inertia (I), stiffness (K), damping (C), stiffness_ratio (alpha),
     /// half_backlash (b), drive_clearance (b+), back_clearance (b-), mean_force (Fm),
     /// amplitude (Fp, first harmonic), omega (w), mesh_order (z), contact_ratio (eps),
-    /// mesh_stiffness_ratio (r).
+    /// mesh_stiffness_ratio (r). I, K, w, r from 1e-30 to 1e30; C, alpha (and stage
+    /// stiffnesses) from 0 to 1e30; b, b+, b- (and stage breakpoints) from 0 to 1e100; Fm, Fp
+    /// (and phases, transmission-error amplitudes) from -1e100 to 1e100; the displacement
+    /// scale they make from 1e-100 to 1e100.
     #[arg(long = "set", value_name = "KEY=VALUE", allow_hyphen_values = true)]
     pub set: Vec<String>,
     /// An excitation harmonic Fp_j sin(j w t + phi_j); repeatable, replaces the preset's list.
@@ -286,7 +289,7 @@ pub struct TimeArgs {
     pub model: ModelArgs,
     #[command(flatten)]
     pub method: MethodArgs,
-    /// Initial state d,v at t = 0 (rest by default).
+    /// Initial state d,v at t = 0 (rest by default), each from -1e100 to 1e100.
     #[arg(long, value_name = "D,V", allow_hyphen_values = true)]
     pub initial: Option<String>,
     /// End time (> 0).

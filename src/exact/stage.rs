@@ -126,7 +126,9 @@ impl StageDynamics {
         let natural = if discriminant < 0.0 { root } else { 0.0 };
         let top_drive = drives.iter().map(|d| d.frequency).fold(0.0, f64::max);
         let top_wave = waves.iter().map(|w| w.frequency).fold(0.0, f64::max);
-        let fastest = natural.max(top_drive).max(top_wave).max(1e-9);
+        // At least w (the period every run is cut by), so the search keeps its steps per period
+        // whatever the time scale.
+        let fastest = natural.max(top_drive).max(top_wave).max(model.omega);
         let step = std::f64::consts::TAU / fastest / STEPS_PER_PERIOD;
         let mut dynamics = StageDynamics {
             region,

@@ -150,9 +150,7 @@ impl MapSpec {
                 self.x.key, self.y.key
             )));
         }
-        if !self.initial.iter().all(|v| v.is_finite()) {
-            return Err(Error::Input(format!("map initial state {:?} must be finite", self.initial)));
-        }
+        model.check_state(self.initial, "map initial state")?;
         for (name, axis) in [("x", &self.x), ("y", &self.y)] {
             // Integer parameters need every value checked; the others are intervals.
             let values = if parameter(axis.key)?.step == 1.0 { axis.values() } else { vec![axis.from, axis.to] };
@@ -392,7 +390,10 @@ mod tests {
             (MapSpec { x: Axis { points: 0, ..spec().x }, ..spec() }, "points must be from 1 to 1000000"),
             (MapSpec { x: Axis { from: 1.0, to: 0.5, ..spec().x }, ..spec() }, "from must be less than to"),
             (MapSpec { y: Axis { to: f64::NAN, ..spec().y }, ..spec() }, "finite"),
-            (MapSpec { x: Axis { from: -0.5, ..spec().x }, ..spec() }, "`omega` = -0.5 is out of range: allowed > 0"),
+            (
+                MapSpec { x: Axis { from: -0.5, ..spec().x }, ..spec() },
+                "`omega` = -0.5 is out of range: allowed from 1e-30 to 1e30",
+            ),
             (
                 MapSpec { y: Axis::new("b", 0.0, 1.0, 2).unwrap(), x: Axis::new("b+", 0.1, 1.0, 2).unwrap(), ..spec() },
                 "the same parameter",

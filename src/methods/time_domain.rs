@@ -35,6 +35,7 @@ impl<B: FlowBuilder> Method for TimeDomain<B> {
 
     fn trajectory(&self, model: &Model, initial: State, control: &Control) -> Result<Box<dyn Trajectory>> {
         model.validate()?;
+        model.check_state(initial, "the initial state")?;
         control.check()?;
         let flow = self.builder.flow(model)?;
         let growth = crate::growth::Growth::new(model, initial);
@@ -50,6 +51,7 @@ impl<B: FlowBuilder> Method for TimeDomain<B> {
 
     fn steady(&self, model: &Model, start: &Start, control: &Control) -> Result<SteadyState> {
         model.validate()?;
+        model.check_state(start.state, "the initial state")?;
         let flow = self.builder.flow(model)?;
         find_steady(&flow, model, self.name, start, &self.search, control)
     }

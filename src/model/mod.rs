@@ -17,7 +17,7 @@ use crate::error::{number, Error, Result};
 pub use mesh::{cosine_series, CosineTerm, MeshClock, MeshPhase, MeshStiffness};
 pub use parameters::{
     parameter, Allowed, Parameter, DEFAULT_CONTACT_RATIO, MAX_MESH_ORDER, MAX_ORDER, MAX_OSCILLATIONS,
-    MAX_OSCILLATIONS_PER_PERIOD, MAX_STAGES, PARAMETERS,
+    MAX_OSCILLATIONS_PER_PERIOD, MAX_RATE, MAX_SCALE, MAX_SIZE, MAX_STAGES, MIN_RATE, PARAMETERS,
 };
 pub use restoring::{Restoring, Zone};
 use serde::{Deserialize, Serialize};
@@ -128,8 +128,8 @@ impl Model {
         omega: f64,
     ) -> Result<Model> {
         for (field, value) in [("I1", inertia_1), ("I2", inertia_2)] {
-            if !(value.is_finite() && value > 0.0) {
-                return Err(Error::Parameter { field: field.into(), value, allowed: "> 0".into() });
+            if !Allowed::Positive.admits(value) {
+                return Err(Error::Parameter { field: field.into(), value, allowed: Allowed::Positive.describe() });
             }
         }
         let inertia = inertia_1 * inertia_2 / (inertia_1 + inertia_2);
@@ -483,7 +483,8 @@ impl Model {
         };
         let te_orders = self.transmission_error.iter().map(|t| t.order).max().unwrap_or(0);
         let mesh = mesh_orders.max(te_orders) as f64 * self.mesh_frequency();
-        natural.max(excitation).max(mesh).max(self.damping_per_inertia()).max(1e-12)
+        // At least w > 0: no floor of its own, so a model scaled in time keeps its step sizes.
+        natural.max(excitation).max(mesh).max(self.damping_per_inertia()).max(f64::MIN_POSITIVE)
     }
 }
 

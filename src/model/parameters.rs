@@ -3,14 +3,28 @@
 
 use crate::error::{Error, Result};
 
+/// The largest rate-like parameter (I, K, C, w, stiffness ratios) and the smallest positive
+/// one: K/I, C/I and w stay within 1e-60 to 1e60, so squares of frequencies and damping rates
+/// are far inside the doubles.
+pub const MAX_RATE: f64 = 1e30;
+pub const MIN_RATE: f64 = 1e-30;
+/// The largest size-like parameter (clearances, stage breakpoints, forces, transmission
+/// error, phases) and initial state component.
+pub const MAX_SIZE: f64 = 1e100;
+/// The model's displacement scale ([`super::Model::displacement_scale`]) lies within
+/// [1 / MAX_SCALE, MAX_SCALE]: squares of displacements and velocities stay normal doubles.
+pub const MAX_SCALE: f64 = 1e100;
+
 /// What values a parameter may take.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Allowed {
-    /// Finite and > 0.
+    /// From [`MIN_RATE`] to [`MAX_RATE`].
     Positive,
-    /// Finite and >= 0.
+    /// From 0 to [`MAX_RATE`].
     NonNegative,
-    /// Any finite number.
+    /// From 0 to [`MAX_SIZE`].
+    Size,
+    /// From -[`MAX_SIZE`] to [`MAX_SIZE`].
     Finite,
     /// Strictly between the two.
     Between(f64, f64),
@@ -22,19 +36,32 @@ impl Allowed {
     pub fn admits(self, value: f64) -> bool {
         value.is_finite()
             && match self {
-                Allowed::Positive => value > 0.0,
-                Allowed::NonNegative => value >= 0.0,
-                Allowed::Finite => true,
+                Allowed::Positive => (MIN_RATE..=MAX_RATE).contains(&value),
+                Allowed::NonNegative => (0.0..=MAX_RATE).contains(&value),
+                Allowed::Size => (0.0..=MAX_SIZE).contains(&value),
+                Allowed::Finite => value.abs() <= MAX_SIZE,
                 Allowed::Between(lo, hi) => value > lo && value < hi,
                 Allowed::Count(lo, hi) => value.fract() == 0.0 && value >= lo && value <= hi,
             }
     }
 
+    /// The closed range, (lo, hi) (open ends for [`Allowed::Between`]).
+    pub fn bounds(self) -> (f64, f64) {
+        match self {
+            Allowed::Positive => (MIN_RATE, MAX_RATE),
+            Allowed::NonNegative => (0.0, MAX_RATE),
+            Allowed::Size => (0.0, MAX_SIZE),
+            Allowed::Finite => (-MAX_SIZE, MAX_SIZE),
+            Allowed::Between(lo, hi) | Allowed::Count(lo, hi) => (lo, hi),
+        }
+    }
+
     pub fn describe(self) -> String {
         match self {
-            Allowed::Positive => "> 0".into(),
-            Allowed::NonNegative => ">= 0".into(),
-            Allowed::Finite => "any finite number".into(),
+            Allowed::Positive | Allowed::NonNegative | Allowed::Size | Allowed::Finite => {
+                let (lo, hi) = self.bounds();
+                format!("from {lo:e} to {hi:e}").replace("0e0 ", "0 ")
+            }
             Allowed::Between(lo, hi) => format!("strictly between {lo} and {hi}"),
             Allowed::Count(lo, hi) => format!("an integer from {lo} to {hi}"),
         }
@@ -108,7 +135,7 @@ pub const PARAMETERS: &[Parameter] = &[
         symbol: "b",
         short: "half backlash",
         description: "half the backlash, both clearances at once: -b <= d - e <= b",
-        allowed: Allowed::NonNegative,
+        allowed: Allowed::Size,
         typical: (0.0, 10.0),
         logarithmic: false,
         step: 0.005,
@@ -118,7 +145,7 @@ pub const PARAMETERS: &[Parameter] = &[
         symbol: "b+",
         short: "drive clear.",
         description: "the clearance on the drive side: contact when d - e > b+",
-        allowed: Allowed::NonNegative,
+        allowed: Allowed::Size,
         typical: (0.0, 10.0),
         logarithmic: false,
         step: 0.005,
@@ -128,7 +155,7 @@ pub const PARAMETERS: &[Parameter] = &[
         symbol: "b-",
         short: "back clear.",
         description: "the clearance on the back side: contact when d - e < -b-",
-        allowed: Allowed::NonNegative,
+        allowed: Allowed::Size,
         typical: (0.0, 10.0),
         logarithmic: false,
         step: 0.005,

@@ -1,6 +1,7 @@
 //! Checking a model: every parameter in its allowed range, and the parts consistent with each
 //! other.
 
+use super::parameters::{MAX_SCALE, MAX_SIZE};
 use super::{Allowed, ContactStage, MeshStiffness, Model, Side, MAX_MESH_ORDER, MAX_ORDER, MAX_STAGES};
 use crate::error::{Error, Result};
 
@@ -18,8 +19,8 @@ impl Model {
         check("stiffness", self.stiffness, Allowed::Positive)?;
         check("damping", self.damping, Allowed::NonNegative)?;
         check("stiffness_ratio", self.stiffness_ratio, Allowed::NonNegative)?;
-        check("drive_clearance", self.drive_clearance, Allowed::NonNegative)?;
-        check("back_clearance", self.back_clearance, Allowed::NonNegative)?;
+        check("drive_clearance", self.drive_clearance, Allowed::Size)?;
+        check("back_clearance", self.back_clearance, Allowed::Size)?;
         check("mean_force", self.mean_force, Allowed::Finite)?;
         check("omega", self.omega, Allowed::Positive)?;
         check("mesh_order", self.mesh_order as f64, Allowed::Count(1.0, MAX_MESH_ORDER as f64))?;
@@ -51,12 +52,12 @@ impl Model {
             let mut previous = clearance;
             for (i, stage) in ats {
                 check(&format!("stages[{i}].stiffness"), stage.stiffness, Allowed::NonNegative)?;
-                if !(stage.at.is_finite() && stage.at > previous) {
+                if !(stage.at > previous && stage.at <= MAX_SIZE) {
                     return Err(Error::Parameter {
                         field: format!("stages[{i}].at"),
                         value: stage.at,
                         allowed: format!(
-                            "beyond the {} clearance and any nearer stage (> {previous:?})",
+                            "beyond the {} clearance and any nearer stage (> {previous:?}), at most {MAX_SIZE:e}",
                             if side == Side::Drive { "drive" } else { "back" }
                         ),
                     });
@@ -82,6 +83,40 @@ impl Model {
             MeshStiffness::Rectangular { contact_ratio, stiffness_ratio } => {
                 check("contact_ratio", *contact_ratio, Allowed::Between(1.0, 2.0))?;
                 check("mesh_stiffness_ratio", *stiffness_ratio, Allowed::Positive)?;
+            }
+        }
+        self.check_scale()
+    }
+
+    /// The displacement scale within [1e-100, 1e100]: the parameters may each be allowed and
+    /// still make it overflow the squares of the solvers (|Fm| = 1e100 with K/I = 1e-60).
+    fn check_scale(&self) -> Result<()> {
+        let k = self.stiffness_per_inertia();
+        let forcing: f64 = self.harmonics.iter().map(|h| h.amplitude.abs()).sum();
+        let error: f64 = self.transmission_error.iter().map(|e| e.amplitude.abs()).sum();
+        let stages = self.stages.iter().map(|s| s.at).fold(0.0, f64::max);
+        let parts =
+            [self.drive_clearance.max(self.back_clearance), stages, self.mean_force.abs() / k, forcing / k, error];
+        let scale = parts.iter().fold(0.0f64, |a, &b| a.max(b));
+        if scale == 0.0 || (1.0 / MAX_SCALE..=MAX_SCALE).contains(&scale) {
+            return Ok(());
+        }
+        Err(Error::Input(format!(
+            "the model's displacement scale (the largest of the clearances, the stage breakpoints, |Fm| / (K/I), the sum of |Fp| / (K/I) and of the transmission error's amplitudes) is {}; allowed from {:e} to {MAX_SCALE:e} (or 0)",
+            crate::error::number(scale),
+            1.0 / MAX_SCALE
+        )))
+    }
+
+    /// Refuses an initial state (d, d') with a component beyond [`MAX_SIZE`] (or not finite);
+    /// `what` names it in the message.
+    pub fn check_state(&self, state: super::State, what: &str) -> Result<()> {
+        for (name, x) in [("d", state[0]), ("v", state[1])] {
+            if !(x.is_finite() && x.abs() <= MAX_SIZE) {
+                return Err(Error::Input(format!(
+                    "{what} {name} = {x:?} is out of range: allowed from {:e} to {MAX_SIZE:e}",
+                    -MAX_SIZE
+                )));
             }
         }
         Ok(())
