@@ -106,12 +106,21 @@ pub fn measure(model: &Model, samples: &[State], dt: f64, periods: u32) -> Rattl
         // No clearance: always in contact.
         return Rattle::default();
     }
+    // e(t) is periodic with the excitation period: taken once a period (a long window of
+    // motion with no period samples 1024 of them).
+    let per_period = n / periods.max(1) as usize;
+    let errors: Vec<[f64; 3]> = if model.transmission_error.is_empty() {
+        Vec::new()
+    } else if per_period * periods.max(1) as usize == n {
+        (0..per_period).map(|i| model.transmission_error_at(i as f64 * dt)).collect()
+    } else {
+        (0..n).map(|i| model.transmission_error_at(i as f64 * dt)).collect()
+    };
     let u: Vec<(f64, f64)> = samples
         .iter()
         .enumerate()
         .map(|(i, z)| {
-            let e =
-                if model.transmission_error.is_empty() { [0.0; 3] } else { model.transmission_error_at(i as f64 * dt) };
+            let e = if errors.is_empty() { [0.0; 3] } else { errors[i % errors.len()] };
             (z[0] - e[0], z[1] - e[1])
         })
         .collect();

@@ -47,6 +47,11 @@ pub struct SteadyState {
     pub stability: Option<Stability>,
     /// The largest Lyapunov exponent, where the method computes it.
     pub lyapunov_exponent: Option<f64>,
+    /// Motion with no period whose Lyapunov exponent did not settle over two successive
+    /// windows, even after a second search budget: it may be a long transient, not an
+    /// attractor. Written only where true.
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub transient: bool,
     /// Impacts each side per excitation period, time in the clearance, impact velocity and
     /// regime (over the measured window; for motion with no period, an estimate).
     #[serde(flatten)]
@@ -261,6 +266,7 @@ pub fn measure_samples(
         stable: None,
         stability: None,
         lyapunov_exponent: None,
+        transient: false,
         rattle: crate::rattle::measure(model, samples, dt, periods),
         final_state: samples.first().copied().unwrap_or([0.0, 0.0]),
         details: serde_json::Map::new(),

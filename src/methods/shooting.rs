@@ -167,20 +167,59 @@ pub fn find_steady(
     let mut history: Vec<State> = vec![start];
     let mut z = start;
     let mut tried_at = vec![0usize; settings.max_multiple as usize + 1];
-    for n in 1..=settings.max_periods {
+    let mut budget = settings.max_periods;
+    // The last `lyapunov` periods of each budget carry the tangent map: the first of the two
+    // windows that test motion with no period, at little more than the search's own cost.
+    let tail = if lyapunov > 0 && lyapunov <= settings.max_periods { lyapunov } else { 0 };
+    let (mut tangent, mut log_sum) = ([1.0, 1.0], 0.0);
+    let mut n = 0;
+    loop {
+        if n == budget {
+            let first = (tail > 0).then(|| log_sum / (tail as f64 * period));
+            // 3. No period within the budget: "no period" only where the Lyapunov exponent
+            // agrees over two successive windows (a transient that settles later does not) and
+            // the motion does not contract (onto an orbit the search has not shot yet); else a
+            // second budget of the search; undecided after it, `transient`.
+            let verdict = aperiodic_verdict(flow, model, z, first, settings, control)?;
+            let contracting = verdict.exponent.is_some_and(|l| l * period < -CHAOS_EXPONENT);
+            let second = period * (2 * settings.max_periods + 2 * lyapunov) as f64;
+            let last = budget > settings.max_periods || model.check_run(second, "").is_err();
+            if (verdict.decided && !contracting) || last {
+                return measure_aperiodic(flow, model, method, verdict, control);
+            }
+            // The second budget goes on from where the windows ended, further from the start.
+            budget += settings.max_periods;
+            z = verdict.end;
+            history.clear();
+            history.push(z);
+            tried_at.iter_mut().for_each(|t| *t = 0);
+        }
+        n += 1;
         control.check()?;
-        z = flow.run(0.0, z, period, &[], false).map_err(|e| growth.explain(model, e, n as f64 * period))?.end;
+        let explain = |e| growth.explain(model, e, n as f64 * period);
+        if tail > 0 && n + tail > budget {
+            if n + tail == budget + 1 {
+                (tangent, log_sum) = ([1.0, 1.0], 0.0);
+            }
+            let (end, m) = flow.transition(0.0, z, period).map_err(explain)?;
+            log_sum += advance_tangent(&mut tangent, &m)?;
+            z = end;
+        } else {
+            z = flow.run(0.0, z, period, &[], false).map_err(explain)?.end;
+        }
         growth.check(model, z, n as f64 * period)?;
         history.push(z);
+        // Periods run since the search (re)started from history[0].
+        let k = history.len() - 1;
         let scale = 1.0 + scales.norm(z);
         for m in 1..=settings.max_multiple as usize {
-            if n < m {
+            if k < m {
                 break;
             }
-            let gap = scales.distance(z, history[n - m]);
-            if gap < settings.periodicity_gap * scale && n >= tried_at[m] {
+            let gap = scales.distance(z, history[k - m]);
+            if gap < settings.periodicity_gap * scale && k >= tried_at[m] {
                 // Back off geometrically so a failing shot does not repeat every period.
-                tried_at[m] = n + (n / 4).max(4);
+                tried_at[m] = k + (k / 4).max(4);
                 if let Some((zp, mp)) = shoot(flow, period, m as u32, z, settings, scales) {
                     if accept(&mp) {
                         // A fixed point of P^m may repeat sooner: report the minimal period.
@@ -191,16 +230,79 @@ pub fn find_steady(
             }
         }
         // Chaos ends the search early: after `chaos_test` periods without a period, a clearly
-        // positive Lyapunov exponent over as many more (periodic attractors contract).
+        // positive Lyapunov exponent agreeing over two windows of as many more (periodic
+        // attractors contract).
         if settings.chaos_test > 0 && n == settings.chaos_test && n < settings.max_periods {
-            let (exponent, end) = tangent_run(flow, model, z, settings.chaos_test, control)?;
-            if exponent * period > CHAOS_EXPONENT {
-                return measure_aperiodic(flow, model, method, end, settings, control);
+            let verdict = two_windows(flow, model, z, None, settings.chaos_test, control)?;
+            if verdict.decided && verdict.exponent.is_some_and(|l| l * period > CHAOS_EXPONENT) {
+                return measure_aperiodic(flow, model, method, verdict, control);
             }
         }
     }
-    // 3. No period: measure the motion as it is.
-    measure_aperiodic(flow, model, method, z, settings, control)
+}
+
+/// Excitation periods over which motion with no period is measured (its amplitude, rattle
+/// and spectrum): an intermittent chaotic set shows amplitudes from 0.27 to 1.5 over 64
+/// periods (spur_mesh at w = 1.7518), within 2% of each other over 1024.
+pub const APERIODIC_WINDOW: u32 = 1024;
+/// Samples a period of that window (its spectrum reaches order 64; the extrema are refined
+/// on the flow, the crossings interpolated as for periodic orbits).
+pub const APERIODIC_SAMPLES: usize = 128;
+
+/// What the Lyapunov exponent says of motion with no period.
+#[derive(Debug, Clone)]
+struct Verdict {
+    /// The mean over the two windows (None where not computed: `lyapunov = off`).
+    exponent: Option<f64>,
+    /// The windows agree: the motion is on its attractor (chaotic, or quasi-periodic).
+    decided: bool,
+    /// Where the second window ended.
+    end: State,
+    /// The second window sampled for the measurement: its start and [`APERIODIC_SAMPLES`]
+    /// samples a period over [`APERIODIC_WINDOW`] periods (one pass of the flow for both).
+    window: Option<(State, Vec<State>)>,
+}
+
+/// Two successive tangent-map windows of `lyapunov_periods`, the first the one that ended at z
+/// where given; undecided with the exponent off.
+fn aperiodic_verdict(
+    flow: &dyn Flow,
+    model: &Model,
+    z: State,
+    first: Option<f64>,
+    settings: &SearchSettings,
+    control: &Control,
+) -> Result<Verdict> {
+    if settings.lyapunov == Lyapunov::Off {
+        return Ok(Verdict { exponent: None, decided: false, end: z, window: None });
+    }
+    two_windows(flow, model, z, first, settings.lyapunov_periods, control)
+}
+
+/// The exponents of two successive windows of `periods` (the first from z unless given, the
+/// second sampled for the measurement) agree when they differ by at most a quarter of the
+/// larger, or by a fifth of [`CHAOS_EXPONENT`] per period near zero.
+fn two_windows(
+    flow: &dyn Flow,
+    model: &Model,
+    z: State,
+    first: Option<f64>,
+    periods: usize,
+    control: &Control,
+) -> Result<Verdict> {
+    let period = model.period();
+    let (first, middle) = match first {
+        Some(exponent) => (exponent, z),
+        None => {
+            let (exponent, middle, _) = tangent_run(flow, model, z, periods, 0, control)?;
+            (exponent, middle)
+        }
+    };
+    let window = APERIODIC_WINDOW as usize;
+    let (second, end, samples) = tangent_run(flow, model, middle, periods, window, control)?;
+    let (a, b) = (first * period, second * period);
+    let decided = (a - b).abs() <= (0.25 * a.abs().max(b.abs())).max(0.2 * CHAOS_EXPONENT);
+    Ok(Verdict { exponent: Some(0.5 * (first + second)), decided, end, window: Some((middle, samples)) })
 }
 
 /// A monodromy's spectral radius below which its Floquet exponent is taken from a product in
@@ -252,7 +354,7 @@ fn measure_periodic(
     settings: &SearchSettings,
 ) -> Result<SteadyState> {
     let periods = window_periods(multiple);
-    let mut state = measure_window(flow, model, method, z, periods)?;
+    let mut state = measure_window(flow, model, method, z, periods, SAMPLES_PER_PERIOD)?;
     state.period = Some(multiple);
     if let Some(m) = monodromy {
         state.set_monodromy(&m, model.damping == 0.0);
@@ -275,59 +377,89 @@ fn measure_periodic(
     Ok(state)
 }
 
+/// Motion with no period, measured over [`APERIODIC_WINDOW`] periods from where the verdict
+/// ended; `transient` where the verdict is undecided.
 fn measure_aperiodic(
     flow: &dyn Flow,
     model: &Model,
     method: &str,
-    z: State,
-    settings: &SearchSettings,
+    verdict: Verdict,
     control: &Control,
 ) -> Result<SteadyState> {
-    let mut state = measure_window(flow, model, method, z, 64)?;
-    if settings.lyapunov != Lyapunov::Off {
-        state.lyapunov_exponent = Some(lyapunov_exponent(flow, model, z, settings.lyapunov_periods, control)?);
-    }
+    control.check()?;
+    let mut state = match verdict.window {
+        Some((start, samples)) => measure_sampled(flow, model, method, start, APERIODIC_WINDOW, &samples),
+        None => measure_window(flow, model, method, verdict.end, APERIODIC_WINDOW, APERIODIC_SAMPLES)?,
+    };
+    state.lyapunov_exponent = verdict.exponent;
+    state.transient = !verdict.decided;
     Ok(state)
 }
 
 /// The largest Lyapunov exponent over `periods` excitation periods from z, from the tangent
 /// map renormalised every period.
 pub fn lyapunov_exponent(flow: &dyn Flow, model: &Model, z: State, periods: usize, control: &Control) -> Result<f64> {
-    Ok(tangent_run(flow, model, z, periods, control)?.0)
+    Ok(tangent_run(flow, model, z, periods, 0, control)?.0)
 }
 
-/// The Lyapunov exponent over `periods` periods from z, and the state it ends in.
+/// The Lyapunov exponent over `periods` periods from z, the state it ends in, and
+/// [`APERIODIC_SAMPLES`] samples a period over the first `sampled` periods (the run goes on
+/// without the tangent map where `sampled` is the longer).
 fn tangent_run(
     flow: &dyn Flow,
     model: &Model,
     mut z: State,
     periods: usize,
+    sampled: usize,
     control: &Control,
-) -> Result<(f64, State)> {
+) -> Result<(f64, State, Vec<State>)> {
     let period = model.period();
     let mut tangent = [1.0, 1.0];
     let mut sum = 0.0;
     let growth = Growth::new(model, z);
-    for n in 1..=periods {
+    let dt = period / APERIODIC_SAMPLES as f64;
+    let times: Vec<f64> = (0..APERIODIC_SAMPLES).map(|i| i as f64 * dt).collect();
+    let mut samples = Vec::with_capacity(sampled * APERIODIC_SAMPLES);
+    for n in 1..=periods.max(sampled) {
         control.check()?;
-        let (end, m) = flow.transition(0.0, z, period).map_err(|e| growth.explain(model, e, n as f64 * period))?;
-        growth.check(model, end, n as f64 * period)?;
-        let next = [m[0][0] * tangent[0] + m[0][1] * tangent[1], m[1][0] * tangent[0] + m[1][1] * tangent[1]];
-        let norm = next[0].hypot(next[1]);
-        if !(norm > 0.0 && norm.is_finite()) {
-            return Err(Error::Solver("the tangent map degenerated".into()));
+        let at: &[f64] = if n <= sampled { &times } else { &[] };
+        let run =
+            flow.run(0.0, z, period, at, n <= periods).map_err(|e| growth.explain(model, e, n as f64 * period))?;
+        growth.check(model, run.end, n as f64 * period)?;
+        samples.extend(run.samples);
+        if n > periods {
+            z = run.end;
+            continue;
         }
-        sum += norm.ln();
-        tangent = [next[0] / norm, next[1] / norm];
-        z = end;
+        let m = run.jacobian.ok_or_else(|| Error::Solver("the flow returned no state transition matrix".into()))?;
+        sum += advance_tangent(&mut tangent, &m)?;
+        z = run.end;
     }
-    Ok((sum / (periods as f64 * period), z))
+    Ok((sum / (periods as f64 * period), z, samples))
 }
 
-/// Samples `periods` excitation periods from z and measures them.
-fn measure_window(flow: &dyn Flow, model: &Model, method: &str, z: State, periods: u32) -> Result<SteadyState> {
+/// Moves the unit tangent vector by a period's monodromy; ln of how much it grew.
+fn advance_tangent(tangent: &mut [f64; 2], m: &Mat2) -> Result<f64> {
+    let next = [m[0][0] * tangent[0] + m[0][1] * tangent[1], m[1][0] * tangent[0] + m[1][1] * tangent[1]];
+    let norm = next[0].hypot(next[1]);
+    if !(norm > 0.0 && norm.is_finite()) {
+        return Err(Error::Solver("the tangent map degenerated".into()));
+    }
+    *tangent = [next[0] / norm, next[1] / norm];
+    Ok(norm.ln())
+}
+
+/// Samples `periods` excitation periods from z, `per_period` samples each, and measures them.
+fn measure_window(
+    flow: &dyn Flow,
+    model: &Model,
+    method: &str,
+    z: State,
+    periods: u32,
+    per_period: usize,
+) -> Result<SteadyState> {
     let period = model.period();
-    let n = SAMPLES_PER_PERIOD * periods as usize;
+    let n = per_period * periods as usize;
     let dt = period * periods as f64 / n as f64;
     let times: Vec<f64> = (0..n).map(|i| i as f64 * dt).collect();
     let growth = Growth::new(model, z);
@@ -336,6 +468,19 @@ fn measure_window(flow: &dyn Flow, model: &Model, method: &str, z: State, period
     for (i, &s) in run.samples.iter().enumerate() {
         growth.check(model, s, times[i])?;
     }
+    Ok(measure_sampled(flow, model, method, z, periods, &run.samples))
+}
+
+/// Measures samples evenly spaced over `periods` excitation periods from z.
+fn measure_sampled(
+    flow: &dyn Flow,
+    model: &Model,
+    method: &str,
+    z: State,
+    periods: u32,
+    samples: &[State],
+) -> SteadyState {
+    let dt = model.period() * periods as f64 / samples.len() as f64;
     let fs = model.restoring_function();
     let refine = |t_lo: f64, z_lo: State, t: f64| -> [f64; 3] {
         let z = flow.run(t_lo, z_lo, t, &[], false).map(|r| r.end).unwrap_or(z_lo);
@@ -345,7 +490,7 @@ fn measure_window(flow: &dyn Flow, model: &Model, method: &str, z: State, period
             - model.stiffness_per_inertia() * model.mesh_stiffness(t) * fs.value(z[0] - e);
         [z[0], z[1], acceleration]
     };
-    let mut state = measure_samples(model, method, &run.samples, dt, periods, &refine);
+    let mut state = measure_samples(model, method, samples, dt, periods, &refine);
     state.final_state = z;
-    Ok(state)
+    state
 }
