@@ -43,6 +43,14 @@ pub enum Command {
     /// A parameter map: the steady state over a grid of two parameters, one sweep along x per
     /// y value; rows in parallel, or a shard of them (--shard K/N) for a cluster.
     Map(MapArgs),
+    /// Follows one periodic orbit of the exact flow in one parameter, through folds onto its
+    /// unstable parts, with every fold, period doubling and grazing located on its own
+    /// condition.
+    Branch(BranchArgs),
+    /// Continues one event (fold, period_doubling, grazing_drive, grazing_back,
+    /// stage_boundary) in two parameters: the curves where it happens, such as the rattle
+    /// thresholds.
+    Boundary(BoundaryArgs),
     /// Joins the shards of a map into the file one run would have written, refusing shards of
     /// different maps and naming missing rows.
     Merge(MergeArgs),
@@ -357,19 +365,74 @@ pub struct SweepArgs {
     pub model: ModelArgs,
     #[command(flatten)]
     pub method: MethodArgs,
-    /// The first frequency of the range.
+    /// The first frequency of the range (the preset's sweep range where not given).
     #[arg(long, allow_hyphen_values = true)]
-    pub from: f64,
-    /// The last frequency of the range.
+    pub from: Option<f64>,
+    /// The last frequency of the range (the preset's where not given).
     #[arg(long, allow_hyphen_values = true)]
-    pub to: f64,
-    /// Frequencies in the range (1 to 1000000).
-    #[arg(long, default_value_t = 100, allow_hyphen_values = true)]
-    pub points: usize,
+    pub to: Option<f64>,
+    /// Frequencies in the range (1 to 1000000; the preset's where not given).
+    #[arg(long, allow_hyphen_values = true)]
+    pub points: Option<usize>,
     #[arg(long, value_enum, default_value = "both")]
     pub direction: DirectionArg,
     #[arg(long, value_name = "D,V", allow_hyphen_values = true)]
     pub initial: Option<String>,
+    #[arg(long, value_enum, default_value = "csv")]
+    pub format: Format,
+    #[command(flatten)]
+    pub output: OutputArgs,
+    #[command(flatten)]
+    pub plot: PlotArgs,
+}
+
+#[derive(Args, Debug)]
+pub struct BranchArgs {
+    #[command(flatten)]
+    pub model: ModelArgs,
+    /// The parameter and its range, KEY=FROM:TO (any --set key; omega over the preset's sweep
+    /// range by default). The branch starts at FROM from the steady state the initial state
+    /// reaches there.
+    #[arg(long, value_name = "KEY=FROM:TO", allow_hyphen_values = true)]
+    pub param: Option<String>,
+    #[arg(long, value_name = "D,V", allow_hyphen_values = true)]
+    pub initial: Option<String>,
+    /// Branch points at most (2 to 1000000).
+    #[arg(long, default_value_t = 20_000, allow_hyphen_values = true)]
+    pub max_points: usize,
+    /// A step knob: step, step_min, step_max (dimensionless arc lengths), follow_doubling
+    /// (on, off: follow the orbit of twice the period from each period doubling), samples.
+    #[arg(long = "opt", value_name = "KEY=VALUE")]
+    pub opt: Vec<String>,
+    #[arg(long, value_enum, default_value = "csv")]
+    pub format: Format,
+    #[command(flatten)]
+    pub output: OutputArgs,
+    #[command(flatten)]
+    pub plot: PlotArgs,
+}
+
+#[derive(Args, Debug)]
+pub struct BoundaryArgs {
+    #[command(flatten)]
+    pub model: ModelArgs,
+    /// The event: fold, period_doubling, grazing_drive, grazing_back, stage_boundary.
+    #[arg(long)]
+    pub event: String,
+    /// The window's first parameter, KEY=FROM:TO.
+    #[arg(long, value_name = "KEY=FROM:TO", allow_hyphen_values = true)]
+    pub x: String,
+    /// The window's second parameter, KEY=FROM:TO.
+    #[arg(long, value_name = "KEY=FROM:TO", allow_hyphen_values = true)]
+    pub y: String,
+    #[arg(long, value_name = "D,V", allow_hyphen_values = true)]
+    pub initial: Option<String>,
+    /// Points per curve at most (2 to 1000000).
+    #[arg(long, default_value_t = 2000, allow_hyphen_values = true)]
+    pub points: usize,
+    /// A step knob, as for `branch`.
+    #[arg(long = "opt", value_name = "KEY=VALUE")]
+    pub opt: Vec<String>,
     #[arg(long, value_enum, default_value = "csv")]
     pub format: Format,
     #[command(flatten)]
@@ -384,6 +447,19 @@ pub struct CompareArgs {
     pub model: ModelArgs,
     #[arg(long, value_name = "D,V", allow_hyphen_values = true)]
     pub initial: Option<String>,
+    /// Compare over a range from this frequency (with --to or --points; a missing end, or both,
+    /// from the preset's sweep range): every method's frequency response against the exact
+    /// one's, as missed, extra and non_orbits.
+    #[arg(long, allow_hyphen_values = true)]
+    pub from: Option<f64>,
+    /// The last frequency of the range.
+    #[arg(long, allow_hyphen_values = true)]
+    pub to: Option<f64>,
+    /// Frequencies in the range (1 to 1000000; the preset's where not given).
+    #[arg(long, allow_hyphen_values = true)]
+    pub points: Option<usize>,
+    #[arg(long, value_enum, default_value = "both")]
+    pub direction: DirectionArg,
     #[arg(long, value_enum, default_value = "table")]
     pub format: Format,
     #[command(flatten)]
@@ -419,15 +495,15 @@ pub struct PoincareArgs {
 pub struct BifurcationArgs {
     #[command(flatten)]
     pub model: ModelArgs,
-    /// The first frequency of the range.
+    /// The first frequency of the range (the preset's sweep range where not given).
     #[arg(long, allow_hyphen_values = true)]
-    pub from: f64,
-    /// The last frequency of the range.
+    pub from: Option<f64>,
+    /// The last frequency of the range (the preset's where not given).
     #[arg(long, allow_hyphen_values = true)]
-    pub to: f64,
-    /// Frequencies in the range (1 to 1000000).
-    #[arg(long, default_value_t = 200, allow_hyphen_values = true)]
-    pub points: usize,
+    pub to: Option<f64>,
+    /// Frequencies in the range (1 to 1000000; the preset's where not given).
+    #[arg(long, allow_hyphen_values = true)]
+    pub points: Option<usize>,
     /// Poincare samples per frequency (at least 1; points x periods x directions at most 10^7).
     #[arg(long, default_value_t = 100, allow_hyphen_values = true)]
     pub periods: usize,

@@ -4,6 +4,10 @@
 //! transform: the Fourier coefficients of fs'(d(t)) give every entry of dF/dx.
 
 pub mod continuation;
+pub mod coverage;
+mod newton;
+
+pub use newton::message;
 
 use crate::error::{Error, Result};
 use crate::fourier::Series;
@@ -26,6 +30,9 @@ pub struct Balance {
     reference: f64,
     /// fs compiled into its linear pieces.
     fs: Restoring,
+    /// fs(u) = u + offset in first contact on the drive and on the back side:
+    /// -(1 - alpha) b+ and (1 - alpha) b-.
+    contact_offsets: [f64; 2],
     /// (K/I) k(t) at each sample, and e(t) there: both depend on the sample's phase only.
     stiffness_at: Vec<f64>,
     shift_at: Vec<f64>,
@@ -93,6 +100,10 @@ impl Balance {
             stiffness: model.stiffness_per_inertia(),
             reference: model.displacement_scale(),
             fs: model.restoring_function(),
+            contact_offsets: [
+                -(1.0 - model.stiffness_ratio) * model.drive_clearance,
+                (1.0 - model.stiffness_ratio) * model.back_clearance,
+            ],
             // Sample i of one base period nu T is at excitation phase 2 pi nu i / N.
             stiffness_at: (0..samples)
                 .map(|i| {
@@ -129,6 +140,16 @@ impl Balance {
     /// The model's displacement scale, the unit of x along a branch.
     pub fn reference(&self) -> f64 {
         self.reference
+    }
+
+    /// How far damping lets a linear resonance near w amplify the static response:
+    /// (K/I) / ((C/I) w), at least 1; 1 without damping, where nothing bounds a resonance.
+    pub fn damped_amplification(&self, omega: f64) -> f64 {
+        if self.damping > 0.0 && omega > 0.0 {
+            (self.stiffness / (self.damping * omega)).max(1.0)
+        } else {
+            1.0
+        }
     }
 
     /// d at the N samples of one base period.
@@ -219,35 +240,6 @@ impl Balance {
             dw[cos_index(k) + 1] = -2.0 * kk * kk * omega * b - self.damping * kk * a;
         }
         (r, Some((jac, dw)))
-    }
-
-    /// Newton on R(x, w) = 0 at fixed w; Err says why it failed.
-    pub fn solve(
-        &mut self,
-        mut x: DVector<f64>,
-        omega: f64,
-        tolerance: f64,
-        max_iterations: usize,
-    ) -> Result<(DVector<f64>, usize)> {
-        for iteration in 0..max_iterations {
-            let (r, jw) = self.evaluate(&x, omega, true);
-            let scale = self.residual_scale(&x);
-            if r.amax() <= tolerance * scale {
-                return Ok((x, iteration));
-            }
-            let (jac, _) = jw.expect("asked for the jacobian");
-            let step =
-                jac.lu().solve(&(-&r)).ok_or_else(|| Error::Solver(format!("singular Jacobian at w = {omega}")))?;
-            x += step;
-            if !x.iter().all(|v| v.is_finite()) {
-                return Err(Error::Solver(format!("Newton diverged at w = {omega}")));
-            }
-        }
-        let (r, _) = self.evaluate(&x, omega, false);
-        Err(Error::Solver(format!(
-            "Newton did not converge in {max_iterations} iterations at w = {omega} (residual {:.2e})",
-            r.amax()
-        )))
     }
 
     /// The unknowns as a series in time (base w / nu).

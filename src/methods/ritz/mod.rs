@@ -24,7 +24,9 @@ use crate::fit::{default_range, fit_restoring, PolynomialFit};
 use crate::fourier::Series;
 use crate::model::{Model, State};
 use crate::solution::{steady_from_periodic_series, Start, SteadyState};
-use grid::{Dense, Grid, SimplexCost};
+#[cfg(feature = "simplex")]
+use grid::SimplexCost;
+use grid::{Dense, Grid};
 use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt, TerminationReason};
 use nalgebra::DVector;
 use serde_json::json;
@@ -104,6 +106,7 @@ fn specs() -> Vec<Spec> {
             kind: Kind::Int { min: 10, max: 10_000_000 },
             default: Value::Int(200_000),
         },
+        super::check_tolerance_spec(),
     ]
 }
 
@@ -119,6 +122,7 @@ fn build(settings: &Settings) -> Result<Box<dyn Method>> {
         minimizer: settings.choice("minimizer")?,
         samples: settings.count("samples")?,
         max_evaluations: settings.count("max_evaluations")?,
+        check: crate::periodic::CheckSettings { tolerance: settings.float("check_tolerance")? },
     }))
 }
 
@@ -130,6 +134,7 @@ struct Ritz {
     minimizer: Minimizer,
     samples: usize,
     max_evaluations: usize,
+    check: crate::periodic::CheckSettings,
 }
 
 /// Where a minimiser stopped, and the cost there.
@@ -304,6 +309,16 @@ impl Ritz {
         })
     }
 
+    /// Without the `simplex` feature (argmin) there is no Nelder-Mead: said, never replaced.
+    #[cfg(not(feature = "simplex"))]
+    fn by_simplex(&self, _grid: Grid, _guess: DVector<f64>, _model: &Model) -> Result<Solution> {
+        Err(Error::Unsupported {
+            method: INFO.name.into(),
+            reason: "minimizer=nelder-mead needs the library's `simplex` feature (argmin)".into(),
+        })
+    }
+
+    #[cfg(feature = "simplex")]
     fn by_simplex(&self, grid: Grid, guess: DVector<f64>, model: &Model) -> Result<Solution> {
         let problem = Dense::new(grid);
         let n = guess.len();
@@ -364,14 +379,16 @@ impl Method for Ritz {
         Ok(Box::new(SeriesTrajectory(series(&solution.grid, &solution.params))))
     }
 
+    fn check_settings(&self) -> crate::periodic::CheckSettings {
+        self.check
+    }
+
     fn steady(&self, model: &Model, start: &Start, control: &Control) -> Result<SteadyState> {
         let solution = self.solve(model, start, control)?;
         let s = series(&solution.grid, &solution.params);
         let mut state = steady_from_periodic_series(model, INFO.name, &s);
-        super::judge_stability(model, &s, 1, &mut state);
-        if state.stable == Some(false) {
-            super::refuse_unbounded(model, &state, control)?;
-        }
+        super::refuse_unbounded(model, &state, control)?;
+        crate::periodic::check_steady(model, &mut state, &self.check, control)?;
         state.warm_start = Some(solution.params.as_slice().to_vec());
         state.details.insert("residual_j".into(), json!(solution.residual_j));
         state.details.insert("force".into(), json!(self.force.word()));
