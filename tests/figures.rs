@@ -114,7 +114,7 @@ fn every_command_plots_svg_and_png() {
         run(&["map", "--x", "omega:0.5:1.2:6", "--y", "Fm:0:0.04:3", "--plot", &png, "--output", &csv]);
     assert_eq!(code, 0, "{err}");
     assert!(out.is_empty());
-    assert!(std::fs::read_to_string(&csv).unwrap().starts_with("# backlash map\n"));
+    assert!(std::fs::read_to_string(&csv).unwrap().starts_with("# backlash.map/1\n# program: backlash "));
 }
 
 #[test]

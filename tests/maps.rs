@@ -28,7 +28,9 @@ fn refs(v: &[String]) -> Vec<&str> {
 fn the_header_says_what_the_map_is_of() {
     let out = ok(&refs(&with(&["--measure", "amplitude,period,regime", "--direction", "down"])));
     let lines: Vec<&str> = out.lines().collect();
-    assert_eq!(lines[0], "# backlash map");
+    // The format and the program first, as in every CSV output.
+    assert_eq!(lines[0], "# backlash.map/1");
+    assert_eq!(lines[1], format!("# program: backlash {}", env!("CARGO_PKG_VERSION")));
     for line in [
         "# x: omega=0.5:1.2:8",
         "# y: mean_force=0.0:0.04:5",
@@ -118,11 +120,54 @@ fn merges_of_different_maps_or_missing_rows_are_refused() {
     let text = std::fs::read_to_string(&two).unwrap();
     let keep = text.lines().count() - 4;
     std::fs::write(&cut, text.lines().take(keep).map(|l| format!("{l}\n")).collect::<String>()).unwrap();
-    let damaged = dir.path("damaged.csv");
-    let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
+    // Damaged copies of shard 2/2: one thing wrong each, in its last cell lines.
+    let lines: Vec<String> = text.lines().map(str::to_string).collect();
     let last = lines.len() - 1;
-    lines[last] = lines[last].replacen("3,", "9,", 1);
-    std::fs::write(&damaged, lines.join("\n") + "\n").unwrap();
+    let field = |line: &str, i: usize, to: &str| -> String {
+        let mut f: Vec<String> = line.split(',').map(str::to_string).collect();
+        f[i] = to.to_string();
+        f.join(",")
+    };
+    let damage = |name: &str, change: &dyn Fn(&mut Vec<String>)| -> String {
+        let mut copy = lines.clone();
+        change(&mut copy);
+        let path = dir.path(name);
+        std::fs::write(&path, copy.join("\n") + "\n").unwrap();
+        path
+    };
+    let at = |n: usize| format!("line {n}: ");
+    let damaged = damage("damaged.csv", &|l| l[last] = l[last].replacen("3,", "9,", 1));
+    let number = damage("number.csv", &|l| l[last - 2] = field(&l[last - 2], 3, "0.1923abc"));
+    let regime = damage("regime.csv", &|l| l[last] = field(&l[last], 5, "triple_sided"));
+    let moved = damage("moved.csv", &|l| l[last] = field(&l[last], 1, "1.15"));
+    let swapped = damage("swapped.csv", &|l| l.swap(last, last - 1));
+    let repeated = damage("repeated.csv", &|l| l.push(l[last].clone()));
+    let version = damage("version.csv", &|l| l[1] = "# program: backlash 0.0.1".into());
+    let older = damage("older.csv", &|l| l[0] = "# backlash map".into());
+    for (args, needles) in [
+        (vec![&one, &damaged], vec![at(last + 1), "row `9` where the cell of row 3 belongs".into()]),
+        (vec![&one, &number], vec![at(last - 1), "amplitude = `0.1923abc`: not a number".into()]),
+        (vec![&one, &regime], vec![at(last + 1), "regime = `triple_sided`: no regime".into()]),
+        (vec![&one, &moved], vec![at(last + 1), "x = `1.15` where cell 7 of row 3".into()]),
+        (vec![&one, &swapped], vec![at(last), "the x of cell 7 of the row (a line moved or repeated?)".into()]),
+        (vec![&one, &repeated], vec![at(last + 2), "one line more than the 16 cells of shard 2/2".into()]),
+        (vec![&one, &version], vec!["`program: backlash 0.0.1` in".into()]),
+        (vec![&one, &older], vec!["older.csv: a map of the format before backlash.map/1".into()]),
+    ] {
+        let out = dir.path("out.csv");
+        for format in ["csv", "json"] {
+            let mut full: Vec<&str> = vec!["merge"];
+            full.extend(args.iter().map(|s| s.as_str()));
+            full.extend(["--output", &out, "--format", format]);
+            let (code, stdout, err) = run(&full, "2");
+            assert_ne!(code, 0, "{full:?}");
+            assert!(stdout.is_empty() && err.trim().lines().count() == 1, "{full:?}: {err}");
+            for needle in &needles {
+                assert!(err.contains(needle.as_str()), "{full:?}: no `{needle}` in {err}");
+            }
+            assert!(!std::path::Path::new(&out).exists(), "{full:?} left an output");
+        }
+    }
     for (args, needles) in [
         (vec![&one, &damped], vec!["different maps", "`damping = 0.05` in", "`damping = 0.06` in"]),
         (vec![&one, &hbm], vec!["different maps", "`method: exact`", "`method: hbm`"]),
@@ -130,7 +175,6 @@ fn merges_of_different_maps_or_missing_rows_are_refused() {
         (vec![&one, &one], vec!["shard 1/2 is given twice"]),
         (vec![&one], vec!["rows missing: 1, 3 (2 rows)", "shard 2/2 is not given"]),
         (vec![&one, &cut], vec!["rows missing: 3 (1 row)", "ends after 1 of its 2 rows"]),
-        (vec![&one, &damaged], vec!["the line `9,1.2,", "is not a cell of row 3 of shard 2/2"]),
     ] {
         let out = dir.path("out.csv");
         let mut full: Vec<&str> = vec!["merge"];
@@ -181,13 +225,17 @@ fn bad_map_input_is_one_line_before_any_work() {
 }
 
 /// `--format json` says what the CSV says, typed, keys in the columns' order; shards are
-/// refused as JSON and their merge as JSON is the JSON of one run.
+/// refused as JSON and their merge as JSON is the JSON of one run. The format and the program
+/// come first.
 #[test]
 fn a_map_as_json_is_its_csv_typed() {
     let measures = "amplitude,period,stable,lyapunov,regime";
     let json = ok(&refs(&with(&["--measure", measures, "--format", "json"])));
     let csv = ok(&refs(&with(&["--measure", measures])));
     let doc: serde_json::Value = serde_json::from_str(&json).unwrap();
+    assert!(json.starts_with("{\n  \"format\": \"backlash.map/1\",\n  \"program\": \"backlash "), "{json}");
+    assert_eq!(doc["program"], format!("backlash {}", env!("CARGO_PKG_VERSION")));
+    assert!(doc["map"].get("program").is_none());
     assert_eq!(doc["map"]["x"], "omega=0.5:1.2:8");
     assert_eq!(doc["map"]["shard"], "1/1");
     assert_eq!(doc["model"]["model"]["half_backlash"], 0.1);

@@ -106,13 +106,22 @@ pub struct JsonCells {
 
 impl JsonCells {
     /// The document's opening: `fields` as strings, `model` as its TOML read into JSON.
+    /// The document's format and the program that computed the cells (the `program` field)
+    /// come first.
     pub fn begin(fields: &[(String, String)], model: &str, out: &mut impl std::io::Write) -> anyhow::Result<JsonCells> {
         let mut head = serde_json::Map::new();
+        let mut program = String::new();
         for (k, v) in fields {
-            head.insert(k.clone(), v.clone().into());
+            if k == "program" {
+                program = v.clone();
+            } else {
+                head.insert(k.clone(), v.clone().into());
+            }
         }
         let model: toml::Value = toml::from_str(model)?;
         let mut text = String::from("{\n");
+        text.push_str(&format!("  \"format\": {},\n", serde_json::Value::from(super::header::FORMAT)));
+        text.push_str(&format!("  \"program\": {},\n", serde_json::Value::from(program)));
         text.push_str(&format!("  \"map\": {},\n", serde_json::Value::Object(head)));
         text.push_str(&format!("  \"model\": {},\n", serde_json::to_string(&model)?));
         text.push_str("  \"cells\": [");

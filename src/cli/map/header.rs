@@ -6,7 +6,17 @@ use backlash::map::{Axis, MapSpec, Measure, Shard};
 use backlash::methods::Settings;
 use backlash::preset::{self, Preset, SweepRange};
 
-pub const FIRST: &str = "# backlash map";
+/// The format line every map file starts with; the version of the format `merge` reads.
+pub const FORMAT: &str = "backlash.map/1";
+pub const FIRST: &str = "# backlash.map/1";
+/// The first line of maps of the format before versions.
+const UNVERSIONED: &str = "# backlash map";
+
+/// The program that computed a map: its cells depend on it, so shards merge only when it is
+/// the same for all.
+pub fn program() -> String {
+    format!("backlash {}", env!("CARGO_PKG_VERSION"))
+}
 const MODEL: &str = "# model (TOML):";
 const MODEL_LINE: &str = "#   ";
 
@@ -31,6 +41,7 @@ impl Header {
             settings.specs.iter().zip(&settings.values).map(|(s, v)| format!("{}={v}", s.key)).collect();
         let names: Vec<&str> = measures.iter().map(|m| m.name()).collect();
         let fields = vec![
+            ("program", program()),
             ("x", axis_text(&spec.x)),
             ("y", axis_text(&spec.y)),
             ("direction", spec.direction.as_str().to_string()),
@@ -73,16 +84,29 @@ impl Header {
         parse_measures(Some(self.field("measures")?))
     }
 
-    /// Reads the header and the column line from `lines`; `origin` names the file.
-    pub fn read(lines: &mut impl Iterator<Item = std::io::Result<String>>, origin: &str) -> Result<(Header, String)> {
+    /// Reads the header and the column line from `lines`; `origin` names the file. Also gives
+    /// the column line's number (1-based).
+    pub fn read(
+        lines: &mut impl Iterator<Item = std::io::Result<String>>,
+        origin: &str,
+    ) -> Result<(Header, String, usize)> {
+        let mut count = 0;
         let mut next = || -> Result<String> {
+            count += 1;
             lines
                 .next()
                 .transpose()
                 .with_context(|| format!("cannot read {origin}"))?
                 .with_context(|| format!("{origin}: ends inside its header"))
         };
-        if next()? != FIRST {
+        let first = next()?;
+        if first == UNVERSIONED {
+            bail!("{origin}: a map of the format before {FORMAT} (an older backlash): run that map again");
+        }
+        if first != FIRST && first.starts_with("# backlash.map/") {
+            bail!("{origin}: line 1: the format `{}` is not {FORMAT}, the one this program reads", &first[2..]);
+        }
+        if first != FIRST {
             bail!("{origin}: not a map written by `backlash map` (its first line is not `{FIRST}`)");
         }
         let (mut fields, mut shard, mut model) = (Vec::new(), None, Vec::new());
@@ -103,7 +127,10 @@ impl Header {
                 bail!("{origin}: the header line `{line}` is not `# key: value`");
             } else {
                 let shard = shard.with_context(|| format!("{origin}: the header has no `# shard: K/N` line"))?;
-                return Ok((Header { fields, shard, model }, line));
+                if fields.first().is_none_or(|(k, _)| k != "program") {
+                    bail!("{origin}: line 2 is not `# program: backlash VERSION` (the file is damaged)");
+                }
+                return Ok((Header { fields, shard, model }, line, count));
             }
         }
     }

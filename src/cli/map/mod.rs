@@ -7,6 +7,7 @@
 //! only on its row's computation and shards merge byte for byte.
 
 mod cells;
+mod check;
 mod header;
 
 use super::args::{Format, MapArgs, MergeArgs, MethodArgs, OutputArgs, RowDirection};
@@ -20,6 +21,7 @@ use backlash::methods::{self, Settings};
 use backlash::response::Direction;
 use backlash::{Control, Error};
 use cells::{columns as columns_of, measure_value, row_text, JsonCells};
+use check::CellCheck;
 use header::Header;
 use std::io::{BufRead, IsTerminal, Write};
 
@@ -156,7 +158,7 @@ fn data_output(target: &Option<Target>, output: &OutputArgs) -> Result<Option<De
 }
 
 pub fn run_map(a: MapArgs, control: &Control) -> Result<()> {
-    let target = super::figure_target(&a.plot)?;
+    let target = super::figure_target(&a.plot, &a.output)?;
     let preset = build_preset(&a.model)?;
     let settings = method_settings(&a.method)?;
     let method = methods::build(&settings)?;
@@ -307,31 +309,36 @@ fn open(path: &str) -> Result<impl Iterator<Item = std::io::Result<String>>> {
     Ok(std::io::BufReader::new(file).lines())
 }
 
-/// Reads a shard's header and checks that its lines are its rows, each whole, in order.
+/// Reads a shard's header and checks every cell line: its rows, each whole, in order, each
+/// cell at its place on the header's grid with every field what its column holds. The first
+/// bad line is named with its number and what is wrong.
 fn read_part(path: &str) -> Result<Part> {
     let mut lines = open(path)?;
-    let (header, columns) = Header::read(&mut lines, path)?;
+    let (header, columns, column_line) = Header::read(&mut lines, path)?;
     let (x, y) = (header.axis("x")?, header.axis("y")?);
     let rows = header.shard.rows(y.points).map_err(|e| anyhow::anyhow!("{path}: {e}"))?;
-    let expected = columns_of(&header.measures()?);
+    let measures = header.measures()?;
+    let expected = columns_of(&measures);
     if columns != expected {
-        bail!("{path}: the column line `{columns}` is not `{expected}` of its measures (the file is damaged)");
+        bail!("{path}: line {column_line}: the column line `{columns}` is not `{expected}` of its measures (the file is damaged)");
     }
-    let width = columns.split(',').count();
+    let check = CellCheck::new(&x, &y, &measures);
     let mut cells = 0usize;
     for (n, line) in lines.enumerate() {
+        let number = column_line + 1 + n;
         let line = line.with_context(|| format!("cannot read {path}"))?;
-        let at = n / x.points;
-        let row: Option<usize> = line.split(',').next().and_then(|r| r.parse().ok());
-        let expected = rows.get(at).copied();
-        if row.is_none() || row != expected || line.splitn(width, ',').count() != width {
-            let wanted = expected.map_or("no more rows".to_string(), |r| format!("row {r}"));
-            let shown: String = line.chars().take(60).collect();
-            let more = if shown.len() < line.len() { "..." } else { "" };
+        let Some(&row) = rows.get(n / x.points) else {
             bail!(
-                "{path}: the line `{shown}{more}` is not a cell of {wanted} of shard {} (the file is damaged)",
-                header.shard
+                "{path}: line {number}: `{}` is one line more than the {} cells of shard {} ({} rows of {}): a line repeated?",
+                check::shown(&line),
+                rows.len() * x.points,
+                header.shard,
+                rows.len(),
+                x.points
             );
+        };
+        if let Err(what) = check.check(&line, row, n % x.points) {
+            bail!("{path}: line {number}: {what} (the file is damaged)");
         }
         cells += 1;
     }
@@ -347,7 +354,7 @@ fn some_rows(rows: &[usize]) -> String {
 }
 
 pub fn run_merge(a: MergeArgs) -> Result<()> {
-    let target = super::figure_target(&a.plot)?;
+    let target = super::figure_target(&a.plot, &a.output)?;
     let parts: Vec<Part> = a.shards.iter().map(|p| read_part(p)).collect::<Result<_>>()?;
     let first = &parts[0];
     if target.is_some() {
