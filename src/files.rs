@@ -42,8 +42,30 @@ pub fn user_dir(sub: &str) -> Option<PathBuf> {
 /// fails. A device, a FIFO or a symlink's target is written in place, never replaced.
 pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<()> {
     let mut out = Destination::create(path)?;
-    out.write_all(contents).with_context(|| format!("cannot write {}", path.display()))?;
+    // The error names the file already.
+    out.write_all(contents)?;
     out.commit()
+}
+
+/// True where two paths name one file: the same path once `.` parts and the current folder
+/// are taken out, or one file reached by both (a link, `..`).
+pub fn same_file(a: &Path, b: &Path) -> bool {
+    let absolute = |p: &Path| -> PathBuf {
+        let joined =
+            if p.is_absolute() { p.to_path_buf() } else { std::env::current_dir().unwrap_or_default().join(p) };
+        joined.components().filter(|c| !matches!(c, std::path::Component::CurDir)).collect()
+    };
+    if absolute(a) == absolute(b) {
+        return true;
+    }
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::MetadataExt;
+        if let (Ok(x), Ok(y)) = (std::fs::metadata(a), std::fs::metadata(b)) {
+            return x.dev() == y.dev() && x.ino() == y.ino();
+        }
+    }
+    false
 }
 
 /// Where an output goes: standard output, a file written in place, or a temporary file that
@@ -108,8 +130,8 @@ impl Destination {
             if parent.exists() {
                 anyhow::bail!("cannot write {shown}: {} is not a folder", parent.display());
             }
-            std::fs::create_dir_all(&parent)
-                .with_context(|| format!("cannot create the folder {}", parent.display()))?;
+            // As the shell does: a missing folder is the user's to make.
+            anyhow::bail!("cannot write {shown}: there is no folder {} (none is created)", parent.display());
         }
         let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
         let temp = parent.join(format!(".{name}.{}.tmp", std::process::id()));

@@ -249,6 +249,10 @@ pub fn load(name_or_path: &str, user_dir: Option<&Path>) -> Result<Preset> {
     if path.exists() {
         return load_file(path);
     }
+    if !is_name {
+        // A path (it has a `/`, a `.` or other characters no name has): the file is missing.
+        return Err(Error::Input(format!("preset {name_or_path}: no such file")));
+    }
     Err(Error::Input(format!(
         "unknown preset `{name_or_path}`: not a built-in ({}), a file, or a file in {}",
         built_in_names().join(", "),

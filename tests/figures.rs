@@ -170,6 +170,16 @@ fn figures_writes_every_file_its_index_lists() {
         assert!(texts.len() > 5, "{f}: {texts:?}");
     }
     assert_eq!(written.len(), files.len() + 1, "{written:?}");
+    // A run that stops part way (here a figure's name taken by a folder) leaves an index that
+    // says the set is incomplete, never the old one beside some new figures.
+    let blocked = Path::new(&out).join(files[0]);
+    std::fs::remove_file(&blocked).unwrap();
+    std::fs::create_dir(&blocked).unwrap();
+    let (code, _, err) = run(&["figures", "--output", &out, "--points", "2", "--map-size", "2x2", "--size", "200x200"]);
+    assert_ne!(code, 0);
+    assert!(err.contains("it is a folder"), "{err}");
+    let index = std::fs::read_to_string(Path::new(&out).join("index.md")).unwrap();
+    assert!(index.starts_with("# Figures (incomplete)\n"), "{index}");
     let (code, _, err) = run(&["figures", "--output", &out, "--map-size", "1x4"]);
     assert_ne!(code, 0);
     assert!(err.contains("--map-size `1x4`"), "{err}");

@@ -182,7 +182,8 @@ pub enum ViewArg {
 #[derive(Args, Debug, Clone)]
 pub struct OutputArgs {
     /// Write to this file instead of standard output (`-`): a regular file is replaced
-    /// atomically, a device or FIFO is written in place.
+    /// atomically, a device or FIFO is written in place. Its folder must exist: as in the
+    /// shell, none is created (a missing one is refused).
     #[arg(long, value_name = "FILE")]
     pub output: Option<String>,
 }

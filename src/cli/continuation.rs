@@ -65,7 +65,7 @@ fn branch_csv(b: &Branch) -> String {
 }
 
 pub fn run_branch(a: &BranchArgs, control: &Control) -> Result<()> {
-    let target = figure_target(&a.plot)?;
+    let target = figure_target(&a.plot, &a.output)?;
     let preset = build_preset(&a.model)?;
     let model = &preset.model;
     let parameter = match &a.param {
@@ -93,7 +93,7 @@ pub fn run_branch(a: &BranchArgs, control: &Control) -> Result<()> {
 }
 
 pub fn run_boundary(a: &BoundaryArgs, control: &Control) -> Result<()> {
-    let target = figure_target(&a.plot)?;
+    let target = figure_target(&a.plot, &a.output)?;
     let preset = build_preset(&a.model)?;
     let model = &preset.model;
     let kind = EventKind::parse(&a.event)?;

@@ -222,8 +222,13 @@ fn emit_and_plot(
     }
 }
 
-/// Where --plot draws, checked before any work.
-fn figure_target(plot: &args::PlotArgs) -> Result<Option<Target>> {
+/// Where --plot draws, checked before any work: never the file --output writes.
+fn figure_target(plot: &args::PlotArgs, output: &args::OutputArgs) -> Result<Option<Target>> {
+    if let (Some(figure), Some(data)) = (plot.plot.as_deref(), output.output.as_deref()) {
+        if files::same_file(std::path::Path::new(figure), std::path::Path::new(data)) {
+            bail!("--plot {figure} and --output {data} name the same file: each would overwrite the other; give two names");
+        }
+    }
     Target::new(plot.plot.as_deref(), &plot.plot_size)
 }
 
@@ -263,7 +268,7 @@ pub fn run(command: Command) -> Result<()> {
     let control = Control::new();
     match command {
         Command::Time(a) => {
-            let target = figure_target(&a.plot)?;
+            let target = figure_target(&a.plot, &a.output)?;
             let preset = build_preset(&a.model)?;
             let model = &preset.model;
             let method = build_method(&a.method)?;
@@ -312,7 +317,7 @@ pub fn run(command: Command) -> Result<()> {
             emit(&output::steady(&state, a.format), &a.output)
         }
         Command::Spectrum(a) => {
-            let target = figure_target(&a.plot)?;
+            let target = figure_target(&a.plot, &a.output)?;
             let preset = build_preset(&a.model)?;
             let method = build_method(&a.method)?;
             if !(a.up_to.is_finite() && a.up_to > 0.0) {
@@ -326,11 +331,19 @@ pub fn run(command: Command) -> Result<()> {
             let s = spectrum(&d, state.orbit.dt, window);
             let limit = a.up_to * preset.model.omega * (1.0 + 1e-9);
             let omega = preset.model.omega;
+            let highest = s.frequencies.last().copied().unwrap_or(0.0);
+            if limit > highest * (1.0 + 1e-9) {
+                eprintln!(
+                    "note: --up-to {}: the samples resolve the spectrum up to order {} only; it stops there",
+                    a.up_to,
+                    backlash::error::number(highest / omega)
+                );
+            }
             let figure = target.map(|t| (t, plot::results::spectrum(method.name(), omega, &s, limit)));
             emit_and_plot(|| output::spectrum(method.name(), omega, &s, limit, a.format), &a.output, figure)
         }
         Command::Sweep(a) => {
-            let target = figure_target(&a.plot)?;
+            let target = figure_target(&a.plot, &a.output)?;
             let preset = build_preset(&a.model)?;
             let method = build_method(&a.method)?;
             let request = preset_range(&preset, a.from, a.to, a.points, a.direction.into());
@@ -343,7 +356,7 @@ pub fn run(command: Command) -> Result<()> {
             emit_and_plot(|| output::sweep(&response, a.format), &a.output, figure)
         }
         Command::Compare(a) if a.from.is_some() || a.to.is_some() || a.points.is_some() => {
-            let target = figure_target(&a.plot)?;
+            let target = figure_target(&a.plot, &a.output)?;
             let preset = build_preset(&a.model)?;
             let request = preset_range(&preset, a.from, a.to, a.points, a.direction.into());
             request.validate()?;
@@ -356,7 +369,7 @@ pub fn run(command: Command) -> Result<()> {
             emit_and_plot(|| output::response_comparison(&request, &rows, a.format), &a.output, figure)
         }
         Command::Compare(a) => {
-            let target = figure_target(&a.plot)?;
+            let target = figure_target(&a.plot, &a.output)?;
             let preset = build_preset(&a.model)?;
             let start = Start { state: parse_state(&a.initial)?, ..Start::default() };
             let bar = Progress::start(&control, "compare");
@@ -366,7 +379,7 @@ pub fn run(command: Command) -> Result<()> {
             emit_and_plot(|| output::comparison(&preset.model, &rows, a.format), &a.output, figure)
         }
         Command::Poincare(a) => {
-            let target = figure_target(&a.plot)?;
+            let target = figure_target(&a.plot, &a.output)?;
             let preset = build_preset(&a.model)?;
             let model = &preset.model;
             if a.method.method != "exact" {
@@ -400,7 +413,7 @@ pub fn run(command: Command) -> Result<()> {
             })
         }
         Command::Bifurcation(a) => {
-            let target = figure_target(&a.plot)?;
+            let target = figure_target(&a.plot, &a.output)?;
             let preset = build_preset(&a.model)?;
             let request = preset_range(&preset, a.from, a.to, a.points, a.direction.into());
             request.validate()?;

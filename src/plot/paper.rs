@@ -252,6 +252,14 @@ pub fn run(a: &FiguresArgs) -> Result<()> {
     let context = Shared { case, table1_b1: model("table1_b1")?, points: a.points, map_size, exact };
     let entries = entries(a.points, map_size);
     let ext = file_type.extension();
+    // The index says the set is incomplete until every figure is written: an interrupted or
+    // failed run never leaves new figures under an old index that does not describe them.
+    let incomplete = format!(
+        "# Figures (incomplete)\n\nA `backlash figures` run (backlash {}) began writing this set and did not \
+         finish: the figures here may be missing, or mix this run's with an older one's. Run it again.\n",
+        env!("CARGO_PKG_VERSION")
+    );
+    crate::files::write_atomic(&dir.join("index.md"), incomplete.as_bytes())?;
     // Each figure is computed and drawn on its own; the first error stops the set. Its points
     // that no exact orbit is near go in its notes.
     let notes: Vec<Vec<String>> = entries

@@ -1,0 +1,65 @@
+//! Where outputs go and what is said on the way: --output and --plot never the same file, a
+//! missing folder refused as the shell does, a missing preset file called missing, a spectrum
+//! cut at what its samples resolve said so.
+#![cfg(feature = "cli")]
+
+mod common;
+
+use common::{run_with_threads, Folder};
+
+fn run(args: &[&str]) -> (i32, String, String) {
+    run_with_threads(args, "1")
+}
+
+#[test]
+fn output_and_plot_on_one_file_are_refused() {
+    let dir = Folder::new("paths-same");
+    let same = dir.path("fig.svg");
+    let dotted = format!("{}/./fig.svg", dir.0.display());
+    for (output, plot) in [(&same, &same), (&same, &dotted)] {
+        let (code, out, err) = run(&["spectrum", "--output", output, "--plot", plot]);
+        assert_ne!(code, 0);
+        assert!(out.is_empty() && err.contains("name the same file"), "{err}");
+        assert!(!std::path::Path::new(&same).exists());
+    }
+    // A link to the data file is the same file too.
+    let data = dir.path("data.csv");
+    std::fs::write(&data, "old").unwrap();
+    let link = dir.path("link.svg");
+    std::os::unix::fs::symlink(&data, &link).unwrap();
+    let (code, _, err) = run(&["sweep", "--points", "3", "--output", &data, "--plot", &link]);
+    assert!(code != 0 && err.contains("name the same file"), "{err}");
+    assert_eq!(std::fs::read_to_string(&data).unwrap(), "old");
+}
+
+#[test]
+fn a_missing_folder_is_refused_and_the_help_says_so() {
+    let dir = Folder::new("paths-folder");
+    let inside = dir.path("nodir/out.json");
+    let (code, out, err) = run(&["steady", "--output", &inside]);
+    assert_ne!(code, 0);
+    assert!(out.is_empty() && err.contains("there is no folder") && err.contains("nodir"), "{err}");
+    assert!(!dir.0.join("nodir").exists(), "the folder was made");
+    let (_, help, _) = run(&["steady", "--help"]);
+    assert!(help.contains("Its folder must exist"), "{help}");
+}
+
+#[test]
+fn a_missing_preset_file_is_no_such_file() {
+    let (code, _, err) = run(&["steady", "--preset", "./nosuch.toml"]);
+    assert_ne!(code, 0);
+    assert!(err.contains("./nosuch.toml: no such file") && !err.contains("built-in"), "{err}");
+    // A name is still looked up among the built-ins.
+    let (_, _, err) = run(&["steady", "--preset", "nosuch"]);
+    assert!(err.contains("not a built-in"), "{err}");
+}
+
+#[test]
+fn a_spectrum_cut_short_says_where() {
+    let (code, out, err) = run(&["spectrum", "--up-to", "1e12", "--format", "csv"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("--up-to 1000000000000: the samples resolve the spectrum up to order 256 only"), "{err}");
+    assert!(out.lines().last().unwrap().contains(",256.0,"), "{out}");
+    let (_, _, quiet) = run(&["spectrum", "--up-to", "10"]);
+    assert!(quiet.is_empty(), "{quiet}");
+}
