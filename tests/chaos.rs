@@ -75,3 +75,24 @@ fn undecided_motion_is_flagged_transient() {
     let periodic = steady(&long_transient(), &[], [0.0, 0.0]);
     assert!(!serde_json::to_string(&periodic).unwrap().contains("transient"));
 }
+
+/// Issue 21's "integration lands on another attractor than exact" near the grazing orbit:
+/// the two coexist and the ~300-period chaotic transient between them decides which one a
+/// start reaches (exact itself reaches period 1 from d = 1e-9 and period 3 from -1e-9), so a
+/// step error of 1e-10 may lead to either. Integration's answer is an orbit of the exact flow,
+/// the one exact reaches from next to the origin.
+#[test]
+fn the_grazing_case_has_two_attractors_and_integration_finds_one() {
+    let model = long_transient();
+    let integration =
+        build_with("integration", &[]).unwrap().steady(&model, &Start::default(), &Control::new()).unwrap();
+    let near = steady(&model, &[], [1e-9, 0.0]);
+    let other = steady(&model, &[], [-1e-9, 0.0]);
+    assert_eq!((near.period, other.period), (Some(1), Some(3)));
+    // Held against the exact flow from its own state (not its own check, which is itself).
+    use backlash::periodic::{check, Answer, CheckSettings};
+    let held = check(&model, &Answer::of_steady(&integration), &CheckSettings::default(), &Control::new()).unwrap();
+    assert_eq!(held.verdict, backlash::solution::Verdict::Orbit, "{:?}", held.reason);
+    assert_eq!(integration.period, near.period);
+    assert!((integration.amplitude - near.amplitude).abs() < 1e-8 * near.amplitude);
+}
