@@ -23,12 +23,11 @@ use crate::methods::Method;
 use crate::model::{parameter, Model, State};
 use crate::response::{Curve, Direction, SweepPoint};
 use crate::solution::Start;
-use std::collections::BTreeMap;
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
-use std::sync::Mutex;
 
 mod measure;
+mod rows;
 pub use measure::{regime_code, stability_code, Measure};
+pub use rows::{rows, rows_streamed};
 
 /// Points on one axis at most (as a sweep).
 pub const MAX_AXIS_POINTS: usize = 1_000_000;
@@ -71,10 +70,15 @@ impl Axis {
 
     /// The values in increasing order, spaced as a sweep's frequencies are.
     pub fn values(&self) -> Vec<f64> {
+        (0..self.points).map(|i| self.value(i)).collect()
+    }
+
+    /// The value at place i of [`Axis::values`].
+    pub fn value(&self, i: usize) -> f64 {
         if self.points == 1 {
-            return vec![self.from];
+            return self.from;
         }
-        (0..self.points).map(|i| self.from + (self.to - self.from) * i as f64 / (self.points - 1) as f64).collect()
+        self.from + (self.to - self.from) * i as f64 / (self.points - 1) as f64
     }
 
     /// The place of the value nearest `v` (the ends for values beyond them).
@@ -209,21 +213,42 @@ pub struct MapRow {
 /// Check the spec once with [`MapSpec::validate`] first (a cell whose model is refused ends
 /// the row with that error).
 pub fn row(model: &Model, method: &dyn Method, spec: &MapSpec, index: usize, control: &Control) -> Result<MapRow> {
+    let mut cells: Vec<Option<MapCell>> = vec![None; spec.x.points];
+    let y = row_cells(model, method, spec, index, control, &mut |i, cell| {
+        cells[i] = Some(cell);
+        Ok(())
+    })?;
+    Ok(MapRow { index, y, cells: cells.into_iter().flatten().collect() })
+}
+
+/// The row `index` as [`row`] computes it, each cell handed to `cell` as soon as it is
+/// computed (with its place in increasing x), in the sweep's order: decreasing x for
+/// [`Direction::Down`]. Nothing of the row is held, so memory does not grow with its length.
+/// Returns the row's y.
+pub fn row_cells(
+    model: &Model,
+    method: &dyn Method,
+    spec: &MapSpec,
+    index: usize,
+    control: &Control,
+    cell: &mut dyn FnMut(usize, MapCell) -> Result<()>,
+) -> Result<f64> {
     if index >= spec.rows() {
         return Err(Error::Input(format!("map row {index}: the map has {} rows, numbered from 0", spec.rows())));
     }
     let y = spec.y.values()[index];
-    let xs = spec.x.values();
-    let order: Vec<usize> = match spec.direction {
-        Direction::Up => (0..xs.len()).collect(),
-        Direction::Down => (0..xs.len()).rev().collect(),
-    };
+    let n = spec.x.points;
+    let at = |i: usize| spec.x.value(i);
     let cold = || Start { state: spec.initial, ..Start::default() };
     let mut start = cold();
-    let mut cells: Vec<Option<MapCell>> = vec![None; xs.len()];
-    for i in order {
+    for k in 0..n {
+        let i = match spec.direction {
+            Direction::Up => k,
+            Direction::Down => n - 1 - k,
+        };
         control.check()?;
-        let here = spec.cell_model(model, xs[i], y)?;
+        let x = at(i);
+        let here = spec.cell_model(model, x, y)?;
         let steady = match method.steady(&here, &start, control) {
             Ok(state) => {
                 let point = SweepPoint::from_steady(&state, Curve::Sweep(spec.direction));
@@ -241,94 +266,10 @@ pub fn row(model: &Model, method: &dyn Method, spec: &MapSpec, index: usize, con
                 Err(e.to_string())
             }
         };
-        cells[i] = Some(MapCell { x: xs[i], steady });
+        cell(i, MapCell { x, steady })?;
         control.advance(1);
     }
-    Ok(MapRow { index, y, cells: cells.into_iter().flatten().collect() })
-}
-
-/// Rows done but not yet handed on, and the sink they go to in order.
-struct InOrder<'s> {
-    waiting: BTreeMap<usize, MapRow>,
-    /// The place in `indices` of the next row for the sink.
-    wanted: usize,
-    sink: &'s mut (dyn FnMut(MapRow) -> Result<()> + Send),
-    /// The earliest failure: its place and error.
-    failure: Option<(usize, Error)>,
-}
-
-impl InOrder<'_> {
-    fn fail(&mut self, at: usize, e: Error) {
-        if self.failure.as_ref().is_none_or(|(first, _)| at < *first) {
-            self.failure = Some((at, e));
-        }
-    }
-
-    /// Hands on every row that is next in order, up to a failure.
-    fn deliver(&mut self, stop: &AtomicBool) {
-        while self.failure.as_ref().is_none_or(|(first, _)| self.wanted < *first) {
-            let Some(row) = self.waiting.remove(&self.wanted) else { break };
-            self.wanted += 1;
-            if let Err(e) = (self.sink)(row) {
-                stop.store(true, Ordering::Relaxed);
-                self.fail(self.wanted - 1, e);
-            }
-        }
-    }
-}
-
-/// Computes the rows `indices` in parallel on rayon's pool and hands them to `sink` in the
-/// order of `indices`, as soon as each and those before it are done (rows are taken in that
-/// order, so about one row per thread waits at most). The sink runs on the pool's threads,
-/// one call at a time. The first error (a row's, or the sink's) stops the work after the rows
-/// being computed, and the rows before it still go to the sink; a sink that wants to stop
-/// quietly returns [`Error::Cancelled`]. Sets the control's total to the cells to do.
-pub fn rows(
-    model: &Model,
-    method: &dyn Method,
-    spec: &MapSpec,
-    indices: &[usize],
-    control: &Control,
-    sink: &mut (dyn FnMut(MapRow) -> Result<()> + Send),
-) -> Result<()> {
-    spec.validate(model)?;
-    if let Some(bad) = indices.iter().find(|&&i| i >= spec.rows()) {
-        return Err(Error::Input(format!("map row {bad}: the map has {} rows", spec.rows())));
-    }
-    control.set_total(indices.len() * spec.x.points);
-    let next = AtomicUsize::new(0);
-    let stop = AtomicBool::new(false);
-    let state = Mutex::new(InOrder { waiting: BTreeMap::new(), wanted: 0, sink, failure: None });
-    let lock = || state.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
-    let workers = rayon::current_num_threads().min(indices.len()).max(1);
-    // A scope, not a channel to this thread: called from a pool thread (a parallel caller),
-    // the thread works on the rows while it waits.
-    rayon::scope(|scope| {
-        for _ in 0..workers {
-            scope.spawn(|_| loop {
-                let at = next.fetch_add(1, Ordering::Relaxed);
-                if at >= indices.len() || stop.load(Ordering::Relaxed) {
-                    break;
-                }
-                let done = row(model, method, spec, indices[at], control);
-                let mut state = lock();
-                match done {
-                    Ok(r) => {
-                        state.waiting.insert(at, r);
-                    }
-                    Err(e) => {
-                        stop.store(true, Ordering::Relaxed);
-                        state.fail(at, e);
-                    }
-                }
-                state.deliver(&stop);
-            });
-        }
-    });
-    match state.into_inner().unwrap_or_else(|poisoned| poisoned.into_inner()).failure {
-        Some((_, e)) => Err(e),
-        None => Ok(()),
-    }
+    Ok(y)
 }
 
 /// Which rows a shard of a map holds: shard `index` of `count` (1-based, as in `3/8`) takes

@@ -44,19 +44,21 @@ pub fn columns(measures: &[Measure]) -> String {
 
 /// A row's lines.
 pub fn row_text(row: &MapRow, measures: &[Measure]) -> String {
-    let mut out = String::new();
-    for cell in &row.cells {
-        out.push_str(&format!("{},{:?},{:?}", row.index, cell.x, row.y));
-        for &m in measures {
-            out.push(',');
-            out.push_str(&measure_text(m, cell));
-        }
+    row.cells.iter().map(|cell| cell_text(row.index, row.y, cell, measures)).collect()
+}
+
+/// The line of one cell of row `index` (at y), with its newline.
+pub fn cell_text(index: usize, y: f64, cell: &MapCell, measures: &[Measure]) -> String {
+    let mut out = format!("{index},{:?},{y:?}", cell.x);
+    for &m in measures {
         out.push(',');
-        if let Err(e) = &cell.steady {
-            out.push_str(&quoted(e));
-        }
-        out.push('\n');
+        out.push_str(&measure_text(m, cell));
     }
+    out.push(',');
+    if let Err(e) = &cell.steady {
+        out.push_str(&quoted(e));
+    }
+    out.push('\n');
     out
 }
 

@@ -9,6 +9,7 @@
 mod cells;
 mod check;
 mod header;
+mod spool;
 
 use super::args::{Format, MapArgs, MergeArgs, MethodArgs, OutputArgs, RowDirection};
 use super::progress::Progress;
@@ -20,9 +21,10 @@ use backlash::map::{self, Axis, MapSpec, Measure, Shard};
 use backlash::methods::{self, Settings};
 use backlash::response::Direction;
 use backlash::{Control, Error};
-use cells::{columns as columns_of, measure_value, row_text, JsonCells};
+use cells::{cell_text, columns as columns_of, measure_value, row_text, JsonCells};
 use check::CellCheck;
 use header::Header;
+use spool::Spool;
 use std::io::{BufRead, IsTerminal, Write};
 
 /// `KEY=FROM:TO:POINTS` (or `KEY:FROM:TO:POINTS`); `what` names the option.
@@ -194,22 +196,37 @@ pub fn run_map(a: MapArgs, control: &Control) -> Result<()> {
     let bar = (!on_terminal).then(|| Progress::start(control, "map"));
     let mut cells = out.as_mut().map(|out| Cells::begin(a.format, &header, &measures, out)).transpose()?;
     let (mut kept, mut failure) = (String::new(), None);
-    let done = map::rows(&preset.model, method.as_ref(), &spec, &rows, control, &mut |row| {
-        let text = row_text(&row, &measures);
-        if let (Some(out), Some(cells)) = (&mut out, &mut cells) {
-            if let Err(e) = cells.lines(&text, &measures, out) {
+    // Each row's cells go to a spool file as they are computed and from there to the output
+    // in order: a row of any length takes the same memory.
+    let begin = |index: usize| {
+        Spool::new(index, spec.y.value(index))
+            .map_err(|e| Error::Input(format!("map: no temporary file for a row can be made: {e}")))
+    };
+    let cell = |spool: &mut Spool, _: usize, c: map::MapCell| {
+        let line = cell_text(spool.index, spool.y, &c, &measures);
+        spool.push(&line).map_err(|e| Error::Input(format!("map: cannot write a row's temporary file: {e}")))
+    };
+    let reversed = direction == Direction::Down;
+    let done =
+        map::rows_streamed(&preset.model, method.as_ref(), &spec, &rows, control, &begin, &cell, &mut |_, _, spool| {
+            let written = spool.drain(reversed, &mut |text| {
+                if let (Some(out), Some(cells)) = (&mut out, &mut cells) {
+                    cells.lines(text, &measures, out)?;
+                }
+                if target.is_some() {
+                    kept.push_str(text);
+                }
+                Ok(())
+            });
+            if let Err(e) = written {
                 failure = Some(e);
                 return Err(Error::Cancelled);
             }
-            if out.closed() {
+            if out.as_ref().is_some_and(Destination::closed) {
                 return Err(Error::Cancelled);
             }
-        }
-        if target.is_some() {
-            kept.push_str(&text);
-        }
-        Ok(())
-    });
+            Ok(())
+        });
     if let Some(bar) = bar {
         bar.finish();
     }
