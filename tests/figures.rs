@@ -170,16 +170,25 @@ fn figures_writes_every_file_its_index_lists() {
         assert!(texts.len() > 5, "{f}: {texts:?}");
     }
     assert_eq!(written.len(), files.len() + 1, "{written:?}");
-    // A run that stops part way (here a figure's name taken by a folder) leaves an index that
-    // says the set is incomplete, never the old one beside some new figures.
-    let blocked = Path::new(&out).join(files[0]);
-    std::fs::remove_file(&blocked).unwrap();
-    std::fs::create_dir(&blocked).unwrap();
-    let (code, _, err) = run(&["figures", "--output", &out, "--points", "2", "--map-size", "2x2", "--size", "200x200"]);
-    assert_ne!(code, 0);
-    assert!(err.contains("it is a folder"), "{err}");
-    let index = std::fs::read_to_string(Path::new(&out).join("index.md")).unwrap();
-    assert!(index.starts_with("# Figures (incomplete)\n"), "{index}");
+    // A run stopped part way leaves an index that says the set is incomplete, never the old
+    // one beside some new figures: it is the first file a run writes.
+    let binary = env!("CARGO_BIN_EXE_backlash");
+    let mut child = std::process::Command::new(binary)
+        .args(["figures", "--output", &out, "--points", "12", "--map-size", "6x4", "--size", "600x400"])
+        .env("XDG_CONFIG_HOME", "/nonexistent-backlash-test")
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let index_path = Path::new(&out).join("index.md");
+    let clock = std::time::Instant::now();
+    while !std::fs::read_to_string(&index_path).unwrap().starts_with("# Figures (incomplete)\n") {
+        assert!(clock.elapsed().as_secs() < 60, "the index never said the set is incomplete");
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    let index = std::fs::read_to_string(&index_path).unwrap();
+    assert!(index.starts_with("# Figures (incomplete)\n") && index.contains("did not finish"), "{index}");
     let (code, _, err) = run(&["figures", "--output", &out, "--map-size", "1x4"]);
     assert_ne!(code, 0);
     assert!(err.contains("--map-size `1x4`"), "{err}");

@@ -247,11 +247,6 @@ pub fn run(a: &FiguresArgs) -> Result<()> {
         bail!("--output {}: not a folder", dir.display());
     }
     std::fs::create_dir_all(dir).with_context(|| format!("cannot create the folder {}", dir.display()))?;
-    let case = model("table1_b01")?;
-    let exact = response("exact", &[], &case, a.points)?;
-    let context = Shared { case, table1_b1: model("table1_b1")?, points: a.points, map_size, exact };
-    let entries = entries(a.points, map_size);
-    let ext = file_type.extension();
     // The index says the set is incomplete until every figure is written: an interrupted or
     // failed run never leaves new figures under an old index that does not describe them.
     let incomplete = format!(
@@ -260,6 +255,11 @@ pub fn run(a: &FiguresArgs) -> Result<()> {
         env!("CARGO_PKG_VERSION")
     );
     crate::files::write_atomic(&dir.join("index.md"), incomplete.as_bytes())?;
+    let case = model("table1_b01")?;
+    let exact = response("exact", &[], &case, a.points)?;
+    let context = Shared { case, table1_b1: model("table1_b1")?, points: a.points, map_size, exact };
+    let entries = entries(a.points, map_size);
+    let ext = file_type.extension();
     // Each figure is computed and drawn on its own; the first error stops the set. Its points
     // that no exact orbit is near go in its notes.
     let notes: Vec<Vec<String>> = entries
