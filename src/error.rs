@@ -65,6 +65,10 @@ pub enum Error {
         /// Why it cannot answer.
         reason: String,
     },
+    /// The response grows without bound (a parametric instability of a stage, an undamped
+    /// resonance): the cause, the multiplier where known, and how far it grew by when.
+    #[error("unbounded response ({0})")]
+    Unbounded(String),
     /// A solver could not produce the requested result.
     #[error("solver failed: {0}")]
     Solver(String),
@@ -82,6 +86,11 @@ impl Error {
     /// True for [`Error::Cancelled`].
     pub fn is_cancelled(&self) -> bool {
         matches!(self, Error::Cancelled)
+    }
+
+    /// True for a response that grows without bound.
+    pub fn is_unbounded(&self) -> bool {
+        matches!(self, Error::Unbounded(_))
     }
 }
 

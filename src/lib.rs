@@ -7,9 +7,10 @@
 //!
 //! The modules form layers, each importing only the ones before it (a test checks it):
 //! `error`, `control`, `linalg`, `spectrum`, `model`; then `flow`, `exact`, `integrator`,
-//! `fit`, `fourier`, `rattle`; then the solution types `solution` and `response`; then
+//! `fit`, `fourier`, `growth`, `rattle`; then the solution types `solution` and `response`; then
 //! `periodic` (Newton shooting on the exact period map, the exact check); then `hbm` and
-//! `methods`; then `continuation` (exact branches, their events, the events' curves); then `sweep`, `compare`, `analysis`, `map`; and `preset`.
+//! `methods`; then `continuation` (exact branches, their events, the events' curves); then
+//! `sweep`, `compare`, `analysis`, `map`; and `preset`.
 //!
 //! ```
 //! use backlash::{methods, solution::Verdict, Control, Model, Start};
@@ -35,6 +36,7 @@ pub mod fit;
 pub mod flow;
 pub mod format;
 pub mod fourier;
+pub mod growth;
 pub mod hbm;
 pub mod integrator;
 pub mod linalg;

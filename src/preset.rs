@@ -265,6 +265,10 @@ pub fn load(name_or_path: &str, user_dir: Option<&Path>) -> Result<Preset> {
     if path.exists() {
         return load_file(path);
     }
+    if !is_name {
+        // A path (it has a `/`, a `.` or other characters no name has): the file is missing.
+        return Err(Error::Input(format!("preset {name_or_path}: no such file")));
+    }
     Err(Error::Input(format!(
         "unknown preset `{name_or_path}`: not a built-in ({}), a file, or a file in {}",
         built_in_names().join(", "),
@@ -301,7 +305,7 @@ mod tests {
         let e = parse(&text, "mine.toml").unwrap_err().to_string();
         assert!(e.starts_with("mine.toml: line 6:"), "{e}");
         assert!(text.len() < MAX_FILE_BYTES as usize);
-        assert!(e.contains("stiffness") && e.contains("> 0"), "{e}");
+        assert!(e.contains("stiffness") && e.contains("from 1e-30 to 1e30"), "{e}");
         let unknown = include_str!("../presets/table1_b1.toml").replace("damping =", "dampnig =");
         let e = parse(&unknown, "x.toml").unwrap_err().to_string();
         assert!(e.contains("x.toml") && e.contains("line") && e.contains("dampnig"), "{e}");

@@ -230,7 +230,12 @@ pub const SWEEP_COLUMNS: [&str; 28] = [
 
 /// A number in CSV: its shortest round-trip form.
 fn csv_number(x: f64) -> String {
-    format!("{x:?}")
+    // An unbounded row's measures are no numbers: empty fields, as in a map.
+    if x.is_finite() {
+        format!("{x:?}")
+    } else {
+        String::new()
+    }
 }
 
 impl SweepPoint {
@@ -306,6 +311,48 @@ impl SweepPoint {
             residual_j: state.details.get("residual_j").and_then(|v| v.as_f64()),
             converged: state.details.get("converged").and_then(|v| v.as_bool()),
         }
+    }
+
+    /// The row of a response that grows without bound ([`crate::Error::Unbounded`]): regime
+    /// `unbounded`, no period, no stability, every measure not a number (empty in CSV, null
+    /// in JSON), and the growth rate as the Lyapunov exponent where a stage's multiplier gives
+    /// it.
+    pub fn unbounded(model: &Model, curve: Curve) -> Self {
+        let lyapunov = crate::growth::stage_multiplier(model).filter(|m| m.modulus > 1.0).map(|m| m.exponent(model));
+        let nan = f64::NAN;
+        SweepPoint {
+            omega: model.omega,
+            curve,
+            amplitude: nan,
+            max: nan,
+            min: nan,
+            mean: nan,
+            rms: nan,
+            h1: nan,
+            h2: nan,
+            h3: nan,
+            period: None,
+            stable: None,
+            stability: None,
+            lyapunov,
+            rattle: Rattle {
+                impacts_drive: nan,
+                impacts_back: nan,
+                clearance_fraction: nan,
+                impact_velocity_max: nan,
+                regime: crate::rattle::Regime::Unbounded,
+                ..Rattle::default()
+            },
+            state: [nan, nan],
+            exact_check: None,
+            residual_j: None,
+            converged: None,
+        }
+    }
+
+    /// True for the row of an unbounded response.
+    pub fn is_unbounded(&self) -> bool {
+        self.rattle.regime == crate::rattle::Regime::Unbounded
     }
 
     /// A row straight from a series whose base is w / `nu` (no sampling window); the rattle
@@ -478,7 +525,11 @@ pub fn stability_runs(points: &[&SweepPoint]) -> Vec<Run> {
 /// Consecutive points of one curve with no point between them that the exact check found no
 /// orbit near: the pieces a sweep is drawn as.
 pub fn orbit_segments<'a>(points: &[&'a SweepPoint]) -> Vec<Vec<&'a SweepPoint>> {
-    points.split(|p| !p.is_orbit_or_unchecked()).filter(|s| !s.is_empty()).map(<[_]>::to_vec).collect()
+    points
+        .split(|p| !p.is_orbit_or_unchecked() || p.is_unbounded())
+        .filter(|s| !s.is_empty())
+        .map(<[_]>::to_vec)
+        .collect()
 }
 
 /// The points (w, amplitude) that the exact check found no orbit near: drawn as marks of

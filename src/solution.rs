@@ -57,6 +57,11 @@ pub struct SteadyState {
     pub stability: Option<Stability>,
     /// The largest Lyapunov exponent, where the method computes it.
     pub lyapunov_exponent: Option<f64>,
+    /// Motion with no period whose Lyapunov exponent did not settle over two successive
+    /// windows, even after a second search budget: it may be a long transient, not an
+    /// attractor. Written only where true.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub transient: bool,
     /// Impacts each side per excitation period, time in the clearance, impact velocity and
     /// regime (over the measured window; for motion with no period, an estimate).
     #[serde(flatten)]
@@ -278,7 +283,13 @@ pub fn measure_samples(
     let n = samples.len();
     let d: Vec<f64> = samples.iter().map(|s| s[0]).collect();
     let mean = d.iter().sum::<f64>() / n as f64;
-    let rms = (d.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / n as f64).sqrt();
+    // Scaled before squaring, so an orbit near the largest numbers has a finite rms.
+    let spread = d.iter().map(|x| (x - mean).abs()).fold(0.0, f64::max);
+    let rms = if spread > 0.0 && spread.is_finite() {
+        spread * (d.iter().map(|x| ((x - mean) / spread).powi(2)).sum::<f64>() / n as f64).sqrt()
+    } else {
+        spread
+    };
     let extreme = |sign: f64| -> f64 {
         let (i, _) =
             d.iter().enumerate().fold(
@@ -322,7 +333,7 @@ pub fn measure_samples(
             }
             let newton = t - v / acc;
             let next = if newton.is_finite() && newton > a && newton < b { newton } else { 0.5 * (a + b) };
-            if (next - t).abs() <= 1e-15 * (1.0 + t.abs()) || b - a <= 1e-15 * (1.0 + a.abs()) {
+            if (next - t).abs() <= 1e-15 * (dt + t.abs()) || b - a <= 1e-15 * (dt + a.abs()) {
                 t = next;
                 let x = velocity(t).2;
                 if sign * x > sign * best {
@@ -369,6 +380,7 @@ pub fn measure_samples(
         stable: None,
         stability: None,
         lyapunov_exponent: None,
+        transient: false,
         rattle: crate::rattle::measure(model, samples, dt, periods),
         final_state: samples.first().copied().unwrap_or([0.0, 0.0]),
         exact_check: None,

@@ -114,7 +114,7 @@ fn every_command_plots_svg_and_png() {
         run(&["map", "--x", "omega:0.5:1.2:6", "--y", "Fm:0:0.04:3", "--plot", &png, "--output", &csv]);
     assert_eq!(code, 0, "{err}");
     assert!(out.is_empty());
-    assert!(std::fs::read_to_string(&csv).unwrap().starts_with("# backlash map\n"));
+    assert!(std::fs::read_to_string(&csv).unwrap().starts_with("# backlash.map/1\n# program: backlash "));
 }
 
 #[test]
@@ -170,6 +170,25 @@ fn figures_writes_every_file_its_index_lists() {
         assert!(texts.len() > 5, "{f}: {texts:?}");
     }
     assert_eq!(written.len(), files.len() + 1, "{written:?}");
+    // A run stopped part way leaves an index that says the set is incomplete, never the old
+    // one beside some new figures: it is the first file a run writes.
+    let binary = env!("CARGO_BIN_EXE_backlash");
+    let mut child = std::process::Command::new(binary)
+        .args(["figures", "--output", &out, "--points", "12", "--map-size", "6x4", "--size", "600x400"])
+        .env("XDG_CONFIG_HOME", "/nonexistent-backlash-test")
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let index_path = Path::new(&out).join("index.md");
+    let clock = std::time::Instant::now();
+    while !std::fs::read_to_string(&index_path).unwrap().starts_with("# Figures (incomplete)\n") {
+        assert!(clock.elapsed().as_secs() < 60, "the index never said the set is incomplete");
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    let index = std::fs::read_to_string(&index_path).unwrap();
+    assert!(index.starts_with("# Figures (incomplete)\n") && index.contains("did not finish"), "{index}");
     let (code, _, err) = run(&["figures", "--output", &out, "--map-size", "1x4"]);
     assert_ne!(code, 0);
     assert!(err.contains("--map-size `1x4`"), "{err}");

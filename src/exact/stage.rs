@@ -132,7 +132,9 @@ impl StageDynamics {
         let natural = if discriminant < 0.0 { root } else { 0.0 };
         let top_drive = drives.iter().map(|d| d.frequency).fold(0.0, f64::max);
         let top_wave = waves.iter().map(|w| w.frequency).fold(0.0, f64::max);
-        let fastest = natural.max(top_drive).max(top_wave).max(1e-9);
+        // At least w (the period every run is cut by), so the search keeps its steps per period
+        // whatever the time scale.
+        let fastest = natural.max(top_drive).max(top_wave).max(model.omega);
         let step = std::f64::consts::TAU / fastest / STEPS_PER_PERIOD;
         let mut dynamics = StageDynamics {
             region,
@@ -285,6 +287,22 @@ impl<'a> Segment<'a> {
         let phi = self.dynamics.propagator(tau);
         let h = mat_vec(&phi, self.homogeneous);
         [p[0] + h[0], p[1] + h[1]]
+    }
+
+    /// How finely d is resolved near the start: the rounding of the particular and
+    /// homogeneous parts it is the sum of, and of e (`wave`) it is compared with.
+    pub fn rounding(&self, wave: f64) -> f64 {
+        let p = self.dynamics.particular(self.start, 0.0);
+        let drives: f64 = self
+            .dynamics
+            .drives
+            .iter()
+            .map(|d| match d.response {
+                Response::Steady { re, im } => re.abs() + im.abs(),
+                Response::Secular { .. } => 0.0,
+            })
+            .sum();
+        32.0 * f64::EPSILON * (p[0].abs() + self.homogeneous[0].abs() + drives + wave.abs())
     }
 
     /// What bounds d and d' for the whole segment.

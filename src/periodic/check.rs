@@ -235,12 +235,26 @@ pub fn check_steady(model: &Model, state: &mut SteadyState, settings: &CheckSett
         state.stability = Some(orbit.stability);
         state.stable = orbit.stability.as_stable();
         state.floquet_multipliers = Some(orbit.floquet_multipliers.clone());
-        let radius = orbit.floquet_multipliers.first().map_or(0.0, |z| z[0].hypot(z[1]));
-        state.lyapunov_exponent = Some(radius.ln() / (model.period() * orbit.period as f64));
+        state.lyapunov_exponent = Some(orbit_exponent(model, orbit));
         state.details.insert("stability_from".into(), serde_json::json!(STABILITY_FROM));
     }
     state.exact_check = Some(result);
     Ok(())
+}
+
+/// The largest Floquet exponent of an exact orbit: from its multipliers, or, where they are
+/// damped below what one product resolves (exp(-(C/I) T) underflows at slow excitations),
+/// from the monodromy in rescaled pieces: always finite.
+fn orbit_exponent(model: &Model, orbit: &NearestOrbit) -> f64 {
+    let span = model.period() * orbit.period as f64;
+    let radius = orbit.floquet_multipliers.iter().map(|z| z[0].hypot(z[1])).fold(0.0, f64::max);
+    if radius > 1e-6 {
+        return radius.ln() / span;
+    }
+    let pieces = crate::flow::pieces_for(model.damping_per_inertia(), span);
+    reference_flow(model)
+        .and_then(|(flow, _)| crate::flow::log_spectral_radius(flow.as_ref(), 0.0, orbit.state, span, pieces))
+        .map_or(-model.damping_per_inertia() / 2.0, |l| l / span)
 }
 
 /// Where a checked answer's stability comes from, as its details say it.
@@ -248,6 +262,9 @@ pub const STABILITY_FROM: &str = "the exact orbit the check found from the answe
 
 /// Checks one row of a frequency response (at its own w) in place, as [`check_steady`].
 pub fn check_point(model: &Model, point: &mut SweepPoint, settings: &CheckSettings, control: &Control) -> Result<()> {
+    if point.is_unbounded() {
+        return Ok(()); // no state to check: the response grows without bound
+    }
     let here = Model { omega: point.omega, ..model.clone() };
     let result = check(&here, &Answer::of_point(point), settings, control)?;
     point.stable = None;
@@ -256,8 +273,7 @@ pub fn check_point(model: &Model, point: &mut SweepPoint, settings: &CheckSettin
     if let (Verdict::Orbit, Some(orbit)) = (result.verdict, &result.nearest) {
         point.stability = Some(orbit.stability);
         point.stable = orbit.stability.as_stable();
-        let radius = orbit.floquet_multipliers.first().map_or(0.0, |z| z[0].hypot(z[1]));
-        point.lyapunov = Some(radius.ln() / (here.period() * orbit.period as f64));
+        point.lyapunov = Some(orbit_exponent(&here, orbit));
     }
     point.exact_check = Some(result);
     Ok(())

@@ -190,12 +190,31 @@ pub fn measure_sampled(
         times.push(t);
         times.sort_by(f64::total_cmp);
     }
-    let run = flow.run(0.0, z, end, &times, false)?;
+    // A state beyond the growth bound ends the measurement: the response is unbounded.
+    let growth = crate::growth::Growth::new(model, z);
+    let run = flow.run(0.0, z, end, &times, false).map_err(|e| growth.explain(model, e, end))?;
+    for (s, &t) in run.samples.iter().zip(&times) {
+        growth.check(model, *s, t)?;
+    }
     let mut samples = run.samples;
     let image = closing.map(|t| {
         let i = times.iter().position(|x| *x == t).unwrap_or(0);
         samples.remove(i)
     });
+    Ok((measure_run(flow, model, method, z, periods, &samples), image))
+}
+
+/// Measures samples of the flow evenly spaced over `periods` excitation periods from z at
+/// t = 0 (the first at t = 0), as [`measure_sampled`] takes them.
+pub fn measure_run(
+    flow: &dyn Flow,
+    model: &Model,
+    method: &str,
+    z: State,
+    periods: u32,
+    samples: &[State],
+) -> SteadyState {
+    let dt = model.period() * periods as f64 / samples.len() as f64;
     let fs = model.restoring_function();
     let refine = |t_lo: f64, z_lo: State, t: f64| -> [f64; 3] {
         let z = flow.run(t_lo, z_lo, t, &[], false).map(|r| r.end).unwrap_or(z_lo);
@@ -205,7 +224,7 @@ pub fn measure_sampled(
             - model.stiffness_per_inertia() * model.mesh_stiffness(t) * fs.value(z[0] - e);
         [z[0], z[1], acceleration]
     };
-    let mut state = measure_samples(model, method, &samples, dt, periods, &refine);
+    let mut state = measure_samples(model, method, samples, dt, periods, &refine);
     state.final_state = z;
-    Ok((state, image))
+    state
 }

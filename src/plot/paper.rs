@@ -271,6 +271,14 @@ pub fn run(a: &FiguresArgs) -> Result<()> {
         bail!("--output {}: not a folder", dir.display());
     }
     std::fs::create_dir_all(dir).with_context(|| format!("cannot create the folder {}", dir.display()))?;
+    // The index says the set is incomplete until every figure is written: an interrupted or
+    // failed run never leaves new figures under an old index that does not describe them.
+    let incomplete = format!(
+        "# Figures (incomplete)\n\nA `backlash figures` run (backlash {}) began writing this set and did not \
+         finish: the figures here may be missing, or mix this run's with an older one's. Run it again.\n",
+        env!("CARGO_PKG_VERSION")
+    );
+    crate::files::write_atomic(&dir.join("index.md"), incomplete.as_bytes())?;
     let case = model("table1_b01")?;
     let exact = response("exact", &[], &case, a.points)?;
     let context = Shared { case, table1_b1: model("table1_b1")?, points: a.points, map_size, exact };

@@ -103,6 +103,7 @@ pub fn response_series(response: &FrequencyResponse, who: &str, colour: usize) -
         if points.is_empty() {
             continue;
         }
+        // Non-orbits and unbounded rows break the line: each stretch is drawn on its own.
         for (i, segment) in orbit_segments(&points).iter().enumerate() {
             let line = segment.iter().map(|p| (p.omega, p.amplitude)).collect();
             let name = if i == 0 { format!("{who}, sweep {}", direction.as_str()) } else { String::new() };
@@ -121,6 +122,18 @@ pub fn response_series(response: &FrequencyResponse, who: &str, colour: usize) -
                 unstable,
             ));
         }
+    }
+    // Unbounded rows as crosses along the top of the bounded ones' range.
+    let unbounded: Vec<f64> = response.points.iter().filter(|p| p.is_unbounded()).map(|p| p.omega).collect();
+    if !unbounded.is_empty() {
+        let top = response.points.iter().map(|p| p.amplitude).filter(|a| a.is_finite()).fold(0.0, f64::max);
+        let top = if top > 0.0 { top } else { 1.0 };
+        out.push(Series::new(
+            format!("{who}, unbounded (grows without limit)"),
+            BLACK,
+            Kind::Points(Marker::Cross),
+            unbounded.into_iter().map(|w| (w, top)).collect(),
+        ));
     }
     let mut named = std::collections::HashSet::new();
     // Drawn last, over the bifurcation marks where they start.

@@ -19,7 +19,8 @@ pub fn measure_text(m: Measure, cell: &MapCell) -> String {
         Measure::Stable => p.stable.map_or(String::new(), |x| x.to_string()),
         Measure::Stability => p.stability.map_or(String::new(), |s| s.as_str().to_string()),
         Measure::Regime => p.rattle.regime.as_str().to_string(),
-        _ => m.value(p).map_or(String::new(), |v| format!("{v:?}")),
+        // Not a number (an unbounded cell's measures): empty, as a measure it does not have.
+        _ => m.value(p).filter(|v| v.is_finite()).map_or(String::new(), |v| format!("{v:?}")),
     }
 }
 
@@ -30,7 +31,7 @@ pub fn measure_value(m: Measure, text: &str) -> Option<f64> {
         (Measure::Stable, t) => Some(f64::from(u8::from(t == "true"))),
         (Measure::Stability, t) => ["stable", "neutral", "unstable"].iter().position(|w| *w == t).map(|i| i as f64),
         (Measure::Regime, t) => {
-            ["no_impact", "single_sided", "double_sided"].iter().position(|w| *w == t).map(|i| i as f64)
+            ["no_impact", "single_sided", "double_sided", "unbounded"].iter().position(|w| *w == t).map(|i| i as f64)
         }
         (_, t) => t.parse().ok(),
     }
@@ -43,19 +44,21 @@ pub fn columns(measures: &[Measure]) -> String {
 
 /// A row's lines.
 pub fn row_text(row: &MapRow, measures: &[Measure]) -> String {
-    let mut out = String::new();
-    for cell in &row.cells {
-        out.push_str(&format!("{},{:?},{:?}", row.index, cell.x, row.y));
-        for &m in measures {
-            out.push(',');
-            out.push_str(&measure_text(m, cell));
-        }
+    row.cells.iter().map(|cell| cell_text(row.index, row.y, cell, measures)).collect()
+}
+
+/// The line of one cell of row `index` (at y), with its newline.
+pub fn cell_text(index: usize, y: f64, cell: &MapCell, measures: &[Measure]) -> String {
+    let mut out = format!("{index},{:?},{y:?}", cell.x);
+    for &m in measures {
         out.push(',');
-        if let Err(e) = &cell.steady {
-            out.push_str(&quoted(e));
-        }
-        out.push('\n');
+        out.push_str(&measure_text(m, cell));
     }
+    out.push(',');
+    if let Err(e) = &cell.steady {
+        out.push_str(&quoted(e));
+    }
+    out.push('\n');
     out
 }
 
@@ -105,13 +108,22 @@ pub struct JsonCells {
 
 impl JsonCells {
     /// The document's opening: `fields` as strings, `model` as its TOML read into JSON.
+    /// The document's format and the program that computed the cells (the `program` field)
+    /// come first.
     pub fn begin(fields: &[(String, String)], model: &str, out: &mut impl std::io::Write) -> anyhow::Result<JsonCells> {
         let mut head = serde_json::Map::new();
+        let mut program = String::new();
         for (k, v) in fields {
-            head.insert(k.clone(), v.clone().into());
+            if k == "program" {
+                program = v.clone();
+            } else {
+                head.insert(k.clone(), v.clone().into());
+            }
         }
         let model: toml::Value = toml::from_str(model)?;
         let mut text = String::from("{\n");
+        text.push_str(&format!("  \"format\": {},\n", serde_json::Value::from(super::header::FORMAT)));
+        text.push_str(&format!("  \"program\": {},\n", serde_json::Value::from(program)));
         text.push_str(&format!("  \"map\": {},\n", serde_json::Value::Object(head)));
         text.push_str(&format!("  \"model\": {},\n", serde_json::to_string(&model)?));
         text.push_str("  \"cells\": [");

@@ -7,7 +7,9 @@
 //! only on its row's computation and shards merge byte for byte.
 
 mod cells;
+mod check;
 mod header;
+mod spool;
 
 use super::args::{Format, MapArgs, MergeArgs, MethodArgs, OutputArgs, RowDirection};
 use super::progress::Progress;
@@ -19,8 +21,10 @@ use backlash::map::{self, Axis, MapSpec, Measure, Shard};
 use backlash::methods::{self, Settings};
 use backlash::response::Direction;
 use backlash::{Control, Error};
-use cells::{columns as columns_of, measure_value, row_text, JsonCells};
+use cells::{cell_text, columns as columns_of, measure_value, row_text, JsonCells};
+use check::CellCheck;
 use header::Header;
+use spool::Spool;
 use std::io::{BufRead, IsTerminal, Write};
 
 /// `KEY=FROM:TO:POINTS` (or `KEY:FROM:TO:POINTS`); `what` names the option.
@@ -156,7 +160,7 @@ fn data_output(target: &Option<Target>, output: &OutputArgs) -> Result<Option<De
 }
 
 pub fn run_map(a: MapArgs, control: &Control) -> Result<()> {
-    let target = super::figure_target(&a.plot)?;
+    let target = super::figure_target(&a.plot, &a.output)?;
     let preset = build_preset(&a.model)?;
     let settings = method_settings(&a.method)?;
     let method = methods::build(&settings)?;
@@ -192,22 +196,37 @@ pub fn run_map(a: MapArgs, control: &Control) -> Result<()> {
     let bar = (!on_terminal).then(|| Progress::start(control, "map"));
     let mut cells = out.as_mut().map(|out| Cells::begin(a.format, &header, &measures, out)).transpose()?;
     let (mut kept, mut failure) = (String::new(), None);
-    let done = map::rows(&preset.model, method.as_ref(), &spec, &rows, control, &mut |row| {
-        let text = row_text(&row, &measures);
-        if let (Some(out), Some(cells)) = (&mut out, &mut cells) {
-            if let Err(e) = cells.lines(&text, &measures, out) {
+    // Each row's cells go to a spool file as they are computed and from there to the output
+    // in order: a row of any length takes the same memory.
+    let begin = |index: usize| {
+        Spool::new(index, spec.y.value(index))
+            .map_err(|e| Error::Input(format!("map: no temporary file for a row can be made: {e}")))
+    };
+    let cell = |spool: &mut Spool, _: usize, c: map::MapCell| {
+        let line = cell_text(spool.index, spool.y, &c, &measures);
+        spool.push(&line).map_err(|e| Error::Input(format!("map: cannot write a row's temporary file: {e}")))
+    };
+    let reversed = direction == Direction::Down;
+    let done =
+        map::rows_streamed(&preset.model, method.as_ref(), &spec, &rows, control, &begin, &cell, &mut |_, _, spool| {
+            let written = spool.drain(reversed, &mut |text| {
+                if let (Some(out), Some(cells)) = (&mut out, &mut cells) {
+                    cells.lines(text, &measures, out)?;
+                }
+                if target.is_some() {
+                    kept.push_str(text);
+                }
+                Ok(())
+            });
+            if let Err(e) = written {
                 failure = Some(e);
                 return Err(Error::Cancelled);
             }
-            if out.closed() {
+            if out.as_ref().is_some_and(Destination::closed) {
                 return Err(Error::Cancelled);
             }
-        }
-        if target.is_some() {
-            kept.push_str(&text);
-        }
-        Ok(())
-    });
+            Ok(())
+        });
     if let Some(bar) = bar {
         bar.finish();
     }
@@ -307,31 +326,36 @@ fn open(path: &str) -> Result<impl Iterator<Item = std::io::Result<String>>> {
     Ok(std::io::BufReader::new(file).lines())
 }
 
-/// Reads a shard's header and checks that its lines are its rows, each whole, in order.
+/// Reads a shard's header and checks every cell line: its rows, each whole, in order, each
+/// cell at its place on the header's grid with every field what its column holds. The first
+/// bad line is named with its number and what is wrong.
 fn read_part(path: &str) -> Result<Part> {
     let mut lines = open(path)?;
-    let (header, columns) = Header::read(&mut lines, path)?;
+    let (header, columns, column_line) = Header::read(&mut lines, path)?;
     let (x, y) = (header.axis("x")?, header.axis("y")?);
     let rows = header.shard.rows(y.points).map_err(|e| anyhow::anyhow!("{path}: {e}"))?;
-    let expected = columns_of(&header.measures()?);
+    let measures = header.measures()?;
+    let expected = columns_of(&measures);
     if columns != expected {
-        bail!("{path}: the column line `{columns}` is not `{expected}` of its measures (the file is damaged)");
+        bail!("{path}: line {column_line}: the column line `{columns}` is not `{expected}` of its measures (the file is damaged)");
     }
-    let width = columns.split(',').count();
+    let check = CellCheck::new(&x, &y, &measures);
     let mut cells = 0usize;
     for (n, line) in lines.enumerate() {
+        let number = column_line + 1 + n;
         let line = line.with_context(|| format!("cannot read {path}"))?;
-        let at = n / x.points;
-        let row: Option<usize> = line.split(',').next().and_then(|r| r.parse().ok());
-        let expected = rows.get(at).copied();
-        if row.is_none() || row != expected || line.splitn(width, ',').count() != width {
-            let wanted = expected.map_or("no more rows".to_string(), |r| format!("row {r}"));
-            let shown: String = line.chars().take(60).collect();
-            let more = if shown.len() < line.len() { "..." } else { "" };
+        let Some(&row) = rows.get(n / x.points) else {
             bail!(
-                "{path}: the line `{shown}{more}` is not a cell of {wanted} of shard {} (the file is damaged)",
-                header.shard
+                "{path}: line {number}: `{}` is one line more than the {} cells of shard {} ({} rows of {}): a line repeated?",
+                check::shown(&line),
+                rows.len() * x.points,
+                header.shard,
+                rows.len(),
+                x.points
             );
+        };
+        if let Err(what) = check.check(&line, row, n % x.points) {
+            bail!("{path}: line {number}: {what} (the file is damaged)");
         }
         cells += 1;
     }
@@ -347,7 +371,7 @@ fn some_rows(rows: &[usize]) -> String {
 }
 
 pub fn run_merge(a: MergeArgs) -> Result<()> {
-    let target = super::figure_target(&a.plot)?;
+    let target = super::figure_target(&a.plot, &a.output)?;
     let parts: Vec<Part> = a.shards.iter().map(|p| read_part(p)).collect::<Result<_>>()?;
     let first = &parts[0];
     if target.is_some() {

@@ -390,6 +390,7 @@ impl Method for Ritz {
         let solution = self.solve(model, start, control)?;
         let s = series(&solution.grid, &solution.params);
         let mut state = steady_from_periodic_series(model, INFO.name, &s);
+        super::refuse_unbounded(model, &state, control)?;
         crate::periodic::check_steady(model, &mut state, &self.check, control)?;
         state.warm_start = Some(solution.params.as_slice().to_vec());
         state.details.insert("residual_j".into(), json!(solution.residual_j));
