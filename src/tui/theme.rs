@@ -186,6 +186,58 @@ pub fn initial_index(themes: &[Theme], requested: Option<&str>, no_color: bool) 
 mod tests {
     use super::*;
 
+    /// WCAG relative luminance of an sRGB colour.
+    fn luminance(c: Color) -> Option<f64> {
+        let Color::Rgb(r, g, b) = c else { return None };
+        let f = |v: u8| {
+            let c = v as f64 / 255.0;
+            if c <= 0.04045 {
+                c / 12.92
+            } else {
+                ((c + 0.055) / 1.055).powf(2.4)
+            }
+        };
+        Some(0.2126 * f(r) + 0.7152 * f(g) + 0.0722 * f(b))
+    }
+
+    fn contrast(a: Color, b: Color) -> Option<f64> {
+        let (la, lb) = (luminance(a)?, luminance(b)?);
+        Some((la.max(lb) + 0.05) / (la.min(lb) + 0.05))
+    }
+
+    /// Every truecolor theme: text at least 4.5:1 on its background (and the selected row's
+    /// accent on the selection), chart colours at least 3:1 (WCAG 2.1, 1.4.3 and 1.4.11).
+    #[test]
+    fn truecolor_themes_have_readable_contrast() {
+        let (themes, _) = load_all(None);
+        let mut checked = 0;
+        for t in themes.iter().filter(|t| matches!(t.background, Color::Rgb(..))) {
+            let text = [
+                ("foreground", t.foreground),
+                ("muted", t.muted),
+                ("accent", t.accent),
+                ("error", t.error),
+                ("warning", t.warning),
+                ("ok", t.ok),
+            ];
+            for (name, c) in text {
+                let ratio = contrast(c, t.background).unwrap();
+                assert!(ratio >= 4.5, "{}: text colour {name} {c:?} is {ratio:.2}:1 on the background", t.name);
+            }
+            let ratio = contrast(t.accent, t.selection).unwrap();
+            assert!(ratio >= 4.5, "{}: the accent is {ratio:.2}:1 on the selection", t.name);
+            let mut chart = vec![("up", t.up), ("down", t.down), ("unstable", t.unstable), ("cursor", t.cursor)];
+            chart.push(("band", t.band));
+            chart.extend(t.series.iter().map(|c| ("series", *c)));
+            for (name, c) in chart {
+                let ratio = contrast(c, t.background).unwrap();
+                assert!(ratio >= 3.0, "{}: chart colour {name} {c:?} is {ratio:.2}:1 on the background", t.name);
+            }
+            checked += 1;
+        }
+        assert!(checked >= 2, "dark and light are truecolor");
+    }
+
     #[test]
     fn built_ins_parse_and_mono_is_monochrome() {
         for (name, text) in BUILT_IN {
