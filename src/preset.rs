@@ -53,6 +53,33 @@ pub struct Preset {
     /// The method the preset was saved with, and its settings.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub method: Option<PresetMethod>,
+    /// Where the motion starts, (d0, v0) at t = 0: `[initial]` `d = 0.05`, `v = 0.0`. None is
+    /// rest.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub initial: Option<Initial>,
+}
+
+/// The initial state of a preset: the displacement d and velocity v = d' at t = 0.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Initial {
+    #[serde(default)]
+    pub d: f64,
+    #[serde(default)]
+    pub v: f64,
+}
+
+impl Initial {
+    pub fn state(self) -> crate::model::State {
+        [self.d, self.v]
+    }
+}
+
+impl Preset {
+    /// (d0, v0): the preset's initial state, rest where it has none.
+    pub fn initial_state(&self) -> crate::model::State {
+        self.initial.map_or([0.0, 0.0], Initial::state)
+    }
 }
 
 /// A method by name with its settings as `--opt KEY=VALUE` would give them:
@@ -170,6 +197,16 @@ pub fn parse(text: &str, origin: &str) -> Result<Preset> {
             line: method.settings.keys().find_map(|k| line_of(text, k)).or_else(|| line_of(text, "name")),
             source: Box::new(e),
         })?;
+    }
+    if let Some(Initial { d, v }) = preset.initial {
+        if !(d.is_finite() && v.is_finite()) {
+            let key = if d.is_finite() { "v" } else { "d" };
+            return Err(Error::Invalid {
+                origin: origin.to_string(),
+                line: line_of(text, key),
+                source: Box::new(Error::Input(format!("[initial] {key} must be a finite number"))),
+            });
+        }
     }
     let sweep = preset.sweep;
     if !(sweep.from.is_finite() && sweep.to.is_finite() && sweep.from > 0.0 && sweep.to > 0.0 && sweep.points >= 2) {
@@ -289,6 +326,22 @@ mod tests {
         let unknown = include_str!("../presets/table1_b1.toml").replace("damping =", "dampnig =");
         let e = parse(&unknown, "x.toml").unwrap_err().to_string();
         assert!(e.contains("x.toml") && e.contains("line") && e.contains("dampnig"), "{e}");
+    }
+
+    #[test]
+    fn the_initial_state_is_written_and_read_back() {
+        let mut p = built_in().remove(0);
+        assert_eq!(p.initial_state(), [0.0, 0.0], "none is rest");
+        p.initial = Some(Initial { d: 0.05, v: -0.25 });
+        let text = to_toml(&p).unwrap();
+        assert!(text.contains("[initial]") && text.contains("d = 0.05") && text.contains("v = -0.25"), "{text}");
+        let back = parse(&text, "mine.toml").unwrap();
+        assert_eq!(back.initial_state(), [0.05, -0.25]);
+        let bad = text.replace("d = 0.05", "d = nan");
+        let e = parse(&bad, "mine.toml").unwrap_err().to_string();
+        assert!(e.contains("mine.toml") && e.contains("[initial] d"), "{e}");
+        let unknown = text.replace("v = -0.25", "w = 1.0");
+        assert!(parse(&unknown, "mine.toml").unwrap_err().to_string().contains('w'));
     }
 
     #[test]

@@ -22,6 +22,8 @@ pub enum Action {
     Method,
     /// The next or previous method.
     CycleMethod,
+    /// Show or hide a method's curves in the compare view (F-key or Alt and its digit).
+    ToggleCurve,
     Compare,
     /// The Poincare view, the bifurcation diagram, the gear pair (each toggles with main).
     Poincare,
@@ -59,6 +61,8 @@ pub enum Action {
     Erase,
     /// Delete all the typed text.
     EraseAll,
+    /// The whole error or last message, wrapped.
+    Message,
 }
 
 /// How a binding recognises a key event.
@@ -72,6 +76,10 @@ pub enum Trigger {
     Char(char),
     /// Any digit 1-9.
     Digit,
+    /// Alt and a digit 1-9.
+    AltDigit,
+    /// A function key F1-F9.
+    Function,
     /// Ctrl and a letter.
     Ctrl(char),
     /// The key with any modifiers (BackTab comes with Shift).
@@ -87,6 +95,10 @@ impl Trigger {
             Trigger::Modified(code) => key.code == code && modified,
             Trigger::Char(c) => key.code == KeyCode::Char(c) && !ctrl_or_alt,
             Trigger::Digit => matches!(key.code, KeyCode::Char('1'..='9')) && !ctrl_or_alt,
+            Trigger::AltDigit => {
+                matches!(key.code, KeyCode::Char('1'..='9')) && key.modifiers.contains(KeyModifiers::ALT)
+            }
+            Trigger::Function => matches!(key.code, KeyCode::F(1..=9)),
             Trigger::Ctrl(c) => key.code == KeyCode::Char(c) && key.modifiers.contains(KeyModifiers::CONTROL),
             Trigger::Any(code) => key.code == code,
         }
@@ -177,6 +189,13 @@ pub const MAIN: &[Binding] = &[
         None,
     ),
     bind(
+        &[Function, AltDigit],
+        Action::ToggleCurve,
+        "F1-F5 Alt-1-5",
+        "compare view: show or hide a method's curves (a click on its legend entry too)",
+        None,
+    ),
+    bind(
         &[Char('f')],
         Action::Attractors,
         "f",
@@ -264,6 +283,7 @@ pub const MAIN: &[Binding] = &[
         "export what the view shows as CSV files, headed by what made them",
         Some(("e", "export")),
     ),
+    bind(&[Char('E')], Action::Message, "E", "the whole error or last message, wrapped", None),
     bind(&[Char('?')], Action::Help, "?", "help: every key", Some(("?", "help"))),
     bind(&[Char('q')], Action::Quit, "q", "quit", Some(("q", "quit"))),
     bind(
@@ -314,7 +334,7 @@ pub const MAP: &[Binding] = &[
         &[Plain(KeyCode::Enter)],
         Action::Accept,
         "⏎",
-        "the main view at the cursor's cell (ω and the map's parameter set to its values)",
+        "the main view at the cursor's cell: ω and the map's parameter set to its values, started on its orbit",
         Some(("⏎", "go there")),
     ),
     bind(&[Char('v'), Char('V')], Action::Measure, "v V", "the next or previous measure", Some(("v", "measure"))),
@@ -336,6 +356,7 @@ pub const MAP: &[Binding] = &[
     bind(&[Char('p')], Action::Presets, "p", "preset picker", None),
     bind(&[Char('t')], Action::Theme, "t", "next colour theme", None),
     bind(&[Char('e')], Action::Export, "e", "export the map as CSV: every measure of every cell", None),
+    bind(&[Char('E')], Action::Message, "E", "the whole error or last message, wrapped", None),
     bind(&[Char('?')], Action::Help, "?", "help: every key", Some(("?", "help"))),
     bind(&[Char('m')], Action::MapView, "m", "back to the main view", None),
     bind(
@@ -379,6 +400,7 @@ pub const PICKER: &[Binding] = &[
         "choose a preset",
         Some(("↑↓", "choose")),
     ),
+    bind(&[Plain(KeyCode::Home), Plain(KeyCode::End)], Action::Jump, "Home End", "the first or the last preset", None),
     bind(&[Plain(KeyCode::Enter)], Action::Accept, "⏎", "load the preset", Some(("⏎", "load"))),
     bind(
         &[Plain(KeyCode::Esc), Char('q'), Char('p')],
@@ -414,6 +436,18 @@ pub const CONFIRM: &[Binding] = &[
     bind(&[Ctrl('c')], Action::Quit, "Ctrl-C", "quit", None),
     bind(&[Char('y'), Plain(KeyCode::Enter)], Action::Accept, "y ⏎", "yes, overwrite", Some(("y", "overwrite"))),
     bind(&[Char('n'), Plain(KeyCode::Esc)], Action::Close, "n Esc", "no, keep the file", Some(("n", "keep it"))),
+];
+
+/// A message in full.
+pub const MESSAGE: &[Binding] = &[
+    bind(&[Ctrl('c')], Action::Quit, "Ctrl-C", "quit", None),
+    bind(
+        &[Plain(KeyCode::Esc), Char('q'), Char('E'), Plain(KeyCode::Enter)],
+        Action::Close,
+        "Esc q E ⏎",
+        "close",
+        Some(("esc", "close")),
+    ),
 ];
 
 /// Typing a value or a name.
@@ -465,7 +499,7 @@ mod tests {
 
     #[test]
     fn every_trigger_reaches_its_own_binding() {
-        for map in [MAIN, MAP, HELP, PICKER, ATTRACTORS, CONFIRM, INPUT] {
+        for map in [MAIN, MAP, HELP, PICKER, ATTRACTORS, CONFIRM, MESSAGE, INPUT] {
             for b in map {
                 for t in b.triggers {
                     let key = match *t {
@@ -473,6 +507,8 @@ mod tests {
                         Modified(code) => KeyEvent::new(code, KeyModifiers::SHIFT),
                         Char(c) => KeyEvent::new(KeyCode::Char(c), KeyModifiers::NONE),
                         Digit => KeyEvent::new(KeyCode::Char('3'), KeyModifiers::NONE),
+                        AltDigit => KeyEvent::new(KeyCode::Char('3'), KeyModifiers::ALT),
+                        Function => KeyEvent::new(KeyCode::F(3), KeyModifiers::NONE),
                         Ctrl(c) => KeyEvent::new(KeyCode::Char(c), KeyModifiers::CONTROL),
                         Any(code) => KeyEvent::new(code, KeyModifiers::SHIFT),
                     };

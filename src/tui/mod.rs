@@ -119,9 +119,10 @@ pub fn run_interactive(preset_name: Option<&str>, theme_name: Option<&str>, mous
         }
         event_loop(&mut terminal, &mut app, tx, rx)
     })();
-    if mouse {
-        let _ = execute!(std::io::stdout(), DisableMouseCapture);
-    }
+    // Every way out (q, Ctrl-C, a signal, an error) restores the same: the exit after a
+    // signal runs no destructor, so the cursor is shown here, not by the terminal's drop.
+    drop(terminal);
+    restore_terminal(&mut std::io::stdout(), mouse);
     ratatui::restore();
     match result {
         // Ended by a signal: the exit status says which, as for the commands.
@@ -129,6 +130,15 @@ pub fn run_interactive(preset_name: Option<&str>, theme_name: Option<&str>, mous
         Ok(None) => Ok(()),
         Err(e) => Err(e),
     }
+}
+
+/// Undoes what the view set up on the terminal: mouse capture (where it was on) and the
+/// hidden cursor (raw mode and the alternate screen are ratatui's `restore`).
+fn restore_terminal(out: &mut impl std::io::Write, mouse: bool) {
+    if mouse {
+        let _ = execute!(out, DisableMouseCapture);
+    }
+    let _ = execute!(out, ratatui::crossterm::cursor::Show);
 }
 
 /// The UI loop; Some(signal) when a signal ended it.

@@ -23,6 +23,7 @@ impl App {
             Some(Popup::Presets { .. }) => keymap::PICKER,
             Some(Popup::Attractors { .. }) => keymap::ATTRACTORS,
             Some(Popup::Overwrite { .. }) => keymap::CONFIRM,
+            Some(Popup::Message { .. }) => keymap::MESSAGE,
             Some(Popup::Input { .. } | Popup::SaveAs { .. } | Popup::Add { .. } | Popup::MapAxes { .. }) => {
                 keymap::INPUT
             }
@@ -80,7 +81,7 @@ impl App {
                 Some(Some((group, None))) => self.popup = Some(Popup::Add { group, text: String::new() }),
                 Some(_) => {
                     let current = crate::tui::sliders::text(&self.sliders[self.focus], &self.values());
-                    self.popup = Some(Popup::Input { text: current });
+                    self.popup = Some(Popup::Input { text: current, fresh: true });
                 }
                 None => {}
             },
@@ -93,6 +94,11 @@ impl App {
                 let n = self.settings.len();
                 self.select_method((self.method + if sign > 0 { 1 } else { n - 1 }) % n)
             }
+            Action::ToggleCurve => match key.code {
+                KeyCode::F(n) => self.toggle_curve(n as usize - 1),
+                KeyCode::Char(c) => self.toggle_curve((c as usize).saturating_sub('1' as usize)),
+                _ => {}
+            },
             Action::Compare => self.toggle_view(View::Compare),
             Action::Poincare => self.toggle_view(View::Poincare),
             Action::Bifurcation => self.toggle_view(View::Bifurcation),
@@ -127,6 +133,7 @@ impl App {
                 Err(e) => self.status.error = Some(crate::one_line(&e)),
             },
             Action::Help => self.open_help(),
+            Action::Message => self.open_message(),
             // Esc with no popup open: an error box closes, else a map under way behind the
             // view stops; nothing quits.
             Action::Close => {
@@ -219,8 +226,17 @@ impl App {
                 }
                 _ => {}
             },
+            Popup::Message { .. } => {
+                if let Some((Action::Close, _)) = action {
+                    self.popup = None;
+                }
+            }
             Popup::Presets { selected } => match action {
                 Some((Action::Close, _)) => self.popup = None,
+                Some((Action::Jump, trigger)) => {
+                    let last = self.picker.len().saturating_sub(1);
+                    self.popup = Some(Popup::Presets { selected: if keymap::forward(trigger) { last } else { 0 } })
+                }
                 Some((Action::Select, trigger)) => {
                     self.popup = Some(Popup::Presets { selected: choose(selected, trigger, self.picker.len()) })
                 }
@@ -279,16 +295,18 @@ impl App {
                 }
                 _ => {}
             },
-            Popup::Input { mut text }
+            Popup::Input { mut text, .. }
             | Popup::SaveAs { mut text }
             | Popup::Add { mut text, .. }
             | Popup::MapAxes { mut text } => {
                 let open = self.popup.clone();
+                // A pre-filled value is selected: the first edit replaces it whole.
+                let fresh = matches!(open, Some(Popup::Input { fresh: true, .. }));
                 let wrap = |text: String| match &open {
                     Some(Popup::SaveAs { .. }) => Popup::SaveAs { text },
                     Some(Popup::Add { group, .. }) => Popup::Add { group: *group, text },
                     Some(Popup::MapAxes { .. }) => Popup::MapAxes { text },
-                    _ => Popup::Input { text },
+                    _ => Popup::Input { text, fresh: false },
                 };
                 match action.map(|(a, _)| a) {
                     Some(Action::Close) => self.popup = None,
@@ -302,6 +320,9 @@ impl App {
                         }
                     }
                     Some(Action::Erase) => {
+                        if fresh {
+                            text.clear();
+                        }
                         text.pop();
                         self.popup = Some(wrap(text));
                     }
@@ -311,6 +332,9 @@ impl App {
                     _ => {
                         if let KeyCode::Char(c) = key.code {
                             if !c.is_control() && text.len() < 96 {
+                                if fresh {
+                                    text.clear();
+                                }
                                 text.push(c);
                                 self.popup = Some(wrap(text));
                             }

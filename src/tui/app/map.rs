@@ -183,9 +183,19 @@ impl App {
         self.edit_model(set);
         self.rebuild_sliders();
         self.view = View::Main;
+        // The cell's own orbit: its state at t = 0 is where the view starts, so the main view
+        // shows the orbit the map found there (not the one reached from rest).
+        let state = self.map_cell(map.cursor.0, map.cursor.1).and_then(|c| c.steady.as_ref().ok()).map(|p| p.state);
+        let from = match state {
+            Some(s) => {
+                self.initial = s;
+                format!(", from its orbit's state ({}, {})", format_number(s[0]), format_number(s[1]))
+            }
+            None => ", from the previous start (the cell has no orbit)".to_string(),
+        };
         let symbol = |key: &'static str| display_symbol(parameter(key).map_or(key, |p| p.symbol));
         self.message(format!(
-            "the cell {} = {}, {} = {} of the map",
+            "the cell {} = {}, {} = {} of the map{from}",
             symbol(xk),
             format_number(x),
             symbol(yk),

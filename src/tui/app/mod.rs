@@ -79,8 +79,14 @@ pub enum Popup {
     Presets {
         selected: usize,
     },
-    /// Typing a value for the focused slider.
+    /// Typing a value for the focused slider; `fresh` while the text is the value it was
+    /// opened with, selected: the first character typed replaces it.
     Input {
+        text: String,
+        fresh: bool,
+    },
+    /// A message or error in full, wrapped (`E`).
+    Message {
         text: String,
     },
     /// Typing a name to save the parameters as a preset.
@@ -152,10 +158,14 @@ pub struct App {
     quit: bool,
     user_presets: Option<PathBuf>,
     export_dir: PathBuf,
+    /// The last message or refusal the status line showed, for `E`.
+    last_notice: Option<String>,
     /// A mouse drag on a slider's bar, or on a chart's frequency axis.
     dragging: Option<mouse::Drag>,
     /// The parameter map, once its view was opened (for the loaded preset).
     map: Option<MapView>,
+    /// Methods (registry order) whose curves the compare view hides.
+    hidden_curves: Vec<bool>,
 }
 
 impl App {
@@ -184,7 +194,9 @@ impl App {
             user_presets: setup.user_presets,
             export_dir: setup.export_dir,
             dragging: None,
+            last_notice: None,
             map: None,
+            hidden_curves: vec![false; METHODS.len()],
         };
         app.load_preset(setup.preset);
         app.status.message = None;
@@ -268,6 +280,21 @@ impl App {
         self.quit
     }
 
+    /// Method i's curves are hidden in the compare view.
+    pub fn curve_hidden(&self, i: usize) -> bool {
+        self.hidden_curves.get(i).copied().unwrap_or(false)
+    }
+
+    /// Shows or hides method i's curves in the compare view.
+    pub fn toggle_curve(&mut self, i: usize) {
+        let Some(hidden) = self.hidden_curves.get_mut(i) else { return };
+        *hidden = !*hidden;
+        let word = if *hidden { "hidden" } else { "shown" };
+        let name = METHODS[i].name;
+        let tail = if self.view == View::Compare { "" } else { " (in the compare view, c)" };
+        self.message(format!("{name} curves {word}{tail}"));
+    }
+
     /// Replaces the sweep range (as its three sliders would).
     pub fn set_sweep(&mut self, sweep: SweepRange) {
         self.sweep = sweep;
@@ -280,7 +307,15 @@ impl App {
 
     /// A message for the status line.
     pub fn on_notice(&mut self, text: String) {
-        self.status.message = Some(text);
+        self.message(text);
+    }
+
+    /// `E`: the error shown, else the last message, in full.
+    pub fn open_message(&mut self) {
+        match self.status.error.clone().or_else(|| self.last_notice.clone()) {
+            Some(text) => self.popup = Some(Popup::Message { text }),
+            None => self.message("no message to show"),
+        }
     }
 
     /// Timings blanked, so frames do not depend on the machine's speed (snapshots).
@@ -300,7 +335,9 @@ impl App {
     }
 
     fn message(&mut self, text: impl Into<String>) {
-        self.status.message = Some(text.into());
+        let text = text.into();
+        self.last_notice = Some(text.clone());
+        self.status.message = Some(text);
     }
 
     pub fn select_method(&mut self, index: usize) {
@@ -326,7 +363,7 @@ impl App {
     pub fn load_preset(&mut self, preset: Preset) {
         self.model = preset.model.clone();
         self.sweep = preset.sweep;
-        self.initial = [0.0, 0.0];
+        self.initial = preset.initial_state();
         self.asymmetric = self.model.drive_clearance != self.model.back_clearance;
         let mut note = String::new();
         if let Some(saved) = &preset.method {
@@ -405,6 +442,7 @@ impl App {
             model: self.model.clone(),
             sweep: self.sweep,
             method: Some(preset::PresetMethod::of(&self.settings[self.method])),
+            initial: (self.initial != [0.0, 0.0]).then_some(preset::Initial { d: self.initial[0], v: self.initial[1] }),
         }
     }
 

@@ -47,6 +47,8 @@ impl App {
             MouseEventKind::Down(MouseButton::Left) => {
                 if let Some((_, method)) = screen.tabs.iter().find(|(area, _)| inside(*area, column, row)) {
                     self.select_method(*method);
+                } else if let Some((_, method)) = screen.legend.iter().find(|(area, _)| inside(*area, column, row)) {
+                    self.toggle_curve(*method);
                 } else if in_panel {
                     if let Some(i) = self.slider_at(screen, row) {
                         self.focus = i;

@@ -70,6 +70,8 @@ struct LaneState {
     request: Option<Request>,
     busy: bool,
     progress: Option<(usize, usize)>,
+    /// The request failed with this error: final, until the request changes.
+    failed: Option<String>,
 }
 
 /// Every result held, and each lane's state.
@@ -286,6 +288,7 @@ impl App {
             let results = &mut self.results;
             let state = &mut results.lanes[i];
             state.request = want;
+            state.failed = None;
             if need.is_none() && !state.busy {
                 continue;
             }
@@ -396,6 +399,7 @@ impl App {
                 r.lanes[i].progress = Some((done, total));
             }
             Payload::Failed(e) => {
+                self.results.lanes[i].failed = Some(e.clone());
                 self.status.error = Some(e);
                 self.status.error_lane = Some(msg.lane);
                 self.results.lanes[i].busy = false;
@@ -474,9 +478,18 @@ impl App {
         self.results.compares.get(&self.compare_key()).is_some()
     }
 
-    /// What the readout shows is for the current inputs.
+    /// The main point at the current inputs failed: its error, final until they change.
+    pub fn point_failure(&self) -> Option<&str> {
+        let lane = &self.results.lanes[Lane::Point.index()];
+        let current = lane.request.as_ref() == Some(&Request::Main(self.point_key()));
+        lane.failed.as_deref().filter(|_| current && self.view != View::Compare)
+    }
+
+    /// What the readout shows is for the current inputs (a failure there included).
     pub fn shown_is_current(&self) -> bool {
-        self.main_is_current() || (self.view == View::Compare && self.comparison_is_current())
+        self.main_is_current()
+            || (self.view == View::Compare && self.comparison_is_current())
+            || self.point_failure().is_some()
     }
 
     /// The steady state the readout tells: the main result's, or in the compare view the
@@ -496,6 +509,9 @@ impl App {
                 return Some(Ok(&main.steady));
             }
             return self.comparison().and_then(|rows| row(rows, name));
+        }
+        if let Some(e) = self.point_failure() {
+            return Some(Err(e));
         }
         self.main_result().map(|m| Ok(&m.steady))
     }

@@ -88,7 +88,8 @@ fn table_row(app: &App, c: &Comparison) -> Row {
 }
 
 /// Each method's line sample and bar fill, with its name (short names when the full ones
-/// need more than one line); `n/a` where the method does not apply.
+/// need more than one line); `n/a` where the method has neither a point nor a curve, `off`
+/// where its curves are hidden.
 fn legend(app: &App, rows: &[Comparison], room: usize) -> Vec<ratatui::text::Line<'static>> {
     let theme = app.theme();
     let items = |short: bool| -> Vec<LegendItem> {
@@ -96,10 +97,19 @@ fn legend(app: &App, rows: &[Comparison], room: usize) -> Vec<ratatui::text::Lin
             .enumerate()
             .map(|(i, c)| {
                 let name = names(c).pop().filter(|_| short).unwrap_or_else(|| c.method.clone());
+                let curve = app.curve_entry(i).map(|e| e.result.response.is_ok());
+                let name = if app.curve_hidden(i) {
+                    format!("{name} off")
+                } else if c.steady.is_err() && curve != Some(true) {
+                    format!("{name} n/a")
+                } else {
+                    name
+                };
+                let color = if app.curve_hidden(i) { theme.muted } else { theme.series_color(i) };
                 LegendItem {
                     sample: format!("{}{}", Mark::Line(method_stroke(i)).sample(), method_fill(i)),
-                    color: theme.series_color(i),
-                    name: if c.steady.is_err() { format!("{name} n/a") } else { name },
+                    color,
+                    name,
                 }
             })
             .collect()
@@ -110,6 +120,33 @@ fn legend(app: &App, rows: &[Comparison], room: usize) -> Vec<ratatui::text::Lin
     } else {
         legend_lines(&items(true), room, theme)
     }
+}
+
+/// Where each legend entry of `lines` (drawn from `area`'s top left) lies, for the mouse:
+/// an entry is its sample span and its name span, entries apart by a two-space span.
+fn legend_hits(lines: &[ratatui::text::Line], area: Rect) -> Vec<(Rect, usize)> {
+    let mut out = Vec::new();
+    let mut item = 0;
+    for (row, line) in lines.iter().enumerate() {
+        let mut x = area.x;
+        let mut start = None;
+        for span in &line.spans {
+            let w = super::text::width(&span.content) as u16;
+            if span.content == "  " {
+                x += w;
+                continue;
+            }
+            match start.take() {
+                None => start = Some(x),
+                Some(s) => {
+                    out.push((Rect { x: s, y: area.y + row as u16, width: x + w - s, height: 1 }, item));
+                    item += 1;
+                }
+            }
+            x += w;
+        }
+    }
+    out
 }
 
 pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
@@ -131,6 +168,7 @@ pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
     for (i, line) in legend.iter().enumerate() {
         frame.buffer_mut().set_line(legend_area.x, legend_area.y + i as u16, line, legend_area.width);
     }
+    screen.legend = legend_hits(&legend, legend_area);
     let halves = [Constraint::Percentage(55), Constraint::Percentage(45)];
     if charts.height >= 16 {
         // Orbits and harmonics at w above, the responses over the range below.
@@ -163,9 +201,11 @@ pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
 fn draw_orbits(frame: &mut Frame, app: &App, screen: &mut Screen, rows: &[Comparison], area: Rect) {
     let period = app.model().period();
     let theme = app.theme();
-    let series: Vec<Series> = rows
-        .iter()
-        .enumerate()
+    // The exact orbit last, over the others.
+    let order = (1..rows.len()).chain((!rows.is_empty()).then_some(0));
+    let series: Vec<Series> = order
+        .map(|i| (i, &rows[i]))
+        .filter(|(i, _)| !app.curve_hidden(*i))
         .filter_map(|(i, c)| {
             let s = c.steady.as_ref().ok()?;
             let pts: Vec<(f64, f64)> = s
@@ -176,7 +216,8 @@ fn draw_orbits(frame: &mut Frame, app: &App, screen: &mut Screen, rows: &[Compar
                 .map(|(k, z)| (k as f64 * s.orbit.dt, z[0]))
                 .take_while(|(t, _)| *t <= 2.0 * period)
                 .collect();
-            Some(Series::new(c.method.clone(), theme.series_color(i), Mark::Line(method_stroke(i)), pts))
+            let line = Series::new(c.method.clone(), theme.series_color(i), Mark::Line(method_stroke(i)), pts);
+            Some(if i == 0 { line.on_top() } else { line })
         })
         .collect();
     let (x, y) = extent(series.iter().flat_map(|s| s.points.iter().copied()));
@@ -184,8 +225,8 @@ fn draw_orbits(frame: &mut Frame, app: &App, screen: &mut Screen, rows: &[Compar
     let title = vec!["Steady orbits d(t)".to_string(), updating.into(), "two periods".to_string()];
     let mut plot = Plot::new("compare", title)
         .short("Orbits")
-        .x(Axis::fit(x.0, x.1).title("t"))
-        .y(Axis::fit(y.0, y.1))
+        .x(Axis::fit(x.0, x.1).title("t [s]"))
+        .y(Axis::fit(y.0, y.1).title("d"))
         .legend(Vec::new());
     plot.series = series;
     draw_plot(frame, app, screen, plot, area);

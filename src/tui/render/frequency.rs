@@ -90,13 +90,30 @@ pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
     let pick = |c: Curve| -> Vec<&SweepPoint> { points.iter().filter(|p| p.curve == c).collect() };
     let line = |pts: &[&SweepPoint]| curve_points(pts);
     let mut series: Vec<Series> = Vec::new();
+    // A sweep's unstable rows (by the exact flow's multipliers) are no part of its line: dots
+    // in the unstable colour, as the branch's unstable parts are.
+    let unstable = |p: &&SweepPoint| p.is_orbit_or_unchecked() && p.stable == Some(false);
+    let mut unstable_rows: Vec<(f64, f64)> = Vec::new();
     for (curve, name, color, stroke) in
         [(Curve::UP, "up", theme.up, Stroke::Solid), (Curve::DOWN, "down", theme.down, Stroke::Dashed)]
     {
         let pts = pick(curve);
         if !pts.is_empty() {
-            series.push(Series::new(name, color, Mark::Line(stroke), line(&pts)));
+            let stable: Vec<&SweepPoint> = pts.iter().copied().filter(|p| !unstable(p)).collect();
+            let mut xy = line(&pts);
+            for (p, at) in pts.iter().zip(xy.iter_mut()) {
+                if unstable(p) {
+                    unstable_rows.push(*at);
+                    *at = (f64::NAN, f64::NAN);
+                }
+            }
+            if !stable.is_empty() {
+                series.push(Series::new(name, color, Mark::Line(stroke), xy));
+            }
         }
+    }
+    if !unstable_rows.is_empty() {
+        series.push(Series::new("unstable", theme.unstable, Mark::Dots, unstable_rows));
     }
     series.extend(branch_series(app, &pick(Curve::Branch)));
     for (curve, name, color, mark) in [
@@ -141,7 +158,7 @@ pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
     let mut plot = Plot::new("frequency", vec!["Frequency response".to_string(), progress, fold_note])
         .short("A(ω)")
         .x(Axis::fit(x.0, x.1).title("ω [rad/s]"))
-        .y(Axis::fit(0.0f64.min(y.0), y.1));
+        .y(Axis::fit(0.0f64.min(y.0), y.1).title("A"));
     plot.series = series;
     draw_plot(frame, app, screen, plot, area);
 }

@@ -17,7 +17,7 @@ pub mod plot;
 mod poincare;
 mod popups;
 pub mod readout;
-mod responses;
+pub mod responses;
 mod spectrum;
 mod status;
 pub mod table;
@@ -56,6 +56,8 @@ pub struct Screen {
     pub tabs: Vec<(Rect, usize)>,
     /// Where the readout's lines were drawn.
     pub readout: Rect,
+    /// Where the compare view's legend entries were drawn, with their method.
+    pub legend: Vec<(Rect, usize)>,
 }
 
 pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen) {
@@ -64,6 +66,7 @@ pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen) {
     frame.buffer_mut().set_style(area, theme.base());
     screen.plots.clear();
     screen.tabs.clear();
+    screen.legend.clear();
     if screen.held_epoch != app.scale_epoch() || !app.hold_scale() {
         screen.held.clear();
         screen.held_epoch = app.scale_epoch();

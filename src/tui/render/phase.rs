@@ -18,7 +18,8 @@ pub fn walls<'a>(app: &App, x: (f64, f64), y: (f64, f64)) -> Option<Series<'a>> 
         }
     }
     let theme = app.theme();
-    (!walls.is_empty()).then(|| Series::new("|d| = b", theme.band, Mark::Line(Stroke::Dotted), walls))
+    let name = if app.model().transmission_error.is_empty() { "|d| = b" } else { "|u| = b" };
+    (!walls.is_empty()).then(|| Series::new(name, theme.band, Mark::Line(Stroke::Dotted), walls))
 }
 
 pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
@@ -26,8 +27,23 @@ pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
         return placeholder(frame, app, area, "Phase plane", "computing…");
     };
     let theme = app.theme();
-    let orbit: Vec<(f64, f64)> = main.steady.orbit.states.iter().map(|s| (s[0], s[1])).collect();
-    let poincare: Vec<(f64, f64)> = main.poincare.iter().map(|s| (s[0], s[1])).collect();
+    // With a transmission error contact is at u = d - e(t) = b+ or -b-: the plane of
+    // (u, u') has the fixed walls (Kahraman and Singh's coordinates).
+    let model = app.model();
+    let te = !model.transmission_error.is_empty();
+    let relative = |t: f64, s: &backlash::State| -> (f64, f64) {
+        if te {
+            let e = model.transmission_error_at(t);
+            (s[0] - e[0], s[1] - e[1])
+        } else {
+            (s[0], s[1])
+        }
+    };
+    let dt = main.steady.orbit.dt;
+    let orbit: Vec<(f64, f64)> =
+        main.steady.orbit.states.iter().enumerate().map(|(k, s)| relative(k as f64 * dt, s)).collect();
+    // Poincaré points are at whole excitation periods, where e(t) = e(0).
+    let poincare: Vec<(f64, f64)> = main.poincare.iter().map(|s| relative(0.0, s)).collect();
     let (x, y) = extent(orbit.iter().chain(&poincare).copied());
     let period = match main.steady.period {
         Some(p) => format!("period {p}"),
@@ -44,11 +60,16 @@ pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
     let updating = if app.main_is_current() { "" } else { "updating…" };
     let mut plot = Plot::new(
         "phase",
-        vec!["Phase plane d, d'".to_string(), period, format!("{stability}{flow}"), updating.to_string()],
+        vec![
+            if te { "Phase plane u = d - e, u'" } else { "Phase plane d, d'" }.to_string(),
+            period,
+            format!("{stability}{flow}"),
+            updating.to_string(),
+        ],
     )
     .short("Phase plane")
-    .x(Axis::fit(x.0, x.1).title("d"))
-    .y(Axis::fit(y.0, y.1));
+    .x(Axis::fit(x.0, x.1).title(if te { "u = d - e" } else { "d" }))
+    .y(Axis::fit(y.0, y.1).title(if te { "u'" } else { "d'" }));
     if let Some(w) = walls(app, x, y) {
         plot = plot.series(w);
     }

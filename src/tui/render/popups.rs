@@ -110,7 +110,15 @@ pub fn draw(frame: &mut Frame, app: &App, area: Rect) {
             ];
             frame.render_widget(Paragraph::new(text).block(panel(app, &["Overwrite?"], rect.width)), rect);
         }
-        Some(Popup::Input { text })
+        Some(Popup::Message { text }) => {
+            let width = 74.min(area.width);
+            let lines = wrap(text, width.saturating_sub(2) as usize, area.height.saturating_sub(4) as usize);
+            let rect = centered(area, width, lines.len() as u16 + 2);
+            frame.render_widget(Clear, rect);
+            let body: Vec<Line> = lines.into_iter().map(Line::from).collect();
+            frame.render_widget(Paragraph::new(body).block(panel(app, &["Message", "esc closes"], width)), rect);
+        }
+        Some(Popup::Input { text, .. })
         | Some(Popup::SaveAs { text })
         | Some(Popup::Add { text, .. })
         | Some(Popup::MapAxes { text }) => {
@@ -145,7 +153,13 @@ pub fn draw(frame: &mut Frame, app: &App, area: Rect) {
             } else {
                 text.clone()
             };
-            let mut lines = vec![Line::from(format!("{shown}▏"))];
+            // A pre-filled value is selected (typing replaces it).
+            let fresh = matches!(app.popup(), Some(Popup::Input { fresh: true, .. }));
+            let mut lines = vec![if fresh {
+                Line::from(vec![Span::styled(shown, theme.selected()), Span::raw("▏")])
+            } else {
+                Line::from(format!("{shown}▏"))
+            }];
             if let Some(hint) = hint {
                 lines.push(Line::from(Span::styled(ellipsize(&hint, 58), theme.fg(theme.muted))));
             }

@@ -229,8 +229,10 @@ pub fn lines(app: &App, room: usize) -> Vec<String> {
         for item in &group {
             let left = if line.is_empty() { room } else { room.saturating_sub(width(&line) + 2) };
             let mut text = entry(item, left.max(1));
-            // Words that only fit a line of their own go on one.
-            if !line.is_empty() && (width(&text) > left || text.ends_with('…')) {
+            // Words that only fit a line of their own go on one, and so does a number that
+            // would lose digits in the room left (0.71875 is never shown as 1).
+            let shortened = matches!(item.value, Value::Number(_)) && text != entry(item, room);
+            if !line.is_empty() && (width(&text) > left || text.ends_with('…') || shortened) {
                 out.push(std::mem::take(&mut line).trim_end().to_string());
                 text = entry(item, room);
             }

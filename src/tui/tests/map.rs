@@ -500,3 +500,45 @@ fn the_footer_names_the_map_keys() {
         assert!(footer.contains(hint), "{footer}");
     }
 }
+
+/// ⏎ puts the main view on the cell's own orbit: the cell's state becomes the start, so the
+/// steady state the view finds there is the map's (not the one reached from rest), and the
+/// map keeps its axes.
+#[test]
+fn enter_starts_on_the_cells_own_orbit() {
+    use backlash::rattle::Regime;
+    let mut a = computed("free_play-map");
+    let spec = a.map_view().unwrap().spec.clone();
+    // The largest double-sided orbit of the map: where other orbits coexist near resonance.
+    let mut best: Option<(usize, usize, backlash::response::SweepPoint)> = None;
+    for row in 0..spec.y.points {
+        for column in 0..spec.x.points {
+            let Some(Ok(p)) = a.map_cell(column, row).map(|c| c.steady.clone()) else { continue };
+            if p.rattle.regime == Regime::DoubleSided && best.as_ref().is_none_or(|b| p.amplitude > b.2.amplitude) {
+                best = Some((column, row, p));
+            }
+        }
+    }
+    let (column, row, cell) = best.expect("a double-sided cell");
+    for _ in 0..100 {
+        press(&mut a, KeyCode::Left);
+        press(&mut a, KeyCode::Down);
+    }
+    for _ in 0..column {
+        press(&mut a, KeyCode::Right);
+    }
+    for _ in 0..row {
+        press(&mut a, KeyCode::Up);
+    }
+    assert_eq!(a.map_view().unwrap().cursor, (column, row));
+    press(&mut a, KeyCode::Enter);
+    assert_eq!(a.view(), View::Main);
+    assert_eq!((a.model().omega, a.model().mean_force), (spec.x.values()[column], spec.y.values()[row]));
+    assert_eq!(a.initial(), cell.state, "the cell's state is the start");
+    settle(&mut a);
+    let steady = a.shown_steady().unwrap().unwrap();
+    let off = (steady.amplitude - cell.amplitude).abs() / cell.amplitude;
+    assert!(off < 0.02, "the view's orbit A {} is not the cell's {}", steady.amplitude, cell.amplitude);
+    press(&mut a, KeyCode::Char('m'));
+    assert_eq!(a.map_view().unwrap().spec, spec, "the map's axes stay");
+}

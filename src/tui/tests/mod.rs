@@ -2,7 +2,9 @@
 //! (from stored results, no solver) are in `views`, what the view prints is checked against
 //! the results in `truth`.
 
+mod editing;
 mod instrument;
+mod layers;
 mod map;
 mod truth;
 mod views;

@@ -376,3 +376,30 @@ fn attractor_table_numbers_are_true() {
         }
     }
 }
+
+/// A readout number never loses digits for want of room on its line: at every width it reads
+/// as it does with the whole line to itself (0.71875 is `0.7188`, never `1`); it moves to a
+/// line of its own instead.
+#[test]
+fn readout_numbers_keep_their_digits_at_every_width() {
+    use super::super::render::readout::{groups, lines, Value};
+    use super::super::render::text::width;
+    // free_play's chaotic set has imp+ 0.875 and imp- 0.71875.
+    for name in ["free_play-poincare", "b01-exact", "b01-ritz", "b01-hbm", "clutch-gear", "b01-compare-0.85"] {
+        let a = computed(name);
+        for room in 24..=200 {
+            let text = lines(&a, room);
+            for item in groups(&a).into_iter().flatten().filter(|i| !i.label.is_empty()) {
+                let Value::Number(x) = item.value else { continue };
+                let label = format!("{} ", item.label);
+                let found = text.iter().find_map(|row| {
+                    let at = row.match_indices(&label).find(|(i, _)| *i == 0 || row[..*i].ends_with(' '))?.0;
+                    row[at + label.len()..].split_whitespace().next().map(str::to_string)
+                });
+                let Some(token) = found else { continue };
+                let whole = super::super::render::number::fit(x, 8.min(room.saturating_sub(width(&label)))).unwrap();
+                assert_eq!(token, whole, "{name} at {room}: {} {x}", item.label);
+            }
+        }
+    }
+}

@@ -67,11 +67,20 @@ pub struct Series<'a> {
     pub color: Color,
     pub mark: Mark,
     pub points: Cow<'a, [(f64, f64)]>,
+    /// Drawn in a layer of its own over what came before: its cells show it alone (a
+    /// reference curve other lines must not recolour or merge into).
+    pub on_top: bool,
 }
 
 impl<'a> Series<'a> {
     pub fn new(name: impl Into<String>, color: Color, mark: Mark, points: impl Into<Cow<'a, [(f64, f64)]>>) -> Self {
-        Series { name: name.into(), color, mark, points: points.into() }
+        Series { name: name.into(), color, mark, points: points.into(), on_top: false }
+    }
+
+    /// The series in a layer of its own, over the series before it.
+    pub fn on_top(mut self) -> Self {
+        self.on_top = true;
+        self
     }
 }
 
@@ -335,7 +344,13 @@ impl<'a> Plot<'a> {
         let data = Rect { x: area.x + label_width + 1, y: area.y, width: cols, height: rows };
         let mut raster = Raster::new(cols, rows, xb, yb);
         for s in &self.series {
-            draw_series(&mut raster, s);
+            if s.on_top {
+                let mut layer = Raster::new(cols, rows, xb, yb);
+                draw_series(&mut layer, s);
+                raster.overlay(&layer);
+            } else {
+                draw_series(&mut raster, s);
+            }
         }
         for row in 0..rows {
             for col in 0..cols {
@@ -362,12 +377,27 @@ impl<'a> Plot<'a> {
             buf.set_string(area.x + label_width - w, row, &t.label, labels);
         }
         let mut last_end = area.x;
+        let mut first_start = None;
         for t in &xticks {
             let col = room_cell(cols, true, xb, t.value);
             buf[(data.x + col as u16, axis_y)].set_char('┬').set_style(axis);
             let start = (data.x as i64 + col - (width(&t.label) as i64 - 1) / 2) as u16;
             buf.set_string(start, axis_y + 1, &t.label, labels);
+            first_start.get_or_insert(start);
             last_end = start + width(&t.label) as u16;
+        }
+        // The y quantity at the bottom left, under its labels, where the x labels leave room.
+        let y_title = format!("↑{}", self.y.title);
+        let y_width = width(&y_title) as u16;
+        if !self.y.title.is_empty() && area.x + y_width < first_start.unwrap_or(area.right()) {
+            buf.set_string(area.x, axis_y + 1, &y_title, labels);
+        }
+        // A rule (the cursor) also marks its column on the x axis, where no curve hides it.
+        for s in self.series.iter().filter(|s| matches!(s.mark, Mark::Rule(_))) {
+            for &(x, _) in s.points.iter().filter(|p| p.0 >= xb[0] && p.0 <= xb[1]) {
+                let col = raster.x.cell(x, DOTS_X).clamp(0, cols as i64 - 1) as u16;
+                buf[(data.x + col, axis_y)].set_char('▲').set_style(theme.fg(s.color));
+            }
         }
         let title = width(&self.x.title) as u16;
         if title > 0 && last_end + 2 + title <= area.right() {

@@ -134,6 +134,15 @@ impl Raster {
         }
     }
 
+    /// The cells `layer` inked replace these cells.
+    pub fn overlay(&mut self, layer: &Raster) {
+        for (mine, theirs) in self.ink.iter_mut().zip(&layer.ink) {
+            if *theirs != Ink::Empty {
+                *mine = *theirs;
+            }
+        }
+    }
+
     /// The dot of a data point (possibly far outside), or None for a non-finite one.
     pub fn dot_of(&self, (x, y): (f64, f64)) -> Option<(f64, f64)> {
         let p = (self.x.dot(x), self.y.dot(y));

@@ -1,0 +1,94 @@
+//! Typing and reading: a pre-filled field is replaced by the first character typed, the
+//! preset picker's Home and End, the whole message on `E`, a final failure shown as final,
+//! and the terminal restored on every way out.
+
+use super::super::app::{App, Popup};
+use super::super::jobs::{Lane, Msg, Payload};
+use super::{app, focus_on, frame, press};
+use ratatui::crossterm::event::KeyCode;
+use std::time::Duration;
+
+#[test]
+fn the_first_character_typed_replaces_a_pre_filled_value() {
+    let mut a = app("table1_b01");
+    focus_on(&mut a, "C");
+    press(&mut a, KeyCode::Enter);
+    assert!(matches!(a.popup(), Some(Popup::Input { fresh: true, .. })));
+    for c in "0.09".chars() {
+        press(&mut a, KeyCode::Char(c));
+    }
+    press(&mut a, KeyCode::Enter);
+    assert_eq!(a.model().damping, 0.09, "{:?}", a.status().message);
+    // Once typed into, the text is edited, not replaced.
+    press(&mut a, KeyCode::Enter);
+    press(&mut a, KeyCode::Backspace);
+    assert!(matches!(a.popup(), Some(Popup::Input { text, .. }) if text.is_empty()), "⌫ clears the selection");
+    for c in "0.1".chars() {
+        press(&mut a, KeyCode::Char(c));
+    }
+    press(&mut a, KeyCode::Char('2'));
+    press(&mut a, KeyCode::Enter);
+    assert_eq!(a.model().damping, 0.12);
+}
+
+#[test]
+fn home_and_end_in_the_preset_picker() {
+    let mut a = app("table1_b01");
+    press(&mut a, KeyCode::Char('p'));
+    let last = a.picker().len() - 1;
+    press(&mut a, KeyCode::End);
+    assert_eq!(a.popup(), Some(&Popup::Presets { selected: last }));
+    press(&mut a, KeyCode::Home);
+    assert_eq!(a.popup(), Some(&Popup::Presets { selected: 0 }));
+}
+
+#[test]
+fn e_shows_the_whole_message_wrapped() {
+    let mut a = app("table1_b01");
+    let long = "the stage at u = 0.3 has a stiffness of 4 where only values from 0 to 2 are \
+                allowed beyond the back clearance and any stage must begin outside the clearance";
+    a.on_notice(long.into());
+    press(&mut a, KeyCode::Down); // the status line moves on; the message is kept for E
+    press(&mut a, KeyCode::Char('E'));
+    assert!(matches!(a.popup(), Some(Popup::Message { .. })));
+    for (w, h) in [(60, 20), (80, 24), (120, 40)] {
+        let text = frame(&a, w, h);
+        let words: Vec<&str> = text.split(['│', ' ', '\n']).filter(|t| !t.is_empty()).collect();
+        for word in long.split(' ') {
+            assert!(words.contains(&word), "{w}x{h}: `{word}` not shown\n{text}");
+        }
+    }
+    press(&mut a, KeyCode::Esc);
+    assert!(a.popup().is_none());
+}
+
+fn fail_point(a: &mut App, text: &str) {
+    let jobs = a.jobs();
+    let ticket = jobs.iter().find(|j| j.lane == Lane::Point).unwrap().ticket;
+    a.on_message(Msg { lane: Lane::Point, ticket, payload: Payload::Failed(text.into()), elapsed: Duration::ZERO });
+}
+
+/// A failure for the current inputs is final: the readout shows it, not `updating…`.
+#[test]
+fn a_final_failure_is_not_updating() {
+    let mut a = app("table1_b01");
+    fail_point(&mut a, "perturbation: no solution at C = 0.3");
+    assert!(a.shown_is_current());
+    let text = frame(&a, 120, 40);
+    let readout = text.lines().find(|l| l.contains("Readout")).unwrap();
+    assert!(!readout.contains("updating"), "{readout}");
+    assert!(text.contains("perturbation: no solution"), "{text}");
+    // New inputs: updating again until their answer.
+    focus_on(&mut a, "ω");
+    press(&mut a, KeyCode::Right);
+    assert!(!a.shown_is_current());
+}
+
+#[test]
+fn the_cursor_is_shown_again_on_the_way_out() {
+    let mut out = Vec::new();
+    super::super::restore_terminal(&mut out, true);
+    let text = String::from_utf8_lossy(&out);
+    assert!(text.contains("\u{1b}[?25h"), "cursor shown: {text:?}");
+    assert!(text.contains("\u{1b}[?1000l"), "mouse capture off: {text:?}");
+}
