@@ -14,6 +14,7 @@ use super::{placeholder, Screen};
 use backlash::map::{MapRow, Measure};
 use backlash::model::parameter;
 use backlash::solution::Stability;
+use backlash::solution::Verdict;
 use ratatui::buffer::Buffer;
 use ratatui::layout::{Constraint, Layout, Rect};
 use ratatui::style::{Modifier, Style};
@@ -44,8 +45,18 @@ pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
     };
     let method = backlash::METHODS[app.method()].title;
     let head = format!("{TITLE} · {} over ω and {}", view.measure.name(), symbol(y.key));
+    let range = measure_range(view.measure, rows);
+    let style = heat::style(theme);
+    let non_orbits = rows
+        .iter()
+        .flat_map(|r| &r.cells)
+        .filter(|c| c.steady.as_ref().is_ok_and(|p| p.verdict() == Some(Verdict::None)))
+        .count();
+    // The key wraps to further lines where one does not hold it (no item is lost).
+    let key = key_lines(view.measure, range, theme, style, non_orbits, area.width as usize);
+    let key_rows = key.len().clamp(1, 3) as u16;
     let [plot_area, key_area, cursor_area] =
-        Layout::vertical([Constraint::Min(6), Constraint::Length(1), Constraint::Length(1)]).areas(area);
+        Layout::vertical([Constraint::Min(6), Constraint::Length(key_rows), Constraint::Length(1)]).areas(area);
     let plot = Plot::new("map", vec![head, progress, method.to_string()])
         .short(format!("Map · {}", view.measure.name()))
         .x(Axis::fixed([x.from, x.to]).title(symbol(x.key)))
@@ -54,15 +65,14 @@ pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
     let Some(drawn) = plot.render(frame.buffer_mut(), plot_area, theme) else {
         return placeholder(frame, app, area, TITLE, "the window is too small for the map");
     };
-    let range = measure_range(view.measure, rows);
     let grid = Grid::new(view, rows, range);
-    let style = heat::style(theme);
     let buf = frame.buffer_mut();
     grid.fill(buf, &drawn, theme, style);
     grid.mark(buf, &drawn, app, theme);
     screen.plots.push(drawn);
-    let key = key_line(view.measure, range, theme, style, key_area.width as usize);
-    frame.buffer_mut().set_line(key_area.x, key_area.y, &key, key_area.width);
+    for (i, line) in key.iter().take(key_area.height as usize).enumerate() {
+        frame.buffer_mut().set_line(key_area.x, key_area.y + i as u16, line, key_area.width);
+    }
     let info = cursor_line(app, view, cursor_area.width as usize);
     frame.buffer_mut().set_string(cursor_area.x, cursor_area.y, info, theme.fg(theme.foreground));
 }
@@ -217,6 +227,17 @@ impl<'a> Grid<'a> {
                 buf[at].set_char('+').set_style(mono(theme.fg(theme.foreground).bg(theme.background)));
             }
         }
+        // Cells no exact orbit is near: their own mark over the paint.
+        for (row, r) in self.rows.iter().enumerate() {
+            let Some(r) = r else { continue };
+            for (column, cell) in r.cells.iter().enumerate() {
+                if cell.steady.as_ref().is_ok_and(|p| p.verdict() == Some(Verdict::None)) {
+                    if let Some(at) = self.screen_cell(frame, column, row).filter(|at| Some(*at) != cursor) {
+                        buf[at].set_char('✗').set_style(theme.fg(theme.unstable));
+                    }
+                }
+            }
+        }
         if let Some(at) = cursor {
             let style = Style::default().fg(theme.cursor).bg(theme.background).add_modifier(Modifier::BOLD);
             buf[at].set_char('◆').set_style(mono(style));
@@ -225,9 +246,16 @@ impl<'a> Grid<'a> {
 }
 
 /// The key: each category's glyph and name (short names where the full ones do not fit),
-/// or the scale's ends around its levels; then the marks while they fit, whole, and `…`
-/// where some did not.
-fn key_line(measure: Measure, (lo, hi): (f64, f64), theme: &Theme, style: heat::Style, room: usize) -> Line<'static> {
+/// or the scale's ends around its levels; then the marks (`✗` with the count of cells no
+/// exact orbit is near), on as many lines as they take, items whole.
+fn key_lines(
+    measure: Measure,
+    (lo, hi): (f64, f64),
+    theme: &Theme,
+    style: heat::Style,
+    non_orbits: usize,
+    room: usize,
+) -> Vec<Line<'static>> {
     let muted = theme.fg(theme.muted);
     let swatch = |paint: Paint| -> Span<'static> {
         let color = heat::color(paint, measure, theme);
@@ -272,24 +300,28 @@ fn key_line(measure: Measure, (lo, hi): (f64, f64), theme: &Theme, style: heat::
         vec![scale]
     };
     items.extend(marks);
+    if non_orbits > 0 {
+        items.push(vec![
+            Span::styled("✗", theme.fg(theme.unstable)),
+            word(format!(" no exact orbit near ({non_orbits})")),
+        ]);
+    }
     items.push(vec![word("◆ cursor".into())]);
     items.push(vec![word("+ now".into())]);
-    let mut spans = vec![word(" ".into())];
+    let mut lines = vec![vec![word(" ".into())]];
     let mut used = 1;
-    let count = items.len();
-    for (i, item) in items.into_iter().enumerate() {
+    for item in items {
         let w = width(&item);
-        // The last item needs no room for the `…` after it.
-        let reserve = if i + 1 < count { 1 } else { 0 };
-        if used + w + reserve > room {
-            spans.push(word("…".into()));
-            break;
+        if used + w > room + 2 && used > 1 {
+            lines.push(vec![word(" ".into())]);
+            used = 1;
         }
         used += w;
-        spans.extend(item);
-        spans.push(word("  ".into()));
+        let line = lines.last_mut().expect("a line");
+        line.extend(item);
+        line.push(word("  ".into()));
     }
-    Line::from(spans)
+    lines.into_iter().map(Line::from).collect()
 }
 
 /// What the cursor's cell holds: the measure shown first, then the regime, amplitude,

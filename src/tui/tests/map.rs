@@ -542,3 +542,43 @@ fn enter_starts_on_the_cells_own_orbit() {
     press(&mut a, KeyCode::Char('m'));
     assert_eq!(a.map_view().unwrap().spec, spec, "the map's axes stay");
 }
+
+/// Cells whose steady state no exact orbit is near (verdict `none`) get their own `✗`,
+/// counted in the key; the key wraps rather than cut an item, at 80 and 120 columns.
+#[test]
+fn non_orbit_cells_are_marked_and_the_key_is_whole() {
+    let mut a = app("free_play");
+    settle(&mut a);
+    press(&mut a, KeyCode::Char('m'));
+    let jobs = a.jobs();
+    let job = jobs.iter().find(|j| j.lane == Lane::Map).unwrap();
+    let key = a.map_key().unwrap();
+    let method = backlash::methods::build(&key.method.0).unwrap();
+    let mut row = backlash::map::row(&key.model, method.as_ref(), &key.spec, 0, &backlash::Control::new()).unwrap();
+    let marked = [5usize, 20, 40];
+    for &i in &marked {
+        let point = row.cells[i].steady.as_mut().unwrap();
+        point.exact_check.as_mut().unwrap().verdict = backlash::solution::Verdict::None;
+    }
+    a.on_message(Msg {
+        lane: Lane::Map,
+        ticket: job.ticket,
+        payload: Payload::MapRow(row),
+        elapsed: Default::default(),
+    });
+    for (w, h) in [(80, 24), (120, 40), (200, 60)] {
+        let (buffer, screen) = draw(&a, w, h);
+        let plot = screen.plots.iter().find(|p| p.name == "map").unwrap();
+        let spec = &a.map_view().unwrap().spec;
+        let y = spec.y.values()[0];
+        for &i in &marked {
+            let at = (column_of(plot, spec.x.values()[i]) as u16, row_of(plot, y) as u16);
+            if a.map_view().unwrap().cursor != (i, 0) {
+                assert_eq!(buffer[at].symbol(), "✗", "{w}x{h}: cell {i}");
+            }
+        }
+        let text = frame(&a, w, h);
+        assert!(text.contains("✗ no exact orbit near (3)"), "{w}x{h}: the key counts them\n{text}");
+        assert!(text.contains("+ now"), "{w}x{h}: the key's last item is there\n{text}");
+    }
+}
