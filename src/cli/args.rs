@@ -521,13 +521,16 @@ pub struct BifurcationArgs {
 
 #[derive(Args, Debug)]
 pub struct RenderArgs {
-    #[arg(long)]
-    pub preset: Option<String>,
-    #[arg(long, default_value = "exact", value_parser = method_names())]
-    pub method: String,
+    /// The preset and every model flag the other commands take.
+    #[command(flatten)]
+    pub model: ModelArgs,
+    /// The method and its settings.
+    #[command(flatten)]
+    pub method: MethodArgs,
     #[arg(long, value_enum, default_value = "main")]
     pub view: ViewArg,
-    /// The initial state (d0, v0) the view starts from (default rest).
+    /// The initial state (d0, v0) the view starts from (default: the preset's `[initial]`,
+    /// else rest).
     #[arg(long, value_name = "D,V", allow_hyphen_values = true)]
     pub initial: Option<String>,
     /// Frame size WxH.

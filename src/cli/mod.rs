@@ -107,16 +107,19 @@ pub fn parse_state(text: &Option<String>) -> Result<State> {
 }
 
 fn build_method(args: &MethodArgs) -> Result<Box<dyn Method>> {
-    let options = args
-        .opt
-        .iter()
+    let options = option_pairs(&args.opt)?;
+    Ok(methods::build_with(&args.method, &options)?)
+}
+
+/// `--opt KEY=VALUE` flags as pairs.
+fn option_pairs(opt: &[String]) -> Result<Vec<(String, String)>> {
+    opt.iter()
         .map(|o| {
             o.split_once('=')
                 .map(|(k, v)| (k.trim().to_string(), v.trim().to_string()))
                 .with_context(|| format!("--opt `{o}`: expected KEY=VALUE"))
         })
-        .collect::<Result<Vec<_>>>()?;
-    Ok(methods::build_with(&args.method, &options)?)
+        .collect()
 }
 
 /// The times `time` reports: even samples up to an end time, or the listed ones.
@@ -484,11 +487,15 @@ pub fn run(command: Command) -> Result<()> {
                 ViewArg::Help => RenderView::Help,
                 ViewArg::Presets => RenderView::Presets,
             };
+            let preset = build_preset(&a.model)?;
+            let options = option_pairs(&a.method.opt)?;
             let frame = crate::tui::render_frame(&crate::tui::RenderRequest {
-                preset: a.preset.as_deref(),
-                method: &a.method,
+                preset: None,
+                built: Some(&preset),
+                method: &a.method.method,
+                options: &options,
                 view,
-                initial: parse_state(&a.initial)?,
+                initial: a.initial.is_some().then(|| parse_state(&a.initial)).transpose()?,
                 size: &a.size,
                 theme: a.theme.as_deref(),
                 ansi: a.ansi,

@@ -1,9 +1,12 @@
 //! `e`: what the view shows as CSV files (written atomically) in the export folder, each
-//! headed by `#` lines that say what made it: the version, the method and its settings, the
-//! initial state, and the parameters as a preset (the header without its `# ` is a preset
-//! file). The compare view writes every method's response and the table.
+//! headed by `#` lines that say what made it: the version, the `backlash ...` command line
+//! that reproduces the file, its time span and sampling, the readout's numbers, the method
+//! and its settings, the initial state, and the parameters as a preset (that part without its
+//! `# ` is a preset file). The compare view writes every method's response and the table.
 
 use super::app::{App, View};
+use super::jobs::{DIAGRAM_SAMPLES, DIAGRAM_TRANSIENT, SECTION_POINTS, SECTION_TRANSIENT, TIME_PERIODS, TIME_SAMPLES};
+use super::reproduce::command;
 use crate::files::write_atomic;
 use anyhow::Result;
 use backlash::response::SweepPoint;
@@ -24,6 +27,11 @@ pub fn header(app: &App) -> String {
         out.push_str(&line(app.method_settings()));
     }
     let _ = writeln!(out, "# initial state d0 = {d0:?}, v0 = {v0:?}");
+    // The readout's numbers, as the view shows them.
+    let readout = super::render::readout::lines(app, 100);
+    if !readout.is_empty() {
+        let _ = writeln!(out, "# readout: {}", readout.join("; "));
+    }
     let _ = writeln!(out, "# the parameters, as a preset:");
     let preset = backlash::preset::to_toml(&app.as_preset(&app.preset().name)).unwrap_or_default();
     for line in preset.lines() {
@@ -42,8 +50,18 @@ fn sweep_csv(points: &[SweepPoint]) -> String {
     out
 }
 
-/// The files for the view shown: name suffix and CSV body.
-fn files(app: &App) -> Result<Vec<(String, String)>> {
+/// The sweep flags of the view's range.
+fn range(app: &App) -> Vec<String> {
+    let r = app.sweep();
+    vec![format!("--from={:?}", r.from), format!("--to={:?}", r.to), format!("--points={}", r.points)]
+}
+
+/// The files for the view shown: name suffix, the `#` lines of that file alone (its command
+/// line, span and sampling) and the CSV body.
+fn files(app: &App) -> Result<Vec<(String, String, String)>> {
+    let reproduce = |cmd: &str, settings: Option<&backlash::methods::Settings>, extra: &[String]| {
+        format!("# reproduce: {}\n", command(app, cmd, settings, extra))
+    };
     let mut out = Vec::new();
     match app.view() {
         View::Compare => {
@@ -75,10 +93,11 @@ fn files(app: &App) -> Result<Vec<(String, String)>> {
                     }
                 }
                 if let Some(Ok(response)) = app.curve_entry(i).map(|e| &e.result.response) {
-                    out.push((format!("sweep-{}", c.method), sweep_csv(&response.points)));
+                    let head = reproduce("sweep", Some(app.settings_of(i)), &range(app));
+                    out.push((format!("sweep-{}", c.method), head, sweep_csv(&response.points)));
                 }
             }
-            out.push(("compare".into(), table));
+            out.push(("compare".into(), reproduce("compare", None, &range(app)), table));
         }
         View::Poincare => {
             let Some((points, _)) = app.section() else { anyhow::bail!("nothing to export yet") };
@@ -86,7 +105,9 @@ fn files(app: &App) -> Result<Vec<(String, String)>> {
             for p in points {
                 let _ = writeln!(text, "{:?},{:?}", p[0], p[1]);
             }
-            out.push(("poincare".into(), text));
+            let extra = [format!("--periods={SECTION_POINTS}"), format!("--transient={SECTION_TRANSIENT}")];
+            let head = reproduce("poincare", None, &extra);
+            out.push(("poincare".into(), head, text));
         }
         View::Bifurcation => {
             let Some((columns, _)) = app.diagram() else { anyhow::bail!("nothing to export yet") };
@@ -96,14 +117,19 @@ fn files(app: &App) -> Result<Vec<(String, String)>> {
                     let _ = writeln!(text, "{:?},{},{:?},{:?}", c.omega, c.direction.as_str(), p[0], p[1]);
                 }
             }
-            out.push(("bifurcation".into(), text));
+            let mut extra = range(app);
+            extra.extend([format!("--periods={DIAGRAM_SAMPLES}"), format!("--transient={DIAGRAM_TRANSIENT}")]);
+            out.push(("bifurcation".into(), reproduce("bifurcation", None, &extra), text));
         }
         View::Map => {
             let Some(rows) = app.map_rows().filter(|r| !r.is_empty()) else { anyhow::bail!("nothing to export yet") };
             let mut text = String::new();
+            let mut head = String::new();
             if let Some(map) = app.map_view() {
                 let (x, y, direction) = (&map.spec.x, &map.spec.y, map.spec.direction.as_str());
                 let _ = writeln!(text, "# map: x {x} y {y} direction {direction}");
+                let extra = [format!("--x={x}"), format!("--y={y}"), format!("--direction={direction}")];
+                head = reproduce("map", Some(app.method_settings()), &extra);
             }
             if !app.map_complete() {
                 let _ = writeln!(
@@ -114,7 +140,7 @@ fn files(app: &App) -> Result<Vec<(String, String)>> {
                 );
             }
             text.push_str(&crate::cli::map::cells_csv(rows, &backlash::map::Measure::ALL));
-            out.push(("map".into(), text));
+            out.push(("map".into(), head, text));
         }
         View::Main | View::Gear => {
             let Some(main) = app.main_result() else { anyhow::bail!("nothing to export yet") };
@@ -122,15 +148,34 @@ fn files(app: &App) -> Result<Vec<(String, String)>> {
             for (t, s) in main.times.iter().zip(&main.states) {
                 let _ = writeln!(time, "{t:?},{:?},{:?}", s[0], s[1]);
             }
-            out.push(("time".into(), time));
+            let (first, last) = (main.times.first().copied().unwrap_or(0.0), main.times.last().copied().unwrap_or(0.0));
+            let dt = if main.times.len() > 1 { (last - first) / (main.times.len() - 1) as f64 } else { 0.0 };
+            let mut head = format!(
+                "# time span t = {first:?} .. {last:?}: {} samples, dt = {dt:?} ({})\n",
+                main.times.len(),
+                if main.transient { "from the initial state" } else { "the periodic approximation repeated" }
+            );
+            let settings = Some(app.method_settings());
+            if main.transient {
+                let extra = [format!("--periods={TIME_PERIODS:?}"), format!("--samples-per-period={TIME_SAMPLES}")];
+                head.push_str(&reproduce("time", settings, &extra));
+            } else {
+                head.push_str(&reproduce("steady", settings, &[]));
+            }
+            out.push(("time".into(), head, time));
             let s = &main.spectrum;
             let mut spectrum = String::from("frequency,amplitude,phase\n");
             for ((f, a), p) in s.frequencies.iter().zip(&s.amplitudes).zip(&s.phases) {
                 let _ = writeln!(spectrum, "{f:?},{a:?},{p:?}");
             }
-            out.push(("spectrum".into(), spectrum));
+            let span = format!(
+                "# spectrum of the steady orbit: {} samples, dt = {:?}\n",
+                main.steady.orbit.states.len(),
+                main.steady.orbit.dt
+            );
+            out.push(("spectrum".into(), span + &reproduce("spectrum", settings, &[]), spectrum));
             if let Some(curve) = app.curve().filter(|c| !c.points.is_empty()) {
-                out.push(("sweep".into(), sweep_csv(curve.points)));
+                out.push(("sweep".into(), reproduce("sweep", settings, &range(app)), sweep_csv(curve.points)));
             }
         }
     }
@@ -154,7 +199,12 @@ fn files(app: &App) -> Result<Vec<(String, String)>> {
                 a.start[1]
             );
         }
-        out.push(("attractors".into(), text));
+        let extra = [format!("--grid={}", super::jobs::ATTRACTOR_GRID)];
+        out.push((
+            "attractors".into(),
+            reproduce("steady", Some(app.method_settings()), &[vec!["--all".to_string()], extra.to_vec()].concat()),
+            text,
+        ));
     }
     Ok(out)
 }
@@ -165,9 +215,11 @@ pub fn export(app: &App) -> Result<Vec<String>> {
     let stem = format!("backlash-{}-{stamp}", app.method_settings().method);
     let head = header(app);
     let mut written = Vec::new();
-    for (suffix, body) in files(app)? {
+    for (suffix, own, body) in files(app)? {
         let path = app.export_dir().join(format!("{stem}-{suffix}.csv"));
-        write_atomic(&path, format!("{head}{body}").as_bytes())?;
+        // The version line first, then what this file alone needs to be made again.
+        let (first, rest) = head.split_once('\n').unwrap_or((head.as_str(), ""));
+        write_atomic(&path, format!("{first}\n{own}{rest}{body}").as_bytes())?;
         written.push(path.display().to_string());
     }
     Ok(written)

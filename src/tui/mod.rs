@@ -9,6 +9,7 @@ pub mod jobs;
 pub mod keymap;
 pub mod measure;
 pub mod render;
+pub mod reproduce;
 pub mod sliders;
 #[cfg(test)]
 mod tests;
@@ -210,9 +211,14 @@ pub enum RenderView {
 #[derive(Debug, Clone, Copy)]
 pub struct RenderRequest<'a> {
     pub preset: Option<&'a str>,
+    /// A preset with the command line's model flags applied (over `preset`).
+    pub built: Option<&'a backlash::preset::Preset>,
     pub method: &'a str,
+    /// The method's `--opt KEY=VALUE` settings.
+    pub options: &'a [(String, String)],
     pub view: RenderView,
-    pub initial: backlash::State,
+    /// Where the view starts; None: the preset's `[initial]`, else rest.
+    pub initial: Option<backlash::State>,
     pub size: &'a str,
     pub theme: Option<&'a str>,
     pub ansi: bool,
@@ -220,19 +226,28 @@ pub struct RenderRequest<'a> {
 
 /// `backlash render`: one frame as text, computed on this thread.
 pub fn render_frame(request: &RenderRequest) -> Result<String> {
-    let RenderRequest { preset: preset_name, method, view, initial, size, theme: theme_name, ansi } = *request;
+    let RenderRequest { preset: preset_name, built, method, options, view, initial, size, theme: theme_name, ansi } =
+        *request;
     let (w, h) = size
         .split_once(['x', 'X'])
         .and_then(|(w, h)| Some((w.trim().parse::<u16>().ok()?, h.trim().parse::<u16>().ok()?)))
         .filter(|(w, h)| (1..=1000).contains(w) && (1..=1000).contains(h))
         .with_context(|| format!("--size `{size}`: expected WxH, e.g. 120x40 (1 to 1000 each)"))?;
     let mut app = build_app(preset_name, theme_name)?;
+    if let Some(preset) = built {
+        app.load_preset(preset.clone());
+    }
     let index = backlash::methods::METHODS.iter().position(|m| m.name == method).with_context(|| {
         let names: Vec<&str> = backlash::METHODS.iter().map(|m| m.name).collect();
         format!("unknown method `{method}`; valid: {}", names.join(", "))
     })?;
     app.select_method(index);
-    app.set_initial(initial);
+    for (key, value) in options {
+        app.set_option(key, value).with_context(|| format!("--opt {key}={value}"))?;
+    }
+    if let Some(initial) = initial {
+        app.set_initial(initial);
+    }
     match view {
         RenderView::Main => {}
         RenderView::Compare => app.set_view(View::Compare),

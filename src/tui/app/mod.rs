@@ -300,6 +300,13 @@ impl App {
         self.sweep = sweep;
     }
 
+    /// Sets a setting of the selected method (`render --opt`).
+    pub fn set_option(&mut self, key: &str, text: &str) -> backlash::Result<()> {
+        self.settings[self.method].set(key, text)?;
+        self.rebuild_sliders();
+        Ok(())
+    }
+
     /// Starts the next computations from (d0, v0).
     pub fn set_initial(&mut self, initial: State) {
         self.initial = initial;

@@ -92,3 +92,27 @@ fn the_cursor_is_shown_again_on_the_way_out() {
     assert!(text.contains("\u{1b}[?25h"), "cursor shown: {text:?}");
     assert!(text.contains("\u{1b}[?1000l"), "mouse capture off: {text:?}");
 }
+
+/// Save writes the initial state as `[initial]`, and loading the preset starts from it.
+#[test]
+fn a_saved_preset_keeps_the_initial_state() {
+    let dir = std::env::temp_dir().join(format!("backlash-initial-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut a = super::app_in("table1_b01", dir.join("presets"), dir.clone());
+    std::fs::create_dir_all(dir.join("presets")).unwrap();
+    super::views::set(&mut a, "d0", "0.05");
+    super::views::set(&mut a, "v0", "-0.1");
+    assert_eq!(a.initial(), [0.05, -0.1]);
+    press(&mut a, KeyCode::Char('s'));
+    super::type_text(&mut a, "started");
+    press(&mut a, KeyCode::Enter);
+    let path = dir.join("presets").join("started.toml");
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{e}: {:?}", a.status()));
+    assert!(text.contains("[initial]"), "{text}");
+    let preset = backlash::preset::load_file(&path).unwrap();
+    press(&mut a, KeyCode::Char('0'));
+    assert_eq!(a.initial(), [0.0, 0.0]);
+    a.load_preset(preset);
+    assert_eq!(a.initial(), [0.05, -0.1], "loading starts where it was saved");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

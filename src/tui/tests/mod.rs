@@ -271,9 +271,11 @@ fn render_command_prints_a_frame() {
     use super::{render_frame, RenderRequest, RenderView};
     let base = RenderRequest {
         preset: Some("table1_b1"),
+        built: None,
         method: "exact",
+        options: &[],
         view: RenderView::Main,
-        initial: [0.0, 0.0],
+        initial: None,
         size: "100x30",
         theme: Some("dark"),
         ansi: false,
@@ -284,7 +286,8 @@ fn render_command_prints_a_frame() {
     let ansi = render_frame(&RenderRequest { view: RenderView::Help, ansi: true, ..base }).unwrap();
     assert!(ansi.contains("\u{1b}["));
     // The initial state and the Poincare view, headless.
-    let section = RenderRequest { preset: Some("free_play"), view: RenderView::Poincare, initial: [0.05, 0.0], ..base };
+    let section =
+        RenderRequest { preset: Some("free_play"), view: RenderView::Poincare, initial: Some([0.05, 0.0]), ..base };
     let text = render_frame(&RenderRequest { size: "160x40", ..section }).unwrap();
     assert!(text.contains("Poincaré section") && text.contains("4000 points"), "{text}");
     let err = |r: anyhow::Result<String>| crate::one_line(&r.unwrap_err());
@@ -315,6 +318,32 @@ fn export_writes_the_shown_data_as_csv() {
         let data: Vec<&str> = text.lines().filter(|l| !l.starts_with('#')).collect();
         assert!(data[0].starts_with(header), "{name}: {}", data[0]);
         assert!(data.len() > 10, "{name}");
+        assert!(text.contains("# reproduce: backlash "), "{name}: the command line\n{text}");
+        assert!(text.contains("# readout: A 0.06324"), "{name}: the readout's numbers\n{text}");
+    }
+    let sweep = std::fs::read_to_string(dir.join(&names[1])).unwrap();
+    assert!(sweep.lines().find(|l| !l.starts_with('#')).unwrap().contains(",stability,"), "{sweep}");
+    // The time file's command line, run, writes the same samples.
+    let time = std::fs::read_to_string(dir.join(&names[2])).unwrap();
+    assert!(time.contains("# time span t = 0.0 .. "), "{time}");
+    let line = time.lines().find_map(|l| l.strip_prefix("# reproduce: ")).unwrap();
+    let again = dir.join("again.csv");
+    let mut words: Vec<String> = line.split(' ').map(str::to_string).collect();
+    words.extend(["--output".to_string(), again.display().to_string()]);
+    let cli = <crate::cli::args::Cli as clap::Parser>::try_parse_from(&words).unwrap();
+    crate::cli::run(cli.command.unwrap()).unwrap();
+    let rows = |text: &str| -> Vec<Vec<f64>> {
+        text.lines()
+            .filter(|l| !l.starts_with('#') && !l.starts_with('t'))
+            .map(|l| l.split(',').map(|x| x.parse::<f64>().unwrap()).collect())
+            .collect()
+    };
+    let (ours, theirs) = (rows(&time), rows(&std::fs::read_to_string(&again).unwrap()));
+    assert_eq!(ours.len(), theirs.len(), "{line}");
+    for (a, b) in ours.iter().zip(&theirs) {
+        for (x, y) in a.iter().zip(b) {
+            assert!((x - y).abs() <= 1e-9 * (1.0 + x.abs()), "{line}: {a:?} against {b:?}");
+        }
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
