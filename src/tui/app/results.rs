@@ -203,7 +203,17 @@ impl App {
             Lane::Curve if self.view == View::Compare => {
                 Some(Request::Responses((0..self.settings.len()).map(|i| self.curve_key(i)).collect()))
             }
-            Lane::Curve => Some(Request::Response(self.curve_key(self.method))),
+            Lane::Curve => {
+                // The compare view's sweeps under way go on behind the main view while they
+                // include its method's (coming back to `c` then restarts none of them).
+                let key = self.curve_key(self.method);
+                match &self.results.lanes[Lane::Curve.index()].request {
+                    Some(Request::Responses(keys)) if self.busy(Lane::Curve) && keys.contains(&key) => {
+                        Some(Request::Responses(keys.clone()))
+                    }
+                    _ => Some(Request::Response(key)),
+                }
+            }
             Lane::Map => match self.view {
                 View::Poincare => Some(Request::Section(self.section_key())),
                 View::Bifurcation => Some(Request::Diagram(self.diagram_key())),

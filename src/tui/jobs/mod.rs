@@ -236,6 +236,17 @@ impl Worker {
     /// Starts a worker; its messages go through `deliver` (into the UI's event channel).
     pub fn spawn(name: &str, deliver: impl Fn(Msg) + Send + Sync + 'static) -> std::io::Result<Worker> {
         let (jobs, queue) = channel::<(Job, Control)>();
+        // A rayon pool of the lane's own: the library's parallel loops of one lane (a sweep's
+        // points) never queue another's (the compare table's methods at w) behind them.
+        let threads = std::thread::available_parallelism().map_or(2, |n| n.get());
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .thread_name({
+                let name = name.to_string();
+                move |i| format!("backlash-{name}-{i}")
+            })
+            .build()
+            .map_err(std::io::Error::other)?;
         std::thread::Builder::new().name(format!("backlash-{name}")).spawn(move || {
             while let Ok(mut next) = queue.recv() {
                 // Only the latest request matters.
@@ -244,7 +255,7 @@ impl Worker {
                 }
                 let (job, control) = next;
                 if !control.is_cancelled() {
-                    run(&job, &control, &deliver);
+                    pool.install(|| run(&job, &control, &deliver));
                 }
             }
         })?;

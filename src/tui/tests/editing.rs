@@ -116,3 +116,61 @@ fn a_saved_preset_keeps_the_initial_state() {
     assert_eq!(a.initial(), [0.05, -0.1], "loading starts where it was saved");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// Leaving the compare view while its sweeps run and coming back restarts none of them.
+#[test]
+fn re_entering_compare_keeps_its_sweeps_going() {
+    let mut a = app("table1_b01");
+    press(&mut a, KeyCode::Char('c'));
+    let jobs = a.jobs();
+    let sweeps = jobs.iter().find(|j| j.lane == Lane::Curve).expect("the sweeps are asked for");
+    assert!(matches!(sweeps.request, Some(super::super::jobs::Request::Responses(_))));
+    press(&mut a, KeyCode::Char('c'));
+    assert!(a.jobs().iter().all(|j| j.lane != Lane::Curve), "back in main: the sweeps go on");
+    press(&mut a, KeyCode::Char('c'));
+    assert!(a.jobs().iter().all(|j| j.lane != Lane::Curve), "in compare again: nothing restarts");
+    // Another parameter is other sweeps.
+    press(&mut a, KeyCode::Char('c'));
+    focus_on(&mut a, "C");
+    press(&mut a, KeyCode::Right);
+    assert!(a.jobs().iter().any(|j| j.lane == Lane::Curve));
+}
+
+/// With the lanes' own workers: the table's one-w rows arrive while every method's sweep is
+/// still under way (each lane's parallel work has a pool of its own).
+#[test]
+fn the_compare_rows_do_not_wait_for_the_sweeps() {
+    use super::super::jobs::{Lanes, Payload};
+    use std::sync::mpsc::channel;
+    let mut a = app("table1_b01");
+    a.set_sweep(backlash::preset::SweepRange { from: 0.6, to: 1.1, points: 4000 });
+    press(&mut a, KeyCode::Char('c'));
+    let (tx, rx) = channel();
+    let tx = std::sync::Arc::new(std::sync::Mutex::new(tx));
+    let mut lanes = Lanes::spawn(move |m: Msg| {
+        let _ = tx.lock().unwrap().send(m);
+    })
+    .unwrap();
+    let jobs = a.jobs();
+    // The sweeps first, so that they hold the cores when the rows are asked for.
+    for lane in [Lane::Curve, Lane::Point] {
+        if let Some(job) = jobs.iter().find(|j| j.lane == lane) {
+            lanes.submit(job.clone());
+        }
+    }
+    let mut responses = 0;
+    loop {
+        let m = rx.recv_timeout(Duration::from_secs(60)).expect("the lanes answer");
+        match m.payload {
+            Payload::Compare(..) => break,
+            Payload::Response(..) => responses += 1,
+            _ => {}
+        }
+    }
+    assert_eq!(responses, 0, "the rows came after {responses} of the 5 sweeps");
+    // Stop the sweeps.
+    for job in a.jobs() {
+        lanes.submit(job);
+    }
+    lanes.submit(super::super::jobs::Job { lane: Lane::Curve, ticket: u64::MAX, request: None });
+}
