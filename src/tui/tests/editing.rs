@@ -143,7 +143,7 @@ fn the_compare_rows_do_not_wait_for_the_sweeps() {
     use super::super::jobs::{Lanes, Payload};
     use std::sync::mpsc::channel;
     let mut a = app("table1_b01");
-    a.set_sweep(backlash::preset::SweepRange { from: 0.6, to: 1.1, points: 4000 });
+    a.set_sweep(backlash::preset::SweepRange { from: 0.6, to: 1.1, points: 20000 });
     press(&mut a, KeyCode::Char('c'));
     let (tx, rx) = channel();
     let tx = std::sync::Arc::new(std::sync::Mutex::new(tx));
@@ -152,22 +152,29 @@ fn the_compare_rows_do_not_wait_for_the_sweeps() {
     })
     .unwrap();
     let jobs = a.jobs();
-    // The sweeps first, so that they hold the cores when the rows are asked for.
-    for lane in [Lane::Curve, Lane::Point] {
-        if let Some(job) = jobs.iter().find(|j| j.lane == lane) {
-            lanes.submit(job.clone());
+    // The sweeps first, and under way (both directions hold a thread each), then the rows.
+    lanes.submit(jobs.iter().find(|j| j.lane == Lane::Curve).unwrap().clone());
+    loop {
+        let m = rx.recv_timeout(Duration::from_secs(60)).expect("the sweeps start");
+        if matches!(m.payload, Payload::Progress(done, _) if done >= 2) {
+            break;
         }
     }
-    let mut responses = 0;
+    lanes.submit(jobs.iter().find(|j| j.lane == Lane::Point).unwrap().clone());
+    // Both directions of the exact sweep hold a thread each to their end: rows that waited
+    // for a free thread of a shared pool would come after half the sweep.
+    let (mut responses, mut progress) = (0, (0, 1));
     loop {
         let m = rx.recv_timeout(Duration::from_secs(60)).expect("the lanes answer");
         match m.payload {
             Payload::Compare(..) => break,
             Payload::Response(..) => responses += 1,
+            Payload::Progress(done, total) if m.lane == Lane::Curve => progress = (done, total.max(1)),
             _ => {}
         }
     }
     assert_eq!(responses, 0, "the rows came after {responses} of the 5 sweeps");
+    assert!(progress.0 * 4 < progress.1, "the rows came after {}/{} of the first sweep", progress.0, progress.1);
     // Stop the sweeps.
     for job in a.jobs() {
         lanes.submit(job);
