@@ -60,7 +60,7 @@ impl Fixture {
                 }
                 Payload::Done if m.lane == Lane::Map => out.push((PayloadF::Diagram(std::mem::take(&mut diagram)), ms)),
                 Payload::Failed(e) => out.push((PayloadF::Failed(m.lane.index(), e.clone()), ms)),
-                Payload::SweepPoint(_) | Payload::Progress(..) | Payload::Done => {}
+                Payload::SweepPoint(_) | Payload::Progress(..) | Payload::Done | Payload::Thresholds(..) => {}
             }
         }
         Fixture { messages: out }

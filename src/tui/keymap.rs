@@ -38,6 +38,8 @@ pub enum Action {
     MoveCursorFar,
     /// The next or previous measure of the map.
     Measure,
+    /// The map's threshold curves on or off.
+    Thresholds,
     /// Move w to the next or previous fold or jump.
     Landmark,
     /// Start from rest.
@@ -338,6 +340,13 @@ pub const MAP: &[Binding] = &[
         Some(("⏎", "go there")),
     ),
     bind(&[Char('v'), Char('V')], Action::Measure, "v V", "the next or previous measure", Some(("v", "measure"))),
+    bind(
+        &[Char('b')],
+        Action::Thresholds,
+        "b",
+        "the rattle thresholds: grazing and fold curves of the exact flow over the map, and off",
+        None,
+    ),
     bind(
         &[Char('=')],
         Action::Type,

@@ -146,6 +146,7 @@ impl App {
             | Action::EraseAll
             | Action::MoveCursor
             | Action::MoveCursorFar
+            | Action::Thresholds
             | Action::Measure => {}
         }
     }
@@ -166,6 +167,14 @@ impl App {
                 self.move_cursor(dx, dy);
             }
             Action::Measure => self.cycle_measure(if keymap::forward(trigger) { 1 } else { -1 }),
+            Action::Thresholds => {
+                self.show_thresholds = !self.show_thresholds;
+                self.message(if self.show_thresholds {
+                    "threshold curves: computed on the exact flow after the map (b hides them)"
+                } else {
+                    "threshold curves hidden"
+                });
+            }
             Action::Accept => self.go_to_cell(),
             Action::Type => self.ask_axes(),
             Action::Close => {

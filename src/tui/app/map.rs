@@ -254,6 +254,11 @@ impl App {
     /// Stops the map under way, if one is (in its view or behind another); true if it did.
     pub(super) fn stop_map(&mut self) -> bool {
         use crate::tui::jobs::{Lane, Request};
+        if self.busy(Lane::Map) && matches!(self.lane_request(Lane::Map), Some(Request::Thresholds(..))) {
+            self.show_thresholds = false;
+            self.message("threshold curves stopped (b asks for them again)");
+            return true;
+        }
         let running = self.busy(Lane::Map) && matches!(self.lane_request(Lane::Map), Some(Request::ParameterMap(..)));
         if running {
             let key = self.map_key();

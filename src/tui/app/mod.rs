@@ -164,6 +164,8 @@ pub struct App {
     dragging: Option<mouse::Drag>,
     /// The parameter map, once its view was opened (for the loaded preset).
     map: Option<MapView>,
+    /// The map view draws its window's threshold curves.
+    show_thresholds: bool,
     /// Methods (registry order) whose curves the compare view hides.
     hidden_curves: Vec<bool>,
 }
@@ -197,6 +199,7 @@ impl App {
             last_notice: None,
             map: None,
             hidden_curves: vec![false; METHODS.len()],
+            show_thresholds: false,
         };
         app.load_preset(setup.preset);
         app.status.message = None;
@@ -278,6 +281,11 @@ impl App {
     /// The user asked to quit.
     pub fn quitting(&self) -> bool {
         self.quit
+    }
+
+    /// The map view draws the threshold curves of its window.
+    pub fn thresholds_shown(&self) -> bool {
+        self.show_thresholds
     }
 
     /// Method i's curves are hidden in the compare view.

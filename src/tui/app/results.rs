@@ -98,6 +98,8 @@ pub struct Results {
     maps: Cache<MapKey, Vec<MapRow>>,
     /// Maps stopped or left unfinished, with their rows so far.
     partial_maps: Cache<MapKey, Vec<MapRow>>,
+    /// The threshold curves of a map's window.
+    thresholds: Option<(MapKey, std::result::Result<backlash::continuation::Thresholds, String>)>,
 }
 
 impl Default for Results {
@@ -117,6 +119,7 @@ impl Default for Results {
             map: None,
             maps: Cache::new(4),
             partial_maps: Cache::new(4),
+            thresholds: None,
         }
     }
 }
@@ -217,7 +220,11 @@ impl App {
             Lane::Map => match self.view {
                 View::Poincare => Some(Request::Section(self.section_key())),
                 View::Bifurcation => Some(Request::Diagram(self.diagram_key())),
-                View::Map => self.map_request(),
+                // The map first; then its window's threshold curves, where asked for.
+                View::Map => match self.map_request() {
+                    Some(map) if !self.held(&map) => Some(map),
+                    map => self.threshold_request().or(map),
+                },
                 // A map under way for the current inputs goes on behind the other views.
                 _ => {
                     self.map_request().filter(|_| self.results.map.as_ref().map(|(k, _)| k) == self.map_key().as_ref())
@@ -228,6 +235,23 @@ impl App {
                 (self.results.attractor_request.as_ref() == Some(&key)).then_some(Request::Attractors(key))
             }
         }
+    }
+
+    /// The threshold curves' key: the map's window on the exact flow (whatever the method).
+    pub fn threshold_key(&self) -> Option<MapKey> {
+        let view = self.map.as_ref()?;
+        let exact = backlash::methods::default_settings("exact").ok()?;
+        Some(MapKey::new(&self.model, &exact, &view.spec))
+    }
+
+    fn threshold_request(&self) -> Option<Request> {
+        self.show_thresholds.then(|| self.threshold_key().map(Request::Thresholds)).flatten()
+    }
+
+    /// The threshold curves of the map's window, where computed (or why there are none).
+    pub fn thresholds(&self) -> Option<&std::result::Result<backlash::continuation::Thresholds, String>> {
+        let key = self.threshold_key()?;
+        self.results.thresholds.as_ref().filter(|(k, _)| *k == key).map(|(_, t)| t)
     }
 
     /// The whole map for the current inputs, unless it was stopped.
@@ -250,6 +274,7 @@ impl App {
             Request::Section(k) => r.section.as_ref().is_some_and(|(s, _, done)| s == k && *done),
             Request::Diagram(k) => r.diagram.as_ref().is_some_and(|(d, _, done)| d == k && *done),
             Request::ParameterMap(k, _) => r.maps.get(k).is_some(),
+            Request::Thresholds(k) => r.thresholds.as_ref().is_some_and(|(t, _)| t == k),
         }
     }
 
@@ -394,6 +419,7 @@ impl App {
                 }
                 _ => {}
             },
+            Payload::Thresholds(key, found) => r.thresholds = Some((key, *found)),
             Payload::MapRow(row) => {
                 finished = false;
                 // In row order, whatever order the runs came in.

@@ -163,6 +163,8 @@ pub enum Request {
     /// A map and the rows to compute (all of them as the view asks; the job leaves out the
     /// rows already held, so a stopped map goes on where it stopped).
     ParameterMap(MapKey, Vec<usize>),
+    /// The rattle thresholds (grazing and fold curves of the exact flow) in a map's window.
+    Thresholds(MapKey),
 }
 
 /// What a lane is asked: a request, or (None) to stop what it runs.
@@ -211,6 +213,8 @@ pub enum Payload {
     DiagramColumn(BifurcationColumn),
     /// A row of the running parameter map (rows come in order).
     MapRow(MapRow),
+    /// The threshold curves of a map's window, or why there are none.
+    Thresholds(MapKey, Box<std::result::Result<backlash::continuation::Thresholds, String>>),
     /// A streamed job (section, diagram) is complete.
     Done,
     /// Steps done of the lane's work: (done, total).

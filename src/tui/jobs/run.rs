@@ -204,6 +204,22 @@ pub fn run(job: &Job, control: &Control, sink: &(dyn Fn(Msg) + Sync)) {
                 Err(e) => failed(e, "map: "),
             }
         }
+        Request::Thresholds(key) => {
+            use backlash::continuation::{thresholds, ContinuationSettings, Parameter};
+            let window = |a: &backlash::map::Axis| Parameter::new(a.key, a.from, a.to, &key.model);
+            let found = window(&key.spec.x).and_then(|x| {
+                let y = window(&key.spec.y)?;
+                let settings = ContinuationSettings::default();
+                with_progress(control, &send, || thresholds(&key.model, &x, &y, key.spec.initial, &settings, control))
+            });
+            match found {
+                Ok(t) => send(Payload::Thresholds(key.clone(), Box::new(Ok(t)))),
+                Err(e) if e.is_cancelled() => {}
+                Err(e) => {
+                    send(Payload::Thresholds(key.clone(), Box::new(Err(crate::one_line(&anyhow::Error::from(e))))))
+                }
+            }
+        }
         Request::Diagram(key) => {
             let column = |c: &BifurcationColumn| {
                 send(Payload::DiagramColumn(c.clone()));

@@ -8,9 +8,10 @@ use super::super::sliders::display_symbol;
 use super::super::theme::Theme;
 use super::heat::{self, Paint};
 use super::number::fit;
-use super::plot::{Axis, Mapping, Plot, PlotFrame};
+use super::plot::{Axis, Mapping, Mark as PlotMark, Plot, PlotFrame, Raster, Stroke};
 use super::text::ellipsize;
 use super::{placeholder, Screen};
+use backlash::continuation::EventKind;
 use backlash::map::{MapRow, Measure};
 use backlash::model::parameter;
 use backlash::solution::Stability;
@@ -53,11 +54,18 @@ pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
         .filter(|c| c.steady.as_ref().is_ok_and(|p| p.verdict() == Some(Verdict::None)))
         .count();
     // The key wraps to further lines where one does not hold it (no item is lost).
-    let key = key_lines(view.measure, range, theme, style, non_orbits, area.width as usize);
+    let shown = app.thresholds().and_then(|t| t.as_ref().ok()).filter(|_| app.thresholds_shown());
+    let kinds = shown.map_or((false, false), |t| {
+        let has =
+            |fold: bool| t.boundaries.iter().any(|b| (b.event == EventKind::Fold) == fold && !b.curves.is_empty());
+        (has(false), has(true))
+    });
+    let key = key_lines(view.measure, range, theme, style, non_orbits, kinds, area.width as usize);
     let key_rows = key.len().clamp(1, 3) as u16;
     let [plot_area, key_area, cursor_area] =
         Layout::vertical([Constraint::Min(6), Constraint::Length(key_rows), Constraint::Length(1)]).areas(area);
-    let plot = Plot::new("map", vec![head, progress, method.to_string()])
+    let curves = threshold_note(app);
+    let plot = Plot::new("map", vec![head, progress, curves, method.to_string()])
         .short(format!("Map · {}", view.measure.name()))
         .x(Axis::fixed([x.from, x.to]).title(symbol(x.key)))
         .y(Axis::fixed([y.from, y.to]))
@@ -68,6 +76,7 @@ pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
     let grid = Grid::new(view, rows, range);
     let buf = frame.buffer_mut();
     grid.fill(buf, &drawn, theme, style);
+    draw_thresholds(buf, &drawn, app, theme);
     grid.mark(buf, &drawn, app, theme);
     screen.plots.push(drawn);
     for (i, line) in key.iter().take(key_area.height as usize).enumerate() {
@@ -245,6 +254,57 @@ impl<'a> Grid<'a> {
     }
 }
 
+/// How the threshold curves are drawn: grazings solid, folds dashed (apart without colour).
+const GRAZING: PlotMark = PlotMark::Line(Stroke::Solid);
+const FOLD: PlotMark = PlotMark::Line(Stroke::Dashed);
+
+/// The threshold curves' state, for the title: under way, how many, or why none.
+fn threshold_note(app: &App) -> String {
+    use crate::tui::jobs::Request;
+    if !app.thresholds_shown() {
+        return String::new();
+    }
+    match app.thresholds() {
+        Some(Ok(t)) => {
+            let n: usize = t.boundaries.iter().map(|b| b.curves.len()).sum();
+            format!("{n} threshold curves")
+        }
+        Some(Err(_)) => "no threshold curves (see E)".into(),
+        None if app.busy(Lane::Map) && matches!(app.lane_request(Lane::Map), Some(Request::Thresholds(..))) => {
+            match app.progress(Lane::Map) {
+                Some((d, t)) if t > 0 => format!("thresholds {d}/{t}"),
+                _ => "thresholds…".into(),
+            }
+        }
+        None => "thresholds after the map".into(),
+    }
+}
+
+/// The grazing and fold curves of the window over the cells, braille in the curve's colour
+/// on the cell's own background.
+fn draw_thresholds(buf: &mut Buffer, frame: &PlotFrame, app: &App, theme: &Theme) {
+    let Some(Ok(found)) = app.thresholds().filter(|_| app.thresholds_shown()) else { return };
+    let d = frame.data;
+    for b in &found.boundaries {
+        let (mark, color) =
+            if b.event == EventKind::Fold { (FOLD, theme.warning) } else { (GRAZING, theme.foreground) };
+        let PlotMark::Line(stroke) = mark else { continue };
+        let mut raster = Raster::new(d.width, d.height, frame.x, frame.y);
+        for curve in &b.curves {
+            let points: Vec<(f64, f64)> = curve.points.iter().map(|p| (p.x, p.y)).collect();
+            raster.polyline(&points, stroke, color);
+        }
+        for row in 0..d.height {
+            for col in 0..d.width {
+                if let Some((c, _)) = raster.ink(col, row).symbol() {
+                    let cell = &mut buf[(d.x + col, d.y + row)];
+                    cell.set_char(c).set_fg(color);
+                }
+            }
+        }
+    }
+}
+
 /// The key: each category's glyph and name (short names where the full ones do not fit),
 /// or the scale's ends around its levels; then the marks (`✗` with the count of cells no
 /// exact orbit is near), on as many lines as they take, items whole.
@@ -254,6 +314,7 @@ fn key_lines(
     theme: &Theme,
     style: heat::Style,
     non_orbits: usize,
+    (grazing, folds): (bool, bool),
     room: usize,
 ) -> Vec<Line<'static>> {
     let muted = theme.fg(theme.muted);
@@ -305,6 +366,12 @@ fn key_lines(
             Span::styled("✗", theme.fg(theme.unstable)),
             word(format!(" no exact orbit near ({non_orbits})")),
         ]);
+    }
+    if grazing {
+        items.push(vec![Span::styled(GRAZING.sample(), theme.fg(theme.foreground)), word(" grazing".into())]);
+    }
+    if folds {
+        items.push(vec![Span::styled(FOLD.sample(), theme.fg(theme.warning)), word(" fold".into())]);
     }
     items.push(vec![word("◆ cursor".into())]);
     items.push(vec![word("+ now".into())]);

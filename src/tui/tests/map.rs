@@ -582,3 +582,71 @@ fn non_orbit_cells_are_marked_and_the_key_is_whole() {
         assert!(text.contains("+ now"), "{w}x{h}: the key's last item is there\n{text}");
     }
 }
+
+/// `b` asks the map lane for the threshold curves of the map's window once the map is
+/// whole, draws them over the cells (braille in the curve's colour), names them in the key
+/// and the title, and `b` again hides them.
+#[test]
+fn b_draws_the_threshold_curves_over_the_map() {
+    use backlash::continuation::{Boundary, Curve, CurveEnd, CurvePoint, EventKind, Thresholds};
+    let mut a = computed("free_play-map");
+    let _ = a.jobs();
+    press(&mut a, KeyCode::Char('b'));
+    assert!(a.thresholds_shown());
+    let jobs = a.jobs();
+    let job = jobs.iter().find(|j| j.lane == Lane::Map).expect("the curves are asked for");
+    let Some(Request::Thresholds(key)) = &job.request else { panic!("{:?}", job.request) };
+    let spec = a.map_view().unwrap().spec.clone();
+    assert_eq!(key.spec, spec, "the map's own window");
+    assert!(frame(&a, 120, 40).contains("thresholds…"), "under way, said in the title");
+    // A grazing curve across the window, as the lane would send it.
+    let along = |k: usize, lo: f64, hi: f64| lo + (hi - lo) * k as f64 / 40.0;
+    let points = (0..=40)
+        .map(|k| CurvePoint {
+            x: along(k, spec.x.from, spec.x.to),
+            y: along(k, spec.y.from, spec.y.to),
+            state: [0.0, 0.0],
+            amplitude: 0.1,
+            period: 1,
+            regime: backlash::rattle::Regime::SingleSided,
+            time: None,
+        })
+        .collect();
+    let curve =
+        Curve { event: EventKind::GrazingDrive, knot: Some(0.1), points, ends: [CurveEnd::Window, CurveEnd::Window] };
+    let found = Thresholds {
+        boundaries: vec![Boundary {
+            event: EventKind::GrazingDrive,
+            x_key: "omega".into(),
+            y_key: "mean_force".into(),
+            curves: vec![curve.clone()],
+            seeds: 1,
+        }],
+        skipped: Vec::new(),
+    };
+    let payload = Payload::Thresholds(key.clone(), Box::new(Ok(found)));
+    a.on_message(Msg { lane: Lane::Map, ticket: job.ticket, payload, elapsed: Default::default() });
+    let braille = |s: &str| s.chars().next().is_some_and(|c| ('\u{2801}'..='\u{28ff}').contains(&c));
+    for (w, h) in SIZES {
+        let (buffer, screen) = draw(&a, w, h);
+        let plot = screen.plots.iter().find(|p| p.name == "map").unwrap();
+        let mut drawn = 0;
+        for p in &curve.points {
+            let at = (column_of(plot, p.x) as u16, row_of(plot, p.y) as u16);
+            let cell = &buffer[at];
+            if !["◆", "+"].contains(&cell.symbol()) {
+                assert!(braille(cell.symbol()) && cell.fg == a.theme().foreground, "{w}x{h}: ({}, {})", p.x, p.y);
+                drawn += 1;
+            }
+        }
+        assert!(drawn > 10, "{w}x{h}");
+        let text = frame(&a, w, h);
+        assert!(text.contains("grazing"), "{w}x{h}: the key names them\n{text}");
+        assert!(w < 120 || text.contains("1 threshold curves"), "{w}x{h}: the title counts them\n{text}");
+    }
+    press(&mut a, KeyCode::Char('b'));
+    let (buffer, screen) = draw(&a, 120, 40);
+    let d = screen.plots.iter().find(|p| p.name == "map").unwrap().data;
+    let any = (d.y..d.bottom()).any(|y| (d.x..d.right()).any(|x| braille(buffer[(x, y)].symbol())));
+    assert!(!any, "b hides them");
+}

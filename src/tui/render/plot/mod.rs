@@ -15,8 +15,8 @@ pub mod ticks;
 
 use super::super::theme::Theme;
 use super::text::{fit_parts, width};
-pub use raster::{Mapping, Stroke};
-use raster::{Raster, DOTS_X, DOTS_Y};
+pub use raster::{Mapping, Raster, Stroke};
+use raster::{DOTS_X, DOTS_Y};
 use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;
 use ratatui::style::{Color, Style};
