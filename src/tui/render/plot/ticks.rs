@@ -153,7 +153,19 @@ pub fn fit(lo: f64, hi: f64, fixed: bool, room: Room) -> ([f64; 2], Vec<Tick>) {
         let snug = bounds[1] - bounds[0] <= 1.25 * (hi - lo);
         (snug && ticks.len() >= 2).then_some((bounds, ticks))
     };
+    // Close bounds with every n-th multiple labelled (0.2 steps of a ±0.25 axis in six rows:
+    // -0.2, 0, 0.2), aligned on n steps, rather than a lone label.
+    let thinned = |step: f64| {
+        let bounds = bounds_for(minor(step));
+        let all = multiples(bounds, step);
+        (2..=5).find_map(|n: i64| {
+            let picked: Vec<Tick> =
+                all.iter().filter(|t| ((t.value / step).round() as i64).rem_euclid(n) == 0).cloned().collect();
+            room.keep(bounds, picked).filter(|t| t.len() >= 2).map(|t| (bounds, t))
+        })
+    };
     let found = steps.iter().find_map(|&s| close(s, 2)).or_else(|| steps.iter().find_map(|&s| whole(s)));
+    let found = found.or_else(|| steps.iter().find_map(|&s| thinned(s)));
     let found = found.or_else(|| steps.iter().find_map(|&s| close(s, 1)));
     // Nothing fits a label: the finest close bounds, unlabelled.
     found.unwrap_or_else(|| (bounds_for(minor(first_step)), Vec::new()))
@@ -194,6 +206,16 @@ mod tests {
         let (b, ticks) = fit(-2.0e-13, 3.0e-13, false, across(30));
         assert!(b[0] <= -2.0e-13 && b[1] >= 3.0e-13 && b[1] < 1e-12, "{b:?}");
         assert!(ticks.iter().all(|t| t.label.contains('e') || t.label == "0"), "{ticks:?}");
+    }
+
+    /// d(t) of Table 1 at w = 0.6 in the six rows of an 80x24 frame: more than a lone `0`.
+    #[test]
+    fn a_short_axis_keeps_two_labels_or_more() {
+        let room = Room { cells: 6, horizontal: false, overhang: (0, 0) };
+        let (b, ticks) = fit(-0.2456, 0.262, false, room);
+        assert!(b[0] <= -0.2456 && b[1] >= 0.262, "{b:?}");
+        assert!(ticks.len() >= 2, "{ticks:?}");
+        assert_eq!(room.keep(b, ticks.clone()).as_ref(), Some(&ticks), "labels do not touch");
     }
 
     #[test]
