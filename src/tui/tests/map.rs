@@ -535,7 +535,14 @@ fn enter_starts_on_the_cells_own_orbit() {
     assert_eq!(a.view(), View::Main);
     assert_eq!((a.model().omega, a.model().mean_force), (spec.x.values()[column], spec.y.values()[row]));
     assert_eq!(a.initial(), cell.state, "the cell's state is the start");
-    settle(&mut a);
+    // The point lane's answer only (the sweep says nothing here).
+    let jobs = a.jobs();
+    let point = jobs.iter().find(|j| j.lane == Lane::Point).unwrap();
+    let answers = std::sync::Mutex::new(Vec::new());
+    super::super::jobs::run(point, &backlash::Control::new(), &|m| answers.lock().unwrap().push(m));
+    for m in answers.into_inner().unwrap() {
+        a.on_message(m);
+    }
     let steady = a.shown_steady().unwrap().unwrap();
     let off = (steady.amplitude - cell.amplitude).abs() / cell.amplitude;
     assert!(off < 0.02, "the view's orbit A {} is not the cell's {}", steady.amplitude, cell.amplitude);
@@ -548,7 +555,6 @@ fn enter_starts_on_the_cells_own_orbit() {
 #[test]
 fn non_orbit_cells_are_marked_and_the_key_is_whole() {
     let mut a = app("free_play");
-    settle(&mut a);
     press(&mut a, KeyCode::Char('m'));
     let jobs = a.jobs();
     let job = jobs.iter().find(|j| j.lane == Lane::Map).unwrap();
