@@ -9,6 +9,7 @@ pub mod jobs;
 pub mod keymap;
 pub mod measure;
 pub mod render;
+pub mod reproduce;
 pub mod sliders;
 #[cfg(test)]
 mod tests;
@@ -119,9 +120,10 @@ pub fn run_interactive(preset_name: Option<&str>, theme_name: Option<&str>, mous
         }
         event_loop(&mut terminal, &mut app, tx, rx)
     })();
-    if mouse {
-        let _ = execute!(std::io::stdout(), DisableMouseCapture);
-    }
+    // Every way out (q, Ctrl-C, a signal, an error) restores the same: the exit after a
+    // signal runs no destructor, so the cursor is shown here, not by the terminal's drop.
+    drop(terminal);
+    restore_terminal(&mut std::io::stdout(), mouse);
     ratatui::restore();
     match result {
         // Ended by a signal: the exit status says which, as for the commands.
@@ -129,6 +131,15 @@ pub fn run_interactive(preset_name: Option<&str>, theme_name: Option<&str>, mous
         Ok(None) => Ok(()),
         Err(e) => Err(e),
     }
+}
+
+/// Undoes what the view set up on the terminal: mouse capture (where it was on) and the
+/// hidden cursor (raw mode and the alternate screen are ratatui's `restore`).
+fn restore_terminal(out: &mut impl std::io::Write, mouse: bool) {
+    if mouse {
+        let _ = execute!(out, DisableMouseCapture);
+    }
+    let _ = execute!(out, ratatui::crossterm::cursor::Show);
 }
 
 /// The UI loop; Some(signal) when a signal ended it.
@@ -200,9 +211,14 @@ pub enum RenderView {
 #[derive(Debug, Clone, Copy)]
 pub struct RenderRequest<'a> {
     pub preset: Option<&'a str>,
+    /// A preset with the command line's model flags applied (over `preset`).
+    pub built: Option<&'a backlash::preset::Preset>,
     pub method: &'a str,
+    /// The method's `--opt KEY=VALUE` settings.
+    pub options: &'a [(String, String)],
     pub view: RenderView,
-    pub initial: backlash::State,
+    /// Where the view starts; None: the preset's `[initial]`, else rest.
+    pub initial: Option<backlash::State>,
     pub size: &'a str,
     pub theme: Option<&'a str>,
     pub ansi: bool,
@@ -210,19 +226,28 @@ pub struct RenderRequest<'a> {
 
 /// `backlash render`: one frame as text, computed on this thread.
 pub fn render_frame(request: &RenderRequest) -> Result<String> {
-    let RenderRequest { preset: preset_name, method, view, initial, size, theme: theme_name, ansi } = *request;
+    let RenderRequest { preset: preset_name, built, method, options, view, initial, size, theme: theme_name, ansi } =
+        *request;
     let (w, h) = size
         .split_once(['x', 'X'])
         .and_then(|(w, h)| Some((w.trim().parse::<u16>().ok()?, h.trim().parse::<u16>().ok()?)))
         .filter(|(w, h)| (1..=1000).contains(w) && (1..=1000).contains(h))
         .with_context(|| format!("--size `{size}`: expected WxH, e.g. 120x40 (1 to 1000 each)"))?;
     let mut app = build_app(preset_name, theme_name)?;
+    if let Some(preset) = built {
+        app.load_preset(preset.clone());
+    }
     let index = backlash::methods::METHODS.iter().position(|m| m.name == method).with_context(|| {
         let names: Vec<&str> = backlash::METHODS.iter().map(|m| m.name).collect();
         format!("unknown method `{method}`; valid: {}", names.join(", "))
     })?;
     app.select_method(index);
-    app.set_initial(initial);
+    for (key, value) in options {
+        app.set_option(key, value).with_context(|| format!("--opt {key}={value}"))?;
+    }
+    if let Some(initial) = initial {
+        app.set_initial(initial);
+    }
     match view {
         RenderView::Main => {}
         RenderView::Compare => app.set_view(View::Compare),

@@ -70,6 +70,8 @@ struct LaneState {
     request: Option<Request>,
     busy: bool,
     progress: Option<(usize, usize)>,
+    /// The request failed with this error: final, until the request changes.
+    failed: Option<String>,
 }
 
 /// Every result held, and each lane's state.
@@ -96,6 +98,8 @@ pub struct Results {
     maps: Cache<MapKey, Vec<MapRow>>,
     /// Maps stopped or left unfinished, with their rows so far.
     partial_maps: Cache<MapKey, Vec<MapRow>>,
+    /// The threshold curves of a map's window.
+    thresholds: Option<(MapKey, std::result::Result<backlash::continuation::Thresholds, String>)>,
 }
 
 impl Default for Results {
@@ -115,6 +119,7 @@ impl Default for Results {
             map: None,
             maps: Cache::new(4),
             partial_maps: Cache::new(4),
+            thresholds: None,
         }
     }
 }
@@ -201,11 +206,25 @@ impl App {
             Lane::Curve if self.view == View::Compare => {
                 Some(Request::Responses((0..self.settings.len()).map(|i| self.curve_key(i)).collect()))
             }
-            Lane::Curve => Some(Request::Response(self.curve_key(self.method))),
+            Lane::Curve => {
+                // The compare view's sweeps under way go on behind the main view while they
+                // include its method's (coming back to `c` then restarts none of them).
+                let key = self.curve_key(self.method);
+                match &self.results.lanes[Lane::Curve.index()].request {
+                    Some(Request::Responses(keys)) if self.busy(Lane::Curve) && keys.contains(&key) => {
+                        Some(Request::Responses(keys.clone()))
+                    }
+                    _ => Some(Request::Response(key)),
+                }
+            }
             Lane::Map => match self.view {
                 View::Poincare => Some(Request::Section(self.section_key())),
                 View::Bifurcation => Some(Request::Diagram(self.diagram_key())),
-                View::Map => self.map_request(),
+                // The map first; then its window's threshold curves, where asked for.
+                View::Map => match self.map_request() {
+                    Some(map) if !self.held(&map) => Some(map),
+                    map => self.threshold_request().or(map),
+                },
                 // A map under way for the current inputs goes on behind the other views.
                 _ => {
                     self.map_request().filter(|_| self.results.map.as_ref().map(|(k, _)| k) == self.map_key().as_ref())
@@ -216,6 +235,23 @@ impl App {
                 (self.results.attractor_request.as_ref() == Some(&key)).then_some(Request::Attractors(key))
             }
         }
+    }
+
+    /// The threshold curves' key: the map's window on the exact flow (whatever the method).
+    pub fn threshold_key(&self) -> Option<MapKey> {
+        let view = self.map.as_ref()?;
+        let exact = backlash::methods::default_settings("exact").ok()?;
+        Some(MapKey::new(&self.model, &exact, &view.spec))
+    }
+
+    fn threshold_request(&self) -> Option<Request> {
+        self.show_thresholds.then(|| self.threshold_key().map(Request::Thresholds)).flatten()
+    }
+
+    /// The threshold curves of the map's window, where computed (or why there are none).
+    pub fn thresholds(&self) -> Option<&std::result::Result<backlash::continuation::Thresholds, String>> {
+        let key = self.threshold_key()?;
+        self.results.thresholds.as_ref().filter(|(k, _)| *k == key).map(|(_, t)| t)
     }
 
     /// The whole map for the current inputs, unless it was stopped.
@@ -238,6 +274,7 @@ impl App {
             Request::Section(k) => r.section.as_ref().is_some_and(|(s, _, done)| s == k && *done),
             Request::Diagram(k) => r.diagram.as_ref().is_some_and(|(d, _, done)| d == k && *done),
             Request::ParameterMap(k, _) => r.maps.get(k).is_some(),
+            Request::Thresholds(k) => r.thresholds.as_ref().is_some_and(|(t, _)| t == k),
         }
     }
 
@@ -286,6 +323,7 @@ impl App {
             let results = &mut self.results;
             let state = &mut results.lanes[i];
             state.request = want;
+            state.failed = None;
             if need.is_none() && !state.busy {
                 continue;
             }
@@ -381,6 +419,7 @@ impl App {
                 }
                 _ => {}
             },
+            Payload::Thresholds(key, found) => r.thresholds = Some((key, *found)),
             Payload::MapRow(row) => {
                 finished = false;
                 // In row order, whatever order the runs came in.
@@ -396,6 +435,7 @@ impl App {
                 r.lanes[i].progress = Some((done, total));
             }
             Payload::Failed(e) => {
+                self.results.lanes[i].failed = Some(e.clone());
                 self.status.error = Some(e);
                 self.status.error_lane = Some(msg.lane);
                 self.results.lanes[i].busy = false;
@@ -474,9 +514,18 @@ impl App {
         self.results.compares.get(&self.compare_key()).is_some()
     }
 
-    /// What the readout shows is for the current inputs.
+    /// The main point at the current inputs failed: its error, final until they change.
+    pub fn point_failure(&self) -> Option<&str> {
+        let lane = &self.results.lanes[Lane::Point.index()];
+        let current = lane.request.as_ref() == Some(&Request::Main(self.point_key()));
+        lane.failed.as_deref().filter(|_| current && self.view != View::Compare)
+    }
+
+    /// What the readout shows is for the current inputs (a failure there included).
     pub fn shown_is_current(&self) -> bool {
-        self.main_is_current() || (self.view == View::Compare && self.comparison_is_current())
+        self.main_is_current()
+            || (self.view == View::Compare && self.comparison_is_current())
+            || self.point_failure().is_some()
     }
 
     /// The steady state the readout tells: the main result's, or in the compare view the
@@ -496,6 +545,9 @@ impl App {
                 return Some(Ok(&main.steady));
             }
             return self.comparison().and_then(|rows| row(rows, name));
+        }
+        if let Some(e) = self.point_failure() {
+            return Some(Err(e));
         }
         self.main_result().map(|m| Ok(&m.steady))
     }

@@ -163,6 +163,8 @@ pub enum Request {
     /// A map and the rows to compute (all of them as the view asks; the job leaves out the
     /// rows already held, so a stopped map goes on where it stopped).
     ParameterMap(MapKey, Vec<usize>),
+    /// The rattle thresholds (grazing and fold curves of the exact flow) in a map's window.
+    Thresholds(MapKey),
 }
 
 /// What a lane is asked: a request, or (None) to stop what it runs.
@@ -211,6 +213,8 @@ pub enum Payload {
     DiagramColumn(BifurcationColumn),
     /// A row of the running parameter map (rows come in order).
     MapRow(MapRow),
+    /// The threshold curves of a map's window, or why there are none.
+    Thresholds(MapKey, Box<std::result::Result<backlash::continuation::Thresholds, String>>),
     /// A streamed job (section, diagram) is complete.
     Done,
     /// Steps done of the lane's work: (done, total).
@@ -236,6 +240,17 @@ impl Worker {
     /// Starts a worker; its messages go through `deliver` (into the UI's event channel).
     pub fn spawn(name: &str, deliver: impl Fn(Msg) + Send + Sync + 'static) -> std::io::Result<Worker> {
         let (jobs, queue) = channel::<(Job, Control)>();
+        // A rayon pool of the lane's own: the library's parallel loops of one lane (a sweep's
+        // points) never queue another's (the compare table's methods at w) behind them.
+        let threads = std::thread::available_parallelism().map_or(2, |n| n.get());
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .thread_name({
+                let name = name.to_string();
+                move |i| format!("backlash-{name}-{i}")
+            })
+            .build()
+            .map_err(std::io::Error::other)?;
         std::thread::Builder::new().name(format!("backlash-{name}")).spawn(move || {
             while let Ok(mut next) = queue.recv() {
                 // Only the latest request matters.
@@ -244,7 +259,7 @@ impl Worker {
                 }
                 let (job, control) = next;
                 if !control.is_cancelled() {
-                    run(&job, &control, &deliver);
+                    pool.install(|| run(&job, &control, &deliver));
                 }
             }
         })?;

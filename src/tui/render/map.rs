@@ -8,12 +8,14 @@ use super::super::sliders::display_symbol;
 use super::super::theme::Theme;
 use super::heat::{self, Paint};
 use super::number::fit;
-use super::plot::{Axis, Mapping, Plot, PlotFrame};
+use super::plot::{Axis, Mapping, Mark as PlotMark, Plot, PlotFrame, Raster, Stroke};
 use super::text::ellipsize;
 use super::{placeholder, Screen};
+use backlash::continuation::EventKind;
 use backlash::map::{MapRow, Measure};
 use backlash::model::parameter;
 use backlash::solution::Stability;
+use backlash::solution::Verdict;
 use ratatui::buffer::Buffer;
 use ratatui::layout::{Constraint, Layout, Rect};
 use ratatui::style::{Modifier, Style};
@@ -44,9 +46,27 @@ pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
     };
     let method = backlash::METHODS[app.method()].title;
     let head = format!("{TITLE} · {} over ω and {}", view.measure.name(), symbol(y.key));
+    let range = measure_range(view.measure, rows);
+    let style = heat::style(theme);
+    let non_orbits = rows
+        .iter()
+        .flat_map(|r| &r.cells)
+        .filter(|c| c.steady.as_ref().is_ok_and(|p| p.verdict() == Some(Verdict::None)))
+        .count();
+    // The key wraps to further lines where one does not hold it (no item is lost).
+    let shown = app.thresholds().and_then(|t| t.as_ref().ok()).filter(|_| app.thresholds_shown());
+    let kinds = shown.map_or((false, false), |t| {
+        let has =
+            |fold: bool| t.boundaries.iter().any(|b| (b.event == EventKind::Fold) == fold && !b.curves.is_empty());
+        (has(false), has(true))
+    });
+    let unbounded = rows.iter().flat_map(|r| &r.cells).any(|c| c.steady.as_ref().is_ok_and(|p| p.is_unbounded()));
+    let key = key_lines(view.measure, range, unbounded, theme, style, non_orbits, kinds, area.width as usize);
+    let key_rows = key.len().clamp(1, 3) as u16;
     let [plot_area, key_area, cursor_area] =
-        Layout::vertical([Constraint::Min(6), Constraint::Length(1), Constraint::Length(1)]).areas(area);
-    let plot = Plot::new("map", vec![head, progress, method.to_string()])
+        Layout::vertical([Constraint::Min(6), Constraint::Length(key_rows), Constraint::Length(1)]).areas(area);
+    let curves = threshold_note(app);
+    let plot = Plot::new("map", vec![head, progress, curves, method.to_string()])
         .short(format!("Map · {}", view.measure.name()))
         .x(Axis::fixed([x.from, x.to]).title(symbol(x.key)))
         .y(Axis::fixed([y.from, y.to]))
@@ -54,16 +74,15 @@ pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
     let Some(drawn) = plot.render(frame.buffer_mut(), plot_area, theme) else {
         return placeholder(frame, app, area, TITLE, "the window is too small for the map");
     };
-    let range = measure_range(view.measure, rows);
     let grid = Grid::new(view, rows, range);
-    let style = heat::style(theme);
     let buf = frame.buffer_mut();
     grid.fill(buf, &drawn, theme, style);
+    draw_thresholds(buf, &drawn, app, theme);
     grid.mark(buf, &drawn, app, theme);
     screen.plots.push(drawn);
-    let unbounded = rows.iter().flat_map(|r| &r.cells).any(|c| c.steady.as_ref().is_ok_and(|p| p.is_unbounded()));
-    let key = key_line(view.measure, range, unbounded, theme, style, key_area.width as usize);
-    frame.buffer_mut().set_line(key_area.x, key_area.y, &key, key_area.width);
+    for (i, line) in key.iter().take(key_area.height as usize).enumerate() {
+        frame.buffer_mut().set_line(key_area.x, key_area.y + i as u16, line, key_area.width);
+    }
     let info = cursor_line(app, view, cursor_area.width as usize);
     frame.buffer_mut().set_string(cursor_area.x, cursor_area.y, info, theme.fg(theme.foreground));
 }
@@ -218,6 +237,17 @@ impl<'a> Grid<'a> {
                 buf[at].set_char('+').set_style(mono(theme.fg(theme.foreground).bg(theme.background)));
             }
         }
+        // Cells no exact orbit is near: their own mark over the paint.
+        for (row, r) in self.rows.iter().enumerate() {
+            let Some(r) = r else { continue };
+            for (column, cell) in r.cells.iter().enumerate() {
+                if cell.steady.as_ref().is_ok_and(|p| p.verdict() == Some(Verdict::None)) {
+                    if let Some(at) = self.screen_cell(frame, column, row).filter(|at| Some(*at) != cursor) {
+                        buf[at].set_char('✗').set_style(theme.fg(theme.unstable));
+                    }
+                }
+            }
+        }
         if let Some(at) = cursor {
             let style = Style::default().fg(theme.cursor).bg(theme.background).add_modifier(Modifier::BOLD);
             buf[at].set_char('◆').set_style(mono(style));
@@ -225,17 +255,72 @@ impl<'a> Grid<'a> {
     }
 }
 
+/// How the threshold curves are drawn: grazings solid, folds dashed (apart without colour).
+const GRAZING: PlotMark = PlotMark::Line(Stroke::Solid);
+const FOLD: PlotMark = PlotMark::Line(Stroke::Dashed);
+
+/// The threshold curves' state, for the title: under way, how many, or why none.
+fn threshold_note(app: &App) -> String {
+    use crate::tui::jobs::Request;
+    if !app.thresholds_shown() {
+        return String::new();
+    }
+    match app.thresholds() {
+        Some(Ok(t)) => {
+            let n: usize = t.boundaries.iter().map(|b| b.curves.len()).sum();
+            format!("{n} threshold curves")
+        }
+        Some(Err(_)) => "no threshold curves (see E)".into(),
+        None if app.busy(Lane::Map) && matches!(app.lane_request(Lane::Map), Some(Request::Thresholds(..))) => {
+            match app.progress(Lane::Map) {
+                Some((d, t)) if t > 0 => format!("thresholds {d}/{t}"),
+                _ => "thresholds…".into(),
+            }
+        }
+        None => "thresholds after the map".into(),
+    }
+}
+
+/// The grazing and fold curves of the window over the cells, braille in the curve's colour
+/// on the cell's own background.
+fn draw_thresholds(buf: &mut Buffer, frame: &PlotFrame, app: &App, theme: &Theme) {
+    let Some(Ok(found)) = app.thresholds().filter(|_| app.thresholds_shown()) else { return };
+    let d = frame.data;
+    for b in &found.boundaries {
+        let (mark, color) =
+            if b.event == EventKind::Fold { (FOLD, theme.warning) } else { (GRAZING, theme.foreground) };
+        let PlotMark::Line(stroke) = mark else { continue };
+        let mut raster = Raster::new(d.width, d.height, frame.x, frame.y);
+        for curve in &b.curves {
+            let points: Vec<(f64, f64)> = curve.points.iter().map(|p| (p.x, p.y)).collect();
+            raster.polyline(&points, stroke, color);
+        }
+        for row in 0..d.height {
+            for col in 0..d.width {
+                if let Some((c, _)) = raster.ink(col, row).symbol() {
+                    let cell = &mut buf[(d.x + col, d.y + row)];
+                    cell.set_char(c).set_fg(color);
+                }
+            }
+        }
+    }
+}
+
 /// The key: each category's glyph and name (short names where the full ones do not fit),
-/// or the scale's ends around its levels; then the marks while they fit, whole, and `…`
-/// where some did not.
-fn key_line(
+/// or the scale's ends around its levels; then the marks (`✗` with the count of cells no
+/// exact orbit is near, `unbounded` where the map holds one), on as many lines as they take,
+/// items whole.
+#[allow(clippy::too_many_arguments)]
+fn key_lines(
     measure: Measure,
     (lo, hi): (f64, f64),
     unbounded: bool,
     theme: &Theme,
     style: heat::Style,
+    non_orbits: usize,
+    (grazing, folds): (bool, bool),
     room: usize,
-) -> Line<'static> {
+) -> Vec<Line<'static>> {
     let muted = theme.fg(theme.muted);
     let swatch = |paint: Paint| -> Span<'static> {
         let color = heat::color(paint, measure, theme);
@@ -284,24 +369,34 @@ fn key_line(
         vec![scale]
     };
     items.extend(marks);
+    if non_orbits > 0 {
+        items.push(vec![
+            Span::styled("✗", theme.fg(theme.unstable)),
+            word(format!(" no exact orbit near ({non_orbits})")),
+        ]);
+    }
+    if grazing {
+        items.push(vec![Span::styled(GRAZING.sample(), theme.fg(theme.foreground)), word(" grazing".into())]);
+    }
+    if folds {
+        items.push(vec![Span::styled(FOLD.sample(), theme.fg(theme.warning)), word(" fold".into())]);
+    }
     items.push(vec![word("◆ cursor".into())]);
     items.push(vec![word("+ now".into())]);
-    let mut spans = vec![word(" ".into())];
+    let mut lines = vec![vec![word(" ".into())]];
     let mut used = 1;
-    let count = items.len();
-    for (i, item) in items.into_iter().enumerate() {
+    for item in items {
         let w = width(&item);
-        // The last item needs no room for the `…` after it.
-        let reserve = if i + 1 < count { 1 } else { 0 };
-        if used + w + reserve > room {
-            spans.push(word("…".into()));
-            break;
+        if used + w > room + 2 && used > 1 {
+            lines.push(vec![word(" ".into())]);
+            used = 1;
         }
         used += w;
-        spans.extend(item);
-        spans.push(word("  ".into()));
+        let line = lines.last_mut().expect("a line");
+        line.extend(item);
+        line.push(word("  ".into()));
     }
-    Line::from(spans)
+    lines.into_iter().map(Line::from).collect()
 }
 
 /// What the cursor's cell holds: the measure shown first, then the regime, amplitude,

@@ -500,3 +500,159 @@ fn the_footer_names_the_map_keys() {
         assert!(footer.contains(hint), "{footer}");
     }
 }
+
+/// ⏎ puts the main view on the cell's own orbit: the cell's state becomes the start, so the
+/// steady state the view finds there is the map's (not the one reached from rest), and the
+/// map keeps its axes.
+#[test]
+fn enter_starts_on_the_cells_own_orbit() {
+    use backlash::rattle::Regime;
+    let mut a = computed("free_play-map");
+    let spec = a.map_view().unwrap().spec.clone();
+    // The largest double-sided orbit of the map: where other orbits coexist near resonance.
+    let mut best: Option<(usize, usize, backlash::response::SweepPoint)> = None;
+    for row in 0..spec.y.points {
+        for column in 0..spec.x.points {
+            let Some(Ok(p)) = a.map_cell(column, row).map(|c| c.steady.clone()) else { continue };
+            if p.rattle.regime == Regime::DoubleSided && best.as_ref().is_none_or(|b| p.amplitude > b.2.amplitude) {
+                best = Some((column, row, p));
+            }
+        }
+    }
+    let (column, row, cell) = best.expect("a double-sided cell");
+    for _ in 0..100 {
+        press(&mut a, KeyCode::Left);
+        press(&mut a, KeyCode::Down);
+    }
+    for _ in 0..column {
+        press(&mut a, KeyCode::Right);
+    }
+    for _ in 0..row {
+        press(&mut a, KeyCode::Up);
+    }
+    assert_eq!(a.map_view().unwrap().cursor, (column, row));
+    press(&mut a, KeyCode::Enter);
+    assert_eq!(a.view(), View::Main);
+    assert_eq!((a.model().omega, a.model().mean_force), (spec.x.values()[column], spec.y.values()[row]));
+    assert_eq!(a.initial(), cell.state, "the cell's state is the start");
+    // The point lane's answer only (the sweep says nothing here).
+    let jobs = a.jobs();
+    let point = jobs.iter().find(|j| j.lane == Lane::Point).unwrap();
+    let answers = std::sync::Mutex::new(Vec::new());
+    super::super::jobs::run(point, &backlash::Control::new(), &|m| answers.lock().unwrap().push(m));
+    for m in answers.into_inner().unwrap() {
+        a.on_message(m);
+    }
+    let steady = a.shown_steady().unwrap().unwrap();
+    let off = (steady.amplitude - cell.amplitude).abs() / cell.amplitude;
+    assert!(off < 0.02, "the view's orbit A {} is not the cell's {}", steady.amplitude, cell.amplitude);
+    press(&mut a, KeyCode::Char('m'));
+    assert_eq!(a.map_view().unwrap().spec, spec, "the map's axes stay");
+}
+
+/// Cells whose steady state no exact orbit is near (verdict `none`) get their own `✗`,
+/// counted in the key; the key wraps rather than cut an item, at 80 and 120 columns.
+#[test]
+fn non_orbit_cells_are_marked_and_the_key_is_whole() {
+    let mut a = app("free_play");
+    press(&mut a, KeyCode::Char('m'));
+    let jobs = a.jobs();
+    let job = jobs.iter().find(|j| j.lane == Lane::Map).unwrap();
+    let key = a.map_key().unwrap();
+    let method = backlash::methods::build(&key.method.0).unwrap();
+    let mut row = backlash::map::row(&key.model, method.as_ref(), &key.spec, 0, &backlash::Control::new()).unwrap();
+    let marked = [5usize, 20, 40];
+    for &i in &marked {
+        let point = row.cells[i].steady.as_mut().unwrap();
+        point.exact_check.as_mut().unwrap().verdict = backlash::solution::Verdict::None;
+    }
+    a.on_message(Msg {
+        lane: Lane::Map,
+        ticket: job.ticket,
+        payload: Payload::MapRow(row),
+        elapsed: Default::default(),
+    });
+    for (w, h) in [(80, 24), (120, 40), (200, 60)] {
+        let (buffer, screen) = draw(&a, w, h);
+        let plot = screen.plots.iter().find(|p| p.name == "map").unwrap();
+        let spec = &a.map_view().unwrap().spec;
+        let y = spec.y.values()[0];
+        for &i in &marked {
+            let at = (column_of(plot, spec.x.values()[i]) as u16, row_of(plot, y) as u16);
+            if a.map_view().unwrap().cursor != (i, 0) {
+                assert_eq!(buffer[at].symbol(), "✗", "{w}x{h}: cell {i}");
+            }
+        }
+        let text = frame(&a, w, h);
+        assert!(text.contains("✗ no exact orbit near (3)"), "{w}x{h}: the key counts them\n{text}");
+        assert!(text.contains("+ now"), "{w}x{h}: the key's last item is there\n{text}");
+    }
+}
+
+/// `b` asks the map lane for the threshold curves of the map's window once the map is
+/// whole, draws them over the cells (braille in the curve's colour), names them in the key
+/// and the title, and `b` again hides them.
+#[test]
+fn b_draws_the_threshold_curves_over_the_map() {
+    use backlash::continuation::{Boundary, Curve, CurveEnd, CurvePoint, EventKind, Thresholds};
+    let mut a = computed("free_play-map");
+    let _ = a.jobs();
+    press(&mut a, KeyCode::Char('b'));
+    assert!(a.thresholds_shown());
+    let jobs = a.jobs();
+    let job = jobs.iter().find(|j| j.lane == Lane::Map).expect("the curves are asked for");
+    let Some(Request::Thresholds(key)) = &job.request else { panic!("{:?}", job.request) };
+    let spec = a.map_view().unwrap().spec.clone();
+    assert_eq!(key.spec, spec, "the map's own window");
+    assert!(frame(&a, 120, 40).contains("thresholds…"), "under way, said in the title");
+    // A grazing curve across the window, as the lane would send it.
+    let along = |k: usize, lo: f64, hi: f64| lo + (hi - lo) * k as f64 / 40.0;
+    let points = (0..=40)
+        .map(|k| CurvePoint {
+            x: along(k, spec.x.from, spec.x.to),
+            y: along(k, spec.y.from, spec.y.to),
+            state: [0.0, 0.0],
+            amplitude: 0.1,
+            period: 1,
+            regime: backlash::rattle::Regime::SingleSided,
+            time: None,
+        })
+        .collect();
+    let curve =
+        Curve { event: EventKind::GrazingDrive, knot: Some(0.1), points, ends: [CurveEnd::Window, CurveEnd::Window] };
+    let found = Thresholds {
+        boundaries: vec![Boundary {
+            event: EventKind::GrazingDrive,
+            x_key: "omega".into(),
+            y_key: "mean_force".into(),
+            curves: vec![curve.clone()],
+            seeds: 1,
+        }],
+        skipped: Vec::new(),
+    };
+    let payload = Payload::Thresholds(key.clone(), Box::new(Ok(found)));
+    a.on_message(Msg { lane: Lane::Map, ticket: job.ticket, payload, elapsed: Default::default() });
+    let braille = |s: &str| s.chars().next().is_some_and(|c| ('\u{2801}'..='\u{28ff}').contains(&c));
+    for (w, h) in SIZES {
+        let (buffer, screen) = draw(&a, w, h);
+        let plot = screen.plots.iter().find(|p| p.name == "map").unwrap();
+        let mut drawn = 0;
+        for p in &curve.points {
+            let at = (column_of(plot, p.x) as u16, row_of(plot, p.y) as u16);
+            let cell = &buffer[at];
+            if !["◆", "+"].contains(&cell.symbol()) {
+                assert!(braille(cell.symbol()) && cell.fg == a.theme().foreground, "{w}x{h}: ({}, {})", p.x, p.y);
+                drawn += 1;
+            }
+        }
+        assert!(drawn > 10, "{w}x{h}");
+        let text = frame(&a, w, h);
+        assert!(text.contains("grazing"), "{w}x{h}: the key names them\n{text}");
+        assert!(w < 120 || text.contains("1 threshold curves"), "{w}x{h}: the title counts them\n{text}");
+    }
+    press(&mut a, KeyCode::Char('b'));
+    let (buffer, screen) = draw(&a, 120, 40);
+    let d = screen.plots.iter().find(|p| p.name == "map").unwrap().data;
+    let any = (d.y..d.bottom()).any(|y| (d.x..d.right()).any(|x| braille(buffer[(x, y)].symbol())));
+    assert!(!any, "b hides them");
+}
