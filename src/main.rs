@@ -2,6 +2,7 @@
 
 mod cli;
 mod files;
+mod map_text;
 mod plot;
 mod tui;
 

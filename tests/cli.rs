@@ -386,3 +386,21 @@ fn long_commands_print_nothing_extra_without_a_terminal() {
         assert!(err.is_empty(), "{args:?}: {err}");
     }
 }
+
+#[test]
+fn a_presets_initial_state_starts_every_command() {
+    let dir = std::env::temp_dir().join(format!("backlash-cli-initial-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let preset = dir.join("held.toml");
+    let base = include_str!("../presets/table1_b01.toml");
+    std::fs::write(&preset, format!("{base}\n[initial]\nd = 0.5\nv = -0.25\n")).unwrap();
+    let path = preset.display().to_string();
+    let (code, out, err) = backlash(&["time", "--preset", &path, "--at", "0"]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(csv_table(&out, "time")[1], "0.0,0.5,-0.25");
+    // --initial wins over the preset's.
+    let (code, out, err) = backlash(&["time", "--preset", &path, "--at", "0", "--initial", "0.1,0"]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(csv_table(&out, "time")[1], "0.0,0.1,0.0");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -141,3 +141,17 @@ fn every_kind_is_documented() {
         assert!(all.contains_key(&kind.tag()), "docs/FORMATS.md has no section {}", kind.tag());
     }
 }
+
+#[test]
+fn maps_carry_their_format_and_program() {
+    let args = ["map", "--x", "omega=0.5:1:3", "--y", "mean_force=0:0.05:2"];
+    let (code, csv, err) = common::run_with_threads(&args, "2");
+    assert_eq!(code, 0, "{err}");
+    check_csv(Kind::Map, &csv).unwrap();
+    assert_eq!(csv.lines().nth(1), Some(format!("# program: {}", backlash::format::PROGRAM).as_str()));
+    let (code, json, err) = common::run_with_threads(&[&args[..], &["--format", "json"]].concat(), "2");
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+    assert_eq!(v["format"], Kind::Map.tag().as_str());
+    assert_eq!(v["program"], backlash::format::PROGRAM);
+}

@@ -7,7 +7,12 @@ use std::path::{Path, PathBuf};
 
 /// The library's top-level modules, as declared in lib.rs.
 fn modules(src: &Path) -> Vec<String> {
-    let lib = std::fs::read_to_string(src.join("lib.rs")).unwrap();
+    declared(src, "lib.rs")
+}
+
+/// The top-level modules `root` (lib.rs or main.rs) declares.
+fn declared(src: &Path, root: &str) -> Vec<String> {
+    let lib = std::fs::read_to_string(src.join(root)).unwrap();
     lib.lines()
         .filter_map(|l| l.trim().strip_prefix("pub mod ").or_else(|| l.trim().strip_prefix("mod ")))
         .map(|m| m.trim_end_matches(';').to_string())
@@ -50,13 +55,10 @@ fn references(text: &str, known: &[String]) -> BTreeSet<String> {
     out
 }
 
-#[test]
-fn library_modules_import_each_other_without_cycles() {
-    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
-    let known = modules(&src);
-    assert!(known.len() > 10, "{known:?}");
+/// Which of `known` each of them imports.
+fn import_graph(src: &Path, known: &[String]) -> BTreeMap<String, BTreeSet<String>> {
     let mut graph: BTreeMap<String, BTreeSet<String>> = BTreeMap::new();
-    for module in &known {
+    for module in known {
         let mut paths = Vec::new();
         let file = src.join(format!("{module}.rs"));
         if file.exists() {
@@ -64,12 +66,18 @@ fn library_modules_import_each_other_without_cycles() {
         }
         files(&src.join(module), &mut paths);
         let mut uses = BTreeSet::new();
-        for p in paths {
+        // Test folders may drive everything (the view's tests run an exported command line).
+        for p in paths.into_iter().filter(|p| !p.components().any(|c| c.as_os_str() == "tests")) {
             uses.extend(references(&std::fs::read_to_string(p).unwrap(), &known));
         }
         uses.remove(module);
         graph.insert(module.clone(), uses);
     }
+    graph
+}
+
+/// A cycle of the graph, if it has one.
+fn cycle(graph: &BTreeMap<String, BTreeSet<String>>) -> Option<Vec<String>> {
     // Depth-first search; a back edge is a cycle.
     fn visit(
         node: &str,
@@ -102,10 +110,22 @@ fn library_modules_import_each_other_without_cycles() {
     let mut state = BTreeMap::new();
     for node in graph.keys() {
         if state.get(node.as_str()).copied().unwrap_or(0) == 0 {
-            if let Some(cycle) = visit(node, &graph, &mut state, &mut Vec::new()) {
-                panic!("modules import each other in a circle: {}", cycle.join(" -> "));
+            if let Some(cycle) = visit(node, graph, &mut state, &mut Vec::new()) {
+                return Some(cycle);
             }
         }
+    }
+    None
+}
+
+#[test]
+fn library_modules_import_each_other_without_cycles() {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let known = modules(&src);
+    assert!(known.len() > 10, "{known:?}");
+    let graph = import_graph(&src, &known);
+    if let Some(cycle) = cycle(&graph) {
+        panic!("modules import each other in a circle: {}", cycle.join(" -> "));
     }
     // The layers the design names: the model imports none of the others, methods none of
     // the modules above them.
@@ -133,5 +153,21 @@ fn the_library_has_no_terminal_code() {
                 assert!(!text.contains(word), "{} uses {word}", p.display());
             }
         }
+    }
+}
+
+/// The binary's modules (the command line, the view, the figures and what they share) import
+/// each other without a cycle: the view and the figures never take from the command line.
+#[test]
+fn binary_modules_import_each_other_without_cycles() {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let known = declared(&src, "main.rs");
+    assert!(["cli", "tui", "plot", "files"].iter().all(|m| known.iter().any(|k| k == m)), "{known:?}");
+    let graph = import_graph(&src, &known);
+    if let Some(cycle) = cycle(&graph) {
+        panic!("the binary's modules import each other in a circle: {}", cycle.join(" -> "));
+    }
+    for below in ["tui", "plot", "files"] {
+        assert!(!graph[below].contains("cli"), "{below} imports cli");
     }
 }

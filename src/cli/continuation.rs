@@ -2,7 +2,7 @@
 //! and the events continued in two.
 
 use super::args::{BoundaryArgs, BranchArgs, Format};
-use super::{build_preset, emit_and_plot, figure_target, parse_state, progress::Progress};
+use super::{build_preset, emit_and_plot, figure_target, initial_state, progress::Progress};
 use crate::plot;
 use anyhow::Result;
 use backlash::continuation::{boundary, branch, Branch, ContinuationSettings, EventKind, Parameter};
@@ -75,7 +75,7 @@ pub fn run_branch(a: &BranchArgs, control: &Control) -> Result<()> {
         None => Parameter::new("omega", preset.sweep.from, preset.sweep.to, model)?,
     };
     let settings = settings(&a.opt, a.max_points)?;
-    let initial = parse_state(&a.initial)?;
+    let initial = initial_state(&a.initial, &preset)?;
     let bar = Progress::start(control, "branch");
     let found = branch(model, &parameter, initial, &settings, control, &|_| {})?;
     bar.finish();
@@ -97,7 +97,7 @@ pub fn run_boundary(a: &BoundaryArgs, control: &Control) -> Result<()> {
     let kind = EventKind::parse(&a.event)?;
     let (x, y) = (Parameter::parse(&a.x, model)?, Parameter::parse(&a.y, model)?);
     let settings = settings(&a.opt, a.points)?;
-    let initial = parse_state(&a.initial)?;
+    let initial = initial_state(&a.initial, &preset)?;
     let bar = Progress::start(control, "boundary");
     let found = boundary(model, kind, &x, &y, initial, &settings, control)?;
     bar.finish();

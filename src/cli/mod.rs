@@ -103,6 +103,14 @@ pub fn parse_state(text: &Option<String>) -> Result<State> {
     }
 }
 
+/// --initial where given, else the preset's `[initial]`, else rest.
+pub fn initial_state(text: &Option<String>, preset: &Preset) -> Result<State> {
+    match (text, preset.initial) {
+        (None, Some(initial)) => Ok(initial.state()),
+        _ => parse_state(text),
+    }
+}
+
 fn build_method(args: &MethodArgs) -> Result<Box<dyn Method>> {
     let options = option_pairs(&args.opt)?;
     Ok(methods::build_with(&args.method, &options)?)
@@ -272,7 +280,7 @@ pub fn run(command: Command) -> Result<()> {
             let preset = build_preset(&a.model)?;
             let model = &preset.model;
             let method = build_method(&a.method)?;
-            let initial = parse_state(&a.initial)?;
+            let initial = initial_state(&a.initial, &preset)?;
             let times = Times::from_args(&a, model.period())?;
             check_plot_samples(&target, times.len(), "--periods, --t-end or --samples-per-period")?;
             if method.capabilities().transient {
@@ -317,7 +325,7 @@ pub fn run(command: Command) -> Result<()> {
                 bar.finish();
                 return emit(&output::attractors(&found, a.format), &a.output);
             }
-            let start = Start { state: parse_state(&a.initial)?, ..Start::default() };
+            let start = Start { state: initial_state(&a.initial, &preset)?, ..Start::default() };
             let state = method.steady(&preset.model, &start, &control)?;
             emit(&output::steady(&state, a.format), &a.output)
         }
@@ -328,7 +336,7 @@ pub fn run(command: Command) -> Result<()> {
             if !(a.up_to.is_finite() && a.up_to > 0.0) {
                 bail!("--up-to {:?}: the highest frequency must be a positive finite multiple of w", a.up_to);
             }
-            let start = Start { state: parse_state(&a.initial)?, ..Start::default() };
+            let start = Start { state: initial_state(&a.initial, &preset)?, ..Start::default() };
             let state = method.steady(&preset.model, &start, &control)?;
             let d: Vec<f64> = state.orbit.states.iter().map(|z| z[0]).collect();
             // Whole periods: exact lines for periodic motion; Hann where none was found.
@@ -352,7 +360,7 @@ pub fn run(command: Command) -> Result<()> {
             let preset = build_preset(&a.model)?;
             let method = build_method(&a.method)?;
             let request = preset_range(&preset, a.from, a.to, a.points, a.direction.into());
-            let initial = parse_state(&a.initial)?;
+            let initial = initial_state(&a.initial, &preset)?;
             let bar = Progress::start(&control, "sweep");
             let response = frequency_response(method.as_ref(), &preset.model, &request, initial, &control, &|_| {})?;
             bar.finish();
@@ -365,7 +373,7 @@ pub fn run(command: Command) -> Result<()> {
             let preset = build_preset(&a.model)?;
             let request = preset_range(&preset, a.from, a.to, a.points, a.direction.into());
             request.validate()?;
-            let initial = parse_state(&a.initial)?;
+            let initial = initial_state(&a.initial, &preset)?;
             let bar = Progress::start(&control, "compare");
             let rows = compare_responses(&preset.model, &request, &all_methods(), initial, &control, &|_| {});
             bar.finish();
@@ -376,7 +384,7 @@ pub fn run(command: Command) -> Result<()> {
         Command::Compare(a) => {
             let target = figure_target(&a.plot, &a.output)?;
             let preset = build_preset(&a.model)?;
-            let start = Start { state: parse_state(&a.initial)?, ..Start::default() };
+            let start = Start { state: initial_state(&a.initial, &preset)?, ..Start::default() };
             let bar = Progress::start(&control, "compare");
             let rows = compare(&preset.model, &start, &all_methods(), &control);
             bar.finish();
@@ -397,15 +405,20 @@ pub fn run(command: Command) -> Result<()> {
             let fields = [("omega", json!(model.omega))];
             let rows = output::Rows::new(Kind::Poincare, a.format, &["n", "d", "v"], true, &fields, "rows");
             if let Some(target) = target {
-                let points =
-                    analysis::poincare_section(model, parse_state(&a.initial)?, a.transient, a.periods, &control)?;
+                let points = analysis::poincare_section(
+                    model,
+                    initial_state(&a.initial, &preset)?,
+                    a.transient,
+                    a.periods,
+                    &control,
+                )?;
                 if a.output.output.is_some() {
                     stream_computed(&a.output, rows, points.iter().flatten().copied().collect())?;
                 }
                 return target.save(&plot::results::poincare(model.omega, &points));
             }
             // Each chunk continues from the last point, with no new transient.
-            let (mut z, mut transient, mut left) = (parse_state(&a.initial)?, a.transient, a.periods);
+            let (mut z, mut transient, mut left) = (initial_state(&a.initial, &preset)?, a.transient, a.periods);
             stream(&a.output, rows, || {
                 let count = left.min(CHUNK);
                 if count == 0 {
@@ -435,7 +448,7 @@ pub fn run(command: Command) -> Result<()> {
                     a.periods
                 );
             }
-            let initial = parse_state(&a.initial)?;
+            let initial = initial_state(&a.initial, &preset)?;
             let bar = Progress::start(&control, "bifurcation");
             let columns =
                 analysis::bifurcation_diagram(&preset.model, &request, initial, a.transient, a.periods, &control)?;

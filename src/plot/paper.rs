@@ -201,7 +201,7 @@ fn regime_map(c: &Shared) -> Result<Figure> {
     let x = Parameter::new("omega", RANGE.0, RANGE.1, &c.case)?;
     let y = Parameter::new("mean_force", MAP_FORCE.0, MAP_FORCE.1, &c.case)?;
     // Curves need not be finer than the map they are drawn over.
-    let settings = ContinuationSettings { max_points: 40 * nx.max(ny).max(10), ..ContinuationSettings::default() };
+    let settings = ContinuationSettings { max_points: 16 * nx.max(ny).max(10), ..ContinuationSettings::default() };
     let curves = thresholds(&c.case, &x, &y, [0.0, 0.0], &settings, &Control::new())?;
     Ok(results::map(
         title,

@@ -139,7 +139,7 @@ fn files(app: &App) -> Result<Vec<(String, String, String)>> {
                     app.map_view().map_or(0, |m| m.spec.rows())
                 );
             }
-            text.push_str(&crate::cli::map::cells_csv(rows, &backlash::map::Measure::ALL));
+            text.push_str(&crate::map_text::cells_csv(rows, &backlash::map::Measure::ALL));
             out.push(("map".into(), head, text));
         }
         View::Main | View::Gear => {

@@ -7,6 +7,7 @@ use backlash::methods::Settings;
 use backlash::preset::{self, Preset, SweepRange};
 
 /// The format line every map file starts with; the version of the format `merge` reads.
+/// The map file's format (the same as `backlash::format::Kind::Map`).
 pub const FORMAT: &str = "backlash.map/1";
 pub const FIRST: &str = "# backlash.map/1";
 /// The first line of maps of the format before versions.

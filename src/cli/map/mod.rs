@@ -6,22 +6,21 @@
 //! increasing x. Numbers are in their shortest round-trip form, so a cell's text depends
 //! only on its row's computation and shards merge byte for byte.
 
-mod cells;
 mod check;
 mod header;
 mod spool;
 
 use super::args::{Format, MapArgs, MergeArgs, MethodArgs, OutputArgs, RowDirection};
 use super::progress::Progress;
-use super::{build_preset, parse_state};
+use super::{build_preset, initial_state};
 use crate::files::Destination;
+use crate::map_text::{cell_text, columns as columns_of, measure_value, JsonCells};
 use crate::plot::{self, Target};
 use anyhow::{bail, Context, Result};
 use backlash::map::{self, Axis, MapSpec, Measure, Shard};
 use backlash::methods::{self, Settings};
 use backlash::response::Direction;
 use backlash::{Control, Error};
-use cells::{cell_text, columns as columns_of, measure_value, row_text, JsonCells};
 use check::CellCheck;
 use header::Header;
 use spool::Spool;
@@ -34,16 +33,6 @@ fn parse_axis(text: &str, what: &str) -> Result<Axis> {
 
 fn axis_text(a: &Axis) -> String {
     a.to_string()
-}
-
-/// A map's cells as the CSV `map` writes (the column line, then one line per cell), for the
-/// view's export.
-pub fn cells_csv(rows: &[map::MapRow], measures: &[Measure]) -> String {
-    let mut out = format!("{}\n", columns_of(measures));
-    for row in rows {
-        out.push_str(&row_text(row, measures));
-    }
-    out
 }
 
 /// The measures of `--measure`; amplitude, period and regime by default.
@@ -172,7 +161,7 @@ pub fn run_map(a: MapArgs, control: &Control) -> Result<()> {
         x: parse_axis(&a.x, "--x")?,
         y: parse_axis(&a.y, "--y")?,
         direction,
-        initial: parse_state(&a.initial)?,
+        initial: initial_state(&a.initial, &preset)?,
     };
     spec.validate(&preset.model)?;
     let measures = parse_measures(a.measure.as_deref())?;
@@ -474,8 +463,8 @@ pub fn run_merge(a: MergeArgs) -> Result<()> {
 
 #[cfg(test)]
 mod tests {
-    use super::cells::measure_text;
     use super::*;
+    use crate::map_text::measure_text;
     use backlash::map::{MapCell, MapRow};
     use backlash::{methods::build_with, Control, Model};
 

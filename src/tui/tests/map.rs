@@ -291,7 +291,7 @@ fn typed_axes_replace_the_map_or_are_refused_with_the_reason() {
 
 /// Opens the map on free_play and hands it its first row, as the lane would; the map's key.
 fn map_with_its_first_row() -> (App, MapKey) {
-    let mut a = app("free_play");
+    let mut a = app("table1_b01");
     settle(&mut a);
     press(&mut a, KeyCode::Char('m'));
     let jobs = a.jobs();

@@ -1,5 +1,6 @@
 //! A map's cells as text: CSV lines whose numbers are in their shortest round-trip form,
-//! read back for figures, and the same cells as JSON.
+//! read back for figures, and the same cells as JSON. The map file's cells, shared by the
+//! command line (`map`, `merge`) and the view's export.
 
 use backlash::map::{MapCell, MapRow, Measure};
 
@@ -122,7 +123,7 @@ impl JsonCells {
         }
         let model: toml::Value = toml::from_str(model)?;
         let mut text = String::from("{\n");
-        text.push_str(&format!("  \"format\": {},\n", serde_json::Value::from(super::header::FORMAT)));
+        text.push_str(&format!("  \"format\": {},\n", serde_json::Value::from(backlash::format::Kind::Map.tag())));
         text.push_str(&format!("  \"program\": {},\n", serde_json::Value::from(program)));
         text.push_str(&format!("  \"map\": {},\n", serde_json::Value::Object(head)));
         text.push_str(&format!("  \"model\": {},\n", serde_json::to_string(&model)?));
@@ -147,4 +148,14 @@ impl JsonCells {
     pub fn end(self, out: &mut impl std::io::Write) -> std::io::Result<()> {
         out.write_all(if self.count == 0 { b"]\n}\n" } else { b"\n  ]\n}\n" })
     }
+}
+
+/// A map's cells as the CSV `map` writes (the column line, then one line per cell), for the
+/// view's export.
+pub fn cells_csv(rows: &[MapRow], measures: &[Measure]) -> String {
+    let mut out = format!("{}\n", columns(measures));
+    for row in rows {
+        out.push_str(&row_text(row, measures));
+    }
+    out
 }
