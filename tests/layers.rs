@@ -68,7 +68,7 @@ fn import_graph(src: &Path, known: &[String]) -> BTreeMap<String, BTreeSet<Strin
         let mut uses = BTreeSet::new();
         // Test folders may drive everything (the view's tests run an exported command line).
         for p in paths.into_iter().filter(|p| !p.components().any(|c| c.as_os_str() == "tests")) {
-            uses.extend(references(&std::fs::read_to_string(p).unwrap(), &known));
+            uses.extend(references(&std::fs::read_to_string(p).unwrap(), known));
         }
         uses.remove(module);
         graph.insert(module.clone(), uses);

@@ -464,7 +464,7 @@ pub fn run_merge(a: MergeArgs) -> Result<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::map_text::measure_text;
+    use crate::map_text::{measure_text, row_text};
     use backlash::map::{MapCell, MapRow};
     use backlash::{methods::build_with, Control, Model};
 
