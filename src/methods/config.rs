@@ -86,7 +86,8 @@ impl SearchConfig {
         ]
     }
 
-    fn from_settings(s: &Settings) -> Result<Self> {
+    /// The search settings the string settings describe.
+    pub fn from_settings(s: &Settings) -> Result<Self> {
         Ok(SearchConfig {
             max_periods: s.count("max_periods")?,
             tolerance: s.float("tolerance")?,

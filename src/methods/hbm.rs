@@ -100,18 +100,20 @@ fn specs() -> Vec<Spec> {
 }
 
 fn build(settings: &Settings) -> Result<Box<dyn Method>> {
+    use super::config::{Config, HbmConfig};
+    let c = HbmConfig::from_settings(settings)?;
     // Too few samples for the harmonics is refused here, before any work.
-    crate::hbm::samples_used(settings.count("harmonics")?, settings.count("samples")?)?;
+    crate::hbm::samples_used(c.harmonics, c.samples)?;
     Ok(Box::new(Hbm {
-        subharmonics: settings.choice::<Toggle>("subharmonics")? == Toggle::On,
-        harmonics: settings.count("harmonics")?,
-        nu: settings.count("nu")? as u32,
-        samples: settings.count("samples")?,
-        tolerance: settings.float("tolerance")?,
-        step: settings.float("step")?,
-        step_max: settings.float("step_max")?,
-        max_points: settings.count("max_points")?,
-        check: crate::periodic::CheckSettings { tolerance: settings.float("check_tolerance")? },
+        subharmonics: c.subharmonics,
+        harmonics: c.harmonics,
+        nu: c.nu,
+        samples: c.samples,
+        tolerance: c.tolerance,
+        step: c.step,
+        step_max: c.step_max,
+        max_points: c.max_points,
+        check: crate::periodic::CheckSettings { tolerance: c.check_tolerance },
     }))
 }
 

@@ -54,10 +54,8 @@ impl FlowBuilder for Adaptive {
 }
 
 fn build(settings: &Settings) -> Result<Box<dyn Method>> {
-    let tolerances = Tolerances {
-        relative: settings.float("rtol")?,
-        absolute: settings.float("atol")?,
-        max_steps: settings.count("max_steps")?,
-    };
+    use super::config::{Config, IntegrationConfig};
+    let c = IntegrationConfig::from_settings(settings)?;
+    let tolerances = Tolerances { relative: c.rtol, absolute: c.atol, max_steps: c.max_steps };
     Ok(Box::new(TimeDomain { name: INFO.name, builder: Adaptive(tolerances), search: search_settings(settings)? }))
 }

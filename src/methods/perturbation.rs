@@ -75,11 +75,13 @@ fn specs() -> Vec<Spec> {
 }
 
 fn build(settings: &Settings) -> Result<Box<dyn Method>> {
+    use super::config::{Config, PerturbationConfig};
+    let c = PerturbationConfig::from_settings(settings)?;
     Ok(Box::new(Perturbation {
-        order: settings.count("order")? as u32,
-        fit_range: settings.float("fit_range")?,
-        branch: settings.choice("branch")?,
-        check: CheckSettings { tolerance: settings.float("check_tolerance")? },
+        order: c.order as u32,
+        fit_range: c.fit_range,
+        branch: c.branch,
+        check: CheckSettings { tolerance: c.check_tolerance },
     }))
 }
 

@@ -109,15 +109,16 @@ pub fn search_specs() -> Vec<Spec> {
     ]
 }
 
-/// The typed search settings from a method's settings.
+/// The typed search settings from a method's settings (read once, by the public config).
 pub fn search_settings(settings: &Settings) -> Result<SearchSettings> {
+    let c = super::config::SearchConfig::from_settings(settings)?;
     Ok(SearchSettings {
-        max_periods: settings.count("max_periods")?,
-        tolerance: settings.float("tolerance")?,
-        max_multiple: settings.count("max_multiple")? as u32,
-        lyapunov: settings.choice("lyapunov")?,
-        lyapunov_periods: settings.count("lyapunov_periods")?,
-        chaos_test: settings.count("chaos_test")?,
+        max_periods: c.max_periods,
+        tolerance: c.tolerance,
+        max_multiple: c.max_multiple,
+        lyapunov: c.lyapunov,
+        lyapunov_periods: c.lyapunov_periods,
+        chaos_test: c.chaos_test,
         ..SearchSettings::default()
     })
 }

@@ -114,18 +114,20 @@ fn specs() -> Vec<Spec> {
 }
 
 fn build(settings: &Settings) -> Result<Box<dyn Method>> {
-    let orders: Vec<u32> = settings.int_list("harmonics")?.iter().filter(|&&k| k > 0).map(|&k| k as u32).collect();
+    use super::config::{Config, RitzConfig};
+    let c = RitzConfig::from_settings(settings)?;
+    let orders: Vec<u32> = c.harmonics.into_iter().filter(|&k| k > 0).collect();
     if orders.is_empty() {
         return Err(Error::Input("setting `harmonics` of `ritz`: give at least one harmonic k >= 1".into()));
     }
     Ok(Box::new(Ritz {
         orders,
-        force: settings.choice("force")?,
-        fit_range: settings.float("fit_range")?,
-        minimizer: settings.choice("minimizer")?,
-        samples: settings.count("samples")?,
-        max_evaluations: settings.count("max_evaluations")?,
-        check: crate::periodic::CheckSettings { tolerance: settings.float("check_tolerance")? },
+        force: c.force,
+        fit_range: c.fit_range,
+        minimizer: c.minimizer,
+        samples: c.samples,
+        max_evaluations: c.max_evaluations,
+        check: crate::periodic::CheckSettings { tolerance: c.check_tolerance },
     }))
 }
 
