@@ -206,3 +206,14 @@ fn a_branch_through_a_touch_at_the_rounding_reaches_its_end() {
     assert!((last - 2.0).abs() < 1e-9 || b.rows.iter().any(|r| (r.parameter - 2.0).abs() < 1e-9), "{:?}", b.ends);
     assert!(b.ends.iter().all(|e| !e.contains("stalled")), "{:?}", b.ends);
 }
+
+/// The model's own value of the continued parameter is overridden from FROM on, so it
+/// changes nothing: the same rows and events whatever it was (the view's branch, made with
+/// w = 1, and `backlash branch --set omega=0.8` agree row for row).
+#[test]
+fn the_continued_parameters_own_value_changes_nothing() {
+    let at = |w: f64| follow(&common::table1(0.1, w), "omega", 0.6, 1.1);
+    let (a, b) = (at(0.8), at(1.7));
+    assert_eq!(a.rows, b.rows);
+    assert_eq!(a.events, b.events);
+}

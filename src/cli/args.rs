@@ -503,6 +503,10 @@ pub struct RenderArgs {
     /// else rest).
     #[arg(long, value_name = "D,V", allow_hyphen_values = true)]
     pub initial: Option<String>,
+    /// The frequency chart shows the exact branch over the sweep range, with its events (the
+    /// view's `w`).
+    #[arg(long)]
+    pub branch: bool,
     /// Frame size WxH.
     #[arg(long, default_value = "120x40")]
     pub size: String,

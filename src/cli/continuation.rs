@@ -5,9 +5,8 @@ use super::args::{BoundaryArgs, BranchArgs, Format};
 use super::{build_preset, emit_and_plot, figure_target, initial_state, progress::Progress};
 use crate::plot;
 use anyhow::Result;
-use backlash::continuation::{boundary, branch, Branch, ContinuationSettings, EventKind, Parameter};
+use backlash::continuation::{boundary, branch, ContinuationSettings, EventKind, Parameter};
 use backlash::format::{to_json, Kind};
-use backlash::response::SWEEP_COLUMNS;
 use backlash::Control;
 
 fn settings(options: &[String], max_points: usize) -> Result<ContinuationSettings> {
@@ -27,45 +26,6 @@ fn number(x: f64) -> String {
     format!("{x:?}")
 }
 
-/// The branch as CSV: the parameter under its key, the branch's number, a sweep's columns and
-/// the multipliers; then the events and the ends as `#` lines.
-fn branch_csv(b: &Branch) -> String {
-    let mut out = Kind::Branch.csv_line()
-        + &format!("{},branch,{},mu1_re,mu1_im,mu2_re,mu2_im\n", b.key, SWEEP_COLUMNS.join(","));
-    for r in &b.rows {
-        let mu = r.multipliers;
-        out.push_str(&format!(
-            "{},{},{},{},{},{},{}\n",
-            number(r.parameter),
-            r.branch,
-            r.point.csv_fields().join(","),
-            number(mu[0][0]),
-            number(mu[0][1]),
-            number(mu[1][0]),
-            number(mu[1][1])
-        ));
-    }
-    out.push_str(&format!("# events: kind,{},amplitude,period,stability,regime,knot,time\n", b.key));
-    for e in &b.events {
-        let p = &e.orbit.point;
-        out.push_str(&format!(
-            "# {},{},{},{},{},{},{},{}\n",
-            e.kind.as_str(),
-            number(e.parameter),
-            number(p.amplitude),
-            p.period.map_or(String::new(), |n| n.to_string()),
-            p.stability.map_or("", |s| s.as_str()),
-            p.rattle.regime.as_str(),
-            e.knot.map_or(String::new(), number),
-            e.time.map_or(String::new(), number)
-        ));
-    }
-    for end in &b.ends {
-        out.push_str(&format!("# end: {end}\n"));
-    }
-    out
-}
-
 pub fn run_branch(a: &BranchArgs, control: &Control) -> Result<()> {
     let target = figure_target(&a.plot, &a.output)?;
     let preset = build_preset(&a.model)?;
@@ -83,7 +43,7 @@ pub fn run_branch(a: &BranchArgs, control: &Control) -> Result<()> {
     emit_and_plot(
         || match a.format {
             Format::Json => to_json(Kind::Branch, &found),
-            _ => branch_csv(&found),
+            _ => found.to_csv(),
         },
         &a.output,
         figure,

@@ -524,6 +524,7 @@ pub fn run(command: Command) -> Result<()> {
                 options: &options,
                 view,
                 initial: a.initial.is_some().then(|| parse_state(&a.initial)).transpose()?,
+                branch: a.branch,
                 size: &a.size,
                 theme: a.theme.as_deref(),
                 ansi: a.ansi,

@@ -238,6 +238,11 @@ pub fn boundary(
         return Err(Error::Input(format!("--x and --y are both `{}`: give two different parameters", x.key)));
     }
     condition(kind, Some(0.0))?;
+    // The curves do not depend on the model's own values of x and y (see `branch`).
+    let mut model = model.clone();
+    model.set(&x.key, x.from)?;
+    model.set(&y.key, y.from)?;
+    let model = &model;
     crate::exact::ExactFlow::new(model)?;
     // Seeds: the events of this kind along x at a few y, and along y at a few x.
     let mut seeds: Vec<Seed> = Vec::new();

@@ -470,6 +470,11 @@ pub fn branch(
     control: &Control,
     sink: &dyn Fn(&BranchRow),
 ) -> Result<Branch> {
+    // The model's own value of the continued parameter sets the scales the steps are measured
+    // in: it starts at FROM, so the branch is the same whatever that value was.
+    let mut model = model.clone();
+    model.set(&parameter.key, parameter.from)?;
+    let model = &model;
     crate::exact::ExactFlow::new(model)?;
     let (n, z) = steady_at(model, parameter, parameter.from, initial, control)?;
     let mut rows: Vec<BranchRow> = Vec::new();

@@ -8,6 +8,7 @@
 
 pub mod boundary;
 pub mod branch;
+mod csv;
 mod locate;
 mod orbit;
 

@@ -24,6 +24,8 @@ enum PayloadF {
     Section(Vec<[f64; 2]>),
     Diagram(Vec<ColumnF>),
     Map(Vec<MapRowF>),
+    /// The exact branch (its type reads back as it is).
+    Branch(Box<Result<backlash::continuation::Branch, String>>),
     Failed(usize, String),
 }
 
@@ -60,7 +62,12 @@ impl Fixture {
                 }
                 Payload::Done if m.lane == Lane::Map => out.push((PayloadF::Diagram(std::mem::take(&mut diagram)), ms)),
                 Payload::Failed(e) => out.push((PayloadF::Failed(m.lane.index(), e.clone()), ms)),
-                Payload::SweepPoint(_) | Payload::Progress(..) | Payload::Done | Payload::Thresholds(..) => {}
+                Payload::Branch(_, found) => out.push((PayloadF::Branch(found.clone()), ms)),
+                Payload::BranchRow(_)
+                | Payload::SweepPoint(_)
+                | Payload::Progress(..)
+                | Payload::Done
+                | Payload::Thresholds(..) => {}
             }
         }
         Fixture { messages: out }
@@ -74,7 +81,7 @@ impl Fixture {
             let elapsed = Duration::from_secs_f64(ms / 1e3);
             let lane = match &payload {
                 PayloadF::Main(_) | PayloadF::Compare(_) => Lane::Point,
-                PayloadF::Response(_) => Lane::Curve,
+                PayloadF::Response(_) | PayloadF::Branch(_) => Lane::Curve,
                 PayloadF::Attractors(_) => Lane::Attractors,
                 PayloadF::Section(_) | PayloadF::Diagram(_) | PayloadF::Map(_) => Lane::Map,
                 PayloadF::Failed(lane, _) => Lane::ALL[*lane],
@@ -115,6 +122,9 @@ impl Fixture {
                         send(Payload::MapRow(row.row()));
                     }
                     send(Payload::Done);
+                }
+                (PayloadF::Branch(found), Request::Branch(key)) => {
+                    send(Payload::Branch(key.clone(), found));
                 }
                 (PayloadF::Failed(_, e), _) => {
                     send(Payload::Failed(e));

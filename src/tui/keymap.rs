@@ -42,6 +42,8 @@ pub enum Action {
     Thresholds,
     /// Move w to the next or previous fold or jump.
     Landmark,
+    /// The frequency chart: the exact branch with its events, or the sweeps.
+    ExactBranch,
     /// Start from rest.
     Rest,
     /// Add an item to the focused list, or remove the focused item.
@@ -208,8 +210,15 @@ pub const MAIN: &[Binding] = &[
         &[Char(']'), Char('[')],
         Action::Landmark,
         "] [",
-        "move ω to the next or previous fold or jump of the frequency response",
+        "move ω to the next or previous fold or jump of the frequency response (the branch's events with w)",
         Some(("][", "fold")),
+    ),
+    bind(
+        &[Char('w')],
+        Action::ExactBranch,
+        "w",
+        "frequency chart: the exact branch (stable and unstable, folds and grazings marked) or the sweeps",
+        Some(("w", "branch")),
     ),
     bind(&[Char('0')], Action::Rest, "0", "start from rest again (d0 = v0 = 0)", None),
     bind(

@@ -219,6 +219,8 @@ pub struct RenderRequest<'a> {
     pub view: RenderView,
     /// Where the view starts; None: the preset's `[initial]`, else rest.
     pub initial: Option<backlash::State>,
+    /// The frequency chart shows the exact branch (the view's `w`).
+    pub branch: bool,
     pub size: &'a str,
     pub theme: Option<&'a str>,
     pub ansi: bool,
@@ -226,8 +228,18 @@ pub struct RenderRequest<'a> {
 
 /// `backlash render`: one frame as text, computed on this thread.
 pub fn render_frame(request: &RenderRequest) -> Result<String> {
-    let RenderRequest { preset: preset_name, built, method, options, view, initial, size, theme: theme_name, ansi } =
-        *request;
+    let RenderRequest {
+        preset: preset_name,
+        built,
+        method,
+        options,
+        view,
+        initial,
+        branch,
+        size,
+        theme: theme_name,
+        ansi,
+    } = *request;
     let (w, h) = size
         .split_once(['x', 'X'])
         .and_then(|(w, h)| Some((w.trim().parse::<u16>().ok()?, h.trim().parse::<u16>().ok()?)))
@@ -247,6 +259,9 @@ pub fn render_frame(request: &RenderRequest) -> Result<String> {
     }
     if let Some(initial) = initial {
         app.set_initial(initial);
+    }
+    if branch {
+        app.toggle_branch();
     }
     match view {
         RenderView::Main => {}

@@ -106,6 +106,7 @@ impl App {
             Action::MapView => self.toggle_map(),
             Action::Attractors => self.find_attractors(),
             Action::Landmark => self.jump_to_landmark(sign),
+            Action::ExactBranch => self.toggle_branch(),
             Action::Rest => {
                 self.initial = [0.0, 0.0];
                 self.message("starting from rest");
@@ -186,28 +187,41 @@ impl App {
         }
     }
 
-    /// `]` and `[`: w to the nearest fold, doubling or jump of the response above or below it.
+    /// `]` and `[`: w to the nearest fold, doubling or jump of the response above or below it
+    /// (with the exact branch shown, its next event).
     fn jump_to_landmark(&mut self, sign: i32) {
         let w = self.model.omega;
-        let marks = self.landmarks();
-        let next = if sign > 0 {
-            marks.iter().find(|m| m.omega > w * (1.0 + 1e-9))
+        let marks: Vec<(f64, &str)> = if self.branch_shown() {
+            self.branch_events().iter().map(|e| (e.parameter, super::event_word(e.kind))).collect()
         } else {
-            marks.iter().rev().find(|m| m.omega < w * (1.0 - 1e-9))
+            let word = |k| match k {
+                backlash::response::LandmarkKind::Fold => "fold",
+                backlash::response::LandmarkKind::PeriodDoubling => "period doubling",
+                backlash::response::LandmarkKind::Jump => "jump",
+            };
+            self.landmarks().iter().map(|m| (m.omega, word(m.kind))).collect()
         };
+        let next = if sign > 0 {
+            marks.iter().find(|m| m.0 > w * (1.0 + 1e-9))
+        } else {
+            marks.iter().rev().find(|m| m.0 < w * (1.0 - 1e-9))
+        };
+        let complete = if self.branch_shown() {
+            self.exact_branch().is_some_and(|b| b.branch.is_some())
+        } else {
+            self.curve().is_some_and(|c| c.response.is_some())
+        };
+        let what = if self.branch_shown() { "event of the branch" } else { "fold or jump" };
         match next.copied() {
-            Some(mark) => {
-                self.edit_model(|m| m.set("omega", mark.omega).map_err(|e| e.to_string()));
-                let word = match mark.kind {
-                    backlash::response::LandmarkKind::Fold => "fold",
-                    backlash::response::LandmarkKind::PeriodDoubling => "period doubling",
-                    backlash::response::LandmarkKind::Jump => "jump",
-                };
-                self.message(format!("ω = {} ({word})", crate::tui::sliders::format_number(mark.omega)));
+            Some((omega, word)) => {
+                self.edit_model(|m| m.set("omega", omega).map_err(|e| e.to_string()));
+                self.message(format!("ω = {} ({word})", crate::tui::sliders::format_number(omega)));
             }
-            None if self.curve().is_some_and(|c| c.response.is_some()) => {
-                self.message(if sign > 0 { "no fold or jump above this ω" } else { "no fold or jump below this ω" })
+            None if complete => {
+                let side = if sign > 0 { "above" } else { "below" };
+                self.message(format!("no {what} {side} this ω"))
             }
+            None if self.branch_shown() => self.message("the exact branch is not complete yet"),
             None => self.message("the frequency response is not complete yet"),
         }
     }

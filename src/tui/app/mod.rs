@@ -2,12 +2,14 @@
 //! lanes by `jobs` (in `results`), keyed by the inputs. Keys are in `input`, the mouse in
 //! `mouse`, slider and list edits in `edit`.
 
+mod branch;
 mod edit;
 mod input;
 mod map;
 mod mouse;
 mod results;
 
+pub use branch::event_word;
 pub use map::MapView;
 pub use results::Results;
 
@@ -168,6 +170,8 @@ pub struct App {
     show_thresholds: bool,
     /// Methods (registry order) whose curves the compare view hides.
     hidden_curves: Vec<bool>,
+    /// The frequency chart shows the exact branch instead of the sweeps.
+    show_branch: bool,
 }
 
 impl App {
@@ -200,6 +204,7 @@ impl App {
             map: None,
             hidden_curves: vec![false; METHODS.len()],
             show_thresholds: false,
+            show_branch: false,
         };
         app.load_preset(setup.preset);
         app.status.message = None;

@@ -100,6 +100,8 @@ pub struct Results {
     partial_maps: Cache<MapKey, Vec<MapRow>>,
     /// The threshold curves of a map's window.
     thresholds: Option<(MapKey, std::result::Result<backlash::continuation::Thresholds, String>)>,
+    /// The exact branches over w.
+    pub(super) branches: super::branch::BranchResults,
 }
 
 impl Default for Results {
@@ -120,6 +122,7 @@ impl Default for Results {
             maps: Cache::new(4),
             partial_maps: Cache::new(4),
             thresholds: None,
+            branches: Default::default(),
         }
     }
 }
@@ -206,6 +209,7 @@ impl App {
             Lane::Curve if self.view == View::Compare => {
                 Some(Request::Responses((0..self.settings.len()).map(|i| self.curve_key(i)).collect()))
             }
+            Lane::Curve if self.branch_shown() => self.branch_request(),
             Lane::Curve => {
                 // The compare view's sweeps under way go on behind the main view while they
                 // include its method's (coming back to `c` then restarts none of them).
@@ -275,6 +279,7 @@ impl App {
             Request::Diagram(k) => r.diagram.as_ref().is_some_and(|(d, _, done)| d == k && *done),
             Request::ParameterMap(k, _) => r.maps.get(k).is_some(),
             Request::Thresholds(k) => r.thresholds.as_ref().is_some_and(|(t, _)| t == k),
+            Request::Branch(k) => r.branches.held(k),
         }
     }
 
@@ -337,6 +342,7 @@ impl App {
                 Some(Request::Response(k)) => results.streamed = Some((k.clone(), Vec::new())),
                 Some(Request::Section(k)) => results.section = Some((k.clone(), Vec::new(), false)),
                 Some(Request::Diagram(k)) => results.diagram = Some((k.clone(), Vec::new(), false)),
+                Some(Request::Branch(k)) => results.branches.start(k),
                 // A map goes on with the rows held for its inputs; the one it replaces keeps
                 // its rows for coming back.
                 Some(Request::ParameterMap(k, _)) if results.map.as_ref().is_none_or(|(key, _)| key != k) => {
@@ -420,6 +426,11 @@ impl App {
                 _ => {}
             },
             Payload::Thresholds(key, found) => r.thresholds = Some((key, *found)),
+            Payload::BranchRow(row) => {
+                finished = false;
+                r.branches.row(*row);
+            }
+            Payload::Branch(key, found) => r.branches.done(key, *found),
             Payload::MapRow(row) => {
                 finished = false;
                 // In row order, whatever order the runs came in.

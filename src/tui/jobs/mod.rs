@@ -13,6 +13,7 @@ pub use run::{run, Solution};
 
 use backlash::analysis::{Attractor, BifurcationColumn};
 use backlash::compare::Comparison;
+use backlash::continuation::{Branch, BranchRow};
 use backlash::map::{MapRow, MapSpec};
 use backlash::methods::Settings;
 use backlash::preset::SweepRange;
@@ -149,6 +150,21 @@ impl MapKey {
     }
 }
 
+/// The exact branch over the sweep range (w = 1 in its model), through the orbit the
+/// initial state reaches at the range's start: it does not depend on w or the method.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BranchKey {
+    pub model: Model,
+    pub sweep: SweepRange,
+    pub initial: State,
+}
+
+impl BranchKey {
+    pub fn new(model: &Model, sweep: SweepRange, initial: State) -> BranchKey {
+        BranchKey { model: Model { omega: 1.0, ..model.clone() }, sweep, initial }
+    }
+}
+
 /// One request to a lane.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Request {
@@ -165,6 +181,8 @@ pub enum Request {
     ParameterMap(MapKey, Vec<usize>),
     /// The rattle thresholds (grazing and fold curves of the exact flow) in a map's window.
     Thresholds(MapKey),
+    /// The exact branch over w with its events (on the curve lane, instead of the sweeps).
+    Branch(BranchKey),
 }
 
 /// What a lane is asked: a request, or (None) to stop what it runs.
@@ -215,6 +233,10 @@ pub enum Payload {
     MapRow(MapRow),
     /// The threshold curves of a map's window, or why there are none.
     Thresholds(MapKey, Box<std::result::Result<backlash::continuation::Thresholds, String>>),
+    /// A point of the exact branch under way, in arc-length order.
+    BranchRow(Box<BranchRow>),
+    /// The whole exact branch, or why there is none (final for its key).
+    Branch(BranchKey, Box<std::result::Result<Branch, String>>),
     /// A streamed job (section, diagram) is complete.
     Done,
     /// Steps done of the lane's work: (done, total).

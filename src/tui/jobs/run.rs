@@ -10,7 +10,7 @@ use backlash::response::{Directions, SweepRequest};
 use backlash::spectrum::{spectrum, Window};
 use backlash::sweep::frequency_response;
 use backlash::Start;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::time::Instant;
 
 /// Which solution a steady state is: what the view says beside it.
@@ -218,6 +218,22 @@ pub fn run(job: &Job, control: &Control, sink: &(dyn Fn(Msg) + Sync)) {
                 Err(e) => {
                     send(Payload::Thresholds(key.clone(), Box::new(Err(crate::one_line(&anyhow::Error::from(e))))))
                 }
+            }
+        }
+        Request::Branch(key) => {
+            use backlash::continuation::{branch, ContinuationSettings, Parameter};
+            let rows = AtomicUsize::new(0);
+            let row = |r: &BranchRow| {
+                send(Payload::BranchRow(Box::new(r.clone())));
+                // The number of points so far: a branch's length is not known ahead.
+                send(Payload::Progress(rows.fetch_add(1, Ordering::Relaxed) + 1, 0));
+            };
+            let found = Parameter::new("omega", key.sweep.from, key.sweep.to, &key.model)
+                .and_then(|w| branch(&key.model, &w, key.initial, &ContinuationSettings::default(), control, &row));
+            match found {
+                Ok(b) => send(Payload::Branch(key.clone(), Box::new(Ok(b)))),
+                Err(e) if e.is_cancelled() => {}
+                Err(e) => send(Payload::Branch(key.clone(), Box::new(Err(crate::one_line(&anyhow::Error::from(e)))))),
             }
         }
         Request::Diagram(key) => {

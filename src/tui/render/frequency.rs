@@ -12,11 +12,12 @@ use backlash::response::{stability_runs, BifurcationKind, Curve, SweepPoint};
 use ratatui::layout::Rect;
 use ratatui::Frame;
 
-/// The branch as one series per kind (stable, unstable, period p), runs broken by NaN.
-fn branch_series<'a>(app: &App, branch: &[&SweepPoint]) -> Vec<Series<'a>> {
+/// Branches as one series per kind (stable, unstable, period p), runs (and branches) broken
+/// by NaN.
+pub fn branch_series<'a>(app: &App, branches: &[Vec<&SweepPoint>]) -> Vec<Series<'a>> {
     let theme = app.theme();
     let mut kinds: Vec<Series<'a>> = Vec::new();
-    for ((stable, period), run) in stability_runs(branch) {
+    for ((stable, period), run) in branches.iter().flat_map(|b| stability_runs(b)) {
         let (name, color, stroke) = match (stable, period) {
             (_, Some(p)) if p > 1 => (format!("period {p}"), theme.down, Stroke::DashDot),
             (Some(false), _) => ("unstable".to_string(), theme.unstable, Stroke::Dotted),
@@ -76,7 +77,17 @@ pub fn attractor_series<'a>(app: &App) -> Vec<Series<'a>> {
     out
 }
 
+/// The cursor at the current w, its value in the legend.
+pub fn cursor_series<'a>(app: &App) -> Series<'a> {
+    let omega = app.model().omega;
+    let cursor = fit(omega, 9).map_or("ω".to_string(), |w| format!("ω = {w}"));
+    Series::new(cursor, app.theme().cursor, Mark::Rule('┊'), vec![(omega, 0.0)])
+}
+
 pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
+    if app.branch_shown() {
+        return super::branch::draw(frame, app, screen, area);
+    }
     let theme = app.theme();
     let shown = app.curve();
     if let Some(error) = shown.and_then(|c| c.error) {
@@ -115,7 +126,7 @@ pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
     if !unstable_rows.is_empty() {
         series.push(Series::new("unstable", theme.unstable, Mark::Dots, unstable_rows));
     }
-    series.extend(branch_series(app, &pick(Curve::Branch)));
+    series.extend(branch_series(app, &[pick(Curve::Branch)]));
     for (curve, name, color, mark) in [
         (Curve::InPhase, "in phase", theme.up, Mark::Dots),
         (Curve::OutOfPhase, "out of phase", theme.down, Mark::Glyph('·')),
@@ -146,8 +157,7 @@ pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
     let attractors = attractor_series(app);
     let y = extent(attractors.iter().flat_map(|s| s.points.iter().copied()).chain([(0.0, y.0), (0.0, y.1)])).1;
     series.extend(attractors);
-    let cursor = fit(omega, 9).map_or("ω".to_string(), |w| format!("ω = {w}"));
-    series.push(Series::new(cursor, theme.cursor, Mark::Rule('┊'), vec![(omega, 0.0)]));
+    series.push(cursor_series(app));
     let progress = match app.progress(Lane::Curve) {
         Some((done, total)) if total > 0 => format!("{done}/{total}"),
         _ if app.busy(Lane::Curve) => "…".into(),

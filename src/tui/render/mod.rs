@@ -5,6 +5,7 @@
 mod attractors;
 mod axes;
 mod bifurcation;
+pub mod branch;
 mod compare;
 mod frequency;
 mod gear;

@@ -4,7 +4,7 @@
 //! balance, the rattle measures, the folds and jumps of the frequency response, and which
 //! solution it is.
 
-use super::super::app::{App, View};
+use super::super::app::{event_word, App, View};
 use super::super::jobs::{Lane, Solution};
 use super::number::fit;
 use super::text::{ellipsize, width};
@@ -24,6 +24,9 @@ pub enum Value {
     Numbers(Vec<f64>),
     /// Words, longest first: the longest that fits is shown.
     Text(Vec<String>),
+    /// A word and its number (`fold 0.7472`): the number loses precision, never digits, and
+    /// the entry takes a line of its own before it does.
+    Tagged(&'static str, f64),
 }
 
 /// One entry: `label value`.
@@ -60,33 +63,72 @@ pub fn groups(app: &App) -> Vec<Vec<Item>> {
             vec![vec![text("", &[why])]]
         }
     };
-    // The folds and jumps of the selected method's frequency response.
+    // The folds and jumps of the selected method's frequency response, or the exact branch's
+    // orbits and events around w.
     let shown = app.curve();
-    let curve = match (shown.and_then(|c| c.response), shown.and_then(|c| c.error)) {
-        (Some(_), _) => {
-            let marks = app.landmarks();
-            let mut curve = Vec::new();
-            for (label, kind) in [
-                ("folds", LandmarkKind::Fold),
-                ("jumps", LandmarkKind::Jump),
-                ("doublings", LandmarkKind::PeriodDoubling),
-            ] {
-                let mut list: Vec<f64> = marks.iter().filter(|m| m.kind == kind).map(|m| m.omega).collect();
-                // Both sweeps jump at the same step: once.
-                list.dedup();
-                if !list.is_empty() || kind != LandmarkKind::PeriodDoubling {
-                    curve.push(Item { label, value: Value::Numbers(list) });
+    let curve = if app.branch_shown() {
+        branch_group(app)
+    } else {
+        match (shown.and_then(|c| c.response), shown.and_then(|c| c.error)) {
+            (Some(_), _) => {
+                let marks = app.landmarks();
+                let mut curve = Vec::new();
+                for (label, kind) in [
+                    ("folds", LandmarkKind::Fold),
+                    ("jumps", LandmarkKind::Jump),
+                    ("doublings", LandmarkKind::PeriodDoubling),
+                ] {
+                    let mut list: Vec<f64> = marks.iter().filter(|m| m.kind == kind).map(|m| m.omega).collect();
+                    // Both sweeps jump at the same step: once.
+                    list.dedup();
+                    if !list.is_empty() || kind != LandmarkKind::PeriodDoubling {
+                        curve.push(Item { label, value: Value::Numbers(list) });
+                    }
                 }
+                curve
             }
-            curve
+            (None, Some(_)) => vec![text("", &["no frequency response (see its chart)"])],
+            (None, None) if app.busy(Lane::Curve) => vec![text("folds, jumps", &["after the sweep"])],
+            (None, None) => Vec::new(),
         }
-        (None, Some(_)) => vec![text("", &["no frequency response (see its chart)"])],
-        (None, None) if app.busy(Lane::Curve) => vec![text("folds, jumps", &["after the sweep"])],
-        (None, None) => Vec::new(),
     };
+    // The branch's orbits and events are what `w` was pressed for: high up.
+    let at = if app.branch_shown() { 1 } else { 4 };
     if !curve.is_empty() {
-        out.insert(out.len().min(4), curve);
+        out.insert(out.len().min(at), curve);
     }
+    out
+}
+
+/// The exact branch at w: how many of its orbits are there (and stable), and its events
+/// nearest below, at and above w.
+fn branch_group(app: &App) -> Vec<Item> {
+    let shown = app.exact_branch();
+    if shown.is_some_and(|b| b.error.is_some()) {
+        return vec![text("", &["no exact branch (see its chart)"])];
+    }
+    let w = app.model().omega;
+    let Some(at) = app.orbits_at(w) else {
+        return vec![text("exact branch", &["continuing…", "…"])];
+    };
+    let orbits = match at.orbits {
+        0 => vec!["none at ω".to_string()],
+        n => vec![format!("{n} at ω, {} stable", at.stable), format!("{n}, {} stable", at.stable), n.to_string()],
+    };
+    let mut out = vec![Item { label: "orbits", value: Value::Text(orbits) }];
+    let events = app.branch_events();
+    let near = |e: &&&backlash::continuation::Event| (e.parameter - w).abs() <= 1e-9 * w.abs().max(1e-300);
+    let below = events.iter().rev().find(|e| e.parameter < w && !near(e));
+    let here: Vec<_> = events.iter().filter(near).collect();
+    let above = events.iter().find(|e| e.parameter > w && !near(e));
+    let value = |e: Option<&&backlash::continuation::Event>| {
+        e.map_or(Value::Text(vec!["none".into()]), |e| Value::Tagged(event_word(e.kind), e.parameter))
+    };
+    out.push(Item { label: "below ω", value: value(below) });
+    if let Some(e) = here.first() {
+        out.push(Item { label: "at ω", value: value(Some(e)) });
+    }
+    out.push(Item { label: "above ω", value: value(above) });
     out
 }
 
@@ -210,6 +252,10 @@ fn entry(item: &Item, room: usize) -> String {
             }
             out
         }
+        Value::Tagged(word, x) => {
+            let room = rest.saturating_sub(width(word) + 1);
+            format!("{word} {}", fit(*x, NUMBER.min(room)).unwrap_or_else(|| "…".into()))
+        }
         Value::Text(words) => words
             .iter()
             .find(|w| width(w) <= rest)
@@ -232,7 +278,7 @@ pub fn lines(app: &App, room: usize) -> Vec<String> {
             let mut text = entry(item, left.max(1));
             // Words that only fit a line of their own go on one, and so does a number that
             // would lose digits in the room left (0.71875 is never shown as 1).
-            let shortened = matches!(item.value, Value::Number(_)) && text != entry(item, room);
+            let shortened = matches!(item.value, Value::Number(_) | Value::Tagged(..)) && text != entry(item, room);
             if !line.is_empty() && (width(&text) > left || text.ends_with('…') || shortened) {
                 out.push(std::mem::take(&mut line).trim_end().to_string());
                 text = entry(item, room);

@@ -8,19 +8,9 @@ use super::super::render::plot::probe::{column_of, row_of};
 use super::super::render::plot::PlotFrame;
 use super::super::render::{self, Screen};
 use super::views::{computed, SIZES};
-use super::{app, focus_on, frame, frame_with, press, settle, type_text};
+use super::{app, draw, focus_on, frame, frame_with, press, settle, type_text};
 use backlash::map::Measure;
-use ratatui::backend::TestBackend;
-use ratatui::buffer::Buffer;
 use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
-use ratatui::Terminal;
-
-fn draw(app: &App, w: u16, h: u16) -> (Buffer, Screen) {
-    let mut terminal = Terminal::new(TestBackend::new(w, h)).unwrap();
-    let mut screen = Screen::default();
-    terminal.draw(|f| render::draw(f, app, &mut screen)).unwrap();
-    (terminal.backend().buffer().clone(), screen)
-}
 
 /// The colour of the half of a half-block cell that y's dot falls in (its upper half holds
 /// dots 0 and 1 of the four, by the plot's mapping).

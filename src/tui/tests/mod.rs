@@ -2,6 +2,7 @@
 //! (from stored results, no solver) are in `views`, what the view prints is checked against
 //! the results in `truth`.
 
+mod branch;
 mod editing;
 mod instrument;
 mod layers;
@@ -44,6 +45,14 @@ pub fn app(preset_name: &str) -> App {
 fn settle(app: &mut App) {
     compute_now(app);
     app.blank_timings();
+}
+
+/// A frame drawn at w x h, with where its parts went.
+pub fn draw(app: &App, w: u16, h: u16) -> (ratatui::buffer::Buffer, Screen) {
+    let mut terminal = Terminal::new(TestBackend::new(w, h)).unwrap();
+    let mut screen = Screen::default();
+    terminal.draw(|f| render::draw(f, app, &mut screen)).unwrap();
+    (terminal.backend().buffer().clone(), screen)
 }
 
 pub fn frame_with(app: &App, screen: &mut Screen, width: u16, height: u16) -> String {
@@ -276,6 +285,7 @@ fn render_command_prints_a_frame() {
         options: &[],
         view: RenderView::Main,
         initial: None,
+        branch: false,
         size: "100x30",
         theme: Some("dark"),
         ansi: false,

@@ -8,21 +8,12 @@ use super::super::render::plot::probe::{column_of, row_of, x_labels, y_labels};
 use super::super::render::{self, Screen};
 use super::super::sliders;
 use super::views::{computed, SCENARIOS};
-use super::{frame_with, press};
+use super::{draw, frame_with, press};
 use backlash::compare::Comparison;
-use ratatui::backend::TestBackend;
 use ratatui::buffer::Buffer;
 use ratatui::crossterm::event::KeyCode;
-use ratatui::Terminal;
 
 pub const SIZES: [(u16, u16); 4] = [(60, 20), (80, 24), (120, 40), (200, 60)];
-
-fn draw(app: &App, w: u16, h: u16) -> (Buffer, Screen) {
-    let mut terminal = Terminal::new(TestBackend::new(w, h)).unwrap();
-    let mut screen = Screen::default();
-    terminal.draw(|f| render::draw(f, app, &mut screen)).unwrap();
-    (terminal.backend().buffer().clone(), screen)
-}
 
 /// The frame as rows of cells, a char each.
 fn grid(buffer: &Buffer) -> Vec<Vec<char>> {
@@ -326,6 +317,13 @@ fn check_readout(app: &App, screen: &Screen, cells: &[Vec<char>], size: &str) ->
                     checked += 1;
                 }
             }
+            Value::Tagged(word, x) => {
+                let token = after.strip_prefix(&format!("{word} ")).and_then(|t| t.split_whitespace().next());
+                let token =
+                    token.unwrap_or_else(|| panic!("{size} readout {}: `{word}` expected in `{after}`", item.label));
+                check_number(token, *x, &format!("{size} readout {} {word}", item.label));
+                checked += 1;
+            }
             Value::Text(_) => {}
         }
     }
@@ -334,7 +332,8 @@ fn check_readout(app: &App, screen: &Screen, cells: &[Vec<char>], size: &str) ->
 
 #[test]
 fn readout_numbers_are_true_at_every_size() {
-    for name in ["b01-exact", "b01-ritz", "b01-hbm", "b01-large-orbit", "clutch-gear", "b01-compare-0.85"] {
+    for name in ["b01-exact", "b01-ritz", "b01-hbm", "b01-large-orbit", "clutch-gear", "b01-compare-0.85", "b01-branch"]
+    {
         let a = computed(name);
         for (w, h) in SIZES {
             let (buffer, screen) = draw(&a, w, h);

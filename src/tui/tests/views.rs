@@ -55,6 +55,11 @@ pub fn scenario(name: &str) -> App {
         "b01-bifurcation" => press(&mut a, KeyCode::Char('b')),
         "clutch-gear" => press(&mut a, KeyCode::Char('g')),
         "ks-compare" => press(&mut a, KeyCode::Char('c')),
+        // The exact branch in the frequency chart, in the hysteresis interval.
+        "b01-branch" => {
+            set(&mut a, "ω", "0.8");
+            press(&mut a, KeyCode::Char('w'));
+        }
         // The rattle map over w and the mean force, on a grid small enough to store.
         "free_play-map" => {
             focus_on(&mut a, "Fm");
@@ -72,7 +77,7 @@ pub fn scenario(name: &str) -> App {
     a
 }
 
-pub const SCENARIOS: [&str; 16] = [
+pub const SCENARIOS: [&str; 17] = [
     "b01-exact",
     "b01-integration",
     "b01-perturbation",
@@ -89,6 +94,7 @@ pub const SCENARIOS: [&str; 16] = [
     "clutch-gear",
     "ks-compare",
     "free_play-map",
+    "b01-branch",
 ];
 
 /// A scenario with its stored results in.

@@ -1,0 +1,140 @@
+//! The exact branch in the frequency chart (`w`): asked of the curve lane instead of the
+//! sweeps (they stay held, so switching back recomputes nothing), its rows drawn as they
+//! come, held per key; and what the readout says of it at the current w.
+
+use super::results::Cache;
+use super::{App, View};
+use crate::tui::jobs::{BranchKey, Request};
+use backlash::continuation::{Branch, BranchRow, Event, EventKind};
+
+/// The branches held, and the rows of the one under way.
+#[derive(Debug, Clone)]
+pub struct BranchResults {
+    held: Cache<BranchKey, Result<Branch, String>>,
+    streamed: Option<(BranchKey, Vec<BranchRow>)>,
+}
+
+impl Default for BranchResults {
+    fn default() -> Self {
+        BranchResults { held: Cache::new(4), streamed: None }
+    }
+}
+
+impl BranchResults {
+    pub fn held(&self, key: &BranchKey) -> bool {
+        self.held.get(key).is_some()
+    }
+    /// A branch is asked for: its rows start again.
+    pub fn start(&mut self, key: &BranchKey) {
+        self.streamed = Some((key.clone(), Vec::new()));
+    }
+    pub fn row(&mut self, row: BranchRow) {
+        if let Some((_, rows)) = &mut self.streamed {
+            rows.push(row);
+        }
+    }
+    pub fn done(&mut self, key: BranchKey, found: Result<Branch, String>) {
+        self.streamed = None;
+        self.held.insert(key, found);
+    }
+}
+
+/// The exact branch the chart shows: whole, or its rows so far.
+#[derive(Debug, Clone, Copy)]
+pub struct BranchShown<'a> {
+    pub rows: &'a [BranchRow],
+    pub branch: Option<&'a Branch>,
+    pub error: Option<&'a str>,
+}
+
+/// Orbits of the branch at one w: how many, and how many of them are stable.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct OrbitsAt {
+    pub orbits: usize,
+    pub stable: usize,
+}
+
+/// What an event is called where room is short.
+pub fn event_word(kind: EventKind) -> &'static str {
+    match kind {
+        EventKind::Fold => "fold",
+        EventKind::PeriodDoubling => "doubling",
+        EventKind::NeimarkSacker => "Neimark-Sacker",
+        EventKind::GrazingDrive => "grazing b+",
+        EventKind::GrazingBack => "grazing b-",
+        EventKind::StageBoundary => "stage",
+    }
+}
+
+impl App {
+    pub fn branch_key(&self) -> BranchKey {
+        BranchKey::new(&self.model, self.sweep, self.initial)
+    }
+
+    /// The frequency chart shows the exact branch instead of the sweeps.
+    pub fn branch_shown(&self) -> bool {
+        self.show_branch
+    }
+
+    /// `w`: the exact branch or the sweeps in the frequency chart.
+    pub fn toggle_branch(&mut self) {
+        self.show_branch = !self.show_branch;
+        let tail = if self.view == View::Compare { " (in the main view)" } else { "" };
+        self.message(if self.show_branch {
+            format!("frequency chart: the exact branch, stable and unstable, with its folds and grazings{tail} (w: the sweeps)")
+        } else {
+            "frequency chart: the sweeps of the selected method".to_string()
+        });
+    }
+
+    /// What the curve lane is asked while the branch is shown (the compare view keeps its
+    /// sweeps).
+    pub(super) fn branch_request(&self) -> Option<Request> {
+        (self.show_branch && self.view != View::Compare).then(|| Request::Branch(self.branch_key()))
+    }
+
+    /// The exact branch for the current inputs: whole, or so far while the lane computes it.
+    pub fn exact_branch(&self) -> Option<BranchShown<'_>> {
+        let key = self.branch_key();
+        let r = &self.results.branches;
+        if let Some(found) = r.held.get(&key) {
+            return Some(match found {
+                Ok(b) => BranchShown { rows: &b.rows, branch: Some(b), error: None },
+                Err(e) => BranchShown { rows: &[], branch: None, error: Some(e) },
+            });
+        }
+        let (k, rows) = r.streamed.as_ref()?;
+        (*k == key).then_some(BranchShown { rows, branch: None, error: None })
+    }
+
+    /// The events of the whole branch, in order of w.
+    pub fn branch_events(&self) -> Vec<&Event> {
+        let mut events: Vec<&Event> =
+            self.exact_branch().and_then(|b| b.branch).map(|b| b.events.iter().collect()).unwrap_or_default();
+        events.sort_by(|a, b| a.parameter.total_cmp(&b.parameter));
+        events
+    }
+
+    /// The orbits of the whole branch at w: where a segment between two rows spans it.
+    pub fn orbits_at(&self, w: f64) -> Option<OrbitsAt> {
+        let branch = self.exact_branch()?.branch?;
+        let mut out = OrbitsAt { orbits: 0, stable: 0 };
+        for pair in branch.rows.windows(2) {
+            let (a, b) = (&pair[0], &pair[1]);
+            // Each crossing once: the segment holds w at its start or strictly inside it.
+            let (lo, hi) = (a.parameter.min(b.parameter), a.parameter.max(b.parameter));
+            let inside =
+                a.branch == b.branch && lo < hi && (a.parameter == w || (lo < w && w < hi && b.parameter != w));
+            if inside {
+                out.orbits += 1;
+                out.stable += usize::from(a.point.stable == Some(true) && b.point.stable == Some(true));
+            }
+        }
+        // The branch's last row where it ends at w.
+        if let Some(last) = branch.rows.last().filter(|r| r.parameter == w) {
+            out.orbits += 1;
+            out.stable += usize::from(last.point.stable == Some(true));
+        }
+        Some(out)
+    }
+}
