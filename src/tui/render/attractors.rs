@@ -76,6 +76,14 @@ pub fn draw(frame: &mut Frame, app: &App, area: Rect, selected: usize) {
             if y < inner.bottom() {
                 frame.buffer_mut().set_string(inner.x, y, super::text::ellipsize(note, room), theme.fg(theme.muted));
             }
+            // A chaotic set's extremes depend on where its window starts: say which start.
+            if let Some(n) = list.iter().find_map(|a| super::readout::aperiodic_window(&a.steady)) {
+                let chaos = format!("no period: A over {n} T from its own start (⏎ shows it)");
+                if y + 1 < inner.bottom() {
+                    let text = super::text::ellipsize(&chaos, room);
+                    frame.buffer_mut().set_string(inner.x, y + 1, text, theme.fg(theme.muted));
+                }
+            }
         }
         None if app.busy(Lane::Attractors) => {
             let (done, total) = app.progress(Lane::Attractors).unwrap_or((0, ATTRACTOR_GRID * ATTRACTOR_GRID));

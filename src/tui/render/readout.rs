@@ -104,6 +104,12 @@ fn percent(d: f64) -> String {
     }
 }
 
+/// The excitation periods motion with no period is measured over (every time-domain
+/// method's, from where its verdict ended); None for a periodic orbit.
+pub fn aperiodic_window(s: &backlash::SteadyState) -> Option<u32> {
+    s.period.is_none().then_some(backlash::methods::shooting::APERIODIC_WINDOW)
+}
+
 fn steady_groups(app: &App, s: &backlash::SteadyState) -> Vec<Vec<Item>> {
     let none = s.exact_check.as_ref().is_some_and(|c| c.verdict == Verdict::None);
     let stability = match s.stability {
@@ -133,11 +139,17 @@ fn steady_groups(app: &App, s: &backlash::SteadyState) -> Vec<Vec<Item>> {
     } else {
         vec![stability.to_string()]
     };
-    let mut out = vec![vec![
+    let mut first = vec![
         number("A", s.amplitude),
         Item { label: "period", value: Value::Text(vec![period]) },
         Item { label: "", value: Value::Text(words) },
-    ]];
+    ];
+    // Motion with no period: its extremes depend on the window and where it starts (the
+    // attractor finder's A for the same set comes from another start).
+    if let Some(n) = aperiodic_window(s) {
+        first.push(Item { label: "", value: Value::Text(vec![format!("A over {n} T from this start")]) });
+    }
+    let mut out = vec![first];
     let mut dynamics = Vec::new();
     if let Some(m) = &s.floquet_multipliers {
         dynamics.push(number("|μ|", m.iter().map(|z| z[0].hypot(z[1])).fold(0.0, f64::max)));

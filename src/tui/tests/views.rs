@@ -42,6 +42,11 @@ pub fn scenario(name: &str) -> App {
             set(&mut a, "Fp1", "0");
         }
         "b01-attractors" => press(&mut a, KeyCode::Char('f')),
+        // One chaotic set, measured from rest by the readout and from a grid start by the finder.
+        "free_play-chaos" => {
+            set(&mut a, "ω", "1.0432");
+            press(&mut a, KeyCode::Char('f'));
+        }
         // A start in the basin of the large orbit (`steady --all` lists both).
         "b01-large-orbit" => set(&mut a, "d0", "0.4"),
         "b01-large-orbit-ritz" => {
@@ -72,7 +77,7 @@ pub fn scenario(name: &str) -> App {
     a
 }
 
-pub const SCENARIOS: [&str; 16] = [
+pub const SCENARIOS: [&str; 17] = [
     "b01-exact",
     "b01-integration",
     "b01-perturbation",
@@ -89,6 +94,7 @@ pub const SCENARIOS: [&str; 16] = [
     "clutch-gear",
     "ks-compare",
     "free_play-map",
+    "free_play-chaos",
 ];
 
 /// A scenario with its stored results in.
@@ -157,6 +163,24 @@ fn attractor_finder_popup() {
     assert!(matches!(a.popup(), Some(Popup::Attractors { .. })));
     assert_eq!(a.attractors().map(<[_]>::len), Some(2), "both orbits of Table 1 at w = 0.85");
     snapshot("attractors", &a);
+}
+
+#[test]
+fn finder_and_readout_say_which_window_and_start_a_chaotic_set_is_measured_over() {
+    let a = computed("free_play-chaos");
+    let list = a.attractors().unwrap();
+    assert_eq!(list.len(), 1, "one chaotic set");
+    let (finder, readout) = (&list[0].steady, &a.main_result().unwrap().steady);
+    assert!(finder.period.is_none() && readout.period.is_none());
+    // The same set from two starts: its extremes over 1024 periods differ by a few per cent.
+    let gap = (finder.amplitude - readout.amplitude).abs() / readout.amplitude;
+    assert!(gap > 0.01, "{} vs {}", finder.amplitude, readout.amplitude);
+    for (w, h) in SIZES {
+        let text = frame(&a, w, h);
+        assert!(text.contains("no period: A over 1024 T from its own start"), "{w}x{h}: the finder\n{text}");
+        assert!(text.contains("A over 1024 T from this start"), "{w}x{h}: the readout\n{text}");
+    }
+    snapshot("chaos_attractors", &a);
 }
 
 #[test]
