@@ -70,11 +70,20 @@ pub struct Series {
     pub color: RGBColor,
     pub kind: Kind,
     pub points: Vec<(f64, f64)>,
+    /// Its points set the y range where the chart has none (false for marks of rows that are
+    /// no answer, which are drawn at the edge where they lie beyond it).
+    pub scales: bool,
 }
 
 impl Series {
     pub fn new(name: impl Into<String>, color: RGBColor, kind: Kind, points: Vec<(f64, f64)>) -> Series {
-        Series { name: name.into(), color, kind, points }
+        Series { name: name.into(), color, kind, points, scales: true }
+    }
+
+    /// Marks that never stretch the y range: those beyond it are drawn at its edge, and the
+    /// legend says how many.
+    pub fn off_scale(self) -> Series {
+        Series { scales: false, ..self }
     }
 }
 
@@ -90,6 +99,8 @@ pub struct Chart {
     /// Fixed ranges (else from the data).
     pub x_range: Option<(f64, f64)>,
     pub y_range: Option<(f64, f64)>,
+    /// An automatic y range reaches down to zero (amplitudes).
+    pub y_from_zero: bool,
 }
 
 /// A range around the values, a little wider than they are.
@@ -293,6 +304,46 @@ impl Chart {
         }
     }
 
+    /// The x and y ranges, every series' points in chart coordinates (those of off-scale
+    /// series beyond the y range moved to its edge) and how many each had beyond it.
+    #[allow(clippy::type_complexity)]
+    pub fn layout(&self) -> ((f64, f64), (f64, f64), Vec<Vec<(f64, f64)>>, Vec<usize>) {
+        let floor = self.floor();
+        let mut placed: Vec<Vec<(f64, f64)>> = self.series.iter().map(|s| self.placed(s, floor)).collect();
+        // Levels and stems do not set the x range.
+        let spans = || self.series.iter().zip(&placed).filter(|(s, _)| !matches!(s.kind, Kind::Level(_)));
+        let x_range = self.x_range.unwrap_or_else(|| padded(spans().flat_map(|(_, p)| p.iter().map(|q| q.0)), 0.0));
+        let y_range = match self.y_range {
+            Some((lo, hi)) if self.log_y => (lo.log10(), hi.log10()),
+            Some(r) => r,
+            None => {
+                let ys = |all: bool| {
+                    let series = self.series.iter().zip(&placed).filter(move |(s, _)| all || s.scales);
+                    series.flat_map(|(_, p)| p.iter().map(|q| q.1)).filter(|y| y.is_finite()).collect::<Vec<_>>()
+                };
+                let mut scaling = ys(false);
+                if scaling.is_empty() {
+                    scaling = ys(true);
+                }
+                let zero = (self.y_from_zero && !self.log_y).then_some(0.0);
+                padded(scaling.into_iter().chain(zero), 0.05)
+            }
+        };
+        let mut beyond = vec![0; self.series.len()];
+        for ((s, points), count) in self.series.iter().zip(&mut placed).zip(&mut beyond) {
+            if s.scales {
+                continue;
+            }
+            for p in points.iter_mut().filter(|p| p.1.is_finite()) {
+                if p.1 < y_range.0 || p.1 > y_range.1 {
+                    p.1 = p.1.clamp(y_range.0, y_range.1);
+                    *count += 1;
+                }
+            }
+        }
+        (x_range, y_range, placed, beyond)
+    }
+
     pub fn draw<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> Result<()>
     where
         DB::ErrorType: 'static,
@@ -306,16 +357,7 @@ impl Chart {
     where
         DB::ErrorType: 'static,
     {
-        let floor = self.floor();
-        let placed: Vec<Vec<(f64, f64)>> = self.series.iter().map(|s| self.placed(s, floor)).collect();
-        // Levels and stems do not set the x range.
-        let spans = || self.series.iter().zip(&placed).filter(|(s, _)| !matches!(s.kind, Kind::Level(_)));
-        let x_range = self.x_range.unwrap_or_else(|| padded(spans().flat_map(|(_, p)| p.iter().map(|q| q.0)), 0.0));
-        let y_range = match self.y_range {
-            Some((lo, hi)) if self.log_y => (lo.log10(), hi.log10()),
-            Some(r) => r,
-            None => padded(self.series.iter().zip(&placed).flat_map(|(_, p)| p.iter().map(|q| q.1)), 0.05),
-        };
+        let (x_range, y_range, placed, beyond) = self.layout();
         let mut chart = ChartBuilder::on(area)
             .caption(&self.title, (FAMILY, scale.title))
             .margin(scale.text)
@@ -339,7 +381,12 @@ impl Chart {
             .bold_line_style(RGBColor(215, 215, 215))
             .draw()?;
         let mut named = false;
-        for (s, points) in self.series.iter().zip(&placed) {
+        for ((s, points), &off) in self.series.iter().zip(&placed).zip(&beyond) {
+            let name = if off > 0 && !s.name.is_empty() {
+                format!("{}; {off} beyond the scale, at its edge", s.name)
+            } else {
+                s.name.clone()
+            };
             let style = s.color.stroke_width(scale.line + 1);
             let finite: Vec<(f64, f64)> =
                 points.iter().copied().filter(|p| p.0.is_finite() && p.1.is_finite()).collect();
@@ -359,7 +406,7 @@ impl Chart {
                             Some((on, off)) => chart.draw_series(DashedLineSeries::new(run, on, off, style))?,
                         };
                         if i == 0 && !s.name.is_empty() {
-                            legend(anno, &s.name, s.kind, s.color, scale);
+                            legend(anno, &name, s.kind, s.color, scale);
                             named = true;
                         }
                     }
@@ -382,8 +429,8 @@ impl Chart {
                     )?);
                 }
             }
-            if let (Some(anno), false) = (first, s.name.is_empty()) {
-                legend(anno, &s.name, s.kind, s.color, scale);
+            if let (Some(anno), false) = (first, name.is_empty()) {
+                legend(anno, &name, s.kind, s.color, scale);
                 named = true;
             }
         }

@@ -177,6 +177,7 @@ fn against_exact(c: &Shared, method: &str, options: &[(&str, &str)], title: &str
         x_label: "excitation frequency ω (rad/s)".into(),
         y_label: "amplitude (max − min)/2 of d (rad)".into(),
         series,
+        y_from_zero: true,
         ..Chart::default()
     }))
 }

@@ -86,6 +86,7 @@ pub fn spectrum(method: &str, omega: f64, s: &Spectrum, limit: f64) -> Figure {
         ],
         x_range: Some((0.0, limit)),
         y_range: Some((floor, (2.0 * top).max(floor * 10.0))),
+        ..Chart::default()
     })
 }
 
@@ -123,17 +124,26 @@ pub fn response_series(response: &FrequencyResponse, who: &str, colour: usize) -
             ));
         }
     }
-    // Unbounded rows as crosses along the top of the bounded ones' range.
+    // Unbounded rows as crosses along the top of the bounded orbits' range.
     let unbounded: Vec<f64> = response.points.iter().filter(|p| p.is_unbounded()).map(|p| p.omega).collect();
     if !unbounded.is_empty() {
-        let top = response.points.iter().map(|p| p.amplitude).filter(|a| a.is_finite()).fold(0.0, f64::max);
+        let top = response
+            .points
+            .iter()
+            .filter(|p| p.is_orbit_or_unchecked())
+            .map(|p| p.amplitude)
+            .filter(|a| a.is_finite())
+            .fold(0.0, f64::max);
         let top = if top > 0.0 { top } else { 1.0 };
-        out.push(Series::new(
-            format!("{who}, unbounded (grows without limit)"),
-            BLACK,
-            Kind::Points(Marker::Cross),
-            unbounded.into_iter().map(|w| (w, top)).collect(),
-        ));
+        out.push(
+            Series::new(
+                format!("{who}, unbounded (grows without limit)"),
+                BLACK,
+                Kind::Points(Marker::Cross),
+                unbounded.into_iter().map(|w| (w, top)).collect(),
+            )
+            .off_scale(),
+        );
     }
     let mut named = std::collections::HashSet::new();
     // Drawn last, over the bifurcation marks where they start.
@@ -169,7 +179,9 @@ pub fn response_series(response: &FrequencyResponse, who: &str, colour: usize) -
     if !none.is_empty() {
         let plural = if none.len() == 1 { "point" } else { "points" };
         let name = format!("{who}, {} ({} {plural}, crosses)", super::NON_ORBIT_WORDS, none.len());
-        out.push(Series::new(name, GREY, Kind::Points(Marker::Cross), none));
+        // Answers that are no orbit never set the scale (perturbation's reach A = 20 near
+        // resonance, where the orbits stay below 0.3).
+        out.push(Series::new(name, GREY, Kind::Points(Marker::Cross), none).off_scale());
     }
     for (kind, name, marker, color) in [
         (BifurcationKind::Fold, "fold", Marker::Triangle, BLACK),
@@ -192,6 +204,7 @@ pub fn sweep(method: &str, response: &FrequencyResponse) -> Figure {
         x_label: OMEGA.into(),
         y_label: AMPLITUDE.into(),
         series: response_series(response, method, 0),
+        y_from_zero: true,
         ..Chart::default()
     })
 }
@@ -265,6 +278,7 @@ pub fn compare_responses(rows: &[ResponseComparison]) -> Figure {
         x_label: OMEGA.into(),
         y_label: AMPLITUDE.into(),
         series,
+        y_from_zero: true,
         ..Chart::default()
     })
 }
@@ -346,4 +360,43 @@ pub fn map(
         heat: heat.map(|(m, v)| (format!("{} ({})", m.name(), measure_unit(m)), v)),
         curves,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use backlash::response::{Directions, SweepRequest};
+
+    /// Perturbation on Table 1 with b = 0.1 towards resonance: its answers that no exact orbit
+    /// is near reach A = 8, its orbits stay below 0.3. The scale is the orbits'; the crosses
+    /// beyond it sit at its edge, and the legend counts them.
+    #[test]
+    fn a_sweep_figure_is_scaled_to_its_orbits_not_its_non_orbits() {
+        let preset = backlash::preset::load("table1_b01", None).unwrap();
+        let method = backlash::methods::build_with("perturbation", &[]).unwrap();
+        let request = SweepRequest { from: 0.8, to: 1.0, points: 30, directions: Directions::Both };
+        let control = backlash::Control::new();
+        let response = backlash::sweep::frequency_response(
+            method.as_ref(),
+            &preset.model,
+            &request,
+            [0.0, 0.0],
+            &control,
+            &|_| {},
+        )
+        .unwrap();
+        let orbits = response.points.iter().filter(|p| p.is_orbit_or_unchecked()).map(|p| p.amplitude);
+        let top = orbits.fold(0.0, f64::max);
+        let none = non_orbits(&response.points);
+        let highest = none.iter().map(|p| p.1).fold(0.0, f64::max);
+        assert!(top > 0.0 && highest > 10.0 * top, "orbits up to {top}, non-orbits up to {highest}");
+        let Figure::Chart(chart) = sweep("perturbation", &response) else { panic!("one chart") };
+        let (_, y, placed, beyond) = chart.layout();
+        assert!(y.0 <= 0.0 && y.1 >= top && y.1 < 1.2 * top, "y {y:?}, the orbits up to {top}");
+        let crosses = chart.series.iter().position(|s| s.name.contains(crate::plot::NON_ORBIT_WORDS)).unwrap();
+        let outside = none.iter().filter(|p| p.1 > y.1 || p.1 < y.0).count();
+        assert!(none.iter().any(|p| p.1 > y.1));
+        assert_eq!(beyond[crosses], outside);
+        assert!(placed[crosses].iter().all(|p| p.1 >= y.0 && p.1 <= y.1), "crosses beyond the scale at its edge");
+    }
 }
