@@ -43,11 +43,13 @@ pub fn curve_points(points: &[&SweepPoint]) -> Vec<(f64, f64)> {
         .collect()
 }
 
-/// The points no exact orbit is near, as `✗` with their count, in the unstable colour.
+/// The points no exact orbit is near, as `✗` with their count, in the unstable colour; those
+/// beyond the scale (which they never set) are counted on the chart.
 pub fn non_orbit_series<'a>(app: &App, points: &[SweepPoint]) -> Option<Series<'a>> {
     let marks = backlash::response::non_orbits(points);
-    (!marks.is_empty())
-        .then(|| Series::new(format!("no orbit ({})", marks.len()), app.theme().unstable, Mark::Glyph('✗'), marks))
+    (!marks.is_empty()).then(|| {
+        Series::new(format!("no orbit ({})", marks.len()), app.theme().unstable, Mark::Glyph('✗'), marks).counted('✗')
+    })
 }
 
 /// The attractors found at the current w, marked by kind: stable, unstable or neutral

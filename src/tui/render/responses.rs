@@ -3,7 +3,8 @@
 //! its own line, and the cursor at w (a click sets w). The exact curve is drawn last, in a
 //! layer of its own, so no other method hides or recolours it; where a method leaves the
 //! exact curve it is marked `◇`, its unstable points are dots and its points with no exact
-//! orbit near are `✗`. Hidden methods (F1-F5, or a click on the legend) are left out.
+//! orbit near are `✗` (they never set the scale; those beyond it are counted on the border).
+//! Hidden methods (F1-F5, or a click on the legend) are left out.
 
 use super::super::app::App;
 use super::super::jobs::Lane;
@@ -171,7 +172,7 @@ pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
         notes.push(format!("✗ no orbit {}", non_orbits.len()));
         // Whole-cell marks where the chart has room; in a small one they would cover it.
         let mark = if roomy { Mark::Glyph('✗') } else { Mark::Dots };
-        marks.push(Series::new("", theme.unstable, mark, non_orbits));
+        marks.push(Series::new("", theme.unstable, mark, non_orbits).counted('✗'));
     }
     if roomy {
         notes.clear();

@@ -184,6 +184,23 @@ fn finder_and_readout_say_which_window_and_start_a_chaotic_set_is_measured_over(
 }
 
 #[test]
+fn non_orbits_beyond_the_frequency_scale_are_counted_on_the_chart() {
+    // Perturbation on table1_b01 reaches A = 20 near resonance where no exact orbit is; its
+    // orbits set the scale and the chart counts the marks above it.
+    let a = computed("b01-perturbation");
+    let points = a.curve().unwrap().points;
+    let marks = backlash::response::non_orbits(points);
+    for (w, h) in SIZES {
+        let mut screen = super::super::render::Screen::default();
+        let text = super::frame_with(&a, &mut screen, w, h);
+        let chart = screen.plots.iter().find(|p| p.name == "frequency").expect("the frequency chart");
+        let beyond = marks.iter().filter(|p| p.0 >= chart.x[0] && p.0 <= chart.x[1] && p.1 > chart.y[1]).count();
+        assert!(beyond > 0 && chart.y[1] < 1.0, "{w}x{h}: y up to {}", chart.y[1]);
+        assert!(text.contains(&format!("✗ {beyond} off scale")), "{w}x{h}: {beyond} beyond\n{text}");
+    }
+}
+
+#[test]
 fn the_large_orbit_from_its_basin() {
     let a = computed("b01-large-orbit");
     let steady = &a.main_result().unwrap().steady;

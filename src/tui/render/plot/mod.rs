@@ -70,11 +70,20 @@ pub struct Series<'a> {
     /// Drawn in a layer of its own over what came before: its cells show it alone (a
     /// reference curve other lines must not recolour or merge into).
     pub on_top: bool,
+    /// Marks that do not set the scale (rows that are no answer): those beyond it are
+    /// counted on the bottom border after this sample (`✗ 12 off scale`).
+    pub counted: Option<char>,
 }
 
 impl<'a> Series<'a> {
     pub fn new(name: impl Into<String>, color: Color, mark: Mark, points: impl Into<Cow<'a, [(f64, f64)]>>) -> Self {
-        Series { name: name.into(), color, mark, points: points.into(), on_top: false }
+        Series { name: name.into(), color, mark, points: points.into(), on_top: false, counted: None }
+    }
+
+    /// Its points beyond the scale counted on the chart's border after `sample`.
+    pub fn counted(mut self, sample: char) -> Self {
+        self.counted = Some(sample);
+        self
     }
 
     /// The series in a layer of its own, over the series before it.
@@ -328,7 +337,26 @@ impl<'a> Plot<'a> {
             }
             rest = Rect { y: inner.y + rows, height: inner.height - rows, ..inner };
         }
-        self.draw_axes_and_data(buf, rest, theme)
+        let drawn = self.draw_axes_and_data(buf, rest, theme)?;
+        // How many marks that do not set the scale lie beyond it, on the bottom border.
+        let notes: Vec<String> = self
+            .series
+            .iter()
+            .filter_map(|s| {
+                let sample = s.counted?;
+                let (x, y) = (drawn.x, drawn.y);
+                let beyond = s.points.iter().filter(|p| p.0 >= x[0] && p.0 <= x[1] && p.1.is_finite());
+                let n = beyond.filter(|p| p.1 < y[0] || p.1 > y[1]).count();
+                (n > 0).then(|| format!("{sample} {n} off scale"))
+            })
+            .collect();
+        let note = format!(" {} ", notes.join(" · "));
+        let w = width(&note) as u16;
+        if !notes.is_empty() && w + 2 <= area.width {
+            let style = theme.fg(theme.unstable);
+            buf.set_string(area.right() - 1 - w, area.bottom() - 1, &note, style);
+        }
+        Some(drawn)
     }
 
     fn draw_axes_and_data(&self, buf: &mut Buffer, area: Rect, theme: &Theme) -> Option<PlotFrame> {
