@@ -177,7 +177,7 @@ fn files(app: &App) -> Result<Vec<(String, String, String)>> {
             if let Some(curve) = app.curve().filter(|c| !c.points.is_empty()) {
                 out.push(("sweep".into(), reproduce("sweep", settings, &range(app)), sweep_csv(curve.points)));
             }
-            // The exact branch where the chart shows it whole.
+            // The exact branch where the chart shows it whole (the message says when it is not).
             if let Some(branch) = app.exact_branch().and_then(|b| b.branch).filter(|_| app.branch_shown()) {
                 let r = app.sweep();
                 let param = [format!("--param=omega={:?}:{:?}", r.from, r.to)];

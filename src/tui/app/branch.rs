@@ -52,6 +52,8 @@ pub struct BranchShown<'a> {
 pub struct OrbitsAt {
     pub orbits: usize,
     pub stable: usize,
+    /// The orbits' period in excitation periods (the branch's own).
+    pub period: u32,
 }
 
 /// What an event is called where room is short.
@@ -115,23 +117,40 @@ impl App {
         events
     }
 
-    /// The orbits of the whole branch at w: where a segment between two rows spans it.
+    /// The orbits of the whole branch at w: where a segment between two rows spans it. A
+    /// row where the branch turns stands at its fold's located value, so that the short
+    /// stretch between the last row and the fold counts too.
     pub fn orbits_at(&self, w: f64) -> Option<OrbitsAt> {
         let branch = self.exact_branch()?.branch?;
-        let mut out = OrbitsAt { orbits: 0, stable: 0 };
-        for pair in branch.rows.windows(2) {
-            let (a, b) = (&pair[0], &pair[1]);
+        let rows = &branch.rows;
+        let folds: Vec<f64> = branch.events.iter().filter(|e| e.kind == EventKind::Fold).map(|e| e.parameter).collect();
+        let mut at: Vec<f64> = rows.iter().map(|r| r.parameter).collect();
+        for k in 1..rows.len().saturating_sub(1) {
+            let (before, here, after) = (rows[k - 1].parameter, rows[k].parameter, rows[k + 1].parameter);
+            let same = rows[k - 1].branch == rows[k].branch && rows[k].branch == rows[k + 1].branch;
+            if same && (here - before) * (after - here) < 0.0 {
+                let reach = (here - before).abs() + (after - here).abs();
+                let nearest = folds.iter().copied().min_by(|a, b| (a - here).abs().total_cmp(&(b - here).abs()));
+                if let Some(fold) = nearest.filter(|f| (f - here).abs() <= reach) {
+                    at[k] = fold;
+                }
+            }
+        }
+        let period = rows.first().and_then(|r| r.point.period).unwrap_or(1);
+        let mut out = OrbitsAt { orbits: 0, stable: 0, period };
+        for k in 1..rows.len() {
+            let (a, b) = (&rows[k - 1], &rows[k]);
+            let (pa, pb) = (at[k - 1], at[k]);
             // Each crossing once: the segment holds w at its start or strictly inside it.
-            let (lo, hi) = (a.parameter.min(b.parameter), a.parameter.max(b.parameter));
-            let inside =
-                a.branch == b.branch && lo < hi && (a.parameter == w || (lo < w && w < hi && b.parameter != w));
+            let (lo, hi) = (pa.min(pb), pa.max(pb));
+            let inside = a.branch == b.branch && lo < hi && (pa == w || (lo < w && w < hi && pb != w));
             if inside {
                 out.orbits += 1;
                 out.stable += usize::from(a.point.stable == Some(true) && b.point.stable == Some(true));
             }
         }
         // The branch's last row where it ends at w.
-        if let Some(last) = branch.rows.last().filter(|r| r.parameter == w) {
+        if let Some(last) = rows.last().filter(|_| at.last() == Some(&w)) {
             out.orbits += 1;
             out.stable += usize::from(last.point.stable == Some(true));
         }

@@ -130,7 +130,11 @@ impl App {
                 });
             }
             Action::Export => match crate::tui::export::export(self) {
-                Ok(files) => self.message(format!("exported {}", files.join(", "))),
+                Ok(files) => {
+                    let whole = !self.branch_shown() || self.exact_branch().is_some_and(|b| b.branch.is_some());
+                    let left = if whole { "" } else { "; the exact branch is not whole yet: not exported" };
+                    self.message(format!("exported {}{left}", files.join(", ")))
+                }
                 Err(e) => self.status.error = Some(crate::one_line(&e)),
             },
             Action::Help => self.open_help(),

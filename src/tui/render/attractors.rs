@@ -50,7 +50,17 @@ pub fn draw(frame: &mut Frame, app: &App, area: Rect, selected: usize) {
     let found = app.attractors();
     let count = found.map_or(0, <[_]>::len) as u16;
     let width = area.width.min(72);
-    let height = (count + 5).max(7).min(area.height);
+    // The notes under the table, wrapped to the popup's inner width (never cut).
+    let mut notes = Vec::new();
+    if let Some(list) = found {
+        let room = width.saturating_sub(2) as usize;
+        notes = wrap("the chart of A(ω) marks each: ● stable, ○ unstable, ◎ neutral, ✱ no period", room, 3);
+        // A chaotic set's extremes depend on where its window starts: say which start.
+        if let Some(n) = list.iter().find_map(|a| super::readout::aperiodic_window(&a.steady)) {
+            notes.extend(wrap(&format!("no period: A over {n} T from its own start (⏎ shows it)"), room, 3));
+        }
+    }
+    let height = (count + 3 + notes.len() as u16).max(7).min(area.height);
     let rect = Rect { x: area.x + (area.width - width) / 2, y: area.y + (area.height - height) / 2, width, height };
     frame.render_widget(Clear, rect);
     let omega = fit(app.model().omega, 9).map_or("Attractors".into(), |w| format!("Attractors at ω = {w}"));
@@ -71,18 +81,9 @@ pub fn draw(frame: &mut Frame, app: &App, area: Rect, selected: usize) {
             if row < inner.bottom() {
                 frame.buffer_mut().set_style(Rect { y: row, height: 1, ..inner }, theme.selected());
             }
-            let note = "the chart of A(ω) marks each: ● stable  ○ unstable  ◎ neutral  ✱ no period";
-            let y = inner.y + 1 + count;
-            if y < inner.bottom() {
-                frame.buffer_mut().set_string(inner.x, y, super::text::ellipsize(note, room), theme.fg(theme.muted));
-            }
-            // A chaotic set's extremes depend on where its window starts: say which start.
-            if let Some(n) = list.iter().find_map(|a| super::readout::aperiodic_window(&a.steady)) {
-                let chaos = format!("no period: A over {n} T from its own start (⏎ shows it)");
-                if y + 1 < inner.bottom() {
-                    let text = super::text::ellipsize(&chaos, room);
-                    frame.buffer_mut().set_string(inner.x, y + 1, text, theme.fg(theme.muted));
-                }
+            let first = inner.y + 1 + count;
+            for (y, note) in (first..inner.bottom()).zip(&notes) {
+                frame.buffer_mut().set_string(inner.x, y, note, theme.fg(theme.muted));
             }
         }
         None if app.busy(Lane::Attractors) => {

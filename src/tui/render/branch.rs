@@ -13,14 +13,16 @@ use backlash::response::SweepPoint;
 use ratatui::layout::Rect;
 use ratatui::Frame;
 
-/// The glyph of each event kind; each reads apart without colour.
+/// The glyph of each event kind (each reads apart without colour), in drawing order: where
+/// two share a cell the later shows, so a fold (where the response jumps) is never hidden
+/// behind the grazing a few thousandths from it.
 pub const EVENT_GLYPHS: [(EventKind, char); 6] = [
-    (EventKind::Fold, '◆'),
-    (EventKind::PeriodDoubling, '▲'),
-    (EventKind::GrazingDrive, '⊕'),
-    (EventKind::GrazingBack, '⊖'),
-    (EventKind::StageBoundary, '⊙'),
     (EventKind::NeimarkSacker, '◎'),
+    (EventKind::StageBoundary, '⊙'),
+    (EventKind::GrazingBack, '⊖'),
+    (EventKind::GrazingDrive, '⊕'),
+    (EventKind::PeriodDoubling, '▲'),
+    (EventKind::Fold, '◆'),
 ];
 
 /// The rows of each followed branch, apart (never joined to one another).
@@ -48,7 +50,10 @@ pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
     const TITLE: &str = "Exact branch";
     let shown = app.exact_branch();
     if let Some(error) = shown.and_then(|b| b.error) {
-        return placeholder(frame, app, area, TITLE, &format!("no exact branch: {error} (w: the sweeps)"));
+        // The view's own ways to start elsewhere first: the branch starts at the sweep's ω0.
+        let from = super::number::fit(app.sweep().from, 8).unwrap_or_default();
+        let why = format!("no exact branch from (d0, v0) at ω0 = {from} (change either; w: the sweeps): {error}");
+        return placeholder(frame, app, area, TITLE, &why);
     }
     let rows = shown.map_or(&[][..], |b| b.rows);
     if rows.is_empty() {
@@ -67,6 +72,8 @@ pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
             series.push(Series::new(event_word(kind), theme.warning, Mark::Glyph(glyph), marks));
         }
     }
+    // Folds first in the title.
+    counts.reverse();
     let sweep = app.sweep();
     let omega = app.model().omega;
     let attractors = attractor_series(app);

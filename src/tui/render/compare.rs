@@ -253,7 +253,8 @@ fn draw_harmonics(frame: &mut Frame, app: &App, screen: &mut Screen, rows: &[Com
             .ticks((1..=orders).map(|k| Tick { value: k as f64, label: format!("{k}ω") }).collect()))
         .y(Axis::decades(bottom, top))
         .legend(Vec::new());
-    for (i, c) in rows.iter().enumerate() {
+    // A hidden method's bars go with its curves (its place stays empty).
+    for (i, c) in rows.iter().enumerate().filter(|(i, _)| !app.curve_hidden(*i)) {
         let offset = i as i16 - (n / 2) as i16;
         let mark = Mark::Columns { fill: method_fill(i), offset };
         plot = plot.series(Series::new(c.method.clone(), theme.series_color(i), mark, amplitudes(c)));

@@ -109,13 +109,22 @@ fn branch_group(app: &App) -> Vec<Item> {
     }
     let w = app.model().omega;
     let Some(at) = app.orbits_at(w) else {
-        return vec![text("exact branch", &["continuing…", "…"])];
+        return vec![text("branch", &["continuing…", "…"])];
     };
-    let orbits = match at.orbits {
-        0 => vec!["none at ω".to_string()],
-        n => vec![format!("{n} at ω, {} stable", at.stable), format!("{n}, {} stable", at.stable), n.to_string()],
+    // The branch's orbits (of its own period, which the readout's orbit above need not have).
+    let orbits = match (at.orbits, at.period) {
+        (0, _) => vec!["no orbit at ω".to_string()],
+        (n, p) => {
+            let kind = if p > 1 { format!(" period-{p}") } else { String::new() };
+            let s = at.stable;
+            vec![
+                format!("{n}{kind} orbits at ω, {s} stable"),
+                format!("{n}{kind} at ω, {s} stable"),
+                format!("{n}, {s} stable"),
+            ]
+        }
     };
-    let mut out = vec![Item { label: "orbits", value: Value::Text(orbits) }];
+    let mut out = vec![Item { label: "branch", value: Value::Text(orbits) }];
     let events = app.branch_events();
     let near = |e: &&&backlash::continuation::Event| (e.parameter - w).abs() <= 1e-9 * w.abs().max(1e-300);
     let below = events.iter().rev().find(|e| e.parameter < w && !near(e));

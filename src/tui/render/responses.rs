@@ -9,7 +9,6 @@
 use super::super::app::App;
 use super::super::jobs::Lane;
 use super::axes::{draw_plot, extent, extent_within};
-use super::number::fit;
 use super::plot::{Axis, LegendItem, Mark, Plot, Series};
 use super::{method_stroke, Screen};
 use backlash::response::{Curve, FrequencyResponse, SweepPoint};
@@ -185,8 +184,7 @@ pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
     series.extend(dots);
     series.extend(exact_line);
     series.extend(glyphs);
-    let cursor = fit(omega, 9).map_or("ω".to_string(), |w| format!("ω = {w}"));
-    series.push(Series::new(cursor, theme.cursor, Mark::Rule('┊'), vec![(omega, 0.0)]));
+    series.push(super::frequency::cursor_series(app));
     let progress = if app.busy(Lane::Curve) {
         let sweep = app.progress(Lane::Curve).map_or(String::new(), |(d, t)| format!(", sweep {d}/{t}"));
         format!("{done}/{n} methods{sweep}")
@@ -195,7 +193,8 @@ pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
     };
     let mut title = vec!["Frequency responses".to_string(), progress, clipped];
     title.extend(notes);
-    title.push("every method".into());
+    let hidden = (0..backlash::METHODS.len()).filter(|i| app.curve_hidden(*i)).count();
+    title.push(if hidden == 0 { "every method".into() } else { format!("{hidden} hidden (F1-F5)") });
     let mut plot = Plot::new("responses", title)
         .short("A(ω)")
         .x(Axis::fit(x.0, x.1).title("ω [rad/s]"))

@@ -8,7 +8,7 @@ use super::super::render;
 use super::super::render::plot::probe::{column_of, row_of};
 use super::views::{computed, SIZES};
 use super::{draw, focus_on, frame, press};
-use backlash::continuation::Branch;
+use backlash::continuation::{Branch, EventKind};
 use backlash::response::Curve;
 use ratatui::crossterm::event::KeyCode;
 
@@ -52,7 +52,7 @@ fn w_switches_the_frequency_chart_to_the_exact_branch_and_back() {
     }
     let text = frame(&a, 120, 40);
     assert!(text.contains("Exact branch, 50 points…"), "{text}");
-    assert!(text.contains("exact branch continuing…"), "the readout waits for the whole branch\n{text}");
+    assert!(text.contains("branch continuing…"), "the readout waits for the whole branch\n{text}");
     send(&mut a, ticket, Payload::Branch(key.clone(), Box::new(Ok(branch.clone()))));
     assert!(!a.busy(Lane::Curve));
     let text = frame(&a, 200, 60);
@@ -80,7 +80,8 @@ fn w_switches_the_frequency_chart_to_the_exact_branch_and_back() {
     let Some(Request::Branch(key)) = &job.request else { panic!() };
     send(&mut b, job.ticket, Payload::Branch(key.clone(), Box::new(Err("reaches no periodic orbit".into()))));
     let text = frame(&b, 120, 40);
-    assert!(text.contains("no exact branch: reaches no periodic orbit"), "{text}");
+    assert!(text.contains("no exact branch from (d0, v0) at ω0 = 0.6"), "{text}");
+    assert!(text.contains("reaches no"), "{text}");
     assert!(b.needs().is_empty(), "final until the inputs change");
 }
 
@@ -133,6 +134,15 @@ fn the_orbit_count_agrees_with_the_exact_sweeps() {
         }
     }
     assert!(one > 10 && two > 5, "both regions covered: {one} and {two} frequencies");
+    // At each fold the two orbits that meet there are one: two orbits in all, three just
+    // inside the hysteresis interval, one just outside.
+    let folds: Vec<f64> = a.branch_events().iter().filter(|e| e.kind == EventKind::Fold).map(|e| e.parameter).collect();
+    let (lower, upper) = (folds[0], folds[1]);
+    for (w, orbits) in [(lower, 2), (lower * (1.0 + 1e-9), 3), (lower * (1.0 - 1e-9), 1), (upper, 2)] {
+        assert_eq!(a.orbits_at(w).unwrap().orbits, orbits, "ω = {w}");
+    }
+    assert_eq!(a.orbits_at(upper * (1.0 - 1e-9)).unwrap().orbits, 3);
+    assert_eq!(a.orbits_at(upper * (1.0 + 1e-9)).unwrap().orbits, 1);
     // `]` moves w onto the next event, and the readout says so.
     let w = a.model().omega;
     press(&mut a, KeyCode::Char(']'));
@@ -170,5 +180,26 @@ fn the_branch_exports_with_the_command_that_makes_it() {
     let theirs = std::fs::read_to_string(&again).unwrap();
     assert_eq!(rows(&ours).len(), stored().rows.len());
     assert_eq!(rows(&ours), rows(&theirs), "{line}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// `e` while the branch is under way writes the rest and says the branch is not in it.
+#[test]
+fn an_export_during_the_branch_says_it_is_left_out() {
+    let dir = std::env::temp_dir().join(format!("backlash-branch-partial-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut a = computed("b01-exact");
+    a.set_export_dir(dir.clone());
+    press(&mut a, KeyCode::Char('w'));
+    let jobs = a.jobs();
+    let job = jobs.iter().find(|j| j.lane == Lane::Curve).unwrap();
+    send(&mut a, job.ticket, Payload::BranchRow(Box::new(stored().rows[0].clone())));
+    press(&mut a, KeyCode::Char('e'));
+    let message = a.status().message.clone().unwrap_or_default();
+    assert!(message.starts_with("exported ") && message.ends_with("not whole yet: not exported"), "{message}");
+    let branch_files = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter(|e| e.as_ref().unwrap().file_name().to_string_lossy().ends_with("-branch.csv"));
+    assert_eq!(branch_files.count(), 0);
     std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -70,12 +70,24 @@ fn function_keys_alt_digits_and_legend_clicks_hide_and_show_a_method() {
     let (buffer, screen) = draw(&a, 120, 40);
     // Ritz, off the exact curve in places (where they coincide the exact curve is on top).
     assert!(cells_of(&a, &buffer, &responses(&screen), 3) > 0, "Ritz drawn");
+    // Its bars in the harmonics chart go with it.
+    let bars = |buffer: &ratatui::buffer::Buffer, screen: &Screen| {
+        let d = screen.plots.iter().find(|p| p.name == "harmonics").unwrap().data;
+        let fill = render::method_fill(3).to_string();
+        (d.y..d.bottom())
+            .flat_map(|y| (d.x..d.right()).map(move |x| (x, y)))
+            .filter(|at| buffer[*at].symbol() == fill)
+            .count()
+    };
+    assert!(bars(&buffer, &screen) > 0, "Ritz's bars drawn");
     press(&mut a, KeyCode::F(4));
     assert!(a.curve_hidden(3));
     let (buffer, screen) = draw(&a, 120, 40);
     assert_eq!(cells_of(&a, &buffer, &responses(&screen), 3), 0, "Ritz hidden");
+    assert_eq!(bars(&buffer, &screen), 0, "and its bars");
     let text = frame(&a, 120, 40);
     assert!(text.contains("Ritz off") || text.contains("ritz off"), "the legend says so\n{text}");
+    assert!(frame(&a, 200, 60).contains("1 hidden (F1-F5)"), "the title says one is hidden");
     a.on_key(KeyEvent::new(KeyCode::Char('4'), KeyModifiers::ALT));
     assert!(!a.curve_hidden(3), "Alt-4 shows it again");
     assert_eq!(a.method(), 0, "Alt-4 is no method switch");

@@ -186,6 +186,11 @@ fn finder_and_readout_say_which_window_and_start_a_chaotic_set_is_measured_over(
         assert!(text.contains("no period: A over 1024 T from its own start"), "{w}x{h}: the finder\n{text}");
         assert!(text.contains("A over 1024 T from this start"), "{w}x{h}: the readout\n{text}");
     }
+    // The key of the marks is wrapped, never cut.
+    for (w, h) in [(60, 20), (80, 24), (200, 60)] {
+        let text = frame(&a, w, h);
+        assert!(text.contains("neutral") && !text.contains("no…"), "{w}x{h}: the marks' key\n{text}");
+    }
     snapshot("chaos_attractors", &a);
 }
 
