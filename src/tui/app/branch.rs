@@ -125,14 +125,16 @@ impl App {
         let rows = &branch.rows;
         let folds: Vec<f64> = branch.events.iter().filter(|e| e.kind == EventKind::Fold).map(|e| e.parameter).collect();
         let mut at: Vec<f64> = rows.iter().map(|r| r.parameter).collect();
+        let mut fold = vec![false; rows.len()];
         for k in 1..rows.len().saturating_sub(1) {
             let (before, here, after) = (rows[k - 1].parameter, rows[k].parameter, rows[k + 1].parameter);
             let same = rows[k - 1].branch == rows[k].branch && rows[k].branch == rows[k + 1].branch;
             if same && (here - before) * (after - here) < 0.0 {
                 let reach = (here - before).abs() + (after - here).abs();
                 let nearest = folds.iter().copied().min_by(|a, b| (a - here).abs().total_cmp(&(b - here).abs()));
-                if let Some(fold) = nearest.filter(|f| (f - here).abs() <= reach) {
-                    at[k] = fold;
+                if let Some(p) = nearest.filter(|f| (f - here).abs() <= reach) {
+                    at[k] = p;
+                    fold[k] = true;
                 }
             }
         }
@@ -145,8 +147,10 @@ impl App {
             let (lo, hi) = (pa.min(pb), pa.max(pb));
             let inside = a.branch == b.branch && lo < hi && (pa == w || (lo < w && w < hi && pb != w));
             if inside {
+                // The orbit at a fold itself has a multiplier 1: not stable.
+                let marginal = (pa == w && fold[k - 1]) || (pb == w && fold[k]);
                 out.orbits += 1;
-                out.stable += usize::from(a.point.stable == Some(true) && b.point.stable == Some(true));
+                out.stable += usize::from(!marginal && a.point.stable == Some(true) && b.point.stable == Some(true));
             }
         }
         // The branch's last row where it ends at w.

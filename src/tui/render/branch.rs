@@ -88,7 +88,10 @@ pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
         Some(_) if counts.is_empty() => vec![TITLE.to_string(), "no events".to_string()],
         Some(_) => vec![TITLE.to_string(), counts.join(" · ")],
     };
-    let mut plot = Plot::new("frequency", title).short("A(ω)").x(Axis::fit(x.0, x.1).title("ω [rad/s]")).y(Axis::fit(
+    // Where room is short the count stays, in fewer words.
+    let short =
+        if shown.and_then(|b| b.branch).is_none() { format!("branch {}…", rows.len()) } else { "A(ω)".into() };
+    let mut plot = Plot::new("frequency", title).short(short).x(Axis::fit(x.0, x.1).title("ω [rad/s]")).y(Axis::fit(
         y.0.min(0.0),
         y.1,
     )

@@ -116,9 +116,9 @@ fn branch_group(app: &App) -> Vec<Item> {
         (0, _) => vec!["no orbit at ω".to_string()],
         (n, p) => {
             let kind = if p > 1 { format!(" period-{p}") } else { String::new() };
-            let s = at.stable;
+            let (s, plural) = (at.stable, if n == 1 { "" } else { "s" });
             vec![
-                format!("{n}{kind} orbits at ω, {s} stable"),
+                format!("{n}{kind} orbit{plural} at ω, {s} stable"),
                 format!("{n}{kind} at ω, {s} stable"),
                 format!("{n}, {s} stable"),
             ]

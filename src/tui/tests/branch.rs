@@ -52,6 +52,7 @@ fn w_switches_the_frequency_chart_to_the_exact_branch_and_back() {
     }
     let text = frame(&a, 120, 40);
     assert!(text.contains("Exact branch, 50 points…"), "{text}");
+    assert!(frame(&a, 80, 24).contains("branch 50…"), "the count stays where room is short");
     assert!(text.contains("branch continuing…"), "the readout waits for the whole branch\n{text}");
     send(&mut a, ticket, Payload::Branch(key.clone(), Box::new(Ok(branch.clone()))));
     assert!(!a.busy(Lane::Curve));
@@ -138,8 +139,11 @@ fn the_orbit_count_agrees_with_the_exact_sweeps() {
     // inside the hysteresis interval, one just outside.
     let folds: Vec<f64> = a.branch_events().iter().filter(|e| e.kind == EventKind::Fold).map(|e| e.parameter).collect();
     let (lower, upper) = (folds[0], folds[1]);
-    for (w, orbits) in [(lower, 2), (lower * (1.0 + 1e-9), 3), (lower * (1.0 - 1e-9), 1), (upper, 2)] {
-        assert_eq!(a.orbits_at(w).unwrap().orbits, orbits, "ω = {w}");
+    for (w, orbits, stable) in
+        [(lower, 2, 1), (lower * (1.0 + 1e-9), 3, 2), (lower * (1.0 - 1e-9), 1, 1), (upper, 2, 1)]
+    {
+        let at = a.orbits_at(w).unwrap();
+        assert_eq!((at.orbits, at.stable), (orbits, stable), "ω = {w}: the fold's own orbit is not stable");
     }
     assert_eq!(a.orbits_at(upper * (1.0 - 1e-9)).unwrap().orbits, 3);
     assert_eq!(a.orbits_at(upper * (1.0 + 1e-9)).unwrap().orbits, 1);
