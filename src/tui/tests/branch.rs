@@ -52,7 +52,8 @@ fn w_switches_the_frequency_chart_to_the_exact_branch_and_back() {
     }
     let text = frame(&a, 120, 40);
     assert!(text.contains("Exact branch, 50 points…"), "{text}");
-    assert!(frame(&a, 80, 24).contains("branch 50…"), "the count stays where room is short");
+    let narrow = frame(&a, 60, 20);
+    assert!(narrow.contains("branch 50…"), "the count stays where room is short\n{narrow}");
     assert!(text.contains("branch continuing…"), "the readout waits for the whole branch\n{text}");
     send(&mut a, ticket, Payload::Branch(key.clone(), Box::new(Ok(branch.clone()))));
     assert!(!a.busy(Lane::Curve));
