@@ -457,12 +457,37 @@ pub enum LandmarkKind {
     /// A period doubling a method located.
     PeriodDoubling,
     /// A sweep's amplitude changes by more than [`JUMP_RATIO`] between two neighbouring
-    /// frequencies: it jumped to another branch.
+    /// frequencies, or (between periodic orbits) by [`JUMP_CONTRAST`] times its neighbouring
+    /// steps: it jumped to another branch.
     Jump,
 }
 
 /// The amplitude ratio between neighbouring sweep points that counts as a jump.
 pub const JUMP_RATIO: f64 = 1.5;
+/// A step between periodic orbits this many times the larger of the steps beside it (and at
+/// least [`JUMP_FLOOR`] of the larger amplitude) is a jump too: Table 1 with b = 1 falls from
+/// A = 1.107 to 0.978 at its lower fold, a ratio of 1.13 with steps of 0.01 around it.
+pub const JUMP_CONTRAST: f64 = 5.0;
+/// The smallest relative step [`JUMP_CONTRAST`] takes for a jump.
+pub const JUMP_FLOOR: f64 = 0.05;
+
+/// The step between points k and k + 1 of a sweep is a jump (see [`LandmarkKind::Jump`]).
+fn is_jump(curve: &[&SweepPoint], k: usize) -> bool {
+    let amplitude = |i: usize| curve[i].amplitude.abs();
+    let (a, b) = (amplitude(k), amplitude(k + 1));
+    if a.max(b) > JUMP_RATIO * a.min(b) {
+        return true;
+    }
+    // The contrast needs periodic orbits on both sides and a step beside it to compare with.
+    let lo = k.saturating_sub(1);
+    let hi = (k + 2).min(curve.len() - 1);
+    if (lo..=hi).any(|i| curve[i].period.is_none() || !curve[i].is_orbit_or_unchecked()) || hi - lo < 2 {
+        return false;
+    }
+    let step = (b - a).abs();
+    let beside = (lo..hi).filter(|&i| i != k).map(|i| (amplitude(i + 1) - amplitude(i)).abs()).fold(0.0, f64::max);
+    step >= JUMP_FLOOR * a.max(b) && step > JUMP_CONTRAST * beside
+}
 
 impl FrequencyResponse {
     /// Folds, period doublings and jumps, by frequency.
@@ -480,10 +505,9 @@ impl FrequencyResponse {
             .collect();
         for direction in [Curve::UP, Curve::DOWN] {
             let curve: Vec<&SweepPoint> = self.points.iter().filter(|p| p.curve == direction).collect();
-            for w in curve.windows(2) {
-                let (a, b) = (w[0].amplitude.abs(), w[1].amplitude.abs());
-                if a.max(b) > JUMP_RATIO * a.min(b) {
-                    out.push(Landmark { omega: 0.5 * (w[0].omega + w[1].omega), kind: LandmarkKind::Jump });
+            for k in 0..curve.len().saturating_sub(1) {
+                if is_jump(&curve, k) {
+                    out.push(Landmark { omega: 0.5 * (curve[k].omega + curve[k + 1].omega), kind: LandmarkKind::Jump });
                 }
             }
         }

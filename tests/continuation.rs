@@ -217,3 +217,31 @@ fn the_continued_parameters_own_value_changes_nothing() {
     assert_eq!(a.rows, b.rows);
     assert_eq!(a.events, b.events);
 }
+
+/// Every fold where an exact sweep jumps is listed as a jump of that sweep, within one grid
+/// step: on Table 1 with b = 1, over 0.45-0.6, the down sweep falls only from A = 1.107 to
+/// 0.978 at its lower fold (a ratio of 1.13, steps of 0.005 beside it).
+#[test]
+fn the_view_lists_every_jump_the_exact_sweeps_make_at_a_fold() {
+    let model = common::table1(1.0, 0.45);
+    let b = follow(&model, "omega", 0.45, 0.6);
+    let folds: Vec<f64> = b.events.iter().filter(|e| e.kind == EventKind::Fold).map(|e| e.parameter).collect();
+    assert_eq!(folds.len(), 2, "{:?}", b.events);
+    let exact = methods::build_with("exact", &[]).unwrap();
+    let request = SweepRequest { from: 0.45, to: 0.6, points: 200, directions: Directions::Both };
+    let sweeps =
+        backlash::sweep::frequency_response(exact.as_ref(), &model, &request, [0.0, 0.0], &Control::new(), &|_| {})
+            .unwrap();
+    let step = 0.15 / 199.0;
+    let jumps: Vec<f64> = sweeps
+        .landmarks()
+        .iter()
+        .filter(|l| l.kind == backlash::response::LandmarkKind::Jump)
+        .map(|l| l.omega)
+        .collect();
+    for fold in folds {
+        assert!(jumps.iter().any(|j| (j - fold).abs() <= step), "no jump listed at the fold {fold}: {jumps:?}");
+    }
+    // And none where the sweeps follow their orbits: one jump each way.
+    assert_eq!(jumps.len(), 2, "{jumps:?}");
+}
