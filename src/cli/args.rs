@@ -148,25 +148,6 @@ impl From<DirectionArg> for backlash::response::Directions {
     }
 }
 
-/// Which frame `render` prints.
-#[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
-pub enum ViewArg {
-    Main,
-    Compare,
-    /// The attractor finder's list at the preset's w.
-    Attractors,
-    /// The Poincare section from --initial.
-    Poincare,
-    /// The bifurcation diagram over the sweep range.
-    Bifurcation,
-    /// The gear pair: fs(d) with its fits, k(t) and e(t).
-    Gear,
-    /// The parameter map over w and the mean force (60 x 30 cells).
-    Map,
-    Help,
-    Presets,
-}
-
 /// Where results go.
 #[derive(Args, Debug, Clone)]
 pub struct OutputArgs {
@@ -498,7 +479,7 @@ pub struct RenderArgs {
     #[command(flatten)]
     pub method: MethodArgs,
     #[arg(long, value_enum, default_value = "main")]
-    pub view: ViewArg,
+    pub view: crate::tui::RenderView,
     /// The initial state (d0, v0) the view starts from (default: the preset's `[initial]`,
     /// else rest).
     #[arg(long, value_name = "D,V", allow_hyphen_values = true)]

@@ -9,7 +9,7 @@ mod progress;
 use crate::files::{self, Destination};
 use crate::plot::{self, Target};
 use anyhow::{bail, Context, Result};
-use args::{Command, MethodArgs, ModelArgs, ViewArg};
+use args::{Command, MethodArgs, ModelArgs};
 use backlash::analysis;
 use backlash::compare::{all_methods, compare, compare_responses};
 use backlash::format::Kind;
@@ -503,18 +503,7 @@ pub fn run(command: Command) -> Result<()> {
             emit(&text, &a.output)
         }
         Command::Render(a) => {
-            use crate::tui::RenderView;
-            let view = match a.view {
-                ViewArg::Main => RenderView::Main,
-                ViewArg::Compare => RenderView::Compare,
-                ViewArg::Attractors => RenderView::Attractors,
-                ViewArg::Poincare => RenderView::Poincare,
-                ViewArg::Bifurcation => RenderView::Bifurcation,
-                ViewArg::Gear => RenderView::Gear,
-                ViewArg::Map => RenderView::Map,
-                ViewArg::Help => RenderView::Help,
-                ViewArg::Presets => RenderView::Presets,
-            };
+            let view = a.view;
             let preset = build_preset(&a.model)?;
             let options = option_pairs(&a.method.opt)?;
             let frame = crate::tui::render_frame(&crate::tui::RenderRequest {

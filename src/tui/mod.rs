@@ -193,15 +193,20 @@ fn event_loop(
     Ok(None)
 }
 
-/// The frame `backlash render` prints.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// The frame `backlash render` prints (its `--view`).
+#[derive(clap::ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
 pub enum RenderView {
     Main,
     Compare,
+    /// The attractor finder's list at the preset's w.
     Attractors,
+    /// The Poincare section from --initial.
     Poincare,
+    /// The bifurcation diagram over the sweep range.
     Bifurcation,
+    /// The gear pair: fs(d) with its fits, k(t) and e(t).
     Gear,
+    /// The parameter map over w and the mean force (60 x 30 cells).
     Map,
     Help,
     Presets,
