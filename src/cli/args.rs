@@ -184,9 +184,10 @@ pub struct MapArgs {
     #[command(flatten)]
     pub method: MethodArgs,
     /// The x axis: a --set key (omega, mean_force, damping, ...), the range and the points
-    /// (1 to 1000000), e.g. omega=0.2:2:200. Each row is a sweep along x.
+    /// (1 to 1000000), e.g. omega=0.2:2:200. Each row is a sweep along x. Default: omega over
+    /// the preset's sweep range and points.
     #[arg(long, value_name = "KEY=FROM:TO:POINTS", allow_hyphen_values = true)]
-    pub x: String,
+    pub x: Option<String>,
     /// The y axis, one row per value, e.g. mean_force=0:0.05:100.
     #[arg(long, value_name = "KEY=FROM:TO:POINTS", allow_hyphen_values = true)]
     pub y: String,

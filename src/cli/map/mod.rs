@@ -158,7 +158,10 @@ pub fn run_map(a: MapArgs, control: &Control) -> Result<()> {
         RowDirection::Down => Direction::Down,
     };
     let spec = MapSpec {
-        x: parse_axis(&a.x, "--x")?,
+        x: match &a.x {
+            Some(text) => parse_axis(text, "--x")?,
+            None => Axis::new("omega", preset.sweep.from, preset.sweep.to, preset.sweep.points)?,
+        },
         y: parse_axis(&a.y, "--y")?,
         direction,
         initial: initial_state(&a.initial, &preset)?,
