@@ -216,6 +216,16 @@ fn the_continued_parameters_own_value_changes_nothing() {
     let (a, b) = (at(0.8), at(1.7));
     assert_eq!(a.rows, b.rows);
     assert_eq!(a.events, b.events);
+    // Nor the model's own x and y for a boundary in (x, y).
+    let curves = |w: f64, force: f64| {
+        let mut model = common::table1(0.1, w);
+        model.mean_force = force;
+        let x = Parameter::new("omega", 0.6, 1.1, &model).unwrap();
+        let y = Parameter::new("mean_force", 0.0, 0.01, &model).unwrap();
+        let settings = ContinuationSettings::default();
+        boundary(&model, EventKind::GrazingDrive, &x, &y, [0.0, 0.0], &settings, &Control::new()).unwrap().curves
+    };
+    assert_eq!(curves(0.85, 0.005), curves(1.7, 0.02));
 }
 
 /// Every fold where an exact sweep jumps is listed as a jump of that sweep, within one grid

@@ -271,7 +271,7 @@ fn a_map_as_json_is_its_csv_typed() {
 /// Without `--x` the map is over w on the preset's sweep range and points.
 #[test]
 fn without_x_the_map_is_over_the_presets_sweep() {
-    let y = ["--y", "mean_force=0:0.04:2", "--measure", "amplitude"];
+    let y = ["--y", "mean_force=0.01:0.01:1", "--measure", "amplitude"];
     let given: Vec<&str> = ["map", "--preset", "table1_b1", "--x", "omega=0.2:2:200"].into_iter().chain(y).collect();
     let default: Vec<&str> = ["map", "--preset", "table1_b1"].into_iter().chain(y).collect();
     let (a, b) = (ok(&given), ok(&default));

@@ -48,12 +48,16 @@ pub struct BranchShown<'a> {
 }
 
 /// Orbits of the branch at one w: how many, and how many of them are stable.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq, Eq)]
 pub struct OrbitsAt {
+    /// Orbits of the period of the branch followed from the start.
     pub orbits: usize,
     pub stable: usize,
-    /// The orbits' period in excitation periods (the branch's own).
+    /// That period, in excitation periods.
     pub period: u32,
+    /// Orbits of other periods (branches followed from a doubling or from the far end), as
+    /// (period, how many), by period.
+    pub others: Vec<(u32, usize)>,
 }
 
 /// What an event is called where room is short.
@@ -73,9 +77,15 @@ impl App {
         BranchKey::new(&self.model, self.sweep, self.initial)
     }
 
-    /// The frequency chart shows the exact branch instead of the sweeps.
+    /// The frequency chart shows the exact branch instead of the sweeps (`w`; the compare
+    /// view has no such chart and keeps its sweeps).
     pub fn branch_shown(&self) -> bool {
-        self.show_branch
+        self.show_branch && self.view != View::Compare
+    }
+
+    /// The branch at the current inputs has failed, for good.
+    pub fn branch_failed(&self) -> bool {
+        self.exact_branch().is_some_and(|b| b.error.is_some())
     }
 
     /// `w`: the exact branch or the sweeps in the frequency chart.
@@ -92,7 +102,7 @@ impl App {
     /// What the curve lane is asked while the branch is shown (the compare view keeps its
     /// sweeps).
     pub(super) fn branch_request(&self) -> Option<Request> {
-        (self.show_branch && self.view != View::Compare).then(|| Request::Branch(self.branch_key()))
+        self.branch_shown().then(|| Request::Branch(self.branch_key()))
     }
 
     /// The exact branch for the current inputs: whole, or so far while the lane computes it.
@@ -117,47 +127,87 @@ impl App {
         events
     }
 
-    /// The orbits of the whole branch at w: where a segment between two rows spans it. A
-    /// row where the branch turns stands at its fold's located value, so that the short
-    /// stretch between the last row and the fold counts too.
+    /// The orbits of the whole branch at w: where a segment between two rows of one followed
+    /// branch spans it, or where such a branch ends. A row where the branch turns stands at
+    /// its own fold's located value, so that the short stretch between that row and the fold
+    /// counts too (with the stability of the side it is on).
     pub fn orbits_at(&self, w: f64) -> Option<OrbitsAt> {
         let branch = self.exact_branch()?.branch?;
         let rows = &branch.rows;
-        let folds: Vec<f64> = branch.events.iter().filter(|e| e.kind == EventKind::Fold).map(|e| e.parameter).collect();
-        let mut at: Vec<f64> = rows.iter().map(|r| r.parameter).collect();
-        let mut fold = vec![false; rows.len()];
-        for k in 1..rows.len().saturating_sub(1) {
-            let (before, here, after) = (rows[k - 1].parameter, rows[k].parameter, rows[k + 1].parameter);
-            let same = rows[k - 1].branch == rows[k].branch && rows[k].branch == rows[k + 1].branch;
-            if same && (here - before) * (after - here) < 0.0 {
-                let reach = (here - before).abs() + (after - here).abs();
-                let nearest = folds.iter().copied().min_by(|a, b| (a - here).abs().total_cmp(&(b - here).abs()));
-                if let Some(p) = nearest.filter(|f| (f - here).abs() <= reach) {
-                    at[k] = p;
-                    fold[k] = true;
+        let same_part = |i: usize, j: usize| rows[i].branch == rows[j].branch;
+        let located = located_turns(branch);
+        let at_fold = |k: usize| located[k] != rows[k].parameter;
+        let period = rows.first().and_then(|r| r.point.period).unwrap_or(1);
+        let mut out = OrbitsAt { orbits: 0, stable: 0, period, others: Vec::new() };
+        let mut count = |row: &BranchRow, stable: bool| {
+            let p = row.point.period.unwrap_or(period);
+            if p == period {
+                out.orbits += 1;
+                out.stable += usize::from(stable);
+            } else {
+                match out.others.iter_mut().find(|(q, _)| *q == p) {
+                    Some((_, n)) => *n += 1,
+                    None => out.others.push((p, 1)),
                 }
             }
-        }
-        let period = rows.first().and_then(|r| r.point.period).unwrap_or(1);
-        let mut out = OrbitsAt { orbits: 0, stable: 0, period };
+        };
+        let stable = |k: usize| rows[k].point.stable == Some(true);
         for k in 1..rows.len() {
-            let (a, b) = (&rows[k - 1], &rows[k]);
-            let (pa, pb) = (at[k - 1], at[k]);
-            // Each crossing once: the segment holds w at its start or strictly inside it.
+            let (pa, pb) = (located[k - 1], located[k]);
             let (lo, hi) = (pa.min(pb), pa.max(pb));
-            let inside = a.branch == b.branch && lo < hi && (pa == w || (lo < w && w < hi && pb != w));
-            if inside {
+            // Each crossing once: the segment holds w at its start or strictly inside it.
+            let spans_w = same_part(k - 1, k) && lo < hi && (pa == w || (lo < w && w < hi));
+            if spans_w {
                 // The orbit at a fold itself has a multiplier 1: not stable.
-                let marginal = (pa == w && fold[k - 1]) || (pb == w && fold[k]);
-                out.orbits += 1;
-                out.stable += usize::from(!marginal && a.point.stable == Some(true) && b.point.stable == Some(true));
+                let marginal = (pa == w && at_fold(k - 1)) || (pb == w && at_fold(k));
+                let side = if at_fold(k - 1) {
+                    stable(k)
+                } else if at_fold(k) {
+                    stable(k - 1)
+                } else {
+                    stable(k - 1) && stable(k)
+                };
+                count(&rows[k - 1], side && !marginal);
             }
         }
-        // The branch's last row where it ends at w.
-        if let Some(last) = rows.last().filter(|_| at.last() == Some(&w)) {
-            out.orbits += 1;
-            out.stable += usize::from(last.point.stable == Some(true));
+        // Where a followed branch ends at w.
+        for k in 0..rows.len() {
+            let last = k + 1 == rows.len() || !same_part(k, k + 1);
+            if last && located[k] == w {
+                count(&rows[k], stable(k));
+            }
         }
+        out.others.sort_unstable();
         Some(out)
     }
+}
+
+/// The rows' parameters, each row where a followed branch turns moved to the fold located
+/// there: the nearest fold of the same branch on the side it turns toward (each fold once),
+/// within the two steps beside it.
+fn located_turns(branch: &Branch) -> Vec<f64> {
+    let rows = &branch.rows;
+    let mut located: Vec<f64> = rows.iter().map(|r| r.parameter).collect();
+    let mut folds: Vec<&Event> = branch.events.iter().filter(|e| e.kind == EventKind::Fold).collect();
+    for k in 1..rows.len().saturating_sub(1) {
+        let (before, here, after) = (rows[k - 1].parameter, rows[k].parameter, rows[k + 1].parameter);
+        let one_part = rows[k - 1].branch == rows[k].branch && rows[k].branch == rows[k + 1].branch;
+        if !one_part || (here - before) * (after - here) >= 0.0 {
+            continue;
+        }
+        let reach = (here - before).abs() + (after - here).abs();
+        // The fold lies at or beyond the turning row, toward where the branch turned.
+        let toward = (here - before).signum();
+        let beyond = |p: f64| (p - here) * toward >= -1e-9 * reach && (p - here).abs() <= reach;
+        let nearest = folds
+            .iter()
+            .enumerate()
+            .filter(|(_, e)| e.orbit.branch == rows[k].branch && beyond(e.parameter))
+            .min_by(|(_, a), (_, b)| (a.parameter - here).abs().total_cmp(&(b.parameter - here).abs()))
+            .map(|(i, _)| i);
+        if let Some(i) = nearest {
+            located[k] = folds.remove(i).parameter;
+        }
+    }
+    located
 }

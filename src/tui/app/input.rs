@@ -132,7 +132,11 @@ impl App {
             Action::Export => match crate::tui::export::export(self) {
                 Ok(files) => {
                     let whole = !self.branch_shown() || self.exact_branch().is_some_and(|b| b.branch.is_some());
-                    let left = if whole { "" } else { "; the exact branch is not whole yet: not exported" };
+                    let left = match whole {
+                        true => "",
+                        false if self.branch_failed() => "; there is no exact branch to export (see its chart)",
+                        false => "; the exact branch is not whole yet: not exported",
+                    };
                     self.message(format!("exported {}{left}", files.join(", ")))
                 }
                 Err(e) => self.status.error = Some(crate::one_line(&e)),
@@ -225,6 +229,7 @@ impl App {
                 let side = if sign > 0 { "above" } else { "below" };
                 self.message(format!("no {what} {side} this ω"))
             }
+            None if self.branch_failed() => self.message("there is no exact branch (see its chart)"),
             None if self.branch_shown() => self.message("the exact branch is not complete yet"),
             None => self.message("the frequency response is not complete yet"),
         }

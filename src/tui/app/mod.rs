@@ -3,6 +3,7 @@
 //! `mouse`, slider and list edits in `edit`.
 
 mod branch;
+mod cache;
 mod edit;
 mod input;
 mod map;

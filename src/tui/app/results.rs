@@ -4,6 +4,7 @@
 //! switching back to a method finds its response in the cache. Results are stored under the
 //! key they came with, so one for other inputs is never taken for the current one.
 
+pub use super::cache::Cache;
 use super::{App, Popup, View};
 use crate::tui::jobs::{
     AttractorKey, CompareKey, CurveKey, CurveResult, DiagramKey, Job, Lane, MainResult, MapKey, MethodConfig, Msg,
@@ -14,39 +15,7 @@ use backlash::compare::{agreement, Agreement, Comparison};
 use backlash::map::MapRow;
 use backlash::response::{FrequencyResponse, Landmark, SweepPoint};
 use backlash::State;
-use std::collections::VecDeque;
 use std::time::Duration;
-
-/// The last results for a few keys, oldest dropped first.
-#[derive(Debug, Clone)]
-pub struct Cache<K, V> {
-    entries: VecDeque<(K, V)>,
-    capacity: usize,
-}
-
-impl<K: PartialEq, V> Cache<K, V> {
-    pub fn new(capacity: usize) -> Self {
-        Cache { entries: VecDeque::new(), capacity }
-    }
-    pub fn get(&self, key: &K) -> Option<&V> {
-        self.entries.iter().find(|(k, _)| k == key).map(|(_, v)| v)
-    }
-    pub fn insert(&mut self, key: K, value: V) {
-        self.entries.retain(|(k, _)| *k != key);
-        if self.entries.len() >= self.capacity {
-            self.entries.pop_front();
-        }
-        self.entries.push_back((key, value));
-    }
-    /// Takes the value of `key` out.
-    pub fn take(&mut self, key: &K) -> Option<V> {
-        let at = self.entries.iter().position(|(k, _)| k == key)?;
-        self.entries.remove(at).map(|(_, v)| v)
-    }
-    pub fn iter_mut(&mut self) -> impl Iterator<Item = &mut (K, V)> {
-        self.entries.iter_mut()
-    }
-}
 
 /// A method's frequency response and how it agrees with the exact method's.
 #[derive(Debug, Clone)]
@@ -156,9 +125,7 @@ impl Results {
         }
         let exact = self
             .curves
-            .entries
-            .iter()
-            .rev()
+            .newest_first()
             .find(|(k, e)| same_range(k, &key) && k.method.name() == "exact" && e.result.response.is_ok());
         let agreement = match (exact, &result.response) {
             (Some((_, e)), Ok(r)) => e.result.response.as_ref().ok().map(|x| agreement(r, x)),

@@ -151,17 +151,19 @@ impl MapKey {
 }
 
 /// The exact branch over the sweep range (w = 1 in its model), through the orbit the
-/// initial state reaches at the range's start: it does not depend on w or the method.
+/// initial state reaches at the range's start: it depends on neither w, the method nor the
+/// sweep's number of points.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BranchKey {
     pub model: Model,
-    pub sweep: SweepRange,
+    pub from: f64,
+    pub to: f64,
     pub initial: State,
 }
 
 impl BranchKey {
     pub fn new(model: &Model, sweep: SweepRange, initial: State) -> BranchKey {
-        BranchKey { model: Model { omega: 1.0, ..model.clone() }, sweep, initial }
+        BranchKey { model: Model { omega: 1.0, ..model.clone() }, from: sweep.from, to: sweep.to, initial }
     }
 }
 

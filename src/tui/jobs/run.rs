@@ -228,7 +228,7 @@ pub fn run(job: &Job, control: &Control, sink: &(dyn Fn(Msg) + Sync)) {
                 // The number of points so far: a branch's length is not known ahead.
                 send(Payload::Progress(rows.fetch_add(1, Ordering::Relaxed) + 1, 0));
             };
-            let found = Parameter::new("omega", key.sweep.from, key.sweep.to, &key.model)
+            let found = Parameter::new("omega", key.from, key.to, &key.model)
                 .and_then(|w| branch(&key.model, &w, key.initial, &ContinuationSettings::default(), control, &row));
             match found {
                 Ok(b) => send(Payload::Branch(key.clone(), Box::new(Ok(b)))),

@@ -113,13 +113,16 @@ fn branch_group(app: &App) -> Vec<Item> {
     };
     // The branch's orbits (of its own period, which the readout's orbit above need not have).
     let orbits = match (at.orbits, at.period) {
-        (0, _) => vec!["no orbit at ω".to_string()],
+        (0, _) if at.others.is_empty() => vec!["no orbit at ω".to_string()],
         (n, p) => {
             let kind = if p > 1 { format!(" period-{p}") } else { String::new() };
             let (s, plural) = (at.stable, if n == 1 { "" } else { "s" });
+            // Orbits of other periods on the branches followed from a doubling or the far end.
+            let more: String = at.others.iter().map(|(q, m)| format!(" + {m} period-{q}")).collect();
             vec![
-                format!("{n}{kind} orbit{plural} at ω, {s} stable"),
-                format!("{n}{kind} at ω, {s} stable"),
+                format!("{n}{kind} orbit{plural} at ω, {s} stable{more}"),
+                format!("{n}{kind} at ω, {s} stable{more}"),
+                format!("{n}, {s} stable{more}"),
                 format!("{n}, {s} stable"),
             ]
         }

@@ -27,10 +27,13 @@ pub fn draw_status(frame: &mut Frame, app: &App, area: Rect) {
                 Some(Request::Section(_)) => "section",
                 Some(Request::Diagram(_)) => "diagram",
                 Some(Request::ParameterMap(..)) => "map cells",
+                Some(Request::Branch(_)) => "branch points",
                 _ => word,
             };
             let progress = match app.progress(lane) {
                 Some((done, total)) if total > 0 && lane != Lane::Point => format!(" · {word} {done}/{total}"),
+                // Work of no length known ahead (the branch): its count so far.
+                Some((done, 0)) if done > 0 => format!(" · {word} {done}…"),
                 _ => format!(" · {word}…"),
             };
             parts.push((progress, theme.warning));

@@ -74,7 +74,6 @@ fn w_switches_the_frequency_chart_to_the_exact_branch_and_back() {
     press(&mut a, KeyCode::Char('w'));
     assert!(!a.needs().contains(&Lane::Curve));
     // An error is final and says why, in the chart.
-    a.select_method(0);
     let mut b = computed("b01-exact");
     press(&mut b, KeyCode::Char('w'));
     let jobs = b.jobs();
@@ -207,4 +206,74 @@ fn an_export_during_the_branch_says_it_is_left_out() {
         .filter(|e| e.as_ref().unwrap().file_name().to_string_lossy().ends_with("-branch.csv"));
     assert_eq!(branch_files.count(), 0);
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// An app showing `branch` (as the curve lane would send it) over table1_b01's range.
+fn showing(branch: Branch) -> App {
+    let mut a = computed("b01-exact");
+    press(&mut a, KeyCode::Char('w'));
+    let jobs = a.jobs();
+    let job = jobs.iter().find(|j| j.lane == Lane::Curve).unwrap();
+    let Some(Request::Branch(key)) = &job.request else { panic!() };
+    send(&mut a, job.ticket, Payload::Branch(key.clone(), Box::new(Ok(branch))));
+    a
+}
+
+/// Orbits of another period (a second followed branch) are counted apart, and where the
+/// first branch ends at w its last orbit counts though another branch follows it in the rows.
+#[test]
+fn each_followed_branch_counts_with_its_own_period_and_end() {
+    let mut branch = stored();
+    let second: Vec<_> = branch
+        .rows
+        .iter()
+        .map(|r| {
+            let mut r = r.clone();
+            r.branch = 1;
+            r.point.period = Some(2);
+            r
+        })
+        .collect();
+    let end = branch.rows.last().unwrap().parameter;
+    branch.rows.extend(second);
+    let a = showing(branch);
+    let at = a.orbits_at(0.65).unwrap();
+    assert_eq!((at.orbits, at.stable, at.others.clone()), (1, 1, vec![(2, 1)]), "{at:?}");
+    let at = a.orbits_at(end).unwrap();
+    assert_eq!((at.orbits, at.others.clone()), (1, vec![(2, 1)]), "both branches end at ω = {end}: {at:?}");
+    let text = frame(&a, 120, 40);
+    assert!(text.contains(" period-2"), "the readout names them\n{text}");
+}
+
+/// A turning row just past its fold (unstable, yet the extreme of the rows) leaves the
+/// stretch from the row before to the fold on the stable side: still two stable orbits just
+/// inside the hysteresis interval.
+#[test]
+fn the_stretch_to_a_fold_has_the_stability_of_its_side() {
+    let mut branch = stored();
+    let upper = branch.events.iter().filter(|e| e.kind == EventKind::Fold).map(|e| e.parameter).fold(0.0, f64::max);
+    let rows = &mut branch.rows;
+    let turns = (1..rows.len() - 1)
+        .filter(|&k| (rows[k].parameter - rows[k - 1].parameter) * (rows[k + 1].parameter - rows[k].parameter) < 0.0);
+    let turn =
+        turns.min_by(|&i, &j| (rows[i].parameter - upper).abs().total_cmp(&(rows[j].parameter - upper).abs())).unwrap();
+    assert!(rows[turn].parameter < upper && upper - rows[turn].parameter < 1e-3, "the turn row is by the fold");
+    rows[turn].point.stable = Some(false);
+    let a = showing(branch);
+    let inside = a.orbits_at(0.5 * (upper + a.exact_branch().unwrap().rows[turn].parameter)).unwrap();
+    assert_eq!((inside.orbits, inside.stable), (3, 2), "{inside:?}");
+}
+
+/// The compare view keeps its sweeps: `w` there asks nothing and the readout waits for
+/// nothing.
+#[test]
+fn the_compare_view_keeps_its_sweeps_with_w_on() {
+    let mut a = computed("b01-compare-0.7");
+    let _ = a.jobs();
+    press(&mut a, KeyCode::Char('w'));
+    assert!(!a.branch_shown());
+    assert!(!a.needs().contains(&Lane::Curve));
+    let text = frame(&a, 120, 40);
+    assert!(!text.contains("continuing"), "{text}");
+    assert!(a.status().message.as_deref().unwrap_or_default().contains("in the main view"));
 }
