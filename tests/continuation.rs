@@ -225,7 +225,9 @@ fn the_continued_parameters_own_value_changes_nothing() {
         let settings = ContinuationSettings::default();
         boundary(&model, EventKind::GrazingDrive, &x, &y, [0.0, 0.0], &settings, &Control::new()).unwrap().curves
     };
-    assert_eq!(curves(0.85, 0.005), curves(1.7, 0.02));
+    let (a, b) = (curves(0.95, 0.005), curves(1.7, 0.02));
+    assert!(!a.is_empty());
+    assert_eq!(a, b);
 }
 
 /// Every fold where an exact sweep jumps is listed as a jump of that sweep, within one grid
