@@ -188,7 +188,7 @@ pub const NARROW: usize = 11;
 fn narrow_name(key: &str) -> Option<&'static str> {
     Some(match key {
         "stiffness_ratio" => "stiff ratio",
-        "half_backlash" => "clearance",
+        "half_backlash" => "half backl.",
         "drive_clearance" => "drive gap",
         "back_clearance" => "back gap",
         "contact_ratio" => "cont. ratio",
