@@ -9,6 +9,7 @@
 //! ~1e-4). It shares no code with the exact solver, so the two check each other. The 2x2
 //! variational equations ride along when a state transition matrix is asked for.
 
+use crate::bisect::halve;
 use crate::error::{Error, Result};
 use crate::flow::{Flow, FlowResult};
 use crate::model::{MeshClock, MeshStiffness, Model, Restoring, State};
@@ -252,34 +253,15 @@ impl Integrator {
             right = Some(t1);
         } else if g0.1 < 0.0 && g1.1 > 0.0 {
             // Minimum of the gap inside the part (a grazing touch): bisect on its rate.
-            let (mut a, mut b) = (t0, t1);
-            for _ in 0..60 {
-                let m = 0.5 * (a + b);
-                if q(m).1 < 0.0 {
-                    a = m
-                } else {
-                    b = m
-                }
-            }
-            if q(0.5 * (a + b)).0 < 0.0 {
-                right = Some(0.5 * (a + b));
+            let lowest = halve(t0, t1, |m| q(m).1 < 0.0);
+            if q(lowest).0 < 0.0 {
+                right = Some(lowest);
             }
         }
-        let mut b = right?;
-        let mut a = t0;
-        if first && g0.0 <= 0.0 {
-            // Starting on the boundary: the root at the start is not an exit.
-            a = t0 + 1e-9 * h;
-        }
-        for _ in 0..60 {
-            let m = 0.5 * (a + b);
-            if q(m).0 < 0.0 {
-                b = m
-            } else {
-                a = m
-            }
-        }
-        Some(0.5 * (a + b))
+        let right = right?;
+        // Starting on the boundary: the root at the start is not an exit.
+        let left = if first && g0.0 <= 0.0 { t0 + 1e-9 * h } else { t0 };
+        Some(halve(left, right, |m| q(m).0 >= 0.0))
     }
 
     /// Locates the first exit inside an accepted step from the dense output, then refines

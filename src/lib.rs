@@ -27,6 +27,7 @@
 //! ```
 
 pub mod analysis;
+mod bisect;
 pub mod compare;
 pub mod continuation;
 pub mod control;

@@ -98,17 +98,8 @@ fn crossing(u0: f64, du0: f64, u1: f64, du1: f64, dt: f64, level: f64) -> (f64, 
             / dt;
         (value - level, slope)
     };
-    let (mut a, mut b) = (0.0, 1.0);
-    let fa = p(a).0;
-    for _ in 0..60 {
-        let m = 0.5 * (a + b);
-        if (p(m).0 > 0.0) == (fa > 0.0) {
-            a = m;
-        } else {
-            b = m;
-        }
-    }
-    let s = 0.5 * (a + b);
+    let positive_at_start = p(0.0).0 > 0.0;
+    let s = crate::bisect::halve(0.0, 1.0, |m| (p(m).0 > 0.0) == positive_at_start);
     (s, p(s).1)
 }
 

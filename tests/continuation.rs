@@ -14,6 +14,13 @@ fn follow(model: &Model, key: &str, from: f64, to: f64) -> backlash::continuatio
     branch(model, &p, [0.0, 0.0], &ContinuationSettings::default(), &Control::new(), &|_| {}).unwrap()
 }
 
+/// The exact sweeps up and down over from..to, from rest.
+fn exact_sweeps(model: &Model, from: f64, to: f64, points: usize) -> backlash::response::FrequencyResponse {
+    let exact = methods::build_with("exact", &[]).unwrap();
+    let request = SweepRequest { from, to, points, directions: Directions::Both };
+    backlash::sweep::frequency_response(exact.as_ref(), model, &request, [0.0, 0.0], &Control::new(), &|_| {}).unwrap()
+}
+
 /// The squared frequency at which a linear orbit of stiffness k (per inertia) has amplitude
 /// A under Fp sin(w t) with damping c: (k - s)^2 + c^2 s = (Fp / A)^2, the root above
 /// resonance.
@@ -86,11 +93,7 @@ fn folds_sit_in_the_jumps_and_on_their_curve() {
     let folds: Vec<f64> = b.events.iter().filter(|e| e.kind == EventKind::Fold).map(|e| e.parameter).collect();
     assert_eq!(folds.len(), 2, "{:?}", b.events);
     // The exact sweeps jump between neighbouring points that bracket the folds.
-    let exact = methods::build_with("exact", &[]).unwrap();
-    let request = SweepRequest { from: 0.6, to: 1.1, points: 801, directions: Directions::Both };
-    let sweeps =
-        backlash::sweep::frequency_response(exact.as_ref(), &model, &request, [0.0, 0.0], &Control::new(), &|_| {})
-            .unwrap();
+    let sweeps = exact_sweeps(&model, 0.6, 1.1, 801);
     let jump = |curve: Curve| {
         let points: Vec<_> = sweeps.points.iter().filter(|p| p.curve == curve).collect();
         let w =
@@ -239,11 +242,7 @@ fn the_view_lists_every_jump_the_exact_sweeps_make_at_a_fold() {
     let b = follow(&model, "omega", 0.45, 0.6);
     let folds: Vec<f64> = b.events.iter().filter(|e| e.kind == EventKind::Fold).map(|e| e.parameter).collect();
     assert_eq!(folds.len(), 2, "{:?}", b.events);
-    let exact = methods::build_with("exact", &[]).unwrap();
-    let request = SweepRequest { from: 0.45, to: 0.6, points: 200, directions: Directions::Both };
-    let sweeps =
-        backlash::sweep::frequency_response(exact.as_ref(), &model, &request, [0.0, 0.0], &Control::new(), &|_| {})
-            .unwrap();
+    let sweeps = exact_sweeps(&model, 0.45, 0.6, 200);
     let step = 0.15 / 199.0;
     let jumps: Vec<f64> = sweeps
         .landmarks()

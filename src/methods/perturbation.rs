@@ -291,18 +291,7 @@ impl Problem {
                 if f0 * f1 >= 0.0 || f0.is_nan() || f1.is_nan() {
                     continue;
                 }
-                let (mut lo, mut hi, mut flo) = (a0, a1, f0);
-                for _ in 0..60 {
-                    let mid = 0.5 * (lo + hi);
-                    let fm = self.frequency(mid) - w;
-                    if (fm > 0.0) == (flo > 0.0) {
-                        lo = mid;
-                        flo = fm;
-                    } else {
-                        hi = mid;
-                    }
-                }
-                roots.push(0.5 * (lo + hi));
+                roots.push(crate::bisect::halve(a0, a1, |mid| (self.frequency(mid) - w > 0.0) == (f0 > 0.0)));
             }
         }
         roots

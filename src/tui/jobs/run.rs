@@ -116,6 +116,14 @@ fn with_progress<T>(control: &Control, send: &(dyn Fn(Payload) + Sync), work: im
     })
 }
 
+/// A result held as final for its key (its error as one line), or None where it was cancelled.
+fn final_result<T>(found: backlash::Result<T>) -> Option<std::result::Result<T, String>> {
+    match found {
+        Err(e) if e.is_cancelled() => None,
+        other => Some(other.map_err(|e| crate::one_line(&anyhow::Error::from(e)))),
+    }
+}
+
 /// Runs a job, sending its results to `sink` as they come.
 pub fn run(job: &Job, control: &Control, sink: &(dyn Fn(Msg) + Sync)) {
     let Some(request) = &job.request else { return };
@@ -212,12 +220,8 @@ pub fn run(job: &Job, control: &Control, sink: &(dyn Fn(Msg) + Sync)) {
                 let settings = ContinuationSettings::default();
                 with_progress(control, &send, || thresholds(&key.model, &x, &y, key.spec.initial, &settings, control))
             });
-            match found {
-                Ok(t) => send(Payload::Thresholds(key.clone(), Box::new(Ok(t)))),
-                Err(e) if e.is_cancelled() => {}
-                Err(e) => {
-                    send(Payload::Thresholds(key.clone(), Box::new(Err(crate::one_line(&anyhow::Error::from(e))))))
-                }
+            if let Some(found) = final_result(found) {
+                send(Payload::Thresholds(key.clone(), Box::new(found)));
             }
         }
         Request::Branch(key) => {
@@ -230,10 +234,8 @@ pub fn run(job: &Job, control: &Control, sink: &(dyn Fn(Msg) + Sync)) {
             };
             let found = Parameter::new("omega", key.from, key.to, &key.model)
                 .and_then(|w| branch(&key.model, &w, key.initial, &ContinuationSettings::default(), control, &row));
-            match found {
-                Ok(b) => send(Payload::Branch(key.clone(), Box::new(Ok(b)))),
-                Err(e) if e.is_cancelled() => {}
-                Err(e) => send(Payload::Branch(key.clone(), Box::new(Err(crate::one_line(&anyhow::Error::from(e)))))),
+            if let Some(found) = final_result(found) {
+                send(Payload::Branch(key.clone(), Box::new(found)));
             }
         }
         Request::Diagram(key) => {

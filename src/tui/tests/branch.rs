@@ -7,7 +7,7 @@ use super::super::jobs::{BranchKey, Lane, Msg, Payload, Request};
 use super::super::render;
 use super::super::render::plot::probe::{column_of, row_of};
 use super::views::{computed, SIZES};
-use super::{draw, focus_on, frame, press};
+use super::{draw, focus_on, frame, press, reproduce};
 use backlash::continuation::{Branch, EventKind};
 use backlash::response::Curve;
 use ratatui::crossterm::event::KeyCode;
@@ -20,6 +20,17 @@ fn stored() -> Branch {
 /// Sends what the curve lane would for its current ticket.
 fn send(a: &mut App, ticket: u64, payload: Payload) {
     assert!(a.on_message(Msg { lane: Lane::Curve, ticket, payload, elapsed: Default::default() }));
+}
+
+/// table1_b01 with `w` pressed and `found` sent as the curve lane would send it.
+fn showing(found: Result<Branch, String>) -> App {
+    let mut a = computed("b01-exact");
+    press(&mut a, KeyCode::Char('w'));
+    let jobs = a.jobs();
+    let job = jobs.iter().find(|j| j.lane == Lane::Curve).unwrap();
+    let Some(Request::Branch(key)) = &job.request else { panic!("{:?}", job.request) };
+    send(&mut a, job.ticket, Payload::Branch(key.clone(), Box::new(found)));
+    a
 }
 
 #[test]
@@ -74,12 +85,7 @@ fn w_switches_the_frequency_chart_to_the_exact_branch_and_back() {
     press(&mut a, KeyCode::Char('w'));
     assert!(!a.needs().contains(&Lane::Curve));
     // An error is final and says why, in the chart.
-    let mut b = computed("b01-exact");
-    press(&mut b, KeyCode::Char('w'));
-    let jobs = b.jobs();
-    let job = jobs.iter().find(|j| j.lane == Lane::Curve).unwrap();
-    let Some(Request::Branch(key)) = &job.request else { panic!() };
-    send(&mut b, job.ticket, Payload::Branch(key.clone(), Box::new(Err("reaches no periodic orbit".into()))));
+    let b = showing(Err("reaches no periodic orbit".into()));
     let text = frame(&b, 120, 40);
     assert!(text.contains("no exact branch from (d0, v0) at ω0 = 0.6"), "{text}");
     assert!(text.contains("reaches no"), "{text}");
@@ -113,13 +119,9 @@ fn events_are_marked_where_they_were_located() {
 /// where the up and down sweeps agree, two where they differ (hysteresis).
 #[test]
 fn the_orbit_count_agrees_with_the_exact_sweeps() {
-    let mut a = computed("b01-exact");
+    let mut a = showing(Ok(stored()));
+    // The exact sweeps, held behind the branch.
     let response = a.curve().and_then(|c| c.response).cloned().unwrap();
-    press(&mut a, KeyCode::Char('w'));
-    let jobs = a.jobs();
-    let job = jobs.iter().find(|j| j.lane == Lane::Curve).unwrap();
-    let Some(Request::Branch(key)) = &job.request else { panic!() };
-    send(&mut a, job.ticket, Payload::Branch(key.clone(), Box::new(Ok(stored()))));
     let up: Vec<_> = response.points.iter().filter(|p| p.curve == Curve::UP).collect();
     let (mut one, mut two) = (0, 0);
     for p in up {
@@ -172,12 +174,8 @@ fn the_branch_exports_with_the_command_that_makes_it() {
         .unwrap_or_else(|| panic!("no branch file: {:?}", a.status()));
     let ours = std::fs::read_to_string(&name).unwrap();
     assert!(ours.contains("# backlash.branch/1"), "{ours}");
-    let line = ours.lines().find_map(|l| l.strip_prefix("# reproduce: ")).unwrap();
     let again = dir.join("again.csv");
-    let mut words: Vec<String> = line.split(' ').map(str::to_string).collect();
-    words.extend(["--output".to_string(), again.display().to_string()]);
-    let cli = <crate::cli::args::Cli as clap::Parser>::try_parse_from(&words).unwrap();
-    crate::cli::run(cli.command.unwrap()).unwrap();
+    let line = reproduce(&ours, &again);
     let rows = |text: &str| -> Vec<String> {
         text.lines().filter(|l| !l.starts_with('#') && !l.starts_with("omega")).map(str::to_string).collect()
     };
@@ -208,17 +206,6 @@ fn an_export_during_the_branch_says_it_is_left_out() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
-/// An app showing `branch` (as the curve lane would send it) over table1_b01's range.
-fn showing(branch: Branch) -> App {
-    let mut a = computed("b01-exact");
-    press(&mut a, KeyCode::Char('w'));
-    let jobs = a.jobs();
-    let job = jobs.iter().find(|j| j.lane == Lane::Curve).unwrap();
-    let Some(Request::Branch(key)) = &job.request else { panic!() };
-    send(&mut a, job.ticket, Payload::Branch(key.clone(), Box::new(Ok(branch))));
-    a
-}
-
 /// Orbits of another period (a second followed branch) are counted apart, and where the
 /// first branch ends at w its last orbit counts though another branch follows it in the rows.
 #[test]
@@ -236,7 +223,7 @@ fn each_followed_branch_counts_with_its_own_period_and_end() {
         .collect();
     let end = branch.rows.last().unwrap().parameter;
     branch.rows.extend(second);
-    let a = showing(branch);
+    let a = showing(Ok(branch));
     let at = a.orbits_at(0.65).unwrap();
     assert_eq!((at.orbits, at.stable, at.others.clone()), (1, 1, vec![(2, 1)]), "{at:?}");
     let at = a.orbits_at(end).unwrap();
@@ -259,7 +246,7 @@ fn the_stretch_to_a_fold_has_the_stability_of_its_side() {
         turns.min_by(|&i, &j| (rows[i].parameter - upper).abs().total_cmp(&(rows[j].parameter - upper).abs())).unwrap();
     assert!(rows[turn].parameter < upper && upper - rows[turn].parameter < 1e-3, "the turn row is by the fold");
     rows[turn].point.stable = Some(false);
-    let a = showing(branch);
+    let a = showing(Ok(branch));
     let inside = a.orbits_at(0.5 * (upper + a.exact_branch().unwrap().rows[turn].parameter)).unwrap();
     assert_eq!((inside.orbits, inside.stable), (3, 2), "{inside:?}");
 }

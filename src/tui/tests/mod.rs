@@ -47,6 +47,16 @@ fn settle(app: &mut App) {
     app.blank_timings();
 }
 
+/// Runs an export's `# reproduce:` command line with `--output` to `output`; the line.
+pub fn reproduce(export: &str, output: &std::path::Path) -> String {
+    let line = export.lines().find_map(|l| l.strip_prefix("# reproduce: ")).expect("a reproduce line");
+    let mut words: Vec<String> = line.split(' ').map(str::to_string).collect();
+    words.extend(["--output".to_string(), output.display().to_string()]);
+    let cli = <crate::cli::args::Cli as clap::Parser>::try_parse_from(&words).unwrap();
+    crate::cli::run(cli.command.unwrap()).unwrap();
+    line.to_string()
+}
+
 /// A frame drawn at w x h, with where its parts went.
 pub fn draw(app: &App, w: u16, h: u16) -> (ratatui::buffer::Buffer, Screen) {
     let mut terminal = Terminal::new(TestBackend::new(w, h)).unwrap();
@@ -336,12 +346,8 @@ fn export_writes_the_shown_data_as_csv() {
     // The time file's command line, run, writes the same samples.
     let time = std::fs::read_to_string(dir.join(&names[2])).unwrap();
     assert!(time.contains("# time span t = 0.0 .. "), "{time}");
-    let line = time.lines().find_map(|l| l.strip_prefix("# reproduce: ")).unwrap();
     let again = dir.join("again.csv");
-    let mut words: Vec<String> = line.split(' ').map(str::to_string).collect();
-    words.extend(["--output".to_string(), again.display().to_string()]);
-    let cli = <crate::cli::args::Cli as clap::Parser>::try_parse_from(&words).unwrap();
-    crate::cli::run(cli.command.unwrap()).unwrap();
+    let line = reproduce(&time, &again);
     let rows = |text: &str| -> Vec<Vec<f64>> {
         text.lines()
             .filter(|l| !l.starts_with('#') && !l.starts_with('t'))
