@@ -103,11 +103,13 @@ pub fn fit_function(fs: &Restoring, range: f64, order: u32) -> Result<Polynomial
     Ok(PolynomialFit { range, powers, coefficients })
 }
 
-/// The default fit range: a few clearances, so the fit sees both stages (the problem's own
-/// displacement scale where there is no clearance).
+/// The default fit range: a few of the nearer clearance, so the fit sees both stages (the
+/// problem's own displacement scale where there is no clearance). The nearer one: a far side
+/// the motion never reaches (b- = 1e10) would spread the fit over nothing it does.
 pub fn default_range(model: &Model) -> f64 {
-    let b = model.drive_clearance.max(model.back_clearance);
-    if b > 0.0 {
+    let b =
+        [model.drive_clearance, model.back_clearance].into_iter().filter(|b| *b > 0.0).fold(f64::INFINITY, f64::min);
+    if b.is_finite() {
         3.0 * b
     } else {
         3.0 * model.displacement_scale()

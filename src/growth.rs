@@ -14,7 +14,8 @@ use crate::model::{MeshStiffness, Model, State, Zone};
 
 /// How far beyond its reference a state may go: the reference is the larger of the quality
 /// factor of the stiffest stage (a resonance's amplification, 1e6 at most) and the start's
-/// own size, both in units of the displacement scale.
+/// own size, both in units of the reach scale ([`Model::reach_scale`]: a drift across a wide
+/// clearance is no growth).
 pub const FACTOR: f64 = 1e6;
 
 /// The largest quality factor the bound allows for (undamped models have none).
@@ -31,7 +32,7 @@ pub struct Growth {
 impl Growth {
     /// The watch over a run of `model` from `start`, its bound relative to the model's scale.
     pub fn new(model: &Model, start: State) -> Growth {
-        let scale = model.displacement_scale();
+        let scale = model.reach_scale();
         let speed = model.fastest_frequency();
         let mut growth = Growth { scale, speed, limit: f64::INFINITY };
         let fs = model.restoring_function();
@@ -43,7 +44,7 @@ impl Growth {
         growth
     }
 
-    /// The size of a state in units of the displacement scale (d' over the fastest frequency).
+    /// The size of a state in units of the reach scale (d' over the fastest frequency).
     pub fn size(&self, z: State) -> f64 {
         if !(z[0].is_finite() && z[1].is_finite()) {
             return f64::INFINITY;
@@ -84,7 +85,10 @@ pub fn unbounded(model: &Model, size: Option<f64>, t: f64) -> Error {
         None => "the stage multipliers are unknown".to_string(),
     };
     let grown = match size {
-        Some(s) if s.is_finite() => format!("the state reached {} times the displacement scale", number(s)),
+        Some(s) if s.is_finite() => format!(
+            "the state reached {} times the model's largest length (clearance, breakpoint or static deflection)",
+            number(s)
+        ),
         _ => "the state left the finite numbers".to_string(),
     };
     Error::Unbounded(format!("{cause}; {grown} by t = {}", number(t)))

@@ -194,6 +194,10 @@ pub struct SweepPoint {
     /// Whether Ritz's minimiser converged (Ritz rows only).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub converged: Option<bool>,
+    /// The answer's series until the exact check has held its waveform against the orbit
+    /// (then dropped: a long response does not keep one per row).
+    #[serde(skip)]
+    pub waveform: Option<Series>,
 }
 
 /// The columns of a frequency response's CSV rows, in order ([`SweepPoint::csv_fields`]).
@@ -310,6 +314,8 @@ impl SweepPoint {
             exact_check: state.exact_check.clone(),
             residual_j: state.details.get("residual_j").and_then(|v| v.as_f64()),
             converged: state.details.get("converged").and_then(|v| v.as_bool()),
+            // A steady state comes checked; an unchecked one keeps its series for the check.
+            waveform: if state.exact_check.is_some() { None } else { state.series.clone() },
         }
     }
 
@@ -347,6 +353,7 @@ impl SweepPoint {
             exact_check: None,
             residual_j: None,
             converged: None,
+            waveform: None,
         }
     }
 
@@ -394,6 +401,7 @@ impl SweepPoint {
             exact_check: None,
             residual_j: None,
             converged: None,
+            waveform: Some(series.clone()),
         }
     }
 }

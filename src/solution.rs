@@ -81,6 +81,10 @@ pub struct SteadyState {
     /// A method's own representation to continue from at the next frequency.
     #[serde(skip)]
     pub warm_start: Option<Vec<f64>>,
+    /// The method's periodic series, where its answer is one (perturbation, Ritz, harmonic
+    /// balance): the waveform the exact check holds against the exact orbit.
+    #[serde(skip)]
+    pub series: Option<Series>,
 }
 
 /// The stability of a periodic orbit from its Floquet multipliers.
@@ -202,12 +206,17 @@ pub struct Distance {
     pub amplitude: f64,
     /// The difference in mean displacement.
     pub mean: f64,
+    /// The largest difference |d_answer(t) - d_orbit(t)| over the answer's period, sampled
+    /// at the same times with no shift in time (the excitation fixes the phase): an answer
+    /// of the right amplitude and mean but the wrong phase or shape is far in this part.
+    #[serde(default)]
+    pub waveform: f64,
 }
 
 impl Distance {
-    /// The larger part: what the verdict's tolerance is held against.
+    /// The largest part: what the verdict's tolerance is held against.
     pub fn largest(&self) -> f64 {
-        self.amplitude.max(self.mean)
+        self.amplitude.max(self.mean).max(self.waveform)
     }
 }
 
@@ -387,6 +396,7 @@ pub fn measure_samples(
         details: serde_json::Map::new(),
         orbit: Orbit { dt, states: samples.to_vec() },
         warm_start: None,
+        series: None,
     }
 }
 
@@ -426,6 +436,7 @@ fn measure_series(
     let mut s = measure_samples(model, method, samples, dt, window, &at);
     s.period = Some(period);
     s.final_state = series.state(0.0);
+    s.series = Some(series.clone());
     s
 }
 

@@ -396,9 +396,13 @@ impl Flow for ExactFlow {
 
 /// Safeguarded Newton on a bracket [a, b] where f changes sign; f returns (f, f').
 /// Converges to machine precision; returns the end of the final bracket on b's side of the
-/// root, so the state there has crossed.
+/// root, so the state there has crossed. Where Newton does not halve the bracket every two
+/// steps it bisects: near the root f has a floor of rounding (|f| ~ 1e-15 of one sign over a
+/// few ulps), on which Newton creeps an ulp a step and never crossed (z = 40 with e(t): a
+/// crossing 0.007 early, d jumping by 0.02).
 fn refine_root(f: impl Fn(f64) -> (f64, f64), mut a: f64, mut fa: f64, mut b: f64) -> f64 {
     let mut x = 0.5 * (a + b);
+    let mut widths = [(b - a).abs(); 2];
     for _ in 0..200 {
         let (fx, dfx) = f(x);
         if fx == 0.0 {
@@ -410,16 +414,16 @@ fn refine_root(f: impl Fn(f64) -> (f64, f64), mut a: f64, mut fa: f64, mut b: f6
         } else {
             b = x;
         }
-        if (b - a).abs() <= 4.0 * f64::EPSILON * a.abs().max(b.abs()) + 1e-300 {
+        let width = (b - a).abs();
+        if width <= 4.0 * f64::EPSILON * a.abs().max(b.abs()) + 1e-300 {
             return b;
         }
+        let slow = width > 0.5 * widths[0];
+        widths = [widths[1], width];
         let newton = x - fx / dfx;
         let (lo, hi) = if a < b { (a, b) } else { (b, a) };
-        x = if newton.is_finite() && newton > lo && newton < hi && (newton - x).abs() < 0.5 * (hi - lo) {
-            newton
-        } else {
-            0.5 * (a + b)
-        };
+        let usable = newton.is_finite() && newton > lo && newton < hi && (newton - x).abs() < 0.5 * (hi - lo);
+        x = if usable && !slow { newton } else { 0.5 * (a + b) };
     }
     b
 }

@@ -2,8 +2,14 @@
 //! stiffness, where the equation is `d'' + c d' + k_s d = f_s + sum_j A_j sin(W_j t + phi_j)`
 //! (the excitation harmonics, and the transmission error entering as k_s e(t)).
 //!
-//! z(t_s + tau) = z_p(t_s + tau, tau) + Phi(tau) (z(t_s) - z_p(t_s, 0)), with Phi the 2x2
-//! propagator of the homogeneous part. Every case is closed-form: under-, critically and
+//! z(t_s + tau) = z_p(t_s + tau, tau) + Phi(tau) (z(t_s) - z_p(t_s, 0)) + f_s G(tau), with
+//! Phi the 2x2 propagator of the homogeneous part, z_p the harmonics' particular part and
+//! G(tau) = (int_0^tau Phi_12, Phi_12(tau)) the response to the constant force from rest. The
+//! constant force is never written as a particular part f_s / k_s: that cancels against the
+//! homogeneous part as k_s or c goes to zero (alpha = 1e-20 gave d = 0). Phi and G are taken
+//! from the roots mu of mu^2 + c mu + k_s = 0 in forms that keep their relative accuracy in
+//! every limit: the slow root as -k_s / (c/2 + r), expm1 for the separation of the roots, a
+//! Taylor series while |mu| tau <= 1. Every case is closed-form: under-, critically and
 //! over-damped, k_s = 0 (free flight), C = 0 and undamped resonance (a secular particular
 //! part). A [`Stepper`] advances the same closed form by a fixed step with one 2x2 product
 //! and one rotation per harmonic, so a search or a row of samples calls no sin, cos or exp.
@@ -70,6 +76,15 @@ pub fn wave_sum(waves: &[Wave], t: f64) -> [f64; 3] {
     out
 }
 
+/// The roots of mu^2 + c mu + k_s = 0 in the form each closed form needs.
+#[derive(Debug, Clone, Copy)]
+enum Roots {
+    /// c^2 < 4 k_s: mu = -c/2 +- i omega.
+    Complex { omega: f64 },
+    /// c^2 >= 4 k_s: mu = slow, slow - 2 r; `slow` = -k_s / (c/2 + r) without cancellation.
+    Real { slow: f64, r: f64 },
+}
+
 /// The linear dynamics of one piece, with its particular solution and its search step
 /// precomputed.
 #[derive(Debug, Clone)]
@@ -80,14 +95,16 @@ pub struct StageDynamics {
     stiffness: f64,
     constant_force: f64,
     drives: Vec<Drive>,
-    /// c^2/4 - k_s: negative for under-damped pieces.
-    discriminant: f64,
-    root: f64,
+    roots: Roots,
+    /// The largest |mu|: below 1 / tau the closed forms are taken by their Taylor series.
+    rate: f64,
     /// The fastest oscillation of the gap in this piece (rad/s), to size the search.
     pub fastest: f64,
-    /// The search step, its propagator and each drive's and wave's rotation over it.
+    /// The search step, its propagator and forced column, and each drive's and wave's
+    /// rotation over it.
     pub step: f64,
     step_propagator: Mat2,
+    step_forced: State,
     drive_turns: Vec<[f64; 2]>,
     wave_turns: Vec<[f64; 2]>,
 }
@@ -127,9 +144,20 @@ impl StageDynamics {
                 Drive { frequency, amplitude, phase, response }
             })
             .collect();
-        let discriminant = damping * damping / 4.0 - stiffness;
-        let root = discriminant.abs().sqrt();
-        let natural = if discriminant < 0.0 { root } else { 0.0 };
+        let half_c = 0.5 * damping;
+        let discriminant = half_c * half_c - stiffness;
+        let (roots, rate) = if discriminant < 0.0 {
+            (Roots::Complex { omega: (-discriminant).sqrt() }, stiffness.sqrt())
+        } else {
+            let r = discriminant.sqrt();
+            let sum = half_c + r;
+            let slow = if sum > 0.0 { -stiffness / sum } else { 0.0 };
+            (Roots::Real { slow, r }, sum)
+        };
+        let natural = match roots {
+            Roots::Complex { omega } => omega,
+            Roots::Real { .. } => 0.0,
+        };
         let top_drive = drives.iter().map(|d| d.frequency).fold(0.0, f64::max);
         let top_wave = waves.iter().map(|w| w.frequency).fold(0.0, f64::max);
         // At least w (the period every run is cut by), so the search keeps its steps per period
@@ -144,36 +172,26 @@ impl StageDynamics {
             drive_turns: drives.iter().map(|d| turn(d.frequency * step)).collect(),
             wave_turns: waves.iter().map(|w| turn(w.frequency * step)).collect(),
             drives,
-            discriminant,
-            root,
+            roots,
+            rate,
             fastest,
             step,
             step_propagator: [[1.0, 0.0], [0.0, 1.0]],
+            step_forced: [0.0, 0.0],
         };
-        dynamics.step_propagator = dynamics.propagator(step);
+        (dynamics.step_propagator, dynamics.step_forced) = dynamics.flow(step);
         dynamics
     }
 
-    /// The particular solution (d_p, d_p') at absolute time t, tau after the piece began.
+    /// The particular solution of the harmonics (d_p, d_p') at absolute time t, tau after the
+    /// piece began.
     pub fn particular(&self, t: f64, tau: f64) -> State {
-        let mut z = self.particular_base(tau);
+        let mut z = [0.0, 0.0];
         for drive in &self.drives {
             let (sin, cos) = (drive.frequency * t + drive.phase).sin_cos();
             add_drive(drive, sin, cos, tau, &mut z);
         }
         z
-    }
-
-    /// The constant-force part of the particular solution tau into the piece.
-    fn particular_base(&self, tau: f64) -> State {
-        if self.stiffness > 0.0 {
-            [self.constant_force / self.stiffness, 0.0]
-        } else if self.damping > 0.0 {
-            let drift = self.constant_force / self.damping;
-            [drift * tau, drift]
-        } else {
-            [0.5 * self.constant_force * tau * tau, self.constant_force * tau]
-        }
     }
 
     /// d'' in this piece at absolute time t.
@@ -187,23 +205,70 @@ impl StageDynamics {
 
     /// Phi(tau) = exp(A tau), A = [[0, 1], [-k_s, -c]], in closed form for every damping.
     pub fn propagator(&self, tau: f64) -> Mat2 {
+        self.flow(tau).0
+    }
+
+    /// Phi(tau) and the forced column G(tau) = int_0^tau Phi(s) ds (0, 1)^T: the state a unit
+    /// constant force reaches from rest.
+    fn flow(&self, tau: f64) -> (Mat2, State) {
         let half_c = 0.5 * self.damping;
-        let (cosine, sine) = if self.discriminant < 0.0 {
-            let decay = (-half_c * tau).exp();
-            let (s, c) = (self.root * tau).sin_cos();
-            (decay * c, decay * s / self.root)
-        } else if self.root * tau < 1e-4 {
-            // sinh(x)/x by its series: the exponential form cancels near critical damping.
-            let x2 = (self.root * tau).powi(2);
-            let decay = (-half_c * tau).exp();
-            (decay * (1.0 + x2 / 2.0 + x2 * x2 / 24.0), decay * tau * (1.0 + x2 / 6.0 + x2 * x2 / 120.0))
-        } else {
-            // e^{-c tau/2} cosh and sinh written with decaying exponentials only (no overflow).
-            let slow = ((self.root - half_c) * tau).exp();
-            let fast = (-(self.root + half_c) * tau).exp();
-            (0.5 * (slow + fast), 0.5 * (slow - fast) / self.root)
+        let k = self.stiffness;
+        // S = Phi_12 is the divided difference of e^{mu tau} over the two roots; with real roots
+        // Phi = [[e1 - mu1 S, S], [-k S, e2 + mu1 S]], e_i = e^{mu_i tau}, mu1 the slow root.
+        let (phi, sine) = match self.roots {
+            Roots::Complex { omega } => {
+                let decay = (-half_c * tau).exp();
+                let (s, c) = (omega * tau).sin_cos();
+                let sine = decay * s / omega;
+                let cosine = decay * c;
+                ([[cosine + half_c * sine, sine], [-k * sine, cosine - half_c * sine]], sine)
+            }
+            Roots::Real { slow, r } => {
+                let e1 = (slow * tau).exp();
+                // (1 - e^{-2 r tau}) / (2 r) by expm1: exact as the roots merge (critical damping).
+                let spread = if r > 0.0 { -(-2.0 * r * tau).exp_m1() / (2.0 * r) } else { tau };
+                let sine = e1 * spread;
+                let fast = slow - 2.0 * r;
+                let e2 = (fast * tau).exp();
+                // Phi_11 = e1 - mu1 S (a sum: mu1 <= 0), Phi_22 = e2 + mu1 S.
+                ([[e1 - slow * sine, sine], [-k * sine, e2 + slow * sine]], sine)
+            }
         };
-        [[cosine + half_c * sine, sine], [-self.stiffness * sine, cosine - half_c * sine]]
+        (phi, [self.forced_position(tau, phi[0][0]), sine])
+    }
+
+    /// int_0^tau Phi_12: the displacement a unit constant force makes from rest, with
+    /// Phi_11(tau) given.
+    fn forced_position(&self, tau: f64, phi_11: f64) -> f64 {
+        let reach = self.rate * tau;
+        if reach <= 1.0 {
+            // Taylor series of y'' + c y' + k y = 1, y(0) = y'(0) = 0, in b_n = a_n tau^n:
+            // b_{n+2} = (-c tau (n + 1) b_{n+1} - k tau^2 b_n) / ((n + 2)(n + 1)). Every term is
+            // at most reach^n / n! of the first, so 24 terms reach the rounding.
+            let (ct, kt) = (self.damping * tau, self.stiffness * tau * tau);
+            let (mut previous, mut current) = (0.0, 0.5 * tau * tau);
+            let mut sum = current;
+            for n in 1..24 {
+                let next = (-ct * (n + 1) as f64 * current - kt * previous) / ((n + 2) * (n + 1)) as f64;
+                sum += next;
+                // Two terms in a row: with c = 0 every odd one is zero.
+                if next.abs().max(current.abs()) <= 1e-17 * sum.abs() {
+                    break;
+                }
+                (previous, current) = (current, next);
+            }
+            return sum;
+        }
+        match self.roots {
+            // Roots apart by at least half their mean: the divided difference of
+            // int_0^tau e^{mu s} ds, each by expm1, cancels by less than a digit.
+            Roots::Real { slow, r } if r >= 0.5 * (0.5 * self.damping) => {
+                let integral = |mu: f64| if mu == 0.0 { tau } else { (mu * tau).exp_m1() / mu };
+                (integral(slow) - integral(slow - 2.0 * r)) / (2.0 * r)
+            }
+            // k >= 3/4 |mu|^2 here and |mu| tau > 1: 1 - Phi_11 is of order one.
+            _ => (1.0 - phi_11) / self.stiffness,
+        }
     }
 
     /// What bounds the motion over the whole piece from a homogeneous start: the steady
@@ -223,9 +288,13 @@ impl StageDynamics {
         }
         let [d, v] = homogeneous;
         if self.stiffness > 0.0 {
+            // About the static deflection f / k: a loose bound where k is small, never a
+            // value the motion is computed from.
+            let centre = self.constant_force / self.stiffness;
+            let d = d - centre;
             let energy = v * v + self.stiffness * d * d;
             Envelope {
-                reach: Some((self.constant_force / self.stiffness, reach + (energy / self.stiffness).sqrt())),
+                reach: Some((centre, reach + (energy / self.stiffness).sqrt())),
                 speed: Some(speed + energy.sqrt()),
             }
         } else if self.damping > 0.0 {
@@ -264,6 +333,12 @@ fn add_drive(drive: &Drive, sin: f64, cos: f64, tau: f64, z: &mut State) {
     }
 }
 
+/// Phi h + f G: the homogeneous start moved by the propagator, and the constant force's part.
+fn affine(phi: &Mat2, forced: State, force: f64, homogeneous: State) -> State {
+    let h = mat_vec(phi, homogeneous);
+    [h[0] + force * forced[0], h[1] + force * forced[1]]
+}
+
 /// One stretch of motion inside a piece: the dynamics, when it began and its homogeneous part.
 #[derive(Debug, Clone, Copy)]
 pub struct Segment<'a> {
@@ -271,6 +346,7 @@ pub struct Segment<'a> {
     pub dynamics: &'a StageDynamics,
     /// The time the segment began.
     pub start: f64,
+    /// The start state less the harmonics' particular part.
     homogeneous: State,
 }
 
@@ -284,8 +360,8 @@ impl<'a> Segment<'a> {
     /// The state tau after the segment began.
     pub fn state(&self, tau: f64) -> State {
         let p = self.dynamics.particular(self.start + tau, tau);
-        let phi = self.dynamics.propagator(tau);
-        let h = mat_vec(&phi, self.homogeneous);
+        let (phi, forced) = self.dynamics.flow(tau);
+        let h = affine(&phi, forced, self.dynamics.constant_force, self.homogeneous);
         [p[0] + h[0], p[1] + h[1]]
     }
 
@@ -312,8 +388,8 @@ impl<'a> Segment<'a> {
 }
 
 /// The state, its acceleration and e, e', e'' along a segment at fixed steps, without
-/// transcendental calls: the homogeneous part moves by a fixed propagator, each harmonic by a
-/// fixed rotation. Re-seeded from the closed form every few dozen steps.
+/// transcendental calls: the homogeneous part moves by a fixed propagator and forced column,
+/// each harmonic by a fixed rotation. Re-seeded from the closed form every few dozen steps.
 pub struct Stepper<'s, 'a> {
     segment: &'s Segment<'a>,
     waves: &'s [Wave],
@@ -321,6 +397,8 @@ pub struct Stepper<'s, 'a> {
     pub tau: f64,
     step: f64,
     propagator: Mat2,
+    forced: State,
+    /// Phi(tau) h + f G(tau).
     homogeneous: State,
     /// (sin, cos) of each drive's and each wave's phase now.
     phasors: Vec<[f64; 2]>,
@@ -329,15 +407,17 @@ pub struct Stepper<'s, 'a> {
 }
 
 impl<'s, 'a> Stepper<'s, 'a> {
-    /// A stepper at tau0 with step h; `cached` gives the propagator and rotations for h when
-    /// h is the piece's own search step.
+    /// A stepper at tau0 with step h; the piece's own search step comes with its propagator
+    /// and rotations precomputed.
     pub fn new(segment: &'s Segment<'a>, waves: &'s [Wave], tau0: f64, step: f64) -> Self {
         let d = segment.dynamics;
-        let (propagator, turns) = if step == d.step {
-            (d.step_propagator, d.drive_turns.iter().chain(&d.wave_turns).copied().collect::<Vec<_>>())
+        let (propagator, forced, turns) = if step == d.step {
+            (d.step_propagator, d.step_forced, d.drive_turns.iter().chain(&d.wave_turns).copied().collect::<Vec<_>>())
         } else {
+            let (phi, forced) = d.flow(step);
             (
-                d.propagator(step),
+                phi,
+                forced,
                 d.drives
                     .iter()
                     .map(|x| turn(x.frequency * step))
@@ -351,6 +431,7 @@ impl<'s, 'a> Stepper<'s, 'a> {
             tau: tau0,
             step,
             propagator,
+            forced,
             homogeneous: [0.0; 2],
             phasors: Vec::with_capacity(turns.len()),
             turns,
@@ -365,7 +446,8 @@ impl<'s, 'a> Stepper<'s, 'a> {
         let s = self.segment;
         let t = s.start + tau;
         self.tau = tau;
-        self.homogeneous = mat_vec(&s.dynamics.propagator(tau), s.homogeneous);
+        let (phi, forced) = s.dynamics.flow(tau);
+        self.homogeneous = affine(&phi, forced, s.dynamics.constant_force, s.homogeneous);
         self.phasors.clear();
         for x in &s.dynamics.drives {
             self.phasors.push(turn(x.frequency * t + x.phase));
@@ -384,7 +466,8 @@ impl<'s, 'a> Stepper<'s, 'a> {
             return;
         }
         self.tau += self.step;
-        self.homogeneous = mat_vec(&self.propagator, self.homogeneous);
+        self.homogeneous =
+            affine(&self.propagator, self.forced, self.segment.dynamics.constant_force, self.homogeneous);
         for (p, r) in self.phasors.iter_mut().zip(&self.turns) {
             // sin(a + b), cos(a + b).
             *p = [p[0] * r[1] + p[1] * r[0], p[1] * r[1] - p[0] * r[0]];
@@ -394,7 +477,7 @@ impl<'s, 'a> Stepper<'s, 'a> {
     /// (d, d', d'') here.
     pub fn motion(&self) -> [f64; 3] {
         let d = self.segment.dynamics;
-        let mut z = d.particular_base(self.tau);
+        let mut z = [0.0, 0.0];
         let mut force = d.constant_force;
         for (drive, p) in d.drives.iter().zip(&self.phasors) {
             add_drive(drive, p[0], p[1], self.tau, &mut z);
@@ -514,6 +597,47 @@ mod tests {
                     assert!(want[1].abs() <= speed, "{} > {speed}", want[1]);
                 }
                 stepper.advance();
+            }
+        }
+    }
+
+    /// G(tau) = (int_0^tau Phi_12, Phi_12) against a fine Simpson rule of Phi_12 in every case
+    /// and on both sides of each switch between its forms (the series below |mu| tau = 1, the
+    /// separated roots, 1 - Phi_11 over k), relative to its own size.
+    #[test]
+    fn the_forced_column_is_the_integral_of_the_propagator_in_every_case() {
+        // (damping, slope): under, critical, over, near-critical, free flight, undamped free,
+        // stiffness and damping near zero, undamped.
+        let cases = [
+            (0.05, 1.0),
+            (2.0, 1.0),
+            (5.0, 1.0),
+            (2.0, 0.999),
+            (0.3, 0.0),
+            (0.0, 0.0),
+            (0.05, 1e-20),
+            (1e-20, 1e-20),
+            (0.0, 0.25),
+            (1e-18, 0.0),
+        ];
+        for (damping, slope) in cases {
+            let model = Model { damping, ..Model::default() };
+            let dynamics = piece(&model, slope, 0.0);
+            let rate = dynamics.rate.max(1e-3);
+            for reach in [0.01, 0.5, 0.999, 1.001, 3.0, 20.0] {
+                let tau = reach / rate;
+                let (phi, forced) = dynamics.flow(tau);
+                assert_eq!(forced[1], phi[0][1]);
+                let n = 20_000;
+                let h = tau / n as f64;
+                let s = |k: usize| dynamics.propagator(k as f64 * h)[0][1];
+                let simpson: f64 = (0..n / 2).map(|i| h / 3.0 * (s(2 * i) + 4.0 * s(2 * i + 1) + s(2 * i + 2))).sum();
+                let error = (forced[0] - simpson).abs() / simpson.abs();
+                assert!(
+                    error < 1e-12,
+                    "c = {damping}, slope = {slope}, tau = {tau}: {} vs {simpson} ({error:e})",
+                    forced[0]
+                );
             }
         }
     }

@@ -461,22 +461,38 @@ impl Model {
         Ok(())
     }
 
-    /// The problem's own displacement scale: the largest of the clearances, the stage
-    /// breakpoints, the static deflections under the mean and harmonic forces and the
-    /// transmission error. Homogeneous of degree one in (d, b, forces), so tolerances taken
-    /// relative to it make every answer scale with the problem.
+    /// The problem's own displacement scale, what every tolerance is relative to: the largest
+    /// static deflection under the mean and harmonic forces (over K/I) and the transmission
+    /// error's amplitude, the sizes the forcing gives the motion. A clearance or breakpoint
+    /// enters only where nothing forces the model (free motion from a state): one the motion
+    /// never reaches must not loosen a tolerance (b- = 1e10 made Newton accept 0.4906 for
+    /// 0.4930). Homogeneous of degree one in (d, b, forces), so tolerances taken relative to it
+    /// make every answer scale with the problem; a criterion measured on a state adds the
+    /// state's own size ([`crate::periodic::Scales`]).
     pub fn displacement_scale(&self) -> f64 {
         let k = self.stiffness_per_inertia();
         let forcing: f64 = self.harmonics.iter().map(|h| h.amplitude.abs()).sum();
         let error: f64 = self.transmission_error.iter().map(|e| e.amplitude.abs()).sum();
+        let forced = (self.mean_force.abs() / k).max(forcing / k).max(error);
+        if forced > 0.0 && forced.is_finite() {
+            return forced;
+        }
+        // Unforced: the nearest breakpoint, where the free motion changes.
+        let nearest =
+            self.restoring_function().knots.iter().map(|k| k.abs()).filter(|k| *k > 0.0).fold(f64::INFINITY, f64::min);
+        if nearest.is_finite() {
+            nearest
+        } else {
+            1.0
+        }
+    }
+
+    /// The largest length the model holds: the clearances, the stage breakpoints and the
+    /// static deflections. Bounds a motion may reach without growing without bound
+    /// ([`crate::growth::Growth`]) and spans what a view of fs shows; never a tolerance's unit.
+    pub fn reach_scale(&self) -> f64 {
         let stages = self.stages.iter().map(|s| s.at).fold(0.0, f64::max);
-        let scale = self
-            .drive_clearance
-            .max(self.back_clearance)
-            .max(stages)
-            .max(self.mean_force.abs() / k)
-            .max(forcing / k)
-            .max(error);
+        let scale = self.drive_clearance.max(self.back_clearance).max(stages).max(self.displacement_scale());
         if scale > 0.0 && scale.is_finite() {
             scale
         } else {

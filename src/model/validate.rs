@@ -121,22 +121,29 @@ impl Model {
         Ok(())
     }
 
-    /// The displacement scale within [1e-100, 1e100]: the parameters may each be allowed and
-    /// still make it overflow the squares of the solvers (|Fm| = 1e100 with K/I = 1e-60).
+    /// The model's lengths within [1e-100, 1e100]: the parameters may each be allowed and
+    /// still make them overflow the squares of the solvers (|Fm| = 1e100 with K/I = 1e-60),
+    /// or make the forcing's scale, every tolerance's unit, underflow them.
     fn check_scale(&self) -> Result<()> {
         let k = self.stiffness_per_inertia();
         let forcing: f64 = self.harmonics.iter().map(|h| h.amplitude.abs()).sum();
         let error: f64 = self.transmission_error.iter().map(|e| e.amplitude.abs()).sum();
         let stages = self.stages.iter().map(|s| s.at).fold(0.0, f64::max);
-        let parts =
-            [self.drive_clearance.max(self.back_clearance), stages, self.mean_force.abs() / k, forcing / k, error];
-        let scale = parts.iter().fold(0.0f64, |a, &b| a.max(b));
-        if scale == 0.0 || (1.0 / MAX_SCALE..=MAX_SCALE).contains(&scale) {
+        let forced = [self.mean_force.abs() / k, forcing / k, error].iter().fold(0.0f64, |a, &b| a.max(b));
+        let scale =
+            [self.drive_clearance.max(self.back_clearance), stages, forced].iter().fold(0.0f64, |a, &b| a.max(b));
+        let allowed = |x: f64| x == 0.0 || (1.0 / MAX_SCALE..=MAX_SCALE).contains(&x);
+        if allowed(scale) && allowed(forced) {
             return Ok(());
         }
+        let (what, value) = if allowed(scale) {
+            ("the forcing's displacement scale (the largest of |Fm| / (K/I), the sum of |Fp| / (K/I) and of the transmission error's amplitudes; every tolerance is relative to it)", forced)
+        } else {
+            ("the model's largest length (the largest of the clearances, the stage breakpoints, |Fm| / (K/I), the sum of |Fp| / (K/I) and of the transmission error's amplitudes)", scale)
+        };
         Err(Error::Input(format!(
-            "the model's displacement scale (the largest of the clearances, the stage breakpoints, |Fm| / (K/I), the sum of |Fp| / (K/I) and of the transmission error's amplitudes) is {}; allowed from {:e} to {MAX_SCALE:e} (or 0)",
-            crate::error::number(scale),
+            "{what} is {}; allowed from {:e} to {MAX_SCALE:e} (or 0)",
+            crate::error::number(value),
             1.0 / MAX_SCALE
         )))
     }

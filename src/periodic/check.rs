@@ -1,11 +1,13 @@
 //! The exact check: an answer's own state x0 at t = 0 run through the exact period map over
 //! its own period (the closure), Newton shooting from x0 to the exact orbit next to it, the
-//! distance between the two in amplitude and mean, and the energy bound. The verdict is
-//! `orbit` only where an exact orbit lies within the tolerance; stability is that orbit's.
+//! distance between the two in amplitude, mean and the whole waveform, and the energy bound.
+//! The verdict is `orbit` only where an exact orbit lies within the tolerance in each part;
+//! stability is that orbit's.
 
-use super::{measure_sampled, minimal_period, newton, reference_flow, NewtonSettings, Scales};
+use super::{measure_run, minimal_period, newton, reference_flow, sample_periods, NewtonSettings, Scales};
 use crate::control::Control;
 use crate::error::Result;
+use crate::fourier::Series;
 use crate::model::{MeshStiffness, Model, State};
 use crate::response::SweepPoint;
 use crate::solution::{Distance, ExactCheck, NearestOrbit, Stability, SteadyState, Verdict};
@@ -14,7 +16,8 @@ use crate::solution::{Distance, ExactCheck, NearestOrbit, Stability, SteadyState
 /// amplitude) that still counts as that orbit: 5 %.
 pub const DEFAULT_CHECK_TOLERANCE: f64 = 0.05;
 
-/// Samples an excitation period of the nearest orbit's measurement.
+/// Samples an excitation period of the nearest orbit's measurement and of the waveform
+/// distance, at least: more where a frequency present would alias ([`check_samples`]).
 const CHECK_SAMPLES: usize = 128;
 
 /// How strict the check is.
@@ -32,7 +35,7 @@ impl Default for CheckSettings {
 
 /// What a check needs of an answer.
 #[derive(Debug, Clone, Copy)]
-pub struct Answer {
+pub struct Answer<'a> {
     /// The answer's state (d, d') at t = 0 (modulo the excitation period).
     pub state: State,
     /// Its period in excitation periods; None for an answer with no period.
@@ -43,23 +46,55 @@ pub struct Answer {
     pub mean: f64,
     /// The amplitudes of its lines at w, 2 w and 3 w.
     pub lines: [f64; 3],
+    /// Its waveform d(t) (t from 0, in excitation time): an answer without one has nothing to
+    /// hold against the orbit's and is no orbit.
+    pub waveform: Option<&'a Series>,
 }
 
-impl Answer {
+impl<'a> Answer<'a> {
     /// What a check needs of a steady state.
-    pub fn of_steady(s: &SteadyState) -> Answer {
+    pub fn of_steady(s: &'a SteadyState) -> Answer<'a> {
         Answer {
             state: s.final_state,
             period: s.period,
             amplitude: s.amplitude,
             mean: s.mean,
             lines: [1, 2, 3].map(|j| line(s, j)),
+            waveform: s.series.as_ref(),
         }
     }
 
     /// What a check needs of a sweep row.
-    pub fn of_point(p: &SweepPoint) -> Answer {
-        Answer { state: p.state, period: p.period, amplitude: p.amplitude, mean: p.mean, lines: [p.h1, p.h2, p.h3] }
+    pub fn of_point(p: &'a SweepPoint) -> Answer<'a> {
+        Answer {
+            state: p.state,
+            period: p.period,
+            amplitude: p.amplitude,
+            mean: p.mean,
+            lines: [p.h1, p.h2, p.h3],
+            waveform: p.waveform.as_ref(),
+        }
+    }
+}
+
+/// Samples an excitation period for a check: [`CHECK_SAMPLES`], or four times the highest
+/// multiple of w present where that is more (the excitation's orders, the mesh's and the
+/// transmission error's orders times z, the answer's own top line), so that no line aliases.
+pub(crate) fn check_samples(model: &Model, waveform: Option<&Series>) -> usize {
+    let harmonics = model.harmonics.iter().map(|h| h.order as f64).fold(0.0, f64::max);
+    let mesh_orders = match &model.mesh {
+        MeshStiffness::Fourier(terms) => terms.iter().map(|t| t.order).max().unwrap_or(0),
+        MeshStiffness::Rectangular { .. } | MeshStiffness::Constant => 0,
+    };
+    let te_orders = model.transmission_error.iter().map(|t| t.order).max().unwrap_or(0);
+    let mesh = mesh_orders.max(te_orders) as f64 * model.mesh_order as f64;
+    let own = waveform.map_or(0.0, |s| s.orders.iter().copied().max().unwrap_or(0) as f64 * s.base / model.omega);
+    let top = harmonics.max(mesh).max(own);
+    let wanted = (4.0 * top).ceil();
+    if wanted.is_finite() && wanted > CHECK_SAMPLES as f64 {
+        wanted as usize
+    } else {
+        CHECK_SAMPLES
     }
 }
 
@@ -103,12 +138,25 @@ fn nearest_from(s: &SteadyState, period: u32, monodromy: &crate::linalg::Mat2, u
 }
 
 /// The distance of an answer from an orbit, relative to the orbit's amplitude (with the
-/// displacement scale times 1e-6 as its floor, for an orbit that stands still).
-fn distance(model: &Model, answer: &Answer, orbit: &NearestOrbit) -> Distance {
+/// displacement scale times 1e-6 as its floor, for an orbit that stands still): amplitude,
+/// mean, and the largest pointwise difference of `waveform` from the orbit's `samples` (evenly
+/// spaced from t = 0 over `span`).
+fn distance(
+    model: &Model,
+    answer: &Answer,
+    orbit: &NearestOrbit,
+    waveform: &Series,
+    samples: &[State],
+    span: f64,
+) -> Distance {
     let unit = orbit.amplitude.abs().max(1e-6 * model.displacement_scale());
+    let dt = span / samples.len() as f64;
+    let worst =
+        samples.iter().enumerate().map(|(i, z)| (waveform.eval(i as f64 * dt)[0] - z[0]).abs()).fold(0.0, f64::max);
     Distance {
         amplitude: (answer.amplitude - orbit.amplitude).abs() / unit,
         mean: (answer.mean - orbit.mean).abs() / unit,
+        waveform: worst / unit,
     }
 }
 
@@ -152,17 +200,31 @@ pub fn check(model: &Model, answer: &Answer, settings: &CheckSettings, control: 
             None,
         ));
     };
+    let Some(waveform) = answer.waveform else {
+        return Ok(none("the answer has no waveform to hold against the exact orbit".into(), None, None));
+    };
     let (p, monodromy) = minimal_period(flow.as_ref(), period, fixed.state, n, fixed.monodromy, 1e-8, scales)?;
     // The extrema are located exactly between samples; the mean and the line at w of an
     // orbit whose force is continuous converge as N^-4 in the samples, so 128 a period give
-    // them to about 1e-8 of the amplitude, far inside any tolerance of the verdict.
-    let (measured, _) = measure_sampled(flow.as_ref(), model, flow_name, fixed.state, p, CHECK_SAMPLES, None)?;
+    // them to about 1e-8 of the amplitude, far inside any tolerance of the verdict. The
+    // waveform is compared over the answer's own n periods at the same samples.
+    let per_period = check_samples(model, Some(waveform));
+    let (samples, _) = sample_periods(flow.as_ref(), model, fixed.state, n, per_period, None)?;
+    let own = &samples[..p as usize * per_period];
+    let measured = measure_run(flow.as_ref(), model, flow_name, fixed.state, p, own);
     let orbit = nearest_from(&measured, p, &monodromy, model.damping == 0.0);
-    let d = distance(model, answer, &orbit);
+    let d = distance(model, answer, &orbit, waveform, &samples, period * n as f64);
     let tolerance = settings.tolerance;
     if d.largest() > tolerance {
+        let part = if d.waveform >= d.amplitude.max(d.mean) {
+            "its waveform differs from"
+        } else if d.amplitude >= d.mean {
+            "its amplitude differs from"
+        } else {
+            "its mean differs from"
+        };
         let reason = format!(
-            "the nearest exact orbit (amplitude {}, mean {}) is {} away (tolerance {})",
+            "{part} the nearest exact orbit's (amplitude {}, mean {}) by {} of that amplitude (tolerance {})",
             crate::error::number(orbit.amplitude),
             crate::error::number(orbit.mean),
             crate::error::number(d.largest()),
@@ -214,7 +276,7 @@ pub fn own_check(
         verdict: Verdict::Orbit,
         closure,
         nearest: Some(nearest_from(state, p, m, model.damping == 0.0)),
-        distance: Some(Distance { amplitude: 0.0, mean: 0.0 }),
+        distance: Some(Distance { amplitude: 0.0, mean: 0.0, waveform: 0.0 }),
         energy_ratio: energy,
         flow: flow_name.to_string(),
         reason: None,
@@ -267,6 +329,7 @@ pub fn check_point(model: &Model, point: &mut SweepPoint, settings: &CheckSettin
     }
     let here = Model { omega: point.omega, ..model.clone() };
     let result = check(&here, &Answer::of_point(point), settings, control)?;
+    point.waveform = None;
     point.stable = None;
     point.stability = None;
     point.lyapunov = None;

@@ -180,6 +180,22 @@ pub fn measure_sampled(
     per_period: usize,
     closing_after: Option<f64>,
 ) -> Result<(SteadyState, Option<State>)> {
+    let (samples, image) = sample_periods(flow, model, z, periods, per_period, closing_after)?;
+    Ok((measure_run(flow, model, method, z, periods, &samples), image))
+}
+
+/// `per_period` evenly spaced samples an excitation period of the flow over `periods`
+/// periods from z at t = 0 (the first at t = 0), and the state at `closing_after` where given
+/// (within the window). A state beyond the growth bound ends the run: the response is
+/// unbounded.
+pub fn sample_periods(
+    flow: &dyn Flow,
+    model: &Model,
+    z: State,
+    periods: u32,
+    per_period: usize,
+    closing_after: Option<f64>,
+) -> Result<(Vec<State>, Option<State>)> {
     let period = model.period();
     let n = per_period * periods as usize;
     let dt = period * periods as f64 / n as f64;
@@ -190,7 +206,6 @@ pub fn measure_sampled(
         times.push(t);
         times.sort_by(f64::total_cmp);
     }
-    // A state beyond the growth bound ends the measurement: the response is unbounded.
     let growth = crate::growth::Growth::new(model, z);
     let run = flow.run(0.0, z, end, &times, false).map_err(|e| growth.explain(model, e, end))?;
     for (s, &t) in run.samples.iter().zip(&times) {
@@ -201,7 +216,7 @@ pub fn measure_sampled(
         let i = times.iter().position(|x| *x == t).unwrap_or(0);
         samples.remove(i)
     });
-    Ok((measure_run(flow, model, method, z, periods, &samples), image))
+    Ok((samples, image))
 }
 
 /// Measures samples of the flow evenly spaced over `periods` excitation periods from z at

@@ -367,24 +367,23 @@ mod tests {
     use super::*;
     use backlash::response::{Directions, SweepRequest};
 
-    /// Perturbation on Table 1 with b = 0.1 towards resonance: its answers that no exact orbit
-    /// is near reach A = 8, its orbits stay below 0.3. The scale is the orbits'; the crosses
-    /// beyond it sit at its edge, and the legend counts them.
+    /// Perturbation on Table 1 with b = 0.1 towards resonance beside the exact sweep's orbits:
+    /// its answers that no exact orbit is near reach A = 8 (none of them is an orbit: the
+    /// paper's expansion neglects the damping, and its phase is off), the orbits stay below
+    /// 0.3. The scale is the orbits'; the crosses beyond it sit at its edge, and the legend
+    /// counts them.
     #[test]
     fn a_sweep_figure_is_scaled_to_its_orbits_not_its_non_orbits() {
         let preset = backlash::preset::load("table1_b01", None).unwrap();
-        let method = backlash::methods::build_with("perturbation", &[]).unwrap();
         let request = SweepRequest { from: 0.8, to: 1.0, points: 30, directions: Directions::Both };
         let control = backlash::Control::new();
-        let response = backlash::sweep::frequency_response(
-            method.as_ref(),
-            &preset.model,
-            &request,
-            [0.0, 0.0],
-            &control,
-            &|_| {},
-        )
-        .unwrap();
+        let response_of = |name: &str| {
+            let method = backlash::methods::build_with(name, &[]).unwrap();
+            backlash::sweep::frequency_response(method.as_ref(), &preset.model, &request, [0.0, 0.0], &control, &|_| {})
+                .unwrap()
+        };
+        let mut response = response_of("perturbation");
+        response.points.extend(response_of("exact").points);
         let orbits = response.points.iter().filter(|p| p.is_orbit_or_unchecked()).map(|p| p.amplitude);
         let top = orbits.fold(0.0, f64::max);
         let none = non_orbits(&response.points);

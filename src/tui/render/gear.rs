@@ -65,7 +65,7 @@ fn draw_restoring(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect)
     let fitted = fits(app);
     let fit_range = fitted.as_ref().ok().and_then(|f| f.iter().map(|(_, p)| p.range).reduce(f64::max));
     let reach = fs.knots.iter().fold(0.0f64, |m, k| m.max(k.abs())) * 1.5;
-    let reach = reach.max(fit_range.unwrap_or(0.0)).max(3.0 * model.displacement_scale());
+    let reach = reach.max(fit_range.unwrap_or(0.0)).max(3.0 * model.reach_scale());
     let u = |i: usize| -reach + 2.0 * reach * i as f64 / SAMPLES as f64;
     let curve: Vec<(f64, f64)> = (0..=SAMPLES).map(|i| (u(i), fs.value(u(i)))).collect();
     let (x, y) = extent(curve.iter().copied());
