@@ -45,6 +45,24 @@ fn exact_sweep(c: &mut Criterion) {
     sweep_of(c, spur, "exact sweep 400 points both directions (spur_mesh, 0.3..3.0)", "exact", &[], request);
 }
 
+/// `bifurcation --preset free_play --from 0.8 --to 1.2 --points 200 --periods 100` (its default
+/// transient of 300 periods, both directions): the target is under 300 ms.
+fn bifurcation_diagram(c: &mut Criterion) {
+    let model = preset::load("free_play", None).unwrap().model;
+    let request = SweepRequest { from: 0.8, to: 1.2, points: 200, directions: Directions::Both };
+    let mut group = c.benchmark_group("bifurcation");
+    group.sample_size(10);
+    group.bench_function("bifurcation diagram free_play 0.8..1.2, 200 points, 300 + 100 periods, both", |b| {
+        b.iter(|| {
+            let columns =
+                backlash::analysis::bifurcation_diagram(&model, &request, [0.0, 0.0], 300, 100, &Control::new())
+                    .unwrap();
+            black_box(columns.len())
+        })
+    });
+    group.finish();
+}
+
 fn approximate_curves(c: &mut Criterion) {
     let both = SweepRequest { from: 0.2, to: 2.0, points: 200, directions: Directions::Both };
     sweep(c, "ritz sweep 200 points both directions, default settings (table1 b=0.1, 0.2..2.0)", "ritz", &[], both);
@@ -195,6 +213,6 @@ fn exact_continuation(c: &mut Criterion) {
 criterion_group! {
     name = benches;
     config = Criterion::default().sample_size(20);
-    targets = exact_sweep, approximate_curves, harmonic_balance_and_bifurcations, parameter_map, steady_points, exact_checks, exact_continuation
+    targets = exact_sweep, bifurcation_diagram, approximate_curves, harmonic_balance_and_bifurcations, parameter_map, steady_points, exact_checks, exact_continuation
 }
 criterion_main!(benches);

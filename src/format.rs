@@ -78,7 +78,14 @@ impl Kind {
 
     /// The version this build writes.
     pub fn version(self) -> u32 {
-        1
+        match self {
+            // 2: the verdicts of motion with no period (chaotic, quasi_periodic, long_period),
+            // the waveform in the check's distance, lyapunov_windows and stable_orbit.
+            Kind::Steady | Kind::Attractors | Kind::Sweep | Kind::Compare | Kind::CompareResponses => 2,
+            // 2: the continued parameter as `parameter` (`x`, `y`), its key in a comment line.
+            Kind::Branch | Kind::Boundary => 2,
+            Kind::Time | Kind::Spectrum | Kind::Poincare | Kind::Bifurcation | Kind::Map => 1,
+        }
     }
 
     /// `backlash.<name>/<N>`.
@@ -167,10 +174,12 @@ mod tests {
 
     #[test]
     fn tags_are_checked_by_kind_and_version() {
+        // Every version up to this build's is read; a later one is refused by name.
         assert!(Kind::Sweep.accepts("backlash.sweep/1").is_ok());
-        let newer = Kind::Sweep.accepts("backlash.sweep/2").unwrap_err().to_string();
+        assert!(Kind::Sweep.accepts("backlash.sweep/2").is_ok());
+        let newer = Kind::Sweep.accepts("backlash.sweep/3").unwrap_err().to_string();
         assert!(newer.contains("newer than this build reads"), "{newer}");
-        assert!(Kind::Sweep.accepts("backlash.time/1").unwrap_err().to_string().contains("is not backlash.sweep/1"));
+        assert!(Kind::Sweep.accepts("backlash.time/1").unwrap_err().to_string().contains("is not backlash.sweep/2"));
         assert!(Kind::Sweep.accepts("other/1").is_err());
         assert!(Kind::Sweep.accepts("backlash.sweep/x").is_err());
         assert!(Kind::Sweep.accepts("backlash.sweep/0").is_err());
@@ -181,7 +190,7 @@ mod tests {
     #[test]
     fn a_document_reads_back_its_body() {
         let text = to_json(Kind::Steady, &serde_json::json!({"omega": 0.5}));
-        assert!(text.starts_with("{\n  \"format\": \"backlash.steady/1\",\n  \"program\": \"backlash "), "{text}");
+        assert!(text.starts_with("{\n  \"format\": \"backlash.steady/2\",\n  \"program\": \"backlash "), "{text}");
         let body: serde_json::Value = read(Kind::Steady, &text).unwrap();
         assert_eq!(body["omega"], 0.5);
         assert!(read::<serde_json::Value>(Kind::Sweep, &text).is_err());

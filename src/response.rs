@@ -179,7 +179,8 @@ pub struct SweepPoint {
     /// The largest Lyapunov exponent (1/s) where the method measured it: from the Floquet
     /// multipliers of a periodic orbit, from the flow of an aperiodic one.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub lyapunov: Option<f64>,
+    #[serde(alias = "lyapunov")]
+    pub lyapunov_exponent: Option<f64>,
     /// The rattle measures.
     #[serde(flatten)]
     pub rattle: Rattle,
@@ -308,7 +309,7 @@ impl SweepPoint {
             period: state.period,
             stable: state.stable,
             stability: state.stability,
-            lyapunov: state.lyapunov_exponent,
+            lyapunov_exponent: state.lyapunov_exponent,
             rattle: state.rattle,
             state: state.final_state,
             exact_check: state.exact_check.clone(),
@@ -340,7 +341,7 @@ impl SweepPoint {
             period: None,
             stable: None,
             stability: None,
-            lyapunov,
+            lyapunov_exponent: lyapunov,
             rattle: Rattle {
                 impacts_drive: nan,
                 impacts_back: nan,
@@ -395,7 +396,7 @@ impl SweepPoint {
             period: Some(nu),
             stable: stability.and_then(Stability::as_stable),
             stability,
-            lyapunov: None,
+            lyapunov_exponent: None,
             rattle,
             state: series.state(0.0),
             exact_check: None,

@@ -62,6 +62,14 @@ pub struct SteadyState {
     /// attractor. Written only where true.
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub transient: bool,
+    /// The two windows' Lyapunov exponents (1/s) behind the verdict of motion with no
+    /// period: their spread is the exponent's own error bound. Written only for such motion.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lyapunov_windows: Option<[f64; 2]>,
+    /// A stable orbit found by shooting from points of a transient motion that had not
+    /// reached it (written only where `transient` is true and one was found).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stable_orbit: Option<StableOrbit>,
     /// Impacts each side per excitation period, time in the clearance, impact velocity and
     /// regime (over the measured window; for motion with no period, an estimate).
     #[serde(flatten)]
@@ -151,7 +159,10 @@ impl SteadyState {
     }
 }
 
-/// What the exact flow says of an answer: an orbit, or none near it.
+/// What the exact flow says of an answer: an orbit, or none near it; and for motion of the
+/// flow itself with no period found, what its Lyapunov exponent over two windows says, each
+/// word only where the exponent is beyond its own error bound (the larger of the windows'
+/// spread and [`crate::methods::shooting::CHAOS_EXPONENT`] a period).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Verdict {
@@ -159,20 +170,63 @@ pub enum Verdict {
     Orbit,
     /// No exact periodic orbit near the answer: it is no orbit of the system.
     None,
-    /// The answer claims no period (chaotic or quasi-periodic motion of the flow itself):
-    /// there is no orbit to check.
+    /// No period, and the exponent is positive beyond its error bound over two windows that
+    /// agree, with no stable orbit found by shooting from points of the run: chaos.
+    Chaotic,
+    /// No period, and the exponent is within its error bound of zero: quasi-periodic or
+    /// neutral motion (an undamped model's free oscillation beside its forced one); no chaos
+    /// is claimed.
+    QuasiPeriodic,
+    /// The motion contracts (the exponent is negative beyond its bound) onto a periodic orbit
+    /// longer than the longest period the search looks for
+    /// ([`crate::methods::shooting::LONG_MULTIPLE`]).
+    LongPeriod,
+    /// No period, and the exponent undecided after every budget (the windows disagree), or a
+    /// stable orbit found that the motion did not reach within the longest budget: the
+    /// answer's `transient` is true. Also an answer that claims no period itself.
     Aperiodic,
 }
 
 impl Verdict {
-    /// The word in JSON and CSV: `orbit`, `none` or `aperiodic`.
+    /// The word in JSON and CSV: `orbit`, `none`, `chaotic`, `quasi_periodic`,
+    /// `long_period` or `aperiodic`.
     pub fn as_str(self) -> &'static str {
         match self {
             Verdict::Orbit => "orbit",
             Verdict::None => "none",
+            Verdict::Chaotic => "chaotic",
+            Verdict::QuasiPeriodic => "quasi_periodic",
+            Verdict::LongPeriod => "long_period",
             Verdict::Aperiodic => "aperiodic",
         }
     }
+
+    /// Every verdict, in the order of the type.
+    pub const ALL: [Verdict; 6] = [
+        Verdict::Orbit,
+        Verdict::None,
+        Verdict::Chaotic,
+        Verdict::QuasiPeriodic,
+        Verdict::LongPeriod,
+        Verdict::Aperiodic,
+    ];
+
+    /// True for the verdicts of motion with no period found.
+    pub fn is_aperiodic(self) -> bool {
+        !matches!(self, Verdict::Orbit | Verdict::None)
+    }
+}
+
+/// A stable periodic orbit found by Newton shooting from points of a motion that had not
+/// reached it within its budget: the motion may be a long transient onto it.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct StableOrbit {
+    /// Its period in excitation periods.
+    pub period: u32,
+    /// Its state (d, d') at t = 0.
+    pub state: State,
+    /// Its largest Floquet multiplier's modulus (below 1).
+    pub spectral_radius: f64,
 }
 
 /// The exact periodic orbit a check found by Newton shooting from the answer's state.
@@ -390,6 +444,8 @@ pub fn measure_samples(
         stability: None,
         lyapunov_exponent: None,
         transient: false,
+        lyapunov_windows: None,
+        stable_orbit: None,
         rattle: crate::rattle::measure(model, samples, dt, periods),
         final_state: samples.first().copied().unwrap_or([0.0, 0.0]),
         exact_check: None,

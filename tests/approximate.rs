@@ -8,9 +8,7 @@ use backlash::methods::build_with;
 use backlash::methods::perturbation::LindstedtPoincare;
 use backlash::{Control, Harmonic, Model, Start};
 
-fn opts(pairs: &[(&str, &str)]) -> Vec<(String, String)> {
-    pairs.iter().map(|(k, v)| (k.to_string(), v.to_string())).collect()
-}
+use common::opts;
 
 fn free(w0: f64, eps: f64) -> LindstedtPoincare {
     LindstedtPoincare { w0, eps, force: 0.0, mean_force: 0.0, second_order: true }
@@ -133,9 +131,11 @@ fn small_eps_agrees_with_the_cubic_equation_to_third_order() {
 #[test]
 fn alpha_one_perturbation_is_the_near_resonance_linear_response() {
     // Light damping: the undamped near-resonance expansion lies within the check's 5 % of the
-    // exact orbit (A = Fp / sqrt((1 - w^2)^2 + (C w)^2) = 0.3073 against 0.3).
+    // exact orbit over the whole waveform (A = Fp / sqrt((1 - w^2)^2 + (C w)^2) = 0.3077 against
+    // 0.3, and a phase lag atan(C w / (1 - w^2)) = 1.1 degrees: 3 % at worst). At C = 0.005 the lag
+    // of 2.8 degrees alone puts the waveform 5.4 % off.
     let model =
-        Model { stiffness_ratio: 1.0, damping: 0.005, mean_force: 0.0, omega: 0.95, ..common::table1(1.0, 0.95) };
+        Model { stiffness_ratio: 1.0, damping: 0.002, mean_force: 0.0, omega: 0.95, ..common::table1(1.0, 0.95) };
     let method = build_with("perturbation", &[]).unwrap();
     let s = method.steady(&model, &Start::default(), &Control::new()).unwrap();
     assert!(s.details["eps"].as_f64().unwrap().abs() < 1e-12);
@@ -144,13 +144,13 @@ fn alpha_one_perturbation_is_the_near_resonance_linear_response() {
     assert!((a - expected).abs() < 1e-9 * expected, "{a} vs {expected}");
     let check = s.exact_check.as_ref().unwrap();
     let nearest = check.nearest.as_ref().unwrap();
-    let linear = 0.03 / ((1.0 - 0.95f64 * 0.95).powi(2) + (0.005f64 * 0.95).powi(2)).sqrt();
+    let linear = 0.03 / ((1.0 - 0.95f64 * 0.95).powi(2) + (0.002f64 * 0.95).powi(2)).sqrt();
     assert!((nearest.amplitude - linear).abs() < 1e-9 * linear, "{} vs {linear}", nearest.amplitude);
     // Its stability is the exact orbit's: a linear orbit is stable.
     assert_eq!(s.stable, Some(true));
     assert!(s.details["stability_from"].as_str().unwrap().contains("exact orbit"));
     assert!(s.details["note"].as_str().unwrap().contains("damping neglected"));
-    // Ten times the damping puts the exact orbit 8 % below the expansion: refused, in one line.
+    // 25 times the damping puts the exact orbit 8 % below the expansion: refused, in one line.
     let damped = Model { damping: 0.05, ..model };
     let e = method.steady(&damped, &Start::default(), &Control::new()).unwrap_err().to_string();
     assert!(e.starts_with("perturbation: no exact orbit near its answer at w = 0.95"), "{e}");
@@ -259,7 +259,8 @@ fn the_perturbation_curve_rows_match_its_steady_states() {
     use backlash::response::{Curve, Directions, SweepRequest};
     use backlash::solution::Verdict;
     use backlash::sweep::frequency_response;
-    let model = common::table1(0.1, 0.8);
+    // Light damping: the undamped expansion's phase is near the exact orbit's on some rows.
+    let model = Model { damping: 0.002, ..common::table1(0.1, 0.8) };
     let method = build_with("perturbation", &opts(&[("branch", "out_of_phase")])).unwrap();
     let request = SweepRequest { from: 0.85, to: 0.87, points: 5, directions: Directions::Both };
     let curve = frequency_response(method.as_ref(), &model, &request, [0.0, 0.0], &Control::new(), &|_| {}).unwrap();

@@ -9,9 +9,7 @@ use backlash::preset;
 use backlash::response::{Directions, SweepRequest};
 use backlash::{Control, Model, Start};
 
-fn opts(pairs: &[(&str, &str)]) -> Vec<(String, String)> {
-    pairs.iter().map(|(k, v)| (k.to_string(), v.to_string())).collect()
-}
+use common::opts;
 
 #[test]
 fn periodic_lyapunov_exponent_from_the_tangent_map_matches_floquet() {

@@ -8,9 +8,10 @@ use backlash::methods::shooting::{APERIODIC_SAMPLES, APERIODIC_WINDOW};
 use backlash::model::{ContactStage, CosineTerm, Side};
 use backlash::{preset, Control, Model, Start, SteadyState};
 
-fn opts(pairs: &[(&str, &str)]) -> Vec<(String, String)> {
-    pairs.iter().map(|(k, v)| (k.to_string(), v.to_string())).collect()
-}
+mod common;
+
+use backlash::solution::Verdict;
+use common::opts;
 
 fn steady(model: &Model, options: &[(&str, &str)], start: [f64; 2]) -> SteadyState {
     build_with("exact", &opts(options))
@@ -78,21 +79,95 @@ fn undecided_motion_is_flagged_transient() {
 
 /// Issue 21's "integration lands on another attractor than exact" near the grazing orbit:
 /// the two coexist and the ~300-period chaotic transient between them decides which one a
-/// start reaches (exact itself reaches period 1 from d = 1e-9 and period 3 from -1e-9), so a
-/// step error of 1e-10 may lead to either. Integration's answer is an orbit of the exact flow,
-/// the one exact reaches from next to the origin.
+/// start reaches (starts 1e-9 apart have reached either, which one changing with the last bits
+/// of the flow's arithmetic), so a step error of 1e-10 may lead to either. The attractor finder
+/// sees both (and a period-5 orbit); integration's answer is one of the exact flow's orbits.
 #[test]
 fn the_grazing_case_has_two_attractors_and_integration_finds_one() {
     let model = long_transient();
     let integration =
         build_with("integration", &[]).unwrap().steady(&model, &Start::default(), &Control::new()).unwrap();
-    let near = steady(&model, &[], [1e-9, 0.0]);
-    let other = steady(&model, &[], [-1e-9, 0.0]);
-    assert_eq!((near.period, other.period), (Some(1), Some(3)));
+    let exact = build_with("exact", &[]).unwrap();
+    let found = backlash::analysis::coexisting_attractors(exact.as_ref(), &model, 4, &Control::new()).unwrap();
+    let reached: Vec<SteadyState> = found.into_iter().map(|a| a.steady).collect();
+    let periods: std::collections::BTreeSet<_> = reached.iter().map(|s| s.period).collect();
+    assert!(periods.contains(&Some(1)) && periods.contains(&Some(3)), "{periods:?}");
     // Held against the exact flow from its own state (not its own check, which is itself).
     use backlash::periodic::{check, Answer, CheckSettings};
     let held = check(&model, &Answer::of_steady(&integration), &CheckSettings::default(), &Control::new()).unwrap();
     assert_eq!(held.verdict, backlash::solution::Verdict::Orbit, "{:?}", held.reason);
-    assert_eq!(integration.period, near.period);
-    assert!((integration.amplitude - near.amplitude).abs() < 1e-8 * near.amplitude);
+    let same = reached.iter().find(|s| s.period == integration.period).expect("one of the two");
+    assert!((integration.amplitude - same.amplitude).abs() < 1e-8 * same.amplitude);
+}
+
+/// Issue 25: free_play at w = 1.37 wanders chaotically (exponent 0.125 over the default budget)
+/// for about 15,500 periods, then lands on a period-2 orbit. The stable orbit is found by
+/// shooting from points of the run, and the run goes on until it lands: the answer is the
+/// orbit, not chaos. With the further budget cut to 1 the same motion is `transient` and
+/// names the orbit it has not reached.
+#[test]
+fn a_long_chaotic_transient_runs_on_to_its_stable_orbit() {
+    let model = Model { omega: 1.37, ..preset::load("free_play", None).unwrap().model };
+    let landed = steady(&model, &[], [0.0, 0.0]);
+    assert_eq!(landed.period, Some(2));
+    assert_eq!(landed.exact_check.as_ref().unwrap().verdict, Verdict::Orbit);
+    let cut = steady(&model, &[("transient_budget", "1")], [0.0, 0.0]);
+    assert_eq!(cut.period, None);
+    assert!(cut.transient, "{cut:?}");
+    let orbit = cut.stable_orbit.expect("the stable orbit beside the transient");
+    assert_eq!(orbit.period, 2);
+    assert!(orbit.spectral_radius < 1.0);
+    // The orbit it names is a stable orbit of the exact flow (its state at t = 0 starts it);
+    // not necessarily the one the longer run lands on: two stable period-2 orbits coexist here
+    // (amplitudes 0.2474 and 0.2407).
+    let on = steady(&model, &[], orbit.state);
+    assert_eq!((on.period, on.stable), (Some(2), Some(true)));
+    let closure = on.exact_check.as_ref().unwrap().closure.unwrap();
+    assert!(closure < 1e-9, "{closure}");
+    assert!(
+        (on.final_state[0] - orbit.state[0]).abs() < 1e-8 * landed.amplitude,
+        "{:?} vs {:?}",
+        on.final_state,
+        orbit.state
+    );
+}
+
+/// Issue 25: kahraman_singh with its damping on d (as the preset was) at w = 0.805 contracts
+/// (exponent -0.005) onto a stable period-16 orbit, longer than the default `max_multiple` of
+/// 8: the search goes on to longer periods where the motion contracts, and reports it.
+#[test]
+fn contracting_motion_is_searched_for_longer_periods() {
+    let preset = preset::load("kahraman_singh", None).unwrap().model;
+    let model = Model { omega: 0.805, damping_on: backlash::model::DampingOn::Displacement, ..preset };
+    let s = steady(&model, &[], [0.0, 0.0]);
+    let period = s.period.expect("a period");
+    assert!(period > 8, "{period}");
+    assert_eq!(s.exact_check.as_ref().unwrap().verdict, Verdict::Orbit);
+    assert_eq!(s.stable, Some(true));
+}
+
+/// Issue 25: table1_b01 undamped at w = 10 from d = 0.01 never leaves the inner stage: a
+/// linear undamped motion, two incommensurate frequencies. Its finite-window exponent is
+/// positive (5.5e-4) but within its own bound: quasi-periodic, never chaotic.
+#[test]
+fn undamped_linear_motion_is_quasi_periodic_not_chaos() {
+    let model = Model { damping: 0.0, omega: 10.0, ..preset::load("table1_b01", None).unwrap().model };
+    let s = steady(&model, &[("max_periods", "1000"), ("lyapunov_periods", "200")], [0.01, 0.0]);
+    assert_eq!(s.period, None);
+    assert!(s.amplitude < model.drive_clearance, "{}", s.amplitude);
+    assert_eq!(s.exact_check.as_ref().unwrap().verdict, Verdict::QuasiPeriodic);
+    let [a, b] = s.lyapunov_windows.unwrap();
+    assert!(a.abs() < 0.01 / model.period() && b.abs() < 0.01 / model.period(), "{a} {b}");
+}
+
+/// A clearly chaotic set keeps its verdict: free_play at w = 1.05 (exponent about 0.11 in
+/// both windows).
+#[test]
+fn a_chaotic_set_is_chaotic() {
+    let model = Model { omega: 1.05, ..preset::load("free_play", None).unwrap().model };
+    let s = steady(&model, &[], [0.0, 0.0]);
+    assert_eq!((s.period, s.exact_check.as_ref().unwrap().verdict), (None, Verdict::Chaotic));
+    let [a, b] = s.lyapunov_windows.unwrap();
+    assert!(a > 0.05 && b > 0.05, "{a} {b}");
+    assert!(!s.transient);
 }

@@ -256,3 +256,45 @@ fn the_view_lists_every_jump_the_exact_sweeps_make_at_a_fold() {
     // And none where the sweeps follow their orbits: one jump each way.
     assert_eq!(jumps.len(), 2, "{jumps:?}");
 }
+
+/// Issue 25: `follow_doubling` follows the cascade to period 8, as the README says (it stopped
+/// at 4): kahraman_singh doubles at w = 0.7072 (1 to 2), 0.7941 (2 to 4), 0.8057 (4 to 8), and
+/// the period-8 branch's own doubling (0.8077) is located, its period-16 branch not followed.
+#[test]
+fn doublings_are_followed_to_period_eight() {
+    let model = preset::load("kahraman_singh", None).unwrap().model;
+    let p = Parameter { key: "omega".into(), from: 0.7, to: 0.85 };
+    let settings = ContinuationSettings { follow_doubling: true, ..ContinuationSettings::default() };
+    let found = branch(&model, &p, [0.0, 0.0], &settings, &Control::new(), &|_| {}).unwrap();
+    let periods: std::collections::BTreeSet<u32> = found.rows.iter().filter_map(|r| r.point.period).collect();
+    assert_eq!(periods, [1, 2, 4, 8].into_iter().collect(), "{periods:?}");
+    let doublings: Vec<(u32, f64)> = found
+        .events
+        .iter()
+        .filter(|e| e.kind == EventKind::PeriodDoubling)
+        .map(|e| (e.orbit.point.period.unwrap(), e.parameter))
+        .collect();
+    assert_eq!(doublings.iter().map(|d| d.0).collect::<Vec<_>>(), [1, 2, 4, 8], "{doublings:?}");
+    for ((_, at), expected) in doublings.iter().zip([0.70722, 0.79406, 0.80569, 0.80771]) {
+        assert!((at - expected).abs() < 1e-4, "{doublings:?}");
+    }
+    // A doubling's own orbit is neither stable nor unstable.
+    assert!(found.events.iter().filter(|e| e.kind == EventKind::PeriodDoubling).all(|e| e.orbit.point.stable.is_none()));
+}
+
+/// Issue 25: the back-side grazing of table1_b01 with Fm = 0.05, Fp = 0.01 over w 0.5-1.5 and
+/// the amplitude 0.002-0.03 came out twice (curves 0 and 1 identical): each curve is found once,
+/// and this one runs from edge to edge of the window.
+#[test]
+fn a_boundary_curve_is_found_once_and_whole() {
+    use backlash::continuation::CurveEnd;
+    let mut model = Model { mean_force: 0.05, ..preset::load("table1_b01", None).unwrap().model };
+    model.set("amplitude", 0.01).unwrap();
+    let x = Parameter { key: "omega".into(), from: 0.5, to: 1.5 };
+    let y = Parameter { key: "amplitude".into(), from: 0.002, to: 0.03 };
+    let found =
+        boundary(&model, EventKind::GrazingBack, &x, &y, [0.0, 0.0], &ContinuationSettings::default(), &Control::new())
+            .unwrap();
+    assert_eq!(found.curves.len(), 1, "{:?}", found.curves.iter().map(|c| &c.ends).collect::<Vec<_>>());
+    assert_eq!(found.curves[0].ends, [CurveEnd::Window, CurveEnd::Window]);
+}

@@ -185,7 +185,7 @@ fn a_fast_transmission_error_is_followed_at_every_mesh_order() {
         for mesh in [MeshStiffness::Constant, MeshStiffness::Rectangular { contact_ratio: 1.6, stiffness_ratio: 1.5 }] {
             let model = Model { mesh_order: z, omega: 0.3, mesh: mesh.clone(), ..base.clone() };
             // Long enough at z = 40 to reach the crossing that went wrong (t = 464).
-            let periods = if z <= 100 { 24.0 } else { 3.0 };
+            let periods = if z <= 40 { 24.0 } else { 3.0 };
             let (gap_d, gap_v) = flow_gap(&model, [0.0, 0.0], periods * model.period());
             assert!(gap_d < 1e-8 && gap_v < 1e-8, "z = {z}, {mesh:?}: d {gap_d:e}, v {gap_v:e}");
         }

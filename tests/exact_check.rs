@@ -52,7 +52,9 @@ fn ritz_past_its_fold_is_no_orbit() {
 }
 
 /// On clutch_damper_asymmetric Ritz's up sweep climbed to A = 23.0 at w = 1.137, labelled
-/// stable: the exact large orbit ends before it (A = 21.66 at w = 1.125 is one, and verified).
+/// stable: the exact large orbit ends before it. Near its end Ritz's waveform drifts from the
+/// exact orbit's (11 % at w = 1.125 with the amplitude within 1 %: not the orbit); at w = 1.101
+/// it is within 3 %, and verified.
 #[test]
 fn ritz_beyond_the_clutch_dampers_fold_has_no_stability() {
     let model = preset::load("clutch_damper_asymmetric", None).unwrap().model;
@@ -61,10 +63,14 @@ fn ritz_beyond_the_clutch_dampers_fold_has_no_stability() {
     let beyond = at(1.1372);
     assert!(beyond.amplitude > 20.0, "{}", beyond.amplitude);
     assert_eq!((beyond.verdict(), beyond.stable), (Some(Verdict::None), None));
-    let before = at(1.1251);
-    assert_eq!((before.verdict(), before.stable), (Some(Verdict::Orbit), Some(true)));
-    let orbit = before.exact_check.as_ref().unwrap().nearest.as_ref().unwrap();
+    let drifted = at(1.1251);
+    let check = drifted.exact_check.as_ref().unwrap();
+    assert_eq!((drifted.verdict(), drifted.stable), (Some(Verdict::None), None));
+    let (distance, orbit) = (check.distance.unwrap(), check.nearest.as_ref().unwrap());
+    assert!(distance.amplitude < 0.01 && distance.waveform > 0.05, "{distance:?}");
     assert!((orbit.amplitude - 21.657).abs() < 1e-3, "{}", orbit.amplitude);
+    let before = at(1.101);
+    assert_eq!((before.verdict(), before.stable), (Some(Verdict::Orbit), Some(true)));
 }
 
 /// Perturbation's closed form holds near w0 only: on the linear preset at w = 0.5 it gives
@@ -106,12 +112,22 @@ fn the_verdict_follows_the_distance_from_the_exact_orbit() {
     let far = check(&model, &answer, &settings, &Control::new()).unwrap();
     assert_eq!(far.verdict, Verdict::None);
     assert!((far.distance.unwrap().amplitude - 1.0).abs() < 1e-6, "{:?}", far.distance);
-    assert!(far.reason.unwrap().contains("is 1 away (tolerance 0.05)"));
-    // A state far from every orbit closes badly, and Newton still finds the orbit from it.
+    let reason = far.reason.unwrap();
+    assert!(
+        reason.starts_with("its amplitude differs from") && reason.ends_with("by 1 of that amplitude (tolerance 0.05)"),
+        "{reason}"
+    );
+    // A state off the orbit closes badly; Newton still finds the orbit from it, and the motion
+    // from that state (its waveform) is off by about the offset: not the orbit.
     answer.state = [exact.final_state[0] + 0.05, exact.final_state[1]];
     answer.amplitude = exact.amplitude;
     let moved = check(&model, &answer, &settings, &Control::new()).unwrap();
-    assert!(moved.closure.unwrap() > 1e-3 && moved.verdict == Verdict::Orbit, "{moved:?}");
+    assert!(moved.closure.unwrap() > 1e-3 && moved.verdict == Verdict::None, "{moved:?}");
+    let nearest = moved.nearest.as_ref().unwrap();
+    assert!((nearest.amplitude - exact.amplitude).abs() < 1e-9 * exact.amplitude);
+    let off = moved.distance.unwrap().waveform * exact.amplitude;
+    assert!(off > 0.5 * 0.05 && off < 1.5 * 0.05, "{off}");
+    assert!(moved.reason.unwrap().starts_with("its waveform differs from"));
 }
 
 /// The energy bound: I Fp / (C w) over the line at w.
@@ -155,9 +171,23 @@ proptest! {
     #[test]
     fn verified_answers_obey_the_energy_bound(model in bounded_models()) {
         let bound = bound(&model);
+        let mut answered = 0;
         for info in backlash::METHODS {
-            let method = build_with(info.name, &[]).unwrap();
-            let Ok(s) = method.steady(&model, &Start::default(), &Control::new()) else { continue };
+            // The time-domain search bounded: chaotic models would run 16,000 periods each.
+            let search = match info.name {
+                "exact" | "integration" => common::opts(&[("max_periods", "1000"), ("lyapunov_periods", "100"), ("transient_budget", "2")]),
+                _ => Vec::new(),
+            };
+            let method = build_with(info.name, &search).unwrap();
+            let s = match method.steady(&model, &Start::default(), &Control::new()) {
+                Ok(s) => s,
+                // The reference methods always answer a bounded model; the others may refuse.
+                Err(e) => {
+                    prop_assert!(!matches!(info.name, "exact" | "integration"), "{}: {e}", info.name);
+                    continue;
+                }
+            };
+            answered += 1;
             let check = s.exact_check.as_ref().unwrap();
             let h1 = s.harmonics[0].amplitude;
             // The ratio of every periodic answer; no bound to hold motion with no period to.
@@ -177,11 +207,12 @@ proptest! {
                 }
                 (_, Verdict::Orbit) => prop_assert!(h1 <= bound * 1.05, "{}: verified h1 {h1} over {bound}", info.name),
                 (_, Verdict::None) => prop_assert_eq!(s.stability, None),
-                (_, Verdict::Aperiodic) => prop_assert!(s.period.is_none()),
+                (_, v) => prop_assert!(v.is_aperiodic() && s.period.is_none(), "{}: {v:?}", info.name),
             }
             if h1 > bound * 1.05 {
                 prop_assert_eq!(check.verdict, Verdict::None, "{}: h1 {} over {}", info.name, h1, bound);
             }
         }
+        prop_assert!(answered >= 2, "only {answered} methods answered");
     }
 }

@@ -84,7 +84,8 @@ fn every_command_plots_svg_and_png() {
         ),
         (
             "map",
-            vec!["map", "--preset", "table1_b01", "--x", "omega:0.5:1.2:6", "--y", "Fm:0:0.04:3"],
+            // Below the upper fold: its threshold curves are traced in a third of a second.
+            vec!["map", "--preset", "table1_b01", "--x", "omega:0.5:0.8:6", "--y", "Fm:0:0.04:3"],
             "double-sided impacts",
         ),
     ];

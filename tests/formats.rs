@@ -9,15 +9,16 @@ use backlash::continuation::Branch;
 use backlash::format::{check_csv, read, Kind};
 use backlash::response::FrequencyResponse;
 use backlash::SteadyState;
-use std::collections::{BTreeSet, HashMap};
+use std::collections::{BTreeMap, HashMap};
 
 const FORMATS: &str = include_str!("../docs/FORMATS.md");
 
-/// One kind's section: its fields (those that may be absent apart) and CSV columns.
+/// One section: a kind's or an object's fields (name to type, and whether null or absent is
+/// allowed), the sections it includes, and a kind's CSV columns.
 #[derive(Default, Debug)]
 struct Section {
-    fields: BTreeSet<String>,
-    optional: BTreeSet<String>,
+    fields: BTreeMap<String, (String, bool)>,
+    includes: Vec<String>,
     csv: Option<String>,
 }
 
@@ -33,15 +34,72 @@ fn sections() -> HashMap<String, Section> {
         let Some(section) = current.as_ref().and_then(|c| out.get_mut(c)) else { continue };
         if let Some(rest) = line.strip_prefix("| `") {
             let name = rest.split('`').next().unwrap().to_string();
-            if line.rsplit('|').nth(1).is_some_and(|last| last.contains("absent")) {
-                section.optional.insert(name.clone());
-            }
-            section.fields.insert(name);
+            let cells: Vec<&str> = line.split(" | ").collect();
+            let kind = cells.get(1).map_or("", |c| c.trim()).to_string();
+            let optional = line.rsplit('|').nth(1).is_some_and(|last| last.contains("absent") || last.contains("null"));
+            section.fields.insert(name, (kind, optional));
+        } else if let Some(rest) = line.strip_prefix("Includes: `") {
+            section.includes.push(rest.split('`').next().unwrap().to_string());
         } else if let Some(rest) = line.strip_prefix("CSV columns: `") {
             section.csv = Some(rest.split('`').next().unwrap().to_string());
         }
     }
     out
+}
+
+/// A section's fields with those of the sections it includes.
+fn fields_of(all: &HashMap<String, Section>, name: &str) -> BTreeMap<String, (String, bool)> {
+    let section = all.get(name).unwrap_or_else(|| panic!("docs/FORMATS.md has no section `{name}`"));
+    let mut fields = section.fields.clone();
+    for inner in &section.includes {
+        fields.extend(fields_of(all, inner));
+    }
+    fields
+}
+
+/// Checks `value` at `path` against section `name`: every key documented, every field that is
+/// not documented as possibly null or absent present and not null, and every field whose type
+/// names a section (or an array of one) checked against that section in turn.
+fn check_object(all: &HashMap<String, Section>, name: &str, value: &serde_json::Value, path: &str) {
+    let fields = fields_of(all, name);
+    let object = value.as_object().unwrap_or_else(|| panic!("{path}: not an object ({name})"));
+    for (key, inner) in object {
+        let here = format!("{path}.{key}");
+        let Some((kind, _)) = fields.get(key) else { panic!("{here} is not in docs/FORMATS.md (section `{name}`)") };
+        let (element, is_array) = match kind.strip_prefix("array of ") {
+            Some(e) => (e, true),
+            None => (kind.as_str(), false),
+        };
+        let (element, or_error) = match element.strip_suffix(" or error") {
+            Some(e) => (e, true),
+            None => (element, false),
+        };
+        if !all.contains_key(element) || inner.is_null() {
+            continue;
+        }
+        let each: Vec<&serde_json::Value> = if is_array {
+            inner.as_array().unwrap_or_else(|| panic!("{here}: not an array")).iter().collect()
+        } else {
+            vec![inner]
+        };
+        for (i, item) in each.into_iter().enumerate() {
+            let at = if is_array { format!("{here}[{i}]") } else { here.clone() };
+            match item {
+                serde_json::Value::Object(o) if or_error && o.len() == 1 && o.contains_key("error") => {}
+                serde_json::Value::Object(_) => check_object(all, element, item, &at),
+                // A unit variant (a curve's end `"window"`) is a string, not an object.
+                _ => {}
+            }
+        }
+    }
+    for (field, (_, optional)) in &fields {
+        if !optional {
+            assert!(
+                object.get(field).is_some_and(|v| !v.is_null()),
+                "{path}: documented `{field}` is missing ({name})"
+            );
+        }
+    }
 }
 
 /// Runs a command in JSON and in CSV, checks both against the section of `kind`, and returns
@@ -52,16 +110,10 @@ fn check(kind: Kind, args: &[&str]) -> String {
     let (code, json, err) = common::run_with_threads(&[args, &["--format", "json"]].concat(), "2");
     assert_eq!(code, 0, "{args:?}: {err}");
     let value: serde_json::Value = serde_json::from_str(&json).unwrap();
-    let object = value.as_object().unwrap();
-    let keys: Vec<&String> = object.keys().collect();
+    let keys: Vec<&String> = value.as_object().unwrap().keys().collect();
     assert_eq!(keys[..2], ["format", "program"], "{args:?}");
-    assert_eq!(object["format"], kind.tag().as_str());
-    for key in &keys {
-        assert!(section.fields.contains(*key), "{}: `{key}` is not in docs/FORMATS.md", kind.tag());
-    }
-    for field in section.fields.difference(&section.optional) {
-        assert!(object.contains_key(field), "{}: documented `{field}` is missing", kind.tag());
-    }
+    assert_eq!(value["format"], kind.tag().as_str());
+    check_object(&all, &kind.tag(), &value, &kind.tag());
     let (code, csv, err) = common::run_with_threads(&[args, &["--format", "csv"]].concat(), "2");
     assert_eq!(code, 0, "{args:?}: {err}");
     check_csv(kind, &csv).unwrap();
@@ -81,10 +133,34 @@ fn results_read_back_into_the_library() {
     let steady = check(Kind::Steady, &["steady", "--preset", "kahraman_singh"]);
     let state: SteadyState = read(Kind::Steady, &steady).unwrap();
     assert!(state.rattle.u_amplitude.is_some() && state.exact_check.is_some());
+    // Each method's details, and motion with no period (its windows), at every depth.
+    for args in [
+        &["steady", "--method", "ritz"][..],
+        &["steady", "--method", "hbm"][..],
+        &[
+            "steady",
+            "--preset",
+            "linear",
+            "--omega",
+            "0.95",
+            "--set",
+            "C=0.002",
+            "--set",
+            "Fm=0",
+            "--method",
+            "perturbation",
+        ][..],
+        &["steady", "--preset", "table1_b01", "--set", "C=0", "--omega", "10", "--initial", "0.01,0"][..],
+    ] {
+        let json = check(Kind::Steady, args);
+        let state: SteadyState = read(Kind::Steady, &json).unwrap();
+        assert!(state.exact_check.is_some(), "{args:?}");
+    }
     let sweep = check(Kind::Sweep, &["sweep", "--method", "ritz", "--points", "3"]);
     let response: FrequencyResponse = read(Kind::Sweep, &sweep).unwrap();
     assert_eq!(response.points.len(), 6);
     assert!(response.points.iter().all(|p| p.residual_j.is_some()));
+    check(Kind::Compare, &["compare", "--preset", "free_play"]);
     let compare = check(Kind::Compare, &["compare"]);
     #[derive(serde::Deserialize)]
     struct Methods<T> {

@@ -171,3 +171,55 @@ fn a_fourier_mesh_stiffness_is_refused_by_the_exact_solver_in_one_line() {
     let s = build_with("hbm", &[]).unwrap().steady(&model, &Start::default(), &Control::new()).unwrap();
     assert!(s.stable.is_some());
 }
+
+/// Damping on u = d - e(t) (Kahraman and Singh's form): with alpha = 1 the model is linear,
+/// d'' + C d' + K d = Fm + C e' + K e, whose orbit has the closed form
+/// A = e1 sqrt(K^2 + (C w)^2) / sqrt((K - I w^2)^2 + (C w)^2) about Fm / K. Exact and harmonic
+/// balance match it; damping on d (the default) gives e1 K / sqrt(...) instead.
+#[test]
+fn damping_on_u_adds_the_transmission_errors_rate_through_the_damper() {
+    use backlash::model::DampingOn;
+    let (e1, w) = (0.25, 0.8);
+    let linear = Model {
+        stiffness_ratio: 1.0,
+        damping: 0.1,
+        mean_force: 0.1,
+        harmonics: vec![],
+        omega: w,
+        transmission_error: vec![CosineTerm { order: 1, amplitude: e1, phase: 0.0 }],
+        damping_on: DampingOn::Transmission,
+        ..Model::default()
+    };
+    let denominator = ((1.0 - w * w).powi(2) + (0.1 * w).powi(2)).sqrt();
+    let on_u = e1 * (1.0 + (0.1 * w).powi(2)).sqrt() / denominator;
+    let on_d = e1 / denominator;
+    for (damping_on, expected) in [(DampingOn::Transmission, on_u), (DampingOn::Displacement, on_d)] {
+        let model = Model { damping_on, ..linear.clone() };
+        for method in ["exact", "hbm"] {
+            let s = build_with(method, &[]).unwrap().steady(&model, &Start::default(), &Control::new()).unwrap();
+            assert!(
+                (s.amplitude - expected).abs() < 1e-8 * expected,
+                "{method} {damping_on:?}: {} vs {expected}",
+                s.amplitude
+            );
+            assert!((s.mean - 0.1).abs() < 1e-9, "{method}: mean {}", s.mean);
+        }
+    }
+}
+
+/// The kahraman_singh preset damps u: its no-impact edge (the drive-side grazing of the
+/// period-1 branch) is at w = 0.53506, where damping d puts it at 0.53173.
+#[test]
+fn the_kahraman_singh_preset_damps_the_dynamic_transmission_error() {
+    use backlash::continuation::{branch, ContinuationSettings, EventKind, Parameter};
+    let preset = backlash::preset::load("kahraman_singh", None).unwrap();
+    assert_eq!(preset.model.damping_on, backlash::model::DampingOn::Transmission);
+    let edge = |model: &Model| {
+        let p = Parameter { key: "omega".into(), from: 0.4, to: 0.7 };
+        let found = branch(model, &p, [0.0, 0.0], &ContinuationSettings::default(), &Control::new(), &|_| {}).unwrap();
+        found.events.iter().find(|e| e.kind == EventKind::GrazingDrive).unwrap().parameter
+    };
+    assert!((edge(&preset.model) - 0.53506).abs() < 1e-5, "{}", edge(&preset.model));
+    let on_d = Model { damping_on: backlash::model::DampingOn::Displacement, ..preset.model.clone() };
+    assert!((edge(&on_d) - 0.53173).abs() < 1e-5, "{}", edge(&on_d));
+}

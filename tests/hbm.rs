@@ -9,9 +9,7 @@ use backlash::response::{BifurcationKind, Curve, Directions, FrequencyResponse, 
 use backlash::sweep::frequency_response;
 use backlash::{Control, Harmonic, Model, Start};
 
-fn opts(pairs: &[(&str, &str)]) -> Vec<(String, String)> {
-    pairs.iter().map(|(k, v)| (k.to_string(), v.to_string())).collect()
-}
+use common::opts;
 
 fn branch(model: &Model, from: f64, to: f64, harmonics: &str) -> FrequencyResponse {
     let method = build_with("hbm", &opts(&[("harmonics", harmonics)])).unwrap();

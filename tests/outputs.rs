@@ -100,16 +100,13 @@ fn a_fifo_is_written_in_place() {
 }
 
 #[test]
+#[ignore = "makes a device node in its own folder: needs root (.ci/run runs it as root with --ignored)"]
 fn a_character_device_stays_a_device() {
     // A rename over a device would succeed as root: the device must be written, not replaced.
     // A private null device in the test's own folder, never the machine's /dev/null.
     let dir = Folder::new("device");
     let device = dir.path("null");
-    let made = Command::new("mknod").args(["-m", "666", &text(&device), "c", "1", "3"]).stderr(Stdio::null()).status();
-    if !made.is_ok_and(|s| s.success()) {
-        eprintln!("skipped: no private device can be made here (not root); the FIFO case covers writing in place");
-        return;
-    }
+    make_device(&device, 3);
     let out = backlash().args(["time", "--periods", "2", "--output", &text(&device)]).output().unwrap();
     assert!(out.status.success(), "{}", stderr_of(&out));
     assert!(std::fs::symlink_metadata(&device).unwrap().file_type().is_char_device(), "the device was replaced");
@@ -157,39 +154,29 @@ fn a_signal_removes_the_temporary_file() {
     }
 }
 
+/// A private character device `1:minor` (3 null, 7 full) at `path`: root only.
+fn make_device(path: &Path, minor: u32) {
+    let made = Command::new("mknod").args(["-m", "666", &text(path), "c", "1", &minor.to_string()]).status();
+    assert!(made.is_ok_and(|s| s.success()), "mknod {} failed: the test needs root", text(path));
+}
+
 #[test]
+#[ignore = "mounts a 64 KiB tmpfs on its own folder: needs root and changes the machine's mounts; run by hand"]
 fn a_full_disk_leaves_no_temporary_file() {
-    // Mounting a filesystem changes the machine: only where asked (CI sets it).
-    if std::env::var_os("BACKLASH_TEST_FULL_DISK").is_none() {
-        eprintln!("skipped: set BACKLASH_TEST_FULL_DISK=1 to fill a small tmpfs (as root)");
-        return;
-    }
     let dir = Folder::new("full");
-    let root = Command::new("id").arg("-u").output().is_ok_and(|o| String::from_utf8_lossy(&o.stdout).trim() == "0");
-    // As root a tiny tmpfs fills up; otherwise a read-only folder refuses the temporary file.
-    let mounted = root
-        && Command::new("mount")
-            .args(["-t", "tmpfs", "-o", "size=64k", "tmpfs", &text(&dir.0)])
-            .stderr(Stdio::null())
-            .status()
-            .is_ok_and(|s| s.success());
+    let mounted = Command::new("mount")
+        .args(["-t", "tmpfs", "-o", "size=64k", "tmpfs", &text(&dir.0)])
+        .status()
+        .is_ok_and(|s| s.success());
+    assert!(mounted, "no tmpfs could be mounted: the test needs root");
     struct Unmount<'a>(&'a Path);
     impl Drop for Unmount<'_> {
         fn drop(&mut self) {
             let _ = Command::new("umount").arg(self.0).status();
         }
     }
-    let _unmount = mounted.then(|| Unmount(&dir.0));
-    let needle = if mounted {
-        "No space left on device"
-    } else if !root {
-        use std::os::unix::fs::PermissionsExt;
-        std::fs::set_permissions(&dir.0, std::fs::Permissions::from_mode(0o555)).unwrap();
-        "no new file can be made"
-    } else {
-        eprintln!("skipped: root here cannot mount a tmpfs, and a read-only folder does not stop root");
-        return;
-    };
+    let _unmount = Unmount(&dir.0);
+    let needle = "No space left on device";
     let file = dir.path("f.csv");
     // About 700 kB of rows: more than the 64 KiB the tmpfs holds.
     let out = backlash().args(["time", "--periods", "200", "--output", &text(&file)]).output().unwrap();
@@ -198,10 +185,6 @@ fn a_full_disk_leaves_no_temporary_file() {
     assert_eq!(err.trim().lines().count(), 1, "{err}");
     assert!(err.contains(needle) && err.contains("f.csv"), "{err}");
     assert!(dir.entries().is_empty(), "left {:?}", dir.entries());
-    if !mounted {
-        use std::os::unix::fs::PermissionsExt;
-        std::fs::set_permissions(&dir.0, std::fs::Permissions::from_mode(0o755)).unwrap();
-    }
 }
 
 /// Reads at least `bytes` of a running command's standard output, then stops it.
@@ -283,11 +266,12 @@ fn a_progress_bar_only_on_a_terminal() {
         text(&file)
     );
     let typescript = dir.path("typescript");
-    let Ok(out) = Command::new("script").args(["-qec", &shown, &text(&typescript)]).stdin(Stdio::null()).output()
-    else {
-        eprintln!("skipped: no `script` to give the command a terminal");
-        return;
-    };
+    // util-linux's `script` is part of every machine this runs on (CI included).
+    let out = Command::new("script")
+        .args(["-qec", &shown, &text(&typescript)])
+        .stdin(Stdio::null())
+        .output()
+        .expect("`script` (util-linux) gives the command a terminal");
     let screen = String::from_utf8_lossy(&out.stdout);
     assert!(out.status.success(), "{screen}");
     assert!(screen.contains("bifurcation [") && screen.contains("/200"), "{screen:?}");
@@ -296,15 +280,18 @@ fn a_progress_bar_only_on_a_terminal() {
 }
 
 #[test]
+#[ignore = "makes a device node in its own folder: needs root (.ci/run runs it as root with --ignored)"]
 fn a_failing_device_or_standard_output_is_one_line() {
-    if !Path::new("/dev/full").exists() {
-        eprintln!("skipped: no /dev/full");
-        return;
-    }
-    let full = || std::fs::OpenOptions::new().write(true).open("/dev/full").unwrap();
+    // A private full device in the test's own folder, never the machine's /dev/full.
+    let dir = Folder::new("full-device");
+    let device = dir.path("full");
+    make_device(&device, 7);
+    let path = text(&device);
+    let full = || std::fs::OpenOptions::new().write(true).open(&device).unwrap();
+    let written = format!("cannot write {path}: No space left");
     for (args, needle) in [
-        (vec!["time", "--periods", "1", "--output", "/dev/full"], "cannot write /dev/full: No space left"),
-        (vec!["steady", "--output", "/dev/full"], "cannot write /dev/full: No space left"),
+        (vec!["time", "--periods", "1", "--output", &path], written.as_str()),
+        (vec!["steady", "--output", &path], written.as_str()),
         (vec!["time", "--periods", "1"], "cannot write to standard output: No space left"),
         (vec!["steady"], "cannot write to standard output: No space left"),
     ] {

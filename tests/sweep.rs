@@ -126,10 +126,11 @@ fn every_methods_response_is_compared_with_the_exact_sweeps() {
     let hbm = agreement("hbm");
     assert!(hbm.missed < 1e-3 && hbm.extra.unwrap() < 2e-3 * 0.62, "{hbm:?}");
     assert!(hbm.non_orbits <= 2, "{hbm:?}");
-    // Perturbation and Ritz have points no exact orbit is near, and never count them.
+    // Perturbation and Ritz have points no exact orbit is near, and never count them
+    // (perturbation's undamped phase keeps every one of its waveforms off: no extra at all).
     for name in ["perturbation", "ritz"] {
         let a = agreement(name);
-        assert!(a.non_orbits > 0 && a.extra.unwrap() < 0.05 * 0.5, "{name}: {a:?}");
+        assert!(a.non_orbits > 0 && a.extra.is_none_or(|e| e < 0.05 * 0.5), "{name}: {a:?}");
         assert!(a.missed > integration.missed, "{name}: {a:?}");
     }
 }

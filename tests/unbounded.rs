@@ -65,7 +65,7 @@ fn maps_and_sweeps_mark_unbounded_cells_and_go_on() {
     let cell = row.cells[1].steady.as_ref().unwrap();
     assert!(cell.amplitude.is_nan() && cell.period.is_none() && cell.stable.is_none());
     // The growth rate of the pumping stage stands in for the Lyapunov exponent.
-    let rate = cell.lyapunov.unwrap();
+    let rate = cell.lyapunov_exponent.unwrap();
     assert!((rate - 2.713f64.ln() / pumped(17.0).period()).abs() < 1e-3 * rate, "{rate}");
     let request = SweepRequest { from: 0.7, to: 0.9, points: 3, directions: Directions::Both };
     let swept =

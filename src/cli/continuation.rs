@@ -22,10 +22,6 @@ fn settings(options: &[String], max_points: usize) -> Result<ContinuationSetting
     Ok(s)
 }
 
-fn number(x: f64) -> String {
-    format!("{x:?}")
-}
-
 pub fn run_branch(a: &BranchArgs, control: &Control) -> Result<()> {
     let target = figure_target(&a.plot, &a.output)?;
     let preset = build_preset(&a.model)?;
@@ -65,32 +61,7 @@ pub fn run_boundary(a: &BoundaryArgs, control: &Control) -> Result<()> {
     emit_and_plot(
         || match a.format {
             Format::Json => to_json(Kind::Boundary, &found),
-            _ => {
-                let mut out = Kind::Boundary.csv_line()
-                    + &format!("curve,event,knot,{},{},amplitude,period,regime,d0,v0,time\n", found.x_key, found.y_key);
-                for (i, c) in found.curves.iter().enumerate() {
-                    for p in &c.points {
-                        out.push_str(&format!(
-                            "{i},{},{},{},{},{},{},{},{},{},{}\n",
-                            c.event.as_str(),
-                            c.knot.map_or(String::new(), number),
-                            number(p.x),
-                            number(p.y),
-                            number(p.amplitude),
-                            p.period,
-                            p.regime.as_str(),
-                            number(p.state[0]),
-                            number(p.state[1]),
-                            p.time.map_or(String::new(), number)
-                        ));
-                    }
-                }
-                for (i, c) in found.curves.iter().enumerate() {
-                    out.push_str(&format!("# curve {i}: ends {:?} and {:?}\n", c.ends[0], c.ends[1]));
-                }
-                out.push_str(&format!("# seeds: {} events on the seeding branches\n", found.seeds));
-                out
-            }
+            _ => found.to_csv(),
         },
         &a.output,
         figure,

@@ -1,8 +1,13 @@
 //! `boundary`: an event continued in two parameters. Each curve point is an orbit of the
 //! exact flow that satisfies the event's condition (closure and det(M -/+ I) = 0, or closure and
 //! a touch u(t_g) = k, u'(t_g) = 0), solved by Newton in (state, \[t_g,\] x, y) and stepped by
-//! arc length. Seeds come from branches along x at a few y and along y at a few x; each curve
-//! is followed both ways to the window's edges, a cusp, or where its event stops making sense.
+//! arc length. Seeds come from branches along x at a few y and along y at a few x, each with the
+//! branches of twice the period from its doublings (to period 8), shared by every event kind a
+//! window is asked for; a seed on a curve already traced (the same event of an orbit of the same
+//! amplitude next to the curve in the plane) adds nothing. Each curve is followed both ways to
+//! the window's edges, a cusp, or where its event stops making sense; across a kink of the
+//! period map (the orbit grazing another breakpoint on the way) the step jumps instead of
+//! giving up, and where it cannot, the end says which grazing stopped it.
 
 use super::locate::{Condition, EventSystem, Units};
 use super::orbit::relative_motion;
@@ -79,17 +84,28 @@ pub struct Boundary {
 }
 
 /// An event a seeding branch found: where a curve is started.
-struct Seed {
+#[derive(Debug, Clone)]
+pub(crate) struct Seed {
+    kind: EventKind,
     multiple: u32,
     state: State,
     x: f64,
     y: f64,
+    amplitude: f64,
     knot: Option<f64>,
     time: Option<f64>,
 }
 
+/// The events the seeding branches of a window found, every kind: found once, traced for
+/// each kind asked for.
+pub(crate) struct Seeds(Vec<Seed>);
+
 /// Branches per axis that seed the curves.
 const SEED_BRANCHES: usize = 3;
+
+/// Jumps tried across a kink before a curve ends there, each twice the last from the smallest
+/// step.
+const JUMPS: usize = 12;
 
 /// The condition of an event kind at a knot.
 fn condition(kind: EventKind, knot: Option<f64>) -> Result<Condition> {
@@ -126,7 +142,8 @@ impl Tracer<'_, '_> {
             amplitude: s.amplitude,
             period: n,
             regime: s.rattle.regime,
-            time: t,
+            // The touch recurs every n T: reported within the orbit's first period.
+            time: t.map(|t| t.rem_euclid(self.system.family.span(&model))),
         })
     }
 
@@ -165,6 +182,71 @@ impl Tracer<'_, '_> {
         None
     }
 
+    /// A point of the curve beyond a kink at v: Newton from steps along t each twice the last,
+    /// from the smallest step to the largest, with no limit on the tangent's turn (at a kink it
+    /// turns at once); the point and its tangent, turned to go on forward.
+    fn jump(&self, v: &[f64], t: &[f64]) -> Option<(Vec<f64>, Vec<f64>)> {
+        let s = self.settings;
+        let mut h = 4.0 * s.step_min;
+        for _ in 0..JUMPS {
+            if h > s.step_max {
+                break;
+            }
+            let predicted: Vec<f64> = v.iter().zip(t).map(|(a, b)| a + h * b).collect();
+            if let Ok(x) = self.system.newton(&predicted, Some((t, &predicted)), 1e-10, s.iterations) {
+                let secant: Vec<f64> = x.iter().zip(v).map(|(a, b)| a - b).collect();
+                let length = secant.iter().map(|a| a * a).sum::<f64>().sqrt();
+                // On the same curve a little further: not back, not far off.
+                let ahead = secant.iter().zip(t).map(|(a, b)| a * b).sum::<f64>() > 0.5 * length;
+                if ahead && length <= 4.0 * h {
+                    if let Ok(tn) = self.system.tangent(&x, &secant) {
+                        return Some((x, tn));
+                    }
+                }
+            }
+            h *= 2.0;
+        }
+        None
+    }
+
+    /// Why the curve cannot go on from v: a grazing of a breakpoint the orbit touches there
+    /// (the period map has a kink and the event ends at it), or the step's minimum.
+    fn stuck(&self, v: &[f64]) -> CurveEnd {
+        let (z, p, touch) = self.system.split(v);
+        let Ok((model, flow)) = self.system.family.flow(&p) else {
+            return CurveEnd::Stopped("the step fell below its minimum".into());
+        };
+        let n = self.system.family.multiple;
+        let per_period = self.settings.samples;
+        let Ok((samples, _)) = crate::periodic::sample_periods(&flow, &model, z, n, per_period, None) else {
+            return CurveEnd::Stopped("the step fell below its minimum".into());
+        };
+        let dt = model.period() / per_period as f64;
+        let scale = model.displacement_scale();
+        let own = match self.system.condition {
+            Condition::Grazing(k) => Some((k, touch)),
+            _ => None,
+        };
+        let grazes = super::orbit::extrema(&flow, &model, &samples, dt).into_iter().find_map(|e| {
+            let knot = super::knots(&model)
+                .into_iter()
+                .map(|(k, _)| k)
+                .min_by(|a, b| (e.u - a).abs().total_cmp(&(e.u - b).abs()))?;
+            // The curve's own touch is no other grazing.
+            let own_touch = own.is_some_and(|(k, t)| {
+                k == knot && t.is_some_and(|t| (t.rem_euclid(dt * samples.len() as f64) - e.time).abs() < 2.0 * dt)
+            });
+            ((e.u - knot).abs() <= 1e-6 * scale && !own_touch).then_some(knot)
+        });
+        match grazes {
+            Some(knot) => CurveEnd::Degenerate(format!(
+                "the orbit also grazes the breakpoint u = {} here: the period map has a kink and the event does not go on past it",
+                crate::error::number(knot)
+            )),
+            None => CurveEnd::Stopped("the step fell below its minimum".into()),
+        }
+    }
+
     /// Follows the curve from v along t; the points and how it ended.
     fn follow(&self, mut v: Vec<f64>, mut t: Vec<f64>, control: &Control) -> Result<(Vec<Vec<f64>>, CurveEnd)> {
         let s = self.settings;
@@ -184,10 +266,21 @@ impl Tracer<'_, '_> {
             let turn = |tn: &[f64]| t.iter().zip(tn).map(|(a, b)| a * b).sum::<f64>().clamp(-1.0, 1.0).acos();
             let Some((x, tn)) = next.filter(|(_, tn)| turn(tn) <= s.max_turn) else {
                 h *= 0.5;
-                if h < s.step_min {
-                    return Ok((out, CurveEnd::Stopped("the step fell below its minimum".into())));
+                if h >= s.step_min {
+                    continue;
                 }
-                continue;
+                // A kink of the period map (another touch of a breakpoint on the orbit): the
+                // curve goes on past it with another tangent. Jump across.
+                match self.jump(&v, &t) {
+                    Some((x, tn)) => {
+                        out.push(x.clone());
+                        v = x;
+                        t = tn;
+                        h = s.step;
+                        continue;
+                    }
+                    None => return Ok((out, self.stuck(&v))),
+                }
             };
             if !self.inside(&x) {
                 if let Some(e) = self.edge(&v, &x) {
@@ -234,49 +327,108 @@ pub fn boundary(
     settings: &ContinuationSettings,
     control: &Control,
 ) -> Result<Boundary> {
+    condition(kind, Some(0.0))?;
+    let (model, seeds) = seeds(model, x, y, initial, settings, control)?;
+    trace(&model, kind, x, y, &seeds, settings, control)
+}
+
+/// The window's model (its x and y at their ranges' starts) and the events of its seeding
+/// branches: along x at [`SEED_BRANCHES`] values of y and along y at as many of x, each with
+/// the branches of twice the period its doublings start.
+pub(crate) fn seeds(
+    model: &Model,
+    x: &Parameter,
+    y: &Parameter,
+    initial: State,
+    settings: &ContinuationSettings,
+    control: &Control,
+) -> Result<(Model, Seeds)> {
     if x.key == y.key {
         return Err(Error::Input(format!("--x and --y are both `{}`: give two different parameters", x.key)));
     }
-    condition(kind, Some(0.0))?;
     // The curves do not depend on the model's own values of x and y (see `branch`).
     let mut model = model.clone();
     model.set(&x.key, x.from)?;
     model.set(&y.key, y.from)?;
-    let model = &model;
-    crate::exact::ExactFlow::new(model)?;
-    // Seeds: the events of this kind along x at a few y, and along y at a few x.
+    crate::exact::ExactFlow::new(&model)?;
     let mut seeds: Vec<Seed> = Vec::new();
     let quiet = |_: &super::BranchRow| {};
+    let seeding = ContinuationSettings { follow_doubling: true, ..*settings };
     for (along, across) in [(x, y), (y, x)] {
         for i in 0..SEED_BRANCHES {
             let value = across.from + (across.to - across.from) * (i as f64 + 0.5) / SEED_BRANCHES as f64;
-            let base = across.model(model, value)?;
-            let Ok(found) = branch(&base, along, initial, settings, control, &quiet) else {
+            let base = across.model(&model, value)?;
+            let Ok(found) = branch(&base, along, initial, &seeding, control, &quiet) else {
                 control.check()?;
                 continue;
             };
-            for e in found.events.iter().filter(|e| e.kind == kind) {
+            for e in found.events {
                 let (px, py) = if std::ptr::eq(along, x) { (e.parameter, value) } else { (value, e.parameter) };
-                let multiple = e.orbit.point.period.unwrap_or(1);
-                seeds.push(Seed { multiple, state: e.orbit.point.state, x: px, y: py, knot: e.knot, time: e.time });
+                seeds.push(Seed {
+                    kind: e.kind,
+                    multiple: e.orbit.point.period.unwrap_or(1),
+                    state: e.orbit.point.state,
+                    x: px,
+                    y: py,
+                    amplitude: e.orbit.point.amplitude,
+                    knot: e.knot,
+                    time: e.time,
+                });
             }
         }
     }
-    let found = seeds.len();
-    let mut curves: Vec<(Vec<Vec<f64>>, Curve)> = Vec::new();
-    for Seed { multiple, state: z, x: px, y: py, knot, time } in seeds {
+    Ok((model, Seeds(seeds)))
+}
+
+/// True where a seed lies on a traced curve: the same event at the same knot and period, its
+/// (x, y) within `reach` (in units of the ranges) of a segment of the curve, and its orbit's
+/// amplitude the one the curve has there. Amplitude and place do not change with the point of
+/// the orbit a seed starts on, nor with which period of the orbit it touches in.
+fn on_curve(curve: &Curve, seed: &Seed, x: &Parameter, y: &Parameter, reach: f64, scale: f64) -> bool {
+    if curve.knot != seed.knot || curve.points.first().is_none_or(|p| p.period != seed.multiple) {
+        return false;
+    }
+    let plane = |px: f64, py: f64| ((px - x.from) / x.span(), (py - y.from) / y.span());
+    let s = plane(seed.x, seed.y);
+    let near = |a: &CurvePoint, b: &CurvePoint| {
+        let (pa, pb) = (plane(a.x, a.y), plane(b.x, b.y));
+        let (dx, dy) = (pb.0 - pa.0, pb.1 - pa.1);
+        let length = dx * dx + dy * dy;
+        let f = if length > 0.0 { (((s.0 - pa.0) * dx + (s.1 - pa.1) * dy) / length).clamp(0.0, 1.0) } else { 0.0 };
+        let gap = (s.0 - pa.0 - f * dx).hypot(s.1 - pa.1 - f * dy);
+        let amplitude = a.amplitude + f * (b.amplitude - a.amplitude);
+        gap <= reach && (amplitude - seed.amplitude).abs() <= 1e-2 * amplitude.abs() + 1e-6 * scale
+    };
+    match curve.points.as_slice() {
+        [only] => near(only, only),
+        points => points.windows(2).any(|w| near(&w[0], &w[1])),
+    }
+}
+
+/// The curves of `kind` through the seeds of that kind, each traced once.
+pub(crate) fn trace(
+    model: &Model,
+    kind: EventKind,
+    x: &Parameter,
+    y: &Parameter,
+    seeds: &Seeds,
+    settings: &ContinuationSettings,
+    control: &Control,
+) -> Result<Boundary> {
+    let ours: Vec<&Seed> = seeds.0.iter().filter(|s| s.kind == kind).collect();
+    let found = ours.len();
+    let scale = model.displacement_scale();
+    let mut curves: Vec<Curve> = Vec::new();
+    for seed in ours {
         control.check()?;
-        let family = Family::new(model, &[&x.key, &y.key], multiple);
-        let units = Units::of(&family, &[x.span(), y.span()]);
-        let system = EventSystem { family: &family, condition: condition(kind, knot)?, units };
-        let tracer = Tracer { system, x, y, settings };
-        let v0 = tracer.system.join(z, &[px, py], time);
-        // A seed on a curve already traced adds nothing.
-        let near =
-            |w: &[f64]| w.iter().zip(&v0).map(|(a, b)| (a - b) * (a - b)).sum::<f64>().sqrt() < 2.0 * settings.step_max;
-        if curves.iter().any(|(vs, c)| c.knot == knot && vs.iter().any(|w| near(w))) {
+        if curves.iter().any(|c| on_curve(c, seed, x, y, 2.0 * settings.step_max, scale)) {
             continue;
         }
+        let family = Family::new(model, &[&x.key, &y.key], seed.multiple);
+        let units = Units::of(&family, &[x.span(), y.span()]);
+        let system = EventSystem { family: &family, condition: condition(kind, seed.knot)?, units };
+        let tracer = Tracer { system, x, y, settings };
+        let v0 = tracer.system.join(seed.state, &[seed.x, seed.y], seed.time);
         let mut guess = vec![0.0; v0.len()];
         guess[2] = 1.0;
         let Ok(t0) = tracer.system.tangent(&v0, &guess) else { continue };
@@ -290,20 +442,15 @@ pub fn boundary(
         let mut all: Vec<Vec<f64>> = backward.into_iter().rev().collect();
         all.extend(forward.into_iter().skip(1));
         let points = all.iter().map(|v| tracer.point(v)).collect::<Result<Vec<_>>>()?;
-        curves.push((all, Curve { event: kind, knot, points, ends: [end_b, end_f] }));
+        curves.push(Curve { event: kind, knot: seed.knot, points, ends: [end_b, end_f] });
     }
-    Ok(Boundary {
-        event: kind,
-        x_key: x.key.clone(),
-        y_key: y.key.clone(),
-        curves: curves.into_iter().map(|(_, c)| c).collect(),
-        seeds: found,
-    })
+    Ok(Boundary { event: kind, x_key: x.key.clone(), y_key: y.key.clone(), curves, seeds: found })
 }
 
 /// The rattle thresholds of a window: the curves of every grazing (drive side, back side, and
-/// each further stage's breakpoint where the model has stages) and of the folds. A kind whose
-/// continuation fails is left out with why, in `skipped`.
+/// each further stage's breakpoint where the model has stages), of the folds and of the period
+/// doublings, all from one set of seeding branches. A kind whose continuation fails is left out
+/// with why, in `skipped`.
 pub fn thresholds(
     model: &Model,
     x: &Parameter,
@@ -312,14 +459,15 @@ pub fn thresholds(
     settings: &ContinuationSettings,
     control: &Control,
 ) -> Result<Thresholds> {
-    let mut kinds = vec![EventKind::GrazingDrive, EventKind::GrazingBack, EventKind::Fold];
+    let mut kinds = vec![EventKind::GrazingDrive, EventKind::GrazingBack, EventKind::Fold, EventKind::PeriodDoubling];
     if !model.stages.is_empty() {
         kinds.push(EventKind::StageBoundary);
     }
+    let (model, seeds) = seeds(model, x, y, initial, settings, control)?;
     let mut out = Thresholds { boundaries: Vec::new(), skipped: Vec::new() };
     for kind in kinds {
         control.check()?;
-        match boundary(model, kind, x, y, initial, settings, control) {
+        match trace(&model, kind, x, y, &seeds, settings, control) {
             Ok(b) => out.boundaries.push(b),
             Err(Error::Cancelled) => return Err(Error::Cancelled),
             Err(e) => out.skipped.push(format!("{}: {e}", kind.as_str())),

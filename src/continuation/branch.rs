@@ -244,8 +244,13 @@ impl Follower<'_, '_> {
         let (mut row, _) = measure(self.family, self.parameter, &[p], z, &m, self.settings.samples).ok()?;
         row.branch = self.index;
         let (kind, knot) = match condition {
-            Condition::Fold => (EventKind::Fold, None),
-            Condition::Doubling => (EventKind::PeriodDoubling, None),
+            Condition::Fold | Condition::Doubling => {
+                // A multiplier on the unit circle: the orbit is neither stable nor unstable
+                // (its rounding would say one or the other).
+                (row.point.stability, row.point.stable) = (None, None);
+                let kind = if condition == Condition::Fold { EventKind::Fold } else { EventKind::PeriodDoubling };
+                (kind, None)
+            }
             Condition::Grazing(k) => {
                 (self.knots.iter().find(|(v, _)| *v == k).map_or(EventKind::StageBoundary, |(_, kind)| *kind), Some(k))
             }
@@ -559,7 +564,7 @@ pub fn branch(
         }
         ends.push(format!("period-{multiple} branch: {why}"));
         followed += 1;
-        if settings.follow_doubling && multiple < MAX_DOUBLED_FROM {
+        if settings.follow_doubling && multiple <= MAX_DOUBLED_FROM {
             for pd in doublings {
                 // Each doubling once, whichever copy of the orbit it was found on.
                 if seeded.iter().any(|e| same_event(e, &pd, parameter.span())) {
@@ -599,8 +604,8 @@ pub fn branch(
 /// Branches followed at most (the first, the far end's, and those of twice the period).
 const MAX_BRANCHES: usize = 16;
 
-/// Doublings are followed from branches of shorter periods than this: a cascade toward chaos
-/// would go on for ever, its periods doubling.
+/// Doublings are followed from branches of this period at most, so the longest branch followed
+/// has twice it (period 8): a cascade toward chaos would go on for ever, its periods doubling.
 const MAX_DOUBLED_FROM: u32 = 4;
 
 /// How an end says the branch went back to where it began.

@@ -150,8 +150,8 @@ impl ExactFlow {
     /// The gap to a boundary (positive inside) and its first two rates, in closed form.
     fn gap_exact(&self, segment: &Segment, boundary: Boundary, tau: f64) -> (f64, f64, f64) {
         let t = segment.start + tau;
-        let z = segment.state(tau);
-        let acc = segment.dynamics.acceleration(t, z);
+        let [d, v, acc] = segment.motion(tau);
+        let z = [d, v];
         let [e, de, dde] = wave_sum(&self.waves, t);
         let s = boundary.side;
         (s * (boundary.knot - (z[0] - e)) + boundary.shift, -s * (z[1] - de), -s * (acc - dde))
@@ -228,7 +228,7 @@ impl ExactFlow {
                 // A dip below the knot within the rounding of u is no crossing.
                 let noise = rounding(b.knot, wave_reach);
                 let root = if q_right < -noise {
-                    Some(self.bracketed_exit(segment, *b, left, q_left, right))
+                    Some(self.bracketed_exit(segment, *b, left, q_left, right, q_right))
                 } else if dq_left < 0.0 && dq_right > 0.0 {
                     // A minimum of the gap inside: a grazing touch crosses if it dips below zero.
                     let turn = refine_root(
@@ -239,9 +239,10 @@ impl ExactFlow {
                         left,
                         dq_left,
                         right,
+                        secant(left, dq_left, right, dq_right),
                     );
                     let q_turn = self.gap_exact(segment, *b, turn).0;
-                    (q_turn < -noise).then(|| self.bracketed_exit(segment, *b, left, q_left, turn))
+                    (q_turn < -noise).then(|| self.bracketed_exit(segment, *b, left, q_left, turn, q_turn))
                 } else {
                     None
                 };
@@ -262,8 +263,16 @@ impl ExactFlow {
         }
     }
 
-    /// The crossing inside [left, right] where q(left) >= 0 > q(right).
-    fn bracketed_exit(&self, segment: &Segment, boundary: Boundary, mut left: f64, mut q_left: f64, right: f64) -> f64 {
+    /// The crossing inside [left, right] where q(left) >= 0 > q(right) = `q_right`.
+    fn bracketed_exit(
+        &self,
+        segment: &Segment,
+        boundary: Boundary,
+        mut left: f64,
+        mut q_left: f64,
+        right: f64,
+        q_right: f64,
+    ) -> f64 {
         if q_left <= 0.0 {
             // Starting on the boundary: move the left end inside, off the root at the start.
             let mut probe = right;
@@ -288,6 +297,7 @@ impl ExactFlow {
             left,
             q_left,
             right,
+            secant(left, q_left, right, q_right),
         )
     }
 
@@ -394,17 +404,27 @@ impl Flow for ExactFlow {
     }
 }
 
-/// Safeguarded Newton on a bracket [a, b] where f changes sign; f returns (f, f').
-/// Converges to machine precision; returns the end of the final bracket on b's side of the
-/// root, so the state there has crossed. Where Newton does not halve the bracket every two
-/// steps it bisects: near the root f has a floor of rounding (|f| ~ 1e-15 of one sign over a
-/// few ulps), on which Newton creeps an ulp a step and never crossed (z = 40 with e(t): a
-/// crossing 0.007 early, d jumping by 0.02).
-fn refine_root(f: impl Fn(f64) -> (f64, f64), mut a: f64, mut fa: f64, mut b: f64) -> f64 {
-    let mut x = 0.5 * (a + b);
-    let mut widths = [(b - a).abs(); 2];
+/// The root of the line through (a, fa) and (b, fb).
+fn secant(a: f64, fa: f64, b: f64, fb: f64) -> f64 {
+    a + fa * (b - a) / (fa - fb)
+}
+
+/// Safeguarded Newton on a bracket [a, b] where f changes sign; f returns (f, f'). Converges to
+/// machine precision; returns the point Newton converged to, or the end of the final bracket
+/// on b's side of the root, starting from `guess` (the midpoint where it is not inside). A
+/// Newton step that would leave the bracket, or that does not at least halve f as a
+/// converging one does, is a bisection instead (Numerical Recipes' rtsafe):
+/// near the root f has a floor of rounding (|f| ~ 1e-15 of one sign over a few ulps), on which
+/// plain Newton creeps an ulp a step and never crosses (z = 40 with e(t): a crossing 0.007
+/// early, d jumping by 0.02).
+fn refine_root(f: impl Fn(f64) -> (f64, f64), mut a: f64, mut fa: f64, mut b: f64, guess: f64) -> f64 {
+    // Newton from the secant's root of the bracket's ends: where the step was short (it
+    // mostly is) that is within a few per cent of the root, two evaluations from it.
+    let (lo, hi) = if a < b { (a, b) } else { (b, a) };
+    let mut x = if guess > lo && guess < hi { guess } else { 0.5 * (a + b) };
+    let (mut step, mut last_step) = ((b - a).abs(), (b - a).abs());
+    let (mut fx, mut dfx) = f(x);
     for _ in 0..200 {
-        let (fx, dfx) = f(x);
         if fx == 0.0 {
             return x;
         }
@@ -418,12 +438,22 @@ fn refine_root(f: impl Fn(f64) -> (f64, f64), mut a: f64, mut fa: f64, mut b: f6
         if width <= 4.0 * f64::EPSILON * a.abs().max(b.abs()) + 1e-300 {
             return b;
         }
-        let slow = width > 0.5 * widths[0];
-        widths = [widths[1], width];
         let newton = x - fx / dfx;
         let (lo, hi) = if a < b { (a, b) } else { (b, a) };
-        let usable = newton.is_finite() && newton > lo && newton < hi && (newton - x).abs() < 0.5 * (hi - lo);
-        x = if usable && !slow { newton } else { 0.5 * (a + b) };
+        let inside = newton.is_finite() && newton > lo && newton < hi;
+        if !inside || (2.0 * fx).abs() > (last_step * dfx).abs() {
+            last_step = step;
+            step = 0.5 * width;
+            x = 0.5 * (a + b);
+        } else {
+            last_step = step;
+            step = (newton - x).abs();
+            x = newton;
+            if step <= 4.0 * f64::EPSILON * x.abs() + 1e-300 {
+                return x;
+            }
+        }
+        (fx, dfx) = f(x);
     }
     b
 }

@@ -21,6 +21,10 @@ use crate::model::{CosineTerm, Model, State};
 /// extrema of the gap, so a grazing touch shows as a sign change of its rate.
 pub const STEPS_PER_PERIOD: f64 = 16.0;
 
+/// Below this |mu| tau the forced displacement is taken by its Taylor series; above, the
+/// closed forms lose at most eps / SERIES_REACH^2 of it (1 - Phi_11 is about (|mu| tau)^2 / 2).
+const SERIES_REACH: f64 = 0.05;
+
 /// Steps a stepper takes before it re-seeds from the closed form (bounds round-off growth).
 const RESEED: u32 = 64;
 
@@ -118,7 +122,7 @@ impl StageDynamics {
         let constant_force = model.mean_force - k_over_i * offset;
         let damping = model.damping_per_inertia();
         let mut forcing: Vec<(f64, f64, f64)> = model
-            .harmonics
+            .excitation()
             .iter()
             .filter(|h| h.amplitude != 0.0)
             .map(|h| (h.order as f64 * model.omega, h.amplitude, h.phase))
@@ -186,12 +190,20 @@ impl StageDynamics {
     /// The particular solution of the harmonics (d_p, d_p') at absolute time t, tau after the
     /// piece began.
     pub fn particular(&self, t: f64, tau: f64) -> State {
+        self.particular_and_force(t, tau).0
+    }
+
+    /// The particular solution at t and the force f_s + sum A_j sin(W_j t + phi_j) there,
+    /// from one sin and cos per drive.
+    fn particular_and_force(&self, t: f64, tau: f64) -> (State, f64) {
         let mut z = [0.0, 0.0];
+        let mut force = self.constant_force;
         for drive in &self.drives {
             let (sin, cos) = (drive.frequency * t + drive.phase).sin_cos();
             add_drive(drive, sin, cos, tau, &mut z);
+            force += drive.amplitude * sin;
         }
-        z
+        (z, force)
     }
 
     /// d'' in this piece at absolute time t.
@@ -241,10 +253,10 @@ impl StageDynamics {
     /// Phi_11(tau) given.
     fn forced_position(&self, tau: f64, phi_11: f64) -> f64 {
         let reach = self.rate * tau;
-        if reach <= 1.0 {
+        if reach <= SERIES_REACH {
             // Taylor series of y'' + c y' + k y = 1, y(0) = y'(0) = 0, in b_n = a_n tau^n:
             // b_{n+2} = (-c tau (n + 1) b_{n+1} - k tau^2 b_n) / ((n + 2)(n + 1)). Every term is
-            // at most reach^n / n! of the first, so 24 terms reach the rounding.
+            // at most reach^n / n! of the first: a dozen terms reach the rounding.
             let (ct, kt) = (self.damping * tau, self.stiffness * tau * tau);
             let (mut previous, mut current) = (0.0, 0.5 * tau * tau);
             let mut sum = current;
@@ -348,27 +360,42 @@ pub struct Segment<'a> {
     pub start: f64,
     /// The start state less the harmonics' particular part.
     homogeneous: State,
+    /// The particular part's displacement at the start.
+    particular: f64,
+    /// The state it began in: returned as it was at tau = 0, not rebuilt from its parts.
+    initial: State,
 }
 
 impl<'a> Segment<'a> {
     /// The segment of `dynamics` that begins at time `start` in `state`.
     pub fn new(dynamics: &'a StageDynamics, start: f64, state: State) -> Self {
         let p = dynamics.particular(start, 0.0);
-        Segment { dynamics, start, homogeneous: [state[0] - p[0], state[1] - p[1]] }
+        Segment { dynamics, start, homogeneous: [state[0] - p[0], state[1] - p[1]], particular: p[0], initial: state }
     }
 
     /// The state tau after the segment began.
     pub fn state(&self, tau: f64) -> State {
-        let p = self.dynamics.particular(self.start + tau, tau);
-        let (phi, forced) = self.dynamics.flow(tau);
-        let h = affine(&phi, forced, self.dynamics.constant_force, self.homogeneous);
-        [p[0] + h[0], p[1] + h[1]]
+        let [d, v, _] = self.motion(tau);
+        [d, v]
+    }
+
+    /// (d, d', d'') tau after the segment began.
+    pub fn motion(&self, tau: f64) -> [f64; 3] {
+        let dynamics = self.dynamics;
+        let (p, force) = dynamics.particular_and_force(self.start + tau, tau);
+        let (d, v) = if tau == 0.0 {
+            (self.initial[0], self.initial[1])
+        } else {
+            let (phi, forced) = dynamics.flow(tau);
+            let h = affine(&phi, forced, dynamics.constant_force, self.homogeneous);
+            (p[0] + h[0], p[1] + h[1])
+        };
+        [d, v, force - dynamics.damping * v - dynamics.stiffness * d]
     }
 
     /// How finely d is resolved near the start: the rounding of the particular and
     /// homogeneous parts it is the sum of, and of e (`wave`) it is compared with.
     pub fn rounding(&self, wave: f64) -> f64 {
-        let p = self.dynamics.particular(self.start, 0.0);
         let drives: f64 = self
             .dynamics
             .drives
@@ -378,7 +405,7 @@ impl<'a> Segment<'a> {
                 Response::Secular { .. } => 0.0,
             })
             .sum();
-        32.0 * f64::EPSILON * (p[0].abs() + self.homogeneous[0].abs() + drives + wave.abs())
+        32.0 * f64::EPSILON * (self.particular.abs() + self.homogeneous[0].abs() + drives + wave.abs())
     }
 
     /// What bounds d and d' for the whole segment.
@@ -602,7 +629,7 @@ mod tests {
     }
 
     /// G(tau) = (int_0^tau Phi_12, Phi_12) against a fine Simpson rule of Phi_12 in every case
-    /// and on both sides of each switch between its forms (the series below |mu| tau = 1, the
+    /// and on both sides of each switch between its forms (the series below |mu| tau = 0.05, the
     /// separated roots, 1 - Phi_11 over k), relative to its own size.
     #[test]
     fn the_forced_column_is_the_integral_of_the_propagator_in_every_case() {
@@ -624,7 +651,7 @@ mod tests {
             let model = Model { damping, ..Model::default() };
             let dynamics = piece(&model, slope, 0.0);
             let rate = dynamics.rate.max(1e-3);
-            for reach in [0.01, 0.5, 0.999, 1.001, 3.0, 20.0] {
+            for reach in [0.01, 0.049, 0.051, 0.5, 1.0, 3.0, 20.0] {
                 let tau = reach / rate;
                 let (phi, forced) = dynamics.flow(tau);
                 assert_eq!(forced[1], phi[0][1]);

@@ -41,6 +41,9 @@ pub struct Balance {
     shift_at: Vec<f64>,
     /// Forcing coefficients per unknown (mean, then cos/sin of k W).
     forcing: DVector<f64>,
+    /// The coefficients of e(t) at each harmonic where the damping acts on u = d - e (the
+    /// damper then sees x - e: its drive C e' grows with w, so it stays in the residual).
+    damped_shift: Option<DVector<f64>>,
     inverse: Arc<dyn ComplexToReal<f64>>,
     forward: Arc<dyn RealToComplex<f64>>,
     spectrum: Vec<Complex<f64>>,
@@ -95,9 +98,22 @@ impl Balance {
                 forcing[cos_index(k) + 1] += h.amplitude * h.phase.cos();
             }
         }
+        let damped_shift = (model.damping_on == crate::model::DampingOn::Transmission).then(|| {
+            let mut e = DVector::zeros(n);
+            for term in &model.transmission_error {
+                // e_n cos(k W t + psi) = e_n cos(psi) cos(k W t) - e_n sin(psi) sin(k W t)
+                let k = (term.order * model.mesh_order) as usize * nu as usize;
+                if k <= harmonics {
+                    e[cos_index(k)] += term.amplitude * term.phase.cos();
+                    e[cos_index(k) + 1] -= term.amplitude * term.phase.sin();
+                }
+            }
+            e
+        });
         Ok(Balance {
             harmonics,
             nu,
+            damped_shift,
             samples,
             damping: model.damping_per_inertia(),
             stiffness: model.stiffness_per_inertia(),
@@ -197,8 +213,9 @@ impl Balance {
         for k in 1..=h {
             let kw = k as f64 * base;
             let (a, b) = (x[cos_index(k)], x[cos_index(k) + 1]);
-            r[cos_index(k)] = -kw * kw * a + self.damping * kw * b + fc[k] - self.forcing[cos_index(k)];
-            r[cos_index(k) + 1] = -kw * kw * b - self.damping * kw * a + fs[k] - self.forcing[cos_index(k) + 1];
+            let (da, db) = self.damped(k, a, b);
+            r[cos_index(k)] = -kw * kw * a + self.damping * kw * db + fc[k] - self.forcing[cos_index(k)];
+            r[cos_index(k) + 1] = -kw * kw * b - self.damping * kw * da + fs[k] - self.forcing[cos_index(k) + 1];
         }
         if !jacobian {
             return (r, None);
@@ -240,10 +257,20 @@ impl Balance {
         for k in 1..=h {
             let kk = k as f64 / self.nu as f64;
             let (a, b) = (x[cos_index(k)], x[cos_index(k) + 1]);
-            dw[cos_index(k)] = -2.0 * kk * kk * omega * a + self.damping * kk * b;
-            dw[cos_index(k) + 1] = -2.0 * kk * kk * omega * b - self.damping * kk * a;
+            let (da, db) = self.damped(k, a, b);
+            dw[cos_index(k)] = -2.0 * kk * kk * omega * a + self.damping * kk * db;
+            dw[cos_index(k) + 1] = -2.0 * kk * kk * omega * b - self.damping * kk * da;
         }
         (r, Some((jac, dw)))
+    }
+
+    /// The cosine and sine coefficients at harmonic k the damper acts on: those of d, or of
+    /// u = d - e where the damping acts on u.
+    fn damped(&self, k: usize, a: f64, b: f64) -> (f64, f64) {
+        match &self.damped_shift {
+            Some(e) => (a - e[cos_index(k)], b - e[cos_index(k) + 1]),
+            None => (a, b),
+        }
     }
 
     /// The unknowns as a series in time (base w / nu).

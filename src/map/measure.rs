@@ -130,7 +130,7 @@ impl Measure {
             Measure::Period => p.period? as f64,
             Measure::Stable => f64::from(u8::from(p.stable?)),
             Measure::Stability => stability_code(p.stability?),
-            Measure::Lyapunov => p.lyapunov?,
+            Measure::Lyapunov => p.lyapunov_exponent?,
             Measure::ImpactsDrive => r.impacts_drive,
             Measure::ImpactsBack => r.impacts_back,
             Measure::ClearanceFraction => r.clearance_fraction,

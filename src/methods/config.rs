@@ -72,6 +72,8 @@ pub struct SearchConfig {
     pub lyapunov_periods: usize,
     /// Periods of the 0-1 test for chaos (0: off).
     pub chaos_test: usize,
+    /// Times `max_periods` motion with no period may run in all where a stable orbit was found.
+    pub transient_budget: usize,
 }
 
 impl SearchConfig {
@@ -83,6 +85,7 @@ impl SearchConfig {
             ("lyapunov", choice(self.lyapunov)),
             ("lyapunov_periods", Value::Int(self.lyapunov_periods as i64)),
             ("chaos_test", Value::Int(self.chaos_test as i64)),
+            ("transient_budget", Value::Int(self.transient_budget as i64)),
         ]
     }
 
@@ -95,6 +98,7 @@ impl SearchConfig {
             lyapunov: s.choice("lyapunov")?,
             lyapunov_periods: s.count("lyapunov_periods")?,
             chaos_test: s.count("chaos_test")?,
+            transient_budget: s.count("transient_budget")?,
         })
     }
 }

@@ -106,6 +106,12 @@ pub fn search_specs() -> Vec<Spec> {
             Kind::Int { min: 0, max: 1_000_000 },
             Value::Int(0),
         ),
+        spec(
+            "transient_budget",
+            "how many times max_periods motion with no period may run in all, its budget doubling, where a stable orbit was found beside it (a long transient onto it); at most 4 times where none was",
+            Kind::Int { min: 1, max: 1024 },
+            Value::Int(32),
+        ),
     ]
 }
 
@@ -119,6 +125,7 @@ pub fn search_settings(settings: &Settings) -> Result<SearchSettings> {
         lyapunov: c.lyapunov,
         lyapunov_periods: c.lyapunov_periods,
         chaos_test: c.chaos_test,
+        transient_budget: c.transient_budget,
         ..SearchSettings::default()
     })
 }

@@ -1,7 +1,7 @@
 //! The model as presets write it: `half_backlash` or the two clearances, the rectangular
 //! mesh stiffness as two numbers, and tables of stages and harmonics.
 
-use super::{ContactStage, CosineTerm, Harmonic, MeshStiffness, Model};
+use super::{ContactStage, CosineTerm, DampingOn, Harmonic, MeshStiffness, Model};
 use serde::{Deserialize, Serialize};
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -33,6 +33,12 @@ pub struct ModelFile {
     mesh_harmonics: Vec<CosineTerm>,
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     te_harmonics: Vec<CosineTerm>,
+    #[serde(default, skip_serializing_if = "is_default")]
+    damping_on: DampingOn,
+}
+
+fn is_default(x: &DampingOn) -> bool {
+    *x == DampingOn::default()
 }
 
 fn one() -> u32 {
@@ -83,6 +89,7 @@ impl TryFrom<ModelFile> for Model {
             mesh_order: f.mesh_order,
             mesh,
             transmission_error: f.te_harmonics,
+            damping_on: f.damping_on,
         })
     }
 }
@@ -114,6 +121,7 @@ impl From<Model> for ModelFile {
             stages: m.stages,
             mesh_harmonics,
             te_harmonics: m.transmission_error,
+            damping_on: m.damping_on,
         }
     }
 }

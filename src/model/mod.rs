@@ -60,6 +60,20 @@ pub struct ContactStage {
     pub stiffness: f64,
 }
 
+/// Which coordinate the viscous mesh damping acts on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+pub enum DampingOn {
+    /// d' (the paper's eq. 10): C d'.
+    #[default]
+    #[serde(rename = "d")]
+    Displacement,
+    /// u' = d' - e'(t), the dynamic transmission error's rate (Kahraman & Singh, JSV 142,
+    /// 1990, write their equation in u): C (d' - e'), so the transmission error also drives
+    /// through the damper, C e'(t).
+    #[serde(rename = "u")]
+    Transmission,
+}
+
 /// The parameters of the single-DOF relative-displacement equation.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(try_from = "file::ModelFile", into = "file::ModelFile")]
@@ -90,6 +104,8 @@ pub struct Model {
     pub mesh: MeshStiffness,
     /// e(t) = sum_n e_n cos(n z w t + psi_n), in the units of d.
     pub transmission_error: Vec<CosineTerm>,
+    /// The coordinate the damping C acts on: d (default) or u = d - e(t).
+    pub damping_on: DampingOn,
 }
 
 /// The state (d, d') of the relative coordinate.
@@ -112,6 +128,7 @@ impl Default for Model {
             mesh_order: 1,
             mesh: MeshStiffness::Constant,
             transmission_error: Vec::new(),
+            damping_on: DampingOn::Displacement,
         }
     }
 }
@@ -340,14 +357,30 @@ impl Model {
         self.restoring_function().slope(u)
     }
 
-    /// The excitation F(t) = Fm + sum_j Fp_j sin(j w t + phi_j).
+    /// The excitation F(t) = Fm + sum_j Fp_j sin(j w t + phi_j), with (C/I) e'(t) where the
+    /// damping acts on u ([`Model::excitation`]).
     pub fn force(&self, t: f64) -> f64 {
         self.mean_force
             + self
-                .harmonics
+                .excitation()
                 .iter()
                 .map(|h| h.amplitude * (h.order as f64 * self.omega * t + h.phase).sin())
                 .sum::<f64>()
+    }
+
+    /// Every sinusoidal force term as a harmonic of w: the excitation's harmonics and, where
+    /// the damping acts on u = d - e, the transmission error's drive through the damper,
+    /// (C/I) e'(t) = sum_n -(C/I) e_n n z w sin(n z w t + psi_n). Every method's forcing.
+    pub fn excitation(&self) -> Vec<Harmonic> {
+        let mut out = self.harmonics.clone();
+        if self.damping_on == DampingOn::Transmission && self.damping != 0.0 {
+            let c = self.damping_per_inertia();
+            out.extend(self.transmission_error.iter().filter(|e| e.amplitude != 0.0).map(|e| {
+                let order = e.order * self.mesh_order;
+                Harmonic { order, amplitude: -c * e.amplitude * order as f64 * self.omega, phase: e.phase }
+            }));
+        }
+        out
     }
 
     /// The mesh stiffness k(t) relative to K.

@@ -139,20 +139,17 @@ fn nearest_from(s: &SteadyState, period: u32, monodromy: &crate::linalg::Mat2, u
 
 /// The distance of an answer from an orbit, relative to the orbit's amplitude (with the
 /// displacement scale times 1e-6 as its floor, for an orbit that stands still): amplitude,
-/// mean, and the largest pointwise difference of `waveform` from the orbit's `samples` (evenly
-/// spaced from t = 0 over `span`).
+/// mean, and the largest pointwise difference of the answer's displacement `answer_at` (sample
+/// index to d) from the orbit's `samples`.
 fn distance(
     model: &Model,
     answer: &Answer,
     orbit: &NearestOrbit,
-    waveform: &Series,
+    answer_at: impl Fn(usize) -> f64,
     samples: &[State],
-    span: f64,
 ) -> Distance {
     let unit = orbit.amplitude.abs().max(1e-6 * model.displacement_scale());
-    let dt = span / samples.len() as f64;
-    let worst =
-        samples.iter().enumerate().map(|(i, z)| (waveform.eval(i as f64 * dt)[0] - z[0]).abs()).fold(0.0, f64::max);
+    let worst = samples.iter().enumerate().map(|(i, z)| (answer_at(i) - z[0]).abs()).fold(0.0, f64::max);
     Distance {
         amplitude: (answer.amplitude - orbit.amplitude).abs() / unit,
         mean: (answer.mean - orbit.mean).abs() / unit,
@@ -200,20 +197,26 @@ pub fn check(model: &Model, answer: &Answer, settings: &CheckSettings, control: 
             None,
         ));
     };
-    let Some(waveform) = answer.waveform else {
-        return Ok(none("the answer has no waveform to hold against the exact orbit".into(), None, None));
-    };
     let (p, monodromy) = minimal_period(flow.as_ref(), period, fixed.state, n, fixed.monodromy, 1e-8, scales)?;
     // The extrema are located exactly between samples; the mean and the line at w of an
     // orbit whose force is continuous converge as N^-4 in the samples, so 128 a period give
     // them to about 1e-8 of the amplitude, far inside any tolerance of the verdict. The
     // waveform is compared over the answer's own n periods at the same samples.
-    let per_period = check_samples(model, Some(waveform));
+    let per_period = check_samples(model, answer.waveform);
     let (samples, _) = sample_periods(flow.as_ref(), model, fixed.state, n, per_period, None)?;
     let own = &samples[..p as usize * per_period];
     let measured = measure_run(flow.as_ref(), model, flow_name, fixed.state, p, own);
     let orbit = nearest_from(&measured, p, &monodromy, model.damping == 0.0);
-    let d = distance(model, answer, &orbit, waveform, &samples, period * n as f64);
+    let dt = period * n as f64 / samples.len() as f64;
+    let d = match answer.waveform {
+        Some(waveform) => distance(model, answer, &orbit, |i| waveform.eval(i as f64 * dt)[0], &samples),
+        // An answer that is a state (a time-domain method's): its waveform is the motion the
+        // exact flow makes from it over its n periods.
+        None => {
+            let (from_answer, _) = sample_periods(flow.as_ref(), model, answer.state, n, per_period, None)?;
+            distance(model, answer, &orbit, |i| from_answer[i][0], &samples)
+        }
+    };
     let tolerance = settings.tolerance;
     if d.largest() > tolerance {
         let part = if d.waveform >= d.amplitude.max(d.mean) {
@@ -332,11 +335,11 @@ pub fn check_point(model: &Model, point: &mut SweepPoint, settings: &CheckSettin
     point.waveform = None;
     point.stable = None;
     point.stability = None;
-    point.lyapunov = None;
+    point.lyapunov_exponent = None;
     if let (Verdict::Orbit, Some(orbit)) = (result.verdict, &result.nearest) {
         point.stability = Some(orbit.stability);
         point.stable = orbit.stability.as_stable();
-        point.lyapunov = Some(orbit_exponent(&here, orbit));
+        point.lyapunov_exponent = Some(orbit_exponent(&here, orbit));
     }
     point.exact_check = Some(result);
     Ok(())

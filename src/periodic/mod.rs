@@ -65,11 +65,16 @@ pub struct NewtonSettings {
     pub iterations: usize,
     /// The largest step, relative to 1 + |z|: the period map is only piecewise smooth.
     pub step_limit: f64,
+    /// Only a stable orbit is wanted, and only one Newton nears quickly (a search from many
+    /// starts): it stops once the residual is below 1e-3 of 1 + |z| (near enough that the
+    /// monodromy is the orbit's) with a multiplier outside the unit circle by more than 1e-3,
+    /// or where three iterations have not halved the residual.
+    pub stable_only: bool,
 }
 
 impl Default for NewtonSettings {
     fn default() -> Self {
-        NewtonSettings { tolerance: 1e-11, iterations: 25, step_limit: 0.5 }
+        NewtonSettings { tolerance: 1e-11, iterations: 25, step_limit: 0.5, stable_only: false }
     }
 }
 
@@ -109,6 +114,12 @@ pub fn newton(flow: &dyn Flow, span: f64, mut z: State, scales: Scales, settings
         }
         if iteration == settings.iterations {
             break;
+        }
+        if settings.stable_only {
+            let unstable = norm <= 1e-3 * scale && crate::linalg::spectral_radius(&m) > 1.0 + 1e-3;
+            if unstable || (iteration == 3 && norm > 0.5 * first_residual) {
+                break;
+            }
         }
         // (M - I) dz = -r
         let a = [[m[0][0] - 1.0, m[0][1]], [m[1][0], m[1][1] - 1.0]];

@@ -1,6 +1,6 @@
 //! Stored results for tests: what the lanes sent for a scenario's jobs, as JSON under
 //! `src/tui/fixtures/`, replayed into an App (under the keys of its own jobs) so that
-//! snapshots run no solver. `cargo test --release write_fixtures -- --ignored` writes them
+//! snapshots run no solver. `cargo test --profile ci write_fixtures -- --ignored` writes them
 //! again.
 
 mod mirror;

@@ -51,12 +51,13 @@ impl Grid {
             period,
         };
         // F is a series in w: one inverse FFT, unless an order would alias.
+        let excitation = model.excitation();
         let series = Series {
             base: model.omega,
             mean: model.mean_force,
-            orders: model.harmonics.iter().map(|h| h.order).collect(),
-            sine: model.harmonics.iter().map(|h| h.amplitude * h.phase.cos()).collect(),
-            cosine: model.harmonics.iter().map(|h| h.amplitude * h.phase.sin()).collect(),
+            orders: excitation.iter().map(|h| h.order).collect(),
+            sine: excitation.iter().map(|h| h.amplitude * h.phase.cos()).collect(),
+            cosine: excitation.iter().map(|h| h.amplitude * h.phase.sin()).collect(),
         };
         let forcing = series.sample_values(n).unwrap_or_else(|| (0..n).map(|i| model.force(grid.time(i))).collect());
         grid.forcing = forcing;

@@ -220,7 +220,7 @@ impl Ritz {
         p[0] = mean;
         // The excitation harmonics, and the transmission error as the force k e(t) it makes in
         // contact (cos(x) = sin(x + pi/2)), each as (order, amplitude, phase) of a sine.
-        let forcing = model.harmonics.iter().map(|h| (h.order, h.amplitude, h.phase)).chain(
+        let forcing = model.excitation().into_iter().map(|h| (h.order, h.amplitude, h.phase)).chain(
             model
                 .transmission_error
                 .iter()

@@ -165,15 +165,24 @@ pub fn aperiodic_window(s: &backlash::SteadyState) -> Option<u32> {
 }
 
 fn steady_groups(app: &App, s: &backlash::SteadyState) -> Vec<Vec<Item>> {
-    let none = s.exact_check.as_ref().is_some_and(|c| c.verdict == Verdict::None);
+    let verdict = s.exact_check.as_ref().map(|c| c.verdict);
+    let none = verdict == Some(Verdict::None);
+    let transient = s.stable_orbit.map(|o| format!("transient? stable period-{} orbit found", o.period));
+    let long = format!("contracting, period > {}", backlash::methods::shooting::LONG_MULTIPLE);
     let stability = match s.stability {
         None if none => "no exact orbit near",
         Some(Stability::Stable) => "stable",
         Some(Stability::Neutral) => "neutral",
         Some(Stability::Unstable) => "unstable",
-        None if s.period.is_none() && s.lyapunov_exponent.is_some_and(|l| l > 0.0) => "chaotic (λ > 0)",
-        None if s.period.is_none() => "no period found",
-        None => "stability not known",
+        // Each word of motion with no period only where its verdict backs it.
+        None => match verdict {
+            Some(Verdict::Chaotic) => "chaotic (λ > 0)",
+            Some(Verdict::QuasiPeriodic) => "quasi-periodic (λ ≈ 0)",
+            Some(Verdict::LongPeriod) => long.as_str(),
+            _ if transient.is_some() => transient.as_deref().unwrap_or_default(),
+            _ if s.period.is_none() => "no period found (undecided)",
+            _ => "stability not known",
+        },
     };
     let period = s.period.map_or("none".to_string(), |p| p.to_string());
     // A frequency-domain method's stability is the exact orbit's its check found, and the

@@ -173,11 +173,11 @@ fn the_branch_exports_with_the_command_that_makes_it() {
         .find(|p| p.to_string_lossy().ends_with("-branch.csv"))
         .unwrap_or_else(|| panic!("no branch file: {:?}", a.status()));
     let ours = std::fs::read_to_string(&name).unwrap();
-    assert!(ours.contains("# backlash.branch/1"), "{ours}");
+    assert!(ours.contains(&format!("# {}", backlash::format::Kind::Branch.tag())), "{ours}");
     let again = dir.join("again.csv");
     let line = reproduce(&ours, &again);
     let rows = |text: &str| -> Vec<String> {
-        text.lines().filter(|l| !l.starts_with('#') && !l.starts_with("omega")).map(str::to_string).collect()
+        text.lines().filter(|l| !l.starts_with('#') && !l.starts_with("parameter,")).map(str::to_string).collect()
     };
     let theirs = std::fs::read_to_string(&again).unwrap();
     assert_eq!(rows(&ours).len(), stored().rows.len());

@@ -23,6 +23,16 @@ fn half_color(plot: &PlotFrame, y: f64, at: &ratatui::buffer::Cell) -> ratatui::
     }
 }
 
+/// A preset with an eighth of the search budget and a tenth of the Lyapunov windows: the
+/// chaotic bands of free_play and spur_mesh would otherwise cost 20,000 periods a frequency;
+/// these tests are about the map, not the verdicts.
+fn bounded(preset: &str) -> App {
+    let mut a = app(preset);
+    a.set_option("max_periods", "500").unwrap();
+    a.set_option("lyapunov_periods", "100").unwrap();
+    a
+}
+
 #[test]
 fn map_view_snapshots() {
     let mut a = computed("free_play-map");
@@ -163,7 +173,7 @@ fn around_the_map_cells_have_the_theme_background() {
 
 #[test]
 fn m_opens_a_map_over_w_and_the_selected_parameter() {
-    let mut a = app("free_play");
+    let mut a = bounded("free_play");
     settle(&mut a);
     focus_on(&mut a, "C");
     press(&mut a, KeyCode::Char('m'));
@@ -177,13 +187,13 @@ fn m_opens_a_map_over_w_and_the_selected_parameter() {
 
     // alpha = 0 in free play: no span around it, so the mean force; the same for inertia,
     // which only moves the natural frequency.
-    let mut b = app("free_play");
+    let mut b = bounded("free_play");
     settle(&mut b);
     focus_on(&mut b, "α");
     press(&mut b, KeyCode::Char('m'));
     assert_eq!(b.map_view().unwrap().spec.y.key, "mean_force");
     press(&mut b, KeyCode::Char('m'));
-    let mut b = app("free_play");
+    let mut b = bounded("free_play");
     settle(&mut b);
     focus_on(&mut b, "I");
     press(&mut b, KeyCode::Char('m'));
@@ -349,7 +359,7 @@ fn a_stopped_map_keeps_its_rows_across_a_method_change() {
 #[test]
 fn a_map_the_view_cannot_take_falls_back_or_is_refused() {
     // The mesh order z is a whole number: 30 rows between 1 and 8 are not, so the mean force.
-    let mut a = app("spur_mesh");
+    let mut a = bounded("spur_mesh");
     settle(&mut a);
     focus_on(&mut a, "z");
     press(&mut a, KeyCode::Char('m'));
@@ -369,7 +379,7 @@ fn a_map_the_view_cannot_take_falls_back_or_is_refused() {
 
 #[test]
 fn a_map_under_way_goes_on_behind_the_main_view() {
-    let mut a = app("free_play");
+    let mut a = bounded("free_play");
     settle(&mut a);
     press(&mut a, KeyCode::Char('m'));
     let first = a.jobs();
@@ -544,7 +554,7 @@ fn enter_starts_on_the_cells_own_orbit() {
 /// counted in the key; the key wraps rather than cut an item, at 80 and 120 columns.
 #[test]
 fn non_orbit_cells_are_marked_and_the_key_is_whole() {
-    let mut a = app("free_play");
+    let mut a = bounded("free_play");
     press(&mut a, KeyCode::Char('m'));
     let jobs = a.jobs();
     let job = jobs.iter().find(|j| j.lane == Lane::Map).unwrap();

@@ -305,9 +305,16 @@ fn render_command_prints_a_frame() {
     assert!(text.contains("d(t) · from rest"));
     let ansi = render_frame(&RenderRequest { view: RenderView::Help, ansi: true, ..base }).unwrap();
     assert!(ansi.contains("\u{1b}["));
-    // The initial state and the Poincare view, headless.
-    let section =
-        RenderRequest { preset: Some("free_play"), view: RenderView::Poincare, initial: Some([0.05, 0.0]), ..base };
+    // The initial state and the Poincare view, headless; free_play's chaotic band with a
+    // bounded search (the frame is the point, not the verdicts).
+    let bounded = [("max_periods", "500"), ("lyapunov_periods", "100")].map(|(k, v)| (k.to_string(), v.to_string()));
+    let section = RenderRequest {
+        preset: Some("free_play"),
+        view: RenderView::Poincare,
+        initial: Some([0.05, 0.0]),
+        options: &bounded,
+        ..base
+    };
     let text = render_frame(&RenderRequest { size: "160x40", ..section }).unwrap();
     assert!(text.contains("Poincaré section") && text.contains("4000 points"), "{text}");
     let err = |r: anyhow::Result<String>| crate::one_line(&r.unwrap_err());

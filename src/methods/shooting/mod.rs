@@ -1,0 +1,357 @@
+//! The steady state of a time-domain method: Newton shooting on the Poincare map with the
+//! monodromy matrix, forward running where shooting fails or finds an unstable orbit, the
+//! verdict on motion with no period, and the measurements over whole periods of the response.
+
+mod forward;
+mod windows;
+
+use forward::{Forward, Found, Step};
+pub use windows::lyapunov_exponent;
+use windows::{two_windows, Windows};
+
+use crate::control::Control;
+use crate::error::Result;
+use crate::flow::Flow;
+use crate::linalg::{spectral_radius, Mat2};
+use crate::model::{Model, State};
+use crate::periodic::{measure_sampled, measure_window, own_check, Scales};
+use crate::solution::{StableOrbit, Start, SteadyState, Verdict};
+
+/// Settings of the steady-state search for time-domain methods.
+#[derive(Debug, Clone, Copy)]
+pub struct SearchSettings {
+    /// Excitation periods run forward at most.
+    pub max_periods: usize,
+    /// Relative tolerance on the periodic state.
+    pub tolerance: f64,
+    /// Largest response period looked for, in excitation periods.
+    pub max_multiple: u32,
+    /// How the largest Lyapunov exponent is found.
+    pub lyapunov: Lyapunov,
+    /// Excitation periods of a tangent-map run.
+    pub lyapunov_periods: usize,
+    /// Newton iterations of one shot at most.
+    pub newton_iterations: usize,
+    /// The largest Newton step, relative to 1 + |z| (the Poincare map is only piecewise smooth).
+    pub newton_step_limit: f64,
+    /// Poincare points this close (relative to 1 + |z|) m periods apart make a shot at period m.
+    pub periodicity_gap: f64,
+    /// A fixed point of P^m repeats after p | m periods when it returns this close.
+    pub minimal_period_gap: f64,
+    /// Periods without a period after which a positive Lyapunov exponent over as many more
+    /// ends the search as chaos (0 = always run max_periods).
+    pub chaos_test: usize,
+    /// How many times `max_periods` motion with no period may run in all where a stable orbit
+    /// was found beside it ([`CHAOS_BUDGET`] at most where none was).
+    pub transient_budget: usize,
+}
+
+crate::choice! {
+    /// How `find_steady` reports the largest Lyapunov exponent.
+    pub enum Lyapunov {
+        /// Periodic orbits from their Floquet multipliers, other motion by a tangent-map run.
+        Floquet => "floquet",
+        /// Always by a tangent-map run (an independent check on periodic orbits).
+        Tangent => "tangent",
+        /// Not computed.
+        Off => "off",
+    }
+}
+
+impl Default for SearchSettings {
+    fn default() -> Self {
+        SearchSettings {
+            max_periods: 4000,
+            tolerance: 1e-11,
+            max_multiple: 8,
+            lyapunov: Lyapunov::Floquet,
+            lyapunov_periods: 1000,
+            newton_iterations: 25,
+            newton_step_limit: 0.5,
+            periodicity_gap: 1e-4,
+            minimal_period_gap: 1e-8,
+            chaos_test: 0,
+            transient_budget: TRANSIENT_BUDGET,
+        }
+    }
+}
+
+/// The longest response period the search looks for once the motion contracts without a
+/// period within `max_multiple` (a stable period-16 orbit of kahraman_singh at w = 0.805 was
+/// called aperiodic), in excitation periods: beyond it the verdict is `long_period`.
+pub const LONG_MULTIPLE: u32 = 256;
+
+/// The longest period Newton shoots at from points of a motion with no period, looking for a
+/// stable orbit it may be a transient onto (free_play at w = 1.37 wanders chaotically for
+/// 15,500 periods before a stable period-2 orbit).
+pub const SHOT_MULTIPLE: u32 = 8;
+
+/// Points of the run Newton shoots from at period 1; SHOT_POINTS / m at period m (each shot
+/// costs m periods a step), at least two. One shot in four from free_play's chaotic
+/// transient at w = 1.37 reaches its stable period-2 orbit.
+const SHOT_POINTS: usize = forward::SPREAD_POINTS;
+
+/// Newton iterations of such a shot: enough for the orbits it converges to from a point of
+/// the motion, few enough that the shots that do not converge cost little.
+const SHOT_ITERATIONS: usize = 12;
+
+/// How many times `max_periods` a motion with a stable orbit found beside it may run in all
+/// before its verdict is `transient`: the budget doubles until it reaches this.
+pub const TRANSIENT_BUDGET: usize = 32;
+
+/// How many times `max_periods` a motion with no period and no stable orbit found beside it
+/// runs in all before its verdict (chaotic, quasi-periodic, long-period, or undecided): a
+/// chaotic transient of free_play at w = 1.137 lands on a stable period-6 orbit after 8,000
+/// to 16,000 periods, where no shot from its points found that orbit.
+pub const CHAOS_BUDGET: usize = 4;
+
+/// The steady state of a time-domain method from `start`.
+///
+/// Runs forward, shooting wherever the Poincare points recur (up to `max_multiple`); where
+/// none is found within `max_periods`, decides on the motion with no period: multiples up to
+/// [`LONG_MULTIPLE`] where the motion contracts, shots from points of the run for a stable
+/// orbit it may be a transient onto (up to [`SHOT_MULTIPLE`] periods), and further budgets,
+/// each twice the last, up to [`CHAOS_BUDGET`] times `max_periods` in all (`transient_budget`
+/// times, by default [`TRANSIENT_BUDGET`], where a stable orbit was found) before the verdict
+/// its two Lyapunov windows back.
+pub fn find_steady(
+    flow: &dyn Flow,
+    model: &Model,
+    method: &str,
+    start: &Start,
+    settings: &SearchSettings,
+    control: &Control,
+) -> Result<SteadyState> {
+    let continued = start.continued;
+    let start = start.state;
+    let period = model.period();
+    let lyapunov = if settings.lyapunov == Lyapunov::Off { 0 } else { settings.lyapunov_periods };
+    model.check_run(
+        period * (settings.max_periods + lyapunov) as f64,
+        "the steady-state search (max_periods + lyapunov_periods)",
+    )?;
+    let mut forward = Forward::new(flow, model, settings, start);
+    let scales = forward.scales;
+    let measure = |(z, multiple, monodromy): Found| -> Result<SteadyState> {
+        // A fixed point of P^m may repeat sooner: report the minimal period.
+        let (minimal, monodromy) = minimal_period(flow, period, z, multiple, monodromy, settings, scales)?;
+        measure_periodic(flow, model, method, z, minimal, Some(monodromy), settings)
+    };
+    // 1. Newton from a continued start (a sweep's previous state is usually close).
+    if continued {
+        if let Some((z, m)) = forward.shoot(1, start, settings.newton_iterations, false) {
+            if forward.accepts(&m) {
+                return measure_periodic(flow, model, method, z, 1, Some(m), settings);
+            }
+        }
+    }
+    // 2. Run forward; shoot whenever the Poincare points look periodic. Chaos ends the search
+    // early where asked (`chaos_test`).
+    let tail = if lyapunov > 0 && lyapunov <= settings.max_periods { lyapunov } else { 0 };
+    let mut first = None;
+    let early = settings.chaos_test > 0 && settings.chaos_test < settings.max_periods;
+    if early {
+        if let Step::Periodic(found) = forward.run(settings.chaos_test, settings.max_multiple, 0, control)? {
+            return measure(found);
+        }
+        let windows = two_windows(flow, model, forward.z, None, settings.chaos_test, control)?;
+        if settings.lyapunov != Lyapunov::Off && windows.verdict() == Verdict::Chaotic {
+            return measure_aperiodic(flow, model, method, windows, Verdict::Chaotic, None, control);
+        }
+    }
+    let left = settings.max_periods - if early { settings.chaos_test } else { 0 };
+    match forward.run(left, settings.max_multiple, tail, control)? {
+        Step::Periodic(found) => return measure(found),
+        Step::Ran { tail_exponent } => first = first.or(tail_exponent),
+    }
+    if settings.lyapunov == Lyapunov::Off {
+        // Nothing to decide with: the motion is measured as it is, undecided.
+        let (state, _) = measure_sampled(flow, model, method, forward.z, APERIODIC_WINDOW, APERIODIC_SAMPLES, None)?;
+        let mut state = state;
+        state.exact_check = Some(own_check(model, method, &state, None, None));
+        state.transient = true;
+        return Ok(state);
+    }
+    // 3. No period within the budget. Each further budget goes on from where the windows
+    // ended, further from the start; one that the run limit does not allow is not run.
+    let mut windows = two_windows(flow, model, forward.z, first, settings.lyapunov_periods, control)?;
+    let allowed = |budget: usize| model.check_run(period * (budget + 2 * lyapunov) as f64, "").is_ok();
+    let again =
+        |forward: &mut Forward, windows: &mut Windows, multiples: u32, budget: usize| -> Result<Option<Found>> {
+            forward.restart(windows.end);
+            match forward.run(budget, multiples, tail, control)? {
+                Step::Periodic(found) => Ok(Some(found)),
+                Step::Ran { tail_exponent } => {
+                    *windows = two_windows(flow, model, forward.z, tail_exponent, settings.lyapunov_periods, control)?;
+                    Ok(None)
+                }
+            }
+        };
+    // The motion contracts, or may: onto an orbit longer than the search looked for.
+    let mut long = settings.max_multiple >= LONG_MULTIPLE;
+    if windows.per_period() < 0.0 && !long && allowed(2 * settings.max_periods) {
+        long = true;
+        if let Some(found) = again(&mut forward, &mut windows, LONG_MULTIPLE, settings.max_periods)? {
+            return measure(found);
+        }
+    }
+    // Before any verdict of no period: a stable orbit beside the motion, which it may be a long
+    // transient onto; the motion runs on, its budget doubling, until it lands on one.
+    // Undamped models have none (their orbits are neutral: nothing lands).
+    let stable = if model.damping > 0.0 { stable_orbit(&forward, period, settings)? } else { None };
+    let times = if stable.is_some() { settings.transient_budget } else { CHAOS_BUDGET.min(settings.transient_budget) };
+    let limit = times * settings.max_periods;
+    let mut budget = settings.max_periods;
+    while forward.total + budget <= limit && allowed(forward.total + budget) {
+        // Multiples up to LONG_MULTIPLE once the motion contracts.
+        let multiples = if long || windows.per_period() < 0.0 { LONG_MULTIPLE } else { settings.max_multiple };
+        long |= multiples == LONG_MULTIPLE;
+        if let Some(found) = again(&mut forward, &mut windows, multiples, budget)? {
+            return measure(found);
+        }
+        budget *= 2;
+    }
+    if stable.is_some() {
+        return measure_aperiodic(flow, model, method, windows, Verdict::Aperiodic, stable, control);
+    }
+    let verdict = windows.verdict();
+    measure_aperiodic(flow, model, method, windows, verdict, None, control)
+}
+
+/// A stable orbit of up to [`SHOT_MULTIPLE`] periods that Newton finds from points of the run
+/// ([`SHOT_POINTS`] / m of them at period m), the first found (shortest period first). The
+/// shots spend at most `max_periods` periods (counting each as its full iterations): about
+/// 1,500 of the default 4,000, less with a smaller budget.
+fn stable_orbit(forward: &Forward, period: f64, settings: &SearchSettings) -> Result<Option<StableOrbit>> {
+    let mut spent = 0;
+    // Newest first, and every other one first: each prefix spreads over the run.
+    let n = forward.spread.len();
+    let points: Vec<State> =
+        (0..n).rev().step_by(2).chain((0..n).rev().skip(1).step_by(2)).map(|i| forward.spread[i]).collect();
+    for multiple in 1..=SHOT_MULTIPLE.min(settings.max_multiple.max(1)) {
+        let count = (SHOT_POINTS / multiple as usize).max(2);
+        for &z in points.iter().take(count) {
+            spent += SHOT_ITERATIONS * multiple as usize;
+            if spent > settings.max_periods {
+                return Ok(None);
+            }
+            let Some((state, monodromy)) = forward.shoot(multiple, z, SHOT_ITERATIONS, true) else { continue };
+            if !forward.accepts(&monodromy) {
+                continue;
+            }
+            let gap = settings.minimal_period_gap;
+            let (p, m) = crate::periodic::minimal_period(
+                forward.flow(),
+                period,
+                state,
+                multiple,
+                monodromy,
+                gap,
+                forward.scales,
+            )?;
+            return Ok(Some(StableOrbit { period: p, state, spectral_radius: spectral_radius(&m) }));
+        }
+    }
+    Ok(None)
+}
+
+/// Excitation periods over which motion with no period is measured (its amplitude, rattle
+/// and spectrum): an intermittent chaotic set shows amplitudes from 0.27 to 1.5 over 64
+/// periods (spur_mesh at w = 1.7518), within 2% of each other over 1024.
+pub const APERIODIC_WINDOW: u32 = 1024;
+/// Samples a period of that window: its spectrum reaches order 32, past the lines the outputs
+/// show; the extrema are refined on the flow, the crossings interpolated as for periodic
+/// orbits.
+pub const APERIODIC_SAMPLES: usize = 64;
+
+/// A monodromy's spectral radius below which its Floquet exponent is taken from a product in
+/// pieces ([`crate::flow::log_spectral_radius`]) instead.
+pub const SMALL_RADIUS: f64 = 1e-6;
+
+/// The Lyapunov exponent per excitation period above which [`find_steady`] takes motion for
+/// chaos (a stable orbit's is negative, a neutral one's within noise of zero).
+pub const CHAOS_EXPONENT: f64 = 0.01;
+
+/// The smallest divisor p of m with P^p(z) = z, and the monodromy over p periods.
+fn minimal_period(
+    flow: &dyn Flow,
+    period: f64,
+    z: State,
+    multiple: u32,
+    monodromy: Mat2,
+    settings: &SearchSettings,
+    scales: Scales,
+) -> Result<(u32, Mat2)> {
+    // No tighter than the flow can be over the orbit.
+    let gap = settings.minimal_period_gap.max(10.0 * flow.accuracy(period * multiple as f64));
+    crate::periodic::minimal_period(flow, period, z, multiple, monodromy, gap, scales)
+}
+
+/// The window measured for a period-m orbit: whole periods, even so that w/2 is a line.
+fn window_periods(multiple: u32) -> u32 {
+    if multiple.is_multiple_of(2) {
+        multiple
+    } else {
+        2 * multiple
+    }
+}
+
+fn measure_periodic(
+    flow: &dyn Flow,
+    model: &Model,
+    method: &str,
+    z: State,
+    multiple: u32,
+    monodromy: Option<Mat2>,
+    settings: &SearchSettings,
+) -> Result<SteadyState> {
+    let periods = window_periods(multiple);
+    let closing = model.period() * multiple as f64;
+    let (mut state, image) = measure_window(flow, model, method, z, periods, Some(closing))?;
+    state.period = Some(multiple);
+    state.exact_check = Some(own_check(model, method, &state, image, monodromy.as_ref()));
+    if let Some(m) = monodromy {
+        state.set_monodromy(&m, model.damping == 0.0);
+        let radius = spectral_radius(&m);
+        if settings.lyapunov == Lyapunov::Floquet {
+            let span = model.period() * multiple as f64;
+            let mut exponent = radius.ln() / span;
+            if radius.is_nan() || radius <= SMALL_RADIUS {
+                // Damped below what one product resolves (the integrator's variational part
+                // is held to its absolute tolerance; exp(-(C/I) T) may underflow): in pieces.
+                let pieces = crate::flow::pieces_for(model.damping_per_inertia(), span);
+                exponent = crate::flow::log_spectral_radius(flow, 0.0, z, span, pieces)? / span;
+            }
+            state.lyapunov_exponent = Some(exponent);
+        }
+    }
+    if settings.lyapunov == Lyapunov::Tangent {
+        state.lyapunov_exponent = Some(lyapunov_exponent(flow, model, z, settings.lyapunov_periods, &Control::new())?);
+    }
+    Ok(state)
+}
+
+/// Motion with no period, measured over [`APERIODIC_WINDOW`] periods from where the second
+/// window began, with the verdict its exponent backs; `transient` where it is undecided, with
+/// the stable orbit found beside it where there is one.
+fn measure_aperiodic(
+    flow: &dyn Flow,
+    model: &Model,
+    method: &str,
+    windows: Windows,
+    verdict: Verdict,
+    stable: Option<StableOrbit>,
+    control: &Control,
+) -> Result<SteadyState> {
+    control.check()?;
+    let (start, samples) = &windows.window;
+    let mut state = crate::periodic::measure_run(flow, model, method, *start, APERIODIC_WINDOW, samples);
+    let mut check = own_check(model, method, &state, None, None);
+    check.verdict = verdict;
+    state.exact_check = Some(check);
+    state.lyapunov_exponent = Some(windows.mean());
+    state.lyapunov_windows = Some(windows.exponents);
+    state.transient = verdict == Verdict::Aperiodic;
+    state.stable_orbit = stable;
+    Ok(state)
+}
