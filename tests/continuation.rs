@@ -279,7 +279,8 @@ fn doublings_are_followed_to_period_eight() {
         assert!((at - expected).abs() < 1e-4, "{doublings:?}");
     }
     // A doubling's own orbit is neither stable nor unstable.
-    assert!(found.events.iter().filter(|e| e.kind == EventKind::PeriodDoubling).all(|e| e.orbit.point.stable.is_none()));
+    let mut at_doublings = found.events.iter().filter(|e| e.kind == EventKind::PeriodDoubling);
+    assert!(at_doublings.all(|e| e.orbit.point.stable.is_none()));
 }
 
 /// Issue 25: the back-side grazing of table1_b01 with Fm = 0.05, Fp = 0.01 over w 0.5-1.5 and
