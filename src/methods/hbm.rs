@@ -205,7 +205,7 @@ impl Hbm {
                 Err(e) => from_contact = Some(e),
             }
         }
-        let exact = super::reference_method(model)?;
+        let exact = super::reference_guess(model)?;
         let s = exact.steady(model, &Start { state: initial, ..Start::default() }, control)?;
         let measured = balance.unknowns_from(&orbit_series(&s, self.nu, self.harmonics), omega);
         if s.period.is_some() && from_contact.is_none() {
@@ -351,7 +351,7 @@ impl Hbm {
         };
         let z = pd.series.state(0.0);
         let nudge = 1e-3 * (z[0].abs() + model.displacement_scale());
-        let exact = super::reference_method(model)?;
+        let exact = super::reference_guess(model)?;
         for side in [1.0, -1.0] {
             let omega = pd.located.point.omega + side * 1e-3 * (hi - lo);
             if omega <= lo || omega >= hi {

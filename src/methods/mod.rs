@@ -203,10 +203,22 @@ pub fn refuse_unbounded(model: &Model, state: &SteadyState, control: &Control) -
 /// The time-domain method for a model's reference steady state: `exact`, or `integration`
 /// at tight tolerances where the exact solver cannot take the model.
 pub fn reference_method(model: &Model) -> Result<Box<dyn Method>> {
+    reference_with(model, &[])
+}
+
+/// [`reference_method`] for a starting guess: the same search and verdicts, but no budget
+/// beyond `max_periods` for motion with no period (a guess needs no long transient followed to
+/// its end; a chaotic motion would otherwise run four budgets).
+pub fn reference_guess(model: &Model) -> Result<Box<dyn Method>> {
+    reference_with(model, &[("transient_budget".into(), "1".into())])
+}
+
+fn reference_with(model: &Model, options: &[(String, String)]) -> Result<Box<dyn Method>> {
     if crate::exact::ExactFlow::new(model).is_ok() {
-        build_with("exact", &[])
+        build_with("exact", options)
     } else {
-        build_with("integration", &[("rtol".into(), "1e-12".into()), ("atol".into(), "1e-14".into())])
+        let tight = [("rtol".to_string(), "1e-12".to_string()), ("atol".to_string(), "1e-14".to_string())];
+        build_with("integration", &[&tight[..], options].concat())
     }
 }
 
