@@ -86,7 +86,8 @@ fn bifurcation_diagram_shows_one_point_at_period_one_and_two_at_period_two() {
 #[test]
 fn chaotic_starts_are_one_attractor_with_its_lyapunov_exponent() {
     let model = Model { omega: 1.0, ..preset::load("free_play", None).unwrap().model };
-    let method = build_with("exact", &[]).unwrap();
+    // No budget beyond max_periods: the set's verdict rests on its two windows alone.
+    let method = build_with("exact", &opts(&[("transient_budget", "1")])).unwrap();
     let found = coexisting_attractors(method.as_ref(), &model, 12, &Control::new()).unwrap();
     assert_eq!(found.len(), 1, "{:?}", found.iter().map(|a| (a.steady.period, a.share)).collect::<Vec<_>>());
     let chaos = &found[0];

@@ -80,8 +80,10 @@ fn the_kahraman_singh_sweep_passes_through_all_three_regimes() {
     // An up sweep from rest at frequencies inside each regime; the exact method and the
     // integrator agree on each.
     let model = load("kahraman_singh", 0.4);
-    let exact = build_with("exact", &[]).unwrap();
-    let integration = build_with("integration", &[]).unwrap();
+    // No budget beyond max_periods for motion with no period: its regime is what is compared.
+    let bounded = [("transient_budget".to_string(), "1".to_string())];
+    let exact = build_with("exact", &bounded).unwrap();
+    let integration = build_with("integration", &bounded).unwrap();
     let mut seen = Vec::new();
     let (mut a, mut b) = (Start::default(), Start::default());
     for omega in [0.4, 0.5, 0.65, 0.8, 1.0, 1.3] {

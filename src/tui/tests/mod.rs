@@ -307,7 +307,8 @@ fn render_command_prints_a_frame() {
     assert!(ansi.contains("\u{1b}["));
     // The initial state and the Poincare view, headless; free_play's chaotic band with a
     // bounded search (the frame is the point, not the verdicts).
-    let bounded = [("max_periods", "500"), ("lyapunov_periods", "100")].map(|(k, v)| (k.to_string(), v.to_string()));
+    let bounded = [("max_periods", "500"), ("lyapunov_periods", "100"), ("transient_budget", "1")]
+        .map(|(k, v)| (k.to_string(), v.to_string()));
     let section = RenderRequest {
         preset: Some("free_play"),
         view: RenderView::Poincare,
