@@ -81,7 +81,7 @@ fn the_kahraman_singh_sweep_passes_through_all_three_regimes() {
     // integrator agree on each.
     let model = load("kahraman_singh", 0.4);
     // No budget beyond max_periods for motion with no period: its regime is what is compared.
-    let bounded = [("transient_budget".to_string(), "1".to_string())];
+    let bounded = opts(&[("transient_budget", "1")]);
     let exact = build_with("exact", &bounded).unwrap();
     let integration = build_with("integration", &bounded).unwrap();
     let mut seen = Vec::new();

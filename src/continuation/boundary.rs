@@ -212,22 +212,29 @@ impl Tracer<'_, '_> {
     /// Why the curve cannot go on from v: a grazing of a breakpoint the orbit touches there
     /// (the period map has a kink and the event ends at it), or the step's minimum.
     fn stuck(&self, v: &[f64]) -> CurveEnd {
+        match self.other_grazing(v) {
+            Some(knot) => CurveEnd::Degenerate(format!(
+                "the orbit also grazes the breakpoint u = {} here: the period map has a kink and the event does not go on past it",
+                crate::error::number(knot)
+            )),
+            None => CurveEnd::Stopped("the step fell below its minimum".into()),
+        }
+    }
+
+    /// The breakpoint the orbit at v grazes besides the curve's own touch, if any.
+    fn other_grazing(&self, v: &[f64]) -> Option<f64> {
         let (z, p, touch) = self.system.split(v);
-        let Ok((model, flow)) = self.system.family.flow(&p) else {
-            return CurveEnd::Stopped("the step fell below its minimum".into());
-        };
+        let (model, flow) = self.system.family.flow(&p).ok()?;
         let n = self.system.family.multiple;
         let per_period = self.settings.samples;
-        let Ok((samples, _)) = crate::periodic::sample_periods(&flow, &model, z, n, per_period, None) else {
-            return CurveEnd::Stopped("the step fell below its minimum".into());
-        };
+        let (samples, _) = crate::periodic::sample_periods(&flow, &model, z, n, per_period, None).ok()?;
         let dt = model.period() / per_period as f64;
         let scale = model.displacement_scale();
         let own = match self.system.condition {
             Condition::Grazing(k) => Some((k, touch)),
             _ => None,
         };
-        let grazes = super::orbit::extrema(&flow, &model, &samples, dt).into_iter().find_map(|e| {
+        super::orbit::extrema(&flow, &model, &samples, dt).into_iter().find_map(|e| {
             let knot = super::knots(&model)
                 .into_iter()
                 .map(|(k, _)| k)
@@ -237,14 +244,7 @@ impl Tracer<'_, '_> {
                 k == knot && t.is_some_and(|t| (t.rem_euclid(dt * samples.len() as f64) - e.time).abs() < 2.0 * dt)
             });
             ((e.u - knot).abs() <= 1e-6 * scale && !own_touch).then_some(knot)
-        });
-        match grazes {
-            Some(knot) => CurveEnd::Degenerate(format!(
-                "the orbit also grazes the breakpoint u = {} here: the period map has a kink and the event does not go on past it",
-                crate::error::number(knot)
-            )),
-            None => CurveEnd::Stopped("the step fell below its minimum".into()),
-        }
+        })
     }
 
     /// Follows the curve from v along t; the points and how it ended.

@@ -11,6 +11,7 @@ mod file;
 mod mesh;
 mod parameters;
 mod restoring;
+mod scales;
 mod syntax;
 mod validate;
 
@@ -360,10 +361,10 @@ impl Model {
     /// The excitation F(t) = Fm + sum_j Fp_j sin(j w t + phi_j), with (C/I) e'(t) where the
     /// damping acts on u ([`Model::excitation`]).
     pub fn force(&self, t: f64) -> f64 {
+        // The terms as they come, not collected: the integrator asks at every step.
         self.mean_force
             + self
-                .excitation()
-                .iter()
+                .excitation_terms()
                 .map(|h| h.amplitude * (h.order as f64 * self.omega * t + h.phase).sin())
                 .sum::<f64>()
     }
@@ -372,15 +373,19 @@ impl Model {
     /// the damping acts on u = d - e, the transmission error's drive through the damper,
     /// (C/I) e'(t) = sum_n -(C/I) e_n n z w sin(n z w t + psi_n). Every method's forcing.
     pub fn excitation(&self) -> Vec<Harmonic> {
-        let mut out = self.harmonics.clone();
-        if self.damping_on == DampingOn::Transmission && self.damping != 0.0 {
-            let c = self.damping_per_inertia();
-            out.extend(self.transmission_error.iter().filter(|e| e.amplitude != 0.0).map(|e| {
+        self.excitation_terms().collect()
+    }
+
+    /// [`Model::excitation`]'s terms, one at a time.
+    fn excitation_terms(&self) -> impl Iterator<Item = Harmonic> + '_ {
+        let through_damper = self.damping_on == DampingOn::Transmission && self.damping != 0.0;
+        let c = self.damping_per_inertia();
+        let drive =
+            self.transmission_error.iter().filter(move |e| through_damper && e.amplitude != 0.0).map(move |e| {
                 let order = e.order * self.mesh_order;
                 Harmonic { order, amplitude: -c * e.amplitude * order as f64 * self.omega, phase: e.phase }
-            }));
-        }
-        out
+            });
+        self.harmonics.iter().copied().chain(drive)
     }
 
     /// The mesh stiffness k(t) relative to K.
@@ -492,63 +497,6 @@ impl Model {
             )));
         }
         Ok(())
-    }
-
-    /// The problem's own displacement scale, what every tolerance is relative to: the largest
-    /// static deflection under the mean and harmonic forces (over K/I) and the transmission
-    /// error's amplitude, the sizes the forcing gives the motion. A clearance or breakpoint
-    /// enters only where nothing forces the model (free motion from a state): one the motion
-    /// never reaches must not loosen a tolerance (b- = 1e10 made Newton accept 0.4906 for
-    /// 0.4930). Homogeneous of degree one in (d, b, forces), so tolerances taken relative to it
-    /// make every answer scale with the problem; a criterion measured on a state adds the
-    /// state's own size ([`crate::periodic::Scales`]).
-    pub fn displacement_scale(&self) -> f64 {
-        let k = self.stiffness_per_inertia();
-        let forcing: f64 = self.harmonics.iter().map(|h| h.amplitude.abs()).sum();
-        let error: f64 = self.transmission_error.iter().map(|e| e.amplitude.abs()).sum();
-        let forced = (self.mean_force.abs() / k).max(forcing / k).max(error);
-        if forced > 0.0 && forced.is_finite() {
-            return forced;
-        }
-        // Unforced: the nearest breakpoint, where the free motion changes.
-        let nearest =
-            self.restoring_function().knots.iter().map(|k| k.abs()).filter(|k| *k > 0.0).fold(f64::INFINITY, f64::min);
-        if nearest.is_finite() {
-            nearest
-        } else {
-            1.0
-        }
-    }
-
-    /// The largest length the model holds: the clearances, the stage breakpoints and the
-    /// static deflections. Bounds a motion may reach without growing without bound
-    /// ([`crate::growth::Growth`]) and spans what a view of fs shows; never a tolerance's unit.
-    pub fn reach_scale(&self) -> f64 {
-        let stages = self.stages.iter().map(|s| s.at).fold(0.0, f64::max);
-        let scale = self.drive_clearance.max(self.back_clearance).max(stages).max(self.displacement_scale());
-        if scale > 0.0 && scale.is_finite() {
-            scale
-        } else {
-            1.0
-        }
-    }
-
-    /// The highest angular frequency in the problem, to size search and sampling steps: the
-    /// stiffest stage, the excitation, the mesh and its harmonics, the damping rate.
-    pub fn fastest_frequency(&self) -> f64 {
-        let fs = self.restoring_function();
-        let steepest = fs.slopes.iter().copied().fold(0.0, f64::max);
-        let natural = (self.stiffness_per_inertia() * steepest * self.mesh.maximum()).sqrt();
-        let excitation = self.harmonics.iter().map(|h| h.order).max().unwrap_or(1) as f64 * self.omega;
-        let mesh_orders = match &self.mesh {
-            MeshStiffness::Fourier(terms) => terms.iter().map(|t| t.order).max().unwrap_or(0),
-            MeshStiffness::Rectangular { .. } => 1,
-            MeshStiffness::Constant => 0,
-        };
-        let te_orders = self.transmission_error.iter().map(|t| t.order).max().unwrap_or(0);
-        let mesh = mesh_orders.max(te_orders) as f64 * self.mesh_frequency();
-        // At least w > 0: no floor of its own, so a model scaled in time keeps its step sizes.
-        natural.max(excitation).max(mesh).max(self.damping_per_inertia()).max(f64::MIN_POSITIVE)
     }
 }
 

@@ -125,13 +125,8 @@ impl Model {
     /// still make them overflow the squares of the solvers (|Fm| = 1e100 with K/I = 1e-60),
     /// or make the forcing's scale, every tolerance's unit, underflow them.
     fn check_scale(&self) -> Result<()> {
-        let k = self.stiffness_per_inertia();
-        let forcing: f64 = self.harmonics.iter().map(|h| h.amplitude.abs()).sum();
-        let error: f64 = self.transmission_error.iter().map(|e| e.amplitude.abs()).sum();
-        let stages = self.stages.iter().map(|s| s.at).fold(0.0, f64::max);
-        let forced = [self.mean_force.abs() / k, forcing / k, error].iter().fold(0.0f64, |a, &b| a.max(b));
-        let scale =
-            [self.drive_clearance.max(self.back_clearance), stages, forced].iter().fold(0.0f64, |a, &b| a.max(b));
+        let forced = self.forced_scale();
+        let scale = self.breakpoint_reach().max(forced);
         let allowed = |x: f64| x == 0.0 || (1.0 / MAX_SCALE..=MAX_SCALE).contains(&x);
         if allowed(scale) && allowed(forced) {
             return Ok(());

@@ -46,8 +46,9 @@ pub struct Answer<'a> {
     pub mean: f64,
     /// The amplitudes of its lines at w, 2 w and 3 w.
     pub lines: [f64; 3],
-    /// Its waveform d(t) (t from 0, in excitation time): an answer without one has nothing to
-    /// hold against the orbit's and is no orbit.
+    /// Its waveform d(t) (t from 0, in excitation time), where the answer is a series; an
+    /// answer without one (a time-domain method's state) is held by the exact flow's motion
+    /// from its state.
     pub waveform: Option<&'a Series>,
 }
 

@@ -239,16 +239,7 @@ fn stable_orbit(forward: &Forward, period: f64, settings: &SearchSettings) -> Re
             if !forward.accepts(&monodromy) {
                 continue;
             }
-            let gap = settings.minimal_period_gap;
-            let (p, m) = crate::periodic::minimal_period(
-                forward.flow(),
-                period,
-                state,
-                multiple,
-                monodromy,
-                gap,
-                forward.scales,
-            )?;
+            let (p, m) = minimal_period(forward.flow(), period, state, multiple, monodromy, settings, forward.scales)?;
             return Ok(Some(StableOrbit { period: p, state, spectral_radius: spectral_radius(&m) }));
         }
     }

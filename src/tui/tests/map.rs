@@ -23,14 +23,13 @@ fn half_color(plot: &PlotFrame, y: f64, at: &ratatui::buffer::Cell) -> ratatui::
     }
 }
 
-/// A preset with an eighth of the search budget, a tenth of the Lyapunov windows and no further
-/// budget: the chaotic bands of free_play and spur_mesh would otherwise cost 20,000 periods a
-/// frequency; these tests are about the map, not the verdicts.
+/// A preset with the bounded search ([`super::BOUNDED_SEARCH`]): these tests are about the
+/// map, not the verdicts.
 fn bounded(preset: &str) -> App {
     let mut a = app(preset);
-    a.set_option("max_periods", "500").unwrap();
-    a.set_option("lyapunov_periods", "100").unwrap();
-    a.set_option("transient_budget", "1").unwrap();
+    for (key, value) in super::BOUNDED_SEARCH {
+        a.set_option(key, value).unwrap();
+    }
     a
 }
 

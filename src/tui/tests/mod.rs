@@ -41,6 +41,12 @@ pub fn app(preset_name: &str) -> App {
     app_in(preset_name, "/home/user/.config/backlash/presets".into(), std::env::temp_dir())
 }
 
+/// The exact search with an eighth of its budget, a tenth of its Lyapunov windows and no
+/// budget beyond: for tests of the view on presets with chaotic bands (free_play, spur_mesh),
+/// which would otherwise cost 20,000 periods a frequency. The verdicts are not their point.
+pub const BOUNDED_SEARCH: [(&str, &str); 3] =
+    [("max_periods", "500"), ("lyapunov_periods", "100"), ("transient_budget", "1")];
+
 /// Computes, then blanks the timings so frames do not depend on the machine's speed.
 fn settle(app: &mut App) {
     compute_now(app);
@@ -307,8 +313,7 @@ fn render_command_prints_a_frame() {
     assert!(ansi.contains("\u{1b}["));
     // The initial state and the Poincare view, headless; free_play's chaotic band with a
     // bounded search (the frame is the point, not the verdicts).
-    let bounded = [("max_periods", "500"), ("lyapunov_periods", "100"), ("transient_budget", "1")]
-        .map(|(k, v)| (k.to_string(), v.to_string()));
+    let bounded = BOUNDED_SEARCH.map(|(k, v)| (k.to_string(), v.to_string()));
     let section = RenderRequest {
         preset: Some("free_play"),
         view: RenderView::Poincare,
