@@ -395,16 +395,12 @@ pub fn measure_samples(
                 b = t;
             }
             let newton = t - v / acc;
-            let next = if newton.is_finite() && newton > a && newton < b { newton } else { 0.5 * (a + b) };
-            if (next - t).abs() <= 1e-15 * (dt + t.abs()) || b - a <= 1e-15 * (dt + a.abs()) {
-                t = next;
-                let x = velocity(t).2;
-                if sign * x > sign * best {
-                    best = x;
-                }
+            // A Newton step this small moves d by (v / acc)^2 acc / 2, far below its rounding:
+            // converged (tested before the bracket, which a step of an ulp may not enter).
+            if (newton - t).abs() <= 1e-15 * (dt + t.abs()) || b - a <= 1e-15 * (dt + a.abs()) {
                 break;
             }
-            t = next;
+            t = if newton.is_finite() && newton > a && newton < b { newton } else { 0.5 * (a + b) };
         }
         best
     };

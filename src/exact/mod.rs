@@ -301,26 +301,38 @@ impl ExactFlow {
         )
     }
 
-    /// Samples `times` (within [t, t + span]) of a segment: a stepper for rows of evenly
-    /// spaced times, the closed form otherwise.
+    /// Samples `times` (within [t, t + span]) of a segment: a stepper for each run of evenly
+    /// spaced times, the closed form for the times between (a time inserted among even ones
+    /// breaks only its own run).
     fn sample(&self, segment: &Segment, times: &[f64], out: &mut Vec<State>) {
         let t0 = segment.start;
-        let evenly = times.len() >= STEPPED_SAMPLES && {
-            let dt = times[1] - times[0];
-            dt > 0.0 && times.windows(2).all(|w| ((w[1] - w[0]) - dt).abs() <= 1e-9 * dt)
-        };
-        if !evenly {
-            out.extend(times.iter().map(|&t| segment.state((t - t0).max(0.0))));
-            return;
-        }
-        let dt = times[1] - times[0];
-        let mut stepper = Stepper::new(segment, &self.waves, (times[0] - t0).max(0.0), dt);
-        for (k, _) in times.iter().enumerate() {
-            if k > 0 {
-                stepper.advance();
+        let mut i = 0;
+        while i < times.len() {
+            let mut j = i + 1;
+            if i + 1 < times.len() {
+                let dt = times[i + 1] - times[i];
+                if dt > 0.0 {
+                    j = i + 2;
+                    while j < times.len() && ((times[j] - times[j - 1]) - dt).abs() <= 1e-9 * dt {
+                        j += 1;
+                    }
+                }
             }
-            let [d, v, _] = stepper.motion();
-            out.push([d, v]);
+            if j - i < STEPPED_SAMPLES {
+                out.push(segment.state((times[i] - t0).max(0.0)));
+                i += 1;
+                continue;
+            }
+            let dt = times[i + 1] - times[i];
+            let mut stepper = Stepper::new(segment, &self.waves, (times[i] - t0).max(0.0), dt);
+            for k in i..j {
+                if k > i {
+                    stepper.advance();
+                }
+                let [d, v, _] = stepper.motion();
+                out.push([d, v]);
+            }
+            i = j;
         }
     }
 }
@@ -439,9 +451,15 @@ fn refine_root(f: impl Fn(f64) -> (f64, f64), mut a: f64, mut fa: f64, mut b: f6
             return b;
         }
         let newton = x - fx / dfx;
+        let converging = (2.0 * fx).abs() <= (last_step * dfx).abs();
+        if converging && (newton - x).abs() <= 4.0 * f64::EPSILON * x.abs() + 1e-300 {
+            // Newton's step is below the rounding of x, which is a bracket's end: the root
+            // (tested before the bracket, which a step shorter than an ulp cannot enter).
+            return x;
+        }
         let (lo, hi) = if a < b { (a, b) } else { (b, a) };
         let inside = newton.is_finite() && newton > lo && newton < hi;
-        if !inside || (2.0 * fx).abs() > (last_step * dfx).abs() {
+        if !inside || !converging {
             last_step = step;
             step = 0.5 * width;
             x = 0.5 * (a + b);

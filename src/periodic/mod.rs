@@ -195,6 +195,29 @@ pub fn measure_sampled(
     Ok((measure_run(flow, model, method, z, periods, &samples), image))
 }
 
+/// [`measure_window`] of a period-m orbit of P^m (z at t = 0) over `periods`, a multiple of
+/// m: m periods of the flow are sampled and measured, and its samples repeated to fill the
+/// window (the orbit closes to the shot's tolerance, and the image at m periods, returned,
+/// lets the check say how well). Its line at w / 2 where m is odd is zero, as it is.
+pub fn measure_orbit(
+    flow: &dyn Flow,
+    model: &Model,
+    method: &str,
+    z: State,
+    multiple: u32,
+    periods: u32,
+) -> Result<(SteadyState, Option<State>)> {
+    if multiple == 0 || !periods.is_multiple_of(multiple) {
+        return measure_window(flow, model, method, z, periods, Some(model.period() * multiple as f64));
+    }
+    let span = model.period() * multiple as f64;
+    let (one, image) = sample_periods(flow, model, z, multiple, SAMPLES_PER_PERIOD, Some(span))?;
+    let mut state = measure_run(flow, model, method, z, multiple, &one);
+    let copies = (periods / multiple) as usize;
+    state.orbit.states = one.iter().copied().cycle().take(one.len() * copies).collect();
+    Ok((state, image))
+}
+
 /// `per_period` evenly spaced samples an excitation period of the flow over `periods`
 /// periods from z at t = 0 (the first at t = 0), and the state at `closing_after` where given
 /// (within the window). A state beyond the growth bound ends the run: the response is
@@ -223,6 +246,12 @@ pub fn sample_periods(
         growth.check(model, *s, t)?;
     }
     let mut samples = run.samples;
+    if closing == Some(end) && times.last() == Some(&end) {
+        // The image at the end is the run's own end state (closed form where the flow has one;
+        // a sample there may come from a stepper, a rounding or two off).
+        samples.pop();
+        return Ok((samples, Some(run.end)));
+    }
     let image = closing.map(|t| {
         let i = times.iter().position(|x| *x == t).unwrap_or(0);
         samples.remove(i)

@@ -14,7 +14,7 @@ use crate::error::Result;
 use crate::flow::Flow;
 use crate::linalg::{spectral_radius, Mat2};
 use crate::model::{Model, State};
-use crate::periodic::{measure_sampled, measure_window, own_check, Scales};
+use crate::periodic::{measure_orbit, measure_sampled, own_check, Scales};
 use crate::solution::{StableOrbit, Start, SteadyState, Verdict};
 
 /// Settings of the steady-state search for time-domain methods.
@@ -83,7 +83,7 @@ pub const LONG_MULTIPLE: u32 = 256;
 
 /// The longest period Newton shoots at from points of a motion with no period, looking for a
 /// stable orbit it may be a transient onto (free_play at w = 1.37 wanders chaotically for
-/// 15,500 periods before a stable period-2 orbit).
+/// hundreds to thousands of periods, as rounding has it, before a stable period-2 orbit).
 pub const SHOT_MULTIPLE: u32 = 8;
 
 /// Points of the run Newton shoots from at period 1; SHOT_POINTS / m at period m (each shot
@@ -297,8 +297,7 @@ fn measure_periodic(
     settings: &SearchSettings,
 ) -> Result<SteadyState> {
     let periods = window_periods(multiple);
-    let closing = model.period() * multiple as f64;
-    let (mut state, image) = measure_window(flow, model, method, z, periods, Some(closing))?;
+    let (mut state, image) = measure_orbit(flow, model, method, z, multiple, periods)?;
     state.period = Some(multiple);
     state.exact_check = Some(own_check(model, method, &state, image, monodromy.as_ref()));
     if let Some(m) = monodromy {
