@@ -257,8 +257,9 @@ fn a_progress_bar_only_on_a_terminal() {
     assert!(out.status.success(), "{}", stderr_of(&out));
     assert!(out.stderr.is_empty(), "{}", stderr_of(&out));
     // A terminal (a pseudo-terminal from `script`): the bar, cleared before the results. The
-    // bar appears after its first tenth of a second: a run long enough to draw it.
-    let long = ["--preset", "table1_b01", "--transient", "6000"];
+    // bar appears after its first tenth of a second: a run long enough to draw it (free_play's
+    // chaotic columns, which close no cycle to cut the run short).
+    let long = ["--preset", "free_play", "--transient", "2000"];
     let shown = format!(
         "XDG_CONFIG_HOME=/nonexistent '{BIN}' {} {} --output '{}'",
         args.join(" "),

@@ -12,6 +12,10 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 /// The state once an excitation period (t = n T) after `transient` periods, `count` points.
+///
+/// Once the points close a cycle of up to [`CYCLE_LENGTHS`] periods to [`CYCLE_GAP`] of the
+/// state's size (a stable orbit reached to rounding), the rest of the run repeats that cycle
+/// and is not computed again: it would differ from it by rounding alone.
 pub fn poincare_section(
     model: &Model,
     initial: State,
@@ -24,8 +28,8 @@ pub fn poincare_section(
     model.check_run(model.period() * (transient + count) as f64, "the Poincare section (transient + periods)")?;
     let flow = crate::methods::reference_flow(model)?;
     let period = model.period();
+    let scales = crate::periodic::Scales::of(model);
     let growth = crate::growth::Growth::new(model, initial);
-    let mut z = initial;
     let step = |n: usize, z: State| -> Result<State> {
         control.check()?;
         let t = n as f64 * period;
@@ -33,16 +37,38 @@ pub fn poincare_section(
         growth.check(model, end, t + period)?;
         Ok(end)
     };
-    for n in 0..transient {
-        z = step(n, z)?;
-    }
+    // The points so far, newest last (the last CYCLE_LENGTHS + 1 of them are enough).
+    let mut recent: Vec<State> = vec![initial];
     let mut points = Vec::with_capacity(count);
-    for n in 0..count {
-        z = step(transient + n, z)?;
-        points.push(z);
+    let mut cycle = None;
+    for n in 0..transient + count {
+        let z = match cycle {
+            Some(length) => recent[recent.len() - length],
+            None => step(n, *recent.last().unwrap_or(&initial))?,
+        };
+        if cycle.is_none() {
+            let size = 1.0 + scales.norm(z);
+            cycle = (1..=CYCLE_LENGTHS.min(recent.len() - 1))
+                .find(|&m| scales.distance(z, recent[recent.len() - m]) <= CYCLE_GAP * size);
+        }
+        recent.push(z);
+        if recent.len() > 2 * CYCLE_LENGTHS + 2 {
+            recent.drain(..CYCLE_LENGTHS + 1);
+        }
+        if n >= transient {
+            points.push(z);
+        }
     }
     Ok(points)
 }
+
+/// The longest cycle of Poincare points [`poincare_section`] looks for, in periods.
+pub const CYCLE_LENGTHS: usize = 8;
+
+/// How close (relative to 1 + the state's size in its scales) a Poincare point must return to
+/// the one m periods before for the run to be taken as that cycle: a few hundred roundings
+/// of the exact flow, far below anything a diagram or a table shows.
+pub const CYCLE_GAP: f64 = 1e-13;
 
 /// The Poincare samples of the steady motion at one frequency of a bifurcation diagram.
 #[derive(Debug, Clone, Serialize, Deserialize)]

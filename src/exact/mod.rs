@@ -228,13 +228,14 @@ impl ExactFlow {
                 // A dip below the knot within the rounding of u is no crossing.
                 let noise = rounding(b.knot, wave_reach);
                 let root = if q_right < -noise {
-                    Some(self.bracketed_exit(segment, *b, left, q_left, right, q_right))
+                    let rates = Some((dq_left, dq_right));
+                    Some(self.bracketed_exit(segment, *b, (left, q_left), (right, q_right), rates))
                 } else if dq_left < 0.0 && dq_right > 0.0 {
                     // A minimum of the gap inside: a grazing touch crosses if it dips below zero.
                     let turn = refine_root(
                         |t| {
                             let g = self.gap_exact(segment, *b, t);
-                            (g.1, g.2)
+                            (g.1, g.2, f64::NAN)
                         },
                         left,
                         dq_left,
@@ -242,7 +243,9 @@ impl ExactFlow {
                         secant(left, dq_left, right, dq_right),
                     );
                     let q_turn = self.gap_exact(segment, *b, turn).0;
-                    (q_turn < -noise).then(|| self.bracketed_exit(segment, *b, left, q_left, turn, q_turn))
+                    // The gap's rate is zero at its turn.
+                    let rates = Some((dq_left, 0.0));
+                    (q_turn < -noise).then(|| self.bracketed_exit(segment, *b, (left, q_left), (turn, q_turn), rates))
                 } else {
                     None
                 };
@@ -263,17 +266,19 @@ impl ExactFlow {
         }
     }
 
-    /// The crossing inside [left, right] where q(left) >= 0 > q(right) = `q_right`.
+    /// The crossing inside [left, right] where q(left) >= 0 > q(right), given (t, q) at each
+    /// end and, where known, the rates q' there (Newton then starts from the root of their
+    /// cubic Hermite interpolant, within O(step^4) of the crossing: one or two evaluations).
     fn bracketed_exit(
         &self,
         segment: &Segment,
         boundary: Boundary,
-        mut left: f64,
-        mut q_left: f64,
-        right: f64,
-        q_right: f64,
+        (mut left, mut q_left): (f64, f64),
+        (right, q_right): (f64, f64),
+        mut rates: Option<(f64, f64)>,
     ) -> f64 {
         if q_left <= 0.0 {
+            rates = None;
             // Starting on the boundary: move the left end inside, off the root at the start.
             let mut probe = right;
             for _ in 0..80 {
@@ -289,16 +294,11 @@ impl ExactFlow {
                 return probe;
             }
         }
-        refine_root(
-            |t| {
-                let g = self.gap_exact(segment, boundary, t);
-                (g.0, g.1)
-            },
-            left,
-            q_left,
-            right,
-            secant(left, q_left, right, q_right),
-        )
+        let guess = match rates {
+            Some((dq_left, dq_right)) => hermite_root(left, q_left, dq_left, right, q_right, dq_right),
+            None => secant(left, q_left, right, q_right),
+        };
+        refine_root(|t| self.gap_exact(segment, boundary, t), left, q_left, right, guess)
     }
 
     /// Samples `times` (within [t, t + span]) of a segment: a stepper for each run of evenly
@@ -416,12 +416,47 @@ impl Flow for ExactFlow {
     }
 }
 
+/// The root inside [a, b] of the cubic Hermite interpolant of (f, f') at a and b, where f
+/// changes sign: safeguarded Newton on the cubic from the secant's root (no evaluation of
+/// the flow; a guess, which [`refine_root`] refines).
+fn hermite_root(a: f64, fa: f64, dfa: f64, b: f64, fb: f64, dfb: f64) -> f64 {
+    let h = b - a;
+    let (ma, mb) = (h * dfa, h * dfb);
+    let cubic = |s: f64| -> (f64, f64) {
+        let (s2, s3) = (s * s, s * s * s);
+        let value =
+            (2.0 * s3 - 3.0 * s2 + 1.0) * fa + (s3 - 2.0 * s2 + s) * ma + (3.0 * s2 - 2.0 * s3) * fb + (s3 - s2) * mb;
+        let slope = (6.0 * s2 - 6.0 * s) * fa
+            + (3.0 * s2 - 4.0 * s + 1.0) * ma
+            + (6.0 * s - 6.0 * s2) * fb
+            + (3.0 * s2 - 2.0 * s) * mb;
+        (value, slope)
+    };
+    let (mut lo, mut hi) = (0.0, 1.0);
+    let mut s = fa / (fa - fb);
+    if !(s > 0.0 && s < 1.0) {
+        s = 0.5;
+    }
+    for _ in 0..8 {
+        let (value, slope) = cubic(s);
+        if (value > 0.0) == (fa > 0.0) {
+            lo = s;
+        } else {
+            hi = s;
+        }
+        let next = s - value / slope;
+        s = if next.is_finite() && next > lo && next < hi { next } else { 0.5 * (lo + hi) };
+    }
+    a + s * h
+}
+
 /// The root of the line through (a, fa) and (b, fb).
 fn secant(a: f64, fa: f64, b: f64, fb: f64) -> f64 {
     a + fa * (b - a) / (fa - fb)
 }
 
-/// Safeguarded Newton on a bracket [a, b] where f changes sign; f returns (f, f'). Converges to
+/// Safeguarded Newton on a bracket [a, b] where f changes sign; f returns (f, f', f'') (f''
+/// NaN where it is not known). Converges to
 /// machine precision; returns the point Newton converged to, or the end of the final bracket
 /// on b's side of the root, starting from `guess` (the midpoint where it is not inside). A
 /// Newton step that would leave the bracket, or that does not at least halve f as a
@@ -429,13 +464,13 @@ fn secant(a: f64, fa: f64, b: f64, fb: f64) -> f64 {
 /// near the root f has a floor of rounding (|f| ~ 1e-15 of one sign over a few ulps), on which
 /// plain Newton creeps an ulp a step and never crosses (z = 40 with e(t): a crossing 0.007
 /// early, d jumping by 0.02).
-fn refine_root(f: impl Fn(f64) -> (f64, f64), mut a: f64, mut fa: f64, mut b: f64, guess: f64) -> f64 {
+fn refine_root(f: impl Fn(f64) -> (f64, f64, f64), mut a: f64, mut fa: f64, mut b: f64, guess: f64) -> f64 {
     // Newton from the secant's root of the bracket's ends: where the step was short (it
     // mostly is) that is within a few per cent of the root, two evaluations from it.
     let (lo, hi) = if a < b { (a, b) } else { (b, a) };
     let mut x = if guess > lo && guess < hi { guess } else { 0.5 * (a + b) };
     let (mut step, mut last_step) = ((b - a).abs(), (b - a).abs());
-    let (mut fx, mut dfx) = f(x);
+    let (mut fx, mut dfx, mut ddfx) = f(x);
     for _ in 0..200 {
         if fx == 0.0 {
             return x;
@@ -467,11 +502,14 @@ fn refine_root(f: impl Fn(f64) -> (f64, f64), mut a: f64, mut fa: f64, mut b: f6
             last_step = step;
             step = (newton - x).abs();
             x = newton;
-            if step <= 4.0 * f64::EPSILON * x.abs() + 1e-300 {
+            // What this step leaves of the error, (f'' / 2 f') step^2: below the rounding of
+            // x, the step has reached the root and no evaluation is needed to say so.
+            let left_over = (ddfx / (2.0 * dfx)).abs() * step * step;
+            if step <= 4.0 * f64::EPSILON * x.abs() + 1e-300 || left_over <= f64::EPSILON * x.abs() {
                 return x;
             }
         }
-        (fx, dfx) = f(x);
+        (fx, dfx, ddfx) = f(x);
     }
     b
 }

@@ -238,7 +238,9 @@ pub fn sample_periods(
     let closing = closing_after.filter(|t| *t > 0.0 && *t <= end);
     if let Some(t) = closing {
         times.push(t);
-        times.sort_by(f64::total_cmp);
+        if t < end {
+            times.sort_by(f64::total_cmp);
+        }
     }
     let growth = crate::growth::Growth::new(model, z);
     let run = flow.run(0.0, z, end, &times, false).map_err(|e| growth.explain(model, e, end))?;
