@@ -130,6 +130,7 @@ pub fn find_steady(
         period * (settings.max_periods + lyapunov) as f64,
         "the steady-state search (max_periods + lyapunov_periods)",
     )?;
+    let window = aperiodic_window(settings);
     let mut forward = Forward::new(flow, model, settings, start);
     let scales = forward.scales;
     let measure = |(z, multiple, monodromy): Found| -> Result<SteadyState> {
@@ -154,7 +155,7 @@ pub fn find_steady(
         if let Step::Periodic(found) = forward.run(settings.chaos_test, settings.max_multiple, 0, control)? {
             return measure(found);
         }
-        let windows = two_windows(flow, model, forward.z, None, settings.chaos_test, control)?;
+        let windows = two_windows(flow, model, forward.z, None, (settings.chaos_test, window), control)?;
         if settings.lyapunov != Lyapunov::Off && windows.verdict() == Verdict::Chaotic {
             return measure_aperiodic(flow, model, method, windows, Verdict::Chaotic, None, control);
         }
@@ -166,7 +167,7 @@ pub fn find_steady(
     }
     if settings.lyapunov == Lyapunov::Off {
         // Nothing to decide with: the motion is measured as it is, undecided.
-        let (state, _) = measure_sampled(flow, model, method, forward.z, APERIODIC_WINDOW, APERIODIC_SAMPLES, None)?;
+        let (state, _) = measure_sampled(flow, model, method, forward.z, window, APERIODIC_SAMPLES, None)?;
         let mut state = state;
         state.exact_check = Some(own_check(model, method, &state, None, None));
         state.transient = true;
@@ -174,7 +175,7 @@ pub fn find_steady(
     }
     // 3. No period within the budget. Each further budget goes on from where the windows
     // ended, further from the start; one that the run limit does not allow is not run.
-    let mut windows = two_windows(flow, model, forward.z, first, settings.lyapunov_periods, control)?;
+    let mut windows = two_windows(flow, model, forward.z, first, (settings.lyapunov_periods, window), control)?;
     let allowed = |budget: usize| model.check_run(period * (budget + 2 * lyapunov) as f64, "").is_ok();
     let again =
         |forward: &mut Forward, windows: &mut Windows, multiples: u32, budget: usize| -> Result<Option<Found>> {
@@ -182,7 +183,8 @@ pub fn find_steady(
             match forward.run(budget, multiples, tail, control)? {
                 Step::Periodic(found) => Ok(Some(found)),
                 Step::Ran { tail_exponent } => {
-                    *windows = two_windows(flow, model, forward.z, tail_exponent, settings.lyapunov_periods, control)?;
+                    let periods = (settings.lyapunov_periods, window);
+                    *windows = two_windows(flow, model, forward.z, tail_exponent, periods, control)?;
                     Ok(None)
                 }
             }
@@ -248,8 +250,16 @@ fn stable_orbit(forward: &Forward, period: f64, settings: &SearchSettings) -> Re
 
 /// Excitation periods over which motion with no period is measured (its amplitude, rattle
 /// and spectrum): an intermittent chaotic set shows amplitudes from 0.27 to 1.5 over 64
-/// periods (spur_mesh at w = 1.7518), within 2% of each other over 1024.
+/// periods (spur_mesh at w = 1.7518), within 2% of each other over 1024. A search given
+/// fewer `max_periods` measures over those ([`aperiodic_window`]).
 pub const APERIODIC_WINDOW: u32 = 1024;
+
+/// The periods motion with no period is measured over by a search with these settings:
+/// [`APERIODIC_WINDOW`], or `max_periods` where that is smaller (a budget asked to be small
+/// is not exceeded fivefold by the measurement).
+pub fn aperiodic_window(settings: &SearchSettings) -> u32 {
+    APERIODIC_WINDOW.min(settings.max_periods.clamp(1, APERIODIC_WINDOW as usize) as u32)
+}
 /// Samples a period of that window: its spectrum reaches order 32, past the lines the outputs
 /// show; the extrema are refined on the flow, the crossings interpolated as for periodic
 /// orbits.
@@ -321,7 +331,7 @@ fn measure_periodic(
     Ok(state)
 }
 
-/// Motion with no period, measured over [`APERIODIC_WINDOW`] periods from where the second
+/// Motion with no period, measured over [`aperiodic_window`] periods from where the second
 /// window began, with the verdict its exponent backs; `transient` where it is undecided, with
 /// the stable orbit found beside it where there is one.
 fn measure_aperiodic(
@@ -335,7 +345,7 @@ fn measure_aperiodic(
 ) -> Result<SteadyState> {
     control.check()?;
     let (start, samples) = &windows.window;
-    let mut state = crate::periodic::measure_run(flow, model, method, *start, APERIODIC_WINDOW, samples);
+    let mut state = crate::periodic::measure_run(flow, model, method, *start, windows.sampled, samples);
     let mut check = own_check(model, method, &state, None, None);
     check.verdict = verdict;
     state.exact_check = Some(check);

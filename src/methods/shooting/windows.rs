@@ -1,7 +1,7 @@
 //! What the Lyapunov exponent says of motion with no period: two successive tangent-map
 //! windows and the exponent against its own error bound.
 
-use super::{APERIODIC_SAMPLES, APERIODIC_WINDOW, CHAOS_EXPONENT};
+use super::{APERIODIC_SAMPLES, CHAOS_EXPONENT};
 use crate::control::Control;
 use crate::error::{Error, Result};
 use crate::flow::Flow;
@@ -17,9 +17,11 @@ pub(super) struct Windows {
     pub exponents: [f64; 2],
     /// Where the second window ended.
     pub end: State,
-    /// The second window's start and [`APERIODIC_SAMPLES`] samples a period over
-    /// [`APERIODIC_WINDOW`] periods (one pass of the flow for both).
+    /// The second window's start and [`APERIODIC_SAMPLES`] samples a period over `sampled`
+    /// periods (one pass of the flow for both).
     pub window: (State, Vec<State>),
+    /// The periods sampled: [`super::aperiodic_window`] of the search.
+    pub sampled: u32,
     /// The excitation period, to take the exponents per period.
     period: f64,
 }
@@ -62,13 +64,13 @@ impl Windows {
 }
 
 /// The exponents of two successive windows of `periods` (the first from z unless given, the
-/// second sampled for the measurement).
+/// second's first `sampled` periods sampled for the measurement).
 pub(super) fn two_windows(
     flow: &dyn Flow,
     model: &Model,
     z: State,
     first: Option<f64>,
-    periods: usize,
+    (periods, sampled): (usize, u32),
     control: &Control,
 ) -> Result<Windows> {
     let (first, middle) = match first {
@@ -78,9 +80,8 @@ pub(super) fn two_windows(
             (exponent, middle)
         }
     };
-    let window = APERIODIC_WINDOW as usize;
-    let (second, end, samples) = tangent_run(flow, model, middle, periods, window, control)?;
-    Ok(Windows { exponents: [first, second], end, window: (middle, samples), period: model.period() })
+    let (second, end, samples) = tangent_run(flow, model, middle, periods, sampled as usize, control)?;
+    Ok(Windows { exponents: [first, second], end, window: (middle, samples), sampled, period: model.period() })
 }
 
 /// The largest Lyapunov exponent over `periods` excitation periods from z, from the tangent

@@ -158,10 +158,11 @@ fn percent(d: f64) -> String {
     }
 }
 
-/// The excitation periods motion with no period is measured over (every time-domain
-/// method's, from where its verdict ended); None for a periodic orbit.
+/// The excitation periods motion with no period was measured over (every time-domain
+/// method's, from where its verdict ended: its samples' span); None for a periodic orbit.
 pub fn aperiodic_window(s: &backlash::SteadyState) -> Option<u32> {
-    s.period.is_none().then_some(backlash::methods::shooting::APERIODIC_WINDOW)
+    let span = s.orbit.dt * s.orbit.states.len() as f64 * s.omega / std::f64::consts::TAU;
+    s.period.is_none().then_some(span.round() as u32)
 }
 
 fn steady_groups(app: &App, s: &backlash::SteadyState) -> Vec<Vec<Item>> {
