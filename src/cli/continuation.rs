@@ -11,8 +11,8 @@ use backlash::Control;
 
 fn settings(options: &[String], max_points: usize) -> Result<ContinuationSettings> {
     let mut s = ContinuationSettings { max_points, ..ContinuationSettings::default() };
-    if !(2..=1_000_000).contains(&max_points) {
-        anyhow::bail!("--max-points {max_points}: allowed 2 to 1000000");
+    if !(2..=backlash::continuation::MAX_POINTS).contains(&max_points) {
+        anyhow::bail!("--max-points {max_points}: allowed 2 to {}", backlash::continuation::MAX_POINTS);
     }
     for option in options {
         let (key, value) =

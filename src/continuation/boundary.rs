@@ -327,6 +327,7 @@ pub fn boundary(
     settings: &ContinuationSettings,
     control: &Control,
 ) -> Result<Boundary> {
+    settings.validate()?;
     condition(kind, Some(0.0))?;
     let (model, seeds) = seeds(model, x, y, initial, settings, control)?;
     trace(&model, kind, x, y, &seeds, settings, control)
@@ -459,6 +460,7 @@ pub fn thresholds(
     settings: &ContinuationSettings,
     control: &Control,
 ) -> Result<Thresholds> {
+    settings.validate()?;
     let mut kinds = vec![EventKind::GrazingDrive, EventKind::GrazingBack, EventKind::Fold, EventKind::PeriodDoubling];
     if !model.stages.is_empty() {
         kinds.push(EventKind::StageBoundary);

@@ -475,6 +475,7 @@ pub fn branch(
     control: &Control,
     sink: &dyn Fn(&BranchRow),
 ) -> Result<Branch> {
+    settings.validate()?;
     // The model's own value of the continued parameter sets the scales the steps are measured
     // in: it starts at FROM, so the branch is the same whatever that value was.
     let mut model = model.clone();

@@ -172,15 +172,48 @@ impl ContinuationSettings {
                 )))
             }
         }
+        self.validate()
+    }
+
+    /// Checks every knob against the range `set` allows (and those `set` does not reach
+    /// against what they mean): every entry point calls it before any work. The error names
+    /// the field, its value and the range.
+    pub fn validate(&self) -> Result<()> {
+        let bad = |field: &str, value: &dyn std::fmt::Display, allowed: &str| {
+            Err(Error::Input(format!("continuation settings: {field} = {value}: {allowed}")))
+        };
+        for (field, value) in [("step", self.step), ("step_min", self.step_min), ("step_max", self.step_max)] {
+            if !(value.is_finite() && value > 0.0 && value <= 1.0) {
+                return bad(field, &value, "a dimensionless arc length, 0 < value <= 1");
+            }
+        }
         if !(self.step_min <= self.step && self.step <= self.step_max) {
             return Err(Error::Input(format!(
-                "--opt: step_min {} <= step {} <= step_max {} must hold",
+                "continuation settings: step_min {} <= step {} <= step_max {} must hold",
                 self.step_min, self.step, self.step_max
             )));
+        }
+        if !(2..=MAX_POINTS).contains(&self.max_points) {
+            return bad("max_points", &self.max_points, &format!("2 to {MAX_POINTS} points"));
+        }
+        if !(self.tolerance.is_finite() && (1e-15..=1e-3).contains(&self.tolerance)) {
+            return bad("tolerance", &self.tolerance, "a relative residual from 1e-15 to 1e-3");
+        }
+        if !(1..=100).contains(&self.iterations) {
+            return bad("iterations", &self.iterations, "1 to 100 Newton iterations");
+        }
+        if !(self.max_turn.is_finite() && self.max_turn > 0.0 && self.max_turn <= std::f64::consts::PI) {
+            return bad("max_turn", &self.max_turn, "an angle in radians, 0 < value <= pi");
+        }
+        if !(16..=4096).contains(&self.samples) {
+            return bad("samples", &self.samples, "16 to 4096 samples an excitation period");
         }
         Ok(())
     }
 }
+
+/// The most points a continuation may be given (the command line's `--points` too).
+pub const MAX_POINTS: usize = 1_000_000;
 
 /// A parameter a continuation moves: any `--set` key whose values form a continuum.
 #[derive(Debug, Clone, PartialEq)]

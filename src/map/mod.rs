@@ -223,6 +223,7 @@ pub struct MapRow {
 /// Check the spec once with [`MapSpec::validate`] first (a cell whose model is refused ends
 /// the row with that error).
 pub fn row(model: &Model, method: &dyn Method, spec: &MapSpec, index: usize, control: &Control) -> Result<MapRow> {
+    spec.x.check("x")?;
     let mut cells: Vec<Option<MapCell>> = vec![None; spec.x.points];
     let y = row_cells(model, method, spec, index, control, &mut |i, cell| {
         cells[i] = Some(cell);
@@ -243,10 +244,14 @@ pub fn row_cells(
     control: &Control,
     cell: &mut dyn FnMut(usize, MapCell) -> Result<()>,
 ) -> Result<f64> {
+    // The axes on their own (cheap, every row); [`MapSpec::validate`] checks their values
+    // against the model once a map.
+    spec.x.check("x")?;
+    spec.y.check("y")?;
     if index >= spec.rows() {
         return Err(Error::Input(format!("map row {index}: the map has {} rows, numbered from 0", spec.rows())));
     }
-    let y = spec.y.values()[index];
+    let y = spec.y.value(index);
     let n = spec.x.points;
     let at = |i: usize| spec.x.value(i);
     let cold = || Start { state: spec.initial, ..Start::default() };
@@ -311,6 +316,9 @@ impl Shard {
 
     /// The rows of this shard in a map of `rows` rows; a shard with none is refused.
     pub fn rows(self, rows: usize) -> Result<Vec<usize>> {
+        if !(1..=self.count).contains(&self.index) {
+            return Err(Error::Input(format!("shard {self}: expected K/N with 1 <= K <= N (as 3/8)")));
+        }
         if self.count > rows {
             return Err(Error::Input(format!(
                 "shard {self}: the map has {rows} rows, so at most {rows} shards; shard {} would hold none",

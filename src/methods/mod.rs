@@ -25,7 +25,11 @@ pub fn check_tolerance_spec() -> Spec {
     Spec {
         key: "check_tolerance",
         description: "largest distance (relative to the orbit's amplitude) of an answer from the exact orbit Newton shooting finds from its state, for the verdict `orbit`",
-        kind: Kind::Float { min: 1e-9, max: 1.0, log: true },
+        kind: Kind::Float {
+            min: *crate::periodic::CHECK_TOLERANCES.start(),
+            max: *crate::periodic::CHECK_TOLERANCES.end(),
+            log: true,
+        },
         default: Value::Float(crate::periodic::DEFAULT_CHECK_TOLERANCE),
     }
 }
@@ -48,12 +52,35 @@ pub trait Trajectory: Send {
     fn advance(&mut self, times: &[f64], control: &Control) -> Result<Vec<State>>;
 }
 
+/// Times a trajectory is asked for: finite, ascending, none before `since` (where the last
+/// call ended), and a span the model allows in one run. The error names the first bad time.
+pub fn check_times(model: &Model, times: &[f64], since: f64) -> Result<()> {
+    let mut last = since;
+    for (i, &t) in times.iter().enumerate() {
+        if !t.is_finite() || t < last {
+            let why = if !t.is_finite() {
+                "is not finite".to_string()
+            } else if i == 0 {
+                format!("is before {since}, where the trajectory is")
+            } else {
+                format!("is before the time before it ({last}): times must ascend")
+            };
+            return Err(Error::Input(format!("the time response: time {i} = {t} {why}")));
+        }
+        last = t;
+    }
+    model.check_run(last - since, "the time response")
+}
+
 /// The trajectory of a periodic approximation: its series evaluated at any time.
 pub struct SeriesTrajectory(pub Series);
 
 impl Trajectory for SeriesTrajectory {
     fn advance(&mut self, times: &[f64], control: &Control) -> Result<Vec<State>> {
         control.check()?;
+        if let Some((i, t)) = times.iter().enumerate().find(|(_, t)| !t.is_finite()) {
+            return Err(Error::Input(format!("the time response: time {i} = {t} is not finite")));
+        }
         Ok(times.iter().map(|&t| self.0.state(t)).collect())
     }
 }

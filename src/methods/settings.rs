@@ -288,7 +288,9 @@ fn parse(spec: &Spec, text: &str) -> std::result::Result<Value, String> {
                 out.extend(lo..=hi);
             }
             out.sort_unstable();
-            out.dedup();
+            if let Some(w) = out.windows(2).find(|w| w[0] == w[1]) {
+                return Err(format!("`{text}` gives {} more than once; each element once, allowed {}", w[0], range()));
+            }
             if out.is_empty() {
                 return Err(format!("the list is empty; allowed {}", range()));
             }

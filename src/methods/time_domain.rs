@@ -144,6 +144,7 @@ struct FlowTrajectory<F: Flow> {
 
 impl<F: Flow + Send> Trajectory for FlowTrajectory<F> {
     fn advance(&mut self, times: &[f64], control: &Control) -> Result<Vec<State>> {
+        super::check_times(&self.model, times, self.t)?;
         let mut out = Vec::with_capacity(times.len());
         let mut i = 0;
         while i < times.len() {

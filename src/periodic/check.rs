@@ -6,7 +6,7 @@
 
 use super::{measure_run, minimal_period, newton, reference_flow, sample_periods, NewtonSettings, Scales};
 use crate::control::Control;
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::fourier::Series;
 use crate::model::{MeshStiffness, Model, State};
 use crate::response::SweepPoint;
@@ -32,6 +32,24 @@ impl Default for CheckSettings {
         CheckSettings { tolerance: DEFAULT_CHECK_TOLERANCE }
     }
 }
+
+impl CheckSettings {
+    /// The tolerance in the range `--opt check_tolerance` allows ([`CHECK_TOLERANCES`]).
+    pub fn validate(&self) -> Result<()> {
+        if !(self.tolerance.is_finite() && CHECK_TOLERANCES.contains(&self.tolerance)) {
+            return Err(Error::Input(format!(
+                "check settings: tolerance = {}: a distance relative to the orbit's amplitude from {:e} to {}",
+                self.tolerance,
+                CHECK_TOLERANCES.start(),
+                CHECK_TOLERANCES.end()
+            )));
+        }
+        Ok(())
+    }
+}
+
+/// The tolerances a check may be given (`--opt check_tolerance`).
+pub const CHECK_TOLERANCES: std::ops::RangeInclusive<f64> = 1e-9..=1.0;
 
 /// What a check needs of an answer.
 #[derive(Debug, Clone, Copy)]
@@ -161,6 +179,20 @@ fn distance(
 /// Checks an answer against the exact flow at `model.omega`.
 pub fn check(model: &Model, answer: &Answer, settings: &CheckSettings, control: &Control) -> Result<ExactCheck> {
     control.check()?;
+    settings.validate()?;
+    if !answer.state.iter().all(|x| x.is_finite()) {
+        return Err(Error::Input(format!("the check: the answer's state {:?} is not finite", answer.state)));
+    }
+    if let Some(n) = answer.period {
+        if !(1..=super::LONG_MULTIPLE).contains(&n) {
+            return Err(Error::Input(format!(
+                "the check: the answer's period {n} must be from 1 to {} excitation periods",
+                super::LONG_MULTIPLE
+            )));
+        }
+        // The check runs the exact flow over the answer's period (and a window of its own).
+        model.check_run(model.period() * (2 * n) as f64, "the exact check")?;
+    }
     let (flow, flow_name) = reference_flow(model)?;
     let energy =
         energy_ratio(model, |j| answer.lines.get(j as usize - 1).copied().unwrap_or(f64::NAN)).filter(|r| !r.is_nan());

@@ -6,7 +6,9 @@
 
 mod check;
 
-pub use check::{check, check_point, check_steady, own_check, Answer, CheckSettings, DEFAULT_CHECK_TOLERANCE};
+pub use check::{
+    check, check_point, check_steady, own_check, Answer, CheckSettings, CHECK_TOLERANCES, DEFAULT_CHECK_TOLERANCE,
+};
 
 use crate::error::{Error, Result};
 use crate::flow::Flow;
@@ -41,6 +43,12 @@ impl Scales {
         self.norm([a[0] - b[0], a[1] - b[1]])
     }
 }
+
+/// The longest response period the search looks for once the motion contracts without a
+/// period within `max_multiple` (a stable period-16 orbit of kahraman_singh at w = 0.805 was
+/// called aperiodic), in excitation periods: beyond it the verdict is `long_period`; the
+/// longest an answer's period may be for the exact check too.
+pub const LONG_MULTIPLE: u32 = 256;
 
 /// The flow every answer is checked against: the exact solver, or the integrator at tight
 /// tolerances where the exact solver cannot take the model (a Fourier-series mesh

@@ -256,6 +256,10 @@ impl Ritz {
 
     fn solve(&self, model: &Model, start: &Start, control: &Control) -> Result<Solution> {
         model.validate()?;
+        model.check_state(start.state, "the start")?;
+        if let Some(w) = start.warm.as_ref().filter(|w| !w.iter().all(|x| x.is_finite())) {
+            return Err(Error::Input(format!("the start: its warm coefficients {w:?} are not all finite")));
+        }
         control.check()?;
         let grid = Grid::new(model, &self.orders, self.polynomial(model)?, self.samples);
         // A sweep's previous solution, else a hinted orbit, else the linear response.

@@ -76,10 +76,7 @@ impl Default for SearchSettings {
     }
 }
 
-/// The longest response period the search looks for once the motion contracts without a
-/// period within `max_multiple` (a stable period-16 orbit of kahraman_singh at w = 0.805 was
-/// called aperiodic), in excitation periods: beyond it the verdict is `long_period`.
-pub const LONG_MULTIPLE: u32 = 256;
+pub use crate::periodic::LONG_MULTIPLE;
 
 /// The longest period Newton shoots at from points of a motion with no period, looking for a
 /// stable orbit it may be a transient onto (free_play at w = 1.37 wanders chaotically for
