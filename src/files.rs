@@ -39,12 +39,70 @@ pub fn user_dir(sub: &str) -> Option<PathBuf> {
 
 /// Writes `contents` to `path`. A regular file (or a new one) is written atomically: a
 /// temporary file beside it, then a rename, and the temporary file is removed if anything
-/// fails. A device, a FIFO or a symlink's target is written in place, never replaced.
+/// fails. A symlink's target is replaced the same way (the link kept); a device or a FIFO is
+/// written in place.
 pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<()> {
     let mut out = Destination::create(path)?;
     // The error names the file already.
     out.write_all(contents)?;
     out.commit()
+}
+
+/// How a file is written: in place (a device or a FIFO), or replaced atomically at a path (a
+/// regular file or a new one; a symlink's final target, so the link is kept).
+enum Plan {
+    InPlace,
+    Atomic(PathBuf),
+}
+
+/// Checks that `path` can be written (without writing anything), and how it will be.
+pub fn check_target(path: &Path) -> Result<()> {
+    plan(path).map(|_| ())
+}
+
+/// Links followed at most before a path is refused (a loop).
+const MAX_LINKS: u32 = 40;
+
+fn plan(path: &Path) -> Result<Plan> {
+    let shown = path.display().to_string();
+    if shown.ends_with('/') {
+        anyhow::bail!("cannot write {shown}: the name ends in `/`, which names a folder, not a file");
+    }
+    let mut at = path.to_path_buf();
+    for _ in 0..MAX_LINKS {
+        match std::fs::symlink_metadata(&at) {
+            Ok(meta) if meta.file_type().is_symlink() => {
+                // The link is kept: what it names (itself a link, or missing) is written.
+                let to = std::fs::read_link(&at).with_context(|| format!("cannot read the link {}", at.display()))?;
+                at = if to.is_absolute() { to } else { parent_of(&at).join(to) };
+                continue;
+            }
+            Ok(meta) if meta.is_dir() => anyhow::bail!("cannot write {shown}: it is a folder"),
+            Ok(meta) if !meta.is_file() => return Ok(Plan::InPlace),
+            Ok(meta) if meta.permissions().readonly() => {
+                anyhow::bail!("cannot write {shown}: the file is read-only");
+            }
+            _ => {}
+        }
+        let parent = parent_of(&at);
+        if !parent.is_dir() {
+            if parent.exists() {
+                anyhow::bail!("cannot write {shown}: {} is not a folder", parent.display());
+            }
+            // As the shell does: a missing folder is the user's to make.
+            anyhow::bail!("cannot write {shown}: there is no folder {} (none is created)", parent.display());
+        }
+        return Ok(Plan::Atomic(at));
+    }
+    anyhow::bail!("cannot write {shown}: more than {MAX_LINKS} links in a row (a loop?)")
+}
+
+/// The folder a file is in (`.` for a bare name).
+fn parent_of(path: &Path) -> PathBuf {
+    match path.parent().filter(|p| !p.as_os_str().is_empty()) {
+        Some(p) => p.to_path_buf(),
+        None => PathBuf::from("."),
+    }
 }
 
 /// True where two paths name one file: the same path once `.` parts and the current folder
@@ -101,15 +159,9 @@ impl Destination {
 
     pub fn create(path: &Path) -> Result<Destination> {
         let shown = path.display().to_string();
-        if shown.ends_with('/') {
-            anyhow::bail!("cannot write {shown}: the name ends in `/`, which names a folder, not a file");
-        }
-        match std::fs::symlink_metadata(path) {
-            Ok(meta) if meta.file_type().is_symlink() || !meta.is_file() => {
-                if std::fs::metadata(path).is_ok_and(|m| m.is_dir()) {
-                    anyhow::bail!("cannot write {shown}: it is a folder");
-                }
-                // A device, a FIFO, or a link (followed): written where it is.
+        let target = match plan(path)? {
+            Plan::InPlace => {
+                // A device or a FIFO (a link to one followed): written where it is.
                 let file = std::fs::OpenOptions::new()
                     .write(true)
                     .truncate(true)
@@ -117,23 +169,10 @@ impl Destination {
                     .with_context(|| format!("cannot open {shown} for writing"))?;
                 return Ok(Destination::InPlace { path: path.to_path_buf(), file });
             }
-            Ok(meta) if meta.permissions().readonly() => {
-                anyhow::bail!("cannot write {shown}: the file is read-only");
-            }
-            _ => {}
-        }
-        let parent = match path.parent().filter(|p| !p.as_os_str().is_empty()) {
-            Some(p) => p.to_path_buf(),
-            None => PathBuf::from("."),
+            Plan::Atomic(target) => target,
         };
-        if !parent.is_dir() {
-            if parent.exists() {
-                anyhow::bail!("cannot write {shown}: {} is not a folder", parent.display());
-            }
-            // As the shell does: a missing folder is the user's to make.
-            anyhow::bail!("cannot write {shown}: there is no folder {} (none is created)", parent.display());
-        }
-        let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+        let parent = parent_of(&target);
+        let name = target.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
         let temp = parent.join(format!(".{name}.{}.tmp", std::process::id()));
         // Registered before it exists, so a signal in between still removes it.
         live().push(temp.clone());
@@ -145,7 +184,7 @@ impl Destination {
                     .with_context(|| format!("cannot write {shown}: no new file can be made in {}", parent.display()));
             }
         };
-        Ok(Destination::Atomic { path: path.to_path_buf(), temp, file: Some(std::io::BufWriter::new(file)) })
+        Ok(Destination::Atomic { path: target, temp, file: Some(std::io::BufWriter::new(file)) })
     }
 
     /// Standard output was closed by its reader: a streaming command can stop early.

@@ -1,6 +1,7 @@
 //! Where outputs go and what is said on the way: --output and --plot never the same file, a
-//! missing folder refused as the shell does, a missing preset file called missing, a spectrum
-//! cut at what its samples resolve said so.
+//! missing folder refused as the shell does (before any work, and a figure that cannot be
+//! written leaves the data file), a missing preset file called missing, a spectrum cut at what
+//! its samples resolve said so.
 #![cfg(feature = "cli")]
 
 mod common;
@@ -62,4 +63,19 @@ fn a_spectrum_cut_short_says_where() {
     assert!(out.lines().last().unwrap().contains(",256.0,"), "{out}");
     let (_, _, quiet) = run(&["spectrum", "--up-to", "10"]);
     assert!(quiet.is_empty(), "{quiet}");
+}
+
+/// Issue 30: both targets are checked before any work, and the figure is written before the
+/// data: a --plot that cannot be written leaves --output as it was.
+#[test]
+fn a_plot_that_cannot_be_written_leaves_the_output() {
+    let dir = Folder::new("plot-first");
+    let data = dir.path("o.csv");
+    std::fs::write(&data, "keep\n").unwrap();
+    let plot = dir.path("missing/x.svg");
+    let (code, _, err) =
+        run(&["sweep", "--preset", "table1_b01", "--points", "20", "--plot", &plot, "--output", &data]);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("there is no folder") && err.lines().count() == 1, "{err}");
+    assert_eq!(std::fs::read_to_string(&data).unwrap(), "keep\n");
 }

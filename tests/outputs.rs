@@ -1,5 +1,6 @@
-//! Where the command line's output goes: devices, FIFOs and symlinks written in place, regular
-//! files replaced atomically, no temporary file left by a signal or a full disk, long outputs
+//! Where the command line's output goes: devices and FIFOs written in place, regular files (a
+//! symlink's target too, the link kept) replaced atomically, no temporary file left and no
+//! target touched by a signal or a full disk, long outputs
 //! streamed in flat memory, and a progress bar only on a terminal.
 #![cfg(feature = "cli")]
 
@@ -113,8 +114,37 @@ fn a_character_device_stays_a_device() {
     assert_eq!(dir.entries(), ["null"], "a temporary file was left beside the device");
 }
 
+/// Issue 30: a symlink's target is replaced atomically like any regular file, so a run
+/// interrupted while writing through the link leaves the target as it was (it used to hold
+/// the rows written so far), and the link stays a link.
 #[test]
-fn a_symlink_is_followed_not_replaced() {
+fn an_interrupted_write_through_a_symlink_leaves_its_target() {
+    let dir = Folder::new("symlink-signal");
+    let (target, link) = (dir.path("good.csv"), dir.path("link.csv"));
+    std::fs::write(&target, "good\n").unwrap();
+    std::os::unix::fs::symlink(&target, &link).unwrap();
+    let mut child = backlash()
+        .args(LONG_TIME)
+        .args(["--output", &text(&link)])
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // The temporary file is the target's, beside it.
+    let temp = dir.path(&format!(".good.csv.{}.tmp", child.id()));
+    wait_for("1 MB written", &mut child, || std::fs::metadata(&temp).is_ok_and(|m| m.len() > 1 << 20));
+    signal(child.id(), "TERM");
+    let out = child.wait_with_output().unwrap();
+    assert_eq!(out.status.code(), Some(143), "{}", stderr_of(&out));
+    assert_eq!(std::fs::read_to_string(&target).unwrap(), "good\n");
+    assert!(std::fs::symlink_metadata(&link).unwrap().file_type().is_symlink(), "the link was replaced");
+    let mut names = dir.entries();
+    names.sort();
+    assert_eq!(names, ["good.csv", "link.csv"]);
+}
+
+#[test]
+fn a_symlink_is_kept_and_its_target_replaced() {
     let dir = Folder::new("symlink");
     let (target, link) = (dir.path("target.csv"), dir.path("link.csv"));
     std::fs::write(&target, "old contents that are longer than nothing\n").unwrap();

@@ -222,20 +222,27 @@ fn emit_and_plot(
     match plot {
         None => emit(&text(), output),
         Some((target, figure)) => {
+            // The figure is drawn and written beside its target first: a failure there (a full
+            // disk, say) leaves --output as it was.
+            let drawn = target.prepare(&figure)?;
             if output.output.is_some() {
                 emit(&text(), output)?;
             }
-            target.save(&figure)
+            drawn.commit()
         }
     }
 }
 
-/// Where --plot draws, checked before any work: never the file --output writes.
+/// Where --plot draws, checked before any work with where --output writes: each can be
+/// written, and they are not the same file.
 fn figure_target(plot: &args::PlotArgs, output: &args::OutputArgs) -> Result<Option<Target>> {
     if let (Some(figure), Some(data)) = (plot.plot.as_deref(), output.output.as_deref()) {
         if files::same_file(std::path::Path::new(figure), std::path::Path::new(data)) {
             bail!("--plot {figure} and --output {data} name the same file: each would overwrite the other; give two names");
         }
+    }
+    for path in [plot.plot.as_deref(), output.output.as_deref().filter(|p| *p != "-")].into_iter().flatten() {
+        files::check_target(std::path::Path::new(path))?;
     }
     Target::new(plot.plot.as_deref(), &plot.plot_size)
 }

@@ -138,8 +138,18 @@ impl Target {
 
     /// Draws `figure` and writes it atomically.
     pub fn save(&self, figure: &Figure) -> Result<()> {
+        self.prepare(figure)?.commit()
+    }
+
+    /// The figure drawn and written to its temporary file, not yet in place: `commit` puts it
+    /// there (dropped, it is removed).
+    pub fn prepare(&self, figure: &Figure) -> Result<crate::files::Destination> {
+        use std::io::Write;
         let bytes = render(figure, self.file_type, self.size)?;
-        crate::files::write_atomic(Path::new(&self.path), &bytes)
+        let mut out = crate::files::Destination::create(Path::new(&self.path))?;
+        // The error names the file already.
+        out.write_all(&bytes)?;
+        Ok(out)
     }
 }
 
