@@ -65,6 +65,9 @@ const MAX_LINKS: u32 = 40;
 
 fn plan(path: &Path) -> Result<Plan> {
     let shown = path.display().to_string();
+    if shown.is_empty() {
+        anyhow::bail!("cannot write to an empty name: give a file, or - for standard output");
+    }
     if shown.ends_with('/') {
         anyhow::bail!("cannot write {shown}: the name ends in `/`, which names a folder, not a file");
     }

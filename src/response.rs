@@ -132,6 +132,13 @@ impl SweepRequest {
         if self.points < 1 || self.points > 1_000_000 {
             return Err(Error::Input(format!("sweep points {} must be from 1 to 1000000", self.points)));
         }
+        let ordered = if self.points == 1 { self.from <= self.to } else { self.from < self.to };
+        if !ordered {
+            return Err(Error::Input(format!(
+                "sweep range {:?}..{:?}: from must be below to (equal for one point); the direction is its own setting (down, both)",
+                self.from, self.to
+            )));
+        }
         Ok(())
     }
 

@@ -405,3 +405,33 @@ fn a_presets_initial_state_starts_every_command() {
     assert_eq!(csv_table(&out, "time")[1], "0.0,0.1,0.0");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// Issue 30's small inconsistencies: a repeated --opt, a reversed range and an empty --output
+/// are refused in one line, never resolved silently.
+#[test]
+fn repeated_options_reversed_ranges_and_empty_names_are_refused() {
+    let cases: [(&[&str], &str); 4] = [
+        (&["steady", "--preset", "table1_b01", "--opt", "max_periods=100", "--opt", "max_periods=200"], "twice"),
+        (
+            &[
+                "branch",
+                "--preset",
+                "table1_b01",
+                "--param",
+                "omega=0.6:1.1",
+                "--opt",
+                "step=0.01",
+                "--opt",
+                "step=0.02",
+            ],
+            "twice",
+        ),
+        (&["sweep", "--preset", "table1_b01", "--from", "1", "--to", "0.5", "--points", "5"], "from must be below to"),
+        (&["steady", "--preset", "table1_b01", "--output", ""], "empty name"),
+    ];
+    for (args, said) in cases {
+        let (code, out, err) = backlash(args);
+        assert_ne!(code, 0, "{args:?} was accepted: {out}");
+        assert!(err.contains(said) && err.trim().lines().count() == 1, "{args:?}: {err}");
+    }
+}

@@ -223,3 +223,25 @@ fn the_kahraman_singh_preset_damps_the_dynamic_transmission_error() {
     let on_d = Model { damping_on: backlash::model::DampingOn::Displacement, ..preset.model.clone() };
     assert!((edge(&on_d) - 0.53173).abs() < 1e-5, "{}", edge(&on_d));
 }
+
+/// Issue 30: a phase is reduced once when read. One harmonic's phase only shifts the steady
+/// motion in time, so its amplitude is the same at phase 0 and at phase 1e100 (which, added to
+/// j w t unreduced, swamped it: A = 0 and verdict `orbit`).
+#[test]
+fn a_huge_phase_is_reduced_when_read() {
+    let text = |phase: &str| {
+        format!(
+            "name = \"phase\"\ndescription = \"one harmonic\"\n[model]\ninertia = 1.0\nstiffness = 1.0\ndamping = 0.05\nstiffness_ratio = 0.25\nhalf_backlash = 0.1\nmean_force = 0.005\nomega = 1.5\n[[model.harmonics]]\norder = 1\namplitude = 0.03\nphase = {phase}\n"
+        )
+    };
+    let amplitude = |phase: &str| {
+        let model = backlash::preset::parse(&text(phase), "test").unwrap().model;
+        assert!(model.harmonics[0].phase.abs() <= std::f64::consts::PI);
+        let exact = backlash::methods::build_with("exact", &[]).unwrap();
+        exact.steady(&model, &backlash::Start::default(), &backlash::Control::new()).unwrap().amplitude
+    };
+    let (zero, huge) = (amplitude("0.0"), amplitude("1e100"));
+    assert!(zero > 0.01 && (huge - zero).abs() < 1e-9 * zero, "{zero} vs {huge}");
+    let parsed: backlash::model::Harmonic = "1:0.1:1e100".parse().unwrap();
+    assert!(parsed.phase.abs() <= std::f64::consts::PI && parsed.phase != 0.0);
+}

@@ -151,9 +151,10 @@ impl From<DirectionArg> for backlash::response::Directions {
 /// Where results go.
 #[derive(Args, Debug, Clone)]
 pub struct OutputArgs {
-    /// Write to this file instead of standard output (`-`): a regular file is replaced
-    /// atomically, a device or FIFO is written in place. Its folder must exist: as in the
-    /// shell, none is created (a missing one is refused).
+    /// Write to this file instead of standard output (`-`): a regular file (a symlink's
+    /// target too, the link kept) is replaced atomically, a device or FIFO is written in
+    /// place. Its folder must exist: as in the shell, none is created (a missing one is
+    /// refused, before any work).
     #[arg(long, value_name = "FILE")]
     pub output: Option<String>,
 }

@@ -14,9 +14,14 @@ fn settings(options: &[String], max_points: usize) -> Result<ContinuationSetting
     if !(2..=backlash::continuation::MAX_POINTS).contains(&max_points) {
         anyhow::bail!("--max-points {max_points}: allowed 2 to {}", backlash::continuation::MAX_POINTS);
     }
+    let mut given: Vec<&str> = Vec::new();
     for option in options {
         let (key, value) =
             option.split_once('=').ok_or_else(|| anyhow::anyhow!("--opt {option}: expected KEY=VALUE"))?;
+        if given.contains(&key.trim()) {
+            anyhow::bail!("--opt {}: given twice; give it once", key.trim());
+        }
+        given.push(key.trim());
         s.set(key, value)?;
     }
     Ok(s)

@@ -260,7 +260,12 @@ fn reference_with(model: &Model, options: &[(String, String)]) -> Result<Box<dyn
 /// ```
 pub fn build_with(name: &str, options: &[(String, String)]) -> Result<Box<dyn Method>> {
     let mut settings = default_settings(name)?;
-    for (key, value) in options {
+    for (i, (key, value)) in options.iter().enumerate() {
+        if let Some((_, first)) = options[..i].iter().find(|(k, _)| k == key) {
+            return Err(Error::Input(format!(
+                "setting `{key}` of `{name}` is given twice ({first} and {value}): give it once"
+            )));
+        }
         settings.set(key, value)?;
     }
     build(&settings)

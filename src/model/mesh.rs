@@ -11,8 +11,8 @@ pub struct CosineTerm {
     pub order: u32,
     /// The term's amplitude.
     pub amplitude: f64,
-    /// The term's phase, in radians.
-    #[serde(default)]
+    /// The term's phase, in radians (reduced to (-pi, pi] when read).
+    #[serde(default, deserialize_with = "super::read_phase")]
     pub phase: f64,
 }
 

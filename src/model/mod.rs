@@ -25,6 +25,22 @@ pub use restoring::{Restoring, Zone};
 use serde::{Deserialize, Serialize};
 pub use syntax::parse_state;
 
+/// A phase as read (a file, the command line): itself within [-pi, pi], else reduced to
+/// (-pi, pi] once, through the sine and cosine, whose argument reduction is exact to the
+/// last bit (a phase of 1e100 added to j w t would otherwise swamp it: the motion lost).
+pub fn reduce_phase(phase: f64) -> f64 {
+    if !phase.is_finite() || phase.abs() <= std::f64::consts::PI {
+        return phase;
+    }
+    let (sin, cos) = phase.sin_cos();
+    sin.atan2(cos)
+}
+
+/// Reads a phase and reduces it ([`reduce_phase`]).
+pub(crate) fn read_phase<'de, D: serde::Deserializer<'de>>(reader: D) -> std::result::Result<f64, D::Error> {
+    <f64 as serde::Deserialize>::deserialize(reader).map(reduce_phase)
+}
+
 /// One engine-order harmonic of the excitation: `Fp_j sin(j w t + phi_j)` (eqs. 3-4).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -33,8 +49,8 @@ pub struct Harmonic {
     pub order: u32,
     /// Fp_j, the effective amplitude (torque over inertia).
     pub amplitude: f64,
-    /// phi_j, the phase in radians.
-    #[serde(default)]
+    /// phi_j, the phase in radians (reduced to (-pi, pi] when read).
+    #[serde(default, deserialize_with = "read_phase")]
     pub phase: f64,
 }
 

@@ -29,7 +29,7 @@ fn term(text: &str, syntax: &str) -> Result<(u32, f64, f64)> {
         .parse()
         .map_err(|_| Error::Input(format!("`{text}`: order `{}` is not a positive integer", parts[0].trim())))?;
     let amplitude = number(parts[1], "amplitude")?;
-    let phase = if parts.len() == 3 { number(parts[2], "phase")? } else { 0.0 };
+    let phase = if parts.len() == 3 { super::reduce_phase(number(parts[2], "phase")?) } else { 0.0 };
     Ok((order, amplitude, phase))
 }
 
