@@ -88,6 +88,9 @@ pub struct Integrator {
     clock: Option<MeshClock>,
     /// Absolute error scales of d and d'.
     scales: [f64; 2],
+    /// Nothing forces the model: its motion is homogeneous in the state it starts from (within
+    /// a stage), so each run's absolute tolerance shrinks with that state's size.
+    unforced: bool,
     /// The fastest frequency of the problem (rad/s), to size the crossing search.
     fastest: f64,
 }
@@ -129,6 +132,7 @@ impl Integrator {
             fs: model.restoring_function(),
             clock,
             scales: [scale, scale * fastest],
+            unforced: model.forced_scale() == 0.0,
             fastest,
         }
     }
@@ -213,12 +217,13 @@ impl Integrator {
         (y_new, err, [*k1, k2, k3, k4, k5, k6, k7])
     }
 
-    fn error_norm(&self, dims: usize, y0: &Vector, y1: &Vector, err: &Vector) -> f64 {
+    fn error_norm(&self, dims: usize, y0: &Vector, y1: &Vector, err: &Vector, size: f64) -> f64 {
         let tol = &self.tolerances;
         let sum: f64 = (0..dims)
             .map(|i| {
-                // d and d' against the problem's scale; the variational part is scale-free.
-                let absolute = tol.absolute * if i < 2 { self.scales[i] } else { 1.0 };
+                // d and d' against the problem's scale (times the run's `size`); the
+                // variational part is scale-free.
+                let absolute = tol.absolute * if i < 2 { self.scales[i] * size } else { 1.0 };
                 let scale = absolute + tol.relative * y0[i].abs().max(y1[i].abs());
                 (err[i] / scale).powi(2)
             })
@@ -363,6 +368,13 @@ impl Flow for Integrator {
             return Err(Error::Solver(format!("bad interval [{t0}, {t1}] or state {z0:?}")));
         }
         let dims = if jacobian { 6 } else { 2 };
+        // Unforced, the run's motion is as small as its start (a start of 1e-20 would else be
+        // held to the absolute tolerance of the breakpoints' scale and gain motion of that size).
+        let size = if self.unforced {
+            (z0[0] / self.scales[0]).hypot(z0[1] / self.scales[1]).clamp(f64::MIN_POSITIVE, 1.0)
+        } else {
+            1.0
+        };
         let mut t = t0;
         let mut y: Vector = [z0[0], z0[1], 1.0, 0.0, 0.0, 1.0];
         let (mut piece, mut switch) = self.piece_at(t, &y, None);
@@ -390,7 +402,7 @@ impl Flow for Integrator {
             let last = t + h >= until;
             let h_try = if last { until - t } else { h };
             let (y_new, err, k) = self.try_step(piece, dims, t, &y, &k1, h_try);
-            let norm = self.error_norm(dims, &y, &y_new, &err);
+            let norm = self.error_norm(dims, &y, &y_new, &err, size);
             if !norm.is_finite() {
                 return Err(Error::Solver(format!("{} at t = {t}", crate::flow::NOT_FINITE)));
             }

@@ -66,3 +66,24 @@ fn every_method_scales_with_the_problem() {
     }
     eprintln!("worst relative scaling error {:.2e} ({})", worst.0, worst.1);
 }
+
+/// Issue 30: an unforced damped motion is homogeneous in its start, so integration follows a
+/// start of 1e-20 or 1e-301 as it follows one of 0.05: its absolute tolerance shrinks with the
+/// start (held to the breakpoints' scale, it grew 1e-20 to 8e-14 and 1e-301 to 5e-294).
+#[test]
+fn integration_follows_an_unforced_motion_at_any_size() {
+    let mut model = backlash::preset::load("table1_b01", None).unwrap().model;
+    model.mean_force = 0.0;
+    model.harmonics.clear();
+    let times = [50.0 * model.period()];
+    let at = |name: &str, start: f64| {
+        build_with(name, &[]).unwrap().time_response(&model, [start, 0.0], &times, &Control::new()).unwrap()[0]
+    };
+    for start in [0.05, 1e-20, 1e-301] {
+        let (exact, integrated) = (at("exact", start), at("integration", start));
+        let size = exact[0].hypot(exact[1]);
+        assert!(size > 0.0 && size < start, "{start}: {exact:?}");
+        let off = (exact[0] - integrated[0]).hypot(exact[1] - integrated[1]);
+        assert!(off < 1e-6 * size, "{start}: exact {exact:?}, integration {integrated:?}");
+    }
+}
