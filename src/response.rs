@@ -122,10 +122,11 @@ pub struct SweepRequest {
 impl SweepRequest {
     /// Fails unless both ends are positive and finite and the points from 1 to 1000000.
     pub fn validate(&self) -> Result<()> {
-        let ok = self.from.is_finite() && self.to.is_finite() && self.from > 0.0 && self.to > 0.0;
-        if !ok {
+        use crate::model::{MAX_RATE, MIN_RATE};
+        let rates = MIN_RATE..=MAX_RATE;
+        if !(rates.contains(&self.from) && rates.contains(&self.to)) {
             return Err(Error::Input(format!(
-                "sweep range {:?}..{:?} must be positive and finite",
+                "sweep range {:?}..{:?}: each end a frequency w from {MIN_RATE:e} to {MAX_RATE:e}",
                 self.from, self.to
             )));
         }

@@ -406,11 +406,16 @@ fn a_presets_initial_state_starts_every_command() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
-/// Issue 30's small inconsistencies: a repeated --opt, a reversed range and an empty --output
-/// are refused in one line, never resolved silently.
+/// Issue 30's small inconsistencies: a repeated --opt, a reversed range or one beyond the
+/// frequencies a model takes, and an empty --output are refused in one line, never resolved
+/// silently.
 #[test]
 fn repeated_options_reversed_ranges_and_empty_names_are_refused() {
-    let cases: [(&[&str], &str); 4] = [
+    let cases: [(&[&str], &str); 5] = [
+        (
+            &["sweep", "--preset", "table1_b01", "--method", "hbm", "--from", "0.6", "--to", "1e300"],
+            "each end a frequency",
+        ),
         (&["steady", "--preset", "table1_b01", "--opt", "max_periods=100", "--opt", "max_periods=200"], "twice"),
         (
             &[

@@ -126,6 +126,11 @@ pub fn merge_wiggles(located: Vec<Found>, tolerance: f64) -> Vec<Found> {
 /// [a, b] in words, with the digits that tell a from b.
 pub fn interval(a: f64, b: f64) -> String {
     let width = (b - a).abs().max(f64::MIN_POSITIVE);
+    if a.abs().max(b.abs()) >= 1e6 || a.abs().max(b.abs()) < 1e-3 {
+        // Fixed decimals would print hundreds of digits (or none that differ).
+        let digits = ((a.abs().max(b.abs()) / width).log10().ceil() as i64 + 2).clamp(6, 17) as usize;
+        return format!("{a:.digits$e} to {b:.digits$e}");
+    }
     let decimals = ((-width.log10()).ceil() as i64 + 2).clamp(6, 15) as usize;
     format!("{a:.decimals$} to {b:.decimals$}")
 }
