@@ -41,9 +41,9 @@ pub enum Error {
         column: usize,
         /// The parser's message.
         message: String,
-        /// The parser's error.
-        #[source]
-        source: Box<toml::de::Error>,
+        /// The parser's error (not a cause in the chain: its text repeats the position and
+        /// message above, over several lines).
+        parser: Box<toml::de::Error>,
     },
     /// A file parsed but one of its values is refused.
     #[error("{origin}: {}{source}", line.map(|l| format!("line {l}: ")).unwrap_or_default())]

@@ -48,6 +48,25 @@ pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<()> {
     out.commit()
 }
 
+/// Removes the temporary files `.NAME.PID.tmp` beside a target that a run of this program
+/// left when it was killed (SIGKILL, a power cut): those whose process is gone. Where the
+/// system does not say which processes run (no /proc), none is removed.
+fn remove_stale_temporaries(parent: &Path, name: &str) {
+    let processes = Path::new("/proc");
+    if !processes.join("self").exists() {
+        return;
+    }
+    let Ok(entries) = std::fs::read_dir(parent) else { return };
+    let prefix = format!(".{name}.");
+    for entry in entries.flatten() {
+        let file = entry.file_name().to_string_lossy().into_owned();
+        let Some(pid) = file.strip_prefix(&prefix).and_then(|rest| rest.strip_suffix(".tmp")) else { continue };
+        if pid.parse::<u32>().is_ok() && !processes.join(pid).exists() {
+            let _ = std::fs::remove_file(entry.path());
+        }
+    }
+}
+
 /// How a file is written: in place (a device or a FIFO), or replaced atomically at a path (a
 /// regular file or a new one; a symlink's final target, so the link is kept).
 enum Plan {
@@ -176,6 +195,7 @@ impl Destination {
         };
         let parent = parent_of(&target);
         let name = target.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+        remove_stale_temporaries(&parent, &name);
         let temp = parent.join(format!(".{name}.{}.tmp", std::process::id()));
         // Registered before it exists, so a signal in between still removes it.
         live().push(temp.clone());

@@ -13,6 +13,14 @@ pub const MAX_FILE_BYTES: u64 = 1 << 20;
 
 /// Reads a small text file (a preset or a theme), refusing one larger than [`MAX_FILE_BYTES`].
 pub fn read_text(path: &Path) -> Result<String> {
+    // A FIFO or a device would block or never end: only regular files are read (a link to one
+    // is followed).
+    if let Ok(meta) = std::fs::metadata(path) {
+        if !meta.is_file() {
+            let what = if meta.is_dir() { "a folder" } else { "not a regular file (a FIFO or a device)" };
+            return Err(Error::Input(format!("{}: {what}; a preset or theme is a TOML file", path.display())));
+        }
+    }
     let file = std::fs::File::open(path).map_err(|e| Error::io(path, e))?;
     let mut text = String::new();
     file.take(MAX_FILE_BYTES + 1).read_to_string(&mut text).map_err(|e| Error::io(path, e))?;
@@ -193,7 +201,7 @@ pub fn from_toml<T: serde::de::DeserializeOwned>(text: &str, origin: &str) -> Re
             line,
             column,
             message: e.message().trim().to_string(),
-            source: Box::new(e),
+            parser: Box::new(e),
         }
     })
 }

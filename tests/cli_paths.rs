@@ -79,3 +79,31 @@ fn a_plot_that_cannot_be_written_leaves_the_output() {
     assert!(err.contains("there is no folder") && err.lines().count() == 1, "{err}");
     assert_eq!(std::fs::read_to_string(&data).unwrap(), "keep\n");
 }
+
+/// Issue 30: a FIFO given as a preset is refused at once (reading it blocked until a writer
+/// came); a TOML error says its position once; a temporary file that a killed run left beside
+/// a target is removed by the next write there, one of a running process never.
+#[test]
+fn fifo_presets_toml_errors_and_stale_temporaries() {
+    let dir = Folder::new("stale");
+    let fifo = dir.path("preset.toml");
+    assert!(std::process::Command::new("mkfifo").arg(&fifo).status().unwrap().success());
+    let (code, _, err) = run(&["steady", "--preset", &fifo]);
+    assert_eq!(code, 1);
+    assert!(err.contains("not a regular file") && err.lines().count() == 1, "{err}");
+    let bad = dir.path("bad.toml");
+    std::fs::write(&bad, "name = \"x\"\ndescription = \"y\"\n[model]\ninertia = \"a\"\n").unwrap();
+    let (code, _, err) = run(&["steady", "--preset", &bad]);
+    assert_eq!(code, 1);
+    assert_eq!(err.matches("line 4, column 11").count(), 1, "{err}");
+    assert!(!err.contains("TOML parse error"), "{err}");
+    // Beyond any process id the system hands out, and this test's own (running).
+    let stale = dir.path(".o.csv.4294967294.tmp");
+    let live = dir.path(&format!(".o.csv.{}.tmp", std::process::id()));
+    std::fs::write(&stale, "partial").unwrap();
+    std::fs::write(&live, "partial").unwrap();
+    let (code, _, err) = run(&["steady", "--preset", "table1_b01", "--output", &dir.path("o.csv")]);
+    assert_eq!(code, 0, "{err}");
+    assert!(!std::path::Path::new(&stale).exists(), "the stale temporary file is still there");
+    assert!(std::path::Path::new(&live).exists(), "a running process's temporary file was removed");
+}
