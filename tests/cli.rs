@@ -240,9 +240,12 @@ fn poincare_points_of_a_period_one_orbit_repeat() {
     assert_eq!(lines.len(), 5);
     let d: Vec<f64> = lines[1..].iter().map(|l| l.split(',').nth(1).unwrap().parse().unwrap()).collect();
     assert!(d.windows(2).all(|w| (w[0] - w[1]).abs() < 1e-9), "{d:?}");
+    // Only the exact solver is offered, and the help says so: nothing it lists is refused.
     let (code, _, err) = backlash(&["poincare", "--method", "ritz"]);
     assert_ne!(code, 0);
-    assert!(err.contains("exact solver"), "{err}");
+    assert!(err.contains("possible values: exact"), "{err}");
+    let (_, help, _) = backlash(&["poincare", "--help"]);
+    assert!(help.contains("[possible values: exact]") && !help.contains("ritz"), "{help}");
 }
 
 #[test]

@@ -115,3 +115,13 @@ fn ritz_refuses_starts_and_harmonics_that_mean_nothing() {
     let options = [("harmonics".to_string(), "1,1,3,3".to_string())];
     refused(build_with("ritz", &options).map(|_| ()), "harmonics");
 }
+
+/// Issue 30: a map every cell of which the solvers refuse (K / I = 1e60 puts 1e30 oscillations
+/// in a period at every w) is refused whole before any work; one with a runnable corner is not.
+#[test]
+fn a_map_no_cell_of_which_can_run_is_refused() {
+    let model = Model { stiffness: 1e30, inertia: 1e-30, ..b01() };
+    let spec = MapSpec::new(Axis::new("omega", 0.2, 2.0, 5).unwrap(), Axis::new("mean_force", 0.0, 0.05, 3).unwrap());
+    refused(spec.validate(&model), "oscillations");
+    assert!(spec.validate(&b01()).is_ok());
+}

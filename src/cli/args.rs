@@ -422,8 +422,10 @@ pub struct CompareArgs {
 pub struct PoincareArgs {
     #[command(flatten)]
     pub model: ModelArgs,
-    #[command(flatten)]
-    pub method: MethodArgs,
+    /// The solver: the exact one only (the Poincare map is the exact flow's; it has no
+    /// settings).
+    #[arg(long, default_value = "exact", value_parser = ["exact"])]
+    pub method: String,
     #[arg(long, value_name = "D,V", allow_hyphen_values = true)]
     pub initial: Option<String>,
     /// Poincare points to print after the transient (at least 1; written as they are computed,

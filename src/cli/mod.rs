@@ -402,9 +402,6 @@ pub fn run(command: Command) -> Result<()> {
             let target = figure_target(&a.plot, &a.output)?;
             let preset = build_preset(&a.model)?;
             let model = &preset.model;
-            if a.method.method != "exact" {
-                bail!("poincare uses the exact solver; `--method {}` is not available here", a.method.method);
-            }
             if a.periods == 0 {
                 bail!("--periods 0: at least 1 Poincare point is needed");
             }

@@ -172,9 +172,12 @@ impl MapSpec {
                     .map_err(|e| Error::Input(format!("map {name} axis {}: the value {}: {e}", axis.key, number(v))))?;
             }
         }
+        // A corner the solvers cannot run (too many oscillations a period) may be one cell of
+        // an edge; all four, and every cell between is refused too: the map is.
+        let mut runnable = None;
         for x in [self.x.from, self.x.to] {
             for y in [self.y.from, self.y.to] {
-                self.cell_model(model, x, y).map_err(|e| {
+                let cell = |e: Error| {
                     Error::Input(format!(
                         "map: the cell {} = {}, {} = {}: {e}",
                         self.x.key,
@@ -182,10 +185,17 @@ impl MapSpec {
                         self.y.key,
                         number(y)
                     ))
-                })?;
+                };
+                let here = self.cell_model(model, x, y).map_err(cell)?;
+                match here.check_run(here.period(), "one excitation period") {
+                    Ok(()) => runnable = Some(Ok(())),
+                    Err(e) => {
+                        runnable.get_or_insert(Err(cell(e)));
+                    }
+                }
             }
         }
-        Ok(())
+        runnable.unwrap_or(Ok(()))
     }
 
     /// The model of one cell: y set first, then x.
