@@ -481,11 +481,27 @@ impl App {
             Ok(p) => p,
             Err(e) => return self.message(e),
         };
+        // The user's preset folder is the program's own: made on the first save, and said so.
+        let folder = path.parent().filter(|dir| !dir.exists()).map(std::path::Path::to_path_buf);
+        if let Some(dir) = &folder {
+            if let Err(e) = std::fs::create_dir_all(dir) {
+                self.status.error = Some(format!("cannot make the preset folder {}: {e}", dir.display()));
+                return;
+            }
+        }
         let written = preset::to_toml(&self.as_preset(name.trim()))
             .map_err(anyhow::Error::from)
             .and_then(|text| crate::files::write_atomic(&path, text.as_bytes()));
         match written {
-            Ok(()) => self.message(format!("saved {}", path.display())),
+            Ok(()) => {
+                // An earlier save's error is no longer true (a lane's error stays until its
+                // next result).
+                if self.status.error_lane.is_none() {
+                    self.status.error = None;
+                }
+                let made = folder.map(|dir| format!(" (made the folder {})", dir.display())).unwrap_or_default();
+                self.message(format!("saved {}{made}", path.display()))
+            }
             Err(e) => self.status.error = Some(crate::one_line(&e)),
         }
     }

@@ -218,6 +218,38 @@ fn brackets_move_w_to_folds_and_jumps() {
     assert!(text.contains("jumps") && text.contains("folds"), "{text}");
 }
 
+/// Issue 29: on a fresh machine the user's preset folder does not exist yet: the first save
+/// makes it and says where; an error of a save that failed is cleared by one that works.
+#[test]
+fn the_first_save_makes_the_preset_folder_and_clears_an_old_error() {
+    let root = std::env::temp_dir().join(format!("backlash-fresh-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&root);
+    let dir = root.join("config").join("backlash").join("presets");
+    let mut a = app_in("table1_b01", dir.clone(), std::env::temp_dir());
+    let save = |a: &mut super::super::app::App, name: &str| {
+        press(a, KeyCode::Char('s'));
+        type_text(a, name);
+        press(a, KeyCode::Enter);
+    };
+    save(&mut a, "first");
+    assert!(dir.join("first.toml").is_file());
+    let said = a.status().message.clone().unwrap_or_default();
+    assert!(said.starts_with("saved") && said.contains("made the folder"), "{said}");
+    assert!(a.status().error.is_none());
+    // A folder where the file would go: that save fails, the next one clears its error.
+    std::fs::create_dir_all(dir.join("taken.toml")).unwrap();
+    save(&mut a, "taken");
+    if a.popup() == Some(&Popup::Overwrite { name: "taken".into() }) {
+        press(&mut a, KeyCode::Char('y'));
+    }
+    assert!(a.status().error.as_deref().is_some_and(|e| e.contains("folder")), "{:?}", a.status());
+    save(&mut a, "second");
+    assert!(dir.join("second.toml").is_file());
+    assert!(a.status().error.is_none(), "{:?}", a.status());
+    assert!(!a.status().message.clone().unwrap_or_default().contains("made the folder"));
+    std::fs::remove_dir_all(&root).unwrap();
+}
+
 #[test]
 fn presets_carry_their_method_and_ask_before_overwriting() {
     let dir = std::env::temp_dir().join(format!("backlash-save-{}", std::process::id()));
