@@ -33,8 +33,9 @@ const TIME_ROWS: f64 = 1e15;
 const BIFURCATION_ROWS: usize = 10_000_000;
 /// Rows computed and written at a time by the streaming commands.
 const CHUNK: usize = 4096;
-/// Samples a figure of `time` or `poincare` takes at most (they are held for drawing).
-const PLOT_SAMPLES: usize = 2_000_000;
+/// Samples a figure of `time` or `poincare` takes at most (they are held for drawing): two
+/// million intervals of `time` and the sample that ends them (31,250 periods of 64).
+const PLOT_SAMPLES: usize = 2_000_001;
 
 fn number(text: &str, what: &str) -> Result<f64> {
     let x: f64 = text.trim().parse().map_err(|_| anyhow::anyhow!("{what}: `{text}` is not a number"))?;
@@ -529,5 +530,21 @@ pub fn run(command: Command) -> Result<()> {
             println!("{text}");
             Ok(())
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Issue 30: `time --plot --periods 31250` (64 samples a period: 2,000,000 intervals and
+    /// the end sample) is drawn; one sample more is refused, and without a figure any count is.
+    #[test]
+    fn a_figure_takes_two_million_intervals_and_their_end() {
+        let target = Some(Target { path: "x.svg".into(), file_type: plot::FileType::Svg, size: (800, 600) });
+        assert!(check_plot_samples(&target, 31_250 * 64 + 1, "--periods").is_ok());
+        let refused = check_plot_samples(&target, 31_250 * 64 + 2, "--periods").unwrap_err().to_string();
+        assert!(refused.contains("2000002 samples") && refused.contains("--periods"), "{refused}");
+        assert!(check_plot_samples(&None, usize::MAX, "--periods").is_ok());
     }
 }
