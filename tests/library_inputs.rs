@@ -125,3 +125,31 @@ fn a_map_no_cell_of_which_can_run_is_refused() {
     refused(spec.validate(&model), "oscillations");
     assert!(spec.validate(&b01()).is_ok());
 }
+
+/// Issue 30: the time-domain search's settings, given as a struct, are checked against the
+/// same ranges as `--opt` (and the knobs it does not reach against what they mean) before
+/// any work: max_periods 0 ran nothing and answered, a NaN gap never recurred.
+#[test]
+fn search_settings_that_mean_nothing_are_refused() {
+    use backlash::exact::ExactFlow;
+    use backlash::methods::shooting::{find_steady, SearchSettings};
+    let model = Model { omega: 0.85, ..b01() };
+    let flow = ExactFlow::new(&model).unwrap();
+    let base = SearchSettings::default();
+    let cases = [
+        (SearchSettings { max_periods: 0, ..base }, "max_periods"),
+        (SearchSettings { tolerance: f64::NAN, ..base }, "tolerance"),
+        (SearchSettings { max_multiple: 0, ..base }, "max_multiple"),
+        (SearchSettings { transient_budget: 0, ..base }, "transient_budget"),
+        (SearchSettings { newton_iterations: 0, ..base }, "newton_iterations"),
+        (SearchSettings { periodicity_gap: f64::NAN, ..base }, "periodicity_gap"),
+        (SearchSettings { newton_step_limit: -1.0, ..base }, "newton_step_limit"),
+    ];
+    for (settings, what) in cases {
+        refused(settings.validate(), what);
+        refused(find_steady(&flow, &model, "exact", &Start::default(), &settings, &Control::new()), what);
+    }
+    let nowhere = Start { state: [f64::NAN, 0.0], ..Start::default() };
+    refused(find_steady(&flow, &model, "exact", &nowhere, &base, &Control::new()), "start");
+    assert!(base.validate().is_ok());
+}

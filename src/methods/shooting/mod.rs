@@ -10,7 +10,7 @@ pub use windows::lyapunov_exponent;
 use windows::{two_windows, Windows};
 
 use crate::control::Control;
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::flow::Flow;
 use crate::linalg::{spectral_radius, Mat2};
 use crate::model::{Model, State};
@@ -44,6 +44,52 @@ pub struct SearchSettings {
     /// How many times `max_periods` motion with no period may run in all where a stable orbit
     /// was found beside it ([`CHAOS_BUDGET`] at most where none was).
     pub transient_budget: usize,
+}
+
+impl SearchSettings {
+    /// Checks every knob: those `--opt` sets against the ranges of their specs (declared once,
+    /// in [`crate::methods::time_domain::search_specs`]), the others against what they mean;
+    /// [`find_steady`] calls it before any work. The error names the field, its value and the
+    /// range.
+    pub fn validate(&self) -> Result<()> {
+        use crate::methods::settings::{allowed, Kind};
+        let specs = crate::methods::time_domain::search_specs();
+        let given = [
+            ("max_periods", self.max_periods as f64),
+            ("tolerance", self.tolerance),
+            ("max_multiple", f64::from(self.max_multiple)),
+            ("lyapunov_periods", self.lyapunov_periods as f64),
+            ("chaos_test", self.chaos_test as f64),
+            ("transient_budget", self.transient_budget as f64),
+        ];
+        for (key, value) in given {
+            let Some(spec) = specs.iter().find(|s| s.key == key) else { continue };
+            let inside = match spec.kind {
+                Kind::Int { min, max } => (min as f64..=max as f64).contains(&value),
+                Kind::Float { min, max, .. } => (min..=max).contains(&value),
+                Kind::Choice(_) | Kind::IntList { .. } => true,
+            };
+            if !inside {
+                return Err(Error::Input(format!("search settings: {key} = {value}: {}", allowed(&spec.kind))));
+            }
+        }
+        if !(1..=100).contains(&self.newton_iterations) {
+            return Err(Error::Input(format!(
+                "search settings: newton_iterations = {}: from 1 to 100",
+                self.newton_iterations
+            )));
+        }
+        for (key, value) in [
+            ("newton_step_limit", self.newton_step_limit),
+            ("periodicity_gap", self.periodicity_gap),
+            ("minimal_period_gap", self.minimal_period_gap),
+        ] {
+            if !(value.is_finite() && value > 0.0 && value <= 1.0) {
+                return Err(Error::Input(format!("search settings: {key} = {value}: above 0, at most 1")));
+            }
+        }
+        Ok(())
+    }
 }
 
 crate::choice! {
@@ -119,6 +165,8 @@ pub fn find_steady(
     settings: &SearchSettings,
     control: &Control,
 ) -> Result<SteadyState> {
+    settings.validate()?;
+    model.check_state(start.state, "the start")?;
     let continued = start.continued;
     let start = start.state;
     let period = model.period();
