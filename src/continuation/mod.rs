@@ -6,8 +6,8 @@
 //! exact monodromy (the problem, [`Family`], apart from the algorithms and their step knobs,
 //! [`ContinuationSettings`]).
 
-pub mod boundary;
-pub mod branch;
+mod boundary;
+mod branch;
 mod csv;
 mod locate;
 mod orbit;

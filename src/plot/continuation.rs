@@ -2,7 +2,7 @@
 //! the events marked) and `boundary` (the event's curves in the parameter plane).
 
 use super::{parameter_label, Chart, Figure, Kind, Marker, Series, Stroke, PALETTE};
-use backlash::continuation::boundary::Boundary;
+use backlash::continuation::Boundary;
 use backlash::continuation::{Branch, EventKind, Parameter};
 use backlash::solution::Stability;
 
