@@ -80,6 +80,22 @@ fn signal(pid: u32, name: &str) {
 
 const LONG_TIME: [&str; 5] = ["time", "--periods", "200000", "--samples-per-period", "64"];
 
+/// A long `time` run writing to `output`, once the temporary file `.NAME.PID.tmp` beside the
+/// file it will replace (`name`, in `dir`) holds 1 MB: rows are written as they are computed,
+/// so the temporary file grows long before the end.
+fn long_run_writing(output: &Path, dir: &Folder, name: &str) -> Child {
+    let mut child = backlash()
+        .args(LONG_TIME)
+        .args(["--output", &text(output)])
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let temp = dir.path(&format!(".{name}.{}.tmp", child.id()));
+    wait_for("1 MB written", &mut child, || std::fs::metadata(&temp).is_ok_and(|m| m.len() > 1 << 20));
+    child
+}
+
 #[test]
 fn a_fifo_is_written_in_place() {
     let dir = Folder::new("fifo");
@@ -123,16 +139,8 @@ fn an_interrupted_write_through_a_symlink_leaves_its_target() {
     let (target, link) = (dir.path("good.csv"), dir.path("link.csv"));
     std::fs::write(&target, "good\n").unwrap();
     std::os::unix::fs::symlink(&target, &link).unwrap();
-    let mut child = backlash()
-        .args(LONG_TIME)
-        .args(["--output", &text(&link)])
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
     // The temporary file is the target's, beside it.
-    let temp = dir.path(&format!(".good.csv.{}.tmp", child.id()));
-    wait_for("1 MB written", &mut child, || std::fs::metadata(&temp).is_ok_and(|m| m.len() > 1 << 20));
+    let child = long_run_writing(&link, &dir, "good.csv");
     signal(child.id(), "TERM");
     let out = child.wait_with_output().unwrap();
     assert_eq!(out.status.code(), Some(143), "{}", stderr_of(&out));
@@ -164,16 +172,7 @@ fn a_signal_removes_the_temporary_file() {
     for (name, code) in [("INT", 130), ("TERM", 143)] {
         let dir = Folder::new(&format!("signal-{name}"));
         let file = dir.path("f.csv");
-        let mut child = backlash()
-            .args(LONG_TIME)
-            .args(["--output", &text(&file)])
-            .stdout(Stdio::null())
-            .stderr(Stdio::piped())
-            .spawn()
-            .unwrap();
-        let temp = dir.path(&format!(".f.csv.{}.tmp", child.id()));
-        // Rows are written as they are computed: the temporary file grows long before the end.
-        wait_for("1 MB written", &mut child, || std::fs::metadata(&temp).is_ok_and(|m| m.len() > 1 << 20));
+        let child = long_run_writing(&file, &dir, "f.csv");
         let peak = peak_memory(child.id());
         signal(child.id(), name);
         let out = child.wait_with_output().unwrap();

@@ -327,7 +327,6 @@ pub fn boundary(
     settings: &ContinuationSettings,
     control: &Control,
 ) -> Result<Boundary> {
-    settings.validate()?;
     condition(kind, Some(0.0))?;
     let (model, seeds) = seeds(model, x, y, initial, settings, control)?;
     trace(&model, kind, x, y, &seeds, settings, control)
@@ -344,6 +343,8 @@ pub(crate) fn seeds(
     settings: &ContinuationSettings,
     control: &Control,
 ) -> Result<(Model, Seeds)> {
+    // Every two-parameter entry starts here: the settings are checked once, before any work.
+    settings.validate()?;
     if x.key == y.key {
         return Err(Error::Input(format!("--x and --y are both `{}`: give two different parameters", x.key)));
     }
@@ -460,7 +461,6 @@ pub fn thresholds(
     settings: &ContinuationSettings,
     control: &Control,
 ) -> Result<Thresholds> {
-    settings.validate()?;
     let mut kinds = vec![EventKind::GrazingDrive, EventKind::GrazingBack, EventKind::Fold, EventKind::PeriodDoubling];
     if !model.stages.is_empty() {
         kinds.push(EventKind::StageBoundary);

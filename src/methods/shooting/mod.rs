@@ -52,8 +52,11 @@ impl SearchSettings {
     /// [`find_steady`] calls it before any work. The error names the field, its value and the
     /// range.
     pub fn validate(&self) -> Result<()> {
-        use crate::methods::settings::{allowed, Kind};
-        let specs = crate::methods::time_domain::search_specs();
+        use crate::methods::settings::{allowed, Kind, Spec};
+        // Read once: `find_steady` validates at every point of a sweep.
+        static SPECS: std::sync::LazyLock<Vec<Spec>> =
+            std::sync::LazyLock::new(crate::methods::time_domain::search_specs);
+        let specs = &*SPECS;
         let given = [
             ("max_periods", self.max_periods as f64),
             ("tolerance", self.tolerance),
