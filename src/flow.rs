@@ -2,8 +2,9 @@
 //! state over an interval, with the state transition matrix when asked, and dense samples.
 
 use crate::error::Result;
-use crate::linalg::{mat_mul, spectral_radius, Mat2, IDENTITY};
+use crate::linalg::{mat_mul, spectral_radius, IDENTITY};
 use crate::model::State;
+use crate::space::Space;
 
 /// How a flow's error begins when its numbers overflowed (a response growing without bound
 /// within one run), so callers can say so.
@@ -11,22 +12,22 @@ pub const NOT_FINITE: &str = "the solution left the finite numbers";
 
 /// What one run of a flow returns.
 #[derive(Debug, Clone, Default)]
-pub struct FlowResult {
+pub struct FlowResult<S: Space = State> {
     /// The state at the end time.
-    pub end: State,
+    pub end: S,
     /// dz(t1) / dz(t0), when asked for.
-    pub jacobian: Option<Mat2>,
+    pub jacobian: Option<S::Matrix>,
     /// The state at each requested sample time.
-    pub samples: Vec<State>,
+    pub samples: Vec<S>,
     /// How many times |d| = b was crossed.
     pub crossings: usize,
 }
 
-/// A solver of the initial value problem.
-pub trait Flow: Sync {
+/// A solver of the initial value problem, on one gear pair's state unless told otherwise.
+pub trait Flow<S: Space = State>: Sync {
     /// Advances from (t0, z0) to t1 and samples the state at `times` (ascending, within
     /// [t0, t1]).
-    fn run(&self, t0: f64, z0: State, t1: f64, times: &[f64], jacobian: bool) -> Result<FlowResult>;
+    fn run(&self, t0: f64, z0: S, t1: f64, times: &[f64], jacobian: bool) -> Result<FlowResult<S>>;
 
     /// The relative accuracy of the end state of a run over `span`: what a Newton iteration on
     /// it can reach (0 for the exact solver, whose error is rounding).
@@ -35,7 +36,7 @@ pub trait Flow: Sync {
     }
 
     /// The state at t1 from (t0, z0) with the state transition matrix.
-    fn transition(&self, t0: f64, z0: State, t1: f64) -> Result<(State, Mat2)> {
+    fn transition(&self, t0: f64, z0: S, t1: f64) -> Result<(S, S::Matrix)> {
         let run = self.run(t0, z0, t1, &[], true)?;
         let jacobian = run
             .jacobian

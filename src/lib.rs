@@ -44,11 +44,13 @@ pub mod linalg;
 pub mod map;
 pub mod methods;
 pub mod model;
+pub mod orbit;
 pub mod periodic;
 pub mod preset;
 pub mod rattle;
 pub mod response;
 pub mod solution;
+pub mod space;
 pub mod spectrum;
 pub mod sweep;
 

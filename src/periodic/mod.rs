@@ -12,9 +12,10 @@ pub use check::{
 
 use crate::error::{Error, Result};
 use crate::flow::Flow;
-use crate::linalg::{solve, Mat2};
+use crate::linalg::Mat2;
 use crate::model::{Model, State};
 use crate::solution::{measure_samples, SteadyState, SAMPLES_PER_PERIOD};
+use crate::space::Space;
 
 /// States measured against the problem's own scale, so every criterion is the same for the
 /// model scaled in (d, b, forces): d against the displacement scale, d' against that times w.
@@ -33,9 +34,14 @@ impl Scales {
         Scales { d, v: d * model.omega }
     }
 
+    /// The units of each entry of a state: what [`crate::orbit`] measures sizes in.
+    pub fn units(&self) -> State {
+        [self.d, self.v]
+    }
+
     /// The dimensionless size of a state (or of a difference of two).
     pub fn norm(&self, z: State) -> f64 {
-        (z[0] / self.d).hypot(z[1] / self.v)
+        z.norm_in(&self.units())
     }
 
     /// The dimensionless distance between two states.
@@ -64,98 +70,20 @@ pub fn reference_flow(model: &Model) -> Result<(Box<dyn Flow + Send>, &'static s
     }
 }
 
-/// The knobs of Newton shooting on P^n(z) = z.
-#[derive(Debug, Clone, Copy)]
-pub struct NewtonSettings {
-    /// The residual |P^n(z) - z| accepted, relative to 1 + |z| (both in [`Scales`] units).
-    pub tolerance: f64,
-    /// Iterations at most.
-    pub iterations: usize,
-    /// The largest step, relative to 1 + |z|: the period map is only piecewise smooth.
-    pub step_limit: f64,
-    /// Only a stable orbit is wanted, and only one Newton nears quickly (a search from many
-    /// starts): it stops once the residual is below 1e-3 of 1 + |z| (near enough that the
-    /// monodromy is the orbit's) with a multiplier outside the unit circle by more than 1e-3,
-    /// or where three iterations have not halved the residual.
-    pub stable_only: bool,
-}
+pub use crate::orbit::NewtonSettings;
 
-impl Default for NewtonSettings {
-    fn default() -> Self {
-        NewtonSettings { tolerance: 1e-11, iterations: 25, step_limit: 0.5, stable_only: false }
-    }
-}
-
-/// A fixed point of P^n found by [`newton`].
-#[derive(Debug, Clone, Copy)]
-pub struct FixedPoint {
-    /// The fixed point z = P^n(z), at t = 0.
-    pub state: State,
-    /// dP^n/dz at the fixed point.
-    pub monodromy: Mat2,
-    /// The residual at the start, |P^n(z0) - z0| in [`Scales`] units: how far z0 was from
-    /// closing.
-    pub first_residual: f64,
-    /// The Newton iterations taken.
-    pub iterations: usize,
-}
+/// A fixed point of one gear pair's period map.
+pub type FixedPoint = crate::orbit::FixedPoint<State>;
 
 /// What [`newton`] gives: the fixed point, or the start's own residual where it failed.
-pub type Shot = std::result::Result<FixedPoint, f64>;
+pub type Shot = crate::orbit::Shot<State>;
 
-/// Newton on P^n(z) = z over `span` (n excitation periods) with the exact monodromy, from z.
-/// A step that makes the residual worse is halved (up to four times) before it is taken:
-/// near a grazing the map has kinks, and a full step can leave the basin of the orbit.
-pub fn newton(flow: &dyn Flow, span: f64, mut z: State, scales: Scales, settings: &NewtonSettings) -> Shot {
-    let residual_at = |z: State| -> Option<(State, Mat2, f64)> {
-        let (end, m) = flow.transition(0.0, z, span).ok()?;
-        let r = [end[0] - z[0], end[1] - z[1]];
-        let norm = scales.norm(r);
-        norm.is_finite().then_some((r, m, norm))
-    };
-    let Some((mut r, mut m, mut norm)) = residual_at(z) else { return Err(f64::INFINITY) };
-    let first_residual = norm;
-    for iteration in 0..=settings.iterations {
-        let scale = 1.0 + scales.norm(z);
-        if norm <= settings.tolerance * scale {
-            return Ok(FixedPoint { state: z, monodromy: m, first_residual, iterations: iteration });
-        }
-        if iteration == settings.iterations {
-            break;
-        }
-        if settings.stable_only {
-            let unstable = norm <= 1e-3 * scale && crate::linalg::spectral_radius(&m) > 1.0 + 1e-3;
-            if unstable || (iteration == 3 && norm > 0.5 * first_residual) {
-                break;
-            }
-        }
-        // (M - I) dz = -r
-        let a = [[m[0][0] - 1.0, m[0][1]], [m[1][0], m[1][1] - 1.0]];
-        let Some(dz) = solve(&a, [-r[0], -r[1]]) else { break };
-        let size = scales.norm(dz);
-        let limit = settings.step_limit * scale;
-        let mut lambda = if size > limit { limit / size } else { 1.0 };
-        let mut taken = None;
-        for _ in 0..5 {
-            let trial = [z[0] + lambda * dz[0], z[1] + lambda * dz[1]];
-            if let Some((tr, tm, tn)) = residual_at(trial) {
-                if tn < norm || taken.is_none() && tn < 2.0 * norm {
-                    taken = Some((trial, tr, tm, tn));
-                    if tn < norm {
-                        break;
-                    }
-                }
-            }
-            lambda *= 0.5;
-        }
-        let Some((trial, tr, tm, tn)) = taken else { break };
-        (z, r, m, norm) = (trial, tr, tm, tn);
-    }
-    Err(first_residual)
+/// [`crate::orbit::newton`] on one gear pair's period map over `span`, in its [`Scales`].
+pub fn newton(flow: &dyn Flow, span: f64, z: State, scales: Scales, settings: &NewtonSettings) -> Shot {
+    crate::orbit::newton(flow, span, z, &scales.units(), settings)
 }
 
-/// The smallest divisor p of n with P^p(z) = z (within `gap` relative to 1 + |z|), and the
-/// monodromy over p periods; (n, monodromy) where none repeats sooner.
+/// [`crate::orbit::minimal_period`] of a fixed point of one gear pair's P^n, in its [`Scales`].
 pub fn minimal_period(
     flow: &dyn Flow,
     period: f64,
@@ -165,14 +93,7 @@ pub fn minimal_period(
     gap: f64,
     scales: Scales,
 ) -> Result<(u32, Mat2)> {
-    let scale = 1.0 + scales.norm(z);
-    for p in (1..multiple).filter(|p| multiple.is_multiple_of(*p)) {
-        let (end, m) = flow.transition(0.0, z, period * p as f64)?;
-        if scales.distance(end, z) < gap * scale {
-            return Ok((p, m));
-        }
-    }
-    Ok((multiple, monodromy))
+    crate::orbit::minimal_period(flow, period, &z, multiple, monodromy, gap, &scales.units())
 }
 
 /// Samples `periods` excitation periods of the flow from z at t = 0 and measures them
