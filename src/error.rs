@@ -72,6 +72,25 @@ pub enum Error {
     /// A solver could not produce the requested result.
     #[error("solver failed: {0}")]
     Solver(String),
+    /// A flow's numbers overflowed within one run: the response grows without bound, or the
+    /// step is too long for the numbers (a caller that knows the model says which).
+    #[error("solver failed: the solution left the finite numbers by t = {t}")]
+    NotFinite {
+        /// The end of the run that overflowed.
+        t: f64,
+    },
+    /// An iteration did not converge within its budget.
+    #[error(
+        "solver failed: {solver} did not converge in {iterations} iterations (residual {residual:.2e} of the scale)"
+    )]
+    NotConverged {
+        /// What iterated (`Newton`, `the event's Newton iteration`).
+        solver: String,
+        /// The iterations taken.
+        iterations: usize,
+        /// The last residual, relative to the problem's scale.
+        residual: f64,
+    },
     /// The computation was cancelled.
     #[error("cancelled")]
     Cancelled,
@@ -86,6 +105,18 @@ impl Error {
     /// True for [`Error::Cancelled`].
     pub fn is_cancelled(&self) -> bool {
         matches!(self, Error::Cancelled)
+    }
+
+    /// A solver error's own words, without the kind's `solver failed: ` prefix (for a message
+    /// that joins several).
+    pub fn detail(&self) -> String {
+        let text = self.to_string();
+        match self {
+            Error::Solver(_) | Error::NotFinite { .. } | Error::NotConverged { .. } => {
+                text.strip_prefix("solver failed: ").map(str::to_string).unwrap_or(text)
+            }
+            _ => text,
+        }
     }
 
     /// True for a response that grows without bound.

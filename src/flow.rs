@@ -6,10 +6,6 @@ use crate::linalg::{mat_mul, spectral_radius, IDENTITY};
 use crate::model::State;
 use crate::space::Space;
 
-/// How a flow's error begins when its numbers overflowed (a response growing without bound
-/// within one run), so callers can say so.
-pub const NOT_FINITE: &str = "the solution left the finite numbers";
-
 /// What one run of a flow returns.
 #[derive(Debug, Clone, Default)]
 pub struct FlowResult<S: Space = State> {

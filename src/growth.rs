@@ -56,7 +56,7 @@ impl Growth {
     /// reached before the run).
     pub fn explain(&self, model: &Model, error: Error, t: f64) -> Error {
         match &error {
-            Error::Solver(message) if message.starts_with(crate::flow::NOT_FINITE) => unbounded(model, None, t),
+            Error::NotFinite { .. } => unbounded(model, None, t),
             _ => error,
         }
     }

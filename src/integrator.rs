@@ -404,7 +404,7 @@ impl Flow for Integrator {
             let (y_new, err, k) = self.try_step(piece, dims, t, &y, &k1, h_try);
             let norm = self.error_norm(dims, &y, &y_new, &err, size);
             if !norm.is_finite() {
-                return Err(Error::Solver(format!("{} at t = {t}", crate::flow::NOT_FINITE)));
+                return Err(Error::NotFinite { t });
             }
             if norm > 1.0 {
                 h = h_try * (0.9 * norm.powf(-0.2)).max(0.2);

@@ -181,7 +181,7 @@ impl EventSystem<'_, '_> {
         if norm <= tolerance {
             Ok(x)
         } else {
-            Err(Error::Solver(format!("the event's Newton iteration did not converge (residual {norm:.3e})")))
+            Err(Error::NotConverged { solver: "the event's Newton iteration".into(), iterations, residual: norm })
         }
     }
 

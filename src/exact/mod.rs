@@ -410,7 +410,7 @@ impl Flow for ExactFlow {
             next_sample += 1;
         }
         if !z.iter().all(|x| x.is_finite()) {
-            return Err(Error::Solver(format!("{} by t = {t1}", crate::flow::NOT_FINITE)));
+            return Err(Error::NotFinite { t: t1 });
         }
         Ok(FlowResult { end: z, jacobian: jacobian.then_some(transition), samples, crossings })
     }

@@ -7,8 +7,6 @@ pub mod continuation;
 pub mod coverage;
 mod newton;
 
-pub use newton::message;
-
 use crate::error::{Error, Result};
 use crate::fourier::Series;
 use crate::model::{Model, Restoring};

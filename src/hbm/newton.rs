@@ -37,8 +37,8 @@ impl Balance {
         self.global_newton(contact, omega, tolerance, max_iterations).map_err(|from_contact| {
             Error::Solver(format!(
                 "no solution at w = {omega}: from the guess, {}; from the contact guess, {}",
-                message(&from_guess),
-                message(&from_contact)
+                from_guess.detail(),
+                from_contact.detail()
             ))
         })
     }
@@ -57,7 +57,7 @@ impl Balance {
             Err(e) => e,
         };
         self.global_newton(x, omega, tolerance, max_iterations)
-            .map_err(|global| Error::Solver(format!("{}, and globalised {}", message(&plain), message(&global))))
+            .map_err(|global| Error::Solver(format!("{}, and globalised {}", plain.detail(), global.detail())))
     }
 
     /// Newton with full steps, stopping at the first singular Jacobian.
@@ -154,16 +154,5 @@ impl Balance {
 }
 
 fn not_converged(iterations: usize, residual: f64, scale: f64) -> Error {
-    Error::Solver(format!(
-        "Newton did not converge in {iterations} iterations (residual {:.2e} of the scale)",
-        residual / scale
-    ))
-}
-
-/// A solver error's own words, without the kind's prefix.
-pub fn message(error: &Error) -> String {
-    match error {
-        Error::Solver(m) => m.clone(),
-        other => other.to_string(),
-    }
+    Error::NotConverged { solver: "Newton".into(), iterations, residual: residual / scale }
 }

@@ -12,7 +12,7 @@ use crate::hbm::continuation::{trace, BranchPoint, ContinuationSettings, Course,
 use crate::hbm::coverage::{
     interval, merge_wiggles, odd_part_reversed, odd_share, once_each, uncovered, Doubled, Found, Traced,
 };
-use crate::hbm::{message, Balance};
+use crate::hbm::Balance;
 use crate::linalg::Mat2;
 use crate::model::{Model, State};
 use crate::response::{Bifurcation, BifurcationKind, Curve, Directions, FrequencyResponse, SweepPoint, SweepRequest};
@@ -224,8 +224,8 @@ impl Hbm {
         balance.refine(measured, omega, tolerance, iterations).map_err(|from_motion| {
             Error::Solver(format!(
                 "no solution at w = {omega}: from the contact guess, {}; from the exact motion, {}",
-                message(&from_contact),
-                message(&from_motion)
+                from_contact.detail(),
+                from_motion.detail()
             ))
         })
     }
@@ -486,7 +486,7 @@ impl Hbm {
                     branches.push(next);
                 }
                 Err(Error::Cancelled) => return Err(Error::Cancelled),
-                Err(e) => failed.push((gap, format!("no branch could start at w = {omega:.6} ({})", message(&e)))),
+                Err(e) => failed.push((gap, format!("no branch could start at w = {omega:.6} ({})", e.detail()))),
             }
         }
         let covered: Vec<(f64, f64)> = branches.iter().map(Traced::covers).collect();

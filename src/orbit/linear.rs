@@ -1,6 +1,8 @@
 //! The exact flow of a linear system of any size under a mean force and harmonic forces,
 //!
-//!     M q'' + C q' + K q = F0 + sum_h F_h sin(h w t + phi_h),
+//! ```text
+//! M q'' + C q' + K q = F0 + sum_h F_h sin(h w t + phi_h),
+//! ```
 //!
 //! in closed form: with z = (q, q') and the forcing's own oscillators (1, sin, cos of each
 //! harmonic) appended, the system is w' = A w with constant A, so the state after tau is
@@ -188,7 +190,7 @@ impl Flow<DVector<f64>> for LinearFlow {
         let propagator = self.propagator(t1 - t0);
         let end = (&propagator * self.augmented(t0, &z0)).rows(0, self.dimension).into_owned();
         if !end.iter().all(|x| x.is_finite()) {
-            return Err(Error::Solver(format!("{} by t = {t1}", crate::flow::NOT_FINITE)));
+            return Err(Error::NotFinite { t: t1 });
         }
         let jacobian = jacobian.then(|| propagator.view((0, 0), (self.dimension, self.dimension)).into_owned());
         Ok(FlowResult { end, jacobian, samples, crossings: 0 })

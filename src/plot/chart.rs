@@ -73,11 +73,19 @@ pub struct Series {
     /// Its points set the y range where the chart has none (false for marks of rows that are
     /// no answer, which are drawn at the edge where they lie beyond it).
     pub scales: bool,
+    /// Its points are answers no exact orbit is near (the figure's notes name them).
+    pub non_orbits: bool,
 }
 
 impl Series {
     pub fn new(name: impl Into<String>, color: RGBColor, kind: Kind, points: Vec<(f64, f64)>) -> Series {
-        Series { name: name.into(), color, kind, points, scales: true }
+        Series { name: name.into(), color, kind, points, scales: true, non_orbits: false }
+    }
+
+    /// Points of answers no exact orbit is near: off the scale (see [`Series::off_scale`]) and
+    /// named in the figure's notes.
+    pub fn of_non_orbits(self) -> Series {
+        Series { non_orbits: true, ..self.off_scale() }
     }
 
     /// Marks that never stretch the y range: those beyond it are drawn at its edge, and the

@@ -50,12 +50,7 @@ impl Figure {
             Figure::Panels(cs) | Figure::Rows(cs) => cs.iter().collect(),
             Figure::Map(_) => Vec::new(),
         };
-        charts
-            .iter()
-            .flat_map(|c| &c.series)
-            .filter(|s| s.name.contains(NON_ORBIT_WORDS))
-            .map(|s| s.name.clone())
-            .collect()
+        charts.iter().flat_map(|c| &c.series).filter(|s| s.non_orbits).map(|s| s.name.clone()).collect()
     }
 
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<()>

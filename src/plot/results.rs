@@ -181,7 +181,7 @@ pub fn response_series(response: &FrequencyResponse, who: &str, colour: usize) -
         let name = format!("{who}, {} ({} {plural}, crosses)", super::NON_ORBIT_WORDS, none.len());
         // Answers that are no orbit never set the scale (perturbation's reach A = 20 near
         // resonance, where the orbits stay below 0.3).
-        out.push(Series::new(name, GREY, Kind::Points(Marker::Cross), none).off_scale());
+        out.push(Series::new(name, GREY, Kind::Points(Marker::Cross), none).of_non_orbits());
     }
     for (kind, name, marker, color) in [
         (BifurcationKind::Fold, "fold", Marker::Triangle, BLACK),
@@ -392,7 +392,7 @@ mod tests {
         let Figure::Chart(chart) = sweep("perturbation", &response) else { panic!("one chart") };
         let (_, y, placed, beyond) = chart.layout();
         assert!(y.0 <= 0.0 && y.1 >= top && y.1 < 1.2 * top, "y {y:?}, the orbits up to {top}");
-        let crosses = chart.series.iter().position(|s| s.name.contains(crate::plot::NON_ORBIT_WORDS)).unwrap();
+        let crosses = chart.series.iter().position(|s| s.non_orbits).unwrap();
         let outside = none.iter().filter(|p| p.1 > y.1 || p.1 < y.0).count();
         assert!(none.iter().any(|p| p.1 > y.1));
         assert_eq!(beyond[crosses], outside);
