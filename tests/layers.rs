@@ -171,3 +171,83 @@ fn binary_modules_import_each_other_without_cycles() {
         assert!(!graph[below].contains("cli"), "{below} imports cli");
     }
 }
+
+/// The view's modules (`src/tui/*`) as each file names them: `super::` chains resolved from the
+/// file's own place, and `crate::tui::` paths, groups (`use super::{a, b}`) included.
+fn view_graph(tui: &Path, known: &[String]) -> BTreeMap<String, BTreeSet<String>> {
+    let mut graph: BTreeMap<String, BTreeSet<String>> = known.iter().map(|k| (k.clone(), BTreeSet::new())).collect();
+    let mut paths = Vec::new();
+    files(tui, &mut paths);
+    for path in paths.iter().filter(|p| !p.components().any(|c| c.as_os_str() == "tests")) {
+        // The file's module path below tui: tui/app/mouse.rs is [app, mouse]; tui/app/mod.rs [app].
+        let relative = path.strip_prefix(tui).unwrap().with_extension("");
+        let mut module: Vec<String> = relative.iter().map(|c| c.to_string_lossy().into_owned()).collect();
+        if module.last().is_some_and(|m| m == "mod") {
+            module.pop();
+        }
+        let Some(owner) = module.first().filter(|m| known.contains(m)).cloned() else { continue };
+        let text = std::fs::read_to_string(path).unwrap();
+        let mut targets = BTreeSet::new();
+        for line in text.lines() {
+            let code = line.split("//").next().unwrap_or("");
+            let mut rest = code;
+            while let Some(i) = rest.find(['s', 'c']) {
+                let tail = &rest[i..];
+                let boundary = i == 0 || !rest[..i].ends_with(|c: char| c.is_alphanumeric() || c == '_' || c == ':');
+                let (ups, after) = if boundary && tail.starts_with("crate::tui::") {
+                    (None, &tail["crate::tui::".len()..])
+                } else if boundary && tail.starts_with("super::") {
+                    let mut after = tail;
+                    let mut ups = 0;
+                    while let Some(a) = after.strip_prefix("super::") {
+                        after = a;
+                        ups += 1;
+                    }
+                    (Some(ups), after)
+                } else {
+                    rest = &rest[i + 1..];
+                    continue;
+                };
+                // The absolute path below tui of what follows.
+                let base: Vec<String> = match ups {
+                    None => Vec::new(),
+                    Some(n) if n <= module.len() => module[..module.len() - n].to_vec(),
+                    Some(_) => Vec::new(),
+                };
+                let names: Vec<String> = if let Some(group) = after.strip_prefix('{') {
+                    group.split(['}']).next().unwrap_or("").split(',').map(|p| p.trim().to_string()).collect()
+                } else {
+                    vec![after.to_string()]
+                };
+                for name in names {
+                    let first: String = name.chars().take_while(|c| c.is_alphanumeric() || *c == '_').collect();
+                    let target = base.first().cloned().unwrap_or(first);
+                    if known.contains(&target) && target != owner {
+                        targets.insert(target);
+                    }
+                }
+                rest = &rest[i + 1..];
+            }
+        }
+        graph.get_mut(&owner).unwrap().extend(targets);
+    }
+    graph
+}
+
+/// The view's modules import each other without a cycle: the app (state and input) never
+/// takes from the drawing, which takes the app; what both need (the screen's layout) sits in
+/// a module of its own.
+#[test]
+fn view_modules_import_each_other_without_cycles() {
+    let tui = Path::new(env!("CARGO_MANIFEST_DIR")).join("src/tui");
+    let known: Vec<String> = declared(&tui, "mod.rs").into_iter().filter(|m| m != "tests").collect();
+    assert!(["app", "render", "jobs", "theme"].iter().all(|m| known.iter().any(|k| k == m)), "{known:?}");
+    let graph = view_graph(&tui, &known);
+    assert!(graph["render"].contains("app"), "the resolver sees render's imports of app: {graph:?}");
+    for below in ["render", "export", "measure"] {
+        assert!(!graph["app"].contains(below), "the app imports {below}: {graph:?}");
+    }
+    if let Some(cycle) = cycle(&graph) {
+        panic!("the view's modules import each other in a circle: {} ({graph:?})", cycle.join(" -> "));
+    }
+}

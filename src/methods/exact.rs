@@ -16,6 +16,7 @@ pub const INFO: MethodInfo = MethodInfo {
     summary: "closed form in each stage, exact crossing times (the paper's discretization)",
     specs,
     build,
+    hooks: super::NO_HOOKS,
 };
 
 fn specs() -> Vec<Spec> {

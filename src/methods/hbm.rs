@@ -30,6 +30,7 @@ pub const INFO: MethodInfo = MethodInfo {
         "multi-term harmonic balance (AFT), arc-length continuation, Floquet stability, folds and period doublings",
     specs,
     build,
+    hooks: super::Hooks { fit: |_| None, reports: &[super::Report { key: "residual", label: "res" }] },
 };
 
 /// The most harmonics a continuation takes: its cost grows as H^3 per point.

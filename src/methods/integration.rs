@@ -16,6 +16,7 @@ pub const INFO: MethodInfo = MethodInfo {
     summary: "adaptive Dormand-Prince 5(4) with zero-crossing location (the paper's Simulink model)",
     specs,
     build,
+    hooks: super::NO_HOOKS,
 };
 
 fn specs() -> Vec<Spec> {

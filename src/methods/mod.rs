@@ -154,7 +154,47 @@ pub struct MethodInfo {
     pub specs: fn() -> Vec<Spec>,
     /// Turns the settings into the method's typed configuration, once.
     pub build: fn(&Settings) -> Result<Box<dyn Method>>,
+    /// What the view shows of the method beyond its answers.
+    pub hooks: Hooks,
 }
+
+/// What a method tells the view about itself, so that the view never asks for it by name.
+#[derive(Clone, Copy)]
+pub struct Hooks {
+    /// The polynomial fit of fs the method solves with under these settings, if any.
+    pub fit: fn(&Settings) -> Option<FitUse>,
+    /// The numbers of its answers' `details` worth showing, in order.
+    pub reports: &'static [Report],
+}
+
+/// A method with nothing to add: no fit, no reported details.
+pub const NO_HOOKS: Hooks = Hooks { fit: |_| None, reports: &[] };
+
+/// A polynomial fit of fs that a method solves with.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FitUse {
+    /// The polynomial's order.
+    pub order: u32,
+    /// The half-width of u it is fitted over, where the settings fix it.
+    pub range: Option<f64>,
+    /// The key of the answer's `details` holding the half-width the answer used, where the
+    /// settings leave it to the answer.
+    pub answer_range: Option<&'static str>,
+    /// How the view names it.
+    pub label: String,
+}
+
+/// A number of a method's answers' `details` worth showing.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Report {
+    /// Its key in `details`.
+    pub key: &'static str,
+    /// Its label in a readout.
+    pub label: &'static str,
+}
+
+/// The method every other is measured against: the exact piecewise flow.
+pub const REFERENCE: &str = exact::INFO.name;
 
 /// Every method, in the order the view and `compare` show them.
 pub const METHODS: &[MethodInfo] = &[exact::INFO, integration::INFO, perturbation::INFO, ritz::INFO, hbm::INFO];

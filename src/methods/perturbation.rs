@@ -34,6 +34,19 @@ pub const INFO: MethodInfo = MethodInfo {
     summary: "Lindstedt-Poincare to second order on the least-squares cubic of fs; undamped",
     specs,
     build,
+    hooks: super::Hooks {
+        fit: |settings| {
+            let range =
+                <super::config::PerturbationConfig as super::config::Config>::from_settings(settings).ok()?.fit_range;
+            Some(super::FitUse {
+                order: 3,
+                range: (range > 0.0).then_some(range),
+                answer_range: Some("fit_range"),
+                label: "perturbation's cubic".into(),
+            })
+        },
+        reports: &[],
+    },
 };
 
 const NOTE: &str = "damping neglected (Lindstedt-Poincare on the undamped cubic, as in the paper)";

@@ -38,6 +38,7 @@ fn app() -> Result<App> {
         theme: 0,
         user_presets: None,
         export_dir: std::env::temp_dir(),
+        exporter: super::export::export,
     });
     super::compute_now(&mut app);
     while app.sliders()[app.focus()].symbol != "ω" {

@@ -7,12 +7,14 @@ pub mod export;
 mod fixtures;
 pub mod jobs;
 pub mod keymap;
+pub mod layout;
 pub mod measure;
 pub mod render;
 pub mod reproduce;
 pub mod sliders;
 #[cfg(test)]
 mod tests;
+pub mod text;
 pub mod theme;
 
 use anyhow::{Context, Result};
@@ -59,6 +61,7 @@ pub fn build_app(preset_name: Option<&str>, theme_name: Option<&str>) -> Result<
         theme,
         user_presets: crate::files::user_dir("presets"),
         export_dir: std::env::current_dir().unwrap_or_else(|_| ".".into()),
+        exporter: export::export,
     });
     if !errors.is_empty() {
         app.on_notice(format!("theme files skipped: {}", errors.join("; ")));

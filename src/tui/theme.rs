@@ -93,8 +93,36 @@ impl Theme {
         self.fg(self.accent).add_modifier(Modifier::BOLD)
     }
 
+    /// The colour of series i: the theme's own while they last, then each of them again with
+    /// its hue turned (by the golden angle each round, so no two rounds meet), so a sixth method
+    /// has a colour of its own. Named colours (the 16-colour and mono themes) repeat: there the
+    /// marks tell the series apart.
     pub fn series_color(&self, i: usize) -> Color {
-        self.series[i % self.series.len()]
+        let n = self.series.len();
+        let (base, round) = (self.series[i % n], i / n);
+        if round == 0 {
+            return base;
+        }
+        match base {
+            Color::Rgb(r, g, b) => {
+                // At the theme colour's own luminance: the same contrast on the background.
+                let turned = turn_hue([r, g, b], 137.507_764 * round as f64);
+                let [r, g, b] = with_luminance(turned, relative_luminance([r, g, b]));
+                Color::Rgb(r, g, b)
+            }
+            // The 6x6x6 cube of the 256 colours: its axes turned, a hue turned by thirds.
+            Color::Indexed(k @ 16..=231) => {
+                let c = k - 16;
+                let (r, g, b) = (c / 36, c / 6 % 6, c % 6);
+                let (r, g, b) = match round % 3 {
+                    1 => (g, b, r),
+                    2 => (b, r, g),
+                    _ => (5 - r, 5 - g, 5 - b),
+                };
+                Color::Indexed(16 + 36 * r + 6 * g + b)
+            }
+            other => other,
+        }
     }
 }
 
@@ -182,6 +210,79 @@ pub fn initial_index(themes: &[Theme], requested: Option<&str>, no_color: bool) 
     }
 }
 
+/// sRGB to linear light, per channel.
+fn linear(c: u8) -> f64 {
+    let c = c as f64 / 255.0;
+    if c <= 0.04045 {
+        c / 12.92
+    } else {
+        ((c + 0.055) / 1.055).powf(2.4)
+    }
+}
+
+/// Linear light to sRGB, per channel.
+fn encoded(c: f64) -> u8 {
+    let c = c.clamp(0.0, 1.0);
+    let c = if c <= 0.003_130_8 { 12.92 * c } else { 1.055 * c.powf(1.0 / 2.4) - 0.055 };
+    (c * 255.0).round() as u8
+}
+
+/// WCAG's relative luminance of an sRGB colour.
+fn relative_luminance(rgb: [u8; 3]) -> f64 {
+    let [r, g, b] = rgb.map(linear);
+    0.2126 * r + 0.7152 * g + 0.0722 * b
+}
+
+/// The colour of the same hue at relative luminance `target`: its light scaled, and where a
+/// channel would pass full, mixed with white instead.
+fn with_luminance(rgb: [u8; 3], target: f64) -> [u8; 3] {
+    let light = rgb.map(linear);
+    let now = 0.2126 * light[0] + 0.7152 * light[1] + 0.0722 * light[2];
+    if now <= 0.0 {
+        return rgb;
+    }
+    let top = light.iter().fold(0.0f64, |m, c| m.max(*c));
+    let scale = target / now;
+    if top * scale <= 1.0 {
+        return light.map(|c| encoded(c * scale));
+    }
+    let full = light.map(|c| c / top);
+    let reached = now / top;
+    let mix = ((target - reached) / (1.0 - reached)).clamp(0.0, 1.0);
+    full.map(|c| encoded(c + mix * (1.0 - c)))
+}
+
+/// An RGB colour with its hue turned by `degrees`, lightness and saturation kept (HSL); by
+/// hand because it is the one colour operation the view needs, not worth a colour crate.
+fn turn_hue(rgb: [u8; 3], degrees: f64) -> [u8; 3] {
+    let [r, g, b] = rgb.map(|c| c as f64 / 255.0);
+    let (max, min) = (r.max(g).max(b), r.min(g).min(b));
+    let lightness = (max + min) / 2.0;
+    let chroma = max - min;
+    if chroma == 0.0 {
+        return rgb;
+    }
+    let hue = if max == r {
+        60.0 * ((g - b) / chroma).rem_euclid(6.0)
+    } else if max == g {
+        60.0 * ((b - r) / chroma + 2.0)
+    } else {
+        60.0 * ((r - g) / chroma + 4.0)
+    };
+    let hue = (hue + degrees).rem_euclid(360.0) / 60.0;
+    let x = chroma * (1.0 - (hue.rem_euclid(2.0) - 1.0).abs());
+    let (r, g, b) = match hue as u32 {
+        0 => (chroma, x, 0.0),
+        1 => (x, chroma, 0.0),
+        2 => (0.0, chroma, x),
+        3 => (0.0, x, chroma),
+        4 => (x, 0.0, chroma),
+        _ => (chroma, 0.0, x),
+    };
+    let m = lightness - chroma / 2.0;
+    [r, g, b].map(|c| ((c + m) * 255.0).round().clamp(0.0, 255.0) as u8)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -229,6 +330,8 @@ mod tests {
             let mut chart = vec![("up", t.up), ("down", t.down), ("unstable", t.unstable), ("cursor", t.cursor)];
             chart.push(("band", t.band));
             chart.extend(t.series.iter().map(|c| ("series", *c)));
+            // The colours past the theme's own too (a sixth method and on).
+            chart.extend((t.series.len()..3 * t.series.len()).map(|i| ("derived series", t.series_color(i))));
             for (name, c) in chart {
                 let ratio = contrast(c, t.background).unwrap();
                 assert!(ratio >= 3.0, "{}: chart colour {name} {c:?} is {ratio:.2}:1 on the background", t.name);
@@ -236,6 +339,19 @@ mod tests {
             checked += 1;
         }
         assert!(checked >= 2, "dark and light are truecolor");
+    }
+
+    #[test]
+    fn every_method_has_a_colour_of_its_own_where_the_theme_has_colours() {
+        let (themes, _) = load_all(None);
+        for t in themes.iter().filter(|t| matches!(t.series[0], Color::Rgb(..) | Color::Indexed(16..=231))) {
+            let colours: Vec<Color> = (0..3 * t.series.len()).map(|i| t.series_color(i)).collect();
+            for (i, a) in colours.iter().enumerate() {
+                assert!(!colours[..i].contains(a), "{}: series {i} repeats {a:?} ({colours:?})", t.name);
+            }
+        }
+        assert_eq!(turn_hue([255, 0, 0], 120.0), [0, 255, 0]);
+        assert_eq!(turn_hue([10, 10, 10], 90.0), [10, 10, 10], "a grey has no hue to turn");
     }
 
     #[test]

@@ -41,6 +41,24 @@ pub const INFO: MethodInfo = MethodInfo {
     summary: "least-squares residual of a harmonic trial function, exact fs or the paper's polynomial fits",
     specs,
     build,
+    hooks: super::Hooks {
+        fit: |settings| {
+            let config = <super::config::RitzConfig as super::config::Config>::from_settings(settings).ok()?;
+            let order = match config.force {
+                Force::Exact => return None,
+                Force::Poly1 => 1,
+                Force::Poly3 => 3,
+                Force::Poly5 => 5,
+            };
+            Some(super::FitUse {
+                order,
+                range: (config.fit_range > 0.0).then_some(config.fit_range),
+                answer_range: None,
+                label: format!("Ritz's {}", config.force.word()),
+            })
+        },
+        reports: &[super::Report { key: "residual_j", label: "J" }],
+    },
 };
 
 crate::choice! {

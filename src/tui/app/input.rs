@@ -129,7 +129,7 @@ impl App {
                     "autoscale"
                 });
             }
-            Action::Export => match crate::tui::export::export(self) {
+            Action::Export => match (self.exporter)(self) {
                 Ok(files) => {
                     let whole = !self.branch_shown() || self.exact_branch().is_some_and(|b| b.branch.is_some());
                     let left = match whole {

@@ -133,9 +133,16 @@ pub struct Setup {
     pub user_presets: Option<PathBuf>,
     /// Where `e` writes its files.
     pub export_dir: PathBuf,
+    /// What `e` runs: writes the files of the app's results and names them (the export
+    /// module's, given here so that the app never imports what reads it).
+    pub exporter: Exporter,
 }
 
+/// Writes the export files of an app's results and returns their paths.
+pub type Exporter = fn(&App) -> anyhow::Result<Vec<String>>;
+
 pub struct App {
+    exporter: Exporter,
     preset: Preset,
     model: Model,
     sweep: SweepRange,
@@ -179,6 +186,7 @@ impl App {
     pub fn new(setup: Setup) -> App {
         let settings: Vec<Settings> = METHODS.iter().filter_map(|m| methods::default_settings(m.name).ok()).collect();
         let mut app = App {
+            exporter: setup.exporter,
             model: setup.preset.model.clone(),
             sweep: setup.preset.sweep,
             preset: setup.preset.clone(),

@@ -4,7 +4,7 @@
 //! bifurcation diagram) sets w there; on the map it moves the cursor.
 
 use super::App;
-use crate::tui::render::Screen;
+use crate::tui::layout::{bar_columns, Screen};
 use crate::tui::sliders::{self, Target};
 use ratatui::crossterm::event::{MouseButton, MouseEvent, MouseEventKind};
 use ratatui::layout::{Position, Rect};
@@ -85,7 +85,7 @@ impl App {
     /// A press or drag on the bar (the last third of the row) sets the value by position;
     /// the w bar spans the sweep range, so a drag moves w in fine steps where it matters.
     fn drag_slider(&mut self, screen: &Screen, column: u16) {
-        let (bar_start, bar_width) = crate::tui::render::params_bar_columns(screen.panel_rows);
+        let (bar_start, bar_width) = bar_columns(screen.panel_rows);
         if column < bar_start {
             return;
         }

@@ -13,6 +13,7 @@ use crate::tui::jobs::{
 use backlash::analysis::{Attractor, BifurcationColumn};
 use backlash::compare::{agreement, Agreement, Comparison};
 use backlash::map::MapRow;
+use backlash::methods::REFERENCE;
 use backlash::response::{FrequencyResponse, Landmark, SweepPoint};
 use backlash::State;
 use std::time::Duration;
@@ -112,10 +113,10 @@ impl Results {
     /// one's own arrival updates the others').
     fn insert_curve(&mut self, key: CurveKey, result: CurveResult) {
         let same_range = |a: &CurveKey, b: &CurveKey| a.model == b.model && a.sweep == b.sweep;
-        if key.method.name() == "exact" {
+        if key.method.name() == REFERENCE {
             if let Ok(exact) = &result.response {
                 for (k, entry) in self.curves.iter_mut() {
-                    if same_range(k, &key) && k.method.name() != "exact" {
+                    if same_range(k, &key) && k.method.name() != REFERENCE {
                         entry.agreement = entry.result.response.as_ref().ok().map(|r| agreement(r, exact));
                     }
                 }
@@ -126,7 +127,7 @@ impl Results {
         let exact = self
             .curves
             .newest_first()
-            .find(|(k, e)| same_range(k, &key) && k.method.name() == "exact" && e.result.response.is_ok());
+            .find(|(k, e)| same_range(k, &key) && k.method.name() == REFERENCE && e.result.response.is_ok());
         let agreement = match (exact, &result.response) {
             (Some((_, e)), Ok(r)) => e.result.response.as_ref().ok().map(|x| agreement(r, x)),
             _ => None,
@@ -211,7 +212,7 @@ impl App {
     /// The threshold curves' key: the map's window on the exact flow (whatever the method).
     pub fn threshold_key(&self) -> Option<MapKey> {
         let view = self.map.as_ref()?;
-        let exact = backlash::methods::default_settings("exact").ok()?;
+        let exact = backlash::methods::default_settings(REFERENCE).ok()?;
         Some(MapKey::new(&self.model, &exact, &view.spec))
     }
 

@@ -10,7 +10,6 @@ use super::number::fit;
 use super::plot::{Axis, Mark, Plot, Series, Stroke};
 use super::Screen;
 use backlash::fit::{default_range, fit_restoring, PolynomialFit};
-use backlash::methods::Value;
 use backlash::model::MeshStiffness;
 use ratatui::layout::{Constraint, Layout, Rect};
 use ratatui::Frame;
@@ -25,27 +24,16 @@ fn fits(app: &App) -> Result<Vec<(String, PolynomialFit)>, String> {
         return Err("an odd polynomial cannot fit an asymmetric fs".into());
     }
     let settings = app.method_settings();
-    let float = |key: &str| match settings.get(key) {
-        Ok(Value::Float(x)) if *x > 0.0 => Some(*x),
-        _ => None,
-    };
-    let chosen: Vec<(u32, f64, String)> = match settings.method {
-        "perturbation" => {
-            // Its range is the solution's own amplitude unless set.
-            let solved = app.main_result().and_then(|m| m.steady.details.get("fit_range")?.as_f64());
-            let range = float("fit_range").or(solved).unwrap_or_else(|| default_range(model));
-            vec![(3, range, "perturbation's cubic".into())]
-        }
-        "ritz" => match settings.get("force").map(|v| v.to_string()).as_deref() {
-            Ok(word @ ("poly1" | "poly3" | "poly5")) => {
-                let order = word[4..].parse().unwrap_or(3);
-                let range = float("fit_range").unwrap_or_else(|| default_range(model));
-                vec![(order, range, format!("Ritz's {word}"))]
-            }
-            _ => Vec::new(),
-        },
-        _ => Vec::new(),
-    };
+    // The method's own fit where it has one (its range: the settings', else its answer's).
+    let chosen: Vec<(u32, f64, String)> = backlash::methods::info(settings.method)
+        .ok()
+        .and_then(|info| (info.hooks.fit)(settings))
+        .map(|fit| {
+            let solved = fit.answer_range.and_then(|key| app.main_result()?.steady.details.get(key)?.as_f64());
+            let range = fit.range.or(solved).unwrap_or_else(|| default_range(model));
+            vec![(fit.order, range, fit.label)]
+        })
+        .unwrap_or_default();
     let chosen = if chosen.is_empty() {
         let range = default_range(model);
         vec![(3, range, "cubic fit".to_string()), (5, range, "quintic fit".to_string())]

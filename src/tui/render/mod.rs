@@ -22,7 +22,6 @@ pub mod responses;
 mod spectrum;
 mod status;
 pub mod table;
-pub mod text;
 mod time;
 
 use super::app::{App, View};
@@ -32,34 +31,13 @@ use ratatui::style::{Modifier, Style};
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Block, Paragraph, Wrap};
 use ratatui::Frame;
-use std::collections::HashMap;
 
-pub use params::bar_columns as params_bar_columns;
+pub use super::layout::Screen;
+pub use super::text;
 
 /// The smallest terminal the full view fits in.
 pub const MIN_WIDTH: u16 = 60;
 pub const MIN_HEIGHT: u16 = 20;
-
-/// What drawing keeps from one frame to the next.
-#[derive(Debug, Clone, Default)]
-pub struct Screen {
-    /// Where the parameter rows were drawn (for the mouse).
-    pub panel_rows: Rect,
-    /// The first parameter row shown.
-    pub panel_scroll: usize,
-    /// Chart scales held while sliders move: chart name to (x bounds, y bounds).
-    pub held: HashMap<&'static str, ([f64; 2], [f64; 2])>,
-    /// The app's scale epoch the held scales belong to.
-    pub held_epoch: u64,
-    /// Where this frame's plots put their data.
-    pub plots: Vec<plot::PlotFrame>,
-    /// Where each method's tab was drawn.
-    pub tabs: Vec<(Rect, usize)>,
-    /// Where the readout's lines were drawn.
-    pub readout: Rect,
-    /// Where the compare view's legend entries were drawn, with their method.
-    pub legend: Vec<(Rect, usize)>,
-}
 
 pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen) {
     let area = frame.area();

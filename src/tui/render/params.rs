@@ -5,17 +5,12 @@ use super::super::sliders::{self, Scale, Slider};
 use super::number::fit;
 use super::text::{ellipsize, fit_parts, width};
 use super::{panel, Screen};
+use crate::tui::layout::bar_columns;
 use ratatui::layout::Rect;
 use ratatui::style::Modifier;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::Paragraph;
 use ratatui::Frame;
-
-/// The columns of a row's bar: the last third of a wide row, 6 cells of a narrow one.
-pub fn bar_columns(rows: Rect) -> (u16, u16) {
-    let width = if rows.width >= 40 { rows.width / 3 } else { 6 }.min(rows.width);
-    (rows.x + rows.width - width, width)
-}
 
 /// A number in at most `room` cells, never cut.
 fn number_text(x: f64, room: usize) -> String {

@@ -221,13 +221,10 @@ fn steady_groups(app: &App, s: &backlash::SteadyState) -> Vec<Vec<Item>> {
     if let Some(l) = s.lyapunov_exponent {
         dynamics.push(number("λ", l));
     }
-    let detail = |key: &str| s.details.get(key).and_then(serde_json::Value::as_f64);
-    if let Some(j) = detail("residual_j") {
-        dynamics.push(number("J", j));
-    }
-    if s.method == "hbm" {
-        if let Some(r) = detail("residual") {
-            dynamics.push(number("res", r));
+    let reports = backlash::methods::info(&s.method).map_or(&[][..], |info| info.hooks.reports);
+    for report in reports {
+        if let Some(x) = s.details.get(report.key).and_then(serde_json::Value::as_f64) {
+            dynamics.push(number(report.label, x));
         }
     }
     if !dynamics.is_empty() {

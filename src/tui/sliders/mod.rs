@@ -209,7 +209,7 @@ pub fn abbreviate(name: &str, room: usize) -> String {
             .filter(|(_, w)| !w.ends_with('.') && w.chars().count() > 4)
             .max_by_key(|(_, w)| w.chars().count())
         else {
-            return super::render::text::ellipsize(&words.join(" "), room);
+            return super::text::ellipsize(&words.join(" "), room);
         };
         let excess = length(&words) - room;
         let keep = longest.chars().count().saturating_sub(excess + 1).max(3);

@@ -327,7 +327,7 @@ fn mouse_on_tabs_charts_and_the_w_bar() {
     // The w bar spans the sweep range: its ends are the sweep's.
     let rows = screen.panel_rows;
     let w_row = a.sliders().iter().position(|s| s.symbol == "ω").unwrap() - screen.panel_scroll;
-    let (bar_start, bar_width) = super::super::render::params_bar_columns(rows);
+    let (bar_start, bar_width) = super::super::layout::bar_columns(rows);
     let row = rows.y + w_row as u16;
     a.on_mouse(click(MouseEventKind::Down(MouseButton::Left), bar_start, row), &screen);
     assert_eq!(a.model().omega, a.sweep().from);

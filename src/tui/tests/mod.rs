@@ -30,6 +30,7 @@ pub fn app_in(preset_name: &str, user_presets: PathBuf, export_dir: PathBuf) -> 
         theme: 0,
         user_presets: Some(user_presets),
         export_dir,
+        exporter: super::export::export,
     });
     // A short sweep keeps the tests fast; the charts look the same.
     let sweep = *app.sweep();
@@ -394,7 +395,7 @@ fn mouse_clicks_focus_scrolls_and_drags_change_values() {
     a.on_mouse(mouse(MouseEventKind::ScrollUp, rows.x + 1, rows.y + b_row), &screen);
     assert!((a.model().drive_clearance - 1.005).abs() < 1e-12);
     // Dragging to the right end of the bar sets the maximum.
-    let (bar_start, bar_width) = super::render::params_bar_columns(rows);
+    let (bar_start, bar_width) = super::layout::bar_columns(rows);
     a.on_mouse(mouse(MouseEventKind::Down(MouseButton::Left), bar_start, rows.y + b_row), &screen);
     assert_eq!(a.model().drive_clearance, 0.0);
     a.on_mouse(mouse(MouseEventKind::Drag(MouseButton::Left), bar_start + bar_width - 1, rows.y + b_row), &screen);

@@ -110,7 +110,7 @@ fn check_table(app: &App, rows: &[Comparison], cells: &[Vec<char>], size: &str) 
 /// Every value of the parameter panel against its slider.
 fn check_panel(app: &App, screen: &Screen, cells: &[Vec<char>], size: &str) -> usize {
     let rows = screen.panel_rows;
-    let (bar, _) = render::params_bar_columns(rows);
+    let (bar, _) = super::super::layout::bar_columns(rows);
     let mut checked = 0;
     for (k, slider) in app.sliders().iter().enumerate().skip(screen.panel_scroll).take(rows.height as usize) {
         let row = &cells[(rows.y as usize) + k - screen.panel_scroll];

@@ -13,10 +13,10 @@
 mod raster;
 pub mod ticks;
 
+pub use super::super::layout::{Mapping, PlotFrame, DOTS_X, DOTS_Y};
 use super::super::theme::Theme;
 use super::text::{fit_parts, width};
-pub use raster::{Mapping, Raster, Stroke};
-use raster::{DOTS_X, DOTS_Y};
+pub use raster::{Raster, Stroke};
 use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;
 use ratatui::style::{Color, Style};
@@ -141,50 +141,6 @@ impl Axis {
             Some(given) => (bounds, ticks::thin(given, bounds, room)),
             None => (bounds, round),
         }
-    }
-}
-
-/// Where a plot put its data, for the mouse, held scales and tests.
-#[derive(Debug, Clone, PartialEq)]
-pub struct PlotFrame {
-    pub name: &'static str,
-    /// The cells of the data (the axes are left of and below it).
-    pub data: Rect,
-    /// The data with its axes and labels.
-    pub area: Rect,
-    pub x: [f64; 2],
-    pub y: [f64; 2],
-    pub x_decades: bool,
-    pub y_decades: bool,
-}
-
-impl PlotFrame {
-    /// The x value at the middle of a column of the data (the raster's mapping inverted).
-    pub fn x_at(&self, column: u16) -> f64 {
-        self.x_at_dot(raster::DOTS_X as f64 * column as f64 + 0.5)
-    }
-
-    /// The x value at a dot of the data counted from its left (fractional).
-    pub fn x_at_dot(&self, dot: f64) -> f64 {
-        let dots = (self.data.width as i64 * raster::DOTS_X) as f64;
-        self.x[0] + dot / (dots - 1.0).max(1.0) * (self.x[1] - self.x[0])
-    }
-
-    /// The raster's mapping of x values to dots across the data.
-    pub fn x_mapping(&self) -> Mapping {
-        Mapping { lo: self.x[0], hi: self.x[1], dots: self.data.width as i64 * DOTS_X, flipped: false }
-    }
-
-    /// The raster's mapping of y values to dots down the data.
-    pub fn y_mapping(&self) -> Mapping {
-        Mapping { lo: self.y[0], hi: self.y[1], dots: self.data.height as i64 * DOTS_Y, flipped: true }
-    }
-
-    /// The y value at a dot of the data counted from its top (fractional: 1.5 is the middle
-    /// of the first row).
-    pub fn y_at_dot(&self, dot: f64) -> f64 {
-        let dots = (self.data.height as i64 * raster::DOTS_Y) as f64;
-        self.y[1] - dot / (dots - 1.0).max(1.0) * (self.y[1] - self.y[0])
     }
 }
 

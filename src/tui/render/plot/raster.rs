@@ -5,33 +5,7 @@
 
 use ratatui::style::Color;
 
-/// Dots per cell across and down.
-pub const DOTS_X: i64 = 2;
-pub const DOTS_Y: i64 = 4;
-
-/// Values along one axis to dot positions; down the screen for y.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Mapping {
-    pub lo: f64,
-    pub hi: f64,
-    pub dots: i64,
-    /// Larger values have smaller dot numbers (the y axis).
-    pub flipped: bool,
-}
-
-impl Mapping {
-    /// The dot position of `v`, not rounded (outside 0..dots when `v` is out of bounds).
-    pub fn dot(&self, v: f64) -> f64 {
-        let t = (v - self.lo) / (self.hi - self.lo);
-        let t = if self.flipped { 1.0 - t } else { t };
-        t * (self.dots - 1) as f64
-    }
-
-    /// The cell of `v`, `per_cell` dots to a cell.
-    pub fn cell(&self, v: f64, per_cell: i64) -> i64 {
-        (self.dot(v).round() as i64).div_euclid(per_cell)
-    }
-}
+use super::super::super::layout::{Mapping, DOTS_X, DOTS_Y};
 
 /// How a line is drawn: the on and off runs of dots along its path.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -1,7 +1,7 @@
 //! Round ticks for an axis of known cells: bounds that fit the data closely on a round grid,
 //! and the finest 1-2-5 step whose labels, each centred on its value's cell, do not touch.
 
-use super::raster::{Mapping, DOTS_X, DOTS_Y};
+use crate::tui::layout::{Mapping, DOTS_X, DOTS_Y};
 
 /// A labelled value on an axis.
 #[derive(Debug, Clone, PartialEq)]
