@@ -1,8 +1,10 @@
 //! `--method exact`: the exact piecewise solution (the paper's discretization, sec. 3), see
 //! [`crate::exact`].
 
+use super::group::{Config, Group};
 use super::settings::{Settings, Spec};
-use super::time_domain::{search_settings, search_specs, FlowBuilder, TimeDomain};
+use super::shooting::SearchSettings;
+use super::time_domain::{FlowBuilder, TimeDomain};
 use super::{Method, MethodInfo};
 use crate::error::Result;
 use crate::exact::ExactFlow;
@@ -19,8 +21,23 @@ pub const INFO: MethodInfo = MethodInfo {
     hooks: super::NO_HOOKS,
 };
 
+crate::settings_group! {
+    /// The exact piecewise solution (the paper's "discretization").
+    pub struct ExactConfig {
+        settings {}
+        include {
+            /// How the steady state is looked for.
+            search: SearchSettings;
+        }
+    }
+}
+
+impl Config for ExactConfig {
+    const METHOD: &'static str = "exact";
+}
+
 fn specs() -> Vec<Spec> {
-    search_specs()
+    ExactConfig::group_specs()
 }
 
 /// The exact flow needs nothing beyond the model.
@@ -34,5 +51,6 @@ impl FlowBuilder for Closed {
 }
 
 fn build(settings: &Settings) -> Result<Box<dyn Method>> {
-    Ok(Box::new(TimeDomain { name: INFO.name, builder: Closed, search: search_settings(settings)? }))
+    let config = ExactConfig::from_settings(settings)?;
+    Ok(Box::new(TimeDomain { name: INFO.name, builder: Closed, search: config.search }))
 }

@@ -3,7 +3,8 @@
 //! comes from the Floquet multipliers of the monodromy matrix that the exact solver computes
 //! from the orbit's state.
 
-use super::settings::{Kind, Settings, Spec, Value};
+use super::group::{Config, Group};
+use super::settings::{Kind, Settings, Spec};
 use super::{Capabilities, Method, MethodInfo, SeriesTrajectory, Trajectory};
 use crate::control::Control;
 use crate::error::{Error, Result};
@@ -36,102 +37,67 @@ pub const INFO: MethodInfo = MethodInfo {
 /// The most harmonics a continuation takes: its cost grows as H^3 per point.
 pub const MAX_CONTINUATION_HARMONICS: usize = 256;
 
-crate::choice! {
-    /// Whether the branch of twice the period is started at each period doubling.
-    pub enum Toggle {
-        /// Start it.
-        On => "on",
-        /// Do not.
-        Off => "off",
+pub use super::group::Toggle;
+
+crate::settings_group! {
+    /// Multi-term harmonic balance with arc-length continuation and Floquet stability.
+    #[derive(Copy)]
+    pub struct HbmConfig {
+        settings {
+            /// Harmonics of the base frequency.
+            harmonics: usize = 25, Kind::Int { min: 1, max: 1024 }, "harmonics H of the base frequency w / nu";
+            /// The base frequency is w / nu (nu = 2: period-2 orbits).
+            nu: u32 = 1, Kind::Int { min: 1, max: 8 }, "base frequency w / nu: 1 period-1, 2 and 3 sub-harmonic";
+            /// Time samples per period of the alternating frequency-time scheme.
+            samples: usize = 0, Kind::Int { min: 0, max: 65536 },
+                "time samples N of the AFT: 0 = 8H, else at least 4H+4, rounded up to a power of two";
+            /// Newton's residual, relative to the force scale.
+            tolerance: f64 = 1e-11, Kind::Float { min: 1e-15, max: 1e-3, log: true },
+                "Newton tolerance on the balance residual";
+            /// First arc-length step.
+            step: f64 = 0.0, Kind::Float { min: 0.0, max: 10.0, log: false },
+                "first arc-length step, dimensionless: x in units of the displacement scale, w of the range (0 = auto, 0.01)";
+            /// Largest arc-length step.
+            step_max: f64 = 0.0, Kind::Float { min: 0.0, max: 10.0, log: false },
+                "largest arc-length step, dimensionless like `step` (0 = auto, 0.02)";
+            /// Points of a branch at most.
+            max_points: usize = 20_000, Kind::Int { min: 10, max: 1_000_000 }, "branch points at most";
+            /// Start the branch of twice the period at each period doubling.
+            subharmonics: bool = true, Kind::choice::<Toggle>(),
+                "at each period doubling, start and follow the branch of twice the period";
+            /// The largest distance to an exact orbit that still counts as that orbit.
+            check_tolerance: f64 = crate::periodic::DEFAULT_CHECK_TOLERANCE, super::check_tolerance_kind(),
+                super::CHECK_TOLERANCE_DESCRIPTION;
+        }
     }
 }
 
+impl Config for HbmConfig {
+    const METHOD: &'static str = "hbm";
+}
+
 fn specs() -> Vec<Spec> {
-    vec![
-        Spec {
-            key: "harmonics",
-            description: "harmonics H of the base frequency w / nu",
-            kind: Kind::Int { min: 1, max: 1024 },
-            default: Value::Int(25),
-        },
-        Spec {
-            key: "nu",
-            description: "base frequency w / nu: 1 period-1, 2 and 3 sub-harmonic",
-            kind: Kind::Int { min: 1, max: 8 },
-            default: Value::Int(1),
-        },
-        Spec {
-            key: "samples",
-            description: "time samples N of the AFT: 0 = 8H, else at least 4H+4, rounded up to a power of two",
-            kind: Kind::Int { min: 0, max: 65536 },
-            default: Value::Int(0),
-        },
-        Spec {
-            key: "tolerance",
-            description: "Newton tolerance on the balance residual",
-            kind: Kind::Float { min: 1e-15, max: 1e-3, log: true },
-            default: Value::Float(1e-11),
-        },
-        Spec {
-            key: "step",
-            description: "first arc-length step, dimensionless: x in units of the displacement scale, w of the range (0 = auto, 0.01)",
-            kind: Kind::Float { min: 0.0, max: 10.0, log: false },
-            default: Value::Float(0.0),
-        },
-        Spec {
-            key: "step_max",
-            description: "largest arc-length step, dimensionless like `step` (0 = auto, 0.02)",
-            kind: Kind::Float { min: 0.0, max: 10.0, log: false },
-            default: Value::Float(0.0),
-        },
-        Spec {
-            key: "max_points",
-            description: "branch points at most",
-            kind: Kind::Int { min: 10, max: 1_000_000 },
-            default: Value::Int(20_000),
-        },
-        Spec {
-            key: "subharmonics",
-            description: "at each period doubling, start and follow the branch of twice the period",
-            kind: Kind::choice::<Toggle>(),
-            default: Value::Choice("on".into()),
-        },
-        super::check_tolerance_spec(),
-    ]
+    HbmConfig::group_specs()
 }
 
 fn build(settings: &Settings) -> Result<Box<dyn Method>> {
-    use super::config::{Config, HbmConfig};
     let c = HbmConfig::from_settings(settings)?;
     // Too few samples for the harmonics is refused here, before any work.
     crate::hbm::samples_used(c.harmonics, c.samples)?;
-    Ok(Box::new(Hbm {
-        subharmonics: c.subharmonics,
-        harmonics: c.harmonics,
-        nu: c.nu,
-        samples: c.samples,
-        tolerance: c.tolerance,
-        step: c.step,
-        step_max: c.step_max,
-        max_points: c.max_points,
-        check: crate::periodic::CheckSettings { tolerance: c.check_tolerance },
-    }))
+    Ok(Box::new(Hbm { config: c }))
 }
 
-/// The harmonic balance method's typed configuration.
+/// The harmonic balance method: its configuration, checked when it was built.
 #[derive(Clone, Copy)]
 struct Hbm {
-    /// Start the nu -> 2 nu branch at each period doubling of a continuation.
-    subharmonics: bool,
-    harmonics: usize,
-    nu: u32,
-    samples: usize,
-    tolerance: f64,
-    /// First and largest arc-length steps; 0 = the defaults of [`ContinuationSettings`].
-    step: f64,
-    step_max: f64,
-    max_points: usize,
-    check: crate::periodic::CheckSettings,
+    config: HbmConfig,
+}
+
+impl Hbm {
+    /// How its answers are held against the exact flow.
+    fn check(&self) -> crate::periodic::CheckSettings {
+        crate::periodic::CheckSettings { tolerance: self.config.check_tolerance }
+    }
 }
 
 /// A solver's error named as harmonic balance's, its kind's prefix once ("solver failed:
@@ -139,6 +105,7 @@ struct Hbm {
 fn named(error: Error) -> Error {
     match error {
         Error::Solver(m) => Error::Solver(format!("harmonic balance: {m}")),
+        e @ Error::NotConverged { .. } => Error::Solver(format!("harmonic balance: {}", e.detail())),
         other => other,
     }
 }
@@ -172,15 +139,15 @@ const RESTART_GAP: f64 = 1e-3;
 const POLE_GAP: f64 = 1e-2;
 impl Hbm {
     fn balance(&self, model: &Model) -> Result<Balance> {
-        let samples = if self.samples == 0 { 8 * self.harmonics } else { self.samples };
-        Balance::new(model, self.harmonics, self.nu, samples)
+        let samples = if self.config.samples == 0 { 8 * self.config.harmonics } else { self.config.samples };
+        Balance::new(model, self.config.harmonics, self.config.nu, samples)
     }
 
     /// The monodromy over nu periods from the orbit's state at t = 0, of the exact flow (the
     /// integrator where the exact solver cannot take the model).
     fn monodromy(&self, model: &Model, series: &Series) -> Option<Mat2> {
-        let here = Model { omega: series.base * self.nu as f64, ..model.clone() };
-        super::monodromy_of(&here, series, self.nu)
+        let here = Model { omega: series.base * self.config.nu as f64, ..model.clone() };
+        super::monodromy_of(&here, series, self.config.nu)
     }
 
     /// The solution at w from the exact steady state reached from `initial`: its Fourier
@@ -197,7 +164,7 @@ impl Hbm {
         contact_first: bool,
         control: &Control,
     ) -> Result<(DVector<f64>, usize)> {
-        let (omega, tolerance, iterations) = (model.omega, self.tolerance, self.newton_iterations());
+        let (omega, tolerance, iterations) = (model.omega, self.config.tolerance, self.newton_iterations());
         let mut from_contact = None;
         if contact_first {
             let contact = balance.contact_guess(omega);
@@ -208,7 +175,7 @@ impl Hbm {
         }
         let exact = super::reference_guess(model)?;
         let s = exact.steady(model, &Start { state: initial, ..Start::default() }, control)?;
-        let measured = balance.unknowns_from(&orbit_series(&s, self.nu, self.harmonics), omega);
+        let measured = balance.unknowns_from(&orbit_series(&s, self.config.nu, self.config.harmonics), omega);
         if s.period.is_some() && from_contact.is_none() {
             return balance.solve(measured, omega, tolerance, iterations);
         }
@@ -234,10 +201,10 @@ impl Hbm {
     fn continuation(&self) -> ContinuationSettings {
         let defaults = ContinuationSettings::defaults();
         ContinuationSettings {
-            initial: if self.step > 0.0 { self.step } else { defaults.initial },
-            max: if self.step_max > 0.0 { self.step_max } else { defaults.max },
-            tolerance: self.tolerance,
-            max_points: self.max_points,
+            initial: if self.config.step > 0.0 { self.config.step } else { defaults.initial },
+            max: if self.config.step_max > 0.0 { self.config.step_max } else { defaults.max },
+            tolerance: self.config.tolerance,
+            max_points: self.config.max_points,
             ..defaults
         }
     }
@@ -271,7 +238,7 @@ impl Hbm {
                 &shared.series(&p.x, p.omega),
                 p.omega,
                 Curve::Branch,
-                self.nu,
+                self.config.nu,
                 p.stability(model.damping == 0.0),
             );
             sink(&row);
@@ -341,14 +308,16 @@ impl Hbm {
         // Sub-harmonic windows are narrow: small steps on the doubled branch.
         let span = hi - lo;
         let doubled = Hbm {
-            nu: 2 * self.nu,
-            harmonics: 2 * self.harmonics,
-            // Twice the harmonics need twice the samples (0 stays 8H).
-            samples: 2 * self.samples,
-            subharmonics: false,
-            step: 2e-4,
-            step_max: 2e-3,
-            ..*self
+            config: HbmConfig {
+                nu: 2 * self.config.nu,
+                harmonics: 2 * self.config.harmonics,
+                // Twice the harmonics need twice the samples (0 stays 8H).
+                samples: 2 * self.config.samples,
+                subharmonics: false,
+                step: 2e-4,
+                step_max: 2e-3,
+                ..self.config
+            },
         };
         let z = pd.series.state(0.0);
         let nudge = 1e-3 * (z[0].abs() + model.displacement_scale());
@@ -361,12 +330,14 @@ impl Hbm {
             let here = Model { omega, ..model.clone() };
             let start = Start { state: [z[0] + nudge, z[1]], ..Start::default() };
             let Ok(s) = exact.steady(&here, &start, control) else { continue };
-            if s.period != Some(doubled.nu) {
+            if s.period != Some(doubled.config.nu) {
                 continue;
             }
             let mut balance = doubled.balance(&here)?;
-            let guess = balance.unknowns_from(&orbit_series(&s, doubled.nu, doubled.harmonics), omega);
-            let Ok((x0, _)) = balance.refine(guess, omega, self.tolerance, self.newton_iterations()) else { continue };
+            let guess = balance.unknowns_from(&orbit_series(&s, doubled.config.nu, doubled.config.harmonics), omega);
+            let Ok((x0, _)) = balance.refine(guess, omega, self.config.tolerance, self.newton_iterations()) else {
+                continue;
+            };
             // No more sub-harmonic than where the branch would stop at once.
             if odd_share(&balance.series(&x0, omega)) < 1e-2 {
                 continue;
@@ -524,7 +495,7 @@ impl Hbm {
                 return Ok((balance, x, iterations));
             }
         };
-        let (x, iterations) = balance.solve(guess, model.omega, self.tolerance, self.newton_iterations())?;
+        let (x, iterations) = balance.solve(guess, model.omega, self.config.tolerance, self.newton_iterations())?;
         Ok((balance, x, iterations))
     }
 }
@@ -544,18 +515,18 @@ impl Method for Hbm {
     }
 
     fn check_settings(&self) -> crate::periodic::CheckSettings {
-        self.check
+        self.check()
     }
 
     fn steady(&self, model: &Model, start: &Start, control: &Control) -> Result<SteadyState> {
         let (mut balance, x, iterations) = self.solution(model, start, control)?;
         let series = balance.series(&x, model.omega);
-        let mut state = steady_from_series(model, INFO.name, &series, self.nu);
-        crate::periodic::check_steady(model, &mut state, &self.check, control)?;
+        let mut state = steady_from_series(model, INFO.name, &series, self.config.nu);
+        crate::periodic::check_steady(model, &mut state, &self.check(), control)?;
         let (r, _) = balance.evaluate(&x, model.omega, false);
         state.warm_start = Some(x.as_slice().to_vec());
-        state.details.insert("harmonics".into(), json!(self.harmonics));
-        state.details.insert("nu".into(), json!(self.nu));
+        state.details.insert("harmonics".into(), json!(self.config.harmonics));
+        state.details.insert("nu".into(), json!(self.config.nu));
         state.details.insert("samples".into(), json!(balance.samples));
         state.details.insert("residual".into(), json!(r.amax()));
         state.details.insert("newton_iterations".into(), json!(iterations));
@@ -572,11 +543,11 @@ impl Method for Hbm {
         control: &Control,
         sink: &(dyn Fn(&SweepPoint) + Sync),
     ) -> Option<Result<FrequencyResponse>> {
-        if self.harmonics > MAX_CONTINUATION_HARMONICS {
+        if self.config.harmonics > MAX_CONTINUATION_HARMONICS {
             return Some(Err(Error::Input(format!(
                 "harmonic balance: a continuation with harmonics = {} solves {} unknowns at each of hundreds of points; sweeps take harmonics <= {MAX_CONTINUATION_HARMONICS} (`steady` takes up to 1024 at one frequency)",
-                self.harmonics,
-                2 * self.harmonics + 1
+                self.config.harmonics,
+                2 * self.config.harmonics + 1
             ))));
         }
         let run = || -> Result<FrequencyResponse> {
@@ -591,7 +562,7 @@ impl Method for Hbm {
                 points.extend(t.rows);
                 located.extend(merge_wiggles(t.found, 1e-3 * span));
             }
-            if self.subharmonics {
+            if self.config.subharmonics {
                 let doublings: Vec<Found> =
                     located.iter().filter(|l| l.located.kind == BifurcationKind::PeriodDoubling).cloned().collect();
                 let mut covered: Vec<(f64, f64)> = Vec::new();

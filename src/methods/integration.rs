@@ -1,8 +1,10 @@
 //! `--method integration`: adaptive Dormand-Prince time integration with zero-crossing
 //! location (the paper's Simulink method, sec. 6), see [`crate::integrator`].
 
-use super::settings::{Kind, Settings, Spec, Value};
-use super::time_domain::{search_settings, search_specs, FlowBuilder, TimeDomain};
+use super::group::{Config, Group};
+use super::settings::{Kind, Settings, Spec};
+use super::shooting::SearchSettings;
+use super::time_domain::{FlowBuilder, TimeDomain};
 use super::{Method, MethodInfo};
 use crate::error::Result;
 use crate::integrator::{Integrator, Tolerances};
@@ -19,29 +21,30 @@ pub const INFO: MethodInfo = MethodInfo {
     hooks: super::NO_HOOKS,
 };
 
+crate::settings_group! {
+    /// Step-wise integration with zero-crossing location.
+    pub struct IntegrationConfig {
+        settings {
+            /// Relative tolerance of a step.
+            rtol: f64 = 1e-10, Kind::Float { min: 1e-14, max: 1e-2, log: true }, "relative tolerance per step";
+            /// Absolute tolerance of a step, relative to the model's displacement scale.
+            atol: f64 = 1e-12, Kind::Float { min: 1e-16, max: 1e-2, log: true }, "absolute tolerance per step";
+            /// Steps allowed in one run.
+            max_steps: usize = 20_000_000, Kind::Int { min: 100, max: 1_000_000_000 }, "steps allowed in one run";
+        }
+        include {
+            /// How the steady state is looked for.
+            search: SearchSettings;
+        }
+    }
+}
+
+impl Config for IntegrationConfig {
+    const METHOD: &'static str = "integration";
+}
+
 fn specs() -> Vec<Spec> {
-    let mut specs = vec![
-        Spec {
-            key: "rtol",
-            description: "relative tolerance per step",
-            kind: Kind::Float { min: 1e-14, max: 1e-2, log: true },
-            default: Value::Float(1e-10),
-        },
-        Spec {
-            key: "atol",
-            description: "absolute tolerance per step",
-            kind: Kind::Float { min: 1e-16, max: 1e-2, log: true },
-            default: Value::Float(1e-12),
-        },
-        Spec {
-            key: "max_steps",
-            description: "steps allowed in one run",
-            kind: Kind::Int { min: 100, max: 1_000_000_000 },
-            default: Value::Int(20_000_000),
-        },
-    ];
-    specs.extend(search_specs());
-    specs
+    IntegrationConfig::group_specs()
 }
 
 /// The integrator with its tolerances.
@@ -55,8 +58,7 @@ impl FlowBuilder for Adaptive {
 }
 
 fn build(settings: &Settings) -> Result<Box<dyn Method>> {
-    use super::config::{Config, IntegrationConfig};
     let c = IntegrationConfig::from_settings(settings)?;
     let tolerances = Tolerances { relative: c.rtol, absolute: c.atol, max_steps: c.max_steps };
-    Ok(Box::new(TimeDomain { name: INFO.name, builder: Adaptive(tolerances), search: search_settings(settings)? }))
+    Ok(Box::new(TimeDomain { name: INFO.name, builder: Adaptive(tolerances), search: c.search }))
 }

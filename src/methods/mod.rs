@@ -4,6 +4,7 @@
 
 pub mod config;
 pub mod exact;
+pub mod group;
 pub mod hbm;
 pub mod integration;
 pub mod perturbation;
@@ -20,17 +21,15 @@ use crate::response::{FrequencyResponse, SweepPoint, SweepRequest};
 use crate::solution::{Start, SteadyState};
 pub use settings::{Choice, Kind, Settings, Spec, Value};
 
-/// The `check_tolerance` setting of the methods whose answers are approximations.
-pub fn check_tolerance_spec() -> Spec {
-    Spec {
-        key: "check_tolerance",
-        description: "largest distance (relative to the orbit's amplitude) of an answer from the exact orbit Newton shooting finds from its state, for the verdict `orbit`",
-        kind: Kind::Float {
-            min: *crate::periodic::CHECK_TOLERANCES.start(),
-            max: *crate::periodic::CHECK_TOLERANCES.end(),
-            log: true,
-        },
-        default: Value::Float(crate::periodic::DEFAULT_CHECK_TOLERANCE),
+/// What `check_tolerance` means, for every method whose answers the exact check holds.
+pub const CHECK_TOLERANCE_DESCRIPTION: &str = "largest distance (relative to the orbit's amplitude) of an answer from the exact orbit Newton shooting finds from its state, for the verdict `orbit`";
+
+/// The values `check_tolerance` takes: [`crate::periodic::CHECK_TOLERANCES`], by factors.
+pub fn check_tolerance_kind() -> Kind {
+    Kind::Float {
+        min: *crate::periodic::CHECK_TOLERANCES.start(),
+        max: *crate::periodic::CHECK_TOLERANCES.end(),
+        log: true,
     }
 }
 

@@ -14,7 +14,8 @@
 //! with the phase of the dominant excitation harmonic. First order drops the eps^2 A^4 terms of
 //! w2 and the cos 5 term.
 
-use super::settings::{Kind, Settings, Spec, Value};
+use super::group::{Config, Group};
+use super::settings::{Kind, Settings, Spec};
 use super::{Capabilities, Method, MethodInfo, SeriesTrajectory, Trajectory};
 use crate::control::Control;
 use crate::error::{Error, Result};
@@ -36,8 +37,7 @@ pub const INFO: MethodInfo = MethodInfo {
     build,
     hooks: super::Hooks {
         fit: |settings| {
-            let range =
-                <super::config::PerturbationConfig as super::config::Config>::from_settings(settings).ok()?.fit_range;
+            let range = PerturbationConfig::from_settings(settings).ok()?.fit_range;
             Some(super::FitUse {
                 order: 3,
                 range: (range > 0.0).then_some(range),
@@ -63,47 +63,41 @@ crate::choice! {
     }
 }
 
+crate::settings_group! {
+    /// The paper's second-order Lindstedt-Poincare result (eqs. 44-47).
+    pub struct PerturbationConfig {
+        settings {
+            /// Half-width of the cubic fit of fs; 0: the solution's own amplitude.
+            fit_range: f64 = 0.0, Kind::Float { min: 0.0, max: 1e6, log: false },
+                "half-width of the cubic fit of fs; 0 = the solution's own amplitude (self-consistent)";
+            /// Order of the expansion (1 or 2).
+            order: usize = 2, Kind::Int { min: 1, max: 2 }, "order of the expansion in eps";
+            /// Which solution is reported where there are several.
+            branch: Branch = Branch::Auto, Kind::choice::<Branch>(),
+                "which solution at a frequency: nearest to the last (auto), or a branch";
+            /// The largest distance to an exact orbit that still counts as that orbit.
+            check_tolerance: f64 = crate::periodic::DEFAULT_CHECK_TOLERANCE, super::check_tolerance_kind(),
+                super::CHECK_TOLERANCE_DESCRIPTION;
+        }
+    }
+}
+
+impl Config for PerturbationConfig {
+    const METHOD: &'static str = "perturbation";
+}
+
 fn specs() -> Vec<Spec> {
-    vec![
-        Spec {
-            key: "fit_range",
-            description: "half-width of the cubic fit of fs; 0 = the solution's own amplitude (self-consistent)",
-            kind: Kind::Float { min: 0.0, max: 1e6, log: false },
-            default: Value::Float(0.0),
-        },
-        Spec {
-            key: "order",
-            description: "order of the expansion in eps",
-            kind: Kind::Int { min: 1, max: 2 },
-            default: Value::Int(2),
-        },
-        Spec {
-            key: "branch",
-            description: "which solution at a frequency: nearest to the last (auto), or a branch",
-            kind: Kind::choice::<Branch>(),
-            default: Value::Choice("auto".into()),
-        },
-        super::check_tolerance_spec(),
-    ]
+    PerturbationConfig::group_specs()
 }
 
 fn build(settings: &Settings) -> Result<Box<dyn Method>> {
-    use super::config::{Config, PerturbationConfig};
     let c = PerturbationConfig::from_settings(settings)?;
-    Ok(Box::new(Perturbation {
-        order: c.order as u32,
-        fit_range: c.fit_range,
-        branch: c.branch,
-        check: CheckSettings { tolerance: c.check_tolerance },
-    }))
+    Ok(Box::new(Perturbation { config: c }))
 }
 
-/// The perturbation method's typed configuration.
+/// The perturbation method: its configuration, checked when it was built.
 struct Perturbation {
-    order: u32,
-    fit_range: f64,
-    branch: Branch,
-    check: CheckSettings,
+    config: PerturbationConfig,
 }
 
 /// The second-order Lindstedt-Poincare solution of d'' + w0^2 d + eps d^3 = Fm + Fp cos(w t).
@@ -322,8 +316,13 @@ impl Problem {
 }
 
 impl Perturbation {
+    /// How its answers are held against the exact flow.
+    fn check(&self) -> CheckSettings {
+        CheckSettings { tolerance: self.config.check_tolerance }
+    }
+
     fn pick(&self, roots: &[f64], previous: Option<f64>) -> Option<f64> {
-        let allowed = roots.iter().copied().filter(|a| match self.branch {
+        let allowed = roots.iter().copied().filter(|a| match self.config.branch {
             Branch::InPhase => *a > 0.0,
             Branch::OutOfPhase => *a < 0.0,
             Branch::Auto => true,
@@ -335,10 +334,13 @@ impl Perturbation {
     }
 
     fn solve(&self, model: &Model, previous: Option<f64>) -> Result<(Problem, f64)> {
-        let problem = Problem::new(model, self.fit_range, self.order == 2)?;
+        let problem = Problem::new(model, self.config.fit_range, self.config.order == 2)?;
         let roots = problem.amplitudes(problem.order_j as f64 * model.omega);
         let a = self.pick(&roots, previous).ok_or_else(|| {
-            Error::Solver(format!("no {} solution of the perturbation equation at w = {}", self.branch, model.omega))
+            Error::Solver(format!(
+                "no {} solution of the perturbation equation at w = {}",
+                self.config.branch, model.omega
+            ))
         })?;
         Ok((problem, a))
     }
@@ -359,7 +361,7 @@ impl Method for Perturbation {
     }
 
     fn check_settings(&self) -> CheckSettings {
-        self.check
+        self.check()
     }
 
     fn steady(&self, model: &Model, start: &Start, control: &Control) -> Result<SteadyState> {
@@ -367,7 +369,7 @@ impl Method for Perturbation {
         // force (its sign tells the branch).
         let previous = start.warm.as_ref().and_then(|w| w.first().copied()).or_else(|| {
             let hint = start.hint.as_ref()?;
-            let problem = Problem::new(model, self.fit_range, self.order == 2).ok()?;
+            let problem = Problem::new(model, self.config.fit_range, self.config.order == 2).ok()?;
             let (s, c) = hint.coefficients(problem.order_j);
             // In phase with Fp sin(j w t + phi) means along sin(phi) cos + cos(phi) sin.
             let (sp, cp) = problem.phase.sin_cos();
@@ -377,7 +379,7 @@ impl Method for Perturbation {
         let validity = problem.validity(a, model.omega)?;
         let series = problem.series(a, model.omega)?;
         let mut state = steady_from_series(model, INFO.name, &series, 1);
-        check_steady(model, &mut state, &self.check, control)?;
+        check_steady(model, &mut state, &self.check(), control)?;
         if let Some(refused) = state.exact_check.as_ref().filter(|c| !c.is_orbit()) {
             return Err(Error::Unsupported {
                 method: INFO.name.into(),
@@ -400,7 +402,7 @@ impl Method for Perturbation {
         state.details.insert("w0".into(), json!(e.w0));
         state.details.insert("eps".into(), json!(e.eps));
         state.details.insert("eps_a2_over_w0_sq".into(), json!(e.eps * a * a / (e.w0 * e.w0)));
-        state.details.insert("order".into(), json!(self.order));
+        state.details.insert("order".into(), json!(self.config.order));
         state.details.insert("fit_range".into(), json!(fit.range));
         state.details.insert("fit_cubic".into(), json!(fit.coefficients));
         state.details.insert("fit_linear".into(), json!(fit1.coefficients));
@@ -418,7 +420,7 @@ impl Method for Perturbation {
         sink: &(dyn Fn(&SweepPoint) + Sync),
     ) -> Option<Result<FrequencyResponse>> {
         let run = || -> Result<FrequencyResponse> {
-            let problem = Problem::new(model, self.fit_range, self.order == 2)?;
+            let problem = Problem::new(model, self.config.fit_range, self.config.order == 2)?;
             let table = problem.scan_table();
             let grid = request.grid();
             control.set_total(grid.len());

@@ -2,8 +2,7 @@
 //! they run: the steady-state search settings, running the flow with cancellation checks, and
 //! the [`Method`] implementation itself.
 
-use super::settings::{Kind, Settings, Spec, Value};
-use super::shooting::{find_steady, Lyapunov, SearchSettings};
+use super::shooting::{find_steady, SearchSettings};
 use super::{Capabilities, Method, Trajectory};
 use crate::control::Control;
 use crate::error::Result;
@@ -64,70 +63,6 @@ impl<B: FlowBuilder> Method for TimeDomain<B> {
     fn flow(&self, model: &Model) -> Option<Result<Box<dyn Flow + Send>>> {
         Some(self.builder.flow(model).map(|f| Box::new(f) as Box<dyn Flow + Send>))
     }
-}
-
-/// The settings every time-domain method shares: the steady-state search's.
-pub fn search_specs() -> Vec<Spec> {
-    let spec = |key, description, kind, default| Spec { key, description, kind, default };
-    vec![
-        spec(
-            "max_periods",
-            "excitation periods run forward at most to reach the steady state",
-            Kind::Int { min: 1, max: 1_000_000 },
-            Value::Int(4000),
-        ),
-        spec(
-            "tolerance",
-            "relative tolerance of the periodic state (Newton shooting)",
-            Kind::Float { min: 1e-14, max: 1e-3, log: true },
-            Value::Float(1e-11),
-        ),
-        spec(
-            "max_multiple",
-            "longest response period looked for, in excitation periods",
-            Kind::Int { min: 1, max: 32 },
-            Value::Int(8),
-        ),
-        spec(
-            "lyapunov",
-            "largest Lyapunov exponent: from the Floquet multipliers where periodic, always by the tangent map, or off",
-            Kind::choice::<Lyapunov>(),
-            Value::Choice("floquet".into()),
-        ),
-        spec(
-            "lyapunov_periods",
-            "excitation periods of a tangent-map run",
-            Kind::Int { min: 10, max: 1_000_000 },
-            Value::Int(1000),
-        ),
-        spec(
-            "chaos_test",
-            "periods without a period after which a clearly positive Lyapunov exponent over as many more ends the search as chaos; faster through chaos, but a periodic window reached after a longer chaotic transient is then taken for chaos (0 = off: run max_periods)",
-            Kind::Int { min: 0, max: 1_000_000 },
-            Value::Int(0),
-        ),
-        spec(
-            "transient_budget",
-            "how many times max_periods motion with no period may run in all, its budget doubling, where a stable orbit was found beside it (a long transient onto it); at most 4 times where none was",
-            Kind::Int { min: 1, max: 1024 },
-            Value::Int(32),
-        ),
-    ]
-}
-
-/// The typed search settings from a method's settings (read once, by the public config).
-pub fn search_settings(settings: &Settings) -> Result<SearchSettings> {
-    let c = super::config::SearchConfig::from_settings(settings)?;
-    Ok(SearchSettings {
-        max_periods: c.max_periods,
-        tolerance: c.tolerance,
-        max_multiple: c.max_multiple,
-        lyapunov: c.lyapunov,
-        lyapunov_periods: c.lyapunov_periods,
-        chaos_test: c.chaos_test,
-        transient_budget: c.transient_budget,
-        ..SearchSettings::default()
-    })
 }
 
 /// A flow's trajectory, run in chunks of a few periods with cancellation checks between.

@@ -16,7 +16,8 @@ mod spectral;
 #[cfg(test)]
 mod tests;
 
-use super::settings::{Choice, Kind, Settings, Spec, Value};
+use super::group::{Config, Group};
+use super::settings::{Choice, Kind, Settings, Spec};
 use super::{Capabilities, Method, MethodInfo, SeriesTrajectory, Trajectory};
 use crate::control::Control;
 use crate::error::{Error, Result};
@@ -43,7 +44,7 @@ pub const INFO: MethodInfo = MethodInfo {
     build,
     hooks: super::Hooks {
         fit: |settings| {
-            let config = <super::config::RitzConfig as super::config::Config>::from_settings(settings).ok()?;
+            let config = RitzConfig::from_settings(settings).ok()?;
             let order = match config.force {
                 Force::Exact => return None,
                 Force::Poly1 => 1,
@@ -88,76 +89,58 @@ crate::choice! {
     }
 }
 
+crate::settings_group! {
+    /// Ritz: a trial Fourier series minimising the paper's residual J.
+    pub struct RitzConfig {
+        settings {
+            /// Harmonics k of the trial function (the mean is always in).
+            harmonics: Vec<u32> = (0..=9).collect(), Kind::IntList { min: 0, max: 64 },
+                "harmonics k of the trial function (the mean is always in); the paper: 1,3 / 1,3,5 / 1,3,5,7,9";
+            /// The restoring force: exact by quadrature, or the paper's least-squares polynomial.
+            force: Force = Force::Exact, Kind::choice::<Force>(),
+                "restoring force: exact fs by quadrature, or the paper's least-squares polynomial";
+            /// Half-width of the polynomial fit of fs; 0: 3 b.
+            fit_range: f64 = 0.0, Kind::Float { min: 0.0, max: 1e6, log: false },
+                "half-width of the polynomial fit of fs; 0 = 3 b";
+            /// How J is minimised.
+            minimizer: Minimizer = Minimizer::LevenbergMarquardt, Kind::choice::<Minimizer>(),
+                "Levenberg-Marquardt on FFT normal equations (fast), the same on the dense Jacobian (minpack, slow) or the paper's Nelder-Mead simplex";
+            /// Quadrature points per period.
+            samples: usize = 2048, Kind::Int { min: 16, max: 65536 },
+                "quadrature points per period (raised for polynomials to integrate J exactly)";
+            /// Residual evaluations allowed to the minimiser.
+            max_evaluations: usize = 200_000, Kind::Int { min: 10, max: 10_000_000 },
+                "residual evaluations allowed to the minimiser";
+            /// The largest distance to an exact orbit that still counts as that orbit.
+            check_tolerance: f64 = crate::periodic::DEFAULT_CHECK_TOLERANCE, super::check_tolerance_kind(),
+                super::CHECK_TOLERANCE_DESCRIPTION;
+        }
+    }
+}
+
+impl Config for RitzConfig {
+    const METHOD: &'static str = "ritz";
+}
+
 fn specs() -> Vec<Spec> {
-    vec![
-        Spec {
-            key: "harmonics",
-            description:
-                "harmonics k of the trial function (the mean is always in); the paper: 1,3 / 1,3,5 / 1,3,5,7,9",
-            kind: Kind::IntList { min: 0, max: 64 },
-            default: Value::IntList((0..=9).collect()),
-        },
-        Spec {
-            key: "force",
-            description: "restoring force: exact fs by quadrature, or the paper's least-squares polynomial",
-            kind: Kind::choice::<Force>(),
-            default: Value::Choice("exact".into()),
-        },
-        Spec {
-            key: "fit_range",
-            description: "half-width of the polynomial fit of fs; 0 = 3 b",
-            kind: Kind::Float { min: 0.0, max: 1e6, log: false },
-            default: Value::Float(0.0),
-        },
-        Spec {
-            key: "minimizer",
-            description: "Levenberg-Marquardt on FFT normal equations (fast), the same on the dense Jacobian (minpack, slow) or the paper's Nelder-Mead simplex",
-            kind: Kind::choice::<Minimizer>(),
-            default: Value::Choice("levenberg-marquardt".into()),
-        },
-        Spec {
-            key: "samples",
-            description: "quadrature points per period (raised for polynomials to integrate J exactly)",
-            kind: Kind::Int { min: 16, max: 65536 },
-            default: Value::Int(2048),
-        },
-        Spec {
-            key: "max_evaluations",
-            description: "residual evaluations allowed to the minimiser",
-            kind: Kind::Int { min: 10, max: 10_000_000 },
-            default: Value::Int(200_000),
-        },
-        super::check_tolerance_spec(),
-    ]
+    RitzConfig::group_specs()
 }
 
 fn build(settings: &Settings) -> Result<Box<dyn Method>> {
-    use super::config::{Config, RitzConfig};
     let c = RitzConfig::from_settings(settings)?;
-    let orders: Vec<u32> = c.harmonics.into_iter().filter(|&k| k > 0).collect();
+    let orders: Vec<u32> = c.harmonics.iter().copied().filter(|&k| k > 0).collect();
     if orders.is_empty() {
         return Err(Error::Input("setting `harmonics` of `ritz`: give at least one harmonic k >= 1".into()));
     }
-    Ok(Box::new(Ritz {
-        orders,
-        force: c.force,
-        fit_range: c.fit_range,
-        minimizer: c.minimizer,
-        samples: c.samples,
-        max_evaluations: c.max_evaluations,
-        check: crate::periodic::CheckSettings { tolerance: c.check_tolerance },
-    }))
+    Ok(Box::new(Ritz { orders, config: c }))
 }
 
-/// The Ritz method's typed configuration.
+/// The Ritz method: its configuration, checked when it was built, and the harmonics of its
+/// trial function.
 struct Ritz {
+    /// The orders k >= 1 of `harmonics` (the mean is always in).
     orders: Vec<u32>,
-    force: Force,
-    fit_range: f64,
-    minimizer: Minimizer,
-    samples: usize,
-    max_evaluations: usize,
-    check: crate::periodic::CheckSettings,
+    config: RitzConfig,
 }
 
 /// Where a minimiser stopped, and the cost there.
@@ -185,8 +168,13 @@ impl Solution {
 const STATIONARY: f64 = 1e-9;
 
 impl Ritz {
+    /// How its answers are held against the exact flow.
+    fn check(&self) -> crate::periodic::CheckSettings {
+        crate::periodic::CheckSettings { tolerance: self.config.check_tolerance }
+    }
+
     fn polynomial(&self, model: &Model) -> Result<Option<PolynomialFit>> {
-        let order = match self.force {
+        let order = match self.config.force {
             Force::Poly1 => 1,
             Force::Poly3 => 3,
             Force::Poly5 => 5,
@@ -198,11 +186,11 @@ impl Ritz {
                 method: INFO.name.into(),
                 reason: format!(
                     "force={} needs a symmetric fs (equal clearances, mirrored stages); use force=exact",
-                    self.force
+                    self.config.force
                 ),
             });
         }
-        let range = if self.fit_range > 0.0 { self.fit_range } else { default_range(model) };
+        let range = if self.config.fit_range > 0.0 { self.config.fit_range } else { default_range(model) };
         fit_restoring(model, range, order).map(Some)
     }
 
@@ -279,7 +267,7 @@ impl Ritz {
             return Err(Error::Input(format!("the start: its warm coefficients {w:?} are not all finite")));
         }
         control.check()?;
-        let grid = Grid::new(model, &self.orders, self.polynomial(model)?, self.samples);
+        let grid = Grid::new(model, &self.orders, self.polynomial(model)?, self.config.samples);
         // A sweep's previous solution, else a hinted orbit, else the linear response.
         let guess = match (&start.warm, &start.hint) {
             (Some(w), _) if w.len() == grid.unknowns() => DVector::from_column_slice(w),
@@ -297,7 +285,7 @@ impl Ritz {
     }
 
     fn minimize(&self, grid: Grid, guess: DVector<f64>, model: &Model, control: &Control) -> Result<Solution> {
-        match self.minimizer {
+        match self.config.minimizer {
             Minimizer::LevenbergMarquardt => self.by_normal_equations(grid, guess, control),
             Minimizer::Minpack => self.by_minpack(grid, guess),
             Minimizer::NelderMead => self.by_simplex(grid, guess, model),
@@ -306,7 +294,7 @@ impl Ritz {
 
     fn by_normal_equations(&self, grid: Grid, guess: DVector<f64>, control: &Control) -> Result<Solution> {
         let mut problem = Spectral::new(grid);
-        let found = solver::minimize(&mut problem, guess, self.max_evaluations, control)?;
+        let found = solver::minimize(&mut problem, guess, self.config.max_evaluations, control)?;
         Ok(Solution {
             grid: problem.grid,
             params: found.params,
@@ -320,7 +308,7 @@ impl Ritz {
     fn by_minpack(&self, grid: Grid, guess: DVector<f64>) -> Result<Solution> {
         let mut problem = Dense::new(grid);
         problem.set_params(&guess);
-        let lm = LevenbergMarquardt::new().with_patience(self.max_evaluations / (guess.len() + 1) + 1);
+        let lm = LevenbergMarquardt::new().with_patience(self.config.max_evaluations / (guess.len() + 1) + 1);
         let (solved, report) = lm.minimize(problem);
         if report.termination.was_usage_issue() || !solved.params().iter().all(|x| x.is_finite()) {
             return Err(Error::Solver(format!("Levenberg-Marquardt: {:?}", report.termination)));
@@ -359,7 +347,7 @@ impl Ritz {
         let solver = argmin::solver::neldermead::NelderMead::new(simplex)
             .with_sd_tolerance(1e-16)
             .map_err(|e| Error::Solver(e.to_string()))?;
-        let iterations = (self.max_evaluations / 2).max(10) as u64;
+        let iterations = (self.config.max_evaluations / 2).max(10) as u64;
         let result = argmin::core::Executor::new(SimplexCost(&problem), solver)
             .configure(|state| state.max_iters(iterations))
             .run()
@@ -407,7 +395,7 @@ impl Method for Ritz {
     }
 
     fn check_settings(&self) -> crate::periodic::CheckSettings {
-        self.check
+        self.check()
     }
 
     fn steady(&self, model: &Model, start: &Start, control: &Control) -> Result<SteadyState> {
@@ -415,11 +403,11 @@ impl Method for Ritz {
         let s = series(&solution.grid, &solution.params);
         let mut state = steady_from_periodic_series(model, INFO.name, &s);
         super::refuse_unbounded(model, &state, control)?;
-        crate::periodic::check_steady(model, &mut state, &self.check, control)?;
+        crate::periodic::check_steady(model, &mut state, &self.check(), control)?;
         state.warm_start = Some(solution.params.as_slice().to_vec());
         state.details.insert("residual_j".into(), json!(solution.residual_j));
-        state.details.insert("force".into(), json!(self.force.word()));
-        state.details.insert("minimizer".into(), json!(self.minimizer.word()));
+        state.details.insert("force".into(), json!(self.config.force.word()));
+        state.details.insert("minimizer".into(), json!(self.config.minimizer.word()));
         state.details.insert("evaluations".into(), json!(solution.evaluations));
         state.details.insert("termination".into(), json!(solution.termination.word()));
         state.details.insert("converged".into(), json!(solution.converged()));

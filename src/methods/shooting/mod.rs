@@ -13,49 +13,73 @@ use crate::control::Control;
 use crate::error::{Error, Result};
 use crate::flow::Flow;
 use crate::linalg::{spectral_radius, Mat2};
+use crate::methods::settings::Kind;
 use crate::model::{Model, State};
 use crate::periodic::{measure_orbit, measure_sampled, own_check, Scales};
 use crate::solution::{StableOrbit, Start, SteadyState, Verdict};
 
-/// Settings of the steady-state search for time-domain methods.
-#[derive(Debug, Clone, Copy)]
-pub struct SearchSettings {
-    /// Excitation periods run forward at most.
-    pub max_periods: usize,
-    /// Relative tolerance on the periodic state.
-    pub tolerance: f64,
-    /// Largest response period looked for, in excitation periods.
-    pub max_multiple: u32,
-    /// How the largest Lyapunov exponent is found.
-    pub lyapunov: Lyapunov,
-    /// Excitation periods of a tangent-map run.
-    pub lyapunov_periods: usize,
-    /// Newton iterations of one shot at most.
-    pub newton_iterations: usize,
-    /// The largest Newton step, relative to 1 + |z| (the Poincare map is only piecewise smooth).
-    pub newton_step_limit: f64,
-    /// Poincare points this close (relative to 1 + |z|) m periods apart make a shot at period m.
-    pub periodicity_gap: f64,
-    /// A fixed point of P^m repeats after p | m periods when it returns this close.
-    pub minimal_period_gap: f64,
-    /// Periods without a period after which a positive Lyapunov exponent over as many more
-    /// ends the search as chaos (0 = always run max_periods).
-    pub chaos_test: usize,
-    /// How many times `max_periods` motion with no period may run in all where a stable orbit
-    /// was found beside it ([`CHAOS_BUDGET`] at most where none was).
-    pub transient_budget: usize,
+crate::settings_group! {
+    /// Settings of the steady-state search for time-domain methods (exact, integration): the
+    /// knobs `--opt` sets, declared once here, and those it does not reach.
+    #[derive(Copy)]
+    pub struct SearchSettings {
+        settings {
+            /// Excitation periods run forward at most.
+            max_periods: usize = 4000,
+                Kind::Int { min: 1, max: 1_000_000 },
+                "excitation periods run forward at most to reach the steady state";
+            /// Relative tolerance on the periodic state.
+            tolerance: f64 = 1e-11,
+                Kind::Float { min: 1e-14, max: 1e-3, log: true },
+                "relative tolerance of the periodic state (Newton shooting)";
+            /// Largest response period looked for, in excitation periods.
+            max_multiple: u32 = 8,
+                Kind::Int { min: 1, max: 32 },
+                "longest response period looked for, in excitation periods";
+            /// How the largest Lyapunov exponent is found.
+            lyapunov: Lyapunov = Lyapunov::Floquet,
+                Kind::choice::<Lyapunov>(),
+                "largest Lyapunov exponent: from the Floquet multipliers where periodic, always by the tangent map, or off";
+            /// Excitation periods of a tangent-map run.
+            lyapunov_periods: usize = 1000,
+                Kind::Int { min: 10, max: 1_000_000 },
+                "excitation periods of a tangent-map run";
+            /// Periods without a period after which a positive Lyapunov exponent over as many
+            /// more ends the search as chaos (0 = always run max_periods).
+            chaos_test: usize = 0,
+                Kind::Int { min: 0, max: 1_000_000 },
+                "periods without a period after which a clearly positive Lyapunov exponent over as many more ends the search as chaos; faster through chaos, but a periodic window reached after a longer chaotic transient is then taken for chaos (0 = off: run max_periods)";
+            /// How many times `max_periods` motion with no period may run in all where a stable
+            /// orbit was found beside it ([`CHAOS_BUDGET`] at most where none was).
+            transient_budget: usize = TRANSIENT_BUDGET,
+                Kind::Int { min: 1, max: 1024 },
+                "how many times max_periods motion with no period may run in all, its budget doubling, where a stable orbit was found beside it (a long transient onto it); at most 4 times where none was";
+        }
+        internal {
+            /// Newton iterations of one shot at most.
+            newton_iterations: usize = 25;
+            /// The largest Newton step, relative to 1 + |z| (the Poincare map is only piecewise
+            /// smooth).
+            newton_step_limit: f64 = 0.5;
+            /// Poincare points this close (relative to 1 + |z|) m periods apart make a shot at
+            /// period m.
+            periodicity_gap: f64 = 1e-4;
+            /// A fixed point of P^m repeats after p | m periods when it returns this close.
+            minimal_period_gap: f64 = 1e-8;
+        }
+    }
 }
 
 impl SearchSettings {
     /// Checks every knob: those `--opt` sets against the ranges of their specs (declared once,
-    /// in [`crate::methods::time_domain::search_specs`]), the others against what they mean;
+    /// here), the others against what they mean;
     /// [`find_steady`] calls it before any work. The error names the field, its value and the
     /// range.
     pub fn validate(&self) -> Result<()> {
-        use crate::methods::settings::{allowed, Kind, Spec};
+        use crate::methods::group::Group;
+        use crate::methods::settings::{allowed, Spec};
         // Read once: `find_steady` validates at every point of a sweep.
-        static SPECS: std::sync::LazyLock<Vec<Spec>> =
-            std::sync::LazyLock::new(crate::methods::time_domain::search_specs);
+        static SPECS: std::sync::LazyLock<Vec<Spec>> = std::sync::LazyLock::new(SearchSettings::group_specs);
         let specs = &*SPECS;
         let given = [
             ("max_periods", self.max_periods as f64),
@@ -104,24 +128,6 @@ crate::choice! {
         Tangent => "tangent",
         /// Not computed.
         Off => "off",
-    }
-}
-
-impl Default for SearchSettings {
-    fn default() -> Self {
-        SearchSettings {
-            max_periods: 4000,
-            tolerance: 1e-11,
-            max_multiple: 8,
-            lyapunov: Lyapunov::Floquet,
-            lyapunov_periods: 1000,
-            newton_iterations: 25,
-            newton_step_limit: 0.5,
-            periodicity_gap: 1e-4,
-            minimal_period_gap: 1e-8,
-            chaos_test: 0,
-            transient_budget: TRANSIENT_BUDGET,
-        }
     }
 }
 
