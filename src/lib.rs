@@ -5,9 +5,10 @@
 //! ([`methods::Method`]), steady states, spectra, frequency sweeps and their analysis. It has
 //! no terminal code: the command line and the interactive view in the binary sit on top of it.
 //!
-//! The modules form layers, each importing only the ones before it (a test checks it):
-//! `error`, `control`, `linalg`, `spectrum`, `model`; then `flow`, `exact`, `integrator`,
-//! `fit`, `fourier`, `growth`, `rattle`; then the solution types `solution` and `response`; then
+//! The modules form layers, each importing only the ones before it (a test checks it; see
+//! ARCHITECTURE.md): `error`, `control`, `linalg`, `space`, `spectrum`, `model`; then `flow`,
+//! `exact`, `integrator`, `orbit` (the periodic-orbit core for states of any dimension), `fit`,
+//! `fourier`, `growth`, `rattle`; then the solution types `solution` and `response`; then
 //! `periodic` (Newton shooting on the exact period map, the exact check); then `hbm` and
 //! `methods`; then `continuation` (exact branches, their events, the events' curves); then
 //! `sweep`, `compare`, `analysis`, `map`; and `preset`.

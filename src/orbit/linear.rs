@@ -139,8 +139,18 @@ impl LinearFlow {
         Ok(LinearFlow { generator: a, oscillators, dimension: 2 * n })
     }
 
+    /// The number of state entries, 2n.
+    pub fn dimension(&self) -> usize {
+        self.dimension
+    }
+
+    /// The augmented generator A: w' = A w.
+    pub fn generator(&self) -> &DMatrix<f64> {
+        &self.generator
+    }
+
     /// The augmented state at t: z, 1, and each oscillator's (sin, cos).
-    fn augmented(&self, t: f64, z: &DVector<f64>) -> DVector<f64> {
+    pub fn augmented(&self, t: f64, z: &DVector<f64>) -> DVector<f64> {
         let mut w = DVector::zeros(self.generator.nrows());
         w.rows_mut(0, self.dimension).copy_from(z);
         w[self.dimension] = 1.0;
@@ -152,8 +162,8 @@ impl LinearFlow {
         w
     }
 
-    /// exp(A tau).
-    fn propagator(&self, tau: f64) -> DMatrix<f64> {
+    /// exp(A tau), on the augmented state.
+    pub fn propagator(&self, tau: f64) -> DMatrix<f64> {
         (&self.generator * tau).exp()
     }
 
@@ -172,19 +182,7 @@ impl Flow<DVector<f64>> for LinearFlow {
         times: &[f64],
         jacobian: bool,
     ) -> Result<FlowResult<DVector<f64>>> {
-        if !(t0.is_finite() && t1.is_finite() && t1 >= t0)
-            || z0.len() != self.dimension
-            || !z0.iter().all(|x| x.is_finite())
-        {
-            return Err(Error::Solver(format!(
-                "bad interval [{t0}, {t1}] or a state of {} numbers where the flow takes {}",
-                z0.len(),
-                self.dimension
-            )));
-        }
-        if let Some(t) = times.iter().find(|t| !(**t >= t0 && **t <= t1)) {
-            return Err(Error::Solver(format!("sample time {t} outside the run [{t0}, {t1}]")));
-        }
+        super::check_run(t0, &z0, t1, times, self.dimension)?;
         // Each sample from the state at t0, not from the previous sample: no error carried on.
         let samples = times.iter().map(|&t| self.advance(t0, &z0, t)).collect();
         let propagator = self.propagator(t1 - t0);

@@ -1,10 +1,11 @@
 //! The periodic-orbit core, for a state of any dimension ([`Space`]): Newton shooting on the
 //! period map P^n(z) = z with its monodromy, the minimal period of a fixed point, and its
 //! Floquet multipliers. One gear pair runs it on two numbers, a gear train on 2n; [`linear`]
-//! is the closed-form flow of a linear system of any size, the piece a train's exact flow is
-//! made of and the core's test against closed forms.
+//! is the closed-form flow of a linear system of any size (the core's test against closed
+//! forms), and [`piecewise`] the exact flow of one with clearances, made of those pieces.
 
 pub mod linear;
+pub mod piecewise;
 
 use crate::error::Result;
 use crate::flow::Flow;
@@ -122,4 +123,19 @@ pub fn minimal_period<S: Space>(
         }
     }
     Ok((multiple, monodromy))
+}
+
+/// Refuses a run of a flow on states of `dimension` numbers that means nothing: an interval not
+/// finite or descending, a state of another size or not finite, a sample time outside the run.
+pub fn check_run<S: Space>(t0: f64, z0: &S, t1: f64, times: &[f64], dimension: usize) -> Result<()> {
+    if !(t0.is_finite() && t1.is_finite() && t1 >= t0) || z0.dimension() != dimension || !z0.is_finite() {
+        return Err(crate::error::Error::Solver(format!(
+            "bad interval [{t0}, {t1}] or a state of {} numbers where the flow takes {dimension}",
+            z0.dimension()
+        )));
+    }
+    if let Some(t) = times.iter().find(|t| !(**t >= t0 && **t <= t1)) {
+        return Err(crate::error::Error::Solver(format!("sample time {t} outside the run [{t0}, {t1}]")));
+    }
+    Ok(())
 }

@@ -1,6 +1,6 @@
 //! Every key of the view, once: a table of (keys, action, words) per context. The handler
-//! looks keys up here, and the help popup, the footer and the README's key table are made
-//! from the same tables (a test compares the README with them), so they cannot drift.
+//! looks keys up here, and the help popup, the footer and the key tables of docs/VIEW.md are
+//! made from the same tables (a test compares the document with them), so they cannot drift.
 
 use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
 
@@ -492,7 +492,7 @@ pub fn lookup(map: &'static [Binding], key: &KeyEvent) -> Option<(&'static Bindi
     map.iter().find_map(|b| b.triggers.iter().find(|t| t.matches(key)).map(|t| (b, *t)))
 }
 
-/// A README key table (markdown), made from a keymap.
+/// A key table of docs/VIEW.md (markdown), made from a keymap.
 #[cfg(test)]
 pub fn markdown_table(keys: &[Binding]) -> String {
     let mut out = String::from("| key | what |\n| --- | --- |\n");
@@ -507,11 +507,11 @@ mod tests {
     use super::*;
 
     #[test]
-    fn the_readme_key_table_is_the_keymap() {
-        let readme = include_str!("../../README.md");
+    fn the_documented_key_tables_are_the_keymap() {
+        let view = include_str!("../../docs/VIEW.md");
         for (name, keys) in [("MAIN", MAIN), ("MAP", MAP)] {
             let table = markdown_table(keys);
-            assert!(readme.contains(&table), "README.md must hold this key table (keymap::{name}):\n{table}");
+            assert!(view.contains(&table), "docs/VIEW.md must hold this key table (keymap::{name}):\n{table}");
         }
     }
 

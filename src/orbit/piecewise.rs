@@ -1,0 +1,378 @@
+//! The exact flow of a piecewise-linear system of any size: a linear system with clearances,
+//!
+//! ```text
+//! M q'' + C q' + K q + sum_j w_j k_j fs_j(w_j . q) = F0 + sum_h F_h sin(h w t + phi_h),
+//! ```
+//!
+//! each clearance j acting along its relative displacement u_j = w_j . q with stiffness k_j and
+//! a continuous piecewise-linear fs_j (a clearance, contact on each side, further stages: the
+//! gear pair's [`Restoring`]). In every combination of regions the system is linear, so its
+//! motion is the closed form of [`super::linear`]; the run goes from piece to piece at the
+//! instants some u_j reaches a breakpoint, each located on the closed form itself. fs_j is
+//! continuous, so the vector field is too and the monodromy is the product of the pieces'
+//! propagators (the saltation matrix at every crossing is the identity).
+
+use super::linear::{LinearFlow, LinearSystem};
+use crate::error::{Error, Result};
+use crate::flow::{Flow, FlowResult};
+use crate::model::Restoring;
+use nalgebra::{DMatrix, DVector};
+
+/// One clearance: u = w . q, its stiffness k and fs(u) (slopes relative to k).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Clearance {
+    /// w, the direction of its relative displacement (one entry per coordinate).
+    pub direction: DVector<f64>,
+    /// k, its stiffness.
+    pub stiffness: f64,
+    /// fs(u): continuous and piecewise linear, its slopes relative to k.
+    pub restoring: Restoring,
+}
+
+/// A linear system with clearances.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PiecewiseSystem {
+    /// M, C, K, the forces and w.
+    pub linear: LinearSystem,
+    /// The clearances.
+    pub clearances: Vec<Clearance>,
+}
+
+/// The most pieces (combinations of regions) a flow holds: each is a matrix exponential made
+/// up front.
+pub const MAX_PIECES: usize = 4096;
+
+/// The most crossings of one run: more means chattering on a breakpoint.
+const MAX_CROSSINGS: usize = 1_000_000;
+
+/// The scan step, in units of the fastest rate of any piece (its generator's largest
+/// eigenvalue modulus): a fifth of a radian, so a gap has at most one extremum per step.
+const SCAN: f64 = 0.2;
+
+impl PiecewiseSystem {
+    /// Refuses a system that means nothing: the linear part's faults, a direction not n finite
+    /// numbers or all zero, a stiffness negative or not finite, an fs whose regions and
+    /// breakpoints do not match or are not finite and ascending, or that is not continuous.
+    pub fn validate(&self) -> Result<()> {
+        self.linear.validate()?;
+        let n = self.linear.coordinates();
+        for (j, c) in self.clearances.iter().enumerate() {
+            let here = |what: String| Error::Input(format!("clearance {j}: {what}"));
+            if c.direction.len() != n || !c.direction.iter().all(|x| x.is_finite()) || c.direction.amax() == 0.0 {
+                return Err(here(format!("`direction` must be {n} finite numbers, not all zero")));
+            }
+            if !(c.stiffness >= 0.0 && c.stiffness.is_finite()) {
+                return Err(here(format!("`stiffness` = {} must be finite and at least 0", c.stiffness)));
+            }
+            let r = &c.restoring;
+            let regions = r.knots.len() + 1;
+            if r.slopes.len() != regions || r.offsets.len() != regions {
+                return Err(here(format!(
+                    "fs has {} breakpoints: it needs {regions} slopes and offsets",
+                    r.knots.len()
+                )));
+            }
+            let finite = r.knots.iter().chain(&r.slopes).chain(&r.offsets).all(|x| x.is_finite());
+            if !finite || r.knots.windows(2).any(|k| k[0] >= k[1]) {
+                return Err(here(
+                    "fs's breakpoints must be finite and ascending, its slopes and offsets finite".into(),
+                ));
+            }
+            for (i, &k) in r.knots.iter().enumerate() {
+                let (below, above) = (r.slopes[i] * k + r.offsets[i], r.slopes[i + 1] * k + r.offsets[i + 1]);
+                if (below - above).abs() > 1e-12 * (below.abs() + above.abs() + k.abs()) {
+                    return Err(here(format!(
+                        "fs jumps at u = {k} ({below} below, {above} above): it must be continuous"
+                    )));
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// One combination of regions: its linear flow and the propagator over one scan step.
+#[derive(Debug, Clone)]
+struct Piece {
+    flow: LinearFlow,
+    scan: DMatrix<f64>,
+}
+
+/// The exact flow of a [`PiecewiseSystem`]: a state is (q, q'), 2n numbers.
+#[derive(Debug, Clone)]
+pub struct PiecewiseFlow {
+    /// Each clearance's direction and fs.
+    walls: Vec<(DVector<f64>, Restoring)>,
+    /// Each clearance's number of regions.
+    radices: Vec<usize>,
+    /// Every combination of regions, the first clearance's region varying fastest.
+    pieces: Vec<Piece>,
+    /// The scan step in time.
+    step: f64,
+    /// n.
+    coordinates: usize,
+}
+
+/// Where a segment leaves its piece: after `tau`, clearance `clearance` into the region above
+/// (`up`) or below.
+#[derive(Debug, Clone, Copy)]
+struct Exit {
+    tau: f64,
+    clearance: usize,
+    up: bool,
+}
+
+impl PiecewiseFlow {
+    /// The flow of `system`, refused where the system means nothing or has more than
+    /// [`MAX_PIECES`] combinations of regions.
+    pub fn new(system: &PiecewiseSystem) -> Result<Self> {
+        system.validate()?;
+        let radices: Vec<usize> = system.clearances.iter().map(|c| c.restoring.slopes.len()).collect();
+        let count = radices.iter().try_fold(1usize, |a, &r| a.checked_mul(r)).filter(|&c| c <= MAX_PIECES);
+        let Some(count) = count else {
+            return Err(Error::Input(format!(
+                "the clearances' regions ({radices:?}) make more than {MAX_PIECES} combinations"
+            )));
+        };
+        let mut flows = Vec::with_capacity(count);
+        for index in 0..count {
+            let mut linear = system.linear.clone();
+            let mut rest = index;
+            for (c, &radix) in system.clearances.iter().zip(&radices) {
+                let region = rest % radix;
+                rest /= radix;
+                let (slope, offset) = (c.restoring.slopes[region], c.restoring.offsets[region]);
+                // k (slope u + offset) w moves to the left as k slope w w^T, to the right as -k offset w.
+                linear.stiffness += &c.direction * c.direction.transpose() * (c.stiffness * slope);
+                linear.mean_force -= &c.direction * (c.stiffness * offset);
+            }
+            flows.push(LinearFlow::new(&linear)?);
+        }
+        // The fastest rate of any piece sets the scan step.
+        let rate = flows
+            .iter()
+            .map(|f| f.generator().complex_eigenvalues().iter().fold(0.0f64, |m, e| m.max(e.norm())))
+            .fold(0.0f64, f64::max);
+        let step = if rate > 0.0 { SCAN / rate } else { f64::INFINITY };
+        let pieces = flows
+            .into_iter()
+            .map(|flow| {
+                let scan = if step.is_finite() { flow.propagator(step) } else { DMatrix::identity(1, 1) };
+                Piece { flow, scan }
+            })
+            .collect();
+        let walls = system.clearances.iter().map(|c| (c.direction.clone(), c.restoring.clone())).collect();
+        Ok(PiecewiseFlow { walls, radices, pieces, step, coordinates: system.linear.coordinates() })
+    }
+
+    /// u_j and u_j' of a state (or of an augmented state: its first 2n entries).
+    fn gap_state(&self, j: usize, w: &DVector<f64>) -> (f64, f64) {
+        let (direction, n) = (&self.walls[j].0, self.coordinates);
+        (direction.dot(&w.rows(0, n)), direction.dot(&w.rows(n, n)))
+    }
+
+    /// Each clearance's region at state z; a u exactly on a breakpoint is in the region it
+    /// moves into.
+    fn regions_at(&self, z: &DVector<f64>) -> Vec<usize> {
+        (0..self.walls.len())
+            .map(|j| {
+                let (u, v) = self.gap_state(j, z);
+                let restoring = &self.walls[j].1;
+                let region = restoring.region(u);
+                let on_top = restoring.knots.get(region).is_some_and(|&k| k == u);
+                if on_top && v > 0.0 {
+                    region + 1
+                } else {
+                    region
+                }
+            })
+            .collect()
+    }
+
+    fn piece(&self, regions: &[usize]) -> &Piece {
+        let index = regions.iter().zip(&self.radices).rev().fold(0, |a, (&r, &radix)| a * radix + r);
+        &self.pieces[index]
+    }
+
+    /// The signed distances of the augmented state w to the walls of the current regions
+    /// (positive inside), with their rates: (clearance, up, distance, rate).
+    fn distances(&self, regions: &[usize], w: &DVector<f64>) -> Vec<(usize, bool, f64, f64)> {
+        let mut out = Vec::new();
+        for (j, &region) in regions.iter().enumerate() {
+            let (u, v) = self.gap_state(j, w);
+            let (lo, hi) = self.walls[j].1.bounds(region);
+            if lo.is_finite() {
+                out.push((j, false, u - lo, v));
+            }
+            if hi.is_finite() {
+                out.push((j, true, hi - u, -v));
+            }
+        }
+        out
+    }
+
+    /// The first instant within `until` where some u leaves its region from the augmented
+    /// state `w0` on `piece`: scanned at the flow's step, a sign change of a distance or a
+    /// minimum below zero between two samples, then located on the closed form.
+    fn find_exit(&self, piece: &Piece, regions: &[usize], w0: &DVector<f64>, until: f64) -> Option<Exit> {
+        let at = |tau: f64| -> DVector<f64> { piece.flow.propagator(tau) * w0 };
+        let distance = |tau: f64, k: usize| -> (f64, f64) {
+            let d = self.distances(regions, &at(tau));
+            (d[k].2, d[k].3)
+        };
+        let mut tau = 0.0;
+        let mut w = w0.clone();
+        let mut before = self.distances(regions, &w);
+        while tau < until {
+            let next_tau = (tau + self.step).min(until);
+            let next = if next_tau - tau == self.step { &piece.scan * &w } else { at(next_tau) };
+            let after = self.distances(regions, &next);
+            let mut first: Option<Exit> = None;
+            for (k, (&(j, up, d0, r0), &(_, _, d1, r1))) in before.iter().zip(&after).enumerate() {
+                // Leaving: below zero at the end, or a minimum below zero inside the step (only
+                // looked for where the cubic through the ends' values and rates comes near zero).
+                let h = next_tau - tau;
+                let end = if d1 < 0.0 && d0 >= 0.0 {
+                    Some(next_tau)
+                } else if d0 > 0.0
+                    && d1 > 0.0
+                    && r0 < 0.0
+                    && r1 > 0.0
+                    && hermite_minimum(d0, r0, d1, r1, h) < MARGIN * (d0 + d1)
+                {
+                    let low = sign_change(tau, next_tau, |s| distance(s, k).1);
+                    (distance(low, k).0 < 0.0).then_some(low)
+                } else {
+                    None
+                };
+                if let Some(end) = end {
+                    let crossing = root(tau, end, |s| distance(s, k));
+                    if first.is_none_or(|f| crossing < f.tau) {
+                        first = Some(Exit { tau: crossing, clearance: j, up });
+                    }
+                }
+            }
+            if first.is_some() {
+                return first;
+            }
+            (tau, w, before) = (next_tau, next, after);
+        }
+        None
+    }
+}
+
+/// How near zero (relative to the ends' distances) the cubic through a step's ends may come
+/// before the step is searched for a minimum below zero: far above the cubic's own error at a
+/// fifth of a radian of the fastest rate (about 1e-5 of the distances).
+const MARGIN: f64 = 1e-2;
+
+/// The least value over [0, h] of the cubic with values d0, d1 and rates r0, r1 at its ends.
+fn hermite_minimum(d0: f64, r0: f64, d1: f64, r1: f64, h: f64) -> f64 {
+    let at = |s: f64| {
+        let (s2, s3) = (s * s, s * s * s);
+        (2.0 * s3 - 3.0 * s2 + 1.0) * d0
+            + (s3 - 2.0 * s2 + s) * h * r0
+            + (-2.0 * s3 + 3.0 * s2) * d1
+            + (s3 - s2) * h * r1
+    };
+    (0..=16).map(|i| at(i as f64 / 16.0)).fold(f64::INFINITY, f64::min)
+}
+
+/// Where `f` changes sign in [a, b] (f(a) and f(b) of opposite signs), by bisection to the last
+/// ulp: the end on f(b)'s side.
+fn sign_change(mut a: f64, mut b: f64, f: impl Fn(f64) -> f64) -> f64 {
+    let below_at_a = f(a) < 0.0;
+    for _ in 0..200 {
+        let mid = 0.5 * (a + b);
+        if mid <= a || mid >= b {
+            break;
+        }
+        if (f(mid) < 0.0) == below_at_a {
+            a = mid;
+        } else {
+            b = mid;
+        }
+    }
+    b
+}
+
+/// The first instant past the root of `f` in [a, b] (f(a) >= 0 > f(b); `f` gives the value
+/// and its rate): Newton kept inside the bracket, bisecting where it leaves it, then the
+/// bracket closed onto the root to an ulp or two, so the state there lies across.
+fn root(mut a: f64, mut b: f64, f: impl Fn(f64) -> (f64, f64)) -> f64 {
+    let ulp = |x: f64| f64::EPSILON * x.abs().max(f64::MIN_POSITIVE);
+    let mut x = b;
+    for _ in 0..100 {
+        if b - a <= 2.0 * ulp(b) {
+            return b;
+        }
+        let (value, rate) = f(x);
+        if value < 0.0 {
+            b = x;
+        } else {
+            a = x;
+        }
+        let newton = x - value / rate;
+        if newton.is_finite() && (newton - x).abs() <= 2.0 * ulp(x) {
+            // Converged: the first representable instant past the root, found by steps of an ulp.
+            let mut t = x;
+            for _ in 0..8 {
+                if f(t).0 < 0.0 {
+                    return t.min(b);
+                }
+                t += ulp(t).max(f64::MIN_POSITIVE);
+            }
+            return sign_change(a, b, |s| f(s).0);
+        }
+        x = if newton.is_finite() && newton > a && newton < b { newton } else { 0.5 * (a + b) };
+    }
+    sign_change(a, b, |s| f(s).0)
+}
+
+impl Flow<DVector<f64>> for PiecewiseFlow {
+    fn run(
+        &self,
+        t0: f64,
+        z0: DVector<f64>,
+        t1: f64,
+        times: &[f64],
+        jacobian: bool,
+    ) -> Result<FlowResult<DVector<f64>>> {
+        let dimension = 2 * self.coordinates;
+        super::check_run(t0, &z0, t1, times, dimension)?;
+        let mut regions = self.regions_at(&z0);
+        let (mut t, mut z) = (t0, z0);
+        let mut transition = jacobian.then(|| DMatrix::identity(dimension, dimension));
+        let (mut samples, mut next_sample, mut crossings) = (Vec::with_capacity(times.len()), 0, 0);
+        loop {
+            let piece = self.piece(&regions);
+            let w0 = piece.flow.augmented(t, &z);
+            let exit = self.find_exit(piece, &regions, &w0, t1 - t);
+            let span = exit.map_or(t1 - t, |e| e.tau);
+            let end = if exit.is_some() { t + span } else { t1 };
+            while next_sample < times.len() && times[next_sample] <= end {
+                let w = piece.flow.propagator(times[next_sample] - t) * &w0;
+                samples.push(w.rows(0, dimension).into_owned());
+                next_sample += 1;
+            }
+            let propagator = piece.flow.propagator(span);
+            z = (&propagator * &w0).rows(0, dimension).into_owned();
+            if let Some(m) = transition.as_mut() {
+                *m = propagator.view((0, 0), (dimension, dimension)) * &*m;
+            }
+            if !z.iter().all(|x| x.is_finite()) {
+                return Err(Error::NotFinite { t: end });
+            }
+            t = end;
+            let Some(exit) = exit else { break };
+            regions[exit.clearance] = if exit.up { regions[exit.clearance] + 1 } else { regions[exit.clearance] - 1 };
+            crossings += 1;
+            if crossings > MAX_CROSSINGS {
+                return Err(Error::Solver(format!(
+                    "more than {MAX_CROSSINGS} crossings of a breakpoint before t = {t}: chattering"
+                )));
+            }
+        }
+        Ok(FlowResult { end: z, jacobian: transition, samples, crossings })
+    }
+}
