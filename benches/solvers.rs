@@ -24,8 +24,7 @@ fn sweep_of(
     options: &[(&str, &str)],
     request: SweepRequest,
 ) {
-    let options: Vec<(String, String)> = options.iter().map(|(k, v)| (k.to_string(), v.to_string())).collect();
-    let method = build_with(method, &options).unwrap();
+    let method = build_with(method, options).unwrap();
     c.bench_function(name, |b| {
         b.iter(|| {
             let r =

@@ -443,3 +443,18 @@ fn repeated_options_reversed_ranges_and_empty_names_are_refused() {
         assert!(err.contains(said) && err.trim().lines().count() == 1, "{args:?}: {err}");
     }
 }
+
+/// Issue 30: a harmonic's phase may be left out (0) and a stage's stiffness may not, and both
+/// the help and the refusal say so.
+#[test]
+fn the_help_says_which_numbers_of_a_term_may_be_left_out() {
+    let (code, out, _) = backlash(&["steady", "--help"]);
+    assert_eq!(code, 0);
+    assert!(out.contains("--harmonic <J:AMP[:PHASE]>") && out.contains("0 where left out"), "{out}");
+    assert!(out.contains("--stage <SIDE:AT:STIFFNESS>") && out.contains("all three are needed"), "{out}");
+    let (code, _, err) = backlash(&["steady", "--preset", "table1_b01", "--harmonic", "1:0.03"]);
+    assert_eq!(code, 0, "{err}");
+    let (code, _, err) = backlash(&["steady", "--preset", "table1_b01", "--stage", "drive:0.2"]);
+    assert_ne!(code, 0);
+    assert!(err.contains("a stage's stiffness has no default"), "{err}");
+}

@@ -11,8 +11,8 @@ fn load(name: &str, omega: f64) -> Model {
     Model { omega, ..preset::load(name, None).unwrap().model }
 }
 
-fn opts(pairs: &[(&str, &str)]) -> Vec<(String, String)> {
-    pairs.iter().map(|(k, v)| (k.to_string(), v.to_string())).collect()
+fn opts<'a>(pairs: &[(&'a str, &'a str)]) -> Vec<(&'a str, &'a str)> {
+    pairs.to_vec()
 }
 
 #[test]

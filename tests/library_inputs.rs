@@ -112,7 +112,7 @@ fn ritz_refuses_starts_and_harmonics_that_mean_nothing() {
     for state in [[f64::NAN, 0.0], [0.0, f64::INFINITY]] {
         refused(ritz.steady(&model, &Start { state, ..Start::default() }, &Control::new()), "start");
     }
-    let options = [("harmonics".to_string(), "1,1,3,3".to_string())];
+    let options = [("harmonics", "1,1,3,3")];
     refused(build_with("ritz", &options).map(|_| ()), "harmonics");
 }
 

@@ -35,6 +35,6 @@ fn harmonic_balance_refuses_too_few_samples_and_rounds_up_the_rest() {
     assert!(err.contains("samples = 103") && err.contains("H = 25") && err.contains("4H+4 = 104"), "{err}");
     assert!(Balance::new(&Model::default(), 25, 1, 64).is_err());
     assert_eq!(Balance::new(&Model::default(), 25, 1, 200).unwrap().samples, 256);
-    let err = methods::build_with("hbm", &[("samples".into(), "16".into())]).err().unwrap().to_string();
+    let err = methods::build_with("hbm", &[("samples", "16")]).err().unwrap().to_string();
     assert!(err.contains("4H+4 = 104"), "{err}");
 }

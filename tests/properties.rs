@@ -167,11 +167,11 @@ fn every_method(model: &Model, start: State) -> std::result::Result<Vec<(&'stati
     let control = Control::new();
     let mut periodic = Vec::new();
     for info in methods::METHODS {
-        let search: Vec<(String, String)> = match info.name {
-            "exact" | "integration" => SEARCH.iter().map(|(k, v)| (k.to_string(), v.to_string())).collect(),
-            _ => Vec::new(),
+        let search: &[(&str, &str)] = match info.name {
+            "exact" | "integration" => &SEARCH[..],
+            _ => &[],
         };
-        let method = methods::build_with(info.name, &search).unwrap();
+        let method = methods::build_with(info.name, search).unwrap();
         // The work is bounded by the search's period budget above (200 periods, no further
         // budget, windows of 20), never by a clock.
         let result = method.steady(model, &Start { state: start, ..Start::default() }, &control);

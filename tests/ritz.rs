@@ -8,7 +8,7 @@ use backlash::methods::{build_with, Method};
 use backlash::{Control, Start, SteadyState};
 
 fn ritz(minimizer: &str) -> Box<dyn Method> {
-    build_with("ritz", &[("minimizer".to_string(), minimizer.to_string())]).unwrap()
+    build_with("ritz", &[("minimizer", minimizer)]).unwrap()
 }
 
 /// The starts at `targets` of a sweep from `from` in steps of about 0.02: the previous

@@ -31,8 +31,8 @@ fn every_time_domain_run_says_unbounded_at_once() {
     let control = Control::new();
     for (method, options) in [
         ("exact", vec![]),
-        ("exact", vec![("max_periods".to_string(), "1".to_string())]),
-        ("exact", vec![("lyapunov".to_string(), "off".to_string())]),
+        ("exact", vec![("max_periods", "1")]),
+        ("exact", vec![("lyapunov", "off")]),
         ("integration", vec![]),
         ("ritz", vec![]),
     ] {

@@ -92,20 +92,22 @@ pub struct ModelArgs {
     /// scale they make from 1e-100 to 1e100.
     #[arg(long = "set", value_name = "KEY=VALUE", allow_hyphen_values = true)]
     pub set: Vec<String>,
-    /// An excitation harmonic Fp_j sin(j w t + phi_j); repeatable, replaces the preset's list.
-    #[arg(long = "harmonic", value_name = "J:AMP:PHASE", allow_hyphen_values = true)]
+    /// An excitation harmonic Fp_j sin(j w t + phi_j), PHASE in radians and optional (0 where
+    /// left out: `1:0.03`); repeatable, replaces the preset's list.
+    #[arg(long = "harmonic", value_name = "J:AMP[:PHASE]", allow_hyphen_values = true)]
     pub harmonic: Vec<String>,
     /// A further contact stage: beyond |d - e| = AT on SIDE (drive or back), fs has slope
-    /// STIFFNESS (relative to K); repeatable, replaces the preset's stages.
+    /// STIFFNESS (relative to K); all three are needed (no stiffness goes without saying);
+    /// repeatable, replaces the preset's stages.
     #[arg(long = "stage", value_name = "SIDE:AT:STIFFNESS", allow_hyphen_values = true)]
     pub stage: Vec<String>,
-    /// A term of the mesh stiffness k(t) = 1 + sum kappa_n cos(n z w t + phi_n); repeatable,
-    /// replaces the preset's mesh stiffness.
-    #[arg(long = "mesh-harmonic", value_name = "N:AMP:PHASE", allow_hyphen_values = true)]
+    /// A term of the mesh stiffness k(t) = 1 + sum kappa_n cos(n z w t + phi_n), PHASE optional
+    /// (0 where left out); repeatable, replaces the preset's mesh stiffness.
+    #[arg(long = "mesh-harmonic", value_name = "N:AMP[:PHASE]", allow_hyphen_values = true)]
     pub mesh_harmonic: Vec<String>,
     /// A term of the static transmission error e(t) = sum e_n cos(n z w t + psi_n) (units of
-    /// d); repeatable, replaces the preset's.
-    #[arg(long = "te-harmonic", value_name = "N:AMP:PHASE", allow_hyphen_values = true)]
+    /// d), PHASE optional (0 where left out); repeatable, replaces the preset's.
+    #[arg(long = "te-harmonic", value_name = "N:AMP[:PHASE]", allow_hyphen_values = true)]
     pub te_harmonic: Vec<String>,
     /// The excitation frequency w (short for --set omega=W).
     #[arg(long, allow_hyphen_values = true)]

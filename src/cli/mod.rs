@@ -118,11 +118,11 @@ fn build_method(args: &MethodArgs) -> Result<Box<dyn Method>> {
 }
 
 /// `--opt KEY=VALUE` flags as pairs.
-fn option_pairs(opt: &[String]) -> Result<Vec<(String, String)>> {
+fn option_pairs(opt: &[String]) -> Result<Vec<(&str, &str)>> {
     opt.iter()
         .map(|o| {
             o.split_once('=')
-                .map(|(k, v)| (k.trim().to_string(), v.trim().to_string()))
+                .map(|(k, v)| (k.trim(), v.trim()))
                 .with_context(|| format!("--opt `{o}`: expected KEY=VALUE"))
         })
         .collect()

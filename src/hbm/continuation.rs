@@ -83,6 +83,52 @@ impl ContinuationSettings {
             newton_iterations: 50,
         }
     }
+
+    /// Refuses knobs that mean nothing ([`trace`] calls it before any work): steps not finite
+    /// and positive with min <= initial <= max, a tolerance outside 1e-15 to 1e-3, a budget of
+    /// points or iterations outside what it can use, growth not above 1, shrinking and retry
+    /// factors outside (0, 1), a divergence bound not above 1. The error names the knob.
+    pub fn validate(&self) -> Result<()> {
+        let refuse = |knob: &str, value: f64, allowed: &str| {
+            Err(Error::Input(format!("continuation settings: {knob} = {value}: {allowed}")))
+        };
+        for (knob, value) in [("initial", self.initial), ("min", self.min), ("max", self.max)] {
+            if !(value > 0.0 && value.is_finite()) {
+                return refuse(knob, value, "a step must be finite and above 0");
+            }
+        }
+        if !(self.min <= self.initial && self.initial <= self.max) {
+            return refuse("initial", self.initial, &format!("must lie from min {} to max {}", self.min, self.max));
+        }
+        if !(1e-15..=1e-3).contains(&self.tolerance) {
+            return refuse("tolerance", self.tolerance, "from 1e-15 to 1e-3");
+        }
+        let counts = [
+            ("max_points", self.max_points, 2, 1_000_000),
+            ("corrector_iterations", self.corrector_iterations, 1, 100),
+            ("newton_iterations", self.newton_iterations, 1, 1000),
+            ("locate_iterations", self.locate_iterations, 1, 200),
+            ("fast_iterations", self.fast_iterations, 0, self.corrector_iterations),
+            ("slow_iterations", self.slow_iterations, self.fast_iterations + 1, usize::MAX),
+        ];
+        for (knob, value, lo, hi) in counts {
+            if !(lo..=hi).contains(&value) {
+                return refuse(knob, value as f64, &format!("from {lo} to {hi}"));
+            }
+        }
+        if !(self.grow > 1.0 && self.grow.is_finite()) {
+            return refuse("grow", self.grow, "finite and above 1");
+        }
+        for (knob, value) in [("shrink", self.shrink), ("retry", self.retry), ("locate_width", self.locate_width)] {
+            if !(value > 0.0 && value < 1.0) {
+                return refuse(knob, value, "strictly between 0 and 1");
+            }
+        }
+        if !(self.divergence > 1.0 && self.divergence.is_finite()) {
+            return refuse("divergence", self.divergence, "finite and above 1");
+        }
+        Ok(())
+    }
 }
 
 /// One solution on the branch.
@@ -320,6 +366,7 @@ pub fn trace(
     control: &Control,
     hooks: &mut Hooks,
 ) -> Result<Trace> {
+    settings.validate()?;
     let Course { start: omega0, upward, lo, hi } = course;
     let span = hi - lo;
     let metric =
@@ -484,4 +531,32 @@ fn locate(
         }
     }
     best
+}
+
+#[cfg(test)]
+mod tests {
+    use super::ContinuationSettings;
+
+    #[test]
+    fn settings_that_mean_nothing_are_refused_with_their_knob() {
+        let base = ContinuationSettings::defaults();
+        assert!(base.validate().is_ok());
+        let cases = [
+            (ContinuationSettings { initial: f64::NAN, ..base }, "initial"),
+            (ContinuationSettings { min: 0.0, ..base }, "min"),
+            (ContinuationSettings { initial: 1.0, ..base }, "initial"),
+            (ContinuationSettings { tolerance: -1.0, ..base }, "tolerance"),
+            (ContinuationSettings { max_points: 0, ..base }, "max_points"),
+            (ContinuationSettings { corrector_iterations: 0, ..base }, "corrector_iterations"),
+            (ContinuationSettings { slow_iterations: 1, ..base }, "slow_iterations"),
+            (ContinuationSettings { grow: 1.0, ..base }, "grow"),
+            (ContinuationSettings { shrink: 1.5, ..base }, "shrink"),
+            (ContinuationSettings { retry: 0.0, ..base }, "retry"),
+            (ContinuationSettings { divergence: f64::INFINITY, ..base }, "divergence"),
+        ];
+        for (settings, knob) in cases {
+            let error = settings.validate().unwrap_err().to_string();
+            assert!(error.contains(knob), "{knob}: {error}");
+        }
+    }
 }

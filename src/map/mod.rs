@@ -27,7 +27,7 @@ use crate::solution::Start;
 mod measure;
 mod rows;
 pub use measure::{regime_code, stability_code, Measure};
-pub use rows::{rows, rows_streamed};
+pub use rows::{rows, rows_streamed, RowSink, StreamSink};
 
 /// Points on one axis at most (as a sweep).
 pub const MAX_AXIS_POINTS: usize = 1_000_000;

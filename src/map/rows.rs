@@ -39,6 +39,14 @@ impl<W> InOrder<'_, W> {
     }
 }
 
+/// Where [`rows`] hands each finished row: called on the pool's threads, one call at a time;
+/// an error stops the map ([`Error::Cancelled`] to stop quietly).
+pub type RowSink<'a> = dyn FnMut(MapRow) -> Result<()> + Send + 'a;
+
+/// Where [`rows_streamed`] hands each finished row: its index, its y value and what `begin`
+/// and `cell` made of it.
+pub type StreamSink<'a, W> = dyn FnMut(usize, f64, W) -> Result<()> + Send + 'a;
+
 /// Computes the rows `indices` in parallel on rayon's pool and hands them to `sink` in the
 /// order of `indices`, as soon as each and those before it are done (rows are taken in that
 /// order, so about one row per thread waits at most). The sink runs on the pool's threads,
@@ -51,7 +59,7 @@ pub fn rows(
     spec: &MapSpec,
     indices: &[usize],
     control: &Control,
-    sink: &mut (dyn FnMut(MapRow) -> Result<()> + Send),
+    sink: &mut RowSink,
 ) -> Result<()> {
     let begin = |_: usize| -> Result<Vec<Option<MapCell>>> { Ok(vec![None; spec.x.points]) };
     let cell = |cells: &mut Vec<Option<MapCell>>, i: usize, c: MapCell| -> Result<()> {
@@ -77,7 +85,7 @@ pub fn rows_streamed<W: Send>(
     control: &Control,
     begin: &(dyn Fn(usize) -> Result<W> + Sync),
     cell: &(dyn Fn(&mut W, usize, MapCell) -> Result<()> + Sync),
-    sink: &mut (dyn FnMut(usize, f64, W) -> Result<()> + Send),
+    sink: &mut StreamSink<W>,
 ) -> Result<()> {
     spec.validate(model)?;
     if let Some(bad) = indices.iter().find(|&&i| i >= spec.rows()) {

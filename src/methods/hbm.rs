@@ -56,10 +56,10 @@ crate::settings_group! {
                 "Newton tolerance on the balance residual";
             /// First arc-length step.
             step: f64 = 0.0, Kind::Float { min: 0.0, max: 10.0, log: false },
-                "first arc-length step, dimensionless: x in units of the displacement scale, w of the range (0 = auto, 0.01)";
+                "first arc-length step, dimensionless: x in units of the displacement scale, w of the range (0 = auto: 0.01, or `step_max` where that is shorter)";
             /// Largest arc-length step.
             step_max: f64 = 0.0, Kind::Float { min: 0.0, max: 10.0, log: false },
-                "largest arc-length step, dimensionless like `step` (0 = auto, 0.02)";
+                "largest arc-length step, dimensionless like `step` (0 = auto: 0.02, or `step` where that is longer; never below `step`)";
             /// Points of a branch at most.
             max_points: usize = 20_000, Kind::Int { min: 10, max: 1_000_000 }, "branch points at most";
             /// Start the branch of twice the period at each period doubling.
@@ -84,6 +84,12 @@ fn build(settings: &Settings) -> Result<Box<dyn Method>> {
     let c = HbmConfig::from_settings(settings)?;
     // Too few samples for the harmonics is refused here, before any work.
     crate::hbm::samples_used(c.harmonics, c.samples)?;
+    if c.step > 0.0 && c.step_max > 0.0 && c.step > c.step_max {
+        return Err(Error::Input(format!(
+            "settings `step` = {} and `step_max` = {} of `hbm`: the first step may not be longer than the largest",
+            c.step, c.step_max
+        )));
+    }
     Ok(Box::new(Hbm { config: c }))
 }
 
@@ -200,9 +206,13 @@ impl Hbm {
 
     fn continuation(&self) -> ContinuationSettings {
         let defaults = ContinuationSettings::defaults();
+        // An automatic step keeps to a step set by hand: an automatic first step is no longer
+        // than the largest set, an automatic largest step no shorter than the first set.
+        let (step, step_max) = (self.config.step, self.config.step_max);
+        let max = if step_max > 0.0 { step_max } else { defaults.max.max(step) };
         ContinuationSettings {
-            initial: if self.config.step > 0.0 { self.config.step } else { defaults.initial },
-            max: if self.config.step_max > 0.0 { self.config.step_max } else { defaults.max },
+            initial: if step > 0.0 { step } else { defaults.initial.min(max) },
+            max,
             tolerance: self.config.tolerance,
             max_points: self.config.max_points,
             ..defaults

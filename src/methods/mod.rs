@@ -276,14 +276,14 @@ pub fn reference_method(model: &Model) -> Result<Box<dyn Method>> {
 /// beyond `max_periods` for motion with no period (a guess needs no long transient followed to
 /// its end; a chaotic motion would otherwise run four budgets).
 pub fn reference_guess(model: &Model) -> Result<Box<dyn Method>> {
-    reference_with(model, &[("transient_budget".into(), "1".into())])
+    reference_with(model, &[("transient_budget", "1")])
 }
 
-fn reference_with(model: &Model, options: &[(String, String)]) -> Result<Box<dyn Method>> {
+fn reference_with(model: &Model, options: &[(&str, &str)]) -> Result<Box<dyn Method>> {
     if crate::exact::ExactFlow::new(model).is_ok() {
         build_with("exact", options)
     } else {
-        let tight = [("rtol".to_string(), "1e-12".to_string()), ("atol".to_string(), "1e-14".to_string())];
+        let tight = [("rtol", "1e-12"), ("atol", "1e-14")];
         build_with("integration", &[&tight[..], options].concat())
     }
 }
@@ -292,12 +292,12 @@ fn reference_with(model: &Model, options: &[(String, String)]) -> Result<Box<dyn
 ///
 /// ```
 /// use backlash::methods::build_with;
-/// let hbm = build_with("hbm", &[("harmonics".into(), "50".into())]).unwrap();
+/// let hbm = build_with("hbm", &[("harmonics", "50")]).unwrap();
 /// assert_eq!(hbm.name(), "hbm");
-/// let bad = build_with("ritz", &[("force".into(), "poly7".into())]);
+/// let bad = build_with("ritz", &[("force", "poly7")]);
 /// assert!(bad.err().unwrap().to_string().contains("exact, poly1, poly3, poly5"));
 /// ```
-pub fn build_with(name: &str, options: &[(String, String)]) -> Result<Box<dyn Method>> {
+pub fn build_with(name: &str, options: &[(&str, &str)]) -> Result<Box<dyn Method>> {
     let mut settings = default_settings(name)?;
     for (i, (key, value)) in options.iter().enumerate() {
         if let Some((_, first)) = options[..i].iter().find(|(k, _)| k == key) {

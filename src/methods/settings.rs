@@ -5,7 +5,7 @@ use crate::error::{Error, Result};
 use std::str::FromStr;
 
 /// A setting that takes one of a fixed set of words: an enum whose `FromStr` error lists
-/// the valid words. Declare one with [`choice!`](crate::choice).
+/// the valid words. The methods declare theirs with the crate's own `choice!` macro.
 pub trait Choice: FromStr<Err = Error> + Copy + 'static {
     /// The valid words, in the order the view cycles them.
     const WORDS: &'static [&'static str];
@@ -14,7 +14,9 @@ pub trait Choice: FromStr<Err = Error> + Copy + 'static {
 }
 
 /// Declares an enum of words with [`Choice`], `FromStr` and `Display`:
-/// `choice! { pub enum Force { Exact => "exact", Poly1 => "poly1" } }`.
+/// `choice! { pub enum Force { Exact => "exact", Poly1 => "poly1" } }`. Exported for the
+/// crate's own method files (macros cross modules that way), not part of the interface.
+#[doc(hidden)]
 #[macro_export]
 macro_rules! choice {
     ($(#[$meta:meta])* $vis:vis enum $name:ident { $($(#[$vmeta:meta])* $variant:ident => $word:literal),+ $(,)? }) => {

@@ -72,7 +72,9 @@ impl FromStr for ContactStage {
     fn from_str(text: &str) -> Result<ContactStage> {
         let parts: Vec<&str> = text.split(':').collect();
         let [side, at, stiffness] = parts[..] else {
-            return Err(Error::Input(format!("`{text}`: expected SIDE:AT:STIFFNESS, e.g. drive:0.3:2")));
+            return Err(Error::Input(format!(
+                "`{text}`: expected SIDE:AT:STIFFNESS, e.g. drive:0.3:2 (a stage's stiffness has no default)"
+            )));
         };
         Ok(ContactStage { side: side.parse()?, at: number(at, "AT")?, stiffness: number(stiffness, "STIFFNESS")? })
     }

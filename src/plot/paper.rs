@@ -84,8 +84,7 @@ fn request(points: usize, directions: Directions) -> SweepRequest {
 }
 
 fn response(method: &str, options: &[(&str, &str)], model: &Model, points: usize) -> Result<FrequencyResponse> {
-    let options: Vec<(String, String)> = options.iter().map(|(k, v)| (k.to_string(), v.to_string())).collect();
-    let method = build_with(method, &options)?;
+    let method = build_with(method, options)?;
     Ok(frequency_response(
         method.as_ref(),
         model,

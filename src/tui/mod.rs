@@ -223,7 +223,7 @@ pub struct RenderRequest<'a> {
     pub built: Option<&'a backlash::preset::Preset>,
     pub method: &'a str,
     /// The method's `--opt KEY=VALUE` settings.
-    pub options: &'a [(String, String)],
+    pub options: &'a [(&'a str, &'a str)],
     pub view: RenderView,
     /// Where the view starts; None: the preset's `[initial]`, else rest.
     pub initial: Option<backlash::State>,

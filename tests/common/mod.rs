@@ -111,6 +111,6 @@ impl Drop for Folder {
 }
 
 /// `--opt`-style settings from pairs.
-pub fn opts(pairs: &[(&str, &str)]) -> Vec<(String, String)> {
-    pairs.iter().map(|(k, v)| (k.to_string(), v.to_string())).collect()
+pub fn opts<'a>(pairs: &[(&'a str, &'a str)]) -> Vec<(&'a str, &'a str)> {
+    pairs.to_vec()
 }

@@ -314,12 +314,11 @@ fn render_command_prints_a_frame() {
     assert!(ansi.contains("\u{1b}["));
     // The initial state and the Poincare view, headless; free_play's chaotic band with a
     // bounded search (the frame is the point, not the verdicts).
-    let bounded = BOUNDED_SEARCH.map(|(k, v)| (k.to_string(), v.to_string()));
     let section = RenderRequest {
         preset: Some("free_play"),
         view: RenderView::Poincare,
         initial: Some([0.05, 0.0]),
-        options: &bounded,
+        options: &BOUNDED_SEARCH,
         ..base
     };
     let text = render_frame(&RenderRequest { size: "160x40", ..section }).unwrap();
