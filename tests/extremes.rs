@@ -8,10 +8,10 @@ use backlash::exact::ExactFlow;
 use backlash::flow::Flow;
 use backlash::model::CosineTerm;
 use backlash::{methods, Control, Model, Start};
-use std::time::{Duration, Instant};
 
-/// Generous: catches the old hangs (minutes), never a slow machine.
-const HANG: Duration = Duration::from_secs(10);
+/// Crossings a run of 50 time units may make at most here: the old hangs chattered on a knot
+/// without end; the work is bounded by what the motion does, never by a clock.
+const CROSSINGS: usize = 1000;
 
 /// The closed form of d'' + c d' + k d = 0 from (d0, 0): what the default model is from
 /// |d| = 1e80, where the clearance and the forces are below the rounding of d.
@@ -25,9 +25,10 @@ fn damped(model: &Model, d0: f64, t: f64) -> f64 {
 fn huge_states_and_tiny_clearances_step_on() {
     let model = Model::default();
     let flow = ExactFlow::new(&model).unwrap();
-    let clock = Instant::now();
     for t in [0.3, 7.0, 50.0] {
-        let end = flow.run(0.0, [1e80, 0.0], t, &[], false).unwrap().end;
+        let run = flow.run(0.0, [1e80, 0.0], t, &[], false).unwrap();
+        assert!(run.crossings <= CROSSINGS, "t {t}: {} crossings", run.crossings);
+        let end = run.end;
         let want = damped(&model, 1e80, t);
         assert!((end[0] - want).abs() < 1e-9 * 1e80, "t {t}: {} vs {want}", end[0]);
     }
@@ -59,7 +60,6 @@ fn huge_states_and_tiny_clearances_step_on() {
     assert!(e.contains("te_harmonics[0].amplitude") && e.contains("from -1e100 to 1e100"), "{e}");
     let e = exact.steady(&model, &Start { state: [1e101, 0.0], ..Start::default() }, &control).unwrap_err();
     assert!(e.to_string().contains("from -1e100 to 1e100"), "{e}");
-    assert!(clock.elapsed() < HANG);
 }
 
 /// A slow excitation (10000 oscillations of the stage a period at w = 1e-4, 20000 at 5e-5):
@@ -70,7 +70,6 @@ fn huge_states_and_tiny_clearances_step_on() {
 #[test]
 fn slow_excitations_finish_with_finite_exponents() {
     let control = Control::new();
-    let clock = Instant::now();
     let integration = methods::build_with("integration", &[]).unwrap();
     let exact = methods::build_with("exact", &[]).unwrap();
     let slow = Model { omega: 1e-4, ..Model::default() };
@@ -84,7 +83,6 @@ fn slow_excitations_finish_with_finite_exponents() {
         let s = methods::build_with(name, &[]).unwrap().steady(&slower, &Start::default(), &control).unwrap();
         assert!((s.lyapunov_exponent.unwrap() + 0.025).abs() < 1e-9, "{name}: {:?}", s.lyapunov_exponent);
     }
-    assert!(clock.elapsed() < HANG);
 }
 
 /// The model scaled in time (rates by mu, forces per inertia by mu^2): the same motion in

@@ -181,10 +181,10 @@ fn figures_writes_every_file_its_index_lists() {
         .spawn()
         .unwrap();
     let index_path = Path::new(&out).join("index.md");
-    let clock = std::time::Instant::now();
+    // Bounded by the run itself, not by a clock: it must say so while the run is still going.
     while !std::fs::read_to_string(&index_path).unwrap().starts_with("# Figures (incomplete)\n") {
-        assert!(clock.elapsed().as_secs() < 60, "the index never said the set is incomplete");
-        std::thread::sleep(std::time::Duration::from_millis(5));
+        assert!(child.try_wait().unwrap().is_none(), "the run ended and the index never said the set is incomplete");
+        std::thread::sleep(std::time::Duration::from_millis(1));
     }
     child.kill().unwrap();
     child.wait().unwrap();

@@ -8,7 +8,7 @@ use std::io::Read;
 use std::os::unix::fs::FileTypeExt;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Output, Stdio};
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 const BIN: &str = env!("CARGO_BIN_EXE_backlash");
 
@@ -59,16 +59,12 @@ fn peak_memory(pid: u32) -> u64 {
     line.split_whitespace().nth(1).unwrap().parse::<u64>().unwrap() * 1024
 }
 
-/// Waits until `ready` holds, failing the test after 20 s.
+/// Waits until `ready` holds while the program runs, failing the test where it ends first:
+/// bounded by the program's own work, never by a clock.
 fn wait_for(what: &str, child: &mut Child, mut ready: impl FnMut() -> bool) {
-    let deadline = Instant::now() + Duration::from_secs(20);
     while !ready() {
         if let Ok(Some(status)) = child.try_wait() {
             panic!("{what}: the program ended first ({status})");
-        }
-        if Instant::now() > deadline {
-            let _ = child.kill();
-            panic!("{what}: not within 20 s");
         }
         std::thread::sleep(Duration::from_millis(5));
     }

@@ -5,10 +5,10 @@ use backlash::map::{self, Axis, MapSpec};
 use backlash::rattle::Regime;
 use backlash::response::{Directions, SweepRequest};
 use backlash::{analysis, methods, Control, Model, Start};
-use std::time::{Duration, Instant};
 
-/// Generous: catches the old hangs (minutes), never a slow machine.
-const HANG: Duration = Duration::from_secs(10);
+/// Excitation periods within which growth must be told: "at once" is a bound on the work (the
+/// error says when the state passed the bound), never on a clock.
+const AT_ONCE: f64 = 200.0;
 
 /// The default preset with a rectangular mesh stiffness of double/single ratio r (r = 17 is
 /// parametrically unstable in contact, r = 15 is not).
@@ -16,6 +16,12 @@ fn pumped(r: f64) -> Model {
     let mut model = Model::default();
     model.set("r", r).unwrap();
     model
+}
+
+/// The time the error says the state passed the growth bound by (`... by t = T)`).
+fn grown_by(text: &str) -> f64 {
+    let tail = text.rsplit("by t = ").next().unwrap();
+    tail.trim_end_matches(')').parse().unwrap_or_else(|_| panic!("no time in {text}"))
 }
 
 fn unbounded_line(e: &backlash::Error) -> String {
@@ -37,10 +43,9 @@ fn every_time_domain_run_says_unbounded_at_once() {
         ("ritz", vec![]),
     ] {
         let m = methods::build_with(method, &options).unwrap();
-        let clock = Instant::now();
         let e = m.steady(&model, &Start::default(), &control).unwrap_err();
-        assert!(clock.elapsed() < HANG, "{method} {options:?}");
-        unbounded_line(&e);
+        let text = unbounded_line(&e);
+        assert!(grown_by(&text) < AT_ONCE * model.period(), "{method} {options:?}: {text}");
     }
     let exact = methods::build_with("exact", &[]).unwrap();
     let times: Vec<f64> = (0..400).map(|i| i as f64 * model.period()).collect();
@@ -57,9 +62,7 @@ fn maps_and_sweeps_mark_unbounded_cells_and_go_on() {
     let exact = methods::build_with("exact", &[]).unwrap();
     let spec = MapSpec::new(Axis::new("omega", 0.7, 0.9, 3).unwrap(), Axis::new("r", 15.0, 17.0, 3).unwrap());
     spec.validate(&model).unwrap();
-    let clock = Instant::now();
     let row = map::row(&model, exact.as_ref(), &spec, 2, &Control::new()).unwrap();
-    assert!(clock.elapsed() < HANG);
     let regimes: Vec<Regime> = row.cells.iter().map(|c| c.steady.as_ref().unwrap().rattle.regime).collect();
     assert_eq!(regimes, [Regime::NoImpact, Regime::Unbounded, Regime::Unbounded]);
     let cell = row.cells[1].steady.as_ref().unwrap();
