@@ -198,6 +198,15 @@ pub struct Agreement {
     pub non_orbits: usize,
     /// The method's points with verdict `orbit`.
     pub verified: usize,
+    /// The median of the verified points' distances from their exact orbits (each the largest
+    /// part of the check's distance, relative to the orbit's amplitude): what the method
+    /// usually achieves. None without verified points.
+    #[serde(default)]
+    pub distance_median: Option<f64>,
+    /// The largest of those distances: where the method is at its limit (still within the
+    /// check's tolerance, or it would not be verified). None without verified points.
+    #[serde(default)]
+    pub distance_worst: Option<f64>,
 }
 
 /// Two frequencies of one grid: equal to rounding.
@@ -230,8 +239,10 @@ fn verified_amplitudes_at(response: &FrequencyResponse, omega: f64) -> Vec<f64> 
     out
 }
 
-/// How `response` agrees with the exact method's `exact` response over the same range.
-pub fn agreement(response: &FrequencyResponse, exact: &FrequencyResponse) -> Agreement {
+/// How `method`'s `response` agrees with the exact method's `exact` response over the same
+/// range. Its distances count the rows held against an exact orbit (a time-domain method's own
+/// check measures its closure, not its distance from another flow's orbit).
+pub fn agreement(method: &str, response: &FrequencyResponse, exact: &FrequencyResponse) -> Agreement {
     let nearest = |values: Vec<f64>, a: f64| values.into_iter().map(|v| (v - a).abs()).min_by(f64::total_cmp);
     let missed = exact
         .points
@@ -252,7 +263,24 @@ pub fn agreement(response: &FrequencyResponse, exact: &FrequencyResponse) -> Agr
         })
         .max_by(f64::total_cmp);
     let non_orbits = response.points.iter().filter(|p| p.verdict() == Some(Verdict::None)).count();
-    Agreement { missed, extra, non_orbits, verified: verified.len() }
+    let mut distances: Vec<f64> = verified
+        .iter()
+        .filter_map(|p| p.exact_check.as_ref())
+        .filter(|c| c.flow != method || method == methods::REFERENCE)
+        .filter_map(|c| c.distance.map(|d| d.largest()))
+        .filter(|d| d.is_finite())
+        .collect();
+    distances.sort_by(f64::total_cmp);
+    let distance_median = (!distances.is_empty()).then(|| {
+        let n = distances.len();
+        if n % 2 == 1 {
+            distances[n / 2]
+        } else {
+            0.5 * (distances[n / 2 - 1] + distances[n / 2])
+        }
+    });
+    let distance_worst = distances.last().copied();
+    Agreement { missed, extra, non_orbits, verified: verified.len(), distance_median, distance_worst }
 }
 
 /// Every method's frequency response over `request` (the exact one first), each sent to
@@ -289,11 +317,11 @@ pub fn compare_responses(
             break;
         }
         let mut c = run(name, method);
-        if *name == "exact" {
+        if *name == methods::REFERENCE {
             exact = c.response.as_ref().ok().cloned();
         }
         if let (Some(e), Ok(r)) = (&exact, &c.response) {
-            c.agreement = Some(agreement(r, e));
+            c.agreement = Some(agreement(name, r, e));
         }
         sink(&c);
         out.push(c);

@@ -133,4 +133,14 @@ fn every_methods_response_is_compared_with_the_exact_sweeps() {
         assert!(a.non_orbits > 0 && a.extra.is_none_or(|e| e < 0.05 * 0.5), "{name}: {a:?}");
         assert!(a.missed > integration.missed, "{name}: {a:?}");
     }
+    // The distance distribution of the verified points (issue 30): the exact method's is 0,
+    // integration's own check measures no distance from another flow, and an approximate
+    // method's worst verified point is within the check's tolerance, its median well below.
+    assert_eq!((exact.distance_median, exact.distance_worst), (Some(0.0), Some(0.0)));
+    assert_eq!((integration.distance_median, integration.distance_worst), (None, None));
+    for a in [hbm, agreement("ritz")] {
+        let (median, worst) = (a.distance_median.unwrap(), a.distance_worst.unwrap());
+        assert!(median <= worst && worst <= 0.05 && worst > 0.0, "{a:?}");
+    }
+    assert!(hbm.distance_median.unwrap() < 0.1 * hbm.distance_worst.unwrap(), "{hbm:?}");
 }

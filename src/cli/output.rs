@@ -349,20 +349,22 @@ pub fn response_comparison(request: &SweepRequest, rows: &[ResponseComparison], 
             }),
         ),
         Format::Csv => {
-            let mut out =
-                Kind::CompareResponses.csv_line() + ("method,missed,extra,non_orbits,verified,rows,seconds,error\n");
+            let mut out = Kind::CompareResponses.csv_line()
+                + ("method,missed,extra,non_orbits,verified,rows,seconds,error,distance_median,distance_worst\n");
             for c in rows {
                 let a = agreement(c);
                 let count = c.response.as_ref().map_or(String::new(), |r| r.points.len().to_string());
                 out.push_str(&format!(
-                    "{},{},{},{},{},{count},{},{}\n",
+                    "{},{},{},{},{},{count},{},{},{},{}\n",
                     c.method,
                     a.map_or(String::new(), |a| num(a.missed)),
                     a.and_then(|a| a.extra).map_or(String::new(), num),
                     a.map_or(String::new(), |a| a.non_orbits.to_string()),
                     a.map_or(String::new(), |a| a.verified.to_string()),
                     num(c.seconds),
-                    c.response.as_ref().err().map_or(String::new(), |e| format!("\"{}\"", e.replace('"', "'")))
+                    c.response.as_ref().err().map_or(String::new(), |e| format!("\"{}\"", e.replace('"', "'"))),
+                    a.and_then(|a| a.distance_median).map_or(String::new(), num),
+                    a.and_then(|a| a.distance_worst).map_or(String::new(), num),
                 ));
             }
             out
@@ -370,25 +372,29 @@ pub fn response_comparison(request: &SweepRequest, rows: &[ResponseComparison], 
         Format::Table => {
             let mut out = format!(
                 "w = {} to {}, {} points  (missed: largest |dA| from an exact point to the method's nearest verified \
-                 one; extra: from a verified point to the nearest exact orbit; non-orbits: points no exact orbit is near)\n",
+                 one; extra: from a verified point to the nearest exact orbit; non-orbits: points no exact orbit is near; \
+                 median and worst: the verified points' distances from their exact orbits, relative to the orbit's \
+                 amplitude)\n",
                 num(request.from),
                 num(request.to),
                 request.points
             );
             out.push_str(&format!(
-                "{:<13} {:>11} {:>11} {:>10} {:>9} {:>7} {:>9}\n",
-                "method", "missed", "extra", "non-orbits", "verified", "rows", "ms"
+                "{:<13} {:>11} {:>11} {:>10} {:>9} {:>7} {:>9} {:>9} {:>9}\n",
+                "method", "missed", "extra", "non-orbits", "verified", "rows", "median", "worst", "ms"
             ));
             for c in rows {
                 match (&c.response, agreement(c)) {
                     (Ok(r), Some(a)) => out.push_str(&format!(
-                        "{:<13} {} {} {:>10} {:>9} {:>7} {}\n",
+                        "{:<13} {} {} {:>10} {:>9} {:>7} {} {} {}\n",
                         c.method,
                         exponent(Some(a.missed), 11, 3),
                         exponent(a.extra, 11, 3),
                         a.non_orbits,
                         a.verified,
                         r.points.len(),
+                        exponent(a.distance_median, 9, 2),
+                        exponent(a.distance_worst, 9, 2),
                         fixed(Some(c.seconds * 1e3), 9, 1)
                     )),
                     (Ok(r), None) => out.push_str(&format!(

@@ -117,11 +117,12 @@ impl Results {
             if let Ok(exact) = &result.response {
                 for (k, entry) in self.curves.iter_mut() {
                     if same_range(k, &key) && k.method.name() != REFERENCE {
-                        entry.agreement = entry.result.response.as_ref().ok().map(|r| agreement(r, exact));
+                        entry.agreement =
+                            entry.result.response.as_ref().ok().map(|r| agreement(k.method.name(), r, exact));
                     }
                 }
             }
-            let agreement = result.response.as_ref().ok().map(|r| agreement(r, r));
+            let agreement = result.response.as_ref().ok().map(|r| agreement(REFERENCE, r, r));
             return self.curves.insert(key, CurveEntry { result, agreement });
         }
         let exact = self
@@ -129,7 +130,7 @@ impl Results {
             .newest_first()
             .find(|(k, e)| same_range(k, &key) && k.method.name() == REFERENCE && e.result.response.is_ok());
         let agreement = match (exact, &result.response) {
-            (Some((_, e)), Ok(r)) => e.result.response.as_ref().ok().map(|x| agreement(r, x)),
+            (Some((_, e)), Ok(r)) => e.result.response.as_ref().ok().map(|x| agreement(key.method.name(), r, x)),
             _ => None,
         };
         self.curves.insert(key, CurveEntry { result, agreement });

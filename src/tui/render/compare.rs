@@ -18,16 +18,18 @@ use ratatui::layout::{Constraint, Layout, Rect};
 use ratatui::Frame;
 
 /// The table's columns; the cells of `table_row` follow this order.
-pub const COLUMNS: [Column; 12] = [
+pub const COLUMNS: [Column; 14] = [
     Column { header: &["method"], drop_order: 0 },
     Column { header: &["ampl.", "A"], drop_order: 1 },
     Column { header: &["Δexact", "ΔA"], drop_order: 2 },
     Column { header: &["missed", "miss"], drop_order: 3 },
     Column { header: &["extra", "xtra"], drop_order: 4 },
     Column { header: &["non-orbits", "none"], drop_order: 5 },
+    Column { header: &["worst dist.", "worst"], drop_order: 10 },
+    Column { header: &["median dist.", "median"], drop_order: 11 },
     Column { header: &["h1"], drop_order: 6 },
-    Column { header: &["h2"], drop_order: 10 },
-    Column { header: &["h3"], drop_order: 11 },
+    Column { header: &["h2"], drop_order: 12 },
+    Column { header: &["h3"], drop_order: 13 },
     Column { header: &["period", "per."], drop_order: 7 },
     Column { header: &["stable", "st."], drop_order: 8 },
     Column { header: &["ms"], drop_order: 9 },
@@ -39,16 +41,19 @@ fn names(c: &Comparison) -> Vec<String> {
     std::iter::once(c.method.clone()).chain(short).collect()
 }
 
-/// How method i's response agrees with the exact one's over the range: missed, extra and
-/// non-orbits, as cells.
-fn agreement_cells(app: &App, i: usize) -> [Cell; 3] {
-    let all = |text: &str| [Cell::Text(text.into()), Cell::Text(text.into()), Cell::Text(text.into())];
+/// How method i's response agrees with the exact one's over the range: missed, extra,
+/// non-orbits, and the worst and median distance of its verified points, as cells.
+fn agreement_cells(app: &App, i: usize) -> [Cell; 5] {
+    let all = |text: &str| std::array::from_fn(|_| Cell::Text(text.into()));
+    let number = |x: Option<f64>| x.map_or(Cell::Text("-".into()), Cell::Number);
     match app.curve_entry(i) {
         Some(e) => match (&e.result.response, e.agreement) {
             (Ok(_), Some(a)) => [
                 Cell::Number(a.missed),
-                a.extra.map_or(Cell::Text("-".into()), Cell::Number),
+                number(a.extra),
                 Cell::Text(a.non_orbits.to_string()),
+                number(a.distance_worst),
+                number(a.distance_median),
             ],
             (Ok(_), None) => all("n/a"),
             (Err(_), _) => all("failed"),
@@ -69,13 +74,15 @@ fn table_row(app: &App, c: &Comparison) -> Row {
             Some(l) => Cell::Number(l.amplitude),
             None => Cell::Text("-".into()),
         };
-        let [missed, extra, non_orbits] = agreement_cells(app, i);
+        let [missed, extra, non_orbits, worst, median] = agreement_cells(app, i);
         vec![
             Cell::Number(s.amplitude),
             c.difference.map_or(Cell::Text("n/a".into()), |d| Cell::Number(d.amplitude)),
             missed,
             extra,
             non_orbits,
+            worst,
+            median,
             h(0),
             h(1),
             h(2),
