@@ -169,8 +169,9 @@ pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
             name: format!("no orbit ({})", non_orbits.len()),
         });
         notes.push(format!("✗ no orbit {}", non_orbits.len()));
-        // Whole-cell marks where the chart has room; in a small one they would cover it.
-        let mark = if roomy { Mark::Glyph('✗') } else { Mark::Dots };
+        // Whole-cell marks over the curves where the chart has room; in a small one, where no
+        // curve is drawn (they would cover the curves' only cells), still as ✗.
+        let mark = if roomy { Mark::Glyph('✗') } else { Mark::Behind('✗') };
         marks.push(Series::new("", theme.unstable, mark, non_orbits).counted('✗'));
     }
     if roomy {
@@ -178,9 +179,14 @@ pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
     } else {
         legend.clear();
     }
-    // Dots (which merge into cells) under the exact curve's layer; glyphs over everything.
+    // Marks behind everything first; dots (which merge into cells) under the exact curve's
+    // layer; glyphs over everything.
+    let (behind, marks): (Vec<Series>, Vec<Series>) =
+        marks.into_iter().partition(|s| matches!(s.mark, Mark::Behind(_)));
     let (dots, glyphs): (Vec<Series>, Vec<Series>) = marks.into_iter().partition(|s| s.mark == Mark::Dots);
-    let (exact_line, mut series): (Vec<Series>, Vec<Series>) = lines.into_iter().partition(|s| s.on_top);
+    let (exact_line, others): (Vec<Series>, Vec<Series>) = lines.into_iter().partition(|s| s.on_top);
+    let mut series = behind;
+    series.extend(others);
     series.extend(dots);
     series.extend(exact_line);
     series.extend(glyphs);

@@ -3,7 +3,8 @@
 
 use super::super::app::{App, Popup, View};
 use super::super::fixtures::Fixture;
-use super::{app, app_in, focus_on, frame, press, type_text};
+use super::super::layout::Screen;
+use super::{app, app_in, focus_on, frame, frame_with, press, type_text};
 use ratatui::crossterm::event::KeyCode;
 
 /// The sizes every view is kept at: the usual SSH terminal and a roomy one.
@@ -147,6 +148,29 @@ fn compare_view() {
     assert_eq!(a.view(), View::Compare);
     assert_eq!(a.model().omega, 0.7);
     snapshot("compare", &a);
+}
+
+/// Issue 29: the points no exact orbit is near are drawn as `✗` at every size, never over a
+/// curve's cells where the chart is small (there they go only where nothing else is drawn).
+#[test]
+fn the_compare_chart_draws_its_non_orbits_at_every_size() {
+    let a = computed("b01-compare-0.7");
+    let mut charts = 0;
+    for (w, h) in [(60, 20), (80, 24), (120, 40), (200, 60)] {
+        let mut screen = Screen::default();
+        let text = frame_with(&a, &mut screen, w, h);
+        // 60x20 keeps the table and the orbits only.
+        let Some(plot) = screen.plots.iter().find(|p| p.name == "responses") else { continue };
+        charts += 1;
+        let lines: Vec<Vec<char>> = text.lines().map(|l| l.chars().collect()).collect();
+        let data = plot.data;
+        let crosses = (data.y..data.y + data.height)
+            .flat_map(|row| (data.x..data.x + data.width).map(move |col| (row, col)))
+            .filter(|&(row, col)| lines[row as usize].get(col as usize) == Some(&'✗'))
+            .count();
+        assert!(crosses > 0, "{w}x{h}: no ✗ in the chart\n{text}");
+    }
+    assert!(charts >= 3, "the chart is drawn from 80x24 on");
 }
 
 #[test]

@@ -34,6 +34,9 @@ pub enum Mark {
     Dots,
     /// A whole-cell glyph per point (markers drawn over lines).
     Glyph(char),
+    /// A whole-cell glyph per point only where nothing else is drawn: marks that must never
+    /// hide a curve (a series drawn after it takes the cell). Series of it go first.
+    Behind(char),
     /// A braille bar from the bottom of the axis up to each point.
     Bars,
     /// A column of `fill` cells from the bottom up to each point, `offset` cells beside the
@@ -53,7 +56,7 @@ impl Mark {
                 (0..4).map(|c| r.ink(c, 0).symbol().map_or(' ', |(ch, _)| ch)).collect()
             }
             Mark::Dots => "⠌⠡".into(),
-            Mark::Glyph(c) | Mark::Rule(c) => c.to_string(),
+            Mark::Glyph(c) | Mark::Behind(c) | Mark::Rule(c) => c.to_string(),
             Mark::Bars => "⡇".into(),
             Mark::Columns { fill, .. } => format!("{fill}{fill}"),
         }
@@ -415,10 +418,11 @@ fn draw_series(r: &mut Raster, s: &Series) {
                 }
             }
         }
-        Mark::Glyph(c) => {
+        Mark::Glyph(c) | Mark::Behind(c) => {
+            let behind = matches!(s.mark, Mark::Behind(_));
             for &(x, y) in s.points.iter().filter(|(x, y)| x.is_finite() && y.is_finite()) {
                 if (r.x.lo..=r.x.hi).contains(&x) && (r.y.lo..=r.y.hi).contains(&y) {
-                    r.glyph(r.x.cell(x, DOTS_X), r.y.cell(y, DOTS_Y), c, color, false);
+                    r.glyph(r.x.cell(x, DOTS_X), r.y.cell(y, DOTS_Y), c, color, behind);
                 }
             }
         }
