@@ -45,12 +45,13 @@ pub fn curve_points(points: &[&SweepPoint]) -> Vec<(f64, f64)> {
 }
 
 /// The points no exact orbit is near, as `✗` with their count, in the unstable colour; those
-/// beyond the scale (which they never set) are counted on the chart.
-pub fn non_orbit_series<'a>(app: &App, points: &[SweepPoint]) -> Option<Series<'a>> {
+/// beyond the scale (which they never set) are counted on the chart. Over the curves where the
+/// chart is `roomy`; else behind them, so that a row of them never covers a curve's cells.
+pub fn non_orbit_series<'a>(app: &App, points: &[SweepPoint], roomy: bool) -> Option<Series<'a>> {
     let marks = backlash::response::non_orbits(points);
-    (!marks.is_empty()).then(|| {
-        Series::new(format!("no orbit ({})", marks.len()), app.theme().unstable, Mark::Glyph('✗'), marks).counted('✗')
-    })
+    let mark = if roomy { Mark::Glyph('✗') } else { Mark::Behind('✗') };
+    (!marks.is_empty())
+        .then(|| Series::new(format!("no orbit ({})", marks.len()), app.theme().unstable, mark, marks).counted('✗'))
 }
 
 /// The attractors found at the current w, marked by kind: stable, unstable or neutral
@@ -155,7 +156,7 @@ pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
     let (x, _) = extent(all());
     let x = (x.0.min(app.sweep().from).min(omega), x.1.max(app.sweep().to).max(omega));
     let y = extent_within(all(), x);
-    series.extend(non_orbit_series(app, points));
+    series.extend(non_orbit_series(app, points, area.height >= 16 && area.width >= 60));
     let attractors = attractor_series(app);
     let y = extent(attractors.iter().flat_map(|s| s.points.iter().copied()).chain([(0.0, y.0), (0.0, y.1)])).1;
     series.extend(attractors);

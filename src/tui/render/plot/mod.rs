@@ -330,7 +330,9 @@ impl<'a> Plot<'a> {
         let (xb, xticks) = self.x.resolve(room);
         let data = Rect { x: area.x + label_width + 1, y: area.y, width: cols, height: rows };
         let mut raster = Raster::new(cols, rows, xb, yb);
-        for s in &self.series {
+        // Marks behind everything first, so that whatever comes after takes their cells.
+        let behind = |s: &&Series| matches!(s.mark, Mark::Behind(_));
+        for s in self.series.iter().filter(behind).chain(self.series.iter().filter(|s| !behind(s))) {
             if s.on_top {
                 let mut layer = Raster::new(cols, rows, xb, yb);
                 draw_series(&mut layer, s);
