@@ -58,7 +58,7 @@ fn range(app: &App) -> Vec<String> {
 
 /// The files for the view shown: name suffix, the `#` lines of that file alone (its command
 /// line, span and sampling) and the CSV body.
-fn files(app: &App) -> Result<Vec<(String, String, String)>> {
+pub(super) fn files(app: &App) -> Result<Vec<(String, String, String)>> {
     let reproduce = |cmd: &str, settings: Option<&backlash::methods::Settings>, extra: &[String]| {
         format!("# reproduce: {}\n", command(app, cmd, settings, extra))
     };
@@ -67,10 +67,24 @@ fn files(app: &App) -> Result<Vec<(String, String, String)>> {
         View::Compare => {
             let Some(rows) = app.comparison() else { anyhow::bail!("nothing to export yet") };
             let mut table =
-                String::from("method,amplitude,difference,missed,extra,non_orbits,h1,h2,h3,period,stable,error\n");
+                String::from("method,amplitude,difference,missed,extra,non_orbits,verified,rows,distance_median,distance_worst,h1,h2,h3,period,stable,error\n");
             for (i, c) in rows.iter().enumerate() {
-                let agreement = app.curve_entry(i).and_then(|e| e.agreement).map_or(",,".into(), |a| {
-                    format!("{:?},{},{}", a.missed, a.extra.map_or(String::new(), |x| format!("{x:?}")), a.non_orbits)
+                // Over the range: what the method's response says, even where it refused at w.
+                let entry = app.curve_entry(i);
+                let count = entry
+                    .and_then(|e| e.result.response.as_ref().ok())
+                    .map_or(String::new(), |r| r.points.len().to_string());
+                let opt = |x: Option<f64>| x.map_or(String::new(), |x| format!("{x:?}"));
+                let agreement = entry.and_then(|e| e.agreement).map_or(format!(",,,,{count},,"), |a| {
+                    format!(
+                        "{:?},{},{},{},{count},{},{}",
+                        a.missed,
+                        opt(a.extra),
+                        a.non_orbits,
+                        a.verified,
+                        opt(a.distance_median),
+                        opt(a.distance_worst)
+                    )
                 });
                 match &c.steady {
                     Ok(s) => {
@@ -89,7 +103,7 @@ fn files(app: &App) -> Result<Vec<(String, String, String)>> {
                         );
                     }
                     Err(e) => {
-                        let _ = writeln!(table, "{},,,,,,,,,,,\"{}\"", c.method, e.replace('"', "'"));
+                        let _ = writeln!(table, "{},,,{agreement},,,,,,\"{}\"", c.method, e.replace('"', "'"));
                     }
                 }
                 if let Some(Ok(response)) = app.curve_entry(i).map(|e| &e.result.response) {

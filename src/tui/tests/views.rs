@@ -173,6 +173,30 @@ fn the_compare_chart_draws_its_non_orbits_at_every_size() {
     assert!(charts >= 3, "the chart is drawn from 80x24 on");
 }
 
+/// Issue 29: a method refused at w keeps its numbers over the range in the export (missed,
+/// extra, non-orbits, verified, rows, distances), as the command line gives them.
+#[test]
+fn the_compare_export_keeps_a_refused_methods_range_numbers() {
+    let a = computed("b01-compare-0.7");
+    let files = super::super::export::files(&a).unwrap();
+    let (_, _, table) = files.iter().find(|(_, _, body)| body.starts_with("method,amplitude")).expect("the table");
+    let header: Vec<&str> = table.lines().next().unwrap().split(',').collect();
+    let row = |name: &str| -> Vec<String> {
+        let line = table.lines().find(|l| l.starts_with(&format!("{name},"))).unwrap();
+        let (fields, _) = line.split_once(",\"").unwrap_or((line, ""));
+        fields.split(',').map(str::to_string).collect()
+    };
+    let column = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let perturbation = row("perturbation");
+    assert!(a.comparison().unwrap().iter().any(|c| c.method == "perturbation" && c.steady.is_err()));
+    for key in ["missed", "non_orbits", "verified", "rows"] {
+        assert!(!perturbation[column(key)].is_empty(), "perturbation's {key} is empty: {table}");
+    }
+    let ritz = row("ritz");
+    assert_eq!(ritz.len(), header.len(), "{table}");
+    assert!(!ritz[column("distance_worst")].is_empty(), "{table}");
+}
+
 #[test]
 fn compare_view_says_which_methods_apply() {
     let a = computed("ks-compare");
