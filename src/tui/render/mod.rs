@@ -35,6 +35,10 @@ use ratatui::Frame;
 pub use super::layout::Screen;
 pub use super::text;
 
+/// The rows the parameter panel keeps in a short column (its border, four parameters and the
+/// focused one's hint), whatever the readout needs.
+const PARAMETER_ROWS: u16 = 7;
+
 /// The smallest terminal the full view fits in.
 pub const MIN_WIDTH: u16 = 60;
 pub const MIN_HEIGHT: u16 = 20;
@@ -76,9 +80,10 @@ pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen) {
         28
     };
     let [left, charts] = Layout::horizontal([Constraint::Length(panel_width), Constraint::Min(20)]).areas(body);
-    // The readout under the parameters: its lines, at most a third of a short column.
+    // The readout under the parameters: every one of its lines where the column has them (the
+    // parameters scroll, and keep PARAMETER_ROWS), at most half of a tall column.
     let wanted = readout::height(app, left.width);
-    let most = if body.height >= 30 { body.height / 2 } else { body.height / 3 };
+    let most = if body.height >= 30 { body.height / 2 } else { body.height.saturating_sub(PARAMETER_ROWS) };
     let [panel_area, readout_area] =
         Layout::vertical([Constraint::Min(6), Constraint::Length(wanted.min(most))]).areas(left);
     params::draw(frame, app, screen, panel_area);

@@ -173,6 +173,25 @@ fn the_compare_chart_draws_its_non_orbits_at_every_size() {
     assert!(charts >= 3, "the chart is drawn from 80x24 on");
 }
 
+/// Issue 29: at 80x24 the readout shows every one of its lines (free_play's chaotic set lost
+/// imp+, imp-, in gap, v imp, max and min; the parameters scroll instead).
+#[test]
+fn every_readout_line_shows_at_80x24() {
+    for name in ["free_play-chaos", "b01-exact", "b01-hbm", "clutch-gear"] {
+        let mut a = computed(name);
+        if a.popup().is_some() {
+            press(&mut a, KeyCode::Esc);
+        }
+        let mut screen = Screen::default();
+        let text = frame_with(&a, &mut screen, 80, 24);
+        let lines = super::super::render::readout::lines(&a, screen.readout.width as usize);
+        assert!(lines.len() >= 6, "{name}: {lines:?}");
+        for line in &lines {
+            assert!(text.contains(line.trim_end()), "{name}: `{line}` is not shown\n{text}");
+        }
+    }
+}
+
 /// Issue 29: a method refused at w keeps its numbers over the range in the export (missed,
 /// extra, non-orbits, verified, rows, distances), as the command line gives them.
 #[test]
@@ -233,6 +252,13 @@ fn finder_and_readout_say_which_window_and_start_a_chaotic_set_is_measured_over(
     for (w, h) in SIZES {
         let text = frame(&a, w, h);
         assert!(text.contains("no period: A over 1024 T from its own start"), "{w}x{h}: the finder\n{text}");
+    }
+    // The readout says it too, where the finder's popup does not cover it (at 80x24 the
+    // readout has every line, so the popup sits over its upper part).
+    let mut closed = computed("free_play-chaos");
+    press(&mut closed, KeyCode::Esc);
+    for (w, h) in SIZES {
+        let text = frame(&closed, w, h);
         assert!(text.contains("A over 1024 T from this start"), "{w}x{h}: the readout\n{text}");
     }
     // The key of the marks is wrapped, never cut.
