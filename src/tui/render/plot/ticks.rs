@@ -155,13 +155,21 @@ pub fn fit(lo: f64, hi: f64, fixed: bool, room: Room) -> ([f64; 2], Vec<Tick>) {
     };
     // Close bounds with every n-th multiple labelled (0.2 steps of a ±0.25 axis in six rows:
     // -0.2, 0, 0.2), aligned on n steps, rather than a lone label.
+    // Where those leave one label (-1, 0, 1 in three rows), every n-th from the first instead
+    // (-1 and 1): two labels at their values are a scale, one is not.
     let thinned = |step: f64| {
         let bounds = bounds_for(minor(step));
         let all = multiples(bounds, step);
+        let first = all.first().map_or(0, |t| (t.value / step).round() as i64);
         (2..=5).find_map(|n: i64| {
-            let picked: Vec<Tick> =
-                all.iter().filter(|t| ((t.value / step).round() as i64).rem_euclid(n) == 0).cloned().collect();
-            room.keep(bounds, picked).filter(|t| t.len() >= 2).map(|t| (bounds, t))
+            [0, first].into_iter().find_map(|origin| {
+                let picked: Vec<Tick> = all
+                    .iter()
+                    .filter(|t| ((t.value / step).round() as i64 - origin).rem_euclid(n) == 0)
+                    .cloned()
+                    .collect();
+                room.keep(bounds, picked).filter(|t| t.len() >= 2).map(|t| (bounds, t))
+            })
         })
     };
     let found = steps.iter().find_map(|&s| close(s, 2)).or_else(|| steps.iter().find_map(|&s| whole(s)));
@@ -216,6 +224,18 @@ mod tests {
         assert!(b[0] <= -0.2456 && b[1] >= 0.262, "{b:?}");
         assert!(ticks.len() >= 2, "{ticks:?}");
         assert_eq!(room.keep(b, ticks.clone()).as_ref(), Some(&ticks), "labels do not touch");
+    }
+
+    /// Issue 29: three rows (a 60x20 frame's d(t)) still get a scale, its two ends.
+    #[test]
+    fn three_rows_keep_two_labels() {
+        let room = Room { cells: 3, horizontal: false, overhang: (0, 0) };
+        for (lo, hi) in [(-0.5, 0.5), (-0.47, 0.52), (-1.2, 0.9), (0.0, 0.63)] {
+            let (b, ticks) = fit(lo, hi, false, room);
+            assert!(b[0] <= lo && b[1] >= hi, "{b:?}");
+            assert!(ticks.len() >= 2, "{lo}..{hi}: {ticks:?}");
+            assert_eq!(room.keep(b, ticks.clone()).as_ref(), Some(&ticks), "labels do not touch");
+        }
     }
 
     #[test]
