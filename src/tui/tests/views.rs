@@ -129,8 +129,9 @@ fn write_fixtures() {
     }
 }
 
+/// Every view is snapshotted at the four sizes the view is built for.
 fn snapshot(name: &str, a: &App) {
-    for (w, h) in SIZES {
+    for (w, h) in super::truth::SIZES {
         insta::assert_snapshot!(format!("{name}_{w}x{h}"), frame(a, w, h));
     }
 }
