@@ -35,7 +35,28 @@ fn continuation_settings_that_mean_nothing_are_refused_by_every_entry() {
         (ContinuationSettings { tolerance: f64::NAN, ..base }, "tolerance"),
         (ContinuationSettings { max_points: 1, ..base }, "max_points"),
         (ContinuationSettings { max_turn: f64::NAN, ..base }, "max_turn"),
+        (ContinuationSettings { newton_step: 0.0, ..base }, "newton_step"),
+        (ContinuationSettings { on_hyperplane: f64::NAN, ..base }, "on_hyperplane"),
     ];
+    // Every knob is reachable from --opt, each checked as validate checks it.
+    for key in backlash::continuation::SETTING_KEYS {
+        let mut s = base;
+        assert!(s.set(key, "nonsense").is_err(), "{key}");
+    }
+    let mut s = base;
+    s.set("newton_step", "0.1").unwrap();
+    s.set("on_hyperplane", "1e-10").unwrap();
+    s.set("tolerance", "1e-9").unwrap();
+    s.set("iterations", "20").unwrap();
+    s.set("max_turn", "0.5").unwrap();
+    assert_eq!((s.newton_step, s.on_hyperplane, s.tolerance, s.iterations, s.max_turn), (0.1, 1e-10, 1e-9, 20, 0.5));
+    refused(
+        {
+            let mut t = s;
+            t.set("iterations", "0")
+        },
+        "iterations",
+    );
     for (settings, what) in cases {
         refused(settings.validate(), what);
         refused(branch(&model, &omega, [0.0, 0.0], &settings, &Control::new(), &|_| {}), what);

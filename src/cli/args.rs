@@ -352,8 +352,9 @@ pub struct BranchArgs {
     /// Branch points at most (2 to 1000000).
     #[arg(long, default_value_t = 20_000, allow_hyphen_values = true)]
     pub max_points: usize,
-    /// A step knob: step, step_min, step_max (dimensionless arc lengths), follow_doubling
-    /// (on, off: follow the orbit of twice the period from each period doubling), samples.
+    /// A continuation knob: step, step_min, step_max (dimensionless arc lengths),
+    /// follow_doubling (on, off: follow the orbit of twice the period from each period
+    /// doubling), samples, tolerance, iterations, max_turn, newton_step, on_hyperplane.
     #[arg(long = "opt", value_name = "KEY=VALUE")]
     pub opt: Vec<String>,
     #[arg(long, value_enum, default_value = "csv")]

@@ -21,6 +21,9 @@ fn settings(options: &[String], max_points: usize) -> Result<ContinuationSetting
         if given.contains(&key.trim()) {
             anyhow::bail!("--opt {}: given twice; give it once", key.trim());
         }
+        if key.trim() == "max_points" {
+            anyhow::bail!("--opt max_points: the points are --max-points here (one way to set them)");
+        }
         given.push(key.trim());
         s.set(key, value)?;
     }

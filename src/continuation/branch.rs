@@ -118,7 +118,7 @@ impl Follower<'_, '_> {
             let scale = 1.0 + x[0].hypot(x[1]);
             let residual = f[0].hypot(f[1]);
             let along = if fixed_p { x[2] - predicted[2] } else { t.dot(&(x - predicted)) };
-            if residual <= self.settings.tolerance * scale && along.abs() <= 1e-12 {
+            if residual <= self.settings.tolerance * scale && along.abs() <= self.settings.on_hyperplane {
                 let tangent = Self::tangent(&j, t)?;
                 return Some((x, tangent, m, iteration));
             }
@@ -130,8 +130,9 @@ impl Follower<'_, '_> {
             if !size.is_finite() {
                 return None;
             }
-            // The map is only piecewise smooth: steps of at most 0.2 in these units.
-            x += if size > 0.2 { dx * (0.2 / size) } else { dx };
+            // The map is only piecewise smooth: steps of at most `newton_step` in these units.
+            let cap = self.settings.newton_step;
+            x += if size > cap { dx * (cap / size) } else { dx };
         }
         None
     }

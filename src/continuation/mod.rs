@@ -119,6 +119,11 @@ pub struct ContinuationSettings {
     pub follow_doubling: bool,
     /// Samples an excitation period of the measured orbit at each point.
     pub samples: usize,
+    /// The longest Newton step of a corrector, in the dimensionless units of the arc length:
+    /// the period map is only piecewise smooth, so a longer step can jump across a kink.
+    pub newton_step: f64,
+    /// How near the arc-length hyperplane a corrected point must lie, in the same units.
+    pub on_hyperplane: f64,
 }
 
 impl Default for ContinuationSettings {
@@ -133,14 +138,19 @@ impl Default for ContinuationSettings {
             max_turn: 0.25,
             follow_doubling: false,
             samples: 128,
+            newton_step: 0.2,
+            on_hyperplane: 1e-12,
         }
     }
 }
 
 impl ContinuationSettings {
-    /// Sets one knob from `KEY=VALUE` text (the command line's `--opt`): `step`, `step_min`,
-    /// `step_max` (dimensionless arc lengths, 0 < step_min <= step <= step_max <= 1),
-    /// `follow_doubling` (on, off), `samples` (16 to 4096 an excitation period).
+    /// Sets one knob from `KEY=VALUE` text (the command line's `--opt`), every knob reachable:
+    /// `step`, `step_min`, `step_max` (dimensionless arc lengths, 0 < step_min <= step <=
+    /// step_max <= 1), `follow_doubling` (on, off), `samples` (16 to 4096 an excitation
+    /// period), `max_points` (2 to 1e6), `tolerance` (1e-15 to 1e-3), `iterations` (1 to 100),
+    /// `max_turn` (0 < radians <= pi), `newton_step` (0 < value <= 10) and `on_hyperplane`
+    /// (1e-15 to 1e-3). Each is checked by [`ContinuationSettings::validate`].
     pub fn set(&mut self, key: &str, value: &str) -> Result<()> {
         let number = |allowed: &str| -> Result<f64> {
             value
@@ -162,13 +172,36 @@ impl ContinuationSettings {
                 }
             }
             "samples" => {
-                self.samples = value.trim().parse::<usize>().ok().filter(|n| (16..=4096).contains(n)).ok_or_else(|| {
-                    Error::Input(format!("--opt samples={value}: 16 to 4096 samples an excitation period"))
-                })?
+                self.samples =
+                    value.trim().parse::<usize>().ok().filter(|n| (16..=4096).contains(n)).ok_or_else(|| {
+                        Error::Input(format!("--opt samples={value}: 16 to 4096 samples an excitation period"))
+                    })?
+            }
+            "max_points" | "iterations" => {
+                let n = value.trim().parse::<usize>().map_err(|_| {
+                    Error::Input(format!("--opt {key}={value}: a whole number (see `validate` for its range)"))
+                })?;
+                if key.trim() == "max_points" {
+                    self.max_points = n;
+                } else {
+                    self.iterations = n;
+                }
+            }
+            "tolerance" | "max_turn" | "newton_step" | "on_hyperplane" => {
+                let x = value.trim().parse::<f64>().map_err(|_| {
+                    Error::Input(format!("--opt {key}={value}: a number (see `validate` for its range)"))
+                })?;
+                match key.trim() {
+                    "tolerance" => self.tolerance = x,
+                    "max_turn" => self.max_turn = x,
+                    "newton_step" => self.newton_step = x,
+                    _ => self.on_hyperplane = x,
+                }
             }
             other => {
                 return Err(Error::Input(format!(
-                    "unknown setting `{other}` of a continuation; valid: step, step_min, step_max, follow_doubling, samples"
+                    "unknown setting `{other}` of a continuation; valid: {}",
+                    SETTING_KEYS.join(", ")
                 )))
             }
         }
@@ -208,9 +241,30 @@ impl ContinuationSettings {
         if !(16..=4096).contains(&self.samples) {
             return bad("samples", &self.samples, "16 to 4096 samples an excitation period");
         }
+        if !(self.newton_step.is_finite() && self.newton_step > 0.0 && self.newton_step <= 10.0) {
+            return bad("newton_step", &self.newton_step, "a dimensionless step, 0 < value <= 10");
+        }
+        if !(1e-15..=1e-3).contains(&self.on_hyperplane) {
+            return bad("on_hyperplane", &self.on_hyperplane, "a dimensionless distance from 1e-15 to 1e-3");
+        }
         Ok(())
     }
 }
+
+/// Every knob of [`ContinuationSettings`], as `--opt` names them.
+pub const SETTING_KEYS: [&str; 11] = [
+    "step",
+    "step_min",
+    "step_max",
+    "follow_doubling",
+    "samples",
+    "max_points",
+    "tolerance",
+    "iterations",
+    "max_turn",
+    "newton_step",
+    "on_hyperplane",
+];
 
 /// The most points a continuation may be given (the command line's `--points` too).
 pub const MAX_POINTS: usize = 1_000_000;
