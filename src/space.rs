@@ -103,13 +103,14 @@ impl Space for DVector<f64> {
     }
 
     fn norm_in(&self, scale: &Self) -> f64 {
-        // Each ratio scaled by the largest before squaring: no overflow near the largest numbers.
-        let ratios: Vec<f64> = self.iter().zip(scale.iter()).map(|(z, s)| z / s).collect();
-        let largest = ratios.iter().fold(0.0f64, |m, r| m.max(r.abs()));
+        // Each ratio scaled by the largest before squaring: no overflow near the largest numbers
+        // (two passes over the entries, no allocation: Newton measures every iterate).
+        let ratios = || self.iter().zip(scale.iter()).map(|(z, s)| z / s);
+        let largest = ratios().fold(0.0f64, |m, r| m.max(r.abs()));
         if !(largest > 0.0 && largest.is_finite()) {
-            return if ratios.iter().any(|r| r.is_nan()) { f64::NAN } else { largest };
+            return if ratios().any(f64::is_nan) { f64::NAN } else { largest };
         }
-        largest * ratios.iter().map(|r| (r / largest).powi(2)).sum::<f64>().sqrt()
+        largest * ratios().map(|r| (r / largest).powi(2)).sum::<f64>().sqrt()
     }
 
     fn is_finite(&self) -> bool {

@@ -8,8 +8,6 @@ use backlash::methods::build_with;
 use backlash::methods::perturbation::LindstedtPoincare;
 use backlash::{Control, Harmonic, Model, Start};
 
-use common::opts;
-
 fn free(w0: f64, eps: f64) -> LindstedtPoincare {
     LindstedtPoincare { w0, eps, force: 0.0, mean_force: 0.0, second_order: true }
 }
@@ -192,7 +190,7 @@ fn ritz_with_exact_fs_converges_to_the_exact_orbit_as_harmonics_are_added() {
     let exact = build_with("exact", &[]).unwrap().steady(&model, &Start::default(), &Control::new()).unwrap();
     let (mut errors, mut residuals) = (Vec::new(), Vec::new());
     for set in ["1", "1-3", "1-7", "1-15", "1-31"] {
-        let ritz = build_with("ritz", &opts(&[("harmonics", set), ("samples", "8192")])).unwrap();
+        let ritz = build_with("ritz", &[("harmonics", set), ("samples", "8192")]).unwrap();
         let s = ritz.steady(&model, &Start::default(), &Control::new()).unwrap();
         errors.push(error_against(&exact, &s));
         residuals.push(s.details["residual_j"].as_f64().unwrap());
@@ -218,8 +216,7 @@ fn polynomial_ritz_finds_the_main_component_not_the_further_ones() {
         vec![("harmonics", "1,3,5"), ("force", "poly5")],
         vec![("harmonics", "1,3,5"), ("force", "poly5"), ("minimizer", "nelder-mead")],
     ] {
-        let s =
-            build_with("ritz", &opts(&options)).unwrap().steady(&model, &Start::default(), &Control::new()).unwrap();
+        let s = build_with("ritz", &options).unwrap().steady(&model, &Start::default(), &Control::new()).unwrap();
         let main = (s.harmonics[0].amplitude - exact.harmonics[0].amplitude).abs() / exact.harmonics[0].amplitude;
         assert!(main < 0.1, "{options:?}: h1 off by {main}");
         // The further components the exact orbit has (h2..h5 above 1e-4): some are badly off.
@@ -236,7 +233,7 @@ fn polynomial_ritz_finds_the_main_component_not_the_further_ones() {
 fn nelder_mead_and_levenberg_marquardt_find_the_same_minimum() {
     let model = common::table1(0.1, 0.7);
     let run = |m: &str| {
-        build_with("ritz", &opts(&[("harmonics", "1,3"), ("force", "poly3"), ("minimizer", m)]))
+        build_with("ritz", &[("harmonics", "1,3"), ("force", "poly3"), ("minimizer", m)])
             .unwrap()
             .steady(&model, &Start::default(), &Control::new())
             .unwrap()
@@ -248,9 +245,9 @@ fn nelder_mead_and_levenberg_marquardt_find_the_same_minimum() {
 
 #[test]
 fn settings_errors_list_the_valid_values() {
-    let e = build_with("ritz", &opts(&[("force", "poly7")])).err().unwrap().to_string();
+    let e = build_with("ritz", &[("force", "poly7")]).err().unwrap().to_string();
     assert!(e.contains("exact, poly1, poly3, poly5"), "{e}");
-    let e = build_with("perturbation", &opts(&[("shape", "x")])).err().unwrap().to_string();
+    let e = build_with("perturbation", &[("shape", "x")]).err().unwrap().to_string();
     assert!(e.contains("fit_range, order, branch"), "{e}");
 }
 
@@ -261,7 +258,7 @@ fn the_perturbation_curve_rows_match_its_steady_states() {
     use backlash::sweep::frequency_response;
     // Light damping: the undamped expansion's phase is near the exact orbit's on some rows.
     let model = Model { damping: 0.002, ..common::table1(0.1, 0.8) };
-    let method = build_with("perturbation", &opts(&[("branch", "out_of_phase")])).unwrap();
+    let method = build_with("perturbation", &[("branch", "out_of_phase")]).unwrap();
     let request = SweepRequest { from: 0.85, to: 0.87, points: 5, directions: Directions::Both };
     let curve = frequency_response(method.as_ref(), &model, &request, [0.0, 0.0], &Control::new(), &|_| {}).unwrap();
     let verified: Vec<_> = curve.points.iter().filter(|p| p.verdict() == Some(Verdict::Orbit)).collect();
@@ -272,7 +269,7 @@ fn the_perturbation_curve_rows_match_its_steady_states() {
         let sign = if row.curve == Curve::InPhase { 1.0 } else { -1.0 };
         let start = Start { warm: Some(vec![sign * row.amplitude]), ..Start::default() };
         let branch = if row.curve == Curve::InPhase { "in_phase" } else { "out_of_phase" };
-        let on_branch = build_with("perturbation", &opts(&[("branch", branch)])).unwrap();
+        let on_branch = build_with("perturbation", &[("branch", branch)]).unwrap();
         match on_branch.steady(&here, &start, &Control::new()) {
             Ok(s) => {
                 assert_eq!(row.verdict(), Some(Verdict::Orbit), "w = {}: the steady state is verified", row.omega);

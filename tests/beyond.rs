@@ -9,14 +9,12 @@ use backlash::preset;
 use backlash::response::{Directions, SweepRequest};
 use backlash::{Control, Model, Start};
 
-use common::opts;
-
 #[test]
 fn periodic_lyapunov_exponent_from_the_tangent_map_matches_floquet() {
     for omega in [0.5, 0.85] {
         let model = common::table1(0.1, omega);
         let floquet = build_with("exact", &[]).unwrap().steady(&model, &Start::default(), &Control::new()).unwrap();
-        let tangent = build_with("exact", &opts(&[("lyapunov", "tangent"), ("lyapunov_periods", "3000")]))
+        let tangent = build_with("exact", &[("lyapunov", "tangent"), ("lyapunov_periods", "3000")])
             .unwrap()
             .steady(&model, &Start::default(), &Control::new())
             .unwrap();
@@ -32,7 +30,7 @@ fn periodic_lyapunov_exponent_from_the_tangent_map_matches_floquet() {
 fn free_play_with_light_damping_is_chaotic() {
     let model = Model { omega: 1.0, ..preset::load("free_play", None).unwrap().model };
     let run = |periods: &str| {
-        build_with("exact", &opts(&[("lyapunov_periods", periods)]))
+        build_with("exact", &[("lyapunov_periods", periods)])
             .unwrap()
             .steady(&model, &Start::default(), &Control::new())
             .unwrap()
@@ -47,7 +45,7 @@ fn free_play_with_light_damping_is_chaotic() {
 #[test]
 fn coexisting_responses_of_table1_b01_near_085_are_both_found() {
     let model = common::table1(0.1, 0.85);
-    let method = build_with("exact", &opts(&[("lyapunov", "off")])).unwrap();
+    let method = build_with("exact", &[("lyapunov", "off")]).unwrap();
     let found = coexisting_attractors(method.as_ref(), &model, 10, &Control::new()).unwrap();
     let amplitudes: Vec<f64> = found.iter().map(|a| a.steady.amplitude).collect();
     assert!(found.len() >= 2, "{amplitudes:?}");
@@ -87,7 +85,7 @@ fn bifurcation_diagram_shows_one_point_at_period_one_and_two_at_period_two() {
 fn chaotic_starts_are_one_attractor_with_its_lyapunov_exponent() {
     let model = Model { omega: 1.0, ..preset::load("free_play", None).unwrap().model };
     // No budget beyond max_periods: the set's verdict rests on its two windows alone.
-    let method = build_with("exact", &opts(&[("transient_budget", "1")])).unwrap();
+    let method = build_with("exact", &[("transient_budget", "1")]).unwrap();
     let found = coexisting_attractors(method.as_ref(), &model, 12, &Control::new()).unwrap();
     assert_eq!(found.len(), 1, "{:?}", found.iter().map(|a| (a.steady.period, a.share)).collect::<Vec<_>>());
     let chaos = &found[0];
@@ -118,7 +116,7 @@ fn undamped_orbits_are_neutral_not_stable_by_round_off() {
 #[test]
 fn the_chaos_test_ends_the_search_on_chaos_and_keeps_periodic_orbits() {
     let chaotic = Model { omega: 1.0, ..preset::load("free_play", None).unwrap().model };
-    let quick = build_with("exact", &opts(&[("chaos_test", "200")])).unwrap();
+    let quick = build_with("exact", &[("chaos_test", "200")]).unwrap();
     let s = quick.steady(&chaotic, &Start::default(), &Control::new()).unwrap();
     assert_eq!(s.period, None);
     assert!(s.lyapunov_exponent.unwrap() > 0.02);

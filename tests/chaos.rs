@@ -11,10 +11,9 @@ use backlash::{preset, Control, Model, Start, SteadyState};
 mod common;
 
 use backlash::solution::Verdict;
-use common::opts;
 
 fn steady(model: &Model, options: &[(&str, &str)], start: [f64; 2]) -> SteadyState {
-    build_with("exact", &opts(options))
+    build_with("exact", &options)
         .unwrap()
         .steady(model, &Start { state: start, ..Start::default() }, &Control::new())
         .unwrap()

@@ -174,11 +174,11 @@ proptest! {
         let mut answered = 0;
         for info in backlash::METHODS {
             // The time-domain search bounded: chaotic models would run 16,000 periods each.
-            let search = match info.name {
-                "exact" | "integration" => common::opts(&[("max_periods", "1000"), ("lyapunov_periods", "100"), ("transient_budget", "2")]),
-                _ => Vec::new(),
+            let search: &[(&str, &str)] = match info.name {
+                "exact" | "integration" => &[("max_periods", "1000"), ("lyapunov_periods", "100"), ("transient_budget", "2")],
+                _ => &[],
             };
-            let method = build_with(info.name, &search).unwrap();
+            let method = build_with(info.name, search).unwrap();
             let s = match method.steady(&model, &Start::default(), &Control::new()) {
                 Ok(s) => s,
                 // The reference methods always answer a bounded model; the others may refuse.

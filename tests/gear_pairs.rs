@@ -11,10 +11,6 @@ fn load(name: &str, omega: f64) -> Model {
     Model { omega, ..preset::load(name, None).unwrap().model }
 }
 
-fn opts<'a>(pairs: &[(&'a str, &'a str)]) -> Vec<(&'a str, &'a str)> {
-    pairs.to_vec()
-}
-
 #[test]
 fn harmonic_balance_converges_to_the_exact_orbit_on_the_new_presets() {
     // Periodic orbits with impacts (single-sided; single-sided with a rectangular k(t);
@@ -27,8 +23,7 @@ fn harmonic_balance_converges_to_the_exact_orbit_on_the_new_presets() {
         assert_eq!(exact.period, Some(1), "{name}");
         assert!(exact.rattle.regime != Regime::NoImpact, "{name}: an orbit with impacts");
         let hint = Start { hint: Some(backlash::fourier::Series::from_steady(&exact)), ..Start::default() };
-        let h =
-            build_with("hbm", &opts(&[("harmonics", "50")])).unwrap().steady(&model, &hint, &Control::new()).unwrap();
+        let h = build_with("hbm", &[("harmonics", "50")]).unwrap().steady(&model, &hint, &Control::new()).unwrap();
         let scale = exact.amplitude;
         let mut worst = (h.mean - exact.mean).abs().max((h.amplitude - exact.amplitude).abs());
         for k in 0..3 {
@@ -45,7 +40,7 @@ fn ritz_residual_falls_as_harmonics_are_added() {
         let model = load(name, omega);
         let mut residuals = Vec::new();
         for set in ["1", "0-3", "0-7", "0-15"] {
-            let s = build_with("ritz", &opts(&[("harmonics", set)]))
+            let s = build_with("ritz", &[("harmonics", set)])
                 .unwrap()
                 .steady(&model, &Start::default(), &Control::new())
                 .unwrap();
@@ -81,9 +76,9 @@ fn the_kahraman_singh_sweep_passes_through_all_three_regimes() {
     // integrator agree on each.
     let model = load("kahraman_singh", 0.4);
     // No budget beyond max_periods for motion with no period: its regime is what is compared.
-    let bounded = opts(&[("transient_budget", "1")]);
-    let exact = build_with("exact", &bounded).unwrap();
-    let integration = build_with("integration", &bounded).unwrap();
+    let bounded = &[("transient_budget", "1")];
+    let exact = build_with("exact", bounded).unwrap();
+    let integration = build_with("integration", bounded).unwrap();
     let mut seen = Vec::new();
     let (mut a, mut b) = (Start::default(), Start::default());
     for omega in [0.4, 0.5, 0.65, 0.8, 1.0, 1.3] {
@@ -115,7 +110,7 @@ fn methods_that_cannot_take_the_model_say_so_in_one_line() {
     let e = build_with("perturbation", &[]).unwrap().steady(&model, &Start::default(), &Control::new()).unwrap_err();
     assert!(e.to_string().starts_with("perturbation: needs a symmetric fs and constant stiffness"), "{e}");
     let asymmetric = load("clutch_damper_asymmetric", 1.0);
-    let e = build_with("ritz", &opts(&[("force", "poly3")]))
+    let e = build_with("ritz", &[("force", "poly3")])
         .unwrap()
         .steady(&asymmetric, &Start::default(), &Control::new())
         .unwrap_err();

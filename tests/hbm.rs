@@ -9,10 +9,8 @@ use backlash::response::{BifurcationKind, Curve, Directions, FrequencyResponse, 
 use backlash::sweep::frequency_response;
 use backlash::{Control, Harmonic, Model, Start};
 
-use common::opts;
-
 fn branch(model: &Model, from: f64, to: f64, harmonics: &str) -> FrequencyResponse {
-    let method = build_with("hbm", &opts(&[("harmonics", harmonics)])).unwrap();
+    let method = build_with("hbm", &[("harmonics", harmonics)]).unwrap();
     let request = SweepRequest { from, to, points: 100, directions: Directions::Up };
     frequency_response(method.as_ref(), model, &request, [0.0, 0.0], &Control::new(), &|_| {}).unwrap()
 }
@@ -24,10 +22,8 @@ fn linear_case_is_exact_with_one_harmonic() {
         harmonics: vec![Harmonic { order: 1, amplitude: 0.03, phase: 0.7 }],
         ..common::table1(0.1, 0.9)
     };
-    let s = build_with("hbm", &opts(&[("harmonics", "1")]))
-        .unwrap()
-        .steady(&model, &Start::default(), &Control::new())
-        .unwrap();
+    let s =
+        build_with("hbm", &[("harmonics", "1")]).unwrap().steady(&model, &Start::default(), &Control::new()).unwrap();
     let (c, k, w): (f64, f64, f64) = (0.05, 1.0, 0.9);
     let amplitude = 0.03 / ((k - w * w) * (k - w * w) + (c * w) * (c * w)).sqrt();
     assert!((s.harmonics[0].amplitude - amplitude).abs() < 1e-13, "{} vs {amplitude}", s.harmonics[0].amplitude);
@@ -41,10 +37,8 @@ fn convergence_in_harmonics_towards_the_exact_orbit() {
     let exact = build_with("exact", &[]).unwrap().steady(&model, &Start::default(), &Control::new()).unwrap();
     let mut errors = Vec::new();
     for h in ["5", "10", "25", "50", "200"] {
-        let s = build_with("hbm", &opts(&[("harmonics", h)]))
-            .unwrap()
-            .steady(&model, &Start::default(), &Control::new())
-            .unwrap();
+        let s =
+            build_with("hbm", &[("harmonics", h)]).unwrap().steady(&model, &Start::default(), &Control::new()).unwrap();
         let mut e = (s.amplitude - exact.amplitude).abs().max((s.mean - exact.mean).abs());
         for k in 0..3 {
             e = e.max((s.harmonics[k].amplitude - exact.harmonics[k].amplitude).abs());
@@ -62,7 +56,7 @@ fn stable_branch_points_agree_with_the_exact_steady_state() {
     let model = common::table1(0.1, 0.8);
     let curve = branch(&model, 0.2, 2.0, "50");
     let exact = build_with("exact", &[]).unwrap();
-    let hbm = build_with("hbm", &opts(&[("harmonics", "50")])).unwrap();
+    let hbm = build_with("hbm", &[("harmonics", "50")]).unwrap();
     // (w, initial state): the upper branch at 0.9 is reached from (0.3, 0).
     for (target, initial) in
         [(0.45, [0.0, 0.0]), (0.7, [0.0, 0.0]), (0.9, [0.3, 0.0]), (0.9, [0.0, 0.0]), (1.5, [0.0, 0.0])]
@@ -142,7 +136,7 @@ fn sub_harmonic_branch_with_nu_two() {
     assert_eq!(exact.period, Some(2));
     // The sub-harmonic amplitude grows like the root of the distance to the period doubling, so
     // it needs many harmonics: H = 200 of w / 2.
-    let s = build_with("hbm", &opts(&[("nu", "2"), ("harmonics", "200")]))
+    let s = build_with("hbm", &[("nu", "2"), ("harmonics", "200")])
         .unwrap()
         .steady(&model, &Start::default(), &Control::new())
         .unwrap();
@@ -332,7 +326,7 @@ fn a_failure_says_solver_failed_and_harmonic_balance_once() {
 use backlash::response::SweepPoint;
 
 fn sweep_with(model: &Model, from: f64, to: f64, options: &[(&str, &str)], control: &Control) -> FrequencyResponse {
-    let method = build_with("hbm", &opts(options)).unwrap();
+    let method = build_with("hbm", options).unwrap();
     let request = SweepRequest { from, to, points: 100, directions: Directions::Up };
     frequency_response(method.as_ref(), model, &request, [0.0, 0.0], control, &|_| {}).unwrap()
 }

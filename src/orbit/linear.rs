@@ -13,6 +13,7 @@
 
 use crate::error::{Error, Result};
 use crate::flow::{Flow, FlowResult};
+use crate::space::Space;
 use nalgebra::{DMatrix, DVector};
 
 /// One harmonic force: F_h sin(h w t + phi_h).
@@ -187,7 +188,7 @@ impl Flow<DVector<f64>> for LinearFlow {
         let samples = times.iter().map(|&t| self.advance(t0, &z0, t)).collect();
         let propagator = self.propagator(t1 - t0);
         let end = (&propagator * self.augmented(t0, &z0)).rows(0, self.dimension).into_owned();
-        if !end.iter().all(|x| x.is_finite()) {
+        if !end.is_finite() {
             return Err(Error::NotFinite { t: t1 });
         }
         let jacobian = jacobian.then(|| propagator.view((0, 0), (self.dimension, self.dimension)).into_owned());

@@ -16,6 +16,7 @@ use super::linear::{LinearFlow, LinearSystem};
 use crate::error::{Error, Result};
 use crate::flow::{Flow, FlowResult};
 use crate::model::Restoring;
+use crate::space::Space;
 use nalgebra::{DMatrix, DVector};
 
 /// One clearance: u = w . q, its stiffness k and fs(u) (slopes relative to k).
@@ -360,7 +361,7 @@ impl Flow<DVector<f64>> for PiecewiseFlow {
             if let Some(m) = transition.as_mut() {
                 *m = propagator.view((0, 0), (dimension, dimension)) * &*m;
             }
-            if !z.iter().all(|x| x.is_finite()) {
+            if !z.is_finite() {
                 return Err(Error::NotFinite { t: end });
             }
             t = end;
