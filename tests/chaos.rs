@@ -13,7 +13,7 @@ mod common;
 use backlash::solution::Verdict;
 
 fn steady(model: &Model, options: &[(&str, &str)], start: [f64; 2]) -> SteadyState {
-    build_with("exact", &options)
+    build_with("exact", options)
         .unwrap()
         .steady(model, &Start { state: start, ..Start::default() }, &Control::new())
         .unwrap()
