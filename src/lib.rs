@@ -28,6 +28,7 @@
 //! ```
 
 pub mod analysis;
+pub mod arclength;
 mod bisect;
 pub mod compare;
 pub mod continuation;

@@ -41,6 +41,19 @@ pub trait Space: Clone + std::fmt::Debug + Send + Sync + 'static {
     fn spectral_radius(m: &Self::Matrix) -> f64 {
         Self::eigenvalues(m).first().map_or(0.0, |e| e[0].hypot(e[1]))
     }
+
+    /// det(M - shift I): it vanishes where shift is a multiplier (+1 at a fold, -1 at a period
+    /// doubling).
+    fn shifted_determinant(m: &Self::Matrix, shift: f64) -> f64;
+
+    /// The entries in order.
+    fn entries(&self) -> Vec<f64>;
+
+    /// The state with these entries (as many as the space has).
+    fn from_entries(entries: &[f64]) -> Self;
+
+    /// Entry (row, column) of M.
+    fn matrix_entry(m: &Self::Matrix, row: usize, column: usize) -> f64;
 }
 
 impl Space for State {
@@ -80,6 +93,22 @@ impl Space for State {
 
     fn spectral_radius(m: &Mat2) -> f64 {
         linalg::spectral_radius(m)
+    }
+
+    fn shifted_determinant(m: &Mat2, shift: f64) -> f64 {
+        linalg::determinant(&[[m[0][0] - shift, m[0][1]], [m[1][0], m[1][1] - shift]])
+    }
+
+    fn entries(&self) -> Vec<f64> {
+        self.to_vec()
+    }
+
+    fn from_entries(entries: &[f64]) -> Self {
+        [entries[0], entries[1]]
+    }
+
+    fn matrix_entry(m: &Mat2, row: usize, column: usize) -> f64 {
+        m[row][column]
     }
 }
 
@@ -127,6 +156,22 @@ impl Space for DVector<f64> {
         let mut values: Vec<[f64; 2]> = m.complex_eigenvalues().iter().map(|c| [c.re, c.im]).collect();
         values.sort_by(|a, b| b[0].hypot(b[1]).total_cmp(&a[0].hypot(a[1])));
         values
+    }
+
+    fn shifted_determinant(m: &DMatrix<f64>, shift: f64) -> f64 {
+        (m - DMatrix::identity(m.nrows(), m.ncols()) * shift).determinant()
+    }
+
+    fn entries(&self) -> Vec<f64> {
+        self.as_slice().to_vec()
+    }
+
+    fn from_entries(entries: &[f64]) -> Self {
+        DVector::from_column_slice(entries)
+    }
+
+    fn matrix_entry(m: &DMatrix<f64>, row: usize, column: usize) -> f64 {
+        m[(row, column)]
     }
 }
 

@@ -2,6 +2,7 @@
 //! linear two-degree-of-freedom system's steady state and Floquet multipliers from its modes,
 //! a free mode's drift, and one coordinate against the gear pair's own exact flow.
 
+use backlash::arclength::{self, events, Constraint, ContinuationSettings, FixedPoints, Stepper};
 use backlash::flow::Flow;
 use backlash::orbit::linear::{Forcing, LinearFlow, LinearSystem};
 use backlash::orbit::{minimal_period, newton, NewtonSettings};
@@ -30,17 +31,22 @@ fn two_masses() -> LinearSystem {
 
 /// The modal closed form of the steady state at t: (q1, q2, q1', q2').
 fn modal_steady_state(t: f64) -> [f64; 4] {
+    modal_steady_state_at(OMEGA, t)
+}
+
+/// The same at frequency w.
+fn modal_steady_state_at(omega: f64, t: f64) -> [f64; 4] {
     let s = std::f64::consts::FRAC_1_SQRT_2;
     let modes = [([s, s], 1.0), ([s, -s], 3.0)];
     let mut z = [0.0; 4];
     for (shape, w2) in modes {
         let f0 = shape[0] * MEAN[0] + shape[1] * MEAN[1];
         let f1 = shape[0] * FORCE[0] + shape[1] * FORCE[1];
-        let (re, im) = (w2 - OMEGA * OMEGA, DAMPING * OMEGA);
+        let (re, im) = (w2 - omega * omega, DAMPING * omega);
         let amplitude = f1 / re.hypot(im);
         let lag = im.atan2(re);
-        let theta = OMEGA * t + PHASE - lag;
-        let (q, v) = (f0 / w2 + amplitude * theta.sin(), amplitude * OMEGA * theta.cos());
+        let theta = omega * t + PHASE - lag;
+        let (q, v) = (f0 / w2 + amplitude * theta.sin(), amplitude * omega * theta.cos());
         for i in 0..2 {
             z[i] += shape[i] * q;
             z[2 + i] += shape[i] * v;
@@ -177,4 +183,65 @@ fn a_system_that_means_nothing_is_refused_with_what_is_wrong() {
     let flow = LinearFlow::new(&two_masses()).unwrap();
     assert!(flow.run(0.0, DVector::zeros(3), 1.0, &[], false).is_err(), "a state of the wrong size");
     assert!(flow.run(0.0, DVector::zeros(4), 1.0, &[2.0], false).is_err(), "a sample beyond the run");
+}
+
+/// The continuation core on four states: the two-mass system's branch over w through both
+/// resonances (w = 1 and sqrt 3). A linear system's response has no fold: the tangent's w
+/// entry keeps its sign, every point is the modal closed form, and every monodromy's spectral
+/// radius is exp(-c T / 2).
+#[test]
+fn the_core_follows_a_two_mass_branch_through_both_resonances_without_a_fold() {
+    let (from, to) = (0.6, 2.2);
+    let at = |omega: f64| LinearSystem { omega, ..two_masses() };
+    let map = |z: &DVector<f64>, omega: f64| {
+        let system = at(omega);
+        LinearFlow::new(&system)?.transition(0.0, z.clone(), system.period())
+    };
+    let image = |z: &DVector<f64>, omega: f64| Ok(map(z, omega)?.0);
+    let step = |omega: f64| Ok(1e-7 * omega.max(1.0));
+    let mut problem = FixedPoints { map: &map, image: &image, scale: units(), unit: to - from, step: &step };
+    let settings = ContinuationSettings { step_max: 0.02, ..ContinuationSettings::default() };
+    let corrector = settings.corrector();
+    let start = problem.join(&DVector::from_row_slice(&modal_steady_state_at(from, 0.0)), from);
+    let first =
+        arclength::correct(&mut problem, start, Constraint::Fixed { column: 4, value: from / (to - from) }, &corrector)
+            .unwrap();
+    let mut along = DVector::zeros(5);
+    along[4] = 1.0;
+    let (mut x, mut t) = (first.x.clone(), first.tangent(&along).unwrap());
+    let mut steps = Stepper::new(&settings);
+    let mut points = 0;
+    while problem.split(&x).1 < to {
+        assert!(points < 2000, "the branch should reach w = {to} in bounded steps");
+        let predicted = steps.predict(&x, &t);
+        let Ok(next) = arclength::correct(
+            &mut problem,
+            predicted.clone(),
+            Constraint::Arclength { tangent: &t, predicted: &predicted },
+            &corrector,
+        ) else {
+            assert!(steps.failed(), "stalled at w = {}", problem.split(&x).1);
+            continue;
+        };
+        let tn = next.tangent(&t).unwrap();
+        assert!(
+            !events::changed(events::fold(&t, 4), events::fold(&tn, 4)),
+            "a fold at w = {}",
+            problem.split(&next.x).1
+        );
+        let (z, omega) = problem.split(&next.x);
+        let exact = modal_steady_state_at(omega, 0.0);
+        for i in 0..4 {
+            assert!((z[i] - exact[i]).abs() < 1e-9, "w = {omega}, entry {i}: {} against {}", z[i], exact[i]);
+        }
+        let radius = DVector::<f64>::spectral_radius(&next.extra);
+        let period = 2.0 * PI / omega;
+        assert!((radius - (-DAMPING * period / 2.0).exp()).abs() < 1e-10, "w = {omega}: radius {radius}");
+        // No multiplier at -1 or on the unit circle: no doubling, no Neimark-Sacker.
+        assert!(events::doubling::<DVector<f64>>(&next.extra) > 0.0);
+        steps.accepted(next.iterations);
+        (x, t) = (next.x, tn);
+        points += 1;
+    }
+    assert!(points > 50, "{points} points: the steps stay short through the resonances");
 }

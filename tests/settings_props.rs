@@ -112,24 +112,24 @@ proptest! {
         counts in (any_count(), any_count(), any_count(), any_count()),
         tolerance in any_number(),
     ) {
-        let base = backlash::hbm::continuation::ContinuationSettings::defaults();
-        let s = backlash::hbm::continuation::ContinuationSettings {
-            initial: steps.0,
-            min: steps.1,
-            max: steps.2,
+        let base = ContinuationSettings::harmonic_balance();
+        let s = ContinuationSettings {
+            step: steps.0,
+            step_min: steps.1,
+            step_max: steps.2,
             grow: factors.0,
             shrink: factors.1,
             retry: factors.2,
             divergence: factors.3,
             max_points: counts.0,
-            corrector_iterations: counts.1,
+            iterations: counts.1,
             newton_iterations: counts.2,
             slow_iterations: counts.3,
             tolerance,
             ..base
         };
         if s.validate().is_ok() {
-            prop_assert!(s.min <= s.initial && s.initial <= s.max && s.max.is_finite());
+            prop_assert!(s.step_min <= s.step && s.step <= s.step_max && s.step_max.is_finite());
             prop_assert!(s.grow > 1.0 && s.shrink > 0.0 && s.shrink < 1.0 && s.retry > 0.0 && s.retry < 1.0);
         }
     }

@@ -12,10 +12,12 @@
 use super::locate::{Condition, EventSystem, Units};
 use super::orbit::relative_motion;
 use super::{branch, ContinuationSettings, EventKind, Family, Parameter};
+use crate::arclength::{Constraint, Stepper};
 use crate::control::Control;
 use crate::error::{Error, Result};
 use crate::model::{Model, State};
 use crate::rattle::Regime;
+use nalgebra::DVector;
 use serde::{Deserialize, Serialize};
 
 /// One point of an event's curve: the two parameters and the orbit there.
@@ -158,6 +160,16 @@ impl Tracer<'_, '_> {
         Some(relative_motion(&flow, &model, &fs, 0.0, z, t)[2])
     }
 
+    /// The curve's point on the hyperplane through `predicted` normal to t, its tangent
+    /// (along t) and the Newton steps.
+    fn along(&self, predicted: &[f64], t: &[f64]) -> Result<(Vec<f64>, Vec<f64>, usize)> {
+        let (tangent, p) = (DVector::from_column_slice(t), DVector::from_column_slice(predicted));
+        let constraint = Constraint::Arclength { tangent: &tangent, predicted: &p };
+        let found = self.system.corrected(predicted, constraint, &self.settings.curve())?;
+        let next = found.tangent(&tangent).ok_or_else(|| Error::Solver("the curve has no tangent here".into()))?;
+        Ok((found.x.as_slice().to_vec(), next.as_slice().to_vec(), found.iterations))
+    }
+
     /// The point where the segment a -> b leaves the window, on the edge itself.
     fn edge(&self, a: &[f64], b: &[f64]) -> Option<Vec<f64>> {
         let (_, pa, _) = self.system.split(a);
@@ -175,9 +187,8 @@ impl Tracer<'_, '_> {
             let mut guess: Vec<f64> = a.iter().zip(b).map(|(x, y)| x + (y - x) * f).collect();
             let column = 2 + i;
             guess[column] = edge / self.system.units.parameters[i];
-            let mut along = vec![0.0; guess.len()];
-            along[column] = 1.0;
-            return self.system.newton(&guess, Some((&along, &guess)), 1e-11, 20).ok();
+            let fixed = Constraint::Fixed { column, value: guess[column] };
+            return self.system.solve(&guess, fixed, &self.settings.location()).ok().map(|x| x.as_slice().to_vec());
         }
         None
     }
@@ -193,7 +204,7 @@ impl Tracer<'_, '_> {
                 break;
             }
             let predicted: Vec<f64> = v.iter().zip(t).map(|(a, b)| a + h * b).collect();
-            if let Ok(x) = self.system.newton(&predicted, Some((t, &predicted)), 1e-10, s.iterations) {
+            if let Ok((x, _, _)) = self.along(&predicted, t) {
                 let secant: Vec<f64> = x.iter().zip(v).map(|(a, b)| a - b).collect();
                 let length = secant.iter().map(|a| a * a).sum::<f64>().sqrt();
                 // On the same curve a little further: not back, not far off.
@@ -251,7 +262,7 @@ impl Tracer<'_, '_> {
     fn follow(&self, mut v: Vec<f64>, mut t: Vec<f64>, control: &Control) -> Result<(Vec<Vec<f64>>, CurveEnd)> {
         let s = self.settings;
         let mut out = vec![v.clone()];
-        let mut h = s.step;
+        let mut steps = Stepper::new(s);
         let start = v.clone();
         let mut travelled = 0.0;
         let curvature0 = self.touch_curvature(&v);
@@ -260,13 +271,11 @@ impl Tracer<'_, '_> {
             if out.len() >= s.max_points {
                 return Ok((out, CurveEnd::Stopped(format!("used up its {} points", s.max_points))));
             }
-            let predicted: Vec<f64> = v.iter().zip(&t).map(|(a, b)| a + h * b).collect();
-            let next = self.system.newton(&predicted, Some((&t, &predicted)), 1e-10, s.iterations).ok();
-            let next = next.and_then(|x| self.system.tangent(&x, &t).ok().map(|tn| (x, tn)));
+            let predicted: Vec<f64> = v.iter().zip(&t).map(|(a, b)| a + steps.h * b).collect();
+            let next = self.along(&predicted, &t).ok();
             let turn = |tn: &[f64]| t.iter().zip(tn).map(|(a, b)| a * b).sum::<f64>().clamp(-1.0, 1.0).acos();
-            let Some((x, tn)) = next.filter(|(_, tn)| turn(tn) <= s.max_turn) else {
-                h *= 0.5;
-                if h >= s.step_min {
+            let Some((x, tn, iterations)) = next.filter(|(_, tn, _)| turn(tn) <= s.max_turn) else {
+                if steps.failed() {
                     continue;
                 }
                 // A kink of the period map (another touch of a breakpoint on the orbit): the
@@ -276,7 +285,7 @@ impl Tracer<'_, '_> {
                         out.push(x.clone());
                         v = x;
                         t = tn;
-                        h = s.step;
+                        steps = Stepper::new(s);
                         continue;
                     }
                     None => return Ok((out, self.stuck(&v))),
@@ -307,12 +316,12 @@ impl Tracer<'_, '_> {
             travelled += x.iter().zip(&v).map(|(a, b)| (a - b) * (a - b)).sum::<f64>().sqrt();
             let home = x.iter().zip(&start).map(|(a, b)| (a - b) * (a - b)).sum::<f64>().sqrt();
             out.push(x.clone());
-            if travelled > 10.0 * s.step_max && home < h {
+            if travelled > 10.0 * s.step_max && home < steps.h {
                 return Ok((out, CurveEnd::Closed));
             }
             v = x;
             t = tn;
-            h = (h * 1.3).min(s.step_max);
+            steps.accepted(iterations);
         }
     }
 }

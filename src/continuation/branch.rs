@@ -7,13 +7,14 @@
 use super::locate::{Condition, EventSystem, Units};
 use super::orbit::{crossings, measure, BranchRow, Extremum};
 use super::{knots, ContinuationSettings, Event, EventKind, Family, Parameter};
+use crate::arclength::{self, events, Constraint, FixedPoints, Stepper};
 use crate::control::Control;
 use crate::error::{Error, Result};
-use crate::linalg::{determinant, eigenvalues, Mat2};
+use crate::linalg::{eigenvalues, Mat2};
 use crate::methods::shooting::{find_steady, SearchSettings};
 use crate::model::{Model, State};
 use crate::solution::Start;
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::DVector;
 use serde::{Deserialize, Serialize};
 
 /// A branch: its rows in arc-length order (the doubled branches after the main one), the
@@ -34,8 +35,8 @@ pub struct Branch {
 #[derive(Debug, Clone)]
 struct Point {
     /// Dimensionless (z0, z1, p).
-    x: Vector3<f64>,
-    tangent: Vector3<f64>,
+    x: DVector<f64>,
+    tangent: DVector<f64>,
     monodromy: Mat2,
     extrema: Vec<Extremum>,
     row: BranchRow,
@@ -64,80 +65,48 @@ struct Follower<'a, 'f> {
     rejoined: std::cell::Cell<Option<f64>>,
 }
 
+/// The dimensionless unknown of the continued parameter.
+const PARAMETER: usize = 2;
+
 impl Follower<'_, '_> {
-    fn state(&self, x: &Vector3<f64>) -> (State, f64) {
-        ([x[0] * self.units.d, x[1] * self.units.v], x[2] * self.units.parameters[0])
+    fn state(&self, x: &DVector<f64>) -> (State, f64) {
+        ([x[0] * self.units.d, x[1] * self.units.v], x[PARAMETER] * self.units.parameters[0])
     }
 
-    /// F(x) = P^n(z; p) - z (dimensionless) and its Jacobian [dF/dz | dF/dp], with M.
-    fn evaluate(&self, x: &Vector3<f64>) -> Result<(Vector3<f64>, Matrix3<f64>, Mat2)> {
-        let (z, p) = self.state(x);
-        let (end, m) = self.family.map(z, &[p])?;
-        let step = self.family.parameter_step(&[p], 0, self.units.parameters[0])?;
-        let dp = self.family.parameter_derivative(z, &[p], 0, end, step)?;
-        let (d, v, s) = (self.units.d, self.units.v, self.units.parameters[0]);
-        let f = Vector3::new((end[0] - z[0]) / d, (end[1] - z[1]) / v, 0.0);
-        // S^-1 (M - I) S with S = diag(d, v), and dP/dp in the same units times the span.
-        let j = Matrix3::new(
-            m[0][0] - 1.0,
-            m[0][1] * v / d,
-            dp[0] * s / d,
-            m[1][0] * d / v,
-            m[1][1] - 1.0,
-            dp[1] * s / v,
-            0.0,
-            0.0,
-            0.0,
-        );
-        Ok((f, j, m))
-    }
-
-    /// The unit null vector of the two rows of J, turned to agree with `along`.
-    fn tangent(j: &Matrix3<f64>, along: &Vector3<f64>) -> Option<Vector3<f64>> {
-        let t = j.row(0).transpose().cross(&j.row(1).transpose());
-        let norm = t.norm();
-        if !(norm.is_finite() && norm > 0.0) {
-            return None;
-        }
-        let t = t / norm;
-        Some(if t.dot(along) < 0.0 { -t } else { t })
-    }
-
-    /// Newton onto the branch from `guess`, on the hyperplane t . (x - predicted) = 0 (or at
-    /// fixed p where `fixed_p`); the solution, its tangent and monodromy, and iterations.
+    /// The corrector onto the branch from `guess` under `constraint`: the solution, its
+    /// tangent (turned along `along`) and monodromy, and the iterations.
     fn correct(
         &self,
-        guess: Vector3<f64>,
-        hyperplane: (&Vector3<f64>, &Vector3<f64>),
-        fixed_p: bool,
-    ) -> Option<(Vector3<f64>, Vector3<f64>, Mat2, usize)> {
-        let (t, predicted) = hyperplane;
-        let mut x = guess;
-        for iteration in 0..self.settings.iterations {
-            let (f, mut j, m) = self.evaluate(&x).ok()?;
-            let scale = 1.0 + x[0].hypot(x[1]);
-            let residual = f[0].hypot(f[1]);
-            let along = if fixed_p { x[2] - predicted[2] } else { t.dot(&(x - predicted)) };
-            if residual <= self.settings.tolerance * scale && along.abs() <= self.settings.on_hyperplane {
-                let tangent = Self::tangent(&j, t)?;
-                return Some((x, tangent, m, iteration));
-            }
-            let last = if fixed_p { Vector3::new(0.0, 0.0, 1.0) } else { *t };
-            j.set_row(2, &last.transpose());
-            let rhs = Vector3::new(-f[0], -f[1], -along);
-            let dx = j.lu().solve(&rhs)?;
-            let size = dx.amax();
-            if !size.is_finite() {
-                return None;
-            }
-            // The map is only piecewise smooth: steps of at most `newton_step` in these units.
-            let cap = self.settings.newton_step;
-            x += if size > cap { dx * (cap / size) } else { dx };
-        }
-        None
+        guess: DVector<f64>,
+        constraint: Constraint,
+        along: &DVector<f64>,
+    ) -> Option<(DVector<f64>, DVector<f64>, Mat2, usize)> {
+        // F(x) = P^n(z; p) - z = 0 in dimensionless x = (z0, z1, p).
+        let map = |z: &State, p: f64| self.family.map(*z, &[p]);
+        let image = |z: &State, p: f64| self.family.image(*z, &[p]);
+        let step = |p: f64| self.family.parameter_step(&[p], 0, self.units.parameters[0]);
+        let mut problem = FixedPoints {
+            map: &map,
+            image: &image,
+            scale: [self.units.d, self.units.v],
+            unit: self.units.parameters[0],
+            step: &step,
+        };
+        let found = arclength::correct(&mut problem, guess, constraint, &self.settings.corrector()).ok()?;
+        let tangent = found.tangent(along)?;
+        Some((found.x, tangent, found.extra, found.iterations))
     }
 
-    fn point(&self, x: Vector3<f64>, tangent: Vector3<f64>, monodromy: Mat2) -> Result<Point> {
+    /// The corrector on the hyperplane through `predicted` normal to `t`.
+    fn correct_along(
+        &self,
+        predicted: DVector<f64>,
+        t: &DVector<f64>,
+    ) -> Option<(DVector<f64>, DVector<f64>, Mat2, usize)> {
+        self.correct(predicted.clone(), Constraint::Arclength { tangent: t, predicted: &predicted }, t)
+    }
+
+    fn point(&self, x: DVector<f64>, tangent: DVector<f64>, monodromy: Mat2) -> Result<Point> {
         let (z, p) = self.state(&x);
         let (mut row, extrema) = measure(self.family, self.parameter, &[p], z, &monodromy, self.settings.samples)?;
         row.branch = self.index;
@@ -153,8 +122,8 @@ impl Follower<'_, '_> {
 
     /// The point on the branch at arc length s past `a` (between two accepted points).
     fn between(&self, a: &Point, s: f64) -> Option<Point> {
-        let predicted = a.x + a.tangent * s;
-        let (x, t, m, _) = self.correct(predicted, (&a.tangent, &predicted), false)?;
+        let predicted = &a.x + &a.tangent * s;
+        let (x, t, m, _) = self.correct_along(predicted, &a.tangent)?;
         self.point(x, t, m).ok()
     }
 
@@ -163,10 +132,10 @@ impl Follower<'_, '_> {
         let mut out = Vec::new();
         let far = |p: &Point| p.half_gap.is_none_or(|g| g[0].hypot(g[1]) > NEAR_DOUBLING);
         if far(a) && far(b) {
-            if a.tangent[2] * b.tangent[2] < 0.0 {
+            if events::changed(events::fold(&a.tangent, PARAMETER), events::fold(&b.tangent, PARAMETER)) {
                 out.push(Condition::Fold);
             }
-            if doubling_test(&a.monodromy) * doubling_test(&b.monodromy) < 0.0 {
+            if events::changed(doubling(&a.monodromy), doubling(&b.monodromy)) {
                 out.push(Condition::Doubling);
             }
         }
@@ -185,8 +154,8 @@ impl Follower<'_, '_> {
         let system = EventSystem { family: self.family, condition, units: self.units.clone() };
         let test = |p: &Point| -> f64 {
             match condition {
-                Condition::Fold => p.tangent[2],
-                Condition::Doubling => doubling_test(&p.monodromy),
+                Condition::Fold => events::fold(&p.tangent, PARAMETER),
+                Condition::Doubling => doubling(&p.monodromy),
                 Condition::Grazing(k) => {
                     if crossings(&p.extrema, k) == crossings(&a.extrema, k) {
                         -0.5
@@ -202,24 +171,28 @@ impl Follower<'_, '_> {
         } else {
             grazing_fraction(condition, a, b)
         };
-        let guess = a.x + (b.x - a.x) * fraction;
+        let guess = &a.x + (&b.x - &a.x) * fraction;
         let time = match condition {
             Condition::Grazing(k) => Some(nearest_extremum(a, b, k, fraction)?.time),
             _ => None,
         };
         let (z0, p0) = self.state(&guess);
         let x0 = system.join(z0, &[p0], time);
-        let (lo, hi) = (a.x[2].min(b.x[2]), a.x[2].max(b.x[2]));
+        let (lo, hi) = (a.x[PARAMETER].min(b.x[PARAMETER]), a.x[PARAMETER].max(b.x[PARAMETER]));
         let slack = 1e-9 + 0.05 * (hi - lo);
-        let newton = system.newton(&x0, None, 1e-11, 30).ok().filter(|x| x[2] >= lo - slack && x[2] <= hi + slack);
+        let newton = system
+            .solve(&x0, Constraint::Square, &self.settings.location())
+            .ok()
+            .filter(|x| x[PARAMETER] >= lo - slack && x[PARAMETER] <= hi + slack);
         let (x, time) = match newton {
             Some(x) => {
-                let (z, p, t) = system.split(&x);
-                (Vector3::new(z[0] / self.units.d, z[1] / self.units.v, p[0] / self.units.parameters[0]), t)
+                let (z, p, t) = system.split(x.as_slice());
+                let unknowns = [z[0] / self.units.d, z[1] / self.units.v, p[0] / self.units.parameters[0]];
+                (DVector::from_column_slice(&unknowns), t)
             }
             None => {
                 // Bisection along the branch on the test's sign.
-                let (mut lo_s, mut hi_s) = (0.0, (b.x - a.x).norm());
+                let (mut lo_s, mut hi_s) = (0.0, (&b.x - &a.x).norm());
                 let mut best = b.clone();
                 while hi_s - lo_s > 1e-13 {
                     let mid = 0.5 * (lo_s + hi_s);
@@ -263,10 +236,11 @@ impl Follower<'_, '_> {
     /// range's edge, found at fixed p.
     fn edge(&self, a: &Point, b: &Point, edge: f64) -> Option<Point> {
         let target = edge / self.units.parameters[0];
-        let f = ((target - a.x[2]) / (b.x[2] - a.x[2])).clamp(0.0, 1.0);
-        let mut guess = a.x + (b.x - a.x) * f;
-        guess[2] = target;
-        let (x, t, m, _) = self.correct(guess, (&b.tangent, &guess), true)?;
+        let f = ((target - a.x[PARAMETER]) / (b.x[PARAMETER] - a.x[PARAMETER])).clamp(0.0, 1.0);
+        let mut guess = &a.x + (&b.x - &a.x) * f;
+        guess[PARAMETER] = target;
+        let constraint = Constraint::Fixed { column: PARAMETER, value: target };
+        let (x, t, m, _) = self.correct(guess, constraint, &b.tangent)?;
         self.point(x, t, m).ok()
     }
 
@@ -282,11 +256,11 @@ impl Follower<'_, '_> {
     ) -> Result<(String, Vec<Event>)> {
         let s = self.settings;
         let mut doublings = Vec::new();
-        let mut h = s.step;
+        let mut steps = Stepper::new(s);
         let mut here = start;
         sink(&here.row);
         rows.push(here.row.clone());
-        let (first, first_tangent) = (here.x, here.tangent);
+        let (first, first_tangent) = (here.x.clone(), here.tangent.clone());
         let began = here.row.parameter;
         let mut travelled = 0.0;
         loop {
@@ -297,12 +271,10 @@ impl Follower<'_, '_> {
                     doublings,
                 ));
             }
-            let predicted = here.x + here.tangent * h;
-            let next = self.correct(predicted, (&here.tangent, &predicted), false);
+            let next = self.correct_along(steps.predict(&here.x, &here.tangent), &here.tangent);
             let accepted = next.filter(|(_, t, _, _)| t.dot(&here.tangent).clamp(-1.0, 1.0).acos() <= s.max_turn);
             let Some((x, tangent, m, iterations)) = accepted else {
-                h *= 0.5;
-                if h < s.step_min {
+                if !steps.failed() {
                     return Ok((
                         format!(
                             "stalled at {} = {} (the step fell below {}; the orbit may graze a breakpoint there)",
@@ -342,7 +314,7 @@ impl Follower<'_, '_> {
                 let which = if back { TURNED_BACK } else { "reached the range's other end" };
                 return Ok((format!("{which}, {} = {edge}", self.parameter.key), doublings));
             }
-            travelled += (next.x - here.x).norm();
+            travelled += (&next.x - &here.x).norm();
             // A branch of twice the period rejoins the one it came from at a doubling: its part
             // of the longer period vanishes there and turns round (past it lies the same orbit
             // shifted by half its period).
@@ -361,21 +333,19 @@ impl Follower<'_, '_> {
             sink(&next.row);
             rows.push(next.row.clone());
             // Back where it began: a closed branch (an isola), once round.
-            let home = (next.x - first).norm();
-            if travelled > 10.0 * s.step_max && home < 0.5 * h && next.tangent.dot(&first_tangent) > 0.9 {
+            let home = (&next.x - &first).norm();
+            if travelled > 10.0 * s.step_max && home < 0.5 * steps.h && next.tangent.dot(&first_tangent) > 0.9 {
                 return Ok((format!("closed on itself at {} = {}", self.parameter.key, next.row.parameter), doublings));
             }
             here = next;
-            if iterations <= 3 {
-                h = (h * 1.4).min(s.step_max);
-            }
+            steps.accepted(iterations);
             // Near a breakpoint of fs, shorter steps: two grazings within one step are missed.
             let closest = self
                 .knots
                 .iter()
                 .flat_map(|(k, _)| here.extrema.iter().map(move |e| (e.u - k).abs()))
                 .fold(f64::INFINITY, f64::min);
-            h = h.min((2.0 * closest / self.units.d).max(0.2 * s.step_max));
+            steps.h = steps.h.min((2.0 * closest / self.units.d).max(0.2 * s.step_max));
         }
     }
 }
@@ -391,9 +361,9 @@ fn same_event(a: &Event, b: &Event, span: f64) -> bool {
         && (x - y).abs() <= 1e-6 * x.abs().max(y.abs())
 }
 
-/// det(M + I): its sign changes where a multiplier crosses -1.
-fn doubling_test(m: &Mat2) -> f64 {
-    determinant(&[[m[0][0] + 1.0, m[0][1]], [m[1][0], m[1][1] + 1.0]])
+/// det(M + I) of the pair's monodromy: its sign changes where a multiplier crosses -1.
+fn doubling(m: &Mat2) -> f64 {
+    events::doubling::<State>(m)
 }
 
 /// The extremum of u nearest the knot at a or b (interpolated in time at `fraction`).
@@ -432,7 +402,7 @@ enum Along {
     /// Newton at fixed p, then along the parameter in this direction (an end of the range).
     Parameter(f64),
     /// Across a period doubling along the eigenvector of its multiplier -1.
-    Across(Vector3<f64>),
+    Across(DVector<f64>),
 }
 
 /// The steady state `initial` reaches at `value`: periodic, or the one-line reason.
@@ -510,17 +480,21 @@ pub fn branch(
             half,
             rejoined: std::cell::Cell::new(None),
         };
-        let x = Vector3::new(
+        let x = DVector::from_column_slice(&[
             seed.state[0] / follower.units.d,
             seed.state[1] / follower.units.v,
             p / follower.units.parameters[0],
-        );
+        ]);
         let start = match seed.along {
-            Along::Parameter(sign) => follower.correct(x, (&Vector3::new(0.0, 0.0, sign), &x), true),
+            Along::Parameter(sign) => follower.correct(
+                x.clone(),
+                Constraint::Fixed { column: PARAMETER, value: x[PARAMETER] },
+                &DVector::from_column_slice(&[0.0, 0.0, sign]),
+            ),
             // Off the doubling along its eigenvector, nearer where a small bubble needs it.
-            Along::Across(t) => [1.0, 0.25, 0.0625, 0.015625].into_iter().find_map(|f| {
-                let predicted = x + t * (f * settings.step);
-                let found = follower.correct(predicted, (&t, &predicted), false)?;
+            Along::Across(ref t) => [1.0, 0.25, 0.0625, 0.015625].into_iter().find_map(|f| {
+                let predicted = &x + t * (f * settings.step);
+                let found = follower.correct_along(predicted, t)?;
                 let (zs, ps) = follower.state(&found.0);
                 let half = Family::new(model, &[&parameter.key], multiple / 2);
                 let gap = half.image(zs, &[ps]).map(|e| half.scales.distance(e, zs)).unwrap_or(0.0);
@@ -532,7 +506,7 @@ pub fn branch(
             continue;
         };
         // Across a doubling the branch leads away from the orbit it came from.
-        if matches!(seed.along, Along::Across(_)) && tangent.dot(&(x_start - x)) < 0.0 {
+        if matches!(seed.along, Along::Across(_)) && tangent.dot(&(&x_start - &x)) < 0.0 {
             tangent = -tangent;
         }
         let x = x_start;
@@ -545,7 +519,7 @@ pub fn branch(
                 continue;
             }
         }
-        let first = follower.point(x, tangent, m)?;
+        let first = follower.point(x.clone(), tangent, m)?;
         // A start on a branch already followed adds nothing.
         let (zs, ps) = follower.state(&x);
         let known = rows.iter().any(|r| {
@@ -576,7 +550,7 @@ pub fn branch(
                 let m = follower.family.map(pd.orbit.point.state, &[pd.parameter])?.1;
                 if let Some(v) = eigenvector(&m, -1.0) {
                     let (d, w) = (follower.units.d, follower.units.v);
-                    let t = Vector3::new(v[0] / d, v[1] / w, 0.0).normalize();
+                    let t = DVector::from_column_slice(&[v[0] / d, v[1] / w, 0.0]).normalize();
                     todo.push(Seed {
                         multiple: 2 * multiple,
                         state: pd.orbit.point.state,

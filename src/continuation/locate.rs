@@ -12,9 +12,10 @@
 
 use super::orbit::relative_motion;
 use super::Family;
+use crate::arclength::{self, events, Constraint, Corrected, Corrector, Problem};
 use crate::error::{Error, Result};
 use crate::flow::Flow;
-use crate::linalg::determinant;
+use crate::model::State;
 use nalgebra::{DMatrix, DVector};
 
 /// The condition that defines an event.
@@ -89,8 +90,8 @@ impl EventSystem<'_, '_> {
         let (end, m) = flow.transition(0.0, z, span)?;
         let mut r = vec![(end[0] - z[0]) / self.units.d, (end[1] - z[1]) / self.units.v];
         match self.condition {
-            Condition::Fold => r.push(determinant(&[[m[0][0] - 1.0, m[0][1]], [m[1][0], m[1][1] - 1.0]])),
-            Condition::Doubling => r.push(determinant(&[[m[0][0] + 1.0, m[0][1]], [m[1][0], m[1][1] + 1.0]])),
+            Condition::Fold => r.push(events::fold_multiplier::<State>(&m)),
+            Condition::Doubling => r.push(events::doubling::<State>(&m)),
             Condition::Grazing(knot) => {
                 // The orbit is periodic: the touch's time counts modulo its period.
                 let t = t.unwrap_or(0.0).rem_euclid(span);
@@ -131,58 +132,16 @@ impl EventSystem<'_, '_> {
         Ok(j)
     }
 
-    /// Newton from x0. Square systems solve the event alone; with `constraint` (the tangent
-    /// t and the predicted point x_p) the system has one unknown more and t . (x - x_p) = 0
-    /// closes it. Converges where the residual is below `tolerance` and the step below 1e-12.
-    pub fn newton(
-        &self,
-        x0: &[f64],
-        constraint: Option<(&[f64], &[f64])>,
-        tolerance: f64,
-        iterations: usize,
-    ) -> Result<Vec<f64>> {
-        let mut x = x0.to_vec();
-        for _ in 0..iterations {
-            let r = self.residual(&x)?;
-            let mut j = self.jacobian(&x, &r)?;
-            let mut rhs = DVector::from_iterator(r.len(), r.iter().map(|v| -v));
-            if let Some((t, p)) = constraint {
-                let n = x.len();
-                let rows = j.nrows();
-                j = j.insert_row(rows, 0.0);
-                let last = j.nrows() - 1;
-                for c in 0..n {
-                    j[(last, c)] = t[c];
-                }
-                let along: f64 = (0..n).map(|c| t[c] * (x[c] - p[c])).sum();
-                let len = rhs.len();
-                rhs = rhs.insert_row(len, -along);
-            }
-            let dx = j.lu().solve(&rhs).ok_or_else(|| Error::Solver("singular event system".into()))?;
-            let size = dx.amax();
-            if !size.is_finite() {
-                return Err(Error::Solver("the event's Newton step is not finite".into()));
-            }
-            // The map is only piecewise smooth: no step longer than 0.2 in these units.
-            let shrink = if size > 0.2 { 0.2 / size } else { 1.0 };
-            for (xi, d) in x.iter_mut().zip(dx.iter()) {
-                *xi += shrink * d;
-            }
-            let norm = r.iter().fold(0.0f64, |a, v| a.max(v.abs()));
-            if norm <= tolerance && size <= 1e-12 * (1.0 + x.iter().fold(0.0f64, |a, v| a.max(v.abs()))) {
-                return Ok(x);
-            }
-            if shrink == 1.0 && size <= 1e-13 {
-                return Ok(x);
-            }
-        }
-        let r = self.residual(&x)?;
-        let norm = r.iter().fold(0.0f64, |a, v| a.max(v.abs()));
-        if norm <= tolerance {
-            Ok(x)
-        } else {
-            Err(Error::NotConverged { solver: "the event's Newton iteration".into(), iterations, residual: norm })
-        }
+    /// Newton from x0 with the core's corrector: a square system (`Constraint::Square`)
+    /// solves the event alone; one unknown more and the arc-length hyperplane (or a fixed
+    /// unknown) continue it as a curve.
+    pub fn solve(&self, x0: &[f64], constraint: Constraint, corrector: &Corrector) -> Result<DVector<f64>> {
+        Ok(self.corrected(x0, constraint, corrector)?.x)
+    }
+
+    /// [`EventSystem::solve`] with the Jacobian there (for the tangent) and the steps taken.
+    pub fn corrected(&self, x0: &[f64], constraint: Constraint, corrector: &Corrector) -> Result<Corrected<()>> {
+        arclength::correct(&mut &*self, DVector::from_column_slice(x0), constraint, corrector)
     }
 
     /// The unit tangent of the solution curve at x (one unknown more than equations), turned
@@ -190,20 +149,24 @@ impl EventSystem<'_, '_> {
     pub fn tangent(&self, x: &[f64], previous: &[f64]) -> Result<Vec<f64>> {
         let r = self.residual(x)?;
         let j = self.jacobian(x, &r)?;
-        let n = x.len();
-        let rows = j.nrows();
-        let mut a = j.insert_row(rows, 0.0);
-        let last = a.nrows() - 1;
-        for c in 0..n {
-            a[(last, c)] = previous[c];
-        }
-        let mut rhs = DVector::zeros(a.nrows());
-        rhs[last] = 1.0;
-        let t = a.lu().solve(&rhs).ok_or_else(|| Error::Solver("the curve has no tangent here".into()))?;
-        let norm = t.norm();
-        if !(norm.is_finite() && norm > 0.0) {
-            return Err(Error::Solver("the curve has no tangent here".into()));
-        }
-        Ok(t.iter().map(|v| v / norm).collect())
+        let t = arclength::tangent(&j, &DVector::from_column_slice(previous))
+            .ok_or_else(|| Error::Solver("the curve has no tangent here".into()))?;
+        Ok(t.as_slice().to_vec())
+    }
+}
+
+/// The event's equations as the core's problem: residual, finite-difference Jacobian, and the
+/// largest residual as its size (every entry is dimensionless already).
+impl Problem for &EventSystem<'_, '_> {
+    type Extra = ();
+
+    fn evaluate(&mut self, x: &DVector<f64>) -> Result<(DVector<f64>, DMatrix<f64>, ())> {
+        let r = self.residual(x.as_slice())?;
+        let j = self.jacobian(x.as_slice(), &r)?;
+        Ok((DVector::from_vec(r), j, ()))
+    }
+
+    fn residual_size(&self, _: &DVector<f64>, residual: &DVector<f64>) -> f64 {
+        residual.amax()
     }
 }

@@ -4,7 +4,7 @@
 //! the stage boundaries), and those events continued in two parameters as curves
 //! ([`boundary()`]): the rattle thresholds. Everything shoots on the exact period map with its
 //! exact monodromy (the problem, [`Family`], apart from the algorithms and their step knobs,
-//! [`ContinuationSettings`]).
+//! [`ContinuationSettings`], with the one predictor-corrector of [`crate::arclength`]).
 
 mod boundary;
 mod branch;
@@ -12,6 +12,7 @@ mod csv;
 mod locate;
 mod orbit;
 
+pub use crate::arclength::{ContinuationSettings, MAX_POINTS, SETTING_KEYS};
 pub use boundary::{boundary, thresholds, Boundary, Curve, CurveEnd, CurvePoint, Thresholds};
 pub use branch::{branch, Branch};
 pub use orbit::BranchRow;
@@ -96,178 +97,6 @@ pub struct Event {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub time: Option<f64>,
 }
-
-/// The step knobs of a continuation, in one place. Arc lengths are dimensionless: states in
-/// units of the displacement scale (d' of that times w), parameters in units of the range.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ContinuationSettings {
-    /// The first step.
-    pub step: f64,
-    /// The smallest step before the continuation gives up (and says where).
-    pub step_min: f64,
-    /// The largest step.
-    pub step_max: f64,
-    /// Points at most.
-    pub max_points: usize,
-    /// Newton's residual, relative to 1 + |z|.
-    pub tolerance: f64,
-    /// Newton iterations of one corrector at most.
-    pub iterations: usize,
-    /// The largest turn of the tangent in one step (radians): more halves the step.
-    pub max_turn: f64,
-    /// Follow the orbit of twice the period from each period doubling.
-    pub follow_doubling: bool,
-    /// Samples an excitation period of the measured orbit at each point.
-    pub samples: usize,
-    /// The longest Newton step of a corrector, in the dimensionless units of the arc length:
-    /// the period map is only piecewise smooth, so a longer step can jump across a kink.
-    pub newton_step: f64,
-    /// How near the arc-length hyperplane a corrected point must lie, in the same units.
-    pub on_hyperplane: f64,
-}
-
-impl Default for ContinuationSettings {
-    fn default() -> Self {
-        ContinuationSettings {
-            step: 0.01,
-            step_min: 1e-7,
-            step_max: 0.05,
-            max_points: 20_000,
-            tolerance: 1e-11,
-            iterations: 10,
-            max_turn: 0.25,
-            follow_doubling: false,
-            samples: 128,
-            newton_step: 0.2,
-            on_hyperplane: 1e-12,
-        }
-    }
-}
-
-impl ContinuationSettings {
-    /// Sets one knob from `KEY=VALUE` text (the command line's `--opt`), every knob reachable:
-    /// `step`, `step_min`, `step_max` (dimensionless arc lengths, 0 < step_min <= step <=
-    /// step_max <= 1), `follow_doubling` (on, off), `samples` (16 to 4096 an excitation
-    /// period), `max_points` (2 to 1e6), `tolerance` (1e-15 to 1e-3), `iterations` (1 to 100),
-    /// `max_turn` (0 < radians <= pi), `newton_step` (0 < value <= 10) and `on_hyperplane`
-    /// (1e-15 to 1e-3). Each is checked by [`ContinuationSettings::validate`].
-    pub fn set(&mut self, key: &str, value: &str) -> Result<()> {
-        let number = |allowed: &str| -> Result<f64> {
-            value
-                .trim()
-                .parse::<f64>()
-                .ok()
-                .filter(|v| v.is_finite() && *v > 0.0 && *v <= 1.0)
-                .ok_or_else(|| Error::Input(format!("--opt {key}={value}: a dimensionless arc length, {allowed}")))
-        };
-        match key.trim() {
-            "step" => self.step = number("0 < step <= 1")?,
-            "step_min" => self.step_min = number("0 < step_min <= 1")?,
-            "step_max" => self.step_max = number("0 < step_max <= 1")?,
-            "follow_doubling" => {
-                self.follow_doubling = match value.trim() {
-                    "on" => true,
-                    "off" => false,
-                    other => return Err(Error::Input(format!("--opt follow_doubling={other}: on or off"))),
-                }
-            }
-            "samples" => {
-                self.samples =
-                    value.trim().parse::<usize>().ok().filter(|n| (16..=4096).contains(n)).ok_or_else(|| {
-                        Error::Input(format!("--opt samples={value}: 16 to 4096 samples an excitation period"))
-                    })?
-            }
-            "max_points" | "iterations" => {
-                let n = value.trim().parse::<usize>().map_err(|_| {
-                    Error::Input(format!("--opt {key}={value}: a whole number (see `validate` for its range)"))
-                })?;
-                if key.trim() == "max_points" {
-                    self.max_points = n;
-                } else {
-                    self.iterations = n;
-                }
-            }
-            "tolerance" | "max_turn" | "newton_step" | "on_hyperplane" => {
-                let x = value.trim().parse::<f64>().map_err(|_| {
-                    Error::Input(format!("--opt {key}={value}: a number (see `validate` for its range)"))
-                })?;
-                match key.trim() {
-                    "tolerance" => self.tolerance = x,
-                    "max_turn" => self.max_turn = x,
-                    "newton_step" => self.newton_step = x,
-                    _ => self.on_hyperplane = x,
-                }
-            }
-            other => {
-                return Err(Error::Input(format!(
-                    "unknown setting `{other}` of a continuation; valid: {}",
-                    SETTING_KEYS.join(", ")
-                )))
-            }
-        }
-        self.validate()
-    }
-
-    /// Checks every knob against the range `set` allows (and those `set` does not reach
-    /// against what they mean): every entry point calls it before any work. The error names
-    /// the field, its value and the range.
-    pub fn validate(&self) -> Result<()> {
-        let bad = |field: &str, value: &dyn std::fmt::Display, allowed: &str| {
-            Err(Error::Input(format!("continuation settings: {field} = {value}: {allowed}")))
-        };
-        for (field, value) in [("step", self.step), ("step_min", self.step_min), ("step_max", self.step_max)] {
-            if !(value.is_finite() && value > 0.0 && value <= 1.0) {
-                return bad(field, &value, "a dimensionless arc length, 0 < value <= 1");
-            }
-        }
-        if !(self.step_min <= self.step && self.step <= self.step_max) {
-            return Err(Error::Input(format!(
-                "continuation settings: step_min {} <= step {} <= step_max {} must hold",
-                self.step_min, self.step, self.step_max
-            )));
-        }
-        if !(2..=MAX_POINTS).contains(&self.max_points) {
-            return bad("max_points", &self.max_points, &format!("2 to {MAX_POINTS} points"));
-        }
-        if !(self.tolerance.is_finite() && (1e-15..=1e-3).contains(&self.tolerance)) {
-            return bad("tolerance", &self.tolerance, "a relative residual from 1e-15 to 1e-3");
-        }
-        if !(1..=100).contains(&self.iterations) {
-            return bad("iterations", &self.iterations, "1 to 100 Newton iterations");
-        }
-        if !(self.max_turn.is_finite() && self.max_turn > 0.0 && self.max_turn <= std::f64::consts::PI) {
-            return bad("max_turn", &self.max_turn, "an angle in radians, 0 < value <= pi");
-        }
-        if !(16..=4096).contains(&self.samples) {
-            return bad("samples", &self.samples, "16 to 4096 samples an excitation period");
-        }
-        if !(self.newton_step.is_finite() && self.newton_step > 0.0 && self.newton_step <= 10.0) {
-            return bad("newton_step", &self.newton_step, "a dimensionless step, 0 < value <= 10");
-        }
-        if !(1e-15..=1e-3).contains(&self.on_hyperplane) {
-            return bad("on_hyperplane", &self.on_hyperplane, "a dimensionless distance from 1e-15 to 1e-3");
-        }
-        Ok(())
-    }
-}
-
-/// Every knob of [`ContinuationSettings`], as `--opt` names them.
-pub const SETTING_KEYS: [&str; 11] = [
-    "step",
-    "step_min",
-    "step_max",
-    "follow_doubling",
-    "samples",
-    "max_points",
-    "tolerance",
-    "iterations",
-    "max_turn",
-    "newton_step",
-    "on_hyperplane",
-];
-
-/// The most points a continuation may be given (the command line's `--points` too).
-pub const MAX_POINTS: usize = 1_000_000;
 
 /// A parameter a continuation moves: any `--set` key whose values form a continuum.
 #[derive(Debug, Clone, PartialEq)]

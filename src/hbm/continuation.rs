@@ -4,6 +4,7 @@
 //! on the step along the branch.
 
 use super::Balance;
+use crate::arclength::{self, events, Constraint, ContinuationSettings, Problem, Stepper};
 use crate::control::Control;
 use crate::error::{Error, Result};
 use crate::linalg::{spectral_radius, Mat2};
@@ -25,112 +26,6 @@ pub struct Course {
     pub hi: f64,
 }
 
-/// Every knob of the continuation and of its Newton solvers, documented once.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ContinuationSettings {
-    /// The first arc-length step.
-    pub initial: f64,
-    /// The smallest step: a corrector that fails below it has stalled.
-    pub min: f64,
-    /// The largest step.
-    pub max: f64,
-    /// Newton's residual criterion, relative to 1 + max |x|.
-    pub tolerance: f64,
-    /// Branch points at most.
-    pub max_points: usize,
-    /// Newton iterations of one corrector at most.
-    pub corrector_iterations: usize,
-    /// A Newton step longer than this times 1 + max |x| has diverged.
-    pub divergence: f64,
-    /// A corrector that converged within this many iterations grows the next step by `grow`.
-    pub fast_iterations: usize,
-    /// The factor a fast corrector grows the next step by.
-    pub grow: f64,
-    /// A corrector that needed at least this many iterations shrinks the next step by `shrink`.
-    pub slow_iterations: usize,
-    /// The factor a slow corrector shrinks the next step by.
-    pub shrink: f64,
-    /// A failed corrector retries with its step times `retry`.
-    pub retry: f64,
-    /// Bisection steps locating a fold or a period doubling at most, and the fraction of the
-    /// step at which the bisection stops.
-    pub locate_iterations: usize,
-    /// The fraction of the step at which a bisection stops.
-    pub locate_width: f64,
-    /// Newton iterations at fixed w (the first point, a branch switch) at most.
-    pub newton_iterations: usize,
-}
-
-impl ContinuationSettings {
-    /// The defaults. Steps are in the dimensionless arc length of [`Metric`]: along w alone,
-    /// a step of 0.01 is 1% of the range.
-    pub fn defaults() -> Self {
-        ContinuationSettings {
-            initial: 0.01,
-            min: 1e-9,
-            max: 0.02,
-            tolerance: 1e-11,
-            max_points: 20_000,
-            corrector_iterations: 12,
-            divergence: 1e3,
-            fast_iterations: 2,
-            grow: 1.6,
-            slow_iterations: 5,
-            shrink: 0.6,
-            retry: 0.5,
-            locate_iterations: 40,
-            locate_width: 1e-10,
-            newton_iterations: 50,
-        }
-    }
-
-    /// Refuses knobs that mean nothing ([`trace`] calls it before any work): steps not finite
-    /// and positive with min <= initial <= max, a tolerance outside 1e-15 to 1e-3, a budget of
-    /// points or iterations outside what it can use, growth not above 1, shrinking and retry
-    /// factors outside (0, 1), a divergence bound not above 1. The error names the knob.
-    pub fn validate(&self) -> Result<()> {
-        let refuse = |knob: &str, value: f64, allowed: &str| {
-            Err(Error::Input(format!("continuation settings: {knob} = {value}: {allowed}")))
-        };
-        for (knob, value) in [("initial", self.initial), ("min", self.min), ("max", self.max)] {
-            if !(value > 0.0 && value.is_finite()) {
-                return refuse(knob, value, "a step must be finite and above 0");
-            }
-        }
-        if !(self.min <= self.initial && self.initial <= self.max) {
-            return refuse("initial", self.initial, &format!("must lie from min {} to max {}", self.min, self.max));
-        }
-        if !(1e-15..=1e-3).contains(&self.tolerance) {
-            return refuse("tolerance", self.tolerance, "from 1e-15 to 1e-3");
-        }
-        let counts = [
-            ("max_points", self.max_points, 2, 1_000_000),
-            ("corrector_iterations", self.corrector_iterations, 1, 100),
-            ("newton_iterations", self.newton_iterations, 1, 1000),
-            ("locate_iterations", self.locate_iterations, 1, 200),
-            ("fast_iterations", self.fast_iterations, 0, self.corrector_iterations),
-            ("slow_iterations", self.slow_iterations, self.fast_iterations + 1, usize::MAX),
-        ];
-        for (knob, value, lo, hi) in counts {
-            if !(lo..=hi).contains(&value) {
-                return refuse(knob, value as f64, &format!("from {lo} to {hi}"));
-            }
-        }
-        if !(self.grow > 1.0 && self.grow.is_finite()) {
-            return refuse("grow", self.grow, "finite and above 1");
-        }
-        for (knob, value) in [("shrink", self.shrink), ("retry", self.retry), ("locate_width", self.locate_width)] {
-            if !(value > 0.0 && value < 1.0) {
-                return refuse(knob, value, "strictly between 0 and 1");
-            }
-        }
-        if !(self.divergence > 1.0 && self.divergence.is_finite()) {
-            return refuse("divergence", self.divergence, "finite and above 1");
-        }
-        Ok(())
-    }
-}
-
 /// One solution on the branch.
 #[derive(Debug, Clone)]
 pub struct BranchPoint {
@@ -149,9 +44,9 @@ impl BranchPoint {
     }
 }
 
-/// det(M + I): changes sign where a multiplier crosses -1.
+/// det(M + I) of the pair's monodromy: changes sign where a multiplier crosses -1.
 fn doubling_test(m: &Mat2) -> f64 {
-    (m[0][0] + 1.0) * (m[1][1] + 1.0) - m[0][1] * m[1][0]
+    events::doubling::<crate::model::State>(m)
 }
 
 /// A located bifurcation: its kind and the branch point there.
@@ -291,69 +186,47 @@ impl Scaled<'_> {
         y[n] = omega / self.metric.w;
         y
     }
-
-    /// R and, when asked, dR/dy = (R_x metric.x, R_w metric.w).
-    fn evaluate(&mut self, y: &DVector<f64>, jacobian: bool) -> (DVector<f64>, Option<super::Derivatives>) {
-        let (x, omega) = self.unscale(y);
-        let (r, jw) = self.balance.evaluate(&x, omega, jacobian);
-        (r, jw.map(|(jac, dw)| (jac * self.metric.x, dw * self.metric.w)))
-    }
-
-    fn residual_scale(&self, y: &DVector<f64>) -> f64 {
-        self.balance.residual_scale(&self.unscale(y).0)
-    }
 }
 
-/// The augmented matrix [[R_x, R_w], [row]].
-fn augmented(jac: &DMatrix<f64>, dw: &DVector<f64>, row: &DVector<f64>) -> DMatrix<f64> {
-    let n = jac.nrows();
-    let mut a = DMatrix::zeros(n + 1, n + 1);
-    a.view_mut((0, 0), (n, n)).copy_from(jac);
-    a.view_mut((0, n), (n, 1)).copy_from(dw);
-    a.row_mut(n).copy_from(&row.transpose());
-    a
+/// The balance as the core's problem: R(y) and [R_x metric.x | R_w metric.w].
+impl Problem for Scaled<'_> {
+    type Extra = ();
+
+    fn evaluate(&mut self, y: &DVector<f64>) -> Result<(DVector<f64>, DMatrix<f64>, ())> {
+        let (x, omega) = self.unscale(y);
+        let (r, jw) = self.balance.evaluate(&x, omega, true);
+        let (jac, dw) = jw.ok_or_else(|| Error::Solver(format!("no Jacobian at w = {omega}")))?;
+        let n = jac.nrows();
+        let mut j = DMatrix::zeros(n, n + 1);
+        j.view_mut((0, 0), (n, n)).copy_from(&(jac * self.metric.x));
+        j.view_mut((0, n), (n, 1)).copy_from(&(dw * self.metric.w));
+        Ok((r, j, ()))
+    }
+
+    fn residual_size(&self, y: &DVector<f64>, residual: &DVector<f64>) -> f64 {
+        residual.amax() / self.balance.residual_scale(&self.unscale(y).0)
+    }
 }
 
 /// The unit tangent at y, oriented along `previous`.
 fn tangent(problem: &mut Scaled, y: &DVector<f64>, previous: &DVector<f64>) -> Result<DVector<f64>> {
     let omega = problem.unscale(y).1;
-    let (_, jw) = problem.evaluate(y, true);
-    let (jac, dw) = jw.ok_or_else(|| Error::Solver(format!("no Jacobian at w = {omega}")))?;
-    let mut rhs = DVector::zeros(y.len());
-    rhs[y.len() - 1] = 1.0;
-    let z = augmented(&jac, &dw, previous)
-        .lu()
-        .solve(&rhs)
-        .ok_or_else(|| Error::Solver(format!("no tangent at w = {omega}")))?;
-    let t = z.normalize();
-    Ok(if t.dot(previous) < 0.0 { -t } else { t })
+    let (_, j, _) = problem.evaluate(y)?;
+    arclength::tangent(&j, previous).ok_or_else(|| Error::Solver(format!("no tangent at w = {omega}")))
 }
 
-/// Newton on R = 0 with t . (y - predicted) = 0.
+/// The corrector from `predicted` on the hyperplane normal to `direction`: the point, its
+/// tangent (along `direction`) and the Newton steps.
 fn correct(
     problem: &mut Scaled,
     predicted: &DVector<f64>,
     direction: &DVector<f64>,
     settings: &ContinuationSettings,
-) -> Option<(DVector<f64>, usize)> {
-    let mut y = predicted.clone();
-    for iteration in 0..settings.corrector_iterations {
-        let (r, jw) = problem.evaluate(&y, true);
-        if r.amax() <= settings.tolerance * problem.residual_scale(&y) && iteration > 0 {
-            return Some((y, iteration));
-        }
-        let (jac, dw) = jw?;
-        let mut rhs = DVector::zeros(y.len());
-        rhs.rows_mut(0, r.len()).copy_from(&(-&r));
-        rhs[y.len() - 1] = -direction.dot(&(&y - predicted));
-        let step = augmented(&jac, &dw, direction).lu().solve(&rhs)?;
-        y += &step;
-        // y is dimensionless: a step of many units has diverged.
-        if !y.iter().all(|v| v.is_finite()) || step.amax() > settings.divergence * (1.0 + y.amax()) {
-            return None;
-        }
-    }
-    None
+) -> Option<(DVector<f64>, DVector<f64>, usize)> {
+    let constraint = Constraint::Arclength { tangent: direction, predicted };
+    let found = arclength::correct(problem, predicted.clone(), constraint, &settings.corrector()).ok()?;
+    let t = found.tangent(direction)?;
+    Some((found.x, t, found.iterations))
 }
 
 /// Follows the branch from x0 along `course` until it leaves the range or ends otherwise
@@ -373,6 +246,7 @@ pub fn trace(
         Metric { x: balance.reference().max(x0.amax()), w: if span > 0.0 { span } else { omega0.abs().max(1e-300) } };
     let newton = settings.newton_iterations;
     let tolerance = settings.tolerance;
+    let mut steps = Stepper::new(settings);
     let bounded = UNBOUNDED * balance.reference().max(x0.amax());
     let mut problem = Scaled { balance, metric };
     let n = x0.len();
@@ -392,7 +266,6 @@ pub fn trace(
         // A range of one frequency is its one point.
         return Ok(Trace { points, found, end: End::Edge(omega0) });
     }
-    let mut step = settings.initial;
     let mut checkpoint = state.y.clone();
     let (mut previous, mut reversals): (Option<DVector<f64>>, usize) = (None, 0);
     control.set_total(1000);
@@ -401,17 +274,14 @@ pub fn trace(
         if points.len() >= settings.max_points {
             break End::MaxPoints { omega: first.omega, max_points: settings.max_points };
         }
-        let predicted = &state.y + &state.tangent * step;
-        let corrected = correct(&mut problem, &predicted, &state.tangent, settings);
-        let Some((y_new, t_new, iterations)) =
-            corrected.and_then(|(y, it)| tangent(&mut problem, &y, &state.tangent).ok().map(|t| (y, t, it)))
-        else {
-            step *= settings.retry;
-            if step < settings.min {
+        let predicted = steps.predict(&state.y, &state.tangent);
+        let Some((y_new, t_new, iterations)) = correct(&mut problem, &predicted, &state.tangent, settings) else {
+            if !steps.failed() {
                 break End::Stalled(first.omega);
             }
             continue;
         };
+        let step = steps.h;
         let (x_new, omega) = problem.unscale(&y_new);
         if omega < lo || omega > hi {
             // Past the end of the range: the branch ends exactly on it, at fixed w, from
@@ -447,13 +317,7 @@ pub fn trace(
                 found.push(Located { kind: BifurcationKind::PeriodDoubling, point: point_at(&problem, &at) });
             }
         }
-        step = if iterations <= settings.fast_iterations {
-            (step * settings.grow).min(settings.max)
-        } else if iterations >= settings.slow_iterations {
-            (step * settings.shrink).max(settings.min)
-        } else {
-            step
-        };
+        steps.accepted(iterations);
         // A branch that goes back and forth (at a corner of the piecewise-smooth branch
         // sharper than a right angle the corrector lands behind the corner at every other
         // step), or moves on only by the smallest steps, has stopped moving.
@@ -518,8 +382,7 @@ fn locate(
     for _ in 0..settings.locate_iterations {
         let mid = 0.5 * (a + b);
         let predicted = &state.y + &state.tangent * mid;
-        let Some((y, _)) = correct(problem, &predicted, &state.tangent, settings) else { break };
-        let Ok(t) = tangent(problem, &y, &state.tangent) else { break };
+        let Some((y, t, _)) = correct(problem, &predicted, &state.tangent, settings) else { break };
         if crossed(&y, &t) {
             b = mid;
         } else {
@@ -531,32 +394,4 @@ fn locate(
         }
     }
     best
-}
-
-#[cfg(test)]
-mod tests {
-    use super::ContinuationSettings;
-
-    #[test]
-    fn settings_that_mean_nothing_are_refused_with_their_knob() {
-        let base = ContinuationSettings::defaults();
-        assert!(base.validate().is_ok());
-        let cases = [
-            (ContinuationSettings { initial: f64::NAN, ..base }, "initial"),
-            (ContinuationSettings { min: 0.0, ..base }, "min"),
-            (ContinuationSettings { initial: 1.0, ..base }, "initial"),
-            (ContinuationSettings { tolerance: -1.0, ..base }, "tolerance"),
-            (ContinuationSettings { max_points: 0, ..base }, "max_points"),
-            (ContinuationSettings { corrector_iterations: 0, ..base }, "corrector_iterations"),
-            (ContinuationSettings { slow_iterations: 1, ..base }, "slow_iterations"),
-            (ContinuationSettings { grow: 1.0, ..base }, "grow"),
-            (ContinuationSettings { shrink: 1.5, ..base }, "shrink"),
-            (ContinuationSettings { retry: 0.0, ..base }, "retry"),
-            (ContinuationSettings { divergence: f64::INFINITY, ..base }, "divergence"),
-        ];
-        for (settings, knob) in cases {
-            let error = settings.validate().unwrap_err().to_string();
-            assert!(error.contains(knob), "{knob}: {error}");
-        }
-    }
 }

@@ -6,10 +6,11 @@
 use super::group::{Config, Group};
 use super::settings::{Kind, Settings, Spec};
 use super::{Capabilities, Method, MethodInfo, SeriesTrajectory, Trajectory};
+use crate::arclength::ContinuationSettings;
 use crate::control::Control;
 use crate::error::{Error, Result};
 use crate::fourier::Series;
-use crate::hbm::continuation::{trace, BranchPoint, ContinuationSettings, Course, End, Hooks, Stop};
+use crate::hbm::continuation::{trace, BranchPoint, Course, End, Hooks, Stop};
 use crate::hbm::coverage::{
     interval, merge_wiggles, odd_part_reversed, odd_share, once_each, uncovered, Doubled, Found, Traced,
 };
@@ -205,14 +206,14 @@ impl Hbm {
     }
 
     fn continuation(&self) -> ContinuationSettings {
-        let defaults = ContinuationSettings::defaults();
+        let defaults = ContinuationSettings::harmonic_balance();
         // An automatic step keeps to a step set by hand: an automatic first step is no longer
         // than the largest set, an automatic largest step no shorter than the first set.
         let (step, step_max) = (self.config.step, self.config.step_max);
-        let max = if step_max > 0.0 { step_max } else { defaults.max.max(step) };
+        let max = if step_max > 0.0 { step_max } else { defaults.step_max.max(step) };
         ContinuationSettings {
-            initial: if step > 0.0 { step } else { defaults.initial.min(max) },
-            max,
+            step: if step > 0.0 { step } else { defaults.step.min(max) },
+            step_max: max,
             tolerance: self.config.tolerance,
             max_points: self.config.max_points,
             ..defaults
@@ -221,7 +222,7 @@ impl Hbm {
 
     /// Newton iterations at one fixed frequency.
     fn newton_iterations(&self) -> usize {
-        ContinuationSettings::defaults().newton_iterations
+        ContinuationSettings::harmonic_balance().newton_iterations
     }
 
     /// Traces one branch from x0 along `course`, streaming its rows; `stop` (given the last
