@@ -54,6 +54,15 @@ pub trait Space: Clone + std::fmt::Debug + Send + Sync + 'static {
 
     /// Entry (row, column) of M.
     fn matrix_entry(m: &Self::Matrix, row: usize, column: usize) -> f64;
+
+    /// M x.
+    fn apply(m: &Self::Matrix, x: &Self) -> Self;
+
+    /// self / a, entry by entry.
+    fn divided(&self, a: f64) -> Self;
+
+    /// The state of this dimension with every entry `value`.
+    fn filled(&self, value: f64) -> Self;
 }
 
 impl Space for State {
@@ -109,6 +118,18 @@ impl Space for State {
 
     fn matrix_entry(m: &Mat2, row: usize, column: usize) -> f64 {
         m[row][column]
+    }
+
+    fn apply(m: &Mat2, x: &Self) -> Self {
+        [m[0][0] * x[0] + m[0][1] * x[1], m[1][0] * x[0] + m[1][1] * x[1]]
+    }
+
+    fn divided(&self, a: f64) -> Self {
+        [self[0] / a, self[1] / a]
+    }
+
+    fn filled(&self, value: f64) -> Self {
+        [value, value]
     }
 }
 
@@ -172,6 +193,18 @@ impl Space for DVector<f64> {
 
     fn matrix_entry(m: &DMatrix<f64>, row: usize, column: usize) -> f64 {
         m[(row, column)]
+    }
+
+    fn apply(m: &DMatrix<f64>, x: &Self) -> Self {
+        m * x
+    }
+
+    fn divided(&self, a: f64) -> Self {
+        self / a
+    }
+
+    fn filled(&self, value: f64) -> Self {
+        DVector::from_element(self.len(), value)
     }
 }
 

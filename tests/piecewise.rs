@@ -13,33 +13,8 @@ use backlash::space::Space;
 use backlash::Model;
 use nalgebra::{DMatrix, DVector};
 
-/// The gear pair as a one-coordinate system: I d'' + C d' + K fs(d) = I (Fm + sum Fp sin).
-fn pair_as_system(model: &Model) -> PiecewiseSystem {
-    let i = model.inertia;
-    PiecewiseSystem {
-        linear: LinearSystem {
-            mass: DMatrix::from_row_slice(1, 1, &[i]),
-            damping: DMatrix::from_row_slice(1, 1, &[model.damping]),
-            stiffness: DMatrix::zeros(1, 1),
-            mean_force: DVector::from_row_slice(&[i * model.mean_force]),
-            harmonics: model
-                .harmonics
-                .iter()
-                .map(|h| Forcing {
-                    order: h.order,
-                    amplitude: DVector::from_row_slice(&[i * h.amplitude]),
-                    phase: h.phase,
-                })
-                .collect(),
-            omega: model.omega,
-        },
-        clearances: vec![Clearance {
-            direction: DVector::from_row_slice(&[1.0]),
-            stiffness: model.stiffness,
-            restoring: Restoring::new(model),
-        }],
-    }
-}
+mod common;
+use common::pair_as_system;
 
 #[test]
 fn one_coordinate_is_the_gear_pairs_exact_flow_on_every_preset_it_takes() {

@@ -109,3 +109,35 @@ impl Drop for Folder {
         let _ = std::fs::remove_dir_all(&self.0);
     }
 }
+
+/// The gear pair as a one-coordinate piecewise system (the n-dimensional exact flow's input):
+/// I d'' + C d' + K fs(d) = I (Fm + sum Fp sin).
+pub fn pair_as_system(model: &Model) -> backlash::orbit::piecewise::PiecewiseSystem {
+    use backlash::orbit::linear::{Forcing, LinearSystem};
+    use backlash::orbit::piecewise::{Clearance, PiecewiseSystem};
+    use nalgebra::{DMatrix, DVector};
+    let i = model.inertia;
+    PiecewiseSystem {
+        linear: LinearSystem {
+            mass: DMatrix::from_row_slice(1, 1, &[i]),
+            damping: DMatrix::from_row_slice(1, 1, &[model.damping]),
+            stiffness: DMatrix::zeros(1, 1),
+            mean_force: DVector::from_row_slice(&[i * model.mean_force]),
+            harmonics: model
+                .harmonics
+                .iter()
+                .map(|h| Forcing {
+                    order: h.order,
+                    amplitude: DVector::from_row_slice(&[i * h.amplitude]),
+                    phase: h.phase,
+                })
+                .collect(),
+            omega: model.omega,
+        },
+        clearances: vec![Clearance {
+            direction: DVector::from_row_slice(&[1.0]),
+            stiffness: model.stiffness,
+            restoring: backlash::model::Restoring::new(model),
+        }],
+    }
+}

@@ -3,11 +3,14 @@
 //! verdict on motion with no period, and the measurements over whole periods of the response.
 
 mod forward;
+mod system;
 mod windows;
 
 use forward::{Forward, Found, Step};
+pub use system::{Bounded, Pair, Searched};
 pub use windows::lyapunov_exponent;
-use windows::{two_windows, Windows};
+use windows::two_windows;
+pub use windows::Windows;
 
 use crate::control::Control;
 use crate::error::{Error, Result};
@@ -15,8 +18,9 @@ use crate::flow::Flow;
 use crate::linalg::{spectral_radius, Mat2};
 use crate::methods::settings::Kind;
 use crate::model::{Model, State};
-use crate::periodic::{measure_orbit, measure_sampled, own_check, Scales};
+use crate::periodic::{measure_orbit, measure_sampled, own_check};
 use crate::solution::{StableOrbit, Start, SteadyState, Verdict};
+use crate::space::Space;
 
 crate::settings_group! {
     /// Settings of the steady-state search for time-domain methods (exact, integration): the
@@ -157,6 +161,34 @@ pub const TRANSIENT_BUDGET: usize = 32;
 /// to 16,000 periods, where no shot from its points found that orbit.
 pub const CHAOS_BUDGET: usize = 4;
 
+/// What the search found, for a state of any dimension.
+#[derive(Debug, Clone)]
+pub enum Outcome<S: Space> {
+    /// A periodic orbit: its state at t = 0, its minimal period in excitation periods, and its
+    /// monodromy over that period.
+    Periodic {
+        /// The orbit's state at t = 0.
+        state: S,
+        /// Its minimal period.
+        period: u32,
+        /// Its monodromy over the period.
+        monodromy: S::Matrix,
+    },
+    /// Motion with no period: the verdict its two Lyapunov windows back (`Aperiodic`, marked a
+    /// transient, where a stable orbit was found beside it), and that stable orbit.
+    NoPeriod {
+        /// The two windows, the second sampled for the measurement.
+        windows: Windows<S>,
+        /// The verdict.
+        verdict: Verdict,
+        /// A stable orbit found beside the motion: its period, state and spectral radius.
+        stable: Option<(u32, S, f64)>,
+    },
+    /// No period within the budget, and no exponent asked for (`lyapunov = off`): the state the
+    /// run ended in.
+    Undecided(S),
+}
+
 /// The steady state of a time-domain method from `start`.
 ///
 /// Runs forward, shooting wherever the Poincare points recur (up to `max_multiple`); where
@@ -165,7 +197,7 @@ pub const CHAOS_BUDGET: usize = 4;
 /// orbit it may be a transient onto (up to [`SHOT_MULTIPLE`] periods), and further budgets,
 /// each twice the last, up to [`CHAOS_BUDGET`] times `max_periods` in all (`transient_budget`
 /// times, by default [`TRANSIENT_BUDGET`], where a stable orbit was found) before the verdict
-/// its two Lyapunov windows back.
+/// its two Lyapunov windows back. The search itself is [`search`]; this measures what it found.
 pub fn find_steady(
     flow: &dyn Flow,
     model: &Model,
@@ -176,27 +208,54 @@ pub fn find_steady(
 ) -> Result<SteadyState> {
     settings.validate()?;
     model.check_state(start.state, "the start")?;
-    let continued = start.continued;
-    let start = start.state;
-    let period = model.period();
+    let pair = Pair { flow, model };
+    match search(&pair, start.state, start.continued, settings, control)? {
+        Outcome::Periodic { state, period, monodromy } => {
+            measure_periodic(flow, model, method, state, period, Some(monodromy), settings)
+        }
+        Outcome::NoPeriod { windows, verdict, stable } => {
+            let stable = stable.map(|(period, state, spectral_radius)| StableOrbit { period, state, spectral_radius });
+            measure_aperiodic(flow, model, method, windows, verdict, stable, control)
+        }
+        Outcome::Undecided(z) => {
+            // Nothing to decide with: the motion is measured as it is, undecided.
+            let window = aperiodic_window(settings);
+            let (mut state, _) = measure_sampled(flow, model, method, z, window, APERIODIC_SAMPLES, None)?;
+            state.exact_check = Some(own_check(model, method, &state, None, None));
+            state.transient = true;
+            Ok(state)
+        }
+    }
+}
+
+/// The search of [`find_steady`] on any system, from `start` (`continued`: a sweep's previous
+/// state, shot at first). Settings are taken as given ([`SearchSettings::validate`] them).
+pub fn search<S: Space>(
+    system: &dyn Searched<S>,
+    start: S,
+    continued: bool,
+    settings: &SearchSettings,
+    control: &Control,
+) -> Result<Outcome<S>> {
+    let period = system.period();
     let lyapunov = if settings.lyapunov == Lyapunov::Off { 0 } else { settings.lyapunov_periods };
-    model.check_run(
+    system.check_run(
         period * (settings.max_periods + lyapunov) as f64,
         "the steady-state search (max_periods + lyapunov_periods)",
     )?;
     let window = aperiodic_window(settings);
-    let mut forward = Forward::new(flow, model, settings, start);
-    let scales = forward.scales;
-    let measure = |(z, multiple, monodromy): Found| -> Result<SteadyState> {
+    let mut forward = Forward::new(system, settings, start.clone());
+    let units = forward.units.clone();
+    let periodic = |(z, multiple, monodromy): Found<S>| -> Result<Outcome<S>> {
         // A fixed point of P^m may repeat sooner: report the minimal period.
-        let (minimal, monodromy) = minimal_period(flow, period, z, multiple, monodromy, settings, scales)?;
-        measure_periodic(flow, model, method, z, minimal, Some(monodromy), settings)
+        let (minimal, monodromy) = minimal_period(system.flow(), period, &z, multiple, monodromy, settings, &units)?;
+        Ok(Outcome::Periodic { state: z, period: minimal, monodromy })
     };
     // 1. Newton from a continued start (a sweep's previous state is usually close).
     if continued {
         if let Some((z, m)) = forward.shoot(1, start, settings.newton_iterations, false) {
             if forward.accepts(&m) {
-                return measure_periodic(flow, model, method, z, 1, Some(m), settings);
+                return Ok(Outcome::Periodic { state: z, period: 1, monodromy: m });
             }
         }
     }
@@ -207,54 +266,52 @@ pub fn find_steady(
     let early = settings.chaos_test > 0 && settings.chaos_test < settings.max_periods;
     if early {
         if let Step::Periodic(found) = forward.run(settings.chaos_test, settings.max_multiple, 0, control)? {
-            return measure(found);
+            return periodic(found);
         }
-        let windows = two_windows(flow, model, forward.z, None, (settings.chaos_test, window), control)?;
+        let windows = two_windows(system, forward.z.clone(), None, (settings.chaos_test, window), control)?;
         if settings.lyapunov != Lyapunov::Off && windows.verdict() == Verdict::Chaotic {
-            return measure_aperiodic(flow, model, method, windows, Verdict::Chaotic, None, control);
+            return Ok(Outcome::NoPeriod { windows, verdict: Verdict::Chaotic, stable: None });
         }
     }
     let left = settings.max_periods - if early { settings.chaos_test } else { 0 };
     match forward.run(left, settings.max_multiple, tail, control)? {
-        Step::Periodic(found) => return measure(found),
+        Step::Periodic(found) => return periodic(found),
         Step::Ran { tail_exponent } => first = first.or(tail_exponent),
     }
     if settings.lyapunov == Lyapunov::Off {
-        // Nothing to decide with: the motion is measured as it is, undecided.
-        let (state, _) = measure_sampled(flow, model, method, forward.z, window, APERIODIC_SAMPLES, None)?;
-        let mut state = state;
-        state.exact_check = Some(own_check(model, method, &state, None, None));
-        state.transient = true;
-        return Ok(state);
+        return Ok(Outcome::Undecided(forward.z));
     }
     // 3. No period within the budget. Each further budget goes on from where the windows
     // ended, further from the start; one that the run limit does not allow is not run.
-    let mut windows = two_windows(flow, model, forward.z, first, (settings.lyapunov_periods, window), control)?;
-    let allowed = |budget: usize| model.check_run(period * (budget + 2 * lyapunov) as f64, "").is_ok();
-    let again =
-        |forward: &mut Forward, windows: &mut Windows, multiples: u32, budget: usize| -> Result<Option<Found>> {
-            forward.restart(windows.end);
-            match forward.run(budget, multiples, tail, control)? {
-                Step::Periodic(found) => Ok(Some(found)),
-                Step::Ran { tail_exponent } => {
-                    let periods = (settings.lyapunov_periods, window);
-                    *windows = two_windows(flow, model, forward.z, tail_exponent, periods, control)?;
-                    Ok(None)
-                }
+    let mut windows = two_windows(system, forward.z.clone(), first, (settings.lyapunov_periods, window), control)?;
+    let allowed = |budget: usize| system.check_run(period * (budget + 2 * lyapunov) as f64, "").is_ok();
+    let again = |forward: &mut Forward<S>,
+                 windows: &mut Windows<S>,
+                 multiples: u32,
+                 budget: usize|
+     -> Result<Option<Found<S>>> {
+        forward.restart(windows.end.clone());
+        match forward.run(budget, multiples, tail, control)? {
+            Step::Periodic(found) => Ok(Some(found)),
+            Step::Ran { tail_exponent } => {
+                let periods = (settings.lyapunov_periods, window);
+                *windows = two_windows(system, forward.z.clone(), tail_exponent, periods, control)?;
+                Ok(None)
             }
-        };
+        }
+    };
     // The motion contracts, or may: onto an orbit longer than the search looked for.
     let mut long = settings.max_multiple >= LONG_MULTIPLE;
     if windows.per_period() < 0.0 && !long && allowed(2 * settings.max_periods) {
         long = true;
         if let Some(found) = again(&mut forward, &mut windows, LONG_MULTIPLE, settings.max_periods)? {
-            return measure(found);
+            return periodic(found);
         }
     }
     // Before any verdict of no period: a stable orbit beside the motion, which it may be a long
     // transient onto; the motion runs on, its budget doubling, until it lands on one.
     // Undamped models have none (their orbits are neutral: nothing lands).
-    let stable = if model.damping > 0.0 { stable_orbit(&forward, period, settings)? } else { None };
+    let stable = if system.undamped() { None } else { stable_orbit(&forward, period, settings)? };
     let times = if stable.is_some() { settings.transient_budget } else { CHAOS_BUDGET.min(settings.transient_budget) };
     let limit = times * settings.max_periods;
     let mut budget = settings.max_periods;
@@ -263,40 +320,44 @@ pub fn find_steady(
         let multiples = if long || windows.per_period() < 0.0 { LONG_MULTIPLE } else { settings.max_multiple };
         long |= multiples == LONG_MULTIPLE;
         if let Some(found) = again(&mut forward, &mut windows, multiples, budget)? {
-            return measure(found);
+            return periodic(found);
         }
         budget *= 2;
     }
     if stable.is_some() {
-        return measure_aperiodic(flow, model, method, windows, Verdict::Aperiodic, stable, control);
+        return Ok(Outcome::NoPeriod { windows, verdict: Verdict::Aperiodic, stable });
     }
     let verdict = windows.verdict();
-    measure_aperiodic(flow, model, method, windows, verdict, None, control)
+    Ok(Outcome::NoPeriod { windows, verdict, stable: None })
 }
 
 /// A stable orbit of up to [`SHOT_MULTIPLE`] periods that Newton finds from points of the run
-/// ([`SHOT_POINTS`] / m of them at period m), the first found (shortest period first). The
-/// shots spend at most `max_periods` periods (counting each as its full iterations): about
-/// 1,500 of the default 4,000, less with a smaller budget.
-fn stable_orbit(forward: &Forward, period: f64, settings: &SearchSettings) -> Result<Option<StableOrbit>> {
+/// ([`SHOT_POINTS`] / m of them at period m), the first found (shortest period first): its
+/// period, state and spectral radius. The shots spend at most `max_periods` periods (counting
+/// each as its full iterations): about 1,500 of the default 4,000, less with a smaller budget.
+fn stable_orbit<S: Space>(
+    forward: &Forward<S>,
+    period: f64,
+    settings: &SearchSettings,
+) -> Result<Option<(u32, S, f64)>> {
     let mut spent = 0;
     // Newest first, and every other one first: each prefix spreads over the run.
     let n = forward.spread.len();
-    let points: Vec<State> =
-        (0..n).rev().step_by(2).chain((0..n).rev().skip(1).step_by(2)).map(|i| forward.spread[i]).collect();
+    let points: Vec<S> =
+        (0..n).rev().step_by(2).chain((0..n).rev().skip(1).step_by(2)).map(|i| forward.spread[i].clone()).collect();
     for multiple in 1..=SHOT_MULTIPLE.min(settings.max_multiple.max(1)) {
         let count = (SHOT_POINTS / multiple as usize).max(2);
-        for &z in points.iter().take(count) {
+        for z in points.iter().take(count) {
             spent += SHOT_ITERATIONS * multiple as usize;
             if spent > settings.max_periods {
                 return Ok(None);
             }
-            let Some((state, monodromy)) = forward.shoot(multiple, z, SHOT_ITERATIONS, true) else { continue };
+            let Some((state, monodromy)) = forward.shoot(multiple, z.clone(), SHOT_ITERATIONS, true) else { continue };
             if !forward.accepts(&monodromy) {
                 continue;
             }
-            let (p, m) = minimal_period(forward.flow(), period, state, multiple, monodromy, settings, forward.scales)?;
-            return Ok(Some(StableOrbit { period: p, state, spectral_radius: spectral_radius(&m) }));
+            let (p, m) = minimal_period(forward.flow(), period, &state, multiple, monodromy, settings, &forward.units)?;
+            return Ok(Some((p, state, S::spectral_radius(&m))));
         }
     }
     Ok(None)
@@ -328,18 +389,18 @@ pub const SMALL_RADIUS: f64 = 1e-6;
 pub const CHAOS_EXPONENT: f64 = 0.01;
 
 /// The smallest divisor p of m with P^p(z) = z, and the monodromy over p periods.
-fn minimal_period(
-    flow: &dyn Flow,
+fn minimal_period<S: Space>(
+    flow: &dyn Flow<S>,
     period: f64,
-    z: State,
+    z: &S,
     multiple: u32,
-    monodromy: Mat2,
+    monodromy: S::Matrix,
     settings: &SearchSettings,
-    scales: Scales,
-) -> Result<(u32, Mat2)> {
+    units: &S,
+) -> Result<(u32, S::Matrix)> {
     // No tighter than the flow can be over the orbit.
     let gap = settings.minimal_period_gap.max(10.0 * flow.accuracy(period * multiple as f64));
-    crate::periodic::minimal_period(flow, period, z, multiple, monodromy, gap, scales)
+    crate::orbit::minimal_period(flow, period, z, multiple, monodromy, gap, units)
 }
 
 /// The window measured for a period-m orbit: whole periods, even so that w/2 is a line.
@@ -392,7 +453,7 @@ fn measure_aperiodic(
     flow: &dyn Flow,
     model: &Model,
     method: &str,
-    windows: Windows,
+    windows: Windows<State>,
     verdict: Verdict,
     stable: Option<StableOrbit>,
     control: &Control,
