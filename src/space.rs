@@ -68,66 +68,82 @@ pub trait Space: Clone + std::fmt::Debug + Send + Sync + 'static {
 impl Space for State {
     type Matrix = Mat2;
 
+    #[inline]
     fn dimension(&self) -> usize {
         2
     }
 
+    #[inline]
     fn plus_scaled(&self, a: f64, x: &Self) -> Self {
         [self[0] + a * x[0], self[1] + a * x[1]]
     }
 
+    #[inline]
     fn minus(&self, x: &Self) -> Self {
         [self[0] - x[0], self[1] - x[1]]
     }
 
+    #[inline]
     fn scaled(&self, a: f64) -> Self {
         [a * self[0], a * self[1]]
     }
 
+    #[inline]
     fn norm_in(&self, scale: &Self) -> f64 {
         (self[0] / scale[0]).hypot(self[1] / scale[1])
     }
 
+    #[inline]
     fn is_finite(&self) -> bool {
         self.iter().all(|x| x.is_finite())
     }
 
+    #[inline]
     fn solve_shifted(m: &Mat2, rhs: &Self) -> Option<Self> {
         linalg::solve(&[[m[0][0] - 1.0, m[0][1]], [m[1][0], m[1][1] - 1.0]], *rhs)
     }
 
+    #[inline]
     fn eigenvalues(m: &Mat2) -> Vec<[f64; 2]> {
         linalg::eigenvalues(m).to_vec()
     }
 
+    #[inline]
     fn spectral_radius(m: &Mat2) -> f64 {
         linalg::spectral_radius(m)
     }
 
+    #[inline]
     fn shifted_determinant(m: &Mat2, shift: f64) -> f64 {
         linalg::determinant(&[[m[0][0] - shift, m[0][1]], [m[1][0], m[1][1] - shift]])
     }
 
+    #[inline]
     fn entries(&self) -> Vec<f64> {
         self.to_vec()
     }
 
+    #[inline]
     fn from_entries(entries: &[f64]) -> Self {
         [entries[0], entries[1]]
     }
 
+    #[inline]
     fn matrix_entry(m: &Mat2, row: usize, column: usize) -> f64 {
         m[row][column]
     }
 
+    #[inline]
     fn apply(m: &Mat2, x: &Self) -> Self {
         [m[0][0] * x[0] + m[0][1] * x[1], m[1][0] * x[0] + m[1][1] * x[1]]
     }
 
+    #[inline]
     fn divided(&self, a: f64) -> Self {
         [self[0] / a, self[1] / a]
     }
 
+    #[inline]
     fn filled(&self, value: f64) -> Self {
         [value, value]
     }

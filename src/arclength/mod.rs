@@ -6,10 +6,12 @@
 //! events' location and harmonic balance's continuation all run on it, with one settings struct,
 //! [`ContinuationSettings`]; the events' test functions are in [`events`].
 
+mod end;
 pub mod events;
 mod fixed_points;
 mod settings;
 
+pub use end::End;
 pub use fixed_points::{FixedPoints, Image, PeriodMap};
 pub use settings::{ContinuationSettings, MAX_POINTS, SETTING_KEYS};
 

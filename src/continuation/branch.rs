@@ -7,7 +7,7 @@
 use super::locate::{Condition, EventSystem, Units};
 use super::orbit::{crossings, measure, BranchRow, Extremum};
 use super::{knots, ContinuationSettings, Event, EventKind, Family, Parameter};
-use crate::arclength::{self, events, Constraint, FixedPoints, Stepper};
+use crate::arclength::{self, events, Constraint, End, FixedPoints, Stepper};
 use crate::control::Control;
 use crate::error::{Error, Result};
 use crate::linalg::{eigenvalues, Mat2};
@@ -253,7 +253,7 @@ impl Follower<'_, '_> {
         events: &mut Vec<Event>,
         control: &Control,
         sink: &dyn Fn(&BranchRow),
-    ) -> Result<(String, Vec<Event>)> {
+    ) -> Result<(End, Vec<Event>)> {
         let s = self.settings;
         let mut doublings = Vec::new();
         let mut steps = Stepper::new(s);
@@ -266,22 +266,13 @@ impl Follower<'_, '_> {
         loop {
             control.check()?;
             if rows.len() >= s.max_points {
-                return Ok((
-                    format!("used up its {} points at {} = {}", s.max_points, self.parameter.key, here.row.parameter),
-                    doublings,
-                ));
+                return Ok((End::MaxPoints { at: here.row.parameter, max_points: s.max_points }, doublings));
             }
             let next = self.correct_along(steps.predict(&here.x, &here.tangent), &here.tangent);
             let accepted = next.filter(|(_, t, _, _)| t.dot(&here.tangent).clamp(-1.0, 1.0).acos() <= s.max_turn);
             let Some((x, tangent, m, iterations)) = accepted else {
                 if !steps.failed() {
-                    return Ok((
-                        format!(
-                            "stalled at {} = {} (the step fell below {}; the orbit may graze a breakpoint there)",
-                            self.parameter.key, here.row.parameter, s.step_min
-                        ),
-                        doublings,
-                    ));
+                    return Ok((End::Stalled { at: here.row.parameter, step_min: s.step_min }, doublings));
                 }
                 continue;
             };
@@ -311,8 +302,7 @@ impl Follower<'_, '_> {
                     rows.push(end.row);
                 }
                 let back = (edge - began).abs() <= 1e-9 * self.parameter.span();
-                let which = if back { TURNED_BACK } else { "reached the range's other end" };
-                return Ok((format!("{which}, {} = {edge}", self.parameter.key), doublings));
+                return Ok((if back { End::TurnedBack(edge) } else { End::Edge(edge) }, doublings));
             }
             travelled += (&next.x - &here.x).norm();
             // A branch of twice the period rejoins the one it came from at a doubling: its part
@@ -321,13 +311,7 @@ impl Follower<'_, '_> {
             if let (Some(g), Some(h), Some(half)) = (next.half_gap, here.half_gap, &self.half) {
                 if g[0] * h[0] + g[1] * h[1] < 0.0 || g[0].hypot(g[1]) < 1e-9 {
                     self.rejoined.set(Some(here.row.parameter));
-                    return Ok((
-                        format!(
-                            "rejoined the period-{} branch at {} = {}",
-                            half.multiple, self.parameter.key, here.row.parameter
-                        ),
-                        doublings,
-                    ));
+                    return Ok((End::Rejoined { period: half.multiple, at: here.row.parameter }, doublings));
                 }
             }
             sink(&next.row);
@@ -335,7 +319,7 @@ impl Follower<'_, '_> {
             // Back where it began: a closed branch (an isola), once round.
             let home = (&next.x - &first).norm();
             if travelled > 10.0 * s.step_max && home < 0.5 * steps.h && next.tangent.dot(&first_tangent) > 0.9 {
-                return Ok((format!("closed on itself at {} = {}", self.parameter.key, next.row.parameter), doublings));
+                return Ok((End::Closed(next.row.parameter), doublings));
             }
             here = next;
             steps.accepted(iterations);
@@ -532,13 +516,13 @@ pub fn branch(
             continue;
         }
         let (why, doublings) = follower.follow(first, &mut rows, &mut events, control, sink)?;
-        let turned_back = why.starts_with(TURNED_BACK);
+        let turned_back = matches!(why, End::TurnedBack(_));
         // The doubling it rejoined at leads onto this same branch: not followed again.
         if let Some(at) = follower.rejoined.get() {
             let near = |q: f64| (q - at).abs() <= 1e-3 * parameter.span();
             todo.retain(|t| !(t.multiple == multiple && matches!(t.along, Along::Across(_)) && near(t.parameter)));
         }
-        ends.push(format!("period-{multiple} branch: {why}"));
+        ends.push(format!("period-{multiple} branch: {}", why.words(&parameter.key)));
         followed += 1;
         if settings.follow_doubling && multiple <= MAX_DOUBLED_FROM {
             for pd in doublings {
@@ -583,9 +567,6 @@ const MAX_BRANCHES: usize = 16;
 /// Doublings are followed from branches of this period at most, so the longest branch followed
 /// has twice it (period 8): a cascade toward chaos would go on for ever, its periods doubling.
 const MAX_DOUBLED_FROM: u32 = 4;
-
-/// How an end says the branch went back to where it began.
-const TURNED_BACK: &str = "turned back to where it started";
 
 /// The eigenvector of M for the real eigenvalue nearest `target`.
 fn eigenvector(m: &Mat2, target: f64) -> Option<[f64; 2]> {

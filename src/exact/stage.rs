@@ -501,7 +501,9 @@ impl<'s, 'a> Stepper<'s, 'a> {
         }
     }
 
-    /// (d, d', d'') here.
+    /// (d, d', d'') here. Inlined: it runs at every scan step of the flow's hot loop, and
+    /// without the hint the compiler's partition can leave it a call (11 % of a sweep).
+    #[inline]
     pub fn motion(&self) -> [f64; 3] {
         let d = self.segment.dynamics;
         let mut z = [0.0, 0.0];

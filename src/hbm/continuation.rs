@@ -4,7 +4,7 @@
 //! on the step along the branch.
 
 use super::Balance;
-use crate::arclength::{self, events, Constraint, ContinuationSettings, Problem, Stepper};
+use crate::arclength::{self, events, Constraint, ContinuationSettings, End, Problem, Stepper};
 use crate::control::Control;
 use crate::error::{Error, Result};
 use crate::linalg::{spectral_radius, Mat2};
@@ -87,53 +87,21 @@ const STILL_POINTS: usize = 50;
 const STILL_DISTANCE: f64 = 1e-5;
 const STILL_REVERSALS: usize = 3;
 
-/// Why a branch ended.
-#[derive(Debug, Clone, PartialEq)]
-pub enum End {
-    /// It left the range: its last point lies on this edge (or, where the balance could not
-    /// be solved exactly there, just short of it).
-    Edge(f64),
-    /// The stop hook ended it.
-    Stopped,
-    /// The corrector failed at every step down to the smallest one, or the branch stopped
-    /// moving (see `STILL_POINTS`), after the point at w.
-    Stalled(f64),
-    /// It used its `max_points` by w.
-    MaxPoints {
-        /// The frequency w of the last point.
-        omega: f64,
-        /// The points it was allowed.
-        max_points: usize,
-    },
-    /// Its amplitude passed [`UNBOUNDED`] times the largest damped response: it climbs a pole
-    /// of the periodic response in w, with the spectral radius of the monodromy there.
-    Unbounded {
-        /// The frequency w where it passed the bound.
-        omega: f64,
-        /// Its amplitude there.
-        amplitude: f64,
-        /// The spectral radius of the monodromy there, where it could be computed.
-        radius: Option<f64>,
-    },
-}
-
-impl End {
-    /// Where the branch ended and why, in words; None where it ended as asked (on an edge,
-    /// or by the stop hook).
-    pub fn reason(&self) -> Option<String> {
-        match self {
-            End::Edge(_) | End::Stopped => None,
-            End::Stalled(omega) => Some(format!(
-                "the continuation stalled at w = {omega:.6} (no corrector converged down to the smallest step, or the branch went back and forth)"
-            )),
-            End::MaxPoints { omega, max_points } => Some(format!(
-                "the branch used its {max_points} points (max_points) by w = {omega:.6}; raise max_points or step_max"
-            )),
-            End::Unbounded { omega, amplitude, radius } => Some(format!(
-                "the response grows without bound at w = {omega:.6} (the branch climbs past amplitude {amplitude:.3e}, {UNBOUNDED} times the largest damped response{}: a Floquet multiplier at +1, as at the edge of a parametric resonance)",
-                radius.map(|r| format!(", spectral radius {r:.6}")).unwrap_or_default()
-            )),
-        }
+/// Where harmonic balance's branch ended and why, in the words of its sweep's notes; None
+/// where it ended as asked (on an edge, or by the stop hook).
+pub fn reason(end: &End) -> Option<String> {
+    match end {
+        End::Edge(_) | End::Stopped | End::TurnedBack(_) | End::Rejoined { .. } | End::Closed(_) => None,
+        End::Stalled { at: omega, .. } => Some(format!(
+            "the continuation stalled at w = {omega:.6} (no corrector converged down to the smallest step, or the branch went back and forth)"
+        )),
+        End::MaxPoints { at: omega, max_points } => Some(format!(
+            "the branch used its {max_points} points (max_points) by w = {omega:.6}; raise max_points or step_max"
+        )),
+        End::Unbounded { at: omega, amplitude, radius } => Some(format!(
+            "the response grows without bound at w = {omega:.6} (the branch climbs past amplitude {amplitude:.3e}, {UNBOUNDED} times the largest damped response{}: a Floquet multiplier at +1, as at the edge of a parametric resonance)",
+            radius.map(|r| format!(", spectral radius {r:.6}")).unwrap_or_default()
+        )),
     }
 }
 
@@ -272,12 +240,12 @@ pub fn trace(
     let end = loop {
         control.check()?;
         if points.len() >= settings.max_points {
-            break End::MaxPoints { omega: first.omega, max_points: settings.max_points };
+            break End::MaxPoints { at: first.omega, max_points: settings.max_points };
         }
         let predicted = steps.predict(&state.y, &state.tangent);
         let Some((y_new, t_new, iterations)) = correct(&mut problem, &predicted, &state.tangent, settings) else {
             if !steps.failed() {
-                break End::Stalled(first.omega);
+                break End::Stalled { at: first.omega, step_min: settings.step_min };
             }
             continue;
         };
@@ -325,12 +293,12 @@ pub fn trace(
         reversals =
             if previous.as_ref().is_some_and(|p: &DVector<f64>| p.dot(&secant) < 0.0) { reversals + 1 } else { 0 };
         if reversals >= STILL_REVERSALS {
-            break End::Stalled(first.omega);
+            break End::Stalled { at: first.omega, step_min: settings.step_min };
         }
         previous = Some(secant);
         if points.len() % STILL_POINTS == 0 {
             if (&y_new - &checkpoint).norm() < STILL_DISTANCE {
-                break End::Stalled(first.omega);
+                break End::Stalled { at: first.omega, step_min: settings.step_min };
             }
             checkpoint = y_new.clone();
         }
@@ -341,7 +309,7 @@ pub fn trace(
             // Far past every damped response: a pole in w, which arc length in units of the
             // amplitude would climb a fixed share at a time for ever.
             let radius = point.monodromy.map(|m| spectral_radius(&m));
-            break End::Unbounded { omega: point.omega, amplitude, radius };
+            break End::Unbounded { at: point.omega, amplitude, radius };
         }
         if amplitude > problem.metric.x {
             let ratio = problem.metric.x / amplitude;
@@ -351,7 +319,7 @@ pub fn trace(
             previous.rows_mut(0, n).scale_mut(ratio);
             let y = problem.scale(&point.x, point.omega);
             let Ok(t) = tangent(&mut problem, &y, &previous.normalize()) else {
-                break End::Stalled(first.omega);
+                break End::Stalled { at: first.omega, step_min: settings.step_min };
             };
             state = State { tangent: t, y };
         }

@@ -3,7 +3,8 @@
 //! sub-harmonic part of an orbit of twice the period (how a doubled branch is told from its
 //! shift by one excitation period).
 
-use super::continuation::{End, Located};
+use super::continuation::Located;
+use crate::arclength::End;
 use crate::fourier::Series;
 use crate::response::{Bifurcation, BifurcationKind, SweepPoint};
 use nalgebra::DVector;

@@ -7,10 +7,11 @@ use super::group::{Config, Group};
 use super::settings::{Kind, Settings, Spec};
 use super::{Capabilities, Method, MethodInfo, SeriesTrajectory, Trajectory};
 use crate::arclength::ContinuationSettings;
+use crate::arclength::End;
 use crate::control::Control;
 use crate::error::{Error, Result};
 use crate::fourier::Series;
-use crate::hbm::continuation::{trace, BranchPoint, Course, End, Hooks, Stop};
+use crate::hbm::continuation::{reason, trace, BranchPoint, Course, Hooks, Stop};
 use crate::hbm::coverage::{
     interval, merge_wiggles, odd_part_reversed, odd_share, once_each, uncovered, Doubled, Found, Traced,
 };
@@ -370,7 +371,7 @@ impl Hbm {
                 .ends
                 .iter()
                 .chain(&up.ends)
-                .filter_map(End::reason)
+                .filter_map(reason)
                 .map(|r| {
                     format!(
                         "the branch of twice the period from the period doubling at w = {:.6} ends early: {r}",
@@ -422,7 +423,9 @@ impl Hbm {
                 .iter()
                 .flat_map(|t| &t.ends)
                 .filter(|e| match e {
-                    End::Stalled(w) | End::MaxPoints { omega: w, .. } | End::Unbounded { omega: w, .. } => inside(*w),
+                    End::Stalled { at: w, .. } | End::MaxPoints { at: w, .. } | End::Unbounded { at: w, .. } => {
+                        inside(*w)
+                    }
                     _ => false,
                 })
                 .cloned()
@@ -476,7 +479,7 @@ impl Hbm {
         let notes = uncovered(lo, hi, &covered)
             .into_iter()
             .map(|(a, b)| {
-                let mut why: Vec<String> = ends_in(&branches, (a, b)).iter().filter_map(End::reason).collect();
+                let mut why: Vec<String> = ends_in(&branches, (a, b)).iter().filter_map(reason).collect();
                 why.extend(failed.iter().filter(|(g, _)| g.0 < b && g.1 > a).map(|(_, m)| m.clone()));
                 if why.is_empty() {
                     why.push(if worth(&branches, (a, b)) {

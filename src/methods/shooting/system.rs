@@ -50,26 +50,32 @@ pub struct Pair<'a> {
 }
 
 impl Searched<State> for Pair<'_> {
+    #[inline]
     fn flow(&self) -> &dyn Flow<State> {
         self.flow
     }
 
+    #[inline]
     fn period(&self) -> f64 {
         self.model.period()
     }
 
+    #[inline]
     fn units(&self) -> State {
         Scales::of(self.model).units()
     }
 
+    #[inline]
     fn undamped(&self) -> bool {
         self.model.damping == 0.0
     }
 
+    #[inline]
     fn growth(&self, start: &State) -> Box<dyn Bounded<State> + '_> {
         Box::new(PairGrowth { growth: Growth::new(self.model, *start), model: self.model })
     }
 
+    #[inline]
     fn check_run(&self, span: f64, what: &str) -> Result<()> {
         self.model.check_run(span, what)
     }
@@ -82,10 +88,12 @@ struct PairGrowth<'a> {
 }
 
 impl Bounded<State> for PairGrowth<'_> {
+    #[inline]
     fn check(&self, z: &State, t: f64) -> Result<()> {
         self.growth.check(self.model, *z, t)
     }
 
+    #[inline]
     fn explain(&self, error: Error, t: f64) -> Error {
         self.growth.explain(self.model, error, t)
     }
