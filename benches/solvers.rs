@@ -162,18 +162,18 @@ fn exact_checks(c: &mut Criterion) {
 /// 400-point exact sweep of the same range (target: at most 3x its time), and the rattle
 /// thresholds as curves against the 200 x 100 map of the same window.
 fn exact_continuation(c: &mut Criterion) {
-    use backlash::continuation::{boundary, branch, ContinuationSettings, EventKind, Parameter};
+    use backlash::continuation::{boundary, branch, ContinuationSettings, EventKind, ParameterRange};
     let model = table1_b01();
     let request = SweepRequest { from: 0.6, to: 1.1, points: 400, directions: Directions::Both };
     sweep(c, "exact sweep 400 points both directions (table1 b=0.1, 0.6..1.1)", "exact", &[], request);
-    let omega = Parameter::new("omega", 0.6, 1.1, &model).unwrap();
+    let omega = ParameterRange::new("omega", 0.6, 1.1, &model).unwrap();
     let settings = ContinuationSettings::default();
     c.bench_function("exact branch over omega 0.6..1.1 with its events (table1 b=0.1)", |b| {
         b.iter(|| {
             black_box(branch(&model, &omega, [0.0, 0.0], &settings, &Control::new(), &|_| {}).unwrap().rows.len())
         })
     });
-    let force = Parameter::new("mean_force", 0.0, 0.01, &model).unwrap();
+    let force = ParameterRange::new("mean_force", 0.0, 0.01, &model).unwrap();
     let mut group = c.benchmark_group("boundary");
     group.sample_size(10);
     group.bench_function("grazing_drive curve over omega 0.6..1.1 x mean_force 0..0.01 (table1 b=0.1)", |b| {
@@ -183,7 +183,7 @@ fn exact_continuation(c: &mut Criterion) {
             black_box(found.unwrap().curves.len())
         })
     });
-    let damping = Parameter::new("damping", 0.02, 0.08, &model).unwrap();
+    let damping = ParameterRange::new("damping", 0.02, 0.08, &model).unwrap();
     group.bench_function("fold curves over omega 0.6..1.1 x damping 0.02..0.08 (table1 b=0.1)", |b| {
         b.iter(|| {
             let found = boundary(&model, EventKind::Fold, &omega, &damping, [0.0, 0.0], &settings, &Control::new());

@@ -5,12 +5,12 @@
 
 mod common;
 
-use backlash::continuation::{boundary, branch, ContinuationSettings, EventKind, Parameter};
+use backlash::continuation::{boundary, branch, ContinuationSettings, EventKind, ParameterRange};
 use backlash::response::{Curve, Directions, SweepRequest};
 use backlash::{methods, preset, Control, Model};
 
 fn follow(model: &Model, key: &str, from: f64, to: f64) -> backlash::continuation::Branch {
-    let p = Parameter::new(key, from, to, model).unwrap();
+    let p = ParameterRange::new(key, from, to, model).unwrap();
     branch(model, &p, [0.0, 0.0], &ContinuationSettings::default(), &Control::new(), &|_| {}).unwrap()
 }
 
@@ -62,8 +62,8 @@ fn grazings_of_linear_orbits_are_their_closed_forms() {
 #[test]
 fn a_grazing_boundary_is_the_closed_form_along_its_whole_length() {
     let model = common::table1(0.1, 0.85);
-    let x = Parameter::new("omega", 0.6, 1.1, &model).unwrap();
-    let y = Parameter::new("mean_force", 0.0, 0.01, &model).unwrap();
+    let x = ParameterRange::new("omega", 0.6, 1.1, &model).unwrap();
+    let y = ParameterRange::new("mean_force", 0.0, 0.01, &model).unwrap();
     let found = boundary(
         &model,
         EventKind::GrazingDrive,
@@ -105,8 +105,8 @@ fn folds_sit_in_the_jumps_and_on_their_curve() {
     assert!(up.0 <= folds[1] && folds[1] <= up.1, "upper fold {} outside the up sweep's jump {up:?}", folds[1]);
     assert!(down.0 <= folds[0] && folds[0] <= down.1, "lower fold {} outside the down sweep's jump {down:?}", folds[0]);
     // The fold curve over (w, C) passes through both folds at C = 0.05.
-    let x = Parameter::new("omega", 0.6, 1.1, &model).unwrap();
-    let y = Parameter::new("damping", 0.04, 0.06, &model).unwrap();
+    let x = ParameterRange::new("omega", 0.6, 1.1, &model).unwrap();
+    let y = ParameterRange::new("damping", 0.04, 0.06, &model).unwrap();
     let curves =
         boundary(&model, EventKind::Fold, &x, &y, [0.0, 0.0], &ContinuationSettings::default(), &Control::new())
             .unwrap();
@@ -128,7 +128,7 @@ fn folds_sit_in_the_jumps_and_on_their_curve() {
 #[test]
 fn doublings_on_kahraman_singh_lead_to_the_orbit_the_flow_settles_on() {
     let model = preset::load("kahraman_singh", None).unwrap().model;
-    let p = Parameter::new("omega", 0.3, 0.65, &model).unwrap();
+    let p = ParameterRange::new("omega", 0.3, 0.65, &model).unwrap();
     let settings = ContinuationSettings { follow_doubling: true, ..ContinuationSettings::default() };
     let b = branch(&model, &p, [0.0, 0.0], &settings, &Control::new(), &|_| {}).unwrap();
     let doublings: Vec<f64> =
@@ -187,11 +187,11 @@ fn bad_input_is_refused_in_one_line() {
         ("damping=-1:0.1", "damping"),
         ("omega=0.6", "expected KEY=FROM:TO"),
     ] {
-        let e = Parameter::parse(text, &model).unwrap_err().to_string();
+        let e = ParameterRange::parse(text, &model).unwrap_err().to_string();
         assert!(e.contains(needle) && !e.contains('\n'), "{text}: {e}");
     }
     let free_play = preset::load("free_play", None).unwrap().model;
-    let p = Parameter::new("omega", 0.3, 2.0, &free_play).unwrap();
+    let p = ParameterRange::new("omega", 0.3, 2.0, &free_play).unwrap();
     let e = branch(&free_play, &p, [0.0, 0.0], &ContinuationSettings::default(), &Control::new(), &|_| {})
         .unwrap_err()
         .to_string();
@@ -223,8 +223,8 @@ fn the_continued_parameters_own_value_changes_nothing() {
     let curves = |w: f64, force: f64| {
         let mut model = common::table1(0.1, w);
         model.mean_force = force;
-        let x = Parameter::new("omega", 0.6, 1.1, &model).unwrap();
-        let y = Parameter::new("mean_force", 0.0, 0.01, &model).unwrap();
+        let x = ParameterRange::new("omega", 0.6, 1.1, &model).unwrap();
+        let y = ParameterRange::new("mean_force", 0.0, 0.01, &model).unwrap();
         let settings = ContinuationSettings::default();
         boundary(&model, EventKind::GrazingDrive, &x, &y, [0.0, 0.0], &settings, &Control::new()).unwrap().curves
     };
@@ -263,7 +263,7 @@ fn the_view_lists_every_jump_the_exact_sweeps_make_at_a_fold() {
 #[test]
 fn doublings_are_followed_to_period_eight() {
     let model = preset::load("kahraman_singh", None).unwrap().model;
-    let p = Parameter { key: "omega".into(), from: 0.7, to: 0.85 };
+    let p = ParameterRange { key: "omega".into(), from: 0.7, to: 0.85 };
     let settings = ContinuationSettings { follow_doubling: true, ..ContinuationSettings::default() };
     let found = branch(&model, &p, [0.0, 0.0], &settings, &Control::new(), &|_| {}).unwrap();
     let periods: std::collections::BTreeSet<u32> = found.rows.iter().filter_map(|r| r.point.period).collect();
@@ -291,8 +291,8 @@ fn a_boundary_curve_is_found_once_and_whole() {
     use backlash::continuation::CurveEnd;
     let mut model = Model { mean_force: 0.05, ..preset::load("table1_b01", None).unwrap().model };
     model.set("amplitude", 0.01).unwrap();
-    let x = Parameter { key: "omega".into(), from: 0.5, to: 1.5 };
-    let y = Parameter { key: "amplitude".into(), from: 0.002, to: 0.03 };
+    let x = ParameterRange { key: "omega".into(), from: 0.5, to: 1.5 };
+    let y = ParameterRange { key: "amplitude".into(), from: 0.002, to: 0.03 };
     let found =
         boundary(&model, EventKind::GrazingBack, &x, &y, [0.0, 0.0], &ContinuationSettings::default(), &Control::new())
             .unwrap();

@@ -211,11 +211,11 @@ fn damping_on_u_adds_the_transmission_errors_rate_through_the_damper() {
 /// period-1 branch) is at w = 0.53506, where damping d puts it at 0.53173.
 #[test]
 fn the_kahraman_singh_preset_damps_the_dynamic_transmission_error() {
-    use backlash::continuation::{branch, ContinuationSettings, EventKind, Parameter};
+    use backlash::continuation::{branch, ContinuationSettings, EventKind, ParameterRange};
     let preset = backlash::preset::load("kahraman_singh", None).unwrap();
     assert_eq!(preset.model.damping_on, backlash::model::DampingOn::Transmission);
     let edge = |model: &Model| {
-        let p = Parameter { key: "omega".into(), from: 0.4, to: 0.7 };
+        let p = ParameterRange { key: "omega".into(), from: 0.4, to: 0.7 };
         let found = branch(model, &p, [0.0, 0.0], &ContinuationSettings::default(), &Control::new(), &|_| {}).unwrap();
         found.events.iter().find(|e| e.kind == EventKind::GrazingDrive).unwrap().parameter
     };

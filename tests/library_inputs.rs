@@ -2,7 +2,7 @@
 //! answers or refuses in one line naming what is wrong: none panics, none runs without end,
 //! and none returns an answer built on a setting that means nothing.
 
-use backlash::continuation::{boundary, branch, ContinuationSettings, EventKind, Parameter};
+use backlash::continuation::{boundary, branch, ContinuationSettings, EventKind, ParameterRange};
 use backlash::map::{Axis, MapSpec, Shard};
 use backlash::methods::build_with;
 use backlash::periodic::{check, Answer, CheckSettings};
@@ -22,8 +22,8 @@ fn refused<T: std::fmt::Debug>(result: backlash::error::Result<T>, what: &str) {
 #[test]
 fn continuation_settings_that_mean_nothing_are_refused_by_every_entry() {
     let model = b01();
-    let omega = Parameter::new("omega", 0.6, 1.1, &model).unwrap();
-    let force = Parameter::new("mean_force", 0.0, 0.01, &model).unwrap();
+    let omega = ParameterRange::new("omega", 0.6, 1.1, &model).unwrap();
+    let force = ParameterRange::new("mean_force", 0.0, 0.01, &model).unwrap();
     let base = ContinuationSettings::default();
     let cases = [
         (ContinuationSettings { samples: 0, ..base }, "samples"),

@@ -5,7 +5,7 @@ use super::args::{BoundaryArgs, BranchArgs, Format};
 use super::{build_preset, emit_and_plot, figure_target, initial_state, progress::Progress};
 use crate::plot;
 use anyhow::Result;
-use backlash::continuation::{boundary, branch, ContinuationSettings, EventKind, Parameter};
+use backlash::continuation::{boundary, branch, ContinuationSettings, EventKind, ParameterRange};
 use backlash::format::{to_json, Kind};
 use backlash::Control;
 
@@ -35,8 +35,8 @@ pub fn run_branch(a: &BranchArgs, control: &Control) -> Result<()> {
     let preset = build_preset(&a.model)?;
     let model = &preset.model;
     let parameter = match &a.param {
-        Some(text) => Parameter::parse(text, model)?,
-        None => Parameter::new("omega", preset.sweep.from, preset.sweep.to, model)?,
+        Some(text) => ParameterRange::parse(text, model)?,
+        None => ParameterRange::new("omega", preset.sweep.from, preset.sweep.to, model)?,
     };
     let settings = settings(&a.opt, a.max_points)?;
     let initial = initial_state(&a.initial, &preset)?;
@@ -59,7 +59,7 @@ pub fn run_boundary(a: &BoundaryArgs, control: &Control) -> Result<()> {
     let preset = build_preset(&a.model)?;
     let model = &preset.model;
     let kind = EventKind::parse(&a.event)?;
-    let (x, y) = (Parameter::parse(&a.x, model)?, Parameter::parse(&a.y, model)?);
+    let (x, y) = (ParameterRange::parse(&a.x, model)?, ParameterRange::parse(&a.y, model)?);
     let settings = settings(&a.opt, a.points)?;
     let initial = initial_state(&a.initial, &preset)?;
     let bar = Progress::start(control, "boundary");

@@ -11,7 +11,7 @@
 
 use super::locate::{Condition, EventSystem, Units};
 use super::orbit::relative_motion;
-use super::{branch, ContinuationSettings, EventKind, Family, Parameter};
+use super::{branch, ContinuationSettings, EventKind, Family, ParameterRange};
 use crate::arclength::{Constraint, Stepper};
 use crate::control::Control;
 use crate::error::{Error, Result};
@@ -58,7 +58,7 @@ pub enum CurveEnd {
 
 /// One curve of an event.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Curve {
+pub struct EventCurve {
     /// The event the curve follows.
     pub event: EventKind,
     /// The breakpoint of fs a grazing curve touches.
@@ -80,7 +80,7 @@ pub struct Boundary {
     /// The key of the second (y) parameter.
     pub y_key: String,
     /// The event's curves in the window.
-    pub curves: Vec<Curve>,
+    pub curves: Vec<EventCurve>,
     /// The events the seeding branches found, before those on a traced curve were dropped.
     pub seeds: usize,
 }
@@ -121,8 +121,8 @@ fn condition(kind: EventKind, knot: Option<f64>) -> Result<Condition> {
 
 struct Tracer<'a, 'f> {
     system: EventSystem<'a, 'f>,
-    x: &'a Parameter,
-    y: &'a Parameter,
+    x: &'a ParameterRange,
+    y: &'a ParameterRange,
     settings: &'a ContinuationSettings,
 }
 
@@ -330,8 +330,8 @@ impl Tracer<'_, '_> {
 pub fn boundary(
     model: &Model,
     kind: EventKind,
-    x: &Parameter,
-    y: &Parameter,
+    x: &ParameterRange,
+    y: &ParameterRange,
     initial: State,
     settings: &ContinuationSettings,
     control: &Control,
@@ -346,8 +346,8 @@ pub fn boundary(
 /// the branches of twice the period its doublings start.
 pub(crate) fn seeds(
     model: &Model,
-    x: &Parameter,
-    y: &Parameter,
+    x: &ParameterRange,
+    y: &ParameterRange,
     initial: State,
     settings: &ContinuationSettings,
     control: &Control,
@@ -395,7 +395,7 @@ pub(crate) fn seeds(
 /// (x, y) within `reach` (in units of the ranges) of a segment of the curve, and its orbit's
 /// amplitude the one the curve has there. Amplitude and place do not change with the point of
 /// the orbit a seed starts on, nor with which period of the orbit it touches in.
-fn on_curve(curve: &Curve, seed: &Seed, x: &Parameter, y: &Parameter, reach: f64, scale: f64) -> bool {
+fn on_curve(curve: &EventCurve, seed: &Seed, x: &ParameterRange, y: &ParameterRange, reach: f64, scale: f64) -> bool {
     if curve.knot != seed.knot || curve.points.first().is_none_or(|p| p.period != seed.multiple) {
         return false;
     }
@@ -420,8 +420,8 @@ fn on_curve(curve: &Curve, seed: &Seed, x: &Parameter, y: &Parameter, reach: f64
 pub(crate) fn trace(
     model: &Model,
     kind: EventKind,
-    x: &Parameter,
-    y: &Parameter,
+    x: &ParameterRange,
+    y: &ParameterRange,
     seeds: &Seeds,
     settings: &ContinuationSettings,
     control: &Control,
@@ -429,7 +429,7 @@ pub(crate) fn trace(
     let ours: Vec<&Seed> = seeds.0.iter().filter(|s| s.kind == kind).collect();
     let found = ours.len();
     let scale = model.displacement_scale();
-    let mut curves: Vec<Curve> = Vec::new();
+    let mut curves: Vec<EventCurve> = Vec::new();
     for seed in ours {
         control.check()?;
         if curves.iter().any(|c| on_curve(c, seed, x, y, 2.0 * settings.step_max, scale)) {
@@ -453,7 +453,7 @@ pub(crate) fn trace(
         let mut all: Vec<Vec<f64>> = backward.into_iter().rev().collect();
         all.extend(forward.into_iter().skip(1));
         let points = all.iter().map(|v| tracer.point(v)).collect::<Result<Vec<_>>>()?;
-        curves.push(Curve { event: kind, knot: seed.knot, points, ends: [end_b, end_f] });
+        curves.push(EventCurve { event: kind, knot: seed.knot, points, ends: [end_b, end_f] });
     }
     Ok(Boundary { event: kind, x_key: x.key.clone(), y_key: y.key.clone(), curves, seeds: found })
 }
@@ -464,8 +464,8 @@ pub(crate) fn trace(
 /// with why, in `skipped`.
 pub fn thresholds(
     model: &Model,
-    x: &Parameter,
-    y: &Parameter,
+    x: &ParameterRange,
+    y: &ParameterRange,
     initial: State,
     settings: &ContinuationSettings,
     control: &Control,

@@ -6,7 +6,7 @@
 
 use super::locate::{Condition, EventSystem, Units};
 use super::orbit::{crossings, measure, BranchRow, Extremum};
-use super::{knots, ContinuationSettings, Event, EventKind, Family, Parameter};
+use super::{knots, ContinuationSettings, Event, EventKind, Family, ParameterRange};
 use crate::arclength::{self, events, Constraint, End, FixedPoints, Stepper};
 use crate::control::Control;
 use crate::error::{Error, Result};
@@ -52,7 +52,7 @@ const NEAR_DOUBLING: f64 = 1e-4;
 /// The continuation of one family in one parameter.
 struct Follower<'a, 'f> {
     family: &'a Family<'f>,
-    parameter: &'a Parameter,
+    parameter: &'a ParameterRange,
     settings: &'a ContinuationSettings,
     units: Units,
     knots: Vec<(f64, EventKind)>,
@@ -392,7 +392,7 @@ enum Along {
 /// The steady state `initial` reaches at `value`: periodic, or the one-line reason.
 fn steady_at(
     model: &Model,
-    parameter: &Parameter,
+    parameter: &ParameterRange,
     value: f64,
     initial: State,
     control: &Control,
@@ -424,7 +424,7 @@ fn steady_at(
 /// initial state's orbits reach it.
 pub fn branch(
     model: &Model,
-    parameter: &Parameter,
+    parameter: &ParameterRange,
     initial: State,
     settings: &ContinuationSettings,
     control: &Control,

@@ -13,7 +13,7 @@ mod locate;
 mod orbit;
 
 pub use crate::arclength::{ContinuationSettings, MAX_POINTS, SETTING_KEYS};
-pub use boundary::{boundary, thresholds, Boundary, Curve, CurveEnd, CurvePoint, Thresholds};
+pub use boundary::{boundary, thresholds, Boundary, CurveEnd, CurvePoint, EventCurve, Thresholds};
 pub use branch::{branch, Branch};
 pub use orbit::BranchRow;
 
@@ -100,7 +100,7 @@ pub struct Event {
 
 /// A parameter a continuation moves: any `--set` key whose values form a continuum.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Parameter {
+pub struct ParameterRange {
     /// The key as given (`omega`, `Fm`, `damping`, ...).
     pub key: String,
     /// The value the continuation starts from.
@@ -109,21 +109,21 @@ pub struct Parameter {
     pub to: f64,
 }
 
-impl Parameter {
+impl ParameterRange {
     /// `KEY=FROM:TO`, checked against the model: the key exists, is continuous, and both ends
     /// are values it takes.
-    pub fn parse(text: &str, model: &Model) -> Result<Parameter> {
+    pub fn parse(text: &str, model: &Model) -> Result<ParameterRange> {
         let bad = || Error::Input(format!("`{text}`: expected KEY=FROM:TO, as omega=0.6:1.1"));
         let (key, range) = text.split_once('=').ok_or_else(bad)?;
         let (from, to) = range.split_once(':').ok_or_else(bad)?;
         let number = |s: &str| s.trim().parse::<f64>().map_err(|_| bad());
-        Parameter::new(key.trim(), number(from)?, number(to)?, model)
+        ParameterRange::new(key.trim(), number(from)?, number(to)?, model)
     }
 
-    /// The range `from..to` of `key`, checked as [`Parameter::parse`] checks it.
+    /// The range `from..to` of `key`, checked as [`ParameterRange::parse`] checks it.
     /// Fails for a key that is unknown or a whole number (`mesh_order`, `z`), or an empty or
     /// non-finite range, or ends the parameter cannot take.
-    pub fn new(key: &str, from: f64, to: f64, model: &Model) -> Result<Parameter> {
+    pub fn new(key: &str, from: f64, to: f64, model: &Model) -> Result<ParameterRange> {
         if key == "mesh_order" || key == "z" {
             return Err(Error::Input(format!("`{key}` is a whole number of mesh cycles: it cannot be continued")));
         }
@@ -131,7 +131,7 @@ impl Parameter {
         if !(from.is_finite() && to.is_finite()) || from == to {
             return Err(Error::Input(format!("{key}={from}:{to}: an empty range; give two different finite ends")));
         }
-        let p = Parameter { key: key.to_string(), from, to };
+        let p = ParameterRange { key: key.to_string(), from, to };
         p.model(model, from)?;
         p.model(model, to)?;
         Ok(p)

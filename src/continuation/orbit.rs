@@ -2,7 +2,7 @@
 //! sweep's, its multipliers, and the local extrema of u = d - e(t) that tell where it stands
 //! against each breakpoint of fs (how often it crosses it, how far it is from touching it).
 
-use super::{Family, Parameter};
+use super::{Family, ParameterRange};
 use crate::error::Result;
 use crate::exact::ExactFlow;
 use crate::flow::Flow;
@@ -94,7 +94,7 @@ pub fn crossings(extrema: &[Extremum], knot: f64) -> usize {
 /// The orbit of P^n from z at `values`, measured: its row, and the extrema of u.
 pub fn measure(
     family: &Family,
-    parameter: &Parameter,
+    parameter: &ParameterRange,
     values: &[f64],
     z: State,
     monodromy: &Mat2,

@@ -53,7 +53,7 @@ const NOTE: &str = "damping neglected (Lindstedt-Poincare on the undamped cubic,
 
 crate::choice! {
     /// Which solution the method reports at a frequency where there are several.
-    pub enum Branch {
+    pub enum Root {
         /// The one nearest the last solution (a sweep), else the smallest |A|.
         Auto => "auto",
         /// A > 0.
@@ -73,7 +73,7 @@ crate::settings_group! {
             /// Order of the expansion (1 or 2).
             order: usize = 2, Kind::Int { min: 1, max: 2 }, "order of the expansion in eps";
             /// Which solution is reported where there are several.
-            branch: Branch = Branch::Auto, Kind::choice::<Branch>(),
+            branch: Root = Root::Auto, Kind::choice::<Root>(),
                 "which solution at a frequency: nearest to the last (auto), or a branch";
             /// The largest distance to an exact orbit that still counts as that orbit.
             check_tolerance: f64 = crate::periodic::DEFAULT_CHECK_TOLERANCE, super::check_tolerance_kind(),
@@ -323,9 +323,9 @@ impl Perturbation {
 
     fn pick(&self, roots: &[f64], previous: Option<f64>) -> Option<f64> {
         let allowed = roots.iter().copied().filter(|a| match self.config.branch {
-            Branch::InPhase => *a > 0.0,
-            Branch::OutOfPhase => *a < 0.0,
-            Branch::Auto => true,
+            Root::InPhase => *a > 0.0,
+            Root::OutOfPhase => *a < 0.0,
+            Root::Auto => true,
         });
         match previous {
             Some(p) => allowed.min_by(|x, y| (x - p).abs().total_cmp(&(y - p).abs())),

@@ -3,7 +3,7 @@
 
 use super::{parameter_label, Chart, Figure, Kind, Marker, Series, Stroke, PALETTE};
 use backlash::continuation::Boundary;
-use backlash::continuation::{Branch, EventKind, Parameter};
+use backlash::continuation::{Branch, EventKind, ParameterRange};
 use backlash::solution::Stability;
 
 /// Consecutive rows of one stability: (parameter, amplitude) points.
@@ -77,7 +77,7 @@ pub fn branch(b: &Branch) -> Figure {
 }
 
 /// The curves of an event in the window.
-pub fn boundary(found: &Boundary, (x, y): (&Parameter, &Parameter)) -> Figure {
+pub fn boundary(found: &Boundary, (x, y): (&ParameterRange, &ParameterRange)) -> Figure {
     let (word, _, color) = event_style(found.event);
     let series = found
         .curves

@@ -7,7 +7,7 @@
 use super::{results, Chart, Figure, FileType, Kind, Marker, Series, Stroke, PALETTE};
 use anyhow::{bail, Context as _, Result};
 use backlash::compare::{all_methods, compare};
-use backlash::continuation::{thresholds, ContinuationSettings, Parameter};
+use backlash::continuation::{thresholds, ContinuationSettings, ParameterRange};
 use backlash::fit::{default_range, fit_restoring};
 use backlash::map::{self, Axis, MapSpec, Measure};
 use backlash::methods::build_with;
@@ -198,8 +198,8 @@ fn regime_map(c: &Shared) -> Result<Figure> {
         Ok(())
     })?;
     let title = "Rattle regimes of the steady state (exact, rows swept up in ω) and their thresholds".to_string();
-    let x = Parameter::new("omega", RANGE.0, RANGE.1, &c.case)?;
-    let y = Parameter::new("mean_force", MAP_FORCE.0, MAP_FORCE.1, &c.case)?;
+    let x = ParameterRange::new("omega", RANGE.0, RANGE.1, &c.case)?;
+    let y = ParameterRange::new("mean_force", MAP_FORCE.0, MAP_FORCE.1, &c.case)?;
     // Curves need not be finer than the map they are drawn over.
     let settings = ContinuationSettings { max_points: 16 * nx.max(ny).max(10), ..ContinuationSettings::default() };
     let curves = thresholds(&c.case, &x, &y, [0.0, 0.0], &settings, &Control::new())?;

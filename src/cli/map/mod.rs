@@ -251,8 +251,8 @@ fn thresholds(
     spec: &MapSpec,
     control: &Control,
 ) -> Result<Option<backlash::continuation::Thresholds>> {
-    use backlash::continuation::{thresholds, ContinuationSettings, Parameter};
-    let axis = |a: &backlash::map::Axis| Parameter::new(a.key, a.from, a.to, model);
+    use backlash::continuation::{thresholds, ContinuationSettings, ParameterRange};
+    let axis = |a: &backlash::map::Axis| ParameterRange::new(a.key, a.from, a.to, model);
     let found = axis(&spec.x)
         .and_then(|x| Ok((x, axis(&spec.y)?)))
         .and_then(|(x, y)| thresholds(model, &x, &y, spec.initial, &ContinuationSettings::default(), control));

@@ -213,8 +213,8 @@ pub fn run(job: &Job, control: &Control, sink: &(dyn Fn(Msg) + Sync)) {
             }
         }
         Request::Thresholds(key) => {
-            use backlash::continuation::{thresholds, ContinuationSettings, Parameter};
-            let window = |a: &backlash::map::Axis| Parameter::new(a.key, a.from, a.to, &key.model);
+            use backlash::continuation::{thresholds, ContinuationSettings, ParameterRange};
+            let window = |a: &backlash::map::Axis| ParameterRange::new(a.key, a.from, a.to, &key.model);
             let found = window(&key.spec.x).and_then(|x| {
                 let y = window(&key.spec.y)?;
                 let settings = ContinuationSettings::default();
@@ -225,14 +225,14 @@ pub fn run(job: &Job, control: &Control, sink: &(dyn Fn(Msg) + Sync)) {
             }
         }
         Request::Branch(key) => {
-            use backlash::continuation::{branch, ContinuationSettings, Parameter};
+            use backlash::continuation::{branch, ContinuationSettings, ParameterRange};
             let rows = AtomicUsize::new(0);
             let row = |r: &BranchRow| {
                 send(Payload::BranchRow(Box::new(r.clone())));
                 // The number of points so far: a branch's length is not known ahead.
                 send(Payload::Progress(rows.fetch_add(1, Ordering::Relaxed) + 1, 0));
             };
-            let found = Parameter::new("omega", key.from, key.to, &key.model)
+            let found = ParameterRange::new("omega", key.from, key.to, &key.model)
                 .and_then(|w| branch(&key.model, &w, key.initial, &ContinuationSettings::default(), control, &row));
             if let Some(found) = final_result(found) {
                 send(Payload::Branch(key.clone(), Box::new(found)));

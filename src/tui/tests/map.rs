@@ -594,7 +594,7 @@ fn non_orbit_cells_are_marked_and_the_key_is_whole() {
 /// and the title, and `b` again hides them.
 #[test]
 fn b_draws_the_threshold_curves_over_the_map() {
-    use backlash::continuation::{Boundary, Curve, CurveEnd, CurvePoint, EventKind, Thresholds};
+    use backlash::continuation::{Boundary, CurveEnd, CurvePoint, EventCurve, EventKind, Thresholds};
     let mut a = computed("free_play-map");
     let _ = a.jobs();
     press(&mut a, KeyCode::Char('b'));
@@ -618,8 +618,12 @@ fn b_draws_the_threshold_curves_over_the_map() {
             time: None,
         })
         .collect();
-    let curve =
-        Curve { event: EventKind::GrazingDrive, knot: Some(0.1), points, ends: [CurveEnd::Window, CurveEnd::Window] };
+    let curve = EventCurve {
+        event: EventKind::GrazingDrive,
+        knot: Some(0.1),
+        points,
+        ends: [CurveEnd::Window, CurveEnd::Window],
+    };
     let found = Thresholds {
         boundaries: vec![Boundary {
             event: EventKind::GrazingDrive,
