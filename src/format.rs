@@ -137,6 +137,59 @@ impl<T> Document<T> {
     }
 }
 
+/// A number in CSV, as every table of the program writes it: its shortest round-trip form,
+/// an empty field where it is not finite (no number: an unbounded row's measures).
+pub fn csv_number(x: f64) -> String {
+    if x.is_finite() {
+        format!("{x:?}")
+    } else {
+        String::new()
+    }
+}
+
+/// One CSV table, as every CSV writer of the program builds it: the format's `#` line, further
+/// `#` lines, the column line, and rows of fields joined by commas.
+#[derive(Debug, Clone, Default)]
+pub struct Table {
+    text: String,
+}
+
+impl Table {
+    /// A table headed by the `# backlash.<kind>/<N>` line of `kind`, where it has one.
+    pub fn new(kind: Option<Kind>) -> Table {
+        Table { text: kind.map_or(String::new(), Kind::csv_line) }
+    }
+
+    /// A `# ` line.
+    pub fn comment(&mut self, line: &str) -> &mut Table {
+        self.text.push_str("# ");
+        self.text.push_str(line);
+        self.text.push('\n');
+        self
+    }
+
+    /// A line of fields (the column line, or a row) joined by commas.
+    pub fn row<I, T>(&mut self, fields: I) -> &mut Table
+    where
+        I: IntoIterator<Item = T>,
+        T: AsRef<str>,
+    {
+        for (i, field) in fields.into_iter().enumerate() {
+            if i > 0 {
+                self.text.push(',');
+            }
+            self.text.push_str(field.as_ref());
+        }
+        self.text.push('\n');
+        self
+    }
+
+    /// The table's text.
+    pub fn finish(self) -> String {
+        self.text
+    }
+}
+
 /// The JSON text of a document of `kind` holding `body` (pretty, with a final newline).
 pub fn to_json<T: Serialize>(kind: Kind, body: &T) -> String {
     let mut text = serde_json::to_string_pretty(&Document::new(kind, body)).unwrap_or_default();
@@ -171,6 +224,15 @@ pub fn check_csv(kind: Kind, text: &str) -> Result<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_table_writes_its_lines_and_numbers_one_way() {
+        let mut t = Table::new(Some(Kind::Branch));
+        t.comment("parameter: omega").row(["a", "b"]).row([csv_number(0.1), csv_number(f64::NAN)]);
+        let expected = format!("# {}\n# parameter: omega\na,b\n0.1,\n", Kind::Branch.tag());
+        assert_eq!(t.finish(), expected);
+        assert_eq!((csv_number(1e-300), csv_number(f64::INFINITY)), ("1e-300".into(), String::new()));
+    }
 
     #[test]
     fn tags_are_checked_by_kind_and_version() {

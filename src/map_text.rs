@@ -21,7 +21,7 @@ pub fn measure_text(m: Measure, cell: &MapCell) -> String {
         Measure::Stability => p.stability.map_or(String::new(), |s| s.as_str().to_string()),
         Measure::Regime => p.rattle.regime.as_str().to_string(),
         // Not a number (an unbounded cell's measures): empty, as a measure it does not have.
-        _ => m.value(p).filter(|v| v.is_finite()).map_or(String::new(), |v| format!("{v:?}")),
+        _ => m.value(p).map_or(String::new(), backlash::format::csv_number),
     }
 }
 

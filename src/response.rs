@@ -2,6 +2,7 @@
 //! belong to, and the bifurcations a method located.
 
 use crate::error::{Error, Result};
+use crate::format::csv_number;
 use crate::fourier::Series;
 use crate::model::{Model, State};
 use crate::rattle::Rattle;
@@ -240,16 +241,6 @@ pub const SWEEP_COLUMNS: [&str; 28] = [
     "u_max",
     "u_min",
 ];
-
-/// A number in CSV: its shortest round-trip form.
-fn csv_number(x: f64) -> String {
-    // An unbounded row's measures are no numbers: empty fields, as in a map.
-    if x.is_finite() {
-        format!("{x:?}")
-    } else {
-        String::new()
-    }
-}
 
 impl SweepPoint {
     /// The row's values under [`SWEEP_COLUMNS`]: numbers in their shortest round-trip form,

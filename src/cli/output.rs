@@ -14,15 +14,16 @@ fn opt<T: ToString>(x: Option<T>) -> String {
     x.map_or(String::new(), |v| v.to_string())
 }
 
-/// Shortest round-trip form, with an exponent for very small or large numbers.
+/// A number in CSV: every table's one form ([`backlash::format::csv_number`]), its shortest
+/// round trip, empty where it is not finite.
 fn num(x: f64) -> String {
-    format!("{x:?}")
+    backlash::format::csv_number(x)
 }
 
 /// A number in JSON: its shortest round-trip form, or null where it is not finite.
 fn json_num(x: f64) -> String {
     if x.is_finite() {
-        num(x)
+        format!("{x:?}")
     } else {
         "null".into()
     }

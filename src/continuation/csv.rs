@@ -5,35 +5,25 @@
 //! sweep's `omega` or an orbit's `amplitude` never comes twice.
 
 use super::{Boundary, Branch, CurveEnd, EventKind};
-use crate::format::Kind;
+use crate::format::{csv_number as number, Kind, Table};
 use crate::response::SWEEP_COLUMNS;
-
-fn number(x: f64) -> String {
-    format!("{x:?}")
-}
 
 impl Branch {
     /// The branch as CSV: the parameter, the branch's number, a sweep's columns and the
     /// multipliers; then the events and the ends as `#` lines.
     pub fn to_csv(&self) -> String {
         let b = self;
-        let mut out = Kind::Branch.csv_line()
-            + &format!("# parameter: {}\n", b.key)
-            + &format!("parameter,branch,{},mu1_re,mu1_im,mu2_re,mu2_im\n", SWEEP_COLUMNS.join(","));
+        let mut table = Table::new(Some(Kind::Branch));
+        table.comment(&format!("parameter: {}", b.key));
+        let extra = ["mu1_re", "mu1_im", "mu2_re", "mu2_im"];
+        table.row(["parameter", "branch"].into_iter().chain(SWEEP_COLUMNS.iter().copied()).chain(extra));
         for r in &b.rows {
             let mu = r.multipliers;
-            out.push_str(&format!(
-                "{},{},{},{},{},{},{}\n",
-                number(r.parameter),
-                r.branch,
-                r.point.csv_fields().join(","),
-                number(mu[0][0]),
-                number(mu[0][1]),
-                number(mu[1][0]),
-                number(mu[1][1])
-            ));
+            let head = [number(r.parameter), r.branch.to_string()];
+            let tail = [mu[0][0], mu[0][1], mu[1][0], mu[1][1]].map(number);
+            table.row(head.into_iter().chain(r.point.csv_fields()).chain(tail));
         }
-        out.push_str("# events: kind,parameter,amplitude,period,stability,regime,knot,time\n");
+        table.comment("events: kind,parameter,amplitude,period,stability,regime,knot,time");
         for e in &b.events {
             let p = &e.orbit.point;
             // The orbit at a fold or a doubling has a multiplier on the unit circle: neither
@@ -42,22 +32,22 @@ impl Branch {
                 EventKind::Fold | EventKind::PeriodDoubling => e.kind.as_str(),
                 _ => p.stability.map_or("", |s| s.as_str()),
             };
-            out.push_str(&format!(
-                "# {},{},{},{},{},{},{},{}\n",
-                e.kind.as_str(),
+            let fields = [
+                e.kind.as_str().to_string(),
                 number(e.parameter),
                 number(p.amplitude),
                 p.period.map_or(String::new(), |n| n.to_string()),
-                stability,
-                p.rattle.regime.as_str(),
+                stability.to_string(),
+                p.rattle.regime.as_str().to_string(),
                 e.knot.map_or(String::new(), number),
-                e.time.map_or(String::new(), number)
-            ));
+                e.time.map_or(String::new(), number),
+            ];
+            table.comment(&fields.join(","));
         }
         for end in &b.ends {
-            out.push_str(&format!("# end: {end}\n"));
+            table.comment(&format!("end: {end}"));
         }
-        out
+        table.finish()
     }
 }
 
@@ -65,31 +55,31 @@ impl Boundary {
     /// The curves as CSV: one row per curve point, then each curve's two ends and the seeds as
     /// `#` lines.
     pub fn to_csv(&self) -> String {
-        let mut out = Kind::Boundary.csv_line()
-            + &format!("# x: {}\n# y: {}\n", self.x_key, self.y_key)
-            + "curve,event,knot,x,y,amplitude,period,regime,d0,v0,time\n";
+        let mut table = Table::new(Some(Kind::Boundary));
+        table.comment(&format!("x: {}", self.x_key)).comment(&format!("y: {}", self.y_key));
+        table.row(["curve", "event", "knot", "x", "y", "amplitude", "period", "regime", "d0", "v0", "time"]);
         for (i, c) in self.curves.iter().enumerate() {
             for p in &c.points {
-                out.push_str(&format!(
-                    "{i},{},{},{},{},{},{},{},{},{},{}\n",
-                    c.event.as_str(),
+                table.row([
+                    i.to_string(),
+                    c.event.as_str().to_string(),
                     c.knot.map_or(String::new(), number),
                     number(p.x),
                     number(p.y),
                     number(p.amplitude),
-                    p.period,
-                    p.regime.as_str(),
+                    p.period.to_string(),
+                    p.regime.as_str().to_string(),
                     number(p.state[0]),
                     number(p.state[1]),
-                    p.time.map_or(String::new(), number)
-                ));
+                    p.time.map_or(String::new(), number),
+                ]);
             }
         }
         for (i, c) in self.curves.iter().enumerate() {
-            out.push_str(&format!("# curve {i}: ends {} and {}\n", c.ends[0], c.ends[1]));
+            table.comment(&format!("curve {i}: ends {} and {}", c.ends[0], c.ends[1]));
         }
-        out.push_str(&format!("# seeds: {} events on the seeding branches\n", self.seeds));
-        out
+        table.comment(&format!("seeds: {} events on the seeding branches", self.seeds));
+        table.finish()
     }
 }
 

@@ -41,13 +41,12 @@ pub fn header(app: &App) -> String {
 }
 
 fn sweep_csv(points: &[SweepPoint]) -> String {
-    let mut out = backlash::response::SWEEP_COLUMNS.join(",");
-    out.push('\n');
+    let mut table = backlash::format::Table::new(None);
+    table.row(backlash::response::SWEEP_COLUMNS);
     for p in points {
-        out.push_str(&p.csv_fields().join(","));
-        out.push('\n');
+        table.row(p.csv_fields());
     }
-    out
+    table.finish()
 }
 
 /// The sweep flags of the view's range.
