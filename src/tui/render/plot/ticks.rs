@@ -58,7 +58,10 @@ impl Room {
             .collect();
         let mut spans: Vec<(i64, i64)> = kept.iter().map(|t| self.span(bounds, t)).collect();
         spans.sort();
-        spans.windows(2).all(|w| w[1].0 > w[0].1 + 1).then_some(kept)
+        // One blank between labels; a column of two rows has none to spare, and its two
+        // labels, each on its own row, do not run together.
+        let gap = if !self.horizontal && self.cells <= 2 { 0 } else { 1 };
+        spans.windows(2).all(|w| w[1].0 > w[0].1 + gap).then_some(kept)
     }
 }
 
@@ -235,6 +238,20 @@ mod tests {
             assert!(b[0] <= lo && b[1] >= hi, "{b:?}");
             assert!(ticks.len() >= 2, "{lo}..{hi}: {ticks:?}");
             assert_eq!(room.keep(b, ticks.clone()).as_ref(), Some(&ticks), "labels do not touch");
+        }
+    }
+
+    /// Issue 29: two rows (a 60x20 frame's A(w) and phase plane) get both ends labelled.
+    #[test]
+    fn two_rows_keep_two_labels() {
+        let room = Room { cells: 2, horizontal: false, overhang: (0, 0) };
+        for (lo, hi) in [(-0.5, 0.5), (0.0, 0.63), (-0.06, 0.06)] {
+            let (b, ticks) = fit(lo, hi, false, room);
+            assert!(b[0] <= lo && b[1] >= hi, "{b:?}");
+            assert_eq!(ticks.len(), 2, "{lo}..{hi}: {ticks:?}");
+            // Each label on its own row, at its value.
+            let rows: Vec<i64> = ticks.iter().map(|t| room.cell(b, t.value)).collect();
+            assert!(rows[0] != rows[1], "{ticks:?} on rows {rows:?}");
         }
     }
 
