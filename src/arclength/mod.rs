@@ -146,8 +146,7 @@ pub fn correct<P: Problem>(
         let (rows, columns) = jacobian.shape();
         let (matrix, rhs) = match closing {
             Some((value, row)) => {
-                let mut a = jacobian.clone().insert_row(rows, 0.0);
-                a.row_mut(rows).copy_from(&row.transpose());
+                let a = bordered(&jacobian, &row);
                 let mut rhs = DVector::zeros(rows + 1);
                 rhs.rows_mut(0, rows).copy_from(&(-&r));
                 rhs[rows] = -value;
@@ -181,15 +180,21 @@ pub fn correct<P: Problem>(
     })
 }
 
+/// J with `row` below it: the system closed by one more equation.
+fn bordered(jacobian: &DMatrix<f64>, row: &DVector<f64>) -> DMatrix<f64> {
+    let rows = jacobian.nrows();
+    let mut a = jacobian.clone().insert_row(rows, 0.0);
+    a.row_mut(rows).copy_from(&row.transpose());
+    a
+}
+
 /// The unit null vector of J (one column more than rows), turned to agree with `along`: the
 /// bordered system [J; along] t = e_n, normalised.
 pub fn tangent(jacobian: &DMatrix<f64>, along: &DVector<f64>) -> Option<DVector<f64>> {
     let rows = jacobian.nrows();
-    let mut a = jacobian.clone().insert_row(rows, 0.0);
-    a.row_mut(rows).copy_from(&along.transpose());
     let mut rhs = DVector::zeros(rows + 1);
     rhs[rows] = 1.0;
-    let t = a.lu().solve(&rhs)?;
+    let t = bordered(jacobian, along).lu().solve(&rhs)?;
     let norm = t.norm();
     if !(norm.is_finite() && norm > 0.0) {
         return None;

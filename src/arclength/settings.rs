@@ -90,15 +90,15 @@ impl Default for ContinuationSettings {
     }
 }
 
-/// A knob's type and the range `set` and `validate` allow.
-enum Knob {
+/// A knob: where `set` writes it, its type, and the range `set` and `validate` allow.
+enum Field<'a> {
     /// A finite number from `lo` to `hi` (above `lo` where `open`), or infinite where
     /// `unlimited` (no limit).
-    Number { lo: f64, hi: f64, open: bool, unlimited: bool, what: &'static str },
+    Number { slot: &'a mut f64, lo: f64, hi: f64, open: bool, unlimited: bool, what: &'static str },
     /// A whole number from `lo` to `hi`.
-    Count { lo: usize, hi: usize, what: &'static str },
+    Count { slot: &'a mut usize, lo: usize, hi: usize, what: &'static str },
     /// on or off.
-    Switch,
+    Switch(&'a mut bool),
 }
 
 /// Every knob of [`ContinuationSettings`], as `--opt` names them.
@@ -131,45 +131,18 @@ pub const SETTING_KEYS: [&str; 22] = [
 pub const MAX_POINTS: usize = 1_000_000;
 
 /// A finite number above `lo`, at most `hi`.
-fn above(lo: f64, hi: f64, what: &'static str) -> Knob {
-    Knob::Number { lo, hi, open: true, unlimited: false, what }
+fn above<'a>(slot: &'a mut f64, lo: f64, hi: f64, what: &'static str) -> Field<'a> {
+    Field::Number { slot, lo, hi, open: true, unlimited: false, what }
 }
 
 /// A finite number from `lo` to `hi`.
-fn from(lo: f64, hi: f64, what: &'static str) -> Knob {
-    Knob::Number { lo, hi, open: false, unlimited: false, what }
+fn from<'a>(slot: &'a mut f64, lo: f64, hi: f64, what: &'static str) -> Field<'a> {
+    Field::Number { slot, lo, hi, open: false, unlimited: false, what }
 }
 
-fn knob(key: &str) -> Option<Knob> {
-    use Knob::*;
-    let arc = "a dimensionless arc length, 0 < value <= 1";
-    let fraction = "strictly between 0 and 1";
-    Some(match key {
-        "step" | "step_min" | "step_max" => above(0.0, 1.0, arc),
-        "max_points" => Count { lo: 2, hi: MAX_POINTS, what: "points" },
-        "tolerance" => from(1e-15, 1e-3, "a relative residual from 1e-15 to 1e-3"),
-        "iterations" => Count { lo: 1, hi: 100, what: "Newton iterations" },
-        "min_steps" => Count { lo: 0, hi: 100, what: "Newton steps, at most `iterations`" },
-        "newton_step" => Number {
-            lo: 0.0,
-            hi: 10.0,
-            open: true,
-            unlimited: true,
-            what: "a dimensionless step, 0 < value <= 10 (inf: no limit)",
-        },
-        "on_hyperplane" | "event_step" => from(1e-15, 1e-3, "a dimensionless distance from 1e-15 to 1e-3"),
-        "divergence" => above(1.0, 1e300, "a finite factor above 1"),
-        "max_turn" => above(0.0, std::f64::consts::PI, "an angle in radians, 0 < value <= pi"),
-        "fast_iterations" => Count { lo: 0, hi: 100, what: "Newton iterations, below `slow_iterations`" },
-        "slow_iterations" => Count { lo: 1, hi: 101, what: "Newton iterations, above `fast_iterations`" },
-        "grow" => above(1.0, 1e3, "a factor above 1, at most 1000"),
-        "shrink" | "retry" | "locate_width" => above(0.0, 1.0 - f64::EPSILON / 2.0, fraction),
-        "locate_iterations" => Count { lo: 1, hi: 200, what: "bisection steps" },
-        "newton_iterations" => Count { lo: 1, hi: 1000, what: "Newton iterations" },
-        "follow_doubling" => Switch,
-        "samples" => Count { lo: 16, hi: 4096, what: "samples an excitation period" },
-        _ => return None,
-    })
+/// A whole number from `lo` to `hi`.
+fn count<'a>(slot: &'a mut usize, lo: usize, hi: usize, what: &'static str) -> Field<'a> {
+    Field::Count { slot, lo, hi, what }
 }
 
 impl ContinuationSettings {
@@ -218,30 +191,42 @@ impl ContinuationSettings {
         Corrector { iterations: self.newton_iterations, ..self.curve() }
     }
 
-    fn slot(&mut self, key: &str) -> Option<Slot<'_>> {
+    /// The knob `key`, each declared here once with its range.
+    fn field(&mut self, key: &str) -> Option<Field<'_>> {
+        let arc = "a dimensionless arc length, 0 < value <= 1";
+        let distance = "a dimensionless distance from 1e-15 to 1e-3";
+        let fraction = "strictly between 0 and 1";
+        let below_one = 1.0 - f64::EPSILON / 2.0;
         Some(match key {
-            "step" => Slot::Number(&mut self.step),
-            "step_min" => Slot::Number(&mut self.step_min),
-            "step_max" => Slot::Number(&mut self.step_max),
-            "max_points" => Slot::Count(&mut self.max_points),
-            "tolerance" => Slot::Number(&mut self.tolerance),
-            "iterations" => Slot::Count(&mut self.iterations),
-            "min_steps" => Slot::Count(&mut self.min_steps),
-            "newton_step" => Slot::Number(&mut self.newton_step),
-            "on_hyperplane" => Slot::Number(&mut self.on_hyperplane),
-            "event_step" => Slot::Number(&mut self.event_step),
-            "divergence" => Slot::Number(&mut self.divergence),
-            "max_turn" => Slot::Number(&mut self.max_turn),
-            "fast_iterations" => Slot::Count(&mut self.fast_iterations),
-            "grow" => Slot::Number(&mut self.grow),
-            "slow_iterations" => Slot::Count(&mut self.slow_iterations),
-            "shrink" => Slot::Number(&mut self.shrink),
-            "retry" => Slot::Number(&mut self.retry),
-            "locate_iterations" => Slot::Count(&mut self.locate_iterations),
-            "locate_width" => Slot::Number(&mut self.locate_width),
-            "newton_iterations" => Slot::Count(&mut self.newton_iterations),
-            "follow_doubling" => Slot::Switch(&mut self.follow_doubling),
-            "samples" => Slot::Count(&mut self.samples),
+            "step" => above(&mut self.step, 0.0, 1.0, arc),
+            "step_min" => above(&mut self.step_min, 0.0, 1.0, arc),
+            "step_max" => above(&mut self.step_max, 0.0, 1.0, arc),
+            "max_points" => count(&mut self.max_points, 2, MAX_POINTS, "points"),
+            "tolerance" => from(&mut self.tolerance, 1e-15, 1e-3, "a relative residual from 1e-15 to 1e-3"),
+            "iterations" => count(&mut self.iterations, 1, 100, "Newton iterations"),
+            "min_steps" => count(&mut self.min_steps, 0, 100, "Newton steps, at most `iterations`"),
+            "newton_step" => Field::Number {
+                slot: &mut self.newton_step,
+                lo: 0.0,
+                hi: 10.0,
+                open: true,
+                unlimited: true,
+                what: "a dimensionless step, 0 < value <= 10 (inf: no limit)",
+            },
+            "on_hyperplane" => from(&mut self.on_hyperplane, 1e-15, 1e-3, distance),
+            "event_step" => from(&mut self.event_step, 1e-15, 1e-3, distance),
+            "divergence" => above(&mut self.divergence, 1.0, 1e300, "a finite factor above 1"),
+            "max_turn" => above(&mut self.max_turn, 0.0, std::f64::consts::PI, "an angle in radians, 0 < value <= pi"),
+            "fast_iterations" => count(&mut self.fast_iterations, 0, 100, "Newton iterations, below `slow_iterations`"),
+            "grow" => above(&mut self.grow, 1.0, 1e3, "a factor above 1, at most 1000"),
+            "slow_iterations" => count(&mut self.slow_iterations, 1, 101, "Newton iterations, above `fast_iterations`"),
+            "shrink" => above(&mut self.shrink, 0.0, below_one, fraction),
+            "retry" => above(&mut self.retry, 0.0, below_one, fraction),
+            "locate_iterations" => count(&mut self.locate_iterations, 1, 200, "bisection steps"),
+            "locate_width" => above(&mut self.locate_width, 0.0, below_one, fraction),
+            "newton_iterations" => count(&mut self.newton_iterations, 1, 1000, "Newton iterations"),
+            "follow_doubling" => Field::Switch(&mut self.follow_doubling),
+            "samples" => count(&mut self.samples, 16, 4096, "samples an excitation period"),
             _ => return None,
         })
     }
@@ -253,25 +238,22 @@ impl ContinuationSettings {
         let text = value.trim();
         let unknown =
             || Error::Input(format!("unknown setting `{key}` of a continuation; valid: {}", SETTING_KEYS.join(", ")));
-        let kind = knob(key).ok_or_else(unknown)?;
-        let slot = self.slot(key).ok_or_else(unknown)?;
-        match (slot, kind) {
-            (Slot::Number(v), Knob::Number { what, .. }) => {
-                *v = text.parse::<f64>().map_err(|_| Error::Input(format!("--opt {key}={value}: {what}")))?
+        match self.field(key).ok_or_else(unknown)? {
+            Field::Number { slot, what, .. } => {
+                *slot = text.parse::<f64>().map_err(|_| Error::Input(format!("--opt {key}={value}: {what}")))?
             }
-            (Slot::Count(v), Knob::Count { lo, hi, what }) => {
-                *v = text
+            Field::Count { slot, lo, hi, what } => {
+                *slot = text
                     .parse::<usize>()
                     .map_err(|_| Error::Input(format!("--opt {key}={value}: a whole number, {lo} to {hi} {what}")))?
             }
-            (Slot::Switch(v), _) => {
-                *v = match text {
+            Field::Switch(slot) => {
+                *slot = match text {
                     "on" => true,
                     "off" => false,
                     _ => return Err(Error::Input(format!("--opt {key}={value}: on or off"))),
                 }
             }
-            _ => return Err(unknown()),
         }
         self.validate()
     }
@@ -282,20 +264,20 @@ impl ContinuationSettings {
     pub fn validate(&self) -> Result<()> {
         let mut copy = *self;
         for key in SETTING_KEYS {
-            let (Some(kind), Some(slot)) = (knob(key), copy.slot(key)) else { continue };
+            let Some(field) = copy.field(key) else { continue };
             let refuse = |value: &dyn std::fmt::Display, what: &str| {
                 Err(Error::Input(format!("continuation settings: {key} = {value}: {what}")))
             };
-            match (slot, kind) {
-                (Slot::Number(v), Knob::Number { lo, hi, open, unlimited, what }) => {
-                    let above = if open { *v > lo } else { *v >= lo };
-                    let inside = above && *v <= hi || unlimited && *v == f64::INFINITY;
+            match field {
+                Field::Number { slot, lo, hi, open, unlimited, what } => {
+                    let above = if open { *slot > lo } else { *slot >= lo };
+                    let inside = above && *slot <= hi || unlimited && *slot == f64::INFINITY;
                     if !inside {
-                        return refuse(v, what);
+                        return refuse(slot, what);
                     }
                 }
-                (Slot::Count(v), Knob::Count { lo, hi, what }) if !(lo..=hi).contains(v) => {
-                    return refuse(v, &format!("{lo} to {hi} {what}"));
+                Field::Count { slot, lo, hi, what } if !(lo..=hi).contains(slot) => {
+                    return refuse(slot, &format!("{lo} to {hi} {what}"));
                 }
                 _ => {}
             }
@@ -317,13 +299,6 @@ impl ContinuationSettings {
     }
 }
 
-/// Where `set` writes a knob.
-enum Slot<'a> {
-    Number(&'a mut f64),
-    Count(&'a mut usize),
-    Switch(&'a mut bool),
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -334,7 +309,7 @@ mod tests {
             s.validate().unwrap();
             let mut copy = s;
             for key in SETTING_KEYS {
-                assert!(knob(key).is_some() && copy.slot(key).is_some(), "{key}");
+                assert!(copy.field(key).is_some(), "{key}");
             }
         }
     }

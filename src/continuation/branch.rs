@@ -135,7 +135,7 @@ impl Follower<'_, '_> {
             if events::changed(events::fold(&a.tangent, PARAMETER), events::fold(&b.tangent, PARAMETER)) {
                 out.push(Condition::Fold);
             }
-            if events::changed(doubling(&a.monodromy), doubling(&b.monodromy)) {
+            if events::changed(events::doubling::<State>(&a.monodromy), events::doubling::<State>(&b.monodromy)) {
                 out.push(Condition::Doubling);
             }
         }
@@ -155,7 +155,7 @@ impl Follower<'_, '_> {
         let test = |p: &Point| -> f64 {
             match condition {
                 Condition::Fold => events::fold(&p.tangent, PARAMETER),
-                Condition::Doubling => doubling(&p.monodromy),
+                Condition::Doubling => events::doubling::<State>(&p.monodromy),
                 Condition::Grazing(k) => {
                     if crossings(&p.extrema, k) == crossings(&a.extrema, k) {
                         -0.5
@@ -343,11 +343,6 @@ fn same_event(a: &Event, b: &Event, span: f64) -> bool {
         && a.orbit.point.period == b.orbit.point.period
         && (a.parameter - b.parameter).abs() <= 1e-8 * span
         && (x - y).abs() <= 1e-6 * x.abs().max(y.abs())
-}
-
-/// det(M + I) of the pair's monodromy: its sign changes where a multiplier crosses -1.
-fn doubling(m: &Mat2) -> f64 {
-    events::doubling::<State>(m)
 }
 
 /// The extremum of u nearest the knot at a or b (interpolated in time at `fraction`).

@@ -4,7 +4,8 @@
 //! on the step along the branch.
 
 use super::Balance;
-use crate::arclength::{self, events, Constraint, ContinuationSettings, End, Problem, Stepper};
+use crate::arclength::events::{self, doubling};
+use crate::arclength::{self, Constraint, ContinuationSettings, End, Problem, Stepper};
 use crate::control::Control;
 use crate::error::{Error, Result};
 use crate::linalg::{spectral_radius, Mat2};
@@ -42,11 +43,6 @@ impl BranchPoint {
     pub fn stability(&self, undamped: bool) -> Option<Stability> {
         self.monodromy.map(|m| Stability::of(spectral_radius(&m), undamped))
     }
-}
-
-/// det(M + I) of the pair's monodromy: changes sign where a multiplier crosses -1.
-fn doubling_test(m: &Mat2) -> f64 {
-    events::doubling::<crate::model::State>(m)
 }
 
 /// A located bifurcation: its kind and the branch point there.
@@ -269,18 +265,20 @@ pub fn trace(
         }
         let point = point_at(&problem, &y_new);
         // Folds: the w-component of the tangent turns.
-        if t_new[n] * state.tangent[n] < 0.0 {
-            let at = locate(&mut problem, &state, step, settings, |_, t| t[n] * state.tangent[n] < 0.0);
+        let turned = |t: &DVector<f64>| events::changed(events::fold(t, n), events::fold(&state.tangent, n));
+        if turned(&t_new) {
+            let at = locate(&mut problem, &state, step, settings, |_, t| turned(t));
             found.push(Located { kind: BifurcationKind::Fold, point: point_at(&problem, &at) });
         }
         // Period doublings: a multiplier crosses -1.
         if let (Some(a), Some(b)) = (first.monodromy, point.monodromy) {
-            if doubling_test(&a) * doubling_test(&b) < 0.0 {
-                let sign = doubling_test(&a);
+            if events::changed(doubling::<crate::model::State>(&a), doubling::<crate::model::State>(&b)) {
+                let sign = doubling::<crate::model::State>(&a);
                 let metric = problem.metric;
                 let at = locate(&mut problem, &state, step, settings, |y, _| {
                     let x = y.rows(0, n) * metric.x;
-                    (hooks.monodromy)(&x, y[n] * metric.w).is_some_and(|m| doubling_test(&m) * sign < 0.0)
+                    (hooks.monodromy)(&x, y[n] * metric.w)
+                        .is_some_and(|m| doubling::<crate::model::State>(&m) * sign < 0.0)
                 });
                 found.push(Located { kind: BifurcationKind::PeriodDoubling, point: point_at(&problem, &at) });
             }
