@@ -209,9 +209,80 @@ fn exact_continuation(c: &mut Criterion) {
     group.finish();
 }
 
+/// Gear trains on the exact flow of any dimension: idler_train's steady state and a 400-point
+/// sweep (issue 27's targets: 2,000x SciPy for the steady state, the sweep under 0.5 s), and
+/// the cost per period of a chain of n masses with one clearance, n = 1, 2, 4, 8.
+fn trains(c: &mut Criterion) {
+    use backlash::methods::shooting::SearchSettings;
+    use backlash::response::Direction;
+    use backlash::train::steady::{self, TrainRun};
+    let idler = backlash::train::file::find("idler_train", None).unwrap().unwrap().train;
+    let settings = SearchSettings::default();
+    c.bench_function("train idler_train steady state from rest (w=1.2)", |b| {
+        b.iter(|| black_box(steady::steady(&idler, None, false, &settings, &Control::new()).unwrap().period))
+    });
+    let mut group = c.benchmark_group("train");
+    group.sample_size(10);
+    let omegas = steady::frequencies(1.0, 2.0, 400, Direction::Up);
+    group.bench_function("idler_train exact sweep 400 points up 1.0..2.0", |b| {
+        b.iter(|| black_box(steady::sweep(&idler, &omegas, Direction::Up, &settings, &Control::new()).unwrap().len()))
+    });
+    for n in [1, 2, 4, 8] {
+        let chain = chain(n);
+        let span = chain.period() * 100.0;
+        group.bench_function(format!("chain of {n} masses, one clearance: 100 periods from rest"), |b| {
+            b.iter(|| {
+                let mut run = TrainRun::new(&chain, nalgebra::DVector::zeros(2 * n)).unwrap();
+                black_box(run.advance(&[span], &Control::new()).unwrap())
+            })
+        });
+    }
+    group.finish();
+}
+
+/// n unit masses in a chain grounded at the first, unit springs, damping 0.02 K, a clearance
+/// (stiffness 5, b = 0.1) at the first mass and a force of 0.2 on the last at w = 0.8.
+fn chain(n: usize) -> backlash::train::Train {
+    use backlash::orbit::linear::Forcing;
+    use backlash::train::{Contact, Train, TrainClearance};
+    use nalgebra::{DMatrix, DVector};
+    let stiffness = DMatrix::from_fn(n, n, |i, j| match (i, j) {
+        (i, j) if i == j => {
+            if i + 1 < n {
+                2.0
+            } else {
+                1.0
+            }
+        }
+        (i, j) if i.abs_diff(j) == 1 => -1.0,
+        _ => 0.0,
+    });
+    let mut force = DVector::zeros(n);
+    force[n - 1] = 0.2;
+    let mut direction = DVector::zeros(n);
+    direction[0] = 1.0;
+    Train {
+        names: (1..=n).map(|i| format!("q{i}")).collect(),
+        mass: DMatrix::identity(n, n),
+        damping: &stiffness * 0.02,
+        stiffness,
+        mean_force: DVector::zeros(n),
+        harmonics: vec![Forcing { order: 1, amplitude: force, phase: 0.0 }],
+        omega: 0.8,
+        clearances: vec![TrainClearance {
+            direction,
+            stiffness: 5.0,
+            stiffness_ratio: 0.0,
+            drive: Contact::At(0.1),
+            back: Contact::At(0.1),
+            stages: Vec::new(),
+        }],
+    }
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default().sample_size(20);
-    targets = exact_sweep, bifurcation_diagram, approximate_curves, harmonic_balance_and_bifurcations, parameter_map, steady_points, exact_checks, exact_continuation
+    targets = trains, exact_sweep, bifurcation_diagram, approximate_curves, harmonic_balance_and_bifurcations, parameter_map, steady_points, exact_checks, exact_continuation
 }
 criterion_main!(benches);

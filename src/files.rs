@@ -312,5 +312,13 @@ impl Drop for Destination {
 pub fn load_preset(name: Option<&str>) -> anyhow::Result<backlash::preset::Preset> {
     use backlash::preset;
     let dir = user_dir("presets");
-    Ok(preset::load(name.unwrap_or(preset::DEFAULT_PRESET), dir.as_deref())?)
+    let name = name.unwrap_or(preset::DEFAULT_PRESET);
+    if let Some(train) = backlash::train::file::find(name, dir.as_deref())? {
+        anyhow::bail!(
+            "{} is a gear train: the view does not open trains yet; `backlash steady --preset {}` solves it",
+            train.name,
+            train.name
+        );
+    }
+    Ok(preset::load(name, dir.as_deref())?)
 }

@@ -39,11 +39,17 @@ pub enum Kind {
     Boundary,
     /// A map of measures over two parameters and its shards (`map`, `merge`), a table.
     Map,
+    /// One steady state of a gear train (`steady` on a train preset).
+    TrainSteady,
+    /// A gear train's frequency response (`sweep` on a train preset).
+    TrainSweep,
+    /// A gear train's time response (`time` on a train preset), a table.
+    TrainTime,
 }
 
 impl Kind {
     /// Every kind, in the order docs/FORMATS.md lists them.
-    pub const ALL: [Kind; 12] = [
+    pub const ALL: [Kind; 15] = [
         Kind::Steady,
         Kind::Attractors,
         Kind::Time,
@@ -56,6 +62,9 @@ impl Kind {
         Kind::Branch,
         Kind::Boundary,
         Kind::Map,
+        Kind::TrainSteady,
+        Kind::TrainSweep,
+        Kind::TrainTime,
     ];
 
     /// The kind's name in `backlash.<name>/<N>`.
@@ -73,6 +82,9 @@ impl Kind {
             Kind::Branch => "branch",
             Kind::Boundary => "boundary",
             Kind::Map => "map",
+            Kind::TrainSteady => "train_steady",
+            Kind::TrainSweep => "train_sweep",
+            Kind::TrainTime => "train_time",
         }
     }
 
@@ -85,6 +97,7 @@ impl Kind {
             // 2: the continued parameter as `parameter` (`x`, `y`), its key in a comment line.
             Kind::Branch | Kind::Boundary => 2,
             Kind::Time | Kind::Spectrum | Kind::Poincare | Kind::Bifurcation | Kind::Map => 1,
+            Kind::TrainSteady | Kind::TrainSweep | Kind::TrainTime => 1,
         }
     }
 

@@ -11,7 +11,8 @@
 //! `fourier`, `growth`, `rattle`; then the solution types `solution` and `response`; then
 //! `periodic` (Newton shooting on the exact period map, the exact check); then `hbm` and
 //! `methods`; then `continuation` (exact branches, their events, the events' curves); then
-//! `sweep`, `compare`, `analysis`, `map`; and `preset`.
+//! `sweep`, `compare`, `analysis`, `map`; and `preset`; then `train` (gear trains on the
+//! exact flow of any dimension).
 //!
 //! ```
 //! use backlash::{methods, solution::Verdict, Control, Model, Start};
@@ -55,6 +56,7 @@ pub mod solution;
 pub mod space;
 pub mod spectrum;
 pub mod sweep;
+pub mod train;
 
 pub use control::Control;
 pub use error::{Error, Result};

@@ -189,19 +189,28 @@ fn impacts(model: &Model, samples: &[State], dt: f64, periods: u32) -> Rattle {
             _ => {}
         }
     }
-    let per = periods.max(1) as f64;
-    let regime = match (drive > 0, back > 0) {
-        (false, false) => Regime::NoImpact,
-        (true, true) => Regime::DoubleSided,
-        _ => Regime::SingleSided,
-    };
-    Rattle {
-        impacts_drive: drive as f64 / per,
-        impacts_back: back as f64 / per,
-        clearance_fraction: ((whole as f64 + parts) / n as f64).clamp(0.0, 1.0),
-        impact_velocity_max: fastest,
-        regime,
-        ..Rattle::default()
+    Rattle::of_impacts(drive, back, periods, ((whole as f64 + parts) / n as f64).clamp(0.0, 1.0), fastest)
+}
+
+impl Rattle {
+    /// The measures of `drive` and `back` entries into contact over `periods` excitation
+    /// periods, the fraction of time inside the clearance and the largest entry speed; the
+    /// regime from which sides were hit.
+    pub fn of_impacts(drive: usize, back: usize, periods: u32, clearance_fraction: f64, fastest: f64) -> Rattle {
+        let per = periods.max(1) as f64;
+        let regime = match (drive > 0, back > 0) {
+            (false, false) => Regime::NoImpact,
+            (true, true) => Regime::DoubleSided,
+            _ => Regime::SingleSided,
+        };
+        Rattle {
+            impacts_drive: drive as f64 / per,
+            impacts_back: back as f64 / per,
+            clearance_fraction,
+            impact_velocity_max: fastest,
+            regime,
+            ..Rattle::default()
+        }
     }
 }
 

@@ -231,3 +231,16 @@ fn maps_carry_their_format_and_program() {
     assert_eq!(v["format"], Kind::Map.tag().as_str());
     assert_eq!(v["program"], backlash::format::PROGRAM);
 }
+
+#[test]
+fn train_results_match_their_documents() {
+    let steady = check(Kind::TrainSteady, &["steady", "--preset", "loose_gears"]);
+    let value: serde_json::Value = serde_json::from_str(&steady).unwrap();
+    assert_eq!(value["clearances"].as_array().unwrap().len(), 2);
+    assert_eq!(value["max"], value["clearances"][0]["max"], "the scalars are clearance 1's");
+    let second = check(Kind::TrainSteady, &["steady", "--preset", "loose_gears", "--clearance", "2"]);
+    let value: serde_json::Value = serde_json::from_str(&second).unwrap();
+    assert_eq!(value["max"], value["clearances"][1]["max"], "--clearance 2 chooses the second");
+    check(Kind::TrainSweep, &["sweep", "--preset", "loose_gears", "--from", "0.45", "--to", "0.5", "--points", "2"]);
+    check(Kind::TrainTime, &["time", "--preset", "idler_train", "--periods", "1", "--samples-per-period", "4"]);
+}

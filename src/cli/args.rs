@@ -60,6 +60,9 @@ pub enum Command {
     Presets(ListArgs),
     /// The methods and their settings (`--opt KEY=VALUE`).
     Methods(ListArgs),
+    /// A gear train preset: `train show PRESET` prints its assembled matrices (`steady`,
+    /// `sweep` and `time` solve trains).
+    Train(TrainArgs),
     /// Print one frame of the interactive view as text.
     Render(RenderArgs),
     /// Times the interactive view's own work (for `cargo bench --bench tui`).
@@ -112,6 +115,52 @@ pub struct ModelArgs {
     /// The excitation frequency w (short for --set omega=W).
     #[arg(long, allow_hyphen_values = true)]
     pub omega: Option<String>,
+    /// For a gear train: the clearance (from 1) whose u the scalar fields (amplitude, max,
+    /// min, mean) measure; 1 where not given.
+    #[arg(long, value_name = "J")]
+    pub clearance: Option<usize>,
+}
+
+impl ModelArgs {
+    /// No preset named and nothing set.
+    pub fn empty() -> ModelArgs {
+        ModelArgs {
+            preset: None,
+            set: Vec::new(),
+            harmonic: Vec::new(),
+            stage: Vec::new(),
+            mesh_harmonic: Vec::new(),
+            te_harmonic: Vec::new(),
+            omega: None,
+            clearance: None,
+        }
+    }
+}
+
+/// `train`: what a gear train preset assembles.
+#[derive(Args, Debug)]
+pub struct TrainArgs {
+    #[command(subcommand)]
+    pub action: TrainAction,
+}
+
+#[derive(clap::Subcommand, Debug)]
+pub enum TrainAction {
+    /// The coordinates, the kinematic matrix B (built trains), M, C, K, the forces and the
+    /// clearances the preset assembles.
+    Show(TrainShowArgs),
+}
+
+#[derive(Args, Debug)]
+pub struct TrainShowArgs {
+    /// The train preset: a built-in name, a preset in the user folder, or a TOML file.
+    pub preset: String,
+    /// Set a train's scalar first (`mass.1.2`, `clearance.1.drive_clearance`,
+    /// `gear.idler.inertia`, ...).
+    #[arg(long = "set", value_name = "KEY=VALUE", allow_hyphen_values = true)]
+    pub set: Vec<String>,
+    #[command(flatten)]
+    pub output: OutputArgs,
 }
 
 #[derive(Args, Debug, Clone)]

@@ -5,6 +5,7 @@ mod continuation;
 pub mod map;
 mod output;
 mod progress;
+mod train;
 
 use crate::files::{self, Destination};
 use crate::plot::{self, Target};
@@ -49,6 +50,10 @@ pub use crate::files::load_preset;
 
 /// The preset with --harmonic, --set and --omega applied, in that order.
 pub fn build_preset(args: &ModelArgs) -> Result<Preset> {
+    train::refuse(args)?;
+    if args.clearance.is_some() {
+        bail!("--clearance: only a gear train has several clearances");
+    }
     let mut preset = load_preset(args.preset.as_deref())?;
     let model = &mut preset.model;
     if !args.harmonic.is_empty() {
@@ -284,6 +289,9 @@ pub fn run(command: Command) -> Result<()> {
     let control = Control::new();
     match command {
         Command::Time(a) => {
+            if let Some(preset) = train::load(&a.model)? {
+                return train::run_time(&a, preset, &control);
+            }
             let target = figure_target(&a.plot, &a.output)?;
             let preset = build_preset(&a.model)?;
             let model = &preset.model;
@@ -325,6 +333,9 @@ pub fn run(command: Command) -> Result<()> {
             })
         }
         Command::Steady(a) => {
+            if let Some(preset) = train::load(&a.model)? {
+                return train::run_steady(&a, preset, &control);
+            }
             let preset = build_preset(&a.model)?;
             let method = build_method(&a.method)?;
             if a.all {
@@ -364,6 +375,9 @@ pub fn run(command: Command) -> Result<()> {
             emit_and_plot(|| output::spectrum(method.name(), omega, &s, limit, a.format), &a.output, figure)
         }
         Command::Sweep(a) => {
+            if let Some(preset) = train::load(&a.model)? {
+                return train::run_sweep(&a, preset, &control);
+            }
             let target = figure_target(&a.plot, &a.output)?;
             let preset = build_preset(&a.model)?;
             let method = build_method(&a.method)?;
@@ -470,6 +484,9 @@ pub fn run(command: Command) -> Result<()> {
         Command::Map(a) => map::run_map(a, &control),
         Command::Merge(a) => map::run_merge(a),
         Command::Figures(a) => plot::paper::run(&a),
+        Command::Train(a) => match a.action {
+            args::TrainAction::Show(show) => train::run_show(&show),
+        },
         Command::Presets(a) => {
             let mut text = String::new();
             let user = files::user_dir("presets");
@@ -480,18 +497,39 @@ pub fn run(command: Command) -> Result<()> {
                 .into_iter()
                 .filter_map(|u| u.preset.ok().map(|p| p.name))
                 .collect();
-            let width = preset::built_in_names().iter().map(|n| n.len()).max().unwrap_or(12);
+            let trains = backlash::train::file::built_in();
+            let width = preset::built_in_names()
+                .iter()
+                .chain(&backlash::train::file::built_in_names())
+                .map(|n| n.len())
+                .max()
+                .unwrap_or(12);
             for p in preset::built_in() {
                 let note = if overridden.contains(&p.name) { " (overridden by your own)" } else { "" };
                 text.push_str(&format!("{:<width$} {}{note}\n", p.name, p.description));
             }
+            for p in &trains {
+                text.push_str(&format!("{:<width$} gear train: {}\n", p.name, p.description));
+            }
             if let Some(dir) = user {
                 for user in preset::user_presets(&dir) {
-                    match user.preset {
-                        Ok(p) => {
+                    let train = preset::read_text(&user.path)
+                        .ok()
+                        .filter(|t| backlash::train::file::is_train(t))
+                        .map(|t| backlash::train::file::parse(&t, &user.path.display().to_string()));
+                    match (user.preset, train) {
+                        (_, Some(Ok(p))) => text.push_str(&format!(
+                            "{:<width$} gear train: {} ({})\n",
+                            p.name,
+                            p.description,
+                            user.path.display()
+                        )),
+                        (_, Some(Err(e))) | (Err(e), None) => {
+                            text.push_str(&format!("{:<width$} error: {e}\n", "(broken)"))
+                        }
+                        (Ok(p), None) => {
                             text.push_str(&format!("{:<width$} {} ({})\n", p.name, p.description, user.path.display()))
                         }
-                        Err(e) => text.push_str(&format!("{:<width$} error: {e}\n", "(broken)")),
                     }
                 }
             }

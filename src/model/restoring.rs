@@ -3,7 +3,7 @@
 //! each side, and the stiffness of each further stage beyond its breakpoint (the paper's
 //! Fig. 2; its eq. 9 is the symmetric case with no further stages).
 
-use super::{Model, Side};
+use super::{ContactStage, Model, Side};
 
 /// Which part of fs a region is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -33,41 +33,63 @@ pub struct Restoring {
 impl Restoring {
     /// fs of `model` (its clearances and further stages) compiled into regions.
     pub fn new(model: &Model) -> Restoring {
-        let mut drive: Vec<(f64, f64)> =
-            model.stages.iter().filter(|s| s.side == Side::Drive).map(|s| (s.at, s.stiffness)).collect();
-        let mut back: Vec<(f64, f64)> =
-            model.stages.iter().filter(|s| s.side == Side::Back).map(|s| (s.at, s.stiffness)).collect();
-        drive.sort_by(|a, b| a.0.total_cmp(&b.0));
-        back.sort_by(|a, b| a.0.total_cmp(&b.0));
+        Restoring::with_sides(
+            model.stiffness_ratio,
+            Some(model.drive_clearance),
+            Some(model.back_clearance),
+            &model.stages,
+        )
+    }
+
+    /// fs with slope `stiffness_ratio` (alpha) inside the clearance, first contact beyond
+    /// b+ (`drive`) and -b- (`back`) and the further `stages`; a side of `None` has no contact
+    /// at all (a unilateral spring: the clearance's slope runs on to infinity there, and no
+    /// stage may lie on it). A clearance of zero width (b+ + b- = 0) is none: first contact
+    /// runs through u = 0.
+    pub fn with_sides(
+        stiffness_ratio: f64,
+        drive: Option<f64>,
+        back: Option<f64>,
+        stages: &[ContactStage],
+    ) -> Restoring {
+        let sorted = |side: Side| {
+            let mut v: Vec<(f64, f64)> =
+                stages.iter().filter(|s| s.side == side).map(|s| (s.at, s.stiffness)).collect();
+            v.sort_by(|a, b| a.0.total_cmp(&b.0));
+            v
+        };
+        let zero_width = matches!((drive, back), (Some(p), Some(m)) if p + m <= 0.0);
         // Regions from the far back side to the far drive side.
-        let mut knots = Vec::new();
-        let mut slopes = Vec::new();
-        let mut zones = Vec::new();
-        for &(at, stiffness) in back.iter().rev() {
-            slopes.push(stiffness);
-            zones.push(Zone::Back);
-            knots.push(-at);
-        }
-        let (b_plus, b_minus) = (model.drive_clearance, model.back_clearance);
-        if b_plus + b_minus > 0.0 {
-            slopes.push(1.0);
-            zones.push(Zone::Back);
-            knots.push(-b_minus);
-            slopes.push(model.stiffness_ratio);
-            zones.push(Zone::Clearance);
-            knots.push(b_plus);
-        }
-        // A zero-width clearance is no clearance: first contact runs through u = 0.
-        slopes.push(1.0);
-        zones.push(if b_plus + b_minus > 0.0 { Zone::Drive } else { Zone::Clearance });
-        for &(at, stiffness) in &drive {
-            knots.push(at);
-            slopes.push(stiffness);
-            zones.push(Zone::Drive);
+        let (mut knots, mut slopes, mut zones) = (Vec::new(), Vec::new(), Vec::new());
+        if let Some(b_minus) = back {
+            for (at, stiffness) in sorted(Side::Back).into_iter().rev() {
+                slopes.push(stiffness);
+                zones.push(Zone::Back);
+                knots.push(-at);
+            }
+            if !zero_width {
+                slopes.push(1.0);
+                zones.push(Zone::Back);
+                knots.push(-b_minus);
+            }
         }
         // Offsets by continuity outward from the region holding u = 0 (offset 0 there): the
         // clearance, or first contact where there is no clearance.
-        let home = back.len() + usize::from(b_plus + b_minus > 0.0);
+        let home = slopes.len();
+        slopes.push(if zero_width { 1.0 } else { stiffness_ratio });
+        zones.push(Zone::Clearance);
+        if let Some(b_plus) = drive {
+            if !zero_width {
+                knots.push(b_plus);
+                slopes.push(1.0);
+                zones.push(Zone::Drive);
+            }
+            for (at, stiffness) in sorted(Side::Drive) {
+                knots.push(at);
+                slopes.push(stiffness);
+                zones.push(Zone::Drive);
+            }
+        }
         let mut offsets = vec![0.0; slopes.len()];
         for i in home..knots.len() {
             offsets[i + 1] = offsets[i] + (slopes[i] - slopes[i + 1]) * knots[i];

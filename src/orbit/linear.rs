@@ -168,6 +168,18 @@ impl LinearFlow {
         (&self.generator * tau).exp()
     }
 
+    /// The integral over [0, tau] of the state (q, q') from the augmented state `w0`:
+    /// the lower-left block of exp([[A, 0], [I, 0]] tau) applied to w0 (Van Loan), exact where
+    /// samples would only approximate it.
+    pub fn integral(&self, tau: f64, w0: &DVector<f64>) -> DVector<f64> {
+        let size = self.generator.nrows();
+        let mut big = DMatrix::zeros(2 * size, 2 * size);
+        big.view_mut((0, 0), (size, size)).copy_from(&(&self.generator * tau));
+        big.view_mut((size, 0), (size, size)).copy_from(&(DMatrix::identity(size, size) * tau));
+        let e = big.exp();
+        (e.view((size, 0), (self.dimension, size)) * w0).into_owned()
+    }
+
     /// The state at t1 from z at t0.
     fn advance(&self, t0: f64, z: &DVector<f64>, t1: f64) -> DVector<f64> {
         (self.propagator(t1 - t0) * self.augmented(t0, z)).rows(0, self.dimension).into_owned()

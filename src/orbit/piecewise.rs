@@ -116,11 +116,14 @@ pub struct PiecewiseFlow {
 
 /// Where a segment leaves its piece: after `tau`, clearance `clearance` into the region above
 /// (`up`) or below.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 struct Exit {
     tau: f64,
     clearance: usize,
     up: bool,
+    /// The augmented state there, as the search evaluated it (so the state lies across the
+    /// wall by its own evaluation: the next piece starts inside its region).
+    state: DVector<f64>,
 }
 
 impl PiecewiseFlow {
@@ -214,51 +217,162 @@ impl PiecewiseFlow {
 
     /// The first instant within `until` where some u leaves its region from the augmented
     /// state `w0` on `piece`: scanned at the flow's step, a sign change of a distance or a
-    /// minimum below zero between two samples, then located on the closed form.
-    fn find_exit(&self, piece: &Piece, regions: &[usize], w0: &DVector<f64>, until: f64) -> Option<Exit> {
-        let at = |tau: f64| -> DVector<f64> { piece.flow.propagator(tau) * w0 };
-        let distance = |tau: f64, k: usize| -> (f64, f64) {
-            let d = self.distances(regions, &at(tau));
-            (d[k].2, d[k].3)
-        };
+    /// minimum below zero between two samples, then located on the closed form. `scan` gets
+    /// the augmented state at every whole step, from w0 on (the run's samples and end are
+    /// taken from them).
+    fn find_exit(
+        &self,
+        piece: &Piece,
+        regions: &[usize],
+        w0: &DVector<f64>,
+        until: f64,
+        scan: &mut Vec<DVector<f64>>,
+    ) -> Option<Exit> {
+        let generator = piece.flow.generator();
+        scan.clear();
+        scan.push(w0.clone());
         let mut tau = 0.0;
         let mut w = w0.clone();
         let mut before = self.distances(regions, &w);
         while tau < until {
-            let next_tau = (tau + self.step).min(until);
-            let next = if next_tau - tau == self.step { &piece.scan * &w } else { at(next_tau) };
+            // A whole step wherever one fits (tau + step - tau need not be the step in
+            // floating point: compared so, most steps took the matrix exponential).
+            let whole = tau + self.step < until;
+            let next_tau = if whole { tau + self.step } else { until };
+            let h = if whole { self.step } else { until - tau };
+            let next = if whole {
+                // gemv, not the product operator: nalgebra sends a dynamic product through the
+                // general matrix product, whose packing costs more than this small product.
+                let mut next = DVector::zeros(w.len());
+                next.gemv(1.0, &piece.scan, &w, 0.0);
+                next
+            } else {
+                advance_by(generator, &w, h)
+            };
             let after = self.distances(regions, &next);
-            let mut first: Option<Exit> = None;
-            for (k, (&(j, up, d0, r0), &(_, _, d1, r1))) in before.iter().zip(&after).enumerate() {
-                // Leaving: below zero at the end, or a minimum below zero inside the step (only
-                // looked for where the cubic through the ends' values and rates comes near zero).
-                let h = next_tau - tau;
-                let end = if d1 < 0.0 && d0 >= 0.0 {
-                    Some(next_tau)
-                } else if d0 > 0.0
-                    && d1 > 0.0
-                    && r0 < 0.0
-                    && r1 > 0.0
-                    && hermite_minimum(d0, r0, d1, r1, h) < MARGIN * (d0 + d1)
-                {
-                    let low = sign_change(tau, next_tau, |s| distance(s, k).1);
-                    (distance(low, k).0 < 0.0).then_some(low)
-                } else {
-                    None
+            // Leaving: below zero at the end, or a minimum below zero inside the step (only
+            // looked for where the cubic through the ends' values and rates comes near zero).
+            let leaving = |&(_, _, d0, r0): &(usize, bool, f64, f64), &(_, _, d1, r1): &(usize, bool, f64, f64)| {
+                (
+                    d1 < 0.0 && d0 >= 0.0,
+                    d0 > 0.0
+                        && d1 > 0.0
+                        && r0 < 0.0
+                        && r1 > 0.0
+                        && hermite_minimum(d0, r0, d1, r1, h) < MARGIN * (d0 + d1),
+                )
+            };
+            if before.iter().zip(&after).any(|(x, y)| {
+                let (through, dip) = leaving(x, y);
+                through || dip
+            }) {
+                // Within the step the state is the Taylor series of exp(A s) about its start
+                // (a fifth of a radian of the fastest rate: a few terms), where it converges;
+                // the matrix exponential from the segment's start otherwise.
+                let series = Series::new(generator, &w, h);
+                let start = tau;
+                let local = |s: f64| -> DVector<f64> {
+                    match &series {
+                        Some(series) => series.at(s - start),
+                        None => advance_by(generator, &w, s - start),
+                    }
                 };
-                if let Some(end) = end {
-                    let crossing = root(tau, end, |s| distance(s, k));
-                    if first.is_none_or(|f| crossing < f.tau) {
-                        first = Some(Exit { tau: crossing, clearance: j, up });
+                let distance = |s: f64, k: usize| -> (f64, f64) {
+                    let d = self.distances(regions, &local(s));
+                    (d[k].2, d[k].3)
+                };
+                let mut first: Option<Exit> = None;
+                for (k, (x, y)) in before.iter().zip(&after).enumerate() {
+                    let end = match leaving(x, y) {
+                        (true, _) => Some(next_tau),
+                        (false, true) => {
+                            let low = sign_change(tau, next_tau, |s| distance(s, k).1);
+                            (distance(low, k).0 < 0.0).then_some(low)
+                        }
+                        _ => None,
+                    };
+                    if let Some(end) = end {
+                        let crossing = root(tau, end, |s| distance(s, k));
+                        if first.as_ref().is_none_or(|f| crossing < f.tau) {
+                            first = Some(Exit { tau: crossing, clearance: x.0, up: x.1, state: local(crossing) });
+                        }
                     }
                 }
+                if first.is_some() {
+                    return first;
+                }
             }
-            if first.is_some() {
-                return first;
+            if whole {
+                scan.push(next.clone());
             }
             (tau, w, before) = (next_tau, next, after);
         }
         None
+    }
+}
+
+/// exp(A s) w for s up to a scan step: its Taylor series, or the matrix exponential where that
+/// does not converge.
+fn advance_by(generator: &DMatrix<f64>, w: &DVector<f64>, s: f64) -> DVector<f64> {
+    match Series::new(generator, w, s) {
+        Some(series) => series.at(s),
+        None => (generator * s).exp() * w,
+    }
+}
+
+/// The augmented state `tau` into a segment from the states at its whole scan steps.
+fn scanned(generator: &DMatrix<f64>, scan: &[DVector<f64>], step: f64, tau: f64) -> DVector<f64> {
+    let i = if step.is_finite() { ((tau / step).floor() as usize).min(scan.len() - 1) } else { 0 };
+    let rest = tau - i as f64 * step.min(f64::MAX);
+    if rest <= 0.0 {
+        scan[i].clone()
+    } else {
+        advance_by(generator, &scan[i], rest)
+    }
+}
+
+/// The Taylor series of exp(A s) w about s = 0 over one scan step h: terms A^i w / i!, kept
+/// until each entry's term at s = h is below 1e-18 of the largest that entry took there twice
+/// running (the step is a fifth of a radian of A's fastest rate: a dozen terms or so). The
+/// crossing search evaluates the state dozens of times a step; each evaluation is then a few
+/// vector sums instead of a matrix exponential.
+struct Series {
+    terms: Vec<DVector<f64>>,
+}
+
+/// Terms a series may take before the matrix exponential is used instead.
+const MAX_TERMS: usize = 40;
+
+impl Series {
+    fn new(generator: &DMatrix<f64>, w: &DVector<f64>, h: f64) -> Option<Series> {
+        let mut terms = vec![w.clone()];
+        let mut largest: Vec<f64> = w.iter().map(|x| x.abs()).collect();
+        let (mut power, mut quiet) = (1.0, 0);
+        for i in 1..MAX_TERMS {
+            let mut term = DVector::zeros(w.len());
+            term.gemv(1.0 / i as f64, generator, &terms[i - 1], 0.0);
+            power *= h;
+            let small = term.iter().zip(&largest).all(|(t, l)| (t * power).abs() <= 1e-18 * l);
+            for (l, t) in largest.iter_mut().zip(term.iter()) {
+                *l = l.max((t * power).abs());
+            }
+            terms.push(term);
+            quiet = if small { quiet + 1 } else { 0 };
+            if quiet == 2 {
+                return Some(Series { terms });
+            }
+        }
+        None
+    }
+
+    /// The state after s (0 <= s <= h), by Horner's rule.
+    fn at(&self, s: f64) -> DVector<f64> {
+        let mut sum = self.terms[self.terms.len() - 1].clone();
+        for term in self.terms.iter().rev().skip(1) {
+            sum *= s;
+            sum += term;
+        }
+        sum
     }
 }
 
@@ -330,6 +444,125 @@ fn root(mut a: f64, mut b: f64, f: impl Fn(f64) -> (f64, f64)) -> f64 {
     sign_change(a, b, |s| f(s).0)
 }
 
+/// One crossing of a breakpoint on a run: at `t`, clearance `clearance` passed into the region
+/// above (`up`) or below, from `from` to region `to` of its fs, the state there `state`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Crossing {
+    /// The instant.
+    pub t: f64,
+    /// The clearance crossing (0-based).
+    pub clearance: usize,
+    /// Into the region above (u rising) or below.
+    pub up: bool,
+    /// The region of its fs it left.
+    pub from: usize,
+    /// The region it entered.
+    pub to: usize,
+    /// The state (q, q') at `t`.
+    pub state: DVector<f64>,
+}
+
+impl PiecewiseFlow {
+    /// Each clearance's direction w_j and fs_j.
+    pub fn walls(&self) -> impl Iterator<Item = (&DVector<f64>, &Restoring)> {
+        self.walls.iter().map(|(w, r)| (w, r))
+    }
+
+    /// The run of [`Flow::run`], calling `crossed` at every crossing of a breakpoint, in order
+    /// (the rattle measures count impacts and time in the gap from these exact instants).
+    pub fn walk(
+        &self,
+        t0: f64,
+        z0: DVector<f64>,
+        t1: f64,
+        times: &[f64],
+        jacobian: bool,
+        crossed: &mut dyn FnMut(&Crossing),
+    ) -> Result<FlowResult<DVector<f64>>> {
+        self.advance(t0, z0, t1, times, jacobian, &mut |visit| {
+            if let Visit::Crossing(c) = visit {
+                crossed(c)
+            }
+        })
+    }
+
+    /// The integral of the state (q, q') over [t0, t1] from z0, in closed form piece by piece:
+    /// its mean over a period is exact, where samples would alias at the crossings' kinks.
+    pub fn integral(&self, t0: f64, z0: DVector<f64>, t1: f64) -> Result<DVector<f64>> {
+        let mut sum = DVector::zeros(2 * self.coordinates);
+        self.advance(t0, z0, t1, &[], false, &mut |visit| {
+            if let Visit::Piece { flow, w0, span } = visit {
+                sum += flow.integral(span, w0);
+            }
+        })?;
+        Ok(sum)
+    }
+
+    /// The run, telling `visit` each piece's segment and each crossing.
+    fn advance(
+        &self,
+        t0: f64,
+        z0: DVector<f64>,
+        t1: f64,
+        times: &[f64],
+        jacobian: bool,
+        visit: &mut dyn FnMut(Visit),
+    ) -> Result<FlowResult<DVector<f64>>> {
+        let dimension = 2 * self.coordinates;
+        super::check_run(t0, &z0, t1, times, dimension)?;
+        let mut regions = self.regions_at(&z0);
+        let (mut t, mut z) = (t0, z0);
+        let mut transition = jacobian.then(|| DMatrix::identity(dimension, dimension));
+        let (mut samples, mut next_sample, mut crossings) = (Vec::with_capacity(times.len()), 0, 0);
+        let mut scan = Vec::new();
+        loop {
+            let piece = self.piece(&regions);
+            let generator = piece.flow.generator();
+            let w0 = piece.flow.augmented(t, &z);
+            let exit = self.find_exit(piece, &regions, &w0, t1 - t, &mut scan);
+            let span = exit.as_ref().map_or(t1 - t, |e| e.tau);
+            let end = if exit.is_some() { t + span } else { t1 };
+            while next_sample < times.len() && times[next_sample] <= end {
+                let w = scanned(generator, &scan, self.step, times[next_sample] - t);
+                samples.push(w.rows(0, dimension).into_owned());
+                next_sample += 1;
+            }
+            visit(Visit::Piece { flow: &piece.flow, w0: &w0, span });
+            z = match &exit {
+                Some(e) => e.state.rows(0, dimension).into_owned(),
+                None => scanned(generator, &scan, self.step, span).rows(0, dimension).into_owned(),
+            };
+            if let Some(m) = transition.as_mut() {
+                let propagator = piece.flow.propagator(span);
+                *m = propagator.view((0, 0), (dimension, dimension)) * &*m;
+            }
+            if !z.is_finite() {
+                return Err(Error::NotFinite { t: end });
+            }
+            t = end;
+            let Some(exit) = exit else { break };
+            let from = regions[exit.clearance];
+            let to = if exit.up { from + 1 } else { from - 1 };
+            regions[exit.clearance] = to;
+            visit(Visit::Crossing(&Crossing { t, clearance: exit.clearance, up: exit.up, from, to, state: z.clone() }));
+            crossings += 1;
+            if crossings > MAX_CROSSINGS {
+                return Err(Error::Solver(format!(
+                    "more than {MAX_CROSSINGS} crossings of a breakpoint before t = {t}: chattering"
+                )));
+            }
+        }
+        Ok(FlowResult { end: z, jacobian: transition, samples, crossings })
+    }
+}
+
+/// What a run tells its visitor: a piece's segment (its flow, the augmented state at its start,
+/// its length) or a crossing.
+enum Visit<'a> {
+    Piece { flow: &'a LinearFlow, w0: &'a DVector<f64>, span: f64 },
+    Crossing(&'a Crossing),
+}
+
 impl Flow<DVector<f64>> for PiecewiseFlow {
     fn run(
         &self,
@@ -339,41 +572,6 @@ impl Flow<DVector<f64>> for PiecewiseFlow {
         times: &[f64],
         jacobian: bool,
     ) -> Result<FlowResult<DVector<f64>>> {
-        let dimension = 2 * self.coordinates;
-        super::check_run(t0, &z0, t1, times, dimension)?;
-        let mut regions = self.regions_at(&z0);
-        let (mut t, mut z) = (t0, z0);
-        let mut transition = jacobian.then(|| DMatrix::identity(dimension, dimension));
-        let (mut samples, mut next_sample, mut crossings) = (Vec::with_capacity(times.len()), 0, 0);
-        loop {
-            let piece = self.piece(&regions);
-            let w0 = piece.flow.augmented(t, &z);
-            let exit = self.find_exit(piece, &regions, &w0, t1 - t);
-            let span = exit.map_or(t1 - t, |e| e.tau);
-            let end = if exit.is_some() { t + span } else { t1 };
-            while next_sample < times.len() && times[next_sample] <= end {
-                let w = piece.flow.propagator(times[next_sample] - t) * &w0;
-                samples.push(w.rows(0, dimension).into_owned());
-                next_sample += 1;
-            }
-            let propagator = piece.flow.propagator(span);
-            z = (&propagator * &w0).rows(0, dimension).into_owned();
-            if let Some(m) = transition.as_mut() {
-                *m = propagator.view((0, 0), (dimension, dimension)) * &*m;
-            }
-            if !z.is_finite() {
-                return Err(Error::NotFinite { t: end });
-            }
-            t = end;
-            let Some(exit) = exit else { break };
-            regions[exit.clearance] = if exit.up { regions[exit.clearance] + 1 } else { regions[exit.clearance] - 1 };
-            crossings += 1;
-            if crossings > MAX_CROSSINGS {
-                return Err(Error::Solver(format!(
-                    "more than {MAX_CROSSINGS} crossings of a breakpoint before t = {t}: chattering"
-                )));
-            }
-        }
-        Ok(FlowResult { end: z, jacobian: transition, samples, crossings })
+        self.walk(t0, z0, t1, times, jacobian, &mut |_| {})
     }
 }

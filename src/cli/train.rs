@@ -1,0 +1,239 @@
+//! Gear trains on the command line: `steady`, `sweep` and `time` take a train preset, and
+//! `train show` prints what the preset assembles. The same library calls as everywhere.
+
+use super::args::{self, Format, ModelArgs};
+use super::progress::Progress;
+use super::{emit, number, option_pairs, output, stream, CHUNK};
+use crate::files;
+use anyhow::{bail, Context, Result};
+use backlash::format::Kind;
+use backlash::response::Direction;
+use backlash::train::file::{self as train_file, Form, TrainPreset};
+use backlash::train::steady::{self, TrainRun, TrainState};
+use backlash::train::table;
+use backlash::Control;
+use nalgebra::{DMatrix, DVector};
+use serde_json::json;
+
+/// The train preset `args` names, with --set and --omega applied; None where it names a gear
+/// pair's preset (or none).
+pub fn load(args: &ModelArgs) -> Result<Option<TrainPreset>> {
+    let Some(name) = args.preset.as_deref() else { return Ok(None) };
+    let dir = files::user_dir("presets");
+    let Some(mut preset) = train_file::find(name, dir.as_deref())? else { return Ok(None) };
+    for (flag, given) in [
+        ("--harmonic", !args.harmonic.is_empty()),
+        ("--stage", !args.stage.is_empty()),
+        ("--mesh-harmonic", !args.mesh_harmonic.is_empty()),
+        ("--te-harmonic", !args.te_harmonic.is_empty()),
+    ] {
+        if given {
+            bail!("{flag}: {} is a gear train; set its entries with --set KEY=VALUE (see `backlash train show`)", name);
+        }
+    }
+    for item in &args.set {
+        let (key, value) = item.split_once('=').with_context(|| format!("--set `{item}`: expected KEY=VALUE"))?;
+        preset.set(key.trim(), number(value, &format!("--set {key}"))?).with_context(|| format!("--set {item}"))?;
+    }
+    if let Some(w) = &args.omega {
+        preset.set("omega", number(w, "--omega")?).context("--omega")?;
+    }
+    Ok(Some(preset))
+}
+
+/// Refuses a train preset where a command takes none yet.
+pub fn refuse(args: &ModelArgs) -> Result<()> {
+    let Some(name) = args.preset.as_deref() else { return Ok(()) };
+    let dir = files::user_dir("presets");
+    if let Some(preset) = train_file::find(name, dir.as_deref())? {
+        bail!(
+            "{} is a gear train: `steady`, `sweep`, `time` and `train show` take trains; this command does not yet",
+            preset.name
+        );
+    }
+    Ok(())
+}
+
+/// The clearance --clearance names, 0-based.
+fn clearance(args: &ModelArgs, preset: &TrainPreset) -> Result<usize> {
+    let count = preset.train.clearances.len();
+    match args.clearance {
+        None => Ok(0),
+        Some(j) if (1..=count).contains(&j) => Ok(j - 1),
+        Some(j) => bail!("--clearance {j}: {} has clearances 1 to {count}", preset.name),
+    }
+}
+
+/// The search settings from --method and --opt: trains are solved exactly.
+fn settings(method: &args::MethodArgs) -> Result<backlash::methods::shooting::SearchSettings> {
+    if method.method != table::METHOD {
+        bail!(
+            "--method {}: gear trains are solved by the exact method (perturbation and Ritz are the paper's \
+             one-coordinate methods; integration and harmonic balance do not take trains yet)",
+            method.method
+        );
+    }
+    Ok(steady::search_settings(&option_pairs(&method.opt)?)?)
+}
+
+/// --initial for a train: its 2n numbers q1..qn, v1..vn; rest where not given.
+fn start(text: &Option<String>, preset: &TrainPreset) -> Result<Option<TrainState>> {
+    let Some(text) = text else { return Ok(None) };
+    let size = 2 * preset.train.coordinates();
+    let values: Vec<f64> = text.split(',').map(|x| number(x, "--initial")).collect::<Result<_>>()?;
+    if values.len() != size {
+        bail!("--initial: {} takes {size} numbers (q1..qn, then v1..vn), not {}", preset.name, values.len());
+    }
+    Ok(Some(DVector::from_vec(values)))
+}
+
+/// `steady` on a train.
+pub fn run_steady(a: &args::SteadyArgs, preset: TrainPreset, control: &Control) -> Result<()> {
+    if a.all {
+        bail!("--all: the attractors of a gear train are not searched yet; give --initial instead");
+    }
+    let which = clearance(&a.model, &preset)?;
+    let search = settings(&a.method)?;
+    let start = start(&a.initial, &preset)?;
+    let found = steady::steady(&preset.train, start.as_ref(), false, &search, control)?;
+    let text = match a.format {
+        Format::Json => table::steady_json(&found, which),
+        Format::Csv => table::steady_csv(&preset.train, &found),
+        Format::Table => {
+            // One quantity a line, for reading.
+            let (head, row) = (table::steady_columns(&preset.train), table::steady_row(&found));
+            let width = head.iter().map(|h| h.len()).max().unwrap_or(0);
+            let lines: Vec<String> = head
+                .iter()
+                .zip(&row)
+                .map(|(h, v)| format!("{h:<width$}  {}", if v.is_empty() { "n/a" } else { v }))
+                .collect();
+            format!("{}\n", lines.join("\n"))
+        }
+    };
+    emit(&text, &a.output)
+}
+
+/// `sweep` on a train.
+pub fn run_sweep(a: &args::SweepArgs, preset: TrainPreset, control: &Control) -> Result<()> {
+    if a.plot.plot.is_some() {
+        bail!("--plot: a gear train's sweep is not drawn yet; write it with --output");
+    }
+    let which = clearance(&a.model, &preset)?;
+    let search = settings(&a.method)?;
+    let range = preset.sweep;
+    let (from, to, points) = (a.from.unwrap_or(range.from), a.to.unwrap_or(range.to), a.points.unwrap_or(range.points));
+    if !(from.is_finite() && to.is_finite() && from > 0.0 && to > 0.0 && (1..=1_000_000).contains(&points)) {
+        bail!("--from {from} --to {to} --points {points}: the frequencies must be finite and > 0, the points 1 to 1000000");
+    }
+    if a.initial.is_some() {
+        bail!("--initial: a train's sweep starts from rest");
+    }
+    let directions: &[Direction] = match a.direction {
+        args::DirectionArg::Up => &[Direction::Up],
+        args::DirectionArg::Down => &[Direction::Down],
+        args::DirectionArg::Both => &[Direction::Up, Direction::Down],
+    };
+    control.set_total(points * directions.len());
+    let bar = Progress::start(control, "sweep");
+    let (mut rows, mut omegas) = (Vec::new(), Vec::new());
+    for &direction in directions {
+        let here = steady::frequencies(from, to, points, direction);
+        rows.extend(steady::sweep(&preset.train, &here, direction, &search, control)?);
+        omegas.extend(here);
+    }
+    bar.finish();
+    let text = match a.format {
+        Format::Json => table::sweep_json(&rows, &omegas, which),
+        Format::Csv | Format::Table => table::sweep_csv(&preset.train, &rows, &omegas),
+    };
+    emit(&text, &a.output)
+}
+
+/// `time` on a train: rows written as they are computed.
+pub fn run_time(a: &args::TimeArgs, preset: TrainPreset, control: &Control) -> Result<()> {
+    if a.plot.plot.is_some() || !a.at.is_empty() || a.t_end.is_some() {
+        bail!("--plot, --at and --t-end: a gear train's time response takes --periods and --samples-per-period");
+    }
+    settings(&a.method)?;
+    let periods = a.periods.unwrap_or(20.0);
+    if !(periods > 0.0 && periods <= 1e9) {
+        bail!("--periods {periods}: a train's time response runs more than 0 and up to 1e9 periods");
+    }
+    if !(2..=100_000).contains(&a.samples_per_period) {
+        bail!("--samples-per-period {}: allowed 2 to 100000", a.samples_per_period);
+    }
+    let train = &preset.train;
+    let start = start(&a.initial, &preset)?.unwrap_or_else(|| DVector::zeros(2 * train.coordinates()));
+    let span = train.period() * periods;
+    let intervals = (periods * a.samples_per_period as f64).ceil().max(1.0) as usize;
+    let columns = table::time_columns(train);
+    let names: Vec<&str> = columns.iter().map(String::as_str).collect();
+    let fields = [("method", json!(table::METHOD)), ("omega", json!(train.omega))];
+    let rows = output::Rows::new(Kind::TrainTime, a.format, &names, false, &fields, "rows");
+    let mut run = TrainRun::new(train, start)?;
+    let mut done = 0;
+    stream(&a.output, rows, || {
+        let end = (done + CHUNK).min(intervals + 1);
+        let times: Vec<f64> = (done..end).map(|i| span * i as f64 / intervals as f64).collect();
+        let states = run.advance(&times, control)?;
+        done = end;
+        Ok(table::time_rows(train, &times, &states).into_iter().flatten().collect())
+    })
+}
+
+/// `train show`: the coordinates, the matrices and the clearances the preset assembles.
+pub fn run_show(a: &args::TrainShowArgs) -> Result<()> {
+    let model = ModelArgs { preset: Some(a.preset.clone()), set: a.set.clone(), ..ModelArgs::empty() };
+    let Some(preset) = load(&model)? else {
+        bail!("{} is not a gear train preset (`backlash presets` lists them)", a.preset);
+    };
+    let train = &preset.train;
+    let mut text = format!("{}: {}\n", preset.name, preset.description);
+    let form = match &preset.form {
+        Form::Matrix => "matrices ([train])".to_string(),
+        Form::Built(b) => {
+            format!("{} gears, {} meshes, {} shafts ([[gears]])", b.gears.len(), b.meshes.len(), b.shafts.len())
+        }
+    };
+    text.push_str(&format!("form: {form}; omega = {}\n", train.omega));
+    text.push_str(&format!("coordinates: {}\n", train.names.join(", ")));
+    if let Some(b) = &preset.kinematic {
+        text.push_str(&matrix("kinematic matrix B (rows: coordinates, columns: gears)", b));
+    }
+    text.push_str(&matrix("mass M", &train.mass));
+    text.push_str(&matrix("damping C", &train.damping));
+    text.push_str(&matrix("stiffness K", &train.stiffness));
+    text.push_str(&format!("mean force F0: {}\n", vector(&train.mean_force)));
+    for h in &train.harmonics {
+        text.push_str(&format!("harmonic order {} phase {}: F = {}\n", h.order, h.phase, vector(&h.amplitude)));
+    }
+    for (j, c) in train.clearances.iter().enumerate() {
+        let side = |s: backlash::train::Contact| s.clearance().map_or("none".to_string(), |b| b.to_string());
+        text.push_str(&format!(
+            "clearance {}: u = {} . q, stiffness {}, stiffness_ratio {}, drive_clearance {}, back_clearance {}{}\n",
+            j + 1,
+            vector(&c.direction),
+            c.stiffness,
+            c.stiffness_ratio,
+            side(c.drive),
+            side(c.back),
+            if c.stages.is_empty() { String::new() } else { format!(", {} stages", c.stages.len()) }
+        ));
+    }
+    emit(&text, &a.output)
+}
+
+fn vector(v: &DVector<f64>) -> String {
+    format!("[{}]", v.iter().map(|x| x.to_string()).collect::<Vec<_>>().join(", "))
+}
+
+/// A matrix, one row a line, every number in its shortest round-trip form.
+fn matrix(title: &str, m: &DMatrix<f64>) -> String {
+    let mut text = format!("{title}:\n");
+    for row in m.row_iter() {
+        let cells: Vec<String> = row.iter().map(|x| format!("{x:?}")).collect();
+        text.push_str(&format!("  [{}]\n", cells.join(", ")));
+    }
+    text
+}

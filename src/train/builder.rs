@@ -1,0 +1,364 @@
+//! A train assembled from gears, meshes and shafts, the form engineers think in.
+//!
+//! Gear g turns by theta_g (inertia I_g, base radius r_g, torque T_g(t)). A mesh between gears
+//! a and b has the relative displacement u = r_a theta_a - r_b theta_b along its line of
+//! action (each angle counted in its own gear's sense of rotation); a shaft between them has
+//! u = theta_a - theta_b. With u = B theta (B the kinematic matrix, one row per mesh or shaft)
+//! and each connection's force f = k u + c u' (a mesh's k through its clearance),
+//!
+//! ```text
+//! I theta'' + B^T f = T(t)   =>   u'' = B I^-1 T - (B I^-1 B^T) f,
+//! M u'' + C u' + K u + sum_j e_j k_j fs_j(u_j) = M B I^-1 T(t),   M = (B I^-1 B^T)^-1,
+//! ```
+//!
+//! C and K diagonal (each connection's damping; each shaft's stiffness), one clearance along
+//! each mesh's own coordinate. The rigid-body rotation (theta in the null space of B) drops
+//! out. B I^-1 B^T is invertible exactly when no connection closes a loop: a tree (or a
+//! forest) of gears. docs/trains.md writes the derivation out.
+
+use super::{Contact, Train, TrainClearance};
+use crate::error::{Error, Result};
+use crate::model::{ContactStage, Harmonic};
+use crate::orbit::linear::Forcing;
+use nalgebra::{DMatrix, DVector};
+use serde::{Deserialize, Serialize};
+
+fn one() -> f64 {
+    1.0
+}
+
+/// One gear.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Gear {
+    /// Its name, as meshes and shafts refer to it.
+    pub name: String,
+    /// I_g, its polar moment of inertia.
+    pub inertia: f64,
+    /// r_g, its base radius (only its meshes use it).
+    #[serde(default = "one")]
+    pub base_radius: f64,
+    /// T_g0, the mean torque on it (a drag torque is negative).
+    #[serde(default)]
+    pub mean_torque: f64,
+    /// The harmonics of its torque, T_gh sin(h w t + phi_h).
+    #[serde(default)]
+    pub harmonics: Vec<Harmonic>,
+}
+
+/// A side's clearance as a file writes it: a number, or "none" for no contact.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum ContactValue {
+    /// Contact beyond this clearance.
+    At(f64),
+    /// The word "none": no contact on this side.
+    Word(NoContact),
+}
+
+/// The word `none`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum NoContact {
+    /// No contact.
+    None,
+}
+
+impl From<ContactValue> for Contact {
+    fn from(value: ContactValue) -> Contact {
+        match value {
+            ContactValue::At(b) => Contact::At(b),
+            ContactValue::Word(NoContact::None) => Contact::None,
+        }
+    }
+}
+
+impl From<Contact> for ContactValue {
+    fn from(value: Contact) -> ContactValue {
+        match value {
+            Contact::At(b) => ContactValue::At(b),
+            Contact::None => ContactValue::Word(NoContact::None),
+        }
+    }
+}
+
+/// The two sides from a file's `half_backlash` or `drive_clearance` and `back_clearance`
+/// (`at` names the table in the message).
+pub fn contacts(
+    half_backlash: Option<f64>,
+    drive: Option<ContactValue>,
+    back: Option<ContactValue>,
+    at: &str,
+) -> Result<(Contact, Contact)> {
+    match (half_backlash, drive, back) {
+        (Some(b), None, None) => Ok((Contact::At(b), Contact::At(b))),
+        (None, Some(d), Some(b)) => Ok((d.into(), b.into())),
+        (Some(_), _, _) => Err(Error::Input(format!(
+            "{at}: half_backlash and drive_clearance/back_clearance both given; give one form"
+        ))),
+        _ => Err(Error::Input(format!(
+            "{at}: give half_backlash, or both drive_clearance and back_clearance (a number, or \"none\")"
+        ))),
+    }
+}
+
+/// A mesh between two gears: its stiffness and damping along the line of action and its
+/// clearance.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Mesh {
+    /// The two gears, [a, b]: u = r_a theta_a - r_b theta_b.
+    pub gears: [String; 2],
+    /// k, the mesh stiffness in first contact.
+    pub stiffness: f64,
+    /// c, the mesh damping (acting on u' throughout).
+    pub damping: f64,
+    /// alpha, the stiffness inside the clearance relative to k.
+    #[serde(default)]
+    pub stiffness_ratio: f64,
+    /// b, both sides' clearance.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub half_backlash: Option<f64>,
+    /// b+, or "none".
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub drive_clearance: Option<ContactValue>,
+    /// b-, or "none".
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub back_clearance: Option<ContactValue>,
+    /// Further contact stages.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub stages: Vec<ContactStage>,
+}
+
+/// A shaft between two gears: a torsional spring and damper.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Shaft {
+    /// The two gears, [a, b]: u = theta_a - theta_b.
+    pub gears: [String; 2],
+    /// Its torsional stiffness.
+    pub stiffness: f64,
+    /// Its torsional damping.
+    pub damping: f64,
+}
+
+/// The gears, meshes and shafts of a train.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Builder {
+    /// The gears.
+    pub gears: Vec<Gear>,
+    /// The meshes: one coordinate and one clearance each, first.
+    pub meshes: Vec<Mesh>,
+    /// The shafts: one coordinate each, after the meshes.
+    pub shafts: Vec<Shaft>,
+}
+
+/// The assembled matrices beside the train: what `train show` prints.
+#[derive(Debug, Clone)]
+pub struct Assembly {
+    /// B, one row per mesh and shaft, one column per gear.
+    pub kinematic: DMatrix<f64>,
+    /// The train.
+    pub train: Train,
+}
+
+impl Builder {
+    /// The train at excitation frequency `omega`, refused where a number means nothing, a
+    /// name is unknown or repeated, or the connections close a loop.
+    pub fn assemble(&self, omega: f64) -> Result<Assembly> {
+        let positive = |field: String, value: f64| -> Result<()> {
+            if value > 0.0 && value.is_finite() {
+                Ok(())
+            } else {
+                Err(Error::Parameter { field, value, allowed: "> 0 and finite".into() })
+            }
+        };
+        let at_least_zero = |field: String, value: f64| -> Result<()> {
+            if value >= 0.0 && value.is_finite() {
+                Ok(())
+            } else {
+                Err(Error::Parameter { field, value, allowed: ">= 0 and finite".into() })
+            }
+        };
+        if self.gears.len() < 2 {
+            return Err(Error::Input(format!("{} gears: a train has at least two", self.gears.len())));
+        }
+        for (i, g) in self.gears.iter().enumerate() {
+            if self.gears[..i].iter().any(|o| o.name == g.name) {
+                return Err(Error::Input(format!("gear `{}` is named twice", g.name)));
+            }
+            positive(format!("gear.{}.inertia", g.name), g.inertia)?;
+            positive(format!("gear.{}.base_radius", g.name), g.base_radius)?;
+            if !g.mean_torque.is_finite() {
+                return Err(Error::Parameter {
+                    field: format!("gear.{}.mean_torque", g.name),
+                    value: g.mean_torque,
+                    allowed: "finite".into(),
+                });
+            }
+            if let Some(h) =
+                g.harmonics.iter().find(|h| h.order == 0 || !h.amplitude.is_finite() || !h.phase.is_finite())
+            {
+                return Err(Error::Input(format!(
+                    "gear `{}`: a harmonic of order {}, amplitude {}, phase {}: order at least 1, the others finite",
+                    g.name, h.order, h.amplitude, h.phase
+                )));
+            }
+        }
+        let gear = |name: &str, what: &str| -> Result<usize> {
+            self.gears.iter().position(|g| g.name == name).ok_or_else(|| {
+                Error::Input(format!(
+                    "{what} names gear `{name}`, which is not among the gears ({})",
+                    self.gears.iter().map(|g| g.name.as_str()).collect::<Vec<_>>().join(", ")
+                ))
+            })
+        };
+        let (count, rows) = (self.gears.len(), self.meshes.len() + self.shafts.len());
+        if rows == 0 {
+            return Err(Error::Input("no meshes or shafts: nothing connects the gears".into()));
+        }
+        let mut kinematic = DMatrix::zeros(rows, count);
+        let (mut damping, mut stiffness) = (DMatrix::zeros(rows, rows), DMatrix::zeros(rows, rows));
+        let mut names = Vec::with_capacity(rows);
+        for (i, mesh) in self.meshes.iter().enumerate() {
+            let what = format!("mesh {}", i + 1);
+            let (a, b) = (gear(&mesh.gears[0], &what)?, gear(&mesh.gears[1], &what)?);
+            if a == b {
+                return Err(Error::Input(format!("{what} meshes gear `{}` with itself", mesh.gears[0])));
+            }
+            positive(format!("mesh.{}.stiffness", i + 1), mesh.stiffness)?;
+            at_least_zero(format!("mesh.{}.damping", i + 1), mesh.damping)?;
+            kinematic[(i, a)] = self.gears[a].base_radius;
+            kinematic[(i, b)] = -self.gears[b].base_radius;
+            damping[(i, i)] = mesh.damping;
+            names.push(format!("mesh {}-{}", mesh.gears[0], mesh.gears[1]));
+        }
+        for (k, shaft) in self.shafts.iter().enumerate() {
+            let (i, what) = (self.meshes.len() + k, format!("shaft {}", k + 1));
+            let (a, b) = (gear(&shaft.gears[0], &what)?, gear(&shaft.gears[1], &what)?);
+            if a == b {
+                return Err(Error::Input(format!("{what} joins gear `{}` to itself", shaft.gears[0])));
+            }
+            positive(format!("shaft.{}.stiffness", k + 1), shaft.stiffness)?;
+            at_least_zero(format!("shaft.{}.damping", k + 1), shaft.damping)?;
+            kinematic[(i, a)] = 1.0;
+            kinematic[(i, b)] = -1.0;
+            damping[(i, i)] = shaft.damping;
+            stiffness[(i, i)] = shaft.stiffness;
+            names.push(format!("shaft {}-{}", shaft.gears[0], shaft.gears[1]));
+        }
+        let inverse_inertia =
+            DMatrix::from_diagonal(&DVector::from_iterator(count, self.gears.iter().map(|g| 1.0 / g.inertia)));
+        let reduced = &kinematic * &inverse_inertia * kinematic.transpose();
+        // A loop makes the rows of B dependent: B I^-1 B^T is then singular (to rounding).
+        let loop_error = || {
+            Error::Input(format!(
+                "the {rows} meshes and shafts among {count} gears close a loop: a train must be a tree of gears"
+            ))
+        };
+        let cholesky = reduced.clone().cholesky().ok_or_else(loop_error)?;
+        let mass = cholesky.inverse();
+        let (smallest, largest) =
+            cholesky.l().diagonal().iter().fold((f64::INFINITY, 0.0f64), |(s, l), d| (s.min(d.abs()), l.max(d.abs())));
+        if smallest <= 1e-7 * largest {
+            return Err(loop_error());
+        }
+        let mass = (&mass + mass.transpose()) * 0.5;
+        let participation = &mass * &kinematic * &inverse_inertia;
+        let torques = DVector::from_iterator(count, self.gears.iter().map(|g| g.mean_torque));
+        let mean_force = &participation * torques;
+        let mut harmonics = Vec::new();
+        for (g, gear) in self.gears.iter().enumerate() {
+            for h in &gear.harmonics {
+                harmonics.push(Forcing {
+                    order: h.order,
+                    amplitude: participation.column(g) * h.amplitude,
+                    phase: h.phase,
+                });
+            }
+        }
+        let mut clearances = Vec::with_capacity(self.meshes.len());
+        for (i, mesh) in self.meshes.iter().enumerate() {
+            let at = format!("mesh.{}", i + 1);
+            let (drive, back) = contacts(mesh.half_backlash, mesh.drive_clearance, mesh.back_clearance, &at)?;
+            let mut direction = DVector::zeros(rows);
+            direction[i] = 1.0;
+            clearances.push(TrainClearance {
+                direction,
+                stiffness: mesh.stiffness,
+                stiffness_ratio: mesh.stiffness_ratio,
+                drive,
+                back,
+                stages: mesh.stages.clone(),
+            });
+        }
+        let train = Train { names, mass, damping, stiffness, mean_force, harmonics, omega, clearances };
+        train.validate()?;
+        Ok(Assembly { kinematic, train })
+    }
+
+    /// Sets one scalar by its key: `gear.NAME.inertia`, `gear.NAME.base_radius`,
+    /// `gear.NAME.mean_torque`, `gear.NAME.harmonic.H.amplitude`, `mesh.I.stiffness`,
+    /// `mesh.I.damping`, `mesh.I.stiffness_ratio`, `mesh.I.half_backlash`,
+    /// `shaft.I.stiffness`, `shaft.I.damping` (indices from 1). The caller assembles again.
+    pub fn set(&mut self, key: &str, value: f64) -> Result<()> {
+        let parts: Vec<&str> = key.split('.').collect();
+        let unknown = || {
+            Error::Input(format!(
+                "unknown key `{key}`: a built train takes gear.NAME.inertia, .base_radius, .mean_torque, \
+                 .harmonic.H.amplitude; mesh.I.stiffness, .damping, .stiffness_ratio, .half_backlash; \
+                 shaft.I.stiffness, .damping; and omega"
+            ))
+        };
+        let index = |text: &str, count: usize| -> Result<usize> {
+            match text.parse::<usize>() {
+                Ok(i) if (1..=count).contains(&i) => Ok(i - 1),
+                _ => Err(Error::Input(format!("`{key}`: index {text} is not within 1 to {count}"))),
+            }
+        };
+        let slot: &mut f64 = match parts.as_slice() {
+            ["gear", name, rest @ ..] => {
+                let Some(g) = self.gears.iter_mut().find(|g| g.name == *name) else {
+                    return Err(Error::Input(format!("`{key}`: no gear is named `{name}`")));
+                };
+                match rest {
+                    ["inertia"] => &mut g.inertia,
+                    ["base_radius"] => &mut g.base_radius,
+                    ["mean_torque"] => &mut g.mean_torque,
+                    ["harmonic", h, "amplitude"] => {
+                        let h = index(h, g.harmonics.len())?;
+                        &mut g.harmonics[h].amplitude
+                    }
+                    _ => return Err(unknown()),
+                }
+            }
+            ["mesh", i, field] => {
+                let i = index(i, self.meshes.len())?;
+                let m = &mut self.meshes[i];
+                match *field {
+                    "stiffness" => &mut m.stiffness,
+                    "damping" => &mut m.damping,
+                    "stiffness_ratio" => &mut m.stiffness_ratio,
+                    "half_backlash" => {
+                        m.drive_clearance = None;
+                        m.back_clearance = None;
+                        m.half_backlash.insert(0.0)
+                    }
+                    _ => return Err(unknown()),
+                }
+            }
+            ["shaft", i, field] => {
+                let i = index(i, self.shafts.len())?;
+                let s = &mut self.shafts[i];
+                match *field {
+                    "stiffness" => &mut s.stiffness,
+                    "damping" => &mut s.damping,
+                    _ => return Err(unknown()),
+                }
+            }
+            _ => return Err(unknown()),
+        };
+        *slot = value;
+        Ok(())
+    }
+}

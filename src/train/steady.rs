@@ -1,0 +1,450 @@
+//! A train's steady states, sweeps and runs on its exact flow: the steady-state search of
+//! one gear pair ([`crate::methods::shooting::search`]) on the 2n-dimensional state, and each
+//! clearance's and coordinate's measures taken from the exact crossing instants and extrema.
+
+use super::{Contact, Train};
+use crate::control::Control;
+use crate::error::{Error, Result};
+use crate::flow::Flow;
+use crate::methods::shooting::{search, Bounded, Outcome, SearchSettings, Searched};
+use crate::orbit::piecewise::{Crossing, PiecewiseFlow};
+use crate::rattle::Rattle;
+use crate::response::Direction;
+use crate::solution::{Stability, Verdict};
+use crate::space::Space;
+use nalgebra::DVector;
+use serde::Serialize;
+
+/// A train's state: (q, q'), 2n numbers.
+pub type TrainState = DVector<f64>;
+
+/// How far a motion may grow, in units of the train's reach, before it is unbounded.
+const GROWTH_LIMIT: f64 = 1e6;
+
+/// Samples a period over which extrema are bracketed before they are refined on the flow.
+const SAMPLES: usize = 64;
+
+/// A train and its exact flow, for the search.
+pub struct TrainSystem<'a> {
+    /// The train.
+    pub train: &'a Train,
+    /// Its exact flow.
+    pub flow: PiecewiseFlow,
+    units: DVector<f64>,
+    reach: f64,
+}
+
+impl<'a> TrainSystem<'a> {
+    /// The exact flow of `train`.
+    pub fn new(train: &'a Train) -> Result<Self> {
+        train.validate()?;
+        let flow = PiecewiseFlow::new(&train.system())?;
+        Ok(TrainSystem { train, flow, units: train.units(), reach: train.reach_scale() / train.displacement_scale() })
+    }
+}
+
+struct TrainGrowth {
+    units: DVector<f64>,
+    limit: f64,
+}
+
+impl Bounded<TrainState> for TrainGrowth {
+    fn check(&self, z: &TrainState, t: f64) -> Result<()> {
+        let size = z.iter().zip(self.units.iter()).fold(0.0f64, |m, (v, u)| m.max((v / u).abs()));
+        if size <= self.limit {
+            Ok(())
+        } else {
+            Err(Error::Unbounded(format!(
+                "the train's state reached {size:.3e} times its displacement scale by t = {t:.6}"
+            )))
+        }
+    }
+
+    fn explain(&self, error: Error, t: f64) -> Error {
+        match error {
+            Error::NotFinite { .. } => Error::Unbounded(format!("the train's numbers overflowed by t = {t:.6}")),
+            e => e,
+        }
+    }
+}
+
+impl Searched<TrainState> for TrainSystem<'_> {
+    fn flow(&self) -> &dyn Flow<TrainState> {
+        &self.flow
+    }
+
+    fn period(&self) -> f64 {
+        self.train.period()
+    }
+
+    fn units(&self) -> TrainState {
+        self.units.clone()
+    }
+
+    fn undamped(&self) -> bool {
+        self.train.undamped()
+    }
+
+    fn growth(&self, start: &TrainState) -> Box<dyn Bounded<TrainState> + '_> {
+        let size = start.iter().zip(self.units.iter()).fold(0.0f64, |m, (v, u)| m.max((v / u).abs()));
+        Box::new(TrainGrowth { units: self.units.clone(), limit: GROWTH_LIMIT * (1.0 + self.reach).max(size) })
+    }
+
+    fn check_run(&self, span: f64, what: &str) -> Result<()> {
+        if span.is_finite() {
+            Ok(())
+        } else {
+            Err(Error::Input(format!("{what}: a run of {span} is not finite")))
+        }
+    }
+}
+
+/// One clearance's motion u_j = w_j . q over the measured window.
+#[derive(Debug, Clone, Serialize)]
+pub struct ClearanceMeasures {
+    /// The largest u_j.
+    pub max: f64,
+    /// The smallest u_j.
+    pub min: f64,
+    /// (max - min) / 2.
+    pub amplitude: f64,
+    /// The mean of u_j over the window.
+    pub mean: f64,
+    /// Impacts each side per excitation period, time in the clearance, impact velocity,
+    /// regime.
+    pub rattle: Rattle,
+}
+
+/// One coordinate's motion q_i over the measured window.
+#[derive(Debug, Clone, Serialize)]
+pub struct CoordinateMeasures {
+    /// Its name.
+    pub name: String,
+    /// The largest q_i.
+    pub max: f64,
+    /// The smallest q_i.
+    pub min: f64,
+    /// (max - min) / 2.
+    pub amplitude: f64,
+}
+
+/// A train's steady state at one frequency.
+#[derive(Debug, Clone, Serialize)]
+pub struct TrainSteady {
+    /// w, in rad/s.
+    pub omega: f64,
+    /// The response period in excitation periods, or None (no period found).
+    pub period: Option<u32>,
+    /// `orbit` where the exact flow closes on itself (Newton's residual within the
+    /// tolerance), else the verdict on the motion with no period.
+    pub verdict: Verdict,
+    /// From the Floquet multipliers, for an orbit.
+    pub stability: Option<Stability>,
+    /// The 2n Floquet multipliers as [re, im], for an orbit.
+    pub floquet_multipliers: Option<Vec<[f64; 2]>>,
+    /// The largest Lyapunov exponent (1/s).
+    pub lyapunov_exponent: Option<f64>,
+    /// Motion that had not settled within the budget.
+    pub transient: bool,
+    /// Each clearance's measures, in order.
+    pub clearances: Vec<ClearanceMeasures>,
+    /// Each coordinate's measures, in order.
+    pub coordinates: Vec<CoordinateMeasures>,
+    /// The state (q, q') at t = 0 on the orbit (at the start of the window otherwise).
+    pub final_state: Vec<f64>,
+    /// Crossings of a breakpoint over the window.
+    pub crossings: usize,
+}
+
+/// The steady state of `train` at its own w from `start` (rest where None;
+/// `continued`: a sweep's previous state, shot at first).
+pub fn steady(
+    train: &Train,
+    start: Option<&TrainState>,
+    continued: bool,
+    settings: &SearchSettings,
+    control: &Control,
+) -> Result<TrainSteady> {
+    settings.validate()?;
+    let system = TrainSystem::new(train)?;
+    let dimension = 2 * train.coordinates();
+    let start = match start {
+        Some(z) if z.len() == dimension && z.is_finite() => z.clone(),
+        Some(z) => {
+            return Err(Error::Input(format!(
+                "the start has {} numbers (finite: {}); the train's state has {dimension}",
+                z.len(),
+                z.is_finite()
+            )))
+        }
+        None => DVector::zeros(dimension),
+    };
+    match search(&system, start, continued, settings, control)? {
+        Outcome::Periodic { state, period, monodromy } => {
+            let mut out = measure(&system, &state, period)?;
+            out.period = Some(period);
+            out.verdict = Verdict::Orbit;
+            let multipliers = TrainState::eigenvalues(&monodromy);
+            let radius = TrainState::spectral_radius(&monodromy);
+            out.stability = Some(Stability::of(radius, train.undamped()));
+            out.floquet_multipliers = Some(multipliers);
+            out.lyapunov_exponent = Some(radius.ln() / (train.period() * period as f64));
+            Ok(out)
+        }
+        Outcome::NoPeriod { windows, verdict, .. } => {
+            let mut out = measure(&system, &windows.window.0, windows.sampled)?;
+            out.verdict = verdict;
+            out.lyapunov_exponent = Some(windows.mean());
+            out.transient = verdict == Verdict::Aperiodic;
+            Ok(out)
+        }
+        Outcome::Undecided(z) => {
+            let mut out = measure(&system, &z, 1)?;
+            out.verdict = Verdict::Aperiodic;
+            out.transient = true;
+            Ok(out)
+        }
+    }
+}
+
+/// The measures of the motion from z at t = 0 over `periods` excitation periods.
+fn measure(system: &TrainSystem, z: &TrainState, periods: u32) -> Result<TrainSteady> {
+    let train = system.train;
+    let (n, m) = (train.coordinates(), train.clearances.len());
+    let span = train.period() * periods as f64;
+    let count = SAMPLES * periods as usize;
+    let times: Vec<f64> = (0..=count).map(|i| span * i as f64 / count as f64).collect();
+    let mut crossings: Vec<Crossing> = Vec::new();
+    let run = system.flow.walk(0.0, z.clone(), span, &times, false, &mut |c| crossings.push(c.clone()))?;
+    let samples = run.samples;
+    let integral = system.flow.integral(0.0, z.clone(), span)?;
+    // Each quantity a . z (a gap or a coordinate, with its rate b . z): its extrema bracketed
+    // on the samples and refined where its rate changes sign, on the flow.
+    // Only brackets that can hold the extreme are refined: over one sample interval dt the
+    // quantity rises at most (the fastest rate sampled, doubled for its peaks between samples)
+    // times dt past its ends.
+    let dt = span / count as f64;
+    let extent = |position: &dyn Fn(&TrainState) -> (f64, f64)| -> Result<(f64, f64)> {
+        let values: Vec<(f64, f64)> = samples.iter().map(position).collect();
+        let (mut lo, mut hi) =
+            values.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| (l.min(v.0), h.max(v.0)));
+        let reach = 2.0 * dt * values.iter().fold(0.0f64, |m, v| m.max(v.1.abs()));
+        let (sample_lo, sample_hi) = (lo, hi);
+        for i in 0..values.len().saturating_sub(1) {
+            let ((x0, v0), (x1, v1)) = (values[i], values[i + 1]);
+            let peak = v0 > 0.0 && v1 <= 0.0 && x0.max(x1) + reach >= sample_hi;
+            let trough = v0 < 0.0 && v1 >= 0.0 && x0.min(x1) - reach <= sample_lo;
+            if peak || trough {
+                let x = refine(&system.flow, times[i], &samples[i], times[i + 1], position)?;
+                (lo, hi) = (lo.min(x), hi.max(x));
+            }
+        }
+        Ok((lo, hi))
+    };
+    let mut clearances = Vec::with_capacity(m);
+    for j in 0..m {
+        let (lo, hi) = extent(&|s: &TrainState| train.gap(j, s))?;
+        let mean = train.gap(j, &integral).0 / span;
+        let rattle = rattle(train, j, z, span, periods, &crossings);
+        clearances.push(ClearanceMeasures { max: hi, min: lo, amplitude: 0.5 * (hi - lo), mean, rattle });
+    }
+    let mut coordinates = Vec::with_capacity(n);
+    for i in 0..n {
+        let (lo, hi) = extent(&|s: &TrainState| (s[i], s[n + i]))?;
+        coordinates.push(CoordinateMeasures {
+            name: train.names[i].clone(),
+            max: hi,
+            min: lo,
+            amplitude: 0.5 * (hi - lo),
+        });
+    }
+    Ok(TrainSteady {
+        omega: train.omega,
+        period: None,
+        verdict: Verdict::Aperiodic,
+        stability: None,
+        floquet_multipliers: None,
+        lyapunov_exponent: None,
+        transient: false,
+        clearances,
+        coordinates,
+        final_state: z.iter().copied().collect(),
+        crossings: crossings.len(),
+    })
+}
+
+/// The extremum of a quantity whose rate changes sign between (t0, z0) and t1: the quantity
+/// where the rate is zero, that instant found by the Illinois method on the flow.
+fn refine(
+    flow: &PiecewiseFlow,
+    t0: f64,
+    z0: &TrainState,
+    t1: f64,
+    position: &dyn Fn(&TrainState) -> (f64, f64),
+) -> Result<f64> {
+    let at = |t: f64| -> Result<(f64, f64)> { Ok(position(&flow.run(t0, z0.clone(), t, &[], false)?.end)) };
+    let (mut a, mut b) = (t0, t1);
+    let (mut fa, (mut value, mut fb)) = (position(z0).1, at(t1)?);
+    let mut side = 0;
+    for _ in 0..60 {
+        if b - a <= 4.0 * f64::EPSILON * b.abs().max(a.abs()) || fa == fb {
+            break;
+        }
+        let t = (b - fb * (b - a) / (fb - fa)).clamp(a, b);
+        let (x, v) = at(t)?;
+        value = x;
+        if v == 0.0 {
+            break;
+        }
+        if (v > 0.0) == (fb > 0.0) {
+            (b, fb) = (t, v);
+            if side == -1 {
+                fa *= 0.5;
+            }
+            side = -1;
+        } else {
+            (a, fa) = (t, v);
+            if side == 1 {
+                fb *= 0.5;
+            }
+            side = 1;
+        }
+    }
+    Ok(value)
+}
+
+/// Clearance j's rattle measures over the window from z, from the run's exact crossings.
+fn rattle(train: &Train, j: usize, z: &TrainState, span: f64, periods: u32, crossings: &[Crossing]) -> Rattle {
+    let clearance = &train.clearances[j];
+    let fs = clearance.restoring();
+    // A clearance of zero width has no gap to rattle in: always in contact.
+    let zero_width = matches!((clearance.drive, clearance.back), (Contact::At(p), Contact::At(m)) if p + m <= 0.0);
+    let Some(gap) = fs.clearance().filter(|_| !zero_width) else { return Rattle::default() };
+    let (u0, v0) = train.gap(j, z);
+    let start = {
+        let r = fs.region(u0);
+        if fs.knots.get(r).is_some_and(|&k| k == u0) && v0 > 0.0 {
+            r + 1
+        } else {
+            r
+        }
+    };
+    let (mut drive, mut back, mut velocity) = (0usize, 0usize, 0.0f64);
+    let (mut inside, mut since, mut region) = (0.0, 0.0, start);
+    for c in crossings.iter().filter(|c| c.clearance == j) {
+        if region == gap {
+            inside += c.t - since;
+        }
+        if c.from == gap {
+            let (_, v) = train.gap(j, &c.state);
+            velocity = velocity.max(v.abs());
+            if c.up {
+                drive += 1;
+            } else {
+                back += 1;
+            }
+        }
+        (region, since) = (c.to, c.t);
+    }
+    if region == gap {
+        inside += span - since;
+    }
+    Rattle::of_impacts(drive, back, periods, inside / span, velocity)
+}
+
+/// One row of a train's sweep.
+#[derive(Debug, Clone, Serialize)]
+pub struct SweepRow {
+    /// The sweep's direction.
+    pub direction: Direction,
+    /// The steady state, or the one-line reason there is none.
+    pub steady: std::result::Result<TrainSteady, String>,
+}
+
+/// The frequencies of a sweep from `from` to `to` in `points` steps, in `direction`.
+pub fn frequencies(from: f64, to: f64, points: usize, direction: Direction) -> Vec<f64> {
+    let step = |i: usize| if points < 2 { from } else { from + (to - from) * i as f64 / (points - 1) as f64 };
+    let up: Vec<f64> = (0..points).map(step).collect();
+    match direction {
+        Direction::Up => up,
+        Direction::Down => up.into_iter().rev().collect(),
+    }
+}
+
+/// The sweep of `train` over `omegas`, each steady state continued from the previous one;
+/// `control` advances a step each point done.
+pub fn sweep(
+    train: &Train,
+    omegas: &[f64],
+    direction: Direction,
+    settings: &SearchSettings,
+    control: &Control,
+) -> Result<Vec<SweepRow>> {
+    let mut rows = Vec::with_capacity(omegas.len());
+    let mut previous: Option<TrainState> = None;
+    for &omega in omegas {
+        control.check()?;
+        let mut here = train.clone();
+        here.omega = omega;
+        let found = steady(&here, previous.as_ref(), previous.is_some(), settings, control);
+        match found {
+            Ok(s) => {
+                previous = Some(DVector::from_column_slice(&s.final_state));
+                rows.push(SweepRow { direction, steady: Ok(s) });
+            }
+            Err(e) if e.is_cancelled() => return Err(e),
+            Err(e) => {
+                previous = None;
+                rows.push(SweepRow { direction, steady: Err(e.to_string()) });
+            }
+        }
+        control.advance(1);
+    }
+    Ok(rows)
+}
+
+/// A run of a train's exact flow from a state at t = 0, advanced in pieces (a long time
+/// response is written as it is computed, never held whole).
+pub struct TrainRun<'a> {
+    system: TrainSystem<'a>,
+    t: f64,
+    z: TrainState,
+}
+
+impl<'a> TrainRun<'a> {
+    /// The run of `train` from `start` at t = 0.
+    pub fn new(train: &'a Train, start: TrainState) -> Result<Self> {
+        let system = TrainSystem::new(train)?;
+        if start.len() != 2 * train.coordinates() || !start.is_finite() {
+            return Err(Error::Input(format!(
+                "the start has {} numbers (finite: {}); the train's state has {}",
+                start.len(),
+                start.is_finite(),
+                2 * train.coordinates()
+            )));
+        }
+        Ok(TrainRun { system, t: 0.0, z: start })
+    }
+
+    /// The states at `times` (ascending, none before the last time reached); the run goes on
+    /// from the last of them.
+    pub fn advance(&mut self, times: &[f64], control: &Control) -> Result<Vec<TrainState>> {
+        control.check()?;
+        let Some(&end) = times.last() else { return Ok(Vec::new()) };
+        let run = self.system.flow.run(self.t, self.z.clone(), end, times, false)?;
+        (self.t, self.z) = (end, run.end);
+        Ok(run.samples)
+    }
+}
+
+/// The search settings of the exact method with `options` (`--opt KEY=VALUE`) applied, each
+/// checked against its range as for one gear pair.
+pub fn search_settings(options: &[(&str, &str)]) -> Result<SearchSettings> {
+    use crate::methods::group::Config;
+    let mut settings = crate::methods::default_settings(super::table::METHOD)?;
+    for (key, value) in options {
+        settings.set(key, value)?;
+    }
+    let config = crate::methods::exact::ExactConfig::from_settings(&settings)?;
+    Ok(config.search)
+}

@@ -1,0 +1,189 @@
+//! A train's results as the formats write them (docs/FORMATS.md, `backlash.train_steady/1`,
+//! `backlash.train_sweep/1`, `backlash.train_time/1`): JSON documents and CSV tables whose
+//! per-clearance and per-coordinate columns carry the index (`u1_amplitude`, `q2_max`).
+
+use super::steady::{SweepRow, TrainState, TrainSteady};
+use super::Train;
+use crate::format::{csv_number, to_json, Kind, Table};
+use serde::Serialize;
+
+/// The method every train answer comes from.
+pub const METHOD: &str = "exact";
+
+/// The chosen clearance's scalar fields beside the train's steady state.
+#[derive(Serialize)]
+struct Scalars<'a> {
+    max: f64,
+    min: f64,
+    mean: f64,
+    amplitude: f64,
+    #[serde(flatten)]
+    steady: &'a TrainSteady,
+}
+
+/// A steady-state document: the method, the chosen clearance (from 1) and its scalars.
+#[derive(Serialize)]
+struct SteadyBody<'a> {
+    method: &'static str,
+    clearance: usize,
+    #[serde(flatten)]
+    scalars: Scalars<'a>,
+}
+
+fn scalars(steady: &TrainSteady, clearance: usize) -> Scalars<'_> {
+    let u = &steady.clearances[clearance];
+    Scalars { max: u.max, min: u.min, mean: u.mean, amplitude: u.amplitude, steady }
+}
+
+fn body(steady: &TrainSteady, clearance: usize) -> SteadyBody<'_> {
+    SteadyBody { method: METHOD, clearance: clearance + 1, scalars: scalars(steady, clearance) }
+}
+
+/// The steady state as JSON, its scalar fields those of `clearance` (0-based).
+pub fn steady_json(steady: &TrainSteady, clearance: usize) -> String {
+    to_json(Kind::TrainSteady, &body(steady, clearance))
+}
+
+/// The columns of a steady state of `train` (after a sweep's `direction`).
+pub fn steady_columns(train: &Train) -> Vec<String> {
+    let mut head: Vec<String> =
+        ["omega", "period", "verdict", "stability", "lyapunov_exponent", "transient", "crossings"]
+            .map(String::from)
+            .into();
+    for j in 1..=train.clearances.len() {
+        for what in [
+            "max",
+            "min",
+            "amplitude",
+            "mean",
+            "impacts_drive",
+            "impacts_back",
+            "clearance_fraction",
+            "impact_velocity_max",
+            "regime",
+        ] {
+            head.push(format!("u{j}_{what}"));
+        }
+    }
+    for i in 1..=train.coordinates() {
+        for what in ["max", "min", "amplitude"] {
+            head.push(format!("q{i}_{what}"));
+        }
+    }
+    head
+}
+
+/// A steady state's row under [`steady_columns`].
+pub fn steady_row(steady: &TrainSteady) -> Vec<String> {
+    let mut row = vec![
+        csv_number(steady.omega),
+        steady.period.map_or(String::new(), |p| p.to_string()),
+        steady.verdict.as_str().to_string(),
+        steady.stability.map_or(String::new(), |s| s.as_str().to_string()),
+        steady.lyapunov_exponent.map_or(String::new(), csv_number),
+        steady.transient.to_string(),
+        steady.crossings.to_string(),
+    ];
+    for u in &steady.clearances {
+        let r = &u.rattle;
+        row.extend([u.max, u.min, u.amplitude, u.mean, r.impacts_drive, r.impacts_back].map(csv_number));
+        row.extend([r.clearance_fraction, r.impact_velocity_max].map(csv_number));
+        row.push(r.regime.as_str().to_string());
+    }
+    for q in &steady.coordinates {
+        row.extend([q.max, q.min, q.amplitude].map(csv_number));
+    }
+    row
+}
+
+/// The steady state as CSV.
+pub fn steady_csv(train: &Train, steady: &TrainSteady) -> String {
+    let mut table = Table::new(Some(Kind::TrainSteady));
+    table.row(steady_columns(train)).row(steady_row(steady));
+    table.finish()
+}
+
+/// One point of a sweep as JSON writes it: the steady state, or the reason there is none.
+#[derive(Serialize)]
+#[serde(untagged)]
+enum Point<'a> {
+    Found {
+        direction: &'static str,
+        #[serde(flatten)]
+        steady: Scalars<'a>,
+    },
+    Failed {
+        direction: &'static str,
+        omega: f64,
+        error: &'a str,
+    },
+}
+
+#[derive(Serialize)]
+struct SweepBody<'a> {
+    method: &'static str,
+    clearance: usize,
+    points: Vec<Point<'a>>,
+}
+
+/// A sweep as JSON: its points in order, the scalar fields those of `clearance` (0-based).
+pub fn sweep_json(rows: &[SweepRow], omegas: &[f64], clearance: usize) -> String {
+    let points = rows
+        .iter()
+        .zip(omegas)
+        .map(|(row, &omega)| match &row.steady {
+            Ok(s) => Point::Found { direction: row.direction.as_str(), steady: scalars(s, clearance) },
+            Err(e) => Point::Failed { direction: row.direction.as_str(), omega, error: e },
+        })
+        .collect();
+    to_json(Kind::TrainSweep, &SweepBody { method: METHOD, clearance: clearance + 1, points })
+}
+
+/// A sweep as CSV: `direction`, the steady-state columns and `error` (empty where found).
+pub fn sweep_csv(train: &Train, rows: &[SweepRow], omegas: &[f64]) -> String {
+    let mut table = Table::new(Some(Kind::TrainSweep));
+    let columns = steady_columns(train);
+    let width = columns.len();
+    table.row(std::iter::once("direction".to_string()).chain(columns).chain(["error".to_string()]));
+    for (row, &omega) in rows.iter().zip(omegas) {
+        let mut fields = vec![row.direction.as_str().to_string()];
+        match &row.steady {
+            Ok(s) => {
+                fields.extend(steady_row(s));
+                fields.push(String::new());
+            }
+            Err(e) => {
+                fields.push(csv_number(omega));
+                fields.extend(std::iter::repeat_n(String::new(), width - 1));
+                // One field: the reason without commas or quotes to escape.
+                fields.push(e.replace([',', '"', '\n'], ";"));
+            }
+        }
+        table.row(fields);
+    }
+    table.finish()
+}
+
+/// The columns of a time response: t, each q_i, each q_i', each u_j.
+pub fn time_columns(train: &Train) -> Vec<String> {
+    let (n, m) = (train.coordinates(), train.clearances.len());
+    let mut head = vec!["t".to_string()];
+    head.extend((1..=n).map(|i| format!("q{i}")));
+    head.extend((1..=n).map(|i| format!("v{i}")));
+    head.extend((1..=m).map(|j| format!("u{j}")));
+    head
+}
+
+/// A time response's rows under [`time_columns`].
+pub fn time_rows(train: &Train, times: &[f64], states: &[TrainState]) -> Vec<Vec<f64>> {
+    times
+        .iter()
+        .zip(states)
+        .map(|(t, z)| {
+            let mut row = vec![*t];
+            row.extend(z.iter());
+            row.extend((0..train.clearances.len()).map(|j| train.gap(j, z).0));
+            row
+        })
+        .collect()
+}

@@ -1,0 +1,409 @@
+//! Gear trains (issue 27) against what is known independently: a one-coordinate train is the
+//! gear pair (solved by the pair's own exact flow, written apart); a train whose clearances
+//! never close is linear, with the closed form (K - w^2 M + i w C)^-1 F; the exact flow of
+//! random trains against a Runge-Kutta integration restarted at every crossing; the builder's
+//! matrices against the hand derivation; the energy balance of every orbit.
+
+use backlash::control::Control;
+use backlash::flow::Flow;
+use backlash::methods::shooting::SearchSettings;
+use backlash::model::{ContactStage, Side};
+use backlash::orbit::linear::Forcing;
+use backlash::orbit::piecewise::PiecewiseFlow;
+use backlash::solution::{Stability, Verdict};
+use backlash::train::file;
+use backlash::train::steady;
+use backlash::train::{Contact, Train, TrainClearance};
+use backlash::{Model, Start};
+use nalgebra::{DMatrix, DVector};
+
+mod common;
+
+fn budget() -> SearchSettings {
+    SearchSettings { max_periods: 600, lyapunov_periods: 100, ..SearchSettings::default() }
+}
+
+/// The gear pair as a train of one coordinate: I d'' + C d' + K fs(d) = I (Fm + Fp sin).
+fn pair_train(model: &Model) -> Train {
+    let i = model.inertia;
+    Train {
+        names: vec!["d".into()],
+        mass: DMatrix::from_element(1, 1, i),
+        damping: DMatrix::from_element(1, 1, model.damping),
+        stiffness: DMatrix::zeros(1, 1),
+        mean_force: DVector::from_element(1, i * model.mean_force),
+        harmonics: model
+            .harmonics
+            .iter()
+            .map(|h| Forcing { order: h.order, amplitude: DVector::from_element(1, i * h.amplitude), phase: h.phase })
+            .collect(),
+        omega: model.omega,
+        clearances: vec![TrainClearance {
+            direction: DVector::from_element(1, 1.0),
+            stiffness: model.stiffness,
+            stiffness_ratio: model.stiffness_ratio,
+            drive: Contact::At(model.drive_clearance),
+            back: Contact::At(model.back_clearance),
+            stages: model.stages.clone(),
+        }],
+    }
+}
+
+#[test]
+fn a_one_coordinate_train_is_the_gear_pair() {
+    let method = backlash::methods::build_with("exact", &[]).unwrap();
+    for (name, omega) in [("table1_b01", 0.7), ("table1_b01", 0.95), ("clutch_damper", 0.5), ("linear", 0.9)] {
+        let model = Model { omega, ..backlash::preset::load(name, None).unwrap().model };
+        let pair = method.steady(&model, &Start::default(), &Control::new()).unwrap();
+        let train = steady::steady(&pair_train(&model), None, false, &budget(), &Control::new()).unwrap();
+        assert_eq!(train.verdict, Verdict::Orbit, "{name} at {omega}");
+        assert_eq!(train.period, pair.period, "{name} at {omega}");
+        let u = &train.clearances[0];
+        let scale = pair.amplitude.max(pair.mean.abs());
+        for (what, a, b) in [("max", u.max, pair.max), ("min", u.min, pair.min), ("mean", u.mean, pair.mean)] {
+            assert!((a - b).abs() < 1e-9 * scale, "{name} at {omega}: {what} {a} against the pair's {b}");
+        }
+        let (r, p) = (&u.rattle, &pair.rattle);
+        assert_eq!((r.impacts_drive, r.impacts_back, r.regime), (p.impacts_drive, p.impacts_back, p.regime), "{name}");
+        // The pair interpolates its crossings between samples (to about 1e-6); the train takes
+        // them from the flow. Against the pair's exact flow, bisected onto each crossing:
+        let (fraction, velocity) = crossings_on_the_pairs_flow(&model, pair.final_state, pair.period.unwrap());
+        assert!((r.clearance_fraction - fraction).abs() < 1e-10, "{name}: {} against {fraction}", r.clearance_fraction);
+        assert!((r.impact_velocity_max - velocity).abs() < 1e-9 * velocity.max(1e-300), "{name}: {r:?} {velocity}");
+        assert!((r.clearance_fraction - p.clearance_fraction).abs() < 1e-6, "{name}: {r:?} against {p:?}");
+        assert_eq!(train.stability, Some(Stability::Stable));
+    }
+}
+
+/// The fraction of time inside the clearance and the largest entry velocity into contact of
+/// the pair's orbit from `z` over `periods`, on the pair's own exact flow: every crossing of
+/// +-b bracketed on 4,000 samples a period and bisected to the last bit.
+fn crossings_on_the_pairs_flow(model: &Model, z: [f64; 2], periods: u32) -> (f64, f64) {
+    use backlash::flow::Flow;
+    let flow = backlash::exact::ExactFlow::new(model).unwrap();
+    let span = model.period() * periods as f64;
+    let count = 4000 * periods as usize;
+    let times: Vec<f64> = (0..=count).map(|i| span * i as f64 / count as f64).collect();
+    let samples = flow.run(0.0, z, span, &times, false).unwrap().samples;
+    let (b_plus, b_minus) = (model.drive_clearance, model.back_clearance);
+    let inside = |d: f64| d >= -b_minus && d <= b_plus;
+    let (mut time_inside, mut since, mut velocity) = (0.0, 0.0, 0.0f64);
+    let mut was = inside(samples[0][0]);
+    for i in 1..samples.len() {
+        let now = inside(samples[i][0]);
+        if now != was {
+            let (mut a, mut b) = (times[i - 1], times[i]);
+            while b - a > 2.0 * f64::EPSILON * b {
+                let m = 0.5 * (a + b);
+                let d = flow.run(0.0, z, m, &[], false).unwrap().end[0];
+                if inside(d) == was {
+                    a = m;
+                } else {
+                    b = m;
+                }
+            }
+            let at = flow.run(0.0, z, b, &[], false).unwrap().end;
+            if was {
+                time_inside += b - since;
+                velocity = velocity.max(at[1].abs());
+            } else {
+                since = b;
+            }
+            was = now;
+        }
+    }
+    if was {
+        time_inside += span - since;
+    }
+    (time_inside / span, velocity)
+}
+
+/// A small deterministic generator (the tests draw the same trains every run).
+struct Draw(u64);
+
+impl Draw {
+    fn next(&mut self) -> f64 {
+        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+    fn within(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.next()
+    }
+    fn index(&mut self, n: usize) -> usize {
+        ((self.next() * n as f64) as usize).min(n - 1)
+    }
+}
+
+/// A random train: n masses in a chain grounded at the first, Rayleigh damping, one harmonic
+/// force and a mean force, 1 to 3 clearances along a mass or between neighbours with
+/// asymmetric, unilateral or staged sides.
+fn random_train(draw: &mut Draw, n: usize) -> Train {
+    let mut mass = DMatrix::from_fn(n, n, |_, _| draw.within(-0.3, 0.3));
+    mass = &mass * mass.transpose() + DMatrix::from_diagonal(&DVector::from_fn(n, |_, _| draw.within(0.5, 2.0)));
+    let mut stiffness = DMatrix::zeros(n, n);
+    for i in 0..n {
+        let k = draw.within(0.2, 1.5);
+        stiffness[(i, i)] += k;
+        if i > 0 {
+            stiffness[(i - 1, i - 1)] += k;
+            stiffness[(i - 1, i)] -= k;
+            stiffness[(i, i - 1)] -= k;
+        }
+    }
+    let damping = &stiffness * draw.within(0.01, 0.05) + &mass * draw.within(0.0, 0.03);
+    let mut amplitude = DVector::zeros(n);
+    amplitude[draw.index(n)] = draw.within(0.1, 0.4);
+    let mean_force = DVector::from_fn(n, |_, _| draw.within(-0.02, 0.02));
+    let count = 1 + draw.index(3.min(n));
+    let clearances = (0..count)
+        .map(|j| {
+            let mut direction = DVector::zeros(n);
+            direction[j] = 1.0;
+            if j + 1 < n && draw.next() < 0.5 {
+                direction[j + 1] = -1.0;
+            }
+            let drive = Contact::At(draw.within(0.02, 0.2));
+            let back = if draw.next() < 0.3 { Contact::None } else { Contact::At(draw.within(-0.01, 0.2)) };
+            let stages = match (drive, draw.next() < 0.4) {
+                (Contact::At(b), true) => vec![ContactStage { side: Side::Drive, at: b + 0.1, stiffness: 2.5 }],
+                _ => Vec::new(),
+            };
+            TrainClearance {
+                direction,
+                stiffness: draw.within(1.0, 5.0),
+                stiffness_ratio: if draw.next() < 0.5 { 0.0 } else { draw.within(0.0, 0.3) },
+                drive,
+                back,
+                stages,
+            }
+        })
+        .collect();
+    Train {
+        names: (1..=n).map(|i| format!("q{i}")).collect(),
+        mass,
+        damping,
+        stiffness,
+        mean_force,
+        harmonics: vec![Forcing { order: 1, amplitude, phase: draw.within(-3.0, 3.0) }],
+        omega: draw.within(0.5, 1.5),
+        clearances,
+    }
+}
+
+/// The train's motion by the classic Runge-Kutta method at `steps` a period, each clearance's
+/// region held over a step and every crossing located by bisecting the step onto it: an
+/// integration independent of the exact flow's closed forms and root search.
+fn runge_kutta(train: &Train, z0: &DVector<f64>, periods: usize, steps: usize) -> DVector<f64> {
+    let n = train.coordinates();
+    let fs: Vec<_> = train.clearances.iter().map(|c| c.restoring()).collect();
+    let inverse_mass = train.mass.clone().try_inverse().unwrap();
+    let region = |z: &DVector<f64>, j: usize| fs[j].region(train.gap(j, z).0);
+    let field = |t: f64, z: &DVector<f64>, regions: &[usize]| -> DVector<f64> {
+        let (q, v) = (z.rows(0, n), z.rows(n, n));
+        let mut force = &train.mean_force - &train.damping * v - &train.stiffness * q;
+        for h in &train.harmonics {
+            force += &h.amplitude * (h.order as f64 * train.omega * t + h.phase).sin();
+        }
+        for (j, c) in train.clearances.iter().enumerate() {
+            let u = c.direction.dot(&q);
+            let r = regions[j];
+            force -= &c.direction * (c.stiffness * (fs[j].slopes[r] * u + fs[j].offsets[r]));
+        }
+        let mut out = DVector::zeros(2 * n);
+        out.rows_mut(0, n).copy_from(&v);
+        out.rows_mut(n, n).copy_from(&(&inverse_mass * force));
+        out
+    };
+    let step = |t: f64, z: &DVector<f64>, h: f64, regions: &[usize]| -> DVector<f64> {
+        let k1 = field(t, z, regions);
+        let k2 = field(t + h / 2.0, &(z + &k1 * (h / 2.0)), regions);
+        let k3 = field(t + h / 2.0, &(z + &k2 * (h / 2.0)), regions);
+        let k4 = field(t + h, &(z + &k3 * h), regions);
+        z + (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0)
+    };
+    let h = train.period() / steps as f64;
+    let (mut t, mut z) = (0.0, z0.clone());
+    let mut regions: Vec<usize> = (0..fs.len()).map(|j| region(&z, j)).collect();
+    let end = train.period() * periods as f64;
+    let mut k = 0;
+    while k < periods * steps {
+        let t_next = (k + 1) as f64 * h;
+        let mut span = t_next - t;
+        let next = step(t, &z, span, &regions);
+        let changed = (0..fs.len()).any(|j| region(&next, j) != regions[j]);
+        if !changed {
+            (t, z) = (t_next, next);
+            k += 1;
+            continue;
+        }
+        // Bisect the step onto the first crossing, step to just past it and switch regions.
+        let (mut lo, mut hi) = (0.0, span);
+        while hi - lo > 1e-15 * end {
+            let mid = 0.5 * (lo + hi);
+            let trial = step(t, &z, mid, &regions);
+            if (0..fs.len()).any(|j| region(&trial, j) != regions[j]) {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        span = hi;
+        z = step(t, &z, span, &regions);
+        t += span;
+        regions = (0..fs.len()).map(|j| region(&z, j)).collect();
+        if (t_next - t).abs() <= 1e-15 * end {
+            k += 1;
+        }
+    }
+    z
+}
+
+#[test]
+fn the_exact_flow_of_random_trains_matches_an_integration_restarted_at_every_crossing() {
+    let mut draw = Draw(27);
+    let (mut crossings, mut cases) = (0, 0);
+    for case in 0..12 {
+        let n = 2 + case % 3;
+        let train = random_train(&mut draw, n);
+        train.validate().unwrap();
+        let flow = PiecewiseFlow::new(&train.system()).unwrap();
+        let z0 = DVector::from_fn(2 * n, |_, _| draw.within(-0.1, 0.1));
+        let periods = 3;
+        let exact = flow.run(0.0, z0.clone(), train.period() * periods as f64, &[], false).unwrap();
+        let integrated = runge_kutta(&train, &z0, periods, 8000);
+        let units = train.units();
+        let gap = (&exact.end - &integrated).component_div(&units).amax();
+        assert!(gap < 1e-8, "case {case} (n = {n}, {} crossings): {gap:e} of the scale", exact.crossings);
+        crossings += exact.crossings;
+        cases += usize::from(exact.crossings > 0);
+    }
+    assert!(cases >= 8 && crossings >= 40, "too few crossings to test anything: {cases} cases, {crossings}");
+}
+
+#[test]
+fn a_train_whose_clearances_never_close_is_linear() {
+    // Wide clearances with a slope inside: (K + alpha k w w^T - w^2 M + i w C) x = F.
+    let mut draw = Draw(5);
+    let mut train = random_train(&mut draw, 3);
+    for c in &mut train.clearances {
+        (c.drive, c.back, c.stiffness_ratio, c.stages) = (Contact::At(50.0), Contact::At(50.0), 0.4, Vec::new());
+    }
+    let found = steady::steady(&train, None, false, &budget(), &Control::new()).unwrap();
+    assert_eq!((found.verdict, found.period), (Verdict::Orbit, Some(1)));
+    let n = train.coordinates();
+    let mut inner = train.stiffness.clone();
+    for c in &train.clearances {
+        inner += &c.direction * c.direction.transpose() * (c.stiffness * c.stiffness_ratio);
+    }
+    let static_q = inner.clone().lu().solve(&train.mean_force).unwrap();
+    let h = &train.harmonics[0];
+    let nu = train.omega * h.order as f64;
+    let mut a = DMatrix::zeros(2 * n, 2 * n);
+    let real = &inner - &train.mass * (nu * nu);
+    let imaginary = &train.damping * nu;
+    a.view_mut((0, 0), (n, n)).copy_from(&real);
+    a.view_mut((n, n), (n, n)).copy_from(&real);
+    a.view_mut((0, n), (n, n)).copy_from(&(-&imaginary));
+    a.view_mut((n, 0), (n, n)).copy_from(&imaginary);
+    let mut b = DVector::zeros(2 * n);
+    b.rows_mut(0, n).copy_from(&h.amplitude);
+    let x = a.lu().solve(&b).unwrap();
+    for i in 0..n {
+        let amplitude = x[i].hypot(x[n + i]);
+        let q = &found.coordinates[i];
+        assert!((q.amplitude - amplitude).abs() < 1e-10 * amplitude, "q{}: {} against {amplitude}", i + 1, q.amplitude);
+        let mid = 0.5 * (q.max + q.min);
+        assert!((mid - static_q[i]).abs() < 1e-10 * amplitude, "q{}: centre {mid} against {}", i + 1, static_q[i]);
+    }
+    for (j, c) in train.clearances.iter().enumerate() {
+        let mean = c.direction.dot(&static_q);
+        assert!((found.clearances[j].mean - mean).abs() < 1e-10 * (mean.abs() + 1e-3), "u{}: mean", j + 1);
+        assert_eq!(found.clearances[j].rattle.regime, backlash::rattle::Regime::NoImpact);
+    }
+    assert_eq!(found.stability, Some(Stability::Stable));
+}
+
+#[test]
+fn the_builder_assembles_the_idler_train_as_derived_by_hand() {
+    let preset = file::find("idler_train", None).unwrap().unwrap();
+    let train = &preset.train;
+    // B = [[r1, -r2, 0], [0, r2, -r3]], I = diag(1, 0.5, 2), r = (1, 0.7, 1.4):
+    // B I^-1 B^T = [[1 + 0.98, -0.98], [-0.98, 0.98 + 0.98]].
+    let reduced = DMatrix::from_row_slice(2, 2, &[1.98, -0.98, -0.98, 1.96]);
+    let mass = reduced.try_inverse().unwrap();
+    assert!((&train.mass - &mass).amax() < 1e-14, "{}", train.mass);
+    assert_eq!(train.damping, DMatrix::from_diagonal_element(2, 2, 0.05));
+    assert_eq!(train.stiffness, DMatrix::zeros(2, 2));
+    // F = M B I^-1 T with T on the driver only: M's first column times the torque.
+    assert!((&train.mean_force - mass.column(0) * 0.02).amax() < 1e-15);
+    assert!((&train.harmonics[0].amplitude - mass.column(0) * 0.02).amax() < 1e-15);
+    assert_eq!(train.names, ["mesh driver-idler", "mesh idler-driven"]);
+    // A third mesh closing the loop driver-idler-driven is refused.
+    let text = include_str!("../presets/idler_train.toml").replace(
+        "[sweep]",
+        "[[meshes]]\ngears = [\"driver\", \"driven\"]\nstiffness = 1.0\ndamping = 0.05\nhalf_backlash = 0.1\n\n[sweep]",
+    );
+    let error = file::parse(&text, "loop.toml").unwrap_err().to_string();
+    assert!(error.contains("close a loop"), "{error}");
+}
+
+#[test]
+fn every_train_preset_solves_and_its_orbits_balance_their_energy() {
+    for preset in file::built_in() {
+        let train = &preset.train;
+        let found = steady::steady(train, None, false, &budget(), &Control::new()).unwrap();
+        assert!(found.crossings > 0, "{}: no contact at all at w = {}", preset.name, train.omega);
+        let Some(period) = found.period else { panic!("{}: {:?}", preset.name, found.verdict) };
+        // Over a closed orbit the forces' work equals what the damping takes out:
+        // int q'^T F(t) dt = int q'^T C q' dt.
+        let n = train.coordinates();
+        let flow = PiecewiseFlow::new(&train.system()).unwrap();
+        let span = train.period() * period as f64;
+        let count = 20_000 * period as usize;
+        let times: Vec<f64> = (0..=count).map(|i| span * i as f64 / count as f64).collect();
+        let z = DVector::from_column_slice(&found.final_state);
+        let samples = flow.run(0.0, z, span, &times, false).unwrap().samples;
+        let (mut input, mut dissipated) = (0.0, 0.0);
+        for (i, s) in samples.iter().enumerate() {
+            let weight = if i == 0 || i == count { 0.5 } else { 1.0 };
+            let v = s.rows(n, n);
+            let mut force = train.mean_force.clone();
+            for h in &train.harmonics {
+                force += &h.amplitude * (h.order as f64 * train.omega * times[i] + h.phase).sin();
+            }
+            input += weight * v.dot(&force);
+            dissipated += weight * v.dot(&(&train.damping * v));
+        }
+        assert!((input - dissipated).abs() < 1e-6 * dissipated, "{}: {input} in, {dissipated} out", preset.name);
+    }
+}
+
+#[test]
+fn train_keys_set_what_they_name_and_refuse_the_rest() {
+    let mut preset = file::find("chain_unilateral", None).unwrap().unwrap();
+    preset.set("mass.1.2", 0.1).unwrap();
+    assert_eq!((preset.train.mass[(0, 1)], preset.train.mass[(1, 0)]), (0.1, 0.1));
+    preset.set("clearance.1.drive_clearance", 0.5).unwrap();
+    assert_eq!(preset.train.clearances[0].drive, Contact::At(0.5));
+    let error = preset.set("clearance.1.back_clearance", 0.5).unwrap_err().to_string();
+    assert!(error.contains("no contact"), "{error}");
+    let error = preset.set("mass.1.1", -1.0).unwrap_err().to_string();
+    assert!(error.contains("positive definite"), "{error}");
+    assert_eq!(preset.train.mass[(0, 0)], 1.0, "a refused value leaves the train as it was");
+    assert!(preset.set("mass.3.1", 1.0).unwrap_err().to_string().contains("within 1 to 2"));
+    let mut built = file::find("idler_train", None).unwrap().unwrap();
+    built.set("gear.idler.inertia", 1.0).unwrap();
+    assert!(
+        (built.train.mass[(0, 1)] - file::find("idler_train", None).unwrap().unwrap().train.mass[(0, 1)]).abs() > 1e-3
+    );
+    assert!(built.set("gear.nobody.inertia", 1.0).unwrap_err().to_string().contains("nobody"));
+    // A bad value in a file names the file, the line and the field.
+    let text = include_str!("../presets/idler_train.toml").replace("inertia = 0.5", "inertia = -0.5");
+    let error = file::parse(&text, "bad.toml").unwrap_err();
+    let line = text.lines().position(|l| l.contains("inertia = -0.5")).unwrap() + 1;
+    assert!(
+        error.to_string().contains(&format!("bad.toml: line {line}"))
+            && error.to_string().contains("gear.idler.inertia"),
+        "{error}"
+    );
+}

@@ -1,0 +1,58 @@
+//! Gear trains on the command line: the commands that take them answer as the library does,
+//! and the others refuse them in one line.
+#![cfg(feature = "cli")]
+
+mod common;
+
+use backlash::control::Control;
+use backlash::methods::shooting::SearchSettings;
+use backlash::train::{file, steady};
+
+#[test]
+fn steady_on_a_train_preset_writes_what_the_library_finds() {
+    let (code, json, err) = common::run_with_threads(&["steady", "--preset", "shafted_pair", "--format", "json"], "1");
+    assert_eq!(code, 0, "{err}");
+    let value: serde_json::Value = serde_json::from_str(&json).unwrap();
+    let preset = file::find("shafted_pair", None).unwrap().unwrap();
+    let found = steady::steady(&preset.train, None, false, &SearchSettings::default(), &Control::new()).unwrap();
+    assert_eq!(value["period"], serde_json::json!(found.period));
+    assert_eq!(value["clearances"][0]["max"].as_f64().unwrap(), found.clearances[0].max);
+    assert_eq!(value["coordinates"].as_array().unwrap().len(), 3);
+    assert_eq!(value["floquet_multipliers"].as_array().unwrap().len(), 6);
+    // --set reaches the builder's keys, and the gear's torque changes the answer.
+    let (code, json, err) = common::run_with_threads(
+        &["steady", "--preset", "shafted_pair", "--set", "gear.motor.harmonic.1.amplitude=0.01", "--format", "json"],
+        "1",
+    );
+    assert_eq!(code, 0, "{err}");
+    let smaller: serde_json::Value = serde_json::from_str(&json).unwrap();
+    assert!(smaller["amplitude"].as_f64().unwrap() < value["amplitude"].as_f64().unwrap());
+}
+
+#[test]
+fn train_show_prints_the_assembled_matrices() {
+    let (code, text, err) = common::run_with_threads(&["train", "show", "idler_train"], "1");
+    assert_eq!(code, 0, "{err}");
+    assert!(text.contains("coordinates: mesh driver-idler, mesh idler-driven"), "{text}");
+    assert!(text.contains("kinematic matrix B") && text.contains("[1.0, -0.7, 0.0]"), "{text}");
+    let (code, _, err) = common::run_with_threads(&["train", "show", "table1_b01"], "1");
+    assert_ne!(code, 0, "{err}");
+    assert!(err.contains("is not a gear train preset"), "{err}");
+}
+
+#[test]
+fn what_cannot_take_a_train_says_so_in_one_line() {
+    for (args, words) in [
+        (&["compare", "--preset", "idler_train"][..], "this command does not yet"),
+        (&["branch", "--preset", "idler_train", "--param", "omega=1:1.1"][..], "this command does not yet"),
+        (&["steady", "--preset", "idler_train", "--method", "ritz"][..], "solved by the exact method"),
+        (&["steady", "--preset", "idler_train", "--clearance", "3"][..], "clearances 1 to 2"),
+        (&["steady", "--preset", "idler_train", "--set", "mass.1.1=2"][..], "unknown key"),
+        (&["steady", "--preset", "chain_unilateral", "--initial", "0,0"][..], "takes 4 numbers"),
+        (&["steady", "--preset", "table1_b01", "--clearance", "1"][..], "only a gear train"),
+    ] {
+        let (code, out, err) = common::run_with_threads(args, "1");
+        assert_ne!(code, 0, "{args:?}: {out}");
+        assert!(err.contains(words) && err.trim().lines().count() == 1, "{args:?}: {err}");
+    }
+}
