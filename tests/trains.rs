@@ -407,3 +407,43 @@ fn train_keys_set_what_they_name_and_refuse_the_rest() {
         "{error}"
     );
 }
+
+#[test]
+fn a_train_scaled_in_displacement_and_force_scales_every_answer() {
+    let train = file::find("loose_gears", None).unwrap().unwrap().train;
+    let found = steady::steady(&train, None, false, &budget(), &Control::new()).unwrap();
+    for s in [1e-9, 1e6] {
+        let mut scaled = train.clone();
+        scaled.mean_force *= s;
+        for h in &mut scaled.harmonics {
+            h.amplitude *= s;
+        }
+        for c in &mut scaled.clearances {
+            for side in [&mut c.drive, &mut c.back] {
+                if let Contact::At(b) = side {
+                    *b *= s;
+                }
+            }
+        }
+        let answer = steady::steady(&scaled, None, false, &budget(), &Control::new()).unwrap();
+        assert_eq!((answer.period, answer.verdict), (found.period, found.verdict), "x{s}");
+        for (a, b) in answer.clearances.iter().zip(&found.clearances) {
+            assert!(
+                (a.amplitude / s - b.amplitude).abs() < 1e-9 * b.amplitude,
+                "x{s}: {} against {}",
+                a.amplitude,
+                b.amplitude
+            );
+            assert!((a.mean / s - b.mean).abs() < 1e-9 * b.amplitude, "x{s}: mean");
+            assert_eq!(a.rattle.regime, b.rattle.regime, "x{s}");
+            assert!(
+                (a.rattle.impact_velocity_max / s - b.rattle.impact_velocity_max).abs()
+                    < 1e-9 * b.rattle.impact_velocity_max
+            );
+        }
+        let (m, n) = (answer.floquet_multipliers.unwrap(), found.floquet_multipliers.clone().unwrap());
+        for (x, y) in m.iter().zip(&n) {
+            assert!((x[0] - y[0]).abs() + (x[1] - y[1]).abs() < 1e-9, "x{s}: multipliers {m:?} against {n:?}");
+        }
+    }
+}

@@ -28,7 +28,9 @@ pub fn load(args: &ModelArgs) -> Result<Option<TrainPreset>> {
         ("--te-harmonic", !args.te_harmonic.is_empty()),
     ] {
         if given {
-            bail!("{flag}: {} is a gear train; set its entries with --set KEY=VALUE (see `backlash train show`)", name);
+            bail!(
+                "{flag}: {name} is a gear train; its harmonics and stages are written in the preset, its scalars set with --set KEY=VALUE (docs/TRAINS.md)"
+            );
         }
     }
     for item in &args.set {
@@ -47,7 +49,7 @@ pub fn refuse(args: &ModelArgs) -> Result<()> {
     let dir = files::user_dir("presets");
     if let Some(preset) = train_file::find(name, dir.as_deref())? {
         bail!(
-            "{} is a gear train: `steady`, `sweep`, `time` and `train show` take trains; this command does not yet",
+            "{} is a gear train: `steady`, `sweep`, `time` and `train show` take trains, the other commands not yet",
             preset.name
         );
     }
@@ -60,6 +62,7 @@ fn clearance(args: &ModelArgs, preset: &TrainPreset) -> Result<usize> {
     match args.clearance {
         None => Ok(0),
         Some(j) if (1..=count).contains(&j) => Ok(j - 1),
+        Some(j) if count == 1 => bail!("--clearance {j}: {} has one clearance", preset.name),
         Some(j) => bail!("--clearance {j}: {} has clearances 1 to {count}", preset.name),
     }
 }
@@ -193,7 +196,13 @@ pub fn run_show(a: &args::TrainShowArgs) -> Result<()> {
     let form = match &preset.form {
         Form::Matrix => "matrices ([train])".to_string(),
         Form::Built(b) => {
-            format!("{} gears, {} meshes, {} shafts ([[gears]])", b.gears.len(), b.meshes.len(), b.shafts.len())
+            let count = |n: usize, one: &str, many: &str| format!("{n} {}", if n == 1 { one } else { many });
+            format!(
+                "{}, {}, {} ([[gears]])",
+                count(b.gears.len(), "gear", "gears"),
+                count(b.meshes.len(), "mesh", "meshes"),
+                count(b.shafts.len(), "shaft", "shafts")
+            )
         }
     };
     text.push_str(&format!("form: {form}; omega = {}\n", train.omega));

@@ -47,7 +47,7 @@ pub struct Gear {
 }
 
 /// A side's clearance as a file writes it: a number, or "none" for no contact.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 #[serde(untagged)]
 pub enum ContactValue {
     /// Contact beyond this clearance.
@@ -57,11 +57,40 @@ pub enum ContactValue {
 }
 
 /// The word `none`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum NoContact {
     /// No contact.
     None,
+}
+
+impl<'de> Deserialize<'de> for ContactValue {
+    fn deserialize<D: serde::Deserializer<'de>>(reader: D) -> std::result::Result<Self, D::Error> {
+        struct Visitor;
+        impl serde::de::Visitor<'_> for Visitor {
+            type Value = ContactValue;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a clearance (a number) or \"none\" for no contact on this side")
+            }
+            fn visit_f64<E: serde::de::Error>(self, x: f64) -> std::result::Result<ContactValue, E> {
+                Ok(ContactValue::At(x))
+            }
+            fn visit_i64<E: serde::de::Error>(self, x: i64) -> std::result::Result<ContactValue, E> {
+                Ok(ContactValue::At(x as f64))
+            }
+            fn visit_u64<E: serde::de::Error>(self, x: u64) -> std::result::Result<ContactValue, E> {
+                Ok(ContactValue::At(x as f64))
+            }
+            fn visit_str<E: serde::de::Error>(self, word: &str) -> std::result::Result<ContactValue, E> {
+                if word == "none" {
+                    Ok(ContactValue::Word(NoContact::None))
+                } else {
+                    Err(E::custom(format!("`{word}`: a clearance is a number, or \"none\" (lowercase) for no contact")))
+                }
+            }
+        }
+        reader.deserialize_any(Visitor)
+    }
 }
 
 impl From<ContactValue> for Contact {
@@ -228,6 +257,10 @@ impl Builder {
             }
             positive(format!("mesh.{}.stiffness", i + 1), mesh.stiffness)?;
             at_least_zero(format!("mesh.{}.damping", i + 1), mesh.damping)?;
+            at_least_zero(format!("mesh.{}.stiffness_ratio", i + 1), mesh.stiffness_ratio)?;
+            if let Some(b) = mesh.half_backlash {
+                at_least_zero(format!("mesh.{}.half_backlash", i + 1), b)?;
+            }
             kinematic[(i, a)] = self.gears[a].base_radius;
             kinematic[(i, b)] = -self.gears[b].base_radius;
             damping[(i, i)] = mesh.damping;
@@ -246,6 +279,12 @@ impl Builder {
             damping[(i, i)] = shaft.damping;
             stiffness[(i, i)] = shaft.stiffness;
             names.push(format!("shaft {}-{}", shaft.gears[0], shaft.gears[1]));
+        }
+        if let Some(g) = (0..count).find(|&g| kinematic.column(g).amax() == 0.0) {
+            return Err(Error::Input(format!(
+                "gear `{}` is in no mesh or shaft: connect it or leave it out",
+                self.gears[g].name
+            )));
         }
         let inverse_inertia =
             DMatrix::from_diagonal(&DVector::from_iterator(count, self.gears.iter().map(|g| 1.0 / g.inertia)));
@@ -310,12 +349,7 @@ impl Builder {
                  shaft.I.stiffness, .damping; and omega"
             ))
         };
-        let index = |text: &str, count: usize| -> Result<usize> {
-            match text.parse::<usize>() {
-                Ok(i) if (1..=count).contains(&i) => Ok(i - 1),
-                _ => Err(Error::Input(format!("`{key}`: index {text} is not within 1 to {count}"))),
-            }
-        };
+        let index = |text: &str, count: usize| super::index(key, text, count);
         let slot: &mut f64 = match parts.as_slice() {
             ["gear", name, rest @ ..] => {
                 let Some(g) = self.gears.iter_mut().find(|g| g.name == *name) else {

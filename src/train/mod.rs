@@ -77,8 +77,8 @@ impl TrainClearance {
         if !(self.stiffness > 0.0 && self.stiffness.is_finite()) {
             return Err(bad("stiffness", self.stiffness, "> 0 and finite"));
         }
-        if !(self.stiffness_ratio >= 0.0 && self.stiffness_ratio <= 1.0) {
-            return Err(bad("stiffness_ratio", self.stiffness_ratio, "0 to 1"));
+        if !(self.stiffness_ratio >= 0.0 && self.stiffness_ratio.is_finite()) {
+            return Err(bad("stiffness_ratio", self.stiffness_ratio, ">= 0 and finite (as a gear pair's alpha)"));
         }
         for (name, side) in [("drive_clearance", self.drive), ("back_clearance", self.back)] {
             if let Contact::At(b) = side {
@@ -89,7 +89,9 @@ impl TrainClearance {
         }
         if let (Contact::At(p), Contact::At(m)) = (self.drive, self.back) {
             if p + m < 0.0 {
-                return Err(bad("drive_clearance", p, &format!(">= -back_clearance = {}", -m)));
+                return Err(Error::Input(format!(
+                    "{at}: drive_clearance + back_clearance = {p} + {m} must be at least 0 (the gap's width)"
+                )));
             }
         }
         for (i, stage) in self.stages.iter().enumerate() {
@@ -200,7 +202,24 @@ impl Train {
         for (j, c) in self.clearances.iter().enumerate() {
             c.validate(n, &format!("clearance.{}", j + 1))?;
         }
-        self.system().validate()
+        self.system().validate()?;
+        // A direction with no stiffness even with every clearance in contact drifts freely: a
+        // rigid-body mode, which a train is written without.
+        let mut contact = self.stiffness.clone();
+        for c in &self.clearances {
+            contact += &c.direction * c.direction.transpose() * c.stiffness;
+        }
+        let eigen = nalgebra::SymmetricEigen::new(contact);
+        let largest = eigen.eigenvalues.amax();
+        if let Some(k) = eigen.eigenvalues.iter().position(|&e| e <= 1e-12 * largest) {
+            let mode = eigen.eigenvectors.column(k);
+            let shown: Vec<String> = mode.iter().map(|x| format!("{:.3}", x / mode.amax())).collect();
+            return Err(Error::Input(format!(
+                "the coordinates move freely along [{}]: no stiffness there even with every clearance in contact (a rigid-body mode; write the train without it, in relative coordinates)",
+                shown.join(", ")
+            )));
+        }
+        Ok(())
     }
 
     /// The displacement scale every tolerance of the train is relative to: the response the
@@ -292,7 +311,7 @@ impl Train {
 
     /// One scalar by its key: `omega`; `mass.I.J`, `damping.I.J`, `stiffness.I.J` (setting one
     /// sets its mirror too); `mean_force.I`; `harmonic.H.amplitude.I`, `harmonic.H.phase`
-    /// (the H-th harmonic as listed); `clearance.J.stiffness`, `.stiffness_ratio`,
+    /// (the H-th harmonic as listed, not the one of order H); `clearance.J.stiffness`, `.stiffness_ratio`,
     /// `.drive_clearance`, `.back_clearance` (a side with contact), `.direction.I`. Indices
     /// count from 1.
     pub fn get(&self, key: &str) -> Result<f64> {
@@ -319,12 +338,6 @@ impl Train {
                  clearance.J.direction.I (indices from 1)"
             ))
         };
-        let index = |text: &str, count: usize| -> Result<usize> {
-            match text.parse::<usize>() {
-                Ok(i) if (1..=count).contains(&i) => Ok(i - 1),
-                _ => Err(Error::Input(format!("`{key}`: index {text} is not within 1 to {count}"))),
-            }
-        };
         let parts: Vec<&str> = key.split('.').collect();
         if let Some((name, i, j)) = matrix_key(key) {
             if i >= n || j >= n {
@@ -335,29 +348,29 @@ impl Train {
         match parts.as_slice() {
             ["omega"] => Ok(&mut self.omega),
             ["mean_force", i] => {
-                let i = index(i, n)?;
+                let i = index(key, i, n)?;
                 Ok(&mut self.mean_force[i])
             }
             ["harmonic", h, rest @ ..] => {
-                let h = index(h, self.harmonics.len())?;
+                let h = index(key, h, self.harmonics.len())?;
                 let harmonic = &mut self.harmonics[h];
                 match rest {
                     ["phase"] => Ok(&mut harmonic.phase),
                     ["amplitude", i] => {
-                        let i = index(i, n)?;
+                        let i = index(key, i, n)?;
                         Ok(&mut harmonic.amplitude[i])
                     }
                     _ => Err(unknown()),
                 }
             }
             ["clearance", j, rest @ ..] => {
-                let j = index(j, self.clearances.len())?;
+                let j = index(key, j, self.clearances.len())?;
                 let c = &mut self.clearances[j];
                 match rest {
                     ["stiffness"] => Ok(&mut c.stiffness),
                     ["stiffness_ratio"] => Ok(&mut c.stiffness_ratio),
                     ["direction", i] => {
-                        let i = index(i, n)?;
+                        let i = index(key, i, n)?;
                         Ok(&mut c.direction[i])
                     }
                     [side @ ("drive_clearance" | "back_clearance")] => {
@@ -374,6 +387,16 @@ impl Train {
             }
             _ => Err(unknown()),
         }
+    }
+}
+
+/// The 0-based index of a key's 1-based `text` among `count` (`key` names it in the error).
+pub(crate) fn index(key: &str, text: &str, count: usize) -> Result<usize> {
+    match text.parse::<usize>() {
+        Ok(i) if (1..=count).contains(&i) => Ok(i - 1),
+        _ if count == 0 => Err(Error::Input(format!("`{key}`: there are none to set"))),
+        _ if count == 1 => Err(Error::Input(format!("`{key}`: {text} is not 1, the only one"))),
+        _ => Err(Error::Input(format!("`{key}`: {text} is not within 1 to {count}"))),
     }
 }
 

@@ -139,21 +139,22 @@ pub fn sweep_json(rows: &[SweepRow], omegas: &[f64], clearance: usize) -> String
     to_json(Kind::TrainSweep, &SweepBody { method: METHOD, clearance: clearance + 1, points })
 }
 
-/// A sweep as CSV: `direction`, the steady-state columns and `error` (empty where found).
+/// A sweep as CSV: `omega`, `direction` (as a gear pair's sweep), the other steady-state
+/// columns and `error` (empty where found).
 pub fn sweep_csv(train: &Train, rows: &[SweepRow], omegas: &[f64]) -> String {
     let mut table = Table::new(Some(Kind::TrainSweep));
     let columns = steady_columns(train);
     let width = columns.len();
-    table.row(std::iter::once("direction".to_string()).chain(columns).chain(["error".to_string()]));
+    let head = ["omega".to_string(), "direction".to_string()].into_iter();
+    table.row(head.chain(columns.into_iter().skip(1)).chain(["error".to_string()]));
     for (row, &omega) in rows.iter().zip(omegas) {
-        let mut fields = vec![row.direction.as_str().to_string()];
+        let mut fields = vec![csv_number(omega), row.direction.as_str().to_string()];
         match &row.steady {
             Ok(s) => {
-                fields.extend(steady_row(s));
+                fields.extend(steady_row(s).into_iter().skip(1));
                 fields.push(String::new());
             }
             Err(e) => {
-                fields.push(csv_number(omega));
                 fields.extend(std::iter::repeat_n(String::new(), width - 1));
                 // One field: the reason without commas or quotes to escape.
                 fields.push(e.replace([',', '"', '\n'], ";"));
