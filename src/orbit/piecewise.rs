@@ -175,6 +175,12 @@ impl PiecewiseFlow {
         (direction.dot(&w.rows(0, n)), direction.dot(&w.rows(n, n)))
     }
 
+    /// Clearance j's u and u' as series in s from a state's series: (w . q_i, w . q'_i).
+    fn gap_series(&self, j: usize, series: &Series) -> (Vec<f64>, Vec<f64>) {
+        let (direction, n) = (&self.walls[j].0, self.coordinates);
+        series.terms.iter().map(|t| (direction.dot(&t.rows(0, n)), direction.dot(&t.rows(n, n)))).unzip()
+    }
+
     /// Each clearance's region at state z; a u exactly on a breakpoint is in the region it
     /// moves into.
     fn regions_at(&self, z: &DVector<f64>) -> Vec<usize> {
@@ -283,19 +289,52 @@ impl PiecewiseFlow {
                 };
                 let mut first: Option<Exit> = None;
                 for (k, (x, y)) in before.iter().zip(&after).enumerate() {
-                    let end = match leaving(x, y) {
-                        (true, _) => Some(next_tau),
-                        (false, true) => {
-                            let low = sign_change(tau, next_tau, |s| distance(s, k).1);
-                            (distance(low, k).0 < 0.0).then_some(low)
+                    let (through, dip) = leaving(x, y);
+                    if !(through || dip) {
+                        continue;
+                    }
+                    // The search runs on the wall's own series, u(s) = sum (w . T_i) s^i (a few
+                    // products a evaluation instead of the whole state's).
+                    let (j, up) = (x.0, x.1);
+                    let (lo, hi) = self.walls[j].1.bounds(regions[j]);
+                    let gap = series.as_ref().map(|series| self.gap_series(j, series));
+                    let fast = |s: f64| -> (f64, f64) {
+                        let Some((u, v)) = &gap else { return distance(s, k) };
+                        let (u, v) = (horner(u, s - start), horner(v, s - start));
+                        if up {
+                            (hi - u, -v)
+                        } else {
+                            (u - lo, v)
                         }
-                        _ => None,
                     };
-                    if let Some(end) = end {
-                        let crossing = root(tau, end, |s| distance(s, k));
-                        if first.as_ref().is_none_or(|f| crossing < f.tau) {
-                            first = Some(Exit { tau: crossing, clearance: x.0, up: x.1, state: local(crossing) });
+                    let end = if through {
+                        next_tau
+                    } else {
+                        let low = sign_change(tau, next_tau, |s| fast(s).1);
+                        if fast(low).0 >= 0.0 {
+                            continue;
                         }
+                        low
+                    };
+                    let crossing = root(tau, end, fast);
+                    // The state there must lie across the wall by its own evaluation (the next
+                    // piece then starts inside its region): a few ulps on, or the search again
+                    // on the whole state.
+                    let mut at = crossing;
+                    let mut state = local(at);
+                    for _ in 0..16 {
+                        if self.distances(regions, &state)[k].2 < 0.0 || at >= end {
+                            break;
+                        }
+                        at = at.next_up().min(end);
+                        state = local(at);
+                    }
+                    if self.distances(regions, &state)[k].2 >= 0.0 {
+                        at = root(tau, end, |s| distance(s, k));
+                        state = local(at);
+                    }
+                    if first.as_ref().is_none_or(|f| at < f.tau) {
+                        first = Some(Exit { tau: at, clearance: j, up, state });
                     }
                 }
                 if first.is_some() {
@@ -309,6 +348,11 @@ impl PiecewiseFlow {
         }
         None
     }
+}
+
+/// sum c_i s^i by Horner's rule.
+fn horner(coefficients: &[f64], s: f64) -> f64 {
+    coefficients.iter().rev().fold(0.0, |sum, c| sum * s + c)
 }
 
 /// exp(A s) w for s up to a scan step: its Taylor series, or the matrix exponential where that
