@@ -52,16 +52,36 @@ fn pair_train(model: &Model) -> Train {
 #[test]
 fn a_one_coordinate_train_is_the_gear_pair() {
     let method = backlash::methods::build_with("exact", &[]).unwrap();
-    for (name, omega) in [("table1_b01", 0.7), ("table1_b01", 0.95), ("clutch_damper", 0.5), ("linear", 0.9)] {
-        let model = Model { omega, ..backlash::preset::load(name, None).unwrap().model };
+    // Every gear-pair preset the train takes (kahraman_singh and spur_mesh have a mesh
+    // stiffness or transmission error, which trains do not take yet), at its own w and more.
+    let cases = [
+        ("table1_b01", None),
+        ("table1_b01", Some(0.7)),
+        ("table1_b01", Some(0.95)),
+        ("table1_b1", None),
+        ("free_play", Some(1.37)),
+        ("linear", Some(0.9)),
+        ("engine_i4", None),
+        ("clutch_damper", None),
+        ("clutch_damper", Some(0.5)),
+        ("clutch_damper_asymmetric", None),
+    ];
+    for (name, omega) in cases {
+        let preset = backlash::preset::load(name, None).unwrap().model;
+        let model = Model { omega: omega.unwrap_or(preset.omega), ..preset };
+        let omega = model.omega;
         let pair = method.steady(&model, &Start::default(), &Control::new()).unwrap();
         let train = steady::steady(&pair_train(&model), None, false, &budget(), &Control::new()).unwrap();
         assert_eq!(train.verdict, Verdict::Orbit, "{name} at {omega}");
         assert_eq!(train.period, pair.period, "{name} at {omega}");
         let u = &train.clearances[0];
         let scale = pair.amplitude.max(pair.mean.abs());
-        for (what, a, b) in [("max", u.max, pair.max), ("min", u.min, pair.min), ("mean", u.mean, pair.mean)] {
-            assert!((a - b).abs() < 1e-9 * scale, "{name} at {omega}: {what} {a} against the pair's {b}");
+        // Both refine their extrema on the flow; the pair's mean comes from its samples (the
+        // kinks at the crossings alias, about 1e-10), the train's from the closed-form integral.
+        for (what, a, b, within) in
+            [("max", u.max, pair.max, 1e-11), ("min", u.min, pair.min, 1e-11), ("mean", u.mean, pair.mean, 1e-9)]
+        {
+            assert!((a - b).abs() < within * scale, "{name} at {omega}: {what} {a} against the pair's {b}");
         }
         let (r, p) = (&u.rattle, &pair.rattle);
         assert_eq!((r.impacts_drive, r.impacts_back, r.regime), (p.impacts_drive, p.impacts_back, p.regime), "{name}");
