@@ -214,7 +214,6 @@ fn exact_continuation(c: &mut Criterion) {
 /// the cost per period of a chain of n masses with one clearance, n = 1, 2, 4, 8.
 fn trains(c: &mut Criterion) {
     use backlash::methods::shooting::SearchSettings;
-    use backlash::response::Direction;
     use backlash::train::steady::{self, TrainRun};
     let idler = backlash::train::file::find("idler_train", None).unwrap().unwrap().train;
     let settings = SearchSettings::default();
@@ -223,9 +222,9 @@ fn trains(c: &mut Criterion) {
     });
     let mut group = c.benchmark_group("train");
     group.sample_size(10);
-    let omegas = steady::frequencies(1.0, 2.0, 400, Direction::Up);
+    let request = SweepRequest { from: 1.0, to: 2.0, points: 400, directions: Directions::Up };
     group.bench_function("idler_train exact sweep 400 points up 1.0..2.0", |b| {
-        b.iter(|| black_box(steady::sweep(&idler, &omegas, Direction::Up, &settings, &Control::new()).unwrap().len()))
+        b.iter(|| black_box(steady::sweep(&idler, &request, &settings, &Control::new()).unwrap().len()))
     });
     for n in [1, 2, 4, 8] {
         let chain = chain(n);

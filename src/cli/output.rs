@@ -106,6 +106,14 @@ impl Rows {
     }
 }
 
+/// A row as one quantity a line (`--format table` of a steady state), for reading.
+pub fn one_per_line(head: &[String], row: &[String]) -> String {
+    let width = head.iter().map(|h| h.len()).max().unwrap_or(0);
+    let lines: Vec<String> =
+        head.iter().zip(row).map(|(h, v)| format!("{h:<width$}  {}", if v.is_empty() { "n/a" } else { v })).collect();
+    format!("{}\n", lines.join("\n"))
+}
+
 pub fn steady(state: &SteadyState, format: Format) -> String {
     match format {
         Format::Json => to_json(Kind::Steady, state),
@@ -169,14 +177,7 @@ pub fn steady(state: &SteadyState, format: Format) -> String {
             head.push("h_half".into());
             row.push(num(state.subharmonic_half.amplitude));
             if format == Format::Table {
-                // One quantity a line, for reading.
-                let width = head.iter().map(|h| h.len()).max().unwrap_or(0);
-                let lines: Vec<String> = head
-                    .iter()
-                    .zip(&row)
-                    .map(|(h, v)| format!("{h:<width$}  {}", if v.is_empty() { "n/a" } else { v }))
-                    .collect();
-                return format!("{}\n", lines.join("\n"));
+                return one_per_line(&head, &row);
             }
             format!("{}{}\n{}\n", Kind::Steady.csv_line(), head.join(","), row.join(","))
         }

@@ -7,7 +7,7 @@ use super::{emit, number, option_pairs, output, stream, CHUNK};
 use crate::files;
 use anyhow::{bail, Context, Result};
 use backlash::format::Kind;
-use backlash::response::Direction;
+use backlash::response::SweepRequest;
 use backlash::train::file::{self as train_file, Form, TrainPreset};
 use backlash::train::steady::{self, TrainRun, TrainState};
 use backlash::train::table;
@@ -102,17 +102,7 @@ pub fn run_steady(a: &args::SteadyArgs, preset: TrainPreset, control: &Control) 
     let text = match a.format {
         Format::Json => table::steady_json(&found, which),
         Format::Csv => table::steady_csv(&preset.train, &found),
-        Format::Table => {
-            // One quantity a line, for reading.
-            let (head, row) = (table::steady_columns(&preset.train), table::steady_row(&found));
-            let width = head.iter().map(|h| h.len()).max().unwrap_or(0);
-            let lines: Vec<String> = head
-                .iter()
-                .zip(&row)
-                .map(|(h, v)| format!("{h:<width$}  {}", if v.is_empty() { "n/a" } else { v }))
-                .collect();
-            format!("{}\n", lines.join("\n"))
-        }
+        Format::Table => output::one_per_line(&table::steady_columns(&preset.train), &table::steady_row(&found)),
     };
     emit(&text, &a.output)
 }
@@ -124,31 +114,22 @@ pub fn run_sweep(a: &args::SweepArgs, preset: TrainPreset, control: &Control) ->
     }
     let which = clearance(&a.model, &preset)?;
     let search = settings(&a.method)?;
-    let range = preset.sweep;
-    let (from, to, points) = (a.from.unwrap_or(range.from), a.to.unwrap_or(range.to), a.points.unwrap_or(range.points));
-    if !(from.is_finite() && to.is_finite() && from > 0.0 && to > 0.0 && (1..=1_000_000).contains(&points)) {
-        bail!("--from {from} --to {to} --points {points}: the frequencies must be finite and > 0, the points 1 to 1000000");
-    }
     if a.initial.is_some() {
         bail!("--initial: a train's sweep starts from rest");
     }
-    let directions: &[Direction] = match a.direction {
-        args::DirectionArg::Up => &[Direction::Up],
-        args::DirectionArg::Down => &[Direction::Down],
-        args::DirectionArg::Both => &[Direction::Up, Direction::Down],
+    let range = preset.sweep;
+    let request = SweepRequest {
+        from: a.from.unwrap_or(range.from),
+        to: a.to.unwrap_or(range.to),
+        points: a.points.unwrap_or(range.points),
+        directions: a.direction.into(),
     };
-    control.set_total(points * directions.len());
     let bar = Progress::start(control, "sweep");
-    let (mut rows, mut omegas) = (Vec::new(), Vec::new());
-    for &direction in directions {
-        let here = steady::frequencies(from, to, points, direction);
-        rows.extend(steady::sweep(&preset.train, &here, direction, &search, control)?);
-        omegas.extend(here);
-    }
+    let rows = steady::sweep(&preset.train, &request, &search, control)?;
     bar.finish();
     let text = match a.format {
-        Format::Json => table::sweep_json(&rows, &omegas, which),
-        Format::Csv | Format::Table => table::sweep_csv(&preset.train, &rows, &omegas),
+        Format::Json => table::sweep_json(&rows, which),
+        Format::Csv | Format::Table => table::sweep_csv(&preset.train, &rows),
     };
     emit(&text, &a.output)
 }

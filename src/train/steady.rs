@@ -9,7 +9,7 @@ use crate::flow::Flow;
 use crate::methods::shooting::{search, Bounded, Outcome, SearchSettings, Searched};
 use crate::orbit::piecewise::{Crossing, PiecewiseFlow};
 use crate::rattle::Rattle;
-use crate::response::Direction;
+use crate::response::{Direction, SweepRequest};
 use crate::solution::{Stability, Verdict};
 use crate::space::Space;
 use nalgebra::DVector;
@@ -357,48 +357,49 @@ fn rattle(train: &Train, j: usize, z: &TrainState, span: f64, periods: u32, cros
 pub struct SweepRow {
     /// The sweep's direction.
     pub direction: Direction,
+    /// w, in rad/s.
+    pub omega: f64,
     /// The steady state, or the one-line reason there is none.
     pub steady: std::result::Result<TrainSteady, String>,
 }
 
-/// The frequencies of a sweep from `from` to `to` in `points` steps, in `direction`.
-pub fn frequencies(from: f64, to: f64, points: usize, direction: Direction) -> Vec<f64> {
-    let step = |i: usize| if points < 2 { from } else { from + (to - from) * i as f64 / (points - 1) as f64 };
-    let up: Vec<f64> = (0..points).map(step).collect();
-    match direction {
-        Direction::Up => up,
-        Direction::Down => up.into_iter().rev().collect(),
-    }
-}
-
-/// The sweep of `train` over `omegas`, each steady state continued from the previous one;
-/// `control` advances a step each point done.
+/// The sweep of `train` over `request` (its grid, up and or down as asked), each steady
+/// state continued from the previous one of its direction; `control` counts the points.
 pub fn sweep(
     train: &Train,
-    omegas: &[f64],
-    direction: Direction,
+    request: &SweepRequest,
     settings: &SearchSettings,
     control: &Control,
 ) -> Result<Vec<SweepRow>> {
-    let mut rows = Vec::with_capacity(omegas.len());
-    let mut previous: Option<TrainState> = None;
-    for &omega in omegas {
-        control.check()?;
-        let mut here = train.clone();
-        here.omega = omega;
-        let found = steady(&here, previous.as_ref(), previous.is_some(), settings, control);
-        match found {
-            Ok(s) => {
-                previous = Some(DVector::from_column_slice(&s.final_state));
-                rows.push(SweepRow { direction, steady: Ok(s) });
-            }
-            Err(e) if e.is_cancelled() => return Err(e),
-            Err(e) => {
-                previous = None;
-                rows.push(SweepRow { direction, steady: Err(e.to_string()) });
-            }
+    request.validate()?;
+    let grid = request.grid();
+    let directions = request.directions.list();
+    control.set_total(grid.len() * directions.len());
+    let mut rows = Vec::with_capacity(grid.len() * directions.len());
+    for &direction in directions {
+        let omegas: Vec<f64> = match direction {
+            Direction::Up => grid.clone(),
+            Direction::Down => grid.iter().rev().copied().collect(),
+        };
+        let mut previous: Option<TrainState> = None;
+        for omega in omegas {
+            control.check()?;
+            let mut here = train.clone();
+            here.omega = omega;
+            let steady = match steady(&here, previous.as_ref(), previous.is_some(), settings, control) {
+                Ok(s) => {
+                    previous = Some(DVector::from_column_slice(&s.final_state));
+                    Ok(s)
+                }
+                Err(e) if e.is_cancelled() => return Err(e),
+                Err(e) => {
+                    previous = None;
+                    Err(e.to_string())
+                }
+            };
+            rows.push(SweepRow { direction, omega, steady });
+            control.advance(1);
         }
-        control.advance(1);
     }
     Ok(rows)
 }

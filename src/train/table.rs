@@ -127,13 +127,12 @@ struct SweepBody<'a> {
 }
 
 /// A sweep as JSON: its points in order, the scalar fields those of `clearance` (0-based).
-pub fn sweep_json(rows: &[SweepRow], omegas: &[f64], clearance: usize) -> String {
+pub fn sweep_json(rows: &[SweepRow], clearance: usize) -> String {
     let points = rows
         .iter()
-        .zip(omegas)
-        .map(|(row, &omega)| match &row.steady {
+        .map(|row| match &row.steady {
             Ok(s) => Point::Found { direction: row.direction.as_str(), steady: scalars(s, clearance) },
-            Err(e) => Point::Failed { direction: row.direction.as_str(), omega, error: e },
+            Err(e) => Point::Failed { direction: row.direction.as_str(), omega: row.omega, error: e },
         })
         .collect();
     to_json(Kind::TrainSweep, &SweepBody { method: METHOD, clearance: clearance + 1, points })
@@ -141,14 +140,14 @@ pub fn sweep_json(rows: &[SweepRow], omegas: &[f64], clearance: usize) -> String
 
 /// A sweep as CSV: `omega`, `direction` (as a gear pair's sweep), the other steady-state
 /// columns and `error` (empty where found).
-pub fn sweep_csv(train: &Train, rows: &[SweepRow], omegas: &[f64]) -> String {
+pub fn sweep_csv(train: &Train, rows: &[SweepRow]) -> String {
     let mut table = Table::new(Some(Kind::TrainSweep));
     let columns = steady_columns(train);
     let width = columns.len();
     let head = ["omega".to_string(), "direction".to_string()].into_iter();
     table.row(head.chain(columns.into_iter().skip(1)).chain(["error".to_string()]));
-    for (row, &omega) in rows.iter().zip(omegas) {
-        let mut fields = vec![csv_number(omega), row.direction.as_str().to_string()];
+    for row in rows {
+        let mut fields = vec![csv_number(row.omega), row.direction.as_str().to_string()];
         match &row.steady {
             Ok(s) => {
                 fields.extend(steady_row(s).into_iter().skip(1));

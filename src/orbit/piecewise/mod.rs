@@ -12,12 +12,15 @@
 //! continuous, so the vector field is too and the monodromy is the product of the pieces'
 //! propagators (the saltation matrix at every crossing is the identity).
 
+mod search;
+
 use super::linear::{LinearFlow, LinearSystem};
 use crate::error::{Error, Result};
 use crate::flow::{Flow, FlowResult};
 use crate::model::Restoring;
 use crate::space::Space;
 use nalgebra::{DMatrix, DVector};
+use search::{advance_by, hermite_minimum, horner, root, scanned, sign_change, Series, MARGIN};
 
 /// One clearance: u = w . q, its stiffness k and fs(u) (slopes relative to k).
 #[derive(Debug, Clone, PartialEq)]
@@ -348,144 +351,6 @@ impl PiecewiseFlow {
         }
         None
     }
-}
-
-/// sum c_i s^i by Horner's rule.
-fn horner(coefficients: &[f64], s: f64) -> f64 {
-    coefficients.iter().rev().fold(0.0, |sum, c| sum * s + c)
-}
-
-/// exp(A s) w for s up to a scan step: its Taylor series, or the matrix exponential where that
-/// does not converge.
-fn advance_by(generator: &DMatrix<f64>, w: &DVector<f64>, s: f64) -> DVector<f64> {
-    match Series::new(generator, w, s) {
-        Some(series) => series.at(s),
-        None => (generator * s).exp() * w,
-    }
-}
-
-/// The augmented state `tau` into a segment from the states at its whole scan steps.
-fn scanned(generator: &DMatrix<f64>, scan: &[DVector<f64>], step: f64, tau: f64) -> DVector<f64> {
-    let i = if step.is_finite() { ((tau / step).floor() as usize).min(scan.len() - 1) } else { 0 };
-    let rest = tau - i as f64 * step.min(f64::MAX);
-    if rest <= 0.0 {
-        scan[i].clone()
-    } else {
-        advance_by(generator, &scan[i], rest)
-    }
-}
-
-/// The Taylor series of exp(A s) w about s = 0 over one scan step h: terms A^i w / i!, kept
-/// until each entry's term at s = h is below 1e-18 of the largest that entry took there twice
-/// running (the step is a fifth of a radian of A's fastest rate: a dozen terms or so). The
-/// crossing search evaluates the state dozens of times a step; each evaluation is then a few
-/// vector sums instead of a matrix exponential.
-struct Series {
-    terms: Vec<DVector<f64>>,
-}
-
-/// Terms a series may take before the matrix exponential is used instead.
-const MAX_TERMS: usize = 40;
-
-impl Series {
-    fn new(generator: &DMatrix<f64>, w: &DVector<f64>, h: f64) -> Option<Series> {
-        let mut terms = vec![w.clone()];
-        let mut largest: Vec<f64> = w.iter().map(|x| x.abs()).collect();
-        let (mut power, mut quiet) = (1.0, 0);
-        for i in 1..MAX_TERMS {
-            let mut term = DVector::zeros(w.len());
-            term.gemv(1.0 / i as f64, generator, &terms[i - 1], 0.0);
-            power *= h;
-            let small = term.iter().zip(&largest).all(|(t, l)| (t * power).abs() <= 1e-18 * l);
-            for (l, t) in largest.iter_mut().zip(term.iter()) {
-                *l = l.max((t * power).abs());
-            }
-            terms.push(term);
-            quiet = if small { quiet + 1 } else { 0 };
-            if quiet == 2 {
-                return Some(Series { terms });
-            }
-        }
-        None
-    }
-
-    /// The state after s (0 <= s <= h), by Horner's rule.
-    fn at(&self, s: f64) -> DVector<f64> {
-        let mut sum = self.terms[self.terms.len() - 1].clone();
-        for term in self.terms.iter().rev().skip(1) {
-            sum *= s;
-            sum += term;
-        }
-        sum
-    }
-}
-
-/// How near zero (relative to the ends' distances) the cubic through a step's ends may come
-/// before the step is searched for a minimum below zero: far above the cubic's own error at a
-/// fifth of a radian of the fastest rate (about 1e-5 of the distances).
-const MARGIN: f64 = 1e-2;
-
-/// The least value over [0, h] of the cubic with values d0, d1 and rates r0, r1 at its ends.
-fn hermite_minimum(d0: f64, r0: f64, d1: f64, r1: f64, h: f64) -> f64 {
-    let at = |s: f64| {
-        let (s2, s3) = (s * s, s * s * s);
-        (2.0 * s3 - 3.0 * s2 + 1.0) * d0
-            + (s3 - 2.0 * s2 + s) * h * r0
-            + (-2.0 * s3 + 3.0 * s2) * d1
-            + (s3 - s2) * h * r1
-    };
-    (0..=16).map(|i| at(i as f64 / 16.0)).fold(f64::INFINITY, f64::min)
-}
-
-/// Where `f` changes sign in [a, b] (f(a) and f(b) of opposite signs), by bisection to the last
-/// ulp: the end on f(b)'s side.
-fn sign_change(mut a: f64, mut b: f64, f: impl Fn(f64) -> f64) -> f64 {
-    let below_at_a = f(a) < 0.0;
-    for _ in 0..200 {
-        let mid = 0.5 * (a + b);
-        if mid <= a || mid >= b {
-            break;
-        }
-        if (f(mid) < 0.0) == below_at_a {
-            a = mid;
-        } else {
-            b = mid;
-        }
-    }
-    b
-}
-
-/// The first instant past the root of `f` in [a, b] (f(a) >= 0 > f(b); `f` gives the value
-/// and its rate): Newton kept inside the bracket, bisecting where it leaves it, then the
-/// bracket closed onto the root to an ulp or two, so the state there lies across.
-fn root(mut a: f64, mut b: f64, f: impl Fn(f64) -> (f64, f64)) -> f64 {
-    let ulp = |x: f64| f64::EPSILON * x.abs().max(f64::MIN_POSITIVE);
-    let mut x = b;
-    for _ in 0..100 {
-        if b - a <= 2.0 * ulp(b) {
-            return b;
-        }
-        let (value, rate) = f(x);
-        if value < 0.0 {
-            b = x;
-        } else {
-            a = x;
-        }
-        let newton = x - value / rate;
-        if newton.is_finite() && (newton - x).abs() <= 2.0 * ulp(x) {
-            // Converged: the first representable instant past the root, found by steps of an ulp.
-            let mut t = x;
-            for _ in 0..8 {
-                if f(t).0 < 0.0 {
-                    return t.min(b);
-                }
-                t += ulp(t).max(f64::MIN_POSITIVE);
-            }
-            return sign_change(a, b, |s| f(s).0);
-        }
-        x = if newton.is_finite() && newton > a && newton < b { newton } else { 0.5 * (a + b) };
-    }
-    sign_change(a, b, |s| f(s).0)
 }
 
 /// One crossing of a breakpoint on a run: at `t`, clearance `clearance` passed into the region
