@@ -315,8 +315,7 @@ pub fn load_preset(name: Option<&str>) -> anyhow::Result<backlash::preset::Prese
     let name = name.unwrap_or(preset::DEFAULT_PRESET);
     if let Some(train) = backlash::train::file::find(name, dir.as_deref())? {
         anyhow::bail!(
-            "{} is a gear train: the view does not open trains yet; `backlash steady --preset {}` solves it",
-            train.name,
+            "{} is a gear train, not a gear pair's preset (the view and `render` open it; steady, sweep, time and train show solve it)",
             train.name
         );
     }

@@ -428,6 +428,45 @@ fn train_keys_set_what_they_name_and_refuse_the_rest() {
     );
 }
 
+/// The view's rows: every scalar of every train preset is read and set by its key, setting a
+/// value back leaves the train as it was, and setting another changes it; the sides of a
+/// built mesh's `half_backlash` are set apart by their own keys.
+#[test]
+fn every_listed_parameter_reads_and_sets_by_its_key() {
+    for name in file::built_in_names() {
+        let preset = file::find(name, None).unwrap().unwrap();
+        let parameters = preset.parameters();
+        assert_eq!(parameters[0].key, "omega");
+        for p in &parameters {
+            let value = preset.get(&p.key).unwrap_or_else(|e| panic!("{name}: {}: {e}", p.key));
+            assert!(p.scale > 0.0 && p.scale.is_finite(), "{name}: {}", p.key);
+            let mut same = preset.clone();
+            same.set(&p.key, value).unwrap();
+            assert_eq!(same.train, preset.train, "{name}: {} set to its own value", p.key);
+            let mut changed = preset.clone();
+            let other = if value == 0.0 { 0.5 * p.scale } else { 1.25 * value };
+            match changed.set(&p.key, other) {
+                Ok(()) => {
+                    assert_eq!(changed.get(&p.key).unwrap(), other, "{name}: {}", p.key);
+                    assert_ne!(changed.train, preset.train, "{name}: {} changes the train", p.key);
+                }
+                // Only an off-diagonal entry may take the matrix out of its range.
+                Err(e) => assert!(p.key.matches('.').count() == 2 && e.to_string().contains("definite"), "{e}"),
+            }
+        }
+    }
+    let mut built = file::find("idler_train", None).unwrap().unwrap();
+    assert_eq!(built.get("mesh.1.drive_clearance").unwrap(), 0.1);
+    built.set("mesh.1.drive_clearance", 0.2).unwrap();
+    assert_eq!(built.train.clearances[0].drive, Contact::At(0.2));
+    assert_eq!(built.train.clearances[0].back, Contact::At(0.1));
+    assert!(built.get("mesh.1.half_backlash").unwrap_err().to_string().contains("apart"));
+    let keys: Vec<String> = built.parameters().into_iter().map(|p| p.key).collect();
+    assert!(keys.contains(&"mesh.1.back_clearance".to_string()) && !keys.contains(&"mesh.1.half_backlash".to_string()));
+    built.set("mesh.1.half_backlash", 0.3).unwrap();
+    assert_eq!((built.train.clearances[0].drive, built.train.clearances[0].back), (Contact::At(0.3), Contact::At(0.3)));
+}
+
 #[test]
 fn a_train_scaled_in_displacement_and_force_scales_every_answer() {
     let train = file::find("loose_gears", None).unwrap().unwrap().train;

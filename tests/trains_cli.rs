@@ -56,3 +56,34 @@ fn what_cannot_take_a_train_says_so_in_one_line() {
         assert!(err.contains(words) && err.trim().lines().count() == 1, "{args:?}: {err}");
     }
 }
+
+#[test]
+fn render_prints_a_trains_view() {
+    // A train file of its own with a short sweep (the preset's 200 points take seconds).
+    let folder = common::Folder::new("render-train");
+    let path = folder.0.join("short_chain.toml");
+    let text = include_str!("../presets/chain_unilateral.toml")
+        .replace("name = \"chain_unilateral\"", "name = \"short_chain\"")
+        .replace("from = 0.5\nto = 1.2\npoints = 200", "from = 0.8\nto = 1.0\npoints = 5");
+    std::fs::write(&path, text).unwrap();
+    let file = path.display().to_string();
+    let args = ["render", "--preset", &file, "--size", "100x30", "--set", "omega=0.7"];
+    let (code, text, err) = common::run_with_threads(&args, "1");
+    assert_eq!(code, 0, "{err}");
+    assert!(text.contains("gear train") && text.contains("short_chain"), "{text}");
+    assert!(text.contains("ω 0.7"), "--set reaches the view: {text}");
+    assert!(
+        text.contains("u1 no impact") && (text.contains("A1(ω)") || text.contains("u1 amplitude over ω")),
+        "{text}"
+    );
+    let (code, text, err) = common::run_with_threads(&["render", "--preset", "idler_train", "--view", "gear"], "1");
+    assert_eq!(code, 0, "{err}");
+    assert!(text.contains("u2 mesh idler-driven"), "{text}");
+    for (extra, word) in [(["--view", "compare"], "main, gear, help and presets"), (["--method", "hbm"], "exactly")] {
+        let mut args = vec!["render", "--preset", "idler_train"];
+        args.extend(extra);
+        let (code, _, err) = common::run_with_threads(&args, "1");
+        assert_ne!(code, 0);
+        assert!(err.contains(word), "{err}");
+    }
+}

@@ -338,19 +338,32 @@ impl Builder {
 
     /// Sets one scalar by its key: `gear.NAME.inertia`, `gear.NAME.base_radius`,
     /// `gear.NAME.mean_torque`, `gear.NAME.harmonic.H.amplitude`, `mesh.I.stiffness`,
-    /// `mesh.I.damping`, `mesh.I.stiffness_ratio`, `mesh.I.half_backlash`,
+    /// `mesh.I.damping`, `mesh.I.stiffness_ratio`, `mesh.I.half_backlash` (both sides),
+    /// `mesh.I.drive_clearance`, `mesh.I.back_clearance` (one side with contact),
     /// `shaft.I.stiffness`, `shaft.I.damping` (indices from 1). The caller assembles again.
     pub fn set(&mut self, key: &str, value: f64) -> Result<()> {
+        *self.slot(key, true)? = value;
+        Ok(())
+    }
+
+    /// One scalar by its key (those of [`Builder::set`]).
+    pub fn get(&self, key: &str) -> Result<f64> {
+        self.clone().slot(key, false).map(|v| *v)
+    }
+
+    /// The place a key names; `writing` turns a mesh's `half_backlash` into the two sides
+    /// when one side is to be set (and the sides into `half_backlash` for both).
+    fn slot(&mut self, key: &str, writing: bool) -> Result<&mut f64> {
         let parts: Vec<&str> = key.split('.').collect();
         let unknown = || {
             Error::Input(format!(
                 "unknown key `{key}`: a built train takes gear.NAME.inertia, .base_radius, .mean_torque, \
-                 .harmonic.H.amplitude; mesh.I.stiffness, .damping, .stiffness_ratio, .half_backlash; \
-                 shaft.I.stiffness, .damping; and omega"
+                 .harmonic.H.amplitude; mesh.I.stiffness, .damping, .stiffness_ratio, .half_backlash, \
+                 .drive_clearance, .back_clearance; shaft.I.stiffness, .damping; and omega"
             ))
         };
         let index = |text: &str, count: usize| super::index(key, text, count);
-        let slot: &mut f64 = match parts.as_slice() {
+        Ok(match parts.as_slice() {
             ["gear", name, rest @ ..] => {
                 let Some(g) = self.gears.iter_mut().find(|g| g.name == *name) else {
                     return Err(Error::Input(format!("`{key}`: no gear is named `{name}`")));
@@ -374,9 +387,36 @@ impl Builder {
                     "damping" => &mut m.damping,
                     "stiffness_ratio" => &mut m.stiffness_ratio,
                     "half_backlash" => {
-                        m.drive_clearance = None;
-                        m.back_clearance = None;
-                        m.half_backlash.insert(0.0)
+                        if writing {
+                            (m.drive_clearance, m.back_clearance) = (None, None);
+                            m.half_backlash.get_or_insert(0.0)
+                        } else {
+                            m.half_backlash.as_mut().ok_or_else(|| {
+                                Error::Input(format!(
+                                    "`{key}`: the mesh's sides have clearances apart: read mesh.{}.drive_clearance \
+                                     and .back_clearance",
+                                    i + 1
+                                ))
+                            })?
+                        }
+                    }
+                    side @ ("drive_clearance" | "back_clearance") => {
+                        if let Some(b) = m.half_backlash.filter(|_| writing) {
+                            m.half_backlash = None;
+                            (m.drive_clearance, m.back_clearance) =
+                                (Some(ContactValue::At(b)), Some(ContactValue::At(b)));
+                        }
+                        let value =
+                            if side == "drive_clearance" { &mut m.drive_clearance } else { &mut m.back_clearance };
+                        match (value, m.half_backlash.as_mut()) {
+                            (Some(ContactValue::At(b)), _) => b,
+                            (None, Some(b)) => b,
+                            _ => {
+                                return Err(Error::Input(format!(
+                                    "`{key}`: that side has no contact (\"none\"); give it one in the preset"
+                                )))
+                            }
+                        }
                     }
                     _ => return Err(unknown()),
                 }
@@ -391,8 +431,6 @@ impl Builder {
                 }
             }
             _ => return Err(unknown()),
-        };
-        *slot = value;
-        Ok(())
+        })
     }
 }

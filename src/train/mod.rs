@@ -13,6 +13,7 @@
 
 pub mod builder;
 pub mod file;
+pub mod parameters;
 pub mod steady;
 pub mod table;
 

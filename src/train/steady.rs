@@ -207,13 +207,19 @@ pub fn steady(
     }
 }
 
+/// `count` equal intervals of [0, span]: the last time is the span itself (span * count /
+/// count may round one ulp past it, out of the run).
+fn sample_times(span: f64, count: usize) -> Vec<f64> {
+    (0..=count).map(|i| if i == count { span } else { span * i as f64 / count as f64 }).collect()
+}
+
 /// The measures of the motion from z at t = 0 over `periods` excitation periods.
 fn measure(system: &TrainSystem, z: &TrainState, periods: u32) -> Result<TrainSteady> {
     let train = system.train;
     let (n, m) = (train.coordinates(), train.clearances.len());
     let span = train.period() * periods as f64;
     let count = SAMPLES * periods as usize;
-    let times: Vec<f64> = (0..=count).map(|i| span * i as f64 / count as f64).collect();
+    let times = sample_times(span, count);
     let mut crossings: Vec<Crossing> = Vec::new();
     let run = system.flow.walk(0.0, z.clone(), span, &times, false, &mut |c| crossings.push(c.clone()))?;
     let samples = run.samples;
@@ -375,12 +381,12 @@ pub fn sweep(
     let grid = request.grid();
     let directions = request.directions.list();
     control.set_total(grid.len() * directions.len());
-    let mut rows = Vec::with_capacity(grid.len() * directions.len());
-    for &direction in directions {
+    let one_way = |direction: Direction| -> Result<Vec<SweepRow>> {
         let omegas: Vec<f64> = match direction {
             Direction::Up => grid.clone(),
             Direction::Down => grid.iter().rev().copied().collect(),
         };
+        let mut rows = Vec::with_capacity(omegas.len());
         let mut previous: Option<TrainState> = None;
         for omega in omegas {
             control.check()?;
@@ -400,8 +406,18 @@ pub fn sweep(
             rows.push(SweepRow { direction, omega, steady });
             control.advance(1);
         }
+        Ok(rows)
+    };
+    // Both ways at once where both are asked (each continues its own previous state).
+    match directions {
+        [up, down] => {
+            let (first, second) = rayon::join(|| one_way(*up), || one_way(*down));
+            let mut rows = first?;
+            rows.extend(second?);
+            Ok(rows)
+        }
+        _ => Ok(directions.iter().map(|d| one_way(*d)).collect::<Result<Vec<_>>>()?.concat()),
     }
-    Ok(rows)
 }
 
 /// A run of a train's exact flow from a state at t = 0, advanced in pieces (a long time
@@ -448,4 +464,26 @@ pub fn search_settings(options: &[(&str, &str)]) -> Result<SearchSettings> {
     }
     let config = crate::methods::exact::ExactConfig::from_settings(&settings)?;
     Ok(config.search)
+}
+
+#[cfg(test)]
+mod tests {
+    /// chain_unilateral's sweep failed at w = 0.5949748743718593 over 10 periods: the last
+    /// sample fell one ulp past the run.
+    #[test]
+    fn sample_times_stay_within_the_run() {
+        let mut rounded_past = 0;
+        for k in 0..2000 {
+            let omega = 0.5 + 0.7 * k as f64 / 1999.0;
+            for periods in 1..=12u32 {
+                let span = 2.0 * std::f64::consts::PI / omega * periods as f64;
+                let count = super::SAMPLES * periods as usize;
+                rounded_past += usize::from(span * count as f64 / count as f64 > span);
+                let times = super::sample_times(span, count);
+                assert_eq!(times.len(), count + 1);
+                assert!(times.iter().all(|t| *t >= 0.0 && *t <= span) && times[count] == span);
+            }
+        }
+        assert!(rounded_past > 0, "the grid holds the spans that rounded past");
+    }
 }

@@ -67,7 +67,10 @@ impl Fixture {
                 | Payload::SweepPoint(_)
                 | Payload::Progress(..)
                 | Payload::Done
-                | Payload::Thresholds(..) => {}
+                | Payload::Thresholds(..)
+                // A train's view computes its own in its tests.
+                | Payload::TrainMain(..)
+                | Payload::TrainSweep(..) => {}
             }
         }
         Fixture { messages: out }

@@ -67,6 +67,8 @@ pub enum Action {
     EraseAll,
     /// The whole error or last message, wrapped.
     Message,
+    /// A train's next or previous clearance: the one measured.
+    Clearance,
 }
 
 /// How a binding recognises a key event.
@@ -134,29 +136,41 @@ const fn bind(
     Binding { triggers, action, keys, words, hint }
 }
 
+// Bindings the main view and a train's share.
+const SELECT: Binding = bind(
+    &[Plain(KeyCode::Up), Plain(KeyCode::Down), Char('k'), Char('j')],
+    Action::Select,
+    "↑ ↓ k j",
+    "select a parameter",
+    Some(("↑↓", "select")),
+);
+const PAGE: Binding = bind(
+    &[Plain(KeyCode::PageUp), Plain(KeyCode::PageDown)],
+    Action::Page,
+    "PgUp PgDn",
+    "five parameters up or down",
+    None,
+);
+const JUMP: Binding = bind(
+    &[Plain(KeyCode::Home), Plain(KeyCode::End)],
+    Action::Jump,
+    "Home End",
+    "the first or the last parameter",
+    None,
+);
+const RESET: Binding = bind(&[Char('r')], Action::Reset, "r", "reset to the loaded preset", None);
+const THEME: Binding = bind(&[Char('t')], Action::Theme, "t", "next colour theme", Some(("t", "theme")));
+const WHOLE_MESSAGE: Binding =
+    bind(&[Char('E')], Action::Message, "E", "the whole error or last message, wrapped", None);
+const HELP_KEY: Binding = bind(&[Char('?')], Action::Help, "?", "help: every key", Some(("?", "help")));
+const QUIT: Binding = bind(&[Char('q')], Action::Quit, "q", "quit", Some(("q", "quit")));
+const QUIT_ANYWHERE: Binding = bind(&[Ctrl('c')], Action::Quit, "Ctrl-C", "quit, from anywhere", None);
+
 /// The main and compare views.
 pub const MAIN: &[Binding] = &[
-    bind(
-        &[Plain(KeyCode::Up), Plain(KeyCode::Down), Char('k'), Char('j')],
-        Action::Select,
-        "↑ ↓ k j",
-        "select a parameter",
-        Some(("↑↓", "select")),
-    ),
-    bind(
-        &[Plain(KeyCode::PageUp), Plain(KeyCode::PageDown)],
-        Action::Page,
-        "PgUp PgDn",
-        "five parameters up or down",
-        None,
-    ),
-    bind(
-        &[Plain(KeyCode::Home), Plain(KeyCode::End)],
-        Action::Jump,
-        "Home End",
-        "the first or the last parameter",
-        None,
-    ),
+    SELECT,
+    PAGE,
+    JUMP,
     bind(
         &[Plain(KeyCode::Left), Plain(KeyCode::Right), Char('h'), Char('l')],
         Action::Step,
@@ -284,8 +298,8 @@ pub const MAIN: &[Binding] = &[
         "save the parameters, method and settings as a preset (asks before overwriting)",
         None,
     ),
-    bind(&[Char('r')], Action::Reset, "r", "reset to the loaded preset", None),
-    bind(&[Char('t')], Action::Theme, "t", "next colour theme", Some(("t", "theme"))),
+    RESET,
+    THEME,
     bind(&[Char('a')], Action::HoldScales, "a", "hold the chart scales while sliders move, or autoscale", None),
     bind(
         &[Char('e')],
@@ -294,9 +308,9 @@ pub const MAIN: &[Binding] = &[
         "export what the view shows as CSV files, headed by what made them",
         Some(("e", "export")),
     ),
-    bind(&[Char('E')], Action::Message, "E", "the whole error or last message, wrapped", None),
-    bind(&[Char('?')], Action::Help, "?", "help: every key", Some(("?", "help"))),
-    bind(&[Char('q')], Action::Quit, "q", "quit", Some(("q", "quit"))),
+    WHOLE_MESSAGE,
+    HELP_KEY,
+    QUIT,
     bind(
         &[Plain(KeyCode::Esc)],
         Action::Close,
@@ -304,7 +318,7 @@ pub const MAIN: &[Binding] = &[
         "close a popup or an error box, else stop a map under way behind the view (never quits)",
         None,
     ),
-    bind(&[Ctrl('c')], Action::Quit, "Ctrl-C", "quit, from anywhere", None),
+    QUIT_ANYWHERE,
 ];
 
 /// The map view: the cursor has the arrows.
@@ -386,6 +400,56 @@ pub const MAP: &[Binding] = &[
     ),
     bind(&[Char('q')], Action::Quit, "q", "quit", Some(("q", "quit"))),
     bind(&[Ctrl('c')], Action::Quit, "Ctrl-C", "quit, from anywhere", None),
+];
+
+/// A gear train's view.
+pub const TRAIN: &[Binding] = &[
+    SELECT,
+    PAGE,
+    JUMP,
+    bind(
+        &[Plain(KeyCode::Left), Plain(KeyCode::Right), Char('h'), Char('l')],
+        Action::Step,
+        "← → h l",
+        "change the selected parameter (a positive one by factors of 1.12, others by a hundredth of their size)",
+        Some(("←→", "change")),
+    ),
+    bind(
+        &[Modified(KeyCode::Left), Modified(KeyCode::Right), Char('H'), Char('L')],
+        Action::StepCoarse,
+        "⇧← ⇧→ H L",
+        "change it by coarse steps (ten fine ones)",
+        Some(("⇧", "coarse")),
+    ),
+    bind(
+        &[Plain(KeyCode::Enter), Char('=')],
+        Action::Type,
+        "⏎ =",
+        "type a value (the train refuses one that means nothing, and says why)",
+        Some(("⏎", "type")),
+    ),
+    bind(
+        &[Char('u'), Char('U')],
+        Action::Clearance,
+        "u U",
+        "the next or previous clearance: the one the frequency response, the phase plane and the readout's measures are of",
+        Some(("u", "clearance")),
+    ),
+    bind(&[Char('g')], Action::Gear, "g", "each clearance's fs(u) with where the motion goes, and back", Some(("g", "fs(u)"))),
+    bind(
+        &[Char('p')],
+        Action::Presets,
+        "p",
+        "preset picker (the train presets, then the gear pairs')",
+        Some(("p", "presets")),
+    ),
+    RESET,
+    THEME,
+    WHOLE_MESSAGE,
+    HELP_KEY,
+    QUIT,
+    bind(&[Plain(KeyCode::Esc)], Action::Close, "Esc", "close a popup or an error box (never quits)", None),
+    QUIT_ANYWHERE,
 ];
 
 /// The help popup.
@@ -509,7 +573,7 @@ mod tests {
     #[test]
     fn the_documented_key_tables_are_the_keymap() {
         let view = include_str!("../../docs/VIEW.md");
-        for (name, keys) in [("MAIN", MAIN), ("MAP", MAP)] {
+        for (name, keys) in [("MAIN", MAIN), ("MAP", MAP), ("TRAIN", TRAIN)] {
             let table = markdown_table(keys);
             assert!(view.contains(&table), "docs/VIEW.md must hold this key table (keymap::{name}):\n{table}");
         }
@@ -517,7 +581,7 @@ mod tests {
 
     #[test]
     fn every_trigger_reaches_its_own_binding() {
-        for map in [MAIN, MAP, HELP, PICKER, ATTRACTORS, CONFIRM, MESSAGE, INPUT] {
+        for map in [MAIN, MAP, TRAIN, HELP, PICKER, ATTRACTORS, CONFIRM, MESSAGE, INPUT] {
             for b in map {
                 for t in b.triggers {
                     let key = match *t {

@@ -16,6 +16,7 @@ pub mod sliders;
 mod tests;
 pub mod text;
 pub mod theme;
+pub mod train;
 
 use anyhow::{Context, Result};
 use app::{App, Setup, View};
@@ -27,6 +28,7 @@ use ratatui::Terminal;
 use render::Screen;
 use std::sync::mpsc::channel;
 use std::sync::Mutex;
+use train::TrainApp;
 
 /// What the UI loop waits on: terminal input, a worker message, or a signal to end.
 enum Incoming {
@@ -49,32 +51,158 @@ fn themes(theme_name: Option<&str>) -> Result<(Vec<theme::Theme>, Option<String>
     Ok((themes, requested, errors))
 }
 
-/// An app on a preset and theme (a theme name or a TOML file), NO_COLOR respected.
-pub fn build_app(preset_name: Option<&str>, theme_name: Option<&str>) -> Result<App> {
-    let preset = crate::files::load_preset(preset_name)?;
+/// The themes (a theme name or a TOML file), the one to start with (NO_COLOR respected) and
+/// the user theme files skipped.
+fn chosen_themes(theme_name: Option<&str>) -> Result<(Vec<theme::Theme>, usize, Vec<String>)> {
     let (themes, requested, errors) = themes(theme_name)?;
     let no_color = std::env::var_os("NO_COLOR").is_some_and(|v| !v.is_empty());
     let theme = theme::initial_index(&themes, requested.as_deref(), no_color).map_err(anyhow::Error::msg)?;
-    let mut app = App::new(Setup {
+    Ok((themes, theme, errors))
+}
+
+/// A gear pair's app on a preset, with the themes.
+fn pair_app(preset: backlash::preset::Preset, themes: Vec<theme::Theme>, theme: usize) -> App {
+    App::new(Setup {
         preset,
         themes,
         theme,
         user_presets: crate::files::user_dir("presets"),
         export_dir: std::env::current_dir().unwrap_or_else(|_| ".".into()),
         exporter: export::export,
-    });
+    })
+}
+
+/// An app on a gear pair's preset and theme (a theme name or a TOML file), NO_COLOR respected.
+pub fn build_app(preset_name: Option<&str>, theme_name: Option<&str>) -> Result<App> {
+    let preset = crate::files::load_preset(preset_name)?;
+    let (themes, theme, errors) = chosen_themes(theme_name)?;
+    let mut app = pair_app(preset, themes, theme);
     if !errors.is_empty() {
         app.on_notice(format!("theme files skipped: {}", errors.join("; ")));
     }
     Ok(app)
 }
 
-/// Runs every job the app needs to completion on this thread, applying their messages (for
-/// `render` and tests).
-pub fn compute_now(app: &mut App) {
+/// What the view runs: a gear pair's app or a train's.
+pub enum Session {
+    Pair(Box<App>),
+    Train(Box<TrainApp>),
+}
+
+impl Session {
+    /// The view of a preset (a gear pair's or a train's) and theme.
+    pub fn open(preset_name: Option<&str>, theme_name: Option<&str>) -> Result<Session> {
+        let dir = crate::files::user_dir("presets");
+        let train = match preset_name {
+            Some(name) => backlash::train::file::find(name, dir.as_deref())?,
+            None => None,
+        };
+        match train {
+            Some(preset) => {
+                let (themes, theme, errors) = chosen_themes(theme_name)?;
+                let mut app = TrainApp::new(preset, themes, theme, dir);
+                if !errors.is_empty() {
+                    app.on_notice(format!("theme files skipped: {}", errors.join("; ")));
+                }
+                Ok(Session::Train(Box::new(app)))
+            }
+            None => Ok(Session::Pair(Box::new(build_app(preset_name, theme_name)?))),
+        }
+    }
+
+    fn jobs(&mut self) -> Vec<jobs::Job> {
+        match self {
+            Session::Pair(app) => app.jobs(),
+            Session::Train(app) => app.jobs(),
+        }
+    }
+
+    fn on_key(&mut self, key: event::KeyEvent) {
+        match self {
+            Session::Pair(app) => app.on_key(key),
+            Session::Train(app) => app.on_key(key),
+        }
+        self.switch();
+    }
+
+    fn on_message(&mut self, msg: Msg) {
+        match self {
+            Session::Pair(app) => {
+                app.on_message(msg);
+            }
+            Session::Train(app) => {
+                app.on_message(msg);
+            }
+        }
+    }
+
+    fn draw(&self, frame: &mut ratatui::Frame, screen: &mut Screen) {
+        match self {
+            Session::Pair(app) => render::draw(frame, app, screen),
+            Session::Train(app) => train::render::draw(frame, app, screen),
+        }
+    }
+
+    fn quitting(&self) -> bool {
+        match self {
+            Session::Pair(app) => app.quitting(),
+            Session::Train(app) => app.quitting(),
+        }
+    }
+
+    /// Opens the other kind of view where the picker chose a preset of that kind (the
+    /// theme kept).
+    fn switch(&mut self) {
+        let next = match self {
+            Session::Pair(app) => app.take_train().map(|preset| {
+                let (themes, theme) = app.themes();
+                Session::Train(Box::new(TrainApp::new(
+                    *preset,
+                    themes.to_vec(),
+                    theme,
+                    crate::files::user_dir("presets"),
+                )))
+            }),
+            Session::Train(app) => app.take_switch().map(|train::Switch::Pair(preset)| {
+                let (themes, theme) = app.themes();
+                Session::Pair(Box::new(pair_app(*preset, themes.to_vec(), theme)))
+            }),
+        };
+        if let Some(next) = next {
+            *self = next;
+        }
+    }
+}
+
+/// An app whose jobs can be run here: a gear pair's or a train's.
+trait Worked {
+    fn next_jobs(&mut self) -> Vec<jobs::Job>;
+    fn apply(&mut self, message: Msg);
+}
+
+impl Worked for App {
+    fn next_jobs(&mut self) -> Vec<jobs::Job> {
+        self.jobs()
+    }
+    fn apply(&mut self, message: Msg) {
+        self.on_message(message);
+    }
+}
+
+impl Worked for TrainApp {
+    fn next_jobs(&mut self) -> Vec<jobs::Job> {
+        self.jobs()
+    }
+    fn apply(&mut self, message: Msg) {
+        self.on_message(message);
+    }
+}
+
+/// Runs every job an app needs to completion on this thread, applying their messages.
+fn compute_all(app: &mut impl Worked) {
     // A result can ask for more (none do today); a few rounds at most.
     for _ in 0..4 {
-        let jobs = app.jobs();
+        let jobs = app.next_jobs();
         if jobs.is_empty() {
             break;
         }
@@ -86,14 +214,24 @@ pub fn compute_now(app: &mut App) {
                 }
             });
             for m in messages.into_inner().unwrap_or_default() {
-                app.on_message(m);
+                app.apply(m);
             }
         }
     }
 }
 
+/// Runs every job the app needs to completion on this thread (for `render` and tests).
+pub fn compute_now(app: &mut App) {
+    compute_all(app);
+}
+
+/// Runs a train view's jobs to completion on this thread (for `render` and tests).
+pub fn compute_train_now(app: &mut TrainApp) {
+    compute_all(app);
+}
+
 pub fn run_interactive(preset_name: Option<&str>, theme_name: Option<&str>, mouse: bool) -> Result<()> {
-    let mut app = build_app(preset_name, theme_name)?;
+    let mut app = Session::open(preset_name, theme_name)?;
     // ratatui's hook restores the terminal on a panic, then calls this one: mouse capture off.
     let previous = std::panic::take_hook();
     std::panic::set_hook(Box::new(move |info| {
@@ -148,7 +286,7 @@ fn restore_terminal(out: &mut impl std::io::Write, mouse: bool) {
 /// The UI loop; Some(signal) when a signal ended it.
 fn event_loop(
     terminal: &mut ratatui::DefaultTerminal,
-    app: &mut App,
+    app: &mut Session,
     tx: std::sync::mpsc::Sender<Incoming>,
     rx: std::sync::mpsc::Receiver<Incoming>,
 ) -> Result<Option<i32>> {
@@ -173,18 +311,20 @@ fn event_loop(
         for job in app.jobs() {
             lanes.submit(job);
         }
-        terminal.draw(|f| render::draw(f, app, &mut screen)).context("cannot draw")?;
+        terminal.draw(|f| app.draw(f, &mut screen)).context("cannot draw")?;
         // Block until something happens; then take everything queued before drawing again.
         let Ok(first) = rx.recv() else { break };
         let mut next = Some(first);
         while let Some(incoming) = next {
             match incoming {
                 Incoming::Input(Event::Key(key)) => app.on_key(key),
-                Incoming::Input(Event::Mouse(m)) => app.on_mouse(m, &screen),
-                Incoming::Input(_) => {} // resize and focus: the redraw below handles them
-                Incoming::Worker(msg) => {
-                    app.on_message(*msg);
+                Incoming::Input(Event::Mouse(m)) => {
+                    if let Session::Pair(pair) = app {
+                        pair.on_mouse(m, &screen)
+                    }
                 }
+                Incoming::Input(_) => {} // resize and focus: the redraw below handles them
+                Incoming::Worker(msg) => app.on_message(*msg),
                 Incoming::Signal(signal) => return Ok(Some(signal)),
             }
             next = rx.try_recv().ok();
@@ -234,6 +374,43 @@ pub struct RenderRequest<'a> {
     pub ansi: bool,
 }
 
+/// `--size WxH`, each 1 to 1000.
+fn frame_size(size: &str) -> Result<(u16, u16)> {
+    size.split_once(['x', 'X'])
+        .and_then(|(w, h)| Some((w.trim().parse::<u16>().ok()?, h.trim().parse::<u16>().ok()?)))
+        .filter(|(w, h)| (1..=1000).contains(w) && (1..=1000).contains(h))
+        .with_context(|| format!("--size `{size}`: expected WxH, e.g. 120x40 (1 to 1000 each)"))
+}
+
+/// `backlash render` on a train preset: one frame of its view (main, gear, help or presets).
+pub fn render_train_frame(
+    preset: &backlash::train::file::TrainPreset,
+    view: RenderView,
+    size: &str,
+    theme_name: Option<&str>,
+    ansi: bool,
+) -> Result<String> {
+    let (w, h) = frame_size(size)?;
+    let (themes, theme, _) = chosen_themes(theme_name)?;
+    let mut app = TrainApp::new(preset.clone(), themes, theme, crate::files::user_dir("presets"));
+    match view {
+        RenderView::Main => {}
+        RenderView::Gear => app.toggle_gear(),
+        RenderView::Help => app.open_help(),
+        RenderView::Presets => app.open_presets(),
+        other => anyhow::bail!(
+            "--view {}: a gear train's view has main, gear, help and presets",
+            clap::ValueEnum::to_possible_value(&other).map_or("?".to_string(), |v| v.get_name().to_string())
+        ),
+    }
+    compute_train_now(&mut app);
+    app.blank_timings();
+    let mut terminal = Terminal::new(TestBackend::new(w, h))?;
+    terminal.draw(|f| train::render::draw(f, &app, &mut Screen::default()))?;
+    let buffer = terminal.backend().buffer();
+    Ok(if ansi { render::buffer_ansi(buffer) } else { render::buffer_text(buffer) })
+}
+
 /// `backlash render`: one frame as text, computed on this thread.
 pub fn render_frame(request: &RenderRequest) -> Result<String> {
     let RenderRequest {
@@ -248,11 +425,7 @@ pub fn render_frame(request: &RenderRequest) -> Result<String> {
         theme: theme_name,
         ansi,
     } = *request;
-    let (w, h) = size
-        .split_once(['x', 'X'])
-        .and_then(|(w, h)| Some((w.trim().parse::<u16>().ok()?, h.trim().parse::<u16>().ok()?)))
-        .filter(|(w, h)| (1..=1000).contains(w) && (1..=1000).contains(h))
-        .with_context(|| format!("--size `{size}`: expected WxH, e.g. 120x40 (1 to 1000 each)"))?;
+    let (w, h) = frame_size(size)?;
     let mut app = build_app(preset_name, theme_name)?;
     if let Some(preset) = built {
         app.load_preset(preset.clone());

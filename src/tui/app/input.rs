@@ -156,7 +156,8 @@ impl App {
             | Action::MoveCursor
             | Action::MoveCursorFar
             | Action::Thresholds
-            | Action::Measure => {}
+            | Action::Measure
+            | Action::Clearance => {}
         }
     }
 
@@ -274,12 +275,16 @@ impl App {
                 }
                 Some((Action::Accept, _)) => {
                     if let Some(entry) = self.picker.get(selected).cloned() {
-                        match entry.preset {
-                            Some(p) => {
+                        match (entry.preset, entry.train) {
+                            (Some(p), _) => {
                                 self.popup = None;
                                 self.load_preset(p);
                             }
-                            None => self.message(format!(
+                            (None, Some(train)) => {
+                                self.popup = None;
+                                self.train = Some(train);
+                            }
+                            (None, None) => self.message(format!(
                                 "{} cannot be loaded: {}",
                                 entry.name,
                                 entry.error.unwrap_or_default()

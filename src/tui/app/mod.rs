@@ -11,6 +11,7 @@ mod mouse;
 mod results;
 
 pub use branch::event_word;
+pub use cache::Cache;
 pub use map::MapView;
 pub use results::Results;
 
@@ -19,6 +20,7 @@ use super::sliders::{self, Group, Slider, Values};
 use super::theme::Theme;
 use backlash::methods::{self, Settings, METHODS};
 use backlash::preset::{self, Preset, SweepRange, UserPreset};
+use backlash::train::file::TrainPreset;
 use backlash::{Model, State};
 use std::path::PathBuf;
 
@@ -70,6 +72,8 @@ pub struct PickerEntry {
     pub name: String,
     pub description: String,
     pub preset: Option<Preset>,
+    /// A train preset: picking it opens the train's view.
+    pub train: Option<Box<TrainPreset>>,
     pub error: Option<String>,
 }
 
@@ -180,6 +184,8 @@ pub struct App {
     hidden_curves: Vec<bool>,
     /// The frequency chart shows the exact branch instead of the sweeps.
     show_branch: bool,
+    /// A train preset picked: the session opens its view.
+    train: Option<Box<TrainPreset>>,
 }
 
 impl App {
@@ -214,6 +220,7 @@ impl App {
             hidden_curves: vec![false; METHODS.len()],
             show_thresholds: false,
             show_branch: false,
+            train: None,
         };
         app.load_preset(setup.preset);
         app.status.message = None;
@@ -292,6 +299,15 @@ impl App {
     pub fn export_dir(&self) -> &PathBuf {
         &self.export_dir
     }
+    /// The train preset picked, once: the session opens its view.
+    pub fn take_train(&mut self) -> Option<Box<TrainPreset>> {
+        self.train.take()
+    }
+    /// The themes and the one in use (for the view the session opens next).
+    pub fn themes(&self) -> (&[Theme], usize) {
+        (&self.themes, self.theme)
+    }
+
     /// The user asked to quit.
     pub fn quitting(&self) -> bool {
         self.quit
@@ -428,6 +444,7 @@ impl App {
                 name: p.name.clone(),
                 description: p.description.clone(),
                 preset: Some(p),
+                train: None,
                 error: None,
             })
             .collect();
@@ -441,12 +458,44 @@ impl App {
                         name: p.name.clone(),
                         description: format!("{} ({}{note})", p.description, path.display()),
                         preset: Some(p),
+                        train: None,
                         error: None,
                     }
                 }
-                Err(e) => {
-                    PickerEntry { name: file, description: String::new(), preset: None, error: Some(e.to_string()) }
-                }
+                // A train file of the user's folder opens the train's view.
+                Err(e) => match backlash::train::file::find(&path.display().to_string(), None) {
+                    Ok(Some(train)) => PickerEntry {
+                        name: train.name.clone(),
+                        description: format!("gear train: {} ({})", train.description, path.display()),
+                        preset: None,
+                        train: Some(Box::new(train)),
+                        error: None,
+                    },
+                    Ok(None) => PickerEntry {
+                        name: file,
+                        description: String::new(),
+                        preset: None,
+                        train: None,
+                        error: Some(e.to_string()),
+                    },
+                    Err(train_error) => PickerEntry {
+                        name: file,
+                        description: String::new(),
+                        preset: None,
+                        train: None,
+                        error: Some(train_error.to_string()),
+                    },
+                },
+            });
+        }
+        let users: Vec<String> = entries.iter().filter(|e| e.train.is_some()).map(|e| e.name.clone()).collect();
+        for train in backlash::train::file::built_in().into_iter().filter(|t| !users.contains(&t.name)) {
+            entries.push(PickerEntry {
+                name: train.name.clone(),
+                description: format!("gear train: {}", train.description),
+                preset: None,
+                train: Some(Box::new(train)),
+                error: None,
             });
         }
         self.picker = entries;

@@ -249,6 +249,8 @@ impl App {
             Request::ParameterMap(k, _) => r.maps.get(k).is_some(),
             Request::Thresholds(k) => r.thresholds.as_ref().is_some_and(|(t, _)| t == k),
             Request::Branch(k) => r.branches.held(k),
+            // A train's view asks for these, never this app.
+            Request::TrainMain(_) | Request::TrainSweep(_) => false,
         }
     }
 
@@ -395,6 +397,7 @@ impl App {
                 _ => {}
             },
             Payload::Thresholds(key, found) => r.thresholds = Some((key, *found)),
+            Payload::TrainMain(..) | Payload::TrainSweep(..) => {}
             Payload::BranchRow(row) => {
                 finished = false;
                 r.branches.row(*row);

@@ -8,6 +8,7 @@
 //! section and the bifurcation diagram (one of the three views is open at a time).
 
 mod run;
+pub mod train;
 
 pub use run::{run, Solution};
 
@@ -185,6 +186,10 @@ pub enum Request {
     Thresholds(MapKey),
     /// The exact branch over w with its events (on the curve lane, instead of the sweeps).
     Branch(BranchKey),
+    /// A train's steady state and the motion on it.
+    TrainMain(train::TrainPointKey),
+    /// A train's frequency response.
+    TrainSweep(train::TrainCurveKey),
 }
 
 /// What a lane is asked: a request, or (None) to stop what it runs.
@@ -239,6 +244,10 @@ pub enum Payload {
     BranchRow(Box<BranchRow>),
     /// The whole exact branch, or why there is none (final for its key).
     Branch(BranchKey, Box<std::result::Result<Branch, String>>),
+    /// A train's steady state and its motion, or why there is none (final for its key).
+    TrainMain(train::TrainPointKey, Box<std::result::Result<train::TrainMain, String>>),
+    /// A train's sweep, or why there is none (final for its key).
+    TrainSweep(train::TrainCurveKey, Box<std::result::Result<Vec<backlash::train::steady::SweepRow>, String>>),
     /// A streamed job (section, diagram) is complete.
     Done,
     /// Steps done of the lane's work: (done, total).

@@ -238,6 +238,17 @@ pub fn run(job: &Job, control: &Control, sink: &(dyn Fn(Msg) + Sync)) {
                 send(Payload::Branch(key.clone(), Box::new(found)));
             }
         }
+        Request::TrainMain(key) => {
+            if let Some(found) = final_result(train::main_result(key, control)) {
+                send(train::point_payload(key, found));
+            }
+        }
+        Request::TrainSweep(key) => {
+            let found = with_progress(control, &send, || train::response(key, control));
+            if let Some(found) = final_result(found) {
+                send(train::curve_payload(key, found));
+            }
+        }
         Request::Diagram(key) => {
             let column = |c: &BifurcationColumn| {
                 send(Payload::DiagramColumn(c.clone()));

@@ -3,7 +3,7 @@
 //! the `Screen`, passed in as `&mut`.
 
 mod attractors;
-mod axes;
+pub mod axes;
 mod bifurcation;
 pub mod branch;
 mod compare;
@@ -16,11 +16,11 @@ mod params;
 mod phase;
 pub mod plot;
 mod poincare;
-mod popups;
+pub mod popups;
 pub mod readout;
 pub mod responses;
 mod spectrum;
-mod status;
+pub mod status;
 pub mod table;
 mod time;
 
@@ -54,16 +54,7 @@ pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen) {
         screen.held.clear();
         screen.held_epoch = app.scale_epoch();
     }
-    if area.width < MIN_WIDTH || area.height < MIN_HEIGHT {
-        let text = vec![
-            Line::from(Span::styled("backlash", theme.title())),
-            Line::from(format!(
-                "The terminal is {}x{}; the view needs at least {MIN_WIDTH}x{MIN_HEIGHT}.",
-                area.width, area.height
-            )),
-            Line::from("Enlarge the window, or press q to quit."),
-        ];
-        frame.render_widget(Paragraph::new(text).wrap(Wrap { trim: true }).style(theme.base()), area);
+    if too_small(frame, theme) {
         return;
     }
     let [tabs, body, status_line, footer] =
@@ -102,6 +93,24 @@ pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen) {
         popups::draw_error(frame, app, charts, error);
     }
     popups::draw(frame, app, area);
+}
+
+/// Where the terminal is smaller than the view needs: says so (true) and draws nothing else.
+pub fn too_small(frame: &mut Frame, theme: &super::theme::Theme) -> bool {
+    let area = frame.area();
+    if area.width >= MIN_WIDTH && area.height >= MIN_HEIGHT {
+        return false;
+    }
+    let text = vec![
+        Line::from(Span::styled("backlash", theme.title())),
+        Line::from(format!(
+            "The terminal is {}x{}; the view needs at least {MIN_WIDTH}x{MIN_HEIGHT}.",
+            area.width, area.height
+        )),
+        Line::from("Enlarge the window, or press q to quit."),
+    ];
+    frame.render_widget(Paragraph::new(text).wrap(Wrap { trim: true }).style(theme.base()), area);
+    true
 }
 
 /// The method tabs (full titles where they fit with the preset's name, else short ones) and

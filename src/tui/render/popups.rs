@@ -4,21 +4,21 @@ use super::super::app::{App, Popup};
 use super::number::fit;
 use super::panel;
 use super::text::{ellipsize, width, wrap};
+use crate::tui::keymap::Binding;
+use crate::tui::theme::Theme;
 use ratatui::layout::Rect;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Clear, List, ListItem, ListState, Paragraph};
 use ratatui::Frame;
 
-fn centered(area: Rect, width: u16, height: u16) -> Rect {
+pub fn centered(area: Rect, width: u16, height: u16) -> Rect {
     let w = width.min(area.width);
     let h = height.min(area.height);
     Rect { x: area.x + (area.width - w) / 2, y: area.y + (area.height - h) / 2, width: w, height: h }
 }
 
-/// The help lines for `room` cells: keys, then their words wrapped under themselves.
-fn help_lines<'a>(app: &App, room: usize) -> Vec<Line<'a>> {
-    let theme = app.theme();
-    let keys = app.view_keymap();
+/// A keymap's lines for `room` cells: keys, then their words wrapped under themselves.
+pub fn key_lines<'a>(theme: &Theme, keys: &[Binding], room: usize) -> Vec<Line<'a>> {
     let key_width = keys.iter().map(|b| width(b.keys)).max().unwrap_or(0) + 2;
     let mut lines = Vec::new();
     for b in keys {
@@ -30,6 +30,38 @@ fn help_lines<'a>(app: &App, room: usize) -> Vec<Line<'a>> {
             ]));
         }
     }
+    lines
+}
+
+/// Lines in a box of `width` centred in `area`, scrolled to `scroll` where they do not fit
+/// (the title then says which are shown).
+pub fn draw_scrolled(
+    frame: &mut Frame,
+    theme: &Theme,
+    area: Rect,
+    lines: Vec<Line>,
+    width: u16,
+    title: &str,
+    scroll: usize,
+) {
+    let rect = centered(area, width, lines.len() as u16 + 2);
+    let shown = lines.len().min(rect.height.saturating_sub(2) as usize);
+    let first = scroll.min(lines.len() - shown);
+    let more = if shown < lines.len() {
+        format!("{}-{} of {} · ↑↓ scroll", first + 1, first + shown, lines.len())
+    } else {
+        String::new()
+    };
+    frame.render_widget(Clear, rect);
+    let visible: Vec<Line> = lines.into_iter().skip(first).take(shown).collect();
+    let title = format!(" {} ", super::text::fit_parts(&[title.to_string(), more], (width as usize).saturating_sub(4)));
+    frame.render_widget(Paragraph::new(visible).block(super::plot::panel_block(theme, title)), rect);
+}
+
+/// The help lines for `room` cells: the keys of the view, then where the files are.
+fn help_lines<'a>(app: &App, room: usize) -> Vec<Line<'a>> {
+    let theme = app.theme();
+    let mut lines = key_lines(theme, app.view_keymap(), room);
     let folder = app.user_presets().map_or("(no user folder)".into(), |d| d.display().to_string());
     lines.push(Line::from(""));
     for note in [format!("presets: {folder}"), "themes: the themes folder beside it; NO_COLOR picks mono".into()] {
@@ -54,21 +86,8 @@ pub fn draw(frame: &mut Frame, app: &App, area: Rect) {
         Some(Popup::Help { scroll }) => {
             let width = area.width.min(84);
             let lines = help_lines(app, width.saturating_sub(2) as usize);
-            let rect = centered(area, width, lines.len() as u16 + 2);
             // Where the screen is too short, the list scrolls (↑ ↓) and the title says so.
-            let shown = lines.len().min(rect.height.saturating_sub(2) as usize);
-            let first = (*scroll).min(lines.len() - shown);
-            let more = if shown < lines.len() {
-                format!("{}-{} of {} · ↑↓ scroll", first + 1, first + shown, lines.len())
-            } else {
-                String::new()
-            };
-            frame.render_widget(Clear, rect);
-            let visible: Vec<Line> = lines.into_iter().skip(first).take(shown).collect();
-            frame.render_widget(
-                Paragraph::new(visible).block(panel(app, &[keys_title(app).to_string(), more], width)),
-                rect,
-            );
+            draw_scrolled(frame, theme, area, lines, width, keys_title(app), *scroll);
         }
         Some(Popup::Presets { selected }) => {
             let rect = centered(

@@ -39,11 +39,11 @@ pub struct Item {
 /// Widest a number of the readout is.
 const NUMBER: usize = 8;
 
-fn number(label: &'static str, x: f64) -> Item {
+pub fn number(label: &'static str, x: f64) -> Item {
     Item { label, value: Value::Number(x) }
 }
 
-fn text(label: &'static str, words: &[&str]) -> Item {
+pub fn text(label: &'static str, words: &[&str]) -> Item {
     Item { label, value: Value::Text(words.iter().map(|w| w.to_string()).collect()) }
 }
 
@@ -299,8 +299,13 @@ fn entry(item: &Item, room: usize) -> String {
 /// The readout's lines in `room` cells: each group's entries side by side while they fit,
 /// its numbers padded alike so that wrapped lines line up.
 pub fn lines(app: &App, room: usize) -> Vec<String> {
+    layout(groups(app), room)
+}
+
+/// Groups of entries as lines of `room` cells (see [`lines`]).
+pub fn layout(groups: Vec<Vec<Item>>, room: usize) -> Vec<String> {
     let mut out = Vec::new();
-    for group in groups(app) {
+    for group in groups {
         let numbers = group.iter().filter(|i| matches!(i.value, Value::Number(_)));
         let cell = numbers.map(|i| width(&entry(i, room))).max().unwrap_or(0);
         let mut line = String::new();

@@ -4,6 +4,7 @@ use super::super::app::App;
 use super::super::jobs::{Lane, Request};
 use super::number::fit_digits;
 use super::text::{ellipsize, width};
+use crate::tui::theme::Theme;
 use ratatui::layout::Rect;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::Paragraph;
@@ -48,7 +49,12 @@ pub fn draw_status(frame: &mut Frame, app: &App, area: Rect) {
     if let Some(error) = &status.error {
         parts.push((format!(" · error: {error}"), theme.error));
     }
-    // What does not fit is cut with a mark, never mid-word without one.
+    status_line(frame, theme, parts, area);
+}
+
+/// Parts of a status line in their colours; what does not fit is cut with a mark, never
+/// mid-word without one.
+pub fn status_line(frame: &mut Frame, theme: &Theme, parts: Vec<(String, ratatui::style::Color)>, area: Rect) {
     let mut room = area.width as usize;
     let mut spans = Vec::new();
     for (text, color) in parts {
@@ -63,10 +69,13 @@ pub fn draw_status(frame: &mut Frame, app: &App, area: Rect) {
 }
 
 pub fn draw_footer(frame: &mut Frame, app: &App, area: Rect) {
-    let theme = app.theme();
-    // The hints of whatever has the keys now, from its keymap, whole ones while they fit;
-    // the last ones (help, quit) are kept first.
-    let hints: Vec<(&str, &str)> = app.keymap().iter().filter_map(|b| b.hint).collect();
+    footer(frame, app.theme(), app.keymap(), area);
+}
+
+/// The hints of a keymap (whatever has the keys now), whole ones while they fit; the last
+/// ones (help, quit) are kept first.
+pub fn footer(frame: &mut Frame, theme: &Theme, keys: &[crate::tui::keymap::Binding], area: Rect) {
+    let hints: Vec<(&str, &str)> = keys.iter().filter_map(|b| b.hint).collect();
     let cost = |(keys, words): &(&str, &str)| width(keys) + width(words) + 3;
     let mut room = area.width as usize;
     let mut kept = vec![false; hints.len()];

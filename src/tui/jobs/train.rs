@@ -1,0 +1,88 @@
+//! The work of a train's view: its steady state with the motion on it, and its frequency
+//! response. The same library calls as `backlash steady` and `sweep` on a train preset.
+
+use super::{Payload, TIME_SAMPLES};
+use backlash::preset::SweepRange;
+use backlash::response::{Directions, SweepRequest};
+use backlash::train::steady::{search_settings, steady, sweep, SweepRow, TrainRun, TrainSteady};
+use backlash::train::Train;
+use backlash::Control;
+use nalgebra::DVector;
+
+/// Excitation periods of the motion shown where it has no period.
+pub const APERIODIC_PERIODS: usize = 12;
+/// At least this many excitation periods of an orbit are shown (whole orbits).
+pub const ORBIT_PERIODS: usize = 3;
+
+/// What a train's point result depends on: the train (its w included). The search starts
+/// from rest, as `steady` does.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrainPointKey {
+    pub train: Train,
+}
+
+/// What a train's frequency response depends on: the train at w = 1 and the sweep range.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrainCurveKey {
+    pub train: Train,
+    pub sweep: SweepRange,
+}
+
+impl TrainCurveKey {
+    pub fn new(train: &Train, sweep: SweepRange) -> TrainCurveKey {
+        TrainCurveKey { train: Train { omega: 1.0, ..train.clone() }, sweep }
+    }
+}
+
+/// A train's steady state and the motion on it: whole orbits from its state at t = 0, or
+/// the measured window where it has no period.
+#[derive(Debug, Clone)]
+pub struct TrainMain {
+    pub steady: TrainSteady,
+    pub times: Vec<f64>,
+    /// (q, q') at each time.
+    pub states: Vec<DVector<f64>>,
+    /// Excitation periods shown.
+    pub periods: usize,
+}
+
+/// Periods of the motion shown: whole orbits, at least [`ORBIT_PERIODS`].
+pub fn shown_periods(period: Option<u32>) -> usize {
+    match period {
+        Some(p) => {
+            let p = p.max(1) as usize;
+            p * ORBIT_PERIODS.div_ceil(p)
+        }
+        None => APERIODIC_PERIODS,
+    }
+}
+
+/// The steady state of the key's train and the motion on it.
+pub fn main_result(key: &TrainPointKey, control: &Control) -> backlash::Result<TrainMain> {
+    let settings = search_settings(&[])?;
+    let steady = steady(&key.train, None, false, &settings, control)?;
+    let periods = shown_periods(steady.period);
+    let n = periods * TIME_SAMPLES;
+    let span = periods as f64 * key.train.period();
+    let times: Vec<f64> = (0..=n).map(|i| span * i as f64 / n as f64).collect();
+    let start = DVector::from_column_slice(&steady.final_state);
+    let states = TrainRun::new(&key.train, start)?.advance(&times, control)?;
+    Ok(TrainMain { steady, times, states, periods })
+}
+
+/// The key's sweep, both ways, its progress on `control`.
+pub fn response(key: &TrainCurveKey, control: &Control) -> backlash::Result<Vec<SweepRow>> {
+    let request =
+        SweepRequest { from: key.sweep.from, to: key.sweep.to, points: key.sweep.points, directions: Directions::Both };
+    sweep(&key.train, &request, &search_settings(&[])?, control)
+}
+
+/// The payload of a train's point result.
+pub fn point_payload(key: &TrainPointKey, found: Result<TrainMain, String>) -> Payload {
+    Payload::TrainMain(key.clone(), Box::new(found))
+}
+
+/// The payload of a train's frequency response.
+pub fn curve_payload(key: &TrainCurveKey, found: Result<Vec<SweepRow>, String>) -> Payload {
+    Payload::TrainSweep(key.clone(), Box::new(found))
+}

@@ -1,0 +1,272 @@
+//! A train's charts: every u_j(t) on the steady motion, the chosen clearance's frequency
+//! response and phase plane, and each clearance's restoring force k_j fs_j(u) with the
+//! range the motion covers. Curves are told apart by their strokes as well as colour.
+
+use super::{panel, TrainApp, CLEARANCE_LABELS};
+use crate::tui::jobs::Lane;
+use crate::tui::layout::Screen;
+use crate::tui::render::axes::{extent, extent_within};
+use crate::tui::render::method_stroke;
+use crate::tui::render::number::fit;
+use crate::tui::render::plot::{Axis, Mark, Plot, Series, Stroke};
+use backlash::response::Direction;
+use backlash::solution::{Stability, Verdict};
+use ratatui::layout::{Constraint, Layout, Rect};
+use ratatui::widgets::{Paragraph, Wrap};
+use ratatui::Frame;
+
+/// Samples of a restoring curve.
+const SAMPLES: usize = 400;
+
+fn draw_plot(frame: &mut Frame, app: &TrainApp, screen: &mut Screen, plot: Plot, area: Rect) {
+    if let Some(drawn) = plot.render(frame.buffer_mut(), area, app.theme()) {
+        screen.plots.push(drawn);
+    }
+}
+
+/// A panel's body when there is nothing to draw: why.
+fn placeholder(frame: &mut Frame, app: &TrainApp, area: Rect, title: &str, why: &str) {
+    let theme = app.theme();
+    frame.render_widget(
+        Paragraph::new(why.to_string()).wrap(Wrap { trim: true }).style(theme.fg(theme.muted)).block(panel(
+            app,
+            &[title],
+            area.width,
+        )),
+        area,
+    );
+}
+
+pub fn draw_main(frame: &mut Frame, app: &TrainApp, screen: &mut Screen, area: Rect) {
+    let [top, bottom] = Layout::vertical([Constraint::Percentage(50), Constraint::Percentage(50)]).areas(area);
+    let [frequency_area, phase_area] =
+        Layout::horizontal([Constraint::Percentage(58), Constraint::Percentage(42)]).areas(bottom);
+    draw_time(frame, app, screen, top);
+    draw_frequency(frame, app, screen, frequency_area);
+    draw_phase(frame, app, screen, phase_area);
+}
+
+/// The walls u = b+ and u = -b- of clearance j, as vertical (`vertical`) or horizontal
+/// dotted lines across `span`.
+fn walls<'a>(app: &TrainApp, j: usize, span: (f64, f64), vertical: bool) -> Option<Series<'a>> {
+    let c = app.preset().train.clearances.get(j)?;
+    let (lo, hi) = (span.0 - (span.1 - span.0), span.1 + (span.1 - span.0));
+    let mut points = Vec::new();
+    for wall in [c.drive.clearance(), c.back.clearance().map(|b| -b)].into_iter().flatten() {
+        let line = if vertical { [(wall, lo), (wall, hi)] } else { [(lo, wall), (hi, wall)] };
+        points.extend(line);
+        points.push((f64::NAN, f64::NAN));
+    }
+    let name = format!("{} walls", CLEARANCE_LABELS[j.min(7)]);
+    (!points.is_empty()).then(|| Series::new(name, app.theme().band, Mark::Line(Stroke::Dotted), points))
+}
+
+fn draw_time(frame: &mut Frame, app: &TrainApp, screen: &mut Screen, area: Rect) {
+    let Some((found, current)) = app.main() else {
+        return placeholder(frame, app, area, "Time response", "computing…");
+    };
+    let main = match found {
+        Ok(m) => m,
+        Err(e) => return placeholder(frame, app, area, "Time response", &format!("no steady state: {e}")),
+    };
+    let theme = app.theme();
+    let train = &app.preset().train;
+    let chosen = app.clearance();
+    let mut series = Vec::new();
+    let mut all = Vec::new();
+    for j in 0..train.clearances.len() {
+        let points: Vec<(f64, f64)> =
+            main.times.iter().zip(&main.states).map(|(t, z)| (*t, train.gap(j, z).0)).collect();
+        all.extend(points.iter().copied());
+        let mut s =
+            Series::new(CLEARANCE_LABELS[j.min(7)], theme.series_color(j), Mark::Line(method_stroke(j)), points);
+        if j == chosen {
+            s = s.on_top();
+        }
+        series.push(s);
+    }
+    let (x, mut y) = extent(all.iter().copied());
+    // The chosen clearance's walls where they are near the motion.
+    if let Some(c) = train.clearances.get(chosen) {
+        let reach = 3.0 * y.0.abs().max(y.1.abs()).max(1e-300);
+        for wall in [c.drive.clearance(), c.back.clearance().map(|b| -b)].into_iter().flatten() {
+            if wall.abs() < reach {
+                y = (y.0.min(wall), y.1.max(wall));
+            }
+        }
+        if let Some(w) = walls(app, chosen, x, false) {
+            series.insert(0, w);
+        }
+    }
+    let what = match main.steady.period {
+        Some(p) => format!("orbit of period {p}, {} periods", main.periods),
+        None => format!("no period: {} periods after the transient", main.periods),
+    };
+    let mut plot =
+        Plot::new("train-time", vec!["u(t)".to_string(), what, if current { "" } else { "updating…" }.to_string()])
+            .x(Axis::fit(x.0, x.1).title("t [s]"))
+            .y(Axis::fit(y.0, y.1).title("u"));
+    plot.series = series;
+    draw_plot(frame, app, screen, plot, area);
+}
+
+fn draw_frequency(frame: &mut Frame, app: &TrainApp, screen: &mut Screen, area: Rect) {
+    let title = "Frequency response";
+    let Some((found, current)) = app.sweep() else {
+        let why = if app.busy(Lane::Curve) { "sweeping…" } else { "no sweep yet" };
+        return placeholder(frame, app, area, title, why);
+    };
+    let rows = match found {
+        Ok(rows) => rows,
+        Err(e) => return placeholder(frame, app, area, title, &format!("no frequency response: {e}")),
+    };
+    let theme = app.theme();
+    let j = app.clearance();
+    let mut series = Vec::new();
+    let (mut no_period, mut unstable, mut failed) = (Vec::new(), Vec::new(), 0);
+    for (direction, name, color, stroke) in
+        [(Direction::Up, "up", theme.up, Stroke::Solid), (Direction::Down, "down", theme.down, Stroke::Dashed)]
+    {
+        let mut line = Vec::new();
+        for row in rows.iter().filter(|r| r.direction == direction) {
+            let Ok(s) = &row.steady else {
+                failed += 1;
+                line.push((f64::NAN, f64::NAN));
+                continue;
+            };
+            let Some(c) = s.clearances.get(j) else { continue };
+            let at = (row.omega, c.amplitude);
+            match (s.verdict, s.stability) {
+                (Verdict::Orbit, Some(Stability::Unstable)) => {
+                    unstable.push(at);
+                    line.push((f64::NAN, f64::NAN));
+                }
+                (Verdict::Orbit, _) => line.push(at),
+                _ => {
+                    no_period.push(at);
+                    line.push((f64::NAN, f64::NAN));
+                }
+            }
+        }
+        if line.iter().any(|p| p.0.is_finite()) {
+            series.push(Series::new(name, color, Mark::Line(stroke), line));
+        }
+    }
+    if !unstable.is_empty() {
+        series.push(Series::new("unstable", theme.unstable, Mark::Dots, unstable));
+    }
+    if !no_period.is_empty() {
+        let name = format!("no period ({})", no_period.len());
+        series.push(Series::new(name, theme.warning, Mark::Glyph('✱'), no_period).counted('✱'));
+    }
+    let omega = app.preset().train.omega;
+    let sweep = app.preset().sweep;
+    let all = || series.iter().flat_map(|s| s.points.iter().copied());
+    let (x, _) = extent(all());
+    let x = (x.0.min(sweep.from.min(sweep.to)), x.1.max(sweep.from.max(sweep.to)));
+    let y = extent_within(all(), x);
+    // The cursor where it lies in the range (outside it, the title says where).
+    let inside = omega >= x.0 && omega <= x.1;
+    let cursor = fit(omega, 9).map_or("ω".to_string(), |w| format!("ω = {w}"));
+    if inside {
+        series.push(Series::new(cursor.clone(), theme.cursor, Mark::Rule('┊'), vec![(omega, 0.0)]));
+    }
+    let progress = match app.progress(Lane::Curve) {
+        Some((done, total)) if total > 0 && app.busy(Lane::Curve) => format!("{done}/{total}"),
+        _ if !current => "updating…".to_string(),
+        _ => String::new(),
+    };
+    let failures = if failed > 0 { format!("{failed} failed") } else { String::new() };
+    let outside = if inside { String::new() } else { format!("{cursor} outside") };
+    let mut plot = Plot::new(
+        "train-frequency",
+        vec![format!("{} amplitude over ω", CLEARANCE_LABELS[j.min(7)]), progress, failures, outside],
+    )
+    .short(format!("A{}(ω)", j + 1))
+    .x(Axis::fit(x.0, x.1).title("ω [rad/s]"))
+    .y(Axis::fit(0.0f64.min(y.0), y.1).title("A"));
+    plot.series = series;
+    draw_plot(frame, app, screen, plot, area);
+}
+
+fn draw_phase(frame: &mut Frame, app: &TrainApp, screen: &mut Screen, area: Rect) {
+    let Some((Ok(main), current)) = app.main() else {
+        return placeholder(frame, app, area, "Phase plane", "no steady state yet");
+    };
+    let theme = app.theme();
+    let train = &app.preset().train;
+    let j = app.clearance();
+    if j >= train.clearances.len() {
+        return placeholder(frame, app, area, "Phase plane", "no clearance");
+    }
+    let points: Vec<(f64, f64)> = main.states.iter().map(|z| train.gap(j, z)).collect();
+    let (x, y) = extent(points.iter().copied());
+    let label = CLEARANCE_LABELS[j.min(7)];
+    let mut plot = Plot::new(
+        "train-phase",
+        vec![format!("Phase plane {label}, {label}'"), if current { "" } else { "updating…" }.to_string()],
+    )
+    .short("Phase plane")
+    .x(Axis::fit(x.0, x.1).title(label))
+    .y(Axis::fit(y.0, y.1).title(format!("{label}'")));
+    // Walls only where they cross the shown range.
+    if let Some(c) = train.clearances.get(j) {
+        let inside =
+            [c.drive.clearance(), c.back.clearance().map(|b| -b)].into_iter().flatten().any(|w| w > x.0 && w < x.1);
+        if inside {
+            if let Some(w) = walls(app, j, y, true) {
+                plot = plot.series(w);
+            }
+        }
+    }
+    let mark = if main.steady.period.is_some() { Mark::Line(Stroke::Solid) } else { Mark::Dots };
+    plot = plot.series(Series::new(label, theme.series_color(j), mark, points));
+    draw_plot(frame, app, screen, plot, area);
+}
+
+/// Each clearance's k_j fs_j(u) over its walls and the motion, the motion's extremes marked.
+pub fn draw_gear(frame: &mut Frame, app: &TrainApp, screen: &mut Screen, area: Rect) {
+    let train = &app.preset().train;
+    let n = train.clearances.len().max(1);
+    let columns = if n > 1 && area.width >= 60 { 2 } else { 1 };
+    let rows = n.div_ceil(columns);
+    let row_areas = Layout::vertical(vec![Constraint::Ratio(1, rows as u32); rows]).split(area);
+    let steady = match app.main() {
+        Some((Ok(main), true)) => Some(&main.steady),
+        _ => None,
+    };
+    let theme = app.theme();
+    for (j, c) in train.clearances.iter().enumerate() {
+        let cells =
+            Layout::horizontal(vec![Constraint::Ratio(1, columns as u32); columns]).split(row_areas[j / columns]);
+        let cell = cells[j % columns];
+        let fs = c.restoring();
+        let measured = steady.and_then(|s| s.clearances.get(j));
+        let walls_reach = fs.knots.iter().fold(0.0f64, |m, k| m.max(k.abs()));
+        let motion_reach = measured.map_or(0.0, |m| m.max.abs().max(m.min.abs()));
+        let reach = (walls_reach.max(motion_reach) * 1.5).max(f64::MIN_POSITIVE);
+        let u = |i: usize| -reach + 2.0 * reach * i as f64 / SAMPLES as f64;
+        let curve: Vec<(f64, f64)> = (0..=SAMPLES).map(|i| (u(i), c.stiffness * fs.value(u(i)))).collect();
+        let (x, y) = extent(curve.iter().copied());
+        let label = CLEARANCE_LABELS[j.min(7)];
+        let mut plot =
+            Plot::new("train-restoring", vec![format!("{label} {}", app.clearance_name(j)), "k fs(u)".to_string()])
+                .short(format!("{label} k fs(u)"))
+                .x(Axis::fit(x.0, x.1).title(label))
+                .y(Axis::fit(y.0, y.1));
+        let span = (y.1 - y.0).max(1e-300) * 10.0;
+        let mut knots = Vec::new();
+        for k in &fs.knots {
+            knots.extend([(*k, y.0 - span), (*k, y.1 + span), (f64::NAN, f64::NAN)]);
+        }
+        if !knots.is_empty() {
+            plot = plot.series(Series::new("breakpoints", theme.band, Mark::Line(Stroke::Dotted), knots));
+        }
+        plot = plot.series(Series::new("k fs", theme.series_color(j), Mark::Line(method_stroke(j)), curve));
+        if let Some(m) = measured {
+            let ends = vec![(m.min, c.stiffness * fs.value(m.min)), (m.max, c.stiffness * fs.value(m.max))];
+            plot = plot.series(Series::new("motion's min, max", theme.cursor, Mark::Glyph('◆'), ends));
+        }
+        draw_plot(frame, app, screen, plot, cell);
+    }
+}

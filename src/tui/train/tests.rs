@@ -1,0 +1,230 @@
+//! A train's view driven by keys and the worker: snapshots of each view and popup at the
+//! four sizes, what each key changes, what is asked of the lanes, and the switch to a gear
+//! pair's view and back.
+
+use super::render;
+use super::*;
+use crate::tui::compute_train_now;
+use crate::tui::jobs::{run, Lane, Msg, Payload};
+use crate::tui::layout::Screen;
+use crate::tui::theme;
+use ratatui::backend::TestBackend;
+use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
+use ratatui::Terminal;
+
+/// A train's view with the built-in themes, its sweep over 1.0..2.0 in 21 points (periodic
+/// all along on idler_train: its frames hold no chaotic band that rounding could move).
+fn app(name: &str) -> TrainApp {
+    let (themes, _) = theme::load_all(None);
+    let mut preset = backlash::train::file::find(name, None).unwrap().unwrap();
+    preset.sweep = SweepRange { from: 1.0, to: 2.0, points: 21 };
+    TrainApp::new(preset, themes, 0, Some("/home/user/.config/backlash/presets".into()))
+}
+
+fn settle(app: &mut TrainApp) {
+    compute_train_now(app);
+    app.blank_timings();
+}
+
+fn frame(app: &TrainApp, w: u16, h: u16) -> String {
+    let mut terminal = Terminal::new(TestBackend::new(w, h)).unwrap();
+    terminal.draw(|f| render::draw(f, app, &mut Screen::default())).unwrap();
+    crate::tui::render::buffer_text(terminal.backend().buffer())
+}
+
+fn key(app: &mut TrainApp, code: KeyCode) {
+    app.on_key(KeyEvent::new(code, KeyModifiers::NONE));
+}
+
+fn char_key(app: &mut TrainApp, c: char) {
+    key(app, KeyCode::Char(c));
+}
+
+const SIZES: [(u16, u16); 4] = [(60, 20), (80, 24), (120, 40), (200, 60)];
+
+#[test]
+fn each_view_and_popup_at_every_size() {
+    let mut main = app("idler_train");
+    settle(&mut main);
+    let mut gear = app("idler_train");
+    gear.toggle_gear();
+    settle(&mut gear);
+    let mut help = main.clone();
+    help.open_help();
+    let mut presets = main.clone();
+    presets.open_presets();
+    let mut typing = main.clone();
+    key(&mut typing, KeyCode::Enter);
+    for (w, h) in SIZES {
+        for (name, a) in [("main", &main), ("gear", &gear), ("help", &help), ("presets", &presets), ("input", &typing)]
+        {
+            insta::assert_snapshot!(format!("train_{name}_{w}x{h}"), frame(a, w, h));
+        }
+    }
+}
+
+#[test]
+fn a_matrix_train_and_a_second_clearance() {
+    let mut a = app("chain_unilateral");
+    settle(&mut a);
+    insta::assert_snapshot!("chain_unilateral_120x40", frame(&a, 120, 40));
+    // `u` measures the next clearance: the idler's second mesh.
+    let mut b = app("idler_train");
+    settle(&mut b);
+    char_key(&mut b, 'u');
+    assert_eq!(b.clearance(), 1);
+    let text = frame(&b, 120, 40);
+    assert!(text.contains("u2 amplitude over ω"), "{text}");
+    assert!(text.contains("Phase plane u2, u2'"), "{text}");
+    assert!(text.contains("u2 single-sided A 0.03065 ◂"), "{text}");
+    char_key(&mut b, 'u');
+    assert_eq!(b.clearance(), 0, "two clearances: u wraps round");
+}
+
+/// The readout says what the library says, digit for digit at its width.
+#[test]
+fn the_readout_is_the_steady_state() {
+    let mut a = app("idler_train");
+    settle(&mut a);
+    let Some((Ok(main), true)) = a.main() else { panic!("a current steady state") };
+    let steady = &main.steady;
+    let expected = backlash::train::steady::steady(
+        &a.preset().train,
+        None,
+        false,
+        &backlash::train::steady::search_settings(&[]).unwrap(),
+        &backlash::Control::new(),
+    )
+    .unwrap();
+    assert_eq!(steady.period, expected.period);
+    let text = frame(&a, 120, 40);
+    for (j, c) in expected.clearances.iter().enumerate() {
+        let amplitude = crate::tui::render::number::fit(c.amplitude, 8).unwrap();
+        assert!(text.contains(&format!("u{} single-sided A {amplitude}", j + 1)), "{text}");
+    }
+    let mean = crate::tui::render::number::fit(expected.clearances[0].mean, 8).unwrap();
+    assert!(text.contains(&format!("mean {mean}")), "{text}");
+}
+
+/// A change asks only the lanes it touches; a result for other parameters is never current.
+#[test]
+fn a_change_asks_only_what_it_touches() {
+    let mut a = app("idler_train");
+    settle(&mut a);
+    assert!(a.jobs().is_empty(), "everything held");
+    // w: the point result only (a sweep does not depend on w).
+    let before = a.preset().train.omega;
+    key(&mut a, KeyCode::Right);
+    let w = a.preset().train.omega;
+    assert!((w / before - 10f64.powf(0.05)).abs() < 1e-12, "{before} -> {w}");
+    let jobs = a.jobs();
+    assert_eq!(jobs.iter().map(|j| j.lane).collect::<Vec<_>>(), vec![Lane::Point]);
+    let Some((_, current)) = a.main() else { panic!("the old result is still shown") };
+    assert!(!current, "the result for the old w is not current");
+    assert!(frame(&a, 120, 40).contains("updating…"));
+    // A message for an older ticket is dropped.
+    let stale = Msg { lane: Lane::Point, ticket: 0, payload: Payload::Progress(1, 2), elapsed: Duration::ZERO };
+    assert!(!a.on_message(stale));
+    // Back to the old w: held, nothing to compute.
+    key(&mut a, KeyCode::Left);
+    assert!((a.preset().train.omega - before).abs() < 1e-12);
+    let jobs = a.jobs();
+    assert!(jobs.iter().all(|j| j.request.is_none()), "held: the lane is only stopped");
+    assert!(a.main().is_some_and(|(_, current)| current));
+    // A mesh's stiffness: both lanes.
+    let row = a.rows().iter().position(|r| matches!(r, Row::Parameter(p) if p.key == "mesh.1.stiffness")).unwrap();
+    a.focus = row;
+    key(&mut a, KeyCode::Right);
+    let lanes: Vec<Lane> = a.jobs().iter().filter(|j| j.request.is_some()).map(|j| j.lane).collect();
+    assert_eq!(lanes, vec![Lane::Point, Lane::Curve]);
+}
+
+#[test]
+fn typed_values_are_checked_and_refused_whole() {
+    let mut a = app("idler_train");
+    let row = a.rows().iter().position(|r| matches!(r, Row::Parameter(p) if p.key == "gear.idler.inertia")).unwrap();
+    a.focus = row;
+    let before = a.preset().train.clone();
+    key(&mut a, KeyCode::Enter);
+    for c in "-0.5".chars() {
+        char_key(&mut a, c);
+    }
+    key(&mut a, KeyCode::Enter);
+    let error = a.status().error.clone().unwrap_or_default();
+    assert!(error.contains("gear.idler.inertia") && error.contains("> 0"), "{error}");
+    assert_eq!(a.preset().train, before, "a refused value changes nothing");
+    // A good one is taken, and the train assembled again.
+    key(&mut a, KeyCode::Enter);
+    for c in "0.25".chars() {
+        char_key(&mut a, c);
+    }
+    key(&mut a, KeyCode::Enter);
+    assert!(a.status().error.is_none());
+    assert_eq!(a.preset().get("gear.idler.inertia").unwrap(), 0.25);
+    assert_ne!(a.preset().train.mass, before.mass);
+    // Text that is no number.
+    key(&mut a, KeyCode::Enter);
+    char_key(&mut a, 'x');
+    key(&mut a, KeyCode::Enter);
+    assert!(a.status().error.as_deref().is_some_and(|e| e.contains("not a number")));
+    // A damping steps down to zero and stops there.
+    let row = a.rows().iter().position(|r| matches!(r, Row::Parameter(p) if p.key == "mesh.1.damping")).unwrap();
+    a.focus = row;
+    // A hundredth of 0.05 a step, ten a coarse one: 0.05 is 10 coarse steps down.
+    for _ in 0..9 {
+        a.on_key(KeyEvent::new(KeyCode::Left, KeyModifiers::SHIFT));
+    }
+    assert!((a.preset().get("mesh.1.damping").unwrap() - 0.005).abs() < 1e-15);
+    for _ in 0..3 {
+        a.on_key(KeyEvent::new(KeyCode::Left, KeyModifiers::SHIFT));
+    }
+    assert_eq!(a.preset().get("mesh.1.damping").unwrap(), 0.0);
+    assert!(a.status().error.is_none());
+    // r: the loaded preset again.
+    char_key(&mut a, 'r');
+    assert_eq!(a.preset().train, app("idler_train").preset().train);
+}
+
+/// The picker opens a gear pair's view from a train's and a train's from a pair's.
+#[test]
+fn the_picker_switches_between_pairs_and_trains() {
+    let mut a = app("idler_train");
+    a.open_presets();
+    let pair = a.picker().iter().position(|e| e.name() == "table1_b01").unwrap();
+    a.popup = Some(TrainPopup::Presets { selected: pair });
+    key(&mut a, KeyCode::Enter);
+    match a.take_switch() {
+        Some(Switch::Pair(p)) => assert_eq!(p.name, "table1_b01"),
+        None => panic!("a pair's preset opens the pair's view"),
+    }
+    // A train of the picker loads in place.
+    a.open_presets();
+    let train = a.picker().iter().position(|e| e.name() == "loose_gears").unwrap();
+    a.popup = Some(TrainPopup::Presets { selected: train });
+    key(&mut a, KeyCode::Enter);
+    assert_eq!(a.preset().name, "loose_gears");
+    assert!(a.take_switch().is_none());
+    // From a pair's view: the trains are listed and picked.
+    let mut pair_app = crate::tui::tests::app("table1_b01");
+    pair_app.open_presets();
+    let at = pair_app.picker().iter().position(|e| e.name == "chain_unilateral").unwrap();
+    assert!(pair_app.picker()[at].description.starts_with("gear train"));
+    for _ in 0..at {
+        pair_app.on_key(KeyEvent::new(KeyCode::Down, KeyModifiers::NONE));
+    }
+    pair_app.on_key(KeyEvent::new(KeyCode::Enter, KeyModifiers::NONE));
+    assert_eq!(pair_app.take_train().map(|t| t.name), Some("chain_unilateral".to_string()));
+}
+
+/// The worker's own messages for a cancelled train job: none.
+#[test]
+fn a_cancelled_job_sends_nothing() {
+    let a = app("idler_train");
+    let key = crate::tui::jobs::train::TrainCurveKey::new(&a.preset().train, a.preset().sweep);
+    let job = Job { lane: Lane::Curve, ticket: 1, request: Some(Request::TrainSweep(key)) };
+    let control = backlash::Control::new();
+    control.cancel();
+    let sent = std::sync::Mutex::new(0);
+    run(&job, &control, &|_| *sent.lock().unwrap() += 1);
+    assert_eq!(*sent.lock().unwrap(), 0);
+}
