@@ -45,11 +45,13 @@ pub enum Kind {
     TrainSweep,
     /// A gear train's time response (`time` on a train preset), a table.
     TrainTime,
+    /// A gear train's exact branch with its events (`branch` on a train preset).
+    TrainBranch,
 }
 
 impl Kind {
     /// Every kind, in the order docs/FORMATS.md lists them.
-    pub const ALL: [Kind; 15] = [
+    pub const ALL: [Kind; 16] = [
         Kind::Steady,
         Kind::Attractors,
         Kind::Time,
@@ -65,6 +67,7 @@ impl Kind {
         Kind::TrainSteady,
         Kind::TrainSweep,
         Kind::TrainTime,
+        Kind::TrainBranch,
     ];
 
     /// The kind's name in `backlash.<name>/<N>`.
@@ -85,6 +88,7 @@ impl Kind {
             Kind::TrainSteady => "train_steady",
             Kind::TrainSweep => "train_sweep",
             Kind::TrainTime => "train_time",
+            Kind::TrainBranch => "train_branch",
         }
     }
 
@@ -97,7 +101,7 @@ impl Kind {
             // 2: the continued parameter as `parameter` (`x`, `y`), its key in a comment line.
             Kind::Branch | Kind::Boundary => 2,
             Kind::Time | Kind::Spectrum | Kind::Poincare | Kind::Bifurcation | Kind::Map => 1,
-            Kind::TrainSteady | Kind::TrainSweep | Kind::TrainTime => 1,
+            Kind::TrainSteady | Kind::TrainSweep | Kind::TrainTime | Kind::TrainBranch => 1,
         }
     }
 

@@ -44,7 +44,22 @@ fn train_show_prints_the_assembled_matrices() {
 fn what_cannot_take_a_train_says_so_in_one_line() {
     for (args, words) in [
         (&["compare", "--preset", "idler_train"][..], "the other commands not yet"),
-        (&["branch", "--preset", "idler_train", "--param", "omega=1:1.1"][..], "the other commands not yet"),
+        (
+            &[
+                "boundary",
+                "--preset",
+                "idler_train",
+                "--event",
+                "fold",
+                "--x",
+                "omega=1:2",
+                "--y",
+                "mesh.1.damping=0:0.1",
+            ][..],
+            "the other commands not yet",
+        ),
+        (&["branch", "--preset", "idler_train", "--param", "omega=1:1.1", "--plot", "b.svg"][..], "not drawn yet"),
+        (&["branch", "--preset", "idler_train", "--param", "omega"][..], "KEY=FROM:TO"),
         (&["steady", "--preset", "idler_train", "--method", "ritz"][..], "solved by the exact method"),
         (&["steady", "--preset", "idler_train", "--clearance", "3"][..], "clearances 1 to 2"),
         (&["steady", "--preset", "idler_train", "--set", "mass.1.1=2"][..], "unknown key"),

@@ -9,7 +9,7 @@ use backlash::continuation::{boundary, branch, ContinuationSettings, EventKind, 
 use backlash::format::{to_json, Kind};
 use backlash::Control;
 
-fn settings(options: &[String], max_points: usize) -> Result<ContinuationSettings> {
+pub(super) fn settings(options: &[String], max_points: usize) -> Result<ContinuationSettings> {
     let mut s = ContinuationSettings { max_points, ..ContinuationSettings::default() };
     if !(2..=backlash::continuation::MAX_POINTS).contains(&max_points) {
         anyhow::bail!("--max-points {max_points}: allowed 2 to {}", backlash::continuation::MAX_POINTS);
@@ -31,6 +31,9 @@ fn settings(options: &[String], max_points: usize) -> Result<ContinuationSetting
 }
 
 pub fn run_branch(a: &BranchArgs, control: &Control) -> Result<()> {
+    if let Some(preset) = super::train::load(&a.model)? {
+        return super::train::run_branch(a, preset, control);
+    }
     let target = figure_target(&a.plot, &a.output)?;
     let preset = build_preset(&a.model)?;
     let model = &preset.model;

@@ -49,7 +49,7 @@ pub fn refuse(args: &ModelArgs) -> Result<()> {
     let dir = files::user_dir("presets");
     if let Some(preset) = train_file::find(name, dir.as_deref())? {
         bail!(
-            "{} is a gear train: `steady`, `sweep`, `time` and `train show` take trains, the other commands not yet",
+            "{} is a gear train: `steady`, `sweep`, `time`, `branch`, `render`, `train show` and the view take trains, the other commands not yet",
             preset.name
         );
     }
@@ -103,6 +103,37 @@ pub fn run_steady(a: &args::SteadyArgs, preset: TrainPreset, control: &Control) 
         Format::Json => table::steady_json(&found, which),
         Format::Csv => table::steady_csv(&preset.train, &found),
         Format::Table => output::one_per_line(&table::steady_columns(&preset.train), &table::steady_row(&found)),
+    };
+    emit(&text, &a.output)
+}
+
+/// `branch` on a train: the exact branch in one of its keys (w over the preset's sweep range
+/// by default), with its folds, period doublings, Neimark-Sacker points and grazings.
+pub fn run_branch(a: &args::BranchArgs, preset: TrainPreset, control: &Control) -> Result<()> {
+    if a.plot.plot.is_some() {
+        bail!("--plot: a gear train's branch is not drawn yet; write it with --output");
+    }
+    let (key, from, to) = match &a.param {
+        None => ("omega".to_string(), preset.sweep.from, preset.sweep.to),
+        Some(text) => {
+            let (key, range) = text
+                .split_once('=')
+                .and_then(|(k, r)| Some((k.trim(), r.split_once(':')?)))
+                .with_context(|| format!("--param `{text}`: expected KEY=FROM:TO"))?;
+            let (from, to) = (number(range.0, "--param FROM")?, number(range.1, "--param TO")?);
+            (key.to_string(), from, to)
+        }
+    };
+    preset.get(&key).with_context(|| format!("--param {key}"))?;
+    let settings = super::continuation::settings(&a.opt, a.max_points)?;
+    let start = start(&a.initial, &preset)?;
+    let bar = Progress::start(control, "branch");
+    let found =
+        backlash::train::branch::branch(&preset, &key, (from, to), start.as_ref(), &settings, control, &|_| {})?;
+    bar.finish();
+    let text = match a.format {
+        Format::Json => table::branch_json(&found),
+        Format::Csv | Format::Table => table::branch_csv(&found, &preset.train),
     };
     emit(&text, &a.output)
 }

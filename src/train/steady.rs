@@ -214,7 +214,7 @@ fn sample_times(span: f64, count: usize) -> Vec<f64> {
 }
 
 /// The measures of the motion from z at t = 0 over `periods` excitation periods.
-fn measure(system: &TrainSystem, z: &TrainState, periods: u32) -> Result<TrainSteady> {
+pub(crate) fn measure(system: &TrainSystem, z: &TrainState, periods: u32) -> Result<TrainSteady> {
     let train = system.train;
     let (n, m) = (train.coordinates(), train.clearances.len());
     let span = train.period() * periods as f64;

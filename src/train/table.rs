@@ -2,6 +2,7 @@
 //! `backlash.train_sweep/1`, `backlash.train_time/1`): JSON documents and CSV tables whose
 //! per-clearance and per-coordinate columns carry the index (`u1_amplitude`, `q2_max`).
 
+use super::branch::{TrainBranch, TrainBranchRow};
 use super::steady::{SweepRow, TrainState, TrainSteady};
 use super::Train;
 use crate::format::{csv_number, to_json, Kind, Table};
@@ -186,4 +187,58 @@ pub fn time_rows(train: &Train, times: &[f64], states: &[TrainState]) -> Vec<Vec
             row
         })
         .collect()
+}
+
+/// A branch document: the method and the branch.
+#[derive(Serialize)]
+struct BranchBody<'a> {
+    method: &'static str,
+    #[serde(flatten)]
+    branch: &'a TrainBranch,
+}
+
+/// A train's branch as JSON.
+pub fn branch_json(branch: &TrainBranch) -> String {
+    to_json(Kind::TrainBranch, &BranchBody { method: METHOD, branch })
+}
+
+/// A branch row's fields after its parameter: period, stability, the largest multiplier's
+/// modulus, each clearance's max, min, amplitude, mean and regime.
+fn branch_fields(row: &TrainBranchRow) -> Vec<String> {
+    let largest = row.floquet_multipliers.iter().map(|[re, im]| re.hypot(*im)).fold(0.0, f64::max);
+    let mut out = vec![row.period.to_string(), row.stability.as_str().to_string(), csv_number(largest)];
+    for c in &row.clearances {
+        out.extend([c.max, c.min, c.amplitude, c.mean].map(csv_number));
+        out.push(c.rattle.regime.as_str().to_string());
+    }
+    out
+}
+
+/// A train's branch as CSV: a row per point (`parameter` first, its key in a `# parameter:`
+/// line), then the events and the end as `#` lines.
+pub fn branch_csv(branch: &TrainBranch, train: &Train) -> String {
+    let mut table = Table::new(Some(Kind::TrainBranch));
+    table.comment(&format!("parameter: {}", branch.key));
+    let mut head: Vec<String> = ["parameter", "period", "stability", "multiplier_max"].map(String::from).into();
+    for j in 1..=train.clearances.len() {
+        for what in ["max", "min", "amplitude", "mean", "regime"] {
+            head.push(format!("u{j}_{what}"));
+        }
+    }
+    table.row(head);
+    for r in &branch.rows {
+        table.row(std::iter::once(csv_number(r.parameter)).chain(branch_fields(r)));
+    }
+    table.comment("events: kind,clearance,parameter,period,stability,multiplier_max,u1_max,...");
+    for e in &branch.events {
+        let head = [
+            e.kind.as_str().to_string(),
+            e.clearance.map_or(String::new(), |j| j.to_string()),
+            csv_number(e.parameter),
+        ];
+        let fields: Vec<String> = head.into_iter().chain(branch_fields(&e.row)).collect();
+        table.comment(&fields.join(","));
+    }
+    table.comment(&format!("end: {}", branch.end));
+    table.finish()
 }

@@ -141,3 +141,76 @@ pub fn pair_as_system(model: &Model) -> backlash::orbit::piecewise::PiecewiseSys
         }],
     }
 }
+
+/// The train's motion by the classic Runge-Kutta method at `steps` a period, each clearance's
+/// region held over a step and every crossing located by bisecting the step onto it: an
+/// integration independent of the exact flow's closed forms and root search.
+pub fn runge_kutta(
+    train: &backlash::train::Train,
+    z0: &nalgebra::DVector<f64>,
+    periods: usize,
+    steps: usize,
+) -> nalgebra::DVector<f64> {
+    let n = train.coordinates();
+    let fs: Vec<_> = train.clearances.iter().map(|c| c.restoring()).collect();
+    let inverse_mass = train.mass.clone().try_inverse().unwrap();
+    let region = |z: &nalgebra::DVector<f64>, j: usize| fs[j].region(train.gap(j, z).0);
+    let field = |t: f64, z: &nalgebra::DVector<f64>, regions: &[usize]| -> nalgebra::DVector<f64> {
+        let (q, v) = (z.rows(0, n), z.rows(n, n));
+        let mut force = &train.mean_force - &train.damping * v - &train.stiffness * q;
+        for h in &train.harmonics {
+            force += &h.amplitude * (h.order as f64 * train.omega * t + h.phase).sin();
+        }
+        for (j, c) in train.clearances.iter().enumerate() {
+            let u = c.direction.dot(&q);
+            let r = regions[j];
+            force -= &c.direction * (c.stiffness * (fs[j].slopes[r] * u + fs[j].offsets[r]));
+        }
+        let mut out = nalgebra::DVector::zeros(2 * n);
+        out.rows_mut(0, n).copy_from(&v);
+        out.rows_mut(n, n).copy_from(&(&inverse_mass * force));
+        out
+    };
+    let step = |t: f64, z: &nalgebra::DVector<f64>, h: f64, regions: &[usize]| -> nalgebra::DVector<f64> {
+        let k1 = field(t, z, regions);
+        let k2 = field(t + h / 2.0, &(z + &k1 * (h / 2.0)), regions);
+        let k3 = field(t + h / 2.0, &(z + &k2 * (h / 2.0)), regions);
+        let k4 = field(t + h, &(z + &k3 * h), regions);
+        z + (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0)
+    };
+    let h = train.period() / steps as f64;
+    let (mut t, mut z) = (0.0, z0.clone());
+    let mut regions: Vec<usize> = (0..fs.len()).map(|j| region(&z, j)).collect();
+    let end = train.period() * periods as f64;
+    let mut k = 0;
+    while k < periods * steps {
+        let t_next = (k + 1) as f64 * h;
+        let mut span = t_next - t;
+        let next = step(t, &z, span, &regions);
+        let changed = (0..fs.len()).any(|j| region(&next, j) != regions[j]);
+        if !changed {
+            (t, z) = (t_next, next);
+            k += 1;
+            continue;
+        }
+        // Bisect the step onto the first crossing, step to just past it and switch regions.
+        let (mut lo, mut hi) = (0.0, span);
+        while hi - lo > 1e-15 * end {
+            let mid = 0.5 * (lo + hi);
+            let trial = step(t, &z, mid, &regions);
+            if (0..fs.len()).any(|j| region(&trial, j) != regions[j]) {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        span = hi;
+        z = step(t, &z, span, &regions);
+        t += span;
+        regions = (0..fs.len()).map(|j| region(&z, j)).collect();
+        if (t_next - t).abs() <= 1e-15 * end {
+            k += 1;
+        }
+    }
+    z
+}

@@ -1,0 +1,359 @@
+//! `branch` on a gear train: pseudo-arclength continuation of a fixed point of the exact period
+//! map P^n(z; p) of the 2n-dimensional state in one scalar of the preset (w, or any key the
+//! preset sets), on the one continuation core ([`crate::arclength`]). Along it every fold,
+//! period doubling, Neimark-Sacker point (a complex pair of multipliers crossing the unit
+//! circle) and grazing of each clearance's wall is located on its own condition by bisection
+//! along the branch.
+
+use super::file::TrainPreset;
+use super::steady::{measure, search_settings, steady, ClearanceMeasures, TrainSystem};
+use super::{Contact, Train};
+use crate::arclength::{self, events, Constraint, ContinuationSettings, End, FixedPoints, Stepper};
+use crate::control::Control;
+use crate::error::{Error, Result};
+use crate::flow::Flow;
+use crate::solution::{Stability, Verdict};
+use crate::space::Space;
+use nalgebra::{DMatrix, DVector};
+use serde::Serialize;
+
+/// A point of a train's branch.
+#[derive(Debug, Clone, Serialize)]
+pub struct TrainBranchRow {
+    /// The continued parameter's value.
+    pub parameter: f64,
+    /// The orbit's period in excitation periods.
+    pub period: u32,
+    /// Its stability from the multipliers.
+    pub stability: Stability,
+    /// The 2n Floquet multipliers (re, im).
+    pub floquet_multipliers: Vec<[f64; 2]>,
+    /// Each clearance's measures over the orbit.
+    pub clearances: Vec<ClearanceMeasures>,
+    /// The orbit's state (q, q') at t = 0.
+    pub state: Vec<f64>,
+}
+
+/// What happens at an event.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum TrainEventKind {
+    /// The branch turns back in the parameter (a multiplier at +1).
+    Fold,
+    /// A multiplier crosses -1.
+    PeriodDoubling,
+    /// A complex pair of multipliers crosses the unit circle.
+    NeimarkSacker,
+    /// The orbit's largest u_j touches the drive-side wall b+_j.
+    GrazingDrive,
+    /// The orbit's smallest u_j touches the back-side wall -b-_j.
+    GrazingBack,
+}
+
+impl TrainEventKind {
+    /// The word in the output: `fold`, `period_doubling`, `neimark_sacker`, `grazing_drive`,
+    /// `grazing_back`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            TrainEventKind::Fold => "fold",
+            TrainEventKind::PeriodDoubling => "period_doubling",
+            TrainEventKind::NeimarkSacker => "neimark_sacker",
+            TrainEventKind::GrazingDrive => "grazing_drive",
+            TrainEventKind::GrazingBack => "grazing_back",
+        }
+    }
+}
+
+/// An event located on the branch.
+#[derive(Debug, Clone, Serialize)]
+pub struct TrainEvent {
+    /// What happens there.
+    pub kind: TrainEventKind,
+    /// The clearance a grazing is of (from 1); none for the others.
+    pub clearance: Option<usize>,
+    /// The continued parameter's value there.
+    pub parameter: f64,
+    /// The test function's value there (zero at the event), relative to its scale.
+    pub residual: f64,
+    /// The orbit there: its multipliers and measures.
+    pub row: TrainBranchRow,
+}
+
+/// A train's branch: its rows in arc-length order, its events and why it ended.
+#[derive(Debug, Clone, Serialize)]
+pub struct TrainBranch {
+    /// The continued key.
+    pub key: String,
+    /// The rows in arc-length order.
+    pub rows: Vec<TrainBranchRow>,
+    /// The events located, in the order the branch met them.
+    pub events: Vec<TrainEvent>,
+    /// Where and why it ended, in words.
+    pub end: String,
+}
+
+/// The family of trains along the parameter.
+struct Family<'a> {
+    preset: &'a TrainPreset,
+    key: &'a str,
+    /// The orbit's period in excitation periods.
+    multiple: u32,
+}
+
+impl Family<'_> {
+    fn train(&self, p: f64) -> Result<Train> {
+        let mut preset = self.preset.clone();
+        preset.set(self.key, p)?;
+        Ok(preset.train)
+    }
+
+    /// P^n(z; p) with its monodromy.
+    fn map(&self, z: &DVector<f64>, p: f64) -> Result<(DVector<f64>, DMatrix<f64>)> {
+        let train = self.train(p)?;
+        let system = TrainSystem::new(&train)?;
+        system.flow.transition(0.0, z.clone(), train.period() * self.multiple as f64)
+    }
+
+    fn image(&self, z: &DVector<f64>, p: f64) -> Result<DVector<f64>> {
+        let train = self.train(p)?;
+        let system = TrainSystem::new(&train)?;
+        Ok(system.flow.run(0.0, z.clone(), train.period() * self.multiple as f64, &[], false)?.end)
+    }
+}
+
+/// One accepted point with what the events' tests need.
+#[derive(Debug, Clone)]
+struct Point {
+    x: DVector<f64>,
+    tangent: DVector<f64>,
+    monodromy: DMatrix<f64>,
+    row: TrainBranchRow,
+}
+
+/// A corrected point: x, its tangent, its monodromy and the Newton steps it took.
+type Solved = (DVector<f64>, DVector<f64>, DMatrix<f64>, usize);
+
+/// The continuation of one family over [from, to] of its key.
+struct Follower<'a> {
+    family: Family<'a>,
+    settings: &'a ContinuationSettings,
+    units: DVector<f64>,
+    /// The width of the range: the parameter's unit.
+    unit: f64,
+    from: f64,
+    to: f64,
+}
+
+impl Follower<'_> {
+    fn dimension(&self) -> usize {
+        self.units.len()
+    }
+
+    fn split(&self, x: &DVector<f64>) -> (DVector<f64>, f64) {
+        let n = self.dimension();
+        (x.rows(0, n).component_mul(&self.units), x[n] * self.unit)
+    }
+
+    /// The corrector onto the branch from `guess`: the point, its tangent along `along`, its
+    /// monodromy and the Newton steps taken.
+    fn correct(&self, guess: DVector<f64>, constraint: Constraint, along: &DVector<f64>) -> Option<Solved> {
+        let map = |z: &DVector<f64>, p: f64| self.family.map(z, p);
+        let image = |z: &DVector<f64>, p: f64| self.family.image(z, p);
+        // A one-sided difference toward the range's inside (where the preset takes it).
+        let step = |p: f64| -> Result<f64> {
+            let h = 1e-7 * self.unit.max(p.abs());
+            let inward = if self.to >= self.from { h } else { -h };
+            Ok(if self.family.train(p + inward).is_ok() { inward } else { -inward })
+        };
+        let mut problem =
+            FixedPoints { map: &map, image: &image, scale: self.units.clone(), unit: self.unit, step: &step };
+        let found = arclength::correct(&mut problem, guess, constraint, &self.settings.corrector()).ok()?;
+        let tangent = found.tangent(along)?;
+        Some((found.x, tangent, found.extra, found.iterations))
+    }
+
+    fn correct_along(&self, predicted: DVector<f64>, t: &DVector<f64>) -> Option<Solved> {
+        self.correct(predicted.clone(), Constraint::Arclength { tangent: t, predicted: &predicted }, t)
+    }
+
+    fn point(&self, x: DVector<f64>, tangent: DVector<f64>, monodromy: DMatrix<f64>) -> Result<Point> {
+        let (z, p) = self.split(&x);
+        let train = self.family.train(p)?;
+        let system = TrainSystem::new(&train)?;
+        let measured = measure(&system, &z, self.family.multiple)?;
+        let radius = DVector::<f64>::spectral_radius(&monodromy);
+        let row = TrainBranchRow {
+            parameter: p,
+            period: self.family.multiple,
+            stability: Stability::of(radius, train.undamped()),
+            floquet_multipliers: DVector::<f64>::eigenvalues(&monodromy),
+            clearances: measured.clearances,
+            state: z.iter().copied().collect(),
+        };
+        Ok(Point { x, tangent, monodromy, row })
+    }
+
+    /// The point at arc length s past `a` (between two accepted points).
+    fn between(&self, a: &Point, s: f64) -> Option<Point> {
+        let (x, t, m, _) = self.correct_along(&a.x + &a.tangent * s, &a.tangent)?;
+        self.point(x, t, m).ok()
+    }
+
+    /// The events' test functions at a point, each with its kind and clearance: fold, period
+    /// doubling, Neimark-Sacker, then each clearance's walls (u_max - b+, -b- - u_min, in the
+    /// clearance's own units).
+    fn tests(&self, p: &Point) -> Vec<(TrainEventKind, Option<usize>, f64)> {
+        let n = self.dimension();
+        let mut out = vec![
+            (TrainEventKind::Fold, None, events::fold(&p.tangent, n)),
+            (TrainEventKind::PeriodDoubling, None, events::doubling::<DVector<f64>>(&p.monodromy)),
+            (TrainEventKind::NeimarkSacker, None, events::neimark_sacker::<DVector<f64>>(&p.monodromy)),
+        ];
+        let train = &self.family.preset.train;
+        for (j, (c, m)) in train.clearances.iter().zip(&p.row.clearances).enumerate() {
+            let unit = self.units.rows(0, self.dimension() / 2).amax();
+            if let Contact::At(b) = c.drive {
+                out.push((TrainEventKind::GrazingDrive, Some(j + 1), (m.max - b) / unit));
+            }
+            if let Contact::At(b) = c.back {
+                out.push((TrainEventKind::GrazingBack, Some(j + 1), (-b - m.min) / unit));
+            }
+        }
+        out
+    }
+
+    /// The event of test `which` between accepted points a and b, by bisection in arc length.
+    fn locate(&self, which: usize, a: &Point, b: &Point) -> Option<TrainEvent> {
+        let value = |p: &Point| self.tests(p).get(which).map(|t| t.2);
+        let (kind, clearance, _) = self.tests(a).get(which).copied()?;
+        let (mut lo, mut hi) = (0.0, (&b.x - &a.x).dot(&a.tangent));
+        let (mut f_lo, mut best) = (value(a)?, b.clone());
+        for _ in 0..self.settings.locate_iterations {
+            if (hi - lo).abs() <= self.settings.locate_width {
+                break;
+            }
+            let mid = 0.5 * (lo + hi);
+            let here = self.between(a, mid)?;
+            let f = value(&here)?;
+            if events::changed(f_lo, f) {
+                hi = mid;
+            } else {
+                (lo, f_lo) = (mid, f);
+            }
+            best = here;
+        }
+        // A neutral saddle changes the Neimark-Sacker test too: only a complex pair counts.
+        if kind == TrainEventKind::NeimarkSacker && !events::is_neimark_sacker::<DVector<f64>>(&best.monodromy) {
+            return None;
+        }
+        let residual = value(&best)?;
+        Some(TrainEvent { kind, clearance, parameter: best.row.parameter, residual, row: best.row })
+    }
+
+    fn inside(&self, p: f64) -> bool {
+        let (lo, hi) = (self.from.min(self.to), self.from.max(self.to));
+        p >= lo && p <= hi
+    }
+
+    fn follow(
+        &self,
+        start: Point,
+        control: &Control,
+        sink: &dyn Fn(&TrainBranchRow),
+    ) -> Result<(Vec<TrainBranchRow>, Vec<TrainEvent>, End)> {
+        let s = self.settings;
+        let (mut rows, mut found) = (vec![start.row.clone()], Vec::new());
+        sink(&start.row);
+        let mut steps = Stepper::new(s);
+        let mut here = start;
+        let n = self.dimension();
+        loop {
+            control.check()?;
+            if rows.len() >= s.max_points {
+                return Ok((rows, found, End::MaxPoints { at: here.row.parameter, max_points: s.max_points }));
+            }
+            let next = self.correct_along(steps.predict(&here.x, &here.tangent), &here.tangent);
+            let turned = |t: &DVector<f64>| t.dot(&here.tangent).clamp(-1.0, 1.0).acos() <= s.max_turn;
+            let Some((x, tangent, m, iterations)) = next.filter(|(_, t, _, _)| turned(t)) else {
+                if !steps.failed() {
+                    return Ok((rows, found, End::Stalled { at: here.row.parameter, step_min: s.step_min }));
+                }
+                continue;
+            };
+            let next = self.point(x, tangent, m)?;
+            let (before, after) = (self.tests(&here), self.tests(&next));
+            for (which, (a, b)) in before.iter().zip(&after).enumerate() {
+                if events::changed(a.2, b.2) {
+                    if let Some(event) = self.locate(which, &here, &next).filter(|e| self.inside(e.parameter)) {
+                        found.push(event);
+                    }
+                }
+            }
+            let p = next.row.parameter;
+            if !self.inside(p) {
+                // The last row on the edge it left by.
+                let edge = if (p - self.to).abs() < (p - self.from).abs() { self.to } else { self.from };
+                let guess = &here.x + (&next.x - &here.x) * ((edge - here.row.parameter) / (p - here.row.parameter));
+                let fixed = Constraint::Fixed { column: n, value: edge / self.unit };
+                if let Some((x, t, m, _)) = self.correct(guess, fixed, &here.tangent) {
+                    let end = self.point(x, t, m)?;
+                    sink(&end.row);
+                    rows.push(end.row);
+                }
+                let end = if edge == self.from { End::TurnedBack(edge) } else { End::Edge(edge) };
+                return Ok((rows, found, end));
+            }
+            sink(&next.row);
+            rows.push(next.row.clone());
+            here = next;
+            steps.accepted(iterations);
+        }
+    }
+}
+
+/// The branch of `preset`'s periodic orbit in `key` over [from, to], from the steady state
+/// that `start` (rest where None) reaches at `key = from`; `sink` gets each row as it is
+/// found. Refused where there is no periodic orbit at the start.
+pub fn branch(
+    preset: &TrainPreset,
+    key: &str,
+    (from, to): (f64, f64),
+    start: Option<&DVector<f64>>,
+    settings: &ContinuationSettings,
+    control: &Control,
+    sink: &dyn Fn(&TrainBranchRow),
+) -> Result<TrainBranch> {
+    settings.validate()?;
+    if !(from.is_finite() && to.is_finite() && from != to) {
+        return Err(Error::Input(format!("--param {key}={from}:{to}: two different finite ends")));
+    }
+    let mut first = preset.clone();
+    first.set(key, from)?;
+    let found = steady(&first.train, start, false, &search_settings(&[])?, control)?;
+    let Some(multiple) = found.period.filter(|_| found.verdict == Verdict::Orbit) else {
+        return Err(Error::Input(format!(
+            "{key} = {from}: no periodic orbit to continue from the start (the motion is {})",
+            found.verdict.as_str()
+        )));
+    };
+    let units = first.train.units();
+    let follower = Follower {
+        family: Family { preset: &first, key, multiple },
+        settings,
+        units: units.clone(),
+        unit: (to - from).abs(),
+        from,
+        to,
+    };
+    let n = units.len();
+    let z = DVector::from_column_slice(&found.final_state);
+    let x = z.component_div(&units).insert_row(n, from / follower.unit);
+    let mut along = DVector::zeros(n + 1);
+    along[n] = (to - from).signum();
+    let (x, tangent, m, _) = follower
+        .correct(x, Constraint::Fixed { column: n, value: from / follower.unit }, &along)
+        .ok_or_else(|| Error::Solver(format!("the orbit at {key} = {from} could not be corrected onto the branch")))?;
+    let start = follower.point(x, tangent, m)?;
+    let (rows, events, end) = follower.follow(start, control, sink)?;
+    Ok(TrainBranch { key: key.to_string(), rows, events, end: end.words(key) })
+}
