@@ -296,7 +296,16 @@ fn the_builder_assembles_the_idler_train_as_derived_by_hand() {
         "[[meshes]]\ngears = [\"driver\", \"driven\"]\nstiffness = 1.0\ndamping = 0.05\nhalf_backlash = 0.1\n\n[sweep]",
     );
     let error = file::parse(&text, "loop.toml").unwrap_err().to_string();
-    assert!(error.contains("close a loop"), "{error}");
+    assert!(error.contains("mesh 3 closes a loop"), "{error}");
+    // A tree whose inertias lie 40 decades apart is no loop: its message says what it is.
+    let mut preset = file::find("idler_train", None).unwrap().unwrap();
+    let error = preset.set("gear.idler.inertia", 1e-40).unwrap_err().to_string();
+    assert!(error.contains("too far apart") && !error.contains("loop"), "{error}");
+    // One 1e12 times lighter is assembled, and refused before any work: its idler rings 1e6
+    // times an excitation period.
+    preset.set("gear.idler.inertia", 1e-12).unwrap();
+    let error = steady::steady(&preset.train, None, false, &SearchSettings::default(), &Control::new()).unwrap_err();
+    assert!(error.to_string().contains("oscillations per excitation period"), "{error}");
 }
 
 #[test]

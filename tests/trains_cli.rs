@@ -88,7 +88,7 @@ fn render_prints_a_trains_view() {
     assert!(text.contains("gear train") && text.contains("short_chain"), "{text}");
     assert!(text.contains("ω 0.7"), "--set reaches the view: {text}");
     assert!(
-        text.contains("u1 no impact") && (text.contains("A1(ω)") || text.contains("u1 amplitude over ω")),
+        text.contains("u1 no impact") && (text.contains("A1 · ω outside") || text.contains("ω = 0.7 outside")),
         "{text}"
     );
     let (code, text, err) = common::run_with_threads(&["render", "--preset", "idler_train", "--view", "gear"], "1");

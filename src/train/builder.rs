@@ -286,13 +286,41 @@ impl Builder {
                 self.gears[g].name
             )));
         }
+        // A connection between gears already joined closes a loop (union-find over the gears).
+        let mut root: Vec<usize> = (0..count).collect();
+        fn find(root: &mut [usize], g: usize) -> usize {
+            let mut g = g;
+            while root[g] != g {
+                root[g] = root[root[g]];
+                g = root[g];
+            }
+            g
+        }
+        for (i, row) in kinematic.row_iter().enumerate() {
+            let ends: Vec<usize> = (0..count).filter(|&g| row[g] != 0.0).collect();
+            let (a, b) = (find(&mut root, ends[0]), find(&mut root, ends[1]));
+            if a == b {
+                let what = if i < self.meshes.len() {
+                    format!("mesh {}", i + 1)
+                } else {
+                    format!("shaft {}", i + 1 - self.meshes.len())
+                };
+                return Err(Error::Input(format!(
+                    "{what} closes a loop of gears: a train must be a tree of gears (leave one connection of the loop out)"
+                )));
+            }
+            root[a] = b;
+        }
         let inverse_inertia =
             DMatrix::from_diagonal(&DVector::from_iterator(count, self.gears.iter().map(|g| 1.0 / g.inertia)));
         let reduced = &kinematic * &inverse_inertia * kinematic.transpose();
-        // A loop makes the rows of B dependent: B I^-1 B^T is then singular (to rounding).
+        // A tree's B I^-1 B^T is positive definite; singular to rounding, the inertias and
+        // radii lie too far apart for the train's matrices to mean anything.
         let loop_error = || {
+            let inertias = self.gears.iter().map(|g| g.inertia);
+            let (lo, hi) = inertias.fold((f64::INFINITY, 0.0f64), |(l, h), i| (l.min(i), h.max(i)));
             Error::Input(format!(
-                "the {rows} meshes and shafts among {count} gears close a loop: a train must be a tree of gears"
+                "the gears' inertias ({lo:e} to {hi:e}) and base radii lie too far apart: the train's mass matrix is singular to rounding"
             ))
         };
         let cholesky = reduced.clone().cholesky().ok_or_else(loop_error)?;

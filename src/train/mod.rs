@@ -224,6 +224,46 @@ impl Train {
         Ok(())
     }
 
+    /// The fastest natural frequency of the train in its stiffest contact (every clearance on
+    /// its stiffest side or stage): sqrt of the largest eigenvalue of M^-1 K_max, in rad/time.
+    pub fn fastest_frequency(&self) -> f64 {
+        let mut stiffest = self.stiffness.clone();
+        for c in &self.clearances {
+            let slope = c.restoring().slopes.iter().fold(0.0f64, |m, s| m.max(s.abs()));
+            stiffest += &c.direction * c.direction.transpose() * (c.stiffness * slope);
+        }
+        // M^-1 K is similar to L^-1 K L^-T (M = L L^T): symmetric, so its eigenvalues are real.
+        let Some(cholesky) = self.mass.clone().cholesky() else { return f64::NAN };
+        let l_inverse = cholesky.l().try_inverse().unwrap_or_else(|| DMatrix::from_element(1, 1, f64::NAN));
+        let reduced = &l_inverse * stiffest * l_inverse.transpose();
+        let reduced = (&reduced + reduced.transpose()) * 0.5;
+        nalgebra::SymmetricEigen::new(reduced).eigenvalues.amax().sqrt()
+    }
+
+    /// Refuses a run over `span` with more than [`crate::model::MAX_OSCILLATIONS`]
+    /// oscillations of the fastest frequency, or a train with more than
+    /// [`crate::model::MAX_OSCILLATIONS_PER_PERIOD`] of them per excitation
+    /// period, before any work starts (as for a gear pair); `what` names the run.
+    pub fn check_run(&self, span: f64, what: &str) -> Result<()> {
+        use crate::model::{MAX_OSCILLATIONS, MAX_OSCILLATIONS_PER_PERIOD};
+        let fastest = self.fastest_frequency();
+        let per_period = fastest * self.period() / std::f64::consts::TAU;
+        if per_period.is_nan() || per_period > MAX_OSCILLATIONS_PER_PERIOD {
+            return Err(Error::Input(format!(
+                "the train's fastest frequency ({fastest:.4e} rad/time) makes {per_period:.4e} oscillations per excitation period (w = {}); at most {MAX_OSCILLATIONS_PER_PERIOD:.0e}: raise w, or lower a stiffness or raise an inertia",
+                self.omega
+            )));
+        }
+        let total = fastest * span / std::f64::consts::TAU;
+        if !(span.is_finite() && total <= MAX_OSCILLATIONS) {
+            return Err(Error::Input(format!(
+                "{what} spans {:.4e} excitation periods, {total:.4e} oscillations of the train's fastest frequency; at most {MAX_OSCILLATIONS:.0e} in one run",
+                span / self.period()
+            )));
+        }
+        Ok(())
+    }
+
     /// The displacement scale every tolerance of the train is relative to: the response the
     /// forces give the train with every clearance in first contact (the static deflection
     /// under F0 and each harmonic's amplitude at its frequency, summed, largest over the

@@ -91,11 +91,7 @@ impl Searched<TrainState> for TrainSystem<'_> {
     }
 
     fn check_run(&self, span: f64, what: &str) -> Result<()> {
-        if span.is_finite() {
-            Ok(())
-        } else {
-            Err(Error::Input(format!("{what}: a run of {span} is not finite")))
-        }
+        self.train.check_run(span, what)
     }
 }
 
@@ -377,6 +373,18 @@ pub fn sweep(
     settings: &SearchSettings,
     control: &Control,
 ) -> Result<Vec<SweepRow>> {
+    sweep_streamed(train, request, settings, control, &|_| {})
+}
+
+/// [`sweep`], each row also handed to `row` as it is found (the two directions' rows
+/// interleave where both run).
+pub fn sweep_streamed(
+    train: &Train,
+    request: &SweepRequest,
+    settings: &SearchSettings,
+    control: &Control,
+    row: &(dyn Fn(&SweepRow) + Sync),
+) -> Result<Vec<SweepRow>> {
     request.validate()?;
     let grid = request.grid();
     let directions = request.directions.list();
@@ -403,7 +411,9 @@ pub fn sweep(
                     Err(e.to_string())
                 }
             };
-            rows.push(SweepRow { direction, omega, steady });
+            let found = SweepRow { direction, omega, steady };
+            row(&found);
+            rows.push(found);
             control.advance(1);
         }
         Ok(rows)
@@ -432,6 +442,7 @@ impl<'a> TrainRun<'a> {
     /// The run of `train` from `start` at t = 0.
     pub fn new(train: &'a Train, start: TrainState) -> Result<Self> {
         let system = TrainSystem::new(train)?;
+        train.check_run(train.period(), "the time response")?;
         if start.len() != 2 * train.coordinates() || !start.is_finite() {
             return Err(Error::Input(format!(
                 "the start has {} numbers (finite: {}); the train's state has {}",

@@ -70,7 +70,8 @@ impl Fixture {
                 | Payload::Thresholds(..)
                 // A train's view computes its own in its tests.
                 | Payload::TrainMain(..)
-                | Payload::TrainSweep(..) => {}
+                | Payload::TrainSweep(..)
+                | Payload::TrainSweepRow(_) => {}
             }
         }
         Fixture { messages: out }

@@ -397,7 +397,7 @@ impl App {
                 _ => {}
             },
             Payload::Thresholds(key, found) => r.thresholds = Some((key, *found)),
-            Payload::TrainMain(..) | Payload::TrainSweep(..) => {}
+            Payload::TrainMain(..) | Payload::TrainSweep(..) | Payload::TrainSweepRow(_) => {}
             Payload::BranchRow(row) => {
                 finished = false;
                 r.branches.row(*row);

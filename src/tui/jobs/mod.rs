@@ -246,6 +246,8 @@ pub enum Payload {
     Branch(BranchKey, Box<std::result::Result<Branch, String>>),
     /// A train's steady state and its motion, or why there is none (final for its key).
     TrainMain(train::TrainPointKey, Box<std::result::Result<train::TrainMain, String>>),
+    /// A row of the train's sweep under way.
+    TrainSweepRow(Box<backlash::train::steady::SweepRow>),
     /// A train's sweep, or why there is none (final for its key).
     TrainSweep(train::TrainCurveKey, Box<std::result::Result<Vec<backlash::train::steady::SweepRow>, String>>),
     /// A streamed job (section, diagram) is complete.

@@ -244,7 +244,8 @@ pub fn run(job: &Job, control: &Control, sink: &(dyn Fn(Msg) + Sync)) {
             }
         }
         Request::TrainSweep(key) => {
-            let found = with_progress(control, &send, || train::response(key, control));
+            let row = |r: &backlash::train::steady::SweepRow| send(Payload::TrainSweepRow(Box::new(r.clone())));
+            let found = with_progress(control, &send, || train::response(key, control, &row));
             if let Some(found) = final_result(found) {
                 send(train::curve_payload(key, found));
             }

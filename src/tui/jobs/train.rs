@@ -4,7 +4,7 @@
 use super::{Payload, TIME_SAMPLES};
 use backlash::preset::SweepRange;
 use backlash::response::{Directions, SweepRequest};
-use backlash::train::steady::{search_settings, steady, sweep, SweepRow, TrainRun, TrainSteady};
+use backlash::train::steady::{search_settings, steady, sweep_streamed, SweepRow, TrainRun, TrainSteady};
 use backlash::train::Train;
 use backlash::Control;
 use nalgebra::DVector;
@@ -70,11 +70,16 @@ pub fn main_result(key: &TrainPointKey, control: &Control) -> backlash::Result<T
     Ok(TrainMain { steady, times, states, periods })
 }
 
-/// The key's sweep, both ways, its progress on `control`.
-pub fn response(key: &TrainCurveKey, control: &Control) -> backlash::Result<Vec<SweepRow>> {
+/// The key's sweep, both ways, its progress on `control`, each row handed to `row` as it
+/// comes.
+pub fn response(
+    key: &TrainCurveKey,
+    control: &Control,
+    row: &(dyn Fn(&SweepRow) + Sync),
+) -> backlash::Result<Vec<SweepRow>> {
     let request =
         SweepRequest { from: key.sweep.from, to: key.sweep.to, points: key.sweep.points, directions: Directions::Both };
-    sweep(&key.train, &request, &search_settings(&[])?, control)
+    sweep_streamed(&key.train, &request, &search_settings(&[])?, control, row)
 }
 
 /// The payload of a train's point result.

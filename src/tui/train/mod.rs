@@ -92,6 +92,18 @@ impl Entry {
     }
 }
 
+/// The sweep a chart shows.
+#[derive(Debug, Clone, Copy)]
+pub struct SweepShown<'a> {
+    pub rows: &'a [SweepRow],
+    /// Why there is no sweep.
+    pub error: Option<&'a str>,
+    /// For the current parameters.
+    pub current: bool,
+    /// Every row (else the rows so far of the sweep under way).
+    pub complete: bool,
+}
+
 /// What the session should open instead of this view (a gear pair's preset, picked here).
 #[derive(Debug, Clone)]
 pub enum Switch {
@@ -126,6 +138,8 @@ pub struct TrainApp {
     last_main: Option<TrainPointKey>,
     sweeps: Cache<TrainCurveKey, Result<Vec<SweepRow>, String>>,
     last_sweep: Option<TrainCurveKey>,
+    /// The rows so far of the sweep under way.
+    streamed: Option<(TrainCurveKey, Vec<SweepRow>)>,
     status: Status,
     picker: Vec<Entry>,
     switch: Option<Switch>,
@@ -152,6 +166,7 @@ impl TrainApp {
             last_main: None,
             sweeps: Cache::new(4),
             last_sweep: None,
+            streamed: None,
             status: Status::default(),
             picker: Vec::new(),
             switch: None,
@@ -272,13 +287,23 @@ impl TrainApp {
         self.last_main.as_ref().and_then(|k| self.mains.get(k)).map(|(found, _)| (found, false))
     }
 
-    /// The sweep shown, and whether it is for the current parameters.
-    pub fn sweep(&self) -> Option<(&Result<Vec<SweepRow>, String>, bool)> {
+    /// The sweep shown: the whole one for the current parameters, else the rows so far of
+    /// the one under way for them, else the last one (for other parameters).
+    pub fn sweep(&self) -> Option<SweepShown<'_>> {
         let key = self.curve_key();
-        if let Some(found) = self.sweeps.get(&key) {
-            return Some((found, true));
+        fn whole(found: &Result<Vec<SweepRow>, String>, current: bool) -> SweepShown<'_> {
+            match found {
+                Ok(rows) => SweepShown { rows, error: None, current, complete: true },
+                Err(e) => SweepShown { rows: &[], error: Some(e.as_str()), current, complete: true },
+            }
         }
-        self.last_sweep.as_ref().and_then(|k| self.sweeps.get(k)).map(|found| (found, false))
+        if let Some(found) = self.sweeps.get(&key) {
+            return Some(whole(found, true));
+        }
+        if let Some((_, rows)) = self.streamed.as_ref().filter(|(k, rows)| *k == key && !rows.is_empty()) {
+            return Some(SweepShown { rows, error: None, current: true, complete: false });
+        }
+        self.last_sweep.as_ref().and_then(|k| self.sweeps.get(k)).map(|found| whole(found, false))
     }
 
     pub fn busy(&self, lane: Lane) -> bool {
@@ -314,6 +339,9 @@ impl TrainApp {
             state.ticket += 1;
             state.busy = !held;
             state.progress = None;
+            if let (Request::TrainSweep(k), false) = (&want, held) {
+                self.streamed = Some((k.clone(), Vec::new()));
+            }
             out.push(Job { lane: *lane, ticket: state.ticket, request: (!held).then_some(want) });
         }
         out
@@ -337,7 +365,13 @@ impl TrainApp {
                 self.last_main = Some(key);
                 self.lanes[i].busy = false;
             }
+            Payload::TrainSweepRow(row) => {
+                if let Some((_, rows)) = &mut self.streamed {
+                    rows.push(*row);
+                }
+            }
             Payload::TrainSweep(key, found) => {
+                self.streamed = None;
                 self.sweeps.insert(key.clone(), *found);
                 self.last_sweep = Some(key);
                 self.lanes[i].busy = false;
@@ -379,8 +413,15 @@ impl TrainApp {
         match self.popup.clone() {
             None => {
                 self.status.message = None;
-                if let Some((action, trigger)) = found {
-                    self.main_action(action, trigger);
+                match found {
+                    Some((action, trigger)) => self.main_action(action, trigger),
+                    // A key of a gear pair's view: say it does not work here, rather than nothing.
+                    None => {
+                        if let Some((binding, _)) = keymap::lookup(keymap::MAIN, &key) {
+                            self.status.message =
+                                Some(format!("{}: not in a gear train's view yet ({})", binding.keys, binding.words));
+                        }
+                    }
                 }
             }
             Some(popup) => self.popup_key(popup, found, &key),

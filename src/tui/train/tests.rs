@@ -135,8 +135,52 @@ fn a_change_asks_only_what_it_touches() {
     let row = a.rows().iter().position(|r| matches!(r, Row::Parameter(p) if p.key == "mesh.1.stiffness")).unwrap();
     a.focus = row;
     key(&mut a, KeyCode::Right);
-    let lanes: Vec<Lane> = a.jobs().iter().filter(|j| j.request.is_some()).map(|j| j.lane).collect();
+    let jobs = a.jobs();
+    let lanes: Vec<Lane> = jobs.iter().filter(|j| j.request.is_some()).map(|j| j.lane).collect();
     assert_eq!(lanes, vec![Lane::Point, Lane::Curve]);
+    // Until the new sweep's rows come, the old one is drawn as not current, first thing in
+    // its title, at every size.
+    let shown = a.sweep().unwrap();
+    assert!(!shown.current && shown.complete);
+    for (w, h) in SIZES {
+        let text = frame(&a, w, h);
+        assert!(text.matches("updating…").count() >= 3, "{w}x{h}: every chart and the readout say so\n{text}");
+    }
+    // Its first row arrives: the chart is the new sweep's, so far.
+    let sweep = jobs.iter().find(|j| j.lane == Lane::Curve).unwrap();
+    let mut first = None;
+    let send = |m: Msg| {
+        if first.is_none() {
+            if let Payload::TrainSweepRow(_) = m.payload {
+                first = Some(m)
+            }
+        }
+    };
+    let cell = std::sync::Mutex::new(send);
+    let control = backlash::Control::new();
+    // Stop the run once a row is sent: the test needs one.
+    run(sweep, &control, &|m| {
+        let is_row = matches!(m.payload, Payload::TrainSweepRow(_));
+        (cell.lock().unwrap())(m);
+        if is_row {
+            control.cancel();
+        }
+    });
+    let _ = cell.into_inner();
+    assert!(a.on_message(first.expect("a row of the sweep")));
+    let shown = a.sweep().unwrap();
+    assert!(shown.current && !shown.complete && shown.rows.len() == 1);
+    assert!(frame(&a, 120, 40).contains("sweeping"), "{}", frame(&a, 120, 40));
+}
+
+#[test]
+fn a_gear_pairs_key_says_it_does_not_work_here() {
+    let mut a = app("idler_train");
+    char_key(&mut a, 's');
+    let message = a.status().message.clone().unwrap_or_default();
+    assert!(message.starts_with("s: not in a gear train's view yet"), "{message}");
+    char_key(&mut a, 'z');
+    assert!(a.status().message.is_none(), "a key of no view says nothing");
 }
 
 #[test]

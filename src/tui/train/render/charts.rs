@@ -102,24 +102,24 @@ fn draw_time(frame: &mut Frame, app: &TrainApp, screen: &mut Screen, area: Rect)
         Some(p) => format!("orbit of period {p}, {} periods", main.periods),
         None => format!("no period: {} periods after the transient", main.periods),
     };
+    let title =
+        if current { vec!["u(t)".to_string(), what] } else { vec!["updating…".to_string(), "u(t)".into(), what] };
     let mut plot =
-        Plot::new("train-time", vec!["u(t)".to_string(), what, if current { "" } else { "updating…" }.to_string()])
-            .x(Axis::fit(x.0, x.1).title("t [s]"))
-            .y(Axis::fit(y.0, y.1).title("u"));
+        Plot::new("train-time", title).x(Axis::fit(x.0, x.1).title("t [s]")).y(Axis::fit(y.0, y.1).title("u"));
     plot.series = series;
     draw_plot(frame, app, screen, plot, area);
 }
 
 fn draw_frequency(frame: &mut Frame, app: &TrainApp, screen: &mut Screen, area: Rect) {
     let title = "Frequency response";
-    let Some((found, current)) = app.sweep() else {
+    let Some(shown) = app.sweep() else {
         let why = if app.busy(Lane::Curve) { "sweeping…" } else { "no sweep yet" };
         return placeholder(frame, app, area, title, why);
     };
-    let rows = match found {
-        Ok(rows) => rows,
-        Err(e) => return placeholder(frame, app, area, title, &format!("no frequency response: {e}")),
-    };
+    if let Some(e) = shown.error.filter(|_| shown.current) {
+        return placeholder(frame, app, area, title, &format!("no frequency response: {e}"));
+    }
+    let rows = shown.rows;
     let theme = app.theme();
     let j = app.clearance();
     let mut series = Vec::new();
@@ -127,8 +127,11 @@ fn draw_frequency(frame: &mut Frame, app: &TrainApp, screen: &mut Screen, area: 
     for (direction, name, color, stroke) in
         [(Direction::Up, "up", theme.up, Stroke::Solid), (Direction::Down, "down", theme.down, Stroke::Dashed)]
     {
+        // In w's order: the rows of a sweep under way come as both directions find them.
+        let mut ordered: Vec<_> = rows.iter().filter(|r| r.direction == direction).collect();
+        ordered.sort_by(|a, b| a.omega.total_cmp(&b.omega));
         let mut line = Vec::new();
-        for row in rows.iter().filter(|r| r.direction == direction) {
+        for row in ordered {
             let Ok(s) = &row.steady else {
                 failed += 1;
                 line.push((f64::NAN, f64::NAN));
@@ -165,26 +168,40 @@ fn draw_frequency(frame: &mut Frame, app: &TrainApp, screen: &mut Screen, area: 
     let (x, _) = extent(all());
     let x = (x.0.min(sweep.from.min(sweep.to)), x.1.max(sweep.from.max(sweep.to)));
     let y = extent_within(all(), x);
-    // The cursor where it lies in the range (outside it, the title says where).
+    // The cursor where it lies in the range (outside it, the title says where); w is in the
+    // readout, so the rule needs no legend entry.
     let inside = omega >= x.0 && omega <= x.1;
-    let cursor = fit(omega, 9).map_or("ω".to_string(), |w| format!("ω = {w}"));
     if inside {
-        series.push(Series::new(cursor.clone(), theme.cursor, Mark::Rule('┊'), vec![(omega, 0.0)]));
+        series.push(Series::new("", theme.cursor, Mark::Rule('┊'), vec![(omega, 0.0)]));
     }
-    let progress = match app.progress(Lane::Curve) {
-        Some((done, total)) if total > 0 && app.busy(Lane::Curve) => format!("{done}/{total}"),
-        _ if !current => "updating…".to_string(),
-        _ => String::new(),
+    let label = CLEARANCE_LABELS[j.min(7)];
+    let mut parts = Vec::new();
+    // What is not current or not whole says so first, where it cannot be dropped.
+    if !shown.current {
+        parts.push("updating…".to_string());
+    }
+    if !shown.complete || app.busy(Lane::Curve) {
+        parts.push(match app.progress(Lane::Curve) {
+            Some((done, total)) if total > 0 => format!("sweeping {done}/{total}"),
+            _ => "sweeping…".into(),
+        });
+    }
+    // What is measured, and w where the cursor cannot show it.
+    let (measured, short) = if inside {
+        (format!("{label} amplitude over ω"), format!("A{}(ω)", j + 1))
+    } else {
+        let w = fit(omega, 9).unwrap_or_else(|| "…".into());
+        (format!("{label} amplitude · ω = {w} outside"), format!("A{} · ω outside", j + 1))
     };
-    let failures = if failed > 0 { format!("{failed} failed") } else { String::new() };
-    let outside = if inside { String::new() } else { format!("{cursor} outside") };
-    let mut plot = Plot::new(
-        "train-frequency",
-        vec![format!("{} amplitude over ω", CLEARANCE_LABELS[j.min(7)]), progress, failures, outside],
-    )
-    .short(format!("A{}(ω)", j + 1))
-    .x(Axis::fit(x.0, x.1).title("ω [rad/s]"))
-    .y(Axis::fit(0.0f64.min(y.0), y.1).title("A"));
+    parts.push(measured);
+    if failed > 0 {
+        parts.push(format!("{failed} failed"));
+    }
+    let short = if (parts.len() > 1 && !shown.current) || !shown.complete { parts[0].clone() } else { short };
+    let mut plot = Plot::new("train-frequency", parts)
+        .short(short)
+        .x(Axis::fit(x.0, x.1).title("ω [rad/s]"))
+        .y(Axis::fit(0.0f64.min(y.0), y.1).title("A"));
     plot.series = series;
     draw_plot(frame, app, screen, plot, area);
 }
@@ -202,13 +219,13 @@ fn draw_phase(frame: &mut Frame, app: &TrainApp, screen: &mut Screen, area: Rect
     let points: Vec<(f64, f64)> = main.states.iter().map(|z| train.gap(j, z)).collect();
     let (x, y) = extent(points.iter().copied());
     let label = CLEARANCE_LABELS[j.min(7)];
-    let mut plot = Plot::new(
-        "train-phase",
-        vec![format!("Phase plane {label}, {label}'"), if current { "" } else { "updating…" }.to_string()],
-    )
-    .short("Phase plane")
-    .x(Axis::fit(x.0, x.1).title(label))
-    .y(Axis::fit(y.0, y.1).title(format!("{label}'")));
+    let name = format!("Phase plane {label}, {label}'");
+    let (title, short) =
+        if current { (vec![name], "Phase plane") } else { (vec!["updating…".to_string(), name], "updating…") };
+    let mut plot = Plot::new("train-phase", title)
+        .short(short)
+        .x(Axis::fit(x.0, x.1).title(label))
+        .y(Axis::fit(y.0, y.1).title(format!("{label}'")));
     // Walls only where they cross the shown range.
     if let Some(c) = train.clearances.get(j) {
         let inside =
