@@ -548,10 +548,14 @@ pub fn run(command: Command) -> Result<()> {
         Command::Render(a) => {
             let view = a.view;
             if let Some(train) = train::load(&a.model)? {
-                if a.method.method != "exact" || !a.method.opt.is_empty() || a.initial.is_some() || a.branch {
-                    bail!("{} is a gear train: its view solves it exactly from rest (no --method, --opt, --initial or --branch)", train.name);
+                if a.method.method != "exact" || !a.method.opt.is_empty() || a.initial.is_some() {
+                    bail!(
+                        "{} is a gear train: its view solves it exactly from rest (no --method, --opt or --initial)",
+                        train.name
+                    );
                 }
-                let frame = crate::tui::render_train_frame(&train, view, &a.size, a.theme.as_deref(), a.ansi)?;
+                let frame =
+                    crate::tui::render_train_frame(&train, view, a.branch, &a.size, a.theme.as_deref(), a.ansi)?;
                 return emit(&frame, &a.output);
             }
             let preset = build_preset(&a.model)?;

@@ -86,7 +86,7 @@ pub enum Form {
 }
 
 /// A train preset.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct TrainPreset {
     /// Its name.
     pub name: String,

@@ -71,7 +71,9 @@ impl Fixture {
                 // A train's view computes its own in its tests.
                 | Payload::TrainMain(..)
                 | Payload::TrainSweep(..)
-                | Payload::TrainSweepRow(_) => {}
+                | Payload::TrainSweepRow(_)
+                | Payload::TrainBranch(..)
+                | Payload::TrainBranchRow(_) => {}
             }
         }
         Fixture { messages: out }

@@ -435,6 +435,13 @@ pub const TRAIN: &[Binding] = &[
         "the next or previous clearance: the one the frequency response, the phase plane and the readout's measures are of",
         Some(("u", "clearance")),
     ),
+    bind(
+        &[Char('w')],
+        Action::ExactBranch,
+        "w",
+        "frequency chart: the exact branch over the sweep range (stable and unstable; folds, doublings, Neimark-Sacker points and grazings marked) or the sweeps",
+        Some(("w", "branch")),
+    ),
     bind(&[Char('g')], Action::Gear, "g", "each clearance's fs(u) with where the motion goes, and back", Some(("g", "fs(u)"))),
     bind(
         &[Char('p')],

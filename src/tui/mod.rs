@@ -382,10 +382,12 @@ fn frame_size(size: &str) -> Result<(u16, u16)> {
         .with_context(|| format!("--size `{size}`: expected WxH, e.g. 120x40 (1 to 1000 each)"))
 }
 
-/// `backlash render` on a train preset: one frame of its view (main, gear, help or presets).
+/// `backlash render` on a train preset: one frame of its view (main, gear, help or presets),
+/// the frequency chart the exact branch where `branch`.
 pub fn render_train_frame(
     preset: &backlash::train::file::TrainPreset,
     view: RenderView,
+    branch: bool,
     size: &str,
     theme_name: Option<&str>,
     ansi: bool,
@@ -393,6 +395,9 @@ pub fn render_train_frame(
     let (w, h) = frame_size(size)?;
     let (themes, theme, _) = chosen_themes(theme_name)?;
     let mut app = TrainApp::new(preset.clone(), themes, theme, crate::files::user_dir("presets"));
+    if branch {
+        app.toggle_branch();
+    }
     match view {
         RenderView::Main => {}
         RenderView::Gear => app.toggle_gear(),

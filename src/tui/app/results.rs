@@ -250,7 +250,7 @@ impl App {
             Request::Thresholds(k) => r.thresholds.as_ref().is_some_and(|(t, _)| t == k),
             Request::Branch(k) => r.branches.held(k),
             // A train's view asks for these, never this app.
-            Request::TrainMain(_) | Request::TrainSweep(_) => false,
+            Request::TrainMain(_) | Request::TrainSweep(_) | Request::TrainBranch(_) => false,
         }
     }
 
@@ -397,7 +397,11 @@ impl App {
                 _ => {}
             },
             Payload::Thresholds(key, found) => r.thresholds = Some((key, *found)),
-            Payload::TrainMain(..) | Payload::TrainSweep(..) | Payload::TrainSweepRow(_) => {}
+            Payload::TrainMain(..)
+            | Payload::TrainSweep(..)
+            | Payload::TrainSweepRow(_)
+            | Payload::TrainBranch(..)
+            | Payload::TrainBranchRow(_) => {}
             Payload::BranchRow(row) => {
                 finished = false;
                 r.branches.row(*row);

@@ -190,6 +190,8 @@ pub enum Request {
     TrainMain(train::TrainPointKey),
     /// A train's frequency response.
     TrainSweep(train::TrainCurveKey),
+    /// A train's exact branch in w (on the curve lane, instead of the sweeps).
+    TrainBranch(train::TrainBranchKey),
 }
 
 /// What a lane is asked: a request, or (None) to stop what it runs.
@@ -246,6 +248,10 @@ pub enum Payload {
     Branch(BranchKey, Box<std::result::Result<Branch, String>>),
     /// A train's steady state and its motion, or why there is none (final for its key).
     TrainMain(train::TrainPointKey, Box<std::result::Result<train::TrainMain, String>>),
+    /// A row of the train's exact branch under way, in arc-length order.
+    TrainBranchRow(Box<backlash::train::branch::TrainBranchRow>),
+    /// A train's exact branch, or why there is none (final for its key).
+    TrainBranch(train::TrainBranchKey, Box<std::result::Result<backlash::train::branch::TrainBranch, String>>),
     /// A row of the train's sweep under way.
     TrainSweepRow(Box<backlash::train::steady::SweepRow>),
     /// A train's sweep, or why there is none (final for its key).

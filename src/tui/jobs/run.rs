@@ -250,6 +250,12 @@ pub fn run(job: &Job, control: &Control, sink: &(dyn Fn(Msg) + Sync)) {
                 send(train::curve_payload(key, found));
             }
         }
+        Request::TrainBranch(key) => {
+            let row = |r: &backlash::train::branch::TrainBranchRow| send(Payload::TrainBranchRow(Box::new(r.clone())));
+            if let Some(found) = final_result(train::exact_branch(key, control, &row)) {
+                send(Payload::TrainBranch(key.clone(), Box::new(found)));
+            }
+        }
         Request::Diagram(key) => {
             let column = |c: &BifurcationColumn| {
                 send(Payload::DiagramColumn(c.clone()));

@@ -4,6 +4,8 @@
 use super::{Payload, TIME_SAMPLES};
 use backlash::preset::SweepRange;
 use backlash::response::{Directions, SweepRequest};
+use backlash::train::branch::{branch, TrainBranch, TrainBranchRow};
+use backlash::train::file::TrainPreset;
 use backlash::train::steady::{search_settings, steady, sweep_streamed, SweepRow, TrainRun, TrainSteady};
 use backlash::train::Train;
 use backlash::Control;
@@ -90,4 +92,30 @@ pub fn point_payload(key: &TrainPointKey, found: Result<TrainMain, String>) -> P
 /// The payload of a train's frequency response.
 pub fn curve_payload(key: &TrainCurveKey, found: Result<Vec<SweepRow>, String>) -> Payload {
     Payload::TrainSweep(key.clone(), Box::new(found))
+}
+
+/// What a train's exact branch in w depends on: the preset (at w = 1: the branch does not
+/// depend on w) and the sweep range it spans.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrainBranchKey {
+    pub preset: TrainPreset,
+}
+
+impl TrainBranchKey {
+    pub fn new(preset: &TrainPreset) -> TrainBranchKey {
+        let mut preset = preset.clone();
+        preset.train.omega = 1.0;
+        TrainBranchKey { preset }
+    }
+}
+
+/// The key's exact branch in w over its sweep range, from the orbit rest reaches at its start;
+/// each row handed to `row` as it is found.
+pub fn exact_branch(
+    key: &TrainBranchKey,
+    control: &Control,
+    row: &dyn Fn(&TrainBranchRow),
+) -> backlash::Result<TrainBranch> {
+    let range = (key.preset.sweep.from, key.preset.sweep.to);
+    branch(&key.preset, "omega", range, None, &backlash::arclength::ContinuationSettings::default(), control, row)
 }

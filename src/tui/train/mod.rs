@@ -5,20 +5,20 @@
 //! stored under the train they were computed for, so one for other parameters is never
 //! shown as current.
 
+mod input;
 pub mod render;
 #[cfg(test)]
 mod tests;
 
 use super::app::{Cache, Status};
-use super::jobs::train::{TrainCurveKey, TrainMain, TrainPointKey};
+use super::jobs::train::{TrainBranchKey, TrainCurveKey, TrainMain, TrainPointKey};
 use super::jobs::{Job, Lane, Msg, Payload, Request};
-use super::keymap::{self, Action, Trigger};
 use super::theme::Theme;
-use backlash::preset::{Preset, SweepRange};
-use backlash::train::file::{Form, TrainPreset};
-use backlash::train::parameters::{Kind, Parameter};
+use backlash::preset::Preset;
+use backlash::train::branch::{TrainBranch, TrainBranchRow, TrainEvent};
+use backlash::train::file::TrainPreset;
+use backlash::train::parameters::Parameter;
 use backlash::train::steady::SweepRow;
-use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyEventKind};
 use std::path::PathBuf;
 use std::time::Duration;
 
@@ -104,6 +104,19 @@ pub struct SweepShown<'a> {
     pub complete: bool,
 }
 
+/// The exact branch a chart shows.
+#[derive(Debug, Clone, Copy)]
+pub struct BranchShown<'a> {
+    pub rows: &'a [TrainBranchRow],
+    pub events: &'a [TrainEvent],
+    /// Why it ended, once whole.
+    pub end: Option<&'a str>,
+    /// Why there is none.
+    pub error: Option<&'a str>,
+    /// For the current parameters.
+    pub current: bool,
+}
+
 /// What the session should open instead of this view (a gear pair's preset, picked here).
 #[derive(Debug, Clone)]
 pub enum Switch {
@@ -140,6 +153,12 @@ pub struct TrainApp {
     last_sweep: Option<TrainCurveKey>,
     /// The rows so far of the sweep under way.
     streamed: Option<(TrainCurveKey, Vec<SweepRow>)>,
+    /// The frequency chart shows the exact branch instead of the sweeps.
+    show_branch: bool,
+    branches: Cache<TrainBranchKey, Result<TrainBranch, String>>,
+    last_branch: Option<TrainBranchKey>,
+    /// The rows so far of the branch under way.
+    streamed_branch: Option<(TrainBranchKey, Vec<TrainBranchRow>)>,
     status: Status,
     picker: Vec<Entry>,
     switch: Option<Switch>,
@@ -167,6 +186,10 @@ impl TrainApp {
             sweeps: Cache::new(4),
             last_sweep: None,
             streamed: None,
+            show_branch: false,
+            branches: Cache::new(4),
+            last_branch: None,
+            streamed_branch: None,
             status: Status::default(),
             picker: Vec::new(),
             switch: None,
@@ -306,6 +329,38 @@ impl TrainApp {
         self.last_sweep.as_ref().and_then(|k| self.sweeps.get(k)).map(|found| whole(found, false))
     }
 
+    /// The frequency chart shows the exact branch.
+    pub fn branch_shown(&self) -> bool {
+        self.show_branch
+    }
+
+    /// The exact branch the chart shows: the whole one for the current parameters, else the
+    /// rows so far of the one under way, else the last one (for other parameters).
+    pub fn exact_branch(&self) -> Option<BranchShown<'_>> {
+        fn whole(found: &Result<TrainBranch, String>, current: bool) -> BranchShown<'_> {
+            match found {
+                Ok(b) => BranchShown { rows: &b.rows, events: &b.events, end: Some(&b.end), error: None, current },
+                Err(e) => BranchShown { rows: &[], events: &[], end: None, error: Some(e), current },
+            }
+        }
+        let key = TrainBranchKey::new(&self.preset);
+        if let Some(found) = self.branches.get(&key) {
+            return Some(whole(found, true));
+        }
+        if let Some((_, rows)) = self.streamed_branch.as_ref().filter(|(k, rows)| *k == key && !rows.is_empty()) {
+            return Some(BranchShown { rows, events: &[], end: None, error: None, current: true });
+        }
+        self.last_branch.as_ref().and_then(|k| self.branches.get(k)).map(|found| whole(found, false))
+    }
+
+    /// The frequency chart: the exact branch, or the sweeps.
+    pub fn toggle_branch(&mut self) {
+        self.show_branch = !self.show_branch;
+        self.status.message = Some(
+            if self.show_branch { "the exact branch over the sweep range" } else { "the sweeps, up and down" }.into(),
+        );
+    }
+
     pub fn busy(&self, lane: Lane) -> bool {
         self.lane(lane).is_some_and(|l| l.busy)
     }
@@ -318,8 +373,11 @@ impl TrainApp {
 
     /// The jobs to submit now: each lane's wanted request unless held or asked already.
     pub fn jobs(&mut self) -> Vec<Job> {
-        // The sweep only where a chart shows it.
-        let sweep = (self.view == TrainView::Main).then(|| Request::TrainSweep(self.curve_key()));
+        // The sweep (or the branch) only where a chart shows it.
+        let sweep = (self.view == TrainView::Main).then(|| match self.show_branch {
+            true => Request::TrainBranch(TrainBranchKey::new(&self.preset)),
+            false => Request::TrainSweep(self.curve_key()),
+        });
         let wanted = [Some(Request::TrainMain(self.point_key())), sweep];
         let mut out = Vec::new();
         for ((lane, state), want) in LANES.iter().zip(&mut self.lanes).zip(wanted) {
@@ -330,6 +388,7 @@ impl TrainApp {
             let held = match &want {
                 Request::TrainMain(k) => self.mains.get(k).is_some(),
                 Request::TrainSweep(k) => self.sweeps.get(k).is_some(),
+                Request::TrainBranch(k) => self.branches.get(k).is_some(),
                 _ => false,
             };
             state.request = Some(want.clone());
@@ -339,8 +398,10 @@ impl TrainApp {
             state.ticket += 1;
             state.busy = !held;
             state.progress = None;
-            if let (Request::TrainSweep(k), false) = (&want, held) {
-                self.streamed = Some((k.clone(), Vec::new()));
+            match (&want, held) {
+                (Request::TrainSweep(k), false) => self.streamed = Some((k.clone(), Vec::new())),
+                (Request::TrainBranch(k), false) => self.streamed_branch = Some((k.clone(), Vec::new())),
+                _ => {}
             }
             out.push(Job { lane: *lane, ticket: state.ticket, request: (!held).then_some(want) });
         }
@@ -363,6 +424,24 @@ impl TrainApp {
                 }
                 self.mains.insert(key.clone(), (*found, msg.elapsed));
                 self.last_main = Some(key);
+                self.lanes[i].busy = false;
+            }
+            Payload::TrainBranchRow(row) => {
+                if let Some((_, rows)) = &mut self.streamed_branch {
+                    rows.push(*row);
+                }
+            }
+            Payload::TrainBranch(key, found) => {
+                match found.as_ref() {
+                    Err(e) => {
+                        self.status.error = Some(format!("exact branch: {e}"));
+                        self.status.error_lane = Some(msg.lane);
+                    }
+                    Ok(b) => self.status.message = Some(format!("exact branch: {} points, {}", b.rows.len(), b.end)),
+                }
+                self.streamed_branch = None;
+                self.branches.insert(key.clone(), *found);
+                self.last_branch = Some(key);
                 self.lanes[i].busy = false;
             }
             Payload::TrainSweepRow(row) => {
@@ -391,242 +470,6 @@ impl TrainApp {
     pub fn elapsed(&self) -> Option<Duration> {
         self.mains.get(&self.point_key()).map(|(_, d)| *d).filter(|_| !self.timings_blank)
     }
-
-    // Keys.
-
-    /// The keymap of whatever has the keys now.
-    pub fn keymap(&self) -> &'static [keymap::Binding] {
-        match &self.popup {
-            None => keymap::TRAIN,
-            Some(TrainPopup::Help { .. }) => keymap::HELP,
-            Some(TrainPopup::Presets { .. }) => keymap::PICKER,
-            Some(TrainPopup::Input { .. }) => keymap::INPUT,
-            Some(TrainPopup::Message { .. }) => keymap::MESSAGE,
-        }
-    }
-
-    pub fn on_key(&mut self, key: KeyEvent) {
-        if key.kind == KeyEventKind::Release {
-            return;
-        }
-        let found = keymap::lookup(self.keymap(), &key).map(|(b, t)| (b.action, t));
-        match self.popup.clone() {
-            None => {
-                self.status.message = None;
-                match found {
-                    Some((action, trigger)) => self.main_action(action, trigger),
-                    // A key of a gear pair's view: say it does not work here, rather than nothing.
-                    None => {
-                        if let Some((binding, _)) = keymap::lookup(keymap::MAIN, &key) {
-                            self.status.message =
-                                Some(format!("{}: not in a gear train's view yet ({})", binding.keys, binding.words));
-                        }
-                    }
-                }
-            }
-            Some(popup) => self.popup_key(popup, found, &key),
-        }
-    }
-
-    fn main_action(&mut self, action: Action, trigger: Trigger) {
-        let forward = keymap::forward(trigger);
-        let last = self.rows.len().saturating_sub(1);
-        match action {
-            Action::Quit => self.quit = true,
-            Action::Select if forward => self.focus = if self.focus >= last { 0 } else { self.focus + 1 },
-            Action::Select => self.focus = self.focus.checked_sub(1).unwrap_or(last),
-            Action::Page if forward => self.focus = (self.focus + 5).min(last),
-            Action::Page => self.focus = self.focus.saturating_sub(5),
-            Action::Jump => self.focus = if forward { last } else { 0 },
-            Action::Step => self.step(if forward { 1 } else { -1 }),
-            Action::StepCoarse => self.step(if forward { 10 } else { -10 }),
-            Action::Type => {
-                let text = self.rows.get(self.focus).and_then(|r| self.value(r)).map(input_text).unwrap_or_default();
-                self.popup = Some(TrainPopup::Input { text, fresh: true });
-            }
-            Action::Clearance => {
-                let n = self.preset.train.clearances.len().max(1);
-                self.clearance = (self.clearance + if forward { 1 } else { n - 1 }) % n;
-                self.status.message =
-                    Some(format!("measuring u{} ({}) of {n}", self.clearance + 1, self.clearance_name(self.clearance)));
-            }
-            Action::Gear => self.toggle_gear(),
-            Action::Presets => self.open_presets(),
-            Action::Reset => {
-                let loaded = self.loaded.clone();
-                self.load(loaded);
-            }
-            Action::Theme => {
-                self.theme = (self.theme + 1) % self.themes.len().max(1);
-                self.status.message = Some(format!("theme {}", self.theme().name));
-            }
-            Action::Message => {
-                let text = self.status.error.clone().or_else(|| self.status.message.clone());
-                self.popup = Some(TrainPopup::Message { text: text.unwrap_or_else(|| "no message".into()) });
-            }
-            Action::Help => self.open_help(),
-            Action::Close => self.status.error = None,
-            _ => {}
-        }
-    }
-
-    fn popup_key(&mut self, popup: TrainPopup, found: Option<(Action, Trigger)>, key: &KeyEvent) {
-        let action = found.map(|(a, _)| a);
-        let forward = found.is_some_and(|(_, t)| keymap::forward(t));
-        if action == Some(Action::Quit) {
-            self.quit = true;
-            return;
-        }
-        match popup {
-            TrainPopup::Help { scroll } => match action {
-                Some(Action::Close) => self.popup = None,
-                Some(Action::Select) => {
-                    let scroll = if forward { scroll + 1 } else { scroll.saturating_sub(1) };
-                    self.popup = Some(TrainPopup::Help { scroll: scroll.min(keymap::TRAIN.len()) });
-                }
-                Some(Action::Page) => {
-                    let scroll = if forward { scroll + 10 } else { scroll.saturating_sub(10) };
-                    self.popup = Some(TrainPopup::Help { scroll: scroll.min(keymap::TRAIN.len()) });
-                }
-                _ => {}
-            },
-            TrainPopup::Message { .. } => {
-                if action == Some(Action::Close) {
-                    self.popup = None;
-                }
-            }
-            TrainPopup::Presets { selected } => {
-                let last = self.picker.len().saturating_sub(1);
-                match action {
-                    Some(Action::Close) => self.popup = None,
-                    Some(Action::Select) => {
-                        let next = if forward { (selected + 1).min(last) } else { selected.saturating_sub(1) };
-                        self.popup = Some(TrainPopup::Presets { selected: next });
-                    }
-                    Some(Action::Jump) => {
-                        self.popup = Some(TrainPopup::Presets { selected: if forward { last } else { 0 } })
-                    }
-                    Some(Action::Accept) => {
-                        self.popup = None;
-                        match self.picker.get(selected).cloned() {
-                            Some(Entry::Train(p)) => self.load(*p),
-                            Some(Entry::Pair(p)) => self.switch = Some(Switch::Pair(p)),
-                            None => {}
-                        }
-                    }
-                    _ => {}
-                }
-            }
-            TrainPopup::Input { mut text, fresh } => match action {
-                Some(Action::Close) => self.popup = None,
-                Some(Action::Accept) => {
-                    self.popup = None;
-                    self.type_value(&text);
-                }
-                Some(Action::Erase) => {
-                    text.pop();
-                    self.popup = Some(TrainPopup::Input { text, fresh: false });
-                }
-                Some(Action::EraseAll) => self.popup = Some(TrainPopup::Input { text: String::new(), fresh: false }),
-                _ => {
-                    if let KeyCode::Char(c) = key.code {
-                        if fresh {
-                            text.clear();
-                        }
-                        text.push(c);
-                        self.popup = Some(TrainPopup::Input { text, fresh: false });
-                    }
-                }
-            },
-        }
-    }
-
-    /// The picker: the train presets, then the gear pairs' (a pair opens the pair's view).
-    pub fn open_presets(&mut self) {
-        let dir = self.user_presets.as_deref();
-        let mut entries: Vec<Entry> = Vec::new();
-        for name in backlash::train::file::built_in_names() {
-            if let Ok(Some(p)) = backlash::train::file::find(name, dir) {
-                entries.push(Entry::Train(Box::new(p)));
-            }
-        }
-        entries.extend(backlash::preset::built_in().into_iter().map(|p| Entry::Pair(Box::new(p))));
-        let selected = entries.iter().position(|e| e.name() == self.preset.name).unwrap_or(0);
-        self.picker = entries;
-        self.popup = Some(TrainPopup::Presets { selected });
-    }
-
-    /// Steps the focused row: a positive scalar by factors of 10^(1/20) (10^(1/2) coarse), the
-    /// others by a hundredth of their size (a tenth coarse), stopping at zero where they
-    /// cannot go below it.
-    fn step(&mut self, steps: i32) {
-        let Some(row) = self.rows.get(self.focus).cloned() else { return };
-        let Some(current) = self.value(&row) else { return };
-        let next = match &row {
-            Row::SweepPoints => current + steps as f64,
-            Row::SweepFrom | Row::SweepTo => current * 10f64.powf(steps as f64 / 20.0),
-            Row::Parameter(p) => match p.kind {
-                Kind::Positive => current * 10f64.powf(steps as f64 / 20.0),
-                Kind::Phase => current + steps as f64 * std::f64::consts::PI / 36.0,
-                Kind::Signed | Kind::NonNegative => {
-                    let step = nice_step(p.scale);
-                    let next = ((current / step).round() + steps as f64) * step;
-                    if p.kind == Kind::NonNegative && next < 0.0 {
-                        0.0
-                    } else {
-                        next
-                    }
-                }
-            },
-        };
-        self.set_value(&row, next);
-    }
-
-    fn type_value(&mut self, text: &str) {
-        let Some(row) = self.rows.get(self.focus).cloned() else { return };
-        match text.trim().parse::<f64>() {
-            Ok(x) => self.set_value(&row, x),
-            Err(_) => self.status.error = Some(format!("`{}` is not a number", text.trim())),
-        }
-    }
-
-    /// Sets a row's value, refused (with the library's reason) where it means nothing.
-    fn set_value(&mut self, row: &Row, value: f64) {
-        let refused = match row {
-            Row::Parameter(p) => self.preset.set(&p.key, value).err().map(|e| e.to_string()),
-            Row::SweepFrom | Row::SweepTo | Row::SweepPoints => {
-                let mut sweep: SweepRange = self.preset.sweep;
-                match row {
-                    Row::SweepFrom => sweep.from = value,
-                    Row::SweepTo => sweep.to = value,
-                    _ => sweep.points = value.round().max(0.0) as usize,
-                }
-                let fine = sweep.from > 0.0 && sweep.to > 0.0 && sweep.from.is_finite() && sweep.to.is_finite();
-                if !fine || (value.fract() != 0.0 && *row == Row::SweepPoints) {
-                    Some(format!("sweep range {value}: from and to > 0 and finite, points a whole number >= 2"))
-                } else if !(2..=100_000).contains(&sweep.points) {
-                    Some(format!("sweep points {value}: from 2 to 100000"))
-                } else {
-                    self.preset.sweep = sweep;
-                    None
-                }
-            }
-        };
-        match refused {
-            Some(e) => self.status.error = Some(e),
-            None => {
-                self.status.error = None;
-                // The builder's form may change the rows (a side set apart from half_backlash).
-                if matches!(self.preset.form, Form::Built(_)) {
-                    let rows = rows_of(&self.preset);
-                    if rows.len() != self.rows.len() {
-                        self.rows = rows;
-                        self.focus = self.focus.min(self.rows.len().saturating_sub(1));
-                    }
-                }
-            }
-        }
-    }
 }
 
 /// The rows of a preset: its scalars, then the sweep range.
@@ -634,27 +477,4 @@ fn rows_of(preset: &TrainPreset) -> Vec<Row> {
     let mut rows: Vec<Row> = preset.parameters().into_iter().map(Row::Parameter).collect();
     rows.extend([Row::SweepFrom, Row::SweepTo, Row::SweepPoints]);
     rows
-}
-
-/// A step of about a hundredth of `scale`: 1, 2 or 5 times a power of ten.
-fn nice_step(scale: f64) -> f64 {
-    let raw = scale.abs() / 100.0;
-    if !(raw > 0.0 && raw.is_finite()) {
-        return 0.01;
-    }
-    let power = 10f64.powf(raw.log10().floor());
-    let mantissa = raw / power;
-    power
-        * if mantissa < 2.0 {
-            1.0
-        } else if mantissa < 5.0 {
-            2.0
-        } else {
-            5.0
-        }
-}
-
-/// A value as the input box opens with it: every digit it has.
-fn input_text(x: f64) -> String {
-    format!("{x}")
 }

@@ -8,6 +8,7 @@ use crate::tui::compute_train_now;
 use crate::tui::jobs::{run, Lane, Msg, Payload};
 use crate::tui::layout::Screen;
 use crate::tui::theme;
+use backlash::preset::SweepRange;
 use ratatui::backend::TestBackend;
 use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
 use ratatui::Terminal;
@@ -171,6 +172,49 @@ fn a_change_asks_only_what_it_touches() {
     let shown = a.sweep().unwrap();
     assert!(shown.current && !shown.complete && shown.rows.len() == 1);
     assert!(frame(&a, 120, 40).contains("sweeping"), "{}", frame(&a, 120, 40));
+}
+
+/// `w`: the exact branch over the sweep range, with chain_unilateral's two Neimark-Sacker
+/// points and its grazing marked and listed (the stable period-4 orbit rest reaches at the
+/// second beside it).
+#[test]
+fn the_exact_branch_of_a_train_marks_its_events() {
+    let mut a = app("chain_unilateral");
+    a.preset.sweep = SweepRange { from: 0.55, to: 0.7, points: 21 };
+    a.preset.set("omega", 0.6186).unwrap();
+    char_key(&mut a, 'w');
+    assert!(a.branch_shown());
+    let jobs = a.jobs();
+    assert!(matches!(
+        jobs.iter().find(|j| j.lane == Lane::Curve).and_then(|j| j.request.as_ref()),
+        Some(Request::TrainBranch(_))
+    ));
+    for job in jobs {
+        let messages = std::sync::Mutex::new(Vec::new());
+        run(&job, &backlash::Control::new(), &|m| messages.lock().unwrap().push(m));
+        for m in messages.into_inner().unwrap() {
+            a.on_message(m);
+        }
+    }
+    a.blank_timings();
+    let shown = a.exact_branch().unwrap();
+    assert!(shown.current && shown.end.is_some_and(|e| e.contains("other end")));
+    let ns: Vec<f64> = shown
+        .events
+        .iter()
+        .filter(|e| e.kind == backlash::train::branch::TrainEventKind::NeimarkSacker)
+        .map(|e| e.parameter)
+        .collect();
+    assert_eq!(ns.len(), 2, "{ns:?}");
+    let text = frame(&a, 120, 40);
+    assert!(text.contains("N-S 0.5819 0.6186") && text.contains("◎ Neimark-Sacker"), "{text}");
+    insta::assert_snapshot!("train_branch_120x40", text);
+    insta::assert_snapshot!("train_branch_80x24", frame(&a, 80, 24));
+    // Back to the sweeps: the branch is kept for coming back.
+    char_key(&mut a, 'w');
+    assert!(!a.branch_shown());
+    char_key(&mut a, 'w');
+    assert!(a.jobs().iter().all(|j| j.request.is_none()), "held");
 }
 
 #[test]

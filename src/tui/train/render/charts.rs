@@ -11,6 +11,7 @@ use crate::tui::render::number::fit;
 use crate::tui::render::plot::{Axis, Mark, Plot, Series, Stroke};
 use backlash::response::Direction;
 use backlash::solution::{Stability, Verdict};
+use backlash::train::branch::TrainEventKind;
 use ratatui::layout::{Constraint, Layout, Rect};
 use ratatui::widgets::{Paragraph, Wrap};
 use ratatui::Frame;
@@ -42,7 +43,11 @@ pub fn draw_main(frame: &mut Frame, app: &TrainApp, screen: &mut Screen, area: R
     let [frequency_area, phase_area] =
         Layout::horizontal([Constraint::Percentage(58), Constraint::Percentage(42)]).areas(bottom);
     draw_time(frame, app, screen, top);
-    draw_frequency(frame, app, screen, frequency_area);
+    if app.branch_shown() {
+        draw_branch(frame, app, screen, frequency_area);
+    } else {
+        draw_frequency(frame, app, screen, frequency_area);
+    }
     draw_phase(frame, app, screen, phase_area);
 }
 
@@ -110,6 +115,23 @@ fn draw_time(frame: &mut Frame, app: &TrainApp, screen: &mut Screen, area: Rect)
     draw_plot(frame, app, screen, plot, area);
 }
 
+/// A response chart's x range (the data's and the sweep range) and y range (the data's within
+/// it); the cursor at w added where it lies inside (outside, the title says where; w is in
+/// the readout, so the rule needs no legend entry).
+fn over_the_range(app: &TrainApp, series: &mut Vec<Series>) -> ((f64, f64), (f64, f64), bool) {
+    let omega = app.preset().train.omega;
+    let sweep = app.preset().sweep;
+    let all = || series.iter().flat_map(|s| s.points.iter().copied());
+    let (x, _) = extent(all());
+    let x = (x.0.min(sweep.from.min(sweep.to)), x.1.max(sweep.from.max(sweep.to)));
+    let y = extent_within(all(), x);
+    let inside = omega >= x.0 && omega <= x.1;
+    if inside {
+        series.push(Series::new("", app.theme().cursor, Mark::Rule('┊'), vec![(omega, 0.0)]));
+    }
+    (x, y, inside)
+}
+
 fn draw_frequency(frame: &mut Frame, app: &TrainApp, screen: &mut Screen, area: Rect) {
     let title = "Frequency response";
     let Some(shown) = app.sweep() else {
@@ -162,18 +184,8 @@ fn draw_frequency(frame: &mut Frame, app: &TrainApp, screen: &mut Screen, area: 
         let name = format!("no period ({})", no_period.len());
         series.push(Series::new(name, theme.warning, Mark::Glyph('✱'), no_period).counted('✱'));
     }
+    let (x, y, inside) = over_the_range(app, &mut series);
     let omega = app.preset().train.omega;
-    let sweep = app.preset().sweep;
-    let all = || series.iter().flat_map(|s| s.points.iter().copied());
-    let (x, _) = extent(all());
-    let x = (x.0.min(sweep.from.min(sweep.to)), x.1.max(sweep.from.max(sweep.to)));
-    let y = extent_within(all(), x);
-    // The cursor where it lies in the range (outside it, the title says where); w is in the
-    // readout, so the rule needs no legend entry.
-    let inside = omega >= x.0 && omega <= x.1;
-    if inside {
-        series.push(Series::new("", theme.cursor, Mark::Rule('┊'), vec![(omega, 0.0)]));
-    }
     let label = CLEARANCE_LABELS[j.min(7)];
     let mut parts = Vec::new();
     // What is not current or not whole says so first, where it cannot be dropped.
@@ -199,6 +211,87 @@ fn draw_frequency(frame: &mut Frame, app: &TrainApp, screen: &mut Screen, area: 
     }
     let short = if (parts.len() > 1 && !shown.current) || !shown.complete { parts[0].clone() } else { short };
     let mut plot = Plot::new("train-frequency", parts)
+        .short(short)
+        .x(Axis::fit(x.0, x.1).title("ω [rad/s]"))
+        .y(Axis::fit(0.0f64.min(y.0), y.1).title("A"));
+    plot.series = series;
+    draw_plot(frame, app, screen, plot, area);
+}
+
+/// The exact branch over the sweep range: the measured clearance's amplitude, stable parts
+/// solid and unstable ones dotted, each event marked where it lies.
+fn draw_branch(frame: &mut Frame, app: &TrainApp, screen: &mut Screen, area: Rect) {
+    let title = "Exact branch";
+    let Some(shown) = app.exact_branch() else {
+        let why = if app.busy(Lane::Curve) { "continuing…" } else { "no branch yet" };
+        return placeholder(frame, app, area, title, why);
+    };
+    if let Some(e) = shown.error.filter(|_| shown.current) {
+        return placeholder(frame, app, area, title, &format!("no exact branch: {e}"));
+    }
+    let theme = app.theme();
+    let j = app.clearance();
+    let amplitude = |r: &backlash::train::branch::TrainBranchRow| r.clearances.get(j).map_or(f64::NAN, |c| c.amplitude);
+    // Each stability its own series, broken (by NaN) where the other one runs.
+    let (mut stable, mut unstable) = (Vec::new(), Vec::new());
+    for (k, r) in shown.rows.iter().enumerate() {
+        let at = (r.parameter, amplitude(r));
+        let is_stable = r.stability != backlash::solution::Stability::Unstable;
+        let (this, other) = if is_stable { (&mut stable, &mut unstable) } else { (&mut unstable, &mut stable) };
+        this.push(at);
+        // The point where a run ends joins both, so that the curve is never cut.
+        let next_differs = shown
+            .rows
+            .get(k + 1)
+            .is_some_and(|n| (n.stability != backlash::solution::Stability::Unstable) != is_stable);
+        if next_differs {
+            other.push((f64::NAN, f64::NAN));
+            other.push(at);
+        }
+    }
+    let mut series = vec![
+        Series::new("stable", theme.up, Mark::Line(Stroke::Solid), stable),
+        Series::new("unstable", theme.unstable, Mark::Line(Stroke::Dotted), unstable),
+    ];
+    series.retain(|s| s.points.iter().any(|p| p.0.is_finite()));
+    for (kind, name, glyph) in [
+        (TrainEventKind::Fold, "fold", '◆'),
+        (TrainEventKind::PeriodDoubling, "doubling", '▲'),
+        (TrainEventKind::NeimarkSacker, "Neimark-Sacker", '◎'),
+    ] {
+        let marks: Vec<(f64, f64)> =
+            shown.events.iter().filter(|e| e.kind == kind).map(|e| (e.parameter, amplitude(&e.row))).collect();
+        if !marks.is_empty() {
+            series.push(Series::new(name, theme.warning, Mark::Glyph(glyph), marks).on_top());
+        }
+    }
+    let grazings: Vec<(f64, f64)> = shown
+        .events
+        .iter()
+        .filter(|e| matches!(e.kind, TrainEventKind::GrazingDrive | TrainEventKind::GrazingBack))
+        .map(|e| (e.parameter, amplitude(&e.row)))
+        .collect();
+    if !grazings.is_empty() {
+        series.push(Series::new(format!("grazing ({})", grazings.len()), theme.accent, Mark::Glyph('⊖'), grazings));
+    }
+    let (x, y, inside) = over_the_range(app, &mut series);
+    let label = CLEARANCE_LABELS[j.min(7)];
+    let mut parts = Vec::new();
+    if !shown.current {
+        parts.push("updating…".to_string());
+    }
+    if shown.end.is_none() && shown.current {
+        parts.push(format!("continuing… {} points", shown.rows.len()));
+    }
+    parts.push(match inside {
+        true => format!("{label} exact branch"),
+        false => {
+            let w = fit(app.preset().train.omega, 9).unwrap_or_else(|| "…".into());
+            format!("{label} exact branch · ω = {w} outside")
+        }
+    });
+    let short = if parts.len() > 1 { parts[0].clone() } else { format!("A{}, branch", j + 1) };
+    let mut plot = Plot::new("train-branch", parts)
         .short(short)
         .x(Axis::fit(x.0, x.1).title("ω [rad/s]"))
         .y(Axis::fit(0.0f64.min(y.0), y.1).title("A"));

@@ -15,6 +15,7 @@ use crate::tui::render::text::{ellipsize, fit_parts, width, wrap};
 use crate::tui::render::too_small;
 use backlash::rattle::Regime;
 use backlash::solution::{Stability, Verdict};
+use backlash::train::branch::TrainEventKind;
 use backlash::train::parameters::Kind;
 use ratatui::layout::{Constraint, Layout, Rect};
 use ratatui::style::Modifier;
@@ -233,6 +234,9 @@ fn readout_groups(app: &TrainApp) -> Vec<Vec<Item>> {
             number("v imp", r.impact_velocity_max),
         ]);
     }
+    if app.branch_shown() {
+        out.insert(1.min(out.len()), branch_items(app));
+    }
     let mut dynamics = Vec::new();
     if let Some(multipliers) = &s.floquet_multipliers {
         let largest = multipliers.iter().map(|[re, im]| re.hypot(*im)).fold(0.0, f64::max);
@@ -245,6 +249,25 @@ fn readout_groups(app: &TrainApp) -> Vec<Vec<Item>> {
         out.push(dynamics);
     }
     out
+}
+
+/// The exact branch's events by kind (their w), and how it ended.
+fn branch_items(app: &TrainApp) -> Vec<Item> {
+    let Some(shown) = app.exact_branch() else { return vec![text("branch", &["continuing…"])] };
+    if let Some(e) = shown.error {
+        return vec![Item { label: "branch", value: Value::Text(vec![e.to_string(), "none".into()]) }];
+    }
+    let Some(end) = shown.end else { return vec![text("branch", &["continuing…"])] };
+    let at = |kinds: &[TrainEventKind]| -> Value {
+        Value::Numbers(shown.events.iter().filter(|e| kinds.contains(&e.kind)).map(|e| e.parameter).collect())
+    };
+    vec![
+        Item { label: "folds", value: at(&[TrainEventKind::Fold]) },
+        Item { label: "doublings", value: at(&[TrainEventKind::PeriodDoubling]) },
+        Item { label: "N-S", value: at(&[TrainEventKind::NeimarkSacker]) },
+        Item { label: "grazings", value: at(&[TrainEventKind::GrazingDrive, TrainEventKind::GrazingBack]) },
+        Item { label: "branch", value: Value::Text(vec![end.to_string(), "ended (E)".into()]) },
+    ]
 }
 
 fn readout_lines(app: &TrainApp, room: usize) -> Vec<String> {

@@ -1,0 +1,269 @@
+//! What keys do in a train's view: looked up in the keymap of whatever has the keys (the
+//! view, or the popup open), as in a gear pair's.
+
+use super::{rows_of, Entry, Row, Switch, TrainApp, TrainPopup};
+use crate::tui::keymap::{self, Action, Trigger};
+use backlash::preset::SweepRange;
+use backlash::train::file::Form;
+use backlash::train::parameters::Kind;
+use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyEventKind};
+
+impl TrainApp {
+    /// The keymap of whatever has the keys now.
+    pub fn keymap(&self) -> &'static [keymap::Binding] {
+        match &self.popup {
+            None => keymap::TRAIN,
+            Some(TrainPopup::Help { .. }) => keymap::HELP,
+            Some(TrainPopup::Presets { .. }) => keymap::PICKER,
+            Some(TrainPopup::Input { .. }) => keymap::INPUT,
+            Some(TrainPopup::Message { .. }) => keymap::MESSAGE,
+        }
+    }
+
+    pub fn on_key(&mut self, key: KeyEvent) {
+        if key.kind == KeyEventKind::Release {
+            return;
+        }
+        let found = keymap::lookup(self.keymap(), &key).map(|(b, t)| (b.action, t));
+        match self.popup.clone() {
+            None => {
+                self.status.message = None;
+                match found {
+                    Some((action, trigger)) => self.main_action(action, trigger),
+                    // A key of a gear pair's view: say it does not work here, rather than nothing.
+                    None => {
+                        if let Some((binding, _)) = keymap::lookup(keymap::MAIN, &key) {
+                            self.status.message =
+                                Some(format!("{}: not in a gear train's view yet ({})", binding.keys, binding.words));
+                        }
+                    }
+                }
+            }
+            Some(popup) => self.popup_key(popup, found, &key),
+        }
+    }
+
+    fn main_action(&mut self, action: Action, trigger: Trigger) {
+        let forward = keymap::forward(trigger);
+        let last = self.rows.len().saturating_sub(1);
+        match action {
+            Action::Quit => self.quit = true,
+            Action::Select if forward => self.focus = if self.focus >= last { 0 } else { self.focus + 1 },
+            Action::Select => self.focus = self.focus.checked_sub(1).unwrap_or(last),
+            Action::Page if forward => self.focus = (self.focus + 5).min(last),
+            Action::Page => self.focus = self.focus.saturating_sub(5),
+            Action::Jump => self.focus = if forward { last } else { 0 },
+            Action::Step => self.step(if forward { 1 } else { -1 }),
+            Action::StepCoarse => self.step(if forward { 10 } else { -10 }),
+            Action::Type => {
+                let text = self.rows.get(self.focus).and_then(|r| self.value(r)).map(input_text).unwrap_or_default();
+                self.popup = Some(TrainPopup::Input { text, fresh: true });
+            }
+            Action::Clearance => {
+                let n = self.preset.train.clearances.len().max(1);
+                self.clearance = (self.clearance + if forward { 1 } else { n - 1 }) % n;
+                self.status.message =
+                    Some(format!("measuring u{} ({}) of {n}", self.clearance + 1, self.clearance_name(self.clearance)));
+            }
+            Action::Gear => self.toggle_gear(),
+            Action::ExactBranch => self.toggle_branch(),
+            Action::Presets => self.open_presets(),
+            Action::Reset => {
+                let loaded = self.loaded.clone();
+                self.load(loaded);
+            }
+            Action::Theme => {
+                self.theme = (self.theme + 1) % self.themes.len().max(1);
+                self.status.message = Some(format!("theme {}", self.theme().name));
+            }
+            Action::Message => {
+                let text = self.status.error.clone().or_else(|| self.status.message.clone());
+                self.popup = Some(TrainPopup::Message { text: text.unwrap_or_else(|| "no message".into()) });
+            }
+            Action::Help => self.open_help(),
+            Action::Close => self.status.error = None,
+            _ => {}
+        }
+    }
+
+    fn popup_key(&mut self, popup: TrainPopup, found: Option<(Action, Trigger)>, key: &KeyEvent) {
+        let action = found.map(|(a, _)| a);
+        let forward = found.is_some_and(|(_, t)| keymap::forward(t));
+        if action == Some(Action::Quit) {
+            self.quit = true;
+            return;
+        }
+        match popup {
+            TrainPopup::Help { scroll } => match action {
+                Some(Action::Close) => self.popup = None,
+                Some(Action::Select) => {
+                    let scroll = if forward { scroll + 1 } else { scroll.saturating_sub(1) };
+                    self.popup = Some(TrainPopup::Help { scroll: scroll.min(keymap::TRAIN.len()) });
+                }
+                Some(Action::Page) => {
+                    let scroll = if forward { scroll + 10 } else { scroll.saturating_sub(10) };
+                    self.popup = Some(TrainPopup::Help { scroll: scroll.min(keymap::TRAIN.len()) });
+                }
+                _ => {}
+            },
+            TrainPopup::Message { .. } => {
+                if action == Some(Action::Close) {
+                    self.popup = None;
+                }
+            }
+            TrainPopup::Presets { selected } => {
+                let last = self.picker.len().saturating_sub(1);
+                match action {
+                    Some(Action::Close) => self.popup = None,
+                    Some(Action::Select) => {
+                        let next = if forward { (selected + 1).min(last) } else { selected.saturating_sub(1) };
+                        self.popup = Some(TrainPopup::Presets { selected: next });
+                    }
+                    Some(Action::Jump) => {
+                        self.popup = Some(TrainPopup::Presets { selected: if forward { last } else { 0 } })
+                    }
+                    Some(Action::Accept) => {
+                        self.popup = None;
+                        match self.picker.get(selected).cloned() {
+                            Some(Entry::Train(p)) => self.load(*p),
+                            Some(Entry::Pair(p)) => self.switch = Some(Switch::Pair(p)),
+                            None => {}
+                        }
+                    }
+                    _ => {}
+                }
+            }
+            TrainPopup::Input { mut text, fresh } => match action {
+                Some(Action::Close) => self.popup = None,
+                Some(Action::Accept) => {
+                    self.popup = None;
+                    self.type_value(&text);
+                }
+                Some(Action::Erase) => {
+                    text.pop();
+                    self.popup = Some(TrainPopup::Input { text, fresh: false });
+                }
+                Some(Action::EraseAll) => self.popup = Some(TrainPopup::Input { text: String::new(), fresh: false }),
+                _ => {
+                    if let KeyCode::Char(c) = key.code {
+                        if fresh {
+                            text.clear();
+                        }
+                        text.push(c);
+                        self.popup = Some(TrainPopup::Input { text, fresh: false });
+                    }
+                }
+            },
+        }
+    }
+
+    /// The picker: the train presets, then the gear pairs' (a pair opens the pair's view).
+    pub fn open_presets(&mut self) {
+        let dir = self.user_presets.as_deref();
+        let mut entries: Vec<Entry> = Vec::new();
+        for name in backlash::train::file::built_in_names() {
+            if let Ok(Some(p)) = backlash::train::file::find(name, dir) {
+                entries.push(Entry::Train(Box::new(p)));
+            }
+        }
+        entries.extend(backlash::preset::built_in().into_iter().map(|p| Entry::Pair(Box::new(p))));
+        let selected = entries.iter().position(|e| e.name() == self.preset.name).unwrap_or(0);
+        self.picker = entries;
+        self.popup = Some(TrainPopup::Presets { selected });
+    }
+
+    /// Steps the focused row: a positive scalar by factors of 10^(1/20) (10^(1/2) coarse), the
+    /// others by a hundredth of their size (a tenth coarse), stopping at zero where they
+    /// cannot go below it.
+    fn step(&mut self, steps: i32) {
+        let Some(row) = self.rows.get(self.focus).cloned() else { return };
+        let Some(current) = self.value(&row) else { return };
+        let next = match &row {
+            Row::SweepPoints => current + steps as f64,
+            Row::SweepFrom | Row::SweepTo => current * 10f64.powf(steps as f64 / 20.0),
+            Row::Parameter(p) => match p.kind {
+                Kind::Positive => current * 10f64.powf(steps as f64 / 20.0),
+                Kind::Phase => current + steps as f64 * std::f64::consts::PI / 36.0,
+                Kind::Signed | Kind::NonNegative => {
+                    let step = nice_step(p.scale);
+                    let next = ((current / step).round() + steps as f64) * step;
+                    if p.kind == Kind::NonNegative && next < 0.0 {
+                        0.0
+                    } else {
+                        next
+                    }
+                }
+            },
+        };
+        self.set_value(&row, next);
+    }
+
+    fn type_value(&mut self, text: &str) {
+        let Some(row) = self.rows.get(self.focus).cloned() else { return };
+        match text.trim().parse::<f64>() {
+            Ok(x) => self.set_value(&row, x),
+            Err(_) => self.status.error = Some(format!("`{}` is not a number", text.trim())),
+        }
+    }
+
+    /// Sets a row's value, refused (with the library's reason) where it means nothing.
+    fn set_value(&mut self, row: &Row, value: f64) {
+        let refused = match row {
+            Row::Parameter(p) => self.preset.set(&p.key, value).err().map(|e| e.to_string()),
+            Row::SweepFrom | Row::SweepTo | Row::SweepPoints => {
+                let mut sweep: SweepRange = self.preset.sweep;
+                match row {
+                    Row::SweepFrom => sweep.from = value,
+                    Row::SweepTo => sweep.to = value,
+                    _ => sweep.points = value.round().max(0.0) as usize,
+                }
+                let fine = sweep.from > 0.0 && sweep.to > 0.0 && sweep.from.is_finite() && sweep.to.is_finite();
+                if !fine || (value.fract() != 0.0 && *row == Row::SweepPoints) {
+                    Some(format!("sweep range {value}: from and to > 0 and finite, points a whole number >= 2"))
+                } else if !(2..=100_000).contains(&sweep.points) {
+                    Some(format!("sweep points {value}: from 2 to 100000"))
+                } else {
+                    self.preset.sweep = sweep;
+                    None
+                }
+            }
+        };
+        match refused {
+            Some(e) => self.status.error = Some(e),
+            None => {
+                self.status.error = None;
+                // The builder's form may change the rows (a side set apart from half_backlash).
+                if matches!(self.preset.form, Form::Built(_)) {
+                    let rows = rows_of(&self.preset);
+                    if rows.len() != self.rows.len() {
+                        self.rows = rows;
+                        self.focus = self.focus.min(self.rows.len().saturating_sub(1));
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// A step of about a hundredth of `scale`: 1, 2 or 5 times a power of ten.
+fn nice_step(scale: f64) -> f64 {
+    let raw = scale.abs() / 100.0;
+    if !(raw > 0.0 && raw.is_finite()) {
+        return 0.01;
+    }
+    let power = 10f64.powf(raw.log10().floor());
+    let mantissa = raw / power;
+    power
+        * if mantissa < 2.0 {
+            1.0
+        } else if mantissa < 5.0 {
+            2.0
+        } else {
+            5.0
+        }
+}
+
+/// A value as the input box opens with it: every digit it has.
+fn input_text(x: f64) -> String {
+    format!("{x}")
+}
