@@ -181,7 +181,7 @@ impl PiecewiseFlow {
     /// Clearance j's u and u' as series in s from a state's series: (w . q_i, w . q'_i).
     fn gap_series(&self, j: usize, series: &Series) -> (Vec<f64>, Vec<f64>) {
         let (direction, n) = (&self.walls[j].0, self.coordinates);
-        series.terms.iter().map(|t| (direction.dot(&t.rows(0, n)), direction.dot(&t.rows(n, n)))).unzip()
+        series.terms().map(|t| (direction.dot(&t.rows(0, n)), direction.dot(&t.rows(n, n)))).unzip()
     }
 
     /// Each clearance's region at state z; a u exactly on a breakpoint is in the region it
@@ -211,6 +211,13 @@ impl PiecewiseFlow {
     /// (positive inside), with their rates: (clearance, up, distance, rate).
     fn distances(&self, regions: &[usize], w: &DVector<f64>) -> Vec<(usize, bool, f64, f64)> {
         let mut out = Vec::new();
+        self.distances_into(regions, w, &mut out);
+        out
+    }
+
+    /// [`Self::distances`] into `out` (the scan reuses two buffers: no allocation a step).
+    fn distances_into(&self, regions: &[usize], w: &DVector<f64>, out: &mut Vec<(usize, bool, f64, f64)>) {
+        out.clear();
         for (j, &region) in regions.iter().enumerate() {
             let (u, v) = self.gap_state(j, w);
             let (lo, hi) = self.walls[j].1.bounds(region);
@@ -221,7 +228,6 @@ impl PiecewiseFlow {
                 out.push((j, true, hi - u, -v));
             }
         }
-        out
     }
 
     /// The first instant within `until` where some u leaves its region from the augmented
@@ -235,30 +241,31 @@ impl PiecewiseFlow {
         regions: &[usize],
         w0: &DVector<f64>,
         until: f64,
-        scan: &mut Vec<DVector<f64>>,
+        scan: &mut Scan,
     ) -> Option<Exit> {
         let generator = piece.flow.generator();
         scan.clear();
-        scan.push(w0.clone());
+        scan.push(w0);
         let mut tau = 0.0;
-        let mut w = w0.clone();
-        let mut before = self.distances(regions, &w);
+        // The state and the distances at both ends of the step, in buffers reused step by
+        // step: a whole step allocates nothing.
+        let (mut w, mut next) = (w0.clone(), DVector::zeros(w0.len()));
+        let (mut before, mut after) = (Vec::new(), Vec::new());
+        self.distances_into(regions, &w, &mut before);
         while tau < until {
             // A whole step wherever one fits (tau + step - tau need not be the step in
             // floating point: compared so, most steps took the matrix exponential).
             let whole = tau + self.step < until;
             let next_tau = if whole { tau + self.step } else { until };
             let h = if whole { self.step } else { until - tau };
-            let next = if whole {
+            if whole {
                 // gemv, not the product operator: nalgebra sends a dynamic product through the
                 // general matrix product, whose packing costs more than this small product.
-                let mut next = DVector::zeros(w.len());
                 next.gemv(1.0, &piece.scan, &w, 0.0);
-                next
             } else {
-                advance_by(generator, &w, h)
-            };
-            let after = self.distances(regions, &next);
+                next = advance_by(generator, &w, h);
+            }
+            self.distances_into(regions, &next, &mut after);
             // Leaving: below zero at the end, or a minimum below zero inside the step (only
             // looked for where the cubic through the ends' values and rates comes near zero).
             let leaving = |&(_, _, d0, r0): &(usize, bool, f64, f64), &(_, _, d1, r1): &(usize, bool, f64, f64)| {
@@ -345,11 +352,40 @@ impl PiecewiseFlow {
                 }
             }
             if whole {
-                scan.push(next.clone());
+                scan.push(&next);
             }
-            (tau, w, before) = (next_tau, next, after);
+            tau = next_tau;
+            std::mem::swap(&mut w, &mut next);
+            std::mem::swap(&mut before, &mut after);
         }
         None
+    }
+}
+
+/// The augmented states at a segment's whole scan steps, their vectors kept from segment to
+/// segment (a run's scan allocates once, not a step).
+#[derive(Default)]
+struct Scan {
+    states: Vec<DVector<f64>>,
+    len: usize,
+}
+
+impl Scan {
+    fn clear(&mut self) {
+        self.len = 0;
+    }
+
+    fn push(&mut self, w: &DVector<f64>) {
+        match self.states.get_mut(self.len) {
+            Some(held) if held.len() == w.len() => held.copy_from(w),
+            Some(held) => *held = w.clone(),
+            None => self.states.push(w.clone()),
+        }
+        self.len += 1;
+    }
+
+    fn states(&self) -> &[DVector<f64>] {
+        &self.states[..self.len]
     }
 }
 
@@ -423,7 +459,7 @@ impl PiecewiseFlow {
         let (mut t, mut z) = (t0, z0);
         let mut transition = jacobian.then(|| DMatrix::identity(dimension, dimension));
         let (mut samples, mut next_sample, mut crossings) = (Vec::with_capacity(times.len()), 0, 0);
-        let mut scan = Vec::new();
+        let mut scan = Scan::default();
         loop {
             let piece = self.piece(&regions);
             let generator = piece.flow.generator();
@@ -432,14 +468,14 @@ impl PiecewiseFlow {
             let span = exit.as_ref().map_or(t1 - t, |e| e.tau);
             let end = if exit.is_some() { t + span } else { t1 };
             while next_sample < times.len() && times[next_sample] <= end {
-                let w = scanned(generator, &scan, self.step, times[next_sample] - t);
+                let w = scanned(generator, scan.states(), self.step, times[next_sample] - t);
                 samples.push(w.rows(0, dimension).into_owned());
                 next_sample += 1;
             }
             visit(Visit::Piece { flow: &piece.flow, w0: &w0, span });
             z = match &exit {
                 Some(e) => e.state.rows(0, dimension).into_owned(),
-                None => scanned(generator, &scan, self.step, span).rows(0, dimension).into_owned(),
+                None => scanned(generator, scan.states(), self.step, span).rows(0, dimension).into_owned(),
             };
             if let Some(m) = transition.as_mut() {
                 let propagator = piece.flow.propagator(span);

@@ -1,7 +1,7 @@
 //! The crossing search's pieces: the state within a scan step as its Taylor series, a wall's
 //! distance as a polynomial, and the bracketed roots and minima located on them.
 
-use nalgebra::{DMatrix, DVector};
+use nalgebra::{DMatrix, DVector, DVectorView, DVectorViewMut};
 
 /// sum c_i s^i by Horner's rule.
 pub(super) fn horner(coefficients: &[f64], s: f64) -> f64 {
@@ -32,9 +32,12 @@ pub(super) fn scanned(generator: &DMatrix<f64>, scan: &[DVector<f64>], step: f64
 /// until each entry's term at s = h is below 1e-18 of the largest that entry took there twice
 /// running (the step is a fifth of a radian of A's fastest rate: a dozen terms or so). The
 /// crossing search evaluates the state dozens of times a step; each evaluation is then a few
-/// vector sums instead of a matrix exponential.
+/// vector sums instead of a matrix exponential. The terms lie end to end in one buffer (one
+/// allocation a series, not one a term: a run builds one for every sample and crossing).
 pub(super) struct Series {
-    pub(super) terms: Vec<DVector<f64>>,
+    /// The terms, each `size` numbers, one after another.
+    flat: Vec<f64>,
+    size: usize,
 }
 
 /// Terms a series may take before the matrix exponential is used instead.
@@ -42,30 +45,40 @@ const MAX_TERMS: usize = 40;
 
 impl Series {
     pub(super) fn new(generator: &DMatrix<f64>, w: &DVector<f64>, h: f64) -> Option<Series> {
-        let mut terms = vec![w.clone()];
+        let size = w.len();
+        let mut flat = Vec::with_capacity(size * 16);
+        flat.extend_from_slice(w.as_slice());
         let mut largest: Vec<f64> = w.iter().map(|x| x.abs()).collect();
         let (mut power, mut quiet) = (1.0, 0);
         for i in 1..MAX_TERMS {
-            let mut term = DVector::zeros(w.len());
-            term.gemv(1.0 / i as f64, generator, &terms[i - 1], 0.0);
+            flat.resize((i + 1) * size, 0.0);
+            let (done, rest) = flat.split_at_mut(i * size);
+            let previous = DVectorView::from_slice(&done[(i - 1) * size..], size);
+            let mut term = DVectorViewMut::from_slice(rest, size);
+            term.gemv(1.0 / i as f64, generator, &previous, 0.0);
             power *= h;
             let small = term.iter().zip(&largest).all(|(t, l)| (t * power).abs() <= 1e-18 * l);
             for (l, t) in largest.iter_mut().zip(term.iter()) {
                 *l = l.max((t * power).abs());
             }
-            terms.push(term);
             quiet = if small { quiet + 1 } else { 0 };
             if quiet == 2 {
-                return Some(Series { terms });
+                return Some(Series { flat, size });
             }
         }
         None
     }
 
+    /// Its terms, in order.
+    pub(super) fn terms(&self) -> impl DoubleEndedIterator<Item = DVectorView<'_, f64>> {
+        self.flat.chunks_exact(self.size).map(move |t| DVectorView::from_slice(t, self.size))
+    }
+
     /// The state after s (0 <= s <= h), by Horner's rule.
     pub(super) fn at(&self, s: f64) -> DVector<f64> {
-        let mut sum = self.terms[self.terms.len() - 1].clone();
-        for term in self.terms.iter().rev().skip(1) {
+        let mut terms = self.terms().rev();
+        let mut sum = terms.next().map_or_else(|| DVector::zeros(self.size), |t| t.into_owned());
+        for term in terms {
             sum *= s;
             sum += term;
         }
