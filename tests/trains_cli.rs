@@ -58,7 +58,6 @@ fn what_cannot_take_a_train_says_so_in_one_line() {
             ][..],
             "the other commands not yet",
         ),
-        (&["branch", "--preset", "idler_train", "--param", "omega=1:1.1", "--plot", "b.svg"][..], "not drawn yet"),
         (&["branch", "--preset", "idler_train", "--param", "omega"][..], "KEY=FROM:TO"),
         (&["steady", "--preset", "idler_train", "--method", "ritz"][..], "solved by the exact method"),
         (&["steady", "--preset", "idler_train", "--clearance", "3"][..], "clearances 1 to 2"),
@@ -101,4 +100,38 @@ fn render_prints_a_trains_view() {
         assert_ne!(code, 0);
         assert!(err.contains(word), "{err}");
     }
+}
+
+#[test]
+fn a_trains_branch_and_sweep_are_drawn() {
+    let folder = common::Folder::new("train-figures");
+    let (svg, csv) = (folder.path("branch.svg"), folder.path("branch.csv"));
+    let args =
+        ["branch", "--preset", "chain_unilateral", "--param", "omega=0.64:0.6", "--plot", &svg, "--output", &csv];
+    let (code, _, err) = common::run_with_threads(&args, "1");
+    assert_eq!(code, 0, "{err}");
+    let text = std::fs::read_to_string(&svg).unwrap();
+    roxmltree::Document::parse(&text).expect("well-formed SVG");
+    assert!(text.contains("Neimark-Sacker (1)") && text.contains("exact branch, stable"), "the legend");
+    assert!(std::fs::read_to_string(&csv).unwrap().contains("# neimark_sacker,"));
+    let svg = folder.path("sweep.svg");
+    let args = [
+        "sweep",
+        "--preset",
+        "idler_train",
+        "--from",
+        "1",
+        "--to",
+        "2",
+        "--points",
+        "5",
+        "--clearance",
+        "2",
+        "--plot",
+        &svg,
+    ];
+    let (code, _, err) = common::run_with_threads(&args, "1");
+    assert_eq!(code, 0, "{err}");
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(text.contains("sweep up") && text.contains("of u2"), "the legend and axis");
 }

@@ -110,9 +110,8 @@ pub fn run_steady(a: &args::SteadyArgs, preset: TrainPreset, control: &Control) 
 /// `branch` on a train: the exact branch in one of its keys (w over the preset's sweep range
 /// by default), with its folds, period doublings, Neimark-Sacker points and grazings.
 pub fn run_branch(a: &args::BranchArgs, preset: TrainPreset, control: &Control) -> Result<()> {
-    if a.plot.plot.is_some() {
-        bail!("--plot: a gear train's branch is not drawn yet; write it with --output");
-    }
+    let target = super::figure_target(&a.plot, &a.output)?;
+    let which = clearance(&a.model, &preset)?;
     let (key, from, to) = match &a.param {
         None => ("omega".to_string(), preset.sweep.from, preset.sweep.to),
         Some(text) => {
@@ -131,18 +130,20 @@ pub fn run_branch(a: &args::BranchArgs, preset: TrainPreset, control: &Control) 
     let found =
         backlash::train::branch::branch(&preset, &key, (from, to), start.as_ref(), &settings, control, &|_| {})?;
     bar.finish();
-    let text = match a.format {
-        Format::Json => table::branch_json(&found),
-        Format::Csv | Format::Table => table::branch_csv(&found, &preset.train),
-    };
-    emit(&text, &a.output)
+    let figure = target.map(|t| (t, crate::plot::train::branch(&found, which)));
+    super::emit_and_plot(
+        || match a.format {
+            Format::Json => table::branch_json(&found),
+            Format::Csv | Format::Table => table::branch_csv(&found, &preset.train),
+        },
+        &a.output,
+        figure,
+    )
 }
 
 /// `sweep` on a train.
 pub fn run_sweep(a: &args::SweepArgs, preset: TrainPreset, control: &Control) -> Result<()> {
-    if a.plot.plot.is_some() {
-        bail!("--plot: a gear train's sweep is not drawn yet; write it with --output");
-    }
+    let target = super::figure_target(&a.plot, &a.output)?;
     let which = clearance(&a.model, &preset)?;
     let search = settings(&a.method)?;
     if a.initial.is_some() {
@@ -158,11 +159,15 @@ pub fn run_sweep(a: &args::SweepArgs, preset: TrainPreset, control: &Control) ->
     let bar = Progress::start(control, "sweep");
     let rows = steady::sweep(&preset.train, &request, &search, control)?;
     bar.finish();
-    let text = match a.format {
-        Format::Json => table::sweep_json(&rows, which),
-        Format::Csv | Format::Table => table::sweep_csv(&preset.train, &rows),
-    };
-    emit(&text, &a.output)
+    let figure = target.map(|t| (t, crate::plot::train::sweep(&rows, which)));
+    super::emit_and_plot(
+        || match a.format {
+            Format::Json => table::sweep_json(&rows, which),
+            Format::Csv | Format::Table => table::sweep_csv(&preset.train, &rows),
+        },
+        &a.output,
+        figure,
+    )
 }
 
 /// `time` on a train: rows written as they are computed.

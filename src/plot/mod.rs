@@ -8,6 +8,7 @@ pub mod continuation;
 mod grid;
 pub mod paper;
 pub mod results;
+pub mod train;
 
 pub use chart::{Chart, Kind, Marker, Series, Stroke};
 pub use grid::MapFigure;

@@ -1,0 +1,116 @@
+//! The figures of a gear train's results: its sweep (one clearance's amplitude over w, up and
+//! down, motion with no period marked) and its exact branch (stable and unstable parts apart,
+//! the events marked), each of the clearance `--clearance` chooses.
+
+use super::{parameter_label, Chart, Figure, Kind, Marker, Series, Stroke, PALETTE};
+use backlash::response::Direction;
+use backlash::solution::{Stability, Verdict};
+use backlash::train::branch::{TrainBranch, TrainEventKind};
+use backlash::train::steady::SweepRow;
+
+fn amplitude_label(clearance: usize) -> String {
+    format!("amplitude (max − min)/2 of u{}", clearance + 1)
+}
+
+/// A train's sweep: clearance `clearance`'s amplitude over w, up solid and down dashed,
+/// unstable orbits and motion with no period as marks (never joined to the curves).
+pub fn sweep(rows: &[SweepRow], clearance: usize) -> Figure {
+    let mut series = Vec::new();
+    let (mut unstable, mut no_period) = (Vec::new(), Vec::new());
+    for (direction, name, stroke, color) in
+        [(Direction::Up, "up", Stroke::Solid, PALETTE[0]), (Direction::Down, "down", Stroke::Dashed, PALETTE[1])]
+    {
+        let mut line = Vec::new();
+        let mut ordered: Vec<&SweepRow> = rows.iter().filter(|r| r.direction == direction).collect();
+        ordered.sort_by(|a, b| a.omega.total_cmp(&b.omega));
+        for row in ordered {
+            let Some((s, c)) = row.steady.as_ref().ok().and_then(|s| Some((s, s.clearances.get(clearance)?))) else {
+                line.push((f64::NAN, f64::NAN));
+                continue;
+            };
+            let at = (row.omega, c.amplitude);
+            match (s.verdict, s.stability) {
+                (Verdict::Orbit, Some(Stability::Unstable)) => unstable.push(at),
+                (Verdict::Orbit, _) => {
+                    line.push(at);
+                    continue;
+                }
+                _ => no_period.push(at),
+            }
+            line.push((f64::NAN, f64::NAN));
+        }
+        series.push(Series::new(format!("sweep {name}"), color, Kind::Line(stroke), line));
+    }
+    if !unstable.is_empty() {
+        series.push(Series::new(
+            format!("unstable ({})", unstable.len()),
+            PALETTE[3],
+            Kind::Points(Marker::Circle),
+            unstable,
+        ));
+    }
+    if !no_period.is_empty() {
+        let name = format!("no period ({})", no_period.len());
+        series.push(Series::new(name, PALETTE[4], Kind::Points(Marker::Cross), no_period));
+    }
+    Figure::Chart(Chart {
+        title: format!("Frequency response of clearance {} (exact)", clearance + 1),
+        x_label: parameter_label("omega"),
+        y_label: amplitude_label(clearance),
+        series,
+        y_from_zero: true,
+        ..Chart::default()
+    })
+}
+
+/// A train's exact branch: clearance `clearance`'s amplitude over the parameter, stable solid,
+/// unstable dotted; each kind of event as marks.
+pub fn branch(b: &TrainBranch, clearance: usize) -> Figure {
+    let amplitude =
+        |r: &backlash::train::branch::TrainBranchRow| r.clearances.get(clearance).map_or(f64::NAN, |c| c.amplitude);
+    // Runs of one stability, each starting at the previous run's last point.
+    let mut runs: Vec<(Stability, Vec<(f64, f64)>)> = Vec::new();
+    for r in &b.rows {
+        let p = (r.parameter, amplitude(r));
+        match runs.last_mut() {
+            Some((s, run)) if *s == r.stability => run.push(p),
+            last => {
+                let joined = last.and_then(|(_, run)| run.last().copied());
+                runs.push((r.stability, joined.into_iter().chain([p]).collect()));
+            }
+        }
+    }
+    let mut named = std::collections::HashSet::new();
+    let mut series: Vec<Series> = runs
+        .into_iter()
+        .map(|(stability, run)| {
+            let (what, stroke, color) = match stability {
+                Stability::Unstable => ("unstable", Stroke::Dotted, PALETTE[3]),
+                Stability::Neutral => ("neutral", Stroke::Dashed, PALETTE[5]),
+                Stability::Stable => ("stable", Stroke::Solid, PALETTE[0]),
+            };
+            let name = if named.insert(what) { format!("exact branch, {what}") } else { String::new() };
+            Series::new(name, color, Kind::Line(stroke), run)
+        })
+        .collect();
+    for (kind, word, marker, color) in [
+        (TrainEventKind::Fold, "fold", Marker::Triangle, 3),
+        (TrainEventKind::PeriodDoubling, "period doubling", Marker::Square, 4),
+        (TrainEventKind::NeimarkSacker, "Neimark-Sacker", Marker::Diamond, 5),
+        (TrainEventKind::GrazingDrive, "grazing, drive side", Marker::Circle, 1),
+        (TrainEventKind::GrazingBack, "grazing, back side", Marker::Cross, 2),
+    ] {
+        let marks: Vec<(f64, f64)> =
+            b.events.iter().filter(|e| e.kind == kind).map(|e| (e.parameter, amplitude(&e.row))).collect();
+        if !marks.is_empty() {
+            series.push(Series::new(format!("{word} ({})", marks.len()), PALETTE[color], Kind::Points(marker), marks));
+        }
+    }
+    Figure::Chart(Chart {
+        title: format!("Exact branch over {} (clearance {})", b.key, clearance + 1),
+        x_label: parameter_label(&b.key),
+        y_label: amplitude_label(clearance),
+        series,
+        ..Chart::default()
+    })
+}
