@@ -296,7 +296,29 @@ fn the_builder_assembles_the_idler_train_as_derived_by_hand() {
         "[[meshes]]\ngears = [\"driver\", \"driven\"]\nstiffness = 1.0\ndamping = 0.05\nhalf_backlash = 0.1\n\n[sweep]",
     );
     let error = file::parse(&text, "loop.toml").unwrap_err().to_string();
-    assert!(error.contains("mesh 3 closes a loop"), "{error}");
+    let header = text.lines().enumerate().filter(|(_, l)| l.trim() == "[[meshes]]").nth(2).unwrap().0 + 1;
+    assert!(error.contains(&format!("loop.toml: line {header}")) && error.contains("mesh 3 closes a loop"), "{error}");
+    // Each refusal of a file names its line: a gear no mesh knows, a matrix not symmetric, a
+    // direction of the wrong length.
+    let idler = include_str!("../presets/idler_train.toml");
+    let chain = include_str!("../presets/chain_unilateral.toml");
+    for (text, wrong, what) in [
+        (
+            idler.replacen("gears = [\"idler\", \"driven\"]", "gears = [\"idler\", \"nobody\"]", 1),
+            "\"nobody\"",
+            "nobody",
+        ),
+        (
+            chain.replace("damping = [[0.03, -0.03], [-0.03, 0.06]]", "damping = [[0.03, -0.03], [0.03, 0.06]]"),
+            "damping =",
+            "not symmetric",
+        ),
+        (chain.replace("direction = [1.0, 0.0]", "direction = [1.0]"), "direction =", "direction"),
+    ] {
+        let error = file::parse(&text, "bad.toml").unwrap_err().to_string();
+        let line = text.lines().position(|l| l.contains(wrong)).unwrap() + 1;
+        assert!(error.contains(&format!("bad.toml: line {line}")) && error.contains(what), "{error}");
+    }
     // A tree whose inertias lie 40 decades apart is no loop: its message says what it is.
     let mut preset = file::find("idler_train", None).unwrap().unwrap();
     let error = preset.set("gear.idler.inertia", 1e-40).unwrap_err().to_string();
