@@ -226,6 +226,23 @@ fn trains(c: &mut Criterion) {
     group.bench_function("idler_train exact sweep 400 points up 1.0..2.0", |b| {
         b.iter(|| black_box(steady::sweep(&idler, &request, &settings, &Control::new()).unwrap().len()))
     });
+    // The exact branch through chain_unilateral's Neimark-Sacker point (about 60 points).
+    let unilateral = backlash::train::file::find("chain_unilateral", None).unwrap().unwrap();
+    let continuation = backlash::arclength::ContinuationSettings::default();
+    group.bench_function("chain_unilateral exact branch omega 0.64..0.6", |b| {
+        b.iter(|| {
+            let found = backlash::train::branch::branch(
+                &unilateral,
+                "omega",
+                (0.64, 0.6),
+                None,
+                &continuation,
+                &Control::new(),
+                &|_| {},
+            );
+            black_box(found.unwrap().rows.len())
+        })
+    });
     for n in [1, 2, 4, 8] {
         let chain = chain(n);
         let span = chain.period() * 100.0;
