@@ -452,6 +452,13 @@ pub const TRAIN: &[Binding] = &[
     ),
     RESET,
     THEME,
+    bind(
+        &[Char('e')],
+        Action::Export,
+        "e",
+        "export the steady state and the sweep or branch shown as CSV (the command line's formats), each with the command that reproduces it",
+        Some(("e", "export")),
+    ),
     WHOLE_MESSAGE,
     HELP_KEY,
     QUIT,

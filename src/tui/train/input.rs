@@ -67,6 +67,10 @@ impl TrainApp {
             }
             Action::Gear => self.toggle_gear(),
             Action::ExactBranch => self.toggle_branch(),
+            Action::Export => match self.export() {
+                Ok(files) => self.status.message = Some(format!("exported {}", files.join(", "))),
+                Err(e) => self.status.error = Some(crate::one_line(&e)),
+            },
             Action::Presets => self.open_presets(),
             Action::Reset => {
                 let loaded = self.loaded.clone();

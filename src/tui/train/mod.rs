@@ -5,6 +5,7 @@
 //! stored under the train they were computed for, so one for other parameters is never
 //! shown as current.
 
+mod export;
 mod input;
 pub mod render;
 #[cfg(test)]
@@ -166,6 +167,8 @@ pub struct TrainApp {
     user_presets: Option<PathBuf>,
     /// Timings are not shown (snapshots).
     timings_blank: bool,
+    /// Where `e` writes its files.
+    export_dir: PathBuf,
 }
 
 impl TrainApp {
@@ -196,6 +199,7 @@ impl TrainApp {
             quit: false,
             user_presets,
             timings_blank: false,
+            export_dir: std::env::current_dir().unwrap_or_else(|_| ".".into()),
         };
         app.load(preset);
         app
@@ -351,6 +355,19 @@ impl TrainApp {
             return Some(BranchShown { rows, events: &[], end: None, error: None, current: true });
         }
         self.last_branch.as_ref().and_then(|k| self.branches.get(k)).map(|found| whole(found, false))
+    }
+
+    /// The whole branch for the current parameters, with its key.
+    fn held_branch(&self) -> Option<(TrainBranchKey, &Result<TrainBranch, String>)> {
+        let key = TrainBranchKey::new(&self.preset);
+        let found = self.branches.get(&key)?;
+        Some((key, found))
+    }
+
+    /// Where `e` writes (tests).
+    #[cfg(test)]
+    pub fn set_export_dir(&mut self, dir: PathBuf) {
+        self.export_dir = dir;
     }
 
     /// The frequency chart: the exact branch, or the sweeps.

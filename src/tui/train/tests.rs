@@ -316,3 +316,35 @@ fn a_cancelled_job_sends_nothing() {
     run(&job, &control, &|_| *sent.lock().unwrap() += 1);
     assert_eq!(*sent.lock().unwrap(), 0);
 }
+
+/// `e` writes the steady state and the sweep in the command line's formats; each file's
+/// `# reproduce:` line, run, writes the same rows (a changed scalar goes as `--set`).
+#[test]
+fn an_export_is_what_its_command_line_writes() {
+    let folder = std::env::temp_dir().join(format!("backlash-train-export-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&folder);
+    std::fs::create_dir_all(&folder).unwrap();
+    let mut a = app("idler_train");
+    a.set_export_dir(folder.clone());
+    char_key(&mut a, 'e');
+    assert!(a.status().error.as_deref().is_some_and(|e| e.contains("nothing to export yet")), "before any result");
+    let row = a.rows().iter().position(|r| matches!(r, Row::Parameter(p) if p.key == "mesh.1.damping")).unwrap();
+    a.focus = row;
+    key(&mut a, KeyCode::Left);
+    settle(&mut a);
+    char_key(&mut a, 'e');
+    assert!(a.status().error.is_none(), "{:?}", a.status().error);
+    let rows =
+        |text: &str| -> Vec<String> { text.lines().filter(|l| !l.starts_with('#')).map(str::to_string).collect() };
+    for (name, kind) in [("steady", "train_steady"), ("sweep", "train_sweep")] {
+        let path = folder.join(format!("idler_train-{name}.csv"));
+        let text = std::fs::read_to_string(&path).unwrap();
+        assert!(text.starts_with(&format!("# backlash.{kind}/1")), "{text}");
+        let line = text.lines().nth(1).unwrap();
+        assert!(line.contains("--set=mesh.1.damping=0.0495"), "{line}");
+        let again = folder.join(format!("{name}-again.csv"));
+        crate::tui::tests::reproduce(&text, &again);
+        assert_eq!(rows(&text), rows(&std::fs::read_to_string(&again).unwrap()), "{name}");
+    }
+    let _ = std::fs::remove_dir_all(&folder);
+}
