@@ -43,7 +43,7 @@ fn train_show_prints_the_assembled_matrices() {
 #[test]
 fn what_cannot_take_a_train_says_so_in_one_line() {
     for (args, words) in [
-        (&["compare", "--preset", "idler_train"][..], "the other commands not yet"),
+        (&["compare", "--preset", "idler_train"][..], "compare, boundary, map"),
         (
             &[
                 "boundary",
@@ -56,7 +56,7 @@ fn what_cannot_take_a_train_says_so_in_one_line() {
                 "--y",
                 "mesh.1.damping=0:0.1",
             ][..],
-            "the other commands not yet",
+            "do not yet",
         ),
         (&["branch", "--preset", "idler_train", "--param", "omega"][..], "KEY=FROM:TO"),
         (&["steady", "--preset", "idler_train", "--method", "ritz"][..], "solved by the exact method"),

@@ -49,7 +49,7 @@ pub fn refuse(args: &ModelArgs) -> Result<()> {
     let dir = files::user_dir("presets");
     if let Some(preset) = train_file::find(name, dir.as_deref())? {
         bail!(
-            "{} is a gear train: `steady`, `sweep`, `time`, `branch`, `render`, `train show` and the view take trains, the other commands not yet",
+            "{} is a gear train: `steady`, `sweep`, `time`, `branch`, `render`, `train show` and the view take trains; compare, boundary, map, bifurcation, poincare, spectrum and figures do not yet",
             preset.name
         );
     }
