@@ -430,6 +430,24 @@ fn every_listed_parameter_reads_and_sets_by_its_key() {
     assert_eq!((built.train.clearances[0].drive, built.train.clearances[0].back), (Contact::At(0.3), Contact::At(0.3)));
 }
 
+/// A train preset written out (as the view saves it) reads back to the same preset, in its
+/// own form, after changes that part a side from half_backlash or move a matrix entry.
+#[test]
+fn a_train_preset_written_as_toml_reads_back_the_same() {
+    for name in file::built_in_names() {
+        let mut preset = file::find(name, None).unwrap().unwrap();
+        let key = &preset.parameters()[1].key.clone();
+        let value = preset.get(key).unwrap();
+        preset.set(key, if value == 0.0 { 0.01 } else { value * 1.1 }).unwrap();
+        if name == "idler_train" {
+            preset.set("mesh.2.drive_clearance", 0.15).unwrap();
+        }
+        let text = file::to_toml(&preset).unwrap();
+        let back = file::parse(&text, "saved.toml").unwrap_or_else(|e| panic!("{name}: {e}\n{text}"));
+        assert_eq!(back, preset, "{name}:\n{text}");
+    }
+}
+
 #[test]
 fn a_train_scaled_in_displacement_and_force_scales_every_answer() {
     let train = file::find("loose_gears", None).unwrap().unwrap().train;

@@ -3,17 +3,17 @@
 //! `[[shafts]]`), each with `name`, `description` and `[sweep]`. docs/FORMATS.md documents both.
 
 use super::builder::{contacts, Assembly, Builder, ContactValue, Gear, Mesh, Shaft};
-use super::{Train, TrainClearance};
+use super::{Contact, Train, TrainClearance};
 use crate::error::{Error, Result};
 use crate::model::ContactStage;
 use crate::orbit::linear::Forcing;
 use crate::preset::SweepRange;
 use nalgebra::{DMatrix, DVector};
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 use std::path::Path;
 
 /// One harmonic force of the matrix form.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct HarmonicFile {
     order: u32,
@@ -23,54 +23,54 @@ struct HarmonicFile {
 }
 
 /// One clearance of the matrix form.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct ClearanceFile {
     direction: Vec<f64>,
     stiffness: f64,
     #[serde(default)]
     stiffness_ratio: f64,
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     half_backlash: Option<f64>,
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     drive_clearance: Option<ContactValue>,
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     back_clearance: Option<ContactValue>,
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     stages: Vec<ContactStage>,
 }
 
 /// The matrix form, `[train]`.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct MatrixFile {
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     names: Option<Vec<String>>,
     mass: Vec<Vec<f64>>,
     damping: Vec<Vec<f64>>,
     stiffness: Vec<Vec<f64>>,
     mean_force: Vec<f64>,
     omega: f64,
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     harmonics: Vec<HarmonicFile>,
     clearances: Vec<ClearanceFile>,
 }
 
 /// A train preset as its file writes it.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct PresetFile {
     name: String,
     description: String,
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     omega: Option<f64>,
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     train: Option<MatrixFile>,
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     gears: Vec<Gear>,
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     meshes: Vec<Mesh>,
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     shafts: Vec<Shaft>,
     #[serde(default)]
     sweep: SweepRange,
@@ -121,6 +121,61 @@ impl TrainPreset {
             }
         }
     }
+}
+
+/// A train preset as a file of its own form (`[train]` matrices, or gears, meshes and
+/// shafts) that [`parse`] reads back to the same train.
+pub fn to_toml(preset: &TrainPreset) -> Result<String> {
+    let train = &preset.train;
+    let (omega, matrix, builder) = match &preset.form {
+        Form::Built(builder) => (Some(train.omega), None, builder.clone()),
+        Form::Matrix => {
+            let rows = |m: &DMatrix<f64>| (0..m.nrows()).map(|i| m.row(i).iter().copied().collect()).collect();
+            let side = |c: Contact| Some(ContactValue::from(c));
+            let matrix = MatrixFile {
+                names: Some(train.names.clone()),
+                mass: rows(&train.mass),
+                damping: rows(&train.damping),
+                stiffness: rows(&train.stiffness),
+                mean_force: train.mean_force.iter().copied().collect(),
+                omega: train.omega,
+                harmonics: train
+                    .harmonics
+                    .iter()
+                    .map(|h| HarmonicFile {
+                        order: h.order,
+                        amplitude: h.amplitude.iter().copied().collect(),
+                        phase: h.phase,
+                    })
+                    .collect(),
+                clearances: train
+                    .clearances
+                    .iter()
+                    .map(|c| ClearanceFile {
+                        direction: c.direction.iter().copied().collect(),
+                        stiffness: c.stiffness,
+                        stiffness_ratio: c.stiffness_ratio,
+                        half_backlash: None,
+                        drive_clearance: side(c.drive),
+                        back_clearance: side(c.back),
+                        stages: c.stages.clone(),
+                    })
+                    .collect(),
+            };
+            (None, Some(matrix), Builder { gears: Vec::new(), meshes: Vec::new(), shafts: Vec::new() })
+        }
+    };
+    let file = PresetFile {
+        name: preset.name.clone(),
+        description: preset.description.clone(),
+        omega,
+        train: matrix,
+        gears: builder.gears,
+        meshes: builder.meshes,
+        shafts: builder.shafts,
+        sweep: preset.sweep,
+    };
+    toml::to_string(&file).map_err(|e| Error::Input(format!("the train preset cannot be written as TOML: {e}")))
 }
 
 /// The compiled-in train presets.

@@ -450,6 +450,13 @@ pub const TRAIN: &[Binding] = &[
         "preset picker (the train presets, then the gear pairs')",
         Some(("p", "presets")),
     ),
+    bind(
+        &[Char('s')],
+        Action::Save,
+        "s",
+        "save the train and its sweep range as a preset in your folder (asks before overwriting)",
+        None,
+    ),
     RESET,
     THEME,
     bind(

@@ -15,7 +15,8 @@ impl TrainApp {
             None => keymap::TRAIN,
             Some(TrainPopup::Help { .. }) => keymap::HELP,
             Some(TrainPopup::Presets { .. }) => keymap::PICKER,
-            Some(TrainPopup::Input { .. }) => keymap::INPUT,
+            Some(TrainPopup::Input { .. } | TrainPopup::SaveAs { .. }) => keymap::INPUT,
+            Some(TrainPopup::Overwrite { .. }) => keymap::CONFIRM,
             Some(TrainPopup::Message { .. }) => keymap::MESSAGE,
         }
     }
@@ -67,6 +68,7 @@ impl TrainApp {
             }
             Action::Gear => self.toggle_gear(),
             Action::ExactBranch => self.toggle_branch(),
+            Action::Save => self.popup = Some(TrainPopup::SaveAs { text: String::new() }),
             Action::Export => match self.export() {
                 Ok(files) => self.status.message = Some(format!("exported {}", files.join(", "))),
                 Err(e) => self.status.error = Some(crate::one_line(&e)),
@@ -137,6 +139,35 @@ impl TrainApp {
                     _ => {}
                 }
             }
+            TrainPopup::SaveAs { mut text } => match action {
+                Some(Action::Close) => self.popup = None,
+                Some(Action::Accept) => {
+                    self.popup = None;
+                    self.save(text.trim(), false);
+                }
+                Some(Action::Erase) => {
+                    text.pop();
+                    self.popup = Some(TrainPopup::SaveAs { text });
+                }
+                Some(Action::EraseAll) => self.popup = Some(TrainPopup::SaveAs { text: String::new() }),
+                _ => {
+                    if let KeyCode::Char(c) = key.code {
+                        text.push(c);
+                        self.popup = Some(TrainPopup::SaveAs { text });
+                    }
+                }
+            },
+            TrainPopup::Overwrite { name } => match action {
+                Some(Action::Accept) => {
+                    self.popup = None;
+                    self.save(&name, true);
+                }
+                Some(Action::Close) => {
+                    self.popup = None;
+                    self.status.message = Some(format!("kept {name}.toml as it was"));
+                }
+                _ => {}
+            },
             TrainPopup::Input { mut text, fresh } => match action {
                 Some(Action::Close) => self.popup = None,
                 Some(Action::Accept) => {
@@ -158,6 +189,39 @@ impl TrainApp {
                     }
                 }
             },
+        }
+    }
+
+    /// Saves the train and its sweep range as preset `name` in the user's folder (made where
+    /// missing), atomically; asks first where the file exists (unless `overwrite`).
+    fn save(&mut self, name: &str, overwrite: bool) {
+        if name.is_empty() || !name.chars().all(|c| c.is_alphanumeric() || c == '_' || c == '-') {
+            self.status.error = Some(format!("`{name}`: a preset name is letters, digits, _ and - only"));
+            return;
+        }
+        let Some(dir) = self.user_presets.clone() else {
+            self.status.error = Some("no user folder to save in (set HOME or XDG_CONFIG_HOME)".into());
+            return;
+        };
+        let path = dir.join(format!("{name}.toml"));
+        if path.exists() && !overwrite {
+            self.popup = Some(TrainPopup::Overwrite { name: name.to_string() });
+            return;
+        }
+        let mut saved = self.preset.clone();
+        saved.name = name.to_string();
+        let written = std::fs::create_dir_all(&dir)
+            .map_err(anyhow::Error::from)
+            .and_then(|_| Ok(backlash::train::file::to_toml(&saved)?))
+            .and_then(|text| crate::files::write_atomic(&path, text.as_bytes()));
+        match written {
+            Ok(()) => {
+                self.status.error = None;
+                self.status.message = Some(format!("saved {}", path.display()));
+                self.loaded = saved.clone();
+                self.preset = saved;
+            }
+            Err(e) => self.status.error = Some(format!("cannot save {}: {}", path.display(), crate::one_line(&e))),
         }
     }
 

@@ -69,6 +69,14 @@ pub enum TrainPopup {
     Message {
         text: String,
     },
+    /// Typing the name to save the train as.
+    SaveAs {
+        text: String,
+    },
+    /// A preset of this name exists in the user's folder: overwrite it?
+    Overwrite {
+        name: String,
+    },
 }
 
 /// A preset of the picker: a train's or a gear pair's.

@@ -220,9 +220,9 @@ fn the_exact_branch_of_a_train_marks_its_events() {
 #[test]
 fn a_gear_pairs_key_says_it_does_not_work_here() {
     let mut a = app("idler_train");
-    char_key(&mut a, 's');
+    char_key(&mut a, 'c');
     let message = a.status().message.clone().unwrap_or_default();
-    assert!(message.starts_with("s: not in a gear train's view yet"), "{message}");
+    assert!(message.starts_with("c: not in a gear train's view yet"), "{message}");
     char_key(&mut a, 'z');
     assert!(a.status().message.is_none(), "a key of no view says nothing");
 }
@@ -347,4 +347,45 @@ fn an_export_is_what_its_command_line_writes() {
         assert_eq!(rows(&text), rows(&std::fs::read_to_string(&again).unwrap()), "{name}");
     }
     let _ = std::fs::remove_dir_all(&folder);
+}
+
+/// `s` saves the train in the user's folder (made where missing), which reads back to the
+/// same train; an existing name asks first, and `n` keeps the file.
+#[test]
+fn a_saved_train_reads_back_and_an_existing_one_is_asked_for() {
+    let root = std::env::temp_dir().join(format!("backlash-train-save-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&root);
+    let folder = root.join("presets");
+    let mut a = app("idler_train");
+    a.user_presets = Some(folder.clone());
+    let row = a.rows().iter().position(|r| matches!(r, Row::Parameter(p) if p.key == "gear.idler.inertia")).unwrap();
+    a.focus = row;
+    key(&mut a, KeyCode::Right);
+    let save = |a: &mut TrainApp, name: &str| {
+        char_key(a, 's');
+        for c in name.chars() {
+            char_key(a, c);
+        }
+        key(a, KeyCode::Enter);
+    };
+    save(&mut a, "my_idler");
+    let path = folder.join("my_idler.toml");
+    assert!(a.status().message.as_deref().is_some_and(|m| m.contains("saved")), "{:?}", a.status());
+    let back = backlash::train::file::parse(&std::fs::read_to_string(&path).unwrap(), "saved").unwrap();
+    assert_eq!(back.train, a.preset().train);
+    assert_eq!(back.name, "my_idler");
+    // Again: asked, and n keeps the file as it was.
+    let before = std::fs::read_to_string(&path).unwrap();
+    key(&mut a, KeyCode::Right);
+    save(&mut a, "my_idler");
+    assert!(matches!(a.popup(), Some(TrainPopup::Overwrite { .. })));
+    char_key(&mut a, 'n');
+    assert_eq!(std::fs::read_to_string(&path).unwrap(), before);
+    save(&mut a, "my_idler");
+    char_key(&mut a, 'y');
+    assert_ne!(std::fs::read_to_string(&path).unwrap(), before);
+    // A name that is no file name is refused.
+    save(&mut a, "../x");
+    assert!(a.status().error.as_deref().is_some_and(|e| e.contains("letters, digits")));
+    let _ = std::fs::remove_dir_all(&root);
 }

@@ -364,6 +364,19 @@ fn draw_popup(frame: &mut Frame, app: &TrainApp, area: Rect) {
                 rect,
             );
         }
+        TrainPopup::SaveAs { text } => {
+            let rect = centered(area, area.width.min(60), 3);
+            frame.render_widget(Clear, rect);
+            let shown = ellipsize(&format!("{text}▏"), rect.width.saturating_sub(2) as usize);
+            let title = "save the train as · ⏎ save · esc cancel";
+            frame.render_widget(Paragraph::new(shown).block(panel(app, &[title], rect.width)), rect);
+        }
+        TrainPopup::Overwrite { name } => {
+            let rect = centered(area, area.width.min(60), 3);
+            frame.render_widget(Clear, rect);
+            let text = format!("{name}.toml exists: overwrite it? y / n");
+            frame.render_widget(Paragraph::new(text).block(panel(app, &["Save"], rect.width)), rect);
+        }
         TrainPopup::Message { text } => {
             let rect_width = area.width.min(80);
             let lines = wrap(text, rect_width.saturating_sub(2) as usize, 20);
