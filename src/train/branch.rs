@@ -210,8 +210,8 @@ impl Follower<'_> {
             (TrainEventKind::NeimarkSacker, None, events::neimark_sacker::<DVector<f64>>(&p.monodromy)),
         ];
         let train = &self.family.preset.train;
+        let unit = self.units.rows(0, n / 2).amax();
         for (j, (c, m)) in train.clearances.iter().zip(&p.row.clearances).enumerate() {
-            let unit = self.units.rows(0, self.dimension() / 2).amax();
             if let Contact::At(b) = c.drive {
                 out.push((TrainEventKind::GrazingDrive, Some(j + 1), (m.max - b) / unit));
             }

@@ -13,7 +13,7 @@ mod results;
 pub use branch::event_word;
 pub use cache::Cache;
 pub use map::MapView;
-pub use results::Results;
+pub use results::{LaneState, Results};
 
 use super::jobs::Lane;
 use super::sliders::{self, Group, Slider, Values};

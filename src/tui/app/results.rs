@@ -33,15 +33,16 @@ pub struct CurveShown<'a> {
     pub error: Option<&'a str>,
 }
 
+/// What a lane was asked and how far it is (a train's view keeps the same per lane).
 #[derive(Debug, Clone, Default)]
-struct LaneState {
-    ticket: u64,
+pub struct LaneState {
+    pub ticket: u64,
     /// What the lane was last asked for (held already, or submitted).
-    request: Option<Request>,
-    busy: bool,
-    progress: Option<(usize, usize)>,
+    pub request: Option<Request>,
+    pub busy: bool,
+    pub progress: Option<(usize, usize)>,
     /// The request failed with this error: final, until the request changes.
-    failed: Option<String>,
+    pub failed: Option<String>,
 }
 
 /// Every result held, and each lane's state.

@@ -173,7 +173,12 @@ fn draw_main(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
 
 /// A bordered block with the theme's colours and a title of parts, as many as fit `width`.
 pub fn panel<'a, S: AsRef<str>>(app: &App, parts: &[S], width: u16) -> Block<'a> {
-    plot::panel_block(app.theme(), format!(" {} ", text::fit_parts(parts, (width as usize).saturating_sub(4))))
+    panel_in(app.theme(), parts, width)
+}
+
+/// [`panel`] in a theme (any view's).
+pub fn panel_in<'a, S: AsRef<str>>(theme: &super::theme::Theme, parts: &[S], width: u16) -> Block<'a> {
+    plot::panel_block(theme, format!(" {} ", text::fit_parts(parts, (width as usize).saturating_sub(4))))
 }
 
 /// What tells method `i` apart without colour: its line and its bar fill.
@@ -186,14 +191,15 @@ pub fn method_fill(i: usize) -> char {
 
 /// A panel's body when there is nothing to draw: why.
 pub fn placeholder(frame: &mut Frame, app: &App, area: Rect, title: &str, why: &str) {
-    let theme = app.theme();
     let why = if app.computing() || app.status().error.is_none() { why } else { "no result: see the error" };
+    placeholder_in(frame, app.theme(), area, title, why);
+}
+
+/// A titled panel saying `why` in muted words (any view's).
+pub fn placeholder_in(frame: &mut Frame, theme: &super::theme::Theme, area: Rect, title: &str, why: &str) {
+    let block = panel_in(theme, &[title], area.width);
     frame.render_widget(
-        Paragraph::new(why.to_string()).wrap(Wrap { trim: true }).style(theme.fg(theme.muted)).block(panel(
-            app,
-            &[title],
-            area.width,
-        )),
+        Paragraph::new(why.to_string()).wrap(Wrap { trim: true }).style(theme.fg(theme.muted)).block(block),
         area,
     );
 }

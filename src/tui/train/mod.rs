@@ -11,7 +11,7 @@ pub mod render;
 #[cfg(test)]
 mod tests;
 
-use super::app::{Cache, Status};
+use super::app::{Cache, LaneState, Status};
 use super::jobs::train::{TrainBranchKey, TrainCurveKey, TrainMain, TrainPointKey};
 use super::jobs::{Job, Lane, Msg, Payload, Request};
 use super::theme::Theme;
@@ -130,14 +130,6 @@ pub struct BranchShown<'a> {
 #[derive(Debug, Clone)]
 pub enum Switch {
     Pair(Box<Preset>),
-}
-
-#[derive(Debug, Clone, Default)]
-struct LaneState {
-    ticket: u64,
-    request: Option<Request>,
-    busy: bool,
-    progress: Option<(usize, usize)>,
 }
 
 /// The lanes a train's view uses.

@@ -2,7 +2,7 @@
 //! response and phase plane, and each clearance's restoring force k_j fs_j(u) with the
 //! range the motion covers. Curves are told apart by their strokes as well as colour.
 
-use super::{panel, TrainApp, CLEARANCE_LABELS};
+use super::{TrainApp, CLEARANCE_LABELS};
 use crate::tui::jobs::Lane;
 use crate::tui::layout::Screen;
 use crate::tui::render::axes::{extent, extent_within};
@@ -13,7 +13,6 @@ use backlash::response::Direction;
 use backlash::solution::{Stability, Verdict};
 use backlash::train::branch::TrainEventKind;
 use ratatui::layout::{Constraint, Layout, Rect};
-use ratatui::widgets::{Paragraph, Wrap};
 use ratatui::Frame;
 
 /// Samples of a restoring curve.
@@ -27,15 +26,7 @@ fn draw_plot(frame: &mut Frame, app: &TrainApp, screen: &mut Screen, plot: Plot,
 
 /// A panel's body when there is nothing to draw: why.
 fn placeholder(frame: &mut Frame, app: &TrainApp, area: Rect, title: &str, why: &str) {
-    let theme = app.theme();
-    frame.render_widget(
-        Paragraph::new(why.to_string()).wrap(Wrap { trim: true }).style(theme.fg(theme.muted)).block(panel(
-            app,
-            &[title],
-            area.width,
-        )),
-        area,
-    );
+    crate::tui::render::placeholder_in(frame, app.theme(), area, title, why);
 }
 
 pub fn draw_main(frame: &mut Frame, app: &TrainApp, screen: &mut Screen, area: Rect) {

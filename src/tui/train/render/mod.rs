@@ -63,10 +63,7 @@ pub fn draw(frame: &mut Frame, app: &TrainApp, screen: &mut Screen) {
 
 /// A bordered block with the theme's colours and a title of parts, as many as fit `width`.
 pub fn panel<'a, S: AsRef<str>>(app: &TrainApp, parts: &[S], width: u16) -> Block<'a> {
-    crate::tui::render::plot::panel_block(
-        app.theme(),
-        format!(" {} ", fit_parts(parts, (width as usize).saturating_sub(4))),
-    )
+    crate::tui::render::panel_in(app.theme(), parts, width)
 }
 
 fn draw_tabs(frame: &mut Frame, app: &TrainApp, area: Rect) {
