@@ -213,10 +213,9 @@ fn exact_continuation(c: &mut Criterion) {
 /// sweep (issue 27's targets: 2,000x SciPy for the steady state, the sweep under 0.5 s), and
 /// the cost per period of a chain of n masses with one clearance, n = 1, 2, 4, 8.
 fn trains(c: &mut Criterion) {
-    use backlash::methods::shooting::SearchSettings;
-    use backlash::train::steady::{self, TrainRun};
+    use backlash::train::steady::{self, TrainRun, TrainSolver};
     let idler = backlash::train::file::find("idler_train", None).unwrap().unwrap().train;
-    let settings = SearchSettings::default();
+    let settings = TrainSolver::default();
     c.bench_function("train idler_train steady state from rest (w=1.2)", |b| {
         b.iter(|| black_box(steady::steady(&idler, None, false, &settings, &Control::new()).unwrap().period))
     });
@@ -248,7 +247,8 @@ fn trains(c: &mut Criterion) {
         let span = chain.period() * 100.0;
         group.bench_function(format!("chain of {n} masses, one clearance: 100 periods from rest"), |b| {
             b.iter(|| {
-                let mut run = TrainRun::new(&chain, nalgebra::DVector::zeros(2 * n)).unwrap();
+                let mut run =
+                    TrainRun::new(&chain, nalgebra::DVector::zeros(2 * n), steady::TrainMethod::Exact).unwrap();
                 black_box(run.advance(&[span], &Control::new()).unwrap())
             })
         });

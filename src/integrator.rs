@@ -9,7 +9,7 @@
 //! ~1e-4). It shares no code with the exact solver, so the two check each other. The 2x2
 //! variational equations ride along when a state transition matrix is asked for.
 
-use crate::bisect::halve;
+use crate::bisect::{halve, secant};
 use crate::error::{Error, Result};
 use crate::flow::{Flow, FlowResult};
 use crate::model::{MeshClock, MeshStiffness, Model, Restoring, State};
@@ -33,47 +33,51 @@ impl Default for Tolerances {
     }
 }
 
-// Dormand & Prince (1980) coefficients, with Hairer's dense output (dopri5).
-const C2: f64 = 1.0 / 5.0;
-const C3: f64 = 3.0 / 10.0;
-const C4: f64 = 4.0 / 5.0;
-const C5: f64 = 8.0 / 9.0;
-const A21: f64 = 1.0 / 5.0;
-const A31: f64 = 3.0 / 40.0;
-const A32: f64 = 9.0 / 40.0;
-const A41: f64 = 44.0 / 45.0;
-const A42: f64 = -56.0 / 15.0;
-const A43: f64 = 32.0 / 9.0;
-const A51: f64 = 19372.0 / 6561.0;
-const A52: f64 = -25360.0 / 2187.0;
-const A53: f64 = 64448.0 / 6561.0;
-const A54: f64 = -212.0 / 729.0;
-const A61: f64 = 9017.0 / 3168.0;
-const A62: f64 = -355.0 / 33.0;
-const A63: f64 = 46732.0 / 5247.0;
-const A64: f64 = 49.0 / 176.0;
-const A65: f64 = -5103.0 / 18656.0;
-const A71: f64 = 35.0 / 384.0;
-const A73: f64 = 500.0 / 1113.0;
-const A74: f64 = 125.0 / 192.0;
-const A75: f64 = -2187.0 / 6784.0;
-const A76: f64 = 11.0 / 84.0;
-const E1: f64 = 71.0 / 57600.0;
-const E3: f64 = -71.0 / 16695.0;
-const E4: f64 = 71.0 / 1920.0;
-const E5: f64 = -17253.0 / 339200.0;
-const E6: f64 = 22.0 / 525.0;
-const E7: f64 = -1.0 / 40.0;
-const D1: f64 = -12715105075.0 / 11282082432.0;
-const D3: f64 = 87487479700.0 / 32700410799.0;
-const D4: f64 = -10690763975.0 / 1880347072.0;
-const D5: f64 = 701980252875.0 / 199316789632.0;
-const D6: f64 = -1453857185.0 / 822651844.0;
-const D7: f64 = 69997945.0 / 29380423.0;
+/// Dormand & Prince (1980) coefficients, with Hairer's dense output (dopri5): shared with the
+/// train's integrator ([`crate::orbit::integrated`]).
+pub(crate) mod tableau {
+    pub(crate) const C2: f64 = 1.0 / 5.0;
+    pub(crate) const C3: f64 = 3.0 / 10.0;
+    pub(crate) const C4: f64 = 4.0 / 5.0;
+    pub(crate) const C5: f64 = 8.0 / 9.0;
+    pub(crate) const A21: f64 = 1.0 / 5.0;
+    pub(crate) const A31: f64 = 3.0 / 40.0;
+    pub(crate) const A32: f64 = 9.0 / 40.0;
+    pub(crate) const A41: f64 = 44.0 / 45.0;
+    pub(crate) const A42: f64 = -56.0 / 15.0;
+    pub(crate) const A43: f64 = 32.0 / 9.0;
+    pub(crate) const A51: f64 = 19372.0 / 6561.0;
+    pub(crate) const A52: f64 = -25360.0 / 2187.0;
+    pub(crate) const A53: f64 = 64448.0 / 6561.0;
+    pub(crate) const A54: f64 = -212.0 / 729.0;
+    pub(crate) const A61: f64 = 9017.0 / 3168.0;
+    pub(crate) const A62: f64 = -355.0 / 33.0;
+    pub(crate) const A63: f64 = 46732.0 / 5247.0;
+    pub(crate) const A64: f64 = 49.0 / 176.0;
+    pub(crate) const A65: f64 = -5103.0 / 18656.0;
+    pub(crate) const A71: f64 = 35.0 / 384.0;
+    pub(crate) const A73: f64 = 500.0 / 1113.0;
+    pub(crate) const A74: f64 = 125.0 / 192.0;
+    pub(crate) const A75: f64 = -2187.0 / 6784.0;
+    pub(crate) const A76: f64 = 11.0 / 84.0;
+    pub(crate) const E1: f64 = 71.0 / 57600.0;
+    pub(crate) const E3: f64 = -71.0 / 16695.0;
+    pub(crate) const E4: f64 = 71.0 / 1920.0;
+    pub(crate) const E5: f64 = -17253.0 / 339200.0;
+    pub(crate) const E6: f64 = 22.0 / 525.0;
+    pub(crate) const E7: f64 = -1.0 / 40.0;
+    pub(crate) const D1: f64 = -12715105075.0 / 11282082432.0;
+    pub(crate) const D3: f64 = 87487479700.0 / 32700410799.0;
+    pub(crate) const D4: f64 = -10690763975.0 / 1880347072.0;
+    pub(crate) const D5: f64 = 701980252875.0 / 199316789632.0;
+    pub(crate) const D6: f64 = -1453857185.0 / 822651844.0;
+    pub(crate) const D7: f64 = 69997945.0 / 29380423.0;
+}
+use tableau::*;
 
 /// Parts per period of the fastest oscillation in which a step's dense output is searched for
 /// crossings (the exact solver's search steps are as fine).
-const PARTS_PER_PERIOD: f64 = 16.0;
+pub(crate) const PARTS_PER_PERIOD: f64 = 16.0;
 
 /// State with the variational matrix: d, v, then Phi row-major.
 type Vector = [f64; 6];
@@ -328,29 +332,11 @@ impl Integrator {
             let (y, _, _) = self.try_step(piece, dims, step.t, y0, k1, h);
             (shifted(self.gaps(piece, t, &y))[which].0, y)
         };
-        let mut ta = guess;
-        let (mut ga, mut ya) = value(ta);
-        let mut tb = (guess + 1e-7 * step.h).min(step.t + step.h);
-        let (mut gb, mut yb) = value(tb);
-        for _ in 0..8 {
-            if gb == ga || ga == 0.0 || gb == 0.0 {
-                break;
-            }
-            let tc = tb - gb * (tb - ta) / (gb - ga);
-            if !tc.is_finite() || tc <= step.t || tc > step.t + step.h {
-                break;
-            }
-            let (gc, yc) = value(tc);
-            (ta, ga, ya) = (tb, gb, yb);
-            (tb, gb, yb) = (tc, gc, yc);
-            if (tb - ta).abs() < 1e-15 * tb.abs().max(1.0) {
-                break;
-            }
-        }
         // The nearer of the last two to the knot (the guess itself where the secant could not
         // improve on it: a guess exactly on the knot once returned the probe 1e-7 h after it,
         // a state 2e-9 off the knot at a grazing entry).
-        let (t, y) = if ga.abs() < gb.abs() { (ta, ya) } else { (tb, yb) };
+        let probe = (guess + 1e-7 * step.h).min(step.t + step.h);
+        let (t, y) = secant(guess, probe, step.t, step.t + step.h, value);
         Some((t, y, index))
     }
 }

@@ -242,6 +242,12 @@ fn train_results_match_their_documents() {
     let value: serde_json::Value = serde_json::from_str(&second).unwrap();
     assert_eq!(value["max"], value["clearances"][1]["max"], "--clearance 2 chooses the second");
     check(Kind::TrainSweep, &["sweep", "--preset", "loose_gears", "--from", "0.45", "--to", "0.5", "--points", "2"]);
+    // Integration's answers carry the exact check, documented too.
+    let integrated = check(Kind::TrainSteady, &["steady", "--preset", "idler_train", "--method", "integration"]);
+    assert!(integrated.contains("\"exact_check\""), "{integrated}");
+    let sweep =
+        ["sweep", "--preset", "idler_train", "--method", "integration", "--from", "1", "--to", "1.1", "--points", "2"];
+    check(Kind::TrainSweep, &sweep);
     check(Kind::TrainTime, &["time", "--preset", "idler_train", "--periods", "1", "--samples-per-period", "4"]);
     let branch = check(Kind::TrainBranch, &["branch", "--preset", "idler_train", "--param", "omega=0.9:0.8"]);
     let value: serde_json::Value = serde_json::from_str(&branch).unwrap();

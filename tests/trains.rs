@@ -7,20 +7,19 @@
 use backlash::control::Control;
 use backlash::flow::Flow;
 use backlash::methods::shooting::SearchSettings;
-use backlash::model::{ContactStage, Side};
 use backlash::orbit::linear::Forcing;
 use backlash::orbit::piecewise::PiecewiseFlow;
 use backlash::solution::{Stability, Verdict};
 use backlash::train::file;
-use backlash::train::steady;
+use backlash::train::steady::{self, TrainSolver};
 use backlash::train::{Contact, Train, TrainClearance};
 use backlash::{Model, Start};
 use nalgebra::{DMatrix, DVector};
 
 mod common;
 
-fn budget() -> SearchSettings {
-    SearchSettings { max_periods: 600, lyapunov_periods: 100, ..SearchSettings::default() }
+fn budget() -> TrainSolver {
+    SearchSettings { max_periods: 600, lyapunov_periods: 100, ..SearchSettings::default() }.into()
 }
 
 /// The gear pair as a train of one coordinate: I d'' + C d' + K fs(d) = I (Fm + Fp sin).
@@ -138,85 +137,13 @@ fn crossings_on_the_pairs_flow(model: &Model, z: [f64; 2], periods: u32) -> (f64
     (time_inside / span, velocity)
 }
 
-/// A small deterministic generator (the tests draw the same trains every run).
-struct Draw(u64);
-
-impl Draw {
-    fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn within(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.next()
-    }
-    fn index(&mut self, n: usize) -> usize {
-        ((self.next() * n as f64) as usize).min(n - 1)
-    }
-}
-
-/// A random train: n masses in a chain grounded at the first, Rayleigh damping, one harmonic
-/// force and a mean force, 1 to 3 clearances along a mass or between neighbours with
-/// asymmetric, unilateral or staged sides.
-fn random_train(draw: &mut Draw, n: usize) -> Train {
-    let mut mass = DMatrix::from_fn(n, n, |_, _| draw.within(-0.3, 0.3));
-    mass = &mass * mass.transpose() + DMatrix::from_diagonal(&DVector::from_fn(n, |_, _| draw.within(0.5, 2.0)));
-    let mut stiffness = DMatrix::zeros(n, n);
-    for i in 0..n {
-        let k = draw.within(0.2, 1.5);
-        stiffness[(i, i)] += k;
-        if i > 0 {
-            stiffness[(i - 1, i - 1)] += k;
-            stiffness[(i - 1, i)] -= k;
-            stiffness[(i, i - 1)] -= k;
-        }
-    }
-    let damping = &stiffness * draw.within(0.01, 0.05) + &mass * draw.within(0.0, 0.03);
-    let mut amplitude = DVector::zeros(n);
-    amplitude[draw.index(n)] = draw.within(0.1, 0.4);
-    let mean_force = DVector::from_fn(n, |_, _| draw.within(-0.02, 0.02));
-    let count = 1 + draw.index(3.min(n));
-    let clearances = (0..count)
-        .map(|j| {
-            let mut direction = DVector::zeros(n);
-            direction[j] = 1.0;
-            if j + 1 < n && draw.next() < 0.5 {
-                direction[j + 1] = -1.0;
-            }
-            let drive = Contact::At(draw.within(0.02, 0.2));
-            let back = if draw.next() < 0.3 { Contact::None } else { Contact::At(draw.within(-0.01, 0.2)) };
-            let stages = match (drive, draw.next() < 0.4) {
-                (Contact::At(b), true) => vec![ContactStage { side: Side::Drive, at: b + 0.1, stiffness: 2.5 }],
-                _ => Vec::new(),
-            };
-            TrainClearance {
-                direction,
-                stiffness: draw.within(1.0, 5.0),
-                stiffness_ratio: if draw.next() < 0.5 { 0.0 } else { draw.within(0.0, 0.3) },
-                drive,
-                back,
-                stages,
-            }
-        })
-        .collect();
-    Train {
-        names: (1..=n).map(|i| format!("q{i}")).collect(),
-        mass,
-        damping,
-        stiffness,
-        mean_force,
-        harmonics: vec![Forcing { order: 1, amplitude, phase: draw.within(-3.0, 3.0) }],
-        omega: draw.within(0.5, 1.5),
-        clearances,
-    }
-}
-
 #[test]
 fn the_exact_flow_of_random_trains_matches_an_integration_restarted_at_every_crossing() {
-    let mut draw = Draw(27);
+    let mut draw = common::trains::Draw(27);
     let (mut crossings, mut cases) = (0, 0);
     for case in 0..12 {
         let n = 2 + case % 3;
-        let train = random_train(&mut draw, n);
+        let train = common::trains::random_train(&mut draw, n);
         train.validate().unwrap();
         let flow = PiecewiseFlow::new(&train.system()).unwrap();
         let z0 = DVector::from_fn(2 * n, |_, _| draw.within(-0.1, 0.1));
@@ -235,8 +162,8 @@ fn the_exact_flow_of_random_trains_matches_an_integration_restarted_at_every_cro
 #[test]
 fn a_train_whose_clearances_never_close_is_linear() {
     // Wide clearances with a slope inside: (K + alpha k w w^T - w^2 M + i w C) x = F.
-    let mut draw = Draw(5);
-    let mut train = random_train(&mut draw, 3);
+    let mut draw = common::trains::Draw(5);
+    let mut train = common::trains::random_train(&mut draw, 3);
     for c in &mut train.clearances {
         (c.drive, c.back, c.stiffness_ratio, c.stages) = (Contact::At(50.0), Contact::At(50.0), 0.4, Vec::new());
     }
@@ -326,7 +253,7 @@ fn the_builder_assembles_the_idler_train_as_derived_by_hand() {
     // One 1e12 times lighter is assembled, and refused before any work: its idler rings 1e6
     // times an excitation period.
     preset.set("gear.idler.inertia", 1e-12).unwrap();
-    let error = steady::steady(&preset.train, None, false, &SearchSettings::default(), &Control::new()).unwrap_err();
+    let error = steady::steady(&preset.train, None, false, &TrainSolver::default(), &Control::new()).unwrap_err();
     assert!(error.to_string().contains("oscillations per excitation period"), "{error}");
 }
 
@@ -453,18 +380,7 @@ fn a_train_scaled_in_displacement_and_force_scales_every_answer() {
     let train = file::find("loose_gears", None).unwrap().unwrap().train;
     let found = steady::steady(&train, None, false, &budget(), &Control::new()).unwrap();
     for s in [1e-9, 1e6] {
-        let mut scaled = train.clone();
-        scaled.mean_force *= s;
-        for h in &mut scaled.harmonics {
-            h.amplitude *= s;
-        }
-        for c in &mut scaled.clearances {
-            for side in [&mut c.drive, &mut c.back] {
-                if let Contact::At(b) = side {
-                    *b *= s;
-                }
-            }
-        }
+        let scaled = common::trains::scaled(&train, s);
         let answer = steady::steady(&scaled, None, false, &budget(), &Control::new()).unwrap();
         assert_eq!((answer.period, answer.verdict), (found.period, found.verdict), "x{s}");
         for (a, b) in answer.clearances.iter().zip(&found.clearances) {

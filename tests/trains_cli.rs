@@ -5,7 +5,7 @@
 mod common;
 
 use backlash::control::Control;
-use backlash::methods::shooting::SearchSettings;
+use backlash::train::steady::TrainSolver;
 use backlash::train::{file, steady};
 
 #[test]
@@ -14,7 +14,7 @@ fn steady_on_a_train_preset_writes_what_the_library_finds() {
     assert_eq!(code, 0, "{err}");
     let value: serde_json::Value = serde_json::from_str(&json).unwrap();
     let preset = file::find("shafted_pair", None).unwrap().unwrap();
-    let found = steady::steady(&preset.train, None, false, &SearchSettings::default(), &Control::new()).unwrap();
+    let found = steady::steady(&preset.train, None, false, &TrainSolver::default(), &Control::new()).unwrap();
     assert_eq!(value["period"], serde_json::json!(found.period));
     assert_eq!(value["clearances"][0]["max"].as_f64().unwrap(), found.clearances[0].max);
     assert_eq!(value["coordinates"].as_array().unwrap().len(), 3);
@@ -27,6 +27,34 @@ fn steady_on_a_train_preset_writes_what_the_library_finds() {
     assert_eq!(code, 0, "{err}");
     let smaller: serde_json::Value = serde_json::from_str(&json).unwrap();
     assert!(smaller["amplitude"].as_f64().unwrap() < value["amplitude"].as_f64().unwrap());
+}
+
+#[test]
+fn integration_on_a_train_is_checked_against_the_exact_flow() {
+    let args = ["steady", "--preset", "idler_train", "--method", "integration", "--format", "json"];
+    let (code, json, err) = common::run_with_threads(&args, "1");
+    assert_eq!(code, 0, "{err}");
+    let value: serde_json::Value = serde_json::from_str(&json).unwrap();
+    assert_eq!(value["method"], "integration");
+    assert_eq!(value["exact_check"]["verdict"], "orbit", "{json}");
+    assert_eq!(value["exact_check"]["distance"].as_array().unwrap().len(), 2);
+    let (code, exact, err) = common::run_with_threads(&["steady", "--preset", "idler_train", "--format", "json"], "1");
+    assert_eq!(code, 0, "{err}");
+    let exact: serde_json::Value = serde_json::from_str(&exact).unwrap();
+    assert!(exact.get("exact_check").is_none(), "the exact answer carries no check of itself");
+    let (a, b) = (value["amplitude"].as_f64().unwrap(), exact["amplitude"].as_f64().unwrap());
+    assert!((a - b).abs() < 1e-8 * b, "{a} against {b}");
+    // --opt reaches the integrator's tolerances, in their ranges.
+    let (code, _, err) = common::run_with_threads(
+        &["steady", "--preset", "idler_train", "--method", "integration", "--opt", "rtol=1"],
+        "1",
+    );
+    assert_ne!(code, 0);
+    assert!(err.contains("rtol"), "{err}");
+    let args = ["time", "--preset", "idler_train", "--method", "integration", "--periods", "2", "--format", "csv"];
+    let (code, csv, err) = common::run_with_threads(&args, "1");
+    assert_eq!(code, 0, "{err}");
+    assert!(csv.starts_with("# backlash.train_time/"), "{csv}");
 }
 
 #[test]
@@ -59,7 +87,7 @@ fn what_cannot_take_a_train_says_so_in_one_line() {
             "do not yet",
         ),
         (&["branch", "--preset", "idler_train", "--param", "omega"][..], "KEY=FROM:TO"),
-        (&["steady", "--preset", "idler_train", "--method", "ritz"][..], "solved by the exact method"),
+        (&["steady", "--preset", "idler_train", "--method", "ritz"][..], "solved by exact or integration"),
         (&["steady", "--preset", "idler_train", "--clearance", "3"][..], "clearances 1 to 2"),
         (&["steady", "--preset", "idler_train", "--set", "mass.1.1=2"][..], "unknown key"),
         (&["steady", "--preset", "chain_unilateral", "--initial", "0,0"][..], "takes 4 numbers"),

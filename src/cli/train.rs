@@ -9,7 +9,7 @@ use anyhow::{bail, Context, Result};
 use backlash::format::Kind;
 use backlash::response::SweepRequest;
 use backlash::train::file::{self as train_file, Form, TrainPreset};
-use backlash::train::steady::{self, TrainRun, TrainState};
+use backlash::train::steady::{self, TrainRun, TrainSolver, TrainState};
 use backlash::train::table;
 use backlash::Control;
 use nalgebra::{DMatrix, DVector};
@@ -67,16 +67,9 @@ fn clearance(args: &ModelArgs, preset: &TrainPreset) -> Result<usize> {
     }
 }
 
-/// The search settings from --method and --opt: trains are solved exactly.
-fn settings(method: &args::MethodArgs) -> Result<backlash::methods::shooting::SearchSettings> {
-    if method.method != table::METHOD {
-        bail!(
-            "--method {}: gear trains are solved by the exact method (perturbation and Ritz are the paper's \
-             one-coordinate methods; integration and harmonic balance do not take trains yet)",
-            method.method
-        );
-    }
-    Ok(steady::search_settings(&option_pairs(&method.opt)?)?)
+/// The method and search settings from --method and --opt.
+fn settings(method: &args::MethodArgs) -> Result<TrainSolver> {
+    Ok(TrainSolver::named(&method.method, &option_pairs(&method.opt)?)?)
 }
 
 /// --initial for a train: its 2n numbers q1..qn, v1..vn; rest where not given.
@@ -96,11 +89,11 @@ pub fn run_steady(a: &args::SteadyArgs, preset: TrainPreset, control: &Control) 
         bail!("--all: the attractors of a gear train are not searched yet; give --initial instead");
     }
     let which = clearance(&a.model, &preset)?;
-    let search = settings(&a.method)?;
+    let solver = settings(&a.method)?;
     let start = start(&a.initial, &preset)?;
-    let found = steady::steady(&preset.train, start.as_ref(), false, &search, control)?;
+    let found = steady::steady(&preset.train, start.as_ref(), false, &solver, control)?;
     let text = match a.format {
-        Format::Json => table::steady_json(&found, which),
+        Format::Json => table::steady_json(&found, which, solver.method.name()),
         Format::Csv => table::steady_csv(&preset.train, &found),
         Format::Table => output::one_per_line(&table::steady_columns(&preset.train), &table::steady_row(&found)),
     };
@@ -145,7 +138,7 @@ pub fn run_branch(a: &args::BranchArgs, preset: TrainPreset, control: &Control) 
 pub fn run_sweep(a: &args::SweepArgs, preset: TrainPreset, control: &Control) -> Result<()> {
     let target = super::figure_target(&a.plot, &a.output)?;
     let which = clearance(&a.model, &preset)?;
-    let search = settings(&a.method)?;
+    let solver = settings(&a.method)?;
     if a.initial.is_some() {
         bail!("--initial: a train's sweep starts from rest");
     }
@@ -157,12 +150,12 @@ pub fn run_sweep(a: &args::SweepArgs, preset: TrainPreset, control: &Control) ->
         directions: a.direction.into(),
     };
     let bar = Progress::start(control, "sweep");
-    let rows = steady::sweep(&preset.train, &request, &search, control)?;
+    let rows = steady::sweep(&preset.train, &request, &solver, control)?;
     bar.finish();
     let figure = target.map(|t| (t, crate::plot::train::sweep(&rows, which)));
     super::emit_and_plot(
         || match a.format {
-            Format::Json => table::sweep_json(&rows, which),
+            Format::Json => table::sweep_json(&rows, which, solver.method.name()),
             Format::Csv | Format::Table => table::sweep_csv(&preset.train, &rows),
         },
         &a.output,
@@ -175,7 +168,7 @@ pub fn run_time(a: &args::TimeArgs, preset: TrainPreset, control: &Control) -> R
     if a.plot.plot.is_some() || !a.at.is_empty() || a.t_end.is_some() {
         bail!("--plot, --at and --t-end: a gear train's time response takes --periods and --samples-per-period");
     }
-    settings(&a.method)?;
+    let method = settings(&a.method)?.method;
     let periods = a.periods.unwrap_or(20.0);
     if !(periods > 0.0 && periods <= 1e9) {
         bail!("--periods {periods}: a train's time response runs more than 0 and up to 1e9 periods");
@@ -189,9 +182,9 @@ pub fn run_time(a: &args::TimeArgs, preset: TrainPreset, control: &Control) -> R
     let intervals = (periods * a.samples_per_period as f64).ceil().max(1.0) as usize;
     let columns = table::time_columns(train);
     let names: Vec<&str> = columns.iter().map(String::as_str).collect();
-    let fields = [("method", json!(table::METHOD)), ("omega", json!(train.omega))];
+    let fields = [("method", json!(method.name())), ("omega", json!(train.omega))];
     let rows = output::Rows::new(Kind::TrainTime, a.format, &names, false, &fields, "rows");
-    let mut run = TrainRun::new(train, start)?;
+    let mut run = TrainRun::new(train, start, method)?;
     let mut done = 0;
     stream(&a.output, rows, || {
         let end = (done + CHUNK).min(intervals + 1);

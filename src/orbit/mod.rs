@@ -4,6 +4,7 @@
 //! is the closed-form flow of a linear system of any size (the core's test against closed
 //! forms), and [`piecewise`] the exact flow of one with clearances, made of those pieces.
 
+pub mod integrated;
 pub mod linear;
 pub mod piecewise;
 

@@ -6,12 +6,11 @@
 //! along the branch.
 
 use super::file::TrainPreset;
-use super::steady::{measure, search_settings, steady, ClearanceMeasures, TrainSystem};
+use super::steady::{measure, steady, ClearanceMeasures, TrainSolver, TrainSystem};
 use super::{Contact, Train};
 use crate::arclength::{self, events, Constraint, ContinuationSettings, End, FixedPoints, Stepper};
 use crate::control::Control;
 use crate::error::{Error, Result};
-use crate::flow::Flow;
 use crate::solution::{Stability, Verdict};
 use crate::space::Space;
 use nalgebra::{DMatrix, DVector};
@@ -329,7 +328,7 @@ pub fn branch(
     }
     let mut first = preset.clone();
     first.set(key, from)?;
-    let found = steady(&first.train, start, false, &search_settings(&[])?, control)?;
+    let found = steady(&first.train, start, false, &TrainSolver::default(), control)?;
     let Some(multiple) = found.period.filter(|_| found.verdict == Verdict::Orbit) else {
         return Err(Error::Input(format!(
             "{key} = {from}: no periodic orbit to continue from the start (the motion is {})",

@@ -13,6 +13,7 @@
 
 pub mod branch;
 pub mod builder;
+pub mod check;
 pub mod file;
 pub mod parameters;
 pub mod steady;

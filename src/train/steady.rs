@@ -6,8 +6,10 @@ use super::{Contact, Train};
 use crate::control::Control;
 use crate::error::{Error, Result};
 use crate::flow::Flow;
+use crate::integrator::Tolerances;
 use crate::methods::shooting::{search, Bounded, Outcome, SearchSettings, Searched};
-use crate::orbit::piecewise::{Crossing, PiecewiseFlow};
+use crate::orbit::integrated::IntegratedFlow;
+use crate::orbit::piecewise::{Crossing, PiecewiseFlow, Walk};
 use crate::rattle::Rattle;
 use crate::response::{Direction, SweepRequest};
 use crate::solution::{Stability, Verdict};
@@ -24,12 +26,82 @@ const GROWTH_LIMIT: f64 = 1e6;
 /// Samples a period over which extrema are bracketed before they are refined on the flow.
 const SAMPLES: usize = 64;
 
-/// A train and its exact flow, for the search.
+/// How a train's motion is computed: its exact flow, or step-wise integration (the
+/// independent check).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum TrainMethod {
+    /// The closed form in every combination of regions ([`PiecewiseFlow`]).
+    Exact,
+    /// Dormand-Prince with every crossing located ([`IntegratedFlow`]), with these tolerances.
+    Integration(Tolerances),
+}
+
+impl TrainMethod {
+    /// The method's name, as `--method` takes it.
+    pub fn name(&self) -> &'static str {
+        match self {
+            TrainMethod::Exact => super::table::METHOD,
+            TrainMethod::Integration(_) => crate::methods::integration::INFO.name,
+        }
+    }
+}
+
+/// The methods that take trains, by name.
+pub const METHODS: [&str; 2] = [super::table::METHOD, crate::methods::integration::INFO.name];
+
+/// What a train's steady state is found with: the method and the search.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrainSolver {
+    /// The flow.
+    pub method: TrainMethod,
+    /// How the steady state is looked for.
+    pub search: SearchSettings,
+}
+
+impl Default for TrainSolver {
+    fn default() -> Self {
+        TrainSolver { method: TrainMethod::Exact, search: SearchSettings::default() }
+    }
+}
+
+impl From<SearchSettings> for TrainSolver {
+    /// The exact method with this search.
+    fn from(search: SearchSettings) -> Self {
+        TrainSolver { method: TrainMethod::Exact, search }
+    }
+}
+
+impl TrainSolver {
+    /// The method named `method` with `options` (`--opt KEY=VALUE`) applied, each checked
+    /// against its range as for one gear pair; a method that does not take trains is refused.
+    pub fn named(method: &str, options: &[(&str, &str)]) -> Result<Self> {
+        use crate::methods::group::Config;
+        if !METHODS.contains(&method) {
+            return Err(Error::Input(format!(
+                "--method {method}: gear trains are solved by {} (perturbation and Ritz are the paper's one-coordinate methods; harmonic balance does not take trains yet)",
+                METHODS.join(" or ")
+            )));
+        }
+        let mut settings = crate::methods::default_settings(method)?;
+        for (key, value) in options {
+            settings.set(key, value)?;
+        }
+        if method == super::table::METHOD {
+            let config = crate::methods::exact::ExactConfig::from_settings(&settings)?;
+            return Ok(TrainSolver { method: TrainMethod::Exact, search: config.search });
+        }
+        let c = crate::methods::integration::IntegrationConfig::from_settings(&settings)?;
+        let tolerances = Tolerances { relative: c.rtol, absolute: c.atol, max_steps: c.max_steps };
+        Ok(TrainSolver { method: TrainMethod::Integration(tolerances), search: c.search })
+    }
+}
+
+/// A train and its flow, for the search.
 pub struct TrainSystem<'a> {
     /// The train.
     pub train: &'a Train,
-    /// Its exact flow.
-    pub flow: PiecewiseFlow,
+    /// Its flow: exact, or integrated.
+    pub flow: Box<dyn Walk + 'a>,
     units: DVector<f64>,
     reach: f64,
 }
@@ -37,9 +109,21 @@ pub struct TrainSystem<'a> {
 impl<'a> TrainSystem<'a> {
     /// The exact flow of `train`.
     pub fn new(train: &'a Train) -> Result<Self> {
+        Self::with(train, TrainMethod::Exact)
+    }
+
+    /// The flow of `train` by `method`.
+    pub fn with(train: &'a Train, method: TrainMethod) -> Result<Self> {
         train.validate()?;
-        let flow = PiecewiseFlow::new(&train.system())?;
-        Ok(TrainSystem { train, flow, units: train.units(), reach: train.reach_scale() / train.displacement_scale() })
+        let system = train.system();
+        let units = train.units();
+        let flow: Box<dyn Walk + 'a> = match method {
+            TrainMethod::Exact => Box::new(PiecewiseFlow::new(&system)?),
+            TrainMethod::Integration(tolerances) => {
+                Box::new(IntegratedFlow::new(&system, tolerances, units.clone(), train.fastest_frequency())?)
+            }
+        };
+        Ok(TrainSystem { train, flow, units, reach: train.reach_scale() / train.displacement_scale() })
     }
 }
 
@@ -70,7 +154,7 @@ impl Bounded<TrainState> for TrainGrowth {
 
 impl Searched<TrainState> for TrainSystem<'_> {
     fn flow(&self) -> &dyn Flow<TrainState> {
-        &self.flow
+        &*self.flow
     }
 
     fn period(&self) -> f64 {
@@ -150,6 +234,9 @@ pub struct TrainSteady {
     pub final_state: Vec<f64>,
     /// Crossings of a breakpoint over the window.
     pub crossings: usize,
+    /// An answer of another flow than the exact one, checked against the exact flow.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub exact_check: Option<super::check::TrainCheck>,
 }
 
 /// The steady state of `train` at its own w from `start` (rest where None;
@@ -158,11 +245,11 @@ pub fn steady(
     train: &Train,
     start: Option<&TrainState>,
     continued: bool,
-    settings: &SearchSettings,
+    solver: &TrainSolver,
     control: &Control,
 ) -> Result<TrainSteady> {
-    settings.validate()?;
-    let system = TrainSystem::new(train)?;
+    solver.search.validate()?;
+    let system = TrainSystem::with(train, solver.method)?;
     let dimension = 2 * train.coordinates();
     let start = match start {
         Some(z) if z.len() == dimension && z.is_finite() => z.clone(),
@@ -175,9 +262,26 @@ pub fn steady(
         }
         None => DVector::zeros(dimension),
     };
-    match search(&system, start, continued, settings, control)? {
+    let mut found = found_by(&system, start, continued, solver, control)?;
+    if solver.method != TrainMethod::Exact {
+        let settings = crate::periodic::CheckSettings::default();
+        found.exact_check = Some(super::check::check(train, &found, &settings, control)?);
+    }
+    Ok(found)
+}
+
+/// The steady state by the system's own flow.
+fn found_by(
+    system: &TrainSystem,
+    start: TrainState,
+    continued: bool,
+    solver: &TrainSolver,
+    control: &Control,
+) -> Result<TrainSteady> {
+    let train = system.train;
+    match search(system, start, continued, &solver.search, control)? {
         Outcome::Periodic { state, period, monodromy } => {
-            let mut out = measure(&system, &state, period)?;
+            let mut out = measure(system, &state, period)?;
             out.period = Some(period);
             out.verdict = Verdict::Orbit;
             let multipliers = TrainState::eigenvalues(&monodromy);
@@ -188,14 +292,14 @@ pub fn steady(
             Ok(out)
         }
         Outcome::NoPeriod { windows, verdict, .. } => {
-            let mut out = measure(&system, &windows.window.0, windows.sampled)?;
+            let mut out = measure(system, &windows.window.0, windows.sampled)?;
             out.verdict = verdict;
             out.lyapunov_exponent = Some(windows.mean());
             out.transient = verdict == Verdict::Aperiodic;
             Ok(out)
         }
         Outcome::Undecided(z) => {
-            let mut out = measure(&system, &z, 1)?;
+            let mut out = measure(system, &z, 1)?;
             out.verdict = Verdict::Aperiodic;
             out.transient = true;
             Ok(out)
@@ -237,7 +341,7 @@ pub(crate) fn measure(system: &TrainSystem, z: &TrainState, periods: u32) -> Res
             let peak = v0 > 0.0 && v1 <= 0.0 && x0.max(x1) + reach >= sample_hi;
             let trough = v0 < 0.0 && v1 >= 0.0 && x0.min(x1) - reach <= sample_lo;
             if peak || trough {
-                let x = refine(&system.flow, times[i], &samples[i], times[i + 1], position)?;
+                let x = refine(&*system.flow, times[i], &samples[i], times[i + 1], position)?;
                 (lo, hi) = (lo.min(x), hi.max(x));
             }
         }
@@ -272,13 +376,14 @@ pub(crate) fn measure(system: &TrainSystem, z: &TrainState, periods: u32) -> Res
         coordinates,
         final_state: z.iter().copied().collect(),
         crossings: crossings.len(),
+        exact_check: None,
     })
 }
 
 /// The extremum of a quantity whose rate changes sign between (t0, z0) and t1: the quantity
 /// where the rate is zero, that instant found by the Illinois method on the flow.
 fn refine(
-    flow: &PiecewiseFlow,
+    flow: &dyn Walk,
     t0: f64,
     z0: &TrainState,
     t1: f64,
@@ -367,13 +472,8 @@ pub struct SweepRow {
 
 /// The sweep of `train` over `request` (its grid, up and or down as asked), each steady
 /// state continued from the previous one of its direction; `control` counts the points.
-pub fn sweep(
-    train: &Train,
-    request: &SweepRequest,
-    settings: &SearchSettings,
-    control: &Control,
-) -> Result<Vec<SweepRow>> {
-    sweep_streamed(train, request, settings, control, &|_| {})
+pub fn sweep(train: &Train, request: &SweepRequest, solver: &TrainSolver, control: &Control) -> Result<Vec<SweepRow>> {
+    sweep_streamed(train, request, solver, control, &|_| {})
 }
 
 /// [`sweep`], each row also handed to `row` as it is found (the two directions' rows
@@ -381,7 +481,7 @@ pub fn sweep(
 pub fn sweep_streamed(
     train: &Train,
     request: &SweepRequest,
-    settings: &SearchSettings,
+    solver: &TrainSolver,
     control: &Control,
     row: &(dyn Fn(&SweepRow) + Sync),
 ) -> Result<Vec<SweepRow>> {
@@ -400,7 +500,7 @@ pub fn sweep_streamed(
             control.check()?;
             let mut here = train.clone();
             here.omega = omega;
-            let steady = match steady(&here, previous.as_ref(), previous.is_some(), settings, control) {
+            let steady = match steady(&here, previous.as_ref(), previous.is_some(), solver, control) {
                 Ok(s) => {
                     previous = Some(DVector::from_column_slice(&s.final_state));
                     Ok(s)
@@ -430,7 +530,7 @@ pub fn sweep_streamed(
     }
 }
 
-/// A run of a train's exact flow from a state at t = 0, advanced in pieces (a long time
+/// A run of a train's flow from a state at t = 0, advanced in pieces (a long time
 /// response is written as it is computed, never held whole).
 pub struct TrainRun<'a> {
     system: TrainSystem<'a>,
@@ -439,9 +539,9 @@ pub struct TrainRun<'a> {
 }
 
 impl<'a> TrainRun<'a> {
-    /// The run of `train` from `start` at t = 0.
-    pub fn new(train: &'a Train, start: TrainState) -> Result<Self> {
-        let system = TrainSystem::new(train)?;
+    /// The run of `train` from `start` at t = 0 by `method`.
+    pub fn new(train: &'a Train, start: TrainState, method: TrainMethod) -> Result<Self> {
+        let system = TrainSystem::with(train, method)?;
         train.check_run(train.period(), "the time response")?;
         if start.len() != 2 * train.coordinates() || !start.is_finite() {
             return Err(Error::Input(format!(
@@ -468,13 +568,7 @@ impl<'a> TrainRun<'a> {
 /// The search settings of the exact method with `options` (`--opt KEY=VALUE`) applied, each
 /// checked against its range as for one gear pair.
 pub fn search_settings(options: &[(&str, &str)]) -> Result<SearchSettings> {
-    use crate::methods::group::Config;
-    let mut settings = crate::methods::default_settings(super::table::METHOD)?;
-    for (key, value) in options {
-        settings.set(key, value)?;
-    }
-    let config = crate::methods::exact::ExactConfig::from_settings(&settings)?;
-    Ok(config.search)
+    Ok(TrainSolver::named(super::table::METHOD, options)?.search)
 }
 
 #[cfg(test)]

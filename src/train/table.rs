@@ -8,7 +8,7 @@ use super::Train;
 use crate::format::{csv_number, to_json, Kind, Table};
 use serde::Serialize;
 
-/// The method every train answer comes from.
+/// The method a train's answer comes from unless another is asked for (and every branch's).
 pub const METHOD: &str = "exact";
 
 /// The chosen clearance's scalar fields beside the train's steady state.
@@ -36,13 +36,9 @@ fn scalars(steady: &TrainSteady, clearance: usize) -> Scalars<'_> {
     Scalars { max: u.max, min: u.min, mean: u.mean, amplitude: u.amplitude, steady }
 }
 
-fn body(steady: &TrainSteady, clearance: usize) -> SteadyBody<'_> {
-    SteadyBody { method: METHOD, clearance: clearance + 1, scalars: scalars(steady, clearance) }
-}
-
-/// The steady state as JSON, its scalar fields those of `clearance` (0-based).
-pub fn steady_json(steady: &TrainSteady, clearance: usize) -> String {
-    to_json(Kind::TrainSteady, &body(steady, clearance))
+/// The steady state as JSON by `method`, its scalar fields those of `clearance` (0-based).
+pub fn steady_json(steady: &TrainSteady, clearance: usize, method: &'static str) -> String {
+    to_json(Kind::TrainSteady, &SteadyBody { method, clearance: clearance + 1, scalars: scalars(steady, clearance) })
 }
 
 /// The columns of a steady state of `train` (after a sweep's `direction`).
@@ -127,8 +123,9 @@ struct SweepBody<'a> {
     points: Vec<Point<'a>>,
 }
 
-/// A sweep as JSON: its points in order, the scalar fields those of `clearance` (0-based).
-pub fn sweep_json(rows: &[SweepRow], clearance: usize) -> String {
+/// A sweep by `method` as JSON: its points in order, the scalar fields those of `clearance`
+/// (0-based).
+pub fn sweep_json(rows: &[SweepRow], clearance: usize, method: &'static str) -> String {
     let points = rows
         .iter()
         .map(|row| match &row.steady {
@@ -136,7 +133,7 @@ pub fn sweep_json(rows: &[SweepRow], clearance: usize) -> String {
             Err(e) => Point::Failed { direction: row.direction.as_str(), omega: row.omega, error: e },
         })
         .collect();
-    to_json(Kind::TrainSweep, &SweepBody { method: METHOD, clearance: clearance + 1, points })
+    to_json(Kind::TrainSweep, &SweepBody { method, clearance: clearance + 1, points })
 }
 
 /// A sweep as CSV: `omega`, `direction` (as a gear pair's sweep), the other steady-state

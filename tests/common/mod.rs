@@ -1,6 +1,8 @@
 //! Helpers shared by the integration tests.
 #![allow(dead_code)]
 
+pub mod trains;
+
 use backlash::{Harmonic, Model};
 use serde_json::Value;
 

@@ -413,36 +413,6 @@ impl PiecewiseFlow {
         self.walls.iter().map(|(w, r)| (w, r))
     }
 
-    /// The run of [`Flow::run`], calling `crossed` at every crossing of a breakpoint, in order
-    /// (the rattle measures count impacts and time in the gap from these exact instants).
-    pub fn walk(
-        &self,
-        t0: f64,
-        z0: DVector<f64>,
-        t1: f64,
-        times: &[f64],
-        jacobian: bool,
-        crossed: &mut dyn FnMut(&Crossing),
-    ) -> Result<FlowResult<DVector<f64>>> {
-        self.advance(t0, z0, t1, times, jacobian, &mut |visit| {
-            if let Visit::Crossing(c) = visit {
-                crossed(c)
-            }
-        })
-    }
-
-    /// The integral of the state (q, q') over [t0, t1] from z0, in closed form piece by piece:
-    /// its mean over a period is exact, where samples would alias at the crossings' kinks.
-    pub fn integral(&self, t0: f64, z0: DVector<f64>, t1: f64) -> Result<DVector<f64>> {
-        let mut sum = DVector::zeros(2 * self.coordinates);
-        self.advance(t0, z0, t1, &[], false, &mut |visit| {
-            if let Visit::Piece { flow, w0, span } = visit {
-                sum += flow.integral(span, w0);
-            }
-        })?;
-        Ok(sum)
-    }
-
     /// The run, telling `visit` each piece's segment and each crossing.
     fn advance(
         &self,
@@ -498,6 +468,55 @@ impl PiecewiseFlow {
             }
         }
         Ok(FlowResult { end: z, jacobian: transition, samples, crossings })
+    }
+}
+
+/// A flow of a piecewise-linear system that also tells its crossings and integrates its state:
+/// what a train's measures need (the exact flow and the integrator both give it).
+pub trait Walk: Flow<DVector<f64>> + Send {
+    /// The run of [`Flow::run`], calling `crossed` at every crossing of a breakpoint, in order
+    /// (the rattle measures count impacts and time in the gap from these instants).
+    fn walk(
+        &self,
+        t0: f64,
+        z0: DVector<f64>,
+        t1: f64,
+        times: &[f64],
+        jacobian: bool,
+        crossed: &mut dyn FnMut(&Crossing),
+    ) -> Result<FlowResult<DVector<f64>>>;
+
+    /// The integral of the state (q, q') over [t0, t1] from z0 (a period's mean from it).
+    fn integral(&self, t0: f64, z0: DVector<f64>, t1: f64) -> Result<DVector<f64>>;
+}
+
+impl Walk for PiecewiseFlow {
+    fn walk(
+        &self,
+        t0: f64,
+        z0: DVector<f64>,
+        t1: f64,
+        times: &[f64],
+        jacobian: bool,
+        crossed: &mut dyn FnMut(&Crossing),
+    ) -> Result<FlowResult<DVector<f64>>> {
+        self.advance(t0, z0, t1, times, jacobian, &mut |visit| {
+            if let Visit::Crossing(c) = visit {
+                crossed(c)
+            }
+        })
+    }
+
+    // In closed form piece by piece: the mean over a period is exact, where samples would
+    // alias at the crossings' kinks.
+    fn integral(&self, t0: f64, z0: DVector<f64>, t1: f64) -> Result<DVector<f64>> {
+        let mut sum = DVector::zeros(2 * self.coordinates);
+        self.advance(t0, z0, t1, &[], false, &mut |visit| {
+            if let Visit::Piece { flow, w0, span } = visit {
+                sum += flow.integral(span, w0);
+            }
+        })?;
+        Ok(sum)
     }
 }
 

@@ -6,7 +6,7 @@ use backlash::preset::SweepRange;
 use backlash::response::{Directions, SweepRequest};
 use backlash::train::branch::{branch, TrainBranch, TrainBranchRow};
 use backlash::train::file::TrainPreset;
-use backlash::train::steady::{search_settings, steady, sweep_streamed, SweepRow, TrainRun, TrainSteady};
+use backlash::train::steady::{steady, sweep_streamed, SweepRow, TrainMethod, TrainRun, TrainSolver, TrainSteady};
 use backlash::train::Train;
 use backlash::Control;
 use nalgebra::DVector;
@@ -61,14 +61,13 @@ pub fn shown_periods(period: Option<u32>) -> usize {
 
 /// The steady state of the key's train and the motion on it.
 pub fn main_result(key: &TrainPointKey, control: &Control) -> backlash::Result<TrainMain> {
-    let settings = search_settings(&[])?;
-    let steady = steady(&key.train, None, false, &settings, control)?;
+    let steady = steady(&key.train, None, false, &TrainSolver::default(), control)?;
     let periods = shown_periods(steady.period);
     let n = periods * TIME_SAMPLES;
     let span = periods as f64 * key.train.period();
     let times: Vec<f64> = (0..=n).map(|i| span * i as f64 / n as f64).collect();
     let start = DVector::from_column_slice(&steady.final_state);
-    let states = TrainRun::new(&key.train, start)?.advance(&times, control)?;
+    let states = TrainRun::new(&key.train, start, TrainMethod::Exact)?.advance(&times, control)?;
     Ok(TrainMain { steady, times, states, periods })
 }
 
@@ -81,7 +80,7 @@ pub fn response(
 ) -> backlash::Result<Vec<SweepRow>> {
     let request =
         SweepRequest { from: key.sweep.from, to: key.sweep.to, points: key.sweep.points, directions: Directions::Both };
-    sweep_streamed(&key.train, &request, &search_settings(&[])?, control, row)
+    sweep_streamed(&key.train, &request, &TrainSolver::default(), control, row)
 }
 
 /// The payload of a train's point result.

@@ -93,7 +93,7 @@ fn the_readout_is_the_steady_state() {
         &a.preset().train,
         None,
         false,
-        &backlash::train::steady::search_settings(&[]).unwrap(),
+        &backlash::train::steady::TrainSolver::default(),
         &backlash::Control::new(),
     )
     .unwrap();
