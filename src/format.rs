@@ -47,11 +47,14 @@ pub enum Kind {
     TrainTime,
     /// A gear train's exact branch with its events (`branch` on a train preset).
     TrainBranch,
+    /// A gear train's threshold curves of one event in two parameters (`boundary` on a train
+    /// preset).
+    TrainBoundary,
 }
 
 impl Kind {
     /// Every kind, in the order docs/FORMATS.md lists them.
-    pub const ALL: [Kind; 16] = [
+    pub const ALL: [Kind; 17] = [
         Kind::Steady,
         Kind::Attractors,
         Kind::Time,
@@ -68,6 +71,7 @@ impl Kind {
         Kind::TrainSweep,
         Kind::TrainTime,
         Kind::TrainBranch,
+        Kind::TrainBoundary,
     ];
 
     /// The kind's name in `backlash.<name>/<N>`.
@@ -89,6 +93,7 @@ impl Kind {
             Kind::TrainSweep => "train_sweep",
             Kind::TrainTime => "train_time",
             Kind::TrainBranch => "train_branch",
+            Kind::TrainBoundary => "train_boundary",
         }
     }
 
@@ -101,7 +106,7 @@ impl Kind {
             // 2: the continued parameter as `parameter` (`x`, `y`), its key in a comment line.
             Kind::Branch | Kind::Boundary => 2,
             Kind::Time | Kind::Spectrum | Kind::Poincare | Kind::Bifurcation | Kind::Map => 1,
-            Kind::TrainSteady | Kind::TrainSweep | Kind::TrainTime | Kind::TrainBranch => 1,
+            Kind::TrainSteady | Kind::TrainSweep | Kind::TrainTime | Kind::TrainBranch | Kind::TrainBoundary => 1,
         }
     }
 

@@ -252,4 +252,18 @@ fn train_results_match_their_documents() {
     let branch = check(Kind::TrainBranch, &["branch", "--preset", "idler_train", "--param", "omega=0.9:0.8"]);
     let value: serde_json::Value = serde_json::from_str(&branch).unwrap();
     assert_eq!(value["events"][0]["kind"], "period_doubling");
+    let args = [
+        "boundary",
+        "--preset",
+        "chain_unilateral",
+        "--event",
+        "neimark_sacker",
+        "--x",
+        "omega=0.6:0.64",
+        "--y",
+        "harmonic.1.amplitude.2=0.098:0.102",
+    ];
+    let curves = check(Kind::TrainBoundary, &args);
+    let value: serde_json::Value = serde_json::from_str(&curves).unwrap();
+    assert_eq!(value["curves"].as_array().unwrap().len(), 1, "{curves}");
 }

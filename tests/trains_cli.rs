@@ -58,6 +58,33 @@ fn integration_on_a_train_is_checked_against_the_exact_flow() {
 }
 
 #[test]
+fn a_trains_threshold_curves_are_written_and_drawn() {
+    let folder = common::Folder::new("train-boundary");
+    let (svg, csv) = (folder.path("ns.svg"), folder.path("ns.csv"));
+    let args = [
+        "boundary",
+        "--preset",
+        "chain_unilateral",
+        "--event",
+        "neimark_sacker",
+        "--x",
+        "omega=0.6:0.64",
+        "--y",
+        "harmonic.1.amplitude.2=0.098:0.102",
+        "--plot",
+        &svg,
+        "--output",
+        &csv,
+    ];
+    let (code, _, err) = common::run_with_threads(&args, "1");
+    assert_eq!(code, 0, "{err}");
+    let text = std::fs::read_to_string(&csv).unwrap();
+    assert!(text.contains("# event: neimark_sacker") && text.contains("# curve 1: ends window and window"), "{text}");
+    let figure = std::fs::read_to_string(&svg).unwrap();
+    assert!(figure.contains("Neimark-Sacker (1 curve)"), "the legend names the curves");
+}
+
+#[test]
 fn train_show_prints_the_assembled_matrices() {
     let (code, text, err) = common::run_with_threads(&["train", "show", "idler_train"], "1");
     assert_eq!(code, 0, "{err}");
@@ -71,20 +98,51 @@ fn train_show_prints_the_assembled_matrices() {
 #[test]
 fn what_cannot_take_a_train_says_so_in_one_line() {
     for (args, words) in [
-        (&["compare", "--preset", "idler_train"][..], "compare, boundary, map"),
+        (&["compare", "--preset", "idler_train"][..], "compare, map, bifurcation"),
+        (&["poincare", "--preset", "idler_train"][..], "do not yet"),
         (
             &[
                 "boundary",
                 "--preset",
                 "idler_train",
                 "--event",
-                "fold",
+                "stage_boundary",
+                "--x",
+                "omega=1:2",
+                "--y",
+                "omega=0:1",
+            ][..],
+            "a train's events are fold, period_doubling, neimark_sacker, grazing_drive, grazing_back",
+        ),
+        (
+            &[
+                "boundary",
+                "--preset",
+                "idler_train",
+                "--event",
+                "grazing_back:3",
                 "--x",
                 "omega=1:2",
                 "--y",
                 "mesh.1.damping=0:0.1",
             ][..],
-            "do not yet",
+            "clearances 1 to 2",
+        ),
+        (
+            &[
+                "boundary",
+                "--preset",
+                "idler_train",
+                "--event",
+                "grazing_back:1",
+                "--clearance",
+                "2",
+                "--x",
+                "omega=1:2",
+                "--y",
+                "omega=0:1",
+            ][..],
+            "two clearances",
         ),
         (&["branch", "--preset", "idler_train", "--param", "omega"][..], "KEY=FROM:TO"),
         (&["steady", "--preset", "idler_train", "--method", "ritz"][..], "solved by exact or integration"),

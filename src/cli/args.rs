@@ -418,7 +418,8 @@ pub struct BranchArgs {
 pub struct BoundaryArgs {
     #[command(flatten)]
     pub model: ModelArgs,
-    /// The event: fold, period_doubling, grazing_drive, grazing_back, stage_boundary.
+    /// The event: fold, period_doubling, grazing_drive, grazing_back, stage_boundary; on a gear
+    /// train fold, period_doubling, neimark_sacker, grazing_drive:J, grazing_back:J.
     #[arg(long)]
     pub event: String,
     /// The window's first parameter, KEY=FROM:TO.

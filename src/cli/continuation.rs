@@ -58,6 +58,9 @@ pub fn run_branch(a: &BranchArgs, control: &Control) -> Result<()> {
 }
 
 pub fn run_boundary(a: &BoundaryArgs, control: &Control) -> Result<()> {
+    if let Some(preset) = super::train::load(&a.model)? {
+        return super::train::run_boundary(a, preset, control);
+    }
     let target = figure_target(&a.plot, &a.output)?;
     let preset = build_preset(&a.model)?;
     let model = &preset.model;

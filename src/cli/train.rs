@@ -49,7 +49,7 @@ pub fn refuse(args: &ModelArgs) -> Result<()> {
     let dir = files::user_dir("presets");
     if let Some(preset) = train_file::find(name, dir.as_deref())? {
         bail!(
-            "{} is a gear train: `steady`, `sweep`, `time`, `branch`, `render`, `train show` and the view take trains; compare, boundary, map, bifurcation, poincare, spectrum and figures do not yet",
+            "{} is a gear train: `steady`, `sweep`, `time`, `branch`, `boundary`, `render`, `train show` and the view take trains; compare, map, bifurcation, poincare, spectrum and figures do not yet",
             preset.name
         );
     }
@@ -95,7 +95,18 @@ pub fn run_steady(a: &args::SteadyArgs, preset: TrainPreset, control: &Control) 
     let text = match a.format {
         Format::Json => table::steady_json(&found, which, solver.method.name()),
         Format::Csv => table::steady_csv(&preset.train, &found),
-        Format::Table => output::one_per_line(&table::steady_columns(&preset.train), &table::steady_row(&found)),
+        Format::Table => {
+            let (mut head, mut row) = (table::steady_columns(&preset.train), table::steady_row(&found));
+            if let Some(c) = &found.exact_check {
+                // The exact check of an integrated answer: its verdict, the largest distance, why.
+                let largest = c.distance.iter().flatten().map(|d| d.largest()).fold(0.0, f64::max);
+                head.extend(["exact_check", "check_distance", "check_reason"].map(String::from));
+                row.push(c.verdict.as_str().to_string());
+                row.push(if c.distance.is_some() { backlash::format::csv_number(largest) } else { String::new() });
+                row.push(c.reason.clone().unwrap_or_default());
+            }
+            output::one_per_line(&head, &row)
+        }
     };
     emit(&text, &a.output)
 }
@@ -107,14 +118,7 @@ pub fn run_branch(a: &args::BranchArgs, preset: TrainPreset, control: &Control) 
     let which = clearance(&a.model, &preset)?;
     let (key, from, to) = match &a.param {
         None => ("omega".to_string(), preset.sweep.from, preset.sweep.to),
-        Some(text) => {
-            let (key, range) = text
-                .split_once('=')
-                .and_then(|(k, r)| Some((k.trim(), r.split_once(':')?)))
-                .with_context(|| format!("--param `{text}`: expected KEY=FROM:TO"))?;
-            let (from, to) = (number(range.0, "--param FROM")?, number(range.1, "--param TO")?);
-            (key.to_string(), from, to)
-        }
+        Some(text) => range(text, "--param")?,
     };
     preset.get(&key).with_context(|| format!("--param {key}"))?;
     let settings = super::continuation::settings(&a.opt, a.max_points)?;
@@ -128,6 +132,68 @@ pub fn run_branch(a: &args::BranchArgs, preset: TrainPreset, control: &Control) 
         || match a.format {
             Format::Json => table::branch_json(&found),
             Format::Csv | Format::Table => table::branch_csv(&found, &preset.train),
+        },
+        &a.output,
+        figure,
+    )
+}
+
+/// KEY=FROM:TO of `flag`.
+fn range(text: &str, flag: &str) -> Result<(String, f64, f64)> {
+    let (key, range) = text
+        .split_once('=')
+        .and_then(|(k, r)| Some((k.trim(), r.split_once(':')?)))
+        .with_context(|| format!("{flag} `{text}`: expected KEY=FROM:TO"))?;
+    let (from, to) = (number(range.0, &format!("{flag} FROM"))?, number(range.1, &format!("{flag} TO"))?);
+    Ok((key.to_string(), from, to))
+}
+
+/// `boundary` on a train: the threshold curves of one event in two of its keys.
+pub fn run_boundary(a: &args::BoundaryArgs, preset: TrainPreset, control: &Control) -> Result<()> {
+    use backlash::train::boundary::{boundary, Axis};
+    use backlash::train::branch::TrainEventKind;
+    let target = super::figure_target(&a.plot, &a.output)?;
+    let (name, suffix) = match a.event.split_once(':') {
+        Some((n, j)) => (
+            n,
+            Some(
+                j.parse::<usize>()
+                    .with_context(|| format!("--event {}: the clearance after `:` is a number", a.event))?,
+            ),
+        ),
+        None => (a.event.as_str(), None),
+    };
+    let kinds = [
+        TrainEventKind::Fold,
+        TrainEventKind::PeriodDoubling,
+        TrainEventKind::NeimarkSacker,
+        TrainEventKind::GrazingDrive,
+        TrainEventKind::GrazingBack,
+    ];
+    let Some(kind) = kinds.into_iter().find(|k| k.as_str() == name) else {
+        bail!(
+            "--event {}: a train's events are {} (a grazing's clearance as `grazing_drive:2` or --clearance 2)",
+            a.event,
+            kinds.map(|k| k.as_str()).join(", ")
+        );
+    };
+    let clearance = match (suffix, a.model.clearance) {
+        (Some(j), Some(k)) if j != k => bail!("--event {} and --clearance {k}: two clearances; give one", a.event),
+        (j, k) => j.or(k),
+    };
+    let (xk, xf, xt) = range(&a.x, "--x")?;
+    let (yk, yf, yt) = range(&a.y, "--y")?;
+    let (x, y) = (Axis { key: xk, from: xf, to: xt }, Axis { key: yk, from: yf, to: yt });
+    let settings = super::continuation::settings(&a.opt, a.points)?;
+    let start = start(&a.initial, &preset)?;
+    let bar = Progress::start(control, "boundary");
+    let found = boundary(&preset, (kind, clearance), &x, &y, start.as_ref(), &settings, control)?;
+    bar.finish();
+    let figure = target.map(|t| (t, crate::plot::train::boundary(&found)));
+    super::emit_and_plot(
+        || match a.format {
+            Format::Json => table::boundary_json(&found),
+            Format::Csv | Format::Table => table::boundary_csv(&found, &preset.train),
         },
         &a.output,
         figure,

@@ -1,10 +1,11 @@
 //! The figures of a gear train's results: its sweep (one clearance's amplitude over w, up and
 //! down, motion with no period marked) and its exact branch (stable and unstable parts apart,
-//! the events marked), each of the clearance `--clearance` chooses.
+//! the events marked), each of the clearance `--clearance` chooses, and its threshold curves.
 
 use super::{parameter_label, Chart, Figure, Kind, Marker, Series, Stroke, PALETTE};
 use backlash::response::Direction;
 use backlash::solution::{Stability, Verdict};
+use backlash::train::boundary::{Axis, TrainBoundary};
 use backlash::train::branch::{TrainBranch, TrainEventKind};
 use backlash::train::steady::SweepRow;
 
@@ -63,6 +64,55 @@ pub fn sweep(rows: &[SweepRow], clearance: usize) -> Figure {
     })
 }
 
+/// Every kind of a train's event, in the order a figure's legend lists them.
+const EVENTS: [TrainEventKind; 5] = [
+    TrainEventKind::Fold,
+    TrainEventKind::PeriodDoubling,
+    TrainEventKind::NeimarkSacker,
+    TrainEventKind::GrazingDrive,
+    TrainEventKind::GrazingBack,
+];
+
+/// An event's words, mark and colour.
+fn event_style(kind: TrainEventKind) -> (&'static str, Marker, usize) {
+    match kind {
+        TrainEventKind::Fold => ("fold", Marker::Triangle, 3),
+        TrainEventKind::PeriodDoubling => ("period doubling", Marker::Square, 4),
+        TrainEventKind::NeimarkSacker => ("Neimark-Sacker", Marker::Diamond, 5),
+        TrainEventKind::GrazingDrive => ("grazing, drive side", Marker::Circle, 1),
+        TrainEventKind::GrazingBack => ("grazing, back side", Marker::Cross, 2),
+    }
+}
+
+/// A train's threshold curves: each curve of the event in the window's plane.
+pub fn boundary(b: &TrainBoundary) -> Figure {
+    let (word, _, color) = event_style(b.event);
+    let of = b.clearance.map_or(String::new(), |j| format!(" of clearance {j}"));
+    let series = b
+        .curves
+        .iter()
+        .enumerate()
+        .map(|(i, c)| {
+            let count = match b.curves.len() {
+                1 => "1 curve".to_string(),
+                n => format!("{n} curves"),
+            };
+            let name = if i == 0 { format!("{word}{of} ({count})") } else { String::new() };
+            Series::new(name, PALETTE[color], Kind::Line(Stroke::Solid), c.points.iter().map(|p| (p.x, p.y)).collect())
+        })
+        .collect();
+    let range = |a: &Axis| Some((a.from.min(a.to), a.from.max(a.to)));
+    Figure::Chart(Chart {
+        title: format!("Where the train's orbit has its {word}{of} (exact)"),
+        x_label: parameter_label(&b.x.key),
+        y_label: parameter_label(&b.y.key),
+        series,
+        x_range: range(&b.x),
+        y_range: range(&b.y),
+        ..Chart::default()
+    })
+}
+
 /// A train's exact branch: clearance `clearance`'s amplitude over the parameter, stable solid,
 /// unstable dotted; each kind of event as marks.
 pub fn branch(b: &TrainBranch, clearance: usize) -> Figure {
@@ -93,13 +143,8 @@ pub fn branch(b: &TrainBranch, clearance: usize) -> Figure {
             Series::new(name, color, Kind::Line(stroke), run)
         })
         .collect();
-    for (kind, word, marker, color) in [
-        (TrainEventKind::Fold, "fold", Marker::Triangle, 3),
-        (TrainEventKind::PeriodDoubling, "period doubling", Marker::Square, 4),
-        (TrainEventKind::NeimarkSacker, "Neimark-Sacker", Marker::Diamond, 5),
-        (TrainEventKind::GrazingDrive, "grazing, drive side", Marker::Circle, 1),
-        (TrainEventKind::GrazingBack, "grazing, back side", Marker::Cross, 2),
-    ] {
+    for kind in EVENTS {
+        let (word, marker, color) = event_style(kind);
         let marks: Vec<(f64, f64)> =
             b.events.iter().filter(|e| e.kind == kind).map(|e| (e.parameter, amplitude(&e.row))).collect();
         if !marks.is_empty() {

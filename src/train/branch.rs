@@ -316,8 +316,23 @@ impl Follower<'_> {
 pub fn branch(
     preset: &TrainPreset,
     key: &str,
+    range: (f64, f64),
+    start: Option<&DVector<f64>>,
+    settings: &ContinuationSettings,
+    control: &Control,
+    sink: &dyn Fn(&TrainBranchRow),
+) -> Result<TrainBranch> {
+    branch_searched(preset, key, range, start, &TrainSolver::default(), settings, control, sink)
+}
+
+/// [`branch`], its first orbit looked for by `solver` (a boundary's seeds give up sooner).
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn branch_searched(
+    preset: &TrainPreset,
+    key: &str,
     (from, to): (f64, f64),
     start: Option<&DVector<f64>>,
+    solver: &TrainSolver,
     settings: &ContinuationSettings,
     control: &Control,
     sink: &dyn Fn(&TrainBranchRow),
@@ -328,7 +343,7 @@ pub fn branch(
     }
     let mut first = preset.clone();
     first.set(key, from)?;
-    let found = steady(&first.train, start, false, &TrainSolver::default(), control)?;
+    let found = steady(&first.train, start, false, solver, control)?;
     let Some(multiple) = found.period.filter(|_| found.verdict == Verdict::Orbit) else {
         return Err(Error::Input(format!(
             "{key} = {from}: no periodic orbit to continue from the start (the motion is {})",

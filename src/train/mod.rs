@@ -11,6 +11,7 @@
 //! matrices ([`Train`]) or assembled from gears, meshes and shafts ([`builder`]); its steady
 //! states, sweeps and runs are in [`steady`].
 
+pub mod boundary;
 pub mod branch;
 pub mod builder;
 pub mod check;

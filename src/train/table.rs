@@ -2,6 +2,7 @@
 //! `backlash.train_sweep/1`, `backlash.train_time/1`): JSON documents and CSV tables whose
 //! per-clearance and per-coordinate columns carry the index (`u1_amplitude`, `q2_max`).
 
+use super::boundary::TrainBoundary;
 use super::branch::{TrainBranch, TrainBranchRow};
 use super::steady::{SweepRow, TrainState, TrainSteady};
 use super::Train;
@@ -199,16 +200,37 @@ pub fn branch_json(branch: &TrainBranch) -> String {
     to_json(Kind::TrainBranch, &BranchBody { method: METHOD, branch })
 }
 
-/// A branch row's fields after its parameter: period, stability, the largest multiplier's
-/// modulus, each clearance's max, min, amplitude, mean and regime.
+/// A branch row's fields after its parameter.
 fn branch_fields(row: &TrainBranchRow) -> Vec<String> {
-    let largest = row.floquet_multipliers.iter().map(|[re, im]| re.hypot(*im)).fold(0.0, f64::max);
-    let mut out = vec![row.period.to_string(), row.stability.as_str().to_string(), csv_number(largest)];
-    for c in &row.clearances {
+    orbit_fields(row.period, row.stability, &row.floquet_multipliers, &row.clearances)
+}
+
+/// An orbit's fields: period, stability, the largest multiplier's modulus, each clearance's
+/// max, min, amplitude, mean and regime.
+fn orbit_fields(
+    period: u32,
+    stability: crate::solution::Stability,
+    multipliers: &[[f64; 2]],
+    clearances: &[super::steady::ClearanceMeasures],
+) -> Vec<String> {
+    let largest = multipliers.iter().map(|[re, im]| re.hypot(*im)).fold(0.0, f64::max);
+    let mut out = vec![period.to_string(), stability.as_str().to_string(), csv_number(largest)];
+    for c in clearances {
         out.extend([c.max, c.min, c.amplitude, c.mean].map(csv_number));
         out.push(c.rattle.regime.as_str().to_string());
     }
     out
+}
+
+/// The orbit columns after the parameters: as [`orbit_fields`] writes them.
+fn orbit_head(train: &Train) -> Vec<String> {
+    let mut head: Vec<String> = ["period", "stability", "multiplier_max"].map(String::from).into();
+    for j in 1..=train.clearances.len() {
+        for what in ["max", "min", "amplitude", "mean", "regime"] {
+            head.push(format!("u{j}_{what}"));
+        }
+    }
+    head
 }
 
 /// A train's branch as CSV: a row per point (`parameter` first, its key in a `# parameter:`
@@ -216,13 +238,7 @@ fn branch_fields(row: &TrainBranchRow) -> Vec<String> {
 pub fn branch_csv(branch: &TrainBranch, train: &Train) -> String {
     let mut table = Table::new(Some(Kind::TrainBranch));
     table.comment(&format!("parameter: {}", branch.key));
-    let mut head: Vec<String> = ["parameter", "period", "stability", "multiplier_max"].map(String::from).into();
-    for j in 1..=train.clearances.len() {
-        for what in ["max", "min", "amplitude", "mean", "regime"] {
-            head.push(format!("u{j}_{what}"));
-        }
-    }
-    table.row(head);
+    table.row(std::iter::once("parameter".to_string()).chain(orbit_head(train)));
     for r in &branch.rows {
         table.row(std::iter::once(csv_number(r.parameter)).chain(branch_fields(r)));
     }
@@ -237,5 +253,47 @@ pub fn branch_csv(branch: &TrainBranch, train: &Train) -> String {
         table.comment(&fields.join(","));
     }
     table.comment(&format!("end: {}", branch.end));
+    table.finish()
+}
+
+/// A boundary document: the method and the curves.
+#[derive(Serialize)]
+struct BoundaryBody<'a> {
+    method: &'static str,
+    #[serde(flatten)]
+    boundary: &'a TrainBoundary,
+}
+
+/// A train's threshold curves as JSON.
+pub fn boundary_json(boundary: &TrainBoundary) -> String {
+    to_json(Kind::TrainBoundary, &BoundaryBody { method: METHOD, boundary })
+}
+
+/// A train's threshold curves as CSV: a row per point (`curve` from 1, then `x`, `y` and the
+/// orbit's columns), the keys and each curve's ends as `#` lines.
+pub fn boundary_csv(boundary: &TrainBoundary, train: &Train) -> String {
+    let mut table = Table::new(Some(Kind::TrainBoundary));
+    let event = match boundary.clearance {
+        Some(j) => format!("{}:{j}", boundary.event.as_str()),
+        None => boundary.event.as_str().to_string(),
+    };
+    table.comment(&format!("event: {event}"));
+    table.comment(&format!("x: {}", boundary.x.key));
+    table.comment(&format!("y: {}", boundary.y.key));
+    table.row(["curve", "x", "y"].map(String::from).into_iter().chain(orbit_head(train)));
+    for (i, curve) in boundary.curves.iter().enumerate() {
+        for p in &curve.points {
+            let head = [(i + 1).to_string(), csv_number(p.x), csv_number(p.y)];
+            table.row(head.into_iter().chain(orbit_fields(
+                p.period,
+                p.stability,
+                &p.floquet_multipliers,
+                &p.clearances,
+            )));
+        }
+    }
+    for (i, curve) in boundary.curves.iter().enumerate() {
+        table.comment(&format!("curve {}: ends {} and {}", i + 1, curve.ends[0], curve.ends[1]));
+    }
     table.finish()
 }
