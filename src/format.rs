@@ -50,11 +50,15 @@ pub enum Kind {
     /// A gear train's threshold curves of one event in two parameters (`boundary` on a train
     /// preset).
     TrainBoundary,
+    /// A gear train's Poincare section (`poincare` on a train preset), a table.
+    TrainPoincare,
+    /// A gear train's bifurcation diagram (`bifurcation` on a train preset), a table.
+    TrainBifurcation,
 }
 
 impl Kind {
     /// Every kind, in the order docs/FORMATS.md lists them.
-    pub const ALL: [Kind; 17] = [
+    pub const ALL: [Kind; 19] = [
         Kind::Steady,
         Kind::Attractors,
         Kind::Time,
@@ -72,6 +76,8 @@ impl Kind {
         Kind::TrainTime,
         Kind::TrainBranch,
         Kind::TrainBoundary,
+        Kind::TrainPoincare,
+        Kind::TrainBifurcation,
     ];
 
     /// The kind's name in `backlash.<name>/<N>`.
@@ -94,6 +100,8 @@ impl Kind {
             Kind::TrainTime => "train_time",
             Kind::TrainBranch => "train_branch",
             Kind::TrainBoundary => "train_boundary",
+            Kind::TrainPoincare => "train_poincare",
+            Kind::TrainBifurcation => "train_bifurcation",
         }
     }
 
@@ -106,7 +114,13 @@ impl Kind {
             // 2: the continued parameter as `parameter` (`x`, `y`), its key in a comment line.
             Kind::Branch | Kind::Boundary => 2,
             Kind::Time | Kind::Spectrum | Kind::Poincare | Kind::Bifurcation | Kind::Map => 1,
-            Kind::TrainSteady | Kind::TrainSweep | Kind::TrainTime | Kind::TrainBranch | Kind::TrainBoundary => 1,
+            Kind::TrainSteady
+            | Kind::TrainSweep
+            | Kind::TrainTime
+            | Kind::TrainBranch
+            | Kind::TrainBoundary
+            | Kind::TrainPoincare
+            | Kind::TrainBifurcation => 1,
         }
     }
 

@@ -263,6 +263,26 @@ fn train_results_match_their_documents() {
         "--y",
         "harmonic.1.amplitude.2=0.098:0.102",
     ];
+    let section =
+        check(Kind::TrainPoincare, &["poincare", "--preset", "idler_train", "--periods", "3", "--transient", "2"]);
+    let value: serde_json::Value = serde_json::from_str(&section).unwrap();
+    assert_eq!(value["rows"].as_array().unwrap().len(), 3);
+    let args_bifurcation = [
+        "bifurcation",
+        "--preset",
+        "idler_train",
+        "--from",
+        "1",
+        "--to",
+        "1.1",
+        "--points",
+        "2",
+        "--periods",
+        "2",
+        "--transient",
+        "5",
+    ];
+    check(Kind::TrainBifurcation, &args_bifurcation);
     let curves = check(Kind::TrainBoundary, &args);
     let value: serde_json::Value = serde_json::from_str(&curves).unwrap();
     assert_eq!(value["curves"].as_array().unwrap().len(), 1, "{curves}");

@@ -98,8 +98,9 @@ fn train_show_prints_the_assembled_matrices() {
 #[test]
 fn what_cannot_take_a_train_says_so_in_one_line() {
     for (args, words) in [
-        (&["compare", "--preset", "idler_train"][..], "compare, map, bifurcation"),
-        (&["poincare", "--preset", "idler_train"][..], "do not yet"),
+        (&["compare", "--preset", "idler_train"][..], "compare, map, spectrum and figures do not yet"),
+        (&["spectrum", "--preset", "idler_train"][..], "do not yet"),
+        (&["poincare", "--preset", "idler_train", "--periods", "0"][..], "at least 1 Poincare point"),
         (
             &[
                 "boundary",

@@ -31,7 +31,7 @@ const SAMPLES_PER_PERIOD: RangeInclusive<usize> = 2..=100_000;
 /// `time` rows at most: beyond 2^53 the sample times would no longer be exact.
 const TIME_ROWS: f64 = 1e15;
 /// `bifurcation` rows (points x periods x directions) at most: the diagram is held whole.
-const BIFURCATION_ROWS: usize = 10_000_000;
+pub(crate) const BIFURCATION_ROWS: usize = 10_000_000;
 /// Rows computed and written at a time by the streaming commands.
 const CHUNK: usize = 4096;
 /// Samples a figure of `time` or `poincare` takes at most (they are held for drawing): two
@@ -414,6 +414,9 @@ pub fn run(command: Command) -> Result<()> {
             emit_and_plot(|| output::comparison(&preset.model, &rows, a.format), &a.output, figure)
         }
         Command::Poincare(a) => {
+            if let Some(preset) = train::load(&a.model)? {
+                return train::run_poincare(&a, preset, &control);
+            }
             let target = figure_target(&a.plot, &a.output)?;
             let preset = build_preset(&a.model)?;
             let model = &preset.model;
@@ -450,6 +453,9 @@ pub fn run(command: Command) -> Result<()> {
             })
         }
         Command::Bifurcation(a) => {
+            if let Some(preset) = train::load(&a.model)? {
+                return train::run_bifurcation(&a, preset, &control);
+            }
             let target = figure_target(&a.plot, &a.output)?;
             let preset = build_preset(&a.model)?;
             let request = preset_range(&preset, a.from, a.to, a.points, a.direction.into());

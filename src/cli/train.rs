@@ -9,7 +9,7 @@ use anyhow::{bail, Context, Result};
 use backlash::format::Kind;
 use backlash::response::SweepRequest;
 use backlash::train::file::{self as train_file, Form, TrainPreset};
-use backlash::train::steady::{self, TrainRun, TrainSolver, TrainState};
+use backlash::train::steady::{self, TrainMethod, TrainRun, TrainSolver, TrainState};
 use backlash::train::table;
 use backlash::Control;
 use nalgebra::{DMatrix, DVector};
@@ -49,7 +49,7 @@ pub fn refuse(args: &ModelArgs) -> Result<()> {
     let dir = files::user_dir("presets");
     if let Some(preset) = train_file::find(name, dir.as_deref())? {
         bail!(
-            "{} is a gear train: `steady`, `sweep`, `time`, `branch`, `boundary`, `render`, `train show` and the view take trains; compare, map, bifurcation, poincare, spectrum and figures do not yet",
+            "{} is a gear train: `steady`, `sweep`, `time`, `branch`, `boundary`, `poincare`, `bifurcation`, `render`, `train show` and the view take trains; compare, map, spectrum and figures do not yet",
             preset.name
         );
     }
@@ -200,6 +200,72 @@ pub fn run_boundary(a: &args::BoundaryArgs, preset: TrainPreset, control: &Contr
     )
 }
 
+/// The grid of --from, --to and --points, the preset's sweep range where not given.
+fn grid(
+    preset: &TrainPreset,
+    (from, to, points): (Option<f64>, Option<f64>, Option<usize>),
+    direction: args::DirectionArg,
+) -> SweepRequest {
+    let range = preset.sweep;
+    SweepRequest {
+        from: from.unwrap_or(range.from),
+        to: to.unwrap_or(range.to),
+        points: points.unwrap_or(range.points),
+        directions: direction.into(),
+    }
+}
+
+/// `poincare` on a train: its state at t = n T after the transient.
+pub fn run_poincare(a: &args::PoincareArgs, preset: TrainPreset, control: &Control) -> Result<()> {
+    let target = super::figure_target(&a.plot, &a.output)?;
+    if a.periods == 0 {
+        bail!("--periods 0: at least 1 Poincare point is needed");
+    }
+    let which = clearance(&a.model, &preset)?;
+    let start = start(&a.initial, &preset)?;
+    let train = &preset.train;
+    let points =
+        backlash::train::section::poincare(train, start.as_ref(), a.transient, a.periods, TrainMethod::Exact, control)?;
+    let figure = target.map(|t| (t, crate::plot::train::poincare(train, train.omega, &points, which)));
+    let json = a.format == Format::Json;
+    super::emit_and_plot(|| table::poincare_table(train, &points, table::METHOD, json), &a.output, figure)
+}
+
+/// `bifurcation` on a train: the section after the transient at each frequency.
+pub fn run_bifurcation(a: &args::BifurcationArgs, preset: TrainPreset, control: &Control) -> Result<()> {
+    let target = super::figure_target(&a.plot, &a.output)?;
+    if a.periods == 0 {
+        bail!("--periods 0: at least 1 Poincare sample per frequency is needed");
+    }
+    let which = clearance(&a.model, &preset)?;
+    let request = grid(&preset, (a.from, a.to, a.points), a.direction);
+    request.validate()?;
+    let directions = request.directions.list().len();
+    let rows = request.points.saturating_mul(a.periods).saturating_mul(directions);
+    if rows > super::BIFURCATION_ROWS {
+        bail!(
+            "bifurcation: {} points x {} periods x {directions} directions = {rows} rows is more than the 10^7 allowed; lower --points or --periods",
+            request.points,
+            a.periods
+        );
+    }
+    let start = start(&a.initial, &preset)?;
+    let train = &preset.train;
+    let bar = Progress::start(control, "bifurcation");
+    let columns = backlash::train::section::bifurcation(
+        train,
+        &request,
+        start.as_ref(),
+        (a.transient, a.periods),
+        TrainMethod::Exact,
+        control,
+    )?;
+    bar.finish();
+    let figure = target.map(|t| (t, crate::plot::train::bifurcation(train, &columns, which)));
+    let json = a.format == Format::Json;
+    super::emit_and_plot(|| table::bifurcation_table(train, &columns, table::METHOD, json), &a.output, figure)
+}
+
 /// `sweep` on a train.
 pub fn run_sweep(a: &args::SweepArgs, preset: TrainPreset, control: &Control) -> Result<()> {
     let target = super::figure_target(&a.plot, &a.output)?;
@@ -208,13 +274,7 @@ pub fn run_sweep(a: &args::SweepArgs, preset: TrainPreset, control: &Control) ->
     if a.initial.is_some() {
         bail!("--initial: a train's sweep starts from rest");
     }
-    let range = preset.sweep;
-    let request = SweepRequest {
-        from: a.from.unwrap_or(range.from),
-        to: a.to.unwrap_or(range.to),
-        points: a.points.unwrap_or(range.points),
-        directions: a.direction.into(),
-    };
+    let request = grid(&preset, (a.from, a.to, a.points), a.direction);
     let bar = Progress::start(control, "sweep");
     let rows = steady::sweep(&preset.train, &request, &solver, control)?;
     bar.finish();

@@ -7,7 +7,9 @@ use backlash::response::Direction;
 use backlash::solution::{Stability, Verdict};
 use backlash::train::boundary::{Axis, TrainBoundary};
 use backlash::train::branch::{TrainBranch, TrainEventKind};
-use backlash::train::steady::SweepRow;
+use backlash::train::section::TrainColumn;
+use backlash::train::steady::{SweepRow, TrainState};
+use backlash::train::Train;
 
 fn amplitude_label(clearance: usize) -> String {
     format!("amplitude (max − min)/2 of u{}", clearance + 1)
@@ -155,6 +157,44 @@ pub fn branch(b: &TrainBranch, clearance: usize) -> Figure {
         title: format!("Exact branch over {} (clearance {})", b.key, clearance + 1),
         x_label: parameter_label(&b.key),
         y_label: amplitude_label(clearance),
+        series,
+        ..Chart::default()
+    })
+}
+
+/// A train's Poincare section: clearance `clearance`'s (u, u') at t = n T.
+pub fn poincare(train: &Train, omega: f64, points: &[TrainState], clearance: usize) -> Figure {
+    let p = points.iter().map(|z| train.gap(clearance, z)).collect();
+    let j = clearance + 1;
+    Figure::Chart(Chart {
+        title: format!("Poincaré section of clearance {j} at ω = {omega} rad/s ({} points)", points.len()),
+        x_label: format!("u{j}"),
+        y_label: format!("u{j}′ (per unit time)"),
+        series: vec![Series::new("state at t = n T", PALETTE[0], Kind::Dots(Marker::Circle), p)],
+        ..Chart::default()
+    })
+}
+
+/// A train's bifurcation diagram: clearance `clearance`'s u at t = n T against w, per sweep
+/// direction.
+pub fn bifurcation(train: &Train, columns: &[TrainColumn], clearance: usize) -> Figure {
+    let mut series = Vec::new();
+    for (direction, marker, color) in
+        [(Direction::Up, Marker::Circle, PALETTE[0]), (Direction::Down, Marker::Cross, PALETTE[1])]
+    {
+        let points: Vec<(f64, f64)> = columns
+            .iter()
+            .filter(|c| c.direction == direction)
+            .flat_map(|c| c.points.iter().map(move |z| (c.omega, train.gap(clearance, z).0)))
+            .collect();
+        if !points.is_empty() {
+            series.push(Series::new(format!("sweep {}", direction.as_str()), color, Kind::Dots(marker), points));
+        }
+    }
+    Figure::Chart(Chart {
+        title: format!("Bifurcation diagram of a gear train: u{} at t = n T", clearance + 1),
+        x_label: parameter_label("omega"),
+        y_label: format!("u{}", clearance + 1),
         series,
         ..Chart::default()
     })

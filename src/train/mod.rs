@@ -17,6 +17,7 @@ pub mod builder;
 pub mod check;
 pub mod file;
 pub mod parameters;
+pub mod section;
 pub mod steady;
 pub mod table;
 

@@ -4,6 +4,7 @@
 
 use super::boundary::TrainBoundary;
 use super::branch::{TrainBranch, TrainBranchRow};
+use super::section::TrainColumn;
 use super::steady::{SweepRow, TrainState, TrainSteady};
 use super::Train;
 use crate::format::{csv_number, to_json, Kind, Table};
@@ -294,6 +295,86 @@ pub fn boundary_csv(boundary: &TrainBoundary, train: &Train) -> String {
     }
     for (i, curve) in boundary.curves.iter().enumerate() {
         table.comment(&format!("curve {}: ends {} and {}", i + 1, curve.ends[0], curve.ends[1]));
+    }
+    table.finish()
+}
+
+/// The columns of a section point after `lead`: q1..qn, v1..vn, then each clearance's u_J and
+/// its rate du_J.
+pub fn section_columns(train: &Train, lead: &[&str]) -> Vec<String> {
+    let (n, m) = (train.coordinates(), train.clearances.len());
+    let mut head: Vec<String> = lead.iter().map(|s| s.to_string()).collect();
+    head.extend((1..=n).map(|i| format!("q{i}")));
+    head.extend((1..=n).map(|i| format!("v{i}")));
+    head.extend((1..=m).map(|j| format!("u{j}")));
+    head.extend((1..=m).map(|j| format!("du{j}")));
+    head
+}
+
+/// A section point's values under [`section_columns`] (after the lead).
+fn section_values(train: &Train, z: &TrainState) -> Vec<f64> {
+    let m = train.clearances.len();
+    let gaps: Vec<(f64, f64)> = (0..m).map(|j| train.gap(j, z)).collect();
+    z.iter().copied().chain(gaps.iter().map(|g| g.0)).chain(gaps.iter().map(|g| g.1)).collect()
+}
+
+/// A table document: its method, any fields before the table, the columns and the rows.
+#[derive(Serialize)]
+struct TableBody {
+    method: &'static str,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    omega: Option<f64>,
+    columns: Vec<String>,
+    rows: Vec<serde_json::Value>,
+}
+
+/// A Poincare section of `train` (at its w) by `method`: JSON or CSV rows `n` (from 1) and the
+/// point.
+pub fn poincare_table(train: &Train, points: &[TrainState], method: &'static str, json: bool) -> String {
+    let columns = section_columns(train, &["n"]);
+    if json {
+        let rows = points
+            .iter()
+            .enumerate()
+            .map(|(i, z)| {
+                serde_json::json!(std::iter::once((i + 1) as f64).chain(section_values(train, z)).collect::<Vec<_>>())
+            })
+            .collect();
+        return to_json(Kind::TrainPoincare, &TableBody { method, omega: Some(train.omega), columns, rows });
+    }
+    let mut table = Table::new(Some(Kind::TrainPoincare));
+    table.comment(&format!("omega: {}", csv_number(train.omega)));
+    table.row(columns);
+    for (i, z) in points.iter().enumerate() {
+        table.row(std::iter::once((i + 1).to_string()).chain(section_values(train, z).into_iter().map(csv_number)));
+    }
+    table.finish()
+}
+
+/// A bifurcation diagram of `train` by `method`: JSON or CSV rows `omega`, `direction` and a
+/// section point, one a sample.
+pub fn bifurcation_table(train: &Train, columns: &[TrainColumn], method: &'static str, json: bool) -> String {
+    let head = section_columns(train, &["omega", "direction"]);
+    if json {
+        let rows = columns
+            .iter()
+            .flat_map(|c| {
+                c.points.iter().map(move |z| {
+                    let mut row = vec![serde_json::json!(c.omega), serde_json::json!(c.direction.as_str())];
+                    row.extend(section_values(train, z).into_iter().map(|v| serde_json::json!(v)));
+                    serde_json::Value::Array(row)
+                })
+            })
+            .collect();
+        return to_json(Kind::TrainBifurcation, &TableBody { method, omega: None, columns: head, rows });
+    }
+    let mut table = Table::new(Some(Kind::TrainBifurcation));
+    table.row(head);
+    for c in columns {
+        for z in &c.points {
+            let lead = [csv_number(c.omega), c.direction.as_str().to_string()];
+            table.row(lead.into_iter().chain(section_values(train, z).into_iter().map(csv_number)));
+        }
     }
     table.finish()
 }

@@ -1,0 +1,83 @@
+//! A gear train's Poincare section and bifurcation diagram: the section of a stable orbit lands
+//! on the fixed point Newton shooting finds, a torus's does not close, the exact and the
+//! integrated flows draw the same section, and the diagram shows the period doubling and the
+//! hysteresis that chain_unilateral's branch locates.
+
+use backlash::control::Control;
+use backlash::integrator::Tolerances;
+use backlash::response::{Direction, Directions, SweepRequest};
+use backlash::solution::Verdict;
+use backlash::train::file::{self, TrainPreset};
+use backlash::train::section::{bifurcation, poincare};
+use backlash::train::steady::{self, TrainMethod, TrainSolver};
+use nalgebra::DVector;
+
+fn chain(omega: f64) -> TrainPreset {
+    let mut p = file::find("chain_unilateral", None).unwrap().unwrap();
+    p.set("omega", omega).unwrap();
+    p
+}
+
+fn distance(a: &DVector<f64>, b: &DVector<f64>, units: &DVector<f64>) -> f64 {
+    (a - b).component_div(units).amax()
+}
+
+#[test]
+fn the_section_of_a_stable_orbit_lands_on_its_fixed_point() {
+    let train = chain(0.65).train;
+    let found = steady::steady(&train, None, false, &TrainSolver::default(), &Control::new()).unwrap();
+    assert_eq!((found.period, found.verdict), (Some(1), Verdict::Orbit));
+    let fixed = DVector::from_column_slice(&found.final_state);
+    let points = poincare(&train, None, 600, 3, TrainMethod::Exact, &Control::new()).unwrap();
+    assert_eq!(points.len(), 3);
+    for p in &points {
+        let d = distance(p, &fixed, &train.units());
+        assert!(d < 1e-9, "the section is {d:e} from the fixed point");
+    }
+}
+
+#[test]
+fn a_torus_section_never_closes_and_both_flows_draw_it_alike() {
+    // Between the two Neimark-Sacker points (w = 0.582 and 0.619) the orbit is unstable.
+    let train = chain(0.6).train;
+    let units = train.units();
+    // A torus is neutral along itself: two flows' differences grow period by period, so they
+    // are compared from the start.
+    let exact = poincare(&train, None, 0, 60, TrainMethod::Exact, &Control::new()).unwrap();
+    let tolerances = Tolerances { relative: 1e-12, absolute: 1e-14, ..Tolerances::default() };
+    let integrated = poincare(&train, None, 0, 60, TrainMethod::Integration(tolerances), &Control::new()).unwrap();
+    for (i, (a, b)) in exact.iter().zip(&integrated).enumerate() {
+        let d = distance(a, b, &units);
+        assert!(d < 1e-6, "point {i}: the flows differ by {d:e}");
+    }
+    for k in 1..=8 {
+        let closest =
+            (20 + k..exact.len()).map(|i| distance(&exact[i], &exact[i - k], &units)).fold(f64::INFINITY, f64::min);
+        assert!(closest > 1e-3, "the section repeats after {k} periods ({closest:e})");
+    }
+}
+
+#[test]
+fn the_bifurcation_diagram_shows_the_doubling_and_the_hysteresis() {
+    let train = chain(0.65).train;
+    let request = SweepRequest { from: 0.65, to: 0.745, points: 20, directions: Directions::Both };
+    let columns = bifurcation(&train, &request, None, (150, 4), TrainMethod::Exact, &Control::new()).unwrap();
+    assert_eq!(columns.len(), 40);
+    let u = |z: &DVector<f64>| train.gap(0, z).0;
+    let spread = |c: &backlash::train::section::TrainColumn| {
+        let values: Vec<f64> = c.points.iter().map(u).collect();
+        values.iter().fold(f64::NEG_INFINITY, |m, v| m.max(*v)) - values.iter().fold(f64::INFINITY, |m, v| m.min(*v))
+    };
+    let at = |direction: Direction, omega: f64| {
+        columns.iter().find(|c| c.direction == direction && (c.omega - omega).abs() < 1e-9).unwrap()
+    };
+    // Up the resonant branch: period 1 at 0.7, doubled past the doubling at 0.7388.
+    assert!(spread(at(Direction::Up, 0.7)) < 1e-6);
+    assert!(spread(at(Direction::Up, 0.745)) > 0.1, "period 2 at 0.745");
+    // Down from 0.745 on the small branch: two orbits at 0.7 (the resonant one is reached only
+    // from below), one at 0.65, below the fold at the grazing (w = 0.6534).
+    let (up, down) = (u(&at(Direction::Up, 0.7).points[0]), u(&at(Direction::Down, 0.7).points[0]));
+    assert!((up - down).abs() > 0.1, "two orbits at 0.7: {up} and {down}");
+    let (up, down) = (u(&at(Direction::Up, 0.65).points[0]), u(&at(Direction::Down, 0.65).points[0]));
+    assert!((up - down).abs() < 1e-6, "one orbit at 0.65: {up} and {down}");
+}
