@@ -54,11 +54,13 @@ pub enum Kind {
     TrainPoincare,
     /// A gear train's bifurcation diagram (`bifurcation` on a train preset), a table.
     TrainBifurcation,
+    /// A gear train's coexisting attractors (`steady --all` on a train preset).
+    TrainAttractors,
 }
 
 impl Kind {
     /// Every kind, in the order docs/FORMATS.md lists them.
-    pub const ALL: [Kind; 19] = [
+    pub const ALL: [Kind; 20] = [
         Kind::Steady,
         Kind::Attractors,
         Kind::Time,
@@ -78,6 +80,7 @@ impl Kind {
         Kind::TrainBoundary,
         Kind::TrainPoincare,
         Kind::TrainBifurcation,
+        Kind::TrainAttractors,
     ];
 
     /// The kind's name in `backlash.<name>/<N>`.
@@ -102,6 +105,7 @@ impl Kind {
             Kind::TrainBoundary => "train_boundary",
             Kind::TrainPoincare => "train_poincare",
             Kind::TrainBifurcation => "train_bifurcation",
+            Kind::TrainAttractors => "train_attractors",
         }
     }
 
@@ -120,7 +124,8 @@ impl Kind {
             | Kind::TrainBranch
             | Kind::TrainBoundary
             | Kind::TrainPoincare
-            | Kind::TrainBifurcation => 1,
+            | Kind::TrainBifurcation
+            | Kind::TrainAttractors => 1,
         }
     }
 

@@ -283,6 +283,12 @@ fn train_results_match_their_documents() {
         "5",
     ];
     check(Kind::TrainBifurcation, &args_bifurcation);
+    let found = check(
+        Kind::TrainAttractors,
+        &["steady", "--preset", "chain_unilateral", "--omega", "0.7", "--all", "--grid", "3"],
+    );
+    let value: serde_json::Value = serde_json::from_str(&found).unwrap();
+    assert!(!value["attractors"].as_array().unwrap().is_empty(), "{found}");
     let curves = check(Kind::TrainBoundary, &args);
     let value: serde_json::Value = serde_json::from_str(&curves).unwrap();
     assert_eq!(value["curves"].as_array().unwrap().len(), 1, "{curves}");

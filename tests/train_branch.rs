@@ -123,3 +123,25 @@ fn a_branch_of_a_bad_key_or_range_is_refused_and_a_cancel_stops_it() {
     control.cancel();
     assert!(branch(&idler, "omega", (1.0, 2.0), None, &settings, &control, &|_| {}).unwrap_err().is_cancelled());
 }
+
+#[test]
+fn a_doubled_orbits_branch_ends_where_it_rejoins_the_orbit_it_was_born_from() {
+    // idler_train at w = 0.7 has a stable period-6 orbit, born by period doubling from a
+    // period-3 one at w = 0.716: its branch turns at a fold and meets that orbit there. Past it
+    // the branch would run the same orbit shifted by three periods, every event twice. From
+    // rest the motion is chaotic or settles on the orbit as the last bits of its long transient
+    // decide: the start is a state near the orbit (the search reaches the orbit from it).
+    let idler = preset("idler_train");
+    let settings = ContinuationSettings::default();
+    let near = DVector::from_vec(vec![0.1233, 0.0373, 0.0316, -0.0792]);
+    let found = branch(&idler, "omega", (0.7, 0.75), Some(&near), &settings, &Control::new(), &|_| {}).unwrap();
+    assert!(found.end.starts_with("rejoined the period-3 branch at omega = 0.71"), "{}", found.end);
+    assert!(found.rows.iter().all(|r| r.period == 6));
+    for (i, a) in found.events.iter().enumerate() {
+        for b in &found.events[i + 1..] {
+            let twice = a.kind == b.kind && (a.parameter - b.parameter).abs() < 1e-6;
+            assert!(!twice, "{:?} at {} listed twice", a.kind, a.parameter);
+        }
+    }
+    assert!(found.events.iter().any(|e| e.kind == TrainEventKind::Fold), "the fold at 0.745 on the way");
+}

@@ -81,3 +81,39 @@ fn the_bifurcation_diagram_shows_the_doubling_and_the_hysteresis() {
     let (up, down) = (u(&at(Direction::Up, 0.65).points[0]), u(&at(Direction::Down, 0.65).points[0]));
     assert!((up - down).abs() < 1e-6, "one orbit at 0.65: {up} and {down}");
 }
+
+#[test]
+fn a_grid_of_starts_finds_both_orbits_of_the_hysteresis_and_their_shares() {
+    use backlash::methods::shooting::SearchSettings;
+    use backlash::train::attractors::attractors;
+    // At w = 0.7 chain_unilateral has the resonant orbit (impacting) and the small one beside
+    // it, each stable: a grid over u1 and u1' reaches both, and nothing else.
+    let train = chain(0.7).train;
+    let search = SearchSettings { max_periods: 600, lyapunov_periods: 100, ..SearchSettings::default() };
+    let found = attractors(&train, 0, 6, &search, &Control::new()).unwrap();
+    assert_eq!(
+        found.attractors.len(),
+        2,
+        "{:?}",
+        found.attractors.iter().map(|a| (a.share, a.steady.verdict)).collect::<Vec<_>>()
+    );
+    let total: f64 = found.attractors.iter().map(|a| a.share).sum::<f64>() + found.undecided + found.unbounded;
+    assert!((total - 1.0).abs() < 1e-12, "the shares add up: {total}");
+    let regimes: Vec<_> = found.attractors.iter().map(|a| a.steady.clearances[0].rattle.regime.as_str()).collect();
+    assert!(regimes.contains(&"no_impact") && regimes.contains(&"single_sided"), "{regimes:?}");
+    for a in &found.attractors {
+        assert_eq!((a.steady.period, a.steady.verdict), (Some(1), Verdict::Orbit));
+        // Its own start reaches it again.
+        let again =
+            steady::steady(&train, Some(&DVector::from_column_slice(&a.start)), false, &search.into(), &Control::new())
+                .unwrap();
+        let d = distance(
+            &DVector::from_column_slice(&again.final_state),
+            &DVector::from_column_slice(&a.steady.final_state),
+            &train.units(),
+        );
+        assert!(d < 1e-8, "a start in the basin reaches another state ({d:e})");
+    }
+    assert!(attractors(&train, 0, 1, &search, &Control::new()).is_err(), "a grid of 1 is refused");
+    assert!(attractors(&train, 1, 4, &search, &Control::new()).is_err(), "clearance 2 is refused");
+}

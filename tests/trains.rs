@@ -70,7 +70,10 @@ fn a_one_coordinate_train_is_the_gear_pair() {
         let model = Model { omega: omega.unwrap_or(preset.omega), ..preset };
         let omega = model.omega;
         let pair = method.steady(&model, &Start::default(), &Control::new()).unwrap();
-        let train = steady::steady(&pair_train(&model), None, false, &budget(), &Control::new()).unwrap();
+        // From the pair's orbit: free_play at 1.37 reaches it from rest only after a chaotic
+        // transient longer than the budget, whose course the last bits decide.
+        let start = DVector::from_column_slice(&pair.final_state);
+        let train = steady::steady(&pair_train(&model), Some(&start), false, &budget(), &Control::new()).unwrap();
         assert_eq!(train.verdict, Verdict::Orbit, "{name} at {omega}");
         assert_eq!(train.period, pair.period, "{name} at {omega}");
         let u = &train.clearances[0];
@@ -379,7 +382,9 @@ fn a_train_preset_written_as_toml_reads_back_the_same() {
 fn a_train_scaled_in_displacement_and_force_scales_every_answer() {
     let train = file::find("loose_gears", None).unwrap().unwrap().train;
     let found = steady::steady(&train, None, false, &budget(), &Control::new()).unwrap();
-    for s in [1e-9, 1e6] {
+    // 1e40: forces that large once swamped the exact flow's exponentials (its forcing columns
+    // set the squarings), giving another orbit.
+    for s in [1e-9, 1e6, 1e40] {
         let scaled = common::trains::scaled(&train, s);
         let answer = steady::steady(&scaled, None, false, &budget(), &Control::new()).unwrap();
         assert_eq!((answer.period, answer.verdict), (found.period, found.verdict), "x{s}");

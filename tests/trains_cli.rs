@@ -221,4 +221,13 @@ fn a_trains_branch_and_sweep_are_drawn() {
     assert_eq!(code, 0, "{err}");
     let text = std::fs::read_to_string(&svg).unwrap();
     assert!(text.contains("sweep up") && text.contains("of u2"), "the legend and axis");
+    // The time response's figure: every clearance's u(t), and the rows beside it.
+    let (svg, csv) = (folder.path("time.svg"), folder.path("time.csv"));
+    let args = ["time", "--preset", "idler_train", "--periods", "2", "--plot", &svg, "--output", &csv];
+    let (code, _, err) = common::run_with_threads(&args, "1");
+    assert_eq!(code, 0, "{err}");
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(text.contains("u1(t)") && text.contains("u2(t)"), "both clearances in the legend");
+    let rows = std::fs::read_to_string(&csv).unwrap();
+    assert!(rows.starts_with("# backlash.train_time/1\nt,q1,q2,v1,v2,u1,u2\n") && rows.lines().count() > 60, "{rows}");
 }

@@ -85,11 +85,21 @@ fn start(text: &Option<String>, preset: &TrainPreset) -> Result<Option<TrainStat
 
 /// `steady` on a train.
 pub fn run_steady(a: &args::SteadyArgs, preset: TrainPreset, control: &Control) -> Result<()> {
-    if a.all {
-        bail!("--all: the attractors of a gear train are not searched yet; give --initial instead");
-    }
     let which = clearance(&a.model, &preset)?;
     let solver = settings(&a.method)?;
+    if a.all {
+        if solver.method != TrainMethod::Exact || a.initial.is_some() {
+            bail!("--all: a train's attractors are searched on its exact flow from a grid of starts (no --method integration, no --initial)");
+        }
+        let bar = Progress::start(control, "attractors");
+        let found = backlash::train::attractors::attractors(&preset.train, which, a.grid, &solver.search, control)?;
+        bar.finish();
+        let text = match a.format {
+            Format::Json => table::attractors_json(&found, which, a.grid),
+            Format::Csv | Format::Table => table::attractors_csv(&preset.train, &found),
+        };
+        return emit(&text, &a.output);
+    }
     let start = start(&a.initial, &preset)?;
     let found = steady::steady(&preset.train, start.as_ref(), false, &solver, control)?;
     let text = match a.format {
@@ -291,9 +301,10 @@ pub fn run_sweep(a: &args::SweepArgs, preset: TrainPreset, control: &Control) ->
 
 /// `time` on a train: rows written as they are computed.
 pub fn run_time(a: &args::TimeArgs, preset: TrainPreset, control: &Control) -> Result<()> {
-    if a.plot.plot.is_some() || !a.at.is_empty() || a.t_end.is_some() {
-        bail!("--plot, --at and --t-end: a gear train's time response takes --periods and --samples-per-period");
+    if !a.at.is_empty() || a.t_end.is_some() {
+        bail!("--at and --t-end: a gear train's time response takes --periods and --samples-per-period");
     }
+    let target = super::figure_target(&a.plot, &a.output)?;
     let method = settings(&a.method)?.method;
     let periods = a.periods.unwrap_or(20.0);
     if !(periods > 0.0 && periods <= 1e9) {
@@ -311,6 +322,17 @@ pub fn run_time(a: &args::TimeArgs, preset: TrainPreset, control: &Control) -> R
     let fields = [("method", json!(method.name())), ("omega", json!(train.omega))];
     let rows = output::Rows::new(Kind::TrainTime, a.format, &names, false, &fields, "rows");
     let mut run = TrainRun::new(train, start, method)?;
+    if let Some(target) = target {
+        // A figure holds the whole run: its samples are bounded first.
+        super::check_plot_samples(&Some(target.clone()), intervals + 1, "--periods or --samples-per-period")?;
+        let times: Vec<f64> = (0..=intervals).map(|i| span * i as f64 / intervals as f64).collect();
+        let states = run.advance(&times, control)?;
+        let values: Vec<f64> = table::time_rows(train, &times, &states).into_iter().flatten().collect();
+        if a.output.output.is_some() {
+            super::stream_computed(&a.output, rows, values)?;
+        }
+        return target.save(&crate::plot::train::time(train, method.name(), &times, &states));
+    }
     let mut done = 0;
     stream(&a.output, rows, || {
         let end = (done + CHUNK).min(intervals + 1);

@@ -104,12 +104,14 @@ impl LinearSystem {
 /// The closed-form flow of a [`LinearSystem`]: a state is (q, q'), 2n numbers.
 #[derive(Debug, Clone)]
 pub struct LinearFlow {
-    /// The augmented generator: (q, q', 1, sin and cos of each harmonic's phase).
+    /// The augmented generator: (q, q', then s times 1, sin and cos of each harmonic's phase).
     generator: DMatrix<f64>,
     /// The frequency and phase of each harmonic: its oscillator's phase at t is nu t + phi.
     oscillators: Vec<(f64, f64)>,
     /// 2n.
     dimension: usize,
+    /// s, the size the forcing's oscillators run at (the largest of M^-1 F0 and M^-1 F_h).
+    scale: f64,
 }
 
 impl LinearFlow {
@@ -126,18 +128,27 @@ impl LinearFlow {
         a.view_mut((0, n), (n, n)).copy_from(&DMatrix::identity(n, n));
         a.view_mut((n, 0), (n, n)).copy_from(&(-&inverse_mass * &system.stiffness));
         a.view_mut((n, n), (n, n)).copy_from(&(-&inverse_mass * &system.damping));
-        a.view_mut((n, 2 * n), (n, 1)).copy_from(&(&inverse_mass * &system.mean_force));
+        // The forcing's oscillators run at the forces' own size s, their columns divided by s:
+        // a generator whose force columns were 1e36 beside rates of 1 lost the motion in the
+        // exponential's squarings (its norm sets how many).
+        let pushes: Vec<DVector<f64>> = std::iter::once(&system.mean_force)
+            .chain(system.harmonics.iter().map(|f| &f.amplitude))
+            .map(|f| &inverse_mass * f)
+            .collect();
+        let largest = pushes.iter().fold(0.0f64, |m, p| m.max(p.amax()));
+        let scale = if largest > 0.0 && largest.is_finite() { largest } else { 1.0 };
+        a.view_mut((n, 2 * n), (n, 1)).copy_from(&(&pushes[0] / scale));
         let mut oscillators = Vec::with_capacity(h);
         for (k, forcing) in system.harmonics.iter().enumerate() {
             let (sin, cos) = (2 * n + 1 + 2 * k, 2 * n + 2 + 2 * k);
             let nu = forcing.order as f64 * system.omega;
-            a.view_mut((n, sin), (n, 1)).copy_from(&(&inverse_mass * &forcing.amplitude));
+            a.view_mut((n, sin), (n, 1)).copy_from(&(&pushes[k + 1] / scale));
             // d/dt sin = nu cos, d/dt cos = -nu sin.
             a[(sin, cos)] = nu;
             a[(cos, sin)] = -nu;
             oscillators.push((nu, forcing.phase));
         }
-        Ok(LinearFlow { generator: a, oscillators, dimension: 2 * n })
+        Ok(LinearFlow { generator: a, oscillators, dimension: 2 * n, scale })
     }
 
     /// The number of state entries, 2n.
@@ -150,15 +161,15 @@ impl LinearFlow {
         &self.generator
     }
 
-    /// The augmented state at t: z, 1, and each oscillator's (sin, cos).
+    /// The augmented state at t: z, then s times 1 and each oscillator's (sin, cos).
     pub fn augmented(&self, t: f64, z: &DVector<f64>) -> DVector<f64> {
         let mut w = DVector::zeros(self.generator.nrows());
         w.rows_mut(0, self.dimension).copy_from(z);
-        w[self.dimension] = 1.0;
+        w[self.dimension] = self.scale;
         for (k, &(nu, phase)) in self.oscillators.iter().enumerate() {
             let (s, c) = (nu * t + phase).sin_cos();
-            w[self.dimension + 1 + 2 * k] = s;
-            w[self.dimension + 2 + 2 * k] = c;
+            w[self.dimension + 1 + 2 * k] = self.scale * s;
+            w[self.dimension + 2 + 2 * k] = self.scale * c;
         }
         w
     }

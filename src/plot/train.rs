@@ -199,3 +199,23 @@ pub fn bifurcation(train: &Train, columns: &[TrainColumn], clearance: usize) -> 
         ..Chart::default()
     })
 }
+
+/// A train's time response: every clearance's u_j(t), each in its own stroke (told apart
+/// without colour).
+pub fn time(train: &Train, method: &str, times: &[f64], states: &[TrainState]) -> Figure {
+    let strokes = [Stroke::Solid, Stroke::Dashed, Stroke::Dotted];
+    let series = (0..train.clearances.len())
+        .map(|j| {
+            let u: Vec<(f64, f64)> = times.iter().zip(states).map(|(t, z)| (*t, train.gap(j, z).0)).collect();
+            let (stroke, color) = (strokes[j % strokes.len()], PALETTE[j % PALETTE.len()]);
+            Series::new(format!("u{}(t)", j + 1), color, Kind::Line(stroke), u)
+        })
+        .collect();
+    Figure::Chart(Chart {
+        title: format!("Time response of a gear train at ω = {} rad/s ({method})", train.omega),
+        x_label: "time t".into(),
+        y_label: "u_j = w_j · q".into(),
+        series,
+        ..Chart::default()
+    })
+}

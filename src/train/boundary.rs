@@ -12,7 +12,7 @@
 //! three of x; a seed on a curve already traced adds nothing. Each curve runs both ways to the
 //! window's edges, back to where it began, or where its event stops making sense.
 
-use super::branch::{branch_searched, TrainEventKind};
+use super::branch::{branch_from_orbit, branch_searched, TrainBranch, TrainBranchRow, TrainEventKind};
 use super::file::TrainPreset;
 use super::steady::TrainSolver;
 use super::steady::{measure, ClearanceMeasures, TrainSystem};
@@ -110,8 +110,12 @@ struct Plane<'a> {
     units: DVector<f64>,
 }
 
-/// Excitation periods a seed's branch runs from its start to find its first orbit.
-const SEED_PERIODS: usize = 300;
+/// A seed: (x, y), the orbit's period and state there, and whether it was met along x.
+type Seed = (f64, f64, u32, DVector<f64>, bool);
+
+/// Excitation periods a seed's branch runs from its start to find its first orbit: briefly,
+/// then longer where no line's end reached an orbit.
+const SEED_PERIODS: [usize; 2] = [300, 2000];
 
 /// Relative step of the one-sided differences, in the unknowns' own units.
 const DIFFERENCE: f64 = 1e-7;
@@ -389,16 +393,36 @@ pub fn boundary(
         (false, None) => None,
         (false, Some(j)) => {
             return Err(Error::Input(format!(
-                "--clearance {j}: a {} is of the whole orbit, not of a clearance",
+                "clearance {j}: a {} is of the whole orbit, not of a clearance",
                 event.as_str()
             )))
         }
         (true, None) => Some(1),
         (true, Some(j)) if (1..=count).contains(&j) => Some(j),
         (true, Some(j)) => {
-            return Err(Error::Input(format!("--clearance {j}: {} has clearances 1 to {count}", preset.name)))
+            return Err(Error::Input(format!("clearance {j}: {} has clearances 1 to {count}", preset.name)))
         }
     };
+    if let Some(j) = clearance {
+        let c = &preset.train.clearances[j - 1];
+        let side = if event == TrainEventKind::GrazingDrive { c.drive } else { c.back };
+        if side.clearance().is_none() {
+            return Err(Error::Input(format!(
+                "{}: clearance {j} of {} has no contact on that side (\"none\"): there is no wall to graze",
+                event.as_str(),
+                preset.name
+            )));
+        }
+    }
+    // Every corner of the window is a train the preset takes, and its runs are refused before
+    // any work where they would be too long (w near 0), as for every command.
+    for (cx, cy) in [(x.from, y.from), (x.from, y.to), (x.to, y.from), (x.to, y.to)] {
+        let mut corner = preset.clone();
+        corner.set(&x.key, cx)?;
+        corner.set(&y.key, cy)?;
+        corner.train.validate()?;
+        corner.train.check_run(corner.train.period() * SEED_PERIODS[1] as f64, "the boundary's seed branches")?;
+    }
     // Seeds: the events of the branches along each axis, from each end (a branch that turns
     // back at a fold sees only its side), at three values of the other.
     let mut seeds = Vec::new();
@@ -416,31 +440,74 @@ pub fn boundary(
         max_points: ContinuationSettings::default().max_points.max(settings.max_points),
         ..*settings
     };
-    let lean = TrainSolver::from(SearchSettings {
-        max_periods: SEED_PERIODS,
-        transient_budget: 1,
-        lyapunov: Lyapunov::Off,
-        ..SearchSettings::default()
-    });
-    for (along_x, held, reversed) in lines {
+    let lean = |periods: usize| {
+        TrainSolver::from(SearchSettings {
+            max_periods: periods,
+            transient_budget: 1,
+            lyapunov: Lyapunov::Off,
+            ..SearchSettings::default()
+        })
+    };
+    // The orbits the lines' branches pass, by line: where a line's own ends reach no orbit
+    // (chaos or a torus from rest), the orbit another line's branch passes where the two
+    // lines cross starts its branch instead (stable or not).
+    let mut passed: Vec<(bool, f64, Vec<TrainBranchRow>)> = Vec::new();
+    type Passed = Vec<(bool, f64, Vec<TrainBranchRow>)>;
+    let take = |found: TrainBranch, along_x: bool, held: f64, seeds: &mut Vec<Seed>, passed: &mut Passed| {
+        for e in found.events.iter().filter(|e| e.kind == event && e.clearance == clearance) {
+            let (ex, ey) = if along_x { (e.parameter, held) } else { (held, e.parameter) };
+            seeds.push((ex, ey, e.row.period, DVector::from_vec(e.row.state.clone()), along_x));
+        }
+        passed.push((along_x, held, found.rows));
+    };
+    let mut missed = Vec::new();
+    // The lines' ends from rest, searched briefly; where none reaches an orbit (a long
+    // transient from rest everywhere), once more with a longer search.
+    for periods in SEED_PERIODS {
+        for &(along_x, held, reversed) in &lines {
+            control.check()?;
+            let (run, other) = if along_x { (x, y) } else { (y, x) };
+            let mut line = preset.clone();
+            line.set(&other.key, held)?;
+            let ends = if reversed { (run.to, run.from) } else { (run.from, run.to) };
+            match branch_searched(&line, &run.key, ends, start, &lean(periods), &along, control, &|_| {}) {
+                Ok(found) => take(found, along_x, held, &mut seeds, &mut passed),
+                Err(e) if e.is_cancelled() => return Err(e),
+                Err(_) => missed.push((along_x, held, ends)), // no orbit at this end of the line
+            }
+            control.advance(1);
+        }
+        if !passed.is_empty() {
+            break;
+        }
+        missed.clear();
+        control.set_total(2 * lines.len());
+    }
+    // Only a line neither of whose ends reached an orbit.
+    missed.retain(|(a, h, _)| !passed.iter().any(|(pa, ph, _)| pa == a && ph == h));
+    missed.dedup_by(|p, q| p.0 == q.0 && p.1 == q.1);
+    for (along_x, held, (from, _)) in missed {
         control.check()?;
         let (run, other) = if along_x { (x, y) } else { (y, x) };
+        // The nearest row, to `held`, of a crossing line's branch (its own parameter is the
+        // crossing line's held value).
+        let crossing = passed
+            .iter()
+            .filter(|(a, _, _)| *a != along_x)
+            .flat_map(|(_, v, rows)| rows.iter().map(move |r| (*v, r)))
+            .min_by(|a, b| (a.1.parameter - held).abs().total_cmp(&(b.1.parameter - held).abs()));
+        let Some((at, row)) = crossing.filter(|(_, r)| (r.parameter - held).abs() <= 0.05 * other.width()) else {
+            continue;
+        };
+        let (z, period) = (DVector::from_column_slice(&row.state), row.period);
         let mut line = preset.clone();
         line.set(&other.key, held)?;
-        let ends = if reversed { (run.to, run.from) } else { (run.from, run.to) };
-        let found = match branch_searched(&line, &run.key, ends, start, &lean, &along, control, &|_| {}) {
-            Ok(b) => b,
+        // From the crossing toward this line's missed end.
+        match branch_from_orbit(&line, &run.key, (at, from), (&z, period), &along, control, &|_| {}) {
+            Ok(found) => take(found, along_x, held, &mut seeds, &mut passed),
             Err(e) if e.is_cancelled() => return Err(e),
-            Err(_) => {
-                control.advance(1);
-                continue; // no orbit to continue on this line
-            }
-        };
-        for e in found.events.into_iter().filter(|e| e.kind == event && e.clearance == clearance) {
-            let (ex, ey) = if along_x { (e.parameter, held) } else { (held, e.parameter) };
-            seeds.push((ex, ey, e.row.period, DVector::from_vec(e.row.state), along_x));
+            Err(_) => {} // the crossing's orbit could not be continued along this line
         }
-        control.advance(1);
     }
     let mut curves: Vec<TrainCurve> = Vec::new();
     for (sx, sy, period, z, along_x) in seeds {

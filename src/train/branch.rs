@@ -249,6 +249,26 @@ impl Follower<'_> {
         Some(TrainEvent { kind, clearance, parameter: best.row.parameter, residual, row: best.row })
     }
 
+    /// For each proper divisor p of the orbit's period, P^p(z) - z in the train's units
+    /// relative to 1 + |z|.
+    fn gaps_after(&self, point: &Point) -> Result<Vec<(u32, DVector<f64>)>> {
+        let n = self.family.multiple;
+        if n == 1 {
+            return Ok(Vec::new());
+        }
+        let (z, p) = self.split(&point.x);
+        let train = self.family.train(p)?;
+        let system = TrainSystem::new(&train)?;
+        let size = 1.0 + z.component_div(&self.units).amax();
+        (1..n)
+            .filter(|d| n.is_multiple_of(*d))
+            .map(|d| {
+                let end = system.flow.run(0.0, z.clone(), train.period() * d as f64, &[], false)?.end;
+                Ok((d, (&end - &z).component_div(&self.units) / size))
+            })
+            .collect()
+    }
+
     fn inside(&self, p: f64) -> bool {
         let (lo, hi) = (self.from.min(self.to), self.from.max(self.to));
         p >= lo && p <= hi
@@ -264,6 +284,7 @@ impl Follower<'_> {
         let (mut rows, mut found) = (vec![start.row.clone()], Vec::new());
         sink(&start.row);
         let mut steps = Stepper::new(s);
+        let mut closures = self.gaps_after(&start)?;
         let mut here = start;
         let n = self.dimension();
         loop {
@@ -304,10 +325,28 @@ impl Follower<'_> {
             }
             sink(&next.row);
             rows.push(next.row.clone());
+            // An orbit of n periods that passes one whose state repeats after p < n: the branch
+            // has met the period-p orbit it was born from by period doubling; past it, it
+            // would run the same orbit again shifted by p periods (every event twice).
+            let gaps = self.gaps_after(&next)?;
+            if let Some(p) = rejoins(&closures, &gaps) {
+                return Ok((rows, found, End::Rejoined { period: p, at: next.row.parameter }));
+            }
+            closures = gaps;
             here = next;
             steps.accepted(iterations);
         }
     }
+}
+
+/// The divisor p whose P^p(z) - z turned round between two points of a branch (it passed
+/// through zero: the orbit of p periods lies between them), if any.
+fn rejoins(before: &[(u32, DVector<f64>)], after: &[(u32, DVector<f64>)]) -> Option<u32> {
+    before
+        .iter()
+        .zip(after)
+        .find(|((_, a), (_, b))| a.dot(b) < 0.0 && a.norm().min(b.norm()) < 0.1)
+        .map(|((p, _), _)| *p)
 }
 
 /// The branch of `preset`'s periodic orbit in `key` over [from, to], from the steady state
@@ -337,12 +376,7 @@ pub(crate) fn branch_searched(
     control: &Control,
     sink: &dyn Fn(&TrainBranchRow),
 ) -> Result<TrainBranch> {
-    settings.validate()?;
-    if !(from.is_finite() && to.is_finite() && from != to) {
-        return Err(Error::Input(format!("--param {key}={from}:{to}: two different finite ends")));
-    }
-    let mut first = preset.clone();
-    first.set(key, from)?;
+    let first = start_of(preset, key, (from, to), settings)?;
     let found = steady(&first.train, start, false, solver, control)?;
     let Some(multiple) = found.period.filter(|_| found.verdict == Verdict::Orbit) else {
         return Err(Error::Input(format!(
@@ -350,6 +384,38 @@ pub(crate) fn branch_searched(
             found.verdict.as_str()
         )));
     };
+    let z = DVector::from_column_slice(&found.final_state);
+    branch_from_orbit(preset, key, (from, to), (&z, multiple), settings, control, sink)
+}
+
+/// The preset at key = from, where the range and the settings mean something.
+fn start_of(
+    preset: &TrainPreset,
+    key: &str,
+    (from, to): (f64, f64),
+    settings: &ContinuationSettings,
+) -> Result<TrainPreset> {
+    settings.validate()?;
+    if !(from.is_finite() && to.is_finite() && from != to) {
+        return Err(Error::Input(format!("--param {key}={from}:{to}: two different finite ends")));
+    }
+    let mut first = preset.clone();
+    first.set(key, from)?;
+    Ok(first)
+}
+
+/// The branch of the orbit of `multiple` periods through (or next to) state z at key = from,
+/// an orbit known already (a row of another branch: it need not be stable).
+pub(crate) fn branch_from_orbit(
+    preset: &TrainPreset,
+    key: &str,
+    (from, to): (f64, f64),
+    (z, multiple): (&DVector<f64>, u32),
+    settings: &ContinuationSettings,
+    control: &Control,
+    sink: &dyn Fn(&TrainBranchRow),
+) -> Result<TrainBranch> {
+    let first = start_of(preset, key, (from, to), settings)?;
     let units = first.train.units();
     let follower = Follower {
         family: Family { preset: &first, key, multiple },
@@ -360,7 +426,6 @@ pub(crate) fn branch_searched(
         to,
     };
     let n = units.len();
-    let z = DVector::from_column_slice(&found.final_state);
     let x = z.component_div(&units).insert_row(n, from / follower.unit);
     let mut along = DVector::zeros(n + 1);
     along[n] = (to - from).signum();

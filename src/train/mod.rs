@@ -11,6 +11,7 @@
 //! matrices ([`Train`]) or assembled from gears, meshes and shafts ([`builder`]); its steady
 //! states, sweeps and runs are in [`steady`].
 
+pub mod attractors;
 pub mod boundary;
 pub mod branch;
 pub mod builder;
@@ -166,7 +167,13 @@ impl Train {
             damping: self.damping.clone(),
             stiffness: self.stiffness.clone(),
             mean_force: self.mean_force.clone(),
-            harmonics: self.harmonics.clone(),
+            // A phase of 1e300 added to h w t would swamp it: reduced once, exactly, as a gear
+            // pair's is when read.
+            harmonics: self
+                .harmonics
+                .iter()
+                .map(|h| Forcing { phase: crate::model::reduce_phase(h.phase), ..h.clone() })
+                .collect(),
             omega: self.omega,
         }
     }
@@ -193,6 +200,31 @@ impl Train {
             return Err(Error::Input(format!("{} names for {n} coordinates", self.names.len())));
         }
         self.linear().validate()?;
+        // Sizes as a gear pair's (forces, clearances, phases within 1e100): their squares stay
+        // far inside the doubles.
+        let limit = crate::model::MAX_SIZE;
+        let sizes = self
+            .mean_force
+            .iter()
+            .enumerate()
+            .map(|(i, f)| (format!("mean_force.{}", i + 1), *f))
+            .chain(self.harmonics.iter().enumerate().flat_map(|(k, h)| {
+                let amplitudes = h
+                    .amplitude
+                    .iter()
+                    .enumerate()
+                    .map(move |(i, f)| (format!("harmonic.{}.amplitude.{}", k + 1, i + 1), *f));
+                amplitudes.chain(std::iter::once((format!("harmonic.{}.phase", k + 1), h.phase)))
+            }))
+            .chain(self.clearances.iter().enumerate().flat_map(|(j, c)| {
+                let sides = [("drive_clearance", c.drive.clearance()), ("back_clearance", c.back.clearance())];
+                sides.into_iter().filter_map(move |(side, b)| Some((format!("clearance.{}.{side}", j + 1), b?)))
+            }));
+        for (field, value) in sizes {
+            if value.is_nan() || value.abs() > limit {
+                return Err(Error::Parameter { field, value, allowed: format!("-{limit:e} to {limit:e}") });
+            }
+        }
         for (name, m) in [("damping", &self.damping), ("stiffness", &self.stiffness)] {
             if (m - m.transpose()).amax() > 1e-12 * m.amax() {
                 return Err(Error::Input(format!("`{name}` is not symmetric")));

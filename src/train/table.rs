@@ -2,6 +2,7 @@
 //! `backlash.train_sweep/1`, `backlash.train_time/1`): JSON documents and CSV tables whose
 //! per-clearance and per-coordinate columns carry the index (`u1_amplitude`, `q2_max`).
 
+use super::attractors::TrainAttractors;
 use super::boundary::TrainBoundary;
 use super::branch::{TrainBranch, TrainBranchRow};
 use super::section::TrainColumn;
@@ -375,6 +376,35 @@ pub fn bifurcation_table(train: &Train, columns: &[TrainColumn], method: &'stati
             let lead = [csv_number(c.omega), c.direction.as_str().to_string()];
             table.row(lead.into_iter().chain(section_values(train, z).into_iter().map(csv_number)));
         }
+    }
+    table.finish()
+}
+
+/// An attractors document: the method, the clearance whose plane the starts fill (from 1),
+/// the grid and the attractors.
+#[derive(Serialize)]
+struct AttractorsBody<'a> {
+    method: &'static str,
+    clearance: usize,
+    grid: usize,
+    #[serde(flatten)]
+    found: &'a TrainAttractors,
+}
+
+/// A train's attractors as JSON, the starts in clearance `clearance`'s plane (0-based).
+pub fn attractors_json(found: &TrainAttractors, clearance: usize, grid: usize) -> String {
+    to_json(Kind::TrainAttractors, &AttractorsBody { method: METHOD, clearance: clearance + 1, grid, found })
+}
+
+/// A train's attractors as CSV: `share`, then a steady state's columns; the undecided and
+/// unbounded shares as `#` lines.
+pub fn attractors_csv(train: &Train, found: &TrainAttractors) -> String {
+    let mut table = Table::new(Some(Kind::TrainAttractors));
+    table.comment(&format!("undecided: {}", csv_number(found.undecided)));
+    table.comment(&format!("unbounded: {}", csv_number(found.unbounded)));
+    table.row(std::iter::once("share".to_string()).chain(steady_columns(train)));
+    for a in &found.attractors {
+        table.row(std::iter::once(csv_number(a.share)).chain(steady_row(&a.steady)));
     }
     table.finish()
 }
