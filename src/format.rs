@@ -56,11 +56,13 @@ pub enum Kind {
     TrainBifurcation,
     /// A gear train's coexisting attractors (`steady --all` on a train preset).
     TrainAttractors,
+    /// The lines of one clearance's u on a gear train's steady state (`spectrum`), a table.
+    TrainSpectrum,
 }
 
 impl Kind {
     /// Every kind, in the order docs/FORMATS.md lists them.
-    pub const ALL: [Kind; 20] = [
+    pub const ALL: [Kind; 21] = [
         Kind::Steady,
         Kind::Attractors,
         Kind::Time,
@@ -81,6 +83,7 @@ impl Kind {
         Kind::TrainPoincare,
         Kind::TrainBifurcation,
         Kind::TrainAttractors,
+        Kind::TrainSpectrum,
     ];
 
     /// The kind's name in `backlash.<name>/<N>`.
@@ -106,6 +109,7 @@ impl Kind {
             Kind::TrainPoincare => "train_poincare",
             Kind::TrainBifurcation => "train_bifurcation",
             Kind::TrainAttractors => "train_attractors",
+            Kind::TrainSpectrum => "train_spectrum",
         }
     }
 
@@ -125,7 +129,8 @@ impl Kind {
             | Kind::TrainBoundary
             | Kind::TrainPoincare
             | Kind::TrainBifurcation
-            | Kind::TrainAttractors => 1,
+            | Kind::TrainAttractors
+            | Kind::TrainSpectrum => 1,
         }
     }
 

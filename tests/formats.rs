@@ -289,6 +289,10 @@ fn train_results_match_their_documents() {
     );
     let value: serde_json::Value = serde_json::from_str(&found).unwrap();
     assert!(!value["attractors"].as_array().unwrap().is_empty(), "{found}");
+    let lines =
+        check(Kind::TrainSpectrum, &["spectrum", "--preset", "shafted_pair", "--up-to", "2", "--clearance", "1"]);
+    let value: serde_json::Value = serde_json::from_str(&lines).unwrap();
+    assert_eq!(value["rows"][1][1], 0.5, "a period-2 orbit's first line is at w / 2: {lines}");
     let curves = check(Kind::TrainBoundary, &args);
     let value: serde_json::Value = serde_json::from_str(&curves).unwrap();
     assert_eq!(value["curves"].as_array().unwrap().len(), 1, "{curves}");

@@ -117,3 +117,33 @@ fn a_grid_of_starts_finds_both_orbits_of_the_hysteresis_and_their_shares() {
     assert!(attractors(&train, 0, 1, &search, &Control::new()).is_err(), "a grid of 1 is refused");
     assert!(attractors(&train, 1, 4, &search, &Control::new()).is_err(), "clearance 2 is refused");
 }
+
+#[test]
+fn a_trains_lines_rebuild_its_motion_and_its_mean() {
+    use backlash::train::section::spectrum;
+    use backlash::train::steady::TrainRun;
+    // shafted_pair's orbit has period 2: lines at every half order of w.
+    let train = file::find("shafted_pair", None).unwrap().unwrap().train;
+    let found = steady::steady(&train, None, false, &TrainSolver::default(), &Control::new()).unwrap();
+    assert_eq!(found.period, Some(2));
+    let s = spectrum(&train, &found, 0, TrainMethod::Exact, &Control::new()).unwrap();
+    let u = &found.clearances[0];
+    // The line at 0 is the sampled mean (256 samples a period: the kinks at the crossings alias
+    // at about 1e-9 of the amplitude); the mean beside it is the exact integral.
+    assert!(
+        (s.amplitudes[0] - u.mean).abs() < 1e-8 * u.amplitude,
+        "the line at 0 is the mean: {} {}",
+        s.amplitudes[0],
+        u.mean
+    );
+    let half = s.frequencies.iter().position(|f| (f / train.omega - 0.5).abs() < 1e-9).unwrap();
+    assert!(s.amplitudes[half] > 0.1 * u.amplitude, "a period-2 orbit has its line at w / 2");
+    // The lines summed at t rebuild u(t) on the exact flow.
+    let z0 = DVector::from_column_slice(&found.final_state);
+    let mut run = TrainRun::new(&train, z0, TrainMethod::Exact).unwrap();
+    let t = 0.37 * train.period();
+    let u_t = train.gap(0, &run.advance(&[t], &Control::new()).unwrap()[0]).0;
+    let rebuilt: f64 =
+        (0..s.frequencies.len()).map(|i| s.amplitudes[i] * (s.frequencies[i] * t + s.phases[i]).cos()).sum();
+    assert!((rebuilt - u_t).abs() < 1e-6 * u.amplitude, "u({t}) = {u_t}, the lines give {rebuilt}");
+}

@@ -98,8 +98,9 @@ fn train_show_prints_the_assembled_matrices() {
 #[test]
 fn what_cannot_take_a_train_says_so_in_one_line() {
     for (args, words) in [
-        (&["compare", "--preset", "idler_train"][..], "compare, map, spectrum and figures do not yet"),
-        (&["spectrum", "--preset", "idler_train"][..], "do not yet"),
+        (&["compare", "--preset", "idler_train"][..], "every command but `compare`, `map` and `figures` takes a train"),
+        (&["map", "--preset", "idler_train", "--x", "omega=1:2:3", "--y", "omega=1:2:3"][..], "do not yet"),
+        (&["spectrum", "--preset", "idler_train", "--up-to", "0"][..], "positive finite multiple of w"),
         (&["poincare", "--preset", "idler_train", "--periods", "0"][..], "at least 1 Poincare point"),
         (
             &[

@@ -349,6 +349,9 @@ pub fn run(command: Command) -> Result<()> {
             emit(&output::steady(&state, a.format), &a.output)
         }
         Command::Spectrum(a) => {
+            if let Some(preset) = train::load(&a.model)? {
+                return train::run_spectrum(&a, preset, &control);
+            }
             let target = figure_target(&a.plot, &a.output)?;
             let preset = build_preset(&a.model)?;
             let method = build_method(&a.method)?;

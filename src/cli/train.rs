@@ -49,7 +49,7 @@ pub fn refuse(args: &ModelArgs) -> Result<()> {
     let dir = files::user_dir("presets");
     if let Some(preset) = train_file::find(name, dir.as_deref())? {
         bail!(
-            "{} is a gear train: `steady`, `sweep`, `time`, `branch`, `boundary`, `poincare`, `bifurcation`, `render`, `train show` and the view take trains; compare, map, spectrum and figures do not yet",
+            "{} is a gear train: every command but `compare`, `map` and `figures` takes a train (and the view); those do not yet",
             preset.name
         );
     }
@@ -223,6 +223,25 @@ fn grid(
         points: points.unwrap_or(range.points),
         directions: direction.into(),
     }
+}
+
+/// `spectrum` on a train: the lines of clearance --clearance's u on the steady state.
+pub fn run_spectrum(a: &args::SpectrumArgs, preset: TrainPreset, control: &Control) -> Result<()> {
+    let target = super::figure_target(&a.plot, &a.output)?;
+    if !(a.up_to.is_finite() && a.up_to > 0.0) {
+        bail!("--up-to {:?}: the highest frequency must be a positive finite multiple of w", a.up_to);
+    }
+    let which = clearance(&a.model, &preset)?;
+    let solver = settings(&a.method)?;
+    let start = start(&a.initial, &preset)?;
+    let train = &preset.train;
+    let found = steady::steady(train, start.as_ref(), false, &solver, control)?;
+    let s = backlash::train::section::spectrum(train, &found, which, solver.method, control)?;
+    let (omega, name) = (train.omega, solver.method.name());
+    let limit = a.up_to * omega * (1.0 + 1e-9);
+    let figure = target.map(|t| (t, crate::plot::results::spectrum(name, omega, &s, limit)));
+    let json = a.format == Format::Json;
+    super::emit_and_plot(|| table::spectrum_table(&s, omega, which, limit, name, json), &a.output, figure)
 }
 
 /// `poincare` on a train: its state at t = n T after the transient.

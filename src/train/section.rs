@@ -113,3 +113,40 @@ pub fn bifurcation(
         _ => Ok(directions.iter().map(|d| one_way(*d)).collect::<Result<Vec<_>>>()?.concat()),
     }
 }
+
+/// Samples an excitation period of a spectrum's record.
+const SPECTRUM_SAMPLES: usize = 256;
+
+/// Excitation periods of the record of motion with no period.
+const SPECTRUM_PERIODS: u32 = 64;
+
+/// The lines of clearance `clearance`'s u (0-based) on a steady state of `train`: its orbit's
+/// own periods sampled whole (exact lines, no window), or 64 periods under a Hann window where
+/// it has no period.
+pub fn spectrum(
+    train: &Train,
+    found: &super::steady::TrainSteady,
+    clearance: usize,
+    method: TrainMethod,
+    control: &Control,
+) -> Result<crate::spectrum::Spectrum> {
+    use crate::spectrum::{spectrum, Window};
+    if clearance >= train.clearances.len() {
+        return Err(Error::Input(format!("clearance {}: the train has {}", clearance + 1, train.clearances.len())));
+    }
+    let (periods, window) = match found.period {
+        Some(p) => (p, Window::Rectangular),
+        None => (SPECTRUM_PERIODS, Window::Hann),
+    };
+    let count = SPECTRUM_SAMPLES * periods as usize;
+    let span = train.period() * periods as f64;
+    let dt = span / count as f64;
+    let times: Vec<f64> = (1..=count).map(|i| if i == count { span } else { dt * i as f64 }).collect();
+    let mut run = TrainRun::new(train, TrainState::from_column_slice(&found.final_state), method)?;
+    // The record from t = 0: the start, then the samples up to one step short of the span.
+    let mut states = vec![TrainState::from_column_slice(&found.final_state)];
+    states.extend(run.advance(&times, control)?);
+    states.truncate(count);
+    let u: Vec<f64> = states.iter().map(|z| train.gap(clearance, z).0).collect();
+    Ok(spectrum(&u, dt, window))
+}

@@ -408,3 +408,39 @@ pub fn attractors_csv(train: &Train, found: &TrainAttractors) -> String {
     }
     table.finish()
 }
+
+/// A spectrum document: the method, w, the clearance (from 1) and the lines.
+#[derive(Serialize)]
+struct SpectrumBody {
+    method: &'static str,
+    omega: f64,
+    clearance: usize,
+    columns: [&'static str; 4],
+    rows: Vec<[f64; 4]>,
+}
+
+/// The lines of clearance `clearance`'s u (0-based) up to `limit` rad/s, as JSON or CSV.
+pub fn spectrum_table(
+    s: &crate::spectrum::Spectrum,
+    omega: f64,
+    clearance: usize,
+    limit: f64,
+    method: &'static str,
+    json: bool,
+) -> String {
+    let columns = ["frequency", "order", "amplitude", "phase"];
+    let rows: Vec<[f64; 4]> = (0..s.frequencies.len())
+        .filter(|&i| s.frequencies[i] <= limit)
+        .map(|i| [s.frequencies[i], s.frequencies[i] / omega, s.amplitudes[i], s.phases[i]])
+        .collect();
+    if json {
+        return to_json(Kind::TrainSpectrum, &SpectrumBody { method, omega, clearance: clearance + 1, columns, rows });
+    }
+    let mut table = Table::new(Some(Kind::TrainSpectrum));
+    table.comment(&format!("clearance: {}", clearance + 1));
+    table.row(columns);
+    for r in rows {
+        table.row(r.map(csv_number));
+    }
+    table.finish()
+}
