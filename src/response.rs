@@ -49,6 +49,20 @@ impl Directions {
             Directions::Both => &[Direction::Up, Direction::Down],
         }
     }
+
+    /// Each sweep's rows by `one_way`, in the order they are reported: both at once where both
+    /// are asked (each continues its own previous state, so they are independent).
+    pub fn each<T: Send>(self, one_way: impl Fn(Direction) -> Result<Vec<T>> + Sync) -> Result<Vec<T>> {
+        match self {
+            Directions::Both => {
+                let (up, down) = rayon::join(|| one_way(Direction::Up), || one_way(Direction::Down));
+                let mut all = up?;
+                all.extend(down?);
+                Ok(all)
+            }
+            one => one_way(one.list()[0]),
+        }
+    }
 }
 
 impl std::str::FromStr for Directions {

@@ -7,7 +7,7 @@ use crate::error::{Error, Result};
 use crate::methods::Method;
 use crate::model::{Model, State};
 use crate::periodic::check_point;
-use crate::response::{Curve, Direction, Directions, FrequencyResponse, SweepPoint, SweepRequest};
+use crate::response::{Curve, Direction, FrequencyResponse, SweepPoint, SweepRequest};
 use crate::solution::Start;
 use std::collections::HashMap;
 use std::sync::Mutex;
@@ -160,22 +160,7 @@ pub fn sweep(
         }
         Ok(rows)
     };
-    let points = match request.directions {
-        Directions::Up => {
-            control.set_total(grid.len());
-            one_way(Direction::Up)?
-        }
-        Directions::Down => {
-            control.set_total(grid.len());
-            one_way(Direction::Down)?
-        }
-        Directions::Both => {
-            control.set_total(2 * grid.len());
-            let (up, down) = rayon::join(|| one_way(Direction::Up), || one_way(Direction::Down));
-            let mut all = up?;
-            all.extend(down?);
-            all
-        }
-    };
+    control.set_total(grid.len() * request.directions.list().len());
+    let points = request.directions.each(one_way)?;
     Ok(FrequencyResponse { points, bifurcations: Vec::new() })
 }

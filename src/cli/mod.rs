@@ -267,15 +267,15 @@ fn check_plot_samples(target: &Option<Target>, samples: usize, lower: &str) -> R
     Ok(())
 }
 
-/// A range of frequencies: the ends and points given, the preset's sweep range for the rest.
+/// A range of frequencies: the ends and points given, the preset's sweep range (a gear pair's
+/// or a train's) for the rest.
 fn preset_range(
-    preset: &Preset,
+    range: backlash::preset::SweepRange,
     from: Option<f64>,
     to: Option<f64>,
     points: Option<usize>,
     directions: backlash::response::Directions,
 ) -> SweepRequest {
-    let range = preset.sweep;
     SweepRequest {
         from: from.unwrap_or(range.from),
         to: to.unwrap_or(range.to),
@@ -384,7 +384,7 @@ pub fn run(command: Command) -> Result<()> {
             let target = figure_target(&a.plot, &a.output)?;
             let preset = build_preset(&a.model)?;
             let method = build_method(&a.method)?;
-            let request = preset_range(&preset, a.from, a.to, a.points, a.direction.into());
+            let request = preset_range(preset.sweep, a.from, a.to, a.points, a.direction.into());
             let initial = initial_state(&a.initial, &preset)?;
             let bar = Progress::start(&control, "sweep");
             let response = frequency_response(method.as_ref(), &preset.model, &request, initial, &control, &|_| {})?;
@@ -396,7 +396,7 @@ pub fn run(command: Command) -> Result<()> {
         Command::Compare(a) if a.from.is_some() || a.to.is_some() || a.points.is_some() => {
             let target = figure_target(&a.plot, &a.output)?;
             let preset = build_preset(&a.model)?;
-            let request = preset_range(&preset, a.from, a.to, a.points, a.direction.into());
+            let request = preset_range(preset.sweep, a.from, a.to, a.points, a.direction.into());
             request.validate()?;
             let initial = initial_state(&a.initial, &preset)?;
             let bar = Progress::start(&control, "compare");
@@ -461,7 +461,7 @@ pub fn run(command: Command) -> Result<()> {
             }
             let target = figure_target(&a.plot, &a.output)?;
             let preset = build_preset(&a.model)?;
-            let request = preset_range(&preset, a.from, a.to, a.points, a.direction.into());
+            let request = preset_range(preset.sweep, a.from, a.to, a.points, a.direction.into());
             request.validate()?;
             if a.periods == 0 {
                 bail!("--periods 0: at least 1 Poincare sample per frequency is needed");

@@ -7,7 +7,6 @@ use super::{emit, number, option_pairs, output, stream, CHUNK};
 use crate::files;
 use anyhow::{bail, Context, Result};
 use backlash::format::Kind;
-use backlash::response::SweepRequest;
 use backlash::train::file::{self as train_file, Form, TrainPreset};
 use backlash::train::steady::{self, TrainMethod, TrainRun, TrainSolver, TrainState};
 use backlash::train::table;
@@ -210,21 +209,6 @@ pub fn run_boundary(a: &args::BoundaryArgs, preset: TrainPreset, control: &Contr
     )
 }
 
-/// The grid of --from, --to and --points, the preset's sweep range where not given.
-fn grid(
-    preset: &TrainPreset,
-    (from, to, points): (Option<f64>, Option<f64>, Option<usize>),
-    direction: args::DirectionArg,
-) -> SweepRequest {
-    let range = preset.sweep;
-    SweepRequest {
-        from: from.unwrap_or(range.from),
-        to: to.unwrap_or(range.to),
-        points: points.unwrap_or(range.points),
-        directions: direction.into(),
-    }
-}
-
 /// `spectrum` on a train: the lines of clearance --clearance's u on the steady state.
 pub fn run_spectrum(a: &args::SpectrumArgs, preset: TrainPreset, control: &Control) -> Result<()> {
     let target = super::figure_target(&a.plot, &a.output)?;
@@ -267,7 +251,7 @@ pub fn run_bifurcation(a: &args::BifurcationArgs, preset: TrainPreset, control: 
         bail!("--periods 0: at least 1 Poincare sample per frequency is needed");
     }
     let which = clearance(&a.model, &preset)?;
-    let request = grid(&preset, (a.from, a.to, a.points), a.direction);
+    let request = super::preset_range(preset.sweep, a.from, a.to, a.points, a.direction.into());
     request.validate()?;
     let directions = request.directions.list().len();
     let rows = request.points.saturating_mul(a.periods).saturating_mul(directions);
@@ -303,7 +287,7 @@ pub fn run_sweep(a: &args::SweepArgs, preset: TrainPreset, control: &Control) ->
     if a.initial.is_some() {
         bail!("--initial: a train's sweep starts from rest");
     }
-    let request = grid(&preset, (a.from, a.to, a.points), a.direction);
+    let request = super::preset_range(preset.sweep, a.from, a.to, a.points, a.direction.into());
     let bar = Progress::start(control, "sweep");
     let rows = steady::sweep(&preset.train, &request, &solver, control)?;
     bar.finish();

@@ -145,16 +145,27 @@ impl Plane<'_> {
         u
     }
 
-    /// P^n(z) at (x, y), with its monodromy where asked.
-    fn map(&self, z: &DVector<f64>, x: f64, y: f64, monodromy: bool) -> Result<(DVector<f64>, Option<DMatrix<f64>>)> {
-        let train = self.train(x, y)?;
-        let system = TrainSystem::new(&train)?;
-        let run = system.flow.run(0.0, z.clone(), train.period() * self.multiple as f64, &[], monodromy)?;
+    /// Whether the event's condition is read off the monodromy (all but the grazings).
+    fn on_monodromy(&self) -> bool {
+        !matches!(self.event, TrainEventKind::GrazingDrive | TrainEventKind::GrazingBack)
+    }
+
+    /// P^n(z) on the train at one (x, y) (its flow built once for every use there), with its
+    /// monodromy where asked.
+    fn map(
+        &self,
+        system: &TrainSystem,
+        z: &DVector<f64>,
+        monodromy: bool,
+    ) -> Result<(DVector<f64>, Option<DMatrix<f64>>)> {
+        let span = system.train.period() * self.multiple as f64;
+        let run = system.flow.run(0.0, z.clone(), span, &[], monodromy)?;
         Ok((run.end, run.jacobian))
     }
 
-    /// The event's condition at (z, x, y), from the monodromy there where it is given.
-    fn condition(&self, z: &DVector<f64>, x: f64, y: f64, monodromy: Option<&DMatrix<f64>>) -> Result<f64> {
+    /// The event's condition at z on the train of `system`, from the monodromy there where it
+    /// is given.
+    fn condition(&self, system: &TrainSystem, z: &DVector<f64>, monodromy: Option<&DMatrix<f64>>) -> Result<f64> {
         let nearest = |m: &DMatrix<f64>, complex: bool, target: f64| -> Option<[f64; 2]> {
             DVector::<f64>::eigenvalues(m)
                 .into_iter()
@@ -168,7 +179,7 @@ impl Plane<'_> {
         let with_monodromy = |f: &dyn Fn(&DMatrix<f64>) -> Result<f64>| -> Result<f64> {
             match monodromy {
                 Some(m) => f(m),
-                None => f(&self.map(z, x, y, true)?.1.unwrap_or_else(|| DMatrix::zeros(0, 0))),
+                None => f(&self.map(system, z, true)?.1.unwrap_or_else(|| DMatrix::zeros(0, 0))),
             }
         };
         // Told apart from a failure by its kind: the curve ends there, saying why.
@@ -187,10 +198,8 @@ impl Plane<'_> {
                     .ok_or_else(|| degenerate("complex pair of multipliers"))
             }),
             TrainEventKind::GrazingDrive | TrainEventKind::GrazingBack => {
-                let train = self.train(x, y)?;
-                let system = TrainSystem::new(&train)?;
-                let measured = measure(&system, z, self.multiple)?;
-                let (c, u) = (&train.clearances[self.clearance], &measured.clearances[self.clearance]);
+                let measured = measure(system, z, self.multiple)?;
+                let (c, u) = (&system.train.clearances[self.clearance], &measured.clearances[self.clearance]);
                 let unit = self.units.rows(0, self.dimension() / 2).amax();
                 let wall = |side: Contact| side.clearance().ok_or_else(|| degenerate("wall on that side"));
                 Ok(if self.event == TrainEventKind::GrazingDrive {
@@ -241,9 +250,11 @@ impl Problem for Plane<'_> {
     fn evaluate(&mut self, u: &DVector<f64>) -> Result<(DVector<f64>, DMatrix<f64>, DMatrix<f64>)> {
         let d = self.dimension();
         let (z, x, y) = self.split(u);
-        let (image, m) = self.map(&z, x, y, true)?;
+        let train = self.train(x, y)?;
+        let here = TrainSystem::new(&train)?;
+        let (image, m) = self.map(&here, &z, true)?;
         let m = m.ok_or_else(|| Error::Solver("the flow returned no monodromy".into()))?;
-        let g = self.condition(&z, x, y, Some(&m))?;
+        let g = self.condition(&here, &z, Some(&m))?;
         let mut residual = (&image - &z).component_div(&self.units).insert_row(d, 0.0);
         residual[d] = g;
         let mut jacobian = DMatrix::zeros(d + 1, d + 2);
@@ -256,17 +267,20 @@ impl Problem for Plane<'_> {
         for which in 0..2 {
             let h = self.step(which, x, y);
             let (xm, ym) = if which == 0 { (x + h * self.x.width(), y) } else { (x, y + h * self.y.width()) };
-            let (moved, _) = self.map(&z, xm, ym, false)?;
+            let shifted = self.train(xm, ym)?;
+            let there = TrainSystem::new(&shifted)?;
+            // One run there gives both the image and, where the condition needs it, the monodromy.
+            let (moved, monodromy) = self.map(&there, &z, self.on_monodromy())?;
             for r in 0..d {
                 jacobian[(r, d + which)] = (moved[r] - image[r]) / self.units[r] / h;
             }
-            jacobian[(d, d + which)] = (self.condition(&z, xm, ym, None)? - g) / h;
+            jacobian[(d, d + which)] = (self.condition(&there, &z, monodromy.as_ref())? - g) / h;
         }
         for c in 0..d {
             let h = DIFFERENCE * (1.0 + u[c].abs());
             let mut moved = z.clone();
             moved[c] += h * self.units[c];
-            jacobian[(d, c)] = (self.condition(&moved, x, y, None)? - g) / h;
+            jacobian[(d, c)] = (self.condition(&here, &moved, None)? - g) / h;
         }
         Ok((residual, jacobian, m))
     }

@@ -103,15 +103,7 @@ pub fn bifurcation(
         }
         Ok(out)
     };
-    match directions {
-        [up, down] => {
-            let (first, second) = rayon::join(|| one_way(*up), || one_way(*down));
-            let mut out = first?;
-            out.extend(second?);
-            Ok(out)
-        }
-        _ => Ok(directions.iter().map(|d| one_way(*d)).collect::<Result<Vec<_>>>()?.concat()),
-    }
+    request.directions.each(one_way)
 }
 
 /// Samples an excitation period of a spectrum's record.

@@ -518,16 +518,7 @@ pub fn sweep_streamed(
         }
         Ok(rows)
     };
-    // Both ways at once where both are asked (each continues its own previous state).
-    match directions {
-        [up, down] => {
-            let (first, second) = rayon::join(|| one_way(*up), || one_way(*down));
-            let mut rows = first?;
-            rows.extend(second?);
-            Ok(rows)
-        }
-        _ => Ok(directions.iter().map(|d| one_way(*d)).collect::<Result<Vec<_>>>()?.concat()),
-    }
+    request.directions.each(one_way)
 }
 
 /// A run of a train's flow from a state at t = 0, advanced in pieces (a long time
