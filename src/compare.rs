@@ -77,8 +77,8 @@ fn deserialize_result<'de, T: serde::de::DeserializeOwned, D: serde::Deserialize
 }
 
 /// A result as its value, or `{"error": ...}`.
-fn serialize_result<T: Serialize, S: serde::Serializer>(
-    r: &std::result::Result<T, String>,
+pub(crate) fn serialize_result<T: Serialize, E: AsRef<str>, S: serde::Serializer>(
+    r: &std::result::Result<T, E>,
     s: S,
 ) -> std::result::Result<S::Ok, S::Error> {
     match r {
@@ -86,7 +86,7 @@ fn serialize_result<T: Serialize, S: serde::Serializer>(
         Err(e) => {
             use serde::ser::SerializeMap;
             let mut map = s.serialize_map(Some(1))?;
-            map.serialize_entry("error", e)?;
+            map.serialize_entry("error", e.as_ref())?;
             map.end()
         }
     }

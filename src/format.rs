@@ -58,11 +58,13 @@ pub enum Kind {
     TrainAttractors,
     /// The lines of one clearance's u on a gear train's steady state (`spectrum`), a table.
     TrainSpectrum,
+    /// Every method on a gear train at one frequency (`compare` on a train preset).
+    TrainCompare,
 }
 
 impl Kind {
     /// Every kind, in the order docs/FORMATS.md lists them.
-    pub const ALL: [Kind; 21] = [
+    pub const ALL: [Kind; 22] = [
         Kind::Steady,
         Kind::Attractors,
         Kind::Time,
@@ -84,6 +86,7 @@ impl Kind {
         Kind::TrainBifurcation,
         Kind::TrainAttractors,
         Kind::TrainSpectrum,
+        Kind::TrainCompare,
     ];
 
     /// The kind's name in `backlash.<name>/<N>`.
@@ -110,6 +113,7 @@ impl Kind {
             Kind::TrainBifurcation => "train_bifurcation",
             Kind::TrainAttractors => "train_attractors",
             Kind::TrainSpectrum => "train_spectrum",
+            Kind::TrainCompare => "train_compare",
         }
     }
 
@@ -130,7 +134,8 @@ impl Kind {
             | Kind::TrainPoincare
             | Kind::TrainBifurcation
             | Kind::TrainAttractors
-            | Kind::TrainSpectrum => 1,
+            | Kind::TrainSpectrum
+            | Kind::TrainCompare => 1,
         }
     }
 

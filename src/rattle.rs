@@ -141,6 +141,17 @@ fn impacts(model: &Model, samples: &[State], dt: f64, periods: u32) -> Rattle {
             (z[0] - e[0], z[1] - e[1])
         })
         .collect();
+    impacts_of(b_plus, b_minus, &u, dt, periods)
+}
+
+/// The measures of contact of the evenly spaced samples (u, u') `dt` apart covering `periods`
+/// whole periods of a periodic motion (the last sample wraps to the first), with contact
+/// beyond u = `b_plus` and below u = -`b_minus` (infinite for a side with no contact).
+pub(crate) fn impacts_of(b_plus: f64, b_minus: f64, u: &[(f64, f64)], dt: f64, periods: u32) -> Rattle {
+    let n = u.len();
+    if n < 2 || b_plus + b_minus <= 0.0 {
+        return Rattle::default();
+    }
     let side = |x: f64| {
         if x > b_plus {
             Side::Drive

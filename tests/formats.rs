@@ -248,6 +248,15 @@ fn train_results_match_their_documents() {
     let sweep =
         ["sweep", "--preset", "idler_train", "--method", "integration", "--from", "1", "--to", "1.1", "--points", "2"];
     check(Kind::TrainSweep, &sweep);
+    let balanced = check(Kind::TrainSteady, &["steady", "--preset", "idler_train", "--method", "hbm"]);
+    assert!(balanced.contains("\"balance\"") && balanced.contains("\"exact_check\""), "{balanced}");
+    let sweep = ["sweep", "--preset", "idler_train", "--method", "hbm", "--from", "1", "--to", "1.1", "--points", "2"];
+    check(Kind::TrainSweep, &sweep);
+    let compared = check(Kind::TrainCompare, &["compare", "--preset", "loose_gears", "--clearance", "2"]);
+    let value: serde_json::Value = serde_json::from_str(&compared).unwrap();
+    assert_eq!(value["methods"].as_array().unwrap().len(), backlash::methods::METHODS.len());
+    assert!(value["methods"][2]["steady"]["error"].is_string(), "perturbation takes no train: {compared}");
+    assert_eq!(value["methods"][1]["steady"]["max"], value["methods"][1]["steady"]["clearances"][1]["max"]);
     check(Kind::TrainTime, &["time", "--preset", "idler_train", "--periods", "1", "--samples-per-period", "4"]);
     let branch = check(Kind::TrainBranch, &["branch", "--preset", "idler_train", "--param", "omega=0.9:0.8"]);
     let value: serde_json::Value = serde_json::from_str(&branch).unwrap();

@@ -7,12 +7,11 @@
 use backlash::control::Control;
 use backlash::flow::Flow;
 use backlash::methods::shooting::SearchSettings;
-use backlash::orbit::linear::Forcing;
 use backlash::orbit::piecewise::PiecewiseFlow;
 use backlash::solution::{Stability, Verdict};
 use backlash::train::file;
 use backlash::train::steady::{self, TrainSolver};
-use backlash::train::{Contact, Train, TrainClearance};
+use backlash::train::Contact;
 use backlash::{Model, Start};
 use nalgebra::{DMatrix, DVector};
 
@@ -20,32 +19,6 @@ mod common;
 
 fn budget() -> TrainSolver {
     SearchSettings { max_periods: 600, lyapunov_periods: 100, ..SearchSettings::default() }.into()
-}
-
-/// The gear pair as a train of one coordinate: I d'' + C d' + K fs(d) = I (Fm + Fp sin).
-fn pair_train(model: &Model) -> Train {
-    let i = model.inertia;
-    Train {
-        names: vec!["d".into()],
-        mass: DMatrix::from_element(1, 1, i),
-        damping: DMatrix::from_element(1, 1, model.damping),
-        stiffness: DMatrix::zeros(1, 1),
-        mean_force: DVector::from_element(1, i * model.mean_force),
-        harmonics: model
-            .harmonics
-            .iter()
-            .map(|h| Forcing { order: h.order, amplitude: DVector::from_element(1, i * h.amplitude), phase: h.phase })
-            .collect(),
-        omega: model.omega,
-        clearances: vec![TrainClearance {
-            direction: DVector::from_element(1, 1.0),
-            stiffness: model.stiffness,
-            stiffness_ratio: model.stiffness_ratio,
-            drive: Contact::At(model.drive_clearance),
-            back: Contact::At(model.back_clearance),
-            stages: model.stages.clone(),
-        }],
-    }
 }
 
 #[test]
@@ -73,7 +46,9 @@ fn a_one_coordinate_train_is_the_gear_pair() {
         // From the pair's orbit: free_play at 1.37 reaches it from rest only after a chaotic
         // transient longer than the budget, whose course the last bits decide.
         let start = DVector::from_column_slice(&pair.final_state);
-        let train = steady::steady(&pair_train(&model), Some(&start), false, &budget(), &Control::new()).unwrap();
+        let train =
+            steady::steady(&common::trains::pair_train(&model), Some(&start), false, &budget(), &Control::new())
+                .unwrap();
         assert_eq!(train.verdict, Verdict::Orbit, "{name} at {omega}");
         assert_eq!(train.period, pair.period, "{name} at {omega}");
         let u = &train.clearances[0];
@@ -165,31 +140,14 @@ fn the_exact_flow_of_random_trains_matches_an_integration_restarted_at_every_cro
 #[test]
 fn a_train_whose_clearances_never_close_is_linear() {
     // Wide clearances with a slope inside: (K + alpha k w w^T - w^2 M + i w C) x = F.
-    let mut draw = common::trains::Draw(5);
-    let mut train = common::trains::random_train(&mut draw, 3);
-    for c in &mut train.clearances {
-        (c.drive, c.back, c.stiffness_ratio, c.stages) = (Contact::At(50.0), Contact::At(50.0), 0.4, Vec::new());
-    }
+    let (train, inner) = common::trains::never_closing();
     let found = steady::steady(&train, None, false, &budget(), &Control::new()).unwrap();
     assert_eq!((found.verdict, found.period), (Verdict::Orbit, Some(1)));
     let n = train.coordinates();
-    let mut inner = train.stiffness.clone();
-    for c in &train.clearances {
-        inner += &c.direction * c.direction.transpose() * (c.stiffness * c.stiffness_ratio);
-    }
     let static_q = inner.clone().lu().solve(&train.mean_force).unwrap();
     let h = &train.harmonics[0];
     let nu = train.omega * h.order as f64;
-    let mut a = DMatrix::zeros(2 * n, 2 * n);
-    let real = &inner - &train.mass * (nu * nu);
-    let imaginary = &train.damping * nu;
-    a.view_mut((0, 0), (n, n)).copy_from(&real);
-    a.view_mut((n, n), (n, n)).copy_from(&real);
-    a.view_mut((0, n), (n, n)).copy_from(&(-&imaginary));
-    a.view_mut((n, 0), (n, n)).copy_from(&imaginary);
-    let mut b = DVector::zeros(2 * n);
-    b.rows_mut(0, n).copy_from(&h.amplitude);
-    let x = a.lu().solve(&b).unwrap();
+    let x = common::trains::linear_response(&inner, &train, nu, &h.amplitude);
     for i in 0..n {
         let amplitude = x[i].hypot(x[n + i]);
         let q = &found.coordinates[i];

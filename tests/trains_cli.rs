@@ -98,8 +98,18 @@ fn train_show_prints_the_assembled_matrices() {
 #[test]
 fn what_cannot_take_a_train_says_so_in_one_line() {
     for (args, words) in [
-        (&["compare", "--preset", "idler_train"][..], "every command but `compare`, `map` and `figures` takes a train"),
-        (&["map", "--preset", "idler_train", "--x", "omega=1:2:3", "--y", "omega=1:2:3"][..], "do not yet"),
+        (
+            &["map", "--preset", "idler_train", "--x", "omega=1:2:3", "--y", "omega=1:2:3"][..],
+            "every command but `map`, `figures` and `compare --from/--to` takes a train",
+        ),
+        (&["compare", "--preset", "idler_train", "--from", "1"][..], "compared at one w so far"),
+        (&["compare", "--preset", "idler_train", "--plot", "x.svg"][..], "a train's comparison is a table"),
+        (&["time", "--preset", "idler_train", "--method", "hbm"][..], "take --method exact or integration here"),
+        (
+            &["steady", "--preset", "idler_train", "--method", "hbm", "--opt", "step=0.1"][..],
+            "continued point by point",
+        ),
+        (&["steady", "--preset", "idler_train", "--method", "hbm", "--opt", "samples=8"][..], "too few for harmonics"),
         (&["spectrum", "--preset", "idler_train", "--up-to", "0"][..], "positive finite multiple of w"),
         (&["poincare", "--preset", "idler_train", "--periods", "0"][..], "at least 1 Poincare point"),
         (
@@ -147,7 +157,7 @@ fn what_cannot_take_a_train_says_so_in_one_line() {
             "two clearances",
         ),
         (&["branch", "--preset", "idler_train", "--param", "omega"][..], "KEY=FROM:TO"),
-        (&["steady", "--preset", "idler_train", "--method", "ritz"][..], "solved by exact or integration"),
+        (&["steady", "--preset", "idler_train", "--method", "ritz"][..], "solved by exact, integration or hbm"),
         (&["steady", "--preset", "idler_train", "--clearance", "3"][..], "clearances 1 to 2"),
         (&["steady", "--preset", "idler_train", "--set", "mass.1.1=2"][..], "unknown key"),
         (&["steady", "--preset", "chain_unilateral", "--initial", "0,0"][..], "takes 4 numbers"),

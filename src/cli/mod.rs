@@ -393,6 +393,10 @@ pub fn run(command: Command) -> Result<()> {
             let figure = target.map(|t| (t, plot::results::sweep(method.name(), &response)));
             emit_and_plot(|| output::sweep(&response, a.format), &a.output, figure)
         }
+        Command::Compare(a) if train::load(&a.model)?.is_some() => {
+            let preset = train::load(&a.model)?.expect("a train preset, as the guard found");
+            train::run_compare(&a, preset, &control)
+        }
         Command::Compare(a) if a.from.is_some() || a.to.is_some() || a.points.is_some() => {
             let target = figure_target(&a.plot, &a.output)?;
             let preset = build_preset(&a.model)?;

@@ -233,7 +233,7 @@ pub fn sweep(response: &FrequencyResponse, format: Format) -> String {
 
 /// `x` right-aligned in `width` columns with `decimals` decimals, in exponent form where that
 /// would be wider than the column or show a number that is not zero as zero; `n/a` for none.
-fn fixed(x: Option<f64>, width: usize, decimals: usize) -> String {
+pub(crate) fn fixed(x: Option<f64>, width: usize, decimals: usize) -> String {
     let Some(x) = x else { return format!("{:>width$}", "n/a") };
     let text = format!("{x:.decimals$}");
     let hidden = x != 0.0 && text.trim_start_matches('-').trim_matches(|c| c == '0' || c == '.').is_empty();
@@ -245,7 +245,7 @@ fn fixed(x: Option<f64>, width: usize, decimals: usize) -> String {
 
 /// `x` right-aligned in `width` columns in exponent form, with up to `precision` decimals
 /// (fewer where the exponent needs the room); `n/a` for none.
-fn exponent(x: Option<f64>, width: usize, precision: usize) -> String {
+pub(crate) fn exponent(x: Option<f64>, width: usize, precision: usize) -> String {
     let Some(x) = x else { return format!("{:>width$}", "n/a") };
     let text = (0..=precision).rev().map(|p| format!("{x:.p$e}")).find(|t| t.len() <= width);
     format!("{:>width$}", text.unwrap_or_else(|| format!("{x:.0e}")))

@@ -48,7 +48,7 @@ pub fn refuse(args: &ModelArgs) -> Result<()> {
     let dir = files::user_dir("presets");
     if let Some(preset) = train_file::find(name, dir.as_deref())? {
         bail!(
-            "{} is a gear train: every command but `compare`, `map` and `figures` takes a train (and the view); those do not yet",
+            "{} is a gear train: every command but `map`, `figures` and `compare --from/--to` takes a train (and the view); those do not yet",
             preset.name
         );
     }
@@ -406,4 +406,70 @@ fn matrix(title: &str, m: &DMatrix<f64>) -> String {
         text.push_str(&format!("  [{}]\n", cells.join(", ")));
     }
     text
+}
+
+/// `compare` on a train: every method at w, each against the exact one.
+pub fn run_compare(a: &args::CompareArgs, preset: TrainPreset, control: &Control) -> Result<()> {
+    if a.from.is_some() || a.to.is_some() || a.points.is_some() {
+        bail!("compare --from/--to: {} is a gear train, compared at one w so far (`sweep --method M` gives each method's response)", preset.name);
+    }
+    if a.plot.plot.is_some() {
+        bail!("--plot: a train's comparison is a table (no figure yet); `time --plot` draws a train's motion");
+    }
+    let which = clearance(&a.model, &preset)?;
+    let start = start(&a.initial, &preset)?;
+    let bar = Progress::start(control, "compare");
+    let rows = backlash::train::compare::compare(&preset.train, start.as_ref(), control);
+    bar.finish();
+    control.check()?;
+    let text = match a.format {
+        Format::Json => table::compare_json(&rows, preset.train.omega, which),
+        Format::Csv => table::compare_csv(&preset.train, &rows),
+        Format::Table => compare_table(&preset, &rows, which),
+    };
+    emit(&text, &a.output)
+}
+
+/// The comparison for reading: clearance J's measures, the exact check's verdict, the
+/// differences in J's amplitude and mean and the largest over every clearance.
+fn compare_table(preset: &TrainPreset, rows: &[backlash::train::compare::TrainComparison], which: usize) -> String {
+    use super::output::{exponent, fixed};
+    let count = preset.train.clearances.len();
+    let mut out = format!(
+        "w = {}, clearance {} of {count}  (difference = method - exact; `largest d`: over every clearance)\n",
+        backlash::format::csv_number(preset.train.omega),
+        which + 1
+    );
+    out.push_str(&format!(
+        "{:<13} {:>6} {:>8} {:>11} {:>11} {:>11} {:>11} {:>7} {:>10} {:>10} {:>10} {:>9}\n",
+        "method", "period", "stab.", "amplitude", "max", "min", "mean", "check", "d ampl.", "d mean", "largest d", "ms"
+    ));
+    for c in rows {
+        let Ok(s) = &c.steady else {
+            out.push_str(&format!("{:<13} error: {}\n", c.method, c.steady.as_ref().err().map_or("", |e| e.as_str())));
+            continue;
+        };
+        let u = &s.clearances[which];
+        let d = c.difference.as_ref();
+        let mine = d.map(|d| d[which]);
+        let largest =
+            d.map(|d| d.iter().flat_map(|x| [x.amplitude, x.max, x.min, x.mean]).fold(0.0, |m: f64, x| m.max(x.abs())));
+        let check = s.exact_check.as_ref().map_or("-", |k| k.verdict.as_str());
+        out.push_str(&format!(
+            "{:<13} {:>6} {:>8} {} {} {} {} {:>7} {} {} {} {}\n",
+            c.method,
+            s.period.map_or("-".to_string(), |p| p.to_string()),
+            s.stability.map_or("-", |x| x.as_str()),
+            fixed(Some(u.amplitude), 11, 6),
+            fixed(Some(u.max), 11, 6),
+            fixed(Some(u.min), 11, 6),
+            fixed(Some(u.mean), 11, 6),
+            check,
+            exponent(mine.map(|d| d.amplitude), 10, 2),
+            exponent(mine.map(|d| d.mean), 10, 2),
+            exponent(largest, 10, 2),
+            fixed(Some(c.seconds * 1e3), 9, 2)
+        ));
+    }
+    out
 }

@@ -3,17 +3,16 @@
 //! real FFT to N samples, fs there, forward FFT back), and the Jacobian through the same
 //! transform: the Fourier coefficients of fs'(d(t)) give every entry of dF/dx.
 
+pub mod aft;
 pub mod continuation;
 pub mod coverage;
-mod newton;
+pub mod newton;
 
 use crate::error::{Error, Result};
 use crate::fourier::Series;
 use crate::model::{Model, Restoring};
+use aft::{cos_index, product_matrix, Aft};
 use nalgebra::{DMatrix, DVector};
-use realfft::num_complex::Complex;
-use realfft::{ComplexToReal, RealFftPlanner, RealToComplex};
-use std::sync::Arc;
 
 /// The balance equations of one model at one harmonic count, with FFT plans and scratch
 /// buffers made once and reused.
@@ -42,23 +41,13 @@ pub struct Balance {
     /// The coefficients of e(t) at each harmonic where the damping acts on u = d - e (the
     /// damper then sees x - e: its drive C e' grows with w, so it stays in the residual).
     damped_shift: Option<DVector<f64>>,
-    inverse: Arc<dyn ComplexToReal<f64>>,
-    forward: Arc<dyn RealToComplex<f64>>,
-    spectrum: Vec<Complex<f64>>,
-    time: Vec<f64>,
-    /// d at the samples, kept while `time` is reused for fs and fs'.
+    aft: Aft,
+    /// d at the samples, kept while the transform's samples are reused for fs and fs'.
     displacement: Vec<f64>,
-    scratch_c2r: Vec<Complex<f64>>,
-    scratch_r2c: Vec<Complex<f64>>,
 }
 
 /// dR/dx and dR/dw.
 pub type Derivatives = (DMatrix<f64>, DVector<f64>);
-
-/// Index of the cosine coefficient of harmonic k (k >= 1); the sine follows it.
-fn cos_index(k: usize) -> usize {
-    2 * k - 1
-}
 
 /// The AFT samples N used for `harmonics` H when `requested` are asked for: the Jacobian needs
 /// the coefficients of fs'(d) up to 2H, so N >= 4H + 4; a count below that is refused, a count
@@ -82,9 +71,6 @@ impl Balance {
             return Err(Error::Input("harmonic balance needs harmonics >= 1 and nu >= 1".into()));
         }
         let samples = samples_used(harmonics, samples)?;
-        let mut planner = RealFftPlanner::<f64>::new();
-        let inverse = planner.plan_fft_inverse(samples);
-        let forward = planner.plan_fft_forward(samples);
         let n = 2 * harmonics + 1;
         let mut forcing = DVector::zeros(n);
         forcing[0] = model.mean_force;
@@ -135,13 +121,8 @@ impl Balance {
                 })
                 .collect(),
             forcing,
-            scratch_c2r: inverse.make_scratch_vec(),
-            scratch_r2c: forward.make_scratch_vec(),
-            spectrum: inverse.make_input_vec(),
-            time: inverse.make_output_vec(),
+            aft: Aft::new(samples),
             displacement: vec![0.0; samples],
-            inverse,
-            forward,
         })
     }
 
@@ -170,42 +151,18 @@ impl Balance {
         }
     }
 
-    /// d at the N samples of one base period.
-    fn fill_time(&mut self, x: &DVector<f64>) {
-        self.spectrum.iter_mut().for_each(|c| *c = Complex::new(0.0, 0.0));
-        self.spectrum[0] = Complex::new(x[0], 0.0);
-        for k in 1..=self.harmonics {
-            let (a, b) = (x[cos_index(k)], x[cos_index(k) + 1]);
-            self.spectrum[k] = Complex::new(a / 2.0, -b / 2.0);
-        }
-        self.inverse
-            .process_with_scratch(&mut self.spectrum, &mut self.time, &mut self.scratch_c2r)
-            .expect("buffers come from the plan");
-    }
-
-    /// Fourier coefficients (mean, cos_l, sin_l for l = 1..=top) of the samples in `time`.
-    fn coefficients(&mut self, top: usize) -> (f64, Vec<f64>, Vec<f64>) {
-        self.forward
-            .process_with_scratch(&mut self.time, &mut self.spectrum, &mut self.scratch_r2c)
-            .expect("buffers come from the plan");
-        let n = self.samples as f64;
-        let cos = (0..=top).map(|l| 2.0 * self.spectrum[l].re / n).collect();
-        let sin = (0..=top).map(|l| -2.0 * self.spectrum[l].im / n).collect();
-        (self.spectrum[0].re / n, cos, sin)
-    }
-
     /// The residual R(x, w) and, when asked, dR/dx and dR/dw.
     pub fn evaluate(&mut self, x: &DVector<f64>, omega: f64, jacobian: bool) -> (DVector<f64>, Option<Derivatives>) {
         let h = self.harmonics;
         let n = self.unknowns();
         let base = omega / self.nu as f64;
-        self.fill_time(x);
-        self.displacement.copy_from_slice(&self.time);
+        self.aft.synthesize(x.as_slice(), h);
+        self.displacement.copy_from_slice(&self.aft.time);
         // Nonlinear force (K/I) k(t) fs(d - e(t)) in time, back to coefficients.
-        for (i, (slot, &di)) in self.time.iter_mut().zip(&self.displacement).enumerate() {
+        for (i, (slot, &di)) in self.aft.time.iter_mut().zip(&self.displacement).enumerate() {
             *slot = self.stiffness_at[i] * self.fs.value(di - self.shift_at[i]);
         }
-        let (f0, fc, fs) = self.coefficients(h);
+        let (f0, fc, fs) = self.aft.analyse(h);
         let mut r = DVector::zeros(n);
         r[0] = f0 - self.forcing[0];
         for k in 1..=h {
@@ -219,31 +176,13 @@ impl Balance {
             return (r, None);
         }
         // g = (K/I) k(t) fs'(d - e(t)): its coefficients up to 2H give dF/dx.
-        for (i, (slot, &di)) in self.time.iter_mut().zip(&self.displacement).enumerate() {
+        for (i, (slot, &di)) in self.aft.time.iter_mut().zip(&self.displacement).enumerate() {
             *slot = self.stiffness_at[i] * self.fs.slope(di - self.shift_at[i]);
         }
-        let (g0, gc, gs) = self.coefficients(2 * h);
-        // (1/N) sum g cos(l t) and (1/N) sum g sin(l t) for any integer l.
-        let ch = |l: i64| if l == 0 { g0 } else { gc[l.unsigned_abs() as usize] / 2.0 };
-        let sh = |l: i64| if l == 0 { 0.0 } else { l.signum() as f64 * gs[l.unsigned_abs() as usize] / 2.0 };
-        let mut jac = DMatrix::zeros(n, n);
-        jac[(0, 0)] = ch(0);
-        for m in 1..=h as i64 {
-            let (cm, sm) = (cos_index(m as usize), cos_index(m as usize) + 1);
-            jac[(0, cm)] = ch(m);
-            jac[(0, sm)] = sh(m);
-        }
-        for k in 1..=h as i64 {
-            let (ck, sk) = (cos_index(k as usize), cos_index(k as usize) + 1);
-            jac[(ck, 0)] = 2.0 * ch(k);
-            jac[(sk, 0)] = 2.0 * sh(k);
-            for m in 1..=h as i64 {
-                let (cm, sm) = (cos_index(m as usize), cos_index(m as usize) + 1);
-                jac[(ck, cm)] = ch(k - m) + ch(k + m);
-                jac[(ck, sm)] = sh(m + k) + sh(m - k);
-                jac[(sk, cm)] = sh(k + m) + sh(k - m);
-                jac[(sk, sm)] = ch(k - m) - ch(k + m);
-            }
+        let (g0, gc, gs) = self.aft.analyse(2 * h);
+        let mut jac = product_matrix(g0, &gc, &gs, h);
+        for k in 1..=h {
+            let (ck, sk) = (cos_index(k), cos_index(k) + 1);
             let kw = k as f64 * base;
             jac[(ck, ck)] -= kw * kw;
             jac[(sk, sk)] -= kw * kw;

@@ -67,6 +67,18 @@ fn waveforms(system: &TrainSystem, z: &TrainState, periods: u32) -> Result<Vec<V
 
 /// Checks `answer` (a steady state of `train` from another flow) against the exact flow.
 pub fn check(train: &Train, answer: &TrainSteady, settings: &CheckSettings, control: &Control) -> Result<TrainCheck> {
+    check_waveform(train, answer, None, settings, control)
+}
+
+/// [`check`], the answer's own waveform u_j(t) given by `own` (clearance j, time t) where it
+/// has one (a Fourier series); else the exact flow's motion from its state stands for it.
+pub(crate) fn check_waveform(
+    train: &Train,
+    answer: &TrainSteady,
+    own: Option<&dyn Fn(usize, f64) -> f64>,
+    settings: &CheckSettings,
+    control: &Control,
+) -> Result<TrainCheck> {
     control.check()?;
     settings.validate()?;
     let aperiodic = || TrainCheck {
@@ -117,7 +129,15 @@ pub fn check(train: &Train, answer: &TrainSteady, settings: &CheckSettings, cont
     };
     // The answer's waveform is the motion the exact flow makes from its state over its n
     // periods (a time-domain answer is a state), compared with the orbit's at the same times.
-    let (mine, theirs) = (waveforms(&system, &z0, n)?, waveforms(&system, &fixed.state, n)?);
+    let mine = match own {
+        Some(u) => {
+            let count = SAMPLES * n as usize;
+            let times: Vec<f64> = (0..count).map(|i| span * i as f64 / count as f64).collect();
+            (0..train.clearances.len()).map(|j| times.iter().map(|&t| u(j, t)).collect()).collect()
+        }
+        None => waveforms(&system, &z0, n)?,
+    };
+    let theirs = waveforms(&system, &fixed.state, n)?;
     let floor = 1e-6 * train.displacement_scale();
     let distance: Vec<Distance> = (0..train.clearances.len())
         .map(|j| {

@@ -12,13 +12,16 @@
 //! states, sweeps and runs are in [`steady`].
 
 pub mod attractors;
+pub mod balance;
 pub mod boundary;
 pub mod branch;
 pub mod builder;
 pub mod check;
+pub mod compare;
 pub mod file;
 pub mod parameters;
 pub mod section;
+pub mod solver;
 pub mod steady;
 pub mod table;
 

@@ -6,8 +6,7 @@ use super::{Contact, Train};
 use crate::control::Control;
 use crate::error::{Error, Result};
 use crate::flow::Flow;
-use crate::integrator::Tolerances;
-use crate::methods::shooting::{search, Bounded, Outcome, SearchSettings, Searched};
+use crate::methods::shooting::{search, Bounded, Outcome, Searched};
 use crate::orbit::integrated::IntegratedFlow;
 use crate::orbit::piecewise::{Crossing, PiecewiseFlow, Walk};
 use crate::rattle::Rattle;
@@ -26,75 +25,7 @@ const GROWTH_LIMIT: f64 = 1e6;
 /// Samples a period over which extrema are bracketed before they are refined on the flow.
 const SAMPLES: usize = 64;
 
-/// How a train's motion is computed: its exact flow, or step-wise integration (the
-/// independent check).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum TrainMethod {
-    /// The closed form in every combination of regions ([`PiecewiseFlow`]).
-    Exact,
-    /// Dormand-Prince with every crossing located ([`IntegratedFlow`]), with these tolerances.
-    Integration(Tolerances),
-}
-
-impl TrainMethod {
-    /// The method's name, as `--method` takes it.
-    pub fn name(&self) -> &'static str {
-        match self {
-            TrainMethod::Exact => super::table::METHOD,
-            TrainMethod::Integration(_) => crate::methods::integration::INFO.name,
-        }
-    }
-}
-
-/// The methods that take trains, by name.
-pub const METHODS: [&str; 2] = [super::table::METHOD, crate::methods::integration::INFO.name];
-
-/// What a train's steady state is found with: the method and the search.
-#[derive(Debug, Clone, PartialEq)]
-pub struct TrainSolver {
-    /// The flow.
-    pub method: TrainMethod,
-    /// How the steady state is looked for.
-    pub search: SearchSettings,
-}
-
-impl Default for TrainSolver {
-    fn default() -> Self {
-        TrainSolver { method: TrainMethod::Exact, search: SearchSettings::default() }
-    }
-}
-
-impl From<SearchSettings> for TrainSolver {
-    /// The exact method with this search.
-    fn from(search: SearchSettings) -> Self {
-        TrainSolver { method: TrainMethod::Exact, search }
-    }
-}
-
-impl TrainSolver {
-    /// The method named `method` with `options` (`--opt KEY=VALUE`) applied, each checked
-    /// against its range as for one gear pair; a method that does not take trains is refused.
-    pub fn named(method: &str, options: &[(&str, &str)]) -> Result<Self> {
-        use crate::methods::group::Config;
-        if !METHODS.contains(&method) {
-            return Err(Error::Input(format!(
-                "--method {method}: gear trains are solved by {} (perturbation and Ritz are the paper's one-coordinate methods; harmonic balance does not take trains yet)",
-                METHODS.join(" or ")
-            )));
-        }
-        let mut settings = crate::methods::default_settings(method)?;
-        for (key, value) in options {
-            settings.set(key, value)?;
-        }
-        if method == super::table::METHOD {
-            let config = crate::methods::exact::ExactConfig::from_settings(&settings)?;
-            return Ok(TrainSolver { method: TrainMethod::Exact, search: config.search });
-        }
-        let c = crate::methods::integration::IntegrationConfig::from_settings(&settings)?;
-        let tolerances = Tolerances { relative: c.rtol, absolute: c.atol, max_steps: c.max_steps };
-        Ok(TrainSolver { method: TrainMethod::Integration(tolerances), search: c.search })
-    }
-}
+pub use super::solver::{method_list, search_settings, TrainMethod, TrainSolver, METHODS};
 
 /// A train and its flow, for the search.
 pub struct TrainSystem<'a> {
@@ -121,6 +52,11 @@ impl<'a> TrainSystem<'a> {
             TrainMethod::Exact => Box::new(PiecewiseFlow::new(&system)?),
             TrainMethod::Integration(tolerances) => {
                 Box::new(IntegratedFlow::new(&system, tolerances, units.clone(), train.fastest_frequency())?)
+            }
+            TrainMethod::HarmonicBalance(_) => {
+                return Err(Error::Input(
+                    "harmonic balance gives a train's periodic orbit as a Fourier series, not a motion from a state: it answers `steady`, `sweep` and `compare`; take --method exact or integration here".into(),
+                ))
             }
         };
         Ok(TrainSystem { train, flow, units, reach: train.reach_scale() / train.displacement_scale() })
@@ -237,6 +173,42 @@ pub struct TrainSteady {
     /// An answer of another flow than the exact one, checked against the exact flow.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub exact_check: Option<super::check::TrainCheck>,
+    /// Harmonic balance's harmonics, samples, residual and iterations.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub balance: Option<super::balance::BalanceDetails>,
+    /// The method's own unknowns, which a sweep continues from (harmonic balance's
+    /// coefficients).
+    #[serde(skip)]
+    pub warm_start: Option<Vec<f64>>,
+}
+
+impl TrainSteady {
+    /// Measures with no verdict yet: `aperiodic`, no period, stability or check, which the
+    /// method then fills in.
+    pub(crate) fn of_measures(
+        omega: f64,
+        clearances: Vec<ClearanceMeasures>,
+        coordinates: Vec<CoordinateMeasures>,
+        final_state: Vec<f64>,
+        crossings: usize,
+    ) -> TrainSteady {
+        TrainSteady {
+            omega,
+            period: None,
+            verdict: Verdict::Aperiodic,
+            stability: None,
+            floquet_multipliers: None,
+            lyapunov_exponent: None,
+            transient: false,
+            clearances,
+            coordinates,
+            final_state,
+            crossings,
+            exact_check: None,
+            balance: None,
+            warm_start: None,
+        }
+    }
 }
 
 /// The steady state of `train` at its own w from `start` (rest where None;
@@ -248,7 +220,24 @@ pub fn steady(
     solver: &TrainSolver,
     control: &Control,
 ) -> Result<TrainSteady> {
+    steady_from(train, start, None, continued, solver, control)
+}
+
+/// [`steady`], harmonic balance continued from `warm` (a sweep's previous coefficients).
+fn steady_from(
+    train: &Train,
+    start: Option<&TrainState>,
+    warm: Option<&[f64]>,
+    continued: bool,
+    solver: &TrainSolver,
+    control: &Control,
+) -> Result<TrainSteady> {
     solver.search.validate()?;
+    if let TrainMethod::HarmonicBalance(config) = &solver.method {
+        train.validate()?;
+        let start = start.filter(|z| z.len() == 2 * train.coordinates() && z.is_finite());
+        return super::balance::steady(train, config, start, warm, control);
+    }
     let system = TrainSystem::with(train, solver.method)?;
     let dimension = 2 * train.coordinates();
     let start = match start {
@@ -364,20 +353,7 @@ pub(crate) fn measure(system: &TrainSystem, z: &TrainState, periods: u32) -> Res
             amplitude: 0.5 * (hi - lo),
         });
     }
-    Ok(TrainSteady {
-        omega: train.omega,
-        period: None,
-        verdict: Verdict::Aperiodic,
-        stability: None,
-        floquet_multipliers: None,
-        lyapunov_exponent: None,
-        transient: false,
-        clearances,
-        coordinates,
-        final_state: z.iter().copied().collect(),
-        crossings: crossings.len(),
-        exact_check: None,
-    })
+    Ok(TrainSteady::of_measures(train.omega, clearances, coordinates, z.iter().copied().collect(), crossings.len()))
 }
 
 /// The extremum of a quantity whose rate changes sign between (t0, z0) and t1: the quantity
@@ -495,14 +471,15 @@ pub fn sweep_streamed(
             Direction::Down => grid.iter().rev().copied().collect(),
         };
         let mut rows = Vec::with_capacity(omegas.len());
-        let mut previous: Option<TrainState> = None;
+        let mut previous: Option<(TrainState, Option<Vec<f64>>)> = None;
         for omega in omegas {
             control.check()?;
             let mut here = train.clone();
             here.omega = omega;
-            let steady = match steady(&here, previous.as_ref(), previous.is_some(), solver, control) {
+            let (start, warm) = previous.as_ref().map_or((None, None), |(z, w)| (Some(z), w.as_deref()));
+            let steady = match steady_from(&here, start, warm, previous.is_some(), solver, control) {
                 Ok(s) => {
-                    previous = Some(DVector::from_column_slice(&s.final_state));
+                    previous = Some((DVector::from_column_slice(&s.final_state), s.warm_start.clone()));
                     Ok(s)
                 }
                 Err(e) if e.is_cancelled() => return Err(e),
@@ -554,12 +531,6 @@ impl<'a> TrainRun<'a> {
         (self.t, self.z) = (end, run.end);
         Ok(run.samples)
     }
-}
-
-/// The search settings of the exact method with `options` (`--opt KEY=VALUE`) applied, each
-/// checked against its range as for one gear pair.
-pub fn search_settings(options: &[(&str, &str)]) -> Result<SearchSettings> {
-    Ok(TrainSolver::named(super::table::METHOD, options)?.search)
 }
 
 #[cfg(test)]

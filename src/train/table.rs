@@ -5,6 +5,7 @@
 use super::attractors::TrainAttractors;
 use super::boundary::TrainBoundary;
 use super::branch::{TrainBranch, TrainBranchRow};
+use super::compare::TrainComparison;
 use super::section::TrainColumn;
 use super::steady::{SweepRow, TrainState, TrainSteady};
 use super::Train;
@@ -157,6 +158,77 @@ pub fn sweep_csv(train: &Train, rows: &[SweepRow]) -> String {
             Err(e) => {
                 fields.extend(std::iter::repeat_n(String::new(), width - 1));
                 // One field: the reason without commas or quotes to escape.
+                fields.push(e.replace([',', '"', '\n'], ";"));
+            }
+        }
+        table.row(fields);
+    }
+    table.finish()
+}
+
+/// One method's entry as `backlash.train_compare/1` writes it.
+#[derive(Serialize)]
+struct CompareEntry<'a> {
+    method: &'a str,
+    title: &'a str,
+    #[serde(serialize_with = "crate::compare::serialize_result")]
+    steady: std::result::Result<Scalars<'a>, &'a str>,
+    difference: &'a Option<Vec<super::compare::ClearanceDifference>>,
+    seconds: f64,
+}
+
+/// A comparison at w as JSON, the steady states' scalar fields those of `clearance`
+/// (0-based).
+pub fn compare_json(rows: &[TrainComparison], omega: f64, clearance: usize) -> String {
+    let methods: Vec<CompareEntry> = rows
+        .iter()
+        .map(|c| CompareEntry {
+            method: &c.method,
+            title: &c.title,
+            steady: c.steady.as_ref().map(|s| scalars(s, clearance)).map_err(|e| e.as_str()),
+            difference: &c.difference,
+            seconds: c.seconds,
+        })
+        .collect();
+    #[derive(Serialize)]
+    struct Body<'a> {
+        omega: f64,
+        clearance: usize,
+        methods: Vec<CompareEntry<'a>>,
+    }
+    to_json(Kind::TrainCompare, &Body { omega, clearance: clearance + 1, methods })
+}
+
+/// A comparison as CSV: `method`, `exact_check`, `seconds`, the steady-state columns, each
+/// clearance's differences from the exact method, and `error` (empty where found).
+pub fn compare_csv(train: &Train, rows: &[TrainComparison]) -> String {
+    let mut table = Table::new(Some(Kind::TrainCompare));
+    let columns = steady_columns(train);
+    let width = columns.len();
+    let differences: Vec<String> = (1..=train.clearances.len())
+        .flat_map(|j| ["d_amplitude", "d_max", "d_min", "d_mean"].map(|what| format!("u{j}_{what}")))
+        .collect();
+    let head = ["method", "exact_check", "seconds"].map(String::from).into_iter();
+    table.row(head.chain(columns).chain(differences.iter().cloned()).chain(["error".to_string()]));
+    for c in rows {
+        let mut fields = vec![c.method.clone()];
+        match &c.steady {
+            Ok(s) => {
+                fields.push(s.exact_check.as_ref().map_or(String::new(), |k| k.verdict.as_str().to_string()));
+                fields.push(csv_number(c.seconds));
+                fields.extend(steady_row(s));
+                match &c.difference {
+                    Some(d) => {
+                        fields.extend(d.iter().flat_map(|d| [d.amplitude, d.max, d.min, d.mean].map(csv_number)))
+                    }
+                    None => fields.extend(std::iter::repeat_n(String::new(), differences.len())),
+                }
+                fields.push(String::new());
+            }
+            Err(e) => {
+                fields.push(String::new());
+                fields.push(csv_number(c.seconds));
+                fields.extend(std::iter::repeat_n(String::new(), width + differences.len()));
                 fields.push(e.replace([',', '"', '\n'], ";"));
             }
         }

@@ -3,6 +3,7 @@
 use backlash::model::{ContactStage, Side};
 use backlash::orbit::linear::Forcing;
 use backlash::train::{Contact, Train, TrainClearance};
+use backlash::Model;
 use nalgebra::{DMatrix, DVector};
 
 /// A small deterministic generator (the tests draw the same trains every run).
@@ -92,4 +93,60 @@ pub fn scaled(train: &Train, s: f64) -> Train {
         }
     }
     scaled
+}
+
+/// The gear pair as a train of one coordinate: I d'' + C d' + K fs(d) = I (Fm + Fp sin).
+pub fn pair_train(model: &Model) -> Train {
+    let i = model.inertia;
+    Train {
+        names: vec!["d".into()],
+        mass: DMatrix::from_element(1, 1, i),
+        damping: DMatrix::from_element(1, 1, model.damping),
+        stiffness: DMatrix::zeros(1, 1),
+        mean_force: DVector::from_element(1, i * model.mean_force),
+        harmonics: model
+            .harmonics
+            .iter()
+            .map(|h| Forcing { order: h.order, amplitude: DVector::from_element(1, i * h.amplitude), phase: h.phase })
+            .collect(),
+        omega: model.omega,
+        clearances: vec![TrainClearance {
+            direction: DVector::from_element(1, 1.0),
+            stiffness: model.stiffness,
+            stiffness_ratio: model.stiffness_ratio,
+            drive: Contact::At(model.drive_clearance),
+            back: Contact::At(model.back_clearance),
+            stages: model.stages.clone(),
+        }],
+    }
+}
+
+/// x solving (K - nu^2 M + i nu C) x = F as a real system of 2n: the real parts, then the
+/// imaginary ones (the closed form of a linear train's response at frequency nu).
+pub fn linear_response(stiffness: &DMatrix<f64>, train: &Train, nu: f64, force: &DVector<f64>) -> DVector<f64> {
+    let n = train.coordinates();
+    let mut a = DMatrix::zeros(2 * n, 2 * n);
+    let real = stiffness - &train.mass * (nu * nu);
+    let imaginary = &train.damping * nu;
+    a.view_mut((0, 0), (n, n)).copy_from(&real);
+    a.view_mut((n, n), (n, n)).copy_from(&real);
+    a.view_mut((0, n), (n, n)).copy_from(&(-&imaginary));
+    a.view_mut((n, 0), (n, n)).copy_from(&imaginary);
+    let mut b = DVector::zeros(2 * n);
+    b.rows_mut(0, n).copy_from(force);
+    a.lu().solve(&b).expect("a damped train's dynamic stiffness is invertible")
+}
+
+/// A random train of 3 coordinates whose clearances (50 wide, slope 0.4 inside) never close,
+/// and its stiffness with every clearance's inner slope: K + sum alpha_j k_j w_j w_j^T.
+pub fn never_closing() -> (Train, DMatrix<f64>) {
+    let mut train = random_train(&mut Draw(5), 3);
+    for c in &mut train.clearances {
+        (c.drive, c.back, c.stiffness_ratio, c.stages) = (Contact::At(50.0), Contact::At(50.0), 0.4, Vec::new());
+    }
+    let mut inner = train.stiffness.clone();
+    for c in &train.clearances {
+        inner += &c.direction * c.direction.transpose() * (c.stiffness * c.stiffness_ratio);
+    }
+    (train, inner)
 }
