@@ -209,6 +209,12 @@ pub struct Agreement {
     pub distance_worst: Option<f64>,
 }
 
+/// The median of sorted numbers; None for none.
+pub(crate) fn median(sorted: &[f64]) -> Option<f64> {
+    let n = sorted.len();
+    (n > 0).then(|| if n % 2 == 1 { sorted[n / 2] } else { 0.5 * (sorted[n / 2 - 1] + sorted[n / 2]) })
+}
+
 /// Two frequencies of one grid: equal to rounding.
 fn same_omega(a: f64, b: f64) -> bool {
     (a - b).abs() <= 1e-9 * a.abs().max(b.abs())
@@ -271,14 +277,7 @@ pub fn agreement(method: &str, response: &FrequencyResponse, exact: &FrequencyRe
         .filter(|d| d.is_finite())
         .collect();
     distances.sort_by(f64::total_cmp);
-    let distance_median = (!distances.is_empty()).then(|| {
-        let n = distances.len();
-        if n % 2 == 1 {
-            distances[n / 2]
-        } else {
-            0.5 * (distances[n / 2 - 1] + distances[n / 2])
-        }
-    });
+    let distance_median = median(&distances);
     let distance_worst = distances.last().copied();
     Agreement { missed, extra, non_orbits, verified: verified.len(), distance_median, distance_worst }
 }

@@ -60,11 +60,14 @@ pub enum Kind {
     TrainSpectrum,
     /// Every method on a gear train at one frequency (`compare` on a train preset).
     TrainCompare,
+    /// Every method's sweep of a gear train against the exact one (`compare --from/--to` on a
+    /// train preset).
+    TrainCompareResponses,
 }
 
 impl Kind {
     /// Every kind, in the order docs/FORMATS.md lists them.
-    pub const ALL: [Kind; 22] = [
+    pub const ALL: [Kind; 23] = [
         Kind::Steady,
         Kind::Attractors,
         Kind::Time,
@@ -87,6 +90,7 @@ impl Kind {
         Kind::TrainAttractors,
         Kind::TrainSpectrum,
         Kind::TrainCompare,
+        Kind::TrainCompareResponses,
     ];
 
     /// The kind's name in `backlash.<name>/<N>`.
@@ -114,6 +118,7 @@ impl Kind {
             Kind::TrainAttractors => "train_attractors",
             Kind::TrainSpectrum => "train_spectrum",
             Kind::TrainCompare => "train_compare",
+            Kind::TrainCompareResponses => "train_compare_responses",
         }
     }
 
@@ -135,7 +140,8 @@ impl Kind {
             | Kind::TrainBifurcation
             | Kind::TrainAttractors
             | Kind::TrainSpectrum
-            | Kind::TrainCompare => 1,
+            | Kind::TrainCompare
+            | Kind::TrainCompareResponses => 1,
         }
     }
 

@@ -257,6 +257,12 @@ fn train_results_match_their_documents() {
     assert_eq!(value["methods"].as_array().unwrap().len(), backlash::methods::METHODS.len());
     assert!(value["methods"][2]["steady"]["error"].is_string(), "perturbation takes no train: {compared}");
     assert_eq!(value["methods"][1]["steady"]["max"], value["methods"][1]["steady"]["clearances"][1]["max"]);
+    let range =
+        ["compare", "--preset", "idler_train", "--from", "1", "--to", "1.1", "--points", "2", "--clearance", "2"];
+    let compared = check(Kind::TrainCompareResponses, &range);
+    let value: serde_json::Value = serde_json::from_str(&compared).unwrap();
+    assert_eq!(value["methods"][1]["agreement"]["rows"], 4, "{compared}");
+    assert!(value["methods"][3]["sweep"]["error"].is_string(), "Ritz takes no train: {compared}");
     check(Kind::TrainTime, &["time", "--preset", "idler_train", "--periods", "1", "--samples-per-period", "4"]);
     let branch = check(Kind::TrainBranch, &["branch", "--preset", "idler_train", "--param", "omega=0.9:0.8"]);
     let value: serde_json::Value = serde_json::from_str(&branch).unwrap();

@@ -176,3 +176,37 @@ fn compare_runs_every_method_and_the_one_coordinate_ones_say_why_not() {
         }
     }
 }
+
+#[test]
+fn compare_over_a_range_holds_each_sweep_against_the_exact_one() {
+    let train = preset("idler_train");
+    let request = backlash::response::SweepRequest {
+        from: 1.0,
+        to: 1.4,
+        points: 5,
+        directions: backlash::response::Directions::Both,
+    };
+    let exact = steady::sweep(&train, &request, &TrainSolver::default(), &Control::new()).unwrap();
+    let amplitude = exact.iter().map(|r| r.steady.as_ref().unwrap().clearances[1].amplitude).fold(0.0, f64::max);
+    let rows = backlash::train::compare::compare_responses(&train, &request, 1, &Control::new(), &|_| {}).unwrap();
+    for c in &rows {
+        match c.method.as_str() {
+            "exact" => assert!(c.agreement.is_none() && c.rows.as_ref().unwrap().len() == 10),
+            "perturbation" | "ritz" => assert!(c.rows.as_ref().unwrap_err().contains("one-coordinate")),
+            name => {
+                let a = c.agreement.unwrap();
+                let bound = if name == "hbm" { 1e-4 } else { 1e-9 };
+                assert_eq!((a.verified, a.non_orbits, a.failed, a.rows), (10, 0, 0, 10), "{name}");
+                assert!(a.missed < bound * amplitude && a.extra.unwrap() < bound * amplitude, "{name}: {a:?}");
+                assert!(a.distance_worst.unwrap() < 50.0 * bound, "{name}: {a:?}");
+            }
+        }
+    }
+    // A sweep shifted off the exact one is missed by its shift.
+    let mut shifted = rows[1].rows.clone().unwrap();
+    for row in &mut shifted {
+        row.steady.as_mut().unwrap().clearances[1].amplitude += 0.01 * amplitude;
+    }
+    let a = backlash::train::compare::agreement(&shifted, &exact, 1);
+    assert!((a.missed / amplitude - 0.01).abs() < 1e-6, "{a:?}");
+}

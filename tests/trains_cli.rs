@@ -100,9 +100,9 @@ fn what_cannot_take_a_train_says_so_in_one_line() {
     for (args, words) in [
         (
             &["map", "--preset", "idler_train", "--x", "omega=1:2:3", "--y", "omega=1:2:3"][..],
-            "every command but `map`, `figures` and `compare --from/--to` takes a train",
+            "every command but `map` and `figures` takes a train",
         ),
-        (&["compare", "--preset", "idler_train", "--from", "1"][..], "compared at one w so far"),
+        (&["compare", "--preset", "idler_train", "--from", "1", "--initial", "0,0,0,0"][..], "start from rest"),
         (&["compare", "--preset", "idler_train", "--plot", "x.svg"][..], "a train's comparison is a table"),
         (&["time", "--preset", "idler_train", "--method", "hbm"][..], "take --method exact or integration here"),
         (

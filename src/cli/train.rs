@@ -48,7 +48,7 @@ pub fn refuse(args: &ModelArgs) -> Result<()> {
     let dir = files::user_dir("presets");
     if let Some(preset) = train_file::find(name, dir.as_deref())? {
         bail!(
-            "{} is a gear train: every command but `map`, `figures` and `compare --from/--to` takes a train (and the view); those do not yet",
+            "{} is a gear train: every command but `map` and `figures` takes a train (and the view); those do not yet",
             preset.name
         );
     }
@@ -410,13 +410,25 @@ fn matrix(title: &str, m: &DMatrix<f64>) -> String {
 
 /// `compare` on a train: every method at w, each against the exact one.
 pub fn run_compare(a: &args::CompareArgs, preset: TrainPreset, control: &Control) -> Result<()> {
-    if a.from.is_some() || a.to.is_some() || a.points.is_some() {
-        bail!("compare --from/--to: {} is a gear train, compared at one w so far (`sweep --method M` gives each method's response)", preset.name);
-    }
     if a.plot.plot.is_some() {
-        bail!("--plot: a train's comparison is a table (no figure yet); `time --plot` draws a train's motion");
+        bail!("--plot: a train's comparison is a table (no figure yet); `sweep --method M --plot` draws one method's sweep");
     }
     let which = clearance(&a.model, &preset)?;
+    if a.from.is_some() || a.to.is_some() || a.points.is_some() {
+        if a.initial.is_some() {
+            bail!("--initial: a train's sweeps start from rest");
+        }
+        let request = super::preset_range(preset.sweep, a.from, a.to, a.points, a.direction.into());
+        let bar = Progress::start(control, "compare");
+        let rows = backlash::train::compare::compare_responses(&preset.train, &request, which, control, &|_| {})?;
+        bar.finish();
+        let text = match a.format {
+            Format::Json => table::compare_responses_json(&rows, &request, which),
+            Format::Csv => table::compare_responses_csv(&rows),
+            Format::Table => responses_table(&request, &rows, which),
+        };
+        return emit(&text, &a.output);
+    }
     let start = start(&a.initial, &preset)?;
     let bar = Progress::start(control, "compare");
     let rows = backlash::train::compare::compare(&preset.train, start.as_ref(), control);
@@ -470,6 +482,59 @@ fn compare_table(preset: &TrainPreset, rows: &[backlash::train::compare::TrainCo
             exponent(largest, 10, 2),
             fixed(Some(c.seconds * 1e3), 9, 2)
         ));
+    }
+    out
+}
+
+/// Every method's agreement with the exact sweep, for reading.
+fn responses_table(
+    request: &backlash::response::SweepRequest,
+    rows: &[backlash::train::compare::TrainResponseComparison],
+    which: usize,
+) -> String {
+    use super::output::{exponent, fixed};
+    let mut out = format!(
+        "w = {} to {}, {} points, clearance {}  (missed: largest |dA| from an exact orbit to the method's nearest verified row at its w; extra: from a verified row to the nearest exact orbit; non-orbits: rows no exact orbit is near; median and worst: the verified rows' distances from their exact orbits, relative to the orbit's amplitude)\n",
+        backlash::format::csv_number(request.from),
+        backlash::format::csv_number(request.to),
+        request.points,
+        which + 1
+    );
+    out.push_str(&format!(
+        "{:<13} {:>11} {:>11} {:>10} {:>9} {:>7} {:>7} {:>9} {:>9} {:>9}\n",
+        "method", "missed", "extra", "non-orbits", "verified", "failed", "rows", "median", "worst", "ms"
+    ));
+    for c in rows {
+        let ms = fixed(Some(c.seconds * 1e3), 9, 0);
+        match (&c.rows, &c.agreement) {
+            (_, Some(a)) => out.push_str(&format!(
+                "{:<13} {} {} {:>10} {:>9} {:>7} {:>7} {} {} {ms}\n",
+                c.method,
+                exponent(Some(a.missed), 11, 3),
+                exponent(a.extra, 11, 3),
+                a.non_orbits,
+                a.verified,
+                a.failed,
+                a.rows,
+                exponent(a.distance_median, 9, 2),
+                exponent(a.distance_worst, 9, 2),
+            )),
+            (Ok(r), None) => {
+                let failed = r.iter().filter(|x| x.steady.is_err()).count();
+                out.push_str(&format!(
+                    "{:<13} {:>11} {:>11} {:>10} {:>9} {failed:>7} {:>7} {:>9} {:>9} {ms}\n",
+                    c.method,
+                    "-",
+                    "-",
+                    "-",
+                    "-",
+                    r.len(),
+                    "-",
+                    "-"
+                ));
+            }
+            (Err(e), None) => out.push_str(&format!("{:<13} error: {e}\n", c.method)),
+        }
     }
     out
 }

@@ -5,7 +5,7 @@
 use super::attractors::TrainAttractors;
 use super::boundary::TrainBoundary;
 use super::branch::{TrainBranch, TrainBranchRow};
-use super::compare::TrainComparison;
+use super::compare::{TrainComparison, TrainResponseComparison};
 use super::section::TrainColumn;
 use super::steady::{SweepRow, TrainState, TrainSteady};
 use super::Train;
@@ -130,14 +130,17 @@ struct SweepBody<'a> {
 /// A sweep by `method` as JSON: its points in order, the scalar fields those of `clearance`
 /// (0-based).
 pub fn sweep_json(rows: &[SweepRow], clearance: usize, method: &'static str) -> String {
-    let points = rows
-        .iter()
+    to_json(Kind::TrainSweep, &SweepBody { method, clearance: clearance + 1, points: points(rows, clearance) })
+}
+
+/// A sweep's rows as JSON writes them.
+fn points(rows: &[SweepRow], clearance: usize) -> Vec<Point<'_>> {
+    rows.iter()
         .map(|row| match &row.steady {
             Ok(s) => Point::Found { direction: row.direction.as_str(), steady: scalars(s, clearance) },
             Err(e) => Point::Failed { direction: row.direction.as_str(), omega: row.omega, error: e },
         })
-        .collect();
-    to_json(Kind::TrainSweep, &SweepBody { method, clearance: clearance + 1, points })
+        .collect()
 }
 
 /// A sweep as CSV: `omega`, `direction` (as a gear pair's sweep), the other steady-state
@@ -230,6 +233,84 @@ pub fn compare_csv(train: &Train, rows: &[TrainComparison]) -> String {
                 fields.push(csv_number(c.seconds));
                 fields.extend(std::iter::repeat_n(String::new(), width + differences.len()));
                 fields.push(e.replace([',', '"', '\n'], ";"));
+            }
+        }
+        table.row(fields);
+    }
+    table.finish()
+}
+
+/// A sweep's points, as an object.
+#[derive(Serialize)]
+struct Points<'a> {
+    points: Vec<Point<'a>>,
+}
+
+/// One method's entry as `backlash.train_compare_responses/1` writes it.
+#[derive(Serialize)]
+struct ResponseEntry<'a> {
+    method: &'a str,
+    title: &'a str,
+    #[serde(serialize_with = "crate::compare::serialize_result")]
+    sweep: std::result::Result<Points<'a>, &'a str>,
+    agreement: &'a Option<super::compare::Agreement>,
+    seconds: f64,
+}
+
+/// Every method's sweep over `request` against the exact one as JSON, the scalar fields
+/// those of `clearance` (0-based).
+pub fn compare_responses_json(
+    rows: &[TrainResponseComparison],
+    request: &crate::response::SweepRequest,
+    clearance: usize,
+) -> String {
+    let methods: Vec<ResponseEntry> = rows
+        .iter()
+        .map(|c| ResponseEntry {
+            method: &c.method,
+            title: &c.title,
+            sweep: c.rows.as_ref().map(|r| Points { points: points(r, clearance) }).map_err(|e| e.as_str()),
+            agreement: &c.agreement,
+            seconds: c.seconds,
+        })
+        .collect();
+    #[derive(Serialize)]
+    struct Body<'a> {
+        from: f64,
+        to: f64,
+        points: usize,
+        clearance: usize,
+        methods: Vec<ResponseEntry<'a>>,
+    }
+    let body = Body { from: request.from, to: request.to, points: request.points, clearance: clearance + 1, methods };
+    to_json(Kind::TrainCompareResponses, &body)
+}
+
+/// The agreement of every method as CSV, one row a method.
+pub fn compare_responses_csv(rows: &[TrainResponseComparison]) -> String {
+    let mut table = Table::new(Some(Kind::TrainCompareResponses));
+    let head = "method,missed,extra,non_orbits,verified,failed,rows,distance_median,distance_worst,seconds,error";
+    table.row(head.split(',').map(String::from));
+    let optional = |x: Option<f64>| x.map_or(String::new(), csv_number);
+    for c in rows {
+        let mut fields = vec![c.method.clone()];
+        match (&c.rows, &c.agreement) {
+            (_, Some(a)) => {
+                fields.extend([csv_number(a.missed), optional(a.extra)]);
+                fields.extend([a.non_orbits, a.verified, a.failed, a.rows].map(|n| n.to_string()));
+                fields.extend([optional(a.distance_median), optional(a.distance_worst)]);
+                fields.extend([csv_number(c.seconds), String::new()]);
+            }
+            (Ok(r), None) => {
+                // The exact method itself: its rows, nothing to agree with.
+                let failed = r.iter().filter(|x| x.steady.is_err()).count();
+                fields.extend(["", "", "", ""].map(String::from));
+                fields.extend([failed.to_string(), r.len().to_string(), String::new(), String::new()]);
+                fields.extend([csv_number(c.seconds), String::new()]);
+            }
+            (Err(e), None) => {
+                fields.extend(std::iter::repeat_n(String::new(), 8));
+                fields.extend([csv_number(c.seconds), e.replace([',', '"', '\n'], ";")]);
             }
         }
         table.row(fields);
