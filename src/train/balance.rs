@@ -209,14 +209,7 @@ impl TrainBalance {
     }
 
     fn series_of(&self, block: &DVector<f64>, omega: f64) -> Series {
-        let h = self.harmonics;
-        Series {
-            base: omega / self.nu as f64,
-            mean: block[0],
-            orders: (1..=h as u32).collect(),
-            sine: (1..=h).map(|k| block[cos_index(k) + 1]).collect(),
-            cosine: (1..=h).map(|k| block[cos_index(k)]).collect(),
-        }
+        block_series(block.as_slice(), self.harmonics, omega / self.nu as f64)
     }
 
     /// The unknowns of a motion given by its states at N evenly spaced instants of nu
@@ -383,6 +376,40 @@ pub fn steady(
     }
     found.exact_check = Some(check);
     Ok(found)
+}
+
+/// One coordinate's block of unknowns (its mean, then H cosine/sine pairs) as a series of base
+/// frequency `base`.
+fn block_series(block: &[f64], harmonics: usize, base: f64) -> Series {
+    Series {
+        base,
+        mean: block[0],
+        orders: (1..=harmonics as u32).collect(),
+        sine: (1..=harmonics).map(|k| block[cos_index(k) + 1]).collect(),
+        cosine: (1..=harmonics).map(|k| block[cos_index(k)]).collect(),
+    }
+}
+
+/// The states (q, q') at `times` of the orbit whose coefficients are `coefficients` (a
+/// harmonic-balance answer's `warm_start`: per coordinate its mean and H cosine/sine pairs of
+/// w / `nu`).
+pub fn motion(train: &Train, nu: u32, coefficients: &[f64], times: &[f64]) -> Vec<TrainState> {
+    let n = train.coordinates();
+    let m = coefficients.len() / n.max(1);
+    let harmonics = m.saturating_sub(1) / 2;
+    let series: Vec<Series> =
+        (0..n).map(|i| block_series(&coefficients[i * m..(i + 1) * m], harmonics, train.omega / nu as f64)).collect();
+    times
+        .iter()
+        .map(|&t| {
+            let mut z = TrainState::zeros(2 * n);
+            for (i, s) in series.iter().enumerate() {
+                let [q, v] = s.state(t);
+                (z[i], z[n + i]) = (q, v);
+            }
+            z
+        })
+        .collect()
 }
 
 /// The measures of the series: extrema refined on the series, means exact, each clearance's

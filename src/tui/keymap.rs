@@ -442,6 +442,20 @@ pub const TRAIN: &[Binding] = &[
         "frequency chart: the exact branch over the sweep range (stable and unstable; folds, doublings, Neimark-Sacker points and grazings marked) or the sweeps",
         Some(("w", "branch")),
     ),
+    bind(
+        &[Digit],
+        Action::Method,
+        "1 2 5",
+        "method of the steady state and the sweeps: exact, integration, harmonic balance (3 and 4, perturbation and Ritz, take no train)",
+        None,
+    ),
+    bind(
+        &[Plain(KeyCode::Tab), Any(KeyCode::BackTab)],
+        Action::CycleMethod,
+        "Tab ⇧Tab",
+        "the next or the previous method that takes a train",
+        None,
+    ),
     bind(&[Char('g')], Action::Gear, "g", "each clearance's fs(u) with where the motion goes, and back", Some(("g", "fs(u)"))),
     bind(
         &[Char('p')],

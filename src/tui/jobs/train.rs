@@ -4,6 +4,7 @@
 use super::{Payload, TIME_SAMPLES};
 use backlash::preset::SweepRange;
 use backlash::response::{Directions, SweepRequest};
+use backlash::train::balance::motion;
 use backlash::train::branch::{branch, TrainBranch, TrainBranchRow};
 use backlash::train::file::TrainPreset;
 use backlash::train::steady::{steady, sweep_streamed, SweepRow, TrainMethod, TrainRun, TrainSolver, TrainSteady};
@@ -16,23 +17,26 @@ pub const APERIODIC_PERIODS: usize = 12;
 /// At least this many excitation periods of an orbit are shown (whole orbits).
 pub const ORBIT_PERIODS: usize = 3;
 
-/// What a train's point result depends on: the train (its w included). The search starts
-/// from rest, as `steady` does.
+/// What a train's point result depends on: the train (its w included) and the method. The
+/// search starts from rest, as `steady` does.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TrainPointKey {
     pub train: Train,
+    pub solver: TrainSolver,
 }
 
-/// What a train's frequency response depends on: the train at w = 1 and the sweep range.
+/// What a train's frequency response depends on: the train at w = 1, the sweep range and the
+/// method.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TrainCurveKey {
     pub train: Train,
     pub sweep: SweepRange,
+    pub solver: TrainSolver,
 }
 
 impl TrainCurveKey {
-    pub fn new(train: &Train, sweep: SweepRange) -> TrainCurveKey {
-        TrainCurveKey { train: Train { omega: 1.0, ..train.clone() }, sweep }
+    pub fn new(train: &Train, sweep: SweepRange, solver: &TrainSolver) -> TrainCurveKey {
+        TrainCurveKey { train: Train { omega: 1.0, ..train.clone() }, sweep, solver: solver.clone() }
     }
 }
 
@@ -59,15 +63,21 @@ pub fn shown_periods(period: Option<u32>) -> usize {
     }
 }
 
-/// The steady state of the key's train and the motion on it.
+/// The steady state of the key's train by its method and the motion on it: the method's own
+/// (harmonic balance's series; the flow's run from the state otherwise).
 pub fn main_result(key: &TrainPointKey, control: &Control) -> backlash::Result<TrainMain> {
-    let steady = steady(&key.train, None, false, &TrainSolver::default(), control)?;
+    let steady = steady(&key.train, None, false, &key.solver, control)?;
     let periods = shown_periods(steady.period);
     let n = periods * TIME_SAMPLES;
     let span = periods as f64 * key.train.period();
     let times: Vec<f64> = (0..=n).map(|i| span * i as f64 / n as f64).collect();
-    let start = DVector::from_column_slice(&steady.final_state);
-    let states = TrainRun::new(&key.train, start, TrainMethod::Exact)?.advance(&times, control)?;
+    let states = match (&key.solver.method, &steady.warm_start) {
+        (TrainMethod::HarmonicBalance(config), Some(x)) => motion(&key.train, config.nu, x, &times),
+        (method, _) => {
+            let start = DVector::from_column_slice(&steady.final_state);
+            TrainRun::new(&key.train, start, *method)?.advance(&times, control)?
+        }
+    };
     Ok(TrainMain { steady, times, states, periods })
 }
 
@@ -80,7 +90,7 @@ pub fn response(
 ) -> backlash::Result<Vec<SweepRow>> {
     let request =
         SweepRequest { from: key.sweep.from, to: key.sweep.to, points: key.sweep.points, directions: Directions::Both };
-    sweep_streamed(&key.train, &request, &TrainSolver::default(), control, row)
+    sweep_streamed(&key.train, &request, &key.solver, control, row)
 }
 
 /// The payload of a train's point result.

@@ -34,8 +34,11 @@ impl TrainApp {
         let range =
             [format!("--from={:?}", sweep.from), format!("--to={:?}", sweep.to), format!("--points={}", sweep.points)];
         let mut out = Vec::new();
+        // The steady state and the sweeps are the chosen method's; the branch is exact's.
+        let method = format!(" --method={}", self.method());
         if let Some((Ok(main), true)) = self.main() {
-            out.push(("steady", base("steady").join(" ") + " --format=csv", table::steady_csv(train, &main.steady)));
+            let command = base("steady").join(" ") + &method + " --format=csv";
+            out.push(("steady", command, table::steady_csv(train, &main.steady)));
         }
         if self.branch_shown() {
             if let Some((key, Ok(b))) = self.held_branch() {
@@ -46,7 +49,7 @@ impl TrainApp {
         } else if let Some(shown) = self.sweep().filter(|s| s.current && s.complete && s.error.is_none()) {
             let mut words = base("sweep");
             words.extend(range.iter().cloned());
-            out.push(("sweep", words.join(" ") + " --format=csv", table::sweep_csv(train, shown.rows)));
+            out.push(("sweep", words.join(" ") + &method + " --format=csv", table::sweep_csv(train, shown.rows)));
         }
         if out.is_empty() {
             anyhow::bail!("nothing to export yet: the results for these parameters are still being computed");

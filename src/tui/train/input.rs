@@ -30,7 +30,7 @@ impl TrainApp {
             None => {
                 self.status.message = None;
                 match found {
-                    Some((action, trigger)) => self.main_action(action, trigger),
+                    Some((action, trigger)) => self.main_action(action, trigger, &key),
                     // A key of a gear pair's view: say it does not work here, rather than nothing.
                     None => {
                         if let Some((binding, _)) = keymap::lookup(keymap::MAIN, &key) {
@@ -44,7 +44,7 @@ impl TrainApp {
         }
     }
 
-    fn main_action(&mut self, action: Action, trigger: Trigger) {
+    fn main_action(&mut self, action: Action, trigger: Trigger, key: &KeyEvent) {
         let forward = keymap::forward(trigger);
         let last = self.rows.len().saturating_sub(1);
         match action {
@@ -66,6 +66,12 @@ impl TrainApp {
                 self.status.message =
                     Some(format!("measuring u{} ({}) of {n}", self.clearance + 1, self.clearance_name(self.clearance)));
             }
+            Action::Method => {
+                if let KeyCode::Char(c) = key.code {
+                    self.select_method((c as usize).saturating_sub('1' as usize));
+                }
+            }
+            Action::CycleMethod => self.cycle_method(forward),
             Action::Gear => self.toggle_gear(),
             Action::ExactBranch => self.toggle_branch(),
             Action::Save => self.popup = Some(TrainPopup::SaveAs { text: String::new() }),

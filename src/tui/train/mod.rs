@@ -19,7 +19,7 @@ use backlash::preset::Preset;
 use backlash::train::branch::{TrainBranch, TrainBranchRow, TrainEvent};
 use backlash::train::file::TrainPreset;
 use backlash::train::parameters::Parameter;
-use backlash::train::steady::SweepRow;
+use backlash::train::steady::{SweepRow, TrainSolver, METHODS};
 use std::path::PathBuf;
 use std::time::Duration;
 
@@ -143,6 +143,8 @@ pub struct TrainApp {
     focus: usize,
     /// The clearance measured (0-based).
     clearance: usize,
+    /// The method the steady state and the sweep are computed with (the branch is exact).
+    solver: TrainSolver,
     view: TrainView,
     popup: Option<TrainPopup>,
     themes: Vec<Theme>,
@@ -179,6 +181,7 @@ impl TrainApp {
             rows: Vec::new(),
             focus: 0,
             clearance: 0,
+            solver: TrainSolver::default(),
             view: TrainView::Main,
             popup: None,
             themes,
@@ -299,10 +302,43 @@ impl TrainApp {
     }
 
     fn point_key(&self) -> TrainPointKey {
-        TrainPointKey { train: self.preset.train.clone() }
+        TrainPointKey { train: self.preset.train.clone(), solver: self.solver.clone() }
     }
     fn curve_key(&self) -> TrainCurveKey {
-        TrainCurveKey::new(&self.preset.train, self.preset.sweep)
+        TrainCurveKey::new(&self.preset.train, self.preset.sweep, &self.solver)
+    }
+
+    /// The method's name (`exact`, `integration`, `hbm`).
+    pub fn method(&self) -> &'static str {
+        self.solver.method.name()
+    }
+
+    /// Chooses the registry's method `index` (0-based, as the keys 1-5 count): one that takes
+    /// trains with its default settings; the others say in the status line why not.
+    pub fn select_method(&mut self, index: usize) {
+        let Some(info) = backlash::methods::METHODS.get(index) else { return };
+        match TrainSolver::named(info.name, &[]) {
+            Ok(solver) => {
+                self.solver = solver;
+                self.status.message = Some(format!("method: {}", info.title));
+            }
+            Err(_) => {
+                self.status.message = Some(format!(
+                    "{}: one of the paper's one-coordinate methods; a gear train is solved by {}",
+                    info.title,
+                    backlash::train::steady::method_list()
+                ))
+            }
+        }
+    }
+
+    /// The next (or previous) method that takes trains.
+    pub fn cycle_method(&mut self, forward: bool) {
+        let n = METHODS.len();
+        let here = METHODS.iter().position(|m| *m == self.method()).unwrap_or(0);
+        let next = METHODS[(here + if forward { 1 } else { n - 1 }) % n];
+        let index = backlash::methods::METHODS.iter().position(|i| i.name == next).unwrap_or(0);
+        self.select_method(index);
     }
 
     /// The point result shown, and whether it is for the current parameters.

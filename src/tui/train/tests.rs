@@ -107,6 +107,41 @@ fn the_readout_is_the_steady_state() {
     assert!(text.contains(&format!("mean {mean}")), "{text}");
 }
 
+/// 1 2 5 and Tab choose the method of the steady state and the sweeps; 3 and 4 (perturbation,
+/// Ritz) say why not; a result by another method is not current, and one by harmonic balance
+/// shows its check and its own motion.
+#[test]
+fn a_method_key_recomputes_by_that_method() {
+    let mut a = app("idler_train");
+    settle(&mut a);
+    char_key(&mut a, '3');
+    assert_eq!(a.method(), "exact");
+    assert!(a.status().message.as_deref().unwrap().contains("one-coordinate"), "{:?}", a.status());
+    assert!(a.clone().jobs().is_empty(), "a refused method asks nothing");
+    char_key(&mut a, '5');
+    assert_eq!(a.method(), "hbm");
+    let lanes: Vec<Lane> = a.clone().jobs().iter().filter(|j| j.request.is_some()).map(|j| j.lane).collect();
+    assert_eq!(lanes, vec![Lane::Point, Lane::Curve], "both the steady state and the sweep");
+    assert!(a.main().is_some_and(|(_, current)| !current), "the exact result is not harmonic balance's");
+    settle(&mut a);
+    let Some((Ok(main), true)) = a.main() else { panic!("a current steady state") };
+    assert!(main.steady.balance.is_some());
+    // The motion drawn is the series': its u1 at t = 0 is the answer's.
+    let (u0, _) = a.preset().train.gap(0, &main.states[0]);
+    let want = a.preset().train.gap(0, &nalgebra::DVector::from_column_slice(&main.steady.final_state)).0;
+    assert!((u0 - want).abs() < 1e-12, "{u0} against {want}");
+    let text = frame(&a, 120, 40);
+    assert!(text.contains("exact: orbit") && text.contains("gear train · hbm"), "{text}");
+    // Tab goes on to the next that takes a train (exact), ⇧Tab back.
+    key(&mut a, KeyCode::Tab);
+    assert_eq!(a.method(), "exact");
+    assert!(a.main().is_some_and(|(_, current)| current), "held: exact's result comes back at once");
+    key(&mut a, KeyCode::BackTab);
+    assert_eq!(a.method(), "hbm");
+    char_key(&mut a, '2');
+    assert_eq!(a.method(), "integration");
+}
+
 /// A change asks only the lanes it touches; a result for other parameters is never current.
 #[test]
 fn a_change_asks_only_what_it_touches() {
@@ -308,7 +343,7 @@ fn the_picker_switches_between_pairs_and_trains() {
 #[test]
 fn a_cancelled_job_sends_nothing() {
     let a = app("idler_train");
-    let key = crate::tui::jobs::train::TrainCurveKey::new(&a.preset().train, a.preset().sweep);
+    let key = crate::tui::jobs::train::TrainCurveKey::new(&a.preset().train, a.preset().sweep, &TrainSolver::default());
     let job = Job { lane: Lane::Curve, ticket: 1, request: Some(Request::TrainSweep(key)) };
     let control = backlash::Control::new();
     control.cancel();
@@ -346,6 +381,15 @@ fn an_export_is_what_its_command_line_writes() {
         crate::tui::tests::reproduce(&text, &again);
         assert_eq!(rows(&text), rows(&std::fs::read_to_string(&again).unwrap()), "{name}");
     }
+    // By harmonic balance: the command names the method and writes the same rows.
+    char_key(&mut a, '5');
+    settle(&mut a);
+    char_key(&mut a, 'e');
+    let text = std::fs::read_to_string(folder.join("idler_train-steady.csv")).unwrap();
+    assert!(text.lines().nth(1).unwrap().contains("--method=hbm"), "{text}");
+    let again = folder.join("hbm-again.csv");
+    crate::tui::tests::reproduce(&text, &again);
+    assert_eq!(rows(&text), rows(&std::fs::read_to_string(&again).unwrap()));
     let _ = std::fs::remove_dir_all(&folder);
 }
 

@@ -70,8 +70,11 @@ fn draw_tabs(frame: &mut Frame, app: &TrainApp, area: Rect) {
     let theme = app.theme();
     let (n, m) = (app.preset().train.coordinates(), app.preset().train.clearances.len());
     let plural = |k: usize, word: &str| format!("{k} {word}{}", if k == 1 { "" } else { "s" });
-    let parts =
-        ["gear train".to_string(), "exact".into(), format!("{}, {}", plural(n, "coordinate"), plural(m, "clearance"))];
+    let parts = [
+        "gear train".to_string(),
+        app.method().into(),
+        format!("{}, {}", plural(n, "coordinate"), plural(m, "clearance")),
+    ];
     let left = format!(" {} ", fit_parts(&parts, (area.width as usize / 2).saturating_sub(2)));
     let view = match app.view() {
         TrainView::Main => "main",
@@ -203,6 +206,11 @@ fn readout_groups(app: &TrainApp) -> Vec<Vec<Item>> {
         None => "no orbit",
     };
     let mut out = vec![vec![number("ω", s.omega), text("", &[verdict.as_str()]), text("", &[stability])]];
+    // Another method's answer: what the exact flow says of it.
+    if let Some(check) = &s.exact_check {
+        let verdict = check.verdict.as_str();
+        out.push(vec![text("check", &[&format!("exact: {verdict}"), verdict])]);
+    }
     let j = app.clearance().min(s.clearances.len().saturating_sub(1));
     // Every clearance's regime and amplitude, a line each (the measured one marked).
     for (k, c) in s.clearances.iter().enumerate() {
@@ -290,7 +298,7 @@ fn draw_status(frame: &mut Frame, app: &TrainApp, area: Rect) {
     let mut parts: Vec<(String, ratatui::style::Color)> = Vec::new();
     if let Some(took) = app.elapsed() {
         let ms = fit_digits(took.as_secs_f64() * 1e3, 7, 2).unwrap_or_default();
-        parts.push((format!(" exact ran in {ms} ms"), theme.ok));
+        parts.push((format!(" {} ran in {ms} ms", app.method()), theme.ok));
     }
     if app.busy(Lane::Point) {
         parts.push((" · computing…".into(), theme.warning));
