@@ -219,11 +219,19 @@ fn trains(c: &mut Criterion) {
     c.bench_function("train idler_train steady state from rest (w=1.2)", |b| {
         b.iter(|| black_box(steady::steady(&idler, None, false, &settings, &Control::new()).unwrap().period))
     });
+    // Harmonic balance (H = 25) with its exact check, from rest and continued point by point.
+    let balance = TrainSolver::named("hbm", &[]).unwrap();
+    c.bench_function("train idler_train hbm steady state H=25 with its exact check (w=1.2)", |b| {
+        b.iter(|| black_box(steady::steady(&idler, None, false, &balance, &Control::new()).unwrap().period))
+    });
     let mut group = c.benchmark_group("train");
     group.sample_size(10);
     let request = SweepRequest { from: 1.0, to: 2.0, points: 400, directions: Directions::Up };
     group.bench_function("idler_train exact sweep 400 points up 1.0..2.0", |b| {
         b.iter(|| black_box(steady::sweep(&idler, &request, &settings, &Control::new()).unwrap().len()))
+    });
+    group.bench_function("idler_train hbm sweep H=25 400 points up 1.0..2.0, every point checked", |b| {
+        b.iter(|| black_box(steady::sweep(&idler, &request, &balance, &Control::new()).unwrap().len()))
     });
     // The exact branch through chain_unilateral's Neimark-Sacker point (about 60 points).
     let unilateral = backlash::train::file::find("chain_unilateral", None).unwrap().unwrap();

@@ -324,7 +324,7 @@ impl TrainApp {
             }
             Err(_) => {
                 self.status.message = Some(format!(
-                    "{}: one of the paper's one-coordinate methods; a gear train is solved by {}",
+                    "{}: a one-coordinate method; a train takes {}",
                     info.title,
                     backlash::train::steady::method_list()
                 ))
