@@ -103,7 +103,7 @@ fn what_cannot_take_a_train_says_so_in_one_line() {
             "every command but `map` and `figures` takes a train",
         ),
         (&["compare", "--preset", "idler_train", "--from", "1", "--initial", "0,0,0,0"][..], "start from rest"),
-        (&["compare", "--preset", "idler_train", "--plot", "x.svg"][..], "a train's comparison is a table"),
+        (&["compare", "--preset", "idler_train", "--plot", "x.svg"][..], "a train's comparison at one w is a table"),
         (&["time", "--preset", "idler_train", "--method", "hbm"][..], "take --method exact or integration here"),
         (
             &["steady", "--preset", "idler_train", "--method", "hbm", "--opt", "step=0.1"][..],
@@ -232,6 +232,15 @@ fn a_trains_branch_and_sweep_are_drawn() {
     assert_eq!(code, 0, "{err}");
     let text = std::fs::read_to_string(&svg).unwrap();
     assert!(text.contains("sweep up") && text.contains("of u2"), "the legend and axis");
+    assert!(text.contains("(exact)"), "the method in the title");
+    // Every method's sweep over a range, each named with its missed and extra.
+    let svg = folder.path("compare.svg");
+    let args = ["compare", "--preset", "idler_train", "--from", "1", "--to", "1.2", "--points", "3", "--plot", &svg];
+    let (code, _, err) = common::run_with_threads(&args, "1");
+    assert_eq!(code, 0, "{err}");
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(text.contains("hbm (missed") && text.contains("integration (missed"), "the legend");
+    assert!(text.contains("no train: perturbation, ritz"), "the title");
     // The time response's figure: every clearance's u(t), and the rows beside it.
     let (svg, csv) = (folder.path("time.svg"), folder.path("time.csv"));
     let args = ["time", "--preset", "idler_train", "--periods", "2", "--plot", &svg, "--output", &csv];

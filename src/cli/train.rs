@@ -291,7 +291,7 @@ pub fn run_sweep(a: &args::SweepArgs, preset: TrainPreset, control: &Control) ->
     let bar = Progress::start(control, "sweep");
     let rows = steady::sweep(&preset.train, &request, &solver, control)?;
     bar.finish();
-    let figure = target.map(|t| (t, crate::plot::train::sweep(&rows, which)));
+    let figure = target.map(|t| (t, crate::plot::train::sweep(&rows, which, solver.method.name())));
     super::emit_and_plot(
         || match a.format {
             Format::Json => table::sweep_json(&rows, which, solver.method.name()),
@@ -410,11 +410,9 @@ fn matrix(title: &str, m: &DMatrix<f64>) -> String {
 
 /// `compare` on a train: every method at w, each against the exact one.
 pub fn run_compare(a: &args::CompareArgs, preset: TrainPreset, control: &Control) -> Result<()> {
-    if a.plot.plot.is_some() {
-        bail!("--plot: a train's comparison is a table (no figure yet); `sweep --method M --plot` draws one method's sweep");
-    }
     let which = clearance(&a.model, &preset)?;
     if a.from.is_some() || a.to.is_some() || a.points.is_some() {
+        let target = super::figure_target(&a.plot, &a.output)?;
         if a.initial.is_some() {
             bail!("--initial: a train's sweeps start from rest");
         }
@@ -422,12 +420,18 @@ pub fn run_compare(a: &args::CompareArgs, preset: TrainPreset, control: &Control
         let bar = Progress::start(control, "compare");
         let rows = backlash::train::compare::compare_responses(&preset.train, &request, which, control, &|_| {})?;
         bar.finish();
-        let text = match a.format {
+        let figure = target.map(|t| (t, crate::plot::train::compare_responses(&rows, which)));
+        let text = || match a.format {
             Format::Json => table::compare_responses_json(&rows, &request, which),
             Format::Csv => table::compare_responses_csv(&rows),
             Format::Table => responses_table(&request, &rows, which),
         };
-        return emit(&text, &a.output);
+        return super::emit_and_plot(text, &a.output, figure);
+    }
+    if a.plot.plot.is_some() {
+        bail!(
+            "--plot: a train's comparison at one w is a table; `compare --from/--to --plot` draws every method's sweep"
+        );
     }
     let start = start(&a.initial, &preset)?;
     let bar = Progress::start(control, "compare");

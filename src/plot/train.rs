@@ -3,10 +3,12 @@
 //! the events marked), each of the clearance `--clearance` chooses, and its threshold curves.
 
 use super::{parameter_label, Chart, Figure, Kind, Marker, Series, Stroke, PALETTE};
+use backlash::error::number;
 use backlash::response::Direction;
 use backlash::solution::{Stability, Verdict};
 use backlash::train::boundary::{Axis, TrainBoundary};
 use backlash::train::branch::{TrainBranch, TrainEventKind};
+use backlash::train::compare::TrainResponseComparison;
 use backlash::train::section::TrainColumn;
 use backlash::train::steady::{SweepRow, TrainState};
 use backlash::train::Train;
@@ -17,7 +19,7 @@ fn amplitude_label(clearance: usize) -> String {
 
 /// A train's sweep: clearance `clearance`'s amplitude over w, up solid and down dashed,
 /// unstable orbits and motion with no period as marks (never joined to the curves).
-pub fn sweep(rows: &[SweepRow], clearance: usize) -> Figure {
+pub fn sweep(rows: &[SweepRow], clearance: usize, method: &str) -> Figure {
     let mut series = Vec::new();
     let (mut unstable, mut no_period) = (Vec::new(), Vec::new());
     for (direction, name, stroke, color) in
@@ -57,7 +59,44 @@ pub fn sweep(rows: &[SweepRow], clearance: usize) -> Figure {
         series.push(Series::new(name, PALETTE[4], Kind::Points(Marker::Cross), no_period));
     }
     Figure::Chart(Chart {
-        title: format!("Frequency response of clearance {} (exact)", clearance + 1),
+        title: format!("Frequency response of clearance {} ({method})", clearance + 1),
+        x_label: parameter_label("omega"),
+        y_label: amplitude_label(clearance),
+        series,
+        y_from_zero: true,
+        ..Chart::default()
+    })
+}
+
+/// Every method's sweep over the range (`compare --from/--to --plot`): clearance J's
+/// amplitude at each row with an orbit, both directions, one marker per method; the legend
+/// gives each method's missed and extra against the exact sweep.
+pub fn compare_responses(rows: &[TrainResponseComparison], clearance: usize) -> Figure {
+    let mut series = Vec::new();
+    let mut failed = Vec::new();
+    for (i, c) in rows.iter().enumerate() {
+        let Ok(found) = &c.rows else {
+            failed.push(c.method.as_str());
+            continue;
+        };
+        let points: Vec<(f64, f64)> = found
+            .iter()
+            .filter_map(|r| r.steady.as_ref().ok())
+            .filter(|s| s.verdict == Verdict::Orbit)
+            .filter_map(|s| Some((s.omega, s.clearances.get(clearance)?.amplitude)))
+            .collect();
+        let who = match &c.agreement {
+            Some(a) => {
+                format!("{} (missed {}, extra {})", c.method, number(a.missed), a.extra.map_or("-".into(), number))
+            }
+            None => c.method.clone(),
+        };
+        let marker = Marker::ALL[i % Marker::ALL.len()];
+        series.push(Series::new(who, PALETTE[i % PALETTE.len()], Kind::Points(marker), points));
+    }
+    let note = if failed.is_empty() { String::new() } else { format!(" (no train: {})", failed.join(", ")) };
+    Figure::Chart(Chart {
+        title: format!("Clearance {}'s amplitude by every method{note}", clearance + 1),
         x_label: parameter_label("omega"),
         y_label: amplitude_label(clearance),
         series,
