@@ -210,3 +210,19 @@ fn compare_over_a_range_holds_each_sweep_against_the_exact_one() {
     let a = backlash::train::compare::agreement(&shifted, &exact, 1);
     assert!((a.missed / amplitude - 0.01).abs() < 1e-6, "{a:?}");
 }
+
+#[test]
+fn its_period_is_the_orbits_least_and_its_crossings_the_exact_ones() {
+    // shafted_pair at w = 0.6 doubles: nu = 4 finds the period-2 orbit, and says 2.
+    let train = preset("shafted_pair");
+    let found =
+        steady::steady(&train, None, false, &hbm(&[("nu", "4"), ("harmonics", "32")]), &Control::new()).unwrap();
+    let exact = steady::steady(&train, None, false, &TrainSolver::default(), &Control::new()).unwrap();
+    assert_eq!((found.period, exact.period), (Some(2), Some(2)));
+    assert_eq!(found.stability, Some(Stability::Stable));
+    assert_eq!(found.crossings, exact.crossings, "breakpoints crossed over the orbit's period");
+    let idler = preset("idler_train");
+    let found = steady::steady(&idler, None, false, &hbm(&[]), &Control::new()).unwrap();
+    let exact = steady::steady(&idler, None, false, &TrainSolver::default(), &Control::new()).unwrap();
+    assert_eq!((found.period, found.crossings), (Some(1), exact.crossings));
+}

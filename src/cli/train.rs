@@ -88,7 +88,7 @@ pub fn run_steady(a: &args::SteadyArgs, preset: TrainPreset, control: &Control) 
     let solver = settings(&a.method)?;
     if a.all {
         if solver.method != TrainMethod::Exact || a.initial.is_some() {
-            bail!("--all: a train's attractors are searched on its exact flow from a grid of starts (no --method integration, no --initial)");
+            bail!("--all: a train's attractors are searched on its exact flow from a grid of starts (no --method, no --initial)");
         }
         let bar = Progress::start(control, "attractors");
         let found = backlash::train::attractors::attractors(&preset.train, which, a.grid, &solver.search, control)?;

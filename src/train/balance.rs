@@ -418,22 +418,31 @@ fn measure(train: &Train, balance: &TrainBalance, x: &DVector<f64>) -> TrainStea
     let omega = train.omega;
     let n = train.coordinates();
     let count = MEASURE_SAMPLES * balance.samples();
+    let period = minimal_period(x, balance);
+    let mut crossings = 0;
     let clearances = (0..train.clearances.len())
         .map(|j| {
             let series = balance.clearance_series(x, j, omega);
             let (max, min) = series.extrema();
             let c = &train.clearances[j];
+            let (states, dt) = series.samples(count);
+            let u: Vec<(f64, f64)> = states.iter().map(|z| (z[0], z[1])).collect();
+            // Breakpoints crossed over the orbit's own period (the samples span nu of them,
+            // the last wrapping to the first).
+            for knot in c.restoring().knots {
+                let above = |k: usize| u[k % u.len()].0 > knot;
+                crossings += (0..u.len()).filter(|&k| above(k) != above(k + 1)).count() * period as usize;
+            }
             let rattle = if c.restoring().clearance().is_none() {
                 crate::rattle::Rattle::default()
             } else {
-                let (states, dt) = series.samples(count);
-                let u: Vec<(f64, f64)> = states.iter().map(|z| (z[0], z[1])).collect();
                 let side = |contact: Contact| contact.clearance().unwrap_or(f64::INFINITY);
                 crate::rattle::impacts_of(side(c.drive), side(c.back), &u, dt, balance.nu)
             };
             ClearanceMeasures { max, min, amplitude: 0.5 * (max - min), mean: series.mean, rattle }
         })
         .collect();
+    let crossings = crossings / balance.nu as usize;
     let mut state = vec![0.0; 2 * n];
     let coordinates = (0..n)
         .map(|i| {
@@ -444,9 +453,31 @@ fn measure(train: &Train, balance: &TrainBalance, x: &DVector<f64>) -> TrainStea
             CoordinateMeasures { name: train.names[i].clone(), max, min, amplitude: 0.5 * (max - min) }
         })
         .collect();
-    let mut found = TrainSteady::of_measures(omega, clearances, coordinates, state, 0);
-    (found.period, found.verdict) = (Some(balance.nu), Verdict::Orbit);
+    let mut found = TrainSteady::of_measures(omega, clearances, coordinates, state, crossings);
+    (found.period, found.verdict) = (Some(period), Verdict::Orbit);
     found
+}
+
+/// The orbit's minimal period in excitation periods: the least p dividing nu whose series
+/// has no harmonic of W = w / nu but multiples of nu / p (to 1e-9 of its largest
+/// coefficient), as a period-1 orbit found at nu = 2 has only even ones.
+fn minimal_period(x: &DVector<f64>, balance: &TrainBalance) -> u32 {
+    let (m, h, nu) = (balance.block(), balance.harmonics, balance.nu);
+    let largest = (0..balance.coordinates)
+        .flat_map(|i| (1..=h).map(move |k| (i, k)))
+        .map(|(i, k)| x[i * m + cos_index(k)].hypot(x[i * m + cos_index(k) + 1]))
+        .fold(0.0, f64::max);
+    (1..=nu)
+        .filter(|p| nu.is_multiple_of(*p))
+        .find(|p| {
+            let step = (nu / p) as usize;
+            (0..balance.coordinates).all(|i| {
+                (1..=h)
+                    .filter(|k| k % step != 0)
+                    .all(|k| x[i * m + cos_index(k)].hypot(x[i * m + cos_index(k) + 1]) <= 1e-9 * largest)
+            })
+        })
+        .unwrap_or(nu)
 }
 
 #[cfg(test)]
