@@ -109,6 +109,10 @@ fn what_cannot_take_a_train_says_so_in_one_line() {
             &["steady", "--preset", "idler_train", "--method", "hbm", "--opt", "step=0.1"][..],
             "continued point by point",
         ),
+        (
+            &["steady", "--preset", "idler_train", "--method", "hbm", "--opt", "foo=1"][..],
+            "unknown setting of `hbm`; a train's takes harmonics, nu, samples, tolerance, check_tolerance",
+        ),
         (&["steady", "--preset", "idler_train", "--method", "hbm", "--opt", "samples=8"][..], "too few for harmonics"),
         (&["spectrum", "--preset", "idler_train", "--up-to", "0"][..], "positive finite multiple of w"),
         (&["poincare", "--preset", "idler_train", "--periods", "0"][..], "at least 1 Poincare point"),

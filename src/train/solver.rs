@@ -77,6 +77,21 @@ impl TrainSolver {
                 method_list()
             )));
         }
+        if method == crate::methods::hbm::INFO.name {
+            // The balance's own settings, as the pair's harmonic balance declares them, less
+            // its arc-length continuation's.
+            use crate::methods::group::Group;
+            let specs = HbmConfig::group_specs();
+            let taken: Vec<&str> = specs.iter().map(|s| s.key).filter(|k| !CONTINUATION_SETTINGS.contains(k)).collect();
+            if let Some((key, _)) = options.iter().find(|(k, _)| !taken.contains(k)) {
+                let why = if CONTINUATION_SETTINGS.contains(key) {
+                    "a setting of the gear pair's arc-length continuation; a train's harmonic balance is continued point by point"
+                } else {
+                    "unknown setting of `hbm`"
+                };
+                return Err(Error::Input(format!("--opt {key}: {why}; a train's takes {}", taken.join(", "))));
+            }
+        }
         let mut settings = crate::methods::default_settings(method)?;
         for (key, value) in options {
             settings.set(key, value)?;
@@ -86,11 +101,6 @@ impl TrainSolver {
             return Ok(TrainSolver { method: TrainMethod::Exact, search: config.search });
         }
         if method == crate::methods::hbm::INFO.name {
-            if let Some((key, _)) = options.iter().find(|(k, _)| CONTINUATION_SETTINGS.contains(k)) {
-                return Err(Error::Input(format!(
-                    "--opt {key}: a setting of the gear pair's arc-length continuation; a train's harmonic balance is continued point by point and takes harmonics, nu, samples, tolerance and check_tolerance"
-                )));
-            }
             let config = HbmConfig::from_settings(&settings)?;
             crate::hbm::samples_used(config.harmonics, config.samples)?;
             return Ok(TrainSolver { method: TrainMethod::HarmonicBalance(config), search: SearchSettings::default() });
