@@ -54,12 +54,13 @@ pub struct TrainBalance {
     damping: DMatrix<f64>,
     stiffness: DMatrix<f64>,
     clearances: Vec<Clearance>,
+    /// K with every clearance in first contact ([`Train::contact_stiffness`]).
+    contact: DMatrix<f64>,
     /// The forces' coefficients, block by coordinate (mean, then cos/sin of k W).
     forcing: DVector<f64>,
-    /// The displacement scale and the stiffness scale (largest entry of K with every
-    /// clearance in contact): a residual is judged against their product.
+    /// The displacement scale: a residual is judged against it times the stiffness scale
+    /// (the largest entry of `contact`).
     reference: f64,
-    stiffness_scale: f64,
     aft: Aft,
     /// q_i at the N samples, coordinate by coordinate.
     positions: Vec<Vec<f64>>,
@@ -90,10 +91,6 @@ impl TrainBalance {
                 }
             }
         }
-        let mut contact = train.stiffness.clone();
-        for c in &train.clearances {
-            contact += &c.direction * c.direction.transpose() * c.stiffness;
-        }
         Ok(TrainBalance {
             harmonics,
             nu,
@@ -103,8 +100,8 @@ impl TrainBalance {
             stiffness: train.stiffness.clone(),
             clearances: train.system().clearances,
             forcing,
+            contact: train.contact_stiffness(),
             reference: train.displacement_scale(),
-            stiffness_scale: contact.amax(),
             aft: Aft::new(samples),
             positions: vec![vec![0.0; samples]; n],
             gap: vec![0.0; samples],
@@ -237,12 +234,8 @@ impl TrainBalance {
     /// same guess at every scale.
     fn contact_guess(&mut self, omega: f64) -> DVector<f64> {
         let n = self.coordinates;
-        let mut contact = self.stiffness.clone();
-        for c in &self.clearances {
-            contact += &c.direction * c.direction.transpose() * c.stiffness;
-        }
         let mean: DVector<f64> = DVector::from_fn(n, |i, _| self.forcing[i * self.block()]);
-        let statics = contact.lu().solve(&mean).unwrap_or_else(|| DVector::zeros(n));
+        let statics = self.contact.clone().lu().solve(&mean).unwrap_or_else(|| DVector::zeros(n));
         let lines: Vec<Restoring> = self
             .clearances
             .iter()
@@ -283,7 +276,7 @@ impl Equations for TrainBalance {
     }
 
     fn residual_scale(&self, x: &DVector<f64>) -> f64 {
-        self.stiffness_scale * (self.reference + x.amax())
+        self.contact.amax() * (self.reference + x.amax())
     }
 
     fn reference(&self) -> f64 {
@@ -291,7 +284,7 @@ impl Equations for TrainBalance {
     }
 
     fn stiffness(&self) -> f64 {
-        self.stiffness_scale
+        self.contact.amax()
     }
 }
 
@@ -431,7 +424,7 @@ fn measure(train: &Train, balance: &TrainBalance, x: &DVector<f64>) -> TrainStea
             // the last wrapping to the first).
             for knot in c.restoring().knots {
                 let above = |k: usize| u[k % u.len()].0 > knot;
-                crossings += (0..u.len()).filter(|&k| above(k) != above(k + 1)).count() * period as usize;
+                crossings += (0..u.len()).filter(|&k| above(k) != above(k + 1)).count();
             }
             let rattle = if c.restoring().clearance().is_none() {
                 crate::rattle::Rattle::default()
@@ -442,7 +435,8 @@ fn measure(train: &Train, balance: &TrainBalance, x: &DVector<f64>) -> TrainStea
             ClearanceMeasures { max, min, amplitude: 0.5 * (max - min), mean: series.mean, rattle }
         })
         .collect();
-    let crossings = crossings / balance.nu as usize;
+    // Over the orbit's own p periods of the nu the samples span.
+    let crossings = crossings * period as usize / balance.nu as usize;
     let mut state = vec![0.0; 2 * n];
     let coordinates = (0..n)
         .map(|i| {
@@ -463,19 +457,13 @@ fn measure(train: &Train, balance: &TrainBalance, x: &DVector<f64>) -> TrainStea
 /// coefficient), as a period-1 orbit found at nu = 2 has only even ones.
 fn minimal_period(x: &DVector<f64>, balance: &TrainBalance) -> u32 {
     let (m, h, nu) = (balance.block(), balance.harmonics, balance.nu);
-    let largest = (0..balance.coordinates)
-        .flat_map(|i| (1..=h).map(move |k| (i, k)))
-        .map(|(i, k)| x[i * m + cos_index(k)].hypot(x[i * m + cos_index(k) + 1]))
-        .fold(0.0, f64::max);
+    let size = |i: usize, k: usize| x[i * m + cos_index(k)].hypot(x[i * m + cos_index(k) + 1]);
+    let largest = (0..balance.coordinates).flat_map(|i| (1..=h).map(move |k| size(i, k))).fold(0.0, f64::max);
     (1..=nu)
         .filter(|p| nu.is_multiple_of(*p))
         .find(|p| {
             let step = (nu / p) as usize;
-            (0..balance.coordinates).all(|i| {
-                (1..=h)
-                    .filter(|k| k % step != 0)
-                    .all(|k| x[i * m + cos_index(k)].hypot(x[i * m + cos_index(k) + 1]) <= 1e-9 * largest)
-            })
+            (0..balance.coordinates).all(|i| (1..=h).filter(|k| k % step != 0).all(|k| size(i, k) <= 1e-9 * largest))
         })
         .unwrap_or(nu)
 }

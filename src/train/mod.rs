@@ -245,10 +245,7 @@ impl Train {
         self.system().validate()?;
         // A direction with no stiffness even with every clearance in contact drifts freely: a
         // rigid-body mode, which a train is written without.
-        let mut contact = self.stiffness.clone();
-        for c in &self.clearances {
-            contact += &c.direction * c.direction.transpose() * c.stiffness;
-        }
+        let contact = self.contact_stiffness();
         let eigen = nalgebra::SymmetricEigen::new(contact);
         let largest = eigen.eigenvalues.amax();
         if let Some(k) = eigen.eigenvalues.iter().position(|&e| e <= 1e-12 * largest) {
@@ -260,6 +257,15 @@ impl Train {
             )));
         }
         Ok(())
+    }
+
+    /// K + sum_j k_j w_j w_j^T: the stiffness with every clearance in first contact (slope 1).
+    pub fn contact_stiffness(&self) -> DMatrix<f64> {
+        let mut contact = self.stiffness.clone();
+        for c in &self.clearances {
+            contact += &c.direction * c.direction.transpose() * c.stiffness;
+        }
+        contact
     }
 
     /// The fastest natural frequency of the train in its stiffest contact (every clearance on
@@ -309,10 +315,7 @@ impl Train {
     /// with the forces and the clearances alike, and never comes from a breakpoint the motion
     /// does not reach while the train is forced.
     pub fn displacement_scale(&self) -> f64 {
-        let mut contact = self.stiffness.clone();
-        for c in &self.clearances {
-            contact += &c.direction * c.direction.transpose() * c.stiffness;
-        }
+        let contact = self.contact_stiffness();
         let n = self.coordinates();
         let response = |nu: f64, force: &DVector<f64>| -> f64 {
             // (K_c - nu^2 M + i nu C) x = F, solved as a real system of 2n.
