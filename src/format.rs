@@ -63,11 +63,14 @@ pub enum Kind {
     /// Every method's sweep of a gear train against the exact one (`compare --from/--to` on a
     /// train preset).
     TrainCompareResponses,
+    /// A map of a gear train's measures over two of its keys and its shards (`map`, `merge`
+    /// on a train preset), a table.
+    TrainMap,
 }
 
 impl Kind {
     /// Every kind, in the order docs/FORMATS.md lists them.
-    pub const ALL: [Kind; 23] = [
+    pub const ALL: [Kind; 24] = [
         Kind::Steady,
         Kind::Attractors,
         Kind::Time,
@@ -91,6 +94,7 @@ impl Kind {
         Kind::TrainSpectrum,
         Kind::TrainCompare,
         Kind::TrainCompareResponses,
+        Kind::TrainMap,
     ];
 
     /// The kind's name in `backlash.<name>/<N>`.
@@ -119,6 +123,7 @@ impl Kind {
             Kind::TrainSpectrum => "train_spectrum",
             Kind::TrainCompare => "train_compare",
             Kind::TrainCompareResponses => "train_compare_responses",
+            Kind::TrainMap => "train_map",
         }
     }
 
@@ -141,7 +146,8 @@ impl Kind {
             | Kind::TrainAttractors
             | Kind::TrainSpectrum
             | Kind::TrainCompare
-            | Kind::TrainCompareResponses => 1,
+            | Kind::TrainCompareResponses
+            | Kind::TrainMap => 1,
         }
     }
 

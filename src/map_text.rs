@@ -2,7 +2,8 @@
 //! read back for figures, and the same cells as JSON. The map file's cells, shared by the
 //! command line (`map`, `merge`) and the view's export.
 
-use backlash::map::{MapCell, MapRow, Measure};
+use backlash::format::Kind;
+use backlash::map::{Column, MapCell, MapPoint, MapRow, Measure};
 
 /// A CSV field: the text, quoted where it holds a comma or a quote.
 pub fn quoted(text: &str) -> String {
@@ -13,16 +14,11 @@ pub fn quoted(text: &str) -> String {
     }
 }
 
-pub fn measure_text(m: Measure, cell: &MapCell) -> String {
+/// A cell's text in `column`: empty where it has no value (a failed cell, an unbounded
+/// cell's numbers, a period not found).
+pub fn measure_text<P: MapPoint>(column: Column, cell: &MapCell<P>) -> String {
     let Ok(p) = &cell.steady else { return String::new() };
-    match m {
-        Measure::Period => p.period.map_or(String::new(), |x| x.to_string()),
-        Measure::Stable => p.stable.map_or(String::new(), |x| x.to_string()),
-        Measure::Stability => p.stability.map_or(String::new(), |s| s.as_str().to_string()),
-        Measure::Regime => p.rattle.regime.as_str().to_string(),
-        // Not a number (an unbounded cell's measures): empty, as a measure it does not have.
-        _ => m.value(p).map_or(String::new(), backlash::format::csv_number),
-    }
+    p.reading(column).map_or(String::new(), |r| r.text())
 }
 
 /// The text of a measure back as the number [`Measure::value`] gives.
@@ -38,18 +34,18 @@ pub fn measure_value(m: Measure, text: &str) -> Option<f64> {
     }
 }
 
-pub fn columns(measures: &[Measure]) -> String {
-    let names: Vec<&str> = measures.iter().map(|m| m.name()).collect();
+pub fn columns(measures: &[Column]) -> String {
+    let names: Vec<String> = measures.iter().map(Column::name).collect();
     format!("row,x,y,{},error", names.join(","))
 }
 
 /// A row's lines.
-pub fn row_text(row: &MapRow, measures: &[Measure]) -> String {
+pub fn row_text<P: MapPoint>(row: &MapRow<P>, measures: &[Column]) -> String {
     row.cells.iter().map(|cell| cell_text(row.index, row.y, cell, measures)).collect()
 }
 
 /// The line of one cell of row `index` (at y), with its newline.
-pub fn cell_text(index: usize, y: f64, cell: &MapCell, measures: &[Measure]) -> String {
+pub fn cell_text<P: MapPoint>(index: usize, y: f64, cell: &MapCell<P>, measures: &[Column]) -> String {
     let mut out = format!("{index},{:?},{y:?}", cell.x);
     for &m in measures {
         out.push(',');
@@ -83,21 +79,21 @@ fn measure_json(m: Measure, text: &str) -> serde_json::Value {
 
 /// One CSV cell line (`row,x,y,<measures>,error`) as a JSON object with its keys in the
 /// columns' order; None where the line is not a cell of these measures.
-pub fn cell_json(line: &str, measures: &[Measure]) -> Option<String> {
+pub fn cell_json(line: &str, measures: &[Column]) -> Option<String> {
     use serde_json::Value;
     let fields: Vec<&str> = line.splitn(measures.len() + 4, ',').collect();
     let [row, x, y, ..] = fields[..] else { return None };
     let mut entries = vec![
-        ("row", Value::from(row.parse::<u64>().ok()?)),
-        ("x", Value::from(x.parse::<f64>().ok()?)),
-        ("y", Value::from(y.parse::<f64>().ok()?)),
+        ("row".to_string(), Value::from(row.parse::<u64>().ok()?)),
+        ("x".to_string(), Value::from(x.parse::<f64>().ok()?)),
+        ("y".to_string(), Value::from(y.parse::<f64>().ok()?)),
     ];
-    for (i, &m) in measures.iter().enumerate() {
-        entries.push((m.name(), measure_json(m, fields.get(3 + i)?)));
+    for (i, &c) in measures.iter().enumerate() {
+        entries.push((c.name(), measure_json(c.measure, fields.get(3 + i)?)));
     }
     let error = unquoted(fields.get(3 + measures.len())?);
-    entries.push(("error", if error.is_empty() { Value::Null } else { error.into() }));
-    let body: Vec<String> = entries.iter().map(|(k, v)| format!("{}: {v}", Value::from(*k))).collect();
+    entries.push(("error".to_string(), if error.is_empty() { Value::Null } else { error.into() }));
+    let body: Vec<String> = entries.iter().map(|(k, v)| format!("{}: {v}", Value::from(k.as_str()))).collect();
     Some(format!("{{{}}}", body.join(", ")))
 }
 
@@ -111,7 +107,12 @@ impl JsonCells {
     /// The document's opening: `fields` as strings, `model` as its TOML read into JSON.
     /// The document's format and the program that computed the cells (the `program` field)
     /// come first.
-    pub fn begin(fields: &[(String, String)], model: &str, out: &mut impl std::io::Write) -> anyhow::Result<JsonCells> {
+    pub fn begin(
+        kind: Kind,
+        fields: &[(String, String)],
+        model: &str,
+        out: &mut impl std::io::Write,
+    ) -> anyhow::Result<JsonCells> {
         let mut head = serde_json::Map::new();
         let mut program = String::new();
         for (k, v) in fields {
@@ -123,7 +124,7 @@ impl JsonCells {
         }
         let model: toml::Value = toml::from_str(model)?;
         let mut text = String::from("{\n");
-        text.push_str(&format!("  \"format\": {},\n", serde_json::Value::from(backlash::format::Kind::Map.tag())));
+        text.push_str(&format!("  \"format\": {},\n", serde_json::Value::from(kind.tag())));
         text.push_str(&format!("  \"program\": {},\n", serde_json::Value::from(program)));
         text.push_str(&format!("  \"map\": {},\n", serde_json::Value::Object(head)));
         text.push_str(&format!("  \"model\": {},\n", serde_json::to_string(&model)?));
@@ -133,7 +134,7 @@ impl JsonCells {
     }
 
     /// The cells of CSV `lines`.
-    pub fn cells(&mut self, lines: &str, measures: &[Measure], out: &mut impl std::io::Write) -> anyhow::Result<()> {
+    pub fn cells(&mut self, lines: &str, measures: &[Column], out: &mut impl std::io::Write) -> anyhow::Result<()> {
         let mut text = String::new();
         for line in lines.lines() {
             let cell = cell_json(line, measures)
@@ -152,7 +153,7 @@ impl JsonCells {
 
 /// A map's cells as the CSV `map` writes (the column line, then one line per cell), for the
 /// view's export.
-pub fn cells_csv(rows: &[MapRow], measures: &[Measure]) -> String {
+pub fn cells_csv<P: MapPoint>(rows: &[MapRow<P>], measures: &[Column]) -> String {
     let mut out = format!("{}\n", columns(measures));
     for row in rows {
         out.push_str(&row_text(row, measures));

@@ -230,6 +230,14 @@ fn maps_carry_their_format_and_program() {
     let v: serde_json::Value = serde_json::from_str(&json).unwrap();
     assert_eq!(v["format"], Kind::Map.tag().as_str());
     assert_eq!(v["program"], backlash::format::PROGRAM);
+    check(Kind::Map, &args);
+    // A train's: its keys on the axes, its columns per clearance.
+    let train = ["map", "--preset", "idler_train", "--x", "omega=1:1.2:2", "--y", "mesh.2.half_backlash=0.05:0.1:2"];
+    let json = check(Kind::TrainMap, &train);
+    let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+    assert_eq!(v["map"]["measures"], "u1_amplitude,u2_amplitude,period,u1_regime,u2_regime");
+    assert_eq!(v["cells"].as_array().unwrap().len(), 4);
+    assert!(v["cells"][3]["u2_amplitude"].is_number(), "{json}");
 }
 
 #[test]

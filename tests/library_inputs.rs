@@ -95,7 +95,7 @@ fn shards_and_axes_that_mean_nothing_are_refused() {
     assert_eq!(Shard { index: 2, count: 2 }.rows(5).unwrap(), vec![1, 3]);
     let model = b01();
     let exact = build_with("exact", &[]).unwrap();
-    let huge = Axis { key: "omega", from: 0.2, to: 2.0, points: usize::MAX };
+    let huge = Axis { key: "omega".into(), from: 0.2, to: 2.0, points: usize::MAX };
     let spec = MapSpec::new(huge, Axis::new("mean_force", 0.0, 0.05, 3).unwrap());
     refused(backlash::map::row(&model, exact.as_ref(), &spec, 0, &Control::new()), "points");
     let spec = MapSpec::new(Axis::new("omega", 0.2, 2.0, 3).unwrap(), Axis::new("mean_force", 0.0, 0.05, 3).unwrap());

@@ -278,3 +278,64 @@ fn without_x_the_map_is_over_the_presets_sweep() {
     assert!(b.contains("# x: omega=0.2:2.0:200"), "{b}");
     assert_eq!(a, b);
 }
+
+/// A train's map: its keys on the axes, a column per clearance, shards merging into the bytes
+/// of one run, its figure; what a train has not (a pair's columns, a clearance beyond its
+/// count) refused in one line, and a train's columns refused on a gear pair.
+#[test]
+fn a_trains_map_shards_and_merges_as_a_pairs() {
+    let dir = Folder::new("maps-train");
+    let train = ["--preset", "idler_train", "--x", "omega=0.9:1.5:4", "--y", "mesh.2.half_backlash=0.05:0.15:3"];
+    let map =
+        |extra: &[&str]| -> Vec<String> { ["map"].iter().chain(&train).chain(extra).map(|s| s.to_string()).collect() };
+    let full = dir.path("full.csv");
+    ok(&refs(&map(&["--measure", "u2_amplitude,period,u2_regime,u1_impacts_drive", "--output", &full])));
+    let text = std::fs::read_to_string(&full).unwrap();
+    assert!(text.starts_with("# backlash.train_map/1\n"), "{text}");
+    assert!(text.contains("\nrow,x,y,u2_amplitude,period,u2_regime,u1_impacts_drive,error\n"), "{text}");
+    let cells: Vec<&str> = text.lines().filter(|l| !l.starts_with('#') && !l.starts_with("row")).collect();
+    assert_eq!(cells.len(), 12);
+    assert!(cells.iter().all(|l| l.ends_with(',') && l.split(',').nth(4) == Some("1")), "every cell an orbit: {text}");
+    let mut shards = Vec::new();
+    for k in 1..=2 {
+        let path = dir.path(&format!("shard{k}.csv"));
+        let shard = format!("{k}/2");
+        ok(&refs(&map(&[
+            "--measure",
+            "u2_amplitude,period,u2_regime,u1_impacts_drive",
+            "--shard",
+            &shard,
+            "--output",
+            &path,
+        ])));
+        shards.push(path);
+    }
+    let (merged, figure) = (dir.path("merged.csv"), dir.path("merged.svg"));
+    ok(&["merge", &shards[1], &shards[0], "--output", &merged, "--plot", &figure]);
+    assert!(
+        std::fs::read(&full).unwrap() == std::fs::read(&merged).unwrap(),
+        "the merged map differs from the one run"
+    );
+    assert!(std::fs::read_to_string(&figure).unwrap().contains("u2_amplitude"), "the figure's heat is u2's amplitude");
+    for (extra, needle) in [
+        (vec!["--measure", "rms"], "unknown measure `rms` of a train with 2 clearances"),
+        (vec!["--measure", "u3_amplitude"], "unknown measure `u3_amplitude`"),
+        (vec!["--y", "gear.nope.inertia=1:2:2"], "no gear is named `nope`"),
+        (vec!["--y", "omega=1:2:2"], "set the same scalar"),
+        (vec!["--initial", "0,0"], "takes 4 numbers"),
+    ] {
+        let mut args = map(&[]);
+        for pair in extra.chunks(2) {
+            match args.iter().position(|a| a == pair[0]) {
+                Some(i) => args[i + 1] = pair[1].to_string(),
+                None => args.extend(pair.iter().map(|s| s.to_string())),
+            }
+        }
+        let (code, out, err) = run(&refs(&args), "2");
+        assert!(code != 0 && out.is_empty(), "{args:?}");
+        assert_eq!(err.trim().lines().count(), 1, "{args:?}: {err}");
+        assert!(err.contains(needle), "{args:?}: {err}");
+    }
+    let (code, _, err) = run(&refs(&with(&["--measure", "u1_amplitude"])), "2");
+    assert!(code != 0 && err.contains("a gear pair has one clearance"), "{err}");
+}

@@ -98,9 +98,10 @@ fn train_show_prints_the_assembled_matrices() {
 #[test]
 fn what_cannot_take_a_train_says_so_in_one_line() {
     for (args, words) in [
+        (&["map", "--preset", "idler_train", "--measure", "u1_h1", "--y", "omega=1:2:3"][..], "set the same scalar"),
         (
-            &["map", "--preset", "idler_train", "--x", "omega=1:2:3", "--y", "omega=1:2:3"][..],
-            "every command but `map` and `figures` takes a train",
+            &["map", "--preset", "idler_train", "--measure", "u1_h1", "--y", "mesh.1.damping=0:1:3"][..],
+            "`u1_h1` of a train",
         ),
         (&["compare", "--preset", "idler_train", "--from", "1", "--initial", "0,0,0,0"][..], "start from rest"),
         (&["compare", "--preset", "idler_train", "--plot", "x.svg"][..], "a train's comparison at one w is a table"),

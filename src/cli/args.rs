@@ -60,8 +60,8 @@ pub enum Command {
     Presets(ListArgs),
     /// The methods and their settings (`--opt KEY=VALUE`).
     Methods(ListArgs),
-    /// A gear train preset: `train show PRESET` prints its assembled matrices (`steady`,
-    /// `sweep` and `time` solve trains).
+    /// A gear train preset: `train show PRESET` prints its assembled matrices (every command
+    /// that takes a preset solves trains).
     Train(TrainArgs),
     /// Print one frame of the interactive view as text.
     Render(RenderArgs),
@@ -235,9 +235,9 @@ pub struct MapArgs {
     pub model: ModelArgs,
     #[command(flatten)]
     pub method: MethodArgs,
-    /// The x axis: a --set key (omega, mean_force, damping, ...), the range and the points
-    /// (1 to 1000000), e.g. omega=0.2:2:200. Each row is a sweep along x. Default: omega over
-    /// the preset's sweep range and points.
+    /// The x axis: a --set key (omega, mean_force, damping, ...; a train's keys, as
+    /// mesh.2.half_backlash), the range and the points (1 to 1000000), e.g. omega=0.2:2:200.
+    /// Each row is a sweep along x. Default: omega over the preset's sweep range and points.
     #[arg(long, value_name = "KEY=FROM:TO:POINTS", allow_hyphen_values = true)]
     pub x: Option<String>,
     /// The y axis, one row per value, e.g. mean_force=0:0.05:100.
@@ -248,10 +248,14 @@ pub struct MapArgs {
     pub direction: RowDirection,
     /// The columns, comma-separated, of amplitude, max, min, mean, rms, h1, h2, h3, period,
     /// stable, stability, lyapunov, impacts_drive, impacts_back, clearance_fraction,
-    /// impact_velocity_max, regime (default amplitude,period,regime).
+    /// impact_velocity_max, regime (default amplitude,period,regime); a train's are period,
+    /// stable, stability, lyapunov and per clearance J uJ_amplitude, uJ_max, uJ_min, uJ_mean,
+    /// uJ_impacts_drive, uJ_impacts_back, uJ_clearance_fraction, uJ_impact_velocity_max,
+    /// uJ_regime (default every uJ_amplitude, period, every uJ_regime).
     #[arg(long, value_name = "M1,M2,...")]
     pub measure: Option<String>,
-    /// The state d,v at t = 0 each row starts from (rest by default).
+    /// The state d,v at t = 0 each row starts from (rest by default); a train's 2n numbers
+    /// q1..qn, v1..vn.
     #[arg(long, value_name = "D,V", allow_hyphen_values = true)]
     pub initial: Option<String>,
     /// Only shard K of N (1 <= K <= N): rows K-1, K-1+N, ... (for a cluster; `merge` joins them).

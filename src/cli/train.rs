@@ -1,5 +1,5 @@
-//! Gear trains on the command line: `steady`, `sweep` and `time` take a train preset, and
-//! `train show` prints what the preset assembles. The same library calls as everywhere.
+//! Gear trains on the command line: every command that takes a preset takes a train preset
+//! (`map` apart, in `map/`), and `train show` prints what it assembles. The same library calls as everywhere.
 
 use super::args::{self, Format, ModelArgs};
 use super::progress::Progress;
@@ -47,16 +47,13 @@ pub fn refuse(args: &ModelArgs) -> Result<()> {
     let Some(name) = args.preset.as_deref() else { return Ok(()) };
     let dir = files::user_dir("presets");
     if let Some(preset) = train_file::find(name, dir.as_deref())? {
-        bail!(
-            "{} is a gear train: every command but `map` and `figures` takes a train (and the view); those do not yet",
-            preset.name
-        );
+        bail!("{} is a gear train, which this command does not take (a gear pair's preset only)", preset.name);
     }
     Ok(())
 }
 
 /// The clearance --clearance names, 0-based.
-fn clearance(args: &ModelArgs, preset: &TrainPreset) -> Result<usize> {
+pub(super) fn clearance(args: &ModelArgs, preset: &TrainPreset) -> Result<usize> {
     let count = preset.train.clearances.len();
     match args.clearance {
         None => Ok(0),
@@ -67,12 +64,12 @@ fn clearance(args: &ModelArgs, preset: &TrainPreset) -> Result<usize> {
 }
 
 /// The method and search settings from --method and --opt.
-fn settings(method: &args::MethodArgs) -> Result<TrainSolver> {
+pub(super) fn settings(method: &args::MethodArgs) -> Result<TrainSolver> {
     Ok(TrainSolver::named(&method.method, &option_pairs(&method.opt)?)?)
 }
 
 /// --initial for a train: its 2n numbers q1..qn, v1..vn; rest where not given.
-fn start(text: &Option<String>, preset: &TrainPreset) -> Result<Option<TrainState>> {
+pub(super) fn start(text: &Option<String>, preset: &TrainPreset) -> Result<Option<TrainState>> {
     let Some(text) = text else { return Ok(None) };
     let size = 2 * preset.train.coordinates();
     let values: Vec<f64> = text.split(',').map(|x| number(x, "--initial")).collect::<Result<_>>()?;

@@ -24,10 +24,14 @@ use crate::model::{parameter, Model, State};
 use crate::response::{Curve, Direction, SweepPoint};
 use crate::solution::Start;
 
+mod column;
 mod measure;
+mod problem;
 mod rows;
+pub use column::{Column, MapPoint, Reading};
 pub use measure::{regime_code, stability_code, Measure};
-pub use rows::{rows, rows_streamed, RowSink, StreamSink};
+pub use problem::{row_cells_of, MapProblem, Solved};
+pub use rows::{rows, rows_of, rows_streamed, rows_streamed_of, RowSink, StreamSink};
 
 /// Points on one axis at most (as a sweep).
 pub const MAX_AXIS_POINTS: usize = 1_000_000;
@@ -36,8 +40,9 @@ pub const MAX_AXIS_POINTS: usize = 1_000_000;
 /// evenly spaced values from `from` to `to`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Axis {
-    /// The parameter's key (a symbol given to [`Axis::new`] becomes its key).
-    pub key: &'static str,
+    /// The parameter's key (a symbol given to [`Axis::new`] becomes its key; a train's keys
+    /// are its preset's, as `clearance.2.drive_clearance`).
+    pub key: String,
     /// The first value.
     pub from: f64,
     /// The last value.
@@ -49,11 +54,17 @@ pub struct Axis {
 impl Axis {
     /// An axis over the parameter `key` (its key or the paper's symbol).
     pub fn new(key: &str, from: f64, to: f64, points: usize) -> Result<Axis> {
-        Ok(Axis { key: parameter(key)?.key, from, to, points })
+        Ok(Axis { key: parameter(key)?.key.to_string(), from, to, points })
     }
 
-    /// `KEY=FROM:TO:POINTS` (or `KEY:FROM:TO:POINTS`), as `--x omega=0.2:2:200` is written.
+    /// `KEY=FROM:TO:POINTS` (or `KEY:FROM:TO:POINTS`), as `--x omega=0.2:2:200` is written,
+    /// over a gear pair's parameters.
     pub fn parse(text: &str) -> Result<Axis> {
+        Axis::parse_with(text, &|key| Ok(parameter(key)?.key.to_string()))
+    }
+
+    /// [`Axis::parse`] with the key checked and spelled by `key` (a train's keys).
+    pub fn parse_with(text: &str, resolve: &dyn Fn(&str) -> Result<String>) -> Result<Axis> {
         let parts: Vec<&str> = match text.split_once('=') {
             Some((key, range)) => std::iter::once(key).chain(range.split(':')).collect(),
             None => text.split(':').collect(),
@@ -68,7 +79,7 @@ impl Axis {
             .trim()
             .parse()
             .map_err(|_| Error::Input(format!("`{text}`: points `{points}` is not a whole number")))?;
-        Axis::new(key.trim(), value("from", from)?, value("to", to)?, points)
+        Ok(Axis { key: resolve(key.trim())?, from: value("from", from)?, to: value("to", to)?, points })
     }
 
     /// The values in increasing order, spaced as a sweep's frequencies are.
@@ -95,7 +106,7 @@ impl Axis {
     }
 
     /// The range and count on their own; `name` (x or y) starts the message.
-    fn check(&self, name: &str) -> Result<()> {
+    pub(crate) fn check(&self, name: &str) -> Result<()> {
         let shown = format!("map {name} axis {}={}:{}:{}", self.key, self.from, self.to, self.points);
         if !(1..=MAX_AXIS_POINTS).contains(&self.points) {
             return Err(Error::Input(format!("{shown}: points must be from 1 to {MAX_AXIS_POINTS}")));
@@ -155,7 +166,7 @@ impl MapSpec {
         self.y.check("y")?;
         let both =
             |a: &str, b: &str| [a, b].contains(&"half_backlash") && [a, b].iter().any(|k| k.ends_with("_clearance"));
-        if self.x.key == self.y.key || both(self.x.key, self.y.key) {
+        if self.x.key == self.y.key || both(&self.x.key, &self.y.key) {
             return Err(Error::Input(format!(
                 "map: x ({}) and y ({}) set the same parameter; a map needs two different ones",
                 self.x.key, self.y.key
@@ -164,68 +175,114 @@ impl MapSpec {
         model.check_state(self.initial, "map initial state")?;
         for (name, axis) in [("x", &self.x), ("y", &self.y)] {
             // Integer parameters need every value checked; the others are intervals.
-            let values = if parameter(axis.key)?.step == 1.0 { axis.values() } else { vec![axis.from, axis.to] };
+            let values = if parameter(&axis.key)?.step == 1.0 { axis.values() } else { vec![axis.from, axis.to] };
             for v in values {
                 model
                     .clone()
-                    .set(axis.key, v)
+                    .set(&axis.key, v)
                     .map_err(|e| Error::Input(format!("map {name} axis {}: the value {}: {e}", axis.key, number(v))))?;
             }
         }
-        // A corner the solvers cannot run (too many oscillations a period) may be one cell of
-        // an edge; all four, and every cell between is refused too: the map is.
-        let mut runnable = None;
-        for x in [self.x.from, self.x.to] {
-            for y in [self.y.from, self.y.to] {
-                let cell = |e: Error| {
-                    Error::Input(format!(
-                        "map: the cell {} = {}, {} = {}: {e}",
-                        self.x.key,
-                        number(x),
-                        self.y.key,
-                        number(y)
-                    ))
-                };
-                let here = self.cell_model(model, x, y).map_err(cell)?;
-                match here.check_run(here.period(), "one excitation period") {
-                    Ok(()) => runnable = Some(Ok(())),
-                    Err(e) => {
-                        runnable.get_or_insert(Err(cell(e)));
-                    }
-                }
-            }
-        }
-        runnable.unwrap_or(Ok(()))
+        corners(&self.x, &self.y, &mut |x, y| {
+            let here = self.cell_model(model, x, y)?;
+            Ok(here.check_run(here.period(), "one excitation period"))
+        })
     }
 
     /// The model of one cell: y set first, then x.
     fn cell_model(&self, model: &Model, x: f64, y: f64) -> Result<Model> {
         let mut here = model.clone();
-        here.set(self.y.key, y)?;
-        here.set(self.x.key, x)?;
+        here.set(&self.y.key, y)?;
+        here.set(&self.x.key, x)?;
         Ok(here)
     }
 }
 
-/// One cell: the x value and the steady state there, or the solver's error.
+/// Checks the grid's four corners: `cell(x, y)` refuses a corner's model (the map is refused
+/// with its error) or says whether one period runs there. A corner the solvers cannot run (too
+/// many oscillations a period) may be one cell of an edge; where all four cannot, every cell
+/// between cannot either, and the map is refused with the first one's reason.
+pub(crate) fn corners(x: &Axis, y: &Axis, cell: &mut dyn FnMut(f64, f64) -> Result<Result<()>>) -> Result<()> {
+    let mut runnable = None;
+    for vx in [x.from, x.to] {
+        for vy in [y.from, y.to] {
+            let at = |e: Error| {
+                Error::Input(format!("map: the cell {} = {}, {} = {}: {e}", x.key, number(vx), y.key, number(vy)))
+            };
+            match cell(vx, vy).map_err(at)? {
+                Ok(()) => runnable = Some(Ok(())),
+                Err(e) => {
+                    runnable.get_or_insert(Err(at(e)));
+                }
+            }
+        }
+    }
+    runnable.unwrap_or(Ok(()))
+}
+
+/// One cell: the x value and the steady state there (a gear pair's [`SweepPoint`], a
+/// train's steady state), or the solver's error.
 #[derive(Debug, Clone, PartialEq)]
-pub struct MapCell {
+pub struct MapCell<P = SweepPoint> {
     /// The cell's x value.
     pub x: f64,
     /// The steady state, or why the method found none (the sweep goes on from the initial
     /// state after a failed cell).
-    pub steady: std::result::Result<SweepPoint, String>,
+    pub steady: std::result::Result<P, String>,
 }
 
 /// One row of a map: the y value and its cells in increasing x, whatever the direction.
 #[derive(Debug, Clone, PartialEq)]
-pub struct MapRow {
+pub struct MapRow<P = SweepPoint> {
     /// The row's place on the y axis, 0-based.
     pub index: usize,
     /// The row's y value.
     pub y: f64,
     /// The row's cells in increasing x.
-    pub cells: Vec<MapCell>,
+    pub cells: Vec<MapCell<P>>,
+}
+
+/// A gear pair's map: its model, the method and the grid ([`rows_streamed_of`] of it is
+/// [`rows_streamed`]).
+pub struct PairMap<'a> {
+    /// The model every cell starts from.
+    pub model: &'a Model,
+    /// The method of every cell.
+    pub method: &'a dyn Method,
+    /// The grid.
+    pub spec: &'a MapSpec,
+}
+
+impl MapProblem for PairMap<'_> {
+    type Point = SweepPoint;
+    type Start = Start;
+
+    fn grid(&self) -> (&Axis, &Axis, Direction) {
+        (&self.spec.x, &self.spec.y, self.spec.direction)
+    }
+
+    fn validate(&self) -> Result<()> {
+        self.spec.validate(self.model)
+    }
+
+    fn cold(&self) -> Start {
+        Start { state: self.spec.initial, ..Start::default() }
+    }
+
+    fn solve(&self, x: f64, y: f64, start: &Start, control: &Control) -> Result<Solved<Self>> {
+        let here = self.spec.cell_model(self.model, x, y)?;
+        let curve = Curve::Sweep(self.spec.direction);
+        Ok(match self.method.steady(&here, start, control) {
+            Ok(state) => {
+                let point = SweepPoint::from_steady(&state, curve);
+                let next = Start { state: state.final_state, warm: state.warm_start, continued: true, hint: None };
+                Ok((point, Some(next)))
+            }
+            // Its own regime: drawn and keyed as such, and the row goes on from the start.
+            Err(e) if e.is_unbounded() => Ok((SweepPoint::unbounded(&here, curve), None)),
+            Err(e) => Err(e),
+        })
+    }
 }
 
 /// The row `index` of the map: a sweep along x at the y value of that index, started from
@@ -254,47 +311,7 @@ pub fn row_cells(
     control: &Control,
     cell: &mut dyn FnMut(usize, MapCell) -> Result<()>,
 ) -> Result<f64> {
-    // The axes on their own (cheap, every row); [`MapSpec::validate`] checks their values
-    // against the model once a map.
-    spec.x.check("x")?;
-    spec.y.check("y")?;
-    if index >= spec.rows() {
-        return Err(Error::Input(format!("map row {index}: the map has {} rows, numbered from 0", spec.rows())));
-    }
-    let y = spec.y.value(index);
-    let n = spec.x.points;
-    let at = |i: usize| spec.x.value(i);
-    let cold = || Start { state: spec.initial, ..Start::default() };
-    let mut start = cold();
-    for k in 0..n {
-        let i = match spec.direction {
-            Direction::Up => k,
-            Direction::Down => n - 1 - k,
-        };
-        control.check()?;
-        let x = at(i);
-        let here = spec.cell_model(model, x, y)?;
-        let steady = match method.steady(&here, &start, control) {
-            Ok(state) => {
-                let point = SweepPoint::from_steady(&state, Curve::Sweep(spec.direction));
-                start = Start { state: state.final_state, warm: state.warm_start, continued: true, hint: None };
-                Ok(point)
-            }
-            Err(Error::Cancelled) => return Err(Error::Cancelled),
-            // Its own regime: drawn and keyed as such, and the row goes on from the start.
-            Err(e) if e.is_unbounded() => {
-                start = cold();
-                Ok(SweepPoint::unbounded(&here, Curve::Sweep(spec.direction)))
-            }
-            Err(e) => {
-                start = cold();
-                Err(e.to_string())
-            }
-        };
-        cell(i, MapCell { x, steady })?;
-        control.advance(1);
-    }
-    Ok(y)
+    row_cells_of(&PairMap { model, method, spec }, index, control, cell)
 }
 
 /// Which rows a shard of a map holds: shard `index` of `count` (1-based, as in `3/8`) takes

@@ -1,6 +1,6 @@
 //! Rows of a map computed in parallel and handed on in order.
 
-use super::{row_cells, MapCell, MapRow, MapSpec};
+use super::{row_cells_of, MapCell, MapProblem, MapRow, MapSpec, PairMap};
 use crate::control::Control;
 use crate::error::{Error, Result};
 use crate::methods::Method;
@@ -61,21 +61,33 @@ pub fn rows(
     control: &Control,
     sink: &mut RowSink,
 ) -> Result<()> {
-    let begin = |_: usize| -> Result<Vec<Option<MapCell>>> { Ok(vec![None; spec.x.points]) };
-    let cell = |cells: &mut Vec<Option<MapCell>>, i: usize, c: MapCell| -> Result<()> {
+    rows_of(&PairMap { model, method, spec }, indices, control, sink)
+}
+
+/// [`rows`] of any map's problem (a train's, see [`crate::train::map`]).
+pub fn rows_of<P: MapProblem>(
+    problem: &P,
+    indices: &[usize],
+    control: &Control,
+    sink: &mut (dyn FnMut(MapRow<P::Point>) -> Result<()> + Send),
+) -> Result<()> {
+    problem.grid().0.check("x")?;
+    let points = problem.grid().0.points;
+    let begin = |_: usize| -> Result<Vec<Option<MapCell<P::Point>>>> { Ok(vec![None; points]) };
+    let cell = |cells: &mut Vec<Option<MapCell<P::Point>>>, i: usize, c: MapCell<P::Point>| -> Result<()> {
         cells[i] = Some(c);
         Ok(())
     };
-    rows_streamed(model, method, spec, indices, control, &begin, &cell, &mut |index, y, cells| {
+    rows_streamed_of(problem, indices, control, &begin, &cell, &mut |index, y, cells| {
         sink(MapRow { index, y, cells: cells.into_iter().flatten().collect() })
     })
 }
 
 /// [`rows`] with the cells of each row streamed as they are computed: `begin(index)` makes
 /// the row's holder W (a file a row spills to, say), `cell` gets each cell with its place in
-/// increasing x (in the sweep's order, see [`row_cells`]), and `sink(index, y, W)` gets the
-/// finished rows in the order of `indices`. No row is held by the map itself: memory is
-/// what the holders keep.
+/// increasing x (in the sweep's order, see [`super::row_cells`]), and `sink(index, y, W)`
+/// gets the finished rows in the order of `indices`. No row is held by the map itself: memory
+/// is what the holders keep.
 #[allow(clippy::type_complexity, clippy::too_many_arguments)]
 pub fn rows_streamed<W: Send>(
     model: &Model,
@@ -87,11 +99,27 @@ pub fn rows_streamed<W: Send>(
     cell: &(dyn Fn(&mut W, usize, MapCell) -> Result<()> + Sync),
     sink: &mut StreamSink<W>,
 ) -> Result<()> {
-    spec.validate(model)?;
-    if let Some(bad) = indices.iter().find(|&&i| i >= spec.rows()) {
-        return Err(Error::Input(format!("map row {bad}: the map has {} rows", spec.rows())));
+    rows_streamed_of(&PairMap { model, method, spec }, indices, control, begin, cell, sink)
+}
+
+/// [`rows_streamed`] of any map's problem (a train's, see [`crate::train::map`]): the
+/// problem is validated first, then its rows are computed in parallel and handed on in the
+/// order of `indices`.
+#[allow(clippy::type_complexity)]
+pub fn rows_streamed_of<P: MapProblem, W: Send>(
+    problem: &P,
+    indices: &[usize],
+    control: &Control,
+    begin: &(dyn Fn(usize) -> Result<W> + Sync),
+    cell: &(dyn Fn(&mut W, usize, MapCell<P::Point>) -> Result<()> + Sync),
+    sink: &mut StreamSink<W>,
+) -> Result<()> {
+    problem.validate()?;
+    let (x, y, _) = problem.grid();
+    if let Some(bad) = indices.iter().find(|&&i| i >= y.points) {
+        return Err(Error::Input(format!("map row {bad}: the map has {} rows", y.points)));
     }
-    control.set_total(indices.len() * spec.x.points);
+    control.set_total(indices.len() * x.points);
     let next = AtomicUsize::new(0);
     let stop = AtomicBool::new(false);
     let state = Mutex::new(InOrder { waiting: BTreeMap::new(), wanted: 0, sink, failure: None });
@@ -108,7 +136,7 @@ pub fn rows_streamed<W: Send>(
                 }
                 let index = indices[at];
                 let done = begin(index).and_then(|mut holder| {
-                    let y = row_cells(model, method, spec, index, control, &mut |i, c| cell(&mut holder, i, c))?;
+                    let y = row_cells_of(problem, index, control, &mut |i, c| cell(&mut holder, i, c))?;
                     Ok((index, y, holder))
                 });
                 let mut state = lock();

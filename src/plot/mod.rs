@@ -209,9 +209,9 @@ pub fn parameter_unit(key: &str) -> &'static str {
 /// A parameter's axis label: the quantity's name, its symbol and unit (`mean force Fm
 /// (rad/s²)`), never the internal key.
 pub fn parameter_label(key: &str) -> String {
-    let info = backlash::model::parameter(key).ok();
-    let name = info.map_or_else(|| key.replace('_', " "), |p| p.short.to_string());
-    let symbol = info.map_or("", |p| p.symbol);
-    let symbol = if symbol == "w" { "ω" } else { symbol };
-    format!("{name} {symbol} ({})", parameter_unit(key))
+    // A key of no gear-pair parameter (a train's, `mesh.2.half_backlash`) is its own label, as
+    // `--set` takes it: its unit is not known here.
+    let Ok(info) = backlash::model::parameter(key) else { return key.to_string() };
+    let symbol = if info.symbol == "w" { "ω" } else { info.symbol };
+    format!("{} {symbol} ({})", info.short, parameter_unit(key))
 }

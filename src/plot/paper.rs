@@ -208,7 +208,7 @@ fn regime_map(c: &Shared) -> Result<Figure> {
         ("omega", "mean_force"),
         (spec.x.values(), spec.y.values()),
         Some(regime),
-        Some((Measure::Amplitude, amplitude)),
+        Some((backlash::map::Column::pair(Measure::Amplitude), amplitude)),
         Some(&curves),
     ))
 }

@@ -4,7 +4,7 @@
 use super::{parameter_label, Chart, Figure, Kind, MapFigure, Marker, Series, Stroke, PALETTE};
 use backlash::analysis::BifurcationColumn;
 use backlash::compare::{Comparison, ResponseComparison};
-use backlash::map::Measure;
+use backlash::map::{Column, Measure};
 use backlash::response::{
     non_orbits, orbit_segments, stability_runs, BifurcationKind, Curve, Direction, FrequencyResponse, SweepPoint,
 };
@@ -336,7 +336,7 @@ pub fn map(
     axes: (&str, &str),
     grid: (Vec<f64>, Vec<f64>),
     regime: Option<Vec<Option<f64>>>,
-    heat: Option<(Measure, Vec<Option<f64>>)>,
+    heat: Option<(Column, Vec<Option<f64>>)>,
     thresholds: Option<&backlash::continuation::Thresholds>,
 ) -> Figure {
     let curves = thresholds
@@ -357,7 +357,7 @@ pub fn map(
         xs: grid.0,
         ys: grid.1,
         regime,
-        heat: heat.map(|(m, v)| (format!("{} ({})", m.name(), measure_unit(m)), v)),
+        heat: heat.map(|(c, v)| (format!("{} ({})", c.name(), measure_unit(c.measure)), v)),
         curves,
     })
 }

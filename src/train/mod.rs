@@ -19,6 +19,7 @@ pub mod builder;
 pub mod check;
 pub mod compare;
 pub mod file;
+pub mod map;
 pub mod parameters;
 pub mod section;
 pub mod solver;

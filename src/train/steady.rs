@@ -224,7 +224,7 @@ pub fn steady(
 }
 
 /// [`steady`], harmonic balance continued from `warm` (a sweep's previous coefficients).
-fn steady_from(
+pub(crate) fn steady_from(
     train: &Train,
     start: Option<&TrainState>,
     warm: Option<&[f64]>,

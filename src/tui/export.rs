@@ -152,7 +152,10 @@ pub(super) fn files(app: &App) -> Result<Vec<(String, String, String)>> {
                     app.map_view().map_or(0, |m| m.spec.rows())
                 );
             }
-            text.push_str(&crate::map_text::cells_csv(rows, &backlash::map::Measure::ALL));
+            text.push_str(&crate::map_text::cells_csv(
+                rows,
+                &backlash::map::Measure::ALL.map(backlash::map::Column::pair),
+            ));
             out.push(("map".into(), head, text));
         }
         View::Main | View::Gear => {

@@ -1,15 +1,12 @@
 //! The `#` header of a map file: what the map is of, read back by `merge`.
 
-use super::{axis_text, parse_axis, parse_measures};
+use super::{parse_axis, parse_columns};
 use anyhow::{bail, Context, Result};
-use backlash::map::{Axis, MapSpec, Measure, Shard};
-use backlash::methods::Settings;
-use backlash::preset::{self, Preset, SweepRange};
+use backlash::format::Kind;
+use backlash::map::{Axis, Column, Shard};
 
-/// The format line every map file starts with; the version of the format `merge` reads.
-/// The map file's format (the same as `backlash::format::Kind::Map`).
-pub const FORMAT: &str = "backlash.map/1";
-pub const FIRST: &str = "# backlash.map/1";
+/// The kinds of map file: a gear pair's, a train's.
+const KINDS: [Kind; 2] = [Kind::Map, Kind::TrainMap];
 /// The first line of maps of the format before versions.
 const UNVERSIONED: &str = "# backlash map";
 
@@ -24,45 +21,30 @@ const MODEL_LINE: &str = "#   ";
 /// What a map file is a map of.
 #[derive(Debug, Clone)]
 pub struct Header {
-    /// (key, value) in order; the shard is kept apart.
+    /// A gear pair's map or a train's.
+    pub kind: Kind,
+    /// (key, value) in order, `program` first; the shard is kept apart.
     pub fields: Vec<(String, String)>,
     pub shard: Shard,
     pub model: Vec<String>,
 }
 
 impl Header {
-    pub fn new(
-        spec: &MapSpec,
-        settings: &Settings,
-        measures: &[Measure],
-        shard: Shard,
-        preset: &Preset,
-    ) -> Result<Header> {
-        let written: Vec<String> =
-            settings.specs.iter().zip(&settings.values).map(|(s, v)| format!("{}={v}", s.key)).collect();
-        let names: Vec<&str> = measures.iter().map(|m| m.name()).collect();
-        let fields = vec![
-            ("program", program()),
-            ("x", axis_text(&spec.x)),
-            ("y", axis_text(&spec.y)),
-            ("direction", spec.direction.as_str().to_string()),
-            ("initial", format!("{:?},{:?}", spec.initial[0], spec.initial[1])),
-            ("method", settings.method.to_string()),
-            ("settings", written.join(" ")),
-            ("measures", names.join(",")),
-        ];
-        // The sweep range of the preset is no part of the map.
-        let model = Preset { sweep: SweepRange::default(), ..preset.clone() };
-        Ok(Header {
-            fields: fields.into_iter().map(|(k, v)| (k.to_string(), v)).collect(),
+    /// The header of a map of `kind`: the program, then `fields` in order, the shard, and the
+    /// model's TOML.
+    pub fn new(kind: Kind, fields: Vec<(&str, String)>, shard: Shard, model: &str) -> Header {
+        let program = std::iter::once(("program".to_string(), program()));
+        Header {
+            kind,
+            fields: program.chain(fields.into_iter().map(|(k, v)| (k.to_string(), v))).collect(),
             shard,
             // Blank lines dropped: each header line has text.
-            model: preset::to_toml(&model)?.lines().filter(|l| !l.trim().is_empty()).map(str::to_string).collect(),
-        })
+            model: model.lines().filter(|l| !l.trim().is_empty()).map(str::to_string).collect(),
+        }
     }
 
     pub fn text(&self) -> String {
-        let mut out = format!("{FIRST}\n");
+        let mut out = self.kind.csv_line();
         for (k, v) in &self.fields {
             out.push_str(&format!("# {k}: {v}\n"));
         }
@@ -77,12 +59,16 @@ impl Header {
         self.fields.iter().find(|(k, _)| k == key).map(|(_, v)| v.as_str()).with_context(|| format!("no `{key}` line"))
     }
 
+    /// An axis; a train's keys are those of its preset, read as written.
     pub fn axis(&self, key: &str) -> Result<Axis> {
-        parse_axis(self.field(key)?, key)
+        match self.kind {
+            Kind::TrainMap => Ok(Axis::parse_with(self.field(key)?, &|k| Ok(k.to_string()))?),
+            _ => parse_axis(self.field(key)?, key),
+        }
     }
 
-    pub fn measures(&self) -> Result<Vec<Measure>> {
-        parse_measures(Some(self.field("measures")?))
+    pub fn columns(&self) -> Result<Vec<Column>> {
+        parse_columns(self.field("measures")?)
     }
 
     /// Reads the header and the column line from `lines`; `origin` names the file. Also gives
@@ -102,14 +88,15 @@ impl Header {
         };
         let first = next()?;
         if first == UNVERSIONED {
-            bail!("{origin}: a map of the format before {FORMAT} (an older backlash): run that map again");
+            bail!("{origin}: a map of the format before {} (an older backlash): run that map again", Kind::Map.tag());
         }
-        if first != FIRST && first.starts_with("# backlash.map/") {
-            bail!("{origin}: line 1: the format `{}` is not {FORMAT}, the one this program reads", &first[2..]);
-        }
-        if first != FIRST {
-            bail!("{origin}: not a map written by `backlash map` (its first line is not `{FIRST}`)");
-        }
+        let Some(kind) = KINDS.into_iter().find(|k| first == k.csv_line().trim_end()) else {
+            if let Some(k) = KINDS.into_iter().find(|k| first.starts_with(&format!("# backlash.{}/", k.as_str()))) {
+                bail!("{origin}: line 1: the format `{}` is not {}, the one this program reads", &first[2..], k.tag());
+            }
+            let tags: Vec<String> = KINDS.iter().map(|k| format!("`{}`", k.csv_line().trim_end())).collect();
+            bail!("{origin}: not a map written by `backlash map` (its first line is not {})", tags.join(" or "));
+        };
         let (mut fields, mut shard, mut model) = (Vec::new(), None, Vec::new());
         loop {
             let line = next()?;
@@ -131,7 +118,7 @@ impl Header {
                 if fields.first().is_none_or(|(k, _)| k != "program") {
                     bail!("{origin}: line 2 is not `# program: backlash VERSION` (the file is damaged)");
                 }
-                return Ok((Header { fields, shard, model }, line, count));
+                return Ok((Header { kind, fields, shard, model }, line, count));
             }
         }
     }

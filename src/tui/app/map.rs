@@ -93,7 +93,7 @@ impl App {
             map.stopped = None;
         }
         self.view = View::Map;
-        let y = self.map.as_ref().map_or("", |m| m.spec.y.key);
+        let y = self.map.as_ref().map_or("", |m| &m.spec.y.key);
         let y = display_symbol(parameter(y).map_or(y, |p| p.symbol));
         self.message(format!("map over ω and {y}: ⏎ takes the main view to the cursor's cell, = sets the axes"));
     }
@@ -130,7 +130,7 @@ impl App {
 
     /// The grid cell nearest the current parameters.
     fn cell_near(&self, spec: &MapSpec) -> (usize, usize) {
-        let near = |axis: &Axis| axis.nearest(self.model.get(axis.key).unwrap_or(axis.from));
+        let near = |axis: &Axis| axis.nearest(self.model.get(&axis.key).unwrap_or(axis.from));
         (near(&spec.x), near(&spec.y))
     }
 
@@ -170,8 +170,8 @@ impl App {
     pub(super) fn go_to_cell(&mut self) {
         let Some(map) = self.map.clone() else { return };
         let Some((x, y)) = self.cursor_values() else { return };
-        let (xk, yk) = (map.spec.x.key, map.spec.y.key);
-        let set = |m: &mut Model| m.set(yk, y).and_then(|()| m.set(xk, x)).map_err(|e| e.to_string());
+        let (xk, yk) = (map.spec.x.key.clone(), map.spec.y.key.clone());
+        let set = |m: &mut Model| m.set(&yk, y).and_then(|()| m.set(&xk, x)).map_err(|e| e.to_string());
         // Refused values (inside the corners the map checked, a model that does not hold)
         // say why, and the view stays.
         let mut next = self.model.clone();
@@ -193,12 +193,12 @@ impl App {
             }
             None => ", from the previous start (the cell has no orbit)".to_string(),
         };
-        let symbol = |key: &'static str| display_symbol(parameter(key).map_or(key, |p| p.symbol));
+        let symbol = |key: &str| display_symbol(parameter(key).map_or(key, |p| p.symbol)).to_string();
         self.message(format!(
             "the cell {} = {}, {} = {} of the map{from}",
-            symbol(xk),
+            symbol(&xk),
             format_number(x),
-            symbol(yk),
+            symbol(&yk),
             format_number(y)
         ));
     }

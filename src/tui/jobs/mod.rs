@@ -145,8 +145,8 @@ impl MapKey {
     pub fn new(model: &Model, method: &Settings, spec: &MapSpec) -> MapKey {
         let mut model = model.clone();
         // Values the spec checks on its own; a refused one leaves the key as it was.
-        let _ = model.set(spec.x.key, spec.x.from);
-        let _ = model.set(spec.y.key, spec.y.from);
+        let _ = model.set(&spec.x.key, spec.x.from);
+        let _ = model.set(&spec.y.key, spec.y.from);
         MapKey { model, method: MethodConfig(method.clone()), spec: spec.clone() }
     }
 }

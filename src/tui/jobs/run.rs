@@ -214,7 +214,7 @@ pub fn run(job: &Job, control: &Control, sink: &(dyn Fn(Msg) + Sync)) {
         }
         Request::Thresholds(key) => {
             use backlash::continuation::{thresholds, ContinuationSettings, ParameterRange};
-            let window = |a: &backlash::map::Axis| ParameterRange::new(a.key, a.from, a.to, &key.model);
+            let window = |a: &backlash::map::Axis| ParameterRange::new(&a.key, a.from, a.to, &key.model);
             let found = window(&key.spec.x).and_then(|x| {
                 let y = window(&key.spec.y)?;
                 let settings = ContinuationSettings::default();

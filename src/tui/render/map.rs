@@ -25,7 +25,7 @@ use ratatui::Frame;
 const TITLE: &str = "Parameter map";
 
 /// The symbol the view shows for a parameter key, else the key.
-pub fn symbol(key: &'static str) -> &'static str {
+pub fn symbol(key: &str) -> &str {
     display_symbol(parameter(key).map_or(key, |p| p.symbol))
 }
 
@@ -45,7 +45,7 @@ pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
         _ => format!("{} x {}", x.points, y.points),
     };
     let method = backlash::METHODS[app.method()].title;
-    let head = format!("{TITLE} · {} over ω and {}", view.measure.name(), symbol(y.key));
+    let head = format!("{TITLE} · {} over ω and {}", view.measure.name(), symbol(&y.key));
     let range = measure_range(view.measure, rows);
     let style = heat::style(theme);
     let non_orbits = rows
@@ -68,7 +68,7 @@ pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
     let curves = threshold_note(app);
     let plot = Plot::new("map", vec![head, progress, curves, method.to_string()])
         .short(format!("Map · {}", view.measure.name()))
-        .x(Axis::fixed([x.from, x.to]).title(symbol(x.key)))
+        .x(Axis::fixed([x.from, x.to]).title(symbol(&x.key)))
         .y(Axis::fixed([y.from, y.to]))
         .legend(vec![]);
     let Some(drawn) = plot.render(frame.buffer_mut(), plot_area, theme) else {
@@ -229,7 +229,7 @@ impl<'a> Grid<'a> {
     /// The cursor (◆) and the main view's parameters (+) where they are not the cursor's.
     fn mark(&self, buf: &mut Buffer, frame: &PlotFrame, app: &App, theme: &Theme) {
         let model = app.model();
-        let here = (model.get(self.view.spec.x.key).ok(), model.get(self.view.spec.y.key).ok());
+        let here = (model.get(&self.view.spec.x.key).ok(), model.get(&self.view.spec.y.key).ok());
         let cursor = self.screen_cell(frame, self.view.cursor.0, self.view.cursor.1);
         let mono = |s: Style| if theme.monochrome { s.add_modifier(Modifier::REVERSED) } else { s };
         if let (Some(x), Some(y)) = here {
@@ -425,7 +425,7 @@ fn cursor_parts(app: &App, view: &MapView, compact: bool) -> (String, Vec<String
     let Some((x, y)) = app.cursor_values() else { return (String::new(), Vec::new()) };
     let digits = if compact { 6 } else { 9 };
     let number = |v: f64| fit(v, digits).unwrap_or_else(|| "?".into());
-    let (sx, sy) = (symbol(view.spec.x.key), symbol(view.spec.y.key));
+    let (sx, sy) = (symbol(&view.spec.x.key), symbol(&view.spec.y.key));
     let at = if compact {
         format!(" {sx} {} {sy} {}: ", number(x), number(y))
     } else {

@@ -179,7 +179,7 @@ fn m_opens_a_map_over_w_and_the_selected_parameter() {
     press(&mut a, KeyCode::Char('m'));
     assert_eq!(a.view(), View::Map);
     let view = a.map_view().unwrap();
-    assert_eq!((view.spec.x.key, view.spec.y.key), ("omega", "damping"));
+    assert_eq!((view.spec.x.key.as_str(), view.spec.y.key.as_str()), ("omega", "damping"));
     assert_eq!((view.spec.x.from, view.spec.x.to), (a.sweep().from, a.sweep().to));
     assert_eq!((view.spec.y.from, view.spec.y.to), (0.0, 2.0 * a.model().damping), "0 to twice the value");
     press(&mut a, KeyCode::Char('m'));
@@ -285,7 +285,7 @@ fn typed_axes_replace_the_map_or_are_refused_with_the_reason() {
     type_text(&mut a, "omega=0.5:1.5:11 damping=0.01:0.1:4");
     press(&mut a, KeyCode::Enter);
     let spec = &a.map_view().unwrap().spec;
-    assert_eq!((spec.y.key, spec.y.points, spec.x.points), ("damping", 4, 11));
+    assert_eq!((spec.y.key.as_str(), spec.y.points, spec.x.points), ("damping", 4, 11));
     assert!(!a.map_complete());
 }
 
