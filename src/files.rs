@@ -28,14 +28,7 @@ pub fn remove_temporaries_and_exit(code: i32) -> ! {
     std::process::exit(code)
 }
 
-/// `$XDG_CONFIG_HOME/backlash/SUB`, else `~/.config/backlash/SUB` (SUB is `presets` or `themes`).
-pub fn user_dir(sub: &str) -> Option<PathBuf> {
-    let base = std::env::var_os("XDG_CONFIG_HOME")
-        .filter(|v| !v.is_empty())
-        .map(PathBuf::from)
-        .or_else(|| std::env::var_os("HOME").filter(|h| !h.is_empty()).map(|h| PathBuf::from(h).join(".config")))?;
-    Some(base.join("backlash").join(sub))
-}
+pub use backlash::preset::user_dir;
 
 /// Writes `contents` to `path`. A regular file (or a new one) is written atomically: a
 /// temporary file beside it, then a rename, and the temporary file is removed if anything
@@ -315,7 +308,7 @@ pub fn load_preset(name: Option<&str>) -> anyhow::Result<backlash::preset::Prese
     let name = name.unwrap_or(preset::DEFAULT_PRESET);
     if let Some(train) = backlash::train::file::find(name, dir.as_deref())? {
         anyhow::bail!(
-            "{} is a gear train, not a gear pair's preset (the view and `render` open it; steady, sweep, time and train show solve it)",
+            "{} is a gear train, not a gear pair's preset (every command that takes a preset solves it, and the view opens it)",
             train.name
         );
     }

@@ -296,6 +296,16 @@ pub fn load_file(path: &Path) -> Result<Preset> {
     parse(&read_text(path)?, &path.display().to_string())
 }
 
+/// The user's folder of `sub` (`presets` or `themes`): `$XDG_CONFIG_HOME/backlash/SUB`, else
+/// `~/.config/backlash/SUB`; None where neither variable is set.
+pub fn user_dir(sub: &str) -> Option<std::path::PathBuf> {
+    let base =
+        std::env::var_os("XDG_CONFIG_HOME").filter(|v| !v.is_empty()).map(std::path::PathBuf::from).or_else(|| {
+            std::env::var_os("HOME").filter(|h| !h.is_empty()).map(|h| std::path::PathBuf::from(h).join(".config"))
+        })?;
+    Some(base.join("backlash").join(sub))
+}
+
 /// A preset by name in the user's folder (which overrides a built-in of the same name), by
 /// built-in name, or by file path.
 pub fn load(name_or_path: &str, user_dir: Option<&Path>) -> Result<Preset> {

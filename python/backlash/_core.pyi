@@ -1,0 +1,96 @@
+"""Type stubs of the extension module `backlash._core` (the package `backlash` wraps it)."""
+
+from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+PROGRAM: str
+
+class BacklashError(Exception): ...
+class InputError(BacklashError): ...
+class SolverError(BacklashError): ...
+class UnsupportedError(BacklashError): ...
+class FileError(BacklashError): ...
+
+class Model:
+    """A gear pair's model with the preset it came from."""
+
+    def __init__(self, **parameters: float) -> None: ...
+    @staticmethod
+    def preset(name: str) -> "Model": ...
+    @staticmethod
+    def from_toml(path: str) -> "Model": ...
+    def with_(self, **parameters: float) -> "Model": ...
+    def get(self, key: str) -> float: ...
+    def model_json(self) -> str: ...
+    def to_toml(self) -> str: ...
+    @property
+    def name(self) -> str: ...
+    @property
+    def description(self) -> str: ...
+    @property
+    def sweep_range(self) -> Tuple[float, float, int]: ...
+    @property
+    def initial(self) -> Tuple[float, float]: ...
+
+class Document:
+    """A result's JSON document, written when first asked for."""
+
+    def json(self) -> str: ...
+
+Progress = Optional[Callable[[int, int], Any]]
+Settings = List[Tuple[str, str]]
+State = Optional[Tuple[float, float]]
+
+def presets() -> List[str]: ...
+def parameters() -> List[Tuple[str, str]]: ...
+def method_names() -> List[str]: ...
+def steady(
+    model: Model, omega: Optional[float], method_name: str, settings: Settings, initial_state: State, progress: Progress
+) -> Document: ...
+def sweep(
+    model: Model,
+    start: Optional[float],
+    stop: Optional[float],
+    points: Optional[int],
+    direction: str,
+    method_name: str,
+    settings: Settings,
+    initial_state: State,
+    progress: Progress,
+) -> Tuple[Document, List[str], Dict[str, Any]]: ...
+def time(
+    model: Model,
+    omega: Optional[float],
+    periods: float,
+    samples_per_period: int,
+    at: Optional[Sequence[float]],
+    method_name: str,
+    settings: Settings,
+    initial_state: State,
+    progress: Progress,
+) -> Tuple[List[str], npt.NDArray[np.float64]]: ...
+def compare(model: Model, omega: Optional[float], initial_state: State, progress: Progress) -> str: ...
+def branch(
+    model: Model,
+    key: str,
+    start: float,
+    stop: float,
+    max_points: int,
+    settings: Settings,
+    initial_state: State,
+    progress: Progress,
+) -> Tuple[Document, List[str], Dict[str, Any]]: ...
+def boundary(
+    model: Model,
+    event: str,
+    x: Tuple[str, float, float],
+    y: Tuple[str, float, float],
+    points: int,
+    settings: Settings,
+    initial_state: State,
+    progress: Progress,
+) -> str: ...
+def library_steady_seconds(model: Model, repeat: int) -> float: ...

@@ -1,0 +1,73 @@
+"""Each function against the command line's JSON for the same inputs, equal to the last bit
+(both make the same library calls and write the same document)."""
+
+import backlash
+
+
+def test_steady_is_the_command_lines(cli):
+    model = backlash.Model.preset("table1_b01")
+    assert backlash.steady(model, 0.8).to_dict() == cli("steady", "--preset", "table1_b01", "--omega", "0.8")
+    # A method's settings are --opt's; an initial state is --initial's.
+    got = backlash.steady(model, 0.8, "hbm", harmonics=10, tolerance=1e-10)
+    want = cli("steady", "--preset", "table1_b01", "--omega", "0.8", "--method", "hbm", "--opt", "harmonics=10", "--opt", "tolerance=1e-10")
+    assert got.to_dict() == want
+    got = backlash.steady(model, 1.1, "integration", initial=(0.2, -0.1))
+    want = cli("steady", "--preset", "table1_b01", "--omega", "1.1", "--method", "integration", "--initial", "0.2,-0.1")
+    assert got.to_dict() == want
+    # A preset's own initial state is the default, as on the command line.
+    assert backlash.steady("kahraman_singh").to_dict() == cli("steady", "--preset", "kahraman_singh")
+
+
+def test_a_model_with_parameters_is_set(cli):
+    model = backlash.Model.preset("free_play").with_(damping=0.03, Fm=0.05)
+    want = cli("steady", "--preset", "free_play", "--set", "damping=0.03", "--set", "Fm=0.05")
+    assert backlash.steady(model).to_dict() == want
+    # Model() is the command line's default preset.
+    assert backlash.steady(backlash.Model(omega=0.9)).to_dict() == cli("steady", "--omega", "0.9")
+
+
+def test_sweep_is_the_command_lines(cli):
+    model = backlash.Model.preset("table1_b01")
+    got = backlash.sweep(model, 0.6, 1.0, 5)
+    assert got.to_dict() == cli("sweep", "--preset", "table1_b01", "--from", "0.6", "--to", "1.0", "--points", "5")
+    got = backlash.sweep(model, 0.6, 1.0, 4, method="ritz", direction="down")
+    want = cli("sweep", "--preset", "table1_b01", "--from", "0.6", "--to", "1.0", "--points", "4", "--method", "ritz", "--direction", "down")
+    assert got.to_dict() == want
+    assert len(got) == 4 and got.columns[:3] == ["omega", "direction", "amplitude"]
+    assert got["amplitude"].tolist() == [p["amplitude"] for p in want["points"]]
+
+
+def test_time_is_the_command_lines(cli):
+    model = backlash.Model.preset("table1_b01")
+    got = backlash.time(model, 0.8, periods=2, samples_per_period=16)
+    want = cli("time", "--preset", "table1_b01", "--omega", "0.8", "--periods", "2", "--samples-per-period", "16")
+    assert got.columns == want["columns"] == ["t", "d", "v"]
+    assert got.values.tolist() == want["rows"]
+    assert {k: got.to_dict()[k] for k in ("format", "method", "omega")} == {k: want[k] for k in ("format", "method", "omega")}
+    at = backlash.time(model, 0.8, at=[3.0, 0.5, 1.25], method="integration")
+    want = cli("time", "--preset", "table1_b01", "--omega", "0.8", "--at", "3,0.5,1.25", "--method", "integration")
+    assert at.values.tolist() == want["rows"]
+    # A transmission error adds u = d - e(t).
+    ks = backlash.time("kahraman_singh", periods=1, samples_per_period=8)
+    assert ks.columns == ["t", "d", "v", "u"]
+    assert ks.values.tolist() == cli("time", "--preset", "kahraman_singh", "--periods", "1", "--samples-per-period", "8")["rows"]
+
+
+def test_compare_is_the_command_lines_but_its_timings(cli):
+    got = backlash.compare("table1_b01", 0.8).to_dict()
+    want = cli("compare", "--preset", "table1_b01", "--omega", "0.8")
+    for row in got["methods"] + want["methods"]:
+        assert row.pop("seconds") >= 0
+    assert got == want
+
+
+def test_branch_and_boundary_are_the_command_lines(cli):
+    model = backlash.Model.preset("table1_b01")
+    got = backlash.branch(model, "omega", 0.6, 1.1)
+    assert got.to_dict() == cli("branch", "--preset", "table1_b01", "--param", "omega=0.6:1.1")
+    kinds = [e.kind for e in got.events]
+    assert kinds.count("fold") == 2, kinds
+    got = backlash.boundary(model, "grazing_drive", ("omega", 0.6, 1.1), ("mean_force", 0.0, 0.05), points=200)
+    want = cli("boundary", "--preset", "table1_b01", "--event", "grazing_drive", "--x", "omega=0.6:1.1", "--y", "mean_force=0:0.05", "--points", "200")
+    assert got.to_dict() == want
+    assert len(got.curves) >= 1

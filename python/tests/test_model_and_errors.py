@@ -1,0 +1,111 @@
+"""Models from presets, files and keywords; errors as exceptions with the library's one-line
+message (the command line's, without its `error: `), never a panic across the boundary."""
+
+import math
+
+import numpy as np
+import pytest
+
+import backlash
+
+
+def test_models_come_from_presets_files_and_keywords(tmp_path):
+    model = backlash.Model.preset("table1_b01")
+    assert model.name == "table1_b01" and model.get("b") == model.get("half_backlash")
+    changed = model.with_(damping=0.02, omega=0.9)
+    assert (changed.get("damping"), changed.get("omega"), model.get("omega")) == (0.02, 0.9, 0.85)
+    assert changed != model and model.with_() == model
+    # A preset written out reads back as the same model.
+    path = tmp_path / "mine.toml"
+    path.write_text(changed.to_toml())
+    assert backlash.Model.from_toml(str(path)) == changed
+    assert backlash.Model.preset(str(path)) == changed
+    parameters = backlash.model_dict(changed)
+    assert parameters["damping"] == 0.02
+    assert "table1_b01" in backlash.presets()
+    assert ("mean_force", "Fm") in backlash.parameters()
+    assert backlash.methods() == ["exact", "integration", "perturbation", "ritz", "hbm"]
+    assert backlash.__version__ and backlash.PROGRAM == "backlash " + backlash.__version__
+    assert model.sweep_range == (0.6, 1.1, 200) and model.initial == (0.0, 0.0)
+
+
+def test_errors_are_the_command_lines_in_their_own_class(cli_error, tmp_path, monkeypatch):
+    # The user's folder the command line is run with (the fixtures' own).
+    monkeypatch.setenv("XDG_CONFIG_HOME", str(tmp_path))
+    model = backlash.Model.preset("table1_b01")
+    cases = [
+        (lambda: backlash.steady(model, -1.0), ["steady", "--preset", "table1_b01", "--omega", "-1"], backlash.InputError),
+        (
+            lambda: backlash.steady(model, method="hbm", harmonics=0),
+            ["steady", "--preset", "table1_b01", "--method", "hbm", "--opt", "harmonics=0"],
+            backlash.InputError,
+        ),
+        (lambda: backlash.Model.preset("nope"), ["steady", "--preset", "nope"], backlash.InputError),
+        (
+            lambda: backlash.sweep(model, 1.0, 0.5, 0),
+            ["sweep", "--preset", "table1_b01", "--from", "1", "--to", "0.5", "--points", "0"],
+            backlash.InputError,
+        ),
+    ]
+    for call, args, kind in cases:
+        with pytest.raises(kind) as raised:
+            call()
+        message = str(raised.value)
+        assert "\n" not in message
+        assert message == cli_error(*args), args
+        assert isinstance(raised.value, backlash.BacklashError)
+
+
+def test_input_that_means_nothing_is_refused():
+    model = backlash.Model.preset("table1_b01")
+    for call, words in [
+        (lambda: backlash.Model(damping="x"), "expected a number"),
+        (lambda: backlash.Model(nonsense=1.0), "nonsense"),
+        (lambda: backlash.Model(damping=math.nan), "damping"),
+        (lambda: backlash.sweep(model, 0.5, 1.0, 3, direction="sideways"), "up, down or both"),
+        (lambda: backlash.steady(model, method="nope"), "unknown method `nope`; valid: exact"),
+        (lambda: backlash.time(model, periods=0), "end time"),
+        (lambda: backlash.time(model, samples_per_period=1), "samples_per_period"),
+        (lambda: backlash.time(model, at=[1.0, math.inf]), "finite"),
+        (lambda: backlash.branch(model, "omega", 0.6), "both start and stop"),
+        (lambda: backlash.branch(model, "omega", 0.6, 1.0, max_points=1), "max_points"),
+        (lambda: backlash.boundary(model, "nope", ("omega", 0.6, 1.0), ("mean_force", 0, 0.1)), "nope"),
+    ]:
+        with pytest.raises(backlash.InputError) as raised:
+            call()
+        assert words in str(raised.value), str(raised.value)
+    with pytest.raises(backlash.UnsupportedError, match="gear train"):
+        backlash.Model.preset("idler_train")
+    with pytest.raises(TypeError):
+        backlash.steady(3.0)
+
+
+def test_results_are_numpy_columns_of_their_types():
+    model = backlash.Model.preset("table1_b01")
+    state = backlash.steady(model, 0.8)
+    multipliers = state.floquet_multipliers
+    assert len(multipliers) == 2 and all(isinstance(m, complex) for m in multipliers)
+    # The multipliers' product is det M = exp(-C T) (model.md), a physical identity.
+    product = multipliers[0] * multipliers[1]
+    assert abs(product - math.exp(-model.get("damping") * 2 * math.pi / 0.8)) < 1e-9
+    assert state.exact_check.verdict == "orbit"
+    response = backlash.sweep(model, 0.6, 1.0, 5)
+    assert response["amplitude"].dtype == np.float64 and response["amplitude"].shape == (10,)
+    assert response["direction"].dtype == object and set(response["direction"]) == {"up", "down"}
+    assert response["stable"].dtype == bool
+    # A value a row does not have is NaN, not a number that looks like an answer: only Ritz
+    # has a residual J.
+    assert np.isnan(response["residual_j"]).all()
+    ritz = backlash.sweep(model, 0.6, 1.0, 3, method="ritz")
+    assert not np.isnan(ritz["residual_j"]).any() and ritz["residual_j"].dtype == np.float64
+    # The columns are the command line's CSV's.
+    assert response.columns[:4] == ["omega", "direction", "amplitude", "max"] and "verdict" in response.columns
+    trajectory = backlash.time(model, 0.8, periods=1, samples_per_period=4)
+    assert trajectory.values.shape == (5, 3) and trajectory.values.dtype == np.float64
+    assert trajectory["t"][-1] == 2 * math.pi / 0.8
+    frame = response.to_pandas()
+    assert list(frame.columns) == response.columns and len(frame) == 10
+    with pytest.raises(KeyError, match="no column `nope`"):
+        response["nope"]
+    with pytest.raises(AttributeError, match="no field `nope`"):
+        state.nope
