@@ -33,9 +33,11 @@ from ._core import (
     InputError,
     Model,
     SolverError,
+    Train,
     UnsupportedError,
     parameters,
     presets,
+    trains,
 )
 from ._results import Points, Result, Table
 
@@ -45,12 +47,18 @@ PROGRAM: str = _core.PROGRAM
 
 __all__ = [
     "Model",
+    "Train",
+    "trains",
     "steady",
     "sweep",
     "time",
     "compare",
     "branch",
     "boundary",
+    "poincare",
+    "bifurcation",
+    "attractors",
+    "map",
     "methods",
     "presets",
     "parameters",
@@ -97,12 +105,26 @@ def _state(initial: Optional[Sequence[float]]) -> Optional[Tuple[float, float]]:
     return (float(d), float(v))
 
 
-def _model(model: Any) -> Model:
-    if isinstance(model, Model):
+def _model(model: Any, trains: bool = False) -> Any:
+    """A Model (or, where the function takes one, a Train) from itself or a preset's name."""
+    if isinstance(model, Model) or (trains and isinstance(model, Train)):
         return model
+    name = model.name if isinstance(model, Train) else model if isinstance(model, str) else None
+    is_train = isinstance(model, Train) or (isinstance(model, str) and model in trains_names())
+    if is_train and not trains:
+        raise UnsupportedError(f"{name} is a gear train; this function takes a gear pair's Model so far")
     if isinstance(model, str):
-        return Model.preset(model)
-    raise TypeError(f"model: expected a backlash.Model or a preset's name, got {type(model).__name__}")
+        return Train.preset(model) if is_train else Model.preset(model)
+    raise TypeError(f"model: expected a backlash.Model, a backlash.Train or a preset's name, got {type(model).__name__}")
+
+
+def trains_names() -> List[str]:
+    """The built-in train presets' names."""
+    return list(trains())
+
+
+def _state_vector(initial: Optional[Sequence[float]]) -> Optional[List[float]]:
+    return None if initial is None else [float(x) for x in initial]
 
 
 def _omega(omega: Optional[float]) -> Optional[float]:
@@ -120,15 +142,22 @@ def steady(
     method: str = "exact",
     *,
     initial: Optional[Sequence[float]] = None,
+    clearance: int = 1,
     progress: Progress = None,
     **settings: Any,
 ) -> Result:
     """The steady state at ``omega`` (the model's own where None) by ``method``, from
     ``initial`` (d, v) at t = 0 (the preset's, else rest): ``backlash steady``. Its fields are
-    those of ``backlash.steady/2`` (docs/FORMATS.md): ``amplitude``, ``period``, ``verdict``,
+    those of ``backlash.steady/2`` (docs/FORMATS.md): ``amplitude``, ``period``,
     ``stability``, ``floquet_multipliers`` (complex), the rattle measures, ``exact_check``...
-    """
-    return Result(_core.steady(_model(model), _omega(omega), method, _settings(settings), _state(initial), progress))
+    A Train's (``backlash.train_steady/1``) has every clearance's and coordinate's measures,
+    its scalar fields those of ``clearance`` (1-based); its ``initial`` is q1..qn, v1..vn."""
+    m = _model(model, trains=True)
+    if isinstance(m, Train):
+        return Result(
+            _core.train_steady(m, _omega(omega), method, _settings(settings), _state_vector(initial), clearance, progress)
+        )
+    return Result(_core.steady(m, _omega(omega), method, _settings(settings), _state(initial), progress))
 
 
 def sweep(
@@ -140,15 +169,34 @@ def sweep(
     method: str = "exact",
     direction: str = "both",
     initial: Optional[Sequence[float]] = None,
+    clearance: int = 1,
     progress: Progress = None,
     **settings: Any,
 ) -> Points:
     """A frequency response from ``start`` to ``stop`` at ``points`` frequencies (the preset's
     range where None), swept ``direction`` ("up", "down" or "both"), each steady state
     continued from the previous: ``backlash sweep``. ``result["amplitude"]`` is a column
-    (float64), ``result.rows`` the points, ``result.bifurcations`` the jumps and folds."""
+    (float64), ``result.rows`` the points, ``result.bifurcations`` the jumps and folds. A
+    Train's columns are its CSV's (``u1_amplitude``, ``u2_regime``, ...), its rows' scalar
+    fields those of ``clearance``; it starts from rest."""
+    m = _model(model, trains=True)
+    if isinstance(m, Train):
+        if initial is not None:
+            raise InputError("initial: a train's sweep starts from rest")
+        text, columns, data = _core.train_sweep(
+            m,
+            None if start is None else float(start),
+            None if stop is None else float(stop),
+            None if points is None else int(points),
+            direction,
+            method,
+            _settings(settings),
+            int(clearance),
+            progress,
+        )
+        return Points(text, "points", columns, data)
     text, columns, data = _core.sweep(
-        _model(model),
+        m,
         None if start is None else float(start),
         None if stop is None else float(stop),
         None if points is None else int(points),
@@ -175,9 +223,21 @@ def time(
 ) -> Table:
     """The trajectory from ``initial`` (d, v) over ``periods`` excitation periods at
     ``samples_per_period`` (or at the times ``at``): ``backlash time``. Its columns are t, d,
-    v (and u = d - e(t) where the model has a transmission error); ``result.values`` is the
+    v (and u = d - e(t) where the model has a transmission error; a Train's t, q1..qn,
+    v1..vn, u1..um); ``result.values`` is the
     whole table as one (rows, columns) float64 array."""
-    m = _model(model)
+    m = _model(model, trains=True)
+    if isinstance(m, Train):
+        if at is not None:
+            raise InputError("at: a gear train's time response takes periods and samples_per_period")
+        columns, values = _core.train_time(
+            m, _omega(omega), float(periods), int(samples_per_period), method, _settings(settings),
+            _state_vector(initial), progress,
+        )
+        w = m.get("omega") if omega is None else float(omega)
+        document = {"format": "backlash.train_time/1", "program": PROGRAM, "method": method, "omega": w,
+                    "columns": list(columns)}
+        return Table(document, list(columns), {c: values[:, i] for i, c in enumerate(columns)})
     times = None if at is None else [float(t) for t in at]
     columns, values = _core.time(
         m,
@@ -273,3 +333,105 @@ def boundary(
         progress,
     )
     return Result(text)
+
+
+def poincare(
+    model: Any,
+    omega: Optional[float] = None,
+    periods: int = 200,
+    transient: int = 500,
+    *,
+    initial: Optional[Sequence[float]] = None,
+    progress: Progress = None,
+) -> Table:
+    """The Poincare section: the state (d, v) once an excitation period, ``periods`` of them
+    after ``transient`` periods, on the exact flow: ``backlash poincare``. Columns d and v."""
+    m = _model(model)
+    values = _core.poincare(m, _omega(omega), int(periods), int(transient), _state(initial), progress)
+    w = m.get("omega") if omega is None else float(omega)
+    document = {"format": "backlash.poincare/1", "program": PROGRAM, "omega": w, "columns": ["d", "v"]}
+    return Table(document, ["d", "v"], {"d": values[:, 0], "v": values[:, 1]})
+
+
+def bifurcation(
+    model: Any,
+    start: Optional[float] = None,
+    stop: Optional[float] = None,
+    points: Optional[int] = None,
+    *,
+    direction: str = "both",
+    periods: int = 100,
+    transient: int = 300,
+    initial: Optional[Sequence[float]] = None,
+    progress: Progress = None,
+) -> Table:
+    """The bifurcation diagram: ``periods`` Poincare samples at each of ``points`` frequencies
+    after ``transient`` periods, each frequency continued from the last: ``backlash
+    bifurcation``. Columns omega, direction, d, v."""
+    columns, data = _core.bifurcation(
+        _model(model),
+        None if start is None else float(start),
+        None if stop is None else float(stop),
+        None if points is None else int(points),
+        direction,
+        int(periods),
+        int(transient),
+        _state(initial),
+        progress,
+    )
+    document = {"format": "backlash.bifurcation/1", "program": PROGRAM, "columns": list(columns)}
+    return Table(document, columns, data)
+
+
+def attractors(
+    model: Any,
+    omega: Optional[float] = None,
+    grid: int = 12,
+    method: str = "exact",
+    *,
+    progress: Progress = None,
+    **settings: Any,
+) -> Points:
+    """The coexisting attractors found from a grid of ``grid`` x ``grid`` initial states, each
+    with its share of the starts: ``backlash steady --all``. ``result.rows`` are the
+    attractors (``share``, ``start``, and each one's steady state)."""
+    document = _core.attractors(_model(model), _omega(omega), int(grid), method, _settings(settings), progress)
+    return Points(document, "attractors")
+
+
+def map(
+    model: Any,
+    x: Tuple[str, float, float, int],
+    y: Tuple[str, float, float, int],
+    *,
+    measures: Optional[Sequence[str]] = None,
+    direction: str = "up",
+    method: str = "exact",
+    initial: Optional[Sequence[float]] = None,
+    progress: Progress = None,
+    **settings: Any,
+) -> Table:
+    """The steady state over a grid: ``x`` = (key, from, to, points) swept along each row,
+    one row per value of ``y`` = (key, from, to, points), rows in parallel: ``backlash map``.
+    Columns row, x, y, each of ``measures`` (default amplitude, period, regime; the names
+    ``--measure`` takes) and error (None, or why the method found no steady state there)."""
+    xk, x0, x1, xn = x
+    yk, y0, y1, yn = y
+    columns, data = _core.map(
+        _model(model),
+        (str(xk), float(x0), float(x1), int(xn)),
+        (str(yk), float(y0), float(y1), int(yn)),
+        None if measures is None else [str(m) for m in measures],
+        direction,
+        method,
+        _settings(settings),
+        _state(initial),
+        progress,
+    )
+    document = {
+        "format": "backlash.map/1",
+        "program": PROGRAM,
+        "map": {"x": f"{xk}={float(x0)!r}:{float(x1)!r}:{int(xn)}", "y": f"{yk}={float(y0)!r}:{float(y1)!r}:{int(yn)}",
+                "direction": direction, "method": method},
+    }
+    return Table(document, columns, data)

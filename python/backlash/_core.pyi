@@ -35,6 +35,26 @@ class Model:
     @property
     def initial(self) -> Tuple[float, float]: ...
 
+class Train:
+    """A gear train with the preset it came from."""
+
+    @staticmethod
+    def preset(name: str) -> "Train": ...
+    def with_(self, **parameters: float) -> "Train": ...
+    def get(self, key: str) -> float: ...
+    def keys(self) -> List[str]: ...
+    def to_toml(self) -> str: ...
+    @property
+    def name(self) -> str: ...
+    @property
+    def description(self) -> str: ...
+    @property
+    def coordinates(self) -> int: ...
+    @property
+    def clearances(self) -> int: ...
+    @property
+    def sweep_range(self) -> Tuple[float, float, int]: ...
+
 class Document:
     """A result's JSON document, written when first asked for."""
 
@@ -94,3 +114,62 @@ def boundary(
     progress: Progress,
 ) -> str: ...
 def library_steady_seconds(model: Model, repeat: int) -> float: ...
+def poincare(
+    model: Model, omega: Optional[float], periods: int, transient: int, initial_state: State, progress: Progress
+) -> npt.NDArray[np.float64]: ...
+def bifurcation(
+    model: Model,
+    start: Optional[float],
+    stop: Optional[float],
+    points: Optional[int],
+    direction: str,
+    periods: int,
+    transient: int,
+    initial_state: State,
+    progress: Progress,
+) -> Tuple[List[str], Dict[str, Any]]: ...
+def attractors(
+    model: Model, omega: Optional[float], grid: int, method_name: str, settings: Settings, progress: Progress
+) -> Document: ...
+def map(
+    model: Model,
+    x: Tuple[str, float, float, int],
+    y: Tuple[str, float, float, int],
+    measures: Optional[List[str]],
+    direction: str,
+    method_name: str,
+    settings: Settings,
+    initial_state: State,
+    progress: Progress,
+) -> Tuple[List[str], Dict[str, Any]]: ...
+def trains() -> List[str]: ...
+def train_steady(
+    train: Train,
+    omega: Optional[float],
+    method_name: str,
+    settings: Settings,
+    initial_state: Optional[List[float]],
+    which: int,
+    progress: Progress,
+) -> Document: ...
+def train_sweep(
+    train: Train,
+    start: Optional[float],
+    stop: Optional[float],
+    points: Optional[int],
+    direction: str,
+    method_name: str,
+    settings: Settings,
+    which: int,
+    progress: Progress,
+) -> Tuple[Document, List[str], Dict[str, Any]]: ...
+def train_time(
+    train: Train,
+    omega: Optional[float],
+    periods: float,
+    samples_per_period: int,
+    method_name: str,
+    settings: Settings,
+    initial_state: Optional[List[float]],
+    progress: Progress,
+) -> Tuple[List[str], npt.NDArray[np.float64]]: ...

@@ -71,3 +71,48 @@ def test_branch_and_boundary_are_the_command_lines(cli):
     want = cli("boundary", "--preset", "table1_b01", "--event", "grazing_drive", "--x", "omega=0.6:1.1", "--y", "mean_force=0:0.05", "--points", "200")
     assert got.to_dict() == want
     assert len(got.curves) >= 1
+
+
+def test_poincare_and_bifurcation_are_the_command_lines(cli):
+    got = backlash.poincare("free_play", periods=3, transient=10)
+    want = cli("poincare", "--preset", "free_play", "--periods", "3", "--transient", "10")
+    assert got.columns == want["columns"] and got.values.tolist() == want["rows"]
+    got = backlash.bifurcation("free_play", 0.8, 1.0, 3, periods=4, transient=20)
+    want = cli("bifurcation", "--preset", "free_play", "--from", "0.8", "--to", "1.0", "--points", "3", "--periods", "4", "--transient", "20")
+    assert got.columns == want["columns"] == ["omega", "direction", "d", "v"]
+    rows = [list(r) for r in zip(got["omega"].tolist(), got["direction"].tolist(), got["d"].tolist(), got["v"].tolist())]
+    assert rows == want["rows"] and len(rows) == 24
+
+
+def test_attractors_and_map_are_the_command_lines(cli):
+    got = backlash.attractors("table1_b01", 0.8, grid=3)
+    assert got.to_dict() == cli("steady", "--preset", "table1_b01", "--omega", "0.8", "--all", "--grid", "3")
+    assert abs(sum(got["share"]) - 1.0) < 1e-12
+    measures = ["amplitude", "period", "regime", "stable", "lyapunov"]
+    got = backlash.map("table1_b01", ("omega", 0.6, 1.0, 4), ("mean_force", 0.0, 0.02, 2), measures=measures, direction="down")
+    want = cli("map", "--preset", "table1_b01", "--x", "omega=0.6:1.0:4", "--y", "mean_force=0:0.02:2", "--measure", ",".join(measures), "--direction", "down")
+    assert got.columns == ["row", "x", "y", *measures, "error"]
+    assert len(got) == len(want["cells"]) == 8
+    for i, cell in enumerate(want["cells"]):
+        for name in got.columns:
+            mine = got[name][i]
+            mine = mine.item() if hasattr(mine, "item") else mine
+            assert mine == cell[name] or (cell[name] is None and mine != mine), (i, name, mine, cell[name])
+
+
+def test_trains_are_the_command_lines(cli):
+    train = backlash.Train.preset("idler_train")
+    assert (train.coordinates, train.clearances, train.name) == (2, 2, "idler_train")
+    assert backlash.steady(train).to_dict() == cli("steady", "--preset", "idler_train")
+    changed = train.with_(**{"mesh.2.half_backlash": 0.05})
+    want = cli("steady", "--preset", "idler_train", "--set", "mesh.2.half_backlash=0.05", "--clearance", "2", "--method", "hbm")
+    assert backlash.steady(changed, method="hbm", clearance=2).to_dict() == want
+    got = backlash.sweep("idler_train", 1.0, 1.2, 3, method="integration")
+    want = cli("sweep", "--preset", "idler_train", "--from", "1", "--to", "1.2", "--points", "3", "--method", "integration")
+    assert got.to_dict() == want
+    assert "u2_amplitude" in got.columns and got["u2_amplitude"].shape == (6,)
+    got = backlash.time("chain_unilateral", 0.6, periods=2, samples_per_period=8, initial=[1, 0, 0, 0])
+    want = cli("time", "--preset", "chain_unilateral", "--omega", "0.6", "--periods", "2", "--samples-per-period", "8", "--initial", "1,0,0,0")
+    assert got.columns == want["columns"] == ["t", "q1", "q2", "v1", "v2", "u1"]
+    assert got.values.tolist() == want["rows"]
+    assert "idler_train" in backlash.trains() and "mesh.2.half_backlash" in train.keys()
