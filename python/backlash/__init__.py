@@ -39,7 +39,7 @@ from ._core import (
     presets,
     trains,
 )
-from ._results import Points, Result, Table
+from ._results import Lazy, Points, Result, Table, rows_of
 
 __version__: str = _core.__version__
 #: The program that computes every result: ``backlash <version>``, as each document's ``program``.
@@ -62,6 +62,7 @@ __all__ = [
     "methods",
     "presets",
     "parameters",
+    "model_dict",
     "Result",
     "Table",
     "Points",
@@ -98,11 +99,37 @@ def _settings(settings: Dict[str, Any]) -> List[Tuple[str, str]]:
     return [(k, _setting(v)) for k, v in settings.items()]
 
 
+def _number(value: Any, name: str) -> float:
+    """A number given as one (int or float, not a bool or a string)."""
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise InputError(f"{name}: expected a number, got {value!r}")
+    return float(value)
+
+
+def _whole(value: Any, name: str) -> int:
+    """A whole number given as one (an int, not a float or a bool)."""
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+        raise InputError(f"{name}: expected a whole number, got {value!r}")
+    return int(value)
+
+
+def _maybe(value: Any, name: str, kind: Callable[[Any, str], Any]) -> Any:
+    return None if value is None else kind(value, name)
+
+
 def _state(initial: Optional[Sequence[float]]) -> Optional[Tuple[float, float]]:
     if initial is None:
         return None
-    d, v = initial
-    return (float(d), float(v))
+    values = [_number(x, "initial") for x in initial]
+    if len(values) != 2:
+        raise InputError(f"initial: a gear pair's state is 2 numbers (d, v), not {len(values)}")
+    return (values[0], values[1])
+
+
+def _progress(progress: Progress) -> Progress:
+    if progress is not None and not callable(progress):
+        raise TypeError(f"progress: expected a callable f(done, total), got {progress!r}")
+    return progress
 
 
 def _model(model: Any, trains: bool = False) -> Any:
@@ -124,16 +151,16 @@ def trains_names() -> List[str]:
 
 
 def _state_vector(initial: Optional[Sequence[float]]) -> Optional[List[float]]:
-    return None if initial is None else [float(x) for x in initial]
+    return None if initial is None else [_number(x, "initial") for x in initial]
 
 
 def _omega(omega: Optional[float]) -> Optional[float]:
-    return None if omega is None else float(omega)
+    return _maybe(omega, "omega", _number)
 
 
 def model_dict(model: Model) -> Dict[str, Any]:
-    """The model's parameters as its preset file's ``[model]`` table."""
-    return json.loads(model.model_json())
+    """The model's parameters as its preset file's ``[model]`` table (``model.to_dict()``)."""
+    return model.to_dict()
 
 
 def steady(
@@ -149,15 +176,16 @@ def steady(
     """The steady state at ``omega`` (the model's own where None) by ``method``, from
     ``initial`` (d, v) at t = 0 (the preset's, else rest): ``backlash steady``. Its fields are
     those of ``backlash.steady/2`` (docs/FORMATS.md): ``amplitude``, ``period``,
-    ``stability``, ``floquet_multipliers`` (complex), the rattle measures, ``exact_check``...
+    ``stability``, ``floquet_multipliers`` (complex), the rattle measures, ``exact_check``
+    (its ``verdict``: whether the answer is the exact orbit)...
     A Train's (``backlash.train_steady/1``) has every clearance's and coordinate's measures,
     its scalar fields those of ``clearance`` (1-based); its ``initial`` is q1..qn, v1..vn."""
     m = _model(model, trains=True)
     if isinstance(m, Train):
         return Result(
-            _core.train_steady(m, _omega(omega), method, _settings(settings), _state_vector(initial), clearance, progress)
+            _core.train_steady(m, _omega(omega), method, _settings(settings), _state_vector(initial), clearance, _progress(progress))
         )
-    return Result(_core.steady(m, _omega(omega), method, _settings(settings), _state(initial), progress))
+    return Result(_core.steady(m, _omega(omega), method, _settings(settings), _state(initial), _progress(progress)))
 
 
 def sweep(
@@ -176,7 +204,10 @@ def sweep(
     """A frequency response from ``start`` to ``stop`` at ``points`` frequencies (the preset's
     range where None), swept ``direction`` ("up", "down" or "both"), each steady state
     continued from the previous: ``backlash sweep``. ``result["amplitude"]`` is a column
-    (float64), ``result.rows`` the points, ``result.bifurcations`` the jumps and folds. A
+    (float64), ``result.rows`` the points, ``result.bifurcations`` the folds a method's own
+    continuation finds (harmonic balance's: it follows its branch by arc length, so its rows are
+    the branch's, ``direction`` "branch", not ``points`` of a grid; the exact method's jumps are
+    where its up and down rows differ, its folds ``branch``'s events). A
     Train's columns are its CSV's (``u1_amplitude``, ``u2_regime``, ...), its rows' scalar
     fields those of ``clearance``; it starts from rest."""
     m = _model(model, trains=True)
@@ -185,26 +216,26 @@ def sweep(
             raise InputError("initial: a train's sweep starts from rest")
         text, columns, data = _core.train_sweep(
             m,
-            None if start is None else float(start),
-            None if stop is None else float(stop),
-            None if points is None else int(points),
+            _maybe(start, "start", _number),
+            _maybe(stop, "stop", _number),
+            _maybe(points, "points", _whole),
             direction,
             method,
             _settings(settings),
-            int(clearance),
-            progress,
+            _whole(clearance, "clearance"),
+            _progress(progress),
         )
         return Points(text, "points", columns, data)
     text, columns, data = _core.sweep(
         m,
-        None if start is None else float(start),
-        None if stop is None else float(stop),
-        None if points is None else int(points),
+        _maybe(start, "start", _number),
+        _maybe(stop, "stop", _number),
+        _maybe(points, "points", _whole),
         direction,
         method,
         _settings(settings),
         _state(initial),
-        progress,
+        _progress(progress),
     )
     return Points(text, "points", columns, data)
 
@@ -231,35 +262,64 @@ def time(
         if at is not None:
             raise InputError("at: a gear train's time response takes periods and samples_per_period")
         columns, values = _core.train_time(
-            m, _omega(omega), float(periods), int(samples_per_period), method, _settings(settings),
-            _state_vector(initial), progress,
+            m, _omega(omega), _number(periods, "periods"), _whole(samples_per_period, "samples_per_period"),
+            method, _settings(settings),
+            _state_vector(initial), _progress(progress),
         )
         w = m.get("omega") if omega is None else float(omega)
-        document = {"format": "backlash.train_time/1", "program": PROGRAM, "method": method, "omega": w,
-                    "columns": list(columns)}
-        return Table(document, list(columns), {c: values[:, i] for i, c in enumerate(columns)})
-    times = None if at is None else [float(t) for t in at]
+        head = {"format": "backlash.train_time/1", "program": PROGRAM, "method": method, "omega": w,
+                "columns": list(columns)}
+        data = {c: values[:, i] for i, c in enumerate(columns)}
+        return Table(Lazy(lambda: {**head, "rows": rows_of(values)}), list(columns), data)
+    times = None if at is None else [_number(t, "at") for t in at]
+    if times is not None and any(b <= a for a, b in zip(times, times[1:])):
+        raise InputError("at: the times must increase (sort them first: the rows come in their order)")
     columns, values = _core.time(
         m,
         _omega(omega),
-        float(periods),
-        int(samples_per_period),
+        _number(periods, "periods"),
+        _whole(samples_per_period, "samples_per_period"),
         times,
         method,
         _settings(settings),
         _state(initial),
-        progress,
+        _progress(progress),
     )
     w = m.get("omega") if omega is None else float(omega)
-    document = {
-        "format": "backlash.time/1",
-        "program": PROGRAM,
-        "method": method,
-        "omega": w,
-        "columns": list(columns),
-    }
+    head = {"format": "backlash.time/1", "program": PROGRAM, "method": method, "omega": w, "columns": list(columns)}
     data = {c: values[:, i] for i, c in enumerate(columns)}
-    return Table(document, list(columns), data)
+    return Table(Lazy(lambda: {**head, "rows": rows_of(values)}), list(columns), data)
+
+
+def _compare_table(document: Any, clearance: int = 1) -> Points:
+    """A comparison with its methods as rows: each method's answer (the measures of its steady
+    state, or its error), its exact check's verdict, its difference from exact and its time."""
+    parsed = json.loads(document if isinstance(document, str) else document.json())
+    rows = parsed.get("methods") or []
+
+    def steady(r: Dict[str, Any]) -> Dict[str, Any]:
+        return r.get("steady") if isinstance(r.get("steady"), dict) else {}
+
+    def found(r: Dict[str, Any], key: str) -> Any:
+        s = steady(r)
+        return None if "error" in s and len(s) == 1 else s.get(key)
+
+    numbers = ["period", "amplitude", "max", "min", "mean"]
+    data: Dict[str, Any] = {"method": [r.get("method") for r in rows]}
+    for key in numbers:
+        data[key] = np.array([np.nan if found(r, key) is None else float(found(r, key)) for r in rows])
+    data["stability"] = [found(r, "stability") for r in rows]
+    data["verdict"] = [(found(r, "exact_check") or {}).get("verdict") for r in rows]
+    def difference(r: Dict[str, Any]) -> Optional[float]:
+        d = r.get("difference")
+        # A train's: one per clearance; the chosen one's.
+        d = d[clearance - 1] if isinstance(d, list) else d
+        return None if not d or d.get("amplitude") is None else float(d["amplitude"])
+
+    data["d_amplitude"] = np.array([np.nan if difference(r) is None else difference(r) for r in rows])
+    data["seconds"] = np.array([np.nan if r.get("seconds") is None else float(r["seconds"]) for r in rows])
+    data["error"] = [steady(r).get("error") if len(steady(r)) == 1 else None for r in rows]
+    return Points(parsed, "methods", list(data), data)
 
 
 def compare(
@@ -267,13 +327,19 @@ def compare(
     omega: Optional[float] = None,
     *,
     initial: Optional[Sequence[float]] = None,
+    clearance: int = 1,
     progress: Progress = None,
 ) -> Points:
     """Every method at ``omega``, each against the exact method: ``backlash compare``.
     ``result.rows`` are the methods' answers (``method``, ``steady`` or ``error``,
-    ``difference``, ``seconds``)."""
-    text = _core.compare(_model(model), _omega(omega), _state(initial), progress)
-    return Points(text, "methods")
+    ``difference``, ``seconds``); its columns method, period, amplitude, max, min, mean,
+    stability, verdict (the exact check's), d_amplitude (from exact), seconds and error. A
+    Train's measure ``clearance``."""
+    m = _model(model, trains=True)
+    if isinstance(m, Train):
+        document = _core.train_compare(m, _omega(omega), _state_vector(initial), _whole(clearance, "clearance"), _progress(progress))
+        return _compare_table(document, clearance)
+    return _compare_table(_core.compare(m, _omega(omega), _state(initial), _progress(progress)))
 
 
 def branch(
@@ -291,16 +357,25 @@ def branch(
     preset's sweep range by default), through folds onto its unstable parts, with every fold,
     period doubling and grazing located on its own condition: ``backlash branch``. Settings are
     the continuation's knobs (``step``, ``step_max``, ``follow_doubling``, ...). ``result.rows``
-    are the branch's points, ``result["amplitude"]`` a column, ``result.events`` the events."""
-    m = _model(model)
+    are the branch's points, ``result["amplitude"]`` a column, ``result.events`` the events. A
+    Train's branch (any of its keys) has Neimark-Sacker points too, and every clearance's
+    measures (``u1_amplitude``, ...)."""
+    m = _model(model, trains=True)
     if (start is None) != (stop is None):
         raise InputError("branch: give both start and stop, or neither (the preset's sweep range)")
     if start is None:
         if key != "omega":
             raise InputError(f"branch: `{key}` has no default range; give start and stop")
         start, stop, _ = m.sweep_range
+    if isinstance(m, Train):
+        text, columns, data = _core.train_branch(
+            m, key, _number(start, "start"), _number(stop, "stop"), _whole(max_points, "max_points"),
+            _settings(settings), _state_vector(initial), _progress(progress),
+        )
+        return Points(text, "rows", columns, data)
     text, columns, data = _core.branch(
-        m, key, float(start), float(stop), int(max_points), _settings(settings), _state(initial), progress
+        m, key, _number(start, "start"), _number(stop, "stop"), _whole(max_points, "max_points"),
+        _settings(settings), _state(initial), _progress(progress),
     )
     return Points(text, "rows", columns, data)
 
@@ -315,24 +390,25 @@ def boundary(
     initial: Optional[Sequence[float]] = None,
     progress: Progress = None,
     **settings: Any,
-) -> Result:
+) -> Points:
     """The curves where ``event`` (fold, period_doubling, grazing_drive, grazing_back,
     stage_boundary) happens in the window ``x`` = (key, from, to) by ``y`` = (key, from, to):
     ``backlash boundary``, such as the rattle thresholds. ``result.curves`` are the curves,
-    each with its ``points``."""
+    each with its ``points`` and ``ends``; the columns are every curve's points, as the CSV's
+    (``curve``, ``x``, ``y``, ``amplitude``, ...)."""
     xk, x0, x1 = x
     yk, y0, y1 = y
-    text = _core.boundary(
+    text, columns, data = _core.boundary(
         _model(model),
         event,
         (str(xk), float(x0), float(x1)),
         (str(yk), float(y0), float(y1)),
-        int(points),
+        _whole(points, "points"),
         _settings(settings),
         _state(initial),
-        progress,
+        _progress(progress),
     )
-    return Result(text)
+    return Points(text, "curves", columns, data)
 
 
 def poincare(
@@ -347,10 +423,10 @@ def poincare(
     """The Poincare section: the state (d, v) once an excitation period, ``periods`` of them
     after ``transient`` periods, on the exact flow: ``backlash poincare``. Columns d and v."""
     m = _model(model)
-    values = _core.poincare(m, _omega(omega), int(periods), int(transient), _state(initial), progress)
+    values = _core.poincare(m, _omega(omega), _whole(periods, "periods"), _whole(transient, "transient"), _state(initial), _progress(progress))
     w = m.get("omega") if omega is None else float(omega)
-    document = {"format": "backlash.poincare/1", "program": PROGRAM, "omega": w, "columns": ["d", "v"]}
-    return Table(document, ["d", "v"], {"d": values[:, 0], "v": values[:, 1]})
+    head = {"format": "backlash.poincare/1", "program": PROGRAM, "omega": w, "columns": ["d", "v"]}
+    return Table(Lazy(lambda: {**head, "rows": rows_of(values)}), ["d", "v"], {"d": values[:, 0], "v": values[:, 1]})
 
 
 def bifurcation(
@@ -370,17 +446,22 @@ def bifurcation(
     bifurcation``. Columns omega, direction, d, v."""
     columns, data = _core.bifurcation(
         _model(model),
-        None if start is None else float(start),
-        None if stop is None else float(stop),
-        None if points is None else int(points),
+        _maybe(start, "start", _number),
+        _maybe(stop, "stop", _number),
+        _maybe(points, "points", _whole),
         direction,
-        int(periods),
-        int(transient),
+        _whole(periods, "periods"),
+        _whole(transient, "transient"),
         _state(initial),
-        progress,
+        _progress(progress),
     )
-    document = {"format": "backlash.bifurcation/1", "program": PROGRAM, "columns": list(columns)}
-    return Table(document, columns, data)
+    head = {"format": "backlash.bifurcation/1", "program": PROGRAM, "columns": list(columns)}
+
+    def document() -> Dict[str, Any]:
+        rows = zip(data["omega"].tolist(), data["direction"], data["d"].tolist(), data["v"].tolist())
+        return {**head, "rows": [list(r) for r in rows]}
+
+    return Table(Lazy(document), columns, data)
 
 
 def attractors(
@@ -395,7 +476,7 @@ def attractors(
     """The coexisting attractors found from a grid of ``grid`` x ``grid`` initial states, each
     with its share of the starts: ``backlash steady --all``. ``result.rows`` are the
     attractors (``share``, ``start``, and each one's steady state)."""
-    document = _core.attractors(_model(model), _omega(omega), int(grid), method, _settings(settings), progress)
+    document = _core.attractors(_model(model), _omega(omega), _whole(grid, "grid"), method, _settings(settings), _progress(progress))
     return Points(document, "attractors")
 
 
@@ -414,24 +495,45 @@ def map(
     """The steady state over a grid: ``x`` = (key, from, to, points) swept along each row,
     one row per value of ``y`` = (key, from, to, points), rows in parallel: ``backlash map``.
     Columns row, x, y, each of ``measures`` (default amplitude, period, regime; the names
-    ``--measure`` takes) and error (None, or why the method found no steady state there)."""
+    ``--measure`` takes) and error (None, or why the method found no steady state there). A
+    Train's keys are its own, its measures per clearance (default every ``uJ_amplitude``, the
+    period, every ``uJ_regime``)."""
     xk, x0, x1, xn = x
     yk, y0, y1, yn = y
-    columns, data = _core.map(
-        _model(model),
-        (str(xk), float(x0), float(x1), int(xn)),
-        (str(yk), float(y0), float(y1), int(yn)),
+    m = _model(model, trains=True)
+    core = _core.train_map if isinstance(m, Train) else _core.map
+    start = _state_vector(initial) if isinstance(m, Train) else _state(initial)
+    columns, data = core(
+        m,
+        (str(xk), _number(x0, "x"), _number(x1, "x"), _whole(xn, "x points")),
+        (str(yk), _number(y0, "y"), _number(y1, "y"), _whole(yn, "y points")),
         None if measures is None else [str(m) for m in measures],
         direction,
         method,
         _settings(settings),
-        _state(initial),
-        progress,
+        start,
+        _progress(progress),
     )
-    document = {
-        "format": "backlash.map/1",
+    names = [str(n) for n in (measures or [])] or [c for c in columns if c not in ("row", "x", "y", "error")]
+    head = {
+        "format": "backlash.train_map/1" if isinstance(m, Train) else "backlash.map/1",
         "program": PROGRAM,
-        "map": {"x": f"{xk}={float(x0)!r}:{float(x1)!r}:{int(xn)}", "y": f"{yk}={float(y0)!r}:{float(y1)!r}:{int(yn)}",
-                "direction": direction, "method": method},
+        "map": {
+            "x": f"{xk}={float(x0)!r}:{float(x1)!r}:{int(xn)}",
+            "y": f"{yk}={float(y0)!r}:{float(y1)!r}:{int(yn)}",
+            "direction": direction,
+            "method": method,
+            "measures": ",".join(names),
+        },
     }
-    return Table(document, columns, data)
+
+    def document() -> Dict[str, Any]:
+        def value(c: str, i: int) -> Any:
+            v = data[c][i]
+            v = v.item() if hasattr(v, "item") else v
+            return None if isinstance(v, float) and v != v else v
+
+        count = len(data["row"])
+        return {**head, "cells": [{c: value(c, i) for c in columns} for i in range(count)]}
+
+    return Table(Lazy(document), columns, data)

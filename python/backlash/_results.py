@@ -12,6 +12,23 @@ import numpy as np
 
 __all__ = ["Result", "Table", "Points"]
 
+
+class Lazy:
+    """A document made when first asked for: ``json()`` writes what ``make()`` gives."""
+
+    __slots__ = ("_make",)
+
+    def __init__(self, make: Any):
+        self._make = make
+
+    def json(self) -> str:
+        return json.dumps(self._make())
+
+
+def rows_of(values: np.ndarray) -> List[List[Any]]:
+    """A table's rows as the command line's JSON holds them (null where not finite)."""
+    return [[None if isinstance(v, float) and v != v else v for v in row] for row in values.tolist()]
+
 #: Fields whose values are lists of [re, im] pairs: read as complex numbers.
 _COMPLEX = ("floquet_multipliers", "multipliers")
 
@@ -66,6 +83,12 @@ class Result:
     def __contains__(self, name: str) -> bool:
         return name in self._document
 
+    def __eq__(self, other: object) -> bool:
+        # Results are equal where their documents are.
+        return isinstance(other, Result) and self._document == other._document
+
+    __hash__ = None  # type: ignore[assignment]
+
     def __dir__(self) -> List[str]:
         return sorted(set(self._document) | set(super().__dir__()))
 
@@ -96,17 +119,28 @@ def _column(values: Sequence[Any]) -> np.ndarray:
     return out
 
 
+def _array(values: Any) -> np.ndarray:
+    """A column from the library: its numpy array as it is; a list (words, flags: True, False
+    or None) as an object array, whatever values a run happened to give."""
+    if isinstance(values, np.ndarray):
+        return values
+    out = np.empty(len(values), dtype=object)
+    out[:] = list(values)
+    return out
+
+
 class Table(Result):
     """A result with rows: ``columns`` are the names, ``result[name]`` a column as a numpy
-    array (float64 with NaN where a row has no value, bool, or object for words),
-    ``values`` the numeric columns as one 2-D array, ``to_pandas()`` a DataFrame."""
+    array (float64 with NaN where a row has no value; int64 for counts; object for words and
+    for flags, True, False or None), ``values`` the float64 columns as one 2-D array,
+    ``to_pandas()`` a DataFrame. A column's dtype depends on its name only."""
 
     __slots__ = ("_columns", "_data")
 
     def __init__(self, document: Union[Dict[str, Any], str], columns: List[str], data: Dict[str, Any]):
         super().__init__(document)
         object.__setattr__(self, "_columns", list(columns))
-        object.__setattr__(self, "_data", {c: v if isinstance(v, np.ndarray) else _column(v) for c, v in data.items()})
+        object.__setattr__(self, "_data", {c: _array(v) for c, v in data.items()})
 
     @property
     def columns(self) -> List[str]:

@@ -51,6 +51,19 @@ def main():
         line += f", command line {command:.3f} s (ratio {python / command:.2f})"
     print(line)
     print(f"Ctrl-C: KeyboardInterrupt {interrupt_latency() * 1e3:.1f} ms after the signal")
+    one = lambda: backlash.sweep(MODEL, 0.6, 1.1, 2000, direction="up")  # noqa: E731
+    apart = best(3, lambda: timed(lambda: (one(), one())))
+    together = best(3, lambda: timed(lambda: both(one)))
+    print(f"two 2000-point sweeps: one after the other {apart:.3f} s, in two threads {together:.3f} s "
+          f"({apart / together:.2f}x)")
+
+
+def both(f):
+    threads = [threading.Thread(target=f) for _ in range(2)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
 
 
 def timed(f):

@@ -106,6 +106,65 @@ pub fn attractors(
     Ok(Document::of(Kind::Attractors, serde_json::json!({ "attractors": found })))
 }
 
+/// A map's cells, each as its CSV line (row, x, y, the columns) and its error apart (an
+/// error's text may hold commas).
+pub type Cells = Vec<(String, Option<String>)>;
+
+/// Every row of `problem`'s map, its cells read in `columns`.
+pub fn cells<P: backlash::map::MapProblem>(
+    problem: &P,
+    columns: &[backlash::map::Column],
+    control: &backlash::Control,
+) -> backlash::Result<Cells>
+where
+    P::Point: backlash::map::MapPoint,
+{
+    use backlash::map::MapPoint;
+    let rows: Vec<usize> = (0..problem.grid().1.points).collect();
+    let mut lines = Vec::new();
+    backlash::map::rows_of(problem, &rows, control, &mut |row| {
+        for cell in &row.cells {
+            let mut fields = vec![row.index.to_string(), format!("{:?}", cell.x), format!("{:?}", row.y)];
+            for c in columns {
+                let text = cell.steady.as_ref().ok().and_then(|p| p.reading(*c)).map(|r| r.text());
+                fields.push(text.unwrap_or_default());
+            }
+            lines.push((fields.join(","), cell.steady.as_ref().err().cloned()));
+        }
+        Ok(())
+    })?;
+    Ok(lines)
+}
+
+/// The map's cells as columns row, x, y, the measures and error.
+pub fn cell_columns<'py>(
+    py: Python<'py>,
+    columns: &[backlash::map::Column],
+    cells: Cells,
+) -> PyResult<(Vec<String>, Bound<'py, PyDict>)> {
+    let names: Vec<String> = columns.iter().map(backlash::map::Column::name).collect();
+    let mut csv = format!("row,x,y,{}", names.join(","));
+    let mut errors = Vec::with_capacity(cells.len());
+    for (line, e) in cells {
+        csv.push('\n');
+        csv.push_str(&line);
+        errors.push(e);
+    }
+    let (mut head, out) = table::columns(py, &csv)?;
+    out.set_item("error", pyo3::types::PyList::new(py, errors)?)?;
+    head.push("error".into());
+    Ok((head, out))
+}
+
+/// A map row's direction.
+pub fn row_direction(direction: &str) -> PyResult<backlash::response::Direction> {
+    match direction {
+        "up" => Ok(backlash::response::Direction::Up),
+        "down" => Ok(backlash::response::Direction::Down),
+        other => Err(InputError::new_err(format!("direction `{other}`: expected up or down"))),
+    }
+}
+
 /// The map of `columns` over x and y, rows swept `direction` along x: `map`'s cells as columns
 /// row, x, y, the measures and error.
 #[pyfunction]
@@ -123,12 +182,7 @@ pub fn map<'py>(
     initial_state: Option<(f64, f64)>,
     progress: Option<Bound<'py, PyAny>>,
 ) -> PyResult<(Vec<String>, Bound<'py, PyDict>)> {
-    use backlash::map::{Axis, Column, MapPoint, MapSpec, Measure, PairMap};
-    let direction = match direction {
-        "up" => backlash::response::Direction::Up,
-        "down" => backlash::response::Direction::Down,
-        other => return Err(InputError::new_err(format!("direction `{other}`: expected up or down"))),
-    };
+    use backlash::map::{Axis, Column, MapSpec, Measure, PairMap};
     let columns: Vec<Column> = match measures {
         None => Measure::DEFAULT.map(Column::pair).to_vec(),
         Some(names) => names
@@ -140,39 +194,13 @@ pub fn map<'py>(
     let spec = MapSpec {
         x: Axis::new(&x.0, x.1, x.2, x.3).map_err(error)?,
         y: Axis::new(&y.0, y.1, y.2, y.3).map_err(error)?,
-        direction,
+        direction: row_direction(direction)?,
         initial: initial(model, initial_state),
     };
     let (m, solver) = (model.preset.model.clone(), method(method_name, &settings)?);
     let wanted = columns.clone();
-    let rows = run(py, progress.as_ref(), move |control| {
-        let problem = PairMap { model: &m, method: solver.as_ref(), spec: &spec };
-        let rows: Vec<usize> = (0..spec.y.points).collect();
-        let mut lines = Vec::new();
-        backlash::map::rows_of(&problem, &rows, control, &mut |row| {
-            for cell in &row.cells {
-                let mut fields = vec![row.index.to_string(), format!("{:?}", cell.x), format!("{:?}", row.y)];
-                for c in &wanted {
-                    let text = cell.steady.as_ref().ok().and_then(|p| p.reading(*c)).map(|r| r.text());
-                    fields.push(text.unwrap_or_default());
-                }
-                // The error's text may hold commas: it is its own column, apart from the CSV.
-                lines.push((fields.join(","), cell.steady.as_ref().err().cloned()));
-            }
-            Ok(())
-        })?;
-        Ok(lines)
+    let found = run(py, progress.as_ref(), move |control| {
+        cells(&PairMap { model: &m, method: solver.as_ref(), spec: &spec }, &wanted, control)
     })?;
-    let names: Vec<String> = columns.iter().map(Column::name).collect();
-    let mut csv = format!("row,x,y,{}", names.join(","));
-    let mut errors = Vec::with_capacity(rows.len());
-    for (line, e) in rows {
-        csv.push('\n');
-        csv.push_str(&line);
-        errors.push(e);
-    }
-    let (mut head, out) = table::columns(py, &csv)?;
-    out.set_item("error", pyo3::types::PyList::new(py, errors)?)?;
-    head.push("error".into());
-    Ok((head, out))
+    cell_columns(py, &columns, found)
 }

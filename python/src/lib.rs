@@ -21,30 +21,30 @@ use pyo3::types::PyDict;
 use run::{error, run};
 
 pyo3::create_exception!(
-    _core,
+    backlash,
     BacklashError,
     PyException,
     "Every error backlash raises: one line saying what is wrong and where."
 );
 pyo3::create_exception!(
-    _core,
+    backlash,
     InputError,
     BacklashError,
     "Input that means nothing: a value out of its range, an unknown key or setting, a file that does not parse."
 );
 pyo3::create_exception!(
-    _core,
+    backlash,
     SolverError,
     BacklashError,
     "A method that found no answer (it did not converge, the motion left the finite numbers or grew without bound)."
 );
 pyo3::create_exception!(
-    _core,
+    backlash,
     UnsupportedError,
     BacklashError,
     "A method that cannot answer this question for this model."
 );
-pyo3::create_exception!(_core, FileError, BacklashError, "A file that cannot be read.");
+pyo3::create_exception!(backlash, FileError, BacklashError, "A file that cannot be read.");
 
 /// The steady state as the JSON `steady --format json` writes.
 #[pyfunction]
@@ -201,7 +201,7 @@ fn compare(
 
 /// Continuation's settings: `max_points` and the `settings` pairs, as `--max-points` and
 /// `--opt` take them.
-fn continuation_settings(
+pub(crate) fn continuation_settings(
     max_points: usize,
     settings: &[(String, String)],
 ) -> PyResult<backlash::continuation::ContinuationSettings> {
@@ -248,12 +248,13 @@ fn branch<'py>(
     Ok((Document::of(Kind::Branch, found), names, columns))
 }
 
-/// The curves of one event in two parameters as the JSON `boundary --format json` writes.
+/// The curves of one event in two parameters as the JSON `boundary --format json` writes,
+/// with their points as the columns of `boundary`'s CSV.
 #[pyfunction]
 #[pyo3(signature = (model, event, x, y, points, settings, initial_state, progress))]
 #[allow(clippy::too_many_arguments)]
-fn boundary(
-    py: Python<'_>,
+fn boundary<'py>(
+    py: Python<'py>,
     model: &PyModel,
     event: &str,
     x: (String, f64, f64),
@@ -261,8 +262,8 @@ fn boundary(
     points: usize,
     settings: Vec<(String, String)>,
     initial_state: Option<(f64, f64)>,
-    progress: Option<Bound<'_, PyAny>>,
-) -> PyResult<String> {
+    progress: Option<Bound<'py, PyAny>>,
+) -> PyResult<Tabled<'py>> {
     use backlash::continuation::{EventKind, ParameterRange};
     let m = &model.preset.model;
     let kind = EventKind::parse(event).map_err(error)?;
@@ -274,7 +275,8 @@ fn boundary(
     let found = run(py, progress.as_ref(), move |control| {
         backlash::continuation::boundary(&m, kind, &x, &y, z, &settings, control)
     })?;
-    Ok(format::to_json(Kind::Boundary, &found))
+    let (names, columns) = table::columns(py, &found.to_csv())?;
+    Ok((Document::of(Kind::Boundary, found), names, columns))
 }
 
 /// The seconds the library itself takes for `repeat` exact steady states of `model` (no
@@ -308,6 +310,9 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(train::train_steady, m)?)?;
     m.add_function(wrap_pyfunction!(train::train_sweep, m)?)?;
     m.add_function(wrap_pyfunction!(train::train_time, m)?)?;
+    m.add_function(wrap_pyfunction!(train::train_branch, m)?)?;
+    m.add_function(wrap_pyfunction!(train::train_compare, m)?)?;
+    m.add_function(wrap_pyfunction!(train::train_map, m)?)?;
     m.add_function(wrap_pyfunction!(model::presets, m)?)?;
     m.add_function(wrap_pyfunction!(model::parameters, m)?)?;
     m.add_function(wrap_pyfunction!(model::method_names, m)?)?;

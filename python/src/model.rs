@@ -25,6 +25,9 @@ fn with_parameters(mut preset: Preset, parameters: Option<&Bound<'_, PyDict>>) -
     if let Some(parameters) = parameters {
         for (key, value) in parameters.iter() {
             let key: String = key.extract()?;
+            if value.is_instance_of::<pyo3::types::PyBool>() {
+                return Err(InputError::new_err(format!("`{key}`: expected a number, got {value}")));
+            }
             let value: f64 = value.extract().map_err(|_| {
                 InputError::new_err(format!(
                     "`{key}`: expected a number, got {}",
@@ -83,6 +86,11 @@ impl PyModel {
         serde_json::to_string(&self.preset.model).map_err(|e| InputError::new_err(e.to_string()))
     }
 
+    /// The model's parameters as its preset file's `[model]` table.
+    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        py.import("json")?.call_method1("loads", (self.model_json()?,))
+    }
+
     /// The preset's TOML (what `Model.from_toml` reads back).
     fn to_toml(&self) -> PyResult<String> {
         preset::to_toml(&self.preset).map_err(error)
@@ -113,7 +121,10 @@ impl PyModel {
     }
 
     fn __repr__(&self) -> String {
-        format!("Model.preset({:?}) (w = {})", self.preset.name, self.preset.model.omega)
+        let dir = preset::user_dir("presets");
+        let changed = preset::load(&self.preset.name, dir.as_deref()).map_or(true, |p| p.model != self.preset.model);
+        let how = if changed { ", changed" } else { "" };
+        format!("<backlash.Model of preset {:?}{how}: w = {}>", self.preset.name, self.preset.model.omega)
     }
 
     fn __eq__(&self, other: &Self) -> bool {

@@ -63,7 +63,7 @@ pub fn run<T: Send + 'static>(
         None
     });
     if let Some(result) = quick {
-        return result.map_err(error);
+        return finish(progress, &control, result);
     }
     loop {
         let found = py.detach(|| {
@@ -75,7 +75,7 @@ pub fn run<T: Send + 'static>(
         if let Some(result) = found {
             return match failure {
                 Some(e) => Err(e),
-                None => result.map_err(error),
+                None => finish(progress, &control, result),
             };
         }
         if failure.is_some() {
@@ -90,4 +90,14 @@ pub fn run<T: Send + 'static>(
             failure = Some(e);
         }
     }
+}
+
+/// The answer, after the progress callback's last call (the work's final count, so a caller
+/// always sees the end, however short the work).
+fn finish<T>(progress: Option<&Bound<'_, PyAny>>, control: &Control, result: backlash::Result<T>) -> PyResult<T> {
+    let value = result.map_err(error)?;
+    if let Some(callback) = progress {
+        callback.call1(control.progress())?;
+    }
+    Ok(value)
 }

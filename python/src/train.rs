@@ -24,6 +24,9 @@ pub struct PyTrain {
 fn with_parameters(mut preset: TrainPreset, parameters: Option<&Bound<'_, PyDict>>) -> PyResult<TrainPreset> {
     for (key, value) in parameters.into_iter().flatten() {
         let key: String = key.extract()?;
+        if value.is_instance_of::<pyo3::types::PyBool>() {
+            return Err(InputError::new_err(format!("`{key}`: expected a number, got {value}")));
+        }
         let value: f64 = value.extract().map_err(|_| InputError::new_err(format!("`{key}`: expected a number")))?;
         preset.set(&key, value).map_err(error)?;
     }
@@ -60,6 +63,15 @@ impl PyTrain {
         self.preset.parameters().into_iter().map(|p| p.key).collect()
     }
 
+    /// The preset as a dict: its TOML's tables (`[train]` matrices, or gears, meshes and
+    /// shafts).
+    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let toml_text = self.to_toml()?;
+        let value: toml::Value = toml::from_str(&toml_text).map_err(|e| InputError::new_err(e.to_string()))?;
+        let json = serde_json::to_string(&value).map_err(|e| InputError::new_err(e.to_string()))?;
+        py.import("json")?.call_method1("loads", (json,))
+    }
+
     /// The preset's TOML in its own form.
     fn to_toml(&self) -> PyResult<String> {
         train_file::to_toml(&self.preset).map_err(error)
@@ -94,7 +106,15 @@ impl PyTrain {
     }
 
     fn __repr__(&self) -> String {
-        format!("Train.preset({:?}) (n = {}, w = {})", self.preset.name, self.coordinates(), self.preset.train.omega)
+        let dir = backlash::preset::user_dir("presets");
+        let original = train_file::find(&self.preset.name, dir.as_deref()).ok().flatten();
+        let how = if original.is_some_and(|p| p == self.preset) { "" } else { ", changed" };
+        format!(
+            "<backlash.Train of preset {:?}{how}: n = {}, w = {}>",
+            self.preset.name,
+            self.coordinates(),
+            self.preset.train.omega
+        )
     }
 
     fn __eq__(&self, other: &Self) -> bool {
@@ -233,4 +253,99 @@ pub fn train_time<'py>(
     let columns = train_table::time_columns(&here);
     let rows: Vec<f64> = train_table::time_rows(&here, &times, &states).into_iter().flatten().collect();
     Ok((columns.clone(), array(py, columns.len(), rows)?))
+}
+
+/// The exact branch in `key` from `start` to `stop` as the JSON `branch --preset TRAIN --format
+/// json` writes, with its rows as the columns of its CSV.
+#[pyfunction]
+#[pyo3(signature = (train, key, start, stop, max_points, settings, initial_state, progress))]
+#[allow(clippy::too_many_arguments)]
+pub fn train_branch<'py>(
+    py: Python<'py>,
+    train: &PyTrain,
+    key: &str,
+    start: f64,
+    stop: f64,
+    max_points: usize,
+    settings: Vec<(String, String)>,
+    initial_state: Option<Vec<f64>>,
+    progress: Option<Bound<'py, PyAny>>,
+) -> PyResult<(Document, Vec<String>, Bound<'py, PyDict>)> {
+    train.preset.get(key).map_err(error)?;
+    let settings = crate::continuation_settings(max_points, &settings)?;
+    let z = self::start(train, initial_state)?;
+    let (preset, key) = (train.preset.clone(), key.to_string());
+    let found = run(py, progress.as_ref(), move |control| {
+        backlash::train::branch::branch(&preset, &key, (start, stop), z.as_ref(), &settings, control, &|_| {})
+    })?;
+    let (names, columns) = table::columns(py, &train_table::branch_csv(&found, &train.preset.train))?;
+    Ok((Document::with(move || train_table::branch_json(&found)), names, columns))
+}
+
+/// Every method on the train at w as the JSON `compare --preset TRAIN --format json` writes.
+#[pyfunction]
+#[pyo3(signature = (train, omega, initial_state, which, progress))]
+pub fn train_compare(
+    py: Python<'_>,
+    train: &PyTrain,
+    omega: Option<f64>,
+    initial_state: Option<Vec<f64>>,
+    which: usize,
+    progress: Option<Bound<'_, PyAny>>,
+) -> PyResult<Document> {
+    let here = at(train, omega)?.train;
+    let (j, z) = (clearance(train, which)?, start(train, initial_state)?);
+    let omega = here.omega;
+    let rows = run(py, progress.as_ref(), move |control| {
+        let rows = backlash::train::compare::compare(&here, z.as_ref(), control);
+        control.check()?;
+        Ok(rows)
+    })?;
+    Ok(Document::with(move || train_table::compare_json(&rows, omega, j)))
+}
+
+/// The train's map over two of its keys: `map --preset TRAIN`'s cells as columns row, x, y,
+/// the measures (default every clearance's amplitude, the period, every clearance's regime)
+/// and error.
+#[pyfunction]
+#[pyo3(signature = (train, x, y, measures, direction, method_name, settings, initial_state, progress))]
+#[allow(clippy::too_many_arguments)]
+pub fn train_map<'py>(
+    py: Python<'py>,
+    train: &PyTrain,
+    x: (String, f64, f64, usize),
+    y: (String, f64, f64, usize),
+    measures: Option<Vec<String>>,
+    direction: &str,
+    method_name: &str,
+    settings: Vec<(String, String)>,
+    initial_state: Option<Vec<f64>>,
+    progress: Option<Bound<'py, PyAny>>,
+) -> PyResult<(Vec<String>, Bound<'py, PyDict>)> {
+    use backlash::map::{Axis, Column};
+    use backlash::train::map::{TrainMap, TrainMapSpec};
+    let count = train.clearances();
+    let columns: Vec<Column> = match measures {
+        None => Column::train_default(count),
+        Some(names) => names
+            .iter()
+            .map(|n| Column::parse(n).and_then(|c| c.check_train(count).map(|()| c)))
+            .collect::<backlash::Result<_>>()
+            .map_err(error)?,
+    };
+    let axis = |(key, from, to, points): (String, f64, f64, usize)| -> PyResult<Axis> {
+        train.preset.get(&key).map_err(error)?;
+        Ok(Axis { key, from, to, points })
+    };
+    let spec = TrainMapSpec {
+        x: axis(x)?,
+        y: axis(y)?,
+        direction: crate::analysis::row_direction(direction)?,
+        initial: start(train, initial_state)?,
+    };
+    let (preset, solver, wanted) = (train.preset.clone(), solver(method_name, &settings)?, columns.clone());
+    let found = run(py, progress.as_ref(), move |control| {
+        crate::analysis::cells(&TrainMap { preset: &preset, solver: &solver, spec: &spec }, &wanted, control)
+    })?;
+    crate::analysis::cell_columns(py, &columns, found)
 }

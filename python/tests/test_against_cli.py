@@ -43,8 +43,8 @@ def test_time_is_the_command_lines(cli):
     want = cli("time", "--preset", "table1_b01", "--omega", "0.8", "--periods", "2", "--samples-per-period", "16")
     assert got.columns == want["columns"] == ["t", "d", "v"]
     assert got.values.tolist() == want["rows"]
-    assert {k: got.to_dict()[k] for k in ("format", "method", "omega")} == {k: want[k] for k in ("format", "method", "omega")}
-    at = backlash.time(model, 0.8, at=[3.0, 0.5, 1.25], method="integration")
+    assert got.to_dict() == want
+    at = backlash.time(model, 0.8, at=[0.5, 1.25, 3.0], method="integration")
     want = cli("time", "--preset", "table1_b01", "--omega", "0.8", "--at", "3,0.5,1.25", "--method", "integration")
     assert at.values.tolist() == want["rows"]
     # A transmission error adds u = d - e(t).
@@ -71,17 +71,22 @@ def test_branch_and_boundary_are_the_command_lines(cli):
     want = cli("boundary", "--preset", "table1_b01", "--event", "grazing_drive", "--x", "omega=0.6:1.1", "--y", "mean_force=0:0.05", "--points", "200")
     assert got.to_dict() == want
     assert len(got.curves) >= 1
+    # The points of every curve as columns, as the CSV has them.
+    assert got.columns[:5] == ["curve", "event", "knot", "x", "y"]
+    assert got["x"].tolist() == [p["x"] for c in want["curves"] for p in c["points"]]
 
 
 def test_poincare_and_bifurcation_are_the_command_lines(cli):
     got = backlash.poincare("free_play", periods=3, transient=10)
     want = cli("poincare", "--preset", "free_play", "--periods", "3", "--transient", "10")
     assert got.columns == want["columns"] and got.values.tolist() == want["rows"]
+    assert got.to_dict() == want
     got = backlash.bifurcation("free_play", 0.8, 1.0, 3, periods=4, transient=20)
     want = cli("bifurcation", "--preset", "free_play", "--from", "0.8", "--to", "1.0", "--points", "3", "--periods", "4", "--transient", "20")
     assert got.columns == want["columns"] == ["omega", "direction", "d", "v"]
     rows = [list(r) for r in zip(got["omega"].tolist(), got["direction"].tolist(), got["d"].tolist(), got["v"].tolist())]
     assert rows == want["rows"] and len(rows) == 24
+    assert got.to_dict() == want
 
 
 def test_attractors_and_map_are_the_command_lines(cli):
@@ -116,3 +121,20 @@ def test_trains_are_the_command_lines(cli):
     assert got.columns == want["columns"] == ["t", "q1", "q2", "v1", "v2", "u1"]
     assert got.values.tolist() == want["rows"]
     assert "idler_train" in backlash.trains() and "mesh.2.half_backlash" in train.keys()
+    assert train.to_dict()["meshes"][1]["half_backlash"] == 0.1 and changed.get("mesh.2.half_backlash") == 0.05
+
+
+def test_a_trains_branch_compare_and_map_are_the_command_lines(cli):
+    got = backlash.branch("chain_unilateral", "omega", 0.7, 0.6, max_points=300)
+    want = cli("branch", "--preset", "chain_unilateral", "--param", "omega=0.7:0.6", "--max-points", "300")
+    assert got.to_dict() == want
+    assert "u1_amplitude" in got.columns and len(got) == len(want["rows"])
+    got = backlash.compare("idler_train", clearance=2).to_dict()
+    want = cli("compare", "--preset", "idler_train", "--clearance", "2")
+    for row in got["methods"] + want["methods"]:
+        row.pop("seconds")
+    assert got == want
+    got = backlash.map("idler_train", ("omega", 1.0, 1.2, 3), ("mesh.2.half_backlash", 0.05, 0.1, 2), measures=["u2_amplitude", "period"])
+    want = cli("map", "--preset", "idler_train", "--x", "omega=1:1.2:3", "--y", "mesh.2.half_backlash=0.05:0.1:2", "--measure", "u2_amplitude,period")
+    assert got.columns == ["row", "x", "y", "u2_amplitude", "period", "error"]
+    assert [c["u2_amplitude"] for c in want["cells"]] == got["u2_amplitude"].tolist()

@@ -20,8 +20,8 @@ def test_models_come_from_presets_files_and_keywords(tmp_path):
     path.write_text(changed.to_toml())
     assert backlash.Model.from_toml(str(path)) == changed
     assert backlash.Model.preset(str(path)) == changed
-    parameters = backlash.model_dict(changed)
-    assert parameters["damping"] == 0.02
+    parameters = changed.to_dict()
+    assert parameters["damping"] == 0.02 and parameters == backlash.model_dict(changed)
     assert "table1_b01" in backlash.presets()
     assert ("mean_force", "Fm") in backlash.parameters()
     assert backlash.methods() == ["exact", "integration", "perturbation", "ritz", "hbm"]
@@ -76,7 +76,7 @@ def test_input_that_means_nothing_is_refused():
         assert words in str(raised.value), str(raised.value)
     with pytest.raises(backlash.UnsupportedError, match="gear train"):
         backlash.Model.preset("idler_train")
-    for call in (lambda: backlash.branch("idler_train"), lambda: backlash.compare(backlash.Train.preset("idler_train"))):
+    for call in (lambda: backlash.poincare("idler_train"), lambda: backlash.attractors(backlash.Train.preset("idler_train"))):
         with pytest.raises(backlash.UnsupportedError, match="idler_train is a gear train; this function takes a gear pair"):
             call()
     with pytest.raises(backlash.InputError, match="clearances 1 to 2"):
@@ -99,7 +99,11 @@ def test_results_are_numpy_columns_of_their_types():
     response = backlash.sweep(model, 0.6, 1.0, 5)
     assert response["amplitude"].dtype == np.float64 and response["amplitude"].shape == (10,)
     assert response["direction"].dtype == object and set(response["direction"]) == {"up", "down"}
-    assert response["stable"].dtype == bool
+    # Flags are True, False or None whatever the rows are: a column's kind is its name's.
+    assert response["stable"].dtype == object and set(response["stable"]) <= {True, False, None}
+    free = backlash.sweep("free_play", 0.8, 1.2, 20, direction="up")
+    assert free["stable"].dtype == object and (free["stable"] == True).sum() + (free["stable"] == False).sum() > 0  # noqa: E712
+    assert all(isinstance(v, bool) or v is None for v in free["stable"])
     # A value a row does not have is NaN, not a number that looks like an answer: only Ritz
     # has a residual J.
     assert np.isnan(response["residual_j"]).all()
@@ -110,9 +114,45 @@ def test_results_are_numpy_columns_of_their_types():
     trajectory = backlash.time(model, 0.8, periods=1, samples_per_period=4)
     assert trajectory.values.shape == (5, 3) and trajectory.values.dtype == np.float64
     assert trajectory["t"][-1] == 2 * math.pi / 0.8
+    grid = backlash.map("table1_b01", ("omega", 0.6, 1.0, 3), ("mean_force", 0.0, 0.01, 2))
+    assert grid["row"].dtype == np.int64 and grid["error"].dtype == object and grid["regime"].dtype == object
     frame = response.to_pandas()
     assert list(frame.columns) == response.columns and len(frame) == 10
     with pytest.raises(KeyError, match="no column `nope`"):
         response["nope"]
     with pytest.raises(AttributeError, match="no field `nope`"):
         state.nope
+
+
+def test_arguments_are_what_they_say():
+    model = backlash.Model.preset("table1_b01")
+    for call, words in [
+        (lambda: backlash.sweep(model, 0.6, 1.1, 10.5), "points: expected a whole number, got 10.5"),
+        (lambda: backlash.steady(model, "0.8"), "omega: expected a number, got '0.8'"),
+        (lambda: backlash.steady(model, 0.8, initial=[1, 2, 3]), "2 numbers (d, v), not 3"),
+        (lambda: backlash.time(model, at=[5.0, 1.0]), "the times must increase"),
+        (lambda: model.with_(damping=True), "expected a number, got True"),
+        (lambda: backlash.poincare(model, periods=2.5), "periods: expected a whole number"),
+    ]:
+        with pytest.raises(backlash.InputError) as raised:
+            call()
+        assert words in str(raised.value), str(raised.value)
+    with pytest.raises(TypeError, match="progress: expected a callable"):
+        backlash.steady(model, progress=42)
+    assert type(backlash.InputError("x")).__module__ == "backlash"
+
+
+def test_results_compare_and_say_what_they_are():
+    model = backlash.Model.preset("table1_b01")
+    assert backlash.steady(model, 0.8) == backlash.steady(model, 0.8)
+    assert backlash.steady(model, 0.8) != backlash.steady(model, 0.9)
+    assert "changed" in repr(model.with_(damping=0.07)) and "changed" not in repr(model)
+    assert "changed" in repr(backlash.Train.preset("idler_train").with_(omega=1.0))
+    # The progress callback's last call is the work's end, however short the work.
+    seen = []
+    backlash.sweep(model, 0.6, 1.1, 10, direction="up", progress=lambda done, total: seen.append((done, total)))
+    assert seen[-1] == (10, 10)
+    compared = backlash.compare(model, 0.8)
+    assert compared.columns[:3] == ["method", "period", "amplitude"]
+    assert compared["method"].tolist() == backlash.methods()
+    assert compared["verdict"][0] == "orbit" and compared["d_amplitude"][0] == 0.0
