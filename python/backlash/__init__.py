@@ -392,14 +392,28 @@ def boundary(
     **settings: Any,
 ) -> Points:
     """The curves where ``event`` (fold, period_doubling, grazing_drive, grazing_back,
-    stage_boundary) happens in the window ``x`` = (key, from, to) by ``y`` = (key, from, to):
+    stage_boundary; a Train's fold, period_doubling, neimark_sacker, grazing_drive:J,
+    grazing_back:J) happens in the window ``x`` = (key, from, to) by ``y`` = (key, from, to):
     ``backlash boundary``, such as the rattle thresholds. ``result.curves`` are the curves,
     each with its ``points`` and ``ends``; the columns are every curve's points, as the CSV's
     (``curve``, ``x``, ``y``, ``amplitude``, ...)."""
     xk, x0, x1 = x
     yk, y0, y1 = y
+    m = _model(model, trains=True)
+    if isinstance(m, Train):
+        text, columns, data = _core.train_boundary(
+            m,
+            event,
+            (str(xk), _number(x0, "x"), _number(x1, "x")),
+            (str(yk), _number(y0, "y"), _number(y1, "y")),
+            _whole(points, "points"),
+            _settings(settings),
+            _state_vector(initial),
+            _progress(progress),
+        )
+        return Points(text, "curves", columns, data)
     text, columns, data = _core.boundary(
-        _model(model),
+        m,
         event,
         (str(xk), float(x0), float(x1)),
         (str(yk), float(y0), float(y1)),
@@ -421,8 +435,15 @@ def poincare(
     progress: Progress = None,
 ) -> Table:
     """The Poincare section: the state (d, v) once an excitation period, ``periods`` of them
-    after ``transient`` periods, on the exact flow: ``backlash poincare``. Columns d and v."""
-    m = _model(model)
+    after ``transient`` periods, on the exact flow: ``backlash poincare``. Columns d and v (a
+    Train's: n, every q, v, u and u')."""
+    m = _model(model, trains=True)
+    if isinstance(m, Train):
+        text, columns, data = _core.train_poincare(
+            m, _omega(omega), _whole(periods, "periods"), _whole(transient, "transient"), _state_vector(initial),
+            _progress(progress),
+        )
+        return Table(text, columns, data)
     values = _core.poincare(m, _omega(omega), _whole(periods, "periods"), _whole(transient, "transient"), _state(initial), _progress(progress))
     w = m.get("omega") if omega is None else float(omega)
     head = {"format": "backlash.poincare/1", "program": PROGRAM, "omega": w, "columns": ["d", "v"]}
@@ -443,9 +464,23 @@ def bifurcation(
 ) -> Table:
     """The bifurcation diagram: ``periods`` Poincare samples at each of ``points`` frequencies
     after ``transient`` periods, each frequency continued from the last: ``backlash
-    bifurcation``. Columns omega, direction, d, v."""
+    bifurcation``. Columns omega, direction, d, v (a Train's: every q, v, u and u')."""
+    m = _model(model, trains=True)
+    if isinstance(m, Train):
+        text, columns, data = _core.train_bifurcation(
+            m,
+            _maybe(start, "start", _number),
+            _maybe(stop, "stop", _number),
+            _maybe(points, "points", _whole),
+            direction,
+            _whole(periods, "periods"),
+            _whole(transient, "transient"),
+            _state_vector(initial),
+            _progress(progress),
+        )
+        return Table(text, columns, data)
     columns, data = _core.bifurcation(
-        _model(model),
+        m,
         _maybe(start, "start", _number),
         _maybe(stop, "stop", _number),
         _maybe(points, "points", _whole),
@@ -470,13 +505,24 @@ def attractors(
     grid: int = 12,
     method: str = "exact",
     *,
+    clearance: int = 1,
     progress: Progress = None,
     **settings: Any,
 ) -> Points:
     """The coexisting attractors found from a grid of ``grid`` x ``grid`` initial states, each
     with its share of the starts: ``backlash steady --all``. ``result.rows`` are the
-    attractors (``share``, ``start``, and each one's steady state)."""
-    document = _core.attractors(_model(model), _omega(omega), _whole(grid, "grid"), method, _settings(settings), _progress(progress))
+    attractors (``share``, ``start``, and each one's steady state). A Train's grid is over
+    clearance ``clearance``'s u and u'."""
+    m = _model(model, trains=True)
+    if isinstance(m, Train):
+        if method != "exact":
+            raise InputError("method: a train's attractors are searched on its exact flow")
+        document = _core.train_attractors(
+            m, _omega(omega), _whole(grid, "grid"), _whole(clearance, "clearance"), _settings(settings),
+            _progress(progress),
+        )
+        return Points(document, "attractors")
+    document = _core.attractors(m, _omega(omega), _whole(grid, "grid"), method, _settings(settings), _progress(progress))
     return Points(document, "attractors")
 
 

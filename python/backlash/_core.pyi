@@ -199,3 +199,35 @@ def train_map(
     initial_state: Optional[List[float]],
     progress: Progress,
 ) -> Tuple[List[str], Dict[str, Any]]: ...
+def train_boundary(
+    train: Train,
+    event: str,
+    x: Tuple[str, float, float],
+    y: Tuple[str, float, float],
+    points: int,
+    settings: Settings,
+    initial_state: Optional[List[float]],
+    progress: Progress,
+) -> Tuple[Document, List[str], Dict[str, Any]]: ...
+def train_poincare(
+    train: Train,
+    omega: Optional[float],
+    periods: int,
+    transient: int,
+    initial_state: Optional[List[float]],
+    progress: Progress,
+) -> Tuple[Document, List[str], Dict[str, Any]]: ...
+def train_bifurcation(
+    train: Train,
+    start_omega: Optional[float],
+    stop_omega: Optional[float],
+    points: Optional[int],
+    direction: str,
+    periods: int,
+    transient: int,
+    initial_state: Optional[List[float]],
+    progress: Progress,
+) -> Tuple[Document, List[str], Dict[str, Any]]: ...
+def train_attractors(
+    train: Train, omega: Optional[float], grid: int, which: int, settings: Settings, progress: Progress
+) -> Document: ...

@@ -313,6 +313,10 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(train::train_branch, m)?)?;
     m.add_function(wrap_pyfunction!(train::train_compare, m)?)?;
     m.add_function(wrap_pyfunction!(train::train_map, m)?)?;
+    m.add_function(wrap_pyfunction!(train::train_boundary, m)?)?;
+    m.add_function(wrap_pyfunction!(train::train_poincare, m)?)?;
+    m.add_function(wrap_pyfunction!(train::train_bifurcation, m)?)?;
+    m.add_function(wrap_pyfunction!(train::train_attractors, m)?)?;
     m.add_function(wrap_pyfunction!(model::presets, m)?)?;
     m.add_function(wrap_pyfunction!(model::parameters, m)?)?;
     m.add_function(wrap_pyfunction!(model::method_names, m)?)?;

@@ -349,3 +349,128 @@ pub fn train_map<'py>(
     })?;
     crate::analysis::cell_columns(py, &columns, found)
 }
+
+/// The threshold curves of one event (`fold`, `period_doubling`, `neimark_sacker`,
+/// `grazing_drive:J`, `grazing_back:J`) in two of the train's keys, as the JSON `boundary
+/// --preset TRAIN --format json` writes, with the curves' points as its CSV's columns.
+#[pyfunction]
+#[pyo3(signature = (train, event, x, y, points, settings, initial_state, progress))]
+#[allow(clippy::too_many_arguments)]
+pub fn train_boundary<'py>(
+    py: Python<'py>,
+    train: &PyTrain,
+    event: &str,
+    x: (String, f64, f64),
+    y: (String, f64, f64),
+    points: usize,
+    settings: Vec<(String, String)>,
+    initial_state: Option<Vec<f64>>,
+    progress: Option<Bound<'py, PyAny>>,
+) -> PyResult<(Document, Vec<String>, Bound<'py, PyDict>)> {
+    use backlash::train::boundary::{boundary, Axis};
+    let event = backlash::train::branch::TrainEventKind::parse(event).map_err(error)?;
+    let (x, y) = (Axis { key: x.0, from: x.1, to: x.2 }, Axis { key: y.0, from: y.1, to: y.2 });
+    let settings = crate::continuation_settings(points, &settings)?;
+    let (z, preset) = (start(train, initial_state)?, train.preset.clone());
+    let found =
+        run(py, progress.as_ref(), move |control| boundary(&preset, event, &x, &y, z.as_ref(), &settings, control))?;
+    let (names, columns) = table::columns(py, &train_table::boundary_csv(&found, &train.preset.train))?;
+    Ok((Document::with(move || train_table::boundary_json(&found)), names, columns))
+}
+
+/// The Poincare section of the exact flow after `transient` periods: `poincare --preset
+/// TRAIN`'s document, with its rows as the CSV's columns (n, then every q, v, u and u').
+#[pyfunction]
+#[pyo3(signature = (train, omega, periods, transient, initial_state, progress))]
+pub fn train_poincare<'py>(
+    py: Python<'py>,
+    train: &PyTrain,
+    omega: Option<f64>,
+    periods: usize,
+    transient: usize,
+    initial_state: Option<Vec<f64>>,
+    progress: Option<Bound<'py, PyAny>>,
+) -> PyResult<(Document, Vec<String>, Bound<'py, PyDict>)> {
+    use backlash::train::steady::TrainMethod;
+    if periods == 0 {
+        return Err(InputError::new_err("periods 0: at least 1 Poincare point is needed"));
+    }
+    let (here, z) = (at(train, omega)?.train, start(train, initial_state)?);
+    let flow = here.clone();
+    let points = run(py, progress.as_ref(), move |control| {
+        backlash::train::section::poincare(&flow, z.as_ref(), transient, periods, TrainMethod::Exact, control)
+    })?;
+    let csv = train_table::poincare_table(&here, &points, train_table::METHOD, false);
+    let (names, columns) = table::columns(py, &csv)?;
+    Ok((Document::with(move || train_table::poincare_table(&here, &points, train_table::METHOD, true)), names, columns))
+}
+
+/// The bifurcation diagram on the exact flow: `bifurcation --preset TRAIN`'s document, with its
+/// rows as the CSV's columns.
+#[pyfunction]
+#[pyo3(signature = (train, start_omega, stop_omega, points, direction, periods, transient, initial_state, progress))]
+#[allow(clippy::too_many_arguments)]
+pub fn train_bifurcation<'py>(
+    py: Python<'py>,
+    train: &PyTrain,
+    start_omega: Option<f64>,
+    stop_omega: Option<f64>,
+    points: Option<usize>,
+    direction: &str,
+    periods: usize,
+    transient: usize,
+    initial_state: Option<Vec<f64>>,
+    progress: Option<Bound<'py, PyAny>>,
+) -> PyResult<(Document, Vec<String>, Bound<'py, PyDict>)> {
+    use backlash::train::steady::TrainMethod;
+    let request = crate::model::range(train.preset.sweep, start_omega, stop_omega, points, direction)?;
+    request.validate().map_err(error)?;
+    if periods == 0 {
+        return Err(InputError::new_err("periods 0: at least 1 Poincare sample per frequency is needed"));
+    }
+    let rows = request.points.saturating_mul(periods).saturating_mul(request.directions.list().len());
+    if rows > 10_000_000 {
+        return Err(InputError::new_err(format!(
+            "bifurcation: {rows} rows is more than the 10^7 allowed; lower points or periods"
+        )));
+    }
+    let (here, z) = (train.preset.train.clone(), start(train, initial_state)?);
+    let flow = here.clone();
+    let found = run(py, progress.as_ref(), move |control| {
+        backlash::train::section::bifurcation(
+            &flow,
+            &request,
+            z.as_ref(),
+            (transient, periods),
+            TrainMethod::Exact,
+            control,
+        )
+    })?;
+    let csv = train_table::bifurcation_table(&here, &found, train_table::METHOD, false);
+    let (names, columns) = table::columns(py, &csv)?;
+    Ok((
+        Document::with(move || train_table::bifurcation_table(&here, &found, train_table::METHOD, true)),
+        names,
+        columns,
+    ))
+}
+
+/// The coexisting attractors of the exact flow from a grid of starts over the clearance's u
+/// and u': `steady --all --preset TRAIN`'s document.
+#[pyfunction]
+#[pyo3(signature = (train, omega, grid, which, settings, progress))]
+pub fn train_attractors(
+    py: Python<'_>,
+    train: &PyTrain,
+    omega: Option<f64>,
+    grid: usize,
+    which: usize,
+    settings: Vec<(String, String)>,
+    progress: Option<Bound<'_, PyAny>>,
+) -> PyResult<Document> {
+    let (here, j, search) = (at(train, omega)?.train, clearance(train, which)?, solver("exact", &settings)?.search);
+    let found = run(py, progress.as_ref(), move |control| {
+        backlash::train::attractors::attractors(&here, j, grid, &search, control)
+    })?;
+    Ok(Document::with(move || train_table::attractors_json(&found, j, grid)))
+}

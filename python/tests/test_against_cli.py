@@ -1,6 +1,8 @@
 """Each function against the command line's JSON for the same inputs, equal to the last bit
 (both make the same library calls and write the same document)."""
 
+import pytest
+
 import backlash
 
 
@@ -138,3 +140,20 @@ def test_a_trains_branch_compare_and_map_are_the_command_lines(cli):
     want = cli("map", "--preset", "idler_train", "--x", "omega=1:1.2:3", "--y", "mesh.2.half_backlash=0.05:0.1:2", "--measure", "u2_amplitude,period")
     assert got.columns == ["row", "x", "y", "u2_amplitude", "period", "error"]
     assert [c["u2_amplitude"] for c in want["cells"]] == got["u2_amplitude"].tolist()
+
+
+def test_a_trains_boundary_sections_and_attractors_are_the_command_lines(cli):
+    window = (("omega", 0.6, 0.64), ("harmonic.1.amplitude.2", 0.098, 0.102))
+    got = backlash.boundary("chain_unilateral", "neimark_sacker", *window, points=50)
+    want = cli("boundary", "--preset", "chain_unilateral", "--event", "neimark_sacker", "--x", "omega=0.6:0.64", "--y", "harmonic.1.amplitude.2=0.098:0.102", "--points", "50")
+    assert got.to_dict() == want and len(got) > 0 and got["curve"].dtype.kind == "i"
+    got = backlash.poincare("chain_unilateral", 0.6, periods=3, transient=10)
+    want = cli("poincare", "--preset", "chain_unilateral", "--omega", "0.6", "--periods", "3", "--transient", "10")
+    assert got.to_dict() == want and len(got) == 3 and "u1" in got.columns
+    got = backlash.bifurcation("idler_train", 1.0, 1.2, 3, periods=3, transient=10)
+    want = cli("bifurcation", "--preset", "idler_train", "--from", "1", "--to", "1.2", "--points", "3", "--periods", "3", "--transient", "10")
+    assert got.to_dict() == want and len(got) == 18
+    got = backlash.attractors("idler_train", grid=2, clearance=2)
+    assert got.to_dict() == cli("steady", "--preset", "idler_train", "--all", "--grid", "2", "--clearance", "2")
+    with pytest.raises(backlash.InputError, match="a train's events are fold"):
+        backlash.boundary("idler_train", "stage_boundary", ("omega", 1.0, 1.4), ("mesh.2.half_backlash", 0.05, 0.15))

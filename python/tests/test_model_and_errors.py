@@ -76,9 +76,8 @@ def test_input_that_means_nothing_is_refused():
         assert words in str(raised.value), str(raised.value)
     with pytest.raises(backlash.UnsupportedError, match="gear train"):
         backlash.Model.preset("idler_train")
-    for call in (lambda: backlash.poincare("idler_train"), lambda: backlash.attractors(backlash.Train.preset("idler_train"))):
-        with pytest.raises(backlash.UnsupportedError, match="idler_train is a gear train; this function takes a gear pair"):
-            call()
+    with pytest.raises(backlash.InputError, match="exact flow"):
+        backlash.attractors("idler_train", method="hbm")
     with pytest.raises(backlash.InputError, match="clearances 1 to 2"):
         backlash.steady("idler_train", clearance=3)
     with pytest.raises(backlash.InputError, match="takes 4 numbers"):

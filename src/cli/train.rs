@@ -159,30 +159,7 @@ pub fn run_boundary(a: &args::BoundaryArgs, preset: TrainPreset, control: &Contr
     use backlash::train::boundary::{boundary, Axis};
     use backlash::train::branch::TrainEventKind;
     let target = super::figure_target(&a.plot, &a.output)?;
-    let (name, suffix) = match a.event.split_once(':') {
-        Some((n, j)) => (
-            n,
-            Some(
-                j.parse::<usize>()
-                    .with_context(|| format!("--event {}: the clearance after `:` is a number", a.event))?,
-            ),
-        ),
-        None => (a.event.as_str(), None),
-    };
-    let kinds = [
-        TrainEventKind::Fold,
-        TrainEventKind::PeriodDoubling,
-        TrainEventKind::NeimarkSacker,
-        TrainEventKind::GrazingDrive,
-        TrainEventKind::GrazingBack,
-    ];
-    let Some(kind) = kinds.into_iter().find(|k| k.as_str() == name) else {
-        bail!(
-            "--event {}: a train's events are {} (a grazing's clearance as `grazing_drive:2` or --clearance 2)",
-            a.event,
-            kinds.map(|k| k.as_str()).join(", ")
-        );
-    };
+    let (kind, suffix) = TrainEventKind::parse(&a.event).map_err(|e| anyhow::anyhow!("--{e}"))?;
     let clearance = match (suffix, a.model.clearance) {
         (Some(j), Some(k)) if j != k => bail!("--event {} and --clearance {k}: two clearances; give one", a.event),
         (j, k) => j.or(k),

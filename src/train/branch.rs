@@ -61,6 +61,39 @@ impl TrainEventKind {
             TrainEventKind::GrazingBack => "grazing_back",
         }
     }
+
+    /// Every kind, in the order the messages list them.
+    pub const ALL: [TrainEventKind; 5] = [
+        TrainEventKind::Fold,
+        TrainEventKind::PeriodDoubling,
+        TrainEventKind::NeimarkSacker,
+        TrainEventKind::GrazingDrive,
+        TrainEventKind::GrazingBack,
+    ];
+
+    /// An event as `boundary` takes it: its word, with a grazing's clearance (1-based) after a
+    /// colon (`grazing_drive:2`).
+    pub fn parse(text: &str) -> crate::error::Result<(TrainEventKind, Option<usize>)> {
+        use crate::error::Error;
+        let (name, clearance) = match text.split_once(':') {
+            Some((n, j)) => {
+                let j = j
+                    .trim()
+                    .parse::<usize>()
+                    .map_err(|_| Error::Input(format!("event `{text}`: the clearance after `:` is a number")))?;
+                (n.trim(), Some(j))
+            }
+            None => (text.trim(), None),
+        };
+        let Some(kind) = TrainEventKind::ALL.into_iter().find(|k| k.as_str() == name) else {
+            let words: Vec<&str> = TrainEventKind::ALL.iter().map(|k| k.as_str()).collect();
+            return Err(Error::Input(format!(
+                "event `{text}`: a train's events are {} (a grazing's clearance as `grazing_drive:2`)",
+                words.join(", ")
+            )));
+        };
+        Ok((kind, clearance))
+    }
 }
 
 /// An event located on the branch.
