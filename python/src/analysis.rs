@@ -41,6 +41,22 @@ pub fn poincare<'py>(
     array(py, 2, points.into_iter().flatten().collect())
 }
 
+/// Refuses a bifurcation diagram of no samples a frequency or more than 10^7 rows (the command
+/// line's bound), before any work.
+pub fn diagram_size(request: &backlash::response::SweepRequest, periods: usize) -> PyResult<()> {
+    request.validate().map_err(error)?;
+    if periods == 0 {
+        return Err(InputError::new_err("periods 0: at least 1 Poincare sample per frequency is needed"));
+    }
+    let rows = request.points.saturating_mul(periods).saturating_mul(request.directions.list().len());
+    if rows > 10_000_000 {
+        return Err(InputError::new_err(format!(
+            "bifurcation: {rows} rows is more than the 10^7 allowed; lower points or periods"
+        )));
+    }
+    Ok(())
+}
+
 /// The bifurcation diagram: `periods` Poincare samples at each frequency after `transient`,
 /// each frequency continued from the last: `bifurcation`'s rows as columns omega, direction,
 /// d, v.
@@ -60,16 +76,7 @@ pub fn bifurcation<'py>(
     progress: Option<Bound<'py, PyAny>>,
 ) -> PyResult<(Vec<String>, Bound<'py, PyDict>)> {
     let request = request(model, start, stop, points, direction)?;
-    request.validate().map_err(error)?;
-    if periods == 0 {
-        return Err(InputError::new_err("periods 0: at least 1 Poincare sample per frequency is needed"));
-    }
-    let rows = request.points.saturating_mul(periods).saturating_mul(request.directions.list().len());
-    if rows > 10_000_000 {
-        return Err(InputError::new_err(format!(
-            "bifurcation: {rows} rows is more than the 10^7 allowed; lower points or periods"
-        )));
-    }
+    diagram_size(&request, periods)?;
     let m = model.preset.model.clone();
     let z = initial(model, initial_state);
     let found = run(py, progress.as_ref(), move |control| {

@@ -2,7 +2,7 @@
 //! state, sweep and time response, each the library's call the command line makes and its
 //! document (`backlash.train_steady/1`, ...).
 
-use crate::analysis::array;
+use crate::analysis::{array, diagram_size};
 use crate::model::Document;
 use crate::run::{error, run};
 use crate::{table, InputError};
@@ -424,16 +424,7 @@ pub fn train_bifurcation<'py>(
 ) -> PyResult<(Document, Vec<String>, Bound<'py, PyDict>)> {
     use backlash::train::steady::TrainMethod;
     let request = crate::model::range(train.preset.sweep, start_omega, stop_omega, points, direction)?;
-    request.validate().map_err(error)?;
-    if periods == 0 {
-        return Err(InputError::new_err("periods 0: at least 1 Poincare sample per frequency is needed"));
-    }
-    let rows = request.points.saturating_mul(periods).saturating_mul(request.directions.list().len());
-    if rows > 10_000_000 {
-        return Err(InputError::new_err(format!(
-            "bifurcation: {rows} rows is more than the 10^7 allowed; lower points or periods"
-        )));
-    }
+    diagram_size(&request, periods)?;
     let (here, z) = (train.preset.train.clone(), start(train, initial_state)?);
     let flow = here.clone();
     let found = run(py, progress.as_ref(), move |control| {

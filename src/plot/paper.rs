@@ -209,7 +209,7 @@ fn regime_map(c: &Shared) -> Result<Figure> {
         (spec.x.values(), spec.y.values()),
         Some(regime),
         Some((backlash::map::Column::pair(Measure::Amplitude), amplitude)),
-        Some(&curves),
+        results::threshold_curves(&curves),
     ))
 }
 

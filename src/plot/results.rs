@@ -330,26 +330,27 @@ fn measure_unit(m: Measure) -> &'static str {
     }
 }
 
-/// A map's regime panel (where the regime was measured) and `measure` beside it.
+/// The curves of a gear pair's rattle thresholds, each named by its event, for [`map`].
+pub fn threshold_curves(t: &backlash::continuation::Thresholds) -> Vec<(String, Vec<(f64, f64)>)> {
+    t.boundaries
+        .iter()
+        .flat_map(|b| {
+            let name = b.event.as_str().replace('_', " ");
+            b.curves.iter().map(move |c| (name.clone(), c.points.iter().map(|p| (p.x, p.y)).collect()))
+        })
+        .collect()
+}
+
+/// A map's regime panel (where the regime was measured) and `measure` beside it, with
+/// `curves` (each named) drawn over both.
 pub fn map(
     title: String,
     axes: (&str, &str),
     grid: (Vec<f64>, Vec<f64>),
     regime: Option<Vec<Option<f64>>>,
     heat: Option<(Column, Vec<Option<f64>>)>,
-    thresholds: Option<&backlash::continuation::Thresholds>,
+    curves: Vec<(String, Vec<(f64, f64)>)>,
 ) -> Figure {
-    let curves = thresholds
-        .map(|t| {
-            t.boundaries
-                .iter()
-                .flat_map(|b| {
-                    let name = b.event.as_str().replace('_', " ");
-                    b.curves.iter().map(move |c| (name.clone(), c.points.iter().map(|p| (p.x, p.y)).collect()))
-                })
-                .collect()
-        })
-        .unwrap_or_default();
     Figure::Map(MapFigure {
         title,
         x_label: parameter_label(axes.0),

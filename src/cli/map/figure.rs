@@ -47,7 +47,7 @@ pub fn figure(
     lines: &str,
     chosen: Option<&str>,
     clearance: Option<usize>,
-    thresholds: Option<&backlash::continuation::Thresholds>,
+    curves: Vec<Curve>,
 ) -> Result<plot::Figure> {
     let (x, y) = (header.axis("x")?, header.axis("y")?);
     let columns = header.columns()?;
@@ -82,14 +82,7 @@ pub fn figure(
     };
     let title = format!("Map of the steady state{of} ({method}, rows swept {} along x)", header.field("direction")?);
     let grid = (x.values(), y.values());
-    Ok(plot::results::map(
-        title,
-        (&x.key, &y.key),
-        grid,
-        regime.map(|_| regimes),
-        heat.map(|c| (c, values)),
-        thresholds,
-    ))
+    Ok(plot::results::map(title, (&x.key, &y.key), grid, regime.map(|_| regimes), heat.map(|c| (c, values)), curves))
 }
 
 /// Cells a figure of a map takes at most (a heat map of more is not readable anyway).
@@ -102,14 +95,13 @@ pub fn check_plot_size(target: &Option<Target>, cells: usize) -> Result<()> {
     Ok(())
 }
 
+/// A curve drawn over a map: its name and its points (x, y).
+pub type Curve = (String, Vec<(f64, f64)>);
+
 /// The rattle thresholds of a gear pair's map window (grazing and fold curves of the exact
 /// orbits) for its figure; none, with a note on standard error, where the window or the model
 /// cannot take them (an integer axis, a Fourier-series k(t)).
-pub fn thresholds(
-    model: &backlash::Model,
-    spec: &MapSpec,
-    control: &Control,
-) -> Result<Option<backlash::continuation::Thresholds>> {
+pub fn thresholds(model: &backlash::Model, spec: &MapSpec, control: &Control) -> Result<Vec<Curve>> {
     use backlash::continuation::{thresholds, ContinuationSettings, ParameterRange};
     let axis = |a: &backlash::map::Axis| ParameterRange::new(&a.key, a.from, a.to, model);
     let found = axis(&spec.x)
@@ -120,12 +112,89 @@ pub fn thresholds(
             for why in &t.skipped {
                 eprintln!("note: map figure: no {why}");
             }
-            Ok(Some(t))
+            Ok(plot::results::threshold_curves(&t))
         }
         Err(Error::Cancelled) => Err(Error::Cancelled.into()),
         Err(e) => {
             eprintln!("note: map figure: no rattle thresholds drawn: {e}");
-            Ok(None)
+            Ok(Vec::new())
         }
+    }
+}
+
+/// A train's rattle thresholds over its map's window: where the exact orbits graze each
+/// clearance's walls (each side with contact) and fold, each traced by `boundary` from the
+/// seeds it finds on the window's edges; an event it cannot trace there is left out with a
+/// note on standard error.
+pub fn train_thresholds(
+    preset: &backlash::train::file::TrainPreset,
+    spec: &backlash::train::map::TrainMapSpec,
+    control: &Control,
+) -> Result<Vec<Curve>> {
+    use backlash::continuation::ContinuationSettings;
+    use backlash::train::boundary::{boundary, Axis};
+    use backlash::train::branch::TrainEventKind;
+    let axis = |a: &backlash::map::Axis| Axis { key: a.key.clone(), from: a.from, to: a.to };
+    let (x, y) = (axis(&spec.x), axis(&spec.y));
+    let mut events = Vec::new();
+    for (j, c) in preset.train.clearances.iter().enumerate() {
+        if c.drive.clearance().is_some() {
+            events.push((TrainEventKind::GrazingDrive, Some(j + 1)));
+        }
+        if c.back.clearance().is_some() {
+            events.push((TrainEventKind::GrazingBack, Some(j + 1)));
+        }
+    }
+    events.push((TrainEventKind::Fold, None));
+    // Curves need not be finer than the map they are drawn over.
+    let most = 16 * spec.x.points.max(spec.y.points).max(10);
+    let settings = ContinuationSettings { max_points: most, ..ContinuationSettings::default() };
+    let mut curves = Vec::new();
+    for (kind, clearance) in events {
+        let name = match clearance {
+            Some(j) => format!("{} u{j}", kind.as_str().replace('_', " ")),
+            None => kind.as_str().replace('_', " "),
+        };
+        let start = spec.initial.as_ref();
+        match boundary(preset, (kind, clearance), &x, &y, start, &settings, control) {
+            Ok(found) => curves
+                .extend(found.curves.iter().map(|c| (name.clone(), c.points.iter().map(|p| (p.x, p.y)).collect()))),
+            Err(Error::Cancelled) => return Err(Error::Cancelled.into()),
+            Err(e) => eprintln!("note: map figure: no {name} curve: {e}"),
+        }
+    }
+    Ok(curves)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use backlash::format::Kind;
+    use backlash::map::Shard;
+
+    /// A train's map figure colours the chosen clearance's regime and its amplitude, and draws
+    /// the threshold curves it is given over both, each named.
+    #[test]
+    fn a_trains_figure_takes_its_clearance_and_its_curves() {
+        let fields = vec![
+            ("x", "omega=1.0:2.0:2".to_string()),
+            ("y", "mesh.2.half_backlash=0.1:0.2:2".to_string()),
+            ("direction", "up".to_string()),
+            ("method", "exact".to_string()),
+            ("measures", "u1_amplitude,u2_amplitude,period,u1_regime,u2_regime".to_string()),
+        ];
+        let header = Header::new(Kind::TrainMap, fields, Shard::WHOLE, "name = \"t\"");
+        let lines = "0,1.0,0.1,0.5,0.25,1,no_impact,single_sided,\n1,2.0,0.2,0.5,0.75,1,no_impact,double_sided,\n";
+        let curves = vec![("grazing drive u2".to_string(), vec![(1.0, 0.1), (2.0, 0.2)])];
+        let plot::Figure::Map(map) = figure(&header, lines, None, Some(1), curves.clone()).unwrap() else {
+            panic!("a map's figure is a map")
+        };
+        assert_eq!(map.curves, curves);
+        // u2's regime (single_sided 1, double_sided 2) and u2's amplitude, each at its cell.
+        assert_eq!(map.regime.unwrap(), [Some(1.0), None, None, Some(2.0)]);
+        let (label, values) = map.heat.unwrap();
+        assert!(label.starts_with("u2_amplitude"), "{label}");
+        assert_eq!(values, [Some(0.25), None, None, Some(0.75)]);
+        assert!(map.x_label.contains("frequency") && map.y_label == "mesh.2.half_backlash");
     }
 }

@@ -168,7 +168,7 @@ pub fn run_merge(a: MergeArgs) -> Result<()> {
         out.commit()?;
     }
     if let Some(target) = target {
-        target.save(&figure(&whole, &kept, a.plot_measure.as_deref(), None, None)?)?;
+        target.save(&figure(&whole, &kept, a.plot_measure.as_deref(), None, Vec::new())?)?;
     }
     Ok(())
 }

@@ -172,7 +172,8 @@ fn run_train_map(a: &MapArgs, preset: &TrainPreset, target: Option<Target>, cont
     let model = train_file::to_toml(&TrainPreset { sweep: SweepRange::default(), ..preset.clone() })?;
     let header = Header::new(Kind::TrainMap, fields, shard, &model);
     let problem = TrainMap { preset, solver: &solver, spec: &spec };
-    write(a, &problem, Made { header, columns, clearance: Some(clearance), target }, &|| Ok(None), control)
+    let thresholds = || figure::train_thresholds(preset, &spec, control);
+    write(a, &problem, Made { header, columns, clearance: Some(clearance), target }, &thresholds, control)
 }
 
 /// What a map's run has made of its arguments before any work.
@@ -190,7 +191,7 @@ fn write<P: MapProblem>(
     a: &MapArgs,
     problem: &P,
     made: Made,
-    thresholds: &dyn Fn() -> Result<Option<backlash::continuation::Thresholds>>,
+    thresholds: &dyn Fn() -> Result<Vec<figure::Curve>>,
     control: &Control,
 ) -> Result<()>
 where
@@ -265,8 +266,8 @@ where
         out.commit()?;
     }
     if let Some(target) = target {
-        let thresholds = thresholds()?;
-        target.save(&figure(&header, &kept, a.plot_measure.as_deref(), clearance, thresholds.as_ref())?)?;
+        let curves = thresholds()?;
+        target.save(&figure(&header, &kept, a.plot_measure.as_deref(), clearance, curves)?)?;
     }
     Ok(())
 }
