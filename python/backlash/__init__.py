@@ -322,10 +322,37 @@ def _compare_table(document: Any, clearance: int = 1) -> Points:
     return Points(parsed, "methods", list(data), data)
 
 
+def _agreement_table(document: Any) -> Points:
+    """A range comparison with its methods as rows: how each method's sweep agrees with the
+    exact one (missed, extra, non-orbits, verified, the checks' distances), its time, its error."""
+    parsed = json.loads(document if isinstance(document, str) else document.json())
+    rows = parsed.get("methods") or []
+
+    def agreement(r: Dict[str, Any], key: str) -> float:
+        a = r.get("agreement") or {}
+        return np.nan if a.get(key) is None else float(a[key])
+
+    data: Dict[str, Any] = {"method": [r.get("method") for r in rows]}
+    for key in ("missed", "extra", "non_orbits", "verified", "distance_median", "distance_worst"):
+        data[key] = np.array([agreement(r, key) for r in rows])
+    data["seconds"] = np.array([np.nan if r.get("seconds") is None else float(r["seconds"]) for r in rows])
+
+    def error(r: Dict[str, Any]) -> Optional[str]:
+        answer = r.get("response", r.get("sweep"))
+        return answer.get("error") if isinstance(answer, dict) and len(answer) == 1 else None
+
+    data["error"] = [error(r) for r in rows]
+    return Points(parsed, "methods", list(data), data)
+
+
 def compare(
     model: Any,
     omega: Optional[float] = None,
     *,
+    start: Optional[float] = None,
+    stop: Optional[float] = None,
+    points: Optional[int] = None,
+    direction: str = "both",
     initial: Optional[Sequence[float]] = None,
     clearance: int = 1,
     progress: Progress = None,
@@ -334,8 +361,22 @@ def compare(
     ``result.rows`` are the methods' answers (``method``, ``steady`` or ``error``,
     ``difference``, ``seconds``); its columns method, period, amplitude, max, min, mean,
     stability, verdict (the exact check's), d_amplitude (from exact), seconds and error. A
-    Train's measure ``clearance``."""
+    Train's measure ``clearance``. With ``start``, ``stop`` or ``points`` (the preset's range
+    where one is not given): every method's sweep over the range held against the exact sweep
+    on the same grid (``backlash compare --from --to``); the columns are then method, missed,
+    extra, non_orbits, verified, distance_median, distance_worst, seconds and error."""
     m = _model(model, trains=True)
+    if start is not None or stop is not None or points is not None:
+        if omega is not None:
+            raise InputError("compare: omega, or a range (start, stop, points); not both")
+        span = (_maybe(start, "start", _number), _maybe(stop, "stop", _number), _maybe(points, "points", _whole))
+        if isinstance(m, Train):
+            if initial is not None:
+                raise InputError("initial: a train's sweeps start from rest")
+            document = _core.train_compare_range(m, *span, direction, _whole(clearance, "clearance"), _progress(progress))
+        else:
+            document = _core.compare_range(m, *span, direction, _state(initial), _progress(progress))
+        return _agreement_table(document)
     if isinstance(m, Train):
         document = _core.train_compare(m, _omega(omega), _state_vector(initial), _whole(clearance, "clearance"), _progress(progress))
         return _compare_table(document, clearance)

@@ -95,6 +95,15 @@ def time(
     progress: Progress,
 ) -> Tuple[List[str], npt.NDArray[np.float64]]: ...
 def compare(model: Model, omega: Optional[float], initial_state: State, progress: Progress) -> str: ...
+def compare_range(
+    model: Model,
+    start: Optional[float],
+    stop: Optional[float],
+    points: Optional[int],
+    direction: str,
+    initial_state: State,
+    progress: Progress,
+) -> Document: ...
 def branch(
     model: Model,
     key: str,
@@ -230,4 +239,13 @@ def train_bifurcation(
 ) -> Tuple[Document, List[str], Dict[str, Any]]: ...
 def train_attractors(
     train: Train, omega: Optional[float], grid: int, which: int, settings: Settings, progress: Progress
+) -> Document: ...
+def train_compare_range(
+    train: Train,
+    start_omega: Optional[float],
+    stop_omega: Optional[float],
+    points: Optional[int],
+    direction: str,
+    which: int,
+    progress: Progress,
 ) -> Document: ...

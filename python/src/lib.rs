@@ -199,6 +199,37 @@ fn compare(
     Ok(format::to_json(Kind::Compare, &serde_json::json!({ "omega": omega, "methods": rows })))
 }
 
+/// Every method's sweep over the range, each held against the exact sweep on the same grid, as
+/// the JSON `compare --from --to --format json` writes.
+#[pyfunction]
+#[pyo3(signature = (model, start, stop, points, direction, initial_state, progress))]
+#[allow(clippy::too_many_arguments)]
+fn compare_range(
+    py: Python<'_>,
+    model: &PyModel,
+    start: Option<f64>,
+    stop: Option<f64>,
+    points: Option<usize>,
+    direction: &str,
+    initial_state: Option<(f64, f64)>,
+    progress: Option<Bound<'_, PyAny>>,
+) -> PyResult<Document> {
+    let request = request(model, start, stop, points, direction)?;
+    request.validate().map_err(error)?;
+    let (m, z) = (model.preset.model.clone(), initial(model, initial_state));
+    let (from, to, count) = (request.from, request.to, request.points);
+    let rows = run(py, progress.as_ref(), move |control| {
+        let all = backlash::compare::all_methods();
+        let rows = backlash::compare::compare_responses(&m, &request, &all, z, control, &|_| {});
+        control.check()?;
+        Ok(rows)
+    })?;
+    Ok(Document::of(
+        Kind::CompareResponses,
+        serde_json::json!({ "from": from, "to": to, "points": count, "methods": rows }),
+    ))
+}
+
 /// Continuation's settings: `max_points` and the `settings` pairs, as `--max-points` and
 /// `--opt` take them.
 pub(crate) fn continuation_settings(
@@ -312,6 +343,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(train::train_time, m)?)?;
     m.add_function(wrap_pyfunction!(train::train_branch, m)?)?;
     m.add_function(wrap_pyfunction!(train::train_compare, m)?)?;
+    m.add_function(wrap_pyfunction!(train::train_compare_range, m)?)?;
     m.add_function(wrap_pyfunction!(train::train_map, m)?)?;
     m.add_function(wrap_pyfunction!(train::train_boundary, m)?)?;
     m.add_function(wrap_pyfunction!(train::train_poincare, m)?)?;
@@ -324,6 +356,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(sweep, m)?)?;
     m.add_function(wrap_pyfunction!(time, m)?)?;
     m.add_function(wrap_pyfunction!(compare, m)?)?;
+    m.add_function(wrap_pyfunction!(compare_range, m)?)?;
     m.add_function(wrap_pyfunction!(branch, m)?)?;
     m.add_function(wrap_pyfunction!(analysis::poincare, m)?)?;
     m.add_function(wrap_pyfunction!(analysis::bifurcation, m)?)?;

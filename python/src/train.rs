@@ -465,3 +465,28 @@ pub fn train_attractors(
     })?;
     Ok(Document::with(move || train_table::attractors_json(&found, j, grid)))
 }
+
+/// Every method's sweep of the train over the range against the exact sweep, as the JSON
+/// `compare --preset TRAIN --from --to --format json` writes.
+#[pyfunction]
+#[pyo3(signature = (train, start_omega, stop_omega, points, direction, which, progress))]
+#[allow(clippy::too_many_arguments)]
+pub fn train_compare_range(
+    py: Python<'_>,
+    train: &PyTrain,
+    start_omega: Option<f64>,
+    stop_omega: Option<f64>,
+    points: Option<usize>,
+    direction: &str,
+    which: usize,
+    progress: Option<Bound<'_, PyAny>>,
+) -> PyResult<Document> {
+    let request = crate::model::range(train.preset.sweep, start_omega, stop_omega, points, direction)?;
+    request.validate().map_err(error)?;
+    let (here, j) = (train.preset.train.clone(), clearance(train, which)?);
+    let asked = request;
+    let rows = run(py, progress.as_ref(), move |control| {
+        backlash::train::compare::compare_responses(&here, &asked, j, control, &|_| {})
+    })?;
+    Ok(Document::with(move || train_table::compare_responses_json(&rows, &request, j)))
+}

@@ -157,3 +157,21 @@ def test_a_trains_boundary_sections_and_attractors_are_the_command_lines(cli):
     assert got.to_dict() == cli("steady", "--preset", "idler_train", "--all", "--grid", "2", "--clearance", "2")
     with pytest.raises(backlash.InputError, match="a train's events are fold"):
         backlash.boundary("idler_train", "stage_boundary", ("omega", 1.0, 1.4), ("mesh.2.half_backlash", 0.05, 0.15))
+
+
+def test_compare_over_a_range_is_the_command_lines(cli):
+    got = backlash.compare("table1_b01", start=0.6, stop=1.0, points=3)
+    want = cli("compare", "--preset", "table1_b01", "--from", "0.6", "--to", "1", "--points", "3")
+    mine, theirs = got.to_dict(), want
+    for row in mine["methods"] + theirs["methods"]:
+        row.pop("seconds")
+    assert mine == theirs
+    assert got["method"].tolist() == backlash.methods() and got["verified"][0] == 6
+    got = backlash.compare("idler_train", start=1.0, stop=1.1, points=2, clearance=2)
+    want = cli("compare", "--preset", "idler_train", "--from", "1", "--to", "1.1", "--points", "2", "--clearance", "2")
+    mine = got.to_dict()
+    for row in mine["methods"] + want["methods"]:
+        row.pop("seconds")
+    assert mine == want and got["missed"][1] < 1e-8
+    with pytest.raises(backlash.InputError, match="not both"):
+        backlash.compare("table1_b01", 0.8, points=3)
