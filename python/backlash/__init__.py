@@ -59,6 +59,7 @@ __all__ = [
     "bifurcation",
     "attractors",
     "map",
+    "spectrum",
     "methods",
     "presets",
     "parameters",
@@ -624,3 +625,34 @@ def map(
         return {**head, "cells": [{c: value(c, i) for c in columns} for i in range(count)]}
 
     return Table(Lazy(document), columns, data)
+
+
+def spectrum(
+    model: Any,
+    omega: Optional[float] = None,
+    up_to: float = 10.0,
+    method: str = "exact",
+    *,
+    initial: Optional[Sequence[float]] = None,
+    clearance: int = 1,
+    progress: Progress = None,
+    **settings: Any,
+) -> Table:
+    """The amplitude spectrum of the steady state at ``omega`` up to ``up_to`` orders of w:
+    ``backlash spectrum``. Columns frequency, order (frequency / w), amplitude and phase; a
+    periodic orbit's lines are exact (whole periods), motion with no period is windowed (Hann).
+    A Train's is clearance ``clearance``'s u."""
+    m = _model(model, trains=True)
+    columns = ["frequency", "order", "amplitude", "phase"]
+    if isinstance(m, Train):
+        document, values = _core.train_spectrum(
+            m, _omega(omega), _number(up_to, "up_to"), method, _settings(settings), _state_vector(initial),
+            _whole(clearance, "clearance"), _progress(progress),
+        )
+        return Table(document, columns, {c: values[:, i] for i, c in enumerate(columns)})
+    values = _core.spectrum(
+        m, _omega(omega), _number(up_to, "up_to"), method, _settings(settings), _state(initial), _progress(progress)
+    )
+    w = m.get("omega") if omega is None else float(omega)
+    head = {"format": "backlash.spectrum/1", "program": PROGRAM, "method": method, "omega": w, "columns": columns}
+    return Table(Lazy(lambda: {**head, "rows": rows_of(values)}), columns, {c: values[:, i] for i, c in enumerate(columns)})

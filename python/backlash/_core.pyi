@@ -249,3 +249,22 @@ def train_compare_range(
     which: int,
     progress: Progress,
 ) -> Document: ...
+def spectrum(
+    model: Model,
+    omega: Optional[float],
+    up_to: float,
+    method_name: str,
+    settings: Settings,
+    initial_state: State,
+    progress: Progress,
+) -> npt.NDArray[np.float64]: ...
+def train_spectrum(
+    train: Train,
+    omega: Optional[float],
+    up_to: float,
+    method_name: str,
+    settings: Settings,
+    initial_state: Optional[List[float]],
+    which: int,
+    progress: Progress,
+) -> Tuple[Document, npt.NDArray[np.float64]]: ...

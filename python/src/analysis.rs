@@ -211,3 +211,49 @@ pub fn map<'py>(
     })?;
     cell_columns(py, &columns, found)
 }
+
+/// The rows frequency, order (frequency / w), amplitude and phase of a spectrum up to `limit`.
+pub fn spectrum_rows(s: &backlash::spectrum::Spectrum, omega: f64, limit: f64) -> Vec<f64> {
+    (0..s.frequencies.len())
+        .filter(|&i| s.frequencies[i] <= limit)
+        .flat_map(|i| [s.frequencies[i], s.frequencies[i] / omega, s.amplitudes[i], s.phases[i]])
+        .collect()
+}
+
+/// The highest frequency a spectrum shows, `up_to` orders of w (as `spectrum --up-to`).
+pub fn spectrum_limit(up_to: f64, omega: f64) -> PyResult<f64> {
+    if !(up_to.is_finite() && up_to > 0.0) {
+        return Err(InputError::new_err(format!(
+            "up_to {up_to:?}: the highest frequency must be a positive finite multiple of w"
+        )));
+    }
+    Ok(up_to * omega * (1.0 + 1e-9))
+}
+
+/// The amplitude spectrum of the steady state's d (whole periods: exact lines for periodic
+/// motion; a Hann window where none was found): `spectrum`'s rows frequency, order,
+/// amplitude, phase up to `up_to` orders of w.
+#[pyfunction]
+#[pyo3(signature = (model, omega, up_to, method_name, settings, initial_state, progress))]
+#[allow(clippy::too_many_arguments)]
+pub fn spectrum<'py>(
+    py: Python<'py>,
+    model: &PyModel,
+    omega: Option<f64>,
+    up_to: f64,
+    method_name: &str,
+    settings: Vec<(String, String)>,
+    initial_state: Option<(f64, f64)>,
+    progress: Option<Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    use backlash::spectrum::{spectrum, Window};
+    let m = model_at(model, omega)?;
+    let limit = spectrum_limit(up_to, m.omega)?;
+    let solver = method(method_name, &settings)?;
+    let start = backlash::Start { state: initial(model, initial_state), ..backlash::Start::default() };
+    let w = m.omega;
+    let state = run(py, progress.as_ref(), move |control| solver.steady(&m, &start, control))?;
+    let d: Vec<f64> = state.orbit.states.iter().map(|z| z[0]).collect();
+    let window = if state.period.is_some() { Window::Rectangular } else { Window::Hann };
+    array(py, 4, spectrum_rows(&spectrum(&d, state.orbit.dt, window), w, limit))
+}

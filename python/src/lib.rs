@@ -362,6 +362,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(analysis::bifurcation, m)?)?;
     m.add_function(wrap_pyfunction!(analysis::attractors, m)?)?;
     m.add_function(wrap_pyfunction!(analysis::map, m)?)?;
+    m.add_function(wrap_pyfunction!(analysis::spectrum, m)?)?;
+    m.add_function(wrap_pyfunction!(train::train_spectrum, m)?)?;
     m.add_function(wrap_pyfunction!(boundary, m)?)?;
     m.add_function(wrap_pyfunction!(library_steady_seconds, m)?)?;
     Ok(())

@@ -490,3 +490,31 @@ pub fn train_compare_range(
     })?;
     Ok(Document::with(move || train_table::compare_responses_json(&rows, &request, j)))
 }
+
+/// The spectrum of clearance `which`'s u on the train's steady state: `spectrum --preset
+/// TRAIN`'s document and its rows frequency, order, amplitude, phase.
+#[pyfunction]
+#[pyo3(signature = (train, omega, up_to, method_name, settings, initial_state, which, progress))]
+#[allow(clippy::too_many_arguments)]
+pub fn train_spectrum<'py>(
+    py: Python<'py>,
+    train: &PyTrain,
+    omega: Option<f64>,
+    up_to: f64,
+    method_name: &str,
+    settings: Vec<(String, String)>,
+    initial_state: Option<Vec<f64>>,
+    which: usize,
+    progress: Option<Bound<'py, PyAny>>,
+) -> PyResult<(Document, Bound<'py, PyArray2<f64>>)> {
+    let here = at(train, omega)?.train;
+    let limit = crate::analysis::spectrum_limit(up_to, here.omega)?;
+    let (solver, j, z) = (solver(method_name, &settings)?, clearance(train, which)?, start(train, initial_state)?);
+    let (name, w, flow) = (solver.method.name(), here.omega, here.clone());
+    let lines = run(py, progress.as_ref(), move |control| {
+        let found = steady::steady(&flow, z.as_ref(), false, &solver, control)?;
+        backlash::train::section::spectrum(&flow, &found, j, solver.method, control)
+    })?;
+    let rows = array(py, 4, crate::analysis::spectrum_rows(&lines, w, limit))?;
+    Ok((Document::with(move || train_table::spectrum_table(&lines, w, j, limit, name, true)), rows))
+}

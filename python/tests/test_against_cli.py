@@ -175,3 +175,16 @@ def test_compare_over_a_range_is_the_command_lines(cli):
     assert mine == want and got["missed"][1] < 1e-8
     with pytest.raises(backlash.InputError, match="not both"):
         backlash.compare("table1_b01", 0.8, points=3)
+
+
+def test_spectra_are_the_command_lines(cli):
+    got = backlash.spectrum("table1_b01", 0.8, up_to=4)
+    want = cli("spectrum", "--preset", "table1_b01", "--omega", "0.8", "--up-to", "4")
+    assert got.to_dict() == want and got.columns == want["columns"]
+    # A period-1 orbit's lines sit at whole orders of w.
+    strong = got["order"][got["amplitude"] > 1e-3 * got["amplitude"].max()]
+    assert all(abs(o - round(o)) < 1e-9 for o in strong), strong
+    got = backlash.spectrum("idler_train", clearance=2, up_to=3)
+    assert got.to_dict() == cli("spectrum", "--preset", "idler_train", "--clearance", "2", "--up-to", "3")
+    with pytest.raises(backlash.InputError, match="positive finite multiple"):
+        backlash.spectrum("table1_b01", up_to=0.0)
