@@ -224,6 +224,18 @@ pub struct SweepPoint {
     pub waveform: Option<Series>,
 }
 
+/// The intervals of an even time grid over `periods` excitation periods at `samples_per_period`
+/// samples each: rounded up to cover the span, one at least. The grid is [`even_time`]'s.
+pub fn time_intervals(periods: f64, samples_per_period: usize) -> f64 {
+    (periods * samples_per_period as f64).ceil().max(1.0)
+}
+
+/// The time of sample `i` of an even grid of `intervals` steps from 0 to `t_end`: the last is
+/// `t_end` itself.
+pub fn even_time(t_end: f64, intervals: usize, i: usize) -> f64 {
+    t_end * i as f64 / intervals as f64
+}
+
 /// The columns of a frequency response's CSV rows, in order ([`SweepPoint::csv_fields`]).
 pub const SWEEP_COLUMNS: [&str; 28] = [
     "omega",

@@ -26,6 +26,17 @@ pub struct Spectrum {
     pub phases: Vec<f64>,
 }
 
+impl Spectrum {
+    /// The lines up to `limit` (rad/s) as rows frequency, order (frequency / `omega`),
+    /// amplitude, phase: what `spectrum` writes.
+    pub fn rows_up_to(&self, omega: f64, limit: f64) -> Vec<[f64; 4]> {
+        (0..self.frequencies.len())
+            .filter(|&i| self.frequencies[i] <= limit)
+            .map(|i| [self.frequencies[i], self.frequencies[i] / omega, self.amplitudes[i], self.phases[i]])
+            .collect()
+    }
+}
+
 thread_local! {
     static PLANNER: RefCell<RealFftPlanner<f64>> = RefCell::new(RealFftPlanner::new());
 }

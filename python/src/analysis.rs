@@ -212,12 +212,10 @@ pub fn map<'py>(
     cell_columns(py, &columns, found)
 }
 
-/// The rows frequency, order (frequency / w), amplitude and phase of a spectrum up to `limit`.
+/// The rows frequency, order (frequency / w), amplitude and phase of a spectrum up to `limit`,
+/// flat.
 pub fn spectrum_rows(s: &backlash::spectrum::Spectrum, omega: f64, limit: f64) -> Vec<f64> {
-    (0..s.frequencies.len())
-        .filter(|&i| s.frequencies[i] <= limit)
-        .flat_map(|i| [s.frequencies[i], s.frequencies[i] / omega, s.amplitudes[i], s.phases[i]])
-        .collect()
+    s.rows_up_to(omega, limit).into_iter().flatten().collect()
 }
 
 /// The highest frequency a spectrum shows, `up_to` orders of w (as `spectrum --up-to`).

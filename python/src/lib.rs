@@ -120,7 +120,7 @@ fn times_of(model: &Model, periods: f64, samples_per_period: usize, at: Option<V
     if !(t_end.is_finite() && t_end > 0.0) {
         return Err(InputError::new_err(format!("periods {periods:?}: the end time must be finite and > 0")));
     }
-    let intervals = ((t_end / period) * samples_per_period as f64).ceil().max(1.0);
+    let intervals = backlash::response::time_intervals(t_end / period, samples_per_period);
     // Rows held in memory here (the command line streams them): 1e8 at most.
     if intervals > 1e8 {
         return Err(InputError::new_err(format!(
@@ -128,7 +128,7 @@ fn times_of(model: &Model, periods: f64, samples_per_period: usize, at: Option<V
         )));
     }
     let n = intervals as usize;
-    Ok((0..=n).map(|i| t_end * i as f64 / n as f64).collect())
+    Ok((0..=n).map(|i| backlash::response::even_time(t_end, n, i)).collect())
 }
 
 /// The trajectory from `initial_state`: an array of rows t, d, v (and u = d - e(t) where the

@@ -241,12 +241,12 @@ pub fn train_time<'py>(
     let here = at(train, omega)?.train;
     let method = solver(method_name, &settings)?.method;
     let z = start(train, initial_state)?.unwrap_or_else(|| TrainState::zeros(2 * here.coordinates()));
-    let (span, intervals) = (here.period() * periods, (periods * samples_per_period as f64).ceil().max(1.0));
+    let (span, intervals) = (here.period() * periods, backlash::response::time_intervals(periods, samples_per_period));
     if intervals > 1e8 {
         return Err(InputError::new_err(format!("{intervals:e} samples is more than the 1e8 an array here holds")));
     }
     let n = intervals as usize;
-    let times: Vec<f64> = (0..=n).map(|i| span * i as f64 / n as f64).collect();
+    let times: Vec<f64> = (0..=n).map(|i| backlash::response::even_time(span, n, i)).collect();
     let (flow, at_times) = (here.clone(), times.clone());
     let states =
         run(py, progress.as_ref(), move |control| TrainRun::new(&flow, z, method)?.advance(&at_times, control))?;

@@ -164,7 +164,7 @@ impl Times {
         if !(t_end.is_finite() && t_end > 0.0) {
             bail!("{given}: the end time must be finite and > 0");
         }
-        let intervals = ((t_end / period) * a.samples_per_period as f64).ceil().max(1.0);
+        let intervals = backlash::response::time_intervals(t_end / period, a.samples_per_period);
         if intervals > TIME_ROWS {
             bail!("{intervals:e} samples is more than the 1e15 allowed; lower --samples-per-period or the end time");
         }
@@ -188,7 +188,9 @@ impl Times {
 
     fn slice(&self, from: usize, to: usize) -> Vec<f64> {
         match self {
-            Times::Even { t_end, intervals } => (from..to).map(|i| t_end * i as f64 / *intervals as f64).collect(),
+            Times::Even { t_end, intervals } => {
+                (from..to).map(|i| backlash::response::even_time(*t_end, *intervals, i)).collect()
+            }
             Times::Listed(t) => t[from..to].to_vec(),
         }
     }

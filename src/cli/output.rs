@@ -185,7 +185,7 @@ pub fn steady(state: &SteadyState, format: Format) -> String {
 }
 
 pub fn spectrum(method: &str, omega: f64, s: &Spectrum, limit: f64, format: Format) -> String {
-    let rows: Vec<usize> = (0..s.frequencies.len()).filter(|&i| s.frequencies[i] <= limit).collect();
+    let rows = s.rows_up_to(omega, limit);
     match format {
         Format::Json => to_json(
             Kind::Spectrum,
@@ -193,17 +193,13 @@ pub fn spectrum(method: &str, omega: f64, s: &Spectrum, limit: f64, format: Form
                 "method": method,
                 "omega": omega,
                 "columns": ["frequency", "order", "amplitude", "phase"],
-                "rows": rows
-                    .iter()
-                    .map(|&i| [s.frequencies[i], s.frequencies[i] / omega, s.amplitudes[i], s.phases[i]])
-                    .collect::<Vec<_>>(),
+                "rows": rows,
             }),
         ),
         _ => {
             let mut out = format!("{}frequency,order,amplitude,phase\n", Kind::Spectrum.csv_line());
-            for i in rows {
-                let f = s.frequencies[i];
-                out.push_str(&format!("{},{},{},{}\n", num(f), num(f / omega), num(s.amplitudes[i]), num(s.phases[i])));
+            for [f, order, amplitude, phase] in rows {
+                out.push_str(&format!("{},{},{},{}\n", num(f), num(order), num(amplitude), num(phase)));
             }
             out
         }

@@ -293,7 +293,7 @@ pub fn run_time(a: &args::TimeArgs, preset: TrainPreset, control: &Control) -> R
     let train = &preset.train;
     let start = start(&a.initial, &preset)?.unwrap_or_else(|| DVector::zeros(2 * train.coordinates()));
     let span = train.period() * periods;
-    let intervals = (periods * a.samples_per_period as f64).ceil().max(1.0) as usize;
+    let intervals = backlash::response::time_intervals(periods, a.samples_per_period) as usize;
     let columns = table::time_columns(train);
     let names: Vec<&str> = columns.iter().map(String::as_str).collect();
     let fields = [("method", json!(method.name())), ("omega", json!(train.omega))];
@@ -302,7 +302,7 @@ pub fn run_time(a: &args::TimeArgs, preset: TrainPreset, control: &Control) -> R
     if let Some(target) = target {
         // A figure holds the whole run: its samples are bounded first.
         super::check_plot_samples(&Some(target.clone()), intervals + 1, "--periods or --samples-per-period")?;
-        let times: Vec<f64> = (0..=intervals).map(|i| span * i as f64 / intervals as f64).collect();
+        let times: Vec<f64> = (0..=intervals).map(|i| backlash::response::even_time(span, intervals, i)).collect();
         let states = run.advance(&times, control)?;
         let values: Vec<f64> = table::time_rows(train, &times, &states).into_iter().flatten().collect();
         if a.output.output.is_some() {
@@ -313,7 +313,7 @@ pub fn run_time(a: &args::TimeArgs, preset: TrainPreset, control: &Control) -> R
     let mut done = 0;
     stream(&a.output, rows, || {
         let end = (done + CHUNK).min(intervals + 1);
-        let times: Vec<f64> = (done..end).map(|i| span * i as f64 / intervals as f64).collect();
+        let times: Vec<f64> = (done..end).map(|i| backlash::response::even_time(span, intervals, i)).collect();
         let states = run.advance(&times, control)?;
         done = end;
         Ok(table::time_rows(train, &times, &states).into_iter().flatten().collect())

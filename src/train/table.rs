@@ -582,10 +582,7 @@ pub fn spectrum_table(
     json: bool,
 ) -> String {
     let columns = ["frequency", "order", "amplitude", "phase"];
-    let rows: Vec<[f64; 4]> = (0..s.frequencies.len())
-        .filter(|&i| s.frequencies[i] <= limit)
-        .map(|i| [s.frequencies[i], s.frequencies[i] / omega, s.amplitudes[i], s.phases[i]])
-        .collect();
+    let rows = s.rows_up_to(omega, limit);
     if json {
         return to_json(Kind::TrainSpectrum, &SpectrumBody { method, omega, clearance: clearance + 1, columns, rows });
     }
