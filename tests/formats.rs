@@ -240,8 +240,9 @@ fn maps_carry_their_format_and_program() {
     assert!(v["cells"][3]["u2_amplitude"].is_number(), "{json}");
 }
 
+/// A train's steady states and sweeps (each method's) match their documents.
 #[test]
-fn train_results_match_their_documents() {
+fn train_steady_states_and_sweeps_match_their_documents() {
     let steady = check(Kind::TrainSteady, &["steady", "--preset", "loose_gears"]);
     let value: serde_json::Value = serde_json::from_str(&steady).unwrap();
     assert_eq!(value["clearances"].as_array().unwrap().len(), 2);
@@ -260,6 +261,11 @@ fn train_results_match_their_documents() {
     assert!(balanced.contains("\"balance\"") && balanced.contains("\"exact_check\""), "{balanced}");
     let sweep = ["sweep", "--preset", "idler_train", "--method", "hbm", "--from", "1", "--to", "1.1", "--points", "2"];
     check(Kind::TrainSweep, &sweep);
+}
+
+/// A train's comparisons, at one w and over a range, match their documents.
+#[test]
+fn train_comparisons_match_their_documents() {
     let compared = check(Kind::TrainCompare, &["compare", "--preset", "loose_gears", "--clearance", "2"]);
     let value: serde_json::Value = serde_json::from_str(&compared).unwrap();
     assert_eq!(value["methods"].as_array().unwrap().len(), backlash::methods::METHODS.len());
@@ -271,21 +277,16 @@ fn train_results_match_their_documents() {
     let value: serde_json::Value = serde_json::from_str(&compared).unwrap();
     assert_eq!(value["methods"][1]["agreement"]["rows"], 4, "{compared}");
     assert!(value["methods"][3]["sweep"]["error"].is_string(), "Ritz takes no train: {compared}");
+}
+
+/// A train's time response, branch, section, diagram, attractors and spectrum match their
+/// documents.
+#[test]
+fn train_analyses_match_their_documents() {
     check(Kind::TrainTime, &["time", "--preset", "idler_train", "--periods", "1", "--samples-per-period", "4"]);
     let branch = check(Kind::TrainBranch, &["branch", "--preset", "idler_train", "--param", "omega=0.9:0.8"]);
     let value: serde_json::Value = serde_json::from_str(&branch).unwrap();
     assert_eq!(value["events"][0]["kind"], "period_doubling");
-    let args = [
-        "boundary",
-        "--preset",
-        "chain_unilateral",
-        "--event",
-        "neimark_sacker",
-        "--x",
-        "omega=0.6:0.64",
-        "--y",
-        "harmonic.1.amplitude.2=0.098:0.102",
-    ];
     let section =
         check(Kind::TrainPoincare, &["poincare", "--preset", "idler_train", "--periods", "3", "--transient", "2"]);
     let value: serde_json::Value = serde_json::from_str(&section).unwrap();
@@ -316,6 +317,22 @@ fn train_results_match_their_documents() {
         check(Kind::TrainSpectrum, &["spectrum", "--preset", "shafted_pair", "--up-to", "2", "--clearance", "1"]);
     let value: serde_json::Value = serde_json::from_str(&lines).unwrap();
     assert_eq!(value["rows"][1][1], 0.5, "a period-2 orbit's first line is at w / 2: {lines}");
+}
+
+/// A train's threshold curve matches its document.
+#[test]
+fn train_boundaries_match_their_documents() {
+    let args = [
+        "boundary",
+        "--preset",
+        "chain_unilateral",
+        "--event",
+        "neimark_sacker",
+        "--x",
+        "omega=0.6:0.64",
+        "--y",
+        "harmonic.1.amplitude.2=0.098:0.102",
+    ];
     let curves = check(Kind::TrainBoundary, &args);
     let value: serde_json::Value = serde_json::from_str(&curves).unwrap();
     assert_eq!(value["curves"].as_array().unwrap().len(), 1, "{curves}");

@@ -144,3 +144,52 @@ fn every_methods_response_is_compared_with_the_exact_sweeps() {
     }
     assert!(hbm.distance_median.unwrap() < 0.1 * hbm.distance_worst.unwrap(), "{hbm:?}");
 }
+
+/// A streamed sweep hands each row on as it is computed (a sink that refuses the third row
+/// has seen three, and its error is the sweep's), and an error in one direction stops the
+/// other one too; a streamed bifurcation diagram likewise.
+#[test]
+fn streamed_sweeps_and_diagrams_stop_at_their_sinks_error() {
+    use backlash::analysis::bifurcation_columns;
+    use backlash::sweep::frequency_response_streamed;
+    use backlash::Error;
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    let model = common::table1(0.1, 0.8);
+    let exact = build_with("exact", &[]).unwrap();
+    let refuse_third = |seen: &AtomicUsize| -> backlash::Result<()> {
+        match seen.fetch_add(1, Ordering::SeqCst) {
+            2 => Err(Error::Input("the third row".into())),
+            _ => Ok(()),
+        }
+    };
+    let up = SweepRequest { from: 0.6, to: 1.1, points: 40, directions: Directions::Up };
+    let seen = AtomicUsize::new(0);
+    let done = frequency_response_streamed(exact.as_ref(), &model, &up, [0.0, 0.0], &Control::new(), &|_, _| {
+        refuse_third(&seen)
+    });
+    assert!(matches!(done, Err(Error::Input(ref e)) if e == "the third row"), "{done:?}");
+    assert_eq!(seen.load(Ordering::SeqCst), 3);
+    // Both ways: the other direction stops within a row of the error.
+    let both = SweepRequest { directions: Directions::Both, ..up };
+    let seen = AtomicUsize::new(0);
+    let done = frequency_response_streamed(exact.as_ref(), &model, &both, [0.0, 0.0], &Control::new(), &|part, _| {
+        if part == 0 {
+            refuse_third(&seen)
+        } else {
+            // The sweep down waits for the sweep up's error.
+            while seen.load(Ordering::SeqCst) < 3 {
+                std::thread::yield_now();
+            }
+            seen.fetch_add(1, Ordering::SeqCst);
+            Ok(())
+        }
+    });
+    assert!(matches!(done, Err(Error::Input(ref e)) if e == "the third row"), "{done:?}");
+    assert!(seen.load(Ordering::SeqCst) <= 5, "rows after the error: {}", seen.load(Ordering::SeqCst) - 3);
+    let seen = AtomicUsize::new(0);
+    let done = bifurcation_columns(&model, &both, [0.0, 0.0], 10, 2, &Control::new(), &|_, _| refuse_third(&seen));
+    assert!(matches!(done, Err(Error::Input(ref e)) if e == "the third row"), "{done:?}");
+    // Each part stops at its next column: at most one more per part (8 chunks a direction on
+    // up to 2 threads here) after the error, of 80.
+    assert!(seen.load(Ordering::SeqCst) < 80, "{}", seen.load(Ordering::SeqCst));
+}

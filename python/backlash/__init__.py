@@ -21,10 +21,7 @@ released while a solver runs; Ctrl-C raises KeyboardInterrupt within a fraction 
 
 from __future__ import annotations
 
-import json
 from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
-
-import numpy as np
 
 from . import _core
 from ._core import (
@@ -39,7 +36,19 @@ from ._core import (
     presets,
     trains,
 )
+from ._args import (
+    _maybe,
+    _model,
+    _number,
+    _omega,
+    _progress,
+    _settings,
+    _state,
+    _state_vector,
+    _whole,
+)
 from ._results import Lazy, Points, Result, Table, rows_of
+from ._tables import _agreement_table, _compare_table
 
 __version__: str = _core.__version__
 #: The program that computes every result: ``backlash <version>``, as each document's ``program``.
@@ -78,85 +87,15 @@ __all__ = [
 Progress = Optional[Callable[[int, int], Any]]
 
 
-def methods() -> List[str]:
-    """The methods by name, as ``method=`` takes them: exact, integration, perturbation, ritz,
-    hbm."""
-    return list(_core.method_names())
-
-
-def _setting(value: Any) -> str:
-    """A setting's value as ``--opt`` takes it: booleans as true/false, floats in their
-    shortest round-trip form."""
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    if isinstance(value, float):
-        return repr(value)
-    if isinstance(value, (list, tuple)):
-        return ",".join(_setting(v) for v in value)
-    return str(value)
-
-
-def _settings(settings: Dict[str, Any]) -> List[Tuple[str, str]]:
-    return [(k, _setting(v)) for k, v in settings.items()]
-
-
-def _number(value: Any, name: str) -> float:
-    """A number given as one (int or float, not a bool or a string)."""
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
-        raise InputError(f"{name}: expected a number, got {value!r}")
-    return float(value)
-
-
-def _whole(value: Any, name: str) -> int:
-    """A whole number given as one (an int, not a float or a bool)."""
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
-        raise InputError(f"{name}: expected a whole number, got {value!r}")
-    return int(value)
-
-
-def _maybe(value: Any, name: str, kind: Callable[[Any, str], Any]) -> Any:
-    return None if value is None else kind(value, name)
-
-
-def _state(initial: Optional[Sequence[float]]) -> Optional[Tuple[float, float]]:
-    if initial is None:
-        return None
-    values = [_number(x, "initial") for x in initial]
-    if len(values) != 2:
-        raise InputError(f"initial: a gear pair's state is 2 numbers (d, v), not {len(values)}")
-    return (values[0], values[1])
-
-
-def _progress(progress: Progress) -> Progress:
-    if progress is not None and not callable(progress):
-        raise TypeError(f"progress: expected a callable f(done, total), got {progress!r}")
-    return progress
-
-
-def _model(model: Any, trains: bool = False) -> Any:
-    """A Model (or, where the function takes one, a Train) from itself or a preset's name."""
-    if isinstance(model, Model) or (trains and isinstance(model, Train)):
-        return model
-    name = model.name if isinstance(model, Train) else model if isinstance(model, str) else None
-    is_train = isinstance(model, Train) or (isinstance(model, str) and model in trains_names())
-    if is_train and not trains:
-        raise UnsupportedError(f"{name} is a gear train; this function takes a gear pair's Model so far")
-    if isinstance(model, str):
-        return Train.preset(model) if is_train else Model.preset(model)
-    raise TypeError(f"model: expected a backlash.Model, a backlash.Train or a preset's name, got {type(model).__name__}")
-
-
 def trains_names() -> List[str]:
     """The built-in train presets' names."""
     return list(trains())
 
 
-def _state_vector(initial: Optional[Sequence[float]]) -> Optional[List[float]]:
-    return None if initial is None else [_number(x, "initial") for x in initial]
-
-
-def _omega(omega: Optional[float]) -> Optional[float]:
-    return _maybe(omega, "omega", _number)
+def methods() -> List[str]:
+    """The methods by name, as ``method=`` takes them: exact, integration, perturbation, ritz,
+    hbm."""
+    return list(_core.method_names())
 
 
 def model_dict(model: Model) -> Dict[str, Any]:
@@ -292,60 +231,6 @@ def time(
     return Table(Lazy(lambda: {**head, "rows": rows_of(values)}), list(columns), data)
 
 
-def _compare_table(document: Any, clearance: int = 1) -> Points:
-    """A comparison with its methods as rows: each method's answer (the measures of its steady
-    state, or its error), its exact check's verdict, its difference from exact and its time."""
-    parsed = json.loads(document if isinstance(document, str) else document.json())
-    rows = parsed.get("methods") or []
-
-    def steady(r: Dict[str, Any]) -> Dict[str, Any]:
-        return r.get("steady") if isinstance(r.get("steady"), dict) else {}
-
-    def found(r: Dict[str, Any], key: str) -> Any:
-        s = steady(r)
-        return None if "error" in s and len(s) == 1 else s.get(key)
-
-    numbers = ["period", "amplitude", "max", "min", "mean"]
-    data: Dict[str, Any] = {"method": [r.get("method") for r in rows]}
-    for key in numbers:
-        data[key] = np.array([np.nan if found(r, key) is None else float(found(r, key)) for r in rows])
-    data["stability"] = [found(r, "stability") for r in rows]
-    data["verdict"] = [(found(r, "exact_check") or {}).get("verdict") for r in rows]
-    def difference(r: Dict[str, Any]) -> Optional[float]:
-        d = r.get("difference")
-        # A train's: one per clearance; the chosen one's.
-        d = d[clearance - 1] if isinstance(d, list) else d
-        return None if not d or d.get("amplitude") is None else float(d["amplitude"])
-
-    data["d_amplitude"] = np.array([np.nan if difference(r) is None else difference(r) for r in rows])
-    data["seconds"] = np.array([np.nan if r.get("seconds") is None else float(r["seconds"]) for r in rows])
-    data["error"] = [steady(r).get("error") if len(steady(r)) == 1 else None for r in rows]
-    return Points(parsed, "methods", list(data), data)
-
-
-def _agreement_table(document: Any) -> Points:
-    """A range comparison with its methods as rows: how each method's sweep agrees with the
-    exact one (missed, extra, non-orbits, verified, the checks' distances), its time, its error."""
-    parsed = json.loads(document if isinstance(document, str) else document.json())
-    rows = parsed.get("methods") or []
-
-    def agreement(r: Dict[str, Any], key: str) -> float:
-        a = r.get("agreement") or {}
-        return np.nan if a.get(key) is None else float(a[key])
-
-    data: Dict[str, Any] = {"method": [r.get("method") for r in rows]}
-    for key in ("missed", "extra", "non_orbits", "verified", "distance_median", "distance_worst"):
-        data[key] = np.array([agreement(r, key) for r in rows])
-    data["seconds"] = np.array([np.nan if r.get("seconds") is None else float(r["seconds"]) for r in rows])
-
-    def error(r: Dict[str, Any]) -> Optional[str]:
-        answer = r.get("response", r.get("sweep"))
-        return answer.get("error") if isinstance(answer, dict) and len(answer) == 1 else None
-
-    data["error"] = [error(r) for r in rows]
-    return Points(parsed, "methods", list(data), data)
-
-
 def compare(
     model: Any,
     omega: Optional[float] = None,
@@ -457,8 +342,8 @@ def boundary(
     text, columns, data = _core.boundary(
         m,
         event,
-        (str(xk), float(x0), float(x1)),
-        (str(yk), float(y0), float(y1)),
+        (str(xk), _number(x0, "x"), _number(x1, "x")),
+        (str(yk), _number(y0, "y"), _number(y1, "y")),
         _whole(points, "points"),
         _settings(settings),
         _state(initial),

@@ -4,7 +4,6 @@ document, tables as numpy columns (``result.columns``, ``result["amplitude"]``) 
 
 from __future__ import annotations
 
-import copy
 import json
 from typing import Any, Dict, List, Optional, Sequence, Union
 

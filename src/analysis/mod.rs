@@ -5,11 +5,12 @@ mod attractors;
 pub use attractors::{coexisting_attractors, Attractor, ATTRACTOR_GRID};
 
 use crate::control::Control;
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::model::{Model, State};
 use crate::response::{Direction, SweepRequest};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
+use std::sync::Mutex;
 
 /// The state once an excitation period (t = n T) after `transient` periods, `count` points.
 ///
@@ -106,6 +107,35 @@ pub fn bifurcation_diagram_streamed(
     control: &Control,
     sink: &(dyn Fn(&BifurcationColumn) + Sync),
 ) -> Result<Vec<BifurcationColumn>> {
+    let parts: Mutex<Vec<Vec<BifurcationColumn>>> = Mutex::default();
+    bifurcation_columns(model, request, initial, transient, samples, control, &|part, column| {
+        sink(&column);
+        let mut parts = parts.lock().unwrap_or_else(|e| e.into_inner());
+        if parts.len() <= part {
+            parts.resize_with(part + 1, Vec::new);
+        }
+        parts[part].push(column);
+        Ok(())
+    })?;
+    Ok(parts.into_inner().unwrap_or_else(|e| e.into_inner()).into_iter().flatten().collect())
+}
+
+/// Where a column of a streamed diagram goes: `(part, column)`. The diagram is the parts in
+/// increasing order, each part's columns in the order they come; parts are computed at once on
+/// the thread pool. An error stops the diagram.
+pub type ColumnSink<'a> = dyn Fn(usize, BifurcationColumn) -> Result<()> + Sync + 'a;
+
+/// [`bifurcation_diagram`] with each column handed to `sink` as it is done and none held: a
+/// diagram of any size in the memory of its parts' columns under way.
+pub fn bifurcation_columns(
+    model: &Model,
+    request: &SweepRequest,
+    initial: State,
+    transient: usize,
+    samples: usize,
+    control: &Control,
+    sink: &ColumnSink,
+) -> Result<()> {
     request.validate()?;
     model.validate()?;
     let grid = request.grid();
@@ -118,35 +148,48 @@ pub fn bifurcation_diagram_streamed(
         "the bifurcation diagram (points x (transient + periods))",
     )?;
     let chunk = grid.len().div_ceil(4 * rayon::current_num_threads()).max(1);
+    let chunks = grid.len().div_ceil(chunk);
     control.set_total(grid.len() * directions.len());
-    let mut out = Vec::new();
-    for &direction in directions {
+    // The sink's error stops every part at its next column (a part's own error ends that
+    // part alone, as before, the first in order reported).
+    let stopped = std::sync::atomic::AtomicBool::new(false);
+    for (d, &direction) in directions.iter().enumerate() {
         let ordered: Vec<f64> = match direction {
             Direction::Down => grid.iter().rev().copied().collect(),
             Direction::Up => grid.clone(),
         };
-        let parts: Vec<Result<Vec<BifurcationColumn>>> = ordered
+        // Every part runs to its end; the first part's error in order is the one reported.
+        let done: Vec<Result<()>> = ordered
             .par_chunks(chunk)
-            .map(|omegas| {
+            .enumerate()
+            .map(|(k, omegas)| -> Result<()> {
                 let mut z = initial;
-                let mut cols = Vec::with_capacity(omegas.len());
                 for (i, &omega) in omegas.iter().enumerate() {
+                    if stopped.load(std::sync::atomic::Ordering::Relaxed) {
+                        return Err(Error::Cancelled);
+                    }
                     let here = Model { omega, ..model.clone() };
                     // The first frequency of a chunk starts cold: a longer transient.
                     let skip = if i == 0 { 3 * transient } else { transient };
                     let points = poincare_section(&here, z, skip, samples, control)?;
                     z = *points.last().unwrap_or(&z);
-                    let column = BifurcationColumn { omega, direction, points };
-                    sink(&column);
-                    cols.push(column);
+                    if let Err(e) = sink(d * chunks + k, BifurcationColumn { omega, direction, points }) {
+                        stopped.store(true, std::sync::atomic::Ordering::Relaxed);
+                        return Err(e);
+                    }
                     control.advance(1);
                 }
-                Ok(cols)
+                Ok(())
             })
             .collect();
-        for part in parts {
-            out.extend(part?);
+        // The first part's own error in order, not another's stop.
+        let mut errors: Vec<Error> = done.into_iter().filter_map(|r| r.err()).collect();
+        if let Some(i) = errors.iter().position(|e| !matches!(e, Error::Cancelled)) {
+            return Err(errors.swap_remove(i));
+        }
+        if let Some(e) = errors.pop() {
+            return Err(e);
         }
     }
-    Ok(out)
+    Ok(())
 }

@@ -1,10 +1,13 @@
 //! The headless command line: the same library calls the view makes.
 
 pub mod args;
+mod bifurcation;
 mod continuation;
 pub mod map;
 mod output;
+mod parts;
 mod progress;
+mod sweep;
 mod train;
 
 use crate::files::{self, Destination};
@@ -19,7 +22,6 @@ use backlash::model::MeshStiffness;
 use backlash::preset::{self, Preset};
 use backlash::response::SweepRequest;
 use backlash::spectrum::{spectrum, Window};
-use backlash::sweep::frequency_response;
 use backlash::{Control, Start, State};
 use progress::Progress;
 use serde_json::json;
@@ -383,17 +385,7 @@ pub fn run(command: Command) -> Result<()> {
             if let Some(preset) = train::load(&a.model)? {
                 return train::run_sweep(&a, preset, &control);
             }
-            let target = figure_target(&a.plot, &a.output)?;
-            let preset = build_preset(&a.model)?;
-            let method = build_method(&a.method)?;
-            let request = preset_range(preset.sweep, a.from, a.to, a.points, a.direction.into());
-            let initial = initial_state(&a.initial, &preset)?;
-            let bar = Progress::start(&control, "sweep");
-            let response = frequency_response(method.as_ref(), &preset.model, &request, initial, &control, &|_| {})?;
-            bar.finish();
-            control.notes().iter().for_each(|n| eprintln!("note: {n}"));
-            let figure = target.map(|t| (t, plot::results::sweep(method.name(), &response)));
-            emit_and_plot(|| output::sweep(&response, a.format), &a.output, figure)
+            sweep::run(&a, &control)
         }
         Command::Compare(a) if train::load(&a.model)?.is_some() => {
             let preset = train::load(&a.model)?.expect("a train preset, as the guard found");
@@ -465,34 +457,7 @@ pub fn run(command: Command) -> Result<()> {
             if let Some(preset) = train::load(&a.model)? {
                 return train::run_bifurcation(&a, preset, &control);
             }
-            let target = figure_target(&a.plot, &a.output)?;
-            let preset = build_preset(&a.model)?;
-            let request = preset_range(preset.sweep, a.from, a.to, a.points, a.direction.into());
-            request.validate()?;
-            if a.periods == 0 {
-                bail!("--periods 0: at least 1 Poincare sample per frequency is needed");
-            }
-            let directions = request.directions.list().len();
-            let rows = request.points.saturating_mul(a.periods).saturating_mul(directions);
-            if rows > BIFURCATION_ROWS {
-                bail!(
-                    "bifurcation: {} points x {} periods x {directions} directions = {rows} rows is more than the \
-                     10^7 allowed; lower --points or --periods",
-                    request.points,
-                    a.periods
-                );
-            }
-            let initial = initial_state(&a.initial, &preset)?;
-            let bar = Progress::start(&control, "bifurcation");
-            let columns =
-                analysis::bifurcation_diagram(&preset.model, &request, initial, a.transient, a.periods, &control)?;
-            bar.finish();
-            if target.is_none() || a.output.output.is_some() {
-                let mut out = Destination::open(a.output.output.as_deref())?;
-                output::bifurcation(&mut out, &columns, a.format)?;
-                out.commit()?;
-            }
-            target.map_or(Ok(()), |t| t.save(&plot::results::bifurcation(&columns)))
+            bifurcation::run(&a, &control)
         }
         Command::Branch(a) => continuation::run_branch(&a, &control),
         Command::Boundary(a) => continuation::run_boundary(&a, &control),

@@ -4,7 +4,7 @@ use super::args::Format;
 use backlash::analysis::{Attractor, BifurcationColumn};
 use backlash::compare::{Comparison, Difference, ResponseComparison};
 use backlash::format::{to_json, Kind, PROGRAM};
-use backlash::response::{FrequencyResponse, SweepRequest, SWEEP_COLUMNS};
+use backlash::response::{FrequencyResponse, SweepRequest};
 use backlash::spectrum::Spectrum;
 use backlash::{Model, SteadyState};
 use serde_json::json;
@@ -209,21 +209,7 @@ pub fn spectrum(method: &str, omega: f64, s: &Spectrum, limit: f64, format: Form
 pub fn sweep(response: &FrequencyResponse, format: Format) -> String {
     match format {
         Format::Json => to_json(Kind::Sweep, response),
-        Format::Csv | Format::Table => {
-            let mut out = Kind::Sweep.csv_line() + &SWEEP_COLUMNS.join(",");
-            out.push('\n');
-            for p in &response.points {
-                out.push_str(&p.csv_fields().join(","));
-                out.push('\n');
-            }
-            if !response.bifurcations.is_empty() {
-                out.push_str("# bifurcations: kind,omega,amplitude\n");
-                for b in &response.bifurcations {
-                    out.push_str(&format!("# {},{},{}\n", b.kind.as_str(), num(b.omega), num(b.amplitude)));
-                }
-            }
-            out
-        }
+        Format::Csv | Format::Table => super::sweep::whole_text(format, response),
     }
 }
 
@@ -421,13 +407,10 @@ pub fn bifurcation(out: &mut impl Write, columns: &[BifurcationColumn], format: 
             out.write_all(to_json(Kind::Bifurcation, &body).as_bytes())
         }
         _ => {
-            out.write_all(Kind::Bifurcation.csv_line().as_bytes())?;
-            out.write_all(b"omega,direction,d,v\n")?;
+            let text = super::bifurcation::Text(format);
+            out.write_all(text.begin().as_bytes())?;
             for c in columns {
-                let (omega, direction) = (num(c.omega), c.direction.as_str());
-                for p in &c.points {
-                    out.write_all(format!("{omega},{direction},{},{}\n", num(p[0]), num(p[1])).as_bytes())?;
-                }
+                out.write_all(text.column(c, false).as_bytes())?;
             }
             Ok(())
         }

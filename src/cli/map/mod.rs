@@ -11,7 +11,7 @@ mod check;
 mod figure;
 mod header;
 mod merge;
-mod spool;
+pub(super) mod spool;
 
 use super::args::{Format, MapArgs, MethodArgs, OutputArgs, RowDirection};
 use super::progress::Progress;
