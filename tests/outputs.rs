@@ -241,6 +241,23 @@ fn time_json_streams_in_flat_memory() {
 }
 
 #[test]
+fn sweeps_and_diagrams_stream_in_flat_memory() {
+    // Held whole, a sweep took 1.9 KB a point (1.9 GB at the million points allowed) and wrote
+    // nothing before its last point; a diagram 16 bytes a sample (160 MB at 10^7).
+    let (head, peak) = head_of_stream(&["sweep", "--points", "1000000"], 256 << 10);
+    let head = String::from_utf8_lossy(&head);
+    let lines: Vec<&str> = head.lines().collect();
+    assert_eq!(lines[0], "# backlash.sweep/2");
+    assert!(lines[2].starts_with("0.2,up,"), "{}", lines[2]);
+    assert!(peak < 64 << 20, "sweep: peak memory {peak} bytes");
+    let diagram = ["bifurcation", "--points", "500", "--periods", "10000", "--format", "json"];
+    let (head, peak) = head_of_stream(&diagram, 256 << 10);
+    let head = String::from_utf8_lossy(&head);
+    assert!(head.contains("\"rows\": [\n    [\n      0.2,\n      \"up\",\n"), "{}", &head[..300]);
+    assert!(peak < 64 << 20, "bifurcation: peak memory {peak} bytes");
+}
+
+#[test]
 fn poincare_with_a_huge_count_streams_instead_of_aborting() {
     let (head, peak) = head_of_stream(&["poincare", "--periods", "100000000000", "--transient", "0"], 64 << 10);
     let head = String::from_utf8(head).unwrap();

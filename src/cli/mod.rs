@@ -463,7 +463,12 @@ pub fn run(command: Command) -> Result<()> {
         Command::Boundary(a) => continuation::run_boundary(&a, &control),
         Command::Map(a) => map::run_map(a, &control),
         Command::Merge(a) => map::run_merge(a),
-        Command::Figures(a) => plot::paper::run(&a),
+        Command::Figures(a) => {
+            let bar = Progress::start(&control, "figures: regime map cells");
+            let done = plot::paper::run(&a, &control);
+            bar.finish();
+            done
+        }
         Command::Train(a) => match a.action {
             args::TrainAction::Show(show) => train::run_show(&show),
         },

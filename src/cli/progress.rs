@@ -26,7 +26,8 @@ impl Progress {
         let (control, flag) = (control.clone(), stop.clone());
         let thread = std::thread::spawn(move || {
             let bar = ProgressBar::new(0).with_message(what);
-            if let Ok(style) = ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} {elapsed}") {
+            if let Ok(style) = ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} {elapsed}, about {eta} left")
+            {
                 bar.set_style(style.progress_chars("=> "));
             }
             while !flag.load(Ordering::Relaxed) {

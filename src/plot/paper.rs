@@ -73,6 +73,8 @@ struct Shared {
     points: usize,
     map_size: (usize, usize),
     exact: FrequencyResponse,
+    /// The regime map's progress, one per cell.
+    control: Control,
 }
 
 fn model(name: &str) -> Result<Model> {
@@ -188,7 +190,7 @@ fn regime_map(c: &Shared) -> Result<Figure> {
     let exact = build_with("exact", &[])?;
     let rows: Vec<usize> = (0..ny).collect();
     let (mut regime, mut amplitude) = (vec![None; nx * ny], vec![None; nx * ny]);
-    map::rows(&c.case, exact.as_ref(), &spec, &rows, &Control::new(), &mut |row| {
+    map::rows(&c.case, exact.as_ref(), &spec, &rows, &c.control, &mut |row| {
         for (i, cell) in row.cells.iter().enumerate() {
             if let Ok(p) = &cell.steady {
                 regime[row.index * nx + i] = Measure::Regime.value(p);
@@ -256,7 +258,9 @@ fn parse_map_size(text: &str) -> Result<(usize, usize)> {
     Ok((x, y))
 }
 
-pub fn run(a: &FiguresArgs) -> Result<()> {
+/// The figures; `control` counts the regime map's cells (the longest part by far at large
+/// `--map-size`), for a progress bar.
+pub fn run(a: &FiguresArgs, control: &Control) -> Result<()> {
     let size = super::parse_size(&a.size, "--size")?;
     let map_size = parse_map_size(&a.map_size)?;
     if !(2..=100_000).contains(&a.points) {
@@ -281,7 +285,8 @@ pub fn run(a: &FiguresArgs) -> Result<()> {
     crate::files::write_atomic(&dir.join("index.md"), incomplete.as_bytes())?;
     let case = model("table1_b01")?;
     let exact = response("exact", &[], &case, a.points)?;
-    let context = Shared { case, table1_b1: model("table1_b1")?, points: a.points, map_size, exact };
+    let context =
+        Shared { case, table1_b1: model("table1_b1")?, points: a.points, map_size, exact, control: control.clone() };
     let entries = entries(a.points, map_size);
     let ext = file_type.extension();
     // Each figure is computed and drawn on its own; the first error stops the set. Its points

@@ -18,13 +18,15 @@ use ratatui::layout::{Constraint, Layout, Rect};
 use ratatui::Frame;
 
 /// The table's columns; the cells of `table_row` follow this order.
-pub const COLUMNS: [Column; 14] = [
+pub const COLUMNS: [Column; 16] = [
     Column { header: &["method"], drop_order: 0 },
     Column { header: &["ampl.", "A"], drop_order: 1 },
     Column { header: &["Δexact", "ΔA"], drop_order: 2 },
     Column { header: &["missed", "miss"], drop_order: 3 },
     Column { header: &["extra", "xtra"], drop_order: 4 },
     Column { header: &["non-orbits", "none"], drop_order: 5 },
+    Column { header: &["verified", "ok"], drop_order: 6 },
+    Column { header: &["rows"], drop_order: 14 },
     Column { header: &["worst dist.", "worst"], drop_order: 10 },
     Column { header: &["median dist.", "median"], drop_order: 11 },
     Column { header: &["h1"], drop_order: 6 },
@@ -42,16 +44,19 @@ fn names(c: &Comparison) -> Vec<String> {
 }
 
 /// How method i's response agrees with the exact one's over the range: missed, extra,
-/// non-orbits, and the worst and median distance of its verified points, as cells.
-fn agreement_cells(app: &App, i: usize) -> [Cell; 5] {
+/// non-orbits, verified, all its rows, and the worst and median distance of its verified
+/// points, as cells.
+fn agreement_cells(app: &App, i: usize) -> [Cell; 7] {
     let all = |text: &str| std::array::from_fn(|_| Cell::Text(text.into()));
     let number = |x: Option<f64>| x.map_or(Cell::Text("-".into()), Cell::Number);
     match app.curve_entry(i) {
         Some(e) => match (&e.result.response, e.agreement) {
-            (Ok(_), Some(a)) => [
+            (Ok(response), Some(a)) => [
                 Cell::Number(a.missed),
                 number(a.extra),
                 Cell::Text(a.non_orbits.to_string()),
+                Cell::Text(a.verified.to_string()),
+                Cell::Text(response.points.len().to_string()),
                 number(a.distance_worst),
                 number(a.distance_median),
             ],
@@ -63,35 +68,52 @@ fn agreement_cells(app: &App, i: usize) -> [Cell; 5] {
     }
 }
 
-fn table_row(app: &App, c: &Comparison) -> Row {
+/// Method i has an answer over the range, whatever it said at w.
+fn has_range(app: &App, i: usize) -> bool {
+    app.curve_entry(i).is_some_and(|e| e.result.response.is_ok() && e.agreement.is_some())
+}
+
+/// A method's row; where it has no answer at w but one over the range, its range's numbers and
+/// then (`roomy`) a row with why it has none at w, else only why.
+fn table_rows(app: &App, c: &Comparison, roomy: bool) -> Vec<Row> {
     let theme = app.theme();
     let i = backlash::METHODS.iter().position(|m| m.name == c.method).unwrap_or(0);
-    let cells = c.steady.as_ref().map_err(Clone::clone).map(|s| {
-        // Lines below round-off of the main one read as ~0.
-        let main = s.harmonics.first().map_or(0.0, |l| l.amplitude);
-        let h = |k: usize| match s.harmonics.get(k) {
-            Some(l) if l.amplitude < 1e-12 * main => Cell::Text("~0".into()),
-            Some(l) => Cell::Number(l.amplitude),
-            None => Cell::Text("-".into()),
-        };
-        let [missed, extra, non_orbits, worst, median] = agreement_cells(app, i);
-        vec![
-            Cell::Number(s.amplitude),
-            c.difference.map_or(Cell::Text("n/a".into()), |d| Cell::Number(d.amplitude)),
-            missed,
-            extra,
-            non_orbits,
-            worst,
-            median,
-            h(0),
-            h(1),
-            h(2),
-            Cell::Text(s.period.map_or("-".into(), |p| p.to_string())),
-            Cell::Text(s.stable.map_or("n/a", |b| if b { "yes" } else { "no" }).into()),
-            Cell::Digits(c.seconds * 1e3, 2),
-        ]
-    });
-    Row { label: names(c), label_style: theme.fg(theme.series_color(i)), cells }
+    let cells = |first: [Cell; 2], rest: [Cell; 6]| -> Vec<Cell> {
+        let [missed, extra, non_orbits, verified, rows, worst, median] = agreement_cells(app, i);
+        let [a, d] = first;
+        let [h1, h2, h3, period, stable, ms] = rest;
+        vec![a, d, missed, extra, non_orbits, verified, rows, worst, median, h1, h2, h3, period, stable, ms]
+    };
+    let ms = Cell::Digits(c.seconds * 1e3, 2);
+    match &c.steady {
+        Ok(s) => {
+            // Lines below round-off of the main one read as ~0.
+            let main = s.harmonics.first().map_or(0.0, |l| l.amplitude);
+            let h = |k: usize| match s.harmonics.get(k) {
+                Some(l) if l.amplitude < 1e-12 * main => Cell::Text("~0".into()),
+                Some(l) => Cell::Number(l.amplitude),
+                None => Cell::Text("-".into()),
+            };
+            let first = [
+                Cell::Number(s.amplitude),
+                c.difference.map_or(Cell::Text("n/a".into()), |d| Cell::Number(d.amplitude)),
+            ];
+            let period = Cell::Text(s.period.map_or("-".into(), |p| p.to_string()));
+            let stable = Cell::Text(s.stable.map_or("n/a", |b| if b { "yes" } else { "no" }).into());
+            let cells = cells(first, [h(0), h(1), h(2), period, stable, ms]);
+            vec![Row { label: names(c), label_style: theme.fg(theme.series_color(i)), cells: Ok(cells) }]
+        }
+        Err(e) if roomy && has_range(app, i) => {
+            let none = || Cell::Text("-".into());
+            let first = [Cell::Text("-".into()), Cell::Text("n/a".into())];
+            let cells = cells(first, [none(), none(), none(), none(), none(), ms]);
+            vec![
+                Row { label: names(c), label_style: theme.fg(theme.series_color(i)), cells: Ok(cells) },
+                Row { label: vec![String::new()], label_style: theme.fg(theme.muted), cells: Err(e.clone()) },
+            ]
+        }
+        Err(e) => vec![Row { label: names(c), label_style: theme.fg(theme.series_color(i)), cells: Err(e.clone()) }],
+    }
 }
 
 /// Each method's line sample and bar fill, with its name (short names when the full ones
@@ -164,8 +186,14 @@ pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
     let legend = legend(app, rows, area.width as usize);
     // A row that failed takes the lines its reason wraps to.
     let room = (area.width as usize).saturating_sub(14);
-    let errors: usize = rows.iter().filter_map(|r| r.steady.as_ref().err()).map(|e| wrap(e, room, 4).len() - 1).sum();
-    let table_height = (3 + (rows.len() + errors) as u16).min(area.height / 2);
+    let mut body: Vec<Row> = rows.iter().flat_map(|c| table_rows(app, c, true)).collect();
+    if body.len() + 3 > (area.height / 2) as usize {
+        // No room for a line more: a method with no answer at w says why in its own row (its
+        // numbers over the range go), every method keeps its row.
+        body = rows.iter().flat_map(|c| table_rows(app, c, false)).collect();
+    }
+    let errors: usize = body.iter().filter_map(|r| r.cells.as_ref().err()).map(|e| wrap(e, room, 4).len() - 1).sum();
+    let table_height = (3 + (body.len() + errors) as u16).min(area.height / 2);
     let [legend_area, charts, table_area] = Layout::vertical([
         Constraint::Length(legend.len() as u16),
         Constraint::Min(6),
@@ -200,7 +228,6 @@ pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
     let block = panel(app, &title, table_area.width);
     let inner = block.inner(table_area);
     frame.render_widget(block, table_area);
-    let body: Vec<Row> = rows.iter().map(|c| table_row(app, c)).collect();
     table::draw(frame.buffer_mut(), inner, theme, &COLUMNS, &body);
 }
 
