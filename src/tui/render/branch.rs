@@ -75,12 +75,11 @@ pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
     // Folds first in the title.
     counts.reverse();
     let sweep = app.sweep();
-    let omega = app.model().omega;
     let attractors = attractor_series(app);
     let all = series.iter().chain(&attractors).flat_map(|s| s.points.iter().copied());
-    let (x, y) = extent(all.chain([(sweep.from, 0.0), (sweep.to, 0.0), (omega, 0.0)]));
+    let (x, y) = extent(all.chain([(sweep.from, 0.0), (sweep.to, 0.0)]));
     series.extend(attractors);
-    series.push(cursor_series(app));
+    series.push(cursor_series(app, x));
     // Under way, the count of points is part of the title's first part (kept beside a legend).
     let title = match shown.and_then(|b| b.branch) {
         None if app.busy(Lane::Curve) => vec![format!("{TITLE}, {} points…", rows.len())],

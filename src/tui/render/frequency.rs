@@ -80,11 +80,23 @@ pub fn attractor_series<'a>(app: &App) -> Vec<Series<'a>> {
     out
 }
 
-/// The cursor at the current w, its value in the legend.
-pub fn cursor_series<'a>(app: &App) -> Series<'a> {
+/// The cursor at the current w, its value in the legend; on a chart spanning `x`, which a w
+/// outside it does not stretch (w = 10 would squeeze a sweep to 2 into a column): the legend
+/// says where it is instead.
+pub fn cursor_series<'a>(app: &App, x: (f64, f64)) -> Series<'a> {
     let omega = app.model().omega;
-    let cursor = fit(omega, 9).map_or("ω".to_string(), |w| format!("ω = {w}"));
+    let mut cursor = fit(omega, 9).map_or("ω".to_string(), |w| format!("ω = {w}"));
+    if omega < x.0 {
+        cursor.push_str(" ← off scale");
+    } else if omega > x.1 {
+        cursor.push_str(" → off scale");
+    }
     Series::new(cursor, app.theme().cursor, Mark::Rule('┊'), vec![(omega, 0.0)])
+}
+
+/// The x span of a chart over the sweep range: the range, and any data beyond it.
+pub fn sweep_span(app: &App, data: (f64, f64)) -> (f64, f64) {
+    (data.0.min(app.sweep().from), data.1.max(app.sweep().to))
 }
 
 pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
@@ -149,18 +161,16 @@ pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
             series.push(Series::new(name, theme.warning, Mark::Glyph(glyph), marks));
         }
     }
-    // The sweep range and w on the axis; the amplitudes of the orbits shown there, from zero
+    // The sweep range on the axis; the amplitudes of the orbits shown there, from zero
     // (points no exact orbit is near do not stretch the scale).
-    let omega = app.model().omega;
     let all = || series.iter().flat_map(|s| s.points.iter().copied());
-    let (x, _) = extent(all());
-    let x = (x.0.min(app.sweep().from).min(omega), x.1.max(app.sweep().to).max(omega));
+    let x = sweep_span(app, extent(all()).0);
     let y = extent_within(all(), x);
     series.extend(non_orbit_series(app, points, area.height >= 16 && area.width >= 60));
     let attractors = attractor_series(app);
     let y = extent(attractors.iter().flat_map(|s| s.points.iter().copied()).chain([(0.0, y.0), (0.0, y.1)])).1;
     series.extend(attractors);
-    series.push(cursor_series(app));
+    series.push(cursor_series(app, x));
     let progress = match app.progress(Lane::Curve) {
         Some((done, total)) if total > 0 => format!("{done}/{total}"),
         _ if app.busy(Lane::Curve) => "…".into(),

@@ -139,10 +139,8 @@ pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
             }
         }
     }
-    let omega = app.model().omega;
     let all = || lines.iter().chain(&marks).flat_map(|s| s.points.iter().copied());
-    let (x, _) = extent(all());
-    let x = (x.0.min(app.sweep().from).min(omega), x.1.max(app.sweep().to).max(omega));
+    let x = super::frequency::sweep_span(app, extent(all()).0);
     let mut y = extent_within(all(), x);
     // A method far off the exact response (perturbation's undamped branches near resonance)
     // would flatten the others: the scale stops at twice the exact maximum, and says so.
@@ -190,7 +188,7 @@ pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
     series.extend(dots);
     series.extend(exact_line);
     series.extend(glyphs);
-    series.push(super::frequency::cursor_series(app));
+    series.push(super::frequency::cursor_series(app, x));
     let progress = if app.busy(Lane::Curve) {
         let sweep = app.progress(Lane::Curve).map_or(String::new(), |(d, t)| format!(", sweep {d}/{t}"));
         format!("{done}/{n} methods{sweep}")

@@ -402,3 +402,23 @@ fn readout_numbers_keep_their_digits_at_every_width() {
         }
     }
 }
+
+/// A w typed beyond the sweep range moves the cursor, not the scale: the response keeps the
+/// chart's width, and the legend says the cursor is off it.
+#[test]
+fn a_cursor_beyond_the_sweep_keeps_the_scale() {
+    use super::{focus_on, type_text};
+    let mut a = computed("b01-exact");
+    focus_on(&mut a, "ω");
+    press(&mut a, KeyCode::Enter);
+    type_text(&mut a, "10");
+    press(&mut a, KeyCode::Enter);
+    assert_eq!(a.model().omega, 10.0);
+    for (w, h) in [(80, 24), (120, 40)] {
+        let (buffer, screen) = draw(&a, w, h);
+        let frame = screen.plots.iter().find(|p| p.name == "frequency").expect("the frequency chart");
+        assert!(frame.x[1] < 2.0, "{w}x{h}: the x axis reaches {}", frame.x[1]);
+        let text: String = grid(&buffer).into_iter().map(|r| r.into_iter().collect::<String>() + "\n").collect();
+        assert!(text.contains("ω = 10 → off scale"), "{w}x{h}:\n{text}");
+    }
+}
