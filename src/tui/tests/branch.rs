@@ -92,8 +92,8 @@ fn w_switches_the_frequency_chart_to_the_exact_branch_and_back() {
     assert!(b.needs().is_empty(), "final until the inputs change");
 }
 
-/// Every event's glyph sits on the cell of its located (w, A), unless another event's glyph
-/// shares that cell; the title counts them.
+/// Every event's glyph sits on the cell of its located (w, A), or, where another event's glyph
+/// has that cell, one cell beside it (both show); the title counts them.
 #[test]
 fn events_are_marked_where_they_were_located() {
     let a = computed("b01-branch");
@@ -107,10 +107,14 @@ fn events_are_marked_where_they_were_located() {
             let at = (column_of(plot, e.parameter) as u16, row_of(plot, e.orbit.point.amplitude) as u16);
             let symbol = buffer[at].symbol().to_string();
             let own = render::branch::EVENT_GLYPHS.iter().find(|(k, _)| *k == e.kind).unwrap().1.to_string();
-            let shared = events.iter().filter(|o| {
-                (column_of(plot, o.parameter), row_of(plot, o.orbit.point.amplitude)) == (at.0 as i64, at.1 as i64)
+            let other = events.iter().any(|o| {
+                o.kind != e.kind
+                    && (column_of(plot, o.parameter), row_of(plot, o.orbit.point.amplitude))
+                        == (at.0 as i64, at.1 as i64)
             });
-            assert!(symbol == own || (shared.count() > 1 && glyphs.contains(&symbol)), "{w}x{h}: {e:?} at `{symbol}`");
+            let beside = [at.0 - 1, at.0 + 1].iter().any(|&x| buffer[(x, at.1)].symbol() == own);
+            assert!(glyphs.contains(&symbol), "{w}x{h}: {e:?} at `{symbol}`");
+            assert!(symbol == own || (other && beside), "{w}x{h}: {e:?} at `{symbol}`, not beside it either");
         }
     }
 }

@@ -99,8 +99,22 @@ impl Raster {
         };
     }
 
-    /// A glyph in a cell; an `under` glyph only where the cell is empty.
+    /// A glyph in a cell; an `under` glyph only where the cell is empty. A marker whose cell
+    /// another marker holds goes to an empty cell beside it (right, then left) where there is
+    /// one, so that both show (a fold and a grazing 0.0003 apart in w); else it takes the cell.
     pub fn glyph(&mut self, col: i64, row: i64, c: char, color: Color, under: bool) {
+        let Some(&here) = self.slot(col, row).as_deref() else { return };
+        let taken = matches!(here, Ink::Glyph(other, _, false) if other != c);
+        if !under && taken {
+            for side in [col + 1, col - 1] {
+                if let Some(slot) = self.slot(side, row) {
+                    if *slot == Ink::Empty {
+                        *slot = Ink::Glyph(c, color, false);
+                        return;
+                    }
+                }
+            }
+        }
         if let Some(slot) = self.slot(col, row) {
             if !under || *slot == Ink::Empty {
                 *slot = Ink::Glyph(c, color, under);
