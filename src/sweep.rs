@@ -21,13 +21,18 @@ pub fn frequency_response(
     control: &Control,
     sink: &(dyn Fn(&SweepPoint) + Sync),
 ) -> Result<FrequencyResponse> {
-    request.validate()?;
-    model.validate()?;
-    model.check_state(initial, "the initial state")?;
+    check_inputs(model, request, initial)?;
     match own_response(method, model, request, initial, control, sink) {
         Some(response) => response,
         None => sweep(method, model, request, initial, control, sink),
     }
+}
+
+/// Refuses a request, model or initial state that means nothing, before any work.
+fn check_inputs(model: &Model, request: &SweepRequest, initial: State) -> Result<()> {
+    request.validate()?;
+    model.validate()?;
+    model.check_state(initial, "the initial state")
 }
 
 /// The method's own response where it has one, its rows checked against the exact flow; None
@@ -174,9 +179,7 @@ pub fn frequency_response_streamed(
     control: &Control,
     rows: &RowSink,
 ) -> Result<Vec<crate::response::Bifurcation>> {
-    request.validate()?;
-    model.validate()?;
-    model.check_state(initial, "the initial state")?;
+    check_inputs(model, request, initial)?;
     if let Some(response) = own_response(method, model, request, initial, control, &|_| {}) {
         let response = response?;
         for row in response.points {

@@ -4,14 +4,13 @@
 use super::args::{BifurcationArgs, Format};
 use super::parts::Parts;
 use super::progress::Progress;
-use super::{build_preset, figure_target, initial_state, output, preset_range, BIFURCATION_ROWS};
+use super::{build_preset, figure_target, initial_state, preset_range, BIFURCATION_ROWS};
 use crate::files::Destination;
 use crate::plot;
 use anyhow::{bail, Result};
 use backlash::analysis::{self, BifurcationColumn};
 use backlash::format::{Kind, PROGRAM};
 use backlash::Control;
-use std::io::IsTerminal;
 
 pub fn run(a: &BifurcationArgs, control: &Control) -> Result<()> {
     let target = figure_target(&a.plot, &a.output)?;
@@ -37,17 +36,13 @@ pub fn run(a: &BifurcationArgs, control: &Control) -> Result<()> {
         let columns = analysis::bifurcation_diagram(&preset.model, &request, initial, a.transient, a.periods, control)?;
         bar.finish();
         if a.output.output.is_some() {
-            let mut out = Destination::open(a.output.output.as_deref())?;
-            output::bifurcation(&mut out, &columns, a.format)?;
-            out.commit()?;
+            super::emit(&whole_text(a.format, &columns), &a.output)?;
         }
         return target.save(&plot::results::bifurcation(&columns));
     }
     let text = Text(a.format);
     let out = Destination::open(a.output.output.as_deref())?;
-    // Rows on a terminal's standard output would mix with the bar.
-    let on_terminal = a.output.output.as_deref().is_none_or(|p| p == "-") && std::io::stdout().is_terminal();
-    let bar = (!on_terminal).then(|| Progress::start(control, "bifurcation"));
+    let bar = Progress::beside_rows(control, "bifurcation", a.output.output.as_deref());
     let parts = Parts::new(out, text.begin(), control);
     let sink = |part: usize, column: BifurcationColumn| parts.push(part, |first| text.column(&column, first));
     let done = analysis::bifurcation_columns(&preset.model, &request, initial, a.transient, a.periods, control, &sink);
@@ -57,12 +52,13 @@ pub fn run(a: &BifurcationArgs, control: &Control) -> Result<()> {
     parts.finish(done, |_| text.end())
 }
 
-/// The diagram's text in pieces: the start, each column's rows, the end.
+/// The diagram's text in pieces: the start, each column's rows, the end (one CSV row per
+/// Poincare sample, or the same table as JSON).
 #[derive(Clone, Copy)]
-pub(super) struct Text(pub Format);
+struct Text(Format);
 
 impl Text {
-    pub fn begin(self) -> String {
+    fn begin(self) -> String {
         match self.0 {
             Format::Json => format!(
                 "{{\n  \"format\": {},\n  \"program\": {},\n  \"columns\": [\n    \"omega\",\n    \"direction\",\n    \"d\",\n    \"v\"\n  ],\n  \"rows\": [",
@@ -74,7 +70,7 @@ impl Text {
     }
 
     /// A column's rows, one per Poincare sample; `first` of the whole output.
-    pub fn column(self, column: &BifurcationColumn, first: bool) -> String {
+    fn column(self, column: &BifurcationColumn, first: bool) -> String {
         let mut out = String::new();
         let direction = column.direction.as_str();
         match self.0 {
@@ -99,12 +95,23 @@ impl Text {
         out
     }
 
-    pub fn end(self) -> String {
+    fn end(self) -> String {
         match self.0 {
             Format::Json => "\n  ]\n}\n".to_string(),
             Format::Csv | Format::Table => String::new(),
         }
     }
+}
+
+/// The whole text of a diagram held whole, from the same pieces.
+fn whole_text(format: Format, columns: &[BifurcationColumn]) -> String {
+    let text = Text(format);
+    let mut out = text.begin();
+    for (i, column) in columns.iter().enumerate() {
+        out.push_str(&text.column(column, i == 0));
+    }
+    out.push_str(&text.end());
+    out
 }
 
 #[cfg(test)]
@@ -115,7 +122,8 @@ mod tests {
     use std::sync::Mutex;
 
     /// The columns streamed are the diagram's, in its order once their parts are joined, and
-    /// the text in pieces is the whole text [`output::bifurcation`] writes, byte for byte.
+    /// the text in pieces is the whole text, byte for byte: CSV row by row, JSON as serde writes
+    /// the document.
     #[test]
     fn the_streamed_text_is_the_whole_text() {
         let model = Model::default().with_half_backlash(0.1);
@@ -134,16 +142,22 @@ mod tests {
         parts.sort_by_key(|p| (p.0, p.1));
         let streamed: Vec<BifurcationColumn> = parts.into_iter().map(|p| p.2).collect();
         assert_eq!(serde_json::to_value(&streamed).unwrap(), serde_json::to_value(&whole).unwrap());
-        for format in [Format::Csv, Format::Json] {
-            let text = Text(format);
-            let mut pieces = text.begin();
-            for (i, column) in whole.iter().enumerate() {
-                pieces.push_str(&text.column(column, i == 0));
+        // The reference texts, written whole: CSV row by row, JSON by serde.
+        let num = backlash::format::csv_number;
+        let mut csv = format!("{}omega,direction,d,v\n", Kind::Bifurcation.csv_line());
+        for c in &whole {
+            for p in &c.points {
+                csv.push_str(&format!("{},{},{},{}\n", num(c.omega), c.direction.as_str(), num(p[0]), num(p[1])));
             }
-            pieces.push_str(&text.end());
-            let mut held = Vec::new();
-            output::bifurcation(&mut held, &whole, format).unwrap();
-            assert_eq!(pieces, String::from_utf8(held).unwrap(), "{format:?}");
+        }
+        let rows: Vec<serde_json::Value> = whole
+            .iter()
+            .flat_map(|c| c.points.iter().map(move |p| serde_json::json!([c.omega, c.direction.as_str(), p[0], p[1]])))
+            .collect();
+        let body = serde_json::json!({ "columns": ["omega", "direction", "d", "v"], "rows": rows });
+        let json = backlash::format::to_json(Kind::Bifurcation, &body);
+        for (format, reference) in [(Format::Csv, csv), (Format::Json, json)] {
+            assert_eq!(whole_text(format, &whole), reference, "{format:?}");
         }
     }
 }

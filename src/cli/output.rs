@@ -1,10 +1,10 @@
 //! Text forms of the library's results: CSV, JSON and aligned tables.
 
 use super::args::Format;
-use backlash::analysis::{Attractor, BifurcationColumn};
+use backlash::analysis::Attractor;
 use backlash::compare::{Comparison, Difference, ResponseComparison};
 use backlash::format::{to_json, Kind, PROGRAM};
-use backlash::response::{FrequencyResponse, SweepRequest};
+use backlash::response::SweepRequest;
 use backlash::spectrum::Spectrum;
 use backlash::{Model, SteadyState};
 use serde_json::json;
@@ -206,13 +206,6 @@ pub fn spectrum(method: &str, omega: f64, s: &Spectrum, limit: f64, format: Form
     }
 }
 
-pub fn sweep(response: &FrequencyResponse, format: Format) -> String {
-    match format {
-        Format::Json => to_json(Kind::Sweep, response),
-        Format::Csv | Format::Table => super::sweep::whole_text(format, response),
-    }
-}
-
 /// `x` right-aligned in `width` columns with `decimals` decimals, in exponent form where that
 /// would be wider than the column or show a number that is not zero as zero; `n/a` for none.
 pub(crate) fn fixed(x: Option<f64>, width: usize, decimals: usize) -> String {
@@ -390,29 +383,6 @@ pub fn response_comparison(request: &SweepRequest, rows: &[ResponseComparison], 
                 }
             }
             out
-        }
-    }
-}
-
-/// Writes the diagram: one CSV row per sample, or the columns as JSON.
-pub fn bifurcation(out: &mut impl Write, columns: &[BifurcationColumn], format: Format) -> std::io::Result<()> {
-    match format {
-        Format::Json => {
-            // The table shape of every row format: one row per Poincare sample.
-            let rows: Vec<serde_json::Value> = columns
-                .iter()
-                .flat_map(|c| c.points.iter().map(move |p| json!([c.omega, c.direction.as_str(), p[0], p[1]])))
-                .collect();
-            let body = json!({ "columns": ["omega", "direction", "d", "v"], "rows": rows });
-            out.write_all(to_json(Kind::Bifurcation, &body).as_bytes())
-        }
-        _ => {
-            let text = super::bifurcation::Text(format);
-            out.write_all(text.begin().as_bytes())?;
-            for c in columns {
-                out.write_all(text.column(c, false).as_bytes())?;
-            }
-            Ok(())
         }
     }
 }

@@ -43,6 +43,13 @@ impl Progress {
         Progress { stop, thread: Some(thread) }
     }
 
+    /// The bar of a command that streams its rows to `output` (None or `-`: standard
+    /// output): none where those rows go to a terminal, where the bar would mix with them.
+    pub fn beside_rows(control: &Control, what: &'static str, output: Option<&str>) -> Option<Progress> {
+        let on_terminal = output.is_none_or(|p| p == "-") && std::io::stdout().is_terminal();
+        (!on_terminal).then(|| Progress::start(control, what))
+    }
+
     /// Stops drawing and clears the bar, before the results are written.
     pub fn finish(mut self) {
         self.end();

@@ -5,7 +5,7 @@
 use super::args::{Format, SweepArgs};
 use super::parts::Parts;
 use super::progress::Progress;
-use super::{build_method, build_preset, emit_and_plot, figure_target, initial_state, output, preset_range};
+use super::{build_method, build_preset, emit_and_plot, figure_target, initial_state, preset_range};
 use crate::files::Destination;
 use crate::plot;
 use anyhow::Result;
@@ -13,7 +13,6 @@ use backlash::format::{Kind, PROGRAM};
 use backlash::response::{Bifurcation, SweepPoint, SWEEP_COLUMNS};
 use backlash::sweep::{frequency_response, frequency_response_streamed};
 use backlash::Control;
-use std::io::IsTerminal;
 
 pub fn run(a: &SweepArgs, control: &Control) -> Result<()> {
     let target = figure_target(&a.plot, &a.output)?;
@@ -27,13 +26,11 @@ pub fn run(a: &SweepArgs, control: &Control) -> Result<()> {
         bar.finish();
         notes(control);
         let figure = plot::results::sweep(method.name(), &response);
-        return emit_and_plot(|| output::sweep(&response, a.format), &a.output, Some((target, figure)));
+        return emit_and_plot(|| whole_text(a.format, &response), &a.output, Some((target, figure)));
     }
     let text = Text(a.format);
     let out = Destination::open(a.output.output.as_deref())?;
-    // Rows on a terminal's standard output would mix with the bar.
-    let on_terminal = a.output.output.as_deref().is_none_or(|p| p == "-") && std::io::stdout().is_terminal();
-    let bar = (!on_terminal).then(|| Progress::start(control, "sweep"));
+    let bar = Progress::beside_rows(control, "sweep", a.output.output.as_deref());
     let parts = Parts::new(out, text.begin(), control);
     let rows = |part: usize, row: SweepPoint| parts.push(part, |first| text.row(&row, first));
     let done = frequency_response_streamed(method.as_ref(), &preset.model, &request, initial, control, &rows);
@@ -49,8 +46,8 @@ fn notes(control: &Control) {
     control.notes().iter().for_each(|n| eprintln!("note: {n}"));
 }
 
-/// The sweep's text in pieces, as [`output::sweep`] writes it whole (a test holds them to
-/// it): the start, each row, the end.
+/// The sweep's text in pieces: the start, each row, the end (a test holds the JSON to serde's
+/// whole document).
 #[derive(Clone, Copy)]
 struct Text(Format);
 
@@ -108,7 +105,7 @@ impl Text {
 }
 
 /// The whole text of a response held whole, from the same pieces.
-pub(super) fn whole_text(format: Format, response: &backlash::response::FrequencyResponse) -> String {
+fn whole_text(format: Format, response: &backlash::response::FrequencyResponse) -> String {
     let text = Text(format);
     let mut out = text.begin();
     for (i, row) in response.points.iter().enumerate() {
@@ -156,7 +153,7 @@ mod tests {
             let streamed = FrequencyResponse { points: first.into_iter().chain(second).collect(), bifurcations };
             assert_eq!(serde_json::to_value(&streamed).unwrap(), serde_json::to_value(&whole).unwrap(), "{name}");
             // JSON in pieces is serde's document.
-            assert_eq!(whole_text(Format::Json, &whole), output::sweep(&whole, Format::Json), "{name}");
+            assert_eq!(whole_text(Format::Json, &whole), backlash::format::to_json(Kind::Sweep, &whole), "{name}");
             if name == "hbm" {
                 assert!(!whole.bifurcations.is_empty(), "the check covers the bifurcations' lines");
             }
