@@ -196,7 +196,12 @@ fn render_prints_a_trains_view() {
     let (code, text, err) = common::run_with_threads(&["render", "--preset", "idler_train", "--view", "gear"], "1");
     assert_eq!(code, 0, "{err}");
     assert!(text.contains("u2 mesh idler-driven"), "{text}");
-    for (extra, word) in [(["--view", "compare"], "main, gear, help and presets"), (["--method", "hbm"], "exactly")] {
+    // The compare view on the short chain: every method over its five points.
+    let (code, text, err) = common::run_with_threads(&["render", "--preset", &file, "--view", "compare"], "1");
+    assert_eq!(code, 0, "{err}");
+    assert!(text.contains("All methods at ω") && text.contains("integration"), "{text}");
+    let views = "main, compare, poincare, bifurcation, gear, help and presets";
+    for (extra, word) in [(["--view", "map"], views), (["--method", "hbm"], "exactly")] {
         let mut args = vec!["render", "--preset", "idler_train"];
         args.extend(extra);
         let (code, _, err) = common::run_with_threads(&args, "1");

@@ -76,6 +76,20 @@ pub fn bifurcation(
     method: TrainMethod,
     control: &Control,
 ) -> Result<Vec<TrainColumn>> {
+    bifurcation_streamed(train, request, start, (transient, samples), method, control, &|_| {})
+}
+
+/// [`bifurcation`], each column handed to `column` as it is done (the two directions run at
+/// the same time, so their columns interleave).
+pub fn bifurcation_streamed(
+    train: &Train,
+    request: &SweepRequest,
+    start: Option<&TrainState>,
+    (transient, samples): (usize, usize),
+    method: TrainMethod,
+    control: &Control,
+    column: &(dyn Fn(&TrainColumn) + Sync),
+) -> Result<Vec<TrainColumn>> {
     request.validate()?;
     let grid = request.grid();
     let directions = request.directions.list();
@@ -98,7 +112,9 @@ pub fn bifurcation(
             here.omega = omega;
             let points = poincare(&here, last.as_ref(), transient, samples, method, control)?;
             last = points.last().cloned();
-            out.push(TrainColumn { omega, direction, points });
+            let done = TrainColumn { omega, direction, points };
+            column(&done);
+            out.push(done);
             control.advance(1);
         }
         Ok(out)

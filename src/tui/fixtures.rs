@@ -73,7 +73,10 @@ impl Fixture {
                 | Payload::TrainSweep(..)
                 | Payload::TrainSweepRow(_)
                 | Payload::TrainBranch(..)
-                | Payload::TrainBranchRow(_) => {}
+                | Payload::TrainBranchRow(_)
+                | Payload::TrainCompare(..)
+                | Payload::TrainColumn(_)
+                | Payload::TrainSectionPoints(_) => {}
             }
         }
         Fixture { messages: out }

@@ -458,6 +458,27 @@ pub const TRAIN: &[Binding] = &[
     ),
     bind(&[Char('g')], Action::Gear, "g", "each clearance's fs(u) with where the motion goes, and back", Some(("g", "fs(u)"))),
     bind(
+        &[Char('c')],
+        Action::Compare,
+        "c",
+        "compare view: every method at ω and over the sweep range, each against the exact one, and back",
+        Some(("c", "compare")),
+    ),
+    bind(
+        &[Char('x')],
+        Action::Poincare,
+        "x",
+        "Poincaré section of the exact flow from rest (the chosen clearance's u, u' at t = nT), and back",
+        None,
+    ),
+    bind(
+        &[Char('b')],
+        Action::Bifurcation,
+        "b",
+        "bifurcation diagram of the chosen clearance over the sweep range, up and down, and back",
+        None,
+    ),
+    bind(
         &[Char('p')],
         Action::Presets,
         "p",

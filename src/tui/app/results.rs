@@ -251,7 +251,13 @@ impl App {
             Request::Thresholds(k) => r.thresholds.as_ref().is_some_and(|(t, _)| t == k),
             Request::Branch(k) => r.branches.held(k),
             // A train's view asks for these, never this app.
-            Request::TrainMain(_) | Request::TrainSweep(_) | Request::TrainBranch(_) => false,
+            Request::TrainMain(_)
+            | Request::TrainSweep(_)
+            | Request::TrainBranch(_)
+            | Request::TrainCompare(_)
+            | Request::TrainSweeps(_)
+            | Request::TrainDiagram(_)
+            | Request::TrainSection(_) => false,
         }
     }
 
@@ -402,7 +408,10 @@ impl App {
             | Payload::TrainSweep(..)
             | Payload::TrainSweepRow(_)
             | Payload::TrainBranch(..)
-            | Payload::TrainBranchRow(_) => {}
+            | Payload::TrainBranchRow(_)
+            | Payload::TrainCompare(..)
+            | Payload::TrainColumn(_)
+            | Payload::TrainSectionPoints(_) => {}
             Payload::BranchRow(row) => {
                 finished = false;
                 r.branches.row(*row);

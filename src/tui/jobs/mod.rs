@@ -192,6 +192,14 @@ pub enum Request {
     TrainSweep(train::TrainCurveKey),
     /// A train's exact branch in w (on the curve lane, instead of the sweeps).
     TrainBranch(train::TrainBranchKey),
+    /// Every method on a train at its w (on the point lane, in the compare view).
+    TrainCompare(train::TrainCompareKey),
+    /// Several methods' sweeps of a train, in this order (on the curve lane, in the compare view).
+    TrainSweeps(Vec<train::TrainCurveKey>),
+    /// A train's bifurcation diagram over the sweep range.
+    TrainDiagram(train::TrainDiagramKey),
+    /// A train's Poincare section.
+    TrainSection(train::TrainSectionKey),
 }
 
 /// What a lane is asked: a request, or (None) to stop what it runs.
@@ -256,6 +264,12 @@ pub enum Payload {
     TrainSweepRow(Box<backlash::train::steady::SweepRow>),
     /// A train's sweep, or why there is none (final for its key).
     TrainSweep(train::TrainCurveKey, Box<std::result::Result<Vec<backlash::train::steady::SweepRow>, String>>),
+    /// Every method on a train at its w (final for its key).
+    TrainCompare(train::TrainCompareKey, Vec<backlash::train::compare::TrainComparison>),
+    /// A column of a train's bifurcation diagram under way.
+    TrainColumn(Box<backlash::train::section::TrainColumn>),
+    /// More points of a train's Poincare section under way.
+    TrainSectionPoints(Vec<backlash::train::steady::TrainState>),
     /// A streamed job (section, diagram) is complete.
     Done,
     /// Steps done of the lane's work: (done, total).

@@ -256,6 +256,42 @@ pub fn run(job: &Job, control: &Control, sink: &(dyn Fn(Msg) + Sync)) {
                 send(Payload::TrainBranch(key.clone(), Box::new(found)));
             }
         }
+        Request::TrainCompare(key) => {
+            let rows = with_progress(control, &send, || backlash::train::compare::compare(&key.train, None, control));
+            // A cancelled run's rows say `cancelled`: `send` drops them.
+            send(Payload::TrainCompare(key.clone(), rows));
+        }
+        Request::TrainSweeps(keys) => {
+            for key in keys {
+                let found = with_progress(control, &send, || train::response(key, control, &|_| {}));
+                match final_result(found) {
+                    Some(found) => send(train::curve_payload(key, found)),
+                    None => return,
+                }
+            }
+            send(Payload::Done);
+        }
+        Request::TrainDiagram(key) => {
+            let column = |c: &backlash::train::section::TrainColumn| {
+                send(Payload::TrainColumn(Box::new(c.clone())));
+                let (done, total) = control.progress();
+                send(Payload::Progress(done, total));
+            };
+            match train::diagram(key, control, &column) {
+                Ok(_) => send(Payload::Done),
+                Err(e) => failed(e, "bifurcation diagram: "),
+            }
+        }
+        Request::TrainSection(key) => {
+            let chunk = |points, done| {
+                send(Payload::TrainSectionPoints(points));
+                send(Payload::Progress(done, SECTION_POINTS));
+            };
+            match train::section(key, control, &chunk) {
+                Ok(()) => send(Payload::Done),
+                Err(e) => failed(e, "Poincaré section: "),
+            }
+        }
         Request::Diagram(key) => {
             let column = |c: &BifurcationColumn| {
                 send(Payload::DiagramColumn(c.clone()));

@@ -1,5 +1,7 @@
-//! The work of a train's view: its steady state with the motion on it, and its frequency
-//! response. The same library calls as `backlash steady` and `sweep` on a train preset.
+//! The work of a train's view: its steady state with the motion on it, its frequency
+//! response, every method side by side, its Poincare section and bifurcation diagram. The
+//! same library calls as `backlash steady`, `sweep`, `compare`, `poincare` and
+//! `bifurcation` on a train preset.
 
 use super::{Payload, TIME_SAMPLES};
 use backlash::preset::SweepRange;
@@ -7,7 +9,10 @@ use backlash::response::{Directions, SweepRequest};
 use backlash::train::balance::motion;
 use backlash::train::branch::{branch, TrainBranch, TrainBranchRow};
 use backlash::train::file::TrainPreset;
-use backlash::train::steady::{steady, sweep_streamed, SweepRow, TrainMethod, TrainRun, TrainSolver, TrainSteady};
+use backlash::train::section::{bifurcation_streamed, poincare, TrainColumn};
+use backlash::train::steady::{
+    steady, sweep_streamed, SweepRow, TrainMethod, TrainRun, TrainSolver, TrainState, TrainSteady,
+};
 use backlash::train::Train;
 use backlash::Control;
 use nalgebra::DVector;
@@ -127,4 +132,66 @@ pub fn exact_branch(
 ) -> backlash::Result<TrainBranch> {
     let range = (key.preset.sweep.from, key.preset.sweep.to);
     branch(&key.preset, "omega", range, None, &backlash::arclength::ContinuationSettings::default(), control, row)
+}
+
+/// What a train's compare table depends on: the train (its w included). Every method starts
+/// from rest, the others then from the exact orbit (as `backlash compare`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrainCompareKey {
+    pub train: Train,
+}
+
+/// What a train's bifurcation diagram depends on: the train at w = 1 and the sweep range (the
+/// exact flow, [`super::DIAGRAM_TRANSIENT`] and [`super::DIAGRAM_SAMPLES`] periods a column).
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrainDiagramKey {
+    pub train: Train,
+    pub sweep: SweepRange,
+}
+
+impl TrainDiagramKey {
+    pub fn new(train: &Train, sweep: SweepRange) -> TrainDiagramKey {
+        TrainDiagramKey { train: Train { omega: 1.0, ..train.clone() }, sweep }
+    }
+}
+
+/// What a train's Poincare section depends on: the train (its w included); the exact flow
+/// from rest.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrainSectionKey {
+    pub train: Train,
+}
+
+/// The key's bifurcation diagram over the sweep range both ways, each column handed to
+/// `column` as it is done.
+pub fn diagram(
+    key: &TrainDiagramKey,
+    control: &Control,
+    column: &(dyn Fn(&TrainColumn) + Sync),
+) -> backlash::Result<Vec<TrainColumn>> {
+    let request =
+        SweepRequest { from: key.sweep.from, to: key.sweep.to, points: key.sweep.points, directions: Directions::Both };
+    let periods = (super::DIAGRAM_TRANSIENT, super::DIAGRAM_SAMPLES);
+    bifurcation_streamed(&key.train, &request, None, periods, TrainMethod::Exact, control, column)
+}
+
+/// The key's Poincare section: [`super::SECTION_POINTS`] points after
+/// [`super::SECTION_TRANSIENT`] periods from rest, handed to `chunk` a few hundred at a time.
+pub fn section(
+    key: &TrainSectionKey,
+    control: &Control,
+    chunk: &dyn Fn(Vec<TrainState>, usize),
+) -> backlash::Result<()> {
+    use super::{SECTION_CHUNK, SECTION_POINTS, SECTION_TRANSIENT};
+    let (mut start, mut skip, mut done) = (None::<TrainState>, SECTION_TRANSIENT, 0);
+    while done < SECTION_POINTS {
+        let count = SECTION_CHUNK.min(SECTION_POINTS - done);
+        // The train's forcing has period T: a run from the state at nT restarts at t = 0.
+        let points = poincare(&key.train, start.as_ref(), skip, count, TrainMethod::Exact, control)?;
+        start = points.last().cloned().or(start);
+        done += points.len();
+        chunk(points, done);
+        skip = 0;
+    }
+    Ok(())
 }

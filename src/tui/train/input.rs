@@ -1,7 +1,7 @@
 //! What keys do in a train's view: looked up in the keymap of whatever has the keys (the
 //! view, or the popup open), as in a gear pair's.
 
-use super::{rows_of, Entry, Row, Switch, TrainApp, TrainPopup};
+use super::{rows_of, Entry, Row, Switch, TrainApp, TrainPopup, TrainView};
 use crate::tui::keymap::{self, Action, Trigger};
 use backlash::preset::SweepRange;
 use backlash::train::file::Form;
@@ -73,6 +73,9 @@ impl TrainApp {
             }
             Action::CycleMethod => self.cycle_method(forward),
             Action::Gear => self.toggle_gear(),
+            Action::Compare => self.toggle_view(TrainView::Compare),
+            Action::Poincare => self.toggle_view(TrainView::Poincare),
+            Action::Bifurcation => self.toggle_view(TrainView::Bifurcation),
             Action::ExactBranch => self.toggle_branch(),
             Action::Save => self.popup = Some(TrainPopup::SaveAs { text: String::new() }),
             Action::Export => match self.export() {

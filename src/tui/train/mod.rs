@@ -7,9 +7,12 @@
 
 mod export;
 mod input;
+mod panels;
 pub mod render;
 #[cfg(test)]
 mod tests;
+#[cfg(test)]
+mod views_tests;
 
 use super::app::{Cache, LaneState, Status};
 use super::jobs::train::{TrainBranchKey, TrainCurveKey, TrainMain, TrainPointKey};
@@ -51,6 +54,12 @@ pub enum TrainView {
     Main,
     /// Each clearance's fs_j(u) with where the motion goes.
     Gear,
+    /// Every method at w and over the sweep range.
+    Compare,
+    /// The exact flow's Poincaré section from rest.
+    Poincare,
+    /// The bifurcation diagram over the sweep range.
+    Bifurcation,
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -133,7 +142,7 @@ pub enum Switch {
 }
 
 /// The lanes a train's view uses.
-const LANES: [Lane; 2] = [Lane::Point, Lane::Curve];
+const LANES: [Lane; 3] = [Lane::Point, Lane::Curve, Lane::Map];
 
 #[derive(Clone)]
 pub struct TrainApp {
@@ -149,7 +158,7 @@ pub struct TrainApp {
     popup: Option<TrainPopup>,
     themes: Vec<Theme>,
     theme: usize,
-    lanes: [LaneState; 2],
+    lanes: [LaneState; 3],
     mains: Cache<TrainPointKey, (Result<TrainMain, String>, Duration)>,
     last_main: Option<TrainPointKey>,
     sweeps: Cache<TrainCurveKey, Result<Vec<SweepRow>, String>>,
@@ -162,6 +171,8 @@ pub struct TrainApp {
     last_branch: Option<TrainBranchKey>,
     /// The rows so far of the branch under way.
     streamed_branch: Option<(TrainBranchKey, Vec<TrainBranchRow>)>,
+    /// The compare, Poincaré and bifurcation views' results.
+    panels: panels::Panels,
     status: Status,
     picker: Vec<Entry>,
     switch: Option<Switch>,
@@ -189,13 +200,15 @@ impl TrainApp {
             lanes: Default::default(),
             mains: Cache::new(8),
             last_main: None,
-            sweeps: Cache::new(4),
+            // The compare view's three methods, for two sets of parameters.
+            sweeps: Cache::new(6),
             last_sweep: None,
             streamed: None,
             show_branch: false,
             branches: Cache::new(4),
             last_branch: None,
             streamed_branch: None,
+            panels: Default::default(),
             status: Status::default(),
             picker: Vec::new(),
             switch: None,
@@ -252,7 +265,7 @@ impl TrainApp {
     }
     /// The fs(u) view, and back.
     pub fn toggle_gear(&mut self) {
-        self.view = if self.view == TrainView::Gear { TrainView::Main } else { TrainView::Gear };
+        self.toggle_view(TrainView::Gear);
     }
     pub fn open_help(&mut self) {
         self.popup = Some(TrainPopup::Help { scroll: 0 });
@@ -262,6 +275,9 @@ impl TrainApp {
     pub fn blank_timings(&mut self) {
         for (_, (_, took)) in self.mains.iter_mut() {
             *took = Duration::ZERO;
+        }
+        for c in self.panels.compare.iter_mut().flat_map(|(_, rows)| rows.iter_mut()) {
+            c.seconds = 0.0;
         }
         self.timings_blank = true;
     }
@@ -424,39 +440,34 @@ impl TrainApp {
         LANES.iter().position(|l| *l == lane).map(|i| &self.lanes[i])
     }
 
-    /// The jobs to submit now: each lane's wanted request unless held or asked already.
+    /// The jobs to submit now: each lane's wanted request unless held or asked already (the
+    /// part of it not held).
     pub fn jobs(&mut self) -> Vec<Job> {
-        // The sweep (or the branch) only where a chart shows it.
-        let sweep = (self.view == TrainView::Main).then(|| match self.show_branch {
-            true => Request::TrainBranch(TrainBranchKey::new(&self.preset)),
-            false => Request::TrainSweep(self.curve_key()),
-        });
-        let wanted = [Some(Request::TrainMain(self.point_key())), sweep];
         let mut out = Vec::new();
-        for ((lane, state), want) in LANES.iter().zip(&mut self.lanes).zip(wanted) {
-            let Some(want) = want else { continue };
-            if state.request.as_ref() == Some(&want) {
+        for (i, lane) in LANES.iter().enumerate() {
+            let Some(want) = self.wanted(*lane) else { continue };
+            if self.lanes[i].request.as_ref() == Some(&want) {
                 continue;
             }
-            let held = match &want {
-                Request::TrainMain(k) => self.mains.get(k).is_some(),
-                Request::TrainSweep(k) => self.sweeps.get(k).is_some(),
-                Request::TrainBranch(k) => self.branches.get(k).is_some(),
-                _ => false,
-            };
-            state.request = Some(want.clone());
-            if held && !state.busy {
+            let need = self.needed(&want);
+            let state = &mut self.lanes[i];
+            state.request = Some(want);
+            if need.is_none() && !state.busy {
                 continue;
             }
             state.ticket += 1;
-            state.busy = !held;
+            state.busy = need.is_some();
             state.progress = None;
-            match (&want, held) {
-                (Request::TrainSweep(k), false) => self.streamed = Some((k.clone(), Vec::new())),
-                (Request::TrainBranch(k), false) => self.streamed_branch = Some((k.clone(), Vec::new())),
+            match &need {
+                Some(Request::TrainSweep(k)) => self.streamed = Some((k.clone(), Vec::new())),
+                Some(Request::TrainBranch(k)) => self.streamed_branch = Some((k.clone(), Vec::new())),
+                // The one for other parameters stays, not current, until the first new part
+                // comes; a part of this one starts again.
+                Some(Request::TrainDiagram(k)) => panels::restart(&mut self.panels.diagram, k),
+                Some(Request::TrainSection(k)) => panels::restart(&mut self.panels.section, k),
                 _ => {}
             }
-            out.push(Job { lane: *lane, ticket: state.ticket, request: (!held).then_some(want) });
+            out.push(Job { lane: *lane, ticket: state.ticket, request: need });
         }
         out
     }
@@ -503,9 +514,40 @@ impl TrainApp {
                 }
             }
             Payload::TrainSweep(key, found) => {
-                self.streamed = None;
-                self.sweeps.insert(key.clone(), *found);
-                self.last_sweep = Some(key);
+                // One of the compare view's sweeps: the lane is busy until all are done, and
+                // the main view's last sweep stays its own method's.
+                let single = matches!(self.lanes[i].request, Some(Request::TrainSweep(_)));
+                if key.solver == self.solver {
+                    self.last_sweep = Some(key.clone());
+                }
+                if single {
+                    self.streamed = None;
+                    self.lanes[i].busy = false;
+                }
+                self.sweeps.insert(key, *found);
+            }
+            Payload::TrainCompare(key, rows) => {
+                self.panels.compare = Some((key, rows));
+                self.lanes[i].busy = false;
+            }
+            Payload::TrainColumn(column) => {
+                if let Some(Request::TrainDiagram(key)) = &self.lanes[i].request {
+                    panels::receive(&mut self.panels.diagram, key, [*column]);
+                }
+            }
+            Payload::TrainSectionPoints(points) => {
+                if let Some(Request::TrainSection(key)) = &self.lanes[i].request {
+                    panels::receive(&mut self.panels.section, key, points);
+                }
+            }
+            Payload::Done => {
+                if msg.lane == Lane::Map {
+                    match &self.lanes[i].request {
+                        Some(Request::TrainDiagram(key)) => panels::finish(&mut self.panels.diagram, key),
+                        Some(Request::TrainSection(key)) => panels::finish(&mut self.panels.section, key),
+                        _ => {}
+                    }
+                }
                 self.lanes[i].busy = false;
             }
             Payload::Progress(done, total) => self.lanes[i].progress = Some((done, total)),

@@ -15,33 +15,33 @@ use ratatui::Terminal;
 
 /// A train's view with the built-in themes, its sweep over 1.0..2.0 in 21 points (periodic
 /// all along on idler_train: its frames hold no chaotic band that rounding could move).
-fn app(name: &str) -> TrainApp {
+pub(super) fn app(name: &str) -> TrainApp {
     let (themes, _) = theme::load_all(None);
     let mut preset = backlash::train::file::find(name, None).unwrap().unwrap();
     preset.sweep = SweepRange { from: 1.0, to: 2.0, points: 21 };
     TrainApp::new(preset, themes, 0, Some("/home/user/.config/backlash/presets".into()))
 }
 
-fn settle(app: &mut TrainApp) {
+pub(super) fn settle(app: &mut TrainApp) {
     compute_train_now(app);
     app.blank_timings();
 }
 
-fn frame(app: &TrainApp, w: u16, h: u16) -> String {
+pub(super) fn frame(app: &TrainApp, w: u16, h: u16) -> String {
     let mut terminal = Terminal::new(TestBackend::new(w, h)).unwrap();
     terminal.draw(|f| render::draw(f, app, &mut Screen::default())).unwrap();
     crate::tui::render::buffer_text(terminal.backend().buffer())
 }
 
-fn key(app: &mut TrainApp, code: KeyCode) {
+pub(super) fn key(app: &mut TrainApp, code: KeyCode) {
     app.on_key(KeyEvent::new(code, KeyModifiers::NONE));
 }
 
-fn char_key(app: &mut TrainApp, c: char) {
+pub(super) fn char_key(app: &mut TrainApp, c: char) {
     key(app, KeyCode::Char(c));
 }
 
-const SIZES: [(u16, u16); 4] = [(60, 20), (80, 24), (120, 40), (200, 60)];
+pub(super) const SIZES: [(u16, u16); 4] = [(60, 20), (80, 24), (120, 40), (200, 60)];
 
 #[test]
 fn each_view_and_popup_at_every_size() {
@@ -56,9 +56,27 @@ fn each_view_and_popup_at_every_size() {
     presets.open_presets();
     let mut typing = main.clone();
     key(&mut typing, KeyCode::Enter);
+    let mut compare = app("idler_train");
+    compare.toggle_view(TrainView::Compare);
+    settle(&mut compare);
+    let mut section = app("idler_train");
+    section.toggle_view(TrainView::Poincare);
+    settle(&mut section);
+    let mut diagram = app("idler_train");
+    diagram.toggle_view(TrainView::Bifurcation);
+    settle(&mut diagram);
+    let views = [
+        ("main", &main),
+        ("gear", &gear),
+        ("help", &help),
+        ("presets", &presets),
+        ("input", &typing),
+        ("compare", &compare),
+        ("poincare", &section),
+        ("bifurcation", &diagram),
+    ];
     for (w, h) in SIZES {
-        for (name, a) in [("main", &main), ("gear", &gear), ("help", &help), ("presets", &presets), ("input", &typing)]
-        {
+        for (name, a) in views {
             insta::assert_snapshot!(format!("train_{name}_{w}x{h}"), frame(a, w, h));
         }
     }
@@ -255,9 +273,9 @@ fn the_exact_branch_of_a_train_marks_its_events() {
 #[test]
 fn a_gear_pairs_key_says_it_does_not_work_here() {
     let mut a = app("idler_train");
-    char_key(&mut a, 'c');
+    char_key(&mut a, 'm');
     let message = a.status().message.clone().unwrap_or_default();
-    assert!(message.starts_with("c: not in a gear train's view yet"), "{message}");
+    assert!(message.starts_with("m: not in a gear train's view yet"), "{message}");
     char_key(&mut a, 'z');
     assert!(a.status().message.is_none(), "a key of no view says nothing");
 }

@@ -18,14 +18,14 @@ use ratatui::Frame;
 /// Samples of a restoring curve.
 const SAMPLES: usize = 400;
 
-fn draw_plot(frame: &mut Frame, app: &TrainApp, screen: &mut Screen, plot: Plot, area: Rect) {
+pub(super) fn draw_plot(frame: &mut Frame, app: &TrainApp, screen: &mut Screen, plot: Plot, area: Rect) {
     if let Some(drawn) = plot.render(frame.buffer_mut(), area, app.theme()) {
         screen.plots.push(drawn);
     }
 }
 
 /// A panel's body when there is nothing to draw: why.
-fn placeholder(frame: &mut Frame, app: &TrainApp, area: Rect, title: &str, why: &str) {
+pub(super) fn placeholder(frame: &mut Frame, app: &TrainApp, area: Rect, title: &str, why: &str) {
     crate::tui::render::placeholder_in(frame, app.theme(), area, title, why);
 }
 
@@ -55,6 +55,16 @@ fn walls<'a>(app: &TrainApp, j: usize, span: (f64, f64), vertical: bool) -> Opti
     }
     let name = format!("{} walls", CLEARANCE_LABELS[j.min(7)]);
     (!points.is_empty()).then(|| Series::new(name, app.theme().band, Mark::Line(Stroke::Dotted), points))
+}
+
+/// Clearance j's walls as vertical lines on a phase plane of u over `x` and u' over `y`,
+/// where one crosses `x` (else None: a wall off the chart would stretch no scale, but says
+/// nothing either).
+pub(super) fn walls_across<'a>(app: &TrainApp, j: usize, (x, y): ((f64, f64), (f64, f64))) -> Option<Series<'a>> {
+    let c = app.preset().train.clearances.get(j)?;
+    let crosses =
+        [c.drive.clearance(), c.back.clearance().map(|b| -b)].into_iter().flatten().any(|w| w > x.0 && w < x.1);
+    walls(app, j, y, true).filter(|_| crosses)
 }
 
 fn draw_time(frame: &mut Frame, app: &TrainApp, screen: &mut Screen, area: Rect) {
@@ -109,7 +119,7 @@ fn draw_time(frame: &mut Frame, app: &TrainApp, screen: &mut Screen, area: Rect)
 /// A response chart's x range (the data's and the sweep range) and y range (the data's within
 /// it); the cursor at w added where it lies inside (outside, the title says where; w is in
 /// the readout, so the rule needs no legend entry).
-fn over_the_range(app: &TrainApp, series: &mut Vec<Series>) -> ((f64, f64), (f64, f64), bool) {
+pub(super) fn over_the_range(app: &TrainApp, series: &mut Vec<Series>) -> ((f64, f64), (f64, f64), bool) {
     let omega = app.preset().train.omega;
     let sweep = app.preset().sweep;
     let all = || series.iter().flat_map(|s| s.points.iter().copied());
@@ -310,15 +320,8 @@ fn draw_phase(frame: &mut Frame, app: &TrainApp, screen: &mut Screen, area: Rect
         .short(short)
         .x(Axis::fit(x.0, x.1).title(label))
         .y(Axis::fit(y.0, y.1).title(format!("{label}'")));
-    // Walls only where they cross the shown range.
-    if let Some(c) = train.clearances.get(j) {
-        let inside =
-            [c.drive.clearance(), c.back.clearance().map(|b| -b)].into_iter().flatten().any(|w| w > x.0 && w < x.1);
-        if inside {
-            if let Some(w) = walls(app, j, y, true) {
-                plot = plot.series(w);
-            }
-        }
+    if let Some(w) = walls_across(app, j, (x, y)) {
+        plot = plot.series(w);
     }
     let mark = if main.steady.period.is_some() { Mark::Line(Stroke::Solid) } else { Mark::Dots };
     plot = plot.series(Series::new(label, theme.series_color(j), mark, points));

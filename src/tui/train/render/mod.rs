@@ -2,6 +2,7 @@
 //! the charts (in `charts`), the status line, the footer and the popups.
 
 mod charts;
+mod views;
 
 use super::{Row, TrainApp, TrainPopup, TrainView};
 use crate::tui::jobs::Lane;
@@ -55,6 +56,9 @@ pub fn draw(frame: &mut Frame, app: &TrainApp, screen: &mut Screen) {
     match app.view() {
         TrainView::Main => charts::draw_main(frame, app, screen, charts_area),
         TrainView::Gear => charts::draw_gear(frame, app, screen, charts_area),
+        TrainView::Compare => views::draw_compare(frame, app, screen, charts_area),
+        TrainView::Poincare => views::draw_section(frame, app, screen, charts_area),
+        TrainView::Bifurcation => views::draw_diagram(frame, app, screen, charts_area),
     }
     draw_status(frame, app, status_line);
     footer(frame, theme, app.keymap(), footer_line);
@@ -79,6 +83,9 @@ fn draw_tabs(frame: &mut Frame, app: &TrainApp, area: Rect) {
     let view = match app.view() {
         TrainView::Main => "main",
         TrainView::Gear => "fs(u) (g)",
+        TrainView::Compare => "compare (c)",
+        TrainView::Poincare => "Poincaré (x)",
+        TrainView::Bifurcation => "bifurcation (b)",
     };
     let room = (area.width as usize).saturating_sub(width(&left) + 1);
     let right =
@@ -186,13 +193,13 @@ fn regime_word(regime: Regime) -> &'static str {
 /// The readout's entries: the steady state, the chosen clearance's measures, every
 /// clearance's regime and amplitude.
 fn readout_groups(app: &TrainApp) -> Vec<Vec<Item>> {
-    let Some((found, _)) = app.main() else {
+    let Some((found, _)) = app.shown_steady() else {
         let why = if app.busy(Lane::Point) { "computing…" } else { "no result" };
         return vec![vec![text("", &[why])]];
     };
     let s = match found {
-        Ok(main) => &main.steady,
-        Err(e) => return vec![vec![Item { label: "", value: Value::Text(vec![e.clone()]) }]],
+        Ok(s) => s,
+        Err(e) => return vec![vec![Item { label: "", value: Value::Text(vec![e.to_string()]) }]],
     };
     let verdict = match (s.verdict, s.period) {
         (Verdict::Orbit, Some(1)) => "period 1".to_string(),
@@ -281,7 +288,7 @@ fn readout_lines(app: &TrainApp, room: usize) -> Vec<String> {
 
 fn draw_readout(frame: &mut Frame, app: &TrainApp, area: Rect, lines: Vec<String>) {
     let theme = app.theme();
-    let current = app.main().is_none_or(|(_, current)| current);
+    let current = app.shown_steady().is_none_or(|(_, current)| current);
     let block = panel(app, &["Readout", if current { "" } else { "updating…" }], area.width);
     let inner = block.inner(area);
     frame.render_widget(block, area);

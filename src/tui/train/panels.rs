@@ -1,0 +1,171 @@
+//! What a train's compare, bifurcation and Poincaré views hold: every method at w, the
+//! diagram's columns and the section's points, each under the key it was computed for, and
+//! what those views ask of the lanes.
+
+use super::{TrainApp, TrainView};
+use crate::tui::jobs::train::{TrainCompareKey, TrainCurveKey, TrainDiagramKey, TrainSectionKey};
+use crate::tui::jobs::{Lane, Request};
+use backlash::train::compare::TrainComparison;
+use backlash::train::section::TrainColumn;
+use backlash::train::steady::{SweepRow, TrainSolver, TrainState, TrainSteady, METHODS};
+
+/// Results streamed whole or in parts: the key, what came so far, and whether it is whole.
+pub type Streamed<K, T> = Option<(K, Vec<T>, bool)>;
+
+/// A run for `key` begins: a part of its result held already goes (the run gives it again).
+pub fn restart<K: PartialEq, T>(held: &mut Streamed<K, T>, key: &K) {
+    if held.as_ref().is_some_and(|(k, _, _)| k == key) {
+        *held = None;
+    }
+}
+
+/// Parts of the result for `key`: they replace one for another key.
+pub fn receive<K: PartialEq + Clone, T>(held: &mut Streamed<K, T>, key: &K, parts: impl IntoIterator<Item = T>) {
+    match held {
+        Some((k, so_far, _)) if k == key => so_far.extend(parts),
+        _ => *held = Some((key.clone(), parts.into_iter().collect(), false)),
+    }
+}
+
+/// The result for `key` is whole (with no part, it is empty and whole).
+pub fn finish<K: PartialEq + Clone, T>(held: &mut Streamed<K, T>, key: &K) {
+    match held {
+        Some((k, _, whole)) if k == key => *whole = true,
+        _ => *held = Some((key.clone(), Vec::new(), true)),
+    }
+}
+
+/// The compare view's sweeps, cheapest first, so that the slow one comes last.
+const COMPARE_ORDER: [&str; 3] = ["exact", "hbm", "integration"];
+
+/// The views' results.
+#[derive(Clone, Default)]
+pub struct Panels {
+    pub compare: Option<(TrainCompareKey, Vec<TrainComparison>)>,
+    pub diagram: Streamed<TrainDiagramKey, TrainColumn>,
+    pub section: Streamed<TrainSectionKey, TrainState>,
+}
+
+/// One method's sweep in the compare view.
+pub struct MethodSweep<'a> {
+    /// Its index in the method registry (its colour and stroke).
+    pub index: usize,
+    pub name: &'static str,
+    /// Its rows, why it has none, or None while it is to come.
+    pub rows: Option<Result<&'a [SweepRow], &'a str>>,
+}
+
+impl TrainApp {
+    pub fn compare_key(&self) -> TrainCompareKey {
+        TrainCompareKey { train: self.preset.train.clone() }
+    }
+    pub fn diagram_key(&self) -> TrainDiagramKey {
+        TrainDiagramKey::new(&self.preset.train, self.preset.sweep)
+    }
+    pub fn section_key(&self) -> TrainSectionKey {
+        TrainSectionKey { train: self.preset.train.clone() }
+    }
+
+    /// The sweeps the compare view shows, one per method that takes trains, in the order
+    /// computed.
+    pub fn compare_curve_keys(&self) -> Vec<TrainCurveKey> {
+        COMPARE_ORDER
+            .iter()
+            .filter(|name| METHODS.contains(name))
+            .filter_map(|name| TrainSolver::named(name, &[]).ok())
+            .map(|solver| TrainCurveKey::new(&self.preset.train, self.preset.sweep, &solver))
+            .collect()
+    }
+
+    /// Every method at w, and whether it is for the current parameters.
+    pub fn comparison(&self) -> Option<(&[TrainComparison], bool)> {
+        let (key, rows) = self.panels.compare.as_ref()?;
+        Some((rows, *key == self.compare_key()))
+    }
+
+    /// Each method's sweep over the range for the current parameters, in the registry's order.
+    pub fn method_sweeps(&self) -> Vec<MethodSweep<'_>> {
+        let keys = self.compare_curve_keys();
+        backlash::methods::METHODS
+            .iter()
+            .enumerate()
+            .filter_map(|(index, info)| {
+                let key = keys.iter().find(|k| k.solver.method.name() == info.name)?;
+                let rows = self.sweeps.get(key).map(|found| found.as_deref().map_err(|e| e.as_str()));
+                Some(MethodSweep { index, name: info.name, rows })
+            })
+            .collect()
+    }
+
+    /// The diagram's columns so far, whether they are whole, and whether they are for the
+    /// current parameters.
+    pub fn diagram(&self) -> Option<(&[TrainColumn], bool, bool)> {
+        let (key, columns, whole) = self.panels.diagram.as_ref()?;
+        Some((columns, *whole, *key == self.diagram_key()))
+    }
+
+    /// The section's points so far, whether they are whole, and whether they are for the
+    /// current parameters.
+    pub fn section(&self) -> Option<(&[TrainState], bool, bool)> {
+        let (key, points, whole) = self.panels.section.as_ref()?;
+        Some((points, *whole, *key == self.section_key()))
+    }
+
+    /// The steady state the readout measures, and whether it is for the current parameters:
+    /// in the compare view, the chosen method's entry there; elsewhere the point result.
+    pub fn shown_steady(&self) -> Option<(Result<&TrainSteady, &str>, bool)> {
+        if self.view == TrainView::Compare {
+            let (rows, current) = self.comparison()?;
+            let entry = rows.iter().find(|c| c.method == self.method())?;
+            return Some((entry.steady.as_ref().map_err(|e| e.as_str()), current));
+        }
+        self.main().map(|(found, current)| (found.as_ref().map(|m| &m.steady).map_err(|e| e.as_str()), current))
+    }
+
+    /// The compare, Poincaré and bifurcation views, each toggling with the main view.
+    pub fn toggle_view(&mut self, view: TrainView) {
+        self.view = if self.view == view { TrainView::Main } else { view };
+    }
+
+    /// What each lane is asked for the view shown (None: nothing new; what runs goes on).
+    pub(super) fn wanted(&self, lane: Lane) -> Option<Request> {
+        match (lane, self.view) {
+            (Lane::Point, TrainView::Compare) => Some(Request::TrainCompare(self.compare_key())),
+            (Lane::Point, _) => Some(Request::TrainMain(self.point_key())),
+            (Lane::Curve, TrainView::Compare) => Some(Request::TrainSweeps(self.compare_curve_keys())),
+            (Lane::Curve, TrainView::Main) if self.show_branch => {
+                Some(Request::TrainBranch(crate::tui::jobs::train::TrainBranchKey::new(&self.preset)))
+            }
+            (Lane::Curve, TrainView::Main) => Some(Request::TrainSweep(self.curve_key())),
+            (Lane::Map, TrainView::Bifurcation) => Some(Request::TrainDiagram(self.diagram_key())),
+            (Lane::Map, TrainView::Poincare) => Some(Request::TrainSection(self.section_key())),
+            _ => None,
+        }
+    }
+
+    /// What of `want` is still to compute: None where all of it is held.
+    pub(super) fn needed(&self, want: &Request) -> Option<Request> {
+        let whole = |streamed: Option<bool>| streamed == Some(true);
+        match want {
+            Request::TrainMain(k) => self.mains.get(k).is_none().then(|| want.clone()),
+            Request::TrainSweep(k) => self.sweeps.get(k).is_none().then(|| want.clone()),
+            Request::TrainBranch(k) => self.branches.get(k).is_none().then(|| want.clone()),
+            Request::TrainCompare(k) => {
+                self.panels.compare.as_ref().is_none_or(|(key, _)| key != k).then(|| want.clone())
+            }
+            Request::TrainSweeps(keys) => {
+                let rest: Vec<TrainCurveKey> = keys.iter().filter(|k| self.sweeps.get(k).is_none()).cloned().collect();
+                (!rest.is_empty()).then_some(Request::TrainSweeps(rest))
+            }
+            Request::TrainDiagram(k) => {
+                let held = self.panels.diagram.as_ref().filter(|(key, _, _)| key == k).map(|d| d.2);
+                (!whole(held)).then(|| want.clone())
+            }
+            Request::TrainSection(k) => {
+                let held = self.panels.section.as_ref().filter(|(key, _, _)| key == k).map(|s| s.2);
+                (!whole(held)).then(|| want.clone())
+            }
+            _ => None,
+        }
+    }
+}
