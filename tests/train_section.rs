@@ -118,6 +118,37 @@ fn a_grid_of_starts_finds_both_orbits_of_the_hysteresis_and_their_shares() {
     assert!(attractors(&train, 1, 4, &search, &Control::new()).is_err(), "clearance 2 is refused");
 }
 
+/// loose_gears is forced by the engine's second order alone, so a period-1 orbit (period T)
+/// and the same orbit half a period later (T / 2, the forcing's own period) are two fixed
+/// points of the period map but one motion: one attractor, all the starts its share.
+#[test]
+fn orbits_one_forcing_period_apart_are_one_attractor() {
+    use backlash::methods::shooting::SearchSettings;
+    use backlash::train::attractors::attractors;
+    use backlash::train::steady::TrainRun;
+    let train = file::find("loose_gears", None).unwrap().unwrap().train;
+    let search = SearchSettings { max_periods: 600, lyapunov_periods: 100, ..SearchSettings::default() };
+    let found = attractors(&train, 0, 6, &search, &Control::new()).unwrap();
+    let shares: Vec<f64> = found.attractors.iter().map(|a| a.share).collect();
+    assert_eq!(shares, [1.0], "one attractor");
+    let orbit = &found.attractors[0].steady;
+    assert_eq!(orbit.period, Some(1));
+    // Half a period on, the state is another one, whose own steady state is the same motion.
+    let z = DVector::from_column_slice(&orbit.final_state);
+    let half = TrainRun::new(&train, z.clone(), TrainMethod::Exact)
+        .unwrap()
+        .advance(&[train.period() / 2.0], &Control::new())
+        .unwrap()
+        .pop()
+        .unwrap();
+    assert!(distance(&half, &z, &train.units()) > 1e-3, "a period-T orbit, not one of T / 2");
+    let again = steady::steady(&train, Some(&half), false, &search.into(), &Control::new()).unwrap();
+    assert_eq!(again.period, Some(1));
+    assert!(distance(&DVector::from_column_slice(&again.final_state), &half, &train.units()) < 1e-8);
+    let a = orbit.clearances[0].amplitude;
+    assert!((again.clearances[0].amplitude - a).abs() < 1e-9 * a, "the same motion");
+}
+
 #[test]
 fn a_trains_lines_rebuild_its_motion_and_its_mean() {
     use backlash::train::section::spectrum;

@@ -54,22 +54,41 @@ pub struct TrainAttractor {
     pub steady: TrainSteady,
 }
 
-/// Whether two orbits of `period` periods are one: z2 is z1 or one of its images P^k(z1).
+/// Whether two orbits of `period` periods are one: z2 is z1 or one of its images under the
+/// flow over a period of the forcing. That period is T / g, g the orders' greatest common
+/// divisor (a four-cylinder engine's second order alone: T / 2), so two orbits T / g apart in
+/// time are one motion.
 fn same_orbit(system: &TrainSystem, a: &TrainSteady, b: &TrainSteady, units: &TrainState) -> Result<bool> {
     let (Some(n), Some(m)) = (a.period, b.period) else { return Ok(false) };
     if n != m {
         return Ok(false);
     }
+    let g = forcing_divisor(system.train);
+    let step = system.train.period() / g as f64;
     let (mut z, target) =
         (TrainState::from_column_slice(&a.final_state), TrainState::from_column_slice(&b.final_state));
     let size = 1.0 + target.component_div(units).amax();
-    for _ in 0..n {
+    for _ in 0..n as u64 * g as u64 {
         if (&z - &target).component_div(units).amax() < SAME_ORBIT * size {
             return Ok(true);
         }
-        z = system.flow.run(0.0, z, system.train.period(), &[], false)?.end;
+        z = system.flow.run(0.0, z, step, &[], false)?.end;
     }
     Ok(false)
+}
+
+/// g: the greatest common divisor of the orders of the harmonics that force the train (1
+/// where none does).
+fn forcing_divisor(train: &Train) -> u32 {
+    fn gcd(a: u32, b: u32) -> u32 {
+        if b == 0 {
+            a
+        } else {
+            gcd(b, a % b)
+        }
+    }
+    let g = train.harmonics.iter().filter(|h| h.amplitude.amax() > 0.0).fold(0, |g, h| gcd(g, h.order));
+    g.max(1)
 }
 
 fn same_motion(a: &TrainSteady, b: &TrainSteady) -> bool {

@@ -76,7 +76,8 @@ impl Fixture {
                 | Payload::TrainBranchRow(_)
                 | Payload::TrainCompare(..)
                 | Payload::TrainColumn(_)
-                | Payload::TrainSectionPoints(_) => {}
+                | Payload::TrainSectionPoints(_)
+                | Payload::TrainAttractors(..) => {}
             }
         }
         Fixture { messages: out }

@@ -479,6 +479,14 @@ pub const TRAIN: &[Binding] = &[
         None,
     ),
     bind(
+        &[Char('f')],
+        Action::Attractors,
+        "f",
+        "find the coexisting attractors at this ω (a grid of starts over the chosen clearance's u, u'); ⏎ on one starts the steady state in its basin",
+        Some(("f", "attractors")),
+    ),
+    bind(&[Char('0')], Action::Rest, "0", "start the steady state from rest again", None),
+    bind(
         &[Char('p')],
         Action::Presets,
         "p",

@@ -257,7 +257,8 @@ impl App {
             | Request::TrainCompare(_)
             | Request::TrainSweeps(_)
             | Request::TrainDiagram(_)
-            | Request::TrainSection(_) => false,
+            | Request::TrainSection(_)
+            | Request::TrainAttractors(_) => false,
         }
     }
 
@@ -411,7 +412,8 @@ impl App {
             | Payload::TrainBranchRow(_)
             | Payload::TrainCompare(..)
             | Payload::TrainColumn(_)
-            | Payload::TrainSectionPoints(_) => {}
+            | Payload::TrainSectionPoints(_)
+            | Payload::TrainAttractors(..) => {}
             Payload::BranchRow(row) => {
                 finished = false;
                 r.branches.row(*row);

@@ -200,6 +200,8 @@ pub enum Request {
     TrainDiagram(train::TrainDiagramKey),
     /// A train's Poincare section.
     TrainSection(train::TrainSectionKey),
+    /// A train's coexisting attractors.
+    TrainAttractors(train::TrainAttractorKey),
 }
 
 /// What a lane is asked: a request, or (None) to stop what it runs.
@@ -270,6 +272,11 @@ pub enum Payload {
     TrainColumn(Box<backlash::train::section::TrainColumn>),
     /// More points of a train's Poincare section under way.
     TrainSectionPoints(Vec<backlash::train::steady::TrainState>),
+    /// A train's attractors, or why there are none (final for its key).
+    TrainAttractors(
+        train::TrainAttractorKey,
+        Box<std::result::Result<backlash::train::attractors::TrainAttractors, String>>,
+    ),
     /// A streamed job (section, diagram) is complete.
     Done,
     /// Steps done of the lane's work: (done, total).

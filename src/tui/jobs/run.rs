@@ -271,6 +271,12 @@ pub fn run(job: &Job, control: &Control, sink: &(dyn Fn(Msg) + Sync)) {
             }
             send(Payload::Done);
         }
+        Request::TrainAttractors(key) => {
+            let found = with_progress(control, &send, || train::attractors(key, control));
+            if let Some(found) = final_result(found) {
+                send(Payload::TrainAttractors(key.clone(), Box::new(found)));
+            }
+        }
         Request::TrainDiagram(key) => {
             let column = |c: &backlash::train::section::TrainColumn| {
                 send(Payload::TrainColumn(Box::new(c.clone())));

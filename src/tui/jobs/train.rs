@@ -6,6 +6,7 @@
 use super::{Payload, TIME_SAMPLES};
 use backlash::preset::SweepRange;
 use backlash::response::{Directions, SweepRequest};
+use backlash::train::attractors::TrainAttractors;
 use backlash::train::balance::motion;
 use backlash::train::branch::{branch, TrainBranch, TrainBranchRow};
 use backlash::train::file::TrainPreset;
@@ -22,12 +23,13 @@ pub const APERIODIC_PERIODS: usize = 12;
 /// At least this many excitation periods of an orbit are shown (whole orbits).
 pub const ORBIT_PERIODS: usize = 3;
 
-/// What a train's point result depends on: the train (its w included) and the method. The
-/// search starts from rest, as `steady` does.
+/// What a train's point result depends on: the train (its w included), the method and the
+/// start (q, q') at t = 0 (rest where None, as `steady` without `--initial`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct TrainPointKey {
     pub train: Train,
     pub solver: TrainSolver,
+    pub start: Option<Vec<f64>>,
 }
 
 /// What a train's frequency response depends on: the train at w = 1, the sweep range and the
@@ -71,7 +73,8 @@ pub fn shown_periods(period: Option<u32>) -> usize {
 /// The steady state of the key's train by its method and the motion on it: the method's own
 /// (harmonic balance's series; the flow's run from the state otherwise).
 pub fn main_result(key: &TrainPointKey, control: &Control) -> backlash::Result<TrainMain> {
-    let steady = steady(&key.train, None, false, &key.solver, control)?;
+    let start = key.start.as_deref().map(TrainState::from_column_slice);
+    let steady = steady(&key.train, start.as_ref(), false, &key.solver, control)?;
     let periods = shown_periods(steady.period);
     let n = periods * TIME_SAMPLES;
     let span = periods as f64 * key.train.period();
@@ -194,4 +197,18 @@ pub fn section(
         skip = 0;
     }
     Ok(())
+}
+
+/// What a train's attractor search depends on: the train (its w included) and the clearance
+/// whose (u, u') plane the grid of starts covers (as `steady --all --clearance J`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrainAttractorKey {
+    pub train: Train,
+    pub clearance: usize,
+}
+
+/// The key's attractors from [`super::ATTRACTOR_GRID`]² starts, on the exact flow.
+pub fn attractors(key: &TrainAttractorKey, control: &Control) -> backlash::Result<TrainAttractors> {
+    let search = TrainSolver::default().search;
+    backlash::train::attractors::attractors(&key.train, key.clearance, super::ATTRACTOR_GRID, &search, control)
 }

@@ -7,6 +7,7 @@ use super::super::jobs::{Lane, ATTRACTOR_GRID};
 use super::number::fit;
 use super::panel;
 use super::table::{self, Cell, Column, Row};
+use super::super::theme::Theme;
 use super::text::wrap;
 use ratatui::layout::Rect;
 use ratatui::text::Line;
@@ -29,8 +30,7 @@ fn rows(app: &App, list: &[backlash::analysis::Attractor]) -> Vec<Row> {
         .enumerate()
         .map(|(i, a)| {
             let s = &a.steady;
-            let multiplier =
-                s.floquet_multipliers.as_ref().map(|m| m.iter().map(|z| z[0].hypot(z[1])).fold(0.0, f64::max));
+            let multiplier = largest(s.floquet_multipliers.as_ref());
             let stability = s.stability.map_or(if s.period.is_none() { "chaos" } else { "n/a" }, |x| x.as_str());
             let cells = vec![
                 Cell::Number(s.amplitude),
@@ -74,31 +74,51 @@ pub fn draw(frame: &mut Frame, app: &App, area: Rect, selected: usize) {
         Paragraph::new(lines).style(theme.fg(theme.foreground))
     };
     match found {
-        Some(list) => {
-            let body = rows(app, list);
-            table::draw(frame.buffer_mut(), inner, theme, &COLUMNS, &body);
-            let row = inner.y + 1 + selected as u16;
-            if row < inner.bottom() {
-                frame.buffer_mut().set_style(Rect { y: row, height: 1, ..inner }, theme.selected());
-            }
-            let first = inner.y + 1 + count;
-            for (y, note) in (first..inner.bottom()).zip(&notes) {
-                frame.buffer_mut().set_string(inner.x, y, note, theme.fg(theme.muted));
-            }
-        }
-        None if app.busy(Lane::Attractors) => {
-            let (done, total) = app.progress(Lane::Attractors).unwrap_or((0, ATTRACTOR_GRID * ATTRACTOR_GRID));
-            let filled = (room * done).checked_div(total).unwrap_or(0).min(room);
-            let bar = format!("{}{}", "━".repeat(filled), "─".repeat(room - filled));
-            let text = format!("searching: {done}/{total} starts run until an attractor captures them");
-            frame.render_widget(message(&text), inner);
-            if inner.height > 2 {
-                frame.buffer_mut().set_string(inner.x, inner.y + 2, bar, theme.fg(theme.accent));
-            }
-        }
+        Some(list) => draw_list(frame, theme, inner, (&COLUMNS, &rows(app, list)), selected, &notes),
+        None if app.busy(Lane::Attractors) => draw_search(frame, theme, inner, app.progress(Lane::Attractors)),
         None if app.attractors_outdated() => {
             frame.render_widget(message("the parameters changed since the search: f searches again"), inner)
         }
         None => frame.render_widget(message("no search: see the error"), inner),
     }
+}
+
+/// The finder's table of attractors in `inner`, the `selected` row highlighted and `notes`
+/// under it (a gear pair's and a train's).
+pub fn draw_list(
+    frame: &mut Frame,
+    theme: &Theme,
+    inner: Rect,
+    (columns, body): (&[Column], &[Row]),
+    selected: usize,
+    notes: &[String],
+) {
+    table::draw(frame.buffer_mut(), inner, theme, columns, body);
+    let row = inner.y + 1 + selected as u16;
+    if row < inner.bottom() && !body.is_empty() {
+        frame.buffer_mut().set_style(Rect { y: row, height: 1, ..inner }, theme.selected());
+    }
+    let first = inner.y + 1 + body.len() as u16;
+    for (y, note) in (first..inner.bottom()).zip(notes) {
+        frame.buffer_mut().set_string(inner.x, y, note, theme.fg(theme.muted));
+    }
+}
+
+/// The finder while its grid of starts runs: how many have run, and a bar.
+pub fn draw_search(frame: &mut Frame, theme: &Theme, inner: Rect, progress: Option<(usize, usize)>) {
+    let room = inner.width as usize;
+    let (done, total) = progress.unwrap_or((0, ATTRACTOR_GRID * ATTRACTOR_GRID));
+    let filled = (room * done).checked_div(total).unwrap_or(0).min(room);
+    let bar = format!("{}{}", "━".repeat(filled), "─".repeat(room - filled));
+    let text = format!("searching: {done}/{total} starts run until an attractor captures them");
+    let lines: Vec<Line> = wrap(&text, room, inner.height as usize).into_iter().map(Line::from).collect();
+    frame.render_widget(Paragraph::new(lines).style(theme.fg(theme.foreground)), inner);
+    if inner.height > 2 {
+        frame.buffer_mut().set_string(inner.x, inner.y + 2, bar, theme.fg(theme.accent));
+    }
+}
+
+/// The largest |multiplier| of a list of [re, im].
+pub fn largest(multipliers: Option<&Vec<[f64; 2]>>) -> Option<f64> {
+    multipliers.map(|m| m.iter().map(|z| z[0].hypot(z[1])).fold(0.0, f64::max))
 }

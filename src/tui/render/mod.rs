@@ -2,7 +2,7 @@
 //! remembers for the next one (scroll, the panel's rectangle for the mouse, held scales) is
 //! the `Screen`, passed in as `&mut`.
 
-mod attractors;
+pub mod attractors;
 pub mod axes;
 mod bifurcation;
 pub mod branch;

@@ -37,7 +37,12 @@ impl TrainApp {
         // The steady state and the sweeps are the chosen method's; the branch is exact's.
         let method = format!(" --method={}", self.method());
         if let Some((Ok(main), true)) = self.main() {
-            let command = base("steady").join(" ") + &method + " --format=csv";
+            let mut words = base("steady");
+            if let Some(start) = self.start() {
+                let values: Vec<String> = start.iter().map(|x| format!("{x:?}")).collect();
+                words.push(format!("--initial={}", values.join(",")));
+            }
+            let command = words.join(" ") + &method + " --format=csv";
             out.push(("steady", command, table::steady_csv(train, &main.steady)));
         }
         if self.branch_shown() {

@@ -18,6 +18,7 @@ impl TrainApp {
             Some(TrainPopup::Input { .. } | TrainPopup::SaveAs { .. }) => keymap::INPUT,
             Some(TrainPopup::Overwrite { .. }) => keymap::CONFIRM,
             Some(TrainPopup::Message { .. }) => keymap::MESSAGE,
+            Some(TrainPopup::Attractors { .. }) => keymap::ATTRACTORS,
         }
     }
 
@@ -76,6 +77,8 @@ impl TrainApp {
             Action::Compare => self.toggle_view(TrainView::Compare),
             Action::Poincare => self.toggle_view(TrainView::Poincare),
             Action::Bifurcation => self.toggle_view(TrainView::Bifurcation),
+            Action::Attractors => self.find_attractors(),
+            Action::Rest => self.start_from_rest(),
             Action::ExactBranch => self.toggle_branch(),
             Action::Save => self.popup = Some(TrainPopup::SaveAs { text: String::new() }),
             Action::Export => match self.export() {
@@ -119,6 +122,25 @@ impl TrainApp {
                     let scroll = if forward { scroll + 10 } else { scroll.saturating_sub(10) };
                     self.popup = Some(TrainPopup::Help { scroll: scroll.min(keymap::TRAIN.len()) });
                 }
+                _ => {}
+            },
+            TrainPopup::Attractors { selected } => match action {
+                Some(Action::Close) => {
+                    self.popup = None;
+                    if self.busy(crate::tui::jobs::Lane::Attractors) {
+                        self.status.message = Some("attractor search stopped".into());
+                    }
+                    self.panels.attractor_request = None;
+                }
+                Some(Action::Select) => {
+                    let count = self.attractors().and_then(|f| f.ok()).map_or(0, |f| f.attractors.len());
+                    let selected = match forward {
+                        true => (selected + 1).min(count.saturating_sub(1)),
+                        false => selected.saturating_sub(1),
+                    };
+                    self.popup = Some(TrainPopup::Attractors { selected });
+                }
+                Some(Action::Accept) => self.start_in_basin(selected),
                 _ => {}
             },
             TrainPopup::Message { .. } => {

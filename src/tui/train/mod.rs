@@ -78,6 +78,10 @@ pub enum TrainPopup {
     Message {
         text: String,
     },
+    /// The attractor finder: its progress, then the attractors, `selected` highlighted.
+    Attractors {
+        selected: usize,
+    },
     /// Typing the name to save the train as.
     SaveAs {
         text: String,
@@ -142,7 +146,7 @@ pub enum Switch {
 }
 
 /// The lanes a train's view uses.
-const LANES: [Lane; 3] = [Lane::Point, Lane::Curve, Lane::Map];
+const LANES: [Lane; 4] = [Lane::Point, Lane::Curve, Lane::Map, Lane::Attractors];
 
 #[derive(Clone)]
 pub struct TrainApp {
@@ -154,11 +158,14 @@ pub struct TrainApp {
     clearance: usize,
     /// The method the steady state and the sweep are computed with (the branch is exact).
     solver: TrainSolver,
+    /// Where the steady state's search starts, (q, q') at t = 0: rest where None, else the
+    /// basin of an attractor chosen in the finder.
+    start: Option<Vec<f64>>,
     view: TrainView,
     popup: Option<TrainPopup>,
     themes: Vec<Theme>,
     theme: usize,
-    lanes: [LaneState; 3],
+    lanes: [LaneState; 4],
     mains: Cache<TrainPointKey, (Result<TrainMain, String>, Duration)>,
     last_main: Option<TrainPointKey>,
     sweeps: Cache<TrainCurveKey, Result<Vec<SweepRow>, String>>,
@@ -193,6 +200,7 @@ impl TrainApp {
             focus: 0,
             clearance: 0,
             solver: TrainSolver::default(),
+            start: None,
             view: TrainView::Main,
             popup: None,
             themes,
@@ -228,6 +236,7 @@ impl TrainApp {
         self.rows = rows_of(&self.preset);
         self.focus = 0;
         self.clearance = 0;
+        self.start = None;
         self.status = Status { message: Some(format!("loaded {}", self.preset.name)), ..Status::default() };
     }
 
@@ -318,7 +327,7 @@ impl TrainApp {
     }
 
     fn point_key(&self) -> TrainPointKey {
-        TrainPointKey { train: self.preset.train.clone(), solver: self.solver.clone() }
+        TrainPointKey { train: self.preset.train.clone(), solver: self.solver.clone(), start: self.start.clone() }
     }
     fn curve_key(&self) -> TrainCurveKey {
         TrainCurveKey::new(&self.preset.train, self.preset.sweep, &self.solver)
@@ -445,7 +454,17 @@ impl TrainApp {
     pub fn jobs(&mut self) -> Vec<Job> {
         let mut out = Vec::new();
         for (i, lane) in LANES.iter().enumerate() {
-            let Some(want) = self.wanted(*lane) else { continue };
+            let Some(want) = self.wanted(*lane) else {
+                // A search no longer asked for stops; the other lanes' work goes on.
+                let state = &mut self.lanes[i];
+                if *lane == Lane::Attractors && state.request.is_some() {
+                    state.request = None;
+                    state.ticket += 1;
+                    state.busy = false;
+                    out.push(Job { lane: *lane, ticket: state.ticket, request: None });
+                }
+                continue;
+            };
             if self.lanes[i].request.as_ref() == Some(&want) {
                 continue;
             }
@@ -525,6 +544,17 @@ impl TrainApp {
                     self.lanes[i].busy = false;
                 }
                 self.sweeps.insert(key, *found);
+            }
+            Payload::TrainAttractors(key, found) => {
+                if let Err(e) = found.as_ref() {
+                    self.status.error = Some(format!("attractors: {e}"));
+                    self.status.error_lane = Some(msg.lane);
+                }
+                self.panels.attractors = Some((key, *found));
+                if let Some(TrainPopup::Attractors { selected }) = &mut self.popup {
+                    *selected = 0;
+                }
+                self.lanes[i].busy = false;
             }
             Payload::TrainCompare(key, rows) => {
                 self.panels.compare = Some((key, rows));

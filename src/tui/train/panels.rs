@@ -2,9 +2,10 @@
 //! diagram's columns and the section's points, each under the key it was computed for, and
 //! what those views ask of the lanes.
 
-use super::{TrainApp, TrainView};
-use crate::tui::jobs::train::{TrainCompareKey, TrainCurveKey, TrainDiagramKey, TrainSectionKey};
+use super::{TrainApp, TrainPopup, TrainView};
+use crate::tui::jobs::train::{TrainAttractorKey, TrainCompareKey, TrainCurveKey, TrainDiagramKey, TrainSectionKey};
 use crate::tui::jobs::{Lane, Request};
+use backlash::train::attractors::TrainAttractors;
 use backlash::train::compare::TrainComparison;
 use backlash::train::section::TrainColumn;
 use backlash::train::steady::{SweepRow, TrainSolver, TrainState, TrainSteady, METHODS};
@@ -44,6 +45,9 @@ pub struct Panels {
     pub compare: Option<(TrainCompareKey, Vec<TrainComparison>)>,
     pub diagram: Streamed<TrainDiagramKey, TrainColumn>,
     pub section: Streamed<TrainSectionKey, TrainState>,
+    /// The attractor search asked for (None once closed or never asked).
+    pub attractor_request: Option<TrainAttractorKey>,
+    pub attractors: Option<(TrainAttractorKey, Result<TrainAttractors, String>)>,
 }
 
 /// One method's sweep in the compare view.
@@ -122,6 +126,45 @@ impl TrainApp {
         self.main().map(|(found, current)| (found.as_ref().map(|m| &m.steady).map_err(|e| e.as_str()), current))
     }
 
+    pub fn attractor_key(&self) -> TrainAttractorKey {
+        TrainAttractorKey { train: self.preset.train.clone(), clearance: self.clearance }
+    }
+
+    /// The attractors found for the current parameters (and the clearance measured), or why
+    /// there are none; None while the search runs or was never asked.
+    pub fn attractors(&self) -> Option<Result<&TrainAttractors, &str>> {
+        let (key, found) = self.panels.attractors.as_ref()?;
+        (*key == self.attractor_key()).then(|| found.as_ref().map_err(|e| e.as_str()))
+    }
+
+    /// `f`: the search at the current parameters, in its popup.
+    pub fn find_attractors(&mut self) {
+        self.panels.attractor_request = Some(self.attractor_key());
+        self.popup = Some(TrainPopup::Attractors { selected: 0 });
+    }
+
+    /// ⏎ in the finder: the steady state starts in the basin of attractor `index`.
+    pub(super) fn start_in_basin(&mut self, index: usize) {
+        let Some(Ok(found)) = self.attractors() else { return };
+        let Some(a) = found.attractors.get(index) else { return };
+        let (start, period) = (a.start.clone(), a.steady.period);
+        let what = period.map_or("the motion with no period".into(), |p| format!("the period-{p} orbit"));
+        self.start = Some(start);
+        self.popup = None;
+        self.status.message = Some(format!("starting in the basin of {what} (attractor {}; 0: rest)", index + 1));
+    }
+
+    /// `0`: the steady state's search starts from rest again.
+    pub(super) fn start_from_rest(&mut self) {
+        self.start = None;
+        self.status.message = Some("starting from rest".into());
+    }
+
+    /// The start of the steady state's search, where it is not rest.
+    pub fn start(&self) -> Option<&[f64]> {
+        self.start.as_deref()
+    }
+
     /// The compare, Poincaré and bifurcation views, each toggling with the main view.
     pub fn toggle_view(&mut self, view: TrainView) {
         self.view = if self.view == view { TrainView::Main } else { view };
@@ -139,6 +182,7 @@ impl TrainApp {
             (Lane::Curve, TrainView::Main) => Some(Request::TrainSweep(self.curve_key())),
             (Lane::Map, TrainView::Bifurcation) => Some(Request::TrainDiagram(self.diagram_key())),
             (Lane::Map, TrainView::Poincare) => Some(Request::TrainSection(self.section_key())),
+            (Lane::Attractors, _) => self.panels.attractor_request.clone().map(Request::TrainAttractors),
             _ => None,
         }
     }
@@ -156,6 +200,9 @@ impl TrainApp {
             Request::TrainSweeps(keys) => {
                 let rest: Vec<TrainCurveKey> = keys.iter().filter(|k| self.sweeps.get(k).is_none()).cloned().collect();
                 (!rest.is_empty()).then_some(Request::TrainSweeps(rest))
+            }
+            Request::TrainAttractors(k) => {
+                self.panels.attractors.as_ref().is_none_or(|(key, _)| key != k).then(|| want.clone())
             }
             Request::TrainDiagram(k) => {
                 let held = self.panels.diagram.as_ref().filter(|(key, _, _)| key == k).map(|d| d.2);

@@ -165,3 +165,56 @@ fn the_diagram_is_the_librarys() {
     assert_eq!(asked(&a.jobs()), vec![Lane::Point], "the diagram does not depend on w");
     assert!(a.diagram().is_some_and(|(_, _, current)| current));
 }
+
+/// `f`: the attractors of the library's search, in a popup; ⏎ starts the steady state in the
+/// chosen one's basin (only the point lane computes), `0` from rest again; Esc during a
+/// search stops it.
+#[test]
+fn the_attractor_finder_starts_in_a_basin() {
+    // chain_unilateral at w = 0.7: the resonant orbit and the small one beside it.
+    let mut a = app("chain_unilateral");
+    a.preset.train.omega = 0.7;
+    settle(&mut a);
+    char_key(&mut a, 'f');
+    assert!(matches!(a.popup(), Some(TrainPopup::Attractors { .. })));
+    let jobs = a.clone().jobs();
+    assert_eq!(asked(&jobs), vec![Lane::Attractors]);
+    // Esc while it runs: the lane is stopped.
+    let mut stopped = a.clone();
+    let _ = stopped.jobs();
+    key(&mut stopped, KeyCode::Esc);
+    let jobs = stopped.jobs();
+    assert!(jobs.iter().any(|j| j.lane == Lane::Attractors && j.request.is_none()), "a cancel for the search");
+    assert!(stopped.jobs().is_empty(), "and only once");
+    settle(&mut a);
+    let found = a.attractors().unwrap().unwrap().clone();
+    let library = backlash::train::attractors::attractors(
+        &a.preset().train,
+        0,
+        crate::tui::jobs::ATTRACTOR_GRID,
+        &TrainSolver::default().search,
+        &Control::new(),
+    )
+    .unwrap();
+    let shares =
+        |f: &backlash::train::attractors::TrainAttractors| f.attractors.iter().map(|x| x.share).collect::<Vec<_>>();
+    assert_eq!(shares(&found), shares(&library));
+    for (w, h) in [(80, 24), (120, 40)] {
+        insta::assert_snapshot!(format!("train_attractors_{w}x{h}"), frame(&a, w, h));
+    }
+    // The second attractor's basin.
+    key(&mut a, KeyCode::Down);
+    key(&mut a, KeyCode::Enter);
+    assert!(a.popup().is_none());
+    assert_eq!(a.start(), Some(&found.attractors[1].start[..]));
+    assert_eq!(asked(&a.clone().jobs()), vec![Lane::Point], "the start changes the steady state only");
+    settle(&mut a);
+    let Some((Ok(main), true)) = a.main() else { panic!("a steady state from the basin") };
+    let expected = &found.attractors[1].steady;
+    assert_eq!(main.steady.period, expected.period);
+    let scale = expected.clearances[0].amplitude;
+    assert!((main.steady.clearances[0].amplitude - scale).abs() <= 1e-9 * scale);
+    assert!(frame(&a, 120, 40).contains("an attractor's basin (0: rest)"));
+    char_key(&mut a, '0');
+    assert_eq!(a.start(), None);
+}

@@ -1,6 +1,7 @@
 //! Drawing a train's view: the tab line, the parameter rows with their keys, the readout,
 //! the charts (in `charts`), the status line, the footer and the popups.
 
+mod attractors;
 mod charts;
 mod views;
 
@@ -213,6 +214,10 @@ fn readout_groups(app: &TrainApp) -> Vec<Vec<Item>> {
         None => "no orbit",
     };
     let mut out = vec![vec![number("ω", s.omega), text("", &[verdict.as_str()]), text("", &[stability])]];
+    // A start other than rest: the basin of an attractor the finder found.
+    if app.start().is_some() {
+        out.push(vec![text("start", &["an attractor's basin (0: rest)", "a basin (0: rest)"])]);
+    }
     // Another method's answer: what the exact flow says of it.
     if let Some(check) = &s.exact_check {
         let verdict = check.verdict.as_str();
@@ -310,6 +315,9 @@ fn draw_status(frame: &mut Frame, app: &TrainApp, area: Rect) {
     if app.busy(Lane::Point) {
         parts.push((" · computing…".into(), theme.warning));
     }
+    if app.busy(Lane::Attractors) {
+        parts.push((" · attractors…".into(), theme.warning));
+    }
     if app.busy(Lane::Curve) {
         let progress = match app.progress(Lane::Curve) {
             Some((done, total)) if total > 0 => format!(" · sweep {done}/{total}"),
@@ -389,6 +397,7 @@ fn draw_popup(frame: &mut Frame, app: &TrainApp, area: Rect) {
             let text = format!("{name}.toml exists: overwrite it? y / n");
             frame.render_widget(Paragraph::new(text).block(panel(app, &["Save"], rect.width)), rect);
         }
+        TrainPopup::Attractors { selected } => attractors::draw(frame, app, area, *selected),
         TrainPopup::Message { text } => {
             let rect_width = area.width.min(80);
             let lines = wrap(text, rect_width.saturating_sub(2) as usize, 20);
