@@ -113,3 +113,31 @@ fn refused_grids_say_why_in_one_line() {
     wrong.initial = None;
     wrong.validate(&preset).unwrap();
 }
+
+/// A free mass against one stop: pushed into the stop it rattles there; pushed away it drifts
+/// without bound. Those cells are the regime `unbounded` with no measures, as a gear pair's,
+/// and the row goes on past them.
+#[test]
+fn unbounded_cells_are_their_own_regime() {
+    let preset = common::trains::free_mass();
+    let x = TrainMapSpec::axis(&preset, "omega=0.8:1.2:2").unwrap();
+    let y = TrainMapSpec::axis(&preset, "mean_force.1=-0.05:0.05:2").unwrap();
+    let spec = TrainMapSpec::new(x, y);
+    let solver = TrainSolver::default();
+    let regime = |cell: &map::MapCell<backlash::train::steady::TrainSteady>| {
+        let s = cell.steady.as_ref().unwrap_or_else(|e| panic!("a cell, not an error: {e}"));
+        s.reading(Column { measure: Measure::Regime, clearance: Some(0) })
+    };
+    let away = backlash::train::map::row(&preset, &solver, &spec, 0, &Control::new()).unwrap();
+    assert_eq!(away.cells.len(), 2, "the row goes on past an unbounded cell");
+    for cell in &away.cells {
+        assert_eq!(regime(cell), Some(Reading::Regime(backlash::rattle::Regime::Unbounded)), "at {}", cell.x);
+        let s = cell.steady.as_ref().unwrap();
+        assert_eq!(s.reading(Column { measure: Measure::Amplitude, clearance: Some(0) }), None, "no measure");
+        assert_eq!(s.period, None);
+    }
+    let into = backlash::train::map::row(&preset, &solver, &spec, 1, &Control::new()).unwrap();
+    for cell in &into.cells {
+        assert_eq!(regime(cell), Some(Reading::Regime(backlash::rattle::Regime::SingleSided)), "at {}", cell.x);
+    }
+}

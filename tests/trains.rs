@@ -366,3 +366,19 @@ fn a_train_scaled_in_displacement_and_force_scales_every_answer() {
         }
     }
 }
+
+/// A mass with one stop and no spring, pushed away from the stop, drifts: the steady state says
+/// `unbounded` in one line (before, it was called quasi-periodic at u = -7e4); pushed into the
+/// stop it rattles there on an orbit (of period 4 at w = 0.8).
+#[test]
+fn a_free_mass_pushed_away_from_its_stop_is_unbounded() {
+    let mut preset = common::trains::free_mass();
+    preset.set("omega", 0.8).unwrap();
+    preset.set("mean_force.1", -0.05).unwrap();
+    let e = steady::steady(&preset.train, None, false, &TrainSolver::default(), &Control::new()).unwrap_err();
+    assert!(e.is_unbounded() && e.to_string().contains("q1 drifts without bound"), "{e}");
+    preset.set("mean_force.1", 0.05).unwrap();
+    let s = steady::steady(&preset.train, None, false, &TrainSolver::default(), &Control::new()).unwrap();
+    assert_eq!(s.verdict, Verdict::Orbit, "an orbit of period {:?}", s.period);
+    assert!(s.clearances[0].max > 0.5, "it reaches the stop");
+}

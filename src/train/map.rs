@@ -156,14 +156,20 @@ impl MapProblem for TrainMap<'_> {
             self.solver,
             control,
         );
-        Ok(found.map(|s| {
-            let next = TrainStart {
-                state: Some(TrainState::from_column_slice(&s.final_state)),
-                warm: s.warm_start.clone(),
-                continued: true,
-            };
-            (s, Some(next))
-        }))
+        Ok(match found {
+            Ok(s) => {
+                let next = TrainStart {
+                    state: Some(TrainState::from_column_slice(&s.final_state)),
+                    warm: s.warm_start.clone(),
+                    continued: true,
+                };
+                Ok((s, Some(next)))
+            }
+            // Its own regime, as a gear pair's: drawn and keyed as such, and the row goes on
+            // from the cold start.
+            Err(e) if e.is_unbounded() => Ok((TrainSteady::unbounded(&here.train), None)),
+            Err(e) => Err(e),
+        })
     }
 }
 

@@ -9,7 +9,7 @@ use crate::flow::Flow;
 use crate::methods::shooting::{search, Bounded, Outcome, Searched};
 use crate::orbit::integrated::IntegratedFlow;
 use crate::orbit::piecewise::{Crossing, PiecewiseFlow, Walk};
-use crate::rattle::Rattle;
+use crate::rattle::{Rattle, Regime};
 use crate::response::{Direction, SweepRequest};
 use crate::solution::{Stability, Verdict};
 use crate::space::Space;
@@ -211,6 +211,32 @@ impl TrainSteady {
     }
 }
 
+impl TrainSteady {
+    /// The answer for motion that grows without bound ([`crate::Error::Unbounded`]): every
+    /// clearance's regime `unbounded` and every measure not a number (empty in CSV, null in
+    /// JSON), no period, stability or exponent (a gear pair's [`crate::response::SweepPoint::unbounded`]).
+    pub fn unbounded(train: &Train) -> TrainSteady {
+        let nan = f64::NAN;
+        let rattle = Rattle {
+            impacts_drive: nan,
+            impacts_back: nan,
+            clearance_fraction: nan,
+            impact_velocity_max: nan,
+            regime: Regime::Unbounded,
+            ..Rattle::default()
+        };
+        let clearances = (0..train.clearances.len())
+            .map(|_| ClearanceMeasures { max: nan, min: nan, amplitude: nan, mean: nan, rattle })
+            .collect();
+        let coordinates = train
+            .names
+            .iter()
+            .map(|name| CoordinateMeasures { name: name.clone(), max: nan, min: nan, amplitude: nan })
+            .collect();
+        TrainSteady::of_measures(train.omega, clearances, coordinates, vec![nan; 2 * train.coordinates()], 0)
+    }
+}
+
 /// The steady state of `train` at its own w from `start` (rest where None;
 /// `continued`: a sweep's previous state, shot at first).
 pub fn steady(
@@ -282,6 +308,7 @@ fn found_by(
         }
         Outcome::NoPeriod { windows, verdict, .. } => {
             let mut out = measure(system, &windows.window.0, windows.sampled)?;
+            refuse_drift(system, &windows.window.0, windows.sampled, &out)?;
             out.verdict = verdict;
             out.lyapunov_exponent = Some(windows.mean());
             out.transient = verdict == Verdict::Aperiodic;
@@ -294,6 +321,31 @@ fn found_by(
             Ok(out)
         }
     }
+}
+
+/// Damped motion that touches no stop over the window is linear: with no period found, its
+/// stiffness has a free mode, and a coordinate that runs from one end of its range to the
+/// other, a thousand times beyond every breakpoint, drifts without bound along it (a mass with
+/// one stop, pushed away from it). Bounded motion with no period does not move like that.
+fn refuse_drift(system: &TrainSystem, start: &TrainState, periods: u32, window: &TrainSteady) -> Result<()> {
+    let train = system.train;
+    if window.crossings > 0 || train.undamped() {
+        return Ok(());
+    }
+    let span = train.period() * periods as f64;
+    let end = system.flow.run(0.0, start.clone(), span, &[], false)?.end;
+    let far = 1e3 * train.reach_scale();
+    for (i, q) in window.coordinates.iter().enumerate() {
+        let (range, moved) = (q.max - q.min, end[i] - start[i]);
+        if range > far && moved.abs() >= 0.9 * range {
+            return Err(Error::Unbounded(format!(
+                "{} drifts without bound: it moved by {} over {periods} periods touching no stop (a free mode the forces push)",
+                q.name,
+                crate::error::number(moved)
+            )));
+        }
+    }
+    Ok(())
 }
 
 /// `count` equal intervals of [0, span]: the last time is the span itself (span * count /

@@ -150,3 +150,29 @@ pub fn never_closing() -> (Train, DMatrix<f64>) {
     }
     (train, inner)
 }
+
+/// One mass with one stop (drive side, gap 0.5) and no spring, damped, forced at w = 1: pushed
+/// into the stop (mean_force.1 > 0) it rattles there; pushed away it drifts without bound.
+pub fn free_mass() -> backlash::train::file::TrainPreset {
+    let text = r#"
+name = "free_mass"
+description = "one mass with one stop and no spring"
+[train]
+mass = [[1.0]]
+damping = [[0.1]]
+stiffness = [[0.0]]
+mean_force = [0.0]
+omega = 1.0
+[[train.harmonics]]
+order = 1
+amplitude = [0.1]
+phase = 0.0
+[[train.clearances]]
+direction = [1.0]
+stiffness = 1.0
+stiffness_ratio = 0.0
+drive_clearance = 0.5
+back_clearance = "none"
+"#;
+    backlash::train::file::parse(text, "free_mass.toml").unwrap()
+}

@@ -4,10 +4,10 @@
 
 use super::super::app::App;
 use super::super::jobs::{Lane, ATTRACTOR_GRID};
+use super::super::theme::Theme;
 use super::number::fit;
 use super::panel;
 use super::table::{self, Cell, Column, Row};
-use super::super::theme::Theme;
 use super::text::wrap;
 use ratatui::layout::Rect;
 use ratatui::text::Line;

@@ -5,8 +5,8 @@
 
 use super::{panel, regime_word, TrainApp, CLEARANCE_LABELS};
 use crate::tui::jobs::{Lane, ATTRACTOR_GRID};
-use crate::tui::render::number::fit;
 use crate::tui::render::attractors::{draw_list, draw_search, largest};
+use crate::tui::render::number::fit;
 use crate::tui::render::table::{Cell, Column, Row};
 use crate::tui::render::text::wrap;
 use backlash::train::attractors::TrainAttractors;
