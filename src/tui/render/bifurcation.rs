@@ -1,10 +1,11 @@
 //! The bifurcation diagram over the sweep range: at each w the Poincare samples of the
 //! steady motion, continued from the neighbouring frequency, the up sweep above the down
-//! sweep (each a chart of braille dots), drawn as the columns come; a click sets w.
+//! sweep (each a chart of braille dots), drawn as the columns come; a click sets w. The bulk
+//! of the points sets the y scale, those beyond are counted on the border.
 
 use super::super::app::App;
 use super::super::jobs::{Lane, DIAGRAM_SAMPLES};
-use super::axes::{draw_plot, extent};
+use super::axes::{bulk, draw_plot};
 use super::number::fit;
 use super::plot::{Axis, Mark, Plot, Series};
 use super::{placeholder, Screen};
@@ -28,7 +29,8 @@ pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
     };
     let (up, down) = (dots(Direction::Up), dots(Direction::Down));
     let omega = app.model().omega;
-    let (_, y) = extent(up.iter().chain(&down).copied());
+    // The bulk of the points sets the scale; those beyond are counted on the border.
+    let (y, clipped) = bulk(up.iter().chain(&down).map(|p| p.1));
     let x = (app.sweep().from.min(app.sweep().to).min(omega), app.sweep().from.max(app.sweep().to).max(omega));
     let progress = match app.progress(Lane::Map) {
         Some((d, t)) if !done => format!("{d}/{t} columns"),
@@ -39,12 +41,16 @@ pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
     for (name, word, points, part) in
         [("diagram up", "up sweep", up, top), ("diagram down", "down sweep", down, bottom)]
     {
-        let plot = Plot::new(name, vec![format!("{title} · {word}"), progress.clone(), "d at t = nT".into()])
+        let mut parts = vec![format!("{title} · {word}"), progress.clone(), "d at t = nT".into()];
+        if clipped {
+            parts.push("scaled to the bulk".into());
+        }
+        let plot = Plot::new(name, parts)
             .short(word)
             .x(Axis::fit(x.0, x.1).title("ω"))
             .y(Axis::fit(y.0, y.1))
             .series(Series::new(cursor.clone(), theme.cursor, Mark::Rule('┊'), vec![(omega, 0.0)]))
-            .series(Series::new("", theme.series_color(0), Mark::Dots, points));
+            .series(Series::new("", theme.series_color(0), Mark::Dots, points).counted('⠂'));
         draw_plot(frame, app, screen, plot, part);
     }
 }

@@ -7,7 +7,7 @@ use super::charts::{draw_plot, over_the_range, placeholder, walls_across};
 use super::{TrainApp, CLEARANCE_LABELS};
 use crate::tui::jobs::{Lane, DIAGRAM_SAMPLES, SECTION_TRANSIENT};
 use crate::tui::layout::Screen;
-use crate::tui::render::axes::{extent, extent_within};
+use crate::tui::render::axes::{bulk, extent};
 use crate::tui::render::method_stroke;
 use crate::tui::render::number::fit;
 use crate::tui::render::plot::{Axis, Mark, Plot, Series};
@@ -324,17 +324,22 @@ pub fn draw_diagram(frame: &mut Frame, app: &TrainApp, screen: &mut Screen, area
     let mut probe =
         vec![Series::new("", app.theme().cursor, Mark::Dots, up.iter().chain(&down).copied().collect::<Vec<_>>())];
     let (x, _, _) = over_the_range(app, &mut probe);
-    let y = extent_within(up.iter().chain(&down).copied(), x);
+    // The bulk of the points in the range sets the scale; those beyond are counted.
+    let within = up.iter().chain(&down).filter(|p| p.0 >= x.0 && p.0 <= x.1);
+    let (y, clipped) = bulk(within.map(|p| p.1));
     for (name, word, points, part) in
         [("train-diagram-up", "up", up, top), ("train-diagram-down", "down", down, bottom)]
     {
-        let mut series = vec![Series::new("", app.theme().series_color(j), Mark::Dots, points)];
+        let mut series = vec![Series::new("", app.theme().series_color(j), Mark::Dots, points).counted('⠂')];
         let (_, _, inside) = over_the_range(app, &mut series);
         let mut parts = Vec::new();
         if !current {
             parts.push("updating…".to_string());
         }
         parts.extend([format!("{title} · {word} sweep"), progress.clone(), format!("{label} at t = nT")]);
+        if clipped {
+            parts.push("scaled to the bulk".into());
+        }
         if !inside {
             let w = fit(app.preset().train.omega, 9).unwrap_or_else(|| "…".into());
             parts.push(format!("ω = {w} outside"));
