@@ -88,7 +88,7 @@ mod tests {
         assert!(!clipped && lo == -0.6 && (hi - 0.2).abs() < 1e-12, "{lo} {hi}");
         // A tail of a tenth is no tail: it keeps the scale.
         let wide = band.chain((0..11).map(|i| -2.05 + 0.01 * i as f64));
-        assert_eq!(bulk(wide).1, false);
+        assert!(!bulk(wide).1);
         assert_eq!(bulk([f64::NAN, 1.0]).0, (1.0, 1.0));
     }
 }
