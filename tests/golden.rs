@@ -1,7 +1,7 @@
-//! The README's commands on every preset give the outputs recorded before a refactoring
-//! (issue 26: one core for states of any dimension must change no output). Each output (stdout,
-//! stderr and the exit code, timing fields masked) is compared byte for byte with its gzipped
-//! record in `tests/data/golden/`.
+//! The README's commands on every preset, and the figures, give the outputs recorded before a
+//! refactoring (issue 26: one core for states of any dimension must change no output). Each
+//! output (stdout, stderr and the exit code, timing fields masked; for `figures`, every file it
+//! writes) is compared byte for byte with its gzipped record in `tests/data/golden/`.
 //!
 //! A change that is meant to change an output rewrites the records on purpose:
 //! `GOLDEN_UPDATE=1 cargo test --profile ci --test golden`, and the diff of the decompressed
@@ -52,6 +52,8 @@ const COMMANDS: &[(&str, &str)] = &[
     ("sweep_spur_mesh", "sweep --preset spur_mesh --points 12"),
     ("sweep_clutch_damper_asymmetric", "sweep --preset clutch_damper_asymmetric --points 12"),
     ("sweep_engine_i4", "sweep --preset engine_i4 --points 12"),
+    // The figures, small: every file the folder gets is part of the record.
+    ("figures", "figures --output {folder} --points 20 --map-size 8x4 --size 300x200"),
 ];
 
 /// Replaces how long a method took, the one thing that changes from run to run: the value of
@@ -86,21 +88,45 @@ fn mask_timing(text: &str) -> String {
     masked
 }
 
+/// The command's output; where its arguments name `{folder}`, a new temporary folder there,
+/// whose files (in name order) are part of the output.
 fn run(args: &str) -> String {
     let home = std::env::temp_dir().join(format!("backlash-golden-{}", std::process::id()));
+    let folder = args.contains("{folder}").then(|| {
+        let stamp = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).unwrap().as_nanos();
+        std::env::temp_dir().join(format!("backlash-golden-files-{}-{stamp}", std::process::id()))
+    });
+    let words: Vec<String> = args
+        .split_whitespace()
+        .map(|w| match &folder {
+            Some(f) => w.replace("{folder}", &f.display().to_string()),
+            None => w.to_string(),
+        })
+        .collect();
     let out = Command::new(env!("CARGO_BIN_EXE_backlash"))
-        .args(args.split_whitespace())
+        .args(&words)
         .env("XDG_CONFIG_HOME", &home)
         .env("HOME", &home)
         .env_remove("NO_COLOR")
         .output()
         .unwrap();
-    let text = format!(
+    let mut text = format!(
         "$ backlash {args}\nexit: {:?}\n--- stdout\n{}--- stderr\n{}",
         out.status.code(),
         String::from_utf8_lossy(&out.stdout),
         String::from_utf8_lossy(&out.stderr)
     );
+    if let Some(folder) = folder {
+        let mut files: Vec<PathBuf> = std::fs::read_dir(&folder).unwrap().map(|e| e.unwrap().path()).collect();
+        files.sort();
+        for file in &files {
+            let name = file.file_name().unwrap().to_string_lossy();
+            text.push_str(&format!("--- file {name}\n{}", String::from_utf8_lossy(&std::fs::read(file).unwrap())));
+        }
+        std::fs::remove_dir_all(&folder).unwrap();
+        // Its path varies from run to run: the record names it `{folder}`.
+        text = text.replace(&folder.display().to_string(), "{folder}");
+    }
     mask_timing(&text)
 }
 
