@@ -245,3 +245,36 @@ fn the_core_follows_a_two_mass_branch_through_both_resonances_without_a_fold() {
     }
     assert!(points > 50, "{points} points: the steps stay short through the resonances");
 }
+
+/// The state transition matrix is the state block of the augmented exponential (the forcing
+/// never feels the state), and the state's integral is Simpson's rule on the motion itself.
+#[test]
+fn the_state_block_and_the_integral_are_the_augmented_flows() {
+    let system = two_masses();
+    let flow = LinearFlow::new(&system).unwrap();
+    for tau in [0.05, 1.3, 7.0] {
+        let whole = flow.propagator(tau);
+        let block = flow.state_propagator(tau);
+        let worst = (block - whole.view((0, 0), (4, 4))).amax() / whole.view((0, 0), (4, 4)).amax();
+        assert!(worst < 1e-13, "tau = {tau}: {worst:e}");
+        let (t0, z0) = (0.4, DVector::from_row_slice(&[0.1, -0.2, 0.3, 0.05]));
+        let w0 = flow.augmented(t0, &z0);
+        let integral = flow.integral(tau, &w0);
+        let steps = 2000;
+        let h = tau / steps as f64;
+        let at = |k: usize| flow.propagator(k as f64 * h) * &w0;
+        let mut simpson = DVector::zeros(4);
+        for k in 0..=steps {
+            let weight = if k == 0 || k == steps {
+                1.0
+            } else if k % 2 == 1 {
+                4.0
+            } else {
+                2.0
+            };
+            simpson += at(k).rows(0, 4) * (weight * h / 3.0);
+        }
+        let scale = simpson.amax().max(1e-300);
+        assert!((integral - &simpson).amax() < 1e-10 * scale, "tau = {tau}");
+    }
+}

@@ -179,16 +179,27 @@ impl LinearFlow {
         (&self.generator * tau).exp()
     }
 
+    /// The state transition matrix over tau: the state block of [`Self::propagator`]. The
+    /// forcing's oscillators never feel the state (A is block upper triangular), so it is the
+    /// exponential of A's state block alone: 2n wide instead of 2n + 1 + 2h (a fifth of the
+    /// work for two coordinates and one harmonic).
+    pub fn state_propagator(&self, tau: f64) -> DMatrix<f64> {
+        let d = self.dimension;
+        (self.generator.view((0, 0), (d, d)) * tau).exp()
+    }
+
     /// The integral over [0, tau] of the state (q, q') from the augmented state `w0`:
-    /// the lower-left block of exp([[A, 0], [I, 0]] tau) applied to w0 (Van Loan), exact where
-    /// samples would only approximate it.
+    /// the lower-left block of exp([[A, 0], [P, 0]] tau) applied to w0 (Van Loan, P = [I 0]
+    /// the state's rows), exact where samples would only approximate it.
     pub fn integral(&self, tau: f64, w0: &DVector<f64>) -> DVector<f64> {
-        let size = self.generator.nrows();
-        let mut big = DMatrix::zeros(2 * size, 2 * size);
+        // Only the state's rows are wanted: [[A, 0], [P, 0]] with P = [I 0] picking them, 2n
+        // rows narrower than the whole [[A, 0], [I, 0]].
+        let (size, d) = (self.generator.nrows(), self.dimension);
+        let mut big = DMatrix::zeros(size + d, size + d);
         big.view_mut((0, 0), (size, size)).copy_from(&(&self.generator * tau));
-        big.view_mut((size, 0), (size, size)).copy_from(&(DMatrix::identity(size, size) * tau));
+        big.view_mut((size, 0), (d, d)).copy_from(&(DMatrix::identity(d, d) * tau));
         let e = big.exp();
-        (e.view((size, 0), (self.dimension, size)) * w0).into_owned()
+        (e.view((size, 0), (d, size)) * w0).into_owned()
     }
 
     /// The state at t1 from z at t0.

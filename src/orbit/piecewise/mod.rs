@@ -448,8 +448,7 @@ impl PiecewiseFlow {
                 None => scanned(generator, scan.states(), self.step, span).rows(0, dimension).into_owned(),
             };
             if let Some(m) = transition.as_mut() {
-                let propagator = piece.flow.propagator(span);
-                *m = propagator.view((0, 0), (dimension, dimension)) * &*m;
+                *m = piece.flow.state_propagator(span) * &*m;
             }
             if !z.is_finite() {
                 return Err(Error::NotFinite { t: end });

@@ -239,7 +239,12 @@ fn readout_groups(app: &TrainApp) -> Vec<Vec<Item>> {
         let label = CLEARANCE_LABELS[j.min(7)];
         out.push(vec![
             Item { label, value: Value::Text(vec![app.clearance_name(j), String::new()]) },
-            number("mean", c.mean),
+            // A mean at round-off of the motion's size (a symmetric orbit's) reads as ~0.
+            if c.mean.abs() <= 1e-12 * c.max.abs().max(c.min.abs()) {
+                text("mean", &["~0"])
+            } else {
+                number("mean", c.mean)
+            },
             number("max", c.max),
             number("min", c.min),
         ]);
