@@ -16,7 +16,7 @@ mod views_tests;
 
 use super::app::{Cache, LaneState, Status};
 use super::jobs::train::{TrainBranchKey, TrainCurveKey, TrainMain, TrainPointKey};
-use super::jobs::{Job, Lane, Msg, Payload, Request};
+use super::jobs::{Lane, Msg, Payload, Request};
 use super::theme::Theme;
 use backlash::preset::Preset;
 use backlash::train::branch::{TrainBranch, TrainBranchRow, TrainEvent};
@@ -447,48 +447,6 @@ impl TrainApp {
     }
     fn lane(&self, lane: Lane) -> Option<&LaneState> {
         LANES.iter().position(|l| *l == lane).map(|i| &self.lanes[i])
-    }
-
-    /// The jobs to submit now: each lane's wanted request unless held or asked already (the
-    /// part of it not held).
-    pub fn jobs(&mut self) -> Vec<Job> {
-        let mut out = Vec::new();
-        for (i, lane) in LANES.iter().enumerate() {
-            let Some(want) = self.wanted(*lane) else {
-                // A search no longer asked for stops; the other lanes' work goes on.
-                let state = &mut self.lanes[i];
-                if *lane == Lane::Attractors && state.request.is_some() {
-                    state.request = None;
-                    state.ticket += 1;
-                    state.busy = false;
-                    out.push(Job { lane: *lane, ticket: state.ticket, request: None });
-                }
-                continue;
-            };
-            if self.lanes[i].request.as_ref() == Some(&want) {
-                continue;
-            }
-            let need = self.needed(&want);
-            let state = &mut self.lanes[i];
-            state.request = Some(want);
-            if need.is_none() && !state.busy {
-                continue;
-            }
-            state.ticket += 1;
-            state.busy = need.is_some();
-            state.progress = None;
-            match &need {
-                Some(Request::TrainSweep(k)) => self.streamed = Some((k.clone(), Vec::new())),
-                Some(Request::TrainBranch(k)) => self.streamed_branch = Some((k.clone(), Vec::new())),
-                // The one for other parameters stays, not current, until the first new part
-                // comes; a part of this one starts again.
-                Some(Request::TrainDiagram(k)) => panels::restart(&mut self.panels.diagram, k),
-                Some(Request::TrainSection(k)) => panels::restart(&mut self.panels.section, k),
-                _ => {}
-            }
-            out.push(Job { lane: *lane, ticket: state.ticket, request: need });
-        }
-        out
     }
 
     /// Applies a worker message; false when it is for an older ticket.

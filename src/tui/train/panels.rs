@@ -1,10 +1,11 @@
-//! What a train's compare, bifurcation and Poincaré views hold: every method at w, the
-//! diagram's columns and the section's points, each under the key it was computed for, and
-//! what those views ask of the lanes.
+//! What a train's compare, Poincaré, bifurcation and attractor views hold (every method at w,
+//! the diagram's columns, the section's points, the attractors), each under the key it was
+//! computed for, and what every view asks of the lanes.
 
+use super::LANES;
 use super::{TrainApp, TrainPopup, TrainView};
 use crate::tui::jobs::train::{TrainAttractorKey, TrainCompareKey, TrainCurveKey, TrainDiagramKey, TrainSectionKey};
-use crate::tui::jobs::{Lane, Request};
+use crate::tui::jobs::{Job, Lane, Request};
 use backlash::train::attractors::TrainAttractors;
 use backlash::train::compare::TrainComparison;
 use backlash::train::section::TrainColumn;
@@ -168,6 +169,48 @@ impl TrainApp {
     /// The compare, Poincaré and bifurcation views, each toggling with the main view.
     pub fn toggle_view(&mut self, view: TrainView) {
         self.view = if self.view == view { TrainView::Main } else { view };
+    }
+
+    /// The jobs to submit now: each lane's wanted request unless held or asked already (the
+    /// part of it not held).
+    pub fn jobs(&mut self) -> Vec<Job> {
+        let mut out = Vec::new();
+        for (i, lane) in LANES.iter().enumerate() {
+            let Some(want) = self.wanted(*lane) else {
+                // A search no longer asked for stops; the other lanes' work goes on.
+                let state = &mut self.lanes[i];
+                if *lane == Lane::Attractors && state.request.is_some() {
+                    state.request = None;
+                    state.ticket += 1;
+                    state.busy = false;
+                    out.push(Job { lane: *lane, ticket: state.ticket, request: None });
+                }
+                continue;
+            };
+            if self.lanes[i].request.as_ref() == Some(&want) {
+                continue;
+            }
+            let need = self.needed(&want);
+            let state = &mut self.lanes[i];
+            state.request = Some(want);
+            if need.is_none() && !state.busy {
+                continue;
+            }
+            state.ticket += 1;
+            state.busy = need.is_some();
+            state.progress = None;
+            match &need {
+                Some(Request::TrainSweep(k)) => self.streamed = Some((k.clone(), Vec::new())),
+                Some(Request::TrainBranch(k)) => self.streamed_branch = Some((k.clone(), Vec::new())),
+                // The one for other parameters stays, not current, until the first new part
+                // comes; a part of this one starts again.
+                Some(Request::TrainDiagram(k)) => restart(&mut self.panels.diagram, k),
+                Some(Request::TrainSection(k)) => restart(&mut self.panels.section, k),
+                _ => {}
+            }
+            out.push(Job { lane: *lane, ticket: state.ticket, request: need });
+        }
+        out
     }
 
     /// What each lane is asked for the view shown (None: nothing new; what runs goes on).

@@ -5,7 +5,7 @@
 use super::render;
 use super::*;
 use crate::tui::compute_train_now;
-use crate::tui::jobs::{run, Lane, Msg, Payload};
+use crate::tui::jobs::{run, Job, Lane, Msg, Payload};
 use crate::tui::layout::Screen;
 use crate::tui::theme;
 use backlash::preset::SweepRange;

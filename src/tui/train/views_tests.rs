@@ -3,6 +3,7 @@
 
 use super::tests::{app, char_key, frame, key, settle};
 use super::*;
+use crate::tui::jobs::Job;
 use backlash::response::{Directions, SweepRequest};
 use backlash::train::steady::{sweep, TrainMethod};
 use backlash::Control;
