@@ -158,11 +158,12 @@ impl TrainDiagramKey {
     }
 }
 
-/// What a train's Poincare section depends on: the train (its w included); the exact flow
-/// from rest.
+/// What a train's Poincare section depends on: the train (its w included) and the start (rest
+/// where None, else the basin an attractor was chosen in); the exact flow.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TrainSectionKey {
     pub train: Train,
+    pub start: Option<Vec<f64>>,
 }
 
 /// The key's bifurcation diagram over the sweep range both ways, each column handed to
@@ -179,14 +180,16 @@ pub fn diagram(
 }
 
 /// The key's Poincare section: [`super::SECTION_POINTS`] points after
-/// [`super::SECTION_TRANSIENT`] periods from rest, handed to `chunk` a few hundred at a time.
+/// [`super::SECTION_TRANSIENT`] periods from its start, handed to `chunk` a few hundred at a
+/// time.
 pub fn section(
     key: &TrainSectionKey,
     control: &Control,
     chunk: &dyn Fn(Vec<TrainState>, usize),
 ) -> backlash::Result<()> {
     use super::{SECTION_CHUNK, SECTION_POINTS, SECTION_TRANSIENT};
-    let (mut start, mut skip, mut done) = (None::<TrainState>, SECTION_TRANSIENT, 0);
+    let first = key.start.as_deref().map(TrainState::from_column_slice);
+    let (mut start, mut skip, mut done) = (first, SECTION_TRANSIENT, 0);
     while done < SECTION_POINTS {
         let count = SECTION_CHUNK.min(SECTION_POINTS - done);
         // The train's forcing has period T: a run from the state at nT restarts at t = 0.

@@ -68,7 +68,7 @@ impl TrainApp {
         TrainDiagramKey::new(&self.preset.train, self.preset.sweep)
     }
     pub fn section_key(&self) -> TrainSectionKey {
-        TrainSectionKey { train: self.preset.train.clone() }
+        TrainSectionKey { train: self.preset.train.clone(), start: self.start.clone() }
     }
 
     /// The sweeps the compare view shows, one per method that takes trains, in the order

@@ -7,6 +7,7 @@ use crate::tui::jobs::Job;
 use backlash::response::{Directions, SweepRequest};
 use backlash::train::steady::{sweep, TrainMethod};
 use backlash::Control;
+use nalgebra::DVector;
 use ratatui::crossterm::event::KeyCode;
 
 fn request(app: &TrainApp) -> SweepRequest {
@@ -203,19 +204,35 @@ fn the_attractor_finder_starts_in_a_basin() {
     for (w, h) in [(80, 24), (120, 40)] {
         insta::assert_snapshot!(format!("train_attractors_{w}x{h}"), frame(&a, w, h));
     }
-    // The second attractor's basin.
+    // The first attractor's basin: the resonant orbit, which rest does not reach (↓ then ↑
+    // comes back to it).
     key(&mut a, KeyCode::Down);
+    key(&mut a, KeyCode::Up);
     key(&mut a, KeyCode::Enter);
     assert!(a.popup().is_none());
-    assert_eq!(a.start(), Some(&found.attractors[1].start[..]));
+    assert_eq!(a.start(), Some(&found.attractors[0].start[..]));
     assert_eq!(asked(&a.clone().jobs()), vec![Lane::Point], "the start changes the steady state only");
     settle(&mut a);
     let Some((Ok(main), true)) = a.main() else { panic!("a steady state from the basin") };
-    let expected = &found.attractors[1].steady;
+    let expected = &found.attractors[0].steady;
     assert_eq!(main.steady.period, expected.period);
     let scale = expected.clearances[0].amplitude;
     assert!((main.steady.clearances[0].amplitude - scale).abs() <= 1e-9 * scale);
     assert!(frame(&a, 120, 40).contains("an attractor's basin (0: rest)"));
+    // The section starts in that basin too: its points gather on that orbit's fixed point
+    // (period 1), far from the other attractor's, which the section from rest would show.
+    char_key(&mut a, 'x');
+    settle(&mut a);
+    let (points, _, current) = a.section().unwrap();
+    assert!(current);
+    let units = a.preset().train.units();
+    let farthest = |state: &[f64]| {
+        let fixed = DVector::from_column_slice(state);
+        points.iter().map(|z| (z - &fixed).component_div(&units).amax()).fold(0.0, f64::max)
+    };
+    let (mine, other) = (farthest(&expected.final_state), farthest(&found.attractors[1].steady.final_state));
+    assert!(mine < 1e-2 && other > 0.1, "{mine:e} from the chosen orbit, {other:e} from the other");
+    char_key(&mut a, 'x');
     char_key(&mut a, '0');
     assert_eq!(a.start(), None);
 }

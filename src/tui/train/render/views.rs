@@ -281,7 +281,7 @@ pub fn draw_section(frame: &mut Frame, app: &TrainApp, screen: &mut Screen, area
     parts.extend([
         format!("{title} {label}, {label}' at t = nT"),
         progress,
-        format!("after {SECTION_TRANSIENT} periods from rest"),
+        format!("after {SECTION_TRANSIENT} periods from {}", if app.start().is_some() { "the basin" } else { "rest" }),
         "exact flow".into(),
     ]);
     let short = if current { format!("{title} {label}") } else { parts[0].clone() };
