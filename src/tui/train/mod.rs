@@ -56,7 +56,7 @@ pub enum TrainView {
     Gear,
     /// Every method at w and over the sweep range.
     Compare,
-    /// The exact flow's Poincaré section from rest.
+    /// The exact flow's Poincaré section from rest, or from the chosen attractor's basin.
     Poincare,
     /// The bifurcation diagram over the sweep range.
     Bifurcation,
@@ -178,7 +178,7 @@ pub struct TrainApp {
     last_branch: Option<TrainBranchKey>,
     /// The rows so far of the branch under way.
     streamed_branch: Option<(TrainBranchKey, Vec<TrainBranchRow>)>,
-    /// The compare, Poincaré and bifurcation views' results.
+    /// The compare, Poincaré, bifurcation and attractor views' results.
     panels: panels::Panels,
     status: Status,
     picker: Vec<Entry>,
