@@ -1,7 +1,7 @@
 //! Perturbation and Ritz against closed forms, the exact method and an independent numerical
 //! solution of the cubic equation.
 
-mod common;
+use crate::common;
 
 use backlash::fourier::Series;
 use backlash::methods::build_with;

@@ -1,7 +1,7 @@
 //! Beyond periodic motion: Lyapunov exponents, Poincare sections, bifurcation diagrams and
 //! coexisting attractors.
 
-mod common;
+use crate::common;
 
 use backlash::analysis::{bifurcation_diagram, coexisting_attractors, poincare_section};
 use backlash::methods::build_with;

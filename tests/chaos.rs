@@ -8,8 +8,6 @@ use backlash::methods::shooting::{APERIODIC_SAMPLES, APERIODIC_WINDOW};
 use backlash::model::{ContactStage, CosineTerm, Side};
 use backlash::{preset, Control, Model, Start, SteadyState};
 
-mod common;
-
 use backlash::solution::Verdict;
 
 fn steady(model: &Model, options: &[(&str, &str)], start: [f64; 2]) -> SteadyState {

@@ -444,6 +444,18 @@ fn repeated_options_reversed_ranges_and_empty_names_are_refused() {
     }
 }
 
+/// A continuation's points at most are its command's own flag, and a refusal names that flag.
+#[test]
+fn the_points_refusals_name_the_commands_own_flag() {
+    let boundary =
+        ["boundary", "--preset", "table1_b01", "--event", "fold", "--x", "omega=0.6:1.1", "--y", "Fm=0:0.04"];
+    refused(&[&boundary[..], &["--opt", "max_points=50"]].concat(), "the points are --points here");
+    refused(&[&boundary[..], &["--points", "1"]].concat(), "--points 1: allowed 2 to");
+    let branch = ["branch", "--preset", "table1_b01", "--param", "omega=0.6:1.1"];
+    refused(&[&branch[..], &["--opt", "max_points=50"]].concat(), "the points are --max-points here");
+    refused(&[&branch[..], &["--max-points", "1"]].concat(), "--max-points 1: allowed 2 to");
+}
+
 /// Issue 30: a harmonic's phase may be left out (0) and a stage's stiffness may not, and both
 /// the help and the refusal say so.
 #[test]

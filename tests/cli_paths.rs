@@ -4,7 +4,7 @@
 //! its samples resolve said so.
 #![cfg(feature = "cli")]
 
-mod common;
+use crate::common;
 
 use common::{run_with_threads, Folder};
 

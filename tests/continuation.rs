@@ -3,7 +3,7 @@
 //! exact sweeps' jumps; a doubling's branch is the one the flow settles on; Liouville holds
 //! along every branch.
 
-mod common;
+use crate::common;
 
 use backlash::continuation::{boundary, branch, ContinuationSettings, EventKind, ParameterRange};
 use backlash::response::{Curve, Directions, SweepRequest};

@@ -2,7 +2,7 @@
 //! orbits that do not exist, the energy bound every periodic orbit obeys, and the closure of
 //! the time-domain methods' own orbits.
 
-mod common;
+use crate::common;
 
 use backlash::methods::build_with;
 use backlash::periodic::{check, Answer, CheckSettings};

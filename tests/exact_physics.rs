@@ -1,7 +1,7 @@
 //! The exact solver and the integrator against closed forms, each other and physical
 //! identities.
 
-mod common;
+use crate::common;
 
 use backlash::exact::ExactFlow;
 use backlash::flow::Flow;

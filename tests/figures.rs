@@ -3,7 +3,7 @@
 //! index lists.
 #![cfg(feature = "cli")]
 
-mod common;
+use crate::common;
 
 use common::Folder;
 use std::path::Path;
@@ -14,8 +14,12 @@ fn run(args: &[&str]) -> (i32, String, String) {
 
 /// Every text of an SVG file (it must parse as XML).
 fn svg_texts(path: &Path) -> Vec<String> {
-    let text = std::fs::read_to_string(path).unwrap();
-    let doc = roxmltree::Document::parse(&text).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    svg_text_of(&std::fs::read_to_string(path).unwrap(), &path.display().to_string())
+}
+
+/// Every text of the SVG document `text` (`name` says which in a failure).
+fn svg_text_of(text: &str, name: &str) -> Vec<String> {
+    let doc = roxmltree::Document::parse(text).unwrap_or_else(|e| panic!("{name}: {e}"));
     assert_eq!(doc.root_element().tag_name().name(), "svg");
     doc.descendants()
         .filter(|n| n.has_tag_name("text"))
@@ -135,13 +139,13 @@ fn the_axes_name_their_units_and_the_legend_its_curves() {
 
 #[test]
 fn figures_writes_every_file_its_index_lists() {
-    let dir = Folder::new("figures-paper");
-    let out = dir.path("figs");
-    let (code, stdout, err) =
-        run(&["figures", "--output", &out, "--points", "12", "--map-size", "6x4", "--size", "600x400"]);
-    assert_eq!(code, 0, "{err}");
-    assert!(stdout.is_empty() && err.is_empty(), "{stdout}{err}");
-    let index = std::fs::read_to_string(Path::new(&out).join("index.md")).unwrap();
+    // The golden record of `figures` (tests/golden.rs holds every run to it byte for byte) is
+    // what a run writes: its files are read there rather than computed a second time.
+    let record = crate::golden::recorded("figures");
+    let mut written: Vec<(&str, &str)> =
+        record.split("--- file ").skip(1).map(|f| f.split_once('\n').unwrap_or((f, ""))).collect();
+    written.sort();
+    let index = written.iter().find(|(name, _)| *name == "index.md").map(|(_, text)| *text).expect("an index.md");
     let files: Vec<&str> =
         index.lines().filter_map(|l| l.split("](").nth(1)).map(|r| r.trim_end_matches(')')).collect();
     assert_eq!(files.len(), index.matches("\n## ").count());
@@ -162,15 +166,20 @@ fn figures_writes_every_file_its_index_lists() {
     ] {
         assert!(files.iter().any(|f| f.starts_with(stem)), "{stem} missing from\n{index}");
     }
-    let mut written: Vec<String> =
-        std::fs::read_dir(&out).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
-    written.sort();
     for f in &files {
         assert!(f.ends_with(".svg"), "{f}");
-        let texts = svg_texts(&Path::new(&out).join(f));
+        let text = written.iter().find(|(name, _)| name == f).unwrap_or_else(|| panic!("{f} is not written")).1;
+        let texts = svg_text_of(text, f);
         assert!(texts.len() > 5, "{f}: {texts:?}");
     }
-    assert_eq!(written.len(), files.len() + 1, "{written:?}");
+    assert_eq!(written.len(), files.len() + 1, "{:?}", written.iter().map(|w| w.0).collect::<Vec<_>>());
+    let dir = Folder::new("figures-paper");
+    let out = dir.path("figs");
+    // An earlier run's complete set in the folder.
+    std::fs::create_dir_all(&out).unwrap();
+    for (name, text) in &written {
+        std::fs::write(Path::new(&out).join(name), text).unwrap();
+    }
     // A run stopped part way leaves an index that says the set is incomplete, never the old
     // one beside some new figures: it is the first file a run writes.
     let binary = env!("CARGO_BIN_EXE_backlash");

@@ -2,7 +2,7 @@
 //! others, its CSV the documented header, and the library reads the JSON back.
 #![cfg(feature = "cli")]
 
-mod common;
+use crate::common;
 
 use backlash::compare::{Comparison, ResponseComparison};
 use backlash::continuation::Branch;

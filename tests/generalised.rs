@@ -3,7 +3,7 @@
 //! along whole trajectories, its monodromy against finite differences and Liouville, and the
 //! reductions to the paper's eq. 10.
 
-mod common;
+use crate::common;
 
 use backlash::exact::ExactFlow;
 use backlash::flow::Flow;

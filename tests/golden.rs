@@ -4,7 +4,7 @@
 //! writes) is compared byte for byte with its gzipped record in `tests/data/golden/`.
 //!
 //! A change that is meant to change an output rewrites the records on purpose:
-//! `GOLDEN_UPDATE=1 cargo test --profile ci --test golden`, and the diff of the decompressed
+//! `GOLDEN_UPDATE=1 cargo test --profile ci --test all golden::`, and the diff of the decompressed
 //! files goes with the commit that explains it.
 #![cfg(feature = "cli")]
 
@@ -128,6 +128,14 @@ fn run(args: &str) -> String {
         text = text.replace(&folder.display().to_string(), "{folder}");
     }
     mask_timing(&text)
+}
+
+/// The recorded output of the command named `name`, decompressed.
+pub(crate) fn recorded(name: &str) -> String {
+    let bytes = std::fs::read(record(name)).unwrap_or_else(|e| panic!("the record of {name}: {e}"));
+    let mut text = String::new();
+    GzDecoder::new(&bytes[..]).read_to_string(&mut text).unwrap();
+    text
 }
 
 fn record(name: &str) -> PathBuf {

@@ -1,7 +1,7 @@
 //! Harmonic balance against closed forms and the exact method; continuation, folds and
 //! stability.
 
-mod common;
+use crate::common;
 
 use backlash::fourier::Series;
 use backlash::methods::build_with;

@@ -3,7 +3,7 @@
 //! missing.
 #![cfg(feature = "cli")]
 
-mod common;
+use crate::common;
 
 use common::{run_with_threads as run, Folder};
 /// A small map: 8 frequencies x 5 mean forces of the strongly non-linear case.

@@ -13,7 +13,7 @@ use backlash::space::Space;
 use backlash::Model;
 use nalgebra::{DMatrix, DVector};
 
-mod common;
+use crate::common;
 use common::pair_as_system;
 
 #[test]

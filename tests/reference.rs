@@ -1,7 +1,7 @@
 //! Exact and integration against the independent reference cases: the exact solver to 1e-8
 //! or better, the integrator at its default tolerance to 1e-6.
 
-mod common;
+use crate::common;
 
 use backlash::methods::build_with;
 use backlash::{Control, Start};

@@ -2,7 +2,7 @@
 //! replaced (`minimizer=minpack`) on Table 1 with b = 0.1: from the same start both stop at
 //! the same point wherever J has a smooth minimum.
 
-mod common;
+use crate::common;
 
 use backlash::methods::{build_with, Method};
 use backlash::{Control, Start, SteadyState};

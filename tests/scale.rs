@@ -3,7 +3,7 @@
 //! problem's own scale, so each reproduces the reference cases scaled by 1e-9 and 1e+6 to
 //! 1e-8.
 
-mod common;
+use crate::common;
 
 use backlash::methods::build_with;
 use backlash::{Control, Model, Start};

@@ -14,7 +14,7 @@ use backlash::solution::Verdict;
 use backlash::Model;
 use nalgebra::{DMatrix, DVector};
 
-mod common;
+use crate::common;
 
 /// A system of any size for the search: its flow, period, units and a plain growth bound.
 struct System<F> {

@@ -1,6 +1,6 @@
 //! Frequency sweeps: hysteresis and jumps of Table 1 with b = 0.1.
 
-mod common;
+use crate::common;
 
 use backlash::methods::build_with;
 use backlash::response::{Curve, Directions, SweepRequest};

@@ -2,7 +2,7 @@
 //! on a train of one coordinate, the closed form of a train whose clearances never close, the
 //! exact orbit as the harmonics grow, the exact sweep, and scaled trains; and `compare`.
 
-mod common;
+use crate::common;
 
 use backlash::control::Control;
 use backlash::solution::{Stability, Verdict};

@@ -11,7 +11,7 @@ use backlash::train::branch::{branch, TrainEvent, TrainEventKind};
 use backlash::train::file::{self, TrainPreset};
 use nalgebra::{DMatrix, DVector};
 
-mod common;
+use crate::common;
 
 /// Steps a period of the integration: its error at the scales below is 1e-9 or less.
 const STEPS: usize = 4000;

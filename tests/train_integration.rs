@@ -2,7 +2,7 @@
 //! located, against the exact flow it shares no arithmetic with, and the exact check that
 //! holds an integrated answer against the exact orbit next to it.
 
-mod common;
+use crate::common;
 
 use backlash::control::Control;
 use backlash::flow::Flow;

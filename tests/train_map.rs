@@ -9,7 +9,7 @@ use backlash::train::map::{TrainMap, TrainMapSpec};
 use backlash::train::steady::{self, TrainSolver};
 use backlash::{Control, Model};
 
-mod common;
+use crate::common;
 
 fn matrix_preset(model: &Model) -> TrainPreset {
     let train = common::trains::pair_train(model);

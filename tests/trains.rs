@@ -15,7 +15,7 @@ use backlash::train::Contact;
 use backlash::{Model, Start};
 use nalgebra::{DMatrix, DVector};
 
-mod common;
+use crate::common;
 
 fn budget() -> TrainSolver {
     SearchSettings { max_periods: 600, lyapunov_periods: 100, ..SearchSettings::default() }.into()

@@ -2,7 +2,7 @@
 //! and the others refuse them in one line.
 #![cfg(feature = "cli")]
 
-mod common;
+use crate::common;
 
 use backlash::control::Control;
 use backlash::train::steady::TrainSolver;

@@ -9,10 +9,12 @@ use backlash::continuation::{boundary, branch, ContinuationSettings, EventKind, 
 use backlash::format::{to_json, Kind};
 use backlash::Control;
 
-pub(super) fn settings(options: &[String], max_points: usize) -> Result<ContinuationSettings> {
+/// The continuation settings of `--opt`, with the points at most from the command's own flag
+/// (`flag`: `--max-points` for `branch`, `--points` for `boundary`).
+pub(super) fn settings(options: &[String], max_points: usize, flag: &str) -> Result<ContinuationSettings> {
     let mut s = ContinuationSettings { max_points, ..ContinuationSettings::default() };
     if !(2..=backlash::continuation::MAX_POINTS).contains(&max_points) {
-        anyhow::bail!("--max-points {max_points}: allowed 2 to {}", backlash::continuation::MAX_POINTS);
+        anyhow::bail!("{flag} {max_points}: allowed 2 to {}", backlash::continuation::MAX_POINTS);
     }
     let mut given: Vec<&str> = Vec::new();
     for option in options {
@@ -22,7 +24,7 @@ pub(super) fn settings(options: &[String], max_points: usize) -> Result<Continua
             anyhow::bail!("--opt {}: given twice; give it once", key.trim());
         }
         if key.trim() == "max_points" {
-            anyhow::bail!("--opt max_points: the points are --max-points here (one way to set them)");
+            anyhow::bail!("--opt max_points: the points are {flag} here (one way to set them)");
         }
         given.push(key.trim());
         s.set(key, value)?;
@@ -41,7 +43,7 @@ pub fn run_branch(a: &BranchArgs, control: &Control) -> Result<()> {
         Some(text) => ParameterRange::parse(text, model)?,
         None => ParameterRange::new("omega", preset.sweep.from, preset.sweep.to, model)?,
     };
-    let settings = settings(&a.opt, a.max_points)?;
+    let settings = settings(&a.opt, a.max_points, "--max-points")?;
     let initial = initial_state(&a.initial, &preset)?;
     let bar = Progress::start(control, "branch");
     let found = branch(model, &parameter, initial, &settings, control, &|_| {})?;
@@ -66,7 +68,7 @@ pub fn run_boundary(a: &BoundaryArgs, control: &Control) -> Result<()> {
     let model = &preset.model;
     let kind = EventKind::parse(&a.event)?;
     let (x, y) = (ParameterRange::parse(&a.x, model)?, ParameterRange::parse(&a.y, model)?);
-    let settings = settings(&a.opt, a.points)?;
+    let settings = settings(&a.opt, a.points, "--points")?;
     let initial = initial_state(&a.initial, &preset)?;
     let bar = Progress::start(control, "boundary");
     let found = boundary(model, kind, &x, &y, initial, &settings, control)?;

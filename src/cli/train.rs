@@ -127,7 +127,7 @@ pub fn run_branch(a: &args::BranchArgs, preset: TrainPreset, control: &Control) 
         Some(text) => range(text, "--param")?,
     };
     preset.get(&key).with_context(|| format!("--param {key}"))?;
-    let settings = super::continuation::settings(&a.opt, a.max_points)?;
+    let settings = super::continuation::settings(&a.opt, a.max_points, "--max-points")?;
     let start = start(&a.initial, &preset)?;
     let bar = Progress::start(control, "branch");
     let found =
@@ -167,7 +167,7 @@ pub fn run_boundary(a: &args::BoundaryArgs, preset: TrainPreset, control: &Contr
     let (xk, xf, xt) = range(&a.x, "--x")?;
     let (yk, yf, yt) = range(&a.y, "--y")?;
     let (x, y) = (Axis { key: xk, from: xf, to: xt }, Axis { key: yk, from: yf, to: yt });
-    let settings = super::continuation::settings(&a.opt, a.points)?;
+    let settings = super::continuation::settings(&a.opt, a.points, "--points")?;
     let start = start(&a.initial, &preset)?;
     let bar = Progress::start(control, "boundary");
     let found = boundary(&preset, (kind, clearance), &x, &y, start.as_ref(), &settings, control)?;
