@@ -200,8 +200,8 @@ fn render_prints_a_trains_view() {
     let (code, text, err) = common::run_with_threads(&["render", "--preset", &file, "--view", "compare"], "1");
     assert_eq!(code, 0, "{err}");
     assert!(text.contains("All methods at ω") && text.contains("integration"), "{text}");
-    let views = "main, compare, poincare, bifurcation, gear, help and presets";
-    for (extra, word) in [(["--view", "map"], views), (["--method", "hbm"], "exactly")] {
+    let views = "main, compare, poincare, bifurcation, gear, map, help and presets";
+    for (extra, word) in [(["--view", "attractors"], views), (["--method", "hbm"], "exactly")] {
         let mut args = vec!["render", "--preset", "idler_train"];
         args.extend(extra);
         let (code, _, err) = common::run_with_threads(&args, "1");

@@ -40,6 +40,13 @@ impl Column {
         Column { measure, clearance: None }
     }
 
+    /// `measure` of clearance `clearance` where the measure is one a train has per
+    /// clearance, else of the whole motion (period, stability, Lyapunov exponent: no
+    /// clearance). A gear pair's columns are those with `clearance` None.
+    pub fn of(measure: Measure, clearance: Option<usize>) -> Column {
+        Column { measure, clearance: clearance.filter(|_| !WHOLE.contains(&measure)) }
+    }
+
     /// Its name: the measure's (`amplitude`), with the clearance's prefix where it has one
     /// (`u2_amplitude`, numbered from 1 as the sweep's columns are).
     pub fn name(&self) -> String {

@@ -77,7 +77,8 @@ impl Fixture {
                 | Payload::TrainCompare(..)
                 | Payload::TrainColumn(_)
                 | Payload::TrainSectionPoints(_)
-                | Payload::TrainAttractors(..) => {}
+                | Payload::TrainAttractors(..)
+                | Payload::TrainMapRow(_) => {}
             }
         }
         Fixture { messages: out }

@@ -4,6 +4,9 @@
 
 use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
 
+mod train;
+pub use train::{TRAIN, TRAIN_MAP};
+
 /// What a key does.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Action {
@@ -402,120 +405,6 @@ pub const MAP: &[Binding] = &[
     bind(&[Ctrl('c')], Action::Quit, "Ctrl-C", "quit, from anywhere", None),
 ];
 
-/// A gear train's view.
-pub const TRAIN: &[Binding] = &[
-    SELECT,
-    PAGE,
-    JUMP,
-    bind(
-        &[Plain(KeyCode::Left), Plain(KeyCode::Right), Char('h'), Char('l')],
-        Action::Step,
-        "← → h l",
-        "change the selected parameter (a positive one by factors of 1.12, others by a hundredth of their size)",
-        Some(("←→", "change")),
-    ),
-    bind(
-        &[Modified(KeyCode::Left), Modified(KeyCode::Right), Char('H'), Char('L')],
-        Action::StepCoarse,
-        "⇧← ⇧→ H L",
-        "change it by coarse steps (ten fine ones)",
-        Some(("⇧", "coarse")),
-    ),
-    bind(
-        &[Plain(KeyCode::Enter), Char('=')],
-        Action::Type,
-        "⏎ =",
-        "type a value (the train refuses one that means nothing, and says why)",
-        Some(("⏎", "type")),
-    ),
-    bind(
-        &[Char('u'), Char('U')],
-        Action::Clearance,
-        "u U",
-        "the next or previous clearance: the one the frequency response, the phase plane and the readout's measures are of",
-        Some(("u", "clearance")),
-    ),
-    bind(
-        &[Char('w')],
-        Action::ExactBranch,
-        "w",
-        "frequency chart: the exact branch over the sweep range (stable and unstable; folds, doublings, Neimark-Sacker points and grazings marked) or the sweeps",
-        Some(("w", "branch")),
-    ),
-    bind(
-        &[Digit],
-        Action::Method,
-        "1 2 5",
-        "method of the steady state and the sweeps: exact, integration, harmonic balance (3 and 4, perturbation and Ritz, take no train)",
-        None,
-    ),
-    bind(
-        &[Plain(KeyCode::Tab), Any(KeyCode::BackTab)],
-        Action::CycleMethod,
-        "Tab ⇧Tab",
-        "the next or the previous method that takes a train",
-        None,
-    ),
-    bind(&[Char('g')], Action::Gear, "g", "each clearance's fs(u) with where the motion goes, and back", Some(("g", "fs(u)"))),
-    bind(
-        &[Char('c')],
-        Action::Compare,
-        "c",
-        "compare view: every method at ω and over the sweep range, each against the exact one, and back",
-        Some(("c", "compare")),
-    ),
-    bind(
-        &[Char('x')],
-        Action::Poincare,
-        "x",
-        "Poincaré section of the exact flow from rest (the chosen clearance's u, u' at t = nT), and back",
-        None,
-    ),
-    bind(
-        &[Char('b')],
-        Action::Bifurcation,
-        "b",
-        "bifurcation diagram of the chosen clearance over the sweep range, up and down, and back",
-        None,
-    ),
-    bind(
-        &[Char('f')],
-        Action::Attractors,
-        "f",
-        "find the coexisting attractors at this ω (a grid of starts over the chosen clearance's u, u'); ⏎ on one starts the steady state in its basin",
-        Some(("f", "attractors")),
-    ),
-    bind(&[Char('0')], Action::Rest, "0", "start the steady state from rest again", None),
-    bind(
-        &[Char('p')],
-        Action::Presets,
-        "p",
-        "preset picker (the train presets, then the gear pairs')",
-        Some(("p", "presets")),
-    ),
-    bind(
-        &[Char('s')],
-        Action::Save,
-        "s",
-        "save the train and its sweep range as a preset in your folder (asks before overwriting)",
-        None,
-    ),
-    RESET,
-    THEME,
-    bind(
-        &[Char('e')],
-        Action::Export,
-        "e",
-        "export the steady state and the sweep or branch shown as CSV (the command line's formats), each with the command that reproduces it",
-        Some(("e", "export")),
-    ),
-    WHOLE_MESSAGE,
-    HELP_KEY,
-    QUIT,
-    bind(&[Plain(KeyCode::Esc)], Action::Close, "Esc", "close a popup or an error box (never quits)", None),
-    QUIT_ANYWHERE,
-];
-
 /// The help popup.
 pub const HELP: &[Binding] = &[
     bind(&[Ctrl('c')], Action::Quit, "Ctrl-C", "quit", None),
@@ -637,7 +526,7 @@ mod tests {
     #[test]
     fn the_documented_key_tables_are_the_keymap() {
         let view = include_str!("../../docs/VIEW.md");
-        for (name, keys) in [("MAIN", MAIN), ("MAP", MAP), ("TRAIN", TRAIN)] {
+        for (name, keys) in [("MAIN", MAIN), ("MAP", MAP), ("TRAIN", TRAIN), ("TRAIN_MAP", TRAIN_MAP)] {
             let table = markdown_table(keys);
             assert!(view.contains(&table), "docs/VIEW.md must hold this key table (keymap::{name}):\n{table}");
         }
@@ -645,7 +534,7 @@ mod tests {
 
     #[test]
     fn every_trigger_reaches_its_own_binding() {
-        for map in [MAIN, MAP, TRAIN, HELP, PICKER, ATTRACTORS, CONFIRM, MESSAGE, INPUT] {
+        for map in [MAIN, MAP, TRAIN, TRAIN_MAP, HELP, PICKER, ATTRACTORS, CONFIRM, MESSAGE, INPUT] {
             for b in map {
                 for t in b.triggers {
                     let key = match *t {

@@ -383,7 +383,7 @@ fn frame_size(size: &str) -> Result<(u16, u16)> {
 }
 
 /// `backlash render` on a train preset: one frame of its view (main, compare, Poincaré,
-/// bifurcation, gear, help or presets),
+/// bifurcation, gear, map, help or presets),
 /// the frequency chart the exact branch where `branch`.
 pub fn render_train_frame(
     preset: &backlash::train::file::TrainPreset,
@@ -405,10 +405,11 @@ pub fn render_train_frame(
         RenderView::Compare => app.toggle_view(train::TrainView::Compare),
         RenderView::Poincare => app.toggle_view(train::TrainView::Poincare),
         RenderView::Bifurcation => app.toggle_view(train::TrainView::Bifurcation),
+        RenderView::Map => app.toggle_map(),
         RenderView::Help => app.open_help(),
         RenderView::Presets => app.open_presets(),
         other => anyhow::bail!(
-            "--view {}: a gear train's view has main, compare, poincare, bifurcation, gear, help and presets",
+            "--view {}: a gear train's view has main, compare, poincare, bifurcation, gear, map, help and presets",
             clap::ValueEnum::to_possible_value(&other).map_or("?".to_string(), |v| v.get_name().to_string())
         ),
     }

@@ -163,17 +163,9 @@ impl App {
 
     /// The map view's keys: the cursor, the measure, the axes; the rest as in the main view.
     fn map_action(&mut self, action: Action, trigger: Trigger, key: &KeyEvent) {
-        let step = |far: bool| if far { 5 } else { 1 };
         match action {
             Action::MoveCursor | Action::MoveCursorFar => {
-                let n = step(action == Action::MoveCursorFar);
-                let (dx, dy) = match key.code {
-                    KeyCode::Left | KeyCode::Char('h' | 'H') => (-n, 0),
-                    KeyCode::Right | KeyCode::Char('l' | 'L') => (n, 0),
-                    // Up is towards larger y, as the map is drawn.
-                    KeyCode::Up | KeyCode::Char('k' | 'K') => (0, n),
-                    _ => (0, -n),
-                };
+                let (dx, dy) = cursor_step(action == Action::MoveCursorFar, key.code);
                 self.move_cursor(dx, dy);
             }
             Action::Measure => self.cycle_measure(if keymap::forward(trigger) { 1 } else { -1 }),
@@ -380,5 +372,17 @@ impl App {
                 }
             }
         }
+    }
+}
+
+/// The cells a map's cursor key moves by, (along x, along y): one, or five where `far`; up is
+/// towards larger y, as a map is drawn (a gear pair's map and a train's).
+pub fn cursor_step(far: bool, code: KeyCode) -> (i64, i64) {
+    let n = if far { 5 } else { 1 };
+    match code {
+        KeyCode::Left | KeyCode::Char('h' | 'H') => (-n, 0),
+        KeyCode::Right | KeyCode::Char('l' | 'L') => (n, 0),
+        KeyCode::Up | KeyCode::Char('k' | 'K') => (0, n),
+        _ => (0, -n),
     }
 }

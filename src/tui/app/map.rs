@@ -55,17 +55,45 @@ impl MapView {
     }
 }
 
-/// The y axis of a new map over the parameter `key` at its value `v`: from 0 (or v/4 where 0
-/// is not allowed) to 2v, so the current parameters sit inside the map.
+/// The y axis of a new map over the parameter `key` at its value `v` (see [`spanning_range`]).
 fn y_axis(model: &Model, key: &'static str, rows: usize) -> Option<Axis> {
     let v = model.get(key).ok()?;
-    let allowed = |x: f64| model.clone().set(key, x).is_ok();
+    let (lo, hi) = spanning_range(v, &|x| model.clone().set(key, x).is_ok())?;
+    Axis::new(key, lo, hi, rows).ok()
+}
+
+/// The two axes typed as `X Y` (each KEY=FROM:TO:POINTS, read by `parse`), within the view's
+/// limits; `shown` is the form the refusal shows (a gear pair's map and a train's).
+pub fn typed_axes(
+    text: &str,
+    shown: &str,
+    parse: &dyn Fn(&str) -> backlash::Result<Axis>,
+) -> backlash::Result<(Axis, Axis)> {
+    let parts: Vec<&str> = text.split_whitespace().collect();
+    let (x, y) = match parts[..] {
+        [x, y] => (parse(x)?, parse(y)?),
+        _ => return Err(backlash::Error::Input(format!("type two axes, x then y, as `{shown}`"))),
+    };
+    if x.points.max(y.points) > MAP_MOST_POINTS || x.points * y.points > MAP_MOST_CELLS {
+        return Err(backlash::Error::Input(format!(
+            "{} x {} points: the view's map takes at most {MAP_MOST_POINTS} an axis and \
+             {MAP_MOST_CELLS} cells (`backlash map` takes more)",
+            x.points, y.points
+        )));
+    }
+    Ok((x, y))
+}
+
+/// A range around a parameter's value `v`: from 0 (or v/4 where `allowed` refuses 0) to 2v,
+/// so the current value sits inside it; None at 0 or where an end is refused (a gear pair's
+/// map and a train's).
+pub fn spanning_range(v: f64, allowed: &dyn Fn(f64) -> bool) -> Option<(f64, f64)> {
     let (lo, hi) = match v {
         v if v > 0.0 => (if allowed(0.0) { 0.0 } else { v / 4.0 }, 2.0 * v),
         v if v < 0.0 => (2.0 * v, if allowed(0.0) { 0.0 } else { v / 4.0 }),
         _ => return None,
     };
-    (allowed(lo) && allowed(hi)).then(|| Axis::new(key, lo, hi, rows).ok()).flatten()
+    (allowed(lo) && allowed(hi)).then_some((lo, hi))
 }
 
 impl App {
@@ -214,21 +242,7 @@ impl App {
     /// map could not be computed, the old map kept.
     pub(super) fn set_axes(&mut self, text: &str) {
         let Some(map) = self.map.clone() else { return };
-        let parts: Vec<&str> = text.split_whitespace().collect();
-        let parsed = match parts[..] {
-            [x, y] => Axis::parse(x).and_then(|x| Ok((x, Axis::parse(y)?))),
-            _ => Err(backlash::Error::Input(format!("type two axes, x then y, as `{}`", map.axes_text()))),
-        };
-        let parsed = parsed.and_then(|(x, y)| {
-            if x.points.max(y.points) > MAP_MOST_POINTS || x.points * y.points > MAP_MOST_CELLS {
-                return Err(backlash::Error::Input(format!(
-                    "{} x {} points: the view's map takes at most {MAP_MOST_POINTS} an axis and \
-                     {MAP_MOST_CELLS} cells (`backlash map` takes more)",
-                    x.points, y.points
-                )));
-            }
-            Ok((x, y))
-        });
+        let parsed = typed_axes(text, &map.axes_text(), &Axis::parse);
         let spec = parsed.map(|(x, y)| MapSpec { x, y, ..map.spec.clone() });
         match spec.and_then(|spec| spec.validate(&self.model).map(|()| spec)) {
             Ok(spec) => {

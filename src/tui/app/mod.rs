@@ -12,7 +12,8 @@ mod results;
 
 pub use branch::event_word;
 pub use cache::Cache;
-pub use map::MapView;
+pub use input::cursor_step;
+pub use map::{spanning_range, typed_axes, MapView};
 pub use results::{LaneState, Results};
 
 use super::jobs::Lane;

@@ -258,7 +258,8 @@ impl App {
             | Request::TrainSweeps(_)
             | Request::TrainDiagram(_)
             | Request::TrainSection(_)
-            | Request::TrainAttractors(_) => false,
+            | Request::TrainAttractors(_)
+            | Request::TrainMap(..) => false,
         }
     }
 
@@ -413,7 +414,8 @@ impl App {
             | Payload::TrainCompare(..)
             | Payload::TrainColumn(_)
             | Payload::TrainSectionPoints(_)
-            | Payload::TrainAttractors(..) => {}
+            | Payload::TrainAttractors(..)
+            | Payload::TrainMapRow(_) => {}
             Payload::BranchRow(row) => {
                 finished = false;
                 r.branches.row(*row);

@@ -202,6 +202,9 @@ pub enum Request {
     TrainSection(train::TrainSectionKey),
     /// A train's coexisting attractors.
     TrainAttractors(train::TrainAttractorKey),
+    /// A train's map and the rows to compute (those not held: a stopped map goes on where
+    /// it stopped).
+    TrainMap(Box<train::TrainMapKey>, Vec<usize>),
 }
 
 /// What a lane is asked: a request, or (None) to stop what it runs.
@@ -277,6 +280,8 @@ pub enum Payload {
         train::TrainAttractorKey,
         Box<std::result::Result<backlash::train::attractors::TrainAttractors, String>>,
     ),
+    /// A row of a train's map under way (rows come in order).
+    TrainMapRow(Box<MapRow<backlash::train::steady::TrainSteady>>),
     /// A streamed job (section, diagram) is complete.
     Done,
     /// Steps done of the lane's work: (done, total).

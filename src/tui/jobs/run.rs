@@ -277,6 +277,20 @@ pub fn run(job: &Job, control: &Control, sink: &(dyn Fn(Msg) + Sync)) {
                 send(Payload::TrainAttractors(key.clone(), Box::new(found)));
             }
         }
+        Request::TrainMap(key, rows) => {
+            // Progress counts the rows held already, as the view's title does.
+            let held = (key.spec.y.points - rows.len().min(key.spec.y.points)) * key.spec.x.points;
+            let mut row = |r: MapRow<backlash::train::steady::TrainSteady>| {
+                send(Payload::TrainMapRow(Box::new(r)));
+                let (done, total) = control.progress();
+                send(Payload::Progress(held + done, held + total));
+                Ok(())
+            };
+            match train::map_rows(key, rows, control, &mut row) {
+                Ok(()) => send(Payload::Done),
+                Err(e) => failed(e, "map: "),
+            }
+        }
         Request::TrainDiagram(key) => {
             let column = |c: &backlash::train::section::TrainColumn| {
                 send(Payload::TrainColumn(Box::new(c.clone())));

@@ -4,12 +4,14 @@
 //! `bifurcation` on a train preset.
 
 use super::{Payload, TIME_SAMPLES};
+use backlash::map::MapRow;
 use backlash::preset::SweepRange;
 use backlash::response::{Directions, SweepRequest};
 use backlash::train::attractors::TrainAttractors;
 use backlash::train::balance::motion;
 use backlash::train::branch::{branch, TrainBranch, TrainBranchRow};
 use backlash::train::file::TrainPreset;
+use backlash::train::map::{TrainMap, TrainMapSpec};
 use backlash::train::section::{bifurcation_streamed, poincare, TrainColumn};
 use backlash::train::steady::{
     steady, sweep_streamed, SweepRow, TrainMethod, TrainRun, TrainSolver, TrainState, TrainSteady,
@@ -214,4 +216,36 @@ pub struct TrainAttractorKey {
 pub fn attractors(key: &TrainAttractorKey, control: &Control) -> backlash::Result<TrainAttractors> {
     let search = TrainSolver::default().search;
     backlash::train::attractors::attractors(&key.train, key.clearance, super::ATTRACTOR_GRID, &search, control)
+}
+
+/// What a train's map depends on: the preset with the map's two keys at their first values
+/// (the map does not depend on them, so moving w or the cursor keeps it), the method and the
+/// grid (every row from rest).
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrainMapKey {
+    pub preset: TrainPreset,
+    pub solver: TrainSolver,
+    pub spec: TrainMapSpec,
+}
+
+impl TrainMapKey {
+    pub fn new(preset: &TrainPreset, solver: &TrainSolver, spec: &TrainMapSpec) -> TrainMapKey {
+        let mut preset = preset.clone();
+        // Values the spec checks on its own; a refused one leaves the key as it was.
+        let _ = preset.set(&spec.x.key, spec.x.from);
+        let _ = preset.set(&spec.y.key, spec.y.from);
+        TrainMapKey { preset, solver: solver.clone(), spec: spec.clone() }
+    }
+}
+
+/// The rows `rows` of the key's map (as `backlash map` on a train), each handed to `row` as
+/// it and those before it are done.
+pub fn map_rows(
+    key: &TrainMapKey,
+    rows: &[usize],
+    control: &Control,
+    row: &mut (dyn FnMut(MapRow<TrainSteady>) -> backlash::Result<()> + Send),
+) -> backlash::Result<()> {
+    let problem = TrainMap { preset: &key.preset, solver: &key.solver, spec: &key.spec };
+    backlash::map::rows_of(&problem, rows, control, row)
 }

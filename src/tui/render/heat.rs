@@ -3,7 +3,8 @@
 //! few or none (NO_COLOR, the 16-colour theme), so the map reads without colour too.
 
 use super::super::theme::Theme;
-use backlash::map::{MapCell, Measure};
+use super::map::ShownPoint;
+use backlash::map::{Column, MapCell, Measure, Reading};
 use backlash::rattle::Regime;
 use backlash::solution::Stability;
 use ratatui::style::Color;
@@ -80,39 +81,31 @@ pub fn style(theme: &Theme) -> Style {
     }
 }
 
-/// The paint of a cell under `measure`, levels spread over `range`.
-pub fn paint(measure: Measure, cell: Option<&MapCell>, range: (f64, f64)) -> Paint {
+/// The paint of a cell under `column`, levels spread over `range`.
+pub fn paint<P: ShownPoint>(column: Column, cell: Option<&MapCell<P>>, range: (f64, f64)) -> Paint {
     let Some(cell) = cell else { return Paint::Empty };
     let Ok(point) = &cell.steady else { return Paint::Failed };
-    if point.is_unbounded() {
+    if point.unbounded() {
         return Paint::Unbounded;
     }
-    let category = match measure {
-        Measure::Regime => Some(match point.rattle.regime {
-            Regime::NoImpact => 0,
-            Regime::SingleSided => 1,
-            Regime::DoubleSided => 2,
-            Regime::Unbounded => return Paint::Unbounded,
+    match point.reading(column) {
+        Some(Reading::Regime(regime)) => match regime {
+            Regime::NoImpact => Paint::Category(0),
+            Regime::SingleSided => Paint::Category(1),
+            Regime::DoubleSided => Paint::Category(2),
+            Regime::Unbounded => Paint::Unbounded,
+        },
+        Some(Reading::Stability(s)) => Paint::Category(match s {
+            Stability::Stable => 0,
+            Stability::Neutral => 1,
+            Stability::Unstable => 2,
         }),
-        Measure::Stability => match point.stability {
-            Some(Stability::Stable) => Some(0),
-            Some(Stability::Neutral) => Some(1),
-            Some(Stability::Unstable) => Some(2),
-            None => return Paint::Missing,
-        },
-        Measure::Stable => match point.stable {
-            Some(s) => Some(usize::from(s)),
-            None => return Paint::Missing,
-        },
-        Measure::Period => Some(point.period.map_or(5, |p| (p as usize).clamp(1, 5) - 1)),
-        _ => None,
-    };
-    if let Some(c) = category {
-        return Paint::Category(c);
-    }
-    match measure.value(point).filter(|v| v.is_finite()) {
-        Some(v) => Paint::Level(level(v, range)),
-        None => Paint::Missing,
+        Some(Reading::Flag(stable)) => Paint::Category(usize::from(stable)),
+        Some(Reading::Period(p)) => Paint::Category((p as usize).clamp(1, 5) - 1),
+        // The last of the period's categories: no period.
+        None if column.measure == Measure::Period => Paint::Category(5),
+        Some(Reading::Number(v)) if v.is_finite() => Paint::Level(level(v, range)),
+        _ => Paint::Missing,
     }
 }
 

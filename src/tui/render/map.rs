@@ -2,7 +2,7 @@
 //! of the screen (or half of one) per point of the grid nearest it, drawn as the rows come;
 //! under it the key and what the cursor's cell holds.
 
-use super::super::app::{App, MapView};
+use super::super::app::App;
 use super::super::jobs::Lane;
 use super::super::sliders::display_symbol;
 use super::super::theme::Theme;
@@ -12,7 +12,7 @@ use super::plot::{Axis, Mapping, Mark as PlotMark, Plot, PlotFrame, Raster, Stro
 use super::text::ellipsize;
 use super::{placeholder, Screen};
 use backlash::continuation::EventKind;
-use backlash::map::{MapRow, Measure};
+use backlash::map::{Column, MapCell, MapPoint, MapRow, Measure, Reading};
 use backlash::model::parameter;
 use backlash::solution::Stability;
 use backlash::solution::Verdict;
@@ -29,68 +29,172 @@ pub fn symbol(key: &str) -> &str {
     display_symbol(parameter(key).map_or(key, |p| p.symbol))
 }
 
+/// A map cell's point as the view reads it: a gear pair's sweep point or a train's steady
+/// state.
+pub trait ShownPoint: MapPoint {
+    /// The motion grows without bound there (regime `unbounded`).
+    fn unbounded(&self) -> bool;
+    /// The exact check found no orbit near this answer (marked `✗`).
+    fn no_orbit_near(&self) -> bool;
+}
+
+impl ShownPoint for backlash::response::SweepPoint {
+    fn unbounded(&self) -> bool {
+        self.is_unbounded()
+    }
+    fn no_orbit_near(&self) -> bool {
+        self.verdict() == Some(Verdict::None)
+    }
+}
+
+impl ShownPoint for backlash::train::steady::TrainSteady {
+    fn unbounded(&self) -> bool {
+        self.clearances.iter().any(|c| c.rattle.regime == backlash::rattle::Regime::Unbounded)
+    }
+    fn no_orbit_near(&self) -> bool {
+        self.verdict == Verdict::None
+    }
+}
+
+/// One event's threshold curves over a map: (folds, not grazings; each curve's points).
+pub type CurveSet = (bool, Vec<Vec<(f64, f64)>>);
+
+/// What a map view draws, whoever holds it (a gear pair's view or a train's).
+pub struct Picture<'a, P> {
+    pub x: &'a backlash::map::Axis,
+    pub y: &'a backlash::map::Axis,
+    /// The axes' symbols (`ω`, `Fm`, `b₂`).
+    pub symbols: (String, String),
+    /// What the cells are coloured by.
+    pub column: Column,
+    /// (column along x, row along y) of the grid.
+    pub cursor: (usize, usize),
+    /// The rows so far, in any order.
+    pub rows: &'a [MapRow<P>],
+    /// The lane's (done, total), while it runs.
+    pub progress: Option<(usize, usize)>,
+    /// The map was stopped before it was whole.
+    pub stopped: bool,
+    /// The method's title.
+    pub method: &'a str,
+    /// The view's current (x, y), marked `+`.
+    pub here: (Option<f64>, Option<f64>),
+    /// Threshold curves to draw over the cells, a set per event.
+    pub curves: Vec<CurveSet>,
+    /// The threshold curves' state, for the title (empty: not asked).
+    pub curves_note: String,
+}
+
 pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
     let Some(view) = app.map_view() else {
         return placeholder(frame, app, area, TITLE, "no map: m opens one");
     };
-    let theme = app.theme();
-    let rows = app.map_rows().unwrap_or(&[]);
-    let (x, y) = (&view.spec.x, &view.spec.y);
+    let shown = app.thresholds().and_then(|t| t.as_ref().ok()).filter(|_| app.thresholds_shown());
+    let curves = shown.map_or_else(Vec::new, |t| {
+        let points = |c: &backlash::continuation::EventCurve| c.points.iter().map(|p| (p.x, p.y)).collect();
+        t.boundaries.iter().map(|b| (b.event == EventKind::Fold, b.curves.iter().map(points).collect())).collect()
+    });
+    let model = app.model();
+    let picture = Picture {
+        x: &view.spec.x,
+        y: &view.spec.y,
+        symbols: (symbol(&view.spec.x.key).to_string(), symbol(&view.spec.y.key).to_string()),
+        column: Column::pair(view.measure),
+        cursor: view.cursor,
+        rows: app.map_rows().unwrap_or(&[]),
+        progress: app.progress(Lane::Map),
+        stopped: view.stopped.is_some(),
+        method: backlash::METHODS[app.method()].title,
+        here: (model.get(&view.spec.x.key).ok(), model.get(&view.spec.y.key).ok()),
+        curves,
+        curves_note: threshold_note(app),
+    };
+    if !draw_picture(frame, app.theme(), screen, area, &picture) {
+        placeholder(frame, app, area, TITLE, "the window is too small for the map");
+    }
+}
+
+/// Draws a map picture; false where the area is too small for it.
+pub fn draw_picture<P: ShownPoint>(
+    frame: &mut Frame,
+    theme: &Theme,
+    screen: &mut Screen,
+    area: Rect,
+    picture: &Picture<P>,
+) -> bool {
+    let (x, y, rows) = (picture.x, picture.y, picture.rows);
+    let measure = picture.column.measure;
     let total = x.points * y.points;
     let done: usize = rows.iter().map(|r| r.cells.len()).sum();
-    let progress = match app.progress(Lane::Map) {
+    let progress = match picture.progress {
         Some((d, t)) if t > 0 => format!("{d}/{t} cells"),
-        _ if done < total && view.stopped.is_some() => format!("stopped at {done}/{total} cells"),
+        _ if done < total && picture.stopped => format!("stopped at {done}/{total} cells"),
         _ if done < total => format!("{done}/{total} cells"),
         _ => format!("{} x {}", x.points, y.points),
     };
-    let method = backlash::METHODS[app.method()].title;
-    let head = format!("{TITLE} · {} over ω and {}", view.measure.name(), symbol(&y.key));
-    let range = measure_range(view.measure, rows);
+    let head = format!("{TITLE} · {} over {} and {}", picture.column_name(), picture.symbols.0, picture.symbols.1);
+    let range = measure_range(picture.column, rows);
     let style = heat::style(theme);
-    let non_orbits = rows
-        .iter()
-        .flat_map(|r| &r.cells)
-        .filter(|c| c.steady.as_ref().is_ok_and(|p| p.verdict() == Some(Verdict::None)))
-        .count();
+    let non_orbits =
+        rows.iter().flat_map(|r| &r.cells).filter(|c| c.steady.as_ref().is_ok_and(|p| p.no_orbit_near())).count();
     // The key wraps to further lines where one does not hold it (no item is lost).
-    let shown = app.thresholds().and_then(|t| t.as_ref().ok()).filter(|_| app.thresholds_shown());
-    let kinds = shown.map_or((false, false), |t| {
-        let has =
-            |fold: bool| t.boundaries.iter().any(|b| (b.event == EventKind::Fold) == fold && !b.curves.is_empty());
-        (has(false), has(true))
-    });
-    let unbounded = rows.iter().flat_map(|r| &r.cells).any(|c| c.steady.as_ref().is_ok_and(|p| p.is_unbounded()));
-    let key = key_lines(view.measure, range, unbounded, theme, style, non_orbits, kinds, area.width as usize);
+    let has = |fold: bool| picture.curves.iter().any(|(f, curves)| *f == fold && !curves.is_empty());
+    let kinds = (has(false), has(true));
+    let unbounded = rows.iter().flat_map(|r| &r.cells).any(|c| c.steady.as_ref().is_ok_and(|p| p.unbounded()));
+    let key = key_lines(measure, range, unbounded, theme, style, non_orbits, kinds, area.width as usize);
     let key_rows = key.len().clamp(1, 3) as u16;
     let [plot_area, key_area, cursor_area] =
         Layout::vertical([Constraint::Min(6), Constraint::Length(key_rows), Constraint::Length(1)]).areas(area);
-    let curves = threshold_note(app);
-    let plot = Plot::new("map", vec![head, progress, curves, method.to_string()])
-        .short(format!("Map · {}", view.measure.name()))
-        .x(Axis::fixed([x.from, x.to]).title(symbol(&x.key)))
+    // The progress is worth more than the axes' names, which the axes carry.
+    let short = format!("Map · {}", picture.column_name());
+    let room = (plot_area.width as usize).saturating_sub(4);
+    let head = if super::text::width(&head) + super::text::width(&progress) + 3 > room { short.clone() } else { head };
+    let plot = Plot::new("map", vec![head, progress, picture.curves_note.clone(), picture.method.to_string()])
+        .short(short)
+        .x(Axis::fixed([x.from, x.to]).title(&picture.symbols.0))
         .y(Axis::fixed([y.from, y.to]))
         .legend(vec![]);
     let Some(drawn) = plot.render(frame.buffer_mut(), plot_area, theme) else {
-        return placeholder(frame, app, area, TITLE, "the window is too small for the map");
+        return false;
     };
-    let grid = Grid::new(view, rows, range);
+    let grid = Grid::new(picture, range);
     let buf = frame.buffer_mut();
     grid.fill(buf, &drawn, theme, style);
-    draw_thresholds(buf, &drawn, app, theme);
-    grid.mark(buf, &drawn, app, theme);
+    draw_thresholds(buf, &drawn, &picture.curves, theme);
+    grid.mark(buf, &drawn, theme);
     screen.plots.push(drawn);
     for (i, line) in key.iter().take(key_area.height as usize).enumerate() {
         frame.buffer_mut().set_line(key_area.x, key_area.y + i as u16, line, key_area.width);
     }
-    let info = cursor_line(app, view, cursor_area.width as usize);
+    let info = cursor_line(picture, cursor_area.width as usize);
     frame.buffer_mut().set_string(cursor_area.x, cursor_area.y, info, theme.fg(theme.foreground));
+    true
+}
+
+impl<P: ShownPoint> Picture<'_, P> {
+    /// The name of what is shown: the measure's, with its clearance's (`u2 amplitude`).
+    fn column_name(&self) -> String {
+        match self.column.clearance {
+            Some(j) => format!("u{} {}", j + 1, self.column.measure.name()),
+            None => self.column.measure.name().to_string(),
+        }
+    }
+
+    /// The cell of the map at (column, row), where computed.
+    fn cell(&self, column: usize, row: usize) -> Option<&MapCell<P>> {
+        self.rows.iter().find(|r| r.index == row)?.cells.get(column)
+    }
+
+    /// A measure of the same clearance as the one shown (whole-motion ones have none).
+    fn of(&self, measure: Measure) -> Column {
+        Column::of(measure, self.column.clearance)
+    }
 }
 
 /// The smallest and largest finite value of a continuous measure over the cells computed.
-fn measure_range(measure: Measure, rows: &[MapRow]) -> (f64, f64) {
-    let values =
-        rows.iter().flat_map(|r| &r.cells).filter_map(|c| c.steady.as_ref().ok()).filter_map(|p| measure.value(p));
+fn measure_range<P: ShownPoint>(column: Column, rows: &[MapRow<P>]) -> (f64, f64) {
+    let cells = rows.iter().flat_map(|r| &r.cells).filter_map(|c| c.steady.as_ref().ok());
+    let values = cells.filter_map(|p| p.reading(column)).map(Reading::value);
     let (lo, hi) =
         values.filter(|v| v.is_finite()).fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| (lo.min(v), hi.max(v)));
     if lo <= hi {
@@ -131,27 +235,27 @@ impl Along {
 }
 
 /// The map's cells as the view reads them.
-struct Grid<'a> {
-    view: &'a MapView,
+struct Grid<'a, P> {
+    picture: &'a Picture<'a, P>,
     /// The rows by their index (None where not computed yet).
-    rows: Vec<Option<&'a MapRow>>,
+    rows: Vec<Option<&'a MapRow<P>>>,
     range: (f64, f64),
 }
 
-impl<'a> Grid<'a> {
-    fn new(view: &'a MapView, rows: &'a [MapRow], range: (f64, f64)) -> Self {
-        let mut by_index = vec![None; view.spec.y.points];
-        for r in rows {
+impl<'a, P: ShownPoint> Grid<'a, P> {
+    fn new(picture: &'a Picture<'a, P>, range: (f64, f64)) -> Self {
+        let mut by_index = vec![None; picture.y.points];
+        for r in picture.rows {
             if let Some(slot) = by_index.get_mut(r.index) {
                 *slot = Some(r);
             }
         }
-        Grid { view, rows: by_index, range }
+        Grid { picture, rows: by_index, range }
     }
 
     fn paint_at(&self, column: usize, row: usize) -> Paint {
         let cell = self.rows.get(row).copied().flatten().and_then(|r| r.cells.get(column));
-        heat::paint(self.view.measure, cell, self.range)
+        heat::paint(self.picture.column, cell, self.range)
     }
 
     /// The grid indices along an axis that each part of the screen holds (a part: a column,
@@ -175,7 +279,7 @@ impl<'a> Grid<'a> {
     /// The paint of the points a part of the screen holds: the most severe (the most rattle,
     /// the highest level), so that a narrow region is never lost to a small window.
     fn paint_of(&self, xs: &[usize], ys: &[usize]) -> Paint {
-        let measure = self.view.measure;
+        let measure = self.picture.column.measure;
         // Rows not computed yet are empty whatever their cells.
         let computed = ys.iter().filter(|&&j| self.rows.get(j).is_some_and(Option::is_some));
         let all = computed.flat_map(|&j| xs.iter().map(move |&i| (i, j)));
@@ -185,8 +289,8 @@ impl<'a> Grid<'a> {
     /// Paints every cell of the data: two parts a cell (its halves) with half blocks, one
     /// with glyphs.
     fn fill(&self, buf: &mut Buffer, frame: &PlotFrame, theme: &Theme, style: heat::Style) {
-        let (x, y) = (&self.view.spec.x, &self.view.spec.y);
-        let measure = self.view.measure;
+        let (x, y) = (self.picture.x, self.picture.y);
+        let measure = self.picture.column.measure;
         let halves = match style {
             heat::Style::HalfBlocks => 2,
             heat::Style::Glyphs => 1,
@@ -216,7 +320,7 @@ impl<'a> Grid<'a> {
 
     /// The screen cell of a grid point.
     fn screen_cell(&self, frame: &PlotFrame, column: usize, row: usize) -> Option<(u16, u16)> {
-        let (x, y) = (self.view.spec.x.values()[column], self.view.spec.y.values()[row]);
+        let (x, y) = (self.picture.x.value(column), self.picture.y.value(row));
         self.screen_cell_of(frame, x, y)
     }
 
@@ -227,10 +331,9 @@ impl<'a> Grid<'a> {
     }
 
     /// The cursor (◆) and the main view's parameters (+) where they are not the cursor's.
-    fn mark(&self, buf: &mut Buffer, frame: &PlotFrame, app: &App, theme: &Theme) {
-        let model = app.model();
-        let here = (model.get(&self.view.spec.x.key).ok(), model.get(&self.view.spec.y.key).ok());
-        let cursor = self.screen_cell(frame, self.view.cursor.0, self.view.cursor.1);
+    fn mark(&self, buf: &mut Buffer, frame: &PlotFrame, theme: &Theme) {
+        let here = self.picture.here;
+        let cursor = self.screen_cell(frame, self.picture.cursor.0, self.picture.cursor.1);
         let mono = |s: Style| if theme.monochrome { s.add_modifier(Modifier::REVERSED) } else { s };
         if let (Some(x), Some(y)) = here {
             if let Some(at) = self.screen_cell_of(frame, x, y).filter(|at| Some(*at) != cursor) {
@@ -241,7 +344,7 @@ impl<'a> Grid<'a> {
         for (row, r) in self.rows.iter().enumerate() {
             let Some(r) = r else { continue };
             for (column, cell) in r.cells.iter().enumerate() {
-                if cell.steady.as_ref().is_ok_and(|p| p.verdict() == Some(Verdict::None)) {
+                if cell.steady.as_ref().is_ok_and(|p| p.no_orbit_near()) {
                     if let Some(at) = self.screen_cell(frame, column, row).filter(|at| Some(*at) != cursor) {
                         buf[at].set_char('✗').set_style(theme.fg(theme.unstable));
                     }
@@ -283,17 +386,14 @@ fn threshold_note(app: &App) -> String {
 
 /// The grazing and fold curves of the window over the cells, braille in the curve's colour
 /// on the cell's own background.
-fn draw_thresholds(buf: &mut Buffer, frame: &PlotFrame, app: &App, theme: &Theme) {
-    let Some(Ok(found)) = app.thresholds().filter(|_| app.thresholds_shown()) else { return };
+fn draw_thresholds(buf: &mut Buffer, frame: &PlotFrame, sets: &[CurveSet], theme: &Theme) {
     let d = frame.data;
-    for b in &found.boundaries {
-        let (mark, color) =
-            if b.event == EventKind::Fold { (FOLD, theme.warning) } else { (GRAZING, theme.foreground) };
+    for (fold, curves) in sets {
+        let (mark, color) = if *fold { (FOLD, theme.warning) } else { (GRAZING, theme.foreground) };
         let PlotMark::Line(stroke) = mark else { continue };
         let mut raster = Raster::new(d.width, d.height, frame.x, frame.y);
-        for curve in &b.curves {
-            let points: Vec<(f64, f64)> = curve.points.iter().map(|p| (p.x, p.y)).collect();
-            raster.polyline(&points, stroke, color);
+        for points in curves {
+            raster.polyline(points, stroke, color);
         }
         for row in 0..d.height {
             for col in 0..d.width {
@@ -403,12 +503,12 @@ fn key_lines(
 /// period and stability.
 /// The cursor's point and what its cell holds, in whole parts: the form (full digits, or
 /// the compact `ω 0.81 Fm 0.0052: 2-sided`) that shows more of them, the full one on a tie.
-fn cursor_line(app: &App, view: &MapView, room: usize) -> String {
+fn cursor_line<P: ShownPoint>(picture: &Picture<P>, room: usize) -> String {
     let join = |(at, parts): &(String, Vec<String>), most: usize| format!("{at}{}", parts[..most].join(", "));
     let most = |form: &(String, Vec<String>)| {
         (1..=form.1.len()).rev().find(|&n| super::text::width(&join(form, n)) <= room).unwrap_or(0)
     };
-    let (full, compact) = (cursor_parts(app, view, false), cursor_parts(app, view, true));
+    let (full, compact) = (cursor_parts(picture, false), cursor_parts(picture, true));
     let (n_full, n_compact) = (most(&full), most(&compact));
     if n_full >= n_compact && n_full > 0 {
         join(&full, n_full)
@@ -421,39 +521,60 @@ fn cursor_line(app: &App, view: &MapView, room: usize) -> String {
 
 /// The cursor's point (`ω = 0.81, Fm = 0.0052: `), and what its cell holds, the measure
 /// shown first.
-fn cursor_parts(app: &App, view: &MapView, compact: bool) -> (String, Vec<String>) {
-    let Some((x, y)) = app.cursor_values() else { return (String::new(), Vec::new()) };
+fn cursor_parts<P: ShownPoint>(picture: &Picture<P>, compact: bool) -> (String, Vec<String>) {
+    let (column, row) = picture.cursor;
+    let (Some(x), Some(y)) = (
+        (column < picture.x.points).then(|| picture.x.value(column)),
+        (row < picture.y.points).then(|| picture.y.value(row)),
+    ) else {
+        return (String::new(), Vec::new());
+    };
     let digits = if compact { 6 } else { 9 };
     let number = |v: f64| fit(v, digits).unwrap_or_else(|| "?".into());
-    let (sx, sy) = (symbol(&view.spec.x.key), symbol(&view.spec.y.key));
+    let (sx, sy) = (&picture.symbols.0, &picture.symbols.1);
     let at = if compact {
         format!(" {sx} {} {sy} {}: ", number(x), number(y))
     } else {
         format!(" {sx} = {}, {sy} = {}: ", number(x), number(y))
     };
-    let Some(cell) = app.map_cell(view.cursor.0, view.cursor.1) else {
+    let Some(cell) = picture.cell(column, row) else {
         return (at, vec!["not computed yet".into()]);
     };
     let point = match &cell.steady {
         Ok(p) => p,
         Err(e) => return (at, vec![format!("no steady state: {e}")]),
     };
-    let stability = point.stability.map(|s| match s {
-        Stability::Stable => "stable",
-        Stability::Neutral => "neutral",
-        Stability::Unstable => "unstable",
-    });
+    let read = |m: Measure| point.reading(picture.of(m));
+    let regime = match read(Measure::Regime) {
+        Some(Reading::Regime(r)) => Some(r.as_str().replace('_', "-")),
+        _ => None,
+    };
+    let amplitude = read(Measure::Amplitude).map_or_else(|| "?".into(), |r| number(r.value()));
+    let period = match read(Measure::Period) {
+        Some(Reading::Period(p)) => format!("period {p}T"),
+        _ => "no period".into(),
+    };
+    let stability = match read(Measure::Stability) {
+        Some(Reading::Stability(Stability::Stable)) => Some("stable"),
+        Some(Reading::Stability(Stability::Neutral)) => Some("neutral"),
+        Some(Reading::Stability(Stability::Unstable)) => Some("unstable"),
+        _ => None,
+    };
     let parts = [
-        (Measure::Regime, Some(point.rattle.regime.as_str().replace('_', "-"))),
-        (Measure::Amplitude, Some(format!("amplitude {}", number(point.amplitude)))),
-        (Measure::Period, Some(point.period.map_or("no period".into(), |p| format!("period {p}T")))),
+        (Measure::Regime, regime),
+        (Measure::Amplitude, Some(format!("amplitude {amplitude}"))),
+        (Measure::Period, Some(period)),
         (Measure::Stability, stability.map(String::from)),
     ];
-    let shown = view.measure;
+    let shown = picture.column.measure;
     let is_shown = |m: Measure| m == shown || (shown == Measure::Stable && m == Measure::Stability);
     let first = match parts.iter().find(|(m, _)| is_shown(*m)) {
         Some((_, text)) => text.clone(),
-        None => Some(format!("{} {}", shown.name(), shown.value(point).map_or("not measured".into(), number))),
+        None => Some(format!(
+            "{} {}",
+            shown.name(),
+            point.reading(picture.column).map_or("not measured".into(), |r| number(r.value()))
+        )),
     };
     let rest = parts.iter().filter(|(m, _)| !is_shown(*m)).filter_map(|(_, t)| t.clone());
     (at, first.into_iter().chain(rest).collect())

@@ -10,7 +10,7 @@ mod compare;
 mod frequency;
 mod gear;
 pub mod heat;
-mod map;
+pub mod map;
 pub mod number;
 mod params;
 mod phase;

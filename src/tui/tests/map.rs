@@ -80,7 +80,7 @@ fn each_grid_point_is_painted_as_its_row_says() {
                         if (ix, row.index) == cursor {
                             continue;
                         }
-                        let paint = heat::paint(measure, Some(cell), range);
+                        let paint = heat::paint(backlash::map::Column::pair(measure), Some(cell), range);
                         let (col, dot_row) = (column_of(plot, cell.x), row_of(plot, row.y));
                         let at = &buffer[(col as u16, dot_row as u16)];
                         if at.symbol() == "+" {
@@ -423,7 +423,7 @@ fn a_small_window_loses_no_regime() {
             assert!(plot.data.width as usize * 2 >= 24, "{w}x{h}");
             for row in &rows {
                 for cell in &row.cells {
-                    let paint = heat::paint(Measure::Regime, Some(cell), (0.0, 0.0));
+                    let paint = heat::paint(backlash::map::Column::pair(Measure::Regime), Some(cell), (0.0, 0.0));
                     let (col, dot_row) = (column_of(plot, cell.x) as u16, row_of(plot, row.y) as u16);
                     let at = &buffer[(col, dot_row)];
                     if matches!(at.symbol(), "◆" | "+") {

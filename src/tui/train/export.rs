@@ -62,6 +62,34 @@ impl TrainApp {
         Ok(out)
     }
 
+    /// `e` in the map view: the map's rows so far, every measure of every cell (as `backlash
+    /// map --measure` names them), with the command that writes the whole map; the file name.
+    pub fn export_map(&mut self) -> Result<String> {
+        use std::fmt::Write;
+        let (Some(view), Some((rows, whole))) = (self.map_view(), self.map_rows()) else {
+            anyhow::bail!("nothing to export yet: the map is still being computed")
+        };
+        if rows.is_empty() {
+            anyhow::bail!("nothing to export yet: the map is still being computed");
+        }
+        let (x, y, direction) = (&view.spec.x, &view.spec.y, view.spec.direction.as_str());
+        let mut words = vec!["backlash".to_string(), "map".into(), format!("--preset={}", self.preset.name)];
+        words.extend(self.set_flags());
+        words.extend([format!("--x={x}"), format!("--y={y}"), format!("--direction={direction}")]);
+        words.push(format!("--method={}", self.method()));
+        let mut text = format!("# map: x {x} y {y} direction {direction}\n# reproduce: {}\n", words.join(" "));
+        if !whole {
+            let _ = writeln!(text, "# incomplete: {} of {} rows", rows.len(), y.points);
+        }
+        let mut sorted: Vec<_> = rows.to_vec();
+        sorted.sort_by_key(|r| r.index);
+        let columns = backlash::map::Column::train_columns(self.preset.train.clearances.len());
+        text.push_str(&crate::map_text::cells_csv(&sorted, &columns));
+        let path = self.export_dir.join(format!("{}-map.csv", self.preset.name));
+        write_atomic(&path, text.as_bytes())?;
+        Ok(path.display().to_string())
+    }
+
     /// Writes the files and names them.
     pub fn export(&mut self) -> Result<Vec<String>> {
         let mut written = Vec::new();

@@ -12,10 +12,11 @@ impl TrainApp {
     /// The keymap of whatever has the keys now.
     pub fn keymap(&self) -> &'static [keymap::Binding] {
         match &self.popup {
+            None if self.view == TrainView::Map => keymap::TRAIN_MAP,
             None => keymap::TRAIN,
             Some(TrainPopup::Help { .. }) => keymap::HELP,
             Some(TrainPopup::Presets { .. }) => keymap::PICKER,
-            Some(TrainPopup::Input { .. } | TrainPopup::SaveAs { .. }) => keymap::INPUT,
+            Some(TrainPopup::Input { .. } | TrainPopup::SaveAs { .. } | TrainPopup::MapAxes { .. }) => keymap::INPUT,
             Some(TrainPopup::Overwrite { .. }) => keymap::CONFIRM,
             Some(TrainPopup::Message { .. }) => keymap::MESSAGE,
             Some(TrainPopup::Attractors { .. }) => keymap::ATTRACTORS,
@@ -31,6 +32,7 @@ impl TrainApp {
             None => {
                 self.status.message = None;
                 match found {
+                    Some((action, trigger)) if self.view == TrainView::Map => self.map_action(action, trigger, &key),
                     Some((action, trigger)) => self.main_action(action, trigger, &key),
                     // A key of a gear pair's view: say it does not work here, rather than nothing.
                     None => {
@@ -77,6 +79,7 @@ impl TrainApp {
             Action::Compare => self.toggle_view(TrainView::Compare),
             Action::Poincare => self.toggle_view(TrainView::Poincare),
             Action::Bifurcation => self.toggle_view(TrainView::Bifurcation),
+            Action::MapView => self.toggle_map(),
             Action::Attractors => self.find_attractors(),
             Action::Rest => self.start_from_rest(),
             Action::ExactBranch => self.toggle_branch(),
@@ -101,6 +104,26 @@ impl TrainApp {
             Action::Help => self.open_help(),
             Action::Close => self.status.error = None,
             _ => {}
+        }
+    }
+
+    /// The map view's keys: the cursor, the measure, the axes; the rest as in the main view.
+    fn map_action(&mut self, action: Action, trigger: Trigger, key: &KeyEvent) {
+        match action {
+            Action::MoveCursor | Action::MoveCursorFar => {
+                let (dx, dy) = crate::tui::app::cursor_step(action == Action::MoveCursorFar, key.code);
+                self.move_cursor(dx, dy);
+            }
+            Action::Measure => self.cycle_measure(keymap::forward(trigger)),
+            Action::Accept => self.go_to_cell(),
+            Action::Type => self.ask_axes(),
+            Action::Close if self.status.error.is_some() => self.status.error = None,
+            Action::Close => self.close_map(),
+            Action::Export => match self.export_map() {
+                Ok(file) => self.status.message = Some(format!("exported {file}")),
+                Err(e) => self.status.error = Some(crate::one_line(&e)),
+            },
+            _ => self.main_action(action, trigger, key),
         }
     }
 
@@ -170,24 +193,26 @@ impl TrainApp {
                     _ => {}
                 }
             }
-            TrainPopup::SaveAs { mut text } => match action {
-                Some(Action::Close) => self.popup = None,
-                Some(Action::Accept) => {
-                    self.popup = None;
-                    self.save(text.trim(), false);
-                }
-                Some(Action::Erase) => {
-                    text.pop();
+            TrainPopup::SaveAs { mut text } => {
+                if edit(&mut text, action, key) {
                     self.popup = Some(TrainPopup::SaveAs { text });
-                }
-                Some(Action::EraseAll) => self.popup = Some(TrainPopup::SaveAs { text: String::new() }),
-                _ => {
-                    if let KeyCode::Char(c) = key.code {
-                        text.push(c);
-                        self.popup = Some(TrainPopup::SaveAs { text });
+                } else {
+                    self.popup = None;
+                    if action == Some(Action::Accept) {
+                        self.save(text.trim(), false);
                     }
                 }
-            },
+            }
+            TrainPopup::MapAxes { mut text } => {
+                if edit(&mut text, action, key) {
+                    self.popup = Some(TrainPopup::MapAxes { text });
+                } else {
+                    self.popup = None;
+                    if action == Some(Action::Accept) {
+                        self.set_axes(&text);
+                    }
+                }
+            }
             TrainPopup::Overwrite { name } => match action {
                 Some(Action::Accept) => {
                     self.popup = None;
@@ -365,4 +390,26 @@ fn nice_step(scale: f64) -> f64 {
 /// A value as the input box opens with it: every digit it has.
 fn input_text(x: f64) -> String {
     format!("{x}")
+}
+
+/// A key in a popup that types a line: true where it edits `text` (erases, or types a
+/// character), false where it closes the popup (Esc, or ⏎ for the caller to take the text).
+fn edit(text: &mut String, action: Option<Action>, key: &KeyEvent) -> bool {
+    match action {
+        Some(Action::Close | Action::Accept) => false,
+        Some(Action::Erase) => {
+            text.pop();
+            true
+        }
+        Some(Action::EraseAll) => {
+            text.clear();
+            true
+        }
+        _ => {
+            if let KeyCode::Char(c) = key.code {
+                text.push(c);
+            }
+            true
+        }
+    }
 }

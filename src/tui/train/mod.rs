@@ -7,6 +7,9 @@
 
 mod export;
 mod input;
+mod map;
+#[cfg(test)]
+mod map_tests;
 mod panels;
 pub mod render;
 #[cfg(test)]
@@ -60,6 +63,8 @@ pub enum TrainView {
     Poincare,
     /// The bifurcation diagram over the sweep range.
     Bifurcation,
+    /// The steady state over w and a second scalar.
+    Map,
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -84,6 +89,10 @@ pub enum TrainPopup {
     },
     /// Typing the name to save the train as.
     SaveAs {
+        text: String,
+    },
+    /// Typing the map's axes.
+    MapAxes {
         text: String,
     },
     /// A preset of this name exists in the user's folder: overwrite it?
@@ -178,8 +187,10 @@ pub struct TrainApp {
     last_branch: Option<TrainBranchKey>,
     /// The rows so far of the branch under way.
     streamed_branch: Option<(TrainBranchKey, Vec<TrainBranchRow>)>,
-    /// The compare, Poincaré, bifurcation and attractor views' results.
+    /// The compare, Poincaré, bifurcation, attractor and map views' results.
     panels: panels::Panels,
+    /// The map view's grid, measure and cursor, once opened.
+    map: Option<map::TrainMapView>,
     status: Status,
     picker: Vec<Entry>,
     switch: Option<Switch>,
@@ -217,6 +228,7 @@ impl TrainApp {
             last_branch: None,
             streamed_branch: None,
             panels: Default::default(),
+            map: None,
             status: Status::default(),
             picker: Vec::new(),
             switch: None,
@@ -237,6 +249,8 @@ impl TrainApp {
         self.focus = 0;
         self.clearance = 0;
         self.start = None;
+        // Its keys are another train's.
+        self.map = None;
         self.status = Status { message: Some(format!("loaded {}", self.preset.name)), ..Status::default() };
     }
 
@@ -445,6 +459,9 @@ impl TrainApp {
     pub fn progress(&self, lane: Lane) -> Option<(usize, usize)> {
         self.lane(lane).and_then(|l| l.progress)
     }
+    fn lane_request(&self, lane: Lane) -> Option<&Request> {
+        self.lane(lane).and_then(|l| l.request.as_ref())
+    }
     fn lane(&self, lane: Lane) -> Option<&LaneState> {
         LANES.iter().position(|l| *l == lane).map(|i| &self.lanes[i])
     }
@@ -528,11 +545,13 @@ impl TrainApp {
                     panels::receive(&mut self.panels.section, key, points);
                 }
             }
+            Payload::TrainMapRow(row) => self.on_map_row(*row),
             Payload::Done => {
                 if msg.lane == Lane::Map {
                     match &self.lanes[i].request {
                         Some(Request::TrainDiagram(key)) => panels::finish(&mut self.panels.diagram, key),
                         Some(Request::TrainSection(key)) => panels::finish(&mut self.panels.section, key),
+                        Some(Request::TrainMap(..)) => self.on_map_done(),
                         _ => {}
                     }
                 }

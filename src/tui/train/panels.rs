@@ -1,11 +1,14 @@
-//! What a train's compare, Poincaré, bifurcation and attractor views hold (every method at w,
-//! the diagram's columns, the section's points, the attractors), each under the key it was
-//! computed for, and what every view asks of the lanes.
+//! What a train's compare, Poincaré, bifurcation, attractor and map views hold (every method
+//! at w, the diagram's columns, the section's points, the attractors, the map's rows), each
+//! under the key it was computed for, and what every view asks of the lanes.
 
 use super::LANES;
 use super::{TrainApp, TrainPopup, TrainView};
-use crate::tui::jobs::train::{TrainAttractorKey, TrainCompareKey, TrainCurveKey, TrainDiagramKey, TrainSectionKey};
+use crate::tui::jobs::train::{
+    TrainAttractorKey, TrainCompareKey, TrainCurveKey, TrainDiagramKey, TrainMapKey, TrainSectionKey,
+};
 use crate::tui::jobs::{Job, Lane, Request};
+use backlash::map::MapRow;
 use backlash::train::attractors::TrainAttractors;
 use backlash::train::compare::TrainComparison;
 use backlash::train::section::TrainColumn;
@@ -49,6 +52,8 @@ pub struct Panels {
     /// The attractor search asked for (None once closed or never asked).
     pub attractor_request: Option<TrainAttractorKey>,
     pub attractors: Option<(TrainAttractorKey, Result<TrainAttractors, String>)>,
+    /// The map's rows so far (in the order computed), and whether they are all of them.
+    pub map: Streamed<TrainMapKey, MapRow<TrainSteady>>,
 }
 
 /// One method's sweep in the compare view.
@@ -177,9 +182,13 @@ impl TrainApp {
         let mut out = Vec::new();
         for (i, lane) in LANES.iter().enumerate() {
             let Some(want) = self.wanted(*lane) else {
-                // A search no longer asked for stops; the other lanes' work goes on.
+                // A search no longer asked for, or a map stopped, stops; the other lanes' work
+                // goes on.
+                let map_stopped = *lane == Lane::Map
+                    && self.map_stopped()
+                    && matches!(self.lanes[i].request, Some(Request::TrainMap(..)));
                 let state = &mut self.lanes[i];
-                if *lane == Lane::Attractors && state.request.is_some() {
+                if (*lane == Lane::Attractors || map_stopped) && state.request.is_some() {
                     state.request = None;
                     state.ticket += 1;
                     state.busy = false;
@@ -225,6 +234,7 @@ impl TrainApp {
             (Lane::Curve, TrainView::Main) => Some(Request::TrainSweep(self.curve_key())),
             (Lane::Map, TrainView::Bifurcation) => Some(Request::TrainDiagram(self.diagram_key())),
             (Lane::Map, TrainView::Poincare) => Some(Request::TrainSection(self.section_key())),
+            (Lane::Map, TrainView::Map) => self.wanted_map(),
             (Lane::Attractors, _) => self.panels.attractor_request.clone().map(Request::TrainAttractors),
             _ => None,
         }
@@ -255,6 +265,7 @@ impl TrainApp {
                 let held = self.panels.section.as_ref().filter(|(key, _, _)| key == k).map(|s| s.2);
                 (!whole(held)).then(|| want.clone())
             }
+            Request::TrainMap(k, rows) => self.needed_map(k, rows),
             _ => None,
         }
     }

@@ -273,9 +273,9 @@ fn the_exact_branch_of_a_train_marks_its_events() {
 #[test]
 fn a_gear_pairs_key_says_it_does_not_work_here() {
     let mut a = app("idler_train");
-    char_key(&mut a, 'm');
+    char_key(&mut a, 'a');
     let message = a.status().message.clone().unwrap_or_default();
-    assert!(message.starts_with("m: not in a gear train's view yet"), "{message}");
+    assert!(message.starts_with("a: not in a gear train's view yet"), "{message}");
     char_key(&mut a, 'z');
     assert!(a.status().message.is_none(), "a key of no view says nothing");
 }

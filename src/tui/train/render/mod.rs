@@ -3,6 +3,7 @@
 
 mod attractors;
 mod charts;
+mod map;
 mod views;
 
 use super::{Row, TrainApp, TrainPopup, TrainView};
@@ -60,6 +61,7 @@ pub fn draw(frame: &mut Frame, app: &TrainApp, screen: &mut Screen) {
         TrainView::Compare => views::draw_compare(frame, app, screen, charts_area),
         TrainView::Poincare => views::draw_section(frame, app, screen, charts_area),
         TrainView::Bifurcation => views::draw_diagram(frame, app, screen, charts_area),
+        TrainView::Map => map::draw(frame, app, screen, charts_area),
     }
     draw_status(frame, app, status_line);
     footer(frame, theme, app.keymap(), footer_line);
@@ -87,6 +89,7 @@ fn draw_tabs(frame: &mut Frame, app: &TrainApp, area: Rect) {
         TrainView::Compare => "compare (c)",
         TrainView::Poincare => "Poincaré (x)",
         TrainView::Bifurcation => "bifurcation (b)",
+        TrainView::Map => "map (m)",
     };
     let room = (area.width as usize).saturating_sub(width(&left) + 1);
     let right =
@@ -349,8 +352,12 @@ fn draw_popup(frame: &mut Frame, app: &TrainApp, area: Rect) {
     match popup {
         TrainPopup::Help { scroll } => {
             let width = area.width.min(84);
-            let lines = key_lines(theme, keymap::TRAIN, width.saturating_sub(2) as usize);
-            draw_scrolled(frame, theme, area, lines, width, "Keys · gear train", *scroll);
+            let (keys, title) = match app.view() {
+                TrainView::Map => (keymap::TRAIN_MAP, "Keys · gear train's map"),
+                _ => (keymap::TRAIN, "Keys · gear train"),
+            };
+            let lines = key_lines(theme, keys, width.saturating_sub(2) as usize);
+            draw_scrolled(frame, theme, area, lines, width, title, *scroll);
         }
         TrainPopup::Presets { selected } => {
             let entries = app.picker();
@@ -388,6 +395,13 @@ fn draw_popup(frame: &mut Frame, app: &TrainApp, area: Rect) {
                 Paragraph::new(shown).block(panel(app, &[format!("{name} · ⏎ apply · esc cancel")], rect.width)),
                 rect,
             );
+        }
+        TrainPopup::MapAxes { text } => {
+            let rect = centered(area, area.width.saturating_sub(4).min(90), 3);
+            frame.render_widget(Clear, rect);
+            let shown = ellipsize(&format!("{text}▏"), rect.width.saturating_sub(2) as usize);
+            let title = "map axes, x then y (KEY=FROM:TO:POINTS) · ⏎ apply · esc cancel";
+            frame.render_widget(Paragraph::new(shown).block(panel(app, &[title], rect.width)), rect);
         }
         TrainPopup::SaveAs { text } => {
             let rect = centered(area, area.width.min(60), 3);
