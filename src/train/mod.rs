@@ -25,6 +25,7 @@ pub mod section;
 pub mod solver;
 pub mod steady;
 pub mod table;
+pub mod thresholds;
 
 use crate::error::{Error, Result};
 use crate::model::{ContactStage, Restoring, Side};

@@ -78,7 +78,8 @@ impl Fixture {
                 | Payload::TrainColumn(_)
                 | Payload::TrainSectionPoints(_)
                 | Payload::TrainAttractors(..)
-                | Payload::TrainMapRow(_) => {}
+                | Payload::TrainMapRow(_)
+                | Payload::TrainThresholds(..) => {}
             }
         }
         Fixture { messages: out }

@@ -132,38 +132,26 @@ pub fn train_thresholds(
     control: &Control,
 ) -> Result<Vec<Curve>> {
     use backlash::continuation::ContinuationSettings;
-    use backlash::train::boundary::{boundary, Axis};
-    use backlash::train::branch::TrainEventKind;
+    use backlash::train::boundary::Axis;
     let axis = |a: &backlash::map::Axis| Axis { key: a.key.clone(), from: a.from, to: a.to };
-    let (x, y) = (axis(&spec.x), axis(&spec.y));
-    let mut events = Vec::new();
-    for (j, c) in preset.train.clearances.iter().enumerate() {
-        if c.drive.clearance().is_some() {
-            events.push((TrainEventKind::GrazingDrive, Some(j + 1)));
-        }
-        if c.back.clearance().is_some() {
-            events.push((TrainEventKind::GrazingBack, Some(j + 1)));
-        }
-    }
-    events.push((TrainEventKind::Fold, None));
     // Curves need not be finer than the map they are drawn over.
     let most = 16 * spec.x.points.max(spec.y.points).max(10);
     let settings = ContinuationSettings { max_points: most, ..ContinuationSettings::default() };
-    let mut curves = Vec::new();
-    for (kind, clearance) in events {
-        let name = match clearance {
-            Some(j) => format!("{} u{j}", kind.as_str().replace('_', " ")),
-            None => kind.as_str().replace('_', " "),
-        };
-        let start = spec.initial.as_ref();
-        match boundary(preset, (kind, clearance), &x, &y, start, &settings, control) {
-            Ok(found) => curves
-                .extend(found.curves.iter().map(|c| (name.clone(), c.points.iter().map(|p| (p.x, p.y)).collect()))),
-            Err(Error::Cancelled) => return Err(Error::Cancelled.into()),
-            Err(e) => eprintln!("note: map figure: no {name} curve: {e}"),
-        }
+    let found = backlash::train::thresholds::thresholds(
+        preset,
+        &axis(&spec.x),
+        &axis(&spec.y),
+        spec.initial.as_ref(),
+        &settings,
+        control,
+    )?;
+    for (name, why) in &found.skipped {
+        eprintln!("note: map figure: no {name} curve: {why}");
     }
-    Ok(curves)
+    let curves = found.boundaries.iter().flat_map(|(name, b)| {
+        b.curves.iter().map(move |c| (name.clone(), c.points.iter().map(|p| (p.x, p.y)).collect()))
+    });
+    Ok(curves.collect())
 }
 
 #[cfg(test)]

@@ -259,7 +259,8 @@ impl App {
             | Request::TrainDiagram(_)
             | Request::TrainSection(_)
             | Request::TrainAttractors(_)
-            | Request::TrainMap(..) => false,
+            | Request::TrainMap(..)
+            | Request::TrainThresholds(_) => false,
         }
     }
 
@@ -415,7 +416,8 @@ impl App {
             | Payload::TrainColumn(_)
             | Payload::TrainSectionPoints(_)
             | Payload::TrainAttractors(..)
-            | Payload::TrainMapRow(_) => {}
+            | Payload::TrainMapRow(_)
+            | Payload::TrainThresholds(..) => {}
             Payload::BranchRow(row) => {
                 finished = false;
                 r.branches.row(*row);

@@ -205,6 +205,8 @@ pub enum Request {
     /// A train's map and the rows to compute (those not held: a stopped map goes on where
     /// it stopped).
     TrainMap(Box<train::TrainMapKey>, Vec<usize>),
+    /// The rattle thresholds over a train's map window.
+    TrainThresholds(Box<train::TrainMapKey>),
 }
 
 /// What a lane is asked: a request, or (None) to stop what it runs.
@@ -282,6 +284,11 @@ pub enum Payload {
     ),
     /// A row of a train's map under way (rows come in order).
     TrainMapRow(Box<MapRow<backlash::train::steady::TrainSteady>>),
+    /// The thresholds over a train's map window, or why there are none (final for its key).
+    TrainThresholds(
+        Box<train::TrainMapKey>,
+        Box<std::result::Result<backlash::train::thresholds::TrainThresholds, String>>,
+    ),
     /// A streamed job (section, diagram) is complete.
     Done,
     /// Steps done of the lane's work: (done, total).

@@ -291,6 +291,12 @@ pub fn run(job: &Job, control: &Control, sink: &(dyn Fn(Msg) + Sync)) {
                 Err(e) => failed(e, "map: "),
             }
         }
+        Request::TrainThresholds(key) => {
+            let found = with_progress(control, &send, || train::map_thresholds(key, control));
+            if let Some(found) = final_result(found) {
+                send(Payload::TrainThresholds(key.clone(), Box::new(found)));
+            }
+        }
         Request::TrainDiagram(key) => {
             let column = |c: &backlash::train::section::TrainColumn| {
                 send(Payload::TrainColumn(Box::new(c.clone())));

@@ -16,6 +16,7 @@ use backlash::train::section::{bifurcation_streamed, poincare, TrainColumn};
 use backlash::train::steady::{
     steady, sweep_streamed, SweepRow, TrainMethod, TrainRun, TrainSolver, TrainState, TrainSteady,
 };
+use backlash::train::thresholds::TrainThresholds;
 use backlash::train::Train;
 use backlash::Control;
 use nalgebra::DVector;
@@ -248,4 +249,16 @@ pub fn map_rows(
 ) -> backlash::Result<()> {
     let problem = TrainMap { preset: &key.preset, solver: &key.solver, spec: &key.spec };
     backlash::map::rows_of(&problem, rows, control, row)
+}
+
+/// The rattle thresholds over the key's map window (as `backlash map --plot` draws them):
+/// curves no finer than the map.
+pub fn map_thresholds(key: &TrainMapKey, control: &Control) -> backlash::Result<TrainThresholds> {
+    use backlash::train::boundary::Axis;
+    let axis = |a: &backlash::map::Axis| Axis { key: a.key.clone(), from: a.from, to: a.to };
+    let spec = &key.spec;
+    let most = 16 * spec.x.points.max(spec.y.points).max(10);
+    let settings = backlash::arclength::ContinuationSettings { max_points: most, ..Default::default() };
+    let start = spec.initial.as_ref();
+    backlash::train::thresholds::thresholds(&key.preset, &axis(&spec.x), &axis(&spec.y), start, &settings, control)
 }

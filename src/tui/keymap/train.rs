@@ -152,6 +152,13 @@ pub const TRAIN_MAP: &[Binding] = &[
         Some(("u", "clearance")),
     ),
     bind(
+        &[Char('b')],
+        Action::Thresholds,
+        "b",
+        "the rattle thresholds: each clearance's grazing curves and the folds of the exact flow over the map, and off",
+        Some(("b", "thresholds")),
+    ),
+    bind(
         &[Char('=')],
         Action::Type,
         "=",

@@ -115,6 +115,7 @@ impl TrainApp {
                 self.move_cursor(dx, dy);
             }
             Action::Measure => self.cycle_measure(keymap::forward(trigger)),
+            Action::Thresholds => self.toggle_thresholds(),
             Action::Accept => self.go_to_cell(),
             Action::Type => self.ask_axes(),
             Action::Close if self.status.error.is_some() => self.status.error = None,

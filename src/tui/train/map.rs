@@ -12,6 +12,7 @@ use crate::tui::jobs::Request;
 use backlash::map::{Axis, MapCell, MapRow, Measure};
 use backlash::train::map::TrainMapSpec;
 use backlash::train::steady::TrainSteady;
+use backlash::train::thresholds::TrainThresholds;
 
 /// Cells along x and y of a new map: 800 steady states (a train's cost more than a pair's).
 pub const TRAIN_MAP_COLUMNS: usize = 40;
@@ -42,6 +43,8 @@ pub struct TrainMapView {
     pub cursor: (usize, usize),
     /// The map was stopped (Esc) for these inputs: not asked for again until they change.
     pub stopped: Option<TrainMapKey>,
+    /// The rattle thresholds are drawn over it (`b`), computed once the map is whole.
+    pub thresholds: bool,
 }
 
 impl TrainMapView {
@@ -152,8 +155,13 @@ impl TrainApp {
                 to: 1.0,
                 points: TRAIN_MAP_ROWS,
             });
-        let mut view =
-            TrainMapView { spec: TrainMapSpec::new(x, y), measure: Measure::Regime, cursor: (0, 0), stopped: None };
+        let mut view = TrainMapView {
+            spec: TrainMapSpec::new(x, y),
+            measure: Measure::Regime,
+            cursor: (0, 0),
+            stopped: None,
+            thresholds: false,
+        };
         view.cursor = self.cell_near(&view.spec);
         view
     }
@@ -235,10 +243,48 @@ impl TrainApp {
         }
     }
 
-    /// Esc: stops a map under way (its rows so far stay), else back to the main view.
+    /// `b`: the rattle thresholds over the map, and off.
+    pub(super) fn toggle_thresholds(&mut self) {
+        if let Some(map) = &mut self.map {
+            map.thresholds = !map.thresholds;
+            self.status.message = Some(
+                if map.thresholds {
+                    "threshold curves: grazings and folds of the exact flow, computed after the map (b hides them)"
+                } else {
+                    "threshold curves hidden"
+                }
+                .into(),
+            );
+        }
+    }
+
+    /// The threshold curves for the current inputs, where asked and held.
+    pub fn map_thresholds(&self) -> Option<&Result<TrainThresholds, String>> {
+        let key = self.map_key().filter(|_| self.map.as_ref().is_some_and(|m| m.thresholds))?;
+        self.panels.thresholds.as_ref().filter(|(k, _)| *k == key).map(|(_, found)| found)
+    }
+
+    /// A request the map lane runs that is no longer wanted: a map stopped, thresholds hidden.
+    pub(super) fn map_dropped(&self, request: &Request) -> bool {
+        match request {
+            Request::TrainMap(..) => self.map_stopped(),
+            Request::TrainThresholds(_) => !self.map.as_ref().is_some_and(|m| m.thresholds),
+            _ => false,
+        }
+    }
+
+    /// Esc: stops threshold curves or a map under way (its rows so far stay), else back to
+    /// the main view.
     pub(super) fn close_map(&mut self) {
-        let running = self.busy(crate::tui::jobs::Lane::Map)
-            && matches!(self.lane_request(crate::tui::jobs::Lane::Map), Some(Request::TrainMap(..)));
+        let request = self.lane_request(crate::tui::jobs::Lane::Map).filter(|_| self.busy(crate::tui::jobs::Lane::Map));
+        if matches!(request, Some(Request::TrainThresholds(_))) {
+            if let Some(map) = &mut self.map {
+                map.thresholds = false;
+            }
+            self.status.message = Some("threshold curves stopped (b asks for them again)".into());
+            return;
+        }
+        let running = matches!(request, Some(Request::TrainMap(..)));
         if !running {
             self.view = TrainView::Main;
             return;
@@ -255,9 +301,13 @@ impl TrainApp {
         self.map.as_ref().is_some_and(|m| m.stopped.is_some() && m.stopped == self.map_key())
     }
 
-    /// What the map lane is asked in the map view: every row not stopped.
+    /// What the map lane is asked in the map view: every row not stopped, then the
+    /// thresholds where asked.
     pub(super) fn wanted_map(&self) -> Option<Request> {
         let key = self.map_key().filter(|_| !self.map_stopped())?;
+        if self.map_rows().is_some_and(|(_, whole)| whole) && self.map.as_ref().is_some_and(|m| m.thresholds) {
+            return Some(Request::TrainThresholds(Box::new(key)));
+        }
         let rows = (0..key.spec.y.points).collect();
         Some(Request::TrainMap(Box::new(key), rows))
     }

@@ -178,3 +178,99 @@ fn the_map_exports_every_measure_with_the_command_that_writes_it() {
     assert_eq!(lines.len(), 3 + 12, "a line per cell");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// table1_b01 as a train of one coordinate: its thresholds are the gear pair's, a fraction of a
+/// second to trace.
+fn one_coordinate_train() -> TrainApp {
+    let text = r#"
+name = "pair_train"
+description = "table1_b01 as a one-coordinate train"
+[train]
+mass = [[1.0]]
+damping = [[0.05]]
+stiffness = [[0.0]]
+mean_force = [0.005]
+omega = 0.85
+[[train.harmonics]]
+order = 1
+amplitude = [0.03]
+phase = 0.0
+[[train.clearances]]
+direction = [1.0]
+stiffness = 1.0
+stiffness_ratio = 0.25
+half_backlash = 0.1
+[sweep]
+from = 0.6
+to = 1.1
+points = 20
+"#;
+    let preset = backlash::train::file::parse(text, "test").unwrap();
+    let (themes, _) = crate::tui::theme::load_all(None);
+    TrainApp::new(preset, themes, 0, None)
+}
+
+#[test]
+fn b_draws_the_librarys_thresholds_once_the_map_is_whole_and_esc_stops_them() {
+    let mut a = one_coordinate_train();
+    char_key(&mut a, 'm');
+    type_axes(&mut a, "omega=0.5:0.8:4 mean_force.1=0:0.04:3");
+    char_key(&mut a, 'b');
+    // The map first; the thresholds after it.
+    assert!(matches!(map_request(&a.clone().jobs()), Some(Request::TrainMap(..))));
+    settle(&mut a);
+    let Some(Ok(found)) = a.map_thresholds() else { panic!("threshold curves: {:?}", a.status().error) };
+    // The one-coordinate train's back-side grazing curve is the gear pair's (traced independently by
+    // the pair's continuation): every drawn point lies on the pair's polyline.
+    let pair = backlash::preset::load("table1_b01", None).unwrap().model;
+    let range = |k: &str, from, to| backlash::continuation::ParameterRange::new(k, from, to, &pair).unwrap();
+    let (x, y) = (range("omega", 0.5, 0.8), range("mean_force", 0.0, 0.04));
+    let settings = backlash::continuation::ContinuationSettings { max_points: 160, ..Default::default() };
+    let control = Control::new();
+    let kind = backlash::continuation::EventKind::GrazingBack;
+    let expected = backlash::continuation::boundary(&pair, kind, &x, &y, [0.0, 0.0], &settings, &control).unwrap();
+    let (_, drawn) = found.boundaries.iter().find(|(n, _)| n == "grazing back u1").expect("a back-side grazing");
+    let counts: Vec<(&String, usize)> = found.boundaries.iter().map(|(n, b)| (n, b.curves.len())).collect();
+    assert!(!drawn.curves.is_empty() && !expected.curves.is_empty(), "{counts:?} against {}", expected.curves.len());
+    let segments: Vec<((f64, f64), (f64, f64))> = expected
+        .curves
+        .iter()
+        .flat_map(|c| c.points.windows(2).map(|w| ((w[0].x / 0.3, w[0].y / 0.04), (w[1].x / 0.3, w[1].y / 0.04))))
+        .collect();
+    let off = |(px, py): (f64, f64)| {
+        let along = |((ax, ay), (bx, by)): ((f64, f64), (f64, f64))| {
+            let (dx, dy) = (bx - ax, by - ay);
+            let t = (((px - ax) * dx + (py - ay) * dy) / (dx * dx + dy * dy).max(f64::MIN_POSITIVE)).clamp(0.0, 1.0);
+            (px - ax - t * dx).hypot(py - ay - t * dy)
+        };
+        segments.iter().map(|s| along(*s)).fold(f64::INFINITY, f64::min)
+    };
+    for p in drawn.curves.iter().flat_map(|c| &c.points) {
+        let d = off((p.x / 0.3, p.y / 0.04));
+        assert!(d < 2e-3, "({}, {}) is {d:e} of the window from the pair's grazing curve", p.x, p.y);
+    }
+    let n: usize = found.boundaries.iter().map(|(_, b)| b.curves.len()).sum();
+    assert!(frame(&a, 200, 60).contains(&format!("{n} threshold curves")));
+    insta::assert_snapshot!("train_map_thresholds_120x40", frame(&a, 120, 40));
+    // Hidden and shown again: held, nothing computed.
+    char_key(&mut a, 'b');
+    char_key(&mut a, 'b');
+    assert!(map_request(&a.clone().jobs()).is_none());
+    // On new axes, Esc while they are traced stops them.
+    type_axes(&mut a, "omega=0.5:0.8:4 mean_force.1=0:0.03:3");
+    settle_map_only(&mut a);
+    let jobs = a.jobs();
+    assert!(matches!(map_request(&jobs), Some(Request::TrainThresholds(_))), "{jobs:?}");
+    key(&mut a, KeyCode::Esc);
+    assert!(!a.map_view().unwrap().thresholds);
+    assert_eq!(a.view(), TrainView::Map);
+    let jobs = a.jobs();
+    assert!(jobs.iter().any(|j| j.lane == Lane::Map && j.request.is_none()), "a cancel for the curves");
+}
+
+/// Computes the map alone (thresholds off while it runs, then on again).
+fn settle_map_only(a: &mut TrainApp) {
+    a.map.as_mut().unwrap().thresholds = false;
+    settle(a);
+    a.map.as_mut().unwrap().thresholds = true;
+}

@@ -546,6 +546,14 @@ impl TrainApp {
                 }
             }
             Payload::TrainMapRow(row) => self.on_map_row(*row),
+            Payload::TrainThresholds(key, found) => {
+                if let Err(e) = found.as_ref() {
+                    self.status.error = Some(format!("threshold curves: {e}"));
+                    self.status.error_lane = Some(msg.lane);
+                }
+                self.panels.thresholds = Some((*key, *found));
+                self.lanes[i].busy = false;
+            }
             Payload::Done => {
                 if msg.lane == Lane::Map {
                     match &self.lanes[i].request {

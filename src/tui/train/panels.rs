@@ -13,6 +13,7 @@ use backlash::train::attractors::TrainAttractors;
 use backlash::train::compare::TrainComparison;
 use backlash::train::section::TrainColumn;
 use backlash::train::steady::{SweepRow, TrainSolver, TrainState, TrainSteady, METHODS};
+use backlash::train::thresholds::TrainThresholds;
 
 /// Results streamed whole or in parts: the key, what came so far, and whether it is whole.
 pub type Streamed<K, T> = Option<(K, Vec<T>, bool)>;
@@ -54,6 +55,8 @@ pub struct Panels {
     pub attractors: Option<(TrainAttractorKey, Result<TrainAttractors, String>)>,
     /// The map's rows so far (in the order computed), and whether they are all of them.
     pub map: Streamed<TrainMapKey, MapRow<TrainSteady>>,
+    /// The rattle thresholds over the map's window.
+    pub thresholds: Option<(TrainMapKey, Result<TrainThresholds, String>)>,
 }
 
 /// One method's sweep in the compare view.
@@ -184,9 +187,8 @@ impl TrainApp {
             let Some(want) = self.wanted(*lane) else {
                 // A search no longer asked for, or a map stopped, stops; the other lanes' work
                 // goes on.
-                let map_stopped = *lane == Lane::Map
-                    && self.map_stopped()
-                    && matches!(self.lanes[i].request, Some(Request::TrainMap(..)));
+                let map_stopped =
+                    *lane == Lane::Map && self.lanes[i].request.as_ref().is_some_and(|r| self.map_dropped(r));
                 let state = &mut self.lanes[i];
                 if (*lane == Lane::Attractors || map_stopped) && state.request.is_some() {
                     state.request = None;
@@ -266,6 +268,9 @@ impl TrainApp {
                 (!whole(held)).then(|| want.clone())
             }
             Request::TrainMap(k, rows) => self.needed_map(k, rows),
+            Request::TrainThresholds(k) => {
+                self.panels.thresholds.as_ref().is_none_or(|(key, _)| key != k.as_ref()).then(|| want.clone())
+            }
             _ => None,
         }
     }
