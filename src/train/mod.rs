@@ -20,6 +20,7 @@ pub mod check;
 pub mod compare;
 pub mod file;
 pub mod map;
+mod measures;
 pub mod parameters;
 pub mod section;
 pub mod solver;

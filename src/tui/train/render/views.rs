@@ -13,6 +13,7 @@ use crate::tui::render::number::fit;
 use crate::tui::render::plot::{Axis, Mark, Plot, Series};
 use crate::tui::render::table::{self, Cell, Column, Row};
 use crate::tui::render::text::wrap;
+use crate::tui::train::panels::MethodSweep;
 use backlash::response::Direction;
 use backlash::solution::{Stability, Verdict};
 use backlash::train::compare::{agreement, TrainComparison};
@@ -46,18 +47,19 @@ fn names(c: &TrainComparison) -> Vec<String> {
     std::iter::once(c.method.clone()).chain(short).collect()
 }
 
-/// The method's sweep rows, why it has none, or None while to come (or not a train's method).
-fn sweep_of<'a>(app: &'a TrainApp, method: &str) -> Option<Result<&'a [SweepRow], &'a str>> {
-    app.method_sweeps().into_iter().find(|m| m.name == method).and_then(|m| m.rows)
+/// The method's sweep rows among `sweeps`, why it has none, or None while to come (or not a
+/// train's method).
+fn sweep_of<'a>(sweeps: &[MethodSweep<'a>], method: &str) -> Option<Result<&'a [SweepRow], &'a str>> {
+    sweeps.iter().find(|m| m.name == method).and_then(|m| m.rows)
 }
 
 /// How the method's sweep agrees with the exact one's in clearance j: missed, extra,
 /// non-orbits, verified, its rows, worst and median distance.
-fn agreement_cells(app: &TrainApp, method: &str, j: usize) -> [Cell; 7] {
+fn agreement_cells(app: &TrainApp, sweeps: &[MethodSweep], method: &str, j: usize) -> [Cell; 7] {
     let all = |text: &str| std::array::from_fn(|_| Cell::Text(text.into()));
     let number = |x: Option<f64>| x.map_or(Cell::Text("-".into()), Cell::Number);
-    let exact = sweep_of(app, EXACT).and_then(|r| r.ok());
-    match (sweep_of(app, method), exact) {
+    let exact = sweep_of(sweeps, EXACT).and_then(|r| r.ok());
+    match (sweep_of(sweeps, method), exact) {
         (Some(Ok(rows)), _) if method == EXACT => {
             let mut cells = all("-");
             cells[4] = Cell::Text(rows.len().to_string());
@@ -76,7 +78,7 @@ fn agreement_cells(app: &TrainApp, method: &str, j: usize) -> [Cell; 7] {
             ]
         }
         (Some(Err(_)), _) => all("failed"),
-        (Some(Ok(_)), None) if sweep_of(app, EXACT).is_some() => all("n/a"),
+        (Some(Ok(_)), None) if sweep_of(sweeps, EXACT).is_some() => all("n/a"),
         _ if app.busy(Lane::Curve) => all("…"),
         _ => all("-"),
     }
@@ -93,12 +95,12 @@ fn stability_word(s: &TrainSteady) -> &'static str {
 
 /// A method's rows of the table: its numbers at w and over the range; where it has no answer
 /// at w, its range's numbers and (`roomy`) a row with why, else only why.
-fn table_rows(app: &TrainApp, c: &TrainComparison, roomy: bool) -> Vec<Row> {
+fn table_rows(app: &TrainApp, sweeps: &[MethodSweep], c: &TrainComparison, roomy: bool) -> Vec<Row> {
     let theme = app.theme();
     let j = app.clearance();
     let index = backlash::METHODS.iter().position(|m| m.name == c.method).unwrap_or(0);
     let style = theme.fg(theme.series_color(index));
-    let [missed, extra, non_orbits, verified, rows, worst, median] = agreement_cells(app, &c.method, j);
+    let [missed, extra, non_orbits, verified, rows, worst, median] = agreement_cells(app, sweeps, &c.method, j);
     let ms = Cell::Digits(c.seconds * 1e3, 2);
     let cells = |a: Cell, d: Cell, period: Cell, stable: Cell| {
         vec![a, d, missed, extra, non_orbits, verified, rows, worst, median, period, stable, ms]
@@ -117,7 +119,7 @@ fn table_rows(app: &TrainApp, c: &TrainComparison, roomy: bool) -> Vec<Row> {
             let period = text(&s.period.map_or("-".into(), |p| p.to_string()));
             vec![Row { label: names(c), label_style: style, cells: Ok(cells(a, d, period, text(stability_word(s)))) }]
         }
-        Err(e) if roomy && matches!(sweep_of(app, &c.method), Some(Ok(_))) => vec![
+        Err(e) if roomy && matches!(sweep_of(sweeps, &c.method), Some(Ok(_))) => vec![
             Row { label: names(c), label_style: style, cells: Ok(cells(text("-"), text("n/a"), text("-"), text("-"))) },
             Row { label: vec![String::new()], label_style: theme.fg(theme.muted), cells: Err(reason(e)) },
         ],
@@ -134,9 +136,11 @@ pub fn draw_compare(frame: &mut Frame, app: &TrainApp, screen: &mut Screen, area
     let mut ordered: Vec<&TrainComparison> = rows.iter().collect();
     ordered.sort_by_key(|c| !backlash::train::steady::METHODS.contains(&c.method.as_str()));
     let room = (area.width as usize).saturating_sub(14);
-    let mut body: Vec<Row> = ordered.iter().flat_map(|c| table_rows(app, c, true)).collect();
+    // The sweeps once a frame, for every row.
+    let sweeps = app.method_sweeps();
+    let mut body: Vec<Row> = ordered.iter().flat_map(|c| table_rows(app, &sweeps, c, true)).collect();
     if body.len() + 3 > (area.height / 2) as usize {
-        body = ordered.iter().flat_map(|c| table_rows(app, c, false)).collect();
+        body = ordered.iter().flat_map(|c| table_rows(app, &sweeps, c, false)).collect();
     }
     let errors: usize = body.iter().filter_map(|r| r.cells.as_ref().err()).map(|e| wrap(e, room, 4).len() - 1).sum();
     let table_height = (3 + (body.len() + errors) as u16).min(area.height / 2);
