@@ -31,6 +31,8 @@ pub fn event_name(kind: TrainEventKind, clearance: Option<usize>) -> String {
 /// The grazing curves of every clearance's sides with contact and the fold curves of `preset`
 /// in the window x by y, seeded from the branches that `start` (rest where None) reaches. An
 /// event that cannot be traced there is left out with why; a cancel stops them all.
+/// `on_event(k, n, name)` is told before the k-th of the n events (from 0) is traced: each
+/// event's [`boundary`] sets the control's progress afresh.
 pub fn thresholds(
     preset: &TrainPreset,
     x: &Axis,
@@ -38,6 +40,7 @@ pub fn thresholds(
     start: Option<&DVector<f64>>,
     settings: &ContinuationSettings,
     control: &Control,
+    on_event: &dyn Fn(usize, usize, &str),
 ) -> Result<TrainThresholds> {
     let mut events = Vec::new();
     for (j, c) in preset.train.clearances.iter().enumerate() {
@@ -50,8 +53,10 @@ pub fn thresholds(
     }
     events.push((TrainEventKind::Fold, None));
     let mut out = TrainThresholds { boundaries: Vec::new(), skipped: Vec::new() };
-    for event in events {
+    let count = events.len();
+    for (k, event) in events.into_iter().enumerate() {
         let name = event_name(event.0, event.1);
+        on_event(k, count, &name);
         match boundary(preset, event, x, y, start, settings, control) {
             Ok(found) => out.boundaries.push((name, found)),
             Err(Error::Cancelled) => return Err(Error::Cancelled),

@@ -144,6 +144,7 @@ pub fn train_thresholds(
         spec.initial.as_ref(),
         &settings,
         control,
+        &|_, _, _| {},
     )?;
     for (name, why) in &found.skipped {
         eprintln!("note: map figure: no {name} curve: {why}");

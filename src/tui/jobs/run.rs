@@ -292,7 +292,8 @@ pub fn run(job: &Job, control: &Control, sink: &(dyn Fn(Msg) + Sync)) {
             }
         }
         Request::TrainThresholds(key) => {
-            let found = with_progress(control, &send, || train::map_thresholds(key, control));
+            // Progress in events traced: each event's own progress starts afresh.
+            let found = train::map_thresholds(key, control, &|k, n, _| send(Payload::Progress(k, n)));
             if let Some(found) = final_result(found) {
                 send(Payload::TrainThresholds(key.clone(), Box::new(found)));
             }

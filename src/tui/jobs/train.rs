@@ -252,13 +252,18 @@ pub fn map_rows(
 }
 
 /// The rattle thresholds over the key's map window (as `backlash map --plot` draws them):
-/// curves no finer than the map.
-pub fn map_thresholds(key: &TrainMapKey, control: &Control) -> backlash::Result<TrainThresholds> {
+/// curves no finer than the map; `on_event(k, n, name)` before the k-th of n events.
+pub fn map_thresholds(
+    key: &TrainMapKey,
+    control: &Control,
+    on_event: &dyn Fn(usize, usize, &str),
+) -> backlash::Result<TrainThresholds> {
     use backlash::train::boundary::Axis;
     let axis = |a: &backlash::map::Axis| Axis { key: a.key.clone(), from: a.from, to: a.to };
     let spec = &key.spec;
     let most = 16 * spec.x.points.max(spec.y.points).max(10);
     let settings = backlash::arclength::ContinuationSettings { max_points: most, ..Default::default() };
     let start = spec.initial.as_ref();
-    backlash::train::thresholds::thresholds(&key.preset, &axis(&spec.x), &axis(&spec.y), start, &settings, control)
+    let (x, y) = (axis(&spec.x), axis(&spec.y));
+    backlash::train::thresholds::thresholds(&key.preset, &x, &y, start, &settings, control, on_event)
 }

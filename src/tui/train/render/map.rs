@@ -71,7 +71,8 @@ fn threshold_note(app: &TrainApp) -> String {
         Some(Err(_)) => "no threshold curves (see E)".into(),
         None if app.busy(Lane::Map) && matches!(app.lane_request(Lane::Map), Some(Request::TrainThresholds(_))) => {
             match app.progress(Lane::Map) {
-                Some((d, t)) if t > 0 => format!("thresholds {d}/{t}"),
+                // Events traced of all: each event's own progress starts afresh.
+                Some((d, t)) if t > 0 => format!("thresholds {}/{t}", d + 1),
                 _ => "thresholds…".into(),
             }
         }
