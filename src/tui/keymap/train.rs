@@ -116,7 +116,7 @@ pub const TRAIN: &[Binding] = &[
         &[Char('e')],
         Action::Export,
         "e",
-        "export the steady state and the sweep or branch shown as CSV (the command line's formats), each with the command that reproduces it",
+        "export the steady state and the sweep or branch shown (in the compare view, the table too) as CSV (the command line's formats), each with the command that reproduces it",
         Some(("e", "export")),
     ),
     WHOLE_MESSAGE,

@@ -56,6 +56,11 @@ impl TrainApp {
             words.extend(range.iter().cloned());
             out.push(("sweep", words.join(" ") + &method + " --format=csv", table::sweep_csv(train, shown.rows)));
         }
+        // The compare view's table at w, as `backlash compare` on the train writes it.
+        if let Some((rows, true)) = self.comparison().filter(|_| self.view == super::TrainView::Compare) {
+            let command = base("compare").join(" ") + " --format=csv";
+            out.push(("compare", command, table::compare_csv(train, rows)));
+        }
         if out.is_empty() {
             anyhow::bail!("nothing to export yet: the results for these parameters are still being computed");
         }

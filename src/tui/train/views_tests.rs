@@ -75,6 +75,17 @@ fn the_compare_view_holds_every_methods_sweep() {
     // The one-coordinate methods say why in their rows.
     let text = frame(&a, 120, 40);
     assert!(text.contains("one of the paper's one-coordinate methods"), "{text}");
+    // `e` writes the table as `backlash compare` does, with the command that writes it.
+    let dir = std::env::temp_dir().join(format!("backlash-train-compare-export-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    a.set_export_dir(dir.clone());
+    char_key(&mut a, 'e');
+    let written = std::fs::read_to_string(dir.join("idler_train-compare.csv")).unwrap();
+    let expected = backlash::train::table::compare_csv(&train, a.comparison().unwrap().0);
+    let (first, rest) = expected.split_once('\n').unwrap();
+    let reproduce = "# reproduce: backlash compare --preset=idler_train --format=csv";
+    assert_eq!(written, format!("{first}\n{reproduce}\n{rest}"));
+    std::fs::remove_dir_all(&dir).unwrap();
     // Another clearance: drawn from what is held.
     char_key(&mut a, 'u');
     assert!(a.jobs().is_empty(), "the clearance measured changes no computation");
