@@ -200,14 +200,13 @@ fn render_prints_a_trains_view() {
     let (code, text, err) = common::run_with_threads(&["render", "--preset", &file, "--view", "compare"], "1");
     assert_eq!(code, 0, "{err}");
     assert!(text.contains("All methods at ω") && text.contains("integration"), "{text}");
-    let views = "main, compare, poincare, bifurcation, gear, map, help and presets";
-    for (extra, word) in [(["--view", "attractors"], views), (["--method", "hbm"], "exactly")] {
-        let mut args = vec!["render", "--preset", "idler_train"];
-        args.extend(extra);
-        let (code, _, err) = common::run_with_threads(&args, "1");
-        assert_ne!(code, 0);
-        assert!(err.contains(word), "{err}");
-    }
+    // The attractor finder's popup on the short chain.
+    let (code, text, err) = common::run_with_threads(&["render", "--preset", &file, "--view", "attractors"], "1");
+    assert_eq!(code, 0, "{err}");
+    assert!(text.contains("Attractors") && text.contains("share"), "{text}");
+    let (code, _, err) = common::run_with_threads(&["render", "--preset", "idler_train", "--method", "hbm"], "1");
+    assert_ne!(code, 0);
+    assert!(err.contains("exactly"), "{err}");
 }
 
 #[test]

@@ -382,8 +382,8 @@ fn frame_size(size: &str) -> Result<(u16, u16)> {
         .with_context(|| format!("--size `{size}`: expected WxH, e.g. 120x40 (1 to 1000 each)"))
 }
 
-/// `backlash render` on a train preset: one frame of its view (main, compare, Poincaré,
-/// bifurcation, gear, map, help or presets),
+/// `backlash render` on a train preset: one frame of its view (main, compare, the attractor
+/// finder, Poincaré, bifurcation, gear, map, help or presets),
 /// the frequency chart the exact branch where `branch`.
 pub fn render_train_frame(
     preset: &backlash::train::file::TrainPreset,
@@ -406,12 +406,9 @@ pub fn render_train_frame(
         RenderView::Poincare => app.toggle_view(train::TrainView::Poincare),
         RenderView::Bifurcation => app.toggle_view(train::TrainView::Bifurcation),
         RenderView::Map => app.toggle_map(),
+        RenderView::Attractors => app.find_attractors(),
         RenderView::Help => app.open_help(),
         RenderView::Presets => app.open_presets(),
-        other => anyhow::bail!(
-            "--view {}: a gear train's view has main, compare, poincare, bifurcation, gear, map, help and presets",
-            clap::ValueEnum::to_possible_value(&other).map_or("?".to_string(), |v| v.get_name().to_string())
-        ),
     }
     compute_train_now(&mut app);
     app.blank_timings();
