@@ -386,3 +386,16 @@ pub fn cursor_step(far: bool, code: KeyCode) -> (i64, i64) {
         _ => (0, -n),
     }
 }
+
+/// A map's cursor moved by whole cells, stopping at the edges of a grid of `size` points.
+pub fn moved_cursor(cursor: (usize, usize), (dx, dy): (i64, i64), size: (usize, usize)) -> (usize, usize) {
+    let clamp = |at: usize, by: i64, n: usize| (at as i64 + by).clamp(0, n as i64 - 1) as usize;
+    (clamp(cursor.0, dx, size.0), clamp(cursor.1, dy, size.1))
+}
+
+/// The entry after (or before) `current` in `list`, round the end (a map's measures).
+pub fn next_in<T: PartialEq + Copy>(list: &[T], current: T, forward: bool) -> T {
+    let n = list.len();
+    let at = list.iter().position(|m| *m == current).unwrap_or(0);
+    list[(at + if forward { 1 } else { n - 1 }) % n]
+}

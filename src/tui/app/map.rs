@@ -165,8 +165,7 @@ impl App {
     /// Moves the cursor by whole cells, stopping at the edges.
     pub(super) fn move_cursor(&mut self, dx: i64, dy: i64) {
         if let Some(map) = &mut self.map {
-            let clamp = |at: usize, by: i64, n: usize| (at as i64 + by).clamp(0, n as i64 - 1) as usize;
-            map.cursor = (clamp(map.cursor.0, dx, map.spec.x.points), clamp(map.cursor.1, dy, map.spec.y.points));
+            map.cursor = super::moved_cursor(map.cursor, (dx, dy), (map.spec.x.points, map.spec.y.points));
         }
     }
 
@@ -180,9 +179,7 @@ impl App {
     /// The next or previous measure.
     pub(super) fn cycle_measure(&mut self, sign: i32) {
         if let Some(map) = &mut self.map {
-            let n = MAP_MEASURES.len();
-            let at = MAP_MEASURES.iter().position(|m| *m == map.measure).unwrap_or(0);
-            map.measure = MAP_MEASURES[(at + if sign > 0 { 1 } else { n - 1 }) % n];
+            map.measure = super::next_in(&MAP_MEASURES, map.measure, sign > 0);
             let name = map.measure.name();
             self.message(format!("the map shows {name}"));
         }

@@ -12,7 +12,7 @@ mod results;
 
 pub use branch::event_word;
 pub use cache::Cache;
-pub use input::cursor_step;
+pub use input::{cursor_step, moved_cursor, next_in};
 pub use map::{spanning_range, typed_axes, MapView};
 pub use results::{LaneState, Results};
 

@@ -6,7 +6,7 @@
 
 use super::panels::{finish, receive};
 use super::{Row, TrainApp, TrainPopup, TrainView};
-use crate::tui::app::{spanning_range, typed_axes};
+use crate::tui::app::{moved_cursor, next_in, spanning_range, typed_axes};
 use crate::tui::jobs::train::TrainMapKey;
 use crate::tui::jobs::Request;
 use backlash::map::{Axis, MapCell, MapRow, Measure};
@@ -175,17 +175,14 @@ impl TrainApp {
     /// Moves the cursor by whole cells, stopping at the edges.
     pub(super) fn move_cursor(&mut self, dx: i64, dy: i64) {
         if let Some(map) = &mut self.map {
-            let clamp = |at: usize, by: i64, n: usize| (at as i64 + by).clamp(0, n as i64 - 1) as usize;
-            map.cursor = (clamp(map.cursor.0, dx, map.spec.x.points), clamp(map.cursor.1, dy, map.spec.y.points));
+            map.cursor = moved_cursor(map.cursor, (dx, dy), (map.spec.x.points, map.spec.y.points));
         }
     }
 
     /// The next or previous measure.
     pub(super) fn cycle_measure(&mut self, forward: bool) {
         if let Some(map) = &mut self.map {
-            let n = TRAIN_MAP_MEASURES.len();
-            let at = TRAIN_MAP_MEASURES.iter().position(|m| *m == map.measure).unwrap_or(0);
-            map.measure = TRAIN_MAP_MEASURES[(at + if forward { 1 } else { n - 1 }) % n];
+            map.measure = next_in(&TRAIN_MAP_MEASURES, map.measure, forward);
             self.status.message = Some(format!("the map shows {}", map.measure.name()));
         }
     }
