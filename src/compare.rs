@@ -261,8 +261,8 @@ pub fn agreement(method: &str, response: &FrequencyResponse, exact: &FrequencyRe
         .iter()
         .filter_map(|q| {
             let mut orbits = verified_amplitudes_at(exact, q.omega);
-            // The orbit the check found, where the check ran on the exact flow (a time-domain
-            // method's own orbit is no independent evidence).
+            // The orbit the check found, where the check ran on the exact flow (the reference's
+            // own orbit is no independent evidence of itself).
             let check = q.exact_check.as_ref().filter(|c| c.flow == "exact");
             orbits.extend(check.and_then(|c| c.nearest.as_ref()).map(|o| o.amplitude));
             nearest(orbits, q.amplitude)

@@ -1,6 +1,6 @@
 //! Every answer is held against the exact flow: the cases where approximate methods handed out
 //! orbits that do not exist, the energy bound every periodic orbit obeys, and the closure of
-//! the time-domain methods' own orbits.
+//! the time-domain methods' own orbits, integration's held against the exact flow.
 
 use crate::common;
 
@@ -131,6 +131,38 @@ fn the_verdict_follows_the_distance_from_the_exact_orbit() {
 }
 
 /// The energy bound: I Fp / (C w) over the line at w.
+/// Integration's orbit is held against the exact flow like any other method's: at its default
+/// tolerances it is the exact orbit to about 1e-10 of the amplitude, measured, not assumed;
+/// with steps a million times looser it is not within 1e-9 of it, and then it is no orbit and
+/// has no stability.
+#[test]
+fn integrations_orbit_is_held_against_the_exact_flow() {
+    let model = Model { omega: 0.7, ..common::table1(0.1, 0.8) };
+    let steady = |opts: &[(&str, &str)]| {
+        build_with("integration", opts).unwrap().steady(&model, &Start::default(), &Control::new()).unwrap()
+    };
+    let tight = steady(&[]);
+    let check = tight.exact_check.as_ref().unwrap();
+    assert_eq!((check.verdict, check.flow.as_str()), (Verdict::Orbit, "exact"));
+    let distance = check.distance.unwrap().largest();
+    assert!(distance > 0.0 && distance < 1e-8, "{distance}");
+    let exact = build_with("exact", &[]).unwrap().steady(&model, &Start::default(), &Control::new()).unwrap();
+    let nearest = check.nearest.as_ref().unwrap();
+    assert!(
+        (nearest.amplitude - exact.amplitude).abs() < 1e-12 * exact.amplitude,
+        "{} {}",
+        nearest.amplitude,
+        exact.amplitude
+    );
+    assert!(tight.stable.is_some());
+    let loose = steady(&[("rtol", "1e-4"), ("atol", "1e-6"), ("check_tolerance", "1e-9")]);
+    assert_eq!(loose.period, Some(1));
+    let check = loose.exact_check.as_ref().unwrap();
+    assert_eq!(check.verdict, Verdict::None, "{check:?}");
+    assert!(check.distance.unwrap().largest() > 1e-9 && check.reason.is_some(), "{check:?}");
+    assert_eq!((loose.stable, loose.stability, loose.lyapunov_exponent), (None, None, None));
+}
+
 fn bound(model: &Model) -> f64 {
     model.harmonics[0].amplitude / (model.damping_per_inertia() * model.omega)
 }

@@ -134,10 +134,12 @@ fn every_methods_response_is_compared_with_the_exact_sweeps() {
         assert!(a.missed > integration.missed, "{name}: {a:?}");
     }
     // The distance distribution of the verified points (issue 30): the exact method's is 0,
-    // integration's own check measures no distance from another flow, and an approximate
-    // method's worst verified point is within the check's tolerance, its median well below.
+    // integration's (held against the exact flow like every other method's) is its step
+    // tolerance's, and an approximate method's worst verified point is within the check's
+    // tolerance, its median well below.
     assert_eq!((exact.distance_median, exact.distance_worst), (Some(0.0), Some(0.0)));
-    assert_eq!((integration.distance_median, integration.distance_worst), (None, None));
+    let (median, worst) = (integration.distance_median.unwrap(), integration.distance_worst.unwrap());
+    assert!(median <= worst && worst < 1e-7 && worst > 0.0, "{integration:?}");
     for a in [hbm, agreement("ritz")] {
         let (median, worst) = (a.distance_median.unwrap(), a.distance_worst.unwrap());
         assert!(median <= worst && worst <= 0.05 && worst > 0.0, "{a:?}");

@@ -52,5 +52,5 @@ impl FlowBuilder for Closed {
 
 fn build(settings: &Settings) -> Result<Box<dyn Method>> {
     let config = ExactConfig::from_settings(settings)?;
-    Ok(Box::new(TimeDomain { name: INFO.name, builder: Closed, search: config.search }))
+    Ok(Box::new(TimeDomain { name: INFO.name, builder: Closed, search: config.search, checked: None }))
 }

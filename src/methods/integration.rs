@@ -31,6 +31,9 @@ crate::settings_group! {
             atol: f64 = 1e-12, Kind::Float { min: 1e-16, max: 1e-2, log: true }, "absolute tolerance per step";
             /// Steps allowed in one run.
             max_steps: usize = 20_000_000, Kind::Int { min: 100, max: 1_000_000_000 }, "steps allowed in one run";
+            /// The largest distance to an exact orbit that still counts as that orbit.
+            check_tolerance: f64 = crate::periodic::DEFAULT_CHECK_TOLERANCE, super::check_tolerance_kind(),
+                super::CHECK_TOLERANCE_DESCRIPTION;
         }
         include {
             /// How the steady state is looked for.
@@ -60,5 +63,6 @@ impl FlowBuilder for Adaptive {
 fn build(settings: &Settings) -> Result<Box<dyn Method>> {
     let c = IntegrationConfig::from_settings(settings)?;
     let tolerances = Tolerances { relative: c.rtol, absolute: c.atol, max_steps: c.max_steps };
-    Ok(Box::new(TimeDomain { name: INFO.name, builder: Adaptive(tolerances), search: c.search }))
+    let checked = Some(crate::periodic::CheckSettings { tolerance: c.check_tolerance });
+    Ok(Box::new(TimeDomain { name: INFO.name, builder: Adaptive(tolerances), search: c.search, checked }))
 }

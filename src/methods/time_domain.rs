@@ -8,7 +8,8 @@ use crate::control::Control;
 use crate::error::Result;
 use crate::flow::Flow;
 use crate::model::{Model, State};
-use crate::solution::{Start, SteadyState};
+use crate::periodic::{check, Answer, CheckSettings};
+use crate::solution::{Start, SteadyState, Verdict};
 
 /// Makes the flow of one model: the only thing a time-domain method adds.
 pub trait FlowBuilder: Send + Sync + 'static {
@@ -26,6 +27,9 @@ pub struct TimeDomain<B: FlowBuilder> {
     pub builder: B,
     /// How the steady state is looked for.
     pub search: SearchSettings,
+    /// How strictly its periodic answers are held against the exact flow; None for the exact
+    /// flow itself, whose orbits are their own check.
+    pub checked: Option<CheckSettings>,
 }
 
 impl<B: FlowBuilder> Method for TimeDomain<B> {
@@ -57,12 +61,40 @@ impl<B: FlowBuilder> Method for TimeDomain<B> {
         model.validate()?;
         model.check_state(start.state, "the initial state")?;
         let flow = self.builder.flow(model)?;
-        find_steady(&flow, model, self.name, start, &self.search, control)
+        let mut state = find_steady(&flow, model, self.name, start, &self.search, control)?;
+        if let Some(settings) = &self.checked {
+            check_periodic(model, &mut state, settings, control)?;
+        }
+        Ok(state)
+    }
+
+    fn check_settings(&self) -> CheckSettings {
+        self.checked.unwrap_or_default()
     }
 
     fn flow(&self, model: &Model) -> Option<Result<Box<dyn Flow + Send>>> {
         Some(self.builder.flow(model).map(|f| Box::new(f) as Box<dyn Flow + Send>))
     }
+}
+
+/// Holds a periodic answer of another flow than the exact one against the exact flow, as every
+/// frequency-domain answer is: its `exact_check` becomes the exact flow's verdict, closure and
+/// distance, and its stability stays its own flow's (none where no exact orbit is near). Motion
+/// with no period keeps the verdict its own exponent backs (no orbit to hold it to).
+fn check_periodic(model: &Model, state: &mut SteadyState, settings: &CheckSettings, control: &Control) -> Result<()> {
+    if state.period.is_none() {
+        return Ok(());
+    }
+    let checked = check(model, &Answer::of_steady(state), settings, control)?;
+    if checked.verdict == Verdict::None {
+        // No exact orbit near it: its own stability describes its flow's error, not the gears.
+        state.stable = None;
+        state.stability = None;
+        state.floquet_multipliers = None;
+        state.lyapunov_exponent = None;
+    }
+    state.exact_check = Some(checked);
+    Ok(())
 }
 
 /// A flow's trajectory, run in chunks of a few periods with cancellation checks between.

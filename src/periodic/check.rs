@@ -286,7 +286,7 @@ pub fn check(model: &Model, answer: &Answer, settings: &CheckSettings, control: 
     })
 }
 
-/// The check of a time-domain method's own orbit: the orbit is its own nearest, and the
+/// The check of the exact flow's own orbit (and of any flow's motion with no period): the orbit is its own nearest, and the
 /// closure is that of its own flow (`image` is P^n(x0)); aperiodic where it has no period.
 pub fn own_check(
     model: &Model,
