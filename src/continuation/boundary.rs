@@ -127,12 +127,12 @@ struct Tracer<'a, 'f> {
 }
 
 impl Tracer<'_, '_> {
-    fn inside(&self, v: &[f64]) -> bool {
+    fn inside(&self, v: &DVector<f64>) -> bool {
         let (_, p, _) = self.system.split(v);
         self.x.contains(p[0]) && self.y.contains(p[1])
     }
 
-    fn point(&self, v: &[f64]) -> Result<CurvePoint> {
+    fn point(&self, v: &DVector<f64>) -> Result<CurvePoint> {
         let (z, p, t) = self.system.split(v);
         let (model, flow) = self.system.family.flow(&p)?;
         let n = self.system.family.multiple;
@@ -151,7 +151,7 @@ impl Tracer<'_, '_> {
 
     /// u'' at the touch (a grazing's curvature): where it vanishes the touch is an inflection
     /// and the grazing stops making sense.
-    fn touch_curvature(&self, v: &[f64]) -> Option<f64> {
+    fn touch_curvature(&self, v: &DVector<f64>) -> Option<f64> {
         let Condition::Grazing(_) = self.system.condition else { return None };
         let (z, p, t) = self.system.split(v);
         let (model, flow) = self.system.family.flow(&p).ok()?;
@@ -162,16 +162,15 @@ impl Tracer<'_, '_> {
 
     /// The curve's point on the hyperplane through `predicted` normal to t, its tangent
     /// (along t) and the Newton steps.
-    fn along(&self, predicted: &[f64], t: &[f64]) -> Result<(Vec<f64>, Vec<f64>, usize)> {
-        let (tangent, p) = (DVector::from_column_slice(t), DVector::from_column_slice(predicted));
-        let constraint = Constraint::Arclength { tangent: &tangent, predicted: &p };
+    fn along(&self, predicted: &DVector<f64>, t: &DVector<f64>) -> Result<(DVector<f64>, DVector<f64>, usize)> {
+        let constraint = Constraint::Arclength { tangent: t, predicted };
         let found = self.system.corrected(predicted, constraint, &self.settings.curve())?;
-        let next = found.tangent(&tangent).ok_or_else(|| Error::Solver("the curve has no tangent here".into()))?;
-        Ok((found.x.as_slice().to_vec(), next.as_slice().to_vec(), found.iterations))
+        let next = found.tangent(t).ok_or_else(|| Error::Solver("the curve has no tangent here".into()))?;
+        Ok((found.x, next, found.iterations))
     }
 
     /// The point where the segment a -> b leaves the window, on the edge itself.
-    fn edge(&self, a: &[f64], b: &[f64]) -> Option<Vec<f64>> {
+    fn edge(&self, a: &DVector<f64>, b: &DVector<f64>) -> Option<DVector<f64>> {
         let (_, pa, _) = self.system.split(a);
         let (_, pb, _) = self.system.split(b);
         for (i, range) in [self.x, self.y].into_iter().enumerate() {
@@ -184,11 +183,11 @@ impl Tracer<'_, '_> {
                 continue;
             };
             let f = ((edge - pa[i]) / (pb[i] - pa[i])).clamp(0.0, 1.0);
-            let mut guess: Vec<f64> = a.iter().zip(b).map(|(x, y)| x + (y - x) * f).collect();
+            let mut guess = a + (b - a) * f;
             let column = 2 + i;
             guess[column] = edge / self.system.units.parameters[i];
             let fixed = Constraint::Fixed { column, value: guess[column] };
-            return self.system.solve(&guess, fixed, &self.settings.location()).ok().map(|x| x.as_slice().to_vec());
+            return self.system.solve(&guess, fixed, &self.settings.location()).ok();
         }
         None
     }
@@ -196,19 +195,19 @@ impl Tracer<'_, '_> {
     /// A point of the curve beyond a kink at v: Newton from steps along t each twice the last,
     /// from the smallest step to the largest, with no limit on the tangent's turn (at a kink it
     /// turns at once); the point and its tangent, turned to go on forward.
-    fn jump(&self, v: &[f64], t: &[f64]) -> Option<(Vec<f64>, Vec<f64>)> {
+    fn jump(&self, v: &DVector<f64>, t: &DVector<f64>) -> Option<(DVector<f64>, DVector<f64>)> {
         let s = self.settings;
         let mut h = 4.0 * s.step_min;
         for _ in 0..JUMPS {
             if h > s.step_max {
                 break;
             }
-            let predicted: Vec<f64> = v.iter().zip(t).map(|(a, b)| a + h * b).collect();
+            let predicted = v + t * h;
             if let Ok((x, _, _)) = self.along(&predicted, t) {
-                let secant: Vec<f64> = x.iter().zip(v).map(|(a, b)| a - b).collect();
-                let length = secant.iter().map(|a| a * a).sum::<f64>().sqrt();
+                let secant = &x - v;
+                let length = secant.norm();
                 // On the same curve a little further: not back, not far off.
-                let ahead = secant.iter().zip(t).map(|(a, b)| a * b).sum::<f64>() > 0.5 * length;
+                let ahead = secant.dot(t) > 0.5 * length;
                 if ahead && length <= 4.0 * h {
                     if let Ok(tn) = self.system.tangent(&x, &secant) {
                         return Some((x, tn));
@@ -222,7 +221,7 @@ impl Tracer<'_, '_> {
 
     /// Why the curve cannot go on from v: a grazing of a breakpoint the orbit touches there
     /// (the period map has a kink and the event ends at it), or the step's minimum.
-    fn stuck(&self, v: &[f64]) -> CurveEnd {
+    fn stuck(&self, v: &DVector<f64>) -> CurveEnd {
         match self.other_grazing(v) {
             Some(knot) => CurveEnd::Degenerate(format!(
                 "the orbit also grazes the breakpoint u = {} here: the period map has a kink and the event does not go on past it",
@@ -233,7 +232,7 @@ impl Tracer<'_, '_> {
     }
 
     /// The breakpoint the orbit at v grazes besides the curve's own touch, if any.
-    fn other_grazing(&self, v: &[f64]) -> Option<f64> {
+    fn other_grazing(&self, v: &DVector<f64>) -> Option<f64> {
         let (z, p, touch) = self.system.split(v);
         let (model, flow) = self.system.family.flow(&p).ok()?;
         let n = self.system.family.multiple;
@@ -259,7 +258,12 @@ impl Tracer<'_, '_> {
     }
 
     /// Follows the curve from v along t; the points and how it ended.
-    fn follow(&self, mut v: Vec<f64>, mut t: Vec<f64>, control: &Control) -> Result<(Vec<Vec<f64>>, CurveEnd)> {
+    fn follow(
+        &self,
+        mut v: DVector<f64>,
+        mut t: DVector<f64>,
+        control: &Control,
+    ) -> Result<(Vec<DVector<f64>>, CurveEnd)> {
         let s = self.settings;
         let mut out = vec![v.clone()];
         let mut steps = Stepper::new(s);
@@ -271,9 +275,9 @@ impl Tracer<'_, '_> {
             if out.len() >= s.max_points {
                 return Ok((out, CurveEnd::Stopped(format!("used up its {} points", s.max_points))));
             }
-            let predicted: Vec<f64> = v.iter().zip(&t).map(|(a, b)| a + steps.h * b).collect();
+            let predicted = &v + &t * steps.h;
             let next = self.along(&predicted, &t).ok();
-            let turn = |tn: &[f64]| t.iter().zip(tn).map(|(a, b)| a * b).sum::<f64>().clamp(-1.0, 1.0).acos();
+            let turn = |tn: &DVector<f64>| t.dot(tn).clamp(-1.0, 1.0).acos();
             let Some((x, tn, iterations)) = next.filter(|(_, tn, _)| turn(tn) <= s.max_turn) else {
                 if steps.failed() {
                     continue;
@@ -298,7 +302,7 @@ impl Tracer<'_, '_> {
                 return Ok((out, CurveEnd::Window));
             }
             // In the parameter plane a fold curve turns back at a cusp.
-            let plane = |w: &[f64]| (w[2], w[3]);
+            let plane = |w: &DVector<f64>| (w[2], w[3]);
             let (a, b) = (plane(&t), plane(&tn));
             let projected = (a.0 * b.0 + a.1 * b.1) / (a.0.hypot(a.1) * b.0.hypot(b.1)).max(1e-300);
             if self.system.condition == Condition::Fold && projected < 0.0 {
@@ -313,8 +317,8 @@ impl Tracer<'_, '_> {
                     return Ok((out, CurveEnd::Degenerate(why.into())));
                 }
             }
-            travelled += x.iter().zip(&v).map(|(a, b)| (a - b) * (a - b)).sum::<f64>().sqrt();
-            let home = x.iter().zip(&start).map(|(a, b)| (a - b) * (a - b)).sum::<f64>().sqrt();
+            travelled += (&x - &v).norm();
+            let home = (&x - &start).norm();
             out.push(x.clone());
             if travelled > 10.0 * s.step_max && home < steps.h {
                 return Ok((out, CurveEnd::Closed));
@@ -440,17 +444,17 @@ pub(crate) fn trace(
         let system = EventSystem { family: &family, condition: condition(kind, seed.knot)?, units };
         let tracer = Tracer { system, x, y, settings };
         let v0 = tracer.system.join(seed.state, &[seed.x, seed.y], seed.time);
-        let mut guess = vec![0.0; v0.len()];
+        let mut guess = DVector::zeros(v0.len());
         guess[2] = 1.0;
         let Ok(t0) = tracer.system.tangent(&v0, &guess) else { continue };
         let (forward, end_f) = tracer.follow(v0.clone(), t0.clone(), control)?;
-        let back: Vec<f64> = t0.iter().map(|a| -a).collect();
+        let back = -&t0;
         let (backward, end_b) = if end_f == CurveEnd::Closed {
             (vec![v0.clone()], CurveEnd::Closed)
         } else {
             tracer.follow(v0.clone(), back, control)?
         };
-        let mut all: Vec<Vec<f64>> = backward.into_iter().rev().collect();
+        let mut all: Vec<DVector<f64>> = backward.into_iter().rev().collect();
         all.extend(forward.into_iter().skip(1));
         let points = all.iter().map(|v| tracer.point(v)).collect::<Result<Vec<_>>>()?;
         curves.push(EventCurve { event: kind, knot: seed.knot, points, ends: [end_b, end_f] });

@@ -186,7 +186,7 @@ impl Follower<'_, '_> {
             .filter(|x| x[PARAMETER] >= lo - slack && x[PARAMETER] <= hi + slack);
         let (x, time) = match newton {
             Some(x) => {
-                let (z, p, t) = system.split(x.as_slice());
+                let (z, p, t) = system.split(&x);
                 let unknowns = [z[0] / self.units.d, z[1] / self.units.v, p[0] / self.units.parameters[0]];
                 (DVector::from_column_slice(&unknowns), t)
             }

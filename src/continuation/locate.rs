@@ -63,7 +63,7 @@ impl EventSystem<'_, '_> {
     }
 
     /// Unknowns in their own units from dimensionless x: (z, parameters, t_g).
-    pub fn split(&self, x: &[f64]) -> ([f64; 2], Vec<f64>, Option<f64>) {
+    pub fn split(&self, x: &DVector<f64>) -> ([f64; 2], Vec<f64>, Option<f64>) {
         let u = &self.units;
         let np = u.parameters.len();
         let z = [x[0] * u.d, x[1] * u.v];
@@ -73,17 +73,18 @@ impl EventSystem<'_, '_> {
     }
 
     /// Dimensionless x from (z, parameters, t_g).
-    pub fn join(&self, z: [f64; 2], p: &[f64], t: Option<f64>) -> Vec<f64> {
+    pub fn join(&self, z: [f64; 2], p: &[f64], t: Option<f64>) -> DVector<f64> {
         let u = &self.units;
         let mut x = vec![z[0] / u.d, z[1] / u.v];
         x.extend(p.iter().zip(&u.parameters).map(|(v, s)| v / s));
         if let Some(t) = t {
             x.push(t / u.period);
         }
-        x
+        DVector::from_vec(x)
     }
 
-    pub fn residual(&self, x: &[f64]) -> Result<Vec<f64>> {
+    /// The closure and the event's condition at x, each dimensionless.
+    pub fn residual(&self, x: &DVector<f64>) -> Result<DVector<f64>> {
         let (z, p, t) = self.split(x);
         let (model, flow) = self.family.flow(&p)?;
         let span = self.family.span(&model);
@@ -102,19 +103,19 @@ impl EventSystem<'_, '_> {
             }
         }
         if r.iter().all(|v| v.is_finite()) {
-            Ok(r)
+            Ok(DVector::from_vec(r))
         } else {
             Err(Error::Solver("the event's residual is not finite".into()))
         }
     }
 
     /// The Jacobian of the residual at x by one-sided differences (the residual at x given).
-    pub fn jacobian(&self, x: &[f64], r: &[f64]) -> Result<DMatrix<f64>> {
+    pub fn jacobian(&self, x: &DVector<f64>, r: &DVector<f64>) -> Result<DMatrix<f64>> {
         let (m, k) = (self.equations(), self.unknowns());
         let mut j = DMatrix::zeros(m, k);
         for c in 0..k {
             let mut step = 1e-7 * x[c].abs().max(1.0);
-            let mut moved = x.to_vec();
+            let mut moved = x.clone();
             moved[c] += step;
             let shifted = match self.residual(&moved) {
                 Ok(v) => v,
@@ -125,9 +126,7 @@ impl EventSystem<'_, '_> {
                     self.residual(&moved)?
                 }
             };
-            for row in 0..m {
-                j[(row, c)] = (shifted[row] - r[row]) / step;
-            }
+            j.set_column(c, &((shifted - r) / step));
         }
         Ok(j)
     }
@@ -135,23 +134,21 @@ impl EventSystem<'_, '_> {
     /// Newton from x0 with the core's corrector: a square system (`Constraint::Square`)
     /// solves the event alone; one unknown more and the arc-length hyperplane (or a fixed
     /// unknown) continue it as a curve.
-    pub fn solve(&self, x0: &[f64], constraint: Constraint, corrector: &Corrector) -> Result<DVector<f64>> {
+    pub fn solve(&self, x0: &DVector<f64>, constraint: Constraint, corrector: &Corrector) -> Result<DVector<f64>> {
         Ok(self.corrected(x0, constraint, corrector)?.x)
     }
 
     /// [`EventSystem::solve`] with the Jacobian there (for the tangent) and the steps taken.
-    pub fn corrected(&self, x0: &[f64], constraint: Constraint, corrector: &Corrector) -> Result<Corrected<()>> {
-        arclength::correct(&mut &*self, DVector::from_column_slice(x0), constraint, corrector)
+    pub fn corrected(&self, x0: &DVector<f64>, constraint: Constraint, corrector: &Corrector) -> Result<Corrected<()>> {
+        arclength::correct(&mut &*self, x0.clone(), constraint, corrector)
     }
 
     /// The unit tangent of the solution curve at x (one unknown more than equations), turned
     /// to agree with `previous`.
-    pub fn tangent(&self, x: &[f64], previous: &[f64]) -> Result<Vec<f64>> {
+    pub fn tangent(&self, x: &DVector<f64>, previous: &DVector<f64>) -> Result<DVector<f64>> {
         let r = self.residual(x)?;
         let j = self.jacobian(x, &r)?;
-        let t = arclength::tangent(&j, &DVector::from_column_slice(previous))
-            .ok_or_else(|| Error::Solver("the curve has no tangent here".into()))?;
-        Ok(t.as_slice().to_vec())
+        arclength::tangent(&j, previous).ok_or_else(|| Error::Solver("the curve has no tangent here".into()))
     }
 }
 
@@ -161,9 +158,9 @@ impl Problem for &EventSystem<'_, '_> {
     type Extra = ();
 
     fn evaluate(&mut self, x: &DVector<f64>) -> Result<(DVector<f64>, DMatrix<f64>, ())> {
-        let r = self.residual(x.as_slice())?;
-        let j = self.jacobian(x.as_slice(), &r)?;
-        Ok((DVector::from_vec(r), j, ()))
+        let r = self.residual(x)?;
+        let j = self.jacobian(x, &r)?;
+        Ok((r, j, ()))
     }
 
     fn residual_size(&self, _: &DVector<f64>, residual: &DVector<f64>) -> f64 {
