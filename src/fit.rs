@@ -47,7 +47,7 @@ pub fn fit_restoring(model: &Model, range: f64, order: u32) -> Result<Polynomial
 
 /// The cubic fit's coefficients of d and d^3, as [`fit_function`] of order 3 gives them but
 /// without allocating: the perturbation method's root search calls it thousands of times.
-pub fn cubic_coefficients(fs: &Restoring, range: f64) -> Result<[f64; 2]> {
+pub(crate) fn cubic_coefficients(fs: &Restoring, range: f64) -> Result<[f64; 2]> {
     if !(range.is_finite() && range > 0.0) {
         return Err(Error::Input(format!("fit range {range} must be > 0")));
     }
@@ -64,7 +64,7 @@ pub fn cubic_coefficients(fs: &Restoring, range: f64) -> Result<[f64; 2]> {
 
 /// [`fit_restoring`] of a restoring function already built (the perturbation method fits
 /// at every step of its root search).
-pub fn fit_function(fs: &Restoring, range: f64, order: u32) -> Result<PolynomialFit> {
+pub(crate) fn fit_function(fs: &Restoring, range: f64, order: u32) -> Result<PolynomialFit> {
     if !(range.is_finite() && range > 0.0) || order.is_multiple_of(2) || order > 9 {
         return Err(Error::Input(format!("fit range {range} must be > 0 and the order odd from 1 to 9 (got {order})")));
     }

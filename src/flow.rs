@@ -45,7 +45,7 @@ pub trait Flow<S: Space = State>: Sync {
 /// product taken over `pieces` equal parts rescaled as they are multiplied, so that a strongly
 /// damped monodromy (exp(-(C/I) T) below the smallest double, as at w = 5e-5) keeps its
 /// exponent instead of ln 0.
-pub fn log_spectral_radius(flow: &dyn Flow, t0: f64, z0: State, t1: f64, pieces: usize) -> Result<f64> {
+pub(crate) fn log_spectral_radius(flow: &dyn Flow, t0: f64, z0: State, t1: f64, pieces: usize) -> Result<f64> {
     let pieces = pieces.max(1);
     let (mut m, mut log_scale, mut z) = (IDENTITY, 0.0, z0);
     for k in 0..pieces {
@@ -67,6 +67,6 @@ pub fn log_spectral_radius(flow: &dyn Flow, t0: f64, z0: State, t1: f64, pieces:
 /// Pieces for [`log_spectral_radius`] over `span` at damping rate `c` (C/I): each decays by
 /// about e^-1 at most, so an integrator's absolute tolerance on the variational part stays
 /// small against it.
-pub fn pieces_for(c: f64, span: f64) -> usize {
+pub(crate) fn pieces_for(c: f64, span: f64) -> usize {
     ((c * span / 2.0).ceil() as usize).clamp(1, 1_000_000)
 }

@@ -16,7 +16,7 @@ use crate::model::{MeshStiffness, Model, State, Zone};
 /// factor of the stiffest stage (a resonance's amplification, 1e6 at most) and the start's
 /// own size, both in units of the reach scale ([`Model::reach_scale`]: a drift across a wide
 /// clearance is no growth).
-pub const FACTOR: f64 = 1e6;
+pub(crate) const FACTOR: f64 = 1e6;
 
 /// The largest quality factor the bound allows for (undamped models have none).
 const MAX_QUALITY: f64 = 1e6;
@@ -96,7 +96,7 @@ pub fn unbounded(model: &Model, size: Option<f64>, t: f64) -> Error {
 
 /// The largest Floquet multiplier of one stage's linear periodic equation.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct StageMultiplier {
+pub(crate) struct StageMultiplier {
     /// The region of fs.
     pub region: usize,
     /// Whether the stage's monodromy is in a stable zone or which instability.
@@ -133,7 +133,7 @@ impl StageMultiplier {
 /// The stage's multiplier where every sample of an orbit (t = i dt from 0) lies inside one
 /// region of fs: an orbit that never leaves a stage whose k(t) pumps energy in is unstable
 /// with that stage's multiplier.
-pub fn confined(model: &Model, states: &[State], dt: f64) -> Option<StageMultiplier> {
+pub(crate) fn confined(model: &Model, states: &[State], dt: f64) -> Option<StageMultiplier> {
     let fs = model.restoring_function();
     let region = |i: usize, z: &State| fs.region(z[0] - model.transmission_error_at(i as f64 * dt)[0]);
     let first = region(0, states.first()?);
@@ -146,7 +146,7 @@ pub fn confined(model: &Model, states: &[State], dt: f64) -> Option<StageMultipl
 /// The stage with the largest Floquet multiplier of `d'' + (C/I) d' + (K/I) s k(t) d = 0`
 /// over an excitation period, s its slope of fs; None where it cannot be computed. Every
 /// multiplier lies inside the unit circle for a constant k and C > 0.
-pub fn stage_multiplier(model: &Model) -> Option<StageMultiplier> {
+pub(crate) fn stage_multiplier(model: &Model) -> Option<StageMultiplier> {
     let all = stage_multipliers(model);
     if all.is_empty() {
         return None;
@@ -156,7 +156,7 @@ pub fn stage_multiplier(model: &Model) -> Option<StageMultiplier> {
 
 /// Every stage's largest multiplier (the stages of slope 0, free flight, left out); empty
 /// where one cannot be computed.
-pub fn stage_multipliers(model: &Model) -> Vec<StageMultiplier> {
+pub(crate) fn stage_multipliers(model: &Model) -> Vec<StageMultiplier> {
     let fs = model.restoring_function();
     let mut out = Vec::new();
     for (region, (&slope, &zone)) in fs.slopes.iter().zip(&fs.zones).enumerate() {

@@ -40,7 +40,7 @@ pub mod fit;
 pub mod flow;
 pub mod format;
 pub mod fourier;
-pub mod growth;
+pub(crate) mod growth;
 pub mod hbm;
 pub mod integrator;
 pub mod linalg;

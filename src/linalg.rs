@@ -4,10 +4,10 @@
 pub type Mat2 = [[f64; 2]; 2];
 
 /// The 2x2 identity.
-pub const IDENTITY: Mat2 = [[1.0, 0.0], [0.0, 1.0]];
+pub(crate) const IDENTITY: Mat2 = [[1.0, 0.0], [0.0, 1.0]];
 
 /// The product a b.
-pub fn mat_mul(a: &Mat2, b: &Mat2) -> Mat2 {
+pub(crate) fn mat_mul(a: &Mat2, b: &Mat2) -> Mat2 {
     [
         [a[0][0] * b[0][0] + a[0][1] * b[1][0], a[0][0] * b[0][1] + a[0][1] * b[1][1]],
         [a[1][0] * b[0][0] + a[1][1] * b[1][0], a[1][0] * b[0][1] + a[1][1] * b[1][1]],
@@ -15,12 +15,12 @@ pub fn mat_mul(a: &Mat2, b: &Mat2) -> Mat2 {
 }
 
 /// The product a v.
-pub fn mat_vec(a: &Mat2, v: [f64; 2]) -> [f64; 2] {
+pub(crate) fn mat_vec(a: &Mat2, v: [f64; 2]) -> [f64; 2] {
     [a[0][0] * v[0] + a[0][1] * v[1], a[1][0] * v[0] + a[1][1] * v[1]]
 }
 
 /// The determinant of m.
-pub fn determinant(m: &Mat2) -> f64 {
+pub(crate) fn determinant(m: &Mat2) -> f64 {
     m[0][0] * m[1][1] - m[0][1] * m[1][0]
 }
 

@@ -110,7 +110,7 @@ pub enum Stability {
 
 /// How far outside the unit circle an undamped orbit's multipliers may lie and still be
 /// neutral: the monodromy's own accuracy (the integrator's is about its tolerance).
-pub const NEUTRAL_TOLERANCE: f64 = 1e-6;
+pub(crate) const NEUTRAL_TOLERANCE: f64 = 1e-6;
 
 impl Stability {
     /// From the monodromy's largest multiplier modulus; undamped models have no stable
@@ -335,7 +335,7 @@ pub struct Start {
 /// Measures evenly spaced samples covering `periods` whole excitation periods. `motion`
 /// gives (d, d', d'') at t from the sample state z_lo at t_lo (t_lo <= t), to locate the
 /// extrema exactly where d' = 0.
-pub fn measure_samples(
+pub(crate) fn measure_samples(
     model: &Model,
     method: &str,
     samples: &[State],
@@ -464,7 +464,7 @@ pub fn steady_from_series(model: &Model, method: &str, series: &Series, period: 
 
 /// [`steady_from_series`] for a series of the excitation period (base w), its samples taken
 /// by FFT: the same measurement to rounding, at a fraction of the cost.
-pub fn steady_from_periodic_series(model: &Model, method: &str, series: &Series) -> SteadyState {
+pub(crate) fn steady_from_periodic_series(model: &Model, method: &str, series: &Series) -> SteadyState {
     match series.sample_period(SAMPLES_PER_PERIOD) {
         Some(one_period) if series.base == model.omega => {
             let samples = [one_period.as_slice(), one_period.as_slice()].concat();

@@ -42,7 +42,7 @@ thread_local! {
 }
 
 /// The complex one-sided transform of `samples`, plans cached per thread.
-pub fn real_fft(samples: &[f64]) -> Vec<realfft::num_complex::Complex<f64>> {
+pub(crate) fn real_fft(samples: &[f64]) -> Vec<realfft::num_complex::Complex<f64>> {
     PLANNER.with(|planner| {
         let plan = planner.borrow_mut().plan_fft_forward(samples.len());
         let mut input = samples.to_vec();
@@ -54,7 +54,7 @@ pub fn real_fft(samples: &[f64]) -> Vec<realfft::num_complex::Complex<f64>> {
 
 /// The forward and inverse real transforms of length `n`, plans cached per thread: a solver
 /// made once per frequency of a sweep plans nothing after the first.
-pub fn real_fft_plans(n: usize) -> (Arc<dyn RealToComplex<f64>>, Arc<dyn ComplexToReal<f64>>) {
+pub(crate) fn real_fft_plans(n: usize) -> (Arc<dyn RealToComplex<f64>>, Arc<dyn ComplexToReal<f64>>) {
     PLANNER.with(|planner| {
         let mut planner = planner.borrow_mut();
         (planner.plan_fft_forward(n), planner.plan_fft_inverse(n))

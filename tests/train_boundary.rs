@@ -9,7 +9,7 @@ use backlash::flow::Flow;
 use backlash::integrator::Tolerances;
 use backlash::orbit::integrated::IntegratedFlow;
 use backlash::space::Space;
-use backlash::train::boundary::{boundary, Axis, TrainBoundary};
+use backlash::train::boundary::{boundary, TrainBoundary, TrainRange};
 use backlash::train::branch::TrainEventKind;
 use backlash::train::file::{self, TrainPreset};
 use nalgebra::DVector;
@@ -19,8 +19,8 @@ fn preset() -> TrainPreset {
 }
 
 fn window(event: TrainEventKind, x: (f64, f64), y: (f64, f64)) -> TrainBoundary {
-    let x = Axis { key: "omega".into(), from: x.0, to: x.1 };
-    let y = Axis { key: "harmonic.1.amplitude.2".into(), from: y.0, to: y.1 };
+    let x = TrainRange { key: "omega".into(), from: x.0, to: x.1 };
+    let y = TrainRange { key: "harmonic.1.amplitude.2".into(), from: y.0, to: y.1 };
     let settings = ContinuationSettings { max_points: 400, ..ContinuationSettings::default() };
     boundary(&preset(), (event, None), &x, &y, None, &settings, &Control::new()).unwrap()
 }
@@ -88,7 +88,7 @@ fn every_point_of_a_grazing_curve_touches_the_wall() {
 fn a_boundary_that_means_nothing_is_refused() {
     let settings = ContinuationSettings::default();
     let control = Control::new();
-    let axis = |key: &str, from: f64, to: f64| Axis { key: key.into(), from, to };
+    let axis = |key: &str, from: f64, to: f64| TrainRange { key: key.into(), from, to };
     let p = preset();
     let (x, y) = (axis("omega", 0.6, 0.64), axis("harmonic.1.amplitude.2", 0.09, 0.1));
     for (event, x, y, words) in [

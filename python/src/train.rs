@@ -367,9 +367,9 @@ pub fn train_boundary<'py>(
     initial_state: Option<Vec<f64>>,
     progress: Option<Bound<'py, PyAny>>,
 ) -> PyResult<(Document, Vec<String>, Bound<'py, PyDict>)> {
-    use backlash::train::boundary::{boundary, Axis};
+    use backlash::train::boundary::{boundary, TrainRange};
     let event = backlash::train::branch::TrainEventKind::parse(event).map_err(error)?;
-    let (x, y) = (Axis { key: x.0, from: x.1, to: x.2 }, Axis { key: y.0, from: y.1, to: y.2 });
+    let (x, y) = (TrainRange { key: x.0, from: x.1, to: x.2 }, TrainRange { key: y.0, from: y.1, to: y.2 });
     let settings = crate::continuation_settings(points, &settings)?;
     let (z, preset) = (start(train, initial_state)?, train.preset.clone());
     let found =

@@ -123,7 +123,7 @@ pub fn bifurcation_diagram_streamed(
 /// Where a column of a streamed diagram goes: `(part, column)`. The diagram is the parts in
 /// increasing order, each part's columns in the order they come; parts are computed at once on
 /// the thread pool. An error stops the diagram.
-pub type ColumnSink<'a> = dyn Fn(usize, BifurcationColumn) -> Result<()> + Sync + 'a;
+pub(crate) type ColumnSink<'a> = dyn Fn(usize, BifurcationColumn) -> Result<()> + Sync + 'a;
 
 /// [`bifurcation_diagram`] with each column handed to `sink` as it is done and none held: a
 /// diagram of any size in the memory of its parts' columns under way.

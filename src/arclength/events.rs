@@ -18,7 +18,7 @@ pub fn fold(tangent: &DVector<f64>, parameter: usize) -> f64 {
 }
 
 /// A fold's condition on an orbit: det(M - I), zero where a multiplier is +1.
-pub fn fold_multiplier<S: Space>(monodromy: &S::Matrix) -> f64 {
+pub(crate) fn fold_multiplier<S: Space>(monodromy: &S::Matrix) -> f64 {
     S::shifted_determinant(monodromy, 1.0)
 }
 

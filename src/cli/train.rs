@@ -156,7 +156,7 @@ fn range(text: &str, flag: &str) -> Result<(String, f64, f64)> {
 
 /// `boundary` on a train: the threshold curves of one event in two of its keys.
 pub fn run_boundary(a: &args::BoundaryArgs, preset: TrainPreset, control: &Control) -> Result<()> {
-    use backlash::train::boundary::{boundary, Axis};
+    use backlash::train::boundary::{boundary, TrainRange};
     use backlash::train::branch::TrainEventKind;
     let target = super::figure_target(&a.plot, &a.output)?;
     let (kind, suffix) = TrainEventKind::parse(&a.event).map_err(|e| anyhow::anyhow!("--{e}"))?;
@@ -166,7 +166,7 @@ pub fn run_boundary(a: &args::BoundaryArgs, preset: TrainPreset, control: &Contr
     };
     let (xk, xf, xt) = range(&a.x, "--x")?;
     let (yk, yf, yt) = range(&a.y, "--y")?;
-    let (x, y) = (Axis { key: xk, from: xf, to: xt }, Axis { key: yk, from: yf, to: yt });
+    let (x, y) = (TrainRange { key: xk, from: xf, to: xt }, TrainRange { key: yk, from: yf, to: yt });
     let settings = super::continuation::settings(&a.opt, a.points, "--points")?;
     let start = start(&a.initial, &preset)?;
     let bar = Progress::start(control, "boundary");

@@ -20,7 +20,7 @@ use nalgebra::{DMatrix, DVector};
 
 /// The condition that defines an event.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Condition {
+pub(crate) enum Condition {
     Fold,
     Doubling,
     /// A grazing of this breakpoint of fs.
@@ -29,7 +29,7 @@ pub enum Condition {
 
 /// The units the unknowns are measured in.
 #[derive(Debug, Clone)]
-pub struct Units {
+pub(crate) struct Units {
     pub d: f64,
     pub v: f64,
     /// One per parameter: its range's width.
@@ -45,7 +45,7 @@ impl Units {
 }
 
 /// The system of one event in one or two parameters.
-pub struct EventSystem<'a, 'f> {
+pub(crate) struct EventSystem<'a, 'f> {
     pub family: &'a Family<'f>,
     pub condition: Condition,
     pub units: Units,

@@ -221,14 +221,6 @@ impl<'a> Family<'a> {
         }
         Err(Error::Input(format!("`{}` = {}: no neighbouring value is allowed", self.keys[i], values[i])))
     }
-
-    /// dP^n/dp_i at (z, values) by a one-sided difference of step `step`, given P^n(z).
-    pub fn parameter_derivative(&self, z: State, values: &[f64], i: usize, image: State, step: f64) -> Result<State> {
-        let mut v = values.to_vec();
-        v[i] += step;
-        let moved = self.image(z, &v)?;
-        Ok([(moved[0] - image[0]) / step, (moved[1] - image[1]) / step])
-    }
 }
 
 /// The breakpoints of fs a grazing can touch, with the kind of event each means.

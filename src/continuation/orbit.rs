@@ -30,7 +30,7 @@ pub struct BranchRow {
 
 /// A local extremum of u on the orbit.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Extremum {
+pub(crate) struct Extremum {
     pub time: f64,
     pub u: f64,
     /// +1 for a maximum, -1 for a minimum.
@@ -38,7 +38,14 @@ pub struct Extremum {
 }
 
 /// u, u' and u'' at t on the flow from (t_lo, z_lo).
-pub fn relative_motion(flow: &ExactFlow, model: &Model, fs: &Restoring, t_lo: f64, z_lo: State, t: f64) -> [f64; 3] {
+pub(crate) fn relative_motion(
+    flow: &ExactFlow,
+    model: &Model,
+    fs: &Restoring,
+    t_lo: f64,
+    z_lo: State,
+    t: f64,
+) -> [f64; 3] {
     let z = if t == t_lo { z_lo } else { flow.run(t_lo, z_lo, t, &[], false).map(|r| r.end).unwrap_or(z_lo) };
     let [e, de, dde] = model.transmission_error_at(t);
     let acceleration = model.force(t)

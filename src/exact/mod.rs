@@ -6,7 +6,7 @@
 //! continuous and the mesh switches at fixed times, so no event adds a jump (every saltation
 //! matrix is the identity).
 
-pub mod stage;
+pub(crate) mod stage;
 
 use crate::error::{Error, Result};
 use crate::flow::{Flow, FlowResult};

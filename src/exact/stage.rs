@@ -19,7 +19,7 @@ use crate::model::{CosineTerm, Model, State};
 
 /// Search steps per period of the fastest oscillation: small enough that no interval holds two
 /// extrema of the gap, so a grazing touch shows as a sign change of its rate.
-pub const STEPS_PER_PERIOD: f64 = 16.0;
+pub(crate) const STEPS_PER_PERIOD: f64 = 16.0;
 
 /// Below this |mu| tau the forced displacement is taken by its Taylor series; above, the
 /// closed forms lose at most eps / SERIES_REACH^2 of it (1 - Phi_11 is about (|mu| tau)^2 / 2).
@@ -50,7 +50,7 @@ pub struct Drive {
 
 /// One term of e(t) = sum amplitude cos(frequency t + phase), with absolute frequency.
 #[derive(Debug, Clone, Copy)]
-pub struct Wave {
+pub(crate) struct Wave {
     /// The term's absolute frequency n z w, in rad/s.
     pub frequency: f64,
     /// The term's amplitude, in the units of d.
@@ -60,7 +60,7 @@ pub struct Wave {
 }
 
 /// The transmission-error terms of a model at absolute frequencies.
-pub fn waves(model: &Model, terms: &[CosineTerm]) -> Vec<Wave> {
+pub(crate) fn waves(model: &Model, terms: &[CosineTerm]) -> Vec<Wave> {
     terms
         .iter()
         .filter(|t| t.amplitude != 0.0)
@@ -69,7 +69,7 @@ pub fn waves(model: &Model, terms: &[CosineTerm]) -> Vec<Wave> {
 }
 
 /// e, e', e'' at absolute time t.
-pub fn wave_sum(waves: &[Wave], t: f64) -> [f64; 3] {
+pub(crate) fn wave_sum(waves: &[Wave], t: f64) -> [f64; 3] {
     let mut out = [0.0; 3];
     for w in waves {
         let (s, c) = (w.frequency * t + w.phase).sin_cos();
@@ -92,7 +92,7 @@ enum Roots {
 /// The linear dynamics of one piece, with its particular solution and its search step
 /// precomputed.
 #[derive(Debug, Clone)]
-pub struct StageDynamics {
+pub(crate) struct StageDynamics {
     /// The region of fs this piece belongs to.
     pub region: usize,
     damping: f64,
@@ -102,8 +102,6 @@ pub struct StageDynamics {
     roots: Roots,
     /// The largest |mu|: below 1 / tau the closed forms are taken by their Taylor series.
     rate: f64,
-    /// The fastest oscillation of the gap in this piece (rad/s), to size the search.
-    pub fastest: f64,
     /// The search step, its propagator and forced column, and each drive's and wave's
     /// rotation over it.
     pub step: f64,
@@ -178,7 +176,6 @@ impl StageDynamics {
             drives,
             roots,
             rate,
-            fastest,
             step,
             step_propagator: [[1.0, 0.0], [0.0, 1.0]],
             step_forced: [0.0, 0.0],
@@ -320,7 +317,7 @@ impl StageDynamics {
 
 /// Bounds on a piece's motion, where it has them: d within centre +- reach, |d'| below speed.
 #[derive(Debug, Clone, Copy, Default)]
-pub struct Envelope {
+pub(crate) struct Envelope {
     /// (centre, reach): d stays within centre +- reach; None where d is unbounded (free flight).
     pub reach: Option<(f64, f64)>,
     /// A bound on |d'|, where there is one.
@@ -353,7 +350,7 @@ fn affine(phi: &Mat2, forced: State, force: f64, homogeneous: State) -> State {
 
 /// One stretch of motion inside a piece: the dynamics, when it began and its homogeneous part.
 #[derive(Debug, Clone, Copy)]
-pub struct Segment<'a> {
+pub(crate) struct Segment<'a> {
     /// The piece's dynamics the segment moves under.
     pub dynamics: &'a StageDynamics,
     /// The time the segment began.

@@ -10,12 +10,12 @@ use std::sync::Arc;
 
 /// Index of the cosine coefficient of harmonic k (k >= 1) in a block of 2H + 1 unknowns (the
 /// mean first); the sine follows it.
-pub fn cos_index(k: usize) -> usize {
+pub(crate) fn cos_index(k: usize) -> usize {
     2 * k - 1
 }
 
 /// FFT plans and buffers for N samples, made once and reused.
-pub struct Aft {
+pub(crate) struct Aft {
     /// N.
     pub samples: usize,
     inverse: Arc<dyn ComplexToReal<f64>>,
@@ -73,7 +73,7 @@ impl Aft {
 /// The derivative of the coefficients of g(t) u(t) by those of u (harmonics H), from the
 /// coefficients of g up to 2H (`analyse(2 * harmonics)` of g's samples): the nonlinear force's
 /// Jacobian block where g is the slope of the force along u.
-pub fn product_matrix(g0: f64, gc: &[f64], gs: &[f64], harmonics: usize) -> DMatrix<f64> {
+pub(crate) fn product_matrix(g0: f64, gc: &[f64], gs: &[f64], harmonics: usize) -> DMatrix<f64> {
     // (1/N) sum g cos(l t) and (1/N) sum g sin(l t) for any integer l.
     let ch = |l: i64| if l == 0 { g0 } else { gc[l.unsigned_abs() as usize] / 2.0 };
     let sh = |l: i64| if l == 0 { 0.0 } else { l.signum() as f64 * gs[l.unsigned_abs() as usize] / 2.0 };

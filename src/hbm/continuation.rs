@@ -56,7 +56,7 @@ pub struct Located {
 
 /// Everything the continuation needs from outside: the monodromy of an orbit (from the exact
 /// solver) and a sink for streamed points.
-pub struct Hooks<'a> {
+pub struct BranchHooks<'a> {
     /// The monodromy of the orbit with unknowns x at w, or None where it cannot be computed.
     pub monodromy: &'a dyn Fn(&DVector<f64>, f64) -> Option<Mat2>,
     /// Called with each accepted point, as it is found.
@@ -75,7 +75,7 @@ pub type Stop<'a> = &'a dyn Fn(&BranchPoint, &BranchPoint) -> bool;
 /// energy balance bounds every periodic orbit below that (A1 <= I Fp / (C w)); with a varying
 /// one only a Floquet multiplier near +1 (the edge of a parametric resonance, where the
 /// periodic response has a pole in w) lets a branch climb so far.
-pub const UNBOUNDED: f64 = 10.0;
+pub(crate) const UNBOUNDED: f64 = 10.0;
 
 /// A branch that moved less than STILL_DISTANCE (in the arc length of [`Metric`]) over
 /// STILL_POINTS points, or turned back STILL_REVERSALS steps in a row, has stopped moving.
@@ -124,7 +124,7 @@ struct State {
 /// means the same for a model scaled in (d, b, forces), for any amplitude of the response and
 /// any range.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Metric {
+pub(crate) struct Metric {
     /// The unit of x: the larger of the displacement scale and the amplitude so far.
     pub x: f64,
     /// The unit of w: the width of the range.
@@ -201,7 +201,7 @@ pub fn trace(
     course: Course,
     settings: &ContinuationSettings,
     control: &Control,
-    hooks: &mut Hooks,
+    hooks: &mut BranchHooks,
 ) -> Result<Trace> {
     settings.validate()?;
     let Course { start: omega0, upward, lo, hi } = course;

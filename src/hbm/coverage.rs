@@ -11,7 +11,7 @@ use nalgebra::DVector;
 
 /// A located bifurcation with its orbit.
 #[derive(Clone)]
-pub struct Found {
+pub(crate) struct Found {
     /// Where the bifurcation is and its kind.
     pub located: Located,
     /// The orbit at the bifurcation.
@@ -20,11 +20,11 @@ pub struct Found {
 
 /// A point of a restarted branch this close to an earlier branch (in w per range and x per
 /// amplitude) is on it: the restart ends there instead of tracing it again.
-pub const SAME_BRANCH: f64 = 5e-3;
+pub(crate) const SAME_BRANCH: f64 = 5e-3;
 
 /// One traced branch: its rows and their unknowns (w, x) in arc-length order, the
 /// bifurcations on it, and how each of its one or two ends came about.
-pub struct Traced {
+pub(crate) struct Traced {
     /// The branch's rows in arc-length order.
     pub rows: Vec<SweepPoint>,
     /// The unknowns (w, x) of each row, in the same order.
@@ -70,7 +70,7 @@ impl Traced {
 
 /// A branch of twice the period: its rows, its bifurcations, and notes on how it ended where
 /// that was not where it rejoins.
-pub struct Doubled {
+pub(crate) struct Doubled {
     /// The doubled branch's rows.
     pub rows: Vec<SweepPoint>,
     /// The bifurcations located on it.
@@ -82,7 +82,7 @@ pub struct Doubled {
 /// Bifurcations once each: the same kind at the same w and amplitude (to a share `close`
 /// of the range and of the amplitude) found twice, on two branches or on the two halves of a
 /// symmetric one, is one.
-pub fn once_each(all: Vec<Bifurcation>, span: f64, scale: f64, close: f64) -> Vec<Bifurcation> {
+pub(crate) fn once_each(all: Vec<Bifurcation>, span: f64, scale: f64, close: f64) -> Vec<Bifurcation> {
     let mut out: Vec<Bifurcation> = Vec::new();
     for b in all {
         let seen = out.iter().any(|o| {
@@ -100,7 +100,7 @@ pub fn once_each(all: Vec<Bifurcation>, span: f64, scale: f64, close: f64) -> Ve
 /// Folds closer than `tolerance` in w along the branch are one turn and its truncation wiggles
 /// (a non-smooth force makes the truncated branch zigzag by ~1e-4 near a fold): an odd run is
 /// one fold (its middle one), an even run none.
-pub fn merge_wiggles(located: Vec<Found>, tolerance: f64) -> Vec<Found> {
+pub(crate) fn merge_wiggles(located: Vec<Found>, tolerance: f64) -> Vec<Found> {
     let mut out: Vec<Found> = Vec::new();
     let mut run: Vec<Found> = Vec::new();
     let flush = |run: &mut Vec<Found>, out: &mut Vec<Found>| {
@@ -137,7 +137,7 @@ pub fn interval(a: f64, b: f64) -> String {
 }
 
 /// The parts of [lo, hi] that none of `covered` (closed intervals) holds, ascending.
-pub fn uncovered(lo: f64, hi: f64, covered: &[(f64, f64)]) -> Vec<(f64, f64)> {
+pub(crate) fn uncovered(lo: f64, hi: f64, covered: &[(f64, f64)]) -> Vec<(f64, f64)> {
     // An empty interval (a > b: nothing traced) covers nothing.
     let mut intervals: Vec<(f64, f64)> = covered.iter().copied().filter(|(a, b)| a <= b).collect();
     intervals.sort_by(|a, b| a.0.total_cmp(&b.0));
@@ -161,7 +161,7 @@ pub fn uncovered(lo: f64, hi: f64, covered: &[(f64, f64)]) -> Vec<(f64, f64)> {
 
 /// The coefficients of the odd orders of a series of base w / 2 (sine and cosine of each):
 /// the sub-harmonic part, which a shift by one excitation period negates.
-pub fn odd_part(series: &Series) -> Vec<f64> {
+pub(crate) fn odd_part(series: &Series) -> Vec<f64> {
     series
         .orders
         .iter()
@@ -173,7 +173,7 @@ pub fn odd_part(series: &Series) -> Vec<f64> {
 
 /// The share of the sub-harmonic part in the oscillation: |odd| / |all| (0 on an orbit of the
 /// excitation period).
-pub fn odd_share(series: &Series) -> f64 {
+pub(crate) fn odd_share(series: &Series) -> f64 {
     let odd: f64 = odd_part(series).iter().map(|v| v * v).sum();
     let all: f64 = series.sine.iter().chain(&series.cosine).map(|v| v * v).sum();
     (odd / all.max(1e-300)).sqrt()
@@ -183,7 +183,7 @@ pub fn odd_share(series: &Series) -> f64 {
 /// branch: it passed through zero, where the branch meets the orbit of the excitation period
 /// (a period doubling, a pitchfork in these unknowns). Past it the path runs on along the
 /// same orbits shifted by one excitation period.
-pub fn odd_part_reversed(previous: &Series, next: &Series) -> bool {
+pub(crate) fn odd_part_reversed(previous: &Series, next: &Series) -> bool {
     let (a, b) = (odd_part(previous), odd_part(next));
     a.iter().zip(&b).map(|(x, y)| x * y).sum::<f64>() <= 0.0
 }

@@ -3,9 +3,9 @@
 //! real FFT to N samples, fs there, forward FFT back), and the Jacobian through the same
 //! transform: the Fourier coefficients of fs'(d(t)) give every entry of dF/dx.
 
-pub mod aft;
+pub(crate) mod aft;
 pub mod continuation;
-pub mod coverage;
+pub(crate) mod coverage;
 pub mod newton;
 
 use crate::error::{Error, Result};
@@ -47,7 +47,7 @@ pub struct Balance {
 }
 
 /// dR/dx and dR/dw.
-pub type Derivatives = (DMatrix<f64>, DVector<f64>);
+pub(crate) type Derivatives = (DMatrix<f64>, DVector<f64>);
 
 /// The AFT samples N used for `harmonics` H when `requested` are asked for: the Jacobian needs
 /// the coefficients of fs'(d) up to 2H, so N >= 4H + 4; a count below that is refused, a count

@@ -31,10 +31,10 @@ mod rows;
 pub use column::{Column, MapPoint, Reading};
 pub use measure::{regime_code, stability_code, Measure};
 pub use problem::{row_cells_of, MapProblem, Solved};
-pub use rows::{rows, rows_of, rows_streamed, rows_streamed_of, RowSink, StreamSink};
+pub use rows::{rows, rows_of, rows_streamed, rows_streamed_of, MapRowSink, StreamSink};
 
 /// Points on one axis at most (as a sweep).
-pub const MAX_AXIS_POINTS: usize = 1_000_000;
+pub(crate) const MAX_AXIS_POINTS: usize = 1_000_000;
 
 /// One axis of a map: a model parameter (a key of [`crate::model::PARAMETERS`]) at `points`
 /// evenly spaced values from `from` to `to`.

@@ -41,7 +41,7 @@ impl<W> InOrder<'_, W> {
 
 /// Where [`rows`] hands each finished row: called on the pool's threads, one call at a time;
 /// an error stops the map ([`Error::Cancelled`] to stop quietly).
-pub type RowSink<'a> = dyn FnMut(MapRow) -> Result<()> + Send + 'a;
+pub type MapRowSink<'a> = dyn FnMut(MapRow) -> Result<()> + Send + 'a;
 
 /// Where [`rows_streamed`] hands each finished row: its index, its y value and what `begin`
 /// and `cell` made of it.
@@ -59,7 +59,7 @@ pub fn rows(
     spec: &MapSpec,
     indices: &[usize],
     control: &Control,
-    sink: &mut RowSink,
+    sink: &mut MapRowSink,
 ) -> Result<()> {
     rows_of(&PairMap { model, method, spec }, indices, control, sink)
 }

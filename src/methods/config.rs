@@ -20,9 +20,6 @@ pub use super::integration::IntegrationConfig;
 pub use super::perturbation::PerturbationConfig;
 pub use super::ritz::RitzConfig;
 
-/// How the time-domain methods (exact, integration) look for the steady state.
-pub type SearchConfig = super::shooting::SearchSettings;
-
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -41,7 +41,7 @@ fn specs() -> Vec<Spec> {
 }
 
 /// The exact flow needs nothing beyond the model.
-pub struct Closed;
+pub(crate) struct Closed;
 
 impl FlowBuilder for Closed {
     type Flow = ExactFlow;

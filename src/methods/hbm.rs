@@ -11,7 +11,7 @@ use crate::arclength::End;
 use crate::control::Control;
 use crate::error::{Error, Result};
 use crate::fourier::Series;
-use crate::hbm::continuation::{reason, trace, BranchPoint, Course, Hooks, Stop};
+use crate::hbm::continuation::{reason, trace, BranchHooks, BranchPoint, Course, Stop};
 use crate::hbm::coverage::{
     interval, merge_wiggles, odd_part_reversed, odd_share, once_each, uncovered, Doubled, Found, Traced,
 };
@@ -37,7 +37,7 @@ pub const INFO: MethodInfo = MethodInfo {
 };
 
 /// The most harmonics a continuation takes: its cost grows as H^3 per point.
-pub const MAX_CONTINUATION_HARMONICS: usize = 256;
+pub(crate) const MAX_CONTINUATION_HARMONICS: usize = 256;
 
 pub use super::group::Toggle;
 
@@ -256,7 +256,7 @@ impl Hbm {
             sink(&row);
             rows.push(row);
         };
-        let mut hooks = Hooks { monodromy: &monodromy, on_point: &mut on_point, stop };
+        let mut hooks = BranchHooks { monodromy: &monodromy, on_point: &mut on_point, stop };
         let settings = self.continuation();
         let traced = trace(&mut balance, x0, course, &settings, control, &mut hooks)?;
         let found = traced

@@ -51,7 +51,7 @@ fn specs() -> Vec<Spec> {
 }
 
 /// The integrator with its tolerances.
-pub struct Adaptive(Tolerances);
+pub(crate) struct Adaptive(Tolerances);
 
 impl FlowBuilder for Adaptive {
     type Flow = Integrator;

@@ -11,7 +11,7 @@ pub mod perturbation;
 pub mod ritz;
 pub mod settings;
 pub mod shooting;
-pub mod time_domain;
+pub(crate) mod time_domain;
 
 use crate::control::Control;
 use crate::error::{Error, Result};
@@ -25,7 +25,7 @@ pub use settings::{Choice, Kind, Settings, Spec, Value};
 pub const CHECK_TOLERANCE_DESCRIPTION: &str = "largest distance (relative to the orbit's amplitude) of an answer from the exact orbit Newton shooting finds from its state, for the verdict `orbit`";
 
 /// The values `check_tolerance` takes: [`crate::periodic::CHECK_TOLERANCES`], by factors.
-pub fn check_tolerance_kind() -> Kind {
+pub(crate) fn check_tolerance_kind() -> Kind {
     Kind::Float {
         min: *crate::periodic::CHECK_TOLERANCES.start(),
         max: *crate::periodic::CHECK_TOLERANCES.end(),
@@ -53,7 +53,7 @@ pub trait Trajectory: Send {
 
 /// Times a trajectory is asked for: finite, ascending, none before `since` (where the last
 /// call ended), and a span the model allows in one run. The error names the first bad time.
-pub fn check_times(model: &Model, times: &[f64], since: f64) -> Result<()> {
+pub(crate) fn check_times(model: &Model, times: &[f64], since: f64) -> Result<()> {
     let mut last = since;
     for (i, &t) in times.iter().enumerate() {
         if !t.is_finite() || t < last {
@@ -167,7 +167,7 @@ pub struct Hooks {
 }
 
 /// A method with nothing to add: no fit, no reported details.
-pub const NO_HOOKS: Hooks = Hooks { fit: |_| None, reports: &[] };
+pub(crate) const NO_HOOKS: Hooks = Hooks { fit: |_| None, reports: &[] };
 
 /// A polynomial fit of fs that a method solves with.
 #[derive(Debug, Clone, PartialEq)]
@@ -220,13 +220,13 @@ pub fn build(settings: &Settings) -> Result<Box<dyn Method>> {
 /// The flow that gives the monodromy and the reference orbit of a model: the exact solver,
 /// or the integrator at tight tolerances where the exact solver cannot take the model (a
 /// Fourier-series mesh stiffness).
-pub fn reference_flow(model: &Model) -> Result<Box<dyn crate::flow::Flow + Send>> {
+pub(crate) fn reference_flow(model: &Model) -> Result<Box<dyn crate::flow::Flow + Send>> {
     crate::periodic::reference_flow(model).map(|(flow, _)| flow)
 }
 
 /// The monodromy over `periods` excitation periods of the reference flow from a periodic
 /// approximation's state at t = 0 (harmonic balance locates its bifurcations with it).
-pub fn monodromy_of(model: &Model, series: &Series, periods: u32) -> Option<crate::linalg::Mat2> {
+pub(crate) fn monodromy_of(model: &Model, series: &Series, periods: u32) -> Option<crate::linalg::Mat2> {
     let flow = reference_flow(model).ok()?;
     flow.transition(0.0, series.state(0.0), model.period() * periods as f64).ok().map(|(_, m)| m)
 }
@@ -235,7 +235,7 @@ pub fn monodromy_of(model: &Model, series: &Series, periods: u32) -> Option<crat
 /// Floquet multiplier outside the unit circle) where the reference flow from it grows
 /// without bound: the response there is unbounded, and the orbit is no answer. An orbit that
 /// coexists with a bounded attractor is kept (its stability says unstable).
-pub fn refuse_unbounded(model: &Model, state: &SteadyState, control: &Control) -> Result<()> {
+pub(crate) fn refuse_unbounded(model: &Model, state: &SteadyState, control: &Control) -> Result<()> {
     let Some(stage) = crate::growth::confined(model, &state.orbit.states, state.orbit.dt) else { return Ok(()) };
     if stage.modulus <= 1.0 {
         return Ok(());
@@ -275,7 +275,7 @@ pub fn reference_method(model: &Model) -> Result<Box<dyn Method>> {
 /// [`reference_method`] for a starting guess: the same search and verdicts, but no budget
 /// beyond `max_periods` for motion with no period (a guess needs no long transient followed to
 /// its end; a chaotic motion would otherwise run four budgets).
-pub fn reference_guess(model: &Model) -> Result<Box<dyn Method>> {
+pub(crate) fn reference_guess(model: &Model) -> Result<Box<dyn Method>> {
     reference_with(model, &[("transient_budget", "1")])
 }
 

@@ -160,30 +160,16 @@ impl LindstedtPoincare {
 /// `nonlinearity` 3 |eps| A^2 / (8 w0^2), the backbone's relative frequency shift (weak
 /// nonlinearity); `detuning` |w - w0| / (2 w0), the relative error of treating the forcing
 /// as near-resonant; `offset` |Fm / w^2| over the fit range, the mean deflection against the
-/// range fs is fitted over. Results with any part above [`VALIDITY_BOUND`] are refused.
+/// range fs is fitted over. Reported beside the answer; whether it holds is the exact check's
+/// verdict (issue 17), not a bound on these.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct Validity {
+pub(crate) struct Validity {
     /// 3 |eps| A^2 / (8 w0^2): the backbone's relative frequency shift.
     pub nonlinearity: f64,
     /// |w - w0| / (2 w0): the relative detuning from resonance.
     pub detuning: f64,
     /// |Fm / w^2| over the fit range: the mean deflection against the fitted range.
     pub offset: f64,
-}
-
-/// The largest part of [`Validity`] the method answers with.
-pub const VALIDITY_BOUND: f64 = 1.0;
-
-impl Validity {
-    /// The largest part, held against [`VALIDITY_BOUND`].
-    pub fn measure(&self) -> f64 {
-        self.nonlinearity.max(self.detuning).max(self.offset)
-    }
-
-    /// True when no part exceeds [`VALIDITY_BOUND`].
-    pub fn holds(&self) -> bool {
-        self.measure() <= VALIDITY_BOUND
-    }
 }
 
 /// The perturbation problem of one model: which harmonic drives it and how fs is fitted.

@@ -12,7 +12,7 @@ use crate::periodic::{check, Answer, CheckSettings};
 use crate::solution::{Start, SteadyState, Verdict};
 
 /// Makes the flow of one model: the only thing a time-domain method adds.
-pub trait FlowBuilder: Send + Sync + 'static {
+pub(crate) trait FlowBuilder: Send + Sync + 'static {
     /// The flow the builder makes.
     type Flow: Flow + Send + 'static;
     /// The flow of `model`; fails where the flow cannot take the model.
@@ -20,7 +20,7 @@ pub trait FlowBuilder: Send + Sync + 'static {
 }
 
 /// A time-domain method: a flow, Newton shooting for the steady state, and the transient.
-pub struct TimeDomain<B: FlowBuilder> {
+pub(crate) struct TimeDomain<B: FlowBuilder> {
     /// The method's registry name.
     pub name: &'static str,
     /// Makes the flow of each model.

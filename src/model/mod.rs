@@ -28,7 +28,7 @@ pub use syntax::parse_state;
 /// A phase as read (a file, the command line): itself within [-pi, pi], else reduced to
 /// (-pi, pi] once, through the sine and cosine, whose argument reduction is exact to the
 /// last bit (a phase of 1e100 added to j w t would otherwise swamp it: the motion lost).
-pub fn reduce_phase(phase: f64) -> f64 {
+pub(crate) fn reduce_phase(phase: f64) -> f64 {
     if !phase.is_finite() || phase.abs() <= std::f64::consts::PI {
         return phase;
     }

@@ -29,7 +29,7 @@ impl Model {
 
     /// The largest length the model holds: the clearances, the stage breakpoints and the
     /// static deflections. Bounds a motion may reach without growing without bound
-    /// ([`crate::growth::Growth`]) and spans what a view of fs shows; never a tolerance's unit.
+    /// (the growth test, `growth::Growth`) and spans what a view of fs shows; never a tolerance's unit.
     pub fn reach_scale(&self) -> f64 {
         let scale = self.breakpoint_reach().max(self.displacement_scale());
         if scale > 0.0 && scale.is_finite() {

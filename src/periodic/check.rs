@@ -356,7 +356,7 @@ fn orbit_exponent(model: &Model, orbit: &NearestOrbit) -> f64 {
 }
 
 /// Where a checked answer's stability comes from, as its details say it.
-pub const STABILITY_FROM: &str = "the exact orbit the check found from the answer's state at t = 0";
+pub(crate) const STABILITY_FROM: &str = "the exact orbit the check found from the answer's state at t = 0";
 
 /// Checks one row of a frequency response (at its own w) in place, as [`check_steady`].
 pub fn check_point(model: &Model, point: &mut SweepPoint, settings: &CheckSettings, control: &Control) -> Result<()> {

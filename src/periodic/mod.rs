@@ -59,7 +59,7 @@ pub const LONG_MULTIPLE: u32 = 256;
 /// The flow every answer is checked against: the exact solver, or the integrator at tight
 /// tolerances where the exact solver cannot take the model (a Fourier-series mesh
 /// stiffness), with the name the check reports.
-pub fn reference_flow(model: &Model) -> Result<(Box<dyn Flow + Send>, &'static str)> {
+pub(crate) fn reference_flow(model: &Model) -> Result<(Box<dyn Flow + Send>, &'static str)> {
     match crate::exact::ExactFlow::new(model) {
         Ok(flow) => Ok((Box::new(flow), "exact")),
         Err(Error::Unsupported { .. }) => {
@@ -72,14 +72,14 @@ pub fn reference_flow(model: &Model) -> Result<(Box<dyn Flow + Send>, &'static s
 
 pub use crate::orbit::NewtonSettings;
 
-/// A fixed point of one gear pair's period map.
-pub type FixedPoint = crate::orbit::FixedPoint<State>;
-
-/// What [`newton`] gives: the fixed point, or the start's own residual where it failed.
-pub type Shot = crate::orbit::Shot<State>;
-
 /// [`crate::orbit::newton`] on one gear pair's period map over `span`, in its [`Scales`].
-pub fn newton(flow: &dyn Flow, span: f64, z: State, scales: Scales, settings: &NewtonSettings) -> Shot {
+pub fn newton(
+    flow: &dyn Flow,
+    span: f64,
+    z: State,
+    scales: Scales,
+    settings: &NewtonSettings,
+) -> crate::orbit::Shot<State> {
     crate::orbit::newton(flow, span, z, &scales.units(), settings)
 }
 
@@ -99,7 +99,7 @@ pub fn minimal_period(
 /// Samples `periods` excitation periods of the flow from z at t = 0 and measures them
 /// (extrema located where d' = 0 between samples). `closing_after`, when given, adds the
 /// state at that time (within the window) as the second value: the period map's image.
-pub fn measure_window(
+pub(crate) fn measure_window(
     flow: &dyn Flow,
     model: &Model,
     method: &str,
@@ -111,7 +111,7 @@ pub fn measure_window(
 }
 
 /// [`measure_window`] with `per_period` samples an excitation period.
-pub fn measure_sampled(
+pub(crate) fn measure_sampled(
     flow: &dyn Flow,
     model: &Model,
     method: &str,
@@ -128,7 +128,7 @@ pub fn measure_sampled(
 /// m: m periods of the flow are sampled and measured, and its samples repeated to fill the
 /// window (the orbit closes to the shot's tolerance, and the image at m periods, returned,
 /// lets the check say how well). Its line at w / 2 where m is odd is zero, as it is.
-pub fn measure_orbit(
+pub(crate) fn measure_orbit(
     flow: &dyn Flow,
     model: &Model,
     method: &str,
@@ -151,7 +151,7 @@ pub fn measure_orbit(
 /// periods from z at t = 0 (the first at t = 0), and the state at `closing_after` where given
 /// (within the window). A state beyond the growth bound ends the run: the response is
 /// unbounded.
-pub fn sample_periods(
+pub(crate) fn sample_periods(
     flow: &dyn Flow,
     model: &Model,
     z: State,
@@ -192,7 +192,7 @@ pub fn sample_periods(
 
 /// Measures samples of the flow evenly spaced over `periods` excitation periods from z at
 /// t = 0 (the first at t = 0), as [`measure_sampled`] takes them.
-pub fn measure_run(
+pub(crate) fn measure_run(
     flow: &dyn Flow,
     model: &Model,
     method: &str,

@@ -6,7 +6,7 @@ use super::{parameter_label, Chart, Figure, Kind, Marker, Series, Stroke, PALETT
 use backlash::error::number;
 use backlash::response::Direction;
 use backlash::solution::{Stability, Verdict};
-use backlash::train::boundary::{Axis, TrainBoundary};
+use backlash::train::boundary::{TrainBoundary, TrainRange};
 use backlash::train::branch::{TrainBranch, TrainEventKind};
 use backlash::train::compare::TrainResponseComparison;
 use backlash::train::section::TrainColumn;
@@ -142,7 +142,7 @@ pub fn boundary(b: &TrainBoundary) -> Figure {
             Series::new(name, PALETTE[color], Kind::Line(Stroke::Solid), c.points.iter().map(|p| (p.x, p.y)).collect())
         })
         .collect();
-    let range = |a: &Axis| Some((a.from.min(a.to), a.from.max(a.to)));
+    let range = |a: &TrainRange| Some((a.from.min(a.to), a.from.max(a.to)));
     Figure::Chart(Chart {
         title: format!("Where the train's orbit has its {word}{of} (exact)"),
         x_label: parameter_label(&b.x.key),

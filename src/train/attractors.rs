@@ -19,7 +19,7 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 /// The starts per axis [`attractors`] takes.
-pub const GRID: std::ops::RangeInclusive<usize> = 2..=64;
+pub(crate) const GRID: std::ops::RangeInclusive<usize> = 2..=64;
 
 /// Excitation periods a start runs at most (the search's `max_periods` where fewer).
 pub const PERIODS: usize = 1000;

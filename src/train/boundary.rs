@@ -28,7 +28,7 @@ use serde::Serialize;
 
 /// One axis of the window: a key of the preset and its range.
 #[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Axis {
+pub struct TrainRange {
     /// The key (`omega`, `mesh.1.damping`, ...).
     pub key: String,
     /// One end.
@@ -37,7 +37,7 @@ pub struct Axis {
     pub to: f64,
 }
 
-impl Axis {
+impl TrainRange {
     fn width(&self) -> f64 {
         (self.to - self.from).abs()
     }
@@ -91,9 +91,9 @@ pub struct TrainBoundary {
     /// The clearance a grazing is of (from 1); none for the others.
     pub clearance: Option<usize>,
     /// The first parameter.
-    pub x: Axis,
+    pub x: TrainRange,
     /// The second parameter.
-    pub y: Axis,
+    pub y: TrainRange,
     /// The curves found.
     pub curves: Vec<TrainCurve>,
 }
@@ -101,8 +101,8 @@ pub struct TrainBoundary {
 /// The family of trains over the plane, and the event's condition on it.
 struct Plane<'a> {
     preset: &'a TrainPreset,
-    x: &'a Axis,
-    y: &'a Axis,
+    x: &'a TrainRange,
+    y: &'a TrainRange,
     event: TrainEventKind,
     /// The clearance a grazing is of (0-based).
     clearance: usize,
@@ -382,8 +382,8 @@ fn traced(curves: &[TrainCurve], period: u32, x: f64, y: f64, plane: &Plane, set
 pub fn boundary(
     preset: &TrainPreset,
     (event, clearance): (TrainEventKind, Option<usize>),
-    x: &Axis,
-    y: &Axis,
+    x: &TrainRange,
+    y: &TrainRange,
     start: Option<&DVector<f64>>,
     settings: &ContinuationSettings,
     control: &Control,

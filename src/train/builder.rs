@@ -113,7 +113,7 @@ impl From<Contact> for ContactValue {
 
 /// The two sides from a file's `half_backlash` or `drive_clearance` and `back_clearance`
 /// (`at` names the table in the message).
-pub fn contacts(
+pub(crate) fn contacts(
     half_backlash: Option<f64>,
     drive: Option<ContactValue>,
     back: Option<ContactValue>,

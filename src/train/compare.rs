@@ -123,7 +123,7 @@ pub struct TrainResponseComparison {
     #[serde(skip)]
     pub rows: std::result::Result<Vec<SweepRow>, String>,
     /// How it agrees with the exact sweep, where both exist.
-    pub agreement: Option<Agreement>,
+    pub agreement: Option<TrainAgreement>,
     /// Wall-clock time the sweep took, in seconds.
     pub seconds: f64,
 }
@@ -131,7 +131,7 @@ pub struct TrainResponseComparison {
 /// How a method's sweep agrees with the exact one in the measured clearance's amplitude, on
 /// the same grid (the gear pair's [`crate::compare::Agreement`] for trains).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct Agreement {
+pub struct TrainAgreement {
     /// The largest |dA| from an exact orbit of the exact sweeps to the method's nearest
     /// verified row at its w (its whole amplitude where the method has none there).
     pub missed: f64,
@@ -155,7 +155,7 @@ pub struct Agreement {
 
 /// How `rows` (a method's sweep) agree with `exact` (the exact sweep on the same grid) in
 /// clearance `clearance`'s amplitude.
-pub fn agreement(rows: &[SweepRow], exact: &[SweepRow], clearance: usize) -> Agreement {
+pub fn agreement(rows: &[SweepRow], exact: &[SweepRow], clearance: usize) -> TrainAgreement {
     let same = |a: f64, b: f64| (a - b).abs() <= 1e-9 * a.abs().max(b.abs());
     let amplitude = |s: &TrainSteady| s.clearances[clearance].amplitude;
     let check = |s: &TrainSteady| s.exact_check.as_ref().map(|c| c.verdict);
@@ -187,7 +187,7 @@ pub fn agreement(rows: &[SweepRow], exact: &[SweepRow], clearance: usize) -> Agr
     distances.sort_by(f64::total_cmp);
     let median = crate::compare::median(&distances);
     let answered = rows.iter().filter_map(|r| r.steady.as_ref().ok());
-    Agreement {
+    TrainAgreement {
         missed,
         extra,
         non_orbits: answered.filter(|s| check(s) == Some(Verdict::None)).count(),

@@ -150,10 +150,10 @@ pub struct Train {
 }
 
 /// The most coordinates a train may have.
-pub const MAX_COORDINATES: usize = 32;
+pub(crate) const MAX_COORDINATES: usize = 32;
 
 /// The most clearances a train may have.
-pub const MAX_CLEARANCES: usize = 8;
+pub(crate) const MAX_CLEARANCES: usize = 8;
 
 impl Train {
     /// n, the number of coordinates.

@@ -26,7 +26,7 @@ pub(crate) use super::measures::measure;
 pub use super::solver::{method_list, search_settings, TrainMethod, TrainSolver, METHODS};
 
 /// A train and its flow, for the search.
-pub struct TrainSystem<'a> {
+pub(crate) struct TrainSystem<'a> {
     /// The train.
     pub train: &'a Train,
     /// Its flow: exact, or integrated.

@@ -253,7 +253,7 @@ struct ResponseEntry<'a> {
     title: &'a str,
     #[serde(serialize_with = "crate::compare::serialize_result")]
     sweep: std::result::Result<Points<'a>, &'a str>,
-    agreement: &'a Option<super::compare::Agreement>,
+    agreement: &'a Option<super::compare::TrainAgreement>,
     seconds: f64,
 }
 
@@ -455,7 +455,7 @@ pub fn boundary_csv(boundary: &TrainBoundary, train: &Train) -> String {
 
 /// The columns of a section point after `lead`: q1..qn, v1..vn, then each clearance's u_J and
 /// its rate du_J.
-pub fn section_columns(train: &Train, lead: &[&str]) -> Vec<String> {
+pub(crate) fn section_columns(train: &Train, lead: &[&str]) -> Vec<String> {
     let (n, m) = (train.coordinates(), train.clearances.len());
     let mut head: Vec<String> = lead.iter().map(|s| s.to_string()).collect();
     head.extend((1..=n).map(|i| format!("q{i}")));

@@ -3,7 +3,7 @@
 //! [`boundary`] from the seeds it finds in the window (as a gear pair's
 //! [`crate::continuation::thresholds`]).
 
-use super::boundary::{boundary, Axis, TrainBoundary};
+use super::boundary::{boundary, TrainBoundary, TrainRange};
 use super::branch::TrainEventKind;
 use super::file::TrainPreset;
 use crate::arclength::ContinuationSettings;
@@ -35,8 +35,8 @@ pub fn event_name(kind: TrainEventKind, clearance: Option<usize>) -> String {
 /// event's [`boundary`] sets the control's progress afresh.
 pub fn thresholds(
     preset: &TrainPreset,
-    x: &Axis,
-    y: &Axis,
+    x: &TrainRange,
+    y: &TrainRange,
     start: Option<&DVector<f64>>,
     settings: &ContinuationSettings,
     control: &Control,

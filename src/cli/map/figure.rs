@@ -132,8 +132,8 @@ pub fn train_thresholds(
     control: &Control,
 ) -> Result<Vec<Curve>> {
     use backlash::continuation::ContinuationSettings;
-    use backlash::train::boundary::Axis;
-    let axis = |a: &backlash::map::Axis| Axis { key: a.key.clone(), from: a.from, to: a.to };
+    use backlash::train::boundary::TrainRange;
+    let axis = |a: &backlash::map::Axis| TrainRange { key: a.key.clone(), from: a.from, to: a.to };
     // Curves need not be finer than the map they are drawn over.
     let most = 16 * spec.x.points.max(spec.y.points).max(10);
     let settings = ContinuationSettings { max_points: most, ..ContinuationSettings::default() };

@@ -20,7 +20,7 @@ pub(super) trait LeastSquares {
 
 /// Why a minimiser stopped.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Termination {
+pub(crate) enum Termination {
     /// The residual is orthogonal to every column of J (a stationary point).
     Gradient,
     /// The step is below the tolerance relative to the point.

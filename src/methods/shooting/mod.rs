@@ -382,7 +382,7 @@ pub const APERIODIC_SAMPLES: usize = 64;
 
 /// A monodromy's spectral radius below which its Floquet exponent is taken from a product in
 /// pieces ([`crate::flow::log_spectral_radius`]) instead.
-pub const SMALL_RADIUS: f64 = 1e-6;
+pub(crate) const SMALL_RADIUS: f64 = 1e-6;
 
 /// The Lyapunov exponent per excitation period above which [`find_steady`] takes motion for
 /// chaos (a stable orbit's is negative, a neutral one's within noise of zero).

@@ -392,7 +392,7 @@ impl Scan {
 /// One crossing of a breakpoint on a run: at `t`, clearance `clearance` passed into the region
 /// above (`up`) or below, from `from` to region `to` of its fs, the state there `state`.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Crossing {
+pub(crate) struct Crossing {
     /// The instant.
     pub t: f64,
     /// The clearance crossing (0-based).
@@ -472,7 +472,7 @@ impl PiecewiseFlow {
 
 /// A flow of a piecewise-linear system that also tells its crossings and integrates its state:
 /// what a train's measures need (the exact flow and the integrator both give it).
-pub trait Walk: Flow<DVector<f64>> + Send {
+pub(crate) trait Walk: Flow<DVector<f64>> + Send {
     /// The run of [`Flow::run`], calling `crossed` at every crossing of a breakpoint, in order
     /// (the rattle measures count impacts and time in the gap from these instants).
     fn walk(

@@ -258,8 +258,8 @@ pub fn map_thresholds(
     control: &Control,
     on_event: &dyn Fn(usize, usize, &str),
 ) -> backlash::Result<TrainThresholds> {
-    use backlash::train::boundary::Axis;
-    let axis = |a: &backlash::map::Axis| Axis { key: a.key.clone(), from: a.from, to: a.to };
+    use backlash::train::boundary::TrainRange;
+    let axis = |a: &backlash::map::Axis| TrainRange { key: a.key.clone(), from: a.from, to: a.to };
     let spec = &key.spec;
     let most = 16 * spec.x.points.max(spec.y.points).max(10);
     let settings = backlash::arclength::ContinuationSettings { max_points: most, ..Default::default() };

@@ -5,7 +5,7 @@ use super::{rows_of, Entry, Row, Switch, TrainApp, TrainPopup, TrainView};
 use crate::tui::keymap::{self, Action, Trigger};
 use backlash::preset::SweepRange;
 use backlash::train::file::Form;
-use backlash::train::parameters::Kind;
+use backlash::train::parameters::ParameterKind;
 use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyEventKind};
 
 impl TrainApp {
@@ -307,12 +307,12 @@ impl TrainApp {
             Row::SweepPoints => current + steps as f64,
             Row::SweepFrom | Row::SweepTo => current * 10f64.powf(steps as f64 / 20.0),
             Row::Parameter(p) => match p.kind {
-                Kind::Positive => current * 10f64.powf(steps as f64 / 20.0),
-                Kind::Phase => current + steps as f64 * std::f64::consts::PI / 36.0,
-                Kind::Signed | Kind::NonNegative => {
+                ParameterKind::Positive => current * 10f64.powf(steps as f64 / 20.0),
+                ParameterKind::Phase => current + steps as f64 * std::f64::consts::PI / 36.0,
+                ParameterKind::Signed | ParameterKind::NonNegative => {
                     let step = nice_step(p.scale);
                     let next = ((current / step).round() + steps as f64) * step;
-                    if p.kind == Kind::NonNegative && next < 0.0 {
+                    if p.kind == ParameterKind::NonNegative && next < 0.0 {
                         0.0
                     } else {
                         next

@@ -24,7 +24,7 @@ use super::theme::Theme;
 use backlash::preset::Preset;
 use backlash::train::branch::{TrainBranch, TrainBranchRow, TrainEvent};
 use backlash::train::file::TrainPreset;
-use backlash::train::parameters::Parameter;
+use backlash::train::parameters::TrainParameter;
 use backlash::train::steady::{SweepRow, TrainSolver, METHODS};
 use std::path::PathBuf;
 use std::time::Duration;
@@ -33,7 +33,7 @@ use std::time::Duration;
 #[derive(Debug, Clone, PartialEq)]
 pub enum Row {
     /// A scalar of the train.
-    Parameter(Parameter),
+    Parameter(TrainParameter),
     SweepFrom,
     SweepTo,
     SweepPoints,

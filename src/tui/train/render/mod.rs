@@ -19,7 +19,7 @@ use crate::tui::render::too_small;
 use backlash::rattle::Regime;
 use backlash::solution::{Stability, Verdict};
 use backlash::train::branch::TrainEventKind;
-use backlash::train::parameters::Kind;
+use backlash::train::parameters::ParameterKind;
 use ratatui::layout::{Constraint, Layout, Rect};
 use ratatui::style::Modifier;
 use ratatui::text::{Line, Span};
@@ -106,10 +106,10 @@ fn hint(app: &TrainApp, row: &Row) -> Vec<String> {
     match row {
         Row::Parameter(p) => {
             let moves = match p.kind {
-                Kind::Positive => "> 0, ×1.12 steps",
-                Kind::NonNegative => ">= 0",
-                Kind::Signed => "any",
-                Kind::Phase => "rad, 5° steps",
+                ParameterKind::Positive => "> 0, ×1.12 steps",
+                ParameterKind::NonNegative => ">= 0",
+                ParameterKind::Signed => "any",
+                ParameterKind::Phase => "rad, 5° steps",
             };
             vec![format!("--set {}", p.key), moves.to_string()]
         }
