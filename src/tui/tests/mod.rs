@@ -7,6 +7,7 @@ mod editing;
 mod instrument;
 mod layers;
 mod map;
+mod map_jobs;
 mod truth;
 mod views;
 
