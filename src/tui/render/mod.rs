@@ -162,7 +162,13 @@ fn draw_tabs(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
 
 fn draw_main(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {
     let [top, bottom] = Layout::vertical([Constraint::Percentage(50), Constraint::Percentage(50)]).areas(area);
-    let columns = [Constraint::Percentage(58), Constraint::Percentage(42)];
+    // Narrow (60 columns): halves, so the phase plane's x axis has room for two labels, a
+    // scale; the time chart needs fewer cells for its own two.
+    let columns = if area.width < 40 {
+        [Constraint::Percentage(50), Constraint::Percentage(50)]
+    } else {
+        [Constraint::Percentage(58), Constraint::Percentage(42)]
+    };
     let [time_area, spectrum_area] = Layout::horizontal(columns).areas(top);
     let [frequency_area, phase_area] = Layout::horizontal(columns).areas(bottom);
     time::draw(frame, app, screen, time_area);

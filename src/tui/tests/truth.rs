@@ -168,21 +168,23 @@ fn tick_labels_sit_where_their_values_are_drawn() {
         press(&mut a, KeyCode::Esc);
         for (w, h) in SIZES {
             let (buffer, screen) = draw(&a, w, h);
-            let mut labels = 0;
             for frame in &screen.plots {
                 let what = format!("{name} {w}x{h} {}", frame.name);
-                for (centre, v) in x_labels(&buffer, frame) {
+                let xs = x_labels(&buffer, frame);
+                for &(centre, v) in &xs {
                     let at = column_of(frame, v);
                     assert!((centre - at).abs() <= 1, "{what}: x label {v} centred at {centre}, drawn at {at}");
-                    labels += 1;
                 }
-                for (row, v) in y_labels(&buffer, frame) {
+                let ys = y_labels(&buffer, frame);
+                for &(row, v) in &ys {
                     let at = row_of(frame, v);
                     assert!((row - at).abs() <= 1, "{what}: y label {v} on row {row}, drawn on {at}");
                 }
-            }
-            if w >= 80 && !screen.plots.is_empty() {
-                assert!(labels >= 2 * screen.plots.len(), "{name} {w}x{h}: {labels} x labels");
+                // Two labels on each axis are a scale; one is not (issue 29: the phase plane
+                // at 60x20 had only its 0). The compare view's harmonics are categories: one
+                // label per group of bars, however many there are.
+                let least_x = if frame.name == "harmonics" { 1 } else { 2 };
+                assert!(xs.len() >= least_x && ys.len() >= 2, "{what}: {} x and {} y labels", xs.len(), ys.len());
             }
         }
     }

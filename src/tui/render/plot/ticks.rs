@@ -145,10 +145,13 @@ pub fn fit(lo: f64, hi: f64, fixed: bool, room: Room) -> ([f64; 2], Vec<Tick>) {
     };
     // In order of preference: close bounds with two labels or more; bounds on whole steps
     // that stretch the data's range by a quarter at most; close bounds with one label.
+    // Two labels on bounds more than twice the data's range squeeze the data into a corner
+    // (0 and 2 around 0.6..1.1): every n-th label of a finer step is the better scale.
     let close = |step: f64, least: usize| {
         let bounds = bounds_for(minor(step));
         let ticks = room.keep(bounds, multiples(bounds, step))?;
-        (ticks.len() >= least).then_some((bounds, ticks))
+        let loose = least >= 2 && !fixed && bounds[1] - bounds[0] > 2.0 * (hi - lo);
+        (ticks.len() >= least && !loose).then_some((bounds, ticks))
     };
     let whole = |step: f64| {
         let bounds = bounds_for(step);
@@ -176,7 +179,15 @@ pub fn fit(lo: f64, hi: f64, fixed: bool, room: Room) -> ([f64; 2], Vec<Tick>) {
         })
     };
     let found = steps.iter().find_map(|&s| close(s, 2)).or_else(|| steps.iter().find_map(|&s| whole(s)));
+    // Else thinned labels of a step finer than one label a cell: on an axis of two rows,
+    // every third 0.2 of ±0.4 labels -0.4 and 0.2, where the coarser steps label 0 alone.
+    let finer: Vec<f64> =
+        std::iter::successors(Some(ladder((hi - lo) / (4.0 * room.cells.max(1) as f64))), |s| Some(ladder(s * 1.01)))
+            .take_while(|s| *s <= 4.0 * (hi - lo))
+            .take(40)
+            .collect();
     let found = found.or_else(|| steps.iter().find_map(|&s| thinned(s)));
+    let found = found.or_else(|| finer.iter().find_map(|&s| thinned(s)));
     let found = found.or_else(|| steps.iter().find_map(|&s| close(s, 1)));
     // Nothing fits a label: the finest close bounds, unlabelled.
     found.unwrap_or_else(|| (bounds_for(minor(first_step)), Vec::new()))
@@ -245,13 +256,27 @@ mod tests {
     #[test]
     fn two_rows_keep_two_labels() {
         let room = Room { cells: 2, horizontal: false, overhang: (0, 0) };
-        for (lo, hi) in [(-0.5, 0.5), (0.0, 0.63), (-0.06, 0.06)] {
+        // (-0.35, 0.4): the large orbit's d' at 60x20, which had its 0 alone.
+        for (lo, hi) in [(-0.5, 0.5), (0.0, 0.63), (-0.06, 0.06), (-0.35, 0.4)] {
             let (b, ticks) = fit(lo, hi, false, room);
             assert!(b[0] <= lo && b[1] >= hi, "{b:?}");
             assert_eq!(ticks.len(), 2, "{lo}..{hi}: {ticks:?}");
             // Each label on its own row, at its value.
             let rows: Vec<i64> = ticks.iter().map(|t| room.cell(b, t.value)).collect();
             assert!(rows[0] != rows[1], "{ticks:?} on rows {rows:?}");
+        }
+    }
+
+    /// Issue 29: the phase plane's x axis at 60x20 (seven cells, then nine) and A(w)'s, whose
+    /// two labels must not sit on bounds that squeeze the data into a corner (0 and 2 around
+    /// 0.6..1.1).
+    #[test]
+    fn a_narrow_axis_keeps_a_scale_on_snug_bounds() {
+        for (cells, lo, hi) in [(9u16, -0.0432, 0.0832), (11, 0.6, 1.1), (13, 0.6, 1.1)] {
+            let room = Room { cells, horizontal: true, overhang: (0, 0) };
+            let (b, ticks) = fit(lo, hi, false, room);
+            assert!(ticks.len() >= 2, "{cells} cells, {lo}..{hi}: {ticks:?}");
+            assert!(b[1] - b[0] <= 2.0 * (hi - lo), "{cells} cells, {lo}..{hi}: bounds {b:?}");
         }
     }
 
