@@ -56,6 +56,15 @@ pub enum Error {
         #[source]
         source: Box<Error>,
     },
+    /// A value is refused where it is named by a key (`mesh.2`, `gear.idler`,
+    /// `clearance.1.direction`, `mass`), so a file's reader can point at its line.
+    #[error("{reason}")]
+    Field {
+        /// The key of what is refused.
+        field: String,
+        /// Why, a whole sentence that names it.
+        reason: String,
+    },
     /// A method cannot answer for this model or request (outside its validity, or a feature it
     /// does not take): it says so instead of returning a number.
     #[error("{method}: {reason}")]
@@ -97,6 +106,11 @@ pub enum Error {
 }
 
 impl Error {
+    /// A refusal of what `field` names.
+    pub fn field(field: impl Into<String>, reason: impl Into<String>) -> Self {
+        Error::Field { field: field.into(), reason: reason.into() }
+    }
+
     /// An io error on `path`.
     pub fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
         Error::Io { path: path.into(), source }

@@ -186,8 +186,9 @@ fn the_builder_assembles_the_idler_train_as_derived_by_hand() {
     let error = file::parse(&text, "loop.toml").unwrap_err().to_string();
     let header = text.lines().enumerate().filter(|(_, l)| l.trim() == "[[meshes]]").nth(2).unwrap().0 + 1;
     assert!(error.contains(&format!("loop.toml: line {header}")) && error.contains("mesh 3 closes a loop"), "{error}");
-    // Each refusal of a file names its line: a gear no mesh knows, a matrix not symmetric, a
-    // direction of the wrong length.
+    // Each refusal of a file names its line, from the key the refusal carries (no message is
+    // read for it): a gear no mesh knows, a matrix not symmetric, a direction of the wrong
+    // length, and the four below.
     let idler = include_str!("../presets/idler_train.toml");
     let chain = include_str!("../presets/chain_unilateral.toml");
     for (text, wrong, what) in [
@@ -202,6 +203,28 @@ fn the_builder_assembles_the_idler_train_as_derived_by_hand() {
             "not symmetric",
         ),
         (chain.replace("direction = [1.0, 0.0]", "direction = [1.0]"), "direction =", "direction"),
+        // A gear no mesh connects (its name), one named twice (the first of its names), a mesh
+        // with both forms of clearance (its header), a mesh of a gear with itself.
+        (
+            idler.replacen(
+                "[[meshes]]",
+                "[[gears]]\nname = \"spare\"\ninertia = 1.0\nbase_radius = 1.0\n\n[[meshes]]",
+                1,
+            ),
+            "name = \"spare\"",
+            "gear `spare` is in no mesh",
+        ),
+        (idler.replace("name = \"driven\"", "name = \"idler\""), "name = \"idler\"", "named twice"),
+        (
+            idler.replacen("half_backlash = 0.1", "half_backlash = 0.1\ndrive_clearance = 0.1", 1),
+            "[[meshes]]",
+            "both given",
+        ),
+        (
+            idler.replacen("gears = [\"driver\", \"idler\"]", "gears = [\"driver\", \"driver\"]", 1),
+            "gears = [\"driver\", \"driver\"]",
+            "with itself",
+        ),
     ] {
         let error = file::parse(&text, "bad.toml").unwrap_err().to_string();
         let line = text.lines().position(|l| l.contains(wrong)).unwrap() + 1;

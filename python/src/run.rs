@@ -18,9 +18,11 @@ const SPIN: Duration = Duration::from_micros(200);
 pub fn error(e: Error) -> PyErr {
     let text = e.to_string();
     match e {
-        Error::Parameter { .. } | Error::Input(_) | Error::Toml { .. } | Error::Invalid { .. } => {
-            InputError::new_err(text)
-        }
+        Error::Parameter { .. }
+        | Error::Input(_)
+        | Error::Field { .. }
+        | Error::Toml { .. }
+        | Error::Invalid { .. } => InputError::new_err(text),
         Error::Io { .. } => FileError::new_err(text),
         Error::Unsupported { .. } => UnsupportedError::new_err(text),
         Error::Cancelled => pyo3::exceptions::PyKeyboardInterrupt::new_err(text),

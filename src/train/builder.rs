@@ -122,12 +122,14 @@ pub(crate) fn contacts(
     match (half_backlash, drive, back) {
         (Some(b), None, None) => Ok((Contact::At(b), Contact::At(b))),
         (None, Some(d), Some(b)) => Ok((d.into(), b.into())),
-        (Some(_), _, _) => Err(Error::Input(format!(
-            "{at}: half_backlash and drive_clearance/back_clearance both given; give one form"
-        ))),
-        _ => Err(Error::Input(format!(
-            "{at}: give half_backlash, or both drive_clearance and back_clearance (a number, or \"none\")"
-        ))),
+        (Some(_), _, _) => Err(Error::field(
+            at,
+            format!("{at}: half_backlash and drive_clearance/back_clearance both given; give one form"),
+        )),
+        _ => Err(Error::field(
+            at,
+            format!("{at}: give half_backlash, or both drive_clearance and back_clearance (a number, or \"none\")"),
+        )),
     }
 }
 
@@ -214,7 +216,7 @@ impl Builder {
         }
         for (i, g) in self.gears.iter().enumerate() {
             if self.gears[..i].iter().any(|o| o.name == g.name) {
-                return Err(Error::Input(format!("gear `{}` is named twice", g.name)));
+                return Err(Error::field(format!("gear.{}", g.name), format!("gear `{}` is named twice", g.name)));
             }
             positive(format!("gear.{}.inertia", g.name), g.inertia)?;
             positive(format!("gear.{}.base_radius", g.name), g.base_radius)?;
@@ -228,18 +230,25 @@ impl Builder {
             if let Some(h) =
                 g.harmonics.iter().find(|h| h.order == 0 || !h.amplitude.is_finite() || !h.phase.is_finite())
             {
-                return Err(Error::Input(format!(
-                    "gear `{}`: a harmonic of order {}, amplitude {}, phase {}: order at least 1, the others finite",
-                    g.name, h.order, h.amplitude, h.phase
-                )));
+                return Err(Error::field(
+                    format!("gear.{}", g.name),
+                    format!(
+                        "gear `{}`: a harmonic of order {}, amplitude {}, phase {}: order at least 1, the others finite",
+                        g.name, h.order, h.amplitude, h.phase
+                    ),
+                ));
             }
         }
-        let gear = |name: &str, what: &str| -> Result<usize> {
+        // `what` names the connection in words (`mesh 2`), `key` by its key (`mesh.2`).
+        let gear = |name: &str, what: &str, key: &str| -> Result<usize> {
             self.gears.iter().position(|g| g.name == name).ok_or_else(|| {
-                Error::Input(format!(
-                    "{what} names gear `{name}`, which is not among the gears ({})",
-                    self.gears.iter().map(|g| g.name.as_str()).collect::<Vec<_>>().join(", ")
-                ))
+                Error::field(
+                    format!("{key}.gears"),
+                    format!(
+                        "{what} names gear `{name}`, which is not among the gears ({})",
+                        self.gears.iter().map(|g| g.name.as_str()).collect::<Vec<_>>().join(", ")
+                    ),
+                )
             })
         };
         let (count, rows) = (self.gears.len(), self.meshes.len() + self.shafts.len());
@@ -250,10 +259,11 @@ impl Builder {
         let (mut damping, mut stiffness) = (DMatrix::zeros(rows, rows), DMatrix::zeros(rows, rows));
         let mut names = Vec::with_capacity(rows);
         for (i, mesh) in self.meshes.iter().enumerate() {
-            let what = format!("mesh {}", i + 1);
-            let (a, b) = (gear(&mesh.gears[0], &what)?, gear(&mesh.gears[1], &what)?);
+            let (what, key) = (format!("mesh {}", i + 1), format!("mesh.{}", i + 1));
+            let (a, b) = (gear(&mesh.gears[0], &what, &key)?, gear(&mesh.gears[1], &what, &key)?);
             if a == b {
-                return Err(Error::Input(format!("{what} meshes gear `{}` with itself", mesh.gears[0])));
+                let reason = format!("{what} meshes gear `{}` with itself", mesh.gears[0]);
+                return Err(Error::field(format!("{key}.gears"), reason));
             }
             positive(format!("mesh.{}.stiffness", i + 1), mesh.stiffness)?;
             at_least_zero(format!("mesh.{}.damping", i + 1), mesh.damping)?;
@@ -267,10 +277,11 @@ impl Builder {
             names.push(format!("mesh {}-{}", mesh.gears[0], mesh.gears[1]));
         }
         for (k, shaft) in self.shafts.iter().enumerate() {
-            let (i, what) = (self.meshes.len() + k, format!("shaft {}", k + 1));
-            let (a, b) = (gear(&shaft.gears[0], &what)?, gear(&shaft.gears[1], &what)?);
+            let (i, what, key) = (self.meshes.len() + k, format!("shaft {}", k + 1), format!("shaft.{}", k + 1));
+            let (a, b) = (gear(&shaft.gears[0], &what, &key)?, gear(&shaft.gears[1], &what, &key)?);
             if a == b {
-                return Err(Error::Input(format!("{what} joins gear `{}` to itself", shaft.gears[0])));
+                let reason = format!("{what} joins gear `{}` to itself", shaft.gears[0]);
+                return Err(Error::field(format!("{key}.gears"), reason));
             }
             positive(format!("shaft.{}.stiffness", k + 1), shaft.stiffness)?;
             at_least_zero(format!("shaft.{}.damping", k + 1), shaft.damping)?;
@@ -281,10 +292,11 @@ impl Builder {
             names.push(format!("shaft {}-{}", shaft.gears[0], shaft.gears[1]));
         }
         if let Some(g) = (0..count).find(|&g| kinematic.column(g).amax() == 0.0) {
-            return Err(Error::Input(format!(
-                "gear `{}` is in no mesh or shaft: connect it or leave it out",
-                self.gears[g].name
-            )));
+            let name = &self.gears[g].name;
+            return Err(Error::field(
+                format!("gear.{name}"),
+                format!("gear `{name}` is in no mesh or shaft: connect it or leave it out"),
+            ));
         }
         // A connection between gears already joined closes a loop (union-find over the gears).
         let mut root: Vec<usize> = (0..count).collect();
@@ -300,14 +312,14 @@ impl Builder {
             let ends: Vec<usize> = (0..count).filter(|&g| row[g] != 0.0).collect();
             let (a, b) = (find(&mut root, ends[0]), find(&mut root, ends[1]));
             if a == b {
-                let what = if i < self.meshes.len() {
-                    format!("mesh {}", i + 1)
-                } else {
-                    format!("shaft {}", i + 1 - self.meshes.len())
-                };
-                return Err(Error::Input(format!(
-                    "{what} closes a loop of gears: a train must be a tree of gears (leave one connection of the loop out)"
-                )));
+                let (table, index) =
+                    if i < self.meshes.len() { ("mesh", i + 1) } else { ("shaft", i + 1 - self.meshes.len()) };
+                return Err(Error::field(
+                    format!("{table}.{index}"),
+                    format!(
+                        "{table} {index} closes a loop of gears: a train must be a tree of gears (leave one connection of the loop out)"
+                    ),
+                ));
             }
             root[a] = b;
         }

@@ -232,8 +232,7 @@ pub fn parse(text: &str, origin: &str) -> Result<TrainPreset> {
     let file: PresetFile = crate::preset::from_toml(text, origin)?;
     let invalid = |e: Error| {
         let line = match &e {
-            Error::Parameter { field, .. } => line_of_field(text, field),
-            Error::Input(message) => line_of_message(text, message),
+            Error::Parameter { field, .. } | Error::Field { field, .. } => line_of_field(text, field),
             _ => None,
         };
         Error::Invalid { origin: origin.to_string(), line, source: Box::new(e) }
@@ -281,7 +280,7 @@ fn matrix_train(file: MatrixFile) -> Result<Train> {
     let n = file.mass.len();
     let matrix = |name: &str, rows: &[Vec<f64>]| -> Result<DMatrix<f64>> {
         if rows.len() != n || rows.iter().any(|r| r.len() != n) {
-            return Err(Error::Input(format!("`{name}` must be {n} rows of {n} numbers (as `mass` is)")));
+            return Err(Error::field(name, format!("`{name}` must be {n} rows of {n} numbers (as `mass` is)")));
         }
         Ok(DMatrix::from_fn(n, n, |i, j| rows[i][j]))
     };
@@ -320,46 +319,15 @@ fn matrix_train(file: MatrixFile) -> Result<Train> {
     Ok(train)
 }
 
-/// The line a refusal's message points at, where it names something of the file: a mesh or
-/// shaft by its number (its table's header), a gear a connection names (the `gears = [...]`
-/// line naming it), a matrix by its key, a clearance's direction.
-fn line_of_message(text: &str, message: &str) -> Option<usize> {
-    let lines: Vec<&str> = text.lines().collect();
-    let header = |table: &str, index: usize| -> Option<usize> {
-        let header = format!("[[{table}]]");
-        lines.iter().enumerate().filter(|(_, l)| l.trim() == header).nth(index.checked_sub(1)?).map(|(i, _)| i + 1)
-    };
-    let number_after = |word: &str| -> Option<usize> {
-        let rest = message.split_once(word)?.1;
-        rest.split(|c: char| !c.is_ascii_digit()).next()?.parse().ok()
-    };
-    if let Some(name) = message.split_once("names gear `").and_then(|(_, rest)| rest.split_once('`')).map(|(n, _)| n) {
-        let quoted = format!("\"{name}\"");
-        return lines.iter().position(|l| l.trim_start().starts_with("gears") && l.contains(&quoted)).map(|i| i + 1);
-    }
-    if let Some(name) = message.strip_prefix("gear `").and_then(|rest| rest.split_once('`')).map(|(n, _)| n) {
-        let quoted = format!("\"{name}\"");
-        return lines.iter().position(|l| l.trim_start().starts_with("name") && l.contains(&quoted)).map(|i| i + 1);
-    }
-    if let Some(j) = number_after("clearance.").filter(|_| message.contains(".direction")) {
-        return line_of_field(text, &format!("clearance.{j}.direction"));
-    }
-    for (word, table) in [("mesh ", "meshes"), ("shaft ", "shafts")] {
-        if message.starts_with(word) {
-            return header(table, number_after(word)?);
-        }
-    }
-    let quoted = message.strip_prefix('`')?.split_once('`')?.0;
-    crate::preset::line_of(text, quoted)
-}
-
 /// The line of a field named `table.INDEX.key` (`clearance.2.stiffness`, `mesh.1.damping`,
 /// `gear.idler.inertia`): the key's first line after the table's INDEX-th header (or the
 /// gear's name), where it can be found.
 fn line_of_field(text: &str, field: &str) -> Option<usize> {
     let parts: Vec<&str> = field.split('.').collect();
     let (table, which, key) = match parts.as_slice() {
-        [table, which, key, ..] => (*table, *which, key.split('[').next().unwrap_or(key)),
+        [table, which, key, ..] => (*table, *which, Some(key.split('[').next().unwrap_or(key))),
+        // A whole item (`mesh.2`, `gear.idler`): its header, or its gear's name.
+        [table, which] => (*table, *which, None),
         [key] => return crate::preset::line_of(text, key),
         _ => return None,
     };
@@ -380,6 +348,7 @@ fn line_of_field(text: &str, field: &str) -> Option<usize> {
             lines.iter().enumerate().filter(|(_, l)| l.trim() == header).nth(index.checked_sub(1)?)?.0
         }
     };
+    let Some(key) = key else { return Some(start + 1) };
     lines.iter().enumerate().skip(start).find_map(|(i, l)| {
         let l = l.trim_start();
         (l.starts_with(key) && l[key.len()..].trim_start().starts_with('=')).then_some(i + 1)

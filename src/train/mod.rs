@@ -84,7 +84,8 @@ impl TrainClearance {
             allowed: allowed.into(),
         };
         if self.direction.len() != n || !self.direction.iter().all(|x| x.is_finite()) || self.direction.amax() == 0.0 {
-            return Err(Error::Input(format!("{at}.direction must be {n} finite numbers, not all zero")));
+            let field = format!("{at}.direction");
+            return Err(Error::field(&field, format!("{field} must be {n} finite numbers, not all zero")));
         }
         if !(self.stiffness > 0.0 && self.stiffness.is_finite()) {
             return Err(bad("stiffness", self.stiffness, "> 0 and finite"));
@@ -101,9 +102,10 @@ impl TrainClearance {
         }
         if let (Contact::At(p), Contact::At(m)) = (self.drive, self.back) {
             if p + m < 0.0 {
-                return Err(Error::Input(format!(
-                    "{at}: drive_clearance + back_clearance = {p} + {m} must be at least 0 (the gap's width)"
-                )));
+                return Err(Error::field(
+                    at,
+                    format!("{at}: drive_clearance + back_clearance = {p} + {m} must be at least 0 (the gap's width)"),
+                ));
             }
         }
         for (i, stage) in self.stages.iter().enumerate() {
@@ -112,10 +114,10 @@ impl TrainClearance {
                 Side::Back => (self.back, "back_clearance"),
             };
             let Some(b) = side.clearance() else {
-                return Err(Error::Input(format!(
-                    "{at}.stages[{}]: a stage on a side with no contact ({name} = \"none\")",
-                    i + 1
-                )));
+                return Err(Error::field(
+                    at,
+                    format!("{at}.stages[{}]: a stage on a side with no contact ({name} = \"none\")", i + 1),
+                ));
             };
             if !(stage.at > b && stage.at.is_finite()) {
                 return Err(bad(&format!("stages[{}].at", i + 1), stage.at, &format!("> {name} = {b} and finite")));
@@ -233,7 +235,7 @@ impl Train {
         }
         for (name, m) in [("damping", &self.damping), ("stiffness", &self.stiffness)] {
             if (m - m.transpose()).amax() > 1e-12 * m.amax() {
-                return Err(Error::Input(format!("`{name}` is not symmetric")));
+                return Err(Error::field(name, format!("`{name}` is not symmetric")));
             }
         }
         if self.clearances.is_empty() || self.clearances.len() > MAX_CLEARANCES {
