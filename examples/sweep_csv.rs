@@ -1,7 +1,7 @@
 //! Sweeps a preset's frequency range with Ritz, checked against the exact flow, and prints
 //! the rows as CSV: `cargo run --example sweep_csv --no-default-features -- table1_b01`.
 
-use backlash::format::Kind;
+use backlash::format::DocumentKind;
 use backlash::methods::config::{Config, RitzConfig};
 use backlash::methods::ritz::Force;
 use backlash::response::{Directions, SweepRequest, SWEEP_COLUMNS};
@@ -15,7 +15,7 @@ fn main() -> backlash::Result<()> {
     let range = preset.sweep;
     let request = SweepRequest { from: range.from, to: range.to, points: range.points, directions: Directions::Both };
     let response = frequency_response(ritz.as_ref(), &preset.model, &request, [0.0, 0.0], &Control::new(), &|_| {})?;
-    print!("{}", Kind::Sweep.csv_line());
+    print!("{}", DocumentKind::Sweep.csv_line());
     println!("{}", SWEEP_COLUMNS.join(","));
     for row in &response.points {
         println!("{}", row.csv_fields().join(","));

@@ -14,7 +14,7 @@ pub const PROGRAM: &str = concat!("backlash ", env!("CARGO_PKG_VERSION"));
 /// What a document holds; each kind has its own version.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 #[non_exhaustive]
-pub enum Kind {
+pub enum DocumentKind {
     /// One steady state (`steady`).
     Steady,
     /// The coexisting attractors (`steady --all`).
@@ -68,62 +68,62 @@ pub enum Kind {
     TrainMap,
 }
 
-impl Kind {
+impl DocumentKind {
     /// Every kind, in the order docs/FORMATS.md lists them.
-    pub const ALL: [Kind; 24] = [
-        Kind::Steady,
-        Kind::Attractors,
-        Kind::Time,
-        Kind::Spectrum,
-        Kind::Sweep,
-        Kind::Compare,
-        Kind::CompareResponses,
-        Kind::Poincare,
-        Kind::Bifurcation,
-        Kind::Branch,
-        Kind::Boundary,
-        Kind::Map,
-        Kind::TrainSteady,
-        Kind::TrainSweep,
-        Kind::TrainTime,
-        Kind::TrainBranch,
-        Kind::TrainBoundary,
-        Kind::TrainPoincare,
-        Kind::TrainBifurcation,
-        Kind::TrainAttractors,
-        Kind::TrainSpectrum,
-        Kind::TrainCompare,
-        Kind::TrainCompareResponses,
-        Kind::TrainMap,
+    pub const ALL: [DocumentKind; 24] = [
+        DocumentKind::Steady,
+        DocumentKind::Attractors,
+        DocumentKind::Time,
+        DocumentKind::Spectrum,
+        DocumentKind::Sweep,
+        DocumentKind::Compare,
+        DocumentKind::CompareResponses,
+        DocumentKind::Poincare,
+        DocumentKind::Bifurcation,
+        DocumentKind::Branch,
+        DocumentKind::Boundary,
+        DocumentKind::Map,
+        DocumentKind::TrainSteady,
+        DocumentKind::TrainSweep,
+        DocumentKind::TrainTime,
+        DocumentKind::TrainBranch,
+        DocumentKind::TrainBoundary,
+        DocumentKind::TrainPoincare,
+        DocumentKind::TrainBifurcation,
+        DocumentKind::TrainAttractors,
+        DocumentKind::TrainSpectrum,
+        DocumentKind::TrainCompare,
+        DocumentKind::TrainCompareResponses,
+        DocumentKind::TrainMap,
     ];
 
     /// The kind's name in `backlash.<name>/<N>`.
     pub fn as_str(self) -> &'static str {
         match self {
-            Kind::Steady => "steady",
-            Kind::Attractors => "attractors",
-            Kind::Time => "time",
-            Kind::Spectrum => "spectrum",
-            Kind::Sweep => "sweep",
-            Kind::Compare => "compare",
-            Kind::CompareResponses => "compare_responses",
-            Kind::Poincare => "poincare",
-            Kind::Bifurcation => "bifurcation",
-            Kind::Branch => "branch",
-            Kind::Boundary => "boundary",
-            Kind::Map => "map",
-            Kind::TrainSteady => "train_steady",
-            Kind::TrainSweep => "train_sweep",
-            Kind::TrainTime => "train_time",
-            Kind::TrainBranch => "train_branch",
-            Kind::TrainBoundary => "train_boundary",
-            Kind::TrainPoincare => "train_poincare",
-            Kind::TrainBifurcation => "train_bifurcation",
-            Kind::TrainAttractors => "train_attractors",
-            Kind::TrainSpectrum => "train_spectrum",
-            Kind::TrainCompare => "train_compare",
-            Kind::TrainCompareResponses => "train_compare_responses",
-            Kind::TrainMap => "train_map",
+            DocumentKind::Steady => "steady",
+            DocumentKind::Attractors => "attractors",
+            DocumentKind::Time => "time",
+            DocumentKind::Spectrum => "spectrum",
+            DocumentKind::Sweep => "sweep",
+            DocumentKind::Compare => "compare",
+            DocumentKind::CompareResponses => "compare_responses",
+            DocumentKind::Poincare => "poincare",
+            DocumentKind::Bifurcation => "bifurcation",
+            DocumentKind::Branch => "branch",
+            DocumentKind::Boundary => "boundary",
+            DocumentKind::Map => "map",
+            DocumentKind::TrainSteady => "train_steady",
+            DocumentKind::TrainSweep => "train_sweep",
+            DocumentKind::TrainTime => "train_time",
+            DocumentKind::TrainBranch => "train_branch",
+            DocumentKind::TrainBoundary => "train_boundary",
+            DocumentKind::TrainPoincare => "train_poincare",
+            DocumentKind::TrainBifurcation => "train_bifurcation",
+            DocumentKind::TrainAttractors => "train_attractors",
+            DocumentKind::TrainSpectrum => "train_spectrum",
+            DocumentKind::TrainCompare => "train_compare",
+            DocumentKind::TrainCompareResponses => "train_compare_responses",
+            DocumentKind::TrainMap => "train_map",
         }
     }
 
@@ -132,22 +132,30 @@ impl Kind {
         match self {
             // 2: the verdicts of motion with no period (chaotic, quasi_periodic, long_period),
             // the waveform in the check's distance, lyapunov_windows and stable_orbit.
-            Kind::Steady | Kind::Attractors | Kind::Sweep | Kind::Compare | Kind::CompareResponses => 2,
+            DocumentKind::Steady
+            | DocumentKind::Attractors
+            | DocumentKind::Sweep
+            | DocumentKind::Compare
+            | DocumentKind::CompareResponses => 2,
             // 2: the continued parameter as `parameter` (`x`, `y`), its key in a comment line.
-            Kind::Branch | Kind::Boundary => 2,
-            Kind::Time | Kind::Spectrum | Kind::Poincare | Kind::Bifurcation | Kind::Map => 1,
-            Kind::TrainSteady
-            | Kind::TrainSweep
-            | Kind::TrainTime
-            | Kind::TrainBranch
-            | Kind::TrainBoundary
-            | Kind::TrainPoincare
-            | Kind::TrainBifurcation
-            | Kind::TrainAttractors
-            | Kind::TrainSpectrum
-            | Kind::TrainCompare
-            | Kind::TrainCompareResponses
-            | Kind::TrainMap => 1,
+            DocumentKind::Branch | DocumentKind::Boundary => 2,
+            DocumentKind::Time
+            | DocumentKind::Spectrum
+            | DocumentKind::Poincare
+            | DocumentKind::Bifurcation
+            | DocumentKind::Map => 1,
+            DocumentKind::TrainSteady
+            | DocumentKind::TrainSweep
+            | DocumentKind::TrainTime
+            | DocumentKind::TrainBranch
+            | DocumentKind::TrainBoundary
+            | DocumentKind::TrainPoincare
+            | DocumentKind::TrainBifurcation
+            | DocumentKind::TrainAttractors
+            | DocumentKind::TrainSpectrum
+            | DocumentKind::TrainCompare
+            | DocumentKind::TrainCompareResponses
+            | DocumentKind::TrainMap => 1,
         }
     }
 
@@ -195,7 +203,7 @@ pub struct Document<T> {
 
 impl<T> Document<T> {
     /// A document of `kind` written by this build.
-    pub fn new(kind: Kind, body: T) -> Document<T> {
+    pub fn new(kind: DocumentKind, body: T) -> Document<T> {
         Document { format: kind.tag(), program: PROGRAM.to_string(), body }
     }
 }
@@ -219,8 +227,8 @@ pub struct Table {
 
 impl Table {
     /// A table headed by the `# backlash.<kind>/<N>` line of `kind`, where it has one.
-    pub fn new(kind: Option<Kind>) -> Table {
-        Table { text: kind.map_or(String::new(), Kind::csv_line) }
+    pub fn new(kind: Option<DocumentKind>) -> Table {
+        Table { text: kind.map_or(String::new(), DocumentKind::csv_line) }
     }
 
     /// A `# ` line.
@@ -254,14 +262,14 @@ impl Table {
 }
 
 /// The JSON text of a document of `kind` holding `body` (pretty, with a final newline).
-pub fn to_json<T: Serialize>(kind: Kind, body: &T) -> String {
+pub fn to_json<T: Serialize>(kind: DocumentKind, body: &T) -> String {
     let mut text = serde_json::to_string_pretty(&Document::new(kind, body)).unwrap_or_default();
     text.push('\n');
     text
 }
 
 /// Reads a JSON document of `kind` as the CLI writes it: its format checked first.
-pub fn read<T: DeserializeOwned>(kind: Kind, text: &str) -> Result<T> {
+pub fn read<T: DeserializeOwned>(kind: DocumentKind, text: &str) -> Result<T> {
     #[derive(Deserialize)]
     struct Head {
         format: Option<String>,
@@ -276,7 +284,7 @@ pub fn read<T: DeserializeOwned>(kind: Kind, text: &str) -> Result<T> {
 }
 
 /// Checks the first line of a CSV of `kind`.
-pub fn check_csv(kind: Kind, text: &str) -> Result<()> {
+pub fn check_csv(kind: DocumentKind, text: &str) -> Result<()> {
     let first = text.lines().next().unwrap_or("");
     let Some(tag) = first.strip_prefix("# ") else {
         return Err(Error::Input(format!("the first line is not `# {}`", kind.tag())));
@@ -290,9 +298,9 @@ mod tests {
 
     #[test]
     fn a_table_writes_its_lines_and_numbers_one_way() {
-        let mut t = Table::new(Some(Kind::Branch));
+        let mut t = Table::new(Some(DocumentKind::Branch));
         t.comment("parameter: omega").row(["a", "b"]).row([csv_number(0.1), csv_number(f64::NAN)]);
-        let expected = format!("# {}\n# parameter: omega\na,b\n0.1,\n", Kind::Branch.tag());
+        let expected = format!("# {}\n# parameter: omega\na,b\n0.1,\n", DocumentKind::Branch.tag());
         assert_eq!(t.finish(), expected);
         assert_eq!((csv_number(1e-300), csv_number(f64::INFINITY)), ("1e-300".into(), String::new()));
     }
@@ -300,26 +308,30 @@ mod tests {
     #[test]
     fn tags_are_checked_by_kind_and_version() {
         // Every version up to this build's is read; a later one is refused by name.
-        assert!(Kind::Sweep.accepts("backlash.sweep/1").is_ok());
-        assert!(Kind::Sweep.accepts("backlash.sweep/2").is_ok());
-        let newer = Kind::Sweep.accepts("backlash.sweep/3").unwrap_err().to_string();
+        assert!(DocumentKind::Sweep.accepts("backlash.sweep/1").is_ok());
+        assert!(DocumentKind::Sweep.accepts("backlash.sweep/2").is_ok());
+        let newer = DocumentKind::Sweep.accepts("backlash.sweep/3").unwrap_err().to_string();
         assert!(newer.contains("newer than this build reads"), "{newer}");
-        assert!(Kind::Sweep.accepts("backlash.time/1").unwrap_err().to_string().contains("is not backlash.sweep/2"));
-        assert!(Kind::Sweep.accepts("other/1").is_err());
-        assert!(Kind::Sweep.accepts("backlash.sweep/x").is_err());
-        assert!(Kind::Sweep.accepts("backlash.sweep/0").is_err());
-        let names: std::collections::HashSet<_> = Kind::ALL.iter().map(|k| k.as_str()).collect();
-        assert_eq!(names.len(), Kind::ALL.len());
+        assert!(DocumentKind::Sweep
+            .accepts("backlash.time/1")
+            .unwrap_err()
+            .to_string()
+            .contains("is not backlash.sweep/2"));
+        assert!(DocumentKind::Sweep.accepts("other/1").is_err());
+        assert!(DocumentKind::Sweep.accepts("backlash.sweep/x").is_err());
+        assert!(DocumentKind::Sweep.accepts("backlash.sweep/0").is_err());
+        let names: std::collections::HashSet<_> = DocumentKind::ALL.iter().map(|k| k.as_str()).collect();
+        assert_eq!(names.len(), DocumentKind::ALL.len());
     }
 
     #[test]
     fn a_document_reads_back_its_body() {
-        let text = to_json(Kind::Steady, &serde_json::json!({"omega": 0.5}));
+        let text = to_json(DocumentKind::Steady, &serde_json::json!({"omega": 0.5}));
         assert!(text.starts_with("{\n  \"format\": \"backlash.steady/2\",\n  \"program\": \"backlash "), "{text}");
-        let body: serde_json::Value = read(Kind::Steady, &text).unwrap();
+        let body: serde_json::Value = read(DocumentKind::Steady, &text).unwrap();
         assert_eq!(body["omega"], 0.5);
-        assert!(read::<serde_json::Value>(Kind::Sweep, &text).is_err());
-        assert!(read::<serde_json::Value>(Kind::Steady, "{\"omega\": 1}")
+        assert!(read::<serde_json::Value>(DocumentKind::Sweep, &text).is_err());
+        assert!(read::<serde_json::Value>(DocumentKind::Steady, "{\"omega\": 1}")
             .unwrap_err()
             .to_string()
             .contains("no `format`"));

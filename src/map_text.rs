@@ -2,7 +2,7 @@
 //! read back for figures, and the same cells as JSON. The map file's cells, shared by the
 //! command line (`map`, `merge`) and the view's export.
 
-use backlash::format::Kind;
+use backlash::format::DocumentKind;
 use backlash::map::{Column, MapCell, MapPoint, MapRow, Measure};
 
 /// A CSV field: the text, quoted where it holds a comma or a quote.
@@ -108,7 +108,7 @@ impl JsonCells {
     /// The document's format and the program that computed the cells (the `program` field)
     /// come first.
     pub fn begin(
-        kind: Kind,
+        kind: DocumentKind,
         fields: &[(String, String)],
         model: &str,
         out: &mut impl std::io::Write,

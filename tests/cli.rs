@@ -48,7 +48,7 @@ fn steady_json_has_the_documented_keys() {
 /// The lines of a CSV of `kind` after its format line, which must be this build's.
 fn csv_table<'a>(out: &'a str, kind: &str) -> Vec<&'a str> {
     let mut lines = out.lines();
-    let tag = backlash::format::Kind::ALL.iter().find(|k| k.as_str() == kind).unwrap().tag();
+    let tag = backlash::format::DocumentKind::ALL.iter().find(|k| k.as_str() == kind).unwrap().tag();
     assert_eq!(lines.next(), Some(format!("# {tag}").as_str()), "{out}");
     lines.collect()
 }

@@ -6,7 +6,7 @@ use crate::common;
 
 use backlash::compare::{Comparison, ResponseComparison};
 use backlash::continuation::Branch;
-use backlash::format::{check_csv, read, Kind};
+use backlash::format::{check_csv, read, DocumentKind};
 use backlash::response::FrequencyResponse;
 use backlash::SteadyState;
 use std::collections::{BTreeMap, HashMap};
@@ -104,7 +104,7 @@ fn check_object(all: &HashMap<String, Section>, name: &str, value: &serde_json::
 
 /// Runs a command in JSON and in CSV, checks both against the section of `kind`, and returns
 /// the JSON.
-fn check(kind: Kind, args: &[&str]) -> String {
+fn check(kind: DocumentKind, args: &[&str]) -> String {
     let all = sections();
     let section = all.get(&kind.tag()).unwrap_or_else(|| panic!("docs/FORMATS.md has no section {}", kind.tag()));
     let (code, json, err) = common::run_with_threads(&[args, &["--format", "json"]].concat(), "2");
@@ -130,8 +130,8 @@ fn check(kind: Kind, args: &[&str]) -> String {
 
 #[test]
 fn results_read_back_into_the_library() {
-    let steady = check(Kind::Steady, &["steady", "--preset", "kahraman_singh"]);
-    let state: SteadyState = read(Kind::Steady, &steady).unwrap();
+    let steady = check(DocumentKind::Steady, &["steady", "--preset", "kahraman_singh"]);
+    let state: SteadyState = read(DocumentKind::Steady, &steady).unwrap();
     assert!(state.rattle.u_amplitude.is_some() && state.exact_check.is_some());
     // Each method's details, and motion with no period (its windows), at every depth.
     for args in [
@@ -152,30 +152,30 @@ fn results_read_back_into_the_library() {
         ][..],
         &["steady", "--preset", "table1_b01", "--set", "C=0", "--omega", "10", "--initial", "0.01,0"][..],
     ] {
-        let json = check(Kind::Steady, args);
-        let state: SteadyState = read(Kind::Steady, &json).unwrap();
+        let json = check(DocumentKind::Steady, args);
+        let state: SteadyState = read(DocumentKind::Steady, &json).unwrap();
         assert!(state.exact_check.is_some(), "{args:?}");
     }
-    let sweep = check(Kind::Sweep, &["sweep", "--method", "ritz", "--points", "3"]);
-    let response: FrequencyResponse = read(Kind::Sweep, &sweep).unwrap();
+    let sweep = check(DocumentKind::Sweep, &["sweep", "--method", "ritz", "--points", "3"]);
+    let response: FrequencyResponse = read(DocumentKind::Sweep, &sweep).unwrap();
     assert_eq!(response.points.len(), 6);
     assert!(response.points.iter().all(|p| p.residual_j.is_some()));
-    check(Kind::Compare, &["compare", "--preset", "free_play"]);
-    let compare = check(Kind::Compare, &["compare"]);
+    check(DocumentKind::Compare, &["compare", "--preset", "free_play"]);
+    let compare = check(DocumentKind::Compare, &["compare"]);
     #[derive(serde::Deserialize)]
     struct Methods<T> {
         methods: Vec<T>,
     }
-    let rows: Methods<Comparison> = read(Kind::Compare, &compare).unwrap();
+    let rows: Methods<Comparison> = read(DocumentKind::Compare, &compare).unwrap();
     assert_eq!(rows.methods.len(), 5);
-    let responses = check(Kind::CompareResponses, &["compare", "--from", "0.6", "--to", "1", "--points", "3"]);
-    let rows: Methods<ResponseComparison> = read(Kind::CompareResponses, &responses).unwrap();
+    let responses = check(DocumentKind::CompareResponses, &["compare", "--from", "0.6", "--to", "1", "--points", "3"]);
+    let rows: Methods<ResponseComparison> = read(DocumentKind::CompareResponses, &responses).unwrap();
     assert!(rows.methods.iter().any(|m| m.method == "exact" && m.response.is_ok()));
-    let branch = check(Kind::Branch, &["branch", "--preset", "table1_b01", "--param", "omega=0.7:0.8"]);
-    let found: Branch = read(Kind::Branch, &branch).unwrap();
+    let branch = check(DocumentKind::Branch, &["branch", "--preset", "table1_b01", "--param", "omega=0.7:0.8"]);
+    let found: Branch = read(DocumentKind::Branch, &branch).unwrap();
     assert!(!found.rows.is_empty() && found.key == "omega");
     let curves = check(
-        Kind::Boundary,
+        DocumentKind::Boundary,
         &[
             "boundary",
             "--preset",
@@ -188,17 +188,20 @@ fn results_read_back_into_the_library() {
             "mean_force=0:0.05",
         ],
     );
-    let found: backlash::continuation::Boundary = read(Kind::Boundary, &curves).unwrap();
+    let found: backlash::continuation::Boundary = read(DocumentKind::Boundary, &curves).unwrap();
     assert!(!found.curves.is_empty());
 }
 
 #[test]
 fn tables_have_one_shape() {
     for (kind, args) in [
-        (Kind::Time, &["time", "--preset", "kahraman_singh", "--periods", "0.1"][..]),
-        (Kind::Spectrum, &["spectrum"][..]),
-        (Kind::Poincare, &["poincare", "--periods", "2"][..]),
-        (Kind::Bifurcation, &["bifurcation", "--from", "0.5", "--to", "1", "--points", "2", "--periods", "2"][..]),
+        (DocumentKind::Time, &["time", "--preset", "kahraman_singh", "--periods", "0.1"][..]),
+        (DocumentKind::Spectrum, &["spectrum"][..]),
+        (DocumentKind::Poincare, &["poincare", "--periods", "2"][..]),
+        (
+            DocumentKind::Bifurcation,
+            &["bifurcation", "--from", "0.5", "--to", "1", "--points", "2", "--periods", "2"][..],
+        ),
     ] {
         let json = check(kind, args);
         let v: serde_json::Value = serde_json::from_str(&json).unwrap();
@@ -206,14 +209,14 @@ fn tables_have_one_shape() {
         let rows = v["rows"].as_array().unwrap();
         assert!(!rows.is_empty() && rows.iter().all(|r| r.as_array().unwrap().len() == width), "{}", kind.tag());
     }
-    let attractors = check(Kind::Attractors, &["steady", "--all", "--grid", "2"]);
+    let attractors = check(DocumentKind::Attractors, &["steady", "--all", "--grid", "2"]);
     assert!(attractors.contains("\"share\""));
 }
 
 #[test]
 fn every_kind_is_documented() {
     let all = sections();
-    for kind in Kind::ALL {
+    for kind in DocumentKind::ALL {
         assert!(all.contains_key(&kind.tag()), "docs/FORMATS.md has no section {}", kind.tag());
     }
 }
@@ -223,17 +226,17 @@ fn maps_carry_their_format_and_program() {
     let args = ["map", "--x", "omega=0.5:1:3", "--y", "mean_force=0:0.05:2"];
     let (code, csv, err) = common::run_with_threads(&args, "2");
     assert_eq!(code, 0, "{err}");
-    check_csv(Kind::Map, &csv).unwrap();
+    check_csv(DocumentKind::Map, &csv).unwrap();
     assert_eq!(csv.lines().nth(1), Some(format!("# program: {}", backlash::format::PROGRAM).as_str()));
     let (code, json, err) = common::run_with_threads(&[&args[..], &["--format", "json"]].concat(), "2");
     assert_eq!(code, 0, "{err}");
     let v: serde_json::Value = serde_json::from_str(&json).unwrap();
-    assert_eq!(v["format"], Kind::Map.tag().as_str());
+    assert_eq!(v["format"], DocumentKind::Map.tag().as_str());
     assert_eq!(v["program"], backlash::format::PROGRAM);
-    check(Kind::Map, &args);
+    check(DocumentKind::Map, &args);
     // A train's: its keys on the axes, its columns per clearance.
     let train = ["map", "--preset", "idler_train", "--x", "omega=1:1.2:2", "--y", "mesh.2.half_backlash=0.05:0.1:2"];
-    let json = check(Kind::TrainMap, &train);
+    let json = check(DocumentKind::TrainMap, &train);
     let v: serde_json::Value = serde_json::from_str(&json).unwrap();
     assert_eq!(v["map"]["measures"], "u1_amplitude,u2_amplitude,period,u1_regime,u2_regime");
     assert_eq!(v["cells"].as_array().unwrap().len(), 4);
@@ -243,37 +246,41 @@ fn maps_carry_their_format_and_program() {
 /// A train's steady states and sweeps (each method's) match their documents.
 #[test]
 fn train_steady_states_and_sweeps_match_their_documents() {
-    let steady = check(Kind::TrainSteady, &["steady", "--preset", "loose_gears"]);
+    let steady = check(DocumentKind::TrainSteady, &["steady", "--preset", "loose_gears"]);
     let value: serde_json::Value = serde_json::from_str(&steady).unwrap();
     assert_eq!(value["clearances"].as_array().unwrap().len(), 2);
     assert_eq!(value["max"], value["clearances"][0]["max"], "the scalars are clearance 1's");
-    let second = check(Kind::TrainSteady, &["steady", "--preset", "loose_gears", "--clearance", "2"]);
+    let second = check(DocumentKind::TrainSteady, &["steady", "--preset", "loose_gears", "--clearance", "2"]);
     let value: serde_json::Value = serde_json::from_str(&second).unwrap();
     assert_eq!(value["max"], value["clearances"][1]["max"], "--clearance 2 chooses the second");
-    check(Kind::TrainSweep, &["sweep", "--preset", "loose_gears", "--from", "0.45", "--to", "0.5", "--points", "2"]);
+    check(
+        DocumentKind::TrainSweep,
+        &["sweep", "--preset", "loose_gears", "--from", "0.45", "--to", "0.5", "--points", "2"],
+    );
     // Integration's answers carry the exact check, documented too.
-    let integrated = check(Kind::TrainSteady, &["steady", "--preset", "idler_train", "--method", "integration"]);
+    let integrated =
+        check(DocumentKind::TrainSteady, &["steady", "--preset", "idler_train", "--method", "integration"]);
     assert!(integrated.contains("\"exact_check\""), "{integrated}");
     let sweep =
         ["sweep", "--preset", "idler_train", "--method", "integration", "--from", "1", "--to", "1.1", "--points", "2"];
-    check(Kind::TrainSweep, &sweep);
-    let balanced = check(Kind::TrainSteady, &["steady", "--preset", "idler_train", "--method", "hbm"]);
+    check(DocumentKind::TrainSweep, &sweep);
+    let balanced = check(DocumentKind::TrainSteady, &["steady", "--preset", "idler_train", "--method", "hbm"]);
     assert!(balanced.contains("\"balance\"") && balanced.contains("\"exact_check\""), "{balanced}");
     let sweep = ["sweep", "--preset", "idler_train", "--method", "hbm", "--from", "1", "--to", "1.1", "--points", "2"];
-    check(Kind::TrainSweep, &sweep);
+    check(DocumentKind::TrainSweep, &sweep);
 }
 
 /// A train's comparisons, at one w and over a range, match their documents.
 #[test]
 fn train_comparisons_match_their_documents() {
-    let compared = check(Kind::TrainCompare, &["compare", "--preset", "loose_gears", "--clearance", "2"]);
+    let compared = check(DocumentKind::TrainCompare, &["compare", "--preset", "loose_gears", "--clearance", "2"]);
     let value: serde_json::Value = serde_json::from_str(&compared).unwrap();
     assert_eq!(value["methods"].as_array().unwrap().len(), backlash::methods::METHODS.len());
     assert!(value["methods"][2]["steady"]["error"].is_string(), "perturbation takes no train: {compared}");
     assert_eq!(value["methods"][1]["steady"]["max"], value["methods"][1]["steady"]["clearances"][1]["max"]);
     let range =
         ["compare", "--preset", "idler_train", "--from", "1", "--to", "1.1", "--points", "2", "--clearance", "2"];
-    let compared = check(Kind::TrainCompareResponses, &range);
+    let compared = check(DocumentKind::TrainCompareResponses, &range);
     let value: serde_json::Value = serde_json::from_str(&compared).unwrap();
     assert_eq!(value["methods"][1]["agreement"]["rows"], 4, "{compared}");
     assert!(value["methods"][3]["sweep"]["error"].is_string(), "Ritz takes no train: {compared}");
@@ -283,12 +290,14 @@ fn train_comparisons_match_their_documents() {
 /// documents.
 #[test]
 fn train_analyses_match_their_documents() {
-    check(Kind::TrainTime, &["time", "--preset", "idler_train", "--periods", "1", "--samples-per-period", "4"]);
-    let branch = check(Kind::TrainBranch, &["branch", "--preset", "idler_train", "--param", "omega=0.9:0.8"]);
+    check(DocumentKind::TrainTime, &["time", "--preset", "idler_train", "--periods", "1", "--samples-per-period", "4"]);
+    let branch = check(DocumentKind::TrainBranch, &["branch", "--preset", "idler_train", "--param", "omega=0.9:0.8"]);
     let value: serde_json::Value = serde_json::from_str(&branch).unwrap();
     assert_eq!(value["events"][0]["kind"], "period_doubling");
-    let section =
-        check(Kind::TrainPoincare, &["poincare", "--preset", "idler_train", "--periods", "3", "--transient", "2"]);
+    let section = check(
+        DocumentKind::TrainPoincare,
+        &["poincare", "--preset", "idler_train", "--periods", "3", "--transient", "2"],
+    );
     let value: serde_json::Value = serde_json::from_str(&section).unwrap();
     assert_eq!(value["rows"].as_array().unwrap().len(), 3);
     let args_bifurcation = [
@@ -306,15 +315,17 @@ fn train_analyses_match_their_documents() {
         "--transient",
         "5",
     ];
-    check(Kind::TrainBifurcation, &args_bifurcation);
+    check(DocumentKind::TrainBifurcation, &args_bifurcation);
     let found = check(
-        Kind::TrainAttractors,
+        DocumentKind::TrainAttractors,
         &["steady", "--preset", "chain_unilateral", "--omega", "0.7", "--all", "--grid", "3"],
     );
     let value: serde_json::Value = serde_json::from_str(&found).unwrap();
     assert!(!value["attractors"].as_array().unwrap().is_empty(), "{found}");
-    let lines =
-        check(Kind::TrainSpectrum, &["spectrum", "--preset", "shafted_pair", "--up-to", "2", "--clearance", "1"]);
+    let lines = check(
+        DocumentKind::TrainSpectrum,
+        &["spectrum", "--preset", "shafted_pair", "--up-to", "2", "--clearance", "1"],
+    );
     let value: serde_json::Value = serde_json::from_str(&lines).unwrap();
     assert_eq!(value["rows"][1][1], 0.5, "a period-2 orbit's first line is at w / 2: {lines}");
 }
@@ -333,7 +344,7 @@ fn train_boundaries_match_their_documents() {
         "--y",
         "harmonic.1.amplitude.2=0.098:0.102",
     ];
-    let curves = check(Kind::TrainBoundary, &args);
+    let curves = check(DocumentKind::TrainBoundary, &args);
     let value: serde_json::Value = serde_json::from_str(&curves).unwrap();
     assert_eq!(value["curves"].as_array().unwrap().len(), 1, "{curves}");
 }

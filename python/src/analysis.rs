@@ -4,7 +4,7 @@
 use crate::model::{initial, method, model_at, request, Document, PyModel};
 use crate::run::{error, run};
 use crate::{table, InputError};
-use backlash::format::{self, Kind};
+use backlash::format::{self, DocumentKind};
 use numpy::{PyArray2, ToPyArray};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -110,7 +110,7 @@ pub fn attractors(
     let found = run(py, progress.as_ref(), move |control| {
         backlash::analysis::coexisting_attractors(solver.as_ref(), &m, grid, control)
     })?;
-    Ok(Document::of(Kind::Attractors, serde_json::json!({ "attractors": found })))
+    Ok(Document::of(DocumentKind::Attractors, serde_json::json!({ "attractors": found })))
 }
 
 /// A map's cells, each as its CSV line (row, x, y, the columns) and its error apart (an

@@ -11,7 +11,7 @@ mod table;
 mod train;
 
 use analysis::array;
-use backlash::format::{self, Kind};
+use backlash::format::{self, DocumentKind};
 use backlash::{Control, Model, Start};
 use model::{initial, method, model_at, request, Document, PyModel};
 use numpy::PyArray2;
@@ -62,7 +62,7 @@ fn steady(
     let solver = method(method_name, &settings)?;
     let start = Start { state: initial(model, initial_state), ..Start::default() };
     let state = run(py, progress.as_ref(), move |control| solver.steady(&m, &start, control))?;
-    Ok(Document::of(Kind::Steady, state))
+    Ok(Document::of(DocumentKind::Steady, state))
 }
 
 /// A document's JSON with the table of its rows as numpy columns.
@@ -98,7 +98,7 @@ fn sweep<'py>(
         csv.push_str(&p.csv_fields().join(","));
     }
     let (names, columns) = table::columns(py, &csv)?;
-    Ok((Document::of(Kind::Sweep, response), names, columns))
+    Ok((Document::of(DocumentKind::Sweep, response), names, columns))
 }
 
 /// The times `time` samples: `at` where given (sorted), else `periods` excitation periods at
@@ -196,7 +196,7 @@ fn compare(
         control.check()?;
         Ok(rows)
     })?;
-    Ok(format::to_json(Kind::Compare, &serde_json::json!({ "omega": omega, "methods": rows })))
+    Ok(format::to_json(DocumentKind::Compare, &serde_json::json!({ "omega": omega, "methods": rows })))
 }
 
 /// Every method's sweep over the range, each held against the exact sweep on the same grid, as
@@ -225,7 +225,7 @@ fn compare_range(
         Ok(rows)
     })?;
     Ok(Document::of(
-        Kind::CompareResponses,
+        DocumentKind::CompareResponses,
         serde_json::json!({ "from": from, "to": to, "points": count, "methods": rows }),
     ))
 }
@@ -276,7 +276,7 @@ fn branch<'py>(
         backlash::continuation::branch(&m, &parameter, z, &settings, control, &|_| {})
     })?;
     let (names, columns) = table::columns(py, &found.to_csv())?;
-    Ok((Document::of(Kind::Branch, found), names, columns))
+    Ok((Document::of(DocumentKind::Branch, found), names, columns))
 }
 
 /// The curves of one event in two parameters as the JSON `boundary --format json` writes,
@@ -307,7 +307,7 @@ fn boundary<'py>(
         backlash::continuation::boundary(&m, kind, &x, &y, z, &settings, control)
     })?;
     let (names, columns) = table::columns(py, &found.to_csv())?;
-    Ok((Document::of(Kind::Boundary, found), names, columns))
+    Ok((Document::of(DocumentKind::Boundary, found), names, columns))
 }
 
 /// The seconds the library itself takes for `repeat` exact steady states of `model` (no

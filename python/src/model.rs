@@ -4,7 +4,7 @@
 
 use crate::run::error;
 use crate::{InputError, UnsupportedError};
-use backlash::format::{self, Kind};
+use backlash::format::{self, DocumentKind};
 use backlash::methods::{self, Method};
 use backlash::preset::{self, Preset};
 use backlash::response::{Directions, SweepRequest};
@@ -142,7 +142,7 @@ pub struct Document {
 
 impl Document {
     /// The document of `kind` with `body`, as the command line writes it.
-    pub fn of<T: serde::Serialize + Send + 'static>(kind: Kind, body: T) -> Document {
+    pub fn of<T: serde::Serialize + Send + 'static>(kind: DocumentKind, body: T) -> Document {
         Document::with(move || format::to_json(kind, &body))
     }
 

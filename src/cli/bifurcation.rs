@@ -9,7 +9,7 @@ use crate::files::Destination;
 use crate::plot;
 use anyhow::{bail, Result};
 use backlash::analysis::{self, BifurcationColumn};
-use backlash::format::{Kind, PROGRAM};
+use backlash::format::{DocumentKind, PROGRAM};
 use backlash::Control;
 
 pub fn run(a: &BifurcationArgs, control: &Control) -> Result<()> {
@@ -62,10 +62,10 @@ impl Text {
         match self.0 {
             Format::Json => format!(
                 "{{\n  \"format\": {},\n  \"program\": {},\n  \"columns\": [\n    \"omega\",\n    \"direction\",\n    \"d\",\n    \"v\"\n  ],\n  \"rows\": [",
-                serde_json::Value::from(Kind::Bifurcation.tag()),
+                serde_json::Value::from(DocumentKind::Bifurcation.tag()),
                 serde_json::Value::from(PROGRAM)
             ),
-            Format::Csv | Format::Table => Kind::Bifurcation.csv_line() + "omega,direction,d,v\n",
+            Format::Csv | Format::Table => DocumentKind::Bifurcation.csv_line() + "omega,direction,d,v\n",
         }
     }
 
@@ -144,7 +144,7 @@ mod tests {
         assert_eq!(serde_json::to_value(&streamed).unwrap(), serde_json::to_value(&whole).unwrap());
         // The reference texts, written whole: CSV row by row, JSON by serde.
         let num = backlash::format::csv_number;
-        let mut csv = format!("{}omega,direction,d,v\n", Kind::Bifurcation.csv_line());
+        let mut csv = format!("{}omega,direction,d,v\n", DocumentKind::Bifurcation.csv_line());
         for c in &whole {
             for p in &c.points {
                 csv.push_str(&format!("{},{},{},{}\n", num(c.omega), c.direction.as_str(), num(p[0]), num(p[1])));
@@ -155,7 +155,7 @@ mod tests {
             .flat_map(|c| c.points.iter().map(move |p| serde_json::json!([c.omega, c.direction.as_str(), p[0], p[1]])))
             .collect();
         let body = serde_json::json!({ "columns": ["omega", "direction", "d", "v"], "rows": rows });
-        let json = backlash::format::to_json(Kind::Bifurcation, &body);
+        let json = backlash::format::to_json(DocumentKind::Bifurcation, &body);
         for (format, reference) in [(Format::Csv, csv), (Format::Json, json)] {
             assert_eq!(whole_text(format, &whole), reference, "{format:?}");
         }

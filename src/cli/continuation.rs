@@ -6,7 +6,7 @@ use super::{build_preset, emit_and_plot, figure_target, initial_state, progress:
 use crate::plot;
 use anyhow::Result;
 use backlash::continuation::{boundary, branch, ContinuationSettings, EventKind, ParameterRange};
-use backlash::format::{to_json, Kind};
+use backlash::format::{to_json, DocumentKind};
 use backlash::Control;
 
 /// The continuation settings of `--opt`, with the points at most from the command's own flag
@@ -51,7 +51,7 @@ pub fn run_branch(a: &BranchArgs, control: &Control) -> Result<()> {
     let figure = target.map(|t| (t, plot::continuation::branch(&found)));
     emit_and_plot(
         || match a.format {
-            Format::Json => to_json(Kind::Branch, &found),
+            Format::Json => to_json(DocumentKind::Branch, &found),
             _ => found.to_csv(),
         },
         &a.output,
@@ -76,7 +76,7 @@ pub fn run_boundary(a: &BoundaryArgs, control: &Control) -> Result<()> {
     let figure = target.map(|t| (t, plot::continuation::boundary(&found, (&x, &y))));
     emit_and_plot(
         || match a.format {
-            Format::Json => to_json(Kind::Boundary, &found),
+            Format::Json => to_json(DocumentKind::Boundary, &found),
             _ => found.to_csv(),
         },
         &a.output,

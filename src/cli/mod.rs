@@ -16,7 +16,7 @@ use anyhow::{bail, Context, Result};
 use args::{Command, MethodArgs, ModelArgs};
 use backlash::analysis;
 use backlash::compare::{all_methods, compare, compare_responses};
-use backlash::format::Kind;
+use backlash::format::DocumentKind;
 use backlash::methods::{self, Method};
 use backlash::model::MeshStiffness;
 use backlash::preset::{self, Preset};
@@ -311,7 +311,7 @@ pub fn run(command: Command) -> Result<()> {
             // Where e(t) is not zero, u = d - e too: contact is at u = b+ or -b-.
             let relative = !model.transmission_error.is_empty();
             let columns: &[&str] = if relative { &["t", "d", "v", "u"] } else { &["t", "d", "v"] };
-            let rows = output::Rows::new(Kind::Time, a.format, columns, false, &fields, "rows");
+            let rows = output::Rows::new(DocumentKind::Time, a.format, columns, false, &fields, "rows");
             let row = |t: &f64, z: &backlash::State| {
                 let mut r = vec![*t, z[0], z[1]];
                 if relative {
@@ -426,7 +426,7 @@ pub fn run(command: Command) -> Result<()> {
             }
             check_plot_samples(&target, a.periods, "--periods")?;
             let fields = [("omega", json!(model.omega))];
-            let rows = output::Rows::new(Kind::Poincare, a.format, &["n", "d", "v"], true, &fields, "rows");
+            let rows = output::Rows::new(DocumentKind::Poincare, a.format, &["n", "d", "v"], true, &fields, "rows");
             if let Some(target) = target {
                 let points = analysis::poincare_section(
                     model,

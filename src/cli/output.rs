@@ -3,7 +3,7 @@
 use super::args::Format;
 use backlash::analysis::Attractor;
 use backlash::compare::{Comparison, Difference, ResponseComparison};
-use backlash::format::{to_json, Kind, PROGRAM};
+use backlash::format::{to_json, DocumentKind, PROGRAM};
 use backlash::response::SweepRequest;
 use backlash::spectrum::Spectrum;
 use backlash::{Model, SteadyState};
@@ -44,7 +44,7 @@ pub struct Rows {
 impl Rows {
     /// `columns` are the CSV header, with the row number first when `numbered`.
     pub fn new(
-        kind: Kind,
+        kind: DocumentKind,
         format: Format,
         columns: &[&str],
         numbered: bool,
@@ -116,7 +116,7 @@ pub fn one_per_line(head: &[String], row: &[String]) -> String {
 
 pub fn steady(state: &SteadyState, format: Format) -> String {
     match format {
-        Format::Json => to_json(Kind::Steady, state),
+        Format::Json => to_json(DocumentKind::Steady, state),
         Format::Csv | Format::Table => {
             let check = state.exact_check.as_ref();
             let mut head = vec![
@@ -179,7 +179,7 @@ pub fn steady(state: &SteadyState, format: Format) -> String {
             if format == Format::Table {
                 return one_per_line(&head, &row);
             }
-            format!("{}{}\n{}\n", Kind::Steady.csv_line(), head.join(","), row.join(","))
+            format!("{}{}\n{}\n", DocumentKind::Steady.csv_line(), head.join(","), row.join(","))
         }
     }
 }
@@ -188,7 +188,7 @@ pub fn spectrum(method: &str, omega: f64, s: &Spectrum, limit: f64, format: Form
     let rows = s.rows_up_to(omega, limit);
     match format {
         Format::Json => to_json(
-            Kind::Spectrum,
+            DocumentKind::Spectrum,
             &json!({
                 "method": method,
                 "omega": omega,
@@ -197,7 +197,7 @@ pub fn spectrum(method: &str, omega: f64, s: &Spectrum, limit: f64, format: Form
             }),
         ),
         _ => {
-            let mut out = format!("{}frequency,order,amplitude,phase\n", Kind::Spectrum.csv_line());
+            let mut out = format!("{}frequency,order,amplitude,phase\n", DocumentKind::Spectrum.csv_line());
             for [f, order, amplitude, phase] in rows {
                 out.push_str(&format!("{},{},{},{}\n", num(f), num(order), num(amplitude), num(phase)));
             }
@@ -228,9 +228,9 @@ pub(crate) fn exponent(x: Option<f64>, width: usize, precision: usize) -> String
 
 pub fn comparison(model: &Model, rows: &[Comparison], format: Format) -> String {
     match format {
-        Format::Json => to_json(Kind::Compare, &json!({ "omega": model.omega, "methods": rows })),
+        Format::Json => to_json(DocumentKind::Compare, &json!({ "omega": model.omega, "methods": rows })),
         Format::Csv => {
-            let mut out = Kind::Compare.csv_line()
+            let mut out = DocumentKind::Compare.csv_line()
                 + "method,omega,period,amplitude,max,min,mean,h1,h2,h3,stable,d_amplitude,d_h1,verdict,closure,distance,seconds,error\n";
             for c in rows {
                 match &c.steady {
@@ -317,7 +317,7 @@ pub fn response_comparison(request: &SweepRequest, rows: &[ResponseComparison], 
     let agreement = |c: &ResponseComparison| c.agreement;
     match format {
         Format::Json => to_json(
-            Kind::CompareResponses,
+            DocumentKind::CompareResponses,
             &json!({
                 "from": request.from,
                 "to": request.to,
@@ -326,7 +326,7 @@ pub fn response_comparison(request: &SweepRequest, rows: &[ResponseComparison], 
             }),
         ),
         Format::Csv => {
-            let mut out = Kind::CompareResponses.csv_line()
+            let mut out = DocumentKind::CompareResponses.csv_line()
                 + ("method,missed,extra,non_orbits,verified,rows,seconds,error,distance_median,distance_worst\n");
             for c in rows {
                 let a = agreement(c);
@@ -389,10 +389,10 @@ pub fn response_comparison(request: &SweepRequest, rows: &[ResponseComparison], 
 
 pub fn attractors(found: &[Attractor], format: Format) -> String {
     match format {
-        Format::Json => to_json(Kind::Attractors, &json!({ "attractors": found })),
+        Format::Json => to_json(DocumentKind::Attractors, &json!({ "attractors": found })),
         Format::Csv | Format::Table => {
-            let mut out =
-                Kind::Attractors.csv_line() + "share,period,amplitude,max,min,mean,stability,regime,verdict,d0,v0\n";
+            let mut out = DocumentKind::Attractors.csv_line()
+                + "share,period,amplitude,max,min,mean,stability,regime,verdict,d0,v0\n";
             for a in found {
                 let s = &a.steady;
                 out.push_str(&format!(

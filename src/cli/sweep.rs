@@ -9,7 +9,7 @@ use super::{build_method, build_preset, emit_and_plot, figure_target, initial_st
 use crate::files::Destination;
 use crate::plot;
 use anyhow::Result;
-use backlash::format::{Kind, PROGRAM};
+use backlash::format::{DocumentKind, PROGRAM};
 use backlash::response::{Bifurcation, SweepPoint, SWEEP_COLUMNS};
 use backlash::sweep::{frequency_response, frequency_response_streamed};
 use backlash::Control;
@@ -56,10 +56,10 @@ impl Text {
         match self.0 {
             Format::Json => format!(
                 "{{\n  \"format\": {},\n  \"program\": {},\n  \"points\": [",
-                serde_json::Value::from(Kind::Sweep.tag()),
+                serde_json::Value::from(DocumentKind::Sweep.tag()),
                 serde_json::Value::from(PROGRAM)
             ),
-            Format::Csv | Format::Table => Kind::Sweep.csv_line() + &SWEEP_COLUMNS.join(",") + "\n",
+            Format::Csv | Format::Table => DocumentKind::Sweep.csv_line() + &SWEEP_COLUMNS.join(",") + "\n",
         }
     }
 
@@ -153,7 +153,11 @@ mod tests {
             let streamed = FrequencyResponse { points: first.into_iter().chain(second).collect(), bifurcations };
             assert_eq!(serde_json::to_value(&streamed).unwrap(), serde_json::to_value(&whole).unwrap(), "{name}");
             // JSON in pieces is serde's document.
-            assert_eq!(whole_text(Format::Json, &whole), backlash::format::to_json(Kind::Sweep, &whole), "{name}");
+            assert_eq!(
+                whole_text(Format::Json, &whole),
+                backlash::format::to_json(DocumentKind::Sweep, &whole),
+                "{name}"
+            );
             if name == "hbm" {
                 assert!(!whole.bifurcations.is_empty(), "the check covers the bifurcations' lines");
             }

@@ -6,7 +6,7 @@ use super::progress::Progress;
 use super::{emit, number, option_pairs, output, stream, CHUNK};
 use crate::files;
 use anyhow::{bail, Context, Result};
-use backlash::format::Kind;
+use backlash::format::DocumentKind;
 use backlash::train::file::{self as train_file, Form, TrainPreset};
 use backlash::train::steady::{self, TrainMethod, TrainRun, TrainSolver, TrainState};
 use backlash::train::table;
@@ -297,7 +297,7 @@ pub fn run_time(a: &args::TimeArgs, preset: TrainPreset, control: &Control) -> R
     let columns = table::time_columns(train);
     let names: Vec<&str> = columns.iter().map(String::as_str).collect();
     let fields = [("method", json!(method.name())), ("omega", json!(train.omega))];
-    let rows = output::Rows::new(Kind::TrainTime, a.format, &names, false, &fields, "rows");
+    let rows = output::Rows::new(DocumentKind::TrainTime, a.format, &names, false, &fields, "rows");
     let mut run = TrainRun::new(train, start, method)?;
     if let Some(target) = target {
         // A figure holds the whole run: its samples are bounded first.

@@ -5,7 +5,7 @@
 //! sweep's `omega` or an orbit's `amplitude` never comes twice.
 
 use super::{Boundary, Branch, CurveEnd, EventKind};
-use crate::format::{csv_number as number, Kind, Table};
+use crate::format::{csv_number as number, DocumentKind, Table};
 use crate::response::SWEEP_COLUMNS;
 
 impl Branch {
@@ -13,7 +13,7 @@ impl Branch {
     /// multipliers; then the events and the ends as `#` lines.
     pub fn to_csv(&self) -> String {
         let b = self;
-        let mut table = Table::new(Some(Kind::Branch));
+        let mut table = Table::new(Some(DocumentKind::Branch));
         table.comment(&format!("parameter: {}", b.key));
         let extra = ["mu1_re", "mu1_im", "mu2_re", "mu2_im"];
         table.row(["parameter", "branch"].into_iter().chain(SWEEP_COLUMNS.iter().copied()).chain(extra));
@@ -55,7 +55,7 @@ impl Boundary {
     /// The curves as CSV: one row per curve point, then each curve's two ends and the seeds as
     /// `#` lines.
     pub fn to_csv(&self) -> String {
-        let mut table = Table::new(Some(Kind::Boundary));
+        let mut table = Table::new(Some(DocumentKind::Boundary));
         table.comment(&format!("x: {}", self.x_key)).comment(&format!("y: {}", self.y_key));
         table.row(["curve", "event", "knot", "x", "y", "amplitude", "period", "regime", "d0", "v0", "time"]);
         for (i, c) in self.curves.iter().enumerate() {

@@ -9,7 +9,7 @@ use super::compare::{TrainComparison, TrainResponseComparison};
 use super::section::TrainColumn;
 use super::steady::{SweepRow, TrainState, TrainSteady};
 use super::Train;
-use crate::format::{csv_number, to_json, Kind, Table};
+use crate::format::{csv_number, to_json, DocumentKind, Table};
 use serde::Serialize;
 
 /// The method a train's answer comes from unless another is asked for (and every branch's).
@@ -42,7 +42,10 @@ fn scalars(steady: &TrainSteady, clearance: usize) -> Scalars<'_> {
 
 /// The steady state as JSON by `method`, its scalar fields those of `clearance` (0-based).
 pub fn steady_json(steady: &TrainSteady, clearance: usize, method: &'static str) -> String {
-    to_json(Kind::TrainSteady, &SteadyBody { method, clearance: clearance + 1, scalars: scalars(steady, clearance) })
+    to_json(
+        DocumentKind::TrainSteady,
+        &SteadyBody { method, clearance: clearance + 1, scalars: scalars(steady, clearance) },
+    )
 }
 
 /// The columns of a steady state of `train` (after a sweep's `direction`).
@@ -99,7 +102,7 @@ pub fn steady_row(steady: &TrainSteady) -> Vec<String> {
 
 /// The steady state as CSV.
 pub fn steady_csv(train: &Train, steady: &TrainSteady) -> String {
-    let mut table = Table::new(Some(Kind::TrainSteady));
+    let mut table = Table::new(Some(DocumentKind::TrainSteady));
     table.row(steady_columns(train)).row(steady_row(steady));
     table.finish()
 }
@@ -130,7 +133,7 @@ struct SweepBody<'a> {
 /// A sweep by `method` as JSON: its points in order, the scalar fields those of `clearance`
 /// (0-based).
 pub fn sweep_json(rows: &[SweepRow], clearance: usize, method: &'static str) -> String {
-    to_json(Kind::TrainSweep, &SweepBody { method, clearance: clearance + 1, points: points(rows, clearance) })
+    to_json(DocumentKind::TrainSweep, &SweepBody { method, clearance: clearance + 1, points: points(rows, clearance) })
 }
 
 /// A sweep's rows as JSON writes them.
@@ -146,7 +149,7 @@ fn points(rows: &[SweepRow], clearance: usize) -> Vec<Point<'_>> {
 /// A sweep as CSV: `omega`, `direction` (as a gear pair's sweep), the other steady-state
 /// columns and `error` (empty where found).
 pub fn sweep_csv(train: &Train, rows: &[SweepRow]) -> String {
-    let mut table = Table::new(Some(Kind::TrainSweep));
+    let mut table = Table::new(Some(DocumentKind::TrainSweep));
     let columns = steady_columns(train);
     let width = columns.len();
     let head = ["omega".to_string(), "direction".to_string()].into_iter();
@@ -199,13 +202,13 @@ pub fn compare_json(rows: &[TrainComparison], omega: f64, clearance: usize) -> S
         clearance: usize,
         methods: Vec<CompareEntry<'a>>,
     }
-    to_json(Kind::TrainCompare, &Body { omega, clearance: clearance + 1, methods })
+    to_json(DocumentKind::TrainCompare, &Body { omega, clearance: clearance + 1, methods })
 }
 
 /// A comparison as CSV: `method`, `exact_check`, `seconds`, the steady-state columns, each
 /// clearance's differences from the exact method, and `error` (empty where found).
 pub fn compare_csv(train: &Train, rows: &[TrainComparison]) -> String {
-    let mut table = Table::new(Some(Kind::TrainCompare));
+    let mut table = Table::new(Some(DocumentKind::TrainCompare));
     let columns = steady_columns(train);
     let width = columns.len();
     let differences: Vec<String> = (1..=train.clearances.len())
@@ -283,12 +286,12 @@ pub fn compare_responses_json(
         methods: Vec<ResponseEntry<'a>>,
     }
     let body = Body { from: request.from, to: request.to, points: request.points, clearance: clearance + 1, methods };
-    to_json(Kind::TrainCompareResponses, &body)
+    to_json(DocumentKind::TrainCompareResponses, &body)
 }
 
 /// The agreement of every method as CSV, one row a method.
 pub fn compare_responses_csv(rows: &[TrainResponseComparison]) -> String {
-    let mut table = Table::new(Some(Kind::TrainCompareResponses));
+    let mut table = Table::new(Some(DocumentKind::TrainCompareResponses));
     let head = "method,missed,extra,non_orbits,verified,failed,rows,distance_median,distance_worst,seconds,error";
     table.row(head.split(',').map(String::from));
     let optional = |x: Option<f64>| x.map_or(String::new(), csv_number);
@@ -352,7 +355,7 @@ struct BranchBody<'a> {
 
 /// A train's branch as JSON.
 pub fn branch_json(branch: &TrainBranch) -> String {
-    to_json(Kind::TrainBranch, &BranchBody { method: METHOD, branch })
+    to_json(DocumentKind::TrainBranch, &BranchBody { method: METHOD, branch })
 }
 
 /// A branch row's fields after its parameter.
@@ -391,7 +394,7 @@ fn orbit_head(train: &Train) -> Vec<String> {
 /// A train's branch as CSV: a row per point (`parameter` first, its key in a `# parameter:`
 /// line), then the events and the end as `#` lines.
 pub fn branch_csv(branch: &TrainBranch, train: &Train) -> String {
-    let mut table = Table::new(Some(Kind::TrainBranch));
+    let mut table = Table::new(Some(DocumentKind::TrainBranch));
     table.comment(&format!("parameter: {}", branch.key));
     table.row(std::iter::once("parameter".to_string()).chain(orbit_head(train)));
     for r in &branch.rows {
@@ -421,13 +424,13 @@ struct BoundaryBody<'a> {
 
 /// A train's threshold curves as JSON.
 pub fn boundary_json(boundary: &TrainBoundary) -> String {
-    to_json(Kind::TrainBoundary, &BoundaryBody { method: METHOD, boundary })
+    to_json(DocumentKind::TrainBoundary, &BoundaryBody { method: METHOD, boundary })
 }
 
 /// A train's threshold curves as CSV: a row per point (`curve` from 1, then `x`, `y` and the
 /// orbit's columns), the keys and each curve's ends as `#` lines.
 pub fn boundary_csv(boundary: &TrainBoundary, train: &Train) -> String {
-    let mut table = Table::new(Some(Kind::TrainBoundary));
+    let mut table = Table::new(Some(DocumentKind::TrainBoundary));
     let event = match boundary.clearance {
         Some(j) => format!("{}:{j}", boundary.event.as_str()),
         None => boundary.event.as_str().to_string(),
@@ -494,9 +497,9 @@ pub fn poincare_table(train: &Train, points: &[TrainState], method: &'static str
                 serde_json::json!(std::iter::once((i + 1) as f64).chain(section_values(train, z)).collect::<Vec<_>>())
             })
             .collect();
-        return to_json(Kind::TrainPoincare, &TableBody { method, omega: Some(train.omega), columns, rows });
+        return to_json(DocumentKind::TrainPoincare, &TableBody { method, omega: Some(train.omega), columns, rows });
     }
-    let mut table = Table::new(Some(Kind::TrainPoincare));
+    let mut table = Table::new(Some(DocumentKind::TrainPoincare));
     table.comment(&format!("omega: {}", csv_number(train.omega)));
     table.row(columns);
     for (i, z) in points.iter().enumerate() {
@@ -520,9 +523,9 @@ pub fn bifurcation_table(train: &Train, columns: &[TrainColumn], method: &'stati
                 })
             })
             .collect();
-        return to_json(Kind::TrainBifurcation, &TableBody { method, omega: None, columns: head, rows });
+        return to_json(DocumentKind::TrainBifurcation, &TableBody { method, omega: None, columns: head, rows });
     }
-    let mut table = Table::new(Some(Kind::TrainBifurcation));
+    let mut table = Table::new(Some(DocumentKind::TrainBifurcation));
     table.row(head);
     for c in columns {
         for z in &c.points {
@@ -546,13 +549,13 @@ struct AttractorsBody<'a> {
 
 /// A train's attractors as JSON, the starts in clearance `clearance`'s plane (0-based).
 pub fn attractors_json(found: &TrainAttractors, clearance: usize, grid: usize) -> String {
-    to_json(Kind::TrainAttractors, &AttractorsBody { method: METHOD, clearance: clearance + 1, grid, found })
+    to_json(DocumentKind::TrainAttractors, &AttractorsBody { method: METHOD, clearance: clearance + 1, grid, found })
 }
 
 /// A train's attractors as CSV: `share`, then a steady state's columns; the undecided and
 /// unbounded shares as `#` lines.
 pub fn attractors_csv(train: &Train, found: &TrainAttractors) -> String {
-    let mut table = Table::new(Some(Kind::TrainAttractors));
+    let mut table = Table::new(Some(DocumentKind::TrainAttractors));
     table.comment(&format!("undecided: {}", csv_number(found.undecided)));
     table.comment(&format!("unbounded: {}", csv_number(found.unbounded)));
     table.row(std::iter::once("share".to_string()).chain(steady_columns(train)));
@@ -584,9 +587,12 @@ pub fn spectrum_table(
     let columns = ["frequency", "order", "amplitude", "phase"];
     let rows = s.rows_up_to(omega, limit);
     if json {
-        return to_json(Kind::TrainSpectrum, &SpectrumBody { method, omega, clearance: clearance + 1, columns, rows });
+        return to_json(
+            DocumentKind::TrainSpectrum,
+            &SpectrumBody { method, omega, clearance: clearance + 1, columns, rows },
+        );
     }
-    let mut table = Table::new(Some(Kind::TrainSpectrum));
+    let mut table = Table::new(Some(DocumentKind::TrainSpectrum));
     table.comment(&format!("clearance: {}", clearance + 1));
     table.row(columns);
     for r in rows {

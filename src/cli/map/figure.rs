@@ -158,7 +158,7 @@ pub fn train_thresholds(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use backlash::format::Kind;
+    use backlash::format::DocumentKind;
     use backlash::map::Shard;
 
     /// A train's map figure colours the chosen clearance's regime and its amplitude, and draws
@@ -172,7 +172,7 @@ mod tests {
             ("method", "exact".to_string()),
             ("measures", "u1_amplitude,u2_amplitude,period,u1_regime,u2_regime".to_string()),
         ];
-        let header = Header::new(Kind::TrainMap, fields, Shard::WHOLE, "name = \"t\"");
+        let header = Header::new(DocumentKind::TrainMap, fields, Shard::WHOLE, "name = \"t\"");
         let lines = "0,1.0,0.1,0.5,0.25,1,no_impact,single_sided,\n1,2.0,0.2,0.5,0.75,1,no_impact,double_sided,\n";
         let curves = vec![("grazing drive u2".to_string(), vec![(1.0, 0.1), (2.0, 0.2)])];
         let plot::Figure::Map(map) = figure(&header, lines, None, Some(1), curves.clone()).unwrap() else {

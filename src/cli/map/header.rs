@@ -2,11 +2,11 @@
 
 use super::{parse_axis, parse_columns};
 use anyhow::{bail, Context, Result};
-use backlash::format::Kind;
+use backlash::format::DocumentKind;
 use backlash::map::{Axis, Column, Shard};
 
 /// The kinds of map file: a gear pair's, a train's.
-const KINDS: [Kind; 2] = [Kind::Map, Kind::TrainMap];
+const KINDS: [DocumentKind; 2] = [DocumentKind::Map, DocumentKind::TrainMap];
 /// The first line of maps of the format before versions.
 const UNVERSIONED: &str = "# backlash map";
 
@@ -22,7 +22,7 @@ const MODEL_LINE: &str = "#   ";
 #[derive(Debug, Clone)]
 pub struct Header {
     /// A gear pair's map or a train's.
-    pub kind: Kind,
+    pub kind: DocumentKind,
     /// (key, value) in order, `program` first; the shard is kept apart.
     pub fields: Vec<(String, String)>,
     pub shard: Shard,
@@ -32,7 +32,7 @@ pub struct Header {
 impl Header {
     /// The header of a map of `kind`: the program, then `fields` in order, the shard, and the
     /// model's TOML.
-    pub fn new(kind: Kind, fields: Vec<(&str, String)>, shard: Shard, model: &str) -> Header {
+    pub fn new(kind: DocumentKind, fields: Vec<(&str, String)>, shard: Shard, model: &str) -> Header {
         let program = std::iter::once(("program".to_string(), program()));
         Header {
             kind,
@@ -62,7 +62,7 @@ impl Header {
     /// An axis; a train's keys are those of its preset, read as written.
     pub fn axis(&self, key: &str) -> Result<Axis> {
         match self.kind {
-            Kind::TrainMap => Ok(Axis::parse_with(self.field(key)?, &|k| Ok(k.to_string()))?),
+            DocumentKind::TrainMap => Ok(Axis::parse_with(self.field(key)?, &|k| Ok(k.to_string()))?),
             _ => parse_axis(self.field(key)?, key),
         }
     }
@@ -88,7 +88,10 @@ impl Header {
         };
         let first = next()?;
         if first == UNVERSIONED {
-            bail!("{origin}: a map of the format before {} (an older backlash): run that map again", Kind::Map.tag());
+            bail!(
+                "{origin}: a map of the format before {} (an older backlash): run that map again",
+                DocumentKind::Map.tag()
+            );
         }
         let Some(kind) = KINDS.into_iter().find(|k| first == k.csv_line().trim_end()) else {
             if let Some(k) = KINDS.into_iter().find(|k| first.starts_with(&format!("# backlash.{}/", k.as_str()))) {

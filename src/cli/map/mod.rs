@@ -20,7 +20,7 @@ use crate::files::Destination;
 use crate::map_text::{cell_text, columns as columns_of, JsonCells};
 use crate::plot::Target;
 use anyhow::{bail, Context, Result};
-use backlash::format::Kind;
+use backlash::format::DocumentKind;
 use backlash::map::{self, Axis, Column, MapPoint, MapProblem, MapSpec, Measure, PairMap, Shard};
 use backlash::methods::{self, Settings};
 use backlash::preset::{self, Preset, SweepRange};
@@ -140,7 +140,7 @@ pub fn run_map(a: MapArgs, control: &Control) -> Result<()> {
     let fields = fields((&spec.x, &spec.y, spec.direction), &spec.initial, &settings, &columns);
     // The sweep range of the preset is no part of the map.
     let model = preset::to_toml(&Preset { sweep: SweepRange::default(), ..preset.clone() })?;
-    let header = Header::new(Kind::Map, fields, shard, &model);
+    let header = Header::new(DocumentKind::Map, fields, shard, &model);
     let problem = PairMap { model: &preset.model, method: method.as_ref(), spec: &spec };
     let thresholds = || figure::thresholds(&preset.model, &spec, control);
     write(&a, &problem, Made { header, columns, clearance: None, target }, &thresholds, control)
@@ -170,7 +170,7 @@ fn run_train_map(a: &MapArgs, preset: &TrainPreset, target: Option<Target>, cont
     let initial = spec.initial.as_ref().map_or(rest, |z| z.as_slice().to_vec());
     let fields = fields((&spec.x, &spec.y, spec.direction), &initial, &settings, &columns);
     let model = train_file::to_toml(&TrainPreset { sweep: SweepRange::default(), ..preset.clone() })?;
-    let header = Header::new(Kind::TrainMap, fields, shard, &model);
+    let header = Header::new(DocumentKind::TrainMap, fields, shard, &model);
     let problem = TrainMap { preset, solver: &solver, spec: &spec };
     let thresholds = || figure::train_thresholds(preset, &spec, control);
     write(a, &problem, Made { header, columns, clearance: Some(clearance), target }, &thresholds, control)

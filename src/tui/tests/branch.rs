@@ -177,7 +177,7 @@ fn the_branch_exports_with_the_command_that_makes_it() {
         .find(|p| p.to_string_lossy().ends_with("-branch.csv"))
         .unwrap_or_else(|| panic!("no branch file: {:?}", a.status()));
     let ours = std::fs::read_to_string(&name).unwrap();
-    assert!(ours.contains(&format!("# {}", backlash::format::Kind::Branch.tag())), "{ours}");
+    assert!(ours.contains(&format!("# {}", backlash::format::DocumentKind::Branch.tag())), "{ours}");
     let again = dir.join("again.csv");
     let line = reproduce(&ours, &again);
     let rows = |text: &str| -> Vec<String> {
