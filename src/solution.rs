@@ -157,6 +157,16 @@ impl SteadyState {
         self.stability = Some(stability);
         self.stable = stability.as_stable();
     }
+
+    /// Drops every stability label (stable, stability, multipliers, exponent, where they came
+    /// from): an answer no exact orbit backs has none.
+    pub(crate) fn forget_stability(&mut self) {
+        self.stable = None;
+        self.stability = None;
+        self.floquet_multipliers = None;
+        self.lyapunov_exponent = None;
+        self.details.remove("stability_from");
+    }
 }
 
 /// What the exact flow says of an answer: an orbit, or none near it; and for motion of the

@@ -88,10 +88,7 @@ fn check_periodic(model: &Model, state: &mut SteadyState, settings: &CheckSettin
     let checked = check(model, &Answer::of_steady(state), settings, control)?;
     if checked.verdict == Verdict::None {
         // No exact orbit near it: its own stability describes its flow's error, not the gears.
-        state.stable = None;
-        state.stability = None;
-        state.floquet_multipliers = None;
-        state.lyapunov_exponent = None;
+        state.forget_stability();
     }
     state.exact_check = Some(checked);
     Ok(())

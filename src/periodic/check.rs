@@ -324,11 +324,7 @@ pub fn own_check(
 /// is `orbit`, none at all where it is `none`.
 pub fn check_steady(model: &Model, state: &mut SteadyState, settings: &CheckSettings, control: &Control) -> Result<()> {
     let result = check(model, &Answer::of_steady(state), settings, control)?;
-    state.stable = None;
-    state.stability = None;
-    state.floquet_multipliers = None;
-    state.lyapunov_exponent = None;
-    state.details.remove("stability_from");
+    state.forget_stability();
     if let (Verdict::Orbit, Some(orbit)) = (result.verdict, &result.nearest) {
         state.stability = Some(orbit.stability);
         state.stable = orbit.stability.as_stable();

@@ -131,11 +131,15 @@ pub fn fit(lo: f64, hi: f64, fixed: bool, room: Room) -> ([f64; 2], Vec<Tick>) {
         lo -= pad;
         hi += pad;
     }
+    // The 1-2-5 steps from `first` up to four times the range.
+    let ladder_from = |first: f64| -> Vec<f64> {
+        std::iter::successors(Some(first), |s| Some(ladder(s * 1.01)))
+            .take_while(|s| *s <= 4.0 * (hi - lo))
+            .take(40)
+            .collect()
+    };
     let first_step = ladder((hi - lo) / room.cells.max(1) as f64);
-    let steps: Vec<f64> = std::iter::successors(Some(first_step), |s| Some(ladder(s * 1.01)))
-        .take_while(|s| *s <= 4.0 * (hi - lo))
-        .take(40)
-        .collect();
+    let steps = ladder_from(first_step);
     let bounds_for = |g: f64| {
         if fixed {
             [lo, hi]
@@ -179,15 +183,11 @@ pub fn fit(lo: f64, hi: f64, fixed: bool, room: Room) -> ([f64; 2], Vec<Tick>) {
         })
     };
     let found = steps.iter().find_map(|&s| close(s, 2)).or_else(|| steps.iter().find_map(|&s| whole(s)));
+    let found = found.or_else(|| steps.iter().find_map(|&s| thinned(s)));
     // Else thinned labels of a step finer than one label a cell: on an axis of two rows,
     // every third 0.2 of ±0.4 labels -0.4 and 0.2, where the coarser steps label 0 alone.
-    let finer: Vec<f64> =
-        std::iter::successors(Some(ladder((hi - lo) / (4.0 * room.cells.max(1) as f64))), |s| Some(ladder(s * 1.01)))
-            .take_while(|s| *s <= 4.0 * (hi - lo))
-            .take(40)
-            .collect();
-    let found = found.or_else(|| steps.iter().find_map(|&s| thinned(s)));
-    let found = found.or_else(|| finer.iter().find_map(|&s| thinned(s)));
+    let found = found
+        .or_else(|| ladder_from(ladder((hi - lo) / (4.0 * room.cells.max(1) as f64))).into_iter().find_map(thinned));
     let found = found.or_else(|| steps.iter().find_map(|&s| close(s, 1)));
     // Nothing fits a label: the finest close bounds, unlabelled.
     found.unwrap_or_else(|| (bounds_for(minor(first_step)), Vec::new()))
@@ -267,13 +267,13 @@ mod tests {
         }
     }
 
-    /// Issue 29: the phase plane's x axis at 60x20 (seven cells, then nine) and A(w)'s, whose
-    /// two labels must not sit on bounds that squeeze the data into a corner (0 and 2 around
-    /// 0.6..1.1).
+    /// Issue 29: the phase plane's x axis at 60x20 (nine cells) and A(w)'s, whose two labels
+    /// must not sit on bounds that squeeze the data into a corner: at ten cells under a y label
+    /// of three (overhang four) 0.6..1.1 got 0 and 2.
     #[test]
     fn a_narrow_axis_keeps_a_scale_on_snug_bounds() {
-        for (cells, lo, hi) in [(9u16, -0.0432, 0.0832), (11, 0.6, 1.1), (13, 0.6, 1.1)] {
-            let room = Room { cells, horizontal: true, overhang: (0, 0) };
+        for (cells, overhang, lo, hi) in [(9u16, 5, -0.0432, 0.0832), (10, 4, 0.6, 1.1), (13, 4, 0.6, 1.1)] {
+            let room = Room { cells, horizontal: true, overhang: (overhang, 0) };
             let (b, ticks) = fit(lo, hi, false, room);
             assert!(ticks.len() >= 2, "{cells} cells, {lo}..{hi}: {ticks:?}");
             assert!(b[1] - b[0] <= 2.0 * (hi - lo), "{cells} cells, {lo}..{hi}: bounds {b:?}");
