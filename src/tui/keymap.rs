@@ -72,6 +72,15 @@ pub enum Action {
     Message,
     /// A train's next or previous clearance: the one measured.
     Clearance,
+    /// Open the y scales of the view's charts.
+    Scales,
+    /// Zoom the selected chart's y scale in or out, or pan it up or down.
+    Zoom,
+    Pan,
+    /// A log scale on the selected chart, or linear again.
+    LogScale,
+    /// The selected chart's own scale again.
+    OwnScale,
 }
 
 /// How a binding recognises a key event.
@@ -167,6 +176,13 @@ const WHOLE_MESSAGE: Binding =
     bind(&[Char('E')], Action::Message, "E", "the whole error or last message, wrapped", None);
 const HELP_KEY: Binding = bind(&[Char('?')], Action::Help, "?", "help: every key", Some(("?", "help")));
 const QUIT: Binding = bind(&[Char('q')], Action::Quit, "q", "quit", Some(("q", "quit")));
+const SCALES_KEY: Binding = bind(
+    &[Char('y')],
+    Action::Scales,
+    "y",
+    "set the charts' y scales: zoom, pan, type the bounds, log amplitude",
+    Some(("y", "y scale")),
+);
 const QUIT_ANYWHERE: Binding = bind(&[Ctrl('c')], Action::Quit, "Ctrl-C", "quit, from anywhere", None);
 
 /// The main and compare views.
@@ -304,6 +320,7 @@ pub const MAIN: &[Binding] = &[
     RESET,
     THEME,
     bind(&[Char('a')], Action::HoldScales, "a", "hold the chart scales while sliders move, or autoscale", None),
+    SCALES_KEY,
     bind(
         &[Char('e')],
         Action::Export,
@@ -485,6 +502,48 @@ pub const MESSAGE: &[Binding] = &[
     ),
 ];
 
+/// The y scales of the view's charts (the selected chart's border is highlighted).
+pub const SCALES: &[Binding] = &[
+    bind(&[Ctrl('c')], Action::Quit, "Ctrl-C", "quit", None),
+    bind(
+        &[Plain(KeyCode::Up), Plain(KeyCode::Down), Char('k'), Char('j'), Plain(KeyCode::Tab), Any(KeyCode::BackTab)],
+        Action::Select,
+        "↑ ↓ k j Tab",
+        "the previous or the next chart",
+        Some(("↑↓", "chart")),
+    ),
+    bind(&[Char('+'), Char('-')], Action::Zoom, "+ -", "zoom in (half the span) or out", Some(("+-", "zoom"))),
+    bind(
+        &[Plain(KeyCode::PageUp), Plain(KeyCode::PageDown), Modified(KeyCode::Up), Modified(KeyCode::Down)],
+        Action::Pan,
+        "PgUp PgDn ⇧↑ ⇧↓",
+        "pan up or down a quarter of the span",
+        Some(("PgUp PgDn", "pan")),
+    ),
+    bind(
+        &[Plain(KeyCode::Enter), Char('=')],
+        Action::Type,
+        "⏎ =",
+        "type the bounds: LO HI (nothing: the chart's own)",
+        Some(("⏎", "type")),
+    ),
+    bind(&[Char('l')], Action::LogScale, "l", "log scale on a chart of amplitudes, or linear", Some(("l", "log"))),
+    bind(
+        &[Char('0'), Plain(KeyCode::Delete), Plain(KeyCode::Backspace)],
+        Action::OwnScale,
+        "0 Del ⌫",
+        "the chart's own scale again",
+        Some(("0", "own")),
+    ),
+    bind(
+        &[Plain(KeyCode::Esc), Char('y'), Char('q')],
+        Action::Close,
+        "Esc y q",
+        "done (the scales stay)",
+        Some(("esc", "done")),
+    ),
+];
+
 /// Typing a value or a name.
 pub const INPUT: &[Binding] = &[
     bind(&[Ctrl('c')], Action::Quit, "Ctrl-C", "quit", None),
@@ -500,7 +559,7 @@ pub fn forward(trigger: Trigger) -> bool {
         trigger,
         Plain(KeyCode::Down | KeyCode::Right | KeyCode::PageDown | KeyCode::End | KeyCode::Tab)
             | Modified(KeyCode::Right)
-            | Char('j' | 'l' | 'L' | ']' | 'v')
+            | Char('j' | 'l' | 'L' | ']' | 'v' | '+')
     )
 }
 
@@ -526,7 +585,9 @@ mod tests {
     #[test]
     fn the_documented_key_tables_are_the_keymap() {
         let view = include_str!("../../docs/VIEW.md");
-        for (name, keys) in [("MAIN", MAIN), ("MAP", MAP), ("TRAIN", TRAIN), ("TRAIN_MAP", TRAIN_MAP)] {
+        for (name, keys) in
+            [("MAIN", MAIN), ("MAP", MAP), ("TRAIN", TRAIN), ("TRAIN_MAP", TRAIN_MAP), ("SCALES", SCALES)]
+        {
             let table = markdown_table(keys);
             assert!(view.contains(&table), "docs/VIEW.md must hold this key table (keymap::{name}):\n{table}");
         }
@@ -534,7 +595,7 @@ mod tests {
 
     #[test]
     fn every_trigger_reaches_its_own_binding() {
-        for map in [MAIN, MAP, TRAIN, TRAIN_MAP, HELP, PICKER, ATTRACTORS, CONFIRM, MESSAGE, INPUT] {
+        for map in [MAIN, MAP, TRAIN, TRAIN_MAP, HELP, PICKER, ATTRACTORS, CONFIRM, MESSAGE, INPUT, SCALES] {
             for b in map {
                 for t in b.triggers {
                     let key = match *t {

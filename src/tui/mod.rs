@@ -11,6 +11,7 @@ pub mod layout;
 pub mod measure;
 pub mod render;
 pub mod reproduce;
+pub mod scales;
 pub mod sliders;
 #[cfg(test)]
 mod tests;

@@ -24,9 +24,14 @@ impl App {
             Some(Popup::Attractors { .. }) => keymap::ATTRACTORS,
             Some(Popup::Overwrite { .. }) => keymap::CONFIRM,
             Some(Popup::Message { .. }) => keymap::MESSAGE,
-            Some(Popup::Input { .. } | Popup::SaveAs { .. } | Popup::Add { .. } | Popup::MapAxes { .. }) => {
-                keymap::INPUT
-            }
+            Some(Popup::Scales { .. }) => keymap::SCALES,
+            Some(
+                Popup::Input { .. }
+                | Popup::SaveAs { .. }
+                | Popup::Add { .. }
+                | Popup::MapAxes { .. }
+                | Popup::ScaleBounds { .. },
+            ) => keymap::INPUT,
         }
     }
 
@@ -121,6 +126,7 @@ impl App {
                 self.message("parameters reset to the preset");
             }
             Action::Theme => self.cycle_theme(),
+            Action::Scales => self.open_scales(),
             Action::HoldScales => {
                 self.hold_scale = !self.hold_scale;
                 self.message(if self.hold_scale {
@@ -157,7 +163,11 @@ impl App {
             | Action::MoveCursorFar
             | Action::Thresholds
             | Action::Measure
-            | Action::Clearance => {}
+            | Action::Clearance
+            | Action::Zoom
+            | Action::Pan
+            | Action::LogScale
+            | Action::OwnScale => {}
         }
     }
 
@@ -324,10 +334,12 @@ impl App {
                 }
                 _ => {}
             },
+            Popup::Scales { selected } => self.scales_key(selected, action, key),
             Popup::Input { mut text, .. }
             | Popup::SaveAs { mut text }
             | Popup::Add { mut text, .. }
-            | Popup::MapAxes { mut text } => {
+            | Popup::MapAxes { mut text }
+            | Popup::ScaleBounds { mut text, .. } => {
                 let open = self.popup.clone();
                 // A pre-filled value is selected: the first edit replaces it whole.
                 let fresh = matches!(open, Some(Popup::Input { fresh: true, .. }));
@@ -335,16 +347,24 @@ impl App {
                     Some(Popup::SaveAs { .. }) => Popup::SaveAs { text },
                     Some(Popup::Add { group, .. }) => Popup::Add { group: *group, text },
                     Some(Popup::MapAxes { .. }) => Popup::MapAxes { text },
+                    Some(Popup::ScaleBounds { selected, .. }) => Popup::ScaleBounds { selected: *selected, text },
                     _ => Popup::Input { text, fresh: false },
                 };
                 match action.map(|(a, _)| a) {
-                    Some(Action::Close) => self.popup = None,
+                    // Typed bounds cancelled: back to the scales.
+                    Some(Action::Close) => {
+                        self.popup = match open {
+                            Some(Popup::ScaleBounds { selected, .. }) => Some(Popup::Scales { selected }),
+                            _ => None,
+                        }
+                    }
                     Some(Action::Accept) => {
                         self.popup = None;
                         match open {
                             Some(Popup::SaveAs { .. }) => self.save_as(&text),
                             Some(Popup::Add { group, .. }) => self.add_item(group, &text),
                             Some(Popup::MapAxes { .. }) => self.set_axes(&text),
+                            Some(Popup::ScaleBounds { selected, .. }) => self.scale_bounds(selected, text),
                             _ => self.apply_text(&text),
                         }
                     }

@@ -9,6 +9,7 @@ mod input;
 mod map;
 mod mouse;
 mod results;
+mod scales;
 
 pub use branch::event_word;
 pub use cache::Cache;
@@ -118,6 +119,15 @@ pub enum Popup {
     MapAxes {
         text: String,
     },
+    /// The y scales of the view's charts, chart `selected` of [`App::charts`] chosen.
+    Scales {
+        selected: usize,
+    },
+    /// Typing the bounds of chart `selected`'s y scale.
+    ScaleBounds {
+        selected: usize,
+        text: String,
+    },
 }
 
 /// What the status line says.
@@ -167,6 +177,8 @@ pub struct App {
     hold_scale: bool,
     /// Raised when held scales must be forgotten (a new preset).
     scale_epoch: u64,
+    /// The y scales set on charts (`y`), by chart.
+    y_scales: crate::tui::scales::YScales,
     results: Results,
     status: Status,
     picker: Vec<PickerEntry>,
@@ -209,6 +221,7 @@ impl App {
             theme: setup.theme,
             hold_scale: false,
             scale_epoch: 0,
+            y_scales: Default::default(),
             results: Results::default(),
             status: Status::default(),
             picker: Vec::new(),
@@ -428,6 +441,7 @@ impl App {
         self.preset = preset;
         self.rebuild_sliders();
         self.scale_epoch += 1;
+        self.y_scales.clear();
         // A map of the new parameters' own ranges.
         self.map = (self.view == View::Map).then(|| self.new_map());
     }

@@ -2,7 +2,7 @@
 
 use super::Trigger::*;
 use super::{bind, Action, Binding};
-use super::{HELP_KEY, JUMP, PAGE, QUIT, QUIT_ANYWHERE, RESET, SELECT, THEME, WHOLE_MESSAGE};
+use super::{HELP_KEY, JUMP, PAGE, QUIT, QUIT_ANYWHERE, RESET, SCALES_KEY, SELECT, THEME, WHOLE_MESSAGE};
 use ratatui::crossterm::event::KeyCode;
 
 /// A gear train's view.
@@ -112,6 +112,7 @@ pub const TRAIN: &[Binding] = &[
     ),
     RESET,
     THEME,
+    SCALES_KEY,
     bind(
         &[Char('e')],
         Action::Export,

@@ -56,10 +56,14 @@ pub fn bulk(values: impl IntoIterator<Item = f64>) -> ((f64, f64), bool) {
     (range, v.iter().any(|x| *x < range.0 || *x > range.1))
 }
 
-/// Draws a plot on the held bounds of its chart while scales are held; remembers the bounds
+/// Draws a plot on the y scale set for it (`y`), else on the held bounds of its chart while
+/// scales are held; remembers the bounds
 /// it drew with (for holding) and where it drew (for tests).
 pub fn draw_plot(frame: &mut Frame, app: &App, screen: &mut Screen, mut plot: Plot, area: Rect) {
-    if app.hold_scale() {
+    // A scale the user set wins over one held.
+    let set = app.y_scales().is_set(plot.name);
+    super::scales::apply_set(app.y_scales(), &mut plot);
+    if app.hold_scale() && !set {
         if let Some((x, y)) = screen.held.get(plot.name) {
             plot.x.range = Range::Fixed(*x);
             plot.y.range = Range::Fixed(*y);

@@ -68,7 +68,7 @@ fn draw_restoring(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect)
         walls.extend([(*k, y.0 - span), (*k, y.1 + span), (f64::NAN, f64::NAN)]);
     }
     if !walls.is_empty() {
-        plot = plot.series(Series::new("breakpoints", theme.band, Mark::Line(Stroke::Dotted), walls));
+        plot = plot.series(Series::new("breakpoints", theme.band, Mark::Line(Stroke::Dotted), walls).guide());
     }
     plot = plot.series(Series::new("fs", theme.series_color(0), Mark::Line(Stroke::Solid), curve));
     match &fitted {

@@ -19,7 +19,7 @@ pub fn walls<'a>(app: &App, x: (f64, f64), y: (f64, f64)) -> Option<Series<'a>> 
     }
     let theme = app.theme();
     let name = if app.model().transmission_error.is_empty() { "|d| = b" } else { "|u| = b" };
-    (!walls.is_empty()).then(|| Series::new(name, theme.band, Mark::Line(Stroke::Dotted), walls))
+    (!walls.is_empty()).then(|| Series::new(name, theme.band, Mark::Line(Stroke::Dotted), walls).guide())
 }
 
 pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen, area: Rect) {

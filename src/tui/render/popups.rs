@@ -137,13 +137,20 @@ pub fn draw(frame: &mut Frame, app: &App, area: Rect) {
             let body: Vec<Line> = lines.into_iter().map(Line::from).collect();
             frame.render_widget(Paragraph::new(body).block(panel(app, &["Message", "esc closes"], width)), rect);
         }
+        // Drawn over the charts by the view (it knows where they are).
+        Some(Popup::Scales { .. }) => {}
         Some(Popup::Input { text, .. })
         | Some(Popup::SaveAs { text })
         | Some(Popup::Add { text, .. })
-        | Some(Popup::MapAxes { text }) => {
+        | Some(Popup::MapAxes { text })
+        | Some(Popup::ScaleBounds { text, .. }) => {
             let title = match app.popup() {
                 Some(Popup::SaveAs { .. }) => vec!["Save preset as (name)".to_string()],
                 Some(Popup::MapAxes { .. }) => vec!["Map axes: x then y".to_string()],
+                Some(Popup::ScaleBounds { selected, .. }) => {
+                    let label = app.charts().get(*selected).map_or("", |c| c.label);
+                    vec![format!("Y bounds of {label}"), "LO HI".into()]
+                }
                 Some(Popup::Add { group, .. }) => vec![format!("Add {}", group.noun())],
                 _ => {
                     let s = &app.sliders()[app.focus()];
@@ -160,6 +167,9 @@ pub fn draw(frame: &mut Frame, app: &App, area: Rect) {
             let hint = match app.popup() {
                 Some(Popup::Add { group, .. }) => Some(format!("type {}", group.syntax())),
                 Some(Popup::MapAxes { .. }) => Some("each KEY=FROM:TO:POINTS, as map --x and --y take them".into()),
+                Some(Popup::ScaleBounds { .. }) => {
+                    Some("two numbers, lower first (0 1.5); nothing: the chart's own".into())
+                }
                 _ => None,
             };
             let rect = centered(area, 60, 3 + u16::from(hint.is_some()));

@@ -8,6 +8,7 @@ mod instrument;
 mod layers;
 mod map;
 mod map_jobs;
+mod scales;
 mod truth;
 mod views;
 

@@ -6,6 +6,7 @@ use super::super::app::App;
 use super::super::render::number::resolution;
 use super::super::render::plot::probe::{column_of, row_of, x_labels, y_labels};
 use super::super::render::{self, Screen};
+use super::super::scales::Values;
 use super::super::sliders;
 use super::views::{computed, SCENARIOS};
 use super::{draw, frame_with, press};
@@ -160,33 +161,53 @@ fn numbers_are_true_to_their_printed_precision_at_every_size() {
     }
 }
 
+/// Every chart's labels at their values and two on each axis, at every size.
+fn check_ticks(a: &App, name: &str) {
+    for (w, h) in SIZES {
+        let (buffer, screen) = draw(a, w, h);
+        for frame in &screen.plots {
+            let what = format!("{name} {w}x{h} {}", frame.name);
+            let xs = x_labels(&buffer, frame);
+            for &(centre, v) in &xs {
+                let at = column_of(frame, v);
+                assert!((centre - at).abs() <= 1, "{what}: x label {v} centred at {centre}, drawn at {at}");
+            }
+            let ys = y_labels(&buffer, frame);
+            for &(row, v) in &ys {
+                let at = row_of(frame, v);
+                assert!((row - at).abs() <= 1, "{what}: y label {v} on row {row}, drawn on {at}");
+            }
+            // Two labels on each axis are a scale; one is not (issue 29: the phase plane
+            // at 60x20 had only its 0). The compare view's harmonics are categories: one
+            // label per group of bars, however many there are.
+            let least_x = if frame.name == "harmonics" { 1 } else { 2 };
+            assert!(xs.len() >= least_x && ys.len() >= 2, "{what}: {} x and {} y labels", xs.len(), ys.len());
+        }
+    }
+}
+
 #[test]
 fn tick_labels_sit_where_their_values_are_drawn() {
     for name in SCENARIOS {
         let mut a = computed(name);
         // A popup covers the charts.
         press(&mut a, KeyCode::Esc);
-        for (w, h) in SIZES {
-            let (buffer, screen) = draw(&a, w, h);
-            for frame in &screen.plots {
-                let what = format!("{name} {w}x{h} {}", frame.name);
-                let xs = x_labels(&buffer, frame);
-                for &(centre, v) in &xs {
-                    let at = column_of(frame, v);
-                    assert!((centre - at).abs() <= 1, "{what}: x label {v} centred at {centre}, drawn at {at}");
-                }
-                let ys = y_labels(&buffer, frame);
-                for &(row, v) in &ys {
-                    let at = row_of(frame, v);
-                    assert!((row - at).abs() <= 1, "{what}: y label {v} on row {row}, drawn on {at}");
-                }
-                // Two labels on each axis are a scale; one is not (issue 29: the phase plane
-                // at 60x20 had only its 0). The compare view's harmonics are categories: one
-                // label per group of bars, however many there are.
-                let least_x = if frame.name == "harmonics" { 1 } else { 2 };
-                assert!(xs.len() >= least_x && ys.len() >= 2, "{what}: {} x and {} y labels", xs.len(), ys.len());
+        check_ticks(&a, name);
+        // And on scales the user set (`y`): every chart of amplitudes in log, the others
+        // zoomed in and panned up.
+        press(&mut a, KeyCode::Char('y'));
+        for chart in a.charts() {
+            let keys: &[KeyCode] = match chart.values {
+                Values::Magnitude => &[KeyCode::Char('l')],
+                _ => &[KeyCode::Char('+'), KeyCode::PageUp],
+            };
+            for key in keys {
+                press(&mut a, *key);
             }
+            press(&mut a, KeyCode::Down);
         }
+        press(&mut a, KeyCode::Esc);
+        check_ticks(&a, &format!("{name} (scales set)"));
     }
 }
 

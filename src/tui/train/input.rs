@@ -16,7 +16,13 @@ impl TrainApp {
             None => keymap::TRAIN,
             Some(TrainPopup::Help { .. }) => keymap::HELP,
             Some(TrainPopup::Presets { .. }) => keymap::PICKER,
-            Some(TrainPopup::Input { .. } | TrainPopup::SaveAs { .. } | TrainPopup::MapAxes { .. }) => keymap::INPUT,
+            Some(
+                TrainPopup::Input { .. }
+                | TrainPopup::SaveAs { .. }
+                | TrainPopup::MapAxes { .. }
+                | TrainPopup::ScaleBounds { .. },
+            ) => keymap::INPUT,
+            Some(TrainPopup::Scales { .. }) => keymap::SCALES,
             Some(TrainPopup::Overwrite { .. }) => keymap::CONFIRM,
             Some(TrainPopup::Message { .. }) => keymap::MESSAGE,
             Some(TrainPopup::Attractors { .. }) => keymap::ATTRACTORS,
@@ -102,6 +108,7 @@ impl TrainApp {
                 self.popup = Some(TrainPopup::Message { text: text.unwrap_or_else(|| "no message".into()) });
             }
             Action::Help => self.open_help(),
+            Action::Scales => self.open_scales(),
             Action::Close => self.status.error = None,
             _ => {}
         }
@@ -212,6 +219,17 @@ impl TrainApp {
                     if action == Some(Action::Accept) {
                         self.set_axes(&text);
                     }
+                }
+            }
+            TrainPopup::Scales { selected } => self.scales_key(selected, action, key),
+            TrainPopup::ScaleBounds { selected, mut text } => {
+                if edit(&mut text, action, key) {
+                    self.popup = Some(TrainPopup::ScaleBounds { selected, text });
+                } else if action == Some(Action::Accept) {
+                    self.scale_bounds(selected, text);
+                } else {
+                    // Cancelled: back to the scales.
+                    self.popup = Some(TrainPopup::Scales { selected });
                 }
             }
             TrainPopup::Overwrite { name } => match action {

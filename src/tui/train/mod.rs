@@ -12,6 +12,7 @@ mod map;
 mod map_tests;
 mod panels;
 pub mod render;
+mod scales;
 #[cfg(test)]
 mod tests;
 #[cfg(test)]
@@ -98,6 +99,15 @@ pub enum TrainPopup {
     /// A preset of this name exists in the user's folder: overwrite it?
     Overwrite {
         name: String,
+    },
+    /// The y scales of the view's charts, chart `selected` of [`TrainApp::charts`] chosen.
+    Scales {
+        selected: usize,
+    },
+    /// Typing the bounds of chart `selected`'s y scale.
+    ScaleBounds {
+        selected: usize,
+        text: String,
     },
 }
 
@@ -195,6 +205,8 @@ pub struct TrainApp {
     picker: Vec<Entry>,
     switch: Option<Switch>,
     quit: bool,
+    /// The y scales set on charts (`y`), by chart.
+    y_scales: crate::tui::scales::YScales,
     user_presets: Option<PathBuf>,
     /// Timings are not shown (snapshots).
     timings_blank: bool,
@@ -233,6 +245,7 @@ impl TrainApp {
             picker: Vec::new(),
             switch: None,
             quit: false,
+            y_scales: Default::default(),
             user_presets,
             timings_blank: false,
             export_dir: std::env::current_dir().unwrap_or_else(|_| ".".into()),
@@ -249,8 +262,9 @@ impl TrainApp {
         self.focus = 0;
         self.clearance = 0;
         self.start = None;
-        // Its keys are another train's.
+        // Its keys are another train's, its values other values.
         self.map = None;
+        self.y_scales.clear();
         self.status = Status { message: Some(format!("loaded {}", self.preset.name)), ..Status::default() };
     }
 

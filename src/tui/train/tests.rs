@@ -80,6 +80,54 @@ fn each_view_and_popup_at_every_size() {
             insta::assert_snapshot!(format!("train_{name}_{w}x{h}"), frame(a, w, h));
         }
     }
+    for (name, a) in views.into_iter().filter(|(_, a)| a.popup().is_none()) {
+        assert_lists_what_it_draws(a, name);
+    }
+    // The y scale strip over the frequency response in log, its border highlighted.
+    let mut scaled = main.clone();
+    char_key(&mut scaled, 'y');
+    key(&mut scaled, KeyCode::Down);
+    char_key(&mut scaled, 'l');
+    let (_, screen) = drawn(&scaled, 120, 40);
+    let plot = screen.plots.iter().find(|p| p.name == "train-frequency").unwrap();
+    assert!(plot.y_decades, "a log scale");
+    insta::assert_snapshot!("train_scales_80x24", frame(&scaled, 80, 24));
+    // Typed bounds: the chart is drawn on them, a refusal keeps the typing.
+    key(&mut scaled, KeyCode::Enter);
+    for c in "0.01 2".chars() {
+        char_key(&mut scaled, c);
+    }
+    key(&mut scaled, KeyCode::Enter);
+    let (_, screen) = drawn(&scaled, 120, 40);
+    let plot = screen.plots.iter().find(|p| p.name == "train-frequency").unwrap();
+    assert!((plot.y[0] - -2.0).abs() < 1e-12 && (plot.y[1] - 2f64.log10()).abs() < 1e-12, "{:?}", plot.y);
+    key(&mut scaled, KeyCode::Enter);
+    scaled.on_key(KeyEvent::new(KeyCode::Char('u'), KeyModifiers::CONTROL));
+    for c in "0 2".chars() {
+        char_key(&mut scaled, c);
+    }
+    key(&mut scaled, KeyCode::Enter);
+    assert!(matches!(scaled.popup(), Some(TrainPopup::ScaleBounds { text, .. }) if text == "0 2"));
+    key(&mut scaled, KeyCode::Esc);
+    char_key(&mut scaled, '0');
+    char_key(&mut scaled, 'y');
+    assert!(scaled.popup().is_none() && !scaled.y_scales().is_set("train-frequency"));
+}
+
+/// A frame and where its plots went.
+fn drawn(app: &TrainApp, w: u16, h: u16) -> (String, Screen) {
+    let mut terminal = Terminal::new(TestBackend::new(w, h)).unwrap();
+    let mut screen = Screen::default();
+    terminal.draw(|f| render::draw(f, app, &mut screen)).unwrap();
+    (crate::tui::render::buffer_text(terminal.backend().buffer()), screen)
+}
+
+/// The scale popup lists the charts the view draws by name, and nothing else.
+fn assert_lists_what_it_draws(a: &TrainApp, name: &str) {
+    let (_, screen) = drawn(a, 120, 40);
+    let shown: std::collections::BTreeSet<&str> = screen.plots.iter().map(|p| p.name).collect();
+    let listed: std::collections::BTreeSet<&str> = a.charts().iter().map(|c| c.name).collect();
+    assert_eq!(listed, shown, "{name}");
 }
 
 #[test]
@@ -262,6 +310,7 @@ fn the_exact_branch_of_a_train_marks_its_events() {
     let text = frame(&a, 120, 40);
     assert!(text.contains("N-S 0.5819 0.6186") && text.contains("◎ Neimark-Sacker"), "{text}");
     insta::assert_snapshot!("train_branch_120x40", text);
+    assert_lists_what_it_draws(&a, "branch");
     insta::assert_snapshot!("train_branch_80x24", frame(&a, 80, 24));
     // Back to the sweeps: the branch is kept for coming back.
     char_key(&mut a, 'w');

@@ -76,16 +76,25 @@ pub struct Series<'a> {
     /// Marks that do not set the scale (rows that are no answer): those beyond it are
     /// counted on the bottom border after this sample (`✗ 12 off scale`).
     pub counted: Option<char>,
+    /// A reference drawn across the chart (a wall, a fit), not data: where it runs past the
+    /// scale nothing is cut off, and nothing is counted.
+    pub guide: bool,
 }
 
 impl<'a> Series<'a> {
     pub fn new(name: impl Into<String>, color: Color, mark: Mark, points: impl Into<Cow<'a, [(f64, f64)]>>) -> Self {
-        Series { name: name.into(), color, mark, points: points.into(), on_top: false, counted: None }
+        Series { name: name.into(), color, mark, points: points.into(), on_top: false, counted: None, guide: false }
     }
 
     /// Its points beyond the scale counted on the chart's border after `sample`.
     pub fn counted(mut self, sample: char) -> Self {
         self.counted = Some(sample);
+        self
+    }
+
+    /// A reference line, not data: what runs past the scale is not counted.
+    pub fn guide(mut self) -> Self {
+        self.guide = true;
         self
     }
 
@@ -215,6 +224,8 @@ pub struct Plot<'a> {
     pub series: Vec<Series<'a>>,
     /// Entries shown in the legend besides the series' own (none: the series').
     pub legend: Option<Vec<LegendItem>>,
+    /// Notes for the bottom border, after the counts of points beyond the scale.
+    pub notes: Vec<String>,
 }
 
 impl<'a> Plot<'a> {
@@ -227,6 +238,7 @@ impl<'a> Plot<'a> {
             y: Axis::fit(0.0, 1.0),
             series: Vec::new(),
             legend: None,
+            notes: Vec::new(),
         }
     }
     pub fn x(mut self, axis: Axis) -> Self {
@@ -297,21 +309,40 @@ impl<'a> Plot<'a> {
             rest = Rect { y: inner.y + rows, height: inner.height - rows, ..inner };
         }
         let drawn = self.draw_axes_and_data(buf, rest, theme)?;
-        // How many marks that do not set the scale lie beyond it, on the bottom border.
-        let notes: Vec<String> = self
+        // What lies beyond the scale, on the bottom border: marks that do not set it, each
+        // counted after its sample; then the data a set or held scale cuts off.
+        let (x, y) = (drawn.x, drawn.y);
+        let within = |p: &&(f64, f64)| p.0 >= x[0] && p.0 <= x[1] && p.1.is_finite();
+        let mut notes: Vec<String> = self
             .series
             .iter()
             .filter_map(|s| {
                 let sample = s.counted?;
-                let (x, y) = (drawn.x, drawn.y);
-                let beyond = s.points.iter().filter(|p| p.0 >= x[0] && p.0 <= x[1] && p.1.is_finite());
-                let n = beyond.filter(|p| p.1 < y[0] || p.1 > y[1]).count();
+                let n = s.points.iter().filter(within).filter(|p| p.1 < y[0] || p.1 > y[1]).count();
                 (n > 0).then(|| format!("{sample} {n} off scale"))
             })
             .collect();
-        let note = format!(" {} ", notes.join(" · "));
-        let w = width(&note) as u16;
-        if !notes.is_empty() && w + 2 <= area.width {
+        let cut: usize = self
+            .series
+            .iter()
+            .filter(|s| s.counted.is_none() && !s.guide && !matches!(s.mark, Mark::Rule(_)))
+            .map(|s| {
+                // Bars and columns rise from the bottom: only their tops can be cut.
+                let rises = matches!(s.mark, Mark::Bars | Mark::Columns { .. });
+                s.points.iter().filter(within).filter(|p| p.1 > y[1] || (!rises && p.1 < y[0])).count()
+            })
+            .sum();
+        if cut > 0 {
+            notes.push(format!("{cut} points off scale"));
+        }
+        notes.extend(self.notes.iter().cloned());
+        // The notes that fit, first ones first.
+        while !notes.is_empty() && width(&format!(" {} ", notes.join(" · "))) as u16 + 2 > area.width {
+            notes.pop();
+        }
+        if !notes.is_empty() {
+            let note = format!(" {} ", notes.join(" · "));
+            let w = width(&note) as u16;
             let style = theme.fg(theme.unstable);
             buf.set_string(area.right() - 1 - w, area.bottom() - 1, &note, style);
         }

@@ -18,7 +18,9 @@ use ratatui::Frame;
 /// Samples of a restoring curve.
 const SAMPLES: usize = 400;
 
-pub(super) fn draw_plot(frame: &mut Frame, app: &TrainApp, screen: &mut Screen, plot: Plot, area: Rect) {
+/// Draws a plot on the y scale set for it (`y`); remembers where it drew.
+pub(super) fn draw_plot(frame: &mut Frame, app: &TrainApp, screen: &mut Screen, mut plot: Plot, area: Rect) {
+    crate::tui::render::scales::apply_set(app.y_scales(), &mut plot);
     if let Some(drawn) = plot.render(frame.buffer_mut(), area, app.theme()) {
         screen.plots.push(drawn);
     }
@@ -54,7 +56,7 @@ fn walls<'a>(app: &TrainApp, j: usize, span: (f64, f64), vertical: bool) -> Opti
         points.push((f64::NAN, f64::NAN));
     }
     let name = format!("{} walls", CLEARANCE_LABELS[j.min(7)]);
-    (!points.is_empty()).then(|| Series::new(name, app.theme().band, Mark::Line(Stroke::Dotted), points))
+    (!points.is_empty()).then(|| Series::new(name, app.theme().band, Mark::Line(Stroke::Dotted), points).guide())
 }
 
 /// Clearance j's walls as vertical lines on a phase plane of u over `x` and u' over `y`,
@@ -364,7 +366,7 @@ pub fn draw_gear(frame: &mut Frame, app: &TrainApp, screen: &mut Screen, area: R
             knots.extend([(*k, y.0 - span), (*k, y.1 + span), (f64::NAN, f64::NAN)]);
         }
         if !knots.is_empty() {
-            plot = plot.series(Series::new("breakpoints", theme.band, Mark::Line(Stroke::Dotted), knots));
+            plot = plot.series(Series::new("breakpoints", theme.band, Mark::Line(Stroke::Dotted), knots).guide());
         }
         plot = plot.series(Series::new("k fs", theme.series_color(j), Mark::Line(method_stroke(j)), curve));
         if let Some(m) = measured {

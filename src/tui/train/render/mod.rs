@@ -63,6 +63,17 @@ pub fn draw(frame: &mut Frame, app: &TrainApp, screen: &mut Screen) {
         TrainView::Bifurcation => views::draw_diagram(frame, app, screen, charts_area),
         TrainView::Map => map::draw(frame, app, screen, charts_area),
     }
+    if let Some(TrainPopup::Scales { selected }) = app.popup() {
+        let charts = (app.charts(), *selected);
+        crate::tui::render::scales::draw_strip(
+            frame.buffer_mut(),
+            theme,
+            charts_area,
+            &screen.plots,
+            charts,
+            app.y_scales(),
+        );
+    }
     draw_status(frame, app, status_line);
     footer(frame, theme, app.keymap(), footer_line);
     draw_popup(frame, app, area);
@@ -395,6 +406,16 @@ fn draw_popup(frame: &mut Frame, app: &TrainApp, area: Rect) {
                 Paragraph::new(shown).block(panel(app, &[format!("{name} · ⏎ apply · esc cancel")], rect.width)),
                 rect,
             );
+        }
+        // Drawn over the charts by the view (it knows where they are).
+        TrainPopup::Scales { .. } => {}
+        TrainPopup::ScaleBounds { selected, text } => {
+            let rect = centered(area, area.width.min(60), 3);
+            frame.render_widget(Clear, rect);
+            let shown = ellipsize(&format!("{text}▏"), rect.width.saturating_sub(2) as usize);
+            let label = app.charts().get(*selected).map_or("", |c| c.label);
+            let title = format!("y bounds of {label}: LO HI (nothing: its own) · ⏎ apply · esc back");
+            frame.render_widget(Paragraph::new(shown).block(panel(app, &[title], rect.width)), rect);
         }
         TrainPopup::MapAxes { text } => {
             let rect = centered(area, area.width.saturating_sub(4).min(90), 3);
