@@ -34,6 +34,11 @@ impl TrainMethod {
 pub const METHODS: [&str; 3] =
     [super::table::METHOD, crate::methods::integration::INFO.name, crate::methods::hbm::INFO.name];
 
+/// The methods that take trains, the cheapest sweep first: a view that sweeps them all shows
+/// the quick ones while the slow one (integration, hundreds of periods a point) runs.
+pub const CHEAPEST_FIRST: [&str; 3] =
+    [super::table::METHOD, crate::methods::hbm::INFO.name, crate::methods::integration::INFO.name];
+
 /// The methods that take trains, as a sentence lists them ("exact, integration or hbm").
 pub fn method_list() -> String {
     let (last, rest) = METHODS.split_last().expect("methods take trains");
@@ -115,4 +120,17 @@ impl TrainSolver {
 /// checked against its range as for one gear pair.
 pub fn search_settings(options: &[(&str, &str)]) -> Result<SearchSettings> {
     Ok(TrainSolver::named(super::table::METHOD, options)?.search)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{CHEAPEST_FIRST, METHODS};
+
+    #[test]
+    fn the_cheapest_first_are_the_methods_that_take_trains() {
+        let (mut cheap, mut all) = (CHEAPEST_FIRST.to_vec(), METHODS.to_vec());
+        cheap.sort_unstable();
+        all.sort_unstable();
+        assert_eq!(cheap, all);
+    }
 }

@@ -23,7 +23,7 @@ pub type TrainState = DVector<f64>;
 const GROWTH_LIMIT: f64 = 1e6;
 
 pub(crate) use super::measures::measure;
-pub use super::solver::{method_list, search_settings, TrainMethod, TrainSolver, METHODS};
+pub use super::solver::{method_list, search_settings, TrainMethod, TrainSolver, CHEAPEST_FIRST, METHODS};
 
 /// A train and its flow, for the search.
 pub(crate) struct TrainSystem<'a> {

@@ -12,7 +12,7 @@ use backlash::map::MapRow;
 use backlash::train::attractors::TrainAttractors;
 use backlash::train::compare::TrainComparison;
 use backlash::train::section::TrainColumn;
-use backlash::train::steady::{SweepRow, TrainSolver, TrainState, TrainSteady, METHODS};
+use backlash::train::steady::{SweepRow, TrainSolver, TrainState, TrainSteady, CHEAPEST_FIRST};
 use backlash::train::thresholds::TrainThresholds;
 
 /// Results streamed whole or in parts: the key, what came so far, and whether it is whole.
@@ -40,9 +40,6 @@ pub fn finish<K: PartialEq + Clone, T>(held: &mut Streamed<K, T>, key: &K) {
         _ => *held = Some((key.clone(), Vec::new(), true)),
     }
 }
-
-/// The compare view's sweeps, cheapest first, so that the slow one comes last.
-const COMPARE_ORDER: [&str; 3] = ["exact", "hbm", "integration"];
 
 /// The views' results.
 #[derive(Clone, Default)]
@@ -80,11 +77,10 @@ impl TrainApp {
     }
 
     /// The sweeps the compare view shows, one per method that takes trains, in the order
-    /// computed.
+    /// computed: the cheapest first, so that the slow one comes last.
     pub fn compare_curve_keys(&self) -> Vec<TrainCurveKey> {
-        COMPARE_ORDER
+        CHEAPEST_FIRST
             .iter()
-            .filter(|name| METHODS.contains(name))
             .filter_map(|name| TrainSolver::named(name, &[]).ok())
             .map(|solver| TrainCurveKey::new(&self.preset.train, self.preset.sweep, &solver))
             .collect()

@@ -38,8 +38,9 @@ const COLUMNS: [Column; 13] = [
     Column { header: &["ms"], drop_order: 9 },
 ];
 
-/// The exact method's registry name: the reference the others are measured against.
-const EXACT: &str = "exact";
+/// The reference the others are measured against: the library's default method for a train,
+/// the exact flow (named by the library, so the view names no method).
+const EXACT: &str = backlash::train::table::METHOD;
 
 /// A method's row name and short title.
 fn names(c: &TrainComparison) -> Vec<String> {
