@@ -139,6 +139,8 @@ impl DocumentKind {
             | DocumentKind::CompareResponses => 2,
             // 2: the continued parameter as `parameter` (`x`, `y`), its key in a comment line.
             DocumentKind::Branch | DocumentKind::Boundary => 2,
+            // 2: the branches of twice the period from doublings: each row's `branch`, `ends`.
+            DocumentKind::TrainBranch => 2,
             DocumentKind::Time
             | DocumentKind::Spectrum
             | DocumentKind::Poincare
@@ -147,7 +149,6 @@ impl DocumentKind {
             DocumentKind::TrainSteady
             | DocumentKind::TrainSweep
             | DocumentKind::TrainTime
-            | DocumentKind::TrainBranch
             | DocumentKind::TrainBoundary
             | DocumentKind::TrainPoincare
             | DocumentKind::TrainBifurcation

@@ -59,7 +59,7 @@ fn a_neimark_sacker_point_of_chain_unilateral_is_a_complex_pair_on_the_unit_circ
     let chain = preset("chain_unilateral");
     let settings = ContinuationSettings::default();
     let found = branch(&chain, "omega", (0.64, 0.6), None, &settings, &Control::new(), &|_| {}).unwrap();
-    assert!(found.end.contains("other end"), "{}", found.end);
+    assert!(found.ends[0].contains("other end"), "{:?}", found.ends);
     let ns: Vec<&TrainEvent> = found.events.iter().filter(|e| e.kind == TrainEventKind::NeimarkSacker).collect();
     assert_eq!(ns.len(), 1, "{:?}", found.events.iter().map(|e| (e.kind, e.parameter)).collect::<Vec<_>>());
     let event = ns[0];
@@ -135,7 +135,7 @@ fn a_doubled_orbits_branch_ends_where_it_rejoins_the_orbit_it_was_born_from() {
     let settings = ContinuationSettings::default();
     let near = DVector::from_vec(vec![0.1233, 0.0373, 0.0316, -0.0792]);
     let found = branch(&idler, "omega", (0.7, 0.75), Some(&near), &settings, &Control::new(), &|_| {}).unwrap();
-    assert!(found.end.starts_with("rejoined the period-3 branch at omega = 0.71"), "{}", found.end);
+    assert!(found.ends[0].starts_with("rejoined the period-3 branch at omega = 0.71"), "{:?}", found.ends);
     assert!(found.rows.iter().all(|r| r.period == 6));
     for (i, a) in found.events.iter().enumerate() {
         for b in &found.events[i + 1..] {
@@ -144,4 +144,42 @@ fn a_doubled_orbits_branch_ends_where_it_rejoins_the_orbit_it_was_born_from() {
         }
     }
     assert!(found.events.iter().any(|e| e.kind == TrainEventKind::Fold), "the fold at 0.745 on the way");
+}
+
+/// Issue 27: `follow_doubling` on a train. chain_unilateral's large period-1 orbit doubles at
+/// w = 0.7388 and again at 0.7556: between them a bubble of period 2. From the first doubling
+/// the period-2 branch is followed to where it meets its base at the second, which starts
+/// nothing more. Its orbits close after two periods and not after one under the independent
+/// integration, and the turn of the branch where it meets its base is not called a fold.
+#[test]
+fn a_doubling_starts_the_branch_of_twice_the_period_and_its_bubble_closes() {
+    let chain = preset("chain_unilateral");
+    let settings = ContinuationSettings { follow_doubling: true, ..ContinuationSettings::default() };
+    let near = DVector::from_vec(vec![-1.124, -0.7937, 0.8402, -0.0929]);
+    let found = branch(&chain, "omega", (0.735, 0.76), Some(&near), &settings, &Control::new(), &|_| {}).unwrap();
+    assert_eq!(found.ends.len(), 2, "{:?}", found.ends);
+    let from = "period-2 branch from the doubling at omega = 0.7387";
+    assert!(found.ends[1].starts_with(from) && found.ends[1].contains("rejoined the period-1 branch at omega = 0.755"));
+    let doubled: Vec<_> = found.rows.iter().filter(|r| r.branch == 1).collect();
+    assert!(doubled.len() > 20 && doubled.iter().all(|r| r.period == 2), "{} rows", doubled.len());
+    assert!(found.rows.iter().filter(|r| r.branch == 0).all(|r| r.period == 1));
+    let doublings: Vec<f64> =
+        found.events.iter().filter(|e| e.kind == TrainEventKind::PeriodDoubling).map(|e| e.parameter).collect();
+    assert_eq!(doublings.len(), 2, "{doublings:?}");
+    for e in found.events.iter().filter(|e| e.kind == TrainEventKind::Fold && e.row.period == 2) {
+        assert!(doublings.iter().all(|q| (e.parameter - q).abs() > 1e-6), "a fold at the doubling {}", e.parameter);
+    }
+    // A stable period-2 orbit amid the bubble, held to the independent integration.
+    let middle = doubled
+        .iter()
+        .filter(|r| r.stability == Stability::Stable)
+        .min_by(|a, b| (a.parameter - 0.747).abs().total_cmp(&(b.parameter - 0.747).abs()))
+        .unwrap();
+    let mut at = chain.clone();
+    at.set("omega", middle.parameter).unwrap();
+    let z = DVector::from_column_slice(&middle.state);
+    let units = at.train.units();
+    let after = |periods: usize| (common::runge_kutta(&at.train, &z, periods, STEPS) - &z).component_div(&units).amax();
+    assert!(after(2) < 1e-7, "closes after two periods: {:e}", after(2));
+    assert!(after(1) > 1e-2, "not after one: {:e}", after(1));
 }

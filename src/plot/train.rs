@@ -154,27 +154,32 @@ pub fn boundary(b: &TrainBoundary) -> Figure {
     })
 }
 
+/// A run of rows of one stability on one branch: the stability, the branch, the points.
+type Run = (Stability, usize, Vec<(f64, f64)>);
+
 /// A train's exact branch: clearance `clearance`'s amplitude over the parameter, stable solid,
 /// unstable dotted; each kind of event as marks.
 pub fn branch(b: &TrainBranch, clearance: usize) -> Figure {
     let amplitude =
         |r: &backlash::train::branch::TrainBranchRow| r.clearances.get(clearance).map_or(f64::NAN, |c| c.amplitude);
-    // Runs of one stability, each starting at the previous run's last point.
-    let mut runs: Vec<(Stability, Vec<(f64, f64)>)> = Vec::new();
+    // Runs of one stability, each starting at the previous run's last point on its branch (a
+    // branch of twice the period from a doubling is a curve of its own).
+    let mut runs: Vec<Run> = Vec::new();
     for r in &b.rows {
         let p = (r.parameter, amplitude(r));
         match runs.last_mut() {
-            Some((s, run)) if *s == r.stability => run.push(p),
+            Some((s, branch, run)) if *s == r.stability && *branch == r.branch => run.push(p),
             last => {
-                let joined = last.and_then(|(_, run)| run.last().copied());
-                runs.push((r.stability, joined.into_iter().chain([p]).collect()));
+                let joined =
+                    last.filter(|(_, branch, _)| *branch == r.branch).and_then(|(_, _, run)| run.last().copied());
+                runs.push((r.stability, r.branch, joined.into_iter().chain([p]).collect()));
             }
         }
     }
     let mut named = std::collections::HashSet::new();
     let mut series: Vec<Series> = runs
         .into_iter()
-        .map(|(stability, run)| {
+        .map(|(stability, _, run)| {
             let (what, stroke, color) = match stability {
                 Stability::Unstable => ("unstable", Stroke::Dotted, PALETTE[3]),
                 Stability::Neutral => ("neutral", Stroke::Dashed, PALETTE[5]),

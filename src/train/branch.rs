@@ -21,6 +21,9 @@ use serde::Serialize;
 pub struct TrainBranchRow {
     /// The continued parameter's value.
     pub parameter: f64,
+    /// Which branch the row is on: 0 the one followed from the start, then each branch of
+    /// twice the period followed from a doubling (`follow_doubling`), in order.
+    pub branch: usize,
     /// The orbit's period in excitation periods.
     pub period: u32,
     /// Its stability from the multipliers.
@@ -111,17 +114,18 @@ pub struct TrainEvent {
     pub row: TrainBranchRow,
 }
 
-/// A train's branch: its rows in arc-length order, its events and why it ended.
+/// A train's branch: its rows in arc-length order, its events and why it ended; with
+/// `follow_doubling`, the branches of twice the period from its doublings after it.
 #[derive(Debug, Clone, Serialize)]
 pub struct TrainBranch {
     /// The continued key.
     pub key: String,
-    /// The rows in arc-length order.
+    /// The rows, branch by branch, each in arc-length order.
     pub rows: Vec<TrainBranchRow>,
-    /// The events located, in the order the branch met them.
+    /// The events located, branch by branch, in the order each met them.
     pub events: Vec<TrainEvent>,
-    /// Where and why it ended, in words.
-    pub end: String,
+    /// Where and why each branch ended, in words: the first branch's first.
+    pub ends: Vec<String>,
 }
 
 /// The family of trains along the parameter.
@@ -174,6 +178,8 @@ struct Follower<'a> {
     unit: f64,
     from: f64,
     to: f64,
+    /// The index its rows carry.
+    branch: usize,
 }
 
 impl Follower<'_> {
@@ -216,6 +222,7 @@ impl Follower<'_> {
         let radius = DVector::<f64>::spectral_radius(&monodromy);
         let row = TrainBranchRow {
             parameter: p,
+            branch: self.branch,
             period: self.family.multiple,
             stability: Stability::of(radius, train.undamped()),
             floquet_multipliers: DVector::<f64>::eigenvalues(&monodromy),
@@ -450,22 +457,142 @@ pub(crate) fn branch_from_orbit(
 ) -> Result<TrainBranch> {
     let first = start_of(preset, key, (from, to), settings)?;
     let units = first.train.units();
-    let follower = Follower {
+    let follower = |multiple: u32, branch: usize| Follower {
         family: Family { preset: &first, key, multiple },
         settings,
         units: units.clone(),
         unit: (to - from).abs(),
         from,
         to,
+        branch,
     };
+    let main = follower(multiple, 0);
     let n = units.len();
-    let x = z.component_div(&units).insert_row(n, from / follower.unit);
+    let x = z.component_div(&units).insert_row(n, from / main.unit);
     let mut along = DVector::zeros(n + 1);
     along[n] = (to - from).signum();
-    let (x, tangent, m, _) = follower
-        .correct(x, Constraint::Fixed { column: n, value: from / follower.unit }, &along)
+    let (x, tangent, m, _) = main
+        .correct(x, Constraint::Fixed { column: n, value: from / main.unit }, &along)
         .ok_or_else(|| Error::Solver(format!("the orbit at {key} = {from} could not be corrected onto the branch")))?;
-    let start = follower.point(x, tangent, m)?;
-    let (rows, events, end) = follower.follow(start, control, sink)?;
-    Ok(TrainBranch { key: key.to_string(), rows, events, end: end.words(key) })
+    let start = main.point(x, tangent, m)?;
+    let (mut rows, mut events, end) = main.follow(start, control, sink)?;
+    let mut ends = vec![end.words(key)];
+    if settings.follow_doubling {
+        let mut found = Found { rows: &mut rows, events: &mut events, ends: &mut ends };
+        follow_doublings(&follower, &mut found, control, sink)?;
+    }
+    Ok(TrainBranch { key: key.to_string(), rows, events, ends })
+}
+
+/// Branches followed at most, the first among them (as for a gear pair).
+const MAX_BRANCHES: usize = 16;
+
+/// Doublings are followed from branches of this period at most, so the longest branch followed
+/// has twice it: a cascade toward chaos would go on for ever, its periods doubling.
+const MAX_DOUBLED_FROM: u32 = 4;
+
+/// What the branches followed so far found.
+struct Found<'a> {
+    rows: &'a mut Vec<TrainBranchRow>,
+    events: &'a mut Vec<TrainEvent>,
+    ends: &'a mut Vec<String>,
+}
+
+/// From each period doubling found (on a branch of period m up to [`MAX_DOUBLED_FROM`]), the
+/// branch of period 2m: started off the doubling along the eigenvector of its multiplier -1,
+/// led away from the period-m orbit, followed as any branch. A doubling that a branch of 2m
+/// rejoined its base at leads onto that same branch: it starts nothing more.
+fn follow_doublings<'a>(
+    follower: &dyn Fn(u32, usize) -> Follower<'a>,
+    found: &mut Found,
+    control: &Control,
+    sink: &dyn Fn(&TrainBranchRow),
+) -> Result<()> {
+    let doubling = |e: &&TrainEvent| e.kind == TrainEventKind::PeriodDoubling && e.row.period <= MAX_DOUBLED_FROM;
+    let mut todo: std::collections::VecDeque<TrainEvent> = found.events.iter().filter(doubling).cloned().collect();
+    // (period, parameter range) of the doublings seeded or rejoined.
+    let mut done: Vec<(u32, f64, f64)> = Vec::new();
+    let mut followed = 1;
+    while let Some(pd) = todo.pop_front() {
+        let (m, p) = (pd.row.period, pd.parameter);
+        let base = follower(m, 0);
+        let key = base.family.key;
+        let margin = 1e-6 * base.unit;
+        if done.iter().any(|&(dm, lo, hi)| dm == m && p >= lo - margin && p <= hi + margin) {
+            continue;
+        }
+        done.push((m, p, p));
+        if followed >= MAX_BRANCHES {
+            found.ends.push(format!("the doubling at {key} = {p} starts no branch: {MAX_BRANCHES} followed already"));
+            continue;
+        }
+        let doubled = follower(2 * m, followed);
+        let (units, unit, n) = (&base.units, base.unit, base.dimension());
+        let z = DVector::from_column_slice(&pd.row.state);
+        let x0 = z.component_div(units).insert_row(n, p / unit);
+        let monodromy = base.family.map(&z, p)?.1;
+        let Some(v) = eigenvector(&monodromy, -1.0) else {
+            found.ends.push(format!("the doubling at {key} = {p} has no real multiplier near -1: no branch started"));
+            continue;
+        };
+        let t = v.component_div(units).insert_row(n, 0.0).normalize();
+        // Off the doubling along its eigenvector, nearer where a small bubble needs it; the
+        // orbit found must not be the period-m one it came from.
+        let start = [1.0, 0.25, 0.0625, 0.015625].into_iter().find_map(|f| {
+            let solved = doubled.correct_along(&x0 + &t * (f * base.settings.step), &t)?;
+            let (zs, ps) = doubled.split(&solved.0);
+            let after = base.family.image(&zs, ps).ok()?;
+            let gap = (&after - &zs).component_div(units).amax() / (1.0 + zs.component_div(units).amax());
+            (gap >= 1e-6).then_some(solved)
+        });
+        let Some((x, mut tangent, m2, _)) = start else {
+            found.ends.push(format!("could not start the period-{} branch at the doubling at {key} = {p}", 2 * m));
+            continue;
+        };
+        // Across a doubling the branch leads away from the orbit it came from.
+        if tangent.dot(&(&x - &x0)) < 0.0 {
+            tangent = -tangent;
+        }
+        let first = doubled.point(x, tangent, m2)?;
+        let (rows, mut events, end) = doubled.follow(first, control, sink)?;
+        // Where a branch of 2m meets its base at a doubling, its parameter turns there (the tip
+        // of the pitchfork): that turn is the doubling, not a fold.
+        let at_base: Vec<f64> = found
+            .events
+            .iter()
+            .filter(|e| e.kind == TrainEventKind::PeriodDoubling && e.row.period == m)
+            .map(|e| e.parameter)
+            .collect();
+        events.retain(|e| {
+            e.kind != TrainEventKind::Fold || at_base.iter().all(|q| (e.parameter - q).abs() > 1e-6 * unit)
+        });
+        // Rejoined its base about its last two rows (the rejoining is seen a step past it): the
+        // doubling there is this same branch's.
+        if let (End::Rejoined { .. }, [.., a, b]) = (&end, rows.as_slice()) {
+            let reach = (a.parameter - b.parameter).abs().max(1e-3 * unit);
+            done.push((m, a.parameter.min(b.parameter) - reach, a.parameter.max(b.parameter) + reach));
+        }
+        todo.extend(events.iter().filter(doubling).cloned());
+        found.ends.push(format!("period-{} branch from the doubling at {key} = {p}: {}", 2 * m, end.words(key)));
+        found.rows.extend(rows);
+        found.events.extend(events);
+        followed += 1;
+    }
+    Ok(())
+}
+
+/// The real eigenvector of `m` for its real eigenvalue nearest `target`, unit length.
+fn eigenvector(m: &DMatrix<f64>, target: f64) -> Option<DVector<f64>> {
+    let lambda = DVector::<f64>::eigenvalues(m)
+        .into_iter()
+        .filter(|[re, im]| im.abs() <= 1e-9 * re.abs().max(1.0))
+        .map(|[re, _]| re)
+        .min_by(|a, b| (a - target).abs().total_cmp(&(b - target).abs()))?;
+    let shifted = m - DMatrix::identity(m.nrows(), m.ncols()) * lambda;
+    let svd = shifted.svd(false, true);
+    let v_t = svd.v_t?;
+    let smallest = svd.singular_values.iter().enumerate().min_by(|a, b| a.1.total_cmp(b.1))?.0;
+    let v = v_t.row(smallest).transpose();
+    let norm = v.norm();
+    (norm > 0.0 && norm.is_finite()).then(|| v / norm)
 }

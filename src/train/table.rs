@@ -392,13 +392,13 @@ fn orbit_head(train: &Train) -> Vec<String> {
 }
 
 /// A train's branch as CSV: a row per point (`parameter` first, its key in a `# parameter:`
-/// line), then the events and the end as `#` lines.
+/// line, then the branch it is on), then the events and each branch's end as `#` lines.
 pub fn branch_csv(branch: &TrainBranch, train: &Train) -> String {
     let mut table = Table::new(Some(DocumentKind::TrainBranch));
     table.comment(&format!("parameter: {}", branch.key));
-    table.row(std::iter::once("parameter".to_string()).chain(orbit_head(train)));
+    table.row(["parameter".to_string(), "branch".to_string()].into_iter().chain(orbit_head(train)));
     for r in &branch.rows {
-        table.row(std::iter::once(csv_number(r.parameter)).chain(branch_fields(r)));
+        table.row([csv_number(r.parameter), r.branch.to_string()].into_iter().chain(branch_fields(r)));
     }
     table.comment("events: kind,clearance,parameter,period,stability,multiplier_max,u1_max,...");
     for e in &branch.events {
@@ -410,7 +410,9 @@ pub fn branch_csv(branch: &TrainBranch, train: &Train) -> String {
         let fields: Vec<String> = head.into_iter().chain(branch_fields(&e.row)).collect();
         table.comment(&fields.join(","));
     }
-    table.comment(&format!("end: {}", branch.end));
+    for end in &branch.ends {
+        table.comment(&format!("end: {end}"));
+    }
     table.finish()
 }
 

@@ -432,7 +432,10 @@ impl TrainApp {
     pub fn exact_branch(&self) -> Option<BranchShown<'_>> {
         fn whole(found: &Result<TrainBranch, String>, current: bool) -> BranchShown<'_> {
             match found {
-                Ok(b) => BranchShown { rows: &b.rows, events: &b.events, end: Some(&b.end), error: None, current },
+                Ok(b) => {
+                    let end = b.ends.first().map(String::as_str);
+                    BranchShown { rows: &b.rows, events: &b.events, end, error: None, current }
+                }
                 Err(e) => BranchShown { rows: &[], events: &[], end: None, error: Some(e), current },
             }
         }
@@ -509,7 +512,10 @@ impl TrainApp {
                         self.status.error = Some(format!("exact branch: {e}"));
                         self.status.error_lane = Some(msg.lane);
                     }
-                    Ok(b) => self.status.message = Some(format!("exact branch: {} points, {}", b.rows.len(), b.end)),
+                    Ok(b) => {
+                        self.status.message =
+                            Some(format!("exact branch: {} points, {}", b.rows.len(), b.ends.join("; ")))
+                    }
                 }
                 self.streamed_branch = None;
                 self.branches.insert(key.clone(), *found);

@@ -239,6 +239,11 @@ fn draw_branch(frame: &mut Frame, app: &TrainApp, screen: &mut Screen, area: Rec
     let (mut stable, mut unstable) = (Vec::new(), Vec::new());
     for (k, r) in shown.rows.iter().enumerate() {
         let at = (r.parameter, amplitude(r));
+        // A branch of twice the period from a doubling is a curve of its own.
+        if k > 0 && shown.rows[k - 1].branch != r.branch {
+            stable.push((f64::NAN, f64::NAN));
+            unstable.push((f64::NAN, f64::NAN));
+        }
         let is_stable = r.stability != backlash::solution::Stability::Unstable;
         let (this, other) = if is_stable { (&mut stable, &mut unstable) } else { (&mut unstable, &mut stable) };
         this.push(at);
