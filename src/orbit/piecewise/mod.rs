@@ -202,9 +202,9 @@ impl PiecewiseFlow {
             .collect()
     }
 
-    fn piece(&self, regions: &[usize]) -> &Piece {
-        let index = regions.iter().zip(&self.radices).rev().fold(0, |a, (&r, &radix)| a * radix + r);
-        &self.pieces[index]
+    /// The index of the combination of regions in `pieces`.
+    fn piece_index(&self, regions: &[usize]) -> usize {
+        regions.iter().zip(&self.radices).rev().fold(0, |a, (&r, &radix)| a * radix + r)
     }
 
     /// The signed distances of the augmented state w to the walls of the current regions
@@ -362,6 +362,49 @@ impl PiecewiseFlow {
     }
 }
 
+/// Samples at evenly spaced times: the propagator over their spacing, one matrix a piece
+/// (a run's samples, a few hundred a period, each then one product instead of a Taylor series
+/// from the scan: 9 % of a train boundary's instructions, by callgrind). Every [`RESYNC`]th
+/// sample is taken from the scan again, so the products' rounding never builds up over more
+/// than that many.
+struct Sampler {
+    /// The spacing, where the times are evenly spaced to a few ulps of each.
+    spacing: Option<f64>,
+    /// The propagators made so far, by piece.
+    made: Vec<(usize, DMatrix<f64>)>,
+}
+
+/// Samples in a row taken one from the next before one is taken from the scan again.
+const RESYNC: usize = 32;
+
+impl Sampler {
+    fn new(times: &[f64]) -> Sampler {
+        let n = times.len();
+        let spacing = (n >= 3).then(|| (times[n - 1] - times[0]) / (n - 1) as f64).filter(|&h| {
+            h > 0.0
+                && times.iter().enumerate().all(|(k, &t)| {
+                    let ulp = f64::EPSILON * t.abs().max(times[0].abs()).max(f64::MIN_POSITIVE);
+                    (t - (times[0] + k as f64 * h)).abs() <= 4.0 * ulp
+                })
+        });
+        Sampler { spacing, made: Vec::new() }
+    }
+
+    /// The propagator from sample k - 1 to sample k in piece `index`, where sample k is taken
+    /// from the one before it.
+    fn propagator(&mut self, index: usize, flow: &LinearFlow, k: usize) -> Option<&DMatrix<f64>> {
+        let spacing = self.spacing.filter(|_| !k.is_multiple_of(RESYNC))?;
+        let at = match self.made.iter().position(|(i, _)| *i == index) {
+            Some(at) => at,
+            None => {
+                self.made.push((index, flow.propagator(spacing)));
+                self.made.len() - 1
+            }
+        };
+        Some(&self.made[at].1)
+    }
+}
+
 /// The augmented states at a segment's whole scan steps, their vectors kept from segment to
 /// segment (a run's scan allocates once, not a step).
 #[derive(Default)]
@@ -430,16 +473,27 @@ impl PiecewiseFlow {
         let mut transition = jacobian.then(|| DMatrix::identity(dimension, dimension));
         let (mut samples, mut next_sample, mut crossings) = (Vec::with_capacity(times.len()), 0, 0);
         let mut scan = Scan::default();
+        let mut sampler = Sampler::new(times);
         loop {
-            let piece = self.piece(&regions);
+            let index = self.piece_index(&regions);
+            let piece = &self.pieces[index];
             let generator = piece.flow.generator();
             let w0 = piece.flow.augmented(t, &z);
             let exit = self.find_exit(piece, &regions, &w0, t1 - t, &mut scan);
             let span = exit.as_ref().map_or(t1 - t, |e| e.tau);
             let end = if exit.is_some() { t + span } else { t1 };
+            let mut previous: Option<DVector<f64>> = None;
             while next_sample < times.len() && times[next_sample] <= end {
-                let w = scanned(generator, scan.states(), self.step, times[next_sample] - t);
+                // gemv, not the product operator (see find_exit).
+                let from_previous = previous.take().and_then(|before| {
+                    let mut w = DVector::zeros(before.len());
+                    w.gemv(1.0, sampler.propagator(index, &piece.flow, next_sample)?, &before, 0.0);
+                    Some(w)
+                });
+                let w = from_previous
+                    .unwrap_or_else(|| scanned(generator, scan.states(), self.step, times[next_sample] - t));
                 samples.push(w.rows(0, dimension).into_owned());
+                previous = Some(w);
                 next_sample += 1;
             }
             visit(Visit::Piece { flow: &piece.flow, w0: &w0, span });
