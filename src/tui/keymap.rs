@@ -171,6 +171,9 @@ const JUMP: Binding = bind(
     None,
 );
 const RESET: Binding = bind(&[Char('r')], Action::Reset, "r", "reset to the loaded preset", None);
+/// The gear pair's reset asks first: a letter typed with no field open never resets unseen.
+const RESET_ASKS: Binding =
+    bind(&[Char('r')], Action::Reset, "r", "reset to the loaded preset (asks first: y resets, n keeps)", None);
 const THEME: Binding = bind(&[Char('t')], Action::Theme, "t", "next colour theme", Some(("t", "theme")));
 const WHOLE_MESSAGE: Binding =
     bind(&[Char('E')], Action::Message, "E", "the whole error or last message, wrapped", None);
@@ -317,7 +320,7 @@ pub const MAIN: &[Binding] = &[
         "save the parameters, method and settings as a preset (asks before overwriting)",
         None,
     ),
-    RESET,
+    RESET_ASKS,
     THEME,
     bind(&[Char('a')], Action::HoldScales, "a", "hold the chart scales while sliders move, or autoscale", None),
     SCALES_KEY,
@@ -490,6 +493,19 @@ pub const CONFIRM: &[Binding] = &[
     bind(&[Char('n'), Plain(KeyCode::Esc)], Action::Close, "n Esc", "no, keep the file", Some(("n", "keep it"))),
 ];
 
+/// A question: reset every parameter to the preset?
+pub const CONFIRM_RESET: &[Binding] = &[
+    bind(&[Ctrl('c')], Action::Quit, "Ctrl-C", "quit", None),
+    bind(&[Char('y'), Plain(KeyCode::Enter)], Action::Accept, "y ⏎", "yes, reset to the preset", Some(("y", "reset"))),
+    bind(
+        &[Char('n'), Plain(KeyCode::Esc)],
+        Action::Close,
+        "n Esc",
+        "no, keep the parameters",
+        Some(("n", "keep them")),
+    ),
+];
+
 /// A message in full.
 pub const MESSAGE: &[Binding] = &[
     bind(&[Ctrl('c')], Action::Quit, "Ctrl-C", "quit", None),
@@ -595,7 +611,9 @@ mod tests {
 
     #[test]
     fn every_trigger_reaches_its_own_binding() {
-        for map in [MAIN, MAP, TRAIN, TRAIN_MAP, HELP, PICKER, ATTRACTORS, CONFIRM, MESSAGE, INPUT, SCALES] {
+        for map in
+            [MAIN, MAP, TRAIN, TRAIN_MAP, HELP, PICKER, ATTRACTORS, CONFIRM, CONFIRM_RESET, MESSAGE, INPUT, SCALES]
+        {
             for b in map {
                 for t in b.triggers {
                     let key = match *t {

@@ -23,6 +23,7 @@ impl App {
             Some(Popup::Presets { .. }) => keymap::PICKER,
             Some(Popup::Attractors { .. }) => keymap::ATTRACTORS,
             Some(Popup::Overwrite { .. }) => keymap::CONFIRM,
+            Some(Popup::ConfirmReset) => keymap::CONFIRM_RESET,
             Some(Popup::Message { .. }) => keymap::MESSAGE,
             Some(Popup::Scales { .. }) => keymap::SCALES,
             Some(
@@ -121,9 +122,8 @@ impl App {
             Action::Presets => self.open_presets(),
             Action::Save => self.popup = Some(Popup::SaveAs { text: String::new() }),
             Action::Reset => {
-                let preset = self.preset.clone();
-                self.load_preset(preset);
-                self.message("parameters reset to the preset");
+                self.popup = Some(Popup::ConfirmReset);
+                self.message(format!("reset every parameter to {}? y resets, n keeps them", self.preset.name));
             }
             Action::Theme => self.cycle_theme(),
             Action::Scales => self.open_scales(),
@@ -320,6 +320,19 @@ impl App {
                             crate::tui::sliders::format_number(start[1])
                         ));
                     }
+                }
+                _ => {}
+            },
+            Popup::ConfirmReset => match action {
+                Some((Action::Accept, _)) => {
+                    self.popup = None;
+                    let preset = self.preset.clone();
+                    self.load_preset(preset);
+                    self.message("parameters reset to the preset");
+                }
+                Some((Action::Close, _)) => {
+                    self.popup = None;
+                    self.message("parameters kept as they were");
                 }
                 _ => {}
             },

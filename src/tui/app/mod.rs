@@ -119,6 +119,8 @@ pub enum Popup {
     MapAxes {
         text: String,
     },
+    /// Reset every parameter to the preset?
+    ConfirmReset,
     /// The y scales of the view's charts, chart `selected` of [`App::charts`] chosen.
     Scales {
         selected: usize,

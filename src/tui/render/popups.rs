@@ -19,11 +19,17 @@ pub fn centered(area: Rect, width: u16, height: u16) -> Rect {
 
 /// A keymap's lines for `room` cells: keys, then their words wrapped under themselves.
 pub fn key_lines<'a>(theme: &Theme, keys: &[Binding], room: usize) -> Vec<Line<'a>> {
-    let key_width = keys.iter().map(|b| width(b.keys)).max().unwrap_or(0) + 2;
+    let pairs: Vec<(&str, &str)> = keys.iter().map(|b| (b.keys, b.words)).collect();
+    pair_lines(theme, &pairs, room)
+}
+
+/// Rows of (term, words) for `room` cells: the term, then its words wrapped under themselves.
+fn pair_lines<'a>(theme: &Theme, pairs: &[(&str, &str)], room: usize) -> Vec<Line<'a>> {
+    let key_width = pairs.iter().map(|(k, _)| width(k)).max().unwrap_or(0) + 2;
     let mut lines = Vec::new();
-    for b in keys {
-        for (i, words) in wrap(b.words, room.saturating_sub(key_width + 1).max(8), 3).into_iter().enumerate() {
-            let keys = if i == 0 { b.keys } else { "" };
+    for (keys, words) in pairs {
+        for (i, words) in wrap(words, room.saturating_sub(key_width + 1).max(8), 3).into_iter().enumerate() {
+            let keys = if i == 0 { *keys } else { "" };
             lines.push(Line::from(vec![
                 Span::styled(format!(" {keys:<w$}", w = key_width - 1), theme.title()),
                 Span::styled(words, theme.fg(theme.foreground)),
@@ -58,11 +64,37 @@ pub fn draw_scrolled(
     frame.render_widget(Paragraph::new(visible).block(super::plot::panel_block(theme, title)), rect);
 }
 
-/// The help lines for `room` cells: the keys of the view, then where the files are.
+/// What the readout's abbreviations stand for; each method's own numbers follow from the
+/// registry (the view names no method).
+const GLOSSARY: [(&str, &str); 8] = [
+    ("A", "amplitude: (max - min) / 2 of d over the orbit (of u = d - e with a transmission error)"),
+    ("period", "the orbit's period in excitation periods"),
+    ("|μ|", "the largest modulus of the Floquet multipliers: below 1 stable, above 1 unstable"),
+    ("λ", "the largest Lyapunov exponent per unit time: above 0 chaotic, below 0 contracting"),
+    ("imp+ imp-", "impacts a period on the drive side (d = b+) and on the back side (d = -b-)"),
+    ("in gap", "the share of the period spent inside the clearance (no tooth contact)"),
+    ("v imp", "the largest impact velocity |d'| at a wall"),
+    ("max min mean", "of d over the orbit"),
+];
+
+/// The help lines for `room` cells: the keys of the view, what the readout's abbreviations
+/// mean, then where the files are.
 fn help_lines<'a>(app: &App, room: usize) -> Vec<Line<'a>> {
     let theme = app.theme();
     let mut lines = key_lines(theme, app.view_keymap(), room);
     let folder = app.user_presets().map_or("(no user folder)".into(), |d| d.display().to_string());
+    lines.push(Line::from(""));
+    // The readout's abbreviations, in words, then each method's own numbers.
+    lines.push(Line::from(Span::styled(" The readout", theme.title())));
+    let reports: Vec<(String, String)> = backlash::methods::METHODS
+        .iter()
+        .flat_map(|m| {
+            m.hooks.reports.iter().map(move |r| (r.label.to_string(), format!("{}: its `{}`", m.title, r.key)))
+        })
+        .collect();
+    let mut pairs: Vec<(&str, &str)> = GLOSSARY.to_vec();
+    pairs.extend(reports.iter().map(|(k, w)| (k.as_str(), w.as_str())));
+    lines.extend(pair_lines(theme, &pairs, room));
     lines.push(Line::from(""));
     for note in [format!("presets: {folder}"), "themes: the themes folder beside it; NO_COLOR picks mono".into()] {
         lines.push(Line::from(Span::styled(format!(" {}", ellipsize(&note, room - 1)), theme.fg(theme.muted))));
@@ -120,6 +152,15 @@ pub fn draw(frame: &mut Frame, app: &App, area: Rect) {
             frame.render_stateful_widget(list, rect, &mut state);
         }
         Some(Popup::Attractors { selected }) => super::attractors::draw(frame, app, area, *selected),
+        Some(Popup::ConfirmReset) => {
+            let rect = centered(area, 60, 4);
+            frame.render_widget(Clear, rect);
+            let text = vec![
+                Line::from(format!("Reset every parameter to {}?", ellipsize(&app.preset().name, 36))),
+                Line::from("y reset  ·  n keep them"),
+            ];
+            frame.render_widget(Paragraph::new(text).block(panel(app, &["Reset?"], rect.width)), rect);
+        }
         Some(Popup::Overwrite { name }) => {
             let rect = centered(area, 60, 4);
             frame.render_widget(Clear, rect);

@@ -181,3 +181,24 @@ fn the_compare_rows_do_not_wait_for_the_sweeps() {
     }
     lanes.submit(super::super::jobs::Job { lane: Lane::Curve, ticket: u64::MAX, request: None });
 }
+
+/// Issue 29: a letter typed with no field open never resets unseen. `r` asks first: `n` keeps
+/// the parameters, `y` resets them to the preset.
+#[test]
+fn reset_asks_first() {
+    let mut a = app("table1_b1");
+    focus_on(&mut a, "b");
+    press(&mut a, KeyCode::Right);
+    let changed = a.model().drive_clearance;
+    assert!((changed - 1.005).abs() < 1e-12);
+    press(&mut a, KeyCode::Char('r'));
+    assert!(matches!(a.popup(), Some(Popup::ConfirmReset)));
+    assert_eq!(a.model().drive_clearance, changed, "not yet");
+    press(&mut a, KeyCode::Char('n'));
+    assert!(a.popup().is_none());
+    assert_eq!(a.model().drive_clearance, changed, "kept");
+    press(&mut a, KeyCode::Char('r'));
+    press(&mut a, KeyCode::Char('y'));
+    assert!(a.popup().is_none());
+    assert_eq!(a.model().drive_clearance, 1.0, "reset");
+}

@@ -118,6 +118,7 @@ fn the_map_has_no_scales_and_a_reset_forgets_them() {
     assert!(a.y_scales().is_set("time"));
     press(&mut a, KeyCode::Esc);
     press(&mut a, KeyCode::Char('r'));
+    press(&mut a, KeyCode::Char('y'));
     assert!(!a.y_scales().is_set("time"));
 }
 
