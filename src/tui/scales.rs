@@ -65,7 +65,7 @@ pub enum Change {
     Pan(i32),
     Log,
     Own,
-    /// Typed bounds (None: the chart's own again, zoom and pan kept).
+    /// Typed bounds (None: the chart's own again); zoom and pan start again from them.
     Bounds(Option<[f64; 2]>),
 }
 
@@ -74,12 +74,18 @@ impl YScale {
         *self == YScale::default()
     }
 
+    /// It moves the y range from the chart's own: bounds typed, or zoomed or panned.
+    pub fn moves_range(&self) -> bool {
+        self.bounds.is_some() || self.zoom != 0 || self.pan != 0.0
+    }
+
     /// What the strip says of it, beside the bounds drawn.
     pub fn describe(&self) -> String {
         let mut parts = Vec::new();
         match self.bounds {
-            Some([lo, hi]) => parts.push(format!("typed {} … {}", short(lo), short(hi))),
-            None if self.zoom == 0 && self.pan == 0.0 => parts.push("own scale".into()),
+            // As typed, every digit (the shortest form that reads back to them).
+            Some([lo, hi]) => parts.push(format!("typed {lo} … {hi}")),
+            None if !self.moves_range() => parts.push("own scale".into()),
             None => parts.push("own".into()),
         }
         if self.zoom != 0 {
@@ -174,8 +180,7 @@ impl YScales {
                 if let Some([lo, _]) = scale.bounds.filter(|b| b[0] <= 0.0 && !scale.log) {
                     return Err(format!(
                         "{}: its typed bounds start at {}; a log scale needs them above zero (type new ones)",
-                        chart.label,
-                        short(lo)
+                        chart.label, lo
                     ));
                 }
                 scale.log = !scale.log;

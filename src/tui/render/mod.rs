@@ -80,7 +80,6 @@ pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen) {
         Layout::vertical([Constraint::Min(6), Constraint::Length(wanted.min(most))]).areas(left);
     params::draw(frame, app, screen, panel_area);
     readout::draw(frame, app, screen, readout_area);
-    let charts_area = charts;
     match app.view() {
         View::Main => draw_main(frame, app, screen, charts),
         View::Compare => compare::draw(frame, app, screen, charts),
@@ -90,8 +89,8 @@ pub fn draw(frame: &mut Frame, app: &App, screen: &mut Screen) {
         View::Map => map::draw(frame, app, screen, charts),
     }
     if let Some(super::app::Popup::Scales { selected }) = app.popup() {
-        let charts = (app.charts(), *selected);
-        scales::draw_strip(frame.buffer_mut(), theme, charts_area, &screen.plots, charts, app.y_scales());
+        let list = (app.charts(), *selected);
+        scales::draw_strip(frame.buffer_mut(), theme, charts, &screen.plots, list, app.y_scales());
     }
     status::draw_status(frame, app, status_line);
     status::draw_footer(frame, app, footer);

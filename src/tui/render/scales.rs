@@ -13,11 +13,9 @@ use ratatui::layout::Rect;
 use ratatui::style::Style;
 use std::borrow::Cow;
 
-/// Draws `plot` on the scale set for its chart, if any.
+/// Draws `plot` on the scale set for its chart (a chart's own scale changes nothing).
 pub fn apply_set(scales: &YScales, plot: &mut Plot) {
-    if scales.is_set(plot.name) {
-        apply(&scales.get(plot.name), plot);
-    }
+    apply(&scales.get(plot.name), plot);
 }
 
 /// The plot on this scale: its series in decades where `log` (values at or below zero are
@@ -27,7 +25,7 @@ pub fn apply(scale: &YScale, plot: &mut Plot) {
     if scale.log && !plot.y.decades {
         to_decades(plot);
     }
-    if scale.bounds.is_none() && scale.zoom == 0 && scale.pan == 0.0 {
+    if !scale.moves_range() {
         return;
     }
     let own = match plot.y.range {
